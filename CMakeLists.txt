@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.16)
+project(openofm VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OFM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OFM_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(OFM_TESTS "Build the test suite" ON)
+option(OFM_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Werror)
+add_compile_definitions(_POSIX_C_SOURCE=200809L OFM_VERSION_STRING="${PROJECT_VERSION}")
+if(OFM_FUZZ)
+  # Instrument the library for coverage; fuzz targets add the driver.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(OFM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Core library: libc and libm only. Every .c under src/ except the CLI.
+file(GLOB_RECURSE OFM_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/c3d/*.c ${CMAKE_SOURCE_DIR}/src/geom/*.c
+  ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/util/*.c)
+
+add_library(ofm_objects OBJECT ${OFM_CORE_SOURCES})
+target_include_directories(ofm_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
+set_target_properties(ofm_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET default)
+
+add_library(ofm_static STATIC $<TARGET_OBJECTS:ofm_objects>)
+set_target_properties(ofm_static PROPERTIES OUTPUT_NAME ofm)
+target_include_directories(ofm_static PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ofm_static PUBLIC m)
+
+add_library(ofm_shared SHARED $<TARGET_OBJECTS:ofm_objects>)
+set_target_properties(ofm_shared PROPERTIES OUTPUT_NAME ofm VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(ofm_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ofm_shared PUBLIC m)
+
+# Command line program build/ofm.
+file(GLOB OFM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
+add_executable(ofm ${OFM_CLI_SOURCES})
+target_include_directories(ofm PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(ofm PRIVATE ofm_static)
+
+# Install: library, headers, program, pkg-config file, man page.
+include(GNUInstallDirs)
+install(TARGETS ofm ofm_static ofm_shared
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ofm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+configure_file(${CMAKE_SOURCE_DIR}/openofm.pc.in ${CMAKE_BINARY_DIR}/openofm.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/openofm.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(EXISTS ${CMAKE_SOURCE_DIR}/docs/ofm.1)
+  install(FILES docs/ofm.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+
+if(OFM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(OFM_BENCH)
+  add_subdirectory(bench)
+endif()
+if(OFM_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,177 @@
+/*
+ * c3d.h — the C3D motion-capture file: an in-memory model, reading, writing.
+ *
+ * Owns: an ofm_c3d and every array, string, group and parameter hanging off
+ * it. ofm_c3d_read*() / ofm_c3d_new() allocate one; ofm_c3d_free() releases
+ * all of it. Pointers returned by look-up functions point into the ofm_c3d
+ * and stay valid until the next call that modifies it or ofm_c3d_free().
+ *
+ * Conventions
+ *  - Point samples are stored as float x, y, z in the file's POINT:UNITS,
+ *    already multiplied by POINT:SCALE for integer files, plus the residual:
+ *    a sample with residual < 0 is invalid (its x, y, z are 0).
+ *  - Analog samples are stored scaled to real units:
+ *      (raw - OFFSET) * SCALE * GEN_SCALE
+ *    and the raw values are kept too, so a write reproduces the file.
+ *  - Frame indices in the API are 0-based; first_frame is the file's
+ *    1-based number of frame 0 (header word 4 / TRIAL:ACTUAL_START_FIELD).
+ *  - Group and parameter look-ups are case-insensitive.
+ */
+#ifndef OFM_C3D_H
+#define OFM_C3D_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ofm/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+    OFM_C3D_INTEL = 84,  /* little-endian IEEE */
+    OFM_C3D_DEC = 85,    /* little-endian DEC VAX float */
+    OFM_C3D_MIPS = 86    /* big-endian IEEE (SGI) */
+} ofm_c3d_processor;
+
+typedef enum {
+    OFM_C3D_CHAR = -1,
+    OFM_C3D_BYTE = 1,
+    OFM_C3D_INT16 = 2,
+    OFM_C3D_FLOAT = 4
+} ofm_c3d_type;
+
+typedef struct ofm_c3d_param {
+    char *name;          /* case as stored */
+    char *desc;          /* may be "" */
+    int locked;          /* negative name length in the file */
+    ofm_c3d_type type;
+    int ndim;            /* 0..7; 0 = scalar */
+    int dims[7];
+    size_t count;        /* elements = product of dims (1 for a scalar) */
+    void *data;          /* count * abs(type) bytes, host byte order, floats
+                            as IEEE; char data is not NUL-terminated */
+} ofm_c3d_param;
+
+typedef struct ofm_c3d_group {
+    int id;              /* positive group number */
+    char *name;
+    char *desc;
+    int locked;
+    size_t nparams;
+    ofm_c3d_param *params;
+} ofm_c3d_group;
+
+typedef struct ofm_c3d_event {
+    char label[5];       /* header event label, NUL-terminated */
+    float time;          /* seconds */
+    int display;         /* display flag */
+} ofm_c3d_event;
+
+typedef struct ofm_c3d {
+    /* As read (writing always produces Intel float unless told otherwise). */
+    ofm_c3d_processor processor;
+    int is_float;            /* data section stored as float */
+    float point_scale;       /* POINT:SCALE (negative = float) */
+
+    size_t npoints;
+    size_t nframes;
+    long first_frame;        /* 1-based */
+    double point_rate;       /* Hz */
+    char **point_labels;     /* npoints strings (trimmed), from LABELS, LABELS2.. */
+    char **point_descs;      /* npoints strings (trimmed), may be "" */
+    float *points;           /* nframes * npoints * 4: x, y, z, residual */
+
+    size_t nanalog;          /* analog channels */
+    size_t analog_per_frame; /* analog samples per point frame */
+    double analog_rate;      /* Hz */
+    char **analog_labels;    /* nanalog strings */
+    double *analog;          /* nframes * analog_per_frame * nanalog, scaled */
+
+    size_t ngroups;
+    ofm_c3d_group *groups;
+
+    size_t nevents;
+    ofm_c3d_event *events;   /* header events */
+
+    void *priv;              /* reader/writer internals; do not touch */
+} ofm_c3d;
+
+/* Pointer to sample [x, y, z, residual] of point p in frame f. */
+static inline float *ofm_c3d_sample(const ofm_c3d *c, size_t f, size_t p)
+{
+    return c->points + (f * c->npoints + p) * 4;
+}
+
+/* ---- reading, writing, lifetime ---------------------------------------- */
+
+/* Read a whole file. On failure returns non-zero, *out is NULL, err says what
+ * is wrong and at which byte offset. */
+int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err);
+
+/* Read from memory; name is used in messages. The buffer is not kept. */
+int ofm_c3d_read_mem(const void *buf, size_t len, const char *name,
+                     ofm_c3d **out, ofm_error *err);
+
+/* Write as C3D (Intel, float data) to path through a temporary file in the
+ * same folder, renamed into place on success. */
+int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err);
+
+/* Serialize to a malloc'd buffer (caller frees). */
+int ofm_c3d_write_mem(const ofm_c3d *c, void **buf, size_t *len,
+                      ofm_error *err);
+
+/* An empty file model with the given shape; groups POINT, ANALOG, TRIAL
+ * made consistent on write. */
+ofm_c3d *ofm_c3d_new(size_t nframes, double point_rate, long first_frame);
+
+void ofm_c3d_free(ofm_c3d *c);
+
+/* ---- parameters ------------------------------------------------------- */
+
+ofm_c3d_group *ofm_c3d_find_group(const ofm_c3d *c, const char *group);
+ofm_c3d_param *ofm_c3d_find_param(const ofm_c3d *c, const char *group,
+                                  const char *name);
+
+/* Element i of a numeric parameter as double. Returns 0 on success, -1 when
+ * the parameter is absent, not numeric or i is out of range. */
+int ofm_c3d_param_number(const ofm_c3d *c, const char *group,
+                         const char *name, size_t i, double *out);
+
+/* String i of a char parameter (first dimension = string length), trimmed
+ * of trailing blanks, copied into buf. Returns 0 on success, -1 if absent. */
+int ofm_c3d_param_string(const ofm_c3d *c, const char *group,
+                         const char *name, size_t i, char *buf, size_t size);
+
+/* Create or replace a parameter (group created when absent). data holds
+ * count = product(dims) elements of the type (host order). */
+int ofm_c3d_set_param(ofm_c3d *c, const char *group, const char *name,
+                      const char *desc, ofm_c3d_type type, int ndim,
+                      const int *dims, const void *data, ofm_error *err);
+
+/* Convenience setters. */
+int ofm_c3d_set_float(ofm_c3d *c, const char *group, const char *name,
+                      double value, ofm_error *err);
+int ofm_c3d_set_strings(ofm_c3d *c, const char *group, const char *name,
+                        size_t n, const char *const *strings, ofm_error *err);
+
+int ofm_c3d_remove_param(ofm_c3d *c, const char *group, const char *name);
+
+/* ---- point channels ---------------------------------------------------- */
+
+/* Index of the point labelled `label` (exact, case-sensitive, trimmed), or
+ * -1. */
+long ofm_c3d_point_index(const ofm_c3d *c, const char *label);
+
+/* Append a point channel, all samples invalid; returns its index or -1. */
+long ofm_c3d_add_point(ofm_c3d *c, const char *label, const char *desc,
+                       ofm_error *err);
+
+/* Remove point channel p. */
+int ofm_c3d_remove_point(ofm_c3d *c, size_t p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,52 @@
+/*
+ * error.h — the error record every fallible openofm call fills.
+ *
+ * Owns: nothing allocated. An ofm_error is a fixed-size buffer the caller
+ * provides (usually on the stack); functions that fail write one line into
+ * it and return a non-zero code. Passing NULL for the error is allowed and
+ * discards the message.
+ */
+#ifndef OFM_ERROR_H
+#define OFM_ERROR_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Return codes shared by the library and the `ofm` exit status. */
+enum {
+    OFM_OK = 0,
+    OFM_EUSAGE = 2,   /* bad command line or API argument */
+    OFM_EIO = 3,      /* file could not be opened, read or written */
+    OFM_EFORMAT = 4,  /* file is not valid C3D / calibration / settings */
+    OFM_EMODEL = 5,   /* subject value, option or marker missing or impossible */
+    OFM_ENOMEM = 6    /* allocation failed */
+};
+
+typedef struct ofm_error {
+    int code;         /* one of the codes above, OFM_OK when clear */
+    char msg[1024];   /* one line, no trailing newline */
+} ofm_error;
+
+/* Clear an error record. */
+void ofm_error_clear(ofm_error *err);
+
+/* Set code and a printf-style message; returns code so callers can write
+ * `return ofm_error_set(err, OFM_EFORMAT, "...", ...);`. err may be NULL. */
+int ofm_error_set(ofm_error *err, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Prefix an existing message with more context ("file.c3d: " + msg). */
+int ofm_error_prefix(ofm_error *err, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+#ifdef __cplusplus
+}
+#endif
+#endif

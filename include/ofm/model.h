@@ -1,0 +1,169 @@
+/*
+ * model.h — the Oxford Foot Model: trials, settings, static calibration,
+ * dynamic processing and outputs.
+ *
+ * Owns: ofm_trial, ofm_calib and ofm_outputs and their arrays. Each is
+ * allocated by the function that returns it and released by its _free().
+ *
+ * Conventions
+ *  - Marker coordinates are double, millimetres, lab frame; NaN marks a
+ *    missing sample. A missing input makes exactly the dependent outputs
+ *    NaN in exactly those frames.
+ *  - Side index: 0 = left (prefix "L"), 1 = right (prefix "R").
+ *  - Angles in degrees, Vicon's sign conventions for v1.0.
+ */
+#ifndef OFM_MODEL_H
+#define OFM_MODEL_H
+
+#include <stddef.h>
+
+#include "ofm/c3d.h"
+#include "ofm/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { OFM_LEFT = 0, OFM_RIGHT = 1 };
+
+typedef enum { OFM_V1_0 = 10, OFM_V1_1 = 11 } ofm_version;
+
+/* ---- trial ------------------------------------------------------------- */
+
+typedef struct ofm_trial {
+    size_t nframes;
+    long first_frame;       /* 1-based frame number of frame 0 */
+    double rate;            /* Hz */
+    size_t nmarkers;
+    char **names;           /* label without subject prefix */
+    double *xyz;            /* nmarkers * nframes * 3, mm, NaN = missing */
+    char *source;           /* file name for messages, may be NULL */
+} ofm_trial;
+
+/* Marker trajectories of a C3D file in mm (POINT:UNITS m/mm/cm handled),
+ * invalid samples as NaN, "Subject:" prefixes removed. */
+int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
+                       ofm_error *err);
+
+/* An empty trial; add markers with ofm_trial_add_marker(). */
+ofm_trial *ofm_trial_new(size_t nframes, double rate, long first_frame);
+
+/* Append a marker (all NaN); returns pointer to its nframes*3 array. */
+double *ofm_trial_add_marker(ofm_trial *t, const char *name, ofm_error *err);
+
+/* Trajectory of a marker (nframes*3) or NULL when absent. */
+const double *ofm_trial_marker(const ofm_trial *t, const char *name);
+
+void ofm_trial_free(ofm_trial *t);
+
+/* ---- settings: subject values and options ------------------------------ */
+
+/* Every field may be unset: NaN for numbers, -1 for flags. Sources are merged
+ * with ofm_settings_merge() in the order C3D PROCESSING < settings file <
+ * command line. */
+typedef struct ofm_settings {
+    /* subject values (names as in C3D PROCESSING) */
+    double marker_diameter;          /* MarkerDiameter, mm */
+    double inter_asis_distance;      /* InterAsisDistance, mm */
+    double leg_length[2];            /* L/RLegLength, mm */
+    double asis_troch_distance[2];   /* L/RAsisTrocDist, mm */
+    double knee_width[2];            /* L/RKneeWidth, mm */
+    double ankle_width[2];           /* L/RAnkleWidth, mm */
+    double thigh_rotation[2];        /* L/RThighRotation, deg */
+    double shank_rotation[2];        /* L/RShankRotation, deg */
+    double tibial_torsion[2];        /* L/RTibialTorsion, deg */
+    double static_plantflex[2];      /* L/RStaticPlantFlex, deg */
+    double static_rotoff[2];         /* L/RStaticRotOff, deg */
+    double xray_offset[2];           /* L/RXRayOffset, deg */
+    /* options */
+    int hindfoot_flat[2];            /* L/RHindFootFlat */
+    int use_floor_ff[2];             /* L/RUseFloorFF */
+    int travel_direction_x;          /* TravelDirectionX */
+    ofm_version version;             /* 0 = unset (v1.0 default) */
+    /* v1.1 changes applied one at a time on v1.0 (-1 unset = version's) */
+    int replace4;                    /* 1 = REPLACE4 smoothing/gap fill */
+    int single_tibia;                /* 1 = v1.1 single tibia segment */
+    int new_hindfoot_flat;           /* 1 = v1.1 HFPlantar definition */
+    int new_hallux;                  /* 1 = v1.1 hallux definition */
+} ofm_settings;
+
+void ofm_settings_init(ofm_settings *s);                 /* all unset */
+int ofm_settings_from_c3d(const ofm_c3d *c, ofm_settings *s);
+int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err);
+void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src);
+/* Set one value by its PROCESSING name ("RHindFootFlat", "MarkerDiameter");
+ * used for command-line overrides. */
+int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
+                     ofm_error *err);
+
+/* ---- calibration ------------------------------------------------------- */
+
+/* A virtual marker fixed in a technical frame during the static trial. */
+typedef struct ofm_local_point {
+    char name[32];          /* Vicon's name without "%" and side: "D1M0" */
+    int side;
+    char segment[32];       /* technical frame: "Tibia", "Hindfoot", ... */
+    double xyz[3];          /* local coordinates, mm */
+} ofm_local_point;
+
+typedef struct ofm_calib {
+    ofm_version version;
+    ofm_settings settings;       /* fully resolved values used */
+    int side_present[2];
+    double foot_length[2];       /* mm */
+    size_t npoints;
+    ofm_local_point *points;
+} ofm_calib;
+
+int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
+                  ofm_calib **out, ofm_error *err);
+int ofm_calib_write(const ofm_calib *cal, const char *path, ofm_error *err);
+int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err);
+/* Store in / read from a C3D PROCESSING group as Vicon does (%RD1M0X ...). */
+int ofm_calib_to_c3d(const ofm_calib *cal, ofm_c3d *c, ofm_error *err);
+void ofm_calib_free(ofm_calib *cal);
+
+/* ---- outputs ----------------------------------------------------------- */
+
+typedef enum {
+    OFM_OUT_ANGLE = 1,       /* POINT:ANGLES, degrees */
+    OFM_OUT_SCALAR = 2,      /* POINT:SCALARS, value in X */
+    OFM_OUT_MARKER = 3       /* POINT:MODELED_MARKERS, mm */
+} ofm_output_kind;
+
+typedef struct ofm_channel {
+    char name[32];           /* Vicon's label: "RHFTBA", "LArchHeightIndex" */
+    ofm_output_kind kind;
+    double *xyz;             /* nframes * 3, NaN = invalid */
+} ofm_channel;
+
+typedef struct ofm_outputs {
+    size_t nframes;
+    long first_frame;
+    double rate;
+    ofm_version version;
+    size_t nchannels;
+    ofm_channel *channels;
+} ofm_outputs;
+
+/* Run the model on a walking trial. overrides may be NULL; its set fields
+ * win over the calibration's settings where that is meaningful. */
+int ofm_process_dynamic(const ofm_trial *dyn, const ofm_calib *cal,
+                        const ofm_settings *overrides, ofm_outputs **out,
+                        ofm_error *err);
+
+const ofm_channel *ofm_outputs_find(const ofm_outputs *o, const char *name);
+
+/* Add every channel to c as point channels with Vicon's groups (ANGLES,
+ * SCALARS, MODELED_MARKERS, TYPE_GROUPS), replacing channels of the same
+ * name. */
+int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err);
+/* Wide CSV: frame, <name>_X, _Y, _Z ... ; empty cells for NaN. */
+int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
+                          ofm_error *err);
+void ofm_outputs_free(ofm_outputs *o);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

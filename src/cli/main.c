@@ -1,0 +1,75 @@
+/* main.c — `ofm` entry point: dispatch to the sub-commands of cli.h. */
+#include "cli/cli.h"
+
+#include "ofm/error.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+static const command commands[] = {
+    {"static", cmd_static, "calibrate a static trial"},
+    {"dynamic", cmd_dynamic, "process a walking trial with a calibration"},
+    {"process", cmd_process, "static + dynamic in one step"},
+    {"demo", cmd_demo, "make a synthetic trial with known angles and process it"},
+    {"validate", cmd_validate, "compare v1.0 with Vicon over a folder of subjects"},
+    {"compare", cmd_compare, "per-channel RMSE between two processed trials"},
+    {"plot", cmd_plot, "plot the OFM angles of a processed trial (SVG/PNG)"},
+    {"batch", cmd_batch, "process every walking trial of a session tree"},
+    {"c3d", cmd_c3d, "inspect, export or copy a C3D file"},
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: ofm <command> [options]   (ofm <command> --help for more)\n\n"
+               "Oxford Foot Model, v1.0 (Vicon plug-in) and v1.1 (as published).\n\n"
+               "commands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(f, "  %-9s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "\nexit status: 0 ok, 2 usage, 3 i/o, 4 bad file format, "
+               "5 model (missing marker or subject value), 6 out of memory\n");
+}
+
+int cli_fail(const char *cmd, int code, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "ofm %s: ", cmd);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    return code;
+}
+
+int cli_is_help(const char *arg)
+{
+    return arg && (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return OFM_EUSAGE;
+    }
+    if (cli_is_help(argv[1]) || strcmp(argv[1], "help") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
+        printf("ofm %s\n", OFM_VERSION_STRING);
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (strcmp(argv[1], commands[i].name) == 0)
+            return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "ofm: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return OFM_EUSAGE;
+}

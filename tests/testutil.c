@@ -1,0 +1,100 @@
+/* testutil.c — see testutil.h. */
+#include "testutil.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int test_failures = 0;
+int test_checks = 0;
+
+void test_check(int ok, const char *expr, const char *file, int line)
+{
+    test_checks++;
+    if (!ok) {
+        test_failures++;
+        fprintf(stderr, "%s:%d: check failed: %s\n", file, line, expr);
+    }
+}
+
+void test_check_msg(int ok, const char *file, int line, const char *fmt, ...)
+{
+    test_checks++;
+    if (ok)
+        return;
+    test_failures++;
+    fprintf(stderr, "%s:%d: check failed: ", file, line);
+    va_list ap;
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+void test_check_near(double a, double b, double tol, const char *ea,
+                     const char *eb, const char *file, int line)
+{
+    test_checks++;
+    if (!(fabs(a - b) <= tol)) {
+        test_failures++;
+        fprintf(stderr, "%s:%d: %s = %.9g, %s = %.9g, |diff| %.3g > %.3g\n",
+                file, line, ea, a, eb, b, fabs(a - b), tol);
+    }
+}
+
+static int is_dir(const char *p)
+{
+    struct stat st;
+    return p && stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+const char *test_shared_dir(void)
+{
+    static char buf[4096];
+    const char *env = getenv("OFM_SHARED");
+    if (env && *env)
+        return is_dir(env) ? env : NULL;
+    const char *src = getenv("OFM_SOURCE_DIR");
+    snprintf(buf, sizeof buf, "%s/../shared", src && *src ? src : ".");
+    return is_dir(buf) ? buf : NULL;
+}
+
+const char *test_shared_path(const char *rel)
+{
+    static char buf[4096];
+    const char *d = test_shared_dir();
+    if (!d)
+        return NULL;
+    snprintf(buf, sizeof buf, "%s/%s", d, rel);
+    return buf;
+}
+
+const char *test_tmpdir(void)
+{
+    static char buf[4096];
+    if (buf[0])
+        return buf;
+    const char *t = getenv("TMPDIR");
+    snprintf(buf, sizeof buf, "%s/ofm-test-XXXXXX", t && *t ? t : "/tmp");
+    if (!mkdtemp(buf)) {
+        perror("mkdtemp");
+        exit(1);
+    }
+    return buf;
+}
+
+void test_skip(const char *why)
+{
+    printf("SKIP: %s\n", why);
+    exit(77);
+}
+
+int test_finish(void)
+{
+    printf("%d checks, %d failed\n", test_checks, test_failures);
+    return test_failures ? 1 : 0;
+}

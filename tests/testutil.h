@@ -1,0 +1,37 @@
+/*
+ * testutil.h — tiny test harness shared by tests/test_*.c.
+ *
+ * CHECK(cond) records a failure and continues; a test's main() returns
+ * test_finish(). test_shared_dir() finds ../shared (or $OFM_SHARED); tests
+ * that need it call test_skip() when it is absent, which exits 77.
+ */
+#ifndef OFM_TESTUTIL_H
+#define OFM_TESTUTIL_H
+
+#include <stddef.h>
+
+extern int test_failures;
+extern int test_checks;
+
+#define CHECK(cond) test_check((cond) != 0, #cond, __FILE__, __LINE__)
+#define CHECK_MSG(cond, ...) test_check_msg((cond) != 0, __FILE__, __LINE__, __VA_ARGS__)
+#define CHECK_NEAR(a, b, tol) test_check_near((a), (b), (tol), #a, #b, __FILE__, __LINE__)
+
+void test_check(int ok, const char *expr, const char *file, int line);
+void test_check_msg(int ok, const char *file, int line, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+void test_check_near(double a, double b, double tol, const char *ea,
+                     const char *eb, const char *file, int line);
+
+/* Directory holding docs/ and data/ of the shared material, or NULL. */
+const char *test_shared_dir(void);
+/* Path under the shared dir written into a static buffer (one at a time). */
+const char *test_shared_path(const char *rel);
+/* Path of a fresh temporary directory for this test program. */
+const char *test_tmpdir(void);
+/* Print the reason and exit 77 (ctest: skipped). */
+void test_skip(const char *why) __attribute__((noreturn));
+/* Prints "N checks, M failed" and returns the process exit code. */
+int test_finish(void);
+
+#endif
