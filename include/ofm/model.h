@@ -106,14 +106,34 @@ typedef struct ofm_local_point {
     double xyz[3];          /* local coordinates, mm */
 } ofm_local_point;
 
+/* Any other scalar the static trial fixes (static offsets, ...). */
+typedef struct ofm_calib_value {
+    char name[48];          /* e.g. "RStaticPlantFlex" */
+    double value;
+} ofm_calib_value;
+
 typedef struct ofm_calib {
     ofm_version version;
     ofm_settings settings;       /* fully resolved values used */
     int side_present[2];
     double foot_length[2];       /* mm */
     size_t npoints;
-    ofm_local_point *points;
+    ofm_local_point *points;     /* malloc'd array, owned */
+    size_t nvalues;
+    ofm_calib_value *values;     /* malloc'd array, owned */
 } ofm_calib;
+
+/* Add or replace a local point / value (the arrays grow). */
+int ofm_calib_set_point(ofm_calib *cal, int side, const char *name,
+                        const char *segment, const double xyz[3],
+                        ofm_error *err);
+int ofm_calib_set_value(ofm_calib *cal, const char *name, double value,
+                        ofm_error *err);
+const ofm_local_point *ofm_calib_point(const ofm_calib *cal, int side,
+                                       const char *name);
+/* Returns 0 and sets *out when present, -1 otherwise. */
+int ofm_calib_value_get(const ofm_calib *cal, const char *name, double *out);
+ofm_calib *ofm_calib_new(void);
 
 int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
                   ofm_calib **out, ofm_error *err);
