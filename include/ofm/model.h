@@ -88,13 +88,27 @@ typedef struct ofm_settings {
 } ofm_settings;
 
 void ofm_settings_init(ofm_settings *s);                 /* all unset */
+/* Sets the fields found in PROCESSING (case-insensitive names; Vicon's
+ * L/RAsisTrocanterDistance is accepted for L/RAsisTrocDist; flags stored as
+ * floats, non-zero = 1). Returns the number of values found. */
 int ofm_settings_from_c3d(const ofm_c3d *c, ofm_settings *s);
+/* Fields the settings.yml file sets overwrite those of s (docs/settings.md);
+ * on error s is unchanged and err names file:line. */
 int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err);
 void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src);
 /* Set one value by its PROCESSING name ("RHindFootFlat", "MarkerDiameter");
- * used for command-line overrides. */
+ * used for command-line overrides. Also "version" (1.0/1.1) and "Replace4",
+ * "SingleTibia", "NewHindFootFlat", "NewHallux". Flags take
+ * true/false/yes/no/on/off/1/0; "" / "null" / "none" / "~" unset the field. */
 int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
                      ofm_error *err);
+/* Every name ofm_settings_set() accepts, i = 0, 1, ...; NULL past the end. */
+const char *ofm_settings_name(size_t i);
+/* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when
+ * set, -1 when unset or the name is unknown. */
+int ofm_settings_get(const ofm_settings *s, const char *name, double *out);
+/* The known name closest to a misspelt one, or NULL. */
+const char *ofm_settings_suggest(const char *name);
 
 /* ---- calibration ------------------------------------------------------- */
 
@@ -141,6 +155,11 @@ int ofm_calib_write(const ofm_calib *cal, const char *path, ofm_error *err);
 int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err);
 /* Store in / read from a C3D PROCESSING group as Vicon does (%RD1M0X ...). */
 int ofm_calib_to_c3d(const ofm_calib *cal, ofm_c3d *c, ofm_error *err);
+/* Read a calibration stored by ofm_calib_to_c3d() or by Vicon's OFM plug-in
+ * (docs/calibration-file.md lists the parameters); source names the file in
+ * messages. OFM_EMODEL when the file holds no calibration. */
+int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
+                       ofm_error *err);
 void ofm_calib_free(ofm_calib *cal);
 
 /* ---- outputs ----------------------------------------------------------- */

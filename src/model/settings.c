@@ -1,0 +1,404 @@
+/*
+ * settings.c — subject values and processing options (see ofm/model.h).
+ *
+ * One table lists every value by its C3D PROCESSING name, its kind and its
+ * place in ofm_settings; reading a C3D, a settings file or a command-line
+ * override all go through it, so the three sources cannot disagree on names.
+ */
+#include "ofm/model.h"
+
+#include "model/yaml_lite.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef enum { K_NUM, K_FLAG, K_VERSION } kind;
+
+typedef struct entry {
+    const char *name;   /* PROCESSING name, as Vicon spells it */
+    const char *alias;  /* another accepted spelling, or NULL */
+    kind k;
+    size_t off;         /* offset of the double / int in ofm_settings */
+    int vicon;          /* 1 = read from C3D PROCESSING */
+    int subject;        /* 1 = a subject value (subject_params:) */
+} entry;
+
+#define NUM(f, i) (offsetof(ofm_settings, f) + (i) * sizeof(double))
+#define FLG(f, i) (offsetof(ofm_settings, f) + (i) * sizeof(int))
+
+static const entry table[] = {
+    {"MarkerDiameter", NULL, K_NUM, NUM(marker_diameter, 0), 1, 1},
+    {"InterAsisDistance", NULL, K_NUM, NUM(inter_asis_distance, 0), 1, 1},
+    {"LLegLength", NULL, K_NUM, NUM(leg_length, 0), 1, 1},
+    {"RLegLength", NULL, K_NUM, NUM(leg_length, 1), 1, 1},
+    {"LAsisTrocDist", "LAsisTrocanterDistance", K_NUM, NUM(asis_troch_distance, 0), 1, 1},
+    {"RAsisTrocDist", "RAsisTrocanterDistance", K_NUM, NUM(asis_troch_distance, 1), 1, 1},
+    {"LKneeWidth", NULL, K_NUM, NUM(knee_width, 0), 1, 1},
+    {"RKneeWidth", NULL, K_NUM, NUM(knee_width, 1), 1, 1},
+    {"LAnkleWidth", NULL, K_NUM, NUM(ankle_width, 0), 1, 1},
+    {"RAnkleWidth", NULL, K_NUM, NUM(ankle_width, 1), 1, 1},
+    {"LThighRotation", NULL, K_NUM, NUM(thigh_rotation, 0), 1, 1},
+    {"RThighRotation", NULL, K_NUM, NUM(thigh_rotation, 1), 1, 1},
+    {"LShankRotation", NULL, K_NUM, NUM(shank_rotation, 0), 1, 1},
+    {"RShankRotation", NULL, K_NUM, NUM(shank_rotation, 1), 1, 1},
+    {"LTibialTorsion", NULL, K_NUM, NUM(tibial_torsion, 0), 1, 1},
+    {"RTibialTorsion", NULL, K_NUM, NUM(tibial_torsion, 1), 1, 1},
+    {"LStaticPlantFlex", NULL, K_NUM, NUM(static_plantflex, 0), 1, 1},
+    {"RStaticPlantFlex", NULL, K_NUM, NUM(static_plantflex, 1), 1, 1},
+    {"LStaticRotOff", NULL, K_NUM, NUM(static_rotoff, 0), 1, 1},
+    {"RStaticRotOff", NULL, K_NUM, NUM(static_rotoff, 1), 1, 1},
+    {"LXRayOffset", NULL, K_NUM, NUM(xray_offset, 0), 1, 1},
+    {"RXRayOffset", NULL, K_NUM, NUM(xray_offset, 1), 1, 1},
+    {"LHindFootFlat", NULL, K_FLAG, FLG(hindfoot_flat, 0), 1, 0},
+    {"RHindFootFlat", NULL, K_FLAG, FLG(hindfoot_flat, 1), 1, 0},
+    {"LUseFloorFF", NULL, K_FLAG, FLG(use_floor_ff, 0), 1, 0},
+    {"RUseFloorFF", NULL, K_FLAG, FLG(use_floor_ff, 1), 1, 0},
+    {"TravelDirectionX", NULL, K_FLAG, FLG(travel_direction_x, 0), 1, 0},
+    {"version", NULL, K_VERSION, offsetof(ofm_settings, version), 0, 0},
+    {"Replace4", NULL, K_FLAG, FLG(replace4, 0), 0, 0},
+    {"SingleTibia", NULL, K_FLAG, FLG(single_tibia, 0), 0, 0},
+    {"NewHindFootFlat", NULL, K_FLAG, FLG(new_hindfoot_flat, 0), 0, 0},
+    {"NewHallux", NULL, K_FLAG, FLG(new_hallux, 0), 0, 0},
+};
+enum { NENTRIES = sizeof table / sizeof table[0] };
+
+static double *num_of(ofm_settings *s, const entry *e)
+{
+    return (double *)((char *)s + e->off);
+}
+
+static int *flag_of(ofm_settings *s, const entry *e)
+{
+    return (int *)((char *)s + e->off);
+}
+
+static int eq_nocase(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if (tolower((unsigned char)*a) != tolower((unsigned char)*b))
+            return 0;
+    return *a == *b;
+}
+
+static const entry *find_entry(const char *name)
+{
+    for (size_t i = 0; i < NENTRIES; i++)
+        if (eq_nocase(table[i].name, name) ||
+            (table[i].alias && eq_nocase(table[i].alias, name)))
+            return &table[i];
+    return NULL;
+}
+
+/* Case-insensitive edit distance, capped: enough to suggest a spelling. */
+static size_t distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return (size_t)-1;
+    size_t row[64];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = j;
+    for (size_t i = 1; i <= la; i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= lb; j++) {
+            size_t up = row[j];
+            int same = tolower((unsigned char)a[i - 1]) ==
+                       tolower((unsigned char)b[j - 1]);
+            size_t best = diag + (same ? 0 : 1);
+            if (row[j] + 1 < best)
+                best = row[j] + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+const char *ofm_settings_suggest(const char *name)
+{
+    const char *best = NULL;
+    size_t bestd = 4; /* suggest only close spellings */
+    for (size_t i = 0; i < NENTRIES; i++) {
+        size_t d = distance(name, table[i].name);
+        if (d < bestd) {
+            bestd = d;
+            best = table[i].name;
+        }
+    }
+    return best;
+}
+
+const char *ofm_settings_name(size_t i)
+{
+    return i < NENTRIES ? table[i].name : NULL;
+}
+
+void ofm_settings_init(ofm_settings *s)
+{
+    memset(s, 0, sizeof *s);
+    for (size_t i = 0; i < NENTRIES; i++) {
+        const entry *e = &table[i];
+        if (e->k == K_NUM)
+            *num_of(s, e) = NAN;
+        else if (e->k == K_FLAG)
+            *flag_of(s, e) = -1;
+    }
+    s->version = 0;
+}
+
+int ofm_settings_get(const ofm_settings *s, const char *name, double *out)
+{
+    const entry *e = name ? find_entry(name) : NULL;
+    if (!e)
+        return -1;
+    ofm_settings *m = (ofm_settings *)s; /* read only */
+    switch (e->k) {
+    case K_NUM:
+        if (isnan(*num_of(m, e)))
+            return -1;
+        *out = *num_of(m, e);
+        return 0;
+    case K_FLAG:
+        if (*flag_of(m, e) < 0)
+            return -1;
+        *out = *flag_of(m, e);
+        return 0;
+    case K_VERSION:
+        if (s->version == OFM_V1_0)
+            *out = 1.0;
+        else if (s->version == OFM_V1_1)
+            *out = 1.1;
+        else
+            return -1;
+        return 0;
+    }
+    return -1;
+}
+
+int ofm_settings_from_c3d(const ofm_c3d *c, ofm_settings *s)
+{
+    int found = 0;
+    for (size_t i = 0; i < NENTRIES; i++) {
+        const entry *e = &table[i];
+        double v;
+        if (!e->vicon)
+            continue;
+        if (ofm_c3d_param_number(c, "PROCESSING", e->name, 0, &v) != 0 &&
+            !(e->alias &&
+              ofm_c3d_param_number(c, "PROCESSING", e->alias, 0, &v) == 0))
+            continue;
+        if (!isfinite(v))
+            continue; /* a NaN in the file says nothing */
+        if (e->k == K_NUM)
+            *num_of(s, e) = v;
+        else
+            *flag_of(s, e) = v != 0.0;
+        found++;
+    }
+    return found;
+}
+
+void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src)
+{
+    ofm_settings *from = (ofm_settings *)src; /* read only */
+    for (size_t i = 0; i < NENTRIES; i++) {
+        const entry *e = &table[i];
+        if (e->k == K_NUM) {
+            if (!isnan(*num_of(from, e)))
+                *num_of(dst, e) = *num_of(from, e);
+        } else if (e->k == K_FLAG) {
+            if (*flag_of(from, e) >= 0)
+                *flag_of(dst, e) = *flag_of(from, e);
+        } else if (src->version != 0) {
+            dst->version = src->version;
+        }
+    }
+}
+
+/* ---- parsing values ----------------------------------------------------- */
+
+static int parse_number(const char *v, double *out)
+{
+    char *end;
+    if (!*v || isspace((unsigned char)*v))
+        return -1;
+    double d = strtod(v, &end);
+    while (isspace((unsigned char)*end))
+        end++;
+    if (*end || !isfinite(d))
+        return -1;
+    *out = d;
+    return 0;
+}
+
+static int parse_flag(const char *v, int *out)
+{
+    static const char *const yes[] = {"true", "yes", "on", "y"};
+    static const char *const no[] = {"false", "no", "off", "n"};
+    for (size_t i = 0; i < 4; i++) {
+        if (eq_nocase(v, yes[i]))
+            return *out = 1, 0;
+        if (eq_nocase(v, no[i]))
+            return *out = 0, 0;
+    }
+    double d;
+    if (parse_number(v, &d) == 0 && (d == 0.0 || d == 1.0))
+        return *out = d != 0.0, 0;
+    return -1;
+}
+
+static int parse_version(const char *v, ofm_version *out)
+{
+    if (*v == 'v' || *v == 'V')
+        v++;
+    if (strcmp(v, "1.0") == 0 || strcmp(v, "1") == 0 || strcmp(v, "10") == 0)
+        return *out = OFM_V1_0, 0;
+    if (strcmp(v, "1.1") == 0 || strcmp(v, "11") == 0)
+        return *out = OFM_V1_1, 0;
+    return -1;
+}
+
+static int is_null(const char *v)
+{
+    return !*v || strcmp(v, "~") == 0 || eq_nocase(v, "null") ||
+           eq_nocase(v, "none");
+}
+
+static int set_entry(ofm_settings *s, const entry *e, const char *value,
+                     ofm_error *err)
+{
+    if (is_null(value)) {
+        /* "unset": the next source down the precedence chain decides */
+        if (e->k == K_NUM)
+            *num_of(s, e) = NAN;
+        else if (e->k == K_FLAG)
+            *flag_of(s, e) = -1;
+        else
+            s->version = 0;
+        return OFM_OK;
+    }
+    switch (e->k) {
+    case K_NUM:
+        if (parse_number(value, num_of(s, e)) != 0)
+            return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not a number",
+                                 e->name, value);
+        return OFM_OK;
+    case K_FLAG:
+        if (parse_flag(value, flag_of(s, e)) != 0)
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "%s: '%s' is not true/false/yes/no/1/0",
+                                 e->name, value);
+        return OFM_OK;
+    case K_VERSION:
+        if (parse_version(value, &s->version) != 0)
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "version: '%s' is not 1.0 or 1.1", value);
+        return OFM_OK;
+    }
+    return OFM_OK;
+}
+
+static int unknown(ofm_error *err, int code, const char *what, const char *name)
+{
+    const char *hint = ofm_settings_suggest(name);
+    if (hint)
+        return ofm_error_set(err, code, "unknown %s '%s' (did you mean '%s'?)",
+                             what, name, hint);
+    return ofm_error_set(err, code, "unknown %s '%s'", what, name);
+}
+
+int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
+                     ofm_error *err)
+{
+    if (!name || !value)
+        return ofm_error_set(err, OFM_EUSAGE, "setting name or value missing");
+    const entry *e = find_entry(name);
+    if (!e)
+        return unknown(err, OFM_EUSAGE, "setting", name);
+    return set_entry(s, e, value, err);
+}
+
+/* ---- settings.yml ------------------------------------------------------- */
+
+typedef struct load_ctx {
+    ofm_settings *s;
+    int seen[NENTRIES]; /* line where each entry was set, 0 = not yet */
+} load_ctx;
+
+static int on_entry(void *vctx, const char *section, const char *key,
+                    const char *value, int line, ofm_error *err)
+{
+    load_ctx *ctx = vctx;
+    const char *what = "key";
+    if (section) {
+        if (eq_nocase(section, "nexus"))
+            return OFM_OK;
+        if (eq_nocase(section, "subject_params"))
+            what = "subject value";
+        else if (eq_nocase(section, "processing"))
+            what = "processing option";
+        else
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "unknown section '%s' (expected subject_params "
+                                 "or processing)", section);
+    } else if (eq_nocase(key, "nexus")) {
+        return OFM_OK; /* openOFM's switch for running inside Nexus */
+    }
+    const entry *e = find_entry(key);
+    if (!e)
+        return unknown(err, OFM_EFORMAT, what, key);
+    size_t idx = (size_t)(e - table);
+    if (ctx->seen[idx])
+        return ofm_error_set(err, OFM_EFORMAT, "'%s' is set twice (first on "
+                             "line %d)", key, ctx->seen[idx]);
+    ctx->seen[idx] = line;
+    if (set_entry(ctx->s, e, value, err) != OFM_OK) {
+        if (err)
+            err->code = OFM_EFORMAT; /* a bad value makes a bad file */
+        return OFM_EFORMAT;
+    }
+    return OFM_OK;
+}
+
+enum { SETTINGS_MAX_BYTES = 1 << 20 };
+
+int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
+    char *buf = malloc(SETTINGS_MAX_BYTES + 1);
+    if (!buf) {
+        fclose(f);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
+    }
+    size_t n = fread(buf, 1, SETTINGS_MAX_BYTES + 1, f);
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        return ofm_error_set(err, OFM_EIO, "%s: read error", path);
+    }
+    if (n > SETTINGS_MAX_BYTES) {
+        free(buf);
+        return ofm_error_set(err, OFM_EFORMAT, "%s: larger than 1 MiB, not a "
+                             "settings file", path);
+    }
+    /* parse into a scratch copy so a failing file changes nothing */
+    load_ctx ctx;
+    memset(&ctx, 0, sizeof ctx);
+    ofm_settings tmp = *s;
+    ctx.s = &tmp;
+    int rc = yaml_lite_parse(buf, n, path, on_entry, &ctx, err);
+    free(buf);
+    if (rc == OFM_OK)
+        *s = tmp;
+    return rc;
+}

@@ -1,0 +1,226 @@
+/*
+ * trial.c — marker trajectories of one trial (see ofm/model.h).
+ *
+ * A trial owns its name strings and one contiguous xyz array laid out
+ * marker-major (marker m occupies nframes*3 doubles). Markers are appended,
+ * so the array grows geometrically; a pointer returned by
+ * ofm_trial_add_marker() stays valid only until the next append.
+ */
+#include "ofm/model.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
+}
+
+ofm_trial *ofm_trial_new(size_t nframes, double rate, long first_frame)
+{
+    ofm_trial *t = calloc(1, sizeof *t);
+    if (!t)
+        return NULL;
+    t->nframes = nframes;
+    t->rate = rate;
+    t->first_frame = first_frame;
+    return t;
+}
+
+/* Capacity is not stored in the public struct: it is the smallest power of
+ * two >= nmarkers (0 for an empty trial), so growth needs no extra field. */
+static size_t capacity_for(size_t n)
+{
+    size_t cap = 0;
+    if (n == 0)
+        return 0;
+    cap = 1;
+    while (cap < n)
+        cap *= 2;
+    return cap;
+}
+
+double *ofm_trial_add_marker(ofm_trial *t, const char *name, ofm_error *err)
+{
+    if (!t || !name || !*name)
+        return ofm_error_set(err, OFM_EUSAGE, "trial: marker name is empty"),
+               (double *)NULL;
+    if (ofm_trial_marker(t, name))
+        return ofm_error_set(err, OFM_EUSAGE, "trial: marker '%s' already exists",
+                             name),
+               (double *)NULL;
+    size_t n = t->nmarkers;
+    size_t per = t->nframes * 3;
+    if (t->nframes && per / 3 != t->nframes)
+        return ofm_error_set(err, OFM_ENOMEM, "trial: too many frames"),
+               (double *)NULL;
+    if (n + 1 > capacity_for(n)) {
+        size_t cap = capacity_for(n + 1);
+        if (per && cap > (size_t)-1 / sizeof(double) / per)
+            return ofm_error_set(err, OFM_ENOMEM, "trial: out of memory"),
+                   (double *)NULL;
+        char **names = realloc(t->names, cap * sizeof *names);
+        if (!names)
+            return ofm_error_set(err, OFM_ENOMEM, "trial: out of memory"),
+                   (double *)NULL;
+        t->names = names;
+        /* realloc(p, 0) is implementation-defined: keep at least one double */
+        size_t total = cap * per;
+        double *xyz = realloc(t->xyz, (total > 0 ? total : 1) * sizeof *xyz);
+        if (!xyz)
+            return ofm_error_set(err, OFM_ENOMEM, "trial: out of memory"),
+                   (double *)NULL;
+        t->xyz = xyz;
+    }
+    char *copy = dup_str(name);
+    if (!copy)
+        return ofm_error_set(err, OFM_ENOMEM, "trial: out of memory"),
+               (double *)NULL;
+    t->names[n] = copy;
+    double *m = t->xyz + n * per;
+    for (size_t i = 0; i < per; i++)
+        m[i] = NAN;
+    t->nmarkers = n + 1;
+    return m;
+}
+
+const double *ofm_trial_marker(const ofm_trial *t, const char *name)
+{
+    if (!t || !name)
+        return NULL;
+    for (size_t i = 0; i < t->nmarkers; i++)
+        if (strcmp(t->names[i], name) == 0)
+            return t->xyz + i * t->nframes * 3;
+    return NULL;
+}
+
+void ofm_trial_free(ofm_trial *t)
+{
+    if (!t)
+        return;
+    for (size_t i = 0; i < t->nmarkers; i++)
+        free(t->names[i]);
+    free(t->names);
+    free(t->xyz);
+    free(t->source);
+    free(t);
+}
+
+/* ---- reading a C3D ------------------------------------------------------ */
+
+/* Millimetres per file unit, or 0 for a unit we do not know. */
+static double unit_scale(const char *u)
+{
+    if (!*u || strcmp(u, "mm") == 0 || strcmp(u, "MM") == 0)
+        return 1.0;
+    if (strcmp(u, "m") == 0 || strcmp(u, "M") == 0)
+        return 1000.0;
+    if (strcmp(u, "cm") == 0 || strcmp(u, "CM") == 0)
+        return 10.0;
+    return 0.0;
+}
+
+/* Labels that name a non-positional channel (angles, forces, ...) in a file
+ * already processed by a model: they are not markers and not in mm. */
+static int listed_in(const ofm_c3d *c, const char *group_param,
+                     const char *label)
+{
+    const ofm_c3d_param *p = ofm_c3d_find_param(c, "POINT", group_param);
+    if (!p || p->type != OFM_C3D_CHAR || p->ndim < 1 || p->dims[0] <= 0)
+        return 0;
+    size_t w = (size_t)p->dims[0];
+    size_t n = p->count / w;
+    size_t len = strlen(label);
+    for (size_t i = 0; i < n; i++) {
+        const char *s = (const char *)p->data + i * w;
+        size_t k = w;
+        while (k > 0 && (s[k - 1] == ' ' || s[k - 1] == '\0'))
+            k--;
+        if (k == len && memcmp(s, label, len) == 0)
+            return 1;
+    }
+    return 0;
+}
+
+static int is_output_channel(const ofm_c3d *c, const char *label)
+{
+    static const char *const lists[] = {"ANGLES", "FORCES", "MOMENTS",
+                                        "POWERS", "SCALARS", "REACTIONS"};
+    for (size_t i = 0; i < sizeof lists / sizeof lists[0]; i++)
+        if (listed_in(c, lists[i], label))
+            return 1;
+    return 0;
+}
+
+/* The label without its subject prefix: a prefix from SUBJECTS:LABEL_PREFIXES
+ * when one matches, else everything up to the last ':'. */
+static const char *strip_prefix(const ofm_c3d *c, const char *label)
+{
+    char prefix[256];
+    for (size_t i = 0;; i++) {
+        if (ofm_c3d_param_string(c, "SUBJECTS", "LABEL_PREFIXES", i, prefix,
+                                 sizeof prefix) != 0)
+            break;
+        size_t n = strlen(prefix);
+        if (n > 0 && strncmp(label, prefix, n) == 0 && label[n])
+            return label + n;
+        if (i > 10000)
+            break;
+    }
+    const char *colon = strrchr(label, ':');
+    return colon && colon[1] ? colon + 1 : label;
+}
+
+int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
+                       ofm_error *err)
+{
+    const char *src = source ? source : "C3D";
+    *out = NULL;
+    char units[64] = "";
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
+    /* leading blanks are as meaningless as trailing ones */
+    const char *u = units;
+    while (*u == ' ')
+        u++;
+    double scale = unit_scale(u);
+    if (scale == 0.0)
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "%s: POINT:UNITS '%s' is not m, cm or mm", src, u);
+
+    ofm_trial *t = ofm_trial_new(c->nframes, c->point_rate, c->first_frame);
+    if (!t || (source && !(t->source = dup_str(source)))) {
+        ofm_trial_free(t);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", src);
+    }
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *label = c->point_labels[p];
+        if (!label || !*label || is_output_channel(c, label))
+            continue;
+        const char *name = strip_prefix(c, label);
+        if (ofm_trial_marker(t, name))
+            continue; /* duplicate label: the first one wins */
+        ofm_error e;
+        double *m = ofm_trial_add_marker(t, name, &e);
+        if (!m) {
+            ofm_trial_free(t);
+            return ofm_error_set(err, e.code, "%s: %s", src, e.msg);
+        }
+        for (size_t f = 0; f < c->nframes; f++) {
+            const float *s = ofm_c3d_sample(c, f, p);
+            if (!(s[3] >= 0.0f) || !isfinite(s[0]) || !isfinite(s[1]) ||
+                !isfinite(s[2]))
+                continue; /* stays NaN */
+            m[f * 3 + 0] = s[0] * scale;
+            m[f * 3 + 1] = s[1] * scale;
+            m[f * 3 + 2] = s[2] * scale;
+        }
+    }
+    *out = t;
+    return OFM_OK;
+}
