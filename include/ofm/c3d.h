@@ -128,6 +128,11 @@ ofm_c3d *ofm_c3d_new(size_t nframes, double point_rate, long first_frame);
 
 void ofm_c3d_free(ofm_c3d *c);
 
+/* "" or one line saying why reading stopped early (e.g. a corrupt parameter
+ * record after which the remaining parameters were ignored). The string
+ * lives in c. */
+const char *ofm_c3d_warning(const ofm_c3d *c);
+
 /* ---- parameters ------------------------------------------------------- */
 
 ofm_c3d_group *ofm_c3d_find_group(const ofm_c3d *c, const char *group);

@@ -1,0 +1,467 @@
+/*
+ * c3d_model.c — lifetime, parameter look-up and editing of an ofm_c3d.
+ * Reading is in c3d_read.c, writing in c3d_write.c.
+ */
+#include "c3d/c3d_priv.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int c3d_mul(size_t a, size_t b, size_t *out)
+{
+    if (a != 0 && b > SIZE_MAX / a)
+        return 0;
+    *out = a * b;
+    return 1;
+}
+
+char *c3d_strndup_trim(const char *s, size_t n)
+{
+    size_t len = 0;
+    while (len < n && s[len] != '\0')
+        len++;
+    while (len > 0 && (s[len - 1] == ' ' || s[len - 1] == '\0'))
+        len--;
+    char *r = malloc(len + 1);
+    if (!r)
+        return NULL;
+    memcpy(r, s, len);
+    r[len] = '\0';
+    return r;
+}
+
+c3d_priv *c3d_priv_get(ofm_c3d *c)
+{
+    if (!c->priv)
+        c->priv = calloc(1, sizeof(c3d_priv));
+    return c->priv;
+}
+
+float c3d_residual_from_word(float word, float scale)
+{
+    /* The word's integer value holds camera bits (high byte) and the
+     * residual in units of |POINT:SCALE| (low byte); a negative word (sign
+     * bit set, as ezc3d tests the high 16 bits) marks an invalid sample. */
+    if (signbit(word) || isnan(word))
+        return -1.0f;
+    long iv = word >= 2147483647.0f ? 0x7fffffffL : (long)word;
+    return (float)(iv & 0xff) * fabsf(scale);
+}
+
+void c3d_priv_drop_point_words(ofm_c3d *c)
+{
+    c3d_priv *p = c->priv;
+    if (p) {
+        free(p->point_word);
+        p->point_word = NULL;
+        p->point_word_count = 0;
+    }
+}
+
+static void free_param(ofm_c3d_param *p)
+{
+    free(p->name);
+    free(p->desc);
+    free(p->data);
+}
+
+static void free_group(ofm_c3d_group *g)
+{
+    for (size_t i = 0; i < g->nparams; i++)
+        free_param(&g->params[i]);
+    free(g->params);
+    free(g->name);
+    free(g->desc);
+}
+
+static void free_strings(char **s, size_t n)
+{
+    if (!s)
+        return;
+    for (size_t i = 0; i < n; i++)
+        free(s[i]);
+    free(s);
+}
+
+void ofm_c3d_free(ofm_c3d *c)
+{
+    if (!c)
+        return;
+    free_strings(c->point_labels, c->npoints);
+    free_strings(c->point_descs, c->npoints);
+    free_strings(c->analog_labels, c->nanalog);
+    free(c->points);
+    free(c->analog);
+    for (size_t i = 0; i < c->ngroups; i++)
+        free_group(&c->groups[i]);
+    free(c->groups);
+    free(c->events);
+    c3d_priv *p = c->priv;
+    if (p) {
+        free(p->analog_raw);
+        free(p->point_word);
+        free(p);
+    }
+    free(c);
+}
+
+const char *ofm_c3d_warning(const ofm_c3d *c)
+{
+    const c3d_priv *p = c ? c->priv : NULL;
+    return p ? p->warning : "";
+}
+
+ofm_c3d *ofm_c3d_new(size_t nframes, double point_rate, long first_frame)
+{
+    ofm_c3d *c = calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    c->processor = OFM_C3D_INTEL;
+    c->is_float = 1;
+    c->point_scale = -1.0f;
+    c->nframes = nframes;
+    c->first_frame = first_frame < 1 ? 1 : first_frame;
+    c->point_rate = point_rate;
+    c->analog_per_frame = 1;
+    c->analog_rate = point_rate;
+    if (!c3d_priv_get(c)) {
+        free(c);
+        return NULL;
+    }
+    return c;
+}
+
+/* ---- look-up ------------------------------------------------------------ */
+
+static int name_eq(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if (toupper((unsigned char)*a) != toupper((unsigned char)*b))
+            return 0;
+    return *a == *b;
+}
+
+ofm_c3d_group *ofm_c3d_find_group(const ofm_c3d *c, const char *group)
+{
+    if (!c || !group)
+        return NULL;
+    for (size_t i = 0; i < c->ngroups; i++)
+        if (c->groups[i].name && name_eq(c->groups[i].name, group))
+            return &c->groups[i];
+    return NULL;
+}
+
+ofm_c3d_param *ofm_c3d_find_param(const ofm_c3d *c, const char *group,
+                                  const char *name)
+{
+    ofm_c3d_group *g = ofm_c3d_find_group(c, group);
+    if (!g || !name)
+        return NULL;
+    for (size_t i = 0; i < g->nparams; i++)
+        if (name_eq(g->params[i].name, name))
+            return &g->params[i];
+    return NULL;
+}
+
+int ofm_c3d_param_number(const ofm_c3d *c, const char *group,
+                         const char *name, size_t i, double *out)
+{
+    const ofm_c3d_param *p = ofm_c3d_find_param(c, group, name);
+    if (!p || i >= p->count || !p->data)
+        return -1;
+    switch (p->type) {
+    case OFM_C3D_BYTE:
+        *out = ((const int8_t *)p->data)[i];
+        return 0;
+    case OFM_C3D_INT16:
+        *out = ((const int16_t *)p->data)[i];
+        return 0;
+    case OFM_C3D_FLOAT:
+        *out = ((const float *)p->data)[i];
+        return 0;
+    default:
+        return -1;
+    }
+}
+
+int ofm_c3d_param_string(const ofm_c3d *c, const char *group,
+                         const char *name, size_t i, char *buf, size_t size)
+{
+    const ofm_c3d_param *p = ofm_c3d_find_param(c, group, name);
+    if (!p || p->type != OFM_C3D_CHAR || size == 0)
+        return -1;
+    size_t len = p->ndim == 0 ? p->count : (size_t)p->dims[0];
+    size_t n = len ? p->count / len : 0;
+    if (p->ndim <= 1)
+        n = 1;          /* a scalar or 1-d char parameter is one string */
+    if (i >= n)
+        return -1;
+    const char *s = (const char *)p->data + i * len;
+    size_t k = 0;
+    while (k < len && s[k] != '\0')
+        k++;
+    while (k > 0 && (s[k - 1] == ' ' || s[k - 1] == '\0'))
+        k--;
+    if (k >= size)
+        k = size - 1;
+    if (k)
+        memcpy(buf, s, k);
+    buf[k] = '\0';
+    return 0;
+}
+
+long ofm_c3d_point_index(const ofm_c3d *c, const char *label)
+{
+    if (!c || !label || !c->point_labels)
+        return -1;
+    for (size_t i = 0; i < c->npoints; i++)
+        if (c->point_labels[i] && strcmp(c->point_labels[i], label) == 0)
+            return (long)i;
+    return -1;
+}
+
+/* ---- editing ------------------------------------------------------------ */
+
+static char *dupstr(const char *s)
+{
+    if (!s)
+        s = "";
+    size_t n = strlen(s);
+    char *r = malloc(n + 1);
+    if (r)
+        memcpy(r, s, n + 1);
+    return r;
+}
+
+static ofm_c3d_group *add_group(ofm_c3d *c, const char *name, ofm_error *err)
+{
+    int id = 0;
+    for (size_t i = 0; i < c->ngroups; i++)
+        if (c->groups[i].id > id)
+            id = c->groups[i].id;
+    if (id >= 127) {
+        ofm_error_set(err, OFM_EUSAGE, "C3D: no group number left for '%s'", name);
+        return NULL;
+    }
+    ofm_c3d_group *ng = realloc(c->groups, (c->ngroups + 1) * sizeof *ng);
+    if (!ng) {
+        ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory adding group '%s'", name);
+        return NULL;
+    }
+    c->groups = ng;
+    ofm_c3d_group *g = &ng[c->ngroups];
+    memset(g, 0, sizeof *g);
+    g->id = id + 1;
+    g->name = dupstr(name);
+    g->desc = dupstr("");
+    if (!g->name || !g->desc) {
+        free(g->name);
+        free(g->desc);
+        ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory adding group '%s'", name);
+        return NULL;
+    }
+    c->ngroups++;
+    return g;
+}
+
+static int valid_name(const char *s)
+{
+    size_t n = s ? strlen(s) : 0;
+    return n > 0 && n <= 127;
+}
+
+int ofm_c3d_set_param(ofm_c3d *c, const char *group, const char *name,
+                      const char *desc, ofm_c3d_type type, int ndim,
+                      const int *dims, const void *data, ofm_error *err)
+{
+    if (!c || !valid_name(group) || !valid_name(name))
+        return ofm_error_set(err, OFM_EUSAGE, "C3D: invalid group or parameter name");
+    if (type != OFM_C3D_CHAR && type != OFM_C3D_BYTE && type != OFM_C3D_INT16 &&
+        type != OFM_C3D_FLOAT)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D: parameter '%s:%s': bad type %d",
+                             group, name, (int)type);
+    if (ndim < 0 || ndim > 7 || (ndim > 0 && !dims))
+        return ofm_error_set(err, OFM_EUSAGE, "C3D: parameter '%s:%s': bad dimensions",
+                             group, name);
+    size_t count = 1;
+    for (int i = 0; i < ndim; i++) {
+        if (dims[i] < 0 || !c3d_mul(count, (size_t)dims[i], &count))
+            return ofm_error_set(err, OFM_EUSAGE, "C3D: parameter '%s:%s': bad dimensions",
+                                 group, name);
+    }
+    size_t esize = (size_t)abs((int)type), bytes;
+    if (!c3d_mul(count, esize, &bytes))
+        return ofm_error_set(err, OFM_EUSAGE, "C3D: parameter '%s:%s': too large", group, name);
+    if (bytes && !data)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D: parameter '%s:%s': no data", group, name);
+
+    void *copy = malloc(bytes ? bytes : 1);
+    char *nm = dupstr(name), *ds = dupstr(desc);
+    if (!copy || !nm || !ds) {
+        free(copy);
+        free(nm);
+        free(ds);
+        return ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory setting '%s:%s'", group, name);
+    }
+    if (bytes)
+        memcpy(copy, data, bytes);
+
+    ofm_c3d_group *g = ofm_c3d_find_group(c, group);
+    if (!g && !(g = add_group(c, group, err))) {
+        free(copy);
+        free(nm);
+        free(ds);
+        return err ? err->code : OFM_ENOMEM;
+    }
+    ofm_c3d_param *p = NULL;
+    for (size_t i = 0; i < g->nparams; i++)
+        if (name_eq(g->params[i].name, name))
+            p = &g->params[i];
+    int locked = 0;
+    if (p) {
+        locked = p->locked;
+        if (!desc) {            /* keep the old description */
+            free(ds);
+            ds = p->desc;
+            p->desc = NULL;
+        }
+        free_param(p);
+    } else {
+        ofm_c3d_param *np = realloc(g->params, (g->nparams + 1) * sizeof *np);
+        if (!np) {
+            free(copy);
+            free(nm);
+            free(ds);
+            return ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory setting '%s:%s'", group, name);
+        }
+        g->params = np;
+        p = &np[g->nparams++];
+    }
+    memset(p, 0, sizeof *p);
+    p->name = nm;
+    p->desc = ds;
+    p->locked = locked;
+    p->type = type;
+    p->ndim = ndim;
+    for (int i = 0; i < ndim; i++)
+        p->dims[i] = dims[i];
+    p->count = count;
+    p->data = copy;
+    return OFM_OK;
+}
+
+int ofm_c3d_set_float(ofm_c3d *c, const char *group, const char *name,
+                      double value, ofm_error *err)
+{
+    float f = (float)value;
+    return ofm_c3d_set_param(c, group, name, NULL, OFM_C3D_FLOAT, 0, NULL, &f, err);
+}
+
+int ofm_c3d_set_strings(ofm_c3d *c, const char *group, const char *name,
+                        size_t n, const char *const *strings, ofm_error *err)
+{
+    size_t w = 1;
+    for (size_t i = 0; i < n; i++) {
+        size_t l = strings[i] ? strlen(strings[i]) : 0;
+        if (l > w)
+            w = l;
+    }
+    if (w > 255 || n > 32767)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D: parameter '%s:%s': strings too long or too many",
+                             group, name);
+    size_t bytes = w * n;
+    char *buf = malloc(bytes ? bytes : 1);
+    if (!buf)
+        return ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory setting '%s:%s'", group, name);
+    memset(buf, ' ', bytes);
+    for (size_t i = 0; i < n; i++)
+        if (strings[i])
+            memcpy(buf + i * w, strings[i], strlen(strings[i]));
+    int dims[2] = {(int)w, (int)n};
+    int rc = ofm_c3d_set_param(c, group, name, NULL, OFM_C3D_CHAR, 2, dims, buf, err);
+    free(buf);
+    return rc;
+}
+
+int ofm_c3d_remove_param(ofm_c3d *c, const char *group, const char *name)
+{
+    ofm_c3d_group *g = ofm_c3d_find_group(c, group);
+    if (!g || !name)
+        return -1;
+    for (size_t i = 0; i < g->nparams; i++) {
+        if (name_eq(g->params[i].name, name)) {
+            free_param(&g->params[i]);
+            memmove(&g->params[i], &g->params[i + 1],
+                    (g->nparams - i - 1) * sizeof g->params[0]);
+            g->nparams--;
+            return 0;
+        }
+    }
+    return -1;
+}
+
+/* ---- point channels ------------------------------------------------------ */
+
+long ofm_c3d_add_point(ofm_c3d *c, const char *label, const char *desc,
+                       ofm_error *err)
+{
+    if (!c)
+        return -1;
+    size_t np = c->npoints + 1, cells;
+    if (!c3d_mul(c->nframes, np, &cells) || !c3d_mul(cells, 4 * sizeof(float), &cells)) {
+        ofm_error_set(err, OFM_ENOMEM, "C3D: too many samples adding point '%s'", label ? label : "");
+        return -1;
+    }
+    char *l = dupstr(label), *d = dupstr(desc);
+    char **nl = realloc(c->point_labels, np * sizeof *nl);
+    if (nl)
+        c->point_labels = nl;
+    char **nd = realloc(c->point_descs, np * sizeof *nd);
+    if (nd)
+        c->point_descs = nd;
+    float *pts = malloc(cells ? cells : 1);
+    if (!l || !d || !nl || !nd || !pts) {
+        free(l);
+        free(d);
+        free(pts);
+        ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory adding point '%s'", label ? label : "");
+        return -1;
+    }
+    /* Re-lay the frames with one more channel; new samples are invalid. */
+    for (size_t f = 0; f < c->nframes; f++) {
+        float *dst = pts + f * np * 4;
+        if (c->npoints)
+            memcpy(dst, c->points + f * c->npoints * 4, c->npoints * 4 * sizeof(float));
+        float *s = dst + c->npoints * 4;
+        s[0] = s[1] = s[2] = 0.0f;
+        s[3] = -1.0f;
+    }
+    free(c->points);
+    c->points = pts;
+    c->point_labels[c->npoints] = l;
+    c->point_descs[c->npoints] = d;
+    c3d_priv_drop_point_words(c);
+    return (long)c->npoints++;
+}
+
+int ofm_c3d_remove_point(ofm_c3d *c, size_t p)
+{
+    if (!c || p >= c->npoints)
+        return -1;
+    size_t np = c->npoints - 1;
+    for (size_t f = 0; f < c->nframes; f++) {
+        const float *src = c->points + f * c->npoints * 4;
+        float *dst = c->points + f * np * 4;
+        memmove(dst, src, p * 4 * sizeof(float));
+        memmove(dst + p * 4, src + (p + 1) * 4, (np - p) * 4 * sizeof(float));
+    }
+    free(c->point_labels[p]);
+    free(c->point_descs[p]);
+    memmove(&c->point_labels[p], &c->point_labels[p + 1], (np - p) * sizeof(char *));
+    memmove(&c->point_descs[p], &c->point_descs[p + 1], (np - p) * sizeof(char *));
+    c->npoints = np;
+    c3d_priv_drop_point_words(c);
+    return 0;
+}

@@ -1,0 +1,49 @@
+/*
+ * c3d_priv.h — internals shared by the C3D reader, writer and model code.
+ *
+ * Owns: the c3d_priv record hanging off ofm_c3d.priv. It keeps what a
+ * rewrite needs to reproduce the file exactly (raw analog values, the raw
+ * 4th point word) plus the reader's warning. Freed by ofm_c3d_free().
+ */
+#ifndef OFM_C3D_PRIV_H
+#define OFM_C3D_PRIV_H
+
+#include "ofm/c3d.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+typedef struct c3d_priv {
+    /* Raw analog samples as stored (host order), same shape as c->analog:
+     * int16 (or uint16 when ANALOG:FORMAT is UNSIGNED) or float. */
+    void *analog_raw;
+    size_t analog_raw_count;
+    int analog_raw_float;     /* 1: float, 0: 16-bit integers */
+    int analog_unsigned;      /* 16-bit integers are unsigned */
+
+    /* Raw 4th word of every point sample as a float (int files: the int16
+     * value), nframes * npoints; NULL when unknown. Lets a rewrite keep
+     * camera masks and non-integer residual words bit for bit. */
+    float *point_word;
+    size_t point_word_count;
+
+    int max_gap;              /* header word 6 */
+    char warning[256];        /* "" or why reading stopped early */
+} c3d_priv;
+
+/* The priv record, allocated on demand (NULL only when out of memory). */
+c3d_priv *c3d_priv_get(ofm_c3d *c);
+
+/* Decode the 4th point word (float form) to a residual; -1 when invalid. */
+float c3d_residual_from_word(float word, float scale);
+
+/* Forget raw arrays whose shape no longer matches the model. */
+void c3d_priv_drop_point_words(ofm_c3d *c);
+
+/* Size helpers: a*b with overflow check; returns 0 on overflow. */
+int c3d_mul(size_t a, size_t b, size_t *out);
+
+/* Trimmed copy of n bytes (trailing blanks and NULs removed). */
+char *c3d_strndup_trim(const char *s, size_t n);
+
+#endif

@@ -1,0 +1,739 @@
+/*
+ * c3d_read.c — parse a C3D file held in memory into an ofm_c3d.
+ *
+ * One pass over the buffer: header (block 1), parameter records (chained by
+ * their "offset to next" word), then the data section decoded straight into
+ * the float/double arrays. Every size and offset is checked against the
+ * buffer length before it is used; errors name the byte offset.
+ */
+#include "c3d/c3d_priv.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct rd {
+    const uint8_t *b;
+    size_t len;
+    const char *name;     /* for messages */
+    int proc;             /* ofm_c3d_processor */
+    ofm_error *err;
+} rd;
+
+/* ---- scalar decoding (caller has checked the bounds) --------------------- */
+
+static uint16_t get_u16(const rd *r, size_t off)
+{
+    const uint8_t *p = r->b + off;
+    if (r->proc == OFM_C3D_MIPS)
+        return (uint16_t)(p[0] << 8 | p[1]);
+    return (uint16_t)(p[0] | p[1] << 8);
+}
+
+static int16_t get_i16(const rd *r, size_t off)
+{
+    return (int16_t)get_u16(r, off);
+}
+
+static float bits_to_float(uint32_t u)
+{
+    float f;
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+/* DEC VAX F_floating: two little-endian 16-bit words, the first holding
+ * sign, 8-bit exponent (bias 128) and the high fraction bits; the value is
+ * 0.1f x 2^(e-128), i.e. the IEEE bit pattern after swapping the words has
+ * an exponent two too large. */
+static float dec_to_float(const uint8_t *p)
+{
+    uint32_t u = (uint32_t)p[2] | (uint32_t)p[3] << 8 | (uint32_t)p[0] << 16 |
+                 (uint32_t)p[1] << 24;
+    uint32_t e = (u >> 23) & 0xff;
+    if (e == 0)
+        return 0.0f;            /* zero (or a reserved operand: treat as 0) */
+    if (e > 2)
+        return bits_to_float(u - (2u << 23));
+    return bits_to_float(u) / 4.0f;   /* result is subnormal in IEEE */
+}
+
+static float get_f32(const rd *r, size_t off)
+{
+    const uint8_t *p = r->b + off;
+    switch (r->proc) {
+    case OFM_C3D_DEC:
+        return dec_to_float(p);
+    case OFM_C3D_MIPS:
+        return bits_to_float((uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 |
+                             (uint32_t)p[2] << 8 | (uint32_t)p[3]);
+    default:
+        return bits_to_float((uint32_t)p[0] | (uint32_t)p[1] << 8 |
+                             (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24);
+    }
+}
+
+static int fail(rd *r, size_t off, const char *fmt, const char *what)
+{
+    char msg[512];
+    snprintf(msg, sizeof msg, fmt, what);
+    return ofm_error_set(r->err, OFM_EFORMAT, "%s: %s at byte %zu", r->name, msg, off);
+}
+
+/* ---- parameter section ---------------------------------------------------- */
+
+static ofm_c3d_group *group_by_id(ofm_c3d *c, int id, int create)
+{
+    for (size_t i = 0; i < c->ngroups; i++)
+        if (c->groups[i].id == id)
+            return &c->groups[i];
+    if (!create)
+        return NULL;
+    ofm_c3d_group *ng = realloc(c->groups, (c->ngroups + 1) * sizeof *ng);
+    if (!ng)
+        return NULL;
+    c->groups = ng;
+    ofm_c3d_group *g = &ng[c->ngroups++];
+    memset(g, 0, sizeof *g);
+    g->id = id;
+    return g;
+}
+
+/* Decode one parameter's data into host order. */
+static void *decode_param_data(rd *r, size_t off, int type, size_t count)
+{
+    size_t bytes = count * (size_t)abs(type);
+    void *d = malloc(bytes ? bytes : 1);
+    if (!d)
+        return NULL;
+    if (type == OFM_C3D_CHAR || type == OFM_C3D_BYTE) {
+        memcpy(d, r->b + off, count);
+    } else if (type == OFM_C3D_INT16) {
+        int16_t *v = d;
+        for (size_t i = 0; i < count; i++)
+            v[i] = get_i16(r, off + 2 * i);
+    } else {
+        float *v = d;
+        for (size_t i = 0; i < count; i++)
+            v[i] = get_f32(r, off + 4 * i);
+    }
+    return d;
+}
+
+/* Parse records from `start` to `end`. Returns 0, or an error code for
+ * out-of-memory; a corrupt record stops the loop with a warning in *warn
+ * (the caller decides whether what came before is enough). */
+static int parse_params(rd *r, ofm_c3d *c, size_t start, size_t end,
+                        char *warn, size_t warnsz)
+{
+    size_t pos = start;
+    char what[300];
+    while (pos + 2 <= end) {
+        int nlen = (int8_t)r->b[pos];
+        int gid = (int8_t)r->b[pos + 1];
+        if (nlen == 0)
+            break;              /* end of records */
+        int locked = nlen < 0;
+        size_t n = (size_t)abs(nlen);
+        size_t rec = pos;
+        if (gid == 0) {
+            snprintf(warn, warnsz, "%.80s: parameter record at byte %zu has group number 0; "
+                     "parameters after it ignored", r->name, rec);
+            return 0;
+        }
+        if (pos + 2 + n + 2 > end) {
+            snprintf(warn, warnsz, "%.80s: parameter record at byte %zu runs past the end of the "
+                     "parameter section (byte %zu); parameters after it ignored", r->name, rec, end);
+            return 0;
+        }
+        char *name = c3d_strndup_trim((const char *)r->b + pos + 2, n);
+        if (!name)
+            return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+        size_t offpos = pos + 2 + n;
+        int next = get_i16(r, offpos);
+        size_t q = offpos + 2;
+        ofm_c3d_group *g = group_by_id(c, abs(gid), 1);
+        if (!g) {
+            free(name);
+            return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+        }
+        snprintf(what, sizeof what, "%s%s%s", gid > 0 && g->name ? g->name : "",
+                 gid > 0 ? ":" : "", name);
+        int bad = 0;
+        const char *why = "";
+        if (gid < 0) {
+            if (q + 1 > end) {
+                bad = 1;
+                why = "description runs past the parameter section";
+            } else {
+                size_t dl = r->b[q];
+                if (q + 1 + dl > end) {
+                    bad = 1;
+                    why = "description runs past the parameter section";
+                } else if (g->name) {
+                    /* A second definition of the group: keep the first. */
+                } else {
+                    g->name = name;
+                    name = NULL;
+                    g->locked = locked;
+                    g->desc = c3d_strndup_trim((const char *)r->b + q + 1, dl);
+                    if (!g->desc) {
+                        free(name);
+                        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+                    }
+                }
+            }
+        } else {
+            ofm_c3d_param p;
+            memset(&p, 0, sizeof p);
+            if (q + 2 > end) {
+                bad = 1;
+                why = "header runs past the parameter section";
+            } else {
+                int type = (int8_t)r->b[q];
+                int ndim = r->b[q + 1];
+                size_t count = 1;
+                if (type != -1 && type != 1 && type != 2 && type != 4) {
+                    bad = 1;
+                    why = "invalid data type";
+                } else if (ndim > 7) {
+                    bad = 1;
+                    why = "more than 7 dimensions";
+                } else if (q + 2 + (size_t)ndim > end) {
+                    bad = 1;
+                    why = "dimensions exceed the parameter section";
+                } else {
+                    for (int i = 0; i < ndim; i++) {
+                        p.dims[i] = r->b[q + 2 + i];
+                        count *= (size_t)p.dims[i];   /* <= 255^7: no overflow */
+                    }
+                    size_t dpos = q + 2 + (size_t)ndim;
+                    size_t bytes = count * (size_t)abs(type);
+                    if (bytes > end - dpos || end - dpos - bytes < 1) {
+                        bad = 1;
+                        why = "dimensions exceed the parameter section";
+                    } else {
+                        size_t dl = r->b[dpos + bytes];
+                        if (dpos + bytes + 1 + dl > end) {
+                            bad = 1;
+                            why = "description runs past the parameter section";
+                        } else {
+                            p.name = name;
+                            p.locked = locked;
+                            p.type = (ofm_c3d_type)type;
+                            p.ndim = ndim;
+                            p.count = count;
+                            p.data = decode_param_data(r, dpos, type, count);
+                            p.desc = c3d_strndup_trim((const char *)r->b + dpos + bytes + 1, dl);
+                            ofm_c3d_param *np = realloc(g->params, (g->nparams + 1) * sizeof *np);
+                            if (!p.data || !p.desc || !np) {
+                                free(p.data);
+                                free(p.desc);
+                                free(name);
+                                if (np)
+                                    g->params = np;
+                                return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+                            }
+                            g->params = np;
+                            g->params[g->nparams++] = p;
+                            name = NULL;
+                        }
+                    }
+                }
+            }
+        }
+        free(name);
+        if (bad) {
+            snprintf(warn, warnsz, "%.60s: parameter '%.80s' at byte %zu: %.50s; parameters after it ignored",
+                     r->name, what, rec, why);
+            return 0;
+        }
+        if (next == 0)
+            break;
+        if (next < 0) {
+            snprintf(warn, warnsz, "%.60s: parameter '%.80s' at byte %zu: offset to next record %d "
+                     "points backwards; parameters after it ignored", r->name, what, rec, next);
+            return 0;
+        }
+        pos = offpos + (size_t)next;
+    }
+    return 0;
+}
+
+/* Give unnamed groups (parameters seen but no group record) a name. */
+static int name_orphan_groups(rd *r, ofm_c3d *c)
+{
+    for (size_t i = 0; i < c->ngroups; i++) {
+        ofm_c3d_group *g = &c->groups[i];
+        if (!g->name) {
+            char buf[32];
+            snprintf(buf, sizeof buf, "GROUP%d", g->id);
+            g->name = c3d_strndup_trim(buf, strlen(buf));
+        }
+        if (!g->desc)
+            g->desc = c3d_strndup_trim("", 0);
+        if (!g->name || !g->desc)
+            return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    }
+    return 0;
+}
+
+/* ---- parameter helpers --------------------------------------------------- */
+
+/* Integer value of a numeric parameter element; 16-bit integers are read as
+ * unsigned when `as_unsigned` (counts that may exceed 32767). */
+static int pnum(const ofm_c3d *c, const char *g, const char *n, size_t i,
+                int as_unsigned, double *out)
+{
+    const ofm_c3d_param *p = ofm_c3d_find_param(c, g, n);
+    if (!p || i >= p->count)
+        return -1;
+    if (p->type == OFM_C3D_INT16 && as_unsigned) {
+        *out = (uint16_t)((const int16_t *)p->data)[i];
+        return 0;
+    }
+    if (p->type == OFM_C3D_BYTE && as_unsigned) {
+        *out = (uint8_t)((const int8_t *)p->data)[i];
+        return 0;
+    }
+    return ofm_c3d_param_number(c, g, n, i, out);
+}
+
+/* Fill out[0..n) from LABELS, LABELS2, LABELS3, ... of a group. */
+static int collect_strings(rd *r, const ofm_c3d *c, const char *group,
+                           const char *base, size_t n, char ***out)
+{
+    char **s = calloc(n ? n : 1, sizeof *s);
+    if (!s)
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    size_t k = 0;
+    for (int part = 1; k < n && part < 1000; part++) {
+        char pname[64];
+        if (part == 1)
+            snprintf(pname, sizeof pname, "%s", base);
+        else
+            snprintf(pname, sizeof pname, "%s%d", base, part);
+        const ofm_c3d_param *p = ofm_c3d_find_param(c, group, pname);
+        if (!p)
+            break;
+        if (p->type != OFM_C3D_CHAR)
+            continue;
+        size_t w = p->ndim >= 1 ? (size_t)p->dims[0] : p->count;
+        size_t m = p->ndim >= 2 ? (w ? p->count / w : 0) : (p->count ? 1 : 0);
+        for (size_t j = 0; j < m && k < n; j++, k++) {
+            s[k] = c3d_strndup_trim((const char *)p->data + j * w, w);
+            if (!s[k])
+                goto nomem;
+        }
+    }
+    for (; k < n; k++) {
+        s[k] = c3d_strndup_trim("", 0);
+        if (!s[k])
+            goto nomem;
+    }
+    *out = s;
+    return 0;
+nomem:
+    for (size_t j = 0; j < n; j++)
+        free(s[j]);
+    free(s);
+    return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+}
+
+static int is_unsigned_format(const ofm_c3d *c)
+{
+    char buf[32];
+    if (ofm_c3d_param_string(c, "ANALOG", "FORMAT", 0, buf, sizeof buf) != 0)
+        return 0;
+    for (char *p = buf; *p; p++)
+        if (*p >= 'a' && *p <= 'z')
+            *p = (char)(*p - 'a' + 'A');
+    return strcmp(buf, "UNSIGNED") == 0;
+}
+
+/* ---- header events ------------------------------------------------------- */
+
+static int read_events(rd *r, ofm_c3d *c)
+{
+    int n = get_i16(r, 300);
+    if (get_u16(r, 298) != 12345 && n == 0)
+        return 0;
+    if (n <= 0)
+        return 0;
+    if (n > 18)
+        n = 18;
+    c->events = calloc((size_t)n, sizeof *c->events);
+    if (!c->events)
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    c->nevents = (size_t)n;
+    for (int i = 0; i < n; i++) {
+        ofm_c3d_event *e = &c->events[i];
+        e->time = get_f32(r, 304 + 4 * (size_t)i);
+        e->display = r->b[376 + i];
+        memcpy(e->label, r->b + 396 + 4 * i, 4);
+        e->label[4] = '\0';
+        for (int k = 3; k >= 0 && (e->label[k] == ' ' || e->label[k] == '\0'); k--)
+            e->label[k] = '\0';
+    }
+    return 0;
+}
+
+/* ---- data section --------------------------------------------------------- */
+
+static void decode_points(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
+                          float scale, float *words)
+{
+    size_t np = c->npoints;
+    float as = fabsf(scale);
+    for (size_t f = 0; f < c->nframes; f++) {
+        size_t o = pos + f * frame_bytes;
+        float *s = c->points + f * np * 4;
+        float *w = words ? words + f * np : NULL;
+        for (size_t p = 0; p < np; p++, s += 4) {
+            float word, x, y, z;
+            if (c->is_float) {
+                x = get_f32(r, o);
+                y = get_f32(r, o + 4);
+                z = get_f32(r, o + 8);
+                word = get_f32(r, o + 12);
+                o += 16;
+                s[3] = c3d_residual_from_word(word, as);
+            } else {
+                int16_t iw = get_i16(r, o + 6);
+                x = (float)get_i16(r, o) * scale;
+                y = (float)get_i16(r, o + 2) * scale;
+                z = (float)get_i16(r, o + 4) * scale;
+                o += 8;
+                word = (float)iw;
+                s[3] = iw < 0 ? -1.0f : (float)(iw & 0xff) * as;
+            }
+            if (s[3] < 0) {
+                s[0] = s[1] = s[2] = 0.0f;
+            } else {
+                s[0] = x;
+                s[1] = y;
+                s[2] = z;
+            }
+            if (w)
+                w[p] = word;
+        }
+    }
+}
+
+static int decode_analog(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
+                         size_t point_bytes)
+{
+    size_t na = c->nanalog, per = c->analog_per_frame, total;
+    if (!c3d_mul(c->nframes, per, &total) || !c3d_mul(total, na, &total))
+        return fail(r, pos, "%s", "analog sample count overflows");
+    if (total == 0)
+        return 0;
+    c3d_priv *pv = c->priv;
+    size_t es = c->is_float ? 4 : 2;
+    c->analog = malloc(total * sizeof(double));
+    pv->analog_raw = malloc(total * es);
+    if (!c->analog || !pv->analog_raw)
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory for %zu analog samples",
+                             r->name, total);
+    pv->analog_raw_count = total;
+    pv->analog_raw_float = c->is_float;
+    pv->analog_unsigned = !c->is_float && is_unsigned_format(c);
+
+    /* Per-channel factor and offset; missing values mean 1 and 0. */
+    double *fac = malloc(na * sizeof(double) * 2);
+    if (!fac)
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    double *off = fac + na, gen = 1.0, v;
+    if (pnum(c, "ANALOG", "GEN_SCALE", 0, 0, &v) == 0)
+        gen = v;
+    for (size_t i = 0; i < na; i++) {
+        fac[i] = (pnum(c, "ANALOG", "SCALE", i, 0, &v) == 0 ? v : 1.0) * gen;
+        off[i] = pnum(c, "ANALOG", "OFFSET", i, pv->analog_unsigned, &v) == 0 ? v : 0.0;
+    }
+    double *a = c->analog;
+    size_t k = 0;
+    for (size_t f = 0; f < c->nframes; f++) {
+        size_t o = pos + f * frame_bytes + point_bytes;
+        for (size_t s = 0; s < per; s++) {
+            for (size_t i = 0; i < na; i++, k++) {
+                double raw;
+                if (c->is_float) {
+                    float x = get_f32(r, o);
+                    ((float *)pv->analog_raw)[k] = x;
+                    raw = x;
+                    o += 4;
+                } else {
+                    uint16_t u = get_u16(r, o);
+                    ((uint16_t *)pv->analog_raw)[k] = u;
+                    raw = pv->analog_unsigned ? (double)u : (double)(int16_t)u;
+                    o += 2;
+                }
+                a[k] = (raw - off[i]) * fac[i];
+            }
+        }
+    }
+    free(fac);
+    return 0;
+}
+
+/* ---- top level -------------------------------------------------------------- */
+
+static int read_all(rd *r, ofm_c3d *c)
+{
+    const uint8_t *b = r->b;
+    if (r->len < 512)
+        return fail(r, r->len, "%s", "file too short for a C3D header (512 bytes)");
+    if (b[1] != 0x50)
+        return fail(r, 1, "%s", "not a C3D file (header key is not 0x50)");
+    size_t pblock = b[0];
+    if (pblock < 2)
+        return fail(r, 0, "%s", "parameter section pointer is before block 2");
+    size_t pstart = (pblock - 1) * 512;
+    if (pstart + 4 > r->len)
+        return fail(r, 0, "%s", "parameter section starts beyond the end of the file");
+    int proc = b[pstart + 3];
+    if (proc == 84 || proc == 85 || proc == 86) {
+        r->proc = proc;
+    } else {
+        /* Some writers leave the byte 0; guess from the header's word 1. */
+        char what[64];
+        snprintf(what, sizeof what, "unknown processor type %d", proc);
+        return fail(r, pstart + 3, "%s", what);
+    }
+    c->processor = (ofm_c3d_processor)r->proc;
+
+    /* The parameter section ends at the data section when that follows it,
+     * else at the end of the file; its block count is often wrong (0). */
+    size_t hdr_dstart = get_u16(r, 16);
+    size_t pend = r->len;
+    if (hdr_dstart > pblock && (hdr_dstart - 1) * 512 <= r->len)
+        pend = (hdr_dstart - 1) * 512;
+    c3d_priv *pv = c->priv;
+    int rc = parse_params(r, c, pstart + 4, pend, pv->warning, sizeof pv->warning);
+    if (rc)
+        return rc;
+    if ((rc = name_orphan_groups(r, c)))
+        return rc;
+
+    /* Shape of the data. */
+    size_t hnp = get_u16(r, 2), hanalog = get_u16(r, 4);
+    size_t hfirst = get_u16(r, 6), hlast = get_u16(r, 8);
+    pv->max_gap = get_u16(r, 10);
+    float hscale = get_f32(r, 12);
+    size_t hper = get_u16(r, 18);
+    float hrate = get_f32(r, 20);
+    double v;
+
+    c->npoints = hnp;
+    c->point_scale = hscale;
+    if ((hscale == 0.0f || !isfinite(hscale)) && pnum(c, "POINT", "SCALE", 0, 0, &v) == 0)
+        c->point_scale = (float)v;
+    if (!isfinite(c->point_scale))
+        c->point_scale = 1.0f;
+    c->is_float = c->point_scale < 0;
+    float scale = c->point_scale;
+    /* POINT:SCALE holds the scale of integer data; the header mirrors it. */
+    if (!c->is_float && pnum(c, "POINT", "SCALE", 0, 0, &v) == 0 && v > 0 && isfinite(v))
+        scale = (float)v;
+
+    c->point_rate = hrate;
+    if ((!(hrate > 0) || !isfinite(hrate)) && pnum(c, "POINT", "RATE", 0, 0, &v) == 0)
+        c->point_rate = v;
+    if (!isfinite(c->point_rate) || c->point_rate < 0)
+        c->point_rate = 0;
+
+    /* Analog shape: header word 3 = channels x samples per frame. */
+    size_t per = hper, na = 0;
+    if (pnum(c, "ANALOG", "USED", 0, 1, &v) == 0 && v >= 0)
+        na = (size_t)v;
+    if (hanalog == 0) {
+        na = 0;
+        per = 0;
+    } else if (per == 0) {
+        per = na ? hanalog / na : 0;
+        if (per * na != hanalog) {
+            na = hanalog;
+            per = 1;
+        }
+    } else if (na * per != hanalog) {
+        na = hanalog / per;
+        if (na * per != hanalog) {
+            na = hanalog;
+            per = 1;
+        }
+    }
+    c->nanalog = na;
+    c->analog_per_frame = per ? per : 1;
+    if (na == 0)
+        c->analog_per_frame = per ? per : 1;
+    c->analog_rate = c->point_rate * (double)c->analog_per_frame;
+    if (na && pnum(c, "ANALOG", "RATE", 0, 0, &v) == 0 && v > 0 && isfinite(v) && c->point_rate <= 0)
+        c->analog_rate = v;
+
+    /* Frame count: header words 4 and 5 are 16-bit; longer trials carry
+     * TRIAL:ACTUAL_START_FIELD/END_FIELD (two words each, low first) or a
+     * POINT:FRAMES count (float, or int16 read as unsigned). */
+    size_t first = hfirst ? hfirst : 1;
+    size_t nframes = hlast >= hfirst ? hlast - hfirst + 1 : 0;
+    double s0, s1, e0, e1;
+    if (pnum(c, "TRIAL", "ACTUAL_START_FIELD", 0, 1, &s0) == 0 &&
+        pnum(c, "TRIAL", "ACTUAL_START_FIELD", 1, 1, &s1) == 0 &&
+        pnum(c, "TRIAL", "ACTUAL_END_FIELD", 0, 1, &e0) == 0 &&
+        pnum(c, "TRIAL", "ACTUAL_END_FIELD", 1, 1, &e1) == 0) {
+        uint32_t ts = (uint32_t)s0 | (uint32_t)s1 << 16;
+        uint32_t te = (uint32_t)e0 | (uint32_t)e1 << 16;
+        if (te >= ts && ts > 0 && (ts & 0xffff) == (hfirst & 0xffff) &&
+            (size_t)(te - ts) + 1 > nframes) {
+            first = ts;
+            nframes = (size_t)(te - ts) + 1;
+        }
+    }
+    if (pnum(c, "POINT", "FRAMES", 0, 1, &v) == 0 && v > (double)nframes && v < 4e9 &&
+        hnp + hanalog > 0)
+        nframes = (size_t)v;
+    c->first_frame = (long)first;
+
+    /* Data section start: header word 9, or POINT:DATA_START when the
+     * header's value cannot be right. */
+    size_t dstart = hdr_dstart;
+    double pds;
+    int have_pds = pnum(c, "POINT", "DATA_START", 0, 1, &pds) == 0 && pds >= 2;
+    size_t es = c->is_float ? 4 : 2;
+    size_t frame_vals, frame_bytes, point_bytes, need;
+    if (!c3d_mul(c->npoints, 4, &frame_vals) || frame_vals + hanalog < frame_vals)
+        return fail(r, 2, "%s", "impossible number of points");
+    point_bytes = frame_vals * es;
+    frame_bytes = (frame_vals + hanalog) * es;
+    if (!c3d_mul(frame_bytes, nframes, &need))
+        return fail(r, 8, "%s", "impossible number of frames");
+    if (have_pds && (size_t)pds != dstart) {
+        size_t alt = (size_t)pds;
+        int hdr_ok = dstart > pblock && (dstart - 1) * 512 <= r->len &&
+                     need <= r->len - (dstart - 1) * 512;
+        int alt_ok = alt > pblock && (alt - 1) * 512 <= r->len &&
+                     need <= r->len - (alt - 1) * 512;
+        if (!hdr_ok && alt_ok)
+            dstart = alt;
+    }
+    if (need == 0) {
+        c->nframes = nframes;
+        if (frame_bytes == 0) {
+            /* No channels at all: frames still count, nothing to read. */
+        }
+    }
+    if (dstart < 2)
+        return fail(r, 16, "%s", "data section pointer is before block 2");
+    size_t dpos = (dstart - 1) * 512;
+    if (need > 0 && (dpos > r->len || need > r->len - dpos)) {
+        char what[200];
+        size_t have = dpos > r->len ? 0 : r->len - dpos;
+        snprintf(what, sizeof what, "data section truncated: %zu frames of %zu bytes need %zu "
+                 "bytes, %zu present", nframes, frame_bytes, need, have);
+        return fail(r, dpos, "%s", what);
+    }
+    c->nframes = nframes;
+
+    /* Labels, descriptions. */
+    if ((rc = collect_strings(r, c, "POINT", "LABELS", c->npoints, &c->point_labels)) ||
+        (rc = collect_strings(r, c, "POINT", "DESCRIPTIONS", c->npoints, &c->point_descs)) ||
+        (rc = collect_strings(r, c, "ANALOG", "LABELS", c->nanalog, &c->analog_labels)))
+        return rc;
+
+    /* Samples. */
+    size_t cells;
+    if (!c3d_mul(c->nframes, c->npoints, &cells) || !c3d_mul(cells, 4 * sizeof(float), &need))
+        return fail(r, 2, "%s", "impossible number of point samples");
+    c->points = malloc(need ? need : 1);
+    pv->point_word = malloc(cells ? cells * sizeof(float) : 1);
+    if (!c->points || !pv->point_word)
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory for %zu point samples",
+                             r->name, cells);
+    pv->point_word_count = cells;
+    decode_points(r, c, dpos, frame_bytes, c->is_float ? c->point_scale : scale, pv->point_word);
+    if (!c->is_float)
+        c->point_scale = scale;
+    if ((rc = decode_analog(r, c, dpos, frame_bytes, point_bytes)))
+        return rc;
+    return read_events(r, c);
+}
+
+int ofm_c3d_read_mem(const void *buf, size_t len, const char *name,
+                     ofm_c3d **out, ofm_error *err)
+{
+    *out = NULL;
+    rd r = {buf, len, name ? name : "C3D", OFM_C3D_INTEL, err};
+    if (!buf && len)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: no buffer", r.name);
+    ofm_c3d *c = calloc(1, sizeof *c);
+    if (!c || !c3d_priv_get(c)) {
+        free(c);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", r.name);
+    }
+    if (!buf) {
+        ofm_c3d_free(c);
+        return fail(&r, 0, "%s", "file too short for a C3D header (512 bytes)");
+    }
+    int rc = read_all(&r, c);
+    if (rc) {
+        ofm_c3d_free(c);
+        return rc;
+    }
+    *out = c;
+    return OFM_OK;
+}
+
+int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
+{
+    *out = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
+    uint8_t *buf = NULL;
+    size_t len = 0, cap = 0;
+    if (fseek(f, 0, SEEK_END) == 0) {
+        long n = ftell(f);
+        if (n > 0)
+            cap = (size_t)n;
+        rewind(f);
+    }
+    buf = malloc(cap + 1);
+    if (!buf) {
+        fclose(f);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory reading %zu bytes", path, cap);
+    }
+    for (;;) {
+        size_t got = fread(buf + len, 1, cap - len, f);
+        len += got;
+        if (len < cap) {
+            if (got == 0)
+                break;
+            continue;
+        }
+        /* Buffer full: grow only when there is more (a pipe, a growing file). */
+        int ch = fgetc(f);
+        if (ch == EOF)
+            break;
+        size_t ncap = cap ? cap * 2 : 65536;
+        uint8_t *nb = realloc(buf, ncap + 1);
+        if (!nb) {
+            free(buf);
+            fclose(f);
+            return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
+        }
+        buf = nb;
+        cap = ncap;
+        buf[len++] = (uint8_t)ch;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        return ofm_error_set(err, OFM_EIO, "%s: read error", path);
+    }
+    const char *base = strrchr(path, '/');
+    int rc = ofm_c3d_read_mem(buf, len, base ? base + 1 : path, out, err);
+    free(buf);
+    return rc;
+}
