@@ -337,6 +337,16 @@ static int on_entry(void *vctx, const char *section, const char *key,
 {
     load_ctx *ctx = vctx;
     const char *what = "key";
+    if (section && !key) {
+        if (eq_nocase(section, "nexus") || eq_nocase(section, "subject_params") ||
+            eq_nocase(section, "processing"))
+            return OFM_OK;
+        if (find_entry(section))
+            return OFM_OK; /* `Name:` with a null value, reported later */
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "unknown section '%s' (expected subject_params "
+                             "or processing)", section);
+    }
     if (section) {
         if (eq_nocase(section, "nexus"))
             return OFM_OK;

@@ -130,6 +130,9 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
             in_section = 0;
             if (!*value) {
                 memcpy(section, key, strlen(key) + 1);
+                int rc = fn(ctx, section, NULL, NULL, line, err);
+                if (rc)
+                    return ofm_error_prefix(err, "%s:%d: ", name, line);
                 in_section = 1;
                 section_indent = -1;
                 section_line = line;

@@ -19,7 +19,9 @@
 #include "ofm/error.h"
 
 /* Called once per leaf entry. section is NULL for a top-level scalar; value
- * is "" for an empty (null) value. Return 0 to go on or an OFM_E* code after
+ * is "" for an empty (null) value. A `section:` header line is announced
+ * first with key and value NULL (it becomes a null top-level scalar instead
+ * when no entries follow). Return 0 to go on or an OFM_E* code after
  * filling err (the message should not repeat name:line, the parser adds it). */
 typedef int (*yaml_lite_fn)(void *ctx, const char *section, const char *key,
                             const char *value, int line, ofm_error *err);
