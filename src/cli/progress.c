@@ -1,0 +1,69 @@
+/* progress.c — terminal bar or plain lines (see progress.h). */
+#include "cli/progress.h"
+
+#include <time.h>
+
+double progress_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+void progress_init(progress *p, FILE *out, size_t total, int tty, int quiet)
+{
+    p->out = out;
+    p->tty = tty;
+    p->quiet = quiet;
+    p->total = total;
+    p->done = 0;
+    p->failed = 0;
+    p->start = progress_now();
+    p->last_draw = 0.0;
+}
+
+static void draw_bar(progress *p)
+{
+    enum { WIDTH = 30 };
+    size_t fill = p->total ? p->done * WIDTH / p->total : WIDTH;
+    double el = progress_now() - p->start;
+    fputs("\r[", p->out);
+    for (size_t i = 0; i < WIDTH; i++)
+        fputc(i < fill ? '#' : '.', p->out);
+    fprintf(p->out, "] %zu/%zu", p->done, p->total);
+    if (p->failed)
+        fprintf(p->out, ", %zu failed", p->failed);
+    if (el > 0.0)
+        fprintf(p->out, "  %.0f trials/s", (double)p->done / el);
+    fputs("\033[K", p->out); /* clear the rest of the line */
+    fflush(p->out);
+    p->last_draw = progress_now();
+}
+
+void progress_step(progress *p, const char *name, int ok, const char *reason)
+{
+    p->done++;
+    if (!ok)
+        p->failed++;
+    if (p->quiet)
+        return;
+    if (!p->tty) {
+        fprintf(p->out, "[%zu/%zu] %s: %s%s\n", p->done, p->total,
+                name ? name : "?", ok ? "ok" : "FAILED: ",
+                ok ? "" : (reason ? reason : "unknown error"));
+        return;
+    }
+    if (!ok)
+        fprintf(p->out, "\r\033[KFAILED %s: %s\n", name ? name : "?",
+                reason ? reason : "unknown error");
+    if (!ok || p->done == p->total || progress_now() - p->last_draw > 0.1)
+        draw_bar(p);
+}
+
+void progress_finish(progress *p)
+{
+    if (p->quiet || !p->tty)
+        return;
+    draw_bar(p);
+    fputc('\n', p->out);
+}

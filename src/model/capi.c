@@ -1,0 +1,270 @@
+/* capi.c — pipeline helpers and flat accessors for bindings (capi.h). */
+#include "ofm/capi.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+/* ---- pipeline --------------------------------------------------------- */
+
+int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
+                       const ofm_settings *over, ofm_calib **out,
+                       ofm_error *err)
+{
+    *out = NULL;
+    ofm_settings s;
+    ofm_settings_init(&s);
+    ofm_settings_from_c3d(c, &s); /* an absent PROCESSING group is fine */
+    if (over)
+        ofm_settings_merge(&s, over);
+    ofm_trial *t = NULL;
+    int rc = ofm_trial_from_c3d(c, name, &t, err);
+    if (rc != OFM_OK)
+        return rc;
+    rc = ofm_calibrate(t, &s, out, err);
+    ofm_trial_free(t);
+    if (rc != OFM_OK && name && err && err->code != OFM_OK)
+        ofm_error_prefix(err, "%s: ", name);
+    return rc;
+}
+
+int ofm_run_static(const char *path, const ofm_settings *over,
+                   ofm_calib **out, ofm_error *err)
+{
+    ofm_c3d *c = NULL;
+    *out = NULL;
+    int rc = ofm_c3d_read(path, &c, err);
+    if (rc != OFM_OK)
+        return rc;
+    rc = ofm_run_static_c3d(c, path, over, out, err);
+    ofm_c3d_free(c);
+    return rc;
+}
+
+int ofm_run_dynamic_c3d(const ofm_c3d *c, const char *name,
+                        const ofm_calib *cal, const ofm_settings *over,
+                        ofm_outputs **out, ofm_error *err)
+{
+    *out = NULL;
+    ofm_trial *t = NULL;
+    int rc = ofm_trial_from_c3d(c, name, &t, err);
+    if (rc != OFM_OK)
+        return rc;
+    rc = ofm_process_dynamic(t, cal, over, out, err);
+    ofm_trial_free(t);
+    if (rc != OFM_OK && name && err && err->code != OFM_OK)
+        ofm_error_prefix(err, "%s: ", name);
+    return rc;
+}
+
+int ofm_run_dynamic(const char *path, const ofm_calib *cal,
+                    const ofm_settings *over, ofm_outputs **out,
+                    ofm_error *err)
+{
+    ofm_c3d *c = NULL;
+    *out = NULL;
+    int rc = ofm_c3d_read(path, &c, err);
+    if (rc != OFM_OK)
+        return rc;
+    rc = ofm_run_dynamic_c3d(c, path, cal, over, out, err);
+    ofm_c3d_free(c);
+    return rc;
+}
+
+/* ---- settings --------------------------------------------------------- */
+
+ofm_settings *ofm_capi_settings_new(void)
+{
+    ofm_settings *s = malloc(sizeof *s);
+    if (s)
+        ofm_settings_init(s);
+    return s;
+}
+
+void ofm_capi_settings_free(ofm_settings *s)
+{
+    free(s);
+}
+
+void ofm_capi_settings_set_version(ofm_settings *s, int version)
+{
+    if (s)
+        s->version = version == 11 ? OFM_V1_1 : OFM_V1_0;
+}
+
+/* ---- C3D accessors ---------------------------------------------------- */
+
+size_t ofm_capi_c3d_nframes(const ofm_c3d *c) { return c ? c->nframes : 0; }
+size_t ofm_capi_c3d_npoints(const ofm_c3d *c) { return c ? c->npoints : 0; }
+long ofm_capi_c3d_first_frame(const ofm_c3d *c) { return c ? c->first_frame : 0; }
+double ofm_capi_c3d_point_rate(const ofm_c3d *c) { return c ? c->point_rate : 0.0; }
+
+const char *ofm_capi_c3d_point_label(const ofm_c3d *c, size_t i)
+{
+    return c && i < c->npoints && c->point_labels ? c->point_labels[i] : NULL;
+}
+
+const char *ofm_capi_c3d_point_desc(const ofm_c3d *c, size_t i)
+{
+    return c && i < c->npoints && c->point_descs ? c->point_descs[i] : NULL;
+}
+
+void ofm_capi_c3d_points(const ofm_c3d *c, double *out)
+{
+    if (!c || !out)
+        return;
+    for (size_t f = 0; f < c->nframes; f++)
+        for (size_t p = 0; p < c->npoints; p++) {
+            const float *s = ofm_c3d_sample(c, f, p);
+            double *o = out + (f * c->npoints + p) * 3;
+            int ok = s[3] >= 0.0f;
+            for (int k = 0; k < 3; k++)
+                o[k] = ok && isfinite(s[k]) ? (double)s[k] : NAN;
+        }
+}
+
+void ofm_capi_c3d_residuals(const ofm_c3d *c, double *out)
+{
+    if (!c || !out)
+        return;
+    for (size_t f = 0; f < c->nframes; f++)
+        for (size_t p = 0; p < c->npoints; p++)
+            out[f * c->npoints + p] = ofm_c3d_sample(c, f, p)[3];
+}
+
+size_t ofm_capi_c3d_nanalog(const ofm_c3d *c) { return c ? c->nanalog : 0; }
+size_t ofm_capi_c3d_analog_per_frame(const ofm_c3d *c)
+{
+    return c ? c->analog_per_frame : 0;
+}
+double ofm_capi_c3d_analog_rate(const ofm_c3d *c) { return c ? c->analog_rate : 0.0; }
+
+const char *ofm_capi_c3d_analog_label(const ofm_c3d *c, size_t i)
+{
+    return c && i < c->nanalog && c->analog_labels ? c->analog_labels[i] : NULL;
+}
+
+const double *ofm_capi_c3d_analog(const ofm_c3d *c)
+{
+    return c && c->nanalog && c->analog_per_frame ? c->analog : NULL;
+}
+
+size_t ofm_capi_c3d_ngroups(const ofm_c3d *c) { return c ? c->ngroups : 0; }
+
+const char *ofm_capi_c3d_group_name(const ofm_c3d *c, size_t g)
+{
+    return c && g < c->ngroups ? c->groups[g].name : NULL;
+}
+
+size_t ofm_capi_c3d_nparams(const ofm_c3d *c, size_t g)
+{
+    return c && g < c->ngroups ? c->groups[g].nparams : 0;
+}
+
+static const ofm_c3d_param *param_at(const ofm_c3d *c, size_t g, size_t i)
+{
+    if (!c || g >= c->ngroups || i >= c->groups[g].nparams)
+        return NULL;
+    return &c->groups[g].params[i];
+}
+
+const char *ofm_capi_c3d_param_name(const ofm_c3d *c, size_t g, size_t i)
+{
+    const ofm_c3d_param *p = param_at(c, g, i);
+    return p ? p->name : NULL;
+}
+
+int ofm_capi_c3d_param_type(const ofm_c3d *c, size_t g, size_t i)
+{
+    const ofm_c3d_param *p = param_at(c, g, i);
+    return p ? (int)p->type : 0;
+}
+
+int ofm_capi_c3d_param_ndim(const ofm_c3d *c, size_t g, size_t i)
+{
+    const ofm_c3d_param *p = param_at(c, g, i);
+    return p ? p->ndim : -1;
+}
+
+int ofm_capi_c3d_param_dim(const ofm_c3d *c, size_t g, size_t i, int k)
+{
+    const ofm_c3d_param *p = param_at(c, g, i);
+    return p && k >= 0 && k < p->ndim && k < 7 ? p->dims[k] : -1;
+}
+
+const void *ofm_capi_c3d_param_data(const ofm_c3d *c, size_t g, size_t i)
+{
+    const ofm_c3d_param *p = param_at(c, g, i);
+    return p ? p->data : NULL;
+}
+
+/* ---- calibration and outputs ------------------------------------------ */
+
+int ofm_capi_calib_version(const ofm_calib *cal)
+{
+    return cal ? (int)cal->version : 0;
+}
+
+int ofm_capi_calib_side_present(const ofm_calib *cal, int side)
+{
+    return cal && (side == 0 || side == 1) ? cal->side_present[side] : 0;
+}
+
+double ofm_capi_calib_foot_length(const ofm_calib *cal, int side)
+{
+    return cal && (side == 0 || side == 1) ? cal->foot_length[side] : NAN;
+}
+
+size_t ofm_capi_calib_npoints(const ofm_calib *cal)
+{
+    return cal ? cal->npoints : 0;
+}
+
+int ofm_capi_calib_point(const ofm_calib *cal, size_t i, const char **name,
+                         int *side, const char **segment, double *xyz)
+{
+    if (!cal || i >= cal->npoints)
+        return -1;
+    const ofm_local_point *p = &cal->points[i];
+    *name = p->name;
+    *side = p->side;
+    *segment = p->segment;
+    for (int k = 0; k < 3; k++)
+        xyz[k] = p->xyz[k];
+    return 0;
+}
+
+size_t ofm_capi_calib_nvalues(const ofm_calib *cal)
+{
+    return cal ? cal->nvalues : 0;
+}
+
+int ofm_capi_calib_value(const ofm_calib *cal, size_t i, const char **name,
+                         double *value)
+{
+    if (!cal || i >= cal->nvalues)
+        return -1;
+    *name = cal->values[i].name;
+    *value = cal->values[i].value;
+    return 0;
+}
+
+size_t ofm_capi_outputs_nframes(const ofm_outputs *o) { return o ? o->nframes : 0; }
+long ofm_capi_outputs_first_frame(const ofm_outputs *o) { return o ? o->first_frame : 0; }
+double ofm_capi_outputs_rate(const ofm_outputs *o) { return o ? o->rate : 0.0; }
+int ofm_capi_outputs_version(const ofm_outputs *o) { return o ? (int)o->version : 0; }
+size_t ofm_capi_outputs_nchannels(const ofm_outputs *o) { return o ? o->nchannels : 0; }
+
+const char *ofm_capi_outputs_name(const ofm_outputs *o, size_t i)
+{
+    return o && i < o->nchannels ? o->channels[i].name : NULL;
+}
+
+int ofm_capi_outputs_kind(const ofm_outputs *o, size_t i)
+{
+    return o && i < o->nchannels ? (int)o->channels[i].kind : 0;
+}
+
+const double *ofm_capi_outputs_data(const ofm_outputs *o, size_t i)
+{
+    return o && i < o->nchannels ? o->channels[i].xyz : NULL;
+}
