@@ -85,6 +85,11 @@ typedef struct ofm_settings {
     int single_tibia;                /* 1 = v1.1 single tibia segment */
     int new_hindfoot_flat;           /* 1 = v1.1 HFPlantar definition */
     int new_hallux;                  /* 1 = v1.1 hallux definition */
+    /* GapFill (not a Vicon option; -1/0 = BodyBuilder behaviour): 1 = fill
+     * a missing tibia/hindfoot/forefoot cluster marker before the model by
+     * a rigid fit of the cluster's shape to its >= 3 visible markers, see
+     * src/model/gapfill.h and docs/robustness.md. */
+    int gap_fill;
 } ofm_settings;
 
 void ofm_settings_init(ofm_settings *s);                 /* all unset */

@@ -63,6 +63,7 @@ static const entry table[] = {
     {"SingleTibia", NULL, K_FLAG, FLG(single_tibia, 0), 0, 0},
     {"NewHindFootFlat", NULL, K_FLAG, FLG(new_hindfoot_flat, 0), 0, 0},
     {"NewHallux", NULL, K_FLAG, FLG(new_hallux, 0), 0, 0},
+    {"GapFill", NULL, K_FLAG, FLG(gap_fill, 0), 0, 0},
 };
 enum { NENTRIES = sizeof table / sizeof table[0] };
 
