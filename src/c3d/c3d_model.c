@@ -212,6 +212,34 @@ int ofm_c3d_param_string(const ofm_c3d *c, const char *group,
     return 0;
 }
 
+int c3d_analog_is_unsigned(const ofm_c3d *c)
+{
+    char buf[32];
+    if (ofm_c3d_param_string(c, "ANALOG", "FORMAT", 0, buf, sizeof buf) != 0)
+        return 0;
+    return name_eq(buf, "UNSIGNED");
+}
+
+void c3d_analog_factors(const ofm_c3d *c, size_t na, double *fac, double *off,
+                        double *gen)
+{
+    double v;
+    *gen = 1.0;
+    int uns = c3d_analog_is_unsigned(c);
+    const ofm_c3d_param *po = ofm_c3d_find_param(c, "ANALOG", "OFFSET");
+    if (ofm_c3d_param_number(c, "ANALOG", "GEN_SCALE", 0, &v) == 0)
+        *gen = v;
+    for (size_t i = 0; i < na; i++) {
+        fac[i] = ofm_c3d_param_number(c, "ANALOG", "SCALE", i, &v) == 0 ? v : 1.0;
+        off[i] = 0.0;
+        if (ofm_c3d_param_number(c, "ANALOG", "OFFSET", i, &v) == 0) {
+            if (uns && po->type == OFM_C3D_INT16)
+                v = (uint16_t)((const int16_t *)po->data)[i];
+            off[i] = v;
+        }
+    }
+}
+
 long ofm_c3d_point_index(const ofm_c3d *c, const char *label)
 {
     if (!c || !label || !c->point_labels)

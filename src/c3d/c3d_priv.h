@@ -40,6 +40,14 @@ float c3d_residual_from_word(float word, float scale);
 /* Forget raw arrays whose shape no longer matches the model. */
 void c3d_priv_drop_point_words(ofm_c3d *c);
 
+/* Analog scaling per channel: fac[i] = SCALE[i], off[i] = OFFSET[i]
+ * (unsigned when ANALOG:FORMAT is UNSIGNED), *gen = GEN_SCALE; missing
+ * values mean 1, 0 and 1. A sample is ((raw - off) * fac) * gen. Shared by
+ * reader and writer so both compute identical doubles. */
+void c3d_analog_factors(const ofm_c3d *c, size_t na, double *fac, double *off,
+                        double *gen);
+int c3d_analog_is_unsigned(const ofm_c3d *c);
+
 /* Size helpers: a*b with overflow check; returns 0 on overflow. */
 int c3d_mul(size_t a, size_t b, size_t *out);
 

@@ -342,17 +342,6 @@ nomem:
     return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
 }
 
-static int is_unsigned_format(const ofm_c3d *c)
-{
-    char buf[32];
-    if (ofm_c3d_param_string(c, "ANALOG", "FORMAT", 0, buf, sizeof buf) != 0)
-        return 0;
-    for (char *p = buf; *p; p++)
-        if (*p >= 'a' && *p <= 'z')
-            *p = (char)(*p - 'a' + 'A');
-    return strcmp(buf, "UNSIGNED") == 0;
-}
-
 /* ---- header events ------------------------------------------------------- */
 
 static int read_events(rd *r, ofm_c3d *c)
@@ -439,19 +428,13 @@ static int decode_analog(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
                              r->name, total);
     pv->analog_raw_count = total;
     pv->analog_raw_float = c->is_float;
-    pv->analog_unsigned = !c->is_float && is_unsigned_format(c);
+    pv->analog_unsigned = !c->is_float && c3d_analog_is_unsigned(c);
 
-    /* Per-channel factor and offset; missing values mean 1 and 0. */
     double *fac = malloc(na * sizeof(double) * 2);
     if (!fac)
         return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
-    double *off = fac + na, gen = 1.0, v;
-    if (pnum(c, "ANALOG", "GEN_SCALE", 0, 0, &v) == 0)
-        gen = v;
-    for (size_t i = 0; i < na; i++) {
-        fac[i] = (pnum(c, "ANALOG", "SCALE", i, 0, &v) == 0 ? v : 1.0) * gen;
-        off[i] = pnum(c, "ANALOG", "OFFSET", i, pv->analog_unsigned, &v) == 0 ? v : 0.0;
-    }
+    double *off = fac + na, gen;
+    c3d_analog_factors(c, na, fac, off, &gen);
     double *a = c->analog;
     size_t k = 0;
     for (size_t f = 0; f < c->nframes; f++) {
@@ -470,7 +453,7 @@ static int decode_analog(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
                     raw = pv->analog_unsigned ? (double)u : (double)(int16_t)u;
                     o += 2;
                 }
-                a[k] = (raw - off[i]) * fac[i];
+                a[k] = (raw - off[i]) * fac[i] * gen;
             }
         }
     }
