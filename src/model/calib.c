@@ -1,0 +1,581 @@
+/*
+ * calib.c — the static calibration record: building it, the text file
+ * (docs/calibration-file.md) and its C3D PROCESSING form (Vicon's %-names).
+ *
+ * The math that fills a calibration lives in ofm_calibrate() (model-math);
+ * this file only stores, writes and reads what it produced.
+ */
+#include "ofm/model.h"
+
+#include "model/outfile.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char HEADER[] = "# openofm calibration v1";
+static const char SIDES[2] = {'L', 'R'};
+
+static int eq_nocase(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if (tolower((unsigned char)*a) != tolower((unsigned char)*b))
+            return 0;
+    return *a == *b;
+}
+
+/* Names go into "key = value" lines and C3D parameter names: letters,
+ * digits and '_' only, so a file can always be read back. */
+static int valid_name(const char *s, size_t max)
+{
+    size_t n = s ? strlen(s) : 0;
+    if (n == 0 || n >= max)
+        return 0;
+    for (size_t i = 0; i < n; i++)
+        if (!isalnum((unsigned char)s[i]) && s[i] != '_')
+            return 0;
+    return 1;
+}
+
+ofm_calib *ofm_calib_new(void)
+{
+    ofm_calib *cal = calloc(1, sizeof *cal);
+    if (!cal)
+        return NULL;
+    cal->version = OFM_V1_0;
+    ofm_settings_init(&cal->settings);
+    cal->foot_length[0] = cal->foot_length[1] = NAN;
+    return cal;
+}
+
+void ofm_calib_free(ofm_calib *cal)
+{
+    if (!cal)
+        return;
+    free(cal->points);
+    free(cal->values);
+    free(cal);
+}
+
+int ofm_calib_set_point(ofm_calib *cal, int side, const char *name,
+                        const char *segment, const double xyz[3],
+                        ofm_error *err)
+{
+    if (!cal || (side != OFM_LEFT && side != OFM_RIGHT))
+        return ofm_error_set(err, OFM_EUSAGE, "calibration: bad side %d", side);
+    if (!valid_name(name, sizeof cal->points[0].name))
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "calibration: bad point name '%s'", name ? name : "");
+    if (segment && *segment && !valid_name(segment, sizeof cal->points[0].segment))
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "calibration: bad segment name '%s' for point %s",
+                             segment, name);
+    ofm_local_point *p = (ofm_local_point *)ofm_calib_point(cal, side, name);
+    if (!p) {
+        ofm_local_point *np = realloc(cal->points, (cal->npoints + 1) * sizeof *np);
+        if (!np)
+            return ofm_error_set(err, OFM_ENOMEM, "calibration: out of memory");
+        cal->points = np;
+        p = &np[cal->npoints++];
+        memset(p, 0, sizeof *p);
+        memcpy(p->name, name, strlen(name) + 1);
+        p->side = side;
+    }
+    p->segment[0] = '\0';
+    if (segment)
+        memcpy(p->segment, segment, strlen(segment) + 1);
+    p->xyz[0] = xyz[0];
+    p->xyz[1] = xyz[1];
+    p->xyz[2] = xyz[2];
+    cal->side_present[side] = 1;
+    return OFM_OK;
+}
+
+int ofm_calib_set_value(ofm_calib *cal, const char *name, double value,
+                        ofm_error *err)
+{
+    if (!cal || !valid_name(name, sizeof cal->values[0].name))
+        return ofm_error_set(err, OFM_EUSAGE, "calibration: bad value name '%s'",
+                             name ? name : "");
+    for (size_t i = 0; i < cal->nvalues; i++)
+        if (eq_nocase(cal->values[i].name, name)) {
+            cal->values[i].value = value;
+            return OFM_OK;
+        }
+    ofm_calib_value *nv = realloc(cal->values, (cal->nvalues + 1) * sizeof *nv);
+    if (!nv)
+        return ofm_error_set(err, OFM_ENOMEM, "calibration: out of memory");
+    cal->values = nv;
+    ofm_calib_value *v = &nv[cal->nvalues++];
+    memset(v, 0, sizeof *v);
+    memcpy(v->name, name, strlen(name) + 1);
+    v->value = value;
+    return OFM_OK;
+}
+
+const ofm_local_point *ofm_calib_point(const ofm_calib *cal, int side,
+                                       const char *name)
+{
+    if (!cal || !name)
+        return NULL;
+    for (size_t i = 0; i < cal->npoints; i++)
+        if (cal->points[i].side == side && eq_nocase(cal->points[i].name, name))
+            return &cal->points[i];
+    return NULL;
+}
+
+int ofm_calib_value_get(const ofm_calib *cal, const char *name, double *out)
+{
+    if (!cal || !name)
+        return -1;
+    for (size_t i = 0; i < cal->nvalues; i++)
+        if (eq_nocase(cal->values[i].name, name)) {
+            *out = cal->values[i].value;
+            return 0;
+        }
+    return -1;
+}
+
+/* ---- the text file ------------------------------------------------------ */
+
+static const char *version_text(ofm_version v)
+{
+    return v == OFM_V1_1 ? "1.1" : "1.0";
+}
+
+static void write_settings(FILE *f, const ofm_settings *s)
+{
+    for (size_t i = 0;; i++) {
+        const char *name = ofm_settings_name(i);
+        double v;
+        if (!name)
+            break;
+        if (ofm_settings_get(s, name, &v) != 0)
+            continue;
+        if (strcmp(name, "version") == 0)
+            fprintf(f, "settings.version = %s\n", version_text(s->version));
+        else
+            fprintf(f, "settings.%s = %.17g\n", name, v);
+    }
+}
+
+int ofm_calib_write(const ofm_calib *cal, const char *path, ofm_error *err)
+{
+    outfile o;
+    if (!cal)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: no calibration", path);
+    int rc = outfile_open(&o, path, err);
+    if (rc)
+        return rc;
+    FILE *f = o.f;
+    fprintf(f, "%s\n", HEADER);
+    fprintf(f, "# Oxford Foot Model static calibration written by openofm "
+               "%s; format: docs/calibration-file.md\n", OFM_VERSION_STRING);
+    fprintf(f, "version = %s\n", version_text(cal->version));
+    for (int s = 0; s < 2; s++)
+        fprintf(f, "side_present.%c = %d\n", SIDES[s], cal->side_present[s] ? 1 : 0);
+    for (int s = 0; s < 2; s++)
+        if (!isnan(cal->foot_length[s]))
+            fprintf(f, "foot_length.%c = %.17g\n", SIDES[s], cal->foot_length[s]);
+    write_settings(f, &cal->settings);
+    for (size_t i = 0; i < cal->nvalues; i++)
+        fprintf(f, "value.%s = %.17g\n", cal->values[i].name, cal->values[i].value);
+    for (size_t i = 0; i < cal->npoints; i++) {
+        const ofm_local_point *p = &cal->points[i];
+        fprintf(f, "point %c %s %s = %.17g %.17g %.17g\n", SIDES[p->side ? 1 : 0],
+                p->name, p->segment[0] ? p->segment : "-", p->xyz[0], p->xyz[1],
+                p->xyz[2]);
+    }
+    return outfile_commit(&o, err);
+}
+
+/* Parse exactly n numbers separated by blanks (nan/inf accepted: a value
+ * the model could not compute is stored as such). */
+static int parse_numbers(const char *s, double *out, int n)
+{
+    char *end;
+    for (int i = 0; i < n; i++) {
+        while (*s == ' ' || *s == '\t')
+            s++;
+        if (!*s)
+            return -1;
+        out[i] = strtod(s, &end);
+        if (end == s || (*end && *end != ' ' && *end != '\t'))
+            return -1;
+        s = end;
+    }
+    while (*s == ' ' || *s == '\t')
+        s++;
+    return *s ? -1 : 0;
+}
+
+static int side_of(const char *s)
+{
+    if (strcmp(s, "L") == 0)
+        return OFM_LEFT;
+    if (strcmp(s, "R") == 0)
+        return OFM_RIGHT;
+    return -1;
+}
+
+static char *trim(char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    size_t n = strlen(s);
+    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
+        s[--n] = '\0';
+    return s;
+}
+
+/* One "key = value" line into cal; err without the file:line prefix. */
+static int read_line(ofm_calib *cal, char *key, char *value, ofm_error *err)
+{
+    double v[3];
+    if (strcmp(key, "version") == 0) {
+        if (strcmp(value, "1.0") == 0)
+            cal->version = OFM_V1_0;
+        else if (strcmp(value, "1.1") == 0)
+            cal->version = OFM_V1_1;
+        else
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "version '%s' is not 1.0 or 1.1", value);
+        return OFM_OK;
+    }
+    if (strncmp(key, "side_present.", 13) == 0) {
+        int s = side_of(key + 13);
+        if (s < 0 || (strcmp(value, "0") != 0 && strcmp(value, "1") != 0))
+            return ofm_error_set(err, OFM_EFORMAT, "bad line '%s = %s'", key, value);
+        cal->side_present[s] = value[0] == '1';
+        return OFM_OK;
+    }
+    if (strncmp(key, "foot_length.", 12) == 0) {
+        int s = side_of(key + 12);
+        if (s < 0 || parse_numbers(value, v, 1) != 0)
+            return ofm_error_set(err, OFM_EFORMAT, "bad line '%s = %s'", key, value);
+        cal->foot_length[s] = v[0];
+        return OFM_OK;
+    }
+    if (strncmp(key, "settings.", 9) == 0) {
+        int rc = ofm_settings_set(&cal->settings, key + 9, value, err);
+        if (rc && err)
+            err->code = OFM_EFORMAT;
+        return rc ? OFM_EFORMAT : OFM_OK;
+    }
+    if (strncmp(key, "value.", 6) == 0) {
+        if (parse_numbers(value, v, 1) != 0)
+            return ofm_error_set(err, OFM_EFORMAT, "%s: '%s' is not a number",
+                                 key, value);
+        int rc = ofm_calib_set_value(cal, key + 6, v[0], err);
+        if (rc && err)
+            err->code = OFM_EFORMAT;
+        return rc ? OFM_EFORMAT : OFM_OK;
+    }
+    if (strncmp(key, "point ", 6) == 0) {
+        char side[8], name[64], seg[64], extra[2];
+        if (sscanf(key + 6, "%7s %63s %63s %1s", side, name, seg, extra) != 3 ||
+            side_of(side) < 0)
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "expected 'point L|R NAME SEGMENT = x y z'");
+        if (parse_numbers(value, v, 3) != 0)
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "point %s %s: expected three numbers", side, name);
+        int s = side_of(side);
+        int seen = ofm_calib_point(cal, s, name) != NULL;
+        int rc = ofm_calib_set_point(cal, s, name, strcmp(seg, "-") ? seg : "", v, err);
+        if (rc && err)
+            err->code = OFM_EFORMAT;
+        if (rc)
+            return OFM_EFORMAT;
+        if (seen)
+            return ofm_error_set(err, OFM_EFORMAT, "point %s %s appears twice",
+                                 side, name);
+        return OFM_OK;
+    }
+    return ofm_error_set(err, OFM_EFORMAT, "unknown key '%s'", key);
+}
+
+enum { CALIB_LINE_MAX = 4096 };
+
+int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
+{
+    *out = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
+    ofm_calib *cal = ofm_calib_new();
+    if (!cal) {
+        fclose(f);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
+    }
+    /* side_present comes from the file, not from the points it lists */
+    char line[CALIB_LINE_MAX + 2];
+    int lineno = 0, rc = OFM_OK, have_sides = 0;
+    int sides_file[2] = {0, 0};
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        size_t n = strlen(line);
+        if (n > CALIB_LINE_MAX || (n == CALIB_LINE_MAX + 1 && line[n - 1] != '\n')) {
+            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%d: line too long", path, lineno);
+            break;
+        }
+        if (memchr(line, '\0', n) != NULL || (n && line[n - 1] != '\n' && !feof(f))) {
+            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%d: not a text line", path, lineno);
+            break;
+        }
+        if (n && line[n - 1] == '\n')
+            line[--n] = '\0';
+        char *s = trim(line);
+        if (lineno == 1) {
+            if (strcmp(s, HEADER) != 0) {
+                rc = ofm_error_set(err, OFM_EFORMAT,
+                                   strncmp(s, "# openofm calibration v", 23) == 0
+                                       ? "%s:1: unsupported calibration format "
+                                         "'%.40s' (this openofm reads v1)"
+                                       : "%s:1: not an openofm calibration file "
+                                         "(first line '%.40s')",
+                                   path, s);
+                break;
+            }
+            continue;
+        }
+        if (!*s || *s == '#')
+            continue;
+        char *eq = strchr(s, '=');
+        if (!eq) {
+            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%d: expected 'key = value'",
+                               path, lineno);
+            break;
+        }
+        *eq = '\0';
+        char *key = trim(s), *value = trim(eq + 1);
+        if (strncmp(key, "side_present.", 13) == 0) {
+            int sd = side_of(key + 13);
+            if (sd >= 0) {
+                sides_file[sd] = value[0] == '1';
+                have_sides = 1;
+            }
+        }
+        rc = read_line(cal, key, value, err);
+        if (rc) {
+            ofm_error_prefix(err, "%s:%d: ", path, lineno);
+            break;
+        }
+    }
+    if (!rc && ferror(f))
+        rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
+    if (!rc && lineno == 0)
+        rc = ofm_error_set(err, OFM_EFORMAT, "%s: empty file", path);
+    fclose(f);
+    if (rc) {
+        ofm_calib_free(cal);
+        return rc;
+    }
+    if (have_sides) {
+        cal->side_present[0] = sides_file[0];
+        cal->side_present[1] = sides_file[1];
+    }
+    *out = cal;
+    return OFM_OK;
+}
+
+/* ---- C3D PROCESSING ----------------------------------------------------- */
+
+/* Our switches have no Vicon name; they are stored with an "OFM" prefix. */
+static const char *const OFM_SWITCHES[] = {"Replace4", "SingleTibia",
+                                           "NewHindFootFlat", "NewHallux"};
+
+/* The PROCESSING spelling Vicon uses for a settings name. */
+static const char *c3d_name(const char *name, char *buf, size_t size)
+{
+    if (eq_nocase(name, "LAsisTrocDist"))
+        return "LAsisTrocanterDistance";
+    if (eq_nocase(name, "RAsisTrocDist"))
+        return "RAsisTrocanterDistance";
+    if (eq_nocase(name, "version"))
+        return "OFMVersion";
+    for (size_t i = 0; i < 4; i++)
+        if (eq_nocase(name, OFM_SWITCHES[i])) {
+            snprintf(buf, size, "OFM%s", OFM_SWITCHES[i]);
+            return buf;
+        }
+    return name;
+}
+
+/* A one-element float array, the shape Vicon gives these parameters. */
+static int put_float(ofm_c3d *c, const char *name, double v, ofm_error *err)
+{
+    float f = (float)v;
+    int dims[1] = {1};
+    return ofm_c3d_set_param(c, "PROCESSING", name, "", OFM_C3D_FLOAT, 1, dims,
+                             &f, err);
+}
+
+int ofm_calib_to_c3d(const ofm_calib *cal, ofm_c3d *c, ofm_error *err)
+{
+    char name[128], buf[64];
+    int rc;
+    for (size_t i = 0;; i++) {
+        const char *sn = ofm_settings_name(i);
+        double v;
+        if (!sn)
+            break;
+        if (strcmp(sn, "version") == 0 || ofm_settings_get(&cal->settings, sn, &v) != 0)
+            continue; /* the calibration's own version is written below */
+        if ((rc = put_float(c, c3d_name(sn, buf, sizeof buf), v, err)) != 0)
+            return rc;
+    }
+    if ((rc = put_float(c, "OFMVersion", cal->version == OFM_V1_1 ? 1.1 : 1.0, err)))
+        return rc;
+    for (int s = 0; s < 2; s++) {
+        if (isnan(cal->foot_length[s]))
+            continue;
+        snprintf(name, sizeof name, "%cFootLength", SIDES[s]);
+        if ((rc = put_float(c, name, cal->foot_length[s], err)) != 0)
+            return rc;
+    }
+    for (size_t i = 0; i < cal->nvalues; i++)
+        if ((rc = put_float(c, cal->values[i].name, cal->values[i].value, err)) != 0)
+            return rc;
+    for (size_t i = 0; i < cal->npoints; i++) {
+        const ofm_local_point *p = &cal->points[i];
+        for (int k = 0; k < 3; k++) {
+            snprintf(name, sizeof name, "%%%c%s%c", SIDES[p->side ? 1 : 0], p->name,
+                     "XYZ"[k]);
+            if ((rc = put_float(c, name, p->xyz[k], err)) != 0)
+                return rc;
+        }
+    }
+    return OFM_OK;
+}
+
+/* Technical frame of each point Vicon's plug-in stores (MODEL_NOTES §4);
+ * a point not listed keeps an empty segment. */
+static const char *segment_of(const char *name)
+{
+    static const char *const map[][2] = {
+        {"MMA", "Tibia"},       {"PCA", "Hindfoot"},    {"HFplantar", "Hindfoot"},
+        {"D1M0", "Forefoot"},   {"D5M0", "Forefoot"},   {"DISTFF", "Forefoot"},
+        {"D1Mlat", "LatForefoot"}, {"P1Mlat", "LatForefoot"},
+        {"D5Mlat", "LatForefoot"},
+    };
+    for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
+        if (eq_nocase(name, map[i][0]))
+            return map[i][1];
+    return "";
+}
+
+static int number_of(const ofm_c3d_param *p, double *v)
+{
+    if (p->count != 1)
+        return -1;
+    switch (p->type) {
+    case OFM_C3D_FLOAT:
+        *v = ((const float *)p->data)[0];
+        return 0;
+    case OFM_C3D_INT16:
+        *v = ((const int16_t *)p->data)[0];
+        return 0;
+    case OFM_C3D_BYTE:
+        *v = ((const uint8_t *)p->data)[0];
+        return 0;
+    default:
+        return -1;
+    }
+}
+
+/* "%RD1M0X" -> side 1, name "D1M0", axis 0; -1 when not of that form. */
+static int split_point_name(const char *pname, int *side, char *name,
+                            size_t size, int *axis)
+{
+    size_t n = strlen(pname);
+    if (n < 4 || pname[0] != '%' || n - 3 >= size)
+        return -1;
+    *side = side_of((char[]){pname[1], '\0'});
+    const char *ax = strchr("XYZ", pname[n - 1]);
+    if (*side < 0 || !ax || !pname[n - 1])
+        return -1;
+    *axis = (int)(ax - "XYZ");
+    memcpy(name, pname + 2, n - 3);
+    name[n - 3] = '\0';
+    return 0;
+}
+
+int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
+                       ofm_error *err)
+{
+    const char *src = source ? source : "C3D";
+    *out = NULL;
+    const ofm_c3d_group *g = ofm_c3d_find_group(c, "PROCESSING");
+    ofm_calib *cal = ofm_calib_new();
+    if (!cal)
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", src);
+    ofm_settings_from_c3d(c, &cal->settings);
+    double v;
+    if (ofm_c3d_param_number(c, "PROCESSING", "OFMVersion", 0, &v) == 0) {
+        long tenth = lround(v * 10.0);
+        if (tenth != 10 && tenth != 11) {
+            ofm_calib_free(cal);
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "%s: PROCESSING:OFMVersion %g is not 1.0 or 1.1",
+                                 src, v);
+        }
+        cal->version = tenth == 11 ? OFM_V1_1 : OFM_V1_0;
+    }
+    cal->settings.version = cal->version; /* Vicon's plug-in is v1.0 */
+    for (size_t i = 0; i < 4; i++) {
+        char pn[32];
+        snprintf(pn, sizeof pn, "OFM%s", OFM_SWITCHES[i]);
+        if (ofm_c3d_param_number(c, "PROCESSING", pn, 0, &v) == 0 && isfinite(v))
+            ofm_settings_set(&cal->settings, OFM_SWITCHES[i], v != 0 ? "1" : "0", NULL);
+    }
+    for (int s = 0; s < 2; s++) {
+        char pn[32];
+        snprintf(pn, sizeof pn, "%cFootLength", SIDES[s]);
+        if (ofm_c3d_param_number(c, "PROCESSING", pn, 0, &v) == 0)
+            cal->foot_length[s] = v;
+    }
+    int rc = OFM_OK;
+    for (size_t i = 0; g && i < g->nparams && !rc; i++) {
+        const ofm_c3d_param *p = &g->params[i];
+        int side, axis;
+        char name[64];
+        if (!p->name || number_of(p, &v) != 0)
+            continue;
+        if (split_point_name(p->name, &side, name, sizeof name, &axis) == 0) {
+            if (ofm_calib_point(cal, side, name))
+                continue; /* already taken from its X/Y/Z triple */
+            double xyz[3];
+            char pn[80];
+            for (int k = 0; k < 3 && !rc; k++) {
+                snprintf(pn, sizeof pn, "%%%c%s%c", SIDES[side], name, "XYZ"[k]);
+                if (ofm_c3d_param_number(c, "PROCESSING", pn, 0, &xyz[k]) != 0)
+                    rc = ofm_error_set(err, OFM_EFORMAT,
+                                       "%s: PROCESSING:%s is missing (point %c%s "
+                                       "needs X, Y and Z)", src, pn, SIDES[side], name);
+            }
+            if (!rc && ofm_calib_set_point(cal, side, name, segment_of(name), xyz, err))
+                rc = ofm_error_prefix(err, "%s: PROCESSING:%s: ", src, p->name);
+            continue;
+        }
+        if (p->name[0] == '%' || eq_nocase(p->name, "LFootLength") ||
+            eq_nocase(p->name, "RFootLength") || strncmp(p->name, "OFM", 3) == 0)
+            continue;
+        /* everything else Vicon stored (StaticPlantFlex, ...) is a value */
+        if (valid_name(p->name, sizeof cal->values[0].name) &&
+            ofm_calib_set_value(cal, p->name, v, err) != 0)
+            rc = ofm_error_prefix(err, "%s: ", src);
+    }
+    if (!rc && cal->npoints == 0)
+        rc = ofm_error_set(err, OFM_EMODEL,
+                           "%s: no calibration in PROCESSING (no %%<side><point>X "
+                           "parameters; run 'ofm static' on the static trial)", src);
+    if (rc) {
+        ofm_calib_free(cal);
+        return rc;
+    }
+    *out = cal;
+    return OFM_OK;
+}
