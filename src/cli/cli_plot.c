@@ -1,11 +1,249 @@
-/* cli_plot.c — placeholder until the command is written. */
+/*
+ * cli_plot.c — `ofm plot OUT.c3d -o FIG.svg|FIG.png`: the OFM angle curves
+ * of a processed trial, read from its point channels by name.
+ *
+ * x is % gait cycle when the file has at least two foot strikes for every
+ * side shown (one curve per cycle), else the frame number. The version for
+ * the axis labels comes from the file (PROCESSING:OFMVersion written by our
+ * outputs writer; Vicon's files have none and are v1.0) unless --version.
+ */
 #include "cli/cli.h"
+#include "cli/figure.h"
+#include "ofm/c3d.h"
+#include "ofm/compare.h"
 #include "ofm/error.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const side_color[2] = {"#d62728", "#2ca02c"};
+static const char *const side_color_vs[2] = {"#ff9896", "#1f5f1f"};
+
+static void plot_usage(FILE *f)
+{
+    fputs("usage: ofm plot OUT.c3d -o FIG.svg|FIG.png [options]\n"
+          "\n"
+          "Plot the OFM angles of a processed trial (ours or Vicon's): rows\n"
+          "TIBA, FFTBA, HFTBA, FFHFA, HXFFA; columns sagittal, coronal,\n"
+          "transverse, labelled with the anatomical terms of the openOFM\n"
+          "paper's Table 7 (positive direction marked (+)). Left side red,\n"
+          "right side green. x is % gait cycle when the file has foot-strike\n"
+          "events for every side shown, else the frame number.\n"
+          "\n"
+          "options:\n"
+          "  -o, --output FILE   .svg, or .png (rendered by rsvg-convert)\n"
+          "  --vs OTHER.c3d      overlay a second processed trial (dashed)\n"
+          "  --side L|R|both     sides to draw (default both)\n"
+          "  --version 1.0|1.1   axis labels for this version (default: from\n"
+          "                      PROCESSING:OFMVersion in the file, else 1.0)\n"
+          "  --frames            x = frame number even when events exist\n"
+          "  --title TEXT        figure title (default: the file name)\n"
+          "  -h, --help          this help\n",
+          f);
+}
+
+/* Version stored by our outputs writer; 0 when the file does not say. */
+static ofm_version file_version(const ofm_c3d *c)
+{
+    double v;
+    char buf[32];
+    if (ofm_c3d_param_number(c, "PROCESSING", "OFMVersion", 0, &v) == 0) {
+        if (v > 1.05 && v < 1.15)
+            return OFM_V1_1;
+        if (v > 0.95 && v <= 1.05)
+            return OFM_V1_0;
+        if (v == 11.0)
+            return OFM_V1_1;
+        if (v == 10.0)
+            return OFM_V1_0;
+    }
+    if (ofm_c3d_param_string(c, "PROCESSING", "OFMVersion", 0, buf,
+                             sizeof buf) == 0) {
+        if (strstr(buf, "1.1"))
+            return OFM_V1_1;
+        if (strstr(buf, "1.0"))
+            return OFM_V1_0;
+    }
+    return 0;
+}
+
+static const char *base_name(const char *p)
+{
+    const char *s = strrchr(p, '/');
+    return s ? s + 1 : p;
+}
+
+typedef struct plot_opts {
+    const char *in, *out, *vs, *title;
+    int sides[2];
+    ofm_version version;
+    int frames;
+} plot_opts;
+
+static int parse_args(int argc, char **argv, plot_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->sides[0] = o->sides[1] = 1;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int has_next = i + 1 < argc;
+        if (cli_is_help(a)) {
+            plot_usage(stdout);
+            return -1;
+        } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_next) {
+            o->out = argv[++i];
+        } else if (!strcmp(a, "--vs") && has_next) {
+            o->vs = argv[++i];
+        } else if (!strcmp(a, "--title") && has_next) {
+            o->title = argv[++i];
+        } else if (!strcmp(a, "--side") && has_next) {
+            const char *s = argv[++i];
+            o->sides[0] = !strcmp(s, "L") || !strcmp(s, "l") ||
+                          !strcmp(s, "both") || !strcmp(s, "left");
+            o->sides[1] = !strcmp(s, "R") || !strcmp(s, "r") ||
+                          !strcmp(s, "both") || !strcmp(s, "right");
+            if (!o->sides[0] && !o->sides[1])
+                return cli_fail("plot", OFM_EUSAGE,
+                                "--side must be L, R or both, not '%s'", s);
+        } else if (!strcmp(a, "--version") && has_next) {
+            const char *v = argv[++i];
+            if (!strcmp(v, "1.0") || !strcmp(v, "1"))
+                o->version = OFM_V1_0;
+            else if (!strcmp(v, "1.1"))
+                o->version = OFM_V1_1;
+            else
+                return cli_fail("plot", OFM_EUSAGE,
+                                "--version must be 1.0 or 1.1, not '%s'", v);
+        } else if (!strcmp(a, "--frames")) {
+            o->frames = 1;
+        } else if (a[0] == '-' && a[1]) {
+            return cli_fail("plot", OFM_EUSAGE,
+                            "unknown option '%s' (or missing value); see "
+                            "ofm plot --help", a);
+        } else if (!o->in) {
+            o->in = a;
+        } else {
+            return cli_fail("plot", OFM_EUSAGE, "unexpected argument '%s'", a);
+        }
+    }
+    if (!o->in || !o->out) {
+        plot_usage(stderr);
+        return OFM_EUSAGE;
+    }
+    return 0;
+}
+
+/* Channels of one file for every row and chosen side, appended to spec.
+ * Arrays are stored in owned[] for the caller to free. Returns how many
+ * channels were found. */
+static size_t add_file_curves(fig_spec *spec, const ofm_c3d *c,
+                              const plot_opts *o, int dashed,
+                              double **owned, size_t *nowned)
+{
+    size_t found = 0;
+    for (int r = 0; r < FIG_ROWS; r++)
+        for (int side = 0; side < 2; side++) {
+            if (!o->sides[side])
+                continue;
+            char name[32];
+            snprintf(name, sizeof name, "%c%s", side == OFM_LEFT ? 'L' : 'R',
+                     fig_row_channel(r));
+            double *v = ofm_c3d_channel(c, name, NULL);
+            if (!v)
+                continue;
+            owned[(*nowned)++] = v;
+            fig_curve *cv = &spec->curves[r][spec->ncurves[r]++];
+            cv->xyz = v;
+            cv->first_frame = c->first_frame;
+            cv->nframes = c->nframes;
+            cv->side = side;
+            cv->dashed = dashed;
+            cv->color = dashed ? side_color_vs[side] : side_color[side];
+            found++;
+        }
+    return found;
+}
 
 int cmd_plot(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_fail("plot", OFM_EUSAGE, "not implemented yet");
-}
+    plot_opts o;
+    int rc = parse_args(argc, argv, &o);
+    if (rc != 0)
+        return rc < 0 ? 0 : rc;
 
+    ofm_error err;
+    ofm_c3d *c = NULL, *other = NULL;
+    if (ofm_c3d_read(o.in, &c, &err) != OFM_OK)
+        return cli_fail("plot", err.code, "%s", err.msg);
+    if (o.vs && ofm_c3d_read(o.vs, &other, &err) != OFM_OK) {
+        ofm_c3d_free(c);
+        return cli_fail("plot", err.code, "%s", err.msg);
+    }
+
+    fig_spec *spec = calloc(1, sizeof *spec);
+    double *owned[2 * FIG_ROWS * 2];
+    size_t nowned = 0;
+    if (!spec) {
+        ofm_c3d_free(c);
+        ofm_c3d_free(other);
+        return cli_fail("plot", OFM_ENOMEM, "out of memory");
+    }
+    char title[512];
+    snprintf(title, sizeof title, "%s%s%s", o.title ? o.title : base_name(o.in),
+             o.vs && !o.title ? " vs " : "",
+             o.vs && !o.title ? base_name(o.vs) : "");
+    spec->title = title;
+    spec->version = o.version ? o.version : file_version(c);
+    if (!spec->version)
+        spec->version = OFM_V1_0;
+
+    size_t n = add_file_curves(spec, c, &o, 0, owned, &nowned);
+    if (n == 0) {
+        rc = cli_fail("plot", OFM_EMODEL,
+                      "%s: no OFM angle channels (LTIBA, RHFTBA, ...); is it "
+                      "a processed trial?",
+                      o.in);
+        goto done;
+    }
+    if (other && add_file_curves(spec, other, &o, 1, owned, &nowned) == 0) {
+        rc = cli_fail("plot", OFM_EMODEL, "%s: no OFM angle channels", o.vs);
+        goto done;
+    }
+
+    /* gait cycles when every side shown has a complete cycle */
+    int cycles_ok = !o.frames;
+    for (int side = 0; side < 2; side++)
+        if (o.sides[side] && fig_foot_strikes(c, side, &spec->cycles[side]) < 2)
+            cycles_ok = 0;
+    spec->use_cycles = cycles_ok;
+    spec->cycle_first_frame = c->first_frame;
+
+    static char labels[4][300];
+    const char *names[2] = {base_name(o.in), o.vs ? base_name(o.vs) : ""};
+    for (int src = 0; src < (other ? 2 : 1); src++)
+        for (int side = 1; side >= 0; side--) {
+            if (!o.sides[side])
+                continue;
+            size_t k = spec->nlegend;
+            snprintf(labels[k], sizeof labels[k], "%s %s",
+                     side == OFM_LEFT ? "Left" : "Right", names[src]);
+            spec->legend_label[k] = labels[k];
+            spec->legend_color[k] = src ? side_color_vs[side] : side_color[side];
+            spec->legend_dashed[k] = src;
+            spec->nlegend++;
+        }
+
+    char msg[1200];
+    rc = fig_save(spec, o.out, msg, sizeof msg);
+    if (rc != OFM_OK)
+        rc = cli_fail("plot", rc, "%s", msg);
+
+done:
+    for (size_t i = 0; i < nowned; i++)
+        free(owned[i]);
+    free(spec);
+    ofm_c3d_free(c);
+    ofm_c3d_free(other);
+    return rc;
+}

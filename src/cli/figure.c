@@ -1,0 +1,329 @@
+/* figure.c — the OFM angle grid as SVG, optionally PNG (see figure.h). */
+#include "cli/figure.h"
+
+#include "cli/svg.h"
+#include "ofm/error.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+const char *const fig_plane_names[3] = {"sagittal", "coronal", "transverse"};
+
+typedef struct row_info {
+    const char *channel;
+    const char *title;
+    int comp[3];                 /* Vicon component per plane */
+    const char *label10[3];      /* v1.0 */
+    const char *label11[3];      /* v1.1 (NULL = as v1.0) */
+} row_info;
+
+/* Terms: the paper's Table 7 (Figure 4 caption for tibia/lab); the sign of
+ * each (+) was derived from the BodyBuilder angle definitions and per-side
+ * sign flips, see docs/outputs.md. */
+static const row_info rows[FIG_ROWS] = {
+    {"TIBA", "Tibia/Lab (TIBA)", {0, 1, 2},
+     {"Fwd tilt(+)/Back", "Lat tilt(+)/Med", "Int(+)/Ext rot"},
+     {NULL, NULL, NULL}},
+    {"FFTBA", "Forefoot/Tibia (FFTBA)", {0, 2, 1},
+     {"Dorsi(+)/Plantar", "Sup(+)/Pro", "Add(+)/Abd"},
+     {NULL, NULL, NULL}},
+    {"HFTBA", "Hindfoot/Tibia (HFTBA)", {0, 2, 1},
+     {"Dorsi(+)/Plantar", "Inv(+)/Eve", "Int(+)/Ext rot"},
+     {NULL, NULL, NULL}},
+    {"FFHFA", "Forefoot/Hindfoot (FFHFA)", {0, 2, 1},
+     {"Dorsi(+)/Plantar", "Sup(+)/Pro", "Add(+)/Abd"},
+     {NULL, NULL, NULL}},
+    {"HXFFA", "Hallux/Forefoot (HXFFA)", {0, 2, 1},
+     {"Dorsi(+)/Plantar", "Int/Ext rot", "Add(+)/Abd"},
+     {NULL, "N/A (always 0 in v1.1)", NULL}},
+};
+
+const char *fig_row_channel(int r) { return rows[r].channel; }
+const char *fig_row_title(int r) { return rows[r].title; }
+int fig_component(int r, int col) { return rows[r].comp[col]; }
+
+const char *fig_axis_label(int r, int col, ofm_version v)
+{
+    if (v == OFM_V1_1 && rows[r].label11[col])
+        return rows[r].label11[col];
+    return rows[r].label10[col];
+}
+
+/* ---- events ----------------------------------------------------------- */
+
+static int cmp_long(const void *a, const void *b)
+{
+    long x = *(const long *)a, y = *(const long *)b;
+    return (x > y) - (x < y);
+}
+
+size_t fig_foot_strikes(const ofm_c3d *c, int side, fig_cycles *out)
+{
+    out->nstrikes = 0;
+    const ofm_c3d_param *times = ofm_c3d_find_param(c, "EVENT", "TIMES");
+    if (!times || times->ndim < 1 || c->point_rate <= 0.0)
+        return 0;
+    size_t nev = times->dims[0] == 2 ? times->count / 2 : 0;
+    const char *want = side == OFM_LEFT ? "Left" : "Right";
+    for (size_t i = 0; i < nev && out->nstrikes <= FIG_MAX_CYCLES; i++) {
+        char ctx[64], label[64];
+        if (ofm_c3d_param_string(c, "EVENT", "CONTEXTS", i, ctx, sizeof ctx) ||
+            ofm_c3d_param_string(c, "EVENT", "LABELS", i, label, sizeof label))
+            break;
+        if (strcmp(ctx, want) != 0 || strcmp(label, "Foot Strike") != 0)
+            continue;
+        double mins, secs;
+        if (ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i, &mins) ||
+            ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i + 1, &secs))
+            break;
+        /* time 0 is file frame 1 */
+        double frame = (mins * 60.0 + secs) * c->point_rate + 1.0;
+        if (!isfinite(frame))
+            continue;
+        long idx = lround(frame) - c->first_frame;
+        if (idx < 0 || (size_t)idx >= c->nframes)
+            continue;
+        out->strike[out->nstrikes++] = idx;
+    }
+    qsort(out->strike, out->nstrikes, sizeof out->strike[0], cmp_long);
+    return out->nstrikes;
+}
+
+/* ---- drawing ---------------------------------------------------------- */
+
+enum { PANEL_W = 250, PANEL_H = 130, GAP_X = 80, GAP_Y = 62, LEFT = 110,
+       TOP = 92 };
+
+static void panel_extent(const fig_spec *s, int r, int col, svg_extent *e)
+{
+    svg_extent_init(e);
+    for (size_t k = 0; k < s->ncurves[r]; k++) {
+        const fig_curve *cv = &s->curves[r][k];
+        if (cv->xyz)
+            svg_extent_add(e, cv->xyz + fig_component(r, col), cv->nframes,
+                           3);
+    }
+}
+
+/* Curve drawn either over frame numbers or as one line per gait cycle. */
+static void draw_curve(FILE *f, const svg_axes *a, const fig_spec *s,
+                       const fig_curve *cv, int comp)
+{
+    const double *y = cv->xyz + comp;
+    if (!s->use_cycles) {
+        double *x = malloc((cv->nframes ? cv->nframes : 1) * sizeof *x);
+        if (!x)
+            return;
+        for (size_t i = 0; i < cv->nframes; i++)
+            x[i] = (double)(cv->first_frame + (long)i);
+        svg_polyline(f, a, x, 1, y, 3, cv->nframes, cv->color, 1.4,
+                     cv->dashed);
+        free(x);
+        return;
+    }
+    const fig_cycles *cy = &s->cycles[cv->side];
+    for (size_t k = 0; k + 1 < cy->nstrikes; k++) {
+        /* strike indices refer to cycle_first_frame; shift to this curve */
+        long b = cy->strike[k] + s->cycle_first_frame - cv->first_frame;
+        long e = cy->strike[k + 1] + s->cycle_first_frame - cv->first_frame;
+        if (b < 0 || e >= (long)cv->nframes || e <= b)
+            continue;
+        size_t n = (size_t)(e - b + 1);
+        double *x = malloc(n * sizeof *x);
+        if (!x)
+            return;
+        for (size_t i = 0; i < n; i++)
+            x[i] = 100.0 * (double)i / (double)(n - 1);
+        svg_polyline(f, a, x, 1, y + (size_t)b * 3, 3, n, cv->color, 1.4,
+                     cv->dashed);
+        free(x);
+    }
+}
+
+void fig_write(FILE *f, const fig_spec *s)
+{
+    int width = LEFT + 3 * PANEL_W + 2 * GAP_X + 30;
+    int height = TOP + FIG_ROWS * PANEL_H + (FIG_ROWS - 1) * GAP_Y + 60;
+    svg_begin(f, width, height);
+    svg_text(f, width / 2.0, 26, 16, "middle", 0, 1, NULL,
+             s->title ? s->title : "OFM angles");
+    double lx = LEFT;
+    for (size_t i = 0; i < s->nlegend; i++) {
+        svg_legend_item(f, lx, 52, s->legend_color[i], s->legend_dashed[i],
+                        s->legend_label[i]);
+        lx += 40 + 7.0 * (double)strlen(s->legend_label[i]);
+    }
+
+    double xs0 = 0, xs1 = 100, xstep = 20;
+    if (!s->use_cycles) {
+        svg_extent ex;
+        svg_extent_init(&ex);
+        for (int r = 0; r < FIG_ROWS; r++)
+            for (size_t k = 0; k < s->ncurves[r]; k++) {
+                const fig_curve *cv = &s->curves[r][k];
+                if (!cv->xyz || !cv->nframes)
+                    continue;
+                double a = (double)cv->first_frame;
+                double b = (double)(cv->first_frame + (long)cv->nframes - 1);
+                svg_extent_add(&ex, &a, 1, 1);
+                svg_extent_add(&ex, &b, 1, 1);
+            }
+        svg_extent_nice(&ex, 6, &xstep);
+        xs0 = ex.lo;
+        xs1 = ex.hi;
+    }
+    for (int r = 0; r < FIG_ROWS; r++) {
+        double py = TOP + r * (PANEL_H + GAP_Y);
+        svg_text(f, 22, py + PANEL_H / 2.0, 13, "middle", -90, 1, NULL,
+                 rows[r].title);
+        for (int col = 0; col < 3; col++) {
+            svg_extent e;
+            double ystep;
+            panel_extent(s, r, col, &e);
+            svg_extent_nice(&e, 5, &ystep);
+            svg_axes a = {LEFT + col * (PANEL_W + GAP_X), py, PANEL_W,
+                          PANEL_H, xs0, xs1, e.lo, e.hi};
+            char title[160];
+            snprintf(title, sizeof title, "%s %s%s%s", rows[r].channel,
+                     fig_plane_names[col], s->panel_note[r][col][0] ? "  " : "",
+                     s->panel_note[r][col]);
+            int last = r == FIG_ROWS - 1;
+            svg_axes_draw(f, &a, xstep, ystep, title,
+                          last ? (s->use_cycles ? "% gait cycle" : "frame")
+                               : NULL,
+                          fig_axis_label(r, col, s->version));
+            for (size_t k = 0; k < s->ncurves[r]; k++) {
+                const fig_curve *cv = &s->curves[r][k];
+                if (cv->xyz)
+                    draw_curve(f, &a, s, cv, fig_component(r, col));
+            }
+        }
+    }
+    svg_end(f);
+}
+
+/* ---- saving ----------------------------------------------------------- */
+
+static int same_nocase(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++) {
+        char x = *a >= 'A' && *a <= 'Z' ? (char)(*a + 32) : *a;
+        char y = *b >= 'A' && *b <= 'Z' ? (char)(*b + 32) : *b;
+        if (x != y)
+            return 0;
+    }
+    return *a == *b;
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && same_nocase(s + n - m, suffix);
+}
+
+/* Full path of an executable found on PATH, or 0 when absent. */
+static int find_on_path(const char *prog, char *out, size_t size)
+{
+    const char *path = getenv("PATH");
+    if (!path)
+        return 0;
+    while (*path) {
+        const char *end = strchr(path, ':');
+        size_t n = end ? (size_t)(end - path) : strlen(path);
+        if (n > 0 && snprintf(out, size, "%.*s/%s", (int)n, path, prog) <
+                         (int)size &&
+            access(out, X_OK) == 0)
+            return 1;
+        path += n;
+        if (*path == ':')
+            path++;
+    }
+    return 0;
+}
+
+static int write_svg_file(const fig_spec *s, const char *path, char *msg,
+                          size_t msgsize)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        snprintf(msg, msgsize, "%s: %s", path, strerror(errno));
+        return OFM_EIO;
+    }
+    fig_write(f, s);
+    if (ferror(f) | (fclose(f) != 0)) {
+        snprintf(msg, msgsize, "%s: write failed", path);
+        remove(path);
+        return OFM_EIO;
+    }
+    return OFM_OK;
+}
+
+int fig_save(const fig_spec *s, const char *path, char *msg, size_t msgsize)
+{
+    char tmp[4096];
+    int png = ends_with(path, ".png");
+    if (!png && !ends_with(path, ".svg")) {
+        snprintf(msg, msgsize, "%s: output must end in .svg or .png", path);
+        return OFM_EUSAGE;
+    }
+    if (snprintf(tmp, sizeof tmp, "%s.tmp%ld.svg", path, (long)getpid()) >=
+        (int)sizeof tmp) {
+        snprintf(msg, msgsize, "%s: path too long", path);
+        return OFM_EUSAGE;
+    }
+    char rsvg[4096];
+    if (png && !find_on_path("rsvg-convert", rsvg, sizeof rsvg)) {
+        snprintf(msg, msgsize,
+                 "%s: PNG output needs rsvg-convert on PATH (package "
+                 "librsvg2-bin); write .svg instead",
+                 path);
+        return OFM_EUSAGE;
+    }
+    int rc = write_svg_file(s, tmp, msg, msgsize);
+    if (rc != OFM_OK)
+        return rc;
+    if (!png) {
+        if (rename(tmp, path) != 0) {
+            snprintf(msg, msgsize, "%s: %s", path, strerror(errno));
+            remove(tmp);
+            return OFM_EIO;
+        }
+        return OFM_OK;
+    }
+    char tmppng[4200];
+    snprintf(tmppng, sizeof tmppng, "%s.tmp%ld.png", path, (long)getpid());
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        remove(tmp);
+        snprintf(msg, msgsize, "fork: %s", strerror(errno));
+        return OFM_EIO;
+    }
+    if (pid == 0) {
+        execl(rsvg, "rsvg-convert", "-f", "png", "-o", tmppng, tmp,
+              (char *)NULL);
+        _exit(127);
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
+        ;
+    remove(tmp);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        remove(tmppng);
+        snprintf(msg, msgsize, "%s: rsvg-convert failed (status %d)", path,
+                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+        return OFM_EIO;
+    }
+    if (rename(tmppng, path) != 0) {
+        snprintf(msg, msgsize, "%s: %s", path, strerror(errno));
+        remove(tmppng);
+        return OFM_EIO;
+    }
+    return OFM_OK;
+}
