@@ -181,6 +181,9 @@ typedef struct ofm_channel {
     double *xyz;             /* nframes * 3, NaN = invalid */
 } ofm_channel;
 
+/* channels is a malloc'd array and every channels[i].xyz its own malloc'd
+ * block; ofm_outputs_free() releases them all. Build one with
+ * ofm_outputs_new() + ofm_outputs_add(). */
 typedef struct ofm_outputs {
     size_t nframes;
     long first_frame;
@@ -189,6 +192,15 @@ typedef struct ofm_outputs {
     size_t nchannels;
     ofm_channel *channels;
 } ofm_outputs;
+
+/* An empty output set (no channels), NULL when out of memory. */
+ofm_outputs *ofm_outputs_new(size_t nframes, double rate, long first_frame,
+                             ofm_version version);
+/* Append a channel, all NaN; returns its nframes*3 array (valid until
+ * ofm_outputs_free; the channels array itself may move on the next add).
+ * Names are at most 31 characters of [A-Za-z0-9_]; a duplicate is an error. */
+double *ofm_outputs_add(ofm_outputs *o, const char *name, ofm_output_kind kind,
+                        ofm_error *err);
 
 /* Run the model on a walking trial. overrides may be NULL; its set fields
  * win over the calibration's settings where that is meaningful. */
@@ -200,7 +212,11 @@ const ofm_channel *ofm_outputs_find(const ofm_outputs *o, const char *name);
 
 /* Add every channel to c as point channels with Vicon's groups (ANGLES,
  * SCALARS, MODELED_MARKERS, TYPE_GROUPS), replacing channels of the same
- * name. */
+ * name. Frame i of o goes to C3D frame o->first_frame + i - c->first_frame
+ * (o must lie within c); C3D frames o does not cover become invalid.
+ * A sample is valid (residual 0, as Vicon writes) when x, y and z are all
+ * finite — for a scalar when any is, the others written as 0 — else invalid
+ * (0, 0, 0, residual -1). Markers are converted from mm to POINT:UNITS. */
 int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err);
 /* Wide CSV: frame, <name>_X, _Y, _Z ... ; empty cells for NaN. */
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,

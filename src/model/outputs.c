@@ -1,0 +1,367 @@
+/*
+ * outputs.c — the model's output channels: building, finding, CSV export and
+ * storing them in a C3D the way Vicon's plug-ins do (see ofm/model.h).
+ *
+ * Vicon layout (checked on Default/dynamic_processed.c3d): every output is a
+ * POINT channel with an empty description and residual 0 when valid; its
+ * label is listed in POINT:ANGLES, POINT:SCALARS or POINT:MODELED_MARKERS;
+ * POINT:ANGLE_UNITS "deg", SCALAR_UNITS and MODELED_MARKER_UNITS the point
+ * unit; POINT:TYPE_GROUPS pairs each list with its type name
+ * ([20, 2, n] chars: "ANGLES" "ANGLE", "SCALARS" "SCALAR", ...).
+ */
+#include "ofm/model.h"
+
+#include "model/outfile.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+ofm_outputs *ofm_outputs_new(size_t nframes, double rate, long first_frame,
+                             ofm_version version)
+{
+    ofm_outputs *o = calloc(1, sizeof *o);
+    if (!o)
+        return NULL;
+    o->nframes = nframes;
+    o->rate = rate;
+    o->first_frame = first_frame;
+    o->version = version;
+    return o;
+}
+
+static int valid_name(const char *s)
+{
+    size_t n = s ? strlen(s) : 0;
+    if (n == 0 || n >= sizeof ((ofm_channel *)0)->name)
+        return 0;
+    for (size_t i = 0; i < n; i++)
+        if (!isalnum((unsigned char)s[i]) && s[i] != '_')
+            return 0;
+    return 1;
+}
+
+double *ofm_outputs_add(ofm_outputs *o, const char *name, ofm_output_kind kind,
+                        ofm_error *err)
+{
+    if (!o || !valid_name(name))
+        return ofm_error_set(err, OFM_EUSAGE, "outputs: bad channel name '%s'",
+                             name ? name : ""), (double *)NULL;
+    if (kind != OFM_OUT_ANGLE && kind != OFM_OUT_SCALAR && kind != OFM_OUT_MARKER)
+        return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d", name,
+                             (int)kind), (double *)NULL;
+    if (ofm_outputs_find(o, name))
+        return ofm_error_set(err, OFM_EUSAGE, "outputs: channel %s twice", name),
+               (double *)NULL;
+    size_t n = o->nframes * 3;
+    if (o->nframes > (size_t)-1 / 3 / sizeof(double))
+        return ofm_error_set(err, OFM_ENOMEM, "outputs: too many frames"),
+               (double *)NULL;
+    double *xyz = malloc((n ? n : 1) * sizeof *xyz);
+    ofm_channel *ch = realloc(o->channels, (o->nchannels + 1) * sizeof *ch);
+    if (ch)
+        o->channels = ch;
+    if (!xyz || !ch) {
+        free(xyz);
+        return ofm_error_set(err, OFM_ENOMEM, "outputs: out of memory"),
+               (double *)NULL;
+    }
+    for (size_t i = 0; i < n; i++)
+        xyz[i] = NAN;
+    ofm_channel *c = &o->channels[o->nchannels++];
+    memset(c, 0, sizeof *c);
+    memcpy(c->name, name, strlen(name) + 1);
+    c->kind = kind;
+    c->xyz = xyz;
+    return xyz;
+}
+
+const ofm_channel *ofm_outputs_find(const ofm_outputs *o, const char *name)
+{
+    if (!o || !name)
+        return NULL;
+    for (size_t i = 0; i < o->nchannels; i++)
+        if (strcmp(o->channels[i].name, name) == 0)
+            return &o->channels[i];
+    return NULL;
+}
+
+void ofm_outputs_free(ofm_outputs *o)
+{
+    if (!o)
+        return;
+    for (size_t i = 0; i < o->nchannels; i++)
+        free(o->channels[i].xyz);
+    free(o->channels);
+    free(o);
+}
+
+/* ---- CSV ------------------------------------------------------------------ */
+
+int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
+                          ofm_error *err)
+{
+    if (!o)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: no outputs", path);
+    outfile out;
+    int rc = outfile_open(&out, path, err);
+    if (rc)
+        return rc;
+    FILE *f = out.f;
+    fputs("frame", f);
+    for (size_t c = 0; c < o->nchannels; c++) {
+        const char *n = o->channels[c].name;
+        fprintf(f, ",%s_X,%s_Y,%s_Z", n, n, n);
+    }
+    fputc('\n', f);
+    for (size_t i = 0; i < o->nframes; i++) {
+        fprintf(f, "%ld", o->first_frame + (long)i);
+        for (size_t c = 0; c < o->nchannels; c++)
+            for (int k = 0; k < 3; k++) {
+                double v = o->channels[c].xyz[i * 3 + k];
+                if (isfinite(v))
+                    fprintf(f, ",%.9g", v);
+                else
+                    fputc(',', f); /* empty cell = no value */
+            }
+        fputc('\n', f);
+    }
+    return outfile_commit(&out, err);
+}
+
+/* ---- C3D ------------------------------------------------------------------ */
+
+typedef struct strlist {
+    char **v;
+    size_t n;
+} strlist;
+
+static void strlist_free(strlist *l)
+{
+    for (size_t i = 0; i < l->n; i++)
+        free(l->v[i]);
+    free(l->v);
+    l->v = NULL;
+    l->n = 0;
+}
+
+static int strlist_push(strlist *l, const char *s)
+{
+    char **nv = realloc(l->v, (l->n + 1) * sizeof *nv);
+    if (!nv)
+        return -1;
+    l->v = nv;
+    size_t len = strlen(s) + 1;
+    char *d = malloc(len);
+    if (!d)
+        return -1;
+    memcpy(d, s, len);
+    l->v[l->n++] = d;
+    return 0;
+}
+
+static long strlist_find(const strlist *l, const char *s)
+{
+    for (size_t i = 0; i < l->n; i++)
+        if (strcmp(l->v[i], s) == 0)
+            return (long)i;
+    return -1;
+}
+
+/* Every string of a char parameter (any number of dimensions). */
+static int read_list(const ofm_c3d *c, const char *name, strlist *l)
+{
+    char buf[256];
+    const ofm_c3d_param *p = ofm_c3d_find_param(c, "POINT", name);
+    if (!p || p->type != OFM_C3D_CHAR)
+        return 0;
+    if (p->ndim >= 2 && p->count == 0)
+        return 0; /* [30, 0]: an empty list */
+    for (size_t i = 0; ofm_c3d_param_string(c, "POINT", name, i, buf, sizeof buf) == 0; i++)
+        if (strlist_push(l, buf) != 0)
+            return -1;
+    /* a 1-d "" parameter is an empty list, not one empty label */
+    if (p->ndim <= 1 && l->n == 1 && !l->v[0][0])
+        strlist_free(l);
+    return 0;
+}
+
+static const char *const KIND_LIST[4] = {NULL, "ANGLES", "SCALARS", "MODELED_MARKERS"};
+static const char *const KIND_TYPE[4] = {NULL, "ANGLE", "SCALAR", "MODELED_MARKER"};
+static const char *const KIND_UNITS[4] = {NULL, "ANGLE_UNITS", "SCALAR_UNITS",
+                                          "MODELED_MARKER_UNITS"};
+
+/* Update POINT:<list> for one kind: add our channels of that kind, drop our
+ * channels of another kind (a label belongs to one list). */
+static int update_list(ofm_c3d *c, const ofm_outputs *o, int kind, ofm_error *err)
+{
+    strlist l = {NULL, 0}, keep = {NULL, 0};
+    int rc = OFM_OK, any = 0;
+    if (read_list(c, KIND_LIST[kind], &l) != 0)
+        goto oom;
+    for (size_t i = 0; i < l.n; i++) {
+        const ofm_channel *ch = ofm_outputs_find(o, l.v[i]);
+        if (ch && (int)ch->kind != kind)
+            continue;
+        if (strlist_push(&keep, l.v[i]) != 0)
+            goto oom;
+    }
+    for (size_t i = 0; i < o->nchannels; i++) {
+        if ((int)o->channels[i].kind != kind)
+            continue;
+        any = 1;
+        if (strlist_find(&keep, o->channels[i].name) < 0 &&
+            strlist_push(&keep, o->channels[i].name) != 0)
+            goto oom;
+    }
+    if (any || keep.n != l.n)
+        rc = ofm_c3d_set_strings(c, "POINT", KIND_LIST[kind], keep.n,
+                                 (const char *const *)keep.v, err);
+    strlist_free(&l);
+    strlist_free(&keep);
+    return rc;
+oom:
+    strlist_free(&l);
+    strlist_free(&keep);
+    return ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory");
+}
+
+/* POINT:TYPE_GROUPS: pairs (list name, type name); ours added when absent. */
+static int update_type_groups(ofm_c3d *c, const int used[4], ofm_error *err)
+{
+    strlist l = {NULL, 0};
+    if (read_list(c, "TYPE_GROUPS", &l) != 0)
+        return ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory");
+    if (l.n % 2)
+        strlist_free(&l); /* not pairs: rebuild it */
+    int changed = 0;
+    for (int k = 1; k <= 3; k++) {
+        if (!used[k])
+            continue;
+        int found = 0;
+        for (size_t i = 0; i + 1 < l.n; i += 2)
+            if (strcmp(l.v[i], KIND_LIST[k]) == 0)
+                found = 1;
+        if (!found) {
+            if (strlist_push(&l, KIND_LIST[k]) || strlist_push(&l, KIND_TYPE[k])) {
+                strlist_free(&l);
+                return ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory");
+            }
+            changed = 1;
+        }
+    }
+    int rc = OFM_OK;
+    if (changed) {
+        size_t w = 20; /* Vicon's width */
+        for (size_t i = 0; i < l.n; i++)
+            if (strlen(l.v[i]) > w)
+                w = strlen(l.v[i]);
+        char *buf = malloc(w * l.n);
+        if (!buf) {
+            strlist_free(&l);
+            return ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory");
+        }
+        memset(buf, ' ', w * l.n);
+        for (size_t i = 0; i < l.n; i++)
+            memcpy(buf + i * w, l.v[i], strlen(l.v[i]));
+        int dims[3] = {(int)w, 2, (int)(l.n / 2)};
+        rc = ofm_c3d_set_param(c, "POINT", "TYPE_GROUPS", NULL, OFM_C3D_CHAR, 3,
+                               dims, buf, err);
+        free(buf);
+    }
+    strlist_free(&l);
+    return rc;
+}
+
+static int set_units_if_absent(ofm_c3d *c, const char *name, const char *units,
+                               ofm_error *err)
+{
+    if (ofm_c3d_find_param(c, "POINT", name))
+        return OFM_OK;
+    const char *v[1] = {units};
+    return ofm_c3d_set_strings(c, "POINT", name, 1, v, err);
+}
+
+/* mm per unit of POINT:UNITS (as ofm_trial_from_c3d), 0 if unknown. */
+static double mm_per_unit(const char *u)
+{
+    while (*u == ' ')
+        u++;
+    if (!*u || strcmp(u, "mm") == 0 || strcmp(u, "MM") == 0)
+        return 1.0;
+    if (strcmp(u, "m") == 0 || strcmp(u, "M") == 0)
+        return 1000.0;
+    if (strcmp(u, "cm") == 0 || strcmp(u, "CM") == 0)
+        return 10.0;
+    return 0.0;
+}
+
+static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *ch,
+                          size_t p, double scale)
+{
+    long shift = o->first_frame - c->first_frame;
+    for (size_t f = 0; f < c->nframes; f++) {
+        float *s = ofm_c3d_sample(c, f, p);
+        long i = (long)f - shift;
+        s[0] = s[1] = s[2] = 0.0f;
+        s[3] = -1.0f;
+        if (i < 0 || (size_t)i >= o->nframes)
+            continue;
+        const double *v = ch->xyz + (size_t)i * 3;
+        int fin[3] = {isfinite(v[0]), isfinite(v[1]), isfinite(v[2])};
+        int ok = ch->kind == OFM_OUT_SCALAR ? (fin[0] || fin[1] || fin[2])
+                                            : (fin[0] && fin[1] && fin[2]);
+        if (!ok)
+            continue;
+        for (int k = 0; k < 3; k++)
+            s[k] = fin[k] ? (float)(v[k] * scale) : 0.0f;
+        s[3] = 0.0f;
+    }
+}
+
+int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
+{
+    if (!o || !c)
+        return ofm_error_set(err, OFM_EUSAGE, "outputs_to_c3d: nothing to store");
+    long last = o->first_frame + (long)o->nframes - 1;
+    long clast = c->first_frame + (long)c->nframes - 1;
+    if (o->nframes && (o->first_frame < c->first_frame || last > clast))
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "outputs cover frames %ld-%ld but the C3D holds "
+                             "frames %ld-%ld", o->first_frame, last,
+                             c->first_frame, clast);
+    char units[64] = "";
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
+    double mm = mm_per_unit(units);
+    if (mm == 0.0)
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "POINT:UNITS '%s' is not m, cm or mm", units);
+    int used[4] = {0, 0, 0, 0};
+    for (size_t i = 0; i < o->nchannels; i++) {
+        const ofm_channel *ch = &o->channels[i];
+        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_MARKER)
+            return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
+                                 ch->name, (int)ch->kind);
+        used[ch->kind] = 1;
+        long p = ofm_c3d_point_index(c, ch->name);
+        if (p < 0 && (p = ofm_c3d_add_point(c, ch->name, "", err)) < 0)
+            return err ? err->code : OFM_ENOMEM;
+        store_channel(c, o, ch, (size_t)p,
+                      ch->kind == OFM_OUT_MARKER ? 1.0 / mm : 1.0);
+    }
+    int rc;
+    for (int k = 1; k <= 3; k++)
+        if ((rc = update_list(c, o, k, err)) != 0)
+            return rc;
+    const char *pu = units[0] ? units : "mm";
+    for (int k = 1; k <= 3; k++)
+        if (used[k] &&
+            (rc = set_units_if_absent(c, KIND_UNITS[k], k == OFM_OUT_ANGLE ? "deg" : pu,
+                                      err)) != 0)
+            return rc;
+    if (!units[0] && (rc = set_units_if_absent(c, "UNITS", "mm", err)) != 0)
+        return rc;
+    return update_type_groups(c, used, err);
+}
