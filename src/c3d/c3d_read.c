@@ -465,6 +465,15 @@ static int decode_analog(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
 
 static int read_all(rd *r, ofm_c3d *c)
 {
+    /* Some Vicon files start with zero bytes before the header: skip them
+     * (offsets in the file are then relative to the first non-zero byte). */
+    size_t lead = 0;
+    while (lead < r->len && r->b[lead] == 0)
+        lead++;
+    if (lead > 0 && lead + 1 < r->len && r->b[lead + 1] == 0x50) {
+        r->b += lead;
+        r->len -= lead;
+    }
     const uint8_t *b = r->b;
     if (r->len < 512)
         return fail(r, r->len, "%s", "file too short for a C3D header (512 bytes)");
@@ -555,11 +564,37 @@ static int read_all(rd *r, ofm_c3d *c)
     if (na && pnum(c, "ANALOG", "RATE", 0, 0, &v) == 0 && v > 0 && isfinite(v) && c->point_rate <= 0)
         c->analog_rate = v;
 
-    /* Frame count: header words 4 and 5 are 16-bit; longer trials carry
-     * TRIAL:ACTUAL_START_FIELD/END_FIELD (two words each, low first) or a
-     * POINT:FRAMES count (float, or int16 read as unsigned). */
+    /* Data section start: header word 9, or POINT:DATA_START when the
+     * header's value cannot be right (points into the header/parameters
+     * or past the end of the file). */
+    size_t es = c->is_float ? 4 : 2;
+    size_t frame_vals, frame_bytes, point_bytes;
+    if (!c3d_mul(c->npoints, 4, &frame_vals) || frame_vals + hanalog < frame_vals ||
+        !c3d_mul(frame_vals + hanalog, es, &frame_bytes))
+        return fail(r, 2, "%s", "impossible number of points");
+    point_bytes = frame_vals * es;
+    size_t dstart = hdr_dstart;
+    double pds;
+    if (pnum(c, "POINT", "DATA_START", 0, 1, &pds) == 0 && (size_t)pds != dstart) {
+        size_t alt = (size_t)pds;
+        int hdr_ok = dstart > pblock && (dstart - 1) * 512 < r->len;
+        int alt_ok = alt > pblock && (alt - 1) * 512 < r->len;
+        if (!hdr_ok && alt_ok)
+            dstart = alt;
+    }
+    if (dstart < 2)
+        return fail(r, 16, "%s", "data section pointer is before block 2");
+    size_t dpos = (dstart - 1) * 512;
+    size_t avail = dpos < r->len ? r->len - dpos : 0;
+    size_t fits = frame_bytes ? avail / frame_bytes : SIZE_MAX;
+
+    /* Frame count: header words 4 and 5 are 16-bit (a first frame of 0 is
+     * taken as 1). Longer trials carry TRIAL:ACTUAL_START_FIELD/END_FIELD
+     * (two words each, low first), POINT:LONG_FRAMES (float) or a
+     * POINT:FRAMES count (float, or int16 read as unsigned); they are used
+     * when they say more than the header and the data section holds them. */
     size_t first = hfirst ? hfirst : 1;
-    size_t nframes = hlast >= hfirst ? hlast - hfirst + 1 : 0;
+    size_t nframes = hlast >= first ? hlast - first + 1 : 0;
     double s0, s1, e0, e1;
     if (pnum(c, "TRIAL", "ACTUAL_START_FIELD", 0, 1, &s0) == 0 &&
         pnum(c, "TRIAL", "ACTUAL_START_FIELD", 1, 1, &s1) == 0 &&
@@ -567,54 +602,31 @@ static int read_all(rd *r, ofm_c3d *c)
         pnum(c, "TRIAL", "ACTUAL_END_FIELD", 1, 1, &e1) == 0) {
         uint32_t ts = (uint32_t)s0 | (uint32_t)s1 << 16;
         uint32_t te = (uint32_t)e0 | (uint32_t)e1 << 16;
-        if (te >= ts && ts > 0 && (ts & 0xffff) == (hfirst & 0xffff) &&
-            (size_t)(te - ts) + 1 > nframes) {
+        size_t n = (size_t)(te - ts) + 1;
+        if (te >= ts && ts > 0 && n > nframes && n <= fits) {
             first = ts;
-            nframes = (size_t)(te - ts) + 1;
+            nframes = n;
         }
     }
-    if (pnum(c, "POINT", "FRAMES", 0, 1, &v) == 0 && v > (double)nframes && v < 4e9 &&
-        hnp + hanalog > 0)
-        nframes = (size_t)v;
+    const char *longer[2] = {"LONG_FRAMES", "FRAMES"};
+    for (int k = 0; k < 2; k++)
+        if (pnum(c, "POINT", longer[k], 0, 1, &v) == 0 && v > (double)nframes && v < 4e9 &&
+            (size_t)v <= fits && frame_bytes > 0)
+            nframes = (size_t)v;
     c->first_frame = (long)first;
 
-    /* Data section start: header word 9, or POINT:DATA_START when the
-     * header's value cannot be right. */
-    size_t dstart = hdr_dstart;
-    double pds;
-    int have_pds = pnum(c, "POINT", "DATA_START", 0, 1, &pds) == 0 && pds >= 2;
-    size_t es = c->is_float ? 4 : 2;
-    size_t frame_vals, frame_bytes, point_bytes, need;
-    if (!c3d_mul(c->npoints, 4, &frame_vals) || frame_vals + hanalog < frame_vals)
-        return fail(r, 2, "%s", "impossible number of points");
-    point_bytes = frame_vals * es;
-    frame_bytes = (frame_vals + hanalog) * es;
-    if (!c3d_mul(frame_bytes, nframes, &need))
-        return fail(r, 8, "%s", "impossible number of frames");
-    if (have_pds && (size_t)pds != dstart) {
-        size_t alt = (size_t)pds;
-        int hdr_ok = dstart > pblock && (dstart - 1) * 512 <= r->len &&
-                     need <= r->len - (dstart - 1) * 512;
-        int alt_ok = alt > pblock && (alt - 1) * 512 <= r->len &&
-                     need <= r->len - (alt - 1) * 512;
-        if (!hdr_ok && alt_ok)
-            dstart = alt;
-    }
-    if (need == 0) {
-        c->nframes = nframes;
-        if (frame_bytes == 0) {
-            /* No channels at all: frames still count, nothing to read. */
+    /* A data section cut short keeps its complete frames, with a warning. */
+    if (frame_bytes && nframes > fits) {
+        if (dpos >= r->len) {
+            char what[160];
+            snprintf(what, sizeof what, "data section (block %zu) starts beyond the end of "
+                     "the file (%zu bytes)", dstart, r->len);
+            return fail(r, 16, "%s", what);
         }
-    }
-    if (dstart < 2)
-        return fail(r, 16, "%s", "data section pointer is before block 2");
-    size_t dpos = (dstart - 1) * 512;
-    if (need > 0 && (dpos > r->len || need > r->len - dpos)) {
-        char what[200];
-        size_t have = dpos > r->len ? 0 : r->len - dpos;
-        snprintf(what, sizeof what, "data section truncated: %zu frames of %zu bytes need %zu "
-                 "bytes, %zu present", nframes, frame_bytes, need, have);
-        return fail(r, dpos, "%s", what);
+        if (!pv->warning[0])
+            snprintf(pv->warning, sizeof pv->warning, "%.80s: data section truncated at byte %zu: "
+                     "%zu of %zu frames present", r->name, r->len, fits, nframes);
+        nframes = fits;
     }
     c->nframes = nframes;
 
@@ -625,7 +637,7 @@ static int read_all(rd *r, ofm_c3d *c)
         return rc;
 
     /* Samples. */
-    size_t cells;
+    size_t cells, need;
     if (!c3d_mul(c->nframes, c->npoints, &cells) || !c3d_mul(cells, 4 * sizeof(float), &need))
         return fail(r, 2, "%s", "impossible number of point samples");
     c->points = malloc(need ? need : 1);

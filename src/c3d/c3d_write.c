@@ -314,7 +314,7 @@ static void build_generated(gen *g, const ofm_c3d *c, size_t data_start)
         gen_float(g, c, "ANALOG", "RATE", (float)c->analog_rate);
     /* Long trials: frame numbers as two 16-bit words (low, high). */
     unsigned long first = (unsigned long)(c->first_frame < 1 ? 1 : c->first_frame);
-    unsigned long last = first + (c->nframes ? c->nframes - 1 : 0);
+    unsigned long last = first + c->nframes - 1;   /* first - 1 when empty */
     if (last > 65535 || ofm_c3d_find_param(c, "TRIAL", "ACTUAL_START_FIELD")) {
         const char *names[2] = {"ACTUAL_START_FIELD", "ACTUAL_END_FIELD"};
         unsigned long vals[2] = {first, last};
@@ -667,7 +667,7 @@ int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *e
     h[0] = 2;
     h[1] = 0x50;
     unsigned long first = (unsigned long)(c->first_frame < 1 ? 1 : c->first_frame);
-    unsigned long last = first + (c->nframes ? c->nframes - 1 : 0);
+    unsigned long last = first + c->nframes - 1;   /* first - 1 when empty */
     put_u16_at(h + 2, (unsigned)c->npoints);
     put_u16_at(h + 4, (unsigned)(c->nanalog * c->analog_per_frame));
     put_u16_at(h + 6, (unsigned)(first > 65535 ? 65535 : first));
