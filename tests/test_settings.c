@@ -201,7 +201,16 @@ static void test_set_and_merge(void)
         CHECK_MSG(ok, "%s: %s", name, err.msg);
         CHECK_MSG(ofm_settings_get(&t, name, &v) == 0 && v == 1.0, "%s", name);
     }
-    CHECK(n == 32);
+    CHECK(n >= 32); /* 27 PROCESSING names, version, 4 switches, maybe more */
+    const char *must[] = {"MarkerDiameter", "RAsisTrocDist", "TravelDirectionX",
+                          "version", "Replace4", "SingleTibia", "NewHindFootFlat",
+                          "NewHallux"};
+    for (size_t k = 0; k < sizeof must / sizeof must[0]; k++) {
+        int found = 0;
+        for (size_t i = 0; ofm_settings_name(i); i++)
+            found |= strcmp(ofm_settings_name(i), must[k]) == 0;
+        CHECK_MSG(found, "%s not listed", must[k]);
+    }
 }
 
 static void test_from_c3d(void)

@@ -385,7 +385,9 @@ int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
 
 /* Our switches have no Vicon name; they are stored with an "OFM" prefix. */
 static const char *const OFM_SWITCHES[] = {"Replace4", "SingleTibia",
-                                           "NewHindFootFlat", "NewHallux"};
+                                           "NewHindFootFlat", "NewHallux",
+                                           "GapFill"};
+enum { NSWITCHES = sizeof OFM_SWITCHES / sizeof OFM_SWITCHES[0] };
 
 /* The PROCESSING spelling Vicon uses for a settings name. */
 static const char *c3d_name(const char *name, char *buf, size_t size)
@@ -396,7 +398,7 @@ static const char *c3d_name(const char *name, char *buf, size_t size)
         return "RAsisTrocanterDistance";
     if (eq_nocase(name, "version"))
         return "OFMVersion";
-    for (size_t i = 0; i < 4; i++)
+    for (size_t i = 0; i < NSWITCHES; i++)
         if (eq_nocase(name, OFM_SWITCHES[i])) {
             snprintf(buf, size, "OFM%s", OFM_SWITCHES[i]);
             return buf;
@@ -525,7 +527,7 @@ int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
         cal->version = tenth == 11 ? OFM_V1_1 : OFM_V1_0;
     }
     cal->settings.version = cal->version; /* Vicon's plug-in is v1.0 */
-    for (size_t i = 0; i < 4; i++) {
+    for (size_t i = 0; i < NSWITCHES; i++) {
         char pn[32];
         snprintf(pn, sizeof pn, "OFM%s", OFM_SWITCHES[i]);
         if (ofm_c3d_param_number(c, "PROCESSING", pn, 0, &v) == 0 && isfinite(v))
@@ -560,8 +562,7 @@ int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
                 rc = ofm_error_prefix(err, "%s: PROCESSING:%s: ", src, p->name);
             continue;
         }
-        if (p->name[0] == '%' || eq_nocase(p->name, "LFootLength") ||
-            eq_nocase(p->name, "RFootLength") || strncmp(p->name, "OFM", 3) == 0)
+        if (p->name[0] == '%' || strncmp(p->name, "OFM", 3) == 0)
             continue;
         /* everything else Vicon stored (StaticPlantFlex, ...) is a value */
         if (valid_name(p->name, sizeof cal->values[0].name) &&

@@ -1,0 +1,56 @@
+/*
+ * cli_common.h — pieces every model command shares: the settings flags
+ * (parsed the same way by static, dynamic, process, validate and batch) and
+ * output-path safety.
+ *
+ * Owns nothing: flags are parsed into a caller's ofm_settings. Settings
+ * precedence (docs/settings.md): C3D PROCESSING < --settings FILE < flags;
+ * the caller merges its C3D values under the result of cli_settings_end().
+ */
+#ifndef OFM_CLI_COMMON_H
+#define OFM_CLI_COMMON_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "ofm/error.h"
+#include "ofm/model.h"
+
+/* Start parsing: over becomes all unset. */
+void cli_settings_begin(ofm_settings *over);
+
+/* Try argv[*i] as a settings flag (both "--flag VALUE" and "--flag=VALUE"):
+ *   --settings FILE, --version 1.0|1.1, --set NAME=VALUE,
+ *   --hindfoot-flat L|R|both|none, --use-floor-ff L|R|both|none,
+ *   --marker-diameter MM, --no-replace4, --replace4, --single-tibia,
+ *   --new-hindfoot-flat, --new-hallux, --gap-fill.
+ * Returns 1 when consumed (*i then indexes its last word), 0 when argv[*i]
+ * is not a settings flag, -1 on a bad value or missing argument (err says
+ * which; code OFM_EUSAGE, or the settings file's error). A settings file is
+ * read when its flag is met and only fills what the flags (before or after
+ * it) leave unset; with several files the first one given wins. */
+int cli_settings_arg(int argc, char **argv, int *i, ofm_settings *over,
+                     ofm_error *err);
+
+/* Finish parsing (checks that need every flag). 0 or OFM_EUSAGE. */
+int cli_settings_end(ofm_settings *over, ofm_error *err);
+
+/* The "settings options:" block of a --help text. */
+void cli_settings_usage(FILE *f);
+
+/* 1 when paths a and b name the same file: the same device and inode for
+ * existing files (hard links and symlinks included), else the same
+ * canonical folder and base name. */
+int cli_same_file(const char *a, const char *b);
+
+/* Refuse outputs that would overwrite an input or each other. NULL entries
+ * are skipped. Prints "ofm <cmd>: refusing to write OUT: it is the same file
+ * as input IN" and returns OFM_EUSAGE, or returns 0. */
+int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
+                      const char *const *ins, size_t nins);
+
+/* Read a calibration from our text file or from a C3D holding one in
+ * PROCESSING (ofm_calib_to_c3d or Vicon's plug-in), told apart by content. */
+int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err);
+
+#endif
