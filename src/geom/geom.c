@@ -1,0 +1,336 @@
+/*
+ * geom.c — vectors, frames, projections and angle decompositions
+ * (see geom.h).
+ */
+#include "geom/geom.h"
+
+#include <math.h>
+#include <string.h>
+
+void v3_set(double out[3], double x, double y, double z)
+{
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+void v3_copy(double out[3], const double a[3])
+{
+    out[0] = a[0];
+    out[1] = a[1];
+    out[2] = a[2];
+}
+
+void v3_nan(double out[3])
+{
+    out[0] = out[1] = out[2] = NAN;
+}
+
+int v3_isnan(const double a[3])
+{
+    return isnan(a[0]) || isnan(a[1]) || isnan(a[2]);
+}
+
+void v3_add(double out[3], const double a[3], const double b[3])
+{
+    out[0] = a[0] + b[0];
+    out[1] = a[1] + b[1];
+    out[2] = a[2] + b[2];
+}
+
+void v3_sub(double out[3], const double a[3], const double b[3])
+{
+    out[0] = a[0] - b[0];
+    out[1] = a[1] - b[1];
+    out[2] = a[2] - b[2];
+}
+
+void v3_scale(double out[3], const double a[3], double s)
+{
+    out[0] = a[0] * s;
+    out[1] = a[1] * s;
+    out[2] = a[2] * s;
+}
+
+void v3_axpy(double out[3], const double a[3], double s, const double b[3])
+{
+    out[0] = a[0] + s * b[0];
+    out[1] = a[1] + s * b[1];
+    out[2] = a[2] + s * b[2];
+}
+
+void v3_mid(double out[3], const double a[3], const double b[3])
+{
+    out[0] = (a[0] + b[0]) / 2;
+    out[1] = (a[1] + b[1]) / 2;
+    out[2] = (a[2] + b[2]) / 2;
+}
+
+double v3_dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+void v3_cross(double out[3], const double a[3], const double b[3])
+{
+    double x = a[1] * b[2] - a[2] * b[1];
+    double y = a[2] * b[0] - a[0] * b[2];
+    double z = a[0] * b[1] - a[1] * b[0];
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+double v3_norm(const double a[3])
+{
+    return sqrt(v3_dot(a, a));
+}
+
+double v3_dist(const double a[3], const double b[3])
+{
+    double d[3];
+    v3_sub(d, a, b);
+    return v3_norm(d);
+}
+
+void v3_unit(double out[3], const double a[3])
+{
+    double n = v3_norm(a);
+    if (!(n > 0)) { /* zero or NaN */
+        v3_nan(out);
+        return;
+    }
+    v3_scale(out, a, 1.0 / n);
+}
+
+/* ---- projections ------------------------------------------------------ */
+
+void geom_plane_normal(double out[3], const double a[3], const double b[3],
+                       const double c[3])
+{
+    double u[3], v[3], n[3];
+    v3_sub(u, b, a);
+    v3_sub(v, c, a);
+    v3_cross(n, u, v);
+    v3_unit(out, n);
+}
+
+void geom_project_plane(double out[3], const double p[3], const double a[3],
+                        const double b[3], const double c[3])
+{
+    double n[3], d[3];
+    geom_plane_normal(n, a, b, c);
+    v3_sub(d, p, a);
+    v3_axpy(out, p, -v3_dot(d, n), n);
+}
+
+void geom_project_line(double out[3], const double p[3], const double a[3],
+                       const double b[3])
+{
+    double u[3], d[3];
+    v3_sub(u, b, a);
+    v3_unit(u, u);
+    v3_sub(d, p, a);
+    v3_axpy(out, a, v3_dot(d, u), u);
+}
+
+/* ---- frames ----------------------------------------------------------- */
+
+void geom_frame_nan(geom_frame *f)
+{
+    v3_nan(f->o);
+    v3_nan(f->ax[0]);
+    v3_nan(f->ax[1]);
+    v3_nan(f->ax[2]);
+}
+
+int geom_frame_isnan(const geom_frame *f)
+{
+    return v3_isnan(f->o) || v3_isnan(f->ax[0]) || v3_isnan(f->ax[1]) ||
+           v3_isnan(f->ax[2]);
+}
+
+static int axis_index(char c)
+{
+    return (c >= 'x' && c <= 'z') ? c - 'x' : -1;
+}
+
+/* Parse a three-letter sequence of distinct axes; returns 0 or -1. */
+static int parse_seq(const char *s, int idx[3])
+{
+    if (!s || strlen(s) != 3)
+        return -1;
+    for (int i = 0; i < 3; i++)
+        if ((idx[i] = axis_index(s[i])) < 0)
+            return -1;
+    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2])
+        return -1;
+    return 0;
+}
+
+/* +1 when (i, j, k) is a cyclic permutation of (x, y, z). */
+static int parity(const int idx[3])
+{
+    return ((idx[1] - idx[0] + 3) % 3 == 1) ? 1 : -1;
+}
+
+int geom_frame_build(geom_frame *f, const double o[3], const double a[3],
+                     const double b[3], const char *order)
+{
+    int idx[3];
+    double e1[3], e2[3], e3[3], t[3];
+    if (parse_seq(order, idx) != 0) {
+        geom_frame_nan(f);
+        return -1;
+    }
+    v3_unit(e1, a);
+    v3_cross(t, b, e1);
+    v3_unit(e2, t);
+    /* right-handed: third = first x second for a cyclic order, else
+     * second x first */
+    if (parity(idx) > 0)
+        v3_cross(e3, e1, e2);
+    else
+        v3_cross(e3, e2, e1);
+    v3_copy(f->o, o);
+    v3_copy(f->ax[idx[0]], e1);
+    v3_copy(f->ax[idx[1]], e2);
+    v3_copy(f->ax[idx[2]], e3);
+    if (geom_frame_isnan(f)) {
+        geom_frame_nan(f);
+        return -1;
+    }
+    return 0;
+}
+
+void geom_to_local(double out[3], const geom_frame *f, const double p[3])
+{
+    double d[3];
+    v3_sub(d, p, f->o);
+    double x = v3_dot(d, f->ax[0]);
+    double y = v3_dot(d, f->ax[1]);
+    double z = v3_dot(d, f->ax[2]);
+    v3_set(out, x, y, z);
+}
+
+void geom_to_global(double out[3], const geom_frame *f, const double l[3])
+{
+    double r[3];
+    for (int i = 0; i < 3; i++)
+        r[i] = f->o[i] + l[0] * f->ax[0][i] + l[1] * f->ax[1][i] +
+               l[2] * f->ax[2][i];
+    v3_copy(out, r);
+}
+
+void geom_rotate_vec(double out[3], const double v[3], const double u[3],
+                     double deg)
+{
+    /* Rodrigues: v cos + (u x v) sin + u (u.v)(1 - cos) */
+    double c = cos(deg * GEOM_RAD), s = sin(deg * GEOM_RAD);
+    double uxv[3], r[3];
+    double k = v3_dot(u, v) * (1 - c);
+    v3_cross(uxv, u, v);
+    for (int i = 0; i < 3; i++)
+        r[i] = v[i] * c + uxv[i] * s + u[i] * k;
+    v3_copy(out, r);
+}
+
+void geom_frame_rotate(geom_frame *f, int axis, double deg)
+{
+    double u[3];
+    v3_copy(u, f->ax[axis]);
+    for (int i = 0; i < 3; i++)
+        if (i != axis)
+            geom_rotate_vec(f->ax[i], f->ax[i], u, deg);
+}
+
+/* ---- angles ----------------------------------------------------------- */
+
+void geom_relative(double m[3][3], const geom_frame *p, const geom_frame *c)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            m[i][j] = v3_dot(p->ax[i], c->ax[j]);
+}
+
+int geom_cardan(double out[3], const double m[3][3], const char *seq)
+{
+    int idx[3];
+    if (parse_seq(seq, idx) != 0) {
+        v3_nan(out);
+        return -1;
+    }
+    int i = idx[0], j = idx[1], k = idx[2];
+    double s = parity(idx);
+    double sb = s * m[i][k];
+    /* clamp rounding just outside [-1, 1] so a valid frame never gives NaN */
+    if (sb > 1)
+        sb = 1;
+    if (sb < -1)
+        sb = -1;
+    out[1] = asin(sb) * GEOM_DEG;
+    out[0] = atan2(-s * m[j][k], m[k][k]) * GEOM_DEG;
+    out[2] = atan2(-s * m[i][j], m[i][i]) * GEOM_DEG;
+    if (isnan(m[i][k]))
+        v3_nan(out);
+    return 0;
+}
+
+void geom_bb_angles(double out[3], const geom_frame *p, const geom_frame *c)
+{
+    double m[3][3];
+    geom_relative(m, p, c);
+    geom_cardan(out, m, "yxz");
+}
+
+void geom_grood_suntay(double out[3], const geom_frame *p,
+                       const geom_frame *c, int fp, int rc)
+{
+    char seq[4];
+    int fl = 3 - fp - rc;
+    if (fp == rc || fp < 0 || fp > 2 || rc < 0 || rc > 2) {
+        v3_nan(out);
+        return;
+    }
+    seq[0] = (char)('x' + fp);
+    seq[1] = (char)('x' + fl);
+    seq[2] = (char)('x' + rc);
+    seq[3] = 0;
+    double m[3][3];
+    geom_relative(m, p, c);
+    geom_cardan(out, m, seq);
+}
+
+double geom_unwrap_deg(double a, double prev)
+{
+    if (isnan(a) || isnan(prev))
+        return a;
+    while (a - prev > 180)
+        a -= 360;
+    while (a - prev < -180)
+        a += 360;
+    return a;
+}
+
+/* ---- Plug-in Gait chord ----------------------------------------------- */
+
+void geom_chord(double out[3], double delta, const double m[3],
+                const double j[3], const double w[3])
+{
+    double mj[3], mw[3], n[3], u[3], v[3];
+    v3_sub(mj, j, m);
+    v3_sub(mw, w, m);
+    double l = v3_norm(mj);
+    v3_unit(u, mj);
+    v3_cross(n, mw, mj);
+    v3_unit(n, n);
+    v3_cross(v, n, u); /* in-plane, perpendicular to m-j, away from w */
+    double c = delta / l;
+    if (!(c <= 1 && c >= -1)) {
+        v3_nan(out);
+        return;
+    }
+    double s = sqrt(1 - c * c);
+    for (int i = 0; i < 3; i++)
+        out[i] = m[i] + delta * (c * u[i] + s * v[i]);
+}

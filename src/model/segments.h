@@ -1,0 +1,159 @@
+/*
+ * segments.h — the model's working storage and its definitions as data.
+ *
+ * Owns: an ofm_pts (named point trajectories) and an ofm_segs (named frame
+ * trajectories) and every array in them; *_init() sets them up empty,
+ * *_add() allocates one trajectory (setup time only, never per frame),
+ * *_free() releases all of it.
+ *
+ * A model version is three tables evaluated by one routine each:
+ *  - ofm_segdef: anatomical/technical frames [origin, line, plane, order],
+ *    written once for the right side; `mirror` says the left side uses the
+ *    opposite plane vector (Vicon's left/right pairs).
+ *  - ofm_angledef: output angles = Euler decomposition of child in parent,
+ *    component order, signs (right; the left side multiplies by lsign),
+ *    offsets.
+ *  - ofm_markerdef: modeled markers drawn from a frame's axes.
+ * Sided names are written without the side letter ("ANK"); the routines
+ * prefix "L" or "R". Names starting with '@' are unsided ("@PEL0").
+ */
+#ifndef OFM_MODEL_SEGMENTS_H
+#define OFM_MODEL_SEGMENTS_H
+
+#include <stddef.h>
+
+#include "geom/geom.h"
+#include "ofm/error.h"
+#include "ofm/model.h"
+
+#define OFM_MAXPTS 160
+#define OFM_MAXSEGS 48
+#define OFM_NAMELEN 24
+
+typedef struct ofm_pts {
+    size_t nframes;
+    size_t n;
+    char name[OFM_MAXPTS][OFM_NAMELEN];
+    double *xyz[OFM_MAXPTS];       /* nframes * 3 each, NaN = missing */
+} ofm_pts;
+
+typedef struct ofm_segs {
+    size_t nframes;
+    size_t n;
+    char name[OFM_MAXSEGS][OFM_NAMELEN];
+    geom_frame *f[OFM_MAXSEGS];    /* nframes each */
+} ofm_segs;
+
+void ofm_pts_init(ofm_pts *p, size_t nframes);
+void ofm_pts_free(ofm_pts *p);
+/* Trajectory by full name ("RANK"), NULL when absent. */
+double *ofm_pts_get(const ofm_pts *p, const char *name);
+/* Sided look-up: side letter + name, or the unsided name after '@'. */
+double *ofm_pts_side(const ofm_pts *p, int side, const char *name);
+/* New all-NaN trajectory (or the existing one, reset to NaN). */
+double *ofm_pts_add(ofm_pts *p, const char *name, ofm_error *err);
+double *ofm_pts_add_side(ofm_pts *p, int side, const char *name,
+                         ofm_error *err);
+/* Copy every marker of a trial in. */
+int ofm_pts_load_trial(ofm_pts *p, const ofm_trial *t, ofm_error *err);
+/* Number of frames where the point exists (0 when absent). */
+size_t ofm_pts_count(const ofm_pts *p, const char *name);
+
+void ofm_segs_init(ofm_segs *s, size_t nframes);
+void ofm_segs_free(ofm_segs *s);
+geom_frame *ofm_segs_get(const ofm_segs *s, const char *name);
+geom_frame *ofm_segs_side(const ofm_segs *s, int side, const char *name);
+geom_frame *ofm_segs_add_side(ofm_segs *s, int side, const char *name,
+                              ofm_error *err);
+
+/* Full name of a sided name into buf ("R" + "ANK"; "@X" -> "X"). */
+const char *ofm_side_name(char *buf, size_t size, int side, const char *name);
+
+/* ---- frames as data --------------------------------------------------- */
+
+typedef struct ofm_segdef {
+    const char *name;                  /* "TibiaLab" */
+    const char *origin;
+    const char *line_from, *line_to;   /* first axis along to - from */
+    const char *plane_from, *plane_to; /* right side: to - from */
+    const char *order;                 /* "zxy" */
+    int mirror;                        /* left side: from - to */
+} ofm_segdef;
+
+/* Build the frames of `n` table rows for one side over all frames. A row
+ * whose points are absent is skipped (its frame stays NaN-free absent:
+ * the segment is not created) unless `required`. */
+int ofm_build_segments(const ofm_pts *p, ofm_segs *s, int side,
+                       const ofm_segdef *tab, size_t n, ofm_error *err);
+
+/* ---- output angles as data ------------------------------------------- */
+
+enum {
+    OFM_ANG_WRAP360 = 1,   /* third raw angle beyond +-360 wrapped (TIBA) */
+    OFM_ANG_TORSION = 2    /* subtract tibial torsion from output z */
+};
+
+typedef struct ofm_angledef {
+    const char *name;       /* output name without side ("TIBA", "@PELAng") */
+    const char *parent;     /* segment; "@LAB" for the laboratory */
+    const char *child;
+    int src[3];             /* output i = raw component src[i] ... */
+    double sign[3];         /* ... times sign[i] (right side / unsided) */
+    double lsign[3];        /* ... times lsign[i] more on the left */
+    double offset[3];       /* ... plus offset[i] */
+    int flags;
+} ofm_angledef;
+
+/* Raw BodyBuilder angles -<P, C, yxz> for one frame (degrees). */
+void ofm_bb_angles(double out[3], const geom_frame *p, const geom_frame *c);
+
+/* ---- modeled markers as data ----------------------------------------- */
+
+typedef struct ofm_markerdef {
+    const char *name;       /* output name without side ("TIB1") */
+    const char *point;      /* base point ("AJC") */
+    const char *segment;    /* NULL: the point itself */
+    int axis;               /* 0..2 */
+    double scale;           /* point + scale * axis */
+} ofm_markerdef;
+
+
+/* ---- calibration points as data -------------------------------------- */
+
+typedef struct ofm_localdef {
+    const char *name;       /* Vicon's name ("D1Mlat"), stored in ofm_calib */
+    const char *point;      /* static-trial point it is taken from */
+    const char *frame;      /* technical frame ("DummyForefoot") */
+    const char *segment;    /* calibration segment name ("Forefoot") */
+} ofm_localdef;
+
+/* ---- OFM v1.0 (Vicon's plug-in) -------------------------------------- */
+
+extern const ofm_segdef ofm_v10_technical[];
+extern const size_t ofm_v10_ntechnical;
+extern const ofm_segdef ofm_v10_anatomical[];
+extern const size_t ofm_v10_nanatomical;
+extern const ofm_angledef ofm_v10_angles[];
+extern const size_t ofm_v10_nangles;
+extern const ofm_markerdef ofm_v10_markers[];
+extern const size_t ofm_v10_nmarkers;
+extern const ofm_localdef ofm_v10_locals[];
+extern const size_t ofm_v10_nlocals;
+
+/* Markers a side needs (NULL-terminated): in the static trial and in
+ * walking trials. */
+extern const char *const ofm_v10_static_markers[];
+extern const char *const ofm_v10_dynamic_markers[];
+
+/* Shared first steps of static and dynamic v1.0 processing for one side:
+ * HE0 = HE1 ? HEE, REPLACE4 on the three marker clusters (when
+ * `replace4`), the helper midpoints and the technical frames. */
+int ofm_v10_prepare(ofm_pts *p, ofm_segs *s, int side, int replace4,
+                    ofm_error *err);
+
+/* 1 when every marker of the NULL-terminated list exists for the side;
+ * otherwise 0 and the missing names appended to buf. */
+int ofm_side_has(const ofm_pts *p, int side, const char *const *names,
+                 char *buf, size_t size);
+
+#endif
