@@ -1,11 +1,562 @@
-/* cli_batch.c — placeholder until the command is written. */
+/*
+ * cli_batch.c — `ofm batch ROOT`: process every walking trial of a tree of
+ * sessions with a pool of threads.
+ *
+ * A session is a folder holding a static trial (first file, by name, that
+ * matches --static-pattern, default *static*, case-insensitive); its other
+ * .c3d files are walking trials. Our own outputs (*.ofm.c3d) and Vicon's
+ * *_processed* files are never inputs. Each session's static is calibrated
+ * once (phase 1, in parallel across sessions), then every walking trial is
+ * read once, processed, its outputs added to the same in-memory C3D and
+ * written as <trial>.ofm.c3d beside it or under --out mirroring the tree
+ * (phase 2). Inputs are never modified; the writer goes through a
+ * temporary file and rename().
+ */
 #include "cli/cli.h"
+#include "cli/flowopt.h"
+#include "cli/progress.h"
+#include "ofm/c3d.h"
+#include "ofm/capi.h"
 #include "ofm/error.h"
+#include "ofm/model.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fnmatch.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+enum { MAX_DEPTH = 64 };
+
+typedef struct session {
+    char *dir;               /* folder path as found under ROOT */
+    char *rel;               /* folder relative to ROOT ("" for ROOT) */
+    char *static_path;
+    ofm_calib *cal;          /* phase 1 result, NULL when it failed */
+    char *error;             /* phase 1 failure message */
+} session;
+
+typedef enum { T_TODO, T_OK, T_SKIP, T_FAIL } trial_state;
+
+typedef struct trial {
+    char *path;
+    char *out;               /* output path */
+    long session;            /* index, -1 = no static in its folder */
+    trial_state state;
+    char *reason;            /* skip/fail reason (malloc'd) */
+} trial;
+
+typedef struct batch {
+    /* options */
+    const char *root, *outdir, *pattern;
+    int jobs, quiet;
+    ofm_settings over;
+    /* discovered */
+    session *sessions;
+    size_t nsessions, cap_sessions;
+    trial *trials;
+    size_t ntrials, cap_trials;
+    /* run */
+    pthread_mutex_t lock;
+    size_t next;             /* next work item of the current phase */
+    int phase;
+    progress prog;
+} batch;
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
+}
+
+static int ends_with_nocase(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    if (n < m)
+        return 0;
+    for (size_t i = 0; i < m; i++) {
+        char a = s[n - m + i], b = suffix[i];
+        if (a >= 'A' && a <= 'Z')
+            a = (char)(a + 32);
+        if (b >= 'A' && b <= 'Z')
+            b = (char)(b + 32);
+        if (a != b)
+            return 0;
+    }
+    return 1;
+}
+
+static void lower(char *d, const char *s, size_t size)
+{
+    size_t i = 0;
+    for (; s[i] && i + 1 < size; i++)
+        d[i] = s[i] >= 'A' && s[i] <= 'Z' ? (char)(s[i] + 32) : s[i];
+    d[i] = '\0';
+}
+
+static int matches_nocase(const char *pattern, const char *name)
+{
+    char p[512], n[512];
+    lower(p, pattern, sizeof p);
+    lower(n, name, sizeof n);
+    return fnmatch(p, n, 0) == 0;
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* ---- discovery -------------------------------------------------------- */
+
+static int add_trial(batch *b, const char *path, const char *out, long sess,
+                     trial_state st, const char *reason)
+{
+    if (b->ntrials == b->cap_trials) {
+        size_t nc = b->cap_trials ? b->cap_trials * 2 : 64;
+        trial *t = realloc(b->trials, nc * sizeof *t);
+        if (!t)
+            return OFM_ENOMEM;
+        b->trials = t;
+        b->cap_trials = nc;
+    }
+    trial *t = &b->trials[b->ntrials];
+    memset(t, 0, sizeof *t);
+    t->path = dup_str(path);
+    t->out = out ? dup_str(out) : NULL;
+    t->reason = reason ? dup_str(reason) : NULL;
+    t->session = sess;
+    t->state = st;
+    if (!t->path || (out && !t->out) || (reason && !t->reason)) {
+        free(t->path);
+        free(t->out);
+        free(t->reason);
+        return OFM_ENOMEM;
+    }
+    b->ntrials++;
+    return OFM_OK;
+}
+
+static long add_session(batch *b, const char *dir, const char *rel,
+                        const char *static_path)
+{
+    if (b->nsessions == b->cap_sessions) {
+        size_t nc = b->cap_sessions ? b->cap_sessions * 2 : 16;
+        session *s = realloc(b->sessions, nc * sizeof *s);
+        if (!s)
+            return -1;
+        b->sessions = s;
+        b->cap_sessions = nc;
+    }
+    session *s = &b->sessions[b->nsessions];
+    memset(s, 0, sizeof *s);
+    s->dir = dup_str(dir);
+    s->rel = dup_str(rel);
+    s->static_path = dup_str(static_path);
+    if (!s->dir || !s->rel || !s->static_path) {
+        free(s->dir);
+        free(s->rel);
+        free(s->static_path);
+        return -1;
+    }
+    return (long)b->nsessions++;
+}
+
+/* Output path for trial `name` (ends in .c3d) of folder rel. */
+static int output_path(const batch *b, const char *dir, const char *rel,
+                       const char *name, char *out, size_t size)
+{
+    size_t stem = strlen(name) - 4; /* drop ".c3d" */
+    int n;
+    if (b->outdir)
+        n = snprintf(out, size, "%s%s%s/%.*s.ofm.c3d", b->outdir,
+                     *rel ? "/" : "", rel, (int)stem, name);
+    else
+        n = snprintf(out, size, "%s/%.*s.ofm.c3d", dir, (int)stem, name);
+    return n > 0 && (size_t)n < size ? 0 : -1;
+}
+
+/* One folder: its .c3d files become a session + trials; then its
+ * subfolders, in name order, recursively (depth-limited against loops). */
+static int scan_dir(batch *b, const char *dir, const char *rel, int depth,
+                    ofm_error *err)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return ofm_error_set(err, OFM_EIO, "%s: %s", dir, strerror(errno));
+    char **files = NULL, **subs = NULL;
+    size_t nf = 0, ns = 0, capf = 0, caps = 0;
+    int rc = OFM_OK;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.')
+            continue;
+        char path[4096];
+        struct stat st;
+        if (snprintf(path, sizeof path, "%s/%s", dir, e->d_name) >=
+                (int)sizeof path ||
+            stat(path, &st) != 0)
+            continue;
+        char ***list = S_ISDIR(st.st_mode) ? &subs : &files;
+        size_t *n = S_ISDIR(st.st_mode) ? &ns : &nf;
+        size_t *cap = S_ISDIR(st.st_mode) ? &caps : &capf;
+        if (!S_ISDIR(st.st_mode) &&
+            (!S_ISREG(st.st_mode) || !ends_with_nocase(e->d_name, ".c3d")))
+            continue;
+        if (*n == *cap) {
+            size_t nc = *cap ? *cap * 2 : 16;
+            char **l = realloc(*list, nc * sizeof *l);
+            if (!l) {
+                rc = OFM_ENOMEM;
+                break;
+            }
+            *list = l;
+            *cap = nc;
+        }
+        if (!((*list)[*n] = dup_str(e->d_name))) {
+            rc = OFM_ENOMEM;
+            break;
+        }
+        (*n)++;
+    }
+    closedir(d);
+    if (rc == OFM_OK && nf) {
+        qsort(files, nf, sizeof *files, cmp_str);
+        const char *stat_name = NULL;
+        for (size_t i = 0; i < nf && !stat_name; i++)
+            if (!ends_with_nocase(files[i], ".ofm.c3d") &&
+                !matches_nocase("*_processed*", files[i]) &&
+                matches_nocase(b->pattern, files[i]))
+                stat_name = files[i];
+        long sess = -1;
+        if (stat_name) {
+            char sp[4096];
+            snprintf(sp, sizeof sp, "%s/%s", dir, stat_name);
+            sess = add_session(b, dir, rel, sp);
+            if (sess < 0)
+                rc = OFM_ENOMEM;
+        }
+        for (size_t i = 0; i < nf && rc == OFM_OK; i++) {
+            const char *f = files[i];
+            char path[4096], out[4096];
+            snprintf(path, sizeof path, "%s/%s", dir, f);
+            if (f == stat_name)
+                continue;
+            if (ends_with_nocase(f, ".ofm.c3d"))
+                rc = add_trial(b, path, NULL, -1, T_SKIP, "openofm output");
+            else if (matches_nocase("*_processed*", f))
+                rc = add_trial(b, path, NULL, -1, T_SKIP,
+                               "already processed (*_processed*)");
+            else if (matches_nocase(b->pattern, f))
+                rc = add_trial(b, path, NULL, -1, T_SKIP,
+                               "another static trial in this folder");
+            else if (sess < 0)
+                rc = add_trial(b, path, NULL, -1, T_SKIP,
+                               "no static trial in this folder");
+            else if (output_path(b, dir, rel, f, out, sizeof out) != 0)
+                rc = add_trial(b, path, NULL, -1, T_FAIL, "path too long");
+            else
+                rc = add_trial(b, path, out, sess, T_TODO, NULL);
+        }
+    }
+    for (size_t i = 0; i < nf; i++)
+        free(files[i]);
+    free(files);
+    if (rc == OFM_OK && ns) {
+        qsort(subs, ns, sizeof *subs, cmp_str);
+        for (size_t i = 0; i < ns && rc == OFM_OK; i++) {
+            char sd[4096], sr[4096];
+            /* an --out folder inside ROOT holds outputs, not sessions */
+            snprintf(sd, sizeof sd, "%s/%s", dir, subs[i]);
+            snprintf(sr, sizeof sr, "%s%s%s", rel, *rel ? "/" : "", subs[i]);
+            if (b->outdir && strcmp(sd, b->outdir) == 0)
+                continue;
+            if (depth + 1 < MAX_DEPTH)
+                rc = scan_dir(b, sd, sr, depth + 1, err);
+        }
+    }
+    for (size_t i = 0; i < ns; i++)
+        free(subs[i]);
+    free(subs);
+    if (rc == OFM_ENOMEM)
+        ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    return rc;
+}
+
+/* ---- work ------------------------------------------------------------- */
+
+static int mkdir_p(const char *path)
+{
+    char buf[4096];
+    size_t n = strlen(path);
+    if (n >= sizeof buf)
+        return -1;
+    memcpy(buf, path, n + 1);
+    for (size_t i = 1; i <= n; i++) {
+        if (buf[i] == '/' || buf[i] == '\0') {
+            char c = buf[i];
+            buf[i] = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return -1;
+            buf[i] = c;
+        }
+    }
+    return 0;
+}
+
+static void run_session(batch *b, session *s)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (ofm_run_static(s->static_path, &b->over, &s->cal, &err) != OFM_OK)
+        s->error = dup_str(err.msg[0] ? err.msg : "calibration failed");
+}
+
+static int process_trial(const batch *b, trial *t, ofm_error *err)
+{
+    const session *s = &b->sessions[t->session];
+    if (!s->cal)
+        return ofm_error_set(err, OFM_EMODEL, "static %s failed: %s",
+                             s->static_path, s->error ? s->error : "?");
+    ofm_c3d *c = NULL;
+    ofm_outputs *o = NULL;
+    int rc = ofm_c3d_read(t->path, &c, err);
+    if (rc == OFM_OK)
+        rc = ofm_run_dynamic_c3d(c, t->path, s->cal, &b->over, &o, err);
+    if (rc == OFM_OK)
+        rc = ofm_outputs_to_c3d(o, c, err);
+    if (rc == OFM_OK)
+        rc = ofm_calib_to_c3d(s->cal, c, err);
+    if (rc == OFM_OK)
+        rc = ofm_c3d_set_float(c, "PROCESSING", "OFMVersion",
+                               o->version == OFM_V1_1 ? 1.1 : 1.0, err);
+    if (rc == OFM_OK && b->outdir) {
+        char dir[4096];
+        snprintf(dir, sizeof dir, "%s", t->out);
+        char *slash = strrchr(dir, '/');
+        if (slash) {
+            *slash = '\0';
+            if (mkdir_p(dir) != 0)
+                rc = ofm_error_set(err, OFM_EIO, "%s: %s", dir,
+                                   strerror(errno));
+        }
+    }
+    if (rc == OFM_OK)
+        rc = ofm_c3d_write(c, t->out, err);
+    ofm_outputs_free(o);
+    ofm_c3d_free(c);
+    return rc;
+}
+
+static void *worker(void *arg)
+{
+    batch *b = arg;
+    for (;;) {
+        pthread_mutex_lock(&b->lock);
+        size_t i = b->next++;
+        int phase = b->phase;
+        pthread_mutex_unlock(&b->lock);
+        if (phase == 1) {
+            if (i >= b->nsessions)
+                return NULL;
+            run_session(b, &b->sessions[i]);
+            continue;
+        }
+        if (i >= b->ntrials)
+            return NULL;
+        trial *t = &b->trials[i];
+        if (t->state != T_TODO)
+            continue;
+        ofm_error err;
+        ofm_error_clear(&err);
+        int rc = process_trial(b, t, &err);
+        pthread_mutex_lock(&b->lock);
+        t->state = rc == OFM_OK ? T_OK : T_FAIL;
+        if (rc != OFM_OK)
+            t->reason = dup_str(err.msg[0] ? err.msg : "failed");
+        progress_step(&b->prog, t->path, rc == OFM_OK, t->reason);
+        pthread_mutex_unlock(&b->lock);
+    }
+}
+
+/* Run one phase over nthreads (the calling thread is one of them). */
+static void run_phase(batch *b, int phase)
+{
+    pthread_t th[256];
+    int n = b->jobs > 256 ? 256 : b->jobs;
+    int started = 0;
+    b->phase = phase;
+    b->next = 0;
+    for (int i = 1; i < n; i++) {
+        if (pthread_create(&th[started], NULL, worker, b) != 0)
+            break; /* fewer threads is still correct */
+        started++;
+    }
+    worker(b);
+    for (int i = 0; i < started; i++)
+        pthread_join(th[i], NULL);
+}
+
+/* ---- command ---------------------------------------------------------- */
+
+static void batch_usage(FILE *f)
+{
+    fputs("usage: ofm batch ROOT [options] [settings]\n"
+          "\n"
+          "Process every walking trial under ROOT. Each folder holding a static\n"
+          "trial (a .c3d matching --static-pattern) is a session: its static\n"
+          "is calibrated once and every other .c3d in the folder is processed\n"
+          "with it and written as <trial>.ofm.c3d beside it (or under --out,\n"
+          "mirroring the tree). Files ending in .ofm.c3d and *_processed*\n"
+          "files are skipped; inputs are never modified.\n"
+          "\n"
+          "options:\n"
+          "  -j, --jobs N           worker threads (default: number of cores)\n"
+          "  --version 1.0|1.1      model version (default 1.0)\n"
+          "  --static-pattern GLOB  static trial name, case-insensitive\n"
+          "                         (default *static*)\n"
+          "  --out DIR              write outputs under DIR instead\n"
+          "  -q, --quiet            no progress output\n"
+          "  -h, --help             this help\n"
+          "\n",
+          f);
+    flow_settings_usage(f);
+    fputs("\nProgress: a bar on a terminal, one line per trial otherwise.\n"
+          "exit status: 0 when no trial failed, 1 otherwise, 2 usage.\n",
+          f);
+}
+
+static void free_batch(batch *b)
+{
+    for (size_t i = 0; i < b->nsessions; i++) {
+        free(b->sessions[i].dir);
+        free(b->sessions[i].rel);
+        free(b->sessions[i].static_path);
+        free(b->sessions[i].error);
+        ofm_calib_free(b->sessions[i].cal);
+    }
+    free(b->sessions);
+    for (size_t i = 0; i < b->ntrials; i++) {
+        free(b->trials[i].path);
+        free(b->trials[i].out);
+        free(b->trials[i].reason);
+    }
+    free(b->trials);
+}
 
 int cmd_batch(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_fail("batch", OFM_EUSAGE, "not implemented yet");
-}
+    batch b;
+    memset(&b, 0, sizeof b);
+    b.pattern = "*static*";
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    b.jobs = cores > 0 ? (int)cores : 1;
+    flow_settings fs;
+    ofm_error err;
+    flow_settings_begin(&fs);
+    const char *version = NULL;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int has_next = i + 1 < argc;
+        int used = flow_settings_arg(&fs, argc, argv, &i, &err);
+        if (used < 0)
+            return cli_fail("batch", err.code, "%s", err.msg);
+        if (used > 0)
+            continue;
+        if (cli_is_help(a)) {
+            batch_usage(stdout);
+            return 0;
+        } else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && has_next) {
+            char *end;
+            long j = strtol(argv[++i], &end, 10);
+            if (*end || j < 1 || j > 256)
+                return cli_fail("batch", OFM_EUSAGE,
+                                "-j: '%s' is not a number from 1 to 256",
+                                argv[i]);
+            b.jobs = (int)j;
+        } else if (!strncmp(a, "-j", 2) && a[2]) {
+            char *end;
+            long j = strtol(a + 2, &end, 10);
+            if (*end || j < 1 || j > 256)
+                return cli_fail("batch", OFM_EUSAGE, "bad job count '%s'", a);
+            b.jobs = (int)j;
+        } else if (!strcmp(a, "--version") && has_next) {
+            version = argv[++i];
+        } else if (!strcmp(a, "--static-pattern") && has_next) {
+            b.pattern = argv[++i];
+        } else if (!strcmp(a, "--out") && has_next) {
+            b.outdir = argv[++i];
+        } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+            b.quiet = 1;
+        } else if (a[0] == '-' && a[1]) {
+            return cli_fail("batch", OFM_EUSAGE,
+                            "unknown option '%s' (or missing value); see ofm "
+                            "batch --help",
+                            a);
+        } else if (!b.root) {
+            b.root = a;
+        } else {
+            return cli_fail("batch", OFM_EUSAGE, "unexpected argument '%s'", a);
+        }
+    }
+    if (!b.root) {
+        batch_usage(stderr);
+        return OFM_EUSAGE;
+    }
+    if (flow_settings_end(&fs, &b.over, &err) != OFM_OK)
+        return cli_fail("batch", err.code, "%s", err.msg);
+    if (version && ofm_settings_set(&b.over, "version", version, &err) != OFM_OK)
+        return cli_fail("batch", OFM_EUSAGE, "--version: %s", err.msg);
+    if (b.outdir && mkdir_p(b.outdir) != 0)
+        return cli_fail("batch", OFM_EIO, "%s: %s", b.outdir, strerror(errno));
 
+    int rc = scan_dir(&b, b.root, "", 0, &err);
+    if (rc != OFM_OK) {
+        free_batch(&b);
+        return cli_fail("batch", rc, "%s", err.msg);
+    }
+    size_t todo = 0;
+    for (size_t i = 0; i < b.ntrials; i++)
+        todo += b.trials[i].state == T_TODO;
+
+    double t0 = progress_now();
+    pthread_mutex_init(&b.lock, NULL);
+    run_phase(&b, 1);
+    progress_init(&b.prog, stderr, todo, isatty(STDERR_FILENO), b.quiet);
+    run_phase(&b, 2);
+    progress_finish(&b.prog);
+    pthread_mutex_destroy(&b.lock);
+    double el = progress_now() - t0;
+
+    size_t ok = 0, skipped = 0, failed = 0;
+    for (size_t i = 0; i < b.ntrials; i++) {
+        const trial *t = &b.trials[i];
+        ok += t->state == T_OK;
+        skipped += t->state == T_SKIP;
+        failed += t->state == T_FAIL;
+    }
+    FILE *out = stdout;
+    fprintf(out, "ofm batch: %zu session(s), processed %zu, skipped %zu, "
+                 "failed %zu in %.2f s (%.0f trials/s)\n",
+            b.nsessions, ok, skipped, failed, el,
+            el > 0 ? (double)ok / el : 0.0);
+    for (size_t i = 0; i < b.ntrials; i++) {
+        const trial *t = &b.trials[i];
+        if (t->state == T_FAIL)
+            fprintf(out, "  failed  %s: %s\n", t->path, t->reason);
+    }
+    for (size_t i = 0; i < b.ntrials; i++) {
+        const trial *t = &b.trials[i];
+        if (t->state == T_SKIP && !ends_with_nocase(t->path, ".ofm.c3d"))
+            fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
+    }
+    free_batch(&b);
+    return failed ? 1 : 0;
+}
