@@ -27,10 +27,14 @@ int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
     if (!pred)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory in REPLACE4");
     for (int k = 0; k < 4; k++) {
-        /* Average(pk / sub-frame) over frames where it exists */
+        /* Average(pk / sub-frame) over the frames where it exists, except
+         * the trial's last frame: Vicon's averages come out that way
+         * (found on the Default trial, docs/model-v1.0.md; with the last
+         * frame the right forefoot is 0.048 mm off, without it 5e-5 mm) */
         double sum[3] = {0, 0, 0}, avg[3];
         size_t n = 0;
-        for (size_t i = 0; i < nframes; i++) {
+        size_t navg = nframes > 1 ? nframes - 1 : nframes;
+        for (size_t i = 0; i < navg; i++) {
             geom_frame f;
             double l[3];
             if (v3_isnan(p[k] + 3 * i) || subframe(&f, p, k, i) != 0)

@@ -8,7 +8,8 @@
  * Each marker k is predicted from the other three through the sub-frame
  * [p(k+2), p(k+1) - p(k+2), p(k+2) - p(k+3)] (order xyz, indices mod 4)
  * and its local position averaged over the frames of this trial where both
- * exist. All four predictions use the original markers; then each marker
+ * exist, leaving out the trial's last frame as Vicon's BodyBuilder does
+ * (see docs/model-v1.0.md: that is what reproduces Vicon's numbers). All four predictions use the original markers; then each marker
  * becomes (marker + prediction)/2, or the prediction where the marker is
  * missing, or stays as it is where the prediction is missing.
  */
