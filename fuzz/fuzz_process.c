@@ -1,0 +1,150 @@
+/*
+ * fuzz_process.c — libFuzzer target for the whole pipeline: C3D bytes ->
+ * trials -> static calibration -> dynamic processing (v1.0, v1.1, and v1.0
+ * with the rigid gap fill), on hostile input.
+ *
+ * Input: either one C3D used as both the static and the dynamic trial, or
+ * "OFM2" + 4-byte little-endian length L + L bytes of static C3D + the
+ * dynamic C3D (the seeds in fuzz/corpus/fuzz_process/ use this form).
+ *
+ * Must never crash or hang; work is bounded by refusing files with more
+ * than 20000 frames or 500 points (the model is linear in both). Every
+ * output sample must be NaN (invalid) or finite, and no angle may exceed
+ * 1e4 degrees: anything else aborts, which libFuzzer reports.
+ */
+#include "model/gapfill.h"
+#include "ofm/c3d.h"
+#include "ofm/model.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { MAX_FRAMES = 20000, MAX_POINTS = 500 };
+
+/* -DFUZZ_VERBOSE prints what each run did (to check that seeds reach the
+ * model); silent otherwise, as libFuzzer wants. */
+#ifdef FUZZ_VERBOSE
+#define VERBOSE(...) fprintf(stderr, __VA_ARGS__)
+#else
+#define VERBOSE(...) ((void)0)
+#endif
+
+static void check_outputs(const ofm_outputs *o, const char *what)
+{
+    for (size_t i = 0; i < o->nchannels; i++) {
+        const ofm_channel *ch = &o->channels[i];
+        for (size_t k = 0; k < o->nframes * 3; k++) {
+            double v = ch->xyz[k];
+            if (isnan(v))
+                continue;
+            if (!isfinite(v) ||
+                (ch->kind == OFM_OUT_ANGLE && fabs(v) > 1e4)) {
+                fprintf(stderr, "%s: channel %s frame %zu: value %g\n", what,
+                        ch->name, k / 3, v);
+                abort();
+            }
+        }
+    }
+}
+
+static ofm_c3d *read_c3d(const uint8_t *p, size_t n, const char *name)
+{
+    ofm_c3d *c = NULL;
+    ofm_error err;
+    if (ofm_c3d_read_mem(p, n, name, &c, &err) != OFM_OK)
+        return NULL;
+    if (c->nframes > MAX_FRAMES || c->npoints > MAX_POINTS) {
+        ofm_c3d_free(c);
+        return NULL;
+    }
+    return c;
+}
+
+static void run(const ofm_trial *st, const ofm_trial *dy,
+                const ofm_settings *base, ofm_version v, int gap_fill)
+{
+    ofm_settings s = *base;
+    s.version = v;
+    ofm_calib *cal = NULL;
+    ofm_error err;
+    ofm_trial *fst = NULL, *fdy = NULL;
+    if (gap_fill) {
+        /* the filler itself, whatever the model does with s.gap_fill */
+        fst = ofm_gapfill_copy(st, NULL, OFM_GAPFILL_DEFAULT, &err);
+        fdy = ofm_gapfill_copy(dy, fst, OFM_GAPFILL_DEFAULT, &err);
+        if (!fst || !fdy) {
+            ofm_trial_free(fst);
+            ofm_trial_free(fdy);
+            return;
+        }
+        st = fst;
+        dy = fdy;
+    }
+    if (ofm_calibrate(st, &s, &cal, &err) != OFM_OK) {
+        VERBOSE("calibrate v%d gap_fill %d: %s\n", (int)v, gap_fill, err.msg);
+        if (cal) /* a failing call must not hand out a calibration */
+            abort();
+        ofm_trial_free(fst);
+        ofm_trial_free(fdy);
+        return;
+    }
+    ofm_outputs *out = NULL;
+    if (ofm_process_dynamic(dy, cal, NULL, &out, &err) == OFM_OK) {
+        if (!out || out->nframes != dy->nframes)
+            abort();
+        check_outputs(out, v == OFM_V1_1 ? "v1.1" : "v1.0");
+        VERBOSE("process v%d gap_fill %d: %zu channels\n", (int)v, gap_fill,
+                out->nchannels);
+        ofm_outputs_free(out);
+    } else if (out) {
+        abort();
+    } else {
+        VERBOSE("process v%d gap_fill %d: %s\n", (int)v, gap_fill, err.msg);
+    }
+    ofm_calib_free(cal);
+    ofm_trial_free(fst);
+    ofm_trial_free(fdy);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    const uint8_t *sp = data, *dp = data;
+    size_t sn = size, dn = size;
+    if (size >= 8 && memcmp(data, "OFM2", 4) == 0) {
+        size_t len = (size_t)data[4] | (size_t)data[5] << 8 |
+                     (size_t)data[6] << 16 | (size_t)data[7] << 24;
+        if (len > size - 8)
+            return 0;
+        sp = data + 8;
+        sn = len;
+        dp = sp + len;
+        dn = size - 8 - len;
+    }
+    ofm_c3d *sc = read_c3d(sp, sn, "static.c3d");
+    ofm_c3d *dc = sc && dp != sp ? read_c3d(dp, dn, "dynamic.c3d") : NULL;
+    if (!sc || (dp != sp && !dc)) {
+        ofm_c3d_free(sc);
+        ofm_c3d_free(dc);
+        return 0;
+    }
+    ofm_trial *st = NULL, *dy = NULL;
+    ofm_error err;
+    if (ofm_trial_from_c3d(sc, "static.c3d", &st, &err) == OFM_OK &&
+        ofm_trial_from_c3d(dc ? dc : sc, "dynamic.c3d", &dy, &err) ==
+            OFM_OK) {
+        ofm_settings s;
+        ofm_settings_init(&s);
+        ofm_settings_from_c3d(sc, &s);
+        run(st, dy, &s, OFM_V1_0, 0);
+        run(st, dy, &s, OFM_V1_1, 0);
+        run(st, dy, &s, OFM_V1_0, 1);
+    }
+    ofm_trial_free(st);
+    ofm_trial_free(dy);
+    ofm_c3d_free(sc);
+    ofm_c3d_free(dc);
+    return 0;
+}
