@@ -12,6 +12,11 @@ src/model/replace4.c:
   markers; then marker = (marker + prediction)/2, or the prediction where
   the marker is missing, or the marker where the prediction is missing.
 
+One fact the definition does not give: Vicon's averages leave out the
+trial's last frame (found by comparing with Vicon's stored calibration,
+docs/model-v1.0.md: 0.048 mm off with it, 5e-5 mm without); LAST_FRAME_OUT
+follows that.
+
 Any orthonormal frame whose first axis lies along the line and one axis
 along the normal of (line, plane) gives the same predictions (the frames
 differ by a constant rotation), so the exact axis order does not matter.
@@ -77,6 +82,8 @@ CLUSTERS = (("ANK", "HFB", "TUB", "SHN"),
 DYN_GAPS = (("RP1M", 110, 130), ("RSHN", 30, 50), ("LLCA", 90, 110),
             ("LP5M", 130, 150), ("RSTL", 150, 170))
 
+LAST_FRAME_OUT = True
+
 OFM_ONLY = ("TIBA", "HFTFL", "FFHFA", "HXFFA", "HDF0", "HDF1", "HDF2",
             "HDF3", "FOF0", "FOF1", "FOF2", "FOF3", "PROXFF", "D1M0",
             "HLX0", "HLX1", "HLX2", "HLX3")
@@ -108,6 +115,8 @@ def replace4(p):
         R = _frames(o, p[(k + 1) % 4] - o, o - p[(k + 3) % 4])
         local = np.einsum("nij,ni->nj", R, p[k] - o)
         ok = np.all(np.isfinite(local), axis=1)
+        if LAST_FRAME_OUT and len(ok) > 1:
+            ok[-1] = False
         mean = local[ok].mean(axis=0) if ok.any() else np.full(3, np.nan)
         pred.append(o + np.einsum("nij,j->ni", R, mean))
     out = []
