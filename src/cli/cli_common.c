@@ -151,6 +151,18 @@ int cli_settings_end(ofm_settings *over, ofm_error *err)
     return OFM_OK;
 }
 
+void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
+                          const ofm_settings *over, ofm_settings *out)
+{
+    ofm_settings_init(out);
+    if (c)
+        ofm_settings_from_c3d(c, out);
+    if (cal)
+        ofm_settings_merge(out, &cal->settings);
+    if (over)
+        ofm_settings_merge(out, over);
+}
+
 void cli_settings_usage(FILE *f)
 {
     fputs("settings options (command line > --settings file > the C3D's PROCESSING\n"
@@ -223,8 +235,8 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
         for (size_t k = o + 1; k < nouts; k++)
             if (outs[k] && cli_same_file(outs[o], outs[k]))
                 return cli_fail(cmd, OFM_EUSAGE,
-                                "refusing to write %s twice (outputs %s and %s "
-                                "are the same file)", outs[o], outs[o], outs[k]);
+                                "refusing to write %s twice: outputs %s and %s "
+                                "are the same file", outs[o], outs[o], outs[k]);
     }
     return OFM_OK;
 }

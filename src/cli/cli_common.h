@@ -35,6 +35,13 @@ int cli_settings_arg(int argc, char **argv, int *i, ofm_settings *over,
 /* Finish parsing (checks that need every flag). 0 or OFM_EUSAGE. */
 int cli_settings_end(ofm_settings *over, ofm_error *err);
 
+/* Settings for processing the walking trial c with calibration cal: the
+ * walking trial's PROCESSING only fills values the calibration lacks (a
+ * subject value missing from the static trial), then the command line's
+ * `over` (settings file < flags) wins. Pass *out to ofm_process_dynamic(). */
+void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
+                          const ofm_settings *over, ofm_settings *out);
+
 /* The "settings options:" block of a --help text. */
 void cli_settings_usage(FILE *f);
 

@@ -1,25 +1,441 @@
-/* cli_model.c — placeholder until the command is written. */
+/*
+ * cli_model.c — `ofm static`, `ofm dynamic` and `ofm process`: the model on
+ * C3D files.
+ *
+ *   static:  STATIC.c3d -> calibration file (+ the static trial with the
+ *            calibration in its PROCESSING group)
+ *   dynamic: DYNAMIC.c3d + calibration -> DYNAMIC with the OFM channels
+ *            (+ CSV)
+ *   process: both in one step
+ *
+ * Settings precedence: C3D PROCESSING of the static trial < --settings FILE
+ * < flags (cli_common.h). Every output is refused when it is an input, and
+ * is written through a temporary file renamed into place.
+ */
 #include "cli/cli.h"
+#include "cli/cli_common.h"
+
+#include "ofm/c3d.h"
+#include "ofm/capi.h"
 #include "ofm/error.h"
+#include "ofm/model.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+typedef struct args {
+    const char *input;        /* static: STATIC.c3d; dynamic: DYNAMIC.c3d */
+    const char *static_path;  /* process --static */
+    const char *dynamic_path; /* process --dynamic */
+    const char *out;          /* -o */
+    const char *c3d_out;      /* static --c3d */
+    const char *csv;          /* --csv */
+    const char *calib;        /* dynamic --calib */
+    const char *calib_out;    /* process --calib-out */
+    int verbose;
+    ofm_settings over;        /* --settings file < flags */
+} args;
+
+/* ---- usage ---------------------------------------------------------------- */
+
+static void usage_static(FILE *f)
+{
+    fputs("usage: ofm static STATIC.c3d -o CALIB [--c3d OUT.c3d] [settings options]\n"
+          "\n"
+          "Calibrate the Oxford Foot Model on a static (standing) trial: the\n"
+          "virtual points fixed in the technical frames, the foot lengths and\n"
+          "the static offsets, written to CALIB (text, docs/calibration-file.md).\n"
+          "\n"
+          "options:\n"
+          "  -o, --output CALIB  calibration file to write (required)\n"
+          "  --c3d OUT.c3d       also write the static trial with the calibration\n"
+          "                      in its PROCESSING group, as Vicon does (%RD1M0X ...)\n"
+          "  -v, --verbose       say what was written\n"
+          "  -h, --help          this help\n"
+          "\n", f);
+    cli_settings_usage(f);
+    fputs("\nexit status: 0 ok, 2 usage, 3 i/o, 4 bad file, 5 model (a marker or\n"
+          "subject value is missing), 6 out of memory\n", f);
+}
+
+static void usage_dynamic(FILE *f)
+{
+    fputs("usage: ofm dynamic DYNAMIC.c3d --calib CALIB -o OUT.c3d [--csv OUT.csv]\n"
+          "                   [settings options]\n"
+          "\n"
+          "Run the Oxford Foot Model on a walking trial with a calibration made by\n"
+          "'ofm static'. OUT.c3d is DYNAMIC.c3d plus the model's angles, scalars\n"
+          "and modeled markers as point channels, laid out as Vicon's plug-in\n"
+          "writes them (POINT:ANGLES, SCALARS, MODELED_MARKERS).\n"
+          "\n"
+          "options:\n"
+          "  --calib CALIB       calibration: an 'ofm static' file, or a C3D holding\n"
+          "                      one in PROCESSING (ofm static --c3d, or a static\n"
+          "                      trial processed by Vicon's OFM plug-in) (required)\n"
+          "  -o, --output OUT    C3D file to write (required)\n"
+          "  --csv OUT.csv       also write every channel as CSV (frame, NAME_X,\n"
+          "                      NAME_Y, NAME_Z ...; empty cell = no value)\n"
+          "  -v, --verbose       say what was written\n"
+          "  -h, --help          this help\n"
+          "\n"
+          "Subject values come from the calibration; settings options override\n"
+          "them. Options that shape the calibration (hindfoot flat, floor\n"
+          "forefoot, x-ray offset, version) cannot change here: recalibrate.\n"
+          "\n", f);
+    cli_settings_usage(f);
+    fputs("\nexit status: 0 ok, 2 usage, 3 i/o, 4 bad file, 5 model, 6 out of memory\n",
+          f);
+}
+
+static void usage_process(FILE *f)
+{
+    fputs("usage: ofm process --static STATIC.c3d --dynamic DYNAMIC.c3d -o OUT.c3d\n"
+          "                   [--version 1.0|1.1] [--csv OUT.csv] [--calib-out CALIB]\n"
+          "                   [settings options]\n"
+          "\n"
+          "Calibrate on the static trial and process the walking trial in one step\n"
+          "(ofm static + ofm dynamic). Version 1.0 (Vicon's plug-in) by default.\n"
+          "\n"
+          "options:\n"
+          "  --static FILE       static trial (required)\n"
+          "  --dynamic FILE      walking trial (required)\n"
+          "  -o, --output OUT    C3D file to write: the walking trial plus the OFM\n"
+          "                      channels (required)\n"
+          "  --csv OUT.csv       also write the channels as CSV\n"
+          "  --calib-out CALIB   also write the calibration file\n"
+          "  -v, --verbose       say what was written\n"
+          "  -h, --help          this help\n"
+          "\n", f);
+    cli_settings_usage(f);
+    fputs("\nexit status: 0 ok, 2 usage, 3 i/o, 4 bad file, 5 model, 6 out of memory\n",
+          f);
+}
+
+/* ---- argument parsing ----------------------------------------------------- */
+
+typedef enum { CMD_STATIC, CMD_DYNAMIC, CMD_PROCESS } cmd_kind;
+
+static const char *const CMD_NAME[] = {"static", "dynamic", "process"};
+
+static void print_usage(cmd_kind k, FILE *f)
+{
+    if (k == CMD_STATIC)
+        usage_static(f);
+    else if (k == CMD_DYNAMIC)
+        usage_dynamic(f);
+    else
+        usage_process(f);
+}
+
+/* The value of an option taking one: argv[i+1], or NULL (error printed). */
+static const char *take(int argc, char **argv, int *i, const char *cmd)
+{
+    if (*i + 1 >= argc || argv[*i + 1][0] == '\0') {
+        cli_fail(cmd, OFM_EUSAGE, "%s needs a value", argv[*i]);
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+/* Returns -1 to go on, else the exit status (0 after --help). */
+static int parse(cmd_kind k, int argc, char **argv, args *a)
+{
+    const char *cmd = CMD_NAME[k];
+    ofm_error err;
+    memset(a, 0, sizeof *a);
+    cli_settings_begin(&a->over);
+    for (int i = 1; i < argc; i++) {
+        const char *s = argv[i];
+        const char **slot = NULL;
+        if (cli_is_help(s)) {
+            print_usage(k, stdout);
+            return 0;
+        }
+        int used = cli_settings_arg(argc, argv, &i, &a->over, &err);
+        if (used < 0)
+            return cli_fail(cmd, err.code ? err.code : OFM_EUSAGE, "%s", err.msg);
+        if (used > 0)
+            continue;
+        if (!strcmp(s, "-o") || !strcmp(s, "--output"))
+            slot = &a->out;
+        else if (!strcmp(s, "--csv") && k != CMD_STATIC)
+            slot = &a->csv;
+        else if (!strcmp(s, "--c3d") && k == CMD_STATIC)
+            slot = &a->c3d_out;
+        else if (!strcmp(s, "--calib") && k == CMD_DYNAMIC)
+            slot = &a->calib;
+        else if (!strcmp(s, "--calib-out") && k == CMD_PROCESS)
+            slot = &a->calib_out;
+        else if (!strcmp(s, "--static") && k == CMD_PROCESS)
+            slot = &a->static_path;
+        else if (!strcmp(s, "--dynamic") && k == CMD_PROCESS)
+            slot = &a->dynamic_path;
+        else if (!strcmp(s, "-v") || !strcmp(s, "--verbose")) {
+            a->verbose = 1;
+            continue;
+        }
+        if (slot) {
+            if (*slot)
+                return cli_fail(cmd, OFM_EUSAGE, "%s given twice", s);
+            if (!(*slot = take(argc, argv, &i, cmd)))
+                return OFM_EUSAGE;
+            continue;
+        }
+        if (s[0] == '-' && s[1])
+            return cli_fail(cmd, OFM_EUSAGE, "unknown option '%s'; see ofm %s --help",
+                            s, cmd);
+        if (k == CMD_PROCESS || a->input)
+            return cli_fail(cmd, OFM_EUSAGE, "unexpected argument '%s'; see ofm %s "
+                            "--help", s, cmd);
+        a->input = s;
+    }
+    if (cli_settings_end(&a->over, &err) != OFM_OK)
+        return cli_fail(cmd, err.code, "%s", err.msg);
+
+    const char *missing = NULL;
+    if (k == CMD_STATIC && !a->input)
+        missing = "the static trial STATIC.c3d";
+    else if (k == CMD_DYNAMIC && !a->input)
+        missing = "the walking trial DYNAMIC.c3d";
+    else if (k == CMD_DYNAMIC && !a->calib)
+        missing = "--calib CALIB";
+    else if (k == CMD_PROCESS && !a->static_path)
+        missing = "--static STATIC.c3d";
+    else if (k == CMD_PROCESS && !a->dynamic_path)
+        missing = "--dynamic DYNAMIC.c3d";
+    else if (!a->out)
+        missing = k == CMD_STATIC ? "-o CALIB" : "-o OUT.c3d";
+    if (missing) {
+        if (argc <= 1) {
+            print_usage(k, stderr);
+            return OFM_EUSAGE;
+        }
+        return cli_fail(cmd, OFM_EUSAGE, "missing %s; see ofm %s --help", missing, cmd);
+    }
+    return -1;
+}
+
+/* Refuse outputs equal to an input: the trials, the calibration and every
+ * --settings file named on the command line. */
+static int check_paths(cmd_kind k, int argc, char **argv, const args *a)
+{
+    const char *ins[4] = {a->input, a->static_path, a->dynamic_path, a->calib};
+    const char *outs[4] = {a->out, a->c3d_out, a->csv, a->calib_out};
+    int rc = cli_check_outputs(CMD_NAME[k], outs, 4, ins, 4);
+    for (int i = 1; i < argc && !rc; i++) {
+        const char *f = NULL;
+        if (!strcmp(argv[i], "--settings") && i + 1 < argc)
+            f = argv[++i];
+        else if (!strncmp(argv[i], "--settings=", 11))
+            f = argv[i] + 11;
+        if (f)
+            rc = cli_check_outputs(CMD_NAME[k], outs, 4, &f, 1);
+    }
+    return rc;
+}
+
+/* ---- steps ---------------------------------------------------------------- */
+
+static int fail(cmd_kind k, const ofm_error *err)
+{
+    return cli_fail(CMD_NAME[k], err->code ? err->code : OFM_EIO, "%s", err->msg);
+}
+
+static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (ofm_c3d_read(path, c, &err) != OFM_OK) {
+        /* the reader names the file; make sure the message does */
+        if (!strstr(err.msg, path) && strncmp(err.msg, "C3D", 3) != 0) {
+            const char *base = strrchr(path, '/');
+            if (!strstr(err.msg, base ? base + 1 : path))
+                ofm_error_prefix(&err, "%s: ", path);
+        }
+        return fail(k, &err);
+    }
+    const char *w = ofm_c3d_warning(*c);
+    if (w && *w)
+        fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path, w);
+    return OFM_OK;
+}
+
+static int calibrate(cmd_kind k, const ofm_c3d *c, const char *path,
+                     const ofm_settings *over, ofm_calib **cal)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (ofm_run_static_c3d(c, path, over, cal, &err) != OFM_OK)
+        return fail(k, &err);
+    return OFM_OK;
+}
+
+static int write_calib(cmd_kind k, const ofm_calib *cal, const char *path, int verbose)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (ofm_calib_write(cal, path, &err) != OFM_OK)
+        return fail(k, &err);
+    if (verbose)
+        fprintf(stderr, "ofm %s: wrote %s (v%s, %s%s%s, %zu points)\n", CMD_NAME[k],
+                path, cal->version == OFM_V1_1 ? "1.1" : "1.0",
+                cal->side_present[0] ? "left" : "",
+                cal->side_present[0] && cal->side_present[1] ? " and " : "",
+                cal->side_present[1] ? "right" : "", cal->npoints);
+    return OFM_OK;
+}
+
+static int write_c3d(cmd_kind k, const ofm_c3d *c, const char *path, int verbose)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (ofm_c3d_write(c, path, &err) != OFM_OK) {
+        if (!strstr(err.msg, path))
+            ofm_error_prefix(&err, "%s: ", path);
+        return fail(k, &err);
+    }
+    if (verbose)
+        fprintf(stderr, "ofm %s: wrote %s\n", CMD_NAME[k], path);
+    return OFM_OK;
+}
+
+/* Options fixed by the calibration: the model keeps the calibration's, so a
+ * different value on the command line would be silently ignored. */
+static int check_calib_options(cmd_kind k, const ofm_calib *cal,
+                               const ofm_settings *over)
+{
+    if (over->version && over->version != cal->version)
+        return cli_fail(CMD_NAME[k], OFM_EUSAGE,
+                        "--version %s differs from the calibration's %s; "
+                        "recalibrate with ofm static --version %s",
+                        over->version == OFM_V1_1 ? "1.1" : "1.0",
+                        cal->version == OFM_V1_1 ? "1.1" : "1.0",
+                        over->version == OFM_V1_1 ? "1.1" : "1.0");
+    static const char *const fixed[] = {"LHindFootFlat", "RHindFootFlat",
+                                        "LUseFloorFF", "RUseFloorFF",
+                                        "LXRayOffset", "RXRayOffset"};
+    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+        double want, have;
+        if (ofm_settings_get(over, fixed[i], &want) != 0)
+            continue;
+        if (ofm_settings_get(&cal->settings, fixed[i], &have) != 0 || have != want)
+            fprintf(stderr, "ofm %s: warning: %s is fixed by the calibration; "
+                    "recalibrate to change it\n", CMD_NAME[k], fixed[i]);
+    }
+    return OFM_OK;
+}
+
+/* Process the walking trial c (already read) and write -o / --csv. */
+static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib *cal,
+                       const args *a)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    ofm_outputs *o = NULL;
+    ofm_settings eff;
+    cli_dynamic_settings(c, cal, &a->over, &eff);
+    if (ofm_run_dynamic_c3d(c, path, cal, &eff, &o, &err) != OFM_OK)
+        return fail(k, &err);
+    int rc = OFM_OK;
+    if (ofm_outputs_to_c3d(o, c, &err) != OFM_OK) {
+        ofm_error_prefix(&err, "%s: ", a->out);
+        rc = fail(k, &err);
+    }
+    if (!rc)
+        rc = write_c3d(k, c, a->out, a->verbose);
+    if (!rc && a->csv) {
+        if (ofm_outputs_write_csv(o, a->csv, &err) != OFM_OK)
+            rc = fail(k, &err);
+        else if (a->verbose)
+            fprintf(stderr, "ofm %s: wrote %s (%zu channels, %zu frames)\n",
+                    CMD_NAME[k], a->csv, o->nchannels, o->nframes);
+    }
+    ofm_outputs_free(o);
+    return rc;
+}
+
+/* ---- commands ------------------------------------------------------------- */
 
 int cmd_static(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_fail("static", OFM_EUSAGE, "not implemented yet");
+    args a;
+    int rc = parse(CMD_STATIC, argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    if ((rc = check_paths(CMD_STATIC, argc, argv, &a)))
+        return rc;
+    ofm_c3d *c = NULL;
+    ofm_calib *cal = NULL;
+    if ((rc = read_c3d(CMD_STATIC, a.input, &c)))
+        return rc;
+    rc = calibrate(CMD_STATIC, c, a.input, &a.over, &cal);
+    if (!rc)
+        rc = write_calib(CMD_STATIC, cal, a.out, a.verbose);
+    if (!rc && a.c3d_out) {
+        ofm_error err;
+        ofm_error_clear(&err);
+        if (ofm_calib_to_c3d(cal, c, &err) != OFM_OK) {
+            ofm_error_prefix(&err, "%s: ", a.c3d_out);
+            rc = fail(CMD_STATIC, &err);
+        } else {
+            rc = write_c3d(CMD_STATIC, c, a.c3d_out, a.verbose);
+        }
+    }
+    ofm_calib_free(cal);
+    ofm_c3d_free(c);
+    return rc;
 }
 
 int cmd_dynamic(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_fail("dynamic", OFM_EUSAGE, "not implemented yet");
+    args a;
+    int rc = parse(CMD_DYNAMIC, argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    if ((rc = check_paths(CMD_DYNAMIC, argc, argv, &a)))
+        return rc;
+    ofm_error err;
+    ofm_error_clear(&err);
+    ofm_calib *cal = NULL;
+    if (cli_read_calib(a.calib, &cal, &err) != OFM_OK)
+        return fail(CMD_DYNAMIC, &err);
+    if ((rc = check_calib_options(CMD_DYNAMIC, cal, &a.over))) {
+        ofm_calib_free(cal);
+        return rc;
+    }
+    ofm_c3d *c = NULL;
+    rc = read_c3d(CMD_DYNAMIC, a.input, &c);
+    if (!rc)
+        rc = run_dynamic(CMD_DYNAMIC, c, a.input, cal, &a);
+    ofm_c3d_free(c);
+    ofm_calib_free(cal);
+    return rc;
 }
 
 int cmd_process(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_fail("process", OFM_EUSAGE, "not implemented yet");
+    args a;
+    int rc = parse(CMD_PROCESS, argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    if ((rc = check_paths(CMD_PROCESS, argc, argv, &a)))
+        return rc;
+    if (!a.over.version)
+        a.over.version = OFM_V1_0; /* the documented default */
+    ofm_c3d *st = NULL, *dyn = NULL;
+    ofm_calib *cal = NULL;
+    if ((rc = read_c3d(CMD_PROCESS, a.static_path, &st)))
+        return rc;
+    rc = calibrate(CMD_PROCESS, st, a.static_path, &a.over, &cal);
+    ofm_c3d_free(st);
+    if (!rc && a.calib_out)
+        rc = write_calib(CMD_PROCESS, cal, a.calib_out, a.verbose);
+    if (!rc)
+        rc = read_c3d(CMD_PROCESS, a.dynamic_path, &dyn);
+    if (!rc)
+        rc = run_dynamic(CMD_PROCESS, dyn, a.dynamic_path, cal, &a);
+    ofm_c3d_free(dyn);
+    ofm_calib_free(cal);
+    return rc;
 }
-
