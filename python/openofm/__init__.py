@@ -1,0 +1,341 @@
+"""openofm — the Oxford Foot Model (v1.0 as Vicon's plug-in, v1.1 as
+published) through ctypes on libofm.so. No compiled extension.
+
+    import openofm
+    trial = openofm.read_c3d("dynamic.c3d")          # C3D contents
+    cal = openofm.static("static.c3d", version="1.0", RHindFootFlat=True)
+    angles = openofm.dynamic("dynamic.c3d", cal)       # {"RHFTBA": (n,3) array}
+    angles = openofm.process("static.c3d", "dynamic.c3d", version="1.1")
+    report = openofm.validate("Data_Validate")         # RMSE/NRMSE vs Vicon
+
+Errors raise openofm.OFMError carrying the library's message. Invalid
+samples are NaN. The library is found at $OFM_LIBRARY, next to this
+package, or in ../build*/ of the source tree.
+"""
+import ctypes
+import math
+import os
+
+import numpy as np
+
+from . import _lib
+from ._lib import OFMError
+
+__all__ = ["OFMError", "C3D", "Calibration", "read_c3d", "static", "dynamic",
+           "process", "validate", "rmse"]
+
+_TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
+
+
+def _s(b):
+    return b.decode("utf-8", "replace") if b is not None else None
+
+
+class C3D(dict):
+    """Contents of a C3D file; a dict with keys labels, descriptions,
+    points (frames x points x 3, NaN invalid), residuals (frames x points),
+    rate, first_frame, analog (frames*per_frame x channels), analog_labels,
+    analog_rate, parameters ({"GROUP": {"NAME": value}}). Keys are also
+    attributes (c.points)."""
+
+    def __getattr__(self, name):
+        try:
+            return self[name]
+        except KeyError:
+            raise AttributeError(name)
+
+    def point(self, label):
+        """frames x 3 array of one point channel by label."""
+        return self["points"][:, self["labels"].index(label), :]
+
+
+def _param_value(c, g, i):
+    t = _lib.ofm_capi_c3d_param_type(c, g, i)
+    nd = _lib.ofm_capi_c3d_param_ndim(c, g, i)
+    dims = [_lib.ofm_capi_c3d_param_dim(c, g, i, k) for k in range(nd)]
+    count = 1
+    for d in dims:
+        count *= d
+    data = _lib.ofm_capi_c3d_param_data(c, g, i)
+    if count == 0 or not data:
+        return "" if t == -1 else np.zeros(0)
+    if t == -1:
+        raw = ctypes.string_at(data, count)
+        if nd <= 1:
+            return raw.decode("latin-1").rstrip(" \0")
+        w = dims[0]
+        strings = [raw[k:k + w].decode("latin-1").rstrip(" \0")
+                   for k in range(0, count, w)]
+        return strings
+    ctype = {1: ctypes.c_int8, 2: ctypes.c_int16, 4: ctypes.c_float}[t]
+    arr = np.ctypeslib.as_array(ctypes.cast(data, ctypes.POINTER(ctype)), shape=(count,)).copy()
+    if nd == 0:
+        return arr[0].item()
+    # C3D dimensions are Fortran-ordered (first varies fastest)
+    return arr.reshape(tuple(reversed(dims)))
+
+
+def read_c3d(path):
+    """Read a C3D file; see C3D for the keys."""
+    err = _lib.Error()
+    h = ctypes.c_void_p()
+    _lib.check(_lib.ofm_c3d_read(os.fsencode(path), ctypes.byref(h), ctypes.byref(err)), err)
+    try:
+        return _c3d_from_handle(h)
+    finally:
+        _lib.ofm_c3d_free(h)
+
+
+def _c3d_from_handle(h):
+    nf = _lib.ofm_capi_c3d_nframes(h)
+    npt = _lib.ofm_capi_c3d_npoints(h)
+    pts = np.empty((nf, npt, 3), dtype=np.float64)
+    res = np.empty((nf, npt), dtype=np.float64)
+    if nf and npt:
+        _lib.ofm_capi_c3d_points(h, pts.ctypes.data_as(_lib._DP))
+        _lib.ofm_capi_c3d_residuals(h, res.ctypes.data_as(_lib._DP))
+    na = _lib.ofm_capi_c3d_nanalog(h)
+    per = _lib.ofm_capi_c3d_analog_per_frame(h)
+    ap = _lib.ofm_capi_c3d_analog(h)
+    if ap and na and per and nf:
+        analog = np.ctypeslib.as_array(ap, shape=(nf * per, na)).copy()
+    else:
+        analog = np.zeros((0, na))
+    params = {}
+    for g in range(_lib.ofm_capi_c3d_ngroups(h)):
+        gname = _s(_lib.ofm_capi_c3d_group_name(h, g))
+        group = params.setdefault(gname, {})
+        for i in range(_lib.ofm_capi_c3d_nparams(h, g)):
+            group[_s(_lib.ofm_capi_c3d_param_name(h, g, i))] = _param_value(h, g, i)
+    return C3D(
+        labels=[_s(_lib.ofm_capi_c3d_point_label(h, i)) for i in range(npt)],
+        descriptions=[_s(_lib.ofm_capi_c3d_point_desc(h, i)) or "" for i in range(npt)],
+        points=pts, residuals=res,
+        rate=_lib.ofm_capi_c3d_point_rate(h),
+        first_frame=_lib.ofm_capi_c3d_first_frame(h),
+        analog=analog,
+        analog_labels=[_s(_lib.ofm_capi_c3d_analog_label(h, i)) for i in range(na)],
+        analog_rate=_lib.ofm_capi_c3d_analog_rate(h),
+        parameters=params)
+
+
+class _Settings:
+    """An ofm_settings owned by Python: settings file < keyword options."""
+
+    def __init__(self, version=None, settings=None, options=None):
+        self.h = _lib.ofm_capi_settings_new()
+        if not self.h:
+            raise OFMError("out of memory", 6)
+        err = _lib.Error()
+        if settings is not None:
+            _lib.check(_lib.ofm_settings_load(os.fsencode(settings), self.h,
+                                              ctypes.byref(err)), err)
+        for name, value in (options or {}).items():
+            if isinstance(value, bool):
+                value = "1" if value else "0"
+            _lib.check(_lib.ofm_settings_set(self.h, name.encode(), str(value).encode(),
+                                             ctypes.byref(err)), err)
+        if version is not None:
+            _lib.check(_lib.ofm_settings_set(self.h, b"version", str(version).encode(),
+                                             ctypes.byref(err)), err)
+
+    def __del__(self):
+        if getattr(self, "h", None):
+            _lib.ofm_capi_settings_free(self.h)
+            self.h = None
+
+
+class Calibration:
+    """Result of openofm.static(): the static calibration (owned C object).
+
+    Attributes: version ("1.0"/"1.1"), side_present {"L": bool, "R": bool},
+    foot_length {"L": mm, "R": mm}, points (list of dicts name, side,
+    segment, xyz), values ({name: value}). save(path) writes the text
+    calibration file `ofm dynamic` reads; Calibration.load(path) reads one.
+    """
+
+    def __init__(self, handle):
+        self._h = handle
+
+    def __del__(self):
+        if getattr(self, "_h", None):
+            _lib.ofm_calib_free(self._h)
+            self._h = None
+
+    @property
+    def version(self):
+        return "1.1" if _lib.ofm_capi_calib_version(self._h) == 11 else "1.0"
+
+    @property
+    def side_present(self):
+        return {"L": bool(_lib.ofm_capi_calib_side_present(self._h, 0)),
+                "R": bool(_lib.ofm_capi_calib_side_present(self._h, 1))}
+
+    @property
+    def foot_length(self):
+        return {"L": _lib.ofm_capi_calib_foot_length(self._h, 0),
+                "R": _lib.ofm_capi_calib_foot_length(self._h, 1)}
+
+    @property
+    def points(self):
+        out = []
+        name, seg, side = ctypes.c_char_p(), ctypes.c_char_p(), ctypes.c_int()
+        xyz = (ctypes.c_double * 3)()
+        for i in range(_lib.ofm_capi_calib_npoints(self._h)):
+            if _lib.ofm_capi_calib_point(self._h, i, ctypes.byref(name), ctypes.byref(side),
+                                         ctypes.byref(seg), xyz) == 0:
+                out.append({"name": _s(name.value), "side": "LR"[side.value],
+                            "segment": _s(seg.value), "xyz": tuple(xyz)})
+        return out
+
+    @property
+    def values(self):
+        out = {}
+        name, val = ctypes.c_char_p(), ctypes.c_double()
+        for i in range(_lib.ofm_capi_calib_nvalues(self._h)):
+            if _lib.ofm_capi_calib_value(self._h, i, ctypes.byref(name), ctypes.byref(val)) == 0:
+                out[_s(name.value)] = val.value
+        return out
+
+    def save(self, path):
+        err = _lib.Error()
+        _lib.check(_lib.ofm_calib_write(self._h, os.fsencode(path), ctypes.byref(err)), err)
+
+    @classmethod
+    def load(cls, path):
+        err = _lib.Error()
+        h = ctypes.c_void_p()
+        _lib.check(_lib.ofm_calib_read(os.fsencode(path), ctypes.byref(h), ctypes.byref(err)), err)
+        return cls(h)
+
+    def __repr__(self):
+        return "<openofm.Calibration v%s sides=%s>" % (
+            self.version, "".join(k for k, v in self.side_present.items() if v))
+
+
+def static(path, version="1.0", settings=None, **options):
+    """Calibrate on a static trial. options are PROCESSING names
+    (RHindFootFlat=True, MarkerDiameter=14); they win over the settings.yml
+    file `settings`, which wins over the file's C3D PROCESSING group."""
+    s = _Settings(version, settings, options)
+    err = _lib.Error()
+    h = ctypes.c_void_p()
+    _lib.check(_lib.ofm_run_static(os.fsencode(path), s.h, ctypes.byref(h), ctypes.byref(err)), err)
+    return Calibration(h)
+
+
+def _outputs_dict(h):
+    n = _lib.ofm_capi_outputs_nframes(h)
+    out = {}
+    for i in range(_lib.ofm_capi_outputs_nchannels(h)):
+        name = _s(_lib.ofm_capi_outputs_name(h, i))
+        p = _lib.ofm_capi_outputs_data(h, i)
+        out[name] = (np.ctypeslib.as_array(p, shape=(n, 3)).copy()
+                     if p and n else np.zeros((n, 3)))
+    return out
+
+
+def dynamic(path, calib, with_info=False, **options):
+    """Process a walking trial with a Calibration. Returns {channel: frames x
+    3 array} keyed by Vicon's names ("RHFTBA", "LArchHeightIndex", modeled
+    markers ...), NaN where invalid. with_info=True returns (dict, info)
+    with info = {"first_frame", "rate", "version"}."""
+    if not isinstance(calib, Calibration):
+        raise TypeError("calib must be an openofm.Calibration")
+    s = _Settings(None, None, options)
+    err = _lib.Error()
+    h = ctypes.c_void_p()
+    _lib.check(_lib.ofm_run_dynamic(os.fsencode(path), calib._h, s.h, ctypes.byref(h),
+                                    ctypes.byref(err)), err)
+    try:
+        out = _outputs_dict(h)
+        info = {"first_frame": _lib.ofm_capi_outputs_first_frame(h),
+                "rate": _lib.ofm_capi_outputs_rate(h),
+                "version": "1.1" if _lib.ofm_capi_outputs_version(h) == 11 else "1.0"}
+    finally:
+        _lib.ofm_outputs_free(h)
+    return (out, info) if with_info else out
+
+
+def process(static_path, dynamic_path, version="1.0", settings=None, with_info=False,
+            **options):
+    """static() then dynamic() in one call."""
+    cal = static(static_path, version=version, settings=settings, **options)
+    return dynamic(dynamic_path, cal, with_info=with_info)
+
+
+def rmse(ours, ours_first, reference, ref_first):
+    """Per-component comparison of two frames x 3 arrays aligned by their
+    1-based first frame numbers: list of 3 dicts n, rmse, range, nrmse,
+    max_abs (the library's ofm_diff_series; NaN frames ignored)."""
+    a = np.ascontiguousarray(ours, dtype=np.float64).reshape(-1, 3)
+    b = np.ascontiguousarray(reference, dtype=np.float64).reshape(-1, 3)
+    res = []
+    for k in range(3):
+        d = _lib.Diff()
+        _lib.ofm_diff_series(a.ctypes.data_as(_lib._DP), int(ours_first), a.shape[0],
+                             b.ctypes.data_as(_lib._DP), int(ref_first), b.shape[0], k,
+                             ctypes.byref(d))
+        res.append({"n": d.n, "rmse": d.rmse, "range": d.range, "nrmse": d.nrmse,
+                    "max_abs": d.max_abs})
+    return res
+
+
+_VALIDATE_CHANNELS = ["TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA", "HFTFL", "FETBA",
+                      "ArchHeightIndex"]
+
+
+def _scalar(a):
+    """A scalar channel as a frames x 3 array with the value in column 0."""
+    col = 2 if np.any(np.isfinite(a[:, 2]) & (a[:, 2] != 0)) else 0
+    out = np.full_like(a, np.nan)
+    out[:, 0] = a[:, col]
+    return out
+
+
+def validate(directory, settings=None, **options):
+    """Compare v1.0 with Vicon over a Data_Validate-style folder (one folder
+    per subject with static.c3d, dynamic.c3d, dynamic_processed.c3d; or the
+    folder itself). Returns {subject: {channel: [3 x {"rmse", "nrmse",
+    "range", "n", "max_abs"}]}} (one entry for ArchHeightIndex); a subject
+    that fails maps to {"error": message}."""
+    names = ("static.c3d", "dynamic.c3d", "dynamic_processed.c3d")
+
+    def is_subject(d):
+        return all(os.path.isfile(os.path.join(d, n)) for n in names)
+
+    if is_subject(directory):
+        subjects = [(os.path.basename(os.path.normpath(directory)), directory)]
+    else:
+        subjects = [(n, os.path.join(directory, n)) for n in sorted(os.listdir(directory))
+                    if not n.startswith(".") and is_subject(os.path.join(directory, n))]
+    if not subjects:
+        raise OFMError("%s: no subject folder with %s" % (directory, ", ".join(names)), 3)
+    report = {}
+    for name, d in subjects:
+        try:
+            ours, info = process(os.path.join(d, names[0]), os.path.join(d, names[1]),
+                                 version="1.0", settings=settings, with_info=True, **options)
+            vicon = read_c3d(os.path.join(d, names[2]))
+        except OFMError as e:
+            report[name] = {"error": str(e)}
+            continue
+        labels = [l.split(":")[-1] for l in vicon.labels]
+        chans = {}
+        for base in _VALIDATE_CHANNELS:
+            for side in "RL":
+                ch = side + base
+                if ch not in labels:
+                    continue
+                ref = vicon.points[:, labels.index(ch), :]
+                if ch not in ours:
+                    chans[ch] = None
+                    continue
+                a = ours[ch]
+                if base == "ArchHeightIndex":
+                    chans[ch] = rmse(_scalar(a), info["first_frame"], _scalar(ref),
+                                     vicon.first_frame)[:1]
+                else:
+                    chans[ch] = rmse(a, info["first_frame"], ref, vicon.first_frame)
+        report[name] = chans
+    return report

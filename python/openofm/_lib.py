@@ -1,0 +1,132 @@
+"""Locating libofm.so and declaring the C functions used (ctypes).
+
+The library is searched, in order, at $OFM_LIBRARY, next to this package,
+in ../build*/ of the source tree, then by the system loader. Only the flat
+accessors of include/ofm/capi.h and a few model.h/c3d.h calls are used, so
+no C struct layout is mirrored here except ofm_error (int + char[1024]).
+"""
+import ctypes
+import glob
+import os
+
+_HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class OFMError(Exception):
+    """An openofm library call failed; .code is the OFM_E* number."""
+
+    def __init__(self, message, code=0):
+        super().__init__(message)
+        self.code = code
+
+
+class Error(ctypes.Structure):
+    _fields_ = [("code", ctypes.c_int), ("msg", ctypes.c_char * 1024)]
+
+
+def _candidates():
+    env = os.environ.get("OFM_LIBRARY")
+    if env:
+        yield env
+    for name in ("libofm.so", "libofm.so.0"):
+        yield os.path.join(_HERE, name)
+    repo = os.path.dirname(os.path.dirname(_HERE))
+    for d in ["build"] + sorted(os.path.basename(p) for p in glob.glob(os.path.join(repo, "build*"))):
+        yield os.path.join(repo, d, "libofm.so")
+    yield "libofm.so"
+
+
+def _load():
+    tried = []
+    for path in _candidates():
+        if os.path.sep in path and not os.path.exists(path):
+            tried.append(path)
+            continue
+        try:
+            return ctypes.CDLL(path)
+        except OSError as e:
+            tried.append("%s (%s)" % (path, e))
+    raise OFMError("libofm.so not found; build it (cmake) or set OFM_LIBRARY. Tried: "
+                   + ", ".join(tried), 3)
+
+
+lib = _load()
+
+_P = ctypes.c_void_p
+_S = ctypes.c_size_t
+_D = ctypes.c_double
+_I = ctypes.c_int
+_L = ctypes.c_long
+_C = ctypes.c_char_p
+_E = ctypes.POINTER(Error)
+_DP = ctypes.POINTER(ctypes.c_double)
+
+
+def _decl(name, restype, *argtypes):
+    f = getattr(lib, name)
+    f.restype = restype
+    f.argtypes = list(argtypes)
+    globals()[name] = f
+
+
+_decl("ofm_c3d_read", _I, _C, ctypes.POINTER(_P), _E)
+_decl("ofm_c3d_free", None, _P)
+_decl("ofm_settings_set", _I, _P, _C, _C, _E)
+_decl("ofm_settings_load", _I, _C, _P, _E)
+_decl("ofm_calib_free", None, _P)
+_decl("ofm_calib_write", _I, _P, _C, _E)
+_decl("ofm_calib_read", _I, _C, ctypes.POINTER(_P), _E)
+_decl("ofm_outputs_free", None, _P)
+_decl("ofm_diff_series", None, _DP, _L, _S, _DP, _L, _S, _I, _P)
+
+_decl("ofm_run_static", _I, _C, _P, ctypes.POINTER(_P), _E)
+_decl("ofm_run_dynamic", _I, _C, _P, _P, ctypes.POINTER(_P), _E)
+_decl("ofm_capi_settings_new", _P)
+_decl("ofm_capi_settings_free", None, _P)
+
+for _n, _r in [("nframes", _S), ("npoints", _S), ("first_frame", _L),
+               ("point_rate", _D), ("nanalog", _S), ("analog_per_frame", _S),
+               ("analog_rate", _D), ("ngroups", _S)]:
+    _decl("ofm_capi_c3d_" + _n, _r, _P)
+_decl("ofm_capi_c3d_point_label", _C, _P, _S)
+_decl("ofm_capi_c3d_point_desc", _C, _P, _S)
+_decl("ofm_capi_c3d_points", None, _P, _DP)
+_decl("ofm_capi_c3d_residuals", None, _P, _DP)
+_decl("ofm_capi_c3d_analog_label", _C, _P, _S)
+_decl("ofm_capi_c3d_analog", _DP, _P)
+_decl("ofm_capi_c3d_group_name", _C, _P, _S)
+_decl("ofm_capi_c3d_nparams", _S, _P, _S)
+_decl("ofm_capi_c3d_param_name", _C, _P, _S, _S)
+_decl("ofm_capi_c3d_param_type", _I, _P, _S, _S)
+_decl("ofm_capi_c3d_param_ndim", _I, _P, _S, _S)
+_decl("ofm_capi_c3d_param_dim", _I, _P, _S, _S, _I)
+_decl("ofm_capi_c3d_param_data", _P, _P, _S, _S)
+
+_decl("ofm_capi_calib_version", _I, _P)
+_decl("ofm_capi_calib_side_present", _I, _P, _I)
+_decl("ofm_capi_calib_foot_length", _D, _P, _I)
+_decl("ofm_capi_calib_npoints", _S, _P)
+_decl("ofm_capi_calib_point", _I, _P, _S, ctypes.POINTER(_C), ctypes.POINTER(_I),
+      ctypes.POINTER(_C), _DP)
+_decl("ofm_capi_calib_nvalues", _S, _P)
+_decl("ofm_capi_calib_value", _I, _P, _S, ctypes.POINTER(_C), _DP)
+
+for _n, _r in [("nframes", _S), ("first_frame", _L), ("rate", _D),
+               ("version", _I), ("nchannels", _S)]:
+    _decl("ofm_capi_outputs_" + _n, _r, _P)
+_decl("ofm_capi_outputs_name", _C, _P, _S)
+_decl("ofm_capi_outputs_kind", _I, _P, _S)
+_decl("ofm_capi_outputs_data", _DP, _P, _S)
+
+
+def check(rc, err):
+    """Raise OFMError with the library's message when rc != 0."""
+    if rc != 0:
+        raise OFMError(err.msg.decode("utf-8", "replace"), rc)
+
+
+class Diff(ctypes.Structure):
+    """Mirror of ofm_diff (include/ofm/compare.h)."""
+    _fields_ = [("n", ctypes.c_size_t), ("rmse", ctypes.c_double),
+                ("range", ctypes.c_double), ("nrmse", ctypes.c_double),
+                ("max_abs", ctypes.c_double)]
