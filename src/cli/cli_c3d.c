@@ -1,11 +1,428 @@
-/* cli_c3d.c — placeholder until the command is written. */
+/*
+ * cli_c3d.c — `ofm c3d`: inspect, export or copy a C3D file.
+ *
+ *   ofm c3d info FILE [--json]
+ *   ofm c3d export FILE -o OUT.csv      (OUT "-" = standard output)
+ *   ofm c3d copy IN OUT
+ */
 #include "cli/cli.h"
+
+#include "ofm/c3d.h"
 #include "ofm/error.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char *const usage_text =
+    "usage: ofm c3d info FILE [--json]\n"
+    "       ofm c3d export FILE -o OUT.csv\n"
+    "       ofm c3d copy IN OUT\n"
+    "\n"
+    "info    points, frames, rates, analog channels, processor, data format,\n"
+    "        labels, events and parameter groups; --json for a JSON object\n"
+    "export  wide CSV: frame, then <label>_X,<label>_Y,<label>_Z per point in\n"
+    "        file order; invalid samples are empty cells (-o - = stdout)\n"
+    "copy    read IN and write it back as an Intel float C3D file OUT\n";
+
+static int usage_err(const char *fmt, const char *arg)
+{
+    fprintf(stderr, "ofm c3d: ");
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, " (ofm c3d --help)\n");
+    return OFM_EUSAGE;
+}
+
+static const char *proc_name(ofm_c3d_processor p)
+{
+    switch (p) {
+    case OFM_C3D_INTEL:
+        return "Intel";
+    case OFM_C3D_DEC:
+        return "DEC";
+    case OFM_C3D_MIPS:
+        return "MIPS";
+    }
+    return "unknown";
+}
+
+static size_t valid_samples(const ofm_c3d *c)
+{
+    size_t n = 0, total = c->npoints * c->nframes;
+    for (size_t i = 0; i < total; i++)
+        n += c->points[4 * i + 3] >= 0;
+    return n;
+}
+
+/* ---- info ----------------------------------------------------------------- */
+
+static void json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(f, "\\%c", *p);
+        else if (*p < 0x20 || *p >= 0x7f)
+            fprintf(f, "\\u%04x", *p);   /* bytes read as Latin-1 */
+        else
+            fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+static void json_num(FILE *f, double v)
+{
+    if (v != v || v > 1e308 || v < -1e308)
+        fputs("null", f);
+    else
+        fprintf(f, "%.9g", v);
+}
+
+static void info_json(const ofm_c3d *c, const char *path)
+{
+    FILE *f = stdout;
+    fputs("{\"file\": ", f);
+    json_str(f, path);
+    fprintf(f, ", \"processor\": \"%s\", \"data_format\": \"%s\", \"point_scale\": ",
+            proc_name(c->processor), c->is_float ? "float" : "integer");
+    json_num(f, c->point_scale);
+    fprintf(f, ", \"points\": %zu, \"frames\": %zu, \"first_frame\": %ld, \"point_rate\": ",
+            c->npoints, c->nframes, c->first_frame);
+    json_num(f, c->point_rate);
+    fprintf(f, ", \"valid_samples\": %zu, \"analog_channels\": %zu, \"analog_per_frame\": %zu, "
+               "\"analog_rate\": ",
+            valid_samples(c), c->nanalog, c->analog_per_frame);
+    json_num(f, c->analog_rate);
+    fputs(", \"labels\": [", f);
+    for (size_t i = 0; i < c->npoints; i++) {
+        if (i)
+            fputs(", ", f);
+        json_str(f, c->point_labels[i]);
+    }
+    fputs("], \"analog_labels\": [", f);
+    for (size_t i = 0; i < c->nanalog; i++) {
+        if (i)
+            fputs(", ", f);
+        json_str(f, c->analog_labels[i]);
+    }
+    fputs("], \"events\": [", f);
+    for (size_t i = 0; i < c->nevents; i++) {
+        fputs(i ? ", {\"label\": " : "{\"label\": ", f);
+        json_str(f, c->events[i].label);
+        fputs(", \"time\": ", f);
+        json_num(f, c->events[i].time);
+        fprintf(f, ", \"display\": %d}", c->events[i].display);
+    }
+    fputs("], \"groups\": {", f);
+    for (size_t g = 0; g < c->ngroups; g++) {
+        if (g)
+            fputs(", ", f);
+        json_str(f, c->groups[g].name);
+        fputs(": [", f);
+        for (size_t k = 0; k < c->groups[g].nparams; k++) {
+            if (k)
+                fputs(", ", f);
+            json_str(f, c->groups[g].params[k].name);
+        }
+        fputc(']', f);
+    }
+    fputs("}, \"warning\": ", f);
+    json_str(f, ofm_c3d_warning(c));
+    fputs("}\n", f);
+}
+
+static void info_text(const ofm_c3d *c, const char *path)
+{
+    printf("file:           %s\n", path);
+    printf("processor:      %s\n", proc_name(c->processor));
+    printf("data format:    %s (POINT:SCALE %g)\n", c->is_float ? "float" : "integer",
+           (double)c->point_scale);
+    printf("points:         %zu\n", c->npoints);
+    printf("frames:         %zu (first %ld, last %ld)\n", c->nframes, c->first_frame,
+           c->first_frame + (long)c->nframes - 1);
+    printf("point rate:     %g Hz\n", c->point_rate);
+    printf("valid samples:  %zu of %zu\n", valid_samples(c), c->npoints * c->nframes);
+    printf("analog:         %zu channels, %zu samples per frame, %g Hz\n", c->nanalog,
+           c->analog_per_frame, c->analog_rate);
+    printf("events:         %zu\n", c->nevents);
+    for (size_t i = 0; i < c->nevents; i++)
+        printf("  %-4s %g s\n", c->events[i].label, (double)c->events[i].time);
+    printf("labels:        ");
+    for (size_t i = 0; i < c->npoints; i++)
+        printf(" %s", c->point_labels[i][0] ? c->point_labels[i] : "\"\"");
+    printf("\n");
+    if (c->nanalog) {
+        printf("analog labels: ");
+        for (size_t i = 0; i < c->nanalog; i++)
+            printf(" %s", c->analog_labels[i][0] ? c->analog_labels[i] : "\"\"");
+        printf("\n");
+    }
+    printf("groups:         %zu\n", c->ngroups);
+    for (size_t g = 0; g < c->ngroups; g++) {
+        printf("  %s:", c->groups[g].name);
+        for (size_t k = 0; k < c->groups[g].nparams; k++)
+            printf(" %s", c->groups[g].params[k].name);
+        printf("\n");
+    }
+    if (ofm_c3d_warning(c)[0])
+        printf("warning:        %s\n", ofm_c3d_warning(c));
+}
+
+static int load(const char *path, ofm_c3d **c)
+{
+    ofm_error err;
+    int rc = ofm_c3d_read(path, c, &err);
+    if (rc)
+        return cli_fail("c3d", rc, "%s", err.msg);
+    return 0;
+}
+
+static int cmd_info(int argc, char **argv)
+{
+    const char *path = NULL;
+    int json = 0;
+    for (int i = 1; i < argc; i++) {
+        if (cli_is_help(argv[i])) {
+            fputs(usage_text, stdout);
+            return 0;
+        }
+        if (strcmp(argv[i], "--json") == 0)
+            json = 1;
+        else if (argv[i][0] == '-' && argv[i][1])
+            return usage_err("unknown option '%s'", argv[i]);
+        else if (!path)
+            path = argv[i];
+        else
+            return usage_err("unexpected argument '%s'", argv[i]);
+    }
+    if (!path)
+        return usage_err("%s", "info needs a FILE");
+    ofm_c3d *c;
+    int rc = load(path, &c);
+    if (rc)
+        return rc;
+    if (json)
+        info_json(c, path);
+    else
+        info_text(c, path);
+    ofm_c3d_free(c);
+    return fflush(stdout) == 0 ? 0 : OFM_EIO;
+}
+
+/* ---- export ------------------------------------------------------------------ */
+
+/* Column base names: labels made unique; "" becomes POINT<n>. */
+static char **column_names(const ofm_c3d *c)
+{
+    char **n = calloc(c->npoints ? c->npoints : 1, sizeof *n);
+    if (!n)
+        return NULL;
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *base = c->point_labels[p];
+        char tmp[64];
+        if (!base[0]) {
+            snprintf(tmp, sizeof tmp, "POINT%zu", p + 1);
+            base = tmp;
+        }
+        size_t bl = strlen(base);
+        char *s = malloc(bl + 24);
+        if (!s)
+            goto fail;
+        memcpy(s, base, bl + 1);
+        for (unsigned k = 2;; k++) {
+            int clash = 0;
+            for (size_t q = 0; q < p && !clash; q++)
+                clash = strcmp(n[q], s) == 0;
+            if (!clash)
+                break;
+            snprintf(s + bl, 24, "_%u", k);
+        }
+        n[p] = s;
+    }
+    return n;
+fail:
+    for (size_t p = 0; p < c->npoints; p++)
+        free(n[p]);
+    free(n);
+    return NULL;
+}
+
+static void csv_field(FILE *f, const char *s, const char *suffix)
+{
+    if (strpbrk(s, ",\"\n\r")) {
+        fputc('"', f);
+        for (const char *p = s; *p; p++) {
+            if (*p == '"')
+                fputc('"', f);
+            fputc(*p, f);
+        }
+        fprintf(f, "%s\"", suffix);
+    } else {
+        fprintf(f, "%s%s", s, suffix);
+    }
+}
+
+static int write_csv(const ofm_c3d *c, FILE *f)
+{
+    char **names = column_names(c);
+    if (!names)
+        return OFM_ENOMEM;
+    static const char *const axis[3] = {"_X", "_Y", "_Z"};
+    fputs("frame", f);
+    for (size_t p = 0; p < c->npoints; p++)
+        for (int k = 0; k < 3; k++) {
+            fputc(',', f);
+            csv_field(f, names[p], axis[k]);
+        }
+    fputc('\n', f);
+    for (size_t fr = 0; fr < c->nframes; fr++) {
+        fprintf(f, "%ld", c->first_frame + (long)fr);
+        for (size_t p = 0; p < c->npoints; p++) {
+            const float *s = ofm_c3d_sample(c, fr, p);
+            if (s[3] < 0)
+                fputs(",,,", f);
+            else
+                fprintf(f, ",%.9g,%.9g,%.9g", (double)s[0], (double)s[1], (double)s[2]);
+        }
+        fputc('\n', f);
+    }
+    for (size_t p = 0; p < c->npoints; p++)
+        free(names[p]);
+    free(names);
+    return ferror(f) ? OFM_EIO : 0;
+}
+
+static int cmd_export(int argc, char **argv)
+{
+    const char *path = NULL, *out = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (cli_is_help(argv[i])) {
+            fputs(usage_text, stdout);
+            return 0;
+        }
+        if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
+            if (++i >= argc)
+                return usage_err("%s needs a file name", argv[i - 1]);
+            out = argv[i];
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            return usage_err("unknown option '%s'", argv[i]);
+        } else if (!path) {
+            path = argv[i];
+        } else {
+            return usage_err("unexpected argument '%s'", argv[i]);
+        }
+    }
+    if (!path)
+        return usage_err("%s", "export needs a FILE");
+    if (!out)
+        return usage_err("%s", "export needs -o OUT.csv (or -o - for standard output)");
+    ofm_c3d *c;
+    int rc = load(path, &c);
+    if (rc)
+        return rc;
+    if (strcmp(out, "-") == 0) {
+        rc = write_csv(c, stdout);
+        if (fflush(stdout) != 0)
+            rc = OFM_EIO;
+        ofm_c3d_free(c);
+        return rc ? cli_fail("c3d", rc, "cannot write to standard output") : 0;
+    }
+    /* temporary file in the same folder, renamed into place */
+    size_t ol = strlen(out);
+    char *tmp = malloc(ol + 16);
+    if (!tmp) {
+        ofm_c3d_free(c);
+        return cli_fail("c3d", OFM_ENOMEM, "out of memory");
+    }
+    snprintf(tmp, ol + 16, "%s.tmp.XXXXXX", out);
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        rc = cli_fail("c3d", OFM_EIO, "%s: cannot create: %s", out, strerror(errno));
+        free(tmp);
+        ofm_c3d_free(c);
+        return rc;
+    }
+    fchmod(fd, 0644);
+    FILE *f = fdopen(fd, "w");
+    if (!f) {
+        close(fd);
+        rc = OFM_EIO;
+    } else {
+        static char vbuf[1 << 16];
+        setvbuf(f, vbuf, _IOFBF, sizeof vbuf);
+        rc = write_csv(c, f);
+        if (fclose(f) != 0 && !rc)
+            rc = OFM_EIO;
+    }
+    ofm_c3d_free(c);
+    if (!rc && rename(tmp, out) != 0)
+        rc = OFM_EIO;
+    if (rc) {
+        int e = errno;
+        unlink(tmp);
+        free(tmp);
+        return cli_fail("c3d", rc, "%s: cannot write: %s", out, rc == OFM_ENOMEM ? "out of memory"
+                                                                                : strerror(e));
+    }
+    free(tmp);
+    return 0;
+}
+
+/* ---- copy ----------------------------------------------------------------------- */
+
+static int cmd_copy(int argc, char **argv)
+{
+    const char *in = NULL, *out = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (cli_is_help(argv[i])) {
+            fputs(usage_text, stdout);
+            return 0;
+        }
+        if (argv[i][0] == '-' && argv[i][1])
+            return usage_err("unknown option '%s'", argv[i]);
+        if (!in)
+            in = argv[i];
+        else if (!out)
+            out = argv[i];
+        else
+            return usage_err("unexpected argument '%s'", argv[i]);
+    }
+    if (!in || !out)
+        return usage_err("%s", "copy needs IN and OUT");
+    struct stat si, so;
+    if (stat(in, &si) == 0 && stat(out, &so) == 0 && si.st_dev == so.st_dev &&
+        si.st_ino == so.st_ino)
+        return cli_fail("c3d", OFM_EUSAGE, "%s: refusing to overwrite the input file", out);
+    ofm_c3d *c;
+    int rc = load(in, &c);
+    if (rc)
+        return rc;
+    ofm_error err;
+    rc = ofm_c3d_write(c, out, &err);
+    ofm_c3d_free(c);
+    if (rc)
+        return cli_fail("c3d", rc, "%s", err.msg);
+    return 0;
+}
 
 int cmd_c3d(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_fail("c3d", OFM_EUSAGE, "not implemented yet");
+    if (argc < 2) {
+        fputs(usage_text, stderr);
+        return OFM_EUSAGE;
+    }
+    if (cli_is_help(argv[1]) || strcmp(argv[1], "help") == 0) {
+        fputs(usage_text, stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "info") == 0)
+        return cmd_info(argc - 1, argv + 1);
+    if (strcmp(argv[1], "export") == 0)
+        return cmd_export(argc - 1, argv + 1);
+    if (strcmp(argv[1], "copy") == 0)
+        return cmd_copy(argc - 1, argv + 1);
+    return usage_err("unknown sub-command '%s'", argv[1]);
 }
-

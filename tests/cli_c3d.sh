@@ -1,0 +1,91 @@
+#!/bin/bash
+# cli_c3d.sh — `ofm c3d info/export/copy` on a shared sample file.
+set -u
+OFM=${OFM_CLI:-./build/ofm}
+SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
+IN=$SHARED/data/openofm/Default/dynamic.c3d
+INT=$SHARED/data/c3d/c3d.org/sample_01/Eb015pi.c3d
+fail=0
+check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
+
+# usage errors work without data
+"$OFM" c3d >/dev/null 2>&1; check '[ $? -eq 2 ]'
+"$OFM" c3d --help | grep -q 'ofm c3d export'; check '[ $? -eq 0 ]'
+"$OFM" c3d info --help | grep -q 'usage'; check '[ $? -eq 0 ]'
+"$OFM" c3d frobnicate x 2>/dev/null; check '[ $? -eq 2 ]'
+"$OFM" c3d info /nonexistent/x.c3d 2>/dev/null; check '[ $? -eq 3 ]'
+
+[ -f "$IN" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+
+# not a C3D file: format error with one line
+head -c 1000 /dev/zero > "$T/zero.c3d"
+"$OFM" c3d info "$T/zero.c3d" 2>"$T/err"; check '[ $? -eq 4 ]'
+check '[ $(wc -l < "$T/err") -eq 1 ]'
+
+"$OFM" c3d info "$IN" > "$T/info.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "^points: *37$" "$T/info.txt"'
+check 'grep -q "^frames: *205 (first 191, last 395)$" "$T/info.txt"'
+check 'grep -q "RHEE" "$T/info.txt"'
+check 'grep -q "PROCESSING:.*MarkerDiameter" "$T/info.txt"'
+
+"$OFM" c3d info "$IN" --json > "$T/info.json"; check '[ $? -eq 0 ]'
+if [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 - "$T/info.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["points"] == 37 and d["frames"] == 205 and d["first_frame"] == 191, d
+assert d["processor"] == "Intel" and d["data_format"] == "float"
+assert "RHEE" in d["labels"] and "MarkerDiameter" in d["groups"]["PROCESSING"]
+PY
+fi
+
+"$OFM" c3d export "$IN" -o "$T/out.csv"; check '[ $? -eq 0 ]'
+check '[ "$(head -1 "$T/out.csv" | cut -d, -f1-4)" = "frame,LASI_X,LASI_Y,LASI_Z" ]'
+check '[ $(wc -l < "$T/out.csv") -eq 206 ]'
+check '[ "$(sed -n 2p "$T/out.csv" | cut -d, -f1)" = "191" ]'
+# the empty label-less "*36" is kept; every header name is unique
+check '[ $(head -1 "$T/out.csv" | tr , "\n" | sort | uniq -d | wc -l) -eq 0 ]'
+check '[ $(ls "$T" | grep -c tmp) -eq 0 ]'
+# values: decode frame 293 (row 104) of the file by hand and compare
+if [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 - "$IN" "$T/out.csv" <<'PY' || fail=1
+import struct, sys
+b = open(sys.argv[1], "rb").read()
+rows = open(sys.argv[2]).read().splitlines()
+npts, = struct.unpack_from("<H", b, 2)
+dstart, = struct.unpack_from("<H", b, 16)
+row = rows[103].split(",")
+assert row[0] == "293", row[0]
+f = 293 - 191
+checked = 0
+for p in range(npts):
+    x, y, z, w = struct.unpack_from("<4f", b, (dstart - 1) * 512 + (f * npts + p) * 16)
+    cells = row[1 + 3 * p: 4 + 3 * p]
+    if w < 0 or str(w) == "-0.0":
+        assert cells == ["", "", ""], (p, cells)
+    else:
+        got = [struct.unpack("<f", struct.pack("<f", float(v)))[0] for v in cells]
+        assert got == [x, y, z], (p, got, (x, y, z))
+        checked += 1
+assert checked > 20, checked
+PY
+fi
+
+# integer file: values are multiples of POINT:SCALE, invalid samples empty
+"$OFM" c3d export "$INT" -o "$T/int.csv"; check '[ $? -eq 0 ]'
+check '[ $(wc -l < "$T/int.csv") -eq 451 ]'
+check 'grep -q ",,," "$T/int.csv"'
+
+# copy: the result reads back with the same points and frames
+"$OFM" c3d copy "$IN" "$T/copy.c3d"; check '[ $? -eq 0 ]'
+"$OFM" c3d export "$T/copy.c3d" -o "$T/copy.csv"; check '[ $? -eq 0 ]'
+check 'cmp -s "$T/out.csv" "$T/copy.csv"'
+"$OFM" c3d copy "$INT" "$T/int2.c3d"; check '[ $? -eq 0 ]'
+"$OFM" c3d export "$T/int2.c3d" -o "$T/int2.csv"
+check 'cmp -s "$T/int.csv" "$T/int2.csv"'
+# refuse to overwrite the input, also through another name
+ln -s "$T/copy.c3d" "$T/alias.c3d"
+"$OFM" c3d copy "$T/copy.c3d" "$T/alias.c3d" 2>/dev/null; check '[ $? -eq 2 ]'
+check 'cmp -s "$T/copy.c3d" "$T/alias.c3d"'
+exit $fail
