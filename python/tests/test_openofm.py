@@ -1,0 +1,175 @@
+"""Tests of the openofm Python package (run by ctest with OFM_LIBRARY set).
+
+Skipped without numpy, the shared library or the shared data. Expected
+values come from independent sources: the C3D file's own header numbers
+(205 frames from 191 at 100 Hz, documented in shared/docs/MODEL_NOTES.md),
+Vicon's processed file, and the paper's v1.0 agreement (NRMSE < 0.01).
+"""
+import math
+import os
+import shutil
+import tempfile
+import unittest
+
+try:
+    import numpy as np
+except ImportError:  # pragma: no cover
+    np = None
+
+openofm = None
+_import_error = None
+if np is not None:
+    try:
+        import openofm
+    except Exception as e:  # library missing: skip, do not fail
+        _import_error = e
+
+
+def _shared():
+    env = os.environ.get("OFM_SHARED")
+    if env and os.path.isdir(env):
+        return env
+    src = os.environ.get("OFM_SOURCE_DIR",
+                         os.path.join(os.path.dirname(__file__), "..", ".."))
+    d = os.path.join(src, "..", "shared")
+    return d if os.path.isdir(os.path.join(d, "data", "openofm", "Default")) else None
+
+
+SHARED = _shared()
+DEFAULT = os.path.join(SHARED, "data", "openofm", "Default") if SHARED else None
+
+
+@unittest.skipIf(np is None, "numpy not installed")
+@unittest.skipIf(openofm is None, "openofm not importable: %s" % _import_error)
+class TestErrors(unittest.TestCase):
+    def test_missing_file_raises(self):
+        with self.assertRaises(openofm.OFMError) as cm:
+            openofm.read_c3d("/nonexistent/dir/x.c3d")
+        self.assertIn("x.c3d", str(cm.exception))
+        self.assertEqual(cm.exception.code, 3)
+
+    def test_not_a_c3d(self):
+        d = tempfile.mkdtemp()
+        try:
+            p = os.path.join(d, "bad.c3d")
+            with open(p, "wb") as f:
+                f.write(b"hello")
+            with self.assertRaises(openofm.OFMError) as cm:
+                openofm.read_c3d(p)
+            self.assertEqual(cm.exception.code, 4)
+        finally:
+            shutil.rmtree(d)
+
+    def test_rmse_known_values(self):
+        a = np.zeros((4, 3))
+        b = np.zeros((4, 3))
+        a[:, 0] = [1, 1, 1, 1]          # constant error 1 -> rmse 1
+        b[:, 0] = [0, 2, 4, 8]          # reference range 8 -> nrmse 1/8
+        a[:, 0] += b[:, 0]
+        a[2, 1] = np.nan                # NaN frame ignored
+        b[:, 1] = [0, 1, 2, 3]
+        a[:, 1] = [3, 4, np.nan, 6]     # error 3 in 3 frames
+        r = openofm.rmse(a, 10, b, 10)
+        self.assertAlmostEqual(r[0]["rmse"], 1.0)
+        self.assertAlmostEqual(r[0]["nrmse"], 1.0 / 8.0)
+        self.assertEqual(r[1]["n"], 3)
+        self.assertAlmostEqual(r[1]["rmse"], 3.0)
+        self.assertAlmostEqual(r[1]["range"], 3.0)   # reference over frames 0,1,3
+        self.assertTrue(math.isnan(r[2]["nrmse"]))   # flat reference
+
+    def test_rmse_alignment_by_first_frame(self):
+        b = np.arange(30, dtype=float).reshape(10, 3)   # frames 5..14
+        a = b[3:8].copy()                               # frames 8..12
+        r = openofm.rmse(a, 8, b, 5)
+        self.assertEqual(r[0]["n"], 5)
+        self.assertEqual(r[0]["rmse"], 0.0)
+        r = openofm.rmse(a, 9, b, 5)                    # off by one frame
+        self.assertAlmostEqual(r[0]["rmse"], 3.0)
+
+
+@unittest.skipIf(np is None, "numpy not installed")
+@unittest.skipIf(openofm is None, "openofm not importable: %s" % _import_error)
+@unittest.skipIf(DEFAULT is None, "shared data not found")
+class TestDefault(unittest.TestCase):
+    def test_read_c3d(self):
+        c = openofm.read_c3d(os.path.join(DEFAULT, "dynamic.c3d"))
+        self.assertEqual(c.points.shape[0], 205)
+        self.assertEqual(c.first_frame, 191)
+        self.assertEqual(c.rate, 100.0)
+        self.assertEqual(c.points.shape, (205, len(c.labels), 3))
+        self.assertIn("RHEE", [l.split(":")[-1] for l in c.labels])
+        self.assertEqual(c.parameters["POINT"]["UNITS"], "mm")
+        # MODEL_NOTES: MarkerDiameter 8 in the PROCESSING group
+        md = c.parameters["PROCESSING"]["MarkerDiameter"]
+        self.assertAlmostEqual(float(np.ravel(md)[0]), 8.0)
+        self.assertEqual(c.residuals.shape, (205, len(c.labels)))
+        # invalid samples are NaN exactly where the residual is negative
+        self.assertTrue(np.array_equal(np.isnan(c.points[:, :, 0]), c.residuals < 0))
+
+    def test_vicon_channels_and_nan(self):
+        c = openofm.read_c3d(os.path.join(DEFAULT, "dynamic_processed.c3d"))
+        labels = [l.split(":")[-1] for l in c.labels]
+        for ch in ("RHFTBA", "LHFTBA", "RTIBA", "LHXFFA"):
+            self.assertIn(ch, labels)
+        self.assertIn("LHipAngles", c.parameters["POINT"]["ANGLES"])
+
+    def test_static_dynamic_vs_vicon(self):
+        cal = openofm.static(os.path.join(DEFAULT, "static.c3d"), version="1.0")
+        self.assertEqual(cal.version, "1.0")
+        self.assertEqual(cal.side_present, {"L": True, "R": True})
+        # foot length = |HEE - TOE| is a human foot: 150..350 mm
+        for side in "LR":
+            self.assertGreater(cal.foot_length[side], 150)
+            self.assertLess(cal.foot_length[side], 350)
+        out, info = openofm.dynamic(os.path.join(DEFAULT, "dynamic.c3d"), cal, with_info=True)
+        self.assertEqual(info["first_frame"], 191)
+        vicon = openofm.read_c3d(os.path.join(DEFAULT, "dynamic_processed.c3d"))
+        labels = [l.split(":")[-1] for l in vicon.labels]
+        for ch in ("RHFTBA", "LFFHFA", "RTIBA", "LHXFFA"):
+            self.assertEqual(out[ch].shape, (205, 3))
+            ref = vicon.points[:, labels.index(ch), :]
+            for comp in openofm.rmse(out[ch], 191, ref, vicon.first_frame):
+                # paper: v1.0 agrees with Vicon to NRMSE < 0.0083
+                self.assertLess(comp["nrmse"], 0.01, ch)
+
+    def test_process_equals_static_then_dynamic(self):
+        s, d = os.path.join(DEFAULT, "static.c3d"), os.path.join(DEFAULT, "dynamic.c3d")
+        a = openofm.process(s, d, version="1.0")
+        b = openofm.dynamic(d, openofm.static(s, version="1.0"))
+        self.assertEqual(sorted(a), sorted(b))
+        np.testing.assert_array_equal(a["RFFTBA"], b["RFFTBA"])
+
+    def test_options_change_results(self):
+        s, d = os.path.join(DEFAULT, "static.c3d"), os.path.join(DEFAULT, "dynamic.c3d")
+        flat = openofm.process(s, d, RHindFootFlat=True)
+        base = openofm.process(s, d, RHindFootFlat=False)
+        # hindfoot flat moves HFplantar: the right hindfoot angles change,
+        # the left ones (other side's option) do not
+        self.assertGreater(np.nanmax(np.abs(flat["RHFTBA"] - base["RHFTBA"])), 0.01)
+        np.testing.assert_allclose(flat["LHFTBA"], base["LHFTBA"], atol=1e-9)
+
+    def test_unknown_option_raises(self):
+        with self.assertRaises(openofm.OFMError) as cm:
+            openofm.static(os.path.join(DEFAULT, "static.c3d"), NoSuchOption=1)
+        self.assertIn("NoSuchOption", str(cm.exception))
+
+    def test_validate(self):
+        d = tempfile.mkdtemp()
+        try:
+            os.symlink(DEFAULT, os.path.join(d, "Default"))
+            rep = openofm.validate(d)
+            self.assertEqual(list(rep), ["Default"])
+            chans = rep["Default"]
+            for ch in ("RTIBA", "LTIBA", "RHFTBA", "LHFTBA", "RFFTBA", "LFFTBA",
+                       "RFFHFA", "LFFHFA", "RHXFFA", "LHXFFA"):
+                self.assertIn(ch, chans)
+                for comp in chans[ch]:
+                    self.assertEqual(comp["n"], 205)
+                    self.assertLess(comp["nrmse"], 0.01)
+            self.assertEqual(len(chans["RArchHeightIndex"]), 1)
+        finally:
+            shutil.rmtree(d)
+
+
+if __name__ == "__main__":
+    unittest.main()
