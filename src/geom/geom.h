@@ -14,6 +14,8 @@
 #ifndef OFM_GEOM_H
 #define OFM_GEOM_H
 
+#include <math.h>
+
 typedef struct geom_frame {
     double o[3];
     double ax[3][3];   /* rows: unit x, y, z axes in lab coordinates */
@@ -23,22 +25,102 @@ typedef struct geom_frame {
 #define GEOM_DEG (180.0 / GEOM_PI)
 #define GEOM_RAD (GEOM_PI / 180.0)
 
-/* ---- vectors ---------------------------------------------------------- */
-void v3_set(double out[3], double x, double y, double z);
-void v3_copy(double out[3], const double a[3]);
-void v3_nan(double out[3]);
-int v3_isnan(const double a[3]);             /* any component NaN */
-void v3_add(double out[3], const double a[3], const double b[3]);
-void v3_sub(double out[3], const double a[3], const double b[3]);
-void v3_scale(double out[3], const double a[3], double s);
-void v3_axpy(double out[3], const double a[3], double s, const double b[3]);
-void v3_mid(double out[3], const double a[3], const double b[3]);
-double v3_dot(const double a[3], const double b[3]);
-void v3_cross(double out[3], const double a[3], const double b[3]);
-double v3_norm(const double a[3]);
-double v3_dist(const double a[3], const double b[3]);
-/* Unit vector; NaN when a is zero or NaN. */
-void v3_unit(double out[3], const double a[3]);
+/* ---- vectors (inline: they are the inner loop of everything) ------- */
+static inline void v3_set(double out[3], double x, double y, double z)
+{
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+static inline void v3_copy(double out[3], const double a[3])
+{
+    out[0] = a[0];
+    out[1] = a[1];
+    out[2] = a[2];
+}
+
+static inline void v3_nan(double out[3])
+{
+    out[0] = out[1] = out[2] = NAN;
+}
+
+static inline int v3_isnan(const double a[3])
+{
+    return isnan(a[0]) || isnan(a[1]) || isnan(a[2]);
+}
+
+static inline void v3_add(double out[3], const double a[3], const double b[3])
+{
+    out[0] = a[0] + b[0];
+    out[1] = a[1] + b[1];
+    out[2] = a[2] + b[2];
+}
+
+static inline void v3_sub(double out[3], const double a[3], const double b[3])
+{
+    out[0] = a[0] - b[0];
+    out[1] = a[1] - b[1];
+    out[2] = a[2] - b[2];
+}
+
+static inline void v3_scale(double out[3], const double a[3], double s)
+{
+    out[0] = a[0] * s;
+    out[1] = a[1] * s;
+    out[2] = a[2] * s;
+}
+
+static inline void v3_axpy(double out[3], const double a[3], double s, const double b[3])
+{
+    out[0] = a[0] + s * b[0];
+    out[1] = a[1] + s * b[1];
+    out[2] = a[2] + s * b[2];
+}
+
+static inline void v3_mid(double out[3], const double a[3], const double b[3])
+{
+    out[0] = (a[0] + b[0]) / 2;
+    out[1] = (a[1] + b[1]) / 2;
+    out[2] = (a[2] + b[2]) / 2;
+}
+
+static inline double v3_dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline void v3_cross(double out[3], const double a[3], const double b[3])
+{
+    double x = a[1] * b[2] - a[2] * b[1];
+    double y = a[2] * b[0] - a[0] * b[2];
+    double z = a[0] * b[1] - a[1] * b[0];
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+static inline double v3_norm(const double a[3])
+{
+    return sqrt(v3_dot(a, a));
+}
+
+static inline double v3_dist(const double a[3], const double b[3])
+{
+    double d[3];
+    v3_sub(d, a, b);
+    return v3_norm(d);
+}
+
+static inline void v3_unit(double out[3], const double a[3])
+{
+    double n = v3_norm(a);
+    if (!(n > 0)) { /* zero or NaN */
+        v3_nan(out);
+        return;
+    }
+    v3_scale(out, a, 1.0 / n);
+}
 
 /* ---- projections ------------------------------------------------------ */
 /* Unit normal of the plane through a, b, c: unit((b - a) x (c - a)). */

@@ -193,20 +193,27 @@ static int lab_frame(dyn_ctx *c, ofm_lab_mode mode)
 
 /* ---- angles and markers ------------------------------------------------ */
 
-static const geom_frame *frame_at(const dyn_ctx *c, int side, const char *name,
-                                  size_t i)
+/* The frames of a named segment (all frames), or NULL when absent;
+ * *step is 0 for the laboratory frame (one frame for the whole trial). */
+static const geom_frame *frames_of(const dyn_ctx *c, int side,
+                                   const char *name, size_t *step)
 {
-    if (strcmp(name, "@LAB") == 0)
+    *step = 1;
+    if (strcmp(name, "@LAB") == 0) {
+        *step = 0;
         return c->have_lab ? &c->lab : NULL;
-    const geom_frame *f = ofm_segs_side(&c->s, side, name);
-    return f ? &f[i] : NULL;
+    }
+    return ofm_segs_side(&c->s, side, name);
 }
 
 static int eval_angle(dyn_ctx *c, int side, const ofm_angledef *d,
                       ofm_error *err)
 {
     char name[40];
-    if (!frame_at(c, side, d->parent, 0) || !frame_at(c, side, d->child, 0))
+    size_t ps, cs;
+    const geom_frame *pf = frames_of(c, side, d->parent, &ps);
+    const geom_frame *cf = frames_of(c, side, d->child, &cs);
+    if (!pf || !cf)
         return OFM_OK; /* a segment of this side is absent */
     double *x = new_channel(c, ofm_side_name(name, sizeof name, side, d->name),
                             OFM_OUT_ANGLE, err);
@@ -218,8 +225,7 @@ static int eval_angle(dyn_ctx *c, int side, const ofm_angledef *d,
     double prev[3] = {NAN, NAN, NAN};
     for (size_t i = 0; i < c->p.nframes; i++) {
         double raw[3];
-        ofm_bb_angles(raw, frame_at(c, side, d->parent, i),
-                      frame_at(c, side, d->child, i));
+        ofm_bb_angles(raw, &pf[i * ps], &cf[i * cs]);
         if (v3_isnan(raw))
             continue;
         /* BodyBuilder keeps the angles continuous over the trial */

@@ -24,8 +24,14 @@ int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
                  ofm_error *err)
 {
     double *pred = malloc(4 * nframes * 3 * sizeof *pred + 1);
-    if (!pred)
+    geom_frame *sf = malloc(nframes * sizeof *sf + 1);
+    unsigned char *ok = malloc(nframes + 1);
+    if (!pred || !sf || !ok) {
+        free(pred);
+        free(sf);
+        free(ok);
         return ofm_error_set(err, OFM_ENOMEM, "out of memory in REPLACE4");
+    }
     for (int k = 0; k < 4; k++) {
         /* Average(pk / sub-frame) over the frames where it exists, except
          * the trial's last frame: Vicon's averages come out that way
@@ -34,12 +40,13 @@ int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
         double sum[3] = {0, 0, 0}, avg[3];
         size_t n = 0;
         size_t navg = nframes > 1 ? nframes - 1 : nframes;
+        for (size_t i = 0; i < nframes; i++) /* each sub-frame built once */
+            ok[i] = subframe(&sf[i], p, k, i) == 0;
         for (size_t i = 0; i < navg; i++) {
-            geom_frame f;
             double l[3];
-            if (v3_isnan(p[k] + 3 * i) || subframe(&f, p, k, i) != 0)
+            if (!ok[i] || v3_isnan(p[k] + 3 * i))
                 continue;
-            geom_to_local(l, &f, p[k] + 3 * i);
+            geom_to_local(l, &sf[i], p[k] + 3 * i);
             v3_add(sum, sum, l);
             n++;
         }
@@ -51,9 +58,8 @@ int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
             v3_copy(local[k], avg);
         double *out = pred + (size_t)k * nframes * 3;
         for (size_t i = 0; i < nframes; i++) {
-            geom_frame f;
-            if (n && subframe(&f, p, k, i) == 0)
-                geom_to_global(out + 3 * i, &f, avg);
+            if (n && ok[i])
+                geom_to_global(out + 3 * i, &sf[i], avg);
             else
                 v3_nan(out + 3 * i);
         }
@@ -72,5 +78,7 @@ int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
         }
     }
     free(pred);
+    free(sf);
+    free(ok);
     return OFM_OK;
 }

@@ -1,0 +1,100 @@
+/*
+ * bench_process.c — wall time of a whole `ofm process`: read the static and
+ * the walking trial, calibrate, process, store the outputs in the walking
+ * trial's C3D and write it. Prints the median (and min/max) of N runs in ms.
+ *
+ *   bench_process [static.c3d dynamic.c3d [N [out.c3d]]]
+ * Defaults: ../shared/data/openofm/Default/{static,dynamic}.c3d, N = 50,
+ * out = /tmp/bench_process_out.c3d. Target: median <= 5 ms.
+ */
+#include "ofm/c3d.h"
+#include "ofm/model.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* One full run; returns 0 on success. */
+static int run(const char *sp, const char *dp, const char *op, ofm_error *err)
+{
+    ofm_c3d *cs = NULL, *cd = NULL;
+    ofm_trial *st = NULL, *dy = NULL;
+    ofm_calib *cal = NULL;
+    ofm_outputs *o = NULL;
+    ofm_settings ss, ds;
+    int rc;
+    ofm_settings_init(&ss);
+    ofm_settings_init(&ds);
+    if ((rc = ofm_c3d_read(sp, &cs, err)) || (rc = ofm_c3d_read(dp, &cd, err)) ||
+        (rc = ofm_trial_from_c3d(cs, sp, &st, err)) ||
+        (rc = ofm_trial_from_c3d(cd, dp, &dy, err)))
+        goto done;
+    ofm_settings_from_c3d(cs, &ss);
+    ofm_settings_from_c3d(cd, &ds);
+    if ((rc = ofm_calibrate(st, &ss, &cal, err)) ||
+        (rc = ofm_process_dynamic(dy, cal, &ds, &o, err)) ||
+        (rc = ofm_outputs_to_c3d(o, cd, err)) ||
+        (rc = ofm_calib_to_c3d(cal, cd, err)) ||
+        (rc = ofm_c3d_write(cd, op, err)))
+        goto done;
+done:
+    ofm_outputs_free(o);
+    ofm_calib_free(cal);
+    ofm_trial_free(st);
+    ofm_trial_free(dy);
+    ofm_c3d_free(cs);
+    ofm_c3d_free(cd);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    const char *root = getenv("OFM_SHARED") ? getenv("OFM_SHARED") : "../shared";
+    char sp[4096], dp[4096];
+    snprintf(sp, sizeof sp, "%s/data/openofm/Default/static.c3d", root);
+    snprintf(dp, sizeof dp, "%s/data/openofm/Default/dynamic.c3d", root);
+    const char *s = argc > 2 ? argv[1] : sp, *d = argc > 2 ? argv[2] : dp;
+    int n = argc > 3 ? atoi(argv[3]) : 50;
+    const char *out = argc > 4 ? argv[4] : "/tmp/bench_process_out.c3d";
+    if (n < 1)
+        n = 1;
+    double *t = malloc((size_t)n * sizeof *t);
+    if (!t)
+        return 1;
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (run(s, d, out, &err) != 0) { /* warm-up, and fail early */
+        fprintf(stderr, "bench_process: %s\n", err.msg);
+        free(t);
+        return 1;
+    }
+    for (int i = 0; i < n; i++) {
+        double t0 = now_ms();
+        if (run(s, d, out, &err) != 0) {
+            fprintf(stderr, "bench_process: %s\n", err.msg);
+            free(t);
+            return 1;
+        }
+        t[i] = now_ms() - t0;
+    }
+    qsort(t, (size_t)n, sizeof *t, cmp);
+    printf("ofm process (read 2 C3D + calibrate + process + write C3D): "
+           "median %.3f ms, min %.3f, max %.3f over %d runs (target <= 5 ms)\n",
+           t[n / 2], t[0], t[n - 1], n);
+    free(t);
+    return 0;
+}
