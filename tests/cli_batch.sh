@@ -1,0 +1,93 @@
+#!/bin/bash
+# cli_batch.sh — `ofm batch` over a small tree of sessions.
+set -u
+OFM=${OFM_CLI:-./build/ofm}
+SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
+DEF=$SHARED/data/openofm/Default
+fail=0
+check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+
+"$OFM" batch >/dev/null 2>&1; check '[ $? -eq 2 ]'
+"$OFM" batch --help | grep -q 'usage: ofm batch'; check '[ $? -eq 0 ]'
+"$OFM" batch "$T" -j 0 2>/dev/null; check '[ $? -eq 2 ]'
+"$OFM" batch "$T" --version 2.0 2>/dev/null; check '[ $? -eq 2 ]'
+"$OFM" batch /nonexistent/dir 2>/dev/null; check '[ $? -eq 3 ]'
+
+[ -f "$DEF/dynamic.c3d" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+
+R=$T/root
+mkdir -p "$R/s1/empty" "$R/s2" "$R/nostatic" "$R/deep/a/b"
+cp "$DEF/static.c3d" "$R/s1/Subject_STATIC01.c3d"     # case-insensitive match
+cp "$DEF/dynamic.c3d" "$R/s1/walk1.c3d"
+cp "$DEF/dynamic.c3d" "$R/s1/walk2.C3D"
+cp "$DEF/dynamic_processed.c3d" "$R/s1/walk1_processed.c3d"
+cp "$DEF/static.c3d" "$R/s2/static.c3d"
+cp "$DEF/dynamic.c3d" "$R/s2/w.c3d"
+echo "not a c3d" > "$R/s2/bad.c3d"
+cp "$DEF/dynamic.c3d" "$R/nostatic/x.c3d"
+cp "$DEF/static.c3d" "$R/deep/a/b/cal_static.c3d"
+cp "$DEF/dynamic.c3d" "$R/deep/a/b/t.c3d"
+(cd "$R" && find . -type f | sort | xargs md5sum) > "$T/before.md5"
+
+"$OFM" batch "$R" -j 2 > "$T/out.txt" 2>"$T/err.txt"; check '[ $? -eq 1 ]'     # bad.c3d fails
+check 'grep -q "3 session(s), processed 4, skipped 2, failed 1" "$T/out.txt"'
+check 'grep -q "failed  .*s2/bad.c3d: " "$T/out.txt"'
+check 'grep -q "skipped .*nostatic/x.c3d: no static trial" "$T/out.txt"'
+check 'grep -q "skipped .*walk1_processed.c3d" "$T/out.txt"'
+# not a terminal: one plain line per trial
+check '[ $(grep -c "^\[[0-9]*/5\] " "$T/err.txt") -eq 5 ]'
+for f in s1/walk1.ofm.c3d s1/walk2.ofm.c3d s2/w.ofm.c3d deep/a/b/t.ofm.c3d; do
+  check "[ -s \"\$R/$f\" ]"
+done
+check '[ ! -e "$R/s2/bad.ofm.c3d" ] && [ ! -e "$R/nostatic/x.ofm.c3d" ]'
+check '[ -z "$(find "$R" -name "*tmp*")" ]'
+# inputs untouched
+(cd "$R" && md5sum -c --quiet "$T/before.md5"); check '[ $? -eq 0 ]'
+
+# the output carries OFM channels and the version tag; its angles are ours
+"$OFM" c3d info "$R/s1/walk1.ofm.c3d" > "$T/info.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "RHFTBA" "$T/info.txt"'
+check 'grep -q "OFMVersion" "$T/info.txt"'
+"$OFM" plot "$R/s1/walk1.ofm.c3d" -o "$T/w.svg"; check '[ $? -eq 0 ]'
+# same file processed by the validate path agrees with Vicon
+mkdir -p "$T/val/S"
+cp "$DEF/static.c3d" "$T/val/S/static.c3d"; cp "$DEF/dynamic.c3d" "$T/val/S/dynamic.c3d"
+cp "$R/s1/walk1.ofm.c3d" "$T/val/S/dynamic_processed.c3d"
+"$OFM" validate "$T/val" --json > "$T/self.json"; check '[ $? -eq 0 ]'
+if [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 - "$T/self.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+# batch output vs our own pipeline: identical up to float32 storage
+for c in d["subjects"][0]["channels"]:
+    for k in c["components"]:
+        assert k["max_abs"] < 1e-3, (c["name"], k)
+PY
+fi
+
+# second run: our outputs are skipped, results identical with -j 1
+cp "$R/s1/walk1.ofm.c3d" "$T/first.c3d"
+rm "$R/s2/bad.c3d"
+"$OFM" batch "$R" -j 1 -q > "$T/out2.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "processed 4, skipped 6, failed 0" "$T/out2.txt"'
+cmp -s "$T/first.c3d" "$R/s1/walk1.ofm.c3d"; check '[ $? -eq 0 ]'
+
+# --out mirrors the tree and leaves ROOT alone
+rm -f "$R"/s1/*.ofm.c3d "$R"/s2/*.ofm.c3d "$R"/deep/a/b/*.ofm.c3d
+"$OFM" batch "$R" --out "$T/o" -q > "$T/out3.txt"; check '[ $? -eq 0 ]'
+check '[ -s "$T/o/s1/walk1.ofm.c3d" ] && [ -s "$T/o/deep/a/b/t.ofm.c3d" ]'
+check '[ -z "$(find "$R" -name "*.ofm.c3d")" ]'
+cmp -s "$T/first.c3d" "$T/o/s1/walk1.ofm.c3d"; check '[ $? -eq 0 ]'
+
+# custom static pattern: nothing matches -> every trial skipped, none failed
+"$OFM" batch "$R/s2" --static-pattern "*calib*" -q > "$T/out4.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "0 session(s), processed 0, skipped 2, failed 0" "$T/out4.txt"'
+
+# settings: a bad settings file is a usage/format error before any work
+echo "subject_params: [1, 2]" > "$T/bad.yml"
+"$OFM" batch "$R" --settings "$T/bad.yml" -q >/dev/null 2>&1; rc=$?; check '[ $rc -ge 2 ]'
+"$OFM" batch "$R/s2" --set RHindFootFlat=1 -q > /dev/null; check '[ $? -eq 0 ]'
+cmp -s "$R/s2/w.ofm.c3d" "$T/o/s2/w.ofm.c3d"; check '[ $? -ne 0 ]'     # option changed the result
+
+exit $fail

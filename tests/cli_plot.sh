@@ -1,0 +1,62 @@
+#!/bin/bash
+# cli_plot.sh — `ofm plot` on Vicon's processed Default trial.
+set -u
+OFM=${OFM_CLI:-./build/ofm}
+case "$OFM" in /*) ;; *) OFM=$PWD/$OFM ;; esac
+SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
+DEF=$SHARED/data/openofm/Default
+fail=0
+check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+
+"$OFM" plot >/dev/null 2>&1; check '[ $? -eq 2 ]'
+"$OFM" plot --help | grep -q 'usage: ofm plot'; check '[ $? -eq 0 ]'
+"$OFM" plot x.c3d 2>/dev/null; check '[ $? -eq 2 ]'                 # no -o
+"$OFM" plot x.c3d -o f.svg --side Q 2>/dev/null; check '[ $? -eq 2 ]'
+"$OFM" plot /nonexistent.c3d -o "$T/f.svg" 2>/dev/null; check '[ $? -eq 3 ]'
+
+[ -f "$DEF/dynamic_processed.c3d" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+P=$DEF/dynamic_processed.c3d
+
+"$OFM" plot "$P" -o "$T/f.pdf" 2>"$T/err"; check '[ $? -eq 2 ]'
+check 'grep -q "svg or .png" "$T/err"'
+# a raw trial has no OFM channels
+"$OFM" plot "$DEF/dynamic.c3d" -o "$T/raw.svg" 2>/dev/null; check '[ $? -eq 5 ]'
+check '[ ! -e "$T/raw.svg" ]'
+
+"$OFM" plot "$P" -o "$T/both.svg"; check '[ $? -eq 0 ]'
+# 5 rows x 3 planes x 2 sides, Vicon's curves have no gaps; no events -> frames
+check '[ $(grep -c "<polyline" "$T/both.svg") -eq 30 ]'
+check 'grep -q ">frame</text>" "$T/both.svg"'
+for l in 'Dorsi(+)/Plantar' 'Sup(+)/Pro' 'Add(+)/Abd' 'Inv(+)/Eve' 'HXFFA coronal'; do
+  check "grep -qF '$l' \"\$T/both.svg\""
+done
+check 'grep -q "<svg [^>]*width=\"[0-9]*\" height=\"[0-9]*\" viewBox=" "$T/both.svg"'
+check '! grep -q "<style" "$T/both.svg"'
+if [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 -c "import sys, xml.etree.ElementTree as E; E.parse(sys.argv[1])" "$T/both.svg"
+  check '[ $? -eq 0 ]'
+fi
+
+"$OFM" plot "$P" -o "$T/r.svg" --side R; check '[ $? -eq 0 ]'
+check '[ $(grep -c "<polyline" "$T/r.svg") -eq 15 ]'
+check '! grep -q "#d62728" "$T/r.svg"'        # left colour absent
+
+"$OFM" plot "$P" -o "$T/vs.svg" --vs "$P"; check '[ $? -eq 0 ]'
+check '[ $(grep -c "stroke-dasharray" "$T/vs.svg") -ge 30 ]'
+
+"$OFM" plot "$P" -o "$T/v11.svg" --version 1.1; check '[ $? -eq 0 ]'
+check 'grep -q "N/A (always 0 in v1.1)" "$T/v11.svg"'
+check '! grep -q "N/A" "$T/both.svg"'
+
+if command -v rsvg-convert >/dev/null; then
+  "$OFM" plot "$P" -o "$T/f.png"; check '[ $? -eq 0 ]'
+  check '[ "$(head -c 8 "$T/f.png" | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]'
+fi
+# PNG without rsvg-convert on PATH: clear usage error, no file
+(cd "$T" && PATH=/nonexistent "$OFM" plot "$P" -o "$T/g.png" 2>"$T/err2"); check '[ $? -eq 2 ]'
+check 'grep -q "rsvg-convert" "$T/err2"'
+check '[ ! -e "$T/g.png" ]'
+check '[ -z "$(ls "$T" | grep tmp)" ]'          # no temporary files left
+
+exit $fail

@@ -1,0 +1,84 @@
+#!/bin/bash
+# cli_validate.sh — `ofm validate` on a Data_Validate-style folder made of a
+# symlink to the shared Default subject.
+set -u
+OFM=${OFM_CLI:-./build/ofm}
+SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
+DEF=$SHARED/data/openofm/Default
+fail=0
+check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+
+# usage and i/o errors work without data
+"$OFM" validate >/dev/null 2>&1; check '[ $? -eq 2 ]'
+"$OFM" validate --help | grep -q 'usage: ofm validate'; check '[ $? -eq 0 ]'
+"$OFM" validate --help | grep -q -- '--max-nrmse'; check '[ $? -eq 0 ]'
+"$OFM" validate "$T" --bogus 2>/dev/null; check '[ $? -eq 2 ]'
+"$OFM" validate "$T" --max-nrmse abc 2>/dev/null; check '[ $? -eq 2 ]'
+"$OFM" validate /nonexistent/dir 2>/dev/null; check '[ $? -eq 3 ]'
+mkdir "$T/empty"
+"$OFM" validate "$T/empty" 2>"$T/err"; check '[ $? -eq 3 ]'
+check 'grep -q "no subject folder" "$T/err"'
+
+[ -f "$DEF/dynamic_processed.c3d" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+
+mkdir "$T/data"
+ln -s "$DEF" "$T/data/Default"
+"$OFM" validate "$T/data" > "$T/out.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "^subject Default (205 frames)$" "$T/out.txt"'
+for ch in RTIBA LTIBA RHFTBA LHFTBA RFFTBA LFFTBA RFFHFA LFFHFA RHXFFA LHXFFA RArchHeightIndex LArchHeightIndex; do
+  check "grep -q '^  $ch ' \"\$T/out.txt\""
+done
+check 'grep -q "mean NRMSE" "$T/out.txt"'
+
+# the folder itself may be the subject
+"$OFM" validate "$DEF" > "$T/out2.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "^subject Default" "$T/out2.txt"'
+
+# thresholds: the paper reports v1.0 NRMSE <= 0.0083 on healthy gait
+"$OFM" validate "$T/data" --max-nrmse 0.01 >/dev/null; check '[ $? -eq 0 ]'
+"$OFM" validate "$T/data" --max-nrmse 0 > "$T/out3.txt"; check '[ $? -eq 1 ]'
+check 'grep -q "EXCEEDED" "$T/out3.txt"'
+
+"$OFM" validate "$T/data" --json --max-nrmse 0.01 > "$T/v.json"; check '[ $? -eq 0 ]'
+if [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 - "$T/v.json" <<'PY' || fail=1
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["version"] == "1.0" and d["pass"] is True, d
+s = d["subjects"][0]
+assert s["name"] == "Default" and s["frames"] == 205
+names = [c["name"] for c in s["channels"]]
+for base in ["TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA"]:
+    for side in "RL":
+        assert side + base in names, (side + base, names)
+for c in s["channels"]:
+    assert c["computed"], c
+    comps = c["components"]
+    assert len(comps) == (1 if c["name"].endswith("ArchHeightIndex") else 3), c
+    for k in comps:
+        assert k["frames"] == 205 and k["nrmse"] is not None and k["nrmse"] < 0.01, (c["name"], k)
+        assert k["rmse"] <= k["max_abs"] + 1e-12
+means = [k["nrmse"] for c in s["channels"] for k in c["components"]]
+assert abs(sum(means) / len(means) - s["mean_nrmse"]) < 1e-6 * max(1, s["mean_nrmse"]) + 1e-9
+PY
+fi
+
+# figures
+"$OFM" validate "$T/data" --plot "$T/fig" >/dev/null; check '[ $? -eq 0 ]'
+check '[ -s "$T/fig/Default.svg" ]'
+check '[ $(grep -c "<polyline" "$T/fig/Default.svg") -ge 60 ]'
+check 'grep -q "HXFFA coronal  NRMSE R " "$T/fig/Default.svg"'
+if command -v rsvg-convert >/dev/null; then
+  rsvg-convert "$T/fig/Default.svg" -o "$T/fig.png"; check '[ $? -eq 0 ] && [ -s "$T/fig.png" ]'
+fi
+
+# a broken subject fails with its name and a format error, others still run
+mkdir -p "$T/data/Broken"
+echo "not a c3d" > "$T/data/Broken/static.c3d"
+cp "$DEF/dynamic.c3d" "$DEF/dynamic_processed.c3d" "$T/data/Broken/"
+"$OFM" validate "$T/data" > "$T/out4.txt" 2>"$T/err4"; check '[ $? -eq 4 ]'
+check 'grep -q "Broken" "$T/err4"'
+check 'grep -q "^subject Default (205 frames)$" "$T/out4.txt"'
+
+exit $fail
