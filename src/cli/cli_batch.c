@@ -13,7 +13,7 @@
  * temporary file and rename().
  */
 #include "cli/cli.h"
-#include "cli/flowopt.h"
+#include "cli/cli_common.h"
 #include "cli/progress.h"
 #include "ofm/c3d.h"
 #include "ofm/capi.h"
@@ -328,8 +328,11 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
     ofm_c3d *c = NULL;
     ofm_outputs *o = NULL;
     int rc = ofm_c3d_read(t->path, &c, err);
-    if (rc == OFM_OK)
-        rc = ofm_run_dynamic_c3d(c, t->path, s->cal, &b->over, &o, err);
+    if (rc == OFM_OK) {
+        ofm_settings dyn; /* as `ofm dynamic`: trial < calibration < flags */
+        cli_dynamic_settings(c, s->cal, &b->over, &dyn);
+        rc = ofm_run_dynamic_c3d(c, t->path, s->cal, &dyn, &o, err);
+    }
     if (rc == OFM_OK)
         rc = ofm_outputs_to_c3d(o, c, err);
     if (rc == OFM_OK)
@@ -419,7 +422,6 @@ static void batch_usage(FILE *f)
           "\n"
           "options:\n"
           "  -j, --jobs N           worker threads (default: number of cores)\n"
-          "  --version 1.0|1.1      model version (default 1.0)\n"
           "  --static-pattern GLOB  static trial name, case-insensitive\n"
           "                         (default *static*)\n"
           "  --out DIR              write outputs under DIR instead\n"
@@ -427,7 +429,7 @@ static void batch_usage(FILE *f)
           "  -h, --help             this help\n"
           "\n",
           f);
-    flow_settings_usage(f);
+    cli_settings_usage(f);
     fputs("\nProgress: a bar on a terminal, one line per trial otherwise.\n"
           "exit status: 0 when no trial failed, 1 otherwise, 2 usage.\n",
           f);
@@ -458,14 +460,12 @@ int cmd_batch(int argc, char **argv)
     b.pattern = "*static*";
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     b.jobs = cores > 0 ? (int)cores : 1;
-    flow_settings fs;
     ofm_error err;
-    flow_settings_begin(&fs);
-    const char *version = NULL;
+    cli_settings_begin(&b.over);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int has_next = i + 1 < argc;
-        int used = flow_settings_arg(&fs, argc, argv, &i, &err);
+        int used = cli_settings_arg(argc, argv, &i, &b.over, &err);
         if (used < 0)
             return cli_fail("batch", err.code, "%s", err.msg);
         if (used > 0)
@@ -487,8 +487,6 @@ int cmd_batch(int argc, char **argv)
             if (*end || j < 1 || j > 256)
                 return cli_fail("batch", OFM_EUSAGE, "bad job count '%s'", a);
             b.jobs = (int)j;
-        } else if (!strcmp(a, "--version") && has_next) {
-            version = argv[++i];
         } else if (!strcmp(a, "--static-pattern") && has_next) {
             b.pattern = argv[++i];
         } else if (!strcmp(a, "--out") && has_next) {
@@ -510,10 +508,8 @@ int cmd_batch(int argc, char **argv)
         batch_usage(stderr);
         return OFM_EUSAGE;
     }
-    if (flow_settings_end(&fs, &b.over, &err) != OFM_OK)
+    if (cli_settings_end(&b.over, &err) != OFM_OK)
         return cli_fail("batch", err.code, "%s", err.msg);
-    if (version && ofm_settings_set(&b.over, "version", version, &err) != OFM_OK)
-        return cli_fail("batch", OFM_EUSAGE, "--version: %s", err.msg);
     if (b.outdir && mkdir_p(b.outdir) != 0)
         return cli_fail("batch", OFM_EIO, "%s: %s", b.outdir, strerror(errno));
 

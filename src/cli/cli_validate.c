@@ -9,7 +9,7 @@
  * (RMSE / range of Vicon's channel), see ofm/compare.h.
  */
 #include "cli/cli.h"
-#include "cli/flowopt.h"
+#include "cli/cli_common.h"
 #include "cli/figure.h"
 #include "ofm/capi.h"
 #include "ofm/compare.h"
@@ -76,7 +76,7 @@ static void validate_usage(FILE *f)
           "  -h, --help        this help\n"
           "\n",
           f);
-    flow_settings_usage(f);
+    cli_settings_usage(f);
     fputs("\nThe version is always 1.0 (Vicon's plug-in implements v1.0).\n"
           "exit status: 0 ok, 1 threshold exceeded, 2 usage, 3-6 a subject\n"
           "failed (see ofm --help).\n",
@@ -217,8 +217,11 @@ static int run_subject(subject *s, const ofm_settings *over, loaded *L)
         snprintf(path, sizeof path, "%s/dynamic.c3d", s->dir);
         rc = ofm_c3d_read(path, &c, &err);
     }
-    if (rc == OFM_OK)
-        rc = ofm_run_dynamic_c3d(c, path, cal, over, &L->ours, &err);
+    if (rc == OFM_OK) {
+        ofm_settings dyn;
+        cli_dynamic_settings(c, cal, over, &dyn);
+        rc = ofm_run_dynamic_c3d(c, path, cal, &dyn, &L->ours, &err);
+    }
     ofm_c3d_free(c);
     ofm_calib_free(cal);
     if (rc == OFM_OK) {
@@ -514,13 +517,12 @@ int cmd_validate(int argc, char **argv)
     const char *dir = NULL, *plotdir = NULL;
     int json = 0;
     double max_nrmse = NAN;
-    flow_settings fs;
     ofm_settings over;
     ofm_error err;
-    flow_settings_begin(&fs);
+    cli_settings_begin(&over);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        int used = flow_settings_arg(&fs, argc, argv, &i, &err);
+        int used = cli_settings_arg(argc, argv, &i, &over, &err);
         if (used < 0)
             return cli_fail("validate", err.code, "%s", err.msg);
         if (used > 0)
@@ -555,9 +557,13 @@ int cmd_validate(int argc, char **argv)
         validate_usage(stderr);
         return OFM_EUSAGE;
     }
-    if (flow_settings_end(&fs, &over, &err) != OFM_OK)
+    if (cli_settings_end(&over, &err) != OFM_OK)
         return cli_fail("validate", err.code, "%s", err.msg);
-    over.version = OFM_V1_0; /* Vicon's plug-in is v1.0 */
+    if (over.version == OFM_V1_1)
+        return cli_fail("validate", OFM_EUSAGE,
+                        "Vicon's plug-in is v1.0: --version 1.1 cannot be "
+                        "validated against it");
+    over.version = OFM_V1_0;
     if (plotdir && mkdir(plotdir, 0777) != 0 && errno != EEXIST)
         return cli_fail("validate", OFM_EIO, "%s: %s", plotdir,
                         strerror(errno));
