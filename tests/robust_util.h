@@ -18,7 +18,7 @@
 
 /* Read shared/data/openofm/Default/<file> into *c and *t; skips the test
  * (exit 77) when the shared data is absent. */
-static void ru_load(const char *file, ofm_c3d **c, ofm_trial **t,
+static inline void ru_load(const char *file, ofm_c3d **c, ofm_trial **t,
                     ofm_settings *s)
 {
     char rel[256];
@@ -42,7 +42,7 @@ static void ru_load(const char *file, ofm_c3d **c, ofm_trial **t,
 }
 
 /* 1 when name is a word of the space-separated list. */
-static int ru_in_list(const char *list, const char *name)
+static inline int ru_in_list(const char *list, const char *name)
 {
     size_t n = strlen(name);
     for (const char *p = list; p && *p;) {
@@ -60,7 +60,7 @@ static int ru_in_list(const char *list, const char *name)
 
 /* Copy of t without the markers named in drop (space separated); each
  * kept name gets prefix prepended (NULL = none). */
-static ofm_trial *ru_copy(const ofm_trial *t, const char *drop,
+static inline ofm_trial *ru_copy(const ofm_trial *t, const char *drop,
                           const char *prefix)
 {
     ofm_trial *c = ofm_trial_new(t->nframes, t->rate, t->first_frame);
@@ -81,7 +81,7 @@ static ofm_trial *ru_copy(const ofm_trial *t, const char *drop,
 }
 
 /* Mark frames [f0, f1) of a marker missing; returns 0, -1 when absent. */
-static int ru_gap(ofm_trial *t, const char *name, size_t f0, size_t f1)
+static inline int ru_gap(ofm_trial *t, const char *name, size_t f0, size_t f1)
 {
     for (size_t i = 0; i < t->nmarkers; i++) {
         if (strcmp(t->names[i], name) != 0)
@@ -94,7 +94,7 @@ static int ru_gap(ofm_trial *t, const char *name, size_t f0, size_t f1)
     return -1;
 }
 
-static ofm_calib *ru_calibrate(const ofm_trial *st, const ofm_settings *base,
+static inline ofm_calib *ru_calibrate(const ofm_trial *st, const ofm_settings *base,
                                ofm_version v, ofm_error *err)
 {
     ofm_settings s = *base;
@@ -105,7 +105,7 @@ static ofm_calib *ru_calibrate(const ofm_trial *st, const ofm_settings *base,
     return cal;
 }
 
-static ofm_outputs *ru_process(const ofm_trial *dy, const ofm_calib *cal,
+static inline ofm_outputs *ru_process(const ofm_trial *dy, const ofm_calib *cal,
                                ofm_error *err)
 {
     ofm_outputs *o = NULL;
@@ -115,12 +115,12 @@ static ofm_outputs *ru_process(const ofm_trial *dy, const ofm_calib *cal,
 }
 
 /* Samples equal bit for bit (NaN equals NaN). */
-static int ru_same(double a, double b)
+static inline int ru_same(double a, double b)
 {
     return memcmp(&a, &b, sizeof a) == 0 || (isnan(a) && isnan(b));
 }
 
-static int ru_frame_valid(const ofm_channel *ch, size_t f)
+static inline int ru_frame_valid(const ofm_channel *ch, size_t f)
 {
     return !isnan(ch->xyz[3 * f]) || !isnan(ch->xyz[3 * f + 1]) ||
            !isnan(ch->xyz[3 * f + 2]);

@@ -10,6 +10,7 @@
  *   ofm_v10_angles, the modeled markers of ofm_v10_markers and the arch
  *   height index.
  */
+#include "model/gapfill.h"
 #include "model/model_priv.h"
 #include "model/ofm_dynamic.h"
 #include "model/pig.h"
@@ -349,6 +350,26 @@ int ofm_process_dynamic_ex(const ofm_trial *dyn, const ofm_calib *cal,
                              "ofm_process_dynamic: no trial or calibration");
     if (dyn->nframes == 0)
         return ofm_error_set(err, OFM_EMODEL, "walking trial has no frames");
+    /* GapFill (model/gapfill.h): fill cluster gaps by a rigid fit, then run
+     * on the filled copy with the fill switched off */
+    int gap_fill = overrides && overrides->gap_fill >= 0
+                       ? overrides->gap_fill
+                       : cal->settings.gap_fill;
+    if (gap_fill == 1) {
+        ofm_trial *filled =
+            ofm_gapfill_copy(dyn, NULL, OFM_GAPFILL_DEFAULT, err);
+        if (!filled)
+            return err ? err->code : OFM_ENOMEM;
+        ofm_settings o;
+        if (overrides)
+            o = *overrides;
+        else
+            ofm_settings_init(&o);
+        o.gap_fill = 0;
+        int rc = ofm_process_dynamic_ex(filled, cal, &o, opts, out, err);
+        ofm_trial_free(filled);
+        return rc;
+    }
     dyn_ctx c;
     memset(&c, 0, sizeof c);
     /* subject values: the calibration's, overridden where given; the

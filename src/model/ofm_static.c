@@ -9,6 +9,7 @@
  *   every calibration point (ofm_v10_locals) is averaged in its technical
  *   frame over the frames where it exists; FootLength = mean |HEE - TOE|.
  */
+#include "model/gapfill.h"
 #include "model/model_priv.h"
 #include "model/segments.h"
 
@@ -213,6 +214,21 @@ int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
     *out = NULL;
     if (!stat || stat->nframes == 0)
         return ofm_error_set(err, OFM_EMODEL, "static trial has no frames");
+    if (s && s->gap_fill == 1) {
+        /* GapFill (model/gapfill.h): calibrate on a filled copy; the
+         * calibration keeps gap_fill = 1 for the walking trials */
+        ofm_trial *filled =
+            ofm_gapfill_copy(stat, NULL, OFM_GAPFILL_DEFAULT, err);
+        if (!filled)
+            return err ? err->code : OFM_ENOMEM;
+        ofm_settings t = *s;
+        t.gap_fill = 0;
+        int rc = ofm_calibrate(filled, &t, out, err);
+        ofm_trial_free(filled);
+        if (rc == OFM_OK)
+            (*out)->settings.gap_fill = 1;
+        return rc;
+    }
     ofm_resolve_settings(&rs, s);
     if (rs.version == OFM_V1_1)
         return ofm_v11_calibrate(stat, &rs, out, err);
