@@ -40,15 +40,22 @@ typedef struct ofm_trial {
     char *source;           /* file name for messages, may be NULL */
 } ofm_trial;
 
-/* Marker trajectories of a C3D file in mm (POINT:UNITS m/mm/cm handled),
- * invalid samples as NaN, "Subject:" prefixes removed. */
+/* Marker trajectories of a C3D file in mm (POINT:UNITS m/mm/cm handled,
+ * others an OFM_EFORMAT error naming source and parameter), invalid samples
+ * (residual < 0) as NaN, subject prefixes removed (SUBJECTS:LABEL_PREFIXES
+ * when one matches, else up to the last ':'). Of duplicate labels the first
+ * is kept. Channels listed in POINT:ANGLES, FORCES, MOMENTS, POWERS,
+ * SCALARS or REACTIONS (a processed file's outputs) are not markers and are
+ * skipped; modeled markers are kept. */
 int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
                        ofm_error *err);
 
 /* An empty trial; add markers with ofm_trial_add_marker(). */
 ofm_trial *ofm_trial_new(size_t nframes, double rate, long first_frame);
 
-/* Append a marker (all NaN); returns pointer to its nframes*3 array. */
+/* Append a marker (all NaN); returns pointer to its nframes*3 array, valid
+ * until the next append (the trial's array grows). NULL on a duplicate or
+ * empty name, or out of memory. */
 double *ofm_trial_add_marker(ofm_trial *t, const char *name, ofm_error *err);
 
 /* Trajectory of a marker (nframes*3) or NULL when absent. */
