@@ -39,17 +39,6 @@ c3d_priv *c3d_priv_get(ofm_c3d *c)
     return c->priv;
 }
 
-float c3d_residual_from_word(float word, float scale)
-{
-    /* The word's integer value holds camera bits (high byte) and the
-     * residual in units of |POINT:SCALE| (low byte); a negative word (sign
-     * bit set, as ezc3d tests the high 16 bits) marks an invalid sample. */
-    if (signbit(word) || isnan(word))
-        return -1.0f;
-    long iv = word >= 2147483647.0f ? 0x7fffffffL : (long)word;
-    return (float)(iv & 0xff) * fabsf(scale);
-}
-
 void c3d_priv_drop_point_words(ofm_c3d *c)
 {
     c3d_priv *p = c->priv;

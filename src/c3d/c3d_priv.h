@@ -12,6 +12,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 typedef struct c3d_priv {
     /* Raw analog samples as stored (host order), same shape as c->analog:
@@ -34,8 +35,20 @@ typedef struct c3d_priv {
 /* The priv record, allocated on demand (NULL only when out of memory). */
 c3d_priv *c3d_priv_get(ofm_c3d *c);
 
-/* Decode the 4th point word (float form) to a residual; -1 when invalid. */
-float c3d_residual_from_word(float word, float scale);
+/* Decode the 4th point word (float form) to a residual; -1 when invalid.
+ * The word's integer value holds camera bits (high byte) and the residual
+ * in units of |POINT:SCALE| (low byte); a negative word (sign bit set, the
+ * test ezc3d applies to the high 16 bits) marks an invalid sample. Inline:
+ * the reader calls it once per sample. */
+static inline float c3d_residual_from_word(float word, float abs_scale)
+{
+    uint32_t u;
+    memcpy(&u, &word, sizeof u);
+    if ((u >> 31) || word != word)
+        return -1.0f;
+    long iv = word >= 2147483647.0f ? 0x7fffffffL : (long)word;
+    return (float)(iv & 0xff) * abs_scale;
+}
 
 /* Forget raw arrays whose shape no longer matches the model. */
 void c3d_priv_drop_point_words(ofm_c3d *c);

@@ -371,43 +371,89 @@ static int read_events(rd *r, ofm_c3d *c)
 
 /* ---- data section --------------------------------------------------------- */
 
-static void decode_points(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
-                          float scale, float *words)
+/* Scalar decoders with the processor as a compile-time constant once
+ * inlined into the per-format loops below. */
+static inline float f32_as(const uint8_t *p, int proc)
+{
+    if (proc == OFM_C3D_INTEL) {
+        uint32_t u = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
+                     (uint32_t)p[3] << 24;
+        return bits_to_float(u);
+    }
+    if (proc == OFM_C3D_MIPS)
+        return bits_to_float((uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 |
+                             (uint32_t)p[2] << 8 | (uint32_t)p[3]);
+    return dec_to_float(p);
+}
+
+static inline int16_t i16_as(const uint8_t *p, int proc)
+{
+    if (proc == OFM_C3D_MIPS)
+        return (int16_t)(uint16_t)(p[0] << 8 | p[1]);
+    return (int16_t)(uint16_t)(p[0] | p[1] << 8);
+}
+
+static inline void points_loop(const uint8_t *b, ofm_c3d *c, size_t frame_bytes,
+                               float scale, float *words, int proc, int isf)
 {
     size_t np = c->npoints;
     float as = fabsf(scale);
+    float *s = c->points, *w = words;
     for (size_t f = 0; f < c->nframes; f++) {
-        size_t o = pos + f * frame_bytes;
-        float *s = c->points + f * np * 4;
-        float *w = words ? words + f * np : NULL;
+        const uint8_t *o = b + f * frame_bytes;
         for (size_t p = 0; p < np; p++, s += 4) {
-            float word, x, y, z;
-            if (c->is_float) {
-                x = get_f32(r, o);
-                y = get_f32(r, o + 4);
-                z = get_f32(r, o + 8);
-                word = get_f32(r, o + 12);
+            float word, x, y, z, res;
+            if (isf) {
+                x = f32_as(o, proc);
+                y = f32_as(o + 4, proc);
+                z = f32_as(o + 8, proc);
+                word = f32_as(o + 12, proc);
                 o += 16;
-                s[3] = c3d_residual_from_word(word, as);
+                res = c3d_residual_from_word(word, as);
             } else {
-                int16_t iw = get_i16(r, o + 6);
-                x = (float)get_i16(r, o) * scale;
-                y = (float)get_i16(r, o + 2) * scale;
-                z = (float)get_i16(r, o + 4) * scale;
+                int16_t iw = i16_as(o + 6, proc);
+                x = (float)i16_as(o, proc) * scale;
+                y = (float)i16_as(o + 2, proc) * scale;
+                z = (float)i16_as(o + 4, proc) * scale;
                 o += 8;
                 word = (float)iw;
-                s[3] = iw < 0 ? -1.0f : (float)(iw & 0xff) * as;
+                res = iw < 0 ? -1.0f : (float)(iw & 0xff) * as;
             }
-            if (s[3] < 0) {
-                s[0] = s[1] = s[2] = 0.0f;
-            } else {
-                s[0] = x;
-                s[1] = y;
-                s[2] = z;
-            }
-            if (w)
-                w[p] = word;
+            if (res < 0)
+                x = y = z = 0.0f;
+            s[0] = x;
+            s[1] = y;
+            s[2] = z;
+            s[3] = res;
+            *w++ = word;
         }
+    }
+}
+
+/* Caller has checked that nframes * frame_bytes bytes follow pos. */
+static void decode_points(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
+                          float scale, float *words)
+{
+    const uint8_t *b = r->b + pos;
+    switch (r->proc * 2 + (c->is_float ? 1 : 0)) {
+    case OFM_C3D_INTEL * 2 + 1:
+        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_INTEL, 1);
+        break;
+    case OFM_C3D_INTEL * 2:
+        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_INTEL, 0);
+        break;
+    case OFM_C3D_MIPS * 2 + 1:
+        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_MIPS, 1);
+        break;
+    case OFM_C3D_MIPS * 2:
+        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_MIPS, 0);
+        break;
+    case OFM_C3D_DEC * 2 + 1:
+        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_DEC, 1);
+        break;
+    default:
+        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_DEC, 0);
+        break;
     }
 }
 
