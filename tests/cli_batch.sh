@@ -28,11 +28,13 @@ echo "not a c3d" > "$R/s2/bad.c3d"
 cp "$DEF/dynamic.c3d" "$R/nostatic/x.c3d"
 cp "$DEF/static.c3d" "$R/deep/a/b/cal_static.c3d"
 cp "$DEF/dynamic.c3d" "$R/deep/a/b/t.c3d"
+ln -s .. "$R/s1/loop"             # symlink to an ancestor
+ln -s ../s2 "$R/deep/s2link"      # symlink to a sibling session
 (cd "$R" && find . -type f | sort | xargs md5sum) > "$T/before.md5"
 
 "$OFM" batch "$R" -j 2 > "$T/out.txt" 2>"$T/err.txt"; check '[ $? -eq 1 ]'     # bad.c3d fails
 check 'grep -q "3 session(s), processed 4, skipped 2, failed 1" "$T/out.txt"'
-check 'grep -q "failed  .*s2/bad.c3d: " "$T/out.txt"'
+check 'grep -Eq "failed  .*s2(link)?/bad.c3d: " "$T/out.txt"'
 check 'grep -q "skipped .*nostatic/x.c3d: no static trial" "$T/out.txt"'
 check 'grep -q "skipped .*walk1_processed.c3d" "$T/out.txt"'
 # not a terminal: one plain line per trial
@@ -87,7 +89,10 @@ check 'grep -q "0 session(s), processed 0, skipped 2, failed 0" "$T/out4.txt"'
 # settings: a bad settings file is a usage/format error before any work
 echo "subject_params: [1, 2]" > "$T/bad.yml"
 "$OFM" batch "$R" --settings "$T/bad.yml" -q >/dev/null 2>&1; rc=$?; check '[ $rc -ge 2 ]'
+"$OFM" batch "$R/s2" -q > /dev/null; check '[ $? -eq 0 ]'
+cp "$R/s2/w.ofm.c3d" "$T/base.c3d"
 "$OFM" batch "$R/s2" --set RHindFootFlat=1 -q > /dev/null; check '[ $? -eq 0 ]'
-cmp -s "$R/s2/w.ofm.c3d" "$T/o/s2/w.ofm.c3d"; check '[ $? -ne 0 ]'     # option changed the result
+check '[ -s "$R/s2/w.ofm.c3d" ] && [ -s "$T/base.c3d" ]'
+cmp -s "$R/s2/w.ofm.c3d" "$T/base.c3d"; check '[ $? -eq 1 ]'     # option changed the result
 
 exit $fail

@@ -183,10 +183,54 @@ static int output_path(const batch *b, const char *dir, const char *rel,
     return n > 0 && (size_t)n < size ? 0 : -1;
 }
 
+struct visited;
+static int scan_entries(batch *b, const char *dir, const char *rel,
+                        struct visited *seen, ofm_error *err);
+
+/* Folders already scanned (device, inode): a symlink to one of them, an
+ * ancestor or a sibling, must not make its trials run twice. */
+typedef struct visited {
+    size_t n, cap, depth;
+    dev_t *dev;
+    ino_t *ino;
+} visited;
+
+static int scan_dir(batch *b, const char *dir, const char *rel,
+                    visited *seen, ofm_error *err)
+{
+    struct stat self;
+    if (stat(dir, &self) != 0)
+        return ofm_error_set(err, OFM_EIO, "%s: %s", dir, strerror(errno));
+    for (size_t k = 0; k < seen->n; k++)
+        if (seen->dev[k] == self.st_dev && seen->ino[k] == self.st_ino)
+            return OFM_OK;
+    if (seen->depth >= MAX_DEPTH)
+        return OFM_OK;
+    if (seen->n == seen->cap) {
+        size_t nc = seen->cap ? seen->cap * 2 : 64;
+        dev_t *d = realloc(seen->dev, nc * sizeof *d);
+        if (d)
+            seen->dev = d;
+        ino_t *i = realloc(seen->ino, nc * sizeof *i);
+        if (i)
+            seen->ino = i;
+        if (!d || !i)
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        seen->cap = nc;
+    }
+    seen->dev[seen->n] = self.st_dev;
+    seen->ino[seen->n] = self.st_ino;
+    seen->n++;
+    seen->depth++;
+    int rc = scan_entries(b, dir, rel, seen, err);
+    seen->depth--;
+    return rc;
+}
+
 /* One folder: its .c3d files become a session + trials; then its
- * subfolders, in name order, recursively (depth-limited against loops). */
-static int scan_dir(batch *b, const char *dir, const char *rel, int depth,
-                    ofm_error *err)
+ * subfolders, in name order. */
+static int scan_entries(batch *b, const char *dir, const char *rel,
+                        visited *seen, ofm_error *err)
 {
     DIR *d = opendir(dir);
     if (!d)
@@ -278,8 +322,7 @@ static int scan_dir(batch *b, const char *dir, const char *rel, int depth,
             snprintf(sr, sizeof sr, "%s%s%s", rel, *rel ? "/" : "", subs[i]);
             if (b->outdir && strcmp(sd, b->outdir) == 0)
                 continue;
-            if (depth + 1 < MAX_DEPTH)
-                rc = scan_dir(b, sd, sr, depth + 1, err);
+            rc = scan_dir(b, sd, sr, seen, err);
         }
     }
     for (size_t i = 0; i < ns; i++)
@@ -513,7 +556,10 @@ int cmd_batch(int argc, char **argv)
     if (b.outdir && mkdir_p(b.outdir) != 0)
         return cli_fail("batch", OFM_EIO, "%s: %s", b.outdir, strerror(errno));
 
-    int rc = scan_dir(&b, b.root, "", 0, &err);
+    visited seen = {0, 0, 0, NULL, NULL};
+    int rc = scan_dir(&b, b.root, "", &seen, &err);
+    free(seen.dev);
+    free(seen.ino);
     if (rc != OFM_OK) {
         free_batch(&b);
         return cli_fail("batch", rc, "%s", err.msg);
