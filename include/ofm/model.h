@@ -107,6 +107,9 @@ int ofm_settings_from_c3d(const ofm_c3d *c, ofm_settings *s);
 /* Fields the settings.yml file sets overwrite those of s (docs/settings.md);
  * on error s is unchanged and err names file:line. */
 int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err);
+/* The same from memory; name is used in messages ("name:line: ..."). */
+int ofm_settings_parse(const char *text, size_t len, const char *name,
+                       ofm_settings *s, ofm_error *err);
 void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src);
 /* Set one value by its PROCESSING name ("RHindFootFlat", "MarkerDiameter");
  * used for command-line overrides. Also "version" (1.0/1.1) and "Replace4",
@@ -165,6 +168,9 @@ int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
                   ofm_calib **out, ofm_error *err);
 int ofm_calib_write(const ofm_calib *cal, const char *path, ofm_error *err);
 int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err);
+/* The same from memory (docs/calibration-file.md); name used in messages. */
+int ofm_calib_parse(const char *text, size_t len, const char *name,
+                    ofm_calib **out, ofm_error *err);
 /* Store in / read from a C3D PROCESSING group as Vicon does (%RD1M0X ...). */
 int ofm_calib_to_c3d(const ofm_calib *cal, ofm_c3d *c, ofm_error *err);
 /* Read a calibration stored by ofm_calib_to_c3d() or by Vicon's OFM plug-in

@@ -297,48 +297,48 @@ static int read_line(ofm_calib *cal, char *key, char *value, ofm_error *err)
     return ofm_error_set(err, OFM_EFORMAT, "unknown key '%s'", key);
 }
 
-enum { CALIB_LINE_MAX = 4096 };
+enum { CALIB_LINE_MAX = 4096, CALIB_MAX_BYTES = 16 << 20 };
 
-int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
+int ofm_calib_parse(const char *text, size_t len, const char *name,
+                    ofm_calib **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
     ofm_calib *cal = ofm_calib_new();
-    if (!cal) {
-        fclose(f);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    }
-    /* side_present comes from the file, not from the points it lists */
-    char line[CALIB_LINE_MAX + 2];
+    if (!cal)
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", name);
+    char line[CALIB_LINE_MAX + 1];
     int lineno = 0, rc = OFM_OK, have_sides = 0;
-    int sides_file[2] = {0, 0};
-    while (fgets(line, sizeof line, f)) {
+    int sides_file[2] = {0, 0}; /* side_present comes from the file */
+    size_t pos = 0;
+    if (len == 0)
+        rc = ofm_error_set(err, OFM_EFORMAT, "%s: empty file", name);
+    while (!rc && pos < len) {
+        size_t end = pos;
+        while (end < len && text[end] != '\n')
+            end++;
+        size_t n = end - pos;
         lineno++;
-        size_t n = strlen(line);
-        if (n > CALIB_LINE_MAX || (n == CALIB_LINE_MAX + 1 && line[n - 1] != '\n')) {
-            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%d: line too long", path, lineno);
+        if (n > CALIB_LINE_MAX) {
+            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%d: line too long", name, lineno);
             break;
         }
-        if (memchr(line, '\0', n) != NULL || (n && line[n - 1] != '\n' && !feof(f))) {
-            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%d: not a text line", path, lineno);
+        memcpy(line, text + pos, n);
+        line[n] = '\0';
+        pos = end < len ? end + 1 : end;
+        if (memchr(line, '\0', n) != NULL) {
+            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%d: not a text line", name, lineno);
             break;
         }
-        if (n && line[n - 1] == '\n')
-            line[--n] = '\0';
         char *s = trim(line);
         if (lineno == 1) {
-            if (strcmp(s, HEADER) != 0) {
+            if (strcmp(s, HEADER) != 0)
                 rc = ofm_error_set(err, OFM_EFORMAT,
                                    strncmp(s, "# openofm calibration v", 23) == 0
                                        ? "%s:1: unsupported calibration format "
                                          "'%.40s' (this openofm reads v1)"
                                        : "%s:1: not an openofm calibration file "
                                          "(first line '%.40s')",
-                                   path, s);
-                break;
-            }
+                                   name, s);
             continue;
         }
         if (!*s || *s == '#')
@@ -346,7 +346,7 @@ int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
         char *eq = strchr(s, '=');
         if (!eq) {
             rc = ofm_error_set(err, OFM_EFORMAT, "%s:%d: expected 'key = value'",
-                               path, lineno);
+                               name, lineno);
             break;
         }
         *eq = '\0';
@@ -358,17 +358,9 @@ int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
                 have_sides = 1;
             }
         }
-        rc = read_line(cal, key, value, err);
-        if (rc) {
-            ofm_error_prefix(err, "%s:%d: ", path, lineno);
-            break;
-        }
+        if ((rc = read_line(cal, key, value, err)) != 0)
+            ofm_error_prefix(err, "%s:%d: ", name, lineno);
     }
-    if (!rc && ferror(f))
-        rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
-    if (!rc && lineno == 0)
-        rc = ofm_error_set(err, OFM_EFORMAT, "%s: empty file", path);
-    fclose(f);
     if (rc) {
         ofm_calib_free(cal);
         return rc;
@@ -379,6 +371,32 @@ int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
     }
     *out = cal;
     return OFM_OK;
+}
+
+int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
+{
+    *out = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
+    char *buf = malloc(CALIB_MAX_BYTES + 1);
+    if (!buf) {
+        fclose(f);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
+    }
+    size_t n = fread(buf, 1, CALIB_MAX_BYTES + 1, f);
+    int bad = ferror(f);
+    fclose(f);
+    int rc;
+    if (bad)
+        rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
+    else if (n > CALIB_MAX_BYTES)
+        rc = ofm_error_set(err, OFM_EFORMAT, "%s: larger than 16 MiB, not a "
+                           "calibration file", path);
+    else
+        rc = ofm_calib_parse(buf, n, path, out, err);
+    free(buf);
+    return rc;
 }
 
 /* ---- C3D PROCESSING ----------------------------------------------------- */
@@ -438,9 +456,14 @@ int ofm_calib_to_c3d(const ofm_calib *cal, ofm_c3d *c, ofm_error *err)
         if ((rc = put_float(c, name, cal->foot_length[s], err)) != 0)
             return rc;
     }
-    for (size_t i = 0; i < cal->nvalues; i++)
+    for (size_t i = 0; i < cal->nvalues; i++) {
+        if (strncmp(cal->values[i].name, "OFM", 3) == 0)
+            return ofm_error_set(err, OFM_EUSAGE, "calibration value %s: names "
+                                 "starting with OFM are reserved in C3D files",
+                                 cal->values[i].name);
         if ((rc = put_float(c, cal->values[i].name, cal->values[i].value, err)) != 0)
             return rc;
+    }
     for (size_t i = 0; i < cal->npoints; i++) {
         const ofm_local_point *p = &cal->points[i];
         for (int k = 0; k < 3; k++) {

@@ -380,6 +380,23 @@ static int on_entry(void *vctx, const char *section, const char *key,
 
 enum { SETTINGS_MAX_BYTES = 1 << 20 };
 
+int ofm_settings_parse(const char *text, size_t len, const char *name,
+                       ofm_settings *s, ofm_error *err)
+{
+    if (len > SETTINGS_MAX_BYTES)
+        return ofm_error_set(err, OFM_EFORMAT, "%s: larger than 1 MiB, not a "
+                             "settings file", name);
+    /* parse into a scratch copy so a failing file changes nothing */
+    load_ctx ctx;
+    memset(&ctx, 0, sizeof ctx);
+    ofm_settings tmp = *s;
+    ctx.s = &tmp;
+    int rc = yaml_lite_parse(text, len, name, on_entry, &ctx, err);
+    if (rc == OFM_OK)
+        *s = tmp;
+    return rc;
+}
+
 int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
 {
     FILE *f = fopen(path, "rb");
@@ -393,23 +410,8 @@ int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
     size_t n = fread(buf, 1, SETTINGS_MAX_BYTES + 1, f);
     int bad = ferror(f);
     fclose(f);
-    if (bad) {
-        free(buf);
-        return ofm_error_set(err, OFM_EIO, "%s: read error", path);
-    }
-    if (n > SETTINGS_MAX_BYTES) {
-        free(buf);
-        return ofm_error_set(err, OFM_EFORMAT, "%s: larger than 1 MiB, not a "
-                             "settings file", path);
-    }
-    /* parse into a scratch copy so a failing file changes nothing */
-    load_ctx ctx;
-    memset(&ctx, 0, sizeof ctx);
-    ofm_settings tmp = *s;
-    ctx.s = &tmp;
-    int rc = yaml_lite_parse(buf, n, path, on_entry, &ctx, err);
+    int rc = bad ? ofm_error_set(err, OFM_EIO, "%s: read error", path)
+                 : ofm_settings_parse(buf, n, path, s, err);
     free(buf);
-    if (rc == OFM_OK)
-        *s = tmp;
     return rc;
 }
