@@ -61,7 +61,7 @@ double *ofm_pts_add(ofm_pts *p, const char *name, ofm_error *err)
             ofm_error_set(err, OFM_ENOMEM, "out of memory for point %s", name);
             return NULL;
         }
-        snprintf(p->name[p->n], OFM_NAMELEN, "%s", name);
+        memcpy(p->name[p->n], name, strlen(name) + 1); /* length checked */
         p->xyz[p->n++] = x;
     }
     for (size_t i = 0; i < p->nframes * 3; i++)
@@ -150,7 +150,7 @@ geom_frame *ofm_segs_add_side(ofm_segs *s, int side, const char *name,
                           buf);
             return NULL;
         }
-        snprintf(s->name[s->n], OFM_NAMELEN, "%s", buf);
+        memcpy(s->name[s->n], buf, strlen(buf) + 1); /* length checked */
         s->f[s->n++] = f;
     }
     for (size_t i = 0; i < s->nframes; i++)
