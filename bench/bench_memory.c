@@ -1,0 +1,304 @@
+/*
+ * bench_memory.c — peak memory of read + calibrate + process + write on
+ * long walking trials (target: < 200 MB peak at 100,000 frames, linear in
+ * frames).
+ *
+ *   bench_memory [N ...]            sizes to measure (default 10000 50000
+ *                                   100000 frames)
+ *   bench_memory --make N OUT.c3d   only write an N-frame trial (used by
+ *                                   tests/cli_hostile.sh)
+ *
+ * The long trial is Default's walking trial (../shared or $OFM_SHARED)
+ * tiled: copy k of the 205 frames is shifted by k times the distance the
+ * pelvis travels in one copy, plus 0.1 mm * k sideways, so the subject
+ * keeps walking. Each size runs in its own child process (fork) so one
+ * peak does not hide another: the child writes the trial, a second child
+ * reads it back, calibrates on Default's static trial, processes, adds the
+ * outputs and writes the result; its peak RSS (wait4 rusage) is reported,
+ * with the high-water mark after each stage (/proc/self/status VmHWM) to
+ * show which stage dominates.
+ */
+#include "ofm/c3d.h"
+#include "ofm/model.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/time.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+static char shared[4096];
+
+static const char *default_path(const char *file)
+{
+    static char buf[4200];
+    snprintf(buf, sizeof buf, "%s/data/openofm/Default/%s", shared, file);
+    return buf;
+}
+
+static int find_shared(void)
+{
+    const char *env = getenv("OFM_SHARED");
+    const char *src = getenv("OFM_SOURCE_DIR");
+    if (env && *env)
+        snprintf(shared, sizeof shared, "%s", env);
+    else
+        snprintf(shared, sizeof shared, "%s/../shared", src && *src ? src : ".");
+    return access(default_path("dynamic.c3d"), R_OK) == 0 ? 0 : -1;
+}
+
+static long hwm_kb(void)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    char line[256];
+    long kb = -1;
+    while (f && fgets(line, sizeof line, f))
+        if (strncmp(line, "VmHWM:", 6) == 0)
+            kb = strtol(line + 6, NULL, 10);
+    if (f)
+        fclose(f);
+    return kb;
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static char *dup_s(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
+}
+
+/* Default's walking trial tiled to n frames, written to path. */
+static int make_trial(size_t n, const char *path)
+{
+    ofm_c3d *src = NULL;
+    ofm_error err;
+    if (ofm_c3d_read(default_path("dynamic.c3d"), &src, &err)) {
+        fprintf(stderr, "%s\n", err.msg);
+        return 1;
+    }
+    size_t nf = src->nframes, np = src->npoints;
+    /* pelvis travel over one copy: mean of the ASIS from first to last */
+    long l = ofm_c3d_point_index(src, "LASI"), r = ofm_c3d_point_index(src, "RASI");
+    double step[3] = {0, 0, 0};
+    if (l >= 0 && r >= 0 && nf > 1) {
+        const float *a0 = ofm_c3d_sample(src, 0, (size_t)l);
+        const float *b0 = ofm_c3d_sample(src, 0, (size_t)r);
+        const float *a1 = ofm_c3d_sample(src, nf - 1, (size_t)l);
+        const float *b1 = ofm_c3d_sample(src, nf - 1, (size_t)r);
+        for (int k = 0; k < 3; k++)
+            step[k] = ((a1[k] + b1[k]) - (a0[k] + b0[k])) / 2.0 *
+                      (double)nf / (double)(nf - 1);
+        step[2] = 0.0;
+    }
+    ofm_c3d *c = ofm_c3d_new(n, src->point_rate, 1);
+    c->npoints = np;
+    c->point_labels = calloc(np, sizeof(char *));
+    c->point_descs = calloc(np, sizeof(char *));
+    c->points = malloc(n * np * 4 * sizeof(float));
+    if (!c->point_labels || !c->point_descs || !c->points) {
+        fprintf(stderr, "out of memory\n");
+        return 1;
+    }
+    for (size_t p = 0; p < np; p++) {
+        c->point_labels[p] = dup_s(src->point_labels[p]);
+        c->point_descs[p] = dup_s("");
+    }
+    for (size_t f = 0; f < n; f++) {
+        size_t k = f / nf, g = f % nf;
+        for (size_t p = 0; p < np; p++) {
+            const float *s = ofm_c3d_sample(src, g, p);
+            float *d = ofm_c3d_sample(c, f, p);
+            if (s[3] < 0) {
+                d[0] = d[1] = d[2] = 0;
+                d[3] = -1;
+                continue;
+            }
+            d[0] = (float)(s[0] + (double)k * step[0] + 0.1 * (double)k * (step[1] != 0));
+            d[1] = (float)(s[1] + (double)k * step[1] + 0.1 * (double)k * (step[0] != 0));
+            d[2] = s[2];
+            d[3] = s[3];
+        }
+    }
+    const ofm_c3d_group *g = ofm_c3d_find_group(src, "PROCESSING");
+    for (size_t i = 0; g && i < g->nparams; i++) {
+        const ofm_c3d_param *p = &g->params[i];
+        ofm_c3d_set_param(c, "PROCESSING", p->name, p->desc, p->type, p->ndim,
+                          p->dims, p->data, &err);
+    }
+    const char *mm = "mm";
+    ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &mm, &err);
+    int rc = ofm_c3d_write(c, path, &err);
+    if (rc)
+        fprintf(stderr, "%s\n", err.msg);
+    ofm_c3d_free(c);
+    ofm_c3d_free(src);
+    return rc ? 1 : 0;
+}
+
+/* The measured pipeline; prints the high-water mark after each stage. */
+static int pipeline(const char *in, const char *out)
+{
+    ofm_error err;
+    ofm_c3d *sc = NULL, *dc = NULL;
+    ofm_trial *st = NULL, *dy = NULL;
+    ofm_calib *cal = NULL;
+    ofm_outputs *o = NULL;
+    ofm_settings s;
+    double t0 = now();
+    long base = hwm_kb();
+    if (ofm_c3d_read(default_path("static.c3d"), &sc, &err) ||
+        ofm_trial_from_c3d(sc, "static.c3d", &st, &err))
+        goto fail;
+    ofm_settings_init(&s);
+    ofm_settings_from_c3d(sc, &s);
+    if (ofm_calibrate(st, &s, &cal, &err))
+        goto fail;
+    ofm_trial_free(st);
+    st = NULL;
+    ofm_c3d_free(sc);
+    sc = NULL;
+    long h_static = hwm_kb();
+    if (ofm_c3d_read(in, &dc, &err))
+        goto fail;
+    long h_read = hwm_kb();
+    if (ofm_trial_from_c3d(dc, in, &dy, &err))
+        goto fail;
+    long h_trial = hwm_kb();
+    if (ofm_process_dynamic(dy, cal, NULL, &o, &err))
+        goto fail;
+    long h_proc = hwm_kb();
+    ofm_trial_free(dy);
+    dy = NULL;
+    if (ofm_outputs_to_c3d(o, dc, &err))
+        goto fail;
+    long h_add = hwm_kb();
+    if (ofm_c3d_write(dc, out, &err))
+        goto fail;
+    long h_write = hwm_kb();
+    printf("  stages (VmHWM MB): start %.1f, static %.1f, read C3D %.1f, "
+           "trial %.1f, process %.1f, outputs into C3D %.1f, write %.1f; "
+           "%.2f s\n",
+           base / 1024.0, h_static / 1024.0, h_read / 1024.0,
+           h_trial / 1024.0, h_proc / 1024.0, h_add / 1024.0,
+           h_write / 1024.0, now() - t0);
+    ofm_outputs_free(o);
+    ofm_calib_free(cal);
+    ofm_c3d_free(dc);
+    return 0;
+fail:
+    fprintf(stderr, "bench_memory: %s\n", err.msg);
+    return 1;
+}
+
+/* Run fn in a child; returns its exit status and the child's own peak RSS
+ * in KB (getrusage in the child, sent back through a pipe: wait4() is not
+ * POSIX). */
+static int in_child(int (*fn)(const char *, const char *), const char *a,
+                    const char *b, long *maxrss_kb)
+{
+    int fd[2];
+    fflush(stdout);
+    if (pipe(fd) != 0)
+        return -1;
+    pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        close(fd[0]);
+        int rc = fn(a, b);
+        struct rusage ru;
+        getrusage(RUSAGE_SELF, &ru);
+        long kb = ru.ru_maxrss;
+        if (write(fd[1], &kb, sizeof kb) != (ssize_t)sizeof kb)
+            rc = 1;
+        fflush(stdout);
+        _exit(rc);
+    }
+    close(fd[1]);
+    long kb = 0;
+    if (read(fd[0], &kb, sizeof kb) != (ssize_t)sizeof kb)
+        kb = -1;
+    close(fd[0]);
+    int st = 0;
+    if (waitpid(pid, &st, 0) < 0)
+        return -1;
+    *maxrss_kb = kb;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+static size_t make_n;
+static int make_child(const char *path, const char *unused)
+{
+    (void)unused;
+    return make_trial(make_n, path);
+}
+
+int main(int argc, char **argv)
+{
+    if (find_shared() != 0) {
+        fprintf(stderr, "bench_memory: needs ../shared (or $OFM_SHARED)\n");
+        return 77;
+    }
+    if (argc == 4 && strcmp(argv[1], "--make") == 0)
+        return make_trial((size_t)strtoul(argv[2], NULL, 10), argv[3]);
+    size_t sizes[16] = {10000, 50000, 100000};
+    size_t nsizes = 3;
+    if (argc > 1) {
+        nsizes = 0;
+        for (int i = 1; i < argc && nsizes < 16; i++)
+            sizes[nsizes++] = (size_t)strtoul(argv[i], NULL, 10);
+    }
+    char dir[] = "/tmp/ofm-bench-memory-XXXXXX";
+    if (!mkdtemp(dir)) {
+        perror("mkdtemp");
+        return 1;
+    }
+    double kb_per_frame[16];
+    int rc = 0;
+    for (size_t i = 0; i < nsizes; i++) {
+        char in[256], out[256];
+        snprintf(in, sizeof in, "%s/walk_%zu.c3d", dir, sizes[i]);
+        snprintf(out, sizeof out, "%s/walk_%zu_ofm.c3d", dir, sizes[i]);
+        long rss_make = 0, rss = 0;
+        make_n = sizes[i];
+        if (in_child(make_child, in, NULL, &rss_make) != 0) {
+            rc = 1;
+            break;
+        }
+        printf("%zu frames:\n", sizes[i]);
+        if (in_child(pipeline, in, out, &rss) != 0) {
+            rc = 1;
+            break;
+        }
+        kb_per_frame[i] = (double)rss / (double)sizes[i];
+        printf("  peak RSS %.1f MB (%.2f KB/frame)%s\n", rss / 1024.0,
+               kb_per_frame[i],
+               sizes[i] >= 100000 && rss > 200 * 1024 ? "  OVER 200 MB" : "");
+        unlink(in);
+        unlink(out);
+    }
+    rmdir(dir);
+    if (nsizes >= 2 && rc == 0) {
+        /* linear: the per-frame cost of the largest and smallest agree */
+        printf("slope between %zu and %zu frames: %.2f KB/frame\n", sizes[0],
+               sizes[nsizes - 1],
+               (kb_per_frame[nsizes - 1] * (double)sizes[nsizes - 1] -
+                kb_per_frame[0] * (double)sizes[0]) /
+                   (double)(sizes[nsizes - 1] - sizes[0]));
+    }
+    return rc;
+}
