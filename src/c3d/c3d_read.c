@@ -262,11 +262,27 @@ static int parse_params(rd *r, ofm_c3d *c, size_t start, size_t end,
     return 0;
 }
 
-/* Give unnamed groups (parameters seen but no group record) a name. */
+/* Give unnamed groups (parameters seen but no group record, or a blank
+ * name) and blank-named parameters a name, so the model can be written. */
 static int name_orphan_groups(rd *r, ofm_c3d *c)
 {
     for (size_t i = 0; i < c->ngroups; i++) {
         ofm_c3d_group *g = &c->groups[i];
+        if (g->name && !g->name[0]) {
+            free(g->name);
+            g->name = NULL;
+        }
+        for (size_t k = 0; k < g->nparams; k++) {
+            if (g->params[k].name[0])
+                continue;
+            char buf[32];
+            snprintf(buf, sizeof buf, "PARAM%zu", k + 1);
+            char *nm = c3d_strndup_trim(buf, strlen(buf));
+            if (!nm)
+                return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+            free(g->params[k].name);
+            g->params[k].name = nm;
+        }
         if (!g->name) {
             char buf[32];
             snprintf(buf, sizeof buf, "GROUP%d", g->id);
@@ -543,11 +559,16 @@ static int read_all(rd *r, ofm_c3d *c)
     c->processor = (ofm_c3d_processor)r->proc;
 
     /* The parameter section ends at the data section when that follows it,
-     * else at the end of the file; its block count is often wrong (0). */
+     * else after its block count (byte 2 of its header; often 0 or wrong),
+     * else at the end of the file. */
     size_t hdr_dstart = get_u16(r, 16);
-    size_t pend = r->len;
-    if (hdr_dstart > pblock && (hdr_dstart - 1) * 512 <= r->len)
+    size_t pend = 0, nblocks = b[pstart + 2];
+    if (hdr_dstart > pblock)
         pend = (hdr_dstart - 1) * 512;
+    else if (nblocks)
+        pend = pstart + nblocks * 512;
+    if (pend == 0 || pend > r->len)
+        pend = r->len;
     c3d_priv *pv = c->priv;
     int rc = parse_params(r, c, pstart + 4, pend, pv->warning, sizeof pv->warning);
     if (rc)
@@ -607,8 +628,9 @@ static int read_all(rd *r, ofm_c3d *c)
     if (na == 0)
         c->analog_per_frame = per ? per : 1;
     c->analog_rate = c->point_rate * (double)c->analog_per_frame;
-    if (na && pnum(c, "ANALOG", "RATE", 0, 0, &v) == 0 && v > 0 && isfinite(v) && c->point_rate <= 0)
-        c->analog_rate = v;
+    if ((na == 0 || c->point_rate <= 0) && pnum(c, "ANALOG", "RATE", 0, 0, &v) == 0 &&
+        v >= 0 && isfinite(v))
+        c->analog_rate = v;   /* no channels: report what the file says */
 
     /* Data section start: header word 9, or POINT:DATA_START when the
      * header's value cannot be right (points into the header/parameters
