@@ -250,6 +250,46 @@ static void print_pig(const ofm_outputs *o, const ofm_c3d *vicon)
     }
 }
 
+/* Vicon's own calibration (static_processed.c3d %-parameters) gives the
+ * same angles as ours: worst RMSE over the OFM angle channels. */
+static void check_vicon_calibration(const ofm_trial *dy, const ofm_settings *ds,
+                                    const ofm_c3d *vs, const ofm_c3d *vd)
+{
+    ofm_calib *cal = NULL;
+    ofm_outputs *o = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    int rc = ofm_calib_from_c3d(vs, "static_processed.c3d", &cal, &err);
+    CHECK_MSG(rc == 0, "Vicon calibration: %s", err.msg);
+    if (rc == 0)
+        rc = ofm_process_dynamic(dy, cal, ds, &o, &err);
+    CHECK_MSG(rc == 0, "process with Vicon's calibration: %s", err.msg);
+    static const char *const names[] = {"TIBA", "HFTFL", "HFTBA", "FFTBA",
+                                        "FFHFA", "HXFFA", "FETBA"};
+    double worst = 0;
+    char wname[48] = "";
+    for (size_t k = 0; o && k < sizeof names / sizeof names[0]; k++)
+        for (int side = 0; side < 2; side++) {
+            char name[32];
+            snprintf(name, sizeof name, "%c%s", "LR"[side], names[k]);
+            const ofm_channel *ch = ofm_outputs_find(o, name);
+            long vp = ofm_c3d_point_index(vd, name);
+            CHECK_MSG(ch && vp >= 0, "%s missing", name);
+            for (int a = 0; ch && vp >= 0 && a < 3; a++) {
+                stats st = compare(o, ch, a, vd, vp, a);
+                if (st.rmse > worst) {
+                    worst = st.rmse;
+                    snprintf(wname, sizeof wname, "%s %c", name, 'x' + a);
+                }
+            }
+        }
+    printf("\nwith Vicon's stored calibration: worst angle RMSE %.6f deg (%s)\n",
+           worst, wname);
+    CHECK_MSG(worst <= 0.001, "Vicon calibration: %s RMSE %.6f", wname, worst);
+    ofm_outputs_free(o);
+    ofm_calib_free(cal);
+}
+
 /* ---- turning the laboratory ------------------------------------------ */
 
 static ofm_trial *rotated(const ofm_trial *t, double deg)
@@ -349,6 +389,7 @@ int main(void)
         check_channels(o, vd);
         check_markers(o, vd);
         print_pig(o, vd);
+        check_vicon_calibration(dy, &ds, vs, vd);
         printf("\n");
         static const double turns[] = {90, 180, 270, 37};
         for (size_t k = 0; k < 3; k++)
