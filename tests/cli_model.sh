@@ -139,6 +139,12 @@ else
         # static with the calibration in the C3D, as Vicon stores it
         run 0 "$OFM" static "$T/static.c3d" -o "$T/s2.calib" --c3d "$T/static_cal.c3d"
         [ -s "$T/static_cal.c3d" ] && ok || bad "--c3d wrote nothing"
+        # Vicon's processed static file: calibration in PROCESSING, outputs as points
+        run 0 "$OFM" c3d info --json "$T/static_cal.c3d"
+        for w in '"%RD1M0X"' '"%LHFplantarZ"' '"RFootLength"' '"OFMVersion"' '"RTIBA"' \
+                 '"LArchHeightIndex"' '"RD1M0"' '"TYPE_GROUPS"' '"MODELED_MARKERS"'; do
+            has "$T/out" "$w" "static --c3d output"
+        done
         cmp -s "$T/s.calib" "$T/s2.calib" && ok || bad "calibration not reproducible"
 
         # dynamic from the calibration file, from our C3D, and from Vicon's
@@ -152,7 +158,15 @@ else
         has "$T/walk.csv" "LHXFFA_X"
         awk -F, 'NR == 1 { n = NF; next } NF != n || $1 != NR + 189 { exit 1 }' "$T/walk.csv" \
             && ok || bad "csv rows: width or frame numbers wrong"
+        run 0 "$OFM" c3d info --json "$T/walk.c3d"
+        for w in '"RTIBA"' '"LHXFFA"' '"RArchHeightIndex"' '"LHDF0"' '"ANGLES"' '"%RD1M0X"'; do
+            has "$T/out" "$w" "dynamic output"
+        done
         run 0 "$OFM" dynamic "$T/dynamic.c3d" --calib "$T/static_cal.c3d" -o "$T/walk2.c3d"
+        # the dynamic output carries the calibration too: the same channels
+        run 0 "$OFM" dynamic "$T/dynamic.c3d" --calib "$T/walk2.c3d" -o "$T/walk2b.c3d" --csv "$T/walk2b.csv"
+        run 0 "$OFM" dynamic "$T/dynamic.c3d" --calib "$T/static_cal.c3d" -o "$T/walk2c.c3d" --csv "$T/walk2c.csv"
+        cmp -s "$T/walk2b.csv" "$T/walk2c.csv" && ok || bad "calibration from the dynamic output differs"
         run 0 "$OFM" dynamic "$T/dynamic.c3d" --calib "$D/static_processed.c3d" -o "$T/walk3.c3d" --csv "$T/walk3.csv"
         # the version is fixed by the calibration
         run 2 "$OFM" dynamic "$T/dynamic.c3d" --calib "$T/s.calib" -o "$T/w.c3d" --version 1.1

@@ -300,8 +300,35 @@ static void test_vicon_static(void)
     ofm_c3d_free(c);
 }
 
+static void test_parse_memory(void)
+{
+    /* no trailing newline, CRLF line ends, blanks around '=' */
+    const char text[] = "# openofm calibration v1\r\nversion=1.1\r\n"
+                        "  value.X   =  2.5  \r\npoint L MMA Tibia = 1 2 3";
+    ofm_calib *cal = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK_MSG(ofm_calib_parse(text, sizeof text - 1, "mem", &cal, &err) == 0, "%s", err.msg);
+    double v;
+    CHECK(cal && cal->version == OFM_V1_1);
+    CHECK(cal && ofm_calib_value_get(cal, "X", &v) == 0 && v == 2.5);
+    CHECK(cal && ofm_calib_point(cal, OFM_LEFT, "MMA") &&
+          ofm_calib_point(cal, OFM_LEFT, "MMA")->xyz[2] == 3.0);
+    /* a value named like our reserved C3D parameters cannot go to a C3D */
+    ofm_c3d *c = ofm_c3d_new(1, 100.0, 1);
+    CHECK(ofm_calib_set_value(cal, "OFMVersion", 5, &err) == 0);
+    CHECK(ofm_calib_to_c3d(cal, c, &err) == OFM_EUSAGE);
+    CHECK(strstr(err.msg, "OFMVersion") != NULL);
+    ofm_c3d_free(c);
+    ofm_calib_free(cal);
+    const char nul[] = "# openofm calibration v1\nvalue.X = 1\0\n";
+    CHECK(ofm_calib_parse(nul, sizeof nul - 1, "mem", &cal, &err) == OFM_EFORMAT);
+    CHECK(strstr(err.msg, "mem:2:") != NULL);
+}
+
 int main(void)
 {
+    test_parse_memory();
     test_helpers();
     test_file_round_trip();
     test_malformed();

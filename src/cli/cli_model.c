@@ -50,7 +50,8 @@ static void usage_static(FILE *f)
           "options:\n"
           "  -o, --output CALIB  calibration file to write (required)\n"
           "  --c3d OUT.c3d       also write the static trial with the calibration\n"
-          "                      in its PROCESSING group, as Vicon does (%RD1M0X ...)\n"
+          "                      in its PROCESSING group, as Vicon does (%RD1M0X ...),\n"
+          "                      and the model's outputs over the standing frames\n"
           "  -v, --verbose       say what was written\n"
           "  -h, --help          this help\n"
           "\n", f);
@@ -67,7 +68,8 @@ static void usage_dynamic(FILE *f)
           "Run the Oxford Foot Model on a walking trial with a calibration made by\n"
           "'ofm static'. OUT.c3d is DYNAMIC.c3d plus the model's angles, scalars\n"
           "and modeled markers as point channels, laid out as Vicon's plug-in\n"
-          "writes them (POINT:ANGLES, SCALARS, MODELED_MARKERS).\n"
+          "writes them (POINT:ANGLES, SCALARS, MODELED_MARKERS), and the\n"
+          "calibration in its PROCESSING group.\n"
           "\n"
           "options:\n"
           "  --calib CALIB       calibration: an 'ofm static' file, or a C3D holding\n"
@@ -338,7 +340,9 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     if (ofm_run_dynamic_c3d(c, path, cal, &eff, &o, &err) != OFM_OK)
         return fail(k, &err);
     int rc = OFM_OK;
-    if (ofm_outputs_to_c3d(o, c, &err) != OFM_OK) {
+    /* like Vicon's files, the output carries the calibration it came from */
+    if (ofm_outputs_to_c3d(o, c, &err) != OFM_OK ||
+        ofm_calib_to_c3d(cal, c, &err) != OFM_OK) {
         ofm_error_prefix(&err, "%s: ", a->out);
         rc = fail(k, &err);
     }
@@ -357,6 +361,32 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
 
 /* ---- commands ------------------------------------------------------------- */
 
+/* static --c3d: the static trial with its calibration in PROCESSING and, as
+ * in Vicon's processed static files, the model's outputs over the standing
+ * frames. Outputs the static trial cannot give (the model needs a marker it
+ * lacks) only cost a warning: the calibration is what this file is for. */
+static int static_c3d(ofm_c3d *c, const ofm_calib *cal, const args *a)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    ofm_settings eff;
+    ofm_outputs *o = NULL;
+    cli_dynamic_settings(c, cal, &a->over, &eff);
+    if (ofm_run_dynamic_c3d(c, a->input, cal, &eff, &o, &err) != OFM_OK) {
+        fprintf(stderr, "ofm static: warning: %s: no model outputs in the static "
+                "trial: %s\n", a->c3d_out, err.msg);
+        o = NULL;
+    }
+    if ((o && ofm_outputs_to_c3d(o, c, &err) != OFM_OK) ||
+        ofm_calib_to_c3d(cal, c, &err) != OFM_OK) {
+        ofm_outputs_free(o);
+        ofm_error_prefix(&err, "%s: ", a->c3d_out);
+        return fail(CMD_STATIC, &err);
+    }
+    ofm_outputs_free(o);
+    return write_c3d(CMD_STATIC, c, a->c3d_out, a->verbose);
+}
+
 int cmd_static(int argc, char **argv)
 {
     args a;
@@ -372,16 +402,8 @@ int cmd_static(int argc, char **argv)
     rc = calibrate(CMD_STATIC, c, a.input, &a.over, &cal);
     if (!rc)
         rc = write_calib(CMD_STATIC, cal, a.out, a.verbose);
-    if (!rc && a.c3d_out) {
-        ofm_error err;
-        ofm_error_clear(&err);
-        if (ofm_calib_to_c3d(cal, c, &err) != OFM_OK) {
-            ofm_error_prefix(&err, "%s: ", a.c3d_out);
-            rc = fail(CMD_STATIC, &err);
-        } else {
-            rc = write_c3d(CMD_STATIC, c, a.c3d_out, a.verbose);
-        }
-    }
+    if (!rc && a.c3d_out)
+        rc = static_c3d(c, cal, &a);
     ofm_calib_free(cal);
     ofm_c3d_free(c);
     return rc;
