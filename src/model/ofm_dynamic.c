@@ -15,6 +15,7 @@
 #include "model/ofm_dynamic.h"
 #include "model/pig.h"
 #include "model/segments.h"
+#include "model/v11.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -114,6 +115,7 @@ static int forefoot_points(dyn_ctx *c, int side, ofm_error *err)
     const double *toe = ofm_pts_side(p, side, "TOE");
     const double *d1lat = ofm_pts_side(p, side, "D1Mlat");
     const double *p1mlat = ofm_pts_side(p, side, "P1Mlat");
+    const double *arch = ofm_pts_side(p, side, ofm_v11_arch_point(&c->set));
     double r = c->set.marker_diameter / 2;
     double fl = c->cal->foot_length[side];
     if (isnan(r))
@@ -131,7 +133,8 @@ static int forefoot_points(dyn_ctx *c, int side, ofm_error *err)
         v3_sub(w, q, p1m0 + 3 * i);
         v3_axpy(prox + 3 * i, p1m0 + 3 * i, (d - r) / (2 * d), w);
         /* arch: P1M above the lateral plantar plane (D1Mlat, D5M0, P5M) */
-        geom_project_plane(p1lat + 3 * i, p1mlat + 3 * i, d1lat + 3 * i, b, q);
+        geom_project_plane(p1lat + 3 * i, p1mlat + 3 * i, d1lat + 3 * i,
+                           arch ? arch + 3 * i : b, q);
         double h = v3_dist(p1lat + 3 * i, p1m + 3 * i) / fl * 100;
         v3_set(ahi + 3 * i, h, 0, 0);
         v3_set(ah + 3 * i, 0, 0, h);
@@ -212,7 +215,7 @@ static int eval_angle(dyn_ctx *c, int side, const ofm_angledef *d,
 {
     char name[40];
     size_t ps, cs;
-    const geom_frame *pf = frames_of(c, side, d->parent, &ps);
+    const geom_frame *pf = frames_of(c, side, ofm_v11_parent(d, &c->set), &ps);
     const geom_frame *cf = frames_of(c, side, d->child, &cs);
     if (!pf || !cf)
         return OFM_OK; /* a segment of this side is absent */
@@ -226,7 +229,7 @@ static int eval_angle(dyn_ctx *c, int side, const ofm_angledef *d,
     double prev[3] = {NAN, NAN, NAN};
     for (size_t i = 0; i < c->p.nframes; i++) {
         double raw[3];
-        ofm_bb_angles(raw, &pf[i * ps], &cf[i * cs]);
+        ofm_v11_raw_angles(raw, d, &pf[i * ps], &cf[i * cs]);
         if (v3_isnan(raw))
             continue;
         /* BodyBuilder keeps the angles continuous over the trial */
@@ -280,10 +283,10 @@ static int foot_side(dyn_ctx *c, int side, ofm_error *err)
     if ((rc = ofm_v10_prepare(&c->p, &c->s, side, c->set.replace4, err)) ||
         (rc = carry_locals(c, side, err)) ||
         (rc = tibia_points(c, side, err)) ||
+        (rc = ofm_v11_tibia_points(&c->p, side, &c->set, err)) ||
         (rc = forefoot_points(c, side, err)))
         return rc;
-    return ofm_build_segments(&c->p, &c->s, side, ofm_v10_anatomical,
-                              ofm_v10_nanatomical, err);
+    return ofm_v11_anatomical(&c->p, &c->s, side, &c->set, err);
 }
 
 static int run_v10(dyn_ctx *c, const ofm_trial *dyn,
@@ -309,18 +312,24 @@ static int run_v10(dyn_ctx *c, const ofm_trial *dyn,
                              missing[0], missing[1]);
     /* Plug-in Gait on the raw markers first, as in BodyBuilder */
     ofm_pig_params pp;
-    if ((rc = ofm_pig_params_from_settings(&pp, &c->set, err)) ||
-        (rc = ofm_pig_pelvis(&c->p, &c->s, &pp, err)))
+    if (c->set.version == OFM_V1_1) { /* v1.1 uses no Plug-in Gait */
+        if ((rc = ofm_v11_pelvis_points(&c->p, err)))
+            return rc;
+    } else if ((rc = ofm_pig_params_from_settings(&pp, &c->set, err)) ||
+               (rc = ofm_pig_pelvis(&c->p, &c->s, &pp, err)))
         return rc;
-    for (int side = 0; side < 2; side++)
+    for (int side = 0; c->set.version != OFM_V1_1 && side < 2; side++)
         if ((rc = ofm_pig_leg(&c->p, &c->s, side, &pp, err)))
             return rc;
     for (int side = 0; side < 2; side++)
         if (c->side_ok[side] && (rc = foot_side(c, side, err)))
             return rc;
     lab_frame(c, opts ? opts->lab_mode : OFM_LAB_AXIS);
-    for (size_t k = 0; k < ofm_v10_nangles; k++) {
-        const ofm_angledef *d = &ofm_v10_angles[k];
+    size_t nang, nmk;
+    const ofm_angledef *ang = ofm_v11_angle_table(&c->set, &nang);
+    const ofm_markerdef *mk = ofm_v11_marker_table(&c->set, &nmk);
+    for (size_t k = 0; k < nang; k++) {
+        const ofm_angledef *d = &ang[k];
         if (d->name[0] == '@') {
             if ((rc = eval_angle(c, 0, d, err)))
                 return rc;
@@ -330,9 +339,9 @@ static int run_v10(dyn_ctx *c, const ofm_trial *dyn,
             if ((rc = eval_angle(c, side, d, err)))
                 return rc;
     }
-    for (size_t k = 0; k < ofm_v10_nmarkers; k++)
+    for (size_t k = 0; k < nmk; k++)
         for (int side = 0; side < 2; side++)
-            if ((rc = eval_marker(c, side, &ofm_v10_markers[k], err)))
+            if ((rc = eval_marker(c, side, &mk[k], err)))
                 return rc;
     return OFM_OK;
 }
@@ -384,8 +393,6 @@ int ofm_process_dynamic_ex(const ofm_trial *dyn, const ofm_calib *cal,
     }
     s.version = cal->version;
     ofm_resolve_settings(&c.set, &s);
-    if (c.set.version == OFM_V1_1)
-        return ofm_v11_process(dyn, cal, &c.set, out, err);
     c.cal = cal;
     c.out = ofm_outputs_new(dyn->nframes, dyn->rate, dyn->first_frame,
                             c.set.version);

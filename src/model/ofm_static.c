@@ -12,6 +12,7 @@
 #include "model/gapfill.h"
 #include "model/model_priv.h"
 #include "model/segments.h"
+#include "model/v11.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -68,7 +69,9 @@ static int static_hfplantar(ofm_pts *p, int side, const ofm_settings *s,
         /* projection of P5M on the plane (HE0, PCA, midpoint STL/LCA) */
         geom_project_plane(h, p5m + 3 * i, he0 + 3 * i, pca + 3 * i,
                            mid + 3 * i);
-        if (s->hindfoot_flat[side])
+        if (s->hindfoot_flat[side] && s->new_hindfoot_flat)
+            ofm_v11_flat_hfplantar(h, he0 + 3 * i, pca + 3 * i, mid + 3 * i);
+        else if (s->hindfoot_flat[side])
             h[2] = he0[3 * i + 2];
         if (xray != 0) {
             geom_frame f;
@@ -122,7 +125,7 @@ static int calibrate_side(ofm_pts *p, ofm_segs *sg, int side,
         return rc;
     for (size_t k = 0; k < ofm_v10_nlocals; k++) {
         const ofm_localdef *d = &ofm_v10_locals[k];
-        const double *x = ofm_pts_side(p, side, d->point);
+        const double *x = ofm_pts_side(p, side, ofm_v11_local_source(d, s));
         const geom_frame *f = ofm_segs_side(sg, side, d->frame);
         double sum[3] = {0, 0, 0}, l[3];
         size_t n = 0;
@@ -230,8 +233,6 @@ int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
         return rc;
     }
     ofm_resolve_settings(&rs, s);
-    if (rs.version == OFM_V1_1)
-        return ofm_v11_calibrate(stat, &rs, out, err);
     ofm_calib *cal = ofm_calib_new();
     if (!cal)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");

@@ -1,0 +1,114 @@
+/*
+ * synth.h — a synthetic static + walking trial whose joint angles are known.
+ *
+ * Owns: an ofm_synth and everything in it (two trials, the imposed angle
+ * series). ofm_synth_make() allocates one, ofm_synth_free() releases it.
+ *
+ * What it builds (details and the error bounds: docs/synthetic.md)
+ *  - A pelvis, two thighs, shanks, hindfeet, forefeet and halluces moved
+ *    through gait-like rotations at `rate` Hz for `cycles` strides, walking
+ *    along +X, -X, +Y or -Y of the lab (Z up).
+ *  - The full OFM marker set (Table 3 of the openOFM paper) and the
+ *    Plug-in Gait markers (LASI RASI LPSI RPSI LTHI RTHI LKNE RKNE LTIB
+ *    RTIB LANK RANK LHEE RHEE LTOE RTOE). MMA, PCA and D1M are in the static
+ *    trial only, as in a real session.
+ *  - Every segment's anatomical frame IS the OFM v1.1 frame of that
+ *    segment: the markers are placed in segment coordinates so that the
+ *    model's construction (midMAL, PROT, HFPlantar, projTOE, proxFF with the
+ *    marker radius, the hallux axis from the forefoot medio-lateral axis)
+ *    reproduces it exactly. The static pose has every joint angle zero.
+ *  - The imposed angles, in the v1.1 output convention (ofm_synth_truth):
+ *    TIBA (tibia/lab), HFTBA, FFTBA, FFHFA, HXFFA (X sagittal, Y coronal,
+ *    Z transverse; left side with the model's left-side signs), and the
+ *    ArchHeightIndex the markers imply.
+ *  - Optional Gaussian noise (sigma mm) from a private generator seeded by
+ *    opts->seed: no global state, the same seed gives the same trials.
+ * Subject values (MarkerDiameter, InterAsisDistance, leg lengths, knee and
+ * ankle widths chosen so that Plug-in Gait's chord joint centres fall on
+ * the synthetic joint centres, ...) are in `settings` and are written to
+ * the C3D PROCESSING group by ofm_synth_write().
+ */
+#ifndef OFM_SYNTH_H
+#define OFM_SYNTH_H
+
+#include <stddef.h>
+
+#include "ofm/c3d.h"
+#include "ofm/error.h"
+#include "ofm/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Walking direction of the synthetic subject in the lab. */
+typedef enum {
+    OFM_SYNTH_POS_X = 0,
+    OFM_SYNTH_NEG_X = 1,
+    OFM_SYNTH_POS_Y = 2,
+    OFM_SYNTH_NEG_Y = 3
+} ofm_synth_direction;
+
+/* Imposed angle channels (v1.1 names, prefix L/R in outputs). */
+enum {
+    OFM_SYNTH_TIBA = 0,
+    OFM_SYNTH_HFTBA,
+    OFM_SYNTH_FFTBA,
+    OFM_SYNTH_FFHFA,
+    OFM_SYNTH_HXFFA,
+    OFM_SYNTH_NJOINTS
+};
+
+typedef struct ofm_synth_opts {
+    ofm_synth_direction direction;  /* default +X */
+    double rate;                    /* Hz, default 100 */
+    int cycles;                     /* strides, default 3 */
+    double stride_time;             /* s, default 1.1 */
+    double speed;                   /* mm/s, default 1200 */
+    size_t static_frames;           /* default 100 */
+    double noise_mm;                /* Gaussian sigma per coordinate, 0 */
+    unsigned long long seed;        /* noise seed, default 1 */
+    double marker_diameter;         /* mm, default 14 */
+    double amplitude;               /* scale of the joint motions, 1 */
+} ofm_synth_opts;
+
+typedef struct ofm_synth {
+    ofm_trial *stat;                /* static trial, frames 1.. */
+    ofm_trial *dyn;                 /* walking trial, frames 1.. */
+    ofm_settings settings;          /* subject values and options */
+    /* truth[side][joint]: dyn->nframes * 3 degrees, v1.1 convention */
+    double *truth[2][OFM_SYNTH_NJOINTS];
+    double arch_height_index[2];    /* expected ArchHeightIndex (constant) */
+    double foot_length[2];          /* static |HEE - TOE|, mm */
+    double lever_min;               /* shortest marker-to-marker distance
+                                       defining an axis, mm (docs) */
+} ofm_synth;
+
+void ofm_synth_opts_init(ofm_synth_opts *o);
+
+/* Build both trials. Returns 0, or an OFM_E* code with err set. */
+int ofm_synth_make(const ofm_synth_opts *o, ofm_synth **out, ofm_error *err);
+
+void ofm_synth_free(ofm_synth *s);
+
+/* "TIBA", "HFTBA", ... for a joint index, NULL when out of range. */
+const char *ofm_synth_joint_name(int joint);
+
+/* Parse "+X", "-X", "+Y", "-Y" (also "x", "-y", ...). 0 or -1. */
+int ofm_synth_parse_direction(const char *s, ofm_synth_direction *out);
+const char *ofm_synth_direction_name(ofm_synth_direction d);
+
+/* A C3D model of a trial: float data, POINT:UNITS mm, the settings'
+ * subject values and options in PROCESSING. Caller frees with
+ * ofm_c3d_free(). */
+int ofm_synth_trial_to_c3d(const ofm_trial *t, const ofm_settings *s,
+                           ofm_c3d **out, ofm_error *err);
+
+/* Write the static and the walking trial (temporary file + rename). */
+int ofm_synth_write(const ofm_synth *s, const char *static_path,
+                    const char *dynamic_path, ofm_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

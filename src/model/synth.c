@@ -1,0 +1,686 @@
+/*
+ * synth.c — synthetic static and walking trials with known joint angles
+ * (see ofm/synth.h and docs/synthetic.md).
+ *
+ * Everything is first built in "heading" coordinates (x forward, y up,
+ * z to the subject's right), then turned into the lab by the walking
+ * direction. A segment pose is an origin and a rotation matrix whose
+ * columns are the segment's OFM v1.1 anatomical axes (x anterior, y
+ * proximal/up, z to the right); markers are fixed in those coordinates.
+ * The module keeps its own small matrix helpers on purpose: the truth it
+ * produces must not share code with the model it is used to test.
+ */
+#include "ofm/synth.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+/* ---- small linear algebra ---------------------------------------------- */
+
+typedef double m3[3][3];
+
+static void m3_identity(m3 r)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            r[i][j] = i == j;
+}
+
+static void m3_mul(m3 out, const m3 a, const m3 b)
+{
+    m3 t;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            t[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+    memcpy(out, t, sizeof t);
+}
+
+/* out = a^T b */
+static void m3_tmul(m3 out, const m3 a, const m3 b)
+{
+    m3 t;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            t[i][j] = a[0][i] * b[0][j] + a[1][i] * b[1][j] + a[2][i] * b[2][j];
+    memcpy(out, t, sizeof t);
+}
+
+static void m3_apply(double out[3], const m3 r, const double v[3])
+{
+    double t[3];
+    for (int i = 0; i < 3; i++)
+        t[i] = r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2];
+    memcpy(out, t, sizeof t);
+}
+
+/* Right-handed rotation by deg about coordinate axis ax (0 x, 1 y, 2 z). */
+static void m3_rot(m3 r, int ax, double deg)
+{
+    double c = cos(deg * DEG), s = sin(deg * DEG);
+    int i = (ax + 1) % 3, j = (ax + 2) % 3;
+    m3_identity(r);
+    r[i][i] = c;
+    r[i][j] = -s;
+    r[j][i] = s;
+    r[j][j] = c;
+}
+
+/* r = R_a1(d1) R_a2(d2) R_a3(d3) (intrinsic sequence a1, a2', a3''). */
+static void m3_seq(m3 r, int a1, double d1, int a2, double d2, int a3,
+                   double d3)
+{
+    m3 t;
+    m3_rot(r, a1, d1);
+    m3_rot(t, a2, d2);
+    m3_mul(r, r, t);
+    m3_rot(t, a3, d3);
+    m3_mul(r, r, t);
+}
+
+/* Decompositions used for the truth (own code, not the model's). */
+static void cardan_zyx(double out[3], const m3 m)
+{
+    out[0] = atan2(m[1][0], m[0][0]) / DEG;
+    double s = -m[2][0];
+    out[1] = asin(s > 1 ? 1 : s < -1 ? -1 : s) / DEG;
+    out[2] = atan2(m[2][1], m[2][2]) / DEG;
+}
+
+static void cardan_zxy(double out[3], const m3 m)
+{
+    out[0] = atan2(-m[0][1], m[1][1]) / DEG;
+    double s = m[2][1];
+    out[1] = asin(s > 1 ? 1 : s < -1 ? -1 : s) / DEG;
+    out[2] = atan2(-m[2][0], m[2][2]) / DEG;
+}
+
+/* ---- private noise generator (splitmix64 + Box-Muller) ----------------- */
+
+typedef struct prng {
+    uint64_t s;
+    int have;
+    double spare;
+} prng;
+
+static uint64_t prng_next(prng *g)
+{
+    uint64_t z = (g->s += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+/* uniform in (0, 1) */
+static double prng_uniform(prng *g)
+{
+    return ((double)(prng_next(g) >> 11) + 0.5) / 9007199254740992.0;
+}
+
+static double prng_gauss(prng *g)
+{
+    if (g->have) {
+        g->have = 0;
+        return g->spare;
+    }
+    double u = prng_uniform(g), v = prng_uniform(g);
+    double r = sqrt(-2.0 * log(u));
+    g->spare = r * sin(2 * PI * v);
+    g->have = 1;
+    return r * cos(2 * PI * v);
+}
+
+/* ---- the synthetic subject ---------------------------------------------
+ * Dimensions in mm, segment coordinates (x anterior, y up, z right). `s`
+ * below is +1 for the right side and -1 for the left: lateral = s * z. */
+
+#define MD_DEFAULT 14.0
+#define PELVIS_HEIGHT 950.0
+#define IAD 250.0          /* inter-ASIS distance */
+#define LEG_LENGTH 900.0
+#define THIGH 420.0        /* hip centre to knee centre */
+#define TIBIA 410.0        /* knee centre to midMAL */
+#define KNEE_HALF 55.0     /* knee centre to KNE marker centre */
+#define ANKLE_HALF 36.0    /* midMAL to ANK/MMA marker centres */
+
+typedef struct subject {
+    double md;             /* marker diameter */
+    double r;              /* marker radius */
+    double hip[3];         /* hip centre in pelvis coordinates (right) */
+} subject;
+
+/* Plug-in Gait's Davis hip centre in the pelvis frame (x forward, y up,
+ * z right here), so that PiG finds the hip where the thigh starts. */
+static void davis_hip(double out[3], double md, int s)
+{
+    double C = LEG_LENGTH * 0.115 - 15.3;
+    double atd = 0.1288 * LEG_LENGTH - 48.56;
+    double beta = 18.0 * DEG, theta = 28.4 * DEG, mm = md / 2;
+    double fwd = C * cos(theta) * sin(beta) - (atd + mm) * cos(beta);
+    double lat = C * sin(theta) - IAD / 2; /* negative: towards the midline */
+    double up = -C * cos(theta) * cos(beta) - (atd + mm) * sin(beta);
+    out[0] = fwd;
+    out[1] = up;
+    out[2] = -s * lat; /* right hip at +z */
+}
+
+/* One side's segment poses in heading coordinates. */
+typedef struct pose {
+    double o_pel[3];
+    m3 r_pel;
+    double hjc[3];
+    m3 r_thigh;
+    double kjc[3];
+    m3 r_tib;
+    double ajc[3];         /* midMAL */
+    m3 r_hf;
+    double hee[3];
+    m3 r_ff;
+    double toe0[3];        /* projTOE, forefoot origin */
+    m3 r_hx;               /* hallux frame relabelled (long axis = x) */
+    double d1m[3];
+} pose;
+
+/* Gait-like series: mean + a1 sin(ph + p1) + a2 sin(2 ph + p2), degrees. */
+typedef struct wave {
+    double mean, a1, p1, a2, p2;
+} wave;
+
+static double wave_at(const wave *w, double ph, double amp)
+{
+    return amp * (w->mean + w->a1 * sin(ph + w->p1) + w->a2 * sin(2 * ph + w->p2));
+}
+
+/* hip flexion/adduction/rotation, knee flexion, shank rotation extra */
+static const wave W_HIP[3] = {{10, 24, 0.3, 3, 0.5}, {1, 4, -0.6, 0, 0}, {-2, 6, 1.0, 0, 0}};
+static const wave W_KNEE = {30, 27, -1.0, 4, 0.2};
+static const wave W_SHANK_ROT = {0, 4, 0.4, 0, 0};
+/* HFTBA, FFHFA, HXFFA in the output convention (X, Y, Z) */
+static const wave W_HFTB[3] = {{2, 11, 0.5, 4, 0.1}, {3, 4, -0.8, 0, 0}, {-2, 5, 1.4, 0, 0}};
+static const wave W_FFHF[3] = {{-4, 7, 2.0, 0, 0}, {5, 4, 0.2, 0, 0}, {0, 3, -0.4, 0, 0}};
+static const wave W_HXFF[2] = {{15, 20, -1.0, 6, 0.3}, {-2, 4, 0.9, 0, 0}};
+
+/* Left side: coronal and transverse raw angles carry the opposite sign of
+ * the output convention (ofm/synth.h); sl = -1 on the left. */
+static void build_pose(pose *p, int side, double t, double ph, int still,
+                       const ofm_synth_opts *o, const subject *sj)
+{
+    int s = side == OFM_RIGHT ? 1 : -1;
+    double sl = s, amp = still ? 0 : o->amplitude;
+    m3 r;
+    /* pelvis: level, moving forward with a small bob and sway */
+    p->o_pel[0] = still ? 0 : o->speed * t;
+    p->o_pel[1] = PELVIS_HEIGHT + (still ? 0 : 12 * sin(2 * ph));
+    p->o_pel[2] = still ? 0 : 15 * sin(ph);
+    m3_rot(p->r_pel, 1, still ? 0 : 3 * sin(ph));
+    double h[3];
+    davis_hip(h, sj->md, s);
+    m3_apply(h, p->r_pel, h);
+    for (int i = 0; i < 3; i++)
+        p->hjc[i] = p->o_pel[i] + h[i];
+    /* thigh: flexion about z, adduction about x, rotation about y */
+    double phs = side == OFM_RIGHT ? ph : ph + PI;
+    m3_seq(r, 2, wave_at(&W_HIP[0], phs, amp), 0, -sl * wave_at(&W_HIP[1], phs, amp),
+           1, sl * wave_at(&W_HIP[2], phs, amp));
+    m3_mul(p->r_thigh, p->r_pel, r);
+    double v[3] = {0, -THIGH, 0};
+    m3_apply(v, p->r_thigh, v);
+    for (int i = 0; i < 3; i++)
+        p->kjc[i] = p->hjc[i] + v[i];
+    /* shank: knee flexion (distal end backwards) and a little rotation */
+    double knee = still ? 0 : o->amplitude * (W_KNEE.mean + W_KNEE.a1 * sin(phs + W_KNEE.p1) +
+                                              W_KNEE.a2 * sin(2 * phs + W_KNEE.p2));
+    m3_seq(r, 2, -knee, 1, sl * wave_at(&W_SHANK_ROT, phs, amp), 0, 0);
+    m3_mul(p->r_tib, p->r_thigh, r);
+    double w[3] = {0, -TIBIA, 0};
+    m3_apply(w, p->r_tib, w);
+    for (int i = 0; i < 3; i++)
+        p->ajc[i] = p->kjc[i] + w[i];
+    /* hindfoot about the ankle centre: HFTBA = zyx of tibia^T hindfoot */
+    m3_seq(r, 2, wave_at(&W_HFTB[0], phs, amp), 1, sl * wave_at(&W_HFTB[1], phs, amp),
+           0, sl * wave_at(&W_HFTB[2], phs, amp));
+    m3_mul(p->r_hf, p->r_tib, r);
+    double a2h[3] = {-55, -60, 0}; /* HEE from the ankle centre */
+    m3_apply(a2h, p->r_hf, a2h);
+    for (int i = 0; i < 3; i++)
+        p->hee[i] = p->ajc[i] + a2h[i];
+    /* forefoot about the midtarsal point (HF (100, 15, 0)) */
+    m3_seq(r, 2, wave_at(&W_FFHF[0], phs, amp), 1, sl * wave_at(&W_FFHF[1], phs, amp),
+           0, sl * wave_at(&W_FFHF[2], phs, amp));
+    m3_mul(p->r_ff, p->r_hf, r);
+    double mt[3] = {100, 15, 0}, m2t[3] = {95, -15, 0};
+    m3_apply(mt, p->r_hf, mt);
+    m3_apply(m2t, p->r_ff, m2t);
+    for (int i = 0; i < 3; i++)
+        p->toe0[i] = p->hee[i] + mt[i] + m2t[i];
+    /* hallux about D1M: flexion about the forefoot z, then about the
+     * hallux's own medio-lateral axis (no third rotation: v1.1 sees none) */
+    double d1[3] = {-5, 0, -s * 32.0};
+    m3_apply(d1, p->r_ff, d1);
+    for (int i = 0; i < 3; i++)
+        p->d1m[i] = p->toe0[i] + d1[i];
+    m3_seq(r, 2, wave_at(&W_HXFF[0], phs, amp), 1, sl * wave_at(&W_HXFF[1], phs, amp),
+           0, 0);
+    m3_mul(p->r_hx, p->r_ff, r);
+}
+
+/* Markers of one side (name without side letter, segment-local position).
+ * Segment: 0 pelvis (from PEL0), 1 thigh (from HJC), 2 tibia (from midMAL),
+ * 3 hindfoot (from HEE), 4 forefoot (from projTOE), 5 hallux (from D1M).
+ * Local z values are multiplied by s (lateral positive). */
+typedef struct mdef {
+    const char *name;
+    int seg;
+    double x, y, z;
+    int static_only;
+} mdef;
+
+/* r is added to the P5M lateral offset so that proxFF lands on the
+ * forefoot axis: with projP1M at z = -25 and P5M at z = 25 + r the point
+ * (d - r)/(2d) of the way from projP1M lies at z = 0 (docs/synthetic.md). */
+static const mdef MARKERS[] = {
+    {"THI", 1, 0, -230, 75, 0},
+    {"KNE", 1, 0, -THIGH, KNEE_HALF, 0}, /* on the knee axis */
+    {"TIB", 2, 0, 200, 62, 0},
+    {"ANK", 2, 0, 0, ANKLE_HALF, 0},
+    {"MMA", 2, 0, 0, -ANKLE_HALF, 1},
+    {"HFB", 2, 0, 355, 45, 0},
+    {"TUB", 2, 38, 360, 0, 0},
+    {"SHN", 2, 32, 190, -12, 0},
+    {"HEE", 3, 0, 0, 0, 0},
+    {"PCA", 3, -6, 42, 0, 1},
+    {"CPG", 3, -42, 22, 9, 0},
+    {"STL", 3, 44, 26, -27, 0},
+    {"LCA", 3, 44, 26, 27, 0},
+    {"TOE", 4, 0, 14, 0, 0},
+    {"P1M", 4, -70, 24, -25, 0},
+    {"P5M", 4, -70, 0, 25, 0},  /* + marker radius laterally */
+    {"D1M", 4, -5, 0, -32, 1},
+    {"D5M", 4, -22, 0, 30, 0},
+    {"HLX", 5, 32, 0, 0, 0},
+};
+#define NMARKERS (sizeof MARKERS / sizeof MARKERS[0])
+static const char *const PELVIS[] = {"LASI", "RASI", "LPSI", "RPSI"};
+static const double PELVIS_LOCAL[4][3] = {
+    {0, 0, -IAD / 2}, {0, 0, IAD / 2}, {-160, 0, -48}, {-160, 0, 48}}; /* level: no PiG tilt */
+
+static void marker_pos(double out[3], const mdef *d, const pose *p, int s,
+                       const subject *sj)
+{
+    double l[3] = {d->x, d->y, d->z * s};
+    if (strcmp(d->name, "P5M") == 0)
+        l[2] += s * sj->r;
+    const double *o;
+    const double(*r)[3];
+    switch (d->seg) {
+    case 1: o = p->hjc; r = (const double(*)[3])p->r_thigh; break;
+    case 2: o = p->ajc; r = (const double(*)[3])p->r_tib; break;
+    case 3: o = p->hee; r = (const double(*)[3])p->r_hf; break;
+    case 4: o = p->toe0; r = (const double(*)[3])p->r_ff; break;
+    default: o = p->d1m; r = (const double(*)[3])p->r_hx; break;
+    }
+    m3_apply(out, r, l);
+    for (int i = 0; i < 3; i++)
+        out[i] += o[i];
+}
+
+/* Heading -> lab: columns forward, up, right; plus an offset so that the
+ * coordinates are of the size real labs have (about 1-2 m). */
+static void heading_matrix(m3 h, ofm_synth_direction d)
+{
+    static const double fwd[4][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+    const double *f = fwd[d];
+    double u[3] = {0, 0, 1};
+    double rt[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2],
+                    f[0] * u[1] - f[1] * u[0]};
+    for (int i = 0; i < 3; i++) {
+        h[i][0] = f[i];
+        h[i][1] = u[i];
+        h[i][2] = rt[i];
+    }
+}
+
+static void to_lab(double out[3], const m3 h, const double off[3],
+                   const double v[3])
+{
+    m3_apply(out, h, v);
+    for (int i = 0; i < 3; i++)
+        out[i] += off[i];
+}
+
+void ofm_synth_opts_init(ofm_synth_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->direction = OFM_SYNTH_POS_X;
+    o->rate = 100;
+    o->cycles = 3;
+    o->stride_time = 1.1;
+    o->speed = 1200;
+    o->static_frames = 100;
+    o->noise_mm = 0;
+    o->seed = 1;
+    o->marker_diameter = MD_DEFAULT;
+    o->amplitude = 1;
+}
+
+const char *ofm_synth_joint_name(int joint)
+{
+    static const char *const names[OFM_SYNTH_NJOINTS] = {"TIBA", "HFTBA", "FFTBA",
+                                                         "FFHFA", "HXFFA"};
+    return joint >= 0 && joint < OFM_SYNTH_NJOINTS ? names[joint] : NULL;
+}
+
+int ofm_synth_parse_direction(const char *s, ofm_synth_direction *out)
+{
+    if (!s)
+        return -1;
+    int neg = 0;
+    if (*s == '+' || *s == '-')
+        neg = *s++ == '-';
+    if ((s[0] == 'x' || s[0] == 'X') && !s[1])
+        *out = neg ? OFM_SYNTH_NEG_X : OFM_SYNTH_POS_X;
+    else if ((s[0] == 'y' || s[0] == 'Y') && !s[1])
+        *out = neg ? OFM_SYNTH_NEG_Y : OFM_SYNTH_POS_Y;
+    else
+        return -1;
+    return 0;
+}
+
+const char *ofm_synth_direction_name(ofm_synth_direction d)
+{
+    static const char *const n[4] = {"+X", "-X", "+Y", "-Y"};
+    return (unsigned)d < 4 ? n[d] : "?";
+}
+
+void ofm_synth_free(ofm_synth *s)
+{
+    if (!s)
+        return;
+    ofm_trial_free(s->stat);
+    ofm_trial_free(s->dyn);
+    for (int side = 0; side < 2; side++)
+        for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
+            free(s->truth[side][j]);
+    free(s);
+}
+
+/* Fill one trial: every frame's poses, all markers, optional noise. */
+static int fill_trial(ofm_trial *t, int still, const ofm_synth_opts *o,
+                      const subject *sj, prng *g, ofm_synth *truth,
+                      ofm_error *err)
+{
+    m3 h;
+    heading_matrix(h, o->direction);
+    double total = still ? 0 : o->cycles * o->stride_time;
+    double off[3] = {0, 0, 0};
+    double start = -0.5 * o->speed * total; /* walk centred on the lab */
+    double lab_off[3] = {start, 0, 0};
+    m3_apply(off, h, lab_off);
+    off[0] += 150; /* not centred exactly on an axis */
+    off[1] += -80;
+    /* marker arrays: names in a fixed order */
+    size_t nm = 4 + 2 * NMARKERS;
+    double *xyz[4 + 2 * NMARKERS];
+    size_t k = 0;
+    for (int i = 0; i < 4; i++)
+        if (!(xyz[k++] = ofm_trial_add_marker(t, PELVIS[i], err)))
+            return err ? err->code : OFM_ENOMEM;
+    for (int side = 0; side < 2; side++)
+        for (size_t m = 0; m < NMARKERS; m++) {
+            char name[16];
+            if (!still && MARKERS[m].static_only) {
+                xyz[k++] = NULL;
+                continue;
+            }
+            snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', MARKERS[m].name);
+            if (!(xyz[k++] = ofm_trial_add_marker(t, name, err)))
+                return err ? err->code : OFM_ENOMEM;
+        }
+    /* ofm_trial_add_marker may move the array: take the pointers again */
+    k = 0;
+    for (int i = 0; i < 4; i++)
+        xyz[k++] = (double *)ofm_trial_marker(t, PELVIS[i]);
+    for (int side = 0; side < 2; side++)
+        for (size_t m = 0; m < NMARKERS; m++) {
+            char name[16];
+            snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', MARKERS[m].name);
+            xyz[k++] = (still || !MARKERS[m].static_only)
+                           ? (double *)ofm_trial_marker(t, name) : NULL;
+        }
+    for (size_t f = 0; f < t->nframes; f++) {
+        double tt = still ? 0 : (double)f / o->rate;
+        double ph = still ? 0 : 2 * PI * tt / o->stride_time;
+        pose p[2];
+        for (int side = 0; side < 2; side++)
+            build_pose(&p[side], side, tt, ph, still, o, sj);
+        for (int i = 0; i < 4; i++) {
+            double v[3];
+            m3_apply(v, p[0].r_pel, PELVIS_LOCAL[i]);
+            for (int c = 0; c < 3; c++)
+                v[c] += p[0].o_pel[c];
+            to_lab(xyz[i] + 3 * f, h, off, v);
+        }
+        k = 4;
+        for (int side = 0; side < 2; side++) {
+            int s = side == OFM_RIGHT ? 1 : -1;
+            for (size_t m = 0; m < NMARKERS; m++, k++) {
+                if (!xyz[k])
+                    continue;
+                double v[3];
+                marker_pos(v, &MARKERS[m], &p[side], s, sj);
+                to_lab(xyz[k] + 3 * f, h, off, v);
+            }
+        }
+        if (truth) {
+            for (int side = 0; side < 2; side++) {
+                double sl = side == OFM_RIGHT ? 1 : -1, a[3];
+                const pose *q = &p[side];
+                m3 m, hl;
+                /* TIBA: zxy of lab-heading^T tibia; X = -first (forward
+                 * inclination of the long axis positive) */
+                m3_identity(hl);
+                m3_tmul(m, hl, q->r_tib);
+                cardan_zxy(a, m);
+                double *tr = truth->truth[side][OFM_SYNTH_TIBA] + 3 * f;
+                tr[0] = -a[0];
+                tr[1] = sl * a[1];
+                tr[2] = sl * a[2];
+                static const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+                static const int jn[3] = {OFM_SYNTH_HFTBA, OFM_SYNTH_FFTBA, OFM_SYNTH_FFHFA};
+                const double(*rs[3])[3] = {(const double(*)[3])q->r_tib,
+                                           (const double(*)[3])q->r_hf,
+                                           (const double(*)[3])q->r_ff};
+                for (int j = 0; j < 3; j++) {
+                    m3_tmul(m, rs[pairs[j][0]], rs[pairs[j][1]]);
+                    cardan_zyx(a, m);
+                    tr = truth->truth[side][jn[j]] + 3 * f;
+                    tr[0] = a[0];
+                    tr[1] = sl * a[1];
+                    tr[2] = sl * a[2];
+                }
+                m3_tmul(m, q->r_ff, q->r_hx);
+                cardan_zyx(a, m);
+                tr = truth->truth[side][OFM_SYNTH_HXFFA] + 3 * f;
+                tr[0] = a[0];
+                tr[1] = sl * a[1];
+                tr[2] = 0; /* identically zero by construction */
+            }
+        }
+    }
+    if (o->noise_mm > 0)
+        for (size_t i = 0; i < nm; i++)
+            if (xyz[i])
+                for (size_t c = 0; c < 3 * t->nframes; c++)
+                    xyz[i][c] += o->noise_mm * prng_gauss(g);
+    return OFM_OK;
+}
+
+int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
+{
+    ofm_synth_opts o;
+    if (!out)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_synth_make: no output");
+    *out = NULL;
+    if (opts)
+        o = *opts;
+    else
+        ofm_synth_opts_init(&o);
+    if ((unsigned)o.direction > 3)
+        return ofm_error_set(err, OFM_EUSAGE, "synthetic trial: bad walking direction");
+    if (!(o.rate >= 10 && o.rate <= 10000) || o.cycles < 1 || o.cycles > 1000 ||
+        !(o.stride_time >= 0.2 && o.stride_time <= 10) || !(o.speed >= 0 && o.speed <= 10000) ||
+        o.static_frames < 1 || o.static_frames > 1000000 || !(o.noise_mm >= 0 && o.noise_mm <= 100) ||
+        !(o.marker_diameter > 0 && o.marker_diameter <= 40) ||
+        !(o.amplitude >= 0 && o.amplitude <= 2))
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "synthetic trial: option out of range (rate 10-10000 Hz, "
+                             "cycles 1-1000, stride 0.2-10 s, speed 0-10000 mm/s, noise "
+                             "0-100 mm, marker diameter 0-40 mm, amplitude 0-2)");
+    double nd = floor(o.cycles * o.stride_time * o.rate + 0.5);
+    if (nd < 2 || nd > 10000000)
+        return ofm_error_set(err, OFM_EUSAGE, "synthetic trial: %.0f frames", nd);
+    size_t nf = (size_t)nd;
+    ofm_synth *s = calloc(1, sizeof *s);
+    if (!s)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    subject sj;
+    sj.md = o.marker_diameter;
+    sj.r = o.marker_diameter / 2;
+    s->stat = ofm_trial_new(o.static_frames, o.rate, 1);
+    s->dyn = ofm_trial_new(nf, o.rate, 1);
+    int rc = OFM_OK;
+    if (!s->stat || !s->dyn) {
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        goto fail;
+    }
+    for (int side = 0; side < 2; side++)
+        for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
+            if (!(s->truth[side][j] = calloc(nf * 3, sizeof(double)))) {
+                rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+                goto fail;
+            }
+    prng g = {o.seed ^ 0x5DEECE66DULL, 0, 0};
+    if ((rc = fill_trial(s->stat, 1, &o, &sj, &g, NULL, err)) ||
+        (rc = fill_trial(s->dyn, 0, &o, &sj, &g, s, err)))
+        goto fail;
+    /* subject values: Plug-in Gait's chord centres fall on the synthetic
+     * knee and ankle centres with these widths */
+    ofm_settings *st = &s->settings;
+    ofm_settings_init(st);
+    st->marker_diameter = o.marker_diameter;
+    st->inter_asis_distance = IAD;
+    for (int side = 0; side < 2; side++) {
+        st->leg_length[side] = LEG_LENGTH;
+        st->asis_troch_distance[side] = 0.1288 * LEG_LENGTH - 48.56;
+        st->knee_width[side] = 2 * KNEE_HALF - o.marker_diameter;
+        st->ankle_width[side] = 2 * ANKLE_HALF - o.marker_diameter;
+        st->thigh_rotation[side] = 0;
+        st->shank_rotation[side] = 0;
+        st->tibial_torsion[side] = 0;
+        st->static_plantflex[side] = 0;
+        st->static_rotoff[side] = 0;
+        st->xray_offset[side] = 0;
+        st->hindfoot_flat[side] = 0;
+        st->use_floor_ff[side] = 0;
+        /* TOE at (0, 14, 0) in the forefoot; HEE-TOE in the hindfoot:
+         * midtarsal (100, 15) + (95, -15) = (195, 0) plus TOE's 14 up */
+        s->foot_length[side] = sqrt(195.0 * 195.0 + 14.0 * 14.0);
+        s->arch_height_index[side] = 24.0 / s->foot_length[side] * 100.0;
+    }
+    st->travel_direction_x = o.direction == OFM_SYNTH_POS_X || o.direction == OFM_SYNTH_NEG_X;
+    /* shortest lever defining an axis: HEE->HFPlantar 125 mm is long; the
+     * short ones are the hallux (D1M->HLX 32 mm) and malleoli (72 mm) */
+    s->lever_min = 32.0;
+    *out = s;
+    return OFM_OK;
+fail:
+    ofm_synth_free(s);
+    return rc;
+}
+
+/* ---- C3D ------------------------------------------------------------- */
+
+static const char *const PROC_NAMES[] = {
+    "MarkerDiameter", "InterAsisDistance", "LLegLength", "RLegLength",
+    "LAsisTrocDist", "RAsisTrocDist", "LKneeWidth", "RKneeWidth",
+    "LAnkleWidth", "RAnkleWidth", "LThighRotation", "RThighRotation",
+    "LShankRotation", "RShankRotation", "LTibialTorsion", "RTibialTorsion",
+    "LStaticPlantFlex", "RStaticPlantFlex", "LStaticRotOff", "RStaticRotOff",
+    "LXRayOffset", "RXRayOffset", "LHindFootFlat", "RHindFootFlat",
+    "LUseFloorFF", "RUseFloorFF", "TravelDirectionX"};
+
+int ofm_synth_trial_to_c3d(const ofm_trial *t, const ofm_settings *s,
+                           ofm_c3d **out, ofm_error *err)
+{
+    if (!out || !t)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_synth_trial_to_c3d: no trial");
+    *out = NULL;
+    ofm_c3d *c = ofm_c3d_new(t->nframes, t->rate, t->first_frame);
+    if (!c)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    int rc = OFM_OK;
+    for (size_t m = 0; m < t->nmarkers; m++)
+        if (ofm_c3d_add_point(c, t->names[m], "", err) < 0) {
+            rc = err && err->code ? err->code : OFM_ENOMEM;
+            goto fail;
+        }
+    for (size_t m = 0; m < t->nmarkers; m++)
+        for (size_t f = 0; f < t->nframes; f++) {
+            const double *x = t->xyz + (m * t->nframes + f) * 3;
+            float *smp = ofm_c3d_sample(c, f, m);
+            if (isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])) {
+                smp[0] = (float)x[0];
+                smp[1] = (float)x[1];
+                smp[2] = (float)x[2];
+                smp[3] = 0.0f;
+            } else {
+                smp[0] = smp[1] = smp[2] = 0.0f;
+                smp[3] = -1.0f;
+            }
+        }
+    const char *units = "mm";
+    if ((rc = ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &units, err)))
+        goto fail;
+    for (size_t i = 0; s && i < sizeof PROC_NAMES / sizeof PROC_NAMES[0]; i++) {
+        double v;
+        if (ofm_settings_get(s, PROC_NAMES[i], &v) != 0)
+            continue;
+        if ((rc = ofm_c3d_set_float(c, "PROCESSING", PROC_NAMES[i], v, err)))
+            goto fail;
+    }
+    *out = c;
+    return OFM_OK;
+fail:
+    ofm_c3d_free(c);
+    return rc ? rc : OFM_EFORMAT;
+}
+
+static int write_one(const ofm_trial *t, const ofm_settings *s,
+                     const char *path, ofm_error *err)
+{
+    ofm_c3d *c = NULL;
+    int rc = ofm_synth_trial_to_c3d(t, s, &c, err);
+    if (rc)
+        return rc;
+    rc = ofm_c3d_write(c, path, err);
+    ofm_c3d_free(c);
+    return rc;
+}
+
+int ofm_synth_write(const ofm_synth *s, const char *static_path,
+                    const char *dynamic_path, ofm_error *err)
+{
+    int rc;
+    if (!s)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_synth_write: no trials");
+    if (static_path && (rc = write_one(s->stat, &s->settings, static_path, err)))
+        return rc;
+    if (dynamic_path && (rc = write_one(s->dyn, &s->settings, dynamic_path, err)))
+        return rc;
+    return OFM_OK;
+}
