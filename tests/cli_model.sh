@@ -94,6 +94,8 @@ run 2 "$OFM" process --static "$T/in.c3d" --dynamic "$T/d.c3d" -o "$T/d.c3d"; ha
 run 2 "$OFM" process --static "$T/in.c3d" --dynamic "$T/d.c3d" -o "$T/o.c3d" --calib-out "$T/in.c3d"; has "$T/err" "refusing"
 printf 'subject_params:\n  MarkerDiameter: 8\n' >"$T/s.yml"
 run 2 "$OFM" static "$T/in.c3d" -o "$T/s.yml" --settings "$T/s.yml"; has "$T/err" "same file as input $T/s.yml"
+run 2 "$OFM" static "$T/in.c3d" -o "$T/sub";     one_line; has "$T/err" "it is a folder"
+run 2 "$OFM" static "$T/in.c3d" -o "$T/sub/";    has "$T/err" "it is a folder"
 cmp -s "$T/in.c3d" "$T/in.orig" && ok || bad "an input was modified"
 [ ! -e "$T/x.calib" ] && ok || bad "a refused run wrote an output"
 

@@ -225,8 +225,12 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
                       const char *const *ins, size_t nins)
 {
     for (size_t o = 0; o < nouts; o++) {
+        struct stat st;
         if (!outs[o])
             continue;
+        if (stat(outs[o], &st) == 0 && S_ISDIR(st.st_mode))
+            return cli_fail(cmd, OFM_EUSAGE, "refusing to write %s: it is a folder",
+                            outs[o]);
         for (size_t k = 0; k < nins; k++)
             if (ins[k] && cli_same_file(outs[o], ins[k]))
                 return cli_fail(cmd, OFM_EUSAGE,
