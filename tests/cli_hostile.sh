@@ -1,0 +1,194 @@
+#!/usr/bin/env bash
+# tests/cli_hostile.sh — `ofm process` on truncated and bit-flipped copies of
+# the Default trials, on its own input as output, and interrupted.
+#
+# Every run must end with status 0 or one of the documented codes 2..6
+# (never a signal: status >= 128); a failing run prints exactly one line on
+# stderr ("ofm process: ...") and leaves no output file (nor a temporary
+# one) behind; a successful run leaves a complete, readable output; the
+# input files are never changed (checksums before/after). An interrupted
+# run (SIGINT) leaves nothing partial under the final name.
+# Skipped (77) without the CLI or ../shared.
+set -u
+ofm=${OFM_CLI:-}
+src=${OFM_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
+shared=${OFM_SHARED:-$src/../shared}
+def=$shared/data/openofm/Default
+if [ -z "$ofm" ] || [ ! -x "$ofm" ] || [ ! -r "$def/dynamic.c3d" ]; then
+    echo "skipped: needs OFM_CLI and ../shared"
+    exit 77
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fails=0
+checks=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+cp "$def/static.c3d" "$def/dynamic.c3d" "$work/"
+chmod u+w "$work"/*.c3d
+cd "$work" || exit 1
+sums_before=$(sha256sum static.c3d dynamic.c3d)
+
+# run_case NAME STATIC DYNAMIC: one `ofm process`, output out_NAME.c3d
+run_case() {
+    local name=$1 st=$2 dy=$3 out=out_$1.c3d
+    "$ofm" process --static "$st" --dynamic "$dy" -o "$out" \
+        >"$name.stdout" 2>"$name.stderr"
+    local rc=$?
+    checks=$((checks + 1))
+    if [ $rc -ge 128 ]; then
+        fail "$name: killed by signal $((rc - 128))"
+    elif [ $rc -eq 0 ]; then
+        # a success must leave a complete, readable output
+        if ! "$ofm" c3d info "$out" >/dev/null 2>&1; then
+            fail "$name: exit 0 but $out is missing or unreadable"
+        fi
+    elif [ $rc -lt 2 ] || [ $rc -gt 6 ]; then
+        fail "$name: exit status $rc is not a documented code (2..6)"
+    else
+        # one error line; reader warnings ("ofm process: warning: ...")
+        # may precede it
+        local lines
+        lines=$(grep -v -c '^ofm process: warning: ' "$name.stderr")
+        if [ "$lines" -ne 1 ]; then
+            fail "$name: exit $rc with $lines error lines on stderr (want 1): $(head -c 300 "$name.stderr")"
+        elif ! grep -v '^ofm process: warning: ' "$name.stderr" | grep -q '^ofm process: '; then
+            fail "$name: message not 'ofm process: ...': $(cat "$name.stderr")"
+        fi
+        if [ -e "$out" ]; then
+            fail "$name: exit $rc but $out was written"
+        fi
+    fi
+    # nothing else may appear: no temporary files left behind
+    local extra
+    extra=$(ls -A | grep -v -E '^(static|dynamic)\.c3d$|\.std(out|err)$|^out_.*\.c3d$|^(t|f)_' || true)
+    if [ -n "$extra" ]; then
+        fail "$name: left behind: $extra"
+        rm -f $extra
+    fi
+    rm -f "$out"
+    last_rc=$rc
+}
+
+# 0. the untouched files work
+run_case good static.c3d dynamic.c3d
+[ "$last_rc" -eq 0 ] || fail "Default files do not process (exit $last_rc): $(cat good.stderr)"
+
+# 1. truncations of either file at many lengths
+for f in dynamic static; do
+    size=$(stat -c %s $f.c3d)
+    for len in 0 1 100 511 512 513 1024 1500 2048 4096 8192 $((size / 2)) $((size - 513)) $((size - 1))  ; do
+        [ "$len" -lt "$size" ] || continue
+        head -c "$len" $f.c3d >"t_${f}_$len.c3d"
+        if [ $f = dynamic ]; then
+            run_case "trunc_${f}_$len" static.c3d "t_${f}_$len.c3d"
+        else
+            run_case "trunc_${f}_$len" "t_${f}_$len.c3d" dynamic.c3d
+        fi
+        rm -f "t_${f}_$len.c3d"
+    done
+done
+
+# 2. bit flips: a fixed sequence (reproducible), 1 to 8 random bits per
+#    copy, weighted to the header and parameter blocks where bytes matter
+RANDOM=4242
+flip_copy() { # flip_copy IN OUT NBITS LIMIT
+    cp "$1" "$2"
+    local i off byte bit
+    for ((i = 0; i < $3; i++)); do
+        off=$(((RANDOM * 32768 + RANDOM) % $4))
+        byte=$(od -An -tu1 -j "$off" -N1 "$2" | tr -d ' ')
+        bit=$((1 << (RANDOM % 8)))
+        printf "$(printf '\\%03o' $((byte ^ bit)))" |
+            dd of="$2" bs=1 seek="$off" conv=notrunc status=none
+    done
+}
+for k in $(seq 1 25); do
+    for f in dynamic static; do
+        size=$(stat -c %s $f.c3d)
+        limit=$size
+        [ $((k % 2)) -eq 0 ] && limit=$((size < 12288 ? size : 12288))
+        flip_copy $f.c3d "f_$f$k.c3d" $((1 + k % 8)) "$limit"
+        if [ $f = dynamic ]; then
+            run_case "flip_${f}_$k" static.c3d "f_$f$k.c3d"
+        else
+            run_case "flip_${f}_$k" "f_$f$k.c3d" dynamic.c3d
+        fi
+        rm -f "f_$f$k.c3d"
+    done
+done
+
+# 3. the output may not be an input, however it is spelled
+for target in dynamic.c3d static.c3d ./dynamic.c3d ../"$(basename "$work")"/static.c3d; do
+    "$ofm" process --static static.c3d --dynamic dynamic.c3d -o "$target" \
+        >/dev/null 2>refuse.stderr
+    rc=$?
+    checks=$((checks + 1))
+    [ $rc -ne 0 ] && [ $rc -lt 128 ] || fail "-o $target over an input: exit $rc"
+    [ "$(wc -l <refuse.stderr)" -eq 1 ] || fail "-o $target: not one line: $(cat refuse.stderr)"
+done
+ln -s dynamic.c3d link.c3d
+ln dynamic.c3d hard.c3d
+for target in link.c3d hard.c3d; do
+    "$ofm" process --static static.c3d --dynamic dynamic.c3d -o "$target" \
+        >/dev/null 2>refuse.stderr
+    rc=$?
+    checks=$((checks + 1))
+    [ $rc -ne 0 ] && [ $rc -lt 128 ] || fail "-o $target (a link to an input): exit $rc"
+done
+rm -f link.c3d hard.c3d refuse.stderr
+
+# 4. an interrupted run leaves nothing partial under the final name: a long
+#    trial (bench_memory --make) interrupted at several moments
+maker=${OFM_BUILD_DIR:-$src/build}/bench/bench_memory
+if [ -x "$maker" ]; then
+    OFM_SHARED=$shared "$maker" --make 10000 long.c3d >/dev/null 2>&1 ||
+        fail "bench_memory --make failed"
+    "$ofm" process --static static.c3d --dynamic long.c3d -o ref_long.c3d \
+        >/dev/null 2>&1 || fail "the long trial does not process"
+    ref_size=$(stat -c %s ref_long.c3d 2>/dev/null || echo 0)
+    # a non-interactive shell starts background jobs with SIGINT ignored:
+    # env --default-signal gives the program the default action back
+    defsig=
+    env --default-signal=INT true 2>/dev/null && defsig="env --default-signal=INT"
+    interrupted=0
+    for run in INT:0.05 INT:0.2 INT:0.4 INT:0.8 TERM:0.1 TERM:0.5; do
+        sig=${run%%:*} delay=${run#*:}
+        [ "$sig" = INT ] && [ -z "$defsig" ] && sig=TERM
+        $defsig "$ofm" process --static static.c3d --dynamic long.c3d \
+            -o int_long.c3d >/dev/null 2>&1 &
+        pid=$!
+        sleep "$delay"
+        kill -"$sig" "$pid" 2>/dev/null
+        wait "$pid"
+        rc=$?
+        [ $rc -ge 128 ] && interrupted=$((interrupted + 1))
+        checks=$((checks + 1))
+        if [ -e int_long.c3d ]; then
+            # finished before the signal: then it must be the whole file
+            size=$(stat -c %s int_long.c3d)
+            [ "$size" -eq "$ref_size" ] && cmp -s int_long.c3d ref_long.c3d ||
+                fail "interrupted after ${delay}s (exit $rc): SIG$sig: partial int_long.c3d ($size of $ref_size bytes)"
+        fi
+        left=$(ls -A | grep -E '^int_long\.c3d.+' || true)
+        if [ -n "$left" ]; then
+            echo "note: SIG$sig after ${delay}s (exit $rc) left a temporary file: $left"
+            rm -f $left
+        fi
+        rm -f int_long.c3d
+    done
+    # the runs must really have been cut short, or this proves nothing
+    checks=$((checks + 1))
+    [ $interrupted -ge 3 ] || fail "only $interrupted of 6 runs were interrupted"
+    rm -f long.c3d ref_long.c3d
+else
+    echo "note: $maker not built (OFM_BENCH=OFF): interrupt test not run"
+fi
+
+# 5. the inputs are as they were
+sums_after=$(sha256sum static.c3d dynamic.c3d)
+checks=$((checks + 1))
+[ "$sums_before" = "$sums_after" ] || fail "an input file changed"
+
+echo "cli_hostile: $checks runs/checks, $fails failed"
+[ $fails -eq 0 ]
