@@ -28,9 +28,13 @@ static int cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Phase times of the last run (ms): read, calibrate, process, write. */
+static double phase[4];
+
 /* One full run; returns 0 on success. */
 static int run(const char *sp, const char *dp, const char *op, ofm_error *err)
 {
+    double t0 = now_ms(), t1 = t0, t2 = t0, t3 = t0;
     ofm_c3d *cs = NULL, *cd = NULL;
     ofm_trial *st = NULL, *dy = NULL;
     ofm_calib *cal = NULL;
@@ -45,12 +49,21 @@ static int run(const char *sp, const char *dp, const char *op, ofm_error *err)
         goto done;
     ofm_settings_from_c3d(cs, &ss);
     ofm_settings_from_c3d(cd, &ds);
-    if ((rc = ofm_calibrate(st, &ss, &cal, err)) ||
-        (rc = ofm_process_dynamic(dy, cal, &ds, &o, err)) ||
-        (rc = ofm_outputs_to_c3d(o, cd, err)) ||
+    t1 = now_ms();
+    if ((rc = ofm_calibrate(st, &ss, &cal, err)))
+        goto done;
+    t2 = now_ms();
+    if ((rc = ofm_process_dynamic(dy, cal, &ds, &o, err)))
+        goto done;
+    t3 = now_ms();
+    if ((rc = ofm_outputs_to_c3d(o, cd, err)) ||
         (rc = ofm_calib_to_c3d(cal, cd, err)) ||
         (rc = ofm_c3d_write(cd, op, err)))
         goto done;
+    phase[0] = t1 - t0;
+    phase[1] = t2 - t1;
+    phase[2] = t3 - t2;
+    phase[3] = now_ms() - t3;
 done:
     ofm_outputs_free(o);
     ofm_calib_free(cal);
@@ -82,16 +95,30 @@ int main(int argc, char **argv)
         free(t);
         return 1;
     }
+    double *ph[4];
+    for (int k = 0; k < 4; k++)
+        ph[k] = malloc((size_t)n * sizeof **ph);
     for (int i = 0; i < n; i++) {
         double t0 = now_ms();
-        if (run(s, d, out, &err) != 0) {
+        if (!ph[0] || !ph[1] || !ph[2] || !ph[3] || run(s, d, out, &err) != 0) {
             fprintf(stderr, "bench_process: %s\n", err.msg);
+            for (int k = 0; k < 4; k++)
+                free(ph[k]);
             free(t);
             return 1;
         }
         t[i] = now_ms() - t0;
+        for (int k = 0; k < 4; k++)
+            ph[k][i] = phase[k];
     }
     qsort(t, (size_t)n, sizeof *t, cmp);
+    for (int k = 0; k < 4; k++)
+        qsort(ph[k], (size_t)n, sizeof *ph[k], cmp);
+    printf("phases (median ms): read+trials %.3f, calibrate %.3f, process %.3f, "
+           "store+write %.3f\n",
+           ph[0][n / 2], ph[1][n / 2], ph[2][n / 2], ph[3][n / 2]);
+    for (int k = 0; k < 4; k++)
+        free(ph[k]);
     printf("ofm process (read 2 C3D + calibrate + process + write C3D): "
            "median %.3f ms, min %.3f, max %.3f over %d runs (target <= 5 ms)\n",
            t[n / 2], t[0], t[n - 1], n);
