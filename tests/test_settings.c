@@ -148,6 +148,26 @@ static void test_flat_and_quoted(void)
     CHECK(isnan(s.xray_offset[0]));
 }
 
+static void test_crlf_bom_memory(void)
+{
+    const char text[] = "\xEF\xBB\xBFsubject_params:\r\n  MarkerDiameter: 9 # x\r\n"
+                        "processing:\r\n  RUseFloorFF: TRUE\r\n";
+    ofm_settings s;
+    ofm_settings_init(&s);
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK_MSG(ofm_settings_parse(text, sizeof text - 1, "mem.yml", &s, &err) == 0,
+              "%s", err.msg);
+    CHECK(s.marker_diameter == 9.0 && s.use_floor_ff[1] == 1);
+    /* a '#' glued to a value is part of it, as in YAML */
+    const char glued[] = "subject_params:\n  MarkerDiameter: 9#mm\n";
+    CHECK(ofm_settings_parse(glued, sizeof glued - 1, "mem.yml", &s, &err) == OFM_EFORMAT);
+    CHECK(strstr(err.msg, "mem.yml:2:") != NULL);
+    /* an empty file sets nothing and is fine */
+    CHECK(ofm_settings_parse("", 0, "empty.yml", &s, &err) == 0);
+    CHECK(s.marker_diameter == 9.0);
+}
+
 static void test_set_and_merge(void)
 {
     ofm_settings c3d, file, flags, r;
@@ -244,6 +264,7 @@ int main(void)
     test_load_placeholder_layout();
     test_load_errors();
     test_flat_and_quoted();
+    test_crlf_bom_memory();
     test_set_and_merge();
     test_from_c3d();
     return test_finish();
