@@ -179,6 +179,11 @@ static void test_to_c3d_synthetic(void)
     }
     free(mem);
 
+    /* a different frame rate is refused */
+    o->rate = 120.0;
+    CHECK(ofm_outputs_to_c3d(o, c, &err) == OFM_EUSAGE);
+    CHECK(strstr(err.msg, "120 Hz") != NULL);
+    o->rate = 100.0;
     /* outputs outside the file's frames are refused */
     o->first_frame = 193;
     CHECK(ofm_outputs_to_c3d(o, c, &err) == OFM_EUSAGE);

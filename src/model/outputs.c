@@ -331,6 +331,10 @@ int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
                              "outputs cover frames %ld-%ld but the C3D holds "
                              "frames %ld-%ld", o->first_frame, last,
                              c->first_frame, clast);
+    if (o->rate > 0 && c->point_rate > 0 &&
+        fabs(o->rate - c->point_rate) > 1e-6 * c->point_rate)
+        return ofm_error_set(err, OFM_EUSAGE, "outputs at %g Hz cannot go into a "
+                             "C3D at %g Hz", o->rate, c->point_rate);
     char units[64] = "";
     if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
         units[0] = '\0';
