@@ -133,6 +133,10 @@ else
         has "$T/f.calib" "settings.MarkerDiameter = 14"
         has "$T/f.calib" "settings.RKneeWidth = 90"
         has "$T/f.calib" "settings.LKneeWidth = 91"
+        # a flag before --settings still wins
+        run 0 "$OFM" static "$T/static.c3d" -o "$T/g.calib" --set MarkerDiameter=15 --settings="$T/set.yml"
+        has "$T/g.calib" "settings.MarkerDiameter = 15"
+        has "$T/g.calib" "settings.RKneeWidth = 90"
         run 0 "$OFM" static "$T/static.c3d" -o "$T/h.calib" --hindfoot-flat R --set LUseFloorFF=true
         has "$T/h.calib" "settings.RHindFootFlat = 1"
         has "$T/h.calib" "settings.LHindFootFlat = 0"
