@@ -101,11 +101,9 @@ static int forefoot_points(dyn_ctx *c, int side, ofm_error *err)
     double *p1m0 = ofm_pts_add_side(p, side, "P1M0", err);
     double *prox = ofm_pts_add_side(p, side, "PROXFF", err);
     double *p1lat = ofm_pts_add_side(p, side, "P1M0lat", err);
-    double *ahi = new_channel(c, side ? "RArchHeightIndex" : "LArchHeightIndex",
-                              OFM_OUT_SCALAR, err);
-    double *ah = ahi ? new_channel(c, side ? "RArchHeight" : "LArchHeight",
-                                   OFM_OUT_MARKER, err)
-                     : NULL;
+    /* kept as points; emitted after the angles (emit_points) */
+    double *ahi = ofm_pts_add_side(p, side, "ArchHeightIndex", err);
+    double *ah = ofm_pts_add_side(p, side, "ArchHeight", err);
     if (!toe0 || !p1m0 || !prox || !p1lat || !ahi || !ah)
         return err ? err->code : OFM_ENOMEM;
     const double *d1m0 = ofm_pts_side(p, side, "D1M0");
@@ -275,6 +273,25 @@ static int eval_marker(dyn_ctx *c, int side, const ofm_markerdef *d,
     return OFM_OK;
 }
 
+/* A per-side point trajectory (e.g. the arch height index, value in X) as
+ * output channels, left then right, where it exists. */
+static int emit_points(dyn_ctx *c, const char *name, ofm_output_kind kind,
+                       ofm_error *err)
+{
+    for (int side = 0; side < 2; side++) {
+        char full[40];
+        const double *x = ofm_pts_side(&c->p, side, name);
+        if (!x)
+            continue;
+        double *o = new_channel(c, ofm_side_name(full, sizeof full, side, name),
+                                kind, err);
+        if (!o)
+            return err ? err->code : OFM_ENOMEM;
+        memcpy(o, x, c->p.nframes * 3 * sizeof *o);
+    }
+    return OFM_OK;
+}
+
 /* ---- the pipeline ------------------------------------------------------ */
 
 static int foot_side(dyn_ctx *c, int side, ofm_error *err)
@@ -339,11 +356,13 @@ static int run_v10(dyn_ctx *c, const ofm_trial *dyn,
             if ((rc = eval_angle(c, side, d, err)))
                 return rc;
     }
+    if ((rc = emit_points(c, "ArchHeightIndex", OFM_OUT_SCALAR, err)))
+        return rc;
     for (size_t k = 0; k < nmk; k++)
         for (int side = 0; side < 2; side++)
             if ((rc = eval_marker(c, side, &mk[k], err)))
                 return rc;
-    return OFM_OK;
+    return emit_points(c, "ArchHeight", OFM_OUT_MARKER, err);
 }
 
 int ofm_process_dynamic_ex(const ofm_trial *dyn, const ofm_calib *cal,
