@@ -148,6 +148,26 @@ class TestDefault(unittest.TestCase):
         self.assertGreater(np.nanmax(np.abs(flat["RHFTBA"] - base["RHFTBA"])), 0.01)
         np.testing.assert_allclose(flat["LHFTBA"], base["LHFTBA"], atol=1e-9)
 
+    def test_version_11_against_openofm_reference(self):
+        # the openOFM Python's own v1.1 output on this trial (shared data);
+        # TIBA is left out: that code takes each TIBA angle as an arcsine
+        # (MODEL_NOTES section 6), so it is not a reference for it
+        out, info = openofm.process(os.path.join(DEFAULT, "static.c3d"),
+                                    os.path.join(DEFAULT, "dynamic.c3d"),
+                                    version="1.1", with_info=True)
+        self.assertEqual(info["version"], "1.1")
+        ref = np.genfromtxt(os.path.join(DEFAULT, "reference-openofm-python-v1.1.csv"),
+                            delimiter=",", names=True)
+        self.assertEqual(list(ref["frame"][:1]), [info["first_frame"]])
+        for side in "LR":
+            for base in ("HFTBA", "FFTBA", "FFHFA", "HXFFA"):
+                for k, axis in enumerate("XYZ"):
+                    col = "%s%s_%s" % (side, base, axis)
+                    np.testing.assert_allclose(out[side + base][:, k], ref[col], atol=1e-4,
+                                               err_msg=col)
+            # paper: the v1.1 hallux has no coronal rotation
+            self.assertLess(np.nanmax(np.abs(out[side + "HXFFA"][:, 2])), 1e-9)
+
     def test_unknown_option_raises(self):
         with self.assertRaises(openofm.OFMError) as cm:
             openofm.static(os.path.join(DEFAULT, "static.c3d"), NoSuchOption=1)
