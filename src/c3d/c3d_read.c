@@ -551,7 +551,6 @@ static int read_all(rd *r, ofm_c3d *c)
     if (proc == 84 || proc == 85 || proc == 86) {
         r->proc = proc;
     } else {
-        /* Some writers leave the byte 0; guess from the header's word 1. */
         char what[64];
         snprintf(what, sizeof what, "unknown processor type %d", proc);
         return fail(r, pstart + 3, "%s", what);

@@ -411,15 +411,28 @@ static int emit_group(wbuf *w, int gid, const char *name, const char *desc,
 }
 
 /* The groups written: the model's, plus POINT/ANALOG/TRIAL when a generated
- * parameter needs them. Returns the count of records for `last` marking. */
+ * parameter needs them. A generated parameter takes the place of the stored
+ * one of the same name (so the file keeps its order); the others follow
+ * their group's stored parameters. Every record is written with its real
+ * "next" offset; the last one is patched to 0 at the end. */
 static const char *const needed_groups[] = {"POINT", "ANALOG", "TRIAL"};
+
+static int emit_generated(wbuf *w, const ofm_c3d *c, const gparam *p, int gid,
+                          const char *gname, ofm_error *err)
+{
+    const ofm_c3d_param *old = ofm_c3d_find_param(c, gname, p->name);
+    size_t count = 1;
+    for (int k = 0; k < p->ndim; k++)
+        count *= (size_t)p->dims[k];
+    prec r = {p->name, old && old->desc ? old->desc : "", old ? old->locked : 0,
+              p->type, p->ndim, p->dims, count, p->data};
+    return emit_param(w, gid, &r, 0, err, gname);
+}
 
 static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
 {
-    /* Count records first so the last one gets a 0 "next" offset. */
-    size_t total = 0, done = 0;
-    size_t extra_groups = 0;
     int need[3] = {0, 0, 0};
+    size_t extra_groups = 0;
     for (int k = 0; k < 3; k++) {
         int used = 0;
         for (size_t i = 0; i < g->n; i++)
@@ -432,26 +445,13 @@ static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
     }
     if (c->ngroups + extra_groups > 127)
         return ofm_error_set(err, OFM_EUSAGE, "C3D write: more than 127 groups");
-    for (size_t gi = 0; gi < c->ngroups; gi++) {
-        const ofm_c3d_group *grp = &c->groups[gi];
-        total++;
-        for (size_t i = 0; i < grp->nparams; i++)
-            if (!generated_elsewhere(g, grp->name, grp->params[i].name))
-                total++;
-        for (size_t i = 0; i < g->n; i++)
-            if (same_name(g->p[i].group, grp->name))
-                total++;
-    }
-    for (int k = 0; k < 3; k++)
-        if (need[k]) {
-            total++;
-            for (size_t i = 0; i < g->n; i++)
-                if (same_name(g->p[i].group, needed_groups[k]))
-                    total++;
-        }
+    char *done = calloc(g->n ? g->n : 1, 1);   /* generated already written */
+    if (!done)
+        return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
 
-    int gid = 0, rc;
-    for (size_t gi = 0; gi < c->ngroups + 3; gi++) {
+    int gid = 0, rc = 0;
+    size_t last_next = 0;   /* offset of the last record's "next" word */
+    for (size_t gi = 0; gi < c->ngroups + 3 && !rc; gi++) {
         const char *gname, *gdesc = "";
         int glocked = 0;
         const ofm_c3d_group *grp = NULL;
@@ -466,31 +466,40 @@ static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
             gname = needed_groups[gi - c->ngroups];
         }
         gid++;
-        if ((rc = emit_group(w, gid, gname, gdesc, glocked, ++done == total, err)))
-            return rc;
-        for (size_t i = 0; grp && i < grp->nparams; i++) {
+        last_next = w->len + 2 + strlen(gname);
+        if ((rc = emit_group(w, gid, gname, gdesc, glocked, 0, err)))
+            break;
+        for (size_t i = 0; grp && i < grp->nparams && !rc; i++) {
             const ofm_c3d_param *p = &grp->params[i];
-            if (generated_elsewhere(g, gname, p->name))
+            const gparam *gp = gen_find(g, gname, p->name);
+            if (gp) {
+                if (done[gp - g->p])
+                    continue;      /* a duplicate of a generated name */
+                done[gp - g->p] = 1;
+                last_next = w->len + 2 + strlen(gp->name);
+                rc = emit_generated(w, c, gp, gid, gname, err);
                 continue;
+            }
+            if (generated_elsewhere(g, gname, p->name))
+                continue;          /* stale LABELS2.. / DESCRIPTIONS2.. */
             prec r = {p->name, p->desc ? p->desc : "", p->locked, p->type, p->ndim, p->dims,
                       p->count, p->data};
-            if ((rc = emit_param(w, gid, &r, ++done == total, err, gname)))
-                return rc;
+            last_next = w->len + 2 + strlen(p->name);
+            rc = emit_param(w, gid, &r, 0, err, gname);
         }
-        for (size_t i = 0; i < g->n; i++) {
-            const gparam *p = &g->p[i];
-            if (!same_name(p->group, gname))
+        for (size_t i = 0; i < g->n && !rc; i++) {
+            if (done[i] || !same_name(g->p[i].group, gname))
                 continue;
-            const ofm_c3d_param *old = ofm_c3d_find_param(c, gname, p->name);
-            size_t count = 1;
-            for (int k = 0; k < p->ndim; k++)
-                count *= (size_t)p->dims[k];
-            prec r = {p->name, old && old->desc ? old->desc : "", old ? old->locked : 0,
-                      p->type, p->ndim, p->dims, count, p->data};
-            if ((rc = emit_param(w, gid, &r, ++done == total, err, gname)))
-                return rc;
+            done[i] = 1;
+            last_next = w->len + 2 + strlen(g->p[i].name);
+            rc = emit_generated(w, c, &g->p[i], gid, gname, err);
         }
     }
+    free(done);
+    if (rc)
+        return rc;
+    if (last_next)
+        put_u16_at(w->b + last_next, 0);
     return 0;
 }
 
