@@ -81,8 +81,9 @@ typedef struct ofm_segdef {
 } ofm_segdef;
 
 /* Build the frames of `n` table rows for one side over all frames. A row
- * whose points are absent is skipped (its frame stays NaN-free absent:
- * the segment is not created) unless `required`. */
+ * whose points are absent from the trial is skipped (the segment is not
+ * created, so the outputs that need it are not produced); a frame whose
+ * points are missing in some frames is NaN in exactly those frames. */
 int ofm_build_segments(const ofm_pts *p, ofm_segs *s, int side,
                        const ofm_segdef *tab, size_t n, ofm_error *err);
 
