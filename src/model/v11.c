@@ -23,6 +23,9 @@ static const ofm_segdef v11_segs[] = {
     {"HindFoot", "HE0", "HE0", "HFplantar", "PCA", "HE0", "xzy", 0},
     /* x proxFF -> projTOE, y = (D5M0 - D1M0) x x: up (right side) */
     {"ForeFoot", "TOE0", "PROXFF", "TOE0", "D1M0", "D5M0", "xyz", 1},
+    /* whole foot (openOFM's WFTBA; not in the paper): x HEE -> TOE as
+     * openOFM (checked: WFTBA X and Y), z = x x (PCA - HEE) our choice */
+    {"WholeFoot", "HE0", "HE0", "TOE", "PCA", "HE0", "xzy", 0},
 };
 /* hallux long axis y; x = (forefoot z) x y (new) or (D5M0 - D1M0) x y */
 static const ofm_segdef v11_hallux_new = {"Hallux", "D1M0", "D1M0", "HLX",
@@ -51,6 +54,8 @@ const ofm_angledef ofm_v11_angles[] = {
     {"FFHFA", "HindFoot", "ForeFoot", {0, 1, 2}, {1, 1, 1}, L23, {0, 0, 0}, OFM_ANG_ZYX},
     {"HXFFA", "ForeFoot", "Hallux", {0, 1, 2}, {1, 1, -1}, {1, -1, -1}, {0, 0, 0},
      OFM_ANG_ZYX | OFM_ANG_HALLUX11},
+    /* openOFM flips no WFTBA component on the left */
+    {"WFTBA", "Tibia", "WholeFoot", {0, 1, 2}, {1, 1, 1}, {1, 1, 1}, {0, 0, 0}, OFM_ANG_ZYX},
 };
 #undef L23
 const size_t ofm_v11_nangles = sizeof ofm_v11_angles / sizeof ofm_v11_angles[0];
