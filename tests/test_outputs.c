@@ -125,6 +125,8 @@ static void test_to_c3d_synthetic(void)
         CHECK(s[0] == 0 && s[1] == 0 && s[2] == 18.5f && s[3] == 0.0f);
         s = ofm_c3d_sample(c, 1, 2);
         CHECK(s[3] == -1.0f);
+        s = ofm_c3d_sample(c, 2, 2);
+        CHECK(s[3] == -1.0f);
         s = ofm_c3d_sample(c, 1, 3); /* marker, mm -> m */
         CHECK(s[0] == (float)0.1 && s[1] == (float)0.2 && s[2] == (float)0.3 && s[3] == 0);
         s = ofm_c3d_sample(c, 3, 3);
@@ -154,8 +156,20 @@ static void test_to_c3d_synthetic(void)
 
     /* a second store replaces, it does not duplicate */
     o->channels[0].kind = OFM_OUT_SCALAR; /* and a channel may change list */
+    for (int f = 0; f < 3; f++)
+        o->channels[0].xyz[f * 3 + 1] = o->channels[0].xyz[f * 3 + 2] = 0.0;
     CHECK(ofm_outputs_to_c3d(o, c, &err) == 0);
     CHECK(c->npoints == 4);
+    if (ia == 1) {
+        /* a scalar with its value in X (model.h) goes to Z as in Vicon's:
+         * RTIBA's X holds 1.5 (191), NaN (192), 7e-12 (193) */
+        float *s = ofm_c3d_sample(c, 1, 1);
+        CHECK(s[0] == 0 && s[1] == 0 && s[2] == 1.5f && s[3] == 0.0f);
+        s = ofm_c3d_sample(c, 2, 1);
+        CHECK(s[3] == -1.0f);
+        s = ofm_c3d_sample(c, 3, 1);
+        CHECK(s[2] == 7e-12f && s[3] == 0.0f);
+    }
     CHECK(count_list(c, "ANGLES", "RTIBA") == 0);
     CHECK(count_list(c, "SCALARS", "RTIBA") == 1);
     CHECK(count_list(c, "SCALARS", "LArchHeightIndex") == 1);

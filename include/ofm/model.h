@@ -228,8 +228,10 @@ const ofm_channel *ofm_outputs_find(const ofm_outputs *o, const char *name);
  * name. Frame i of o goes to C3D frame o->first_frame + i - c->first_frame
  * (o must lie within c); C3D frames o does not cover become invalid.
  * A sample is valid (residual 0, as Vicon writes) when x, y and z are all
- * finite — for a scalar when any is, the others written as 0 — else invalid
- * (0, 0, 0, residual -1). Markers are converted from mm to POINT:UNITS. */
+ * finite, else invalid (0, 0, 0, residual -1). A scalar is written as Vicon
+ * does, (0, 0, value): its value is taken from the component that holds it
+ * (X as above, or Z as in Vicon's files: the one with the most finite
+ * non-zero samples). Markers are converted from mm to POINT:UNITS. */
 int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err);
 /* Wide CSV: frame, <name>_X, _Y, _Z ... ; empty cells for NaN. */
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,

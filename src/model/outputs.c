@@ -3,7 +3,8 @@
  * storing them in a C3D the way Vicon's plug-ins do (see ofm/model.h).
  *
  * Vicon layout (checked on Default/dynamic_processed.c3d): every output is a
- * POINT channel with an empty description and residual 0 when valid; its
+ * POINT channel with an empty description and residual 0 when valid (a
+ * scalar as x = y = 0, z = value); its
  * label is listed in POINT:ANGLES, POINT:SCALARS or POINT:MODELED_MARKERS;
  * POINT:ANGLE_UNITS "deg", SCALAR_UNITS and MODELED_MARKER_UNITS the point
  * unit; POINT:TYPE_GROUPS pairs each list with its type name
@@ -297,10 +298,29 @@ static double mm_per_unit(const char *u)
     return 0.0;
 }
 
+/* Which component of a scalar channel holds the value: the one with the
+ * most finite non-zero samples (model.h puts it in X, Vicon's files in Z;
+ * both are read right). Ties go to X. */
+static int scalar_component(const ofm_channel *ch, size_t nframes)
+{
+    size_t count[3] = {0, 0, 0};
+    for (size_t i = 0; i < nframes; i++)
+        for (int k = 0; k < 3; k++) {
+            double v = ch->xyz[i * 3 + k];
+            count[k] += isfinite(v) && v != 0.0;
+        }
+    int best = 0;
+    for (int k = 1; k < 3; k++)
+        if (count[k] > count[best])
+            best = k;
+    return best;
+}
+
 static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *ch,
                           size_t p, double scale)
 {
     long shift = o->first_frame - c->first_frame;
+    int sk = ch->kind == OFM_OUT_SCALAR ? scalar_component(ch, o->nframes) : 0;
     for (size_t f = 0; f < c->nframes; f++) {
         float *s = ofm_c3d_sample(c, f, p);
         long i = (long)f - shift;
@@ -309,13 +329,17 @@ static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *c
         if (i < 0 || (size_t)i >= o->nframes)
             continue;
         const double *v = ch->xyz + (size_t)i * 3;
-        int fin[3] = {isfinite(v[0]), isfinite(v[1]), isfinite(v[2])};
-        int ok = ch->kind == OFM_OUT_SCALAR ? (fin[0] || fin[1] || fin[2])
-                                            : (fin[0] && fin[1] && fin[2]);
-        if (!ok)
+        if (ch->kind == OFM_OUT_SCALAR) {
+            if (!isfinite(v[sk]))
+                continue;
+            s[2] = (float)v[sk]; /* Vicon: (0, 0, value) */
+            s[3] = 0.0f;
+            continue;
+        }
+        if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
             continue;
         for (int k = 0; k < 3; k++)
-            s[k] = fin[k] ? (float)(v[k] * scale) : 0.0f;
+            s[k] = (float)(v[k] * scale);
         s[3] = 0.0f;
     }
 }
