@@ -288,6 +288,63 @@ done:
     ofm_calib_free(cal);
 }
 
+/* Mean over frames of component k of a channel. */
+static double mean_of(const ofm_outputs *o, const char *name, int k)
+{
+    const ofm_channel *ch = ofm_outputs_find(o, name);
+    double sum = 0;
+    size_t n = 0;
+    for (size_t i = 0; ch && i < o->nframes; i++)
+        if (!isnan(ch->xyz[3 * i + k])) {
+            sum += ch->xyz[3 * i + k];
+            n++;
+        }
+    return n ? sum / (double)n : NAN;
+}
+
+/* Thigh and shank rotation offsets: the same offset on both sides turns
+ * the femur / tibia the same way in Vicon's mirrored output conventions,
+ * by about the offset (it is defined in a projection, so not exactly). */
+static void test_rotation_offsets(const ofm_trial *st, const ofm_settings *ss,
+                                  const ofm_trial *dy, const ofm_settings *ds)
+{
+    static const struct {
+        const char *set, *angle;
+    } cases[] = {{"ShankRotation", "KNA"}, {"ThighRotation", "HPA"}};
+    ofm_calib *cal = NULL;
+    ofm_outputs *ref = NULL;
+    ofm_error err;
+    CHECK(ofm_calibrate(st, ss, &cal, &err) == 0);
+    CHECK(cal && ofm_process_dynamic(dy, cal, ds, &ref, &err) == 0);
+    for (size_t c = 0; ref && c < 2; c++) {
+        ofm_settings o = *ds;
+        ofm_outputs *out = NULL;
+        char l[32], r[32];
+        snprintf(l, sizeof l, "L%s", cases[c].set);
+        snprintf(r, sizeof r, "R%s", cases[c].set);
+        set(&o, l, "10");
+        set(&o, r, "10");
+        CHECK(ofm_process_dynamic(dy, cal, &o, &out, &err) == 0);
+        if (!out)
+            continue;
+        double d[2];
+        for (int side = 0; side < 2; side++) {
+            char name[32];
+            snprintf(name, sizeof name, "%c%s", "LR"[side], cases[c].angle);
+            d[side] = mean_of(out, name, 2) - mean_of(ref, name, 2);
+        }
+        printf("%s 10 deg: L%s z %+.2f, R%s z %+.2f deg\n", cases[c].set,
+               cases[c].angle, d[0], cases[c].angle, d[1]);
+        CHECK_MSG(d[0] * d[1] > 0, "%s: sides turn opposite ways", cases[c].set);
+        for (int side = 0; side < 2; side++)
+            CHECK_MSG(fabs(d[side]) > 5 && fabs(d[side]) < 20,
+                      "%s: %c change %.2f deg", cases[c].set, "LR"[side], d[side]);
+        ofm_outputs_free(out);
+    }
+    ofm_outputs_free(ref);
+    ofm_calib_free(cal);
+}
+
 int main(void)
 {
     if (!test_shared_dir())
@@ -299,6 +356,7 @@ int main(void)
     if (st && dy) {
         test_static_options(st, &ss);
         test_missing(st, &ss, dy, &ds);
+        test_rotation_offsets(st, &ss, dy, &ds);
     }
     ofm_trial_free(st);
     ofm_trial_free(dy);
