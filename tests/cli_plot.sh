@@ -49,6 +49,17 @@ check '[ $(grep -c "stroke-dasharray" "$T/vs.svg") -ge 30 ]'
 check 'grep -q "N/A (always 0 in v1.1)" "$T/v11.svg"'
 check '! grep -q "N/A" "$T/both.svg"'
 
+# the version is read from PROCESSING:OFMVersion of our own outputs
+"$OFM" process --static "$DEF/static.c3d" --dynamic "$DEF/dynamic.c3d" -o "$T/o11.c3d" --version 1.1 2>/dev/null
+if [ $? -eq 0 ]; then
+  "$OFM" plot "$T/o11.c3d" -o "$T/o11.svg"; check '[ $? -eq 0 ]'
+  check 'grep -q "N/A (always 0 in v1.1)" "$T/o11.svg"'
+  "$OFM" plot "$T/o11.c3d" -o "$T/o11b.svg" --version 1.0; check '[ $? -eq 0 ]'
+  check '! grep -q "N/A" "$T/o11b.svg"'
+else
+  echo "FAIL: ofm process --version 1.1"; fail=1
+fi
+
 if command -v rsvg-convert >/dev/null; then
   "$OFM" plot "$P" -o "$T/f.png"; check '[ $? -eq 0 ]'
   check '[ "$(head -c 8 "$T/f.png" | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]'

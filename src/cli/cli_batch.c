@@ -378,11 +378,8 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
     }
     if (rc == OFM_OK)
         rc = ofm_outputs_to_c3d(o, c, err);
-    if (rc == OFM_OK)
+    if (rc == OFM_OK) /* also stores PROCESSING:OFMVersion for ofm plot */
         rc = ofm_calib_to_c3d(s->cal, c, err);
-    if (rc == OFM_OK)
-        rc = ofm_c3d_set_float(c, "PROCESSING", "OFMVersion",
-                               o->version == OFM_V1_1 ? 1.1 : 1.0, err);
     if (rc == OFM_OK && b->outdir) {
         char dir[4096];
         snprintf(dir, sizeof dir, "%s", t->out);
