@@ -290,6 +290,34 @@ static void check_vicon_calibration(const ofm_trial *dy, const ofm_settings *ds,
     ofm_calib_free(cal);
 }
 
+/* Vicon's processed walking trial as input: its output channels (HJC,
+ * D1M0, PROXFF, ... as modeled markers) must not leak into the model, so
+ * every output is bit for bit the one from the raw trial. */
+static void check_processed_input(const ofm_calib *cal, const ofm_settings *ds,
+                                  const ofm_c3d *vd, const ofm_outputs *ref)
+{
+    ofm_trial *t = trial_of(vd, "dynamic_processed.c3d");
+    ofm_outputs *o = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    int rc = t ? ofm_process_dynamic(t, cal, ds, &o, &err) : -1;
+    CHECK_MSG(rc == 0, "processed trial as input: %s", err.msg);
+    size_t differ = 0;
+    for (size_t k = 0; o && k < ref->nchannels; k++) {
+        const ofm_channel *b = ofm_outputs_find(o, ref->channels[k].name);
+        CHECK_MSG(b != NULL, "%s missing", ref->channels[k].name);
+        if (b && memcmp(b->xyz, ref->channels[k].xyz,
+                        ref->nframes * 3 * sizeof(double)) != 0) {
+            differ++;
+            fprintf(stderr, "processed input changes %s\n", b->name);
+        }
+    }
+    CHECK_MSG(o && o->nchannels == ref->nchannels && differ == 0,
+              "processed trial as input: %zu channels differ", differ);
+    ofm_outputs_free(o);
+    ofm_trial_free(t);
+}
+
 /* ---- turning the laboratory ------------------------------------------ */
 
 static ofm_trial *rotated(const ofm_trial *t, double deg)
@@ -390,6 +418,7 @@ int main(void)
         check_markers(o, vd);
         print_pig(o, vd);
         check_vicon_calibration(dy, &ds, vs, vd);
+        check_processed_input(cal, &ds, vd, o);
         printf("\n");
         static const double turns[] = {90, 180, 270, 37};
         for (size_t k = 0; k < 3; k++)

@@ -26,8 +26,8 @@
 #include "ofm/error.h"
 #include "ofm/model.h"
 
-#define OFM_MAXPTS 160
-#define OFM_MAXSEGS 48
+#define OFM_MAXPTS 1024 /* full-body marker sets + processed files fit */
+#define OFM_MAXSEGS 64
 #define OFM_NAMELEN 24
 
 typedef struct ofm_pts {
