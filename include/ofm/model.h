@@ -79,8 +79,8 @@ typedef struct ofm_settings {
     double thigh_rotation[2];        /* L/RThighRotation, deg */
     double shank_rotation[2];        /* L/RShankRotation, deg */
     double tibial_torsion[2];        /* L/RTibialTorsion, deg */
-    double static_plantflex[2];      /* L/RStaticPlantFlex, deg */
-    double static_rotoff[2];         /* L/RStaticRotOff, deg */
+    double static_plantflex[2];      /* L/RStaticPlantFlex, rad (as Vicon stores it) */
+    double static_rotoff[2];         /* L/RStaticRotOff, rad (as Vicon stores it) */
     double xray_offset[2];           /* L/RXRayOffset, deg */
     /* options */
     int hindfoot_flat[2];            /* L/RHindFootFlat */
