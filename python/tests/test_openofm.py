@@ -87,6 +87,33 @@ class TestErrors(unittest.TestCase):
         self.assertAlmostEqual(r[0]["rmse"], 3.0)
 
 
+SAMPLE01 = os.path.join(SHARED, "data", "c3d", "c3d.org", "sample_01") if SHARED else None
+
+
+@unittest.skipIf(np is None, "numpy not installed")
+@unittest.skipIf(openofm is None, "openofm not importable: %s" % _import_error)
+@unittest.skipIf(SAMPLE01 is None or not os.path.isdir(SAMPLE01 or ""), "c3d.org samples not found")
+class TestSample01(unittest.TestCase):
+    """c3d.org sample_01: the same data in six encodings (its readme)."""
+
+    def test_six_variants_identical(self):
+        base = openofm.read_c3d(os.path.join(SAMPLE01, "Eb015pr.c3d"))
+        self.assertEqual(base.points.shape, (450, 26, 3))
+        self.assertEqual(base.rate, 50.0)
+        self.assertEqual(base.analog.shape, (450 * 4, 16))
+        self.assertEqual(base.analog_rate, 200.0)
+        self.assertEqual(base.analog_labels[:3], ["FX1", "FY1", "FZ1"])
+        self.assertEqual(base.parameters["ANALOG"]["USED"], 16)
+        for name in ("Eb015pi", "Eb015si", "Eb015sr", "Eb015vi", "Eb015vr"):
+            c = openofm.read_c3d(os.path.join(SAMPLE01, name + ".c3d"))
+            self.assertEqual(c.labels, base.labels, name)
+            np.testing.assert_array_equal(np.isnan(c.points), np.isnan(base.points), name)
+            # integer files hold multiples of POINT:SCALE (0.0833 here)
+            np.testing.assert_allclose(c.points, base.points, atol=0.05, equal_nan=True,
+                                       err_msg=name)
+            np.testing.assert_allclose(c.analog, base.analog, atol=1e-3, err_msg=name)
+
+
 @unittest.skipIf(np is None, "numpy not installed")
 @unittest.skipIf(openofm is None, "openofm not importable: %s" % _import_error)
 @unittest.skipIf(DEFAULT is None, "shared data not found")
