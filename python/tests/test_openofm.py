@@ -195,6 +195,44 @@ class TestDefault(unittest.TestCase):
             # paper: the v1.1 hallux has no coronal rotation
             self.assertLess(np.nanmax(np.abs(out[side + "HXFFA"][:, 2])), 1e-9)
 
+    def test_settings_file_and_precedence(self):
+        s, d = os.path.join(DEFAULT, "static.c3d"), os.path.join(DEFAULT, "dynamic.c3d")
+        tmp = tempfile.mkdtemp()
+        try:
+            yml = os.path.join(tmp, "settings.yml")
+            with open(yml, "w") as f:
+                f.write("processing:\n  RHindFootFlat: True\n")
+            from_file = openofm.process(s, d, settings=yml)
+            from_option = openofm.process(s, d, RHindFootFlat=True)
+            base = openofm.process(s, d, RHindFootFlat=False)
+            np.testing.assert_array_equal(from_file["RHFTBA"], from_option["RHFTBA"])
+            # a keyword option wins over the file
+            overridden = openofm.process(s, d, settings=yml, RHindFootFlat=False)
+            np.testing.assert_array_equal(overridden["RHFTBA"], base["RHFTBA"])
+            self.assertGreater(np.nanmax(np.abs(from_file["RHFTBA"] - base["RHFTBA"])), 0.01)
+            with open(yml, "w") as f:
+                f.write("processing:\n  - not a mapping\n")
+            with self.assertRaises(openofm.OFMError):
+                openofm.static(s, settings=yml)
+        finally:
+            shutil.rmtree(tmp)
+
+    def test_calibration_save_load(self):
+        cal = openofm.static(os.path.join(DEFAULT, "static.c3d"))
+        tmp = tempfile.mkdtemp()
+        try:
+            path = os.path.join(tmp, "calib.txt")
+            cal.save(path)
+            back = openofm.Calibration.load(path)
+            self.assertEqual(back.version, cal.version)
+            self.assertEqual(back.foot_length, cal.foot_length)
+            self.assertEqual(back.points, cal.points)
+            d = os.path.join(DEFAULT, "dynamic.c3d")
+            np.testing.assert_array_equal(openofm.dynamic(d, back)["LFFHFA"],
+                                          openofm.dynamic(d, cal)["LFFHFA"])
+        finally:
+            shutil.rmtree(tmp)
+
     def test_unknown_option_raises(self):
         with self.assertRaises(openofm.OFMError) as cm:
             openofm.static(os.path.join(DEFAULT, "static.c3d"), NoSuchOption=1)
