@@ -1,11 +1,365 @@
-/* cli_demo.c — placeholder until the command is written. */
+/*
+ * cli_demo.c — `ofm demo [DIR] [--direction D] [--noise MM] [--seed N]
+ * [--cycles N] [--version 1.0|1.1|both]`: make the synthetic static and
+ * walking trials of ofm/synth.h, write them as C3D, read them back like any
+ * session, calibrate and process them with v1.1 and v1.0, write the
+ * processed C3D and CSV files, and print how far the recovered angles are
+ * from the imposed ones and how far v1.0 is from v1.1.
+ *
+ * Without DIR everything is written into a fresh temporary folder beside
+ * ./ofm-demo and then renamed into ./ofm-demo file by file, so an
+ * interrupted run leaves no half-written demo and a rerun replaces only the
+ * demo's own files. Needs no shared data: this is the first command to try.
+ */
 #include "cli/cli.h"
+
+#include "ofm/c3d.h"
 #include "ofm/error.h"
+#include "ofm/model.h"
+#include "ofm/synth.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define DEFAULT_DIR "ofm-demo"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: ofm demo [DIR] [--direction +X|-X|+Y|-Y] [--noise MM] [--seed N]\n"
+            "                [--cycles N] [--version 1.0|1.1|both]\n\n"
+            "Build a synthetic subject whose joint angles are known (docs/synthetic.md),\n"
+            "write static.c3d and dynamic.c3d, process them with OFM v1.1 and v1.0 and\n"
+            "print max |recovered - imposed| per joint and the v1.0 - v1.1 differences.\n"
+            "Outputs: static.c3d, dynamic.c3d, imposed.csv, dynamic-v1.1.c3d/.csv,\n"
+            "dynamic-v1.0.c3d/.csv in DIR (default ./" DEFAULT_DIR ").\n\n"
+            "options:\n"
+            "  --direction D   lab walking direction (default +X)\n"
+            "  --noise MM      Gaussian marker noise, sigma in mm (default 0)\n"
+            "  --seed N        noise seed (default 1)\n"
+            "  --cycles N      strides (default 3)\n"
+            "  --version V     1.0, 1.1 or both (default both)\n"
+            "  -h, --help      this help\n");
+}
+
+static const char *const FILES[] = {"static.c3d",       "dynamic.c3d",      "imposed.csv",
+                                    "dynamic-v1.1.c3d", "dynamic-v1.1.csv", "dynamic-v1.0.c3d",
+                                    "dynamic-v1.0.csv"};
+#define NFILES (sizeof FILES / sizeof FILES[0])
+
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static void join(char *buf, size_t n, const char *dir, const char *file)
+{
+    snprintf(buf, n, "%s/%s", dir, file);
+}
+
+/* imposed.csv: frame, <side><joint>_X/_Y/_Z, <side>ArchHeightIndex */
+static int write_truth(const ofm_synth *sy, const char *path, ofm_error *err)
+{
+    char tmp[4300];
+    snprintf(tmp, sizeof tmp, "%.4200s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot create: %s", tmp, strerror(errno));
+    fprintf(f, "frame");
+    for (int side = 0; side < 2; side++) {
+        for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
+            for (int k = 0; k < 3; k++)
+                fprintf(f, ",%c%s_%c", side ? 'R' : 'L', ofm_synth_joint_name(j), "XYZ"[k]);
+        fprintf(f, ",%cArchHeightIndex", side ? 'R' : 'L');
+    }
+    fputc('\n', f);
+    for (size_t i = 0; i < sy->dyn->nframes; i++) {
+        fprintf(f, "%ld", sy->dyn->first_frame + (long)i);
+        for (int side = 0; side < 2; side++) {
+            for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
+                for (int k = 0; k < 3; k++)
+                    fprintf(f, ",%.9f", sy->truth[side][j][3 * i + (size_t)k]);
+            fprintf(f, ",%.9f", sy->arch_height_index[side]);
+        }
+        fputc('\n', f);
+    }
+    if (ferror(f) | fclose(f)) {
+        remove(tmp);
+        return ofm_error_set(err, OFM_EIO, "%s: write failed", tmp);
+    }
+    if (rename(tmp, path) != 0) {
+        remove(tmp);
+        return ofm_error_set(err, OFM_EIO, "%s: cannot rename into place: %s", path,
+                             strerror(errno));
+    }
+    return OFM_OK;
+}
+
+/* Calibrate + process one version from the written files; write the
+ * processed C3D and CSV. */
+static int run_version(const char *dir, ofm_version v, ofm_outputs **out, ofm_error *err)
+{
+    char sp[4200], dp[4200], oc[4200], ov[4200];
+    const char *tag = v == OFM_V1_1 ? "v1.1" : "v1.0";
+    join(sp, sizeof sp, dir, "static.c3d");
+    join(dp, sizeof dp, dir, "dynamic.c3d");
+    snprintf(oc, sizeof oc, "%s/dynamic-%s.c3d", dir, tag);
+    snprintf(ov, sizeof ov, "%s/dynamic-%s.csv", dir, tag);
+    ofm_c3d *cs = NULL, *cd = NULL;
+    ofm_trial *ts = NULL, *td = NULL;
+    ofm_calib *cal = NULL;
+    ofm_settings set;
+    int rc;
+    *out = NULL;
+    if ((rc = ofm_c3d_read(sp, &cs, err)) || (rc = ofm_c3d_read(dp, &cd, err)) ||
+        (rc = ofm_trial_from_c3d(cs, sp, &ts, err)) ||
+        (rc = ofm_trial_from_c3d(cd, dp, &td, err)))
+        goto done;
+    ofm_settings_init(&set);
+    ofm_settings_from_c3d(cs, &set);
+    set.version = v;
+    if ((rc = ofm_calibrate(ts, &set, &cal, err)) ||
+        (rc = ofm_process_dynamic(td, cal, NULL, out, err)) ||
+        (rc = ofm_outputs_to_c3d(*out, cd, err)) || (rc = ofm_calib_to_c3d(cal, cd, err)) ||
+        (rc = ofm_c3d_write(cd, oc, err)) || (rc = ofm_outputs_write_csv(*out, ov, err)))
+        goto done;
+done:
+    if (rc) {
+        ofm_outputs_free(*out);
+        *out = NULL;
+        ofm_error_prefix(err, "%s: ", tag);
+    }
+    ofm_calib_free(cal);
+    ofm_trial_free(ts);
+    ofm_trial_free(td);
+    ofm_c3d_free(cs);
+    ofm_c3d_free(cd);
+    return rc;
+}
+
+static const ofm_channel *chan(const ofm_outputs *o, int side, const char *name)
+{
+    char full[48];
+    snprintf(full, sizeof full, "%c%s", side ? 'R' : 'L', name);
+    return o ? ofm_outputs_find(o, full) : NULL;
+}
+
+/* max |o - truth| for one component; NAN when the channel is missing. */
+static double max_err(const ofm_outputs *o, const ofm_synth *sy, int side, int j, int k)
+{
+    const ofm_channel *c = chan(o, side, ofm_synth_joint_name(j));
+    if (!c)
+        return NAN;
+    double m = 0;
+    for (size_t f = 0; f < o->nframes && f < sy->dyn->nframes; f++) {
+        double d = fabs(c->xyz[3 * f + (size_t)k] - sy->truth[side][j][3 * f + (size_t)k]);
+        if (!isfinite(d))
+            return INFINITY;
+        m = fmax(m, d);
+    }
+    return m;
+}
+
+static void print_recovery(const ofm_outputs *o, const ofm_synth *sy, const char *tag)
+{
+    printf("\n%s: max |recovered - imposed| (deg; arch height index in %% of foot length)\n",
+           tag);
+    printf("  %-16s %9s %9s %9s   %9s %9s %9s\n", "", "left X", "Y", "Z", "right X", "Y", "Z");
+    for (int j = 0; j < OFM_SYNTH_NJOINTS; j++) {
+        printf("  %-16s", ofm_synth_joint_name(j));
+        for (int side = 0; side < 2; side++) {
+            for (int k = 0; k < 3; k++)
+                printf(" %9.2g", max_err(o, sy, side, j, k));
+            printf(side ? "\n" : "  ");
+        }
+    }
+    printf("  %-16s", "ArchHeightIndex");
+    for (int side = 0; side < 2; side++) {
+        const ofm_channel *c = chan(o, side, "ArchHeightIndex");
+        double m = c ? 0 : NAN;
+        for (size_t f = 0; c && f < o->nframes; f++)
+            m = fmax(m, fabs(c->xyz[3 * f] - sy->arch_height_index[side]));
+        printf(" %9.2g %9s %9s%s", m, "", "", side ? "\n" : "  ");
+    }
+}
+
+static void print_v10_v11(const ofm_outputs *a, const ofm_outputs *b, double noise)
+{
+    printf("\nv1.0 - v1.1: max |difference| (deg; same sign conventions, see "
+           "docs/model-v1.1.md)\n");
+    printf("  %-16s %9s %9s %9s   %9s %9s %9s\n", "", "left X", "Y", "Z", "right X", "Y", "Z");
+    for (int j = 0; j < OFM_SYNTH_NJOINTS; j++) {
+        const char *nm = ofm_synth_joint_name(j);
+        printf("  %-16s", nm);
+        for (int side = 0; side < 2; side++) {
+            const ofm_channel *x = chan(a, side, nm), *y = chan(b, side, nm);
+            for (int k = 0; k < 3; k++) {
+                double m = x && y ? 0 : NAN;
+                for (size_t f = 0; x && y && f < a->nframes && f < b->nframes; f++)
+                    m = fmax(m, fabs(x->xyz[3 * f + (size_t)k] - y->xyz[3 * f + (size_t)k]));
+                printf(" %9.2g", m);
+            }
+            printf(side ? "\n" : "  ");
+        }
+    }
+    printf("  (the hallux Z: v1.0's hallux keeps a coronal angle, v1.1's is 0 by\n"
+           "   definition; ");
+    if (noise > 0)
+        printf("with marker noise the rest is mostly REPLACE4, which v1.0\n"
+               "   applies to the clusters and v1.1 does not)\n");
+    else
+        printf("the other joints agree because the synthetic Plug-in Gait\n"
+               "   joint centres lie on the OFM tibia axis and the clusters are rigid)\n");
+}
+
+/* Move the finished files of tmp into dir (created when absent). */
+static int publish(const char *tmp, const char *dir, ofm_error *err)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot create folder: %s", dir, strerror(errno));
+    for (size_t i = 0; i < NFILES; i++) {
+        char a[4200], b[4200];
+        join(a, sizeof a, tmp, FILES[i]);
+        join(b, sizeof b, dir, FILES[i]);
+        if (access(a, F_OK) != 0)
+            continue;
+        if (rename(a, b) != 0)
+            return ofm_error_set(err, OFM_EIO, "%s: cannot move into place: %s", b,
+                                 strerror(errno));
+    }
+    rmdir(tmp);
+    return OFM_OK;
+}
+
+static void cleanup_tmp(const char *tmp)
+{
+    for (size_t i = 0; i < NFILES; i++) {
+        char a[4200];
+        join(a, sizeof a, tmp, FILES[i]);
+        remove(a);
+    }
+    rmdir(tmp);
+}
 
 int cmd_demo(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_fail("demo", OFM_EUSAGE, "not implemented yet");
+    const char *dir = NULL;
+    int run10 = 1, run11 = 1;
+    ofm_synth_opts o;
+    ofm_synth_opts_init(&o);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        double v;
+        if (cli_is_help(a)) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--direction") == 0) {
+            if (!val || ofm_synth_parse_direction(val, &o.direction) != 0)
+                return cli_fail("demo", OFM_EUSAGE, "--direction needs +X, -X, +Y or -Y");
+            i++;
+        } else if (strcmp(a, "--noise") == 0) {
+            if (!val || parse_double(val, &v) || v < 0 || v > 100)
+                return cli_fail("demo", OFM_EUSAGE, "--noise needs a sigma in mm (0-100)");
+            o.noise_mm = v;
+            i++;
+        } else if (strcmp(a, "--seed") == 0) {
+            if (!val || parse_double(val, &v) || v < 0 || v > 1e15 || v != floor(v))
+                return cli_fail("demo", OFM_EUSAGE, "--seed needs a whole number >= 0");
+            o.seed = (unsigned long long)v;
+            i++;
+        } else if (strcmp(a, "--cycles") == 0) {
+            if (!val || parse_double(val, &v) || v < 1 || v > 100 || v != floor(v))
+                return cli_fail("demo", OFM_EUSAGE, "--cycles needs a whole number 1-100");
+            o.cycles = (int)v;
+            i++;
+        } else if (strcmp(a, "--version") == 0) {
+            if (val && strcmp(val, "1.0") == 0)
+                run11 = 0;
+            else if (val && strcmp(val, "1.1") == 0)
+                run10 = 0;
+            else if (!val || strcmp(val, "both") != 0)
+                return cli_fail("demo", OFM_EUSAGE, "--version needs 1.0, 1.1 or both");
+            i++;
+        } else if (a[0] == '-' && a[1]) {
+            cli_fail("demo", OFM_EUSAGE, "unknown option '%s'", a);
+            usage(stderr);
+            return OFM_EUSAGE;
+        } else if (!dir) {
+            dir = a;
+        } else {
+            return cli_fail("demo", OFM_EUSAGE, "more than one folder ('%s')", a);
+        }
+    }
+    ofm_error err;
+    ofm_error_clear(&err);
+    char tmp[64] = "";
+    const char *work = dir;
+    if (!dir) {
+        snprintf(tmp, sizeof tmp, "./.%s.tmpXXXXXX", DEFAULT_DIR);
+        if (!mkdtemp(tmp))
+            return cli_fail("demo", OFM_EIO, "cannot create a temporary folder here: %s",
+                            strerror(errno));
+        work = tmp;
+    } else if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        return cli_fail("demo", OFM_EIO, "%s: cannot create folder: %s", dir, strerror(errno));
+    }
+    ofm_synth *sy = NULL;
+    ofm_outputs *o10 = NULL, *o11 = NULL;
+    char sp[4200], dp[4200], tp[4200];
+    join(sp, sizeof sp, work, "static.c3d");
+    join(dp, sizeof dp, work, "dynamic.c3d");
+    join(tp, sizeof tp, work, "imposed.csv");
+    int rc = ofm_synth_make(&o, &sy, &err);
+    if (!rc)
+        rc = ofm_synth_write(sy, sp, dp, &err);
+    if (!rc)
+        rc = write_truth(sy, tp, &err);
+    if (!rc && run11)
+        rc = run_version(work, OFM_V1_1, &o11, &err);
+    if (!rc && run10)
+        rc = run_version(work, OFM_V1_0, &o10, &err);
+    if (!rc && !dir)
+        rc = publish(tmp, DEFAULT_DIR, &err);
+    if (rc) {
+        if (!dir)
+            cleanup_tmp(tmp);
+        ofm_outputs_free(o10);
+        ofm_outputs_free(o11);
+        ofm_synth_free(sy);
+        return cli_fail("demo", rc, "%s", err.msg);
+    }
+    const char *shown = dir ? dir : "./" DEFAULT_DIR;
+    printf("ofm demo: synthetic subject walking along %s, %d strides at %.0f Hz "
+           "(%zu frames), marker noise %.2g mm, marker diameter %.0f mm\n",
+           ofm_synth_direction_name(o.direction), o.cycles, o.rate, sy->dyn->nframes,
+           o.noise_mm, o.marker_diameter);
+    printf("wrote %s/: static.c3d dynamic.c3d imposed.csv%s%s\n", shown,
+           run11 ? " dynamic-v1.1.c3d/.csv" : "", run10 ? " dynamic-v1.0.c3d/.csv" : "");
+    printf("(the trials went through single-precision C3D files: expect ~1e-4 deg "
+           "without noise)\n");
+    if (o11)
+        print_recovery(o11, sy, "v1.1");
+    if (o10 && !o11)
+        print_recovery(o10, sy, "v1.0");
+    if (o10 && o11)
+        print_v10_v11(o10, o11, o.noise_mm);
+    printf("\nnext: ofm compare %s/dynamic-v1.1.c3d %s/dynamic-v1.0.c3d   "
+           "(or ofm plot, docs/synthetic.md)\n",
+           shown, shown);
+    ofm_outputs_free(o10);
+    ofm_outputs_free(o11);
+    ofm_synth_free(sy);
+    return 0;
 }
-

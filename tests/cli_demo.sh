@@ -1,0 +1,96 @@
+#!/bin/bash
+# cli_demo.sh — `ofm demo` and `ofm compare` from the shell, with no shared
+# data at all (the demo is the README's first command on a fresh clone):
+# default folder via a temporary one, explicit folder, all four directions,
+# the recovered angles in the summary, reruns, usage errors, and compare on
+# the demo's outputs (text and JSON, identical files give 0).
+set -u
+OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
+case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
+T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-demo.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+checks=0 failed=0
+ok() { checks=$((checks + 1)); }
+bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
+run() {
+    local want=$1; shift
+    "$@" >"$T/out" 2>"$T/err"
+    local rc=$?
+    if [ "$rc" -eq "$want" ]; then ok; else
+        bad "exit $rc, wanted $want: $*"; sed 's/^/  stderr: /' "$T/err" | head -5 >&2
+    fi
+}
+has() { if grep -qF -- "$2" "$1"; then ok; else bad "${3:-$1} lacks '$2'"; fi; }
+files="static.c3d dynamic.c3d imposed.csv dynamic-v1.1.c3d dynamic-v1.1.csv dynamic-v1.0.c3d dynamic-v1.0.csv"
+
+# the v1.1 recovery table: every number of the TIBA..HXFFA rows <= LIMIT
+recovered_below() { # FILE LIMIT
+    awk -v lim="$2" '
+        /^v1.1: max/ { on = 1; next }
+        on && /^  (TIBA|HFTBA|FFTBA|FFHFA|HXFFA|ArchHeightIndex) / {
+            for (i = 2; i <= NF; i++) if ($i + 0 > lim) { print "too large: " $0; bad = 1 }
+            rows++
+        }
+        on && /^$/ { on = 0 }
+        END { if (rows != 6) { print "rows: " rows; bad = 1 }; exit bad }' "$1"
+}
+
+# ---- help and usage errors ---------------------------------------------------
+run 0 "$OFM" demo --help
+has "$T/out" "usage: ofm demo"
+for o in --direction --noise --seed --cycles --version; do has "$T/out" "$o" "demo --help"; done
+run 2 "$OFM" demo --direction +Z "$T/x"
+run 2 "$OFM" demo --noise -1 "$T/x"
+run 2 "$OFM" demo --noise abc "$T/x"
+run 2 "$OFM" demo --version 2.0 "$T/x"
+run 2 "$OFM" demo --bogus
+run 2 "$OFM" demo "$T/a" "$T/b"
+if [ "$(wc -l <"$T/err")" -eq 1 ]; then ok; else bad "usage error is not one line"; fi
+
+# ---- default folder: ./ofm-demo, through a temporary folder ---------------------
+mkdir "$T/cwd"
+(cd "$T/cwd" && "$OFM" demo >"$T/out" 2>"$T/err")
+if [ $? -eq 0 ]; then ok; else bad "ofm demo in an empty folder"; cat "$T/err" >&2; fi
+for f in $files; do
+    if [ -s "$T/cwd/ofm-demo/$f" ]; then ok; else bad "ofm-demo/$f missing"; fi
+done
+if [ -z "$(ls -A "$T/cwd" | grep -v '^ofm-demo$')" ]; then ok; else bad "left behind: $(ls -A "$T/cwd")"; fi
+has "$T/out" "walking along +X"
+if recovered_below "$T/out" 0.001; then ok; else bad "v1.1 recovery above 1e-3 deg through C3D"; cat "$T/out" >&2; fi
+# a rerun replaces the demo's files and keeps anything else
+echo keep >"$T/cwd/ofm-demo/notes.txt"
+(cd "$T/cwd" && "$OFM" demo --direction -Y >"$T/out" 2>"$T/err")
+if [ $? -eq 0 ]; then ok; else bad "rerun"; fi
+has "$T/out" "walking along -Y"
+has "$T/cwd/ofm-demo/notes.txt" "keep" "rerun kept notes.txt"
+
+# ---- explicit folders, every direction -------------------------------------------
+for d in +X -X +Y -Y; do
+    run 0 "$OFM" demo "$T/d$d" --direction "$d" --version 1.1
+    has "$T/out" "walking along $d"
+    if recovered_below "$T/out" 0.001; then ok; else bad "direction $d recovery"; cat "$T/out" >&2; fi
+    if [ -e "$T/d$d/dynamic-v1.0.c3d" ]; then bad "--version 1.1 wrote v1.0"; else ok; fi
+done
+# noise: errors of a few degrees, not 0 and not absurd
+run 0 "$OFM" demo "$T/noisy" --noise 0.5 --seed 3
+if recovered_below "$T/out" 0.001 >/dev/null; then bad "noise had no effect"; else ok; fi
+if recovered_below "$T/out" 15; then ok; else bad "noise 0.5 mm gave > 15 deg"; cat "$T/out" >&2; fi
+
+# ---- compare on the demo outputs -----------------------------------------------
+D=$T/d+X
+run 0 "$OFM" compare "$D/dynamic-v1.1.c3d" "$D/dynamic-v1.1.c3d"
+has "$T/out" "mean RMSE 0.000000"
+run 0 "$OFM" compare "$T/cwd/ofm-demo/dynamic-v1.1.c3d" "$T/cwd/ofm-demo/dynamic-v1.0.c3d" --channels HXFFA --json
+has "$T/out" '"name": "RHXFFA", "component": "Z"'
+has "$T/out" '"worst_rmse": {"name":'
+if command -v python3 >/dev/null && /usr/bin/python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$T/out" 2>/dev/null; then ok
+elif [ -x /usr/bin/python3 ]; then bad "compare --json is not valid JSON"; cat "$T/out" >&2; fi
+run 5 "$OFM" compare "$D/dynamic-v1.1.c3d" "$D/dynamic-v1.1.c3d" --channels NOPE
+run 5 "$OFM" compare "$D/static.c3d" "$D/dynamic.c3d"
+run 2 "$OFM" compare "$D/dynamic-v1.1.c3d"
+run 3 "$OFM" compare "$D/absent.c3d" "$D/dynamic.c3d"
+run 0 "$OFM" compare --help
+has "$T/out" "usage: ofm compare"
+
+echo "$checks checks, $failed failed"
+[ "$failed" -eq 0 ]
