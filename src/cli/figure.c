@@ -174,9 +174,14 @@ void fig_write(FILE *f, const fig_spec *s)
                 svg_extent_add(&ex, &a, 1, 1);
                 svg_extent_add(&ex, &b, 1, 1);
             }
-        svg_extent_nice(&ex, 6, &xstep);
+        /* x spans exactly the frames; ticks at round numbers inside */
         xs0 = ex.lo;
         xs1 = ex.hi;
+        svg_extent_nice(&ex, 6, &xstep);
+        if (!(xs1 > xs0)) {
+            xs0 = ex.lo;
+            xs1 = ex.hi;
+        }
     }
     for (int r = 0; r < FIG_ROWS; r++) {
         double py = TOP + r * (PANEL_H + GAP_Y);

@@ -137,7 +137,8 @@ void svg_axes_draw(FILE *f, const svg_axes *a, double xstep, double ystep,
     char buf[64];
     /* grid and tick labels */
     if (ystep > 0) {
-        long k0 = lround(a->y0 / ystep), k1 = lround(a->y1 / ystep);
+        long k0 = (long)ceil(a->y0 / ystep - 1e-9);
+        long k1 = (long)floor(a->y1 / ystep + 1e-9);
         for (long k = k0; k <= k1 && k - k0 < 50; k++) {
             double v = (double)k * ystep;
             double y = map_y(a, v);
@@ -149,7 +150,8 @@ void svg_axes_draw(FILE *f, const svg_axes *a, double xstep, double ystep,
         }
     }
     if (xstep > 0) {
-        long k0 = lround(a->x0 / xstep), k1 = lround(a->x1 / xstep);
+        long k0 = (long)ceil(a->x0 / xstep - 1e-9);
+        long k1 = (long)floor(a->x1 / xstep + 1e-9);
         for (long k = k0; k <= k1 && k - k0 < 50; k++) {
             double v = (double)k * xstep;
             double x = map_x(a, v);
