@@ -248,7 +248,7 @@ static uint8_t *build(const spec *s, size_t *len)
         int n = s->npoints - part * 255;
         if (n > 255)
             n = 255;
-        char nm[16];
+        char nm[32];
         if (part == 0)
             snprintf(nm, sizeof nm, "LABELS");
         else
