@@ -185,7 +185,34 @@ else
     echo "note: $maker not built (OFM_BENCH=OFF): interrupt test not run"
 fi
 
-# 5. the inputs are as they were
+# 5. a subject value missing from both C3D files (its parameter renamed in
+#    place, same length): exit 5, one line naming the value, a file and how
+#    to supply it
+for value in MarkerDiameter LLegLength RKneeWidth; do
+    bad=$(printf '%s' "$value" | sed 's/.$/q/')
+    for f in static dynamic; do
+        perl -0777 -pe "s/$value/$bad/g" <$f.c3d >"t_$f.c3d"
+    done
+    "$ofm" process --static t_static.c3d --dynamic t_dynamic.c3d -o out_sv.c3d \
+        >/dev/null 2>sv.stderr
+    rc=$?
+    checks=$((checks + 1))
+    msg=$(grep -v '^ofm process: warning: ' sv.stderr)
+    [ $rc -eq 5 ] || fail "$value missing: exit $rc (want 5): $msg"
+    [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "$value missing: not one line: $msg"
+    case $msg in
+    *"$value"*t_*.c3d*|*t_*.c3d*"$value"*) ;;
+    *) fail "$value missing: message does not name the value and a file: $msg" ;;
+    esac
+    case $msg in
+    *--set*|*settings*) ;;
+    *) fail "$value missing: message does not say how to supply it: $msg" ;;
+    esac
+    [ ! -e out_sv.c3d ] || fail "$value missing: output written"
+    rm -f t_static.c3d t_dynamic.c3d out_sv.c3d sv.stderr
+done
+
+# 6. the inputs are as they were
 sums_after=$(sha256sum static.c3d dynamic.c3d)
 checks=$((checks + 1))
 [ "$sums_before" = "$sums_after" ] || fail "an input file changed"
