@@ -69,7 +69,8 @@ typedef enum { AX_FOOT_DORSI, AX_FOOT_SUP, AX_FOOT_ADD, AX_TIB_FWD,
 
 /* Rotate the cluster markers of one side by +deg in direction kind. */
 static void rotate_cluster(ofm_trial *t, int side, const char *const *names,
-                           size_t nnames, axis_kind kind, double deg, v3 walk)
+                           size_t nnames, axis_kind kind, double deg, v3 walk,
+                           const double *pivot)
 {
     const char *s = side == OFM_RIGHT ? "R" : "L";
     for (size_t f = 0; f < t->nframes; f++) {
@@ -92,19 +93,25 @@ static void rotate_cluster(ofm_trial *t, int side, const char *const *names,
         default: n = side == OFM_RIGHT ? labup : vmul(labup, -1); break;
         }
         n = vunit(n);
-        /* pivot: the cluster's centre in this frame */
+        /* pivot: a given point, else the cluster's centre in this frame */
         v3 c = {0, 0, 0};
         size_t k = 0;
-        for (size_t i = 0; i < nnames; i++) {
-            v3 p;
-            if (get(t, s, names[i], f, &p) == 0) {
-                c = vadd(c, p);
-                k++;
+        if (pivot) {
+            if (isnan(pivot[f * 3]))
+                continue;
+            c = (v3){pivot[f * 3], pivot[f * 3 + 1], pivot[f * 3 + 2]};
+        } else {
+            for (size_t i = 0; i < nnames; i++) {
+                v3 p;
+                if (get(t, s, names[i], f, &p) == 0) {
+                    c = vadd(c, p);
+                    k++;
+                }
             }
+            if (k == 0)
+                continue;
+            c = vmul(c, 1.0 / (double)k);
         }
-        if (k == 0)
-            continue;
-        c = vmul(c, 1.0 / (double)k);
         for (size_t i = 0; i < nnames; i++) {
             char full[32];
             snprintf(full, sizeof full, "%s%s", s, names[i]);
@@ -154,6 +161,7 @@ typedef struct check {
     size_t ncluster;
     axis_kind kind;
     int component;          /* that must grow */
+    const char *pivot;      /* output point to rotate about, NULL = centre */
 } check;
 
 int main(void)
@@ -163,19 +171,23 @@ int main(void)
     static const char *const forefoot[] = {"P1M", "P5M", "D5M", "TOE", "HLX"};
     static const char *const hindfoot[] = {"HEE", "CPG", "STL", "LCA"};
     static const char *const tibia[] = {"ANK", "HFB", "TUB", "SHN"};
+    static const char *const hallux[] = {"HLX"};
     const check checks[] = {
-        {"forefoot dorsiflexion", "FFHFA", forefoot, 5, AX_FOOT_DORSI, 0},
-        {"forefoot supination", "FFHFA", forefoot, 5, AX_FOOT_SUP, 2},
-        {"forefoot adduction", "FFHFA", forefoot, 5, AX_FOOT_ADD, 1},
-        {"forefoot/tibia dorsiflexion", "FFTBA", forefoot, 5, AX_FOOT_DORSI, 0},
-        {"forefoot/tibia supination", "FFTBA", forefoot, 5, AX_FOOT_SUP, 2},
-        {"forefoot/tibia adduction", "FFTBA", forefoot, 5, AX_FOOT_ADD, 1},
-        {"hindfoot dorsiflexion", "HFTBA", hindfoot, 4, AX_FOOT_DORSI, 0},
-        {"hindfoot inversion", "HFTBA", hindfoot, 4, AX_FOOT_SUP, 2},
-        {"hindfoot internal rotation", "HFTBA", hindfoot, 4, AX_FOOT_ADD, 1},
-        {"tibia forward tilt", "TIBA", tibia, 4, AX_TIB_FWD, 0},
-        {"tibia lateral tilt", "TIBA", tibia, 4, AX_TIB_LAT, 1},
-        {"tibia internal rotation", "TIBA", tibia, 4, AX_TIB_INT, 2},
+        {"forefoot dorsiflexion", "FFHFA", forefoot, 5, AX_FOOT_DORSI, 0, NULL},
+        {"forefoot supination", "FFHFA", forefoot, 5, AX_FOOT_SUP, 2, NULL},
+        {"forefoot adduction", "FFHFA", forefoot, 5, AX_FOOT_ADD, 1, NULL},
+        {"forefoot/tibia dorsiflexion", "FFTBA", forefoot, 5, AX_FOOT_DORSI, 0, NULL},
+        {"forefoot/tibia supination", "FFTBA", forefoot, 5, AX_FOOT_SUP, 2, NULL},
+        {"forefoot/tibia adduction", "FFTBA", forefoot, 5, AX_FOOT_ADD, 1, NULL},
+        {"hindfoot dorsiflexion", "HFTBA", hindfoot, 4, AX_FOOT_DORSI, 0, NULL},
+        {"hindfoot inversion", "HFTBA", hindfoot, 4, AX_FOOT_SUP, 2, NULL},
+        {"hindfoot internal rotation", "HFTBA", hindfoot, 4, AX_FOOT_ADD, 1, NULL},
+        {"tibia forward tilt", "TIBA", tibia, 4, AX_TIB_FWD, 0, NULL},
+        {"tibia lateral tilt", "TIBA", tibia, 4, AX_TIB_LAT, 1, NULL},
+        {"tibia internal rotation", "TIBA", tibia, 4, AX_TIB_INT, 2, NULL},
+        /* the hallux turns about D1M0, its frame's origin */
+        {"hallux dorsiflexion", "HXFFA", hallux, 1, AX_FOOT_DORSI, 0, "D1M0"},
+        {"hallux adduction", "HXFFA", hallux, 1, AX_FOOT_ADD, 1, "D1M0"},
     };
 
     ofm_error err;
@@ -213,8 +225,20 @@ int main(void)
         for (int side = 0; side < 2; side++) {
             ofm_trial *t = NULL;
             CHECK(ofm_trial_from_c3d(c, "dynamic.c3d", &t, &err) == 0);
+            const double *pivot = NULL;
+            if (checks[i].pivot) {
+                char pn[32];
+                snprintf(pn, sizeof pn, "%c%s", side ? 'R' : 'L', checks[i].pivot);
+                const ofm_channel *pc = ofm_outputs_find(base, pn);
+                CHECK_MSG(pc != NULL, "no output %s", pn);
+                pivot = pc ? pc->xyz : NULL;
+                if (!pivot) {
+                    ofm_trial_free(t);
+                    continue;
+                }
+            }
             rotate_cluster(t, side, checks[i].cluster, checks[i].ncluster,
-                           checks[i].kind, 3.0, walk);
+                           checks[i].kind, 3.0, walk, pivot);
             ofm_outputs *o = NULL;
             CHECK_MSG(ofm_process_dynamic(t, cal, NULL, &o, &err) == 0, "%s",
                       err.msg);
