@@ -94,6 +94,10 @@ static int compare_channel(const ofm_c3d *a, const ofm_c3d *b, const char *name,
         }
         ofm_diff_series(xa, a->first_frame, a->nframes, xb, b->first_frame, b->nframes,
                         scalar ? 0 : k, &r->d);
+        /* a reference that does not move (v1.1's hallux Z is 0 by
+         * definition) has no range to normalise by */
+        if (!(r->d.range > 1e-6))
+            r->d.nrmse = NAN;
     }
     free(xa);
     free(xb);
