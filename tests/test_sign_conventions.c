@@ -64,7 +64,7 @@ static int get(ofm_trial *t, const char *side, const char *name, size_t f,
     return 0;
 }
 
-typedef enum { AX_FOOT_DORSI, AX_FOOT_SUP, AX_FOOT_ADD, AX_TIB_FWD,
+typedef enum { AX_FOOT_DORSI, AX_FOOT_SUP, AX_FOOT_ADD, AX_FOOT_ABD, AX_TIB_FWD,
                AX_TIB_LAT, AX_TIB_INT } axis_kind;
 
 /* Rotate the cluster markers of one side by +deg in direction kind. */
@@ -88,6 +88,7 @@ static void rotate_cluster(ofm_trial *t, int side, const char *const *names,
         case AX_FOOT_DORSI: n = vcross(fwd, up); break;            /* toes up */
         case AX_FOOT_SUP: n = side == OFM_RIGHT ? fwd : vmul(fwd, -1); break;
         case AX_FOOT_ADD: n = side == OFM_RIGHT ? up : vmul(up, -1); break;
+        case AX_FOOT_ABD: n = side == OFM_RIGHT ? vmul(up, -1) : up; break;
         case AX_TIB_FWD: n = vcross(labup, walk); break;  /* top forward */
         case AX_TIB_LAT: n = side == OFM_RIGHT ? walk : vmul(walk, -1); break;
         default: n = side == OFM_RIGHT ? labup : vmul(labup, -1); break;
@@ -185,6 +186,10 @@ int main(void)
         {"tibia forward tilt", "TIBA", tibia, 4, AX_TIB_FWD, 0, NULL},
         {"tibia lateral tilt", "TIBA", tibia, 4, AX_TIB_LAT, 1, NULL},
         {"tibia internal rotation", "TIBA", tibia, 4, AX_TIB_INT, 2, NULL},
+        /* hindfoot/lab: its transverse sign is the other way round */
+        {"hindfoot/lab dorsiflexion", "HFTFL", hindfoot, 4, AX_FOOT_DORSI, 0, NULL},
+        {"hindfoot/lab inversion", "HFTFL", hindfoot, 4, AX_FOOT_SUP, 2, NULL},
+        {"hindfoot/lab external rotation", "HFTFL", hindfoot, 4, AX_FOOT_ABD, 1, NULL},
         /* the hallux turns about D1M0, its frame's origin */
         {"hallux dorsiflexion", "HXFFA", hallux, 1, AX_FOOT_DORSI, 0, "D1M0"},
         {"hallux adduction", "HXFFA", hallux, 1, AX_FOOT_ADD, 1, "D1M0"},
