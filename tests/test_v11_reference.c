@@ -99,7 +99,8 @@ static size_t diff(const ofm_outputs *o, const char *chan, int comp, const csv *
     return n;
 }
 
-static ofm_outputs *run_default(const char *dir)
+/* all4 = 0: version 1.1; 1: version 1.0 with the four v1.1 switches */
+static ofm_outputs *run_default(const char *dir, int all4)
 {
     char sp[1100], dp[1100];
     ofm_c3d *cs = NULL, *cd = NULL;
@@ -118,6 +119,11 @@ static ofm_outputs *run_default(const char *dir)
     if (ok) {
         ofm_settings_from_c3d(cs, &set);
         set.version = OFM_V1_1;
+        if (all4) {
+            set.version = OFM_V1_0;
+            set.replace4 = 0;
+            set.single_tibia = set.new_hindfoot_flat = set.new_hallux = 1;
+        }
         ok = ofm_calibrate(ts, &set, &cal, &err) == 0 &&
              ofm_process_dynamic(td, cal, NULL, &out, &err) == 0;
         CHECK_MSG(ok, "v1.1 on Default: %s", err.msg);
@@ -143,7 +149,7 @@ int main(void)
     if (csv_read(refp, &ref) != 0)
         test_skip("reference-openofm-python-v1.1.csv not found");
     CHECK(ref.nrows == 205);
-    ofm_outputs *o = run_default(dirbuf);
+    ofm_outputs *o = run_default(dirbuf, 0);
     if (!o)
         return test_finish();
 
@@ -188,6 +194,27 @@ int main(void)
         CHECK(h != NULL);
         CHECK_MSG(worst < 1e-9, "HXFFA Z up to %g", worst);
     }
+    /* Table 6 relabelling changes no values: v1.0 with the four switches
+     * gives v1.1's numbers (docs/model-v1.1.md derives it) */
+    ofm_outputs *a = run_default(dirbuf, 1);
+    static const char *const same[] = {"TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA"};
+    double worst = 0;
+    for (int side = 0; a && side < 2; side++)
+        for (int c = 0; c < 5; c++) {
+            char chan[32];
+            snprintf(chan, sizeof chan, "%c%s", side ? 'R' : 'L', same[c]);
+            const ofm_channel *x = ofm_outputs_find(a, chan), *y = ofm_outputs_find(o, chan);
+            CHECK_MSG(x && y, "%s missing", chan);
+            for (size_t f = 0; x && y && f < o->nframes; f++)
+                for (int k = 0; k < 3; k++) {
+                    double d = fabs(x->xyz[3 * f + k] - y->xyz[3 * f + k]);
+                    worst = isfinite(d) ? fmax(worst, d) : INFINITY;
+                }
+        }
+    printf("v1.0 + 4 switches vs v1.1 on Default: max |diff| %.2e deg\n", worst);
+    CHECK(a != NULL);
+    CHECK_MSG(worst < 1e-9, "relabelled v1.0 differs from v1.1 by %g", worst);
+    ofm_outputs_free(a);
     ofm_outputs_free(o);
     return test_finish();
 }
