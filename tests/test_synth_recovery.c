@@ -102,15 +102,19 @@ static void report(const char *what, const maxerr *e)
     printf(" AHI %.1e %.1e\n", e->ahi_rms[0], e->ahi_rms[1]);
 }
 
-/* Bounds (docs/synthetic.md). Float32 storage: coordinates up to ~2.5 m
- * round to within 2^-24 * 2048 mm = 1.2e-4 mm; the shortest lever that
- * defines an axis (hallux D1M -> HLX, 32 mm, seen through the forefoot
- * frame built from points 50-200 mm apart) turns that into at most
- * 4 * 1.2e-4 / 32 rad = 8.6e-4 deg per defining point pair; summed over the
- * two frames of an angle and with margin: 3e-3 deg. */
+/* Bounds (docs/synthetic.md). Float32 storage: coordinates below 2048 mm
+ * round by at most half a unit in the last place, 6.1e-5 mm, so a point
+ * moves by d <= 1.06e-4 mm. Worst chain, the hallux: D1M0 is carried by the
+ * forefoot technical frame (axes over >= 56 mm, D1M0 65 mm from its origin)
+ * in the static and again in the walking trial, <= 1.2e-3 mm; the hallux
+ * axis D1M0 -> HLX (32 mm) turns by <= 1.3e-3/32 rad = 2.3e-3 deg and the
+ * forefoot plantar plane (D1M0, D5M, P5M, >= 50 mm) by <= 1.4e-3 deg:
+ * HXFFA <= 3.7e-3 deg; the other joints have longer levers. Arch height
+ * index: P1M, the carried P1Mlat and the plane, <= 3e-3 mm over a 195 mm
+ * foot: 1.5e-3. */
 #define BOUND_EXACT 1e-6
-#define BOUND_FLOAT 3e-3
-#define BOUND_AHI_FLOAT 1e-3
+#define BOUND_FLOAT 4e-3
+#define BOUND_AHI_FLOAT 2e-3
 
 static void check_exact(ofm_synth_direction d)
 {
