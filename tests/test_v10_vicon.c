@@ -318,6 +318,64 @@ static void check_processed_input(const ofm_calib *cal, const ofm_settings *ds,
     ofm_trial_free(t);
 }
 
+/* WFTBA has no Vicon counterpart: its X and Y (the whole foot's long axis
+ * HE0 -> TOE in the tibia) against the openOFM Python's v1.0 output
+ * (reference CSV: frame, then <name>_X/_Y/_Z columns). The Python's
+ * REPLACE4 averages over all frames, ours not over the last one, so a few
+ * hundredths of a degree remain. */
+static void check_wftba(const ofm_outputs *o)
+{
+    FILE *f = fopen(test_shared_path(
+                        "data/openofm/Default/reference-openofm-python-v1.0.csv"),
+                    "r");
+    CHECK_MSG(f != NULL, "reference-openofm-python-v1.0.csv missing");
+    if (!f)
+        return;
+    char line[8192];
+    int col[2][2] = {{-1, -1}, {-1, -1}}; /* side, X/Y */
+    if (fgets(line, sizeof line, f)) {
+        int k = 0;
+        for (char *tok = strtok(line, ",\r\n"); tok; tok = strtok(NULL, ",\r\n"), k++)
+            for (int side = 0; side < 2; side++)
+                for (int a = 0; a < 2; a++) {
+                    char want[32];
+                    snprintf(want, sizeof want, "%cWFTBA_%c", "LR"[side], 'X' + a);
+                    if (strcmp(tok, want) == 0)
+                        col[side][a] = k;
+                }
+    }
+    double sum[2][2] = {{0, 0}, {0, 0}};
+    size_t n = 0;
+    const ofm_channel *ch[2] = {ofm_outputs_find(o, "LWFTBA"),
+                                ofm_outputs_find(o, "RWFTBA")};
+    CHECK(ch[0] && ch[1] && col[0][0] >= 0 && col[1][1] >= 0);
+    while (ch[0] && ch[1] && fgets(line, sizeof line, f)) {
+        double v[64];
+        int k = 0;
+        for (char *tok = strtok(line, ","); tok && k < 64; tok = strtok(NULL, ","))
+            v[k++] = atof(tok);
+        long i = (long)v[0] - o->first_frame;
+        if (i < 0 || (size_t)i >= o->nframes)
+            continue;
+        for (int side = 0; side < 2; side++)
+            for (int a = 0; a < 2; a++) {
+                double d = ch[side]->xyz[3 * i + a] - v[col[side][a]];
+                sum[side][a] += d * d;
+            }
+        n++;
+    }
+    fclose(f);
+    CHECK(n == o->nframes);
+    for (int side = 0; side < 2; side++)
+        for (int a = 0; a < 2; a++) {
+            double r = n ? sqrt(sum[side][a] / (double)n) : INFINITY;
+            printf("%cWFTBA %c vs openOFM Python: RMSE %.4f deg\n", "LR"[side],
+                   'x' + a, r);
+            CHECK_MSG(r <= 0.05, "%cWFTBA %c: RMSE %.4f vs the openOFM Python",
+                      "LR"[side], 'x' + a, r);
+        }
+}
+
 /* ---- turning the laboratory ------------------------------------------ */
 
 static ofm_trial *rotated(const ofm_trial *t, double deg)
@@ -419,6 +477,7 @@ int main(void)
         print_pig(o, vd);
         check_vicon_calibration(dy, &ds, vs, vd);
         check_processed_input(cal, &ds, vd, o);
+        check_wftba(o);
         printf("\n");
         static const double turns[] = {90, 180, 270, 37};
         for (size_t k = 0; k < 3; k++)

@@ -214,6 +214,9 @@ const ofm_segdef ofm_v10_anatomical[] = {
     {"HindFoot", "HE0", "HE0", "HFplantar", "HE0", "PCA", "zyx", 0},
     {"ForeFoot", "TOE0", "PROXFF", "TOE0", "D5M0", "D1M0", "zxy", 1},
     {"Hallux", "D1M0", "D1M0", "HLX", "D5M0", "D1M0", "zxy", 1},
+    /* whole foot (openOFM's WFTBA, not Vicon's): the hindfoot frame with
+     * its long axis HE0 -> TOE */
+    {"WholeFoot", "HE0", "HE0", "TOE", "HE0", "PCA", "zyx", 0},
 };
 const size_t ofm_v10_nanatomical =
     sizeof ofm_v10_anatomical / sizeof ofm_v10_anatomical[0];
@@ -230,6 +233,9 @@ const ofm_angledef ofm_v10_angles[] = {
     {"FFTBA", "Tibia", "ForeFoot", {0, 1, 2}, {-1, -1, 1}, L23, {90, 0, 0}, 0},
     {"FFHFA", "HindFoot", "ForeFoot", {0, 1, 2}, {-1, -1, 1}, L23, {0, 0, 0}, 0},
     {"HXFFA", "ForeFoot", "Hallux", {0, 1, 2}, {-1, -1, 1}, L23, {0, 0, 0}, 0},
+    /* as openOFM: X, Y = the long axis' flexion and adduction (equal to the
+     * openOFM Python's), no left-side flips; Z (rotation) ours */
+    {"WFTBA", "Tibia", "WholeFoot", {0, 1, 2}, {-1, -1, 1}, {1, 1, 1}, {90, 0, 0}, 0},
     /* Plug-in Gait angles as the same BodyBuilder file outputs them */
     {"@PELAng", "@LAB", "@Pelvis", {0, 1, 2}, {1, 1, -1}, {1, 1, 1}, {0, 0, 0}, 0},
     {"HPA", "@Pelvis", "Femur", {0, 1, 2}, {-1, 1, 1}, L23, {0, 0, 0}, 0},
