@@ -7,6 +7,9 @@
  * "OFM2" + 4-byte little-endian length L + L bytes of static C3D + the
  * dynamic C3D (the seeds in fuzz/corpus/fuzz_process/ use this form).
  *
+ * The outputs are then added to the walking trial's C3D and written; what
+ * we write must read back with the same shape.
+ *
  * Must never crash or hang; work is bounded by refusing files with more
  * than 20000 frames or 500 points (the model is linear in both). Every
  * output sample must be NaN (invalid) or finite, and no angle may exceed
@@ -63,8 +66,34 @@ static ofm_c3d *read_c3d(const uint8_t *p, size_t n, const char *name)
     return c;
 }
 
+/* The outputs go into the walking trial's C3D as Vicon lays them out; what
+ * we write must read back (with the same point count). */
+static void write_back(const ofm_outputs *out, ofm_c3d *dc)
+{
+    ofm_error err;
+    if (ofm_outputs_to_c3d(out, dc, &err) != OFM_OK)
+        return; /* e.g. a frame count or rate the C3D cannot take */
+    void *buf = NULL;
+    size_t len = 0;
+    if (ofm_c3d_write_mem(dc, &buf, &len, &err) != OFM_OK)
+        return;
+    ofm_c3d *back = NULL;
+    if (ofm_c3d_read_mem(buf, len, "written.c3d", &back, &err) != OFM_OK) {
+        fprintf(stderr, "our own output does not read back: %s\n", err.msg);
+        abort();
+    }
+    if (back->npoints != dc->npoints || back->nframes != dc->nframes) {
+        fprintf(stderr, "read back %zu points %zu frames, wrote %zu, %zu\n",
+                back->npoints, back->nframes, dc->npoints, dc->nframes);
+        abort();
+    }
+    ofm_c3d_free(back);
+    free(buf);
+}
+
 static void run(const ofm_trial *st, const ofm_trial *dy,
-                const ofm_settings *base, ofm_version v, int gap_fill)
+                const ofm_settings *base, ofm_version v, int gap_fill,
+                ofm_c3d *dc)
 {
     ofm_settings s = *base;
     s.version = v;
@@ -96,6 +125,8 @@ static void run(const ofm_trial *st, const ofm_trial *dy,
         if (!out || out->nframes != dy->nframes)
             abort();
         check_outputs(out, v == OFM_V1_1 ? "v1.1" : "v1.0");
+        if (dc && !gap_fill)
+            write_back(out, dc);
         VERBOSE("process v%d gap_fill %d: %zu channels\n", (int)v, gap_fill,
                 out->nchannels);
         ofm_outputs_free(out);
@@ -138,9 +169,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         ofm_settings s;
         ofm_settings_init(&s);
         ofm_settings_from_c3d(sc, &s);
-        run(st, dy, &s, OFM_V1_0, 0);
-        run(st, dy, &s, OFM_V1_1, 0);
-        run(st, dy, &s, OFM_V1_0, 1);
+        run(st, dy, &s, OFM_V1_0, 0, dc ? dc : sc);
+        run(st, dy, &s, OFM_V1_1, 0, dc ? dc : sc);
+        run(st, dy, &s, OFM_V1_0, 1, NULL);
     }
     ofm_trial_free(st);
     ofm_trial_free(dy);
