@@ -250,6 +250,20 @@ static void test_missing(const ofm_trial *st, const ofm_settings *ss,
     o = NULL;
     ofm_trial_free(t);
 
+    /* no pelvis: no Plug-in Gait (so no tibia-based angles), but the lab
+     * frame comes from the feet and gives the same TIBA */
+    static const char *const nopelvis[] = {"LASI", NULL};
+    t = edited(dy, nopelvis, NULL, 0, 0);
+    CHECK(t && ofm_process_dynamic(t, cal, ds, &o, &err) == 0);
+    CHECK(o && !ofm_outputs_find(o, "RHFTBA") && !ofm_outputs_find(o, "PELAng"));
+    CHECK(o && ofm_outputs_find(o, "RFFHFA") && ofm_outputs_find(o, "LHXFFA"));
+    a = o ? ofm_outputs_find(ref, "RTIBA") : NULL;
+    b = o ? ofm_outputs_find(o, "RTIBA") : NULL;
+    CHECK(a && b && memcmp(a->xyz, b->xyz, ref->nframes * 3 * sizeof(double)) == 0);
+    ofm_outputs_free(o);
+    o = NULL;
+    ofm_trial_free(t);
+
     /* both sides absent: an error naming the markers */
     static const char *const noboth[] = {"RP5M", "LP5M", NULL};
     t = edited(dy, noboth, NULL, 0, 0);
