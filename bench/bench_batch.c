@@ -18,7 +18,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -57,7 +59,20 @@ static int spit(const char *path, const char *buf, size_t len)
     return (fclose(f) == 0 && w == len) ? 0 : -1;
 }
 
-static int run(const char *ofm, const char *root, const char *jobs)
+/* User + system seconds of all waited-for children so far. */
+static double children_cpu(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_CHILDREN, &ru) != 0)
+        return 0.0;
+    return (double)ru.ru_utime.tv_sec + (double)ru.ru_utime.tv_usec * 1e-6 +
+           (double)ru.ru_stime.tv_sec + (double)ru.ru_stime.tv_usec * 1e-6;
+}
+
+/* Runs `ofm batch ROOT -q [-j JOBS]`; *cpu = the child's user+system
+ * seconds. */
+static int run(const char *ofm, const char *root, const char *jobs,
+               double *cpu)
 {
     pid_t pid = fork();
     if (pid < 0)
@@ -72,8 +87,10 @@ static int run(const char *ofm, const char *root, const char *jobs)
         _exit(127);
     }
     int st = 0;
+    double before = children_cpu();
     while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
         ;
+    *cpu = children_cpu() - before;
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
@@ -153,9 +170,10 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    int rc = run(ofm, root, jobs); /* warm-up: page cache, outputs exist */
+    double cpu = 0.0;
+    int rc = run(ofm, root, jobs, &cpu); /* warm-up: page cache, outputs exist */
     double t0 = now();
-    rc |= run(ofm, root, jobs);
+    rc |= run(ofm, root, jobs, &cpu);
     double el = now() - t0;
     long missing = 0;
     for (long t = 0; t < trials; t++) {
@@ -165,9 +183,18 @@ int main(int argc, char **argv)
         if (stat(path, &st) != 0 || st.st_size == 0)
             missing++;
     }
+    /* the CPU time shows what the run costs when the machine is shared */
+    double loadavg[1] = {0};
+    FILE *la = fopen("/proc/loadavg", "r");
+    if (la) {
+        if (fscanf(la, "%lf", &loadavg[0]) != 1)
+            loadavg[0] = 0;
+        fclose(la);
+    }
     printf("bench_batch: %ld trials in %ld sessions, %.3f s, %.0f trials/s "
-           "(target >= 500)%s\n",
-           trials, sessions, el, (double)trials / el,
+           "(target >= 500); CPU %.3f s = %.2f ms/trial; load average %.1f%s\n",
+           trials, sessions, el, (double)trials / el, cpu,
+           1000.0 * cpu / (double)trials, loadavg[0],
            rc || missing ? "  [ERRORS: outputs missing or batch failed]" : "");
     /* clean up the tree */
     char cmd[4200];
