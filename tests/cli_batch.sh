@@ -47,6 +47,10 @@ check '[ -z "$(find "$R" -name "*tmp*")" ]'
 # inputs untouched
 (cd "$R" && md5sum -c --quiet "$T/before.md5"); check '[ $? -eq 0 ]'
 
+# same bytes as `ofm process` on the same pair (one pipeline, two front ends)
+"$OFM" process --static "$R/s2/static.c3d" --dynamic "$R/s2/w.c3d" -o "$T/p.c3d"; check '[ $? -eq 0 ]'
+cmp -s "$T/p.c3d" "$R/s2/w.ofm.c3d"; check '[ $? -eq 0 ]'
+
 # the output carries OFM channels and the version tag; its angles are ours
 "$OFM" c3d info "$R/s1/walk1.ofm.c3d" > "$T/info.txt"; check '[ $? -eq 0 ]'
 check 'grep -q "RHFTBA" "$T/info.txt"'
