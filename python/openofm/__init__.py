@@ -297,8 +297,9 @@ def validate(directory, settings=None, **options):
     """Compare v1.0 with Vicon over a Data_Validate-style folder (one folder
     per subject with static.c3d, dynamic.c3d, dynamic_processed.c3d; or the
     folder itself). Returns {subject: {channel: [3 x {"rmse", "nrmse",
-    "range", "n", "max_abs"}]}} (one entry for ArchHeightIndex); a subject
-    that fails maps to {"error": message}."""
+    "range", "n", "max_abs"}]}} (one entry for ArchHeightIndex; None for a
+    channel Vicon has that openofm did not compute); a subject that fails
+    maps to {"error": message}."""
     names = ("static.c3d", "dynamic.c3d", "dynamic_processed.c3d")
 
     def is_subject(d):
