@@ -233,6 +233,14 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
                         visited *seen, ofm_error *err)
 {
     DIR *d = opendir(dir);
+    if (!d && seen->depth > 1) {
+        /* an unreadable subfolder is one failure, not the end of the run */
+        char why[512];
+        snprintf(why, sizeof why, "cannot read folder: %s", strerror(errno));
+        return add_trial(b, dir, NULL, -1, T_FAIL, why) == OFM_OK
+                   ? OFM_OK
+                   : ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    }
     if (!d)
         return ofm_error_set(err, OFM_EIO, "%s: %s", dir, strerror(errno));
     char **files = NULL, **subs = NULL;
