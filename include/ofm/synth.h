@@ -17,10 +17,15 @@
  *    model's construction (midMAL, PROT, HFPlantar, projTOE, proxFF with the
  *    marker radius, the hallux axis from the forefoot medio-lateral axis)
  *    reproduces it exactly. The static pose has every joint angle zero.
- *  - The imposed angles, in the v1.1 output convention (ofm_synth_truth):
- *    TIBA (tibia/lab), HFTBA, FFTBA, FFHFA, HXFFA (X sagittal, Y coronal,
- *    Z transverse; left side with the model's left-side signs), and the
- *    ArchHeightIndex the markers imply.
+ *  - The imposed angles, as OFM v1.1 outputs them (`truth`): TIBA
+ *    (tibia/lab), HFTBA, FFTBA, FFHFA, HXFFA (X = the first rotation, about
+ *    the parent's medio-lateral axis; Y = about the floating axis; Z =
+ *    about the child's long axis; left side with the model's left-side
+ *    signs), and the ArchHeightIndex the markers imply.
+ *  - Optionally a static hindfoot that is not level (static_hindfoot[]):
+ *    `truth_hff` then holds the angles v1.1 must give with HindFootFlat,
+ *    whose hindfoot frame is turned about its medio-lateral axis until its
+ *    x axis is horizontal (computed from the generator's own frames).
  *  - Optional Gaussian noise (sigma mm) from a private generator seeded by
  *    opts->seed: no global state, the same seed gives the same trials.
  * Subject values (MarkerDiameter, InterAsisDistance, leg lengths, knee and
@@ -70,6 +75,7 @@ typedef struct ofm_synth_opts {
     unsigned long long seed;        /* noise seed, default 1 */
     double marker_diameter;         /* mm, default 14 */
     double amplitude;               /* scale of the joint motions, 1 */
+    double static_hindfoot[3];      /* HFTBA of the static pose, deg (0) */
 } ofm_synth_opts;
 
 typedef struct ofm_synth {
@@ -78,6 +84,9 @@ typedef struct ofm_synth {
     ofm_settings settings;          /* subject values and options */
     /* truth[side][joint]: dyn->nframes * 3 degrees, v1.1 convention */
     double *truth[2][OFM_SYNTH_NJOINTS];
+    /* the same with HindFootFlat (v1.1 definition); = truth when the
+     * static hindfoot is level */
+    double *truth_hff[2][OFM_SYNTH_NJOINTS];
     double arch_height_index[2];    /* expected ArchHeightIndex (constant) */
     double foot_length[2];          /* static |HEE - TOE|, mm */
     double lever_min;               /* shortest marker-to-marker distance

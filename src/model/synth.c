@@ -151,7 +151,7 @@ static double prng_gauss(prng *g)
 typedef struct subject {
     double md;             /* marker diameter */
     double r;              /* marker radius */
-    double hip[3];         /* hip centre in pelvis coordinates (right) */
+    double flat[2];        /* HindFootFlat turn of the hindfoot about its z */
 } subject;
 
 /* Plug-in Gait's Davis hip centre in the pelvis frame (x forward, y up,
@@ -242,8 +242,12 @@ static void build_pose(pose *p, int side, double t, double ph, int still,
     for (int i = 0; i < 3; i++)
         p->ajc[i] = p->kjc[i] + w[i];
     /* hindfoot about the ankle centre: HFTBA = zyx of tibia^T hindfoot */
-    m3_seq(r, 2, wave_at(&W_HFTB[0], phs, amp), 1, sl * wave_at(&W_HFTB[1], phs, amp),
-           0, sl * wave_at(&W_HFTB[2], phs, amp));
+    if (still)
+        m3_seq(r, 2, o->static_hindfoot[0], 1, sl * o->static_hindfoot[1], 0,
+               sl * o->static_hindfoot[2]);
+    else
+        m3_seq(r, 2, wave_at(&W_HFTB[0], phs, amp), 1, sl * wave_at(&W_HFTB[1], phs, amp),
+               0, sl * wave_at(&W_HFTB[2], phs, amp));
     m3_mul(p->r_hf, p->r_tib, r);
     double a2h[3] = {-55, -60, 0}; /* HEE from the ankle centre */
     m3_apply(a2h, p->r_hf, a2h);
@@ -404,8 +408,10 @@ void ofm_synth_free(ofm_synth *s)
     ofm_trial_free(s->stat);
     ofm_trial_free(s->dyn);
     for (int side = 0; side < 2; side++)
-        for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
+        for (int j = 0; j < OFM_SYNTH_NJOINTS; j++) {
             free(s->truth[side][j]);
+            free(s->truth_hff[side][j]);
+        }
     free(s);
 }
 
@@ -509,6 +515,25 @@ static int fill_trial(ofm_trial *t, int still, const ofm_synth_opts *o,
                 tr[0] = a[0];
                 tr[1] = sl * a[1];
                 tr[2] = 0; /* identically zero by construction */
+                /* HindFootFlat: hindfoot frame turned about its z */
+                for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
+                    memcpy(truth->truth_hff[side][j] + 3 * f, truth->truth[side][j] + 3 * f,
+                           3 * sizeof(double));
+                m3 hf, rz;
+                m3_rot(rz, 2, sj->flat[side]);
+                m3_mul(hf, q->r_hf, rz);
+                m3_tmul(m, q->r_tib, hf);
+                cardan_zyx(a, m);
+                tr = truth->truth_hff[side][OFM_SYNTH_HFTBA] + 3 * f;
+                tr[0] = a[0];
+                tr[1] = sl * a[1];
+                tr[2] = sl * a[2];
+                m3_tmul(m, hf, q->r_ff);
+                cardan_zyx(a, m);
+                tr = truth->truth_hff[side][OFM_SYNTH_FFHFA] + 3 * f;
+                tr[0] = a[0];
+                tr[1] = sl * a[1];
+                tr[2] = sl * a[2];
             }
         }
     }
@@ -536,11 +561,13 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
         !(o.stride_time >= 0.2 && o.stride_time <= 10) || !(o.speed >= 0 && o.speed <= 10000) ||
         o.static_frames < 1 || o.static_frames > 1000000 || !(o.noise_mm >= 0 && o.noise_mm <= 100) ||
         !(o.marker_diameter > 0 && o.marker_diameter <= 40) ||
-        !(o.amplitude >= 0 && o.amplitude <= 2))
+        !(o.amplitude >= 0 && o.amplitude <= 2) || !(fabs(o.static_hindfoot[0]) <= 30) ||
+        !(fabs(o.static_hindfoot[1]) <= 30) || !(fabs(o.static_hindfoot[2]) <= 30))
         return ofm_error_set(err, OFM_EUSAGE,
                              "synthetic trial: option out of range (rate 10-10000 Hz, "
                              "cycles 1-1000, stride 0.2-10 s, speed 0-10000 mm/s, noise "
-                             "0-100 mm, marker diameter 0-40 mm, amplitude 0-2)");
+                             "0-100 mm, marker diameter 0-40 mm, amplitude 0-2, static hindfoot "
+                             "angles within 30 deg)");
     double nd = floor(o.cycles * o.stride_time * o.rate + 0.5);
     if (nd < 2 || nd > 10000000)
         return ofm_error_set(err, OFM_EUSAGE, "synthetic trial: %.0f frames", nd);
@@ -551,6 +578,19 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
     subject sj;
     sj.md = o.marker_diameter;
     sj.r = o.marker_diameter / 2;
+    for (int side = 0; side < 2; side++) {
+        /* the static hindfoot's z (medio-lateral) and the horizontal line
+         * of its mid-sagittal plane, x_flat = up x z (heading y is up):
+         * HindFootFlat's hindfoot is the real one turned about z by flat */
+        pose p;
+        build_pose(&p, side, 0, 0, 1, &o, &sj);
+        double z[3] = {p.r_hf[0][2], p.r_hf[1][2], p.r_hf[2][2]};
+        double xf[3] = {z[2], 0, -z[0]}; /* (0,1,0) x z */
+        double n = sqrt(xf[0] * xf[0] + xf[2] * xf[2]);
+        double cx = (xf[0] * p.r_hf[0][0] + xf[2] * p.r_hf[2][0]) / n;
+        double cy = (xf[0] * p.r_hf[0][1] + xf[2] * p.r_hf[2][1]) / n;
+        sj.flat[side] = atan2(cy, cx) / DEG;
+    }
     s->stat = ofm_trial_new(o.static_frames, o.rate, 1);
     s->dyn = ofm_trial_new(nf, o.rate, 1);
     int rc = OFM_OK;
@@ -560,7 +600,8 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
     }
     for (int side = 0; side < 2; side++)
         for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
-            if (!(s->truth[side][j] = calloc(nf * 3, sizeof(double)))) {
+            if (!(s->truth[side][j] = calloc(nf * 3, sizeof(double))) ||
+                !(s->truth_hff[side][j] = calloc(nf * 3, sizeof(double)))) {
                 rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
                 goto fail;
             }
