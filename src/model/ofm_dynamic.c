@@ -116,12 +116,13 @@ static int forefoot_points(dyn_ctx *c, int side, ofm_error *err)
     const double *arch = ofm_pts_side(p, side, ofm_v11_arch_point(&c->set));
     double r = c->set.marker_diameter / 2;
     double fl = c->cal->foot_length[side];
-    if (isnan(r))
+    if (!(r > 0))
         return ofm_error_set(err, OFM_EMODEL,
-                             "MarkerDiameter is missing: set "
+                             "MarkerDiameter is %s: set "
                              "PROCESSING:MarkerDiameter in the C3D, "
                              "subject_params.MarkerDiameter in --settings, or "
-                             "--set MarkerDiameter=MM");
+                             "--set MarkerDiameter=MM",
+                             isnan(r) ? "missing" : "not a positive length");
     for (size_t i = 0; i < p->nframes; i++) {
         const double *a = d1m0 + 3 * i, *b = d5m0 + 3 * i, *q = p5m + 3 * i;
         geom_project_plane(toe0 + 3 * i, toe + 3 * i, a, b, q);

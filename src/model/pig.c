@@ -16,6 +16,13 @@ static int need(double v, const char *name, ofm_error *err)
                              "subject_params.%s in --settings, or --set "
                              "%s=VALUE",
                              name, name, name, name);
+    /* every value needed here is a length: 0 or less is impossible */
+    if (!(v > 0))
+        return ofm_error_set(err, OFM_EMODEL,
+                             "%s is %g, not a positive length: set "
+                             "PROCESSING:%s in the C3D, subject_params.%s in "
+                             "--settings, or --set %s=VALUE",
+                             name, v, name, name, name);
     return OFM_OK;
 }
 
