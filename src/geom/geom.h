@@ -164,8 +164,10 @@ void geom_relative(double m[3][3], const geom_frame *p, const geom_frame *c);
  * moved x, then the child's z). Returns -1 (NaN output) for a bad
  * sequence. */
 int geom_cardan(double out[3], const double m[3][3], const char *seq);
-/* BodyBuilder -<P, C, yxz>: the negated... see geom.c for the sign
- * convention checked against Vicon. */
+/* BodyBuilder -<P, C, yxz> (the expression's minus included), in degrees:
+ * M = P^T C = R_y(a) R_x(b) R_z(c), out = {a, b, c} with
+ * a = atan2(M02, M22), b = asin(-M12), c = atan2(M10, M11); matches
+ * Vicon's outputs to 1e-5 degrees. */
 void geom_bb_angles(double out[3], const geom_frame *p, const geom_frame *c);
 /* Grood-Suntay joint angles (deg) with flexion about the parent's axis
  * fp, rotation about the child's axis rc (0..2); the floating axis is

@@ -6,8 +6,8 @@
  *
  * Owns: nothing; adds trajectories to the caller's ofm_pts / ofm_segs.
  *
- * Points added (per side): HJC, THR, KJC, TIR, PiGAJC; unsided: PEL0, SACR
- *   (mean of the PSIS when both exist).
+ * Points added (per side): HJC, THR, KJC, TIR, PiGAJC; unsided: PEL0 and
+ *   PiGSACR (the PSIS midpoint where both exist, else SACR).
  * Frames added: Pelvis (unsided), Femur, Tibia, Foot (per side).
  */
 #ifndef OFM_MODEL_PIG_H
