@@ -133,6 +133,9 @@ static void test_rigid_gap(void)
     double keep[3];
     memcpy(keep, d5 + 3 * 150, sizeof keep);
     d5[3 * 150] = d5[3 * 150 + 1] = d5[3 * 150 + 2] = NAN;
+    /* an infinite sample in the first complete frame: no evidence for the
+     * shape, and not missing either (it stays as it is) */
+    d5[0] = INFINITY;
     ofm_error err;
     ofm_trial *c = ofm_gapfill_copy(t, NULL, OFM_GAPFILL_RIGID, &err);
     CHECK(c != NULL);
@@ -140,6 +143,7 @@ static void test_rigid_gap(void)
         CHECK_NEAR(max_err(c, truth, 80, 100), 0.0, 1e-9);
         const double *cd5 = ofm_trial_marker(c, "RD5M");
         CHECK_NEAR(cd5[3 * 150 + 1], keep[1], 1e-9);
+        CHECK(isinf(cd5[0]));
         /* visible samples bitwise unchanged */
         const double *cm = ofm_trial_marker(c, "RP1M");
         CHECK(memcmp(cm, m, 80 * 3 * sizeof(double)) == 0);

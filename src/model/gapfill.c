@@ -212,6 +212,14 @@ static int visible(const double *m, size_t f)
     return !isnan(m[3 * f]) && !isnan(m[3 * f + 1]) && !isnan(m[3 * f + 2]);
 }
 
+/* A sample the shape may be built from (an infinite one is not missing,
+ * so it is never overwritten, but it is no evidence either). */
+static int usable(const double *m, size_t f)
+{
+    return isfinite(m[3 * f]) && isfinite(m[3 * f + 1]) &&
+           isfinite(m[3 * f + 2]);
+}
+
 long ofm_gapfill_shape(const ofm_trial *t, const char *const *names,
                        size_t n, double *shape)
 {
@@ -230,7 +238,7 @@ long ofm_gapfill_shape(const ofm_trial *t, const char *const *names,
     for (size_t f = 0; f < t->nframes; f++) {
         int all = 1;
         for (size_t i = 0; i < n && all; i++)
-            all = visible(m[i], f);
+            all = usable(m[i], f);
         if (all && nfull++ == 0)
             first = f;
     }
@@ -246,7 +254,7 @@ long ofm_gapfill_shape(const ofm_trial *t, const char *const *names,
         for (size_t f = first; f < t->nframes; f++) {
             int all = 1;
             for (size_t i = 0; i < n && all; i++)
-                all = visible(m[i], f);
+                all = usable(m[i], f);
             if (!all)
                 continue;
             for (size_t i = 0; i < n; i++)
