@@ -5,8 +5,7 @@
  *
  *  - HFTBA, FFTBA, FFHFA, HXFFA (every component, both sides) and
  *    ArchHeightIndex: RMSE <= 0.001 (deg / index units);
- *  - WFTBA X and Y: RMSE <= 0.001 (the Python's whole-foot second axis is
- *    not documented; our Z is printed, not compared: docs/model-v1.1.md);
+ *  - WFTBA (openOFM's whole foot, not in the paper): RMSE <= 0.001;
  *  - TIBA: the Python takes each angle as the arcsine of one dot product;
  *    ours is the exact zxy decomposition. The coronal component is exact in
  *    both (asin of M21), so Y must agree to 0.001; X and Z differ by second
@@ -169,7 +168,7 @@ int main(void)
                 size_t n = diff(o, chan, k, &ref, col, &rmse, &maxd);
                 printf("  %.2e  %.2e", rmse, maxd);
                 CHECK_MSG(n == 205, "%s: %zu frames compared", col, n);
-                if (c < 4 || (c == 4 && k < 2) || (c == 5 && k == 1))
+                if (c < 5 || (c == 5 && k == 1))
                     CHECK_MSG(rmse <= 0.001, "%s RMSE %g", col, rmse);
                 if (c == 5)
                     CHECK_MSG(maxd < 2.0, "%s max %g", col, maxd);

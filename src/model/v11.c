@@ -23,10 +23,15 @@ static const ofm_segdef v11_segs[] = {
     {"HindFoot", "HE0", "HE0", "HFplantar", "PCA", "HE0", "xzy", 0},
     /* x proxFF -> projTOE, y = (D5M0 - D1M0) x x: up (right side) */
     {"ForeFoot", "TOE0", "PROXFF", "TOE0", "D1M0", "D5M0", "xyz", 1},
-    /* whole foot (openOFM's WFTBA; not in the paper): x HEE -> TOE as
-     * openOFM (checked: WFTBA X and Y), z = x x (PCA - HEE) our choice */
-    {"WholeFoot", "HE0", "HE0", "TOE", "PCA", "HE0", "xzy", 0},
 };
+/* whole foot (openOFM's WFTBA; not in the paper): openOFM builds it with
+ * create_lcs(HEE, TOE - HEE, TIB2, 'xzy') where TIB2 is the point 1 mm up
+ * the tibia's y axis from AnkleJC — a position used as a vector, so the
+ * frame's z is unit(x x TIB2) and depends on where the lab origin is
+ * (docs/model-v1.1.md). Reproduced for agreement, with the plane vector
+ * LabOrigin -> TIB2 reversed for BodyBuilder's (plane x first). */
+static const ofm_segdef v11_wholefoot = {"WholeFoot", "HE0", "HE0", "TOE",
+                                         "TIB2", "@LabOrigin", "xzy", 0};
 /* hallux long axis y; x = (forefoot z) x y (new) or (D5M0 - D1M0) x y */
 static const ofm_segdef v11_hallux_new = {"Hallux", "D1M0", "D1M0", "HLX",
                                           "D1M0", "HXref", "yxz", 0};
@@ -54,8 +59,10 @@ const ofm_angledef ofm_v11_angles[] = {
     {"FFHFA", "HindFoot", "ForeFoot", {0, 1, 2}, {1, 1, 1}, L23, {0, 0, 0}, OFM_ANG_ZYX},
     {"HXFFA", "ForeFoot", "Hallux", {0, 1, 2}, {1, 1, -1}, {1, -1, -1}, {0, 0, 0},
      OFM_ANG_ZYX | OFM_ANG_HALLUX11},
-    /* openOFM flips no WFTBA component on the left */
-    {"WFTBA", "Tibia", "WholeFoot", {0, 1, 2}, {1, 1, 1}, {1, 1, 1}, {0, 0, 0}, OFM_ANG_ZYX},
+    /* openOFM flips no WFTBA component on the left, and its arcsines fold
+     * the angles into [-90, 90] (this frame does turn past 90) */
+    {"WFTBA", "Tibia", "WholeFoot", {0, 1, 2}, {1, 1, 1}, {1, 1, 1}, {0, 0, 0},
+     OFM_ANG_ZYX | OFM_ANG_FOLD90},
 };
 #undef L23
 const size_t ofm_v11_nangles = sizeof ofm_v11_angles / sizeof ofm_v11_angles[0];
@@ -185,6 +192,28 @@ static int hallux_ref(ofm_pts *p, ofm_segs *s, int side, int axis,
     return OFM_OK;
 }
 
+/* TIB2 = TJA + y(Tibia) and the lab origin, for openOFM's whole foot. */
+static int wholefoot_points(ofm_pts *p, ofm_segs *s, int side, ofm_error *err)
+{
+    const geom_frame *tb = ofm_segs_side(s, side, "Tibia");
+    if (!tb || !ofm_pts_side(p, side, "TJA"))
+        return OFM_OK;
+    double *t2 = ofm_pts_add_side(p, side, "TIB2", err);
+    if (!t2)
+        return err ? err->code : OFM_ENOMEM;
+    const double *tja = ofm_pts_side(p, side, "TJA");
+    for (size_t i = 0; i < p->nframes; i++)
+        v3_add(t2 + 3 * i, tja + 3 * i, tb[i].ax[1]);
+    if (!ofm_pts_get(p, "LabOrigin")) {
+        double *o = ofm_pts_add(p, "LabOrigin", err);
+        if (!o)
+            return err ? err->code : OFM_ENOMEM;
+        for (size_t i = 0; i < 3 * p->nframes; i++)
+            o[i] = 0;
+    }
+    return OFM_OK;
+}
+
 int ofm_v11_anatomical(ofm_pts *p, ofm_segs *s, int side,
                        const ofm_settings *set, ofm_error *err)
 {
@@ -192,6 +221,9 @@ int ofm_v11_anatomical(ofm_pts *p, ofm_segs *s, int side,
     if (set->version == OFM_V1_1) {
         if ((rc = ofm_build_segments(p, s, side, v11_segs,
                                      sizeof v11_segs / sizeof v11_segs[0], err)))
+            return rc;
+        if ((rc = wholefoot_points(p, s, side, err)) ||
+            (rc = ofm_build_segments(p, s, side, &v11_wholefoot, 1, err)))
             return rc;
         if (!set->new_hallux)
             return ofm_build_segments(p, s, side, &v11_hallux_old, 1, err);
@@ -267,6 +299,9 @@ void ofm_v11_raw_angles(double out[3], const ofm_angledef *d,
     double m[3][3];
     geom_relative(m, &pp, &cc);
     geom_cardan(out, m, (d->flags & OFM_ANG_ZYX) ? "zyx" : "zxy");
+    if (d->flags & OFM_ANG_FOLD90)
+        for (int k = 0; k < 3; k++)
+            out[k] = asin(sin(out[k] * GEOM_RAD)) * GEOM_DEG;
 }
 
 const char *ofm_v11_arch_point(const ofm_settings *s)

@@ -31,7 +31,8 @@ enum {
     OFM_ANG_ZYX = 16,      /* raw = Cardan zyx of P^T C (not -<P,C,yxz>) */
     OFM_ANG_ZXY = 32,      /* raw = Cardan zxy of P^T C */
     OFM_ANG_LAB11 = 64,    /* parent @LAB relabelled x fwd, y up, z right */
-    OFM_ANG_HALLUX11 = 128 /* child hallux relabelled (y, x, -z) */
+    OFM_ANG_HALLUX11 = 128, /* child hallux relabelled (y, x, -z) */
+    OFM_ANG_FOLD90 = 256    /* each raw angle a -> asin(sin a) (openOFM) */
 };
 
 /* v1.1 angle and modeled-marker tables. */
