@@ -212,6 +212,18 @@ for value in MarkerDiameter LLegLength RKneeWidth; do
     rm -f t_static.c3d t_dynamic.c3d out_sv.c3d sv.stderr
 done
 
+# impossible values on the command line are refused the same way
+for kv in MarkerDiameter=0 MarkerDiameter=-8 RLegLength=0; do
+    "$ofm" process --static static.c3d --dynamic dynamic.c3d -o out_sv.c3d \
+        --set "$kv" >/dev/null 2>sv.stderr
+    rc=$?
+    checks=$((checks + 1))
+    [ $rc -eq 5 ] || fail "--set $kv: exit $rc (want 5): $(cat sv.stderr)"
+    grep -q "${kv%%=*}" sv.stderr || fail "--set $kv: value not named: $(cat sv.stderr)"
+    [ ! -e out_sv.c3d ] || fail "--set $kv: output written"
+    rm -f out_sv.c3d sv.stderr
+done
+
 # 6. the inputs are as they were
 sums_after=$(sha256sum static.c3d dynamic.c3d)
 checks=$((checks + 1))
