@@ -4,12 +4,12 @@
  *   bench_c3d_read [FILE] [N]
  *
  * FILE defaults to $OFM_SHARED (or ../shared) data/openofm/Default/
- * static_processed.c3d. Prints the median time per read for (a) read the
- * file + parse and (b) parse only from memory, and the memory used: the
- * peak of bytes held through malloc during one ofm_c3d_read (counted by
- * wrapping the process's malloc through glibc's hooks-free way: we measure
- * ru_maxrss before and after the first read of a fresh process) next to
- * the file size. Targets: <= 10 ms per read, <= 3x the file size.
+ * static_processed.c3d. Prints the time of the first read in this fresh
+ * process (every page of the model newly faulted in), the median time per
+ * read for (a) ofm_c3d_read (file -> model) and (b) ofm_c3d_read_mem on a
+ * buffer already in memory, and memory: the ru_maxrss growth over the first
+ * read (the read's peak, process baseline subtracted) next to the file
+ * size. Targets: <= 10 ms per read, <= 3x the file size.
  */
 #include "ofm/c3d.h"
 
@@ -47,12 +47,12 @@ static int cmp_d(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Bytes the model holds: every array and string the reader allocated. */
+/* Bytes the model holds: its arrays and strings (plus, not counted here,
+ * a raw 4th-word array when the file's words carry camera bits). */
 static size_t model_bytes(const ofm_c3d *c)
 {
     size_t n = sizeof *c;
     n += c->nframes * c->npoints * 4 * sizeof(float);            /* points */
-    n += c->nframes * c->npoints * sizeof(float);                /* raw 4th words */
     size_t na = c->nframes * c->analog_per_frame * c->nanalog;
     n += na * (sizeof(double) + (c->is_float ? 4 : 2));          /* analog + raw */
     for (size_t i = 0; i < c->npoints; i++)
@@ -91,7 +91,11 @@ int main(int argc, char **argv)
     long rss0 = maxrss_kb();
     ofm_c3d *c;
     ofm_error err;
-    if (ofm_c3d_read(path, &c, &err)) {
+    double first_wall = now_ms(), first_cpu = cpu_ms();
+    int first_rc = ofm_c3d_read(path, &c, &err);
+    first_wall = now_ms() - first_wall;
+    first_cpu = cpu_ms() - first_cpu;
+    if (first_rc) {
         fprintf(stderr, "bench_c3d_read: %s\n", err.msg);
         fclose(f);
         return 4;
@@ -131,13 +135,14 @@ int main(int argc, char **argv)
     double mb = 1024.0 * 1024.0;
     printf("file            %s (%.2f MB)\n", path, len / mb);
     printf("reads           %d\n", n);
+    printf("first read      %.2f ms wall, %.2f ms CPU (fresh process: every page new)\n",
+           first_wall, first_cpu);
     printf("read+parse      median %.2f ms wall (min %.2f), %.2f ms CPU\n", t1[n / 2], t1[0],
            c1[n / 2]);
     printf("parse only      median %.2f ms wall (min %.2f), %.2f ms CPU\n", t2[n / 2], t2[0],
            c2[n / 2]);
     printf("model holds     %.2f MB (%.2fx file)\n", held / mb, held / (double)len);
-    printf("peak during read %.2f MB above baseline (ru_maxrss %ld -> %ld kB): %.2fx file "
-           "(file buffer + model)\n",
+    printf("peak during read %.2f MB above baseline (ru_maxrss %ld -> %ld kB): %.2fx file\n",
            (rss1 - rss0) / 1024.0, rss0, rss1, (rss1 - rss0) * 1024.0 / (double)len);
     printf("ru_maxrss       %.2f MB at exit\n", maxrss_kb() / 1024.0);
     free(t1);

@@ -363,6 +363,19 @@ static void roundtrip(const char *rel)
     ofm_c3d *c = load(rel);
     if (!c)
         return;
+    /* reading from memory gives the same model as reading the file */
+    {
+        size_t flen;
+        uint8_t *fb = slurp(rel, &flen);
+        ofm_c3d *m = NULL;
+        CHECK(fb && ofm_c3d_read_mem(fb, flen, "mem", &m, NULL) == 0);
+        if (m) {
+            same_points(c, m, 0, rel);
+            same_analog(c, m, 0, rel);
+            ofm_c3d_free(m);
+        }
+        free(fb);
+    }
     void *buf;
     size_t len;
     ofm_error err;
@@ -458,6 +471,33 @@ static void truncation_sweep(const char *rel)
         free(copy);
     }
     CHECK_MSG(ok > 0 && bad > 0, "%s: %zu ok, %zu errors", rel, ok, bad);
+
+    /* From a file (header and parameters loaded, data streamed) the result
+     * is the same as from memory, also for cut files. */
+    char path[4200];
+    snprintf(path, sizeof path, "%s/cut.c3d", test_tmpdir());
+    size_t same = 0, tried = 0;
+    for (size_t l = 0; l <= len; l += (l < 2048 ? 101 : 4999)) {
+        FILE *f = fopen(path, "wb");
+        CHECK(f && fwrite(b, 1, l, f) == l);
+        if (f)
+            fclose(f);
+        ofm_c3d *m = NULL, *d = NULL;
+        ofm_error e1, e2;
+        int r1 = ofm_c3d_read_mem(b, l, "cut.c3d", &m, &e1);
+        int r2 = ofm_c3d_read(path, &d, &e2);
+        tried++;
+        if (r1 == r2 && r1 != 0 && strcmp(e1.msg, e2.msg) == 0)
+            same++;
+        if (r1 == 0 && r2 == 0 && m->nframes == d->nframes && m->npoints == d->npoints &&
+            !memcmp(m->points, d->points, m->nframes * m->npoints * 16) &&
+            !strcmp(ofm_c3d_warning(m), ofm_c3d_warning(d)))
+            same++;
+        ofm_c3d_free(m);
+        ofm_c3d_free(d);
+    }
+    CHECK_MSG(same == tried, "%s: file and memory reads differ for %zu of %zu prefixes", rel,
+              tried - same, tried);
     free(b);
 }
 

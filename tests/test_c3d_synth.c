@@ -444,7 +444,7 @@ static void check_against_spec(const ofm_c3d *c, const spec *s, const char *what
     CHECK(ps && ps->desc && strcmp(ps->desc, "abc") == 0);
 }
 
-static void roundtrip(const ofm_c3d *c, const char *what)
+static void roundtrip(const ofm_c3d *c, const char *what, const spec *sp)
 {
     void *buf = NULL;
     size_t len = 0;
@@ -453,6 +453,28 @@ static void roundtrip(const ofm_c3d *c, const char *what)
     CHECK_MSG(rc == 0, "%s: write: %s", what, rc ? err.msg : "");
     if (rc)
         return;
+    if (sp && sp->npoints > 1 && sp->nframes > 1) {
+        /* the written 4th words keep the camera bits: cam << 8 | residual */
+        const uint8_t *b = buf;
+        size_t dpos = ((size_t)(b[16] | b[17] << 8) - 1) * 512;
+        size_t fb = ((size_t)sp->npoints * 4 + (size_t)(sp->nanalog * sp->per)) * 4;
+        size_t bad = 0;
+        for (int f = 0; f < sp->nframes && f < 20; f++)
+            for (int p = 0; p < sp->npoints; p++) {
+                size_t at = dpos + (size_t)f * fb + (size_t)p * 16 + 12;
+                if (at + 4 > len) {
+                    bad++;
+                    continue;
+                }
+                float w;
+                uint32_t u = (uint32_t)b[at] | (uint32_t)b[at + 1] << 8 |
+                             (uint32_t)b[at + 2] << 16 | (uint32_t)b[at + 3] << 24;
+                memcpy(&w, &u, 4);
+                float want = invalid_at(f, p) ? -1.0f : (float)(((p % 7) + 1) << 8 | ((f + p) % 200));
+                bad += w != want;
+            }
+        CHECK_MSG(bad == 0, "%s: %zu written residual words lost camera bits", what, bad);
+    }
     ofm_c3d *d = NULL;
     rc = ofm_c3d_read_mem(buf, len, "rt", &d, &err);
     CHECK_MSG(rc == 0, "%s: reread: %s", what, rc ? err.msg : "");
@@ -505,7 +527,7 @@ static void test_formats(void)
             if (!rc) {
                 CHECK((int)c->processor == procs[pi] && c->is_float == fl);
                 check_against_spec(c, &s, what);
-                roundtrip(c, what);
+                roundtrip(c, what, &s);
                 ofm_c3d_free(c);
             }
             free(b);
@@ -526,7 +548,7 @@ static void test_unsigned_and_labels2(void)
         CHECK(ofm_c3d_point_index(c, "M309") == 299);
         CHECK(ofm_c3d_point_index(c, "M264") == 254);
         CHECK(ofm_c3d_point_index(c, "M265") == 255);
-        roundtrip(c, "labels2+unsigned");
+        roundtrip(c, "labels2+unsigned", &s);
         ofm_c3d_free(c);
     }
     free(b);
@@ -543,7 +565,7 @@ static void test_long_trial(void)
     CHECK_MSG(rc == 0, "long: %s", rc ? err.msg : "");
     if (!rc) {
         check_against_spec(c, &s, "long trial");
-        roundtrip(c, "long trial");
+        roundtrip(c, "long trial", &s);
         ofm_c3d_free(c);
     }
     free(b);

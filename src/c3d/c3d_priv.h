@@ -11,6 +11,7 @@
 #include "ofm/c3d.h"
 
 #include <stddef.h>
+#include <math.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -23,8 +24,9 @@ typedef struct c3d_priv {
     int analog_unsigned;      /* 16-bit integers are unsigned */
 
     /* Raw 4th word of every point sample as a float (int files: the int16
-     * value), nframes * npoints; NULL when unknown. Lets a rewrite keep
-     * camera masks and non-integer residual words bit for bit. */
+     * value), nframes * npoints; NULL when unknown or when every word is
+     * what c3d_word_from_residual gives (Vicon's 0 / -1). Lets a rewrite
+     * keep camera masks and non-integer residual words bit for bit. */
     float *point_word;
     size_t point_word_count;
 
@@ -48,6 +50,21 @@ static inline float c3d_residual_from_word(float word, float abs_scale)
         return -1.0f;
     long iv = word >= 2147483647.0f ? 0x7fffffffL : (long)word;
     return (float)(iv & 0xff) * abs_scale;
+}
+
+/* The 4th word the writer stores for a residual: -1 when invalid, else
+ * round(residual / |scale|) clamped to 0..255 (no camera bits). A file
+ * whose words all equal this needs no raw word array. */
+static inline float c3d_word_from_residual(float res, float abs_scale)
+{
+    if (!(res >= 0))
+        return -1.0f;
+    double q = abs_scale > 0 ? floor((double)res / abs_scale + 0.5) : 0.0;
+    if (!(q >= 0))
+        q = 0;
+    if (q > 255)
+        q = 255;
+    return (float)q;
 }
 
 /* Forget raw arrays whose shape no longer matches the model. */

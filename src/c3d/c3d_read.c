@@ -9,18 +9,48 @@
 #include "c3d/c3d_priv.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
+/* The input: bytes [0, len) are in memory at b; the file is flen bytes.
+ * From memory len == flen. From a file (f != NULL) only the header and
+ * parameter sections are loaded (ensure()); the data section is decoded
+ * in chunks straight into the model, so the file is never held whole. */
 typedef struct rd {
     const uint8_t *b;
     size_t len;
     const char *name;     /* for messages */
     int proc;             /* ofm_c3d_processor */
     ofm_error *err;
+    size_t flen;
+    FILE *f;
+    uint8_t *own;         /* file mode: the loaded prefix (b = own + base) */
+    size_t base;          /* leading bytes skipped before the header */
 } rd;
+
+/* File mode: make bytes [0, n) available (n <= flen). */
+static int ensure(rd *r, size_t n)
+{
+    if (!r->f || n <= r->len)
+        return 0;
+    if (n > r->flen)
+        n = r->flen;
+    uint8_t *nb = realloc(r->own, r->base + n + 1);
+    if (!nb)
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    r->own = nb;
+    size_t want = n - r->len;
+    if (fseek(r->f, (long)(r->base + r->len), SEEK_SET) != 0 ||
+        fread(nb + r->base + r->len, 1, want, r->f) != want)
+        return ofm_error_set(r->err, OFM_EIO, "%s: read error at byte %zu", r->name, r->len);
+    r->b = nb + r->base;
+    r->len = n;
+    return 0;
+}
 
 /* ---- scalar decoding (caller has checked the bounds) --------------------- */
 
@@ -53,8 +83,9 @@ static float dec_to_float(const uint8_t *p)
     uint32_t u = (uint32_t)p[2] | (uint32_t)p[3] << 8 | (uint32_t)p[0] << 16 |
                  (uint32_t)p[1] << 24;
     uint32_t e = (u >> 23) & 0xff;
-    if (e == 0)
-        return 0.0f;            /* zero (or a reserved operand: treat as 0) */
+    if (e == 0)   /* zero; with the sign set a "reserved operand": keep the
+                   * sign so a residual word reads as negative (invalid) */
+        return (u >> 31) ? -0.0f : 0.0f;
     if (e > 2)
         return bits_to_float(u - (2u << 23));
     return bits_to_float(u) / 4.0f;   /* result is subnormal in IEEE */
@@ -409,13 +440,29 @@ static inline int16_t i16_as(const uint8_t *p, int proc)
     return (int16_t)(uint16_t)(p[0] | p[1] << 8);
 }
 
-static inline void points_loop(const uint8_t *b, ofm_c3d *c, size_t frame_bytes,
-                               float scale, float *words, int proc, int isf)
+/* First word that differs from what the writer would store: from now on
+ * keep raw words; earlier samples had canonical words, re-derive them. */
+static float *start_words(ofm_c3d *c, c3d_priv *pv, size_t k, float as)
+{
+    size_t cells = c->nframes * c->npoints;   /* checked by the caller */
+    pv->point_word = malloc(cells * sizeof(float));
+    if (!pv->point_word)
+        return NULL;
+    pv->point_word_count = cells;
+    for (size_t j = 0; j < k; j++)
+        pv->point_word[j] = c3d_word_from_residual(c->points[4 * j + 3], as);
+    return pv->point_word + k;
+}
+
+/* Decode nf frames starting at frame f0 from b (frame f0's first byte). */
+static inline int points_loop(const uint8_t *b, ofm_c3d *c, c3d_priv *pv, size_t f0,
+                              size_t nf, size_t frame_bytes, float scale, int proc, int isf)
 {
     size_t np = c->npoints;
     float as = fabsf(scale);
-    float *s = c->points, *w = words;
-    for (size_t f = 0; f < c->nframes; f++) {
+    float *s = c->points + f0 * np * 4;
+    float *w = pv->point_word ? pv->point_word + f0 * np : NULL;
+    for (size_t f = 0; f < nf; f++) {
         const uint8_t *o = b + f * frame_bytes;
         for (size_t p = 0; p < np; p++, s += 4) {
             float word, x, y, z, res;
@@ -441,76 +488,105 @@ static inline void points_loop(const uint8_t *b, ofm_c3d *c, size_t frame_bytes,
             s[1] = y;
             s[2] = z;
             s[3] = res;
-            *w++ = word;
+            if (w) {
+                *w++ = word;
+            } else {
+                float canon = c3d_word_from_residual(res, as);
+                if (memcmp(&canon, &word, sizeof word) != 0) {
+                    w = start_words(c, pv, (size_t)(s - c->points) / 4, as);
+                    if (!w)
+                        return OFM_ENOMEM;
+                    *w++ = word;
+                }
+            }
         }
     }
+    return 0;
 }
 
-/* Caller has checked that nframes * frame_bytes bytes follow pos. */
-static void decode_points(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
-                          float scale, float *words)
+static int decode_points(rd *r, ofm_c3d *c, const uint8_t *b, size_t f0, size_t nf,
+                         size_t frame_bytes, float scale)
 {
-    const uint8_t *b = r->b + pos;
+    c3d_priv *pv = c->priv;
+    int rc;
     switch (r->proc * 2 + (c->is_float ? 1 : 0)) {
     case OFM_C3D_INTEL * 2 + 1:
-        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_INTEL, 1);
+        rc = points_loop(b, c, pv, f0, nf, frame_bytes, scale, OFM_C3D_INTEL, 1);
         break;
     case OFM_C3D_INTEL * 2:
-        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_INTEL, 0);
+        rc = points_loop(b, c, pv, f0, nf, frame_bytes, scale, OFM_C3D_INTEL, 0);
         break;
     case OFM_C3D_MIPS * 2 + 1:
-        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_MIPS, 1);
+        rc = points_loop(b, c, pv, f0, nf, frame_bytes, scale, OFM_C3D_MIPS, 1);
         break;
     case OFM_C3D_MIPS * 2:
-        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_MIPS, 0);
+        rc = points_loop(b, c, pv, f0, nf, frame_bytes, scale, OFM_C3D_MIPS, 0);
         break;
     case OFM_C3D_DEC * 2 + 1:
-        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_DEC, 1);
+        rc = points_loop(b, c, pv, f0, nf, frame_bytes, scale, OFM_C3D_DEC, 1);
         break;
     default:
-        points_loop(b, c, frame_bytes, scale, words, OFM_C3D_DEC, 0);
+        rc = points_loop(b, c, pv, f0, nf, frame_bytes, scale, OFM_C3D_DEC, 0);
         break;
     }
+    if (rc)
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    return 0;
 }
 
-static int decode_analog(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
-                         size_t point_bytes)
+/* Analog scaling of one read: set up once, applied chunk by chunk. */
+typedef struct analog_ctx {
+    double *fac, *off, gen;
+} analog_ctx;
+
+static int analog_setup(rd *r, ofm_c3d *c, analog_ctx *ax)
 {
-    size_t na = c->nanalog, per = c->analog_per_frame, total;
-    if (!c3d_mul(c->nframes, per, &total) || !c3d_mul(total, na, &total))
-        return fail(r, pos, "%s", "analog sample count overflows");
+    size_t na = c->nanalog, per = c->analog_per_frame, total, bytes;
+    ax->fac = NULL;
+    if (!c3d_mul(c->nframes, per, &total) || !c3d_mul(total, na, &total) ||
+        !c3d_mul(total, sizeof(double), &bytes))
+        return fail(r, 4, "%s", "analog sample count overflows");
     if (total == 0)
         return 0;
     c3d_priv *pv = c->priv;
     size_t es = c->is_float ? 4 : 2;
     c->analog = malloc(total * sizeof(double));
     pv->analog_raw = malloc(total * es);
-    if (!c->analog || !pv->analog_raw)
+    ax->fac = malloc(na * sizeof(double) * 2);
+    if (!c->analog || !pv->analog_raw || !ax->fac)
         return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory for %zu analog samples",
                              r->name, total);
     pv->analog_raw_count = total;
     pv->analog_raw_float = c->is_float;
     pv->analog_unsigned = !c->is_float && c3d_analog_is_unsigned(c);
+    ax->off = ax->fac + na;
+    c3d_analog_factors(c, na, ax->fac, ax->off, &ax->gen);
+    return 0;
+}
 
-    double *fac = malloc(na * sizeof(double) * 2);
-    if (!fac)
-        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
-    double *off = fac + na, gen;
-    c3d_analog_factors(c, na, fac, off, &gen);
+static void decode_analog(rd *r, ofm_c3d *c, const analog_ctx *ax, const uint8_t *b,
+                          size_t f0, size_t nf, size_t frame_bytes, size_t point_bytes)
+{
+    if (!ax->fac)
+        return;
+    size_t na = c->nanalog, per = c->analog_per_frame;
+    c3d_priv *pv = c->priv;
+    const double *fac = ax->fac, *off = ax->off;
+    double gen = ax->gen;
+    size_t k = f0 * per * na;
     double *a = c->analog;
-    size_t k = 0;
-    for (size_t f = 0; f < c->nframes; f++) {
-        size_t o = pos + f * frame_bytes + point_bytes;
+    for (size_t f = 0; f < nf; f++) {
+        const uint8_t *o = b + f * frame_bytes + point_bytes;
         for (size_t s = 0; s < per; s++) {
             for (size_t i = 0; i < na; i++, k++) {
                 double raw;
                 if (c->is_float) {
-                    float x = get_f32(r, o);
+                    float x = f32_as(o, r->proc);
                     ((float *)pv->analog_raw)[k] = x;
                     raw = x;
                     o += 4;
                 } else {
-                    uint16_t u = get_u16(r, o);
+                    uint16_t u = (uint16_t)i16_as(o, r->proc);
                     ((uint16_t *)pv->analog_raw)[k] = u;
                     raw = pv->analog_unsigned ? (double)u : (double)(int16_t)u;
                     o += 2;
@@ -519,8 +595,57 @@ static int decode_analog(rd *r, ofm_c3d *c, size_t pos, size_t frame_bytes,
             }
         }
     }
-    free(fac);
-    return 0;
+}
+
+/* Decode every frame: from memory when the data section is loaded, else
+ * from the file in chunks of about 256 KB. */
+static int decode_data(rd *r, ofm_c3d *c, size_t dpos, size_t frame_bytes,
+                       size_t point_bytes, float scale)
+{
+    analog_ctx ax;
+    int rc = analog_setup(r, c, &ax);
+    if (rc) {
+        free(ax.fac);
+        return rc;
+    }
+    size_t nf = c->nframes;
+    if (frame_bytes == 0 || nf == 0) {
+        free(ax.fac);
+        return 0;
+    }
+    if (dpos <= r->len && nf <= (r->len - dpos) / frame_bytes) {
+        rc = decode_points(r, c, r->b + dpos, 0, nf, frame_bytes, scale);
+        if (!rc)
+            decode_analog(r, c, &ax, r->b + dpos, 0, nf, frame_bytes, point_bytes);
+        free(ax.fac);
+        return rc;
+    }
+    size_t chunk = (256 * 1024) / frame_bytes;
+    if (chunk == 0)
+        chunk = 1;
+    if (chunk > nf)
+        chunk = nf;
+    uint8_t *buf = malloc(chunk * frame_bytes);
+    if (!buf) {
+        free(ax.fac);
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    }
+    if (fseek(r->f, (long)(r->base + dpos), SEEK_SET) != 0)
+        rc = ofm_error_set(r->err, OFM_EIO, "%s: cannot seek to byte %zu", r->name, dpos);
+    for (size_t f0 = 0; f0 < nf && !rc; f0 += chunk) {
+        size_t n = nf - f0 < chunk ? nf - f0 : chunk;
+        if (fread(buf, 1, n * frame_bytes, r->f) != n * frame_bytes) {
+            rc = ofm_error_set(r->err, OFM_EIO, "%s: read error at byte %zu (file changed "
+                               "while reading?)", r->name, dpos + f0 * frame_bytes);
+            break;
+        }
+        rc = decode_points(r, c, buf, f0, n, frame_bytes, scale);
+        if (!rc)
+            decode_analog(r, c, &ax, buf, f0, n, frame_bytes, point_bytes);
+    }
+    free(buf);
+    free(ax.fac);
+    return rc;
 }
 
 /* ---- top level -------------------------------------------------------------- */
@@ -535,7 +660,12 @@ static int read_all(rd *r, ofm_c3d *c)
     if (lead > 0 && lead + 1 < r->len && r->b[lead + 1] == 0x50) {
         r->b += lead;
         r->len -= lead;
+        r->flen -= lead;
+        r->base += lead;
     }
+    int rc;
+    if ((rc = ensure(r, 512)))
+        return rc;
     const uint8_t *b = r->b;
     if (r->len < 512)
         return fail(r, r->len, "%s", "file too short for a C3D header (512 bytes)");
@@ -545,8 +675,11 @@ static int read_all(rd *r, ofm_c3d *c)
     if (pblock < 2)
         return fail(r, 0, "%s", "parameter section pointer is before block 2");
     size_t pstart = (pblock - 1) * 512;
-    if (pstart + 4 > r->len)
+    if (pstart + 4 > r->flen)
         return fail(r, 0, "%s", "parameter section starts beyond the end of the file");
+    if ((rc = ensure(r, pstart + 4)))
+        return rc;
+    b = r->b;
     int proc = b[pstart + 3];
     if (proc == 84 || proc == 85 || proc == 86) {
         r->proc = proc;
@@ -566,10 +699,13 @@ static int read_all(rd *r, ofm_c3d *c)
         pend = (hdr_dstart - 1) * 512;
     else if (nblocks)
         pend = pstart + nblocks * 512;
-    if (pend == 0 || pend > r->len)
-        pend = r->len;
+    if (pend == 0 || pend > r->flen)
+        pend = r->flen;
+    if ((rc = ensure(r, pend)))
+        return rc;
+    b = r->b;
     c3d_priv *pv = c->priv;
-    int rc = parse_params(r, c, pstart + 4, pend, pv->warning, sizeof pv->warning);
+    rc = parse_params(r, c, pstart + 4, pend, pv->warning, sizeof pv->warning);
     if (rc)
         return rc;
     if ((rc = name_orphan_groups(r, c)))
@@ -644,15 +780,15 @@ static int read_all(rd *r, ofm_c3d *c)
     double pds;
     if (pnum(c, "POINT", "DATA_START", 0, 1, &pds) == 0 && (size_t)pds != dstart) {
         size_t alt = (size_t)pds;
-        int hdr_ok = dstart > pblock && (dstart - 1) * 512 < r->len;
-        int alt_ok = alt > pblock && (alt - 1) * 512 < r->len;
+        int hdr_ok = dstart > pblock && (dstart - 1) * 512 < r->flen;
+        int alt_ok = alt > pblock && (alt - 1) * 512 < r->flen;
         if (!hdr_ok && alt_ok)
             dstart = alt;
     }
     if (dstart < 2)
         return fail(r, 16, "%s", "data section pointer is before block 2");
     size_t dpos = (dstart - 1) * 512;
-    size_t avail = dpos < r->len ? r->len - dpos : 0;
+    size_t avail = dpos < r->flen ? r->flen - dpos : 0;
     size_t fits = frame_bytes ? avail / frame_bytes : SIZE_MAX;
 
     /* Frame count: header words 4 and 5 are 16-bit (a first frame of 0 is
@@ -684,15 +820,15 @@ static int read_all(rd *r, ofm_c3d *c)
 
     /* A data section cut short keeps its complete frames, with a warning. */
     if (frame_bytes && nframes > fits) {
-        if (dpos >= r->len) {
+        if (dpos >= r->flen) {
             char what[160];
             snprintf(what, sizeof what, "data section (block %zu) starts beyond the end of "
-                     "the file (%zu bytes)", dstart, r->len);
+                     "the file (%zu bytes)", dstart, r->flen);
             return fail(r, 16, "%s", what);
         }
         if (!pv->warning[0])
             snprintf(pv->warning, sizeof pv->warning, "%.80s: data section truncated at byte %zu: "
-                     "%zu of %zu frames present", r->name, r->len, fits, nframes);
+                     "%zu of %zu frames present", r->name, r->flen, fits, nframes);
         nframes = fits;
     }
     c->nframes = nframes;
@@ -708,36 +844,25 @@ static int read_all(rd *r, ofm_c3d *c)
     if (!c3d_mul(c->nframes, c->npoints, &cells) || !c3d_mul(cells, 4 * sizeof(float), &need))
         return fail(r, 2, "%s", "impossible number of point samples");
     c->points = malloc(need ? need : 1);
-    pv->point_word = malloc(cells ? cells * sizeof(float) : 1);
-    if (!c->points || !pv->point_word)
+    if (!c->points)
         return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory for %zu point samples",
                              r->name, cells);
-    pv->point_word_count = cells;
-    decode_points(r, c, dpos, frame_bytes, c->is_float ? c->point_scale : scale, pv->point_word);
+    if ((rc = decode_data(r, c, dpos, frame_bytes, point_bytes,
+                          c->is_float ? c->point_scale : scale)))
+        return rc;
     if (!c->is_float)
         c->point_scale = scale;
-    if ((rc = decode_analog(r, c, dpos, frame_bytes, point_bytes)))
-        return rc;
     return read_events(r, c);
 }
 
-int ofm_c3d_read_mem(const void *buf, size_t len, const char *name,
-                     ofm_c3d **out, ofm_error *err)
+static int read_with(rd *r, ofm_c3d **out)
 {
-    *out = NULL;
-    rd r = {buf, len, name ? name : "C3D", OFM_C3D_INTEL, err};
-    if (!buf && len)
-        return ofm_error_set(err, OFM_EUSAGE, "%s: no buffer", r.name);
     ofm_c3d *c = calloc(1, sizeof *c);
     if (!c || !c3d_priv_get(c)) {
         free(c);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", r.name);
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
     }
-    if (!buf) {
-        ofm_c3d_free(c);
-        return fail(&r, 0, "%s", "file too short for a C3D header (512 bytes)");
-    }
-    int rc = read_all(&r, c);
+    int rc = read_all(r, c);
     if (rc) {
         ofm_c3d_free(c);
         return rc;
@@ -746,56 +871,80 @@ int ofm_c3d_read_mem(const void *buf, size_t len, const char *name,
     return OFM_OK;
 }
 
+int ofm_c3d_read_mem(const void *buf, size_t len, const char *name,
+                     ofm_c3d **out, ofm_error *err)
+{
+    *out = NULL;
+    rd r = {buf, len, name ? name : "C3D", OFM_C3D_INTEL, err, len, NULL, NULL, 0};
+    if (!buf && len)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: no buffer", r.name);
+    if (!buf)
+        return fail(&r, 0, "%s", "file too short for a C3D header (512 bytes)");
+    return read_with(&r, out);
+}
+
+/* Not a regular file (a pipe, /dev/stdin): read all of it into memory. */
+static int read_stream(FILE *f, const char *path, const char *name, ofm_c3d **out,
+                       ofm_error *err)
+{
+    size_t len = 0, cap = 65536;
+    uint8_t *buf = malloc(cap);
+    while (buf) {
+        size_t got = fread(buf + len, 1, cap - len, f);
+        len += got;
+        if (len < cap)
+            break;
+        uint8_t *nb = cap > SIZE_MAX / 2 ? NULL : realloc(buf, cap * 2);
+        if (!nb) {
+            free(buf);
+            buf = NULL;
+            break;
+        }
+        buf = nb;
+        cap *= 2;
+    }
+    if (!buf)
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
+    int rc = ferror(f) ? ofm_error_set(err, OFM_EIO, "%s: read error", path)
+                       : ofm_c3d_read_mem(buf, len, name, out, err);
+    free(buf);
+    return rc;
+}
+
 int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
 {
     *out = NULL;
     FILE *f = fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
-    uint8_t *buf = NULL;
-    size_t len = 0, cap = 0;
-    if (fseek(f, 0, SEEK_END) == 0) {
-        long n = ftell(f);
-        if (n > 0)
-            cap = (size_t)n;
-        rewind(f);
-    }
-    buf = malloc(cap + 1);
-    if (!buf) {
+    const char *slash = strrchr(path, '/');
+    const char *name = slash ? slash + 1 : path;
+    struct stat st;
+    int rc;
+    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < 0 ||
+        (uint64_t)st.st_size > (uint64_t)LONG_MAX) {
+        rc = read_stream(f, path, name, out, err);
         fclose(f);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory reading %zu bytes", path, cap);
+        return rc;
     }
-    for (;;) {
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (len < cap) {
-            if (got == 0)
-                break;
-            continue;
-        }
-        /* Buffer full: grow only when there is more (a pipe, a growing file). */
-        int ch = fgetc(f);
-        if (ch == EOF)
-            break;
-        size_t ncap = cap ? cap * 2 : 65536;
-        uint8_t *nb = realloc(buf, ncap + 1);
-        if (!nb) {
-            free(buf);
-            fclose(f);
-            return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-        }
-        buf = nb;
-        cap = ncap;
-        buf[len++] = (uint8_t)ch;
+    /* Load the first 64 KB (header + usually all parameters); the rest on
+     * demand, the data section chunk by chunk. */
+    size_t flen = (size_t)st.st_size, first = flen < 65536 ? flen : 65536;
+    rd r = {NULL, 0, name, OFM_C3D_INTEL, err, flen, f, NULL, 0};
+    r.own = malloc(first + 1);
+    if (!r.own) {
+        fclose(f);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
     }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
+    r.b = r.own;
+    if (fread(r.own, 1, first, f) != first) {
+        free(r.own);
+        fclose(f);
         return ofm_error_set(err, OFM_EIO, "%s: read error", path);
     }
-    const char *base = strrchr(path, '/');
-    int rc = ofm_c3d_read_mem(buf, len, base ? base + 1 : path, out, err);
-    free(buf);
+    r.len = first;
+    rc = read_with(&r, out);
+    free(r.own);
+    fclose(f);
     return rc;
 }

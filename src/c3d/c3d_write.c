@@ -505,24 +505,15 @@ static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
 
 /* ---- data ----------------------------------------------------------------------- */
 
-static float point_word(const ofm_c3d *c, const c3d_priv *pv, size_t k, const float *s,
-                        float as)
+static float point_word(const c3d_priv *pv, size_t k, const float *s, float as)
 {
-    if (s[3] < 0 || isnan(s[3]))
-        return -1.0f;
     if (pv && pv->point_word && k < pv->point_word_count) {
         float raw = pv->point_word[k];
         float res = c3d_residual_from_word(raw, as);
         if (memcmp(&res, &s[3], sizeof res) == 0)
             return raw;
     }
-    (void)c;
-    double q = as > 0 ? floor(s[3] / as + 0.5) : 0;
-    if (!(q >= 0))
-        q = 0;
-    if (q > 255)
-        q = 255;
-    return (float)q;
+    return c3d_word_from_residual(s[3], as);
 }
 
 static int write_data(wbuf *w, const ofm_c3d *c, ofm_error *err)
@@ -559,7 +550,7 @@ static int write_data(wbuf *w, const ofm_c3d *c, ofm_error *err)
             put_f32_at(d, ok ? s[0] : 0.0f);
             put_f32_at(d + 4, ok ? s[1] : 0.0f);
             put_f32_at(d + 8, ok ? s[2] : 0.0f);
-            put_f32_at(d + 12, point_word(c, pv, k, s, as));
+            put_f32_at(d + 12, point_word(pv, k, s, as));
         }
         for (size_t j = 0; j < per; j++) {
             for (size_t i = 0; i < na; i++, ka++, d += 4) {
