@@ -433,7 +433,8 @@ static void check_rotation(const ofm_trial *st, const ofm_trial *dy,
         }
     }
     printf("lab turned %5.1f deg (%s): worst angle change %.3g deg (%s)\n", deg,
-           mode == OFM_LAB_FREE ? "free" : "axis", worst, wname);
+           mode == OFM_LAB_FREE ? "free" : mode == OFM_LAB_AXIS ? "axis" : "auto",
+           worst, wname);
     CHECK_MSG(worst <= 1e-6, "rotation %.0f changes %s by %.3g deg", deg,
               wname, worst);
     ofm_outputs_free(o);
@@ -480,8 +481,10 @@ int main(void)
         check_wftba(o);
         printf("\n");
         static const double turns[] = {90, 180, 270, 37};
-        for (size_t k = 0; k < 3; k++)
+        for (size_t k = 0; k < 3; k++) {
             check_rotation(st, dy, &ss, &ds, o, turns[k], OFM_LAB_AXIS);
+            check_rotation(st, dy, &ss, &ds, o, turns[k], OFM_LAB_AUTO);
+        }
         /* a turn that is not a multiple of 90 degrees needs the free lab
          * frame; compare it with the unturned free-frame result */
         ofm_process_opts free_lab = {OFM_LAB_FREE};
@@ -491,6 +494,10 @@ int main(void)
         if (rc == 0) {
             check_rotation(st, dy, &ss, &ds, of, 37, OFM_LAB_FREE);
             check_rotation(st, dy, &ss, &ds, of, 180, OFM_LAB_FREE);
+            /* the default turns to the free frame once the walking
+             * direction is more than OFM_LAB_SNAP_DEG off every lab axis
+             * (Default walks 2 degrees off -Y; 37 + 2 > 10) */
+            check_rotation(st, dy, &ss, &ds, of, 37, OFM_LAB_AUTO);
         }
         ofm_outputs_free(of);
     }

@@ -179,6 +179,12 @@ static int lab_frame(dyn_ctx *c, ofm_lab_mode mode)
                       ofm_pts_side(p, side, "TOE"), p->nframes, d) == 0;
     if (!ok)
         return -1;
+    if (mode == OFM_LAB_AUTO) {
+        /* off-axis angle of the walking direction, 0..45 degrees */
+        double ax = fabs(d[0]), ay = fabs(d[1]);
+        double off = atan2(ax < ay ? ax : ay, ax < ay ? ay : ax) * GEOM_DEG;
+        mode = off <= OFM_LAB_SNAP_DEG ? OFM_LAB_AXIS : OFM_LAB_FREE;
+    }
     if (mode == OFM_LAB_AXIS) {
         /* Vicon: x along +-Y, or +-X with TravelDirectionX; the data
          * decide which axis (a hint only when it is a tie) and the sign */
@@ -342,7 +348,7 @@ static int run_v10(dyn_ctx *c, const ofm_trial *dyn,
     for (int side = 0; side < 2; side++)
         if (c->side_ok[side] && (rc = foot_side(c, side, err)))
             return rc;
-    lab_frame(c, opts ? opts->lab_mode : OFM_LAB_AXIS);
+    lab_frame(c, opts ? opts->lab_mode : OFM_LAB_AUTO);
     size_t nang, nmk;
     const ofm_angledef *ang = ofm_v11_angle_table(&c->set, &nang);
     const ofm_markerdef *mk = ofm_v11_marker_table(&c->set, &nmk);

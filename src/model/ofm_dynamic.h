@@ -10,14 +10,24 @@
  * the data, so the angles do not change when the lab is turned by a
  * multiple of 90 degrees whatever TravelDirectionX says. OFM_LAB_FREE uses
  * the walking direction itself (any lab orientation; not Vicon's numbers
- * when the subject does not walk along an axis).
+ * when the subject does not walk along an axis). OFM_LAB_AUTO (default)
+ * is OFM_LAB_AXIS when the walking direction is within
+ * OFM_LAB_SNAP_DEG of a lab axis, as in a lab set up for Vicon, and
+ * OFM_LAB_FREE otherwise (a lab turned by an odd angle), so that neither
+ * case makes TIBA's rotation absurd.
  */
 #ifndef OFM_MODEL_DYNAMIC_H
 #define OFM_MODEL_DYNAMIC_H
 
 #include "ofm/model.h"
 
-typedef enum { OFM_LAB_AXIS = 0, OFM_LAB_FREE = 1 } ofm_lab_mode;
+typedef enum {
+    OFM_LAB_AUTO = 0,
+    OFM_LAB_AXIS = 1,
+    OFM_LAB_FREE = 2
+} ofm_lab_mode;
+
+#define OFM_LAB_SNAP_DEG 10.0
 
 typedef struct ofm_process_opts {
     ofm_lab_mode lab_mode;
