@@ -564,15 +564,15 @@ static int analog_setup(rd *r, ofm_c3d *c, analog_ctx *ax)
     return 0;
 }
 
-static void decode_analog(rd *r, ofm_c3d *c, const analog_ctx *ax, const uint8_t *b,
-                          size_t f0, size_t nf, size_t frame_bytes, size_t point_bytes)
+static inline void analog_loop(ofm_c3d *c, const analog_ctx *ax, const uint8_t *b,
+                               size_t f0, size_t nf, size_t frame_bytes, size_t point_bytes,
+                               int proc, int isf)
 {
-    if (!ax->fac)
-        return;
     size_t na = c->nanalog, per = c->analog_per_frame;
     c3d_priv *pv = c->priv;
     const double *fac = ax->fac, *off = ax->off;
     double gen = ax->gen;
+    int uns = pv->analog_unsigned;
     size_t k = f0 * per * na;
     double *a = c->analog;
     for (size_t f = 0; f < nf; f++) {
@@ -580,20 +580,47 @@ static void decode_analog(rd *r, ofm_c3d *c, const analog_ctx *ax, const uint8_t
         for (size_t s = 0; s < per; s++) {
             for (size_t i = 0; i < na; i++, k++) {
                 double raw;
-                if (c->is_float) {
-                    float x = f32_as(o, r->proc);
+                if (isf) {
+                    float x = f32_as(o, proc);
                     ((float *)pv->analog_raw)[k] = x;
                     raw = x;
                     o += 4;
                 } else {
-                    uint16_t u = (uint16_t)i16_as(o, r->proc);
+                    uint16_t u = (uint16_t)i16_as(o, proc);
                     ((uint16_t *)pv->analog_raw)[k] = u;
-                    raw = pv->analog_unsigned ? (double)u : (double)(int16_t)u;
+                    raw = uns ? (double)u : (double)(int16_t)u;
                     o += 2;
                 }
                 a[k] = (raw - off[i]) * fac[i] * gen;
             }
         }
+    }
+}
+
+static void decode_analog(rd *r, ofm_c3d *c, const analog_ctx *ax, const uint8_t *b,
+                          size_t f0, size_t nf, size_t frame_bytes, size_t point_bytes)
+{
+    if (!ax->fac)
+        return;
+    switch (r->proc * 2 + (c->is_float ? 1 : 0)) {
+    case OFM_C3D_INTEL * 2 + 1:
+        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_INTEL, 1);
+        break;
+    case OFM_C3D_INTEL * 2:
+        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_INTEL, 0);
+        break;
+    case OFM_C3D_MIPS * 2 + 1:
+        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_MIPS, 1);
+        break;
+    case OFM_C3D_MIPS * 2:
+        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_MIPS, 0);
+        break;
+    case OFM_C3D_DEC * 2 + 1:
+        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_DEC, 1);
+        break;
+    default:
+        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_DEC, 0);
+        break;
     }
 }
 
