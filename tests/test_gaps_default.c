@@ -108,6 +108,31 @@ static void check_gaps(const ofm_outputs *full, const ofm_outputs *gapped,
         CHECK_MSG(must_hits > 0, "%s: no dependent output was checked", what);
 }
 
+/* v1.0 in frames [f0, f1): every channel of `must` (right side) invalid,
+ * every channel of `valid` valid as in the full run. */
+static void check_v10_rule(const ofm_outputs *full, const ofm_outputs *o,
+                           size_t f0, size_t f1, const char *must,
+                           const char *valid, const char *what)
+{
+    for (size_t c = 0; c < full->nchannels; c++) {
+        const ofm_channel *a = &full->channels[c];
+        const char *base = base_of(a->name, OFM_RIGHT);
+        if (!base)
+            continue;
+        int m = ru_in_list(must, base), v = ru_in_list(valid, base);
+        if (!m && !v)
+            continue;
+        const ofm_channel *b = ofm_outputs_find(o, a->name);
+        CHECK_MSG(b != NULL, "%s: %s missing", what, a->name);
+        size_t wrong = 0;
+        for (size_t f = f0; b && f < f1; f++)
+            if (ru_frame_valid(a, f))
+                wrong += m ? ru_frame_valid(b, f) : !ru_frame_valid(b, f);
+        CHECK_MSG(wrong == 0, "%s: %s %s in %zu gap frames", what, a->name,
+                  m ? "still valid" : "invalid", wrong);
+    }
+}
+
 /* Largest |difference| over the angle components of channel `name` in
  * frames inside [f0, f1) and outside it. */
 static void diff_in_out(const ofm_outputs *a, const ofm_outputs *b,
@@ -323,6 +348,33 @@ int main(void)
     ofm_outputs_free(o11);
     ofm_outputs_free(o10);
     ofm_trial_free(gt);
+
+    /* v1.0's other rule: what REPLACE4 cannot fill stays missing. Plug-in
+     * Gait takes the RAW ANK and TOE (BodyBuilder runs it before REPLACE4),
+     * so their gaps invalidate the PiG-tibia and PiG-foot outputs while the
+     * OFM-only ones stay valid; two forefoot markers missing together leave
+     * REPLACE4 nothing to predict from. */
+    static const struct {
+        const char *markers, *must, *valid;
+    } rules[] = {
+        {"RANK", "HFTBA FFTBA FETBA KNA ANA", "TIBA HFTFL FFHFA HXFFA"},
+        {"RTOE", "ANA FTA", "TIBA HFTFL HFTBA FFTBA FFHFA HXFFA"},
+        {"RP1M RD5M", "FFTBA FFHFA HXFFA ArchHeightIndex",
+         "TIBA HFTFL HFTBA FETBA"},
+    };
+    for (size_t k = 0; k < sizeof rules / sizeof rules[0]; k++) {
+        gt = ru_copy(dy, NULL, NULL);
+        for (size_t i = 0; i < gt->nmarkers; i++)
+            if (ru_in_list(rules[k].markers, gt->names[i]))
+                CHECK(ru_gap(gt, gt->names[i], 60, 70) == 0);
+        o10 = ru_process(gt, cal10, &err);
+        CHECK_MSG(o10 != NULL, "%s gap: %s", rules[k].markers, err.msg);
+        if (o10)
+            check_v10_rule(full10, o10, 60, 70, rules[k].must, rules[k].valid,
+                           rules[k].markers);
+        ofm_outputs_free(o10);
+        ofm_trial_free(gt);
+    }
 
     /* what REPLACE4 and the rigid fills do to one gap */
     measure(st, dy, cal10, cal11, full10, full11, "RP1M", 110);
