@@ -6,7 +6,8 @@
  *  - new hallux: only HXFFA changes, and its coronal angle (v1.0 Z) becomes
  *    identically 0; with the old definition it is not 0 on a flexing hallux;
  *  - new hindfoot flat: on a level static foot it is the same HFplantar as
- *    Vicon's HindFootFlat and as no flattening at all;
+ *    Vicon's HindFootFlat and as no flattening at all (and UseFloorFF
+ *    changes nothing either: tests/test_synth_flat.c tilts the hindfoot);
  *  - single tibia: the synthetic Plug-in Gait knee and ankle centres lie on
  *    the midMAL-PROT line, so the tibia frame and the angles do not change;
  *  - relabelled axes (Table 6/7): v1.0 with all four switches gives the
@@ -161,6 +162,23 @@ static void direction(ofm_synth_direction d)
     ofm_outputs *st = run(sy, s);
     snprintf(what, sizeof what, "%s v1.0 single tibia - PiG tibia", dn);
     CHECK_MSG(table(what, st, base, NULL) < 1e-6, "%s", what);
+
+    /* UseFloorFF: the synthetic D1M, D5M and P5M are level in the static
+     * pose, so putting D1M0 and D5M0 at P5M's height changes nothing */
+    {
+        ofm_settings set = sy->settings;
+        ofm_calib *cal = NULL;
+        ofm_outputs *ff = NULL, *ref = run(sy, (sw){OFM_V1_1, -1, -1, -1, -1, 0});
+        set.version = OFM_V1_1;
+        set.use_floor_ff[0] = set.use_floor_ff[1] = 1;
+        CHECK(ofm_calibrate(sy->stat, &set, &cal, &err) == 0 &&
+              ofm_process_dynamic(sy->dyn, cal, NULL, &ff, &err) == 0);
+        snprintf(what, sizeof what, "%s v1.1 UseFloorFF - none (level)", dn);
+        CHECK_MSG(table(what, ff, ref, NULL) < 1e-9, "%s", what);
+        ofm_outputs_free(ff);
+        ofm_outputs_free(ref);
+        ofm_calib_free(cal);
+    }
 
     sw all = {OFM_V1_0, 0, 1, 1, 1, 0};
     sw v11 = {OFM_V1_1, -1, -1, -1, -1, 0};
