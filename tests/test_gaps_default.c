@@ -382,6 +382,27 @@ int main(void)
     measure(st, dy, cal10, cal11, full10, full11, "RLCA", 70);
     measure(st, dy, cal10, cal11, full10, full11, "RD5M", 110);
 
+    /* GapFill = 1 only touches gaps: on complete data it changes nothing,
+     * bit for bit, in either version */
+    for (int v = 0; v < 2; v++) {
+        ofm_settings sg = s;
+        sg.gap_fill = 1;
+        ofm_calib *cg = ru_calibrate(st, &sg, v ? OFM_V1_1 : OFM_V1_0, &err);
+        ofm_outputs *a = cg ? ru_process(dy, cg, &err) : NULL;
+        const ofm_outputs *b = v ? full11 : full10;
+        CHECK_MSG(a != NULL, "GapFill on complete data: %s", err.msg);
+        size_t diff = 0;
+        for (size_t c = 0; a && c < b->nchannels; c++) {
+            const ofm_channel *x = ofm_outputs_find(a, b->channels[c].name);
+            for (size_t k = 0; k < b->nframes * 3; k++)
+                diff += !x || !ru_same(x->xyz[k], b->channels[c].xyz[k]);
+        }
+        CHECK_MSG(diff == 0, "v1.%d: GapFill on complete data changed %zu "
+                  "samples", v, diff);
+        ofm_outputs_free(a);
+        ofm_calib_free(cg);
+    }
+
     /* GapFill = 1 in the settings is the same as filling by hand with
      * OFM_GAPFILL_DEFAULT and the trial's own shapes, in both versions */
     for (int v = 0; v < 2; v++) {
