@@ -590,9 +590,15 @@ static int check_model(const ofm_c3d *c, ofm_error *err)
     if (c->npoints > 65535)
         return ofm_error_set(err, OFM_EUSAGE, "C3D write: %zu points, the header holds at most "
                              "65535", c->npoints);
-    if (c->nanalog && c->analog_per_frame * c->nanalog > 65535)
-        return ofm_error_set(err, OFM_EUSAGE, "C3D write: %zu analog samples per frame, the "
-                             "header holds at most 65535", c->analog_per_frame * c->nanalog);
+    if (c->nanalog && c->analog_per_frame == 0)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D write: %zu analog channels but 0 samples "
+                             "per frame", c->nanalog);
+    size_t per_frame;
+    if (c->nanalog && (!c3d_mul(c->analog_per_frame, c->nanalog, &per_frame) ||
+                       per_frame > 65535))
+        return ofm_error_set(err, OFM_EUSAGE, "C3D write: %zu analog channels x %zu samples "
+                             "per frame, the header holds at most 65535", c->nanalog,
+                             c->analog_per_frame);
     if ((c->npoints && (!c->points || !c->point_labels)) ||
         (c->nanalog && (!c->analog_labels || (c->nframes && !c->analog))))
         return ofm_error_set(err, OFM_EUSAGE, "C3D write: model arrays missing");
