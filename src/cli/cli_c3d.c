@@ -171,12 +171,16 @@ static void info_text(const ofm_c3d *c, const char *path)
         printf("warning:        %s\n", ofm_c3d_warning(c));
 }
 
-static int load(const char *path, ofm_c3d **c)
+/* Read path; a warning (file read only in part) goes to stderr unless the
+ * caller reports it itself (info). */
+static int load(const char *path, ofm_c3d **c, int warn)
 {
     ofm_error err;
     int rc = ofm_c3d_read(path, c, &err);
     if (rc)
         return cli_fail("c3d", rc, "%s", err.msg);
+    if (warn && ofm_c3d_warning(*c)[0])   /* read, but not all of it */
+        fprintf(stderr, "ofm c3d: warning: %s\n", ofm_c3d_warning(*c));
     return 0;
 }
 
@@ -201,7 +205,7 @@ static int cmd_info(int argc, char **argv)
     if (!path)
         return usage_err("%s", "info needs a FILE");
     ofm_c3d *c;
-    int rc = load(path, &c);
+    int rc = load(path, &c, 0);
     if (rc)
         return rc;
     if (json)
@@ -320,7 +324,7 @@ static int cmd_export(int argc, char **argv)
     if (!out)
         return usage_err("%s", "export needs -o OUT.csv (or -o - for standard output)");
     ofm_c3d *c;
-    int rc = load(path, &c);
+    int rc = load(path, &c, 1);
     if (rc)
         return rc;
     if (strcmp(out, "-") == 0) {
@@ -397,7 +401,7 @@ static int cmd_copy(int argc, char **argv)
         si.st_ino == so.st_ino)
         return cli_fail("c3d", OFM_EUSAGE, "%s: refusing to overwrite the input file", out);
     ofm_c3d *c;
-    int rc = load(in, &c);
+    int rc = load(in, &c, 1);
     if (rc)
         return rc;
     ofm_error err;
