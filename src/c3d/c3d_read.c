@@ -132,6 +132,18 @@ static ofm_c3d_group *group_by_id(ofm_c3d *c, int id, int create)
     return g;
 }
 
+/* Room for one more parameter. Capacity doubles at powers of two so a
+ * section of many tiny records stays linear (ofm_c3d_group has no capacity
+ * field; after reading, editing grows one at a time). */
+static ofm_c3d_param *grow_params(ofm_c3d_group *g)
+{
+    size_t n = g->nparams;
+    if (n != 0 && (n & (n - 1)) != 0)
+        return g->params;
+    size_t cap = n ? 2 * n : 1;
+    return realloc(g->params, cap * sizeof *g->params);
+}
+
 /* Decode one parameter's data into host order. */
 static void *decode_param_data(rd *r, size_t off, int type, size_t count)
 {
@@ -258,7 +270,7 @@ static int parse_params(rd *r, ofm_c3d *c, size_t start, size_t end,
                             p.count = count;
                             p.data = decode_param_data(r, dpos, type, count);
                             p.desc = c3d_strndup_trim((const char *)r->b + dpos + bytes + 1, dl);
-                            ofm_c3d_param *np = realloc(g->params, (g->nparams + 1) * sizeof *np);
+                            ofm_c3d_param *np = grow_params(g);
                             if (!p.data || !p.desc || !np) {
                                 free(p.data);
                                 free(p.desc);
