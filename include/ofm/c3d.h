@@ -107,7 +107,11 @@ static inline float *ofm_c3d_sample(const ofm_c3d *c, size_t f, size_t p)
 /* ---- reading, writing, lifetime ---------------------------------------- */
 
 /* Read a whole file. On failure returns non-zero, *out is NULL, err says what
- * is wrong and at which byte offset. */
+ * is wrong and at which byte offset. Intel, DEC and MIPS files, integer or
+ * float data. A corrupt parameter record or a data section cut short is
+ * survived: what came before is kept and ofm_c3d_warning() says what was
+ * lost. Only the header and parameter sections are held in memory while
+ * the data section is decoded. */
 int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err);
 
 /* Read from memory; name is used in messages. The buffer is not kept. */
