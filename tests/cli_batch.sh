@@ -32,6 +32,13 @@ ln -s .. "$R/s1/loop"             # symlink to an ancestor
 ln -s ../s2 "$R/deep/s2link"      # symlink to a sibling session
 (cd "$R" && find . -type f | sort | xargs md5sum) > "$T/before.md5"
 
+# dry run: the plan, nothing written
+"$OFM" batch "$R" -n > "$T/plan.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "dry run: 3 session(s), 5 trial(s) to process, 2 not processed" "$T/plan.txt"'
+check 'grep -q "^  static  .*s1/Subject_STATIC01.c3d$" "$T/plan.txt"'
+check 'grep -q "^  walking .*s1/walk2.C3D -> .*s1/walk2.ofm.c3d$" "$T/plan.txt"'
+check '[ -z "$(find "$R" -name "*.ofm.c3d")" ]'
+
 "$OFM" batch "$R" -j 2 > "$T/out.txt" 2>"$T/err.txt"; check '[ $? -eq 1 ]'     # bad.c3d fails
 check 'grep -q "3 session(s), processed 4, skipped 2, failed 1" "$T/out.txt"'
 check 'grep -Eq "failed  .*s2(link)?/bad.c3d: " "$T/out.txt"'

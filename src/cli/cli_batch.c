@@ -53,7 +53,7 @@ typedef struct trial {
 typedef struct batch {
     /* options */
     const char *root, *outdir, *pattern;
-    int jobs, quiet;
+    int jobs, quiet, dry_run;
     ofm_settings over;
     /* discovered */
     session *sessions;
@@ -474,6 +474,8 @@ static void batch_usage(FILE *f)
           "                         (default *static*)\n"
           "  --out DIR              write outputs under DIR instead\n"
           "  -q, --quiet            no progress output\n"
+          "  -n, --dry-run          list sessions, trials and outputs; process\n"
+          "                         nothing\n"
           "  -h, --help             this help\n"
           "\n",
           f);
@@ -481,6 +483,36 @@ static void batch_usage(FILE *f)
     fputs("\nProgress: a bar on a terminal, one line per trial otherwise.\n"
           "exit status: 0 when no trial failed, 1 otherwise, 2 usage.\n",
           f);
+}
+
+/* --dry-run: what would be done, session by session. */
+static void print_plan(const batch *b, FILE *f)
+{
+    size_t todo = 0;
+    for (size_t k = 0; k < b->nsessions; k++) {
+        fprintf(f, "session %s\n  static  %s\n", b->sessions[k].dir,
+                b->sessions[k].static_path);
+        for (size_t i = 0; i < b->ntrials; i++) {
+            const trial *t = &b->trials[i];
+            if (t->session == (long)k && t->state == T_TODO) {
+                fprintf(f, "  walking %s -> %s\n", t->path, t->out);
+                todo++;
+            }
+        }
+    }
+    size_t skipped = 0;
+    for (size_t i = 0; i < b->ntrials; i++) {
+        const trial *t = &b->trials[i];
+        if (t->state == T_TODO)
+            continue;
+        skipped++;
+        if (!ends_with_nocase(t->path, ".ofm.c3d"))
+            fprintf(f, "%s %s: %s\n", t->state == T_FAIL ? "fail   " : "skip   ",
+                    t->path, t->reason ? t->reason : "");
+    }
+    fprintf(f, "ofm batch: dry run: %zu session(s), %zu trial(s) to process, "
+               "%zu not processed\n",
+            b->nsessions, todo, skipped);
 }
 
 static void free_batch(batch *b)
@@ -541,6 +573,8 @@ int cmd_batch(int argc, char **argv)
             b.outdir = argv[++i];
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             b.quiet = 1;
+        } else if (!strcmp(a, "-n") || !strcmp(a, "--dry-run")) {
+            b.dry_run = 1;
         } else if (a[0] == '-' && a[1]) {
             return cli_fail("batch", OFM_EUSAGE,
                             "unknown option '%s' (or missing value); see ofm "
@@ -572,6 +606,11 @@ int cmd_batch(int argc, char **argv)
     size_t todo = 0;
     for (size_t i = 0; i < b.ntrials; i++)
         todo += b.trials[i].state == T_TODO;
+    if (b.dry_run) {
+        print_plan(&b, stdout);
+        free_batch(&b);
+        return 0;
+    }
 
     double t0 = progress_now();
     pthread_mutex_init(&b.lock, NULL);
