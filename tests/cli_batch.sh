@@ -86,6 +86,17 @@ rm "$R/s2/bad.c3d"
 check 'grep -q "processed 4, skipped 6, failed 0" "$T/out2.txt"'
 cmp -s "$T/first.c3d" "$R/s1/walk1.ofm.c3d"; check '[ $? -eq 0 ]'
 
+# --update skips trials whose output is newer than the trial and its static
+"$OFM" batch "$R" -u -q > "$T/out5.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "processed 0, skipped 10, failed 0" "$T/out5.txt"'
+touch -d "+5 seconds" "$R/s1/walk2.C3D"            # a newer trial
+"$OFM" batch "$R" -u -q > "$T/out6.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "processed 1, skipped 9, failed 0" "$T/out6.txt"'
+touch -d "+10 seconds" "$R/deep/a/b/cal_static.c3d"   # a newer static: its session again
+"$OFM" batch "$R" -u -n > "$T/plan2.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "^  walking .*deep/a/b/t.c3d" "$T/plan2.txt"'
+check '[ $(grep -c "^  walking " "$T/plan2.txt") -eq 2 ]'   # t.c3d, and walk2 (still in the future)
+
 # --out mirrors the tree and leaves ROOT alone
 rm -f "$R"/s1/*.ofm.c3d "$R"/s2/*.ofm.c3d "$R"/deep/a/b/*.ofm.c3d
 "$OFM" batch "$R" --out "$T/o" -q > "$T/out3.txt"; check '[ $? -eq 0 ]'

@@ -53,7 +53,7 @@ typedef struct trial {
 typedef struct batch {
     /* options */
     const char *root, *outdir, *pattern;
-    int jobs, quiet, dry_run;
+    int jobs, quiet, dry_run, update;
     ofm_settings over;
     /* discovered */
     session *sessions;
@@ -167,6 +167,21 @@ static long add_session(batch *b, const char *dir, const char *rel,
         return -1;
     }
     return (long)b->nsessions++;
+}
+
+static int newer(const struct timespec *a, const struct timespec *b)
+{
+    return a->tv_sec > b->tv_sec ||
+           (a->tv_sec == b->tv_sec && a->tv_nsec > b->tv_nsec);
+}
+
+/* --update: out exists and is newer than both inputs. */
+static int up_to_date(const char *out, const char *in, const char *stat_path)
+{
+    struct stat so, si, ss;
+    if (stat(out, &so) != 0 || stat(in, &si) != 0 || stat(stat_path, &ss) != 0)
+        return 0;
+    return newer(&so.st_mtim, &si.st_mtim) && newer(&so.st_mtim, &ss.st_mtim);
 }
 
 /* Output path for trial `name` (ends in .c3d) of folder rel. */
@@ -314,6 +329,10 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
                                "no static trial in this folder");
             else if (output_path(b, dir, rel, f, out, sizeof out) != 0)
                 rc = add_trial(b, path, NULL, -1, T_FAIL, "path too long");
+            else if (b->update &&
+                     up_to_date(out, path, b->sessions[sess].static_path))
+                rc = add_trial(b, path, out, sess, T_SKIP,
+                               "output newer than the trial and its static");
             else
                 rc = add_trial(b, path, out, sess, T_TODO, NULL);
         }
@@ -474,6 +493,9 @@ static void batch_usage(FILE *f)
           "                         (default *static*)\n"
           "  --out DIR              write outputs under DIR instead\n"
           "  -q, --quiet            no progress output\n"
+          "  -u, --update           skip trials whose output is newer than the\n"
+          "                         trial and its static (settings are not\n"
+          "                         compared: rerun without -u after changing them)\n"
           "  -n, --dry-run          list sessions, trials and outputs; process\n"
           "                         nothing\n"
           "  -h, --help             this help\n"
@@ -575,6 +597,8 @@ int cmd_batch(int argc, char **argv)
             b.quiet = 1;
         } else if (!strcmp(a, "-n") || !strcmp(a, "--dry-run")) {
             b.dry_run = 1;
+        } else if (!strcmp(a, "-u") || !strcmp(a, "--update")) {
+            b.update = 1;
         } else if (a[0] == '-' && a[1]) {
             return cli_fail("batch", OFM_EUSAGE,
                             "unknown option '%s' (or missing value); see ofm "
