@@ -15,8 +15,39 @@ check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 "$OFM" c3d frobnicate x 2>/dev/null; check '[ $? -eq 2 ]'
 "$OFM" c3d info /nonexistent/x.c3d 2>/dev/null; check '[ $? -eq 3 ]'
 
-[ -f "$IN" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+
+# a small file made here: labels "A", "A", "", "B"; 2 frames; sample 1 of
+# frame 2 invalid. Column names must be unique: A, A_2, POINT3, B.
+if [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 - "$T/dup.c3d" <<'PY'
+import struct, sys
+labels = [b"A", b"A", b"", b"B"]
+def rec(nl, gid, name, body):
+    return bytes([nl & 0xff, gid & 0xff]) + name + struct.pack("<h", 2 + len(body)) + body
+p = bytearray(b"\x01\x50\x01\x54")
+p += rec(5, -1, b"POINT", b"\x00")
+p += rec(4, 1, b"USED", b"\x02\x00" + struct.pack("<h", 4) + b"\x00")
+p += rec(5, 1, b"SCALE", b"\x04\x00" + struct.pack("<f", -1.0) + b"\x00")
+p += rec(6, 1, b"LABELS", b"\xff\x02\x04\x04" + b"".join(l.ljust(4) for l in labels) + b"\x00")
+p += bytes(512 - len(p))
+h = bytearray(512)
+h[0], h[1] = 2, 0x50
+struct.pack_into("<HHHHHfHHf", h, 2, 4, 0, 7, 8, 0, -1.0, 3, 0, 50.0)
+d = b""
+for f in range(2):
+    for i in range(4):
+        bad = f == 1 and i == 1
+        d += struct.pack("<4f", 0.0 if bad else 10 * f + i + 0.5, -1.25, 1e6 + i, -1.0 if bad else 0.0)
+open(sys.argv[1], "wb").write(bytes(h) + bytes(p) + d + bytes(512 - len(d)))
+PY
+  "$OFM" c3d export "$T/dup.c3d" -o "$T/dup.csv"; check '[ $? -eq 0 ]'
+  check '[ "$(head -1 "$T/dup.csv")" = "frame,A_X,A_Y,A_Z,A_2_X,A_2_Y,A_2_Z,POINT3_X,POINT3_Y,POINT3_Z,B_X,B_Y,B_Z" ]'
+  check '[ "$(sed -n 2p "$T/dup.csv")" = "7,0.5,-1.25,1000000,1.5,-1.25,1000001,2.5,-1.25,1000002,3.5,-1.25,1000003" ]'
+  check '[ "$(sed -n 3p "$T/dup.csv")" = "8,10.5,-1.25,1000000,,,,12.5,-1.25,1000002,13.5,-1.25,1000003" ]'
+fi
+
+[ -f "$IN" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
 
 # not a C3D file: format error with one line
 head -c 1000 /dev/zero > "$T/zero.c3d"
