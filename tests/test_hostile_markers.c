@@ -7,7 +7,8 @@
  *  - Only the dynamic trial lacks a side: the same.
  *  - Both sides absent: an EMODEL error naming the missing markers.
  *  - A static-only marker (RMMA) absent: the right side is skipped.
- *  - Labels with a subject prefix ("Subject:RHEE", SUBJECTS:USES_PREFIXES):
+ * *  - Labels with a subject prefix ("Subject:RHEE", "Bob_RHEE" listed in
+ *    SUBJECTS:LABEL_PREFIXES, USES_PREFIXES):
  *    matched, outputs bit-identical to the unprefixed file.
  *  - Hostile samples (one +Inf, huge values, a marker never visible, a
  *    one-frame trial): an error or NaN-marked outputs, never a non-finite
@@ -203,8 +204,8 @@ static void prefixes(const ofm_c3d *sc, const ofm_c3d *dc,
     CHECK(ofm_trial_from_c3d(dc, "dynamic.c3d", &dy, &err) == OFM_OK);
     ofm_outputs *full = pipeline(st, dy, s, v, NULL, &err);
     CHECK(full != NULL);
-    static const char *const pre[] = {"Subject:", "Jane Doe 2:"};
-    for (size_t k = 0; full && k < 2; k++) {
+    static const char *const pre[] = {"Subject:", "Jane Doe 2:", "Bob_"};
+    for (size_t k = 0; full && k < 3; k++) {
         ofm_c3d *ps = prefixed_copy(sc, pre[k]);
         ofm_c3d *pd = prefixed_copy(dc, pre[k]);
         CHECK(ps && pd);
