@@ -7,7 +7,7 @@
  *  - Only the dynamic trial lacks a side: the same.
  *  - Both sides absent: an EMODEL error naming the missing markers.
  *  - A static-only marker (RMMA) absent: the right side is skipped.
- * *  - Labels with a subject prefix ("Subject:RHEE", "Bob_RHEE" listed in
+ *  - Labels with a subject prefix ("Subject:RHEE", "Bob_RHEE" listed in
  *    SUBJECTS:LABEL_PREFIXES, USES_PREFIXES):
  *    matched, outputs bit-identical to the unprefixed file.
  *  - Hostile samples (one +Inf, huge values, a marker never visible, a
