@@ -202,8 +202,14 @@ static int parse_params(rd *r, ofm_c3d *c, size_t start, size_t end,
             free(name);
             return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
         }
-        snprintf(what, sizeof what, "%s%s%s", gid > 0 && g->name ? g->name : "",
-                 gid > 0 ? ":" : "", name);
+        if (gid > 0 && !g->name)
+            snprintf(what, sizeof what, "GROUP%d:%s", g->id, name);
+        else
+            snprintf(what, sizeof what, "%s%s%s", gid > 0 ? g->name : "", gid > 0 ? ":" : "",
+                     name);
+        for (char *q = what; *q; q++)   /* messages are one printable line */
+            if ((unsigned char)*q < 0x20 || (unsigned char)*q >= 0x7f)
+                *q = '?';
         int bad = 0;
         const char *why = "";
         if (gid < 0) {
