@@ -415,9 +415,9 @@ static void print_table(FILE *f, const subject *s)
         fputc('\n', f);
     }
     if (s->worst)
-        fprintf(f, "  mean NRMSE %.2e, worst %s %c NRMSE %.2e (RMSE %.4f)\n",
-                s->mean_nrmse, s->worst->name,
-                s->worst->scalar ? ' ' : axis_name[s->worst_comp],
+        fprintf(f, "  mean NRMSE %.2e, worst %s%s%.1s NRMSE %.2e (RMSE %.4f)\n",
+                s->mean_nrmse, s->worst->name, s->worst->scalar ? "" : " ",
+                s->worst->scalar ? "" : &axis_name[s->worst_comp],
                 s->worst->d[s->worst_comp].nrmse,
                 s->worst->d[s->worst_comp].rmse);
 }
@@ -633,9 +633,9 @@ int cmd_validate(int argc, char **argv)
         else
             printf("-");
         if (worst_s)
-            printf(", worst %s %s %c NRMSE %.2e", worst_s->name,
-                   worst_s->worst->name,
-                   worst_s->worst->scalar ? ' ' : axis_name[worst_s->worst_comp],
+            printf(", worst %s %s%s%.1s NRMSE %.2e", worst_s->name,
+                   worst_s->worst->name, worst_s->worst->scalar ? "" : " ",
+                   worst_s->worst->scalar ? "" : &axis_name[worst_s->worst_comp],
                    worst_s->worst->d[worst_s->worst_comp].nrmse);
         if (isfinite(max_nrmse))
             printf("; threshold %.4g %s", max_nrmse,
