@@ -753,6 +753,31 @@ static void test_corrupt(void)
         }
     }
 
+    /* header word 9 pointing into the parameter section (POINT:DATA_START
+     * right): the reader notices the records run past it and uses the
+     * parameter */
+    {
+        spec s2 = {84, 1, 300, 4, 1, 0, 0, 1.0f, 0, 0, 1};
+        size_t l2;
+        uint8_t *b2 = build(&s2, &l2);
+        ofm_c3d *good = NULL, *moved = NULL;
+        CHECK(ofm_c3d_read_mem(b2, l2, "good", &good, &err) == 0);
+        CHECK(b2[514] >= 3);          /* the parameters span several blocks */
+        b2[16] = 3;                   /* header: data at block 3 (wrong) */
+        b2[17] = 0;
+        int rc = ofm_c3d_read_mem(b2, l2, "inside", &moved, &err);
+        CHECK_MSG(rc == 0, "inside: %s", rc ? err.msg : "");
+        if (good && moved) {
+            CHECK(moved->nframes == good->nframes && moved->npoints == good->npoints);
+            CHECK(memcmp(moved->points, good->points, good->nframes * good->npoints * 16) == 0);
+            CHECK(ofm_c3d_warning(moved)[0] == '\0');
+            CHECK(ofm_c3d_point_index(moved, "M300") == 299);
+        }
+        ofm_c3d_free(good);
+        ofm_c3d_free(moved);
+        free(b2);
+    }
+
     /* a dimension byte that runs past the end of the file: corrupt record */
     memcpy(t, b, len);
     {

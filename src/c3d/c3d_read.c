@@ -693,6 +693,48 @@ static int decode_data(rd *r, ofm_c3d *c, size_t dpos, size_t frame_bytes,
     return rc;
 }
 
+/* Header word 9 pointing into the parameter records (they ran past it):
+ * parse again up to the block count, or the end of the file; when that
+ * reads cleanly and POINT:DATA_START lies beyond the header's block, the
+ * header was wrong: keep the second parse and say so in *hdr_inside. */
+static int recheck_params(rd *r, ofm_c3d *c, size_t pstart, size_t pend,
+                          size_t hdr_dstart, size_t nblocks, int *hdr_inside)
+{
+    c3d_priv *pv = c->priv;
+    *hdr_inside = 0;
+    if (!pv->warning[0] || pend != (hdr_dstart - 1) * 512)
+        return 0;
+    size_t alt_end = nblocks ? pstart + nblocks * 512 : r->flen;
+    if (alt_end > r->flen)
+        alt_end = r->flen;
+    if (alt_end <= pend)
+        return 0;
+    int rc = ensure(r, alt_end);
+    if (rc)
+        return rc;
+    ofm_c3d *t = calloc(1, sizeof *t);
+    if (!t || !c3d_priv_get(t)) {
+        free(t);
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    }
+    char w2[256] = "";
+    rc = parse_params(r, t, pstart + 4, alt_end, w2, sizeof w2);
+    double ds;
+    if (!rc && !w2[0] && pnum(t, "POINT", "DATA_START", 0, 1, &ds) == 0 &&
+        (size_t)ds > hdr_dstart && ((size_t)ds - 1) * 512 < r->flen) {
+        ofm_c3d_group *tg = t->groups;
+        size_t tn = t->ngroups;
+        t->groups = c->groups;
+        t->ngroups = c->ngroups;
+        c->groups = tg;
+        c->ngroups = tn;
+        snprintf(pv->warning, sizeof pv->warning, "%s", "");
+        *hdr_inside = 1;
+    }
+    ofm_c3d_free(t);
+    return rc;
+}
+
 /* ---- top level -------------------------------------------------------------- */
 
 static int read_all(rd *r, ofm_c3d *c)
@@ -753,6 +795,10 @@ static int read_all(rd *r, ofm_c3d *c)
     rc = parse_params(r, c, pstart + 4, pend, pv->warning, sizeof pv->warning);
     if (rc)
         return rc;
+    int hdr_inside = 0;
+    if ((rc = recheck_params(r, c, pstart, pend, hdr_dstart, nblocks, &hdr_inside)))
+        return rc;
+    b = r->b;
     if ((rc = name_orphan_groups(r, c)))
         return rc;
 
@@ -827,7 +873,7 @@ static int read_all(rd *r, ofm_c3d *c)
         size_t alt = (size_t)pds;
         int hdr_ok = dstart > pblock && (dstart - 1) * 512 < r->flen;
         int alt_ok = alt > pblock && (alt - 1) * 512 < r->flen;
-        if (!hdr_ok && alt_ok)
+        if ((!hdr_ok || hdr_inside) && alt_ok)
             dstart = alt;
     }
     if (dstart < 2)
