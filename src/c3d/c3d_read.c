@@ -366,6 +366,18 @@ static int pnum(const ofm_c3d *c, const char *g, const char *n, size_t i,
     return ofm_c3d_param_number(c, g, n, i, out);
 }
 
+/* A count or block number: a numeric element (16-bit integers unsigned)
+ * that is finite and in 0..4294967295, truncated; -1 otherwise (so no
+ * out-of-range float-to-integer conversion can happen). */
+static int pcount(const ofm_c3d *c, const char *g, const char *n, size_t i, size_t *out)
+{
+    double v;
+    if (pnum(c, g, n, i, 1, &v) != 0 || !(v >= 0) || !(v <= 4294967295.0))
+        return -1;
+    *out = (size_t)v;
+    return 0;
+}
+
 /* Fill out[0..n) from LABELS, LABELS2, LABELS3, ... of a group. */
 static int collect_strings(rd *r, const ofm_c3d *c, const char *group,
                            const char *base, size_t n, char ***out)
@@ -719,9 +731,9 @@ static int recheck_params(rd *r, ofm_c3d *c, size_t pstart, size_t pend,
     }
     char w2[256] = "";
     rc = parse_params(r, t, pstart + 4, alt_end, w2, sizeof w2);
-    double ds;
-    if (!rc && !w2[0] && pnum(t, "POINT", "DATA_START", 0, 1, &ds) == 0 &&
-        (size_t)ds > hdr_dstart && ((size_t)ds - 1) * 512 < r->flen) {
+    size_t ds;
+    if (!rc && !w2[0] && pcount(t, "POINT", "DATA_START", 0, &ds) == 0 && ds > hdr_dstart &&
+        (ds - 1) * 512 < r->flen) {
         ofm_c3d_group *tg = t->groups;
         size_t tn = t->ngroups;
         t->groups = c->groups;
@@ -831,8 +843,8 @@ static int read_all(rd *r, ofm_c3d *c)
 
     /* Analog shape: header word 3 = channels x samples per frame. */
     size_t per = hper, na = 0;
-    if (pnum(c, "ANALOG", "USED", 0, 1, &v) == 0 && v >= 0)
-        na = (size_t)v;
+    if (pcount(c, "ANALOG", "USED", 0, &na) != 0)
+        na = 0;
     if (hanalog == 0) {
         na = 0;
         per = 0;
@@ -868,9 +880,8 @@ static int read_all(rd *r, ofm_c3d *c)
         return fail(r, 2, "%s", "impossible number of points");
     point_bytes = frame_vals * es;
     size_t dstart = hdr_dstart;
-    double pds;
-    if (pnum(c, "POINT", "DATA_START", 0, 1, &pds) == 0 && (size_t)pds != dstart) {
-        size_t alt = (size_t)pds;
+    size_t alt;
+    if (pcount(c, "POINT", "DATA_START", 0, &alt) == 0 && alt != dstart) {
         int hdr_ok = dstart > pblock && (dstart - 1) * 512 < r->flen;
         int alt_ok = alt > pblock && (alt - 1) * 512 < r->flen;
         if ((!hdr_ok || hdr_inside) && alt_ok)
@@ -889,13 +900,13 @@ static int read_all(rd *r, ofm_c3d *c)
      * when they say more than the header and the data section holds them. */
     size_t first = hfirst ? hfirst : 1;
     size_t nframes = hlast >= first ? hlast - first + 1 : 0;
-    double s0, s1, e0, e1;
-    if (pnum(c, "TRIAL", "ACTUAL_START_FIELD", 0, 1, &s0) == 0 &&
-        pnum(c, "TRIAL", "ACTUAL_START_FIELD", 1, 1, &s1) == 0 &&
-        pnum(c, "TRIAL", "ACTUAL_END_FIELD", 0, 1, &e0) == 0 &&
-        pnum(c, "TRIAL", "ACTUAL_END_FIELD", 1, 1, &e1) == 0) {
-        uint32_t ts = (uint32_t)s0 | (uint32_t)s1 << 16;
-        uint32_t te = (uint32_t)e0 | (uint32_t)e1 << 16;
+    size_t s0, s1, e0, e1;
+    if (pcount(c, "TRIAL", "ACTUAL_START_FIELD", 0, &s0) == 0 &&
+        pcount(c, "TRIAL", "ACTUAL_START_FIELD", 1, &s1) == 0 &&
+        pcount(c, "TRIAL", "ACTUAL_END_FIELD", 0, &e0) == 0 &&
+        pcount(c, "TRIAL", "ACTUAL_END_FIELD", 1, &e1) == 0) {
+        uint32_t ts = (uint32_t)(s0 & 0xffff) | (uint32_t)(s1 & 0xffff) << 16;
+        uint32_t te = (uint32_t)(e0 & 0xffff) | (uint32_t)(e1 & 0xffff) << 16;
         size_t n = (size_t)(te - ts) + 1;
         if (te >= ts && ts > 0 && n > nframes && n <= fits) {
             first = ts;
