@@ -5,8 +5,10 @@
  *
  *   bench_memory [N ...]            sizes to measure (default 10000 50000
  *                                   100000 frames)
- *   bench_memory --make N OUT.c3d   only write an N-frame trial (used by
- *                                   tests/cli_hostile.sh)
+ *   bench_memory --make N OUT.c3d [MARKER F0 F1]
+ *                                   only write an N-frame trial, optionally
+ *                                   with MARKER invalid in frames [F0, F1)
+ *                                   (used by tests/cli_hostile.sh)
  *
  * The long trial is Default's walking trial (../shared or $OFM_SHARED)
  * tiled: copy k of the 205 frames is shifted by k times the distance the
@@ -81,6 +83,10 @@ static char *dup_s(const char *s)
     return d;
 }
 
+/* Gap to cut into the made trial (--make ... MARKER F0 F1). */
+static const char *gap_marker;
+static size_t gap_f0, gap_f1;
+
 /* Default's walking trial tiled to n frames, written to path. */
 static int make_trial(size_t n, const char *path)
 {
@@ -122,7 +128,8 @@ static int make_trial(size_t n, const char *path)
         for (size_t p = 0; p < np; p++) {
             const float *s = ofm_c3d_sample(src, g, p);
             float *d = ofm_c3d_sample(c, f, p);
-            if (s[3] < 0) {
+            if (s[3] < 0 || (gap_marker && f >= gap_f0 && f < gap_f1 &&
+                             strcmp(src->point_labels[p], gap_marker) == 0)) {
                 d[0] = d[1] = d[2] = 0;
                 d[3] = -1;
                 continue;
@@ -253,8 +260,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_memory: needs ../shared (or $OFM_SHARED)\n");
         return 77;
     }
-    if (argc == 4 && strcmp(argv[1], "--make") == 0)
+    if ((argc == 4 || argc == 7) && strcmp(argv[1], "--make") == 0) {
+        if (argc == 7) {
+            gap_marker = argv[4];
+            gap_f0 = (size_t)strtoul(argv[5], NULL, 10);
+            gap_f1 = (size_t)strtoul(argv[6], NULL, 10);
+        }
         return make_trial((size_t)strtoul(argv[2], NULL, 10), argv[3]);
+    }
     size_t sizes[16] = {10000, 50000, 100000};
     size_t nsizes = 3;
     if (argc > 1) {

@@ -7,7 +7,8 @@
 # stderr ("ofm process: ...") and leaves no output file (nor a temporary
 # one) behind; a successful run leaves a complete, readable output; the
 # input files are never changed (checksums before/after). An interrupted
-# run (SIGINT) leaves nothing partial under the final name.
+# run (SIGINT) leaves nothing partial under the final name. A gapped trial
+# made by bench_memory shows the gap rules and --gap-fill end to end.
 # Skipped (77) without the CLI or ../shared.
 set -u
 ofm=${OFM_CLI:-}
@@ -185,7 +186,37 @@ else
     echo "note: $maker not built (OFM_BENCH=OFF): interrupt test not run"
 fi
 
-# 5. a subject value missing from both C3D files (its parameter renamed in
+# 5a. a 20-frame gap in RP1M through the command line: v1.0 fills it
+#     (REPLACE4), v1.1 leaves RFFHFA empty in exactly those 20 rows, and
+#     --gap-fill fills it in both versions (the option reaches the model)
+empty_rows() { # empty_rows CSV COLUMN: rows (0-based) with an empty cell
+    awk -F, -v col="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == col) c = i; next }
+        c && $c == "" { printf "%d ", NR - 2 }' "$1"
+}
+if [ -x "$maker" ]; then
+    OFM_SHARED=$shared "$maker" --make 205 gap.c3d RP1M 110 130 >/dev/null 2>&1 ||
+        fail "bench_memory --make with a gap failed"
+    for run in "1.0:" "1.1:" "1.0:--gap-fill" "1.1:--gap-fill"; do
+        v=${run%%:*} opt=${run#*:}
+        "$ofm" process --static static.c3d --dynamic gap.c3d -o out_gap.c3d \
+            --csv gap.csv --version "$v" $opt >/dev/null 2>gap.stderr
+        rc=$?
+        checks=$((checks + 1))
+        if [ $rc -ne 0 ]; then
+            fail "gap, v$v $opt: exit $rc: $(cat gap.stderr)"
+            continue
+        fi
+        got=$(empty_rows gap.csv RFFHFA_X)
+        want=
+        [ "$v" = 1.1 ] && [ -z "$opt" ] && want=$(seq -s ' ' 110 129)' '
+        [ "$got" = "$want" ] || fail "gap, v$v $opt: RFFHFA empty in rows '$got', want '$want'"
+        [ -z "$(empty_rows gap.csv LFFHFA_X)" ] || fail "gap, v$v $opt: LFFHFA empty somewhere"
+        rm -f out_gap.c3d gap.csv gap.stderr
+    done
+    rm -f gap.c3d
+fi
+
+# 5b. a subject value missing from both C3D files (its parameter renamed in
 #    place, same length): exit 5, one line naming the value, a file and how
 #    to supply it
 for value in MarkerDiameter LLegLength RKneeWidth; do
