@@ -753,6 +753,47 @@ static void test_corrupt(void)
         }
     }
 
+    /* counts stored as float with absurd values (1e30, NaN, -5): ignored
+     * safely, the header decides */
+    {
+        ofm_c3d *m = ofm_c3d_new(3, 60.0, 1);
+        CHECK(m && ofm_c3d_add_point(m, "P", "", &err) == 0);
+        CHECK(ofm_c3d_set_float(m, "ANALOG", "USED", 0, &err) == 0);
+        CHECK(ofm_c3d_set_float(m, "POINT", "DATA_START", 0, &err) == 0);
+        CHECK(ofm_c3d_set_float(m, "TRIAL", "ACTUAL_START_FIELD", 0, &err) == 0);
+        void *o;
+        size_t ol;
+        CHECK(m && ofm_c3d_write_mem(m, &o, &ol, &err) == 0);
+        const float bad[3] = {1e30f, NAN, -5.0f};
+        for (int k = 0; m && k < 3; k++) {
+            uint8_t *q = malloc(ol);
+            memcpy(q, o, ol);
+            /* patch the float data of ANALOG:USED and POINT:DATA_START */
+            int patched = 0;
+            for (size_t i = 512; i + 12 < ol && i < 2048; i++) {
+                int is_used = memcmp(q + i, "USED", 4) == 0 && q[i - 2] == 4;
+                int is_ds = memcmp(q + i, "DATA_START", 10) == 0 && q[i - 2] == 10;
+                size_t nl = is_used ? 4 : 10;
+                if ((is_used || is_ds) && q[i + nl + 2] == 4) {
+                    size_t at = i + nl + 2 + 2 + (size_t)q[i + nl + 3];
+                    memcpy(q + at, &bad[k], 4);
+                    patched++;
+                }
+            }
+            CHECK(patched == 2);
+            ofm_c3d *z = NULL;
+            CHECK(ofm_c3d_read_mem(q, ol, "badcounts", &z, &err) == 0);
+            if (z) {
+                CHECK(z->nanalog == 0 && z->nframes == 3 && z->npoints == 1);
+                ofm_c3d_free(z);
+            }
+            free(q);
+        }
+        if (m)
+            free(o);
+        ofm_c3d_free(m);
+    }
+
     /* header word 9 pointing into the parameter section (POINT:DATA_START
      * right): the reader notices the records run past it and uses the
      * parameter */
