@@ -168,15 +168,41 @@ static int mean_dir(const double *a, const double *b, size_t n, double d[3])
     return 0;
 }
 
+/* Horizontal direction from the first to the last sample of a, when it
+ * moves at least a stride (300 mm) over the trial. */
+static int progression(const double *a, size_t n, double d[3])
+{
+    size_t i = 0, j = n;
+    while (a && i < n && v3_isnan(a + 3 * i))
+        i++;
+    while (a && j > i && v3_isnan(a + 3 * (j - 1)))
+        j--;
+    if (!a || j <= i + 1)
+        return -1;
+    v3_sub(d, a + 3 * (j - 1), a + 3 * i);
+    d[2] = 0;
+    if (!(v3_norm(d) >= 300))
+        return -1;
+    v3_unit(d, d);
+    return 0;
+}
+
 static int lab_frame(dyn_ctx *c, ofm_lab_mode mode)
 {
     double d[3], o[3] = {0, 0, 0}, up[3] = {0, 0, 1};
     const ofm_pts *p = &c->p;
     int ok = mean_dir(ofm_pts_get(p, "PiGSACR"), ofm_pts_get(p, "PEL0"),
                       p->nframes, d) == 0;
+    /* no pelvis: the heels' progression, else the feet's pointing (toe-out
+     * makes that a poor heading, so it is only used to pick an axis) */
     for (int side = 0; !ok && side < 2; side++)
+        ok = progression(ofm_pts_side(p, side, "HEE"), p->nframes, d) == 0;
+    for (int side = 0; !ok && side < 2; side++) {
         ok = mean_dir(ofm_pts_side(p, side, "HEE"),
                       ofm_pts_side(p, side, "TOE"), p->nframes, d) == 0;
+        if (ok && mode == OFM_LAB_AUTO)
+            mode = OFM_LAB_AXIS;
+    }
     if (!ok)
         return -1;
     if (mode == OFM_LAB_AUTO) {
