@@ -4,7 +4,8 @@
  * fuzz/fuzz_process.c does: read, trials, calibrate, process, in v1.0,
  * v1.1 and v1.0 with GapFill. Each step must either succeed or fail with a
  * documented code and a message, never crash; outputs hold NaN or finite
- * numbers only and no angle beyond 1e4 degrees. Runs without ../shared.
+ * numbers only and no angle beyond 1e4 degrees, and once added to the
+ * walking trial's C3D they write and read back. Runs without ../shared.
  *
  * File forms: a C3D used as both trials, or "OFM2" + 4-byte little-endian
  * length L + L bytes of static C3D + the dynamic C3D.
@@ -39,9 +40,34 @@ static void check_outputs(const ofm_outputs *o, const char *file)
               bad);
 }
 
+/* Outputs added to the walking trial's C3D and written must read back. */
+static void write_back(const ofm_outputs *o, ofm_c3d *dc, const char *file)
+{
+    ofm_error err;
+    if (ofm_outputs_to_c3d(o, dc, &err) != OFM_OK) {
+        CHECK_MSG(err.msg[0], "%s: outputs_to_c3d failed without a message",
+                  file);
+        return;
+    }
+    void *buf = NULL;
+    size_t len = 0;
+    int rc = ofm_c3d_write_mem(dc, &buf, &len, &err);
+    CHECK_MSG(rc == OFM_OK, "%s: cannot write the result: %s", file, err.msg);
+    ofm_c3d *back = NULL;
+    if (rc == OFM_OK) {
+        rc = ofm_c3d_read_mem(buf, len, "written.c3d", &back, &err);
+        CHECK_MSG(rc == OFM_OK, "%s: our output does not read back: %s", file,
+                  err.msg);
+        if (back)
+            CHECK(back->npoints == dc->npoints && back->nframes == dc->nframes);
+    }
+    ofm_c3d_free(back);
+    free(buf);
+}
+
 /* One version on one pair; returns 1 when outputs were produced. */
 static int run(const ofm_trial *st, const ofm_trial *dy, const ofm_c3d *sc,
-               ofm_version v, int gap_fill, const char *file)
+               ofm_version v, int gap_fill, const char *file, ofm_c3d *dc)
 {
     ofm_settings s;
     ofm_settings_init(&s);
@@ -63,8 +89,11 @@ static int run(const ofm_trial *st, const ofm_trial *dy, const ofm_c3d *sc,
     int produced = 0;
     if (rc == OFM_OK) {
         CHECK(o != NULL && o->nframes == dy->nframes);
-        if (o)
+        if (o) {
             check_outputs(o, file);
+            if (dc)
+                write_back(o, dc, file);
+        }
         ofm_outputs_free(o);
         produced = 1;
     } else {
@@ -128,9 +157,10 @@ static void one_file(const char *path, const char *file, size_t *produced)
         if (b != OFM_OK)
             CHECK_MSG(code_ok(b) && err.msg[0], "%s: trial '%s'", file, err.msg);
         if (a == OFM_OK && b == OFM_OK) {
-            *produced += run(st, dy, sc, OFM_V1_0, 0, file);
-            *produced += run(st, dy, sc, OFM_V1_1, 0, file);
-            *produced += run(st, dy, sc, OFM_V1_0, 1, file);
+            ofm_c3d *out = dc ? dc : sc;
+            *produced += run(st, dy, sc, OFM_V1_0, 0, file, out);
+            *produced += run(st, dy, sc, OFM_V1_1, 0, file, out);
+            *produced += run(st, dy, sc, OFM_V1_0, 1, file, NULL);
         }
         ofm_trial_free(st);
         ofm_trial_free(dy);
