@@ -55,7 +55,7 @@ head -c 1000 /dev/zero > "$T/zero.c3d"
 check '[ $(wc -l < "$T/err") -eq 1 ]'
 
 "$OFM" c3d info "$IN" > "$T/info.txt"; check '[ $? -eq 0 ]'
-check 'grep -q "^points: *37$" "$T/info.txt"'
+check 'grep -q "^points: *37, units mm$" "$T/info.txt"'
 check 'grep -q "^frames: *205 (first 191, last 395)$" "$T/info.txt"'
 check 'grep -q "RHEE" "$T/info.txt"'
 check 'grep -q "PROCESSING:.*MarkerDiameter" "$T/info.txt"'
@@ -66,7 +66,7 @@ if [ -x /usr/bin/python3 ]; then
 import json, sys
 d = json.load(open(sys.argv[1]))
 assert d["points"] == 37 and d["frames"] == 205 and d["first_frame"] == 191, d
-assert d["processor"] == "Intel" and d["data_format"] == "float"
+assert d["processor"] == "Intel" and d["data_format"] == "float" and d["units"] == "mm"
 assert "RHEE" in d["labels"] and "MarkerDiameter" in d["groups"]["PROCESSING"]
 PY
 fi

@@ -89,6 +89,11 @@ static void info_json(const ofm_c3d *c, const char *path)
     fprintf(f, ", \"processor\": \"%s\", \"data_format\": \"%s\", \"point_scale\": ",
             proc_name(c->processor), c->is_float ? "float" : "integer");
     json_num(f, c->point_scale);
+    char units[64];
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
+    fputs(", \"units\": ", f);
+    json_str(f, units);
     fprintf(f, ", \"points\": %zu, \"frames\": %zu, \"first_frame\": %ld, \"point_rate\": ",
             c->npoints, c->nframes, c->first_frame);
     json_num(f, c->point_rate);
@@ -140,7 +145,10 @@ static void info_text(const ofm_c3d *c, const char *path)
     printf("processor:      %s\n", proc_name(c->processor));
     printf("data format:    %s (POINT:SCALE %g)\n", c->is_float ? "float" : "integer",
            (double)c->point_scale);
-    printf("points:         %zu\n", c->npoints);
+    char units[64];
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
+    printf("points:         %zu%s%s\n", c->npoints, units[0] ? ", units " : "", units);
     printf("frames:         %zu (first %ld, last %ld)\n", c->nframes, c->first_frame,
            c->first_frame + (long)c->nframes - 1);
     printf("point rate:     %g Hz\n", c->point_rate);
