@@ -177,6 +177,11 @@ long ofm_c3d_point_index(const ofm_c3d *c, const char *label);
 long ofm_c3d_add_point(ofm_c3d *c, const char *label, const char *desc,
                        ofm_error *err);
 
+/* Append n point channels at once (one re-layout of the samples instead of
+ * n); descs may be NULL. Returns the index of the first or -1. */
+long ofm_c3d_add_points(ofm_c3d *c, size_t n, const char *const *labels,
+                        const char *const *descs, ofm_error *err);
+
 /* Remove point channel p. */
 int ofm_c3d_remove_point(ofm_c3d *c, size_t p);
 

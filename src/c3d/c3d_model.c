@@ -421,46 +421,66 @@ int ofm_c3d_remove_param(ofm_c3d *c, const char *group, const char *name)
 
 /* ---- point channels ------------------------------------------------------ */
 
-long ofm_c3d_add_point(ofm_c3d *c, const char *label, const char *desc,
-                       ofm_error *err)
+long ofm_c3d_add_points(ofm_c3d *c, size_t n, const char *const *labels,
+                        const char *const *descs, ofm_error *err)
 {
-    if (!c)
+    if (!c || n == 0 || !labels)
         return -1;
-    size_t np = c->npoints + 1, cells;
-    if (!c3d_mul(c->nframes, np, &cells) || !c3d_mul(cells, 4 * sizeof(float), &cells)) {
-        ofm_error_set(err, OFM_ENOMEM, "C3D: too many samples adding point '%s'", label ? label : "");
+    size_t np = c->npoints + n, cells;
+    if (np < n || !c3d_mul(c->nframes, np, &cells) ||
+        !c3d_mul(cells, 4 * sizeof(float), &cells)) {
+        ofm_error_set(err, OFM_ENOMEM, "C3D: too many samples adding point '%s'",
+                      labels[0] ? labels[0] : "");
         return -1;
     }
-    char *l = dupstr(label), *d = dupstr(desc);
     char **nl = realloc(c->point_labels, np * sizeof *nl);
     if (nl)
         c->point_labels = nl;
     char **nd = realloc(c->point_descs, np * sizeof *nd);
     if (nd)
         c->point_descs = nd;
-    float *pts = malloc(cells ? cells : 1);
-    if (!l || !d || !nl || !nd || !pts) {
-        free(l);
-        free(d);
+    float *pts = nl && nd ? malloc(cells ? cells : 1) : NULL;
+    int ok = pts != NULL;
+    size_t k = 0;
+    for (; ok && k < n; k++) {
+        nl[c->npoints + k] = dupstr(labels[k]);
+        nd[c->npoints + k] = dupstr(descs ? descs[k] : "");
+        ok = nl[c->npoints + k] && nd[c->npoints + k];
+    }
+    if (!ok) {
+        for (size_t j = 0; j < k; j++) {
+            free(nl[c->npoints + j]);
+            free(nd[c->npoints + j]);
+        }
         free(pts);
-        ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory adding point '%s'", label ? label : "");
+        ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory adding point '%s'",
+                      labels[0] ? labels[0] : "");
         return -1;
     }
-    /* Re-lay the frames with one more channel; new samples are invalid. */
+    /* Re-lay the frames once with the new channels; their samples are
+     * invalid. */
     for (size_t f = 0; f < c->nframes; f++) {
         float *dst = pts + f * np * 4;
         if (c->npoints)
             memcpy(dst, c->points + f * c->npoints * 4, c->npoints * 4 * sizeof(float));
-        float *s = dst + c->npoints * 4;
-        s[0] = s[1] = s[2] = 0.0f;
-        s[3] = -1.0f;
+        for (size_t j = c->npoints; j < np; j++) {
+            float *s = dst + j * 4;
+            s[0] = s[1] = s[2] = 0.0f;
+            s[3] = -1.0f;
+        }
     }
     free(c->points);
     c->points = pts;
-    c->point_labels[c->npoints] = l;
-    c->point_descs[c->npoints] = d;
+    long first = (long)c->npoints;
+    c->npoints = np;
     c3d_priv_drop_point_words(c);
-    return (long)c->npoints++;
+    return first;
+}
+
+long ofm_c3d_add_point(ofm_c3d *c, const char *label, const char *desc,
+                       ofm_error *err)
+{
+    return ofm_c3d_add_points(c, 1, &label, &desc, err);
 }
 
 int ofm_c3d_remove_point(ofm_c3d *c, size_t p)

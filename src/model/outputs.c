@@ -344,6 +344,37 @@ static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *c
     }
 }
 
+/* Check the kinds and append every channel the C3D lacks in one go (each
+ * append re-lays all samples, so one call instead of one per channel). */
+static int add_missing_channels(ofm_c3d *c, const ofm_outputs *o,
+                                ofm_error *err)
+{
+    const char **names = malloc((o->nchannels ? o->nchannels : 1) * sizeof *names);
+    if (!names)
+        return ofm_error_set(err, OFM_ENOMEM, "outputs: out of memory");
+    size_t n = 0;
+    int rc = OFM_OK;
+    for (size_t i = 0; i < o->nchannels && rc == OFM_OK; i++) {
+        const ofm_channel *ch = &o->channels[i];
+        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_MARKER) {
+            rc = ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
+                               ch->name, (int)ch->kind);
+            break;
+        }
+        if (ofm_c3d_point_index(c, ch->name) >= 0)
+            continue;
+        int dup = 0;
+        for (size_t j = 0; j < n && !dup; j++)
+            dup = strcmp(names[j], ch->name) == 0;
+        if (!dup)
+            names[n++] = ch->name;
+    }
+    if (rc == OFM_OK && n && ofm_c3d_add_points(c, n, names, NULL, err) < 0)
+        rc = err ? err->code : OFM_ENOMEM;
+    free(names);
+    return rc;
+}
+
 int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
 {
     if (!o || !c)
@@ -359,6 +390,7 @@ int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
         fabs(o->rate - c->point_rate) > 1e-6 * c->point_rate)
         return ofm_error_set(err, OFM_EUSAGE, "outputs at %g Hz cannot go into a "
                              "C3D at %g Hz", o->rate, c->point_rate);
+    int rc0;
     char units[64] = "";
     if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
         units[0] = '\0';
@@ -367,15 +399,15 @@ int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
         return ofm_error_set(err, OFM_EFORMAT,
                              "POINT:UNITS '%s' is not m, cm or mm", units);
     int used[4] = {0, 0, 0, 0};
+    if ((rc0 = add_missing_channels(c, o, err)) != 0)
+        return rc0;
     for (size_t i = 0; i < o->nchannels; i++) {
         const ofm_channel *ch = &o->channels[i];
-        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_MARKER)
-            return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
-                                 ch->name, (int)ch->kind);
         used[ch->kind] = 1;
         long p = ofm_c3d_point_index(c, ch->name);
-        if (p < 0 && (p = ofm_c3d_add_point(c, ch->name, "", err)) < 0)
-            return err ? err->code : OFM_ENOMEM;
+        if (p < 0)
+            return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: duplicate name",
+                                 ch->name);
         store_channel(c, o, ch, (size_t)p,
                       ch->kind == OFM_OUT_MARKER ? 1.0 / mm : 1.0);
     }
