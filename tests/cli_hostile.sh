@@ -172,8 +172,9 @@ if [ -x "$maker" ]; then
                 fail "interrupted after ${delay}s (exit $rc): SIG$sig: partial int_long.c3d ($size of $ref_size bytes)"
         fi
         left=$(ls -A | grep -E '^int_long\.c3d.+' || true)
+        checks=$((checks + 1))
         if [ -n "$left" ]; then
-            echo "note: SIG$sig after ${delay}s (exit $rc) left a temporary file: $left"
+            fail "SIG$sig after ${delay}s (exit $rc) left a temporary file: $left"
             rm -f $left
         fi
         rm -f int_long.c3d

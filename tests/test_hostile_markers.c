@@ -105,6 +105,10 @@ static void one_side(const ofm_trial *st, const ofm_trial *dy,
         if (cal) {
             CHECK(cal->side_present[side] == 1);
             CHECK(cal->side_present[!side] == 0);
+            /* the skip is said, naming a marker of the dropped foot */
+            CHECK_MSG(strstr(cal->warning, side ? "left foot skipped" : "right foot skipped") &&
+                          strstr(cal->warning, side ? "LP1M" : "RP1M"),
+                      "%s: calibration warning '%s'", vn, cal->warning);
         }
         if (o)
             check_one_side(full, o, side, "one foot in both trials");
@@ -115,8 +119,12 @@ static void one_side(const ofm_trial *st, const ofm_trial *dy,
         o = cal2 ? ru_process(dy1, cal2, &err) : NULL;
         CHECK_MSG(o != NULL, "%s, %s foot absent from dynamic: %s", vn,
                   side ? "left" : "right", err.msg);
-        if (o)
+        if (o) {
             check_one_side(full, o, side, "one foot in the walking trial");
+            CHECK_MSG(strstr(o->warning, side ? "left foot skipped" : "right foot skipped") &&
+                          strstr(o->warning, side ? "LTOE" : "RTOE"),
+                      "%s: outputs warning '%s'", vn, o->warning);
+        }
         ofm_outputs_free(o);
         ofm_calib_free(cal2);
         ofm_calib_free(cal);
@@ -281,16 +289,13 @@ static void hostile_samples(const ofm_trial *st, const ofm_trial *dy,
     for (size_t f = 0; f < a->nframes * 3; f++)
         m[f] = NAN;
     ofm_calib *cal = ru_calibrate(a, s, v, &err);
+    /* the right foot is skipped, saying which marker was never seen, and
+     * the left foot is calibrated */
+    CHECK_MSG(cal != NULL, "%s: RP1M never visible: %s", vn, err.msg);
     if (cal) {
-        /* then the right foot must not be claimed calibrated from nothing */
-        CHECK_MSG(!cal->side_present[1] ||
-                      ofm_calib_point(cal, OFM_RIGHT, "D1M0") == NULL ||
-                      isfinite(ofm_calib_point(cal, OFM_RIGHT, "D1M0")->xyz[0]),
-                  "%s: RP1M never visible, calibration has garbage", vn);
-    } else {
-        /* (today: "RD1M0 cannot be located in its DummyForefoot frame";
-         * naming RP1M itself would help, see docs/robustness.md) */
-        CHECK(err.code == OFM_EMODEL && err.msg[0]);
+        CHECK(cal->side_present[1] == 0 && cal->side_present[0] == 1);
+        CHECK_MSG(strstr(cal->warning, "RP1M (never visible)") != NULL,
+                  "%s: warning '%s'", vn, cal->warning);
     }
     ofm_calib_free(cal);
     ofm_trial_free(a);

@@ -150,6 +150,7 @@ typedef struct ofm_calib {
     ofm_local_point *points;     /* malloc'd array, owned */
     size_t nvalues;
     ofm_calib_value *values;     /* malloc'd array, owned */
+    char warning[512];           /* "" or one line: a foot was skipped, why */
 } ofm_calib;
 
 /* Add or replace a local point / value (the arrays grow). */
@@ -204,6 +205,7 @@ typedef struct ofm_outputs {
     ofm_version version;
     size_t nchannels;
     ofm_channel *channels;
+    char warning[512];       /* "" or one line: a foot was skipped, why */
 } ofm_outputs;
 
 /* An empty output set (no channels), NULL when out of memory. */

@@ -6,6 +6,7 @@
 #include "cli/cli.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
@@ -268,4 +269,19 @@ int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err)
         return rc;
     }
     return ofm_calib_read(path, out, err);
+}
+
+void cli_signals_hold(cli_signals *s)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    sigprocmask(SIG_BLOCK, &set, &s->saved);
+}
+
+void cli_signals_release(const cli_signals *s)
+{
+    sigprocmask(SIG_SETMASK, &s->saved, NULL);
 }

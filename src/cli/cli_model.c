@@ -259,7 +259,7 @@ static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
     }
     const char *w = ofm_c3d_warning(*c);
     if (w && *w)
-        fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path, w);
+        fprintf(stderr, "ofm %s: warning: %s\n", CMD_NAME[k], w); /* w names the file */
     return OFM_OK;
 }
 
@@ -270,6 +270,9 @@ static int calibrate(cmd_kind k, const ofm_c3d *c, const char *path,
     ofm_error_clear(&err);
     if (ofm_run_static_c3d(c, path, over, cal, &err) != OFM_OK)
         return fail(k, &err);
+    if ((*cal)->warning[0])
+        fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path,
+                (*cal)->warning);
     return OFM_OK;
 }
 
@@ -277,7 +280,11 @@ static int write_calib(cmd_kind k, const ofm_calib *cal, const char *path, int v
 {
     ofm_error err;
     ofm_error_clear(&err);
-    if (ofm_calib_write(cal, path, &err) != OFM_OK)
+    cli_signals held;
+    cli_signals_hold(&held);
+    int rc = ofm_calib_write(cal, path, &err);
+    cli_signals_release(&held);
+    if (rc != OFM_OK)
         return fail(k, &err);
     if (verbose)
         fprintf(stderr, "ofm %s: wrote %s (v%s, %s%s%s, %zu points)\n", CMD_NAME[k],
@@ -292,7 +299,11 @@ static int write_c3d(cmd_kind k, const ofm_c3d *c, const char *path, int verbose
 {
     ofm_error err;
     ofm_error_clear(&err);
-    if (ofm_c3d_write(c, path, &err) != OFM_OK) {
+    cli_signals held;
+    cli_signals_hold(&held);
+    int rc = ofm_c3d_write(c, path, &err);
+    cli_signals_release(&held);
+    if (rc != OFM_OK) {
         if (!strstr(err.msg, path))
             ofm_error_prefix(&err, "%s: ", path);
         return fail(k, &err);
@@ -339,6 +350,9 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     cli_dynamic_settings(c, cal, &a->over, &eff);
     if (ofm_run_dynamic_c3d(c, path, cal, &eff, &o, &err) != OFM_OK)
         return fail(k, &err);
+    if (o->warning[0])
+        fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path,
+                o->warning);
     int rc = OFM_OK;
     /* like Vicon's files, the output carries the calibration it came from */
     if (ofm_outputs_to_c3d(o, c, &err) != OFM_OK ||
@@ -349,7 +363,11 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     if (!rc)
         rc = write_c3d(k, c, a->out, a->verbose);
     if (!rc && a->csv) {
-        if (ofm_outputs_write_csv(o, a->csv, &err) != OFM_OK)
+        cli_signals held;
+        cli_signals_hold(&held);
+        int wrc = ofm_outputs_write_csv(o, a->csv, &err);
+        cli_signals_release(&held);
+        if (wrc != OFM_OK)
             rc = fail(k, &err);
         else if (a->verbose)
             fprintf(stderr, "ofm %s: wrote %s (%zu channels, %zu frames)\n",

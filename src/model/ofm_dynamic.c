@@ -360,6 +360,11 @@ static int run_v10(dyn_ctx *c, const ofm_trial *dyn,
                              "walking trial: neither foot can be processed; "
                              "left lacks %s; right lacks %s",
                              missing[0], missing[1]);
+    for (int side = 0; side < 2; side++)
+        if (!c->side_ok[side])
+            snprintf(c->out->warning, sizeof c->out->warning,
+                     "walking trial: %s foot skipped, it lacks %.440s",
+                     side == OFM_LEFT ? "left" : "right", missing[side]);
     /* Plug-in Gait on the raw markers first, as in BodyBuilder */
     ofm_pig_params pp;
     if (c->set.version == OFM_V1_1) { /* v1.1 uses no Plug-in Gait */

@@ -181,7 +181,9 @@ static int calibrate_v10(const ofm_trial *stat, const ofm_settings *s,
         goto done;
     for (int side = 0; side < 2; side++) {
         if (!ofm_side_has(&p, side, ofm_v10_static_markers, missing[side],
-                          sizeof missing[side]))
+                          sizeof missing[side]) ||
+            !ofm_side_seen(&p, side, ofm_v10_static_markers, missing[side],
+                           sizeof missing[side]))
             continue; /* that side is not in this trial */
         if ((rc = calibrate_side(&p, &sg, side, s, cal, err)))
             goto done;
@@ -193,6 +195,11 @@ static int calibrate_v10(const ofm_trial *stat, const ofm_settings *s,
                            "static trial: neither foot can be calibrated; "
                            "left lacks %s; right lacks %s",
                            missing[0], missing[1]);
+    for (int side = 0; !rc && side < 2; side++)
+        if (!cal->side_present[side])
+            snprintf(cal->warning, sizeof cal->warning,
+                     "static trial: %s foot skipped, it lacks %.440s",
+                     side == OFM_LEFT ? "left" : "right", missing[side]);
     /* the Plug-in Gait static offsets travel with the calibration */
     static const char *const offs[] = {"StaticPlantFlex", "StaticRotOff"};
     for (int side = 0; !rc && side < 2; side++)

@@ -308,6 +308,24 @@ int ofm_side_has(const ofm_pts *p, int side, const char *const *names,
     return ok;
 }
 
+int ofm_side_seen(const ofm_pts *p, int side, const char *const *names,
+                  char *buf, size_t size)
+{
+    int ok = 1;
+    for (size_t i = 0; names[i]; i++) {
+        char full[OFM_NAMELEN + 2];
+        ofm_side_name(full, sizeof full, side, names[i]);
+        if (!ofm_pts_get(p, full) || ofm_pts_count(p, full) > 0)
+            continue;
+        ok = 0;
+        size_t l = strlen(buf);
+        if (l + strlen(full) + 20 < size)
+            snprintf(buf + l, size - l, "%s%s (never visible)", l ? ", " : "",
+                     full);
+    }
+    return ok;
+}
+
 /* out = (a + b) / 2 over all frames */
 static int add_mid(ofm_pts *p, int side, const char *name, const char *a,
                    const char *b, ofm_error *err)

@@ -156,5 +156,11 @@ int ofm_v10_prepare(ofm_pts *p, ofm_segs *s, int side, int replace4,
  * otherwise 0 and the missing names appended to buf. */
 int ofm_side_has(const ofm_pts *p, int side, const char *const *names,
                  char *buf, size_t size);
+/* Like ofm_side_has() for markers that are labelled but have no valid
+ * sample in the whole trial (a static trial cannot average them): 1 when
+ * every present marker was seen, else 0 with "RP1M (never visible)" items
+ * appended to buf. */
+int ofm_side_seen(const ofm_pts *p, int side, const char *const *names,
+                  char *buf, size_t size);
 
 #endif
