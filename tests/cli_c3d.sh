@@ -119,4 +119,10 @@ check 'cmp -s "$T/int.csv" "$T/int2.csv"'
 ln -s "$T/copy.c3d" "$T/alias.c3d"
 "$OFM" c3d copy "$T/copy.c3d" "$T/alias.c3d" 2>/dev/null; check '[ $? -eq 2 ]'
 check 'cmp -s "$T/copy.c3d" "$T/alias.c3d"'
+# export refuses its input as output too (by name and through the link),
+# and leaves it byte for byte as it was
+cp "$T/copy.c3d" "$T/keep.c3d"
+"$OFM" c3d export "$T/copy.c3d" -o "$T/copy.c3d" 2>/dev/null; check '[ $? -eq 2 ]'
+"$OFM" c3d export "$T/alias.c3d" -o "$T/copy.c3d" 2>/dev/null; check '[ $? -eq 2 ]'
+check 'cmp -s "$T/copy.c3d" "$T/keep.c3d"'
 exit $fail

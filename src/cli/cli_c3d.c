@@ -6,6 +6,7 @@
  *   ofm c3d copy IN OUT
  */
 #include "cli/cli.h"
+#include "cli/cli_common.h"
 
 #include "ofm/c3d.h"
 #include "ofm/error.h"
@@ -331,6 +332,11 @@ static int cmd_export(int argc, char **argv)
         return usage_err("%s", "export needs a FILE");
     if (!out)
         return usage_err("%s", "export needs -o OUT.csv (or -o - for standard output)");
+    if (strcmp(out, "-") != 0) {
+        const char *outs[] = {out}, *ins[] = {path};
+        if (cli_check_outputs("c3d export", outs, 1, ins, 1))
+            return OFM_EUSAGE;
+    }
     ofm_c3d *c;
     int rc = load(path, &c, 1);
     if (rc)
@@ -404,10 +410,9 @@ static int cmd_copy(int argc, char **argv)
     }
     if (!in || !out)
         return usage_err("%s", "copy needs IN and OUT");
-    struct stat si, so;
-    if (stat(in, &si) == 0 && stat(out, &so) == 0 && si.st_dev == so.st_dev &&
-        si.st_ino == so.st_ino)
-        return cli_fail("c3d", OFM_EUSAGE, "%s: refusing to overwrite the input file", out);
+    const char *outs[] = {out}, *ins[] = {in};
+    if (cli_check_outputs("c3d copy", outs, 1, ins, 1))
+        return OFM_EUSAGE;
     ofm_c3d *c;
     int rc = load(in, &c, 1);
     if (rc)
