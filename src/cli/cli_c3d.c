@@ -82,6 +82,27 @@ static void json_num(FILE *f, double v)
         fprintf(f, "%.9g", v);
 }
 
+/* Trial events of the EVENT group (Nexus: Foot Strike, Foot Off, ...):
+ * count, and event i's context, label and time in seconds. */
+static size_t group_events(const ofm_c3d *c)
+{
+    const ofm_c3d_param *t = ofm_c3d_find_param(c, "EVENT", "TIMES");
+    return t && t->ndim >= 1 && t->dims[0] == 2 ? t->count / 2 : 0;
+}
+
+static void group_event(const ofm_c3d *c, size_t i, char ctx[64],
+                        char label[64], double *secs)
+{
+    double m = 0, s = 0;
+    if (ofm_c3d_param_string(c, "EVENT", "CONTEXTS", i, ctx, 64))
+        ctx[0] = '\0';
+    if (ofm_c3d_param_string(c, "EVENT", "LABELS", i, label, 64))
+        label[0] = '\0';
+    ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i, &m);
+    ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i + 1, &s);
+    *secs = m * 60.0 + s; /* stored as (minutes, seconds) */
+}
+
 static void info_json(const ofm_c3d *c, const char *path)
 {
     FILE *f = stdout;
@@ -122,6 +143,19 @@ static void info_json(const ofm_c3d *c, const char *path)
         json_num(f, c->events[i].time);
         fprintf(f, ", \"display\": %d}", c->events[i].display);
     }
+    fputs("], \"trial_events\": [", f);
+    for (size_t i = 0; i < group_events(c); i++) {
+        char ctx[64], label[64];
+        double secs;
+        group_event(c, i, ctx, label, &secs);
+        fputs(i ? ", {\"context\": " : "{\"context\": ", f);
+        json_str(f, ctx);
+        fputs(", \"label\": ", f);
+        json_str(f, label);
+        fputs(", \"time\": ", f);
+        json_num(f, secs);
+        fputc('}', f);
+    }
     fputs("], \"groups\": {", f);
     for (size_t g = 0; g < c->ngroups; g++) {
         if (g)
@@ -156,9 +190,16 @@ static void info_text(const ofm_c3d *c, const char *path)
     printf("valid samples:  %zu of %zu\n", valid_samples(c), c->npoints * c->nframes);
     printf("analog:         %zu channels, %zu samples per frame, %g Hz\n", c->nanalog,
            c->analog_per_frame, c->analog_rate);
-    printf("events:         %zu\n", c->nevents);
+    printf("header events:  %zu\n", c->nevents);
     for (size_t i = 0; i < c->nevents; i++)
         printf("  %-4s %g s\n", c->events[i].label, (double)c->events[i].time);
+    printf("trial events:   %zu (EVENT group)\n", group_events(c));
+    for (size_t i = 0; i < group_events(c); i++) {
+        char ctx[64], label[64];
+        double secs;
+        group_event(c, i, ctx, label, &secs);
+        printf("  %s %s %g s\n", ctx, label, secs);
+    }
     printf("labels:        ");
     for (size_t i = 0; i < c->npoints; i++)
         printf(" %s", c->point_labels[i][0] ? c->point_labels[i] : "\"\"");
