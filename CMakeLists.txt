@@ -57,6 +57,9 @@ install(TARGETS ofm ofm_static ofm_shared
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ofm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The .pc file finds the prefix from its own place, so `cmake --install
+# --prefix DIR` (which does not re-configure) still gives right paths.
+file(RELATIVE_PATH OFM_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 configure_file(${CMAKE_SOURCE_DIR}/openofm.pc.in ${CMAKE_BINARY_DIR}/openofm.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/openofm.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 if(EXISTS ${CMAKE_SOURCE_DIR}/docs/ofm.1)
