@@ -94,6 +94,35 @@ int main(void)
         snprintf(what, sizeof what, "%s %g", pig[i].name, pig[i].value);
         expect_error(st, dy, &t, OFM_V1_0, pig[i].name, what);
     }
+    /* an impossible value that is set is refused already by the static
+     * calibration (not only when a walking trial needs it), in mm bounds */
+    static const struct {
+        const char *name;
+        size_t off;
+        int side;
+        double value;
+    } set_bad[] = {
+        {"MarkerDiameter", offsetof(ofm_settings, marker_diameter), 0, -8.0},
+        {"RKneeWidth", offsetof(ofm_settings, knee_width), 1, 0.0},
+        {"RKneeWidth", offsetof(ofm_settings, knee_width), 1, 1e9},
+        {"LAnkleWidth", offsetof(ofm_settings, ankle_width), 0, INFINITY},
+        {"InterAsisDistance", offsetof(ofm_settings, inter_asis_distance), 0, -1.0},
+    };
+    for (int k = 0; k < 2; k++)
+        for (size_t i = 0; i < sizeof set_bad / sizeof set_bad[0]; i++) {
+            ofm_settings t = s;
+            double *d = (double *)((char *)&t + set_bad[i].off) + set_bad[i].side;
+            *d = set_bad[i].value;
+            ofm_error_clear(&err);
+            ofm_calib *cal = ru_calibrate(st, &t, k ? OFM_V1_1 : OFM_V1_0, &err);
+            char what[80];
+            snprintf(what, sizeof what, "v1.%d static, %s %g", k, set_bad[i].name,
+                     set_bad[i].value);
+            CHECK_MSG(cal == NULL, "%s: calibrated without complaint", what);
+            if (!cal)
+                check_message(&err, set_bad[i].name, what);
+            ofm_calib_free(cal);
+        }
     ofm_trial_free(st);
     ofm_trial_free(dy);
     ofm_c3d_free(sc);

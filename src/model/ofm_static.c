@@ -11,6 +11,7 @@
  */
 #include "model/gapfill.h"
 #include "model/model_priv.h"
+#include "model/pig.h"
 #include "model/segments.h"
 #include "model/v11.h"
 
@@ -240,13 +241,16 @@ int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
         return rc;
     }
     ofm_resolve_settings(&rs, s);
+    int rc = ofm_check_lengths(&rs, err);
+    if (rc)
+        return rc;
     ofm_calib *cal = ofm_calib_new();
     if (!cal)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     cal->version = rs.version;
     cal->settings = rs;
     cal->side_present[0] = cal->side_present[1] = 0;
-    int rc = calibrate_v10(stat, &rs, cal, err);
+    rc = calibrate_v10(stat, &rs, cal, err);
     if (rc) {
         ofm_calib_free(cal);
         return rc;
