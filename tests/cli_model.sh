@@ -213,6 +213,15 @@ else
         else
             echo "cli_model: no perl: skipped the missing-subject-value run" >&2
         fi
+
+        # an output whose folder does not exist fails the run before anything
+        # is written: no earlier output is left behind
+        run 3 "$OFM" process --static "$D/static.c3d" --dynamic "$D/dynamic.c3d" \
+            -o "$T/first.c3d" --csv "$T/no/such/dir/x.csv"
+        one_line; has "$T/err" "no/such/dir"
+        [ ! -e "$T/first.c3d" ] && ok || bad "a failed run left first.c3d"
+        run 3 "$OFM" static "$D/static.c3d" -o "$T/first.calib" --c3d "$T/no/such/s.c3d"
+        [ ! -e "$T/first.calib" ] && ok || bad "a failed run left first.calib"
     fi
 fi
 

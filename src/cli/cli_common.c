@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #ifndef PATH_MAX
 #define PATH_MAX 4096
@@ -222,13 +223,32 @@ int cli_same_file(const char *a, const char *b)
     return strcmp(a, b) == 0;
 }
 
+/* 0 when the folder that will hold path exists and can take a new file. */
+static int folder_writable(const char *path, char *dir, size_t size)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, size, ".");
+    else if (slash == path)
+        snprintf(dir, size, "/");
+    else
+        snprintf(dir, size, "%.*s", (int)(slash - path), path);
+    return access(dir, W_OK | X_OK);
+}
+
 int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
                       const char *const *ins, size_t nins)
 {
     for (size_t o = 0; o < nouts; o++) {
         struct stat st;
-        if (!outs[o])
+        char dir[PATH_MAX];
+        if (!outs[o] || strcmp(outs[o], "-") == 0)
             continue;
+        /* every output's folder is checked before the first is written, so
+         * a bad later path does not leave the earlier outputs behind */
+        if (folder_writable(outs[o], dir, sizeof dir) != 0)
+            return cli_fail(cmd, OFM_EIO, "cannot write %s: folder %s: %s",
+                            outs[o], dir, strerror(errno));
         if (stat(outs[o], &st) == 0 && S_ISDIR(st.st_mode))
             return cli_fail(cmd, OFM_EUSAGE, "refusing to write %s: it is a folder",
                             outs[o]);

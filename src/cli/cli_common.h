@@ -51,8 +51,9 @@ void cli_settings_usage(FILE *f);
  * canonical folder and base name. */
 int cli_same_file(const char *a, const char *b);
 
-/* Refuse outputs that would overwrite an input or each other. NULL entries
- * are skipped. Prints "ofm <cmd>: refusing to write OUT: it is the same file
+/* Refuse outputs that would overwrite an input or each other, or whose
+ * folder does not exist or cannot be written (OFM_EIO). NULL and "-"
+ * (standard output) entries are skipped. Prints "ofm <cmd>: refusing to write OUT: it is the same file
  * as input IN" and returns OFM_EUSAGE, or returns 0. */
 int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
                       const char *const *ins, size_t nins);
