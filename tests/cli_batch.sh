@@ -9,7 +9,12 @@ check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 
 "$OFM" batch >/dev/null 2>&1; check '[ $? -eq 2 ]'
-"$OFM" batch --help | grep -q 'usage: ofm batch'; check '[ $? -eq 0 ]'
+"$OFM" batch --help > "$T/help.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "usage: ofm batch" "$T/help.txt"'
+# every exit status is documented, warnings keep 0
+for c in 0 1 2 3 4; do check "grep -q '^  $c  ' \"\$T/help.txt\""; done
+check 'grep -q "^  0  .*warnings" "$T/help.txt"'
+check 'grep -q "^  1  .*no session found" "$T/help.txt"'
 "$OFM" batch "$T" -j 0 2>/dev/null; check '[ $? -eq 2 ]'
 "$OFM" batch "$T" --version 2.0 2>/dev/null; check '[ $? -eq 2 ]'
 "$OFM" batch /nonexistent/dir 2>/dev/null; check '[ $? -eq 3 ]'
@@ -104,17 +109,77 @@ check '[ -s "$T/o/s1/walk1.ofm.c3d" ] && [ -s "$T/o/deep/a/b/t.ofm.c3d" ]'
 check '[ -z "$(find "$R" -name "*.ofm.c3d")" ]'
 cmp -s "$T/first.c3d" "$T/o/s1/walk1.ofm.c3d"; check '[ $? -eq 0 ]'
 
-# custom static pattern: nothing matches -> every trial skipped, none failed
-"$OFM" batch "$R/s2" --static-pattern "*calib*" -q > "$T/out4.txt"; check '[ $? -eq 0 ]'
-check 'grep -q "0 session(s), processed 0, skipped 2, failed 0" "$T/out4.txt"'
+# custom static pattern matching nothing: no session is an error, said plainly
+"$OFM" batch "$R/s2" --static-pattern "*calib*" -q > "$T/out4.txt" 2> "$T/err4.txt"; check '[ $? -eq 1 ]'
+check 'grep -q "^ofm batch: no session found under .*/s2: no file matches --static-pattern .\*calib\*." "$T/err4.txt"'
+check '[ ! -s "$T/out4.txt" ]'
+"$OFM" batch "$R/s2" --static-pattern "*calib*" -n > /dev/null 2>&1; check '[ $? -eq 1 ]'
+mkdir "$T/none"
+"$OFM" batch "$T/none" > /dev/null 2> "$T/err7.txt"; check '[ $? -eq 1 ]'
+check 'grep -q "no session found under .*/none: no .c3d file" "$T/err7.txt"'
 
 # settings: a bad settings file is a usage/format error before any work
 echo "subject_params: [1, 2]" > "$T/bad.yml"
-"$OFM" batch "$R" --settings "$T/bad.yml" -q >/dev/null 2>&1; rc=$?; check '[ $rc -ge 2 ]'
+"$OFM" batch "$R" --settings "$T/bad.yml" -q >/dev/null 2>&1; check '[ $? -eq 4 ]'
+"$OFM" batch "$R" --settings "$T/no-such.yml" -q >/dev/null 2>&1; check '[ $? -eq 3 ]'
 "$OFM" batch "$R/s2" -q > /dev/null; check '[ $? -eq 0 ]'
 cp "$R/s2/w.ofm.c3d" "$T/base.c3d"
 "$OFM" batch "$R/s2" --set RHindFootFlat=1 -q > /dev/null; check '[ $? -eq 0 ]'
 check '[ -s "$R/s2/w.ofm.c3d" ] && [ -s "$T/base.c3d" ]'
 cmp -s "$R/s2/w.ofm.c3d" "$T/base.c3d"; check '[ $? -eq 1 ]'     # option changed the result
+
+# ---- skipped feet and ambiguous statics -------------------------------------
+# a copy with RHEE renamed (one occurrence: the POINT:LABELS entry) lacks the
+# right foot: its static calibrates the left foot only, its walking trial
+# processes the left foot only (the library says so in .warning)
+noheel() { perl -0777 -pe 's/RHEE/RHEX/' "$1" > "$2"; }
+W=$T/warn
+mkdir -p "$W/amb" "$W/skipstatic" "$W/skipwalk"
+cp "$DEF/static.c3d" "$W/amb/static1.c3d"
+cp "$DEF/static.c3d" "$W/amb/Static2.c3d"
+cp "$DEF/dynamic.c3d" "$W/amb/w.c3d"
+noheel "$DEF/static.c3d" "$W/skipstatic/static.c3d"
+cp "$DEF/dynamic.c3d" "$W/skipstatic/w1.c3d"
+cp "$DEF/dynamic.c3d" "$W/skipstatic/w2.c3d"
+cp "$DEF/static.c3d" "$W/skipwalk/static.c3d"
+noheel "$DEF/dynamic.c3d" "$W/skipwalk/w.c3d"
+cp "$DEF/dynamic.c3d" "$W/skipwalk/ok.c3d"
+check '[ $(grep -c -a RHEE "$W/skipwalk/w.c3d") -eq 0 ] && [ $(grep -c -a RHEX "$W/skipwalk/w.c3d") -eq 1 ]'
+
+"$OFM" batch "$W" -j 2 > "$T/wout.txt" 2> "$T/werr.txt"; check '[ $? -eq 1 ]'   # amb fails
+check 'grep -q "3 session(s) (1 failed), processed 4 (3 with warnings), skipped 0, failed 1 " "$T/wout.txt"'
+# the ambiguous session names both candidates and the way out
+check 'grep -q "failed  session .*/amb: 2 files match --static-pattern .\*static\*.: Static2.c3d, static1.c3d;.*--static-pattern" "$T/wout.txt"'
+check 'grep -q "failed  .*/amb/w.c3d: not processed: several static trials" "$T/wout.txt"'
+check '[ ! -e "$W/amb/w.ofm.c3d" ]'
+# other sessions went on, warnings on the per-trial lines
+for f in skipstatic/w1 skipstatic/w2 skipwalk/w skipwalk/ok; do check "[ -s \"\$W/$f.ofm.c3d\" ]"; done
+check 'grep -q "^\[[0-9]/4\] .*skipwalk/w.c3d: ok (warning: walking trial: right foot skipped, it lacks RHEE)$" "$T/werr.txt"'
+check 'grep -q "^\[[0-9]/4\] .*skipwalk/ok.c3d: ok$" "$T/werr.txt"'
+check 'grep -q "^\[[0-9]/4\] .*skipstatic/w1.c3d: ok (warning: walking trial: right foot skipped, it lacks a static calibration)$" "$T/werr.txt"'
+# the static's warning once for its session, not once per trial
+check '[ $(grep -c "static trial: right foot skipped, it lacks RHEE" "$T/werr.txt") -eq 1 ]'
+check 'grep -q "^ofm batch: warning: .*skipstatic/static.c3d: static trial: right foot skipped, it lacks RHEE$" "$T/werr.txt"'
+check '[ $(grep -c "static trial: right foot skipped" "$T/wout.txt") -eq 1 ]'
+check 'grep -q "^  warning .*skipwalk/w.c3d: walking trial: right foot skipped, it lacks RHEE$" "$T/wout.txt"'
+check '[ $(grep -c "^  warning " "$T/wout.txt") -eq 2 ]'   # skipstatic once + skipwalk/w
+
+# warnings alone keep exit 0
+"$OFM" batch "$W/skipwalk" -q > "$T/wout2.txt" 2> "$T/werr2.txt"; check '[ $? -eq 0 ]'   # skipped 2: the first run's outputs
+check 'grep -q "1 session(s), processed 2 (1 with warnings), skipped 2, failed 0 " "$T/wout2.txt"'
+check '[ ! -s "$T/werr2.txt" ]'                   # -q: no progress, no stderr warning
+"$OFM" batch "$W/skipstatic" -q > "$T/wout3.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "processed 2 (2 with warnings), skipped 2, failed 0 " "$T/wout3.txt"'
+check '[ $(grep -c "^  warning " "$T/wout3.txt") -eq 1 ]'
+# no warning: the summary is unchanged
+"$OFM" batch "$R/s2" -q > "$T/wout4.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "1 session(s), processed 1, skipped 1, failed 0 " "$T/wout4.txt"'
+
+# dry run shows the failed session and exits 1; a narrower pattern resolves it
+"$OFM" batch "$W/amb" -n > "$T/wplan.txt"; check '[ $? -eq 1 ]'
+check 'grep -q "^  FAILED  2 files match --static-pattern" "$T/wplan.txt"'
+check 'grep -q "dry run: 1 session(s) (1 failed), 0 trial(s) to process" "$T/wplan.txt"'
+"$OFM" batch "$W/amb" --static-pattern 'static1*' -n > "$T/wplan2.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "^  static  .*amb/static1.c3d$" "$T/wplan2.txt"'
 
 exit $fail

@@ -2,15 +2,21 @@
  * cli_batch.c — `ofm batch ROOT`: process every walking trial of a tree of
  * sessions with a pool of threads.
  *
- * A session is a folder holding a static trial (first file, by name, that
- * matches --static-pattern, default *static*, case-insensitive); its other
- * .c3d files are walking trials. Our own outputs (*.ofm.c3d) and Vicon's
+ * A session is a folder holding a static trial (the one file that matches
+ * --static-pattern, default *static*, case-insensitive); its other .c3d
+ * files are walking trials. A folder where several files match is a failed
+ * session (guessing which one is the static would silently calibrate on the
+ * wrong trial); its walking trials fail, other sessions go on. Our own outputs (*.ofm.c3d) and Vicon's
  * *_processed* files are never inputs. Each session's static is calibrated
  * once (phase 1, in parallel across sessions), then every walking trial is
  * read once, processed, its outputs added to the same in-memory C3D and
  * written as <trial>.ofm.c3d beside it or under --out mirroring the tree
  * (phase 2). Inputs are never modified; the writer goes through a
  * temporary file and rename().
+ *
+ * A foot the library skips (ofm_calib.warning, ofm_outputs.warning) is not a
+ * failure: the trial is "ok (warning: ...)", counted in the summary, and the
+ * exit status stays 0.
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
@@ -35,9 +41,9 @@ enum { MAX_DEPTH = 64 };
 typedef struct session {
     char *dir;               /* folder path as found under ROOT */
     char *rel;               /* folder relative to ROOT ("" for ROOT) */
-    char *static_path;
+    char *static_path;       /* "" when discovery already failed */
     ofm_calib *cal;          /* phase 1 result, NULL when it failed */
-    char *error;             /* phase 1 failure message */
+    char *error;             /* discovery or phase 1 failure message */
 } session;
 
 typedef enum { T_TODO, T_OK, T_SKIP, T_FAIL } trial_state;
@@ -48,6 +54,7 @@ typedef struct trial {
     long session;            /* index, -1 = no static in its folder */
     trial_state state;
     char *reason;            /* skip/fail reason (malloc'd) */
+    char *warning;           /* outputs warning of an ok trial, or NULL */
 } trial;
 
 typedef struct batch {
@@ -60,6 +67,7 @@ typedef struct batch {
     size_t nsessions, cap_sessions;
     trial *trials;
     size_t ntrials, cap_trials;
+    size_t nc3d;             /* .c3d files seen, for the no-session message */
     /* run */
     pthread_mutex_t lock;
     size_t next;             /* next work item of the current phase */
@@ -144,8 +152,10 @@ static int add_trial(batch *b, const char *path, const char *out, long sess,
     return OFM_OK;
 }
 
+/* error: NULL, or why the session fails before any work (then
+ * static_path is ""). */
 static long add_session(batch *b, const char *dir, const char *rel,
-                        const char *static_path)
+                        const char *static_path, const char *error)
 {
     if (b->nsessions == b->cap_sessions) {
         size_t nc = b->cap_sessions ? b->cap_sessions * 2 : 16;
@@ -160,10 +170,12 @@ static long add_session(batch *b, const char *dir, const char *rel,
     s->dir = dup_str(dir);
     s->rel = dup_str(rel);
     s->static_path = dup_str(static_path);
-    if (!s->dir || !s->rel || !s->static_path) {
+    s->error = error ? dup_str(error) : NULL;
+    if (!s->dir || !s->rel || !s->static_path || (error && !s->error)) {
         free(s->dir);
         free(s->rel);
         free(s->static_path);
+        free(s->error);
         return -1;
     }
     return (long)b->nsessions++;
@@ -196,6 +208,45 @@ static int output_path(const batch *b, const char *dir, const char *rel,
     else
         n = snprintf(out, size, "%s/%.*s.ofm.c3d", dir, (int)stem, name);
     return n > 0 && (size_t)n < size ? 0 : -1;
+}
+
+/* A static trial candidate: matches the pattern and is not one of our
+ * outputs or a Vicon-processed file. */
+static int is_static(const batch *b, const char *name)
+{
+    return !ends_with_nocase(name, ".ofm.c3d") &&
+           !matches_nocase("*_processed*", name) &&
+           matches_nocase(b->pattern, name);
+}
+
+/* Why a folder with ncand > 1 static candidates fails: the candidates (the
+ * first few) and what to do. */
+static void ambiguous_static(const batch *b, char **files, size_t nf,
+                             size_t ncand, char *why, size_t size)
+{
+    size_t n = (size_t)snprintf(why, size,
+                                "%zu files match --static-pattern '%s':",
+                                ncand, b->pattern);
+    const char *first = NULL;
+    size_t listed = 0;
+    for (size_t i = 0; i < nf && n < size; i++) {
+        if (!is_static(b, files[i]))
+            continue;
+        if (!first)
+            first = files[i];
+        if (listed == 4 || n + strlen(files[i]) + 64 > size / 2) {
+            n += (size_t)snprintf(why + n, size - n, " ...");
+            break;
+        }
+        n += (size_t)snprintf(why + n, size - n, "%s %s", listed ? "," : "",
+                              files[i]);
+        listed++;
+    }
+    if (n < size)
+        snprintf(why + n, size - n,
+                 "; which is the static trial? Give --static-pattern a "
+                 "pattern matching only one (e.g. --static-pattern '%.200s')",
+                 first ? first : "");
 }
 
 struct visited;
@@ -294,36 +345,41 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
         (*n)++;
     }
     closedir(d);
+    b->nc3d += nf;
     if (rc == OFM_OK && nf) {
         qsort(files, nf, sizeof *files, cmp_str);
         const char *stat_name = NULL;
-        for (size_t i = 0; i < nf && !stat_name; i++)
-            if (!ends_with_nocase(files[i], ".ofm.c3d") &&
-                !matches_nocase("*_processed*", files[i]) &&
-                matches_nocase(b->pattern, files[i]))
+        size_t ncand = 0;
+        for (size_t i = 0; i < nf; i++)
+            if (is_static(b, files[i]) && !ncand++)
                 stat_name = files[i];
         long sess = -1;
-        if (stat_name) {
+        if (ncand == 1) {
             char sp[4096];
             snprintf(sp, sizeof sp, "%s/%s", dir, stat_name);
-            sess = add_session(b, dir, rel, sp);
-            if (sess < 0)
-                rc = OFM_ENOMEM;
+            sess = add_session(b, dir, rel, sp, NULL);
+        } else if (ncand > 1) {
+            char why[1024];
+            ambiguous_static(b, files, nf, ncand, why, sizeof why);
+            sess = add_session(b, dir, rel, "", why);
         }
+        if (ncand && sess < 0)
+            rc = OFM_ENOMEM;
         for (size_t i = 0; i < nf && rc == OFM_OK; i++) {
             const char *f = files[i];
             char path[4096], out[4096];
             snprintf(path, sizeof path, "%s/%s", dir, f);
-            if (f == stat_name)
+            if (f == stat_name || (ncand > 1 && is_static(b, f)))
                 continue;
             if (ends_with_nocase(f, ".ofm.c3d"))
                 rc = add_trial(b, path, NULL, -1, T_SKIP, "openofm output");
             else if (matches_nocase("*_processed*", f))
                 rc = add_trial(b, path, NULL, -1, T_SKIP,
                                "already processed (*_processed*)");
-            else if (matches_nocase(b->pattern, f))
-                rc = add_trial(b, path, NULL, -1, T_SKIP,
-                               "another static trial in this folder");
+            else if (ncand > 1)
+                rc = add_trial(b, path, NULL, sess, T_FAIL,
+                               "not processed: several static trials in its "
+                               "folder (see the failed session)");
             else if (sess < 0)
                 rc = add_trial(b, path, NULL, -1, T_SKIP,
                                "no static trial in this folder");
@@ -385,6 +441,8 @@ static void run_session(batch *b, session *s)
 {
     ofm_error err;
     ofm_error_clear(&err);
+    if (s->error) /* failed at discovery */
+        return;
     if (ofm_run_static(s->static_path, &b->over, &s->cal, &err) != OFM_OK)
         s->error = dup_str(err.msg[0] ? err.msg : "calibration failed");
 }
@@ -403,6 +461,8 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
         cli_dynamic_settings(c, s->cal, &b->over, &dyn);
         rc = ofm_run_dynamic_c3d(c, t->path, s->cal, &dyn, &o, err);
     }
+    if (rc == OFM_OK && o->warning[0] && !(t->warning = dup_str(o->warning)))
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     if (rc == OFM_OK)
         rc = ofm_outputs_to_c3d(o, c, err);
     if (rc == OFM_OK) /* also stores PROCESSING:OFMVersion for ofm plot */
@@ -423,6 +483,29 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
     ofm_outputs_free(o);
     ofm_c3d_free(c);
     return rc;
+}
+
+/* One finished trial on the progress stream. progress_step() only knows ok
+ * or failed, so an ok trial with a warning gets its own line here, in the
+ * same format ("[i/n] path: ok (warning: ...)"; above the bar on a terminal). */
+static void report_trial(progress *p, const trial *t)
+{
+    int ok = t->state == T_OK;
+    if (!ok || !t->warning || p->quiet) {
+        progress_step(p, t->path, ok, t->reason);
+        return;
+    }
+    if (p->tty) {
+        fprintf(p->out, "\r\033[Kwarning %s: %s\n", t->path, t->warning);
+        p->last_draw = 0.0; /* redraw the bar below it now */
+        progress_step(p, t->path, 1, NULL);
+        return;
+    }
+    p->quiet = 1; /* count it, print our own line */
+    progress_step(p, t->path, 1, NULL);
+    p->quiet = 0;
+    fprintf(p->out, "[%zu/%zu] %s: ok (warning: %s)\n", p->done, p->total,
+            t->path, t->warning);
 }
 
 static void *worker(void *arg)
@@ -451,7 +534,7 @@ static void *worker(void *arg)
         t->state = rc == OFM_OK ? T_OK : T_FAIL;
         if (rc != OFM_OK)
             t->reason = dup_str(err.msg[0] ? err.msg : "failed");
-        progress_step(&b->prog, t->path, rc == OFM_OK, t->reason);
+        report_trial(&b->prog, t);
         pthread_mutex_unlock(&b->lock);
     }
 }
@@ -485,7 +568,9 @@ static void batch_usage(FILE *f)
           "is calibrated once and every other .c3d in the folder is processed\n"
           "with it and written as <trial>.ofm.c3d beside it (or under --out,\n"
           "mirroring the tree). Files ending in .ofm.c3d and *_processed*\n"
-          "files are skipped; inputs are never modified.\n"
+          "files are skipped; inputs are never modified. A folder where\n"
+          "several files match --static-pattern is a failed session (name\n"
+          "the static with a narrower pattern); the others go on.\n"
           "\n"
           "options:\n"
           "  -j, --jobs N           worker threads (default: number of cores)\n"
@@ -502,18 +587,35 @@ static void batch_usage(FILE *f)
           "\n",
           f);
     cli_settings_usage(f);
-    fputs("\nProgress: a bar on a terminal, one line per trial otherwise.\n"
-          "exit status: 0 when no trial failed, 1 otherwise, 2 usage.\n",
+    fputs("\nProgress: a bar on a terminal, one line per trial otherwise. A\n"
+          "trial whose foot was skipped (a marker missing) is processed with\n"
+          "the other foot: \"ok (warning: ...)\", counted \"with warnings\" in\n"
+          "the summary; a static trial's warning is shown once per session.\n"
+          "\n"
+          "exit status:\n"
+          "  0  no session or trial failed (warnings, skipped files included)\n"
+          "  1  a session or trial failed, or no session found under ROOT\n"
+          "     (with -n: the plan already holds a failure)\n"
+          "  2  usage: bad option or value\n"
+          "  3  ROOT or the --settings file cannot be read, or --out cannot\n"
+          "     be created\n"
+          "  4  the --settings file is not valid\n"
+          "  6  out of memory\n",
           f);
 }
 
 /* --dry-run: what would be done, session by session. */
 static void print_plan(const batch *b, FILE *f)
 {
-    size_t todo = 0;
+    size_t todo = 0, bad = 0;
     for (size_t k = 0; k < b->nsessions; k++) {
-        fprintf(f, "session %s\n  static  %s\n", b->sessions[k].dir,
-                b->sessions[k].static_path);
+        const session *s = &b->sessions[k];
+        if (s->error) {
+            fprintf(f, "session %s\n  FAILED  %s\n", s->dir, s->error);
+            bad++;
+            continue;
+        }
+        fprintf(f, "session %s\n  static  %s\n", s->dir, s->static_path);
         for (size_t i = 0; i < b->ntrials; i++) {
             const trial *t = &b->trials[i];
             if (t->session == (long)k && t->state == T_TODO) {
@@ -532,9 +634,11 @@ static void print_plan(const batch *b, FILE *f)
             fprintf(f, "%s %s: %s\n", t->state == T_FAIL ? "fail   " : "skip   ",
                     t->path, t->reason ? t->reason : "");
     }
-    fprintf(f, "ofm batch: dry run: %zu session(s), %zu trial(s) to process, "
-               "%zu not processed\n",
-            b->nsessions, todo, skipped);
+    fprintf(f, "ofm batch: dry run: %zu session(s)", b->nsessions);
+    if (bad)
+        fprintf(f, " (%zu failed)", bad);
+    fprintf(f, ", %zu trial(s) to process, %zu not processed\n", todo,
+            skipped);
 }
 
 static void free_batch(batch *b)
@@ -551,6 +655,7 @@ static void free_batch(batch *b)
         free(b->trials[i].path);
         free(b->trials[i].out);
         free(b->trials[i].reason);
+        free(b->trials[i].warning);
     }
     free(b->trials);
 }
@@ -627,40 +732,90 @@ int cmd_batch(int argc, char **argv)
         free_batch(&b);
         return cli_fail("batch", rc, "%s", err.msg);
     }
-    size_t todo = 0;
-    for (size_t i = 0; i < b.ntrials; i++)
+    if (b.nsessions == 0) {
+        if (b.nc3d)
+            cli_fail("batch", 1,
+                     "no session found under %s: no file matches "
+                     "--static-pattern '%s' (%zu .c3d file(s) seen; *.ofm.c3d "
+                     "and *_processed* files are never statics)",
+                     b.root, b.pattern, b.nc3d);
+        else
+            cli_fail("batch", 1, "no session found under %s: no .c3d file",
+                     b.root);
+        free_batch(&b);
+        return 1;
+    }
+    size_t todo = 0, failed = 0;
+    for (size_t i = 0; i < b.ntrials; i++) {
         todo += b.trials[i].state == T_TODO;
+        failed += b.trials[i].state == T_FAIL;
+    }
     if (b.dry_run) {
         print_plan(&b, stdout);
+        for (size_t k = 0; k < b.nsessions; k++)
+            failed += b.sessions[k].error != NULL;
         free_batch(&b);
-        return 0;
+        return failed ? 1 : 0;
     }
 
     double t0 = progress_now();
     pthread_mutex_init(&b.lock, NULL);
     run_phase(&b, 1);
+    for (size_t k = 0; k < b.nsessions && !b.quiet; k++) {
+        const session *s = &b.sessions[k];
+        if (s->cal && s->cal->warning[0]) /* once, not per trial */
+            fprintf(stderr, "ofm batch: warning: %s: %s\n", s->static_path,
+                    s->cal->warning);
+    }
     progress_init(&b.prog, stderr, todo, isatty(STDERR_FILENO), b.quiet);
     run_phase(&b, 2);
     progress_finish(&b.prog);
     pthread_mutex_destroy(&b.lock);
     double el = progress_now() - t0;
 
-    size_t ok = 0, skipped = 0, failed = 0;
+    size_t ok = 0, warned = 0, skipped = 0, bad_sessions = 0;
+    failed = 0;
     for (size_t i = 0; i < b.ntrials; i++) {
         const trial *t = &b.trials[i];
         ok += t->state == T_OK;
+        warned += t->state == T_OK && t->warning;
         skipped += t->state == T_SKIP;
         failed += t->state == T_FAIL;
     }
+    for (size_t k = 0; k < b.nsessions; k++)
+        bad_sessions += b.sessions[k].error != NULL;
     FILE *out = stdout;
-    fprintf(out, "ofm batch: %zu session(s), processed %zu, skipped %zu, "
-                 "failed %zu in %.2f s (%.0f trials/s)\n",
-            b.nsessions, ok, skipped, failed, el,
-            el > 0 ? (double)ok / el : 0.0);
+    fprintf(out, "ofm batch: %zu session(s)", b.nsessions);
+    if (bad_sessions)
+        fprintf(out, " (%zu failed)", bad_sessions);
+    fprintf(out, ", processed %zu", ok);
+    if (warned)
+        fprintf(out, " (%zu with warnings)", warned);
+    fprintf(out, ", skipped %zu, failed %zu in %.2f s (%.0f trials/s)\n",
+            skipped, failed, el, el > 0 ? (double)ok / el : 0.0);
+    for (size_t k = 0; k < b.nsessions; k++) {
+        const session *s = &b.sessions[k];
+        if (s->error)
+            fprintf(out, "  failed  session %s: %s\n", s->dir, s->error);
+    }
     for (size_t i = 0; i < b.ntrials; i++) {
         const trial *t = &b.trials[i];
         if (t->state == T_FAIL)
             fprintf(out, "  failed  %s: %s\n", t->path, t->reason);
+    }
+    /* a static's warning once; its trials' warnings follow from it (only
+     * one foot can be skipped, else the trial fails) */
+    for (size_t k = 0; k < b.nsessions; k++) {
+        const session *s = &b.sessions[k];
+        if (s->cal && s->cal->warning[0])
+            fprintf(out, "  warning %s: %s\n", s->static_path, s->cal->warning);
+    }
+    for (size_t i = 0; i < b.ntrials; i++) {
+        const trial *t = &b.trials[i];
+        const session *s = t->session >= 0 ? &b.sessions[t->session] : NULL;
+        if (t->state == T_OK && t->warning &&
+            !(s && s->cal && s->cal->warning[0]))
+            fprintf(out, "  warning %s: %s\n", t->path, t->warning);
     }
     for (size_t i = 0; i < b.ntrials; i++) {
         const trial *t = &b.trials[i];
@@ -668,5 +823,5 @@ int cmd_batch(int argc, char **argv)
             fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
     }
     free_batch(&b);
-    return failed ? 1 : 0;
+    return failed || bad_sessions ? 1 : 0;
 }
