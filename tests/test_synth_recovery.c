@@ -79,7 +79,7 @@ static void measure(const ofm_synth *sy, const ofm_outputs *o, maxerr *e)
         CHECK(ah != NULL);
         double ss = 0;
         for (size_t f = 0; ah && f < o->nframes; f++) {
-            double d = fabs(ah->xyz[3 * f] - sy->arch_height_index[side]);
+            double d = fabs(ah->xyz[3 * f + 2] - sy->arch_height_index[side]);
             ss += d * d;
             if (!(d <= e->ahi[side]))
                 e->ahi[side] = isfinite(d) ? d : INFINITY;
@@ -308,8 +308,8 @@ static void check_noise(ofm_synth_direction d)
                                                    : "ArchHeightIndex";
             CHECK(y != NULL);
             for (size_t i = 0; y && i < 3 * n; i++) {
-                if (j == OFM_SYNTH_NJOINTS && i % 3)
-                    continue; /* scalar in X */
+                if (j == OFM_SYNTH_NJOINTS && i % 3 != 2)
+                    continue; /* scalar in Z */
                 double truth = j < OFM_SYNTH_NJOINTS ? sy->truth[side][j][i]
                                                      : sy->arch_height_index[side];
                 double e = y[i] - truth, sp = sqrt(var[side][j][i]);

@@ -197,8 +197,8 @@ static void check_channels(const ofm_outputs *o, const ofm_c3d *vicon)
         CHECK_MSG(ch && vp >= 0, "channel %s missing", name);
         if (!ch || vp < 0)
             continue;
-        /* ours in X (model.h), Vicon's in Z */
-        stats s = compare(o, ch, 0, vicon, vp, 2);
+        /* in Z in both (model.h, as Vicon stores it) */
+        stats s = compare(o, ch, 2, vicon, vp, 2);
         double lim = side ? 0.006 : 0.00065;
         printf("%-17s %10.6f  %10.6f  %10.7f  %.5f (NRMSE)\n", name, s.rmse,
                s.maxabs, s.nrmse, lim);

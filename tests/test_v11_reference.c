@@ -178,7 +178,7 @@ int main(void)
         char chan[32];
         double rmse, maxd;
         snprintf(chan, sizeof chan, "%cArchHeightIndex", s);
-        size_t n = diff(o, chan, 0, &ref, chan, &rmse, &maxd);
+        size_t n = diff(o, chan, 2, &ref, chan, &rmse, &maxd); /* value in Z */
         printf("%-18s RMSE %.2e max %.2e\n", chan, rmse, maxd);
         CHECK(n == 205);
         CHECK_MSG(rmse <= 0.001, "%s RMSE %g", chan, rmse);

@@ -185,7 +185,7 @@ void ofm_calib_free(ofm_calib *cal);
 
 typedef enum {
     OFM_OUT_ANGLE = 1,       /* POINT:ANGLES, degrees */
-    OFM_OUT_SCALAR = 2,      /* POINT:SCALARS, value in X */
+    OFM_OUT_SCALAR = 2,      /* POINT:SCALARS, value in Z (X, Y 0), as Vicon */
     OFM_OUT_MARKER = 3       /* POINT:MODELED_MARKERS, mm */
 } ofm_output_kind;
 

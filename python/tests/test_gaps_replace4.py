@@ -351,7 +351,7 @@ class TestGapsReplace4(unittest.TestCase):
                     compared += 1
             elif base == "ArchHeightIndex":
                 k = "LR".index(name[0])
-                x, y = a[:, 0] * fl_a[k], b[:, 0] * fl_b[k]
+                x, y = a[:, 2] * fl_a[k], b[:, 2] * fl_b[k]  # value in Z
                 ok = np.isfinite(x)
                 np.testing.assert_array_equal(ok, np.isfinite(y))
                 self.assertLess(np.max(np.abs(x[ok] - y[ok])), 1e-6, name)

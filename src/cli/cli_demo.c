@@ -189,7 +189,7 @@ static void print_recovery(const ofm_outputs *o, const ofm_synth *sy, const char
         const ofm_channel *c = chan(o, side, "ArchHeightIndex");
         double m = c ? 0 : NAN;
         for (size_t f = 0; c && f < o->nframes; f++)
-            m = fmax(m, fabs(c->xyz[3 * f] - sy->arch_height_index[side]));
+            m = fmax(m, fabs(c->xyz[3 * f + 2] - sy->arch_height_index[side]));
         printf(" %9.2g %9s %9s%s", m, "", "", side ? "\n" : "  ");
     }
 }

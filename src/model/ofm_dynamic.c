@@ -135,7 +135,7 @@ static int forefoot_points(dyn_ctx *c, int side, ofm_error *err)
         geom_project_plane(p1lat + 3 * i, p1mlat + 3 * i, d1lat + 3 * i,
                            arch ? arch + 3 * i : b, q);
         double h = v3_dist(p1lat + 3 * i, p1m + 3 * i) / fl * 100;
-        v3_set(ahi + 3 * i, h, 0, 0);
+        v3_set(ahi + 3 * i, 0, 0, h); /* in Z, as Vicon stores it */
         v3_set(ah + 3 * i, 0, 0, h);
         if (isnan(h)) {
             v3_nan(ahi + 3 * i);
