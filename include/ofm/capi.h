@@ -88,6 +88,8 @@ int ofm_capi_calib_point(const ofm_calib *cal, size_t i, const char **name,
 size_t ofm_capi_calib_nvalues(const ofm_calib *cal);
 int ofm_capi_calib_value(const ofm_calib *cal, size_t i, const char **name,
                          double *value);
+/* ofm_calib.warning: "" or one line (a foot skipped, why); NULL for NULL. */
+const char *ofm_capi_calib_warning(const ofm_calib *cal);
 
 size_t ofm_capi_outputs_nframes(const ofm_outputs *o);
 long ofm_capi_outputs_first_frame(const ofm_outputs *o);
@@ -97,6 +99,8 @@ size_t ofm_capi_outputs_nchannels(const ofm_outputs *o);
 const char *ofm_capi_outputs_name(const ofm_outputs *o, size_t i);
 int ofm_capi_outputs_kind(const ofm_outputs *o, size_t i);
 const double *ofm_capi_outputs_data(const ofm_outputs *o, size_t i);
+/* ofm_outputs.warning: "" or one line (a foot skipped, why); NULL for NULL. */
+const char *ofm_capi_outputs_warning(const ofm_outputs *o);
 
 #ifdef __cplusplus
 }

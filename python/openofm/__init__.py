@@ -8,20 +8,23 @@ published) through ctypes on libofm.so. No compiled extension.
     angles = openofm.process("static.c3d", "dynamic.c3d", version="1.1")
     report = openofm.validate("Data_Validate")         # RMSE/NRMSE vs Vicon
 
-Errors raise openofm.OFMError carrying the library's message. Invalid
-samples are NaN. The library is found at $OFM_LIBRARY, next to this
+Errors raise openofm.OFMError carrying the library's message. A foot the
+library skips (a marker missing) is not an error: static(), dynamic() and
+process() issue an openofm.OFMWarning (warnings.warn) with its message and
+go on with the other foot. Invalid samples are NaN. The library is found at $OFM_LIBRARY, next to this
 package, or in ../build*/ of the source tree.
 """
 import ctypes
 import math
 import os
+import warnings
 
 import numpy as np
 
 from . import _lib
 from ._lib import OFMError
 
-__all__ = ["OFMError", "C3D", "Calibration", "read_c3d", "static", "dynamic",
+__all__ = ["OFMError", "OFMWarning", "C3D", "Calibration", "read_c3d", "static", "dynamic",
            "process", "validate", "rmse"]
 
 _TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
@@ -29,6 +32,30 @@ _TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
 
 def _s(b):
     return b.decode("utf-8", "replace") if b is not None else None
+
+
+class OFMWarning(UserWarning):
+    """The library processed a trial only in part (one foot skipped: a
+    marker or the calibration of that foot missing); str() is its message,
+    prefixed by the file."""
+
+
+def _warn(path, message, stacklevel):
+    """warnings.warn the library's one-line warning, if any."""
+    if message:
+        warnings.warn(OFMWarning("%s: %s" % (os.fsdecode(path), message)),
+                      stacklevel=stacklevel + 1)
+
+
+def _is_c3d(path):
+    """A C3D header: byte 2 is the key 0x50 (as the CLI's --calib tells a
+    C3D from a text calibration, whose first line is a '#' comment)."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(2)
+    except OSError:
+        return False  # the library's read reports it
+    return len(head) == 2 and head[1] == 0x50 and head[0] != ord("#")
 
 
 class C3D(dict):
@@ -150,8 +177,11 @@ class Calibration:
 
     Attributes: version ("1.0"/"1.1"), side_present {"L": bool, "R": bool},
     foot_length {"L": mm, "R": mm}, points (list of dicts name, side,
-    segment, xyz), values ({name: value}). save(path) writes the text
-    calibration file `ofm dynamic` reads; Calibration.load(path) reads one.
+    segment, xyz), values ({name: value}), warning ("" or the library's
+    line saying a foot was skipped). save(path) writes the text calibration
+    file `ofm dynamic` reads; Calibration.load(path) reads one, or a C3D
+    holding a calibration (Vicon's static_processed.c3d, the --c3d output
+    of `ofm static`, any openofm output), as `ofm dynamic --calib` does.
     """
 
     def __init__(self, handle):
@@ -165,6 +195,10 @@ class Calibration:
     @property
     def version(self):
         return "1.1" if _lib.ofm_capi_calib_version(self._h) == 11 else "1.0"
+
+    @property
+    def warning(self):
+        return _s(_lib.ofm_capi_calib_warning(self._h)) or ""
 
     @property
     def side_present(self):
@@ -205,7 +239,16 @@ class Calibration:
     def load(cls, path):
         err = _lib.Error()
         h = ctypes.c_void_p()
-        _lib.check(_lib.ofm_calib_read(os.fsencode(path), ctypes.byref(h), ctypes.byref(err)), err)
+        p = os.fsencode(path)
+        if not _is_c3d(path):
+            _lib.check(_lib.ofm_calib_read(p, ctypes.byref(h), ctypes.byref(err)), err)
+            return cls(h)
+        c = ctypes.c_void_p()
+        _lib.check(_lib.ofm_c3d_read(p, ctypes.byref(c), ctypes.byref(err)), err)
+        try:
+            _lib.check(_lib.ofm_calib_from_c3d(c, p, ctypes.byref(h), ctypes.byref(err)), err)
+        finally:
+            _lib.ofm_c3d_free(c)
         return cls(h)
 
     def __repr__(self):
@@ -216,12 +259,19 @@ class Calibration:
 def static(path, version="1.0", settings=None, **options):
     """Calibrate on a static trial. options are PROCESSING names
     (RHindFootFlat=True, MarkerDiameter=14); they win over the settings.yml
-    file `settings`, which wins over the file's C3D PROCESSING group."""
+    file `settings`, which wins over the file's C3D PROCESSING group. A foot
+    whose markers are missing is skipped with an OFMWarning."""
+    return _static(path, version, settings, options, 2)
+
+
+def _static(path, version, settings, options, stacklevel):
     s = _Settings(version, settings, options)
     err = _lib.Error()
     h = ctypes.c_void_p()
     _lib.check(_lib.ofm_run_static(os.fsencode(path), s.h, ctypes.byref(h), ctypes.byref(err)), err)
-    return Calibration(h)
+    cal = Calibration(h)
+    _warn(path, cal.warning, stacklevel + 1)
+    return cal
 
 
 def _outputs_dict(h):
@@ -239,7 +289,13 @@ def dynamic(path, calib, with_info=False, **options):
     """Process a walking trial with a Calibration. Returns {channel: frames x
     3 array} keyed by Vicon's names ("RHFTBA", "LArchHeightIndex", modeled
     markers ...), NaN where invalid. with_info=True returns (dict, info)
-    with info = {"first_frame", "rate", "version"}."""
+    with info = {"first_frame", "rate", "version", "warning"}. A foot that
+    cannot be processed (a marker missing, or not in the calibration) is
+    skipped with an OFMWarning; its channels stay NaN."""
+    return _dynamic(path, calib, with_info, options, 2)
+
+
+def _dynamic(path, calib, with_info, options, stacklevel):
     if not isinstance(calib, Calibration):
         raise TypeError("calib must be an openofm.Calibration")
     s = _Settings(None, None, options)
@@ -251,17 +307,19 @@ def dynamic(path, calib, with_info=False, **options):
         out = _outputs_dict(h)
         info = {"first_frame": _lib.ofm_capi_outputs_first_frame(h),
                 "rate": _lib.ofm_capi_outputs_rate(h),
-                "version": "1.1" if _lib.ofm_capi_outputs_version(h) == 11 else "1.0"}
+                "version": "1.1" if _lib.ofm_capi_outputs_version(h) == 11 else "1.0",
+                "warning": _s(_lib.ofm_capi_outputs_warning(h)) or ""}
     finally:
         _lib.ofm_outputs_free(h)
+    _warn(path, info["warning"], stacklevel + 1)
     return (out, info) if with_info else out
 
 
 def process(static_path, dynamic_path, version="1.0", settings=None, with_info=False,
             **options):
-    """static() then dynamic() in one call."""
-    cal = static(static_path, version=version, settings=settings, **options)
-    return dynamic(dynamic_path, cal, with_info=with_info)
+    """static() then dynamic() in one call (each may warn, see OFMWarning)."""
+    cal = _static(static_path, version, settings, options, 2)
+    return _dynamic(dynamic_path, cal, with_info, {}, 2)
 
 
 def rmse(ours, ours_first, reference, ref_first):
@@ -299,8 +357,17 @@ def validate(directory, settings=None, **options):
     folder itself). Returns {subject: {channel: [3 x {"rmse", "nrmse",
     "range", "n", "max_abs"}]}} (one entry for ArchHeightIndex; None for a
     channel Vicon has that openofm did not compute); a subject that fails
-    maps to {"error": message}."""
+    maps to {"error": message}. version="1.1" raises OFMError (code 2):
+    Vicon's plug-in is v1.0, as `ofm validate` refuses --version 1.1; a
+    missing or unreadable directory raises OFMError (code 3)."""
     names = ("static.c3d", "dynamic.c3d", "dynamic_processed.c3d")
+    version = options.pop("version", "1.0")
+    if str(version) != "1.0":
+        raise OFMError("Vicon's plug-in is v1.0: version=%r cannot be validated against it"
+                       % (version,), 2)
+    if not os.path.isdir(directory):
+        why = "not a folder" if os.path.exists(directory) else "No such file or directory"
+        raise OFMError("%s: %s" % (os.fsdecode(directory), why), 3)
 
     def is_subject(d):
         return all(os.path.isfile(os.path.join(d, n)) for n in names)
@@ -308,7 +375,11 @@ def validate(directory, settings=None, **options):
     if is_subject(directory):
         subjects = [(os.path.basename(os.path.normpath(directory)), directory)]
     else:
-        subjects = [(n, os.path.join(directory, n)) for n in sorted(os.listdir(directory))
+        try:
+            entries = sorted(os.listdir(directory))
+        except OSError as e:
+            raise OFMError("%s: %s" % (os.fsdecode(directory), e.strerror), 3) from None
+        subjects = [(n, os.path.join(directory, n)) for n in entries
                     if not n.startswith(".") and is_subject(os.path.join(directory, n))]
     if not subjects:
         raise OFMError("%s: no subject folder with %s" % (directory, ", ".join(names)), 3)

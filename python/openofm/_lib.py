@@ -76,6 +76,7 @@ _decl("ofm_settings_load", _I, _C, _P, _E)
 _decl("ofm_calib_free", None, _P)
 _decl("ofm_calib_write", _I, _P, _C, _E)
 _decl("ofm_calib_read", _I, _C, ctypes.POINTER(_P), _E)
+_decl("ofm_calib_from_c3d", _I, _P, _C, ctypes.POINTER(_P), _E)
 _decl("ofm_outputs_free", None, _P)
 _decl("ofm_diff_series", None, _DP, _L, _S, _DP, _L, _S, _I, _P)
 
@@ -117,6 +118,19 @@ for _n, _r in [("nframes", _S), ("first_frame", _L), ("rate", _D),
 _decl("ofm_capi_outputs_name", _C, _P, _S)
 _decl("ofm_capi_outputs_kind", _I, _P, _S)
 _decl("ofm_capi_outputs_data", _DP, _P, _S)
+
+
+def _decl_optional(name, restype, *argtypes):
+    """As _decl, for an accessor newer than some built libraries: when the
+    loaded library lacks it, calls return None (no warning to show)."""
+    try:
+        _decl(name, restype, *argtypes)
+    except AttributeError:
+        globals()[name] = lambda *args: None
+
+
+_decl_optional("ofm_capi_calib_warning", _C, _P)
+_decl_optional("ofm_capi_outputs_warning", _C, _P)
 
 
 def check(rc, err):

@@ -8,8 +8,10 @@ Vicon's processed file, and the paper's v1.0 agreement (NRMSE < 0.01).
 import math
 import os
 import shutil
+import subprocess
 import tempfile
 import unittest
+import warnings
 
 try:
     import numpy as np
@@ -57,6 +59,33 @@ class TestErrors(unittest.TestCase):
             with self.assertRaises(openofm.OFMError) as cm:
                 openofm.read_c3d(p)
             self.assertEqual(cm.exception.code, 4)
+        finally:
+            shutil.rmtree(d)
+
+    def test_validate_refuses_v11(self):
+        # as `ofm validate --version 1.1` (exit 2): Vicon's plug-in is v1.0;
+        # refused before the folder is looked at
+        for v in ("1.1", 1.1):
+            with self.assertRaises(openofm.OFMError) as cm:
+                openofm.validate("/tmp/val", version=v)
+            self.assertEqual(cm.exception.code, 2)
+            self.assertIn("v1.0", str(cm.exception))
+
+    def test_validate_missing_folder(self):
+        with self.assertRaises(openofm.OFMError) as cm:
+            openofm.validate("/nonexistent/dir/nope")
+        self.assertEqual(cm.exception.code, 3)
+        self.assertIn("/nonexistent/dir/nope", str(cm.exception))
+        d = tempfile.mkdtemp()
+        try:
+            f = os.path.join(d, "file.txt")
+            open(f, "w").close()
+            with self.assertRaises(openofm.OFMError) as cm:
+                openofm.validate(f)
+            self.assertEqual(cm.exception.code, 3)
+            with self.assertRaises(openofm.OFMError) as cm:
+                openofm.validate(d)          # a folder without subjects
+            self.assertEqual(cm.exception.code, 3)
         finally:
             shutil.rmtree(d)
 
@@ -233,6 +262,106 @@ class TestDefault(unittest.TestCase):
         finally:
             shutil.rmtree(tmp)
 
+    def test_calibration_load_vicon_c3d(self):
+        # Vicon's static_processed.c3d holds its calibration (%RD1M0X ...):
+        # loaded, it reproduces Vicon's own dynamic output
+        cal = openofm.Calibration.load(os.path.join(DEFAULT, "static_processed.c3d"))
+        self.assertEqual(cal.version, "1.0")
+        self.assertEqual(cal.side_present, {"L": True, "R": True})
+        self.assertGreater(len(cal.points), 0)
+        out = openofm.dynamic(os.path.join(DEFAULT, "dynamic.c3d"), cal)
+        vicon = openofm.read_c3d(os.path.join(DEFAULT, "dynamic_processed.c3d"))
+        labels = [l.split(":")[-1] for l in vicon.labels]
+        for ch in ("RHFTBA", "LFFHFA", "RTIBA", "LHXFFA"):
+            ref = vicon.points[:, labels.index(ch), :]
+            for comp in openofm.rmse(out[ch], 191, ref, vicon.first_frame):
+                self.assertEqual(comp["n"], 205)
+                self.assertLess(comp["nrmse"], 0.01, ch)
+
+    @unittest.skipUnless(os.access(os.environ.get("OFM_CLI", ""), os.X_OK),
+                         "OFM_CLI (the ofm program) not given")
+    def test_calibration_load_ofm_static_c3d(self):
+        # `ofm static --c3d` stores the calibration it also writes as text:
+        # both load to the same calibration (float32 in the C3D)
+        tmp = tempfile.mkdtemp()
+        try:
+            txt, c3d = os.path.join(tmp, "s.calib"), os.path.join(tmp, "s.c3d")
+            subprocess.run([os.environ["OFM_CLI"], "static", os.path.join(DEFAULT, "static.c3d"),
+                            "-o", txt, "--c3d", c3d], check=True,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            a, b = openofm.Calibration.load(txt), openofm.Calibration.load(c3d)
+            self.assertEqual(b.version, a.version)
+            self.assertEqual(b.side_present, a.side_present)
+            for side in "LR":
+                self.assertAlmostEqual(b.foot_length[side], a.foot_length[side], delta=1e-3)
+            pa = {(p["side"], p["name"]): p["xyz"] for p in a.points}
+            pb = {(p["side"], p["name"]): p["xyz"] for p in b.points}
+            self.assertEqual(sorted(pa), sorted(pb))
+            for k in pa:
+                np.testing.assert_allclose(pb[k], pa[k], atol=1e-3, err_msg=str(k))
+            # a C3D holding no calibration: the library's message (code 5)
+            plain = os.path.join(SHARED, "data", "c3d", "c3d.org", "sample_01", "Eb015pr.c3d")
+            if os.path.isfile(plain):
+                with self.assertRaises(openofm.OFMError) as cm:
+                    openofm.Calibration.load(plain)
+                self.assertEqual(cm.exception.code, 5)
+                self.assertIn("Eb015pr.c3d: no calibration", str(cm.exception))
+        finally:
+            shutil.rmtree(tmp)
+
+    def _no_right_heel(self, tmp, name):
+        """A copy of Default/<name>.c3d whose RHEE label is RHEX (its one
+        occurrence: the POINT:LABELS entry), so the right foot lacks RHEE."""
+        with open(os.path.join(DEFAULT, name + ".c3d"), "rb") as f:
+            data = f.read()
+        self.assertEqual(data.count(b"RHEE"), 1)
+        path = os.path.join(tmp, name + ".c3d")
+        with open(path, "wb") as f:
+            f.write(data.replace(b"RHEE", b"RHEX"))
+        return path
+
+    def _ofm_warnings(self, fn, *args, **kw):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            result = fn(*args, **kw)
+        return result, [str(w.message) for w in caught
+                        if issubclass(w.category, openofm.OFMWarning)]
+
+    def test_skipped_foot_warns(self):
+        s, d = os.path.join(DEFAULT, "static.c3d"), os.path.join(DEFAULT, "dynamic.c3d")
+        tmp = tempfile.mkdtemp()
+        try:
+            s1, d1 = self._no_right_heel(tmp, "static"), self._no_right_heel(tmp, "dynamic")
+            full, got = self._ofm_warnings(openofm.process, s, d)
+            self.assertEqual(got, [])                    # complete trials: silent
+            cal, got = self._ofm_warnings(openofm.static, s)
+            self.assertEqual((got, cal.warning), ([], ""))
+            # static lacking RHEE: left foot only, said once
+            cal1, got = self._ofm_warnings(openofm.static, s1)
+            self.assertEqual(got, [s1 + ": static trial: right foot skipped, it lacks RHEE"])
+            self.assertEqual(cal1.side_present, {"L": True, "R": False})
+            self.assertIn("right foot skipped", cal1.warning)
+            # walking trial lacking RHEE, full calibration
+            out, got = self._ofm_warnings(openofm.dynamic, d1, cal, with_info=True)
+            out, info = out
+            self.assertEqual(got, [d1 + ": walking trial: right foot skipped, it lacks RHEE"])
+            self.assertEqual(info["warning"], "walking trial: right foot skipped, it lacks RHEE")
+            self.assertNotIn("RHFTBA", out)
+            np.testing.assert_allclose(out["LHFTBA"], full["LHFTBA"], atol=1e-9)
+            # process(): the static's warning, then the walking trial's
+            out, got = self._ofm_warnings(openofm.process, s1, d)
+            self.assertEqual(len(got), 2)
+            self.assertIn("static trial: right foot skipped, it lacks RHEE", got[0])
+            self.assertIn("walking trial: right foot skipped", got[1])
+            self.assertNotIn("RHFTBA", out)
+            # a warning, not an error: it can be made one by the caller
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", openofm.OFMWarning)
+                with self.assertRaises(openofm.OFMWarning):
+                    openofm.dynamic(d1, cal)
+        finally:
+            shutil.rmtree(tmp)
+
     def test_unknown_option_raises(self):
         with self.assertRaises(openofm.OFMError) as cm:
             openofm.static(os.path.join(DEFAULT, "static.c3d"), NoSuchOption=1)
@@ -252,6 +381,9 @@ class TestDefault(unittest.TestCase):
                     self.assertEqual(comp["n"], 205)
                     self.assertLess(comp["nrmse"], 0.01)
             self.assertEqual(len(chans["RArchHeightIndex"]), 1)
+            # version="1.0" (the only one Vicon's plug-in has) is accepted
+            again = openofm.validate(d, version="1.0")
+            self.assertEqual(again["Default"]["RHFTBA"], chans["RHFTBA"])
         finally:
             shutil.rmtree(d)
 

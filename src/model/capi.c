@@ -248,6 +248,11 @@ int ofm_capi_calib_value(const ofm_calib *cal, size_t i, const char **name,
     return 0;
 }
 
+const char *ofm_capi_calib_warning(const ofm_calib *cal)
+{
+    return cal ? cal->warning : NULL;
+}
+
 size_t ofm_capi_outputs_nframes(const ofm_outputs *o) { return o ? o->nframes : 0; }
 long ofm_capi_outputs_first_frame(const ofm_outputs *o) { return o ? o->first_frame : 0; }
 double ofm_capi_outputs_rate(const ofm_outputs *o) { return o ? o->rate : 0.0; }
@@ -267,4 +272,9 @@ int ofm_capi_outputs_kind(const ofm_outputs *o, size_t i)
 const double *ofm_capi_outputs_data(const ofm_outputs *o, size_t i)
 {
     return o && i < o->nchannels ? o->channels[i].xyz : NULL;
+}
+
+const char *ofm_capi_outputs_warning(const ofm_outputs *o)
+{
+    return o ? o->warning : NULL;
 }
