@@ -182,4 +182,13 @@ check 'grep -q "dry run: 1 session(s) (1 failed), 0 trial(s) to process" "$T/wpl
 "$OFM" batch "$W/amb" --static-pattern 'static1*' -n > "$T/wplan2.txt"; check '[ $? -eq 0 ]'
 check 'grep -q "^  static  .*amb/static1.c3d$" "$T/wplan2.txt"'
 
+# on a terminal the warning is a line of its own above the bar (script(1)
+# gives ofm a pseudo-terminal; bsdutils is essential on Debian)
+if command -v script > /dev/null 2>&1; then
+  rm -f "$W"/skipwalk/*.ofm.c3d
+  script -qc "'$OFM' batch '$W/skipwalk' -j 1" /dev/null > "$T/wtty.txt" 2>&1
+  check 'grep -q "warning .*skipwalk/w.c3d: walking trial: right foot skipped, it lacks RHEE" "$T/wtty.txt"'
+  check 'grep -q "processed 2 (1 with warnings)" "$T/wtty.txt"'
+fi
+
 exit $fail
