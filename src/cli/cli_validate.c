@@ -384,6 +384,7 @@ static int plot_subject(const subject *s, const loaded *L, const char *outdir,
 /* ---- reports ---------------------------------------------------------- */
 
 static const char axis_name[3] = {'x', 'y', 'z'};
+static const char *const axis_str[3] = {"x", "y", "z"};
 
 static void print_table(FILE *f, const subject *s)
 {
@@ -415,9 +416,9 @@ static void print_table(FILE *f, const subject *s)
         fputc('\n', f);
     }
     if (s->worst)
-        fprintf(f, "  mean NRMSE %.2e, worst %s%s%.1s NRMSE %.2e (RMSE %.4f)\n",
+        fprintf(f, "  mean NRMSE %.2e, worst %s%s%s NRMSE %.2e (RMSE %.4f)\n",
                 s->mean_nrmse, s->worst->name, s->worst->scalar ? "" : " ",
-                s->worst->scalar ? "" : &axis_name[s->worst_comp],
+                s->worst->scalar ? "" : axis_str[s->worst_comp],
                 s->worst->d[s->worst_comp].nrmse,
                 s->worst->d[s->worst_comp].rmse);
 }
@@ -633,9 +634,9 @@ int cmd_validate(int argc, char **argv)
         else
             printf("-");
         if (worst_s)
-            printf(", worst %s %s%s%.1s NRMSE %.2e", worst_s->name,
+            printf(", worst %s %s%s%s NRMSE %.2e", worst_s->name,
                    worst_s->worst->name, worst_s->worst->scalar ? "" : " ",
-                   worst_s->worst->scalar ? "" : &axis_name[worst_s->worst_comp],
+                   worst_s->worst->scalar ? "" : axis_str[worst_s->worst_comp],
                    worst_s->worst->d[worst_s->worst_comp].nrmse);
         if (isfinite(max_nrmse))
             printf("; threshold %.4g %s", max_nrmse,
