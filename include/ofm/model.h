@@ -50,6 +50,10 @@ typedef struct ofm_trial {
 int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
                        ofm_error *err);
 
+/* Millimetres per unit of a POINT:UNITS string ("mm", "cm", "m", blank =
+ * mm; leading blanks ignored), or 0 for a unit we do not know. */
+double ofm_units_mm(const char *units);
+
 /* An empty trial; add markers with ofm_trial_add_marker(). */
 ofm_trial *ofm_trial_new(size_t nframes, double rate, long first_frame);
 

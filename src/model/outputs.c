@@ -284,23 +284,9 @@ static int set_units_if_absent(ofm_c3d *c, const char *name, const char *units,
     return ofm_c3d_set_strings(c, "POINT", name, 1, v, err);
 }
 
-/* mm per unit of POINT:UNITS (as ofm_trial_from_c3d), 0 if unknown. */
-static double mm_per_unit(const char *u)
-{
-    while (*u == ' ')
-        u++;
-    if (!*u || strcmp(u, "mm") == 0 || strcmp(u, "MM") == 0)
-        return 1.0;
-    if (strcmp(u, "m") == 0 || strcmp(u, "M") == 0)
-        return 1000.0;
-    if (strcmp(u, "cm") == 0 || strcmp(u, "CM") == 0)
-        return 10.0;
-    return 0.0;
-}
-
 /* Which component of a scalar channel holds the value: the one with the
- * most finite non-zero samples (model.h puts it in X, Vicon's files in Z;
- * both are read right). Ties go to X. */
+ * most finite non-zero samples (Z for the model's own, as Vicon's; a
+ * channel filled another way is still stored right). Ties go to X. */
 static int scalar_component(const ofm_channel *ch, size_t nframes)
 {
     size_t count[3] = {0, 0, 0};
@@ -394,7 +380,7 @@ int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
     char units[64] = "";
     if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
         units[0] = '\0';
-    double mm = mm_per_unit(units);
+    double mm = ofm_units_mm(units);
     if (mm == 0.0)
         return ofm_error_set(err, OFM_EFORMAT,
                              "POINT:UNITS '%s' is not m, cm or mm", units);

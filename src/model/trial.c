@@ -113,9 +113,10 @@ void ofm_trial_free(ofm_trial *t)
 
 /* ---- reading a C3D ------------------------------------------------------ */
 
-/* Millimetres per file unit, or 0 for a unit we do not know. */
-static double unit_scale(const char *u)
+double ofm_units_mm(const char *u)
 {
+    while (*u == ' ')
+        u++;
     if (!*u || strcmp(u, "mm") == 0 || strcmp(u, "MM") == 0)
         return 1.0;
     if (strcmp(u, "m") == 0 || strcmp(u, "M") == 0)
@@ -188,7 +189,7 @@ int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
     const char *u = units;
     while (*u == ' ')
         u++;
-    double scale = unit_scale(u);
+    double scale = ofm_units_mm(u);
     if (scale == 0.0)
         return ofm_error_set(err, OFM_EFORMAT,
                              "%s: POINT:UNITS '%s' is not m, cm or mm", src, u);
