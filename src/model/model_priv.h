@@ -14,10 +14,4 @@
  * from the version, per-side flags 0 when unset, angles 0 when unset. */
 void ofm_resolve_settings(ofm_settings *out, const ofm_settings *s);
 
-/* Version 1.1 entry points (v11.c). */
-int ofm_v11_calibrate(const ofm_trial *stat, const ofm_settings *s,
-                      ofm_calib **out, ofm_error *err);
-int ofm_v11_process(const ofm_trial *dyn, const ofm_calib *cal,
-                    const ofm_settings *s, ofm_outputs **out, ofm_error *err);
-
 #endif
