@@ -75,15 +75,6 @@ typedef struct batch {
     progress prog;
 } batch;
 
-static char *dup_str(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 static int ends_with_nocase(const char *s, const char *suffix)
 {
     size_t n = strlen(s), m = strlen(suffix);
@@ -137,9 +128,9 @@ static int add_trial(batch *b, const char *path, const char *out, long sess,
     }
     trial *t = &b->trials[b->ntrials];
     memset(t, 0, sizeof *t);
-    t->path = dup_str(path);
-    t->out = out ? dup_str(out) : NULL;
-    t->reason = reason ? dup_str(reason) : NULL;
+    t->path = strdup(path);
+    t->out = out ? strdup(out) : NULL;
+    t->reason = reason ? strdup(reason) : NULL;
     t->session = sess;
     t->state = st;
     if (!t->path || (out && !t->out) || (reason && !t->reason)) {
@@ -167,10 +158,10 @@ static long add_session(batch *b, const char *dir, const char *rel,
     }
     session *s = &b->sessions[b->nsessions];
     memset(s, 0, sizeof *s);
-    s->dir = dup_str(dir);
-    s->rel = dup_str(rel);
-    s->static_path = dup_str(static_path);
-    s->error = error ? dup_str(error) : NULL;
+    s->dir = strdup(dir);
+    s->rel = strdup(rel);
+    s->static_path = strdup(static_path);
+    s->error = error ? strdup(error) : NULL;
     if (!s->dir || !s->rel || !s->static_path || (error && !s->error)) {
         free(s->dir);
         free(s->rel);
@@ -338,7 +329,7 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
             *list = l;
             *cap = nc;
         }
-        if (!((*list)[*n] = dup_str(e->d_name))) {
+        if (!((*list)[*n] = strdup(e->d_name))) {
             rc = OFM_ENOMEM;
             break;
         }
@@ -444,7 +435,7 @@ static void run_session(batch *b, session *s)
     if (s->error) /* failed at discovery */
         return;
     if (ofm_run_static(s->static_path, &b->over, &s->cal, &err) != OFM_OK)
-        s->error = dup_str(err.msg[0] ? err.msg : "calibration failed");
+        s->error = strdup(err.msg[0] ? err.msg : "calibration failed");
 }
 
 static int process_trial(const batch *b, trial *t, ofm_error *err)
@@ -461,7 +452,7 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
         cli_dynamic_settings(c, s->cal, &b->over, &dyn);
         rc = ofm_run_dynamic_c3d(c, t->path, s->cal, &dyn, &o, err);
     }
-    if (rc == OFM_OK && o->warning[0] && !(t->warning = dup_str(o->warning)))
+    if (rc == OFM_OK && o->warning[0] && !(t->warning = strdup(o->warning)))
         rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     if (rc == OFM_OK)
         rc = ofm_outputs_to_c3d(o, c, err);
@@ -533,7 +524,7 @@ static void *worker(void *arg)
         pthread_mutex_lock(&b->lock);
         t->state = rc == OFM_OK ? T_OK : T_FAIL;
         if (rc != OFM_OK)
-            t->reason = dup_str(err.msg[0] ? err.msg : "failed");
+            t->reason = strdup(err.msg[0] ? err.msg : "failed");
         report_trial(&b->prog, t);
         pthread_mutex_unlock(&b->lock);
     }

@@ -12,15 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static char *dup_str(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 ofm_trial *ofm_trial_new(size_t nframes, double rate, long first_frame)
 {
     ofm_trial *t = calloc(1, sizeof *t);
@@ -77,7 +68,7 @@ double *ofm_trial_add_marker(ofm_trial *t, const char *name, ofm_error *err)
                    (double *)NULL;
         t->xyz = xyz;
     }
-    char *copy = dup_str(name);
+    char *copy = strdup(name);
     if (!copy)
         return ofm_error_set(err, OFM_ENOMEM, "trial: out of memory"),
                (double *)NULL;
@@ -195,7 +186,7 @@ int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
                              "%s: POINT:UNITS '%s' is not m, cm or mm", src, u);
 
     ofm_trial *t = ofm_trial_new(c->nframes, c->point_rate, c->first_frame);
-    if (!t || (source && !(t->source = dup_str(source)))) {
+    if (!t || (source && !(t->source = strdup(source)))) {
         ofm_trial_free(t);
         return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", src);
     }
