@@ -144,7 +144,8 @@ static void info_json(const ofm_c3d *c, const char *path)
         fprintf(f, ", \"display\": %d}", c->events[i].display);
     }
     fputs("], \"trial_events\": [", f);
-    for (size_t i = 0; i < group_events(c); i++) {
+    size_t nev = group_events(c);
+    for (size_t i = 0; i < nev; i++) {
         char ctx[64], label[64];
         double secs;
         group_event(c, i, ctx, label, &secs);
@@ -193,8 +194,9 @@ static void info_text(const ofm_c3d *c, const char *path)
     printf("header events:  %zu\n", c->nevents);
     for (size_t i = 0; i < c->nevents; i++)
         printf("  %-4s %g s\n", c->events[i].label, (double)c->events[i].time);
-    printf("trial events:   %zu (EVENT group)\n", group_events(c));
-    for (size_t i = 0; i < group_events(c); i++) {
+    size_t nev = group_events(c);
+    printf("trial events:   %zu (EVENT group)\n", nev);
+    for (size_t i = 0; i < nev; i++) {
         char ctx[64], label[64];
         double secs;
         group_event(c, i, ctx, label, &secs);
