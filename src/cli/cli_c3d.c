@@ -7,16 +7,14 @@
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
+#include "model/outfile.h"
 
 #include "ofm/c3d.h"
 #include "ofm/error.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 static const char *const usage_text =
     "usage: ofm c3d info FILE [--json]\n"
@@ -377,8 +375,9 @@ static int cmd_export(int argc, char **argv)
         return usage_err("%s", "export needs -o OUT.csv (or -o - for standard output)");
     if (strcmp(out, "-") != 0) {
         const char *outs[] = {out}, *ins[] = {path};
-        if (cli_check_outputs("c3d export", outs, 1, ins, 1))
-            return OFM_EUSAGE;
+        int bad = cli_check_outputs("c3d export", outs, 1, ins, 1);
+        if (bad)
+            return bad;
     }
     ofm_c3d *c;
     int rc = load(path, &c, 1);
@@ -391,44 +390,25 @@ static int cmd_export(int argc, char **argv)
         ofm_c3d_free(c);
         return rc ? cli_fail("c3d", rc, "cannot write to standard output") : 0;
     }
-    /* temporary file in the same folder, renamed into place */
-    size_t ol = strlen(out);
-    char *tmp = malloc(ol + 16);
-    if (!tmp) {
-        ofm_c3d_free(c);
-        return cli_fail("c3d", OFM_ENOMEM, "out of memory");
+    /* temporary file in the same folder, renamed into place; signals wait
+     * until the rename is done, so no temporary file is left behind */
+    outfile of;
+    ofm_error err;
+    ofm_error_clear(&err);
+    cli_signals held;
+    cli_signals_hold(&held);
+    rc = outfile_open(&of, out, &err);
+    if (rc == OFM_OK) {
+        rc = write_csv(c, of.f);
+        if (rc)
+            outfile_abort(&of);
+        else
+            rc = outfile_commit(&of, &err);
     }
-    snprintf(tmp, ol + 16, "%s.tmp.XXXXXX", out);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        rc = cli_fail("c3d", OFM_EIO, "%s: cannot create: %s", out, strerror(errno));
-        free(tmp);
-        ofm_c3d_free(c);
-        return rc;
-    }
-    fchmod(fd, 0644);
-    FILE *f = fdopen(fd, "w");
-    if (!f) {
-        close(fd);
-        rc = OFM_EIO;
-    } else {
-        static char vbuf[1 << 16];
-        setvbuf(f, vbuf, _IOFBF, sizeof vbuf);
-        rc = write_csv(c, f);
-        if (fclose(f) != 0 && !rc)
-            rc = OFM_EIO;
-    }
+    cli_signals_release(&held);
     ofm_c3d_free(c);
-    if (!rc && rename(tmp, out) != 0)
-        rc = OFM_EIO;
-    if (rc) {
-        int e = errno;
-        unlink(tmp);
-        free(tmp);
-        return cli_fail("c3d", rc, "%s: cannot write: %s", out, rc == OFM_ENOMEM ? "out of memory"
-                                                                                : strerror(e));
-    }
-    free(tmp);
+    if (rc)
+        return cli_fail("c3d", rc, "%s", err.msg[0] ? err.msg : "cannot write CSV");
     return 0;
 }
 
@@ -454,14 +434,18 @@ static int cmd_copy(int argc, char **argv)
     if (!in || !out)
         return usage_err("%s", "copy needs IN and OUT");
     const char *outs[] = {out}, *ins[] = {in};
-    if (cli_check_outputs("c3d copy", outs, 1, ins, 1))
-        return OFM_EUSAGE;
+    int bad = cli_check_outputs("c3d copy", outs, 1, ins, 1);
+    if (bad)
+        return bad;
     ofm_c3d *c;
     int rc = load(in, &c, 1);
     if (rc)
         return rc;
     ofm_error err;
+    cli_signals held;
+    cli_signals_hold(&held);
     rc = ofm_c3d_write(c, out, &err);
+    cli_signals_release(&held);
     ofm_c3d_free(c);
     if (rc)
         return cli_fail("c3d", rc, "%s", err.msg);

@@ -1,5 +1,6 @@
 /*
- * outfile.h — write a text output safely (private to the model library).
+ * outfile.h — write a text output safely (private to libofm and the ofm
+ * command line; not an installed header).
  *
  * The file is written under a temporary name next to the target (same
  * folder, so rename() is atomic) and renamed over the target only when
