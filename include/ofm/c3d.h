@@ -126,6 +126,30 @@ int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err);
 int ofm_c3d_write_mem(const ofm_c3d *c, void **buf, size_t *len,
                       ofm_error *err);
 
+/* Samples of the extra channels of ofm_c3d_write_with() for frames
+ * [frame0, frame0 + n): samples holds n * nextra * 4 floats laid out like
+ * ofm_c3d.points (frame-major; x, y, z, residual), preset to invalid
+ * (0, 0, 0, -1). Called with frame0 = 0, 0 + n, ... in order, covering
+ * every frame exactly once. Returns 0, or non-zero with err set, which
+ * stops the write (no file is left). */
+typedef int (*ofm_c3d_fill_fn)(void *ctx, size_t frame0, size_t n,
+                               float *samples, ofm_error *err);
+
+/* Write c to path as ofm_c3d_write() does, plus nextra point channels whose
+ * samples fill() supplies block by block (at most `block` frames per call;
+ * 0 = a default of 1024) while the data section is written, so neither the
+ * file nor the extra channels are ever held whole in memory. An extra
+ * channel whose label c already has takes that channel's place (c's samples
+ * of it are not written); the others are appended after c's points, in
+ * order. labels: nextra distinct non-empty strings; descs may be NULL
+ * (then "" for new channels; a replaced channel keeps c's description).
+ * POINT:USED/LABELS/DESCRIPTIONS (and LABELS2.. past 255) are written for
+ * the combined set. c is not modified. */
+int ofm_c3d_write_with(const ofm_c3d *c, size_t nextra,
+                       const char *const *labels, const char *const *descs,
+                       size_t block, ofm_c3d_fill_fn fill, void *ctx,
+                       const char *path, ofm_error *err);
+
 /* An empty file model with the given shape; groups POINT, ANALOG, TRIAL
  * made consistent on write. */
 ofm_c3d *ofm_c3d_new(size_t nframes, double point_rate, long first_frame);

@@ -505,6 +505,25 @@ static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
 
 /* ---- data ----------------------------------------------------------------------- */
 
+/* The data section is encoded by one routine for frames [f0, f1), so the
+ * in-memory writer (all frames at once) and the file writers (a chunk at a
+ * time) produce the same bytes. Output point j comes either from c's own
+ * channel src[j] >= 0 or from extra channel -1 - src[j], whose samples the
+ * caller supplies for the current block. */
+typedef struct denc {
+    const ofm_c3d *c;        /* kept points and all analog data */
+    size_t np;               /* output point channels */
+    const long *src;         /* np entries, or NULL: c's channels in order */
+    size_t nextra;           /* extra channels in a frame of the block buffer */
+    const c3d_priv *pv;      /* raw point words matching c's shape, or NULL */
+    float as;                /* |POINT:SCALE| */
+    size_t na, per;          /* analog channels, samples per frame */
+    const c3d_priv *ap;      /* raw analog values matching c's shape, or NULL */
+    double *fac, *off, gen;  /* analog factors; fac owns both arrays */
+    size_t frame_bytes;      /* bytes of one frame */
+    size_t data_bytes;       /* bytes of all frames */
+} denc;
+
 static float point_word(const c3d_priv *pv, size_t k, const float *s, float as)
 {
     if (pv && pv->point_word && k < pv->point_word_count) {
@@ -516,80 +535,124 @@ static float point_word(const c3d_priv *pv, size_t k, const float *s, float as)
     return c3d_word_from_residual(s[3], as);
 }
 
-static int write_data(wbuf *w, const ofm_c3d *c, ofm_error *err)
+static void denc_free(denc *e)
 {
-    const c3d_priv *pv = c->priv;
-    size_t np = c->npoints, na = c->nanalog, per = na ? c->analog_per_frame : 0;
-    size_t fv = np * 4 + na * per, bytes;
-    if (!c3d_mul(fv, 4, &bytes) || !c3d_mul(bytes, c->nframes, &bytes))
-        return ofm_error_set(err, OFM_EUSAGE, "C3D write: data section too large");
-    uint8_t *d = wb_grow(w, bytes);
-    if (!d && bytes)
-        return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory for %zu bytes", bytes);
-    float as = c->point_scale == 0.0f || !isfinite(c->point_scale) ? 1.0f : fabsf(c->point_scale);
-    if (pv && pv->point_word && pv->point_word_count != c->nframes * np)
-        pv = NULL;   /* stale: shape changed */
+    free(e->fac);
+    e->fac = e->off = NULL;
+}
 
-    double *fac = NULL, *off = NULL, gen = 1.0;
-    size_t total = c->nframes * per * na;
-    int raw_ok = c->priv && ((const c3d_priv *)c->priv)->analog_raw &&
-                 ((const c3d_priv *)c->priv)->analog_raw_count == total;
-    const c3d_priv *ap = c->priv;
-    if (na) {
-        fac = malloc(2 * na * sizeof(double));
-        if (!fac)
+static int denc_init(denc *e, const ofm_c3d *c, size_t np, const long *src, size_t nextra,
+                     ofm_error *err)
+{
+    memset(e, 0, sizeof *e);
+    e->c = c;
+    e->np = np;
+    e->src = src;
+    e->nextra = nextra;
+    e->na = c->nanalog;
+    e->per = c->nanalog ? c->analog_per_frame : 0;
+    size_t fv, av, bytes;
+    if (!c3d_mul(np, 4, &fv) || !c3d_mul(e->na, e->per, &av) || fv > SIZE_MAX - av ||
+        !c3d_mul(fv + av, 4, &bytes) || !c3d_mul(bytes, c->nframes, &e->data_bytes))
+        return ofm_error_set(err, OFM_EUSAGE, "C3D write: data section too large");
+    e->frame_bytes = bytes;
+    e->as = c->point_scale == 0.0f || !isfinite(c->point_scale) ? 1.0f : fabsf(c->point_scale);
+    const c3d_priv *pv = c->priv;
+    size_t words;
+    if (pv && pv->point_word && c3d_mul(c->nframes, c->npoints, &words) &&
+        pv->point_word_count == words)
+        e->pv = pv;   /* else stale: the shape changed */
+    size_t total;
+    if (pv && pv->analog_raw && c3d_mul(c->nframes, av, &total) &&
+        pv->analog_raw_count == total)
+        e->ap = pv;
+    e->gen = 1.0;
+    if (e->na) {
+        e->fac = malloc(2 * e->na * sizeof(double));
+        if (!e->fac)
             return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
-        off = fac + na;
-        c3d_analog_factors(c, na, fac, off, &gen);
+        e->off = e->fac + e->na;
+        c3d_analog_factors(c, e->na, e->fac, e->off, &e->gen);
     }
-    size_t k = 0, ka = 0;
-    for (size_t f = 0; f < c->nframes; f++) {
-        const float *s = c->points + f * np * 4;
-        for (size_t p = 0; p < np; p++, s += 4, k++, d += 16) {
-            int ok = s[3] >= 0;
-            put_f32_at(d, ok ? s[0] : 0.0f);
-            put_f32_at(d + 4, ok ? s[1] : 0.0f);
-            put_f32_at(d + 8, ok ? s[2] : 0.0f);
-            put_f32_at(d + 12, point_word(pv, k, s, as));
-        }
-        for (size_t j = 0; j < per; j++) {
-            for (size_t i = 0; i < na; i++, ka++, d += 4) {
-                double v = c->analog[ka];
-                float out;
-                int have = 0;
-                if (raw_ok) {
-                    double raw;
-                    if (ap->analog_raw_float)
-                        raw = ((const float *)ap->analog_raw)[ka];
-                    else if (ap->analog_unsigned)
-                        raw = ((const uint16_t *)ap->analog_raw)[ka];
-                    else
-                        raw = (int16_t)((const uint16_t *)ap->analog_raw)[ka];
-                    double sv = (raw - off[i]) * fac[i] * gen;
-                    if (memcmp(&sv, &v, sizeof v) == 0) {
-                        out = (float)raw;
-                        have = 1;
-                    }
-                }
-                if (!have) {
-                    double m = fac[i] * gen;
-                    out = (float)(m != 0 && isfinite(m) ? v / m + off[i] : off[i]);
-                }
-                put_f32_at(d, out);
-            }
-        }
-    }
-    free(fac);
     return 0;
 }
 
-/* ---- top level -------------------------------------------------------------------- */
-
-static int check_model(const ofm_c3d *c, ofm_error *err)
+/* The analog samples of frame f: the raw value read from the file when it
+ * still gives the stored sample, else the sample unscaled. */
+static uint8_t *encode_analog(const denc *e, size_t f, uint8_t *d)
 {
-    if (c->npoints > 65535)
+    const ofm_c3d *c = e->c;
+    const c3d_priv *ap = e->ap;
+    size_t ka = f * e->per * e->na;
+    for (size_t j = 0; j < e->per; j++) {
+        for (size_t i = 0; i < e->na; i++, ka++, d += 4) {
+            double v = c->analog[ka];
+            float out;
+            int have = 0;
+            if (ap) {
+                double raw;
+                if (ap->analog_raw_float)
+                    raw = ((const float *)ap->analog_raw)[ka];
+                else if (ap->analog_unsigned)
+                    raw = ((const uint16_t *)ap->analog_raw)[ka];
+                else
+                    raw = (int16_t)((const uint16_t *)ap->analog_raw)[ka];
+                double sv = (raw - e->off[i]) * e->fac[i] * e->gen;
+                if (memcmp(&sv, &v, sizeof v) == 0) {
+                    out = (float)raw;
+                    have = 1;
+                }
+            }
+            if (!have) {
+                double m = e->fac[i] * e->gen;
+                out = (float)(m != 0 && isfinite(m) ? v / m + e->off[i] : e->off[i]);
+            }
+            put_f32_at(d, out);
+        }
+    }
+    return d;
+}
+
+/* Frames [f0, f1) into d (frame_bytes each). extra holds the extra
+ * channels' samples of frames [x0, ...) (NULL when there are none). */
+static void encode_frames(const denc *e, size_t f0, size_t f1, const float *extra, size_t x0,
+                          uint8_t *d)
+{
+    const ofm_c3d *c = e->c;
+    size_t cnp = c->npoints;
+    for (size_t f = f0; f < f1; f++) {
+        const float *row = cnp ? c->points + f * cnp * 4 : NULL;
+        const float *xrow = extra ? extra + (f - x0) * e->nextra * 4 : NULL;
+        for (size_t j = 0; j < e->np; j++, d += 16) {
+            long s = e->src ? e->src[j] : (long)j;
+            const float *smp;
+            float word;
+            if (s >= 0) {
+                smp = row + (size_t)s * 4;
+                word = point_word(e->pv, f * cnp + (size_t)s, smp, e->as);
+            } else {
+                smp = xrow + (size_t)(-1 - s) * 4;
+                word = c3d_word_from_residual(smp[3], e->as);
+            }
+            int ok = smp[3] >= 0;
+            put_f32_at(d, ok ? smp[0] : 0.0f);
+            put_f32_at(d + 4, ok ? smp[1] : 0.0f);
+            put_f32_at(d + 8, ok ? smp[2] : 0.0f);
+            put_f32_at(d + 12, word);
+        }
+        d = encode_analog(e, f, d);
+    }
+}
+
+/* ---- header and parameter section ---------------------------------------------- */
+
+/* c's shape against what the header can hold. npoints is the number of
+ * point channels written (c's plus extra ones). */
+static int check_model(const ofm_c3d *c, size_t npoints, ofm_error *err)
+{
+    if (npoints > 65535)
         return ofm_error_set(err, OFM_EUSAGE, "C3D write: %zu points, the header holds at most "
-                             "65535", c->npoints);
+                             "65535", npoints);
     if (c->nanalog && c->analog_per_frame == 0)
         return ofm_error_set(err, OFM_EUSAGE, "C3D write: %zu analog channels but 0 samples "
                              "per frame", c->nanalog);
@@ -608,60 +671,55 @@ static int check_model(const ofm_c3d *c, ofm_error *err)
     return 0;
 }
 
-int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *err)
+/* Header block and parameter section of v (a whole number of blocks) into
+ * a fresh w. Only v's shape, labels, groups and events are used, never its
+ * samples. On failure w is empty. */
+static int build_head(const ofm_c3d *v, wbuf *w, ofm_error *err)
 {
-    *out = NULL;
-    *outlen = 0;
-    if (!c)
-        return ofm_error_set(err, OFM_EUSAGE, "C3D write: no model");
-    int rc = check_model(c, err);
-    if (rc)
-        return rc;
-
     /* Pass 1 sizes the parameter section (DATA_START's value does not change
-     * its size); pass 2 writes everything. */
+     * its size); pass 2 writes it. */
     size_t data_start = 0;
-    wbuf w = {0};
+    int rc;
+    memset(w, 0, sizeof *w);
     for (int pass = 0; pass < 2; pass++) {
         gen g = {0};
-        build_generated(&g, c, data_start ? data_start : 3);
+        build_generated(&g, v, data_start ? data_start : 3);
         if (g.oom) {
             gen_free(&g);
-            free(w.b);
+            free(w->b);
+            memset(w, 0, sizeof *w);
             return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
         }
-        free(w.b);
-        memset(&w, 0, sizeof w);
-        uint8_t *h = wb_grow(&w, 512 + 4);
+        free(w->b);
+        memset(w, 0, sizeof *w);
+        uint8_t *h = wb_grow(w, 512 + 4);
         if (!h) {
             gen_free(&g);
             return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
         }
         memset(h, 0, 516);
-        rc = write_params(&w, c, &g, err);
+        rc = write_params(w, v, &g, err);
         gen_free(&g);
-        if (rc) {
-            free(w.b);
-            return rc;
-        }
-        size_t pbytes = w.len - 512;
+        if (rc)
+            goto fail;
+        size_t pbytes = w->len - 512;
         size_t blocks = (pbytes + 511) / 512;
         if (blocks == 0)
             blocks = 1;
         data_start = 2 + blocks;
         if (data_start > 65535) {
-            free(w.b);
-            return ofm_error_set(err, OFM_EUSAGE, "C3D write: parameter section too large");
+            rc = ofm_error_set(err, OFM_EUSAGE, "C3D write: parameter section too large");
+            goto fail;
         }
-        uint8_t *pad = wb_grow(&w, blocks * 512 - pbytes);
+        uint8_t *pad = wb_grow(w, blocks * 512 - pbytes);
         if (!pad && blocks * 512 > pbytes) {
-            free(w.b);
-            return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
+            rc = ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
+            goto fail;
         }
         if (pad)
             memset(pad, 0, blocks * 512 - pbytes);
         /* Parameter section header: key 0x50, block count, Intel. */
-        uint8_t *ph = w.b + 512;
+        uint8_t *ph = w->b + 512;
         ph[0] = 1;
         ph[1] = 0x50;
         ph[2] = (uint8_t)(blocks > 255 ? 255 : blocks);
@@ -669,39 +727,78 @@ int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *e
     }
 
     /* Header block. */
-    uint8_t *h = w.b;
+    uint8_t *h = w->b;
     h[0] = 2;
     h[1] = 0x50;
-    unsigned long first = (unsigned long)(c->first_frame < 1 ? 1 : c->first_frame);
-    unsigned long last = first + c->nframes - 1;   /* first - 1 when empty */
-    put_u16_at(h + 2, (unsigned)c->npoints);
-    put_u16_at(h + 4, (unsigned)(c->nanalog * c->analog_per_frame));
+    unsigned long first = (unsigned long)(v->first_frame < 1 ? 1 : v->first_frame);
+    unsigned long last = first + v->nframes - 1;   /* first - 1 when empty */
+    put_u16_at(h + 2, (unsigned)v->npoints);
+    put_u16_at(h + 4, (unsigned)(v->nanalog * v->analog_per_frame));
     put_u16_at(h + 6, (unsigned)(first > 65535 ? 65535 : first));
     put_u16_at(h + 8, (unsigned)(last > 65535 ? 65535 : last));
-    const c3d_priv *pv = c->priv;
+    const c3d_priv *pv = v->priv;
     put_u16_at(h + 10, (unsigned)(pv ? pv->max_gap : 0) & 0xffff);
-    float scale = c->point_scale == 0.0f || !isfinite(c->point_scale) ? -1.0f
-                                                                      : -fabsf(c->point_scale);
+    float scale = v->point_scale == 0.0f || !isfinite(v->point_scale) ? -1.0f
+                                                                      : -fabsf(v->point_scale);
     put_f32_at(h + 12, scale);
     put_u16_at(h + 16, (unsigned)data_start);
-    put_u16_at(h + 18, (unsigned)(c->nanalog ? c->analog_per_frame : 0));
-    put_f32_at(h + 20, (float)c->point_rate);
-    if (c->nevents) {
+    put_u16_at(h + 18, (unsigned)(v->nanalog ? v->analog_per_frame : 0));
+    put_f32_at(h + 20, (float)v->point_rate);
+    if (v->nevents) {
         put_u16_at(h + 298, 12345);
-        put_u16_at(h + 300, (unsigned)c->nevents);
-        for (size_t i = 0; i < c->nevents; i++) {
-            put_f32_at(h + 304 + 4 * i, c->events[i].time);
-            h[376 + i] = (uint8_t)(c->events[i].display ? 1 : 0);
+        put_u16_at(h + 300, (unsigned)v->nevents);
+        for (size_t i = 0; i < v->nevents; i++) {
+            put_f32_at(h + 304 + 4 * i, v->events[i].time);
+            h[376 + i] = (uint8_t)(v->events[i].display ? 1 : 0);
             memset(h + 396 + 4 * i, ' ', 4);
-            memcpy(h + 396 + 4 * i, c->events[i].label, strnlen(c->events[i].label, 4));
+            memcpy(h + 396 + 4 * i, v->events[i].label, strnlen(v->events[i].label, 4));
         }
     }
-    if ((rc = write_data(&w, c, err))) {
-        free(w.b);
+    return 0;
+fail:
+    free(w->b);
+    memset(w, 0, sizeof *w);
+    return rc;
+}
+
+/* Zero bytes after the data so the file ends on a block, as most readers
+ * expect. */
+static size_t tail_bytes(size_t head, size_t data)
+{
+    return (512 - (head % 512 + data % 512) % 512) % 512;
+}
+
+/* ---- top level -------------------------------------------------------------------- */
+
+int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *err)
+{
+    *out = NULL;
+    *outlen = 0;
+    if (!c)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D write: no model");
+    int rc = check_model(c, c->npoints, err);
+    if (rc)
+        return rc;
+    denc e;
+    if ((rc = denc_init(&e, c, c->npoints, NULL, 0, err))) {
+        denc_free(&e);
         return rc;
     }
-    /* Pad the data to a whole block, as most readers expect. */
-    size_t tail = (512 - w.len % 512) % 512;
+    wbuf w;
+    if ((rc = build_head(c, &w, err))) {
+        denc_free(&e);
+        return rc;
+    }
+    size_t tail = tail_bytes(w.len, e.data_bytes);
+    uint8_t *d = wb_grow(&w, e.data_bytes);
+    if (!d && e.data_bytes) {
+        denc_free(&e);
+        free(w.b);
+        return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory for %zu bytes",
+                             e.data_bytes);
+    }
+    encode_frames(&e, 0, c->nframes, NULL, 0, d);
+    denc_free(&e);
     uint8_t *pad = wb_grow(&w, tail);
     if (w.oom) {
         free(w.b);
@@ -714,45 +811,342 @@ int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *e
     return 0;
 }
 
-int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
+/* Bytes of frames encoded per fwrite: large enough that stdio and the
+ * kernel see big writes, small enough not to matter for memory. */
+#define CHUNK_BYTES ((size_t)1 << 20)
+
+/* The temporary output file beside path. */
+typedef struct outfile {
+    const char *path;
+    char *tmp;
+    FILE *f;
+    int eno;        /* errno of the first failed write, 0 when none */
+} outfile;
+
+static int out_open(outfile *o, const char *path, ofm_error *err)
 {
-    void *buf;
-    size_t len;
-    int rc = ofm_c3d_write_mem(c, &buf, &len, err);
-    if (rc)
-        return ofm_error_prefix(err, "%s: ", path);
+    memset(o, 0, sizeof *o);
+    o->path = path;
     size_t pl = strlen(path);
-    char *tmp = malloc(pl + 16);
-    if (!tmp) {
-        free(buf);
+    o->tmp = malloc(pl + 16);
+    if (!o->tmp)
         return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    }
-    memcpy(tmp, path, pl);
-    memcpy(tmp + pl, ".tmp.XXXXXX", 12);
-    int fd = mkstemp(tmp);
+    memcpy(o->tmp, path, pl);
+    memcpy(o->tmp + pl, ".tmp.XXXXXX", 12);
+    int fd = mkstemp(o->tmp);
     if (fd < 0) {
-        rc = ofm_error_set(err, OFM_EIO, "%s: cannot create temporary file: %s", path,
-                           strerror(errno));
-        free(tmp);
-        free(buf);
+        int rc = ofm_error_set(err, OFM_EIO, "%s: cannot create temporary file: %s", path,
+                               strerror(errno));
+        free(o->tmp);
+        o->tmp = NULL;
         return rc;
     }
     fchmod(fd, 0644);   /* mkstemp makes 0600; outputs are ordinary files */
-    FILE *f = fdopen(fd, "wb");
-    int ok = f && fwrite(buf, 1, len, f) == len;
-    if (f) {
-        ok = fflush(f) == 0 && ok;
-        ok = fclose(f) == 0 && ok;
-    } else {
+    o->f = fdopen(fd, "wb");
+    if (!o->f) {
+        int rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", path, strerror(errno));
         close(fd);
-    }
-    free(buf);
-    if (!ok || rename(tmp, path) != 0) {
-        rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", path, strerror(errno));
-        unlink(tmp);
-        free(tmp);
+        unlink(o->tmp);
+        free(o->tmp);
+        o->tmp = NULL;
         return rc;
     }
-    free(tmp);
     return 0;
+}
+
+static int out_write(outfile *o, const void *b, size_t n)
+{
+    if (o->eno)
+        return -1;
+    if (n && fwrite(b, 1, n, o->f) != n) {
+        o->eno = errno ? errno : EIO;
+        return -1;
+    }
+    return 0;
+}
+
+/* Close the temporary file; rename it to path when ok and every write
+ * succeeded, else remove it. rc is the error already set (0 if none). */
+static int out_close(outfile *o, int rc, ofm_error *err)
+{
+    int ok = rc == 0 && o->eno == 0;
+    if (ok && fflush(o->f) != 0) {
+        o->eno = errno;
+        ok = 0;
+    }
+    if (fclose(o->f) != 0 && ok) {
+        o->eno = errno;
+        ok = 0;
+    }
+    if (ok && rename(o->tmp, o->path) != 0) {
+        o->eno = errno;
+        ok = 0;
+    }
+    if (!ok) {
+        if (!rc)
+            rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", o->path,
+                               strerror(o->eno ? o->eno : EIO));
+        unlink(o->tmp);
+    }
+    free(o->tmp);
+    o->tmp = NULL;
+    return rc;
+}
+
+/* The data section of e into o: blocks of `block` frames (each filled by
+ * fill when there are extra channels), encoded CHUNK_BYTES at a time. */
+static int stream_data(outfile *o, const denc *e, size_t block, ofm_c3d_fill_fn fill,
+                       void *ctx, ofm_error *err)
+{
+    size_t nf = e->c->nframes;
+    if (nf == 0)
+        return 0;
+    size_t chunk = e->frame_bytes ? CHUNK_BYTES / e->frame_bytes : nf;
+    if (chunk == 0)
+        chunk = 1;
+    if (chunk > nf)
+        chunk = nf;
+    if (block == 0 || block > nf)
+        block = nf;
+    size_t xcount = 0;
+    if (e->nextra && (!c3d_mul(block, e->nextra, &xcount) || !c3d_mul(xcount, 4, &xcount) ||
+                      xcount > SIZE_MAX / sizeof(float)))
+        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: %zu frames x %zu extra channels "
+                             "per block is too large", o->path, block, e->nextra);
+    size_t cbytes = chunk * e->frame_bytes;   /* <= max(CHUNK_BYTES, one frame) */
+    uint8_t *buf = malloc(cbytes ? cbytes : 1);
+    float *xs = xcount ? malloc(xcount * sizeof(float)) : NULL;
+    if (!buf || (xcount && !xs)) {
+        free(buf);
+        free(xs);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: C3D write: out of memory for the data "
+                             "section", o->path);
+    }
+    int rc = 0;
+    for (size_t b0 = 0; b0 < nf && !rc; b0 += block) {
+        size_t n = nf - b0 < block ? nf - b0 : block;
+        if (xs) {
+            size_t m = n * e->nextra;
+            for (size_t i = 0; i < m; i++) {
+                xs[4 * i] = xs[4 * i + 1] = xs[4 * i + 2] = 0.0f;
+                xs[4 * i + 3] = -1.0f;
+            }
+            ofm_error fe;
+            ofm_error_clear(&fe);
+            int frc = fill(ctx, b0, n, xs, &fe);
+            if (frc) {
+                if (fe.code == OFM_OK || fe.msg[0] == '\0')
+                    rc = ofm_error_set(err, fe.code ? fe.code : frc, "%s: C3D write: the "
+                                       "extra channels of frames %zu..%zu could not be "
+                                       "computed", o->path, b0, b0 + n - 1);
+                else
+                    rc = ofm_error_set(err, fe.code, "%s: %s", o->path, fe.msg);
+                break;
+            }
+        }
+        for (size_t f = b0; f < b0 + n; f += chunk) {
+            size_t m = b0 + n - f < chunk ? b0 + n - f : chunk;
+            encode_frames(e, f, f + m, xs, b0, buf);
+            if (out_write(o, buf, m * e->frame_bytes)) {
+                rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", o->path,
+                                   strerror(o->eno));
+                break;
+            }
+        }
+    }
+    free(xs);
+    free(buf);
+    return rc;
+}
+
+/* Write v's header and parameters, then the data section encoded by e
+ * from c (and fill), to path through a temporary file. */
+static int write_file(const ofm_c3d *c, const ofm_c3d *v, const long *src, size_t nextra,
+                      size_t block, ofm_c3d_fill_fn fill, void *ctx, const char *path,
+                      ofm_error *err)
+{
+    denc e;
+    wbuf w = {0};
+    int rc = denc_init(&e, c, v->npoints, src, nextra, err);
+    if (!rc)
+        rc = build_head(v, &w, err);
+    if (rc) {
+        denc_free(&e);
+        ofm_error_prefix(err, "%s: ", path);
+        return rc;
+    }
+    outfile o;
+    if ((rc = out_open(&o, path, err))) {
+        denc_free(&e);
+        free(w.b);
+        return rc;
+    }
+    static const uint8_t zeros[512];
+    size_t tail = tail_bytes(w.len, e.data_bytes);
+    if (out_write(&o, w.b, w.len) == 0 && (rc = stream_data(&o, &e, block, fill, ctx, err)) == 0)
+        out_write(&o, zeros, tail);
+    free(w.b);
+    denc_free(&e);
+    return out_close(&o, rc, err);
+}
+
+int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
+{
+    if (!path)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
+    if (!c)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
+    int rc = check_model(c, c->npoints, err);
+    if (rc) {
+        ofm_error_prefix(err, "%s: ", path);
+        return rc;
+    }
+    return write_file(c, c, NULL, 0, 0, NULL, NULL, path, err);
+}
+
+/* ---- extra channels ------------------------------------------------------------- */
+
+typedef struct lref {
+    const char *s;
+    size_t i;
+} lref;
+
+static int lref_cmp(const void *a, const void *b)
+{
+    const lref *x = a, *y = b;
+    int d = strcmp(x->s, y->s);
+    return d ? d : (x->i > y->i) - (x->i < y->i);
+}
+
+/* 1 when s has no character but blanks (it would read back as ""). */
+static int blank(const char *s)
+{
+    for (; *s; s++)
+        if (*s != ' ')
+            return 0;
+    return 1;
+}
+
+/* For every extra label, the index of c's first channel of that label or
+ * -1 (as ofm_c3d_point_index() finds it); checks the labels on the way.
+ * Sorting keeps this n log n for files with thousands of channels. */
+static int match_labels(const ofm_c3d *c, size_t nextra, const char *const *labels,
+                        long *dst, const char *path, ofm_error *err)
+{
+    size_t n = c->npoints > nextra ? c->npoints : nextra;
+    lref *r = malloc((n ? n : 1) * sizeof *r);
+    if (!r)
+        return ofm_error_set(err, OFM_ENOMEM, "%s: C3D write: out of memory", path);
+    for (size_t k = 0; k < nextra; k++) {
+        if (!labels[k] || blank(labels[k])) {
+            free(r);
+            return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: extra channel %zu has an "
+                                 "empty label", path, k + 1);
+        }
+        r[k].s = labels[k];
+        r[k].i = k;
+    }
+    qsort(r, nextra, sizeof *r, lref_cmp);
+    for (size_t k = 1; k < nextra; k++)
+        if (strcmp(r[k - 1].s, r[k].s) == 0) {
+            int rc = ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: extra channels %zu and %zu "
+                                   "are both labelled '%s'", path, r[k - 1].i + 1,
+                                   r[k].i + 1, r[k].s);
+            free(r);
+            return rc;
+        }
+    size_t m = 0;
+    for (size_t p = 0; p < c->npoints; p++)
+        if (c->point_labels[p]) {
+            r[m].s = c->point_labels[p];
+            r[m].i = p;
+            m++;
+        }
+    qsort(r, m, sizeof *r, lref_cmp);
+    for (size_t k = 0; k < nextra; k++) {
+        size_t lo = 0, hi = m;   /* first entry not below labels[k] */
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo) / 2;
+            if (strcmp(r[mid].s, labels[k]) < 0)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        dst[k] = lo < m && strcmp(r[lo].s, labels[k]) == 0 ? (long)r[lo].i : -1;
+    }
+    free(r);
+    return 0;
+}
+
+int ofm_c3d_write_with(const ofm_c3d *c, size_t nextra, const char *const *labels,
+                       const char *const *descs, size_t block, ofm_c3d_fill_fn fill,
+                       void *ctx, const char *path, ofm_error *err)
+{
+    if (!path)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
+    if (nextra == 0)
+        return ofm_c3d_write(c, path, err);
+    if (!c)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
+    if (!labels || !fill)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: %zu extra channels without %s",
+                             path, nextra, !labels ? "labels" : "a fill function");
+    /* Distinct labels make distinct output channels. */
+    if (nextra > 65535)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: %zu extra points, the header "
+                             "holds at most 65535", path, nextra);
+    if (c->npoints && !c->point_labels)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: model arrays missing", path);
+    if (block == 0)
+        block = 1024;
+
+    long *dst = malloc(nextra * sizeof *dst);
+    if (!dst)
+        return ofm_error_set(err, OFM_ENOMEM, "%s: C3D write: out of memory", path);
+    int rc = match_labels(c, nextra, labels, dst, path, err);
+    size_t np = c->npoints;
+    for (size_t k = 0; !rc && k < nextra; k++)
+        if (dst[k] < 0)
+            np++;
+    if (!rc && (rc = check_model(c, np, err)))
+        ofm_error_prefix(err, "%s: ", path);
+    char **lab = NULL, **dsc = NULL;
+    long *src = NULL;
+    if (!rc) {
+        lab = malloc(np * sizeof *lab);
+        dsc = malloc(np * sizeof *dsc);
+        src = malloc(np * sizeof *src);
+        if (!lab || !dsc || !src)
+            rc = ofm_error_set(err, OFM_ENOMEM, "%s: C3D write: out of memory", path);
+    }
+    if (!rc) {
+        /* The combined channels: c's in place (a replaced one fed by its
+         * extra), then the new ones in order. The strings are borrowed. */
+        for (size_t p = 0; p < c->npoints; p++) {
+            lab[p] = c->point_labels[p];
+            dsc[p] = c->point_descs && c->point_descs[p] ? c->point_descs[p] : (char *)"";
+            src[p] = (long)p;
+        }
+        size_t j = c->npoints;
+        for (size_t k = 0; k < nextra; k++) {
+            const char *d = descs ? descs[k] : NULL;
+            size_t at = dst[k] >= 0 ? (size_t)dst[k] : j++;
+            if (dst[k] < 0)
+                lab[at] = (char *)labels[k];
+            if (d || dst[k] < 0)
+                dsc[at] = (char *)(d ? d : "");
+            src[at] = -1 - (long)k;
+        }
+        ofm_c3d v = *c;
+        v.npoints = np;
+        v.point_labels = lab;
+        v.point_descs = dsc;
+        v.points = NULL;   /* the samples come from c and fill */
+        rc = write_file(c, &v, src, nextra, block, fill, ctx, path, err);
+    }
+    free(src);
+    free(dsc);
+    free(lab);
+    free(dst);
+    return rc;
 }
