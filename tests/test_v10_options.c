@@ -68,7 +68,7 @@ static int static_frames(const ofm_trial *st, ofm_pts *p, ofm_segs *s, int side)
 {
     ofm_pts_init(p, st->nframes);
     ofm_segs_init(s, st->nframes);
-    return ofm_pts_load_trial(p, st, NULL) || ofm_v10_prepare(p, s, side, 1, NULL);
+    return ofm_pts_load_trial(p, st, NULL) || ofm_v10_prepare(p, s, side, 1, NULL, NULL);
 }
 
 /* Mean over frames of z(local carried by frame) - z(point). */

@@ -50,6 +50,12 @@ typedef struct ofm_trial {
 int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
                        ofm_error *err);
 
+/* The same for frames [frame0, frame0 + n) of the file only (a block of a
+ * long trial, see ofm_stream); the trial's first_frame is the block's. */
+int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
+                              size_t frame0, size_t n, ofm_trial **out,
+                              ofm_error *err);
+
 /* Millimetres per unit of a POINT:UNITS string ("mm", "cm", "m", blank =
  * mm; leading blanks ignored), or 0 for a unit we do not know. */
 double ofm_units_mm(const char *units);
@@ -228,6 +234,52 @@ int ofm_process_dynamic(const ofm_trial *dyn, const ofm_calib *cal,
                         ofm_error *err);
 
 const ofm_channel *ofm_outputs_find(const ofm_outputs *o, const char *name);
+
+/* ---- long trials: processing in blocks of frames ------------------------ */
+
+/* ofm_process_dynamic() holds the whole trial, its outputs and the model's
+ * working arrays (about 7 KB per frame). An ofm_stream gives the same
+ * outputs block by block, holding only one block's: a first pass over the
+ * trial gathers what the model needs from the whole trial (REPLACE4's
+ * averages, the walking direction), then each ofm_stream_next() processes
+ * the next block. The outputs are bitwise those of ofm_process_dynamic()
+ * on the whole trial, whatever the block size. With GapFill on, the stream
+ * reads and fills the whole trial at open (the fill needs all of it).
+ *
+ * A reader supplies frames [frame0, frame0 + n) as a new n-frame trial the
+ * stream frees, with the same markers in every call; it returns OFM_OK or
+ * an error code with err set. */
+typedef int (*ofm_trial_read_fn)(void *ctx, size_t frame0, size_t n,
+                                 ofm_trial **block, ofm_error *err);
+
+typedef struct ofm_stream ofm_stream;
+
+/* A stream over a trial of nframes frames (rate Hz, first_frame 1-based)
+ * read through read(ctx, ...), which must stay usable until
+ * ofm_stream_close(), as must cal. block: frames per block (0 = 4096).
+ * Runs the first pass; errors are those ofm_process_dynamic() gives. */
+int ofm_stream_open(ofm_trial_read_fn read, void *ctx, size_t nframes,
+                    double rate, long first_frame, const ofm_calib *cal,
+                    const ofm_settings *overrides, size_t block,
+                    ofm_stream **out, ofm_error *err);
+
+/* The same over the marker trajectories of a C3D file (as
+ * ofm_trial_from_c3d() reads them; source names the file in messages). c
+ * must outlive the stream. */
+int ofm_stream_open_c3d(const ofm_c3d *c, const char *source,
+                        const ofm_calib *cal, const ofm_settings *overrides,
+                        size_t block, ofm_stream **out, ofm_error *err);
+
+/* The outputs of the next block (first_frame is the block's; the same
+ * channels in every block), owned by the stream and valid until the next
+ * call or ofm_stream_close(); *block is NULL after the last one. */
+int ofm_stream_next(ofm_stream *s, const ofm_outputs **block, ofm_error *err);
+
+/* "" or one line: a foot was skipped, why (as ofm_outputs.warning). */
+const char *ofm_stream_warning(const ofm_stream *s);
+
+void ofm_stream_close(ofm_stream *s);
+
 
 /* Add every channel to c as point channels with Vicon's groups (ANGLES,
  * SCALARS, MODELED_MARKERS, TYPE_GROUPS), replacing channels of the same

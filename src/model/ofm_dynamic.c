@@ -11,6 +11,7 @@
  *   height index.
  */
 #include "model/gapfill.h"
+#include "model/lab.h"
 #include "model/model_priv.h"
 #include "model/ofm_dynamic.h"
 #include "model/pig.h"
@@ -145,87 +146,6 @@ static int forefoot_points(dyn_ctx *c, int side, ofm_error *err)
     return OFM_OK;
 }
 
-/* ---- laboratory frame ------------------------------------------------- */
-
-/* Mean horizontal direction of b - a over frames where both exist. */
-static int mean_dir(const double *a, const double *b, size_t n, double d[3])
-{
-    size_t k = 0;
-    v3_set(d, 0, 0, 0);
-    for (size_t i = 0; a && b && i < n; i++) {
-        double v[3];
-        v3_sub(v, b + 3 * i, a + 3 * i);
-        v[2] = 0;
-        v3_unit(v, v);
-        if (v3_isnan(v))
-            continue;
-        v3_add(d, d, v);
-        k++;
-    }
-    if (!k || v3_norm(d) < 1e-9)
-        return -1;
-    v3_unit(d, d);
-    return 0;
-}
-
-/* Horizontal direction from the first to the last sample of a, when it
- * moves at least a stride (300 mm) over the trial. */
-static int progression(const double *a, size_t n, double d[3])
-{
-    size_t i = 0, j = n;
-    while (a && i < n && v3_isnan(a + 3 * i))
-        i++;
-    while (a && j > i && v3_isnan(a + 3 * (j - 1)))
-        j--;
-    if (!a || j <= i + 1)
-        return -1;
-    v3_sub(d, a + 3 * (j - 1), a + 3 * i);
-    d[2] = 0;
-    if (!(v3_norm(d) >= 300))
-        return -1;
-    v3_unit(d, d);
-    return 0;
-}
-
-static int lab_frame(dyn_ctx *c, ofm_lab_mode mode)
-{
-    double d[3], o[3] = {0, 0, 0}, up[3] = {0, 0, 1};
-    const ofm_pts *p = &c->p;
-    int ok = mean_dir(ofm_pts_get(p, "PiGSACR"), ofm_pts_get(p, "PEL0"),
-                      p->nframes, d) == 0;
-    /* no pelvis: the heels' progression, else the feet's pointing (toe-out
-     * makes that a poor heading, so it is only used to pick an axis) */
-    for (int side = 0; !ok && side < 2; side++)
-        ok = progression(ofm_pts_side(p, side, "HEE"), p->nframes, d) == 0;
-    for (int side = 0; !ok && side < 2; side++) {
-        ok = mean_dir(ofm_pts_side(p, side, "HEE"),
-                      ofm_pts_side(p, side, "TOE"), p->nframes, d) == 0;
-        if (ok && mode == OFM_LAB_AUTO)
-            mode = OFM_LAB_AXIS;
-    }
-    if (!ok)
-        return -1;
-    if (mode == OFM_LAB_AUTO) {
-        /* off-axis angle of the walking direction, 0..45 degrees */
-        double ax = fabs(d[0]), ay = fabs(d[1]);
-        double off = atan2(ax < ay ? ax : ay, ax < ay ? ay : ax) * GEOM_DEG;
-        mode = off <= OFM_LAB_SNAP_DEG ? OFM_LAB_AXIS : OFM_LAB_FREE;
-    }
-    if (mode == OFM_LAB_AXIS) {
-        /* Vicon: x along +-Y, or +-X with TravelDirectionX; the data
-         * decide which axis (a hint only when it is a tie) and the sign */
-        int use_x = fabs(d[0]) > fabs(d[1]) ||
-                    (fabs(d[0]) == fabs(d[1]) && c->set.travel_direction_x == 1);
-        if (use_x)
-            v3_set(d, d[0] > 0 ? 1 : -1, 0, 0);
-        else
-            v3_set(d, 0, d[1] > 0 ? 1 : -1, 0);
-    }
-    geom_frame_build(&c->lab, o, d, up, "xyz");
-    c->have_lab = 1;
-    return 0;
-}
-
 /* ---- angles and markers ------------------------------------------------ */
 
 /* The frames of a named segment (all frames), or NULL when absent;
@@ -242,7 +162,7 @@ static const geom_frame *frames_of(const dyn_ctx *c, int side,
 }
 
 static int eval_angle(dyn_ctx *c, int side, const ofm_angledef *d,
-                      ofm_error *err)
+                      double prev[3], ofm_error *err)
 {
     char name[40];
     size_t ps, cs;
@@ -257,13 +177,13 @@ static int eval_angle(dyn_ctx *c, int side, const ofm_angledef *d,
     int left = side == OFM_LEFT && d->name[0] != '@';
     double torsion = (d->flags & OFM_ANG_TORSION) ? c->set.tibial_torsion[side]
                                                   : 0;
-    double prev[3] = {NAN, NAN, NAN};
     for (size_t i = 0; i < c->p.nframes; i++) {
         double raw[3];
         ofm_v11_raw_angles(raw, d, &pf[i * ps], &cf[i * cs]);
         if (v3_isnan(raw))
             continue;
-        /* BodyBuilder keeps the angles continuous over the trial */
+        /* BodyBuilder keeps the angles continuous over the trial (prev
+         * carries over from the previous block) */
         raw[0] = geom_unwrap_deg(raw[0], prev[0]);
         raw[2] = geom_unwrap_deg(raw[2], prev[2]);
         v3_copy(prev, raw);
@@ -325,12 +245,114 @@ static int emit_points(dyn_ctx *c, const char *name, ofm_output_kind kind,
     return OFM_OK;
 }
 
-/* ---- the pipeline ------------------------------------------------------ */
+/* ---- the pipeline of one block ---------------------------------------- */
 
-static int foot_side(dyn_ctx *c, int side, ofm_error *err)
+/* Where a stream's frames come from: an in-memory trial, a C3D file or a
+ * reader (the first that is set). */
+typedef struct stream_src {
+    const ofm_trial *whole;
+    const ofm_c3d *c3d;
+    const char *c3d_source;
+    ofm_trial_read_fn read;
+    void *read_ctx;
+} stream_src;
+
+/* Frames [f0, f0 + n) of a C3D file or reader as a new trial. */
+static int src_read(const stream_src *src, size_t f0, size_t n,
+                    ofm_trial **t, ofm_error *err)
+{
+    int rc = src->c3d ? ofm_trial_from_c3d_frames(src->c3d, src->c3d_source,
+                                                  f0, n, t, err)
+                      : src->read(src->read_ctx, f0, n, t, err);
+    if (rc == OFM_OK && (!*t || (*t)->nframes != n))
+        rc = ofm_error_set(err, OFM_EUSAGE,
+                           "stream: the reader gave %zu frames for %zu",
+                           *t ? (*t)->nframes : 0, n);
+    return rc;
+}
+
+struct ofm_stream {
+    dyn_ctx c;                   /* the block being processed */
+    stream_src src;
+    ofm_trial *filled;           /* GapFill's copy of the whole trial, owned */
+    size_t nframes, block, next;
+    double rate;
+    long first_frame;
+    ofm_lab_mode lab_mode;
+    /* whole-trial quantities from the first pass (have_pass), else taken
+     * from the single block that is the whole trial */
+    int have_pass;
+    ofm_r4_side r4[2];
+    /* angle continuity across blocks: per angle-table row, per side */
+    size_t nangles;
+    double (*prev)[2][3];
+    char missing[2][512];
+    char warning[512];
+};
+
+/* Markers of frames [f0, f0 + n) into the block's point storage. */
+static int load_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
+{
+    dyn_ctx *c = &st->c;
+    ofm_pts_free(&c->p);
+    ofm_segs_free(&c->s);
+    ofm_pts_init(&c->p, n);
+    ofm_segs_init(&c->s, n);
+    const ofm_trial *t = st->filled ? st->filled : st->src.whole;
+    if (t)
+        return ofm_pts_load_frames(&c->p, t, f0, err);
+    ofm_trial *b = NULL;
+    int rc = src_read(&st->src, f0, n, &b, err);
+    if (rc == OFM_OK)
+        rc = ofm_pts_load_frames(&c->p, b, 0, err);
+    ofm_trial_free(b);
+    return rc;
+}
+
+/* Which feet the trial's markers (by label) and the calibration allow. */
+static int check_sides(ofm_stream *st, ofm_error *err)
+{
+    dyn_ctx *c = &st->c;
+    for (int side = 0; side < 2; side++) {
+        st->missing[side][0] = '\0';
+        c->side_ok[side] =
+            ofm_side_has(&c->p, side, ofm_v10_dynamic_markers,
+                         st->missing[side], sizeof st->missing[side]) &&
+            c->cal->side_present[side];
+        if (!c->cal->side_present[side] && !st->missing[side][0])
+            snprintf(st->missing[side], sizeof st->missing[side],
+                     "a static calibration");
+    }
+    if (!c->side_ok[0] && !c->side_ok[1])
+        return ofm_error_set(err, OFM_EMODEL,
+                             "walking trial: neither foot can be processed; "
+                             "left lacks %s; right lacks %s",
+                             st->missing[0], st->missing[1]);
+    for (int side = 0; side < 2; side++)
+        if (!c->side_ok[side])
+            snprintf(st->warning, sizeof st->warning,
+                     "walking trial: %s foot skipped, it lacks %.440s",
+                     side == OFM_LEFT ? "left" : "right", st->missing[side]);
+    return OFM_OK;
+}
+
+/* Plug-in Gait pelvis and hips (v1.0) or the v1.1 pelvis points. */
+static int pelvis(dyn_ctx *c, ofm_error *err)
+{
+    ofm_pig_params pp;
+    int rc;
+    if (c->set.version == OFM_V1_1) /* v1.1 uses no Plug-in Gait */
+        return ofm_v11_pelvis_points(&c->p, err);
+    if ((rc = ofm_pig_params_from_settings(&pp, &c->set, err)))
+        return rc;
+    return ofm_pig_pelvis(&c->p, &c->s, &pp, err);
+}
+
+static int foot_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
+                     ofm_error *err)
 {
     int rc;
-    if ((rc = ofm_v10_prepare(&c->p, &c->s, side, c->set.replace4, err)) ||
+    if ((rc = ofm_v10_prepare(&c->p, &c->s, side, c->set.replace4, r4, err)) ||
         (rc = carry_locals(c, side, err)) ||
         (rc = tibia_points(c, side, err)) ||
         (rc = ofm_v11_tibia_points(&c->p, side, &c->set, err)) ||
@@ -339,59 +361,17 @@ static int foot_side(dyn_ctx *c, int side, ofm_error *err)
     return ofm_v11_anatomical(&c->p, &c->s, side, &c->set, err);
 }
 
-static int run_v10(dyn_ctx *c, const ofm_trial *dyn,
-                   const ofm_process_opts *opts, ofm_error *err)
+static int eval_outputs(ofm_stream *st, ofm_error *err)
 {
+    dyn_ctx *c = &st->c;
     int rc;
-    char missing[2][512] = {"", ""};
-    if ((rc = ofm_pts_load_trial(&c->p, dyn, err)))
-        return rc;
-    for (int side = 0; side < 2; side++) {
-        c->side_ok[side] =
-            ofm_side_has(&c->p, side, ofm_v10_dynamic_markers, missing[side],
-                         sizeof missing[side]) &&
-            c->cal->side_present[side];
-        if (!c->cal->side_present[side] && !missing[side][0])
-            snprintf(missing[side], sizeof missing[side],
-                     "a static calibration");
-    }
-    if (!c->side_ok[0] && !c->side_ok[1])
-        return ofm_error_set(err, OFM_EMODEL,
-                             "walking trial: neither foot can be processed; "
-                             "left lacks %s; right lacks %s",
-                             missing[0], missing[1]);
-    for (int side = 0; side < 2; side++)
-        if (!c->side_ok[side])
-            snprintf(c->out->warning, sizeof c->out->warning,
-                     "walking trial: %s foot skipped, it lacks %.440s",
-                     side == OFM_LEFT ? "left" : "right", missing[side]);
-    /* Plug-in Gait on the raw markers first, as in BodyBuilder */
-    ofm_pig_params pp;
-    if (c->set.version == OFM_V1_1) { /* v1.1 uses no Plug-in Gait */
-        if ((rc = ofm_v11_pelvis_points(&c->p, err)))
-            return rc;
-    } else if ((rc = ofm_pig_params_from_settings(&pp, &c->set, err)) ||
-               (rc = ofm_pig_pelvis(&c->p, &c->s, &pp, err)))
-        return rc;
-    for (int side = 0; c->set.version != OFM_V1_1 && side < 2; side++)
-        if ((rc = ofm_pig_leg(&c->p, &c->s, side, &pp, err)))
-            return rc;
-    for (int side = 0; side < 2; side++)
-        if (c->side_ok[side] && (rc = foot_side(c, side, err)))
-            return rc;
-    lab_frame(c, opts ? opts->lab_mode : OFM_LAB_AUTO);
     size_t nang, nmk;
     const ofm_angledef *ang = ofm_v11_angle_table(&c->set, &nang);
     const ofm_markerdef *mk = ofm_v11_marker_table(&c->set, &nmk);
-    for (size_t k = 0; k < nang; k++) {
+    for (size_t k = 0; k < nang && k < st->nangles; k++) {
         const ofm_angledef *d = &ang[k];
-        if (d->name[0] == '@') {
-            if ((rc = eval_angle(c, 0, d, err)))
-                return rc;
-            continue;
-        }
-        for (int side = 0; side < 2; side++)
-            if ((rc = eval_angle(c, side, d, err)))
+        for (int side = 0; side < (d->name[0] == '@' ? 1 : 2); side++)
+            if ((rc = eval_angle(c, side, d, st->prev[k][side], err)))
                 return rc;
     }
     if ((rc = emit_points(c, "ArchHeightIndex", OFM_OUT_SCALAR, err)))
@@ -403,43 +383,86 @@ static int run_v10(dyn_ctx *c, const ofm_trial *dyn,
     return emit_points(c, "ArchHeight", OFM_OUT_MARKER, err);
 }
 
-int ofm_process_dynamic_ex(const ofm_trial *dyn, const ofm_calib *cal,
-                           const ofm_settings *overrides,
-                           const ofm_process_opts *opts, ofm_outputs **out,
-                           ofm_error *err)
+/* The model on frames [f0, f0 + n) into a new c->out. */
+static int run_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
 {
-    if (!out)
-        return ofm_error_set(err, OFM_EUSAGE, "ofm_process_dynamic: no output");
-    *out = NULL;
-    if (!dyn || !cal)
-        return ofm_error_set(err, OFM_EUSAGE,
-                             "ofm_process_dynamic: no trial or calibration");
-    if (dyn->nframes == 0)
-        return ofm_error_set(err, OFM_EMODEL, "walking trial has no frames");
-    /* GapFill (model/gapfill.h): fill cluster gaps by a rigid fit, then run
-     * on the filled copy with the fill switched off */
-    int gap_fill = overrides && overrides->gap_fill >= 0
-                       ? overrides->gap_fill
-                       : cal->settings.gap_fill;
-    if (gap_fill == 1) {
-        ofm_trial *filled =
-            ofm_gapfill_copy(dyn, NULL, OFM_GAPFILL_DEFAULT, err);
-        if (!filled)
-            return err ? err->code : OFM_ENOMEM;
-        ofm_settings o;
-        if (overrides)
-            o = *overrides;
-        else
-            ofm_settings_init(&o);
-        o.gap_fill = 0;
-        int rc = ofm_process_dynamic_ex(filled, cal, &o, opts, out, err);
-        ofm_trial_free(filled);
+    dyn_ctx *c = &st->c;
+    int rc;
+    ofm_outputs_free(c->out);
+    c->out = ofm_outputs_new(n, st->rate, st->first_frame + (long)f0,
+                             c->set.version);
+    if (!c->out)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    if ((rc = load_block(st, f0, n, err)) || (rc = check_sides(st, err)))
         return rc;
+    snprintf(c->out->warning, sizeof c->out->warning, "%s", st->warning);
+    /* Plug-in Gait on the raw markers first, as in BodyBuilder */
+    if ((rc = pelvis(c, err)))
+        return rc;
+    if (!st->have_pass) { /* this block is the whole trial */
+        ofm_lab_acc lab;
+        ofm_lab_init(&lab);
+        ofm_lab_accumulate(&lab, &c->p);
+        c->have_lab = ofm_lab_frame(&lab, st->lab_mode,
+                                    c->set.travel_direction_x, &c->lab) == 0;
     }
-    dyn_ctx c;
-    memset(&c, 0, sizeof c);
-    /* subject values: the calibration's, overridden where given; the
-     * options that shaped the calibration stay as they were */
+    if (c->set.version != OFM_V1_1) {
+        ofm_pig_params pp;
+        if ((rc = ofm_pig_params_from_settings(&pp, &c->set, err)))
+            return rc;
+        for (int side = 0; side < 2; side++)
+            if ((rc = ofm_pig_leg(&c->p, &c->s, side, &pp, err)))
+                return rc;
+    }
+    for (int side = 0; side < 2; side++)
+        if (c->side_ok[side] &&
+            (rc = foot_side(c, side, st->have_pass ? &st->r4[side] : NULL,
+                            err)))
+            return rc;
+    return eval_outputs(st, err);
+}
+
+/* ---- the stream -------------------------------------------------------- */
+
+/* The first pass over a trial of several blocks: REPLACE4's averages over
+ * the whole trial and the walking direction, gathered in frame order so
+ * they come out bitwise as on the whole trial at once. */
+static int first_pass(ofm_stream *st, ofm_error *err)
+{
+    dyn_ctx *c = &st->c;
+    ofm_r4_sums sums[2][3];
+    ofm_lab_acc lab;
+    int rc;
+    memset(sums, 0, sizeof sums);
+    ofm_lab_init(&lab);
+    for (size_t f0 = 0; f0 < st->nframes; f0 += st->block) {
+        size_t n = st->nframes - f0 < st->block ? st->nframes - f0 : st->block;
+        int last = f0 + n == st->nframes;
+        if ((rc = load_block(st, f0, n, err)) ||
+            (rc = check_sides(st, err)) || (rc = pelvis(c, err)))
+            return rc;
+        ofm_lab_accumulate(&lab, &c->p);
+        for (int side = 0; c->set.replace4 && side < 2; side++)
+            if (c->side_ok[side] &&
+                (rc = ofm_v10_replace4_sums(
+                     &c->p, side, sums[side],
+                     ofm_replace4_navg(n, last, st->nframes), err)))
+                return rc;
+    }
+    for (int side = 0; side < 2; side++)
+        for (int k = 0; k < 3; k++)
+            ofm_replace4_averages(&sums[side][k], st->r4[side].avg[k]);
+    c->have_lab = ofm_lab_frame(&lab, st->lab_mode, c->set.travel_direction_x,
+                                &c->lab) == 0;
+    st->have_pass = 1;
+    return OFM_OK;
+}
+
+/* Subject values: the calibration's, overridden where given; the options
+ * that shaped the calibration stay as they were. */
+static void dynamic_settings(ofm_settings *out, const ofm_calib *cal,
+                             const ofm_settings *overrides)
+{
     ofm_settings s = cal->settings;
     if (overrides)
         ofm_settings_merge(&s, overrides);
@@ -449,23 +472,157 @@ int ofm_process_dynamic_ex(const ofm_trial *dyn, const ofm_calib *cal,
         s.xray_offset[i] = cal->settings.xray_offset[i];
     }
     s.version = cal->version;
-    ofm_resolve_settings(&c.set, &s);
-    c.cal = cal;
-    c.out = ofm_outputs_new(dyn->nframes, dyn->rate, dyn->first_frame,
-                            c.set.version);
-    if (!c.out)
+    ofm_resolve_settings(out, &s);
+}
+
+void ofm_stream_close(ofm_stream *st)
+{
+    if (!st)
+        return;
+    ofm_pts_free(&st->c.p);
+    ofm_segs_free(&st->c.s);
+    ofm_outputs_free(st->c.out);
+    ofm_trial_free(st->filled);
+    free(st->prev);
+    free(st);
+}
+
+static int stream_open(const stream_src *src, size_t nframes, double rate,
+                       long first_frame, const ofm_calib *cal,
+                       const ofm_settings *overrides,
+                       const ofm_process_opts *opts, size_t block,
+                       ofm_stream **out, ofm_error *err)
+{
+    *out = NULL;
+    if (!cal)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "ofm_process_dynamic: no trial or calibration");
+    if (nframes == 0)
+        return ofm_error_set(err, OFM_EMODEL, "walking trial has no frames");
+    ofm_stream *st = calloc(1, sizeof *st);
+    if (!st)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    ofm_pts_init(&c.p, dyn->nframes);
-    ofm_segs_init(&c.s, dyn->nframes);
-    int rc = run_v10(&c, dyn, opts, err);
-    ofm_pts_free(&c.p);
-    ofm_segs_free(&c.s);
-    if (rc) {
-        ofm_outputs_free(c.out);
+    st->src = *src;
+    st->nframes = nframes;
+    st->block = block ? block : 4096;
+    st->rate = rate;
+    st->first_frame = first_frame;
+    st->lab_mode = opts ? opts->lab_mode : OFM_LAB_AUTO;
+    st->c.cal = cal;
+    dynamic_settings(&st->c.set, cal, overrides);
+    ofm_pts_init(&st->c.p, 0);
+    ofm_segs_init(&st->c.s, 0);
+    (void)ofm_v11_angle_table(&st->c.set, &st->nangles);
+    st->prev = malloc((st->nangles ? st->nangles : 1) * sizeof *st->prev);
+    int rc = OFM_OK;
+    if (!st->prev)
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (size_t k = 0; rc == OFM_OK && k < st->nangles; k++)
+        for (int side = 0; side < 2; side++)
+            v3_nan(st->prev[k][side]);
+    /* GapFill (model/gapfill.h) works on the whole trial: fill a copy
+     * first, then run on it (REPLACE4 then finds no gap it could fill) */
+    int gap_fill = overrides && overrides->gap_fill >= 0
+                       ? overrides->gap_fill
+                       : cal->settings.gap_fill;
+    if (rc == OFM_OK && gap_fill == 1) {
+        ofm_trial *t = NULL;
+        if (!src->whole)
+            rc = src_read(src, 0, nframes, &t, err);
+        if (rc == OFM_OK &&
+            !(st->filled = ofm_gapfill_copy(src->whole ? src->whole : t, NULL,
+                                            OFM_GAPFILL_DEFAULT, err)))
+            rc = err && err->code ? err->code : OFM_ENOMEM;
+        ofm_trial_free(t);
+    }
+    if (rc == OFM_OK && nframes > st->block)
+        rc = first_pass(st, err);
+    if (rc != OFM_OK) {
+        ofm_stream_close(st);
         return rc;
     }
-    *out = c.out;
+    *out = st;
     return OFM_OK;
+}
+
+int ofm_stream_open(ofm_trial_read_fn read, void *ctx, size_t nframes,
+                    double rate, long first_frame, const ofm_calib *cal,
+                    const ofm_settings *overrides, size_t block,
+                    ofm_stream **out, ofm_error *err)
+{
+    if (!out || !read)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_stream_open: no reader");
+    stream_src src = {NULL, NULL, NULL, read, ctx};
+    return stream_open(&src, nframes, rate, first_frame, cal, overrides, NULL,
+                       block, out, err);
+}
+
+int ofm_stream_open_c3d(const ofm_c3d *c, const char *source,
+                        const ofm_calib *cal, const ofm_settings *overrides,
+                        size_t block, ofm_stream **out, ofm_error *err)
+{
+    if (!out || !c)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_stream_open_c3d: no file");
+    /* the file's own errors (POINT:UNITS) before the model's */
+    ofm_trial *t = NULL;
+    int rc = ofm_trial_from_c3d_frames(c, source, 0, 0, &t, err);
+    ofm_trial_free(t);
+    if (rc)
+        return rc;
+    stream_src src = {NULL, c, source, NULL, NULL};
+    return stream_open(&src, c->nframes, c->point_rate, c->first_frame, cal,
+                       overrides, NULL, block, out, err);
+}
+
+int ofm_stream_next(ofm_stream *st, const ofm_outputs **block, ofm_error *err)
+{
+    if (!block)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_stream_next: no output");
+    *block = NULL;
+    if (!st || st->next >= st->nframes)
+        return OFM_OK;
+    size_t n = st->nframes - st->next < st->block ? st->nframes - st->next
+                                                  : st->block;
+    int rc = run_block(st, st->next, n, err);
+    if (rc)
+        return rc;
+    st->next += n;
+    *block = st->c.out;
+    return OFM_OK;
+}
+
+const char *ofm_stream_warning(const ofm_stream *st)
+{
+    return st ? st->warning : "";
+}
+
+/* ---- the whole trial at once ------------------------------------------ */
+
+int ofm_process_dynamic_ex(const ofm_trial *dyn, const ofm_calib *cal,
+                           const ofm_settings *overrides,
+                           const ofm_process_opts *opts, ofm_outputs **out,
+                           ofm_error *err)
+{
+    if (!out)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_process_dynamic: no output");
+    *out = NULL;
+    if (!dyn)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "ofm_process_dynamic: no trial or calibration");
+    /* one block: the whole trial, with no first pass and no copy */
+    ofm_stream *st = NULL;
+    const ofm_outputs *o = NULL;
+    stream_src src = {dyn, NULL, NULL, NULL, NULL};
+    int rc = stream_open(&src, dyn->nframes, dyn->rate, dyn->first_frame, cal,
+                         overrides, opts, dyn->nframes, &st, err);
+    if (rc == OFM_OK)
+        rc = ofm_stream_next(st, &o, err);
+    if (rc == OFM_OK) {
+        *out = st->c.out;
+        st->c.out = NULL; /* the caller's now */
+    }
+    ofm_stream_close(st);
+    return rc;
 }
 
 int ofm_process_dynamic(const ofm_trial *dyn, const ofm_calib *cal,

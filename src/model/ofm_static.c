@@ -120,7 +120,7 @@ static int calibrate_side(ofm_pts *p, ofm_segs *sg, int side,
                           ofm_error *err)
 {
     int rc;
-    if ((rc = ofm_v10_prepare(p, sg, side, s->replace4, err)) ||
+    if ((rc = ofm_v10_prepare(p, sg, side, s->replace4, NULL, err)) ||
         (rc = static_hfplantar(p, side, s, err)) ||
         (rc = static_forefoot(p, side, s, err)))
         return rc;

@@ -20,46 +20,56 @@ static int subframe(geom_frame *f, double *const p[4], int k, size_t i)
     return geom_frame_build(f, o, a, b, "xyz");
 }
 
-int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
-                 ofm_error *err)
+size_t ofm_replace4_navg(size_t nframes, int ends_trial, size_t trial_frames)
 {
-    double *pred = malloc(4 * nframes * 3 * sizeof *pred + 1);
-    geom_frame *sf = malloc(nframes * sizeof *sf + 1);
-    unsigned char *ok = malloc(nframes + 1);
-    if (!pred || !sf || !ok) {
-        free(pred);
-        free(sf);
-        free(ok);
-        return ofm_error_set(err, OFM_ENOMEM, "out of memory in REPLACE4");
-    }
-    for (int k = 0; k < 4; k++) {
-        /* Average(pk / sub-frame) over the frames where it exists, except
-         * the trial's last frame: Vicon's averages come out that way
-         * (found on the Default trial, docs/model-v1.0.md; with the last
-         * frame the right forefoot is 0.048 mm off, without it 5e-5 mm) */
-        double sum[3] = {0, 0, 0}, avg[3];
-        size_t n = 0;
-        size_t navg = nframes > 1 ? nframes - 1 : nframes;
-        for (size_t i = 0; i < nframes; i++) /* each sub-frame built once */
-            ok[i] = subframe(&sf[i], p, k, i) == 0;
+    /* Vicon's averages leave the trial's last frame out (found on the
+     * Default trial, docs/model-v1.0.md: with it the right forefoot is
+     * 0.048 mm off, without it 5e-5 mm) */
+    return ends_trial && trial_frames > 1 && nframes > 0 ? nframes - 1
+                                                         : nframes;
+}
+
+void ofm_replace4_accumulate(ofm_r4_sums *s, double *const p[4],
+                             size_t nframes, size_t navg)
+{
+    if (navg > nframes)
+        navg = nframes;
+    for (int k = 0; k < 4; k++)
         for (size_t i = 0; i < navg; i++) {
+            geom_frame f;
             double l[3];
-            if (!ok[i] || v3_isnan(p[k] + 3 * i))
+            if (subframe(&f, p, k, i) != 0 || v3_isnan(p[k] + 3 * i))
                 continue;
-            geom_to_local(l, &sf[i], p[k] + 3 * i);
-            v3_add(sum, sum, l);
-            n++;
+            geom_to_local(l, &f, p[k] + 3 * i);
+            v3_add(s->sum[k], s->sum[k], l);
+            s->n[k]++;
         }
-        if (n)
-            v3_scale(avg, sum, 1.0 / (double)n);
+}
+
+void ofm_replace4_averages(const ofm_r4_sums *s, double avg[4][3])
+{
+    for (int k = 0; k < 4; k++) {
+        if (s->n[k])
+            v3_scale(avg[k], s->sum[k], 1.0 / (double)s->n[k]);
         else
-            v3_nan(avg);
-        if (local)
-            v3_copy(local[k], avg);
+            v3_nan(avg[k]);
+    }
+}
+
+int ofm_replace4_apply(double *p[4], size_t nframes, const double avg[4][3],
+                       ofm_error *err)
+{
+    /* every prediction from the original markers: all four first */
+    double *pred = malloc(4 * nframes * 3 * sizeof *pred + 1);
+    if (!pred)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory in REPLACE4");
+    for (int k = 0; k < 4; k++) {
         double *out = pred + (size_t)k * nframes * 3;
+        int have = !v3_isnan(avg[k]);
         for (size_t i = 0; i < nframes; i++) {
-            if (n && ok[i])
-                geom_to_global(out + 3 * i, &sf[i], avg);
+            geom_frame f;
+            if (have && subframe(&f, p, k, i) == 0)
+                geom_to_global(out + 3 * i, &f, avg[k]);
             else
                 v3_nan(out + 3 * i);
         }
@@ -78,7 +88,19 @@ int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
         }
     }
     free(pred);
-    free(sf);
-    free(ok);
     return OFM_OK;
+}
+
+int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
+                 ofm_error *err)
+{
+    ofm_r4_sums s = {{{0}}, {0}};
+    double avg[4][3];
+    ofm_replace4_accumulate(&s, p, nframes,
+                            ofm_replace4_navg(nframes, 1, nframes));
+    ofm_replace4_averages(&s, avg);
+    if (local)
+        for (int k = 0; k < 4; k++)
+            v3_copy(local[k], avg[k]);
+    return ofm_replace4_apply(p, nframes, avg, err);
 }

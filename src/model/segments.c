@@ -78,6 +78,16 @@ double *ofm_pts_add_side(ofm_pts *p, int side, const char *name,
 
 int ofm_pts_load_trial(ofm_pts *p, const ofm_trial *t, ofm_error *err)
 {
+    return ofm_pts_load_frames(p, t, 0, err);
+}
+
+int ofm_pts_load_frames(ofm_pts *p, const ofm_trial *t, size_t frame0,
+                        ofm_error *err)
+{
+    if (frame0 > t->nframes || p->nframes > t->nframes - frame0)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "frames %zu..%zu are not in the trial", frame0,
+                             frame0 + p->nframes);
     for (size_t m = 0; m < t->nmarkers; m++) {
         const char *nm = t->names[m];
         if (!nm || !nm[0] || nm[0] == '*' || strlen(nm) >= OFM_NAMELEN)
@@ -87,8 +97,8 @@ int ofm_pts_load_trial(ofm_pts *p, const ofm_trial *t, ofm_error *err)
         double *x = ofm_pts_add(p, nm, err);
         if (!x)
             return err ? err->code : OFM_EMODEL;
-        const double *src = t->xyz + m * t->nframes * 3;
-        memcpy(x, src, t->nframes * 3 * sizeof *x);
+        const double *src = t->xyz + (m * t->nframes + frame0) * 3;
+        memcpy(x, src, p->nframes * 3 * sizeof *x);
     }
     return OFM_OK;
 }
@@ -343,46 +353,74 @@ static int add_mid(ofm_pts *p, int side, const char *name, const char *a,
     return OFM_OK;
 }
 
-/* REPLACE4 on four sided markers; an absent marker takes part as a gap. */
-static int replace4_side(ofm_pts *p, int side, const char *const names[4],
-                         ofm_error *err)
+static const char *const r4_clusters[3][4] = {
+    {"ANK", "HFB", "TUB", "SHN"},
+    {"HE0", "LCA", "STL", "CPG"},
+    {"P1M", "D5M", "TOE", "P5M"},
+};
+
+/* The four sided markers of a REPLACE4 cluster; an absent marker takes
+ * part as a gap (an all-NaN trajectory is added for it). */
+static int cluster(ofm_pts *p, int side, const char *const names[4],
+                   double *q[4], ofm_error *err)
 {
-    double *q[4];
     for (int k = 0; k < 4; k++) {
         q[k] = ofm_pts_side(p, side, names[k]);
         if (!q[k] && !(q[k] = ofm_pts_add_side(p, side, names[k], err)))
             return err ? err->code : OFM_ENOMEM;
     }
-    return ofm_replace4(q, p->nframes, NULL, err);
+    return OFM_OK;
 }
 
-int ofm_v10_prepare(ofm_pts *p, ofm_segs *s, int side, int replace4,
-                    ofm_error *err)
+/* HE0: a working copy of the heel marker (HE1 when an earlier run of the
+ * model left one) that REPLACE4 may change; HEE stays raw. */
+static int add_he0(ofm_pts *p, int side, ofm_error *err)
 {
-    static const char *const clusters[3][4] = {
-        {"ANK", "HFB", "TUB", "SHN"},
-        {"HE0", "LCA", "STL", "CPG"},
-        {"P1M", "D5M", "TOE", "P5M"},
-    };
-    int rc;
-    /* HE0: a working copy of the heel marker (HE1 when an earlier run of
-     * the model left one) that REPLACE4 may change; HEE stays raw */
     const double *he = ofm_pts_side(p, side, "HE1");
     if (!he)
         he = ofm_pts_side(p, side, "HEE");
-    if (he) {
-        double *he0 = ofm_pts_add_side(p, side, "HE0", err);
-        if (!he0)
-            return err ? err->code : OFM_ENOMEM;
-        he = ofm_pts_side(p, side, "HE1");
-        if (!he)
-            he = ofm_pts_side(p, side, "HEE");
-        memcpy(he0, he, p->nframes * 3 * sizeof *he0);
+    if (!he)
+        return OFM_OK;
+    double *he0 = ofm_pts_add_side(p, side, "HE0", err);
+    if (!he0)
+        return err ? err->code : OFM_ENOMEM;
+    he = ofm_pts_side(p, side, "HE1");
+    if (!he)
+        he = ofm_pts_side(p, side, "HEE");
+    memcpy(he0, he, p->nframes * 3 * sizeof *he0);
+    return OFM_OK;
+}
+
+int ofm_v10_replace4_sums(ofm_pts *p, int side, ofm_r4_sums sums[3],
+                          size_t navg, ofm_error *err)
+{
+    int rc;
+    double *q[4];
+    if ((rc = add_he0(p, side, err)))
+        return rc;
+    for (int c = 0; c < 3; c++) {
+        if ((rc = cluster(p, side, r4_clusters[c], q, err)))
+            return rc;
+        ofm_replace4_accumulate(&sums[c], q, p->nframes, navg);
     }
-    if (replace4)
-        for (int c = 0; c < 3; c++)
-            if ((rc = replace4_side(p, side, clusters[c], err)))
-                return rc;
+    return OFM_OK;
+}
+
+int ofm_v10_prepare(ofm_pts *p, ofm_segs *s, int side, int replace4,
+                    const ofm_r4_side *avg, ofm_error *err)
+{
+    int rc;
+    double *q[4];
+    if ((rc = add_he0(p, side, err)))
+        return rc;
+    for (int c = 0; replace4 && c < 3; c++) {
+        if ((rc = cluster(p, side, r4_clusters[c], q, err)))
+            return rc;
+        rc = avg ? ofm_replace4_apply(q, p->nframes, avg->avg[c], err)
+                 : ofm_replace4(q, p->nframes, NULL, err);
+        if (rc)
+            return rc;
+    }
     if ((rc = add_mid(p, side, "TibMid", "ANK", "HFB", err)) ||
         (rc = add_mid(p, side, "midCAL", "STL", "LCA", err)))
         return rc;

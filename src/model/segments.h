@@ -25,6 +25,7 @@
 #include "geom/geom.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "model/replace4.h"
 
 #define OFM_MAXPTS 1024 /* full-body marker sets + processed files fit */
 #define OFM_MAXSEGS 64
@@ -54,8 +55,11 @@ double *ofm_pts_side(const ofm_pts *p, int side, const char *name);
 double *ofm_pts_add(ofm_pts *p, const char *name, ofm_error *err);
 double *ofm_pts_add_side(ofm_pts *p, int side, const char *name,
                          ofm_error *err);
-/* Copy every marker of a trial in. */
+/* Copy every marker of a trial in (p->nframes == t->nframes). */
 int ofm_pts_load_trial(ofm_pts *p, const ofm_trial *t, ofm_error *err);
+/* Copy frames [frame0, frame0 + p->nframes) of every marker of t in. */
+int ofm_pts_load_frames(ofm_pts *p, const ofm_trial *t, size_t frame0,
+                        ofm_error *err);
 /* Number of frames where the point exists (0 when absent). */
 size_t ofm_pts_count(const ofm_pts *p, const char *name);
 
@@ -146,11 +150,25 @@ extern const size_t ofm_v10_nlocals;
 extern const char *const ofm_v10_static_markers[];
 extern const char *const ofm_v10_dynamic_markers[];
 
+/* REPLACE4's averages of one side's three clusters (tibia ANK HFB TUB SHN,
+ * hindfoot HE0 LCA STL CPG, forefoot P1M D5M TOE P5M) over a whole trial,
+ * for a trial processed in blocks (ofm_stream). */
+typedef struct ofm_r4_side {
+    double avg[3][4][3];
+} ofm_r4_side;
+
 /* Shared first steps of static and dynamic v1.0 processing for one side:
  * HE0 = HE1 ? HEE, REPLACE4 on the three marker clusters (when
- * `replace4`), the helper midpoints and the technical frames. */
+ * `replace4`; with the averages `avg`, or NULL for the averages of p's own
+ * frames, p being the whole trial), the helper midpoints and the technical
+ * frames. */
 int ofm_v10_prepare(ofm_pts *p, ofm_segs *s, int side, int replace4,
-                    ofm_error *err);
+                    const ofm_r4_side *avg, ofm_error *err);
+
+/* First pass of a trial in blocks: HE0 as ofm_v10_prepare makes it, then
+ * frames [0, navg) of p added to the sums of the three clusters. */
+int ofm_v10_replace4_sums(ofm_pts *p, int side, ofm_r4_sums sums[3],
+                          size_t navg, ofm_error *err);
 
 /* 1 when every marker of the NULL-terminated list exists for the side;
  * otherwise 0 and the missing names appended to buf. */

@@ -171,8 +171,20 @@ static const char *strip_prefix(const ofm_c3d *c, const char *label)
 int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
                        ofm_error *err)
 {
+    return ofm_trial_from_c3d_frames(c, source, 0, c ? c->nframes : 0, out,
+                                     err);
+}
+
+int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
+                              size_t frame0, size_t n, ofm_trial **out,
+                              ofm_error *err)
+{
     const char *src = source ? source : "C3D";
     *out = NULL;
+    if (!c || frame0 > c->nframes || n > c->nframes - frame0)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "%s: frames %zu..%zu are not in the file", src,
+                             frame0, frame0 + n);
     char units[64] = "";
     if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
         units[0] = '\0';
@@ -185,7 +197,8 @@ int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
         return ofm_error_set(err, OFM_EFORMAT,
                              "%s: POINT:UNITS '%s' is not m, cm or mm", src, u);
 
-    ofm_trial *t = ofm_trial_new(c->nframes, c->point_rate, c->first_frame);
+    ofm_trial *t = ofm_trial_new(n, c->point_rate,
+                                 c->first_frame + (long)frame0);
     if (!t || (source && !(t->source = strdup(source)))) {
         ofm_trial_free(t);
         return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", src);
@@ -203,8 +216,8 @@ int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
             ofm_trial_free(t);
             return ofm_error_set(err, e.code, "%s: %s", src, e.msg);
         }
-        for (size_t f = 0; f < c->nframes; f++) {
-            const float *s = ofm_c3d_sample(c, f, p);
+        for (size_t f = 0; f < n; f++) {
+            const float *s = ofm_c3d_sample(c, frame0 + f, p);
             if (!(s[3] >= 0.0f) || !isfinite(s[0]) || !isfinite(s[1]) ||
                 !isfinite(s[2]))
                 continue; /* stays NaN */
