@@ -305,7 +305,9 @@ static void build_generated(gen *g, const ofm_c3d *c, size_t data_start)
     gen_float(g, c, "POINT", "SCALE", scale);
     gen_float(g, c, "POINT", "RATE", (float)c->point_rate);
     gen_strings(g, c, "POINT", "LABELS", c->point_labels, c->npoints);
-    if (c->point_descs)
+    /* Without points, only a stored DESCRIPTIONS is kept, so a model with
+     * none rewrites to the same bytes after a read. */
+    if (c->point_descs && (c->npoints || ofm_c3d_find_param(c, "POINT", "DESCRIPTIONS")))
         gen_strings(g, c, "POINT", "DESCRIPTIONS", c->point_descs, c->npoints);
     gen_count(g, c, "ANALOG", "USED", (double)c->nanalog);
     if (c->nanalog || ofm_c3d_find_param(c, "ANALOG", "LABELS"))
