@@ -6,6 +6,12 @@
  * TRIAL:ACTUAL_START/END_FIELD for long trials) are generated from the
  * model on the fly and replace the stored ones, so the header and the
  * parameter section always agree. The model itself is not modified.
+ *
+ * Memory: the header and parameter section are built in a buffer (small);
+ * the file writers then encode the data section about 1 MB of frames at a
+ * time straight to the FILE, so a long trial is never held twice.
+ * ofm_c3d_write_with() adds point channels whose samples a callback fills
+ * block by block while they are written.
  */
 #include "c3d/c3d_priv.h"
 
