@@ -14,11 +14,14 @@
  * tiled: copy k of the 205 frames is shifted by k times the distance the
  * pelvis travels in one copy, plus 0.1 mm * k sideways, so the subject
  * keeps walking. Each size runs in its own child process (fork) so one
- * peak does not hide another: the child writes the trial, a second child
- * reads it back, calibrates on Default's static trial, processes, adds the
- * outputs and writes the result; its peak RSS (wait4 rusage) is reported,
- * with the high-water mark after each stage (/proc/self/status VmHWM) to
- * show which stage dominates.
+ * peak does not hide another: the child writes the trial; a second child
+ * reads it back, calibrates on Default's static trial and processes it in
+ * blocks straight into the output file (ofm_process_c3d_files, what
+ * `ofm process` runs), reporting its peak RSS (getrusage) with the
+ * high-water mark after each stage (/proc/self/status VmHWM); a third runs
+ * `ofm process` itself (the ofm next to build/bench) and reports that
+ * process's peak. Exit status 2 when a size of 100,000 frames or more
+ * peaks over 200 MB.
  */
 #include "ofm/c3d.h"
 #include "ofm/model.h"
@@ -156,14 +159,15 @@ static int make_trial(size_t n, const char *path)
     return rc ? 1 : 0;
 }
 
-/* The measured pipeline; prints the high-water mark after each stage. */
+/* The measured pipeline, as `ofm process` runs it: calibrate, read the
+ * walking trial, process it in blocks straight into the output file
+ * (ofm_process_c3d_files). Prints the high-water mark after each stage. */
 static int pipeline(const char *in, const char *out)
 {
     ofm_error err;
     ofm_c3d *sc = NULL, *dc = NULL;
-    ofm_trial *st = NULL, *dy = NULL;
+    ofm_trial *st = NULL;
     ofm_calib *cal = NULL;
-    ofm_outputs *o = NULL;
     ofm_settings s;
     double t0 = now();
     long base = hwm_kb();
@@ -182,33 +186,48 @@ static int pipeline(const char *in, const char *out)
     if (ofm_c3d_read(in, &dc, &err))
         goto fail;
     long h_read = hwm_kb();
-    if (ofm_trial_from_c3d(dc, in, &dy, &err))
-        goto fail;
-    long h_trial = hwm_kb();
-    if (ofm_process_dynamic(dy, cal, NULL, &o, &err))
-        goto fail;
-    long h_proc = hwm_kb();
-    ofm_trial_free(dy);
-    dy = NULL;
-    if (ofm_outputs_to_c3d(o, dc, &err))
-        goto fail;
-    long h_add = hwm_kb();
-    if (ofm_c3d_write(dc, out, &err))
+    char warning[512];
+    if (ofm_process_c3d_files(dc, in, cal, NULL, out, NULL, 0, warning,
+                              sizeof warning, &err))
         goto fail;
     long h_write = hwm_kb();
-    printf("  stages (VmHWM MB): start %.1f, static %.1f, read C3D %.1f, "
-           "trial %.1f, process %.1f, outputs into C3D %.1f, write %.1f; "
-           "%.2f s\n",
+    printf("  library stages (VmHWM MB): start %.1f, static %.1f, read C3D "
+           "%.1f, process + write %.1f; %.2f s\n",
            base / 1024.0, h_static / 1024.0, h_read / 1024.0,
-           h_trial / 1024.0, h_proc / 1024.0, h_add / 1024.0,
            h_write / 1024.0, now() - t0);
-    ofm_outputs_free(o);
     ofm_calib_free(cal);
     ofm_c3d_free(dc);
     return 0;
 fail:
     fprintf(stderr, "bench_memory: %s\n", err.msg);
     return 1;
+}
+
+/* The command line itself: `ofm process` in a child of this child, so
+ * RUSAGE_CHILDREN holds that one process's peak. */
+static char ofm_cli[4096];
+static int cli_pipeline(const char *in, const char *out)
+{
+    double t0 = now();
+    pid_t pid = fork();
+    if (pid < 0)
+        return 1;
+    if (pid == 0) {
+        execl(ofm_cli, ofm_cli, "process", "--static",
+              default_path("static.c3d"), "--dynamic", in, "-o", out,
+              (char *)NULL);
+        _exit(127);
+    }
+    int st = 0;
+    if (waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+        fprintf(stderr, "bench_memory: %s process failed\n", ofm_cli);
+        return 1;
+    }
+    struct rusage ru;
+    getrusage(RUSAGE_CHILDREN, &ru);
+    printf("  ofm process: peak RSS %.1f MB, %.2f s\n", ru.ru_maxrss / 1024.0,
+           now() - t0);
+    return 0;
 }
 
 /* Run fn in a child; returns its exit status and the child's own peak RSS
@@ -268,6 +287,19 @@ int main(int argc, char **argv)
         }
         return make_trial((size_t)strtoul(argv[2], NULL, 10), argv[3]);
     }
+    /* the ofm next to this program's folder (build/bench/.. = build) */
+    char self[4096];
+    ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (len > 0) {
+        self[len] = '\0';
+        char *slash = strrchr(self, '/');
+        if (slash) {
+            *slash = '\0';
+            snprintf(ofm_cli, sizeof ofm_cli, "%.4000s/../ofm", self);
+            if (access(ofm_cli, X_OK) != 0)
+                ofm_cli[0] = '\0';
+        }
+    }
     size_t sizes[16] = {10000, 50000, 100000};
     size_t nsizes = 3;
     if (argc > 1) {
@@ -282,7 +314,7 @@ int main(int argc, char **argv)
     }
     double kb_per_frame[16];
     int rc = 0;
-    for (size_t i = 0; i < nsizes; i++) {
+    for (size_t i = 0; i < nsizes && rc != 1; i++) {
         char in[256], out[256];
         snprintf(in, sizeof in, "%s/walk_%zu.c3d", dir, sizes[i]);
         snprintf(out, sizeof out, "%s/walk_%zu_ofm.c3d", dir, sizes[i]);
@@ -297,10 +329,17 @@ int main(int argc, char **argv)
             rc = 1;
             break;
         }
+        long rss_cli = 0;
+        if (ofm_cli[0] && in_child(cli_pipeline, in, out, &rss_cli) != 0) {
+            rc = 1;
+            break;
+        }
         kb_per_frame[i] = (double)rss / (double)sizes[i];
-        printf("  peak RSS %.1f MB (%.2f KB/frame)%s\n", rss / 1024.0,
-               kb_per_frame[i],
-               sizes[i] >= 100000 && rss > 200 * 1024 ? "  OVER 200 MB" : "");
+        int over = sizes[i] >= 100000 && rss > 200 * 1024;
+        printf("  library: peak RSS %.1f MB (%.2f KB/frame)%s\n", rss / 1024.0,
+               kb_per_frame[i], over ? "  OVER 200 MB" : "");
+        if (over)
+            rc = 2;
         unlink(in);
         unlink(out);
     }

@@ -140,10 +140,13 @@ done
 rm -f link.c3d hard.c3d refuse.stderr
 
 # 4. an interrupted run leaves nothing partial under the final name: a long
-#    trial (bench_memory --make) interrupted at several moments
+#    trial (bench_memory --make, 50,000 frames: about 0.6 s here) interrupted
+#    at several moments. `ofm process` holds the signals while it processes
+#    and writes, so a run that gets one either ends by it before writing or
+#    writes the whole file and then ends by it
 maker=${OFM_BUILD_DIR:-$src/build}/bench/bench_memory
 if [ -x "$maker" ]; then
-    OFM_SHARED=$shared "$maker" --make 10000 long.c3d >/dev/null 2>&1 ||
+    OFM_SHARED=$shared "$maker" --make 50000 long.c3d >/dev/null 2>&1 ||
         fail "bench_memory --make failed"
     "$ofm" process --static static.c3d --dynamic long.c3d -o ref_long.c3d \
         >/dev/null 2>&1 || fail "the long trial does not process"
@@ -153,7 +156,7 @@ if [ -x "$maker" ]; then
     defsig=
     env --default-signal=INT true 2>/dev/null && defsig="env --default-signal=INT"
     interrupted=0
-    for run in INT:0.05 INT:0.2 INT:0.4 INT:0.8 TERM:0.1 TERM:0.5; do
+    for run in INT:0.02 INT:0.1 INT:0.2 INT:0.4 TERM:0.05 TERM:0.3; do
         sig=${run%%:*} delay=${run#*:}
         [ "$sig" = INT ] && [ -z "$defsig" ] && sig=TERM
         $defsig "$ofm" process --static static.c3d --dynamic long.c3d \

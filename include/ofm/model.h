@@ -291,6 +291,33 @@ void ofm_stream_close(ofm_stream *s);
  * (X as above, or Z as in Vicon's files: the one with the most finite
  * non-zero samples). Markers are converted from mm to POINT:UNITS. */
 int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err);
+/* The parameters ofm_outputs_to_c3d() sets for o's channels (POINT:ANGLES,
+ * SCALARS, MODELED_MARKERS, their units, TYPE_GROUPS), without adding
+ * channels or samples: for a file written with ofm_c3d_write_with() from a
+ * stream's blocks. o may be any block (the names and kinds are what
+ * count). */
+int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err);
+/* Frames [i0, i0 + n) of every channel of o as C3D point samples, stored
+ * as ofm_outputs_to_c3d() stores them: samples[(i * nchannels + ch) * 4]
+ * = x, y, z, residual; mm = millimetres per POINT:UNITS unit (markers are
+ * divided by it). */
+void ofm_outputs_samples(const ofm_outputs *o, size_t i0, size_t n, double mm,
+                         float *samples);
+
+/* The whole walking-trial job in blocks (ofm_stream): process the trial of
+ * C3D file c and write out_c3d (c with the OFM channels and the
+ * calibration, byte for byte what ofm_outputs_to_c3d() +
+ * ofm_calib_to_c3d() + ofm_c3d_write() give) and/or out_csv (as
+ * ofm_outputs_write_csv()), each through a temporary file, holding one
+ * block of outputs at a time. Either output may be NULL. c's parameters
+ * are updated as those calls would update them; its samples are not
+ * touched. source names c in messages; block 0 = 4096 frames; warning
+ * (may be NULL) receives the stream's warning. */
+int ofm_process_c3d_files(ofm_c3d *c, const char *source, const ofm_calib *cal,
+                          const ofm_settings *overrides, const char *out_c3d,
+                          const char *out_csv, size_t block, char *warning,
+                          size_t warning_size, ofm_error *err);
+
 /* Wide CSV: frame, <name>_X, _Y, _Z ... ; empty cells for NaN. */
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
                           ofm_error *err);

@@ -213,7 +213,7 @@ static void gen_strings(gen *g, const ofm_c3d *c, const char *group,
         else
             snprintf(name, sizeof name, "%s%zu", base, part + 1);
         const ofm_c3d_param *old = ofm_c3d_find_param(c, group, name);
-        if (same_strings(old, s + i0, m)) {
+        if (same_strings(old, s ? s + i0 : NULL, m)) {
             size_t bytes = old->count;
             gparam *p = gen_add(g, group, name, OFM_C3D_CHAR, old->ndim, old->dims[0],
                                 old->ndim == 2 ? old->dims[1] : 0, bytes);

@@ -445,19 +445,7 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
         return ofm_error_set(err, OFM_EMODEL, "static %s failed: %s",
                              s->static_path, s->error ? s->error : "?");
     ofm_c3d *c = NULL;
-    ofm_outputs *o = NULL;
     int rc = ofm_c3d_read(t->path, &c, err);
-    if (rc == OFM_OK) {
-        ofm_settings dyn; /* as `ofm dynamic`: trial < calibration < flags */
-        cli_dynamic_settings(c, s->cal, &b->over, &dyn);
-        rc = ofm_run_dynamic_c3d(c, t->path, s->cal, &dyn, &o, err);
-    }
-    if (rc == OFM_OK && o->warning[0] && !(t->warning = strdup(o->warning)))
-        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    if (rc == OFM_OK)
-        rc = ofm_outputs_to_c3d(o, c, err);
-    if (rc == OFM_OK) /* also stores PROCESSING:OFMVersion for ofm plot */
-        rc = ofm_calib_to_c3d(s->cal, c, err);
     if (rc == OFM_OK && b->outdir) {
         char dir[4096];
         snprintf(dir, sizeof dir, "%s", t->out);
@@ -469,9 +457,16 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
                                    strerror(errno));
         }
     }
-    if (rc == OFM_OK)
-        rc = ofm_c3d_write(c, t->out, err);
-    ofm_outputs_free(o);
+    if (rc == OFM_OK) {
+        ofm_settings dyn; /* as `ofm dynamic`: trial < calibration < flags */
+        char warning[512];
+        cli_dynamic_settings(c, s->cal, &b->over, &dyn);
+        /* in blocks, so -j N long trials do not each hold their outputs */
+        rc = ofm_process_c3d_files(c, t->path, s->cal, &dyn, t->out, NULL, 0,
+                                   warning, sizeof warning, err);
+        if (warning[0] && !(t->warning = strdup(warning)) && rc == OFM_OK)
+            rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    }
     ofm_c3d_free(c);
     return rc;
 }

@@ -339,42 +339,31 @@ static int check_calib_options(cmd_kind k, const ofm_calib *cal,
     return OFM_OK;
 }
 
-/* Process the walking trial c (already read) and write -o / --csv. */
+/* Process the walking trial c (already read) and write -o / --csv, one
+ * block of frames at a time (memory does not grow with the outputs). */
 static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib *cal,
                        const args *a)
 {
     ofm_error err;
     ofm_error_clear(&err);
-    ofm_outputs *o = NULL;
     ofm_settings eff;
+    char warning[512];
     cli_dynamic_settings(c, cal, &a->over, &eff);
-    if (ofm_run_dynamic_c3d(c, path, cal, &eff, &o, &err) != OFM_OK)
+    cli_signals held;
+    cli_signals_hold(&held);
+    int rc = ofm_process_c3d_files(c, path, cal, &eff, a->out, a->csv, 0, warning,
+                                   sizeof warning, &err);
+    cli_signals_release(&held);
+    if (warning[0])
+        fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path, warning);
+    if (rc != OFM_OK)
         return fail(k, &err);
-    if (o->warning[0])
-        fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path,
-                o->warning);
-    int rc = OFM_OK;
-    /* like Vicon's files, the output carries the calibration it came from */
-    if (ofm_outputs_to_c3d(o, c, &err) != OFM_OK ||
-        ofm_calib_to_c3d(cal, c, &err) != OFM_OK) {
-        ofm_error_prefix(&err, "%s: ", a->out);
-        rc = fail(k, &err);
-    }
-    if (!rc)
-        rc = write_c3d(k, c, a->out, a->verbose);
-    if (!rc && a->csv) {
-        cli_signals held;
-        cli_signals_hold(&held);
-        int wrc = ofm_outputs_write_csv(o, a->csv, &err);
-        cli_signals_release(&held);
-        if (wrc != OFM_OK)
-            rc = fail(k, &err);
-        else if (a->verbose)
-            fprintf(stderr, "ofm %s: wrote %s (%zu channels, %zu frames)\n",
-                    CMD_NAME[k], a->csv, o->nchannels, o->nframes);
-    }
-    ofm_outputs_free(o);
-    return rc;
+    if (a->verbose && a->out)
+        fprintf(stderr, "ofm %s: wrote %s\n", CMD_NAME[k], a->out);
+    if (a->verbose && a->csv)
+        fprintf(stderr, "ofm %s: wrote %s (%zu frames)\n", CMD_NAME[k], a->csv,
+                c->nframes);
+    return OFM_OK;
 }
 
 /* ---- commands ------------------------------------------------------------- */

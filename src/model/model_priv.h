@@ -7,11 +7,21 @@
 #ifndef OFM_MODEL_PRIV_H
 #define OFM_MODEL_PRIV_H
 
+#include <stdio.h>
+
 #include "ofm/model.h"
 
 /* Copy s (may be NULL) with every option the version fixes filled in:
  * version (default 1.0), replace4/single_tibia/new_hindfoot_flat/new_hallux
  * from the version, per-side flags 0 when unset, angles 0 when unset. */
 void ofm_resolve_settings(ofm_settings *out, const ofm_settings *s);
+
+/* CSV of ofm_outputs_write_csv() in parts: the header line, and the rows
+ * of frames [i0, i0 + n) of o. 0, or -1 on a write error. */
+int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o);
+int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n);
+
+/* Millimetres per unit of c's POINT:UNITS; OFM_EFORMAT when unknown. */
+int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err);
 
 #endif

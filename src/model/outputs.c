@@ -12,6 +12,7 @@
  */
 #include "ofm/model.h"
 
+#include "model/model_priv.h"
 #include "model/outfile.h"
 
 #include <ctype.h>
@@ -100,23 +101,19 @@ void ofm_outputs_free(ofm_outputs *o)
 
 /* ---- CSV ------------------------------------------------------------------ */
 
-int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
-                          ofm_error *err)
+int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
 {
-    if (!o)
-        return ofm_error_set(err, OFM_EUSAGE, "%s: no outputs", path);
-    outfile out;
-    int rc = outfile_open(&out, path, err);
-    if (rc)
-        return rc;
-    FILE *f = out.f;
     fputs("frame", f);
     for (size_t c = 0; c < o->nchannels; c++) {
         const char *n = o->channels[c].name;
         fprintf(f, ",%s_X,%s_Y,%s_Z", n, n, n);
     }
-    fputc('\n', f);
-    for (size_t i = 0; i < o->nframes; i++) {
+    return fputc('\n', f) == EOF ? -1 : 0;
+}
+
+int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
+{
+    for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
         fprintf(f, "%ld", o->first_frame + (long)i);
         for (size_t c = 0; c < o->nchannels; c++)
             for (int k = 0; k < 3; k++) {
@@ -128,6 +125,20 @@ int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
             }
         fputc('\n', f);
     }
+    return ferror(f) ? -1 : 0;
+}
+
+int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
+                          ofm_error *err)
+{
+    if (!o)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: no outputs", path);
+    outfile out;
+    int rc = outfile_open(&out, path, err);
+    if (rc)
+        return rc;
+    ofm_outputs_csv_header(out.f, o);
+    ofm_outputs_csv_rows(out.f, o, 0, o->nframes);
     return outfile_commit(&out, err);
 }
 
@@ -302,8 +313,35 @@ static int scalar_component(const ofm_channel *ch, size_t nframes)
     return best;
 }
 
+/* Sample of frame i of a channel as a C3D point sample s[4] (Vicon's
+ * layout, see ofm_outputs_to_c3d); sk: the scalar's component. */
+static void channel_sample(const ofm_channel *ch, size_t i, int sk,
+                           double scale, float *s)
+{
+    const double *v = ch->xyz + i * 3;
+    s[0] = s[1] = s[2] = 0.0f;
+    s[3] = -1.0f;
+    if (ch->kind == OFM_OUT_SCALAR) {
+        if (!isfinite(v[sk]))
+            return;
+        s[2] = (float)v[sk]; /* Vicon: (0, 0, value) */
+        s[3] = 0.0f;
+        return;
+    }
+    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
+        return;
+    for (int k = 0; k < 3; k++)
+        s[k] = (float)(v[k] * scale);
+    s[3] = 0.0f;
+}
+
+static double channel_scale(const ofm_channel *ch, double mm)
+{
+    return ch->kind == OFM_OUT_MARKER ? 1.0 / mm : 1.0;
+}
+
 static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *ch,
-                          size_t p, double scale)
+                          size_t p, double mm)
 {
     long shift = o->first_frame - c->first_frame;
     int sk = ch->kind == OFM_OUT_SCALAR ? scalar_component(ch, o->nframes) : 0;
@@ -312,26 +350,42 @@ static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *c
         long i = (long)f - shift;
         s[0] = s[1] = s[2] = 0.0f;
         s[3] = -1.0f;
-        if (i < 0 || (size_t)i >= o->nframes)
-            continue;
-        const double *v = ch->xyz + (size_t)i * 3;
-        if (ch->kind == OFM_OUT_SCALAR) {
-            if (!isfinite(v[sk]))
-                continue;
-            s[2] = (float)v[sk]; /* Vicon: (0, 0, value) */
-            s[3] = 0.0f;
-            continue;
-        }
-        if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
-            continue;
-        for (int k = 0; k < 3; k++)
-            s[k] = (float)(v[k] * scale);
-        s[3] = 0.0f;
+        if (i >= 0 && (size_t)i < o->nframes)
+            channel_sample(ch, (size_t)i, sk, channel_scale(ch, mm), s);
     }
 }
 
-/* Check the kinds and append every channel the C3D lacks in one go (each
- * append re-lays all samples, so one call instead of one per channel). */
+void ofm_outputs_samples(const ofm_outputs *o, size_t i0, size_t n, double mm,
+                         float *samples)
+{
+    for (size_t c = 0; c < o->nchannels; c++) {
+        const ofm_channel *ch = &o->channels[c];
+        int sk = ch->kind == OFM_OUT_SCALAR ? scalar_component(ch, o->nframes)
+                                            : 0;
+        for (size_t i = 0; i < n && i0 + i < o->nframes; i++)
+            channel_sample(ch, i0 + i, sk, channel_scale(ch, mm),
+                           samples + (i * o->nchannels + c) * 4);
+    }
+}
+
+/* Every kind valid and no name twice. */
+static int check_channels(const ofm_outputs *o, ofm_error *err)
+{
+    for (size_t i = 0; i < o->nchannels; i++) {
+        const ofm_channel *ch = &o->channels[i];
+        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_MARKER)
+            return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
+                                 ch->name, (int)ch->kind);
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(o->channels[j].name, ch->name) == 0)
+                return ofm_error_set(err, OFM_EUSAGE,
+                                     "outputs: %s: duplicate name", ch->name);
+    }
+    return OFM_OK;
+}
+
+/* Append every channel the C3D lacks in one go (each append re-lays all
+ * samples, so one call instead of one per channel). */
 static int add_missing_channels(ofm_c3d *c, const ofm_outputs *o,
                                 ofm_error *err)
 {
@@ -340,25 +394,53 @@ static int add_missing_channels(ofm_c3d *c, const ofm_outputs *o,
         return ofm_error_set(err, OFM_ENOMEM, "outputs: out of memory");
     size_t n = 0;
     int rc = OFM_OK;
-    for (size_t i = 0; i < o->nchannels && rc == OFM_OK; i++) {
-        const ofm_channel *ch = &o->channels[i];
-        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_MARKER) {
-            rc = ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
-                               ch->name, (int)ch->kind);
-            break;
-        }
-        if (ofm_c3d_point_index(c, ch->name) >= 0)
-            continue;
-        int dup = 0;
-        for (size_t j = 0; j < n && !dup; j++)
-            dup = strcmp(names[j], ch->name) == 0;
-        if (!dup)
-            names[n++] = ch->name;
-    }
-    if (rc == OFM_OK && n && ofm_c3d_add_points(c, n, names, NULL, err) < 0)
+    for (size_t i = 0; i < o->nchannels; i++)
+        if (ofm_c3d_point_index(c, o->channels[i].name) < 0)
+            names[n++] = o->channels[i].name;
+    if (n && ofm_c3d_add_points(c, n, names, NULL, err) < 0)
         rc = err ? err->code : OFM_ENOMEM;
     free(names);
     return rc;
+}
+
+int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err)
+{
+    char units[64] = "";
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
+    *mm = ofm_units_mm(units);
+    if (*mm == 0.0)
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "POINT:UNITS '%s' is not m, cm or mm", units);
+    return OFM_OK;
+}
+
+int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
+{
+    int rc;
+    double mm;
+    if (!o || !c)
+        return ofm_error_set(err, OFM_EUSAGE, "outputs_to_c3d: nothing to store");
+    if ((rc = check_channels(o, err)) || (rc = ofm_outputs_c3d_units(c, &mm, err)))
+        return rc;
+    char units[64] = "";
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
+    int used[4] = {0, 0, 0, 0};
+    for (size_t i = 0; i < o->nchannels; i++)
+        used[o->channels[i].kind] = 1;
+    for (int k = 1; k <= 3; k++)
+        if ((rc = update_list(c, o, k, err)) != 0)
+            return rc;
+    const char *pu = units[0] ? units : "mm";
+    for (int k = 1; k <= 3; k++)
+        if (used[k] &&
+            (rc = set_units_if_absent(c, KIND_UNITS[k], k == OFM_OUT_ANGLE ? "deg" : pu,
+                                      err)) != 0)
+            return rc;
+    if (!units[0] && (rc = set_units_if_absent(c, "UNITS", "mm", err)) != 0)
+        return rc;
+    return update_type_groups(c, used, err);
 }
 
 int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
@@ -376,38 +458,14 @@ int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
         fabs(o->rate - c->point_rate) > 1e-6 * c->point_rate)
         return ofm_error_set(err, OFM_EUSAGE, "outputs at %g Hz cannot go into a "
                              "C3D at %g Hz", o->rate, c->point_rate);
-    int rc0;
-    char units[64] = "";
-    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
-        units[0] = '\0';
-    double mm = ofm_units_mm(units);
-    if (mm == 0.0)
-        return ofm_error_set(err, OFM_EFORMAT,
-                             "POINT:UNITS '%s' is not m, cm or mm", units);
-    int used[4] = {0, 0, 0, 0};
-    if ((rc0 = add_missing_channels(c, o, err)) != 0)
-        return rc0;
+    int rc;
+    double mm;
+    if ((rc = ofm_outputs_c3d_units(c, &mm, err)) ||
+        (rc = check_channels(o, err)) || (rc = add_missing_channels(c, o, err)))
+        return rc;
     for (size_t i = 0; i < o->nchannels; i++) {
         const ofm_channel *ch = &o->channels[i];
-        used[ch->kind] = 1;
-        long p = ofm_c3d_point_index(c, ch->name);
-        if (p < 0)
-            return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: duplicate name",
-                                 ch->name);
-        store_channel(c, o, ch, (size_t)p,
-                      ch->kind == OFM_OUT_MARKER ? 1.0 / mm : 1.0);
+        store_channel(c, o, ch, (size_t)ofm_c3d_point_index(c, ch->name), mm);
     }
-    int rc;
-    for (int k = 1; k <= 3; k++)
-        if ((rc = update_list(c, o, k, err)) != 0)
-            return rc;
-    const char *pu = units[0] ? units : "mm";
-    for (int k = 1; k <= 3; k++)
-        if (used[k] &&
-            (rc = set_units_if_absent(c, KIND_UNITS[k], k == OFM_OUT_ANGLE ? "deg" : pu,
-                                      err)) != 0)
-            return rc;
-    if (!units[0] && (rc = set_units_if_absent(c, "UNITS", "mm", err)) != 0)
-        return rc;
-    return update_type_groups(c, used, err);
+    return ofm_outputs_declare_c3d(o, c, err);
 }

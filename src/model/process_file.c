@@ -1,0 +1,144 @@
+/*
+ * process_file.c — a walking trial's C3D in, the OFM outputs out, one
+ * block of frames at a time (ofm_process_c3d_files, model.h).
+ *
+ * The C3D writer asks for the output channels' samples block by block
+ * (ofm_c3d_write_with) while it writes the data section; each request is
+ * served from the stream's current block, fetching the next block when it
+ * runs out (the two block sizes need not agree), and the same frames go to
+ * the CSV as they pass. The channel names must be known before the writer
+ * starts, so the first block is processed first.
+ */
+#include "ofm/model.h"
+
+#include "model/model_priv.h"
+#include "model/outfile.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct job {
+    ofm_stream *st;
+    const ofm_outputs *cur;   /* current block */
+    size_t used;              /* its frames already served */
+    double mm;                /* mm per POINT:UNITS unit */
+    outfile csv;
+    int have_csv;
+    const char *source;       /* the trial's name, for the model's errors */
+} job;
+
+/* The model's errors name the trial, as ofm_run_dynamic_c3d()'s do. */
+static int name_source(const job *j, int rc, ofm_error *err)
+{
+    if (rc && j->source && err && !strstr(err->msg, j->source))
+        ofm_error_prefix(err, "%s: ", j->source);
+    return rc;
+}
+
+/* The current block with frames left, fetching the next when needed. */
+static int current(job *j, ofm_error *err)
+{
+    while (!j->cur || j->used == j->cur->nframes) {
+        int rc = ofm_stream_next(j->st, &j->cur, err);
+        j->used = 0;
+        if (rc)
+            return name_source(j, rc, err);
+        if (!j->cur)
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "outputs: the trial ended early");
+    }
+    return OFM_OK;
+}
+
+/* Serve frames [f0, f0 + n) in order; samples may be NULL (CSV only). */
+static int serve(job *j, size_t n, float *samples, ofm_error *err)
+{
+    for (size_t done = 0; done < n;) {
+        int rc = current(j, err);
+        if (rc)
+            return rc;
+        size_t k = j->cur->nframes - j->used;
+        if (k > n - done)
+            k = n - done;
+        if (samples)
+            ofm_outputs_samples(j->cur, j->used, k, j->mm,
+                                samples + done * j->cur->nchannels * 4);
+        if (j->have_csv &&
+            ofm_outputs_csv_rows(j->csv.f, j->cur, j->used, k) != 0)
+            return ofm_error_set(err, OFM_EIO, "%s: cannot write",
+                                 j->csv.path);
+        j->used += k;
+        done += k;
+    }
+    return OFM_OK;
+}
+
+static int fill(void *ctx, size_t frame0, size_t n, float *samples,
+                ofm_error *err)
+{
+    (void)frame0; /* the writer asks in order, as the stream gives */
+    return serve(ctx, n, samples, err);
+}
+
+static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const char *out_c3d,
+               size_t block, ofm_error *err)
+{
+    int rc;
+    /* the first block gives the channel names and kinds */
+    if ((rc = current(j, err)))
+        return rc;
+    const ofm_outputs *o = j->cur;
+    if (j->have_csv && ofm_outputs_csv_header(j->csv.f, o) != 0)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot write", j->csv.path);
+    if (!out_c3d)
+        return serve(j, c->nframes, NULL, err);
+    const char **labels = malloc((o->nchannels ? o->nchannels : 1) *
+                                 sizeof *labels);
+    if (!labels)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (size_t i = 0; i < o->nchannels; i++)
+        labels[i] = o->channels[i].name;
+    /* like Vicon's files, the output carries the calibration it came from */
+    rc = ofm_outputs_declare_c3d(o, c, err);
+    if (rc == OFM_OK)
+        rc = ofm_calib_to_c3d(cal, c, err);
+    if (rc == OFM_OK)
+        rc = ofm_c3d_write_with(c, o->nchannels, labels, NULL, block, fill, j,
+                                out_c3d, err);
+    free(labels);
+    return rc;
+}
+
+int ofm_process_c3d_files(ofm_c3d *c, const char *source, const ofm_calib *cal,
+                          const ofm_settings *overrides, const char *out_c3d,
+                          const char *out_csv, size_t block, char *warning,
+                          size_t warning_size, ofm_error *err)
+{
+    if (warning && warning_size)
+        warning[0] = '\0';
+    if (!c || !cal)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "ofm_process_c3d_files: no trial or calibration");
+    job j;
+    memset(&j, 0, sizeof j);
+    j.source = source;
+    int rc = ofm_outputs_c3d_units(c, &j.mm, err);
+    if (rc == OFM_OK)
+        rc = ofm_stream_open_c3d(c, source, cal, overrides, block, &j.st, err);
+    if (rc != OFM_OK)
+        return name_source(&j, rc, err);
+    if (out_csv && (rc = outfile_open(&j.csv, out_csv, err)) == OFM_OK)
+        j.have_csv = 1;
+    if (rc == OFM_OK)
+        rc = run(&j, c, cal, out_c3d, block, err);
+    if (warning && warning_size)
+        snprintf(warning, warning_size, "%s", ofm_stream_warning(j.st));
+    ofm_stream_close(j.st);
+    if (j.have_csv) {
+        if (rc == OFM_OK)
+            rc = outfile_commit(&j.csv, err);
+        else
+            outfile_abort(&j.csv);
+    }
+    return rc;
+}

@@ -1,0 +1,199 @@
+/*
+ * test_process_files.c — ofm_process_c3d_files() (model.h), the block-wise
+ * job `ofm process` and `ofm batch` run: for every block size its C3D file
+ * is byte for byte what the whole-trial calls give (ofm_process_dynamic +
+ * ofm_outputs_to_c3d + ofm_calib_to_c3d + ofm_c3d_write_mem) and its CSV
+ * what ofm_outputs_write_csv gives; the CSV alone works; errors name the
+ * trial and leave no output behind.
+ */
+#include "ofm/capi.h"
+#include "ofm/model.h"
+#include "ofm/synth.h"
+#include "testutil.h"
+
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = malloc(n > 0 ? (size_t)n : 1);
+    *len = b && n >= 0 ? fread(b, 1, (size_t)n, f) : 0;
+    fclose(f);
+    return b;
+}
+
+static int same_file_bytes(const char *path, const void *buf, size_t len)
+{
+    size_t n = 0;
+    char *b = slurp(path, &n);
+    int same = b && n == len && memcmp(b, buf, len) == 0;
+    free(b);
+    return same;
+}
+
+static int same_files(const char *a, const char *b)
+{
+    size_t n = 0;
+    char *x = slurp(a, &n);
+    int same = x && same_file_bytes(b, x, n);
+    free(x);
+    return same;
+}
+
+/* Files in dir whose name starts with prefix. */
+static int count_prefixed(const char *dir, const char *prefix)
+{
+    DIR *d = opendir(dir);
+    int n = 0;
+    struct dirent *e;
+    while (d && (e = readdir(d)))
+        n += strncmp(e->d_name, prefix, strlen(prefix)) == 0;
+    if (d)
+        closedir(d);
+    return n;
+}
+
+/* make() returns a fresh copy of the walking trial's C3D each call. */
+static void check_job(const char *what, ofm_c3d *(*make)(void),
+                      const ofm_calib *cal)
+{
+    ofm_error err;
+    char ref_csv[4200], out_c3d[4200], out_csv[4200];
+    snprintf(ref_csv, sizeof ref_csv, "%s/pf_ref.csv", test_tmpdir());
+    snprintf(out_c3d, sizeof out_c3d, "%s/pf_out.c3d", test_tmpdir());
+    snprintf(out_csv, sizeof out_csv, "%s/pf_out.csv", test_tmpdir());
+    /* the reference: the whole trial at once */
+    ofm_c3d *c = make();
+    ofm_outputs *o = NULL;
+    void *ref = NULL;
+    size_t ref_len = 0;
+    CHECK(c && ofm_run_dynamic_c3d(c, what, cal, NULL, &o, &err) == OFM_OK);
+    CHECK(o && ofm_outputs_to_c3d(o, c, &err) == OFM_OK);
+    CHECK(o && ofm_calib_to_c3d(cal, c, &err) == OFM_OK);
+    CHECK(o && ofm_c3d_write_mem(c, &ref, &ref_len, &err) == OFM_OK);
+    CHECK(o && ofm_outputs_write_csv(o, ref_csv, &err) == OFM_OK);
+    size_t nframes = c ? c->nframes : 0;
+    ofm_outputs_free(o);
+    ofm_c3d_free(c);
+    const size_t blocks[] = {1, 7, 64, 0, nframes, nframes + 3};
+    for (size_t k = 0; k < sizeof blocks / sizeof blocks[0]; k++) {
+        c = make();
+        char warning[512];
+        unlink(out_c3d);
+        unlink(out_csv);
+        int rc = ofm_process_c3d_files(c, what, cal, NULL, out_c3d, out_csv,
+                                       blocks[k], warning, sizeof warning,
+                                       &err);
+        CHECK_MSG(rc == OFM_OK, "%s block %zu: %s", what, blocks[k],
+                  rc ? err.msg : "");
+        CHECK_MSG(same_file_bytes(out_c3d, ref, ref_len),
+                  "%s block %zu: C3D differs from the whole-trial one", what,
+                  blocks[k]);
+        CHECK_MSG(same_files(out_csv, ref_csv),
+                  "%s block %zu: CSV differs from the whole-trial one", what,
+                  blocks[k]);
+        ofm_c3d_free(c);
+    }
+    /* the CSV alone */
+    c = make();
+    unlink(out_csv);
+    CHECK(ofm_process_c3d_files(c, what, cal, NULL, NULL, out_csv, 5, NULL, 0,
+                                &err) == OFM_OK);
+    CHECK(same_files(out_csv, ref_csv));
+    ofm_c3d_free(c);
+    /* an output folder that does not exist: an error, nothing left */
+    c = make();
+    unlink(out_csv);
+    char bad[4200];
+    snprintf(bad, sizeof bad, "%s/no/such/dir/x.c3d", test_tmpdir());
+    CHECK(ofm_process_c3d_files(c, what, cal, NULL, bad, out_csv, 16, NULL, 0,
+                                &err) == OFM_EIO);
+    CHECK(strstr(err.msg, "no/such/dir") != NULL);
+    CHECK(access(out_csv, F_OK) != 0);
+    CHECK(count_prefixed(test_tmpdir(), "pf_out.csv.") == 0);
+    ofm_c3d_free(c);
+    free(ref);
+    unlink(ref_csv);
+    unlink(out_c3d);
+    unlink(out_csv);
+}
+
+/* A model error names the trial and leaves neither output. */
+static void check_model_error(const char *what, ofm_c3d *(*make)(void),
+                              const ofm_calib *cal)
+{
+    ofm_error err;
+    char out_c3d[4200], out_csv[4200];
+    snprintf(out_c3d, sizeof out_c3d, "%s/pe_out.c3d", test_tmpdir());
+    snprintf(out_csv, sizeof out_csv, "%s/pe_out.csv", test_tmpdir());
+    ofm_settings bad;
+    ofm_settings_init(&bad);
+    bad.marker_diameter = -3; /* reaches the model, which refuses it */
+    for (size_t block = 4; block <= 4096; block *= 1024) {
+        ofm_c3d *c = make();
+        int rc = ofm_process_c3d_files(c, what, cal, &bad, out_c3d, out_csv,
+                                       block, NULL, 0, &err);
+        CHECK_MSG(rc == OFM_EMODEL, "%s block %zu: rc %d", what, block, rc);
+        CHECK_MSG(strstr(err.msg, what) && strstr(err.msg, "MarkerDiameter"),
+                  "%s: message '%s' does not name the trial and the value",
+                  what, err.msg);
+        CHECK(access(out_c3d, F_OK) != 0 && access(out_csv, F_OK) != 0);
+        CHECK(count_prefixed(test_tmpdir(), "pe_out.") == 0);
+        ofm_c3d_free(c);
+    }
+}
+
+static ofm_synth *sy;
+static ofm_c3d *make_synth(void)
+{
+    ofm_c3d *c = NULL;
+    ofm_error err;
+    return ofm_synth_trial_to_c3d(sy->dyn, &sy->settings, &c, &err) == OFM_OK
+               ? c : NULL;
+}
+
+static ofm_c3d *make_default(void)
+{
+    ofm_c3d *c = NULL;
+    ofm_error err;
+    const char *p = test_shared_path("data/openofm/Default/dynamic.c3d");
+    return p && ofm_c3d_read(p, &c, &err) == OFM_OK ? c : NULL;
+}
+
+int main(void)
+{
+    ofm_error err;
+    ofm_synth_opts so;
+    ofm_synth_opts_init(&so);
+    so.noise_mm = 0.5; /* REPLACE4's whole-trial averages then matter */
+    CHECK(ofm_synth_make(&so, &sy, &err) == OFM_OK);
+    ofm_calib *cal = NULL;
+    if (sy) {
+        ofm_settings s = sy->settings;
+        CHECK(ofm_calibrate(sy->stat, &s, &cal, &err) == OFM_OK);
+        if (cal) {
+            check_job("synthetic.c3d", make_synth, cal);
+            check_model_error("synthetic.c3d", make_synth, cal);
+        }
+        ofm_calib_free(cal);
+        cal = NULL;
+    }
+    const char *st = test_shared_path("data/openofm/Default/static.c3d");
+    if (st && ofm_run_static(st, NULL, &cal, &err) == OFM_OK) {
+        check_job("dynamic.c3d", make_default, cal);
+        ofm_calib_free(cal);
+    } else {
+        fprintf(stderr, "test_process_files: ../shared absent, Default not run\n");
+    }
+    ofm_synth_free(sy);
+    return test_finish();
+}
