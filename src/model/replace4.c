@@ -29,6 +29,18 @@ size_t ofm_replace4_navg(size_t nframes, int ends_trial, size_t trial_frames)
                                                          : nframes;
 }
 
+/* Add marker x's local position in sub-frame f (when both exist). */
+static void add_local(double sum[3], size_t *n, const geom_frame *f, int ok,
+                      const double *x)
+{
+    double l[3];
+    if (!ok || v3_isnan(x))
+        return;
+    geom_to_local(l, f, x);
+    v3_add(sum, sum, l);
+    (*n)++;
+}
+
 void ofm_replace4_accumulate(ofm_r4_sums *s, double *const p[4],
                              size_t nframes, size_t navg)
 {
@@ -37,12 +49,8 @@ void ofm_replace4_accumulate(ofm_r4_sums *s, double *const p[4],
     for (int k = 0; k < 4; k++)
         for (size_t i = 0; i < navg; i++) {
             geom_frame f;
-            double l[3];
-            if (subframe(&f, p, k, i) != 0 || v3_isnan(p[k] + 3 * i))
-                continue;
-            geom_to_local(l, &f, p[k] + 3 * i);
-            v3_add(s->sum[k], s->sum[k], l);
-            s->n[k]++;
+            int ok = subframe(&f, p, k, i) == 0;
+            add_local(s->sum[k], &s->n[k], &f, ok, p[k] + 3 * i);
         }
 }
 
@@ -56,20 +64,18 @@ void ofm_replace4_averages(const ofm_r4_sums *s, double avg[4][3])
     }
 }
 
-int ofm_replace4_apply(double *p[4], size_t nframes, const double avg[4][3],
-                       ofm_error *err)
+/* Predictions pred[k] (nframes * 3) from the sub-frames sf[k] and the
+ * averages, then the markers smoothed / filled from them. */
+static void blend(double *p[4], size_t nframes, const double avg[4][3],
+                  const geom_frame *sf, const unsigned char *ok, double *pred)
 {
-    /* every prediction from the original markers: all four first */
-    double *pred = malloc(4 * nframes * 3 * sizeof *pred + 1);
-    if (!pred)
-        return ofm_error_set(err, OFM_ENOMEM, "out of memory in REPLACE4");
     for (int k = 0; k < 4; k++) {
         double *out = pred + (size_t)k * nframes * 3;
         int have = !v3_isnan(avg[k]);
         for (size_t i = 0; i < nframes; i++) {
-            geom_frame f;
-            if (have && subframe(&f, p, k, i) == 0)
-                geom_to_global(out + 3 * i, &f, avg[k]);
+            size_t j = (size_t)k * nframes + i;
+            if (have && ok[j])
+                geom_to_global(out + 3 * i, &sf[j], avg[k]);
             else
                 v3_nan(out + 3 * i);
         }
@@ -87,20 +93,57 @@ int ofm_replace4_apply(double *p[4], size_t nframes, const double avg[4][3],
                 v3_mid(x, x, v);      /* smooth */
         }
     }
+}
+
+/* REPLACE4 with the averages `avg`, or (avg NULL) with the averages of
+ * frames [0, navg) of p itself, stored in `local` when not NULL. Every
+ * sub-frame is built once. */
+static int replace4(double *p[4], size_t nframes, size_t navg,
+                    const double avg[4][3], double local[4][3],
+                    ofm_error *err)
+{
+    /* every prediction from the original markers: all four first */
+    double *pred = malloc(4 * nframes * 3 * sizeof *pred + 1);
+    geom_frame *sf = malloc(4 * nframes * sizeof *sf + 1);
+    unsigned char *ok = malloc(4 * nframes + 1);
+    if (!pred || !sf || !ok) {
+        free(pred);
+        free(sf);
+        free(ok);
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory in REPLACE4");
+    }
+    for (int k = 0; k < 4; k++)
+        for (size_t i = 0; i < nframes; i++)
+            ok[k * nframes + i] = subframe(&sf[k * nframes + i], p, k, i) == 0;
+    double own[4][3];
+    if (!avg) {
+        ofm_r4_sums s = {{{0}}, {0}};
+        for (int k = 0; k < 4; k++)
+            for (size_t i = 0; i < navg && i < nframes; i++)
+                add_local(s.sum[k], &s.n[k], &sf[k * nframes + i],
+                          ok[k * nframes + i], p[k] + 3 * i);
+        ofm_replace4_averages(&s, own);
+        if (local)
+            for (int k = 0; k < 4; k++)
+                v3_copy(local[k], own[k]);
+        avg = (const double(*)[3])own;
+    }
+    blend(p, nframes, avg, sf, ok, pred);
     free(pred);
+    free(sf);
+    free(ok);
     return OFM_OK;
+}
+
+int ofm_replace4_apply(double *p[4], size_t nframes, const double avg[4][3],
+                       ofm_error *err)
+{
+    return replace4(p, nframes, 0, avg, NULL, err);
 }
 
 int ofm_replace4(double *p[4], size_t nframes, double local[4][3],
                  ofm_error *err)
 {
-    ofm_r4_sums s = {{{0}}, {0}};
-    double avg[4][3];
-    ofm_replace4_accumulate(&s, p, nframes,
-                            ofm_replace4_navg(nframes, 1, nframes));
-    ofm_replace4_averages(&s, avg);
-    if (local)
-        for (int k = 0; k < 4; k++)
-            v3_copy(local[k], avg[k]);
-    return ofm_replace4_apply(p, nframes, avg, err);
+    return replace4(p, nframes, ofm_replace4_navg(nframes, 1, nframes), NULL,
+                    local, err);
 }
