@@ -20,7 +20,8 @@
  * `ofm process` runs), reporting its peak RSS (getrusage) with the
  * high-water mark after each stage (/proc/self/status VmHWM); a third runs
  * `ofm process` itself (the ofm next to build/bench) and reports that
- * process's peak. Exit status 2 when a size of 100,000 frames or more
+ * process's peak, a fourth `ofm process --gap-fill` (which holds the whole
+ * trial). Exit status 2 when a size of 100,000 frames or more
  * peaks over 200 MB.
  */
 #include "ofm/c3d.h"
@@ -206,7 +207,7 @@ fail:
 /* The command line itself: `ofm process` in a child of this child, so
  * RUSAGE_CHILDREN holds that one process's peak. */
 static char ofm_cli[4096];
-static int cli_pipeline(const char *in, const char *out)
+static int cli_run(const char *in, const char *out, const char *extra)
 {
     double t0 = now();
     pid_t pid = fork();
@@ -214,7 +215,7 @@ static int cli_pipeline(const char *in, const char *out)
         return 1;
     if (pid == 0) {
         execl(ofm_cli, ofm_cli, "process", "--static",
-              default_path("static.c3d"), "--dynamic", in, "-o", out,
+              default_path("static.c3d"), "--dynamic", in, "-o", out, extra,
               (char *)NULL);
         _exit(127);
     }
@@ -225,9 +226,20 @@ static int cli_pipeline(const char *in, const char *out)
     }
     struct rusage ru;
     getrusage(RUSAGE_CHILDREN, &ru);
-    printf("  ofm process: peak RSS %.1f MB, %.2f s\n", ru.ru_maxrss / 1024.0,
-           now() - t0);
-    return 0;
+    printf("  ofm process%s%s: peak RSS %.1f MB, %.2f s\n", extra ? " " : "",
+           extra ? extra : "", ru.ru_maxrss / 1024.0, now() - t0);
+    return ru.ru_maxrss > 200 * 1024 ? 2 : 0;
+}
+
+static int cli_pipeline(const char *in, const char *out)
+{
+    return cli_run(in, out, NULL);
+}
+
+/* GapFill reads and fills the whole trial before the blocks. */
+static int cli_gapfill(const char *in, const char *out)
+{
+    return cli_run(in, out, "--gap-fill");
 }
 
 /* Run fn in a child; returns its exit status and the child's own peak RSS
@@ -330,10 +342,14 @@ int main(int argc, char **argv)
             break;
         }
         long rss_cli = 0;
-        if (ofm_cli[0] && in_child(cli_pipeline, in, out, &rss_cli) != 0) {
+        int crc = 0;
+        if (ofm_cli[0] && ((crc = in_child(cli_pipeline, in, out, &rss_cli)) == 1 ||
+                           (crc = in_child(cli_gapfill, in, out, &rss_cli)) == 1)) {
             rc = 1;
             break;
         }
+        if (crc == 2 && sizes[i] >= 100000)
+            rc = 2;
         kb_per_frame[i] = (double)rss / (double)sizes[i];
         int over = sizes[i] >= 100000 && rss > 200 * 1024;
         printf("  library: peak RSS %.1f MB (%.2f KB/frame)%s\n", rss / 1024.0,

@@ -7,8 +7,11 @@
  * "OFM2" + 4-byte little-endian length L + L bytes of static C3D + the
  * dynamic C3D (the seeds in fuzz/corpus/fuzz_process/ use this form).
  *
- * The outputs are then added to the walking trial's C3D and written; what
- * we write must read back with the same shape.
+ * The walking trial is also processed in blocks (ofm_stream over its C3D,
+ * a third of the frames per block): it must fail exactly when the whole
+ * trial fails and otherwise give bitwise the same outputs. The outputs
+ * are then added to the walking trial's C3D and written; what we write
+ * must read back with the same shape.
  *
  * Must never crash or hang; work is bounded by refusing files with more
  * than 20000 frames or 500 points (the model is linear in both). Every
@@ -91,9 +94,50 @@ static void write_back(const ofm_outputs *out, ofm_c3d *dc)
     free(buf);
 }
 
+static int same(double a, double b)
+{
+    return memcmp(&a, &b, sizeof a) == 0 || (isnan(a) && isnan(b));
+}
+
+/* Blocks of the walking trial's C3D against the whole-trial result
+ * (whole NULL: the whole trial failed, so must the stream). */
+static void check_stream(const ofm_c3d *dc, const ofm_calib *cal,
+                         const ofm_outputs *whole)
+{
+    ofm_error err;
+    ofm_stream *st = NULL;
+    size_t f = 0;
+    int rc = ofm_stream_open_c3d(dc, "dynamic.c3d", cal, NULL,
+                                 dc->nframes / 3 + 1, &st, &err);
+    const ofm_outputs *b = NULL;
+    while (rc == OFM_OK && (rc = ofm_stream_next(st, &b, &err)) == OFM_OK &&
+           b) {
+        if (!whole || b->nchannels != whole->nchannels ||
+            f + b->nframes > whole->nframes) {
+            fprintf(stderr, "stream: a block the whole trial does not have\n");
+            abort();
+        }
+        for (size_t c = 0; c < b->nchannels; c++)
+            for (size_t i = 0; i < b->nframes * 3; i++)
+                if (!same(b->channels[c].xyz[i],
+                          whole->channels[c].xyz[f * 3 + i])) {
+                    fprintf(stderr, "stream: %s frame %zu differs\n",
+                            b->channels[c].name, f + i / 3);
+                    abort();
+                }
+        f += b->nframes;
+    }
+    if ((rc == OFM_OK) != (whole != NULL) || (whole && f != whole->nframes)) {
+        fprintf(stderr, "stream: rc %d after %zu frames, whole trial %s\n", rc,
+                f, whole ? "ok" : "failed");
+        abort();
+    }
+    ofm_stream_close(st);
+}
+
 static void run(const ofm_trial *st, const ofm_trial *dy,
                 const ofm_settings *base, ofm_version v, int gap_fill,
-                ofm_c3d *dc)
+                ofm_c3d *dc, const ofm_c3d *pristine)
 {
     ofm_settings s = *base;
     s.version = v;
@@ -125,8 +169,10 @@ static void run(const ofm_trial *st, const ofm_trial *dy,
         if (!out || out->nframes != dy->nframes)
             abort();
         check_outputs(out, v == OFM_V1_1 ? "v1.1" : "v1.0");
-        if (dc && !gap_fill)
+        if (dc && !gap_fill) {
+            check_stream(pristine, cal, out);
             write_back(out, dc);
+        }
         VERBOSE("process v%d gap_fill %d: %zu channels\n", (int)v, gap_fill,
                 out->nchannels);
         ofm_outputs_free(out);
@@ -134,6 +180,8 @@ static void run(const ofm_trial *st, const ofm_trial *dy,
         abort();
     } else {
         VERBOSE("process v%d gap_fill %d: %s\n", (int)v, gap_fill, err.msg);
+        if (dc && !gap_fill)
+            check_stream(pristine, cal, NULL);
     }
     ofm_calib_free(cal);
     ofm_trial_free(fst);
@@ -169,9 +217,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         ofm_settings s;
         ofm_settings_init(&s);
         ofm_settings_from_c3d(sc, &s);
-        run(st, dy, &s, OFM_V1_0, 0, dc ? dc : sc);
-        run(st, dy, &s, OFM_V1_1, 0, dc ? dc : sc);
-        run(st, dy, &s, OFM_V1_0, 1, NULL);
+        /* write_back adds channels to the walking trial's C3D: the
+         * stream reads an untouched copy, as dy was read */
+        ofm_c3d *pristine = read_c3d(dp, dn, "dynamic.c3d");
+        if (pristine) {
+            run(st, dy, &s, OFM_V1_0, 0, dc ? dc : sc, pristine);
+            run(st, dy, &s, OFM_V1_1, 0, dc ? dc : sc, pristine);
+        }
+        run(st, dy, &s, OFM_V1_0, 1, NULL, NULL);
+        ofm_c3d_free(pristine);
     }
     ofm_trial_free(st);
     ofm_trial_free(dy);

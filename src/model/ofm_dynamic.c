@@ -526,14 +526,16 @@ static int stream_open(const stream_src *src, size_t nframes, double rate,
                        ? overrides->gap_fill
                        : cal->settings.gap_fill;
     if (rc == OFM_OK && gap_fill == 1) {
-        ofm_trial *t = NULL;
-        if (!src->whole)
-            rc = src_read(src, 0, nframes, &t, err);
-        if (rc == OFM_OK &&
-            !(st->filled = ofm_gapfill_copy(src->whole ? src->whole : t, NULL,
-                                            OFM_GAPFILL_DEFAULT, err)))
+        if (src->whole) { /* the caller's: fill a copy */
+            if (!(st->filled = ofm_gapfill_copy(src->whole, NULL,
+                                                OFM_GAPFILL_DEFAULT, err)))
+                rc = err && err->code ? err->code : OFM_ENOMEM;
+        } else if ((rc = src_read(src, 0, nframes, &st->filled, err)) ==
+                       OFM_OK &&
+                   ofm_gapfill_trial(st->filled, NULL, OFM_GAPFILL_DEFAULT,
+                                     err) < 0) { /* ours: fill in place */
             rc = err && err->code ? err->code : OFM_ENOMEM;
-        ofm_trial_free(t);
+        }
     }
     if (rc == OFM_OK && nframes > st->block)
         rc = first_pass(st, err);
