@@ -41,6 +41,14 @@ int ofm_run_dynamic_c3d(const ofm_c3d *c, const char *name,
 int ofm_run_dynamic(const char *path, const ofm_calib *cal,
                     const ofm_settings *over, ofm_outputs **out,
                     ofm_error *err);
+/* Read a walking trial and write its outputs to out_c3d and/or out_csv in
+ * blocks (ofm_process_c3d_files: memory does not grow with the outputs).
+ * An output that is the input file itself is refused (OFM_EUSAGE).
+ * warning: NULL or warning_size bytes for the skipped-foot line. */
+int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
+                          const ofm_settings *over, const char *out_c3d,
+                          const char *out_csv, char *warning,
+                          size_t warning_size, ofm_error *err);
 
 /* ---- settings --------------------------------------------------------- */
 

@@ -25,7 +25,7 @@ from . import _lib
 from ._lib import OFMError
 
 __all__ = ["OFMError", "OFMWarning", "C3D", "Calibration", "read_c3d", "static", "dynamic",
-           "process", "validate", "rmse"]
+           "process", "dynamic_to_files", "validate", "rmse"]
 
 _TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
 
@@ -313,6 +313,30 @@ def _dynamic(path, calib, with_info, options, stacklevel):
         _lib.ofm_outputs_free(h)
     _warn(path, info["warning"], stacklevel + 1)
     return (out, info) if with_info else out
+
+
+def dynamic_to_files(path, calib, c3d=None, csv=None, **options):
+    """Process a walking trial with a Calibration and write the outputs to
+    c3d (the trial with the OFM channels and the calibration, as `ofm
+    dynamic -o`) and/or csv (as `--csv`), block by block: memory does not
+    grow with the outputs, for trials too long to hold them. Returns the
+    warning ("" or the skipped-foot line, also issued as an OFMWarning)."""
+    if not isinstance(calib, Calibration):
+        raise TypeError("calib must be an openofm.Calibration")
+    if c3d is None and csv is None:
+        raise ValueError("dynamic_to_files: give c3d, csv or both")
+    s = _Settings(None, None, options)
+    err = _lib.Error()
+    buf = ctypes.create_string_buffer(512)
+    enc = lambda p: None if p is None else os.fsencode(p)
+    rc = _lib.ofm_run_dynamic_files(os.fsencode(path), calib._h, s.h, enc(c3d), enc(csv),
+                                    buf, len(buf), ctypes.byref(err))
+    if rc is None:
+        raise OFMError("the loaded libofm is too old for dynamic_to_files", 2)
+    _lib.check(rc, err)
+    warning = _s(buf.value) or ""
+    _warn(path, warning, 2)
+    return warning
 
 
 def process(static_path, dynamic_path, version="1.0", settings=None, with_info=False,

@@ -129,6 +129,7 @@ def _decl_optional(name, restype, *argtypes):
         globals()[name] = lambda *args: None
 
 
+_decl_optional("ofm_run_dynamic_files", _I, _C, _P, _P, _C, _C, ctypes.c_char_p, _S, _E)
 _decl_optional("ofm_capi_calib_warning", _C, _P)
 _decl_optional("ofm_capi_outputs_warning", _C, _P)
 

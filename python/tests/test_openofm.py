@@ -195,6 +195,40 @@ class TestDefault(unittest.TestCase):
         self.assertEqual(sorted(a), sorted(b))
         np.testing.assert_array_equal(a["RFFTBA"], b["RFFTBA"])
 
+    def test_dynamic_to_files(self):
+        s, d = os.path.join(DEFAULT, "static.c3d"), os.path.join(DEFAULT, "dynamic.c3d")
+        cal = openofm.static(s, version="1.0")
+        ref = openofm.dynamic(d, cal)
+        tmp = tempfile.mkdtemp()
+        try:
+            oc, ov = os.path.join(tmp, "walk.c3d"), os.path.join(tmp, "walk.csv")
+            self.assertEqual(openofm.dynamic_to_files(d, cal, c3d=oc, csv=ov), "")
+            # the C3D: the walking trial plus our channels, float32 of dynamic()'s
+            c = openofm.read_c3d(oc)
+            labels = [l.split(":")[-1] for l in c.labels]
+            for ch in ("RHFTBA", "LFFHFA", "RTIBA", "LHXFFA", "RFOF1", "LArchHeightIndex"):
+                got = c.points[:, labels.index(ch), :]
+                np.testing.assert_allclose(got, ref[ch].astype(np.float32), rtol=0,
+                                           atol=1e-4, equal_nan=True, err_msg=ch)
+            self.assertIn("RHFTBA", c.parameters["POINT"]["ANGLES"])
+            # the CSV: one row per frame, the same values to 9 digits
+            with open(ov) as f:
+                head = f.readline().strip().split(",")
+            rows = np.genfromtxt(ov, delimiter=",", skip_header=1)
+            self.assertEqual(rows.shape[0], 205)
+            np.testing.assert_array_equal(rows[:, 0], np.arange(191, 191 + 205))
+            col = head.index("RFFTBA_X")
+            np.testing.assert_allclose(rows[:, col:col + 3], ref["RFFTBA"], rtol=1e-8,
+                                       atol=1e-9, equal_nan=True)
+            # the input is never an output
+            with self.assertRaises(openofm.OFMError) as cm:
+                openofm.dynamic_to_files(d, cal, csv=d)
+            self.assertEqual(cm.exception.code, 2)
+            with self.assertRaises(ValueError):
+                openofm.dynamic_to_files(d, cal)
+        finally:
+            shutil.rmtree(tmp)
+
     def test_options_change_results(self):
         s, d = os.path.join(DEFAULT, "static.c3d"), os.path.join(DEFAULT, "dynamic.c3d")
         flat = openofm.process(s, d, RHindFootFlat=True)

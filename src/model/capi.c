@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 
 /* ---- pipeline --------------------------------------------------------- */
 
@@ -66,6 +67,37 @@ int ofm_run_dynamic(const char *path, const ofm_calib *cal,
     if (rc != OFM_OK)
         return rc;
     rc = ofm_run_dynamic_c3d(c, path, cal, over, out, err);
+    ofm_c3d_free(c);
+    return rc;
+}
+
+/* 1 when out names the same file as in (a link or another spelling). */
+static int same_file(const char *in, const char *out)
+{
+    struct stat a, b;
+    return out && stat(in, &a) == 0 && stat(out, &b) == 0 &&
+           a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
+                          const ofm_settings *over, const char *out_c3d,
+                          const char *out_csv, char *warning,
+                          size_t warning_size, ofm_error *err)
+{
+    if (warning && warning_size)
+        warning[0] = '\0';
+    if (!path)
+        return ofm_error_set(err, OFM_EUSAGE, "no walking trial");
+    if (same_file(path, out_c3d) || same_file(path, out_csv))
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "%s: refusing to write over the input",
+                             same_file(path, out_c3d) ? out_c3d : out_csv);
+    ofm_c3d *c = NULL;
+    int rc = ofm_c3d_read(path, &c, err);
+    if (rc != OFM_OK)
+        return rc;
+    rc = ofm_process_c3d_files(c, path, cal, over, out_c3d, out_csv, 0,
+                               warning, warning_size, err);
     ofm_c3d_free(c);
     return rc;
 }
