@@ -29,16 +29,7 @@ static ofm_c3d *load(const char *rel)
 
 static uint8_t *slurp(const char *rel, size_t *len)
 {
-    FILE *f = fopen(test_shared_path(rel), "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    rewind(f);
-    uint8_t *b = malloc((size_t)n + 1);
-    *len = fread(b, 1, (size_t)n, f);
-    fclose(f);
-    return b;
+    return (uint8_t *)test_read_file(test_shared_path(rel), len);
 }
 
 /* Same shape, labels, validity; coordinates equal within tol (0: bitwise). */

@@ -37,18 +37,7 @@ static char *path_in_tmp(const char *name)
 
 static unsigned char *slurp(const char *path, size_t *len)
 {
-    *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    rewind(f);
-    unsigned char *b = malloc(n > 0 ? (size_t)n : 1);
-    if (b)
-        *len = fread(b, 1, n > 0 ? (size_t)n : 0, f);
-    fclose(f);
-    return b;
+    return (unsigned char *)test_read_file(path, len);
 }
 
 static int exists(const char *path)

@@ -19,16 +19,7 @@
 
 static char *slurp(const char *path, size_t *len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc(n > 0 ? (size_t)n : 1);
-    *len = b && n >= 0 ? fread(b, 1, (size_t)n, f) : 0;
-    fclose(f);
-    return b;
+    return test_read_file(path, len);
 }
 
 static int same_file_bytes(const char *path, const void *buf, size_t len)

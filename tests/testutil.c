@@ -98,3 +98,22 @@ int test_finish(void)
     printf("%d checks, %d failed\n", test_checks, test_failures);
     return test_failures ? 1 : 0;
 }
+
+char *test_read_file(const char *path, size_t *len)
+{
+    if (len)
+        *len = 0;
+    FILE *f = path ? fopen(path, "rb") : NULL;
+    if (!f)
+        return NULL;
+    long n = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
+    char *b = n >= 0 && fseek(f, 0, SEEK_SET) == 0 ? malloc((size_t)n + 1) : NULL;
+    size_t got = b ? fread(b, 1, (size_t)n, f) : 0;
+    fclose(f);
+    if (!b)
+        return NULL;
+    b[got] = '\0';
+    if (len)
+        *len = got;
+    return b;
+}

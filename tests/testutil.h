@@ -29,6 +29,9 @@ const char *test_shared_dir(void);
 const char *test_shared_path(const char *rel);
 /* Path of a fresh temporary directory for this test program. */
 const char *test_tmpdir(void);
+/* A whole file in a malloc'd buffer with a NUL after its bytes (caller
+ * frees); its length in *len when len is not NULL. NULL when unreadable. */
+char *test_read_file(const char *path, size_t *len);
 /* Print the reason and exit 77 (ctest: skipped). */
 void test_skip(const char *why) __attribute__((noreturn));
 /* Prints "N checks, M failed" and returns the process exit code. */
