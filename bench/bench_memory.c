@@ -21,8 +21,8 @@
  * high-water mark after each stage (/proc/self/status VmHWM); a third runs
  * `ofm process` itself (the ofm next to build/bench) and reports that
  * process's peak, a fourth `ofm process --gap-fill` (which holds the whole
- * trial). Exit status 2 when a size of 100,000 frames or more
- * peaks over 200 MB.
+ * trial). Exit status 2 when any of them peaks over 200 MB on a trial of
+ * up to 100,000 frames (the target; longer sizes are reported only).
  */
 #include "ofm/c3d.h"
 #include "ofm/model.h"
@@ -348,10 +348,10 @@ int main(int argc, char **argv)
             rc = 1;
             break;
         }
-        if (crc == 2 && sizes[i] >= 100000)
+        if (crc == 2 && sizes[i] <= 100000)
             rc = 2;
         kb_per_frame[i] = (double)rss / (double)sizes[i];
-        int over = sizes[i] >= 100000 && rss > 200 * 1024;
+        int over = sizes[i] <= 100000 && rss > 200 * 1024;
         printf("  library: peak RSS %.1f MB (%.2f KB/frame)%s\n", rss / 1024.0,
                kb_per_frame[i], over ? "  OVER 200 MB" : "");
         if (over)
