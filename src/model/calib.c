@@ -581,16 +581,17 @@ int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
                                        "%s: PROCESSING:%s is missing (point %c%s "
                                        "needs X, Y and Z)", src, pn, SIDES[side], name);
             }
-            if (!rc && ofm_calib_set_point(cal, side, name, segment_of(name), xyz, err))
-                rc = ofm_error_prefix(err, "%s: PROCESSING:%s: ", src, p->name);
+            if (!rc && (rc = ofm_calib_set_point(cal, side, name, segment_of(name),
+                                                 xyz, err)))
+                ofm_error_prefix(err, "%s: PROCESSING:%s: ", src, p->name);
             continue;
         }
         if (p->name[0] == '%' || strncmp(p->name, "OFM", 3) == 0)
             continue;
         /* everything else Vicon stored (StaticPlantFlex, ...) is a value */
         if (valid_name(p->name, sizeof cal->values[0].name) &&
-            ofm_calib_set_value(cal, p->name, v, err) != 0)
-            rc = ofm_error_prefix(err, "%s: ", src);
+            (rc = ofm_calib_set_value(cal, p->name, v, err)) != 0)
+            ofm_error_prefix(err, "%s: ", src); /* rc kept: err may be NULL */
     }
     if (!rc && cal->npoints == 0)
         rc = ofm_error_set(err, OFM_EMODEL,

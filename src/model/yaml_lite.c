@@ -124,23 +124,29 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
             if (in_section && section_indent < 0) {
                 /* the previous `section:` had no entries: a null scalar */
                 int rc = fn(ctx, NULL, section, "", section_line, err);
-                if (rc)
-                    return ofm_error_prefix(err, "%s:%d: ", name, section_line);
+                if (rc) {
+                    ofm_error_prefix(err, "%s:%d: ", name, section_line);
+                    return rc; /* also when err is NULL */
+                }
             }
             in_section = 0;
             if (!*value) {
                 memcpy(section, key, strlen(key) + 1);
                 int rc = fn(ctx, section, NULL, NULL, line, err);
-                if (rc)
-                    return ofm_error_prefix(err, "%s:%d: ", name, line);
+                if (rc) {
+                    ofm_error_prefix(err, "%s:%d: ", name, line);
+                    return rc; /* also when err is NULL */
+                }
                 in_section = 1;
                 section_indent = -1;
                 section_line = line;
                 continue;
             }
             int rc = fn(ctx, NULL, key, value, line, err);
-            if (rc)
-                return ofm_error_prefix(err, "%s:%d: ", name, line);
+            if (rc) {
+                ofm_error_prefix(err, "%s:%d: ", name, line);
+                return rc; /* also when err is NULL */
+            }
             continue;
         }
         if (!in_section)
@@ -156,13 +162,17 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
         /* an empty value is a null entry; a deeper line after it is
          * reported as nesting by the indentation check above */
         int rc = fn(ctx, section, key, value, line, err);
-        if (rc)
-            return ofm_error_prefix(err, "%s:%d: ", name, line);
+        if (rc) {
+            ofm_error_prefix(err, "%s:%d: ", name, line);
+            return rc; /* also when err is NULL */
+        }
     }
     if (in_section && section_indent < 0) {
         int rc = fn(ctx, NULL, section, "", section_line, err);
-        if (rc)
-            return ofm_error_prefix(err, "%s:%d: ", name, section_line);
+        if (rc) {
+            ofm_error_prefix(err, "%s:%d: ", name, section_line);
+            return rc; /* also when err is NULL */
+        }
     }
     return OFM_OK;
 }
