@@ -163,6 +163,10 @@ static void test_crlf_bom_memory(void)
     const char glued[] = "subject_params:\n  MarkerDiameter: 9#mm\n";
     CHECK(ofm_settings_parse(glued, sizeof glued - 1, "mem.yml", &s, &err) == OFM_EFORMAT);
     CHECK(strstr(err.msg, "mem.yml:2:") != NULL);
+    /* without an error record a bad file still fails (the code is kept
+     * where the message gets its file:line prefix) */
+    CHECK(ofm_settings_parse(glued, sizeof glued - 1, "mem.yml", &s, NULL) ==
+          OFM_EFORMAT);
     /* an empty file sets nothing and is fine */
     CHECK(ofm_settings_parse("", 0, "empty.yml", &s, &err) == 0);
     CHECK(s.marker_diameter == 9.0);
