@@ -336,16 +336,16 @@ static int check_sides(ofm_stream *st, ofm_error *err)
     return OFM_OK;
 }
 
-/* Plug-in Gait pelvis and hips (v1.0) or the v1.1 pelvis points. */
-static int pelvis(dyn_ctx *c, ofm_error *err)
+/* Plug-in Gait pelvis and hips (v1.0; *pp receives the Plug-in Gait
+ * parameters the legs need too) or the v1.1 pelvis points. */
+static int pelvis(dyn_ctx *c, ofm_pig_params *pp, ofm_error *err)
 {
-    ofm_pig_params pp;
     int rc;
     if (c->set.version == OFM_V1_1) /* v1.1 uses no Plug-in Gait */
         return ofm_v11_pelvis_points(&c->p, err);
-    if ((rc = ofm_pig_params_from_settings(&pp, &c->set, err)))
+    if ((rc = ofm_pig_params_from_settings(pp, &c->set, err)))
         return rc;
-    return ofm_pig_pelvis(&c->p, &c->s, &pp, err);
+    return ofm_pig_pelvis(&c->p, &c->s, pp, err);
 }
 
 static int foot_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
@@ -397,7 +397,8 @@ static int run_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
         return rc;
     snprintf(c->out->warning, sizeof c->out->warning, "%s", st->warning);
     /* Plug-in Gait on the raw markers first, as in BodyBuilder */
-    if ((rc = pelvis(c, err)))
+    ofm_pig_params pp;
+    if ((rc = pelvis(c, &pp, err)))
         return rc;
     if (!st->have_pass) { /* this block is the whole trial */
         ofm_lab_acc lab;
@@ -406,14 +407,9 @@ static int run_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
         c->have_lab = ofm_lab_frame(&lab, st->lab_mode,
                                     c->set.travel_direction_x, &c->lab) == 0;
     }
-    if (c->set.version != OFM_V1_1) {
-        ofm_pig_params pp;
-        if ((rc = ofm_pig_params_from_settings(&pp, &c->set, err)))
+    for (int side = 0; c->set.version != OFM_V1_1 && side < 2; side++)
+        if ((rc = ofm_pig_leg(&c->p, &c->s, side, &pp, err)))
             return rc;
-        for (int side = 0; side < 2; side++)
-            if ((rc = ofm_pig_leg(&c->p, &c->s, side, &pp, err)))
-                return rc;
-    }
     for (int side = 0; side < 2; side++)
         if (c->side_ok[side] &&
             (rc = foot_side(c, side, st->have_pass ? &st->r4[side] : NULL,
@@ -432,6 +428,7 @@ static int first_pass(ofm_stream *st, ofm_error *err)
     dyn_ctx *c = &st->c;
     ofm_r4_sums sums[2][3];
     ofm_lab_acc lab;
+    ofm_pig_params pp;
     int rc;
     memset(sums, 0, sizeof sums);
     ofm_lab_init(&lab);
@@ -439,7 +436,7 @@ static int first_pass(ofm_stream *st, ofm_error *err)
         size_t n = st->nframes - f0 < st->block ? st->nframes - f0 : st->block;
         int last = f0 + n == st->nframes;
         if ((rc = load_block(st, f0, n, err)) ||
-            (rc = check_sides(st, err)) || (rc = pelvis(c, err)))
+            (rc = check_sides(st, err)) || (rc = pelvis(c, &pp, err)))
             return rc;
         ofm_lab_accumulate(&lab, &c->p);
         for (int side = 0; c->set.replace4 && side < 2; side++)

@@ -403,10 +403,11 @@ static int add_missing_channels(ofm_c3d *c, const ofm_outputs *o,
     return rc;
 }
 
-int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err)
+/* POINT:UNITS (units[64], "" when absent) and millimetres per unit. */
+static int point_units(const ofm_c3d *c, char units[64], double *mm,
+                       ofm_error *err)
 {
-    char units[64] = "";
-    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, 64) != 0)
         units[0] = '\0';
     *mm = ofm_units_mm(units);
     if (*mm == 0.0)
@@ -415,17 +416,21 @@ int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err)
     return OFM_OK;
 }
 
+int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err)
+{
+    char units[64];
+    return point_units(c, units, mm, err);
+}
+
 int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
 {
     int rc;
     double mm;
+    char units[64];
     if (!o || !c)
         return ofm_error_set(err, OFM_EUSAGE, "outputs_to_c3d: nothing to store");
-    if ((rc = check_channels(o, err)) || (rc = ofm_outputs_c3d_units(c, &mm, err)))
+    if ((rc = check_channels(o, err)) || (rc = point_units(c, units, &mm, err)))
         return rc;
-    char units[64] = "";
-    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
-        units[0] = '\0';
     int used[4] = {0, 0, 0, 0};
     for (size_t i = 0; i < o->nchannels; i++)
         used[o->channels[i].kind] = 1;
