@@ -9,7 +9,9 @@
  * Conventions
  *  - Point samples are stored as float x, y, z in the file's POINT:UNITS,
  *    already multiplied by POINT:SCALE for integer files, plus the residual:
- *    a sample with residual < 0 is invalid (its x, y, z are 0).
+ *    a sample with residual < 0 is invalid (its x, y, z are 0). A valid
+ *    sample always has finite x, y, z (the reader marks a NaN/infinite
+ *    one invalid; the writer stores such a sample as invalid).
  *  - Analog samples are stored scaled to real units:
  *      (raw - OFFSET) * SCALE * GEN_SCALE
  *    and the raw values are kept too, so a write reproduces the file.
@@ -111,7 +113,15 @@ static inline float *ofm_c3d_sample(const ofm_c3d *c, size_t f, size_t p)
  * float data. A corrupt parameter record or a data section cut short is
  * survived: what came before is kept and ofm_c3d_warning() says what was
  * lost. Only the header and parameter sections are held in memory while
- * the data section is decoded. */
+ * the data section is decoded. Only regular files are read: a pipe, device
+ * or directory is refused (OFM_EIO) before a byte is read.
+ *
+ * Limits, so that work and memory stay proportional to the file: at most
+ * OFM_C3D_MAX_PARAMS parameter records (the rest are ignored with a
+ * warning); never more frames than the data section holds (a frame of 0
+ * bytes: no points and no analog channels, means 0 frames); a sample whose
+ * coordinates are NaN or infinite is invalid whatever its residual word. */
+enum { OFM_C3D_MAX_PARAMS = 65535 };
 int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err);
 
 /* Read from memory; name is used in messages. The buffer is not kept. */
@@ -156,9 +166,12 @@ ofm_c3d *ofm_c3d_new(size_t nframes, double point_rate, long first_frame);
 
 void ofm_c3d_free(ofm_c3d *c);
 
-/* "" or one line saying why reading stopped early (e.g. a corrupt parameter
- * record after which the remaining parameters were ignored). The string
- * lives in c. */
+/* "" or one line of the reader's warnings, joined by "; ": why reading
+ * stopped early (a corrupt parameter record after which the remaining
+ * parameters were ignored, a data section cut short) and where the file
+ * contradicts itself and the reader chose (header analog shape against
+ * ANALOG:USED/RATE, ANALOG:RATE against the samples per frame, parameters
+ * past the limit). The string is owned by c: valid until ofm_c3d_free(). */
 const char *ofm_c3d_warning(const ofm_c3d *c);
 
 /* ---- parameters ------------------------------------------------------- */

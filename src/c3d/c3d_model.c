@@ -6,6 +6,8 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -37,6 +39,22 @@ c3d_priv *c3d_priv_get(ofm_c3d *c)
     if (!c->priv)
         c->priv = calloc(1, sizeof(c3d_priv));
     return c->priv;
+}
+
+void c3d_warn(c3d_priv *pv, const char *fmt, ...)
+{
+    size_t n = strlen(pv->warning);
+    if (n > 0 && n + 2 < sizeof pv->warning) {
+        memcpy(pv->warning + n, "; ", 3);
+        n += 2;
+    }
+    if (n + 1 >= sizeof pv->warning)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(pv->warning + n, sizeof pv->warning - n, fmt, ap);
+    va_end(ap);
+    pv->nwarnings++;
 }
 
 void c3d_priv_drop_point_words(ofm_c3d *c)

@@ -3,7 +3,7 @@
  *
  * Owns: the c3d_priv record hanging off ofm_c3d.priv. It keeps what a
  * rewrite needs to reproduce the file exactly (raw analog values, the raw
- * 4th point word) plus the reader's warning. Freed by ofm_c3d_free().
+ * 4th point word) plus the reader's warnings. Freed by ofm_c3d_free().
  */
 #ifndef OFM_C3D_PRIV_H
 #define OFM_C3D_PRIV_H
@@ -31,8 +31,21 @@ typedef struct c3d_priv {
     size_t point_word_count;
 
     int max_gap;              /* header word 6 */
-    char warning[256];        /* "" or why reading stopped early */
+    /* "" or the reader's warnings, one per thing it could not take as
+     * stored (a section cut short, header and parameters disagreeing),
+     * joined by "; " (c3d_warn). Owned by the priv record, so by the
+     * ofm_c3d: ofm_c3d_warning() hands it out read-only. */
+    char warning[1024];
+    size_t nwarnings;
 } c3d_priv;
+
+/* Append one warning (printf-style) to pv->warning; what does not fit is
+ * cut (the first warnings are the most important ones). */
+void c3d_warn(c3d_priv *pv, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
 
 /* The priv record, allocated on demand (NULL only when out of memory). */
 c3d_priv *c3d_priv_get(ofm_c3d *c);

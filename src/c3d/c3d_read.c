@@ -173,6 +173,9 @@ static int parse_params(rd *r, ofm_c3d *c, size_t start, size_t end,
 {
     size_t pos = start;
     char what[300];
+    size_t nparams = 0;
+    for (size_t i = 0; i < c->ngroups; i++)
+        nparams += c->groups[i].nparams;
     while (pos + 2 <= end) {
         int nlen = (int8_t)r->b[pos];
         int gid = (int8_t)r->b[pos + 1];
@@ -197,6 +200,12 @@ static int parse_params(rd *r, ofm_c3d *c, size_t start, size_t end,
         size_t offpos = pos + 2 + n;
         int next = get_i16(r, offpos);
         size_t q = offpos + 2;
+        if (gid > 0 && nparams >= OFM_C3D_MAX_PARAMS) {
+            free(name);
+            snprintf(warn, warnsz, "%.80s: more than %d parameters (record at byte %zu); "
+                     "parameters after it ignored", r->name, OFM_C3D_MAX_PARAMS, rec);
+            return 0;
+        }
         ofm_c3d_group *g = group_by_id(c, abs(gid), 1);
         if (!g) {
             free(name);
@@ -287,6 +296,7 @@ static int parse_params(rd *r, ofm_c3d *c, size_t start, size_t end,
                             }
                             g->params = np;
                             g->params[g->nparams++] = p;
+                            nparams++;
                             name = NULL;
                         }
                     }
@@ -419,6 +429,96 @@ nomem:
     return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
 }
 
+/* ---- data shape ----------------------------------------------------------- */
+
+/* Analog channels and samples per frame. */
+typedef struct shape {
+    size_t na, per;
+} shape;
+
+/* The header's analog shape: word 3 = channels x samples per frame (the
+ * total per frame), word 10 = samples per frame; ANALOG:USED splits the
+ * total when word 10 is 0 or disagrees. */
+static shape header_shape(size_t hanalog, size_t hper, size_t na_used)
+{
+    size_t per = hper, na = na_used;
+    if (hanalog == 0) {
+        na = 0;
+        per = 0;
+    } else if (per == 0) {
+        per = na ? hanalog / na : 0;
+        if (per * na != hanalog) {
+            na = hanalog;
+            per = 1;
+        }
+    } else if (na * per != hanalog) {
+        na = hanalog / per;
+        if (na * per != hanalog) {
+            na = hanalog;
+            per = 1;
+        }
+    }
+    return (shape){na, per};
+}
+
+/* Frame count the file claims for frames that `fits` of fit in the data
+ * section: header words 4 and 5 are 16-bit (a first frame of 0 is taken
+ * as 1). Longer trials carry TRIAL:ACTUAL_START_FIELD/END_FIELD (two
+ * words each, low first), POINT:LONG_FRAMES (float) or a POINT:FRAMES
+ * count (float, or int16 read as unsigned); they are used when they say
+ * more than the header and the data section holds them. */
+static void claimed_frames(const ofm_c3d *c, size_t hfirst, size_t hlast, size_t fits,
+                           size_t *first_out, size_t *n_out)
+{
+    size_t first = hfirst ? hfirst : 1;
+    size_t nframes = hlast >= first ? hlast - first + 1 : 0;
+    size_t s0, s1, e0, e1;
+    double v;
+    if (pcount(c, "TRIAL", "ACTUAL_START_FIELD", 0, &s0) == 0 &&
+        pcount(c, "TRIAL", "ACTUAL_START_FIELD", 1, &s1) == 0 &&
+        pcount(c, "TRIAL", "ACTUAL_END_FIELD", 0, &e0) == 0 &&
+        pcount(c, "TRIAL", "ACTUAL_END_FIELD", 1, &e1) == 0) {
+        uint32_t ts = (uint32_t)(s0 & 0xffff) | (uint32_t)(s1 & 0xffff) << 16;
+        uint32_t te = (uint32_t)(e0 & 0xffff) | (uint32_t)(e1 & 0xffff) << 16;
+        size_t n = (size_t)(te - ts) + 1;
+        if (te >= ts && ts > 0 && n > nframes && n <= fits) {
+            first = ts;
+            nframes = n;
+        }
+    }
+    const char *longer[2] = {"LONG_FRAMES", "FRAMES"};
+    for (int k = 0; k < 2; k++)
+        if (pnum(c, "POINT", longer[k], 0, 1, &v) == 0 && v > (double)nframes && v < 4e9 &&
+            (size_t)v <= fits)
+            nframes = (size_t)v;
+    *first_out = first;
+    *n_out = nframes;
+}
+
+/* One analog shape against the data section of `avail` bytes. */
+typedef struct shape_fit {
+    size_t frame_bytes;   /* bytes of one frame */
+    size_t fits;          /* whole frames the data section holds */
+    size_t first, nframes;/* the frames claimed */
+    int exact;            /* the claimed frames fill the data section but
+                             for less than one 512-byte block */
+} shape_fit;
+
+static int fit_shape(const ofm_c3d *c, shape s, size_t es, size_t avail, size_t hfirst,
+                     size_t hlast, shape_fit *out)
+{
+    size_t frame_vals, av, fb;
+    if (!c3d_mul(c->npoints, 4, &frame_vals) || !c3d_mul(s.na, s.per, &av) ||
+        frame_vals + av < frame_vals || !c3d_mul(frame_vals + av, es, &fb))
+        return -1;
+    out->frame_bytes = fb;
+    out->fits = fb ? avail / fb : SIZE_MAX;
+    claimed_frames(c, hfirst, hlast, out->fits, &out->first, &out->nframes);
+    out->exact = fb && out->nframes && out->nframes <= out->fits &&
+                 avail - out->nframes * fb < 512;
+    return 0;
+}
+
 /* ---- header events ------------------------------------------------------- */
 
 static int read_events(rd *r, ofm_c3d *c)
@@ -511,6 +611,12 @@ static inline int points_loop(const uint8_t *b, ofm_c3d *c, c3d_priv *pv, size_t
                 o += 8;
                 word = (float)iw;
                 res = iw < 0 ? -1.0f : (float)(iw & 0xff) * as;
+            }
+            /* NaN/infinite coordinates (pyCGM2 writes gaps so, or a huge
+             * POINT:SCALE overflows) make the sample invalid everywhere. */
+            if (res >= 0 && !(isfinite(x) && isfinite(y) && isfinite(z))) {
+                res = -1.0f;
+                word = -1.0f;   /* a rewrite stores it as invalid */
             }
             if (res < 0)
                 x = y = z = 0.0f;
@@ -841,44 +947,9 @@ static int read_all(rd *r, ofm_c3d *c)
     if (!isfinite(c->point_rate) || c->point_rate < 0)
         c->point_rate = 0;
 
-    /* Analog shape: header word 3 = channels x samples per frame. */
-    size_t per = hper, na = 0;
-    if (pcount(c, "ANALOG", "USED", 0, &na) != 0)
-        na = 0;
-    if (hanalog == 0) {
-        na = 0;
-        per = 0;
-    } else if (per == 0) {
-        per = na ? hanalog / na : 0;
-        if (per * na != hanalog) {
-            na = hanalog;
-            per = 1;
-        }
-    } else if (na * per != hanalog) {
-        na = hanalog / per;
-        if (na * per != hanalog) {
-            na = hanalog;
-            per = 1;
-        }
-    }
-    c->nanalog = na;
-    c->analog_per_frame = per ? per : 1;
-    if (na == 0)
-        c->analog_per_frame = per ? per : 1;
-    c->analog_rate = c->point_rate * (double)c->analog_per_frame;
-    if ((na == 0 || c->point_rate <= 0) && pnum(c, "ANALOG", "RATE", 0, 0, &v) == 0 &&
-        v >= 0 && isfinite(v))
-        c->analog_rate = v;   /* no channels: report what the file says */
-
     /* Data section start: header word 9, or POINT:DATA_START when the
      * header's value cannot be right (points into the header/parameters
      * or past the end of the file). */
-    size_t es = c->is_float ? 4 : 2;
-    size_t frame_vals, frame_bytes, point_bytes;
-    if (!c3d_mul(c->npoints, 4, &frame_vals) || frame_vals + hanalog < frame_vals ||
-        !c3d_mul(frame_vals + hanalog, es, &frame_bytes))
-        return fail(r, 2, "%s", "impossible number of points");
-    point_bytes = frame_vals * es;
     size_t dstart = hdr_dstart;
     size_t alt;
     if (pcount(c, "POINT", "DATA_START", 0, &alt) == 0 && alt != dstart) {
@@ -891,35 +962,74 @@ static int read_all(rd *r, ofm_c3d *c)
         return fail(r, 16, "%s", "data section pointer is before block 2");
     size_t dpos = (dstart - 1) * 512;
     size_t avail = dpos < r->flen ? r->flen - dpos : 0;
-    size_t fits = frame_bytes ? avail / frame_bytes : SIZE_MAX;
 
-    /* Frame count: header words 4 and 5 are 16-bit (a first frame of 0 is
-     * taken as 1). Longer trials carry TRIAL:ACTUAL_START_FIELD/END_FIELD
-     * (two words each, low first), POINT:LONG_FRAMES (float) or a
-     * POINT:FRAMES count (float, or int16 read as unsigned); they are used
-     * when they say more than the header and the data section holds them. */
-    size_t first = hfirst ? hfirst : 1;
-    size_t nframes = hlast >= first ? hlast - first + 1 : 0;
-    size_t s0, s1, e0, e1;
-    if (pcount(c, "TRIAL", "ACTUAL_START_FIELD", 0, &s0) == 0 &&
-        pcount(c, "TRIAL", "ACTUAL_START_FIELD", 1, &s1) == 0 &&
-        pcount(c, "TRIAL", "ACTUAL_END_FIELD", 0, &e0) == 0 &&
-        pcount(c, "TRIAL", "ACTUAL_END_FIELD", 1, &e1) == 0) {
-        uint32_t ts = (uint32_t)(s0 & 0xffff) | (uint32_t)(s1 & 0xffff) << 16;
-        uint32_t te = (uint32_t)(e0 & 0xffff) | (uint32_t)(e1 & 0xffff) << 16;
-        size_t n = (size_t)(te - ts) + 1;
-        if (te >= ts && ts > 0 && n > nframes && n <= fits) {
-            first = ts;
-            nframes = n;
+    /* Analog shape and frame count: the header's, unless the data section
+     * contradicts it and ANALOG:USED with ANALOG:RATE / POINT:RATE (or
+     * with header word 10) fits the data exactly; then that one, with a
+     * warning (c3d.org sample_24's MotionMonitor file). */
+    size_t es = c->is_float ? 4 : 2;
+    size_t na_used = 0;
+    if (pcount(c, "ANALOG", "USED", 0, &na_used) != 0 || na_used > 65535)
+        na_used = 0;
+    double arate = 0;
+    if (pnum(c, "ANALOG", "RATE", 0, 0, &arate) != 0 || !(arate > 0) || !isfinite(arate))
+        arate = 0;
+    shape cand[3];
+    int ncand = 0;
+    cand[ncand++] = header_shape(hanalog, hper, na_used);
+    if (na_used && arate > 0 && c->point_rate > 0) {
+        double q = arate / c->point_rate;
+        if (q >= 0.5 && q < 65535.5)
+            cand[ncand++] = (shape){na_used, (size_t)(q + 0.5)};
+    }
+    if (na_used && hper)
+        cand[ncand++] = (shape){na_used, hper};
+    shape_fit fit[3];
+    int pick = 0;
+    for (int k = 0; k < ncand; k++) {
+        if (fit_shape(c, cand[k], es, avail, hfirst, hlast, &fit[k]) != 0) {
+            if (k == 0)
+                return fail(r, 2, "%s", "impossible number of points");
+            continue;
+        }
+        if (k > 0 && !fit[0].exact && fit[k].exact && fit[k].frame_bytes != fit[0].frame_bytes) {
+            pick = k;
+            break;
         }
     }
-    const char *longer[2] = {"LONG_FRAMES", "FRAMES"};
-    for (int k = 0; k < 2; k++)
-        if (pnum(c, "POINT", longer[k], 0, 1, &v) == 0 && v > (double)nframes && v < 4e9 &&
-            (size_t)v <= fits && frame_bytes > 0)
-            nframes = (size_t)v;
+    if (pick)
+        c3d_warn(pv, "%.80s: header says %zu analog samples per frame, ANALOG:USED %zu x "
+                 "%zu per frame fit the data section (%zu bytes): used the parameters",
+                 r->name, hanalog, cand[pick].na, cand[pick].per, avail);
+    size_t na = cand[pick].na, per = cand[pick].per;
+    size_t frame_bytes = fit[pick].frame_bytes, fits = fit[pick].fits;
+    size_t point_bytes = c->npoints * 4 * es;   /* <= frame_bytes: no overflow */
+    size_t first = fit[pick].first, nframes = fit[pick].nframes;
+    c->nanalog = na;
+    c->analog_per_frame = per ? per : 1;
+
+    /* Analog rate: the file's own ANALOG:RATE when it gives the samples per
+     * frame (EVaRT: 1000 Hz at 60 Hz, 17 per frame), else the rate the
+     * samples per frame give, with a warning. No channels: what the file
+     * says. */
+    c->analog_rate = c->point_rate * (double)c->analog_per_frame;
+    if (na && c->point_rate > 0 && arate > 0) {
+        double q = arate / c->point_rate;
+        if (q >= 0.5 && q < 65535.5 && (size_t)(q + 0.5) == c->analog_per_frame)
+            c->analog_rate = arate;
+        else
+            c3d_warn(pv, "%.80s: ANALOG:RATE %g Hz disagrees with %zu analog samples per "
+                     "frame at %g Hz: used %g Hz", r->name, arate, c->analog_per_frame,
+                     c->point_rate, c->analog_rate);
+    }
+    if ((na == 0 || c->point_rate <= 0) && pnum(c, "ANALOG", "RATE", 0, 0, &v) == 0 &&
+        v >= 0 && isfinite(v))
+        c->analog_rate = v;   /* no channels: report what the file says */
     c->first_frame = (long)first;
 
+    /* A frame of no bytes holds no data: no frames. */
+    if (frame_bytes == 0)
+        nframes = 0;
     /* A data section cut short keeps its complete frames, with a warning. */
     if (frame_bytes && nframes > fits) {
         if (dpos >= r->flen) {
@@ -929,8 +1039,8 @@ static int read_all(rd *r, ofm_c3d *c)
             return fail(r, 16, "%s", what);
         }
         if (!pv->warning[0])
-            snprintf(pv->warning, sizeof pv->warning, "%.80s: data section truncated at byte %zu: "
-                     "%zu of %zu frames present", r->name, r->flen, fits, nframes);
+            c3d_warn(pv, "%.80s: data section truncated at byte %zu: %zu of %zu frames present",
+                     r->name, r->flen, fits, nframes);
         nframes = fits;
     }
     c->nframes = nframes;
