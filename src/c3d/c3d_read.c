@@ -7,6 +7,7 @@
  * buffer length before it is used; errors name the byte offset.
  */
 #include "c3d/c3d_priv.h"
+#include "c3d/c3d_file.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -1095,53 +1096,101 @@ int ofm_c3d_read_mem(const void *buf, size_t len, const char *name,
     return read_with(&r, out);
 }
 
-/* Not a regular file (a pipe, /dev/stdin): read all of it into memory. */
-static int read_stream(FILE *f, const char *path, const char *name, ofm_c3d **out,
-                       ofm_error *err)
+/* ---- input files (see c3d_file.h) -------------------------------------------- */
+
+static const char *file_kind(mode_t m)
 {
-    size_t len = 0, cap = 65536;
-    uint8_t *buf = malloc(cap);
-    while (buf) {
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (len < cap)
-            break;
-        uint8_t *nb = cap > SIZE_MAX / 2 ? NULL : realloc(buf, cap * 2);
-        if (!nb) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
+    if (S_ISDIR(m))
+        return "a directory";
+    if (S_ISFIFO(m))
+        return "a pipe";
+    if (S_ISCHR(m) || S_ISBLK(m))
+        return "a device";
+    if (S_ISSOCK(m))
+        return "a socket";
+    return "not a plain file";
+}
+
+int ofm_input_open(const char *path, FILE **f, size_t *size, ofm_error *err)
+{
+    *f = NULL;
+    *size = 0;
+    /* stat first: opening a FIFO for reading blocks until it has a writer */
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+        return ofm_error_set(err, OFM_EIO, "%s: not a regular file (%s); give a file",
+                             path, file_kind(st.st_mode));
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
+    /* fstat the open file too: the path may have changed in between */
+    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
+        fclose(fp);
+        return ofm_error_set(err, OFM_EIO, "%s: not a regular file (%s); give a file",
+                             path, file_kind(st.st_mode));
     }
-    if (!buf)
+    if (st.st_size < 0 || (uint64_t)st.st_size > (uint64_t)LONG_MAX ||
+        (uint64_t)st.st_size > (uint64_t)SIZE_MAX) {
+        fclose(fp);
+        return ofm_error_set(err, OFM_EIO, "%s: too large to read", path);
+    }
+    *f = fp;
+    *size = (size_t)st.st_size;
+    return OFM_OK;
+}
+
+int ofm_input_read(const char *path, size_t max, const char *kind, char **buf,
+                   size_t *len, ofm_error *err)
+{
+    *buf = NULL;
+    *len = 0;
+    FILE *f;
+    size_t size;
+    int rc = ofm_input_open(path, &f, &size, err);
+    if (rc)
+        return rc;
+    if (size > max) {
+        fclose(f);
+        return ofm_error_set(err, OFM_EFORMAT, "%s: larger than %zu bytes, not a %s file",
+                             path, max, kind);
+    }
+    /* read at most max + 1 bytes: the file may grow while it is read */
+    char *b = malloc(size + 2);
+    if (!b) {
+        fclose(f);
         return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    int rc = ferror(f) ? ofm_error_set(err, OFM_EIO, "%s: read error", path)
-                       : ofm_c3d_read_mem(buf, len, name, out, err);
-    free(buf);
-    return rc;
+    }
+    size_t n = fread(b, 1, size + 1, f);
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(b);
+        return ofm_error_set(err, OFM_EIO, "%s: read error", path);
+    }
+    if (n > max) {
+        free(b);
+        return ofm_error_set(err, OFM_EFORMAT, "%s: larger than %zu bytes, not a %s file",
+                             path, max, kind);
+    }
+    b[n] = '\0';
+    *buf = b;
+    *len = n;
+    return OFM_OK;
 }
 
 int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
+    FILE *f;
+    size_t flen;
+    int rc = ofm_input_open(path, &f, &flen, err);
+    if (rc)
+        return rc;
     const char *slash = strrchr(path, '/');
     const char *name = slash ? slash + 1 : path;
-    struct stat st;
-    int rc;
-    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < 0 ||
-        (uint64_t)st.st_size > (uint64_t)LONG_MAX) {
-        rc = read_stream(f, path, name, out, err);
-        fclose(f);
-        return rc;
-    }
     /* Load the first 64 KB (header + usually all parameters); the rest on
      * demand, the data section chunk by chunk. */
-    size_t flen = (size_t)st.st_size, first = flen < 65536 ? flen : 65536;
+    size_t first = flen < 65536 ? flen : 65536;
     rd r = {NULL, 0, name, OFM_C3D_INTEL, err, flen, f, NULL, 0};
     r.own = malloc(first + 1);
     if (!r.own) {

@@ -4,6 +4,7 @@
 #include "cli/cli_common.h"
 
 #include "cli/cli.h"
+#include "c3d/c3d_file.h"
 
 #include <errno.h>
 #include <signal.h>
@@ -271,10 +272,11 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
 int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path,
-                             strerror(errno));
+    FILE *f;
+    size_t size;
+    int orc = ofm_input_open(path, &f, &size, err);   /* regular files only */
+    if (orc)
+        return orc;
     unsigned char head[2] = {0, 0};
     size_t n = fread(head, 1, 2, f);
     fclose(f);

@@ -7,6 +7,7 @@
  */
 #include "ofm/model.h"
 
+#include "c3d/c3d_file.h"
 #include "model/outfile.h"
 
 #include <ctype.h>
@@ -376,25 +377,12 @@ int ofm_calib_parse(const char *text, size_t len, const char *name,
 int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
-    char *buf = malloc(CALIB_MAX_BYTES + 1);
-    if (!buf) {
-        fclose(f);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    }
-    size_t n = fread(buf, 1, CALIB_MAX_BYTES + 1, f);
-    int bad = ferror(f);
-    fclose(f);
-    int rc;
-    if (bad)
-        rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
-    else if (n > CALIB_MAX_BYTES)
-        rc = ofm_error_set(err, OFM_EFORMAT, "%s: larger than 16 MiB, not a "
-                           "calibration file", path);
-    else
-        rc = ofm_calib_parse(buf, n, path, out, err);
+    char *buf;
+    size_t n;
+    int rc = ofm_input_read(path, CALIB_MAX_BYTES, "calibration", &buf, &n, err);
+    if (rc)
+        return rc;
+    rc = ofm_calib_parse(buf, n, path, out, err);
     free(buf);
     return rc;
 }

@@ -7,6 +7,7 @@
  */
 #include "ofm/model.h"
 
+#include "c3d/c3d_file.h"
 #include "model/yaml_lite.h"
 
 #include <ctype.h>
@@ -399,19 +400,12 @@ int ofm_settings_parse(const char *text, size_t len, const char *name,
 
 int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
-    char *buf = malloc(SETTINGS_MAX_BYTES + 1);
-    if (!buf) {
-        fclose(f);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    }
-    size_t n = fread(buf, 1, SETTINGS_MAX_BYTES + 1, f);
-    int bad = ferror(f);
-    fclose(f);
-    int rc = bad ? ofm_error_set(err, OFM_EIO, "%s: read error", path)
-                 : ofm_settings_parse(buf, n, path, s, err);
+    char *buf;
+    size_t n;
+    int rc = ofm_input_read(path, SETTINGS_MAX_BYTES, "settings", &buf, &n, err);
+    if (rc)
+        return rc;
+    rc = ofm_settings_parse(buf, n, path, s, err);
     free(buf);
     return rc;
 }

@@ -1,0 +1,30 @@
+/*
+ * c3d_file.h — opening an input file: C3D, calibration file, settings file.
+ *
+ * Owns: nothing beyond what each call hands back (an open FILE, or a
+ * malloc'd buffer, both the caller's). It is the one place that asks the
+ * operating system what kind of file a path names (fstat, in c3d_read.c);
+ * only regular files are read, because a pipe, device (/dev/zero) or
+ * socket can block or never end and a directory reads as an error. When
+ * src/platform/ offers the file-kind query, these move behind it.
+ */
+#ifndef OFM_C3D_FILE_H
+#define OFM_C3D_FILE_H
+
+#include "ofm/error.h"
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* Open path for binary reading when it is a regular file; its size in
+ * *size. Otherwise OFM_EIO with "PATH: not a regular file (...)" or
+ * "PATH: cannot open: ...", and *f is NULL. */
+int ofm_input_open(const char *path, FILE **f, size_t *size, ofm_error *err);
+
+/* A whole regular file of at most max bytes in a malloc'd buffer with a
+ * NUL after its bytes (caller frees *buf); kind names the file in the
+ * too-large message ("calibration"). OFM_EFORMAT when larger than max. */
+int ofm_input_read(const char *path, size_t max, const char *kind, char **buf,
+                   size_t *len, ofm_error *err);
+
+#endif
