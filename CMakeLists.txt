@@ -28,7 +28,8 @@ endif()
 # Core library: libc and libm only. Every .c under src/ except the CLI.
 file(GLOB_RECURSE OFM_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/c3d/*.c ${CMAKE_SOURCE_DIR}/src/geom/*.c
-  ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/util/*.c)
+  ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/gait/*.c
+  ${CMAKE_SOURCE_DIR}/src/util/*.c)
 
 add_library(ofm_objects OBJECT ${OFM_CORE_SOURCES})
 target_include_directories(ofm_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)

@@ -3,6 +3,7 @@
 
 #include "cli/svg.h"
 #include "ofm/error.h"
+#include "ofm/gait.h"
 
 #include <errno.h>
 #include <math.h>
@@ -57,41 +58,25 @@ const char *fig_axis_label(int r, int col, ofm_version v)
 
 /* ---- events ----------------------------------------------------------- */
 
-static int cmp_long(const void *a, const void *b)
-{
-    long x = *(const long *)a, y = *(const long *)b;
-    return (x > y) - (x < y);
-}
-
 size_t fig_foot_strikes(const ofm_c3d *c, int side, fig_cycles *out)
 {
     out->nstrikes = 0;
-    const ofm_c3d_param *times = ofm_c3d_find_param(c, "EVENT", "TIMES");
-    if (!times || times->ndim < 1 || c->point_rate <= 0.0)
+    ofm_events ev;
+    if (ofm_events_read(c, &ev, NULL)) {
+        ofm_events_free(&ev);
         return 0;
-    size_t nev = times->dims[0] == 2 ? times->count / 2 : 0;
-    const char *want = side == OFM_LEFT ? "Left" : "Right";
-    for (size_t i = 0; i < nev && out->nstrikes <= FIG_MAX_CYCLES; i++) {
-        char ctx[64], label[64];
-        if (ofm_c3d_param_string(c, "EVENT", "CONTEXTS", i, ctx, sizeof ctx) ||
-            ofm_c3d_param_string(c, "EVENT", "LABELS", i, label, sizeof label))
-            break;
-        if (strcmp(ctx, want) != 0 || strcmp(label, "Foot Strike") != 0)
+    }
+    ofm_event_context ctx = side == OFM_LEFT ? OFM_CONTEXT_LEFT : OFM_CONTEXT_RIGHT;
+    for (size_t i = 0; i < ev.n && out->nstrikes <= FIG_MAX_CYCLES; i++) {
+        if (ev.ev[i].context != ctx ||
+            ofm_event_kind_of(&ev.ev[i]) != OFM_EVENT_FOOT_STRIKE)
             continue;
-        double mins, secs;
-        if (ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i, &mins) ||
-            ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i + 1, &secs))
-            break;
-        /* time 0 is file frame 1 */
-        double frame = (mins * 60.0 + secs) * c->point_rate + 1.0;
-        if (!isfinite(frame))
-            continue;
-        long idx = lround(frame) - c->first_frame;
+        long idx = ev.ev[i].frame - c->first_frame;   /* events are sorted */
         if (idx < 0 || (size_t)idx >= c->nframes)
             continue;
         out->strike[out->nstrikes++] = idx;
     }
-    qsort(out->strike, out->nstrikes, sizeof out->strike[0], cmp_long);
+    ofm_events_free(&ev);
     return out->nstrikes;
 }
 

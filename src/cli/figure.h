@@ -42,8 +42,9 @@ typedef struct fig_cycles {
     long strike[FIG_MAX_CYCLES + 1];
 } fig_cycles;
 
-/* Foot strikes of side ("Left"/"Right") from EVENT:CONTEXTS, LABELS,
- * TIMES; returns the number found inside the trial (0 when none). */
+/* Foot strikes of side (OFM_LEFT/OFM_RIGHT) from the file's events
+ * (ofm_events_read: the EVENT group, else the header events); returns the
+ * number found inside the trial (0 when none). */
 size_t fig_foot_strikes(const ofm_c3d *c, int side, fig_cycles *out);
 
 /* One curve: channel data of one side from one source. */

@@ -1,0 +1,114 @@
+/*
+ * gait.h — gait events of a walking trial: the event list, reading and
+ * writing it in a C3D, and detecting foot strike and foot off.
+ *
+ * Owns: an ofm_events list and its array (ofm_events_free() releases it).
+ *
+ * Conventions (as Vicon Nexus writes them; docs/gait.md)
+ *  - time: seconds from the start of the capture, not from the file's first
+ *    frame. frame: the file's own 1-based frame number,
+ *    frame = round(time * POINT:RATE) + 1; a trial whose header says it
+ *    starts at frame 306 has its first sample at time 305 / rate.
+ *  - context: Left, Right or General. label: "Foot Strike", "Foot Off" or
+ *    free text ("Event"). icon_id: 1 foot strike, 2 foot off, 0 general.
+ *  - Written as the EVENT group (USED, CONTEXTS, LABELS, DESCRIPTIONS,
+ *    SUBJECTS, ICON_IDS, GENERIC_FLAGS, TIMES 2 x N: minutes, seconds) and
+ *    the EVENT_CONTEXT group describing the three contexts.
+ */
+#ifndef OFM_GAIT_H
+#define OFM_GAIT_H
+
+#include <stddef.h>
+
+#include "ofm/c3d.h"
+#include "ofm/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+    OFM_CONTEXT_GENERAL = 0,
+    OFM_CONTEXT_LEFT = 1,
+    OFM_CONTEXT_RIGHT = 2
+} ofm_event_context;
+
+/* Which of the two gait events a label names (by label, then icon id). */
+typedef enum {
+    OFM_EVENT_OTHER = 0,
+    OFM_EVENT_FOOT_STRIKE = 1,
+    OFM_EVENT_FOOT_OFF = 2
+} ofm_event_kind;
+
+typedef enum {
+    OFM_SOURCE_FILE = 0,      /* read from the file (set in the lab) */
+    OFM_SOURCE_KINEMATIC = 1, /* detected from the markers */
+    OFM_SOURCE_FORCE = 2      /* detected from a force plate */
+} ofm_event_source;
+
+typedef struct ofm_event {
+    ofm_event_context context;
+    char label[64];          /* "Foot Strike", "Foot Off", free text */
+    char description[96];
+    char subject[64];        /* "" when the file names none */
+    double time;             /* seconds from the capture start */
+    long frame;              /* file frame number: round(time*rate) + 1 */
+    int icon_id;             /* 1 foot strike, 2 foot off, 0 other */
+    int generic_flag;
+    ofm_event_source source;
+} ofm_event;
+
+typedef struct ofm_events {
+    size_t n;
+    size_t cap;
+    ofm_event *ev;           /* n events; owned by the list */
+} ofm_events;
+
+/* Frame number of a time, and time of a frame number (see above). */
+long ofm_event_frame(double time, double rate);
+double ofm_event_time(long frame, double rate);
+
+/* Kind of an event ("Foot Strike" / "Foot Off" by label, case-insensitive;
+ * else icon 1 / 2 for a Left/Right event; else other). */
+ofm_event_kind ofm_event_kind_of(const ofm_event *e);
+
+/* "Left", "Right", "General". */
+const char *ofm_event_context_name(ofm_event_context c);
+
+/* A new event of a kind, filled with Nexus's label, description and icon. */
+ofm_event ofm_event_make(ofm_event_context ctx, ofm_event_kind kind,
+                         double time, double rate, ofm_event_source src);
+
+void ofm_events_init(ofm_events *e);
+void ofm_events_free(ofm_events *e);       /* and leaves it empty */
+int ofm_events_add(ofm_events *e, const ofm_event *ev, ofm_error *err);
+/* Sort by time, then context (stable for equal keys). */
+void ofm_events_sort(ofm_events *e);
+/* Remove the events of kind `kind` (OFM_EVENT_OTHER: every event) in
+ * context ctx, or in every context when ctx < 0. */
+void ofm_events_remove(ofm_events *e, int ctx, int kind);
+/* Count of events of a context (any when ctx < 0) and kind (any when
+ * kind < 0). */
+size_t ofm_events_count(const ofm_events *e, int ctx, int kind);
+/* Frame numbers (file numbering) of the events of context ctx and kind,
+ * ascending, at most max of them; returns how many there are in all. */
+size_t ofm_events_frames(const ofm_events *e, ofm_event_context ctx,
+                         ofm_event_kind kind, long *frames, size_t max);
+
+/* The events a file has: the EVENT group when it holds any, else the header
+ * events (labels such as RHS/LTO/RIC/LFO map to Left/Right foot strike and
+ * foot off; others stay General with their label). Sorted by time. Frames
+ * follow POINT:RATE. A malformed EVENT group (TIMES not 2 x N, too few
+ * CONTEXTS/LABELS) fails with a message naming the parameter. *out is
+ * initialised here (the caller frees it, also on failure). */
+int ofm_events_read(const ofm_c3d *c, ofm_events *out, ofm_error *err);
+
+/* Replace the EVENT group's events of c by ev (in Nexus's layout) and write
+ * EVENT_CONTEXT when c has none. Other groups, the header events and other
+ * EVENT parameters are kept. */
+int ofm_events_write(ofm_c3d *c, const ofm_events *ev, ofm_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

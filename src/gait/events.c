@@ -1,0 +1,444 @@
+/*
+ * events.c — the gait event list and its C3D form (EVENT group, header
+ * events). Conventions in include/ofm/gait.h.
+ */
+#include "ofm/gait.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+long ofm_event_frame(double time, double rate)
+{
+    double f = time * rate;
+    if (!isfinite(f) || f > 2e9 || f < -2e9)
+        return 0;
+    return lround(f) + 1;
+}
+
+double ofm_event_time(long frame, double rate)
+{
+    return rate > 0.0 ? (double)(frame - 1) / rate : 0.0;
+}
+
+static int ieq(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if (tolower((unsigned char)*a) != tolower((unsigned char)*b))
+            return 0;
+    return *a == *b;
+}
+
+ofm_event_kind ofm_event_kind_of(const ofm_event *e)
+{
+    if (ieq(e->label, "Foot Strike"))
+        return OFM_EVENT_FOOT_STRIKE;
+    if (ieq(e->label, "Foot Off"))
+        return OFM_EVENT_FOOT_OFF;
+    if (e->context != OFM_CONTEXT_GENERAL && e->label[0] == '\0') {
+        if (e->icon_id == 1)
+            return OFM_EVENT_FOOT_STRIKE;
+        if (e->icon_id == 2)
+            return OFM_EVENT_FOOT_OFF;
+    }
+    return OFM_EVENT_OTHER;
+}
+
+const char *ofm_event_context_name(ofm_event_context c)
+{
+    return c == OFM_CONTEXT_LEFT ? "Left" : c == OFM_CONTEXT_RIGHT ? "Right" : "General";
+}
+
+static void copy_str(char *dst, size_t size, const char *src)
+{
+    snprintf(dst, size, "%s", src);
+}
+
+ofm_event ofm_event_make(ofm_event_context ctx, ofm_event_kind kind,
+                         double time, double rate, ofm_event_source src)
+{
+    ofm_event e;
+    memset(&e, 0, sizeof e);
+    e.context = ctx;
+    e.time = time;
+    e.frame = ofm_event_frame(time, rate);
+    e.source = src;
+    if (kind == OFM_EVENT_FOOT_STRIKE) {
+        copy_str(e.label, sizeof e.label, "Foot Strike");
+        copy_str(e.description, sizeof e.description,
+                 "The moment any part of the foot first contacts the floor");
+        e.icon_id = 1;
+    } else if (kind == OFM_EVENT_FOOT_OFF) {
+        copy_str(e.label, sizeof e.label, "Foot Off");
+        copy_str(e.description, sizeof e.description,
+                 "The moment the foot leaves the floor");
+        e.icon_id = 2;
+    } else {
+        copy_str(e.label, sizeof e.label, "Event");
+    }
+    return e;
+}
+
+/* ---- the list ---------------------------------------------------------- */
+
+void ofm_events_init(ofm_events *e)
+{
+    e->n = e->cap = 0;
+    e->ev = NULL;
+}
+
+void ofm_events_free(ofm_events *e)
+{
+    free(e->ev);
+    ofm_events_init(e);
+}
+
+int ofm_events_add(ofm_events *e, const ofm_event *ev, ofm_error *err)
+{
+    if (e->n == e->cap) {
+        size_t cap = e->cap ? 2 * e->cap : 16;
+        ofm_event *p = realloc(e->ev, cap * sizeof *p);
+        if (!p)
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory for %zu events", cap);
+        e->ev = p;
+        e->cap = cap;
+    }
+    e->ev[e->n++] = *ev;
+    return 0;
+}
+
+static int before(const ofm_event *a, const ofm_event *b)
+{
+    if (a->time != b->time)
+        return a->time < b->time;
+    return a->context < b->context;
+}
+
+void ofm_events_sort(ofm_events *e)
+{
+    /* insertion sort: stable, lists are short */
+    for (size_t i = 1; i < e->n; i++) {
+        ofm_event t = e->ev[i];
+        size_t j = i;
+        while (j > 0 && before(&t, &e->ev[j - 1])) {
+            e->ev[j] = e->ev[j - 1];
+            j--;
+        }
+        e->ev[j] = t;
+    }
+}
+
+static int matches(const ofm_event *ev, int ctx, int kind)
+{
+    return (ctx < 0 || (int)ev->context == ctx) &&
+           (kind < 0 || (int)ofm_event_kind_of(ev) == kind);
+}
+
+void ofm_events_remove(ofm_events *e, int ctx, int kind)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < e->n; i++)
+        if (!matches(&e->ev[i], ctx, kind == OFM_EVENT_OTHER ? -1 : kind))
+            e->ev[k++] = e->ev[i];
+    e->n = k;
+}
+
+size_t ofm_events_count(const ofm_events *e, int ctx, int kind)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < e->n; i++)
+        k += matches(&e->ev[i], ctx, kind) ? 1u : 0u;
+    return k;
+}
+
+static int cmp_long(const void *a, const void *b)
+{
+    long x = *(const long *)a, y = *(const long *)b;
+    return (x > y) - (x < y);
+}
+
+size_t ofm_events_frames(const ofm_events *e, ofm_event_context ctx,
+                         ofm_event_kind kind, long *frames, size_t max)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < e->n; i++)
+        if (matches(&e->ev[i], (int)ctx, (int)kind)) {
+            if (k < max)
+                frames[k] = e->ev[i].frame;
+            k++;
+        }
+    qsort(frames, k < max ? k : max, sizeof *frames, cmp_long);
+    return k;
+}
+
+/* ---- reading ------------------------------------------------------------- */
+
+static ofm_event_context parse_context(const char *s)
+{
+    if (ieq(s, "Left"))
+        return OFM_CONTEXT_LEFT;
+    if (ieq(s, "Right"))
+        return OFM_CONTEXT_RIGHT;
+    return OFM_CONTEXT_GENERAL;
+}
+
+/* Number of strings in a char parameter (second dimension; 1 for one
+ * string), 0 when absent. */
+static size_t nstrings(const ofm_c3d *c, const char *name)
+{
+    const ofm_c3d_param *p = ofm_c3d_find_param(c, "EVENT", name);
+    if (!p || p->type != OFM_C3D_CHAR)
+        return 0;
+    if (p->ndim < 2)
+        return p->ndim == 1 && p->dims[0] > 0 ? 1 : 0;
+    return p->dims[0] > 0 ? p->count / (size_t)p->dims[0] : 0;
+}
+
+static void opt_string(const ofm_c3d *c, const char *name, size_t i,
+                       char *buf, size_t size)
+{
+    if (i >= nstrings(c, name) ||
+        ofm_c3d_param_string(c, "EVENT", name, i, buf, size))
+        buf[0] = '\0';
+}
+
+static int opt_int(const ofm_c3d *c, const char *name, size_t i, int dflt)
+{
+    double v;
+    if (ofm_c3d_param_number(c, "EVENT", name, i, &v) || !isfinite(v) ||
+        fabs(v) > 1e6)
+        return dflt;
+    return (int)v;
+}
+
+static int read_group(const ofm_c3d *c, const char *name, ofm_events *out,
+                      ofm_error *err)
+{
+    const ofm_c3d_param *times = ofm_c3d_find_param(c, "EVENT", "TIMES");
+    double used_d = -1.0;
+    int has_used = ofm_c3d_param_number(c, "EVENT", "USED", 0, &used_d) == 0;
+    if (!times)
+        return has_used && used_d > 0.0
+                   ? ofm_error_set(err, OFM_EFORMAT,
+                                   "%s: EVENT:USED is %g but EVENT:TIMES is missing",
+                                   name, used_d)
+                   : 0;
+    if (times->type == OFM_C3D_CHAR || times->ndim < 1 || times->dims[0] != 2 ||
+        (times->ndim == 1 && times->count != 2))
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "%s: EVENT:TIMES is not 2 x N (minutes, seconds)", name);
+    size_t n = times->count / 2;
+    if (has_used) {
+        if (!(used_d >= 0.0) || used_d > (double)n)
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "%s: EVENT:USED is %g but EVENT:TIMES holds %zu events",
+                                 name, used_d, n);
+        /* USED = 0 beside a complete TIMES/CONTEXTS/LABELS set is a writer
+         * that forgot the count (Default's files carry USED = 0): read the
+         * set. */
+        if (used_d >= 1.0 || nstrings(c, "CONTEXTS") < n || nstrings(c, "LABELS") < n)
+            n = (size_t)used_d;
+    }
+    if (n == 0)
+        return 0;
+    if (nstrings(c, "CONTEXTS") < n || nstrings(c, "LABELS") < n)
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "%s: EVENT:CONTEXTS or EVENT:LABELS has fewer than %zu strings",
+                             name, n);
+    for (size_t i = 0; i < n; i++) {
+        ofm_event e;
+        memset(&e, 0, sizeof e);
+        char ctx[64];
+        opt_string(c, "CONTEXTS", i, ctx, sizeof ctx);
+        e.context = parse_context(ctx);
+        opt_string(c, "LABELS", i, e.label, sizeof e.label);
+        opt_string(c, "DESCRIPTIONS", i, e.description, sizeof e.description);
+        opt_string(c, "SUBJECTS", i, e.subject, sizeof e.subject);
+        e.icon_id = opt_int(c, "ICON_IDS", i, 0);
+        e.generic_flag = opt_int(c, "GENERIC_FLAGS", i, 0);
+        double mins = 0.0, secs = 0.0;
+        if (ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i, &mins) ||
+            ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i + 1, &secs))
+            return ofm_error_set(err, OFM_EFORMAT, "%s: EVENT:TIMES is not numeric", name);
+        e.time = mins * 60.0 + secs;
+        if (!isfinite(e.time) || fabs(e.time) > 1e7)
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "%s: EVENT:TIMES of event %zu is not a time (%g min %g s)",
+                                 name, i + 1, mins, secs);
+        e.frame = ofm_event_frame(e.time, c->point_rate);
+        e.source = OFM_SOURCE_FILE;
+        if (ofm_events_add(out, &e, err))
+            return -1;
+    }
+    return 0;
+}
+
+/* Header events: "RHS", "LTO", "RIC", "LFO", "LFS" ... */
+static void header_event(const ofm_c3d_event *h, double rate, ofm_event *e)
+{
+    memset(e, 0, sizeof *e);
+    char lab[8];
+    size_t k = 0;
+    for (size_t i = 0; i < 4 && h->label[i]; i++)
+        if (h->label[i] != ' ')
+            lab[k++] = (char)toupper((unsigned char)h->label[i]);
+    lab[k] = '\0';
+    ofm_event_kind kind = OFM_EVENT_OTHER;
+    ofm_event_context ctx = OFM_CONTEXT_GENERAL;
+    if (k == 3 && (lab[0] == 'L' || lab[0] == 'R')) {
+        const char *s = lab + 1;
+        if (!strcmp(s, "HS") || !strcmp(s, "IC") || !strcmp(s, "FS"))
+            kind = OFM_EVENT_FOOT_STRIKE;
+        else if (!strcmp(s, "TO") || !strcmp(s, "FO"))
+            kind = OFM_EVENT_FOOT_OFF;
+        if (kind != OFM_EVENT_OTHER)
+            ctx = lab[0] == 'L' ? OFM_CONTEXT_LEFT : OFM_CONTEXT_RIGHT;
+    }
+    *e = ofm_event_make(ctx, kind, h->time, rate, OFM_SOURCE_FILE);
+    if (kind == OFM_EVENT_OTHER) {
+        copy_str(e->label, sizeof e->label, lab);
+        e->description[0] = '\0';
+    }
+}
+
+int ofm_events_read(const ofm_c3d *c, ofm_events *out, ofm_error *err)
+{
+    ofm_events_init(out);
+    const char *name = "C3D";
+    if (read_group(c, name, out, err))
+        return -1;
+    if (out->n == 0)
+        for (size_t i = 0; i < c->nevents; i++) {
+            ofm_event e;
+            if (!isfinite(c->events[i].time))
+                continue;
+            header_event(&c->events[i], c->point_rate, &e);
+            if (ofm_events_add(out, &e, err))
+                return -1;
+        }
+    ofm_events_sort(out);
+    return 0;
+}
+
+/* ---- writing ----------------------------------------------------------- */
+
+/* n strings as one char parameter of width w (at least 1). */
+static int set_strings(ofm_c3d *c, const char *group, const char *pname,
+                       size_t n, const char *(*get)(const void *, size_t),
+                       const void *ctx, size_t minw, ofm_error *err)
+{
+    size_t w = minw;
+    for (size_t i = 0; i < n; i++) {
+        size_t l = strlen(get(ctx, i));
+        if (l > w)
+            w = l;
+    }
+    if (w > 255)
+        w = 255;
+    size_t m = n ? n : 1;
+    char *buf = malloc(w * m);
+    if (!buf)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory writing %s:%s", group, pname);
+    memset(buf, ' ', w * m);
+    for (size_t i = 0; i < n; i++) {
+        const char *s = get(ctx, i);
+        size_t l = strlen(s);
+        memcpy(buf + i * w, s, l < w ? l : w);
+    }
+    int dims[2] = {(int)w, (int)n};
+    int rc = ofm_c3d_set_param(c, group, pname, "", OFM_C3D_CHAR, 2, dims, buf, err);
+    free(buf);
+    return rc;
+}
+
+static const char *ev_context(const void *p, size_t i)
+{
+    return ofm_event_context_name(((const ofm_events *)p)->ev[i].context);
+}
+static const char *ev_label(const void *p, size_t i)
+{
+    return ((const ofm_events *)p)->ev[i].label;
+}
+static const char *ev_desc(const void *p, size_t i)
+{
+    return ((const ofm_events *)p)->ev[i].description;
+}
+static const char *ev_subject(const void *p, size_t i)
+{
+    return ((const ofm_events *)p)->ev[i].subject;
+}
+static const char *const ctx_labels[3] = {"Left", "Right", "General"};
+static const char *const ctx_descs[3] = {"Left side", "Right side",
+                                         "For other events"};
+static const char *ctx_label(const void *p, size_t i)
+{
+    (void)p;
+    return ctx_labels[i];
+}
+static const char *ctx_desc(const void *p, size_t i)
+{
+    (void)p;
+    return ctx_descs[i];
+}
+
+static int write_context_group(ofm_c3d *c, ofm_error *err)
+{
+    if (ofm_c3d_find_group(c, "EVENT_CONTEXT"))
+        return 0;
+    int16_t used = 3, icons[3] = {0, 0, 0};
+    int16_t colours[9] = {192, 0, 0, 0, 192, 0, 0, 0, 192};
+    int d3[1] = {3}, d33[2] = {3, 3};
+    if (ofm_c3d_set_param(c, "EVENT_CONTEXT", "USED", "", OFM_C3D_INT16, 0, NULL, &used, err) ||
+        ofm_c3d_set_param(c, "EVENT_CONTEXT", "ICON_IDS", "", OFM_C3D_INT16, 1, d3, icons, err) ||
+        set_strings(c, "EVENT_CONTEXT", "LABELS", 3, ctx_label, NULL, 16, err) ||
+        set_strings(c, "EVENT_CONTEXT", "DESCRIPTIONS", 3, ctx_desc, NULL, 32, err) ||
+        ofm_c3d_set_param(c, "EVENT_CONTEXT", "COLOURS", "", OFM_C3D_INT16, 2, d33, colours, err))
+        return -1;
+    return 0;
+}
+
+int ofm_events_write(ofm_c3d *c, const ofm_events *ev, ofm_error *err)
+{
+    if (ev->n > 32767)
+        return ofm_error_set(err, OFM_EUSAGE, "%zu events, at most 32767 fit EVENT:USED", ev->n);
+    size_t n = ev->n;
+    size_t m = n ? n : 1;
+    float *times = calloc(2 * m, sizeof *times);
+    int16_t *icons = calloc(m, sizeof *icons);
+    int8_t *flags = calloc(m, sizeof *flags);
+    int rc = -1;
+    if (!times || !icons || !flags) {
+        ofm_error_set(err, OFM_ENOMEM, "out of memory writing %zu events", n);
+        goto done;
+    }
+    for (size_t i = 0; i < n; i++) {
+        double t = ev->ev[i].time;
+        double mins = floor(t / 60.0);
+        if (t >= 0.0 && t < 60.0)
+            mins = 0.0;
+        times[2 * i] = (float)mins;
+        times[2 * i + 1] = (float)(t - 60.0 * mins);
+        icons[i] = (int16_t)ev->ev[i].icon_id;
+        flags[i] = (int8_t)(ev->ev[i].generic_flag != 0);
+    }
+    int16_t used = (int16_t)n;
+    int dn[1] = {(int)n}, dt[2] = {2, (int)n};
+    if (ofm_c3d_set_param(c, "EVENT", "USED", "", OFM_C3D_INT16, 0, NULL, &used, err) ||
+        set_strings(c, "EVENT", "CONTEXTS", n, ev_context, ev, 16, err) ||
+        set_strings(c, "EVENT", "LABELS", n, ev_label, ev, 32, err) ||
+        set_strings(c, "EVENT", "DESCRIPTIONS", n, ev_desc, ev, 80, err) ||
+        set_strings(c, "EVENT", "SUBJECTS", n, ev_subject, ev, 32, err) ||
+        ofm_c3d_set_param(c, "EVENT", "ICON_IDS", "", OFM_C3D_INT16, 1, dn, icons, err) ||
+        ofm_c3d_set_param(c, "EVENT", "GENERIC_FLAGS", "", OFM_C3D_BYTE, 1, dn, flags, err) ||
+        ofm_c3d_set_param(c, "EVENT", "TIMES", "", OFM_C3D_FLOAT, 2, dt, times, err) ||
+        write_context_group(c, err))
+        goto done;
+    rc = 0;
+done:
+    free(times);
+    free(icons);
+    free(flags);
+    return rc;
+}
