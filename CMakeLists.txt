@@ -25,10 +25,12 @@ if(OFM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Core library: libc and libm only. Every .c under src/ except the CLI.
+# Core library: libc and libm only. Every .c under src/ except the CLI
+# (gait cycles and bands in src/gait, the report and figures in src/report).
 file(GLOB_RECURSE OFM_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/c3d/*.c ${CMAKE_SOURCE_DIR}/src/geom/*.c
-  ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/util/*.c)
+  ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/util/*.c
+  ${CMAKE_SOURCE_DIR}/src/gait/*.c ${CMAKE_SOURCE_DIR}/src/report/*.c)
 
 add_library(ofm_objects OBJECT ${OFM_CORE_SOURCES})
 target_include_directories(ofm_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)

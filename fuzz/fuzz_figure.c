@@ -6,8 +6,8 @@
  * Any C3D the reader accepts must plot without a crash, and the SVG must
  * be complete (ends with </svg>) and contain no NaN or inf coordinates.
  */
-#include "cli/figure.c"
-#include "cli/svg.c"
+#include "report/figure.h"
+#include "report/svg.h"
 #include "ofm/compare.h"
 
 #include <stdint.h>

@@ -1,9 +1,8 @@
 /*
- * test_svg.c — the SVG plot writer of the CLI (src/cli/svg.c, compiled in
- * here because it is not part of the library): axis rounding, NaN gaps,
- * text escaping, coordinate mapping.
+ * test_svg.c — the SVG plot writer of the report module (src/report/svg.c):
+ * axis rounding, NaN gaps, text escaping, coordinate mapping.
  */
-#include "cli/svg.c"
+#include "report/svg.c" /* reaches the static tick_label */
 
 #include "testutil.h"
 

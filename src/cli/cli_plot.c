@@ -8,7 +8,7 @@
  * outputs writer; Vicon's files have none and are v1.0) unless --version.
  */
 #include "cli/cli.h"
-#include "cli/figure.h"
+#include "report/figure.h"
 #include "ofm/c3d.h"
 #include "ofm/compare.h"
 #include "ofm/error.h"

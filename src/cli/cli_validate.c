@@ -10,7 +10,7 @@
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
-#include "cli/figure.h"
+#include "report/figure.h"
 #include "ofm/capi.h"
 #include "ofm/compare.h"
 #include "ofm/error.h"

@@ -1,5 +1,5 @@
 /*
- * figure.h — the OFM angle figure shared by `ofm plot` and `ofm validate`:
+ * figure.h — the OFM angle figure shared by `ofm plot`, `ofm validate` and the report:
  * rows TIBA, FFTBA, HFTBA, FFHFA, HXFFA (as the paper's Figure 4), columns
  * sagittal, coronal, transverse, with the anatomical axis labels of the
  * paper's Table 7 and the sign conventions of docs/outputs.md.

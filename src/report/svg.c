@@ -1,5 +1,5 @@
 /* svg.c — SVG line plots with plain attributes (see svg.h). */
-#include "cli/svg.h"
+#include "report/svg.h"
 
 #include <math.h>
 #include <string.h>

@@ -1,7 +1,7 @@
 /* figure.c — the OFM angle grid as SVG, optionally PNG (see figure.h). */
-#include "cli/figure.h"
+#include "report/figure.h"
 
-#include "cli/svg.h"
+#include "report/svg.h"
 #include "ofm/error.h"
 
 #include <errno.h>
