@@ -17,7 +17,9 @@ add_compile_options(-Wall -Wextra -Werror)
 add_compile_definitions(_POSIX_C_SOURCE=200809L OFM_VERSION_STRING="${PROJECT_VERSION}")
 if(OFM_FUZZ)
   # Instrument the library for coverage; fuzz targets add the driver.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  # UB stops the run at its first report, so a fuzz run (check.sh) fails on it.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(OFM_SANITIZE)

@@ -24,6 +24,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "ofm/error.h"
 
@@ -221,6 +222,22 @@ long ofm_c3d_add_points(ofm_c3d *c, size_t n, const char *const *labels,
 
 /* Remove point channel p. */
 int ofm_c3d_remove_point(ofm_c3d *c, size_t p);
+
+/* ---- text views ---------------------------------------------------------- */
+
+/* The summary `ofm c3d info` prints (name = the file's name as given):
+ * shape, rates, labels, events, groups and the reader's warnings; json =
+ * one JSON object instead of text. Strings from the file are escaped (text:
+ * control characters as \xHH, see src/util/text.h; JSON: \u00XX). Returns
+ * 0, or OFM_EIO when f has a write error. */
+int ofm_c3d_describe(const ofm_c3d *c, const char *name, int json, FILE *f);
+
+/* Wide CSV of the point samples: "frame", then <label>_X,<label>_Y,
+ * <label>_Z per point in file order, one row per frame; invalid samples are
+ * empty cells. Labels are escaped as in text output, "" becomes POINT<n>,
+ * and repeats are made unique with _2, _3, ... (linear time). Returns 0,
+ * OFM_ENOMEM, or OFM_EIO when f has a write error. */
+int ofm_c3d_write_csv(const ofm_c3d *c, FILE *f);
 
 #ifdef __cplusplus
 }

@@ -8,6 +8,7 @@
 #include "cli/cli.h"
 #include "cli/cli_common.h"
 #include "model/outfile.h"
+#include "util/text.h"
 
 #include "ofm/c3d.h"
 #include "ofm/error.h"
@@ -35,192 +36,6 @@ static int usage_err(const char *fmt, const char *arg)
     return OFM_EUSAGE;
 }
 
-static const char *proc_name(ofm_c3d_processor p)
-{
-    switch (p) {
-    case OFM_C3D_INTEL:
-        return "Intel";
-    case OFM_C3D_DEC:
-        return "DEC";
-    case OFM_C3D_MIPS:
-        return "MIPS";
-    }
-    return "unknown";
-}
-
-static size_t valid_samples(const ofm_c3d *c)
-{
-    size_t n = 0, total = c->npoints * c->nframes;
-    for (size_t i = 0; i < total; i++)
-        n += c->points[4 * i + 3] >= 0;
-    return n;
-}
-
-/* ---- info ----------------------------------------------------------------- */
-
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p < 0x20 || *p >= 0x7f)
-            fprintf(f, "\\u%04x", *p);   /* bytes read as Latin-1 */
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
-}
-
-static void json_num(FILE *f, double v)
-{
-    if (v != v || v > 1e308 || v < -1e308)
-        fputs("null", f);
-    else
-        fprintf(f, "%.9g", v);
-}
-
-/* Trial events of the EVENT group (Nexus: Foot Strike, Foot Off, ...):
- * count, and event i's context, label and time in seconds. */
-static size_t group_events(const ofm_c3d *c)
-{
-    const ofm_c3d_param *t = ofm_c3d_find_param(c, "EVENT", "TIMES");
-    return t && t->ndim >= 1 && t->dims[0] == 2 ? t->count / 2 : 0;
-}
-
-static void group_event(const ofm_c3d *c, size_t i, char ctx[64],
-                        char label[64], double *secs)
-{
-    double m = 0, s = 0;
-    if (ofm_c3d_param_string(c, "EVENT", "CONTEXTS", i, ctx, 64))
-        ctx[0] = '\0';
-    if (ofm_c3d_param_string(c, "EVENT", "LABELS", i, label, 64))
-        label[0] = '\0';
-    ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i, &m);
-    ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i + 1, &s);
-    *secs = m * 60.0 + s; /* stored as (minutes, seconds) */
-}
-
-static void info_json(const ofm_c3d *c, const char *path)
-{
-    FILE *f = stdout;
-    fputs("{\"file\": ", f);
-    json_str(f, path);
-    fprintf(f, ", \"processor\": \"%s\", \"data_format\": \"%s\", \"point_scale\": ",
-            proc_name(c->processor), c->is_float ? "float" : "integer");
-    json_num(f, c->point_scale);
-    char units[64];
-    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
-        units[0] = '\0';
-    fputs(", \"units\": ", f);
-    json_str(f, units);
-    fprintf(f, ", \"points\": %zu, \"frames\": %zu, \"first_frame\": %ld, \"point_rate\": ",
-            c->npoints, c->nframes, c->first_frame);
-    json_num(f, c->point_rate);
-    fprintf(f, ", \"valid_samples\": %zu, \"analog_channels\": %zu, \"analog_per_frame\": %zu, "
-               "\"analog_rate\": ",
-            valid_samples(c), c->nanalog, c->analog_per_frame);
-    json_num(f, c->analog_rate);
-    fputs(", \"labels\": [", f);
-    for (size_t i = 0; i < c->npoints; i++) {
-        if (i)
-            fputs(", ", f);
-        json_str(f, c->point_labels[i]);
-    }
-    fputs("], \"analog_labels\": [", f);
-    for (size_t i = 0; i < c->nanalog; i++) {
-        if (i)
-            fputs(", ", f);
-        json_str(f, c->analog_labels[i]);
-    }
-    fputs("], \"events\": [", f);
-    for (size_t i = 0; i < c->nevents; i++) {
-        fputs(i ? ", {\"label\": " : "{\"label\": ", f);
-        json_str(f, c->events[i].label);
-        fputs(", \"time\": ", f);
-        json_num(f, c->events[i].time);
-        fprintf(f, ", \"display\": %d}", c->events[i].display);
-    }
-    fputs("], \"trial_events\": [", f);
-    size_t nev = group_events(c);
-    for (size_t i = 0; i < nev; i++) {
-        char ctx[64], label[64];
-        double secs;
-        group_event(c, i, ctx, label, &secs);
-        fputs(i ? ", {\"context\": " : "{\"context\": ", f);
-        json_str(f, ctx);
-        fputs(", \"label\": ", f);
-        json_str(f, label);
-        fputs(", \"time\": ", f);
-        json_num(f, secs);
-        fputc('}', f);
-    }
-    fputs("], \"groups\": {", f);
-    for (size_t g = 0; g < c->ngroups; g++) {
-        if (g)
-            fputs(", ", f);
-        json_str(f, c->groups[g].name);
-        fputs(": [", f);
-        for (size_t k = 0; k < c->groups[g].nparams; k++) {
-            if (k)
-                fputs(", ", f);
-            json_str(f, c->groups[g].params[k].name);
-        }
-        fputc(']', f);
-    }
-    fputs("}, \"warning\": ", f);
-    json_str(f, ofm_c3d_warning(c));
-    fputs("}\n", f);
-}
-
-static void info_text(const ofm_c3d *c, const char *path)
-{
-    printf("file:           %s\n", path);
-    printf("processor:      %s\n", proc_name(c->processor));
-    printf("data format:    %s (POINT:SCALE %g)\n", c->is_float ? "float" : "integer",
-           (double)c->point_scale);
-    char units[64];
-    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
-        units[0] = '\0';
-    printf("points:         %zu%s%s\n", c->npoints, units[0] ? ", units " : "", units);
-    printf("frames:         %zu (first %ld, last %ld)\n", c->nframes, c->first_frame,
-           c->first_frame + (long)c->nframes - 1);
-    printf("point rate:     %g Hz\n", c->point_rate);
-    printf("valid samples:  %zu of %zu\n", valid_samples(c), c->npoints * c->nframes);
-    printf("analog:         %zu channels, %zu samples per frame, %g Hz\n", c->nanalog,
-           c->analog_per_frame, c->analog_rate);
-    printf("header events:  %zu\n", c->nevents);
-    for (size_t i = 0; i < c->nevents; i++)
-        printf("  %-4s %g s\n", c->events[i].label, (double)c->events[i].time);
-    size_t nev = group_events(c);
-    printf("trial events:   %zu (EVENT group)\n", nev);
-    for (size_t i = 0; i < nev; i++) {
-        char ctx[64], label[64];
-        double secs;
-        group_event(c, i, ctx, label, &secs);
-        printf("  %s %s %g s\n", ctx, label, secs);
-    }
-    printf("labels:        ");
-    for (size_t i = 0; i < c->npoints; i++)
-        printf(" %s", c->point_labels[i][0] ? c->point_labels[i] : "\"\"");
-    printf("\n");
-    if (c->nanalog) {
-        printf("analog labels: ");
-        for (size_t i = 0; i < c->nanalog; i++)
-            printf(" %s", c->analog_labels[i][0] ? c->analog_labels[i] : "\"\"");
-        printf("\n");
-    }
-    printf("groups:         %zu\n", c->ngroups);
-    for (size_t g = 0; g < c->ngroups; g++) {
-        printf("  %s:", c->groups[g].name);
-        for (size_t k = 0; k < c->groups[g].nparams; k++)
-            printf(" %s", c->groups[g].params[k].name);
-        printf("\n");
-    }
-    if (ofm_c3d_warning(c)[0])
-        printf("warning:        %s\n", ofm_c3d_warning(c));
-}
-
 /* Read path; a warning (file read only in part) goes to stderr unless the
  * caller reports it itself (info). */
 static int load(const char *path, ofm_c3d **c, int warn)
@@ -229,8 +44,11 @@ static int load(const char *path, ofm_c3d **c, int warn)
     int rc = ofm_c3d_read(path, c, &err);
     if (rc)
         return cli_fail("c3d", rc, "%s", err.msg);
-    if (warn && ofm_c3d_warning(*c)[0])   /* read, but not all of it */
-        fprintf(stderr, "ofm c3d: warning: %s\n", ofm_c3d_warning(*c));
+    if (warn && ofm_c3d_warning(*c)[0]) {   /* read, but not as stored */
+        fputs("ofm c3d: warning: ", stderr);
+        ofm_text_fputs(ofm_c3d_warning(*c), stderr);
+        fputc('\n', stderr);
+    }
     return 0;
 }
 
@@ -258,96 +76,12 @@ static int cmd_info(int argc, char **argv)
     int rc = load(path, &c, 0);
     if (rc)
         return rc;
-    if (json)
-        info_json(c, path);
-    else
-        info_text(c, path);
+    rc = ofm_c3d_describe(c, path, json, stdout);
     ofm_c3d_free(c);
-    return fflush(stdout) == 0 ? 0 : OFM_EIO;
+    return fflush(stdout) == 0 && rc == 0 ? 0 : OFM_EIO;
 }
 
 /* ---- export ------------------------------------------------------------------ */
-
-/* Column base names: labels made unique; "" becomes POINT<n>. */
-static char **column_names(const ofm_c3d *c)
-{
-    char **n = calloc(c->npoints ? c->npoints : 1, sizeof *n);
-    if (!n)
-        return NULL;
-    for (size_t p = 0; p < c->npoints; p++) {
-        const char *base = c->point_labels[p];
-        char tmp[64];
-        if (!base[0]) {
-            snprintf(tmp, sizeof tmp, "POINT%zu", p + 1);
-            base = tmp;
-        }
-        size_t bl = strlen(base);
-        char *s = malloc(bl + 24);
-        if (!s)
-            goto fail;
-        memcpy(s, base, bl + 1);
-        for (unsigned k = 2;; k++) {
-            int clash = 0;
-            for (size_t q = 0; q < p && !clash; q++)
-                clash = strcmp(n[q], s) == 0;
-            if (!clash)
-                break;
-            snprintf(s + bl, 24, "_%u", k);
-        }
-        n[p] = s;
-    }
-    return n;
-fail:
-    for (size_t p = 0; p < c->npoints; p++)
-        free(n[p]);
-    free(n);
-    return NULL;
-}
-
-static void csv_field(FILE *f, const char *s, const char *suffix)
-{
-    if (strpbrk(s, ",\"\n\r")) {
-        fputc('"', f);
-        for (const char *p = s; *p; p++) {
-            if (*p == '"')
-                fputc('"', f);
-            fputc(*p, f);
-        }
-        fprintf(f, "%s\"", suffix);
-    } else {
-        fprintf(f, "%s%s", s, suffix);
-    }
-}
-
-static int write_csv(const ofm_c3d *c, FILE *f)
-{
-    char **names = column_names(c);
-    if (!names)
-        return OFM_ENOMEM;
-    static const char *const axis[3] = {"_X", "_Y", "_Z"};
-    fputs("frame", f);
-    for (size_t p = 0; p < c->npoints; p++)
-        for (int k = 0; k < 3; k++) {
-            fputc(',', f);
-            csv_field(f, names[p], axis[k]);
-        }
-    fputc('\n', f);
-    for (size_t fr = 0; fr < c->nframes; fr++) {
-        fprintf(f, "%ld", c->first_frame + (long)fr);
-        for (size_t p = 0; p < c->npoints; p++) {
-            const float *s = ofm_c3d_sample(c, fr, p);
-            if (s[3] < 0)
-                fputs(",,,", f);
-            else
-                fprintf(f, ",%.9g,%.9g,%.9g", (double)s[0], (double)s[1], (double)s[2]);
-        }
-        fputc('\n', f);
-    }
-    for (size_t p = 0; p < c->npoints; p++)
-        free(names[p]);
-    free(names);
-    return ferror(f) ? OFM_EIO : 0;
-}
 
 static int cmd_export(int argc, char **argv)
 {
@@ -384,7 +118,7 @@ static int cmd_export(int argc, char **argv)
     if (rc)
         return rc;
     if (strcmp(out, "-") == 0) {
-        rc = write_csv(c, stdout);
+        rc = ofm_c3d_write_csv(c, stdout);
         if (fflush(stdout) != 0)
             rc = OFM_EIO;
         ofm_c3d_free(c);
@@ -399,7 +133,7 @@ static int cmd_export(int argc, char **argv)
     cli_signals_hold(&held);
     rc = outfile_open(&of, out, &err);
     if (rc == OFM_OK) {
-        rc = write_csv(c, of.f);
+        rc = ofm_c3d_write_csv(c, of.f);
         if (rc)
             outfile_abort(&of);
         else

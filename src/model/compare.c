@@ -4,9 +4,24 @@
  */
 #include "ofm/compare.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* first + n, or LONG_MAX when that does not fit in a long. */
+static long frame_end(long first, size_t n)
+{
+    /* room = LONG_MAX - first, in unsigned arithmetic (size_t holds it) */
+    size_t room = first >= 0 ? (size_t)(LONG_MAX - first)
+                             : (size_t)LONG_MAX + (size_t)(-(first + 1)) + 1;
+    if (n > room)
+        return LONG_MAX;
+    if (n <= (size_t)LONG_MAX)
+        return first + (long)n;   /* n <= room: no overflow either way */
+    /* first < 0 and n > LONG_MAX: add in two parts that each fit */
+    return (long)(n - (size_t)LONG_MAX - 1) + (first + LONG_MAX + 1);
+}
 
 void ofm_diff_series(const double *a, long first_a, size_t na,
                      const double *b, long first_b, size_t nb, int comp,
@@ -16,9 +31,10 @@ void ofm_diff_series(const double *a, long first_a, size_t na,
     out->rmse = out->range = out->nrmse = out->max_abs = NAN;
     if (!a || !b || comp < 0 || comp > 2)
         return;
-    /* common 1-based frame numbers [lo, hi) */
+    /* common 1-based frame numbers [lo, hi); an end past LONG_MAX is cut
+     * there (no signed overflow for any first frame or count) */
     long lo = first_a > first_b ? first_a : first_b;
-    long end_a = first_a + (long)na, end_b = first_b + (long)nb;
+    long end_a = frame_end(first_a, na), end_b = frame_end(first_b, nb);
     long hi = end_a < end_b ? end_a : end_b;
     double sum = 0.0, mn = INFINITY, mx = -INFINITY, worst = 0.0;
     size_t n = 0;

@@ -1,0 +1,33 @@
+/*
+ * text.h — labels and names from files, made safe to print.
+ *
+ * Owns: nothing (callers pass the output). A C3D label, a parameter name or
+ * a marker name is whatever bytes the file holds; printed raw, an ESC or
+ * OSC sequence in it drives the terminal (retitles it, moves the cursor,
+ * hides text). Every text writer (ofm c3d info, CSV headers, messages)
+ * passes such strings through these: bytes that could control a terminal
+ * are shown as \xHH, everything else is kept as it is.
+ *
+ * Escaped: C0 controls (0x00..0x1f), DEL (0x7f), the C1 controls U+0080 to
+ * U+009F in their UTF-8 form (C2 80..C2 9F), and any byte that is not part
+ * of valid UTF-8 (a lone 0x9b is CSI on 8-bit terminals). Kept: printable
+ * ASCII and valid UTF-8 from U+00A0 on. A backslash is kept as is.
+ */
+#ifndef OFM_UTIL_TEXT_H
+#define OFM_UTIL_TEXT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* Write s escaped to f. Returns 0, or EOF on a write error. */
+int ofm_text_fputs(const char *s, FILE *f);
+
+/* Escaped s into buf of size bytes (always NUL-terminated when size > 0,
+ * cut before an escape or character that does not fit). Returns the length
+ * the whole escaped string has (like snprintf). */
+size_t ofm_text_escape(char *buf, size_t size, const char *s);
+
+/* 1 when s would be written unchanged. */
+int ofm_text_is_plain(const char *s);
+
+#endif
