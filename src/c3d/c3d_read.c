@@ -501,8 +501,9 @@ typedef struct shape_fit {
     size_t frame_bytes;   /* bytes of one frame */
     size_t fits;          /* whole frames the data section holds */
     size_t first, nframes;/* the frames claimed */
-    int exact;            /* the claimed frames fill the data section but
-                             for less than one 512-byte block */
+    size_t slack;         /* bytes of the data section after them */
+    int exact;            /* they fill the data section but for less than
+                             one 512-byte block (padding) */
 } shape_fit;
 
 static int fit_shape(const ofm_c3d *c, shape s, size_t es, size_t avail, size_t hfirst,
@@ -517,6 +518,7 @@ static int fit_shape(const ofm_c3d *c, shape s, size_t es, size_t avail, size_t 
     claimed_frames(c, hfirst, hlast, out->fits, &out->first, &out->nframes);
     out->exact = fb && out->nframes && out->nframes <= out->fits &&
                  avail - out->nframes * fb < 512;
+    out->slack = out->exact ? avail - out->nframes * fb : SIZE_MAX;
     return 0;
 }
 
@@ -993,10 +995,12 @@ static int read_all(rd *r, ofm_c3d *c)
                 return fail(r, 2, "%s", "impossible number of points");
             continue;
         }
-        if (k > 0 && !fit[0].exact && fit[k].exact && fit[k].frame_bytes != fit[0].frame_bytes) {
+        /* another shape only when it fits the data better: exactly, and
+         * with less left over than the header's (a small file's wrong
+         * stride can leave less than a block too) */
+        if (k > 0 && fit[k].exact && fit[k].frame_bytes != fit[0].frame_bytes &&
+            fit[k].slack < fit[pick].slack)
             pick = k;
-            break;
-        }
     }
     if (pick)
         c3d_warn(pv, "%.80s: header says %zu analog samples per frame, ANALOG:USED %zu x "
@@ -1029,8 +1033,11 @@ static int read_all(rd *r, ofm_c3d *c)
     c->first_frame = (long)first;
 
     /* A frame of no bytes holds no data: no frames. */
-    if (frame_bytes == 0)
+    if (frame_bytes == 0 && nframes > 0) {
+        c3d_warn(pv, "%.80s: no points and no analog channels: the %zu frames claimed hold "
+                 "no data (read as 0 frames)", r->name, nframes);
         nframes = 0;
+    }
     /* A data section cut short keeps its complete frames, with a warning. */
     if (frame_bytes && nframes > fits) {
         if (dpos >= r->flen) {
