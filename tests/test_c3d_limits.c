@@ -65,6 +65,8 @@ static void bb_need(bb *x, size_t more)
 
 static void bb_put(bb *x, const void *p, size_t n)
 {
+    if (n == 0)
+        return;
     bb_need(x, n);
     memcpy(x->b + x->n, p, n);
     x->n += n;
