@@ -29,6 +29,16 @@ endif()
 file(GLOB_RECURSE OFM_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/c3d/*.c ${CMAKE_SOURCE_DIR}/src/geom/*.c
   ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/util/*.c)
+# The platform module: the one place the operating system is chosen.
+if(WIN32)
+  set(OFM_PLATFORM_SOURCE ${CMAKE_SOURCE_DIR}/src/platform/platform_win.c)
+  set(OFM_PLATFORM_LIBS shell32)
+else()
+  set(OFM_PLATFORM_SOURCE ${CMAKE_SOURCE_DIR}/src/platform/platform_posix.c)
+  find_package(Threads REQUIRED)
+  set(OFM_PLATFORM_LIBS Threads::Threads)
+endif()
+list(APPEND OFM_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/platform/glob.c ${OFM_PLATFORM_SOURCE})
 
 add_library(ofm_objects OBJECT ${OFM_CORE_SOURCES})
 target_include_directories(ofm_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -37,12 +47,12 @@ set_target_properties(ofm_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISI
 add_library(ofm_static STATIC $<TARGET_OBJECTS:ofm_objects>)
 set_target_properties(ofm_static PROPERTIES OUTPUT_NAME ofm)
 target_include_directories(ofm_static PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(ofm_static PUBLIC m)
+target_link_libraries(ofm_static PUBLIC m ${OFM_PLATFORM_LIBS})
 
 add_library(ofm_shared SHARED $<TARGET_OBJECTS:ofm_objects>)
 set_target_properties(ofm_shared PROPERTIES OUTPUT_NAME ofm VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(ofm_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(ofm_shared PUBLIC m)
+target_link_libraries(ofm_shared PUBLIC m ${OFM_PLATFORM_LIBS})
 
 # Command line program build/ofm.
 file(GLOB OFM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)

@@ -13,6 +13,20 @@
 extern "C" {
 #endif
 
+/* OFM_PRINTF_LIKE(f, a): argument f is a printf format checked against the
+ * arguments from a on, where the compiler can (GCC, Clang); nothing
+ * elsewhere (MSVC). MinGW-w64 checks against the printf it links. */
+#if defined(__MINGW32__)
+#include <_mingw.h> /* __MINGW_PRINTF_FORMAT */
+#endif
+#if defined(__MINGW32__) && defined(__MINGW_PRINTF_FORMAT)
+#define OFM_PRINTF_LIKE(f, a) __attribute__((format(__MINGW_PRINTF_FORMAT, f, a)))
+#elif defined(__GNUC__)
+#define OFM_PRINTF_LIKE(f, a) __attribute__((format(printf, f, a)))
+#else
+#define OFM_PRINTF_LIKE(f, a)
+#endif
+
 /* Return codes shared by the library and the `ofm` exit status. */
 enum {
     OFM_OK = 0,
@@ -33,18 +47,10 @@ void ofm_error_clear(ofm_error *err);
 
 /* Set code and a printf-style message; returns code so callers can write
  * `return ofm_error_set(err, OFM_EFORMAT, "...", ...);`. err may be NULL. */
-int ofm_error_set(ofm_error *err, int code, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
+int ofm_error_set(ofm_error *err, int code, const char *fmt, ...) OFM_PRINTF_LIKE(3, 4);
 
 /* Prefix an existing message with more context ("file.c3d: " + msg). */
-int ofm_error_prefix(ofm_error *err, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
+int ofm_error_prefix(ofm_error *err, const char *fmt, ...) OFM_PRINTF_LIKE(2, 3);
 
 #ifdef __cplusplus
 }

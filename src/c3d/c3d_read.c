@@ -7,6 +7,7 @@
  * buffer length before it is used; errors name the byte offset.
  */
 #include "c3d/c3d_priv.h"
+#include "platform/platform.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -14,7 +15,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 /* The input: bytes [0, len) are in memory at b; the file is flen bytes.
  * From memory len == flen. From a file (f != NULL) only the header and
@@ -1016,22 +1016,22 @@ static int read_stream(FILE *f, const char *path, const char *name, ofm_c3d **ou
 int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = plat_fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
     const char *slash = strrchr(path, '/');
     const char *name = slash ? slash + 1 : path;
-    struct stat st;
+    plat_stat st;
     int rc;
-    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < 0 ||
-        (uint64_t)st.st_size > (uint64_t)LONG_MAX) {
+    if (plat_stat_file(f, &st) != 0 || st.kind != PLAT_REGULAR ||
+        st.size > (uint64_t)LONG_MAX) {
         rc = read_stream(f, path, name, out, err);
         fclose(f);
         return rc;
     }
     /* Load the first 64 KB (header + usually all parameters); the rest on
      * demand, the data section chunk by chunk. */
-    size_t flen = (size_t)st.st_size, first = flen < 65536 ? flen : 65536;
+    size_t flen = (size_t)st.size, first = flen < 65536 ? flen : 65536;
     rd r = {NULL, 0, name, OFM_C3D_INTEL, err, flen, f, NULL, 0};
     r.own = malloc(first + 1);
     if (!r.own) {

@@ -14,14 +14,13 @@
  * block by block while they are written.
  */
 #include "c3d/c3d_priv.h"
+#include "util/outfile.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 /* ---- output buffer ---------------------------------------------------------- */
 
@@ -823,87 +822,50 @@ int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *e
  * kernel see big writes, small enough not to matter for memory. */
 #define CHUNK_BYTES ((size_t)1 << 20)
 
-/* The temporary output file beside path. */
-typedef struct outfile {
-    const char *path;
-    char *tmp;
-    FILE *f;
+/* The output: the shared writer (util/outfile.h) plus the first write
+ * error, so the message says why. */
+typedef struct c3dout {
+    outfile of;
     int eno;        /* errno of the first failed write, 0 when none */
-} outfile;
+} c3dout;
 
-static int out_open(outfile *o, const char *path, ofm_error *err)
+static int out_open(c3dout *o, const char *path, ofm_error *err)
 {
-    memset(o, 0, sizeof *o);
-    o->path = path;
-    size_t pl = strlen(path);
-    o->tmp = malloc(pl + 16);
-    if (!o->tmp)
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    memcpy(o->tmp, path, pl);
-    memcpy(o->tmp + pl, ".tmp.XXXXXX", 12);
-    int fd = mkstemp(o->tmp);
-    if (fd < 0) {
-        int rc = ofm_error_set(err, OFM_EIO, "%s: cannot create temporary file: %s", path,
-                               strerror(errno));
-        free(o->tmp);
-        o->tmp = NULL;
-        return rc;
-    }
-    fchmod(fd, 0644);   /* mkstemp makes 0600; outputs are ordinary files */
-    o->f = fdopen(fd, "wb");
-    if (!o->f) {
-        int rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", path, strerror(errno));
-        close(fd);
-        unlink(o->tmp);
-        free(o->tmp);
-        o->tmp = NULL;
-        return rc;
-    }
-    return 0;
+    o->eno = 0;
+    return outfile_open(&o->of, path, err);
 }
 
-static int out_write(outfile *o, const void *b, size_t n)
+static int out_write(c3dout *o, const void *b, size_t n)
 {
     if (o->eno)
         return -1;
-    if (n && fwrite(b, 1, n, o->f) != n) {
+    errno = 0;
+    if (n && fwrite(b, 1, n, o->of.f) != n) {
         o->eno = errno ? errno : EIO;
         return -1;
     }
     return 0;
 }
 
-/* Close the temporary file; rename it to path when ok and every write
- * succeeded, else remove it. rc is the error already set (0 if none). */
-static int out_close(outfile *o, int rc, ofm_error *err)
+/* Rename into place when rc is 0 and every write succeeded, else remove
+ * the temporary file. rc is the error already set (0 if none). */
+static int out_close(c3dout *o, int rc, ofm_error *err)
 {
-    int ok = rc == 0 && o->eno == 0;
-    if (ok && fflush(o->f) != 0) {
-        o->eno = errno;
-        ok = 0;
+    if (rc == 0 && o->eno) {
+        outfile_abort(&o->of);
+        return ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", o->of.path,
+                             strerror(o->eno));
     }
-    if (fclose(o->f) != 0 && ok) {
-        o->eno = errno;
-        ok = 0;
+    if (rc) {
+        outfile_abort(&o->of);
+        return rc;
     }
-    if (ok && rename(o->tmp, o->path) != 0) {
-        o->eno = errno;
-        ok = 0;
-    }
-    if (!ok) {
-        if (!rc)
-            rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", o->path,
-                               strerror(o->eno ? o->eno : EIO));
-        unlink(o->tmp);
-    }
-    free(o->tmp);
-    o->tmp = NULL;
-    return rc;
+    return outfile_commit(&o->of, err);
 }
 
 /* The data section of e into o: blocks of `block` frames (each filled by
  * fill when there are extra channels), encoded CHUNK_BYTES at a time. */
-static int stream_data(outfile *o, const denc *e, size_t block, ofm_c3d_fill_fn fill,
+static int stream_data(c3dout *o, const denc *e, size_t block, ofm_c3d_fill_fn fill,
                        void *ctx, ofm_error *err)
 {
     size_t nf = e->c->nframes;
@@ -920,7 +882,7 @@ static int stream_data(outfile *o, const denc *e, size_t block, ofm_c3d_fill_fn 
     if (e->nextra && (!c3d_mul(block, e->nextra, &xcount) || !c3d_mul(xcount, 4, &xcount) ||
                       xcount > SIZE_MAX / sizeof(float)))
         return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: %zu frames x %zu extra channels "
-                             "per block is too large", o->path, block, e->nextra);
+                             "per block is too large", o->of.path, block, e->nextra);
     size_t cbytes = chunk * e->frame_bytes;   /* <= max(CHUNK_BYTES, one frame) */
     uint8_t *buf = malloc(cbytes ? cbytes : 1);
     float *xs = xcount ? malloc(xcount * sizeof(float)) : NULL;
@@ -928,7 +890,7 @@ static int stream_data(outfile *o, const denc *e, size_t block, ofm_c3d_fill_fn 
         free(buf);
         free(xs);
         return ofm_error_set(err, OFM_ENOMEM, "%s: C3D write: out of memory for the data "
-                             "section", o->path);
+                             "section", o->of.path);
     }
     int rc = 0;
     for (size_t b0 = 0; b0 < nf && !rc; b0 += block) {
@@ -946,9 +908,9 @@ static int stream_data(outfile *o, const denc *e, size_t block, ofm_c3d_fill_fn 
                 if (fe.code == OFM_OK || fe.msg[0] == '\0')
                     rc = ofm_error_set(err, fe.code ? fe.code : frc, "%s: C3D write: the "
                                        "extra channels of frames %zu..%zu could not be "
-                                       "computed", o->path, b0, b0 + n - 1);
+                                       "computed", o->of.path, b0, b0 + n - 1);
                 else
-                    rc = ofm_error_set(err, fe.code, "%s: %s", o->path, fe.msg);
+                    rc = ofm_error_set(err, fe.code, "%s: %s", o->of.path, fe.msg);
                 break;
             }
         }
@@ -956,7 +918,7 @@ static int stream_data(outfile *o, const denc *e, size_t block, ofm_c3d_fill_fn 
             size_t m = b0 + n - f < chunk ? b0 + n - f : chunk;
             encode_frames(e, f, f + m, xs, b0, buf);
             if (out_write(o, buf, m * e->frame_bytes)) {
-                rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", o->path,
+                rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", o->of.path,
                                    strerror(o->eno));
                 break;
             }
@@ -983,7 +945,7 @@ static int write_file(const ofm_c3d *c, const ofm_c3d *v, const long *src, size_
         ofm_error_prefix(err, "%s: ", path);
         return rc;
     }
-    outfile o;
+    c3dout o;
     if ((rc = out_open(&o, path, err))) {
         denc_free(&e);
         free(w.b);

@@ -8,6 +8,8 @@
 #ifndef OFM_CLI_H
 #define OFM_CLI_H
 
+#include "ofm/error.h" /* OFM_PRINTF_LIKE */
+
 int cmd_c3d(int argc, char **argv);       /* cli_c3d.c */
 int cmd_static(int argc, char **argv);    /* cli_model.c */
 int cmd_dynamic(int argc, char **argv);   /* cli_model.c */
@@ -19,8 +21,7 @@ int cmd_plot(int argc, char **argv);      /* cli_plot.c */
 int cmd_batch(int argc, char **argv);     /* cli_batch.c */
 
 /* Print "ofm <cmd>: <msg>\n" to stderr and return code. */
-int cli_fail(const char *cmd, int code, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
+int cli_fail(const char *cmd, int code, const char *fmt, ...) OFM_PRINTF_LIKE(3, 4);
 
 /* 1 when argv[i] is -h or --help. */
 int cli_is_help(const char *arg);

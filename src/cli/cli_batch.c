@@ -25,16 +25,13 @@
 #include "ofm/capi.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "platform/platform.h"
 
-#include <dirent.h>
 #include <errno.h>
-#include <fnmatch.h>
-#include <pthread.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 enum { MAX_DEPTH = 64 };
 
@@ -69,7 +66,7 @@ typedef struct batch {
     size_t ntrials, cap_trials;
     size_t nc3d;             /* .c3d files seen, for the no-session message */
     /* run */
-    pthread_mutex_t lock;
+    plat_mutex *lock;
     size_t next;             /* next work item of the current phase */
     int phase;
     progress prog;
@@ -105,7 +102,7 @@ static int matches_nocase(const char *pattern, const char *name)
     char p[512], n[512];
     lower(p, pattern, sizeof p);
     lower(n, name, sizeof n);
-    return fnmatch(p, n, 0) == 0;
+    return plat_glob_match(p, n);
 }
 
 static int cmp_str(const void *a, const void *b)
@@ -172,19 +169,15 @@ static long add_session(batch *b, const char *dir, const char *rel,
     return (long)b->nsessions++;
 }
 
-static int newer(const struct timespec *a, const struct timespec *b)
-{
-    return a->tv_sec > b->tv_sec ||
-           (a->tv_sec == b->tv_sec && a->tv_nsec > b->tv_nsec);
-}
-
 /* --update: out exists and is newer than both inputs. */
 static int up_to_date(const char *out, const char *in, const char *stat_path)
 {
-    struct stat so, si, ss;
-    if (stat(out, &so) != 0 || stat(in, &si) != 0 || stat(stat_path, &ss) != 0)
+    plat_stat so, si, ss;
+    if (plat_stat_path(out, &so) != 0 || plat_stat_path(in, &si) != 0 ||
+        plat_stat_path(stat_path, &ss) != 0 || so.kind != PLAT_REGULAR ||
+        si.kind == PLAT_MISSING || ss.kind == PLAT_MISSING)
         return 0;
-    return newer(&so.st_mtim, &si.st_mtim) && newer(&so.st_mtim, &ss.st_mtim);
+    return so.mtime_ns > si.mtime_ns && so.mtime_ns > ss.mtime_ns;
 }
 
 /* Output path for trial `name` (ends in .c3d) of folder rel. */
@@ -248,35 +241,38 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
  * ancestor or a sibling, must not make its trials run twice. */
 typedef struct visited {
     size_t n, cap, depth;
-    dev_t *dev;
-    ino_t *ino;
+    uint64_t *dev;
+    uint64_t *ino;
 } visited;
 
 static int scan_dir(batch *b, const char *dir, const char *rel,
                     visited *seen, ofm_error *err)
 {
-    struct stat self;
-    if (stat(dir, &self) != 0)
+    plat_stat self;
+    if (plat_stat_path(dir, &self) != 0)
         return ofm_error_set(err, OFM_EIO, "%s: %s", dir, strerror(errno));
+    if (self.kind != PLAT_DIR)
+        return ofm_error_set(err, OFM_EIO, "%s: %s", dir,
+                             strerror(self.kind == PLAT_MISSING ? ENOENT : ENOTDIR));
     for (size_t k = 0; k < seen->n; k++)
-        if (seen->dev[k] == self.st_dev && seen->ino[k] == self.st_ino)
+        if (seen->dev[k] == self.dev && seen->ino[k] == self.ino)
             return OFM_OK;
     if (seen->depth >= MAX_DEPTH)
         return OFM_OK;
     if (seen->n == seen->cap) {
         size_t nc = seen->cap ? seen->cap * 2 : 64;
-        dev_t *d = realloc(seen->dev, nc * sizeof *d);
+        uint64_t *d = realloc(seen->dev, nc * sizeof *d);
         if (d)
             seen->dev = d;
-        ino_t *i = realloc(seen->ino, nc * sizeof *i);
+        uint64_t *i = realloc(seen->ino, nc * sizeof *i);
         if (i)
             seen->ino = i;
         if (!d || !i)
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
         seen->cap = nc;
     }
-    seen->dev[seen->n] = self.st_dev;
-    seen->ino[seen->n] = self.st_ino;
+    seen->dev[seen->n] = self.dev;
+    seen->ino[seen->n] = self.ino;
     seen->n++;
     seen->depth++;
     int rc = scan_entries(b, dir, rel, seen, err);
@@ -289,7 +285,7 @@ static int scan_dir(batch *b, const char *dir, const char *rel,
 static int scan_entries(batch *b, const char *dir, const char *rel,
                         visited *seen, ofm_error *err)
 {
-    DIR *d = opendir(dir);
+    plat_dir *d = plat_dir_open(dir);
     if (!d && seen->depth > 1) {
         /* an unreadable subfolder is one failure, not the end of the run */
         char why[512];
@@ -303,21 +299,20 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
     char **files = NULL, **subs = NULL;
     size_t nf = 0, ns = 0, capf = 0, caps = 0;
     int rc = OFM_OK;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
+    const char *e;
+    while ((e = plat_dir_next(d)) != NULL) {
+        if (e[0] == '.')
             continue;
         char path[4096];
-        struct stat st;
-        if (snprintf(path, sizeof path, "%s/%s", dir, e->d_name) >=
-                (int)sizeof path ||
-            stat(path, &st) != 0)
+        plat_stat st;
+        if (snprintf(path, sizeof path, "%s/%s", dir, e) >= (int)sizeof path ||
+            plat_stat_path(path, &st) != 0 || st.kind == PLAT_MISSING)
             continue;
-        char ***list = S_ISDIR(st.st_mode) ? &subs : &files;
-        size_t *n = S_ISDIR(st.st_mode) ? &ns : &nf;
-        size_t *cap = S_ISDIR(st.st_mode) ? &caps : &capf;
-        if (!S_ISDIR(st.st_mode) &&
-            (!S_ISREG(st.st_mode) || !ends_with_nocase(e->d_name, ".c3d")))
+        int isdir = st.kind == PLAT_DIR;
+        char ***list = isdir ? &subs : &files;
+        size_t *n = isdir ? &ns : &nf;
+        size_t *cap = isdir ? &caps : &capf;
+        if (!isdir && (st.kind != PLAT_REGULAR || !ends_with_nocase(e, ".c3d")))
             continue;
         if (*n == *cap) {
             size_t nc = *cap ? *cap * 2 : 16;
@@ -329,13 +324,13 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
             *list = l;
             *cap = nc;
         }
-        if (!((*list)[*n] = strdup(e->d_name))) {
+        if (!((*list)[*n] = strdup(e))) {
             rc = OFM_ENOMEM;
             break;
         }
         (*n)++;
     }
-    closedir(d);
+    plat_dir_close(d);
     b->nc3d += nf;
     if (rc == OFM_OK && nf) {
         qsort(files, nf, sizeof *files, cmp_str);
@@ -409,25 +404,6 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
 
 /* ---- work ------------------------------------------------------------- */
 
-static int mkdir_p(const char *path)
-{
-    char buf[4096];
-    size_t n = strlen(path);
-    if (n >= sizeof buf)
-        return -1;
-    memcpy(buf, path, n + 1);
-    for (size_t i = 1; i <= n; i++) {
-        if (buf[i] == '/' || buf[i] == '\0') {
-            char c = buf[i];
-            buf[i] = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                return -1;
-            buf[i] = c;
-        }
-    }
-    return 0;
-}
-
 static void run_session(batch *b, session *s)
 {
     ofm_error err;
@@ -452,7 +428,7 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
         char *slash = strrchr(dir, '/');
         if (slash) {
             *slash = '\0';
-            if (mkdir_p(dir) != 0)
+            if (plat_mkdir_p(dir) != 0)
                 rc = ofm_error_set(err, OFM_EIO, "%s: %s", dir,
                                    strerror(errno));
         }
@@ -494,53 +470,53 @@ static void report_trial(progress *p, const trial *t)
             t->path, t->warning);
 }
 
-static void *worker(void *arg)
+static void worker(void *arg)
 {
     batch *b = arg;
     for (;;) {
-        pthread_mutex_lock(&b->lock);
+        plat_mutex_lock(b->lock);
         size_t i = b->next++;
         int phase = b->phase;
-        pthread_mutex_unlock(&b->lock);
+        plat_mutex_unlock(b->lock);
         if (phase == 1) {
             if (i >= b->nsessions)
-                return NULL;
+                return;
             run_session(b, &b->sessions[i]);
             continue;
         }
         if (i >= b->ntrials)
-            return NULL;
+            return;
         trial *t = &b->trials[i];
         if (t->state != T_TODO)
             continue;
         ofm_error err;
         ofm_error_clear(&err);
         int rc = process_trial(b, t, &err);
-        pthread_mutex_lock(&b->lock);
+        plat_mutex_lock(b->lock);
         t->state = rc == OFM_OK ? T_OK : T_FAIL;
         if (rc != OFM_OK)
             t->reason = strdup(err.msg[0] ? err.msg : "failed");
         report_trial(&b->prog, t);
-        pthread_mutex_unlock(&b->lock);
+        plat_mutex_unlock(b->lock);
     }
 }
 
 /* Run one phase over nthreads (the calling thread is one of them). */
 static void run_phase(batch *b, int phase)
 {
-    pthread_t th[256];
+    plat_thread *th[256];
     int n = b->jobs > 256 ? 256 : b->jobs;
     int started = 0;
     b->phase = phase;
     b->next = 0;
     for (int i = 1; i < n; i++) {
-        if (pthread_create(&th[started], NULL, worker, b) != 0)
+        if (plat_thread_start(&th[started], worker, b) != 0)
             break; /* fewer threads is still correct */
         started++;
     }
     worker(b);
     for (int i = 0; i < started; i++)
-        pthread_join(th[i], NULL);
+        plat_thread_join(th[i]);
 }
 
 /* ---- command ---------------------------------------------------------- */
@@ -651,8 +627,7 @@ int cmd_batch(int argc, char **argv)
     batch b;
     memset(&b, 0, sizeof b);
     b.pattern = "*static*";
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    b.jobs = cores > 0 ? (int)cores : 1;
+    b.jobs = plat_ncpu();
     ofm_error err;
     cli_settings_begin(&b.over);
     for (int i = 1; i < argc; i++) {
@@ -707,7 +682,7 @@ int cmd_batch(int argc, char **argv)
     }
     if (cli_settings_end(&b.over, &err) != OFM_OK)
         return cli_fail("batch", err.code, "%s", err.msg);
-    if (b.outdir && mkdir_p(b.outdir) != 0)
+    if (b.outdir && plat_mkdir_p(b.outdir) != 0)
         return cli_fail("batch", OFM_EIO, "%s: %s", b.outdir, strerror(errno));
 
     visited seen = {0, 0, 0, NULL, NULL};
@@ -745,7 +720,10 @@ int cmd_batch(int argc, char **argv)
     }
 
     double t0 = progress_now();
-    pthread_mutex_init(&b.lock, NULL);
+    if (!(b.lock = plat_mutex_new())) {
+        free_batch(&b);
+        return cli_fail("batch", OFM_ENOMEM, "out of memory");
+    }
     run_phase(&b, 1);
     for (size_t k = 0; k < b.nsessions && !b.quiet; k++) {
         const session *s = &b.sessions[k];
@@ -753,10 +731,10 @@ int cmd_batch(int argc, char **argv)
             fprintf(stderr, "ofm batch: warning: %s: %s\n", s->static_path,
                     s->cal->warning);
     }
-    progress_init(&b.prog, stderr, todo, isatty(STDERR_FILENO), b.quiet);
+    progress_init(&b.prog, stderr, todo, plat_isatty(stderr), b.quiet);
     run_phase(&b, 2);
     progress_finish(&b.prog);
-    pthread_mutex_destroy(&b.lock);
+    plat_mutex_free(b.lock);
     double el = progress_now() - t0;
 
     size_t ok = 0, warned = 0, skipped = 0, bad_sessions = 0;

@@ -7,7 +7,7 @@
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
-#include "model/outfile.h"
+#include "util/outfile.h"
 
 #include "ofm/c3d.h"
 #include "ofm/error.h"
@@ -395,8 +395,6 @@ static int cmd_export(int argc, char **argv)
     outfile of;
     ofm_error err;
     ofm_error_clear(&err);
-    cli_signals held;
-    cli_signals_hold(&held);
     rc = outfile_open(&of, out, &err);
     if (rc == OFM_OK) {
         rc = write_csv(c, of.f);
@@ -405,7 +403,6 @@ static int cmd_export(int argc, char **argv)
         else
             rc = outfile_commit(&of, &err);
     }
-    cli_signals_release(&held);
     ofm_c3d_free(c);
     if (rc)
         return cli_fail("c3d", rc, "%s", err.msg[0] ? err.msg : "cannot write CSV");
@@ -442,10 +439,7 @@ static int cmd_copy(int argc, char **argv)
     if (rc)
         return rc;
     ofm_error err;
-    cli_signals held;
-    cli_signals_hold(&held);
     rc = ofm_c3d_write(c, out, &err);
-    cli_signals_release(&held);
     ofm_c3d_free(c);
     if (rc)
         return cli_fail("c3d", rc, "%s", err.msg);

@@ -1,21 +1,14 @@
 /* cli_common.c — settings flags and output safety (see cli_common.h). */
-/* realpath() is an XSI function in glibc */
-#define _XOPEN_SOURCE 700
 #include "cli/cli_common.h"
 
 #include "cli/cli.h"
+#include "platform/platform.h"
 
 #include <errno.h>
-#include <signal.h>
-#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#ifndef PATH_MAX
 #define PATH_MAX 4096
-#endif
 
 void cli_settings_begin(ofm_settings *over)
 {
@@ -200,7 +193,7 @@ static int canonical(const char *p, char *out, size_t size)
         snprintf(dir, sizeof dir, "/");
     else
         snprintf(dir, sizeof dir, "%.*s", (int)(slash - p), p);
-    if (!realpath(dir, real))
+    if (plat_realpath(dir, real, sizeof real) != 0)
         return -1;
     if (!*base || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
         return -1;
@@ -211,10 +204,12 @@ static int canonical(const char *p, char *out, size_t size)
 
 int cli_same_file(const char *a, const char *b)
 {
-    struct stat sa, sb;
-    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
-    if (ea && eb)
-        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    int same = plat_same_file(a, b);
+    if (same >= 0)
+        return same;
+    plat_stat sa, sb;
+    int ea = plat_stat_path(a, &sa) == 0 && sa.kind != PLAT_MISSING;
+    int eb = plat_stat_path(b, &sb) == 0 && sb.kind != PLAT_MISSING;
     if (ea != eb)
         return 0; /* one exists, the other does not */
     char ca[PATH_MAX + 256], cb[PATH_MAX + 256];
@@ -233,14 +228,19 @@ static int folder_writable(const char *path, char *dir, size_t size)
         snprintf(dir, size, "/");
     else
         snprintf(dir, size, "%.*s", (int)(slash - path), path);
-    return access(dir, W_OK | X_OK);
+    errno = 0;
+    if (plat_dir_writable(dir))
+        return 0;
+    if (!errno)
+        errno = ENOTDIR;
+    return -1;
 }
 
 int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
                       const char *const *ins, size_t nins)
 {
     for (size_t o = 0; o < nouts; o++) {
-        struct stat st;
+        plat_stat st;
         char dir[PATH_MAX];
         if (!outs[o] || strcmp(outs[o], "-") == 0)
             continue;
@@ -249,9 +249,15 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
         if (folder_writable(outs[o], dir, sizeof dir) != 0)
             return cli_fail(cmd, OFM_EIO, "cannot write %s: folder %s: %s",
                             outs[o], dir, strerror(errno));
-        if (stat(outs[o], &st) == 0 && S_ISDIR(st.st_mode))
+        if (plat_stat_path(outs[o], &st) == 0 && st.kind == PLAT_DIR)
             return cli_fail(cmd, OFM_EUSAGE, "refusing to write %s: it is a folder",
                             outs[o]);
+        /* a FIFO, device node or socket is never replaced (as root,
+         * -o /dev/null must not become a regular file) */
+        if (st.kind == PLAT_OTHER)
+            return cli_fail(cmd, OFM_EUSAGE,
+                            "refusing to write %s: not a regular file (a FIFO, "
+                            "device or socket is never replaced)", outs[o]);
         for (size_t k = 0; k < nins; k++)
             if (ins[k] && cli_same_file(outs[o], ins[k]))
                 return cli_fail(cmd, OFM_EUSAGE,
@@ -271,7 +277,7 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
 int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = plat_fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path,
                              strerror(errno));
@@ -289,19 +295,4 @@ int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err)
         return rc;
     }
     return ofm_calib_read(path, out, err);
-}
-
-void cli_signals_hold(cli_signals *s)
-{
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    sigaddset(&set, SIGHUP);
-    sigprocmask(SIG_BLOCK, &set, &s->saved);
-}
-
-void cli_signals_release(const cli_signals *s)
-{
-    sigprocmask(SIG_SETMASK, &s->saved, NULL);
 }

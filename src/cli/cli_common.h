@@ -10,7 +10,6 @@
 #ifndef OFM_CLI_COMMON_H
 #define OFM_CLI_COMMON_H
 
-#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -61,15 +60,5 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
 /* Read a calibration from our text file or from a C3D holding one in
  * PROCESSING (ofm_calib_to_c3d or Vicon's plug-in), told apart by content. */
 int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err);
-
-/* Hold SIGINT, SIGTERM and SIGHUP while an output is written and renamed
- * into place, so an interrupted run leaves neither a partial output nor a
- * stray temporary file: the signal takes effect at cli_signals_release().
- * Single-threaded commands only. */
-typedef struct cli_signals {
-    sigset_t saved; /* the mask before cli_signals_hold() */
-} cli_signals;
-void cli_signals_hold(cli_signals *s);
-void cli_signals_release(const cli_signals *s);
 
 #endif

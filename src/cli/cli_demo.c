@@ -17,14 +17,14 @@
 #include "ofm/error.h"
 #include "ofm/model.h"
 #include "ofm/synth.h"
+#include "platform/platform.h"
+#include "util/outfile.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #define DEFAULT_DIR "ofm-demo"
 
@@ -71,11 +71,11 @@ static void join(char *buf, size_t n, const char *dir, const char *file)
 /* imposed.csv: frame, <side><joint>_X/_Y/_Z, <side>ArchHeightIndex */
 static int write_truth(const ofm_synth *sy, const char *path, ofm_error *err)
 {
-    char tmp[4300];
-    snprintf(tmp, sizeof tmp, "%.4200s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot create: %s", tmp, strerror(errno));
+    outfile o;
+    int rc = outfile_open(&o, path, err);
+    if (rc)
+        return rc;
+    FILE *f = o.f;
     fprintf(f, "frame");
     for (int side = 0; side < 2; side++) {
         for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
@@ -94,16 +94,7 @@ static int write_truth(const ofm_synth *sy, const char *path, ofm_error *err)
         }
         fputc('\n', f);
     }
-    if (ferror(f) | fclose(f)) {
-        remove(tmp);
-        return ofm_error_set(err, OFM_EIO, "%s: write failed", tmp);
-    }
-    if (rename(tmp, path) != 0) {
-        remove(tmp);
-        return ofm_error_set(err, OFM_EIO, "%s: cannot rename into place: %s", path,
-                             strerror(errno));
-    }
-    return OFM_OK;
+    return outfile_commit(&o, err);
 }
 
 /* Calibrate + process one version from the written files; write the
@@ -226,19 +217,23 @@ static void print_v10_v11(const ofm_outputs *a, const ofm_outputs *b, double noi
 /* Move the finished files of tmp into dir (created when absent). */
 static int publish(const char *tmp, const char *dir, ofm_error *err)
 {
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+    if (plat_mkdir(dir) != 0 && errno != EEXIST)
         return ofm_error_set(err, OFM_EIO, "%s: cannot create folder: %s", dir, strerror(errno));
     for (size_t i = 0; i < NFILES; i++) {
         char a[4200], b[4200];
+        plat_stat st;
         join(a, sizeof a, tmp, FILES[i]);
         join(b, sizeof b, dir, FILES[i]);
-        if (access(a, F_OK) != 0)
+        if (plat_stat_path(a, &st) != 0 || st.kind != PLAT_REGULAR)
             continue;
-        if (rename(a, b) != 0)
+        int rc = outfile_check_target(b, err); /* never over a FIFO or device */
+        if (rc)
+            return rc;
+        if (plat_replace(a, b) != 0)
             return ofm_error_set(err, OFM_EIO, "%s: cannot move into place: %s", b,
                                  strerror(errno));
     }
-    rmdir(tmp);
+    plat_rmdir(tmp);
     return OFM_OK;
 }
 
@@ -247,9 +242,9 @@ static void cleanup_tmp(const char *tmp)
     for (size_t i = 0; i < NFILES; i++) {
         char a[4200];
         join(a, sizeof a, tmp, FILES[i]);
-        remove(a);
+        plat_remove(a);
     }
-    rmdir(tmp);
+    plat_rmdir(tmp);
 }
 
 int cmd_demo(int argc, char **argv)
@@ -308,11 +303,11 @@ int cmd_demo(int argc, char **argv)
     const char *work = dir;
     if (!dir) {
         snprintf(tmp, sizeof tmp, "./.%s.tmpXXXXXX", DEFAULT_DIR);
-        if (!mkdtemp(tmp))
+        if (plat_mkdtemp(tmp) != 0)
             return cli_fail("demo", OFM_EIO, "cannot create a temporary folder here: %s",
                             strerror(errno));
         work = tmp;
-    } else if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+    } else if (plat_mkdir(dir) != 0 && errno != EEXIST) {
         return cli_fail("demo", OFM_EIO, "%s: cannot create folder: %s", dir, strerror(errno));
     }
     ofm_synth *sy = NULL;

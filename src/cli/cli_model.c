@@ -280,10 +280,7 @@ static int write_calib(cmd_kind k, const ofm_calib *cal, const char *path, int v
 {
     ofm_error err;
     ofm_error_clear(&err);
-    cli_signals held;
-    cli_signals_hold(&held);
     int rc = ofm_calib_write(cal, path, &err);
-    cli_signals_release(&held);
     if (rc != OFM_OK)
         return fail(k, &err);
     if (verbose)
@@ -299,10 +296,7 @@ static int write_c3d(cmd_kind k, const ofm_c3d *c, const char *path, int verbose
 {
     ofm_error err;
     ofm_error_clear(&err);
-    cli_signals held;
-    cli_signals_hold(&held);
     int rc = ofm_c3d_write(c, path, &err);
-    cli_signals_release(&held);
     if (rc != OFM_OK) {
         if (!strstr(err.msg, path))
             ofm_error_prefix(&err, "%s: ", path);
@@ -349,11 +343,8 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     ofm_settings eff;
     char warning[512];
     cli_dynamic_settings(c, cal, &a->over, &eff);
-    cli_signals held;
-    cli_signals_hold(&held);
     int rc = ofm_process_c3d_files(c, path, cal, &eff, a->out, a->csv, 0, warning,
                                    sizeof warning, &err);
-    cli_signals_release(&held);
     if (warning[0])
         fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path, warning);
     if (rc != OFM_OK)

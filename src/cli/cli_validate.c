@@ -15,14 +15,13 @@
 #include "ofm/compare.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "platform/platform.h"
 
-#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 /* Channels compared, in report order; the last three only when Vicon has
  * them. ArchHeightIndex is a scalar (one component). */
@@ -86,9 +85,9 @@ static void validate_usage(FILE *f)
 static int file_exists(const char *dir, const char *name)
 {
     char p[4400];
-    struct stat st;
+    plat_stat st;
     snprintf(p, sizeof p, "%s/%s", dir, name);
-    return stat(p, &st) == 0 && S_ISREG(st.st_mode);
+    return plat_stat_path(p, &st) == 0 && st.kind == PLAT_REGULAR;
 }
 
 static int is_subject_dir(const char *dir)
@@ -130,17 +129,17 @@ static int find_subjects(const char *root, subject **out, size_t *n,
         *n = 1;
         return OFM_OK;
     }
-    DIR *d = opendir(root);
+    plat_dir *d = plat_dir_open(root);
     if (!d)
         return ofm_error_set(err, OFM_EIO, "%s: %s", root, strerror(errno));
     size_t cap = 0;
     subject *list = NULL;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
+    const char *e;
+    while ((e = plat_dir_next(d)) != NULL) {
+        if (e[0] == '.')
             continue;
         char dir[4096];
-        if (snprintf(dir, sizeof dir, "%s/%s", root, e->d_name) >= (int)sizeof dir)
+        if (snprintf(dir, sizeof dir, "%s/%s", root, e) >= (int)sizeof dir)
             continue;
         if (!is_subject_dir(dir))
             continue;
@@ -149,7 +148,7 @@ static int find_subjects(const char *root, subject **out, size_t *n,
             subject *nl = realloc(list, nc * sizeof *nl);
             if (!nl) {
                 free(list);
-                closedir(d);
+                plat_dir_close(d);
                 return ofm_error_set(err, OFM_ENOMEM, "out of memory");
             }
             list = nl;
@@ -157,10 +156,10 @@ static int find_subjects(const char *root, subject **out, size_t *n,
         }
         subject *s = &list[(*n)++];
         memset(s, 0, sizeof *s);
-        snprintf(s->name, sizeof s->name, "%s", e->d_name);
+        snprintf(s->name, sizeof s->name, "%s", e);
         snprintf(s->dir, sizeof s->dir, "%s", dir);
     }
-    closedir(d);
+    plat_dir_close(d);
     if (*n == 0) {
         free(list);
         return ofm_error_set(err, OFM_EIO,
@@ -565,7 +564,7 @@ int cmd_validate(int argc, char **argv)
                         "Vicon's plug-in is v1.0: --version 1.1 cannot be "
                         "validated against it");
     over.version = OFM_V1_0;
-    if (plotdir && mkdir(plotdir, 0777) != 0 && errno != EEXIST)
+    if (plotdir && plat_mkdir(plotdir) != 0 && errno != EEXIST)
         return cli_fail("validate", OFM_EIO, "%s: %s", plotdir,
                         strerror(errno));
 

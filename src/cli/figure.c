@@ -3,15 +3,13 @@
 
 #include "cli/svg.h"
 #include "ofm/error.h"
+#include "platform/platform.h"
+#include "util/outfile.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 const char *const fig_plane_names[3] = {"sagittal", "coronal", "transverse"};
 
@@ -232,103 +230,77 @@ static int ends_with(const char *s, const char *suffix)
     return n >= m && same_nocase(s + n - m, suffix);
 }
 
-/* Full path of an executable found on PATH, or 0 when absent. */
-static int find_on_path(const char *prog, char *out, size_t size)
+/* The figure as SVG into the open temporary o (not committed). */
+static int write_svg_tmp(const fig_spec *s, outfile *o, char *msg, size_t msgsize)
 {
-    const char *path = getenv("PATH");
-    if (!path)
-        return 0;
-    while (*path) {
-        const char *end = strchr(path, ':');
-        size_t n = end ? (size_t)(end - path) : strlen(path);
-        if (n > 0 && snprintf(out, size, "%.*s/%s", (int)n, path, prog) <
-                         (int)size &&
-            access(out, X_OK) == 0)
-            return 1;
-        path += n;
-        if (*path == ':')
-            path++;
-    }
-    return 0;
-}
-
-static int write_svg_file(const fig_spec *s, const char *path, char *msg,
-                          size_t msgsize)
-{
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        snprintf(msg, msgsize, "%s: %s", path, strerror(errno));
-        return OFM_EIO;
-    }
-    fig_write(f, s);
-    if (ferror(f) | (fclose(f) != 0)) {
-        snprintf(msg, msgsize, "%s: write failed", path);
-        remove(path);
+    fig_write(o->f, s);
+    int bad = ferror(o->f);
+    bad |= fclose(o->f) != 0;
+    o->f = NULL;
+    if (bad) {
+        snprintf(msg, msgsize, "%s: write failed", o->path);
+        outfile_abort(o);
         return OFM_EIO;
     }
     return OFM_OK;
 }
 
+static int fail_err(const ofm_error *err, char *msg, size_t msgsize)
+{
+    snprintf(msg, msgsize, "%s", err->msg);
+    return err->code;
+}
+
 int fig_save(const fig_spec *s, const char *path, char *msg, size_t msgsize)
 {
-    char tmp[4096];
+    ofm_error err;
+    ofm_error_clear(&err);
     int png = ends_with(path, ".png");
     if (!png && !ends_with(path, ".svg")) {
         snprintf(msg, msgsize, "%s: output must end in .svg or .png", path);
         return OFM_EUSAGE;
     }
-    if (snprintf(tmp, sizeof tmp, "%s.tmp%ld.svg", path, (long)getpid()) >=
-        (int)sizeof tmp) {
-        snprintf(msg, msgsize, "%s: path too long", path);
-        return OFM_EUSAGE;
-    }
     char rsvg[4096];
-    if (png && !find_on_path("rsvg-convert", rsvg, sizeof rsvg)) {
+    if (png && !plat_find_program("rsvg-convert", rsvg, sizeof rsvg)) {
         snprintf(msg, msgsize,
                  "%s: PNG output needs rsvg-convert on PATH (package "
                  "librsvg2-bin); write .svg instead",
                  path);
         return OFM_EUSAGE;
     }
-    int rc = write_svg_file(s, tmp, msg, msgsize);
+    /* SVG: written to an exclusive temporary beside path, renamed over it */
+    outfile svg, out;
+    if (outfile_open(&svg, path, &err) != OFM_OK)
+        return fail_err(&err, msg, msgsize);
+    int rc = write_svg_tmp(s, &svg, msg, msgsize);
     if (rc != OFM_OK)
         return rc;
     if (!png) {
-        if (rename(tmp, path) != 0) {
-            snprintf(msg, msgsize, "%s: %s", path, strerror(errno));
-            remove(tmp);
-            return OFM_EIO;
-        }
+        if (outfile_commit(&svg, &err) != OFM_OK)
+            return fail_err(&err, msg, msgsize);
         return OFM_OK;
     }
-    char tmppng[4200];
-    snprintf(tmppng, sizeof tmppng, "%s.tmp%ld.png", path, (long)getpid());
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0) {
-        remove(tmp);
-        snprintf(msg, msgsize, "fork: %s", strerror(errno));
+    /* PNG: rsvg-convert writes a second exclusive temporary we created */
+    if (outfile_open(&out, path, &err) != OFM_OK) {
+        outfile_abort(&svg);
+        return fail_err(&err, msg, msgsize);
+    }
+    fclose(out.f);
+    out.f = NULL;
+    const char *argv[] = {"rsvg-convert", "-f", "png", "-o", out.tmp, svg.tmp, NULL};
+    int status = -1;
+    int ran = plat_run(rsvg, argv, &status);
+    int e = errno;
+    outfile_abort(&svg);
+    if (ran != 0 || status != 0) {
+        outfile_abort(&out);
+        if (ran != 0)
+            snprintf(msg, msgsize, "%s: cannot run %s: %s", path, rsvg, strerror(e));
+        else
+            snprintf(msg, msgsize, "%s: rsvg-convert failed (status %d)", path, status);
         return OFM_EIO;
     }
-    if (pid == 0) {
-        execl(rsvg, "rsvg-convert", "-f", "png", "-o", tmppng, tmp,
-              (char *)NULL);
-        _exit(127);
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
-        ;
-    remove(tmp);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        remove(tmppng);
-        snprintf(msg, msgsize, "%s: rsvg-convert failed (status %d)", path,
-                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
-        return OFM_EIO;
-    }
-    if (rename(tmppng, path) != 0) {
-        snprintf(msg, msgsize, "%s: %s", path, strerror(errno));
-        remove(tmppng);
-        return OFM_EIO;
-    }
+    if (outfile_commit(&out, &err) != OFM_OK)
+        return fail_err(&err, msg, msgsize);
     return OFM_OK;
 }

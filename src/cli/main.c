@@ -2,6 +2,7 @@
 #include "cli/cli.h"
 
 #include "ofm/error.h"
+#include "platform/platform.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -54,6 +55,8 @@ int cli_is_help(const char *arg)
 
 int main(int argc, char **argv)
 {
+    argv = plat_utf8_argv(argc, argv); /* Windows: UTF-8 file names */
+    plat_signals_install(); /* a signal removes the temporary outputs */
     if (argc < 2) {
         usage(stderr);
         return OFM_EUSAGE;

@@ -1,13 +1,11 @@
 /* progress.c — terminal bar or plain lines (see progress.h). */
 #include "cli/progress.h"
 
-#include <time.h>
+#include "platform/platform.h"
 
 double progress_now(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+    return plat_now();
 }
 
 void progress_init(progress *p, FILE *out, size_t total, int tty, int quiet)

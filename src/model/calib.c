@@ -7,7 +7,8 @@
  */
 #include "ofm/model.h"
 
-#include "model/outfile.h"
+#include "platform/platform.h"
+#include "util/outfile.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -376,7 +377,7 @@ int ofm_calib_parse(const char *text, size_t len, const char *name,
 int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = plat_fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
     char *buf = malloc(CALIB_MAX_BYTES + 1);

@@ -1,9 +1,10 @@
 /* capi.c — pipeline helpers and flat accessors for bindings (capi.h). */
 #include "ofm/capi.h"
 
+#include "platform/platform.h"
+
 #include <math.h>
 #include <stdlib.h>
-#include <sys/stat.h>
 
 /* ---- pipeline --------------------------------------------------------- */
 
@@ -74,9 +75,7 @@ int ofm_run_dynamic(const char *path, const ofm_calib *cal,
 /* 1 when out names the same file as in (a link or another spelling). */
 static int same_file(const char *in, const char *out)
 {
-    struct stat a, b;
-    return out && stat(in, &a) == 0 && stat(out, &b) == 0 &&
-           a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+    return out && plat_same_file(in, out) == 1;
 }
 
 int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,

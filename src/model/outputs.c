@@ -13,7 +13,7 @@
 #include "ofm/model.h"
 
 #include "model/model_priv.h"
-#include "model/outfile.h"
+#include "util/outfile.h"
 
 #include <ctype.h>
 #include <math.h>

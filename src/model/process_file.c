@@ -12,7 +12,7 @@
 #include "ofm/model.h"
 
 #include "model/model_priv.h"
-#include "model/outfile.h"
+#include "util/outfile.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -8,6 +8,7 @@
 #include "ofm/model.h"
 
 #include "model/yaml_lite.h"
+#include "platform/platform.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -399,7 +400,7 @@ int ofm_settings_parse(const char *text, size_t len, const char *name,
 
 int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = plat_fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
     char *buf = malloc(SETTINGS_MAX_BYTES + 1);

@@ -1,0 +1,174 @@
+/*
+ * platform.h — the one place openofm reaches the operating system.
+ *
+ * Everything outside src/platform/ uses ISO C plus these functions; no other
+ * file includes an OS header (unistd.h, sys/stat.h, dirent.h, pthread.h,
+ * signal.h, windows.h ...). CMake compiles platform_posix.c or
+ * platform_win.c for the target (the only place the OS is chosen), and
+ * glob.c (portable ISO C) for both.
+ *
+ * Owns:
+ *   - files by UTF-8 path (on Windows through the wide-character API):
+ *     open, kind/size/identity, remove, mkdir, folder listing, canonical path;
+ *   - exclusive temporary files beside a target and their atomic replace;
+ *   - the list of live temporary files and the handlers that remove them on
+ *     SIGINT/SIGTERM/SIGHUP (Windows: Ctrl-C, Ctrl-Break, console close).
+ *     This list is the only process-wide state here: a signal handler
+ *     cannot be handed a context;
+ *   - threads and mutexes;
+ *   - glob matching (own matcher, identical on every OS);
+ *   - finding and running a program and waiting for it;
+ *   - a monotonic clock, "is this stream a terminal", UTF-8 argv.
+ *
+ * Errors: functions returning int give 0 on success and -1 with errno set
+ * (Windows errors are mapped to the nearest errno), unless stated.
+ * Paths are UTF-8 and use '/' (Windows also accepts '\\').
+ */
+#ifndef OFM_PLATFORM_H
+#define OFM_PLATFORM_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+/* ---- files ---------------------------------------------------------------- */
+
+/* fopen() by UTF-8 path ("rb", "wb", ...); NULL with errno on failure. */
+FILE *plat_fopen(const char *path, const char *mode);
+
+typedef enum plat_kind {
+    PLAT_MISSING = 0, /* nothing at that path */
+    PLAT_REGULAR,     /* a regular file */
+    PLAT_DIR,         /* a folder */
+    PLAT_OTHER        /* FIFO, device node, socket, console ... */
+} plat_kind;
+
+typedef struct plat_stat {
+    plat_kind kind;
+    uint64_t size;     /* bytes, for a regular file */
+    int64_t mtime_ns;  /* modification time, ns since 1970 */
+    uint64_t dev, ino; /* identity: equal pairs are the same file */
+} plat_stat;
+
+/* What path names, following symlinks. A missing path (or a dangling
+ * symlink) is success with kind PLAT_MISSING; -1 for other errors. */
+int plat_stat_path(const char *path, plat_stat *st);
+
+/* The same for an open stream. */
+int plat_stat_file(FILE *f, plat_stat *st);
+
+/* 1 when a and b both exist and are the same file (hard links and symlinks
+ * included), 0 when both exist and differ, -1 when either is missing or
+ * cannot be examined. */
+int plat_same_file(const char *a, const char *b);
+
+/* 1 when the folder dir exists and a new file can be created in it. */
+int plat_dir_writable(const char *dir);
+
+/* Remove a file (not a folder). */
+int plat_remove(const char *path);
+
+/* Remove an empty folder. */
+int plat_rmdir(const char *path);
+
+/* Create one folder (errno EEXIST when something is there). */
+int plat_mkdir(const char *path);
+
+/* Create path and its missing parents; 0 when path is a folder after it. */
+int plat_mkdir_p(const char *path);
+
+/* Create a new private folder named templ with its trailing "XXXXXX"
+ * replaced by random characters (as mkdtemp). */
+int plat_mkdtemp(char *templ);
+
+/* Absolute canonical path of an existing path into out (size bytes). */
+int plat_realpath(const char *path, char *out, size_t size);
+
+/* Folder listing: names in no order, "." and ".." skipped. The name
+ * returned by plat_dir_next() lives until the next call. */
+typedef struct plat_dir plat_dir;
+plat_dir *plat_dir_open(const char *path);      /* NULL with errno */
+const char *plat_dir_next(plat_dir *d);         /* NULL at the end */
+void plat_dir_close(plat_dir *d);
+
+/* ---- temporary file + atomic replace -------------------------------------- */
+
+/* Create a new file exclusively (O_CREAT|O_EXCL; Windows CREATE_NEW) in the
+ * folder of target, named target + ".tmp-" + 16 random hex digits, and open
+ * it for binary writing. An existing file or symlink at that name is never
+ * opened or followed (another random name is tried). The name is written to
+ * tmp (tmpsize bytes: strlen(target) + 32 is enough) and registered, so a
+ * signal removes the file (see plat_signals_install). Give it back with
+ * plat_temp_commit() or plat_temp_discard(). NULL with errno on failure. */
+FILE *plat_temp_create(const char *target, char *tmp, size_t tmpsize);
+
+/* Atomically replace target by the closed temporary file tmp (rename();
+ * Windows MoveFileExW with MOVEFILE_REPLACE_EXISTING) and unregister it.
+ * Signals are held only around this step, so an interrupted run leaves
+ * either the old target or the complete new one. On failure tmp is still
+ * there and registered: discard it. */
+int plat_temp_commit(const char *tmp, const char *target);
+
+/* Remove the temporary file tmp and unregister it. */
+void plat_temp_discard(const char *tmp);
+
+/* Atomic rename of a finished file over another (no registration). */
+int plat_replace(const char *from, const char *to);
+
+/* ---- signals -------------------------------------------------------------- */
+
+/* Install handlers (once per process; the command line calls it, a library
+ * user may): on SIGINT, SIGTERM or SIGHUP (Windows: Ctrl-C, Ctrl-Break,
+ * console close) every registered temporary file is removed, then the
+ * process ends as the signal would have ended it. */
+int plat_signals_install(void);
+
+/* ---- threads -------------------------------------------------------------- */
+
+typedef struct plat_thread plat_thread;
+typedef struct plat_mutex plat_mutex;
+
+/* Start fn(arg) in a new thread; *t is released by plat_thread_join(). */
+int plat_thread_start(plat_thread **t, void (*fn)(void *), void *arg);
+void plat_thread_join(plat_thread *t);
+
+/* A mutex (malloc'd; NULL when out of memory), released by plat_mutex_free. */
+plat_mutex *plat_mutex_new(void);
+void plat_mutex_lock(plat_mutex *m);
+void plat_mutex_unlock(plat_mutex *m);
+void plat_mutex_free(plat_mutex *m);
+
+/* ---- glob ----------------------------------------------------------------- */
+
+/* 1 when name matches pattern: '*' any run, '?' one character, "[abc]",
+ * "[a-z]", "[!x]" a set, '\\' quotes the next character; case-sensitive,
+ * '/' is not special (names only). Bytes, so UTF-8 passes through. */
+int plat_glob_match(const char *pattern, const char *name);
+
+/* ---- programs ------------------------------------------------------------- */
+
+/* Find an executable named prog on PATH (Windows: also prog.exe); 1 with
+ * its path in out, else 0. */
+int plat_find_program(const char *prog, char *out, size_t size);
+
+/* Run path with argv (argv[0] is the name, NULL-terminated) and wait.
+ * 0 with *status its exit status (-1 when it did not exit normally), or -1
+ * when it could not be started. */
+int plat_run(const char *path, const char *const *argv, int *status);
+
+/* ---- misc ----------------------------------------------------------------- */
+
+/* Seconds on a monotonic clock. */
+double plat_now(void);
+
+/* Processors online (at least 1). */
+int plat_ncpu(void);
+
+/* 1 when f is a terminal. */
+int plat_isatty(FILE *f);
+
+/* The command line as UTF-8: on POSIX argv itself; on Windows rebuilt from
+ * the wide command line (the strings live until the process ends). */
+char **plat_utf8_argv(int argc, char **argv);
+
+#endif

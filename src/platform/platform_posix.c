@@ -1,0 +1,487 @@
+/* platform_posix.c — platform.h on POSIX (Linux, macOS, BSD). */
+#define _XOPEN_SOURCE 700
+#define _DEFAULT_SOURCE 1 /* O_NOFOLLOW, O_CLOEXEC in older glibc */
+#include "platform/platform.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifndef O_CLOEXEC
+#define O_CLOEXEC 0
+#endif
+#ifndef O_NOFOLLOW
+#define O_NOFOLLOW 0
+#endif
+
+/* ---- files ---------------------------------------------------------------- */
+
+FILE *plat_fopen(const char *path, const char *mode)
+{
+    return fopen(path, mode);
+}
+
+static void fill_stat(const struct stat *s, plat_stat *st)
+{
+    st->kind = S_ISREG(s->st_mode) ? PLAT_REGULAR
+               : S_ISDIR(s->st_mode) ? PLAT_DIR
+                                     : PLAT_OTHER;
+    st->size = s->st_size > 0 ? (uint64_t)s->st_size : 0;
+#if defined(__APPLE__)
+    st->mtime_ns = (int64_t)s->st_mtimespec.tv_sec * 1000000000 + s->st_mtimespec.tv_nsec;
+#else
+    st->mtime_ns = (int64_t)s->st_mtim.tv_sec * 1000000000 + s->st_mtim.tv_nsec;
+#endif
+    st->dev = (uint64_t)s->st_dev;
+    st->ino = (uint64_t)s->st_ino;
+}
+
+int plat_stat_path(const char *path, plat_stat *st)
+{
+    struct stat s;
+    memset(st, 0, sizeof *st);
+    if (stat(path, &s) != 0) {
+        if (errno == ENOENT || errno == ENOTDIR) {
+            st->kind = PLAT_MISSING;
+            return 0;
+        }
+        return -1;
+    }
+    fill_stat(&s, st);
+    return 0;
+}
+
+int plat_stat_file(FILE *f, plat_stat *st)
+{
+    struct stat s;
+    memset(st, 0, sizeof *st);
+    if (fstat(fileno(f), &s) != 0)
+        return -1;
+    fill_stat(&s, st);
+    return 0;
+}
+
+int plat_same_file(const char *a, const char *b)
+{
+    plat_stat sa, sb;
+    if (plat_stat_path(a, &sa) != 0 || plat_stat_path(b, &sb) != 0 ||
+        sa.kind == PLAT_MISSING || sb.kind == PLAT_MISSING)
+        return -1;
+    return sa.dev == sb.dev && sa.ino == sb.ino;
+}
+
+int plat_dir_writable(const char *dir)
+{
+    struct stat s;
+    return stat(dir, &s) == 0 && S_ISDIR(s.st_mode) && access(dir, W_OK | X_OK) == 0;
+}
+
+int plat_remove(const char *path)
+{
+    return unlink(path);
+}
+
+int plat_rmdir(const char *path)
+{
+    return rmdir(path);
+}
+
+int plat_mkdir(const char *path)
+{
+    return mkdir(path, 0777);
+}
+
+int plat_mkdir_p(const char *path)
+{
+    size_t n = strlen(path);
+    char *buf = malloc(n + 1);
+    if (!buf) {
+        errno = ENOMEM;
+        return -1;
+    }
+    memcpy(buf, path, n + 1);
+    for (size_t i = 1; i <= n; i++) {
+        if (buf[i] != '/' && buf[i] != '\0')
+            continue;
+        char c = buf[i];
+        buf[i] = '\0';
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+            int e = errno;
+            free(buf);
+            errno = e;
+            return -1;
+        }
+        buf[i] = c;
+    }
+    free(buf);
+    struct stat s;
+    if (stat(path, &s) != 0)
+        return -1;
+    if (!S_ISDIR(s.st_mode)) {
+        errno = ENOTDIR;
+        return -1;
+    }
+    return 0;
+}
+
+int plat_mkdtemp(char *templ)
+{
+    return mkdtemp(templ) ? 0 : -1;
+}
+
+int plat_realpath(const char *path, char *out, size_t size)
+{
+    char *r = realpath(path, NULL);
+    if (!r)
+        return -1;
+    size_t n = strlen(r);
+    if (n >= size) {
+        free(r);
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    memcpy(out, r, n + 1);
+    free(r);
+    return 0;
+}
+
+struct plat_dir {
+    DIR *d;
+};
+
+plat_dir *plat_dir_open(const char *path)
+{
+    DIR *d = opendir(path);
+    if (!d)
+        return NULL;
+    plat_dir *p = malloc(sizeof *p);
+    if (!p) {
+        closedir(d);
+        errno = ENOMEM;
+        return NULL;
+    }
+    p->d = d;
+    return p;
+}
+
+const char *plat_dir_next(plat_dir *p)
+{
+    struct dirent *e;
+    while ((e = readdir(p->d)) != NULL)
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+            return e->d_name;
+    return NULL;
+}
+
+void plat_dir_close(plat_dir *p)
+{
+    if (p) {
+        closedir(p->d);
+        free(p);
+    }
+}
+
+/* ---- randomness for temporary names ---------------------------------------- */
+
+static uint64_t random64(void)
+{
+    uint64_t v = 0;
+    int fd = open("/dev/urandom", O_RDONLY | O_CLOEXEC);
+    if (fd >= 0) {
+        ssize_t n = read(fd, &v, sizeof v);
+        close(fd);
+        if (n == (ssize_t)sizeof v)
+            return v;
+    }
+    /* no /dev/urandom (a chroot): mix clock, pid and a counter; the name
+     * is still created exclusively, only less unpredictable */
+    static atomic_uint_fast64_t counter;
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    v = (uint64_t)ts.tv_nsec ^ ((uint64_t)ts.tv_sec << 30) ^ ((uint64_t)getpid() << 16) ^
+        (uint64_t)atomic_fetch_add(&counter, 1) * 0x9E3779B97F4A7C15u;
+    v ^= v >> 33;
+    v *= 0xff51afd7ed558ccdu;
+    v ^= v >> 33;
+    return v;
+}
+
+/* ---- registry of live temporary files (removed on a signal) -------------- */
+
+#define NSLOTS 1024
+static _Atomic(char *) slots[NSLOTS];
+
+static void reg_add(const char *name)
+{
+    char *copy = strdup(name);
+    if (!copy)
+        return; /* not registered: only a signal would leave it behind */
+    for (size_t i = 0; i < NSLOTS; i++) {
+        char *expect = NULL;
+        if (atomic_compare_exchange_strong(&slots[i], &expect, copy))
+            return;
+    }
+    free(copy);
+}
+
+static void reg_remove(const char *name)
+{
+    for (size_t i = 0; i < NSLOTS; i++) {
+        char *p = atomic_load(&slots[i]);
+        if (p && strcmp(p, name) == 0) {
+            /* whoever takes the pointer owns it: the handler may have */
+            char *mine = atomic_exchange(&slots[i], NULL);
+            free(mine);
+            return;
+        }
+    }
+}
+
+static void on_signal(int sig)
+{
+    for (size_t i = 0; i < NSLOTS; i++) {
+        char *p = atomic_exchange(&slots[i], NULL);
+        if (p)
+            unlink(p); /* async-signal-safe; p is leaked, we are ending */
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+int plat_signals_install(void)
+{
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        struct sigaction sa, old;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_signal;
+        sigemptyset(&sa.sa_mask);
+        for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++)
+            sigaddset(&sa.sa_mask, sigs[k]);
+        sa.sa_flags = SA_RESETHAND;
+        if (sigaction(sigs[i], NULL, &old) != 0)
+            return -1;
+        if (old.sa_handler == SIG_IGN) /* e.g. nohup: keep ignoring */
+            continue;
+        if (sigaction(sigs[i], &sa, NULL) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+/* ---- temporary file + atomic replace ------------------------------------- */
+
+FILE *plat_temp_create(const char *target, char *tmp, size_t tmpsize)
+{
+    for (int attempt = 0; attempt < 64; attempt++) {
+        int n = snprintf(tmp, tmpsize, "%s.tmp-%016llx", target,
+                         (unsigned long long)random64());
+        if (n < 0 || (size_t)n >= tmpsize) {
+            errno = ENAMETOOLONG;
+            return NULL;
+        }
+        /* O_EXCL: never an existing file, never through a symlink */
+        int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+        if (fd < 0) {
+            if (errno == EEXIST)
+                continue;
+            return NULL;
+        }
+        reg_add(tmp);
+        FILE *f = fdopen(fd, "wb");
+        if (!f) {
+            int e = errno;
+            close(fd);
+            plat_temp_discard(tmp);
+            errno = e;
+            return NULL;
+        }
+        return f;
+    }
+    errno = EEXIST;
+    return NULL;
+}
+
+int plat_temp_commit(const char *tmp, const char *target)
+{
+    sigset_t set, saved;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &set, &saved);
+    int rc = rename(tmp, target);
+    int e = errno;
+    if (rc == 0)
+        reg_remove(tmp);
+    pthread_sigmask(SIG_SETMASK, &saved, NULL);
+    errno = e;
+    return rc;
+}
+
+void plat_temp_discard(const char *tmp)
+{
+    unlink(tmp);
+    reg_remove(tmp);
+}
+
+int plat_replace(const char *from, const char *to)
+{
+    return rename(from, to);
+}
+
+/* ---- threads -------------------------------------------------------------- */
+
+struct plat_thread {
+    pthread_t t;
+    void (*fn)(void *);
+    void *arg;
+};
+
+struct plat_mutex {
+    pthread_mutex_t m;
+};
+
+static void *thread_main(void *p)
+{
+    plat_thread *t = p;
+    t->fn(t->arg);
+    return NULL;
+}
+
+int plat_thread_start(plat_thread **out, void (*fn)(void *), void *arg)
+{
+    plat_thread *t = malloc(sizeof *t);
+    *out = NULL;
+    if (!t) {
+        errno = ENOMEM;
+        return -1;
+    }
+    t->fn = fn;
+    t->arg = arg;
+    int e = pthread_create(&t->t, NULL, thread_main, t);
+    if (e != 0) {
+        free(t);
+        errno = e;
+        return -1;
+    }
+    *out = t;
+    return 0;
+}
+
+void plat_thread_join(plat_thread *t)
+{
+    if (t) {
+        pthread_join(t->t, NULL);
+        free(t);
+    }
+}
+
+plat_mutex *plat_mutex_new(void)
+{
+    plat_mutex *m = malloc(sizeof *m);
+    if (m && pthread_mutex_init(&m->m, NULL) != 0) {
+        free(m);
+        return NULL;
+    }
+    return m;
+}
+
+void plat_mutex_lock(plat_mutex *m)
+{
+    pthread_mutex_lock(&m->m);
+}
+
+void plat_mutex_unlock(plat_mutex *m)
+{
+    pthread_mutex_unlock(&m->m);
+}
+
+void plat_mutex_free(plat_mutex *m)
+{
+    if (m) {
+        pthread_mutex_destroy(&m->m);
+        free(m);
+    }
+}
+
+/* ---- programs ------------------------------------------------------------- */
+
+int plat_find_program(const char *prog, char *out, size_t size)
+{
+    if (strchr(prog, '/')) {
+        if ((size_t)snprintf(out, size, "%s", prog) < size && access(out, X_OK) == 0)
+            return 1;
+        return 0;
+    }
+    const char *path = getenv("PATH");
+    if (!path)
+        return 0;
+    while (*path) {
+        const char *end = strchr(path, ':');
+        size_t n = end ? (size_t)(end - path) : strlen(path);
+        if (n > 0 && (size_t)snprintf(out, size, "%.*s/%s", (int)n, path, prog) < size &&
+            access(out, X_OK) == 0)
+            return 1;
+        path += n;
+        if (*path == ':')
+            path++;
+    }
+    return 0;
+}
+
+int plat_run(const char *path, const char *const *argv, int *status)
+{
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        execv(path, (char *const *)argv);
+        _exit(127);
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0) {
+        if (errno != EINTR)
+            return -1;
+    }
+    *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return 0;
+}
+
+/* ---- misc ----------------------------------------------------------------- */
+
+double plat_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+int plat_ncpu(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : n > 4096 ? 4096 : (int)n;
+}
+
+int plat_isatty(FILE *f)
+{
+    return isatty(fileno(f));
+}
+
+char **plat_utf8_argv(int argc, char **argv)
+{
+    (void)argc;
+    return argv;
+}

@@ -1,0 +1,197 @@
+/* test_platform.c — src/platform/: glob, temporary files + replace, file
+ * kinds, folders, threads, UTF-8 names. Portable: runs on Linux and, cross
+ * built, under Wine. */
+#include "platform/platform.h"
+#include "util/outfile.h"
+
+#include "testutil.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void test_glob(void)
+{
+    CHECK(plat_glob_match("*static*", "subject01_static.c3d"));
+    CHECK(plat_glob_match("*static*", "static"));
+    CHECK(!plat_glob_match("*static*", "statik.c3d"));
+    CHECK(plat_glob_match("cal?.c3d", "cal1.c3d"));
+    CHECK(!plat_glob_match("cal?.c3d", "cal.c3d"));
+    CHECK(plat_glob_match("cal[0-9].c3d", "cal7.c3d"));
+    CHECK(!plat_glob_match("cal[0-9].c3d", "calx.c3d"));
+    CHECK(plat_glob_match("cal[!0-9].c3d", "calx.c3d"));
+    CHECK(!plat_glob_match("cal[!0-9].c3d", "cal5.c3d"));
+    CHECK(plat_glob_match("a\\*b", "a*b"));
+    CHECK(!plat_glob_match("a\\*b", "axb"));
+    CHECK(plat_glob_match("[ab", "[ab"));        /* unclosed set: literal */
+    CHECK(plat_glob_match("*a*b*c*", "xxaxxbxxcxx"));
+    CHECK(!plat_glob_match("*a*b*c*", "xxaxxcxxbxx"));
+    CHECK(plat_glob_match("", ""));
+    CHECK(!plat_glob_match("", "a"));
+    CHECK(plat_glob_match("P\xc3\xa4*", "P\xc3\xa4tient"));
+    /* many stars on a long miss stay fast (no exponential backtracking) */
+    char name[2001];
+    memset(name, 'a', 2000);
+    name[2000] = '\0';
+    CHECK(!plat_glob_match("*a*a*a*a*a*a*a*a*a*a*b", name));
+}
+
+static int count_entries(const char *dir, const char *prefix)
+{
+    plat_dir *d = plat_dir_open(dir);
+    int n = 0;
+    const char *e;
+    if (!d)
+        return -1;
+    while ((e = plat_dir_next(d)) != NULL)
+        n += strncmp(e, prefix, strlen(prefix)) == 0;
+    plat_dir_close(d);
+    return n;
+}
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = plat_fopen(path, "wb");
+    CHECK(f != NULL);
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+static int read_text(const char *path, char *buf, size_t size)
+{
+    FILE *f = plat_fopen(path, "rb");
+    if (!f)
+        return -1;
+    size_t n = fread(buf, 1, size - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    return 0;
+}
+
+static void test_files(const char *root)
+{
+    char dir[4200], target[4300], tmp[4400], buf[64];
+    /* a UTF-8 folder name, through the wide API on Windows */
+    snprintf(dir, sizeof dir, "%s/P\xc3\xa4tient_\xc3\x98rsted/deep/er", root);
+    CHECK(plat_mkdir_p(dir) == 0);
+    plat_stat st;
+    CHECK(plat_stat_path(dir, &st) == 0 && st.kind == PLAT_DIR);
+    CHECK(plat_mkdir(dir) != 0 && errno == EEXIST);
+
+    snprintf(target, sizeof target, "%s/out.csv", dir);
+    CHECK(plat_stat_path(target, &st) == 0 && st.kind == PLAT_MISSING);
+    write_text(target, "old");
+    CHECK(plat_stat_path(target, &st) == 0 && st.kind == PLAT_REGULAR && st.size == 3);
+
+    /* a temporary is exclusive, beside the target, with a fresh name */
+    char tmp2[4400];
+    FILE *f = plat_temp_create(target, tmp, sizeof tmp);
+    FILE *g = plat_temp_create(target, tmp2, sizeof tmp2);
+    CHECK(f && g);
+    CHECK(strncmp(tmp, target, strlen(target)) == 0 && strstr(tmp, ".tmp-"));
+    CHECK(strcmp(tmp, tmp2) != 0);
+    CHECK(count_entries(dir, "out.csv.tmp-") == 2);
+    if (f && g) {
+        fputs("new", f);
+        fclose(f);
+        fclose(g);
+        /* until the commit the target is the old one */
+        CHECK(read_text(target, buf, sizeof buf) == 0 && strcmp(buf, "old") == 0);
+        CHECK(plat_temp_commit(tmp, target) == 0);
+        CHECK(read_text(target, buf, sizeof buf) == 0 && strcmp(buf, "new") == 0);
+        plat_temp_discard(tmp2);
+    }
+    CHECK(count_entries(dir, "out.csv.tmp-") == 0);
+    CHECK(count_entries(dir, "out.csv") == 1);
+
+    /* the shared writer: a folder as target is refused, nothing left */
+    outfile o;
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK(outfile_open(&o, dir, &err) == OFM_EUSAGE && strstr(err.msg, "folder"));
+    CHECK(outfile_open(&o, target, &err) == OFM_OK);
+    fputs("third", o.f);
+    outfile_abort(&o);
+    CHECK(read_text(target, buf, sizeof buf) == 0 && strcmp(buf, "new") == 0);
+    CHECK(outfile_open(&o, target, &err) == OFM_OK);
+    fputs("third", o.f);
+    CHECK(outfile_commit(&o, &err) == OFM_OK);
+    CHECK(read_text(target, buf, sizeof buf) == 0 && strcmp(buf, "third") == 0);
+    CHECK(count_entries(dir, "out.csv.tmp-") == 0);
+
+    /* identity */
+    char other[4300];
+    snprintf(other, sizeof other, "%s/other.csv", dir);
+    write_text(other, "x");
+    CHECK(plat_same_file(target, target) == 1);
+    CHECK(plat_same_file(target, other) == 0);
+    char spelled[4400];
+    snprintf(spelled, sizeof spelled, "%s/../er/out.csv", dir);
+    CHECK(plat_same_file(target, spelled) == 1);
+    CHECK(plat_same_file(target, "no/such/file") == -1);
+    char real[4096];
+    CHECK(plat_realpath(dir, real, sizeof real) == 0 && strstr(real, "P\xc3\xa4tient"));
+
+    /* an open stream */
+    f = plat_fopen(target, "rb");
+    CHECK(f && plat_stat_file(f, &st) == 0 && st.kind == PLAT_REGULAR && st.size == 5);
+    if (f)
+        fclose(f);
+
+    /* replace, remove */
+    CHECK(plat_replace(other, target) == 0);
+    CHECK(read_text(target, buf, sizeof buf) == 0 && strcmp(buf, "x") == 0);
+    CHECK(plat_remove(target) == 0);
+    CHECK(plat_stat_path(target, &st) == 0 && st.kind == PLAT_MISSING);
+    CHECK(plat_rmdir(dir) == 0);
+
+    char templ[4200];
+    snprintf(templ, sizeof templ, "%s/tmpdirXXXXXX", root);
+    CHECK(plat_mkdtemp(templ) == 0 && strstr(templ, "XXXXXX") == NULL);
+    CHECK(plat_stat_path(templ, &st) == 0 && st.kind == PLAT_DIR);
+    CHECK(plat_rmdir(templ) == 0);
+}
+
+typedef struct counter {
+    plat_mutex *m;
+    long n;
+} counter;
+
+static void bump(void *p)
+{
+    counter *c = p;
+    for (int i = 0; i < 100000; i++) {
+        plat_mutex_lock(c->m);
+        c->n++;
+        plat_mutex_unlock(c->m);
+    }
+}
+
+static void test_threads(void)
+{
+    counter c = {plat_mutex_new(), 0};
+    plat_thread *t[4];
+    CHECK(c.m != NULL);
+    for (int i = 0; i < 4; i++)
+        CHECK(plat_thread_start(&t[i], bump, &c) == 0);
+    for (int i = 0; i < 4; i++)
+        plat_thread_join(t[i]);
+    CHECK(c.n == 400000);
+    plat_mutex_free(c.m);
+    CHECK(plat_ncpu() >= 1);
+    double a = plat_now(), b = plat_now();
+    CHECK(b >= a);
+}
+
+int main(void)
+{
+    test_glob();
+    char root[4096];
+    snprintf(root, sizeof root, "%s/platform", test_tmpdir());
+    CHECK(plat_mkdir_p(root) == 0);
+    test_files(root);
+    test_threads();
+    return test_finish();
+}
