@@ -14,6 +14,7 @@
 
 #include "model/model_priv.h"
 #include "model/outfile.h"
+#include "util/fmt.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -111,20 +112,34 @@ int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
     return fputc('\n', f) == EOF ? -1 : 0;
 }
 
+/* Rows are built in a buffer on the stack (flushed whenever fewer than a
+ * cell's worth of bytes are left) with ofm_fmt_g, which writes what
+ * fprintf's "%.9g" writes, several times faster. */
 int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
 {
+    char buf[8192];
+    size_t len = 0;
     for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
-        fprintf(f, "%ld", o->first_frame + (long)i);
+        len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
         for (size_t c = 0; c < o->nchannels; c++)
             for (int k = 0; k < 3; k++) {
+                if (sizeof buf - len < OFM_FMT_G_SIZE + 2) {
+                    fwrite(buf, 1, len, f);
+                    len = 0;
+                }
                 double v = o->channels[c].xyz[i * 3 + k];
+                buf[len++] = ','; /* empty cell = no value */
                 if (isfinite(v))
-                    fprintf(f, ",%.9g", v);
-                else
-                    fputc(',', f); /* empty cell = no value */
+                    len += ofm_fmt_g(buf + len, v, 9);
             }
-        fputc('\n', f);
+        buf[len++] = '\n';
+        if (sizeof buf - len < OFM_FMT_G_SIZE + 26) {
+            fwrite(buf, 1, len, f);
+            len = 0;
+        }
     }
+    if (len)
+        fwrite(buf, 1, len, f);
     return ferror(f) ? -1 : 0;
 }
 

@@ -1,0 +1,166 @@
+/* fmt.c — "%.*g" and "%ld" without printf (see fmt.h). */
+#include "util/fmt.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+
+/* 10^0 .. 10^22: every one is exactly a double. */
+static const double POW10[23] = {
+    1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+    1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+static size_t fallback(char *buf, double v, int prec)
+{
+    int n = snprintf(buf, OFM_FMT_G_SIZE, "%.*g", prec, v);
+    return n > 0 ? (size_t)n : 0;
+}
+
+/* a * 10^k rounded to a double; -1 when 10^|k| is not exact. */
+static int scale(double a, int k, double *hi)
+{
+    if (k > 22 || k < -22)
+        return -1;
+    *hi = k >= 0 ? a * POW10[k] : a / POW10[-k];
+    return 0;
+}
+
+/* The sign of a * 10^k - hi, hi being scale()'s result: the product's
+ * error or the division's remainder, both exact with fma(). */
+static int error_sign(double a, int k, double hi)
+{
+    double lo = k >= 0 ? fma(a, POW10[k], -hi) : fma(-hi, POW10[-k], a);
+    return (lo > 0) - (lo < 0);
+}
+
+/* The first `prec` significant digits of a > 0, rounded half to even as
+ * printf rounds, in *digits, and the decimal exponent of the first digit in
+ * *exp10. 0, or -1 when the value is outside the exact range. */
+static int digits_of(double a, int prec, uint64_t *digits, int *exp10)
+{
+    double lowb = POW10[prec - 1], highb = POW10[prec];
+    int be;
+    frexp(a, &be); /* 2^(be-1) <= a < 2^be */
+    /* floor(log10(2^(be-1))) = floor((be-1) * 1233 / 4096): the decimal
+     * exponent, or one less */
+    int t = (be - 1) * 1233;
+    int e = t >= 0 ? t / 4096 : -((-t + 4095) / 4096);
+    int dir = 0;
+    double hi = 0;
+    for (int tries = 0;; tries++) {
+        if (tries > 3 || scale(a, prec - 1 - e, &hi) != 0)
+            return -1;
+        if (hi < lowb && dir >= 0 && tries < 3) {
+            e--; /* hi < 10^(prec-1) means the exact value is too */
+            dir = 1;
+        } else if (hi > highb && dir <= 0 && tries < 3) {
+            e++;
+            dir = -1;
+        } else {
+            break;
+        }
+    }
+    if (hi < lowb || hi > highb)
+        return -1;
+    /* hi < 10^15 < 2^53: the integer part and the fraction are exact, and
+     * the fraction is a multiple of hi's ulp, as 0.5 is; hi is within half
+     * an ulp of the exact value, so only a fraction of exactly 0.5 needs
+     * the rounding error's sign. */
+    uint64_t n = (uint64_t)hi;
+    double frac = hi - (double)n;
+    int up;
+    if (frac > 0.5)
+        up = 1;
+    else if (frac < 0.5)
+        up = 0;
+    else {
+        int s = error_sign(a, prec - 1 - e, hi);
+        up = s != 0 ? s > 0 : (int)(n & 1); /* an exact tie: to even */
+    }
+    n += (uint64_t)up;
+    if ((double)n >= highb) { /* 999..9.5 rounded to 10^prec */
+        n /= 10;
+        e++;
+    }
+    *digits = n;
+    *exp10 = e;
+    return 0;
+}
+
+size_t ofm_fmt_g(char *buf, double v, int prec)
+{
+    if (prec < 1 || prec > 15 || !isfinite(v) || v == 0)
+        return fallback(buf, v, prec);
+    double a = fabs(v);
+    if (a < 1e-14 || a > 1e22)
+        return fallback(buf, v, prec);
+    uint64_t n;
+    int e;
+    if (digits_of(a, prec, &n, &e) != 0)
+        return fallback(buf, v, prec);
+
+    char dig[16];
+    for (int i = prec - 1; i >= 0; i--) {
+        dig[i] = (char)('0' + (int)(n % 10));
+        n /= 10;
+    }
+    int nd = prec; /* significant digits left after trailing zeros go */
+    while (nd > 1 && dig[nd - 1] == '0')
+        nd--;
+
+    size_t len = 0;
+    if (v < 0)
+        buf[len++] = '-';
+    if (e < prec && e >= -4) { /* %f style */
+        if (e < 0) {
+            buf[len++] = '0';
+            buf[len++] = '.';
+            for (int i = 0; i < -e - 1; i++)
+                buf[len++] = '0';
+            for (int i = 0; i < nd; i++)
+                buf[len++] = dig[i];
+        } else {
+            for (int i = 0; i <= e; i++)
+                buf[len++] = dig[i];
+            if (nd > e + 1) {
+                buf[len++] = '.';
+                for (int i = e + 1; i < nd; i++)
+                    buf[len++] = dig[i];
+            }
+        }
+    } else { /* %e style */
+        buf[len++] = dig[0];
+        if (nd > 1) {
+            buf[len++] = '.';
+            for (int i = 1; i < nd; i++)
+                buf[len++] = dig[i];
+        }
+        buf[len++] = 'e';
+        buf[len++] = e < 0 ? '-' : '+';
+        int x = e < 0 ? -e : e;
+        if (x >= 100)
+            buf[len++] = (char)('0' + x / 100);
+        buf[len++] = (char)('0' + x / 10 % 10);
+        buf[len++] = (char)('0' + x % 10);
+    }
+    buf[len] = '\0';
+    return len;
+}
+
+size_t ofm_fmt_long(char *buf, long v)
+{
+    char tmp[24];
+    size_t n = 0, len = 0;
+    /* work on the negative side: -LONG_MIN does not exist */
+    long x = v < 0 ? v : -v;
+    do {
+        tmp[n++] = (char)('0' - (int)(x % 10));
+        x /= 10;
+    } while (x);
+    if (v < 0)
+        buf[len++] = '-';
+    while (n)
+        buf[len++] = tmp[--n];
+    buf[len] = '\0';
+    return len;
+}

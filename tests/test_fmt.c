@@ -1,0 +1,121 @@
+/*
+ * test_fmt.c — ofm_fmt_g() and ofm_fmt_long() write what printf writes,
+ * byte for byte: random values over the whole double range, values close
+ * to a rounding boundary (a decimal with prec + 1 digits ending in 5, and
+ * its neighbours one ulp away), exact ties, powers of ten and their
+ * neighbours, and the special values.
+ */
+#include "util/fmt.h"
+
+#include "testutil.h"
+
+#include <float.h>
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+static long compared, mismatches;
+
+static void same_g(double v, int prec)
+{
+    char want[64], got[OFM_FMT_G_SIZE + 8];
+    snprintf(want, sizeof want, "%.*g", prec, v);
+    size_t n = ofm_fmt_g(got, v, prec);
+    compared++;
+    if (strcmp(want, got) == 0 && n == strlen(want))
+        return;
+    if (mismatches++ < 20) /* the first few, then only the count */
+        CHECK_MSG(0, "%%.%dg of %a: printf '%s', ofm_fmt_g '%s' (%zu)", prec,
+                  v, want, got, n);
+}
+
+static uint64_t rng = 88172645463325252ull;
+static uint64_t next(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return rng;
+}
+
+static double from_bits(uint64_t b)
+{
+    double d;
+    memcpy(&d, &b, sizeof d);
+    return d;
+}
+
+int main(void)
+{
+    const int precs[] = {1, 2, 6, 9, 12, 15};
+    /* random bit patterns: every exponent, both signs */
+    for (int i = 0; i < 200000; i++) {
+        double v = from_bits(next());
+        same_g(v, 9);
+        same_g(v, precs[i % 6]);
+    }
+    /* values of the size the model writes (degrees, mm), uniformly */
+    for (int i = 0; i < 200000; i++) {
+        double u = (double)(next() >> 11) / 9007199254740992.0;
+        double v = (u - 0.5) * pow(10.0, (double)(i % 12) - 4);
+        same_g(v, 9);
+    }
+    /* near rounding boundaries: d.dddddddd5 x 10^e and one ulp either side */
+    for (int i = 0; i < 100000; i++) {
+        int prec = precs[i % 6];
+        uint64_t m = next() % 9000000000000000ull + 1000000000000000ull;
+        double base = (double)(m / 10 * 10 + 5); /* 16 digits ending in 5 */
+        int e = (int)(next() % 40) - 20;
+        double v = base * pow(10.0, e - 15);
+        /* shift the 5 to the digit after prec: divide to prec+1 digits */
+        double t = floor(v / pow(10.0, floor(log10(v)) - prec)) + 0.5;
+        double w = t * pow(10.0, floor(log10(v)) - prec);
+        same_g(w, prec);
+        same_g(nextafter(w, 0), prec);
+        same_g(nextafter(w, INFINITY), prec);
+        same_g(-w, prec);
+    }
+    /* exact ties (integers + 1/2, and multiples of powers of two) */
+    for (int i = 0; i < 50000; i++) {
+        double v = (double)(next() % 2000000000ull) + 0.5;
+        same_g(v, 9);
+        same_g(v, 10);
+        same_g(ldexp((double)(next() % 4000000000ull), -(int)(next() % 8)), 9);
+    }
+    /* powers of ten and their neighbours */
+    for (int e = -330; e <= 310; e++) {
+        double v = pow(10.0, e);
+        for (int k = 0; k < 6; k++) {
+            same_g(v, precs[k]);
+            same_g(nextafter(v, 0), precs[k]);
+            same_g(nextafter(v, INFINITY), precs[k]);
+            same_g(v * 9.99999999, precs[k]);
+            same_g(v * 9.9999999949999, precs[k]);
+            same_g(v * 9.999999995, precs[k]);
+        }
+    }
+    const double special[] = {0.0, -0.0, INFINITY, -INFINITY, NAN, DBL_MIN,
+                              DBL_MAX, DBL_TRUE_MIN, 1e-5, 1e-4, 0.0001,
+                              0.00009999999995, 123456789, 1234567890,
+                              999999999.5, 999999998.5, 99999999.95, 0.5,
+                              1.5, 2.5, 1e15, 1e16, 1e21, 1e22, 1e23};
+    for (size_t i = 0; i < sizeof special / sizeof special[0]; i++)
+        for (int prec = 0; prec <= 17; prec++)
+            same_g(special[i], prec);
+
+    CHECK_MSG(mismatches == 0, "%ld of %ld values differ from printf",
+              mismatches, compared);
+
+    const long longs[] = {0, 1, -1, 9, 10, -10, 191, 395, 123456789,
+                          LONG_MAX, LONG_MIN, LONG_MIN + 1};
+    for (size_t i = 0; i < sizeof longs / sizeof longs[0]; i++) {
+        char want[32], got[32];
+        snprintf(want, sizeof want, "%ld", longs[i]);
+        size_t n = ofm_fmt_long(got, longs[i]);
+        CHECK_MSG(strcmp(want, got) == 0 && n == strlen(want),
+                  "%%ld of %s: got '%s'", want, got);
+    }
+    return test_finish();
+}
