@@ -32,7 +32,7 @@ one_line() {
 }
 
 # ---- help texts list every option -------------------------------------------
-common_opts="--settings --version --set --hindfoot-flat --use-floor-ff
+common_opts="--settings --model --version --set --hindfoot-flat --use-floor-ff
   --marker-diameter --no-replace4 --single-tibia --new-hindfoot-flat --new-hallux"
 run 0 "$OFM" static --help
 has "$T/out" "usage: ofm static" "static --help"

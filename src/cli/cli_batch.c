@@ -646,6 +646,48 @@ static void free_batch(batch *b)
     free(b->trials);
 }
 
+enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE };
+
+static const cli_opt batch_opts[] = {
+    {"jobs", 'j', CLI_VALUE, B_JOBS},
+    {"static-pattern", 0, CLI_VALUE, B_STATIC_PATTERN},
+    {"out", 0, CLI_VALUE, B_OUT},
+    {"quiet", 'q', CLI_FLAG, B_QUIET},
+    {"dry-run", 'n', CLI_FLAG, B_DRY_RUN},
+    {"update", 'u', CLI_FLAG, B_UPDATE},
+};
+
+static int batch_option(void *ctx, int id, const char *name, const char *v)
+{
+    batch *b = ctx;
+    char *end;
+    long j;
+    switch (id) {
+    case B_JOBS:
+        j = strtol(v, &end, 10);
+        if (*end || j < 1 || j > 256)
+            return cli_fail("batch", OFM_EUSAGE, "%s: '%s' is not a number from 1 to 256",
+                            name, v);
+        b->jobs = (int)j;
+        break;
+    case B_STATIC_PATTERN: b->pattern = v; break;
+    case B_OUT: b->outdir = v; break;
+    case B_QUIET: b->quiet = 1; break;
+    case B_DRY_RUN: b->dry_run = 1; break;
+    case B_UPDATE: b->update = 1; break;
+    }
+    return 0;
+}
+
+static int batch_operand(void *ctx, const char *arg)
+{
+    batch *b = ctx;
+    if (b->root)
+        return cli_fail("batch", OFM_EUSAGE, "unexpected argument '%s'", arg);
+    b->root = arg;
+    return 0;
+}
+
 int cmd_batch(int argc, char **argv)
 {
     batch b;
@@ -654,59 +696,15 @@ int cmd_batch(int argc, char **argv)
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     b.jobs = cores > 0 ? (int)cores : 1;
     ofm_error err;
-    cli_settings_begin(&b.over);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has_next = i + 1 < argc;
-        int used = cli_settings_arg(argc, argv, &i, &b.over, &err);
-        if (used < 0)
-            return cli_fail("batch", err.code, "%s", err.msg);
-        if (used > 0)
-            continue;
-        if (cli_is_help(a)) {
-            batch_usage(stdout);
-            return 0;
-        } else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && has_next) {
-            char *end;
-            long j = strtol(argv[++i], &end, 10);
-            if (*end || j < 1 || j > 256)
-                return cli_fail("batch", OFM_EUSAGE,
-                                "-j: '%s' is not a number from 1 to 256",
-                                argv[i]);
-            b.jobs = (int)j;
-        } else if (!strncmp(a, "-j", 2) && a[2]) {
-            char *end;
-            long j = strtol(a + 2, &end, 10);
-            if (*end || j < 1 || j > 256)
-                return cli_fail("batch", OFM_EUSAGE, "bad job count '%s'", a);
-            b.jobs = (int)j;
-        } else if (!strcmp(a, "--static-pattern") && has_next) {
-            b.pattern = argv[++i];
-        } else if (!strcmp(a, "--out") && has_next) {
-            b.outdir = argv[++i];
-        } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-            b.quiet = 1;
-        } else if (!strcmp(a, "-n") || !strcmp(a, "--dry-run")) {
-            b.dry_run = 1;
-        } else if (!strcmp(a, "-u") || !strcmp(a, "--update")) {
-            b.update = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_fail("batch", OFM_EUSAGE,
-                            "unknown option '%s' (or missing value); see ofm "
-                            "batch --help",
-                            a);
-        } else if (!b.root) {
-            b.root = a;
-        } else {
-            return cli_fail("batch", OFM_EUSAGE, "unexpected argument '%s'", a);
-        }
-    }
+    cli_cmd c = {"batch", batch_opts, sizeof batch_opts / sizeof batch_opts[0], &b.over,
+                 batch_usage, batch_option, batch_operand, &b, {0}, 0};
+    int prc = cli_parse(&c, argc, argv);
+    if (prc >= 0)
+        return prc;
     if (!b.root) {
         batch_usage(stderr);
         return OFM_EUSAGE;
     }
-    if (cli_settings_end(&b.over, &err) != OFM_OK)
-        return cli_fail("batch", err.code, "%s", err.msg);
     if (b.outdir && mkdir_p(b.outdir) != 0)
         return cli_fail("batch", OFM_EIO, "%s: %s", b.outdir, strerror(errno));
 

@@ -6,6 +6,7 @@
  *   ofm c3d copy IN OUT
  */
 #include "cli/cli.h"
+#include "cli/cli_opt.h"
 #include "cli/cli_common.h"
 #include "model/outfile.h"
 
@@ -234,24 +235,67 @@ static int load(const char *path, ofm_c3d **c, int warn)
     return 0;
 }
 
+/* info, export and copy share one option table and one parse. */
+enum { X_JSON = 1, X_OUTPUT };
+
+typedef struct sub_args {
+    const char *name;         /* "info", "export", "copy" */
+    const char *operand[2];   /* FILE, or IN OUT */
+    size_t noperands, max_operands;
+    const char *out;          /* export -o */
+    int json;                 /* info --json */
+} sub_args;
+
+static void sub_usage(FILE *f)
+{
+    fputs(usage_text, f);
+}
+
+static int sub_option(void *ctx, int id, const char *name, const char *v)
+{
+    sub_args *a = ctx;
+    (void)name;
+    if (id == X_JSON)
+        a->json = 1;
+    else if (id == X_OUTPUT)
+        a->out = v;
+    return 0;
+}
+
+static int sub_operand(void *ctx, const char *arg)
+{
+    sub_args *a = ctx;
+    if (a->noperands >= a->max_operands)
+        return usage_err("unexpected argument '%s'", arg);
+    a->operand[a->noperands++] = arg;
+    return 0;
+}
+
+/* -1 to go on, else the exit status (0 after --help). */
+static int sub_parse(sub_args *a, const char *name, size_t max_operands, int argc,
+                     char **argv)
+{
+    static const cli_opt info_opts[] = {{"json", 0, CLI_FLAG, X_JSON}};
+    static const cli_opt export_opts[] = {{"output", 'o', CLI_VALUE, X_OUTPUT}};
+    memset(a, 0, sizeof *a);
+    a->name = name;
+    a->max_operands = max_operands;
+    cli_cmd c = {"c3d", NULL, 0, NULL, sub_usage, sub_option, sub_operand, a, {0}, 0};
+    if (strcmp(name, "info") == 0)
+        c.opts = info_opts, c.nopts = 1;
+    else if (strcmp(name, "export") == 0)
+        c.opts = export_opts, c.nopts = 1;
+    return cli_parse(&c, argc, argv);
+}
+
 static int cmd_info(int argc, char **argv)
 {
-    const char *path = NULL;
-    int json = 0;
-    for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
-        if (strcmp(argv[i], "--json") == 0)
-            json = 1;
-        else if (argv[i][0] == '-' && argv[i][1])
-            return usage_err("unknown option '%s'", argv[i]);
-        else if (!path)
-            path = argv[i];
-        else
-            return usage_err("unexpected argument '%s'", argv[i]);
-    }
+    sub_args sa;
+    int prc = sub_parse(&sa, "info", 1, argc, argv);
+    if (prc >= 0)
+        return prc;
+    const char *path = sa.operand[0];
+    int json = sa.json;
     if (!path)
         return usage_err("%s", "info needs a FILE");
     ofm_c3d *c;
@@ -351,24 +395,11 @@ static int write_csv(const ofm_c3d *c, FILE *f)
 
 static int cmd_export(int argc, char **argv)
 {
-    const char *path = NULL, *out = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
-        if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--output") == 0) {
-            if (++i >= argc)
-                return usage_err("%s needs a file name", argv[i - 1]);
-            out = argv[i];
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return usage_err("unknown option '%s'", argv[i]);
-        } else if (!path) {
-            path = argv[i];
-        } else {
-            return usage_err("unexpected argument '%s'", argv[i]);
-        }
-    }
+    sub_args sa;
+    int prc = sub_parse(&sa, "export", 1, argc, argv);
+    if (prc >= 0)
+        return prc;
+    const char *path = sa.operand[0], *out = sa.out;
     if (!path)
         return usage_err("%s", "export needs a FILE");
     if (!out)
@@ -416,21 +447,11 @@ static int cmd_export(int argc, char **argv)
 
 static int cmd_copy(int argc, char **argv)
 {
-    const char *in = NULL, *out = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
-        if (argv[i][0] == '-' && argv[i][1])
-            return usage_err("unknown option '%s'", argv[i]);
-        if (!in)
-            in = argv[i];
-        else if (!out)
-            out = argv[i];
-        else
-            return usage_err("unexpected argument '%s'", argv[i]);
-    }
+    sub_args sa;
+    int prc = sub_parse(&sa, "copy", 2, argc, argv);
+    if (prc >= 0)
+        return prc;
+    const char *in = sa.operand[0], *out = sa.operand[1];
     if (!in || !out)
         return usage_err("%s", "copy needs IN and OUT");
     const char *outs[] = {out}, *ins[] = {in};
@@ -460,6 +481,10 @@ int cmd_c3d(int argc, char **argv)
     }
     if (cli_is_help(argv[1]) || strcmp(argv[1], "help") == 0) {
         fputs(usage_text, stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        cli_print_version();
         return 0;
     }
     if (strcmp(argv[1], "info") == 0)

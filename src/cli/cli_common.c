@@ -17,43 +17,55 @@
 #define PATH_MAX 4096
 #endif
 
-void cli_settings_begin(ofm_settings *over)
+enum {
+    S_SETTINGS = CLI_SETTINGS_ID, S_MODEL, S_SET, S_HINDFOOT_FLAT, S_USE_FLOOR_FF,
+    S_MARKER_DIAMETER, S_NO_REPLACE4, S_REPLACE4, S_SINGLE_TIBIA,
+    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL
+};
+
+const cli_opt cli_settings_opts[] = {
+    {"settings", 0, CLI_VALUE, S_SETTINGS},
+    {"model", 0, CLI_VALUE, S_MODEL},
+    {"set", 0, CLI_VALUE, S_SET},
+    {"hindfoot-flat", 0, CLI_VALUE, S_HINDFOOT_FLAT},
+    {"use-floor-ff", 0, CLI_VALUE, S_USE_FLOOR_FF},
+    {"marker-diameter", 0, CLI_VALUE, S_MARKER_DIAMETER},
+    {"no-replace4", 0, CLI_FLAG, S_NO_REPLACE4},
+    {"replace4", 0, CLI_FLAG, S_REPLACE4},
+    {"single-tibia", 0, CLI_FLAG, S_SINGLE_TIBIA},
+    {"new-hindfoot-flat", 0, CLI_FLAG, S_NEW_HINDFOOT_FLAT},
+    {"new-hallux", 0, CLI_FLAG, S_NEW_HALLUX},
+    {"gap-fill", 0, CLI_FLAG, S_GAP_FILL},
+};
+const size_t cli_settings_nopts = sizeof cli_settings_opts / sizeof cli_settings_opts[0];
+
+void cli_settings_state_init(cli_settings_state *st)
 {
-    ofm_settings_init(over);
+    ofm_settings_init(&st->flags);
+    ofm_settings_init(&st->files);
+    ofm_settings_init(&st->subject);
 }
 
-/* "--name VALUE" or "--name=VALUE": the value, or NULL when argv[*i] is not
- * this flag. *missing is set when the flag is there but its value is not. */
-static const char *flag_value(int argc, char **argv, int *i, const char *name,
-                              int *missing)
+void cli_settings_resolve(const cli_settings_state *st, ofm_settings *out)
 {
-    const char *a = argv[*i];
-    size_t n = strlen(name);
-    if (strncmp(a, name, n) != 0)
-        return NULL;
-    if (a[n] == '=')
-        return a + n + 1;
-    if (a[n] != '\0')
-        return NULL;
-    if (*i + 1 >= argc) {
-        *missing = 1;
-        return NULL;
-    }
-    return argv[++*i];
+    *out = st->subject;
+    ofm_settings_merge(out, &st->files);
+    ofm_settings_merge(out, &st->flags);
 }
 
-/* L|R|both|none into the two sides of a flag pair. */
+/* L|R|both|none (any case; left/right too) into the two sides of a flag
+ * pair. */
 static int set_sides(ofm_settings *s, const char *lname, const char *rname,
                      const char *flag, const char *v, ofm_error *err)
 {
     int l, r;
-    if (strcmp(v, "L") == 0 || strcmp(v, "l") == 0 || strcmp(v, "left") == 0)
+    if (cli_eq_nocase(v, "L") || cli_eq_nocase(v, "left"))
         l = 1, r = 0;
-    else if (strcmp(v, "R") == 0 || strcmp(v, "r") == 0 || strcmp(v, "right") == 0)
+    else if (cli_eq_nocase(v, "R") || cli_eq_nocase(v, "right"))
         l = 0, r = 1;
-    else if (strcmp(v, "both") == 0)
+    else if (cli_eq_nocase(v, "both"))
         l = 1, r = 1;
-    else if (strcmp(v, "none") == 0)
+    else if (cli_eq_nocase(v, "none"))
         l = 0, r = 0;
     else
         return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not L, R, both or none",
@@ -63,94 +75,67 @@ static int set_sides(ofm_settings *s, const char *lname, const char *rname,
     return OFM_OK;
 }
 
-static int load_under(const char *path, ofm_settings *over, ofm_error *err)
-{
-    ofm_settings file;
-    ofm_settings_init(&file);
-    int rc = ofm_settings_load(path, &file, err);
-    if (rc)
-        return rc;
-    ofm_settings_merge(&file, over); /* flags already given stay on top */
-    *over = file;
-    return OFM_OK;
-}
-
-int cli_settings_arg(int argc, char **argv, int *i, ofm_settings *over,
-                     ofm_error *err)
+int cli_settings_option(cli_settings_state *st, int id, const char *name,
+                        const char *v, const char **file, ofm_error *err)
 {
     static const struct {
-        const char *flag, *name, *value;
+        int id;
+        const char *name, *value;
     } switches[] = {
-        {"--no-replace4", "Replace4", "0"},
-        {"--replace4", "Replace4", "1"},
-        {"--single-tibia", "SingleTibia", "1"},
-        {"--new-hindfoot-flat", "NewHindFootFlat", "1"},
-        {"--new-hallux", "NewHallux", "1"},
-        {"--gap-fill", "GapFill", "1"},
+        {S_NO_REPLACE4, "Replace4", "0"},
+        {S_REPLACE4, "Replace4", "1"},
+        {S_SINGLE_TIBIA, "SingleTibia", "1"},
+        {S_NEW_HINDFOOT_FLAT, "NewHindFootFlat", "1"},
+        {S_NEW_HALLUX, "NewHallux", "1"},
+        {S_GAP_FILL, "GapFill", "1"},
     };
-    const char *a = argv[*i];
-    if (strncmp(a, "--", 2) != 0)
-        return 0;
+    ofm_settings *over = &st->flags;
+    *file = NULL;
     for (size_t k = 0; k < sizeof switches / sizeof switches[0]; k++)
-        if (strcmp(a, switches[k].flag) == 0) {
-            if (ofm_settings_set(over, switches[k].name, switches[k].value, err))
-                return -1;
-            return 1;
-        }
-    int missing = 0, start = *i;
-    const char *v;
-    if ((v = flag_value(argc, argv, i, "--settings", &missing))) {
-        return load_under(v, over, err) ? -1 : 1;
-    } else if ((v = flag_value(argc, argv, i, "--version", &missing))) {
-        if (strcmp(v, "1.0") != 0 && strcmp(v, "1.1") != 0) {
-            ofm_error_set(err, OFM_EUSAGE, "--version: '%s' is not 1.0 or 1.1", v);
-            return -1;
-        }
-        ofm_settings_set(over, "version", v, NULL);
-        return 1;
-    } else if ((v = flag_value(argc, argv, i, "--set", &missing))) {
+        if (id == switches[k].id)
+            return ofm_settings_set(over, switches[k].name, switches[k].value, err);
+    switch (id) {
+    case S_SETTINGS: {
+        ofm_settings f;
+        ofm_settings_init(&f);
+        int rc = ofm_settings_load(v, &f, err);
+        if (rc)
+            return rc;
+        ofm_settings_merge(&st->files, &f); /* a later file wins */
+        *file = v;
+        return OFM_OK;
+    }
+    case S_MODEL:
+        if (strcmp(v, "1.0") != 0 && strcmp(v, "1.1") != 0)
+            return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not 1.0 or 1.1", name, v);
+        return ofm_settings_set(over, "version", v, err);
+    case S_SET: {
         const char *eq = strchr(v, '=');
-        char name[64];
-        if (!eq || eq == v || (size_t)(eq - v) >= sizeof name) {
-            ofm_error_set(err, OFM_EUSAGE, "--set: expected NAME=VALUE, got '%s'", v);
-            return -1;
-        }
-        memcpy(name, v, (size_t)(eq - v));
-        name[eq - v] = '\0';
-        if (ofm_settings_set(over, name, eq + 1, err) != 0) {
-            ofm_error_prefix(err, "--set: ");
-            return -1;
-        }
-        return 1;
-    } else if ((v = flag_value(argc, argv, i, "--hindfoot-flat", &missing))) {
-        return set_sides(over, "LHindFootFlat", "RHindFootFlat", "--hindfoot-flat",
-                         v, err) ? -1 : 1;
-    } else if ((v = flag_value(argc, argv, i, "--use-floor-ff", &missing))) {
-        return set_sides(over, "LUseFloorFF", "RUseFloorFF", "--use-floor-ff", v,
-                         err) ? -1 : 1;
-    } else if ((v = flag_value(argc, argv, i, "--marker-diameter", &missing))) {
+        char key[64];
+        if (!eq || eq == v || (size_t)(eq - v) >= sizeof key)
+            return ofm_error_set(err, OFM_EUSAGE, "%s: expected NAME=VALUE, got '%s'",
+                                 name, v);
+        memcpy(key, v, (size_t)(eq - v));
+        key[eq - v] = '\0';
+        int rc = ofm_settings_set(over, key, eq + 1, err);
+        if (rc)
+            ofm_error_prefix(err, "%s: ", name);
+        return rc;
+    }
+    case S_HINDFOOT_FLAT:
+        return set_sides(over, "LHindFootFlat", "RHindFootFlat", name, v, err);
+    case S_USE_FLOOR_FF:
+        return set_sides(over, "LUseFloorFF", "RUseFloorFF", name, v, err);
+    case S_MARKER_DIAMETER: {
         char *end;
         double d = strtod(v, &end);
-        if (end == v || *end || !(d > 0.0 && d < 1000.0)) {
-            ofm_error_set(err, OFM_EUSAGE,
-                          "--marker-diameter: '%s' is not a diameter in mm", v);
-            return -1;
-        }
-        ofm_settings_set(over, "MarkerDiameter", v, NULL);
-        return 1;
+        if (end == v || *end || !(d > 0.0 && d < 1000.0))
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "%s: '%s' is not a diameter in mm", name, v);
+        return ofm_settings_set(over, "MarkerDiameter", v, err);
     }
-    if (missing) {
-        ofm_error_set(err, OFM_EUSAGE, "%s needs a value", argv[start]);
-        return -1;
     }
-    return 0;
-}
-
-int cli_settings_end(ofm_settings *over, ofm_error *err)
-{
-    (void)over;
-    ofm_error_clear(err);
-    return OFM_OK;
+    return ofm_error_set(err, OFM_EUSAGE, "%s: not a settings option", name);
 }
 
 void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
@@ -167,11 +152,12 @@ void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
 
 void cli_settings_usage(FILE *f)
 {
-    fputs("settings options (command line > --settings file > the C3D's PROCESSING\n"
-          "group; names and units: docs/settings.md):\n"
+    fputs("settings options (command line > --settings files > the C3D's\n"
+          "PROCESSING group; names and units: docs/settings.md):\n"
           "  --settings FILE           openOFM settings.yml (subject_params:,\n"
-          "                            processing:)\n"
-          "  --version 1.0|1.1         model version (default 1.0, Vicon's plug-in)\n"
+          "                            processing:); repeatable, a later file wins\n"
+          "  --model 1.0|1.1           model version (default 1.0, Vicon's plug-in);\n"
+          "                            --version 1.0|1.1 is an alias\n"
           "  --set NAME=VALUE          any subject value or option by its PROCESSING\n"
           "                            name, e.g. --set RKneeWidth=87, repeatable\n"
           "  --marker-diameter MM      MarkerDiameter\n"

@@ -4,8 +4,9 @@
  * output-path safety.
  *
  * Owns nothing: flags are parsed into a caller's ofm_settings. Settings
- * precedence (docs/settings.md): C3D PROCESSING < --settings FILE < flags;
- * the caller merges its C3D values under the result of cli_settings_end().
+ * precedence (docs/settings.md): C3D PROCESSING < --subject FILE.mp <
+ * --settings FILE < flags; the caller merges its C3D values under the
+ * result of cli_parse().
  */
 #ifndef OFM_CLI_COMMON_H
 #define OFM_CLI_COMMON_H
@@ -14,27 +15,40 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "cli/cli_opt.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
 
-/* Start parsing: over becomes all unset. */
-void cli_settings_begin(ofm_settings *over);
+/* The settings flags every model command accepts (static, dynamic,
+ * process, validate, batch), parsed by cli_parse() when a command's
+ * cli_cmd.settings is set; their ids are CLI_SETTINGS_ID and up:
+ *   --settings FILE, --subject FILE.mp, --model 1.0|1.1 (alias --version
+ *   1.0|1.1), --set NAME=VALUE, --hindfoot-flat L|R|both|none,
+ *   --use-floor-ff L|R|both|none, --marker-diameter MM, --no-replace4,
+ *   --replace4, --single-tibia, --new-hindfoot-flat, --new-hallux,
+ *   --gap-fill. */
+#define CLI_SETTINGS_ID 0x1000
+extern const cli_opt cli_settings_opts[];
+extern const size_t cli_settings_nopts;
 
-/* Try argv[*i] as a settings flag (both "--flag VALUE" and "--flag=VALUE"):
- *   --settings FILE, --version 1.0|1.1, --set NAME=VALUE,
- *   --hindfoot-flat L|R|both|none, --use-floor-ff L|R|both|none,
- *   --marker-diameter MM, --no-replace4, --replace4, --single-tibia,
- *   --new-hindfoot-flat, --new-hallux, --gap-fill.
- * Returns 1 when consumed (*i then indexes its last word), 0 when argv[*i]
- * is not a settings flag, -1 on a bad value or missing argument (err says
- * which; code OFM_EUSAGE, or the settings file's error). A settings file is
- * read when its flag is met and only fills what the flags (before or after
- * it) leave unset; with several files the first one given wins. */
-int cli_settings_arg(int argc, char **argv, int *i, ofm_settings *over,
-                     ofm_error *err);
+/* The three command-line sources, kept apart until every flag is read so
+ * that precedence does not depend on their order on the command line. */
+typedef struct cli_settings_state {
+    ofm_settings flags;   /* --model, --set, --marker-diameter ... */
+    ofm_settings files;   /* --settings FILE, merged in order, later winning */
+    ofm_settings subject; /* --subject FILE.mp, later winning */
+} cli_settings_state;
 
-/* Finish parsing (checks that need every flag). 0 or OFM_EUSAGE. */
-int cli_settings_end(ofm_settings *over, ofm_error *err);
+void cli_settings_state_init(cli_settings_state *st);
+
+/* One settings flag (id from cli_settings_opts, name as typed, value NULL
+ * for a switch). *file is set to the file a --settings or --subject flag
+ * read. 0, or OFM_EUSAGE / the file's error with err saying which. */
+int cli_settings_option(cli_settings_state *st, int id, const char *name,
+                        const char *value, const char **file, ofm_error *err);
+
+/* out = subject file < settings files < flags (docs/settings.md). */
+void cli_settings_resolve(const cli_settings_state *st, ofm_settings *out);
 
 /* Settings for processing the walking trial c with calibration cal: the
  * walking trial's PROCESSING only fills values the calibration lacks (a

@@ -6,6 +6,7 @@
  * v1.1). Reproduces the comparisons of the openOFM paper's Figures 4-7.
  */
 #include "cli/cli.h"
+#include "cli/cli_opt.h"
 
 #include "ofm/c3d.h"
 #include "ofm/compare.h"
@@ -127,34 +128,51 @@ static void json_num(FILE *f, double v)
         fputs("null", f);
 }
 
+enum { C_JSON = 1, C_CHANNELS };
+
+static const cli_opt compare_opts[] = {
+    {"json", 0, CLI_FLAG, C_JSON},
+    {"channels", 0, CLI_VALUE, C_CHANNELS},
+};
+
+typedef struct compare_args {
+    const char *pa, *pb, *list;
+    int json;
+} compare_args;
+
+static int compare_option(void *ctx, int id, const char *name, const char *v)
+{
+    compare_args *a = ctx;
+    (void)name;
+    if (id == C_JSON)
+        a->json = 1;
+    else if (id == C_CHANNELS)
+        a->list = v;
+    return 0;
+}
+
+static int compare_operand(void *ctx, const char *arg)
+{
+    compare_args *a = ctx;
+    if (!a->pa)
+        a->pa = arg;
+    else if (!a->pb)
+        a->pb = arg;
+    else
+        return cli_fail("compare", OFM_EUSAGE, "more than two files ('%s')", arg);
+    return 0;
+}
+
 int cmd_compare(int argc, char **argv)
 {
-    const char *pa = NULL, *pb = NULL, *list = NULL;
-    int json = 0;
-    for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
-            usage(stdout);
-            return 0;
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (strcmp(argv[i], "--channels") == 0) {
-            if (++i >= argc)
-                return cli_fail("compare", OFM_EUSAGE, "--channels needs a list");
-            list = argv[i];
-        } else if (strncmp(argv[i], "--channels=", 11) == 0) {
-            list = argv[i] + 11;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            cli_fail("compare", OFM_EUSAGE, "unknown option '%s'", argv[i]);
-            usage(stderr);
-            return OFM_EUSAGE;
-        } else if (!pa) {
-            pa = argv[i];
-        } else if (!pb) {
-            pb = argv[i];
-        } else {
-            return cli_fail("compare", OFM_EUSAGE, "more than two files ('%s')", argv[i]);
-        }
-    }
+    compare_args ca = {NULL, NULL, NULL, 0};
+    cli_cmd c = {"compare", compare_opts, sizeof compare_opts / sizeof compare_opts[0],
+                 NULL, usage, compare_option, compare_operand, &ca, {0}, 0};
+    int prc = cli_parse(&c, argc, argv);
+    if (prc >= 0)
+        return prc;
+    const char *pa = ca.pa, *pb = ca.pb, *list = ca.list;
+    int json = ca.json;
     if (!pa || !pb) {
         usage(stderr);
         return OFM_EUSAGE;

@@ -12,6 +12,7 @@
  * demo's own files. Needs no shared data: this is the first command to try.
  */
 #include "cli/cli.h"
+#include "cli/cli_opt.h"
 
 #include "ofm/c3d.h"
 #include "ofm/error.h"
@@ -32,7 +33,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: ofm demo [DIR] [--direction +X|-X|+Y|-Y] [--noise MM] [--seed N]\n"
-            "                [--cycles N] [--version 1.0|1.1|both]\n\n"
+            "                [--cycles N] [--model 1.0|1.1|both]\n\n"
             "Build a synthetic subject whose joint angles are known (docs/synthetic.md),\n"
             "write static.c3d and dynamic.c3d, process them with OFM v1.1 and v1.0 and\n"
             "print max |recovered - imposed| per joint and the v1.0 - v1.1 differences.\n"
@@ -43,8 +44,9 @@ static void usage(FILE *f)
             "  --noise MM      Gaussian marker noise, sigma in mm (default 0)\n"
             "  --seed N        noise seed (default 1)\n"
             "  --cycles N      strides (default 3)\n"
-            "  --version V     1.0, 1.1 or both (default both)\n"
-            "  -h, --help      this help\n");
+            "  --model V       1.0, 1.1 or both (default both); --version V is an alias\n"
+            "  -h, --help      this help\n"
+            "  --version       the program's version\n");
 }
 
 static const char *const FILES[] = {"static.c3d",       "dynamic.c3d",      "imposed.csv",
@@ -252,56 +254,89 @@ static void cleanup_tmp(const char *tmp)
     rmdir(tmp);
 }
 
+enum { D_DIRECTION = 1, D_NOISE, D_SEED, D_CYCLES, D_MODEL };
+
+static const cli_opt demo_opts[] = {
+    {"direction", 0, CLI_VALUE, D_DIRECTION}, {"noise", 0, CLI_VALUE, D_NOISE},
+    {"seed", 0, CLI_VALUE, D_SEED},           {"cycles", 0, CLI_VALUE, D_CYCLES},
+    {"model", 0, CLI_VALUE, D_MODEL},
+};
+
+typedef struct demo_args {
+    const char *dir;
+    int run10, run11;
+    ofm_synth_opts o;
+} demo_args;
+
+static int demo_option(void *ctx, int id, const char *name, const char *val)
+{
+    demo_args *d = ctx;
+    double v;
+    switch (id) {
+    case D_DIRECTION: {
+        char up[8];
+        size_t n = strlen(val);
+        if (n >= sizeof up)
+            n = sizeof up - 1;
+        for (size_t i = 0; i < n; i++)
+            up[i] = (char)(val[i] >= 'a' && val[i] <= 'z' ? val[i] - 'a' + 'A' : val[i]);
+        up[n] = '\0';
+        if (ofm_synth_parse_direction(up, &d->o.direction) != 0)
+            return cli_fail("demo", OFM_EUSAGE, "%s needs +X, -X, +Y or -Y", name);
+        break;
+    }
+    case D_NOISE:
+        if (parse_double(val, &v) || v < 0 || v > 100)
+            return cli_fail("demo", OFM_EUSAGE, "%s needs a sigma in mm (0-100)", name);
+        d->o.noise_mm = v;
+        break;
+    case D_SEED:
+        if (parse_double(val, &v) || v < 0 || v > 1e15 || v != floor(v))
+            return cli_fail("demo", OFM_EUSAGE, "%s needs a whole number >= 0", name);
+        d->o.seed = (unsigned long long)v;
+        break;
+    case D_CYCLES:
+        if (parse_double(val, &v) || v < 1 || v > 100 || v != floor(v))
+            return cli_fail("demo", OFM_EUSAGE, "%s needs a whole number 1-100", name);
+        d->o.cycles = (int)v;
+        break;
+    case D_MODEL:
+        if (strcmp(val, "1.0") == 0)
+            d->run10 = 1, d->run11 = 0;
+        else if (strcmp(val, "1.1") == 0)
+            d->run10 = 0, d->run11 = 1;
+        else if (cli_eq_nocase(val, "both"))
+            d->run10 = 1, d->run11 = 1;
+        else
+            return cli_fail("demo", OFM_EUSAGE, "%s needs 1.0, 1.1 or both", name);
+        break;
+    }
+    return 0;
+}
+
+static int demo_operand(void *ctx, const char *arg)
+{
+    demo_args *d = ctx;
+    if (d->dir)
+        return cli_fail("demo", OFM_EUSAGE, "more than one folder ('%s')", arg);
+    d->dir = arg;
+    return 0;
+}
+
 int cmd_demo(int argc, char **argv)
 {
-    const char *dir = NULL;
-    int run10 = 1, run11 = 1;
-    ofm_synth_opts o;
-    ofm_synth_opts_init(&o);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
-        double v;
-        if (cli_is_help(a)) {
-            usage(stdout);
-            return 0;
-        } else if (strcmp(a, "--direction") == 0) {
-            if (!val || ofm_synth_parse_direction(val, &o.direction) != 0)
-                return cli_fail("demo", OFM_EUSAGE, "--direction needs +X, -X, +Y or -Y");
-            i++;
-        } else if (strcmp(a, "--noise") == 0) {
-            if (!val || parse_double(val, &v) || v < 0 || v > 100)
-                return cli_fail("demo", OFM_EUSAGE, "--noise needs a sigma in mm (0-100)");
-            o.noise_mm = v;
-            i++;
-        } else if (strcmp(a, "--seed") == 0) {
-            if (!val || parse_double(val, &v) || v < 0 || v > 1e15 || v != floor(v))
-                return cli_fail("demo", OFM_EUSAGE, "--seed needs a whole number >= 0");
-            o.seed = (unsigned long long)v;
-            i++;
-        } else if (strcmp(a, "--cycles") == 0) {
-            if (!val || parse_double(val, &v) || v < 1 || v > 100 || v != floor(v))
-                return cli_fail("demo", OFM_EUSAGE, "--cycles needs a whole number 1-100");
-            o.cycles = (int)v;
-            i++;
-        } else if (strcmp(a, "--version") == 0) {
-            if (val && strcmp(val, "1.0") == 0)
-                run11 = 0;
-            else if (val && strcmp(val, "1.1") == 0)
-                run10 = 0;
-            else if (!val || strcmp(val, "both") != 0)
-                return cli_fail("demo", OFM_EUSAGE, "--version needs 1.0, 1.1 or both");
-            i++;
-        } else if (a[0] == '-' && a[1]) {
-            cli_fail("demo", OFM_EUSAGE, "unknown option '%s'", a);
-            usage(stderr);
-            return OFM_EUSAGE;
-        } else if (!dir) {
-            dir = a;
-        } else {
-            return cli_fail("demo", OFM_EUSAGE, "more than one folder ('%s')", a);
-        }
-    }
+    demo_args d;
+    d.dir = NULL;
+    d.run10 = d.run11 = 1;
+    ofm_synth_opts_init(&d.o);
+    cli_cmd c = {"demo", demo_opts, sizeof demo_opts / sizeof demo_opts[0], NULL, usage,
+                 demo_option, demo_operand, &d, {0}, 0};
+    int prc = cli_parse(&c, argc, argv);
+    if (prc >= 0)
+        return prc;
+    const char *dir = d.dir;
+    int run10 = d.run10, run11 = d.run11;
+    ofm_synth_opts o = d.o;
     ofm_error err;
     ofm_error_clear(&err);
     char tmp[64] = "";

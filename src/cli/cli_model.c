@@ -35,6 +35,8 @@ typedef struct args {
     const char *calib_out;    /* process --calib-out */
     int verbose;
     ofm_settings over;        /* --settings file < flags */
+    const char *inputs[CLI_MAX_INPUTS]; /* files the settings flags read */
+    size_t ninputs;
 } args;
 
 /* ---- usage ---------------------------------------------------------------- */
@@ -93,7 +95,7 @@ static void usage_dynamic(FILE *f)
 static void usage_process(FILE *f)
 {
     fputs("usage: ofm process --static STATIC.c3d --dynamic DYNAMIC.c3d -o OUT.c3d\n"
-          "                   [--version 1.0|1.1] [--csv OUT.csv] [--calib-out CALIB]\n"
+          "                   [--model 1.0|1.1] [--csv OUT.csv] [--calib-out CALIB]\n"
           "                   [settings options]\n"
           "\n"
           "Calibrate on the static trial and process the walking trial in one step\n"
@@ -130,70 +132,94 @@ static void print_usage(cmd_kind k, FILE *f)
         usage_process(f);
 }
 
-/* The value of an option taking one: argv[i+1], or NULL (error printed). */
-static const char *take(int argc, char **argv, int *i, const char *cmd)
+enum { O_OUTPUT = 1, O_CSV, O_C3D, O_CALIB, O_CALIB_OUT, O_STATIC, O_DYNAMIC,
+       O_VERBOSE };
+
+/* Each command's options (the settings flags are added by cli_parse). */
+static const cli_opt static_opts[] = {
+    {"output", 'o', CLI_VALUE, O_OUTPUT}, {"c3d", 0, CLI_VALUE, O_C3D},
+    {"verbose", 'v', CLI_FLAG, O_VERBOSE},
+};
+static const cli_opt dynamic_opts[] = {
+    {"output", 'o', CLI_VALUE, O_OUTPUT}, {"csv", 0, CLI_VALUE, O_CSV},
+    {"calib", 0, CLI_VALUE, O_CALIB}, {"verbose", 'v', CLI_FLAG, O_VERBOSE},
+};
+static const cli_opt process_opts[] = {
+    {"output", 'o', CLI_VALUE, O_OUTPUT}, {"csv", 0, CLI_VALUE, O_CSV},
+    {"calib-out", 0, CLI_VALUE, O_CALIB_OUT}, {"static", 0, CLI_VALUE, O_STATIC},
+    {"dynamic", 0, CLI_VALUE, O_DYNAMIC}, {"verbose", 'v', CLI_FLAG, O_VERBOSE},
+};
+
+typedef struct parse_ctx {
+    cmd_kind k;
+    args *a;
+} parse_ctx;
+
+static int on_option(void *ctx, int id, const char *name, const char *value)
 {
-    if (*i + 1 >= argc || argv[*i + 1][0] == '\0') {
-        cli_fail(cmd, OFM_EUSAGE, "%s needs a value", argv[*i]);
-        return NULL;
+    parse_ctx *p = ctx;
+    args *a = p->a;
+    const char **slot = NULL;
+    switch (id) {
+    case O_OUTPUT: slot = &a->out; break;
+    case O_CSV: slot = &a->csv; break;
+    case O_C3D: slot = &a->c3d_out; break;
+    case O_CALIB: slot = &a->calib; break;
+    case O_CALIB_OUT: slot = &a->calib_out; break;
+    case O_STATIC: slot = &a->static_path; break;
+    case O_DYNAMIC: slot = &a->dynamic_path; break;
+    case O_VERBOSE: a->verbose = 1; return 0;
     }
-    return argv[++*i];
+    if (!slot)
+        return 0;
+    if (*slot)
+        return cli_fail(CMD_NAME[p->k], OFM_EUSAGE, "%s given twice", name);
+    *slot = value;
+    return 0;
 }
+
+static int on_operand(void *ctx, const char *arg)
+{
+    parse_ctx *p = ctx;
+    if (p->k == CMD_PROCESS || p->a->input)
+        return cli_fail(CMD_NAME[p->k], OFM_EUSAGE, "unexpected argument '%s'; see "
+                        "ofm %s --help", arg, CMD_NAME[p->k]);
+    p->a->input = arg;
+    return 0;
+}
+
+static void help_static(FILE *f) { print_usage(CMD_STATIC, f); }
+static void help_dynamic(FILE *f) { print_usage(CMD_DYNAMIC, f); }
+static void help_process(FILE *f) { print_usage(CMD_PROCESS, f); }
 
 /* Returns -1 to go on, else the exit status (0 after --help). */
 static int parse(cmd_kind k, int argc, char **argv, args *a)
 {
     const char *cmd = CMD_NAME[k];
-    ofm_error err;
     memset(a, 0, sizeof *a);
-    cli_settings_begin(&a->over);
-    for (int i = 1; i < argc; i++) {
-        const char *s = argv[i];
-        const char **slot = NULL;
-        if (cli_is_help(s)) {
-            print_usage(k, stdout);
-            return 0;
-        }
-        int used = cli_settings_arg(argc, argv, &i, &a->over, &err);
-        if (used < 0)
-            return cli_fail(cmd, err.code ? err.code : OFM_EUSAGE, "%s", err.msg);
-        if (used > 0)
-            continue;
-        if (!strcmp(s, "-o") || !strcmp(s, "--output"))
-            slot = &a->out;
-        else if (!strcmp(s, "--csv") && k != CMD_STATIC)
-            slot = &a->csv;
-        else if (!strcmp(s, "--c3d") && k == CMD_STATIC)
-            slot = &a->c3d_out;
-        else if (!strcmp(s, "--calib") && k == CMD_DYNAMIC)
-            slot = &a->calib;
-        else if (!strcmp(s, "--calib-out") && k == CMD_PROCESS)
-            slot = &a->calib_out;
-        else if (!strcmp(s, "--static") && k == CMD_PROCESS)
-            slot = &a->static_path;
-        else if (!strcmp(s, "--dynamic") && k == CMD_PROCESS)
-            slot = &a->dynamic_path;
-        else if (!strcmp(s, "-v") || !strcmp(s, "--verbose")) {
-            a->verbose = 1;
-            continue;
-        }
-        if (slot) {
-            if (*slot)
-                return cli_fail(cmd, OFM_EUSAGE, "%s given twice", s);
-            if (!(*slot = take(argc, argv, &i, cmd)))
-                return OFM_EUSAGE;
-            continue;
-        }
-        if (s[0] == '-' && s[1])
-            return cli_fail(cmd, OFM_EUSAGE, "unknown option '%s'; see ofm %s --help",
-                            s, cmd);
-        if (k == CMD_PROCESS || a->input)
-            return cli_fail(cmd, OFM_EUSAGE, "unexpected argument '%s'; see ofm %s "
-                            "--help", s, cmd);
-        a->input = s;
-    }
-    if (cli_settings_end(&a->over, &err) != OFM_OK)
-        return cli_fail(cmd, err.code, "%s", err.msg);
+    parse_ctx p = {k, a};
+    cli_cmd c;
+    memset(&c, 0, sizeof c);
+    c.name = cmd;
+    if (k == CMD_STATIC)
+        c.opts = static_opts, c.nopts = sizeof static_opts / sizeof static_opts[0],
+        c.usage = help_static;
+    else if (k == CMD_DYNAMIC)
+        c.opts = dynamic_opts, c.nopts = sizeof dynamic_opts / sizeof dynamic_opts[0],
+        c.usage = help_dynamic;
+    else
+        c.opts = process_opts, c.nopts = sizeof process_opts / sizeof process_opts[0],
+        c.usage = help_process;
+    c.settings = &a->over;
+    c.on_option = on_option;
+    c.on_operand = on_operand;
+    c.ctx = &p;
+    int rc = cli_parse(&c, argc, argv);
+    if (rc >= 0)
+        return rc;
+    a->ninputs = c.ninputs;
+    for (size_t i = 0; i < c.ninputs; i++)
+        a->inputs[i] = c.inputs[i];
 
     const char *missing = NULL;
     if (k == CMD_STATIC && !a->input)
@@ -219,22 +245,15 @@ static int parse(cmd_kind k, int argc, char **argv, args *a)
 }
 
 /* Refuse outputs equal to an input: the trials, the calibration and every
- * --settings file named on the command line. */
-static int check_paths(cmd_kind k, int argc, char **argv, const args *a)
+ * file the settings flags read. */
+static int check_paths(cmd_kind k, const args *a)
 {
-    const char *ins[4] = {a->input, a->static_path, a->dynamic_path, a->calib};
+    const char *ins[4 + CLI_MAX_INPUTS] = {a->input, a->static_path, a->dynamic_path,
+                                           a->calib};
     const char *outs[4] = {a->out, a->c3d_out, a->csv, a->calib_out};
-    int rc = cli_check_outputs(CMD_NAME[k], outs, 4, ins, 4);
-    for (int i = 1; i < argc && !rc; i++) {
-        const char *f = NULL;
-        if (!strcmp(argv[i], "--settings") && i + 1 < argc)
-            f = argv[++i];
-        else if (!strncmp(argv[i], "--settings=", 11))
-            f = argv[i] + 11;
-        if (f)
-            rc = cli_check_outputs(CMD_NAME[k], outs, 4, &f, 1);
-    }
-    return rc;
+    for (size_t i = 0; i < a->ninputs; i++)
+        ins[4 + i] = a->inputs[i];
+    return cli_check_outputs(CMD_NAME[k], outs, 4, ins, 4 + a->ninputs);
 }
 
 /* ---- steps ---------------------------------------------------------------- */
@@ -320,8 +339,8 @@ static int check_calib_options(cmd_kind k, const ofm_calib *cal,
 {
     if (over->version && over->version != cal->version)
         return cli_fail(CMD_NAME[k], OFM_EUSAGE,
-                        "--version %s differs from the calibration's %s; "
-                        "recalibrate with ofm static --version %s",
+                        "--model %s differs from the calibration's %s; "
+                        "recalibrate with ofm static --model %s",
                         over->version == OFM_V1_1 ? "1.1" : "1.0",
                         cal->version == OFM_V1_1 ? "1.1" : "1.0",
                         over->version == OFM_V1_1 ? "1.1" : "1.0");
@@ -400,7 +419,7 @@ int cmd_static(int argc, char **argv)
     int rc = parse(CMD_STATIC, argc, argv, &a);
     if (rc >= 0)
         return rc;
-    if ((rc = check_paths(CMD_STATIC, argc, argv, &a)))
+    if ((rc = check_paths(CMD_STATIC, &a)))
         return rc;
     ofm_c3d *c = NULL;
     ofm_calib *cal = NULL;
@@ -422,7 +441,7 @@ int cmd_dynamic(int argc, char **argv)
     int rc = parse(CMD_DYNAMIC, argc, argv, &a);
     if (rc >= 0)
         return rc;
-    if ((rc = check_paths(CMD_DYNAMIC, argc, argv, &a)))
+    if ((rc = check_paths(CMD_DYNAMIC, &a)))
         return rc;
     ofm_error err;
     ofm_error_clear(&err);
@@ -448,7 +467,7 @@ int cmd_process(int argc, char **argv)
     int rc = parse(CMD_PROCESS, argc, argv, &a);
     if (rc >= 0)
         return rc;
-    if ((rc = check_paths(CMD_PROCESS, argc, argv, &a)))
+    if ((rc = check_paths(CMD_PROCESS, &a)))
         return rc;
     if (!a.over.version)
         a.over.version = OFM_V1_0; /* the documented default */

@@ -5,9 +5,10 @@
  * x is % gait cycle when the file has at least two foot strikes for every
  * side shown (one curve per cycle), else the frame number. The version for
  * the axis labels comes from the file (PROCESSING:OFMVersion written by our
- * outputs writer; Vicon's files have none and are v1.0) unless --version.
+ * outputs writer; Vicon's files have none and are v1.0) unless --model.
  */
 #include "cli/cli.h"
+#include "cli/cli_opt.h"
 #include "report/figure.h"
 #include "ofm/c3d.h"
 #include "ofm/compare.h"
@@ -35,11 +36,13 @@ static void plot_usage(FILE *f)
           "  -o, --output FILE   .svg, or .png (rendered by rsvg-convert)\n"
           "  --vs OTHER.c3d      overlay a second processed trial (dashed)\n"
           "  --side L|R|both     sides to draw (default both)\n"
-          "  --version 1.0|1.1   axis labels for this version (default: from\n"
-          "                      PROCESSING:OFMVersion in the file, else 1.0)\n"
+          "  --model 1.0|1.1     axis labels for this model version (default:\n"
+          "                      from PROCESSING:OFMVersion in the file, else\n"
+          "                      1.0); --version 1.0|1.1 is an alias\n"
           "  --frames            x = frame number even when events exist\n"
           "  --title TEXT        figure title (default: the file name)\n"
-          "  -h, --help          this help\n",
+          "  -h, --help          this help\n"
+          "  --version           the program's version\n",
           f);
 }
 
@@ -81,52 +84,64 @@ typedef struct plot_opts {
     int frames;
 } plot_opts;
 
+enum { P_OUTPUT = 1, P_VS, P_TITLE, P_SIDE, P_MODEL, P_FRAMES };
+
+static const cli_opt plot_table[] = {
+    {"output", 'o', CLI_VALUE, P_OUTPUT}, {"vs", 0, CLI_VALUE, P_VS},
+    {"title", 0, CLI_VALUE, P_TITLE},     {"side", 0, CLI_VALUE, P_SIDE},
+    {"model", 0, CLI_VALUE, P_MODEL},     {"frames", 0, CLI_FLAG, P_FRAMES},
+};
+
+static int plot_option(void *ctx, int id, const char *name, const char *v)
+{
+    plot_opts *o = ctx;
+    switch (id) {
+    case P_OUTPUT: o->out = v; break;
+    case P_VS: o->vs = v; break;
+    case P_TITLE: o->title = v; break;
+    case P_FRAMES: o->frames = 1; break;
+    case P_SIDE: {
+        int both = cli_eq_nocase(v, "both");
+        o->sides[0] = both || cli_eq_nocase(v, "L") || cli_eq_nocase(v, "left");
+        o->sides[1] = both || cli_eq_nocase(v, "R") || cli_eq_nocase(v, "right");
+        if (!o->sides[0] && !o->sides[1])
+            return cli_fail("plot", OFM_EUSAGE, "%s must be L, R or both, not '%s'",
+                            name, v);
+        break;
+    }
+    case P_MODEL:
+        if (!strcmp(v, "1.0") || !strcmp(v, "1"))
+            o->version = OFM_V1_0;
+        else if (!strcmp(v, "1.1"))
+            o->version = OFM_V1_1;
+        else
+            return cli_fail("plot", OFM_EUSAGE, "%s must be 1.0 or 1.1, not '%s'", name,
+                            v);
+        break;
+    }
+    return 0;
+}
+
+static int plot_operand(void *ctx, const char *arg)
+{
+    plot_opts *o = ctx;
+    if (o->in)
+        return cli_fail("plot", OFM_EUSAGE, "unexpected argument '%s'", arg);
+    o->in = arg;
+    return 0;
+}
+
 static int parse_args(int argc, char **argv, plot_opts *o)
 {
     memset(o, 0, sizeof *o);
     o->sides[0] = o->sides[1] = 1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has_next = i + 1 < argc;
-        if (cli_is_help(a)) {
-            plot_usage(stdout);
-            return -1;
-        } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_next) {
-            o->out = argv[++i];
-        } else if (!strcmp(a, "--vs") && has_next) {
-            o->vs = argv[++i];
-        } else if (!strcmp(a, "--title") && has_next) {
-            o->title = argv[++i];
-        } else if (!strcmp(a, "--side") && has_next) {
-            const char *s = argv[++i];
-            o->sides[0] = !strcmp(s, "L") || !strcmp(s, "l") ||
-                          !strcmp(s, "both") || !strcmp(s, "left");
-            o->sides[1] = !strcmp(s, "R") || !strcmp(s, "r") ||
-                          !strcmp(s, "both") || !strcmp(s, "right");
-            if (!o->sides[0] && !o->sides[1])
-                return cli_fail("plot", OFM_EUSAGE,
-                                "--side must be L, R or both, not '%s'", s);
-        } else if (!strcmp(a, "--version") && has_next) {
-            const char *v = argv[++i];
-            if (!strcmp(v, "1.0") || !strcmp(v, "1"))
-                o->version = OFM_V1_0;
-            else if (!strcmp(v, "1.1"))
-                o->version = OFM_V1_1;
-            else
-                return cli_fail("plot", OFM_EUSAGE,
-                                "--version must be 1.0 or 1.1, not '%s'", v);
-        } else if (!strcmp(a, "--frames")) {
-            o->frames = 1;
-        } else if (a[0] == '-' && a[1]) {
-            return cli_fail("plot", OFM_EUSAGE,
-                            "unknown option '%s' (or missing value); see "
-                            "ofm plot --help", a);
-        } else if (!o->in) {
-            o->in = a;
-        } else {
-            return cli_fail("plot", OFM_EUSAGE, "unexpected argument '%s'", a);
-        }
-    }
+    cli_cmd c = {"plot", plot_table, sizeof plot_table / sizeof plot_table[0], NULL,
+                 plot_usage, plot_option, plot_operand, o, {0}, 0};
+    int rc = cli_parse(&c, argc, argv);
+    if (rc == 0)
+        return -1; /* help or version printed */
+    if (rc > 0)
+        return rc;
     if (!o->in || !o->out) {
         plot_usage(stderr);
         return OFM_EUSAGE;

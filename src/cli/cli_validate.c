@@ -513,56 +513,70 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
 
 /* ---- command ---------------------------------------------------------- */
 
+enum { V_JSON = 1, V_MAX_NRMSE, V_PLOT };
+
+static const cli_opt validate_opts[] = {
+    {"json", 0, CLI_FLAG, V_JSON},
+    {"max-nrmse", 0, CLI_VALUE, V_MAX_NRMSE},
+    {"plot", 0, CLI_VALUE, V_PLOT},
+};
+
+typedef struct validate_args {
+    const char *dir, *plotdir;
+    int json;
+    double max_nrmse;
+} validate_args;
+
+static int validate_option(void *ctx, int id, const char *name, const char *v)
+{
+    validate_args *a = ctx;
+    char *end;
+    switch (id) {
+    case V_JSON:
+        a->json = 1;
+        break;
+    case V_MAX_NRMSE:
+        a->max_nrmse = strtod(v, &end);
+        if (*end || !(a->max_nrmse >= 0.0))
+            return cli_fail("validate", OFM_EUSAGE, "%s: '%s' is not a number >= 0",
+                            name, v);
+        break;
+    case V_PLOT:
+        a->plotdir = v;
+        break;
+    }
+    return 0;
+}
+
+static int validate_operand(void *ctx, const char *arg)
+{
+    validate_args *a = ctx;
+    if (a->dir)
+        return cli_fail("validate", OFM_EUSAGE, "unexpected argument '%s'", arg);
+    a->dir = arg;
+    return 0;
+}
+
 int cmd_validate(int argc, char **argv)
 {
-    const char *dir = NULL, *plotdir = NULL;
-    int json = 0;
-    double max_nrmse = NAN;
+    validate_args va = {NULL, NULL, 0, NAN};
     ofm_settings over;
     ofm_error err;
-    cli_settings_begin(&over);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int used = cli_settings_arg(argc, argv, &i, &over, &err);
-        if (used < 0)
-            return cli_fail("validate", err.code, "%s", err.msg);
-        if (used > 0)
-            continue;
-        if (cli_is_help(a)) {
-            validate_usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--json")) {
-            json = 1;
-        } else if (!strcmp(a, "--max-nrmse") && i + 1 < argc) {
-            char *end;
-            max_nrmse = strtod(argv[++i], &end);
-            if (*end || !(max_nrmse >= 0.0))
-                return cli_fail("validate", OFM_EUSAGE,
-                                "--max-nrmse: '%s' is not a number >= 0",
-                                argv[i]);
-        } else if (!strcmp(a, "--plot") && i + 1 < argc) {
-            plotdir = argv[++i];
-        } else if (a[0] == '-' && a[1]) {
-            return cli_fail("validate", OFM_EUSAGE,
-                            "unknown option '%s' (or missing value); see ofm "
-                            "validate --help",
-                            a);
-        } else if (!dir) {
-            dir = a;
-        } else {
-            return cli_fail("validate", OFM_EUSAGE, "unexpected argument '%s'",
-                            a);
-        }
-    }
+    cli_cmd c = {"validate", validate_opts, sizeof validate_opts / sizeof validate_opts[0],
+                 &over, validate_usage, validate_option, validate_operand, &va, {0}, 0};
+    int prc = cli_parse(&c, argc, argv);
+    if (prc >= 0)
+        return prc;
+    const char *dir = va.dir, *plotdir = va.plotdir;
+    int json = va.json;
+    double max_nrmse = va.max_nrmse;
     if (!dir) {
         validate_usage(stderr);
         return OFM_EUSAGE;
     }
-    if (cli_settings_end(&over, &err) != OFM_OK)
-        return cli_fail("validate", err.code, "%s", err.msg);
     if (over.version == OFM_V1_1)
         return cli_fail("validate", OFM_EUSAGE,
-                        "Vicon's plug-in is v1.0: --version 1.1 cannot be "
+                        "Vicon's plug-in is v1.0: --model 1.1 cannot be "
                         "validated against it");
     over.version = OFM_V1_0;
     if (plotdir && mkdir(plotdir, 0777) != 0 && errno != EEXIST)

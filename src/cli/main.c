@@ -1,5 +1,6 @@
 /* main.c — `ofm` entry point: dispatch to the sub-commands of cli.h. */
 #include "cli/cli.h"
+#include "cli/cli_opt.h"
 
 #include "ofm/error.h"
 
@@ -27,7 +28,8 @@ static const command commands[] = {
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: ofm <command> [options]   (ofm <command> --help for more)\n\n"
+    fprintf(f, "usage: ofm <command> [options]   (ofm help <command> for more)\n"
+               "       ofm --version\n\n"
                "Oxford Foot Model, v1.0 (Vicon plug-in) and v1.1 (as published).\n\n"
                "commands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
@@ -58,12 +60,27 @@ int main(int argc, char **argv)
         usage(stderr);
         return OFM_EUSAGE;
     }
+    if (strcmp(argv[1], "help") == 0 && argc >= 3) {
+        /* ofm help CMD [SUB]: CMD's help, as ofm CMD [SUB] --help */
+        char *args[8];
+        int n = 0;
+        for (int i = 2; i < argc && n < 6; i++)
+            args[n++] = argv[i];
+        args[n++] = "--help";
+        args[n] = NULL;
+        for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+            if (strcmp(argv[2], commands[i].name) == 0)
+                return commands[i].run(n, args);
+        fprintf(stderr, "ofm help: unknown command '%s'\n", argv[2]);
+        usage(stderr);
+        return OFM_EUSAGE;
+    }
     if (cli_is_help(argv[1]) || strcmp(argv[1], "help") == 0) {
         usage(stdout);
         return 0;
     }
     if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
-        printf("ofm %s\n", OFM_VERSION_STRING);
+        cli_print_version();
         return 0;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
