@@ -79,7 +79,7 @@ if recovered_below "$T/out" 15; then ok; else bad "noise 0.5 mm gave > 15 deg"; 
 # ---- compare on the demo outputs -----------------------------------------------
 D=$T/d+X
 run 0 "$OFM" compare "$D/dynamic-v1.1.c3d" "$D/dynamic-v1.1.c3d"
-has "$T/out" "mean RMSE 0.000000"
+has "$T/out" "mean RMSE 0   mean NRMSE 0"   # identical files: exactly zero
 run 0 "$OFM" compare "$T/cwd/ofm-demo/dynamic-v1.1.c3d" "$T/cwd/ofm-demo/dynamic-v1.0.c3d" --channels HXFFA --json
 has "$T/out" '"name": "RHXFFA", "component": "Z"'
 has "$T/out" '"worst_rmse": {"name":'

@@ -20,7 +20,49 @@ mkdir "$T/empty"
 "$OFM" validate "$T/empty" 2>"$T/err"; check '[ $? -eq 3 ]'
 check 'grep -q "no subject folder" "$T/err"'
 
-[ -f "$DEF/dynamic_processed.c3d" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+# ---- nothing compared is never a pass (trials from ofm demo, no shared data) ----
+"$OFM" demo "$T/demo" --model 1.0 --cycles 1 >/dev/null; check '[ $? -eq 0 ]'
+# a reference without any OFM channel (the raw walking trial)
+mkdir -p "$T/nochan/S"
+cp "$T/demo/static.c3d" "$T/demo/dynamic.c3d" "$T/nochan/S/"
+cp "$T/demo/dynamic.c3d" "$T/nochan/S/dynamic_processed.c3d"
+"$OFM" validate "$T/nochan" --max-nrmse 0.01 >"$T/o5" 2>"$T/e5"; check '[ $? -eq 5 ]'
+check 'grep -q "nochan/S/dynamic_processed.c3d: no OFM channel in common" "$T/e5"'
+check '! grep -q "threshold 0.01 met" "$T/o5"'
+check 'grep -q "compared 0 channel(s) over 0 frame(s)" "$T/o5"'
+"$OFM" validate "$T/nochan" --json >"$T/j5" 2>/dev/null; check '[ $? -eq 5 ]'
+check "/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d[\"pass\"] is False and d[\"channels_compared\"] == 0' \"\$T/j5\""
+# ofm compare likewise: no channel in common
+"$OFM" compare "$T/demo/dynamic.c3d" "$T/demo/dynamic.c3d" 2>"$T/e6"; check '[ $? -eq 5 ]'
+check 'grep -q "no OFM channel in common" "$T/e6"'
+# a subject folder lacking the reference, a dangling link, an unreadable folder
+mkdir -p "$T/gaps/NoRef" "$T/gaps/Empty"
+cp "$T/demo/static.c3d" "$T/demo/dynamic.c3d" "$T/gaps/NoRef/"
+ln -s "$T/does-not-exist" "$T/gaps/Gone"
+echo "extra" >"$T/gaps/README.txt"
+"$OFM" validate "$T/gaps" >"$T/o7" 2>"$T/e7"; check '[ $? -eq 3 ]'
+check 'grep -q "gaps/NoRef/dynamic_processed.c3d: missing" "$T/e7"'
+check 'grep -q "gaps/Gone: dangling link" "$T/e7"'
+check 'grep -q "gaps/Empty: not a subject folder" "$T/e7"'
+check 'grep -q "2 FAILED" "$T/o7"'
+"$OFM" validate "$T/gaps/NoRef" >/dev/null 2>"$T/e8"; check '[ $? -eq 3 ]'
+check 'grep -q "NoRef/dynamic_processed.c3d: missing" "$T/e8"'
+if [ "$(id -u)" -ne 0 ]; then   # root reads every folder
+  mkdir -p "$T/locked/S" && chmod 000 "$T/locked/S"
+  "$OFM" validate "$T/locked" 2>"$T/e9"; check '[ $? -eq 3 ]'
+  check 'grep -q "locked/S: cannot read the folder: Permission denied" "$T/e9"'
+  chmod 755 "$T/locked/S"
+fi
+# a failed run leaves no --plot folder it created
+"$OFM" validate "$T/gaps" --plot "$T/newplots" >/dev/null 2>&1; check '[ $? -eq 3 ]'
+check '[ ! -e "$T/newplots" ]'
+"$OFM" validate "$T/nowhere" --plot "$T/newplots2" >/dev/null 2>&1; check '[ $? -eq 3 ]'
+check '[ ! -e "$T/newplots2" ]'
+
+if [ ! -f "$DEF/dynamic_processed.c3d" ]; then
+  echo "cli_validate: shared data not found at $SHARED (set OFM_SHARED, or put the shared folder beside the checkout as ../shared): the Vicon comparison is skipped"
+  [ $fail -eq 0 ] && exit 77; exit 1
+fi
 
 mkdir "$T/data"
 ln -s "$DEF" "$T/data/Default"
@@ -30,8 +72,16 @@ for ch in RTIBA LTIBA RHFTBA LHFTBA RFFTBA LFFTBA RFFHFA LFFHFA RHXFFA LHXFFA RA
   check "grep -q '^  $ch ' \"\$T/out.txt\""
 done
 check 'grep -q "mean NRMSE" "$T/out.txt"'
+# counts: 16 channels (8 per side) over the 205 frames of the trial
+check 'grep -q "^  compared 16 channel(s) over 205 frame(s)$" "$T/out.txt"'
+check 'grep -q "^1 subject(s): compared 16 channel(s) over 205 frame(s)" "$T/out.txt"'
+# small RMSEs in scientific notation, never 0.0000 (Default: all < 1e-3 deg)
+check '! grep -q " 0\.0000 " "$T/out.txt"'
+check 'grep -q "^  RTIBA  *[0-9]\.[0-9]*e-0[5-9] " "$T/out.txt"'
 
-# the folder itself may be the subject
+# the folder itself may be the subject; the shared Default is openOFM's
+# Data_Validate/Default as it is, with its extra files (static_processed.c3d,
+# reference CSVs, a settings file): they are not read
 "$OFM" validate "$DEF" > "$T/out2.txt"; check '[ $? -eq 0 ]'
 check 'grep -q "^subject Default" "$T/out2.txt"'
 

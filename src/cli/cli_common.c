@@ -5,6 +5,7 @@
 #include "platform/platform.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -141,6 +142,19 @@ void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
         ofm_settings_merge(out, &cal->settings);
     if (over)
         ofm_settings_merge(out, over);
+}
+
+const char *cli_fmt_num(char *buf, double x, int decimals)
+{
+    if (!isfinite(x))
+        snprintf(buf, CLI_NUM_SIZE, "-");
+    else if (x == 0.0)
+        snprintf(buf, CLI_NUM_SIZE, "0");
+    else if (fabs(x) < 0.01)
+        snprintf(buf, CLI_NUM_SIZE, "%.3e", x);
+    else
+        snprintf(buf, CLI_NUM_SIZE, "%.*f", decimals, x);
+    return buf;
 }
 
 void cli_settings_usage(FILE *f)

@@ -56,6 +56,13 @@ void cli_settings_resolve(const cli_settings_state *st, ofm_settings *out);
 void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
                           const ofm_settings *over, ofm_settings *out);
 
+/* A number for a table: "-" when not finite, "0" for zero, scientific
+ * notation (1.234e-05) below 0.01 in magnitude so that small differences
+ * do not print as 0.000000, else fixed with `decimals` decimals. Returns
+ * buf (at least CLI_NUM_SIZE bytes). */
+#define CLI_NUM_SIZE 40
+const char *cli_fmt_num(char *buf, double x, int decimals);
+
 /* The "settings options:" block of a --help text. */
 void cli_settings_usage(FILE *f);
 

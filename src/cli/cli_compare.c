@@ -6,6 +6,7 @@
  * v1.1). Reproduces the comparisons of the openOFM paper's Figures 4-7.
  */
 #include "cli/cli.h"
+#include "cli/cli_common.h"
 #include "cli/cli_opt.h"
 
 #include "ofm/c3d.h"
@@ -103,6 +104,13 @@ static int compare_channel(const ofm_c3d *a, const ofm_c3d *b, const char *name,
     free(xa);
     free(xb);
     return 1;
+}
+
+/* " X" after a channel's name, nothing for a scalar (ArchHeightIndex has
+ * no component). */
+static const char *comp_suffix(const row *r)
+{
+    return r->comp == 'X' ? " X" : r->comp == 'Y' ? " Y" : r->comp == 'Z' ? " Z" : "";
 }
 
 static void json_str(FILE *f, const char *s)
@@ -228,6 +236,25 @@ int cmd_compare(int argc, char **argv)
     }
     if (!rc && nrows == 0)
         rc = cli_fail("compare", OFM_EMODEL, "%s and %s have no OFM channel in common", pa, pb);
+    /* channels in common but no frame where both are valid: nothing was
+     * compared, which must not read as a match */
+    size_t ncompared = 0, frames = 0, nchannels = 0;
+    const char *counted = "";
+    for (size_t i = 0; !rc && i < nrows; i++) {
+        if (rows[i].d.n == 0 || !isfinite(rows[i].d.rmse))
+            continue;
+        ncompared++;
+        if (rows[i].d.n > frames)
+            frames = rows[i].d.n;
+        if (strcmp(rows[i].name, counted) != 0) /* a channel's rows are adjacent */
+            nchannels++, counted = rows[i].name;
+    }
+    if (!rc && ncompared == 0)
+        rc = cli_fail("compare", OFM_EMODEL, "%s and %s have %zu OFM channel(s) in common "
+                      "but no frame where both are valid (A frames %zu-%zu, B frames "
+                      "%zu-%zu)", pa, pb, nrows, a->first_frame,
+                      a->first_frame + a->nframes - (a->nframes > 0),
+                      b->first_frame, b->first_frame + b->nframes - (b->nframes > 0));
     if (rc) {
         ofm_c3d_free(a);
         ofm_c3d_free(b);
@@ -281,7 +308,8 @@ int cmd_compare(int argc, char **argv)
             json_num(stdout, r->d.nrmse);
             printf("}");
         }
-        printf("\n], \"mean_rmse\": ");
+        printf("\n], \"channels_compared\": %zu, \"components_compared\": %zu, "
+               "\"frames_compared\": %zu, \"mean_rmse\": ", nchannels, ncompared, frames);
         json_num(stdout, mrm);
         printf(", \"mean_nrmse\": ");
         json_num(stdout, mnr);
@@ -289,7 +317,10 @@ int cmd_compare(int argc, char **argv)
         if (wrm >= 0) {
             printf("{\"name\": ");
             json_str(stdout, rows[iw].name);
-            printf(", \"component\": \"%c\", \"rmse\": ", rows[iw].comp);
+            if (rows[iw].comp == 'S')
+                printf(", \"component\": null, \"rmse\": ");
+            else
+                printf(", \"component\": \"%c\", \"rmse\": ", rows[iw].comp);
             json_num(stdout, wrm);
             printf("}");
         } else {
@@ -299,7 +330,10 @@ int cmd_compare(int argc, char **argv)
         if (wnr >= 0) {
             printf("{\"name\": ");
             json_str(stdout, rows[inw].name);
-            printf(", \"component\": \"%c\", \"nrmse\": ", rows[inw].comp);
+            if (rows[inw].comp == 'S')
+                printf(", \"component\": null, \"nrmse\": ");
+            else
+                printf(", \"component\": \"%c\", \"nrmse\": ", rows[inw].comp);
             json_num(stdout, wnr);
             printf("}");
         } else {
@@ -308,18 +342,25 @@ int cmd_compare(int argc, char **argv)
         printf("}\n");
     } else {
         printf("A = %s\nB = %s (reference: NRMSE = RMSE / range of B)\n\n", pa, pb);
+        char n1[CLI_NUM_SIZE], n2[CLI_NUM_SIZE], n3[CLI_NUM_SIZE];
         printf("%-22s %-4s %6s %12s %12s %10s\n", "channel", "comp", "frames", "RMSE",
                "max|A-B|", "NRMSE");
         for (size_t i = 0; i < nrows; i++) {
             const row *r = &rows[i];
-            printf("%-22s %-4c %6zu %12.6f %12.6f %10.6f\n", r->name, r->comp == 'S' ? '-' : r->comp,
-                   r->d.n, r->d.rmse, r->d.max_abs, r->d.nrmse);
+            printf("%-22s %-4c %6zu %12s %12s %10s\n", r->name, r->comp == 'S' ? '-' : r->comp,
+                   r->d.n, cli_fmt_num(n1, r->d.rmse, 6), cli_fmt_num(n2, r->d.max_abs, 6),
+                   cli_fmt_num(n3, r->d.nrmse, 6));
         }
-        printf("\nmean RMSE %.6f   mean NRMSE %.6f\n", mrm, mnr);
+        printf("\ncompared %zu channel(s) (%zu component(s)) over %zu frame(s)\n", nchannels,
+               ncompared, frames);
+        printf("mean RMSE %s   mean NRMSE %s\n", cli_fmt_num(n1, mrm, 6),
+               cli_fmt_num(n2, mnr, 6));
         if (wrm >= 0)
-            printf("worst RMSE  %.6f (%s %c)\n", wrm, rows[iw].name, rows[iw].comp);
+            printf("worst RMSE  %s (%s%s)\n", cli_fmt_num(n1, wrm, 6), rows[iw].name,
+                   comp_suffix(&rows[iw]));
         if (wnr >= 0)
-            printf("worst NRMSE %.6f (%s %c)\n", wnr, rows[inw].name, rows[inw].comp);
+            printf("worst NRMSE %s (%s%s)\n", cli_fmt_num(n1, wnr, 6), rows[inw].name,
+                   comp_suffix(&rows[inw]));
     }
     ofm_c3d_free(a);
     ofm_c3d_free(b);

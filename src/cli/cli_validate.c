@@ -42,8 +42,10 @@ typedef struct subject {
     char name[256];
     char dir[4096];
     int rc;                 /* OFM_OK or the failure's code */
-    char error[1100];
+    char error[4700];
     size_t nframes;
+    size_t ncompared;       /* channels with >= 1 component compared */
+    size_t frames_compared; /* most frames any component was compared over */
     size_t nrows;
     row rows[MAX_ROWS];
     double mean_nrmse;      /* over all finite component NRMSEs */
@@ -64,14 +66,20 @@ static void validate_usage(FILE *f)
           "and HFTFL, FETBA, ArchHeightIndex when present; both sides) is\n"
           "compared: RMSE in degrees (index units for ArchHeightIndex) and\n"
           "NRMSE = RMSE / range of Vicon's channel, over the frames where both\n"
-          "are valid.\n"
+          "are valid. Other files in DIR and in the subject folders are not\n"
+          "read, and a folder holding none of the three trials is skipped with\n"
+          "a note. Nothing passes vacuously: a subject folder lacking a trial, a\n"
+          "dangling link or an unreadable folder fails (exit 3), and so does a\n"
+          "reference with no OFM channel or no frame in common (exit 5). The\n"
+          "report says how many channels and frames were compared.\n"
           "\n"
           "options:\n"
           "  --json            machine-readable report on stdout\n"
           "  --max-nrmse X     exit 1 when any channel component exceeds X\n"
           "                    (or a channel Vicon has was not computed)\n"
           "  --plot OUTDIR     one SVG per subject (Figure 4 style: ours solid,\n"
-          "                    Vicon dashed, NRMSE in each panel title)\n"
+          "                    Vicon dashed, NRMSE in each panel title); a run\n"
+          "                    that fails removes the folder when it created it\n"
           "  -h, --help        this help\n"
           "\n",
           f);
@@ -82,18 +90,60 @@ static void validate_usage(FILE *f)
           f);
 }
 
-static int file_exists(const char *dir, const char *name)
+/* The three trials of a subject folder (openOFM's Data_Validate layout;
+ * its other files, static_processed.c3d, parameters.txt, ..., are not
+ * read). */
+static const char *const TRIALS[3] = {"static.c3d", "dynamic.c3d",
+                                      "dynamic_processed.c3d"};
+static const char *const TRIAL_WHAT[3] = {
+    "the static trial", "the walking trial",
+    "Vicon's processed walking trial, the reference"};
+
+/* How many of the three trial names dir holds (as anything). */
+static int trial_names_in(const char *dir)
 {
-    char p[4400];
-    plat_stat st;
-    snprintf(p, sizeof p, "%s/%s", dir, name);
-    return plat_stat_path(p, &st) == 0 && st.kind == PLAT_REGULAR;
+    int k = 0;
+    for (int i = 0; i < 3; i++) {
+        char p[4400];
+        plat_stat st;
+        snprintf(p, sizeof p, "%s/%s", dir, TRIALS[i]);
+        if (plat_stat_path(p, &st) != 0 || st.kind != PLAT_MISSING)
+            k++;
+    }
+    return k;
 }
 
-static int is_subject_dir(const char *dir)
+/* s->rc and s->error when the folder cannot be a subject: unreadable, or
+ * one of the three trials missing, dangling or not a file. */
+static void check_subject(subject *s)
 {
-    return file_exists(dir, "static.c3d") && file_exists(dir, "dynamic.c3d") &&
-           file_exists(dir, "dynamic_processed.c3d");
+    plat_dir *d = plat_dir_open(s->dir);
+    if (!d) {
+        s->rc = OFM_EIO;
+        snprintf(s->error, sizeof s->error, "%s: cannot read the folder: %s", s->dir,
+                 strerror(errno));
+        return;
+    }
+    plat_dir_close(d);
+    for (int i = 0; i < 3; i++) {
+        char p[4400];
+        plat_stat st;
+        snprintf(p, sizeof p, "%s/%s", s->dir, TRIALS[i]);
+        const char *why = NULL;
+        if (plat_stat_path(p, &st) != 0)
+            why = strerror(errno);
+        else if (st.kind == PLAT_MISSING)
+            why = "missing (or a dangling link)";
+        else if (st.kind == PLAT_DIR)
+            why = "is a folder";
+        else if (st.kind != PLAT_REGULAR)
+            why = "not a regular file";
+        if (why) {
+            s->rc = OFM_EIO;
+            snprintf(s->error, sizeof s->error, "%.4000s: %s; it is %s", p, why, TRIAL_WHAT[i]);
+            return;
+        }
+    }
 }
 
 static int cmp_subject(const void *a, const void *b)
@@ -112,26 +162,41 @@ static const char *base_name(const char *p)
     return s;
 }
 
-/* Subject folders of root, sorted by name; *out malloc'd. */
-static int find_subjects(const char *root, subject **out, size_t *n,
-                         ofm_error *err)
+/* Subjects of root, sorted by name; *out malloc'd. root is one subject
+ * when it holds any of the three trial names, else each folder in it is
+ * one (hidden entries, files and plotdir skipped; a folder holding none of
+ * the three names is skipped with a note). Entries that cannot be examined
+ * and dangling links are subjects that fail, as are folders lacking a
+ * trial: nothing is skipped silently. */
+static int find_subjects(const char *root, const char *plotdir, subject **out,
+                         size_t *n, ofm_error *err)
 {
     *out = NULL;
     *n = 0;
-    if (is_subject_dir(root)) {
+    plat_stat rs;
+    if (plat_stat_path(root, &rs) != 0)
+        return ofm_error_set(err, OFM_EIO, "%s: %s", root, strerror(errno));
+    if (rs.kind == PLAT_MISSING)
+        return ofm_error_set(err, OFM_EIO, "%s: no such folder", root);
+    if (rs.kind != PLAT_DIR)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: not a folder (give the folder of "
+                             "subjects, or one subject's folder)", root);
+    if (trial_names_in(root) > 0) {
         subject *s = calloc(1, sizeof *s);
         if (!s)
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
         snprintf(s->name, sizeof s->name, "%.*s", (int)strcspn(base_name(root), "/"),
                  base_name(root));
         snprintf(s->dir, sizeof s->dir, "%s", root);
+        check_subject(s);
         *out = s;
         *n = 1;
         return OFM_OK;
     }
     plat_dir *d = plat_dir_open(root);
     if (!d)
-        return ofm_error_set(err, OFM_EIO, "%s: %s", root, strerror(errno));
+        return ofm_error_set(err, OFM_EIO, "%s: cannot read the folder: %s", root,
+                             strerror(errno));
     size_t cap = 0;
     subject *list = NULL;
     const char *e;
@@ -141,8 +206,18 @@ static int find_subjects(const char *root, subject **out, size_t *n,
         char dir[4096];
         if (snprintf(dir, sizeof dir, "%s/%s", root, e) >= (int)sizeof dir)
             continue;
-        if (!is_subject_dir(dir))
+        plat_stat st;
+        int bad = plat_stat_path(dir, &st) != 0;
+        int dangling = !bad && st.kind == PLAT_MISSING;
+        if (!bad && !dangling && st.kind != PLAT_DIR)
+            continue; /* a file beside the subjects */
+        if (!bad && !dangling && plotdir && plat_same_file(dir, plotdir) == 1)
             continue;
+        if (!bad && !dangling && trial_names_in(dir) == 0) {
+            fprintf(stderr, "ofm validate: note: %s: not a subject folder (no "
+                    "static.c3d, dynamic.c3d or dynamic_processed.c3d), ignored\n", dir);
+            continue;
+        }
         if (*n == cap) {
             size_t nc = cap ? cap * 2 : 8;
             subject *nl = realloc(list, nc * sizeof *nl);
@@ -158,6 +233,17 @@ static int find_subjects(const char *root, subject **out, size_t *n,
         memset(s, 0, sizeof *s);
         snprintf(s->name, sizeof s->name, "%s", e);
         snprintf(s->dir, sizeof s->dir, "%s", dir);
+        if (bad) {
+            s->rc = OFM_EIO;
+            snprintf(s->error, sizeof s->error, "%s: cannot examine: %s", dir,
+                     strerror(errno));
+        } else if (dangling) {
+            s->rc = OFM_EIO;
+            snprintf(s->error, sizeof s->error, "%s: dangling link (its target does "
+                     "not exist)", dir);
+        } else {
+            check_subject(s);
+        }
     }
     plat_dir_close(d);
     if (*n == 0) {
@@ -278,6 +364,15 @@ static void compare_subject(subject *s, const loaded *L)
                                     L->vicon->nframes, k, &r->d[k]);
             }
             free(v);
+            int compared = 0;
+            for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
+                if (r->d[k].n > 0 && isfinite(r->d[k].rmse)) {
+                    compared = 1;
+                    if (r->d[k].n > s->frames_compared)
+                        s->frames_compared = r->d[k].n;
+                }
+            }
+            s->ncompared += (size_t)compared;
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
                 double x = r->d[k].nrmse;
                 if (!isfinite(x))
@@ -291,6 +386,18 @@ static void compare_subject(subject *s, const loaded *L)
             }
         }
     s->mean_nrmse = count ? sum / (double)count : NAN;
+    if (s->ncompared == 0) {
+        /* nothing compared cannot be a pass */
+        s->rc = OFM_EMODEL;
+        if (s->nrows == 0)
+            snprintf(s->error, sizeof s->error, "%.4000s/dynamic_processed.c3d: no OFM "
+                     "channel in common (it has none of L/R TIBA, HFTBA, FFTBA, FFHFA, "
+                     "HXFFA, HFTFL, FETBA, ArchHeightIndex)", s->dir);
+        else
+            snprintf(s->error, sizeof s->error, "%.4000s/dynamic_processed.c3d: no "
+                     "frame where both openofm's and Vicon's channels are valid "
+                     "(%zu channel(s) in common)", s->dir, s->nrows);
+    }
 }
 
 /* ---- figure ----------------------------------------------------------- */
@@ -387,6 +494,7 @@ static const char *const axis_str[3] = {"x", "y", "z"};
 
 static void print_table(FILE *f, const subject *s)
 {
+    int any_scalar = 0;
     fprintf(f, "subject %s (%zu frames)\n", s->name, s->nframes);
     fprintf(f, "  %-18s %9s %9s %9s   %9s %9s %9s\n", "channel", "RMSE x",
             "RMSE y", "RMSE z", "NRMSE x", "NRMSE y", "NRMSE z");
@@ -397,29 +505,36 @@ static void print_table(FILE *f, const subject *s)
             fprintf(f, " not computed by openofm\n");
             continue;
         }
+        any_scalar |= r->scalar;
         for (int pass = 0; pass < 2; pass++) {
             if (pass)
                 fputs("  ", f);
             for (int k = 0; k < 3; k++) {
+                char num[CLI_NUM_SIZE];
                 double x = pass ? r->d[k].nrmse : r->d[k].rmse;
                 if (r->scalar && k > 0)
                     fprintf(f, " %9s", "");
                 else if (isfinite(x) && pass)
                     fprintf(f, " %9.2e", x);
-                else if (isfinite(x))
-                    fprintf(f, " %9.4f", x);
                 else
-                    fprintf(f, " %9s", "-");
+                    fprintf(f, " %9s", cli_fmt_num(num, x, 4));
             }
         }
         fputc('\n', f);
     }
-    if (s->worst)
-        fprintf(f, "  mean NRMSE %.2e, worst %s%s%s NRMSE %.2e (RMSE %.4f)\n",
+    if (any_scalar)
+        fputs("  (ArchHeightIndex is a scalar: its one value is in the first "
+              "column)\n", f);
+    fprintf(f, "  compared %zu channel(s) over %zu frame(s)\n", s->ncompared,
+            s->frames_compared);
+    if (s->worst) {
+        char num[CLI_NUM_SIZE];
+        fprintf(f, "  mean NRMSE %.2e, worst %s%s%s NRMSE %.2e (RMSE %s)\n",
                 s->mean_nrmse, s->worst->name, s->worst->scalar ? "" : " ",
                 s->worst->scalar ? "" : axis_str[s->worst_comp],
                 s->worst->d[s->worst_comp].nrmse,
-                s->worst->d[s->worst_comp].rmse);
+                cli_fmt_num(num, s->worst->d[s->worst_comp].rmse, 4));
+    }
 }
 
 static void json_num(FILE *f, double x)
@@ -446,7 +561,8 @@ static void json_str(FILE *f, const char *s)
 }
 
 static void print_json(FILE *f, const subject *subs, size_t n, double mean,
-                       const subject *worst_s, double max_nrmse, int pass)
+                       const subject *worst_s, double max_nrmse, int pass,
+                       size_t channels, size_t frames)
 {
     fputs("{\n  \"version\": \"1.0\",\n  \"subjects\": [", f);
     for (size_t i = 0; i < n; i++) {
@@ -460,7 +576,9 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
             fputs("}", f);
             continue;
         }
-        fprintf(f, ", \"frames\": %zu, \"mean_nrmse\": ", s->nframes);
+        fprintf(f, ", \"frames\": %zu, \"channels_compared\": %zu, "
+                "\"frames_compared\": %zu, \"mean_nrmse\": ", s->nframes, s->ncompared,
+                s->frames_compared);
         json_num(f, s->mean_nrmse);
         fputs(", \"channels\": [", f);
         for (size_t j = 0; j < s->nrows; j++) {
@@ -471,9 +589,13 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
             fprintf(f, ", \"computed\": %s, \"components\": [",
                     r->ours_missing ? "false" : "true");
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
-                fprintf(f, "%s{\"axis\": \"%c\", \"frames\": %zu, \"rmse\": ",
-                        k ? ", " : "", axis_name[r->scalar ? 2 : k],
-                        r->d[k].n);
+                char axis[8];
+                if (r->scalar)
+                    snprintf(axis, sizeof axis, "null");
+                else
+                    snprintf(axis, sizeof axis, "\"%c\"", axis_name[k]);
+                fprintf(f, "%s{\"axis\": %s, \"frames\": %zu, \"rmse\": ",
+                        k ? ", " : "", axis, r->d[k].n);
                 json_num(f, r->d[k].rmse);
                 fputs(", \"nrmse\": ", f);
                 json_num(f, r->d[k].nrmse);
@@ -487,7 +609,8 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
         }
         fputs("]}", f);
     }
-    fputs("\n  ],\n  \"mean_nrmse\": ", f);
+    fprintf(f, "\n  ],\n  \"channels_compared\": %zu,\n  \"frames_compared\": %zu,"
+            "\n  \"mean_nrmse\": ", channels, frames);
     json_num(f, mean);
     fputs(",\n  \"worst\": ", f);
     if (worst_s && worst_s->worst) {
@@ -496,8 +619,10 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
         json_str(f, worst_s->name);
         fputs(", \"channel\": ", f);
         json_str(f, r->name);
-        fprintf(f, ", \"axis\": \"%c\", \"nrmse\": ",
-                axis_name[r->scalar ? 2 : worst_s->worst_comp]);
+        if (r->scalar)
+            fputs(", \"axis\": null, \"nrmse\": ", f);
+        else
+            fprintf(f, ", \"axis\": \"%c\", \"nrmse\": ", axis_name[worst_s->worst_comp]);
         json_num(f, r->d[worst_s->worst_comp].nrmse);
         fputs(", \"rmse\": ", f);
         json_num(f, r->d[worst_s->worst_comp].rmse);
@@ -578,31 +703,50 @@ int cmd_validate(int argc, char **argv)
                         "Vicon's plug-in is v1.0: --model 1.1 cannot be "
                         "validated against it");
     over.version = OFM_V1_0;
-    if (plotdir && plat_mkdir(plotdir) != 0 && errno != EEXIST)
-        return cli_fail("validate", OFM_EIO, "%s: %s", plotdir,
-                        strerror(errno));
+    /* a folder this run creates is removed again when the run fails */
+    int made_plotdir = 0;
+    if (plotdir) {
+        if (plat_mkdir(plotdir) == 0)
+            made_plotdir = 1;
+        else if (errno != EEXIST)
+            return cli_fail("validate", OFM_EIO, "%s: cannot create the folder: %s",
+                            plotdir, strerror(errno));
+    }
 
     subject *subs = NULL;
     size_t n = 0;
-    if (find_subjects(dir, &subs, &n, &err) != OFM_OK)
+    if (find_subjects(dir, plotdir, &subs, &n, &err) != OFM_OK) {
+        if (made_plotdir)
+            plat_rmdir(plotdir);
         return cli_fail("validate", err.code, "%s", err.msg);
+    }
 
     int status = OFM_OK, exceeded = 0;
     double sum = 0.0;
-    size_t count = 0;
+    size_t count = 0, nfailed = 0, channels_compared = 0, frames_compared = 0;
+    char *plotted = calloc(n, 1); /* which subjects have an SVG written */
     const subject *worst_s = NULL;
     for (size_t i = 0; i < n; i++) {
         subject *s = &subs[i];
-        loaded L;
-        if (run_subject(s, &over, &L) != OFM_OK) {
+        loaded L = {NULL, NULL};
+        if (s->rc == OFM_OK && run_subject(s, &over, &L) == OFM_OK) {
+            compare_subject(s, &L);
+            if (s->rc != OFM_OK) {
+                ofm_outputs_free(L.ours);
+                ofm_c3d_free(L.vicon);
+            }
+        }
+        if (s->rc != OFM_OK) {
             fprintf(stderr, "ofm validate: %s: %s\n", s->name, s->error);
             if (status == OFM_OK)
                 status = s->rc;
+            nfailed++;
             if (!json)
                 printf("subject %s: FAILED: %s\n\n", s->name, s->error);
             continue;
         }
-        compare_subject(s, &L);
+        channels_compared += s->ncompared;
+        frames_compared += s->frames_compared;
         for (size_t j = 0; j < s->nrows; j++) {
             const row *r = &s->rows[j];
             if (r->ours_missing && isfinite(max_nrmse))
@@ -631,6 +775,8 @@ int cmd_validate(int argc, char **argv)
                 fprintf(stderr, "ofm validate: %s: plot: %s\n", s->name, msg);
                 if (status == OFM_OK)
                     status = rc;
+            } else if (plotted) {
+                plotted[i] = 1;
             }
         }
         ofm_outputs_free(L.ours);
@@ -639,9 +785,13 @@ int cmd_validate(int argc, char **argv)
     double mean = count ? sum / (double)count : NAN;
     if (json) {
         print_json(stdout, subs, n, mean, worst_s, max_nrmse,
-                   status == OFM_OK && !exceeded);
+                   status == OFM_OK && !exceeded, channels_compared, frames_compared);
     } else {
-        printf("%zu subject(s): mean NRMSE ", n);
+        printf("%zu subject(s)", n);
+        if (nfailed)
+            printf(" (%zu FAILED)", nfailed);
+        printf(": compared %zu channel(s) over %zu frame(s), mean NRMSE ",
+               channels_compared, frames_compared);
         if (isfinite(mean))
             printf("%.2e", mean);
         else
@@ -651,11 +801,34 @@ int cmd_validate(int argc, char **argv)
                    worst_s->worst->name, worst_s->worst->scalar ? "" : " ",
                    worst_s->worst->scalar ? "" : axis_str[worst_s->worst_comp],
                    worst_s->worst->d[worst_s->worst_comp].nrmse);
-        if (isfinite(max_nrmse))
-            printf("; threshold %.4g %s", max_nrmse,
-                   exceeded ? "EXCEEDED" : "met");
+        if (isfinite(max_nrmse)) {
+            if (exceeded)
+                printf("; threshold %.4g EXCEEDED", max_nrmse);
+            else if (status != OFM_OK)
+                printf("; threshold %.4g not met: %zu subject(s) failed", max_nrmse,
+                       nfailed ? nfailed : 1);
+            else
+                printf("; threshold %.4g met", max_nrmse);
+        }
         putchar('\n');
     }
+    /* a failed run (not a threshold exceeded) leaves no folder it created */
+    if (status != OFM_OK && made_plotdir) {
+        for (size_t i = 0; i < n; i++) {
+            char path[4400];
+            if (!plotted || !plotted[i])
+                continue;
+            snprintf(path, sizeof path, "%s/%s.svg", plotdir, subs[i].name);
+            plat_remove(path);
+        }
+        if (plat_rmdir(plotdir) != 0)
+            fprintf(stderr, "ofm validate: %s: cannot remove the folder it created: %s\n",
+                    plotdir, strerror(errno));
+        else
+            fprintf(stderr, "ofm validate: removed %s (created by this failed run)\n",
+                    plotdir);
+    }
+    free(plotted);
     free(subs);
     if (status != OFM_OK)
         return status;
