@@ -421,8 +421,8 @@ static int cmd_export(int argc, char **argv)
         ofm_c3d_free(c);
         return rc ? cli_fail("c3d", rc, "cannot write to standard output") : 0;
     }
-    /* temporary file in the same folder, renamed into place; signals wait
-     * until the rename is done, so no temporary file is left behind */
+    /* exclusive temporary file in the same folder, renamed into place (a
+     * signal during the write removes it; util/outfile.h) */
     outfile of;
     ofm_error err;
     ofm_error_clear(&err);
