@@ -326,11 +326,64 @@ static void test_parse_memory(void)
     CHECK(strstr(err.msg, "mem:2:") != NULL);
 }
 
+/* ofm_calib_read sizes its buffer from the file: a file past the first
+ * buffer sizes (comment lines making it ~200 kB) reads like the short one,
+ * and one byte over 16 MiB is refused with the reason. */
+static void test_file_sizes(void)
+{
+    ofm_calib *cal = sample_calib();
+    char path[4200];
+    snprintf(path, sizeof path, "%s/long.calib", test_tmpdir());
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK_MSG(ofm_calib_write(cal, path, &err) == 0, "%s", err.msg);
+    FILE *f = fopen(path, "ab");
+    CHECK(f != NULL);
+    if (!f) {
+        ofm_calib_free(cal);
+        return;
+    }
+    for (int i = 0; i < 5000; i++)
+        fprintf(f, "# padding line %d of a long calibration file\n", i);
+    fprintf(f, "value.LateFootValue = 12.5\n"); /* past every boundary */
+    fclose(f);
+    ofm_calib *back = NULL;
+    CHECK_MSG(ofm_calib_read(path, &back, &err) == 0, "%s", err.msg);
+    if (back) {
+        CHECK(same_bits(back->foot_length[0], cal->foot_length[0]));
+        CHECK(same_bits(back->foot_length[1], cal->foot_length[1]));
+        int found = 0;
+        for (size_t i = 0; i < back->nvalues; i++)
+            if (strcmp(back->values[i].name, "LateFootValue") == 0)
+                found = back->values[i].value == 12.5;
+        CHECK_MSG(found, "the value at the end of a 200 kB file was read");
+        ofm_calib_free(back);
+    }
+
+    f = fopen(path, "ab");
+    CHECK(f != NULL);
+    if (f) {
+        static char block[65536];
+        memset(block, '#', sizeof block);
+        for (int i = 0; i < 16 * 16; i++)
+            fwrite(block, 1, sizeof block, f); /* now > 16 MiB */
+        fclose(f);
+        back = NULL;
+        CHECK(ofm_calib_read(path, &back, &err) == OFM_EFORMAT);
+        CHECK_MSG(strstr(err.msg, "larger than 16 MiB") && strstr(err.msg, path),
+                  "%s", err.msg);
+        CHECK(back == NULL);
+    }
+    remove(path);
+    ofm_calib_free(cal);
+}
+
 int main(void)
 {
     test_parse_memory();
     test_helpers();
     test_file_round_trip();
+    test_file_sizes();
     test_malformed();
     test_c3d_round_trip();
     test_vicon_static();

@@ -379,12 +379,29 @@ int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
     FILE *f = fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
-    char *buf = malloc(CALIB_MAX_BYTES + 1);
+    /* the buffer grows with the file (a calibration is a few kB), up to
+     * one byte past the limit so a larger file is recognised */
+    size_t cap = 16384, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        n += fread(buf + n, 1, cap - n, f);
+        if (n < cap || cap > CALIB_MAX_BYTES)
+            break;
+        size_t ncap = cap * 2 > (size_t)CALIB_MAX_BYTES + 1 ? (size_t)CALIB_MAX_BYTES + 1
+                                                         : cap * 2;
+        char *nb = realloc(buf, ncap);
+        if (!nb) {
+            free(buf);
+            buf = NULL;
+            break;
+        }
+        buf = nb;
+        cap = ncap;
+    }
     if (!buf) {
         fclose(f);
         return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
     }
-    size_t n = fread(buf, 1, CALIB_MAX_BYTES + 1, f);
     int bad = ferror(f);
     fclose(f);
     int rc;
