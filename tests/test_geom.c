@@ -175,9 +175,31 @@ static void test_chord(void)
     CHECK(v3_isnan(x));
 }
 
+/* An order parsed once builds the same frames, bit for bit, as the string
+ * does; a bad order gives an all-NaN frame and -1 both ways. */
+static void test_parsed_order(void)
+{
+    const char *orders[] = {"xyz", "yzx", "zxy", "xzy", "zyx", "yxz",
+                            "xxy", "xy", "abc", "xyzz"};
+    const double o[3] = {1, 2, 3}, a[3] = {0.3, -1.2, 0.7}, b[3] = {2.1, 0.4, -0.9};
+    for (size_t k = 0; k < sizeof orders / sizeof orders[0]; k++) {
+        geom_frame f1, f2;
+        geom_order ord = geom_order_parse(orders[k]);
+        int r1 = geom_frame_build(&f1, o, a, b, orders[k]);
+        int r2 = geom_frame_build_ord(&f2, o, a, b, &ord);
+        CHECK(r1 == r2);
+        CHECK((r1 == 0) == (k < 6));
+        CHECK(ord.ok == (k < 6));
+        CHECK(memcmp(&f1, &f2, sizeof f1) == 0);
+    }
+    geom_order zxy = geom_order_parse("zxy");
+    CHECK(zxy.idx[0] == 2 && zxy.idx[1] == 0 && zxy.idx[2] == 1);
+}
+
 int main(void)
 {
     test_frames();
+    test_parsed_order();
     test_projections();
     test_angles();
     test_chord();

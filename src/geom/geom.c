@@ -78,12 +78,19 @@ static int parity(const int idx[3])
     return ((idx[1] - idx[0] + 3) % 3 == 1) ? 1 : -1;
 }
 
-int geom_frame_build(geom_frame *f, const double o[3], const double a[3],
-                     const double b[3], const char *order)
+geom_order geom_order_parse(const char *order)
 {
-    int idx[3];
+    geom_order r;
+    r.ok = parse_seq(order, r.idx) == 0;
+    return r;
+}
+
+int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
+                         const double b[3], const geom_order *ord)
+{
+    const int *idx = ord->idx;
     double e1[3], e2[3], e3[3], t[3];
-    if (parse_seq(order, idx) != 0) {
+    if (!ord->ok) {
         geom_frame_nan(f);
         return -1;
     }
@@ -105,6 +112,13 @@ int geom_frame_build(geom_frame *f, const double o[3], const double a[3],
         return -1;
     }
     return 0;
+}
+
+int geom_frame_build(geom_frame *f, const double o[3], const double a[3],
+                     const double b[3], const char *order)
+{
+    geom_order ord = geom_order_parse(order);
+    return geom_frame_build_ord(f, o, a, b, &ord);
 }
 
 void geom_to_local(double out[3], const geom_frame *f, const double p[3])
@@ -157,13 +171,9 @@ void geom_relative(double m[3][3], const geom_frame *p, const geom_frame *c)
             m[i][j] = v3_dot(p->ax[i], c->ax[j]);
 }
 
-int geom_cardan(double out[3], const double m[3][3], const char *seq)
+/* geom_cardan with the sequence parsed. */
+static void cardan_idx(double out[3], const double m[3][3], const int idx[3])
 {
-    int idx[3];
-    if (parse_seq(seq, idx) != 0) {
-        v3_nan(out);
-        return -1;
-    }
     int i = idx[0], j = idx[1], k = idx[2];
     double s = parity(idx);
     double sb = s * m[i][k];
@@ -177,14 +187,25 @@ int geom_cardan(double out[3], const double m[3][3], const char *seq)
     out[2] = atan2(-s * m[i][j], m[i][i]) * GEOM_DEG;
     if (isnan(m[i][k]))
         v3_nan(out);
+}
+
+int geom_cardan(double out[3], const double m[3][3], const char *seq)
+{
+    int idx[3];
+    if (parse_seq(seq, idx) != 0) {
+        v3_nan(out);
+        return -1;
+    }
+    cardan_idx(out, m, idx);
     return 0;
 }
 
 void geom_bb_angles(double out[3], const geom_frame *p, const geom_frame *c)
 {
+    static const int yxz[3] = {1, 0, 2};
     double m[3][3];
     geom_relative(m, p, c);
-    geom_cardan(out, m, "yxz");
+    cardan_idx(out, m, yxz);
 }
 
 void geom_grood_suntay(double out[3], const geom_frame *p,

@@ -142,6 +142,15 @@ void geom_project_line(double out[3], const double p[3], const double a[3],
  * missing. */
 int geom_frame_build(geom_frame *f, const double o[3], const double a[3],
                      const double b[3], const char *order);
+/* The same with the order parsed once (geom_order_parse) for a loop over
+ * frames: identical arithmetic, no string work per frame. */
+typedef struct geom_order {
+    int idx[3]; /* axis of the first, second and third line (0 = x) */
+    int ok;     /* 0: not a three-letter order of distinct axes */
+} geom_order;
+geom_order geom_order_parse(const char *order);
+int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
+                         const double b[3], const geom_order *ord);
 void geom_frame_nan(geom_frame *f);
 int geom_frame_isnan(const geom_frame *f);
 /* p / Seg: coordinates of lab point p in f. */

@@ -123,6 +123,7 @@ int ofm_pig_pelvis(ofm_pts *pts, ofm_segs *segs, const ofm_pig_params *pp,
     double mm = pp->marker_diameter / 2;
     double cb = cos(18 * GEOM_RAD), sb = sin(18 * GEOM_RAD);
     double ct = cos(28.4 * GEOM_RAD), st = sin(28.4 * GEOM_RAD);
+    const geom_order yzx = geom_order_parse("yzx");
     for (size_t i = 0; i < n; i++) {
         double *s = sacr + 3 * i, a[3], b[3];
         /* SACR = (LPSI + RPSI)/2 ? SACR */
@@ -133,7 +134,7 @@ int ofm_pig_pelvis(ofm_pts *pts, ofm_segs *segs, const ofm_pig_params *pp,
         v3_mid(pel0 + 3 * i, lasi + 3 * i, rasi + 3 * i);
         v3_sub(a, lasi + 3 * i, rasi + 3 * i);
         v3_sub(b, pel0 + 3 * i, s);
-        geom_frame_build(&pel[i], pel0 + 3 * i, a, b, "yzx");
+        geom_frame_build_ord(&pel[i], pel0 + 3 * i, a, b, &yzx);
         double aa = (pp->inter_asis > 0 ? pp->inter_asis
                                         : v3_dist(lasi + 3 * i, rasi + 3 * i)) / 2;
         for (int side = 0; side < 2; side++) {
@@ -222,6 +223,7 @@ int ofm_pig_leg(ofm_pts *pts, ofm_segs *segs, int side,
         return err ? err->code : OFM_ENOMEM;
     int right = side == OFM_RIGHT;
     double sgn = right ? 1 : -1;
+    const geom_order zxy = geom_order_parse("zxy"), zyx = geom_order_parse("zyx");
     for (size_t i = 0; i < pts->nframes; i++) {
         const double *H = hjc + 3 * i, *K = kne + 3 * i, *T = thi + 3 * i;
         const double *A = ank + 3 * i, *B = tibm + 3 * i;
@@ -238,7 +240,7 @@ int ofm_pig_leg(ofm_pts *pts, ofm_segs *segs, int side,
             v3_sub(b, KJ, R);
         else
             v3_sub(b, R, KJ);
-        geom_frame_build(&fem[i], KJ, a, b, "zxy");
+        geom_frame_build_ord(&fem[i], KJ, a, b, &zxy);
         /* tibia: the shank frame uses TIB-ANK on both sides */
         double trot = ofm_pig_wand_rotation(KJ, A, B, pp->ankle_offset,
                                             pp->shank_rotation[side]);
@@ -249,13 +251,13 @@ int ofm_pig_leg(ofm_pts *pts, ofm_segs *segs, int side,
             v3_sub(b, AJ, TR);
         else
             v3_sub(b, TR, AJ);
-        geom_frame_build(&tib[i], AJ, a, b, "zxy");
+        geom_frame_build_ord(&tib[i], AJ, a, b, &zxy);
         if (foot) {
             /* Foot = [AJC, AJC-TOE, AJC-KJC, zyx] + static offsets */
             geom_frame *f = &foot[i];
             v3_sub(a, AJ, toe + 3 * i);
             v3_sub(b, AJ, KJ);
-            if (geom_frame_build(f, AJ, a, b, "zyx") == 0) {
+            if (geom_frame_build_ord(f, AJ, a, b, &zyx) == 0) {
                 geom_frame_rotate(f, 1, -pp->static_plantflex[side]);
                 geom_frame_rotate(f, 0, sgn * pp->static_rotoff[side]);
             }

@@ -17,7 +17,8 @@ static int subframe(geom_frame *f, double *const p[4], int k, size_t i)
     double a[3], b[3];
     v3_sub(a, l, o);
     v3_sub(b, o, q);
-    return geom_frame_build(f, o, a, b, "xyz");
+    static const geom_order xyz = {{0, 1, 2}, 1}; /* "xyz", per frame */
+    return geom_frame_build_ord(f, o, a, b, &xyz);
 }
 
 size_t ofm_replace4_navg(size_t nframes, int ends_trial, size_t trial_frames)

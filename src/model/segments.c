@@ -188,11 +188,12 @@ int ofm_build_segments(const ofm_pts *p, ofm_segs *s, int side,
         geom_frame *f = ofm_segs_add_side(s, side, d->name, err);
         if (!f)
             return err ? err->code : OFM_EMODEL;
+        geom_order ord = geom_order_parse(d->order);
         for (size_t i = 0; i < s->nframes; i++) {
             double a[3], b[3];
             v3_sub(a, l1 + 3 * i, l0 + 3 * i);
             v3_sub(b, p1 + 3 * i, p0 + 3 * i);
-            geom_frame_build(&f[i], o + 3 * i, a, b, d->order);
+            geom_frame_build_ord(&f[i], o + 3 * i, a, b, &ord);
         }
     }
     return OFM_OK;
