@@ -13,8 +13,8 @@
 #include "ofm/model.h"
 
 #include "model/model_priv.h"
-#include "model/outfile.h"
 #include "util/fmt.h"
+#include "util/outfile.h"
 
 #include <ctype.h>
 #include <math.h>
