@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static int same_bits(double a, double b)
@@ -131,6 +132,20 @@ static void test_file_round_trip(void)
         fclose(f1);
     if (f2)
         fclose(f2);
+    /* the text in memory is the file's bytes, and parses back to them */
+    char *text = NULL;
+    size_t len = 0;
+    CHECK_MSG(ofm_calib_format(cal, &text, &len, &err) == 0, "%s", err.msg);
+    CHECK(text && len == n1 && strlen(text) == len && memcmp(text, b1, n1) == 0);
+    ofm_calib *mem = NULL;
+    CHECK(text && ofm_calib_parse(text, len, "mem", &mem, &err) == 0);
+    char *again = NULL;
+    CHECK(mem && ofm_calib_format(mem, &again, NULL, &err) == 0);
+    CHECK(again && strcmp(again, text) == 0);
+    free(again);
+    free(text);
+    ofm_calib_free(mem);
+    CHECK(ofm_calib_format(NULL, &text, &len, &err) == OFM_EUSAGE);
     ofm_calib_free(back);
     ofm_calib_free(cal);
 

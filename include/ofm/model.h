@@ -178,6 +178,9 @@ ofm_calib *ofm_calib_new(void);
 int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
                   ofm_calib **out, ofm_error *err);
 int ofm_calib_write(const ofm_calib *cal, const char *path, ofm_error *err);
+/* The text ofm_calib_write() writes, in memory: *text is malloc'd and
+ * NUL-terminated (the caller frees it), *len (may be NULL) its length. */
+int ofm_calib_format(const ofm_calib *cal, char **text, size_t *len, ofm_error *err);
 int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err);
 /* The same from memory (docs/calibration-file.md); name used in messages. */
 int ofm_calib_parse(const char *text, size_t len, const char *name,

@@ -11,8 +11,9 @@ published) through ctypes on libofm.so. No compiled extension.
 Errors raise openofm.OFMError carrying the library's message. A foot the
 library skips (a marker missing) is not an error: static(), dynamic() and
 process() issue an openofm.OFMWarning (warnings.warn) with its message and
-go on with the other foot. Invalid samples are NaN. The library is found at $OFM_LIBRARY, next to this
-package, or in ../build*/ of the source tree.
+go on with the other foot. Invalid samples are NaN. The C library is the one
+`pip install ./python` put in this package, or $OFM_LIBRARY, or build*/ of
+the source tree (openofm/_lib.py).
 """
 import ctypes
 import math

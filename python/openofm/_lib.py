@@ -1,13 +1,21 @@
-"""Locating libofm.so and declaring the C functions used (ctypes).
+"""Locating the openofm C library and declaring the C functions used (ctypes).
 
-The library is searched, in order, at $OFM_LIBRARY, next to this package,
-in ../build*/ of the source tree, then by the system loader. Only the flat
-accessors of include/ofm/capi.h and a few model.h/c3d.h calls are used, so
-no C struct layout is mirrored here except ofm_error (int + char[1024]).
+The library (libofm.so; ofm.dll on Windows, libofm.dylib on macOS) is
+loaded from, in order:
+  1. $OFM_LIBRARY when set: that file and nothing else (a missing or
+     unloadable file is an ImportError naming it, never a fallback);
+  2. this package's folder, where `pip install ./python` puts it;
+  3. build*/ of the source tree this package sits in (a development
+     checkout: `cmake --build build`);
+  4. the system loader's search path.
+Only the flat accessors of include/ofm/capi.h and a few model.h/c3d.h calls
+are used, so no C struct layout is mirrored here except ofm_error (int +
+char[1024]).
 """
 import ctypes
 import glob
 import os
+import sys
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -24,19 +32,42 @@ class Error(ctypes.Structure):
     _fields_ = [("code", ctypes.c_int), ("msg", ctypes.c_char * 1024)]
 
 
-def _candidates():
-    env = os.environ.get("OFM_LIBRARY")
-    if env:
-        yield env
-    for name in ("libofm.so", "libofm.so.0"):
+def library_names(platform=sys.platform):
+    """File names of the library on a platform, in the order tried."""
+    if platform == "win32":
+        # ofm.dll as the Windows zip ships it; libofm.dll is MinGW's default name
+        return ("ofm.dll", "libofm.dll")
+    if platform == "darwin":
+        return ("libofm.dylib", "libofm.0.dylib")
+    return ("libofm.so", "libofm.so.0")
+
+
+_NAMES = library_names()
+
+
+def _candidates(names=_NAMES):
+    """Paths tried after $OFM_LIBRARY: this package's folder, build*/ of
+    the source tree, then bare names for the system loader."""
+    for name in names:
         yield os.path.join(_HERE, name)
     repo = os.path.dirname(os.path.dirname(_HERE))
     for d in ["build"] + sorted(os.path.basename(p) for p in glob.glob(os.path.join(repo, "build*"))):
-        yield os.path.join(repo, d, "libofm.so")
-    yield "libofm.so"
+        for name in names:
+            yield os.path.join(repo, d, name)
+    for name in names:
+        yield name
 
 
 def _load():
+    env = os.environ.get("OFM_LIBRARY")
+    if env:
+        if not os.path.isfile(env):
+            raise ImportError("OFM_LIBRARY=%s: no such file (unset OFM_LIBRARY to use the "
+                              "library installed with the package)" % env, path=env)
+        try:
+            return ctypes.CDLL(os.path.abspath(env))
+        except OSError as e:
+            raise ImportError("OFM_LIBRARY=%s: cannot load it (%s)" % (env, e), path=env)
     tried = []
     for path in _candidates():
         if os.path.sep in path and not os.path.exists(path):
@@ -46,11 +77,14 @@ def _load():
             return ctypes.CDLL(path)
         except OSError as e:
             tried.append("%s (%s)" % (path, e))
-    raise OFMError("libofm.so not found; build it (cmake) or set OFM_LIBRARY. Tried: "
-                   + ", ".join(tried), 3)
+    raise ImportError("the openofm library (%s) was not found: install the package with "
+                      "`pip install ./python` from the repository root, build it "
+                      "(cmake --build build) or set OFM_LIBRARY. Tried: %s"
+                      % (_NAMES[0], ", ".join(tried)))
 
 
 lib = _load()
+library_path = lib._name   # the file loaded, for messages and tests
 
 _P = ctypes.c_void_p
 _S = ctypes.c_size_t

@@ -11,6 +11,7 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -145,7 +146,45 @@ static const char *version_text(ofm_version v)
     return v == OFM_V1_1 ? "1.1" : "1.0";
 }
 
-static void write_settings(FILE *f, const ofm_settings *s)
+/* A growing text in memory (the calibration file before it is written).
+ * On an allocation failure `failed` is set and later appends do nothing. */
+typedef struct textbuf {
+    char *p;        /* malloc'd, NUL-terminated; handed to the caller */
+    size_t len, cap;
+    int failed;
+} textbuf;
+
+static void tb_printf(textbuf *b, const char *fmt, ...)
+{
+    va_list ap;
+    if (b->failed)
+        return;
+    va_start(ap, fmt);
+    int n = vsnprintf(b->p ? b->p + b->len : NULL, b->p ? b->cap - b->len : 0, fmt, ap);
+    va_end(ap);
+    if (n < 0) {
+        b->failed = 1;
+        return;
+    }
+    if (b->len + (size_t)n + 1 > b->cap) {
+        size_t cap = b->cap ? b->cap : 2048;
+        while (cap < b->len + (size_t)n + 1)
+            cap *= 2;
+        char *q = realloc(b->p, cap);
+        if (!q) {
+            b->failed = 1;
+            return;
+        }
+        b->p = q;
+        b->cap = cap;
+        va_start(ap, fmt);
+        vsnprintf(b->p + b->len, b->cap - b->len, fmt, ap);
+        va_end(ap);
+    }
+    b->len += (size_t)n;
+}
+
+static void write_settings(textbuf *b, const ofm_settings *s)
 {
     for (size_t i = 0;; i++) {
         const char *name = ofm_settings_name(i);
@@ -155,39 +194,65 @@ static void write_settings(FILE *f, const ofm_settings *s)
         if (ofm_settings_get(s, name, &v) != 0)
             continue;
         if (strcmp(name, "version") == 0)
-            fprintf(f, "settings.version = %s\n", version_text(s->version));
+            tb_printf(b, "settings.version = %s\n", version_text(s->version));
         else
-            fprintf(f, "settings.%s = %.17g\n", name, v);
+            tb_printf(b, "settings.%s = %.17g\n", name, v);
     }
+}
+
+int ofm_calib_format(const ofm_calib *cal, char **text, size_t *len, ofm_error *err)
+{
+    textbuf b = {NULL, 0, 0, 0};
+    if (!cal || !text)
+        return ofm_error_set(err, OFM_EUSAGE, "calibration text: no calibration");
+    *text = NULL;
+    tb_printf(&b, "%s\n", HEADER);
+    tb_printf(&b, "# Oxford Foot Model static calibration written by openofm "
+                  "%s; format: docs/calibration-file.md\n", OFM_VERSION_STRING);
+    tb_printf(&b, "version = %s\n", version_text(cal->version));
+    for (int s = 0; s < 2; s++)
+        tb_printf(&b, "side_present.%c = %d\n", SIDES[s], cal->side_present[s] ? 1 : 0);
+    for (int s = 0; s < 2; s++)
+        if (!isnan(cal->foot_length[s]))
+            tb_printf(&b, "foot_length.%c = %.17g\n", SIDES[s], cal->foot_length[s]);
+    write_settings(&b, &cal->settings);
+    for (size_t i = 0; i < cal->nvalues; i++)
+        tb_printf(&b, "value.%s = %.17g\n", cal->values[i].name, cal->values[i].value);
+    for (size_t i = 0; i < cal->npoints; i++) {
+        const ofm_local_point *p = &cal->points[i];
+        tb_printf(&b, "point %c %s %s = %.17g %.17g %.17g\n", SIDES[p->side ? 1 : 0],
+                  p->name, p->segment[0] ? p->segment : "-", p->xyz[0], p->xyz[1],
+                  p->xyz[2]);
+    }
+    if (b.failed) {
+        free(b.p);
+        return ofm_error_set(err, OFM_ENOMEM, "calibration text: out of memory");
+    }
+    *text = b.p;
+    if (len)
+        *len = b.len;
+    return 0;
 }
 
 int ofm_calib_write(const ofm_calib *cal, const char *path, ofm_error *err)
 {
     outfile o;
+    char *text;
+    size_t len;
     if (!cal)
         return ofm_error_set(err, OFM_EUSAGE, "%s: no calibration", path);
-    int rc = outfile_open(&o, path, err);
-    if (rc)
+    int rc = ofm_calib_format(cal, &text, &len, err);
+    if (rc) {
+        ofm_error_prefix(err, "%s: ", path);
         return rc;
-    FILE *f = o.f;
-    fprintf(f, "%s\n", HEADER);
-    fprintf(f, "# Oxford Foot Model static calibration written by openofm "
-               "%s; format: docs/calibration-file.md\n", OFM_VERSION_STRING);
-    fprintf(f, "version = %s\n", version_text(cal->version));
-    for (int s = 0; s < 2; s++)
-        fprintf(f, "side_present.%c = %d\n", SIDES[s], cal->side_present[s] ? 1 : 0);
-    for (int s = 0; s < 2; s++)
-        if (!isnan(cal->foot_length[s]))
-            fprintf(f, "foot_length.%c = %.17g\n", SIDES[s], cal->foot_length[s]);
-    write_settings(f, &cal->settings);
-    for (size_t i = 0; i < cal->nvalues; i++)
-        fprintf(f, "value.%s = %.17g\n", cal->values[i].name, cal->values[i].value);
-    for (size_t i = 0; i < cal->npoints; i++) {
-        const ofm_local_point *p = &cal->points[i];
-        fprintf(f, "point %c %s %s = %.17g %.17g %.17g\n", SIDES[p->side ? 1 : 0],
-                p->name, p->segment[0] ? p->segment : "-", p->xyz[0], p->xyz[1],
-                p->xyz[2]);
     }
+    rc = outfile_open(&o, path, err);
+    if (rc) {
+        free(text);
+        return rc;
+    }
+    fwrite(text, 1, len, o.f);
+    free(text);
     return outfile_commit(&o, err);
 }
 
