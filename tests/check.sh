@@ -2,6 +2,8 @@
 # tests/check.sh — the whole test run, as CI does it:
 #   1. release build + ctest (build/)
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build + ctest (build-san/, clang or gcc)
+#   1b. the Python package pip-installed into a fresh venv and tested from
+#      outside the checkout (tests/stage_python_install.sh, ~25 s)
 #   3. a bounded libFuzzer run of every fuzz target (build-fuzz/, clang only),
 #      OFM_FUZZ_SECONDS per target (default 60).
 # Tests that need ../shared (or $OFM_SHARED) report themselves skipped without it.
@@ -13,6 +15,9 @@ echo "== release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
+
+echo "== Python package: pip install into a fresh venv, tests from outside the checkout"
+bash tests/stage_python_install.sh
 
 echo "== sanitizer build and tests (ASan + UBSan)"
 san_cc=cc
