@@ -1,0 +1,726 @@
+/*
+ * ofm_mex.c — the MATLAB / Octave gateway to libofm, one MEX function
+ * behind the +openofm package (the .m files in matlab/+openofm are the user interface):
+ *
+ *   c          = ofm_mex('read_c3d', path)
+ *   cal        = ofm_mex('static',  static_path, name, value, ...)
+ *   [out,info] = ofm_mex('dynamic', walk_path, calib, name, value, ...)
+ *   [out,info] = ofm_mex('process', static_path, walk_path, name, value, ...)
+ *
+ * Plain MEX API only (mxArray, mx*, mexErrMsgIdAndTxt), so it compiles
+ * unchanged with MATLAB's mex (matlab/build_mex.m) and Octave's
+ * `mkoctfile --mex` (CMake, into build/matlab/).
+ *
+ * Options, names case-insensitive, mirror ofm's flags; precedence as on the
+ * command line: options > the Settings file > the C3D's PROCESSING group.
+ *   'Model' '1.0'|'1.1'             --version
+ *   'HindFootFlat' 'L'|'R'|'both'|'none', 'UseFloorFF' (same values)
+ *   'MarkerDiameter' mm             --marker-diameter
+ *   'Settings' file                 --settings (openOFM's settings.yml)
+ *   'Set' 'NAME=VALUE' | {'NAME=VALUE', ...} | {'NAME', value; ...}   --set
+ *   'NoReplace4' | 'Replace4' | 'SingleTibia' | 'NewHindFootFlat' |
+ *   'NewHallux' | 'GapFill', true/false                    the switches
+ *   any PROCESSING name ('RKneeWidth', 87)                  as --set
+ * calib (dynamic) is the struct openofm.static returns (its field `text` is
+ * the calibration file) or a file name: a text calibration or a C3D holding
+ * one, as `ofm dynamic --calib`.
+ *
+ * Results: outputs are a struct whose fields are Vicon's channel names, each
+ * frames x 3 double with NaN where invalid; info has first_frame, rate,
+ * version, warning (a skipped foot is not an error; the .m files warn).
+ *
+ * Errors: a library failure raises a MATLAB error with the library's one-line
+ * message and the identifier openofm:usage|io|format|model|nomem (from the
+ * OFM_E* code). Everything the library allocated is freed before the error is
+ * raised (mexErrMsgIdAndTxt does not return); mxArrays and mxArrayToString
+ * strings are freed by MATLAB when the call ends, normally or by an error.
+ *
+ * Ownership: every ofm_c3d / ofm_settings / ofm_calib / ofm_outputs made here
+ * is freed before the call returns. No state survives between calls.
+ */
+#include "mex.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ofm/c3d.h"
+#include "ofm/capi.h"
+#include "ofm/error.h"
+#include "ofm/model.h"
+
+/* -DOFM_MEX_VERSION=0.1.0 (a bare token: mkoctfile drops quotes) */
+#define OFM_STR_(x) #x
+#define OFM_STR(x) OFM_STR_(x)
+#ifdef OFM_MEX_VERSION
+#define OFM_MEX_VERSION_TEXT OFM_STR(OFM_MEX_VERSION)
+#else
+#define OFM_MEX_VERSION_TEXT "unknown"
+#endif
+
+/* ---- errors --------------------------------------------------------------- */
+
+static const char *error_id(int code)
+{
+    switch (code) {
+    case OFM_EUSAGE: return "openofm:usage";
+    case OFM_EIO: return "openofm:io";
+    case OFM_EFORMAT: return "openofm:format";
+    case OFM_EMODEL: return "openofm:model";
+    case OFM_ENOMEM: return "openofm:nomem";
+    default: return "openofm:error";
+    }
+}
+
+/* Raise err as a MATLAB error. Call only with nothing of the library's left
+ * to free. The message is copied: err may live on the C stack. */
+static void throw_error(int code, const ofm_error *err)
+{
+    static const char fallback[] = "openofm: unknown error";
+    char msg[sizeof err->msg];
+    snprintf(msg, sizeof msg, "%s", err->msg[0] ? err->msg : fallback);
+    mexErrMsgIdAndTxt(error_id(code), "%s", msg);
+}
+
+static int usage(ofm_error *err, const char *fmt, const char *arg)
+{
+    return ofm_error_set(err, OFM_EUSAGE, fmt, arg);
+}
+
+/* ---- arguments ------------------------------------------------------------ */
+
+static int is_text(const mxArray *a)
+{
+    return a && mxIsChar(a) && mxGetM(a) <= 1;
+}
+
+/* A char row as a C string (mxFree'd by MATLAB at the latest when the call
+ * ends); NULL if a is not one. */
+static char *text_of(const mxArray *a)
+{
+    return is_text(a) ? mxArrayToString(a) : NULL;
+}
+
+/* A real numeric or logical scalar. */
+static int scalar_of(const mxArray *a, double *out)
+{
+    if (!a || mxGetNumberOfElements(a) != 1 || mxIsComplex(a) ||
+        !(mxIsNumeric(a) || mxIsLogical(a)))
+        return -1;
+    *out = mxGetScalar(a);
+    return 0;
+}
+
+/* A value given for a setting, as text for ofm_settings_set: a char row
+ * as is, a scalar as %.17g, a logical as 1/0. */
+static int value_text(const mxArray *a, char *buf, size_t size)
+{
+    double v;
+    if (is_text(a)) {
+        char *s = mxArrayToString(a);
+        if (!s)
+            return -1;
+        snprintf(buf, size, "%s", s);
+        mxFree(s);
+        return 0;
+    }
+    if (scalar_of(a, &v) != 0)
+        return -1;
+    if (mxIsLogical(a))
+        snprintf(buf, size, "%d", v != 0);
+    else
+        snprintf(buf, size, "%.17g", v);
+    return 0;
+}
+
+static int eq_nocase(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++) {
+        char x = *a >= 'A' && *a <= 'Z' ? (char)(*a - 'A' + 'a') : *a;
+        char y = *b >= 'A' && *b <= 'Z' ? (char)(*b - 'A' + 'a') : *b;
+        if (x != y)
+            return 0;
+    }
+    return *a == *b;
+}
+
+/* 'L'|'R'|'both'|'none' into lname/rname = 1/0 (--hindfoot-flat). */
+static int set_sides(ofm_settings *over, const char *option, const char *lname,
+                     const char *rname, const mxArray *value, ofm_error *err)
+{
+    char v[16];
+    int l, r;
+    if (!is_text(value) || value_text(value, v, sizeof v) != 0)
+        return usage(err, "%s: give 'L', 'R', 'both' or 'none'", option);
+    if (eq_nocase(v, "L"))
+        l = 1, r = 0;
+    else if (eq_nocase(v, "R"))
+        l = 0, r = 1;
+    else if (eq_nocase(v, "both"))
+        l = 1, r = 1;
+    else if (eq_nocase(v, "none"))
+        l = 0, r = 0;
+    else
+        return usage(err, "%s: give 'L', 'R', 'both' or 'none'", option);
+    int rc = ofm_settings_set(over, lname, l ? "1" : "0", err);
+    return rc ? rc : ofm_settings_set(over, rname, r ? "1" : "0", err);
+}
+
+/* 'Set' value: 'NAME=VALUE', a cell of those, or an n x 2 cell {NAME, value}. */
+static int set_one(ofm_settings *over, const char *assignment, ofm_error *err)
+{
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", assignment);
+    char *eq = strchr(buf, '=');
+    if (!eq || eq == buf)
+        return usage(err, "Set: '%s' is not NAME=VALUE", assignment);
+    *eq = '\0';
+    return ofm_settings_set(over, buf, eq + 1, err);
+}
+
+static int apply_set(ofm_settings *over, const mxArray *v, ofm_error *err)
+{
+    char name[128], value[512];
+    if (is_text(v)) {
+        if (value_text(v, value, sizeof value) != 0)
+            return usage(err, "%s: not text", "Set");
+        return set_one(over, value, err);
+    }
+    if (!mxIsCell(v))
+        return usage(err, "%s: give 'NAME=VALUE', a cell of them or {NAME, value; ...}",
+                     "Set");
+    size_t m = mxGetM(v), n = mxGetN(v);
+    /* {NAME, value; ...}: two columns whose first holds names without '=' */
+    int rows = n == 2 && m >= 1 && is_text(mxGetCell(v, 0)) &&
+               value_text(mxGetCell(v, 0), name, sizeof name) == 0 && !strchr(name, '=');
+    if (rows) {
+        for (size_t i = 0; i < m; i++) {
+            const mxArray *k = mxGetCell(v, i), *x = mxGetCell(v, i + m);
+            if (!is_text(k) || value_text(k, name, sizeof name) != 0 ||
+                value_text(x, value, sizeof value) != 0)
+                return usage(err, "%s: each row is {NAME, value}", "Set");
+            int rc = ofm_settings_set(over, name, value, err);
+            if (rc)
+                return rc;
+        }
+        return 0;
+    }
+    for (size_t i = 0; i < m * n; i++) {
+        const mxArray *x = mxGetCell(v, i);
+        if (!is_text(x) || value_text(x, value, sizeof value) != 0)
+            return usage(err, "%s: each cell is 'NAME=VALUE'", "Set");
+        int rc = set_one(over, value, err);
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+static const struct {
+    const char *option, *setting; /* on = 1 unless inverted */
+    int inverted;
+} SWITCHES[] = {
+    {"NoReplace4", "Replace4", 1},      {"Replace4", "Replace4", 0},
+    {"SingleTibia", "SingleTibia", 0},  {"NewHindFootFlat", "NewHindFootFlat", 0},
+    {"NewHallux", "NewHallux", 0},      {"GapFill", "GapFill", 0},
+};
+
+static int apply_option(ofm_settings *over, const char *name, const mxArray *v,
+                        ofm_error *err)
+{
+    char text[512];
+    double x;
+    if (eq_nocase(name, "Model") || eq_nocase(name, "Version")) {
+        if (is_text(v)) {
+            if (value_text(v, text, sizeof text) != 0)
+                return usage(err, "%s: give '1.0' or '1.1'", name);
+        } else if (scalar_of(v, &x) == 0 && (x == 1.0 || x == 1.1)) {
+            snprintf(text, sizeof text, "%s", x == 1.0 ? "1.0" : "1.1");
+        } else {
+            return usage(err, "%s: give '1.0' or '1.1'", name);
+        }
+        if (strcmp(text, "1.0") != 0 && strcmp(text, "1.1") != 0 && strcmp(text, "1") != 0)
+            return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not 1.0 or 1.1", name, text);
+        return ofm_settings_set(over, "version", strcmp(text, "1.1") == 0 ? "1.1" : "1.0",
+                                err);
+    }
+    if (eq_nocase(name, "HindFootFlat"))
+        return set_sides(over, "HindFootFlat", "LHindFootFlat", "RHindFootFlat", v, err);
+    if (eq_nocase(name, "UseFloorFF"))
+        return set_sides(over, "UseFloorFF", "LUseFloorFF", "RUseFloorFF", v, err);
+    if (eq_nocase(name, "MarkerDiameter")) {
+        if (scalar_of(v, &x) != 0 || mxIsLogical(v) || !isfinite(x) || x <= 0)
+            return usage(err, "%s: give a diameter in mm (a number > 0)", "MarkerDiameter");
+        snprintf(text, sizeof text, "%.17g", x);
+        return ofm_settings_set(over, "MarkerDiameter", text, err);
+    }
+    if (eq_nocase(name, "Set"))
+        return apply_set(over, v, err);
+    for (size_t k = 0; k < sizeof SWITCHES / sizeof SWITCHES[0]; k++) {
+        if (!eq_nocase(name, SWITCHES[k].option))
+            continue;
+        if (scalar_of(v, &x) != 0 || (x != 0 && x != 1))
+            return usage(err, "%s: give true or false", SWITCHES[k].option);
+        int on = (x != 0) != SWITCHES[k].inverted;
+        return ofm_settings_set(over, SWITCHES[k].setting, on ? "1" : "0", err);
+    }
+    /* any PROCESSING name: RKneeWidth, 87 (the library names unknown ones) */
+    if (value_text(v, text, sizeof text) != 0)
+        return usage(err, "%s: give a number, true/false or text", name);
+    return ofm_settings_set(over, name, text, err);
+}
+
+/* Name/value pairs a[0..n) into a new *out (the Settings file first, then the
+ * options over it). *out is NULL on failure. */
+static int settings_from(int n, const mxArray *a[], ofm_settings **out, ofm_error *err)
+{
+    *out = NULL;
+    if (n % 2 != 0)
+        return ofm_error_set(err, OFM_EUSAGE, "options come in name/value pairs "
+                                              "(%d arguments given)", n);
+    for (int i = 0; i < n; i += 2)
+        if (!is_text(a[i]))
+            return ofm_error_set(err, OFM_EUSAGE, "option %d: a name must be text", i / 2 + 1);
+    ofm_settings *s = ofm_capi_settings_new();
+    if (!s)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    int rc = 0;
+    char name[128];
+    for (int i = 0; i < n && !rc; i += 2) {
+        value_text(a[i], name, sizeof name);
+        if (!eq_nocase(name, "Settings"))
+            continue;
+        char *path = text_of(a[i + 1]);
+        rc = path ? ofm_settings_load(path, s, err)
+                  : usage(err, "%s: give a file name", "Settings");
+        if (path)
+            mxFree(path);
+    }
+    for (int i = 0; i < n && !rc; i += 2) {
+        value_text(a[i], name, sizeof name);
+        if (!eq_nocase(name, "Settings"))
+            rc = apply_option(s, name, a[i + 1], err);
+    }
+    if (rc) {
+        ofm_capi_settings_free(s);
+        return rc;
+    }
+    *out = s;
+    return 0;
+}
+
+/* ---- results -------------------------------------------------------------- */
+
+static mxArray *cellstr_row(size_t n, const char *(*get)(const void *, size_t),
+                            const void *obj)
+{
+    mxArray *c = mxCreateCellMatrix(1, (mwSize)n);
+    for (size_t i = 0; i < n; i++) {
+        const char *s = get(obj, i);
+        mxSetCell(c, (mwIndex)i, mxCreateString(s ? s : ""));
+    }
+    return c;
+}
+
+static const char *point_label(const void *c, size_t i) { return ofm_capi_c3d_point_label(c, i); }
+static const char *point_desc(const void *c, size_t i) { return ofm_capi_c3d_point_desc(c, i); }
+static const char *analog_label(const void *c, size_t i) { return ofm_capi_c3d_analog_label(c, i); }
+
+static mxArray *scalar(double v)
+{
+    return mxCreateDoubleScalar(v);
+}
+
+/* One C3D parameter's value: text as a char row (one string) or a column
+ * cell of strings (trailing blanks removed); numbers as a double array of
+ * the parameter's dimensions (C3D's first dimension varies fastest, as in
+ * MATLAB). */
+static mxArray *param_value(const ofm_c3d *c, size_t g, size_t i)
+{
+    int type = ofm_capi_c3d_param_type(c, g, i), nd = ofm_capi_c3d_param_ndim(c, g, i);
+    const void *data = ofm_capi_c3d_param_data(c, g, i);
+    size_t count = 1;
+    int dims[8];
+    if (nd < 0 || nd > 7)
+        nd = 0;
+    for (int k = 0; k < nd; k++) {
+        dims[k] = ofm_capi_c3d_param_dim(c, g, i, k);
+        count *= dims[k] > 0 ? (size_t)dims[k] : 0;
+    }
+    if (type == -1) {
+        const char *s = data;
+        size_t w = nd >= 1 ? (size_t)dims[0] : count;
+        size_t nstr = w ? count / w : 0;
+        if (!s || count == 0)
+            return mxCreateString("");
+        mxArray *cell = nd <= 1 ? NULL : mxCreateCellMatrix((mwSize)nstr, 1);
+        for (size_t k = 0; k < nstr; k++) {
+            char buf[256];
+            size_t len = w < sizeof buf - 1 ? w : sizeof buf - 1;
+            memcpy(buf, s + k * w, len);
+            while (len > 0 && (buf[len - 1] == ' ' || buf[len - 1] == '\0'))
+                len--;
+            buf[len] = '\0';
+            for (size_t j = 0; j < len; j++)   /* MATLAB strings: no NUL, ASCII here */
+                if (buf[j] == '\0' || (unsigned char)buf[j] > 127)
+                    buf[j] = '?';
+            if (!cell)
+                return mxCreateString(buf);
+            mxSetCell(cell, (mwIndex)k, mxCreateString(buf));
+        }
+        return cell;
+    }
+    mwSize mdims[8] = {1, 1};
+    int mnd = nd < 2 ? 2 : nd;
+    if (nd == 1)
+        mdims[0] = (mwSize)dims[0];
+    for (int k = 0; nd >= 2 && k < nd; k++)
+        mdims[k] = (mwSize)dims[k];
+    if (!data)
+        return mxCreateDoubleMatrix(0, 0, mxREAL);
+    mxArray *a = mxCreateNumericArray((mwSize)mnd, mdims, mxDOUBLE_CLASS, mxREAL);
+    double *out = mxGetPr(a);
+    for (size_t k = 0; k < count; k++) {
+        if (type == 1)
+            out[k] = ((const signed char *)data)[k];
+        else if (type == 2)
+            out[k] = ((const short *)data)[k];
+        else
+            out[k] = ((const float *)data)[k];
+    }
+    return a;
+}
+
+/* {group, name, value} rows of every parameter (the .m file makes a struct). */
+static mxArray *parameters(const ofm_c3d *c)
+{
+    size_t n = 0;
+    for (size_t g = 0; g < ofm_capi_c3d_ngroups(c); g++)
+        n += ofm_capi_c3d_nparams(c, g);
+    mxArray *cell = mxCreateCellMatrix((mwSize)n, 3);
+    size_t row = 0;
+    for (size_t g = 0; g < ofm_capi_c3d_ngroups(c); g++) {
+        const char *gname = ofm_capi_c3d_group_name(c, g);
+        for (size_t i = 0; i < ofm_capi_c3d_nparams(c, g); i++, row++) {
+            const char *pname = ofm_capi_c3d_param_name(c, g, i);
+            mxSetCell(cell, (mwIndex)row, mxCreateString(gname ? gname : ""));
+            mxSetCell(cell, (mwIndex)(row + n), mxCreateString(pname ? pname : ""));
+            mxSetCell(cell, (mwIndex)(row + 2 * n), param_value(c, g, i));
+        }
+    }
+    return cell;
+}
+
+static const char *C3D_FIELDS[] = {"labels", "descriptions", "points", "residuals",
+                                   "rate", "first_frame", "analog", "analog_labels",
+                                   "analog_rate", "parameters"};
+
+/* The C3D as a struct; points is frames x 3 x points (NaN invalid). Builds
+ * only mxArrays: c stays the caller's. */
+static mxArray *c3d_struct(const ofm_c3d *c, ofm_error *err)
+{
+    size_t nf = ofm_capi_c3d_nframes(c), np = ofm_capi_c3d_npoints(c);
+    size_t na = ofm_capi_c3d_nanalog(c), per = ofm_capi_c3d_analog_per_frame(c);
+    if (np && nf > (size_t)-1 / 3 / np)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory"), NULL;
+    double *xyz = malloc((nf * np * 3 + 1) * sizeof *xyz);
+    double *res = malloc((nf * np + 1) * sizeof *res);
+    if (!xyz || !res) {
+        free(xyz);
+        free(res);
+        ofm_error_set(err, OFM_ENOMEM, "out of memory (%zu frames x %zu points)", nf, np);
+        return NULL;
+    }
+    ofm_capi_c3d_points(c, xyz);
+    ofm_capi_c3d_residuals(c, res);
+    mxArray *s = mxCreateStructMatrix(1, 1, sizeof C3D_FIELDS / sizeof C3D_FIELDS[0],
+                                      C3D_FIELDS);
+    mwSize dims[3] = {(mwSize)nf, 3, (mwSize)np};
+    mxArray *pts = mxCreateNumericArray(3, dims, mxDOUBLE_CLASS, mxREAL);
+    mxArray *rs = mxCreateDoubleMatrix((mwSize)nf, (mwSize)np, mxREAL);
+    double *p = mxGetPr(pts), *r = mxGetPr(rs);
+    for (size_t f = 0; f < nf; f++)
+        for (size_t j = 0; j < np; j++) {
+            for (int k = 0; k < 3; k++)
+                p[f + nf * (k + 3 * j)] = xyz[(f * np + j) * 3 + k];
+            r[f + nf * j] = res[f * np + j];
+        }
+    free(xyz);
+    free(res);
+    const double *an = ofm_capi_c3d_analog(c);
+    size_t ns = an ? nf * per : 0;
+    mxArray *ana = mxCreateDoubleMatrix((mwSize)ns, (mwSize)(an ? na : 0), mxREAL);
+    double *ap = mxGetPr(ana);
+    for (size_t i = 0; an && i < ns; i++)
+        for (size_t ch = 0; ch < na; ch++)
+            ap[i + ns * ch] = an[i * na + ch];
+    mxSetField(s, 0, "labels", cellstr_row(np, point_label, c));
+    mxSetField(s, 0, "descriptions", cellstr_row(np, point_desc, c));
+    mxSetField(s, 0, "points", pts);
+    mxSetField(s, 0, "residuals", rs);
+    mxSetField(s, 0, "rate", scalar(ofm_capi_c3d_point_rate(c)));
+    mxSetField(s, 0, "first_frame", scalar((double)ofm_capi_c3d_first_frame(c)));
+    mxSetField(s, 0, "analog", ana);
+    mxSetField(s, 0, "analog_labels", cellstr_row(na, analog_label, c));
+    mxSetField(s, 0, "analog_rate", scalar(ofm_capi_c3d_analog_rate(c)));
+    mxSetField(s, 0, "parameters", parameters(c));
+    return s;
+}
+
+static const char *version_text(int v)
+{
+    return v == 11 ? "1.1" : "1.0";
+}
+
+static const char *CAL_FIELDS[] = {"version", "side_present", "foot_length", "values",
+                                   "points", "warning", "text"};
+static const char *POINT_FIELDS[] = {"name", "side", "segment", "xyz"};
+
+/* The calibration as a struct; `text` is the calibration file (what
+ * dynamic() parses back). */
+static mxArray *calib_struct(const ofm_calib *cal, ofm_error *err)
+{
+    char *text = NULL;
+    if (ofm_calib_format(cal, &text, NULL, err) != 0)
+        return NULL;
+    mxArray *s = mxCreateStructMatrix(1, 1, sizeof CAL_FIELDS / sizeof CAL_FIELDS[0],
+                                      CAL_FIELDS);
+    mxSetField(s, 0, "text", mxCreateString(text));
+    free(text);
+    mxSetField(s, 0, "version", mxCreateString(version_text(ofm_capi_calib_version(cal))));
+    mxArray *side = mxCreateLogicalMatrix(1, 2), *len = mxCreateDoubleMatrix(1, 2, mxREAL);
+    for (int k = 0; k < 2; k++) {
+        mxGetLogicals(side)[k] = ofm_capi_calib_side_present(cal, k) != 0;
+        mxGetPr(len)[k] = ofm_capi_calib_foot_length(cal, k);
+    }
+    mxSetField(s, 0, "side_present", side);   /* [left right] */
+    mxSetField(s, 0, "foot_length", len);     /* mm, [left right] */
+    size_t nv = ofm_capi_calib_nvalues(cal), np = ofm_capi_calib_npoints(cal);
+    mxArray *values = mxCreateCellMatrix((mwSize)nv, 2);
+    for (size_t i = 0; i < nv; i++) {
+        const char *name = NULL;
+        double v = NAN;
+        ofm_capi_calib_value(cal, i, &name, &v);
+        mxSetCell(values, (mwIndex)i, mxCreateString(name ? name : ""));
+        mxSetCell(values, (mwIndex)(i + nv), scalar(v));
+    }
+    mxSetField(s, 0, "values", values);
+    mxArray *pts = mxCreateStructMatrix((mwSize)np, 1, 4, POINT_FIELDS);
+    for (size_t i = 0; i < np; i++) {
+        const char *name = NULL, *seg = NULL;
+        int sd = 0;
+        mxArray *xyz = mxCreateDoubleMatrix(1, 3, mxREAL);
+        ofm_capi_calib_point(cal, i, &name, &sd, &seg, mxGetPr(xyz));
+        mxSetField(pts, (mwIndex)i, "name", mxCreateString(name ? name : ""));
+        mxSetField(pts, (mwIndex)i, "side", mxCreateString(sd ? "R" : "L"));
+        mxSetField(pts, (mwIndex)i, "segment", mxCreateString(seg ? seg : ""));
+        mxSetField(pts, (mwIndex)i, "xyz", xyz);
+    }
+    mxSetField(s, 0, "points", pts);
+    const char *w = ofm_capi_calib_warning(cal);
+    mxSetField(s, 0, "warning", mxCreateString(w ? w : ""));
+    return s;
+}
+
+static const char *INFO_FIELDS[] = {"first_frame", "rate", "version", "warning", "nframes"};
+
+/* Outputs as {channel: frames x 3} and the info struct. */
+static void outputs_structs(const ofm_outputs *o, mxArray **out, mxArray **info)
+{
+    size_t nc = ofm_capi_outputs_nchannels(o), nf = ofm_capi_outputs_nframes(o);
+    const char **names = mxCalloc(nc + 1, sizeof *names);
+    for (size_t i = 0; i < nc; i++)
+        names[i] = ofm_capi_outputs_name(o, i);
+    *out = mxCreateStructMatrix(1, 1, (int)nc, names);
+    mxFree((void *)names);
+    for (size_t i = 0; i < nc; i++) {
+        const double *d = ofm_capi_outputs_data(o, i);
+        mxArray *a = mxCreateDoubleMatrix((mwSize)nf, 3, mxREAL);
+        double *p = mxGetPr(a);
+        for (size_t f = 0; f < nf; f++)
+            for (int k = 0; k < 3; k++)
+                p[f + nf * k] = d ? d[f * 3 + k] : NAN;
+        mxSetFieldByNumber(*out, 0, (int)i, a);
+    }
+    *info = mxCreateStructMatrix(1, 1, 5, INFO_FIELDS);
+    const char *w = ofm_capi_outputs_warning(o);
+    mxSetField(*info, 0, "first_frame", scalar((double)ofm_capi_outputs_first_frame(o)));
+    mxSetField(*info, 0, "rate", scalar(ofm_capi_outputs_rate(o)));
+    mxSetField(*info, 0, "version", mxCreateString(version_text(ofm_capi_outputs_version(o))));
+    mxSetField(*info, 0, "warning", mxCreateString(w ? w : ""));
+    mxSetField(*info, 0, "nframes", scalar((double)nf));
+}
+
+/* ---- calibration argument --------------------------------------------------- */
+
+/* A C3D file: byte 2 is the key 0x50 (as `ofm dynamic --calib` tells it
+ * from a text calibration, whose first line is a '#' comment). */
+static int file_is_c3d(const char *path)
+{
+    unsigned char head[2];
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;   /* the reader reports it */
+    size_t n = fread(head, 1, 2, f);
+    fclose(f);
+    return n == 2 && head[1] == 0x50 && head[0] != '#';
+}
+
+static int calib_from(const mxArray *a, ofm_calib **out, ofm_error *err)
+{
+    *out = NULL;
+    if (mxIsStruct(a) && mxGetNumberOfElements(a) == 1) {
+        const mxArray *t = mxGetField(a, 0, "text");
+        char *text = text_of(t);
+        if (!text)
+            return ofm_error_set(err, OFM_EUSAGE, "calib: a struct from openofm.static "
+                                                  "(with its field 'text') or a file name");
+        int rc = ofm_calib_parse(text, strlen(text), "calib", out, err);
+        mxFree(text);
+        return rc;
+    }
+    char *path = text_of(a);
+    if (!path)
+        return ofm_error_set(err, OFM_EUSAGE, "calib: a struct from openofm.static or a "
+                                              "file name (text calibration or C3D)");
+    int rc;
+    if (!file_is_c3d(path)) {
+        rc = ofm_calib_read(path, out, err);
+    } else {
+        ofm_c3d *c = NULL;
+        rc = ofm_c3d_read(path, &c, err);
+        if (!rc)
+            rc = ofm_calib_from_c3d(c, path, out, err);
+        ofm_c3d_free(c);
+    }
+    mxFree(path);
+    return rc;
+}
+
+/* ---- commands --------------------------------------------------------------- */
+
+static char *path_arg(const mxArray *a, const char *what, ofm_error *err)
+{
+    char *p = text_of(a);
+    if (!p || !p[0])
+        usage(err, "%s: give a file name (text)", what);
+    return p && p[0] ? p : NULL;
+}
+
+static void cmd_read_c3d(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (nrhs != 1 || nlhs > 1) {
+        usage(&err, "%s", "usage: c = openofm.read_c3d(file)");
+        throw_error(OFM_EUSAGE, &err);
+    }
+    char *path = path_arg(prhs[0], "read_c3d", &err);
+    if (!path)
+        throw_error(OFM_EUSAGE, &err);
+    ofm_c3d *c = NULL;
+    int rc = ofm_c3d_read(path, &c, &err);
+    if (rc)
+        throw_error(rc, &err);
+    plhs[0] = c3d_struct(c, &err);
+    ofm_c3d_free(c);
+    if (!plhs[0])
+        throw_error(err.code ? err.code : OFM_ENOMEM, &err);
+}
+
+static void cmd_static(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (nrhs < 1 || nlhs > 1) {
+        usage(&err, "%s", "usage: cal = openofm.static(file, name, value, ...)");
+        throw_error(OFM_EUSAGE, &err);
+    }
+    char *path = path_arg(prhs[0], "static", &err);
+    if (!path)
+        throw_error(OFM_EUSAGE, &err);
+    ofm_settings *over = NULL;
+    int rc = settings_from(nrhs - 1, prhs + 1, &over, &err);
+    if (rc)
+        throw_error(rc, &err);
+    ofm_calib *cal = NULL;
+    rc = ofm_run_static(path, over, &cal, &err);
+    ofm_capi_settings_free(over);
+    if (rc)
+        throw_error(rc, &err);
+    plhs[0] = calib_struct(cal, &err);
+    ofm_calib_free(cal);
+    if (!plhs[0])
+        throw_error(err.code ? err.code : OFM_ENOMEM, &err);
+}
+
+/* dynamic: prhs = walk, calib, options; process: static, walk, options. */
+static void cmd_dynamic(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[],
+                        int process)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (nrhs < 2 || nlhs > 2) {
+        usage(&err, "%s", process
+                  ? "usage: [out, info] = openofm.process(static_file, walk_file, name, value, ...)"
+                  : "usage: [out, info] = openofm.dynamic(walk_file, calib, name, value, ...)");
+        throw_error(OFM_EUSAGE, &err);
+    }
+    char *walk = path_arg(prhs[process ? 1 : 0], process ? "process" : "dynamic", &err);
+    char *stat = process ? path_arg(prhs[0], "process", &err) : NULL;
+    if (!walk || (process && !stat))
+        throw_error(OFM_EUSAGE, &err);
+    ofm_settings *over = NULL;
+    int rc = settings_from(nrhs - 2, prhs + 2, &over, &err);
+    if (rc)
+        throw_error(rc, &err);
+    ofm_calib *cal = NULL;
+    rc = process ? ofm_run_static(stat, over, &cal, &err) : calib_from(prhs[1], &cal, &err);
+    ofm_outputs *o = NULL;
+    if (!rc)
+        rc = ofm_run_dynamic(walk, cal, process ? NULL : over, &o, &err);
+    /* process: the options shaped the calibration (as `ofm process`) */
+    ofm_capi_settings_free(over);
+    ofm_calib_free(cal);
+    if (rc) {
+        ofm_outputs_free(o);
+        throw_error(rc, &err);
+    }
+    mxArray *out, *info;
+    outputs_structs(o, &out, &info);
+    ofm_outputs_free(o);
+    plhs[0] = out;
+    if (nlhs > 1)
+        plhs[1] = info;
+    else
+        mxDestroyArray(info);
+}
+
+void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    char *cmd = nrhs >= 1 ? text_of(prhs[0]) : NULL;
+    if (!cmd) {
+        usage(&err, "%s", "ofm_mex: call it through the +openofm functions "
+                          "(openofm.read_c3d, static, dynamic, process)");
+        throw_error(OFM_EUSAGE, &err);
+    }
+    if (strcmp(cmd, "read_c3d") == 0)
+        cmd_read_c3d(nlhs, plhs, nrhs - 1, prhs + 1);
+    else if (strcmp(cmd, "static") == 0)
+        cmd_static(nlhs, plhs, nrhs - 1, prhs + 1);
+    else if (strcmp(cmd, "dynamic") == 0)
+        cmd_dynamic(nlhs, plhs, nrhs - 1, prhs + 1, 0);
+    else if (strcmp(cmd, "process") == 0)
+        cmd_dynamic(nlhs, plhs, nrhs - 1, prhs + 1, 1);
+    else if (strcmp(cmd, "version") == 0)
+        plhs[0] = mxCreateString(OFM_MEX_VERSION_TEXT);
+    else {
+        ofm_error_set(&err, OFM_EUSAGE, "ofm_mex: unknown command '%s'", cmd);
+        mxFree(cmd);
+        throw_error(OFM_EUSAGE, &err);
+    }
+    mxFree(cmd);
+}

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# matlab/tests/run_octave_tests.sh BUILD_DIR — the ctest `octave_mex`: the
+# +openofm package in octave-cli with the gateway CMake built into
+# BUILD_DIR/matlab/, against mex_reference (the library's numbers) on
+# openOFM's Default subject (../shared or $OFM_SHARED). Exit 77 = skipped.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+src=$(cd "$here/../.." && pwd)
+build=$1
+shared=${OFM_SHARED:-$src/../shared}
+default=$shared/data/openofm/Default
+if ! command -v octave-cli >/dev/null 2>&1; then
+  echo "octave_mex skipped: octave-cli not found (apt-get install octave liboctave-dev)"
+  exit 77
+fi
+if [ ! -f "$default/static.c3d" ]; then
+  echo "octave_mex skipped: $default not found (set OFM_SHARED or put the shared folder beside the checkout)"
+  exit 77
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+ref="$build/matlab/mex_reference"
+"$ref" "$default/static.c3d" "$default/dynamic.c3d" "$work/v10"
+"$ref" "$default/static.c3d" "$default/dynamic.c3d" "$work/v11" version=1.1
+"$ref" "$default/static.c3d" "$default/dynamic.c3d" "$work/options" RHindFootFlat=1 \
+  LHindFootFlat=0 MarkerDiameter=14 Replace4=0 RKneeWidth=100
+# addpath of matlab/ and build/matlab/ is all a user needs; run from elsewhere
+cd "$work"
+octave-cli --no-gui --norc --quiet --eval "
+  addpath('$src/matlab'); addpath('$build/matlab'); addpath('$here');
+  try
+    test_openofm_mex('$default', '$work', '$work');
+  catch e
+    fprintf(2, '%s\n', e.message);
+    exit(1);
+  end" 2>&1 | grep -v "ignoring const execution_exception"

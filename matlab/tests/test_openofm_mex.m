@@ -1,0 +1,117 @@
+function test_openofm_mex(default_dir, ref_dir, tmp_dir)
+%TEST_OPENOFM_MEX  The +openofm package through the MEX gateway, against the
+%   C library's own numbers (mex_reference, exact doubles) on openOFM's Default
+%   subject, plus the error identifiers. Run by run_octave_tests.sh; any
+%   failed check is an error (octave-cli exits non-zero).
+  st = fullfile(default_dir, 'static.c3d');
+  dy = fullfile(default_dir, 'dynamic.c3d');
+  tol = 1e-12;   % the gateway copies the library's doubles: 0 is expected
+
+  % --- read_c3d: the header numbers of the file (shared/docs/MODEL_NOTES.md)
+  c = openofm.read_c3d(dy);
+  check(size(c.points, 1) == 205 && c.first_frame == 191 && c.rate == 100, ...
+        'read_c3d: 205 frames from 191 at 100 Hz');
+  k = find(strcmp(c.labels, 'RHEE'));
+  check(numel(k) == 1 && isequaln(c.markers.RHEE, c.points(:, :, k)), 'read_c3d: markers.RHEE');
+  check(ischar(c.parameters.POINT.UNITS), 'read_c3d: POINT.UNITS is text');
+
+  % --- process, v1.0 and v1.1, against the library
+  out10 = openofm.process(st, dy);
+  d10 = compare(out10, fullfile(ref_dir, 'v10'), tol, 'process v1.0');
+  out11 = openofm.process(st, dy, 'Model', '1.1');
+  d11 = compare(out11, fullfile(ref_dir, 'v11'), tol, 'process v1.1');
+  check(~isequaln(out10.RHFTBA, out11.RHFTBA), 'v1.1 differs from v1.0');
+
+  % --- options mirror the CLI flags (the reference was given the settings)
+  outo = openofm.process(st, dy, 'HindFootFlat', 'R', 'MarkerDiameter', 14, ...
+                         'NoReplace4', true, 'Set', {'RKneeWidth', 100});
+  dop = compare(outo, fullfile(ref_dir, 'options'), tol, 'process with options');
+  check(~isequaln(outo.RHFTBA, out10.RHFTBA), 'the options change the outputs');
+
+  % --- static + dynamic, calibration as struct and as file
+  cal = openofm.static(st);
+  check(strcmp(cal.version, '1.0') && all(cal.side_present), 'static: v1.0, both feet');
+  [outd, info] = openofm.dynamic(dy, cal);
+  check(info.first_frame == 191 && info.rate == 100 && info.nframes == 205, 'dynamic info');
+  check(same(outd, out10), 'dynamic(static()) == process');
+  f = fullfile(tmp_dir, 'subject.calib');
+  fid = fopen(f, 'w'); fwrite(fid, cal.text); fclose(fid);
+  check(same(openofm.dynamic(dy, f), out10), 'dynamic with a calibration file == process');
+
+  % --- errors: identifiers, and the session goes on
+  expect_error(@() openofm.read_c3d(fullfile(tmp_dir, 'no-such.c3d')), 'openofm:io', 'no-such.c3d');
+  bad = fullfile(tmp_dir, 'bad.c3d');
+  fid = fopen(bad, 'w'); fwrite(fid, 'hello, not a C3D file'); fclose(fid);
+  expect_error(@() openofm.read_c3d(bad), 'openofm:format', 'bad.c3d');
+  expect_error(@() openofm.static(dy), 'openofm:model', 'LMMA');
+  expect_error(@() openofm.static(st, 'NoSuchOption', 1), 'openofm:usage', 'NoSuchOption');
+  expect_error(@() openofm.static(st, 'Model'), 'openofm:usage', 'pairs');
+  expect_error(@() openofm.static(st, 'Model', '2.0'), 'openofm:usage', '2.0');
+  expect_error(@() openofm.static(st, 'HindFootFlat', 'X'), 'openofm:usage', 'HindFootFlat');
+  expect_error(@() openofm.static(st, 'MarkerDiameter', -3), 'openofm:usage', 'MarkerDiameter');
+  expect_error(@() openofm.static(42), 'openofm:usage', 'file name');
+  expect_error(@() openofm.dynamic(dy, 42), 'openofm:usage', 'calib');
+  expect_error(@() openofm.dynamic(dy, fullfile(tmp_dir, 'none.calib')), 'openofm:io', 'none.calib');
+  expect_error(@() openofm.static(st, 'Settings', fullfile(tmp_dir, 'none.yml')), 'openofm:io', 'none.yml');
+  expect_error(@() ofm_mex('no_such_command'), 'openofm:usage', 'no_such_command');
+  expect_error(@() ofm_mex(), 'openofm:usage', '+openofm');
+  check(same(openofm.process(st, dy), out10), 'after the errors the gateway still works');
+
+  printf('octave mex: Default v1.0 max |MEX - C| = %g, v1.1 %g, with options %g (tolerance %g)\n', ...
+         d10, d11, dop, tol);
+  printf('octave mex: all checks passed\n');
+end
+
+function check(ok, what)
+  if ~ok
+    error('test:failed', 'FAILED: %s', what);
+  end
+end
+
+function ok = same(a, b)
+  ok = isequal(sort(fieldnames(a)), sort(fieldnames(b)));
+  names = fieldnames(a);
+  for i = 1:numel(names)
+    ok = ok && isequaln(a.(names{i}), b.(names{i}));
+  end
+end
+
+function worst = compare(out, ref, tol, what)
+  % ref.names + ref.bin written by mex_reference (exact doubles)
+  fid = fopen([ref '.names'], 'r');
+  check(fid >= 0, [what ': reference ' ref '.names']);
+  names = textscan(fid, '%s');
+  names = names{1};
+  fclose(fid);
+  fid = fopen([ref '.bin'], 'r');
+  check(fid >= 0, [what ': reference ' ref '.bin']);
+  data = fread(fid, inf, 'double');
+  fclose(fid);
+  nc = numel(names);
+  check(nc > 20 && mod(numel(data), 3 * nc) == 0, [what ': reference has the channels']);
+  data = reshape(data, 3, [], nc);
+  check(isequal(sort(fieldnames(out)), sort(names)), [what ': the same channels as the library']);
+  worst = 0;
+  for i = 1:nc
+    want = data(:, :, i)';
+    got = out.(names{i});
+    check(isequal(size(got), size(want)), [what ': size of ' names{i}]);
+    check(isequal(isnan(got), isnan(want)), [what ': NaN frames of ' names{i}]);
+    v = ~isnan(want);
+    if any(v(:))
+      worst = max(worst, max(abs(got(v) - want(v))));
+    end
+  end
+  check(worst <= tol, sprintf('%s: max |MEX - C| = %g > %g', what, worst, tol));
+end
+
+function expect_error(f, id, needle)
+  try
+    f();
+  catch e
+    check(strcmp(e.identifier, id), sprintf('error id %s, wanted %s (%s)', e.identifier, id, e.message));
+    check(~isempty(strfind(e.message, needle)), sprintf('message "%s" lacks "%s"', e.message, needle));
+    return;
+  end
+  check(false, sprintf('no error, wanted %s', id));
+end
