@@ -26,8 +26,10 @@ function build_mex(outdir)
   src = wrap_sources(library_sources(fullfile(root, 'src')), gen, version);
   args = {['-I' fullfile(root, 'include')], ['-I' fullfile(root, 'src')], ...
           ['-DOFM_MEX_VERSION=' version]};
-  if ~ispc
-    args{end + 1} = '-D_POSIX_C_SOURCE=200809L';
+  if ispc
+    args{end + 1} = '-lshell32';   % the platform module (src/platform/platform_win.c)
+  else
+    args = [args, {'-D_POSIX_C_SOURCE=200809L', '-lpthread', '-lm'}];
   end
   if exist('OCTAVE_VERSION', 'builtin')
     % Octave's mex is mkoctfile --mex: -o names the output file

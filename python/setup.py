@@ -100,7 +100,8 @@ class BuildSharedLibrary(build_ext):
         if self.compiler.compiler_type == "msvc":
             ext.export_symbols = _exported_names()
         else:
-            ext.extra_compile_args = ["-std=c11"]
+            ext.extra_compile_args = ["-std=c11"] + ([] if WINDOWS else ["-pthread"])
+            ext.extra_link_args = [] if WINDOWS else ["-pthread"]
         super().build_extension(ext)
 
     def get_ext_filename(self, ext_name):
@@ -129,7 +130,7 @@ library = Extension(
     include_dirs=[INCLUDE, SRC],
     define_macros=[("OFM_VERSION_STRING", '"%s"' % VERSION)]
     + ([] if WINDOWS else [("_POSIX_C_SOURCE", "200809L")]),
-    libraries=[] if WINDOWS else ["m"],
+    libraries=["shell32"] if WINDOWS else ["m"],   # as CMake's OFM_PLATFORM_LIBS
 )
 
 setup(
