@@ -108,6 +108,53 @@ int ofm_events_read(const ofm_c3d *c, ofm_events *out, ofm_error *err);
  * EVENT parameters are kept. */
 int ofm_events_write(ofm_c3d *c, const ofm_events *ev, ofm_error *err);
 
+/* ---- detection ----------------------------------------------------------- */
+
+typedef enum {
+    OFM_DETECT_AUTO = 0,      /* plates where they decide, kinematics elsewhere */
+    OFM_DETECT_KINEMATIC = 1, /* markers only */
+    OFM_DETECT_FORCE = 2      /* force plates only */
+} ofm_detect_method;
+
+/* What a detection used and found. */
+typedef struct ofm_detect_info {
+    size_t nkinematic;       /* events from the markers */
+    size_t nforce;           /* events from force plates */
+    size_t nplates;          /* plates in FORCE_PLATFORM */
+    double offset[2];        /* seconds added to the kinematic foot strikes
+                                [0] and foot offs [1] (learnt from plates) */
+    char note[512];          /* markers used, sides skipped, one line */
+} ofm_detect_info;
+
+/* Detect foot strike and foot off per side (docs/gait.md):
+ *  - kinematic: foot strike at the maxima of the heel's position relative
+ *    to the pelvis (SACR, else the PSIs' midpoint, else the ASISs') along
+ *    the walking direction, foot off at the minima of the toe's (Zeni et
+ *    al. 2008), found to a fraction of a frame, spurious extrema rejected;
+ *    heel = HEE, else ANK; toe = TOE, else HLX, D1M, P1M. Labels may carry
+ *    a subject prefix ("Matt:LHEE").
+ *  - force: vertical force above 20 N for at least 100 ms on a plate that
+ *    only one foot touches (plate area vs the foot's markers).
+ *  - auto: the plate events, and the kinematic events elsewhere, shifted by
+ *    the median difference between plate and kinematic events of the trial
+ *    when plates decided any.
+ * Every event lies inside the frames where the markers it needs exist.
+ * *out is initialised here (the caller frees it, also on failure); info may
+ * be NULL. Fails (OFM_EMODEL) when the method finds nothing to work with
+ * (no plates for force; no pelvis, heel or toe for kinematic). */
+int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
+                      ofm_events *out, ofm_detect_info *info, ofm_error *err);
+
+/* The events a trial keeps and gets: the file's events, plus detected foot
+ * strikes and foot offs for each side that has none (replace = 0), or the
+ * file's General/other events plus all-new detected ones (replace = 1).
+ * *out is initialised here (caller frees); *ndetected (may be NULL) counts
+ * the events detected. Detection failing for want of markers or plates is
+ * not an error when the file has events of its own. */
+int ofm_events_update(const ofm_c3d *c, ofm_detect_method method, int replace,
+                      ofm_events *out, size_t *ndetected, ofm_detect_info *info,
+                      ofm_error *err);
+
 #ifdef __cplusplus
 }
 #endif

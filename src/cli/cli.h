@@ -17,6 +17,7 @@ int cmd_demo(int argc, char **argv);      /* cli_demo.c */
 int cmd_validate(int argc, char **argv);  /* cli_validate.c */
 int cmd_plot(int argc, char **argv);      /* cli_plot.c */
 int cmd_batch(int argc, char **argv);     /* cli_batch.c */
+int cmd_events(int argc, char **argv);    /* cli_events.c */
 
 /* Print "ofm <cmd>: <msg>\n" to stderr and return code. */
 int cli_fail(const char *cmd, int code, const char *fmt, ...)

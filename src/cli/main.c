@@ -22,6 +22,7 @@ static const command commands[] = {
     {"compare", cmd_compare, "per-channel RMSE between two processed trials"},
     {"plot", cmd_plot, "plot the OFM angles of a processed trial (SVG/PNG)"},
     {"batch", cmd_batch, "process every walking trial of a session tree"},
+    {"events", cmd_events, "read, detect and write foot strike and foot off"},
     {"c3d", cmd_c3d, "inspect, export or copy a C3D file"},
 };
 

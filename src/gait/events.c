@@ -442,3 +442,50 @@ done:
     free(flags);
     return rc;
 }
+
+/* ---- keep or detect ---------------------------------------------------- */
+
+int ofm_events_update(const ofm_c3d *c, ofm_detect_method method, int replace,
+                      ofm_events *out, size_t *ndetected, ofm_detect_info *info,
+                      ofm_error *err)
+{
+    if (ndetected)
+        *ndetected = 0;
+    if (ofm_events_read(c, out, err))
+        return -1;
+    int need[3] = {0, 0, 0};
+    for (int s = OFM_CONTEXT_LEFT; s <= OFM_CONTEXT_RIGHT; s++) {
+        if (replace) {
+            ofm_events_remove(out, s, OFM_EVENT_FOOT_STRIKE);
+            ofm_events_remove(out, s, OFM_EVENT_FOOT_OFF);
+        }
+        need[s] = ofm_events_count(out, s, OFM_EVENT_FOOT_STRIKE) == 0 &&
+                  ofm_events_count(out, s, OFM_EVENT_FOOT_OFF) == 0;
+    }
+    if (!need[OFM_CONTEXT_LEFT] && !need[OFM_CONTEXT_RIGHT])
+        return 0;
+    ofm_events det;
+    ofm_error derr;
+    ofm_error_clear(&derr);
+    if (ofm_events_detect(c, method, &det, info, &derr)) {
+        ofm_events_free(&det);
+        if (derr.code == OFM_EMODEL && !replace &&
+            ofm_events_count(out, -1, -1) > 0)
+            return 0;
+        if (err)
+            *err = derr;
+        return -1;
+    }
+    for (size_t i = 0; i < det.n; i++)
+        if (need[det.ev[i].context]) {
+            if (ofm_events_add(out, &det.ev[i], err)) {
+                ofm_events_free(&det);
+                return -1;
+            }
+            if (ndetected)
+                (*ndetected)++;
+        }
+    ofm_events_free(&det);
+    ofm_events_sort(out);
+    return 0;
+}

@@ -1,0 +1,740 @@
+/*
+ * detect.c — foot strike and foot off from the markers (Zeni et al. 2008,
+ * refined) and from force plates (see include/ofm/gait.h, docs/gait.md).
+ *
+ * Owns: the working arrays of one detection (allocated and freed inside
+ * ofm_events_detect()).
+ *
+ * Times are seconds from the capture start: sample index i of the trial is
+ * at (first_frame - 1 + i) / rate.
+ */
+#include "ofm/gait.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { SIDE_L = 0, SIDE_R = 1 };
+
+#define FORCE_THRESHOLD_N 20.0
+#define MIN_CONTACT_S 0.10
+#define MIN_PEAK_N 100.0
+#define MATCH_S 0.15          /* plate and kinematic events of one contact */
+#define PROMINENCE 0.25       /* of the signal's 5-95 % range */
+
+/* ---- markers ----------------------------------------------------------- */
+
+/* Index of marker `name` (e.g. "LHEE"), matching a subject prefix
+ * ("Matt:LHEE") and case; -1 when absent or never valid. */
+static long find_marker(const ofm_c3d *c, const char *name)
+{
+    size_t n = strlen(name);
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *l = c->point_labels[p];
+        size_t m = strlen(l);
+        if (m < n)
+            continue;
+        const char *tail = l + m - n;
+        if (tail != l && tail[-1] != ':')
+            continue;
+        size_t k = 0;
+        while (k < n && toupper((unsigned char)tail[k]) == toupper((unsigned char)name[k]))
+            k++;
+        if (k != n)
+            continue;
+        for (size_t f = 0; f < c->nframes; f++)
+            if (ofm_c3d_sample(c, f, p)[3] >= 0.0f)
+                return (long)p;
+    }
+    return -1;
+}
+
+static long find_side(const ofm_c3d *c, int side, const char *const *names,
+                      const char **used)
+{
+    char buf[16];
+    for (size_t i = 0; names[i]; i++) {
+        snprintf(buf, sizeof buf, "%c%s", side == SIDE_L ? 'L' : 'R', names[i]);
+        long p = find_marker(c, buf);
+        if (p >= 0) {
+            *used = names[i];
+            return p;
+        }
+    }
+    return -1;
+}
+
+static int valid(const ofm_c3d *c, size_t f, long p)
+{
+    return p >= 0 && ofm_c3d_sample(c, f, (size_t)p)[3] >= 0.0f;
+}
+
+/* Pelvis reference of frame f into v; 0 when none. */
+typedef struct pelvis {
+    long a, b;              /* one marker (b < 0) or the midpoint of two */
+    const char *name;
+} pelvis;
+
+static int pelvis_at(const ofm_c3d *c, const pelvis *pv, size_t f, double v[3])
+{
+    if (!valid(c, f, pv->a) || (pv->b >= 0 && !valid(c, f, pv->b)))
+        return 0;
+    const float *s = ofm_c3d_sample(c, f, (size_t)pv->a);
+    for (int k = 0; k < 3; k++)
+        v[k] = s[k];
+    if (pv->b >= 0) {
+        const float *t = ofm_c3d_sample(c, f, (size_t)pv->b);
+        for (int k = 0; k < 3; k++)
+            v[k] = 0.5 * (v[k] + t[k]);
+    }
+    return 1;
+}
+
+static int find_pelvis(const ofm_c3d *c, pelvis *pv)
+{
+    pv->a = find_marker(c, "SACR");
+    pv->b = -1;
+    pv->name = "SACR";
+    if (pv->a >= 0)
+        return 0;
+    pv->a = find_marker(c, "LPSI");
+    pv->b = find_marker(c, "RPSI");
+    pv->name = "LPSI/RPSI";
+    if (pv->a >= 0 && pv->b >= 0)
+        return 0;
+    pv->a = find_marker(c, "LASI");
+    pv->b = find_marker(c, "RASI");
+    pv->name = "LASI/RASI";
+    return pv->a >= 0 && pv->b >= 0 ? 0 : -1;
+}
+
+/* Horizontal walking direction: the pelvis's progression over the trial,
+ * else the feet's heel -> toe pointing (treadmill). 0 or -1. */
+static int walking_direction(const ofm_c3d *c, const pelvis *pv,
+                             const long heel[2], const long toe[2], double d[2])
+{
+    double first[3], last[3], v[3];
+    int have = 0;
+    for (size_t f = 0; f < c->nframes; f++)
+        if (pelvis_at(c, pv, f, v)) {
+            if (!have)
+                memcpy(first, v, sizeof v);
+            memcpy(last, v, sizeof v);
+            have = 1;
+        }
+    if (have) {
+        double dx = last[0] - first[0], dy = last[1] - first[1];
+        double n = hypot(dx, dy);
+        if (n >= 300.0) {
+            d[0] = dx / n;
+            d[1] = dy / n;
+            return 0;
+        }
+    }
+    double sx = 0.0, sy = 0.0;
+    for (int s = 0; s < 2; s++)
+        for (size_t f = 0; f < c->nframes; f++)
+            if (valid(c, f, heel[s]) && valid(c, f, toe[s])) {
+                const float *h = ofm_c3d_sample(c, f, (size_t)heel[s]);
+                const float *t = ofm_c3d_sample(c, f, (size_t)toe[s]);
+                double dx = t[0] - h[0], dy = t[1] - h[1], n = hypot(dx, dy);
+                if (n > 1e-6) {
+                    sx += dx / n;
+                    sy += dy / n;
+                }
+            }
+    double n = hypot(sx, sy);
+    if (n < 1e-9)
+        return -1;
+    d[0] = sx / n;
+    d[1] = sy / n;
+    return 0;
+}
+
+/* ---- kinematic --------------------------------------------------------- */
+
+/* s[f] = (marker - pelvis) . d, NAN where either is missing. */
+static void relative_signal(const ofm_c3d *c, const pelvis *pv, long m,
+                            const double d[2], double *s)
+{
+    double v[3];
+    for (size_t f = 0; f < c->nframes; f++) {
+        s[f] = NAN;
+        if (m < 0 || !valid(c, f, m) || !pelvis_at(c, pv, f, v))
+            continue;
+        const float *x = ofm_c3d_sample(c, f, (size_t)m);
+        s[f] = (x[0] - v[0]) * d[0] + (x[1] - v[1]) * d[1];
+    }
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* 5-95 % range of the valid values of s (0 when fewer than 10). */
+static double robust_range(const double *s, size_t n, double *tmp)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        if (!isnan(s[i]))
+            tmp[k++] = s[i];
+    if (k < 10)
+        return 0.0;
+    qsort(tmp, k, sizeof *tmp, cmp_double);
+    return tmp[(size_t)(0.95 * (double)(k - 1))] - tmp[(size_t)(0.05 * (double)(k - 1))];
+}
+
+/* Maxima of sign*s (sign +1: maxima, -1: minima): a sample above both
+ * neighbours (ties: the first), which the signal falls below by `prom` on
+ * each side before rising above it again (on a side that ends at a gap or
+ * the trial's end, by prom / 2), placed to a fraction of a frame by a
+ * parabola through the three samples. Writes sample positions (0-based,
+ * fractional) to pos; returns how many. */
+static size_t extrema(const double *s, size_t n, double sign, double prom,
+                      double *pos, size_t max)
+{
+    size_t k = 0;
+    for (size_t i = 1; i + 1 < n && k < max; i++) {
+        if (isnan(s[i - 1]) || isnan(s[i]) || isnan(s[i + 1]))
+            continue;
+        double a = sign * s[i - 1], b = sign * s[i], c = sign * s[i + 1];
+        if (!(b > a && b >= c))
+            continue;
+        /* a plateau b == c: take it only where it ends by falling */
+        size_t j = i + 1;
+        while (j + 1 < n && !isnan(s[j + 1]) && sign * s[j + 1] == b)
+            j++;
+        if (j + 1 < n && !isnan(s[j + 1]) && sign * s[j + 1] > b)
+            continue;
+        int ok = 1;
+        for (int dir = -1; dir <= 1 && ok; dir += 2) {
+            double low = b;
+            int edge = 1;
+            for (long q = (long)i + dir; q >= 0 && q < (long)n; q += dir) {
+                if (isnan(s[q]))
+                    break;
+                double v = sign * s[q];
+                if (v > b) {
+                    edge = 0;
+                    break;
+                }
+                if (v < low)
+                    low = v;
+                if (b - low >= prom) {
+                    edge = 0;
+                    break;
+                }
+            }
+            double need = edge ? 0.5 * prom : prom;
+            if (b - low < need)
+                ok = 0;
+        }
+        if (!ok)
+            continue;
+        double den = a - 2.0 * b + c, off = 0.0;
+        if (den < 0.0)
+            off = 0.5 * (a - c) / den;
+        if (off > 0.5)
+            off = 0.5;
+        if (off < -0.5)
+            off = -0.5;
+        pos[k++] = (double)i + off;
+        i = j;
+    }
+    return k;
+}
+
+/* ---- force plates ------------------------------------------------------ */
+
+typedef struct contact {
+    double t_on, t_off;     /* seconds from the capture start; <0 = cut off */
+    int side;               /* SIDE_L / SIDE_R / -1 */
+} contact;
+
+/* Plate p's vertical force at every analog sample into fz (count
+ * nframes * analog_per_frame). 0, or -1 when its channels are unusable. */
+static int plate_fz(const ofm_c3d *c, size_t p, double *fz)
+{
+    double type = 0.0;
+    if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "TYPE", p, &type))
+        return -1;
+    const ofm_c3d_param *ch = ofm_c3d_find_param(c, "FORCE_PLATFORM", "CHANNEL");
+    if (!ch || ch->ndim < 1 || ch->dims[0] <= 0)
+        return -1;
+    size_t per = (size_t)ch->dims[0];
+    int t = (int)type;
+    size_t need = t == 3 ? 8 : 6;
+    if (per < need || (t < 1 || t > 4))
+        return -1;
+    long chan[8];
+    for (size_t k = 0; k < need; k++) {
+        double v;
+        if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "CHANNEL", p * per + k, &v) ||
+            !(v >= 1.0) || v > (double)c->nanalog)
+            return -1;
+        chan[k] = (long)v - 1;
+    }
+    double cal[6] = {0, 0, 0, 0, 0, 0};
+    if (t == 4) {
+        const ofm_c3d_param *m = ofm_c3d_find_param(c, "FORCE_PLATFORM", "CAL_MATRIX");
+        if (!m || m->count < 36 * (p + 1))
+            return -1;
+        for (size_t j = 0; j < 6; j++) /* row 3 (Fz): element (2, j) */
+            if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "CAL_MATRIX",
+                                     36 * p + 2 + 6 * j, &cal[j]))
+                return -1;
+    }
+    size_t ns = c->nframes * c->analog_per_frame;
+    for (size_t i = 0; i < ns; i++) {
+        const double *a = c->analog + i * c->nanalog;
+        double v;
+        if (t == 3)
+            v = a[chan[4]] + a[chan[5]] + a[chan[6]] + a[chan[7]];
+        else if (t == 4) {
+            v = 0.0;
+            for (size_t j = 0; j < 6; j++)
+                v += cal[j] * a[chan[j]];
+        } else
+            v = a[chan[2]];
+        fz[i] = isfinite(v) ? v : 0.0;
+    }
+    return 0;
+}
+
+/* Plate p's corners (4 x 3) into xy[4][2]; 0 or -1. */
+static int plate_corners(const ofm_c3d *c, size_t p, double xy[4][2])
+{
+    for (size_t k = 0; k < 4; k++)
+        for (size_t j = 0; j < 2; j++)
+            if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "CORNERS", 12 * p + 3 * k + j,
+                                     &xy[k][j]))
+                return -1;
+    return 0;
+}
+
+/* Inside the quadrilateral grown by margin (mm)? */
+static int in_plate(const double q[4][2], double x, double y, double margin)
+{
+    double cx = 0, cy = 0;
+    for (int k = 0; k < 4; k++) {
+        cx += q[k][0] / 4;
+        cy += q[k][1] / 4;
+    }
+    int pos = 0, neg = 0;
+    for (int k = 0; k < 4; k++) {
+        const double *a = q[k], *b = q[(k + 1) % 4];
+        double ex = b[0] - a[0], ey = b[1] - a[1], l = hypot(ex, ey);
+        if (l < 1e-9)
+            return 0;
+        /* signed distance to the edge, inside positive for both orders */
+        double dc = (ex * (cy - a[1]) - ey * (cx - a[0])) / l;
+        double dp = (ex * (y - a[1]) - ey * (x - a[0])) / l;
+        if (dc < 0)
+            dp = -dp;
+        if (dp >= -margin)
+            pos++;
+        else
+            neg++;
+    }
+    return neg == 0 && pos == 4;
+}
+
+/* Horizontal speed (mm/s) of marker m at frame f, or INFINITY when a
+ * neighbour is missing. */
+static double hspeed(const ofm_c3d *c, size_t f, long m)
+{
+    size_t a = f > 0 ? f - 1 : f, b = f + 1 < c->nframes ? f + 1 : f;
+    if (a == b || !valid(c, a, m) || !valid(c, b, m))
+        return INFINITY;
+    const float *x = ofm_c3d_sample(c, a, (size_t)m), *y = ofm_c3d_sample(c, b, (size_t)m);
+    return hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
+}
+
+/* Which foot stands on plate q during frames [f0, f1]: SIDE_L, SIDE_R, or
+ * -1 when none or both (not a clean single-foot contact). A foot stands
+ * there in a frame when its heel or toe is over the plate, low (within
+ * 40 mm of its lowest height in the trial) and nearly still (< 0.5 m/s):
+ * a foot swinging low over the plate does not count. */
+static int plate_foot(const ofm_c3d *c, const double q[4][2], size_t f0, size_t f1,
+                      const long heel[2], const long toe[2], const double zlow[2][2])
+{
+    int on[2] = {0, 0};
+    for (int s = 0; s < 2; s++) {
+        long m[2] = {heel[s], toe[s]};
+        size_t nin = 0, nval = 0;
+        for (size_t f = f0; f <= f1 && f < c->nframes; f++)
+            for (int k = 0; k < 2; k++) {
+                if (!valid(c, f, m[k]))
+                    continue;
+                const float *x = ofm_c3d_sample(c, f, (size_t)m[k]);
+                nval++;
+                if (x[2] < zlow[s][k] + 40.0 && hspeed(c, f, m[k]) < 500.0 &&
+                    in_plate(q, x[0], x[1], 30.0))
+                    nin++;
+            }
+        if (nin > 0)
+            on[s] = 1;
+        if (nval == 0)
+            on[s] = -1;   /* unknown: cannot tell that foot is off the plate */
+    }
+    if (on[0] == 1 && on[1] == 0)
+        return SIDE_L;
+    if (on[1] == 1 && on[0] == 0)
+        return SIDE_R;
+    return -1;
+}
+
+/* Contacts on every plate into *out (malloc'd, caller frees); count in *n. */
+static int force_contacts(const ofm_c3d *c, const long heel[2], const long toe[2],
+                          contact **out, size_t *n, size_t *nplates, ofm_error *err)
+{
+    *out = NULL;
+    *n = 0;
+    *nplates = 0;
+    double used = 0.0;
+    if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "USED", 0, &used) || !(used >= 1.0) ||
+        c->nanalog == 0 || c->analog_per_frame == 0 || !c->analog || c->point_rate <= 0.0)
+        return 0;
+    if (used > 64)
+        used = 64;
+    *nplates = (size_t)used;
+    double arate = c->point_rate * (double)c->analog_per_frame;
+    size_t ns = c->nframes * c->analog_per_frame;
+    double *fz = malloc((ns ? ns : 1) * sizeof *fz);
+    double *tmp = malloc((ns ? ns : 1) * sizeof *tmp);
+    size_t cap = 0;
+    int rc = 0;
+    if (!fz || !tmp) {
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory for the force plates");
+        goto done;
+    }
+    /* the lowest height of each foot marker over the trial (floor level) */
+    double zlow[2][2];
+    for (int s = 0; s < 2; s++) {
+        long m[2] = {heel[s], toe[s]};
+        for (int k = 0; k < 2; k++) {
+            zlow[s][k] = INFINITY;
+            for (size_t f = 0; f < c->nframes; f++)
+                if (valid(c, f, m[k]) && ofm_c3d_sample(c, f, (size_t)m[k])[2] < zlow[s][k])
+                    zlow[s][k] = ofm_c3d_sample(c, f, (size_t)m[k])[2];
+        }
+    }
+    for (size_t p = 0; p < *nplates; p++) {
+        double q[4][2];
+        if (plate_fz(c, p, fz) || plate_corners(c, p, q))
+            continue;
+        /* baseline: the median of the quietest half (unloaded plate) */
+        for (size_t i = 0; i < ns; i++)
+            tmp[i] = fabs(fz[i]);
+        qsort(tmp, ns, sizeof *tmp, cmp_double);
+        double base_abs = tmp[ns / 4];
+        double base = 0.0;
+        size_t nb = 0;
+        for (size_t i = 0; i < ns; i++)
+            if (fabs(fz[i]) <= base_abs) {
+                base += fz[i];
+                nb++;
+            }
+        base = nb ? base / (double)nb : 0.0;
+        size_t i = 0;
+        while (i < ns) {
+            if (fabs(fz[i] - base) <= FORCE_THRESHOLD_N) {
+                i++;
+                continue;
+            }
+            size_t j = i, peak_i = i;
+            double peak = 0.0;
+            while (j < ns && fabs(fz[j] - base) > FORCE_THRESHOLD_N) {
+                if (fabs(fz[j] - base) > peak) {
+                    peak = fabs(fz[j] - base);
+                    peak_i = j;
+                }
+                j++;
+            }
+            (void)peak_i;
+            double dur = (double)(j - i) / arate;
+            if (dur >= MIN_CONTACT_S && peak >= MIN_PEAK_N) {
+                contact ct;
+                double t0 = (double)(c->first_frame - 1) / c->point_rate;
+                /* crossing to a fraction of a sample */
+                double a0 = i > 0 ? fabs(fz[i - 1] - base) : 0.0, a1 = fabs(fz[i] - base);
+                double on = (double)i - (a1 > a0 ? (a1 - FORCE_THRESHOLD_N) / (a1 - a0) : 0.0);
+                double b0 = fabs(fz[j - 1] - base), b1 = j < ns ? fabs(fz[j] - base) : 0.0;
+                double off = (double)(j - 1) + (b0 > b1 ? (b0 - FORCE_THRESHOLD_N) / (b0 - b1) : 0.0);
+                /* at a point frame, as Nexus stores events: the first
+                 * frame in contact, and the first frame off the plate */
+                ct.t_on = i > 0 ? t0 + ceil(on / (double)c->analog_per_frame - 1e-9) / c->point_rate : -1.0;
+                ct.t_off = j < ns ? t0 + ceil(off / (double)c->analog_per_frame - 1e-9) / c->point_rate : -1.0;
+                size_t f0 = i / c->analog_per_frame, f1 = (j - 1) / c->analog_per_frame;
+                ct.side = plate_foot(c, q, f0, f1, heel, toe, zlow);
+                if (ct.side >= 0) {
+                    if (*n == cap) {
+                        size_t nc = cap ? 2 * cap : 8;
+                        contact *g = realloc(*out, nc * sizeof *g);
+                        if (!g) {
+                            rc = ofm_error_set(err, OFM_ENOMEM, "out of memory for contacts");
+                            goto done;
+                        }
+                        *out = g;
+                        cap = nc;
+                    }
+                    (*out)[(*n)++] = ct;
+                }
+            }
+            i = j;
+        }
+    }
+done:
+    free(fz);
+    free(tmp);
+    return rc;
+}
+
+/* ---- assembling -------------------------------------------------------- */
+
+typedef struct cand {
+    double t;
+    int side, kind;         /* kind: 0 foot strike, 1 foot off */
+    int force;
+    int matched;
+    long marker;            /* kinematic: the heel or toe it comes from */
+} cand;
+
+typedef struct candlist {
+    size_t n, cap;
+    cand *v;
+} candlist;
+
+static int push(candlist *l, cand c, ofm_error *err)
+{
+    if (l->n == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 32;
+        cand *g = realloc(l->v, nc * sizeof *g);
+        if (!g)
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory for events");
+        l->v = g;
+        l->cap = nc;
+    }
+    l->v[l->n++] = c;
+    return 0;
+}
+
+static double median(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static void note_add(ofm_detect_info *info, const char *fmt, const char *a,
+                     const char *b)
+{
+    size_t l = strlen(info->note);
+    if (l + 1 >= sizeof info->note)
+        return;
+    snprintf(info->note + l, sizeof info->note - l, fmt, a, b);
+}
+
+int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
+                      ofm_events *out, ofm_detect_info *info_out, ofm_error *err)
+{
+    static const char *const heel_names[] = {"HEE", "ANK", NULL};
+    static const char *const toe_names[] = {"TOE", "HLX", "D1M", "P1M", NULL};
+    ofm_detect_info info_local, *info = info_out ? info_out : &info_local;
+    memset(info, 0, sizeof *info);
+    ofm_events_init(out);
+    if (c->point_rate <= 0.0 || !isfinite(c->point_rate))
+        return ofm_error_set(err, OFM_EFORMAT, "POINT:RATE is %g, not a rate", c->point_rate);
+    double rate = c->point_rate;
+    double t0 = (double)(c->first_frame - 1) / rate;
+
+    long heel[2], toe[2];
+    const char *hname[2] = {"", ""}, *tname[2] = {"", ""};
+    for (int s = 0; s < 2; s++) {
+        heel[s] = find_side(c, s, heel_names, &hname[s]);
+        toe[s] = find_side(c, s, toe_names, &tname[s]);
+    }
+    pelvis pv;
+    int have_pelvis = find_pelvis(c, &pv) == 0;
+
+    candlist kin = {0, 0, NULL}, frc = {0, 0, NULL};
+    double *sig = NULL, *tmp = NULL, *pos = NULL;
+    contact *ct = NULL;
+    size_t nct = 0;
+    int rc = -1;
+
+    if (method != OFM_DETECT_FORCE) {
+        double d[2];
+        int sides = 0;
+        if (!have_pelvis) {
+            if (method == OFM_DETECT_KINEMATIC) {
+                ofm_error_set(err, OFM_EMODEL,
+                              "no pelvis marker (SACR, LPSI+RPSI or LASI+RASI) for kinematic events");
+                goto done;
+            }
+        } else if (walking_direction(c, &pv, heel, toe, d)) {
+            if (method == OFM_DETECT_KINEMATIC) {
+                ofm_error_set(err, OFM_EMODEL, "no walking direction: the pelvis does not "
+                                               "progress and no foot has heel and toe");
+                goto done;
+            }
+        } else {
+            size_t n = c->nframes;
+            sig = malloc((n ? n : 1) * sizeof *sig);
+            tmp = malloc((n ? n : 1) * sizeof *tmp);
+            pos = malloc((n ? n : 1) * sizeof *pos);
+            if (!sig || !tmp || !pos) {
+                ofm_error_set(err, OFM_ENOMEM, "out of memory for %zu frames", n);
+                goto done;
+            }
+            note_add(info, "pelvis %s%s", pv.name, "");
+            for (int s = 0; s < 2; s++) {
+                const char *sn = s == SIDE_L ? "left" : "right";
+                for (int kind = 0; kind < 2; kind++) {
+                    long m = kind == 0 ? heel[s] : toe[s];
+                    if (m < 0) {
+                        note_add(info, "; %s: no %s marker", sn, kind == 0 ? "heel (HEE/ANK)" : "toe (TOE/HLX/D1M/P1M)");
+                        continue;
+                    }
+                    relative_signal(c, &pv, m, d, sig);
+                    double range = robust_range(sig, n, tmp);
+                    if (range < 50.0) /* the foot does not swing: no steps */
+                        continue;
+                    size_t k = extrema(sig, n, kind == 0 ? 1.0 : -1.0, PROMINENCE * range, pos, n);
+                    for (size_t i = 0; i < k; i++) {
+                        cand cd = {t0 + pos[i] / rate, s, kind, 0, 0, m};
+                        if (push(&kin, cd, err))
+                            goto done;
+                    }
+                    sides |= 1 << s;
+                }
+                note_add(info, "; %s %s", sn, heel[s] >= 0 ? c->point_labels[heel[s]] : "-");
+                note_add(info, "/%s%s", toe[s] >= 0 ? c->point_labels[toe[s]] : "-", "");
+            }
+            if (!sides && method == OFM_DETECT_KINEMATIC) {
+                ofm_error_set(err, OFM_EMODEL, "no heel (HEE/ANK) or toe (TOE) marker moves "
+                                               "relative to the pelvis: no steps to detect");
+                goto done;
+            }
+        }
+    }
+
+    if (method != OFM_DETECT_KINEMATIC) {
+        if (force_contacts(c, heel, toe, &ct, &nct, &info->nplates, err))
+            goto done;
+        if (info->nplates == 0 && method == OFM_DETECT_FORCE) {
+            ofm_error_set(err, OFM_EMODEL, "no force plates (FORCE_PLATFORM:USED) for force events");
+            goto done;
+        }
+        for (size_t i = 0; i < nct; i++) {
+            if (ct[i].t_on >= 0.0) {
+                cand cd = {ct[i].t_on, ct[i].side, 0, 1, 0, -1};
+                if (push(&frc, cd, err))
+                    goto done;
+            }
+            if (ct[i].t_off >= 0.0) {
+                cand cd = {ct[i].t_off, ct[i].side, 1, 1, 0, -1};
+                if (push(&frc, cd, err))
+                    goto done;
+            }
+        }
+    }
+
+    /* auto: pair plate and kinematic events of one contact; the plate
+     * event replaces the kinematic one, and the median difference shifts
+     * the kinematic events the plates did not decide. */
+    if (method == OFM_DETECT_AUTO && frc.n && kin.n) {
+        double diff_sk[2][2][16], diff_k[2][32];
+        size_t nsk[2][2] = {{0, 0}, {0, 0}}, nk[2] = {0, 0};
+        for (size_t i = 0; i < frc.n; i++) {
+            cand *f = &frc.v[i];
+            cand *best = NULL;
+            for (size_t j = 0; j < kin.n; j++) {
+                cand *k = &kin.v[j];
+                if (k->side == f->side && k->kind == f->kind && fabs(k->t - f->t) <= MATCH_S &&
+                    (!best || fabs(k->t - f->t) < fabs(best->t - f->t)))
+                    best = k;
+            }
+            if (!best)
+                continue;
+            best->matched = 1;
+            double dt = f->t - best->t;
+            if (nsk[f->side][f->kind] < 16)
+                diff_sk[f->side][f->kind][nsk[f->side][f->kind]++] = dt;
+            if (nk[f->kind] < 32)
+                diff_k[f->kind][nk[f->kind]++] = dt;
+        }
+        for (int kind = 0; kind < 2; kind++) {
+            double all = nk[kind] ? median(diff_k[kind], nk[kind]) : 0.0;
+            info->offset[kind] = all;
+            double per_side[2];
+            for (int s = 0; s < 2; s++)
+                per_side[s] = nsk[s][kind] ? median(diff_sk[s][kind], nsk[s][kind]) : all;
+            for (size_t j = 0; j < kin.n; j++) {
+                cand *k = &kin.v[j];
+                if (k->kind != kind || k->matched)
+                    continue;
+                /* shifted only where the markers still exist */
+                double fi = (k->t + per_side[k->side] - t0) * rate;
+                long f = lround(fi);
+                double v[3];
+                if (f >= 0 && f < (long)c->nframes && valid(c, (size_t)f, k->marker) &&
+                    pelvis_at(c, &pv, (size_t)f, v))
+                    k->t += per_side[k->side];
+            }
+        }
+    }
+
+    /* the output: plate events, then kinematic events not replaced */
+    for (int pass = 0; pass < 2; pass++) {
+        candlist *l = pass == 0 ? &frc : &kin;
+        for (size_t i = 0; i < l->n; i++) {
+            const cand *cd = &l->v[i];
+            if (pass == 1 && cd->matched)
+                continue;
+            if (pass == 1 && method == OFM_DETECT_AUTO) {
+                /* a kinematic event close to a plate event of that foot and
+                 * kind that was not paired is a duplicate */
+                int dup = 0;
+                for (size_t j = 0; j < frc.n && !dup; j++)
+                    dup = frc.v[j].side == cd->side && frc.v[j].kind == cd->kind &&
+                          fabs(frc.v[j].t - cd->t) <= MATCH_S;
+                if (dup)
+                    continue;
+            }
+            /* inside the frames where the markers exist: the trial's */
+            double fi = (cd->t - t0) * rate;
+            if (fi < 0.0)
+                fi = 0.0;
+            if (fi > (double)c->nframes - 1)
+                continue;
+            ofm_event e = ofm_event_make(cd->side == SIDE_L ? OFM_CONTEXT_LEFT : OFM_CONTEXT_RIGHT,
+                                         cd->kind == 0 ? OFM_EVENT_FOOT_STRIKE : OFM_EVENT_FOOT_OFF,
+                                         cd->t, rate,
+                                         cd->force ? OFM_SOURCE_FORCE : OFM_SOURCE_KINEMATIC);
+            if (e.frame < c->first_frame)
+                e.frame = c->first_frame;
+            if (e.frame > c->first_frame + (long)c->nframes - 1)
+                e.frame = c->first_frame + (long)c->nframes - 1;
+            if (ofm_events_add(out, &e, err))
+                goto done;
+            if (cd->force)
+                info->nforce++;
+            else
+                info->nkinematic++;
+        }
+    }
+    ofm_events_sort(out);
+    rc = 0;
+done:
+    free(kin.v);
+    free(frc.v);
+    free(sig);
+    free(tmp);
+    free(pos);
+    free(ct);
+    return rc;
+}
