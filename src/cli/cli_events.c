@@ -7,10 +7,10 @@
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
+#include "cli/cli_opt.h"
 #include "ofm/c3d.h"
 #include "ofm/gait.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -72,56 +72,75 @@ static void print_events(const ofm_events *ev, int json)
     }
 }
 
+typedef struct events_opts {
+    const char *in, *out;
+    ofm_detect_method method;
+    int replace, json;
+} events_opts;
+
+enum { E_OUTPUT = 1, E_METHOD, E_REPLACE, E_JSON };
+
+static const cli_opt events_table[] = {
+    {"output", 'o', CLI_VALUE, E_OUTPUT},
+    {"method", 0, CLI_VALUE, E_METHOD},
+    {"replace", 0, CLI_FLAG, E_REPLACE},
+    {"json", 0, CLI_FLAG, E_JSON},
+};
+
+static void events_usage(FILE *f)
+{
+    fputs(usage_text, f);
+}
+
+static int events_option(void *ctx, int id, const char *name, const char *v)
+{
+    events_opts *o = ctx;
+    switch (id) {
+    case E_OUTPUT: o->out = v; break;
+    case E_REPLACE: o->replace = 1; break;
+    case E_JSON: o->json = 1; break;
+    case E_METHOD:
+        if (cli_eq_nocase(v, "auto"))
+            o->method = OFM_DETECT_AUTO;
+        else if (cli_eq_nocase(v, "kinematic"))
+            o->method = OFM_DETECT_KINEMATIC;
+        else if (cli_eq_nocase(v, "force"))
+            o->method = OFM_DETECT_FORCE;
+        else
+            return cli_fail("events", OFM_EUSAGE, "%s is auto, kinematic or force, not '%s'",
+                            name, v);
+        break;
+    }
+    return 0;
+}
+
+static int events_operand(void *ctx, const char *arg)
+{
+    events_opts *o = ctx;
+    if (o->in)
+        return cli_fail("events", OFM_EUSAGE, "unexpected argument '%s' (one TRIAL.c3d)", arg);
+    o->in = arg;
+    return 0;
+}
+
 int cmd_events(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"output", required_argument, NULL, 'o'},
-        {"method", required_argument, NULL, 'm'},
-        {"replace", no_argument, NULL, 'r'},
-        {"json", no_argument, NULL, 'j'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    const char *out = NULL;
-    ofm_detect_method method = OFM_DETECT_AUTO;
-    int replace = 0, json = 0, ch;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'o':
-            out = optarg;
-            break;
-        case 'm':
-            if (!strcmp(optarg, "auto"))
-                method = OFM_DETECT_AUTO;
-            else if (!strcmp(optarg, "kinematic"))
-                method = OFM_DETECT_KINEMATIC;
-            else if (!strcmp(optarg, "force"))
-                method = OFM_DETECT_FORCE;
-            else
-                return cli_fail("events", OFM_EUSAGE,
-                                "--method is auto, kinematic or force, not '%s'", optarg);
-            break;
-        case 'r':
-            replace = 1;
-            break;
-        case 'j':
-            json = 1;
-            break;
-        case 'h':
-            fputs(usage_text, stdout);
-            return 0;
-        case ':':
-            return cli_fail("events", OFM_EUSAGE, "option '%s' needs a value", argv[optind - 1]);
-        default:
-            return cli_fail("events", OFM_EUSAGE, "unknown option '%s' (ofm events --help)",
-                            argv[optind - 1]);
-        }
+    events_opts o;
+    memset(&o, 0, sizeof o);
+    o.method = OFM_DETECT_AUTO;
+    cli_cmd cmd = {"events", events_table, sizeof events_table / sizeof events_table[0], NULL,
+                   events_usage, events_option, events_operand, &o, {0}, 0};
+    int prc = cli_parse(&cmd, argc, argv);
+    if (prc >= 0)
+        return prc;
+    if (!o.in) {
+        events_usage(stderr);
+        return OFM_EUSAGE;
     }
-    if (optind != argc - 1)
-        return cli_fail("events", OFM_EUSAGE, "%s (ofm events --help)",
-                        optind >= argc ? "give one TRIAL.c3d" : "give only one TRIAL.c3d");
-    const char *in = argv[optind];
+    const char *out = o.out;
+    ofm_detect_method method = o.method;
+    int replace = o.replace, json = o.json;
+    const char *in = o.in;
     if (out) {
         const char *outs[] = {out}, *ins[] = {in};
         int bad = cli_check_outputs("events", outs, 1, ins, 1);
@@ -141,20 +160,20 @@ int cmd_events(int argc, char **argv)
         rc = cli_fail("events", err.code, "%s: %s", in, err.msg);
         goto done;
     }
+    fprintf(stderr, "ofm events: %s: %zu events: %zu of the trial's kept", in, ev.n, ev.n - ndet);
     if (ndet)
-        fprintf(stderr, "ofm events: %s: detected %zu events (%zu from force plates, %zu from "
-                        "markers: %s)\n", in, ndet, info.nforce, info.nkinematic, info.note);
-    else
-        fprintf(stderr, "ofm events: %s: kept the trial's %zu events\n", in, ev.n);
+        fprintf(stderr, ", %zu detected (%zu from force plates, %zu from markers: %s)", ndet,
+                info.nforce, info.nkinematic, info.note);
+    if (ev.n == 0)
+        fprintf(stderr, "; none found (%s%sno heel/toe markers over a plate)",
+                info.note, info.note[0] ? "; " : "");
+    fputc('\n', stderr);
     if (out) {
         if (ofm_events_write(c, &ev, &err)) {
             rc = cli_fail("events", err.code, "%s", err.msg);
             goto done;
         }
-        cli_signals held;
-        cli_signals_hold(&held);
         rc = ofm_c3d_write(c, out, &err);
-        cli_signals_release(&held);
         if (rc) {
             rc = cli_fail("events", rc, "%s", err.msg);
             goto done;

@@ -566,9 +566,9 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     size_t nct = 0;
     int rc = -1;
 
+    int sides = 0;
     if (method != OFM_DETECT_FORCE) {
         double d[2];
-        int sides = 0;
         if (!have_pelvis) {
             if (method == OFM_DETECT_KINEMATIC) {
                 ofm_error_set(err, OFM_EMODEL,
@@ -641,6 +641,13 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                     goto done;
             }
         }
+    }
+
+    if (method == OFM_DETECT_AUTO && !sides && info->nplates == 0) {
+        ofm_error_set(err, OFM_EMODEL, "nothing to detect events from: no pelvis (SACR, "
+                                       "LPSI+RPSI, LASI+RASI) with heel (HEE/ANK) or toe "
+                                       "(TOE) markers, and no force plates");
+        goto done;
     }
 
     /* auto: pair plate and kinematic events of one contact; the plate

@@ -219,12 +219,8 @@ static int read_group(const ofm_c3d *c, const char *name, ofm_events *out,
     const ofm_c3d_param *times = ofm_c3d_find_param(c, "EVENT", "TIMES");
     double used_d = -1.0;
     int has_used = ofm_c3d_param_number(c, "EVENT", "USED", 0, &used_d) == 0;
-    if (!times)
-        return has_used && used_d > 0.0
-                   ? ofm_error_set(err, OFM_EFORMAT,
-                                   "%s: EVENT:USED is %g but EVENT:TIMES is missing",
-                                   name, used_d)
-                   : 0;
+    if (!times) /* no times, no events (a file cut short loses TIMES) */
+        return 0;
     if (times->type == OFM_C3D_CHAR || times->ndim < 1 || times->dims[0] != 2 ||
         (times->ndim == 1 && times->count != 2))
         return ofm_error_set(err, OFM_EFORMAT,

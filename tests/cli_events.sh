@@ -1,0 +1,48 @@
+#!/bin/bash
+# cli_events.sh — `ofm events`: keeping the lab's events, detecting with
+# --replace, Nexus's layout in the output, every other group kept, errors.
+set -u
+OFM=${OFM_CLI:-./build/ofm}
+case "$OFM" in /*) ;; *) OFM=$PWD/$OFM ;; esac
+SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
+fail=0
+check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+
+"$OFM" events >/dev/null 2>&1; check '[ $? -eq 2 ]'
+"$OFM" events --help | grep -q 'usage: ofm events'; check '[ $? -eq 0 ]'
+"$OFM" events x.c3d --method psychic 2>"$T/err"; check '[ $? -eq 2 ]'
+check 'grep -q "auto, kinematic or force" "$T/err"'
+"$OFM" events /nonexistent.c3d 2>/dev/null; check '[ $? -eq 3 ]'
+
+S=$SHARED/data/c3d/c3d.org/sample_09/PlugInC3D.c3d
+[ -f "$S" ] || { echo "sample_09 not found (set OFM_SHARED or put the shared folder beside the checkout): skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+
+# the lab's events are kept, as the file has them
+"$OFM" events "$S" -o "$T/kept.c3d" >"$T/kept.txt" 2>"$T/err"; check '[ $? -eq 0 ]'
+check 'grep -q "8 of the trial.s kept" "$T/err"'
+check '[ $(grep -c " file$" "$T/kept.txt") -eq 8 ]'
+"$OFM" c3d info "$S" >"$T/in.info"; "$OFM" c3d info "$T/kept.c3d" >"$T/out.info"
+check 'diff <(grep -A8 "trial events" "$T/in.info") <(grep -A8 "trial events" "$T/out.info")'
+# every group and parameter kept
+check 'diff <(grep -A20 "^groups" "$T/in.info") <(grep -A20 "^groups" "$T/out.info")'
+
+# --replace: detected; JSON parses; force-only finds the two plate contacts
+"$OFM" events "$S" --replace --method force --json -o "$T/force.c3d" >"$T/force.json" 2>/dev/null
+check '[ $? -eq 0 ]'
+check '/usr/bin/python3 -c "import json,sys; e=json.load(open(sys.argv[1])); assert len(e)==4 and all(x[\"source\"]==\"force\" for x in e)" "$T/force.json"'
+check '[ $("$OFM" c3d info "$T/force.c3d" | grep -c "Foot ") -eq 4 ]'
+# the written events read back the same (frames and labels)
+"$OFM" events "$T/force.c3d" --json >"$T/back.json" 2>/dev/null
+check '/usr/bin/python3 -c "import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); assert [(x[\"context\"],x[\"label\"],x[\"frame\"]) for x in a]==[(x[\"context\"],x[\"label\"],x[\"frame\"]) for x in b]" "$T/force.json" "$T/back.json"'
+
+# a trial without plates: force fails with a message, exit 5, no output
+"$OFM" events "$SHARED/data/openofm/Default/dynamic.c3d" --method force -o "$T/no.c3d" 2>"$T/err"
+check '[ $? -eq 5 ]'
+check 'grep -q "no force plates" "$T/err"'
+check '[ ! -e "$T/no.c3d" ]'
+# never overwrite the input
+cp "$S" "$T/in.c3d"
+"$OFM" events "$T/in.c3d" -o "$T/in.c3d" 2>/dev/null; check '[ $? -eq 2 ]'
+check 'cmp -s "$S" "$T/in.c3d"'
+exit $fail
