@@ -33,6 +33,16 @@ file(GLOB_RECURSE OFM_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/c3d/*.c ${CMAKE_SOURCE_DIR}/src/geom/*.c
   ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/util/*.c
   ${CMAKE_SOURCE_DIR}/src/gait/*.c ${CMAKE_SOURCE_DIR}/src/report/*.c)
+# The platform module: the one place the operating system is chosen.
+if(WIN32)
+  set(OFM_PLATFORM_SOURCE ${CMAKE_SOURCE_DIR}/src/platform/platform_win.c)
+  set(OFM_PLATFORM_LIBS shell32)
+else()
+  set(OFM_PLATFORM_SOURCE ${CMAKE_SOURCE_DIR}/src/platform/platform_posix.c)
+  find_package(Threads REQUIRED)
+  set(OFM_PLATFORM_LIBS Threads::Threads)
+endif()
+list(APPEND OFM_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/platform/glob.c ${OFM_PLATFORM_SOURCE})
 
 add_library(ofm_objects OBJECT ${OFM_CORE_SOURCES})
 target_include_directories(ofm_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -41,18 +51,34 @@ set_target_properties(ofm_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISI
 add_library(ofm_static STATIC $<TARGET_OBJECTS:ofm_objects>)
 set_target_properties(ofm_static PROPERTIES OUTPUT_NAME ofm)
 target_include_directories(ofm_static PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(ofm_static PUBLIC m)
+target_link_libraries(ofm_static PUBLIC m ${OFM_PLATFORM_LIBS})
 
 add_library(ofm_shared SHARED $<TARGET_OBJECTS:ofm_objects>)
 set_target_properties(ofm_shared PROPERTIES OUTPUT_NAME ofm VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(ofm_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(ofm_shared PUBLIC m)
+target_link_libraries(ofm_shared PUBLIC m ${OFM_PLATFORM_LIBS})
 
 # Command line program build/ofm.
 file(GLOB OFM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(ofm ${OFM_CLI_SOURCES})
 target_include_directories(ofm PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(ofm PRIVATE ofm_static)
+# A statically linked `ofm` starts faster (no dynamic loader, no libc/libm
+# relocations: about 35 fewer page faults and 0.5 ms a run here) and runs
+# anywhere as one file. Used when the toolchain can link -static (not with
+# the sanitizers, not on macOS); OFM_STATIC_EXE=OFF gives a dynamic one.
+option(OFM_STATIC_EXE "Link the ofm program statically where the platform allows" ON)
+if(OFM_STATIC_EXE AND NOT APPLE AND NOT OFM_SANITIZE AND NOT OFM_FUZZ)
+  include(CheckCSourceCompiles)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -static)
+  set(CMAKE_REQUIRED_LIBRARIES m)
+  check_c_source_compiles("#include <math.h>\n#include <stdio.h>\nint main(int c, char **v) { (void)v; printf(\"%g\", sqrt((double)c)); return 0; }" OFM_CAN_LINK_STATIC)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  unset(CMAKE_REQUIRED_LIBRARIES)
+  if(OFM_CAN_LINK_STATIC)
+    target_link_options(ofm PRIVATE -static)
+  endif()
+endif()
 
 # Install: library, headers, program, pkg-config file, man page.
 include(GNUInstallDirs)
@@ -76,6 +102,11 @@ if(OFM_TESTS)
 endif()
 if(OFM_BENCH)
   add_subdirectory(bench)
+endif()
+# MATLAB/Octave MEX gateway: built with mkoctfile when found (matlab/CMakeLists.txt)
+option(OFM_MEX "Build the Octave MEX gateway into build/matlab/ when mkoctfile is found" ON)
+if(OFM_MEX AND NOT OFM_SANITIZE AND NOT OFM_FUZZ AND NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(matlab)
 endif()
 if(OFM_FUZZ)
   add_subdirectory(fuzz)

@@ -2,11 +2,11 @@
  * c3d_file.h — opening an input file: C3D, calibration file, settings file.
  *
  * Owns: nothing beyond what each call hands back (an open FILE, or a
- * malloc'd buffer, both the caller's). It is the one place that asks the
- * operating system what kind of file a path names (fstat, in c3d_read.c);
- * only regular files are read, because a pipe, device (/dev/zero) or
- * socket can block or never end and a directory reads as an error. When
- * src/platform/ offers the file-kind query, these move behind it.
+ * malloc'd buffer, both the caller's). Every input reader opens its file
+ * here, so all of them ask what kind of file a path names (the platform
+ * module's plat_stat_path/plat_stat_file) and read only regular files: a
+ * pipe, device (/dev/zero) or socket can block or never end, and a folder
+ * reads as an error.
  */
 #ifndef OFM_C3D_FILE_H
 #define OFM_C3D_FILE_H

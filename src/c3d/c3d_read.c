@@ -8,6 +8,7 @@
  */
 #include "c3d/c3d_priv.h"
 #include "c3d/c3d_file.h"
+#include "platform/platform.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -15,7 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 /* The input: bytes [0, len) are in memory at b; the file is flen bytes.
  * From memory len == flen. From a file (f != NULL) only the header and
@@ -1101,88 +1101,6 @@ int ofm_c3d_read_mem(const void *buf, size_t len, const char *name,
     if (!buf)
         return fail(&r, 0, "%s", "file too short for a C3D header (512 bytes)");
     return read_with(&r, out);
-}
-
-/* ---- input files (see c3d_file.h) -------------------------------------------- */
-
-static const char *file_kind(mode_t m)
-{
-    if (S_ISDIR(m))
-        return "a directory";
-    if (S_ISFIFO(m))
-        return "a pipe";
-    if (S_ISCHR(m) || S_ISBLK(m))
-        return "a device";
-    if (S_ISSOCK(m))
-        return "a socket";
-    return "not a plain file";
-}
-
-int ofm_input_open(const char *path, FILE **f, size_t *size, ofm_error *err)
-{
-    *f = NULL;
-    *size = 0;
-    /* stat first: opening a FIFO for reading blocks until it has a writer */
-    struct stat st;
-    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
-        return ofm_error_set(err, OFM_EIO, "%s: not a regular file (%s); give a file",
-                             path, file_kind(st.st_mode));
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
-    /* fstat the open file too: the path may have changed in between */
-    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
-        fclose(fp);
-        return ofm_error_set(err, OFM_EIO, "%s: not a regular file (%s); give a file",
-                             path, file_kind(st.st_mode));
-    }
-    if (st.st_size < 0 || (uint64_t)st.st_size > (uint64_t)LONG_MAX ||
-        (uint64_t)st.st_size > (uint64_t)SIZE_MAX) {
-        fclose(fp);
-        return ofm_error_set(err, OFM_EIO, "%s: too large to read", path);
-    }
-    *f = fp;
-    *size = (size_t)st.st_size;
-    return OFM_OK;
-}
-
-int ofm_input_read(const char *path, size_t max, const char *kind, char **buf,
-                   size_t *len, ofm_error *err)
-{
-    *buf = NULL;
-    *len = 0;
-    FILE *f;
-    size_t size;
-    int rc = ofm_input_open(path, &f, &size, err);
-    if (rc)
-        return rc;
-    if (size > max) {
-        fclose(f);
-        return ofm_error_set(err, OFM_EFORMAT, "%s: larger than %zu bytes, not a %s file",
-                             path, max, kind);
-    }
-    /* read at most max + 1 bytes: the file may grow while it is read */
-    char *b = malloc(size + 2);
-    if (!b) {
-        fclose(f);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    }
-    size_t n = fread(b, 1, size + 1, f);
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(b);
-        return ofm_error_set(err, OFM_EIO, "%s: read error", path);
-    }
-    if (n > max) {
-        free(b);
-        return ofm_error_set(err, OFM_EFORMAT, "%s: larger than %zu bytes, not a %s file",
-                             path, max, kind);
-    }
-    b[n] = '\0';
-    *buf = b;
-    *len = n;
-    return OFM_OK;
 }
 
 int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
