@@ -8,6 +8,8 @@
 #ifndef OFM_CLI_H
 #define OFM_CLI_H
 
+#include <stddef.h>
+
 int cmd_c3d(int argc, char **argv);       /* cli_c3d.c */
 int cmd_static(int argc, char **argv);    /* cli_model.c */
 int cmd_dynamic(int argc, char **argv);   /* cli_model.c */
@@ -17,6 +19,9 @@ int cmd_demo(int argc, char **argv);      /* cli_demo.c */
 int cmd_validate(int argc, char **argv);  /* cli_validate.c */
 int cmd_plot(int argc, char **argv);      /* cli_plot.c */
 int cmd_batch(int argc, char **argv);     /* cli_batch.c */
+int cmd_cycles(int argc, char **argv);    /* cli_cycles.c */
+int cmd_norms(int argc, char **argv);     /* cli_norms.c */
+int cmd_report(int argc, char **argv);    /* cli_report.c */
 
 /* Print "ofm <cmd>: <msg>\n" to stderr and return code. */
 int cli_fail(const char *cmd, int code, const char *fmt, ...)
@@ -24,5 +29,19 @@ int cli_fail(const char *cmd, int code, const char *fmt, ...)
 
 /* 1 when argv[i] is -h or --help. */
 int cli_is_help(const char *arg);
+
+/* The gait cycles (ofm/cycles.h) of processed trials, means computed;
+ * NULL after printing "ofm <cmd>: ..." with *rc the exit status
+ * (cli_cycles.c). */
+struct ofm_cycles;
+struct ofm_cycles *cli_load_cycles(const char *cmd, char **files, int nfiles,
+                                   size_t npoints, int *rc);
+/* The report of the given processed trials to out (cli_report.c); norms
+ * may be NULL. Returns the exit status after printing any error. */
+int cli_write_report(const char *cmd, char **files, int nfiles,
+                     const char *out, const char *norms, const char *title,
+                     int allow_mismatch, size_t npoints);
+/* --points N: 0, or prints the error and returns OFM_EUSAGE. */
+int cli_parse_points(const char *cmd, const char *arg, size_t *out);
 
 #endif

@@ -22,6 +22,9 @@ static const command commands[] = {
     {"compare", cmd_compare, "per-channel RMSE between two processed trials"},
     {"plot", cmd_plot, "plot the OFM angles of a processed trial (SVG/PNG)"},
     {"batch", cmd_batch, "process every walking trial of a session tree"},
+    {"cycles", cmd_cycles, "gait cycles of processed trials, time-normalised (CSV)"},
+    {"norms", cmd_norms, "build a normative band from control trials"},
+    {"report", cmd_report, "the clinical foot report of a session (HTML)"},
     {"c3d", cmd_c3d, "inspect, export or copy a C3D file"},
 };
 

@@ -226,3 +226,66 @@ void svg_legend_item(FILE *f, double x, double y, const char *color,
             dashed ? " stroke-dasharray=\"5,3\"" : "");
     svg_text(f, x + 30, y, 11, "start", 0, 0, NULL, label);
 }
+
+void svg_begin_inline(FILE *f, const char *id, int width, int height)
+{
+    fputs("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"", f);
+    if (id) {
+        fputs(" id=\"", f);
+        put_escaped(f, id);
+        fputc('"', f);
+    }
+    fprintf(f, " width=\"100%%\" viewBox=\"0 0 %d %d\" "
+               "preserveAspectRatio=\"xMidYMid meet\">\n"
+               "<rect x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" "
+               "fill=\"#ffffff\"/>\n",
+            width, height, width, height);
+}
+
+static double clamp_y(const svg_axes *a, double py)
+{
+    if (py < a->py)
+        return a->py;
+    if (py > a->py + a->ph)
+        return a->py + a->ph;
+    return py;
+}
+
+void svg_band(FILE *f, const svg_axes *a, const double *x, const double *lo,
+              const double *hi, size_t stride, size_t n, const char *fill,
+              double opacity)
+{
+    size_t i = 0;
+    while (i < n) {
+        while (i < n && !(isfinite(lo[i * stride]) && isfinite(hi[i * stride]) &&
+                          isfinite(x[i])))
+            i++;
+        size_t b = i;
+        while (i < n && isfinite(lo[i * stride]) && isfinite(hi[i * stride]) &&
+               isfinite(x[i]))
+            i++;
+        if (i - b < 2)
+            continue;
+        fprintf(f, "<polygon fill=\"%s\" fill-opacity=\"%.2f\" "
+                   "stroke=\"none\" points=\"", fill, opacity);
+        for (size_t k = b; k < i; k++)
+            fprintf(f, "%s%.2f,%.2f", k > b ? " " : "", map_x(a, x[k]),
+                    clamp_y(a, map_y(a, hi[k * stride])));
+        for (size_t k = i; k-- > b;)
+            fprintf(f, " %.2f,%.2f", map_x(a, x[k]),
+                    clamp_y(a, map_y(a, lo[k * stride])));
+        fputs("\"/>\n", f);
+    }
+}
+
+void svg_vline(FILE *f, const svg_axes *a, double x, const char *color,
+               double width, int dashed)
+{
+    if (!isfinite(x) || x < a->x0 || x > a->x1)
+        return;
+    double px = map_x(a, x);
+    fprintf(f, "<line x1=\"%.2f\" y1=\"%.1f\" x2=\"%.2f\" y2=\"%.1f\" "
+               "stroke=\"%s\" stroke-width=\"%.1f\"%s/>\n",
+            px, a->py, px, a->py + a->ph, color, width,
+            dashed ? " stroke-dasharray=\"4,3\"" : "");
+}

@@ -52,6 +52,21 @@ void svg_polyline(FILE *f, const svg_axes *a, const double *x, size_t xstride,
                   const double *y, size_t ystride, size_t n,
                   const char *color, double width, int dashed);
 
+/* An <svg> element to sit inside an HTML page: no XML declaration, an id
+ * (may be NULL), scaling to its container (width 100%) with the given
+ * viewBox size, and a white background. Close with svg_end(). */
+void svg_begin_inline(FILE *f, const char *id, int width, int height);
+
+/* A filled band between lo[i*stride] and hi[i*stride] over x[i] (n points);
+ * NaN samples split it into separate polygons. opacity 0..1. */
+void svg_band(FILE *f, const svg_axes *a, const double *x, const double *lo,
+              const double *hi, size_t stride, size_t n, const char *fill,
+              double opacity);
+
+/* A vertical line at data x over the whole plot height. */
+void svg_vline(FILE *f, const svg_axes *a, double x, const char *color,
+               double width, int dashed);
+
 /* A short legend entry: a line sample and a label at (x, y). */
 void svg_legend_item(FILE *f, double x, double y, const char *color,
                      int dashed, const char *label);

@@ -1,0 +1,169 @@
+/*
+ * cycles.h — gait cycles of processed walking trials: the OFM curves of
+ * every cycle time-normalised to 0-100 %, discrete values, spatio-temporal
+ * values, and mean +/- SD per side across the trials of a session.
+ *
+ * Owns: an ofm_cycles set and everything hanging off it (trials, cycles,
+ * curves, exclusions, means); ofm_cycles_free() releases all of it.
+ *
+ * Conventions (docs/gait.md)
+ *  - A gait cycle of one side runs from a foot strike to the next foot
+ *    strike of the same side. Frames are the file's 1-based frame numbers.
+ *  - Point p of npoints lies at frame s + p (s' - s) / (npoints - 1),
+ *    s and s' the two strikes; its value is the linear interpolation in
+ *    time of the two neighbouring frames (the frame itself when it falls on
+ *    one). When either neighbour is invalid the point is invalid (NaN):
+ *    nothing is interpolated across a gap.
+ *  - Foot off is the first foot off of the side strictly between the two
+ *    strikes; without one, foot off %, stance % and the foot-off and
+ *    stance/swing discrete values are NaN.
+ *  - Channels are the OFM angle and scalar outputs, named without the side
+ *    prefix (TIBA, HFTBA, ..., ArchHeightIndex), components X, Y, Z as in
+ *    the file. A cycle with any invalid point in a channel is left out of
+ *    that channel's mean and listed in `excluded` with the reason.
+ */
+#ifndef OFM_CYCLES_H
+#define OFM_CYCLES_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "ofm/c3d.h"
+#include "ofm/error.h"
+#include "ofm/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { OFM_CYCLE_POINTS = 101, OFM_CYCLE_MAX_POINTS = 10001 };
+
+/* The channels cycles are cut from, in this order. */
+enum { OFM_CYCLE_NCHANNELS = 9 };
+const char *ofm_cycle_channel_name(size_t ch);   /* "TIBA", ... */
+/* Index of a channel name (without side prefix), or -1. */
+long ofm_cycle_channel_index(const char *name);
+
+/* Discrete values per cycle, channel and component. */
+typedef enum {
+    OFM_DISC_AT_STRIKE = 0,  /* at foot strike */
+    OFM_DISC_AT_OFF,         /* at foot off */
+    OFM_DISC_STANCE_MIN,     /* over the frames from strike to foot off */
+    OFM_DISC_STANCE_MAX,
+    OFM_DISC_STANCE_RANGE,
+    OFM_DISC_SWING_MIN,      /* over the frames from foot off to next strike */
+    OFM_DISC_SWING_MAX,
+    OFM_DISC_SWING_RANGE,
+    OFM_DISC_N
+} ofm_discrete;
+/* "at_foot_strike", "at_foot_off", "stance_min", ... */
+const char *ofm_discrete_name(int d);
+
+/* Per-trial information taken from the file. */
+typedef struct ofm_cycle_trial {
+    char name[256];          /* as given (usually the file name) */
+    char subject[64];        /* SUBJECTS:NAMES, "" when absent */
+    ofm_version version;     /* PROCESSING:OFMVersion; v1.0 when absent */
+    char options[256];       /* model options from PROCESSING, one line */
+    long first_frame;
+    size_t nframes;
+    double rate;
+    int has_channel[2][OFM_CYCLE_NCHANNELS]; /* [side][ch] */
+    size_t invalid[2][OFM_CYCLE_NCHANNELS];  /* invalid frames per channel */
+} ofm_cycle_trial;
+
+typedef struct ofm_cycle {
+    size_t trial;            /* index into ofm_cycles.trials */
+    int side;                /* OFM_LEFT / OFM_RIGHT */
+    int number;              /* 1, 2, ... per trial and side */
+    long strike, next_strike;/* file frame numbers */
+    long foot_off;           /* file frame number, -1 when none */
+    double foot_off_pct;     /* % of the cycle, NaN when none */
+    double stride_time;      /* s */
+    double cadence;          /* steps per minute: 120 / stride time */
+    double stance_pct;       /* = foot_off_pct */
+    /* curve[(ch * 3 + comp) * npoints + p]; NaN = invalid */
+    double *curve;
+    /* discrete[(ch * 3 + comp) * OFM_DISC_N + d]; NaN = undefined */
+    double *discrete;
+} ofm_cycle;
+
+/* A cycle left out of one channel's mean. */
+typedef struct ofm_cycle_exclusion {
+    size_t cycle;            /* index into ofm_cycles.cycles */
+    size_t channel;
+    char reason[96];
+} ofm_cycle_exclusion;
+
+typedef struct ofm_cycles {
+    size_t npoints;
+    ofm_version version;     /* of the trials (all the same) */
+    size_t ntrials, cap_trials;
+    ofm_cycle_trial *trials;
+    size_t ncycles, cap_cycles;
+    ofm_cycle *cycles;
+    /* filled by ofm_cycles_compute_means() */
+    size_t nexcluded, cap_excluded;
+    ofm_cycle_exclusion *excluded;
+    /* mean[side][(ch * 3 + comp) * npoints + p], NaN where no cycle counts;
+     * nmean[side][ch] = cycles in that channel's mean */
+    double *mean[2], *sd[2];
+    size_t nmean[2][OFM_CYCLE_NCHANNELS];
+    /* mean and SD of the discrete values over the cycles kept in each
+     * channel's mean: [side][(ch * 3 + comp) * OFM_DISC_N + d] */
+    double *disc_mean[2], *disc_sd[2];
+    /* spatio-temporal mean and SD per side over cycles (stance over those
+     * with a foot off): [side][0 stride time, 1 cadence, 2 stance %] */
+    double st_mean[2][3], st_sd[2][3];
+    size_t st_n[2][3];
+} ofm_cycles;
+
+/* An empty set; npoints 0 means OFM_CYCLE_POINTS. NULL on bad npoints
+ * (< 2 or > OFM_CYCLE_MAX_POINTS, err set) or out of memory. */
+ofm_cycles *ofm_cycles_new(size_t npoints, ofm_error *err);
+void ofm_cycles_free(ofm_cycles *s);
+
+/* Add the cycles of one processed trial (its OFM channels and its EVENT
+ * group's foot strikes and foot offs). name labels it in tables. A trial
+ * of another model version than the ones before is an error, as is a
+ * trial without any OFM channel. A trial without two foot strikes of a
+ * side simply gives no cycle of that side. */
+int ofm_cycles_add_c3d(ofm_cycles *s, const ofm_c3d *c, const char *name,
+                       ofm_error *err);
+
+/* The same from arrays: channels[side][ch] is nframes*3 (NaN = invalid)
+ * or NULL when absent; strikes/offs[side] ascending file frame numbers.
+ * info gives name, subject, version, options, first_frame, nframes, rate
+ * (has_channel and invalid are filled here). */
+int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
+                         const double *const channels[2][OFM_CYCLE_NCHANNELS],
+                         const long *const strikes[2], const size_t nstrikes[2],
+                         const long *const offs[2], const size_t noffs[2],
+                         ofm_error *err);
+
+/* Means, SDs and the exclusion list over every cycle added so far. */
+int ofm_cycles_compute_means(ofm_cycles *s, ofm_error *err);
+
+/* 1 when any trial has channel ch on any side. */
+int ofm_cycles_has_channel(const ofm_cycles *s, size_t ch);
+
+/* Tidy long table: trial,side,cycle,channel,component,percent,value (empty
+ * value where invalid), one row per point, every cycle. */
+int ofm_cycles_write_csv(const ofm_cycles *s, const char *path,
+                         ofm_error *err);
+/* Discrete and spatio-temporal values per cycle, then mean and SD rows:
+ * trial,side,cycle,channel,component,measure,value (docs/gait.md). */
+int ofm_cycles_write_discrete_csv(const ofm_cycles *s, const char *path,
+                                  ofm_error *err);
+/* Summary as JSON (trials, cycles with events and spatio-temporal values,
+ * exclusions, spatio-temporal means) to f. */
+int ofm_cycles_write_json(const ofm_cycles *s, FILE *f);
+
+/* Model version a processed file says (PROCESSING:OFMVersion), 0 when it
+ * says none (Vicon's files: v1.0). */
+ofm_version ofm_file_version(const ofm_c3d *c);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,158 @@
+/*
+ * cli_cycles.c — `ofm cycles OUT.c3d... -o cycles.csv [--discrete FILE]
+ * [--json] [--points N]`: the gait cycles of processed trials as a tidy
+ * long table (ofm/cycles.h does the work).
+ */
+#include "cli/cli.h"
+#include "cli/cli_common.h"
+#include "ofm/c3d.h"
+#include "ofm/cycles.h"
+#include "ofm/error.h"
+
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void cycles_usage(FILE *f)
+{
+    fputs("usage: ofm cycles OUT.c3d... -o cycles.csv [options]\n"
+          "\n"
+          "Cut processed walking trials into gait cycles (foot strike to the\n"
+          "next foot strike of the same side, from the files' EVENT group)\n"
+          "and time-normalise every OFM angle and ArchHeightIndex to 0-100 %.\n"
+          "Writes a tidy long table with the columns\n"
+          "  trial,side,cycle,channel,component,percent,value\n"
+          "(empty value where invalid; nothing is interpolated across a gap).\n"
+          "\n"
+          "options:\n"
+          "  -o, --output FILE    the cycles table (CSV)\n"
+          "  --discrete FILE      discrete values per cycle (at foot strike,\n"
+          "                       at foot off, min/max/range in stance and\n"
+          "                       swing), stride time, cadence, stance %, and\n"
+          "                       their mean and SD per side\n"
+          "  --json               a summary (cycles, events, exclusions,\n"
+          "                       spatio-temporal means) on standard output\n"
+          "  --points N           points per cycle (default 101)\n"
+          "  -h, --help           this help\n",
+          f);
+}
+
+ofm_cycles *cli_load_cycles(const char *cmd, char **files, int nfiles,
+                            size_t npoints, int *rc)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    ofm_cycles *s = ofm_cycles_new(npoints, &err);
+    if (!s) {
+        *rc = cli_fail(cmd, err.code, "%s", err.msg);
+        return NULL;
+    }
+    for (int i = 0; i < nfiles; i++) {
+        ofm_c3d *c = NULL;
+        if (ofm_c3d_read(files[i], &c, &err) != OFM_OK) {
+            *rc = cli_fail(cmd, err.code, "%s", err.msg);
+            ofm_cycles_free(s);
+            return NULL;
+        }
+        const char *base = strrchr(files[i], '/');
+        base = base ? base + 1 : files[i];
+        int r = ofm_cycles_add_c3d(s, c, base, &err);
+        ofm_c3d_free(c);
+        if (r != OFM_OK) {
+            *rc = cli_fail(cmd, r, "%s", err.msg);
+            ofm_cycles_free(s);
+            return NULL;
+        }
+    }
+    if (ofm_cycles_compute_means(s, &err) != OFM_OK) {
+        *rc = cli_fail(cmd, err.code, "%s", err.msg);
+        ofm_cycles_free(s);
+        return NULL;
+    }
+    *rc = 0;
+    return s;
+}
+
+int cli_parse_points(const char *cmd, const char *arg, size_t *out)
+{
+    char *end;
+    long v = strtol(arg, &end, 10);
+    if (*arg == '\0' || *end != '\0' || v < 2 || v > OFM_CYCLE_MAX_POINTS)
+        return cli_fail(cmd, OFM_EUSAGE,
+                        "--points must be a whole number from 2 to %d, not "
+                        "'%s'", OFM_CYCLE_MAX_POINTS, arg);
+    *out = (size_t)v;
+    return 0;
+}
+
+int cmd_cycles(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"output", required_argument, NULL, 'o'},
+        {"discrete", required_argument, NULL, 'd'},
+        {"json", no_argument, NULL, 'j'},
+        {"points", required_argument, NULL, 'p'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    const char *out = NULL, *disc = NULL;
+    int json = 0, ch;
+    size_t npoints = OFM_CYCLE_POINTS;
+    optind = 1;
+    opterr = 0;
+    while ((ch = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
+        switch (ch) {
+        case 'o': out = optarg; break;
+        case 'd': disc = optarg; break;
+        case 'j': json = 1; break;
+        case 'p':
+            if (cli_parse_points("cycles", optarg, &npoints))
+                return OFM_EUSAGE;
+            break;
+        case 'h': cycles_usage(stdout); return 0;
+        default:
+            return cli_fail("cycles", OFM_EUSAGE,
+                            "unknown option '%s' (or missing value); see ofm "
+                            "cycles --help", argv[optind - 1]);
+        }
+    }
+    char **files = argv + optind;
+    int nfiles = argc - optind;
+    if (nfiles < 1 || (!out && !disc && !json)) {
+        cycles_usage(stderr);
+        return OFM_EUSAGE;
+    }
+    const char *outs[2] = {out, disc};
+    int rc = cli_check_outputs("cycles", outs, 2, (const char *const *)files,
+                               (size_t)nfiles);
+    if (rc)
+        return rc;
+    ofm_cycles *s = cli_load_cycles("cycles", files, nfiles, npoints, &rc);
+    if (!s)
+        return rc;
+    ofm_error err;
+    ofm_error_clear(&err);
+    cli_signals sig;
+    cli_signals_hold(&sig);
+    if (out && ofm_cycles_write_csv(s, out, &err) != OFM_OK)
+        rc = cli_fail("cycles", err.code, "%s", err.msg);
+    if (!rc && disc && ofm_cycles_write_discrete_csv(s, disc, &err) != OFM_OK)
+        rc = cli_fail("cycles", err.code, "%s", err.msg);
+    cli_signals_release(&sig);
+    if (!rc && json && (ofm_cycles_write_json(s, stdout) != OFM_OK ||
+                        fflush(stdout) != 0))
+        rc = cli_fail("cycles", OFM_EIO, "standard output: write error");
+    if (!rc && s->ncycles == 0)
+        fprintf(stderr, "ofm cycles: warning: no gait cycle (the files need "
+                        "two foot strikes of a side; ofm events adds them)\n");
+    for (size_t i = 0; !rc && i < s->nexcluded; i++) {
+        const ofm_cycle_exclusion *x = &s->excluded[i];
+        const ofm_cycle *cy = &s->cycles[x->cycle];
+        fprintf(stderr, "ofm cycles: %s %s cycle %d left out of the %s mean: "
+                        "%s\n", s->trials[cy->trial].name,
+                cy->side == OFM_LEFT ? "Left" : "Right", cy->number,
+                ofm_cycle_channel_name(x->channel), x->reason);
+    }
+    ofm_cycles_free(s);
+    return rc;
+}

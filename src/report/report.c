@@ -1,0 +1,576 @@
+/* report.c — the clinical foot report as one HTML page (see ofm/report.h). */
+#include "ofm/report.h"
+
+#include "model/outfile.h"
+#include "report/figure.h"
+#include "report/svg.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef OFM_VERSION_STRING
+#define OFM_VERSION_STRING "unknown"
+#endif
+
+static const char *const side_color[2] = {"#d62728", "#2ca02c"};
+static const char *const side_label[2] = {"Left", "Right"};
+
+/* Report rows in order, as figure rows (figure.c's labels and planes). */
+static const char *const report_rows[5] = {"TIBA", "HFTBA", "FFTBA", "FFHFA",
+                                           "HXFFA"};
+
+static const char *const panel_ids[16] = {
+    "panel-TIBA-sagittal",   "panel-TIBA-coronal",   "panel-TIBA-transverse",
+    "panel-HFTBA-sagittal",  "panel-HFTBA-coronal",  "panel-HFTBA-transverse",
+    "panel-FFTBA-sagittal",  "panel-FFTBA-coronal",  "panel-FFTBA-transverse",
+    "panel-FFHFA-sagittal",  "panel-FFHFA-coronal",  "panel-FFHFA-transverse",
+    "panel-HXFFA-sagittal",  "panel-HXFFA-coronal",  "panel-HXFFA-transverse",
+    "panel-ArchHeightIndex"};
+
+size_t ofm_report_panel_ids(const char **ids, size_t max)
+{
+    size_t n = sizeof panel_ids / sizeof panel_ids[0];
+    for (size_t i = 0; i < n && i < max; i++)
+        ids[i] = panel_ids[i];
+    return n;
+}
+
+static int fig_row_of(const char *channel)
+{
+    for (int r = 0; r < FIG_ROWS; r++)
+        if (strcmp(fig_row_channel(r), channel) == 0)
+            return r;
+    return -1;
+}
+
+/* ---- HTML text ------------------------------------------------------------ */
+
+static void put_html(FILE *f, const char *s)
+{
+    for (; s && *s; s++) {
+        switch (*s) {
+        case '&': fputs("&amp;", f); break;
+        case '<': fputs("&lt;", f); break;
+        case '>': fputs("&gt;", f); break;
+        case '"': fputs("&quot;", f); break;
+        default:
+            if ((unsigned char)*s >= 0x20 || *s == '\t')
+                fputc(*s, f);
+        }
+    }
+}
+
+static void put_mean_sd(FILE *f, double m, double sd, int decimals)
+{
+    if (!isfinite(m)) {
+        fputs("&ndash;", f);
+        return;
+    }
+    if (fabs(m) < 0.5 * pow(10.0, -decimals))
+        m = 0.0;
+    fprintf(f, "%.*f", decimals, m);
+    if (isfinite(sd))
+        fprintf(f, " &plusmn; %.*f", decimals, sd);
+}
+
+static const char *version_text(ofm_version v)
+{
+    return v == OFM_V1_1 ? "1.1" : "1.0";
+}
+
+static const char css[] =
+    "body{font-family:'DejaVu Sans',Arial,Helvetica,sans-serif;"
+    "color:#111;margin:16px auto;max-width:1160px;font-size:13px}"
+    "h1{font-size:22px;margin:0 0 6px}"
+    "h2{font-size:16px;margin:0 0 8px;border-bottom:2px solid #333;"
+    "padding-bottom:2px}"
+    "section{margin-bottom:28px}"
+    "table{border-collapse:collapse;margin:4px 0 12px}"
+    "th,td{border:1px solid #bbb;padding:2px 6px;text-align:right;"
+    "white-space:nowrap}"
+    "th{background:#eee}td.l,th.l{text-align:left}"
+    "dl.meta{display:grid;grid-template-columns:max-content auto;"
+    "gap:2px 14px;margin:6px 0}dl.meta dt{font-weight:bold}"
+    "dl.meta dd{margin:0}"
+    ".warn{background:#fff3cd;border:1px solid #e0b000;padding:4px 8px;"
+    "margin:6px 0;font-weight:bold}"
+    ".legend span{display:inline-block;margin-right:18px}"
+    ".sw{display:inline-block;width:26px;height:10px;margin-right:6px;"
+    "vertical-align:middle}"
+    ".grid{display:grid;grid-template-columns:repeat(3,1fr);gap:4px 10px}"
+    ".grid svg{display:block}"
+    ".left{color:#d62728;font-weight:bold}.right{color:#2ca02c;"
+    "font-weight:bold}"
+    ".small{font-size:11px;color:#444}"
+    "@page{size:A4 portrait;margin:9mm}"
+    "@media print{body{margin:0;max-width:none;font-size:9pt}"
+    "section{break-after:page;page-break-after:always;margin:0}"
+    "section:last-child{break-after:auto;page-break-after:auto}"
+    "h1{font-size:15pt}h2{font-size:12pt}"
+    ".grid{gap:0 4mm}.grid svg{height:39mm}"
+    "th,td{padding:1px 4px;font-size:7.5pt}"
+    ".warn{-webkit-print-color-adjust:exact;print-color-adjust:exact}"
+    ".sw{-webkit-print-color-adjust:exact;print-color-adjust:exact}}";
+
+/* ---- one panel ------------------------------------------------------------ */
+
+enum { PW = 330, PH = 215, PL = 58, PT = 22, PAW = 258, PAH = 148 };
+
+/* Mean foot off % of a side over its cycles; NaN when none. */
+static double mean_foot_off(const ofm_cycles *s, int side)
+{
+    return s->st_n[side][2] ? s->st_mean[side][2] : NAN;
+}
+
+/* Component of ArchHeightIndex that holds the value (Z as written by us
+ * and Vicon; X in older files): the one with more finite non-zero means. */
+static int arch_component(const ofm_cycles *s, size_t ch)
+{
+    size_t best = 0;
+    int comp = 2;
+    for (int k = 2; k >= 0; k--) {
+        size_t n = 0;
+        for (int side = 0; side < 2; side++)
+            for (size_t p = 0; p < s->npoints; p++) {
+                double v = s->mean[side][(ch * 3 + (size_t)k) * s->npoints + p];
+                n += isfinite(v) && v != 0.0;
+            }
+        if (n > best) {
+            best = n;
+            comp = k;
+        }
+    }
+    return comp;
+}
+
+static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
+                  const char *id, const char *channel, int comp,
+                  const char *title, const char *ylabel)
+{
+    long ch = ofm_cycle_channel_index(channel);
+    size_t np = s->npoints;
+    double *x = malloc(np * sizeof *x);
+    double *lo = malloc(np * sizeof *lo), *hi = malloc(np * sizeof *hi);
+    const ofm_band_curve *bc[2] = {NULL, NULL};
+    double *bx = NULL, *blo = NULL, *bhi = NULL;
+    svg_extent e;
+    svg_extent_init(&e);
+    if (!x || !lo || !hi)
+        goto done;
+    for (size_t p = 0; p < np; p++)
+        x[p] = 100.0 * (double)p / (double)(np - 1);
+    int have = ch >= 0 && ofm_cycles_has_channel(s, (size_t)ch);
+    for (int side = 0; have && side < 2; side++) {
+        if (!s->nmean[side][ch])
+            continue;
+        const double *m = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
+        const double *sd = s->sd[side] + ((size_t)ch * 3 + (size_t)comp) * np;
+        for (size_t p = 0; p < np; p++) {
+            double a = m[p] - sd[p], b = m[p] + sd[p];
+            svg_extent_add(&e, &a, 1, 1);
+            svg_extent_add(&e, &b, 1, 1);
+        }
+    }
+    for (int side = 0; o->band && side < 2; side++) {
+        bc[side] = ofm_band_find(o->band, side, channel, comp);
+        if (side == 1 && bc[1] == bc[0])
+            bc[1] = NULL;     /* a pooled band: draw it once */
+        for (size_t p = 0; bc[side] && p < bc[side]->npoints; p++) {
+            double a = bc[side]->mean[p] - bc[side]->sd[p];
+            double b = bc[side]->mean[p] + bc[side]->sd[p];
+            svg_extent_add(&e, &a, 1, 1);
+            svg_extent_add(&e, &b, 1, 1);
+        }
+    }
+    /* a flat curve is drawn flat: at least min_span of y (10 degrees, 4 %
+     * for the arch index), so noise in the last digits is not blown up */
+    double min_span = strcmp(channel, "ArchHeightIndex") == 0 ? 4.0 : 10.0;
+    if (e.lo <= e.hi && e.hi - e.lo < min_span) {
+        double mid = 0.5 * (e.lo + e.hi);
+        e.lo = mid - 0.5 * min_span;
+        e.hi = mid + 0.5 * min_span;
+    }
+    double ystep;
+    svg_extent_nice(&e, 5, &ystep);
+    svg_axes a = {PL, PT, PAW, PAH, 0.0, 100.0, e.lo, e.hi};
+    svg_begin_inline(f, id, PW, PH);
+    /* band behind everything */
+    for (int side = 0; side < 2; side++) {
+        const ofm_band_curve *c = bc[side];
+        if (!c)
+            continue;
+        free(bx);
+        free(blo);
+        free(bhi);
+        bx = malloc(c->npoints * sizeof *bx);
+        blo = malloc(c->npoints * sizeof *blo);
+        bhi = malloc(c->npoints * sizeof *bhi);
+        if (!bx || !blo || !bhi)
+            break;
+        for (size_t p = 0; p < c->npoints; p++) {
+            bx[p] = 100.0 * (double)p / (double)(c->npoints - 1);
+            blo[p] = c->mean[p] - c->sd[p];
+            bhi[p] = c->mean[p] + c->sd[p];
+        }
+        svg_band(f, &a, bx, blo, bhi, 1, c->npoints, "#9a9a9a", 0.35);
+    }
+    svg_axes_draw(f, &a, 20.0, ystep, title, "% gait cycle", ylabel);
+    for (int side = 0; have && side < 2; side++) {
+        if (!s->nmean[side][ch])
+            continue;
+        const double *m = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
+        const double *sd = s->sd[side] + ((size_t)ch * 3 + (size_t)comp) * np;
+        for (size_t p = 0; p < np; p++) {
+            lo[p] = m[p] - sd[p];
+            hi[p] = m[p] + sd[p];
+        }
+        svg_band(f, &a, x, lo, hi, 1, np, side_color[side], 0.16);
+    }
+    for (int side = 0; have && side < 2; side++) {
+        if (!s->nmean[side][ch])
+            continue;
+        svg_vline(f, &a, mean_foot_off(s, side), side_color[side], 1.2, 1);
+        const double *m = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
+        svg_polyline(f, &a, x, 1, m, 1, np, side_color[side], 2.0, 0);
+    }
+    if (!have || (!s->nmean[0][ch] && !s->nmean[1][ch]))
+        svg_text(f, PL + PAW / 2.0, PT + PAH / 2.0, 12, "middle", 0, 0,
+                 "#777777", have ? "no complete cycle" : "not in these trials");
+    svg_end(f);
+done:
+    free(x);
+    free(lo);
+    free(hi);
+    free(bx);
+    free(blo);
+    free(bhi);
+}
+
+/* ---- sections ------------------------------------------------------------- */
+
+static void section_header(FILE *f, const ofm_cycles *s,
+                           const ofm_report_opts *o)
+{
+    fputs("<section id=\"header\">\n<h1>", f);
+    put_html(f, o->title && *o->title ? o->title : "Oxford Foot Model report");
+    fputs("</h1>\n<dl class=\"meta\">\n<dt>Patient</dt><dd>", f);
+    int any = 0;
+    for (size_t t = 0; t < s->ntrials; t++) {
+        int dup = 0;
+        for (size_t u = 0; u < t; u++)
+            dup |= strcmp(s->trials[t].subject, s->trials[u].subject) == 0;
+        if (dup || !s->trials[t].subject[0])
+            continue;
+        fputs(any ? ", " : "", f);
+        put_html(f, s->trials[t].subject);
+        any = 1;
+    }
+    if (!any)
+        fputs("not recorded in the files (SUBJECTS:NAMES)", f);
+    fputs("</dd>\n", f);
+    if (o->session && *o->session) {
+        fputs("<dt>Session</dt><dd>", f);
+        put_html(f, o->session);
+        fputs("</dd>\n", f);
+    }
+    fprintf(f, "<dt>Model</dt><dd>Oxford Foot Model v%s (openofm %s)</dd>\n",
+            version_text(s->version), OFM_VERSION_STRING);
+    size_t nc[2] = {0, 0};
+    for (size_t i = 0; i < s->ncycles; i++)
+        nc[s->cycles[i].side]++;
+    fprintf(f, "<dt>Gait cycles</dt><dd><span class=\"left\">Left %zu</span>"
+               ", <span class=\"right\">Right %zu</span> from %zu trial%s"
+               "</dd>\n", nc[0], nc[1], s->ntrials, s->ntrials == 1 ? "" : "s");
+    fputs("<dt>Normative band</dt><dd>", f);
+    if (o->band) {
+        put_html(f, o->band->source);
+        fprintf(f, " &mdash; model %s%s", o->band->version ? "v" : "",
+                o->band->version ? version_text(o->band->version)
+                                 : "version not recorded");
+        if (o->band->nsubjects || o->band->ncycles)
+            fprintf(f, ", %zu subjects, %zu cycles", o->band->nsubjects,
+                    o->band->ncycles);
+    } else {
+        fputs("none", f);
+    }
+    fputs("</dd>\n</dl>\n", f);
+    if (o->band_note && *o->band_note) {
+        fputs("<p class=\"warn\">Warning: ", f);
+        put_html(f, o->band_note);
+        fputs(". It is drawn only because --allow-version-mismatch was "
+              "given.</p>\n", f);
+    }
+    fputs("<table>\n<tr><th class=\"l\">Trial</th><th class=\"l\">Subject"
+          "</th><th>Frames</th><th>First frame</th><th>Rate (Hz)</th>"
+          "<th>Left cycles</th><th>Right cycles</th></tr>\n", f);
+    for (size_t t = 0; t < s->ntrials; t++) {
+        const ofm_cycle_trial *tr = &s->trials[t];
+        size_t n[2] = {0, 0};
+        for (size_t i = 0; i < s->ncycles; i++)
+            if (s->cycles[i].trial == t)
+                n[s->cycles[i].side]++;
+        fputs("<tr><td class=\"l\">", f);
+        put_html(f, tr->name);
+        fputs("</td><td class=\"l\">", f);
+        put_html(f, tr->subject[0] ? tr->subject : "-");
+        fprintf(f, "</td><td>%zu</td><td>%ld</td><td>%g</td><td>%zu</td>"
+                   "<td>%zu</td></tr>\n", tr->nframes, tr->first_frame,
+                tr->rate, n[0], n[1]);
+    }
+    fputs("</table>\n", f);
+    if (s->ncycles == 0)
+        fputs("<p class=\"warn\">No gait cycle: the trials have no two foot "
+              "strikes of a side (ofm events detects them).</p>\n", f);
+    fputs("</section>\n", f);
+}
+
+static void legend(FILE *f, const ofm_cycles *s, const ofm_report_opts *o)
+{
+    fputs("<p class=\"legend\">", f);
+    for (int side = 0; side < 2; side++)
+        fprintf(f, "<span><span class=\"sw\" style=\"background:%s\"></span>"
+                   "%s mean &plusmn; 1 SD (shaded), foot off dashed "
+                   "(%s%.0f %%)</span>", side_color[side], side_label[side],
+                s->st_n[side][2] ? "" : "none ",
+                s->st_n[side][2] ? s->st_mean[side][2] : 0.0);
+    if (o->band)
+        fputs("<span><span class=\"sw\" style=\"background:#c4c4c4\"></span>"
+              "normative band, mean &plusmn; 1 SD</span>", f);
+    fputs("</p>\n", f);
+}
+
+static void section_kinematics(FILE *f, const ofm_cycles *s,
+                               const ofm_report_opts *o)
+{
+    fputs("<section id=\"kinematics\">\n<h2>Kinematics (degrees; % gait "
+          "cycle from foot strike)</h2>\n", f);
+    legend(f, s, o);
+    if (o->band_note && *o->band_note) {
+        fputs("<p class=\"warn\">Band of another model version: ", f);
+        put_html(f, o->band_note);
+        fputs("</p>\n", f);
+    }
+    fputs("<div class=\"grid\">\n", f);
+    size_t id = 0;
+    for (int r = 0; r < 5; r++) {
+        int fr = fig_row_of(report_rows[r]);
+        for (int col = 0; col < 3; col++, id++) {
+            char title[128];
+            snprintf(title, sizeof title, "%s %s", fig_row_title(fr),
+                     fig_plane_names[col]);
+            panel(f, s, o, panel_ids[id], report_rows[r],
+                  fig_component(fr, col), title,
+                  fig_axis_label(fr, col, s->version));
+        }
+    }
+    long ach = ofm_cycle_channel_index("ArchHeightIndex");
+    panel(f, s, o, panel_ids[15], "ArchHeightIndex",
+          arch_component(s, (size_t)ach), "Arch height index",
+          "% of foot length (+ higher)");
+    fputs("</div>\n<p class=\"small\">Component shown per plane: TIBA X, Y, Z "
+          "= sagittal, coronal, transverse; foot angles X, Z, Y = sagittal, "
+          "coronal, transverse (docs/outputs.md). (+) marks the positive "
+          "direction.</p>\n</section>\n", f);
+}
+
+static void section_discrete(FILE *f, const ofm_cycles *s)
+{
+    fputs("<section id=\"discrete\">\n<h2>Spatio-temporal values</h2>\n"
+          "<table>\n<tr><th class=\"l\"></th><th class=\"left\">Left</th>"
+          "<th class=\"right\">Right</th></tr>\n", f);
+    static const char *const st_names[3] = {"Stride time (s)",
+                                            "Cadence (steps/min)",
+                                            "Stance (% of cycle)"};
+    static const int st_dec[3] = {3, 1, 1};
+    for (int k = 0; k < 3; k++) {
+        fprintf(f, "<tr><td class=\"l\">%s</td>", st_names[k]);
+        for (int side = 0; side < 2; side++) {
+            fputs("<td>", f);
+            put_mean_sd(f, s->st_mean[side][k], s->st_sd[side][k], st_dec[k]);
+            fprintf(f, " (n=%zu)</td>", s->st_n[side][k]);
+        }
+        fputs("</tr>\n", f);
+    }
+    fputs("</table>\n<h2>Discrete values (degrees; mean &plusmn; SD over the "
+          "cycles in each channel's mean)</h2>\n<table>\n<tr><th class=\"l\">"
+          "Channel</th><th class=\"l\">Plane</th><th class=\"l\">Side</th>"
+          "<th>n</th><th>at foot strike</th><th>at foot off</th><th>stance "
+          "min</th><th>stance max</th><th>stance range</th><th>swing min</th>"
+          "<th>swing max</th><th>swing range</th></tr>\n", f);
+    for (int r = 0; r < 6; r++) {
+        const char *chname = r < 5 ? report_rows[r] : "ArchHeightIndex";
+        long ch = ofm_cycle_channel_index(chname);
+        if (!ofm_cycles_has_channel(s, (size_t)ch))
+            continue;
+        int fr = r < 5 ? fig_row_of(chname) : -1;
+        for (int col = 0; col < (r < 5 ? 3 : 1); col++)
+            for (int side = 0; side < 2; side++) {
+                int comp = r < 5 ? fig_component(fr, col)
+                                 : arch_component(s, (size_t)ch);
+                fprintf(f, "<tr><td class=\"l\">%s</td><td class=\"l\">%s"
+                           "</td><td class=\"l %s\">%s</td><td>%zu</td>",
+                        chname, r < 5 ? fig_plane_names[col] : "-",
+                        side ? "right" : "left", side_label[side],
+                        s->nmean[side][ch]);
+                for (int d = 0; d < OFM_DISC_N; d++) {
+                    size_t j = ((size_t)ch * 3 + (size_t)comp) * OFM_DISC_N +
+                               (size_t)d;
+                    fputs("<td>", f);
+                    put_mean_sd(f, s->disc_mean[side][j], s->disc_sd[side][j],
+                                1);
+                    fputs("</td>", f);
+                }
+                fputs("</tr>\n", f);
+            }
+    }
+    fputs("</table>\n</section>\n", f);
+}
+
+/* "1" / "0" of an option in a trial's options line, or NULL. */
+static const char *option_value(const char *options, const char *name,
+                                char *buf, size_t size)
+{
+    size_t n = strlen(name);
+    for (const char *p = options; (p = strstr(p, name)) != NULL; p += n) {
+        if ((p == options || p[-1] == ' ') && p[n] == '=') {
+            const char *v = p + n + 1;
+            size_t k = strcspn(v, " ");
+            snprintf(buf, size, "%.*s", (int)k, v);
+            return buf;
+        }
+    }
+    return NULL;
+}
+
+static void section_quality(FILE *f, const ofm_cycles *s)
+{
+    fputs("<section id=\"quality\">\n<h2>Data quality</h2>\n<p>Invalid "
+          "frames per channel (of the trial's frames; a frame counts when any "
+          "component is invalid). A cycle with an invalid point in a channel "
+          "is left out of that channel's mean.</p>\n<table>\n<tr>"
+          "<th class=\"l\">Trial</th><th class=\"l\">Side</th><th>Frames</th>",
+          f);
+    for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++)
+        if (ofm_cycles_has_channel(s, ch))
+            fprintf(f, "<th>%s</th>", ofm_cycle_channel_name(ch));
+    fputs("<th>REPLACE4</th><th>Gap fill</th></tr>\n", f);
+    for (size_t t = 0; t < s->ntrials; t++) {
+        const ofm_cycle_trial *tr = &s->trials[t];
+        char b1[16], b2[16];
+        const char *r4 = option_value(tr->options, "Replace4", b1, sizeof b1);
+        const char *gf = option_value(tr->options, "GapFill", b2, sizeof b2);
+        for (int side = 0; side < 2; side++) {
+            fputs("<tr><td class=\"l\">", f);
+            put_html(f, tr->name);
+            fprintf(f, "</td><td class=\"l %s\">%s</td><td>%zu</td>",
+                    side ? "right" : "left", side_label[side], tr->nframes);
+            for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++) {
+                if (!ofm_cycles_has_channel(s, ch))
+                    continue;
+                if (!tr->has_channel[side][ch])
+                    fputs("<td>absent</td>", f);
+                else
+                    fprintf(f, "<td>%zu</td>", tr->invalid[side][ch]);
+            }
+            fprintf(f, "<td>%s</td><td>%s</td></tr>\n",
+                    r4 ? (strcmp(r4, "0") ? "on" : "off") : "not recorded",
+                    gf ? (strcmp(gf, "0") ? "on" : "off") : "not recorded");
+        }
+    }
+    fputs("</table>\n<p class=\"small\">Which frames gap filling filled and "
+          "which markers REPLACE4 rebuilt is not recorded in these files; "
+          "the table shows whether each was on.</p>\n", f);
+    fputs("<h3>Cycles left out of a mean</h3>\n", f);
+    if (s->nexcluded == 0) {
+        fputs("<p>None.</p>\n", f);
+    } else {
+        fputs("<table>\n<tr><th class=\"l\">Trial</th><th class=\"l\">Side"
+              "</th><th>Cycle</th><th>Frames</th><th class=\"l\">Channel</th>"
+              "<th class=\"l\">Reason</th></tr>\n", f);
+        for (size_t i = 0; i < s->nexcluded; i++) {
+            const ofm_cycle_exclusion *x = &s->excluded[i];
+            const ofm_cycle *cy = &s->cycles[x->cycle];
+            fputs("<tr><td class=\"l\">", f);
+            put_html(f, s->trials[cy->trial].name);
+            fprintf(f, "</td><td class=\"l\">%s</td><td>%d</td><td>%ld-%ld"
+                       "</td><td class=\"l\">%s</td><td class=\"l\">",
+                    side_label[cy->side], cy->number, cy->strike,
+                    cy->next_strike, ofm_cycle_channel_name(x->channel));
+            put_html(f, x->reason);
+            fputs("</td></tr>\n", f);
+        }
+        fputs("</table>\n", f);
+    }
+    fputs("</section>\n", f);
+}
+
+static void section_model(FILE *f, const ofm_cycles *s,
+                          const ofm_report_opts *o)
+{
+    fprintf(f, "<section id=\"model\">\n<h2>Model and options</h2>\n<dl "
+               "class=\"meta\">\n<dt>Model</dt><dd>Oxford Foot Model v%s%s"
+               "</dd>\n<dt>Software</dt><dd>openofm %s</dd>\n"
+               "<dt>Points per cycle</dt><dd>%zu (linear interpolation in "
+               "time; never across a gap)</dd>\n",
+            version_text(s->version),
+            s->version == OFM_V1_1
+                ? " (as published: no REPLACE4, single tibia, new hindfoot "
+                  "flat, new hallux)"
+                : " (Vicon plug-in)",
+            OFM_VERSION_STRING, s->npoints);
+    fputs("</dl>\n<table>\n<tr><th class=\"l\">Trial</th><th class=\"l\">"
+          "Options recorded in PROCESSING</th></tr>\n", f);
+    for (size_t t = 0; t < s->ntrials; t++) {
+        fputs("<tr><td class=\"l\">", f);
+        put_html(f, s->trials[t].name);
+        fputs("</td><td class=\"l\">", f);
+        put_html(f, s->trials[t].options[0] ? s->trials[t].options
+                                            : "none recorded");
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n", f);
+    if (o->band) {
+        fputs("<dl class=\"meta\"><dt>Band</dt><dd>", f);
+        put_html(f, o->band->source);
+        fputs("</dd><dt>Band options</dt><dd>", f);
+        put_html(f, o->band->options[0] ? o->band->options : "not recorded");
+        fprintf(f, "</dd><dt>Band model</dt><dd>%s</dd></dl>\n",
+                o->band->version ? version_text(o->band->version)
+                                 : "not recorded");
+    }
+    fputs("</section>\n", f);
+}
+
+void ofm_report_html(FILE *f, const ofm_cycles *s, const ofm_report_opts *o)
+{
+    static const ofm_report_opts none = {NULL, NULL, NULL, NULL};
+    if (!o)
+        o = &none;
+    fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8"
+          "\">\n<title>", f);
+    put_html(f, o->title && *o->title ? o->title : "Oxford Foot Model report");
+    fprintf(f, "</title>\n<style>%s</style>\n</head>\n<body>\n", css);
+    section_header(f, s, o);
+    if (s->mean[0]) {
+        section_kinematics(f, s, o);
+        section_discrete(f, s);
+    }
+    section_quality(f, s);
+    section_model(f, s, o);
+    fputs("</body>\n</html>\n", f);
+}
+
+int ofm_report_write(const ofm_cycles *s, const ofm_report_opts *o,
+                     const char *path, ofm_error *err)
+{
+    if (!s->mean[0])
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "report: the cycles' means are not computed");
+    outfile out;
+    int rc = outfile_open(&out, path, err);
+    if (rc)
+        return rc;
+    ofm_report_html(out.f, s, o);
+    return outfile_commit(&out, err);
+}
