@@ -289,7 +289,7 @@ static void section_header(FILE *f, const ofm_cycles *s,
                 o->band->version ? version_text(o->band->version)
                                  : "version not recorded");
         if (o->band->nsubjects || o->band->ncycles)
-            fprintf(f, ", %zu subjects, %zu cycles", o->band->nsubjects,
+            fprintf(f, ", %zu subject%s, %zu cycles", o->band->nsubjects, o->band->nsubjects == 1 ? "" : "s",
                     o->band->ncycles);
     } else {
         fputs("none", f);

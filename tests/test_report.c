@@ -1,0 +1,191 @@
+/*
+ * test_report.c — `ofm report`: one self-contained HTML page with every
+ * panel, the tables and the band, rendered by headless Chromium when it is
+ * installed (Debian package chromium) and checked to be not blank.
+ *
+ * The demo trial (v1.0, 330 frames at 100 Hz) gets foot strikes by hand:
+ * Right at 5, 115, 225 (foot off 71, 181, 291), Left at 80, 190, 300 (foot
+ * off 146, 256) — the left cycles start 20 frames later in the synthetic
+ * motion than the right ones, so the two sides' curves differ and both
+ * colours must show. A band built from the same trial lies under the
+ * curves. The screenshot (1200 x 1800 px: header and panel grid) must have
+ * ink, red, green and the grey band.
+ */
+#include "ofm/c3d.h"
+#include "ofm/report.h"
+#include "testutil.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+static int add_events(ofm_c3d *c, ofm_error *err)
+{
+    static const int fr[10] = {5, 115, 225, 71, 181, 291, 80, 190, 300, 146};
+    const char *ctx[11], *lab[11];
+    float times[22];
+    size_t n = 0;
+    for (int i = 0; i < 11; i++) {
+        int f = i < 10 ? fr[i] : 256;
+        ctx[n] = i < 6 ? "Right" : "Left";
+        lab[n] = (i < 6 ? i >= 3 : i >= 9) ? "Foot Off" : "Foot Strike";
+        times[2 * n] = 0.0f;
+        times[2 * n + 1] = (float)((f - 1) / 100.0);
+        n++;
+    }
+    int dims[2] = {2, (int)n};
+    if (ofm_c3d_set_strings(c, "EVENT", "CONTEXTS", n, ctx, err) ||
+        ofm_c3d_set_strings(c, "EVENT", "LABELS", n, lab, err) ||
+        ofm_c3d_set_param(c, "EVENT", "TIMES", "", OFM_C3D_FLOAT, 2, dims,
+                          times, err))
+        return -1;
+    const char *subj[1] = {"Synthetic Subject"};
+    return ofm_c3d_set_strings(c, "SUBJECTS", "NAMES", 1, subj, err) ? -1 : 0;
+}
+
+static int run(const char *cmd)
+{
+    int rc = system(cmd);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static int on_path(const char *prog)
+{
+    char cmd[256];
+    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", prog);
+    return run(cmd) == 0;
+}
+
+int main(void)
+{
+    const char *cli = getenv("OFM_CLI");
+    const char *src = getenv("OFM_SOURCE_DIR");
+    if (!cli || !src)
+        test_skip("OFM_CLI / OFM_SOURCE_DIR not set");
+    const char *tmp = test_tmpdir();
+    char cmd[8192], path[1024], walk[1024], band[1024], html[1024];
+    snprintf(cmd, sizeof cmd, "'%s' demo '%s/demo' >/dev/null", cli, tmp);
+    CHECK_MSG(system(cmd) == 0, "%s", cmd);
+
+    ofm_error err;
+    ofm_c3d *c = NULL;
+    snprintf(path, sizeof path, "%s/demo/dynamic-v1.0.c3d", tmp);
+    CHECK(ofm_c3d_read(path, &c, &err) == 0);
+    if (!c)
+        return test_finish();
+    CHECK(add_events(c, &err) == 0);
+    snprintf(walk, sizeof walk, "%s/walk01.c3d", tmp);
+    CHECK(ofm_c3d_write(c, walk, &err) == 0);
+    ofm_c3d_free(c);
+    /* the v1.1 output with the same events, for the version check */
+    c = NULL;
+    snprintf(path, sizeof path, "%s/demo/dynamic-v1.1.c3d", tmp);
+    CHECK(ofm_c3d_read(path, &c, &err) == 0);
+    if (c) {
+        CHECK(add_events(c, &err) == 0);
+        snprintf(path, sizeof path, "%s/walk11.c3d", tmp);
+        CHECK(ofm_c3d_write(c, path, &err) == 0);
+        ofm_c3d_free(c);
+    }
+
+    snprintf(band, sizeof band, "%s/band.csv", tmp);
+    snprintf(cmd, sizeof cmd, "'%s' norms build '%s' -o '%s' 2>/dev/null",
+             cli, walk, band);
+    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+    snprintf(html, sizeof html, "%s/report.html", tmp);
+    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --norms '%s' --title "
+             "'Test <report>'", cli, walk, html, band);
+    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+
+    char *text = test_read_file(html, NULL);
+    CHECK(text != NULL);
+    if (!text)
+        return test_finish();
+    const char *ids[32];
+    size_t n = ofm_report_panel_ids(ids, 32);
+    CHECK(n == 16);
+    for (size_t i = 0; i < n; i++) {
+        char want[96];
+        snprintf(want, sizeof want, "id=\"%s\"", ids[i]);
+        CHECK_MSG(strstr(text, want) != NULL, "no panel %s", ids[i]);
+    }
+    /* self-contained: no script, no link, no fetched resource */
+    CHECK(!strstr(text, "<script") && !strstr(text, "<link") &&
+          !strstr(text, " src=") && !strstr(text, "url(") &&
+          !strstr(text, "@import") && !strstr(text, "href="));
+    CHECK(strstr(text, "<h1>Test &lt;report&gt;</h1>") != NULL);
+    CHECK(strstr(text, "Synthetic Subject") != NULL);
+    CHECK(strstr(text, "walk01.c3d") != NULL);
+    CHECK(strstr(text, "Oxford Foot Model v1.0") != NULL);
+    CHECK(strstr(text, "id=\"discrete\"") && strstr(text, "id=\"quality\"") &&
+          strstr(text, "id=\"model\""));
+    CHECK(strstr(text, "Dorsi(+)/Plantar") && strstr(text, "Inv(+)/Eve"));
+    CHECK(strstr(text, "Cadence (steps/min)") != NULL);
+    CHECK(strstr(text, "break-after:page") != NULL);      /* print CSS */
+    /* the band is drawn: grey polygons under 16 panels */
+    size_t grey = 0;
+    for (const char *p = text; (p = strstr(p, "fill=\"#9a9a9a\"")); p++)
+        grey++;
+    CHECK_MSG(grey >= 16, "%zu band polygons", grey);
+    free(text);
+
+    /* a v1.0 band under v1.1 trials: refused, or drawn with a warning */
+    snprintf(path, sizeof path, "%s/walk11.c3d", tmp);
+    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s/r11.html' --norms '%s' "
+             "2>/dev/null", cli, path, tmp, band);
+    CHECK(run(cmd) == 2);
+    snprintf(cmd, sizeof cmd, "%s/r11.html", tmp);
+    CHECK(access(cmd, F_OK) != 0);
+    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s/r11.html' --norms '%s' "
+             "--allow-version-mismatch 2>/dev/null", cli, path, tmp, band);
+    CHECK(run(cmd) == 0);
+    snprintf(cmd, sizeof cmd, "%s/r11.html", tmp);
+    text = test_read_file(cmd, NULL);
+    CHECK(text && strstr(text, "class=\"warn\"") &&
+          strstr(text, "is of model v1.0, the trials are v1.1"));
+    free(text);
+
+    /* rendered by headless Chromium */
+    const char *chrome = on_path("chromium") ? "chromium"
+                         : on_path("chromium-browser") ? "chromium-browser"
+                                                       : NULL;
+    if (!chrome) {
+        printf("chromium not found: the rendering check is skipped (Debian "
+               "package chromium)\n");
+        return test_finish();
+    }
+    snprintf(path, sizeof path, "%s/report.png", tmp);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && HOME='%s' timeout 120 %s --headless --no-sandbox "
+             "--disable-gpu --hide-scrollbars --screenshot='%s' "
+             "--window-size=1200,1800 'file://%s' >/dev/null 2>&1",
+             tmp, tmp, chrome, path, html);
+    int rc = run(cmd);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    printf("chromium screenshot: %.1f s\n",
+           (double)(t1.tv_sec - t0.tv_sec) +
+               (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9);
+    CHECK_MSG(rc == 0 && access(path, F_OK) == 0, "%s -> %d", cmd, rc);
+    snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s/tests/png_ink.py' '%s' > "
+             "'%s/ink.txt'", src, path, tmp);
+    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+    snprintf(cmd, sizeof cmd, "%s/ink.txt", tmp);
+    text = test_read_file(cmd, NULL);
+    long w = 0, h = 0, ink = 0, red = 0, green = 0, gr = 0;
+    CHECK(text && sscanf(text, "%ld %ld %ld %ld %ld %ld", &w, &h, &ink, &red,
+                         &green, &gr) == 6);
+    free(text);
+    printf("screenshot %ldx%ld: %ld non-white, %ld red, %ld green, %ld grey "
+           "pixels\n", w, h, ink, red, green, gr);
+    CHECK(w == 1200 && h == 1800);
+    CHECK_MSG(ink > w * h / 50, "blank page? %ld non-white pixels", ink);
+    CHECK_MSG(red > 2000 && green > 2000, "curves missing: red %ld green %ld",
+              red, green);
+    CHECK_MSG(gr > 20000, "band missing: %ld grey pixels", gr);
+    return test_finish();
+}
