@@ -5,11 +5,11 @@
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
+#include "cli/cli_opt.h"
 #include "ofm/c3d.h"
 #include "ofm/cycles.h"
 #include "ofm/error.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -86,61 +86,82 @@ int cli_parse_points(const char *cmd, const char *arg, size_t *out)
     return 0;
 }
 
+enum { C_OUTPUT = 1, C_DISCRETE, C_JSON, C_POINTS };
+
+static const cli_opt cycles_table[] = {
+    {"output", 'o', CLI_VALUE, C_OUTPUT},
+    {"discrete", 0, CLI_VALUE, C_DISCRETE},
+    {"json", 0, CLI_FLAG, C_JSON},
+    {"points", 0, CLI_VALUE, C_POINTS},
+};
+
+typedef struct cycles_args {
+    const char *out, *disc;
+    int json;
+    size_t npoints;
+    char **files;
+    int nfiles;
+} cycles_args;
+
+static int cycles_option(void *ctx, int id, const char *name, const char *v)
+{
+    cycles_args *a = ctx;
+    (void)name;
+    switch (id) {
+    case C_OUTPUT: a->out = v; break;
+    case C_DISCRETE: a->disc = v; break;
+    case C_JSON: a->json = 1; break;
+    case C_POINTS: return cli_parse_points("cycles", v, &a->npoints);
+    }
+    return 0;
+}
+
+static int cycles_operand(void *ctx, const char *arg)
+{
+    cycles_args *a = ctx;
+    a->files[a->nfiles++] = (char *)arg;
+    return 0;
+}
+
 int cmd_cycles(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"output", required_argument, NULL, 'o'},
-        {"discrete", required_argument, NULL, 'd'},
-        {"json", no_argument, NULL, 'j'},
-        {"points", required_argument, NULL, 'p'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    const char *out = NULL, *disc = NULL;
-    int json = 0, ch;
-    size_t npoints = OFM_CYCLE_POINTS;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
-        switch (ch) {
-        case 'o': out = optarg; break;
-        case 'd': disc = optarg; break;
-        case 'j': json = 1; break;
-        case 'p':
-            if (cli_parse_points("cycles", optarg, &npoints))
-                return OFM_EUSAGE;
-            break;
-        case 'h': cycles_usage(stdout); return 0;
-        default:
-            return cli_fail("cycles", OFM_EUSAGE,
-                            "unknown option '%s' (or missing value); see ofm "
-                            "cycles --help", argv[optind - 1]);
-        }
+    cycles_args a = {NULL, NULL, 0, OFM_CYCLE_POINTS, NULL, 0};
+    a.files = calloc((size_t)argc + 1, sizeof *a.files);
+    if (!a.files)
+        return cli_fail("cycles", OFM_ENOMEM, "out of memory");
+    cli_cmd c = {"cycles", cycles_table,
+                 sizeof cycles_table / sizeof cycles_table[0], NULL,
+                 cycles_usage, cycles_option, cycles_operand, &a, {0}, 0};
+    int rc = cli_parse(&c, argc, argv);
+    if (rc >= 0) {
+        free(a.files);
+        return rc;
     }
-    char **files = argv + optind;
-    int nfiles = argc - optind;
-    if (nfiles < 1 || (!out && !disc && !json)) {
+    rc = 0;
+    if (a.nfiles < 1 || (!a.out && !a.disc && !a.json)) {
         cycles_usage(stderr);
+        free(a.files);
         return OFM_EUSAGE;
     }
-    const char *outs[2] = {out, disc};
-    int rc = cli_check_outputs("cycles", outs, 2, (const char *const *)files,
-                               (size_t)nfiles);
-    if (rc)
+    const char *outs[2] = {a.out, a.disc};
+    rc = cli_check_outputs("cycles", outs, 2, (const char *const *)a.files,
+                           (size_t)a.nfiles);
+    ofm_cycles *s = rc ? NULL
+                       : cli_load_cycles("cycles", a.files, a.nfiles,
+                                         a.npoints, &rc);
+    if (!s) {
+        free(a.files);
         return rc;
-    ofm_cycles *s = cli_load_cycles("cycles", files, nfiles, npoints, &rc);
-    if (!s)
-        return rc;
+    }
     ofm_error err;
     ofm_error_clear(&err);
-    cli_signals sig;
-    cli_signals_hold(&sig);
-    if (out && ofm_cycles_write_csv(s, out, &err) != OFM_OK)
+    if (a.out && ofm_cycles_write_csv(s, a.out, &err) != OFM_OK)
         rc = cli_fail("cycles", err.code, "%s", err.msg);
-    if (!rc && disc && ofm_cycles_write_discrete_csv(s, disc, &err) != OFM_OK)
+    if (!rc && a.disc &&
+        ofm_cycles_write_discrete_csv(s, a.disc, &err) != OFM_OK)
         rc = cli_fail("cycles", err.code, "%s", err.msg);
-    cli_signals_release(&sig);
-    if (!rc && json && (ofm_cycles_write_json(s, stdout) != OFM_OK ||
-                        fflush(stdout) != 0))
+    if (!rc && a.json && (ofm_cycles_write_json(s, stdout) != OFM_OK ||
+                          fflush(stdout) != 0))
         rc = cli_fail("cycles", OFM_EIO, "standard output: write error");
     if (!rc && s->ncycles == 0)
         fprintf(stderr, "ofm cycles: warning: no gait cycle (the files need "
@@ -154,5 +175,6 @@ int cmd_cycles(int argc, char **argv)
                 ofm_cycle_channel_name(x->channel), x->reason);
     }
     ofm_cycles_free(s);
+    free(a.files);
     return rc;
 }

@@ -6,11 +6,11 @@
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
+#include "cli/cli_opt.h"
 #include "ofm/bands.h"
 #include "ofm/cycles.h"
 #include "ofm/error.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,46 +40,74 @@ static int ends_gcd(const char *p)
                       strcmp(p + n - 4, ".GCD") == 0);
 }
 
+enum { N_OUTPUT = 1, N_POINTS };
+
+static const cli_opt norms_table[] = {
+    {"output", 'o', CLI_VALUE, N_OUTPUT},
+    {"points", 0, CLI_VALUE, N_POINTS},
+};
+
+typedef struct norms_args {
+    const char *out;
+    size_t npoints;
+    char **files;
+    int nfiles;
+} norms_args;
+
+static int norms_option(void *ctx, int id, const char *name, const char *v)
+{
+    norms_args *a = ctx;
+    (void)name;
+    if (id == N_OUTPUT)
+        a->out = v;
+    else if (id == N_POINTS)
+        return cli_parse_points("norms", v, &a->npoints);
+    return 0;
+}
+
+static int norms_operand(void *ctx, const char *arg)
+{
+    norms_args *a = ctx;
+    a->files[a->nfiles++] = (char *)arg;
+    return 0;
+}
+
+static int norms_build(norms_args *a);
+
 int cmd_norms(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"output", required_argument, NULL, 'o'},
-        {"points", required_argument, NULL, 'p'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
     if (argc >= 2 && cli_is_help(argv[1])) {
         norms_usage(stdout);
         return 0;
     }
     if (argc < 2 || strcmp(argv[1], "build") != 0) {
-        norms_usage(stderr);
-        return argc < 2 ? OFM_EUSAGE
-                        : cli_fail("norms", OFM_EUSAGE, "unknown action '%s' "
-                                   "(only: build)", argv[1]);
-    }
-    argc--;
-    argv++;
-    const char *out = NULL;
-    size_t npoints = OFM_CYCLE_POINTS;
-    int ch;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
-        switch (ch) {
-        case 'o': out = optarg; break;
-        case 'p':
-            if (cli_parse_points("norms", optarg, &npoints))
-                return OFM_EUSAGE;
-            break;
-        case 'h': norms_usage(stdout); return 0;
-        default:
-            return cli_fail("norms", OFM_EUSAGE,
-                            "unknown option '%s' (or missing value); see ofm "
-                            "norms --help", argv[optind - 1]);
+        if (argc < 2) {
+            norms_usage(stderr);
+            return OFM_EUSAGE;
         }
+        return cli_fail("norms", OFM_EUSAGE, "unknown action '%s' (only: "
+                        "build); see ofm norms --help", argv[1]);
     }
-    char **files = argv + optind;
-    int nfiles = argc - optind;
+    norms_args a = {NULL, OFM_CYCLE_POINTS, NULL, 0};
+    a.files = calloc((size_t)argc + 1, sizeof *a.files);
+    if (!a.files)
+        return cli_fail("norms", OFM_ENOMEM, "out of memory");
+    cli_cmd c = {"norms build", norms_table,
+                 sizeof norms_table / sizeof norms_table[0], NULL, norms_usage,
+                 norms_option, norms_operand, &a, {0}, 0};
+    int rc = cli_parse(&c, argc - 1, argv + 1);
+    if (rc < 0)
+        rc = norms_build(&a);
+    free(a.files);
+    return rc;
+}
+
+static int norms_build(norms_args *a)
+{
+    const char *out = a->out;
+    char **files = a->files;
+    int nfiles = a->nfiles;
+    size_t npoints = a->npoints;
     if (nfiles < 1 || !out) {
         norms_usage(stderr);
         return OFM_EUSAGE;
@@ -116,11 +144,8 @@ int cmd_norms(int argc, char **argv)
     if (!rc && ofm_band_from_cycles(s, (const char *const *)dirs, &b, &err))
         rc = cli_fail("norms", err.code, "%s", err.msg);
     if (!rc) {
-        cli_signals sig;
-        cli_signals_hold(&sig);
         int w = ends_gcd(out) ? ofm_band_write_gcd(b, out, &err)
                               : ofm_band_write_csv(b, out, &err);
-        cli_signals_release(&sig);
         if (w)
             rc = cli_fail("norms", err.code, "%s", err.msg);
         else

@@ -5,12 +5,12 @@
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
+#include "cli/cli_opt.h"
 #include "ofm/bands.h"
 #include "ofm/cycles.h"
 #include "ofm/error.h"
 #include "ofm/report.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -75,11 +75,8 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
         char session[1024];
         folder_of(files[0], session, sizeof session);
         ofm_report_opts o = {title, session, band, note};
-        cli_signals sig;
-        cli_signals_hold(&sig);
         if (ofm_report_write(s, &o, out, &err) != OFM_OK)
             rc = cli_fail(cmd, err.code, "%s", err.msg);
-        cli_signals_release(&sig);
         if (!rc && s->ncycles == 0)
             fprintf(stderr, "ofm %s: warning: %s: no gait cycle (the trials "
                             "need foot strike events; ofm events adds "
@@ -90,52 +87,74 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
     return rc;
 }
 
+enum { R_OUTPUT = 1, R_NORMS, R_TITLE, R_ALLOW, R_POINTS };
+
+static const cli_opt report_table[] = {
+    {"output", 'o', CLI_VALUE, R_OUTPUT},
+    {"norms", 0, CLI_VALUE, R_NORMS},
+    {"title", 0, CLI_VALUE, R_TITLE},
+    {"allow-version-mismatch", 0, CLI_FLAG, R_ALLOW},
+    {"points", 0, CLI_VALUE, R_POINTS},
+};
+
+typedef struct report_args {
+    const char *out, *norms, *title;
+    int allow;
+    size_t npoints;
+    char **files;
+    int nfiles;
+} report_args;
+
+static int report_option(void *ctx, int id, const char *name, const char *v)
+{
+    report_args *a = ctx;
+    (void)name;
+    switch (id) {
+    case R_OUTPUT: a->out = v; break;
+    case R_NORMS: a->norms = v; break;
+    case R_TITLE: a->title = v; break;
+    case R_ALLOW: a->allow = 1; break;
+    case R_POINTS: return cli_parse_points("report", v, &a->npoints);
+    }
+    return 0;
+}
+
+static int report_operand(void *ctx, const char *arg)
+{
+    report_args *a = ctx;
+    a->files[a->nfiles++] = (char *)arg;
+    return 0;
+}
+
 int cmd_report(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"output", required_argument, NULL, 'o'},
-        {"norms", required_argument, NULL, 'n'},
-        {"title", required_argument, NULL, 't'},
-        {"allow-version-mismatch", no_argument, NULL, 'a'},
-        {"points", required_argument, NULL, 'p'},
-        {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    const char *out = NULL, *norms = NULL, *title = NULL;
-    int allow = 0, ch;
-    size_t npoints = OFM_CYCLE_POINTS;
-    optind = 1;
-    opterr = 0;
-    while ((ch = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
-        switch (ch) {
-        case 'o': out = optarg; break;
-        case 'n': norms = optarg; break;
-        case 't': title = optarg; break;
-        case 'a': allow = 1; break;
-        case 'p':
-            if (cli_parse_points("report", optarg, &npoints))
-                return OFM_EUSAGE;
-            break;
-        case 'h': report_usage(stdout); return 0;
-        default:
-            return cli_fail("report", OFM_EUSAGE,
-                            "unknown option '%s' (or missing value); see ofm "
-                            "report --help", argv[optind - 1]);
-        }
+    report_args a = {NULL, NULL, NULL, 0, OFM_CYCLE_POINTS, NULL, 0};
+    a.files = calloc((size_t)argc + 1, sizeof *a.files);
+    if (!a.files)
+        return cli_fail("report", OFM_ENOMEM, "out of memory");
+    cli_cmd c = {"report", report_table,
+                 sizeof report_table / sizeof report_table[0], NULL,
+                 report_usage, report_option, report_operand, &a, {0}, 0};
+    int rc = cli_parse(&c, argc, argv);
+    if (rc >= 0) {
+        free(a.files);
+        return rc;
     }
-    char **files = argv + optind;
-    int nfiles = argc - optind;
-    if (nfiles < 1 || !out) {
+    rc = 0;
+    if (a.nfiles < 1 || !a.out) {
         report_usage(stderr);
+        free(a.files);
         return OFM_EUSAGE;
     }
-    const char *ins[1] = {norms};
-    const char *outs[1] = {out};
-    int rc = cli_check_outputs("report", outs, 1, (const char *const *)files,
-                               (size_t)nfiles);
-    if (!rc && norms)
+    const char *ins[1] = {a.norms};
+    const char *outs[1] = {a.out};
+    rc = cli_check_outputs("report", outs, 1, (const char *const *)a.files,
+                           (size_t)a.nfiles);
+    if (!rc && a.norms)
         rc = cli_check_outputs("report", outs, 1, ins, 1);
-    if (rc)
-        return rc;
-    return cli_write_report("report", files, nfiles, out, norms, title, allow,
-                            npoints);
+    if (!rc)
+        rc = cli_write_report("report", a.files, a.nfiles, a.out, a.norms,
+                              a.title, a.allow, a.npoints);
+    free(a.files);
+    return rc;
 }

@@ -1,7 +1,9 @@
 /* main.c — `ofm` entry point: dispatch to the sub-commands of cli.h. */
 #include "cli/cli.h"
+#include "cli/cli_opt.h"
 
 #include "ofm/error.h"
+#include "platform/platform.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -30,7 +32,8 @@ static const command commands[] = {
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: ofm <command> [options]   (ofm <command> --help for more)\n\n"
+    fprintf(f, "usage: ofm <command> [options]   (ofm help <command> for more)\n"
+               "       ofm --version\n\n"
                "Oxford Foot Model, v1.0 (Vicon plug-in) and v1.1 (as published).\n\n"
                "commands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
@@ -57,7 +60,24 @@ int cli_is_help(const char *arg)
 
 int main(int argc, char **argv)
 {
+    argv = plat_utf8_argv(argc, argv); /* Windows: UTF-8 file names */
+    plat_signals_install(); /* a signal removes the temporary outputs */
     if (argc < 2) {
+        usage(stderr);
+        return OFM_EUSAGE;
+    }
+    if (strcmp(argv[1], "help") == 0 && argc >= 3) {
+        /* ofm help CMD [SUB]: CMD's help, as ofm CMD [SUB] --help */
+        char *args[8];
+        int n = 0;
+        for (int i = 2; i < argc && n < 6; i++)
+            args[n++] = argv[i];
+        args[n++] = "--help";
+        args[n] = NULL;
+        for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+            if (strcmp(argv[2], commands[i].name) == 0)
+                return commands[i].run(n, args);
+        fprintf(stderr, "ofm help: unknown command '%s'\n", argv[2]);
         usage(stderr);
         return OFM_EUSAGE;
     }
@@ -66,7 +86,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
-        printf("ofm %s\n", OFM_VERSION_STRING);
+        cli_print_version();
         return 0;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)

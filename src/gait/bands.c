@@ -1,7 +1,7 @@
 /* bands.c — normative bands: build, CSV and .gcd (see ofm/bands.h). */
 #include "ofm/bands.h"
 
-#include "model/outfile.h"
+#include "util/outfile.h"
 
 #include <ctype.h>
 #include <errno.h>

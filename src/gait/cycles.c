@@ -2,7 +2,7 @@
 #include "ofm/cycles.h"
 
 #include "gait/gait_events.h"
-#include "model/outfile.h"
+#include "util/outfile.h"
 #include "ofm/compare.h"
 
 #include <math.h>

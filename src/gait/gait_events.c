@@ -1,17 +1,12 @@
-/* gait_events.c — foot strike / foot off frames per side (gait_events.h). */
+/* gait_events.c — foot strike / foot off frames per side (gait_events.h),
+ * taken from the event list of ofm/gait.h. */
 #include "gait/gait_events.h"
 
+#include "ofm/gait.h"
 #include "ofm/model.h"
 
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int cmp_long(const void *a, const void *b)
-{
-    long x = *(const long *)a, y = *(const long *)b;
-    return (x > y) - (x < y);
-}
 
 void gait_frames_free(gait_frames *g)
 {
@@ -23,71 +18,43 @@ void gait_frames_free(gait_frames *g)
     }
 }
 
-static int same_nocase(const char *a, const char *b)
+/* The frames of one side and kind inside the file's frames, ascending. */
+static int side_frames(const ofm_c3d *c, const ofm_events *ev,
+                       ofm_event_context ctx, ofm_event_kind kind,
+                       long **out, size_t *n, ofm_error *err)
 {
-    for (; *a && *b; a++, b++) {
-        char x = *a >= 'A' && *a <= 'Z' ? (char)(*a + 32) : *a;
-        char y = *b >= 'A' && *b <= 'Z' ? (char)(*b + 32) : *b;
-        if (x != y)
-            return 0;
-    }
-    return *a == *b;
+    long dummy;
+    size_t all = ofm_events_frames(ev, ctx, kind, &dummy, 0);
+    long *f = malloc((all ? all : 1) * sizeof *f);
+    if (!f)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    ofm_events_frames(ev, ctx, kind, f, all);
+    long last = c->first_frame + (long)c->nframes - 1;
+    size_t k = 0;
+    for (size_t i = 0; i < all; i++)
+        if (f[i] >= c->first_frame && f[i] <= last)
+            f[k++] = f[i];
+    *out = f;
+    *n = k;
+    return OFM_OK;
 }
 
 int gait_frames_read(const ofm_c3d *c, gait_frames *g, ofm_error *err)
 {
     memset(g, 0, sizeof *g);
-    const ofm_c3d_param *times = ofm_c3d_find_param(c, "EVENT", "TIMES");
-    if (!times)
-        return OFM_OK;
-    if (times->ndim < 1 || times->dims[0] != 2)
-        return ofm_error_set(err, OFM_EFORMAT,
-                             "EVENT:TIMES is not 2 x N (minutes, seconds)");
-    if (!(c->point_rate > 0.0))
-        return ofm_error_set(err, OFM_EFORMAT, "POINT:RATE is not positive");
-    size_t nev = times->count / 2;
-    for (int s = 0; s < 2; s++) {
-        g->strike[s] = malloc((nev ? nev : 1) * sizeof(long));
-        g->off[s] = malloc((nev ? nev : 1) * sizeof(long));
-        if (!g->strike[s] || !g->off[s]) {
-            gait_frames_free(g);
-            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-        }
+    ofm_events ev;
+    int rc = ofm_events_read(c, &ev, err);
+    static const ofm_event_context ctx[2] = {OFM_CONTEXT_LEFT,
+                                             OFM_CONTEXT_RIGHT};
+    for (int s = 0; s < 2 && rc == OFM_OK; s++) {
+        rc = side_frames(c, &ev, ctx[s], OFM_EVENT_FOOT_STRIKE, &g->strike[s],
+                         &g->nstrike[s], err);
+        if (rc == OFM_OK)
+            rc = side_frames(c, &ev, ctx[s], OFM_EVENT_FOOT_OFF, &g->off[s],
+                             &g->noff[s], err);
     }
-    long last = c->first_frame + (long)c->nframes - 1;
-    for (size_t i = 0; i < nev; i++) {
-        char ctx[64], label[64];
-        if (ofm_c3d_param_string(c, "EVENT", "CONTEXTS", i, ctx, sizeof ctx) ||
-            ofm_c3d_param_string(c, "EVENT", "LABELS", i, label,
-                                 sizeof label)) {
-            gait_frames_free(g);
-            return ofm_error_set(err, OFM_EFORMAT,
-                                 "EVENT:CONTEXTS or LABELS has fewer than "
-                                 "the %zu events of EVENT:TIMES", nev);
-        }
-        int side = same_nocase(ctx, "Left") ? OFM_LEFT
-                   : same_nocase(ctx, "Right") ? OFM_RIGHT : -1;
-        int kind = same_nocase(label, "Foot Strike") ? 1
-                   : same_nocase(label, "Foot Off") ? 2 : 0;
-        double mins, secs;
-        if (side < 0 || !kind ||
-            ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i, &mins) ||
-            ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i + 1, &secs))
-            continue;
-        double fr = (mins * 60.0 + secs) * c->point_rate;
-        if (!isfinite(fr) || fr < -1e9 || fr > 1e12)
-            continue;
-        long frame = lround(fr) + 1;
-        if (frame < c->first_frame || frame > last)
-            continue;
-        if (kind == 1)
-            g->strike[side][g->nstrike[side]++] = frame;
-        else
-            g->off[side][g->noff[side]++] = frame;
-    }
-    for (int s = 0; s < 2; s++) {
-        qsort(g->strike[s], g->nstrike[s], sizeof(long), cmp_long);
-        qsort(g->off[s], g->noff[s], sizeof(long), cmp_long);
-    }
-    return OFM_OK;
+    ofm_events_free(&ev);
+    if (rc != OFM_OK)
+        gait_frames_free(g);
+    return rc;
 }

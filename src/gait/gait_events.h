@@ -4,9 +4,8 @@
  *
  * Owns: the four frame arrays of a gait_frames (gait_frames_free()).
  *
- * Frames are the file's 1-based frame numbers: frame = round(time * rate)
- * + 1, time counted from the capture start (EVENT:TIMES as minutes,
- * seconds). Events outside the file's frames are dropped.
+ * Frames are the file's 1-based frame numbers, as ofm/gait.h converts
+ * event times. Events outside the file's frames are dropped.
  */
 #ifndef OFM_GAIT_EVENTS_H
 #define OFM_GAIT_EVENTS_H
@@ -21,9 +20,9 @@ typedef struct gait_frames {
     size_t nstrike[2], noff[2];
 } gait_frames;
 
-/* Read the EVENT group (contexts Left/Right, labels Foot Strike / Foot
- * Off). A file without events gives empty lists. A malformed group fails
- * with a message naming the parameter. */
+/* The file's foot strikes and foot offs per side (ofm_events_read(): the
+ * EVENT group, else the header events). A file without events gives empty
+ * lists. A malformed group fails with a message naming the parameter. */
 int gait_frames_read(const ofm_c3d *c, gait_frames *out, ofm_error *err);
 void gait_frames_free(gait_frames *g);
 

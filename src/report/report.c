@@ -1,7 +1,7 @@
 /* report.c — the clinical foot report as one HTML page (see ofm/report.h). */
 #include "ofm/report.h"
 
-#include "model/outfile.h"
+#include "util/outfile.h"
 #include "report/figure.h"
 #include "report/svg.h"
 
