@@ -163,6 +163,35 @@ int ofm_cycles_write_json(const ofm_cycles *s, FILE *f);
  * says none (Vicon's files: v1.0). */
 ofm_version ofm_file_version(const ofm_c3d *c);
 
+/* ---- flat accessors for language bindings (ctypes) -------------------- */
+
+/* Read a processed C3D file and add its cycles (name: its base name). */
+int ofm_capi_cycles_add_file(ofm_cycles *s, const char *path, ofm_error *err);
+size_t ofm_capi_cycles_ncycles(const ofm_cycles *s);
+size_t ofm_capi_cycles_ntrials(const ofm_cycles *s);
+size_t ofm_capi_cycles_npoints(const ofm_cycles *s);
+int ofm_capi_cycles_version(const ofm_cycles *s);
+const char *ofm_capi_cycles_trial_name(const ofm_cycles *s, size_t t);
+const char *ofm_capi_cycles_trial_subject(const ofm_cycles *s, size_t t);
+/* Cycle i: trial index, side, number; frames[3] = strike, next strike,
+ * foot off (-1 none); st[4] = stride time, cadence, stance %, foot off %.
+ * 0, or -1 for a bad index. */
+int ofm_capi_cycles_info(const ofm_cycles *s, size_t i, size_t *trial,
+                         int *side, int *number, long *frames, double *st);
+/* Cycle i's curves (OFM_CYCLE_NCHANNELS * 3 * npoints) and discrete values
+ * (OFM_CYCLE_NCHANNELS * 3 * OFM_DISC_N); NULL for a bad index. */
+const double *ofm_capi_cycles_curve(const ofm_cycles *s, size_t i);
+const double *ofm_capi_cycles_discrete(const ofm_cycles *s, size_t i);
+/* Means (after ofm_cycles_compute_means), laid out as a curve; NULL
+ * before. nmean: cycles in channel ch's mean of side. */
+const double *ofm_capi_cycles_mean(const ofm_cycles *s, int side);
+const double *ofm_capi_cycles_sd(const ofm_cycles *s, int side);
+size_t ofm_capi_cycles_nmean(const ofm_cycles *s, int side, size_t ch);
+size_t ofm_capi_cycles_nexcluded(const ofm_cycles *s);
+/* Exclusion i: cycle index, channel, reason; 0 or -1. */
+int ofm_capi_cycles_excluded(const ofm_cycles *s, size_t i, size_t *cycle,
+                             size_t *ch, const char **reason);
+
 #ifdef __cplusplus
 }
 #endif

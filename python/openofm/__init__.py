@@ -7,6 +7,7 @@ published) through ctypes on libofm.so. No compiled extension.
     angles = openofm.dynamic("dynamic.c3d", cal)       # {"RHFTBA": (n,3) array}
     angles = openofm.process("static.c3d", "dynamic.c3d", version="1.1")
     report = openofm.validate("Data_Validate")         # RMSE/NRMSE vs Vicon
+    cyc = openofm.cycles(["walk01.ofm.c3d"])            # gait cycles, 0-100 %
 
 Errors raise openofm.OFMError carrying the library's message. A foot the
 library skips (a marker missing) is not an error: static(), dynamic() and
@@ -25,7 +26,7 @@ from . import _lib
 from ._lib import OFMError
 
 __all__ = ["OFMError", "OFMWarning", "C3D", "Calibration", "read_c3d", "static", "dynamic",
-           "process", "dynamic_to_files", "validate", "rmse"]
+           "process", "dynamic_to_files", "validate", "rmse", "cycles"]
 
 _TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
 
@@ -435,3 +436,95 @@ def validate(directory, settings=None, **options):
                     chans[ch] = rmse(a, info["first_frame"], ref, vicon.first_frame)
         report[name] = chans
     return report
+
+
+_NCH = 9          # OFM_CYCLE_NCHANNELS
+_NDISC = 8        # OFM_DISC_N
+_SIDES = ("Left", "Right")
+
+
+def cycles(paths, points=101):
+    """Gait cycles of processed trials (foot strike to the next foot strike
+    of the same side, from each file's events), every OFM angle and
+    ArchHeightIndex time-normalised to `points` points (0-100 %) by linear
+    interpolation in time; a point next to an invalid frame is NaN (nothing
+    is interpolated across a gap). Returns a dict (docs/python.md):
+
+      points, percent (array), version ("1.0"/"1.1"), trials (names),
+      channels (names without side prefix, e.g. "HFTBA"),
+      cycles: list of dicts trial, side ("Left"/"Right"), cycle (1, 2, ...),
+        foot_strike, next_foot_strike, foot_off (file frame numbers; None),
+        foot_off_pct, stride_time, cadence, stance_pct,
+        curves {channel: (points, 3) array}, discrete {channel: {measure:
+        (3,) array}} (measures at_foot_strike, at_foot_off, stance_min, ...)
+      mean, sd: {side: {channel: (points, 3) array}} over the cycles kept,
+      n: {side: {channel: cycles in the mean}},
+      excluded: list of dicts trial, side, cycle, channel, reason.
+    """
+    if isinstance(paths, (str, bytes, os.PathLike)):
+        paths = [paths]
+    if isinstance(points, bool) or not isinstance(points, int) or not 2 <= points <= 10001:
+        raise ValueError("points must be a whole number from 2 to 10001, not %r" % (points,))
+    err = _lib.Error()
+    h = _lib.ofm_cycles_new(points, ctypes.byref(err))
+    if not h:
+        raise OFMError(err.msg.decode("utf-8", "replace")
+                       or "the loaded libofm has no gait cycles (rebuild it)", err.code or 3)
+    try:
+        for p in paths:
+            _lib.check(_lib.ofm_capi_cycles_add_file(h, os.fsencode(p), ctypes.byref(err)), err)
+        _lib.check(_lib.ofm_cycles_compute_means(h, ctypes.byref(err)), err)
+        return _cycles_dict(h)
+    finally:
+        _lib.ofm_cycles_free(h)
+
+
+def _cycles_dict(h):
+    np_ = _lib.ofm_capi_cycles_npoints(h)
+    chans = [(k, _s(_lib.ofm_cycle_channel_name(k))) for k in range(_NCH)
+             if _lib.ofm_cycles_has_channel(h, k)]
+    measures = [_s(_lib.ofm_discrete_name(d)) for d in range(_NDISC)]
+    trials = [_s(_lib.ofm_capi_cycles_trial_name(h, t))
+              for t in range(_lib.ofm_capi_cycles_ntrials(h))]
+
+    def curve_dict(ptr):
+        a = np.ctypeslib.as_array(ptr, shape=(_NCH, 3, np_))
+        return {name: a[k].T.copy() for k, name in chans}
+
+    out_cycles = []
+    for i in range(_lib.ofm_capi_cycles_ncycles(h)):
+        t, side, num = ctypes.c_size_t(), ctypes.c_int(), ctypes.c_int()
+        fr = (ctypes.c_long * 3)()
+        st = (ctypes.c_double * 4)()
+        _lib.ofm_capi_cycles_info(h, i, ctypes.byref(t), ctypes.byref(side), ctypes.byref(num),
+                                  fr, st)
+        disc = np.ctypeslib.as_array(_lib.ofm_capi_cycles_discrete(h, i),
+                                     shape=(_NCH, 3, _NDISC))
+        out_cycles.append({
+            "trial": trials[t.value], "side": _SIDES[side.value], "cycle": num.value,
+            "foot_strike": fr[0], "next_foot_strike": fr[1],
+            "foot_off": fr[2] if fr[2] >= 0 else None,
+            "stride_time": st[0], "cadence": st[1], "stance_pct": st[2],
+            "foot_off_pct": st[3],
+            "curves": curve_dict(_lib.ofm_capi_cycles_curve(h, i)),
+            "discrete": {name: {m: disc[k, :, d].copy() for d, m in enumerate(measures)}
+                         for k, name in chans},
+        })
+    mean, sd, n = {}, {}, {}
+    for side in (0, 1):
+        mean[_SIDES[side]] = curve_dict(_lib.ofm_capi_cycles_mean(h, side))
+        sd[_SIDES[side]] = curve_dict(_lib.ofm_capi_cycles_sd(h, side))
+        n[_SIDES[side]] = {name: _lib.ofm_capi_cycles_nmean(h, side, k) for k, name in chans}
+    excluded = []
+    for i in range(_lib.ofm_capi_cycles_nexcluded(h)):
+        cy, ch, why = ctypes.c_size_t(), ctypes.c_size_t(), ctypes.c_char_p()
+        _lib.ofm_capi_cycles_excluded(h, i, ctypes.byref(cy), ctypes.byref(ch), ctypes.byref(why))
+        c = out_cycles[cy.value]
+        excluded.append({"trial": c["trial"], "side": c["side"], "cycle": c["cycle"],
+                         "channel": _s(_lib.ofm_cycle_channel_name(ch.value)),
+                         "reason": _s(why.value)})
+    ver = _lib.ofm_capi_cycles_version(h)
+    return {"points": np_, "percent": np.linspace(0.0, 100.0, np_),
+            "version": "1.1" if ver == 11 else "1.0", "trials": trials,
+            "channels": [name for _, name in chans], "cycles": out_cycles,
+            "mean": mean, "sd": sd, "n": n, "excluded": excluded}

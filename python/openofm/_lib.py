@@ -145,3 +145,27 @@ class Diff(ctypes.Structure):
     _fields_ = [("n", ctypes.c_size_t), ("rmse", ctypes.c_double),
                 ("range", ctypes.c_double), ("nrmse", ctypes.c_double),
                 ("max_abs", ctypes.c_double)]
+
+
+# gait cycles (include/ofm/cycles.h)
+_decl_optional("ofm_cycles_new", _P, _S, _E)
+_decl_optional("ofm_cycles_free", None, _P)
+_decl_optional("ofm_cycles_compute_means", _I, _P, _E)
+_decl_optional("ofm_cycle_channel_name", _C, _S)
+_decl_optional("ofm_cycles_has_channel", _I, _P, _S)
+_decl_optional("ofm_discrete_name", _C, _I)
+_decl_optional("ofm_capi_cycles_add_file", _I, _P, _C, _E)
+for _n, _r in [("ncycles", _S), ("ntrials", _S), ("npoints", _S), ("version", _I),
+               ("nexcluded", _S)]:
+    _decl_optional("ofm_capi_cycles_" + _n, _r, _P)
+_decl_optional("ofm_capi_cycles_trial_name", _C, _P, _S)
+_decl_optional("ofm_capi_cycles_trial_subject", _C, _P, _S)
+_decl_optional("ofm_capi_cycles_info", _I, _P, _S, ctypes.POINTER(_S), ctypes.POINTER(_I),
+               ctypes.POINTER(_I), ctypes.POINTER(_L), _DP)
+_decl_optional("ofm_capi_cycles_curve", _DP, _P, _S)
+_decl_optional("ofm_capi_cycles_discrete", _DP, _P, _S)
+_decl_optional("ofm_capi_cycles_mean", _DP, _P, _I)
+_decl_optional("ofm_capi_cycles_sd", _DP, _P, _I)
+_decl_optional("ofm_capi_cycles_nmean", _S, _P, _I, _S)
+_decl_optional("ofm_capi_cycles_excluded", _I, _P, _S, ctypes.POINTER(_S), ctypes.POINTER(_S),
+               ctypes.POINTER(_C))

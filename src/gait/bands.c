@@ -1,6 +1,7 @@
 /* bands.c — normative bands: build, CSV and .gcd (see ofm/bands.h). */
 #include "ofm/bands.h"
 
+#include "gait/gait_stats.h"
 #include "util/outfile.h"
 
 #include <ctype.h>
@@ -156,7 +157,9 @@ int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,
     size_t np = s->npoints;
     size_t used = 0;
     unsigned char *counted = calloc(s->ncycles, 1);
-    if (!counted) {
+    double *vals = malloc(s->ncycles * sizeof *vals);
+    if (!counted || !vals) {
+        free(vals);
         ofm_band_free(b);
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     }
@@ -169,11 +172,11 @@ int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,
                                          1, err);
             if (!c) {
                 free(counted);
+                free(vals);
                 ofm_band_free(b);
                 return err ? err->code : OFM_ENOMEM;
             }
             for (size_t p = 0; p < np; p++) {
-                double sum = 0, sum2 = 0;
                 size_t n = 0;
                 for (size_t i = 0; i < s->ncycles; i++) {
                     const ofm_cycle *cy = &s->cycles[i];
@@ -183,26 +186,18 @@ int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,
                             bad |= isnan(cy->curve[(ch * 3 + (size_t)k) * np + q]);
                     if (bad)
                         continue;
-                    double v = cy->curve[(ch * 3 + (size_t)comp) * np + p];
-                    sum += v;
-                    sum2 += v * v;
-                    n++;
+                    vals[n++] = cy->curve[(ch * 3 + (size_t)comp) * np + p];
                     if (!counted[i]) {
                         counted[i] = 1;
                         used++;
                     }
                 }
                 c->n[p] = n;
-                if (n) {
-                    c->mean[p] = sum / (double)n;
-                    double var = n > 1 ? (sum2 - sum * sum / (double)n) /
-                                             (double)(n - 1)
-                                       : 0.0;
-                    c->sd[p] = sqrt(var > 0 ? var : 0);
-                }
+                gait_mean_sd(vals, n, &c->mean[p], &c->sd[p]);
             }
         }
     }
+    free(vals);
     free(counted);
     b->ncycles = used;
     *out = b;

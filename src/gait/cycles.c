@@ -2,6 +2,7 @@
 #include "ofm/cycles.h"
 
 #include "gait/gait_events.h"
+#include "gait/gait_stats.h"
 #include "util/outfile.h"
 #include "ofm/compare.h"
 
@@ -391,16 +392,22 @@ static int add_exclusion(ofm_cycles *s, size_t cycle, size_t ch,
     return OFM_OK;
 }
 
-/* Mean and sample SD (n - 1; 0 for one value) of n values. */
-static void mean_sd(double sum, double sum2, size_t n, double *m, double *sd)
+/* Mean and sample SD (n - 1; 0 for one value) of v[0..n), two passes
+ * (the sum-of-squares shortcut loses the SD of nearly equal curves). */
+void gait_mean_sd(const double *v, size_t n, double *m, double *sd)
 {
     if (n == 0) {
         *m = *sd = NAN;
         return;
     }
-    *m = sum / (double)n;
-    double var = n > 1 ? (sum2 - sum * sum / (double)n) / (double)(n - 1) : 0.0;
-    *sd = sqrt(var > 0.0 ? var : 0.0);
+    double sum = 0;
+    for (size_t i = 0; i < n; i++)
+        sum += v[i];
+    double mean = sum / (double)n, ss = 0;
+    for (size_t i = 0; i < n; i++)
+        ss += (v[i] - mean) * (v[i] - mean);
+    *m = mean;
+    *sd = n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
 }
 
 int ofm_cycles_compute_means(ofm_cycles *s, ofm_error *err)
@@ -449,6 +456,9 @@ int ofm_cycles_compute_means(ofm_cycles *s, ofm_error *err)
             keep[i * OFM_CYCLE_NCHANNELS + ch] = 1;
         }
     }
+    double *vals = malloc((s->ncycles ? s->ncycles : 1) * sizeof *vals);
+    if (!vals && rc == OFM_OK)
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     for (int side = 0; side < 2 && rc == OFM_OK; side++) {
         for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++) {
             size_t n = 0;
@@ -457,53 +467,39 @@ int ofm_cycles_compute_means(ofm_cycles *s, ofm_error *err)
                      keep[i * OFM_CYCLE_NCHANNELS + ch];
             s->nmean[side][ch] = n;
             for (size_t j = (ch * 3) * np; j < (ch * 3 + 3) * np; j++) {
-                double sum = 0, sum2 = 0;
-                for (size_t i = 0; i < s->ncycles; i++) {
-                    if (s->cycles[i].side != side ||
-                        !keep[i * OFM_CYCLE_NCHANNELS + ch])
-                        continue;
-                    double v = s->cycles[i].curve[j];
-                    sum += v;
-                    sum2 += v * v;
-                }
-                mean_sd(sum, sum2, n, &s->mean[side][j], &s->sd[side][j]);
+                size_t m = 0;
+                for (size_t i = 0; i < s->ncycles; i++)
+                    if (s->cycles[i].side == side &&
+                        keep[i * OFM_CYCLE_NCHANNELS + ch])
+                        vals[m++] = s->cycles[i].curve[j];
+                gait_mean_sd(vals, m, &s->mean[side][j], &s->sd[side][j]);
             }
             for (size_t j = (ch * 3) * OFM_DISC_N; j < (ch * 3 + 3) * OFM_DISC_N;
                  j++) {
-                double sum = 0, sum2 = 0;
                 size_t m = 0;
-                for (size_t i = 0; i < s->ncycles; i++) {
-                    if (s->cycles[i].side != side ||
-                        !keep[i * OFM_CYCLE_NCHANNELS + ch])
-                        continue;
-                    double v = s->cycles[i].discrete[j];
-                    if (isnan(v))
-                        continue;
-                    sum += v;
-                    sum2 += v * v;
-                    m++;
-                }
-                mean_sd(sum, sum2, m, &s->disc_mean[side][j],
-                        &s->disc_sd[side][j]);
+                for (size_t i = 0; i < s->ncycles; i++)
+                    if (s->cycles[i].side == side &&
+                        keep[i * OFM_CYCLE_NCHANNELS + ch] &&
+                        !isnan(s->cycles[i].discrete[j]))
+                        vals[m++] = s->cycles[i].discrete[j];
+                gait_mean_sd(vals, m, &s->disc_mean[side][j],
+                             &s->disc_sd[side][j]);
             }
         }
         for (int k = 0; k < 3; k++) {
-            double sum = 0, sum2 = 0;
             size_t m = 0;
             for (size_t i = 0; i < s->ncycles; i++) {
                 const ofm_cycle *cy = &s->cycles[i];
                 double v = k == 0 ? cy->stride_time
                                   : k == 1 ? cy->cadence : cy->stance_pct;
-                if (cy->side != side || isnan(v))
-                    continue;
-                sum += v;
-                sum2 += v * v;
-                m++;
+                if (cy->side == side && !isnan(v))
+                    vals[m++] = v;
             }
             s->st_n[side][k] = m;
-            mean_sd(sum, sum2, m, &s->st_mean[side][k], &s->st_sd[side][k]);
+            gait_mean_sd(vals, m, &s->st_mean[side][k], &s->st_sd[side][k]);
         }
     }
+    free(vals);
     free(keep);
     return rc;
 }
