@@ -21,6 +21,7 @@ int cmd_demo(int argc, char **argv);      /* cli_demo.c */
 int cmd_validate(int argc, char **argv);  /* cli_validate.c */
 int cmd_plot(int argc, char **argv);      /* cli_plot.c */
 int cmd_batch(int argc, char **argv);     /* cli_batch.c */
+int cmd_events(int argc, char **argv);    /* cli_events.c */
 int cmd_cycles(int argc, char **argv);    /* cli_cycles.c */
 int cmd_norms(int argc, char **argv);     /* cli_norms.c */
 int cmd_report(int argc, char **argv);    /* cli_report.c */
