@@ -19,6 +19,7 @@
 
 #include "ofm/c3d.h"
 #include "ofm/error.h"
+#include "ofm/quality.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -216,6 +217,9 @@ typedef struct ofm_outputs {
     size_t nchannels;
     ofm_channel *channels;
     char warning[512];       /* "" or one line: a foot was skipped, why */
+    ofm_quality *quality;    /* the trial's data quality (ofm/quality.h),
+                                owned; NULL for a stream's blocks and for
+                                outputs built with ofm_outputs_new() */
 } ofm_outputs;
 
 /* An empty output set (no channels), NULL when out of memory. */
@@ -278,6 +282,10 @@ int ofm_stream_next(ofm_stream *s, const ofm_outputs **block, ofm_error *err);
 /* "" or one line: a foot was skipped, why (as ofm_outputs.warning). */
 const char *ofm_stream_warning(const ofm_stream *s);
 
+/* The whole trial's data quality (ofm/quality.h), owned by the stream:
+ * NULL until the last block has been given. */
+const ofm_quality *ofm_stream_quality(const ofm_stream *s);
+
 void ofm_stream_close(ofm_stream *s);
 
 
@@ -312,11 +320,24 @@ void ofm_outputs_samples(const ofm_outputs *o, size_t i0, size_t n, double mm,
  * block of outputs at a time. Either output may be NULL. c's parameters
  * are updated as those calls would update them; its samples are not
  * touched. source names c in messages; block 0 = 4096 frames; warning
- * (may be NULL) receives the stream's warning. */
+ * (may be NULL) receives the stream's warning. out_c3d also gets the
+ * trial's OFM_QUALITY group (ofm_quality_to_c3d); a trial none of whose
+ * output frames is valid is an OFM_EMODEL error and writes nothing. */
 int ofm_process_c3d_files(ofm_c3d *c, const char *source, const ofm_calib *cal,
                           const ofm_settings *overrides, const char *out_c3d,
                           const char *out_csv, size_t block, char *warning,
                           size_t warning_size, ofm_error *err);
+
+/* The same, also giving the whole trial's data quality (ofm/quality.h)
+ * in *quality (may be NULL; the caller frees it with ofm_quality_free(),
+ * set also when processing failed once the model had run). A trial none of
+ * whose output frames is valid is an OFM_EMODEL error and writes nothing.
+ * out_c3d gets the quality as its OFM_QUALITY group. */
+int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
+                            const ofm_calib *cal, const ofm_settings *overrides,
+                            const char *out_c3d, const char *out_csv,
+                            size_t block, char *warning, size_t warning_size,
+                            ofm_quality **quality, ofm_error *err);
 
 /* Wide CSV: frame, <name>_X, _Y, _Z ... ; empty cells for NaN. */
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,

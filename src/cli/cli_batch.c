@@ -459,11 +459,26 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
     }
     if (rc == OFM_OK) {
         ofm_settings dyn; /* as `ofm dynamic`: trial < calibration < flags */
-        char warning[512];
+        char warning[2048];
+        ofm_quality *q = NULL;
         cli_dynamic_settings(c, s->cal, &b->over, &dyn);
         /* in blocks, so -j N long trials do not each hold their outputs */
-        rc = ofm_process_c3d_files(c, t->path, s->cal, &dyn, t->out, NULL, 0,
-                                   warning, sizeof warning, err);
+        rc = ofm_process_c3d_files_q(c, t->path, s->cal, &dyn, t->out, NULL, 0,
+                                     warning, 512, &q, err);
+        /* the data quality's warnings (outliers) join the foot's */
+        for (size_t i = 0; q && i < q->nentries; i++) {
+            size_t n = strlen(warning);
+            if (n + 3 >= sizeof warning)
+                break;
+            if (n)
+                memcpy(warning + n, "; ", 3), n += 2;
+            if (!ofm_quality_warning(q, i, dyn.replace4 >= 0
+                                               ? dyn.replace4
+                                               : s->cal->version != OFM_V1_1,
+                                     warning + n, sizeof warning - n))
+                warning[n ? n - 2 : 0] = '\0';
+        }
+        ofm_quality_free(q);
         if (warning[0] && !(t->warning = strdup(warning)) && rc == OFM_OK)
             rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     }

@@ -305,3 +305,12 @@ void cli_signals_release(const cli_signals *s)
 {
     sigprocmask(SIG_SETMASK, &s->saved, NULL);
 }
+
+void cli_quality_warnings(const char *cmd, const char *path,
+                          const ofm_quality *q, int replace4)
+{
+    char line[1024];
+    for (size_t i = 0; q && i < q->nentries; i++)
+        if (ofm_quality_warning(q, i, replace4 != 0, line, sizeof line))
+            fprintf(stderr, "ofm %s: warning: %s: %s\n", cmd, path, line);
+}

@@ -62,6 +62,12 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
  * PROCESSING (ofm_calib_to_c3d or Vicon's plug-in), told apart by content. */
 int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err);
 
+/* Print the warnings a trial's data quality calls for (ofm_quality_warning)
+ * as "ofm <cmd>: warning: <path>: ..." on stderr; q may be NULL. replace4:
+ * 1 when REPLACE4 ran (v1.0), -1 when unknown (then taken as on). */
+void cli_quality_warnings(const char *cmd, const char *path,
+                          const ofm_quality *q, int replace4);
+
 /* Hold SIGINT, SIGTERM and SIGHUP while an output is written and renamed
  * into place, so an interrupted run leaves neither a partial output nor a
  * stray temporary file: the signal takes effect at cli_signals_release().

@@ -349,13 +349,18 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     ofm_settings eff;
     char warning[512];
     cli_dynamic_settings(c, cal, &a->over, &eff);
+    ofm_quality *q = NULL;
     cli_signals held;
     cli_signals_hold(&held);
-    int rc = ofm_process_c3d_files(c, path, cal, &eff, a->out, a->csv, 0, warning,
-                                   sizeof warning, &err);
+    int rc = ofm_process_c3d_files_q(c, path, cal, &eff, a->out, a->csv, 0,
+                                     warning, sizeof warning, &q, &err);
     cli_signals_release(&held);
     if (warning[0])
         fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path, warning);
+    cli_quality_warnings(CMD_NAME[k], path, q,
+                         eff.replace4 >= 0 ? eff.replace4
+                                           : cal->version != OFM_V1_1);
+    ofm_quality_free(q);
     if (rc != OFM_OK)
         return fail(k, &err);
     if (a->verbose && a->out)

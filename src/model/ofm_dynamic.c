@@ -15,6 +15,7 @@
 #include "model/model_priv.h"
 #include "model/ofm_dynamic.h"
 #include "model/pig.h"
+#include "model/quality_priv.h"
 #include "model/segments.h"
 #include "model/v11.h"
 
@@ -288,6 +289,10 @@ struct ofm_stream {
     double (*prev)[2][3];
     char missing[2][512];
     char warning[512];
+    /* data quality (ofm/quality.h): channels counted block by block, the
+     * markers' entries (outliers, REPLACE4, GapFill) beside them; merged
+     * into `quality` after the last block */
+    ofm_quality *qc, *qm, *quality;
 };
 
 /* Markers of frames [f0, f0 + n) into the block's point storage. */
@@ -348,11 +353,26 @@ static int pelvis(dyn_ctx *c, ofm_pig_params *pp, ofm_error *err)
     return ofm_pig_pelvis(&c->p, &c->s, pp, err);
 }
 
+/* REPLACE4 and the technical frames, noting in q the marker samples
+ * REPLACE4 rebuilt (frame0: the block's first C3D frame). */
+static int prepare_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
+                        ofm_quality *q, long frame0, ofm_error *err)
+{
+    unsigned char *mask = NULL;
+    if (c->set.replace4 && !(mask = ofm_qmask_replace4(&c->p, side)))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    int rc = ofm_v10_prepare(&c->p, &c->s, side, c->set.replace4, r4, err);
+    if (rc == OFM_OK && mask)
+        rc = ofm_qmask_replace4_done(q, mask, &c->p, side, frame0, err);
+    free(mask);
+    return rc;
+}
+
 static int foot_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
-                     ofm_error *err)
+                     ofm_quality *q, long frame0, ofm_error *err)
 {
     int rc;
-    if ((rc = ofm_v10_prepare(&c->p, &c->s, side, c->set.replace4, r4, err)) ||
+    if ((rc = prepare_side(c, side, r4, q, frame0, err)) ||
         (rc = carry_locals(c, side, err)) ||
         (rc = tibia_points(c, side, err)) ||
         (rc = ofm_v11_tibia_points(&c->p, side, &c->set, err)) ||
@@ -395,6 +415,16 @@ static int run_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     if ((rc = load_block(st, f0, n, err)) || (rc = check_sides(st, err)))
         return rc;
+    if (!st->have_pass) { /* the whole trial: its outliers, raw markers */
+        ofm_qpairs qp;
+        if ((rc = ofm_qpairs_init(&qp, n, c->out->first_frame, err)))
+            return rc;
+        ofm_qpairs_add(&qp, &c->p);
+        rc = ofm_qpairs_finish(&qp, st->qm, err);
+        ofm_qpairs_free(&qp);
+        if (rc)
+            return rc;
+    }
     snprintf(c->out->warning, sizeof c->out->warning, "%s", st->warning);
     /* Plug-in Gait on the raw markers first, as in BodyBuilder */
     ofm_pig_params pp;
@@ -413,7 +443,7 @@ static int run_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
     for (int side = 0; side < 2; side++)
         if (c->side_ok[side] &&
             (rc = foot_side(c, side, st->have_pass ? &st->r4[side] : NULL,
-                            err)))
+                            st->qm, c->out->first_frame, err)))
             return rc;
     return eval_outputs(st, err);
 }
@@ -421,24 +451,25 @@ static int run_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
 /* ---- the stream -------------------------------------------------------- */
 
 /* The first pass over a trial of several blocks: REPLACE4's averages over
- * the whole trial and the walking direction, gathered in frame order so
- * they come out bitwise as on the whole trial at once. */
-static int first_pass(ofm_stream *st, ofm_error *err)
+ * the whole trial, the walking direction and the cluster distances of the
+ * outlier test, gathered in frame order so they come out bitwise as on the
+ * whole trial at once. */
+static int first_pass_blocks(ofm_stream *st, ofm_r4_sums sums[2][3],
+                             ofm_lab_acc *lab, ofm_qpairs *qp, ofm_error *err)
 {
     dyn_ctx *c = &st->c;
-    ofm_r4_sums sums[2][3];
-    ofm_lab_acc lab;
     ofm_pig_params pp;
     int rc;
-    memset(sums, 0, sizeof sums);
-    ofm_lab_init(&lab);
     for (size_t f0 = 0; f0 < st->nframes; f0 += st->block) {
         size_t n = st->nframes - f0 < st->block ? st->nframes - f0 : st->block;
         int last = f0 + n == st->nframes;
         if ((rc = load_block(st, f0, n, err)) ||
-            (rc = check_sides(st, err)) || (rc = pelvis(c, &pp, err)))
+            (rc = check_sides(st, err)))
             return rc;
-        ofm_lab_accumulate(&lab, &c->p);
+        ofm_qpairs_add(qp, &c->p); /* the raw markers */
+        if ((rc = pelvis(c, &pp, err)))
+            return rc;
+        ofm_lab_accumulate(lab, &c->p);
         for (int side = 0; c->set.replace4 && side < 2; side++)
             if (c->side_ok[side] &&
                 (rc = ofm_v10_replace4_sums(
@@ -446,6 +477,26 @@ static int first_pass(ofm_stream *st, ofm_error *err)
                      ofm_replace4_navg(n, last, st->nframes), err)))
                 return rc;
     }
+    return OFM_OK;
+}
+
+static int first_pass(ofm_stream *st, ofm_error *err)
+{
+    dyn_ctx *c = &st->c;
+    ofm_r4_sums sums[2][3];
+    ofm_lab_acc lab;
+    ofm_qpairs qp;
+    int rc;
+    memset(sums, 0, sizeof sums);
+    ofm_lab_init(&lab);
+    if ((rc = ofm_qpairs_init(&qp, st->nframes, st->first_frame, err)))
+        return rc;
+    rc = first_pass_blocks(st, sums, &lab, &qp, err);
+    if (rc == OFM_OK) /* the outliers against the whole trial's medians */
+        rc = ofm_qpairs_finish(&qp, st->qm, err);
+    ofm_qpairs_free(&qp);
+    if (rc)
+        return rc;
     for (int side = 0; side < 2; side++)
         for (int k = 0; k < 3; k++)
             ofm_replace4_averages(&sums[side][k], st->r4[side].avg[k]);
@@ -480,8 +531,38 @@ void ofm_stream_close(ofm_stream *st)
     ofm_segs_free(&st->c.s);
     ofm_outputs_free(st->c.out);
     ofm_trial_free(st->filled);
+    ofm_quality_free(st->qc);
+    ofm_quality_free(st->qm);
+    ofm_quality_free(st->quality);
     free(st->prev);
     free(st);
+}
+
+/* GapFill (model/gapfill.h) works on the whole trial: fill a copy of the
+ * caller's trial, or the one read here in place, noting which samples the
+ * fill supplied. */
+static int gap_fill_trial(ofm_stream *st, const stream_src *src,
+                          size_t nframes, ofm_error *err)
+{
+    int rc = OFM_OK;
+    unsigned char *mask = NULL;
+    if (src->whole) { /* the caller's: fill a copy */
+        if (!(mask = ofm_qmask_trial(src->whole)))
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        if (!(st->filled = ofm_gapfill_copy(src->whole, NULL,
+                                            OFM_GAPFILL_DEFAULT, err)))
+            rc = err && err->code ? err->code : OFM_ENOMEM;
+    } else if ((rc = src_read(src, 0, nframes, &st->filled, err)) == OFM_OK) {
+        if (!(mask = ofm_qmask_trial(st->filled)))
+            rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        else if (ofm_gapfill_trial(st->filled, NULL, OFM_GAPFILL_DEFAULT,
+                                   err) < 0) /* ours: fill in place */
+            rc = err && err->code ? err->code : OFM_ENOMEM;
+    }
+    if (rc == OFM_OK)
+        rc = ofm_qmask_trial_done(st->qm, mask, st->filled, err);
+    free(mask);
+    return rc;
 }
 
 static int stream_open(const stream_src *src, size_t nframes, double rate,
@@ -511,29 +592,21 @@ static int stream_open(const stream_src *src, size_t nframes, double rate,
     ofm_segs_init(&st->c.s, 0);
     (void)ofm_v11_angle_table(&st->c.set, &st->nangles);
     st->prev = malloc((st->nangles ? st->nangles : 1) * sizeof *st->prev);
+    st->qc = ofm_quality_new(nframes, first_frame);
+    st->qm = ofm_quality_new(nframes, first_frame);
     int rc = OFM_OK;
-    if (!st->prev)
+    if (!st->prev || !st->qc || !st->qm)
         rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     for (size_t k = 0; rc == OFM_OK && k < st->nangles; k++)
         for (int side = 0; side < 2; side++)
             v3_nan(st->prev[k][side]);
-    /* GapFill (model/gapfill.h) works on the whole trial: fill a copy
-     * first, then run on it (REPLACE4 then finds no gap it could fill) */
+    /* GapFill first, then the model on the filled trial (REPLACE4 then
+     * finds no gap it could fill) */
     int gap_fill = overrides && overrides->gap_fill >= 0
                        ? overrides->gap_fill
                        : cal->settings.gap_fill;
-    if (rc == OFM_OK && gap_fill == 1) {
-        if (src->whole) { /* the caller's: fill a copy */
-            if (!(st->filled = ofm_gapfill_copy(src->whole, NULL,
-                                                OFM_GAPFILL_DEFAULT, err)))
-                rc = err && err->code ? err->code : OFM_ENOMEM;
-        } else if ((rc = src_read(src, 0, nframes, &st->filled, err)) ==
-                       OFM_OK &&
-                   ofm_gapfill_trial(st->filled, NULL, OFM_GAPFILL_DEFAULT,
-                                     err) < 0) { /* ours: fill in place */
-            rc = err && err->code ? err->code : OFM_ENOMEM;
-        }
-    }
+    if (rc == OFM_OK && gap_fill == 1)
+        rc = gap_fill_trial(st, src, nframes, err);
     if (rc == OFM_OK && nframes > st->block)
         rc = first_pass(st, err);
     if (rc != OFM_OK) {
@@ -583,9 +656,19 @@ int ofm_stream_next(ofm_stream *st, const ofm_outputs **block, ofm_error *err)
     size_t n = st->nframes - st->next < st->block ? st->nframes - st->next
                                                   : st->block;
     int rc = run_block(st, st->next, n, err);
+    if (rc == OFM_OK)
+        rc = ofm_quality_count_block(st->qc, st->c.out, err);
     if (rc)
         return rc;
     st->next += n;
+    if (st->next == st->nframes) { /* the trial's quality is complete */
+        rc = ofm_quality_append(st->qc, st->qm, err);
+        st->qm = NULL;
+        if (rc)
+            return rc;
+        st->quality = st->qc;
+        st->qc = NULL;
+    }
     *block = st->c.out;
     return OFM_OK;
 }
@@ -593,6 +676,19 @@ int ofm_stream_next(ofm_stream *st, const ofm_outputs **block, ofm_error *err)
 const char *ofm_stream_warning(const ofm_stream *st)
 {
     return st ? st->warning : "";
+}
+
+const ofm_quality *ofm_stream_quality(const ofm_stream *st)
+{
+    return st ? st->quality : NULL;
+}
+
+ofm_quality *ofm_stream_take_quality(ofm_stream *st)
+{
+    ofm_quality *q = st ? st->quality : NULL;
+    if (st)
+        st->quality = NULL;
+    return q;
 }
 
 /* ---- the whole trial at once ------------------------------------------ */
@@ -618,7 +714,8 @@ int ofm_process_dynamic_ex(const ofm_trial *dyn, const ofm_calib *cal,
         rc = ofm_stream_next(st, &o, err);
     if (rc == OFM_OK) {
         *out = st->c.out;
-        st->c.out = NULL; /* the caller's now */
+        st->c.out = NULL; /* the caller's now, and so is the quality */
+        (*out)->quality = ofm_stream_take_quality(st);
     }
     ofm_stream_close(st);
     return rc;

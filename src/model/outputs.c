@@ -96,6 +96,7 @@ void ofm_outputs_free(ofm_outputs *o)
     for (size_t i = 0; i < o->nchannels; i++)
         free(o->channels[i].xyz);
     free(o->channels);
+    ofm_quality_free(o->quality);
     free(o);
 }
 
@@ -472,5 +473,8 @@ int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
         const ofm_channel *ch = &o->channels[i];
         store_channel(c, o, ch, (size_t)ofm_c3d_point_index(c, ch->name), mm);
     }
-    return ofm_outputs_declare_c3d(o, c, err);
+    rc = ofm_outputs_declare_c3d(o, c, err);
+    if (rc == OFM_OK && o->quality)
+        rc = ofm_quality_to_c3d(o->quality, c, err);
+    return rc;
 }

@@ -7,7 +7,10 @@
  * served from the stream's current block, fetching the next block when it
  * runs out (the two block sizes need not agree), and the same frames go to
  * the CSV as they pass. The channel names must be known before the writer
- * starts, so the first block is processed first.
+ * starts, so the first block is processed first. So must the trial's data
+ * quality (the OFM_QUALITY group, ofm/quality.h): a trial of one block has
+ * it after that block; a longer one is run through the model once more
+ * first, only to count (the one case that costs a second pass).
  */
 #include "ofm/model.h"
 
@@ -25,6 +28,7 @@ typedef struct job {
     outfile csv;
     int have_csv;
     const char *source;       /* the trial's name, for the model's errors */
+    ofm_quality *quality;     /* the whole trial's, owned */
 } job;
 
 /* The model's errors name the trial, as ofm_run_dynamic_c3d()'s do. */
@@ -80,7 +84,43 @@ static int fill(void *ctx, size_t frame0, size_t n, float *samples,
     return serve(ctx, n, samples, err);
 }
 
-static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const char *out_c3d,
+/* The whole trial's quality before its outputs are written: the stream's
+ * when its one block has been given, else from a run that only counts. */
+static int quality_first(job *j, const ofm_c3d *c, const ofm_calib *cal,
+                         const ofm_settings *overrides, size_t block,
+                         ofm_error *err)
+{
+    if ((j->quality = ofm_stream_take_quality(j->st)))
+        return OFM_OK;
+    ofm_stream *pre = NULL;
+    const ofm_outputs *o = NULL;
+    int rc = ofm_stream_open_c3d(c, j->source, cal, overrides, block, &pre,
+                                 err);
+    do
+        rc = rc ? rc : ofm_stream_next(pre, &o, err);
+    while (rc == OFM_OK && o);
+    j->quality = ofm_stream_take_quality(pre);
+    ofm_stream_close(pre);
+    if (rc == OFM_OK && !j->quality)
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    return name_source(j, rc, err);
+}
+
+/* A trial none of whose output frames is valid gives no output file. */
+static int check_valid(const job *j, const ofm_c3d *c, ofm_error *err)
+{
+    if (j->quality && j->quality->valid_frames == 0)
+        return ofm_error_set(err, OFM_EMODEL,
+                             "%s: no output frame is valid (every channel is "
+                             "invalid in all %zu frames): the markers the "
+                             "model needs are missing or unusable",
+                             j->source ? j->source : "walking trial",
+                             c->nframes);
+    return OFM_OK;
+}
+
+static int run(job *j, ofm_c3d *c, const ofm_calib *cal,
+               const ofm_settings *overrides, const char *out_c3d,
                size_t block, ofm_error *err)
 {
     int rc;
@@ -90,8 +130,15 @@ static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const char *out_c3d,
     const ofm_outputs *o = j->cur;
     if (j->have_csv && ofm_outputs_csv_header(j->csv.f, o) != 0)
         return ofm_error_set(err, OFM_EIO, "%s: cannot write", j->csv.path);
-    if (!out_c3d)
-        return serve(j, c->nframes, NULL, err);
+    if (!out_c3d) {
+        if ((rc = serve(j, c->nframes, NULL, err)))
+            return rc;
+        j->quality = ofm_stream_take_quality(j->st);
+        return check_valid(j, c, err);
+    }
+    if ((rc = quality_first(j, c, cal, overrides, block, err)) ||
+        (rc = check_valid(j, c, err)))
+        return rc;
     const char **labels = malloc((o->nchannels ? o->nchannels : 1) *
                                  sizeof *labels);
     if (!labels)
@@ -100,6 +147,8 @@ static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const char *out_c3d,
         labels[i] = o->channels[i].name;
     /* like Vicon's files, the output carries the calibration it came from */
     rc = ofm_outputs_declare_c3d(o, c, err);
+    if (rc == OFM_OK)
+        rc = ofm_quality_to_c3d(j->quality, c, err);
     if (rc == OFM_OK)
         rc = ofm_calib_to_c3d(cal, c, err);
     if (rc == OFM_OK)
@@ -114,6 +163,18 @@ int ofm_process_c3d_files(ofm_c3d *c, const char *source, const ofm_calib *cal,
                           const char *out_csv, size_t block, char *warning,
                           size_t warning_size, ofm_error *err)
 {
+    return ofm_process_c3d_files_q(c, source, cal, overrides, out_c3d, out_csv,
+                                   block, warning, warning_size, NULL, err);
+}
+
+int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
+                            const ofm_calib *cal, const ofm_settings *overrides,
+                            const char *out_c3d, const char *out_csv,
+                            size_t block, char *warning, size_t warning_size,
+                            ofm_quality **quality, ofm_error *err)
+{
+    if (quality)
+        *quality = NULL;
     if (warning && warning_size)
         warning[0] = '\0';
     if (!c || !cal)
@@ -130,7 +191,7 @@ int ofm_process_c3d_files(ofm_c3d *c, const char *source, const ofm_calib *cal,
     if (out_csv && (rc = outfile_open(&j.csv, out_csv, err)) == OFM_OK)
         j.have_csv = 1;
     if (rc == OFM_OK)
-        rc = run(&j, c, cal, out_c3d, block, err);
+        rc = run(&j, c, cal, overrides, out_c3d, block, err);
     if (warning && warning_size)
         snprintf(warning, warning_size, "%s", ofm_stream_warning(j.st));
     ofm_stream_close(j.st);
@@ -140,5 +201,9 @@ int ofm_process_c3d_files(ofm_c3d *c, const char *source, const ofm_calib *cal,
         else
             outfile_abort(&j.csv);
     }
+    if (quality)
+        *quality = j.quality;
+    else
+        ofm_quality_free(j.quality);
     return rc;
 }
