@@ -93,6 +93,8 @@ install(FILES ${CMAKE_BINARY_DIR}/openofm.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}
 if(EXISTS ${CMAKE_SOURCE_DIR}/docs/ofm.1)
   install(FILES docs/ofm.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endif()
+# Docs, and the release archives (cpack): cmake/packaging.cmake
+include(cmake/packaging.cmake)
 
 if(OFM_TESTS)
   enable_testing()

@@ -4,6 +4,8 @@
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer build + ctest (build-san/, clang or gcc)
 #   1b. the Python package pip-installed into a fresh venv and tested from
 #      outside the checkout (tests/stage_python_install.sh, ~25 s)
+#   1c. the release archives (cpack): Linux .tar.gz and Windows .zip, each
+#      unpacked into an empty folder running `ofm demo` (tests/stage_packages.sh)
 #   3. a bounded libFuzzer run of every fuzz target (build-fuzz/, clang only),
 #      OFM_FUZZ_SECONDS per target (default 60).
 # Tests that need ../shared (or $OFM_SHARED) report themselves skipped without it.
@@ -18,6 +20,9 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 
 echo "== Python package: pip install into a fresh venv, tests from outside the checkout"
 bash tests/stage_python_install.sh
+
+echo "== release packages: cpack, unpack into an empty folder, ofm demo (Linux; Windows under Wine)"
+bash tests/stage_packages.sh
 
 echo "== sanitizer build and tests (ASan + UBSan)"
 san_cc=cc
