@@ -6,6 +6,7 @@
  *   cal        = ofm_mex('static',  static_path, name, value, ...)
  *   [out,info] = ofm_mex('dynamic', walk_path, calib, name, value, ...)
  *   [out,info] = ofm_mex('process', static_path, walk_path, name, value, ...)
+ *   [ev,info]  = ofm_mex('events',  walk_path, 'Method', m, 'Replace', tf)
  *
  * Plain MEX API only (mxArray, mx*, mexErrMsgIdAndTxt), so it compiles
  * unchanged with MATLAB's mex (matlab/build_mex.m) and Octave's
@@ -24,6 +25,14 @@
  * calib (dynamic) is the struct openofm.static returns (its field `text` is
  * the calibration file) or a file name: a text calibration or a C3D holding
  * one, as `ofm dynamic --calib`.
+ *
+ * events: the trial's own events plus detected foot strikes and foot offs for
+ * each side that has none ('Replace', true: all sides detected anew), as
+ * `ofm events`; 'Method' 'auto' (force plates where one foot is on a plate,
+ * markers elsewhere), 'kinematic' or 'force'. ev has column fields context,
+ * label, description, time (s from the capture start), frame (the file's
+ * numbering), icon_id, source ('file', 'kinematic', 'force'); info has
+ * ndetected, nkinematic, nforce, nplates, note.
  *
  * Results: outputs are a struct whose fields are Vicon's channel names, each
  * frames x 3 double with NaN where invalid; info has first_frame, rate,
@@ -48,6 +57,7 @@
 #include "ofm/c3d.h"
 #include "ofm/capi.h"
 #include "ofm/error.h"
+#include "ofm/gait.h"
 #include "ofm/model.h"
 
 /* -DOFM_MEX_VERSION=0.1.0 (a bare token: mkoctfile drops quotes) */
@@ -697,6 +707,124 @@ static void cmd_dynamic(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs
         mxDestroyArray(info);
 }
 
+/* ---- events ----------------------------------------------------------------- */
+
+static const char *EV_FIELDS[] = {"context", "label", "description", "time", "frame",
+                                  "icon_id", "source"};
+static const char *EVINFO_FIELDS[] = {"ndetected", "nkinematic", "nforce", "nplates", "note"};
+
+static const char *source_name(ofm_event_source s)
+{
+    return s == OFM_SOURCE_KINEMATIC ? "kinematic" : s == OFM_SOURCE_FORCE ? "force" : "file";
+}
+
+static mxArray *events_struct(const ofm_events *ev)
+{
+    mxArray *s = mxCreateStructMatrix(1, 1, 7, EV_FIELDS);
+    mwSize n = (mwSize)ev->n;
+    mxArray *ctx = mxCreateCellMatrix(n, 1), *lab = mxCreateCellMatrix(n, 1);
+    mxArray *desc = mxCreateCellMatrix(n, 1), *src = mxCreateCellMatrix(n, 1);
+    mxArray *t = mxCreateDoubleMatrix(n, 1, mxREAL), *fr = mxCreateDoubleMatrix(n, 1, mxREAL);
+    mxArray *icon = mxCreateDoubleMatrix(n, 1, mxREAL);
+    for (size_t i = 0; i < ev->n; i++) {
+        const ofm_event *e = &ev->ev[i];
+        mxSetCell(ctx, (mwIndex)i, mxCreateString(ofm_event_context_name(e->context)));
+        mxSetCell(lab, (mwIndex)i, mxCreateString(e->label));
+        mxSetCell(desc, (mwIndex)i, mxCreateString(e->description));
+        mxSetCell(src, (mwIndex)i, mxCreateString(source_name(e->source)));
+        mxGetPr(t)[i] = e->time;
+        mxGetPr(fr)[i] = (double)e->frame;
+        mxGetPr(icon)[i] = e->icon_id;
+    }
+    mxSetField(s, 0, "context", ctx);
+    mxSetField(s, 0, "label", lab);
+    mxSetField(s, 0, "description", desc);
+    mxSetField(s, 0, "time", t);
+    mxSetField(s, 0, "frame", fr);
+    mxSetField(s, 0, "icon_id", icon);
+    mxSetField(s, 0, "source", src);
+    return s;
+}
+
+static int events_options(int n, const mxArray *a[], ofm_detect_method *method,
+                          int *replace, ofm_error *err)
+{
+    char name[64], value[64];
+    double x;
+    *method = OFM_DETECT_AUTO;
+    *replace = 0;
+    if (n % 2 != 0)
+        return ofm_error_set(err, OFM_EUSAGE, "options come in name/value pairs "
+                                              "(%d arguments given)", n);
+    for (int i = 0; i < n; i += 2) {
+        if (!is_text(a[i]) || value_text(a[i], name, sizeof name) != 0)
+            return ofm_error_set(err, OFM_EUSAGE, "option %d: a name must be text", i / 2 + 1);
+        if (eq_nocase(name, "Method")) {
+            if (!is_text(a[i + 1]) || value_text(a[i + 1], value, sizeof value) != 0)
+                value[0] = '\0';
+            if (eq_nocase(value, "auto"))
+                *method = OFM_DETECT_AUTO;
+            else if (eq_nocase(value, "kinematic"))
+                *method = OFM_DETECT_KINEMATIC;
+            else if (eq_nocase(value, "force"))
+                *method = OFM_DETECT_FORCE;
+            else
+                return usage(err, "%s: give 'auto', 'kinematic' or 'force'", "Method");
+        } else if (eq_nocase(name, "Replace")) {
+            if (scalar_of(a[i + 1], &x) != 0 || (x != 0 && x != 1))
+                return usage(err, "%s: give true or false", "Replace");
+            *replace = x != 0;
+        } else {
+            return usage(err, "events: unknown option '%s' (Method, Replace)", name);
+        }
+    }
+    return 0;
+}
+
+static void cmd_events(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (nrhs < 1 || nlhs > 2) {
+        usage(&err, "%s", "usage: [ev, info] = openofm.events(file, 'Method', m, 'Replace', tf)");
+        throw_error(OFM_EUSAGE, &err);
+    }
+    char *path = path_arg(prhs[0], "events", &err);
+    if (!path)
+        throw_error(OFM_EUSAGE, &err);
+    ofm_detect_method method;
+    int replace;
+    int rc = events_options(nrhs - 1, prhs + 1, &method, &replace, &err);
+    if (rc)
+        throw_error(rc, &err);
+    ofm_c3d *c = NULL;
+    rc = ofm_c3d_read(path, &c, &err);
+    if (rc)
+        throw_error(rc, &err);
+    ofm_events ev;
+    ofm_detect_info di;
+    size_t ndet = 0;
+    memset(&di, 0, sizeof di);
+    ofm_events_init(&ev);
+    rc = ofm_events_update(c, method, replace, &ev, &ndet, &di, &err);
+    ofm_c3d_free(c);
+    if (rc) {
+        ofm_events_free(&ev);
+        throw_error(rc, &err);
+    }
+    plhs[0] = events_struct(&ev);
+    ofm_events_free(&ev);
+    if (nlhs > 1) {
+        mxArray *info = mxCreateStructMatrix(1, 1, 5, EVINFO_FIELDS);
+        mxSetField(info, 0, "ndetected", scalar((double)ndet));
+        mxSetField(info, 0, "nkinematic", scalar((double)di.nkinematic));
+        mxSetField(info, 0, "nforce", scalar((double)di.nforce));
+        mxSetField(info, 0, "nplates", scalar((double)di.nplates));
+        mxSetField(info, 0, "note", mxCreateString(di.note));
+        plhs[1] = info;
+    }
+}
+
 void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
     ofm_error err;
@@ -704,7 +832,7 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
     char *cmd = nrhs >= 1 ? text_of(prhs[0]) : NULL;
     if (!cmd) {
         usage(&err, "%s", "ofm_mex: call it through the +openofm functions "
-                          "(openofm.read_c3d, static, dynamic, process)");
+                          "(openofm.read_c3d, static, dynamic, process, events)");
         throw_error(OFM_EUSAGE, &err);
     }
     if (strcmp(cmd, "read_c3d") == 0)
@@ -715,6 +843,8 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
         cmd_dynamic(nlhs, plhs, nrhs - 1, prhs + 1, 0);
     else if (strcmp(cmd, "process") == 0)
         cmd_dynamic(nlhs, plhs, nrhs - 1, prhs + 1, 1);
+    else if (strcmp(cmd, "events") == 0)
+        cmd_events(nlhs, plhs, nrhs - 1, prhs + 1);
     else if (strcmp(cmd, "version") == 0)
         plhs[0] = mxCreateString(OFM_MEX_VERSION_TEXT);
     else {

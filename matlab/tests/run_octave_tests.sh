@@ -24,6 +24,10 @@ ref="$build/matlab/mex_reference"
 "$ref" "$default/static.c3d" "$default/dynamic.c3d" "$work/v11" version=1.1
 "$ref" "$default/static.c3d" "$default/dynamic.c3d" "$work/options" RHindFootFlat=1 \
   LHindFootFlat=0 MarkerDiameter=14 Replace4=0 RKneeWidth=100
+# events as `ofm events --json` gives them (when the build has the command)
+if "$build/ofm" events --help >/dev/null 2>&1; then
+  "$build/ofm" events "$default/dynamic.c3d" --json >"$work/events.json"
+fi
 # addpath of matlab/ and build/matlab/ is all a user needs; run from elsewhere
 cd "$work"
 octave-cli --no-gui --norc --quiet --eval "

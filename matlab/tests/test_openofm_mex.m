@@ -38,10 +38,28 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
   fid = fopen(f, 'w'); fwrite(fid, cal.text); fclose(fid);
   check(same(openofm.dynamic(dy, f), out10), 'dynamic with a calibration file == process');
 
-  % --- errors: identifiers, and the session goes on
-  expect_error(@() openofm.read_c3d(fullfile(tmp_dir, 'no-such.c3d')), 'openofm:io', 'no-such.c3d');
   bad = fullfile(tmp_dir, 'bad.c3d');
   fid = fopen(bad, 'w'); fwrite(fid, 'hello, not a C3D file'); fclose(fid);
+
+  % --- events, against `ofm events --json` (times printed to 1e-6 s)
+  jf = fullfile(ref_dir, 'events.json');
+  nev = 0;
+  if exist(jf, 'file')
+    want = jsondecode(fileread(jf));
+    [ev, einfo] = openofm.events(dy);
+    nev = numel(ev.frame);
+    check(nev == numel(want) && nev > 0, 'events: as many as ofm events');
+    check(isequal(ev.frame(:), [want.frame]'), 'events: frames as ofm events');
+    check(max(abs(ev.time(:) - [want.time]')) <= 0.5e-6, 'events: times as ofm events');
+    check(isequal(ev.context(:), {want.context}') && isequal(ev.label(:), {want.label}'), ...
+          'events: contexts and labels as ofm events');
+    check(einfo.ndetected == nev, 'events: info.ndetected');
+    expect_error(@() openofm.events(dy, 'Method', 'bogus'), 'openofm:usage', 'Method');
+    expect_error(@() openofm.events(bad), 'openofm:format', 'bad.c3d');
+  end
+
+  % --- errors: identifiers, and the session goes on
+  expect_error(@() openofm.read_c3d(fullfile(tmp_dir, 'no-such.c3d')), 'openofm:io', 'no-such.c3d');
   expect_error(@() openofm.read_c3d(bad), 'openofm:format', 'bad.c3d');
   expect_error(@() openofm.static(dy), 'openofm:model', 'LMMA');
   expect_error(@() openofm.static(st, 'NoSuchOption', 1), 'openofm:usage', 'NoSuchOption');
@@ -59,6 +77,7 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
 
   printf('octave mex: Default v1.0 max |MEX - C| = %g, v1.1 %g, with options %g (tolerance %g)\n', ...
          d10, d11, dop, tol);
+  printf('octave mex: events: %d, frames equal to ofm events --json\n', nev);
   printf('octave mex: all checks passed\n');
 end
 
