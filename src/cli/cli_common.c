@@ -298,3 +298,12 @@ int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err)
     }
     return ofm_calib_read(path, out, err);
 }
+
+void cli_quality_warnings(const char *cmd, const char *path,
+                          const ofm_quality *q, int replace4)
+{
+    char line[1024];
+    for (size_t i = 0; q && i < q->nentries; i++)
+        if (ofm_quality_warning(q, i, replace4 != 0, line, sizeof line))
+            fprintf(stderr, "ofm %s: warning: %s: %s\n", cmd, path, line);
+}
