@@ -132,6 +132,12 @@ const char *ofm_settings_name(size_t i);
 /* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when
  * set, -1 when unset or the name is unknown. */
 int ofm_settings_get(const ofm_settings *s, const char *name, double *out);
+/* The subject values processing a walking trial needs (Plug-in Gait's
+ * MarkerDiameter, L/RLegLength, L/RKneeWidth, L/RAnkleWidth, each a
+ * positive length): 0 when all are set, else OFM_EMODEL naming the first
+ * missing one and where to set it. ofm_run_static_c3d() checks the
+ * calibration's settings with it. */
+int ofm_settings_check_subject(const ofm_settings *s, ofm_error *err);
 /* The known name closest to a misspelt one, or NULL. */
 const char *ofm_settings_suggest(const char *name);
 

@@ -1023,6 +1023,10 @@ int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
     const char *name = slash ? slash + 1 : path;
     plat_stat st;
     int rc;
+    if (plat_stat_file(f, &st) == 0 && st.kind == PLAT_DIR) {
+        fclose(f);
+        return ofm_error_set(err, OFM_EIO, "%s: is a folder, not a C3D file", path);
+    }
     if (plat_stat_file(f, &st) != 0 || st.kind != PLAT_REGULAR ||
         st.size > (uint64_t)LONG_MAX) {
         rc = read_stream(f, path, name, out, err);

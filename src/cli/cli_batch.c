@@ -680,8 +680,13 @@ int cmd_batch(int argc, char **argv)
         batch_usage(stderr);
         return OFM_EUSAGE;
     }
-    if (b.outdir && plat_mkdir_p(b.outdir) != 0)
-        return cli_fail("batch", OFM_EIO, "%s: %s", b.outdir, strerror(errno));
+    int made = 0; /* folders of --out this run created: gone if it fails */
+    if (b.outdir && cli_make_dirs(b.outdir, &made) != 0) {
+        int e = errno;
+        cli_unmake_dirs(b.outdir, made);
+        return cli_fail("batch", OFM_EIO, "%s: cannot create the folder: %s", b.outdir,
+                        strerror(e));
+    }
 
     visited seen = {0, 0, 0, NULL, NULL};
     int rc = scan_dir(&b, b.root, "", &seen, &err);
@@ -689,6 +694,7 @@ int cmd_batch(int argc, char **argv)
     free(seen.ino);
     if (rc != OFM_OK) {
         free_batch(&b);
+        cli_unmake_dirs(b.outdir, made);
         return cli_fail("batch", rc, "%s", err.msg);
     }
     if (b.nsessions == 0) {
@@ -702,6 +708,7 @@ int cmd_batch(int argc, char **argv)
             cli_fail("batch", 1, "no session found under %s: no .c3d file",
                      b.root);
         free_batch(&b);
+        cli_unmake_dirs(b.outdir, made);
         return 1;
     }
     size_t todo = 0, failed = 0;
@@ -714,12 +721,14 @@ int cmd_batch(int argc, char **argv)
         for (size_t k = 0; k < b.nsessions; k++)
             failed += b.sessions[k].error != NULL;
         free_batch(&b);
+        cli_unmake_dirs(b.outdir, made); /* a dry run writes nothing */
         return failed ? 1 : 0;
     }
 
     double t0 = progress_now();
     if (!(b.lock = plat_mutex_new())) {
         free_batch(&b);
+        cli_unmake_dirs(b.outdir, made);
         return cli_fail("batch", OFM_ENOMEM, "out of memory");
     }
     run_phase(&b, 1);
@@ -785,5 +794,9 @@ int cmd_batch(int argc, char **argv)
             fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
     }
     free_batch(&b);
+    /* a failed run leaves no folder it created: only the empty ones go
+     * (rmdir), the outputs of the trials that worked stay */
+    if (failed || bad_sessions)
+        cli_unmake_dirs(b.outdir, made);
     return failed || bad_sessions ? 1 : 0;
 }

@@ -13,6 +13,7 @@
 #include "ofm/c3d.h"
 #include "ofm/error.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -428,11 +429,15 @@ static int cmd_export(int argc, char **argv)
     ofm_error_clear(&err);
     rc = outfile_open(&of, out, &err);
     if (rc == OFM_OK) {
+        errno = 0;
         rc = write_csv(c, of.f);
-        if (rc)
+        if (rc) {
+            int e = errno ? errno : EIO; /* the failed write's reason */
             outfile_abort(&of);
-        else
+            ofm_error_set(&err, rc, "%s: cannot write: %s", out, strerror(e));
+        } else {
             rc = outfile_commit(&of, &err);
+        }
     }
     ofm_c3d_free(c);
     if (rc)

@@ -157,6 +157,86 @@ const char *cli_fmt_num(char *buf, double x, int decimals)
     return buf;
 }
 
+/* path without its last component into out ("a/b/c" -> "a/b"); 0 when
+ * nothing is left. */
+static int parent_of(const char *path, char *out, size_t size)
+{
+    size_t n = strlen(path);
+    while (n > 1 && path[n - 1] == '/')
+        n--;
+    while (n > 0 && path[n - 1] != '/')
+        n--;
+    while (n > 1 && path[n - 1] == '/')
+        n--;
+    if (n == 0 || n >= size)
+        return 0;
+    memcpy(out, path, n);
+    out[n] = '\0';
+    return 1;
+}
+
+int cli_make_dirs(const char *path, int *made)
+{
+    char p[4096];
+    *made = 0;
+    if (snprintf(p, sizeof p, "%s", path) >= (int)sizeof p) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    for (;;) {
+        plat_stat st;
+        if (plat_stat_path(p, &st) != 0 || st.kind != PLAT_MISSING)
+            break;
+        ++*made;
+        char up[4096];
+        if (!parent_of(p, up, sizeof up))
+            break;
+        memcpy(p, up, strlen(up) + 1);
+    }
+    return plat_mkdir_p(path);
+}
+
+/* rmdir every empty folder under dir, depth first (files are kept). */
+static void remove_empty_tree(const char *dir, int depth)
+{
+    plat_dir *d = depth < 64 ? plat_dir_open(dir) : NULL;
+    if (!d)
+        return;
+    char names[64][256];
+    size_t n = 0;
+    const char *e;
+    while ((e = plat_dir_next(d)) != NULL && n < 64)
+        if (strlen(e) < sizeof names[0])
+            memcpy(names[n++], e, strlen(e) + 1);
+    plat_dir_close(d);
+    for (size_t i = 0; i < n; i++) {
+        char sub[4400];
+        plat_stat st;
+        if (snprintf(sub, sizeof sub, "%s/%s", dir, names[i]) >= (int)sizeof sub)
+            continue;
+        if (plat_stat_path(sub, &st) == 0 && st.kind == PLAT_DIR) {
+            remove_empty_tree(sub, depth + 1);
+            plat_rmdir(sub);
+        }
+    }
+}
+
+void cli_unmake_dirs(const char *path, int made)
+{
+    char p[4096];
+    if (made <= 0 || snprintf(p, sizeof p, "%s", path) >= (int)sizeof p)
+        return;
+    remove_empty_tree(p, 0);
+    for (int i = 0; i < made; i++) {
+        if (plat_rmdir(p) != 0)
+            return;
+        char up[4096];
+        if (!parent_of(p, up, sizeof up))
+            return;
+        memcpy(p, up, strlen(up) + 1);
+    }
+}
+
 void cli_settings_usage(FILE *f)
 {
     fputs("settings options (command line > --settings files > the C3D's\n"

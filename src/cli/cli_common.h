@@ -63,6 +63,16 @@ void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
 #define CLI_NUM_SIZE 40
 const char *cli_fmt_num(char *buf, double x, int decimals);
 
+/* mkdir -p path, recording in *made how many folders of path (itself and
+ * its parents) did not exist before, so that a failed run can take back
+ * exactly those with cli_unmake_dirs(). 0, or -1 with errno. */
+int cli_make_dirs(const char *path, int *made);
+
+/* Remove the folders cli_make_dirs() created for path: empty folders
+ * under path (depth first), then path and its made - 1 created parents.
+ * Only empty folders are removed (rmdir), never a file. */
+void cli_unmake_dirs(const char *path, int made);
+
 /* The "settings options:" block of a --help text. */
 void cli_settings_usage(FILE *f);
 

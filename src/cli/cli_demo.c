@@ -12,6 +12,7 @@
  * demo's own files. Needs no shared data: this is the first command to try.
  */
 #include "cli/cli.h"
+#include "cli/cli_common.h"
 #include "cli/cli_opt.h"
 
 #include "ofm/c3d.h"
@@ -336,14 +337,18 @@ int cmd_demo(int argc, char **argv)
     ofm_error_clear(&err);
     char tmp[64] = "";
     const char *work = dir;
+    int made = 0; /* folders of DIR this run created */
     if (!dir) {
         snprintf(tmp, sizeof tmp, "./.%s.tmpXXXXXX", DEFAULT_DIR);
         if (plat_mkdtemp(tmp) != 0)
             return cli_fail("demo", OFM_EIO, "cannot create a temporary folder here: %s",
                             strerror(errno));
         work = tmp;
-    } else if (plat_mkdir(dir) != 0 && errno != EEXIST) {
-        return cli_fail("demo", OFM_EIO, "%s: cannot create folder: %s", dir, strerror(errno));
+    } else if (cli_make_dirs(dir, &made) != 0) {
+        int e = errno;
+        cli_unmake_dirs(dir, made);
+        return cli_fail("demo", OFM_EIO, "%s: cannot create the folder: %s", dir,
+                        strerror(e));
     }
     ofm_synth *sy = NULL;
     ofm_outputs *o10 = NULL, *o11 = NULL;
@@ -363,8 +368,12 @@ int cmd_demo(int argc, char **argv)
     if (!rc && !dir)
         rc = publish(tmp, DEFAULT_DIR, &err);
     if (rc) {
-        if (!dir)
+        if (!dir) {
             cleanup_tmp(tmp);
+        } else if (made) { /* a failed run leaves no folder it created */
+            cleanup_tmp(dir);
+            cli_unmake_dirs(dir, made);
+        }
         ofm_outputs_free(o10);
         ofm_outputs_free(o11);
         ofm_synth_free(sy);

@@ -15,6 +15,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 
 static const char HEADER[] = "# openofm calibration v1";
@@ -444,7 +445,12 @@ int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
     *out = NULL;
     FILE *f = plat_fopen(path, "rb");
     if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
+        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
+    plat_stat st;
+    if (plat_stat_file(f, &st) == 0 && st.kind == PLAT_DIR) {
+        fclose(f);
+        return ofm_error_set(err, OFM_EIO, "%s: is a folder, not a calibration file", path);
+    }
     /* the buffer grows with the file (a calibration is a few kB), up to
      * one byte past the limit so a larger file is recognised */
     size_t cap = 16384, n = 0;

@@ -24,6 +24,12 @@ int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
         return rc;
     rc = ofm_calibrate(t, &s, out, err);
     ofm_trial_free(t);
+    /* the subject values every walking trial will need: missing ones fail
+     * here, naming the static trial, not later at each walking trial */
+    if (rc == OFM_OK && (rc = ofm_settings_check_subject(&(*out)->settings, err)) != 0) {
+        ofm_calib_free(*out);
+        *out = NULL;
+    }
     if (rc != OFM_OK && name && err && err->code != OFM_OK)
         ofm_error_prefix(err, "%s: ", name);
     return rc;

@@ -51,6 +51,12 @@ int ofm_check_lengths(const ofm_settings *s, ofm_error *err)
     return OFM_OK;
 }
 
+int ofm_settings_check_subject(const ofm_settings *s, ofm_error *err)
+{
+    ofm_pig_params p;
+    return ofm_pig_params_from_settings(&p, s, err);
+}
+
 static double or0(double v)
 {
     return isnan(v) ? 0.0 : v;

@@ -14,6 +14,7 @@
 #include "model/model_priv.h"
 #include "util/outfile.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -63,10 +64,11 @@ static int serve(job *j, size_t n, float *samples, ofm_error *err)
         if (samples)
             ofm_outputs_samples(j->cur, j->used, k, j->mm,
                                 samples + done * j->cur->nchannels * 4);
+        errno = 0;
         if (j->have_csv &&
             ofm_outputs_csv_rows(j->csv.f, j->cur, j->used, k) != 0)
-            return ofm_error_set(err, OFM_EIO, "%s: cannot write",
-                                 j->csv.path);
+            return ofm_error_set(err, OFM_EIO, "%s: cannot write: %s",
+                                 j->csv.path, strerror(errno ? errno : EIO));
         j->used += k;
         done += k;
     }
@@ -88,8 +90,10 @@ static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const char *out_c3d,
     if ((rc = current(j, err)))
         return rc;
     const ofm_outputs *o = j->cur;
+    errno = 0;
     if (j->have_csv && ofm_outputs_csv_header(j->csv.f, o) != 0)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot write", j->csv.path);
+        return ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", j->csv.path,
+                             strerror(errno ? errno : EIO));
     if (!out_c3d)
         return serve(j, c->nframes, NULL, err);
     const char **labels = malloc((o->nchannels ? o->nchannels : 1) *

@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 
 typedef enum { K_NUM, K_FLAG, K_VERSION } kind;
@@ -402,7 +403,12 @@ int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
 {
     FILE *f = plat_fopen(path, "rb");
     if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open", path);
+        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
+    plat_stat st;
+    if (plat_stat_file(f, &st) == 0 && st.kind == PLAT_DIR) {
+        fclose(f);
+        return ofm_error_set(err, OFM_EIO, "%s: is a folder, not a settings file", path);
+    }
     char *buf = malloc(SETTINGS_MAX_BYTES + 1);
     if (!buf) {
         fclose(f);

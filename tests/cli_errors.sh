@@ -1,0 +1,91 @@
+#!/bin/bash
+# cli_errors.sh — errors at the right moment, with a reason (issue 13 item 4):
+# a static trial lacking a subject value fails at `ofm static` naming the
+# static file; a folder given as an input says "is a folder"; a failed write
+# names errno's reason; a failed run leaves no folder it created; `ofm demo
+# a/b/c` creates the parents. Trials from `ofm demo`: no shared data needed.
+set -u
+OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
+case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
+T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-errors.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+cd "$T" || exit 1
+checks=0 failed=0
+ok() { checks=$((checks + 1)); }
+bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
+run() {
+    local want=$1; shift
+    "$@" >out 2>err
+    local rc=$?
+    if [ "$rc" -eq "$want" ]; then ok; else
+        bad "exit $rc, wanted $want: $*"; sed 's/^/  stderr: /' err | head -5 >&2
+    fi
+}
+has() { if grep -qF -- "$2" "$1"; then ok; else bad "${3:-$1} lacks '$2'"; cat "$1" >&2; fi; }
+absent() { if [ -e "$1" ]; then bad "${2:-$1 exists}"; else ok; fi; }
+
+# ---- ofm demo a/b/c creates the parents ------------------------------------------
+run 0 "$OFM" demo a/b/c --model 1.0 --cycles 1
+[ -s a/b/c/static.c3d ] && [ -s a/b/c/dynamic-v1.0.c3d ] && ok || bad "demo a/b/c"
+S=a/b/c/static.c3d D=a/b/c/dynamic.c3d
+run 0 "$OFM" static "$S" -o good.calib
+
+# ---- a static trial lacking MarkerDiameter fails at ofm static ------------------
+# (the parameter's name changed in place: same length, so the file stays valid)
+/usr/bin/python3 - "$S" nomd.c3d <<'PY'
+import sys
+d = open(sys.argv[1], "rb").read()
+assert d.count(b"MarkerDiameter") == 1
+open(sys.argv[2], "wb").write(d.replace(b"MarkerDiameter", b"MarkerDiamXter"))
+PY
+run 5 "$OFM" static nomd.c3d -o nomd.calib
+has err "ofm static: nomd.c3d: MarkerDiameter is missing"
+absent nomd.calib "a static lacking MarkerDiameter wrote a calibration"
+run 5 "$OFM" process --static nomd.c3d --dynamic "$D" -o nomd.c3d.out
+has err "nomd.c3d: MarkerDiameter is missing"
+# the value given on the command line completes it: the same calibration
+run 0 "$OFM" static nomd.c3d -o md.calib --marker-diameter 14
+cmp -s md.calib good.calib && ok || bad "--marker-diameter 14 did not give the demo's calibration"
+# batch: the session fails at its static, naming it
+mkdir -p tree/s && cp nomd.c3d tree/s/static.c3d && cp "$D" tree/s/walk.c3d
+run 1 "$OFM" batch -q tree
+has out "tree/s/static.c3d: MarkerDiameter is missing"
+
+# ---- a folder given as an input says so -----------------------------------------
+mkdir folder.c3d
+run 3 "$OFM" static folder.c3d -o x.calib;             has err "folder.c3d: is a folder"
+run 3 "$OFM" dynamic folder.c3d --calib good.calib -o x.c3d; has err "folder.c3d: is a folder"
+run 3 "$OFM" dynamic "$D" --calib folder.c3d -o x.c3d;  has err "folder.c3d: is a folder"
+run 3 "$OFM" static "$S" --settings folder.c3d -o x.calib; has err "folder.c3d: is a folder"
+run 3 "$OFM" compare folder.c3d "$D";                  has err "folder.c3d: is a folder"
+run 3 "$OFM" plot folder.c3d -o x.svg;                 has err "folder.c3d: is a folder"
+run 3 "$OFM" c3d info folder.c3d;                      has err "folder.c3d: is a folder"
+absent x.calib; absent x.c3d; absent x.svg
+
+# ---- a failed write names errno's reason ------------------------------------------
+# a file size limit makes write() fail with EFBIG ("File too large")
+( trap '' XFSZ; ulimit -f 16; exec "$OFM" dynamic "$D" --calib good.calib -o big.c3d --csv big.csv ) >out 2>err
+rc=$?
+[ $rc -eq 3 ] && ok || bad "write over the size limit: exit $rc"
+has err "File too large"
+absent big.c3d "a failed write left its output"; absent big.csv "a failed write left its CSV"
+( trap '' XFSZ; ulimit -f 16; exec "$OFM" c3d export "$D" -o big2.csv ) >out 2>err
+[ $? -eq 3 ] && ok || bad "c3d export over the size limit"
+has err "File too large"
+
+# ---- a failed run leaves no folder it created --------------------------------------
+mkdir -p empty
+run 1 "$OFM" batch empty --out made/deep
+absent made "batch --out: no session, but the folder stayed"
+run 0 "$OFM" batch -n tree --out made2/deep
+absent made2 "batch -n --out created the folder"
+run 1 "$OFM" batch -q tree --out made3/deep
+absent made3 "batch --out: every trial failed, but the folder stayed"
+mkdir -p keep && run 1 "$OFM" batch -q tree --out keep/deep
+[ -d keep ] && ok || bad "batch removed a folder it did not create"
+absent keep/deep
+run 3 "$OFM" validate empty --plot madeplots
+absent madeplots "validate --plot: failed run, folder stayed"
+
+echo "cli_errors: $checks checks, $failed failed"
+[ "$failed" -eq 0 ]
