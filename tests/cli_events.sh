@@ -12,7 +12,7 @@ T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 "$OFM" events >/dev/null 2>&1; check '[ $? -eq 2 ]'
 "$OFM" events --help | grep -q 'usage: ofm events'; check '[ $? -eq 0 ]'
 "$OFM" events x.c3d --method psychic 2>"$T/err"; check '[ $? -eq 2 ]'
-check 'grep -q "auto, kinematic or force" "$T/err"'
+check 'grep -q "auto, kinematic, force or zeni" "$T/err"'
 "$OFM" events /nonexistent.c3d 2>/dev/null; check '[ $? -eq 3 ]'
 
 S=$SHARED/data/c3d/c3d.org/sample_09/PlugInC3D.c3d

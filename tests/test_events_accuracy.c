@@ -8,7 +8,8 @@
  * lab event with the nearest detected event of its side and kind, and
  * prints the errors; extras are detected events paired with no lab event
  * inside the span of the lab's events (+/- 0.2 s: the lab marks only the
- * strides it uses). The limits sit just above what was measured (numbers in
+ * strides it uses). Methods: auto, kinematic, force, and plain Zeni for
+ * comparison. The limits sit just above what was measured (numbers in
  * docs/gait.md): margins are stated beside each. */
 #include "ofm/gait.h"
 #include "testutil.h"
@@ -242,10 +243,10 @@ int main(void)
         test_skip("sample_09 not found: set OFM_SHARED or put the shared folder beside the checkout");
     char path[4096];
     snprintf(path, sizeof path, "%s", test_shared_path("data/c3d/c3d.org/sample_09/PlugInC3D.c3d"));
-    static const char *const mnames[3] = {"auto", "kinematic", "force"};
-    stats total[3];
+    static const char *const mnames[4] = {"auto", "kinematic", "force", "zeni"};
+    stats total[4];
     memset(total, 0, sizeof total);
-    for (int m = 0; m < 3; m++) {
+    for (int m = 0; m < 4; m++) {
         printf("== method %s\n", mnames[m]);
         for (int v = 0; v < NV; v++) {
             ofm_events lab, det;
@@ -256,8 +257,9 @@ int main(void)
                 continue;
             }
             ofm_error err;
-            ofm_detect_method method = m == 0 ? OFM_DETECT_AUTO : m == 1 ? OFM_DETECT_KINEMATIC
-                                                                         : OFM_DETECT_FORCE;
+            static const ofm_detect_method methods[4] = {OFM_DETECT_AUTO, OFM_DETECT_KINEMATIC,
+                                                         OFM_DETECT_FORCE, OFM_DETECT_ZENI};
+            ofm_detect_method method = methods[m];
             int rc = ofm_events_detect(c, method, &det, NULL, &err);
             CHECK_MSG(rc == 0, "%s %s: %s", mnames[m], vnames[v], err.msg);
             /* every event inside the trial's frames */
@@ -279,17 +281,25 @@ int main(void)
         }
         print_stats("  all trials", &total[m]);
     }
-    const stats *a = &total[0], *k = &total[1], *f = &total[2];
-    double a_fs = a->sum_fs / (double)a->n_fs * 1000, a_fo = a->sum_fo / (double)a->n_fo * 1000;
-    double k_fs = k->sum_fs / (double)k->n_fs * 1000, k_fo = k->sum_fo / (double)k->n_fo * 1000;
-    /* limits: measured + about 3 ms (auto, kinematic); force events exact to
-     * one frame where a plate decides */
-    CHECK_MSG(a_fs <= 12.0 && a_fo <= 12.0, "auto: FS %.1f FO %.1f ms", a_fs, a_fo);
-    CHECK_MSG(k_fs <= 34.0 && k_fo <= 24.0, "kinematic: FS %.1f FO %.1f ms", k_fs, k_fo);
+    const stats *a = &total[0], *k = &total[1], *f = &total[2], *z = &total[3];
+#define MEAN_MS(st, w) ((st)->n_##w ? (st)->sum_##w / (double)(st)->n_##w * 1000.0 : 1e9)
+    /* limits: measured + about 3 ms (measured: auto FS 9.8 FO 9.9, kinematic
+     * FS 9.3 FO 20.4, plain Zeni FS 29.8 FO 20.4 ms over the 9 trials) */
+    CHECK_MSG(MEAN_MS(a, fs) <= 13.0 && MEAN_MS(a, fo) <= 13.0, "auto: FS %.1f FO %.1f ms",
+              MEAN_MS(a, fs), MEAN_MS(a, fo));
+    CHECK_MSG(MEAN_MS(k, fs) <= 13.0 && MEAN_MS(k, fo) <= 24.0, "kinematic: FS %.1f FO %.1f ms",
+              MEAN_MS(k, fs), MEAN_MS(k, fo));
+    /* the refinement is worth its keep: at least 15 ms better than Zeni */
+    CHECK_MSG(MEAN_MS(k, fs) + 15.0 <= MEAN_MS(z, fs), "kinematic FS %.1f vs Zeni %.1f ms",
+              MEAN_MS(k, fs), MEAN_MS(z, fs));
     CHECK_MSG(a->within * 100 >= 95 * a->n_lab, "auto: %zu of %zu within 50 ms", a->within, a->n_lab);
+    CHECK_MSG(k->within * 100 >= 95 * k->n_lab, "kinematic: %zu of %zu within 50 ms", k->within,
+              k->n_lab);
+    /* plates: the two contacts of every variant, each within one frame */
     CHECK_MSG(f->n_fs + f->n_fo >= 4 * NV, "force: %zu plate events", f->n_fs + f->n_fo);
     CHECK_MSG(f->sum_fs + f->sum_fo <= 0.0171 * (double)(f->n_fs + f->n_fo) + 1e-9,
               "force: mean error above one frame");
     CHECK_MSG(a->extra * 100 <= 5 * a->found, "auto: %zu extra of %zu", a->extra, a->found);
+    CHECK_MSG(k->extra * 100 <= 5 * k->found, "kinematic: %zu extra of %zu", k->extra, k->found);
     return test_finish();
 }

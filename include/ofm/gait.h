@@ -113,7 +113,8 @@ int ofm_events_write(ofm_c3d *c, const ofm_events *ev, ofm_error *err);
 typedef enum {
     OFM_DETECT_AUTO = 0,      /* plates where they decide, kinematics elsewhere */
     OFM_DETECT_KINEMATIC = 1, /* markers only */
-    OFM_DETECT_FORCE = 2      /* force plates only */
+    OFM_DETECT_FORCE = 2,     /* force plates only */
+    OFM_DETECT_ZENI = 3       /* plain Zeni 2008, for comparison */
 } ofm_detect_method;
 
 /* What a detection used and found. */
@@ -135,6 +136,9 @@ typedef struct ofm_detect_info {
  *    a subject prefix ("Matt:LHEE").
  *  - force: vertical force above 20 N for at least 100 ms on a plate that
  *    only one foot touches (plate area vs the foot's markers).
+ *    The foot strike is then refined: where the heel's forward velocity
+ *    falls through half the walking speed after the peak.
+ *  - zeni: the kinematic method without that refinement.
  *  - auto: the plate events, and the kinematic events elsewhere, shifted by
  *    the median difference between plate and kinematic events of the trial
  *    when plates decided any.

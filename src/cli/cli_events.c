@@ -16,7 +16,7 @@
 #include <string.h>
 
 static const char usage_text[] =
-    "usage: ofm events TRIAL.c3d [-o OUT.c3d] [--method auto|kinematic|force]\n"
+    "usage: ofm events TRIAL.c3d [-o OUT.c3d] [--method auto|kinematic|force|zeni]\n"
     "                  [--replace] [--json]\n\n"
     "Foot strike and foot off per side. The trial's own events are kept; a side\n"
     "without any gets detected ones (all sides with --replace). OUT.c3d is the\n"
@@ -24,7 +24,8 @@ static const char usage_text[] =
     "  -o, --output OUT.c3d  write the trial with its events\n"
     "  --method M            auto (default): force plates where a single foot\n"
     "                        is on a plate, markers elsewhere; kinematic: heel\n"
-    "                        and toe relative to the pelvis; force: plates only\n"
+    "                        and toe relative to the pelvis; force: plates only;\n"
+    "                        zeni: plain Zeni 2008 (no refinement), to compare\n"
     "  --replace             drop the trial's foot strikes and foot offs first\n"
     "  --json                print the events as JSON (else a table)\n";
 
@@ -106,8 +107,10 @@ static int events_option(void *ctx, int id, const char *name, const char *v)
             o->method = OFM_DETECT_KINEMATIC;
         else if (cli_eq_nocase(v, "force"))
             o->method = OFM_DETECT_FORCE;
+        else if (cli_eq_nocase(v, "zeni"))
+            o->method = OFM_DETECT_ZENI;
         else
-            return cli_fail("events", OFM_EUSAGE, "%s is auto, kinematic or force, not '%s'",
+            return cli_fail("events", OFM_EUSAGE, "%s is auto, kinematic, force or zeni, not '%s'",
                             name, v);
         break;
     }

@@ -115,7 +115,7 @@ static int find_pelvis(const ofm_c3d *c, pelvis *pv)
 static int walking_direction(const ofm_c3d *c, const pelvis *pv,
                              const long heel[2], const long toe[2], double d[2])
 {
-    double first[3], last[3], v[3];
+    double first[3] = {0, 0, 0}, last[3] = {0, 0, 0}, v[3];
     int have = 0;
     for (size_t f = 0; f < c->nframes; f++)
         if (pelvis_at(c, pv, f, v)) {
@@ -246,6 +246,71 @@ static size_t extrema(const double *s, size_t n, double sign, double prom,
         i = j;
     }
     return k;
+}
+
+/* Forward velocity (mm/s along d) of the heel (m >= 0) or the pelvis
+ * (m < 0) at sample f by central differences; NAN where a neighbour is
+ * missing. */
+static double fwd_velocity(const ofm_c3d *c, const pelvis *pv, long m, const double d[2],
+                           size_t f)
+{
+    if (f == 0 || f + 1 >= c->nframes)
+        return NAN;
+    double a[3], b[3];
+    if (m >= 0) {
+        if (!valid(c, f - 1, m) || !valid(c, f + 1, m))
+            return NAN;
+        const float *x = ofm_c3d_sample(c, f - 1, (size_t)m), *y = ofm_c3d_sample(c, f + 1, (size_t)m);
+        for (int k = 0; k < 3; k++) {
+            a[k] = x[k];
+            b[k] = y[k];
+        }
+    } else if (!pelvis_at(c, pv, f - 1, a) || !pelvis_at(c, pv, f + 1, b))
+        return NAN;
+    return ((b[0] - a[0]) * d[0] + (b[1] - a[1]) * d[1]) * c->point_rate / 2.0;
+}
+
+/* Foot strike refined: the heel's position relative to the pelvis peaks
+ * when the heel moves as fast as the pelvis (Zeni's event); the heel lands
+ * a little later, while it sheds its speed. The foot strike is where the
+ * heel's forward velocity falls through HEEL_FS_RATIO x the walking speed
+ * (the pelvis's mean forward speed over +/- 0.5 s), searched over the
+ * 0.2 s after the peak at sample position p0; p0 itself when the heel's
+ * velocity is not known there or the subject does not progress (treadmill). */
+#define HEEL_FS_RATIO 0.5
+static double refine_foot_strike(const ofm_c3d *c, const pelvis *pv, long heel,
+                                 const double d[2], double p0)
+{
+    size_t n = c->nframes;
+    long w = lround(0.5 * c->point_rate);
+    long i0 = (long)floor(p0);
+    double sum = 0.0;
+    size_t k = 0;
+    for (long f = i0 - w; f <= i0 + w; f++)
+        if (f > 0 && f + 1 < (long)n) {
+            double v = fwd_velocity(c, pv, -1, d, (size_t)f);
+            if (!isnan(v)) {
+                sum += v;
+                k++;
+            }
+        }
+    if (k < 3)
+        return p0;
+    double thr = HEEL_FS_RATIO * (sum / (double)k);
+    if (thr < 100.0)
+        return p0;
+    long last = i0 + lround(0.2 * c->point_rate);
+    for (long f = i0 < 1 ? 1 : i0; f < last && f + 2 < (long)n; f++) {
+        double a = fwd_velocity(c, pv, heel, d, (size_t)f);
+        double b = fwd_velocity(c, pv, heel, d, (size_t)f + 1);
+        if (isnan(a) || isnan(b))
+            return p0;
+        if (a > thr && b <= thr) {
+            double x = (double)f + (a - thr) / (a - b);
+            return x > p0 ? x : p0;
+        }
+    }
+    return p0;
 }
 
 /* ---- force plates ------------------------------------------------------ */
@@ -567,6 +632,9 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     int rc = -1;
 
     int sides = 0;
+    int refine = method != OFM_DETECT_ZENI;
+    if (method == OFM_DETECT_ZENI)
+        method = OFM_DETECT_KINEMATIC;
     if (method != OFM_DETECT_FORCE) {
         double d[2];
         if (!have_pelvis) {
@@ -605,6 +673,8 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                         continue;
                     size_t k = extrema(sig, n, kind == 0 ? 1.0 : -1.0, PROMINENCE * range, pos, n);
                     for (size_t i = 0; i < k; i++) {
+                        if (kind == 0 && refine)
+                            pos[i] = refine_foot_strike(c, &pv, m, d, pos[i]);
                         cand cd = {t0 + pos[i] / rate, s, kind, 0, 0, m};
                         if (push(&kin, cd, err))
                             goto done;
