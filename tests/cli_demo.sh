@@ -92,5 +92,23 @@ run 3 "$OFM" compare "$D/absent.c3d" "$D/dynamic.c3d"
 run 0 "$OFM" compare --help
 has "$T/out" "usage: ofm compare"
 
+# the demo's walking trial and outputs carry the imposed gait events, and
+# detection from its markers finds each within one frame (10 ms)
+run 0 "$OFM" events "$D/dynamic-v1.1.c3d" --json
+if [ -x /usr/bin/python3 ]; then
+  cp "$T/out" "$T/imposed.json"
+  /usr/bin/python3 -c 'import json,sys; e=json.load(open(sys.argv[1])); assert len(e)>=8 and {x["label"] for x in e}=={"Foot Strike","Foot Off"}' "$T/imposed.json" && ok || bad "demo events missing"
+  run 0 "$OFM" events "$D/dynamic.c3d" --replace --json
+  /usr/bin/python3 - "$T/imposed.json" "$T/out" <<'PY' && ok || bad "detected demo events not within 1 frame of the imposed ones"
+import json, sys
+imp = json.load(open(sys.argv[1])); det = json.load(open(sys.argv[2]))
+assert len(det) >= len(imp) - 2, (len(det), len(imp))
+for d in det:
+    best = min(abs(d["time"] - i["time"]) for i in imp if i["context"] == d["context"] and i["label"] == d["label"])
+    print(d["context"], d["label"], "%.4f" % d["time"], "error %.1f ms" % (1000 * best))
+    assert best <= 0.0101, best
+PY
+fi
+
 echo "$checks checks, $failed failed"
 [ "$failed" -eq 0 ]

@@ -26,6 +26,12 @@
  *    `truth_hff` then holds the angles v1.1 must give with HindFootFlat,
  *    whose hindfoot frame is turned about its medio-lateral axis until its
  *    x axis is horizontal (computed from the generator's own frames).
+ *  - The gait events the motion imposes (`events`): per side, the foot
+ *    strikes at the maxima of the heel's (HEE) forward position relative to
+ *    the pelvis (the PSIs' midpoint) and the foot offs at the minima of the
+ *    toe's (TOE), found from the generator's own poses on a 1 ms grid
+ *    (the events Zeni et al. 2008 define). Times count from the walking
+ *    trial's first frame (frame 1 = 0 s).
  *  - Optional Gaussian noise (sigma mm) from a private generator seeded by
  *    opts->seed: no global state, the same seed gives the same trials.
  * Subject values (MarkerDiameter, InterAsisDistance, leg lengths, knee and
@@ -78,6 +84,13 @@ typedef struct ofm_synth_opts {
     double static_hindfoot[3];      /* HFTBA of the static pose, deg (0) */
 } ofm_synth_opts;
 
+/* One imposed gait event. */
+typedef struct ofm_synth_event {
+    int side;                       /* OFM_LEFT / OFM_RIGHT */
+    int foot_off;                   /* 0 foot strike, 1 foot off */
+    double time;                    /* s, frame 1 = 0 s */
+} ofm_synth_event;
+
 typedef struct ofm_synth {
     ofm_trial *stat;                /* static trial, frames 1.. */
     ofm_trial *dyn;                 /* walking trial, frames 1.. */
@@ -91,6 +104,8 @@ typedef struct ofm_synth {
     double foot_length[2];          /* static |HEE - TOE|, mm */
     double lever_min;               /* shortest marker-to-marker distance
                                        defining an axis, mm (docs) */
+    size_t nevents;                 /* imposed gait events, by time */
+    ofm_synth_event *events;
 } ofm_synth;
 
 void ofm_synth_opts_init(ofm_synth_opts *o);

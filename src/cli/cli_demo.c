@@ -16,6 +16,7 @@
 
 #include "ofm/c3d.h"
 #include "ofm/error.h"
+#include "ofm/gait.h"
 #include "ofm/model.h"
 #include "ofm/synth.h"
 #include "platform/platform.h"
@@ -97,6 +98,31 @@ static int write_truth(const ofm_synth *sy, const char *path, ofm_error *err)
         fputc('\n', f);
     }
     return outfile_commit(&o, err);
+}
+
+/* Put the imposed gait events into the written walking trial (Nexus's
+ * EVENT layout), so that every output made from it carries them. */
+static int write_events(const ofm_synth *sy, const char *path, ofm_error *err)
+{
+    ofm_c3d *c = NULL;
+    ofm_events ev;
+    ofm_events_init(&ev);
+    int rc = ofm_c3d_read(path, &c, err);
+    for (size_t i = 0; !rc && i < sy->nevents; i++) {
+        const ofm_synth_event *t = &sy->events[i];
+        double time = t->time + (double)(c->first_frame - 1) / c->point_rate;
+        ofm_event e = ofm_event_make(t->side == OFM_RIGHT ? OFM_CONTEXT_RIGHT : OFM_CONTEXT_LEFT,
+                                     t->foot_off ? OFM_EVENT_FOOT_OFF : OFM_EVENT_FOOT_STRIKE,
+                                     time, c->point_rate, OFM_SOURCE_FILE);
+        rc = ofm_events_add(&ev, &e, err);
+    }
+    if (!rc)
+        rc = ofm_events_write(c, &ev, err);
+    if (!rc)
+        rc = ofm_c3d_write(c, path, err);
+    ofm_events_free(&ev);
+    ofm_c3d_free(c);
+    return rc;
 }
 
 /* Calibrate + process one version from the written files; write the
@@ -355,6 +381,8 @@ int cmd_demo(int argc, char **argv)
     if (!rc)
         rc = ofm_synth_write(sy, sp, dp, &err);
     if (!rc)
+        rc = write_events(sy, dp, &err);
+    if (!rc)
         rc = write_truth(sy, tp, &err);
     if (!rc && run11)
         rc = run_version(work, OFM_V1_1, &o11, &err);
@@ -375,6 +403,8 @@ int cmd_demo(int argc, char **argv)
            "(%zu frames), marker noise %.2g mm, marker diameter %.0f mm\n",
            ofm_synth_direction_name(o.direction), o.cycles, o.rate, sy->dyn->nframes,
            o.noise_mm, o.marker_diameter);
+    printf("gait events: %zu imposed (foot strike and foot off per side) in dynamic.c3d "
+           "and its outputs\n", sy->nevents);
     printf("wrote %s/: static.c3d dynamic.c3d imposed.csv%s%s\n", shown,
            run11 ? " dynamic-v1.1.c3d/.csv" : "", run10 ? " dynamic-v1.0.c3d/.csv" : "");
     printf("(the trials went through single-precision C3D files: expect ~1e-4 deg "

@@ -275,9 +275,38 @@ static double fwd_velocity(const ofm_c3d *c, const pelvis *pv, long m, const dou
  * a little later, while it sheds its speed. The foot strike is where the
  * heel's forward velocity falls through HEEL_FS_RATIO x the walking speed
  * (the pelvis's mean forward speed over +/- 0.5 s), searched over the
- * 0.2 s after the peak at sample position p0; p0 itself when the heel's
- * velocity is not known there or the subject does not progress (treadmill). */
+ * 0.2 s after the peak at sample position p0 and confirmed by the heel
+ * coming to rest; p0 itself when the heel's velocity is not known there,
+ * the heel does not rest, or the subject does not progress (treadmill). */
 #define HEEL_FS_RATIO 0.5
+
+/* A landing: the heel comes to rest (forward speed below `still`, a
+ * quarter of the walking speed) within 0.15 s from sample f0 and stays so
+ * for 0.1 s, and it does not slide backwards faster than `still` over the
+ * 0.3 s from f0. A heel that swings through without stopping (no ground:
+ * synthetic or shuffling data) gives no landing, and Zeni's event stays. */
+static int heel_rests(const ofm_c3d *c, const pelvis *pv, long heel, const double d[2],
+                      long f0, double still)
+{
+    long need = lround(0.1 * c->point_rate), start_by = f0 + lround(0.15 * c->point_rate);
+    long end = f0 + lround(0.3 * c->point_rate), run = 0, rested = 0;
+    if (need < 2)
+        need = 2;
+    for (long f = f0; f <= end && f + 1 < (long)c->nframes; f++) {
+        double v = fwd_velocity(c, pv, heel, d, (size_t)f);
+        if (!isnan(v) && v < -still)
+            return 0;
+        if (!isnan(v) && fabs(v) < still) {
+            if (run == 0 && f > start_by && !rested)
+                return 0;
+            run++;
+        } else
+            run = 0;
+        if (run >= need)
+            rested = 1;
+    }
+    return rested;
+}
 static double refine_foot_strike(const ofm_c3d *c, const pelvis *pv, long heel,
                                  const double d[2], double p0)
 {
@@ -307,7 +336,7 @@ static double refine_foot_strike(const ofm_c3d *c, const pelvis *pv, long heel,
             return p0;
         if (a > thr && b <= thr) {
             double x = (double)f + (a - thr) / (a - b);
-            return x > p0 ? x : p0;
+            return x > p0 && heel_rests(c, pv, heel, d, f + 1, 0.5 * thr) ? x : p0;
         }
     }
     return p0;

@@ -412,6 +412,7 @@ void ofm_synth_free(ofm_synth *s)
             free(s->truth[side][j]);
             free(s->truth_hff[side][j]);
         }
+    free(s->events);
     free(s);
 }
 
@@ -545,6 +546,68 @@ static int fill_trial(ofm_trial *t, int still, const ofm_synth_opts *o,
     return OFM_OK;
 }
 
+/* Forward (subject x) position of HEE (toe = 0) or TOE (toe = 1) of a
+ * side relative to the PSIs' midpoint at time t. */
+static double foot_forward(int side, int toe, double t, const ofm_synth_opts *o,
+                           const subject *sj)
+{
+    pose p;
+    build_pose(&p, side, t, 2 * PI * t / o->stride_time, 0, o, sj);
+    const mdef *d = NULL;
+    for (size_t m = 0; m < NMARKERS; m++)
+        if (strcmp(MARKERS[m].name, toe ? "TOE" : "HEE") == 0)
+            d = &MARKERS[m];
+    double v[3], a[3], b[3];
+    marker_pos(v, d, &p, side == OFM_RIGHT ? 1 : -1, sj);
+    m3_apply(a, p.r_pel, PELVIS_LOCAL[2]);
+    m3_apply(b, p.r_pel, PELVIS_LOCAL[3]);
+    return v[0] - (p.o_pel[0] + 0.5 * (a[0] + b[0]));
+}
+
+static int cmp_event(const void *a, const void *b)
+{
+    const ofm_synth_event *x = a, *y = b;
+    return (x->time > y->time) - (x->time < y->time);
+}
+
+/* The imposed events: extrema of foot_forward() on a 1 ms grid over the
+ * trial's frames, refined by a parabola. */
+static int find_events(ofm_synth *s, const ofm_synth_opts *o, const subject *sj,
+                       ofm_error *err)
+{
+    double dt = 1e-3, total = (double)(s->dyn->nframes - 1) / o->rate;
+    size_t n = (size_t)floor(total / dt), cap = 0;
+    if (o->amplitude <= 0 || o->speed <= 0 || n < 3)
+        return OFM_OK;
+    for (int side = 0; side < 2; side++)
+        for (int toe = 0; toe < 2; toe++) {
+            double sign = toe ? -1.0 : 1.0;
+            double a = sign * foot_forward(side, toe, 0, o, sj);
+            double b = sign * foot_forward(side, toe, dt, o, sj);
+            for (size_t i = 2; i <= n; i++) {
+                double c = sign * foot_forward(side, toe, (double)i * dt, o, sj);
+                if (b > a && b >= c) {
+                    double den = a - 2 * b + c, off = den < 0 ? 0.5 * (a - c) / den : 0;
+                    if (s->nevents == cap) {
+                        size_t nc = cap ? 2 * cap : 32;
+                        ofm_synth_event *e = realloc(s->events, nc * sizeof *e);
+                        if (!e)
+                            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+                        s->events = e;
+                        cap = nc;
+                    }
+                    ofm_synth_event ev = {side, toe, ((double)(i - 1) + off) * dt};
+                    s->events[s->nevents++] = ev;
+                }
+                a = b;
+                b = c;
+            }
+        }
+    if (s->nevents)
+        qsort(s->events, s->nevents, sizeof *s->events, cmp_event);
+    return OFM_OK;
+}
+
 int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
 {
     ofm_synth_opts o;
@@ -607,7 +670,8 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
             }
     prng g = {o.seed ^ 0x5DEECE66DULL, 0, 0};
     if ((rc = fill_trial(s->stat, 1, &o, &sj, &g, NULL, err)) ||
-        (rc = fill_trial(s->dyn, 0, &o, &sj, &g, s, err)))
+        (rc = fill_trial(s->dyn, 0, &o, &sj, &g, s, err)) ||
+        (rc = find_events(s, &o, &sj, err)))
         goto fail;
     /* subject values: Plug-in Gait's chord centres fall on the synthetic
      * knee and ankle centres with these widths */

@@ -1,0 +1,129 @@
+/* test_events_synth.c — detection on synthetic walking trials whose events
+ * are known (ofm/synth.h: foot strikes at the maxima of the heel's forward
+ * position relative to the pelvis, foot offs at the toe's minima, from the
+ * generator's own poses): every imposed event at least 0.15 s from the
+ * trial's ends is found within one frame, and no event is found that was
+ * not imposed. Over rates 50/100/120 Hz, the four walking directions, a
+ * first frame of 306, subject-prefixed labels, 0.3 mm marker noise, and
+ * through a written C3D file (Nexus's layout read back). */
+#include "ofm/gait.h"
+#include "ofm/synth.h"
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void prefix_labels(ofm_c3d *c)
+{
+    for (size_t p = 0; p < c->npoints; p++) {
+        char *s = malloc(strlen(c->point_labels[p]) + 6);
+        if (!s)
+            continue;
+        sprintf(s, "Matt:%s", c->point_labels[p]);
+        free(c->point_labels[p]);
+        c->point_labels[p] = s;
+    }
+}
+
+static void run(double rate, ofm_synth_direction dir, long first, int prefix, double noise,
+                int cycles)
+{
+    ofm_synth_opts o;
+    ofm_synth_opts_init(&o);
+    o.rate = rate;
+    o.direction = dir;
+    o.noise_mm = noise;
+    o.cycles = cycles;
+    o.static_frames = 10;
+    ofm_synth *sy = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK(ofm_synth_make(&o, &sy, &err) == 0);
+    if (!sy)
+        return;
+    ofm_c3d *c = NULL;
+    CHECK(ofm_synth_trial_to_c3d(sy->dyn, &sy->settings, &c, &err) == 0);
+    if (!c) {
+        ofm_synth_free(sy);
+        return;
+    }
+    double shift = (double)(first - 1) / rate;
+    c->first_frame = first;
+    if (prefix)
+        prefix_labels(c);
+    ofm_events ev;
+    CHECK_MSG(ofm_events_detect(c, OFM_DETECT_AUTO, &ev, NULL, &err) == 0, "%s", err.msg);
+    double total = (double)(c->nframes - 1) / rate;
+    size_t nimposed = 0, nfound = 0;
+    double worst = 0.0;
+    for (size_t i = 0; i < sy->nevents; i++) {
+        const ofm_synth_event *t = &sy->events[i];
+        if (t->time < 0.15 || t->time > total - 0.15)
+            continue;
+        nimposed++;
+        ofm_event_context ctx = t->side == OFM_RIGHT ? OFM_CONTEXT_RIGHT : OFM_CONTEXT_LEFT;
+        ofm_event_kind kind = t->foot_off ? OFM_EVENT_FOOT_OFF : OFM_EVENT_FOOT_STRIKE;
+        double best = INFINITY;
+        for (size_t j = 0; j < ev.n; j++)
+            if (ev.ev[j].context == ctx && ofm_event_kind_of(&ev.ev[j]) == kind)
+                best = fmin(best, fabs(ev.ev[j].time - shift - t->time));
+        if (best <= 1.0 / rate)
+            nfound++;
+        worst = fmax(worst, best);
+    }
+    size_t extra = 0;
+    for (size_t j = 0; j < ev.n; j++) {
+        int ok = 0;
+        for (size_t i = 0; i < sy->nevents && !ok; i++) {
+            const ofm_synth_event *t = &sy->events[i];
+            ok = (ev.ev[j].context == OFM_CONTEXT_RIGHT) == (t->side == OFM_RIGHT) &&
+                 (ofm_event_kind_of(&ev.ev[j]) == OFM_EVENT_FOOT_OFF) == (t->foot_off != 0) &&
+                 fabs(ev.ev[j].time - shift - t->time) <= 1.0 / rate;
+        }
+        extra += !ok;
+        /* inside the trial's frames */
+        CHECK(ev.ev[j].frame >= first && ev.ev[j].frame < first + (long)c->nframes);
+    }
+    printf("%5.0f Hz %s first %ld%s noise %.1f: %zu imposed, %zu within 1 frame (worst %.1f ms), "
+           "%zu extra of %zu\n",
+           rate, ofm_synth_direction_name(dir), first, prefix ? " Matt:" : "", noise, nimposed,
+           nfound, 1000.0 * worst, extra, ev.n);
+    CHECK(nimposed >= 4u * (size_t)cycles - 4u);
+    CHECK_MSG(nfound == nimposed, "%zu of %zu events within one frame", nfound, nimposed);
+    CHECK(extra == 0);
+
+    /* written in Nexus's layout and read back: the same frames */
+    if (ofm_events_write(c, &ev, &err) == 0) {
+        void *buf = NULL;
+        size_t len = 0;
+        ofm_c3d *r = NULL;
+        ofm_events back;
+        ofm_events_init(&back);
+        CHECK(ofm_c3d_write_mem(c, &buf, &len, &err) == 0 &&
+              ofm_c3d_read_mem(buf, len, "synth", &r, &err) == 0 &&
+              ofm_events_read(r, &back, &err) == 0);
+        CHECK(back.n == ev.n);
+        for (size_t i = 0; i < back.n && i < ev.n; i++)
+            CHECK(back.ev[i].frame == ev.ev[i].frame && back.ev[i].context == ev.ev[i].context &&
+                  fabs(back.ev[i].time - ev.ev[i].time) < 1e-4);
+        ofm_events_free(&back);
+        ofm_c3d_free(r);
+        free(buf);
+    } else
+        CHECK(0);
+    ofm_events_free(&ev);
+    ofm_c3d_free(c);
+    ofm_synth_free(sy);
+}
+
+int main(void)
+{
+    run(100, OFM_SYNTH_POS_X, 1, 0, 0.0, 4);
+    run(50, OFM_SYNTH_NEG_X, 1, 0, 0.0, 4);
+    run(120, OFM_SYNTH_POS_Y, 306, 1, 0.0, 4);
+    run(100, OFM_SYNTH_NEG_Y, 1, 0, 0.3, 4);
+    run(60, OFM_SYNTH_POS_X, 191, 1, 0.3, 6);
+    return test_finish();
+}
