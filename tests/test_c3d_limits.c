@@ -615,7 +615,8 @@ static void test_many_labels(void)
 static void refused(int rc, const ofm_error *err, const char *what)
 {
     CHECK_MSG(rc == OFM_EIO, "%s: code %d", what, rc);
-    CHECK_MSG(strstr(err->msg, "not a regular file") != NULL, "%s: '%s'", what, err->msg);
+    CHECK_MSG(strstr(err->msg, "not a regular file") != NULL ||
+                  strstr(err->msg, "is a folder") != NULL, "%s: '%s'", what, err->msg);
 }
 
 static void test_non_regular(void)

@@ -9,12 +9,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *kind_name(plat_kind k)
+/* The refusal of something that is not a regular file. */
+static int not_regular(const char *path, const char *kind, plat_kind k, ofm_error *err)
 {
-    return k == PLAT_DIR ? "a folder" : "a pipe, device or socket";
+    if (k == PLAT_DIR)
+        return ofm_error_set(err, OFM_EIO, "%s: is a folder, not a %s file", path, kind);
+    return ofm_error_set(err, OFM_EIO, "%s: not a regular file (a pipe, device or socket), "
+                         "not a %s file", path, kind);
 }
 
-int ofm_input_open(const char *path, FILE **f, size_t *size, ofm_error *err)
+int ofm_input_open(const char *path, const char *kind, FILE **f, size_t *size,
+                   ofm_error *err)
 {
     *f = NULL;
     *size = 0;
@@ -22,16 +27,14 @@ int ofm_input_open(const char *path, FILE **f, size_t *size, ofm_error *err)
      * and a device like /dev/zero never ends */
     plat_stat st;
     if (plat_stat_path(path, &st) == 0 && st.kind != PLAT_REGULAR && st.kind != PLAT_MISSING)
-        return ofm_error_set(err, OFM_EIO, "%s: not a regular file (%s); give a file",
-                             path, kind_name(st.kind));
+        return not_regular(path, kind, st.kind, err);
     FILE *fp = plat_fopen(path, "rb");
     if (!fp)
         return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
     /* the open file too: the path may have changed in between */
     if (plat_stat_file(fp, &st) != 0 || st.kind != PLAT_REGULAR) {
         fclose(fp);
-        return ofm_error_set(err, OFM_EIO, "%s: not a regular file (%s); give a file",
-                             path, kind_name(st.kind));
+        return not_regular(path, kind, st.kind, err);
     }
     if (st.size > (uint64_t)LONG_MAX || st.size > (uint64_t)SIZE_MAX) {
         fclose(fp);
@@ -59,7 +62,7 @@ int ofm_input_read(const char *path, size_t max, const char *kind, char **buf,
     *len = 0;
     FILE *f;
     size_t size;
-    int rc = ofm_input_open(path, &f, &size, err);
+    int rc = ofm_input_open(path, kind, &f, &size, err);
     if (rc)
         return rc;
     if (size > max) {

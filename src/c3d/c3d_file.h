@@ -17,9 +17,12 @@
 #include <stdio.h>
 
 /* Open path for binary reading when it is a regular file; its size in
- * *size. Otherwise OFM_EIO with "PATH: not a regular file (...)" or
- * "PATH: cannot open: ...", and *f is NULL. */
-int ofm_input_open(const char *path, FILE **f, size_t *size, ofm_error *err);
+ * *size. Otherwise OFM_EIO and *f is NULL, with "PATH: is a folder, not a
+ * KIND file", "PATH: not a regular file (a pipe, device or socket), not a
+ * KIND file" or "PATH: cannot open: REASON"; kind names what the caller
+ * reads ("C3D", "calibration", "settings"). */
+int ofm_input_open(const char *path, const char *kind, FILE **f, size_t *size,
+                   ofm_error *err);
 
 /* A whole regular file of at most max bytes in a malloc'd buffer with a
  * NUL after its bytes (caller frees *buf); kind names the file in the

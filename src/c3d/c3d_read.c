@@ -1108,7 +1108,7 @@ int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
     *out = NULL;
     FILE *f;
     size_t flen;
-    int rc = ofm_input_open(path, &f, &flen, err);
+    int rc = ofm_input_open(path, "C3D", &f, &flen, err);
     if (rc)
         return rc;
     const char *slash = strrchr(path, '/');
