@@ -21,7 +21,7 @@ run() {
     fi
 }
 has() { if grep -qF -- "$2" "$1"; then ok; else bad "${3:-$1} lacks '$2'"; fi; }
-files="static.c3d dynamic.c3d imposed.csv dynamic-v1.1.c3d dynamic-v1.1.csv dynamic-v1.0.c3d dynamic-v1.0.csv"
+files="static.c3d dynamic.c3d imposed.csv dynamic-v1.1.c3d dynamic-v1.1.csv dynamic-v1.0.c3d dynamic-v1.0.csv cycles-v1.1.csv report-v1.1.html cycles-v1.0.csv report-v1.0.html"
 
 # the v1.1 recovery table: every number of the TIBA..HXFFA rows <= LIMIT
 recovered_below() { # FILE LIMIT
@@ -56,6 +56,8 @@ for f in $files; do
 done
 if [ -z "$(ls -A "$T/cwd" | grep -v '^ofm-demo$')" ]; then ok; else bad "left behind: $(ls -A "$T/cwd")"; fi
 has "$T/out" "walking along +X"
+has "$T/cwd/ofm-demo/report-v1.1.html" "id=\"panel-HFTBA-sagittal\"" "the demo report"
+has "$T/cwd/ofm-demo/cycles-v1.1.csv" "trial,side,cycle,channel,component,percent,value" "the demo cycles"
 if recovered_below "$T/out" 0.001; then ok; else bad "v1.1 recovery above 1e-3 deg through C3D"; cat "$T/out" >&2; fi
 # a rerun replaces the demo's files and keeps anything else
 echo keep >"$T/cwd/ofm-demo/notes.txt"

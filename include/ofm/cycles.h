@@ -31,6 +31,7 @@
 #include "ofm/c3d.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "ofm/quality.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -70,6 +71,10 @@ typedef struct ofm_cycle_trial {
     double rate;
     int has_channel[2][OFM_CYCLE_NCHANNELS]; /* [side][ch] */
     size_t invalid[2][OFM_CYCLE_NCHANNELS];  /* invalid frames per channel */
+    /* the file's OFM_QUALITY group (ofm/quality.h: invalid, REPLACE4-rebuilt,
+     * gap-filled and outlier frames), NULL when it has none; owned by the
+     * set (ofm_cycles_add_trial() leaves it NULL) */
+    ofm_quality *quality;
 } ofm_cycle_trial;
 
 typedef struct ofm_cycle {

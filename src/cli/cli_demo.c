@@ -15,8 +15,10 @@
 #include "cli/cli_opt.h"
 
 #include "ofm/c3d.h"
+#include "ofm/cycles.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "ofm/report.h"
 #include "ofm/synth.h"
 #include "platform/platform.h"
 #include "util/outfile.h"
@@ -51,7 +53,8 @@ static void usage(FILE *f)
 
 static const char *const FILES[] = {"static.c3d",       "dynamic.c3d",      "imposed.csv",
                                     "dynamic-v1.1.c3d", "dynamic-v1.1.csv", "dynamic-v1.0.c3d",
-                                    "dynamic-v1.0.csv"};
+                                    "dynamic-v1.0.csv", "cycles-v1.1.csv",  "report-v1.1.html",
+                                    "cycles-v1.0.csv",  "report-v1.0.html"};
 #define NFILES (sizeof FILES / sizeof FILES[0])
 
 static int parse_double(const char *s, double *out)
@@ -101,6 +104,38 @@ static int write_truth(const ofm_synth *sy, const char *path, ofm_error *err)
 
 /* Calibrate + process one version from the written files; write the
  * processed C3D and CSV. */
+/* The gait cycles and the clinical report of the processed trial of
+ * version v: cycles-v1.x.csv and report-v1.x.html in dir (ofm/cycles.h,
+ * ofm/report.h). *ncycles: how many cycles the events gave. */
+static int demo_report(const char *dir, ofm_version v, size_t *ncycles, ofm_error *err)
+{
+    const char *tag = v == OFM_V1_1 ? "v1.1" : "v1.0";
+    char in[4200], name[64], csv[4200], html[4200], title[96];
+    snprintf(name, sizeof name, "dynamic-%s.c3d", tag);
+    join(in, sizeof in, dir, name);
+    snprintf(name, sizeof name, "cycles-%s.csv", tag);
+    join(csv, sizeof csv, dir, name);
+    snprintf(name, sizeof name, "report-%s.html", tag);
+    join(html, sizeof html, dir, name);
+    snprintf(title, sizeof title, "ofm demo: synthetic subject, OFM %s", tag);
+    ofm_c3d *c = NULL;
+    ofm_cycles *s = ofm_cycles_new(0, err);
+    int rc = s ? ofm_c3d_read(in, &c, err) : OFM_ENOMEM;
+    if (!rc)
+        rc = ofm_cycles_add_c3d(s, c, "dynamic.c3d", err);
+    if (!rc)
+        rc = ofm_cycles_compute_means(s, err);
+    if (!rc)
+        rc = ofm_cycles_write_csv(s, csv, err);
+    ofm_report_opts ro = {title, "synthetic subject (ofm demo)", NULL, NULL};
+    if (!rc)
+        rc = ofm_report_write(s, &ro, html, err);
+    *ncycles = s ? s->ncycles : 0;
+    ofm_cycles_free(s);
+    ofm_c3d_free(c);
+    return rc;
+}
+
 static int run_version(const char *dir, ofm_version v, ofm_outputs **out, ofm_error *err)
 {
     char sp[4200], dp[4200], oc[4200], ov[4200];
@@ -360,6 +395,11 @@ int cmd_demo(int argc, char **argv)
         rc = run_version(work, OFM_V1_1, &o11, &err);
     if (!rc && run10)
         rc = run_version(work, OFM_V1_0, &o10, &err);
+    size_t ncyc10 = 0, ncyc11 = 0;
+    if (!rc && run11)
+        rc = demo_report(work, OFM_V1_1, &ncyc11, &err);
+    if (!rc && run10)
+        rc = demo_report(work, OFM_V1_0, &ncyc10, &err);
     if (!rc && !dir)
         rc = publish(tmp, DEFAULT_DIR, &err);
     if (rc) {
@@ -377,6 +417,9 @@ int cmd_demo(int argc, char **argv)
            o.noise_mm, o.marker_diameter);
     printf("wrote %s/: static.c3d dynamic.c3d imposed.csv%s%s\n", shown,
            run11 ? " dynamic-v1.1.c3d/.csv" : "", run10 ? " dynamic-v1.0.c3d/.csv" : "");
+    printf("the clinical report: %s/report-%s.html (%zu gait cycles; the cycles in "
+           "cycles-%s.csv)\n", shown, run11 ? "v1.1" : "v1.0", run11 ? ncyc11 : ncyc10,
+           run11 ? "v1.1" : "v1.0");
     printf("(the trials went through single-precision C3D files: expect ~1e-4 deg "
            "without noise)\n");
     if (o11)

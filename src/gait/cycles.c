@@ -81,6 +81,8 @@ void ofm_cycles_free(ofm_cycles *s)
         free(s->cycles[i].discrete);
     }
     free(s->cycles);
+    for (size_t t = 0; t < s->ntrials; t++)
+        ofm_quality_free(s->trials[t].quality);
     free(s->trials);
     free_means(s);
     free(s);
@@ -209,6 +211,7 @@ int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
     ofm_cycle_trial *tr = &s->trials[t];
     *tr = *info;
     tr->version = v;
+    tr->quality = NULL;
     for (int side = 0; side < 2; side++)
         for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++) {
             const double *x = channels[side][ch];
@@ -366,6 +369,12 @@ int ofm_cycles_add_c3d(ofm_cycles *s, const ofm_c3d *c, const char *name,
         const long *const of[2] = {ev.off[0], ev.off[1]};
         rc = ofm_cycles_add_trial(s, &info, cc, st, ev.nstrike, of, ev.noff,
                                   err);
+        /* the data quality the file records, when it records it */
+        ofm_quality *q = NULL;
+        ofm_error qerr;
+        if (rc == OFM_OK &&
+            ofm_quality_from_c3d(c, info.name, &q, &qerr) == OFM_OK)
+            s->trials[s->ntrials - 1].quality = q;
     }
     if (rc != OFM_OK && err && strncmp(err->msg, info.name, strlen(info.name)))
         ofm_error_prefix(err, "%s: ", info.name);

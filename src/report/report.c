@@ -443,6 +443,59 @@ static const char *option_value(const char *options, const char *name,
     return NULL;
 }
 
+/* Per trial, the markers REPLACE4 rebuilt, gap filling filled and the
+ * outliers, from the file's OFM_QUALITY group. */
+static void quality_markers(FILE *f, const ofm_cycles *s)
+{
+    static const char *const kind_text[5] = {
+        "", "invalid", "outlier (departs from its cluster)",
+        "missing, rebuilt by REPLACE4", "missing, filled by gap filling"};
+    fputs("<h3>Markers rebuilt, filled or out of place</h3>\n", f);
+    for (size_t t = 0; t < s->ntrials; t++) {
+        const ofm_cycle_trial *tr = &s->trials[t];
+        const ofm_quality *q = tr->quality;
+        fputs("<p><b>", f);
+        put_html(f, tr->name);
+        fputs("</b>: ", f);
+        if (!q) {
+            fputs("the file records no data quality (no OFM_QUALITY group: "
+                  "processed by Vicon or an older openofm); invalid frames "
+                  "above are counted from the channels.</p>\n", f);
+            continue;
+        }
+        size_t n = 0;
+        for (size_t i = 0; i < q->nentries; i++)
+            n += q->entries[i].kind != OFM_QUALITY_INVALID;
+        if (n == 0) {
+            fputs("no marker was rebuilt, filled or out of place.</p>\n", f);
+            continue;
+        }
+        fprintf(f, "%zu marker entr%s.</p>\n<table>\n<tr><th class=\"l\">"
+                   "Marker</th><th class=\"l\">What</th><th>Frames</th>"
+                   "<th class=\"l\">Where</th><th>Worst (mm)</th></tr>\n",
+                n, n == 1 ? "y" : "ies");
+        for (size_t i = 0; i < q->nentries; i++) {
+            const ofm_quality_entry *e = &q->entries[i];
+            if (e->kind == OFM_QUALITY_INVALID)
+                continue;
+            char where[256];
+            ofm_quality_ranges_text(e, 8, where, sizeof where);
+            fputs("<tr><td class=\"l\">", f);
+            put_html(f, e->name);
+            fprintf(f, "</td><td class=\"l\">%s</td><td>%zu</td>"
+                       "<td class=\"l\">",
+                    e->kind >= 1 && e->kind <= 4 ? kind_text[e->kind] : "?",
+                    e->nframes);
+            put_html(f, where);
+            fputs("</td><td>", f);
+            if (e->kind == OFM_QUALITY_OUTLIER)
+                fprintf(f, "%.1f", e->worst);
+            fputs("</td></tr>\n", f);
+        }
+        fputs("</table>\n", f);
+    }
+}
+
 static void section_quality(FILE *f, const ofm_cycles *s)
 {
     fputs("<section id=\"quality\">\n<h2>Data quality</h2>\n<p>Invalid "
@@ -478,9 +531,8 @@ static void section_quality(FILE *f, const ofm_cycles *s)
                     gf ? (strcmp(gf, "0") ? "on" : "off") : "not recorded");
         }
     }
-    fputs("</table>\n<p class=\"small\">Which frames gap filling filled and "
-          "which markers REPLACE4 rebuilt is not recorded in these files; "
-          "the table shows whether each was on.</p>\n", f);
+    fputs("</table>\n", f);
+    quality_markers(f, s);
     fputs("<h3>Cycles left out of a mean</h3>\n", f);
     if (s->nexcluded == 0) {
         fputs("<p>None.</p>\n", f);
