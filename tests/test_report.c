@@ -148,6 +148,23 @@ int main(void)
           strstr(text, "is of model v1.0, the trials are v1.1"));
     free(text);
 
+    /* ofm batch --report: one report.html per session beside its outputs */
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s/lab/s1' && cp '%s/demo/static.c3d' "
+             "'%s/lab/s1/static.c3d' && cp '%s/demo/dynamic.c3d' "
+             "'%s/lab/s1/walk01.c3d' && '%s' batch '%s/lab' --report -q -j 1 "
+             "> '%s/batch.out' 2>&1", tmp, tmp, tmp, tmp, tmp, cli, tmp, tmp);
+    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+    snprintf(path, sizeof path, "%s/lab/s1/report.html", tmp);
+    text = test_read_file(path, NULL);
+    CHECK_MSG(text && strstr(text, "id=\"panel-FFHFA-coronal\"") &&
+                  strstr(text, "walk01.ofm.c3d"),
+              "no session report %s", path);
+    free(text);
+    snprintf(path, sizeof path, "%s/batch.out", tmp);
+    text = test_read_file(path, NULL);
+    CHECK(text && strstr(text, "  report  ") && strstr(text, "(1 trial)"));
+    free(text);
+
     /* rendered by headless Chromium */
     const char *chrome = on_path("chromium") ? "chromium"
                          : on_path("chromium-browser") ? "chromium-browser"
@@ -187,5 +204,29 @@ int main(void)
     CHECK_MSG(red > 2000 && green > 2000, "curves missing: red %ld green %ld",
               red, green);
     CHECK_MSG(gr > 20000, "band missing: %ld grey pixels", gr);
+
+    /* printed to PDF: one page per section (header, kinematics, discrete,
+     * quality, model) */
+    snprintf(path, sizeof path, "%s/report.pdf", tmp);
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && HOME='%s' timeout 120 %s --headless --no-sandbox "
+             "--disable-gpu --no-pdf-header-footer --print-to-pdf='%s' "
+             "'file://%s' >/dev/null 2>&1", tmp, tmp, chrome, path, html);
+    rc = run(cmd);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    printf("chromium print to PDF: %.1f s\n",
+           (double)(t1.tv_sec - t0.tv_sec) +
+               (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9);
+    size_t len = 0;
+    text = rc == 0 ? test_read_file(path, &len) : NULL;
+    CHECK_MSG(text != NULL, "%s -> %d", cmd, rc);
+    size_t pages = 0;
+    for (size_t i = 0; text && i + 11 < len; i++)
+        if (memcmp(text + i, "/Type /Page", 11) == 0 && text[i + 11] != 's')
+            pages++;
+    free(text);
+    printf("PDF pages: %zu\n", pages);
+    CHECK_MSG(pages == 5, "%zu PDF pages, expected one per section (5)", pages);
     return test_finish();
 }

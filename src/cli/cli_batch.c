@@ -19,6 +19,7 @@
  * exit status stays 0.
  */
 #include "cli/cli.h"
+#include "ofm/cycles.h"
 #include "cli/cli_common.h"
 #include "cli/progress.h"
 #include "ofm/c3d.h"
@@ -57,7 +58,7 @@ typedef struct trial {
 typedef struct batch {
     /* options */
     const char *root, *outdir, *pattern;
-    int jobs, quiet, dry_run, update;
+    int jobs, quiet, dry_run, update, report;
     ofm_settings over;
     /* discovered */
     session *sessions;
@@ -560,6 +561,9 @@ static void batch_usage(FILE *f)
           "                         compared: rerun without -u after changing them)\n"
           "  -n, --dry-run          list sessions, trials and outputs; process\n"
           "                         nothing\n"
+          "  --report               also write each session's clinical report,\n"
+          "                         report.html beside its outputs (ofm report\n"
+          "                         over the session's processed trials)\n"
           "  -h, --help             this help\n"
           "\n",
           f);
@@ -637,7 +641,7 @@ static void free_batch(batch *b)
     free(b->trials);
 }
 
-enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE };
+enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE, B_REPORT };
 
 static const cli_opt batch_opts[] = {
     {"jobs", 'j', CLI_VALUE, B_JOBS},
@@ -646,6 +650,7 @@ static const cli_opt batch_opts[] = {
     {"quiet", 'q', CLI_FLAG, B_QUIET},
     {"dry-run", 'n', CLI_FLAG, B_DRY_RUN},
     {"update", 'u', CLI_FLAG, B_UPDATE},
+    {"report", 0, CLI_FLAG, B_REPORT},
 };
 
 static int batch_option(void *ctx, int id, const char *name, const char *v)
@@ -666,6 +671,7 @@ static int batch_option(void *ctx, int id, const char *name, const char *v)
     case B_QUIET: b->quiet = 1; break;
     case B_DRY_RUN: b->dry_run = 1; break;
     case B_UPDATE: b->update = 1; break;
+    case B_REPORT: b->report = 1; break;
     }
     return 0;
 }
@@ -677,6 +683,52 @@ static int batch_operand(void *ctx, const char *arg)
         return cli_fail("batch", OFM_EUSAGE, "unexpected argument '%s'", arg);
     b->root = arg;
     return 0;
+}
+
+/* --report: one report.html per session, beside its outputs, over the
+ * session's processed trials (written now, or up to date). Returns how
+ * many reports failed (each failure printed). */
+static size_t write_reports(const batch *b, FILE *out)
+{
+    size_t failed = 0;
+    char **files = malloc((b->ntrials ? b->ntrials : 1) * sizeof *files);
+    if (!files) {
+        cli_fail("batch", OFM_ENOMEM, "report: out of memory");
+        return 1;
+    }
+    for (size_t k = 0; k < b->nsessions; k++) {
+        const session *s = &b->sessions[k];
+        int n = 0;
+        for (size_t i = 0; i < b->ntrials; i++) {
+            const trial *t = &b->trials[i];
+            plat_stat st;
+            if (t->session != (long)k || !t->out ||
+                ends_with_nocase(t->path, ".ofm.c3d"))
+                continue;
+            if (t->state == T_OK ||
+                (t->state == T_SKIP && plat_stat_path(t->out, &st) == 0 &&
+                 st.kind == PLAT_REGULAR))
+                files[n++] = t->out;
+        }
+        if (s->error || n == 0)
+            continue;
+        char path[4200];
+        const char *slash = strrchr(files[0], '/');
+        int len = slash ? (int)(slash - files[0]) : 0;
+        snprintf(path, sizeof path, "%.*s%sreport.html", len, files[0],
+                 slash ? "/" : "");
+        char title[600];
+        snprintf(title, sizeof title, "Oxford Foot Model report: %s",
+                 s->rel[0] ? s->rel : s->dir);
+        if (cli_write_report("batch", files, n, path, NULL, title, 0,
+                             OFM_CYCLE_POINTS) != 0)
+            failed++;
+        else
+            fprintf(out, "  report  %s (%d trial%s)\n", path, n,
+                    n == 1 ? "" : "s");
+    }
+    free(files);
+    return failed;
 }
 
 int cmd_batch(int argc, char **argv)
@@ -799,6 +851,7 @@ int cmd_batch(int argc, char **argv)
         if (t->state == T_SKIP && !ends_with_nocase(t->path, ".ofm.c3d"))
             fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
     }
+    size_t bad_reports = b.report ? write_reports(&b, out) : 0;
     free_batch(&b);
-    return failed || bad_sessions ? 1 : 0;
+    return failed || bad_sessions || bad_reports ? 1 : 0;
 }

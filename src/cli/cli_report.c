@@ -10,6 +10,7 @@
 #include "ofm/cycles.h"
 #include "ofm/error.h"
 #include "ofm/report.h"
+#include "platform/platform.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -72,8 +73,10 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
     } else {
         if (note[0])
             fprintf(stderr, "ofm %s: warning: %s\n", cmd, note);
-        char session[1024];
-        folder_of(files[0], session, sizeof session);
+        char folder[1024], session[4096];
+        folder_of(files[0], folder, sizeof folder);
+        if (plat_realpath(folder, session, sizeof session) != 0)
+            snprintf(session, sizeof session, "%s", folder);
         ofm_report_opts o = {title, session, band, note};
         if (ofm_report_write(s, &o, out, &err) != OFM_OK)
             rc = cli_fail(cmd, err.code, "%s", err.msg);

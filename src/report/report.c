@@ -213,7 +213,7 @@ static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
             blo[p] = c->mean[p] - c->sd[p];
             bhi[p] = c->mean[p] + c->sd[p];
         }
-        svg_band(f, &a, bx, blo, bhi, 1, c->npoints, "#9a9a9a", 0.35);
+        svg_band(f, &a, bx, blo, bhi, 1, c->npoints, "#9a9a9a", 0.45);
     }
     svg_axes_draw(f, &a, 20.0, ystep, title, "% gait cycle", ylabel);
     for (int side = 0; have && side < 2; side++) {
