@@ -226,15 +226,15 @@ static int read_group(const ofm_c3d *c, const char *name, ofm_events *out,
         return ofm_error_set(err, OFM_EFORMAT,
                              "%s: EVENT:TIMES is not 2 x N (minutes, seconds)", name);
     size_t n = times->count / 2;
-    if (has_used) {
-        if (!(used_d >= 0.0) || used_d > (double)n)
-            return ofm_error_set(err, OFM_EFORMAT,
-                                 "%s: EVENT:USED is %g but EVENT:TIMES holds %zu events",
-                                 name, used_d, n);
-        /* USED = 0 beside a complete TIMES/CONTEXTS/LABELS set is a writer
-         * that forgot the count (Default's files carry USED = 0): read the
-         * set. */
-        if (used_d >= 1.0 || nstrings(c, "CONTEXTS") < n || nstrings(c, "LABELS") < n)
+    /* TIMES, CONTEXTS and LABELS of one length are a consistent set: read
+     * it whatever USED says (writers that edit the set often leave USED
+     * stale: Default's files carry USED = 0). Otherwise USED counts, up to
+     * what TIMES holds. */
+    int consistent = nstrings(c, "CONTEXTS") == n && nstrings(c, "LABELS") == n;
+    if (has_used && !consistent) {
+        if (!(used_d >= 0.0))
+            return ofm_error_set(err, OFM_EFORMAT, "%s: EVENT:USED is %g", name, used_d);
+        if (used_d < (double)n)
             n = (size_t)used_d;
     }
     if (n == 0)
