@@ -59,6 +59,9 @@ def _write_with_events(src, dst):
             times[2 * i] = 0.0
             times[2 * i + 1] = (e[2] - 1) / 100.0
         dims = (ctypes.c_int * 2)(2, n)
+        lib.ofm_c3d_remove_param.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_char_p]
+        for other in (b"USED", b"DESCRIPTIONS", b"SUBJECTS", b"ICON_IDS", b"GENERIC_FLAGS"):
+            lib.ofm_c3d_remove_param(h, b"EVENT", other)   # replace the demo's events
         assert lib.ofm_c3d_set_strings(h, b"EVENT", b"CONTEXTS", n, ctx, ctypes.byref(err)) == 0
         assert lib.ofm_c3d_set_strings(h, b"EVENT", b"LABELS", n, lab, ctypes.byref(err)) == 0
         assert lib.ofm_c3d_set_param(h, b"EVENT", b"TIMES", b"", 4, 2, dims, times,
