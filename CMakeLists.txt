@@ -15,6 +15,11 @@ option(OFM_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Werror)
 add_compile_definitions(_POSIX_C_SOURCE=200809L OFM_VERSION_STRING="${PROJECT_VERSION}")
+if(MINGW)
+  # MinGW-w64's own C99 printf family (%zu, %lld, %g exactly as glibc
+  # prints them), not msvcrt's: outputs are byte-identical to Linux's.
+  add_compile_definitions(__USE_MINGW_ANSI_STDIO=1)
+endif()
 if(OFM_FUZZ)
   # Instrument the library for coverage; fuzz targets add the driver.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
@@ -34,7 +39,7 @@ file(GLOB_RECURSE OFM_CORE_SOURCES CONFIGURE_DEPENDS
 # The platform module: the one place the operating system is chosen.
 if(WIN32)
   set(OFM_PLATFORM_SOURCE ${CMAKE_SOURCE_DIR}/src/platform/platform_win.c)
-  set(OFM_PLATFORM_LIBS shell32)
+  set(OFM_PLATFORM_LIBS shell32 psapi)
 else()
   set(OFM_PLATFORM_SOURCE ${CMAKE_SOURCE_DIR}/src/platform/platform_posix.c)
   find_package(Threads REQUIRED)
@@ -53,6 +58,10 @@ target_link_libraries(ofm_static PUBLIC m ${OFM_PLATFORM_LIBS})
 
 add_library(ofm_shared SHARED $<TARGET_OBJECTS:ofm_objects>)
 set_target_properties(ofm_shared PROPERTIES OUTPUT_NAME ofm VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+if(WIN32)
+  # ofm.dll (no "lib"), import library libofm.dll.a beside the static libofm.a
+  set_target_properties(ofm_shared PROPERTIES PREFIX "")
+endif()
 target_include_directories(ofm_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(ofm_shared PUBLIC m ${OFM_PLATFORM_LIBS})
 

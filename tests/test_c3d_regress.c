@@ -4,11 +4,11 @@
  * either refused with a message or read, written and read back with the
  * same shape. Runs under ASan/UBSan in tests/check.sh.
  */
+#include "platform/platform.h"
 #include "testutil.h"
 
 #include "ofm/c3d.h"
 
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,20 +54,20 @@ int main(void)
     const char *src = getenv("OFM_SOURCE_DIR");
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/tests/data/c3d-regress", src && *src ? src : ".");
-    DIR *d = opendir(dir);
+    plat_dir *d = plat_dir_open(dir);
     if (!d)
         test_skip("tests/data/c3d-regress not found (set OFM_SOURCE_DIR)");
-    struct dirent *e;
+    const char *e;
     int files = 0;
-    while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
+    while ((e = plat_dir_next(d)) != NULL) {
+        if (e[0] == '.')
             continue;
         char path[8300];
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        one(path, e->d_name);
+        snprintf(path, sizeof path, "%s/%s", dir, e);
+        one(path, e);
         files++;
     }
-    closedir(d);
+    plat_dir_close(d);
     CHECK(files > 0);
     return test_finish();
 }

@@ -15,16 +15,14 @@
  *    with its own points bitwise unchanged and the extras as given.
  */
 #include "ofm/c3d.h"
+#include "platform/platform.h"
 #include "testutil.h"
 
-#include <dirent.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 /* ---- helpers -------------------------------------------------------------- */
 
@@ -42,21 +40,21 @@ static unsigned char *slurp(const char *path, size_t *len)
 
 static int exists(const char *path)
 {
-    struct stat st;
-    return stat(path, &st) == 0;
+    plat_stat st;
+    return plat_stat_path(path, &st) == 0 && st.kind != PLAT_MISSING;
 }
 
 /* Entries of the temporary folder that look like a writer's temp file. */
 static int temp_files_left(void)
 {
-    DIR *d = opendir(test_tmpdir());
+    plat_dir *d = plat_dir_open(test_tmpdir());
     int n = 0;
-    struct dirent *e;
-    while (d && (e = readdir(d)) != NULL)
-        if (strstr(e->d_name, ".tmp."))
+    const char *e;
+    while (d && (e = plat_dir_next(d)) != NULL)
+        if (strstr(e, ".tmp"))
             n++;
     if (d)
-        closedir(d);
+        plat_dir_close(d);
     return n;
 }
 
@@ -158,7 +156,7 @@ static unsigned char *check_write_same(const ofm_c3d *c, const char *what, size_
               "%s: file (%zu bytes) differs from write_mem (%zu bytes)", what, fl, ml);
     CHECK_MSG(ml % 512 == 0, "%s: %zu bytes, not whole blocks", what, ml);
     CHECK(temp_files_left() == 0);
-    unlink(path);
+    plat_remove(path);
     free(file);
     *len = ml;
     return mem;
@@ -381,7 +379,7 @@ static void check_with(const ofm_c3d *c, ofm_c3d *twin, size_t nextra,
                   rl);
         CHECK(temp_files_left() == 0);
         free(file);
-        unlink(path);
+        plat_remove(path);
     }
     free(ref);
 }
@@ -495,7 +493,7 @@ static void test_bad_writes(void)
     CHECK(rc != 0 && old && ol == 12 && memcmp(old, "old contents", 12) == 0);
     CHECK(temp_files_left() == 0);
     free(old);
-    unlink(path);
+    plat_remove(path);
 
     /* Bad arguments. */
     const char *dup[] = {"A", "B", "A"};
@@ -558,7 +556,7 @@ static void test_bad_writes(void)
         ofm_error_clear(&err);
         rc = ofm_c3d_write_with(c, 1, one_old, NULL, 0, fill_cb, &b2, path, &err);
         CHECK_MSG(rc == 0 && b2.calls == 1, "65535 points, one replaced: %s", err.msg);
-        unlink(path);
+        plat_remove(path);
     }
     ofm_c3d_free(c);
 }
@@ -622,7 +620,7 @@ static void test_shared_dynamic(void)
                          c->nframes * c->analog_per_frame * c->nanalog * sizeof(double)) == 0);
     }
     ofm_c3d_free(r);
-    unlink(path);
+    plat_remove(path);
     ofm_c3d_free(c);
 }
 
@@ -633,6 +631,6 @@ int main(void)
     test_bad_writes();
     test_shared_dynamic();
     CHECK(temp_files_left() == 0);
-    rmdir(test_tmpdir());
+    plat_rmdir(test_tmpdir());
     return test_finish();
 }

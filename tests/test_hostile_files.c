@@ -12,9 +12,9 @@
  */
 #include "ofm/c3d.h"
 #include "ofm/model.h"
+#include "platform/platform.h"
 #include "testutil.h"
 
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -175,21 +175,21 @@ int main(void)
     const char *src = getenv("OFM_SOURCE_DIR");
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/tests/data/hostile", src && *src ? src : ".");
-    DIR *d = opendir(dir);
+    plat_dir *d = plat_dir_open(dir);
     CHECK_MSG(d != NULL, "cannot open %s", dir);
     if (!d)
         return test_finish();
     size_t files = 0, produced = 0;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.' || strstr(e->d_name, ".md"))
+    const char *e;
+    while ((e = plat_dir_next(d)) != NULL) {
+        if (e[0] == '.' || strstr(e, ".md"))
             continue;
         char path[8192];
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        one_file(path, e->d_name, &produced);
+        snprintf(path, sizeof path, "%s/%s", dir, e);
+        one_file(path, e, &produced);
         files++;
     }
-    closedir(d);
+    plat_dir_close(d);
     printf("%zu hostile files, %zu runs produced outputs\n", files, produced);
     CHECK(files >= 6);
     /* the set keeps at least one file that gets all the way through */

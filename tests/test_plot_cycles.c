@@ -9,6 +9,7 @@
  * over the whole panel (0 to 100 %).
  */
 #include "ofm/c3d.h"
+#include "platform/platform.h"
 #include "testutil.h"
 
 #include <stdio.h>
@@ -65,10 +66,18 @@ static int add_events(ofm_c3d *c, int with_left, ofm_error *err)
 static char *plot(const char *cli, const char *in, const char *out,
                   const char *extra)
 {
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "'%s' plot '%s' -o '%s' %s", cli, in, out, extra);
-    int rc = system(cmd);
-    CHECK_MSG(rc == 0, "%s -> %d", cmd, rc);
+    /* extra: "", "--flag" or "--flag VALUE" */
+    char flag[64];
+    const char *argv[] = {"ofm", "plot", in, "-o", out, NULL, NULL, NULL};
+    const char *sp = strchr(extra, ' ');
+    snprintf(flag, sizeof flag, "%.*s", sp ? (int)(sp - extra) : (int)strlen(extra), extra);
+    if (*extra) {
+        argv[5] = flag;
+        argv[6] = sp ? sp + 1 : NULL;
+    }
+    int rc = -1;
+    CHECK(plat_run(cli, argv, NULL, &rc) == 0);
+    CHECK_MSG(rc == 0, "ofm plot %s -o %s %s -> %d", in, out, extra, rc);
     return rc == 0 ? slurp(out) : NULL;
 }
 

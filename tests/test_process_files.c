@@ -9,13 +9,12 @@
 #include "ofm/capi.h"
 #include "ofm/model.h"
 #include "ofm/synth.h"
+#include "platform/platform.h"
 #include "testutil.h"
 
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static char *slurp(const char *path, size_t *len)
 {
@@ -40,16 +39,22 @@ static int same_files(const char *a, const char *b)
     return same;
 }
 
+static int exists(const char *path)
+{
+    plat_stat st;
+    return plat_stat_path(path, &st) == 0 && st.kind != PLAT_MISSING;
+}
+
 /* Files in dir whose name starts with prefix. */
 static int count_prefixed(const char *dir, const char *prefix)
 {
-    DIR *d = opendir(dir);
+    plat_dir *d = plat_dir_open(dir);
     int n = 0;
-    struct dirent *e;
-    while (d && (e = readdir(d)))
-        n += strncmp(e->d_name, prefix, strlen(prefix)) == 0;
+    const char *e;
+    while (d && (e = plat_dir_next(d)))
+        n += strncmp(e, prefix, strlen(prefix)) == 0;
     if (d)
-        closedir(d);
+        plat_dir_close(d);
     return n;
 }
 
@@ -79,8 +84,8 @@ static void check_job(const char *what, ofm_c3d *(*make)(void),
     for (size_t k = 0; k < sizeof blocks / sizeof blocks[0]; k++) {
         c = make();
         char warning[512];
-        unlink(out_c3d);
-        unlink(out_csv);
+        plat_remove(out_c3d);
+        plat_remove(out_csv);
         int rc = ofm_process_c3d_files(c, what, cal, NULL, out_c3d, out_csv,
                                        blocks[k], warning, sizeof warning,
                                        &err);
@@ -96,26 +101,26 @@ static void check_job(const char *what, ofm_c3d *(*make)(void),
     }
     /* the CSV alone */
     c = make();
-    unlink(out_csv);
+    plat_remove(out_csv);
     CHECK(ofm_process_c3d_files(c, what, cal, NULL, NULL, out_csv, 5, NULL, 0,
                                 &err) == OFM_OK);
     CHECK(same_files(out_csv, ref_csv));
     ofm_c3d_free(c);
     /* an output folder that does not exist: an error, nothing left */
     c = make();
-    unlink(out_csv);
+    plat_remove(out_csv);
     char bad[4200];
     snprintf(bad, sizeof bad, "%s/no/such/dir/x.c3d", test_tmpdir());
     CHECK(ofm_process_c3d_files(c, what, cal, NULL, bad, out_csv, 16, NULL, 0,
                                 &err) == OFM_EIO);
     CHECK(strstr(err.msg, "no/such/dir") != NULL);
-    CHECK(access(out_csv, F_OK) != 0);
+    CHECK(!exists(out_csv));
     CHECK(count_prefixed(test_tmpdir(), "pf_out.csv.") == 0);
     ofm_c3d_free(c);
     free(ref);
-    unlink(ref_csv);
-    unlink(out_c3d);
-    unlink(out_csv);
+    plat_remove(ref_csv);
+    plat_remove(out_c3d);
+    plat_remove(out_csv);
 }
 
 /* A model error names the trial and leaves neither output. */
@@ -137,7 +142,7 @@ static void check_model_error(const char *what, ofm_c3d *(*make)(void),
         CHECK_MSG(strstr(err.msg, what) && strstr(err.msg, "MarkerDiameter"),
                   "%s: message '%s' does not name the trial and the value",
                   what, err.msg);
-        CHECK(access(out_c3d, F_OK) != 0 && access(out_csv, F_OK) != 0);
+        CHECK(!exists(out_c3d) && !exists(out_csv));
         CHECK(count_prefixed(test_tmpdir(), "pe_out.") == 0);
         ofm_c3d_free(c);
     }

@@ -9,6 +9,7 @@
 #include "ofm/c3d.h"
 #include "ofm/model.h"
 #include "ofm/synth.h"
+#include "platform/platform.h"
 #include "testutil.h"
 
 #include <math.h>
@@ -93,14 +94,16 @@ int main(void)
         }
         range[k] = mx - mn;
     }
-    snprintf(cmd, sizeof cmd, "\"%s\" compare \"%s\" \"%s\" --channels RHFTBA,LHFTBA --json",
-             cli, pa, pb);
-    FILE *pp = popen(cmd, "r");
-    static char out[1 << 16];
-    size_t len = pp ? fread(out, 1, sizeof out - 1, pp) : 0;
-    out[len] = 0;
-    int status = pp ? pclose(pp) : -1;
+    snprintf(cmd, sizeof cmd, "%s/compare.json", test_tmpdir());
+    const char *argv[] = {"ofm", "compare", pa, pb, "--channels", "RHFTBA,LHFTBA", "--json",
+                          NULL};
+    int status = -1;
+    CHECK(plat_run(cli, argv, cmd, &status) == 0);
     CHECK_MSG(status == 0, "compare exit status %d", status);
+    static char out[1 << 16];
+    char *got = test_read_file(cmd, NULL);
+    snprintf(out, sizeof out, "%s", got ? got : "");
+    free(got);
     for (int k = 0; k < 3; k++) {
         char anchor[64];
         snprintf(anchor, sizeof anchor, "\"name\": \"RHFTBA\", \"component\": \"%c\"", "XYZ"[k]);

@@ -1,13 +1,13 @@
 /* testutil.c — see testutil.h. */
 #include "testutil.h"
 
+#include "platform/platform.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 int test_failures = 0;
 int test_checks = 0;
@@ -48,8 +48,8 @@ void test_check_near(double a, double b, double tol, const char *ea,
 
 static int is_dir(const char *p)
 {
-    struct stat st;
-    return p && stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+    plat_stat st;
+    return p && plat_stat_path(p, &st) == 0 && st.kind == PLAT_DIR;
 }
 
 const char *test_shared_dir(void)
@@ -79,15 +79,17 @@ const char *test_tmpdir(void)
     if (buf[0])
         return buf;
     const char *t = getenv("TMPDIR");
+    if (!t || !*t)
+        t = getenv("TEMP"); /* Windows */
     snprintf(buf, sizeof buf, "%s/ofm-test-XXXXXX", t && *t ? t : "/tmp");
-    if (!mkdtemp(buf)) {
-        perror("mkdtemp");
+    if (plat_mkdtemp(buf) != 0) {
+        perror(buf);
         exit(1);
     }
     return buf;
 }
 
-void test_skip(const char *why)
+_Noreturn void test_skip(const char *why)
 {
     printf("SKIP: %s\n", why);
     exit(77);
@@ -103,7 +105,7 @@ char *test_read_file(const char *path, size_t *len)
 {
     if (len)
         *len = 0;
-    FILE *f = path ? fopen(path, "rb") : NULL;
+    FILE *f = path ? plat_fopen(path, "rb") : NULL;
     if (!f)
         return NULL;
     long n = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;

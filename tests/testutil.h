@@ -10,6 +10,8 @@
 
 #include <stddef.h>
 
+#include "ofm/error.h" /* OFM_PRINTF_LIKE */
+
 extern int test_failures;
 extern int test_checks;
 
@@ -19,7 +21,7 @@ extern int test_checks;
 
 void test_check(int ok, const char *expr, const char *file, int line);
 void test_check_msg(int ok, const char *file, int line, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
+    OFM_PRINTF_LIKE(4, 5);
 void test_check_near(double a, double b, double tol, const char *ea,
                      const char *eb, const char *file, int line);
 
@@ -33,7 +35,7 @@ const char *test_tmpdir(void);
  * frees); its length in *len when len is not NULL. NULL when unreadable. */
 char *test_read_file(const char *path, size_t *len);
 /* Print the reason and exit 77 (ctest: skipped). */
-void test_skip(const char *why) __attribute__((noreturn));
+_Noreturn void test_skip(const char *why);
 /* Prints "N checks, M failed" and returns the process exit code. */
 int test_finish(void);
 

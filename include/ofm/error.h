@@ -17,7 +17,7 @@ extern "C" {
  * arguments from a on, where the compiler can (GCC, Clang); nothing
  * elsewhere (MSVC). MinGW-w64 checks against the printf it links. */
 #if defined(__MINGW32__)
-#include <_mingw.h> /* __MINGW_PRINTF_FORMAT */
+#include <stdio.h> /* __MINGW_PRINTF_FORMAT */
 #endif
 #if defined(__MINGW32__) && defined(__MINGW_PRINTF_FORMAT)
 #define OFM_PRINTF_LIKE(f, a) __attribute__((format(__MINGW_PRINTF_FORMAT, f, a)))

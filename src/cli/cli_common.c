@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PATH_MAX 4096
+#define CLI_PATH_MAX 4096
 
 enum {
     S_SETTINGS = CLI_SETTINGS_ID, S_MODEL, S_SET, S_HINDFOOT_FLAT, S_USE_FLOOR_FF,
@@ -170,7 +170,7 @@ void cli_settings_usage(FILE *f)
  * plus its base name. 0 on success. */
 static int canonical(const char *p, char *out, size_t size)
 {
-    char dir[PATH_MAX], real[PATH_MAX];
+    char dir[CLI_PATH_MAX], real[CLI_PATH_MAX];
     const char *slash = strrchr(p, '/');
     const char *base = slash ? slash + 1 : p;
     if (!slash)
@@ -198,7 +198,7 @@ int cli_same_file(const char *a, const char *b)
     int eb = plat_stat_path(b, &sb) == 0 && sb.kind != PLAT_MISSING;
     if (ea != eb)
         return 0; /* one exists, the other does not */
-    char ca[PATH_MAX + 256], cb[PATH_MAX + 256];
+    char ca[CLI_PATH_MAX + 256], cb[CLI_PATH_MAX + 256];
     if (canonical(a, ca, sizeof ca) == 0 && canonical(b, cb, sizeof cb) == 0)
         return strcmp(ca, cb) == 0;
     return strcmp(a, b) == 0;
@@ -227,7 +227,7 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
 {
     for (size_t o = 0; o < nouts; o++) {
         plat_stat st;
-        char dir[PATH_MAX];
+        char dir[CLI_PATH_MAX];
         if (!outs[o] || strcmp(outs[o], "-") == 0)
             continue;
         /* every output's folder is checked before the first is written, so

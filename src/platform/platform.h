@@ -151,15 +151,22 @@ int plat_glob_match(const char *pattern, const char *name);
  * its path in out, else 0. */
 int plat_find_program(const char *prog, char *out, size_t size);
 
-/* Run path with argv (argv[0] is the name, NULL-terminated) and wait.
- * 0 with *status its exit status (-1 when it did not exit normally), or -1
- * when it could not be started. */
-int plat_run(const char *path, const char *const *argv, int *status);
+/* Run path with argv (argv[0] is the name, NULL-terminated) and wait; its
+ * standard output goes to the file out (created or truncated) when out is
+ * not NULL. 0 with *status its exit status (-1 when it did not exit
+ * normally), or -1 when it could not be started. */
+int plat_run(const char *path, const char *const *argv, const char *out, int *status);
 
 /* ---- misc ----------------------------------------------------------------- */
 
 /* Seconds on a monotonic clock. */
 double plat_now(void);
+
+/* CPU seconds (user + system) this process used so far. */
+double plat_cpu_seconds(void);
+
+/* Peak resident memory of this process so far, KB (0 when unknown). */
+long plat_peak_rss_kb(void);
 
 /* Processors online (at least 1). */
 int plat_ncpu(void);

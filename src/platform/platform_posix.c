@@ -12,6 +12,7 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -441,16 +442,28 @@ int plat_find_program(const char *prog, char *out, size_t size)
     return 0;
 }
 
-int plat_run(const char *path, const char *const *argv, int *status)
+int plat_run(const char *path, const char *const *argv, const char *out, int *status)
 {
+    int fd = -1;
+    if (out && (fd = open(out, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666)) < 0)
+        return -1;
     fflush(NULL);
     pid_t pid = fork();
-    if (pid < 0)
+    if (pid < 0) {
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        errno = e;
         return -1;
+    }
     if (pid == 0) {
+        if (fd >= 0 && dup2(fd, 1) < 0)
+            _exit(127);
         execv(path, (char *const *)argv);
         _exit(127);
     }
+    if (fd >= 0)
+        close(fd);
     int st = 0;
     while (waitpid(pid, &st, 0) < 0) {
         if (errno != EINTR)
@@ -467,6 +480,25 @@ double plat_now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+double plat_cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+long plat_peak_rss_kb(void)
+{
+    struct rusage u;
+    if (getrusage(RUSAGE_SELF, &u) != 0)
+        return 0;
+#if defined(__APPLE__)
+    return u.ru_maxrss / 1024; /* bytes there */
+#else
+    return u.ru_maxrss;
+#endif
 }
 
 int plat_ncpu(void)

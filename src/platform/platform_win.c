@@ -5,6 +5,8 @@
 #include "platform/platform.h"
 
 #include <windows.h>
+#include <shellapi.h> /* CommandLineToArgvW */
+#include <psapi.h>    /* GetProcessMemoryInfo */
 
 #include <errno.h>
 #include <fcntl.h>
@@ -700,7 +702,7 @@ static int quote_arg(wchar_t *w, int len, int cap, const wchar_t *arg)
     return len;
 }
 
-int plat_run(const char *path, const char *const *argv, int *status)
+int plat_run(const char *path, const char *const *argv, const char *out, int *status)
 {
     enum { CAP = 32767 };
     wchar_t *cmd = malloc(CAP * sizeof *cmd), *wpath = widen(path);
@@ -723,16 +725,41 @@ int plat_run(const char *path, const char *const *argv, int *status)
         return -1;
     }
     cmd[len] = L'\0';
+    HANDLE fh = INVALID_HANDLE_VALUE;
+    if (out) {
+        wchar_t *wo = widen(out);
+        SECURITY_ATTRIBUTES sa = {sizeof sa, NULL, TRUE}; /* inherited */
+        if (wo)
+            fh = CreateFileW(wo, GENERIC_WRITE, FILE_SHARE_READ, &sa, CREATE_ALWAYS,
+                             FILE_ATTRIBUTE_NORMAL, NULL);
+        free(wo);
+        if (fh == INVALID_HANDLE_VALUE) {
+            free(cmd);
+            free(wpath);
+            return fail_win();
+        }
+    }
     fflush(NULL);
     STARTUPINFOW si;
     PROCESS_INFORMATION pi;
     memset(&si, 0, sizeof si);
     si.cb = sizeof si;
-    BOOL ok = CreateProcessW(wpath, cmd, NULL, NULL, FALSE, 0, NULL, NULL, &si, &pi);
+    if (out) {
+        si.dwFlags = STARTF_USESTDHANDLES;
+        si.hStdInput = GetStdHandle(STD_INPUT_HANDLE);
+        si.hStdOutput = fh;
+        si.hStdError = GetStdHandle(STD_ERROR_HANDLE);
+    }
+    BOOL ok = CreateProcessW(wpath, cmd, NULL, NULL, out != NULL, 0, NULL, NULL, &si, &pi);
+    DWORD err = GetLastError();
+    if (fh != INVALID_HANDLE_VALUE)
+        CloseHandle(fh);
     free(cmd);
     free(wpath);
-    if (!ok)
-        return fail_win();
+    if (!ok) {
+        errno = map_error(err);
+        return -1;
+    }
     WaitForSingleObject(pi.hProcess, INFINITE);
     DWORD code = 0;
     GetExitCodeProcess(pi.hProcess, &code);
@@ -750,6 +777,24 @@ double plat_now(void)
     QueryPerformanceFrequency(&f);
     QueryPerformanceCounter(&t);
     return (double)t.QuadPart / (double)f.QuadPart;
+}
+
+double plat_cpu_seconds(void)
+{
+    FILETIME c, e, k, u;
+    if (!GetProcessTimes(GetCurrentProcess(), &c, &e, &k, &u))
+        return 0.0;
+    uint64_t kk = ((uint64_t)k.dwHighDateTime << 32) | k.dwLowDateTime;
+    uint64_t uu = ((uint64_t)u.dwHighDateTime << 32) | u.dwLowDateTime;
+    return (double)(kk + uu) * 1e-7;
+}
+
+long plat_peak_rss_kb(void)
+{
+    PROCESS_MEMORY_COUNTERS pmc;
+    if (!GetProcessMemoryInfo(GetCurrentProcess(), &pmc, sizeof pmc))
+        return 0;
+    return (long)(pmc.PeakWorkingSetSize / 1024);
 }
 
 int plat_ncpu(void)

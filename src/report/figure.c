@@ -274,7 +274,7 @@ int fig_save(const fig_spec *s, const char *path, char *msg, size_t msgsize)
     out.f = NULL;
     const char *argv[] = {"rsvg-convert", "-f", "png", "-o", out.tmp, svg.tmp, NULL};
     int status = -1;
-    int ran = plat_run(rsvg, argv, &status);
+    int ran = plat_run(rsvg, argv, NULL, &status);
     int e = errno;
     outfile_abort(&svg);
     if (ran != 0 || status != 0) {
