@@ -56,6 +56,13 @@ void cli_settings_resolve(const cli_settings_state *st, ofm_settings *out);
 void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
                           const ofm_settings *over, ofm_settings *out);
 
+/* A number for a table: "-" when not finite, "0" for zero, scientific
+ * notation (1.234e-05) below 0.01 in magnitude so that small differences
+ * do not print as 0.000000, else fixed with `decimals` decimals. Returns
+ * buf (at least CLI_NUM_SIZE bytes). */
+#define CLI_NUM_SIZE 40
+const char *cli_fmt_num(char *buf, double x, int decimals);
+
 /* The "settings options:" block of a --help text. */
 void cli_settings_usage(FILE *f);
 
@@ -74,5 +81,11 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
 /* Read a calibration from our text file or from a C3D holding one in
  * PROCESSING (ofm_calib_to_c3d or Vicon's plug-in), told apart by content. */
 int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err);
+
+/* Print the warnings a trial's data quality calls for (ofm_quality_warning)
+ * as "ofm <cmd>: warning: <path>: ..." on stderr; q may be NULL. replace4:
+ * 1 when REPLACE4 ran (v1.0). */
+void cli_quality_warnings(const char *cmd, const char *path,
+                          const ofm_quality *q, int replace4);
 
 #endif
