@@ -2,6 +2,7 @@
 #include "ofm/bands.h"
 
 #include "gait/gait_stats.h"
+#include "platform/platform.h"
 #include "util/outfile.h"
 
 #include <ctype.h>
@@ -351,7 +352,7 @@ static int check_grid(const char *path, const ofm_band_curve *c,
 int ofm_band_read_csv(const char *path, ofm_band **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = plat_fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: %s", path, strerror(errno));
     ofm_band *b = band_new(err);
@@ -566,7 +567,7 @@ static int gcd_curve_name(const char *name, int *side, char *channel,
 int ofm_band_read_gcd(const char *path, ofm_band **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = plat_fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: %s", path, strerror(errno));
     ofm_band *b = band_new(err);
