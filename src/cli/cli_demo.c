@@ -12,10 +12,12 @@
  * demo's own files. Needs no shared data: this is the first command to try.
  */
 #include "cli/cli.h"
+#include "cli/cli_common.h"
 #include "cli/cli_opt.h"
 
 #include "ofm/c3d.h"
 #include "ofm/error.h"
+#include "ofm/gait.h"
 #include "ofm/model.h"
 #include "ofm/synth.h"
 #include "platform/platform.h"
@@ -97,6 +99,31 @@ static int write_truth(const ofm_synth *sy, const char *path, ofm_error *err)
         fputc('\n', f);
     }
     return outfile_commit(&o, err);
+}
+
+/* Put the imposed gait events into the written walking trial (Nexus's
+ * EVENT layout), so that every output made from it carries them. */
+static int write_events(const ofm_synth *sy, const char *path, ofm_error *err)
+{
+    ofm_c3d *c = NULL;
+    ofm_events ev;
+    ofm_events_init(&ev);
+    int rc = ofm_c3d_read(path, &c, err);
+    for (size_t i = 0; !rc && i < sy->nevents; i++) {
+        const ofm_synth_event *t = &sy->events[i];
+        double time = t->time + (double)(c->first_frame - 1) / c->point_rate;
+        ofm_event e = ofm_event_make(t->side == OFM_RIGHT ? OFM_CONTEXT_RIGHT : OFM_CONTEXT_LEFT,
+                                     t->foot_off ? OFM_EVENT_FOOT_OFF : OFM_EVENT_FOOT_STRIKE,
+                                     time, c->point_rate, OFM_SOURCE_FILE);
+        rc = ofm_events_add(&ev, &e, err);
+    }
+    if (!rc)
+        rc = ofm_events_write(c, &ev, err);
+    if (!rc)
+        rc = ofm_c3d_write(c, path, err);
+    ofm_events_free(&ev);
+    ofm_c3d_free(c);
+    return rc;
 }
 
 /* Calibrate + process one version from the written files; write the
@@ -336,14 +363,18 @@ int cmd_demo(int argc, char **argv)
     ofm_error_clear(&err);
     char tmp[64] = "";
     const char *work = dir;
+    int made = 0; /* folders of DIR this run created */
     if (!dir) {
         snprintf(tmp, sizeof tmp, "./.%s.tmpXXXXXX", DEFAULT_DIR);
         if (plat_mkdtemp(tmp) != 0)
             return cli_fail("demo", OFM_EIO, "cannot create a temporary folder here: %s",
                             strerror(errno));
         work = tmp;
-    } else if (plat_mkdir(dir) != 0 && errno != EEXIST) {
-        return cli_fail("demo", OFM_EIO, "%s: cannot create folder: %s", dir, strerror(errno));
+    } else if (cli_make_dirs(dir, &made) != 0) {
+        int e = errno;
+        cli_unmake_dirs(dir, made);
+        return cli_fail("demo", OFM_EIO, "%s: cannot create the folder: %s", dir,
+                        strerror(e));
     }
     ofm_synth *sy = NULL;
     ofm_outputs *o10 = NULL, *o11 = NULL;
@@ -355,6 +386,8 @@ int cmd_demo(int argc, char **argv)
     if (!rc)
         rc = ofm_synth_write(sy, sp, dp, &err);
     if (!rc)
+        rc = write_events(sy, dp, &err);
+    if (!rc)
         rc = write_truth(sy, tp, &err);
     if (!rc && run11)
         rc = run_version(work, OFM_V1_1, &o11, &err);
@@ -363,8 +396,12 @@ int cmd_demo(int argc, char **argv)
     if (!rc && !dir)
         rc = publish(tmp, DEFAULT_DIR, &err);
     if (rc) {
-        if (!dir)
+        if (!dir) {
             cleanup_tmp(tmp);
+        } else if (made) { /* a failed run leaves no folder it created */
+            cleanup_tmp(dir);
+            cli_unmake_dirs(dir, made);
+        }
         ofm_outputs_free(o10);
         ofm_outputs_free(o11);
         ofm_synth_free(sy);
@@ -375,6 +412,8 @@ int cmd_demo(int argc, char **argv)
            "(%zu frames), marker noise %.2g mm, marker diameter %.0f mm\n",
            ofm_synth_direction_name(o.direction), o.cycles, o.rate, sy->dyn->nframes,
            o.noise_mm, o.marker_diameter);
+    printf("gait events: %zu imposed (foot strike and foot off per side) in dynamic.c3d "
+           "and its outputs\n", sy->nevents);
     printf("wrote %s/: static.c3d dynamic.c3d imposed.csv%s%s\n", shown,
            run11 ? " dynamic-v1.1.c3d/.csv" : "", run10 ? " dynamic-v1.0.c3d/.csv" : "");
     printf("(the trials went through single-precision C3D files: expect ~1e-4 deg "
