@@ -59,6 +59,8 @@ static inline float c3d_word_from_residual(float res, float abs_scale)
 {
     if (!(res >= 0))
         return -1.0f;
+    if (res == 0)
+        return 0.0f; /* what the rounding below gives, without a division */
     double q = abs_scale > 0 ? floor((double)res / abs_scale + 0.5) : 0.0;
     if (!(q >= 0))
         q = 0;

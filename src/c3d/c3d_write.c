@@ -72,10 +72,12 @@ static void put_f32_at(uint8_t *p, float f)
 {
     uint32_t u;
     memcpy(&u, &f, sizeof u);
-    p[0] = (uint8_t)u;
-    p[1] = (uint8_t)(u >> 8);
-    p[2] = (uint8_t)(u >> 16);
-    p[3] = (uint8_t)(u >> 24);
+    /* little-endian bytes built in a local array and copied at once: the
+     * compiler turns this into one 32-bit store on a little-endian CPU
+     * (four byte stores otherwise, the encoder's largest cost) */
+    const uint8_t b[4] = {(uint8_t)u, (uint8_t)(u >> 8), (uint8_t)(u >> 16),
+                          (uint8_t)(u >> 24)};
+    memcpy(p, b, sizeof b);
 }
 
 static void put_bytes(wbuf *w, const void *s, size_t n)

@@ -57,6 +57,7 @@ int cli_is_help(const char *arg)
 
 int main(int argc, char **argv)
 {
+    plat_heap_keep(); /* freed memory is reused, not faulted in again */
     argv = plat_utf8_argv(argc, argv); /* Windows: UTF-8 file names */
     plat_signals_install(); /* a signal removes the temporary outputs */
     if (argc < 2) {

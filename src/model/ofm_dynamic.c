@@ -301,6 +301,9 @@ static int load_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
     const ofm_trial *t = st->filled ? st->filled : st->src.whole;
     if (t)
         return ofm_pts_load_frames(&c->p, t, f0, err);
+    if (st->src.c3d) /* straight from the C3D's samples */
+        return ofm_pts_load_c3d(&c->p, st->src.c3d, st->src.c3d_source, f0,
+                                err);
     ofm_trial *b = NULL;
     int rc = src_read(&st->src, f0, n, &b, err);
     if (rc == OFM_OK)

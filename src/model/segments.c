@@ -47,25 +47,32 @@ double *ofm_pts_side(const ofm_pts *p, int side, const char *name)
     return ofm_pts_get(p, ofm_side_name(buf, sizeof buf, side, name));
 }
 
-double *ofm_pts_add(ofm_pts *p, const char *name, ofm_error *err)
+double *ofm_pts_slot(ofm_pts *p, const char *name, ofm_error *err)
 {
     double *x = ofm_pts_get(p, name);
-    if (!x) {
-        if (p->n >= OFM_MAXPTS || strlen(name) >= OFM_NAMELEN) {
-            ofm_error_set(err, OFM_EMODEL,
-                          "too many points or name too long: %s", name);
-            return NULL;
-        }
-        x = malloc(p->nframes * 3 * sizeof *x + 1);
-        if (!x) {
-            ofm_error_set(err, OFM_ENOMEM, "out of memory for point %s", name);
-            return NULL;
-        }
-        memcpy(p->name[p->n], name, strlen(name) + 1); /* length checked */
-        p->xyz[p->n++] = x;
+    if (x)
+        return x;
+    if (p->n >= OFM_MAXPTS || strlen(name) >= OFM_NAMELEN) {
+        ofm_error_set(err, OFM_EMODEL, "too many points or name too long: %s",
+                      name);
+        return NULL;
     }
-    for (size_t i = 0; i < p->nframes * 3; i++)
-        x[i] = NAN;
+    x = malloc(p->nframes * 3 * sizeof *x + 1);
+    if (!x) {
+        ofm_error_set(err, OFM_ENOMEM, "out of memory for point %s", name);
+        return NULL;
+    }
+    memcpy(p->name[p->n], name, strlen(name) + 1); /* length checked */
+    p->xyz[p->n++] = x;
+    return x;
+}
+
+double *ofm_pts_add(ofm_pts *p, const char *name, ofm_error *err)
+{
+    double *x = ofm_pts_slot(p, name, err);
+    if (x)
+        for (size_t i = 0; i < p->nframes * 3; i++)
+            x[i] = NAN;
     return x;
 }
 
@@ -94,7 +101,7 @@ int ofm_pts_load_frames(ofm_pts *p, const ofm_trial *t, size_t frame0,
             continue; /* unlabelled or foreign: not a model marker */
         if (ofm_pts_get(p, nm))
             continue; /* first of duplicate labels wins */
-        double *x = ofm_pts_add(p, nm, err);
+        double *x = ofm_pts_slot(p, nm, err); /* every sample copied in */
         if (!x)
             return err ? err->code : OFM_EMODEL;
         const double *src = t->xyz + (m * t->nframes + frame0) * 3;
@@ -143,28 +150,35 @@ geom_frame *ofm_segs_side(const ofm_segs *s, int side, const char *name)
     return ofm_segs_get(s, ofm_side_name(buf, sizeof buf, side, name));
 }
 
-geom_frame *ofm_segs_add_side(ofm_segs *s, int side, const char *name,
-                              ofm_error *err)
+geom_frame *ofm_segs_slot_side(ofm_segs *s, int side, const char *name,
+                               ofm_error *err)
 {
     char buf[OFM_NAMELEN + 2];
     ofm_side_name(buf, sizeof buf, side, name);
     geom_frame *f = ofm_segs_get(s, buf);
-    if (!f) {
-        if (s->n >= OFM_MAXSEGS || strlen(buf) >= OFM_NAMELEN) {
-            ofm_error_set(err, OFM_EMODEL, "too many segments: %s", buf);
-            return NULL;
-        }
-        f = malloc(s->nframes * sizeof *f + 1);
-        if (!f) {
-            ofm_error_set(err, OFM_ENOMEM, "out of memory for segment %s",
-                          buf);
-            return NULL;
-        }
-        memcpy(s->name[s->n], buf, strlen(buf) + 1); /* length checked */
-        s->f[s->n++] = f;
+    if (f)
+        return f;
+    if (s->n >= OFM_MAXSEGS || strlen(buf) >= OFM_NAMELEN) {
+        ofm_error_set(err, OFM_EMODEL, "too many segments: %s", buf);
+        return NULL;
     }
-    for (size_t i = 0; i < s->nframes; i++)
-        geom_frame_nan(&f[i]);
+    f = malloc(s->nframes * sizeof *f + 1);
+    if (!f) {
+        ofm_error_set(err, OFM_ENOMEM, "out of memory for segment %s", buf);
+        return NULL;
+    }
+    memcpy(s->name[s->n], buf, strlen(buf) + 1); /* length checked */
+    s->f[s->n++] = f;
+    return f;
+}
+
+geom_frame *ofm_segs_add_side(ofm_segs *s, int side, const char *name,
+                              ofm_error *err)
+{
+    geom_frame *f = ofm_segs_slot_side(s, side, name, err);
+    if (f)
+        for (size_t i = 0; i < s->nframes; i++)
+            geom_frame_nan(&f[i]);
     return f;
 }
 
@@ -185,7 +199,8 @@ int ofm_build_segments(const ofm_pts *p, ofm_segs *s, int side,
             p0 = p1;
             p1 = t;
         }
-        geom_frame *f = ofm_segs_add_side(s, side, d->name, err);
+        /* every frame is built below (NaN where its points are missing) */
+        geom_frame *f = ofm_segs_slot_side(s, side, d->name, err);
         if (!f)
             return err ? err->code : OFM_EMODEL;
         geom_order ord = geom_order_parse(d->order);

@@ -55,6 +55,15 @@ double *ofm_pts_side(const ofm_pts *p, int side, const char *name);
 double *ofm_pts_add(ofm_pts *p, const char *name, ofm_error *err);
 double *ofm_pts_add_side(ofm_pts *p, int side, const char *name,
                          ofm_error *err);
+/* The existing trajectory, or a new one left unset, for a caller that
+ * writes every sample. */
+double *ofm_pts_slot(ofm_pts *p, const char *name, ofm_error *err);
+/* Frames [frame0, frame0 + p->nframes) of the markers of a C3D straight
+ * into p (no ofm_trial in between): the markers, names, units and errors
+ * of ofm_trial_from_c3d_frames(), the values it gives bit for bit, and the
+ * names ofm_pts_load_frames() keeps. source names the file in errors. */
+int ofm_pts_load_c3d(ofm_pts *p, const ofm_c3d *c, const char *source,
+                     size_t frame0, ofm_error *err);
 /* Copy every marker of a trial in (p->nframes == t->nframes). */
 int ofm_pts_load_trial(ofm_pts *p, const ofm_trial *t, ofm_error *err);
 /* Copy frames [frame0, frame0 + p->nframes) of every marker of t in. */
@@ -69,6 +78,10 @@ geom_frame *ofm_segs_get(const ofm_segs *s, const char *name);
 geom_frame *ofm_segs_side(const ofm_segs *s, int side, const char *name);
 geom_frame *ofm_segs_add_side(ofm_segs *s, int side, const char *name,
                               ofm_error *err);
+/* The existing frames, or new ones left unset (every frame written by
+ * the caller). */
+geom_frame *ofm_segs_slot_side(ofm_segs *s, int side, const char *name,
+                               ofm_error *err);
 
 /* Full name of a sided name into buf ("R" + "ANK"; "@X" -> "X"). */
 const char *ofm_side_name(char *buf, size_t size, int side, const char *name);

@@ -8,6 +8,8 @@
  */
 #include "ofm/model.h"
 
+#include "model/segments.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -175,6 +177,34 @@ int ofm_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
                                      err);
 }
 
+/* mm per POINT:UNITS unit of c; OFM_EFORMAT (naming src) when unknown. */
+static int c3d_scale(const ofm_c3d *c, const char *src, double *scale,
+                     ofm_error *err)
+{
+    char units[64] = "";
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
+    /* leading blanks are as meaningless as trailing ones */
+    const char *u = units;
+    while (*u == ' ')
+        u++;
+    *scale = ofm_units_mm(u);
+    if (*scale == 0.0)
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "%s: POINT:UNITS '%s' is not m, cm or mm", src, u);
+    return OFM_OK;
+}
+
+/* Marker name of point p of c, or NULL when p is not a marker (no label,
+ * or a model output channel). */
+static const char *marker_name(const ofm_c3d *c, size_t p)
+{
+    const char *label = c->point_labels[p];
+    if (!label || !*label || is_output_channel(c, label))
+        return NULL;
+    return strip_prefix(c, label);
+}
+
 int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
                               size_t frame0, size_t n, ofm_trial **out,
                               ofm_error *err)
@@ -185,17 +215,10 @@ int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
         return ofm_error_set(err, OFM_EUSAGE,
                              "%s: frames %zu..%zu are not in the file", src,
                              frame0, frame0 + n);
-    char units[64] = "";
-    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
-        units[0] = '\0';
-    /* leading blanks are as meaningless as trailing ones */
-    const char *u = units;
-    while (*u == ' ')
-        u++;
-    double scale = ofm_units_mm(u);
-    if (scale == 0.0)
-        return ofm_error_set(err, OFM_EFORMAT,
-                             "%s: POINT:UNITS '%s' is not m, cm or mm", src, u);
+    double scale;
+    int rc = c3d_scale(c, src, &scale, err);
+    if (rc)
+        return rc;
 
     ofm_trial *t = ofm_trial_new(n, c->point_rate,
                                  c->first_frame + (long)frame0);
@@ -204,12 +227,9 @@ int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
         return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", src);
     }
     for (size_t p = 0; p < c->npoints; p++) {
-        const char *label = c->point_labels[p];
-        if (!label || !*label || is_output_channel(c, label))
-            continue;
-        const char *name = strip_prefix(c, label);
-        if (ofm_trial_marker(t, name))
-            continue; /* duplicate label: the first one wins */
+        const char *name = marker_name(c, p);
+        if (!name || ofm_trial_marker(t, name))
+            continue; /* not a marker, or a duplicate label: the first wins */
         ofm_error e;
         double *m = ofm_trial_add_marker(t, name, &e);
         if (!m) {
@@ -227,5 +247,67 @@ int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
         }
     }
     *out = t;
+    return OFM_OK;
+}
+
+/* ---- a C3D straight into the model's point arrays ------------------------ */
+
+int ofm_pts_load_c3d(ofm_pts *p, const ofm_c3d *c, const char *source,
+                     size_t frame0, ofm_error *err)
+{
+    const char *src = source ? source : "C3D";
+    size_t n = p->nframes;
+    if (!c || frame0 > c->nframes || n > c->nframes - frame0)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "%s: frames %zu..%zu are not in the file", src,
+                             frame0, frame0 + n);
+    double scale;
+    int rc = c3d_scale(c, src, &scale, err);
+    if (rc)
+        return rc;
+    /* which C3D point feeds which trajectory: the markers in file order
+     * with the names ofm_pts_load_frames keeps (not unlabelled '*N',
+     * shorter than OFM_NAMELEN); a repeated name finds the first one's
+     * trajectory in p, as the trial's "first wins" does */
+    size_t *from = malloc((c->npoints ? c->npoints : 1) * sizeof *from);
+    double **to = malloc((c->npoints ? c->npoints : 1) * sizeof *to);
+    size_t k = 0;
+    if (!from || !to) {
+        free(from);
+        free(to);
+        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", src);
+    }
+    for (size_t q = 0; q < c->npoints; q++) {
+        const char *name = marker_name(c, q);
+        if (!name || name[0] == '*' || strlen(name) >= OFM_NAMELEN ||
+            ofm_pts_get(p, name))
+            continue;
+        double *x = ofm_pts_slot(p, name, err); /* every sample set below */
+        if (!x) {
+            free(from);
+            free(to);
+            return err ? err->code : OFM_EMODEL;
+        }
+        from[k] = q;
+        to[k++] = x;
+    }
+    /* frame by frame, so the samples are read in file order */
+    for (size_t f = 0; f < n; f++) {
+        const float *row = ofm_c3d_sample(c, frame0 + f, 0);
+        for (size_t j = 0; j < k; j++) {
+            const float *s = row + from[j] * 4;
+            double *m = to[j] + f * 3;
+            if (!(s[3] >= 0.0f) || !isfinite(s[0]) || !isfinite(s[1]) ||
+                !isfinite(s[2])) {
+                m[0] = m[1] = m[2] = NAN;
+                continue;
+            }
+            m[0] = s[0] * scale;
+            m[1] = s[1] * scale;
+            m[2] = s[2] * scale;
+        }
+    }
+    free(from);
+    free(to);
     return OFM_OK;
 }

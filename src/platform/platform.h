@@ -18,7 +18,8 @@
  *   - threads and mutexes;
  *   - glob matching (own matcher, identical on every OS);
  *   - finding and running a program and waiting for it;
- *   - a monotonic clock, "is this stream a terminal", UTF-8 argv.
+ *   - a monotonic clock, "is this stream a terminal", UTF-8 argv;
+ *   - the C library's heap policy for a short run (plat_heap_keep).
  *
  * Errors: functions returning int give 0 on success and -1 with errno set
  * (Windows errors are mapped to the nearest errno), unless stated.
@@ -166,6 +167,17 @@ int plat_ncpu(void);
 
 /* 1 when f is a terminal. */
 int plat_isatty(FILE *f);
+
+/* Keep freed memory in the process for the next allocation instead of
+ * giving it back to the system (glibc: blocks up to 32 MiB from the heap,
+ * not mmap; no trimming below 64 MiB; the heap grown 1 MiB at a time). A
+ * run allocates and frees the same sizes phase after phase -- calibration,
+ * then block after block of the walking trial -- and every page handed
+ * back is a page fault when it is touched again (on Default's pair about
+ * 120 of 1,150). Peak memory does not grow: freed blocks are reused. The
+ * command line calls it first; a library user may. 1 when applied, 0 where
+ * the C library has no such knobs (Windows, musl ...). */
+int plat_heap_keep(void);
 
 /* The command line as UTF-8: on POSIX argv itself; on Windows rebuilt from
  * the wide command line (the strings live until the process ends). */

@@ -17,6 +17,9 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h> /* mallopt */
+#endif
 
 #ifndef O_CLOEXEC
 #define O_CLOEXEC 0
@@ -478,6 +481,17 @@ int plat_ncpu(void)
 int plat_isatty(FILE *f)
 {
     return isatty(fileno(f));
+}
+
+int plat_heap_keep(void)
+{
+#if defined(__GLIBC__)
+    return mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 &&
+           mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1 &&
+           mallopt(M_TOP_PAD, 1 << 20) == 1;
+#else
+    return 0;
+#endif
 }
 
 char **plat_utf8_argv(int argc, char **argv)

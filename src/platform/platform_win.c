@@ -764,6 +764,11 @@ int plat_isatty(FILE *f)
     return _isatty(_fileno(f)) != 0;
 }
 
+int plat_heap_keep(void)
+{
+    return 0; /* the CRT heap has no such knobs */
+}
+
 char **plat_utf8_argv(int argc, char **argv)
 {
     int n = 0;

@@ -4,11 +4,17 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 /* 10^0 .. 10^22: every one is exactly a double. */
 static const double POW10[23] = {
     1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+static const char DIGITS2[201] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
 
 static size_t fallback(char *buf, double v, int prec)
 {
@@ -39,8 +45,10 @@ static int error_sign(double a, int k, double hi)
 static int digits_of(double a, int prec, uint64_t *digits, int *exp10)
 {
     double lowb = POW10[prec - 1], highb = POW10[prec];
-    int be;
-    frexp(a, &be); /* 2^(be-1) <= a < 2^be */
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    /* a is normal here: 2^(be-1) <= a < 2^be, as frexp() gives */
+    int be = (int)((bits >> 52) & 0x7ff) - 1022;
     /* floor(log10(2^(be-1))) = floor((be-1) * 1233 / 4096): the decimal
      * exponent, or one less */
     int t = (be - 1) * 1233;
@@ -99,11 +107,28 @@ size_t ofm_fmt_g(char *buf, double v, int prec)
     if (digits_of(a, prec, &n, &e) != 0)
         return fallback(buf, v, prec);
 
+    /* the digits, two at a time from a table, in 32-bit arithmetic for
+     * the low nine (n < 10^15) */
     char dig[16];
-    for (int i = prec - 1; i >= 0; i--) {
-        dig[i] = (char)('0' + (int)(n % 10));
-        n /= 10;
+    int i = prec;
+    uint32_t lo9 = (uint32_t)(n % 1000000000u), hi6 = (uint32_t)(n / 1000000000u);
+    for (int k = 0; i >= 2 && k < 4; k++) {
+        const char *d2 = DIGITS2 + 2 * (lo9 % 100);
+        lo9 /= 100;
+        dig[--i] = d2[1];
+        dig[--i] = d2[0];
     }
+    if (i > 0 && i >= prec - 8) { /* the ninth digit from the bottom */
+        dig[--i] = (char)('0' + lo9);
+    }
+    while (i >= 2) {
+        const char *d2 = DIGITS2 + 2 * (hi6 % 100);
+        hi6 /= 100;
+        dig[--i] = d2[1];
+        dig[--i] = d2[0];
+    }
+    if (i == 1)
+        dig[0] = (char)('0' + hi6);
     int nd = prec; /* significant digits left after trailing zeros go */
     while (nd > 1 && dig[nd - 1] == '0')
         nd--;
