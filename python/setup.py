@@ -17,6 +17,7 @@ import glob
 import os
 import re
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
@@ -102,7 +103,24 @@ class BuildSharedLibrary(build_ext):
         else:
             ext.extra_compile_args = ["-std=c11"] + ([] if WINDOWS else ["-pthread"])
             ext.extra_link_args = [] if WINDOWS else ["-pthread"]
+        self._compile_in_parallel()
         super().build_extension(ext)
+
+    def _compile_in_parallel(self):
+        """setuptools compiles one source after another: run one compile per
+        source on os.cpu_count() threads (each a compiler process)."""
+        jobs = os.cpu_count() or 1
+        serial = self.compiler.compile
+        if jobs < 2 or getattr(serial, "ofm_parallel", False):
+            return
+
+        def compile_all(sources, *args, **kwargs):
+            with ThreadPoolExecutor(jobs) as pool:
+                parts = list(pool.map(lambda src: serial([src], *args, **kwargs), sources))
+            return [obj for part in parts for obj in part]
+
+        compile_all.ofm_parallel = True
+        self.compiler.compile = compile_all
 
     def get_ext_filename(self, ext_name):
         return os.path.join(*ext_name.split(".")[:-1], LIBNAME)
