@@ -100,6 +100,7 @@ class BuildSharedLibrary(build_ext):
         ext.depends = _headers()
         if self.compiler.compiler_type == "msvc":
             ext.export_symbols = _exported_names()
+            ext.extra_compile_args = ["/std:c11"]
         else:
             ext.extra_compile_args = ["-std=c11"] + ([] if WINDOWS else ["-pthread"])
             ext.extra_link_args = [] if WINDOWS else ["-pthread"]
