@@ -7,6 +7,7 @@
  *   [out,info] = ofm_mex('dynamic', walk_path, calib, name, value, ...)
  *   [out,info] = ofm_mex('process', static_path, walk_path, name, value, ...)
  *   [ev,info]  = ofm_mex('events',  walk_path, 'Method', m, 'Replace', tf)
+ *   r          = ofm_mex('cycles',  {processed_path, ...}, 'Points', n)
  *
  * Plain MEX API only (mxArray, mx*, mexErrMsgIdAndTxt), so it compiles
  * unchanged with MATLAB's mex (matlab/build_mex.m) and Octave's
@@ -34,6 +35,14 @@
  * numbering), icon_id, source ('file', 'kinematic', 'force'); info has
  * ndetected, nkinematic, nforce, nplates, note.
  *
+ * cycles: gait cycles of processed trials (foot strike to the next foot
+ * strike of a side, from each file's EVENT group), as `ofm cycles`: r has
+ * points, percent, version, trials, channels, cycles (struct array: trial,
+ * side, cycle, foot_strike, next_foot_strike, foot_off (NaN: none),
+ * foot_off_pct, stride_time, cadence, stance_pct, curves.CH (points x 3),
+ * discrete.CH.MEASURE (1 x 3)), mean.Left.CH / sd / n, excluded (struct
+ * array: trial, side, cycle, channel, reason).
+ *
  * Results: outputs are a struct whose fields are Vicon's channel names, each
  * frames x 3 double with NaN where invalid; info has first_frame, rate,
  * version, warning (a skipped foot is not an error; the .m files warn).
@@ -56,6 +65,7 @@
 
 #include "ofm/c3d.h"
 #include "ofm/capi.h"
+#include "ofm/cycles.h"
 #include "ofm/error.h"
 #include "ofm/gait.h"
 #include "ofm/model.h"
@@ -825,6 +835,218 @@ static void cmd_events(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[
     }
 }
 
+/* ---- cycles ----------------------------------------------------------------- */
+
+static const char *SIDE_NAMES[2] = {"Left", "Right"};
+
+/* {channel: points x 3} of a curve laid out [(ch * 3 + comp) * np + p]. */
+static mxArray *curves_struct(const ofm_cycles *s, const double *curve)
+{
+    size_t np = ofm_capi_cycles_npoints(s);
+    const char *names[OFM_CYCLE_NCHANNELS];
+    size_t idx[OFM_CYCLE_NCHANNELS], n = 0;
+    for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++)
+        if (ofm_cycles_has_channel(s, ch)) {
+            idx[n] = ch;
+            names[n++] = ofm_cycle_channel_name(ch);
+        }
+    mxArray *st = mxCreateStructMatrix(1, 1, (int)n, names);
+    for (size_t k = 0; k < n; k++) {
+        mxArray *a = mxCreateDoubleMatrix((mwSize)np, 3, mxREAL);
+        double *p = mxGetPr(a);
+        for (int comp = 0; comp < 3; comp++)
+            for (size_t i = 0; i < np; i++)
+                p[i + np * comp] = curve ? curve[(idx[k] * 3 + comp) * np + i] : NAN;
+        mxSetFieldByNumber(st, 0, (int)k, a);
+    }
+    return st;
+}
+
+/* {channel: {measure: 1 x 3}} of discrete[(ch * 3 + comp) * OFM_DISC_N + d]. */
+static mxArray *discrete_struct(const ofm_cycles *s, const double *disc)
+{
+    const char *names[OFM_CYCLE_NCHANNELS], *measures[OFM_DISC_N];
+    size_t idx[OFM_CYCLE_NCHANNELS], n = 0;
+    for (int d = 0; d < OFM_DISC_N; d++)
+        measures[d] = ofm_discrete_name(d);
+    for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++)
+        if (ofm_cycles_has_channel(s, ch)) {
+            idx[n] = ch;
+            names[n++] = ofm_cycle_channel_name(ch);
+        }
+    mxArray *st = mxCreateStructMatrix(1, 1, (int)n, names);
+    for (size_t k = 0; k < n; k++) {
+        mxArray *m = mxCreateStructMatrix(1, 1, OFM_DISC_N, measures);
+        for (int d = 0; d < OFM_DISC_N; d++) {
+            mxArray *v = mxCreateDoubleMatrix(1, 3, mxREAL);
+            for (int comp = 0; comp < 3; comp++)
+                mxGetPr(v)[comp] = disc ? disc[(idx[k] * 3 + comp) * OFM_DISC_N + d] : NAN;
+            mxSetFieldByNumber(m, 0, d, v);
+        }
+        mxSetFieldByNumber(st, 0, (int)k, m);
+    }
+    return st;
+}
+
+static const char *CYCLE_FIELDS[] = {"trial", "side", "cycle", "foot_strike",
+                                     "next_foot_strike", "foot_off", "foot_off_pct",
+                                     "stride_time", "cadence", "stance_pct", "curves",
+                                     "discrete"};
+static const char *EXCL_FIELDS[] = {"trial", "side", "cycle", "channel", "reason"};
+static const char *CYCLES_FIELDS[] = {"points", "percent", "version", "trials", "channels",
+                                      "cycles", "mean", "sd", "n", "excluded"};
+static const char *SIDE_FIELDS[] = {"Left", "Right"};
+
+static const char *trial_name(const void *s, size_t t)
+{
+    return ofm_capi_cycles_trial_name(s, t);
+}
+
+static mxArray *cycles_struct(const ofm_cycles *s)
+{
+    size_t np = ofm_capi_cycles_npoints(s), nc = ofm_capi_cycles_ncycles(s);
+    size_t nt = ofm_capi_cycles_ntrials(s);
+    mxArray *r = mxCreateStructMatrix(1, 1, 10, CYCLES_FIELDS);
+    mxSetField(r, 0, "points", scalar((double)np));
+    mxArray *pct = mxCreateDoubleMatrix((mwSize)np, 1, mxREAL);
+    for (size_t i = 0; i < np; i++)
+        mxGetPr(pct)[i] = np > 1 ? 100.0 * (double)i / (double)(np - 1) : 0;
+    mxSetField(r, 0, "percent", pct);
+    mxSetField(r, 0, "version", mxCreateString(version_text(ofm_capi_cycles_version(s))));
+    mxSetField(r, 0, "trials", cellstr_row(nt, trial_name, s));
+    size_t nch = 0;
+    for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++)
+        nch += ofm_cycles_has_channel(s, ch) != 0;
+    mxArray *chans = mxCreateCellMatrix(1, (mwSize)nch);
+    for (size_t ch = 0, k = 0; ch < OFM_CYCLE_NCHANNELS; ch++)
+        if (ofm_cycles_has_channel(s, ch))
+            mxSetCell(chans, (mwIndex)k++, mxCreateString(ofm_cycle_channel_name(ch)));
+    mxSetField(r, 0, "channels", chans);
+
+    mxArray *cy = mxCreateStructMatrix((mwSize)nc, 1, 12, CYCLE_FIELDS);
+    for (size_t i = 0; i < nc; i++) {
+        size_t t = 0;
+        int side = 0, number = 0;
+        long fr[3] = {0, 0, -1};
+        double st[4] = {NAN, NAN, NAN, NAN};
+        ofm_capi_cycles_info(s, i, &t, &side, &number, fr, st);
+        const char *tn = ofm_capi_cycles_trial_name(s, t);
+        mxSetField(cy, (mwIndex)i, "trial", mxCreateString(tn ? tn : ""));
+        mxSetField(cy, (mwIndex)i, "side", mxCreateString(SIDE_NAMES[side ? 1 : 0]));
+        mxSetField(cy, (mwIndex)i, "cycle", scalar(number));
+        mxSetField(cy, (mwIndex)i, "foot_strike", scalar((double)fr[0]));
+        mxSetField(cy, (mwIndex)i, "next_foot_strike", scalar((double)fr[1]));
+        mxSetField(cy, (mwIndex)i, "foot_off", scalar(fr[2] >= 0 ? (double)fr[2] : NAN));
+        mxSetField(cy, (mwIndex)i, "stride_time", scalar(st[0]));
+        mxSetField(cy, (mwIndex)i, "cadence", scalar(st[1]));
+        mxSetField(cy, (mwIndex)i, "stance_pct", scalar(st[2]));
+        mxSetField(cy, (mwIndex)i, "foot_off_pct", scalar(st[3]));
+        mxSetField(cy, (mwIndex)i, "curves", curves_struct(s, ofm_capi_cycles_curve(s, i)));
+        mxSetField(cy, (mwIndex)i, "discrete",
+                   discrete_struct(s, ofm_capi_cycles_discrete(s, i)));
+    }
+    mxSetField(r, 0, "cycles", cy);
+
+    mxArray *mean = mxCreateStructMatrix(1, 1, 2, SIDE_FIELDS);
+    mxArray *sd = mxCreateStructMatrix(1, 1, 2, SIDE_FIELDS);
+    mxArray *n = mxCreateStructMatrix(1, 1, 2, SIDE_FIELDS);
+    for (int side = 0; side < 2; side++) {
+        mxSetFieldByNumber(mean, 0, side, curves_struct(s, ofm_capi_cycles_mean(s, side)));
+        mxSetFieldByNumber(sd, 0, side, curves_struct(s, ofm_capi_cycles_sd(s, side)));
+        const char *names[OFM_CYCLE_NCHANNELS];
+        size_t idx[OFM_CYCLE_NCHANNELS], k = 0;
+        for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++)
+            if (ofm_cycles_has_channel(s, ch)) {
+                idx[k] = ch;
+                names[k++] = ofm_cycle_channel_name(ch);
+            }
+        mxArray *ns = mxCreateStructMatrix(1, 1, (int)k, names);
+        for (size_t j = 0; j < k; j++)
+            mxSetFieldByNumber(ns, 0, (int)j, scalar((double)ofm_capi_cycles_nmean(s, side, idx[j])));
+        mxSetFieldByNumber(n, 0, side, ns);
+    }
+    mxSetField(r, 0, "mean", mean);
+    mxSetField(r, 0, "sd", sd);
+    mxSetField(r, 0, "n", n);
+
+    size_t ne = ofm_capi_cycles_nexcluded(s);
+    mxArray *ex = mxCreateStructMatrix((mwSize)ne, 1, 5, EXCL_FIELDS);
+    for (size_t i = 0; i < ne; i++) {
+        size_t c = 0, ch = 0, t = 0;
+        const char *why = NULL;
+        int side = 0, number = 0;
+        long fr[3];
+        double st[4];
+        ofm_capi_cycles_excluded(s, i, &c, &ch, &why);
+        ofm_capi_cycles_info(s, c, &t, &side, &number, fr, st);
+        const char *tn = ofm_capi_cycles_trial_name(s, t);
+        mxSetField(ex, (mwIndex)i, "trial", mxCreateString(tn ? tn : ""));
+        mxSetField(ex, (mwIndex)i, "side", mxCreateString(SIDE_NAMES[side ? 1 : 0]));
+        mxSetField(ex, (mwIndex)i, "cycle", scalar(number));
+        mxSetField(ex, (mwIndex)i, "channel", mxCreateString(ofm_cycle_channel_name(ch)));
+        mxSetField(ex, (mwIndex)i, "reason", mxCreateString(why ? why : ""));
+    }
+    mxSetField(r, 0, "excluded", ex);
+    return r;
+}
+
+static void cmd_cycles(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    double points = OFM_CYCLE_POINTS;
+    if (nrhs < 1 || nlhs > 1) {
+        usage(&err, "%s", "usage: r = openofm.cycles(files, 'Points', n)");
+        throw_error(OFM_EUSAGE, &err);
+    }
+    if ((nrhs - 1) % 2 != 0) {
+        ofm_error_set(&err, OFM_EUSAGE, "options come in name/value pairs (%d arguments given)",
+                      nrhs - 1);
+        throw_error(OFM_EUSAGE, &err);
+    }
+    for (int i = 1; i < nrhs; i += 2) {
+        char name[64];
+        if (!is_text(prhs[i]) || value_text(prhs[i], name, sizeof name) != 0 ||
+            !eq_nocase(name, "Points")) {
+            usage(&err, "cycles: unknown option '%s' (Points)", is_text(prhs[i]) ? name : "?");
+            throw_error(OFM_EUSAGE, &err);
+        }
+        if (scalar_of(prhs[i + 1], &points) != 0 || points != floor(points) || points < 2 ||
+            points > OFM_CYCLE_MAX_POINTS) {
+            usage(&err, "%s: give a whole number from 2 to 10001", "Points");
+            throw_error(OFM_EUSAGE, &err);
+        }
+    }
+    const mxArray *files = prhs[0];
+    size_t nfiles = is_text(files) ? 1 : mxIsCell(files) ? mxGetNumberOfElements(files) : 0;
+    if (nfiles == 0) {
+        usage(&err, "%s", "cycles: give a file name or a cell of file names");
+        throw_error(OFM_EUSAGE, &err);
+    }
+    for (size_t i = 0; !is_text(files) && i < nfiles; i++)
+        if (!is_text(mxGetCell(files, (mwIndex)i))) {
+            usage(&err, "%s", "cycles: every cell must be a file name (text)");
+            throw_error(OFM_EUSAGE, &err);
+        }
+    ofm_cycles *s = ofm_cycles_new((size_t)points, &err);
+    if (!s)
+        throw_error(err.code ? err.code : OFM_ENOMEM, &err);
+    int rc = 0;
+    for (size_t i = 0; i < nfiles && !rc; i++) {
+        char *path = text_of(is_text(files) ? files : mxGetCell(files, (mwIndex)i));
+        rc = ofm_capi_cycles_add_file(s, path, &err);
+        mxFree(path);
+    }
+    if (!rc)
+        rc = ofm_cycles_compute_means(s, &err);
+    if (rc) {
+        ofm_cycles_free(s);
+        throw_error(rc, &err);
+    }
+    plhs[0] = cycles_struct(s);
+    ofm_cycles_free(s);
+}
+
 void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
     ofm_error err;
@@ -832,7 +1054,7 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
     char *cmd = nrhs >= 1 ? text_of(prhs[0]) : NULL;
     if (!cmd) {
         usage(&err, "%s", "ofm_mex: call it through the +openofm functions "
-                          "(openofm.read_c3d, static, dynamic, process, events)");
+                          "(openofm.read_c3d, static, dynamic, process, events, cycles)");
         throw_error(OFM_EUSAGE, &err);
     }
     if (strcmp(cmd, "read_c3d") == 0)
@@ -845,6 +1067,8 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
         cmd_dynamic(nlhs, plhs, nrhs - 1, prhs + 1, 1);
     else if (strcmp(cmd, "events") == 0)
         cmd_events(nlhs, plhs, nrhs - 1, prhs + 1);
+    else if (strcmp(cmd, "cycles") == 0)
+        cmd_cycles(nlhs, plhs, nrhs - 1, prhs + 1);
     else if (strcmp(cmd, "version") == 0)
         plhs[0] = mxCreateString(OFM_MEX_VERSION_TEXT);
     else {

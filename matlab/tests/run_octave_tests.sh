@@ -28,6 +28,14 @@ ref="$build/matlab/mex_reference"
 if "$build/ofm" events --help >/dev/null 2>&1; then
   "$build/ofm" events "$default/dynamic.c3d" --json >"$work/events.json"
 fi
+# gait cycles as `ofm cycles` gives them (CSV %.9g, JSON), on the processed
+# trial with its events (when the build has the commands)
+if "$build/ofm" cycles --help >/dev/null 2>&1 && "$build/ofm" events --help >/dev/null 2>&1; then
+  "$build/ofm" process --static "$default/static.c3d" --dynamic "$default/dynamic.c3d" \
+    -o "$work/processed.c3d" >/dev/null
+  "$build/ofm" events "$work/processed.c3d" -o "$work/with_events.c3d" >/dev/null
+  "$build/ofm" cycles "$work/with_events.c3d" -o "$work/cycles.csv" --json >"$work/cycles.json"
+fi
 # addpath of matlab/ and build/matlab/ is all a user needs; run from elsewhere
 cd "$work"
 octave-cli --no-gui --norc --quiet --eval "

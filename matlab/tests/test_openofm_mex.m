@@ -58,6 +58,48 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
     expect_error(@() openofm.events(bad), 'openofm:format', 'bad.c3d');
   end
 
+  % --- cycles, against `ofm cycles` (its CSV prints 9 significant digits:
+  % the curves must agree to 1e-8 relative, 1e-9 absolute near 0)
+  cf = fullfile(ref_dir, 'with_events.c3d');
+  ncy = 0;
+  if exist(cf, 'file')
+    r = openofm.cycles(cf);
+    js = jsondecode(fileread(fullfile(ref_dir, 'cycles.json')));
+    ncy = numel(r.cycles);
+    check(ncy == numel(js.cycles) && ncy > 0, 'cycles: as many as ofm cycles');
+    for i = 1:ncy
+      a = r.cycles(i); b = js.cycles(i);
+      check(strcmp(a.side, b.side) && a.cycle == b.cycle && a.foot_strike == b.foot_strike && ...
+            a.next_foot_strike == b.next_foot_strike && a.foot_off == b.foot_off, ...
+            sprintf('cycles: cycle %d events as ofm cycles', i));
+      check(abs(a.foot_off_pct - b.foot_off_pct) <= 1e-6, 'cycles: foot off %');
+    end
+    fid = fopen(fullfile(ref_dir, 'cycles.csv'), 'r');
+    t = textscan(fid, '%s %s %f %s %s %f %f', 'Delimiter', ',', 'HeaderLines', 1, ...
+                 'EmptyValue', NaN);
+    fclose(fid);
+    worst = 0;
+    comps = {'X', 'Y', 'Z'};
+    for i = 1:ncy
+      a = r.cycles(i);
+      for c = 1:numel(r.channels)
+        for k = 1:3
+          rows = strcmp(t{2}, a.side) & t{3} == a.cycle & strcmp(t{4}, r.channels{c}) & ...
+                 strcmp(t{5}, comps{k});
+          want = t{7}(rows);
+          got = a.curves.(r.channels{c})(:, k);
+          check(numel(want) == r.points && isequal(isnan(want), isnan(got)), ...
+                ['cycles: points of ' r.channels{c}]);
+          v = ~isnan(want);
+          worst = max([worst; abs(got(v) - want(v)) ./ max(abs(want(v)), 0.1)]);
+        end
+      end
+    end
+    check(worst <= 1e-8, sprintf('cycles: curves differ from ofm cycles by %g (relative)', worst));
+    expect_error(@() openofm.cycles(cf, 'Points', 1), 'openofm:usage', 'Points');
+    expect_error(@() openofm.cycles(bad), 'openofm:format', 'bad.c3d');
+  end
+
   % --- errors: identifiers, and the session goes on
   expect_error(@() openofm.read_c3d(fullfile(tmp_dir, 'no-such.c3d')), 'openofm:io', 'no-such.c3d');
   expect_error(@() openofm.read_c3d(bad), 'openofm:format', 'bad.c3d');
@@ -78,6 +120,7 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
   printf('octave mex: Default v1.0 max |MEX - C| = %g, v1.1 %g, with options %g (tolerance %g)\n', ...
          d10, d11, dop, tol);
   printf('octave mex: events: %d, frames equal to ofm events --json\n', nev);
+  printf('octave mex: cycles: %d, events and curves equal to ofm cycles (CSV, 9 digits)\n', ncy);
   printf('octave mex: all checks passed\n');
 end
 
