@@ -673,9 +673,10 @@ static int decode_points(rd *r, ofm_c3d *c, const uint8_t *b, size_t f0, size_t 
     return 0;
 }
 
-/* Analog scaling of one read: set up once, applied chunk by chunk. */
+/* Analog scaling of one read: set up once, applied chunk by chunk. mul[i]
+ * = fac[i] * gen, the factor the writer divides by. */
 typedef struct analog_ctx {
-    double *fac, *off, gen;
+    double *fac, *off, *mul, gen;
 } analog_ctx;
 
 static int analog_setup(rd *r, ofm_c3d *c, analog_ctx *ax)
@@ -688,24 +689,56 @@ static int analog_setup(rd *r, ofm_c3d *c, analog_ctx *ax)
     if (total == 0)
         return 0;
     c3d_priv *pv = c->priv;
-    size_t es = c->is_float ? 4 : 2;
+    /* Float samples keep their raw values (4 bytes beside the 8 of the
+     * double). 16-bit ones only from the first sample the writer could not
+     * get back from the double (raw = v / mul + off, rounded to float):
+     * usually none, so an integer file costs 4x its analog bytes, not 5x. */
     c->analog = malloc(total * sizeof(double));
-    pv->analog_raw = malloc(total * es);
-    ax->fac = malloc(na * sizeof(double) * 2);
-    if (!c->analog || !pv->analog_raw || !ax->fac)
+    if (c->is_float)
+        pv->analog_raw = malloc(total * 4);
+    ax->fac = malloc(na * sizeof(double) * 3);
+    if (!c->analog || (c->is_float && !pv->analog_raw) || !ax->fac)
         return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory for %zu analog samples",
                              r->name, total);
-    pv->analog_raw_count = total;
+    pv->analog_raw_count = c->is_float ? total : 0;
     pv->analog_raw_float = c->is_float;
     pv->analog_unsigned = !c->is_float && c3d_analog_is_unsigned(c);
     ax->off = ax->fac + na;
+    ax->mul = ax->fac + 2 * na;
     c3d_analog_factors(c, na, ax->fac, ax->off, &ax->gen);
+    for (size_t i = 0; i < na; i++)
+        ax->mul[i] = ax->fac[i] * ax->gen;
     return 0;
 }
 
-static inline void analog_loop(ofm_c3d *c, const analog_ctx *ax, const uint8_t *b,
-                               size_t f0, size_t nf, size_t frame_bytes, size_t point_bytes,
-                               int proc, int isf)
+/* The float the writer stores for analog sample v of a channel without
+ * raw values (c3d_write.c, encode_analog). */
+static inline float analog_back(double v, double mul, double off)
+{
+    return (float)(mul != 0 && isfinite(mul) ? v / mul + off : off);
+}
+
+/* First 16-bit sample k the writer could not reproduce: from now on keep
+ * raw values; the earlier ones are what analog_back gives. */
+static uint16_t *start_raw16(ofm_c3d *c, c3d_priv *pv, const analog_ctx *ax, size_t k)
+{
+    size_t total = c->nframes * c->analog_per_frame * c->nanalog;   /* checked */
+    uint16_t *raw = malloc(total * sizeof *raw);
+    if (!raw)
+        return NULL;
+    for (size_t j = 0; j < k; j++) {
+        size_t i = j % c->nanalog;
+        float back = analog_back(c->analog[j], ax->mul[i], ax->off[i]);
+        raw[j] = pv->analog_unsigned ? (uint16_t)back : (uint16_t)(int16_t)back;
+    }
+    pv->analog_raw = raw;
+    pv->analog_raw_count = total;
+    return raw;
+}
+
+static inline int analog_loop(ofm_c3d *c, const analog_ctx *ax, const uint8_t *b,
+                              size_t f0, size_t nf, size_t frame_bytes, size_t point_bytes,
+                              int proc, int isf)
 {
     size_t na = c->nanalog, per = c->analog_per_frame;
     c3d_priv *pv = c->priv;
@@ -724,43 +757,54 @@ static inline void analog_loop(ofm_c3d *c, const analog_ctx *ax, const uint8_t *
                     ((float *)pv->analog_raw)[k] = x;
                     raw = x;
                     o += 4;
+                    a[k] = (raw - off[i]) * fac[i] * gen;
                 } else {
                     uint16_t u = (uint16_t)i16_as(o, proc);
-                    ((uint16_t *)pv->analog_raw)[k] = u;
                     raw = uns ? (double)u : (double)(int16_t)u;
                     o += 2;
+                    a[k] = (raw - off[i]) * fac[i] * gen;
+                    uint16_t *r16 = pv->analog_raw;
+                    if (!r16 && analog_back(a[k], ax->mul[i], off[i]) != (float)raw &&
+                        !(r16 = start_raw16(c, pv, ax, k)))
+                        return OFM_ENOMEM;
+                    if (r16)
+                        r16[k] = u;
                 }
-                a[k] = (raw - off[i]) * fac[i] * gen;
             }
         }
     }
+    return 0;
 }
 
-static void decode_analog(rd *r, ofm_c3d *c, const analog_ctx *ax, const uint8_t *b,
+static int decode_analog(rd *r, ofm_c3d *c, const analog_ctx *ax, const uint8_t *b,
                           size_t f0, size_t nf, size_t frame_bytes, size_t point_bytes)
 {
     if (!ax->fac)
-        return;
+        return 0;
+    int rc;
     switch (r->proc * 2 + (c->is_float ? 1 : 0)) {
     case OFM_C3D_INTEL * 2 + 1:
-        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_INTEL, 1);
+        rc = analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_INTEL, 1);
         break;
     case OFM_C3D_INTEL * 2:
-        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_INTEL, 0);
+        rc = analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_INTEL, 0);
         break;
     case OFM_C3D_MIPS * 2 + 1:
-        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_MIPS, 1);
+        rc = analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_MIPS, 1);
         break;
     case OFM_C3D_MIPS * 2:
-        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_MIPS, 0);
+        rc = analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_MIPS, 0);
         break;
     case OFM_C3D_DEC * 2 + 1:
-        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_DEC, 1);
+        rc = analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_DEC, 1);
         break;
     default:
-        analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_DEC, 0);
+        rc = analog_loop(c, ax, b, f0, nf, frame_bytes, point_bytes, OFM_C3D_DEC, 0);
         break;
     }
+    if (rc)
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    return 0;
 }
 
 /* Decode every frame: from memory when the data section is loaded, else
@@ -782,7 +826,7 @@ static int decode_data(rd *r, ofm_c3d *c, size_t dpos, size_t frame_bytes,
     if (dpos <= r->len && nf <= (r->len - dpos) / frame_bytes) {
         rc = decode_points(r, c, r->b + dpos, 0, nf, frame_bytes, scale);
         if (!rc)
-            decode_analog(r, c, &ax, r->b + dpos, 0, nf, frame_bytes, point_bytes);
+            rc = decode_analog(r, c, &ax, r->b + dpos, 0, nf, frame_bytes, point_bytes);
         free(ax.fac);
         return rc;
     }
@@ -807,7 +851,7 @@ static int decode_data(rd *r, ofm_c3d *c, size_t dpos, size_t frame_bytes,
         }
         rc = decode_points(r, c, buf, f0, n, frame_bytes, scale);
         if (!rc)
-            decode_analog(r, c, &ax, buf, f0, n, frame_bytes, point_bytes);
+            rc = decode_analog(r, c, &ax, buf, f0, n, frame_bytes, point_bytes);
     }
     free(buf);
     free(ax.fac);
