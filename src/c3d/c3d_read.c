@@ -10,6 +10,7 @@
 #include "c3d/c3d_file.h"
 #include "platform/platform.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -389,6 +390,26 @@ static int pcount(const ofm_c3d *c, const char *g, const char *n, size_t i, size
     return 0;
 }
 
+/* 1 when name is base (case-insensitive), k when it is base followed by
+ * the decimal k (2..999, no leading zero), else 0. */
+static int name_part(const char *name, const char *base)
+{
+    for (; *base; name++, base++)
+        if (toupper((unsigned char)*name) != toupper((unsigned char)*base))
+            return 0;
+    if (!*name)
+        return 1;
+    if (*name < '1' || *name > '9')
+        return 0;
+    int k = 0;
+    for (; *name; name++) {
+        if (*name < '0' || *name > '9' || k >= 1000)
+            return 0;
+        k = k * 10 + (*name - '0');
+    }
+    return k >= 2 ? k : 0;
+}
+
 /* Fill out[0..n) from LABELS, LABELS2, LABELS3, ... of a group. */
 static int collect_strings(rd *r, const ofm_c3d *c, const char *group,
                            const char *base, size_t n, char ***out)
@@ -396,14 +417,24 @@ static int collect_strings(rd *r, const ofm_c3d *c, const char *group,
     char **s = calloc(n ? n : 1, sizeof *s);
     if (!s)
         return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    /* One pass over the group files BASE, BASE2 .. BASE999 (first of each
+     * name, as ofm_c3d_find_param would find it): a look-up per part would
+     * be quadratic in the number of parameters. */
+    enum { MAX_PARTS = 1000 };
+    const ofm_c3d_param **parts = calloc(MAX_PARTS, sizeof *parts);
+    if (!parts) {
+        free(s);
+        return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
+    }
+    const ofm_c3d_group *g = ofm_c3d_find_group(c, group);
+    for (size_t i = 0; g && i < g->nparams; i++) {
+        int part = name_part(g->params[i].name, base);
+        if (part > 0 && part < MAX_PARTS && !parts[part])
+            parts[part] = &g->params[i];
+    }
     size_t k = 0;
-    for (int part = 1; k < n && part < 1000; part++) {
-        char pname[64];
-        if (part == 1)
-            snprintf(pname, sizeof pname, "%s", base);
-        else
-            snprintf(pname, sizeof pname, "%s%d", base, part);
-        const ofm_c3d_param *p = ofm_c3d_find_param(c, group, pname);
+    for (int part = 1; k < n && part < MAX_PARTS; part++) {
+        const ofm_c3d_param *p = parts[part];
         if (!p)
             break;
         if (p->type != OFM_C3D_CHAR)
@@ -416,6 +447,7 @@ static int collect_strings(rd *r, const ofm_c3d *c, const char *group,
                 goto nomem;
         }
     }
+    free(parts);
     for (; k < n; k++) {
         s[k] = c3d_strndup_trim("", 0);
         if (!s[k])
@@ -424,6 +456,7 @@ static int collect_strings(rd *r, const ofm_c3d *c, const char *group,
     *out = s;
     return 0;
 nomem:
+    free(parts);
     for (size_t j = 0; j < n; j++)
         free(s[j]);
     free(s);
