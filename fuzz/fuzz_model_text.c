@@ -1,7 +1,8 @@
 /*
- * fuzz_model_text.c — libFuzzer target for the two text formats the model
- * reads: settings.yml (ofm_settings_parse) and the calibration file
- * (ofm_calib_parse). The first byte picks the format.
+ * fuzz_model_text.c — libFuzzer target for the text formats the model
+ * reads: settings.yml (ofm_settings_parse), the calibration file
+ * (ofm_calib_parse) and Vicon's subject file .mp (ofm_settings_parse_mp).
+ * The first byte picks the format.
  *
  * Any input must be refused with a message or accepted; an accepted
  * calibration must survive the C3D PROCESSING round trip.
@@ -26,6 +27,25 @@ static void settings_case(const char *text, size_t len)
     for (size_t i = 0; ofm_settings_name(i); i++)
         if (ofm_settings_get(&s, ofm_settings_name(i), &v) == 0 && v != v)
             abort(); /* a set value is never NaN */
+}
+
+static void mp_case(const char *text, size_t len)
+{
+    ofm_settings s;
+    ofm_error err;
+    char note[256];
+    ofm_settings_init(&s);
+    if (ofm_settings_parse_mp(text, len, "fuzz.mp", &s, note, sizeof note, &err) != 0) {
+        if (err.msg[0] == '\0' || strncmp(err.msg, "fuzz.mp", 7) != 0)
+            abort();
+        return;
+    }
+    if (memchr(note, '\0', sizeof note) == NULL)
+        abort(); /* the note is always terminated */
+    double v;
+    for (size_t i = 0; ofm_settings_name(i); i++)
+        if (ofm_settings_get(&s, ofm_settings_name(i), &v) == 0 && v != v)
+            abort();
 }
 
 static void calib_case(const char *text, size_t len)
@@ -55,8 +75,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size == 0)
         return 0;
-    if (data[0] & 1)
+    if (data[0] % 3 == 1)
         calib_case((const char *)data + 1, size - 1);
+    else if (data[0] % 3 == 2)
+        mp_case((const char *)data + 1, size - 1);
     else
         settings_case((const char *)data + 1, size - 1);
     return 0;

@@ -121,7 +121,26 @@ int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err);
 /* The same from memory; name is used in messages ("name:line: ..."). */
 int ofm_settings_parse(const char *text, size_t len, const char *name,
                        ofm_settings *s, ofm_error *err);
+/* The same, listing in note (note_size bytes; "" when none) the names
+ * accepted but not used by the model (Bodymass, Height, ...), for the
+ * caller to report once. */
+int ofm_settings_load_noted(const char *path, ofm_settings *s, char *note,
+                            size_t note_size, ofm_error *err);
+int ofm_settings_parse_noted(const char *text, size_t len, const char *name,
+                             ofm_settings *s, char *note, size_t note_size,
+                             ofm_error *err);
 void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src);
+/* A Vicon subject file (.mp): `$Name = value` lines, `{* comments *}`,
+ * vectors in braces (src/model/subject_mp.c). Values by their PROCESSING
+ * names overwrite those of s; names the model does not use (Bodymass,
+ * Height, ...) and static offsets too large to be radians are described in
+ * note (note_size bytes, "" when none) for the caller to report once. On
+ * error s is unchanged and err names file:line. */
+int ofm_settings_load_mp(const char *path, ofm_settings *s, char *note,
+                         size_t note_size, ofm_error *err);
+int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
+                          ofm_settings *s, char *note, size_t note_size,
+                          ofm_error *err);
 /* Set one value by its PROCESSING name ("RHindFootFlat", "MarkerDiameter");
  * used for command-line overrides. Also "version" (1.0/1.1) and "Replace4",
  * "SingleTibia", "NewHindFootFlat", "NewHallux". Flags take

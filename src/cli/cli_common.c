@@ -14,11 +14,12 @@
 enum {
     S_SETTINGS = CLI_SETTINGS_ID, S_MODEL, S_SET, S_HINDFOOT_FLAT, S_USE_FLOOR_FF,
     S_MARKER_DIAMETER, S_NO_REPLACE4, S_REPLACE4, S_SINGLE_TIBIA,
-    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL
+    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL, S_SUBJECT
 };
 
 const cli_opt cli_settings_opts[] = {
     {"settings", 0, CLI_VALUE, S_SETTINGS},
+    {"subject", 0, CLI_VALUE, S_SUBJECT},
     {"model", 0, CLI_VALUE, S_MODEL},
     {"set", 0, CLI_VALUE, S_SET},
     {"hindfoot-flat", 0, CLI_VALUE, S_HINDFOOT_FLAT},
@@ -69,8 +70,9 @@ static int set_sides(ofm_settings *s, const char *lname, const char *rname,
     return OFM_OK;
 }
 
-int cli_settings_option(cli_settings_state *st, int id, const char *name,
-                        const char *v, const char **file, ofm_error *err)
+int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
+                        const char *name, const char *v, const char **file,
+                        ofm_error *err)
 {
     static const struct {
         int id;
@@ -91,11 +93,24 @@ int cli_settings_option(cli_settings_state *st, int id, const char *name,
     switch (id) {
     case S_SETTINGS: {
         ofm_settings f;
+        char note[512];
         ofm_settings_init(&f);
-        int rc = ofm_settings_load(v, &f, err);
+        int rc = ofm_settings_load_noted(v, &f, note, sizeof note, err);
         if (rc)
             return rc;
+        if (note[0])
+            fprintf(stderr, "ofm %s: note: %s: not used by the model: %s\n", cmd, v, note);
         ofm_settings_merge(&st->files, &f); /* a later file wins */
+        *file = v;
+        return OFM_OK;
+    }
+    case S_SUBJECT: {
+        char note[1024];
+        int rc = ofm_settings_load_mp(v, &st->subject, note, sizeof note, err);
+        if (rc)
+            return rc;
+        if (note[0]) /* once per file, not per trial */
+            fprintf(stderr, "ofm %s: note: %s: %s\n", cmd, v, note);
         *file = v;
         return OFM_OK;
     }
@@ -239,10 +254,12 @@ void cli_unmake_dirs(const char *path, int made)
 
 void cli_settings_usage(FILE *f)
 {
-    fputs("settings options (command line > --settings files > the C3D's\n"
-          "PROCESSING group; names and units: docs/settings.md):\n"
+    fputs("settings options (command line > --settings files > --subject file >\n"
+          "the C3D's PROCESSING group; names and units: docs/settings.md):\n"
           "  --settings FILE           openOFM settings.yml (subject_params:,\n"
           "                            processing:); repeatable, a later file wins\n"
+          "  --subject FILE.mp         Vicon subject file ($Name = value), under\n"
+          "                            --settings files and flags\n"
           "  --model 1.0|1.1           model version (default 1.0, Vicon's plug-in);\n"
           "                            --version 1.0|1.1 is an alias\n"
           "  --set NAME=VALUE          any subject value or option by its PROCESSING\n"

@@ -43,8 +43,9 @@ void cli_settings_state_init(cli_settings_state *st);
 /* One settings flag (id from cli_settings_opts, name as typed, value NULL
  * for a switch). *file is set to the file a --settings or --subject flag
  * read. 0, or OFM_EUSAGE / the file's error with err saying which. */
-int cli_settings_option(cli_settings_state *st, int id, const char *name,
-                        const char *value, const char **file, ofm_error *err);
+int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
+                        const char *name, const char *value, const char **file,
+                        ofm_error *err);
 
 /* out = subject file < settings files < flags (docs/settings.md). */
 void cli_settings_resolve(const cli_settings_state *st, ofm_settings *out);

@@ -98,7 +98,7 @@ static int dispatch(cli_cmd *c, cli_settings_state *st, const cli_opt *o,
         ofm_error err;
         ofm_error_clear(&err);
         const char *file = NULL;
-        if (cli_settings_option(st, o->id, typed, value, &file, &err) != OFM_OK)
+        if (cli_settings_option(st, c->name, o->id, typed, value, &file, &err) != OFM_OK)
             return cli_fail(c->name, err.code ? err.code : OFM_EUSAGE, "%s", err.msg);
         if (file && c->ninputs < CLI_MAX_INPUTS)
             c->inputs[c->ninputs++] = file;

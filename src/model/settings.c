@@ -243,9 +243,11 @@ static int parse_number(const char *v, double *out)
 
 static int parse_flag(const char *v, int *out)
 {
-    static const char *const yes[] = {"true", "yes", "on", "y"};
-    static const char *const no[] = {"false", "no", "off", "n"};
-    for (size_t i = 0; i < 4; i++) {
+    /* YAML 1.1's booleans, as PyYAML (openOFM's reader) resolves them: y
+     * and n are strings there, so not booleans here either */
+    static const char *const yes[] = {"true", "yes", "on"};
+    static const char *const no[] = {"false", "no", "off"};
+    for (size_t i = 0; i < 3; i++) {
         if (eq_nocase(v, yes[i]))
             return *out = 1, 0;
         if (eq_nocase(v, no[i]))
@@ -296,8 +298,12 @@ static int set_entry(ofm_settings *s, const entry *e, const char *value,
     case K_FLAG:
         if (parse_flag(value, flag_of(s, e)) != 0)
             return ofm_error_set(err, OFM_EUSAGE,
-                                 "%s: '%s' is not true/false/yes/no/1/0",
-                                 e->name, value);
+                                 "%s: '%s' is not true/false/yes/no/on/off/1/0%s",
+                                 e->name, value,
+                                 eq_nocase(value, "y") || eq_nocase(value, "n")
+                                     ? " (y and n are strings in YAML 1.1, as "
+                                       "PyYAML reads them)"
+                                     : "");
         return OFM_OK;
     case K_VERSION:
         if (parse_version(value, &s->version) != 0)
@@ -333,7 +339,34 @@ int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
 typedef struct load_ctx {
     ofm_settings *s;
     int seen[NENTRIES]; /* line where each entry was set, 0 = not yet */
+    char *note;         /* names accepted but not used, or NULL */
+    size_t note_size;
 } load_ctx;
+
+/* Names openOFM's settings files, and Vicon's subject values, carry that
+ * the foot model does not use: accepted with a note, not rejected. */
+static const char *const NOT_USED[] = {
+    "Bodymass", "Height", "LSoleDelta", "RSoleDelta", "LAnkleAbAdd", "RAnkleAbAdd",
+    "HeadOffset", "ShoulderOffset", "LShoulderOffset", "RShoulderOffset",
+    "LElbowWidth", "RElbowWidth", "LWristWidth", "RWristWidth", "LHandThickness",
+    "RHandThickness"};
+
+static int not_used(const char *name)
+{
+    for (size_t i = 0; i < sizeof NOT_USED / sizeof NOT_USED[0]; i++)
+        if (eq_nocase(NOT_USED[i], name))
+            return 1;
+    return 0;
+}
+
+static void note_name(load_ctx *ctx, const char *name)
+{
+    if (!ctx->note || !ctx->note_size)
+        return;
+    size_t n = strlen(ctx->note);
+    if (n + 2 < ctx->note_size)
+        snprintf(ctx->note + n, ctx->note_size - n, "%s%s", n ? ", " : "", name);
+}
 
 static int on_entry(void *vctx, const char *section, const char *key,
                     const char *value, int line, ofm_error *err)
@@ -365,6 +398,10 @@ static int on_entry(void *vctx, const char *section, const char *key,
         return OFM_OK; /* openOFM's switch for running inside Nexus */
     }
     const entry *e = find_entry(key);
+    if (!e && not_used(key)) {
+        note_name(ctx, key);
+        return OFM_OK;
+    }
     if (!e)
         return unknown(err, OFM_EFORMAT, what, key);
     size_t idx = (size_t)(e - table);
@@ -385,6 +422,15 @@ enum { SETTINGS_MAX_BYTES = 1 << 20 };
 int ofm_settings_parse(const char *text, size_t len, const char *name,
                        ofm_settings *s, ofm_error *err)
 {
+    return ofm_settings_parse_noted(text, len, name, s, NULL, 0, err);
+}
+
+int ofm_settings_parse_noted(const char *text, size_t len, const char *name,
+                             ofm_settings *s, char *note, size_t note_size,
+                             ofm_error *err)
+{
+    if (note && note_size)
+        note[0] = '\0';
     if (len > SETTINGS_MAX_BYTES)
         return ofm_error_set(err, OFM_EFORMAT, "%s: larger than 1 MiB, not a "
                              "settings file", name);
@@ -393,6 +439,8 @@ int ofm_settings_parse(const char *text, size_t len, const char *name,
     memset(&ctx, 0, sizeof ctx);
     ofm_settings tmp = *s;
     ctx.s = &tmp;
+    ctx.note = note;
+    ctx.note_size = note_size;
     int rc = yaml_lite_parse(text, len, name, on_entry, &ctx, err);
     if (rc == OFM_OK)
         *s = tmp;
@@ -401,6 +449,14 @@ int ofm_settings_parse(const char *text, size_t len, const char *name,
 
 int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
 {
+    return ofm_settings_load_noted(path, s, NULL, 0, err);
+}
+
+int ofm_settings_load_noted(const char *path, ofm_settings *s, char *note,
+                            size_t note_size, ofm_error *err)
+{
+    if (note && note_size)
+        note[0] = '\0';
     FILE *f = plat_fopen(path, "rb");
     if (!f)
         return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
@@ -418,7 +474,7 @@ int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
     int bad = ferror(f);
     fclose(f);
     int rc = bad ? ofm_error_set(err, OFM_EIO, "%s: read error", path)
-                 : ofm_settings_parse(buf, n, path, s, err);
+                 : ofm_settings_parse_noted(buf, n, path, s, note, note_size, err);
     free(buf);
     return rc;
 }

@@ -62,6 +62,7 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
     int in_section = 0;    /* a `section:` header was seen */
     int section_indent = -1; /* indentation of its entries, -1 = none yet */
     int section_line = 0;
+    int ended = 0;         /* line of a "..." document end, 0 = none */
     size_t pos = 0;
     int line = 0;
 
@@ -92,6 +93,14 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
         char *s = trim(buf);
         if (!*s)
             continue;
+        if (ended) /* PyYAML's safe_load reads one document */
+            return line_error(err, name, line, OFM_EFORMAT,
+                              "text after the document end '...' (one document "
+                              "only)");
+        if (strcmp(s, "...") == 0 && indent == 0) {
+            ended = line; /* document end marker: only blanks and comments follow */
+            continue;
+        }
         if (strcmp(s, "---") == 0 && indent == 0)
             continue; /* document start marker */
         if (s[0] == '-' || s[0] == '[' || s[0] == '{' || s[0] == '&' ||

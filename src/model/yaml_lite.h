@@ -2,6 +2,8 @@
  * yaml_lite.h — the YAML subset openOFM's settings.yml uses (private).
  *
  * Accepted: comments ('#' at line start or after a blank), blank lines,
+ * the document markers "---" (start) and "..." (end: only blanks and
+ * comments may follow, as PyYAML's safe_load reads one document),
  * top-level `key: value` scalars, and top-level `section:` mappings whose
  * entries are `key: value` lines indented by spaces (one level only).
  * Values may be plain or quoted ('...' or "..."). Anything else (tabs for
