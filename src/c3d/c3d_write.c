@@ -72,10 +72,12 @@ static void put_f32_at(uint8_t *p, float f)
 {
     uint32_t u;
     memcpy(&u, &f, sizeof u);
-    p[0] = (uint8_t)u;
-    p[1] = (uint8_t)(u >> 8);
-    p[2] = (uint8_t)(u >> 16);
-    p[3] = (uint8_t)(u >> 24);
+    /* little-endian bytes built in a local array and copied at once: the
+     * compiler turns this into one 32-bit store on a little-endian CPU
+     * (four byte stores otherwise, the encoder's largest cost) */
+    const uint8_t b[4] = {(uint8_t)u, (uint8_t)(u >> 8), (uint8_t)(u >> 16),
+                          (uint8_t)(u >> 24)};
+    memcpy(p, b, sizeof b);
 }
 
 static void put_bytes(wbuf *w, const void *s, size_t n)
@@ -641,7 +643,13 @@ static void encode_frames(const denc *e, size_t f0, size_t f1, const float *extr
                 smp = xrow + (size_t)(-1 - s) * 4;
                 word = c3d_word_from_residual(smp[3], e->as);
             }
+            /* valid: a residual >= 0 and finite coordinates (a NaN/inf
+             * sample from the API is stored as invalid, as read) */
             int ok = smp[3] >= 0;
+            if (ok && !(isfinite(smp[0]) && isfinite(smp[1]) && isfinite(smp[2]))) {
+                ok = 0;
+                word = -1.0f;
+            }
             put_f32_at(d, ok ? smp[0] : 0.0f);
             put_f32_at(d + 4, ok ? smp[1] : 0.0f);
             put_f32_at(d + 8, ok ? smp[2] : 0.0f);

@@ -12,9 +12,8 @@
  */
 #include "ofm/model.h"
 
-#include "platform/platform.h"
+#include "c3d/c3d_file.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -188,30 +187,14 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
 int ofm_settings_load_mp(const char *path, ofm_settings *s, char *note,
                          size_t note_size, ofm_error *err)
 {
-    FILE *f = plat_fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
-    plat_stat st;
-    if (plat_stat_file(f, &st) == 0 && st.kind == PLAT_DIR) {
-        fclose(f);
-        return ofm_error_set(err, OFM_EIO, "%s: is a folder, not a subject file", path);
-    }
-    char *buf = malloc(MP_MAX_BYTES + 1);
-    if (!buf) {
-        fclose(f);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    }
-    size_t n = fread(buf, 1, MP_MAX_BYTES + 1, f);
-    int bad = ferror(f);
-    fclose(f);
-    int rc;
-    if (bad)
-        rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
-    else if (n > MP_MAX_BYTES)
-        rc = ofm_error_set(err, OFM_EFORMAT, "%s: larger than %u bytes: not a subject "
-                           "file", path, MP_MAX_BYTES);
-    else
-        rc = ofm_settings_parse_mp(buf, n, path, s, note, note_size, err);
+    char *buf;
+    size_t n;
+    if (note && note_size)
+        note[0] = '\0';
+    int rc = ofm_input_read(path, MP_MAX_BYTES, "subject", &buf, &n, err);
+    if (rc)
+        return rc;
+    rc = ofm_settings_parse_mp(buf, n, path, s, note, note_size, err);
     free(buf);
     return rc;
 }
