@@ -72,6 +72,14 @@ run 0 "$OFM" process --static="$S" --dynamic="$D" -o p.c3d
 run 0 "$OFM" compare --channels=LHFTBA w.c3d p.c3d;  has out "LHFTBA"
 run 0 "$OFM" plot w.c3d --output=w.svg --side=left --model=1.0; [ -s w.svg ] && ok || bad "plot --output="
 
+# the CSV: a scalar channel is the one column NAME (docs/outputs.md)
+head -1 w.csv | tr ',' '\n' >w.cols
+grep -qx "LArchHeightIndex" w.cols && grep -qx "RArchHeightIndex" w.cols && ok || bad "CSV lacks the column LArchHeightIndex"
+grep -q "ArchHeightIndex_" w.cols && bad "CSV still has ArchHeightIndex_X/_Y/_Z" || ok
+grep -qx "LHFTBA_X" w.cols && ok || bad "CSV lacks LHFTBA_X"
+# every row has as many cells as the header
+awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' w.csv && ok || bad "CSV rows and header differ in width"
+
 # ---- the model version: --model, --version VALUE alias, --version alone ---------
 run 0 "$OFM" static "$S" -o c11a --model 1.1;      has c11a "version = 1.1"
 run 0 "$OFM" static "$S" -o c11b --version 1.1;    same c11a c11b "--version 1.1 = --model 1.1"

@@ -64,11 +64,11 @@ static void test_csv(void)
     ofm_error_clear(&err);
     CHECK_MSG(ofm_outputs_write_csv(o, path, &err) == 0, "%s", err.msg);
     const char *want =
-        "frame,RTIBA_X,RTIBA_Y,RTIBA_Z,LArchHeightIndex_X,LArchHeightIndex_Y,"
-        "LArchHeightIndex_Z,RD1M0_X,RD1M0_Y,RD1M0_Z\n"
-        "191,1.5,-2.25,0.333333333,,,,100,200,300\n"
-        "192,,5,6,,,,1000.5,,3\n"
-        "193,7e-12,8e+20,-9,,,18.5,-24.125,751.25,77.75\n";
+        /* a scalar channel is one column, its name alone (docs/outputs.md) */
+        "frame,RTIBA_X,RTIBA_Y,RTIBA_Z,LArchHeightIndex,RD1M0_X,RD1M0_Y,RD1M0_Z\n"
+        "191,1.5,-2.25,0.333333333,,100,200,300\n"
+        "192,,5,6,,1000.5,,3\n"
+        "193,7e-12,8e+20,-9,18.5,-24.125,751.25,77.75\n";
     const char *got = slurp(path);
     CHECK(got != NULL);
     if (got)

@@ -59,19 +59,6 @@ static void group_event(const ofm_c3d *c, size_t i, char ctx[64], char label[64]
 
 /* ---- JSON --------------------------------------------------------------- */
 
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p < 0x20 || *p >= 0x7f)
-            fprintf(f, "\\u%04x", *p);   /* bytes read as Latin-1 */
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
-}
 
 static void json_num(FILE *f, double v)
 {
@@ -84,7 +71,7 @@ static void json_num(FILE *f, double v)
 static void info_json(const ofm_c3d *c, const char *path, FILE *f)
 {
     fputs("{\"file\": ", f);
-    json_str(f, path);
+    ofm_json_string(f, path);
     fprintf(f, ", \"processor\": \"%s\", \"data_format\": \"%s\", \"point_scale\": ",
             proc_name(c->processor), c->is_float ? "float" : "integer");
     json_num(f, c->point_scale);
@@ -92,7 +79,7 @@ static void info_json(const ofm_c3d *c, const char *path, FILE *f)
     if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
         units[0] = '\0';
     fputs(", \"units\": ", f);
-    json_str(f, units);
+    ofm_json_string(f, units);
     fprintf(f, ", \"points\": %zu, \"frames\": %zu, \"first_frame\": %ld, \"point_rate\": ",
             c->npoints, c->nframes, c->first_frame);
     json_num(f, c->point_rate);
@@ -104,18 +91,18 @@ static void info_json(const ofm_c3d *c, const char *path, FILE *f)
     for (size_t i = 0; i < c->npoints; i++) {
         if (i)
             fputs(", ", f);
-        json_str(f, c->point_labels[i]);
+        ofm_json_string(f, c->point_labels[i]);
     }
     fputs("], \"analog_labels\": [", f);
     for (size_t i = 0; i < c->nanalog; i++) {
         if (i)
             fputs(", ", f);
-        json_str(f, c->analog_labels[i]);
+        ofm_json_string(f, c->analog_labels[i]);
     }
     fputs("], \"events\": [", f);
     for (size_t i = 0; i < c->nevents; i++) {
         fputs(i ? ", {\"label\": " : "{\"label\": ", f);
-        json_str(f, c->events[i].label);
+        ofm_json_string(f, c->events[i].label);
         fputs(", \"time\": ", f);
         json_num(f, c->events[i].time);
         fprintf(f, ", \"display\": %d}", c->events[i].display);
@@ -127,9 +114,9 @@ static void info_json(const ofm_c3d *c, const char *path, FILE *f)
         double secs;
         group_event(c, i, ctx, label, &secs);
         fputs(i ? ", {\"context\": " : "{\"context\": ", f);
-        json_str(f, ctx);
+        ofm_json_string(f, ctx);
         fputs(", \"label\": ", f);
-        json_str(f, label);
+        ofm_json_string(f, label);
         fputs(", \"time\": ", f);
         json_num(f, secs);
         fputc('}', f);
@@ -138,17 +125,17 @@ static void info_json(const ofm_c3d *c, const char *path, FILE *f)
     for (size_t g = 0; g < c->ngroups; g++) {
         if (g)
             fputs(", ", f);
-        json_str(f, c->groups[g].name);
+        ofm_json_string(f, c->groups[g].name);
         fputs(": [", f);
         for (size_t k = 0; k < c->groups[g].nparams; k++) {
             if (k)
                 fputs(", ", f);
-            json_str(f, c->groups[g].params[k].name);
+            ofm_json_string(f, c->groups[g].params[k].name);
         }
         fputc(']', f);
     }
     fputs("}, \"warning\": ", f);
-    json_str(f, ofm_c3d_warning(c));
+    ofm_json_string(f, ofm_c3d_warning(c));
     fputs("}\n", f);
 }
 

@@ -12,6 +12,7 @@
 #include "ofm/c3d.h"
 #include "ofm/compare.h"
 #include "ofm/error.h"
+#include "util/text.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -113,20 +114,6 @@ static const char *comp_suffix(const row *r)
     return r->comp == 'X' ? " X" : r->comp == 'Y' ? " Y" : r->comp == 'Z' ? " Z" : "";
 }
 
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            fprintf(f, "\\%c", c);
-        else if (c < 0x20)
-            fprintf(f, "\\u%04x", c);
-        else
-            fputc(c, f);
-    }
-    fputc('"', f);
-}
 
 static void json_num(FILE *f, double v)
 {
@@ -284,18 +271,18 @@ int cmd_compare(int argc, char **argv)
     double mrm = nrm ? srm / (double)nrm : NAN, mnr = nnr ? snr / (double)nnr : NAN;
     if (json) {
         printf("{\"a\": ");
-        json_str(stdout, pa);
+        ofm_json_string(stdout, pa);
         printf(", \"b\": ");
-        json_str(stdout, pb);
+        ofm_json_string(stdout, pb);
         printf(", \"channels\": [");
         for (size_t i = 0; i < nrows; i++) {
             const row *r = &rows[i];
             char comp[2] = {r->comp == 'S' ? 0 : r->comp, 0};
             printf("%s\n  {\"name\": ", i ? "," : "");
-            json_str(stdout, r->name);
+            ofm_json_string(stdout, r->name);
             printf(", \"component\": ");
             if (comp[0])
-                json_str(stdout, comp);
+                ofm_json_string(stdout, comp);
             else
                 printf("null");
             printf(", \"frames\": %zu, \"rmse\": ", r->d.n);
@@ -316,7 +303,7 @@ int cmd_compare(int argc, char **argv)
         printf(", \"worst_rmse\": ");
         if (wrm >= 0) {
             printf("{\"name\": ");
-            json_str(stdout, rows[iw].name);
+            ofm_json_string(stdout, rows[iw].name);
             if (rows[iw].comp == 'S')
                 printf(", \"component\": null, \"rmse\": ");
             else
@@ -329,7 +316,7 @@ int cmd_compare(int argc, char **argv)
         printf(", \"worst_nrmse\": ");
         if (wnr >= 0) {
             printf("{\"name\": ");
-            json_str(stdout, rows[inw].name);
+            ofm_json_string(stdout, rows[inw].name);
             if (rows[inw].comp == 'S')
                 printf(", \"component\": null, \"nrmse\": ");
             else

@@ -10,6 +10,7 @@
 #include "cli/cli_opt.h"
 #include "ofm/c3d.h"
 #include "ofm/gait.h"
+#include "util/text.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -34,20 +35,6 @@ static const char *source_name(ofm_event_source s)
     return s == OFM_SOURCE_KINEMATIC ? "kinematic" : s == OFM_SOURCE_FORCE ? "force" : "file";
 }
 
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            fprintf(f, "\\%c", ch);
-        else if (ch < 0x20)
-            fprintf(f, "\\u%04x", ch);
-        else
-            fputc(ch, f);
-    }
-    fputc('"', f);
-}
 
 static void print_events(const ofm_events *ev, int json)
 {
@@ -56,9 +43,9 @@ static void print_events(const ofm_events *ev, int json)
         for (size_t i = 0; i < ev->n; i++) {
             const ofm_event *e = &ev->ev[i];
             printf("%s{\"context\": ", i ? ", " : "");
-            json_str(stdout, ofm_event_context_name(e->context));
+            ofm_json_string(stdout, ofm_event_context_name(e->context));
             printf(", \"label\": ");
-            json_str(stdout, e->label);
+            ofm_json_string(stdout, e->label);
             printf(", \"time\": %.6f, \"frame\": %ld, \"icon_id\": %d, \"source\": \"%s\"}",
                    e->time, e->frame, e->icon_id, source_name(e->source));
         }

@@ -16,6 +16,7 @@
 #include "ofm/error.h"
 #include "ofm/model.h"
 #include "platform/platform.h"
+#include "util/text.h"
 
 #include <errno.h>
 #include <math.h>
@@ -545,20 +546,6 @@ static void json_num(FILE *f, double x)
         fputs("null", f);
 }
 
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            fprintf(f, "\\%c", ch);
-        else if (ch < 0x20)
-            fprintf(f, "\\u%04x", ch);
-        else
-            fputc(ch, f);
-    }
-    fputc('"', f);
-}
 
 static void print_json(FILE *f, const subject *subs, size_t n, double mean,
                        const subject *worst_s, double max_nrmse, int pass,
@@ -569,10 +556,10 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
         const subject *s = &subs[i];
         fputs(i ? ",\n    {" : "\n    {", f);
         fputs("\"name\": ", f);
-        json_str(f, s->name);
+        ofm_json_string(f, s->name);
         if (s->rc != OFM_OK) {
             fputs(", \"error\": ", f);
-            json_str(f, s->error);
+            ofm_json_string(f, s->error);
             fputs("}", f);
             continue;
         }
@@ -585,7 +572,7 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
             const row *r = &s->rows[j];
             fputs(j ? ",\n      {" : "\n      {", f);
             fputs("\"name\": ", f);
-            json_str(f, r->name);
+            ofm_json_string(f, r->name);
             fprintf(f, ", \"computed\": %s, \"components\": [",
                     r->ours_missing ? "false" : "true");
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
@@ -616,9 +603,9 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
     if (worst_s && worst_s->worst) {
         const row *r = worst_s->worst;
         fputs("{\"subject\": ", f);
-        json_str(f, worst_s->name);
+        ofm_json_string(f, worst_s->name);
         fputs(", \"channel\": ", f);
-        json_str(f, r->name);
+        ofm_json_string(f, r->name);
         if (r->scalar)
             fputs(", \"axis\": null, \"nrmse\": ", f);
         else

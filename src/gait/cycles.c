@@ -5,6 +5,7 @@
 #include "gait/gait_stats.h"
 #include "util/outfile.h"
 #include "ofm/compare.h"
+#include "util/text.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -638,20 +639,6 @@ int ofm_cycles_write_discrete_csv(const ofm_cycles *s, const char *path,
     return outfile_commit(&o, err);
 }
 
-static void json_string(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            fprintf(f, "\\%c", ch);
-        else if (ch < 0x20)
-            fprintf(f, "\\u%04x", ch);
-        else
-            fputc(ch, f);
-    }
-    fputc('"', f);
-}
 
 static void json_number(FILE *f, double v)
 {
@@ -668,11 +655,11 @@ int ofm_cycles_write_json(const ofm_cycles *s, FILE *f)
     for (size_t t = 0; t < s->ntrials; t++) {
         fputs(t ? ", " : "", f);
         fputs("{\"name\": ", f);
-        json_string(f, s->trials[t].name);
+        ofm_json_string(f, s->trials[t].name);
         fputs(", \"subject\": ", f);
-        json_string(f, s->trials[t].subject);
+        ofm_json_string(f, s->trials[t].subject);
         fputs(", \"options\": ", f);
-        json_string(f, s->trials[t].options);
+        ofm_json_string(f, s->trials[t].options);
         fprintf(f, ", \"first_frame\": %ld, \"frames\": %zu, \"rate\": %g}",
                 s->trials[t].first_frame, s->trials[t].nframes,
                 s->trials[t].rate);
@@ -682,7 +669,7 @@ int ofm_cycles_write_json(const ofm_cycles *s, FILE *f)
         const ofm_cycle *cy = &s->cycles[i];
         fputs(i ? ",\n  " : "\n  ", f);
         fputs("{\"trial\": ", f);
-        json_string(f, s->trials[cy->trial].name);
+        ofm_json_string(f, s->trials[cy->trial].name);
         fprintf(f, ", \"side\": \"%s\", \"cycle\": %d, \"foot_strike\": %ld, "
                    "\"next_foot_strike\": %ld, \"foot_off\": ",
                 side_name(cy->side), cy->number, cy->strike, cy->next_strike);
@@ -704,11 +691,11 @@ int ofm_cycles_write_json(const ofm_cycles *s, FILE *f)
         const ofm_cycle *cy = &s->cycles[x->cycle];
         fputs(i ? ",\n  " : "\n  ", f);
         fputs("{\"trial\": ", f);
-        json_string(f, s->trials[cy->trial].name);
+        ofm_json_string(f, s->trials[cy->trial].name);
         fprintf(f, ", \"side\": \"%s\", \"cycle\": %d, \"channel\": \"%s\", "
                    "\"reason\": ",
                 side_name(cy->side), cy->number, channel_names[x->channel]);
-        json_string(f, x->reason);
+        ofm_json_string(f, x->reason);
         fputs("}", f);
     }
     fputs("],\n \"spatiotemporal\": {", f);

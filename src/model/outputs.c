@@ -108,7 +108,10 @@ int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
     fputs("frame", f);
     for (size_t c = 0; c < o->nchannels; c++) {
         const char *n = o->channels[c].name;
-        fprintf(f, ",%s_X,%s_Y,%s_Z", n, n, n);
+        if (o->channels[c].kind == OFM_OUT_SCALAR) /* one value: one column */
+            fprintf(f, ",%s", n);
+        else
+            fprintf(f, ",%s_X,%s_Y,%s_Z", n, n, n);
     }
     return fputc('\n', f) == EOF ? -1 : 0;
 }
@@ -123,7 +126,7 @@ int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
     for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
         len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
         for (size_t c = 0; c < o->nchannels; c++)
-            for (int k = 0; k < 3; k++) {
+            for (int k = o->channels[c].kind == OFM_OUT_SCALAR ? 2 : 0; k < 3; k++) {
                 if (sizeof buf - len < OFM_FMT_G_SIZE + 2) {
                     fwrite(buf, 1, len, f);
                     len = 0;

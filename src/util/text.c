@@ -90,3 +90,54 @@ int ofm_text_fputs(const char *s, FILE *f)
     }
     return 0;
 }
+
+/* Length (1..4) of the valid UTF-8 sequence at p with its code point in
+ * *cp, or 0 when the byte at p does not start one. */
+static size_t utf8_len(const unsigned char *p, unsigned long *cp)
+{
+    unsigned c = p[0];
+    if (c < 0x80) {
+        *cp = c;
+        return 1;
+    }
+    if (c < 0xc2 || c > 0xf4)
+        return 0; /* continuation byte, overlong lead, > U+10FFFF */
+    size_t n = c >= 0xf0 ? 4 : c >= 0xe0 ? 3 : 2;
+    unsigned long v = c & (n == 2 ? 0x1f : n == 3 ? 0x0f : 0x07);
+    for (size_t i = 1; i < n; i++) {
+        if ((p[i] & 0xc0) != 0x80)
+            return 0; /* also stops at the NUL */
+        v = (v << 6) | (p[i] & 0x3f);
+    }
+    if ((n == 3 && v < 0x800) || (n == 4 && v < 0x10000) || v > 0x10ffff ||
+        (v >= 0xd800 && v <= 0xdfff))
+        return 0; /* overlong, out of range, UTF-16 surrogate */
+    *cp = v;
+    return n;
+}
+
+int ofm_json_string(FILE *f, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    if (fputc('"', f) == EOF)
+        return EOF;
+    while (*p) {
+        unsigned long cp;
+        size_t n = utf8_len(p, &cp);
+        int bad;
+        if (n == 0) { /* not UTF-8: the byte as Latin-1 */
+            bad = fprintf(f, "\\u00%c%c", hex[*p >> 4], hex[*p & 15]) < 0;
+            n = 1;
+        } else if (cp == '"' || cp == '\\') {
+            bad = fprintf(f, "\\%c", (int)cp) < 0;
+        } else if (cp < 0x20 || (cp >= 0x7f && cp < 0xa0)) {
+            bad = fprintf(f, "\\u%04lx", cp) < 0;
+        } else {
+            bad = fwrite(p, 1, n, f) != n;
+        }
+        if (bad)
+            return EOF;
+        p += n;
+    }
+    return fputc('"', f) == EOF ? EOF : 0;
+}

@@ -30,4 +30,12 @@ size_t ofm_text_escape(char *buf, size_t size, const char *s);
 /* 1 when s would be written unchanged. */
 int ofm_text_is_plain(const char *s);
 
+/* s as a JSON string, quotes included: the one JSON string writer of every
+ * --json output. Valid UTF-8 is kept; '"' and '\\' are escaped; control
+ * characters (C0, DEL, C1) become \u00XX; a byte that is not part of valid
+ * UTF-8 (a Latin-1 file name, a cut sequence) becomes \u00XX of the byte,
+ * read as Latin-1, so the output always parses (json.load). Returns 0, or
+ * EOF on a write error. */
+int ofm_json_string(FILE *f, const char *s);
+
 #endif
