@@ -7,6 +7,7 @@
 #include "geom/geom.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -302,10 +303,47 @@ void ofm_qpairs_add(ofm_qpairs *qp, const ofm_pts *p)
     qp->used += n;
 }
 
-static int cmp_float(const void *a, const void *b)
+/* The k-th smallest of v[0..m) (0-based), v reordered so that v[0..k)
+ * holds the k smallest: Hoare's selection with a median-of-three pivot,
+ * O(m) on average where sorting was O(m log m). The values are finite
+ * distances (never -0), so equal values are equal bits and the result is
+ * what a sort would put at v[k]. */
+static float select_kth(float *v, size_t m, size_t k)
 {
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
+    ptrdiff_t lo = 0, hi = (ptrdiff_t)m - 1, kk = (ptrdiff_t)k;
+    while (hi > lo) {
+        ptrdiff_t mid = lo + (hi - lo) / 2;
+        float t;
+#define QSWAP(a, b) (t = v[a], v[a] = v[b], v[b] = t)
+        if (v[mid] < v[lo])
+            QSWAP(mid, lo);
+        if (v[hi] < v[lo])
+            QSWAP(hi, lo);
+        if (v[hi] < v[mid])
+            QSWAP(hi, mid);
+        float pivot = v[mid];
+        ptrdiff_t i = lo, j = hi;
+        while (i <= j) {
+            while (v[i] < pivot)
+                i++;
+            while (v[j] > pivot)
+                j--;
+            if (i <= j) {
+                QSWAP(i, j);
+                i++;
+                j--;
+            }
+        }
+#undef QSWAP
+        /* v[lo..j] <= pivot <= v[i..hi], and v[j+1..i-1] == pivot */
+        if (kk <= j)
+            hi = j;
+        else if (kk >= i)
+            lo = i;
+        else
+            return v[kk];
+    }
+    return v[kk];
 }
 
 /* Median of the finite values of d[0..n) (NaN when none); tmp: n floats. */
@@ -317,8 +355,14 @@ static double median(const float *d, size_t n, float *tmp)
             tmp[m++] = d[i];
     if (!m)
         return NAN;
-    qsort(tmp, m, sizeof *tmp, cmp_float);
-    return m % 2 ? tmp[m / 2] : ((double)tmp[m / 2 - 1] + tmp[m / 2]) / 2;
+    float upper = select_kth(tmp, m, m / 2);
+    if (m % 2)
+        return upper;
+    float lower = tmp[0]; /* the largest of the m/2 smallest */
+    for (size_t i = 1; i < m / 2; i++)
+        if (tmp[i] > lower)
+            lower = tmp[i];
+    return ((double)lower + upper) / 2;
 }
 
 int ofm_qpairs_finish(ofm_qpairs *qp, ofm_quality *q, ofm_error *err)
