@@ -7,6 +7,7 @@
  * unlabelled '*N' points), a synthetic file with a repeated label, a
  * subject prefix, an invalid sample and a non-finite one, and blocks that
  * start inside the trial. Bad frame ranges and units fail the same way.
+ * Also: ofm_side_name gives what snprintf gave, truncation included.
  */
 #include "ofm/c3d.h"
 #include "ofm/model.h"
@@ -102,8 +103,30 @@ static void synthetic(void)
     ofm_c3d_free(c);
 }
 
+/* ofm_side_name (written by hand for speed) gives what snprintf gave. */
+static void side_names(void)
+{
+    char buf[32], want[32];
+    const char *names[] = {"ANK", "@PEL0", "@", "", "HFplantar"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        for (int side = 0; side < 2; side++)
+            for (size_t size = 1; size <= 8; size++) {
+                if (names[i][0] == '@')
+                    snprintf(want, size, "%s", names[i] + 1);
+                else
+                    snprintf(want, size, "%c%s", side == OFM_LEFT ? 'L' : 'R',
+                             names[i]);
+                memset(buf, 'x', sizeof buf);
+                ofm_side_name(buf, size, side, names[i]);
+                CHECK_MSG(strcmp(buf, want) == 0 && buf[size] == 'x',
+                          "side %d '%s' in %zu bytes: '%s', want '%s'", side,
+                          names[i], size, buf, want);
+            }
+}
+
 int main(void)
 {
+    side_names();
     synthetic();
     if (!test_shared_dir())
         test_skip("no shared data: set OFM_SHARED or put the shared folder "

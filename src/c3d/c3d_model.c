@@ -124,10 +124,18 @@ ofm_c3d *ofm_c3d_new(size_t nframes, double point_rate, long first_frame)
 
 /* ---- look-up ------------------------------------------------------------ */
 
+/* ASCII case folding without a locale call per character: C3D group and
+ * parameter names are ASCII (the C3D specification); any other byte
+ * compares as itself, whatever the process's locale. */
+static int ascii_upper(unsigned char c)
+{
+    return c >= 'a' && c <= 'z' ? c - ('a' - 'A') : c;
+}
+
 static int name_eq(const char *a, const char *b)
 {
     for (; *a && *b; a++, b++)
-        if (toupper((unsigned char)*a) != toupper((unsigned char)*b))
+        if (ascii_upper((unsigned char)*a) != ascii_upper((unsigned char)*b))
             return 0;
     return *a == *b;
 }

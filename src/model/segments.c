@@ -9,12 +9,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* (snprintf's "%c%s" and "%s" by hand: this runs for every look-up) */
 const char *ofm_side_name(char *buf, size_t size, int side, const char *name)
 {
+    size_t n = 0;
+    if (size == 0)
+        return buf;
     if (name[0] == '@')
-        snprintf(buf, size, "%s", name + 1);
-    else
-        snprintf(buf, size, "%c%s", side == OFM_LEFT ? 'L' : 'R', name);
+        name++;
+    else if (size > 1)
+        buf[n++] = side == OFM_LEFT ? 'L' : 'R';
+    while (*name && n + 1 < size)
+        buf[n++] = *name++;
+    buf[n] = '\0';
     return buf;
 }
 
@@ -36,7 +43,7 @@ void ofm_pts_free(ofm_pts *p)
 double *ofm_pts_get(const ofm_pts *p, const char *name)
 {
     for (size_t i = 0; i < p->n; i++)
-        if (strcmp(p->name[i], name) == 0)
+        if (p->name[i][0] == name[0] && strcmp(p->name[i], name) == 0)
             return p->xyz[i];
     return NULL;
 }
@@ -139,7 +146,7 @@ void ofm_segs_free(ofm_segs *s)
 geom_frame *ofm_segs_get(const ofm_segs *s, const char *name)
 {
     for (size_t i = 0; i < s->n; i++)
-        if (strcmp(s->name[i], name) == 0)
+        if (s->name[i][0] == name[0] && strcmp(s->name[i], name) == 0)
             return s->f[i];
     return NULL;
 }
