@@ -7,8 +7,8 @@
  */
 #include "ofm/model.h"
 
+#include "c3d/c3d_file.h"
 #include "model/yaml_lite.h"
-#include "platform/platform.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -401,24 +401,12 @@ int ofm_settings_parse(const char *text, size_t len, const char *name,
 
 int ofm_settings_load(const char *path, ofm_settings *s, ofm_error *err)
 {
-    FILE *f = plat_fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
-    plat_stat st;
-    if (plat_stat_file(f, &st) == 0 && st.kind == PLAT_DIR) {
-        fclose(f);
-        return ofm_error_set(err, OFM_EIO, "%s: is a folder, not a settings file", path);
-    }
-    char *buf = malloc(SETTINGS_MAX_BYTES + 1);
-    if (!buf) {
-        fclose(f);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    }
-    size_t n = fread(buf, 1, SETTINGS_MAX_BYTES + 1, f);
-    int bad = ferror(f);
-    fclose(f);
-    int rc = bad ? ofm_error_set(err, OFM_EIO, "%s: read error", path)
-                 : ofm_settings_parse(buf, n, path, s, err);
+    char *buf;
+    size_t n;
+    int rc = ofm_input_read(path, SETTINGS_MAX_BYTES, "settings", &buf, &n, err);
+    if (rc)
+        return rc;
+    rc = ofm_settings_parse(buf, n, path, s, err);
     free(buf);
     return rc;
 }
