@@ -6,11 +6,13 @@
 #            linked (file, ldd), `ofm demo` runs from an empty folder, and a C
 #            program builds against the unpacked headers and library through
 #            its openofm.pc;
-#   Windows: the MinGW-w64 cross build (build-win/, made here when absent:
-#            cmake --toolchain cmake/mingw-w64.cmake) -> cpack ->
+#   Windows: the MinGW-w64 cross build of the library and ofm.exe
+#            (build-win-pkg/: cmake --toolchain cmake/mingw-w64.cmake
+#            -DOFM_TESTS=OFF -DOFM_BENCH=OFF) -> cpack ->
 #            openofm-VERSION-win64.zip, unpacked into an empty folder, and
 #            `ofm.exe demo` run there under Wine (WINEPREFIX a temporary
-#            folder, WINEDEBUG=-all). Skipped with a message without
+#            folder, WINEDEBUG=-all); its ofm-demo/ files must equal the
+#            Linux package's byte for byte. Skipped with a message without
 #            MinGW-w64, Wine or cmake/mingw-w64.cmake.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -79,17 +81,14 @@ if [ ! -f cmake/mingw-w64.cmake ] || ! command -v x86_64-w64-mingw32-gcc >/dev/n
   echo "packages: Windows zip skipped (needs cmake/mingw-w64.cmake, gcc-mingw-w64-x86-64 and wine64)"
   exit 0
 fi
-if [ ! -f build-win/CPackConfig.cmake ]; then
-  # only what the zip holds: no tests, no benchmarks
-  cmake --toolchain cmake/mingw-w64.cmake -S . -B build-win-pkg -DCMAKE_BUILD_TYPE=Release \
-    -DOFM_TESTS=OFF -DOFM_BENCH=OFF >"$work/win-cmake.log" 2>&1 || { cat "$work/win-cmake.log"; fail "configure the MinGW build"; }
-  cmake --build build-win-pkg -j"$(nproc 2>/dev/null || echo 2)" >"$work/win-build.log" 2>&1 || { tail -n 30 "$work/win-build.log"; fail "the MinGW build"; }
-  winbuild=build-win-pkg
-else
-  cmake --build build-win -j"$(nproc 2>/dev/null || echo 2)" --target ofm ofm_shared ofm_static >"$work/win-build.log" 2>&1 ||
-    { tail -n 30 "$work/win-build.log"; fail "the MinGW build"; }
-  winbuild=build-win
-fi
+# its own build folder with only what the zip holds (no tests, no benchmarks:
+# cpack builds every target of the folder it packs)
+cmake --toolchain cmake/mingw-w64.cmake -S . -B build-win-pkg -DCMAKE_BUILD_TYPE=Release \
+  -DOFM_TESTS=OFF -DOFM_BENCH=OFF >"$work/win-cmake.log" 2>&1 ||
+  { cat "$work/win-cmake.log"; fail "configure the MinGW build"; }
+cmake --build build-win-pkg -j"$(nproc 2>/dev/null || echo 2)" >"$work/win-build.log" 2>&1 ||
+  { tail -n 30 "$work/win-build.log"; fail "the MinGW build"; }
+winbuild=build-win-pkg
 (cd "$winbuild" && cpack -G ZIP -B "$work/pkg" >"$work/cpack-win.log" 2>&1) || { cat "$work/cpack-win.log"; fail "cpack (Windows)"; }
 zip=$(ls "$work"/pkg/openofm-*-win64.zip 2>/dev/null) || fail "no openofm-*-win64.zip made"
 mkdir "$work/win" "$work/win-run"
@@ -115,4 +114,13 @@ mkdir -p "$WINEPREFIX"
 (cd "$work/win-run" && "$wine" "$wtop/bin/ofm.exe" demo >"$work/wdemo.log" 2>&1) || { cat "$work/wdemo.log"; fail "ofm.exe demo under Wine"; }
 [ -f "$work/win-run/ofm-demo/dynamic-v1.0.c3d" ] || { cat "$work/wdemo.log"; fail "ofm.exe demo wrote no ofm-demo/dynamic-v1.0.c3d"; }
 echo "packages: $(basename "$zip"): ofm.exe demo ran under Wine in an empty folder: $(grep -c . "$work/wdemo.log") lines of output"
+# the demo's outputs (C3D, CSV, calibrations) from both archives, byte for byte
+same=0
+for f in "$work"/linux-run/ofm-demo/*; do
+  b=$(basename "$f")
+  [ -f "$work/win-run/ofm-demo/$b" ] || fail "ofm.exe demo did not write $b"
+  cmp -s "$f" "$work/win-run/ofm-demo/$b" || fail "ofm-demo/$b differs between the Linux and the Windows package"
+  same=$((same + 1))
+done
+echo "packages: the $same files of ofm-demo/ are byte-identical from the Linux and the Windows package"
 echo "packages: Windows zip checked in $(( $(date +%s) - start )) s"
