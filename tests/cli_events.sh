@@ -45,4 +45,30 @@ check '[ ! -e "$T/no.c3d" ]'
 cp "$S" "$T/in.c3d"
 "$OFM" events "$T/in.c3d" -o "$T/in.c3d" 2>/dev/null; check '[ $? -eq 2 ]'
 check 'cmp -s "$S" "$T/in.c3d"'
+
+# process / batch: the walking trial's events go to the output; a trial
+# without any gets detected ones, said on stderr; --events keep|detect|none
+D=$SHARED/data/openofm/Default
+"$OFM" process --static "$D/static.c3d" --dynamic "$D/dynamic.c3d" -o "$T/p.c3d" 2>"$T/err"
+check '[ $? -eq 0 ]'
+check 'grep -q "no events in the trial: detected" "$T/err"'
+check '[ $("$OFM" events "$T/p.c3d" 2>/dev/null | grep -c " file$") -ge 4 ]'
+"$OFM" process --static "$D/static.c3d" --dynamic "$D/dynamic.c3d" -o "$T/k.c3d" --events keep 2>"$T/err"
+check '[ $? -eq 0 ] && [ ! -s "$T/err" ]'
+check '"$OFM" c3d info "$T/k.c3d" | grep -q "trial events:   0"'
+"$OFM" process --static "$D/static.c3d" --dynamic "$T/p.c3d" -o "$T/n.c3d" --events none 2>/dev/null
+check '[ $? -eq 0 ]'
+check '"$OFM" c3d info "$T/n.c3d" | grep -q "trial events:   0"'
+# the events of a trial that has them are copied as they are
+"$OFM" process --static "$D/static.c3d" --dynamic "$T/p.c3d" -o "$T/c.c3d" 2>"$T/err"
+check '[ ! -s "$T/err" ]'
+check 'diff <("$OFM" events "$T/p.c3d" 2>/dev/null) <("$OFM" events "$T/c.c3d" 2>/dev/null)'
+"$OFM" process --static "$D/static.c3d" --dynamic "$D/dynamic.c3d" -o "$T/x.c3d" --events maybe 2>"$T/err"
+check '[ $? -eq 2 ] && grep -q "keep, detect or none" "$T/err" && [ ! -e "$T/x.c3d" ]'
+mkdir -p "$T/tree/s1"; cp "$D/static.c3d" "$D/dynamic.c3d" "$T/tree/s1/"
+"$OFM" batch "$T/tree" -j 1 >/dev/null 2>"$T/err"; check '[ $? -eq 0 ]'
+check 'grep -q "gait events: [0-9]* detected in 1 trial" "$T/err"'
+check '[ $("$OFM" events "$T/tree/s1/dynamic.ofm.c3d" 2>/dev/null | grep -c " file$") -ge 4 ]'
+"$OFM" batch "$T/tree" -j 1 --events none >/dev/null 2>"$T/err"; check '[ $? -eq 0 ]'
+check '"$OFM" c3d info "$T/tree/s1/dynamic.ofm.c3d" | grep -q "trial events:   0"'
 exit $fail

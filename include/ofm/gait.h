@@ -58,6 +58,9 @@ typedef struct ofm_event {
     ofm_event_source source;
 } ofm_event;
 
+/* The most events a C3D EVENT group holds (a dimension is one byte). */
+#define OFM_EVENTS_MAX 255
+
 typedef struct ofm_events {
     size_t n;
     size_t cap;
@@ -103,8 +106,8 @@ size_t ofm_events_frames(const ofm_events *e, ofm_event_context ctx,
  * initialised here (the caller frees it, also on failure). */
 int ofm_events_read(const ofm_c3d *c, ofm_events *out, ofm_error *err);
 
-/* Replace the EVENT group's events of c by ev (in Nexus's layout) and write
- * EVENT_CONTEXT when c has none. Other groups, the header events and other
+/* Replace the EVENT group's events of c by ev (in Nexus's layout; at most
+ * OFM_EVENTS_MAX) and write EVENT_CONTEXT when c has none. Other groups, the header events and other
  * EVENT parameters are kept. */
 int ofm_events_write(ofm_c3d *c, const ofm_events *ev, ofm_error *err);
 
@@ -158,6 +161,26 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
 int ofm_events_update(const ofm_c3d *c, ofm_detect_method method, int replace,
                       ofm_events *out, size_t *ndetected, ofm_detect_info *info,
                       ofm_error *err);
+
+/* What processing does with a walking trial's events (--events). */
+typedef enum {
+    OFM_EVENTS_DEFAULT = 0, /* keep the trial's; detect (auto) when it has none */
+    OFM_EVENTS_KEEP = 1,    /* keep the trial's, never detect */
+    OFM_EVENTS_DETECT = 2,  /* detect (auto), replacing its foot strikes/offs */
+    OFM_EVENTS_NONE = 3     /* the output carries no events */
+} ofm_events_mode;
+
+/* Parse "keep", "detect", "none" (case-insensitive); 0 or -1. */
+int ofm_events_mode_parse(const char *s, ofm_events_mode *out);
+
+/* Set c's events for its processed output as mode says, in place. *nkept
+ * and *ndetected (either may be NULL) count the events kept and detected.
+ * With OFM_EVENTS_DEFAULT a trial from which nothing can be detected (or
+ * whose EVENT group cannot be read) is not an error: c is left as it is
+ * and info->note (info may be NULL) says why; with OFM_EVENTS_DETECT it
+ * is an error. */
+int ofm_events_prepare(ofm_c3d *c, ofm_events_mode mode, size_t *nkept, size_t *ndetected,
+                       ofm_detect_info *info, ofm_error *err);
 
 #ifdef __cplusplus
 }

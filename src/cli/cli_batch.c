@@ -52,12 +52,14 @@ typedef struct trial {
     trial_state state;
     char *reason;            /* skip/fail reason (malloc'd) */
     char *warning;           /* outputs warning of an ok trial, or NULL */
+    size_t events_detected;  /* gait events detected (the trial had none) */
 } trial;
 
 typedef struct batch {
     /* options */
     const char *root, *outdir, *pattern;
     int jobs, quiet, dry_run, update;
+    ofm_events_mode events;  /* --events */
     ofm_settings over;
     /* discovered */
     session *sessions;
@@ -438,9 +440,12 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
         char warning[2048];
         ofm_quality *q = NULL;
         cli_dynamic_settings(c, s->cal, &b->over, &dyn);
+        char evmsg[512];
+        rc = cli_trial_events(c, b->events, evmsg, sizeof evmsg, &t->events_detected, err);
         /* in blocks, so -j N long trials do not each hold their outputs */
-        rc = ofm_process_c3d_files_q(c, t->path, s->cal, &dyn, t->out, NULL, 0,
-                                     warning, 512, &q, err);
+        if (rc == OFM_OK)
+            rc = ofm_process_c3d_files_q(c, t->path, s->cal, &dyn, t->out, NULL, 0,
+                                         warning, 512, &q, err);
         /* the data quality's warnings (outliers) join the foot's */
         for (size_t i = 0; q && i < q->nentries; i++) {
             size_t n = strlen(warning);
@@ -560,6 +565,9 @@ static void batch_usage(FILE *f)
           "                         compared: rerun without -u after changing them)\n"
           "  -n, --dry-run          list sessions, trials and outputs; process\n"
           "                         nothing\n"
+          "  --events MODE          gait events in the outputs: keep, detect\n"
+          "                         (replace the trial's), none; default: keep,\n"
+          "                         and detect when a trial has none (a note)\n"
           "  -h, --help             this help\n"
           "\n",
           f);
@@ -637,7 +645,7 @@ static void free_batch(batch *b)
     free(b->trials);
 }
 
-enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE };
+enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE, B_EVENTS };
 
 static const cli_opt batch_opts[] = {
     {"jobs", 'j', CLI_VALUE, B_JOBS},
@@ -646,6 +654,7 @@ static const cli_opt batch_opts[] = {
     {"quiet", 'q', CLI_FLAG, B_QUIET},
     {"dry-run", 'n', CLI_FLAG, B_DRY_RUN},
     {"update", 'u', CLI_FLAG, B_UPDATE},
+    {"events", 0, CLI_VALUE, B_EVENTS},
 };
 
 static int batch_option(void *ctx, int id, const char *name, const char *v)
@@ -666,6 +675,7 @@ static int batch_option(void *ctx, int id, const char *name, const char *v)
     case B_QUIET: b->quiet = 1; break;
     case B_DRY_RUN: b->dry_run = 1; break;
     case B_UPDATE: b->update = 1; break;
+    case B_EVENTS: return cli_events_option("batch", name, v, &b->events);
     }
     return 0;
 }
@@ -808,6 +818,16 @@ int cmd_batch(int argc, char **argv)
         if (t->state == T_SKIP && !ends_with_nocase(t->path, ".ofm.c3d"))
             fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
     }
+    /* gait events: said once for the run (the detail: ofm events) */
+    size_t ndet_trials = 0, ndet = 0;
+    for (size_t i = 0; i < b.ntrials; i++)
+        if (b.trials[i].state == T_OK && b.trials[i].events_detected) {
+            ndet_trials++;
+            ndet += b.trials[i].events_detected;
+        }
+    if (ndet_trials && !b.quiet)
+        fprintf(stderr, "ofm batch: gait events: %zu detected in %zu trial(s) without any "
+                "(--events keep to keep only the trials' own)\n", ndet, ndet_trials);
     free_batch(&b);
     /* a failed run leaves no folder it created: only the empty ones go
      * (rmdir), the outputs of the trials that worked stay */

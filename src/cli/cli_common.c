@@ -385,3 +385,38 @@ void cli_quality_warnings(const char *cmd, const char *path,
         if (ofm_quality_warning(q, i, replace4 != 0, line, sizeof line))
             fprintf(stderr, "ofm %s: warning: %s: %s\n", cmd, path, line);
 }
+
+/* ---- events of the walking trial ---------------------------------------- */
+
+int cli_events_option(const char *cmd, const char *name, const char *value,
+                      ofm_events_mode *mode)
+{
+    if (ofm_events_mode_parse(value, mode) != 0)
+        return cli_fail(cmd, OFM_EUSAGE, "%s is keep, detect or none, not '%s'", name, value);
+    return 0;
+}
+
+int cli_trial_events(ofm_c3d *c, ofm_events_mode mode, char *msg, size_t msgsize,
+                     size_t *ndetected, ofm_error *err)
+{
+    size_t kept = 0, det = 0;
+    ofm_detect_info info;
+    msg[0] = '\0';
+    int rc = ofm_events_prepare(c, mode, &kept, &det, &info, err);
+    if (ndetected)
+        *ndetected = rc ? 0 : det;
+    if (rc)
+        return rc;
+    if (det && kept)
+        snprintf(msg, msgsize, "kept the trial's %zu events; detected %zu for the side "
+                 "without any (%zu from force plates, %zu from markers)", kept, det,
+                 info.nforce, info.nkinematic);
+    else if (det)
+        snprintf(msg, msgsize, "%s: detected %zu (%zu from force plates, %zu from markers)",
+                 mode == OFM_EVENTS_DETECT ? "--events detect" : "no events in the trial",
+                 det, info.nforce, info.nkinematic);
+    else if (!kept && mode != OFM_EVENTS_NONE && mode != OFM_EVENTS_KEEP)
+        snprintf(msg, msgsize, "no events in the trial and none detected%s%.400s%s",
+                 info.note[0] ? " (" : "", info.note, info.note[0] ? ")" : "");
+    return 0;
+}

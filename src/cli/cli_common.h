@@ -16,6 +16,7 @@
 
 #include "cli/cli_opt.h"
 #include "ofm/error.h"
+#include "ofm/gait.h"
 #include "ofm/model.h"
 
 /* The settings flags every model command accepts (static, dynamic,
@@ -91,6 +92,18 @@ int cli_check_outputs(const char *cmd, const char *const *outs, size_t nouts,
 /* Read a calibration from our text file or from a C3D holding one in
  * PROCESSING (ofm_calib_to_c3d or Vicon's plug-in), told apart by content. */
 int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err);
+
+/* Set the walking trial c's events for its output as --events says
+ * (ofm_events_prepare) and put into msg what the user should hear ("" when
+ * the trial's own events were kept as they are): e.g. "no events in the
+ * trial: detected 12 (4 from force plates, 8 from markers)". Returns 0 or
+ * an OFM_E* code with err set. */
+int cli_trial_events(ofm_c3d *c, ofm_events_mode mode, char *msg, size_t msgsize,
+                     size_t *ndetected, ofm_error *err);
+
+/* Parse --events VALUE into *mode; 0, or OFM_EUSAGE after printing. */
+int cli_events_option(const char *cmd, const char *name, const char *value,
+                      ofm_events_mode *mode);
 
 /* Print the warnings a trial's data quality calls for (ofm_quality_warning)
  * as "ofm <cmd>: warning: <path>: ..." on stderr; q may be NULL. replace4:

@@ -34,6 +34,7 @@ typedef struct args {
     const char *calib;        /* dynamic --calib */
     const char *calib_out;    /* process --calib-out */
     int verbose;
+    ofm_events_mode events;   /* --events (dynamic, process) */
     ofm_settings over;        /* --settings file < flags */
     const char *inputs[CLI_MAX_INPUTS]; /* files the settings flags read */
     size_t ninputs;
@@ -80,6 +81,11 @@ static void usage_dynamic(FILE *f)
           "  -o, --output OUT    C3D file to write (required)\n"
           "  --csv OUT.csv       also write every channel as CSV (frame, NAME_X,\n"
           "                      NAME_Y, NAME_Z ...; empty cell = no value)\n"
+          "  --events MODE       the walking trial's gait events in the output: keep\n"
+          "                      (as the trial has them), detect (foot strike and\n"
+          "                      foot off from force plates and markers, replacing\n"
+          "                      the trial's), none; default: keep, and detect when\n"
+          "                      the trial has none (said on stderr)\n"
           "  -v, --verbose       say what was written\n"
           "  -h, --help          this help\n"
           "\n"
@@ -108,6 +114,11 @@ static void usage_process(FILE *f)
           "                      channels (required)\n"
           "  --csv OUT.csv       also write the channels as CSV\n"
           "  --calib-out CALIB   also write the calibration file\n"
+          "  --events MODE       the walking trial's gait events in the output: keep\n"
+          "                      (as the trial has them), detect (foot strike and\n"
+          "                      foot off from force plates and markers, replacing\n"
+          "                      the trial's), none; default: keep, and detect when\n"
+          "                      the trial has none (said on stderr)\n"
           "  -v, --verbose       say what was written\n"
           "  -h, --help          this help\n"
           "\n", f);
@@ -133,7 +144,7 @@ static void print_usage(cmd_kind k, FILE *f)
 }
 
 enum { O_OUTPUT = 1, O_CSV, O_C3D, O_CALIB, O_CALIB_OUT, O_STATIC, O_DYNAMIC,
-       O_VERBOSE };
+       O_VERBOSE, O_EVENTS };
 
 /* Each command's options (the settings flags are added by cli_parse). */
 static const cli_opt static_opts[] = {
@@ -143,11 +154,13 @@ static const cli_opt static_opts[] = {
 static const cli_opt dynamic_opts[] = {
     {"output", 'o', CLI_VALUE, O_OUTPUT}, {"csv", 0, CLI_VALUE, O_CSV},
     {"calib", 0, CLI_VALUE, O_CALIB}, {"verbose", 'v', CLI_FLAG, O_VERBOSE},
+    {"events", 0, CLI_VALUE, O_EVENTS},
 };
 static const cli_opt process_opts[] = {
     {"output", 'o', CLI_VALUE, O_OUTPUT}, {"csv", 0, CLI_VALUE, O_CSV},
     {"calib-out", 0, CLI_VALUE, O_CALIB_OUT}, {"static", 0, CLI_VALUE, O_STATIC},
     {"dynamic", 0, CLI_VALUE, O_DYNAMIC}, {"verbose", 'v', CLI_FLAG, O_VERBOSE},
+    {"events", 0, CLI_VALUE, O_EVENTS},
 };
 
 typedef struct parse_ctx {
@@ -169,6 +182,7 @@ static int on_option(void *ctx, int id, const char *name, const char *value)
     case O_STATIC: slot = &a->static_path; break;
     case O_DYNAMIC: slot = &a->dynamic_path; break;
     case O_VERBOSE: a->verbose = 1; return 0;
+    case O_EVENTS: return cli_events_option(CMD_NAME[p->k], name, value, &a->events);
     }
     if (!slot)
         return 0;
@@ -362,6 +376,11 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     ofm_settings eff;
     char warning[512];
     cli_dynamic_settings(c, cal, &a->over, &eff);
+    char evmsg[512];
+    if (cli_trial_events(c, a->events, evmsg, sizeof evmsg, NULL, &err) != OFM_OK) {
+        ofm_error_prefix(&err, "%s: ", path);
+        return fail(k, &err);
+    }
     ofm_quality *q = NULL;
     int rc = ofm_process_c3d_files_q(c, path, cal, &eff, a->out, a->csv, 0,
                                      warning, sizeof warning, &q, &err);
@@ -373,6 +392,8 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     ofm_quality_free(q);
     if (rc != OFM_OK)
         return fail(k, &err);
+    if (evmsg[0])
+        fprintf(stderr, "ofm %s: %s: %s\n", CMD_NAME[k], path, evmsg);
     if (a->verbose && a->out)
         fprintf(stderr, "ofm %s: wrote %s\n", CMD_NAME[k], a->out);
     if (a->verbose && a->csv)

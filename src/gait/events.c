@@ -397,8 +397,10 @@ static int write_context_group(ofm_c3d *c, ofm_error *err)
 
 int ofm_events_write(ofm_c3d *c, const ofm_events *ev, ofm_error *err)
 {
-    if (ev->n > 32767)
-        return ofm_error_set(err, OFM_EUSAGE, "%zu events, at most 32767 fit EVENT:USED", ev->n);
+    if (ev->n > OFM_EVENTS_MAX)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "%zu events: a C3D EVENT group holds at most %d", ev->n,
+                             OFM_EVENTS_MAX);
     size_t n = ev->n;
     size_t m = n ? n : 1;
     float *times = calloc(2 * m, sizeof *times);
@@ -484,4 +486,67 @@ int ofm_events_update(const ofm_c3d *c, ofm_detect_method method, int replace,
     ofm_events_free(&det);
     ofm_events_sort(out);
     return 0;
+}
+
+int ofm_events_mode_parse(const char *s, ofm_events_mode *out)
+{
+    if (ieq(s, "keep"))
+        *out = OFM_EVENTS_KEEP;
+    else if (ieq(s, "detect"))
+        *out = OFM_EVENTS_DETECT;
+    else if (ieq(s, "none"))
+        *out = OFM_EVENTS_NONE;
+    else
+        return -1;
+    return 0;
+}
+
+int ofm_events_prepare(ofm_c3d *c, ofm_events_mode mode, size_t *nkept, size_t *ndetected,
+                       ofm_detect_info *info, ofm_error *err)
+{
+    ofm_detect_info local, *in = info ? info : &local;
+    memset(in, 0, sizeof *in);
+    size_t k = 0, d = 0;
+    ofm_events ev;
+    int rc = 0;
+    if (mode == OFM_EVENTS_NONE) {
+        ofm_events_init(&ev);
+        rc = ofm_events_write(c, &ev, err);
+        free(c->events);
+        c->events = NULL;
+        c->nevents = 0;
+    } else if (mode == OFM_EVENTS_KEEP) {
+        /* the groups go to the output as they are; count what is readable */
+        if (ofm_events_read(c, &ev, NULL) == 0)
+            k = ev.n;
+        ofm_events_free(&ev);
+    } else {
+        ofm_error e2;
+        ofm_error_clear(&e2);
+        rc = ofm_events_update(c, OFM_DETECT_AUTO, mode == OFM_EVENTS_DETECT, &ev, &d, in, &e2);
+        if (rc && mode == OFM_EVENTS_DEFAULT && e2.code != OFM_ENOMEM) {
+            /* nothing to detect from (or an unreadable EVENT group): the
+             * trial goes on with its groups as they are */
+            snprintf(in->note, sizeof in->note, "%.500s", e2.msg);
+            rc = 0;
+            d = 0;
+        } else if (rc) {
+            if (err)
+                *err = e2;
+        } else if (ev.n > OFM_EVENTS_MAX && mode == OFM_EVENTS_DEFAULT) {
+            snprintf(in->note, sizeof in->note, "%zu events: more than the %d a C3D EVENT "
+                     "group holds, none written", ev.n, OFM_EVENTS_MAX);
+            d = 0;
+        } else {
+            k = ev.n - d;
+            if (d || mode == OFM_EVENTS_DETECT)
+                rc = ofm_events_write(c, &ev, err);
+        }
+        ofm_events_free(&ev);
+    }
+    if (nkept)
+        *nkept = k;
+    if (ndetected)
+        *ndetected = d;
+    return rc;
 }
