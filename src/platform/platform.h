@@ -18,7 +18,8 @@
  *   - threads and mutexes;
  *   - glob matching (own matcher, identical on every OS);
  *   - finding and running a program and waiting for it;
- *   - a monotonic clock, "is this stream a terminal", UTF-8 argv.
+ *   - a monotonic clock, "is this stream a terminal", UTF-8 argv;
+ *   - the C library's heap policy for a short run (plat_heap_keep).
  *
  * Errors: functions returning int give 0 on success and -1 with errno set
  * (Windows errors are mapped to the nearest errno), unless stated.
@@ -151,21 +152,39 @@ int plat_glob_match(const char *pattern, const char *name);
  * its path in out, else 0. */
 int plat_find_program(const char *prog, char *out, size_t size);
 
-/* Run path with argv (argv[0] is the name, NULL-terminated) and wait.
- * 0 with *status its exit status (-1 when it did not exit normally), or -1
- * when it could not be started. */
-int plat_run(const char *path, const char *const *argv, int *status);
+/* Run path with argv (argv[0] is the name, NULL-terminated) and wait; its
+ * standard output goes to the file out (created or truncated) when out is
+ * not NULL. 0 with *status its exit status (-1 when it did not exit
+ * normally), or -1 when it could not be started. */
+int plat_run(const char *path, const char *const *argv, const char *out, int *status);
 
 /* ---- misc ----------------------------------------------------------------- */
 
 /* Seconds on a monotonic clock. */
 double plat_now(void);
 
+/* CPU seconds (user + system) this process used so far. */
+double plat_cpu_seconds(void);
+
+/* Peak resident memory of this process so far, KB (0 when unknown). */
+long plat_peak_rss_kb(void);
+
 /* Processors online (at least 1). */
 int plat_ncpu(void);
 
 /* 1 when f is a terminal. */
 int plat_isatty(FILE *f);
+
+/* Keep freed memory in the process for the next allocation instead of
+ * giving it back to the system (glibc: blocks up to 32 MiB from the heap,
+ * not mmap; no trimming below 64 MiB; the heap grown 1 MiB at a time). A
+ * run allocates and frees the same sizes phase after phase -- calibration,
+ * then block after block of the walking trial -- and every page handed
+ * back is a page fault when it is touched again (on Default's pair about
+ * 120 of 1,150). Peak memory does not grow: freed blocks are reused. The
+ * command line calls it first; a library user may. 1 when applied, 0 where
+ * the C library has no such knobs (Windows, musl ...). */
+int plat_heap_keep(void);
 
 /* The command line as UTF-8: on POSIX argv itself; on Windows rebuilt from
  * the wide command line (the strings live until the process ends). */
