@@ -234,6 +234,18 @@ static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
         const double *m = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
         svg_polyline(f, &a, x, 1, m, 1, np, side_color[side], 2.0, 0);
     }
+    /* the right curve hides the left one where they coincide: say so */
+    if (have && s->nmean[0][ch] && s->nmean[1][ch]) {
+        const double *l = s->mean[0] + ((size_t)ch * 3 + (size_t)comp) * np;
+        const double *r = s->mean[1] + ((size_t)ch * 3 + (size_t)comp) * np;
+        double d = 0;
+        for (size_t p = 0; p < np; p++)
+            if (isfinite(l[p]) && isfinite(r[p]))
+                d = fmax(d, fabs(l[p] - r[p]));
+        if (d < 0.005 * (e.hi - e.lo))
+            svg_text(f, PL + 6, PT + 14, 10, "start", 0, 0, "#555555",
+                     "Left and Right coincide");
+    }
     if (!have || (!s->nmean[0][ch] && !s->nmean[1][ch]))
         svg_text(f, PL + PAW / 2.0, PT + PAH / 2.0, 12, "middle", 0, 0,
                  "#777777", have ? "no complete cycle" : "not in these trials");
