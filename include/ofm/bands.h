@@ -59,6 +59,12 @@ int ofm_band_read(const char *path, ofm_band **out, ofm_error *err);
 int ofm_band_read_csv(const char *path, ofm_band **out, ofm_error *err);
 int ofm_band_read_gcd(const char *path, ofm_band **out, ofm_error *err);
 
+/* The same from text in memory (name: in messages and as the source). */
+int ofm_band_parse_csv(const char *text, size_t len, const char *name,
+                       ofm_band **out, ofm_error *err);
+int ofm_band_parse_gcd(const char *text, size_t len, const char *name,
+                       ofm_band **out, ofm_error *err);
+
 /* Write through a temporary file renamed into place. */
 int ofm_band_write_csv(const ofm_band *b, const char *path, ofm_error *err);
 /* .gcd: "!OFMVersion", "!Subjects", "!Cycles" scalars, then per curve

@@ -250,18 +250,74 @@ int ofm_band_write_csv(const ofm_band *b, const char *path, ofm_error *err)
     return outfile_commit(&o, err);
 }
 
-/* One text line into buf (without newline); 0 at end of file, -1 when
- * longer than the buffer. */
-static int read_line(FILE *f, char *buf, size_t size)
+/* Text being parsed: [p, end). */
+typedef struct text_cursor {
+    const char *p, *end;
+} text_cursor;
+
+/* One text line into buf (without newline; NUL bytes end it); 0 at end of
+ * text, -1 when longer than the buffer. */
+static int read_line(text_cursor *t, char *buf, size_t size)
 {
-    if (!fgets(buf, (int)size, f))
+    if (t->p >= t->end)
         return 0;
-    size_t n = strlen(buf);
-    if (n + 1 == size && buf[n - 1] != '\n' && !feof(f))
+    const char *nl = memchr(t->p, '\n', (size_t)(t->end - t->p));
+    const char *stop = nl ? nl : t->end;
+    size_t n = (size_t)(stop - t->p);
+    t->p = nl ? nl + 1 : t->end;
+    if (n + 1 > size)
         return -1;
-    while (n && (buf[n - 1] == '\n' || buf[n - 1] == '\r'))
+    memcpy(buf, stop - n, n);
+    buf[n] = '\0';
+    n = strlen(buf);
+    while (n && (buf[n - 1] == '\r'))
         buf[--n] = '\0';
     return 1;
+}
+
+/* The whole file at path into a malloc'd buffer (caller frees). Bands are
+ * small: more than 64 MiB is refused. */
+static int slurp(const char *path, char **out, size_t *len, ofm_error *err)
+{
+    enum { MAX_BAND_FILE = 64 << 20 };
+    *out = NULL;
+    FILE *f = plat_fopen(path, "rb");
+    if (!f)
+        return ofm_error_set(err, OFM_EIO, "%s: %s", path, strerror(errno));
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    int rc = buf ? OFM_OK : ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    while (rc == OFM_OK) {
+        if (n == cap) {
+            if (cap >= MAX_BAND_FILE) {
+                rc = ofm_error_set(err, OFM_EFORMAT, "%s: larger than 64 MiB; "
+                                   "not a band file", path);
+                break;
+            }
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) {
+                rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+                break;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (got == 0) {
+            if (ferror(f))
+                rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
+            break;
+        }
+    }
+    fclose(f);
+    if (rc != OFM_OK) {
+        free(buf);
+        return rc;
+    }
+    *out = buf;
+    *len = n;
+    return OFM_OK;
 }
 
 static int parse_version(const char *s, ofm_version *v)
@@ -349,17 +405,14 @@ static int check_grid(const char *path, const ofm_band_curve *c,
     return OFM_OK;
 }
 
-int ofm_band_read_csv(const char *path, ofm_band **out, ofm_error *err)
+int ofm_band_parse_csv(const char *text, size_t len, const char *path,
+                       ofm_band **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = plat_fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: %s", path, strerror(errno));
+    text_cursor tc = {text, text + len}, *f = &tc;
     ofm_band *b = band_new(err);
-    if (!b) {
-        fclose(f);
+    if (!b)
         return OFM_ENOMEM;
-    }
     snprintf(b->source, sizeof b->source, "%s", path);
     char line[1024];
     long lineno = 0;
@@ -369,7 +422,6 @@ int ofm_band_read_csv(const char *path, ofm_band **out, ofm_error *err)
     double last_pct = 0.0;
     double *pcts = malloc(CHECK_MAX * sizeof *pcts);
     if (!pcts) {
-        fclose(f);
         ofm_band_free(b);
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     }
@@ -499,9 +551,6 @@ int ofm_band_read_csv(const char *path, ofm_band **out, ofm_error *err)
     if (rc == OFM_OK && cur && fabs(last_pct - 100.0) > 1e-9)
         rc = ofm_error_set(err, OFM_EFORMAT, "%s: the last curve ends at "
                            "percent %g, not 100", path, last_pct);
-    if (rc == OFM_OK && ferror(f))
-        rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
-    fclose(f);
     if (rc == OFM_OK && (!header || b->ncurves == 0))
         rc = ofm_error_set(err, OFM_EFORMAT, "%s: no band curves", path);
     for (size_t i = 0; rc == OFM_OK && i < b->ncurves; i++)
@@ -530,6 +579,30 @@ static int ends_with_nocase(const char *s, const char *suffix)
             tolower((unsigned char)suffix[i]))
             return 0;
     return 1;
+}
+
+int ofm_band_read_csv(const char *path, ofm_band **out, ofm_error *err)
+{
+    char *text;
+    size_t len;
+    *out = NULL;
+    int rc = slurp(path, &text, &len, err);
+    if (rc == OFM_OK)
+        rc = ofm_band_parse_csv(text, len, path, out, err);
+    free(text);
+    return rc;
+}
+
+int ofm_band_read_gcd(const char *path, ofm_band **out, ofm_error *err)
+{
+    char *text;
+    size_t len;
+    *out = NULL;
+    int rc = slurp(path, &text, &len, err);
+    if (rc == OFM_OK)
+        rc = ofm_band_parse_gcd(text, len, path, out, err);
+    free(text);
+    return rc;
 }
 
 int ofm_band_read(const char *path, ofm_band **out, ofm_error *err)
@@ -564,17 +637,14 @@ static int gcd_curve_name(const char *name, int *side, char *channel,
     return 0;
 }
 
-int ofm_band_read_gcd(const char *path, ofm_band **out, ofm_error *err)
+int ofm_band_parse_gcd(const char *text, size_t len, const char *path,
+                       ofm_band **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = plat_fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: %s", path, strerror(errno));
+    text_cursor tc = {text, text + len}, *f = &tc;
     ofm_band *b = band_new(err);
-    if (!b) {
-        fclose(f);
+    if (!b)
         return OFM_ENOMEM;
-    }
     snprintf(b->source, sizeof b->source, "%s", path);
     char line[1024], var[128] = "";
     long lineno = 0;
@@ -692,9 +762,6 @@ int ofm_band_read_gcd(const char *path, ofm_band **out, ofm_error *err)
         cur->sd[cur->npoints] = nv > 1 ? v[1] : NAN;
         cur->npoints++;
     }
-    if (rc == OFM_OK && ferror(f))
-        rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
-    fclose(f);
     if (rc == OFM_OK && b->ncurves == 0)
         rc = ofm_error_set(err, OFM_EFORMAT,
                            "%s: no OFM curves (variables such as "
