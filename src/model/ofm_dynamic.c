@@ -115,7 +115,6 @@ static int forefoot_points(dyn_ctx *c, int side, ofm_error *err)
     const double *toe = ofm_pts_side(p, side, "TOE");
     const double *d1lat = ofm_pts_side(p, side, "D1Mlat");
     const double *p1mlat = ofm_pts_side(p, side, "P1Mlat");
-    const double *arch = ofm_pts_side(p, side, ofm_v11_arch_point(&c->set));
     double r = c->set.marker_diameter / 2;
     double fl = c->cal->foot_length[side];
     if (!(r > 0))
@@ -133,9 +132,11 @@ static int forefoot_points(dyn_ctx *c, int side, ofm_error *err)
         double d = v3_dist(p1m0 + 3 * i, q), w[3];
         v3_sub(w, q, p1m0 + 3 * i);
         v3_axpy(prox + 3 * i, p1m0 + 3 * i, (d - r) / (2 * d), w);
-        /* arch: P1M above the lateral plantar plane (D1Mlat, D5M0, P5M) */
-        geom_project_plane(p1lat + 3 * i, p1mlat + 3 * i, d1lat + 3 * i,
-                           arch ? arch + 3 * i : b, q);
+        /* arch: P1M above the lateral plantar plane (D1Mlat, D5M0, P5M),
+         * as BodyBuilder builds it; the same in v1.1, which changes nothing
+         * of the arch (D5M0 is D5M dropped to P5M's height with UseFloorFF,
+         * docs/model-v1.1.md) */
+        geom_project_plane(p1lat + 3 * i, p1mlat + 3 * i, d1lat + 3 * i, b, q);
         double h = v3_dist(p1lat + 3 * i, p1m + 3 * i) / fl * 100;
         v3_set(ahi + 3 * i, 0, 0, h); /* in Z, as Vicon stores it */
         v3_set(ah + 3 * i, 0, 0, h);

@@ -126,7 +126,7 @@ static int calibrate_side(ofm_pts *p, ofm_segs *sg, int side,
         return rc;
     for (size_t k = 0; k < ofm_v10_nlocals; k++) {
         const ofm_localdef *d = &ofm_v10_locals[k];
-        const double *x = ofm_pts_side(p, side, ofm_v11_local_source(d, s));
+        const double *x = ofm_pts_side(p, side, d->point);
         const geom_frame *f = ofm_segs_side(sg, side, d->frame);
         double sum[3] = {0, 0, 0}, l[3];
         size_t n = 0;

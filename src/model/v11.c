@@ -109,13 +109,6 @@ void ofm_v11_flat_hfplantar(double out[3], const double he0[3],
         v3_nan(out);
 }
 
-const char *ofm_v11_local_source(const ofm_localdef *d, const ofm_settings *s)
-{
-    if (s->version == OFM_V1_1 && strcmp(d->name, "D5Mlat") == 0)
-        return "D5M";
-    return d->point;
-}
-
 /* ---- dynamic -------------------------------------------------------- */
 
 /* dst = the trial's marker `given` when single_tibia and it exists, else
@@ -304,7 +297,3 @@ void ofm_v11_raw_angles(double out[3], const ofm_angledef *d,
             out[k] = asin(sin(out[k] * GEOM_RAD)) * GEOM_DEG;
 }
 
-const char *ofm_v11_arch_point(const ofm_settings *s)
-{
-    return s->version == OFM_V1_1 ? "D5Mlat" : "D5M0";
-}

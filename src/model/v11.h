@@ -47,10 +47,6 @@ extern const size_t ofm_v11_nmarkers;
 void ofm_v11_flat_hfplantar(double out[3], const double he0[3],
                             const double pca[3], const double midcal[3]);
 
-/* Static point a calibration local is taken from: v1.1 takes D5Mlat from
- * the raw D5M (as openOFM does), everything else as in v1.0. */
-const char *ofm_v11_local_source(const ofm_localdef *d, const ofm_settings *s);
-
 /* Dynamic: the single tibia's ends TJA (AnkleJC marker or midMAL) and TJK
  * (KneeJC marker or PROT), after midMAL and PROT exist. */
 int ofm_v11_tibia_points(ofm_pts *p, int side, const ofm_settings *s,
@@ -78,9 +74,5 @@ const char *ofm_v11_parent(const ofm_angledef *d, const ofm_settings *s);
  * v1.1 Cardan sequences per d->flags). */
 void ofm_v11_raw_angles(double out[3], const ofm_angledef *d,
                         const geom_frame *p, const geom_frame *c);
-
-/* Dynamic arch plane: v1.1 uses (D1Mlat, D5Mlat, P5M), v1.0 (D1Mlat,
- * D5M0, P5M). Name of the middle point. */
-const char *ofm_v11_arch_point(const ofm_settings *s);
 
 #endif
