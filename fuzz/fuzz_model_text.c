@@ -4,10 +4,12 @@
  * (ofm_calib_parse). The first byte picks the format.
  *
  * Any input must be refused with a message or accepted; an accepted
- * calibration must survive the C3D PROCESSING round trip.
+ * calibration holds only finite points within 10 m and must survive the
+ * C3D PROCESSING round trip.
  */
 #include "ofm/model.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,6 +39,10 @@ static void calib_case(const char *text, size_t len)
             abort();
         return;
     }
+    for (size_t i = 0; i < cal->npoints; i++)
+        for (int k = 0; k < 3; k++)
+            if (!(fabs(cal->points[i].xyz[k]) <= 10000.0))
+                abort(); /* NaN, infinite or absurd points are refused */
     ofm_c3d *c = ofm_c3d_new(1, 100.0, 1);
     if (c && ofm_calib_to_c3d(cal, c, &err) == 0) {
         ofm_calib *back = NULL;

@@ -127,6 +127,18 @@ else
             "$T/s.calib" && ok || bad "foot_length.R far from Vicon's 214.189"
         [ ! -e "$T/s.calib.tmp0" ] && ok || bad "temporary file left behind"
 
+        # a calibration with a NaN, infinite or absurd point is refused with
+        # its file:line, nothing written (it gave all-NaN angles, exit 0)
+        for v in nan inf -1e300 20000; do
+            awk -v v="$v" '/^point R D1M0 Forefoot = / && !d { print "point R D1M0 Forefoot = " v " 1 2"; d = 1; next } { print }' \
+                "$T/s.calib" >"$T/bad.calib"
+            n=$(grep -n '^point R D1M0 Forefoot' "$T/bad.calib" | cut -d: -f1)
+            run 4 "$OFM" dynamic "$T/dynamic.c3d" --calib "$T/bad.calib" -o "$T/bad.c3d"
+            has "$T/err" "bad.calib:$n: point R D1M0 is ($v 1 2)" "calib $v"
+            one_line
+            [ ! -e "$T/bad.c3d" ] && ok || bad "output written from a $v calibration"
+        done
+
         # flags beat the settings file, which beats PROCESSING (MarkerDiameter 8)
         printf 'subject_params:\n  MarkerDiameter: 12\n  RKneeWidth: 90\n' >"$T/set.yml"
         run 0 "$OFM" static "$T/static.c3d" -o "$T/f.calib" --settings "$T/set.yml" --marker-diameter 14

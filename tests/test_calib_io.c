@@ -31,8 +31,9 @@ static ofm_calib *sample_calib(void)
     CHECK(ofm_calib_set_value(cal, "LStaticRotOff", -1e-300, &err) == 0);
     CHECK(ofm_calib_set_value(cal, "Tiny", 4.9406564584124654e-324, &err) == 0);
     const double a[3] = {-2.143496036529541, -41.55365753173828, 1.0 / 7.0};
-    const double b[3] = {1e300, -0.0, 3.141592653589793};
-    const double c[3] = {-1.0907454358285949e-16, 2.0, 123456789.123456789};
+    /* extremes a calibration may hold: 10 m (the bound), -0, subnormals */
+    const double b[3] = {9999.999999999998, -0.0, 3.141592653589793};
+    const double c[3] = {-1.0907454358285949e-16, 2.0, -10000.0};
     CHECK(ofm_calib_set_point(cal, OFM_RIGHT, "D1M0", "Forefoot", a, &err) == 0);
     CHECK(ofm_calib_set_point(cal, OFM_LEFT, "HFplantar", "Hindfoot", b, &err) == 0);
     CHECK(ofm_calib_set_point(cal, OFM_LEFT, "D5M0", "", c, &err) == 0);
@@ -198,6 +199,20 @@ static void test_malformed(void)
     BAD("settings.RHindFootFlat = 7\n", "bad.calib:2: RHindFootFlat");
     BAD("foot_length.M = 200\n", "bad.calib:2:");
     BAD("side_present.L = yes\n", "bad.calib:2:");
+    /* points the model cannot use: NaN, infinite, beyond 10 m */
+    BAD("version = 1.0\npoint R D1M0 Forefoot = nan 2 3\n",
+        "bad.calib:3: point R D1M0 is (nan 2 3): coordinates must be finite");
+    BAD("point L HFplantar Hindfoot = 1 -inf 3\n",
+        "bad.calib:2: point L HFplantar is (1 -inf 3)");
+    BAD("point L MMA Tibia = 1 2 INF\n", "bad.calib:2: point L MMA");
+    BAD("point L MMA Tibia = 10000.001 2 3\n",
+        "bad.calib:2: point L MMA is (10000.001 2 3): coordinates must be "
+        "finite and within 10 m");
+    BAD("point R PCA Hindfoot = 1 -1e300 3\n", "bad.calib:2: point R PCA");
+    BAD("foot_length.L = nan\n", "bad.calib:2: foot_length.L is nan");
+    BAD("foot_length.R = 0\n", "bad.calib:2: foot_length.R is 0");
+    BAD("foot_length.R = 20000\n", "bad.calib:2: foot_length.R is 20000");
+    BAD("value.RStaticPlantFlex = inf\n", "bad.calib:2: value.RStaticPlantFlex");
 #undef BAD
     ofm_calib *cal = NULL;
     ofm_error err;
@@ -238,6 +253,22 @@ static void test_c3d_round_trip(void)
         CHECK(back->npoints == 3);
         CHECK(back->side_present[0] && back->side_present[1]);
         CHECK(back->foot_length[1] == (float)0.1);
+        /* a NaN or absurd point in PROCESSING is refused, naming it */
+        ofm_calib *bad = NULL;
+        CHECK(ofm_c3d_set_float(c, "PROCESSING", "%RD1M0Y", NAN, &err) == 0);
+        CHECK(ofm_calib_from_c3d(c, "mem.c3d", &bad, &err) == OFM_EFORMAT &&
+              bad == NULL && strstr(err.msg, "mem.c3d: PROCESSING:%RD1M0X/Y/Z"));
+        CHECK(ofm_c3d_set_float(c, "PROCESSING", "%RD1M0Y", 2e4, &err) == 0);
+        CHECK(ofm_calib_from_c3d(c, "mem.c3d", &bad, &err) == OFM_EFORMAT &&
+              strstr(err.msg, "within 10 m"));
+        CHECK(ofm_c3d_set_float(c, "PROCESSING", "%RD1M0Y", 1, &err) == 0);
+        CHECK(ofm_c3d_set_float(c, "PROCESSING", "LFootLength", -5, &err) == 0);
+        CHECK(ofm_calib_from_c3d(c, "mem.c3d", &bad, &err) == OFM_EFORMAT &&
+              strstr(err.msg, "mem.c3d: PROCESSING:LFootLength is -5"));
+        CHECK(ofm_c3d_set_float(c, "PROCESSING", "LFootLength", 200, &err) == 0);
+        CHECK_MSG(ofm_calib_from_c3d(c, "mem.c3d", &bad, &err) == OFM_OK,
+                  "%s", err.msg);
+        ofm_calib_free(bad);
         for (size_t i = 0; i < cal->npoints; i++) {
             const ofm_local_point *a = &cal->points[i];
             const ofm_local_point *b = ofm_calib_point(back, a->side, a->name);

@@ -257,8 +257,8 @@ int ofm_calib_write(const ofm_calib *cal, const char *path, ofm_error *err)
     return outfile_commit(&o, err);
 }
 
-/* Parse exactly n numbers separated by blanks (nan/inf accepted: a value
- * the model could not compute is stored as such). */
+/* Parse exactly n numbers separated by blanks (nan/inf parse; the callers
+ * refuse them where the model cannot use them, see sane_point). */
 static int parse_numbers(const char *s, double *out, int n)
 {
     char *end;
@@ -296,6 +296,25 @@ static char *trim(char *s)
     return s;
 }
 
+/* Coordinates and lengths of a calibration: finite and within 10 m of the
+ * segment's origin (CALIB_MAX_MM). A NaN point would make every angle of
+ * its segment NaN for every walking trial, silently; an absurd one gives
+ * garbage angles. */
+#define CALIB_MAX_MM 10000.0
+
+static int sane_point(const double v[3])
+{
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(v[k]) || fabs(v[k]) > CALIB_MAX_MM)
+            return 0;
+    return 1;
+}
+
+static int sane_length(double v)
+{
+    return isfinite(v) && v > 0 && v <= CALIB_MAX_MM;
+}
+
 /* One "key = value" line into cal; err without the file:line prefix. */
 static int read_line(ofm_calib *cal, char *key, char *value, ofm_error *err)
 {
@@ -321,6 +340,11 @@ static int read_line(ofm_calib *cal, char *key, char *value, ofm_error *err)
         int s = side_of(key + 12);
         if (s < 0 || parse_numbers(value, v, 1) != 0)
             return ofm_error_set(err, OFM_EFORMAT, "bad line '%s = %s'", key, value);
+        if (!sane_length(v[0]))
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "%s is %s: a foot length is a positive "
+                                 "number of mm up to 10 m",
+                                 key, value);
         cal->foot_length[s] = v[0];
         return OFM_OK;
     }
@@ -331,7 +355,7 @@ static int read_line(ofm_calib *cal, char *key, char *value, ofm_error *err)
         return rc ? OFM_EFORMAT : OFM_OK;
     }
     if (strncmp(key, "value.", 6) == 0) {
-        if (parse_numbers(value, v, 1) != 0)
+        if (parse_numbers(value, v, 1) != 0 || !isfinite(v[0]))
             return ofm_error_set(err, OFM_EFORMAT, "%s: '%s' is not a number",
                                  key, value);
         int rc = ofm_calib_set_value(cal, key + 6, v[0], err);
@@ -348,6 +372,11 @@ static int read_line(ofm_calib *cal, char *key, char *value, ofm_error *err)
         if (parse_numbers(value, v, 3) != 0)
             return ofm_error_set(err, OFM_EFORMAT,
                                  "point %s %s: expected three numbers", side, name);
+        if (!sane_point(v))
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "point %s %s is (%s): coordinates must be "
+                                 "finite and within 10 m; calibrate again",
+                                 side, name, value);
         int s = side_of(side);
         int seen = ofm_calib_point(cal, s, name) != NULL;
         int rc = ofm_calib_set_point(cal, s, name, strcmp(seg, "-") ? seg : "", v, err);
@@ -642,8 +671,16 @@ int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
     for (int s = 0; s < 2; s++) {
         char pn[32];
         snprintf(pn, sizeof pn, "%cFootLength", SIDES[s]);
-        if (ofm_c3d_param_number(c, "PROCESSING", pn, 0, &v) == 0)
-            cal->foot_length[s] = v;
+        if (ofm_c3d_param_number(c, "PROCESSING", pn, 0, &v) != 0)
+            continue;
+        if (!sane_length(v)) {
+            ofm_calib_free(cal);
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "%s: PROCESSING:%s is %g: a foot length is a "
+                                 "positive number of mm up to 10 m",
+                                 src, pn, v);
+        }
+        cal->foot_length[s] = v;
     }
     int rc = OFM_OK;
     for (size_t i = 0; g && i < g->nparams && !rc; i++) {
@@ -664,6 +701,12 @@ int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
                                        "%s: PROCESSING:%s is missing (point %c%s "
                                        "needs X, Y and Z)", src, pn, SIDES[side], name);
             }
+            if (!rc && !sane_point(xyz))
+                rc = ofm_error_set(err, OFM_EFORMAT,
+                                   "%s: PROCESSING:%%%c%sX/Y/Z is (%g, %g, %g): "
+                                   "coordinates must be finite and within "
+                                   "10 m", src, SIDES[side], name, xyz[0],
+                                   xyz[1], xyz[2]);
             if (!rc && (rc = ofm_calib_set_point(cal, side, name, segment_of(name),
                                                  xyz, err)))
                 ofm_error_prefix(err, "%s: PROCESSING:%s: ", src, p->name);
