@@ -5,6 +5,7 @@
 #include "ofm/error.h"
 #include "platform/platform.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -59,10 +60,30 @@ int cli_is_help(const char *arg)
     return arg && (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0);
 }
 
-int main(int argc, char **argv)
+/* Everything a command printed must have reached standard output: a full
+ * disk, a closed pipe's EPIPE aside (SIGPIPE ends us first) or /dev/full
+ * turns a successful run into exit 3. The one place every command ends. */
+static int finish_stdout(const char *cmd, int rc)
 {
-    argv = plat_utf8_argv(argc, argv); /* Windows: UTF-8 file names */
-    plat_signals_install(); /* a signal removes the temporary outputs */
+    int bad = ferror(stdout) != 0, e = 0;
+    errno = 0;
+    if (fflush(stdout) != 0)
+        bad = 1;
+    e = errno;
+    if (fclose(stdout) != 0) {
+        bad = 1;
+        if (!e)
+            e = errno;
+    }
+    if (!bad)
+        return rc;
+    fprintf(stderr, "ofm%s%s: error writing to standard output%s%s\n",
+            cmd ? " " : "", cmd ? cmd : "", e ? ": " : "", e ? strerror(e) : "");
+    return rc ? rc : OFM_EIO;
+}
+
+static int dispatch(int argc, char **argv)
+{
     if (argc < 2) {
         usage(stderr);
         return OFM_EUSAGE;
@@ -96,4 +117,12 @@ int main(int argc, char **argv)
     fprintf(stderr, "ofm: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return OFM_EUSAGE;
+}
+
+int main(int argc, char **argv)
+{
+    argv = plat_utf8_argv(argc, argv); /* Windows: UTF-8 file names */
+    plat_signals_install(); /* a signal removes the temporary outputs */
+    int rc = dispatch(argc, argv);
+    return finish_stdout(argc >= 2 && argv[1][0] != '-' ? argv[1] : NULL, rc);
 }
