@@ -191,4 +191,26 @@ if command -v script > /dev/null 2>&1; then
   check 'grep -q "processed 2 (1 with warnings)" "$T/wtty.txt"'
 fi
 
+
+# ---- two trials, one output name -------------------------------------------
+# trial.c3d and trial.C3D (and Trial.c3d: one name on a case-folding file
+# system) all map to trial.ofm.c3d: one is processed, the others fail with
+# the reason; both "ok" with one result lost was the bug
+C=$T/case
+mkdir -p "$C/s"
+cp "$DEF/static.c3d" "$C/s/static.c3d"
+cp "$DEF/dynamic.c3d" "$C/s/trial.c3d"
+cp "$DEF/dynamic.c3d" "$C/s/trial.C3D"
+cp "$DEF/dynamic.c3d" "$C/s/Trial.c3d"
+cp "$DEF/dynamic.c3d" "$C/s/walk.c3d"
+"$OFM" batch "$C" -j 2 > "$T/cout.txt" 2>&1; check '[ $? -eq 1 ]'
+check 'grep -q "processed 2, skipped 0, failed 2 " "$T/cout.txt"'
+check 'grep -q "failed  .*/s/trial.C3D: not processed: its output .*/s/trial.ofm.c3d is also the output of .*/s/Trial.c3d (the names differ only in case)" "$T/cout.txt"'
+check 'grep -q "failed  .*/s/trial.c3d: not processed: its output .*/s/trial.ofm.c3d is also the output of .*/s/Trial.c3d" "$T/cout.txt"'
+check 'grep -q "/s/Trial.c3d: ok" "$T/cout.txt"'
+check '[ -s "$C/s/Trial.ofm.c3d" ] && [ -s "$C/s/walk.ofm.c3d" ] && [ ! -e "$C/s/trial.ofm.c3d" ]'
+# the same with --out mirroring the tree
+"$OFM" batch "$C" --out "$T/cmirror" -q > "$T/cout2.txt" 2>&1; check '[ $? -eq 1 ]'
+check 'grep -q "processed 2, skipped 2, failed 2 " "$T/cout2.txt"'   # the first run's outputs skipped
+
 exit $fail

@@ -27,6 +27,7 @@
 #include "ofm/model.h"
 #include "platform/platform.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -111,6 +112,79 @@ static int cmp_str(const void *a, const void *b)
 }
 
 /* ---- discovery -------------------------------------------------------- */
+
+/* A trial's output path and index, sorted ASCII case-insensitively (a
+ * file system that folds case makes trial.ofm.c3d and Trial.ofm.c3d one
+ * file). */
+typedef struct out_ref {
+    const char *out;
+    size_t i;
+} out_ref;
+
+static int cmp_out_nocase(const void *a, const void *b)
+{
+    const char *x = ((const out_ref *)a)->out, *y = ((const out_ref *)b)->out;
+    for (;; x++, y++) {
+        int cx = tolower((unsigned char)*x), cy = tolower((unsigned char)*y);
+        if (cx != cy || !cx)
+            return cx - cy;
+    }
+}
+
+static int fail_trial(trial *t, const char *fmt, const char *a, const char *b)
+{
+    char why[9000];
+    snprintf(why, sizeof why, fmt, a, b);
+    free(t->reason);
+    t->state = T_FAIL;
+    return (t->reason = strdup(why)) ? OFM_OK : OFM_ENOMEM;
+}
+
+/* Two trials may never write one output: trial.c3d and trial.C3D (or
+ * Trial.c3d on a case-folding file system) both map to trial.ofm.c3d, and
+ * both would report ok with one result lost. The later one (in path order)
+ * fails with the reason; so does a trial whose output would be one of the
+ * batch's inputs. Single-threaded, before any work starts. */
+static int check_output_names(batch *b)
+{
+    size_t n = 0;
+    out_ref *ref = malloc((b->ntrials ? b->ntrials : 1) * sizeof *ref);
+    if (!ref)
+        return OFM_ENOMEM;
+    int rc = OFM_OK;
+    for (size_t i = 0; i < b->ntrials && rc == OFM_OK; i++) {
+        trial *t = &b->trials[i];
+        if (!t->out || t->state == T_FAIL)
+            continue;
+        const char *stat = t->session >= 0
+                               ? b->sessions[t->session].static_path : NULL;
+        if (cli_same_file(t->out, t->path) ||
+            (stat && *stat && cli_same_file(t->out, stat)))
+            rc = fail_trial(t, "not processed: its output %s would replace "
+                               "an input%s", t->out, "");
+        else
+            ref[n++] = (out_ref){t->out, i};
+    }
+    qsort(ref, n, sizeof *ref, cmp_out_nocase);
+    /* in each run of equal names ref[k - 1] is the one kept so far: the
+     * first in path order */
+    for (size_t k = 1; k < n && rc == OFM_OK; k++) {
+        if (cmp_out_nocase(&ref[k - 1], &ref[k]) != 0)
+            continue;
+        trial *kept = &b->trials[ref[k - 1].i], *t = &b->trials[ref[k].i];
+        if (strcmp(t->path, kept->path) < 0) {
+            trial *x = kept;
+            kept = t;
+            t = x;
+        }
+        ref[k] = (out_ref){kept->out, (size_t)(kept - b->trials)};
+        rc = fail_trial(t, "not processed: its output %s is also the output "
+                           "of %s (the names differ only in case); rename one "
+                           "of them", t->out, kept->path);
+    }
+    free(ref);
+    return rc;
+}
 
 static int add_trial(batch *b, const char *path, const char *out, long sess,
                      trial_state st, const char *reason)
@@ -702,6 +776,8 @@ int cmd_batch(int argc, char **argv)
     int rc = scan_dir(&b, b.root, "", &seen, &err);
     free(seen.dev);
     free(seen.ino);
+    if (rc == OFM_OK && check_output_names(&b) != OFM_OK)
+        rc = ofm_error_set(&err, OFM_ENOMEM, "out of memory");
     if (rc != OFM_OK) {
         free_batch(&b);
         return cli_fail("batch", rc, "%s", err.msg);
