@@ -110,5 +110,37 @@ for d in det:
 PY
 fi
 
+
+# ---- a lab's folder is never overwritten without --force --------------------
+mkdir -p "$T/lab"
+echo "the lab's own static" >"$T/lab/static.c3d"
+echo "the lab's own walk" >"$T/lab/dynamic.c3d"
+run 2 "$OFM" demo "$T/lab"
+has "$T/err" "refusing to write into $T/lab: it holds" "demo into a lab"
+has "$T/err" "--force"
+grep -qx "the lab's own static" "$T/lab/static.c3d" && ok || bad "the lab's static.c3d was replaced"
+grep -qx "the lab's own walk" "$T/lab/dynamic.c3d" && ok || bad "the lab's dynamic.c3d was replaced"
+[ ! -e "$T/lab/imposed.csv" ] && ok || bad "demo wrote into the refused folder"
+mkdir -p "$T/notes" && echo x >"$T/notes/notes.txt"
+run 2 "$OFM" demo "$T/notes"
+has "$T/err" "it holds notes.txt"
+# an earlier demo's folder (its stamp) is rerun in place, other files kept;
+# without the stamp the same files are a lab's
+run 0 "$OFM" demo "$T/again"
+[ -e "$T/again/.ofm-demo" ] && ok || bad "no demo stamp"
+echo mine >"$T/again/mine.txt"
+run 0 "$OFM" demo "$T/again" --seed 2
+grep -qx mine "$T/again/mine.txt" && ok || bad "rerun lost mine.txt"
+rm "$T/again/.ofm-demo"
+run 2 "$OFM" demo "$T/again"
+has "$T/err" "and was not made by ofm demo"
+# --force writes there (the user asked for it)
+run 0 "$OFM" demo "$T/lab" --force
+[ -s "$T/lab/imposed.csv" ] && ! grep -q "lab's own" "$T/lab/static.c3d" && ok || bad "--force did not write"
+# the default ./ofm-demo follows the same rule
+mkdir -p "$T/cwd2/ofm-demo" && echo keep >"$T/cwd2/ofm-demo/static.c3d"
+(cd "$T/cwd2" && "$OFM" demo >/dev/null 2>"$T/err"); rc=$?
+[ "$rc" -eq 2 ] && grep -qx keep "$T/cwd2/ofm-demo/static.c3d" && ok || bad "default folder: exit $rc"
+
 echo "$checks checks, $failed failed"
 [ "$failed" -eq 0 ]

@@ -70,4 +70,15 @@ check 'grep -q "rsvg-convert" "$T/err2"'
 check '[ ! -e "$T/g.png" ]'
 check '[ -z "$(ls "$T" | grep tmp)" ]'          # no temporary files left
 
+
+# never over an input: -o IN, -o OTHER with --vs, a link to the input
+cp "$P" "$T/in.c3d"; cp "$P" "$T/vs.c3d"; chmod u+w "$T/in.c3d" "$T/vs.c3d"
+"$OFM" plot "$T/in.c3d" -o "$T/in.c3d" 2>"$T/err"; check '[ $? -eq 2 ]'
+check 'grep -q "refusing to write .*in.c3d: it is the same file as input" "$T/err"'
+"$OFM" plot "$T/in.c3d" --vs "$T/vs.c3d" -o "$T/vs.c3d" 2>"$T/err"; check '[ $? -eq 2 ]'
+check 'grep -q "same file as input .*vs.c3d" "$T/err"'
+ln -s "$T/in.c3d" "$T/link.png"
+"$OFM" plot "$T/in.c3d" -o "$T/link.png" 2>/dev/null; check '[ $? -eq 2 ]'
+check 'cmp -s "$T/in.c3d" "$P" && cmp -s "$T/vs.c3d" "$P"'
+
 exit $fail

@@ -123,6 +123,13 @@ if command -v rsvg-convert >/dev/null; then
   rsvg-convert "$T/fig/Default.svg" -o "$T/fig.png"; check '[ $? -eq 0 ] && [ -s "$T/fig.png" ]'
 fi
 
+# a figure never replaces a subject's trial (the SVG name links to it)
+mkdir -p "$T/fig2"
+ln -s "$T/data/Default/dynamic.c3d" "$T/fig2/Default.svg"
+"$OFM" validate "$T/data" --plot "$T/fig2" >/dev/null 2>"$T/errp"; check '[ $? -eq 2 ]'
+check 'grep -q "refusing to write .*fig2/Default.svg: it is the same file as input .*dynamic.c3d" "$T/errp"'
+check 'cmp -s "$T/data/Default/dynamic.c3d" "$DEF/dynamic.c3d"'
+
 # a broken subject fails with its name and a format error, others still run
 mkdir -p "$T/data/Broken"
 echo "not a c3d" > "$T/data/Broken/static.c3d"

@@ -46,14 +46,68 @@ static void usage(FILE *f)
             "  --seed N        noise seed (default 1)\n"
             "  --cycles N      strides (default 3)\n"
             "  --model V       1.0, 1.1 or both (default both); --version V is an alias\n"
+            "  --force         write into a folder that holds other files (replacing\n"
+            "                  its static.c3d, dynamic.c3d, ...); without it DIR must\n"
+            "                  be new, empty or an earlier demo's\n"
             "  -h, --help      this help\n"
             "  --version       the program's version\n");
 }
 
+/* Everything the demo writes; STAMP marks a folder as the demo's own. */
+#define STAMP ".ofm-demo"
 static const char *const FILES[] = {"static.c3d",       "dynamic.c3d",      "imposed.csv",
                                     "dynamic-v1.1.c3d", "dynamic-v1.1.csv", "dynamic-v1.0.c3d",
-                                    "dynamic-v1.0.csv"};
+                                    "dynamic-v1.0.csv", STAMP};
 #define NFILES (sizeof FILES / sizeof FILES[0])
+
+static int is_demo_file(const char *name)
+{
+    for (size_t i = 0; i < NFILES; i++)
+        if (strcmp(name, FILES[i]) == 0)
+            return 1;
+    return 0;
+}
+
+/* May the demo write its files into dir? Yes when it does not exist, is
+ * empty, or an earlier demo made it (its stamp: the demo's files there are
+ * the demo's, anything else is left alone): a lab's own static.c3d and
+ * dynamic.c3d are never replaced without --force. 0, or the exit status
+ * after the message. */
+static int check_folder(const char *dir, int force)
+{
+    plat_stat st;
+    if (plat_stat_path(dir, &st) != 0)
+        return cli_fail("demo", OFM_EIO, "%s: %s", dir, strerror(errno));
+    if (st.kind == PLAT_MISSING)
+        return 0;
+    if (st.kind != PLAT_DIR)
+        return cli_fail("demo", OFM_EUSAGE, "%s: not a folder", dir);
+    plat_dir *d = plat_dir_open(dir);
+    if (!d)
+        return cli_fail("demo", OFM_EIO, "%s: cannot read the folder: %s", dir,
+                        strerror(errno));
+    char foreign[256] = "", ours[64] = ""; /* a first name of each kind */
+    int stamp = 0;
+    const char *e;
+    while ((e = plat_dir_next(d)) != NULL) {
+        if (strcmp(e, STAMP) == 0)
+            stamp = 1;
+        else if (!is_demo_file(e) && !foreign[0])
+            snprintf(foreign, sizeof foreign, "%s", e);
+        else if (is_demo_file(e) && !ours[0])
+            snprintf(ours, sizeof ours, "%s", e);
+    }
+    plat_dir_close(d);
+    if (force || stamp || (!foreign[0] && !ours[0]))
+        return 0;
+    const char *other = foreign[0] ? foreign : ours;
+    return cli_fail("demo", OFM_EUSAGE,
+                    "refusing to write into %s: it holds %s and was not made "
+                    "by ofm demo; give a new or empty folder, or --force to "
+                    "write the demo's files there (replacing any static.c3d, "
+                    "dynamic.c3d, ...)",
+                    dir, other);
+}
 
 static int parse_double(const char *s, double *out)
 {
@@ -275,17 +329,31 @@ static void cleanup_tmp(const char *tmp)
     plat_rmdir(tmp);
 }
 
-enum { D_DIRECTION = 1, D_NOISE, D_SEED, D_CYCLES, D_MODEL };
+/* The stamp that makes a folder the demo's own (check_folder). */
+static int write_stamp(const char *dir, ofm_error *err)
+{
+    char path[4200];
+    outfile o;
+    join(path, sizeof path, dir, STAMP);
+    int rc = outfile_open(&o, path, err);
+    if (rc)
+        return rc;
+    fputs("written by ofm demo: the files of this folder may be replaced by "
+          "the next ofm demo\n", o.f);
+    return outfile_commit(&o, err);
+}
+
+enum { D_DIRECTION = 1, D_NOISE, D_SEED, D_CYCLES, D_MODEL, D_FORCE };
 
 static const cli_opt demo_opts[] = {
     {"direction", 0, CLI_VALUE, D_DIRECTION}, {"noise", 0, CLI_VALUE, D_NOISE},
     {"seed", 0, CLI_VALUE, D_SEED},           {"cycles", 0, CLI_VALUE, D_CYCLES},
-    {"model", 0, CLI_VALUE, D_MODEL},
+    {"model", 0, CLI_VALUE, D_MODEL},         {"force", 0, CLI_FLAG, D_FORCE},
 };
 
 typedef struct demo_args {
     const char *dir;
-    int run10, run11;
+    int run10, run11, force;
     ofm_synth_opts o;
 } demo_args;
 
@@ -321,6 +389,9 @@ static int demo_option(void *ctx, int id, const char *name, const char *val)
             return cli_fail("demo", OFM_EUSAGE, "%s needs a whole number 1-100", name);
         d->o.cycles = (int)v;
         break;
+    case D_FORCE:
+        d->force = 1;
+        break;
     case D_MODEL:
         if (strcmp(val, "1.0") == 0)
             d->run10 = 1, d->run11 = 0;
@@ -349,6 +420,7 @@ int cmd_demo(int argc, char **argv)
     demo_args d;
     d.dir = NULL;
     d.run10 = d.run11 = 1;
+    d.force = 0;
     ofm_synth_opts_init(&d.o);
     cli_cmd c = {"demo", demo_opts, sizeof demo_opts / sizeof demo_opts[0], NULL, usage,
                  demo_option, demo_operand, &d, {0}, 0};
@@ -362,6 +434,8 @@ int cmd_demo(int argc, char **argv)
     ofm_error_clear(&err);
     char tmp[64] = "";
     const char *work = dir;
+    if ((prc = check_folder(dir ? dir : DEFAULT_DIR, d.force)))
+        return prc;
     if (!dir) {
         snprintf(tmp, sizeof tmp, "./.%s.tmpXXXXXX", DEFAULT_DIR);
         if (plat_mkdtemp(tmp) != 0)
@@ -384,6 +458,8 @@ int cmd_demo(int argc, char **argv)
         rc = write_events(sy, dp, &err);
     if (!rc)
         rc = write_truth(sy, tp, &err);
+    if (!rc)
+        rc = write_stamp(work, &err);
     if (!rc && run11)
         rc = run_version(work, OFM_V1_1, &o11, &err);
     if (!rc && run10)

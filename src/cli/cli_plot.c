@@ -8,6 +8,7 @@
  * outputs writer; Vicon's files have none and are v1.0) unless --model.
  */
 #include "cli/cli.h"
+#include "cli/cli_common.h"
 #include "cli/cli_opt.h"
 #include "report/figure.h"
 #include "ofm/c3d.h"
@@ -187,6 +188,10 @@ int cmd_plot(int argc, char **argv)
     if (rc != 0)
         return rc < 0 ? 0 : rc;
 
+    /* never over an input (-o IN, -o OTHER of --vs), a folder or a FIFO */
+    const char *outs[1] = {o.out}, *ins[2] = {o.in, o.vs};
+    if ((rc = cli_check_outputs("plot", outs, 1, ins, 2)))
+        return rc;
     ofm_error err;
     ofm_c3d *c = NULL, *other = NULL;
     if (ofm_c3d_read(o.in, &c, &err) != OFM_OK)

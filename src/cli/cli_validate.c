@@ -478,9 +478,21 @@ static int plot_subject(const subject *s, const loaded *L, const char *outdir,
                                 : i == 1 ? ours_color[0] : "#000000";
         spec->legend_dashed[i] = i == 2;
     }
-    char path[4400];
+    char path[4400], in[3][4200];
     snprintf(path, sizeof path, "%s/%s.svg", outdir, s->name);
-    int rc = fig_save(spec, path, msg, msgsize);
+    static const char *const trials[3] = {"static.c3d", "dynamic.c3d",
+                                          "dynamic_processed.c3d"};
+    const char *ins[3], *outs[1] = {path};
+    for (int k = 0; k < 3; k++) {
+        snprintf(in[k], sizeof in[k], "%s/%s", s->dir, trials[k]);
+        ins[k] = in[k];
+    }
+    /* the figure never replaces one of the subject's trials (a link) */
+    int rc = cli_check_outputs("validate", outs, 1, ins, 3);
+    if (rc) {
+        snprintf(msg, msgsize, "not written (see above)");
+    } else
+        rc = fig_save(spec, path, msg, msgsize);
     for (size_t i = 0; i < nowned; i++)
         free(owned[i]);
     free(spec);
