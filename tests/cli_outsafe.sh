@@ -123,7 +123,7 @@ nlinks=$(find "$T/farm" -type l | wc -l)
 if [ -f "$S" ]; then
   "$OFM" plot "$T/demo/dynamic-v1.0.c3d" -o "$T/farm/fig.svg" 2>/dev/null; check '[ $? -eq 0 ]'
   mkdir "$T/farm/d"; ln -s "$T/victim" "$T/farm/d/imposed.csv.tmp"
-  "$OFM" demo "$T/farm/d" >/dev/null 2>&1; check '[ -f "$T/farm/d/imposed.csv" ]'
+  "$OFM" demo "$T/farm/d" --force >/dev/null 2>&1; check '[ -f "$T/farm/d/imposed.csv" ]'
   nlinks=$((nlinks + 1))
 fi
 check '[ "$(cat "$T/victim")" = precious ]'
