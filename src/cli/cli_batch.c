@@ -19,6 +19,7 @@
  * exit status stays 0.
  */
 #include "cli/cli.h"
+#include "ofm/cycles.h"
 #include "cli/cli_common.h"
 #include "cli/progress.h"
 #include "ofm/c3d.h"
@@ -58,7 +59,7 @@ typedef struct trial {
 typedef struct batch {
     /* options */
     const char *root, *outdir, *pattern;
-    int jobs, quiet, dry_run, update;
+    int jobs, quiet, dry_run, update, report;
     ofm_settings over;
     /* discovered */
     session *sessions;
@@ -634,6 +635,9 @@ static void batch_usage(FILE *f)
           "                         compared: rerun without -u after changing them)\n"
           "  -n, --dry-run          list sessions, trials and outputs; process\n"
           "                         nothing\n"
+          "  --report               also write each session's clinical report,\n"
+          "                         report.html beside its outputs (ofm report\n"
+          "                         over the session's processed trials)\n"
           "  -h, --help             this help\n"
           "\n",
           f);
@@ -711,7 +715,7 @@ static void free_batch(batch *b)
     free(b->trials);
 }
 
-enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE };
+enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE, B_REPORT };
 
 static const cli_opt batch_opts[] = {
     {"jobs", 'j', CLI_VALUE, B_JOBS},
@@ -720,6 +724,7 @@ static const cli_opt batch_opts[] = {
     {"quiet", 'q', CLI_FLAG, B_QUIET},
     {"dry-run", 'n', CLI_FLAG, B_DRY_RUN},
     {"update", 'u', CLI_FLAG, B_UPDATE},
+    {"report", 0, CLI_FLAG, B_REPORT},
 };
 
 static int batch_option(void *ctx, int id, const char *name, const char *v)
@@ -740,6 +745,7 @@ static int batch_option(void *ctx, int id, const char *name, const char *v)
     case B_QUIET: b->quiet = 1; break;
     case B_DRY_RUN: b->dry_run = 1; break;
     case B_UPDATE: b->update = 1; break;
+    case B_REPORT: b->report = 1; break;
     }
     return 0;
 }
@@ -751,6 +757,52 @@ static int batch_operand(void *ctx, const char *arg)
         return cli_fail("batch", OFM_EUSAGE, "unexpected argument '%s'", arg);
     b->root = arg;
     return 0;
+}
+
+/* --report: one report.html per session, beside its outputs, over the
+ * session's processed trials (written now, or up to date). Returns how
+ * many reports failed (each failure printed). */
+static size_t write_reports(const batch *b, FILE *out)
+{
+    size_t failed = 0;
+    char **files = malloc((b->ntrials ? b->ntrials : 1) * sizeof *files);
+    if (!files) {
+        cli_fail("batch", OFM_ENOMEM, "report: out of memory");
+        return 1;
+    }
+    for (size_t k = 0; k < b->nsessions; k++) {
+        const session *s = &b->sessions[k];
+        int n = 0;
+        for (size_t i = 0; i < b->ntrials; i++) {
+            const trial *t = &b->trials[i];
+            plat_stat st;
+            if (t->session != (long)k || !t->out ||
+                ends_with_nocase(t->path, ".ofm.c3d"))
+                continue;
+            if (t->state == T_OK ||
+                (t->state == T_SKIP && plat_stat_path(t->out, &st) == 0 &&
+                 st.kind == PLAT_REGULAR))
+                files[n++] = t->out;
+        }
+        if (s->error || n == 0)
+            continue;
+        char path[4200];
+        const char *slash = strrchr(files[0], '/');
+        int len = slash ? (int)(slash - files[0]) : 0;
+        snprintf(path, sizeof path, "%.*s%sreport.html", len, files[0],
+                 slash ? "/" : "");
+        char title[600];
+        snprintf(title, sizeof title, "Oxford Foot Model report: %s",
+                 s->rel[0] ? s->rel : s->dir);
+        if (cli_write_report("batch", files, n, path, NULL, title, 0,
+                             OFM_CYCLE_POINTS) != 0)
+            failed++;
+        else
+            fprintf(out, "  report  %s (%d trial%s)\n", path, n,
+                    n == 1 ? "" : "s");
+    }
+    free(files);
+    return failed;
 }
 
 int cmd_batch(int argc, char **argv)
@@ -769,8 +821,13 @@ int cmd_batch(int argc, char **argv)
         batch_usage(stderr);
         return OFM_EUSAGE;
     }
-    if (b.outdir && plat_mkdir_p(b.outdir) != 0)
-        return cli_fail("batch", OFM_EIO, "%s: %s", b.outdir, strerror(errno));
+    int made = 0; /* folders of --out this run created: gone if it fails */
+    if (b.outdir && cli_make_dirs(b.outdir, &made) != 0) {
+        int e = errno;
+        cli_unmake_dirs(b.outdir, made);
+        return cli_fail("batch", OFM_EIO, "%s: cannot create the folder: %s", b.outdir,
+                        strerror(e));
+    }
 
     visited seen = {0, 0, 0, NULL, NULL};
     int rc = scan_dir(&b, b.root, "", &seen, &err);
@@ -780,6 +837,7 @@ int cmd_batch(int argc, char **argv)
         rc = ofm_error_set(&err, OFM_ENOMEM, "out of memory");
     if (rc != OFM_OK) {
         free_batch(&b);
+        cli_unmake_dirs(b.outdir, made);
         return cli_fail("batch", rc, "%s", err.msg);
     }
     if (b.nsessions == 0) {
@@ -793,6 +851,7 @@ int cmd_batch(int argc, char **argv)
             cli_fail("batch", 1, "no session found under %s: no .c3d file",
                      b.root);
         free_batch(&b);
+        cli_unmake_dirs(b.outdir, made);
         return 1;
     }
     size_t todo = 0, failed = 0;
@@ -805,12 +864,14 @@ int cmd_batch(int argc, char **argv)
         for (size_t k = 0; k < b.nsessions; k++)
             failed += b.sessions[k].error != NULL;
         free_batch(&b);
+        cli_unmake_dirs(b.outdir, made); /* a dry run writes nothing */
         return failed ? 1 : 0;
     }
 
     double t0 = progress_now();
     if (!(b.lock = plat_mutex_new())) {
         free_batch(&b);
+        cli_unmake_dirs(b.outdir, made);
         return cli_fail("batch", OFM_ENOMEM, "out of memory");
     }
     run_phase(&b, 1);
@@ -875,6 +936,11 @@ int cmd_batch(int argc, char **argv)
         if (t->state == T_SKIP && !ends_with_nocase(t->path, ".ofm.c3d"))
             fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
     }
+    size_t bad_reports = b.report ? write_reports(&b, out) : 0;
     free_batch(&b);
-    return failed || bad_sessions ? 1 : 0;
+    /* a failed run leaves no folder it created: only the empty ones go
+     * (rmdir), the outputs of the trials that worked stay */
+    if (failed || bad_sessions)
+        cli_unmake_dirs(b.outdir, made);
+    return failed || bad_sessions || bad_reports ? 1 : 0;
 }

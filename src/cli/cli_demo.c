@@ -12,12 +12,15 @@
  * demo's own files. Needs no shared data: this is the first command to try.
  */
 #include "cli/cli.h"
+#include "cli/cli_common.h"
 #include "cli/cli_opt.h"
 
 #include "ofm/c3d.h"
+#include "ofm/cycles.h"
 #include "ofm/error.h"
 #include "ofm/gait.h"
 #include "ofm/model.h"
+#include "ofm/report.h"
 #include "ofm/synth.h"
 #include "platform/platform.h"
 #include "util/outfile.h"
@@ -57,7 +60,8 @@ static void usage(FILE *f)
 #define STAMP ".ofm-demo"
 static const char *const FILES[] = {"static.c3d",       "dynamic.c3d",      "imposed.csv",
                                     "dynamic-v1.1.c3d", "dynamic-v1.1.csv", "dynamic-v1.0.c3d",
-                                    "dynamic-v1.0.csv", STAMP};
+                                    "dynamic-v1.0.csv", "cycles-v1.1.csv",  "report-v1.1.html",
+                                    "cycles-v1.0.csv",  "report-v1.0.html", STAMP};
 #define NFILES (sizeof FILES / sizeof FILES[0])
 
 static int is_demo_file(const char *name)
@@ -181,6 +185,38 @@ static int write_events(const ofm_synth *sy, const char *path, ofm_error *err)
 
 /* Calibrate + process one version from the written files; write the
  * processed C3D and CSV. */
+/* The gait cycles and the clinical report of the processed trial of
+ * version v: cycles-v1.x.csv and report-v1.x.html in dir (ofm/cycles.h,
+ * ofm/report.h). *ncycles: how many cycles the events gave. */
+static int demo_report(const char *dir, ofm_version v, size_t *ncycles, ofm_error *err)
+{
+    const char *tag = v == OFM_V1_1 ? "v1.1" : "v1.0";
+    char in[4200], name[64], csv[4200], html[4200], title[96];
+    snprintf(name, sizeof name, "dynamic-%s.c3d", tag);
+    join(in, sizeof in, dir, name);
+    snprintf(name, sizeof name, "cycles-%s.csv", tag);
+    join(csv, sizeof csv, dir, name);
+    snprintf(name, sizeof name, "report-%s.html", tag);
+    join(html, sizeof html, dir, name);
+    snprintf(title, sizeof title, "ofm demo: synthetic subject, OFM %s", tag);
+    ofm_c3d *c = NULL;
+    ofm_cycles *s = ofm_cycles_new(0, err);
+    int rc = s ? ofm_c3d_read(in, &c, err) : OFM_ENOMEM;
+    if (!rc)
+        rc = ofm_cycles_add_c3d(s, c, "dynamic.c3d", err);
+    if (!rc)
+        rc = ofm_cycles_compute_means(s, err);
+    if (!rc)
+        rc = ofm_cycles_write_csv(s, csv, err);
+    ofm_report_opts ro = {title, "synthetic subject (ofm demo)", NULL, NULL};
+    if (!rc)
+        rc = ofm_report_write(s, &ro, html, err);
+    *ncycles = s ? s->ncycles : 0;
+    ofm_cycles_free(s);
+    ofm_c3d_free(c);
+    return rc;
+}
+
 static int run_version(const char *dir, ofm_version v, ofm_outputs **out, ofm_error *err)
 {
     char sp[4200], dp[4200], oc[4200], ov[4200];
@@ -436,14 +472,18 @@ int cmd_demo(int argc, char **argv)
     const char *work = dir;
     if ((prc = check_folder(dir ? dir : DEFAULT_DIR, d.force)))
         return prc;
+    int made = 0; /* folders of DIR this run created */
     if (!dir) {
         snprintf(tmp, sizeof tmp, "./.%s.tmpXXXXXX", DEFAULT_DIR);
         if (plat_mkdtemp(tmp) != 0)
             return cli_fail("demo", OFM_EIO, "cannot create a temporary folder here: %s",
                             strerror(errno));
         work = tmp;
-    } else if (plat_mkdir(dir) != 0 && errno != EEXIST) {
-        return cli_fail("demo", OFM_EIO, "%s: cannot create folder: %s", dir, strerror(errno));
+    } else if (cli_make_dirs(dir, &made) != 0) {
+        int e = errno;
+        cli_unmake_dirs(dir, made);
+        return cli_fail("demo", OFM_EIO, "%s: cannot create the folder: %s", dir,
+                        strerror(e));
     }
     ofm_synth *sy = NULL;
     ofm_outputs *o10 = NULL, *o11 = NULL;
@@ -464,11 +504,20 @@ int cmd_demo(int argc, char **argv)
         rc = run_version(work, OFM_V1_1, &o11, &err);
     if (!rc && run10)
         rc = run_version(work, OFM_V1_0, &o10, &err);
+    size_t ncyc10 = 0, ncyc11 = 0;
+    if (!rc && run11)
+        rc = demo_report(work, OFM_V1_1, &ncyc11, &err);
+    if (!rc && run10)
+        rc = demo_report(work, OFM_V1_0, &ncyc10, &err);
     if (!rc && !dir)
         rc = publish(tmp, DEFAULT_DIR, &err);
     if (rc) {
-        if (!dir)
+        if (!dir) {
             cleanup_tmp(tmp);
+        } else if (made) { /* a failed run leaves no folder it created */
+            cleanup_tmp(dir);
+            cli_unmake_dirs(dir, made);
+        }
         ofm_outputs_free(o10);
         ofm_outputs_free(o11);
         ofm_synth_free(sy);
@@ -483,6 +532,9 @@ int cmd_demo(int argc, char **argv)
            "and its outputs\n", sy->nevents);
     printf("wrote %s/: static.c3d dynamic.c3d imposed.csv%s%s\n", shown,
            run11 ? " dynamic-v1.1.c3d/.csv" : "", run10 ? " dynamic-v1.0.c3d/.csv" : "");
+    printf("the clinical report: %s/report-%s.html (%zu gait cycles; the cycles in "
+           "cycles-%s.csv)\n", shown, run11 ? "v1.1" : "v1.0", run11 ? ncyc11 : ncyc10,
+           run11 ? "v1.1" : "v1.0");
     printf("(the trials went through single-precision C3D files: expect ~1e-4 deg "
            "without noise)\n");
     if (o11)
