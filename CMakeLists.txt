@@ -14,6 +14,9 @@ option(OFM_TESTS "Build the test suite" ON)
 option(OFM_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Werror)
+# No fused multiply-add contraction: the same double arithmetic on every
+# target (src/util/detmath.h), so Windows and Linux outputs are identical.
+add_compile_options(-ffp-contract=off)
 add_compile_definitions(_POSIX_C_SOURCE=200809L OFM_VERSION_STRING="${PROJECT_VERSION}")
 if(MINGW)
   # MinGW-w64's own C99 printf family (%zu, %lld, %g exactly as glibc

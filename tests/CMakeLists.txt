@@ -1,6 +1,13 @@
 # Every tests/test_*.c is one test program linked with the static library.
 # A program exits 77 to report itself skipped (e.g. ../shared is absent).
 file(GLOB OFM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+if(WIN32)
+  # These drive ofm through a POSIX shell (system() with sh quoting, cp,
+  # python3): on Windows they are covered by the Linux run plus the
+  # Linux/Windows output comparison of tests/windows_check.sh.
+  list(FILTER OFM_TEST_SOURCES EXCLUDE REGEX "test_(cycles|quality|report)\\.c$")
+  message(STATUS "Windows: test_cycles, test_quality, test_report need a POSIX shell: not built")
+endif()
 foreach(src ${OFM_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/testutil.c)

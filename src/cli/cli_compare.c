@@ -251,10 +251,10 @@ int cmd_compare(int argc, char **argv)
     }
     if (!rc && ncompared == 0)
         rc = cli_fail("compare", OFM_EMODEL, "%s and %s have %zu OFM channel(s) in common "
-                      "but no frame where both are valid (A frames %zu-%zu, B frames "
-                      "%zu-%zu)", pa, pb, nrows, a->first_frame,
-                      a->first_frame + a->nframes - (a->nframes > 0),
-                      b->first_frame, b->first_frame + b->nframes - (b->nframes > 0));
+                      "but no frame where both are valid (A frames %ld-%ld, B frames "
+                      "%ld-%ld)", pa, pb, nrows, a->first_frame,
+                      a->first_frame + (long)a->nframes - (a->nframes > 0),
+                      b->first_frame, b->first_frame + (long)b->nframes - (b->nframes > 0));
     if (rc) {
         ofm_c3d_free(a);
         ofm_c3d_free(b);

@@ -9,6 +9,7 @@
  * at (first_frame - 1 + i) / rate.
  */
 #include "ofm/gait.h"
+#include "util/detmath.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -126,7 +127,7 @@ static int walking_direction(const ofm_c3d *c, const pelvis *pv,
         }
     if (have) {
         double dx = last[0] - first[0], dy = last[1] - first[1];
-        double n = hypot(dx, dy);
+        double n = dm_hypot(dx, dy);
         if (n >= 300.0) {
             d[0] = dx / n;
             d[1] = dy / n;
@@ -139,13 +140,13 @@ static int walking_direction(const ofm_c3d *c, const pelvis *pv,
             if (valid(c, f, heel[s]) && valid(c, f, toe[s])) {
                 const float *h = ofm_c3d_sample(c, f, (size_t)heel[s]);
                 const float *t = ofm_c3d_sample(c, f, (size_t)toe[s]);
-                double dx = t[0] - h[0], dy = t[1] - h[1], n = hypot(dx, dy);
+                double dx = t[0] - h[0], dy = t[1] - h[1], n = dm_hypot(dx, dy);
                 if (n > 1e-6) {
                     sx += dx / n;
                     sy += dy / n;
                 }
             }
-    double n = hypot(sx, sy);
+    double n = dm_hypot(sx, sy);
     if (n < 1e-9)
         return -1;
     d[0] = sx / n;
@@ -421,7 +422,7 @@ static int in_plate(const double q[4][2], double x, double y, double margin)
     int pos = 0, neg = 0;
     for (int k = 0; k < 4; k++) {
         const double *a = q[k], *b = q[(k + 1) % 4];
-        double ex = b[0] - a[0], ey = b[1] - a[1], l = hypot(ex, ey);
+        double ex = b[0] - a[0], ey = b[1] - a[1], l = dm_hypot(ex, ey);
         if (l < 1e-9)
             return 0;
         /* signed distance to the edge, inside positive for both orders */
@@ -445,7 +446,7 @@ static double hspeed(const ofm_c3d *c, size_t f, long m)
     if (a == b || !valid(c, a, m) || !valid(c, b, m))
         return INFINITY;
     const float *x = ofm_c3d_sample(c, a, (size_t)m), *y = ofm_c3d_sample(c, b, (size_t)m);
-    return hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
+    return dm_hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
 }
 
 /* Which foot stands on plate q during frames [f0, f1]: SIDE_L, SIDE_R, or

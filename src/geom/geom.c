@@ -3,6 +3,7 @@
  * (see geom.h).
  */
 #include "geom/geom.h"
+#include "util/detmath.h"
 
 #include <math.h>
 #include <string.h>
@@ -144,7 +145,7 @@ void geom_rotate_vec(double out[3], const double v[3], const double u[3],
                      double deg)
 {
     /* Rodrigues: v cos + (u x v) sin + u (u.v)(1 - cos) */
-    double c = cos(deg * GEOM_RAD), s = sin(deg * GEOM_RAD);
+    double c = dm_cos(deg * GEOM_RAD), s = dm_sin(deg * GEOM_RAD);
     double uxv[3], r[3];
     double k = v3_dot(u, v) * (1 - c);
     v3_cross(uxv, u, v);
@@ -182,9 +183,9 @@ static void cardan_idx(double out[3], const double m[3][3], const int idx[3])
         sb = 1;
     if (sb < -1)
         sb = -1;
-    out[1] = asin(sb) * GEOM_DEG;
-    out[0] = atan2(-s * m[j][k], m[k][k]) * GEOM_DEG;
-    out[2] = atan2(-s * m[i][j], m[i][i]) * GEOM_DEG;
+    out[1] = dm_asin(sb) * GEOM_DEG;
+    out[0] = dm_atan2(-s * m[j][k], m[k][k]) * GEOM_DEG;
+    out[2] = dm_atan2(-s * m[i][j], m[i][i]) * GEOM_DEG;
     if (isnan(m[i][k]))
         v3_nan(out);
 }

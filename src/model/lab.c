@@ -2,6 +2,7 @@
  * lab.c — the laboratory frame from the walking direction (see lab.h).
  */
 #include "model/lab.h"
+#include "util/detmath.h"
 
 #include <math.h>
 #include <string.h>
@@ -85,7 +86,7 @@ int ofm_lab_frame(const ofm_lab_acc *a, ofm_lab_mode mode,
     if (mode == OFM_LAB_AUTO) {
         /* off-axis angle of the walking direction, 0..45 degrees */
         double ax = fabs(d[0]), ay = fabs(d[1]);
-        double off = atan2(ax < ay ? ax : ay, ax < ay ? ay : ax) * GEOM_DEG;
+        double off = dm_atan2(ax < ay ? ax : ay, ax < ay ? ay : ax) * GEOM_DEG;
         mode = off <= OFM_LAB_SNAP_DEG ? OFM_LAB_AXIS : OFM_LAB_FREE;
     }
     if (mode == OFM_LAB_AXIS) {

@@ -4,6 +4,7 @@
  * in degrees there and so here.
  */
 #include "model/pig.h"
+#include "util/detmath.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -127,8 +128,8 @@ int ofm_pig_pelvis(ofm_pts *pts, ofm_segs *segs, const ofm_pig_params *pp,
 
     double C = pp->leg_length * 0.115 - 15.3;
     double mm = pp->marker_diameter / 2;
-    double cb = cos(18 * GEOM_RAD), sb = sin(18 * GEOM_RAD);
-    double ct = cos(28.4 * GEOM_RAD), st = sin(28.4 * GEOM_RAD);
+    double cb = dm_cos(18 * GEOM_RAD), sb = dm_sin(18 * GEOM_RAD);
+    double ct = dm_cos(28.4 * GEOM_RAD), st = dm_sin(28.4 * GEOM_RAD);
     const geom_order yzx = geom_order_parse("yzx");
     for (size_t i = 0; i < n; i++) {
         double *s = sacr + 3 * i, a[3], b[3];
@@ -168,15 +169,15 @@ double ofm_pig_wand_rotation(const double jc[3], const double m[3],
         return NAN;
     geom_to_local(l, &t, w);
     double wy = l[1], wz = l[2];
-    double thi = asin(offset / v3_dist(jc, m));
+    double thi = dm_asin(offset / v3_dist(jc, m));
     double ps = psi * GEOM_RAD;
     double qa = wy * wy;
-    double qb = 2 * cos(ps) * sin(ps) * sin(thi) * wy * wz;
-    double qc = sin(ps) * sin(ps) *
-                (sin(thi) * sin(thi) * wz * wz - cos(thi) * cos(thi) * wy * wy);
+    double qb = 2 * dm_cos(ps) * dm_sin(ps) * dm_sin(thi) * wy * wz;
+    double qc = dm_sin(ps) * dm_sin(ps) *
+                (dm_sin(thi) * dm_sin(thi) * wz * wz - dm_cos(thi) * dm_cos(thi) * wy * wy);
     double disc = sqrt(qb * qb - 4 * qa * qc);
-    double tp = asin((-qb + disc) / (2 * qa)) * GEOM_DEG;
-    double tm = asin((-qb - disc) / (2 * qa)) * GEOM_DEG;
+    double tp = dm_asin((-qb + disc) / (2 * qa)) * GEOM_DEG;
+    double tm = dm_asin((-qb - disc) / (2 * qa)) * GEOM_DEG;
     /* the solution with the sign opposite to psi, negated */
     return (tp * psi > 0) ? -tm : -tp;
 }

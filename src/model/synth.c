@@ -11,6 +11,7 @@
  * produces must not share code with the model it is used to test.
  */
 #include "ofm/synth.h"
+#include "util/detmath.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -62,7 +63,7 @@ static void m3_apply(double out[3], const m3 r, const double v[3])
 /* Right-handed rotation by deg about coordinate axis ax (0 x, 1 y, 2 z). */
 static void m3_rot(m3 r, int ax, double deg)
 {
-    double c = cos(deg * DEG), s = sin(deg * DEG);
+    double c = dm_cos(deg * DEG), s = dm_sin(deg * DEG);
     int i = (ax + 1) % 3, j = (ax + 2) % 3;
     m3_identity(r);
     r[i][i] = c;
@@ -86,18 +87,18 @@ static void m3_seq(m3 r, int a1, double d1, int a2, double d2, int a3,
 /* Decompositions used for the truth (own code, not the model's). */
 static void cardan_zyx(double out[3], const m3 m)
 {
-    out[0] = atan2(m[1][0], m[0][0]) / DEG;
+    out[0] = dm_atan2(m[1][0], m[0][0]) / DEG;
     double s = -m[2][0];
-    out[1] = asin(s > 1 ? 1 : s < -1 ? -1 : s) / DEG;
-    out[2] = atan2(m[2][1], m[2][2]) / DEG;
+    out[1] = dm_asin(s > 1 ? 1 : s < -1 ? -1 : s) / DEG;
+    out[2] = dm_atan2(m[2][1], m[2][2]) / DEG;
 }
 
 static void cardan_zxy(double out[3], const m3 m)
 {
-    out[0] = atan2(-m[0][1], m[1][1]) / DEG;
+    out[0] = dm_atan2(-m[0][1], m[1][1]) / DEG;
     double s = m[2][1];
-    out[1] = asin(s > 1 ? 1 : s < -1 ? -1 : s) / DEG;
-    out[2] = atan2(-m[2][0], m[2][2]) / DEG;
+    out[1] = dm_asin(s > 1 ? 1 : s < -1 ? -1 : s) / DEG;
+    out[2] = dm_atan2(-m[2][0], m[2][2]) / DEG;
 }
 
 /* ---- private noise generator (splitmix64 + Box-Muller) ----------------- */
@@ -129,10 +130,10 @@ static double prng_gauss(prng *g)
         return g->spare;
     }
     double u = prng_uniform(g), v = prng_uniform(g);
-    double r = sqrt(-2.0 * log(u));
-    g->spare = r * sin(2 * PI * v);
+    double r = sqrt(-2.0 * dm_log(u));
+    g->spare = r * dm_sin(2 * PI * v);
     g->have = 1;
-    return r * cos(2 * PI * v);
+    return r * dm_cos(2 * PI * v);
 }
 
 /* ---- the synthetic subject ---------------------------------------------
@@ -161,9 +162,9 @@ static void davis_hip(double out[3], double md, int s)
     double C = LEG_LENGTH * 0.115 - 15.3;
     double atd = 0.1288 * LEG_LENGTH - 48.56;
     double beta = 18.0 * DEG, theta = 28.4 * DEG, mm = md / 2;
-    double fwd = C * cos(theta) * sin(beta) - (atd + mm) * cos(beta);
-    double lat = C * sin(theta) - IAD / 2; /* negative: towards the midline */
-    double up = -C * cos(theta) * cos(beta) - (atd + mm) * sin(beta);
+    double fwd = C * dm_cos(theta) * dm_sin(beta) - (atd + mm) * dm_cos(beta);
+    double lat = C * dm_sin(theta) - IAD / 2; /* negative: towards the midline */
+    double up = -C * dm_cos(theta) * dm_cos(beta) - (atd + mm) * dm_sin(beta);
     out[0] = fwd;
     out[1] = up;
     out[2] = -s * lat; /* right hip at +z */
@@ -193,7 +194,7 @@ typedef struct wave {
 
 static double wave_at(const wave *w, double ph, double amp)
 {
-    return amp * (w->mean + w->a1 * sin(ph + w->p1) + w->a2 * sin(2 * ph + w->p2));
+    return amp * (w->mean + w->a1 * dm_sin(ph + w->p1) + w->a2 * dm_sin(2 * ph + w->p2));
 }
 
 /* hip flexion/adduction/rotation, knee flexion, shank rotation extra */
@@ -215,9 +216,9 @@ static void build_pose(pose *p, int side, double t, double ph, int still,
     m3 r;
     /* pelvis: level, moving forward with a small bob and sway */
     p->o_pel[0] = still ? 0 : o->speed * t;
-    p->o_pel[1] = PELVIS_HEIGHT + (still ? 0 : 12 * sin(2 * ph));
-    p->o_pel[2] = still ? 0 : 15 * sin(ph);
-    m3_rot(p->r_pel, 1, still ? 0 : 3 * sin(ph));
+    p->o_pel[1] = PELVIS_HEIGHT + (still ? 0 : 12 * dm_sin(2 * ph));
+    p->o_pel[2] = still ? 0 : 15 * dm_sin(ph);
+    m3_rot(p->r_pel, 1, still ? 0 : 3 * dm_sin(ph));
     double h[3];
     davis_hip(h, sj->md, s);
     m3_apply(h, p->r_pel, h);
@@ -233,8 +234,8 @@ static void build_pose(pose *p, int side, double t, double ph, int still,
     for (int i = 0; i < 3; i++)
         p->kjc[i] = p->hjc[i] + v[i];
     /* shank: knee flexion (distal end backwards) and a little rotation */
-    double knee = still ? 0 : o->amplitude * (W_KNEE.mean + W_KNEE.a1 * sin(phs + W_KNEE.p1) +
-                                              W_KNEE.a2 * sin(2 * phs + W_KNEE.p2));
+    double knee = still ? 0 : o->amplitude * (W_KNEE.mean + W_KNEE.a1 * dm_sin(phs + W_KNEE.p1) +
+                                              W_KNEE.a2 * dm_sin(2 * phs + W_KNEE.p2));
     m3_seq(r, 2, -knee, 1, sl * wave_at(&W_SHANK_ROT, phs, amp), 0, 0);
     m3_mul(p->r_tib, p->r_thigh, r);
     double w[3] = {0, -TIBIA, 0};
@@ -652,7 +653,7 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
         double n = sqrt(xf[0] * xf[0] + xf[2] * xf[2]);
         double cx = (xf[0] * p.r_hf[0][0] + xf[2] * p.r_hf[2][0]) / n;
         double cy = (xf[0] * p.r_hf[0][1] + xf[2] * p.r_hf[2][1]) / n;
-        sj.flat[side] = atan2(cy, cx) / DEG;
+        sj.flat[side] = dm_atan2(cy, cx) / DEG;
     }
     s->stat = ofm_trial_new(o.static_frames, o.rate, 1);
     s->dyn = ofm_trial_new(nf, o.rate, 1);

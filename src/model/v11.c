@@ -6,6 +6,7 @@
  * derives every row from the paper's Tables 5-7 and the openOFM code.
  */
 #include "model/v11.h"
+#include "util/detmath.h"
 
 #include <math.h>
 #include <string.h>
@@ -301,7 +302,7 @@ void ofm_v11_raw_angles(double out[3], const ofm_angledef *d,
     geom_cardan(out, m, (d->flags & OFM_ANG_ZYX) ? "zyx" : "zxy");
     if (d->flags & OFM_ANG_FOLD90)
         for (int k = 0; k < 3; k++)
-            out[k] = asin(sin(out[k] * GEOM_RAD)) * GEOM_DEG;
+            out[k] = dm_asin(dm_sin(out[k] * GEOM_RAD)) * GEOM_DEG;
 }
 
 const char *ofm_v11_arch_point(const ofm_settings *s)

@@ -1,5 +1,6 @@
 /* report.c — the clinical foot report as one HTML page (see ofm/report.h). */
 #include "ofm/report.h"
+#include "util/detmath.h"
 
 #include "util/outfile.h"
 #include "report/figure.h"
@@ -67,7 +68,7 @@ static void put_mean_sd(FILE *f, double m, double sd, int decimals)
         fputs("&ndash;", f);
         return;
     }
-    if (fabs(m) < 0.5 * pow(10.0, -decimals))
+    if (fabs(m) < 0.5 * dm_pow10(-decimals))
         m = 0.0;
     fprintf(f, "%.*f", decimals, m);
     if (isfinite(sd))

@@ -1,5 +1,6 @@
 /* svg.c — SVG line plots with plain attributes (see svg.h). */
 #include "report/svg.h"
+#include "util/detmath.h"
 
 #include <math.h>
 #include <string.h>
@@ -75,7 +76,7 @@ void svg_extent_add(svg_extent *e, const double *v, size_t n, size_t stride)
 /* 1, 2, 2.5 or 5 times a power of ten, at least raw. */
 static double nice_step(double raw)
 {
-    double p = pow(10.0, floor(log10(raw)));
+    double p = dm_pow10(dm_decade(raw));
     double m = raw / p;
     if (m <= 1.0)
         return p;
@@ -123,8 +124,8 @@ static double map_y(const svg_axes *a, double y)
 static void tick_label(char *buf, size_t size, double v, double step)
 {
     int decimals = 0;
-    while (decimals < 6 && fabs(step * pow(10.0, decimals) -
-                                round(step * pow(10.0, decimals))) > 1e-6)
+    while (decimals < 6 && fabs(step * dm_pow10(decimals) -
+                                round(step * dm_pow10(decimals))) > 1e-6)
         decimals++;
     if (fabs(v) < step * 1e-6)
         v = 0.0;

@@ -1,6 +1,8 @@
 /* fmt.c — "%.*g" and "%ld" without printf (see fmt.h). */
 #include "util/fmt.h"
 
+#include "util/detmath.h"
+
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -26,11 +28,11 @@ static int scale(double a, int k, double *hi)
 }
 
 /* The sign of a * 10^k - hi, hi being scale()'s result: the product's
- * error or the division's remainder, both exact with fma(). */
+ * error or the division's remainder, exact without fma() (MinGW-w64's fma
+ * is not exact; detmath.h). */
 static int error_sign(double a, int k, double hi)
 {
-    double lo = k >= 0 ? fma(a, POW10[k], -hi) : fma(-hi, POW10[-k], a);
-    return (lo > 0) - (lo < 0);
+    return k >= 0 ? dm_mul_err_sign(a, POW10[k], hi) : -dm_mul_err_sign(hi, POW10[-k], a);
 }
 
 /* The first `prec` significant digits of a > 0, rounded half to even as

@@ -8,7 +8,7 @@
  * in printf's general big-number conversion otherwise). The common case --
  * a finite, non-zero value between 1e-14 and 1e22 -- is converted with
  * exact double arithmetic: the value scaled by a power of ten that is itself
- * exact, its rounding error recovered with fma(), then rounded to an integer
+ * exact, its rounding error recovered exactly (Dekker), then rounded to an integer
  * half to even as printf rounds. Every other value goes to snprintf.
  */
 #ifndef OFM_UTIL_FMT_H

@@ -1,0 +1,109 @@
+/* test_detmath.c — src/util/detmath: accuracy against long double
+ * references (x87 80-bit on x86-64 Linux and MinGW-w64: 11 more bits than
+ * double) and IEEE special cases. The bounds are the measured worst case
+ * plus about 0.3 ulp (worst seen over these 300,000 and over 2 million
+ * inputs: sin 0.77, cos 0.77, atan2 1.68, asin 2.16, log 1.17, pow10 0.49
+ * ulp; pow10 is correctly rounded, so < 0.5). Bit-identity across platforms is
+ * asserted by tests/windows_check.sh, which compares the Linux and Windows
+ * outputs. */
+#include "util/detmath.h"
+
+#include "testutil.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+
+static uint64_t state = 88172645463325252u;
+
+static double uniform(double a, double b)
+{
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return a + (b - a) * (double)(state >> 11) / 9007199254740992.0;
+}
+
+/* |got - ref| in ulps of the double nearest ref */
+static double ulps(double got, long double ref)
+{
+    double r = (double)ref;
+    if (r == 0.0)
+        return got == 0.0 ? 0.0 : 1e9;
+    int e;
+    frexp(r, &e);
+    return (double)(fabsl((long double)got - ref) / ldexpl(1.0L, e - 53));
+}
+
+static void accuracy(void)
+{
+    const double bound[] = {1.1, 1.1, 1.9, 2.5, 1.5, 1.1, 0.5};
+    const char *name[] = {"sin", "cos", "atan2", "asin", "log", "sin(1e5 x)", "pow10"};
+    for (int fn = 0; fn < 7; fn++) {
+        double worst = 0.0, at = 0.0;
+        for (int i = 0; i < 300000; i++) {
+            double x = uniform(-7, 7), y = uniform(-7, 7), got = 0.0;
+            long double ref = 0.0L;
+            switch (fn) {
+            case 0: got = dm_sin(x); ref = sinl(x); break;
+            case 1: got = dm_cos(x); ref = cosl(x); break;
+            case 2: got = dm_atan2(x, y); ref = atan2l(x, y); break;
+            case 3: x /= 7; got = dm_asin(x); ref = asinl(x); break;
+            case 4:
+                x = fabs(x) * dm_pow10((int)floor(uniform(-5, 5)));
+                got = dm_log(x);
+                ref = logl(x);
+                break;
+            case 5: x *= 1e5; got = dm_sin(x); ref = sinl(x); break;
+            default: {
+                int k = (int)floor(uniform(-22, 23));
+                x = k;
+                got = dm_pow10(k);
+                ref = k >= 0 ? powl(10.0L, k) : 1.0L / powl(10.0L, -k);
+                break;
+            }
+            }
+            double e = ulps(got, ref);
+            if (e > worst) {
+                worst = e;
+                at = x;
+            }
+        }
+        printf("%-10s worst %.3f ulp (at %.17g), bound %.2f\n", name[fn], worst, at, bound[fn]);
+        CHECK_MSG(worst <= bound[fn], "%s: %.3f ulp at %.17g", name[fn], worst, at);
+    }
+}
+
+static void special(void)
+{
+    CHECK(dm_atan2(0.0, -0.0) == dm_atan2(0.0, -1.0));
+    CHECK(dm_atan2(-0.0, 1.0) == 0.0 && signbit(dm_atan2(-0.0, 1.0)));
+    CHECK(dm_atan2(1.0, 0.0) == 0x1.921fb54442d18p+0);
+    CHECK(dm_atan2(-1.0, -0.0) == -0x1.921fb54442d18p+0);
+    CHECK(dm_atan2(1.0, 1.0) == 0x1.921fb54442d18p-1);
+    CHECK(dm_atan2(INFINITY, -INFINITY) > 2.35 && dm_atan2(INFINITY, -INFINITY) < 2.36);
+    CHECK(isnan(dm_atan2(NAN, 1.0)));
+    CHECK(dm_asin(1.0) == 0x1.921fb54442d18p+0 && dm_asin(-1.0) == -0x1.921fb54442d18p+0);
+    CHECK(isnan(dm_asin(1.0000000000000002)) && isnan(dm_asin(NAN)));
+    CHECK(dm_sin(0.0) == 0.0 && dm_cos(0.0) == 1.0 && signbit(dm_sin(-0.0)));
+    CHECK(isnan(dm_sin(INFINITY)) && isnan(dm_cos(NAN)));
+    CHECK(dm_log(1.0) == 0.0 && dm_log(0.0) == -INFINITY && isnan(dm_log(-1.0)));
+    CHECK(dm_log(INFINITY) == INFINITY);
+    CHECK(dm_hypot(3.0, 4.0) == 5.0 && dm_hypot(3e300, 4e300) == 5e300);
+    CHECK(dm_hypot(3e-300, 4e-300) > 4.99e-300 && dm_hypot(3e-300, 4e-300) < 5.01e-300);
+    CHECK(dm_pow10(-4) == 1e-4 && dm_pow10(22) == 1e22 && dm_pow10(0) == 1.0);
+    CHECK(dm_decade(1e-4) == -4 && dm_decade(0.00099999) == -4 && dm_decade(1.0) == 0);
+    CHECK(dm_decade(999.999) == 2 && dm_decade(1000.0) == 3 && dm_decade(DBL_MAX) == 308);
+    /* the product's exact error: 0.1 * 3 = 0.30000000000000004 rounded up */
+    CHECK(dm_mul_err_sign(0.1, 3.0, 0.30000000000000004) < 0);
+    CHECK(dm_mul_err_sign(0.5, 3.0, 1.5) == 0);
+    CHECK(dm_mul_err_sign(1.0 / 3.0, 3.0, 1.0) < 0); /* 0x1.5555555555555p-2 * 3 < 1 */
+}
+
+int main(void)
+{
+    accuracy();
+    special();
+    return test_finish();
+}
