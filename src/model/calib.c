@@ -7,7 +7,7 @@
  */
 #include "ofm/model.h"
 
-#include "platform/platform.h"
+#include "c3d/c3d_file.h"
 #include "util/outfile.h"
 
 #include <ctype.h>
@@ -443,47 +443,12 @@ int ofm_calib_parse(const char *text, size_t len, const char *name,
 int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
 {
     *out = NULL;
-    FILE *f = plat_fopen(path, "rb");
-    if (!f)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", path, strerror(errno));
-    plat_stat st;
-    if (plat_stat_file(f, &st) == 0 && st.kind == PLAT_DIR) {
-        fclose(f);
-        return ofm_error_set(err, OFM_EIO, "%s: is a folder, not a calibration file", path);
-    }
-    /* the buffer grows with the file (a calibration is a few kB), up to
-     * one byte past the limit so a larger file is recognised */
-    size_t cap = 16384, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n, f);
-        if (n < cap || cap > CALIB_MAX_BYTES)
-            break;
-        size_t ncap = cap * 2 > (size_t)CALIB_MAX_BYTES + 1 ? (size_t)CALIB_MAX_BYTES + 1
-                                                         : cap * 2;
-        char *nb = realloc(buf, ncap);
-        if (!nb) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap = ncap;
-    }
-    if (!buf) {
-        fclose(f);
-        return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
-    }
-    int bad = ferror(f);
-    fclose(f);
-    int rc;
-    if (bad)
-        rc = ofm_error_set(err, OFM_EIO, "%s: read error", path);
-    else if (n > CALIB_MAX_BYTES)
-        rc = ofm_error_set(err, OFM_EFORMAT, "%s: larger than 16 MiB, not a "
-                           "calibration file", path);
-    else
-        rc = ofm_calib_parse(buf, n, path, out, err);
+    char *buf;
+    size_t n;
+    int rc = ofm_input_read(path, CALIB_MAX_BYTES, "calibration", &buf, &n, err);
+    if (rc)
+        return rc;
+    rc = ofm_calib_parse(buf, n, path, out, err);
     free(buf);
     return rc;
 }
