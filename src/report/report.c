@@ -399,7 +399,10 @@ static void section_discrete(FILE *f, const ofm_cycles *s)
         fprintf(f, "<tr><td class=\"l\">%s</td>", st_names[k]);
         for (int side = 0; side < 2; side++) {
             fputs("<td>", f);
-            put_mean_sd(f, s->st_mean[side][k], s->st_sd[side][k], st_dec[k]);
+            /* one cycle has no SD to show */
+            put_mean_sd(f, s->st_mean[side][k],
+                        s->st_n[side][k] > 1 ? s->st_sd[side][k] : NAN,
+                        st_dec[k]);
             fprintf(f, " (n=%zu)</td>", s->st_n[side][k]);
         }
         fputs("</tr>\n", f);
@@ -429,7 +432,9 @@ static void section_discrete(FILE *f, const ofm_cycles *s)
                     size_t j = ((size_t)ch * 3 + (size_t)comp) * OFM_DISC_N +
                                (size_t)d;
                     fputs("<td>", f);
-                    put_mean_sd(f, s->disc_mean[side][j], s->disc_sd[side][j],
+                    put_mean_sd(f, s->disc_mean[side][j],
+                                s->nmean[side][ch] > 1 ? s->disc_sd[side][j]
+                                                       : NAN,
                                 1);
                     fputs("</td>", f);
                 }
