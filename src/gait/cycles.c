@@ -234,6 +234,14 @@ int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
             long a = strikes[side][k], b = strikes[side][k + 1];
             if (a < info->first_frame || b > last || b <= a)
                 continue;
+            /* bounded memory: the curves of all cycles within 1 GiB */
+            if ((double)(s->ncycles + 1) * (double)(per * s->npoints) * 8.0 >
+                (double)(1u << 30))
+                return ofm_error_set(err, OFM_EUSAGE,
+                                     "%s: more than 1 GiB of cycle curves "
+                                     "(%zu cycles of %zu points); give fewer "
+                                     "trials or --points", info->name,
+                                     s->ncycles + 1, s->npoints);
             rc = grow((void **)&s->cycles, &s->cap_cycles, s->ncycles,
                       sizeof *s->cycles, err);
             if (rc)
