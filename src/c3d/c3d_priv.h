@@ -9,6 +9,7 @@
 #define OFM_C3D_PRIV_H
 
 #include "ofm/c3d.h"
+#include "ofm/error.h" /* OFM_PRINTF_LIKE */
 
 #include <stddef.h>
 #include <math.h>
