@@ -11,7 +11,9 @@
  * $OFM_SHARED. Each run is posix_spawn + wait4 (rusage of that child);
  * commands run in turn (a b c d a b c d ...) so a drift of the machine's
  * speed touches all of them alike. Prints median, min and max wall time
- * (ms) and the median peak resident memory (MiB) of each command.
+ * (ms), the median CPU time (user + system of the child, ms: less moved
+ * by other work on a busy machine than the wall time) and the median peak
+ * resident memory (MiB) of each command, and the load average.
  * Targets (v1.0 and v1.1): process <= 6 ms, static <= 4 ms,
  * dynamic --calib <= 3 ms (medians). POSIX only.
  */
@@ -34,6 +36,7 @@ typedef struct cmd {
     const char *name;
     char *argv[16];
     double ms[MAXRUNS];
+    double cpu[MAXRUNS]; /* user + system ms of the child */
     double mib[MAXRUNS];
 } cmd;
 
@@ -70,6 +73,8 @@ static int run_once(cmd *c, int i)
         return -1;
     c->ms[i] = now_ms() - t0;
     c->mib[i] = ru.ru_maxrss / 1024.0; /* kB on Linux */
+    c->cpu[i] = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
+                (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         fprintf(stderr, "bench_wholeprocess: %s exited with %d\n", c->name,
                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
@@ -78,16 +83,19 @@ static int run_once(cmd *c, int i)
     return 0;
 }
 
+static double median(const double *v, int n);
+
 static void report(cmd *c, int n, double floor_ms)
 {
+    double cpu = median(c->cpu, n);
     qsort(c->ms, (size_t)n, sizeof c->ms[0], cmp);
     qsort(c->mib, (size_t)n, sizeof c->mib[0], cmp);
     double med = n % 2 ? c->ms[n / 2] : (c->ms[n / 2 - 1] + c->ms[n / 2]) / 2;
     printf("%-24s median %6.2f ms  min %6.2f  max %6.2f", c->name, med,
            c->ms[0], c->ms[n - 1]);
     if (floor_ms >= 0)
-        printf("  (%.2f ms over /bin/true)", med - floor_ms);
-    printf("  peak %.1f MiB\n", c->mib[n / 2]);
+        printf(" (+%.2f over /bin/true)", med - floor_ms);
+    printf("  cpu %5.2f ms  peak %.1f MiB\n", cpu, c->mib[n / 2]);
 }
 
 static double median(const double *v, int n)
@@ -140,14 +148,14 @@ int main(int argc, char **argv)
     snprintf(csv, sizeof csv, "/tmp/bench_wp_%ld.csv", pid);
 
     static cmd c[4];
-    c[0] = (cmd){"/bin/true", {"/bin/true", NULL}, {0}, {0}};
+    c[0] = (cmd){"/bin/true", {"/bin/true", NULL}, {0}, {0}, {0}};
     c[1] = (cmd){"ofm process (C3D + CSV)",
                  {ofm, "process", "--static", sp, "--dynamic", dp, "-o", out,
-                  "--csv", csv, "--version", (char *)ver, NULL}, {0}, {0}};
+                  "--csv", csv, "--version", (char *)ver, NULL}, {0}, {0}, {0}};
     c[2] = (cmd){"ofm static", {ofm, "static", sp, "-o", calib, "--version",
-                                (char *)ver, NULL}, {0}, {0}};
+                                (char *)ver, NULL}, {0}, {0}, {0}};
     c[3] = (cmd){"ofm dynamic --calib", {ofm, "dynamic", dp, "--calib", calib,
-                                         "-o", out, NULL}, {0}, {0}};
+                                         "-o", out, NULL}, {0}, {0}, {0}};
     /* one unmeasured round: the calibration file exists, caches are warm */
     for (int k = 0; k < 4; k++)
         if (run_once(&c[k], 0) != 0)
@@ -162,7 +170,15 @@ int main(int argc, char **argv)
     report(&c[0], n, -1);
     for (int k = 1; k < 4; k++)
         report(&c[k], n, floor_ms);
-    printf("targets (medians): process <= 6 ms, static <= 4 ms, dynamic <= 3 ms\n");
+    double load[1] = {0};
+    FILE *la = fopen("/proc/loadavg", "r");
+    if (la) {
+        if (fscanf(la, "%lf", &load[0]) != 1)
+            load[0] = 0;
+        fclose(la);
+    }
+    printf("targets (wall medians): process <= 6 ms, static <= 4 ms, dynamic "
+           "<= 3 ms; load average %.1f\n", load[0]);
     remove(calib);
     remove(out);
     remove(csv);

@@ -50,6 +50,15 @@ void geom_frame_nan(geom_frame *f)
 
 int geom_frame_isnan(const geom_frame *f)
 {
+    /* the sum of the twelve numbers is NaN whenever one of them is (and
+     * also for +inf and -inf together), so a number sum is the answer "no"
+     * with one test instead of twelve */
+    const double *v = f->o;
+    double sum = 0;
+    for (int i = 0; i < 3; i++)
+        sum += v[i] + f->ax[0][i] + f->ax[1][i] + f->ax[2][i];
+    if (!isnan(sum))
+        return 0;
     return v3_isnan(f->o) || v3_isnan(f->ax[0]) || v3_isnan(f->ax[1]) ||
            v3_isnan(f->ax[2]);
 }
