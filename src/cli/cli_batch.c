@@ -28,6 +28,7 @@
 #include "ofm/model.h"
 #include "platform/platform.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -53,12 +54,14 @@ typedef struct trial {
     trial_state state;
     char *reason;            /* skip/fail reason (malloc'd) */
     char *warning;           /* outputs warning of an ok trial, or NULL */
+    size_t events_detected;  /* gait events detected (the trial had none) */
 } trial;
 
 typedef struct batch {
     /* options */
     const char *root, *outdir, *pattern;
     int jobs, quiet, dry_run, update, report;
+    ofm_events_mode events;  /* --events */
     ofm_settings over;
     /* discovered */
     session *sessions;
@@ -112,6 +115,79 @@ static int cmp_str(const void *a, const void *b)
 }
 
 /* ---- discovery -------------------------------------------------------- */
+
+/* A trial's output path and index, sorted ASCII case-insensitively (a
+ * file system that folds case makes trial.ofm.c3d and Trial.ofm.c3d one
+ * file). */
+typedef struct out_ref {
+    const char *out;
+    size_t i;
+} out_ref;
+
+static int cmp_out_nocase(const void *a, const void *b)
+{
+    const char *x = ((const out_ref *)a)->out, *y = ((const out_ref *)b)->out;
+    for (;; x++, y++) {
+        int cx = tolower((unsigned char)*x), cy = tolower((unsigned char)*y);
+        if (cx != cy || !cx)
+            return cx - cy;
+    }
+}
+
+static int fail_trial(trial *t, const char *fmt, const char *a, const char *b)
+{
+    char why[9000];
+    snprintf(why, sizeof why, fmt, a, b);
+    free(t->reason);
+    t->state = T_FAIL;
+    return (t->reason = strdup(why)) ? OFM_OK : OFM_ENOMEM;
+}
+
+/* Two trials may never write one output: trial.c3d and trial.C3D (or
+ * Trial.c3d on a case-folding file system) both map to trial.ofm.c3d, and
+ * both would report ok with one result lost. The later one (in path order)
+ * fails with the reason; so does a trial whose output would be one of the
+ * batch's inputs. Single-threaded, before any work starts. */
+static int check_output_names(batch *b)
+{
+    size_t n = 0;
+    out_ref *ref = malloc((b->ntrials ? b->ntrials : 1) * sizeof *ref);
+    if (!ref)
+        return OFM_ENOMEM;
+    int rc = OFM_OK;
+    for (size_t i = 0; i < b->ntrials && rc == OFM_OK; i++) {
+        trial *t = &b->trials[i];
+        if (!t->out || t->state == T_FAIL)
+            continue;
+        const char *stat = t->session >= 0
+                               ? b->sessions[t->session].static_path : NULL;
+        if (cli_same_file(t->out, t->path) ||
+            (stat && *stat && cli_same_file(t->out, stat)))
+            rc = fail_trial(t, "not processed: its output %s would replace "
+                               "an input%s", t->out, "");
+        else
+            ref[n++] = (out_ref){t->out, i};
+    }
+    qsort(ref, n, sizeof *ref, cmp_out_nocase);
+    /* in each run of equal names ref[k - 1] is the one kept so far: the
+     * first in path order */
+    for (size_t k = 1; k < n && rc == OFM_OK; k++) {
+        if (cmp_out_nocase(&ref[k - 1], &ref[k]) != 0)
+            continue;
+        trial *kept = &b->trials[ref[k - 1].i], *t = &b->trials[ref[k].i];
+        if (strcmp(t->path, kept->path) < 0) {
+            trial *x = kept;
+            kept = t;
+            t = x;
+        }
+        ref[k] = (out_ref){kept->out, (size_t)(kept - b->trials)};
+        rc = fail_trial(t, "not processed: its output %s is also the output "
+                           "of %s (the names differ only in case); rename one "
+                           "of them", t->out, kept->path);
+    }
+    free(ref);
+    return rc;
+}
 
 static int add_trial(batch *b, const char *path, const char *out, long sess,
                      trial_state st, const char *reason)
@@ -439,9 +515,12 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
         char warning[2048];
         ofm_quality *q = NULL;
         cli_dynamic_settings(c, s->cal, &b->over, &dyn);
+        char evmsg[512];
+        rc = cli_trial_events(c, b->events, evmsg, sizeof evmsg, &t->events_detected, err);
         /* in blocks, so -j N long trials do not each hold their outputs */
-        rc = ofm_process_c3d_files_q(c, t->path, s->cal, &dyn, t->out, NULL, 0,
-                                     warning, 512, &q, err);
+        if (rc == OFM_OK)
+            rc = ofm_process_c3d_files_q(c, t->path, s->cal, &dyn, t->out, NULL, 0,
+                                         warning, 512, &q, err);
         /* the data quality's warnings (outliers) join the foot's */
         for (size_t i = 0; q && i < q->nentries; i++) {
             size_t n = strlen(warning);
@@ -564,6 +643,9 @@ static void batch_usage(FILE *f)
           "  --report               also write each session's clinical report,\n"
           "                         report.html beside its outputs (ofm report\n"
           "                         over the session's processed trials)\n"
+          "  --events MODE          gait events in the outputs: keep, detect\n"
+          "                         (replace the trial's), none; default: keep,\n"
+          "                         and detect when a trial has none (a note)\n"
           "  -h, --help             this help\n"
           "\n",
           f);
@@ -641,7 +723,8 @@ static void free_batch(batch *b)
     free(b->trials);
 }
 
-enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE, B_REPORT };
+enum { B_JOBS = 1, B_STATIC_PATTERN, B_OUT, B_QUIET, B_DRY_RUN, B_UPDATE, B_REPORT,
+       B_EVENTS };
 
 static const cli_opt batch_opts[] = {
     {"jobs", 'j', CLI_VALUE, B_JOBS},
@@ -651,6 +734,7 @@ static const cli_opt batch_opts[] = {
     {"dry-run", 'n', CLI_FLAG, B_DRY_RUN},
     {"update", 'u', CLI_FLAG, B_UPDATE},
     {"report", 0, CLI_FLAG, B_REPORT},
+    {"events", 0, CLI_VALUE, B_EVENTS},
 };
 
 static int batch_option(void *ctx, int id, const char *name, const char *v)
@@ -672,6 +756,7 @@ static int batch_option(void *ctx, int id, const char *name, const char *v)
     case B_DRY_RUN: b->dry_run = 1; break;
     case B_UPDATE: b->update = 1; break;
     case B_REPORT: b->report = 1; break;
+    case B_EVENTS: return cli_events_option("batch", name, v, &b->events);
     }
     return 0;
 }
@@ -759,6 +844,8 @@ int cmd_batch(int argc, char **argv)
     int rc = scan_dir(&b, b.root, "", &seen, &err);
     free(seen.dev);
     free(seen.ino);
+    if (rc == OFM_OK && check_output_names(&b) != OFM_OK)
+        rc = ofm_error_set(&err, OFM_ENOMEM, "out of memory");
     if (rc != OFM_OK) {
         free_batch(&b);
         cli_unmake_dirs(b.outdir, made);
@@ -860,6 +947,16 @@ int cmd_batch(int argc, char **argv)
         if (t->state == T_SKIP && !ends_with_nocase(t->path, ".ofm.c3d"))
             fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
     }
+    /* gait events: said once for the run (the detail: ofm events) */
+    size_t ndet_trials = 0, ndet = 0;
+    for (size_t i = 0; i < b.ntrials; i++)
+        if (b.trials[i].state == T_OK && b.trials[i].events_detected) {
+            ndet_trials++;
+            ndet += b.trials[i].events_detected;
+        }
+    if (ndet_trials && !b.quiet)
+        fprintf(stderr, "ofm batch: gait events: %zu detected in %zu trial(s) without any "
+                "(--events keep to keep only the trials' own)\n", ndet, ndet_trials);
     size_t bad_reports = b.report ? write_reports(&b, out) : 0;
     free_batch(&b);
     /* a failed run leaves no folder it created: only the empty ones go
