@@ -38,6 +38,7 @@ if command -v clang >/dev/null 2>&1 && [ -n "$(ls fuzz/fuzz_*.c 2>/dev/null)" ];
   cmake --build build-fuzz -j"$jobs"
   for src in fuzz/fuzz_*.c; do
     name=$(basename "$src" .c)
+    echo "-- fuzz target $name (${OFM_FUZZ_SECONDS:-60} s)"
     work=$(mktemp -d)
     seeds=fuzz/corpus/$name
     [ -d "$seeds" ] && cp -r "$seeds"/. "$work"/ 2>/dev/null || true

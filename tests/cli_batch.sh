@@ -19,7 +19,7 @@ check 'grep -q "^  1  .*no session found" "$T/help.txt"'
 "$OFM" batch "$T" --version 2.0 2>/dev/null; check '[ $? -eq 2 ]'
 "$OFM" batch /nonexistent/dir 2>/dev/null; check '[ $? -eq 3 ]'
 
-[ -f "$DEF/dynamic.c3d" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+[ -f "$DEF/dynamic.c3d" ] || { echo "shared data not found under $SHARED: skipped (set OFM_SHARED to the shared folder, or put it beside the checkout as ../shared)"; [ $fail -eq 0 ] && exit 77; exit 1; }
 
 R=$T/root
 mkdir -p "$R/s1/empty" "$R/s2" "$R/nostatic" "$R/deep/a/b"

@@ -47,7 +47,7 @@ PY
   check '[ "$(sed -n 3p "$T/dup.csv")" = "8,10.5,-1.25,1000000,,,,12.5,-1.25,1000002,13.5,-1.25,1000003" ]'
 fi
 
-[ -f "$IN" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+[ -f "$IN" ] || { echo "shared data not found under $SHARED: skipped (set OFM_SHARED to the shared folder, or put it beside the checkout as ../shared)"; [ $fail -eq 0 ] && exit 77; exit 1; }
 
 # not a C3D file: format error with one line
 head -c 1000 /dev/zero > "$T/zero.c3d"

@@ -16,7 +16,7 @@ src=${OFM_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
 shared=${OFM_SHARED:-$src/../shared}
 def=$shared/data/openofm/Default
 if [ -z "$ofm" ] || [ ! -x "$ofm" ] || [ ! -r "$def/dynamic.c3d" ]; then
-    echo "skipped: needs OFM_CLI and ../shared"
+    echo "skipped: needs OFM_CLI and the shared data, not found under $shared (set OFM_SHARED to the shared folder, or put it beside the checkout as ../shared)"
     exit 77
 fi
 work=$(mktemp -d)

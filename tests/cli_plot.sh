@@ -15,7 +15,7 @@ T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 "$OFM" plot x.c3d -o f.svg --side Q 2>/dev/null; check '[ $? -eq 2 ]'
 "$OFM" plot /nonexistent.c3d -o "$T/f.svg" 2>/dev/null; check '[ $? -eq 3 ]'
 
-[ -f "$DEF/dynamic_processed.c3d" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+[ -f "$DEF/dynamic_processed.c3d" ] || { echo "shared data not found under $SHARED: skipped (set OFM_SHARED to the shared folder, or put it beside the checkout as ../shared)"; [ $fail -eq 0 ] && exit 77; exit 1; }
 P=$DEF/dynamic_processed.c3d
 
 "$OFM" plot "$P" -o "$T/f.pdf" 2>"$T/err"; check '[ $? -eq 2 ]'

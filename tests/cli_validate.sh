@@ -59,6 +59,17 @@ check '[ ! -e "$T/newplots" ]'
 "$OFM" validate "$T/nowhere" --plot "$T/newplots2" >/dev/null 2>&1; check '[ $? -eq 3 ]'
 check '[ ! -e "$T/newplots2" ]'
 
+# ofm demo's folder validates against its known-truth reference (the
+# imposed angles in Vicon's layout): 12 channels over the 110 frames of one
+# stride; v1.0's hallux Z differs from the v1.1 truth (a constant 0: no
+# NRMSE), which --max-nrmse does not let pass
+"$OFM" validate "$T/demo" >"$T/o10" 2>"$T/e10"; check '[ $? -eq 0 ]'
+check 'grep -q "compared 12 channel(s) over 110 frame(s)" "$T/o10"'
+check 'grep -q "2 component(s) with a constant reference (no NRMSE) differ" "$T/o10"'
+"$OFM" validate "$T/demo" --max-nrmse 0.01 >"$T/o11" 2>&1; check '[ $? -eq 1 ]'
+check 'grep -q "threshold 0.01 EXCEEDED" "$T/o11"'
+check "grep -q 'OFMReference' <(\"\$OFM\" c3d info \"\$T/demo/dynamic_processed.c3d\")"
+
 if [ ! -f "$DEF/dynamic_processed.c3d" ]; then
   echo "cli_validate: shared data not found at $SHARED (set OFM_SHARED, or put the shared folder beside the checkout as ../shared): the Vicon comparison is skipped"
   [ $fail -eq 0 ] && exit 77; exit 1

@@ -92,6 +92,14 @@ const char *test_tmpdir(void)
 _Noreturn void test_skip(const char *why)
 {
     printf("SKIP: %s\n", why);
+    if (strstr(why, "shared") || strstr(why, "sample_09")) {
+        /* say where the data comes from and where it was looked for */
+        const char *env = getenv("OFM_SHARED"), *src = getenv("OFM_SOURCE_DIR");
+        printf("  (the shared data: set OFM_SHARED to its folder, or put the shared "
+               "folder beside the checkout as ../shared; looked in %s%s)\n",
+               env && *env ? env : src && *src ? src : ".",
+               env && *env ? "" : "/../shared");
+    }
     exit(77);
 }
 

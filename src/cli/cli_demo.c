@@ -61,7 +61,8 @@ static void usage(FILE *f)
 static const char *const FILES[] = {"static.c3d",       "dynamic.c3d",      "imposed.csv",
                                     "dynamic-v1.1.c3d", "dynamic-v1.1.csv", "dynamic-v1.0.c3d",
                                     "dynamic-v1.0.csv", "cycles-v1.1.csv",  "report-v1.1.html",
-                                    "cycles-v1.0.csv",  "report-v1.0.html", STAMP};
+                                    "cycles-v1.0.csv",  "report-v1.0.html", STAMP,
+                                    "dynamic_processed.c3d"};
 #define NFILES (sizeof FILES / sizeof FILES[0])
 
 static int is_demo_file(const char *name)
@@ -183,8 +184,53 @@ static int write_events(const ofm_synth *sy, const char *path, ofm_error *err)
     return rc;
 }
 
-/* Calibrate + process one version from the written files; write the
- * processed C3D and CSV. */
+/* dynamic_processed.c3d: the walking trial (events included) with the
+ * imposed angles as its OFM channels, laid out as Vicon's processed trial,
+ * so that `ofm validate DIR` compares openofm v1.0 with a known truth. It
+ * is not Vicon's output: PROCESSING:OFMReference says what it is, and the
+ * truth follows the v1.1 definitions (HXFFA Z is 0; v1.0's is not). */
+static int write_reference(const ofm_synth *sy, const char *from, const char *path,
+                           ofm_error *err)
+{
+    ofm_c3d *c = NULL;
+    int rc = ofm_c3d_read(from, &c, err);
+    if (rc)
+        return rc;
+    ofm_outputs *o = ofm_outputs_new(c->nframes, c->point_rate, c->first_frame, OFM_V1_1);
+    if (!o)
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (int side = 0; !rc && side < 2; side++) {
+        char name[40];
+        for (int j = 0; !rc && j < OFM_SYNTH_NJOINTS; j++) {
+            snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', ofm_synth_joint_name(j));
+            double *v = ofm_outputs_add(o, name, OFM_OUT_ANGLE, err);
+            if (!v)
+                rc = err->code ? err->code : OFM_ENOMEM;
+            for (size_t f = 0; v && f < 3 * c->nframes && f < 3 * sy->dyn->nframes; f++)
+                v[f] = sy->truth[side][j][f];
+        }
+        snprintf(name, sizeof name, "%cArchHeightIndex", side ? 'R' : 'L');
+        double *v = rc ? NULL : ofm_outputs_add(o, name, OFM_OUT_SCALAR, err);
+        if (!rc && !v)
+            rc = err->code ? err->code : OFM_ENOMEM;
+        for (size_t f = 0; v && f < c->nframes; f++) {
+            v[3 * f] = v[3 * f + 1] = 0.0;
+            v[3 * f + 2] = sy->arch_height_index[side]; /* in Z, as Vicon */
+        }
+    }
+    static const char *const what[] = {
+        "ofm demo: the imposed angles (v1.1 definitions), not Vicon output"};
+    if (!rc)
+        rc = ofm_outputs_to_c3d(o, c, err);
+    if (!rc)
+        rc = ofm_c3d_set_strings(c, "PROCESSING", "OFMReference", 1, what, err);
+    if (!rc)
+        rc = ofm_c3d_write(c, path, err);
+    ofm_outputs_free(o);
+    ofm_c3d_free(c);
+    return rc;
+}
+
 /* The gait cycles and the clinical report of the processed trial of
  * version v: cycles-v1.x.csv and report-v1.x.html in dir (ofm/cycles.h,
  * ofm/report.h). *ncycles: how many cycles the events gave. */
@@ -498,6 +544,10 @@ int cmd_demo(int argc, char **argv)
         rc = write_events(sy, dp, &err);
     if (!rc)
         rc = write_truth(sy, tp, &err);
+    char rp[4200];
+    join(rp, sizeof rp, work, "dynamic_processed.c3d");
+    if (!rc)
+        rc = write_reference(sy, dp, rp, &err);
     if (!rc)
         rc = write_stamp(work, &err);
     if (!rc && run11)
@@ -532,6 +582,9 @@ int cmd_demo(int argc, char **argv)
            "and its outputs\n", sy->nevents);
     printf("wrote %s/: static.c3d dynamic.c3d imposed.csv%s%s\n", shown,
            run11 ? " dynamic-v1.1.c3d/.csv" : "", run10 ? " dynamic-v1.0.c3d/.csv" : "");
+    printf("%s/dynamic_processed.c3d: the imposed angles in Vicon's layout, a known-truth "
+           "reference for\n  ofm validate %s   (not Vicon output; v1.1 definitions, so "
+           "v1.0's HXFFA Z differs)\n", shown, shown);
     printf("the clinical report: %s/report-%s.html (%zu gait cycles; the cycles in "
            "cycles-%s.csv)\n", shown, run11 ? "v1.1" : "v1.0", run11 ? ncyc11 : ncyc10,
            run11 ? "v1.1" : "v1.0");

@@ -29,6 +29,11 @@
 static const char *const channels[] = {"TIBA", "HFTBA", "FFTBA", "FFHFA",
                                        "HXFFA", "HFTFL", "FETBA",
                                        "ArchHeightIndex"};
+/* A component whose reference does not vary has no NRMSE (range 0); it is
+ * judged by its RMSE instead: above this (deg, or index points) it counts
+ * as exceeding --max-nrmse. */
+#define CONSTANT_REF_RMSE 1e-3
+
 enum { NCHANNELS = sizeof channels / sizeof channels[0], NCORE = 5,
        MAX_ROWS = NCHANNELS * 2 };
 
@@ -538,6 +543,15 @@ static void print_table(FILE *f, const subject *s)
     if (any_scalar)
         fputs("  (ArchHeightIndex is a scalar: its one value is in the first "
               "column)\n", f);
+    int constant = 0;
+    for (size_t i = 0; i < s->nrows; i++)
+        for (int k = 0; k < (s->rows[i].scalar ? 1 : 3); k++)
+            constant |= !s->rows[i].ours_missing && s->rows[i].d[k].n > 0 &&
+                        !isfinite(s->rows[i].d[k].nrmse);
+    if (constant)
+        fprintf(f, "  (NRMSE -: the reference does not vary, so there is no range to "
+                "normalise by;\n   such a component counts as exceeding --max-nrmse when "
+                "its RMSE is above %g)\n", CONSTANT_REF_RMSE);
     fprintf(f, "  compared %zu channel(s) over %zu frame(s)\n", s->ncompared,
             s->frames_compared);
     if (s->worst) {
@@ -723,6 +737,7 @@ int cmd_validate(int argc, char **argv)
     int status = OFM_OK, exceeded = 0;
     double sum = 0.0;
     size_t count = 0, nfailed = 0, channels_compared = 0, frames_compared = 0;
+    size_t nconstant = 0; /* components with no NRMSE and RMSE above the limit */
     char *plotted = calloc(n, 1); /* which subjects have an SVG written */
     const subject *worst_s = NULL;
     for (size_t i = 0; i < n; i++) {
@@ -756,6 +771,12 @@ int cmd_validate(int argc, char **argv)
                     sum += x;
                     count++;
                     if (isfinite(max_nrmse) && x > max_nrmse)
+                        exceeded = 1;
+                } else if (r->d[k].n > 0 && r->d[k].rmse > CONSTANT_REF_RMSE) {
+                    /* a reference that does not vary has no NRMSE; a
+                     * difference from it must not pass unseen */
+                    nconstant++;
+                    if (isfinite(max_nrmse))
                         exceeded = 1;
                 }
             }
@@ -800,6 +821,9 @@ int cmd_validate(int argc, char **argv)
                    worst_s->worst->name, worst_s->worst->scalar ? "" : " ",
                    worst_s->worst->scalar ? "" : axis_str[worst_s->worst_comp],
                    worst_s->worst->d[worst_s->worst_comp].nrmse);
+        if (nconstant)
+            printf("; %zu component(s) with a constant reference (no NRMSE) differ by "
+                   "RMSE > %g", nconstant, CONSTANT_REF_RMSE);
         if (isfinite(max_nrmse)) {
             if (exceeded)
                 printf("; threshold %.4g EXCEEDED", max_nrmse);
