@@ -429,6 +429,15 @@ static void check_cli(const ofm_synth *sy)
                   q->valid_frames == 0,
               "CSV only: OFM_EMODEL and no file (rc %d)", rc);
     ofm_quality_free(q);
+    /* C3D and CSV outputs naming one file: refused before anything runs */
+    char same[700];
+    snprintf(path, sizeof path, "%s/same.out", test_tmpdir());
+    snprintf(same, sizeof same, "%s/./same.out", test_tmpdir());
+    rc = ofm_process_c3d_files(c, "d.c3d", cal, NULL, path, same, 0, NULL, 0,
+                               &err);
+    CHECK_MSG(rc == OFM_EUSAGE && strstr(err.msg, "same file") &&
+                  !exists("same.out"),
+              "C3D and CSV outputs the same file: rc %d", rc);
     ofm_calib_free(cal);
     ofm_c3d_free(c);
     ofm_trial_free(t);

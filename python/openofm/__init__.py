@@ -18,6 +18,7 @@ the source tree (openofm/_lib.py).
 """
 import ctypes
 import math
+import numbers
 import os
 import warnings
 
@@ -30,6 +31,45 @@ __all__ = ["OFMError", "OFMWarning", "C3D", "Calibration", "read_c3d", "static",
            "process", "dynamic_to_files", "validate", "rmse", "cycles"]
 
 _TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
+
+
+def _path(p):
+    """A path as the C library takes it: bytes without an embedded NUL (C
+    would stop at it: 'dynamic.c3d\\0zzz' would open dynamic.c3d)."""
+    b = os.fsencode(p)
+    if b"\0" in b:
+        raise ValueError("path %r contains a NUL character" % (p,))
+    return b
+
+
+def _text(v):
+    """A name or value for the C library: UTF-8 without an embedded NUL."""
+    b = v.encode("utf-8") if isinstance(v, str) else bytes(v)
+    if b"\0" in b:
+        raise ValueError("%r contains a NUL character" % (v,))
+    return b
+
+
+def _frame_number(name, v):
+    """A 1-based C3D frame number (a whole number, |v| < 2**31): ctypes would
+    wrap a larger one silently (2**64 becomes 0)."""
+    if isinstance(v, bool) or not isinstance(v, numbers.Integral):
+        raise TypeError("%s must be a whole number (a frame number), not %r" % (name, v))
+    v = int(v)
+    if not -(2 ** 31) < v < 2 ** 31:
+        raise ValueError("%s = %d is not a C3D frame number (|n| < 2**31)" % (name, v))
+    return v
+
+
+def _same_target(a, b):
+    """Whether two output paths name one file (existing or not)."""
+    a, b = os.fsdecode(a), os.fsdecode(b)
+    try:
+        if os.path.exists(a) and os.path.exists(b):
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return os.path.realpath(a) == os.path.realpath(b)
 
 
 def _s(b):
@@ -108,7 +148,7 @@ def read_c3d(path):
     """Read a C3D file; see C3D for the keys."""
     err = _lib.Error()
     h = ctypes.c_void_p()
-    _lib.check(_lib.ofm_c3d_read(os.fsencode(path), ctypes.byref(h), ctypes.byref(err)), err)
+    _lib.check(_lib.ofm_c3d_read(_path(path), ctypes.byref(h), ctypes.byref(err)), err)
     try:
         return _c3d_from_handle(h)
     finally:
@@ -157,15 +197,15 @@ class _Settings:
             raise OFMError("out of memory", 6)
         err = _lib.Error()
         if settings is not None:
-            _lib.check(_lib.ofm_settings_load(os.fsencode(settings), self.h,
+            _lib.check(_lib.ofm_settings_load(_path(settings), self.h,
                                               ctypes.byref(err)), err)
         for name, value in (options or {}).items():
             if isinstance(value, bool):
                 value = "1" if value else "0"
-            _lib.check(_lib.ofm_settings_set(self.h, name.encode(), str(value).encode(),
+            _lib.check(_lib.ofm_settings_set(self.h, _text(name), _text(str(value)),
                                              ctypes.byref(err)), err)
         if version is not None:
-            _lib.check(_lib.ofm_settings_set(self.h, b"version", str(version).encode(),
+            _lib.check(_lib.ofm_settings_set(self.h, b"version", _text(str(version)),
                                              ctypes.byref(err)), err)
 
     def __del__(self):
@@ -235,13 +275,13 @@ class Calibration:
 
     def save(self, path):
         err = _lib.Error()
-        _lib.check(_lib.ofm_calib_write(self._h, os.fsencode(path), ctypes.byref(err)), err)
+        _lib.check(_lib.ofm_calib_write(self._h, _path(path), ctypes.byref(err)), err)
 
     @classmethod
     def load(cls, path):
         err = _lib.Error()
         h = ctypes.c_void_p()
-        p = os.fsencode(path)
+        p = _path(path)
         if not _is_c3d(path):
             _lib.check(_lib.ofm_calib_read(p, ctypes.byref(h), ctypes.byref(err)), err)
             return cls(h)
@@ -270,7 +310,7 @@ def _static(path, version, settings, options, stacklevel):
     s = _Settings(version, settings, options)
     err = _lib.Error()
     h = ctypes.c_void_p()
-    _lib.check(_lib.ofm_run_static(os.fsencode(path), s.h, ctypes.byref(h), ctypes.byref(err)), err)
+    _lib.check(_lib.ofm_run_static(_path(path), s.h, ctypes.byref(h), ctypes.byref(err)), err)
     cal = Calibration(h)
     _warn(path, cal.warning, stacklevel + 1)
     return cal
@@ -303,7 +343,7 @@ def _dynamic(path, calib, with_info, options, stacklevel):
     s = _Settings(None, None, options)
     err = _lib.Error()
     h = ctypes.c_void_p()
-    _lib.check(_lib.ofm_run_dynamic(os.fsencode(path), calib._h, s.h, ctypes.byref(h),
+    _lib.check(_lib.ofm_run_dynamic(_path(path), calib._h, s.h, ctypes.byref(h),
                                     ctypes.byref(err)), err)
     try:
         out = _outputs_dict(h)
@@ -330,8 +370,11 @@ def dynamic_to_files(path, calib, c3d=None, csv=None, **options):
     s = _Settings(None, None, options)
     err = _lib.Error()
     buf = ctypes.create_string_buffer(512)
-    enc = lambda p: None if p is None else os.fsencode(p)
-    rc = _lib.ofm_run_dynamic_files(os.fsencode(path), calib._h, s.h, enc(c3d), enc(csv),
+    enc = lambda p: None if p is None else _path(p)
+    if c3d is not None and csv is not None and _same_target(c3d, csv):
+        raise ValueError("dynamic_to_files: c3d and csv are the same file (%r): the CSV "
+                         "would replace the C3D" % (os.fsdecode(c3d),))
+    rc = _lib.ofm_run_dynamic_files(_path(path), calib._h, s.h, enc(c3d), enc(csv),
                                     buf, len(buf), ctypes.byref(err))
     if rc is None:
         raise OFMError("the loaded libofm is too old for dynamic_to_files", 2)
@@ -352,13 +395,15 @@ def rmse(ours, ours_first, reference, ref_first):
     """Per-component comparison of two frames x 3 arrays aligned by their
     1-based first frame numbers: list of 3 dicts n, rmse, range, nrmse,
     max_abs (the library's ofm_diff_series; NaN frames ignored)."""
+    ours_first = _frame_number("ours_first", ours_first)
+    ref_first = _frame_number("ref_first", ref_first)
     a = np.ascontiguousarray(ours, dtype=np.float64).reshape(-1, 3)
     b = np.ascontiguousarray(reference, dtype=np.float64).reshape(-1, 3)
     res = []
     for k in range(3):
         d = _lib.Diff()
-        _lib.ofm_diff_series(a.ctypes.data_as(_lib._DP), int(ours_first), a.shape[0],
-                             b.ctypes.data_as(_lib._DP), int(ref_first), b.shape[0], k,
+        _lib.ofm_diff_series(a.ctypes.data_as(_lib._DP), ours_first, a.shape[0],
+                             b.ctypes.data_as(_lib._DP), ref_first, b.shape[0], k,
                              ctypes.byref(d))
         res.append({"n": d.n, "rmse": d.rmse, "range": d.range, "nrmse": d.nrmse,
                     "max_abs": d.max_abs})
@@ -473,7 +518,7 @@ def cycles(paths, points=101):
                        or "the loaded libofm has no gait cycles (rebuild it)", err.code or 3)
     try:
         for p in paths:
-            _lib.check(_lib.ofm_capi_cycles_add_file(h, os.fsencode(p), ctypes.byref(err)), err)
+            _lib.check(_lib.ofm_capi_cycles_add_file(h, _path(p), ctypes.byref(err)), err)
         _lib.check(_lib.ofm_cycles_compute_means(h, ctypes.byref(err)), err)
         return _cycles_dict(h)
     finally:

@@ -1,5 +1,6 @@
 /* cli_common.c — settings flags and output safety (see cli_common.h). */
 #include "cli/cli_common.h"
+#include "util/paths.h"
 
 #include "cli/cli.h"
 #include "c3d/c3d_file.h"
@@ -278,42 +279,9 @@ void cli_settings_usage(FILE *f)
 
 /* ---- output safety -------------------------------------------------------- */
 
-/* Canonical form of a path that may not exist yet: realpath of its folder
- * plus its base name. 0 on success. */
-static int canonical(const char *p, char *out, size_t size)
-{
-    char dir[CLI_PATH_MAX], real[CLI_PATH_MAX];
-    const char *slash = strrchr(p, '/');
-    const char *base = slash ? slash + 1 : p;
-    if (!slash)
-        snprintf(dir, sizeof dir, ".");
-    else if (slash == p)
-        snprintf(dir, sizeof dir, "/");
-    else
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - p), p);
-    if (plat_realpath(dir, real, sizeof real) != 0)
-        return -1;
-    if (!*base || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
-        return -1;
-    if ((size_t)snprintf(out, size, "%s/%s", strcmp(real, "/") ? real : "", base) >= size)
-        return -1;
-    return 0;
-}
-
 int cli_same_file(const char *a, const char *b)
 {
-    int same = plat_same_file(a, b);
-    if (same >= 0)
-        return same;
-    plat_stat sa, sb;
-    int ea = plat_stat_path(a, &sa) == 0 && sa.kind != PLAT_MISSING;
-    int eb = plat_stat_path(b, &sb) == 0 && sb.kind != PLAT_MISSING;
-    if (ea != eb)
-        return 0; /* one exists, the other does not */
-    char ca[CLI_PATH_MAX + 256], cb[CLI_PATH_MAX + 256];
-    if (canonical(a, ca, sizeof ca) == 0 && canonical(b, cb, sizeof cb) == 0)
-        return strcmp(ca, cb) == 0;
-    return strcmp(a, b) == 0;
+    return ofm_same_path(a, b);
 }
 
 /* 0 when the folder that will hold path exists and can take a new file. */

@@ -1,7 +1,7 @@
 /* capi.c — pipeline helpers and flat accessors for bindings (capi.h). */
 #include "ofm/capi.h"
 
-#include "platform/platform.h"
+#include "util/paths.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -79,11 +79,6 @@ int ofm_run_dynamic(const char *path, const ofm_calib *cal,
 }
 
 /* 1 when out names the same file as in (a link or another spelling). */
-static int same_file(const char *in, const char *out)
-{
-    return out && plat_same_file(in, out) == 1;
-}
-
 int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
                           const ofm_settings *over, const char *out_c3d,
                           const char *out_csv, char *warning,
@@ -93,10 +88,10 @@ int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
         warning[0] = '\0';
     if (!path)
         return ofm_error_set(err, OFM_EUSAGE, "no walking trial");
-    if (same_file(path, out_c3d) || same_file(path, out_csv))
+    if (ofm_same_path(path, out_c3d) || ofm_same_path(path, out_csv))
         return ofm_error_set(err, OFM_EUSAGE,
                              "%s: refusing to write over the input",
-                             same_file(path, out_c3d) ? out_c3d : out_csv);
+                             ofm_same_path(path, out_c3d) ? out_c3d : out_csv);
     ofm_c3d *c = NULL;
     int rc = ofm_c3d_read(path, &c, err);
     if (rc != OFM_OK)

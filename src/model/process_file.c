@@ -16,6 +16,7 @@
 
 #include "model/model_priv.h"
 #include "util/outfile.h"
+#include "util/paths.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -184,6 +185,11 @@ int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
     if (!c || !cal)
         return ofm_error_set(err, OFM_EUSAGE,
                              "ofm_process_c3d_files: no trial or calibration");
+    /* the CSV written over the C3D would lose it (both would "succeed") */
+    if (out_c3d && out_csv && ofm_same_path(out_c3d, out_csv))
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "refusing to write %s twice: the C3D and CSV "
+                             "outputs are the same file", out_c3d);
     job j;
     memset(&j, 0, sizeof j);
     j.source = source;
