@@ -91,12 +91,39 @@ rm "$R/s2/bad.c3d"
 check 'grep -q "processed 4, skipped 6, failed 0" "$T/out2.txt"'
 cmp -s "$T/first.c3d" "$R/s1/walk1.ofm.c3d"; check '[ $? -eq 0 ]'
 
+# on a terminal, the progress bar's last line and the summary agree: done =
+# processed + failed, and the same rate (util-linux script(1) gives a tty)
+if command -v script >/dev/null 2>&1; then
+  rm -f "$R"/*/*.ofm.c3d "$R"/*/*/*/*.ofm.c3d
+  script -qec "\"$OFM\" batch \"$R\" -j 2" /dev/null | tr '\r' '\n' >"$T/tty.txt"
+  bar=$(grep -a '^\[#' "$T/tty.txt" | tail -1)
+  sum=$(grep -a '^ofm batch: .* session(s)' "$T/tty.txt")
+  bar_done=$(echo "$bar" | sed -n 's/^\[[#.]*\] \([0-9]*\)\/.*/\1/p')
+  bar_failed=$(echo "$bar" | sed -n 's/.*, \([0-9]*\) failed.*/\1/p'); bar_failed=${bar_failed:-0}
+  bar_rate=$(echo "$bar" | sed -n 's/.* \([0-9]*\) trials\/s.*/\1/p')
+  sum_ok=$(echo "$sum" | sed -n 's/.*processed \([0-9]*\).*/\1/p')
+  sum_failed=$(echo "$sum" | sed -n 's/.*failed \([0-9]*\)\( (\([0-9]*\) before processing)\)\{0,1\} in .*/\1/p')
+  sum_early=$(echo "$sum" | sed -n 's/.*(\([0-9]*\) before processing).*/\1/p'); sum_early=${sum_early:-0}
+  sum_rate=$(echo "$sum" | sed -n 's/.*(\([0-9]*\) trials\/s).*/\1/p')
+  check '[ -n "$bar_done" ] && [ -n "$sum_ok" ] && [ -n "$bar_rate" ] && [ -n "$sum_rate" ]'
+  check '[ "$bar_done" -eq $((sum_ok + sum_failed - sum_early)) ]'
+  check '[ "$bar_failed" -eq $((sum_failed - sum_early)) ]'
+  check '[ "$bar_rate" = "$sum_rate" ]'
+  [ $fail -eq 0 ] || { echo "bar: $bar"; echo "summary: $sum"; }
+  "$OFM" batch "$R" -j 1 -q >/dev/null 2>&1   # back to the state the next checks expect
+fi
+
 # --update skips trials whose output is newer than the trial and its static
 "$OFM" batch "$R" -u -q > "$T/out5.txt"; check '[ $? -eq 0 ]'
-check 'grep -q "processed 0, skipped 10, failed 0" "$T/out5.txt"'
+check 'grep -q "processed 0, skipped 10 (4 up to date), failed 0" "$T/out5.txt"'
+# -u -q counts the up-to-date trials, it does not list them (nor, quiet, any skip)
+check '! grep -q "^  skipped" "$T/out5.txt"'
+"$OFM" batch "$R" -u > "$T/out5v.txt" 2>/dev/null; check '[ $? -eq 0 ]'
+check '! grep -q "output newer" "$T/out5v.txt"'
+check 'grep -q "^  skipped .*no static trial" "$T/out5v.txt"'
 touch -d "+5 seconds" "$R/s1/walk2.C3D"            # a newer trial
 "$OFM" batch "$R" -u -q > "$T/out6.txt"; check '[ $? -eq 0 ]'
-check 'grep -q "processed 1, skipped 9, failed 0" "$T/out6.txt"'
+check 'grep -q "processed 1, skipped 9 (3 up to date), failed 0" "$T/out6.txt"'
 touch -d "+10 seconds" "$R/deep/a/b/cal_static.c3d"   # a newer static: its session again
 "$OFM" batch "$R" -u -n > "$T/plan2.txt"; check '[ $? -eq 0 ]'
 check 'grep -q "^  walking .*deep/a/b/t.c3d" "$T/plan2.txt"'

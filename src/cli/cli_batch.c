@@ -47,6 +47,9 @@ typedef struct session {
 
 typedef enum { T_TODO, T_OK, T_SKIP, T_FAIL } trial_state;
 
+/* The skip reason of -u: counted in the summary, not listed per trial. */
+#define UP_TO_DATE "output newer than the trial and its static"
+
 typedef struct trial {
     char *path;
     char *out;               /* output path */
@@ -450,8 +453,7 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
                 rc = add_trial(b, path, NULL, -1, T_FAIL, "path too long");
             else if (b->update &&
                      up_to_date(out, path, b->sessions[sess].static_path))
-                rc = add_trial(b, path, out, sess, T_SKIP,
-                               "output newer than the trial and its static");
+                rc = add_trial(b, path, out, sess, T_SKIP, UP_TO_DATE);
             else
                 rc = add_trial(b, path, out, sess, T_TODO, NULL);
         }
@@ -898,15 +900,17 @@ int cmd_batch(int argc, char **argv)
     plat_mutex_free(b.lock);
     double el = progress_now() - t0;
 
-    size_t ok = 0, warned = 0, skipped = 0, bad_sessions = 0;
+    size_t ok = 0, warned = 0, skipped = 0, bad_sessions = 0, uptodate = 0;
     failed = 0;
     for (size_t i = 0; i < b.ntrials; i++) {
         const trial *t = &b.trials[i];
         ok += t->state == T_OK;
         warned += t->state == T_OK && t->warning;
         skipped += t->state == T_SKIP;
+        uptodate += t->state == T_SKIP && t->reason && strcmp(t->reason, UP_TO_DATE) == 0;
         failed += t->state == T_FAIL;
     }
+    size_t failed_early = failed - b.prog.failed; /* before processing: not in the bar */
     for (size_t k = 0; k < b.nsessions; k++)
         bad_sessions += b.sessions[k].error != NULL;
     FILE *out = stdout;
@@ -916,8 +920,15 @@ int cmd_batch(int argc, char **argv)
     fprintf(out, ", processed %zu", ok);
     if (warned)
         fprintf(out, " (%zu with warnings)", warned);
-    fprintf(out, ", skipped %zu, failed %zu in %.2f s (%.0f trials/s)\n",
-            skipped, failed, el, el > 0 ? (double)ok / el : 0.0);
+    fprintf(out, ", skipped %zu", skipped);
+    if (uptodate)
+        fprintf(out, " (%zu up to date)", uptodate);
+    fprintf(out, ", failed %zu", failed);
+    if (failed_early)
+        fprintf(out, " (%zu before processing)", failed_early);
+    /* the rate is the progress bar's: trials done (ok or failed) over the
+     * time the bar ran; the total time includes the static calibrations */
+    fprintf(out, " in %.2f s (%.0f trials/s)\n", el, progress_rate(&b.prog));
     for (size_t k = 0; k < b.nsessions; k++) {
         const session *s = &b.sessions[k];
         if (s->error)
@@ -944,7 +955,9 @@ int cmd_batch(int argc, char **argv)
     }
     for (size_t i = 0; i < b.ntrials; i++) {
         const trial *t = &b.trials[i];
-        if (t->state == T_SKIP && !ends_with_nocase(t->path, ".ofm.c3d"))
+        /* up-to-date trials are counted above, not listed; -q lists no skip */
+        if (t->state == T_SKIP && !ends_with_nocase(t->path, ".ofm.c3d") && !b.quiet &&
+            !(t->reason && strcmp(t->reason, UP_TO_DATE) == 0))
             fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
     }
     /* gait events: said once for the run (the detail: ofm events) */

@@ -17,6 +17,7 @@ void progress_init(progress *p, FILE *out, size_t total, int tty, int quiet)
     p->done = 0;
     p->failed = 0;
     p->start = progress_now();
+    p->end = 0.0;
     p->last_draw = 0.0;
 }
 
@@ -24,7 +25,7 @@ static void draw_bar(progress *p)
 {
     enum { WIDTH = 30 };
     size_t fill = p->total ? p->done * WIDTH / p->total : WIDTH;
-    double el = progress_now() - p->start;
+    double el = (p->end > 0.0 ? p->end : progress_now()) - p->start;
     fputs("\r[", p->out);
     for (size_t i = 0; i < WIDTH; i++)
         fputc(i < fill ? '#' : '.', p->out);
@@ -58,8 +59,15 @@ void progress_step(progress *p, const char *name, int ok, const char *reason)
         draw_bar(p);
 }
 
+double progress_rate(const progress *p)
+{
+    double el = (p->end > 0.0 ? p->end : progress_now()) - p->start;
+    return el > 0.0 ? (double)p->done / el : 0.0;
+}
+
 void progress_finish(progress *p)
 {
+    p->end = progress_now(); /* the last line and the summary use this time */
     if (p->quiet || !p->tty)
         return;
     draw_bar(p);

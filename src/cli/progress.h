@@ -20,8 +20,14 @@ typedef struct progress {
     size_t done;
     size_t failed;
     double start;        /* monotonic seconds */
+    double end;          /* set by progress_finish() */
     double last_draw;
 } progress;
+
+/* Trials done (ok or failed) per second between progress_init() and
+ * progress_finish(): the rate the bar's last line shows, for the summary
+ * to show the same. 0 before any time has passed. */
+double progress_rate(const progress *p);
 
 /* Monotonic clock in seconds. */
 double progress_now(void);
