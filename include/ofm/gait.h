@@ -182,6 +182,22 @@ int ofm_events_mode_parse(const char *s, ofm_events_mode *out);
 int ofm_events_prepare(ofm_c3d *c, ofm_events_mode mode, size_t *nkept, size_t *ndetected,
                        ofm_detect_info *info, ofm_error *err);
 
+/* ---- flat accessors for language bindings (Python ctypes) -------------- */
+
+/* The events of the C3D file at path: as the file has them (detect = 0),
+ * or kept and detected as ofm_events_update() does (detect = 1) with
+ * method (ofm_detect_method) and replace. A new list (free it with
+ * ofm_capi_events_free()), or NULL with err set. */
+ofm_events *ofm_capi_events_file(const char *path, int detect, int method, int replace,
+                                 ofm_error *err);
+size_t ofm_capi_events_count(const ofm_events *e);
+/* Event i: context (0 General, 1 Left, 2 Right), label (points into e),
+ * time (s from the capture start), frame, icon id and source
+ * (ofm_event_source); 0, or -1 when i is out of range. */
+int ofm_capi_events_get(const ofm_events *e, size_t i, int *context, const char **label,
+                        double *time, long *frame, int *icon_id, int *source);
+void ofm_capi_events_free(ofm_events *e);
+
 #ifdef __cplusplus
 }
 #endif

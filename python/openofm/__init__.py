@@ -27,7 +27,7 @@ from . import _lib
 from ._lib import OFMError
 
 __all__ = ["OFMError", "OFMWarning", "C3D", "Calibration", "read_c3d", "static", "dynamic",
-           "process", "dynamic_to_files", "validate", "rmse", "cycles"]
+           "process", "dynamic_to_files", "validate", "rmse", "cycles", "events"]
 
 _TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
 
@@ -442,6 +442,49 @@ def validate(directory, settings=None, **options):
 _NCH = 9          # OFM_CYCLE_NCHANNELS
 _NDISC = 8        # OFM_DISC_N
 _SIDES = ("Left", "Right")
+
+
+_EVENT_CONTEXTS = {0: "General", 1: "Left", 2: "Right"}
+_EVENT_SOURCES = {0: "file", 1: "kinematic", 2: "force"}
+_EVENT_METHODS = {"auto": 0, "kinematic": 1, "force": 2, "zeni": 3}
+
+
+def events(path, detect=False, method="auto", replace=False):
+    """Gait events of a C3D file (docs/gait.md), sorted by time: a list of
+    dicts context ("Left"/"Right"/"General"), label ("Foot Strike",
+    "Foot Off" or the file's own), time (s from the capture start), frame
+    (the file's frame number, round(time * rate) + 1), icon_id, source
+    ("file", "kinematic", "force").
+
+    detect=False: the events the file has (EVENT group, else header events).
+    detect=True: those, plus detected foot strikes and foot offs for each
+    side that has none (all sides with replace=True), as `ofm events`;
+    method "auto", "kinematic", "force" or "zeni".
+    """
+    if method not in _EVENT_METHODS:
+        raise ValueError("method must be auto, kinematic, force or zeni, not %r" % (method,))
+    err = _lib.Error()
+    h = _lib.ofm_capi_events_file(os.fsencode(path), 1 if detect else 0,
+                                  _EVENT_METHODS[method], 1 if replace else 0,
+                                  ctypes.byref(err))
+    if not h:
+        raise OFMError(err.msg.decode("utf-8", "replace")
+                       or "the loaded libofm has no gait events (rebuild it)", err.code or 3)
+    try:
+        out = []
+        ctx, icon, src = ctypes.c_int(), ctypes.c_int(), ctypes.c_int()
+        label, t, fr = ctypes.c_char_p(), ctypes.c_double(), ctypes.c_long()
+        for i in range(_lib.ofm_capi_events_count(h)):
+            if _lib.ofm_capi_events_get(h, i, ctypes.byref(ctx), ctypes.byref(label),
+                                        ctypes.byref(t), ctypes.byref(fr), ctypes.byref(icon),
+                                        ctypes.byref(src)) != 0:
+                break
+            out.append({"context": _EVENT_CONTEXTS.get(ctx.value, "General"),
+                        "label": _s(label.value), "time": t.value, "frame": fr.value,
+                        "icon_id": icon.value, "source": _EVENT_SOURCES.get(src.value, "file")})
+        return out
+    finally:
+        _lib.ofm_capi_events_free(h)
 
 
 def cycles(paths, points=101):
