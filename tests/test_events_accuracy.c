@@ -2,7 +2,8 @@
  * (60 Hz, two force plates, eight events set in the lab) and on variants of
  * it made here: no heel marker (ANK), subject-prefixed labels, first frame
  * 306, the lab turned 180 and 90 degrees about the vertical, the floor 8 mm
- * up, 30 Hz (every other frame) and 120 Hz (frames interpolated).
+ * up, 30 Hz (every other frame), 120 Hz (frames interpolated), and each
+ * heel marker lost for 0.4 s around a foot strike.
  *
  * For every trial and method it removes the events, detects, pairs each
  * lab event with the nearest detected event of its side and kind, and
@@ -102,10 +103,11 @@ static stats score(const ofm_events *lab, const ofm_events *det, int verbose)
 
 /* ---- variants -------------------------------------------------------- */
 
-enum { V_PLAIN, V_ANK, V_PREFIX, V_FIRST306, V_ROT180, V_ROT90, V_FLOOR, V_30HZ, V_120HZ, NV };
+enum { V_PLAIN, V_ANK, V_PREFIX, V_FIRST306, V_ROT180, V_ROT90, V_FLOOR, V_30HZ, V_120HZ,
+       V_HEEL_GAP, NV };
 static const char *const vnames[NV] = {"sample_09", "no heel (ANK)", "prefix Matt:", "first frame 306",
                                        "turned 180 deg", "turned 90 deg (Y)", "floor +8 mm", "30 Hz",
-                                       "120 Hz"};
+                                       "120 Hz", "heels lost 0.4 s"};
 
 static void rename_point(ofm_c3d *c, const char *from, const char *to)
 {
@@ -227,6 +229,17 @@ static ofm_c3d *variant(const char *path, int v, ofm_events *lab)
     case V_120HZ:
         resample(c, 1);
         break;
+    case V_HEEL_GAP: {
+        /* each heel marker lost for 0.4 s around one of its foot strikes
+         * (frames 95-118 left, 130-153 right): ANK stands in there */
+        long l = ofm_c3d_point_index(c, "LHEE"), r = ofm_c3d_point_index(c, "RHEE");
+        for (size_t f = 94; f < 118 && l >= 0 && r >= 0; f++) {
+            float *a = ofm_c3d_sample(c, f, (size_t)l), *b = ofm_c3d_sample(c, f + 35, (size_t)r);
+            a[0] = a[1] = a[2] = b[0] = b[1] = b[2] = 0.0f;
+            a[3] = b[3] = -1.0f;
+        }
+        break;
+    }
     default:
         break;
     }
@@ -267,7 +280,7 @@ int main(void)
                 CHECK(det.ev[i].frame >= c->first_frame &&
                       det.ev[i].frame < c->first_frame + (long)c->nframes);
             printf("  %s\n", vnames[v]);
-            stats s = score(&lab, &det, v == V_PLAIN || v == V_ANK);
+            stats s = score(&lab, &det, v == V_PLAIN || v == V_ANK || v == V_HEEL_GAP);
             char name[64];
             snprintf(name, sizeof name, "  %s", vnames[v]);
             print_stats(name, &s);
@@ -283,8 +296,8 @@ int main(void)
     }
     const stats *a = &total[0], *k = &total[1], *f = &total[2], *z = &total[3];
 #define MEAN_MS(st, w) ((st)->n_##w ? (st)->sum_##w / (double)(st)->n_##w * 1000.0 : 1e9)
-    /* limits: measured + about 3 ms (measured: auto FS 9.8 FO 9.9, kinematic
-     * FS 9.3 FO 20.4, plain Zeni FS 29.8 FO 20.4 ms over the 9 trials) */
+    /* limits: measured + about 3 ms (measured: auto FS 9.9 FO 9.9, kinematic
+     * FS 9.4 FO 20.4, plain Zeni FS 30.0 FO 20.4 ms over the 10 trials) */
     CHECK_MSG(MEAN_MS(a, fs) <= 13.0 && MEAN_MS(a, fo) <= 13.0, "auto: FS %.1f FO %.1f ms",
               MEAN_MS(a, fs), MEAN_MS(a, fo));
     CHECK_MSG(MEAN_MS(k, fs) <= 13.0 && MEAN_MS(k, fo) <= 24.0, "kinematic: FS %.1f FO %.1f ms",

@@ -135,8 +135,9 @@ typedef struct ofm_detect_info {
  *    to the pelvis (SACR, else the PSIs' midpoint, else the ASISs') along
  *    the walking direction, foot off at the minima of the toe's (Zeni et
  *    al. 2008), found to a fraction of a frame, spurious extrema rejected;
- *    heel = HEE, else ANK; toe = TOE, else HLX, D1M, P1M. Labels may carry
- *    a subject prefix ("Matt:LHEE").
+ *    heel = HEE, else ANK; toe = TOE, else HLX, D1M, P1M (where the marker
+ *    used is lost for a while, the next one gives the events it could
+ *    not). Labels may carry a subject prefix ("Matt:LHEE").
  *  - force: vertical force above 20 N for at least 100 ms on a plate that
  *    only one foot touches (plate area vs the foot's markers).
  *    The foot strike is then refined: where the heel's forward velocity

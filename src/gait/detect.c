@@ -67,6 +67,18 @@ static long find_side(const ofm_c3d *c, int side, const char *const *names,
     return -1;
 }
 
+/* The first marker of names after `after` that the side has, or -1. */
+static long find_next(const ofm_c3d *c, int side, const char *const *names, const char *after)
+{
+    size_t i = 0;
+    while (names[i] && strcmp(names[i], after) != 0)
+        i++;
+    if (!names[i])
+        return -1;
+    const char *used;
+    return find_side(c, side, names + i + 1, &used);
+}
+
 static int valid(const ofm_c3d *c, size_t f, long p)
 {
     return p >= 0 && ofm_c3d_sample(c, f, (size_t)p)[3] >= 0.0f;
@@ -656,7 +668,7 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     int have_pelvis = find_pelvis(c, &pv) == 0;
 
     candlist kin = {0, 0, NULL}, frc = {0, 0, NULL};
-    double *sig = NULL, *tmp = NULL, *pos = NULL;
+    double *sig = NULL, *sig0 = NULL, *tmp = NULL, *pos = NULL;
     contact *ct = NULL;
     size_t nct = 0;
     int rc = -1;
@@ -682,9 +694,10 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
         } else {
             size_t n = c->nframes;
             sig = malloc((n ? n : 1) * sizeof *sig);
+            sig0 = malloc((n ? n : 1) * sizeof *sig0);
             tmp = malloc((n ? n : 1) * sizeof *tmp);
             pos = malloc((n ? n : 1) * sizeof *pos);
-            if (!sig || !tmp || !pos) {
+            if (!sig || !sig0 || !tmp || !pos) {
                 ofm_error_set(err, OFM_ENOMEM, "out of memory for %zu frames", n);
                 goto done;
             }
@@ -708,6 +721,30 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                         cand cd = {t0 + pos[i] / rate, s, kind, 0, 0, m};
                         if (push(&kin, cd, err))
                             goto done;
+                    }
+                    /* where the marker is lost for a while (the heel for
+                     * a whole phase), the next one of the list (ANK for
+                     * HEE) gives the events it could not */
+                    long fb = find_next(c, s, kind == 0 ? heel_names : toe_names,
+                                        kind == 0 ? hname[s] : tname[s]);
+                    if (fb >= 0) {
+                        memcpy(sig0, sig, n * sizeof *sig);
+                        relative_signal(c, &pv, fb, d, sig);
+                        double r2 = robust_range(sig, n, tmp);
+                        size_t k2 = r2 >= 50.0 ? extrema(sig, n, kind == 0 ? 1.0 : -1.0,
+                                                         PROMINENCE * r2, pos, n) : 0;
+                        for (size_t i = 0; i < k2; i++) {
+                            long f = lround(pos[i]), lost = 0;
+                            for (long q = f - 2; q <= f + 2; q++)
+                                lost |= q < 0 || q >= (long)n || isnan(sig0[q]);
+                            if (!lost)
+                                continue;
+                            if (kind == 0 && refine)
+                                pos[i] = refine_foot_strike(c, &pv, fb, d, pos[i]);
+                            cand cd = {t0 + pos[i] / rate, s, kind, 0, 0, fb};
+                            if (push(&kin, cd, err))
+                                goto done;
+                        }
                     }
                     sides |= 1 << s;
                 }
@@ -840,6 +877,7 @@ done:
     free(kin.v);
     free(frc.v);
     free(sig);
+    free(sig0);
     free(tmp);
     free(pos);
     free(ct);
