@@ -1,13 +1,16 @@
 /*
- * fuzz_model_text.c — libFuzzer target for the two text formats the model
- * reads: settings.yml (ofm_settings_parse) and the calibration file
- * (ofm_calib_parse). The first byte picks the format.
+ * fuzz_model_text.c — libFuzzer target for the text formats the model
+ * reads: settings.yml (ofm_settings_parse), the calibration file
+ * (ofm_calib_parse) and Vicon's subject file .mp (ofm_settings_parse_mp).
+ * The first byte picks the format.
  *
  * Any input must be refused with a message or accepted; an accepted
- * calibration must survive the C3D PROCESSING round trip.
+ * calibration holds only finite points within 10 m and must survive the
+ * C3D PROCESSING round trip.
  */
 #include "ofm/model.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,6 +31,25 @@ static void settings_case(const char *text, size_t len)
             abort(); /* a set value is never NaN */
 }
 
+static void mp_case(const char *text, size_t len)
+{
+    ofm_settings s;
+    ofm_error err;
+    char note[256];
+    ofm_settings_init(&s);
+    if (ofm_settings_parse_mp(text, len, "fuzz.mp", &s, note, sizeof note, &err) != 0) {
+        if (err.msg[0] == '\0' || strncmp(err.msg, "fuzz.mp", 7) != 0)
+            abort();
+        return;
+    }
+    if (memchr(note, '\0', sizeof note) == NULL)
+        abort(); /* the note is always terminated */
+    double v;
+    for (size_t i = 0; ofm_settings_name(i); i++)
+        if (ofm_settings_get(&s, ofm_settings_name(i), &v) == 0 && v != v)
+            abort();
+}
+
 static void calib_case(const char *text, size_t len)
 {
     ofm_calib *cal = NULL;
@@ -37,6 +59,10 @@ static void calib_case(const char *text, size_t len)
             abort();
         return;
     }
+    for (size_t i = 0; i < cal->npoints; i++)
+        for (int k = 0; k < 3; k++)
+            if (!(fabs(cal->points[i].xyz[k]) <= 10000.0))
+                abort(); /* NaN, infinite or absurd points are refused */
     ofm_c3d *c = ofm_c3d_new(1, 100.0, 1);
     if (c && ofm_calib_to_c3d(cal, c, &err) == 0) {
         ofm_calib *back = NULL;
@@ -55,8 +81,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size == 0)
         return 0;
-    if (data[0] & 1)
+    if (data[0] % 3 == 1)
         calib_case((const char *)data + 1, size - 1);
+    else if (data[0] % 3 == 2)
+        mp_case((const char *)data + 1, size - 1);
     else
         settings_case((const char *)data + 1, size - 1);
     return 0;

@@ -15,7 +15,7 @@ T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 "$OFM" plot x.c3d -o f.svg --side Q 2>/dev/null; check '[ $? -eq 2 ]'
 "$OFM" plot /nonexistent.c3d -o "$T/f.svg" 2>/dev/null; check '[ $? -eq 3 ]'
 
-[ -f "$DEF/dynamic_processed.c3d" ] || { echo "shared data not found: skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
+[ -f "$DEF/dynamic_processed.c3d" ] || { echo "shared data not found under $SHARED: skipped (set OFM_SHARED to the shared folder, or put it beside the checkout as ../shared)"; [ $fail -eq 0 ] && exit 77; exit 1; }
 P=$DEF/dynamic_processed.c3d
 
 "$OFM" plot "$P" -o "$T/f.pdf" 2>"$T/err"; check '[ $? -eq 2 ]'
@@ -69,5 +69,16 @@ fi
 check 'grep -q "rsvg-convert" "$T/err2"'
 check '[ ! -e "$T/g.png" ]'
 check '[ -z "$(ls "$T" | grep tmp)" ]'          # no temporary files left
+
+
+# never over an input: -o IN, -o OTHER with --vs, a link to the input
+cp "$P" "$T/in.c3d"; cp "$P" "$T/vs.c3d"; chmod u+w "$T/in.c3d" "$T/vs.c3d"
+"$OFM" plot "$T/in.c3d" -o "$T/in.c3d" 2>"$T/err"; check '[ $? -eq 2 ]'
+check 'grep -q "refusing to write .*in.c3d: it is the same file as input" "$T/err"'
+"$OFM" plot "$T/in.c3d" --vs "$T/vs.c3d" -o "$T/vs.c3d" 2>"$T/err"; check '[ $? -eq 2 ]'
+check 'grep -q "same file as input .*vs.c3d" "$T/err"'
+ln -s "$T/in.c3d" "$T/link.png"
+"$OFM" plot "$T/in.c3d" -o "$T/link.png" 2>/dev/null; check '[ $? -eq 2 ]'
+check 'cmp -s "$T/in.c3d" "$P" && cmp -s "$T/vs.c3d" "$P"'
 
 exit $fail

@@ -1,5 +1,6 @@
 /* cli_common.c — settings flags and output safety (see cli_common.h). */
 #include "cli/cli_common.h"
+#include "util/paths.h"
 
 #include "cli/cli.h"
 #include "c3d/c3d_file.h"
@@ -15,11 +16,12 @@
 enum {
     S_SETTINGS = CLI_SETTINGS_ID, S_MODEL, S_SET, S_HINDFOOT_FLAT, S_USE_FLOOR_FF,
     S_MARKER_DIAMETER, S_NO_REPLACE4, S_REPLACE4, S_SINGLE_TIBIA,
-    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL
+    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL, S_SUBJECT
 };
 
 const cli_opt cli_settings_opts[] = {
     {"settings", 0, CLI_VALUE, S_SETTINGS},
+    {"subject", 0, CLI_VALUE, S_SUBJECT},
     {"model", 0, CLI_VALUE, S_MODEL},
     {"set", 0, CLI_VALUE, S_SET},
     {"hindfoot-flat", 0, CLI_VALUE, S_HINDFOOT_FLAT},
@@ -70,8 +72,9 @@ static int set_sides(ofm_settings *s, const char *lname, const char *rname,
     return OFM_OK;
 }
 
-int cli_settings_option(cli_settings_state *st, int id, const char *name,
-                        const char *v, const char **file, ofm_error *err)
+int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
+                        const char *name, const char *v, const char **file,
+                        ofm_error *err)
 {
     static const struct {
         int id;
@@ -92,11 +95,24 @@ int cli_settings_option(cli_settings_state *st, int id, const char *name,
     switch (id) {
     case S_SETTINGS: {
         ofm_settings f;
+        char note[512];
         ofm_settings_init(&f);
-        int rc = ofm_settings_load(v, &f, err);
+        int rc = ofm_settings_load_noted(v, &f, note, sizeof note, err);
         if (rc)
             return rc;
+        if (note[0])
+            fprintf(stderr, "ofm %s: note: %s: not used by the model: %s\n", cmd, v, note);
         ofm_settings_merge(&st->files, &f); /* a later file wins */
+        *file = v;
+        return OFM_OK;
+    }
+    case S_SUBJECT: {
+        char note[1024];
+        int rc = ofm_settings_load_mp(v, &st->subject, note, sizeof note, err);
+        if (rc)
+            return rc;
+        if (note[0]) /* once per file, not per trial */
+            fprintf(stderr, "ofm %s: note: %s: %s\n", cmd, v, note);
         *file = v;
         return OFM_OK;
     }
@@ -240,10 +256,12 @@ void cli_unmake_dirs(const char *path, int made)
 
 void cli_settings_usage(FILE *f)
 {
-    fputs("settings options (command line > --settings files > the C3D's\n"
-          "PROCESSING group; names and units: docs/settings.md):\n"
+    fputs("settings options (command line > --settings files > --subject file >\n"
+          "the C3D's PROCESSING group; names and units: docs/settings.md):\n"
           "  --settings FILE           openOFM settings.yml (subject_params:,\n"
           "                            processing:); repeatable, a later file wins\n"
+          "  --subject FILE.mp         Vicon subject file ($Name = value), under\n"
+          "                            --settings files and flags\n"
           "  --model 1.0|1.1           model version (default 1.0, Vicon's plug-in);\n"
           "                            --version 1.0|1.1 is an alias\n"
           "  --set NAME=VALUE          any subject value or option by its PROCESSING\n"
@@ -261,42 +279,9 @@ void cli_settings_usage(FILE *f)
 
 /* ---- output safety -------------------------------------------------------- */
 
-/* Canonical form of a path that may not exist yet: realpath of its folder
- * plus its base name. 0 on success. */
-static int canonical(const char *p, char *out, size_t size)
-{
-    char dir[CLI_PATH_MAX], real[CLI_PATH_MAX];
-    const char *slash = strrchr(p, '/');
-    const char *base = slash ? slash + 1 : p;
-    if (!slash)
-        snprintf(dir, sizeof dir, ".");
-    else if (slash == p)
-        snprintf(dir, sizeof dir, "/");
-    else
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - p), p);
-    if (plat_realpath(dir, real, sizeof real) != 0)
-        return -1;
-    if (!*base || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
-        return -1;
-    if ((size_t)snprintf(out, size, "%s/%s", strcmp(real, "/") ? real : "", base) >= size)
-        return -1;
-    return 0;
-}
-
 int cli_same_file(const char *a, const char *b)
 {
-    int same = plat_same_file(a, b);
-    if (same >= 0)
-        return same;
-    plat_stat sa, sb;
-    int ea = plat_stat_path(a, &sa) == 0 && sa.kind != PLAT_MISSING;
-    int eb = plat_stat_path(b, &sb) == 0 && sb.kind != PLAT_MISSING;
-    if (ea != eb)
-        return 0; /* one exists, the other does not */
-    char ca[CLI_PATH_MAX + 256], cb[CLI_PATH_MAX + 256];
-    if (canonical(a, ca, sizeof ca) == 0 && canonical(b, cb, sizeof cb) == 0)
-        return strcmp(ca, cb) == 0;
-    return strcmp(a, b) == 0;
+    return ofm_same_path(a, b);
 }
 
 /* 0 when the folder that will hold path exists and can take a new file. */
@@ -386,4 +371,39 @@ void cli_quality_warnings(const char *cmd, const char *path,
     for (size_t i = 0; q && i < q->nentries; i++)
         if (ofm_quality_warning(q, i, replace4 != 0, line, sizeof line))
             fprintf(stderr, "ofm %s: warning: %s: %s\n", cmd, path, line);
+}
+
+/* ---- events of the walking trial ---------------------------------------- */
+
+int cli_events_option(const char *cmd, const char *name, const char *value,
+                      ofm_events_mode *mode)
+{
+    if (ofm_events_mode_parse(value, mode) != 0)
+        return cli_fail(cmd, OFM_EUSAGE, "%s is keep, detect or none, not '%s'", name, value);
+    return 0;
+}
+
+int cli_trial_events(ofm_c3d *c, ofm_events_mode mode, char *msg, size_t msgsize,
+                     size_t *ndetected, ofm_error *err)
+{
+    size_t kept = 0, det = 0;
+    ofm_detect_info info;
+    msg[0] = '\0';
+    int rc = ofm_events_prepare(c, mode, &kept, &det, &info, err);
+    if (ndetected)
+        *ndetected = rc ? 0 : det;
+    if (rc)
+        return rc;
+    if (det && kept)
+        snprintf(msg, msgsize, "kept the trial's %zu events; detected %zu for the side "
+                 "without any (%zu from force plates, %zu from markers)", kept, det,
+                 info.nforce, info.nkinematic);
+    else if (det)
+        snprintf(msg, msgsize, "%s: detected %zu (%zu from force plates, %zu from markers)",
+                 mode == OFM_EVENTS_DETECT ? "--events detect" : "no events in the trial",
+                 det, info.nforce, info.nkinematic);
+    else if (!kept && mode != OFM_EVENTS_NONE && mode != OFM_EVENTS_KEEP)
+        snprintf(msg, msgsize, "no events in the trial and none detected%s%.400s%s",
+                 info.note[0] ? " (" : "", info.note, info.note[0] ? ")" : "");
+    return 0;
 }

@@ -49,15 +49,70 @@ static void usage(FILE *f)
             "  --seed N        noise seed (default 1)\n"
             "  --cycles N      strides (default 3)\n"
             "  --model V       1.0, 1.1 or both (default both); --version V is an alias\n"
+            "  --force         write into a folder that holds other files (replacing\n"
+            "                  its static.c3d, dynamic.c3d, ...); without it DIR must\n"
+            "                  be new, empty or an earlier demo's\n"
             "  -h, --help      this help\n"
             "  --version       the program's version\n");
 }
 
+/* Everything the demo writes; STAMP marks a folder as the demo's own. */
+#define STAMP ".ofm-demo"
 static const char *const FILES[] = {"static.c3d",       "dynamic.c3d",      "imposed.csv",
                                     "dynamic-v1.1.c3d", "dynamic-v1.1.csv", "dynamic-v1.0.c3d",
                                     "dynamic-v1.0.csv", "cycles-v1.1.csv",  "report-v1.1.html",
-                                    "cycles-v1.0.csv",  "report-v1.0.html"};
+                                    "cycles-v1.0.csv",  "report-v1.0.html", STAMP,
+                                    "dynamic_processed.c3d"};
 #define NFILES (sizeof FILES / sizeof FILES[0])
+
+static int is_demo_file(const char *name)
+{
+    for (size_t i = 0; i < NFILES; i++)
+        if (strcmp(name, FILES[i]) == 0)
+            return 1;
+    return 0;
+}
+
+/* May the demo write its files into dir? Yes when it does not exist, is
+ * empty, or an earlier demo made it (its stamp: the demo's files there are
+ * the demo's, anything else is left alone): a lab's own static.c3d and
+ * dynamic.c3d are never replaced without --force. 0, or the exit status
+ * after the message. */
+static int check_folder(const char *dir, int force)
+{
+    plat_stat st;
+    if (plat_stat_path(dir, &st) != 0)
+        return cli_fail("demo", OFM_EIO, "%s: %s", dir, strerror(errno));
+    if (st.kind == PLAT_MISSING)
+        return 0;
+    if (st.kind != PLAT_DIR)
+        return cli_fail("demo", OFM_EUSAGE, "%s: not a folder", dir);
+    plat_dir *d = plat_dir_open(dir);
+    if (!d)
+        return cli_fail("demo", OFM_EIO, "%s: cannot read the folder: %s", dir,
+                        strerror(errno));
+    char foreign[256] = "", ours[64] = ""; /* a first name of each kind */
+    int stamp = 0;
+    const char *e;
+    while ((e = plat_dir_next(d)) != NULL) {
+        if (strcmp(e, STAMP) == 0)
+            stamp = 1;
+        else if (!is_demo_file(e) && !foreign[0])
+            snprintf(foreign, sizeof foreign, "%s", e);
+        else if (is_demo_file(e) && !ours[0])
+            snprintf(ours, sizeof ours, "%s", e);
+    }
+    plat_dir_close(d);
+    if (force || stamp || (!foreign[0] && !ours[0]))
+        return 0;
+    const char *other = foreign[0] ? foreign : ours;
+    return cli_fail("demo", OFM_EUSAGE,
+                    "refusing to write into %s: it holds %s and was not made "
+                    "by ofm demo; give a new or empty folder, or --force to "
+                    "write the demo's files there (replacing any static.c3d, "
+                    "dynamic.c3d, ...)",
+                    dir, other);
+}
 
 static int parse_double(const char *s, double *out)
 {
@@ -129,8 +184,53 @@ static int write_events(const ofm_synth *sy, const char *path, ofm_error *err)
     return rc;
 }
 
-/* Calibrate + process one version from the written files; write the
- * processed C3D and CSV. */
+/* dynamic_processed.c3d: the walking trial (events included) with the
+ * imposed angles as its OFM channels, laid out as Vicon's processed trial,
+ * so that `ofm validate DIR` compares openofm v1.0 with a known truth. It
+ * is not Vicon's output: PROCESSING:OFMReference says what it is, and the
+ * truth follows the v1.1 definitions (HXFFA Z is 0; v1.0's is not). */
+static int write_reference(const ofm_synth *sy, const char *from, const char *path,
+                           ofm_error *err)
+{
+    ofm_c3d *c = NULL;
+    int rc = ofm_c3d_read(from, &c, err);
+    if (rc)
+        return rc;
+    ofm_outputs *o = ofm_outputs_new(c->nframes, c->point_rate, c->first_frame, OFM_V1_1);
+    if (!o)
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (int side = 0; !rc && side < 2; side++) {
+        char name[40];
+        for (int j = 0; !rc && j < OFM_SYNTH_NJOINTS; j++) {
+            snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', ofm_synth_joint_name(j));
+            double *v = ofm_outputs_add(o, name, OFM_OUT_ANGLE, err);
+            if (!v)
+                rc = err->code ? err->code : OFM_ENOMEM;
+            for (size_t f = 0; v && f < 3 * c->nframes && f < 3 * sy->dyn->nframes; f++)
+                v[f] = sy->truth[side][j][f];
+        }
+        snprintf(name, sizeof name, "%cArchHeightIndex", side ? 'R' : 'L');
+        double *v = rc ? NULL : ofm_outputs_add(o, name, OFM_OUT_SCALAR, err);
+        if (!rc && !v)
+            rc = err->code ? err->code : OFM_ENOMEM;
+        for (size_t f = 0; v && f < c->nframes; f++) {
+            v[3 * f] = v[3 * f + 1] = 0.0;
+            v[3 * f + 2] = sy->arch_height_index[side]; /* in Z, as Vicon */
+        }
+    }
+    static const char *const what[] = {
+        "ofm demo: the imposed angles (v1.1 definitions), not Vicon output"};
+    if (!rc)
+        rc = ofm_outputs_to_c3d(o, c, err);
+    if (!rc)
+        rc = ofm_c3d_set_strings(c, "PROCESSING", "OFMReference", 1, what, err);
+    if (!rc)
+        rc = ofm_c3d_write(c, path, err);
+    ofm_outputs_free(o);
+    ofm_c3d_free(c);
+    return rc;
+}
+
 /* The gait cycles and the clinical report of the processed trial of
  * version v: cycles-v1.x.csv and report-v1.x.html in dir (ofm/cycles.h,
  * ofm/report.h). *ncycles: how many cycles the events gave. */
@@ -311,17 +411,31 @@ static void cleanup_tmp(const char *tmp)
     plat_rmdir(tmp);
 }
 
-enum { D_DIRECTION = 1, D_NOISE, D_SEED, D_CYCLES, D_MODEL };
+/* The stamp that makes a folder the demo's own (check_folder). */
+static int write_stamp(const char *dir, ofm_error *err)
+{
+    char path[4200];
+    outfile o;
+    join(path, sizeof path, dir, STAMP);
+    int rc = outfile_open(&o, path, err);
+    if (rc)
+        return rc;
+    fputs("written by ofm demo: the files of this folder may be replaced by "
+          "the next ofm demo\n", o.f);
+    return outfile_commit(&o, err);
+}
+
+enum { D_DIRECTION = 1, D_NOISE, D_SEED, D_CYCLES, D_MODEL, D_FORCE };
 
 static const cli_opt demo_opts[] = {
     {"direction", 0, CLI_VALUE, D_DIRECTION}, {"noise", 0, CLI_VALUE, D_NOISE},
     {"seed", 0, CLI_VALUE, D_SEED},           {"cycles", 0, CLI_VALUE, D_CYCLES},
-    {"model", 0, CLI_VALUE, D_MODEL},
+    {"model", 0, CLI_VALUE, D_MODEL},         {"force", 0, CLI_FLAG, D_FORCE},
 };
 
 typedef struct demo_args {
     const char *dir;
-    int run10, run11;
+    int run10, run11, force;
     ofm_synth_opts o;
 } demo_args;
 
@@ -357,6 +471,9 @@ static int demo_option(void *ctx, int id, const char *name, const char *val)
             return cli_fail("demo", OFM_EUSAGE, "%s needs a whole number 1-100", name);
         d->o.cycles = (int)v;
         break;
+    case D_FORCE:
+        d->force = 1;
+        break;
     case D_MODEL:
         if (strcmp(val, "1.0") == 0)
             d->run10 = 1, d->run11 = 0;
@@ -385,6 +502,7 @@ int cmd_demo(int argc, char **argv)
     demo_args d;
     d.dir = NULL;
     d.run10 = d.run11 = 1;
+    d.force = 0;
     ofm_synth_opts_init(&d.o);
     cli_cmd c = {"demo", demo_opts, sizeof demo_opts / sizeof demo_opts[0], NULL, usage,
                  demo_option, demo_operand, &d, {0}, 0};
@@ -398,6 +516,8 @@ int cmd_demo(int argc, char **argv)
     ofm_error_clear(&err);
     char tmp[64] = "";
     const char *work = dir;
+    if ((prc = check_folder(dir ? dir : DEFAULT_DIR, d.force)))
+        return prc;
     int made = 0; /* folders of DIR this run created */
     if (!dir) {
         snprintf(tmp, sizeof tmp, "./.%s.tmpXXXXXX", DEFAULT_DIR);
@@ -424,6 +544,12 @@ int cmd_demo(int argc, char **argv)
         rc = write_events(sy, dp, &err);
     if (!rc)
         rc = write_truth(sy, tp, &err);
+    char rp[4200];
+    join(rp, sizeof rp, work, "dynamic_processed.c3d");
+    if (!rc)
+        rc = write_reference(sy, dp, rp, &err);
+    if (!rc)
+        rc = write_stamp(work, &err);
     if (!rc && run11)
         rc = run_version(work, OFM_V1_1, &o11, &err);
     if (!rc && run10)
@@ -456,6 +582,9 @@ int cmd_demo(int argc, char **argv)
            "and its outputs\n", sy->nevents);
     printf("wrote %s/: static.c3d dynamic.c3d imposed.csv%s%s\n", shown,
            run11 ? " dynamic-v1.1.c3d/.csv" : "", run10 ? " dynamic-v1.0.c3d/.csv" : "");
+    printf("%s/dynamic_processed.c3d: the imposed angles in Vicon's layout, a known-truth "
+           "reference for\n  ofm validate %s   (not Vicon output; v1.1 definitions, so "
+           "v1.0's HXFFA Z differs)\n", shown, shown);
     printf("the clinical report: %s/report-%s.html (%zu gait cycles; the cycles in "
            "cycles-%s.csv)\n", shown, run11 ? "v1.1" : "v1.0", run11 ? ncyc11 : ncyc10,
            run11 ? "v1.1" : "v1.0");

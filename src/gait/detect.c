@@ -9,6 +9,7 @@
  * at (first_frame - 1 + i) / rate.
  */
 #include "ofm/gait.h"
+#include "util/detmath.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -64,6 +65,18 @@ static long find_side(const ofm_c3d *c, int side, const char *const *names,
         }
     }
     return -1;
+}
+
+/* The first marker of names after `after` that the side has, or -1. */
+static long find_next(const ofm_c3d *c, int side, const char *const *names, const char *after)
+{
+    size_t i = 0;
+    while (names[i] && strcmp(names[i], after) != 0)
+        i++;
+    if (!names[i])
+        return -1;
+    const char *used;
+    return find_side(c, side, names + i + 1, &used);
 }
 
 static int valid(const ofm_c3d *c, size_t f, long p)
@@ -126,7 +139,7 @@ static int walking_direction(const ofm_c3d *c, const pelvis *pv,
         }
     if (have) {
         double dx = last[0] - first[0], dy = last[1] - first[1];
-        double n = hypot(dx, dy);
+        double n = dm_hypot(dx, dy);
         if (n >= 300.0) {
             d[0] = dx / n;
             d[1] = dy / n;
@@ -139,13 +152,13 @@ static int walking_direction(const ofm_c3d *c, const pelvis *pv,
             if (valid(c, f, heel[s]) && valid(c, f, toe[s])) {
                 const float *h = ofm_c3d_sample(c, f, (size_t)heel[s]);
                 const float *t = ofm_c3d_sample(c, f, (size_t)toe[s]);
-                double dx = t[0] - h[0], dy = t[1] - h[1], n = hypot(dx, dy);
+                double dx = t[0] - h[0], dy = t[1] - h[1], n = dm_hypot(dx, dy);
                 if (n > 1e-6) {
                     sx += dx / n;
                     sy += dy / n;
                 }
             }
-    double n = hypot(sx, sy);
+    double n = dm_hypot(sx, sy);
     if (n < 1e-9)
         return -1;
     d[0] = sx / n;
@@ -421,7 +434,7 @@ static int in_plate(const double q[4][2], double x, double y, double margin)
     int pos = 0, neg = 0;
     for (int k = 0; k < 4; k++) {
         const double *a = q[k], *b = q[(k + 1) % 4];
-        double ex = b[0] - a[0], ey = b[1] - a[1], l = hypot(ex, ey);
+        double ex = b[0] - a[0], ey = b[1] - a[1], l = dm_hypot(ex, ey);
         if (l < 1e-9)
             return 0;
         /* signed distance to the edge, inside positive for both orders */
@@ -445,7 +458,7 @@ static double hspeed(const ofm_c3d *c, size_t f, long m)
     if (a == b || !valid(c, a, m) || !valid(c, b, m))
         return INFINITY;
     const float *x = ofm_c3d_sample(c, a, (size_t)m), *y = ofm_c3d_sample(c, b, (size_t)m);
-    return hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
+    return dm_hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
 }
 
 /* Which foot stands on plate q during frames [f0, f1]: SIDE_L, SIDE_R, or
@@ -655,7 +668,7 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     int have_pelvis = find_pelvis(c, &pv) == 0;
 
     candlist kin = {0, 0, NULL}, frc = {0, 0, NULL};
-    double *sig = NULL, *tmp = NULL, *pos = NULL;
+    double *sig = NULL, *sig0 = NULL, *tmp = NULL, *pos = NULL;
     contact *ct = NULL;
     size_t nct = 0;
     int rc = -1;
@@ -681,9 +694,10 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
         } else {
             size_t n = c->nframes;
             sig = malloc((n ? n : 1) * sizeof *sig);
+            sig0 = malloc((n ? n : 1) * sizeof *sig0);
             tmp = malloc((n ? n : 1) * sizeof *tmp);
             pos = malloc((n ? n : 1) * sizeof *pos);
-            if (!sig || !tmp || !pos) {
+            if (!sig || !sig0 || !tmp || !pos) {
                 ofm_error_set(err, OFM_ENOMEM, "out of memory for %zu frames", n);
                 goto done;
             }
@@ -707,6 +721,30 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                         cand cd = {t0 + pos[i] / rate, s, kind, 0, 0, m};
                         if (push(&kin, cd, err))
                             goto done;
+                    }
+                    /* where the marker is lost for a while (the heel for
+                     * a whole phase), the next one of the list (ANK for
+                     * HEE) gives the events it could not */
+                    long fb = find_next(c, s, kind == 0 ? heel_names : toe_names,
+                                        kind == 0 ? hname[s] : tname[s]);
+                    if (fb >= 0) {
+                        memcpy(sig0, sig, n * sizeof *sig);
+                        relative_signal(c, &pv, fb, d, sig);
+                        double r2 = robust_range(sig, n, tmp);
+                        size_t k2 = r2 >= 50.0 ? extrema(sig, n, kind == 0 ? 1.0 : -1.0,
+                                                         PROMINENCE * r2, pos, n) : 0;
+                        for (size_t i = 0; i < k2; i++) {
+                            long f = lround(pos[i]), lost = 0;
+                            for (long q = f - 2; q <= f + 2; q++)
+                                lost |= q < 0 || q >= (long)n || isnan(sig0[q]);
+                            if (!lost)
+                                continue;
+                            if (kind == 0 && refine)
+                                pos[i] = refine_foot_strike(c, &pv, fb, d, pos[i]);
+                            cand cd = {t0 + pos[i] / rate, s, kind, 0, 0, fb};
+                            if (push(&kin, cd, err))
+                                goto done;
+                        }
                     }
                     sides |= 1 << s;
                 }
@@ -839,6 +877,7 @@ done:
     free(kin.v);
     free(frc.v);
     free(sig);
+    free(sig0);
     free(tmp);
     free(pos);
     free(ct);

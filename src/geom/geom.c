@@ -3,6 +3,7 @@
  * (see geom.h).
  */
 #include "geom/geom.h"
+#include "util/detmath.h"
 
 #include <math.h>
 #include <string.h>
@@ -50,6 +51,15 @@ void geom_frame_nan(geom_frame *f)
 
 int geom_frame_isnan(const geom_frame *f)
 {
+    /* the sum of the twelve numbers is NaN whenever one of them is (and
+     * also for +inf and -inf together), so a number sum is the answer "no"
+     * with one test instead of twelve */
+    const double *v = f->o;
+    double sum = 0;
+    for (int i = 0; i < 3; i++)
+        sum += v[i] + f->ax[0][i] + f->ax[1][i] + f->ax[2][i];
+    if (!isnan(sum))
+        return 0;
     return v3_isnan(f->o) || v3_isnan(f->ax[0]) || v3_isnan(f->ax[1]) ||
            v3_isnan(f->ax[2]);
 }
@@ -144,7 +154,7 @@ void geom_rotate_vec(double out[3], const double v[3], const double u[3],
                      double deg)
 {
     /* Rodrigues: v cos + (u x v) sin + u (u.v)(1 - cos) */
-    double c = cos(deg * GEOM_RAD), s = sin(deg * GEOM_RAD);
+    double c = dm_cos(deg * GEOM_RAD), s = dm_sin(deg * GEOM_RAD);
     double uxv[3], r[3];
     double k = v3_dot(u, v) * (1 - c);
     v3_cross(uxv, u, v);
@@ -182,9 +192,9 @@ static void cardan_idx(double out[3], const double m[3][3], const int idx[3])
         sb = 1;
     if (sb < -1)
         sb = -1;
-    out[1] = asin(sb) * GEOM_DEG;
-    out[0] = atan2(-s * m[j][k], m[k][k]) * GEOM_DEG;
-    out[2] = atan2(-s * m[i][j], m[i][i]) * GEOM_DEG;
+    out[1] = dm_asin(sb) * GEOM_DEG;
+    out[0] = dm_atan2(-s * m[j][k], m[k][k]) * GEOM_DEG;
+    out[2] = dm_atan2(-s * m[i][j], m[i][i]) * GEOM_DEG;
     if (isnan(m[i][k]))
         v3_nan(out);
 }

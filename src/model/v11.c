@@ -6,6 +6,7 @@
  * derives every row from the paper's Tables 5-7 and the openOFM code.
  */
 #include "model/v11.h"
+#include "util/detmath.h"
 
 #include <math.h>
 #include <string.h>
@@ -107,13 +108,6 @@ void ofm_v11_flat_hfplantar(double out[3], const double he0[3],
     v3_set(out, he0[0] + n[1], he0[1] - n[0], he0[2]);
     if (v3_isnan(n))
         v3_nan(out);
-}
-
-const char *ofm_v11_local_source(const ofm_localdef *d, const ofm_settings *s)
-{
-    if (s->version == OFM_V1_1 && strcmp(d->name, "D5Mlat") == 0)
-        return "D5M";
-    return d->point;
 }
 
 /* ---- dynamic -------------------------------------------------------- */
@@ -301,10 +295,6 @@ void ofm_v11_raw_angles(double out[3], const ofm_angledef *d,
     geom_cardan(out, m, (d->flags & OFM_ANG_ZYX) ? "zyx" : "zxy");
     if (d->flags & OFM_ANG_FOLD90)
         for (int k = 0; k < 3; k++)
-            out[k] = asin(sin(out[k] * GEOM_RAD)) * GEOM_DEG;
+            out[k] = dm_asin(dm_sin(out[k] * GEOM_RAD)) * GEOM_DEG;
 }
 
-const char *ofm_v11_arch_point(const ofm_settings *s)
-{
-    return s->version == OFM_V1_1 ? "D5Mlat" : "D5M0";
-}

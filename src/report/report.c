@@ -1,5 +1,6 @@
 /* report.c — the clinical foot report as one HTML page (see ofm/report.h). */
 #include "ofm/report.h"
+#include "util/detmath.h"
 
 #include "util/outfile.h"
 #include "report/figure.h"
@@ -67,7 +68,7 @@ static void put_mean_sd(FILE *f, double m, double sd, int decimals)
         fputs("&ndash;", f);
         return;
     }
-    if (fabs(m) < 0.5 * pow(10.0, -decimals))
+    if (fabs(m) < 0.5 * dm_pow10(-decimals))
         m = 0.0;
     fprintf(f, "%.*f", decimals, m);
     if (isfinite(sd))
@@ -234,6 +235,18 @@ static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
         const double *m = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
         svg_polyline(f, &a, x, 1, m, 1, np, side_color[side], 2.0, 0);
     }
+    /* the right curve hides the left one where they coincide: say so */
+    if (have && s->nmean[0][ch] && s->nmean[1][ch]) {
+        const double *l = s->mean[0] + ((size_t)ch * 3 + (size_t)comp) * np;
+        const double *r = s->mean[1] + ((size_t)ch * 3 + (size_t)comp) * np;
+        double d = 0;
+        for (size_t p = 0; p < np; p++)
+            if (isfinite(l[p]) && isfinite(r[p]))
+                d = fmax(d, fabs(l[p] - r[p]));
+        if (d < 0.005 * (e.hi - e.lo))
+            svg_text(f, PL + 6, PT + 14, 10, "start", 0, 0, "#555555",
+                     "Left and Right coincide");
+    }
     if (!have || (!s->nmean[0][ch] && !s->nmean[1][ch]))
         svg_text(f, PL + PAW / 2.0, PT + PAH / 2.0, 12, "middle", 0, 0,
                  "#777777", have ? "no complete cycle" : "not in these trials");
@@ -387,7 +400,10 @@ static void section_discrete(FILE *f, const ofm_cycles *s)
         fprintf(f, "<tr><td class=\"l\">%s</td>", st_names[k]);
         for (int side = 0; side < 2; side++) {
             fputs("<td>", f);
-            put_mean_sd(f, s->st_mean[side][k], s->st_sd[side][k], st_dec[k]);
+            /* one cycle has no SD to show */
+            put_mean_sd(f, s->st_mean[side][k],
+                        s->st_n[side][k] > 1 ? s->st_sd[side][k] : NAN,
+                        st_dec[k]);
             fprintf(f, " (n=%zu)</td>", s->st_n[side][k]);
         }
         fputs("</tr>\n", f);
@@ -417,7 +433,9 @@ static void section_discrete(FILE *f, const ofm_cycles *s)
                     size_t j = ((size_t)ch * 3 + (size_t)comp) * OFM_DISC_N +
                                (size_t)d;
                     fputs("<td>", f);
-                    put_mean_sd(f, s->disc_mean[side][j], s->disc_sd[side][j],
+                    put_mean_sd(f, s->disc_mean[side][j],
+                                s->nmean[side][ch] > 1 ? s->disc_sd[side][j]
+                                                       : NAN,
                                 1);
                     fputs("</td>", f);
                 }
