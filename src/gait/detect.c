@@ -645,6 +645,45 @@ static void note_add(ofm_detect_info *info, const char *fmt, const char *a,
     snprintf(info->note + l, sizeof info->note - l, fmt, a, b);
 }
 
+/* One foot cannot strike (or leave the floor) twice within 0.25 s: of two
+ * such events of one side and kind (several plates under one foot, a
+ * mutilated trial) the plate's is kept, else the first. */
+#define MIN_SAME_S 0.25
+static void drop_close(ofm_events *e, ofm_detect_info *info)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < e->n; i++) {
+        ofm_event *v = &e->ev[i];
+        long prev = -1;
+        for (size_t j = k; j-- > 0;) {
+            const ofm_event *w = &e->ev[j];
+            if (v->time - w->time > MIN_SAME_S)
+                break;
+            if (w->context == v->context && ofm_event_kind_of(w) == ofm_event_kind_of(v)) {
+                prev = (long)j;
+                break;
+            }
+        }
+        if (prev < 0) {
+            e->ev[k++] = *v;
+            continue;
+        }
+        ofm_event *w = &e->ev[prev];
+        if (v->source == OFM_SOURCE_FORCE && w->source != OFM_SOURCE_FORCE) {
+            /* the plate's replaces the earlier marker event: keep order */
+            for (size_t j = (size_t)prev; j + 1 < k; j++)
+                e->ev[j] = e->ev[j + 1];
+            e->ev[k - 1] = *v;
+        }
+    }
+    e->n = k;
+    info->nforce = info->nkinematic = 0;
+    for (size_t i = 0; i < k; i++) {
+        info->nforce += e->ev[i].source == OFM_SOURCE_FORCE;
+        info->nkinematic += e->ev[i].source == OFM_SOURCE_KINEMATIC;
+    }
+}
+
 int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                       ofm_events *out, ofm_detect_info *info_out, ofm_error *err)
 {
@@ -872,6 +911,7 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
         }
     }
     ofm_events_sort(out);
+    drop_close(out, info);
     rc = 0;
 done:
     free(kin.v);
