@@ -2,11 +2,20 @@
 # A program exits 77 to report itself skipped (e.g. ../shared is absent).
 file(GLOB OFM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 if(WIN32)
-  # These drive ofm through a POSIX shell (system() with sh quoting, cp,
-  # python3): on Windows they are covered by the Linux run plus the
-  # Linux/Windows output comparison of tests/windows_check.sh.
-  list(FILTER OFM_TEST_SOURCES EXCLUDE REGEX "test_(cycles|quality|report)\\.c$")
-  message(STATUS "Windows: test_cycles, test_quality, test_report need a POSIX shell: not built")
+  # Tests that need POSIX (a sh to drive ofm through system(), mkfifo,
+  # open_memstream ...) are not built for Windows: they run on Linux, and
+  # tests/windows_check.sh compares the Linux and Windows outputs. A test
+  # marks itself with the comment "test-needs: posix"; these predate it.
+  set(OFM_POSIX_ONLY_TESTS test_cycles test_quality test_report test_c3d_limits)
+  foreach(src ${OFM_TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    file(STRINGS ${src} marker REGEX "test-needs: posix")
+    if(marker OR name IN_LIST OFM_POSIX_ONLY_TESTS)
+      list(REMOVE_ITEM OFM_TEST_SOURCES ${src})
+      list(APPEND OFM_SKIPPED_TESTS ${name})
+    endif()
+  endforeach()
+  message(STATUS "Windows: not built (need POSIX): ${OFM_SKIPPED_TESTS}")
 endif()
 foreach(src ${OFM_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -35,3 +44,8 @@ if(NOT OFM_SANITIZE AND OFM_SYSTEM_PYTHON AND EXISTS ${CMAKE_SOURCE_DIR}/python/
   set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "OFM_LIBRARY=$<TARGET_FILE:ofm_shared>;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OFM_SOURCE_DIR=${CMAKE_SOURCE_DIR};OFM_CLI=$<TARGET_FILE:ofm>")
 endif()
+
+# Portability rules of the sources (OS headers only in src/platform/, no
+# bare compiler extensions, no platform-dependent libm calls).
+add_test(NAME lint_portable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint_portable.sh)
+set_tests_properties(lint_portable PROPERTIES ENVIRONMENT "OFM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

@@ -6,6 +6,8 @@
 #      outside the checkout (tests/stage_python_install.sh, ~25 s)
 #   1c. the release archives (cpack): Linux .tar.gz and Windows .zip, each
 #      unpacked into an empty folder running `ofm demo` (tests/stage_packages.sh)
+#   4. windows build and tests (MinGW-w64 + Wine): cross-build, C tests and
+#      CLI tests under Wine, byte identity with Linux (tests/windows_check.sh)
 #   3. a bounded libFuzzer run of every fuzz target (build-fuzz/, clang only),
 #      OFM_FUZZ_SECONDS per target (default 60).
 # Tests that need ../shared (or $OFM_SHARED) report themselves skipped without it.
@@ -48,4 +50,9 @@ if command -v clang >/dev/null 2>&1 && [ -n "$(ls fuzz/fuzz_*.c 2>/dev/null)" ];
 else
   echo "== fuzzing skipped (needs clang and fuzz/fuzz_*.c)"
 fi
+echo "== windows build and tests (MinGW-w64 + Wine)"
+# Cross-build, every C test under Wine, byte identity with build/ofm, CLI
+# tests through Wine; skipped with a message without the cross compiler or
+# Wine. Measured on the 2-core CI machine: about 3 minutes.
+bash tests/windows_check.sh
 echo "check.sh: all stages passed"

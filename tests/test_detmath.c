@@ -36,6 +36,24 @@ static double ulps(double got, long double ref)
     return (double)(fabsl((long double)got - ref) / ldexpl(1.0L, e - 53));
 }
 
+/* Reference sin/cos in long double, reduced by pi/2 in three parts here:
+ * sinl/cosl of MinGW-w64 (x87 fsin) lose accuracy near multiples of pi
+ * for lack of an exact reduction, but are good on [-pi/4, pi/4]. */
+static long double ref_sincos(double x, int want_cos)
+{
+    const long double P1 = 0x1.921fb544p+0L, P2 = 0x1.0b4611a6p-34L,
+                      P3 = 0x1.3198a2e037073p-69L;
+    long double k = floorl((long double)x * 0.63661977236758134308L + 0.5L);
+    long double r = (((long double)x - k * P1) - k * P2) - k * P3;
+    int q = (int)(k - 4.0L * floorl(k * 0.25L)) + want_cos;
+    switch (q & 3) {
+    case 0: return sinl(r);
+    case 1: return cosl(r);
+    case 2: return -sinl(r);
+    default: return -cosl(r);
+    }
+}
+
 static void accuracy(void)
 {
     const double bound[] = {1.1, 1.1, 1.9, 2.5, 1.5, 1.1, 0.5};
@@ -46,8 +64,8 @@ static void accuracy(void)
             double x = uniform(-7, 7), y = uniform(-7, 7), got = 0.0;
             long double ref = 0.0L;
             switch (fn) {
-            case 0: got = dm_sin(x); ref = sinl(x); break;
-            case 1: got = dm_cos(x); ref = cosl(x); break;
+            case 0: got = dm_sin(x); ref = ref_sincos(x, 0); break;
+            case 1: got = dm_cos(x); ref = ref_sincos(x, 1); break;
             case 2: got = dm_atan2(x, y); ref = atan2l(x, y); break;
             case 3: x /= 7; got = dm_asin(x); ref = asinl(x); break;
             case 4:
@@ -55,7 +73,7 @@ static void accuracy(void)
                 got = dm_log(x);
                 ref = logl(x);
                 break;
-            case 5: x *= 1e5; got = dm_sin(x); ref = sinl(x); break;
+            case 5: x *= 1e5; got = dm_sin(x); ref = ref_sincos(x, 0); break;
             default: {
                 int k = (int)floor(uniform(-22, 23));
                 x = k;

@@ -41,11 +41,7 @@ typedef struct c3d_priv {
 
 /* Append one warning (printf-style) to pv->warning; what does not fit is
  * cut (the first warnings are the most important ones). */
-void c3d_warn(c3d_priv *pv, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
+void c3d_warn(c3d_priv *pv, const char *fmt, ...) OFM_PRINTF_LIKE(2, 3);
 
 /* The priv record, allocated on demand (NULL only when out of memory). */
 c3d_priv *c3d_priv_get(ofm_c3d *c);

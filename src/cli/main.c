@@ -124,6 +124,7 @@ int main(int argc, char **argv)
     plat_heap_keep(); /* freed memory is reused, not faulted in again */
     argv = plat_utf8_argv(argc, argv); /* Windows: UTF-8 file names */
     plat_signals_install(); /* a signal removes the temporary outputs */
+    plat_stdio_binary();    /* Windows: "\n", not "\r\n", on stdout */
     int rc = dispatch(argc, argv);
     return finish_stdout(argc >= 2 && argv[1][0] != '-' ? argv[1] : NULL, rc);
 }

@@ -186,6 +186,10 @@ int plat_isatty(FILE *f);
  * the C library has no such knobs (Windows, musl ...). */
 int plat_heap_keep(void);
 
+/* Standard output and error write bytes as given (Windows: binary mode,
+ * no "\n" -> "\r\n"), so a CSV on stdout is the same file as with -o. */
+void plat_stdio_binary(void);
+
 /* The command line as UTF-8: on POSIX argv itself; on Windows rebuilt from
  * the wide command line (the strings live until the process ends). */
 char **plat_utf8_argv(int argc, char **argv);

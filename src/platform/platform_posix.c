@@ -526,6 +526,10 @@ int plat_heap_keep(void)
 #endif
 }
 
+void plat_stdio_binary(void)
+{
+}
+
 char **plat_utf8_argv(int argc, char **argv)
 {
     (void)argc;

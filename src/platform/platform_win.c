@@ -814,6 +814,12 @@ int plat_heap_keep(void)
     return 0; /* the CRT heap has no such knobs */
 }
 
+void plat_stdio_binary(void)
+{
+    _setmode(_fileno(stdout), _O_BINARY);
+    _setmode(_fileno(stderr), _O_BINARY);
+}
+
 char **plat_utf8_argv(int argc, char **argv)
 {
     int n = 0;

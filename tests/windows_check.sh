@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# tests/windows_check.sh — the Windows x86-64 path, cross-built with
+# MinGW-w64 and run under Wine (check.sh's "windows build and tests" stage):
+#   1. cross-build build-win/: ofm.dll + libofm.dll.a, libofm.a, ofm.exe,
+#      the benchmarks and the tests (cmake/mingw-w64.cmake);
+#   2. every C test program under Wine (ctest: CMAKE_CROSSCOMPILING_EMULATOR);
+#   3. byte identity with the Linux build (build/ofm, made by check.sh
+#      stage 1): Default v1.0 and v1.1 (C3D and CSV) and the demo session;
+#   4. the CLI shell tests driving ofm.exe through Wine (OFM_CLI = a
+#      wrapper): UTF-8 session folder in every command, output safety,
+#      and the command tests that do not need POSIX-only tools.
+# Skipped, with a message, when x86_64-w64-mingw32-gcc or Wine is absent.
+# The Wine prefix is a temporary folder, removed at the end.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+jobs=${OFM_JOBS:-$(nproc 2>/dev/null || echo 2)}
+
+if ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1; then
+  echo "windows stage skipped: no x86_64-w64-mingw32-gcc (Debian: gcc-mingw-w64-x86-64)"
+  exit 0
+fi
+wine=""
+if command -v wine64 >/dev/null 2>&1; then wine=$(command -v wine64)
+elif [ -x /usr/lib/wine/wine64 ]; then wine=/usr/lib/wine/wine64
+fi
+if [ -z "$wine" ]; then
+  echo "windows stage skipped: no wine64 (Debian: wine64)"
+  exit 0
+fi
+[ -x build/ofm ] || { echo "windows stage: build/ofm missing (run check.sh stage 1 first)"; exit 1; }
+
+export OFM_WINE=$wine
+export OFM_WINEPREFIX
+OFM_WINEPREFIX=$(mktemp -d "${TMPDIR:-/tmp}/openofm-wine.XXXXXX")
+work=$(mktemp -d)
+cleanup() {
+  WINEPREFIX=$OFM_WINEPREFIX "$(dirname "$wine")/wineserver" -k 2>/dev/null || true
+  rm -rf "$OFM_WINEPREFIX" "$work"
+}
+trap cleanup EXIT
+t0=$(date +%s)
+
+echo "-- cross-build (MinGW-w64, $wine)"
+cmake --toolchain cmake/mingw-w64.cmake -S . -B build-win -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build-win -j"$jobs" >/dev/null
+ls build-win/ofm.exe build-win/ofm.dll build-win/libofm.dll.a build-win/libofm.a >/dev/null
+echo "built: ofm.exe ofm.dll libofm.dll.a libofm.a, $(ls build-win/bench/*.exe | wc -l) benchmarks, $(ls build-win/tests/*.exe | wc -l) test programs ($(( $(date +%s) - t0 )) s)"
+
+run() { "$root/cmake/wine-run.sh" "$root/build-win/ofm.exe" "$@"; }
+t1=$(date +%s)
+run --version >/dev/null # creates the Wine prefix once, before parallel tests
+echo "wine prefix ready ($(( $(date +%s) - t1 )) s)"
+
+echo "-- C tests under Wine"
+t1=$(date +%s)
+ctest --test-dir build-win --output-on-failure -j"$jobs" -R '^test_'
+echo "C tests under Wine: $(( $(date +%s) - t1 )) s"
+
+echo "-- byte identity, Linux build/ofm vs Windows ofm.exe under Wine"
+t1=$(date +%s)
+shared=${OFM_SHARED:-$root/../shared}
+def=$shared/data/openofm/Default
+ident=0
+compare() { # label linux-file windows-file
+  if cmp -s "$2" "$3"; then
+    echo "identical $1 sha256 $(sha256sum < "$2" | cut -c1-16)"
+  else
+    echo "DIFFERENT $1: $(cmp "$2" "$3" | head -1)"; ident=1
+  fi
+}
+if [ -f "$def/static.c3d" ]; then
+  for v in 1.0 1.1; do
+    build/ofm process --static "$def/static.c3d" --dynamic "$def/dynamic.c3d" --model $v \
+      -o "$work/lin$v.c3d" --csv "$work/lin$v.csv" 2>/dev/null
+    run process --static "$def/static.c3d" --dynamic "$def/dynamic.c3d" --model $v \
+      -o "$work/win$v.c3d" --csv "$work/win$v.csv" 2>/dev/null
+    compare "Default v$v C3D" "$work/lin$v.c3d" "$work/win$v.c3d"
+    compare "Default v$v CSV" "$work/lin$v.csv" "$work/win$v.csv"
+  done
+  build/ofm c3d export "$def/dynamic.c3d" -o "$work/lin-markers.csv"
+  run c3d export "$def/dynamic.c3d" -o - > "$work/win-markers.csv"
+  compare "Default markers CSV (stdout)" "$work/lin-markers.csv" "$work/win-markers.csv"
+else
+  echo "shared data not found ($shared): Default comparison skipped (set OFM_SHARED)"
+fi
+build/ofm demo "$work/demo-lin" >/dev/null
+run demo "$work/demo-win" >/dev/null
+for f in "$work"/demo-lin/*; do
+  compare "demo $(basename "$f")" "$f" "$work/demo-win/$(basename "$f")"
+done
+echo "byte identity: $(( $(date +%s) - t1 )) s"
+[ $ident -eq 0 ] || { echo "windows stage: outputs differ"; exit 1; }
+
+echo "-- CLI shell tests through Wine (OFM_CLI = ofm.exe under Wine)"
+t1=$(date +%s)
+cat > "$work/ofm-wine" <<EOF
+#!/bin/sh
+exec "$root/cmake/wine-run.sh" "$root/build-win/ofm.exe" "\$@"
+EOF
+chmod +x "$work/ofm-wine"
+fails=0
+for t in ${OFM_WINE_CLI_TESTS:-cli_utf8 cli_model cli_c3d}; do
+  s=$(date +%s)
+  if OFM_CLI=$work/ofm-wine OFM_SOURCE_DIR=$root OFM_SHARED=$shared bash "tests/$t.sh" > "$work/$t.log" 2>&1; then
+    echo "passed $t under Wine ($(( $(date +%s) - s )) s)"
+  else
+    rc=$?
+    if [ $rc -eq 77 ]; then echo "skipped $t"; else echo "FAILED $t under Wine:"; tail -20 "$work/$t.log"; fails=1; fi
+  fi
+done
+echo "CLI tests under Wine: $(( $(date +%s) - t1 )) s"
+[ $fails -eq 0 ] || exit 1
+echo "windows stage passed in $(( $(date +%s) - t0 )) s"
