@@ -16,6 +16,7 @@
 #include "ofm/error.h"
 #include "ofm/model.h"
 #include "platform/platform.h"
+#include "util/text.h"
 
 #include <errno.h>
 #include <math.h>
@@ -28,6 +29,11 @@
 static const char *const channels[] = {"TIBA", "HFTBA", "FFTBA", "FFHFA",
                                        "HXFFA", "HFTFL", "FETBA",
                                        "ArchHeightIndex"};
+/* A component whose reference does not vary has no NRMSE (range 0); it is
+ * judged by its RMSE instead: above this (deg, or index points) it counts
+ * as exceeding --max-nrmse. */
+#define CONSTANT_REF_RMSE 1e-3
+
 enum { NCHANNELS = sizeof channels / sizeof channels[0], NCORE = 5,
        MAX_ROWS = NCHANNELS * 2 };
 
@@ -537,6 +543,15 @@ static void print_table(FILE *f, const subject *s)
     if (any_scalar)
         fputs("  (ArchHeightIndex is a scalar: its one value is in the first "
               "column)\n", f);
+    int constant = 0;
+    for (size_t i = 0; i < s->nrows; i++)
+        for (int k = 0; k < (s->rows[i].scalar ? 1 : 3); k++)
+            constant |= !s->rows[i].ours_missing && s->rows[i].d[k].n > 0 &&
+                        !isfinite(s->rows[i].d[k].nrmse);
+    if (constant)
+        fprintf(f, "  (NRMSE -: the reference does not vary, so there is no range to "
+                "normalise by;\n   such a component counts as exceeding --max-nrmse when "
+                "its RMSE is above %g)\n", CONSTANT_REF_RMSE);
     fprintf(f, "  compared %zu channel(s) over %zu frame(s)\n", s->ncompared,
             s->frames_compared);
     if (s->worst) {
@@ -557,20 +572,6 @@ static void json_num(FILE *f, double x)
         fputs("null", f);
 }
 
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            fprintf(f, "\\%c", ch);
-        else if (ch < 0x20)
-            fprintf(f, "\\u%04x", ch);
-        else
-            fputc(ch, f);
-    }
-    fputc('"', f);
-}
 
 static void print_json(FILE *f, const subject *subs, size_t n, double mean,
                        const subject *worst_s, double max_nrmse, int pass,
@@ -581,10 +582,10 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
         const subject *s = &subs[i];
         fputs(i ? ",\n    {" : "\n    {", f);
         fputs("\"name\": ", f);
-        json_str(f, s->name);
+        ofm_json_string(f, s->name);
         if (s->rc != OFM_OK) {
             fputs(", \"error\": ", f);
-            json_str(f, s->error);
+            ofm_json_string(f, s->error);
             fputs("}", f);
             continue;
         }
@@ -597,7 +598,7 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
             const row *r = &s->rows[j];
             fputs(j ? ",\n      {" : "\n      {", f);
             fputs("\"name\": ", f);
-            json_str(f, r->name);
+            ofm_json_string(f, r->name);
             fprintf(f, ", \"computed\": %s, \"components\": [",
                     r->ours_missing ? "false" : "true");
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
@@ -628,9 +629,9 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
     if (worst_s && worst_s->worst) {
         const row *r = worst_s->worst;
         fputs("{\"subject\": ", f);
-        json_str(f, worst_s->name);
+        ofm_json_string(f, worst_s->name);
         fputs(", \"channel\": ", f);
-        json_str(f, r->name);
+        ofm_json_string(f, r->name);
         if (r->scalar)
             fputs(", \"axis\": null, \"nrmse\": ", f);
         else
@@ -736,6 +737,7 @@ int cmd_validate(int argc, char **argv)
     int status = OFM_OK, exceeded = 0;
     double sum = 0.0;
     size_t count = 0, nfailed = 0, channels_compared = 0, frames_compared = 0;
+    size_t nconstant = 0; /* components with no NRMSE and RMSE above the limit */
     char *plotted = calloc(n, 1); /* which subjects have an SVG written */
     const subject *worst_s = NULL;
     for (size_t i = 0; i < n; i++) {
@@ -769,6 +771,12 @@ int cmd_validate(int argc, char **argv)
                     sum += x;
                     count++;
                     if (isfinite(max_nrmse) && x > max_nrmse)
+                        exceeded = 1;
+                } else if (r->d[k].n > 0 && r->d[k].rmse > CONSTANT_REF_RMSE) {
+                    /* a reference that does not vary has no NRMSE; a
+                     * difference from it must not pass unseen */
+                    nconstant++;
+                    if (isfinite(max_nrmse))
                         exceeded = 1;
                 }
             }
@@ -813,6 +821,9 @@ int cmd_validate(int argc, char **argv)
                    worst_s->worst->name, worst_s->worst->scalar ? "" : " ",
                    worst_s->worst->scalar ? "" : axis_str[worst_s->worst_comp],
                    worst_s->worst->d[worst_s->worst_comp].nrmse);
+        if (nconstant)
+            printf("; %zu component(s) with a constant reference (no NRMSE) differ by "
+                   "RMSE > %g", nconstant, CONSTANT_REF_RMSE);
         if (isfinite(max_nrmse)) {
             if (exceeded)
                 printf("; threshold %.4g EXCEEDED", max_nrmse);
