@@ -1,9 +1,15 @@
 # Every bench/bench_*.c is one benchmark program (not run by ctest).
 file(GLOB OFM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.c)
 if(WIN32)
-  # These measure child processes with POSIX tools (fork, wait4, /proc);
-  # the in-process benchmarks build everywhere.
-  list(FILTER OFM_BENCH_SOURCES EXCLUDE REGEX "bench_(batch|memory|wholeprocess)\\.c$")
+  # Benchmarks that measure child processes with POSIX tools (fork,
+  # posix_spawn, wait4, /proc) are Linux-only; the in-process ones build
+  # everywhere. Found by their POSIX includes, so a new one needs no entry.
+  foreach(src ${OFM_BENCH_SOURCES})
+    file(STRINGS ${src} posix REGEX "#include <(spawn|unistd|dirent|sys/[a-z]+)\\.h>")
+    if(posix)
+      list(REMOVE_ITEM OFM_BENCH_SOURCES ${src})
+    endif()
+  endforeach()
 endif()
 foreach(src ${OFM_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)

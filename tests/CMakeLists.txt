@@ -4,12 +4,12 @@ file(GLOB OFM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 if(WIN32)
   # Tests that need POSIX (a sh to drive ofm through system(), mkfifo,
   # open_memstream ...) are not built for Windows: they run on Linux, and
-  # tests/windows_check.sh compares the Linux and Windows outputs. A test
-  # marks itself with the comment "test-needs: posix"; these predate it.
+  # tests/windows_check.sh compares the Linux and Windows outputs. Found by
+  # their POSIX includes or calls, or the comment "test-needs: posix".
   set(OFM_POSIX_ONLY_TESTS test_cycles test_quality test_report test_c3d_limits)
   foreach(src ${OFM_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
-    file(STRINGS ${src} marker REGEX "test-needs: posix")
+    file(STRINGS ${src} marker REGEX "test-needs: posix|#include <(spawn|unistd|dirent|sys/[a-z]+)\\.h>|mkfifo|open_memstream")
     if(marker OR name IN_LIST OFM_POSIX_ONLY_TESTS)
       list(REMOVE_ITEM OFM_TEST_SOURCES ${src})
       list(APPEND OFM_SKIPPED_TESTS ${name})
