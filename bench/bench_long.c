@@ -43,6 +43,7 @@ static int run(char *const *argv, double *wall, double *cpu, double *kb)
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", 1 /* O_WRONLY */, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", 1 /* O_WRONLY */, 0);
     pid_t pid;
     double t0 = now_s();
     int rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);

@@ -13,7 +13,8 @@
  * speed touches all of them alike. Prints median, min and max wall time
  * (ms), the median CPU time (user + system of the child, ms: less moved
  * by other work on a busy machine than the wall time) and the median peak
- * resident memory (MiB) of each command, and the load average.
+ * resident memory (MiB) of each command, and the load average. The
+ * commands' output (both streams) goes to /dev/null; a failing run is said.
  * Targets (v1.0 and v1.1): process <= 6 ms, static <= 4 ms,
  * dynamic --calib <= 3 ms (medians). POSIX only.
  */
@@ -59,6 +60,7 @@ static int run_once(cmd *c, int i)
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", 1 /* O_WRONLY */, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", 1 /* O_WRONLY */, 0);
     pid_t pid;
     double t0 = now_ms();
     int rc = posix_spawn(&pid, c->argv[0], &fa, NULL, c->argv, environ);
