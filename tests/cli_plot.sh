@@ -15,6 +15,31 @@ T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 "$OFM" plot x.c3d -o f.svg --side Q 2>/dev/null; check '[ $? -eq 2 ]'
 "$OFM" plot /nonexistent.c3d -o "$T/f.svg" 2>/dev/null; check '[ $? -eq 3 ]'
 
+# ---- figures legible and unambiguous (trials from ofm demo, no shared data) ----
+"$OFM" demo "$T/demo" --model 1.0 --cycles 1 >/dev/null; check '[ $? -eq 0 ]'
+mkdir -p "$T/s1" "$T/s2"
+cp "$T/demo/dynamic-v1.0.c3d" "$T/s1/walk.c3d"; cp "$T/demo/dynamic-v1.0.c3d" "$T/s2/walk.c3d"
+"$OFM" plot "$T/s1/walk.c3d" --vs "$T/s2/walk.c3d" -o "$T/vs.svg"; check '[ $? -eq 0 ]'
+# two files of the same name: the legend and the title say which is which
+check 'grep -q ">Right s1/walk.c3d<" "$T/vs.svg" && grep -q ">Right s2/walk.c3d<" "$T/vs.svg"'
+check 'grep -q ">s1/walk.c3d vs s2/walk.c3d<" "$T/vs.svg"'
+"$OFM" plot "$T/s1/walk.c3d" --vs "$T/demo/dynamic-v1.0.c3d" -o "$T/vs2.svg"; check '[ $? -eq 0 ]'
+check 'grep -q ">Left walk.c3d<" "$T/vs2.svg" && grep -q ">Left dynamic-v1.0.c3d<" "$T/vs2.svg"'
+# every axis label of v1.0 marks its positive direction, HXFFA coronal too
+check 'grep -q ">Int(+)/Ext rot<" "$T/vs.svg"'
+/usr/bin/python3 - "$T/vs.svg" <<'PY' || fail=1
+import re, sys
+svg = open(sys.argv[1]).read()
+width = float(re.search(r'<svg[^>]*width="([0-9.]+)', svg).group(1))
+sizes = [float(s) for s in re.findall(r'<text[^>]*font-size="([0-9.]+)"', svg)]
+assert sizes and width <= 1050, (width, len(sizes))
+small = [s for s in sizes if s < 12]
+assert not small, "text under 12 px at %g px width: %s" % (width, small[:5])
+labels = re.findall(r'<text[^>]*rotate\(-90[^>]*>([^<]*)<', svg)
+axis = [l for l in labels if " (" not in l]   # the row titles are "Tibia/Lab (TIBA)"
+assert len(axis) == 15 and all("(+)" in l for l in axis), axis
+PY
+
 [ -f "$DEF/dynamic_processed.c3d" ] || { echo "shared data not found under $SHARED: skipped (set OFM_SHARED to the shared folder, or put it beside the checkout as ../shared)"; [ $fail -eq 0 ] && exit 77; exit 1; }
 P=$DEF/dynamic_processed.c3d
 

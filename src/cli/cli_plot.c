@@ -72,6 +72,43 @@ static ofm_version file_version(const ofm_c3d *c)
     return 0;
 }
 
+/* Names for two files in a legend or title: their base names, or, when
+ * those are the same, as many trailing path components as tell them apart
+ * (s1/walk.c3d vs s2/walk.c3d), the whole paths at most. */
+static void distinct_names(const char *a, const char *b, const char **na,
+                           const char **nb)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    const char *pa = a + la, *pb = b + lb;
+    for (;;) {
+        /* step both back to the start of their previous component */
+        const char *qa = pa, *qb = pb;
+        if (qa > a && qa[-1] == '/')
+            qa--;
+        if (qb > b && qb[-1] == '/')
+            qb--;
+        while (qa > a && qa[-1] != '/')
+            qa--;
+        while (qb > b && qb[-1] != '/')
+            qb--;
+        pa = qa;
+        pb = qb;
+        if (strcmp(pa, pb) != 0 || (pa == a && pb == b))
+            break;
+        if (pa == a || pb == b) {
+            /* one path is a suffix of the other: the longer shows one more */
+            const char **q = pa == a ? &pb : &pa, *start = pa == a ? b : a;
+            if (*q > start && (*q)[-1] == '/')
+                --*q;
+            while (*q > start && (*q)[-1] != '/')
+                --*q;
+            break;
+        }
+    }
+    *na = pa;
+    *nb = pb;
+}
+
 static const char *base_name(const char *p)
 {
     const char *s = strrchr(p, '/');
@@ -209,10 +246,12 @@ int cmd_plot(int argc, char **argv)
         ofm_c3d_free(other);
         return cli_fail("plot", OFM_ENOMEM, "out of memory");
     }
+    const char *names[2] = {base_name(o.in), o.vs ? base_name(o.vs) : ""};
+    if (o.vs) /* enough of the paths to tell two same-named files apart */
+        distinct_names(o.in, o.vs, &names[0], &names[1]);
     char title[512];
-    snprintf(title, sizeof title, "%s%s%s", o.title ? o.title : base_name(o.in),
-             o.vs && !o.title ? " vs " : "",
-             o.vs && !o.title ? base_name(o.vs) : "");
+    snprintf(title, sizeof title, "%s%s%s", o.title ? o.title : names[0],
+             o.vs && !o.title ? " vs " : "", o.vs && !o.title ? names[1] : "");
     spec->title = title;
     spec->version = o.version ? o.version : file_version(c);
     if (!spec->version)
@@ -240,7 +279,6 @@ int cmd_plot(int argc, char **argv)
     spec->cycle_first_frame = c->first_frame;
 
     static char labels[4][300];
-    const char *names[2] = {base_name(o.in), o.vs ? base_name(o.vs) : ""};
     for (int src = 0; src < (other ? 2 : 1); src++)
         for (int side = 1; side >= 0; side--) {
             if (!o.sides[side])

@@ -39,7 +39,7 @@ static const row_info rows[FIG_ROWS] = {
      {"Dorsi(+)/Plantar", "Sup(+)/Pro", "Add(+)/Abd"},
      {NULL, NULL, NULL}},
     {"HXFFA", "Hallux/Forefoot (HXFFA)", {0, 2, 1},
-     {"Dorsi(+)/Plantar", "Int/Ext rot", "Add(+)/Abd"},
+     {"Dorsi(+)/Plantar", "Int(+)/Ext rot", "Add(+)/Abd"},
      {NULL, "N/A (always 0 in v1.1)", NULL}},
 };
 
@@ -140,7 +140,7 @@ void fig_write(FILE *f, const fig_spec *s)
     for (size_t i = 0; i < s->nlegend; i++) {
         svg_legend_item(f, lx, 52, s->legend_color[i], s->legend_dashed[i],
                         s->legend_label[i]);
-        lx += 40 + 7.0 * (double)strlen(s->legend_label[i]);
+        lx += 40 + 7.2 * (double)strlen(s->legend_label[i]);
     }
 
     double xs0 = 0, xs1 = 100, xstep = 20;

@@ -147,7 +147,7 @@ void svg_axes_draw(FILE *f, const svg_axes *a, double xstep, double ystep,
                        "stroke=\"%s\" stroke-width=\"1\"/>\n",
                     a->px, y, a->px + a->pw, y, k == 0 ? "#999999" : "#e4e4e4");
             tick_label(buf, sizeof buf, v, ystep);
-            svg_text(f, a->px - 4, y + 3.5, 10, "end", 0, 0, "#333333", buf);
+            svg_text(f, a->px - 4, y + 4.2, SVG_TICK_PX, "end", 0, 0, "#333333", buf);
         }
     }
     if (xstep > 0) {
@@ -160,7 +160,7 @@ void svg_axes_draw(FILE *f, const svg_axes *a, double xstep, double ystep,
                        "stroke=\"#e4e4e4\" stroke-width=\"1\"/>\n",
                     x, a->py, x, a->py + a->ph);
             tick_label(buf, sizeof buf, v, xstep);
-            svg_text(f, x, a->py + a->ph + 13, 10, "middle", 0, 0, "#333333",
+            svg_text(f, x, a->py + a->ph + 15, SVG_TICK_PX, "middle", 0, 0, "#333333",
                      buf);
         }
     }
@@ -168,14 +168,14 @@ void svg_axes_draw(FILE *f, const svg_axes *a, double xstep, double ystep,
                "fill=\"none\" stroke=\"#333333\" stroke-width=\"1\"/>\n",
             a->px, a->py, a->pw, a->ph);
     if (title && *title)
-        svg_text(f, a->px + a->pw / 2, a->py - 6, 11, "middle", 0, 1, NULL,
+        svg_text(f, a->px + a->pw / 2, a->py - 6, 13, "middle", 0, 1, NULL,
                  title);
     if (xlabel && *xlabel)
-        svg_text(f, a->px + a->pw / 2, a->py + a->ph + 27, 10, "middle", 0, 0,
+        svg_text(f, a->px + a->pw / 2, a->py + a->ph + 31, SVG_TICK_PX, "middle", 0, 0,
                  NULL, xlabel);
     if (ylabel && *ylabel) {
-        double x = a->px - 34, y = a->py + a->ph / 2;
-        svg_text(f, x, y, 10, "middle", -90, 0, NULL, ylabel);
+        double x = a->px - 40, y = a->py + a->ph / 2;
+        svg_text(f, x, y, SVG_TICK_PX, "middle", -90, 0, NULL, ylabel);
     }
 }
 
@@ -225,7 +225,7 @@ void svg_legend_item(FILE *f, double x, double y, const char *color,
                "stroke=\"%s\" stroke-width=\"2\"%s/>\n",
             x, y - 4, x + 24, y - 4, color,
             dashed ? " stroke-dasharray=\"5,3\"" : "");
-    svg_text(f, x + 30, y, 11, "start", 0, 0, NULL, label);
+    svg_text(f, x + 30, y, SVG_TICK_PX, "start", 0, 0, NULL, label);
 }
 
 void svg_begin_inline(FILE *f, const char *id, int width, int height)

@@ -13,6 +13,10 @@
 #ifndef OFM_SVG_H
 #define OFM_SVG_H
 
+/* Tick labels, axis labels and legend text, in px: legible at print size
+ * (>= 12 px on the 1050 px wide figure, which prints about 17 cm wide). */
+#define SVG_TICK_PX 12
+
 #include <stddef.h>
 #include <stdio.h>
 
