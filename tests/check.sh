@@ -54,6 +54,7 @@ fi
 echo "== windows build and tests (MinGW-w64 + Wine)"
 # Cross-build, every C test under Wine, byte identity with build/ofm, CLI
 # tests through Wine; skipped with a message without the cross compiler or
-# Wine. Measured on the 2-core CI machine: about 3 minutes.
+# Wine. Measured on the 2-core machine (load 24): 246 s from scratch (cross-
+# build 141 s, Wine prefix 16 s, C tests 45 s, identity 2 s, CLI tests 42 s).
 bash tests/windows_check.sh
 echo "check.sh: all stages passed"
