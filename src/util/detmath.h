@@ -4,7 +4,7 @@
  *
  * C libraries round sin, cos, atan2, asin, log and pow differently in the
  * last bit (measured: MinGW-w64/msvcrt against glibc differ in 0.1 % of
- * sin/atan2 results and 6 % of asin, by 1 ulp; its pow(10, -4) is 1 ulp off
+ * sin/atan2 results and 6 % of asin, by 1 ulp; its pow(10, k) up to 8 ulp
  * and its fma is not exact), and one ulp can change a printed digit. These
  * use only IEEE-754 +, -, *, /, sqrt and exact operations (floor, frexp,
  * ldexp, fmod), so the Windows build writes byte-identical C3D and CSV
