@@ -430,7 +430,10 @@ def validate(directory, settings=None, **options):
     channel Vicon has that openofm did not compute); a subject that fails
     maps to {"error": message}. version="1.1" raises OFMError (code 2):
     Vicon's plug-in is v1.0, as `ofm validate` refuses --version 1.1; a
-    missing or unreadable directory raises OFMError (code 3)."""
+    missing or unreadable directory raises OFMError (code 3). As `ofm
+    validate`, nothing passes vacuously: a folder holding some of the three
+    trials but not all, a dangling link, and a reference with no OFM channel
+    or frame in common map to {"error": message}."""
     names = ("static.c3d", "dynamic.c3d", "dynamic_processed.c3d")
     version = options.pop("version", "1.0")
     if str(version) != "1.0":
@@ -440,22 +443,40 @@ def validate(directory, settings=None, **options):
         why = "not a folder" if os.path.exists(directory) else "No such file or directory"
         raise OFMError("%s: %s" % (os.fsdecode(directory), why), 3)
 
-    def is_subject(d):
-        return all(os.path.isfile(os.path.join(d, n)) for n in names)
+    def has_any(d):
+        return any(os.path.lexists(os.path.join(d, n)) for n in names)
 
-    if is_subject(directory):
+    # as `ofm validate`: a folder holding any of the three trials is a
+    # subject and must hold all three; a dangling link fails; nothing is
+    # skipped silently (a folder with none of them is not a subject)
+    if has_any(directory):
         subjects = [(os.path.basename(os.path.normpath(directory)), directory)]
     else:
         try:
             entries = sorted(os.listdir(directory))
         except OSError as e:
             raise OFMError("%s: %s" % (os.fsdecode(directory), e.strerror), 3) from None
-        subjects = [(n, os.path.join(directory, n)) for n in entries
-                    if not n.startswith(".") and is_subject(os.path.join(directory, n))]
+        subjects = []
+        for n in entries:
+            d = os.path.join(directory, n)
+            if n.startswith(".") or not (os.path.isdir(d) or os.path.islink(d)):
+                continue
+            if os.path.islink(d) and not os.path.exists(d):
+                subjects.append((n, d))      # dangling: fails below
+            elif os.path.isdir(d) and has_any(d):
+                subjects.append((n, d))
     if not subjects:
         raise OFMError("%s: no subject folder with %s" % (directory, ", ".join(names)), 3)
     report = {}
     for name, d in subjects:
+        if not os.path.exists(d):
+            report[name] = {"error": "%s: dangling link (its target does not exist)"
+                                     % os.fsdecode(d)}
+            continue
+        lacking = [n for n in names if not os.path.isfile(os.path.join(d, n))]
+        if lacking:
+            report[name] = {"error": "%s: missing" % os.fsdecode(os.path.join(d, lacking[0]))}
+            continue
         try:
             ours, info = process(os.path.join(d, names[0]), os.path.join(d, names[1]),
                                  version="1.0", settings=settings, with_info=True, **options)
@@ -480,6 +501,11 @@ def validate(directory, settings=None, **options):
                                      vicon.first_frame)[:1]
                 else:
                     chans[ch] = rmse(a, info["first_frame"], ref, vicon.first_frame)
+        if not any(c and any(k["n"] > 0 for k in c) for c in chans.values()):
+            # nothing compared is never a result
+            report[name] = {"error": "%s: no OFM channel or frame in common"
+                                     % os.fsdecode(os.path.join(d, names[2]))}
+            continue
         report[name] = chans
     return report
 

@@ -89,6 +89,28 @@ class TestErrors(unittest.TestCase):
         finally:
             shutil.rmtree(d)
 
+    @unittest.skipIf(DEFAULT is None, "shared data not found (set OFM_SHARED)")
+    def test_validate_never_vacuous(self):
+        # as `ofm validate`: a subject lacking its reference, a dangling link
+        # and a reference without OFM channels are errors, never skipped
+        d = tempfile.mkdtemp()
+        try:
+            for sub in ("NoRef", "NoChan"):
+                os.mkdir(os.path.join(d, sub))
+                for n in ("static.c3d", "dynamic.c3d"):
+                    shutil.copy(os.path.join(DEFAULT, n), os.path.join(d, sub, n))
+            shutil.copy(os.path.join(DEFAULT, "dynamic.c3d"),
+                        os.path.join(d, "NoChan", "dynamic_processed.c3d"))
+            os.symlink(os.path.join(d, "nowhere"), os.path.join(d, "Gone"))
+            os.mkdir(os.path.join(d, "plots"))   # no trial: not a subject
+            rep = openofm.validate(d)
+            self.assertEqual(sorted(rep), ["Gone", "NoChan", "NoRef"])
+            self.assertIn("dynamic_processed.c3d: missing", rep["NoRef"]["error"])
+            self.assertIn("dangling link", rep["Gone"]["error"])
+            self.assertIn("no OFM channel", rep["NoChan"]["error"])
+        finally:
+            shutil.rmtree(d)
+
     def test_rmse_known_values(self):
         a = np.zeros((4, 3))
         b = np.zeros((4, 3))
