@@ -349,6 +349,14 @@ int main(void)
     CHECK(ofm_band_read(path, &band, &err) == OFM_EFORMAT);
     CHECK(strstr(err.msg, "no OFM curves") != NULL);
 
+    /* -o - writes the same table to standard output */
+    snprintf(cmd, sizeof cmd, "'%s' cycles '%s' -o - > '%s/stdout.csv' && "
+             "cmp -s '%s/stdout.csv' '%s'", cli, walk, tmp, tmp, csv);
+    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+    snprintf(cmd, sizeof cmd, "'%s' cycles '%s' -o - --json >/dev/null "
+             "2>&1", cli, walk);
+    CHECK(run(cmd) == 2);        /* two tables on one stream */
+
     /* --points and bad arguments */
     snprintf(cmd, sizeof cmd, "'%s' cycles '%s' -o '%s/c2.csv' --points 1 "
              "2>/dev/null", cli, walk, tmp);

@@ -160,6 +160,9 @@ int ofm_cycles_write_csv(const ofm_cycles *s, const char *path,
  * trial,side,cycle,channel,component,measure,value (docs/gait.md). */
 int ofm_cycles_write_discrete_csv(const ofm_cycles *s, const char *path,
                                   ofm_error *err);
+/* The same two tables to an open stream (standard output). */
+void ofm_cycles_print_csv(const ofm_cycles *s, FILE *f);
+void ofm_cycles_print_discrete_csv(const ofm_cycles *s, FILE *f);
 /* Summary as JSON (trials, cycles with events and spatio-temporal values,
  * exclusions, spatio-temporal means) to f. */
 int ofm_cycles_write_json(const ofm_cycles *s, FILE *f);

@@ -26,7 +26,7 @@ static void cycles_usage(FILE *f)
           "(empty value where invalid; nothing is interpolated across a gap).\n"
           "\n"
           "options:\n"
-          "  -o, --output FILE    the cycles table (CSV)\n"
+          "  -o, --output FILE    the cycles table (CSV; - for standard output)\n"
           "  --discrete FILE      discrete values per cycle (at foot strike,\n"
           "                       at foot off, min/max/range in stance and\n"
           "                       swing), stride time, cadence, stance %, and\n"
@@ -138,6 +138,13 @@ int cmd_cycles(int argc, char **argv)
         return rc;
     }
     rc = 0;
+    int to_stdout = (a.out && !strcmp(a.out, "-")) +
+                    (a.disc && !strcmp(a.disc, "-")) + a.json;
+    if (to_stdout > 1) {
+        free(a.files);
+        return cli_fail("cycles", OFM_EUSAGE, "only one of -o -, --discrete - "
+                        "and --json can go to standard output");
+    }
     if (a.nfiles < 1 || (!a.out && !a.disc && !a.json)) {
         cycles_usage(stderr);
         free(a.files);
@@ -155,14 +162,19 @@ int cmd_cycles(int argc, char **argv)
     }
     ofm_error err;
     ofm_error_clear(&err);
-    if (a.out && ofm_cycles_write_csv(s, a.out, &err) != OFM_OK)
+    /* "-": standard output (one of the three at most) */
+    if (a.out && !strcmp(a.out, "-"))
+        ofm_cycles_print_csv(s, stdout);
+    else if (a.out && ofm_cycles_write_csv(s, a.out, &err) != OFM_OK)
         rc = cli_fail("cycles", err.code, "%s", err.msg);
-    if (!rc && a.disc &&
-        ofm_cycles_write_discrete_csv(s, a.disc, &err) != OFM_OK)
+    if (!rc && a.disc && !strcmp(a.disc, "-"))
+        ofm_cycles_print_discrete_csv(s, stdout);
+    else if (!rc && a.disc &&
+             ofm_cycles_write_discrete_csv(s, a.disc, &err) != OFM_OK)
         rc = cli_fail("cycles", err.code, "%s", err.msg);
-    if (!rc && a.json && (ofm_cycles_write_json(s, stdout) != OFM_OK ||
-                          fflush(stdout) != 0))
-        rc = cli_fail("cycles", OFM_EIO, "standard output: write error");
+    /* a failed write to standard output is reported once, by main.c */
+    if (!rc && a.json)
+        ofm_cycles_write_json(s, stdout);
     if (!rc && s->ncycles == 0)
         fprintf(stderr, "ofm cycles: warning: no gait cycle (the files need "
                         "two foot strikes of a side; ofm events adds them)\n");

@@ -551,14 +551,8 @@ static void put_value(FILE *f, double v)
         fprintf(f, "%.9g", v);
 }
 
-int ofm_cycles_write_csv(const ofm_cycles *s, const char *path,
-                         ofm_error *err)
+void ofm_cycles_print_csv(const ofm_cycles *s, FILE *f)
 {
-    outfile o;
-    int rc = outfile_open(&o, path, err);
-    if (rc)
-        return rc;
-    FILE *f = o.f;
     size_t np = s->npoints;
     fputs("trial,side,cycle,channel,component,percent,value\n", f);
     for (size_t i = 0; i < s->ncycles; i++) {
@@ -577,20 +571,24 @@ int ofm_cycles_write_csv(const ofm_cycles *s, const char *path,
                 }
         }
     }
-    return outfile_commit(&o, err);
 }
 
-int ofm_cycles_write_discrete_csv(const ofm_cycles *s, const char *path,
-                                  ofm_error *err)
+int ofm_cycles_write_csv(const ofm_cycles *s, const char *path,
+                         ofm_error *err)
 {
-    static const char *const st_names[3] = {"stride_time_s",
-                                            "cadence_steps_per_min",
-                                            "stance_pct"};
     outfile o;
     int rc = outfile_open(&o, path, err);
     if (rc)
         return rc;
-    FILE *f = o.f;
+    ofm_cycles_print_csv(s, o.f);
+    return outfile_commit(&o, err);
+}
+
+void ofm_cycles_print_discrete_csv(const ofm_cycles *s, FILE *f)
+{
+    static const char *const st_names[3] = {"stride_time_s",
+                                            "cadence_steps_per_min",
+                                            "stance_pct"};
     fputs("trial,side,cycle,channel,component,measure,value\n", f);
     for (size_t i = 0; i < s->ncycles; i++) {
         const ofm_cycle *cy = &s->cycles[i];
@@ -644,6 +642,16 @@ int ofm_cycles_write_discrete_csv(const ofm_cycles *s, const char *path,
                     }
         }
     }
+}
+
+int ofm_cycles_write_discrete_csv(const ofm_cycles *s, const char *path,
+                                  ofm_error *err)
+{
+    outfile o;
+    int rc = outfile_open(&o, path, err);
+    if (rc)
+        return rc;
+    ofm_cycles_print_discrete_csv(s, o.f);
     return outfile_commit(&o, err);
 }
 
