@@ -416,6 +416,23 @@ static void check_cli(const ofm_synth *sy)
                   strstr(line, "d.c3d"),
               "ofm process: all invalid -> exit 5 (rc %d): %s", rc, line);
     CHECK(!exists("none.c3d") && !exists("none.csv"));
+    /* batch: that trial fails with the reason, nothing written */
+    char cmd[2400];
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s/lab/s' && cp '%s/s.c3d' "
+             "'%s/lab/s/static.c3d' && cp '%s/d.c3d' '%s/lab/s/'",
+             test_tmpdir(), test_tmpdir(), test_tmpdir(), test_tmpdir(),
+             test_tmpdir());
+    CHECK(system(cmd) == 0);
+    rc = run_cli("batch lab > batch.txt", line, sizeof line);
+    snprintf(path, sizeof path, "%s/batch.txt", test_tmpdir());
+    char *bt = test_read_file(path, NULL);
+    CHECK_MSG(rc == 1 && bt && strstr(bt, "failed 1") &&
+                  strstr(bt, "lab/s/d.c3d: ") &&
+                  strstr(bt, "no output frame is valid") &&
+                  !exists("lab/s/d.ofm.c3d"),
+              "batch: the all-invalid trial fails (rc %d): %s", rc,
+              bt ? bt : "");
+    free(bt);
     /* the library, CSV only (as Python's dynamic_to_files(csv=...)) */
     ofm_c3d *c = NULL;
     ofm_calib *cal = NULL;
