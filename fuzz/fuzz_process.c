@@ -11,7 +11,8 @@
  * a third of the frames per block): it must fail exactly when the whole
  * trial fails and otherwise give bitwise the same outputs. The outputs
  * are then added to the walking trial's C3D and written; what we write
- * must read back with the same shape.
+ * must read back with the same shape, its OFM_QUALITY group entry for
+ * entry.
  *
  * Must never crash or hang; work is bounded by refusing files with more
  * than 20000 frames or 500 points (the model is linear in both). Every
@@ -89,6 +90,21 @@ static void write_back(const ofm_outputs *out, ofm_c3d *dc)
         fprintf(stderr, "read back %zu points %zu frames, wrote %zu, %zu\n",
                 back->npoints, back->nframes, dc->npoints, dc->nframes);
         abort();
+    }
+    /* the data quality written with the outputs reads back entry for
+     * entry (its range lists may be cut, their counts not) */
+    ofm_quality *q = NULL;
+    if (out->quality) {
+        if (ofm_quality_from_c3d(back, "written.c3d", &q, &err) != OFM_OK)
+            abort();
+        size_t n = out->quality->nentries < 255 ? out->quality->nentries : 255;
+        if (q->nentries != n || q->valid_frames != out->quality->valid_frames)
+            abort();
+        for (size_t i = 0; i < n; i++)
+            if (q->entries[i].nframes != out->quality->entries[i].nframes ||
+                q->entries[i].kind != out->quality->entries[i].kind)
+                abort();
+        ofm_quality_free(q);
     }
     ofm_c3d_free(back);
     free(buf);
@@ -203,6 +219,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         dn = size - 8 - len;
     }
     ofm_c3d *sc = read_c3d(sp, sn, "static.c3d");
+    if (sc) { /* a hostile OFM_QUALITY group is refused or read, bounded */
+        ofm_quality *q = NULL;
+        ofm_error qerr;
+        if (ofm_quality_from_c3d(sc, "static.c3d", &q, &qerr) == OFM_OK &&
+            q->nentries > 255 * 4)
+            abort();
+        ofm_quality_free(q);
+    }
     ofm_c3d *dc = sc && dp != sp ? read_c3d(dp, dn, "dynamic.c3d") : NULL;
     if (!sc || (dp != sp && !dc)) {
         ofm_c3d_free(sc);

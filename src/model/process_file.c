@@ -10,7 +10,8 @@
  * starts, so the first block is processed first. So must the trial's data
  * quality (the OFM_QUALITY group, ofm/quality.h): a trial of one block has
  * it after that block; a longer one is run through the model once more
- * first, only to count (the one case that costs a second pass).
+ * first, only to count (the one case that costs a second pass; the
+ * counting stream is closed before the writing one opens).
  */
 #include "ofm/model.h"
 
@@ -87,14 +88,13 @@ static int fill(void *ctx, size_t frame0, size_t n, float *samples,
     return serve(ctx, n, samples, err);
 }
 
-/* The whole trial's quality before its outputs are written: the stream's
- * when its one block has been given, else from a run that only counts. */
-static int quality_first(job *j, const ofm_c3d *c, const ofm_calib *cal,
+/* The whole trial's quality from a run of the model that only counts,
+ * for a trial of several blocks (run before the writing stream opens, so
+ * the two never hold their blocks at once). */
+static int count_quality(job *j, const ofm_c3d *c, const ofm_calib *cal,
                          const ofm_settings *overrides, size_t block,
                          ofm_error *err)
 {
-    if ((j->quality = ofm_stream_take_quality(j->st)))
-        return OFM_OK;
     ofm_stream *pre = NULL;
     const ofm_outputs *o = NULL;
     int rc = ofm_stream_open_c3d(c, j->source, cal, overrides, block, &pre,
@@ -107,6 +107,17 @@ static int quality_first(job *j, const ofm_c3d *c, const ofm_calib *cal,
     if (rc == OFM_OK && !j->quality)
         rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     return name_source(j, rc, err);
+}
+
+/* The whole trial's quality before its outputs are written: counted
+ * already (several blocks), or the stream's once its one block is given. */
+static int quality_first(job *j, ofm_error *err)
+{
+    if (!j->quality)
+        j->quality = ofm_stream_take_quality(j->st);
+    if (!j->quality)
+        return ofm_error_set(err, OFM_EUSAGE, "outputs: no data quality");
+    return OFM_OK;
 }
 
 /* A trial none of whose output frames is valid gives no output file. */
@@ -122,8 +133,7 @@ static int check_valid(const job *j, const ofm_c3d *c, ofm_error *err)
     return OFM_OK;
 }
 
-static int run(job *j, ofm_c3d *c, const ofm_calib *cal,
-               const ofm_settings *overrides, const char *out_c3d,
+static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const char *out_c3d,
                size_t block, ofm_error *err)
 {
     int rc;
@@ -141,8 +151,7 @@ static int run(job *j, ofm_c3d *c, const ofm_calib *cal,
         j->quality = ofm_stream_take_quality(j->st);
         return check_valid(j, c, err);
     }
-    if ((rc = quality_first(j, c, cal, overrides, block, err)) ||
-        (rc = check_valid(j, c, err)))
+    if ((rc = quality_first(j, err)) || (rc = check_valid(j, c, err)))
         return rc;
     const char **labels = malloc((o->nchannels ? o->nchannels : 1) *
                                  sizeof *labels);
@@ -194,6 +203,8 @@ int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
     memset(&j, 0, sizeof j);
     j.source = source;
     int rc = ofm_outputs_c3d_units(c, &j.mm, err);
+    if (rc == OFM_OK && out_c3d && c->nframes > (block ? block : 4096))
+        rc = count_quality(&j, c, cal, overrides, block, err);
     if (rc == OFM_OK)
         rc = ofm_stream_open_c3d(c, source, cal, overrides, block, &j.st, err);
     if (rc != OFM_OK)
@@ -201,7 +212,7 @@ int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
     if (out_csv && (rc = outfile_open(&j.csv, out_csv, err)) == OFM_OK)
         j.have_csv = 1;
     if (rc == OFM_OK)
-        rc = run(&j, c, cal, overrides, out_c3d, block, err);
+        rc = run(&j, c, cal, out_c3d, block, err);
     if (warning && warning_size)
         snprintf(warning, warning_size, "%s", ofm_stream_warning(j.st));
     ofm_stream_close(j.st);
