@@ -59,4 +59,14 @@ check "[ $rc -eq 3 ]"
 timeout 10 "$OFM" c3d copy "$T/in/nan.c3d" "$T/x.c3d" >/dev/null 2>&1 </dev/null
 check "[ -s '$T/x.c3d' ]"
 
+# a file name carrying an OSC sequence reaches the terminal escaped from
+# every command's error and warning lines (cli_fail, cli_eprintf)
+bad="$T/in/osc$(printf '\033]0;owned\007')name.c3d"
+printf x > "$bad"   # too short: every command fails, naming it
+for c in "static" "dynamic --calib $bad" "events" "cycles" "report" "plot" "c3d export"; do
+  timeout 20 $OFM $c "$bad" -o "$T/osc.out" >/dev/null 2>"$T/err"
+  check "! LC_ALL=C grep -q \$'[\\x01-\\x09\\x0b-\\x1f\\x7f]' '$T/err'"
+  check "grep -q 'osc.x1b' '$T/err'"
+done
+
 exit $fail

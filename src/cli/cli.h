@@ -29,6 +29,10 @@ int cmd_report(int argc, char **argv);    /* cli_report.c */
 /* Print "ofm <cmd>: <msg>\n" to stderr and return code. */
 int cli_fail(const char *cmd, int code, const char *fmt, ...) OFM_PRINTF_LIKE(3, 4);
 
+/* fprintf(stderr, fmt, ...) with control characters of the text escaped
+ * (newlines kept), for warnings and notes that quote the user's files. */
+int cli_eprintf(const char *fmt, ...) OFM_PRINTF_LIKE(1, 2);
+
 /* 1 when argv[i] is -h or --help. */
 int cli_is_help(const char *arg);
 

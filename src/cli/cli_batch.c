@@ -891,7 +891,7 @@ int cmd_batch(int argc, char **argv)
     for (size_t k = 0; k < b.nsessions && !b.quiet; k++) {
         const session *s = &b.sessions[k];
         if (s->cal && s->cal->warning[0]) /* once, not per trial */
-            fprintf(stderr, "ofm batch: warning: %s: %s\n", s->static_path,
+            cli_eprintf("ofm batch: warning: %s: %s\n", s->static_path,
                     s->cal->warning);
     }
     progress_init(&b.prog, stderr, todo, plat_isatty(stderr), b.quiet);
@@ -968,7 +968,7 @@ int cmd_batch(int argc, char **argv)
             ndet += b.trials[i].events_detected;
         }
     if (ndet_trials && !b.quiet)
-        fprintf(stderr, "ofm batch: gait events: %zu detected in %zu trial(s) without any "
+        cli_eprintf("ofm batch: gait events: %zu detected in %zu trial(s) without any "
                 "(--events keep to keep only the trials' own)\n", ndet, ndet_trials);
     size_t bad_reports = b.report ? write_reports(&b, out) : 0;
     free_batch(&b);

@@ -32,9 +32,9 @@ static const char *const usage_text =
 
 static int usage_err(const char *fmt, const char *arg)
 {
-    fprintf(stderr, "ofm c3d: ");
-    fprintf(stderr, fmt, arg);
-    fprintf(stderr, " (ofm c3d --help)\n");
+    cli_eprintf("ofm c3d: ");
+    cli_eprintf(fmt, arg);
+    cli_eprintf(" (ofm c3d --help)\n");
     return OFM_EUSAGE;
 }
 

@@ -101,7 +101,7 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
         if (rc)
             return rc;
         if (note[0])
-            fprintf(stderr, "ofm %s: note: %s: not used by the model: %s\n", cmd, v, note);
+            cli_eprintf("ofm %s: note: %s: not used by the model: %s\n", cmd, v, note);
         ofm_settings_merge(&st->files, &f); /* a later file wins */
         *file = v;
         return OFM_OK;
@@ -112,7 +112,7 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
         if (rc)
             return rc;
         if (note[0]) /* once per file, not per trial */
-            fprintf(stderr, "ofm %s: note: %s: %s\n", cmd, v, note);
+            cli_eprintf("ofm %s: note: %s: %s\n", cmd, v, note);
         *file = v;
         return OFM_OK;
     }
@@ -370,7 +370,7 @@ void cli_quality_warnings(const char *cmd, const char *path,
     char line[1024];
     for (size_t i = 0; q && i < q->nentries; i++)
         if (ofm_quality_warning(q, i, replace4 != 0, line, sizeof line))
-            fprintf(stderr, "ofm %s: warning: %s: %s\n", cmd, path, line);
+            cli_eprintf("ofm %s: warning: %s: %s\n", cmd, path, line);
 }
 
 /* ---- events of the walking trial ---------------------------------------- */

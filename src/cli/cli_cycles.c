@@ -176,12 +176,12 @@ int cmd_cycles(int argc, char **argv)
     if (!rc && a.json)
         ofm_cycles_write_json(s, stdout);
     if (!rc && s->ncycles == 0)
-        fprintf(stderr, "ofm cycles: warning: no gait cycle (the files need "
+        cli_eprintf("ofm cycles: warning: no gait cycle (the files need "
                         "two foot strikes of a side; ofm events adds them)\n");
     for (size_t i = 0; !rc && i < s->nexcluded; i++) {
         const ofm_cycle_exclusion *x = &s->excluded[i];
         const ofm_cycle *cy = &s->cycles[x->cycle];
-        fprintf(stderr, "ofm cycles: %s %s cycle %d left out of the %s mean: "
+        cli_eprintf("ofm cycles: %s %s cycle %d left out of the %s mean: "
                         "%s\n", s->trials[cy->trial].name,
                 cy->side == OFM_LEFT ? "Left" : "Right", cy->number,
                 ofm_cycle_channel_name(x->channel), x->reason);

@@ -150,12 +150,12 @@ int cmd_events(int argc, char **argv)
         rc = cli_fail("events", err.code, "%s: %s", in, err.msg);
         goto done;
     }
-    fprintf(stderr, "ofm events: %s: %zu events: %zu of the trial's kept", in, ev.n, ev.n - ndet);
+    cli_eprintf("ofm events: %s: %zu events: %zu of the trial's kept", in, ev.n, ev.n - ndet);
     if (ndet)
-        fprintf(stderr, ", %zu detected (%zu from force plates, %zu from markers: %s)", ndet,
+        cli_eprintf(", %zu detected (%zu from force plates, %zu from markers: %s)", ndet,
                 info.nforce, info.nkinematic, info.note);
     if (ev.n == 0)
-        fprintf(stderr, "; none found (%s%sno heel/toe markers over a plate)",
+        cli_eprintf("; none found (%s%sno heel/toe markers over a plate)",
                 info.note, info.note[0] ? "; " : "");
     fputc('\n', stderr);
     if (out) {

@@ -293,7 +293,7 @@ static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
     }
     const char *w = ofm_c3d_warning(*c);
     if (w && *w)
-        fprintf(stderr, "ofm %s: warning: %s\n", CMD_NAME[k], w); /* w names the file */
+        cli_eprintf("ofm %s: warning: %s\n", CMD_NAME[k], w); /* w names the file */
     return OFM_OK;
 }
 
@@ -305,7 +305,7 @@ static int calibrate(cmd_kind k, const ofm_c3d *c, const char *path,
     if (ofm_run_static_c3d(c, path, over, cal, &err) != OFM_OK)
         return fail(k, &err);
     if ((*cal)->warning[0])
-        fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path,
+        cli_eprintf("ofm %s: warning: %s: %s\n", CMD_NAME[k], path,
                 (*cal)->warning);
     return OFM_OK;
 }
@@ -318,7 +318,7 @@ static int write_calib(cmd_kind k, const ofm_calib *cal, const char *path, int v
     if (rc != OFM_OK)
         return fail(k, &err);
     if (verbose)
-        fprintf(stderr, "ofm %s: wrote %s (v%s, %s%s%s, %zu points)\n", CMD_NAME[k],
+        cli_eprintf("ofm %s: wrote %s (v%s, %s%s%s, %zu points)\n", CMD_NAME[k],
                 path, cal->version == OFM_V1_1 ? "1.1" : "1.0",
                 cal->side_present[0] ? "left" : "",
                 cal->side_present[0] && cal->side_present[1] ? " and " : "",
@@ -337,7 +337,7 @@ static int write_c3d(cmd_kind k, const ofm_c3d *c, const char *path, int verbose
         return fail(k, &err);
     }
     if (verbose)
-        fprintf(stderr, "ofm %s: wrote %s\n", CMD_NAME[k], path);
+        cli_eprintf("ofm %s: wrote %s\n", CMD_NAME[k], path);
     return OFM_OK;
 }
 
@@ -361,7 +361,7 @@ static int check_calib_options(cmd_kind k, const ofm_calib *cal,
         if (ofm_settings_get(over, fixed[i], &want) != 0)
             continue;
         if (ofm_settings_get(&cal->settings, fixed[i], &have) != 0 || have != want)
-            fprintf(stderr, "ofm %s: warning: %s is fixed by the calibration; "
+            cli_eprintf("ofm %s: warning: %s is fixed by the calibration; "
                     "recalibrate to change it\n", CMD_NAME[k], fixed[i]);
     }
     return OFM_OK;
@@ -386,7 +386,7 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     int rc = ofm_process_c3d_files_q(c, path, cal, &eff, a->out, a->csv, 0,
                                      warning, sizeof warning, &q, &err);
     if (warning[0])
-        fprintf(stderr, "ofm %s: warning: %s: %s\n", CMD_NAME[k], path, warning);
+        cli_eprintf("ofm %s: warning: %s: %s\n", CMD_NAME[k], path, warning);
     cli_quality_warnings(CMD_NAME[k], path, q,
                          eff.replace4 >= 0 ? eff.replace4
                                            : cal->version != OFM_V1_1);
@@ -394,11 +394,11 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     if (rc != OFM_OK)
         return fail(k, &err);
     if (evmsg[0])
-        fprintf(stderr, "ofm %s: %s: %s\n", CMD_NAME[k], path, evmsg);
+        cli_eprintf("ofm %s: %s: %s\n", CMD_NAME[k], path, evmsg);
     if (a->verbose && a->out)
-        fprintf(stderr, "ofm %s: wrote %s\n", CMD_NAME[k], a->out);
+        cli_eprintf("ofm %s: wrote %s\n", CMD_NAME[k], a->out);
     if (a->verbose && a->csv)
-        fprintf(stderr, "ofm %s: wrote %s (%zu frames)\n", CMD_NAME[k], a->csv,
+        cli_eprintf("ofm %s: wrote %s (%zu frames)\n", CMD_NAME[k], a->csv,
                 c->nframes);
     return OFM_OK;
 }
@@ -417,7 +417,7 @@ static int static_c3d(ofm_c3d *c, const ofm_calib *cal, const args *a)
     ofm_outputs *o = NULL;
     cli_dynamic_settings(c, cal, &a->over, &eff);
     if (ofm_run_dynamic_c3d(c, a->input, cal, &eff, &o, &err) != OFM_OK) {
-        fprintf(stderr, "ofm static: warning: %s: no model outputs in the static "
+        cli_eprintf("ofm static: warning: %s: no model outputs in the static "
                 "trial: %s\n", a->c3d_out, err.msg);
         o = NULL;
     }

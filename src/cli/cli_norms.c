@@ -149,7 +149,7 @@ static int norms_build(norms_args *a)
         if (w)
             rc = cli_fail("norms", err.code, "%s", err.msg);
         else
-            fprintf(stderr, "ofm norms: %s: model v%s, %zu subjects, %zu "
+            cli_eprintf("ofm norms: %s: model v%s, %zu subjects, %zu "
                             "trials, %zu cycles\n", out,
                     b->version == OFM_V1_1 ? "1.1" : "1.0", b->nsubjects,
                     b->ntrials, b->ncycles);
@@ -157,7 +157,7 @@ static int norms_build(norms_args *a)
     for (size_t i = 0; !rc && i < s->nexcluded; i++) {
         const ofm_cycle_exclusion *x = &s->excluded[i];
         const ofm_cycle *cy = &s->cycles[x->cycle];
-        fprintf(stderr, "ofm norms: %s %s cycle %d left out of %s: %s\n",
+        cli_eprintf("ofm norms: %s %s cycle %d left out of %s: %s\n",
                 s->trials[cy->trial].name,
                 cy->side == OFM_LEFT ? "Left" : "Right", cy->number,
                 ofm_cycle_channel_name(x->channel), x->reason);

@@ -72,7 +72,7 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
         rc = cli_fail(cmd, err.code, "%s", err.msg);
     } else {
         if (note[0])
-            fprintf(stderr, "ofm %s: warning: %s\n", cmd, note);
+            cli_eprintf("ofm %s: warning: %s\n", cmd, note);
         char folder[1024], session[4096];
         folder_of(files[0], folder, sizeof folder);
         if (plat_realpath(folder, session, sizeof session) != 0)
@@ -81,7 +81,7 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
         if (ofm_report_write(s, &o, out, &err) != OFM_OK)
             rc = cli_fail(cmd, err.code, "%s", err.msg);
         if (!rc && s->ncycles == 0)
-            fprintf(stderr, "ofm %s: warning: %s: no gait cycle (the trials "
+            cli_eprintf("ofm %s: warning: %s: no gait cycle (the trials "
                             "need foot strike events; ofm events adds "
                             "them)\n", cmd, out);
     }

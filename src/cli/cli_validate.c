@@ -220,7 +220,7 @@ static int find_subjects(const char *root, const char *plotdir, subject **out,
         if (!bad && !dangling && plotdir && plat_same_file(dir, plotdir) == 1)
             continue;
         if (!bad && !dangling && trial_names_in(dir) == 0) {
-            fprintf(stderr, "ofm validate: note: %s: not a subject folder (no "
+            cli_eprintf("ofm validate: note: %s: not a subject folder (no "
                     "static.c3d, dynamic.c3d or dynamic_processed.c3d), ignored\n", dir);
             continue;
         }
@@ -751,7 +751,7 @@ int cmd_validate(int argc, char **argv)
             }
         }
         if (s->rc != OFM_OK) {
-            fprintf(stderr, "ofm validate: %s: %s\n", s->name, s->error);
+            cli_eprintf("ofm validate: %s: %s\n", s->name, s->error);
             if (status == OFM_OK)
                 status = s->rc;
             nfailed++;
@@ -792,7 +792,7 @@ int cmd_validate(int argc, char **argv)
             char msg[1200];
             int rc = plot_subject(s, &L, plotdir, msg, sizeof msg);
             if (rc != OFM_OK) {
-                fprintf(stderr, "ofm validate: %s: plot: %s\n", s->name, msg);
+                cli_eprintf("ofm validate: %s: plot: %s\n", s->name, msg);
                 if (status == OFM_OK)
                     status = rc;
             } else if (plotted) {
@@ -845,10 +845,10 @@ int cmd_validate(int argc, char **argv)
             plat_remove(path);
         }
         if (plat_rmdir(plotdir) != 0)
-            fprintf(stderr, "ofm validate: %s: cannot remove the folder it created: %s\n",
+            cli_eprintf("ofm validate: %s: cannot remove the folder it created: %s\n",
                     plotdir, strerror(errno));
         else
-            fprintf(stderr, "ofm validate: removed %s (created by this failed run)\n",
+            cli_eprintf("ofm validate: removed %s (created by this failed run)\n",
                     plotdir);
     }
     free(plotted);

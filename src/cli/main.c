@@ -4,6 +4,7 @@
 
 #include "ofm/error.h"
 #include "platform/platform.h"
+#include "util/text.h"
 
 #include <errno.h>
 #include <stdarg.h>
@@ -44,15 +45,44 @@ static void usage(FILE *f)
                "5 model (missing marker or subject value), 6 out of memory\n");
 }
 
+/* The message is shown through ofm_text_fputs: it names files, labels and
+ * parameters taken from the user's files, whose bytes could otherwise
+ * drive the terminal (ESC / OSC sequences). A message longer than the
+ * buffer is cut. */
 int cli_fail(const char *cmd, int code, const char *fmt, ...)
 {
+    char msg[2048];
     va_list ap;
-    fprintf(stderr, "ofm %s: ", cmd);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    fputs("ofm ", stderr);
+    ofm_text_fputs(cmd, stderr);
+    fputs(": ", stderr);
+    ofm_text_fputs(msg, stderr);
     fputc('\n', stderr);
     return code;
+}
+
+/* Like fprintf(stderr, ...), with every line of the text shown through
+ * ofm_text_fputs (newlines kept): warnings and notes quote file names,
+ * labels and values from the user's files. A text longer than the buffer
+ * is cut. */
+int cli_eprintf(const char *fmt, ...)
+{
+    char msg[4096];
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    char *line = msg;
+    for (char *nl; (nl = strchr(line, '\n')) != NULL; line = nl + 1) {
+        *nl = '\0';
+        ofm_text_fputs(line, stderr);
+        fputc('\n', stderr);
+    }
+    ofm_text_fputs(line, stderr);
+    return n;
 }
 
 int cli_is_help(const char *arg)
