@@ -118,8 +118,39 @@ static void run(double rate, ofm_synth_direction dir, long first, int prefix, do
     ofm_synth_free(sy);
 }
 
+/* A damaged POINT:RATE (0, subnormal, NaN, absurdly high) is refused with
+ * a message naming it, by every method: events made from it would not fit
+ * EVENT:TIMES (the fuzzer found a 6.6e-39 Hz trial). */
+static void bad_rates(void)
+{
+    ofm_synth_opts o;
+    ofm_synth_opts_init(&o);
+    o.static_frames = 10;
+    ofm_synth *sy = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK(ofm_synth_make(&o, &sy, &err) == 0);
+    if (!sy)
+        return;
+    ofm_c3d *c = NULL;
+    CHECK(ofm_synth_trial_to_c3d(sy->dyn, &sy->settings, &c, &err) == 0);
+    static const double rates[] = {0.0, 6.6e-39, 0.5, 1e9, NAN, -100.0};
+    for (size_t i = 0; c && i < sizeof rates / sizeof rates[0]; i++) {
+        c->point_rate = rates[i];
+        for (int m = 0; m < 4; m++) {
+            ofm_events ev;
+            CHECK(ofm_events_detect(c, (ofm_detect_method)m, &ev, NULL, &err) != 0);
+            CHECK(strstr(err.msg, "POINT:RATE") != NULL);
+            ofm_events_free(&ev);
+        }
+    }
+    ofm_c3d_free(c);
+    ofm_synth_free(sy);
+}
+
 int main(void)
 {
+    bad_rates();
     run(100, OFM_SYNTH_POS_X, 1, 0, 0.0, 4);
     run(50, OFM_SYNTH_NEG_X, 1, 0, 0.0, 4);
     run(120, OFM_SYNTH_POS_Y, 306, 1, 0.0, 4);

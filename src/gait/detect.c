@@ -692,8 +692,13 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     ofm_detect_info info_local, *info = info_out ? info_out : &info_local;
     memset(info, 0, sizeof *info);
     ofm_events_init(out);
-    if (c->point_rate <= 0.0 || !isfinite(c->point_rate))
-        return ofm_error_set(err, OFM_EFORMAT, "POINT:RATE is %g, not a rate", c->point_rate);
+    /* Gait is captured at tens to a few thousand frames per second; a rate
+     * outside [1, 100000] Hz is a damaged header, and event times made from
+     * it would not fit EVENT:TIMES (float seconds). */
+    if (!(c->point_rate >= 1.0 && c->point_rate <= 100000.0))
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "POINT:RATE is %g Hz, not a capture rate (1 to 100000 Hz)",
+                             c->point_rate);
     double rate = c->point_rate;
     double t0 = (double)(c->first_frame - 1) / rate;
 
