@@ -13,6 +13,7 @@
 #include "report/figure.h"
 #include "ofm/c3d.h"
 #include "ofm/compare.h"
+#include "ofm/cycles.h" /* ofm_file_version */
 #include "ofm/error.h"
 
 #include <stdio.h>
@@ -47,30 +48,6 @@ static void plot_usage(FILE *f)
           f);
 }
 
-/* Version stored by our outputs writer; 0 when the file does not say. */
-static ofm_version file_version(const ofm_c3d *c)
-{
-    double v;
-    char buf[32];
-    if (ofm_c3d_param_number(c, "PROCESSING", "OFMVersion", 0, &v) == 0) {
-        if (v > 1.05 && v < 1.15)
-            return OFM_V1_1;
-        if (v > 0.95 && v <= 1.05)
-            return OFM_V1_0;
-        if (v == 11.0)
-            return OFM_V1_1;
-        if (v == 10.0)
-            return OFM_V1_0;
-    }
-    if (ofm_c3d_param_string(c, "PROCESSING", "OFMVersion", 0, buf,
-                             sizeof buf) == 0) {
-        if (strstr(buf, "1.1"))
-            return OFM_V1_1;
-        if (strstr(buf, "1.0"))
-            return OFM_V1_0;
-    }
-    return 0;
-}
 
 /* Names for two files in a legend or title: their base names, or, when
  * those are the same, as many trailing path components as tell them apart
@@ -253,7 +230,7 @@ int cmd_plot(int argc, char **argv)
     snprintf(title, sizeof title, "%s%s%s", o.title ? o.title : names[0],
              o.vs && !o.title ? " vs " : "", o.vs && !o.title ? names[1] : "");
     spec->title = title;
-    spec->version = o.version ? o.version : file_version(c);
+    spec->version = o.version ? o.version : ofm_file_version(c);
     if (!spec->version)
         spec->version = OFM_V1_0;
 

@@ -49,17 +49,8 @@ static int fig_row_of(const char *channel)
 
 static void put_html(FILE *f, const char *s)
 {
-    for (; s && *s; s++) {
-        switch (*s) {
-        case '&': fputs("&amp;", f); break;
-        case '<': fputs("&lt;", f); break;
-        case '>': fputs("&gt;", f); break;
-        case '"': fputs("&quot;", f); break;
-        default:
-            if ((unsigned char)*s >= 0x20 || *s == '\t')
-                fputc(*s, f);
-        }
-    }
+    if (s)
+        svg_escape(f, s);
 }
 
 static void put_mean_sd(FILE *f, double m, double sd, int decimals)

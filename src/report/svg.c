@@ -21,7 +21,7 @@ void svg_end(FILE *f)
     fputs("</svg>\n", f);
 }
 
-static void put_escaped(FILE *f, const char *s)
+void svg_escape(FILE *f, const char *s)
 {
     for (; *s; s++) {
         switch (*s) {
@@ -48,7 +48,7 @@ void svg_text(FILE *f, double x, double y, double size, const char *anchor,
     if (rotate != 0.0)
         fprintf(f, " transform=\"rotate(%.1f %.1f %.1f)\"", rotate, x, y);
     fputc('>', f);
-    put_escaped(f, text);
+    svg_escape(f, text);
     fputs("</text>\n", f);
 }
 
@@ -233,7 +233,7 @@ void svg_begin_inline(FILE *f, const char *id, int width, int height)
     fputs("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"", f);
     if (id) {
         fputs(" id=\"", f);
-        put_escaped(f, id);
+        svg_escape(f, id);
         fputc('"', f);
     }
     fprintf(f, " width=\"100%%\" viewBox=\"0 0 %d %d\" "

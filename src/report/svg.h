@@ -35,6 +35,10 @@ void svg_end(FILE *f);
 
 /* Text at (x, y) = baseline point. anchor: "start", "middle", "end".
  * rotate in degrees (0 = none); bold 0/1. Text is XML-escaped. */
+/* s XML/HTML-escaped (& < > ") to f; control characters other than tab,
+ * which XML 1.0 does not allow, are left out. */
+void svg_escape(FILE *f, const char *s);
+
 void svg_text(FILE *f, double x, double y, double size, const char *anchor,
               double rotate, int bold, const char *color, const char *text);
 
