@@ -213,6 +213,11 @@ static void test_malformed(void)
     BAD("foot_length.R = 0\n", "bad.calib:2: foot_length.R is 0");
     BAD("foot_length.R = 20000\n", "bad.calib:2: foot_length.R is 20000");
     BAD("value.RStaticPlantFlex = inf\n", "bad.calib:2: value.RStaticPlantFlex");
+    /* a value named as the foot length is stored as PROCESSING:LFootLength
+     * too, so it meets the foot-length check here, not when a C3D holding
+     * it is read back (found by fuzz_model_text) */
+    BAD("foot_length.L = 215\nvalue.LFootLength = 21555653.9\n",
+        "bad.calib:3: value.LFootLength is 21555653.9: a foot length");
 #undef BAD
     ofm_calib *cal = NULL;
     ofm_error err;

@@ -358,10 +358,25 @@ int ofm_c3d_set_param(ofm_c3d *c, const char *group, const char *name,
         free(ds);
         return err ? err->code : OFM_ENOMEM;
     }
+    /* the first of that name is the one ofm_c3d_find_param() and so every
+     * reader sees: replace it, and drop later namesakes a file may carry,
+     * so what is set is what is read back */
     ofm_c3d_param *p = NULL;
-    for (size_t i = 0; i < g->nparams; i++)
-        if (name_eq(g->params[i].name, name))
-            p = &g->params[i];
+    size_t kept = 0;
+    for (size_t i = 0; i < g->nparams; i++) {
+        if (name_eq(g->params[i].name, name)) {
+            if (!p) {
+                p = &g->params[kept];
+            } else {
+                free_param(&g->params[i]);
+                continue;
+            }
+        }
+        if (kept != i)
+            g->params[kept] = g->params[i];
+        kept++;
+    }
+    g->nparams = kept;
     int locked = 0;
     if (p) {
         locked = p->locked;

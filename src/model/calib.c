@@ -359,6 +359,14 @@ static int read_line(ofm_calib *cal, char *key, char *value, ofm_error *err)
         if (parse_numbers(value, v, 1) != 0 || !isfinite(v[0]))
             return ofm_error_set(err, OFM_EFORMAT, "%s: '%s' is not a number",
                                  key, value);
+        /* stored as PROCESSING:LFootLength / RFootLength in a C3D, where
+         * the foot length is read back with the foot_length check */
+        if ((strcmp(key + 6, "LFootLength") == 0 || strcmp(key + 6, "RFootLength") == 0) &&
+            !sane_length(v[0]))
+            return ofm_error_set(err, OFM_EFORMAT,
+                                 "%s is %s: a foot length is a positive "
+                                 "number of mm up to 10 m",
+                                 key, value);
         int rc = ofm_calib_set_value(cal, key + 6, v[0], err);
         if (rc && err)
             err->code = OFM_EFORMAT;
