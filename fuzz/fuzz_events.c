@@ -48,7 +48,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             check(e->context == OFM_CONTEXT_LEFT || e->context == OFM_CONTEXT_RIGHT);
             check(ofm_event_kind_of(e) != OFM_EVENT_OTHER);
         }
-        if (k == 0 && ev.n <= OFM_EVENTS_MAX && ofm_events_write(c, &ev, &err) == 0) {
+        /* an empty list written leaves the EVENT group empty, and then a
+         * reader takes the header events (gait.h), so only a list of at
+         * least one event must read back as written */
+        if (k == 0 && ev.n > 0 && ev.n <= OFM_EVENTS_MAX &&
+            ofm_events_write(c, &ev, &err) == 0) {
             void *buf = NULL;
             size_t len = 0;
             ofm_c3d *r = NULL;

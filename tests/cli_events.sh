@@ -15,6 +15,15 @@ T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 check 'grep -q "auto, kinematic, force or zeni" "$T/err"'
 "$OFM" events /nonexistent.c3d 2>/dev/null; check '[ $? -eq 3 ]'
 
+# header events whose times EVENT:TIMES cannot hold (-5e8 s) are no events:
+# kept events written into the EVENT group read back (found by fuzz_events)
+H=${OFM_SOURCE_DIR:-.}/fuzz/corpus/fuzz_events/header_event_huge_time.c3d
+if [ -f "$H" ]; then
+  "$OFM" events "$H" -o "$T/h1.c3d" >/dev/null 2>&1; check '[ $? -eq 0 ]'
+  "$OFM" events "$T/h1.c3d" -o "$T/h2.c3d" >/dev/null 2>"$T/err"; check '[ $? -eq 0 ]'
+  check '! grep -q "not a time" "$T/err"'
+fi
+
 S=$SHARED/data/c3d/c3d.org/sample_09/PlugInC3D.c3d
 [ -f "$S" ] || { echo "sample_09 not found (set OFM_SHARED or put the shared folder beside the checkout): skipped"; [ $fail -eq 0 ] && exit 77; exit 1; }
 

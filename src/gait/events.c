@@ -308,7 +308,9 @@ int ofm_events_read(const ofm_c3d *c, ofm_events *out, ofm_error *err)
     if (out->n == 0)
         for (size_t i = 0; i < c->nevents; i++) {
             ofm_event e;
-            if (!isfinite(c->events[i].time))
+            /* what EVENT:TIMES would refuse (read_group) is no time:
+             * skipped, so the events written back read back */
+            if (!isfinite(c->events[i].time) || fabs(c->events[i].time) > 1e7)
                 continue;
             header_event(&c->events[i], c->point_rate, &e);
             if (ofm_events_add(out, &e, err))
