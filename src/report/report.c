@@ -206,6 +206,9 @@ static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
             bhi[p] = c->mean[p] + c->sd[p];
         }
         svg_band(f, &a, bx, blo, bhi, 1, c->npoints, "#9a9a9a", 0.45);
+        /* the band's mean, so a narrow band (few or alike controls) still
+         * shows where normal lies */
+        svg_polyline(f, &a, bx, 1, c->mean, 1, c->npoints, "#808080", 1.0, 1);
     }
     svg_axes_draw(f, &a, 20.0, ystep, title, "% gait cycle", ylabel);
     for (int side = 0; have && side < 2; side++) {
