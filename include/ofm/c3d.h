@@ -22,6 +22,7 @@
 #ifndef OFM_C3D_H
 #define OFM_C3D_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -105,6 +106,14 @@ typedef struct ofm_c3d {
 static inline float *ofm_c3d_sample(const ofm_c3d *c, size_t f, size_t p)
 {
     return c->points + (f * c->npoints + p) * 4;
+}
+
+/* 1 when sample s (from ofm_c3d_sample) is valid: a residual >= 0 and
+ * finite coordinates. The reader already stores NaN/infinite samples as
+ * invalid; this is the one rule for samples set through the API too. */
+static inline int ofm_c3d_sample_valid(const float *s)
+{
+    return s[3] >= 0.0f && isfinite(s[0]) && isfinite(s[1]) && isfinite(s[2]);
 }
 
 /* ---- reading, writing, lifetime ---------------------------------------- */

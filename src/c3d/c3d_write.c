@@ -643,13 +643,10 @@ static void encode_frames(const denc *e, size_t f0, size_t f1, const float *extr
                 smp = xrow + (size_t)(-1 - s) * 4;
                 word = c3d_word_from_residual(smp[3], e->as);
             }
-            /* valid: a residual >= 0 and finite coordinates (a NaN/inf
-             * sample from the API is stored as invalid, as read) */
-            int ok = smp[3] >= 0;
-            if (ok && !(isfinite(smp[0]) && isfinite(smp[1]) && isfinite(smp[2]))) {
-                ok = 0;
+            /* a NaN/inf sample from the API is stored as invalid, as read */
+            int ok = ofm_c3d_sample_valid(smp);
+            if (!ok && smp[3] >= 0)
                 word = -1.0f;
-            }
             put_f32_at(d, ok ? smp[0] : 0.0f);
             put_f32_at(d + 4, ok ? smp[1] : 0.0f);
             put_f32_at(d + 8, ok ? smp[2] : 0.0f);
