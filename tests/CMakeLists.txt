@@ -1,22 +1,10 @@
 # Every tests/test_*.c is one test program linked with the static library.
 # A program exits 77 to report itself skipped (e.g. ../shared is absent).
 file(GLOB OFM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
-if(WIN32)
-  # Tests that need POSIX (a sh to drive ofm through system(), mkfifo,
-  # open_memstream ...) are not built for Windows: they run on Linux, and
-  # tests/windows_check.sh compares the Linux and Windows outputs. Found by
-  # their POSIX includes or calls, or the comment "test-needs: posix".
-  set(OFM_POSIX_ONLY_TESTS test_cycles test_quality test_report test_c3d_limits)
-  foreach(src ${OFM_TEST_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    file(STRINGS ${src} marker REGEX "test-needs: posix|#include <(spawn|unistd|dirent|sys/[a-z]+)\\.h>|mkfifo|open_memstream")
-    if(marker OR name IN_LIST OFM_POSIX_ONLY_TESTS)
-      list(REMOVE_ITEM OFM_TEST_SOURCES ${src})
-      list(APPEND OFM_SKIPPED_TESTS ${name})
-    endif()
-  endforeach()
-  message(STATUS "Windows: not built (need POSIX): ${OFM_SKIPPED_TESTS}")
-endif()
+# Every one is built for Windows too (tests/windows_check.sh runs them under
+# Wine): a test reaches the system only through src/platform/ and drives the
+# command line with test_run_cli() (plat_run), never a shell; a check that
+# needs a POSIX-only object (a FIFO ...) lives in a tests/cli_*.sh script.
 foreach(src ${OFM_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/testutil.c)

@@ -56,6 +56,15 @@ for p in /dev/zero "$T/pipe.c3d" "$T/in"; do
 done
 timeout 10 "$OFM" static /dev/zero -o "$T/x.calib" >/dev/null 2>"$T/err"; rc=$?
 check "[ $rc -eq 3 ]"
+# the other two readers, calibration and settings, on the same inputs
+"$OFM" demo "$T/demo" >/dev/null 2>&1 || { echo "FAIL: ofm demo"; fail=1; }
+for p in /dev/zero "$T/pipe.c3d" "$T/in"; do
+  timeout 10 "$OFM" dynamic "$T/demo/dynamic.c3d" --calib "$p" -o "$T/x.c3d" >/dev/null 2>"$T/err"; rc=$?
+  check "[ $rc -eq 3 ] && grep -q 'not a regular file\\|is a folder' '$T/err'"
+  timeout 10 "$OFM" static "$T/demo/static.c3d" --settings "$p" -o "$T/x.calib" >/dev/null 2>"$T/err"; rc=$?
+  check "[ $rc -eq 3 ] && grep -q 'not a regular file\\|is a folder' '$T/err'"
+done
+check "[ ! -e '$T/x.c3d' ] && [ ! -e '$T/x.calib' ]"
 timeout 10 "$OFM" c3d copy "$T/in/nan.c3d" "$T/x.c3d" >/dev/null 2>&1 </dev/null
 check "[ -s '$T/x.c3d' ]"
 

@@ -29,6 +29,7 @@
 #include "ofm/model.h"
 #include "report/figure.h"
 #include "util/text.h"
+#include "platform/platform.h"
 #include "testutil.h"
 
 #include <errno.h>
@@ -38,8 +39,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/types.h>
 
 /* ---- independent byte builder -------------------------------------------- */
 
@@ -250,16 +249,17 @@ static int json_fn(const ofm_c3d *c, FILE *f) { return ofm_c3d_describe(c, "t.c3
 
 static char *text_of(const ofm_c3d *c, text_fn fn, size_t *len)
 {
-    char *buf = NULL;
-    size_t n = 0;
-    FILE *f = open_memstream(&buf, &n);
+    char path[600];
+    snprintf(path, sizeof path, "%s/text_of.txt", test_tmpdir());
+    FILE *f = plat_fopen(path, "wb");   /* a file, as ISO C has no memory stream */
+    CHECK(f != NULL);
     if (!f)
         return NULL;
     int rc = fn(c, f);
-    fclose(f);
+    CHECK(fclose(f) == 0);
     CHECK(rc == 0);
-    if (len)
-        *len = n;
+    char *buf = test_read_file(path, len);
+    plat_remove(path);
     return buf;
 }
 
@@ -619,14 +619,19 @@ static void refused(int rc, const ofm_error *err, const char *what)
                   strstr(err->msg, "is a folder") != NULL, "%s: '%s'", what, err->msg);
 }
 
+/* A folder on every system, and a device where there is one (/dev/zero:
+ * endless bytes, so a reader that does not refuse it never ends). A FIFO
+ * needs mkfifo, which only POSIX has: tests/cli_c3d_limits.sh gives one to
+ * each reader (c3d info, static, dynamic --calib, --settings). */
 static void test_non_regular(void)
 {
-    const char *dir = test_tmpdir();
-    char fifo[512];
-    snprintf(fifo, sizeof fifo, "%s/pipe.c3d", dir);
-    int have_fifo = mkfifo(fifo, 0600) == 0;
-    const char *paths[3] = {"/dev/zero", dir, have_fifo ? fifo : "/dev/null"};
-    for (int i = 0; i < 3; i++) {
+    const char *paths[2] = {test_tmpdir(), "/dev/zero"};
+    plat_stat st;
+    int n = plat_stat_path(paths[1], &st) == 0 && st.kind == PLAT_OTHER ? 2 : 1;
+    if (n == 1)
+        printf("non-regular inputs: /dev/zero skipped (not a device here; the folder "
+               "is checked)\n");
+    for (int i = 0; i < n; i++) {
         ofm_error err;
         ofm_c3d *c = (ofm_c3d *)1;
         refused(ofm_c3d_read(paths[i], &c, &err), &err, paths[i]);
@@ -638,8 +643,6 @@ static void test_non_regular(void)
         ofm_settings_init(&s);
         refused(ofm_settings_load(paths[i], &s, &err), &err, paths[i]);
     }
-    if (have_fifo)
-        remove(fifo);
 }
 
 /* ---- many tiny parameters ---------------------------------------------------------- */

@@ -23,7 +23,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 
 static const int rs[3] = {5, 115, 225}, ro[3] = {71, 181, 291};
 static const int ls[3] = {60, 170, 280}, lo[2] = {126, 236};
@@ -74,11 +73,15 @@ static double expect(const double *x, int a, int b, int comp, double pct)
     return v0 * (1 - w) + v1 * w;
 }
 
-/* Exit status of a shell command (-1 when it did not exit). */
-static int run(const char *cmd)
+/* 1 when the files a and b hold the same bytes. */
+static int same_bytes(const char *a, const char *b)
 {
-    int rc = system(cmd);
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    size_t na = 0, nb = 0;
+    char *x = test_read_file(a, &na), *y = test_read_file(b, &nb);
+    int same = x && y && na == nb && memcmp(x, y, na) == 0;
+    free(x);
+    free(y);
+    return same;
 }
 
 int main(void)
@@ -87,10 +90,11 @@ int main(void)
     if (!cli)
         test_skip("OFM_CLI not set");
     const char *tmp = test_tmpdir();
-    char cmd[24000], path[1024], walk[1024], csv[1024], disc[1024];
-    snprintf(cmd, sizeof cmd, "'%s' demo '%s/demo' --version 1.0 >/dev/null",
-             cli, tmp);
-    CHECK_MSG(system(cmd) == 0, "%s", cmd);
+    char path[1024], walk[1024], csv[1024], disc[1024], demo[1024], sink[1024];
+    snprintf(demo, sizeof demo, "%s/demo", tmp);
+    snprintf(sink, sizeof sink, "%s/sink.txt", tmp); /* output not looked at */
+    const char *demo_argv[] = {"ofm", "demo", demo, "--version", "1.0", NULL};
+    CHECK_MSG(test_run_cli(demo_argv, sink, NULL) == 0, "ofm demo %s", demo);
 
     ofm_error err;
     ofm_c3d *c = NULL;
@@ -113,10 +117,9 @@ int main(void)
     snprintf(csv, sizeof csv, "%s/cycles.csv", tmp);
     snprintf(disc, sizeof disc, "%s/discrete.csv", tmp);
     snprintf(path, sizeof path, "%s/cycles.json", tmp);
-    snprintf(cmd, sizeof cmd,
-             "'%s' cycles '%s' -o '%s' --discrete '%s' --json > '%s' 2>/dev/null",
-             cli, walk, csv, disc, path);
-    CHECK_MSG(system(cmd) == 0, "%s", cmd);
+    const char *cycles_argv[] = {"ofm", "cycles", walk, "-o", csv, "--discrete", disc,
+                                 "--json", NULL};
+    CHECK_MSG(test_run_cli(cycles_argv, path, sink) == 0, "ofm cycles %s > %s", walk, path);
 
     /* every row against the resampling above */
     char *text = test_read_file(csv, NULL);
@@ -244,9 +247,8 @@ int main(void)
 
     /* norms build: the band is the mean over both sides' cycles */
     snprintf(path, sizeof path, "%s/band.csv", tmp);
-    snprintf(cmd, sizeof cmd, "'%s' norms build '%s' -o '%s' 2>/dev/null",
-             cli, walk, path);
-    CHECK_MSG(system(cmd) == 0, "%s", cmd);
+    const char *norms_argv[] = {"ofm", "norms", "build", walk, "-o", path, NULL};
+    CHECK_MSG(test_run_cli(norms_argv, NULL, sink) == 0, "ofm norms build %s", walk);
     ofm_band *band = NULL;
     CHECK(ofm_band_read(path, &band, &err) == 0);
     if (band) {
@@ -350,23 +352,23 @@ int main(void)
     CHECK(strstr(err.msg, "no OFM curves") != NULL);
 
     /* -o - writes the same table to standard output */
-    snprintf(cmd, sizeof cmd, "'%s' cycles '%s' -o - > '%s/stdout.csv' && "
-             "cmp -s '%s/stdout.csv' '%s'", cli, walk, tmp, tmp, csv);
-    CHECK_MSG(run(cmd) == 0, "%s", cmd);
-    snprintf(cmd, sizeof cmd, "'%s' cycles '%s' -o - --json >/dev/null "
-             "2>&1", cli, walk);
-    CHECK(run(cmd) == 2);        /* two tables on one stream */
+    snprintf(path, sizeof path, "%s/stdout.csv", tmp);
+    const char *stdout_argv[] = {"ofm", "cycles", walk, "-o", "-", NULL};
+    CHECK_MSG(test_run_cli(stdout_argv, path, NULL) == 0 && same_bytes(path, csv),
+              "ofm cycles %s -o - > %s: not the same bytes as %s", walk, path, csv);
+    const char *two_argv[] = {"ofm", "cycles", walk, "-o", "-", "--json", NULL};
+    CHECK(test_run_cli(two_argv, sink, sink) == 2); /* two tables on one stream */
 
     /* --points and bad arguments */
-    snprintf(cmd, sizeof cmd, "'%s' cycles '%s' -o '%s/c2.csv' --points 1 "
-             "2>/dev/null", cli, walk, tmp);
-    CHECK(run(cmd) == 2);
-    snprintf(cmd, sizeof cmd, "'%s' cycles '%s' -o '%s' 2>/dev/null", cli,
-             walk, walk);
-    CHECK(run(cmd) == 2);        /* the input as output */
-    snprintf(cmd, sizeof cmd, "'%s' cycles '%s/demo/static.c3d' -o "
-             "'%s/c3.csv' 2>/dev/null", cli, tmp, tmp);
-    CHECK(run(cmd) == 5);        /* no OFM channels */
+    snprintf(path, sizeof path, "%s/c2.csv", tmp);
+    const char *points_argv[] = {"ofm", "cycles", walk, "-o", path, "--points", "1", NULL};
+    CHECK(test_run_cli(points_argv, NULL, sink) == 2);
+    const char *self_argv[] = {"ofm", "cycles", walk, "-o", walk, NULL};
+    CHECK(test_run_cli(self_argv, NULL, sink) == 2); /* the input as output */
+    snprintf(path, sizeof path, "%s/demo/static.c3d", tmp);
+    snprintf(csv, sizeof csv, "%s/c3.csv", tmp);
+    const char *static_argv[] = {"ofm", "cycles", path, "-o", csv, NULL};
+    CHECK(test_run_cli(static_argv, NULL, sink) == 5); /* no OFM channels */
 
     ofm_c3d_free(c);
     return test_finish();

@@ -1,5 +1,6 @@
 /* test_platform.c — src/platform/: glob, temporary files + replace, file
- * kinds, folders, threads, UTF-8 names. Portable: runs on Linux and, cross
+ * kinds, folders, threads, UTF-8 names, running a program with its output
+ * redirected. Portable: runs on Linux and, cross
  * built, under Wine. */
 #include "platform/platform.h"
 #include "util/outfile.h"
@@ -185,8 +186,51 @@ static void test_threads(void)
     CHECK(b >= a);
 }
 
-int main(void)
+/* plat_run and plat_run_redirect, with this program as the child: its
+ * "--child-output" mode writes one line to each stream and exits 3. */
+static void test_run_programs(void)
 {
+    const char *bd = getenv("OFM_BUILD_DIR");
+    char self[4096], want[4200], out[4200], err[4200];
+    snprintf(want, sizeof want, "%s/tests/test_platform", bd ? bd : ".");
+    if (!bd || !plat_find_program(want, self, sizeof self)) {
+        printf("programs: skipped (OFM_BUILD_DIR/tests/test_platform not found)\n");
+        return;
+    }
+    snprintf(out, sizeof out, "%s/child.out", test_tmpdir());
+    snprintf(err, sizeof err, "%s/child.err", test_tmpdir());
+    const char *argv[] = {"test_platform", "--child-output", NULL};
+    int status = -1;
+    CHECK(plat_run_redirect(self, argv, out, err, &status) == 0 && status == 3);
+    char *o = test_read_file(out, NULL), *e = test_read_file(err, NULL);
+    CHECK_MSG(o && strcmp(o, "to stdout\n") == 0, "stdout: '%s'", o ? o : "(none)");
+    CHECK_MSG(e && strcmp(e, "to stderr\n") == 0, "stderr: '%s'", e ? e : "(none)");
+    free(o);
+    free(e);
+    status = -1;   /* one file for both, as "> f 2>&1" */
+    CHECK(plat_run_redirect(self, argv, out, out, &status) == 0 && status == 3);
+    o = test_read_file(out, NULL);
+    CHECK_MSG(o && strcmp(o, "to stdout\nto stderr\n") == 0, "both: '%s'", o ? o : "(none)");
+    free(o);
+    status = -1;   /* plat_run: standard error inherited */
+    CHECK(plat_run(self, argv, out, &status) == 0 && status == 3);
+    o = test_read_file(out, NULL);
+    CHECK(o && strcmp(o, "to stdout\n") == 0);
+    free(o);
+    snprintf(want, sizeof want, "%s/no-such-program", test_tmpdir());
+    CHECK(plat_run(want, argv, NULL, &status) == -1);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc == 2 && strcmp(argv[1], "--child-output") == 0) {
+        plat_stdio_binary(); /* "\n" as written, as ofm does */
+        fputs("to stdout\n", stdout);
+        fflush(stdout);
+        fputs("to stderr\n", stderr);
+        return 3;
+    }
+    test_run_programs();
     test_glob();
     char root[4096];
     snprintf(root, sizeof root, "%s/platform", test_tmpdir());

@@ -16,12 +16,12 @@
 #include "ofm/synth.h"
 #include "robust_util.h"
 #include "testutil.h"
+#include "platform/platform.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 
 static const char *const clusters[3][4] = {
     {"ANK", "HFB", "TUB", "SHN"},
@@ -337,32 +337,32 @@ static void check_trial(const char *what, const ofm_trial *dyn,
     ofm_trial_free(t);
 }
 
-/* Run `ofm ARGS 2> err` in the temporary folder: the exit status, and
- * the standard error in buf. -1 when OFM_CLI is not set. */
-static int run_cli(const char *args, char *buf, size_t size)
+/* Run `ofm ARGV 2> err` (stdout to the file out when not NULL): the exit
+ * status, and the standard error in buf. -1 when OFM_CLI is not set. */
+static int run_cli(const char *const *argv, const char *out, char *buf, size_t size)
 {
-    const char *cli = getenv("OFM_CLI");
-    if (!cli)
-        return -1;
-    char cmd[4096], err[512];
+    char err[512];
     snprintf(err, sizeof err, "%s/err.txt", test_tmpdir());
-    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s 2> '%s'", test_tmpdir(),
-             cli, args, err);
-    int st = system(cmd);
+    int st = test_run_cli(argv, out, err);
     char *text = test_read_file(err, NULL);
     snprintf(buf, size, "%s", text ? text : "");
     free(text);
-    return st >= 0 && WIFEXITED(st) ? WEXITSTATUS(st) : -2;
+    return st;
+}
+
+/* The path of name in the temporary folder (one of four rotating buffers). */
+static const char *tmp_path(const char *name)
+{
+    static char buf[4][600];
+    static int next;
+    char *p = buf[next++ % 4];
+    snprintf(p, sizeof buf[0], "%s/%s", test_tmpdir(), name);
+    return p;
 }
 
 static int exists(const char *name)
 {
-    char path[600];
-    snprintf(path, sizeof path, "%s/%s", test_tmpdir(), name);
-    FILE *f = fopen(path, "rb");
-    if (f)
-        fclose(f);
-    return f != NULL;
+    return test_exists(tmp_path(name));
 }
 
 /* The command line: a trial with one heel sample 3 m off warns (naming
@@ -385,13 +385,14 @@ static void check_cli(const ofm_synth *sy)
     ofm_synth s2 = *sy;
     s2.dyn = t;
     CHECK(ofm_synth_write(&s2, path, dpath, &err) == OFM_OK);
-    int rc = run_cli("process --static s.c3d --dynamic d.c3d -o o.c3d", line,
-                     sizeof line);
-    char fr[64];
+    const char *argv1[] = {"ofm", "process", "--static", path, "--dynamic", dpath,
+                           "-o", tmp_path("o.c3d"), NULL};
+    int rc = run_cli(argv1, NULL, line, sizeof line);
+    char fr[64], want[700];
     snprintf(fr, sizeof fr, "in 1 of %zu frames: %ld;", t->nframes,
              t->first_frame + (long)bad);
-    CHECK_MSG(rc == 0 && strstr(line, "warning: d.c3d: marker RHEE departs") &&
-                  strstr(line, fr),
+    snprintf(want, sizeof want, "warning: %s: marker RHEE departs", dpath);
+    CHECK_MSG(rc == 0 && strstr(line, want) && strstr(line, fr),
               "ofm process warns of RHEE (rc %d): %s", rc, line);
     ofm_c3d *o = NULL;
     ofm_quality *q = NULL;
@@ -410,21 +411,21 @@ static void check_cli(const ofm_synth *sy)
     for (size_t i = 0; i < t->nframes * t->nmarkers * 3; i++)
         t->xyz[i] = NAN;
     CHECK(ofm_synth_write(&s2, path, dpath, &err) == OFM_OK);
-    rc = run_cli("process --static s.c3d --dynamic d.c3d -o none.c3d "
-                 "--csv none.csv", line, sizeof line);
+    const char *argv2[] = {"ofm", "process", "--static", path, "--dynamic", dpath,
+                           "-o", tmp_path("none.c3d"), "--csv", tmp_path("none.csv"),
+                           NULL};
+    rc = run_cli(argv2, NULL, line, sizeof line);
     CHECK_MSG(rc == 5 && strstr(line, "no output frame is valid") &&
-                  strstr(line, "d.c3d"),
+                  strstr(line, dpath),
               "ofm process: all invalid -> exit 5 (rc %d): %s", rc, line);
     CHECK(!exists("none.c3d") && !exists("none.csv"));
     /* batch: that trial fails with the reason, nothing written */
-    char cmd[2400];
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s/lab/s' && cp '%s/s.c3d' "
-             "'%s/lab/s/static.c3d' && cp '%s/d.c3d' '%s/lab/s/'",
-             test_tmpdir(), test_tmpdir(), test_tmpdir(), test_tmpdir(),
-             test_tmpdir());
-    CHECK(system(cmd) == 0);
-    rc = run_cli("batch lab > batch.txt", line, sizeof line);
+    CHECK(plat_mkdir_p(tmp_path("lab/s")) == 0 &&
+          test_copy_file(path, tmp_path("lab/s/static.c3d")) == 0 &&
+          test_copy_file(dpath, tmp_path("lab/s/d.c3d")) == 0);
+    const char *argv3[] = {"ofm", "batch", tmp_path("lab"), NULL};
     snprintf(path, sizeof path, "%s/batch.txt", test_tmpdir());
+    rc = run_cli(argv3, path, line, sizeof line);
     char *bt = test_read_file(path, NULL);
     CHECK_MSG(rc == 1 && bt && strstr(bt, "failed 1") &&
                   strstr(bt, "lab/s/d.c3d: ") &&

@@ -13,14 +13,12 @@
  */
 #include "ofm/c3d.h"
 #include "ofm/report.h"
+#include "platform/platform.h"
 #include "testutil.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
 
 static int add_events(ofm_c3d *c, ofm_error *err)
 {
@@ -51,17 +49,10 @@ static int add_events(ofm_c3d *c, ofm_error *err)
     return ofm_c3d_set_strings(c, "SUBJECTS", "NAMES", 1, subj, err) ? -1 : 0;
 }
 
-static int run(const char *cmd)
-{
-    int rc = system(cmd);
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 static int on_path(const char *prog)
 {
-    char cmd[256];
-    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", prog);
-    return run(cmd) == 0;
+    char path[4096];
+    return plat_find_program(prog, path, sizeof path);
 }
 
 int main(void)
@@ -71,9 +62,12 @@ int main(void)
     if (!cli || !src)
         test_skip("OFM_CLI / OFM_SOURCE_DIR not set");
     const char *tmp = test_tmpdir();
-    char cmd[8192], path[1024], walk[1024], band[1024], html[1024];
-    snprintf(cmd, sizeof cmd, "'%s' demo '%s/demo' >/dev/null", cli, tmp);
-    CHECK_MSG(system(cmd) == 0, "%s", cmd);
+    char cmd[8192], path[1024], walk[1024], band[1024], html[1024], sink[1024];
+    char demo[1024], r11[1024];
+    snprintf(sink, sizeof sink, "%s/sink.txt", tmp); /* output not looked at */
+    snprintf(demo, sizeof demo, "%s/demo", tmp);
+    const char *demo_argv[] = {"ofm", "demo", demo, NULL};
+    CHECK_MSG(test_run_cli(demo_argv, sink, NULL) == 0, "ofm demo %s", demo);
 
     ofm_error err;
     ofm_c3d *c = NULL;
@@ -97,13 +91,12 @@ int main(void)
     }
 
     snprintf(band, sizeof band, "%s/band.csv", tmp);
-    snprintf(cmd, sizeof cmd, "'%s' norms build '%s' -o '%s' 2>/dev/null",
-             cli, walk, band);
-    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+    const char *norms_argv[] = {"ofm", "norms", "build", walk, "-o", band, NULL};
+    CHECK_MSG(test_run_cli(norms_argv, NULL, sink) == 0, "ofm norms build %s", walk);
     snprintf(html, sizeof html, "%s/report.html", tmp);
-    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s' --norms '%s' --title "
-             "'Test <report>'", cli, walk, html, band);
-    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+    const char *report_argv[] = {"ofm", "report", walk, "-o", html, "--norms", band,
+                                 "--title", "Test <report>", NULL};
+    CHECK_MSG(test_run_cli(report_argv, NULL, NULL) == 0, "ofm report %s -o %s", walk, html);
 
     char *text = test_read_file(html, NULL);
     CHECK(text != NULL);
@@ -139,26 +132,32 @@ int main(void)
 
     /* a v1.0 band under v1.1 trials: refused, or drawn with a warning */
     snprintf(path, sizeof path, "%s/walk11.c3d", tmp);
-    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s/r11.html' --norms '%s' "
-             "2>/dev/null", cli, path, tmp, band);
-    CHECK(run(cmd) == 2);
-    snprintf(cmd, sizeof cmd, "%s/r11.html", tmp);
-    CHECK(access(cmd, F_OK) != 0);
-    snprintf(cmd, sizeof cmd, "'%s' report '%s' -o '%s/r11.html' --norms '%s' "
-             "--allow-version-mismatch 2>/dev/null", cli, path, tmp, band);
-    CHECK(run(cmd) == 0);
-    snprintf(cmd, sizeof cmd, "%s/r11.html", tmp);
-    text = test_read_file(cmd, NULL);
+    snprintf(r11, sizeof r11, "%s/r11.html", tmp);
+    const char *r11_argv[] = {"ofm", "report", path, "-o", r11, "--norms", band, NULL, NULL};
+    CHECK(test_run_cli(r11_argv, NULL, sink) == 2);
+    CHECK(!test_exists(r11));
+    r11_argv[7] = "--allow-version-mismatch";
+    CHECK(test_run_cli(r11_argv, NULL, sink) == 0);
+    text = test_read_file(r11, NULL);
     CHECK(text && strstr(text, "class=\"warn\"") &&
           strstr(text, "is of model v1.0, the trials are v1.1"));
     free(text);
 
     /* ofm batch --report: one report.html per session beside its outputs */
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s/lab/s1' && cp '%s/demo/static.c3d' "
-             "'%s/lab/s1/static.c3d' && cp '%s/demo/dynamic.c3d' "
-             "'%s/lab/s1/walk01.c3d' && '%s' batch '%s/lab' --report -q -j 1 "
-             "> '%s/batch.out' 2>&1", tmp, tmp, tmp, tmp, tmp, cli, tmp, tmp);
-    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+    char lab[1024], from[1024], out[1024];
+    snprintf(lab, sizeof lab, "%s/lab", tmp);
+    snprintf(path, sizeof path, "%s/lab/s1", tmp);
+    CHECK_MSG(plat_mkdir_p(path) == 0, "mkdir %s", path);
+    snprintf(from, sizeof from, "%s/demo/static.c3d", tmp);
+    snprintf(path, sizeof path, "%s/lab/s1/static.c3d", tmp);
+    CHECK_MSG(test_copy_file(from, path) == 0, "copy %s", from);
+    snprintf(from, sizeof from, "%s/demo/dynamic.c3d", tmp);
+    snprintf(path, sizeof path, "%s/lab/s1/walk01.c3d", tmp);
+    CHECK_MSG(test_copy_file(from, path) == 0, "copy %s", from);
+    snprintf(out, sizeof out, "%s/batch.out", tmp);
+    const char *batch_argv[] = {"ofm", "batch", lab, "--report", "-q", "-j", "1", NULL};
+    CHECK_MSG(test_run_cli(batch_argv, out, out) == 0, "ofm batch %s --report > %s 2>&1",
+              lab, out);
     snprintf(path, sizeof path, "%s/lab/s1/report.html", tmp);
     text = test_read_file(path, NULL);
     CHECK_MSG(text && strstr(text, "id=\"panel-FFHFA-coronal\"") &&
@@ -179,24 +178,30 @@ int main(void)
                "package chromium)\n");
         return test_finish();
     }
+    /* env -C TMP HOME=TMP timeout 120 chromium ...: Chromium's profile
+     * in the temporary folder, and a bound on its time */
+    char envp[4096], home[1100], shot[1100], url[1100], script[1100];
+    if (!plat_find_program("env", envp, sizeof envp)) {
+        printf("env not found: the rendering check is skipped (coreutils)\n");
+        return test_finish();
+    }
     snprintf(path, sizeof path, "%s/report.png", tmp);
-    struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    snprintf(cmd, sizeof cmd,
-             "cd '%s' && HOME='%s' timeout 120 %s --headless --no-sandbox "
-             "--disable-gpu --hide-scrollbars --screenshot='%s' "
-             "--window-size=1200,1800 'file://%s' >/dev/null 2>&1",
-             tmp, tmp, chrome, path, html);
-    int rc = run(cmd);
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    printf("chromium screenshot: %.1f s\n",
-           (double)(t1.tv_sec - t0.tv_sec) +
-               (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9);
-    CHECK_MSG(rc == 0 && access(path, F_OK) == 0, "%s -> %d", cmd, rc);
-    snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s/tests/png_ink.py' '%s' > "
-             "'%s/ink.txt'", src, path, tmp);
-    CHECK_MSG(run(cmd) == 0, "%s", cmd);
+    snprintf(home, sizeof home, "HOME=%s", tmp);
+    snprintf(shot, sizeof shot, "--screenshot=%s", path);
+    snprintf(url, sizeof url, "file://%s", html);
+    const char *shot_argv[] = {"env", "-C", tmp, home, "timeout", "120", chrome,
+                               "--headless", "--no-sandbox", "--disable-gpu",
+                               "--hide-scrollbars", shot, "--window-size=1200,1800",
+                               url, NULL};
+    double t0 = plat_now();
+    int rc = test_run(envp, shot_argv, sink, sink);
+    printf("chromium screenshot: %.1f s\n", plat_now() - t0);
+    CHECK_MSG(rc == 0 && test_exists(path), "%s %s -> %d", chrome, shot, rc);
+    snprintf(script, sizeof script, "%s/tests/png_ink.py", src);
     snprintf(cmd, sizeof cmd, "%s/ink.txt", tmp);
+    const char *ink_argv[] = {"python3", script, path, NULL};
+    rc = test_run("/usr/bin/python3", ink_argv, cmd, NULL);
+    CHECK_MSG(rc == 0, "/usr/bin/python3 %s %s > %s -> %d", script, path, cmd, rc);
     text = test_read_file(cmd, NULL);
     long w = 0, h = 0, ink = 0, red = 0, green = 0, gr = 0;
     CHECK(text && sscanf(text, "%ld %ld %ld %ld %ld %ld", &w, &h, &ink, &red,
@@ -213,19 +218,16 @@ int main(void)
     /* printed to PDF: one page per section (header, kinematics, discrete,
      * quality, model) */
     snprintf(path, sizeof path, "%s/report.pdf", tmp);
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    snprintf(cmd, sizeof cmd,
-             "cd '%s' && HOME='%s' timeout 120 %s --headless --no-sandbox "
-             "--disable-gpu --no-pdf-header-footer --print-to-pdf='%s' "
-             "'file://%s' >/dev/null 2>&1", tmp, tmp, chrome, path, html);
-    rc = run(cmd);
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    printf("chromium print to PDF: %.1f s\n",
-           (double)(t1.tv_sec - t0.tv_sec) +
-               (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9);
+    snprintf(shot, sizeof shot, "--print-to-pdf=%s", path);
+    const char *pdf_argv[] = {"env", "-C", tmp, home, "timeout", "120", chrome,
+                              "--headless", "--no-sandbox", "--disable-gpu",
+                              "--no-pdf-header-footer", shot, url, NULL};
+    t0 = plat_now();
+    rc = test_run(envp, pdf_argv, sink, sink);
+    printf("chromium print to PDF: %.1f s\n", plat_now() - t0);
     size_t len = 0;
     text = rc == 0 ? test_read_file(path, &len) : NULL;
-    CHECK_MSG(text != NULL, "%s -> %d", cmd, rc);
+    CHECK_MSG(text != NULL, "%s %s -> %d", chrome, shot, rc);
     size_t pages = 0;
     for (size_t i = 0; text && i + 11 < len; i++)
         if (memcmp(text + i, "/Type /Page", 11) == 0 && text[i + 11] != 's')

@@ -127,3 +127,41 @@ char *test_read_file(const char *path, size_t *len)
         *len = got;
     return b;
 }
+
+int test_write_file(const char *path, const void *data, size_t len)
+{
+    FILE *f = plat_fopen(path, "wb");
+    if (!f)
+        return -1;
+    size_t put = fwrite(data, 1, len, f);
+    return fclose(f) == 0 && put == len ? 0 : -1;
+}
+
+int test_copy_file(const char *from, const char *to)
+{
+    size_t len = 0;
+    char *b = test_read_file(from, &len);
+    int rc = b ? test_write_file(to, b, len) : -1;
+    free(b);
+    return rc;
+}
+
+int test_exists(const char *path)
+{
+    plat_stat st;
+    return plat_stat_path(path, &st) == 0 && st.kind != PLAT_MISSING;
+}
+
+int test_run(const char *path, const char *const *argv, const char *out, const char *err)
+{
+    int status = -1;
+    if (plat_run_redirect(path, argv, out, err, &status) != 0)
+        return -1;
+    return status;
+}
+
+int test_run_cli(const char *const *argv, const char *out, const char *err)
+{
+    const char *cli = getenv("OFM_CLI");
+    return cli && *cli ? test_run(cli, argv, out, err) : -1;
+}

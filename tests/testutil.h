@@ -34,6 +34,20 @@ const char *test_tmpdir(void);
 /* A whole file in a malloc'd buffer with a NUL after its bytes (caller
  * frees); its length in *len when len is not NULL. NULL when unreadable. */
 char *test_read_file(const char *path, size_t *len);
+/* Write len bytes to path (created or truncated); 0 on success. */
+int test_write_file(const char *path, const void *data, size_t len);
+/* Copy the file from to the file to; 0 on success. */
+int test_copy_file(const char *from, const char *to);
+/* 1 when something exists at path. */
+int test_exists(const char *path);
+/* Run the program at path with argv (argv[0] its name, NULL-terminated)
+ * and wait, through the platform module (no shell, so the same on every
+ * OS): standard output to the file out and standard error to the file err
+ * when not NULL (the same path: both to one file, as "> f 2>&1"). The exit
+ * status, or -1 when it could not be run or did not exit normally. */
+int test_run(const char *path, const char *const *argv, const char *out, const char *err);
+/* test_run of the command line under test, $OFM_CLI (-1 when not set). */
+int test_run_cli(const char *const *argv, const char *out, const char *err);
 /* Print the reason and exit 77 (ctest: skipped). */
 _Noreturn void test_skip(const char *why);
 /* Prints "N checks, M failed" and returns the process exit code. */

@@ -3,7 +3,8 @@
 # MinGW-w64 and run under Wine (check.sh's "windows build and tests" stage):
 #   1. cross-build build-win/: ofm.dll + libofm.dll.a, libofm.a, ofm.exe,
 #      the benchmarks and the tests (cmake/mingw-w64.cmake);
-#   2. every C test program under Wine (ctest: CMAKE_CROSSCOMPILING_EMULATOR);
+#   2. every C test program (all of tests/test_*.c) under Wine (ctest:
+#      CMAKE_CROSSCOMPILING_EMULATOR);
 #   3. byte identity with the Linux build (build/ofm, made by check.sh
 #      stage 1): Default v1.0 and v1.1 (C3D and CSV) and the demo session;
 #   4. the CLI shell tests driving ofm.exe through Wine (OFM_CLI = a
@@ -54,8 +55,19 @@ echo "wine prefix ready ($(( $(date +%s) - t1 )) s)"
 
 echo "-- C tests under Wine"
 t1=$(date +%s)
-ctest --test-dir build-win --output-on-failure -j"$jobs" -R '^test_'
-echo "C tests under Wine: $(( $(date +%s) - t1 )) s"
+# every tests/test_*.c program (all that ctest runs on Linux) is built here
+nsrc=$(ls tests/test_*.c | wc -l)
+nwin=$(ctest --test-dir build-win -N -R '^test_' | sed -n 's/^Total Tests: //p')
+if [ "$nwin" -ne "$nsrc" ]; then
+  echo "windows stage: $nwin of the $nsrc C test programs are built for Windows"; exit 1
+fi
+ctest --test-dir build-win --output-on-failure -j"$jobs" -R '^test_' | tee "$work/ctest.log"
+nskip=$(grep -c '\*\*\*Skipped' "$work/ctest.log" || true)
+if [ "$nskip" -eq 0 ]; then
+  echo "all $nwin C test programs passed under Wine ($(( $(date +%s) - t1 )) s)"
+else
+  echo "$(( nwin - nskip )) of the $nwin C test programs passed under Wine, $nskip skipped ($(( $(date +%s) - t1 )) s)"
+fi
 
 echo "-- byte identity, Linux build/ofm vs Windows ofm.exe under Wine"
 t1=$(date +%s)

@@ -461,8 +461,9 @@ int ofm_cycles_compute_means(ofm_cycles *s, ofm_error *err)
             size_t bad = 0;
             for (size_t p = 0; p < np; p++) {
                 int inv = 0;
+                /* != 0: isnan() is any nonzero (MinGW's gives -1) */
                 for (int comp = 0; comp < 3; comp++)
-                    inv |= isnan(cy->curve[(ch * 3 + (size_t)comp) * np + p]);
+                    inv |= isnan(cy->curve[(ch * 3 + (size_t)comp) * np + p]) != 0;
                 bad += (size_t)inv;
             }
             if (bad) {

@@ -158,6 +158,12 @@ int plat_find_program(const char *prog, char *out, size_t size);
  * normally), or -1 when it could not be started. */
 int plat_run(const char *path, const char *const *argv, const char *out, int *status);
 
+/* plat_run with standard error also redirected: to the file err (created
+ * or truncated) when not NULL; err may equal out, and then both streams
+ * share the one file, as a shell's "> out 2>&1". */
+int plat_run_redirect(const char *path, const char *const *argv, const char *out,
+                      const char *err, int *status);
+
 /* ---- misc ----------------------------------------------------------------- */
 
 /* Seconds on a monotonic clock. */

@@ -447,30 +447,84 @@ int plat_find_program(const char *prog, char *out, size_t size)
 
 int plat_run(const char *path, const char *const *argv, const char *out, int *status)
 {
-    int fd = -1;
-    if (out && (fd = open(out, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666)) < 0)
+    return plat_run_redirect(path, argv, out, NULL, status);
+}
+
+static int open_out(const char *path)
+{
+    return open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+}
+
+int plat_run_redirect(const char *path, const char *const *argv, const char *out,
+                      const char *err, int *status)
+{
+    int fd = -1, efd = -1;
+    if (out && (fd = open_out(out)) < 0)
         return -1;
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0) {
+    int shared = err && out && strcmp(err, out) == 0;
+    if (err && !shared && (efd = open_out(err)) < 0) {
         int e = errno;
         if (fd >= 0)
             close(fd);
         errno = e;
         return -1;
     }
+    if (shared)
+        efd = fd;
+    /* the child reports a failed exec's errno through a pipe closed by a
+     * successful exec, so "could not be started" is -1, not status 127 */
+    int pfd[2] = {-1, -1};
+    int e = 0;
+    if (pipe(pfd) != 0 || fcntl(pfd[0], F_SETFD, FD_CLOEXEC) != 0 ||
+        fcntl(pfd[1], F_SETFD, FD_CLOEXEC) != 0)
+        e = errno;
+    pid_t pid = -1;
+    if (!e) {
+        fflush(NULL);
+        pid = fork();
+        if (pid < 0)
+            e = errno;
+    }
     if (pid == 0) {
-        if (fd >= 0 && dup2(fd, 1) < 0)
-            _exit(127);
-        execv(path, (char *const *)argv);
+        int ce = 0;
+        if ((fd >= 0 && dup2(fd, 1) < 0) || (efd >= 0 && dup2(efd, 2) < 0))
+            ce = errno;
+        else {
+            execv(path, (char *const *)argv);
+            ce = errno;
+        }
+        ssize_t w = write(pfd[1], &ce, sizeof ce);
+        (void)w;
         _exit(127);
     }
     if (fd >= 0)
         close(fd);
+    if (efd >= 0 && !shared)
+        close(efd);
+    if (pfd[1] >= 0)
+        close(pfd[1]);
+    int ce = 0;
+    if (pid > 0) {
+        ssize_t r;
+        while ((r = read(pfd[0], &ce, sizeof ce)) < 0 && errno == EINTR)
+            ;
+        if (r != (ssize_t)sizeof ce)
+            ce = 0;
+    }
+    if (pfd[0] >= 0)
+        close(pfd[0]);
+    if (pid < 0) {
+        errno = e;
+        return -1;
+    }
     int st = 0;
     while (waitpid(pid, &st, 0) < 0) {
         if (errno != EINTR)
             return -1;
+    }
+    if (ce) {
+        errno = ce;
+        return -1;
     }
     *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     return 0;

@@ -704,6 +704,24 @@ static int quote_arg(wchar_t *w, int len, int cap, const wchar_t *arg)
 
 int plat_run(const char *path, const char *const *argv, const char *out, int *status)
 {
+    return plat_run_redirect(path, argv, out, NULL, status);
+}
+
+/* A file for a child's output: created or truncated, inheritable. */
+static HANDLE open_out(const char *path)
+{
+    wchar_t *w = widen(path);
+    SECURITY_ATTRIBUTES sa = {sizeof sa, NULL, TRUE}; /* inherited */
+    HANDLE h = w ? CreateFileW(w, GENERIC_WRITE, FILE_SHARE_READ | FILE_SHARE_WRITE, &sa,
+                               CREATE_ALWAYS, FILE_ATTRIBUTE_NORMAL, NULL)
+                 : INVALID_HANDLE_VALUE;
+    free(w);
+    return h;
+}
+
+int plat_run_redirect(const char *path, const char *const *argv, const char *out,
+                      const char *err, int *status)
+{
     enum { CAP = 32767 };
     wchar_t *cmd = malloc(CAP * sizeof *cmd), *wpath = widen(path);
     int len = 0;
@@ -725,46 +743,55 @@ int plat_run(const char *path, const char *const *argv, const char *out, int *st
         return -1;
     }
     cmd[len] = L'\0';
-    HANDLE fh = INVALID_HANDLE_VALUE;
-    if (out) {
-        wchar_t *wo = widen(out);
-        SECURITY_ATTRIBUTES sa = {sizeof sa, NULL, TRUE}; /* inherited */
-        if (wo)
-            fh = CreateFileW(wo, GENERIC_WRITE, FILE_SHARE_READ, &sa, CREATE_ALWAYS,
-                             FILE_ATTRIBUTE_NORMAL, NULL);
-        free(wo);
-        if (fh == INVALID_HANDLE_VALUE) {
-            free(cmd);
-            free(wpath);
-            return fail_win();
-        }
+    int shared = err && out && strcmp(err, out) == 0;
+    HANDLE fh = out ? open_out(out) : INVALID_HANDLE_VALUE;
+    HANDLE eh = err && !shared ? open_out(err) : shared ? fh : INVALID_HANDLE_VALUE;
+    if ((out && fh == INVALID_HANDLE_VALUE) || (err && eh == INVALID_HANDLE_VALUE)) {
+        int e = fail_win();
+        if (fh != INVALID_HANDLE_VALUE)
+            CloseHandle(fh);
+        if (eh != INVALID_HANDLE_VALUE && !shared)
+            CloseHandle(eh);
+        free(cmd);
+        free(wpath);
+        return e;
     }
     fflush(NULL);
     STARTUPINFOW si;
     PROCESS_INFORMATION pi;
     memset(&si, 0, sizeof si);
     si.cb = sizeof si;
-    if (out) {
+    int redirect = out || err;
+    if (redirect) {
         si.dwFlags = STARTF_USESTDHANDLES;
         si.hStdInput = GetStdHandle(STD_INPUT_HANDLE);
-        si.hStdOutput = fh;
-        si.hStdError = GetStdHandle(STD_ERROR_HANDLE);
+        si.hStdOutput = out ? fh : GetStdHandle(STD_OUTPUT_HANDLE);
+        si.hStdError = err ? eh : GetStdHandle(STD_ERROR_HANDLE);
     }
-    BOOL ok = CreateProcessW(wpath, cmd, NULL, NULL, out != NULL, 0, NULL, NULL, &si, &pi);
-    DWORD err = GetLastError();
+    BOOL ok = CreateProcessW(wpath, cmd, NULL, NULL, redirect, 0, NULL, NULL, &si, &pi);
+    DWORD e = GetLastError();
     if (fh != INVALID_HANDLE_VALUE)
         CloseHandle(fh);
+    if (eh != INVALID_HANDLE_VALUE && !shared)
+        CloseHandle(eh);
     free(cmd);
     free(wpath);
     if (!ok) {
-        errno = map_error(err);
+        errno = map_error(e);
         return -1;
     }
-    WaitForSingleObject(pi.hProcess, INFINITE);
+    /* No wait or no exit code (Wine gives no handle for a Unix program it
+     * starts): the outcome is unknown, never success. */
     DWORD code = 0;
-    GetExitCodeProcess(pi.hProcess, &code);
+    int waited = WaitForSingleObject(pi.hProcess, INFINITE) == WAIT_OBJECT_0 &&
+                 GetExitCodeProcess(pi.hProcess, &code);
+    e = GetLastError();
     CloseHandle(pi.hThread);
     CloseHandle(pi.hProcess);
+    if (!waited) {
+        errno = e ? map_error(e) : ECHILD;
+        return -1;
+    }
     *status = code <= 255 ? (int)code : -1;
     return 0;
 }
