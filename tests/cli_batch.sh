@@ -92,8 +92,14 @@ check 'grep -q "processed 4, skipped 6, failed 0" "$T/out2.txt"'
 cmp -s "$T/first.c3d" "$R/s1/walk1.ofm.c3d"; check '[ $? -eq 0 ]'
 
 # on a terminal, the progress bar's last line and the summary agree: done =
-# processed + failed, and the same rate (util-linux script(1) gives a tty)
-if command -v script >/dev/null 2>&1; then
+# processed + failed, and the same rate (util-linux script(1) gives a tty).
+# Not under Wine: there the terminal is Wine's console, which repaints what
+# ofm.exe writes with its own escapes (cursor hiding around every character)
+notty=""
+[ "${OFM_TARGET:-}" = windows ] && notty="the terminal is Wine's console, which rewrites the bytes with its own escapes"
+if [ -n "$notty" ]; then
+  echo "skipped on Windows: the progress bar's last line vs the summary ($notty)"
+elif command -v script >/dev/null 2>&1; then
   rm -f "$R"/*/*.ofm.c3d "$R"/*/*/*/*.ofm.c3d
   script -qec "\"$OFM\" batch \"$R\" -j 2" /dev/null | tr '\r' '\n' >"$T/tty.txt"
   bar=$(grep -a '^\[#' "$T/tty.txt" | tail -1)
@@ -211,7 +217,9 @@ check 'grep -q "^  static  .*amb/static1.c3d$" "$T/wplan2.txt"'
 
 # on a terminal the warning is a line of its own above the bar (script(1)
 # gives ofm a pseudo-terminal; bsdutils is essential on Debian)
-if command -v script > /dev/null 2>&1; then
+if [ -n "$notty" ]; then
+  echo "skipped on Windows: the warning above the bar on a terminal ($notty)"
+elif command -v script > /dev/null 2>&1; then
   rm -f "$W"/skipwalk/*.ofm.c3d
   script -qc "'$OFM' batch '$W/skipwalk' -j 1" /dev/null > "$T/wtty.txt" 2>&1
   check 'grep -q "warning .*skipwalk/w.c3d: walking trial: right foot skipped, it lacks RHEE" "$T/wtty.txt"'

@@ -19,11 +19,11 @@ rm -f "$T"/in/*_8M.c3d "$T"/in/*_64M.c3d "$T"/in/*_60M.c3d
 for f in "$T"/in/*.c3d; do
   b=$(basename "$f" .c3d)
   timeout 20 "$OFM" c3d info "$f" >"$T/out/$b.txt" 2>"$T/out/$b.err"
-  rc=$?; check "[ $rc -eq 0 ]"
+  rc=$?; check "[ $rc -eq 0 ]"; [ $rc -eq 0 ] || echo "  c3d info $b.c3d: $(head -c 300 "$T/out/$b.err")"
   timeout 20 "$OFM" c3d export "$f" -o "$T/out/$b.csv" 2>>"$T/out/$b.err"
-  rc=$?; check "[ $rc -eq 0 ]"
+  rc=$?; check "[ $rc -eq 0 ]"; [ $rc -eq 0 ] || echo "  c3d export $b.c3d: $(head -c 300 "$T/out/$b.err")"
   timeout 20 "$OFM" c3d copy "$f" "$T/out/$b.c3d" 2>>"$T/out/$b.err"
-  rc=$?; check "[ $rc -eq 0 ]"
+  rc=$?; check "[ $rc -eq 0 ]"; [ $rc -eq 0 ] || echo "  c3d copy $b.c3d: $(head -c 300 "$T/out/$b.err")"
   # no control characters but newlines in what the terminal sees
   check "! LC_ALL=C grep -q \$'[\\x01-\\x09\\x0b-\\x1f\\x7f]' '$T/out/$b.txt' '$T/out/$b.err'"
 done

@@ -67,11 +67,22 @@ absent x.calib; absent x.c3d; absent x.svg
 ( trap '' XFSZ; ulimit -f 16; exec "$OFM" dynamic "$D" --calib good.calib -o big.c3d --csv big.csv ) >out 2>err
 rc=$?
 [ $rc -eq 3 ] && ok || bad "write over the size limit: exit $rc"
-has err "File too large"
+# the reason: EFBIG's text; ofm.exe under Wine gets the failed write as
+# EINVAL (ulimit -f is POSIX; Windows has no such limit), so there the
+# line need only name the file and give a reason
+reason() {
+    if [ "${OFM_TARGET:-}" = windows ]; then
+        echo "skipped on Windows: 'File too large' (no file-size limit there)"
+        has err "$1: cannot write: "
+    else
+        has err "$1: cannot write: File too large"
+    fi
+}
+reason big.csv
 absent big.c3d "a failed write left its output"; absent big.csv "a failed write left its CSV"
 ( trap '' XFSZ; ulimit -f 16; exec "$OFM" c3d export "$D" -o big2.csv ) >out 2>err
 [ $? -eq 3 ] && ok || bad "c3d export over the size limit"
-has err "File too large"
+reason big2.csv
 
 # ---- a failed run leaves no folder it created --------------------------------------
 mkdir -p empty

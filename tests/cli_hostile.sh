@@ -45,7 +45,7 @@ run_case() {
             fail "$name: exit 0 but $out is missing or unreadable"
         fi
     elif [ $rc -lt 2 ] || [ $rc -gt 6 ]; then
-        fail "$name: exit status $rc is not a documented code (2..6)"
+        fail "$name: exit status $rc is not a documented code (2..6): $(head -c 300 "$name.stderr")"
     else
         # one error line; reader warnings ("ofm process: warning: ...")
         # may precede it
@@ -156,17 +156,37 @@ if [ -x "$maker" ]; then
     defsig=
     env --default-signal=INT true 2>/dev/null && defsig="env --default-signal=INT"
     interrupted=0
-    for run in INT:0.02 INT:0.1 INT:0.2 INT:0.4 TERM:0.05 TERM:0.3; do
+    # Windows has no signals: there ^C typed on the console (script(1) gives
+    # one; Wine's console makes it CTRL_C_EVENT) at the same moments, after
+    # Wine's start-up; interrupted = STATUS_CONTROL_C_EXIT, whose low byte is 58
+    runs="INT:0.02 INT:0.1 INT:0.2 INT:0.4 TERM:0.05 TERM:0.3"
+    if [ "${OFM_TARGET:-}" = windows ]; then
+        echo "skipped on Windows: SIGINT/SIGTERM by kill (no signals there; Ctrl-C on the console at the same moments)"
+        runs="C:0.02 C:0.1 C:0.2 C:0.4 C:0.05 C:0.3"
+        command -v script >/dev/null 2>&1 || { runs=""; echo "skipped: Ctrl-C on the console (needs script(1))"; }
+        t0=$(date +%s%N); "$ofm" --version >/dev/null; startup=$(( ($(date +%s%N) - t0) / 1000000 ))
+    fi
+    for run in $runs; do
         sig=${run%%:*} delay=${run#*:}
         [ "$sig" = INT ] && [ -z "$defsig" ] && sig=TERM
-        $defsig "$ofm" process --static static.c3d --dynamic long.c3d \
-            -o int_long.c3d >/dev/null 2>&1 &
-        pid=$!
-        sleep "$delay"
-        kill -"$sig" "$pid" 2>/dev/null
-        wait "$pid"
-        rc=$?
-        [ $rc -ge 128 ] && interrupted=$((interrupted + 1))
+        if [ "$sig" = C ]; then
+            rm -f cc.txt
+            ( sleep "$(awk "BEGIN { print $delay + $startup / 1000 }")"; printf '\003'
+              for i in $(seq 1 1000); do grep -q 'exit=' cc.txt 2>/dev/null && break; sleep 0.01; done
+            ) | timeout 60 script -qec "'$ofm' process --static static.c3d --dynamic long.c3d -o int_long.c3d >/dev/null 2>&1; echo exit=\$?" /dev/null > cc.txt
+            rc=$(tr -d '\r' < cc.txt | sed 's/\x1b\[[?0-9;]*[a-zA-Z]//g' | sed -n 's/.*exit=\([0-9]*\).*/\1/p')
+            [ "$rc" = 58 ] && interrupted=$((interrupted + 1))
+            rc=${rc:-none}
+        else
+            $defsig "$ofm" process --static static.c3d --dynamic long.c3d \
+                -o int_long.c3d >/dev/null 2>&1 &
+            pid=$!
+            sleep "$delay"
+            kill -"$sig" "$pid" 2>/dev/null
+            wait "$pid"
+            rc=$?
+            [ $rc -ge 128 ] && interrupted=$((interrupted + 1))
+        fi
         checks=$((checks + 1))
         if [ -e int_long.c3d ]; then
             # finished before the signal: then it must be the whole file
@@ -185,6 +205,7 @@ if [ -x "$maker" ]; then
     # the runs must really have been cut short, or this proves nothing
     checks=$((checks + 1))
     [ $interrupted -ge 3 ] || fail "only $interrupted of 6 runs were interrupted"
+    echo "interrupted $interrupted of 6 runs, nothing partial left"
     rm -f long.c3d ref_long.c3d
 else
     echo "note: $maker not built (OFM_BENCH=OFF): interrupt test not run"

@@ -38,18 +38,28 @@ PY
 lat=$(printf 'caf\351')
 utf=$(printf 'caf\303\251')
 odd=$(printf 'q"b\\\\t\tx')
-for n in "$lat" "$utf" "$odd"; do
+# On Windows a file name is UTF-16: no name is invalid UTF-8 (Wine turns
+# the Latin-1 byte into U+FFFD), and '"' and control characters are not
+# allowed in names. There the UTF-8 name stands in for both.
+if [ "${OFM_TARGET:-}" = windows ]; then
+    echo "skipped on Windows: the Latin-1 and the quote/backslash/tab names (not possible in Windows names; the UTF-8 name is checked)"
+    lat=$utf odd=""
+fi
+names=("$lat" "$utf"); [ -n "$odd" ] && names+=("$odd")
+for n in "${names[@]}"; do
     mkdir -p "$n" && cp d/dynamic-v1.0.c3d "$n/w.c3d" && cp d/static.c3d d/dynamic.c3d "$n/"
 done
 "$OFM" c3d info --json "$lat/w.c3d" >info-lat.json;  parses info-lat.json "'caf\u00e9/w.c3d'"
 "$OFM" c3d info --json "$utf/w.c3d" >info-utf.json;  parses info-utf.json "'caf\u00e9/w.c3d'"
+if [ -n "$odd" ]; then
 "$OFM" c3d info --json "$odd/w.c3d" >info-odd.json;  parses info-odd.json "'q\"b\\\\\\\\t\tx/w.c3d'"
+fi
 "$OFM" compare --json "$lat/w.c3d" "$utf/w.c3d" >cmp.json; parses cmp.json "'caf\u00e9/w.c3d'"
 # validate: the Latin-1 subject fails (no Vicon reference); its name and its
 # error are in the JSON
 "$OFM" validate --json "$lat" >val.json 2>/dev/null; [ $? -eq 3 ] && ok || bad "validate exit"
 parses val.json "'caf\u00e9'"
-mkdir -p tree && ln -s "$T/$lat" "tree/$lat" && ln -s "$T/$odd" "tree/$odd"
+mkdir -p tree && ln -s "$T/$lat" "tree/$lat" && { [ -z "$odd" ] || ln -s "$T/$odd" "tree/$odd"; }
 "$OFM" validate --json tree >val2.json 2>/dev/null
 parses val2.json "'dynamic_processed.c3d: missing'"
 if "$OFM" events --help >/dev/null 2>&1; then

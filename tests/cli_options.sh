@@ -99,19 +99,19 @@ run 0 "$OFM" demo dboth --model BOTH --cycles 1
 # ---- case-insensitive enumerations (docs/settings.md) ---------------------------
 run 0 "$OFM" static "$S" -o hf.l --hindfoot-flat L
 run 0 "$OFM" static "$S" -o hf.left --hindfoot-flat Left;  same hf.l hf.left "--hindfoot-flat Left"
-run 0 "$OFM" static "$S" -o hf.L --hindfoot-flat=LEFT;     same hf.l hf.L "--hindfoot-flat=LEFT"
+run 0 "$OFM" static "$S" -o hf.up --hindfoot-flat=LEFT;    same hf.l hf.up "--hindfoot-flat=LEFT"
 has hf.l "settings.LHindFootFlat = 1"; has hf.l "settings.RHindFootFlat = 0"
 differ hf.l c.ref "--hindfoot-flat L changed nothing"
 run 0 "$OFM" static "$S" -o ff.both --use-floor-ff both
-run 0 "$OFM" static "$S" -o ff.BOTH --use-floor-ff BOTH;   same ff.both ff.BOTH "--use-floor-ff BOTH"
+run 0 "$OFM" static "$S" -o ff.up --use-floor-ff BOTH;     same ff.both ff.up "--use-floor-ff BOTH"
 has ff.both "settings.RUseFloorFF = 1"
 run 0 "$OFM" static "$S" -o ff.None --use-floor-ff None;   same c.ref ff.None "--use-floor-ff None"
 run 2 "$OFM" static "$S" -o hx --hindfoot-flat lft;        has err "'lft' is not L, R, both or none"
 run 0 "$OFM" plot w.c3d -o side1.svg --side l
 run 0 "$OFM" plot w.c3d -o side2.svg --side LEFT;          same side1.svg side2.svg "plot --side LEFT"
 run 0 "$OFM" demo dx --direction -y --cycles 1 --model 1.0
-run 0 "$OFM" demo dX --direction -Y --cycles 1 --model 1.0
-same dx/dynamic.c3d dX/dynamic.c3d "demo --direction -y"
+run 0 "$OFM" demo dY --direction -Y --cycles 1 --model 1.0
+same dx/dynamic.c3d dY/dynamic.c3d "demo --direction -y"
 differ dx/dynamic.c3d d/dynamic.c3d "--direction -y changed nothing"
 
 # ---- bundled short flags and -jN -----------------------------------------------

@@ -65,7 +65,13 @@ timeout 10 "$OFM" c3d export "$T/small.c3d" -o "$T/link-to-fifo" 2>"$T/err"
 check '[ $? -eq 2 ] && [ -L "$T/link-to-fifo" ] && [ -p "$T/fifo" ]'
 # a socket
 /usr/bin/python3 -c 'import socket,sys; socket.socket(socket.AF_UNIX).bind(sys.argv[1])' "$T/sock"
-if [ -S "$T/sock" ]; then
+if [ -S "$T/sock" ] && [ "${OFM_TARGET:-}" = windows ]; then
+  # a Unix socket is no Windows file: Wine cannot examine it (exit 3, "cannot
+  # examine"); refused all the same, the socket left alone
+  echo "skipped on Windows: exit 2 for a socket (Wine cannot examine one: exit 3)"
+  "$OFM" c3d copy "$T/small.c3d" "$T/sock" 2>"$T/err"
+  check '[ $? -eq 3 ] && [ -S "$T/sock" ] && grep -q "$T/sock" "$T/err"'
+elif [ -S "$T/sock" ]; then
   "$OFM" c3d copy "$T/small.c3d" "$T/sock" 2>"$T/err"
   check '[ $? -eq 2 ] && [ -S "$T/sock" ] && grep -q "$T/sock" "$T/err"'
 fi
@@ -134,7 +140,35 @@ check '[ -z "$(find "$T/farm" -name "*.tmp-*")" ]'
 # 50 points x 60000 frames (48 MB): the export takes seconds, so the signal
 # lands while the temporary file is being written.
 make_c3d "$T/big.c3d" 50 60000
-for sig in INT TERM; do
+# Windows has no signals: Ctrl-C (and Ctrl-Break, console close) reach a
+# console program as events. Under Wine, ^C typed on the terminal (script(1)
+# gives one; Wine's console turns it into CTRL_C_EVENT) is the user's Ctrl-C.
+sigs="INT TERM"
+if [ "${OFM_TARGET:-}" = windows ]; then
+  sigs=""
+  echo "skipped on Windows: SIGINT/SIGTERM by kill (no signals there; Ctrl-C on the console instead)"
+  if command -v script >/dev/null 2>&1; then
+    echo old > "$T/big.csv"
+    ( for i in $(seq 1 1000); do   # up to 10 s for the temporary file
+        ls "$T" | grep -q '^big\.csv\.tmp' && break; sleep 0.01
+      done
+      ls "$T" | grep -q '^big\.csv\.tmp' && echo seen > "$T/seen"
+      date +%s%N > "$T/t0"; printf '\003'
+      for i in $(seq 1 1000); do grep -q 'exit=' "$T/cc.txt" 2>/dev/null && break; sleep 0.01; done
+    ) | timeout 60 script -qec "'$OFM' c3d export '$T/big.c3d' -o '$T/big.csv'; echo exit=\$?" /dev/null > "$T/cc.txt"
+    ms=$(( ($(date +%s%N) - $(cat "$T/t0")) / 1000000 ))
+    rc=$(tr -d '\r' < "$T/cc.txt" | sed 's/\x1b\[[?0-9;]*[a-zA-Z]//g' | sed -n 's/.*exit=\([0-9]*\).*/\1/p')
+    check '[ -f "$T/seen" ]'
+    # STATUS_CONTROL_C_EXIT (0xC000013A): the shell sees its low byte, 58
+    check '[ "$rc" = 58 ]'
+    check '[ "$(cat "$T/big.csv")" = old ]'
+    check '[ -z "$(ls "$T" | grep "^big\.csv\.tmp")" ]'
+    echo "Ctrl-C on the console: exit $rc, within ${ms} ms"
+  else
+    echo "skipped: Ctrl-C on the console (needs script(1), util-linux)"
+  fi
+fi
+for sig in $sigs; do
   echo old > "$T/big.csv"
   # (a background job of a script starts with SIGINT ignored: undo that)
   /usr/bin/python3 -c 'import os, signal, sys

@@ -85,12 +85,25 @@ else
   echo "FAIL: ofm process --version 1.1"; fail=1
 fi
 
-if command -v rsvg-convert >/dev/null; then
+if [ "${OFM_TARGET:-}" = windows ]; then
+  # ofm.exe looks for rsvg-convert.exe on the Windows PATH, which has none
+  # here. Wine can start the Linux rsvg-convert, but gives no process handle
+  # (no wait, no exit status): ofm.exe must say it cannot run it, never take
+  # that for success. /bin/true named rsvg-convert.exe stands in.
+  echo "skipped on Windows: the PNG made by rsvg-convert (no rsvg-convert.exe here; the Linux one cannot be waited for under Wine)"
+  mkdir "$T/fakebin" && ln -s /bin/true "$T/fakebin/rsvg-convert.exe"
+  WINEPATH="Z:$(echo "$T/fakebin" | tr / '\\')" "$OFM" plot "$P" -o "$T/h.png" 2>"$T/err3"; rc=$?
+  check '[ $rc -eq 3 ] && grep -q "cannot run .*rsvg-convert" "$T/err3" && [ ! -e "$T/h.png" ]'
+  rm -rf "$T/fakebin"
+  nopath=""
+elif command -v rsvg-convert >/dev/null; then
   "$OFM" plot "$P" -o "$T/f.png"; check '[ $? -eq 0 ]'
   check '[ "$(head -c 8 "$T/f.png" | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]'
 fi
-# PNG without rsvg-convert on PATH: clear usage error, no file
-(cd "$T" && PATH=/nonexistent "$OFM" plot "$P" -o "$T/g.png" 2>"$T/err2"); check '[ $? -eq 2 ]'
+# PNG without rsvg-convert on PATH: clear usage error, no file (ofm.exe
+# under Wine sees the Windows PATH, not this one)
+[ "${OFM_TARGET:-}" = windows ] || nopath=/nonexistent
+(cd "$T" && PATH=${nopath:-$PATH} "$OFM" plot "$P" -o "$T/g.png" 2>"$T/err2"); check '[ $? -eq 2 ]'
 check 'grep -q "rsvg-convert" "$T/err2"'
 check '[ ! -e "$T/g.png" ]'
 check '[ -z "$(ls "$T" | grep tmp)" ]'          # no temporary files left

@@ -42,9 +42,15 @@ ln -s "$T/does-not-exist" "$T/gaps/Gone"
 echo "extra" >"$T/gaps/README.txt"
 "$OFM" validate "$T/gaps" >"$T/o7" 2>"$T/e7"; check '[ $? -eq 3 ]'
 check 'grep -q "gaps/NoRef/dynamic_processed.c3d: missing" "$T/e7"'
-check 'grep -q "gaps/Gone: dangling link" "$T/e7"'
 check 'grep -q "gaps/Empty: not a subject folder" "$T/e7"'
-check 'grep -q "2 FAILED" "$T/o7"'
+if [ "${OFM_TARGET:-}" = windows ]; then
+  # Wine leaves a dangling Unix symlink out of a folder listing
+  echo "skipped on Windows: the dangling link (Wine does not list a dangling Unix symlink)"
+  check 'grep -q "1 FAILED" "$T/o7"'
+else
+  check 'grep -q "gaps/Gone: dangling link" "$T/e7"'
+  check 'grep -q "2 FAILED" "$T/o7"'
+fi
 "$OFM" validate "$T/gaps/NoRef" >/dev/null 2>"$T/e8"; check '[ $? -eq 3 ]'
 check 'grep -q "NoRef/dynamic_processed.c3d: missing" "$T/e8"'
 if [ "$(id -u)" -ne 0 ]; then   # root reads every folder

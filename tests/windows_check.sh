@@ -7,9 +7,15 @@
 #      CMAKE_CROSSCOMPILING_EMULATOR);
 #   3. byte identity with the Linux build (build/ofm, made by check.sh
 #      stage 1): Default v1.0 and v1.1 (C3D and CSV) and the demo session;
-#   4. the CLI shell tests driving ofm.exe through Wine (OFM_CLI = a
-#      wrapper): UTF-8 session folder in every command, output safety,
-#      and the command tests that do not need POSIX-only tools.
+#   4. every CLI shell test (tests/cli_*.sh) driving ofm.exe through Wine
+#      (OFM_CLI = a wrapper, OFM_TARGET=windows). A check that is POSIX by
+#      nature prints "skipped on Windows: <reason>" and the rest runs:
+#      kill -INT/-TERM (no signals on Windows: Ctrl-C typed on the console
+#      instead, cli_outsafe and cli_hostile), ulimit -f, Latin-1 and '"'/tab
+#      file names (UTF-16 names), a dangling Unix symlink and a Unix socket
+#      (Wine does not list / cannot examine them), the progress bar on a
+#      terminal (Wine's console repaints it), the PNG of rsvg-convert (none
+#      for Windows here; Wine starts the Linux one without a process handle).
 # Skipped, with a message, when x86_64-w64-mingw32-gcc or Wine is absent.
 # The Wine prefix is a temporary folder, removed at the end.
 set -euo pipefail
@@ -51,6 +57,10 @@ echo "built: ofm.exe ofm.dll libofm.dll.a libofm.a, $(ls build-win/bench/*.exe |
 run() { "$root/cmake/wine-run.sh" "$root/build-win/ofm.exe" "$@"; }
 t1=$(date +%s)
 run --version >/dev/null # creates the Wine prefix once, before parallel tests
+# then one wineserver for the rest of the stage (-p: it stays up between
+# programs instead of exiting 3 s after the last one; cleanup kills it)
+WINEPREFIX=$OFM_WINEPREFIX "$(dirname "$wine")/wineserver" -w
+WINEPREFIX=$OFM_WINEPREFIX "$(dirname "$wine")/wineserver" -p
 echo "wine prefix ready ($(( $(date +%s) - t1 )) s)"
 
 echo "-- C tests under Wine"
@@ -112,15 +122,21 @@ exec "$root/cmake/wine-run.sh" "$root/build-win/ofm.exe" "\$@"
 EOF
 chmod +x "$work/ofm-wine"
 fails=0
-for t in ${OFM_WINE_CLI_TESTS:-cli_utf8 cli_model cli_c3d}; do
+all=$(cd tests && ls cli_*.sh | sed 's/\.sh$//')
+for t in ${OFM_WINE_CLI_TESTS:-$all}; do
   s=$(date +%s)
-  if OFM_CLI=$work/ofm-wine OFM_SOURCE_DIR=$root OFM_SHARED=$shared bash "tests/$t.sh" > "$work/$t.log" 2>&1; then
-    echo "passed $t under Wine ($(( $(date +%s) - s )) s)"
+  # OFM_BUILD_DIR: the Linux build's helpers (test_c3d_limits --write,
+  # bench_memory --make) make input files
+  if OFM_TARGET=windows OFM_CLI=$work/ofm-wine OFM_SOURCE_DIR=$root OFM_BUILD_DIR=$root/build \
+     OFM_SHARED=$shared bash "tests/$t.sh" > "$work/$t.log" 2>&1; then
+    nskip=$(grep -c '^skipped on Windows' "$work/$t.log" || true)
+    echo "passed $t under Wine ($(( $(date +%s) - s )) s$([ "$nskip" -gt 0 ] && echo ", $nskip check(s) skipped on Windows"))"
+    grep '^skipped on Windows' "$work/$t.log" | sed 's/^/    /' || true
   else
     rc=$?
     if [ $rc -eq 77 ]; then echo "skipped $t"; else echo "FAILED $t under Wine:"; tail -20 "$work/$t.log"; fails=1; fi
   fi
 done
-echo "CLI tests under Wine: $(( $(date +%s) - t1 )) s"
+echo "CLI tests under Wine: $(echo $all | wc -w) scripts, $(( $(date +%s) - t1 )) s"
 [ $fails -eq 0 ] || exit 1
 echo "windows stage passed in $(( $(date +%s) - t0 )) s"

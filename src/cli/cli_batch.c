@@ -119,11 +119,12 @@ static int cmp_str(const void *a, const void *b)
 
 /* ---- discovery -------------------------------------------------------- */
 
-/* A trial's output path and index, sorted ASCII case-insensitively (a
- * file system that folds case makes trial.ofm.c3d and Trial.ofm.c3d one
- * file). */
+/* A trial's output path, its input path and its index, sorted by the
+ * output ASCII case-insensitively (a file system that folds case makes
+ * trial.ofm.c3d and Trial.ofm.c3d one file), then by the input path: the
+ * order is total, so it is the same whatever qsort the C library has. */
 typedef struct out_ref {
-    const char *out;
+    const char *out, *path;
     size_t i;
 } out_ref;
 
@@ -135,6 +136,12 @@ static int cmp_out_nocase(const void *a, const void *b)
         if (cx != cy || !cx)
             return cx - cy;
     }
+}
+
+static int cmp_out_then_path(const void *a, const void *b)
+{
+    int c = cmp_out_nocase(a, b);
+    return c ? c : strcmp(((const out_ref *)a)->path, ((const out_ref *)b)->path);
 }
 
 static int fail_trial(trial *t, const char *fmt, const char *a, const char *b)
@@ -169,21 +176,20 @@ static int check_output_names(batch *b)
             rc = fail_trial(t, "not processed: its output %s would replace "
                                "an input%s", t->out, "");
         else
-            ref[n++] = (out_ref){t->out, i};
+            ref[n++] = (out_ref){t->out, t->path, i};
     }
-    qsort(ref, n, sizeof *ref, cmp_out_nocase);
-    /* in each run of equal names ref[k - 1] is the one kept so far: the
-     * first in path order */
+    qsort(ref, n, sizeof *ref, cmp_out_then_path);
+    /* each run of equal names starts with the one kept: the first in path
+     * order (with glibc's stable sort and an unstable one, as MinGW's, the
+     * same trial is kept and named) */
+    size_t first = 0;
     for (size_t k = 1; k < n && rc == OFM_OK; k++) {
-        if (cmp_out_nocase(&ref[k - 1], &ref[k]) != 0)
+        if (cmp_out_nocase(&ref[first], &ref[k]) != 0) {
+            first = k;
             continue;
-        trial *kept = &b->trials[ref[k - 1].i], *t = &b->trials[ref[k].i];
-        if (strcmp(t->path, kept->path) < 0) {
-            trial *x = kept;
-            kept = t;
-            t = x;
         }
-        ref[k] = (out_ref){kept->out, (size_t)(kept - b->trials)};
+        const trial *kept = &b->trials[ref[first].i];
+        trial *t = &b->trials[ref[k].i];
         rc = fail_trial(t, "not processed: its output %s is also the output "
                            "of %s (the names differ only in case); rename one "
                            "of them", t->out, kept->path);

@@ -171,6 +171,13 @@ int cli_parse(cli_cmd *c, int argc, char **argv)
                 return rc;
             continue;
         }
+        /* a value given to a flag ("--json=1"): glibc says '?' (below), the
+         * BSD getopt_long of MinGW says ':' */
+        int flag_valued = k == ':' && strncmp(here, "--", 2) == 0 &&
+                          strchr(here, '=') && (optopt >= OPT_BASE || optopt == VAL_HELP);
+        if (flag_valued)
+            return cli_fail(c->name, OFM_EUSAGE, "%.*s takes no value; see ofm %s --help",
+                            (int)strcspn(here, "="), here, c->name);
         if (k == ':') {
             char name[4] = {'-', (char)optopt, 0, 0};
             return cli_fail(c->name, OFM_EUSAGE, "%s needs a value; see ofm %s --help",

@@ -464,9 +464,13 @@ static BOOL WINAPI on_console(DWORD type)
         if (p)
             DeleteFileW(p);
     }
-    /* keep the lock: no rename may start now; the default handler ends
-     * the process (exit status STATUS_CONTROL_C_EXIT) */
-    return FALSE;
+    /* keep the lock: no rename may start now. End here with the status
+     * Windows' default handler gives (STATUS_CONTROL_C_EXIT), but without
+     * its ExitProcess: another thread may hold a stream's lock mid-write,
+     * and exit-time flushing would wait for it (and Wine's default handler
+     * exits with status 0, a success to the caller). */
+    TerminateProcess(GetCurrentProcess(), (UINT)STATUS_CONTROL_C_EXIT);
+    return TRUE;
 }
 
 int plat_signals_install(void)
@@ -488,8 +492,12 @@ FILE *plat_temp_create(const char *target, char *tmp, size_t tmpsize)
         wchar_t *w = widen(tmp);
         if (!w)
             return NULL;
-        /* CREATE_NEW: fails on any existing name, a symlink included */
-        HANDLE h = CreateFileW(w, GENERIC_WRITE, FILE_SHARE_READ, NULL, CREATE_NEW,
+        /* CREATE_NEW: fails on any existing name, a symlink included.
+         * FILE_SHARE_DELETE: the Ctrl-C handler (another thread) can
+         * delete it while this one still writes; without it DeleteFileW
+         * fails on the open file and an interrupted run leaves it behind */
+        HANDLE h = CreateFileW(w, GENERIC_WRITE, FILE_SHARE_READ | FILE_SHARE_DELETE, NULL,
+                               CREATE_NEW,
                                FILE_ATTRIBUTE_NORMAL | FILE_FLAG_OPEN_REPARSE_POINT, NULL);
         if (h == INVALID_HANDLE_VALUE) {
             DWORD e = GetLastError();
