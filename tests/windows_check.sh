@@ -56,11 +56,9 @@ echo "built: ofm.exe ofm.dll libofm.dll.a libofm.a, $(ls build-win/bench/*.exe |
 
 run() { "$root/cmake/wine-run.sh" "$root/build-win/ofm.exe" "$@"; }
 t1=$(date +%s)
+# (no persistent wineserver, -p: the Wine services it keeps up would hold
+# the first test's output pipe open, and ctest would wait for ever)
 run --version >/dev/null # creates the Wine prefix once, before parallel tests
-# then one wineserver for the rest of the stage (-p: it stays up between
-# programs instead of exiting 3 s after the last one; cleanup kills it)
-WINEPREFIX=$OFM_WINEPREFIX "$(dirname "$wine")/wineserver" -w
-WINEPREFIX=$OFM_WINEPREFIX "$(dirname "$wine")/wineserver" -p
 echo "wine prefix ready ($(( $(date +%s) - t1 )) s)"
 
 echo "-- C tests under Wine"
