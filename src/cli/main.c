@@ -56,18 +56,14 @@ int cli_fail(const char *cmd, int code, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    fputs("ofm ", stderr);
-    ofm_text_fputs(cmd, stderr);
-    fputs(": ", stderr);
-    ofm_text_fputs(msg, stderr);
-    fputc('\n', stderr);
+    cli_eprintf("ofm %s: %s\n", cmd, msg);
     return code;
 }
 
 /* Like fprintf(stderr, ...), with every line of the text shown through
- * ofm_text_fputs (newlines kept): warnings and notes quote file names,
- * labels and values from the user's files. A text longer than the buffer
- * is cut. */
+ * ofm_text_escape (newlines kept): warnings and notes quote file names,
+ * labels and values from the user's files. The text goes out in one write
+ * (stderr is unbuffered). A text longer than the buffer is cut. */
 int cli_eprintf(const char *fmt, ...)
 {
     char msg[4096];
@@ -75,13 +71,21 @@ int cli_eprintf(const char *fmt, ...)
     va_start(ap, fmt);
     int n = vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    char out[4 * sizeof msg]; /* an escape is 4 bytes for 1 */
+    size_t len = 0;
     char *line = msg;
-    for (char *nl; (nl = strchr(line, '\n')) != NULL; line = nl + 1) {
-        *nl = '\0';
-        ofm_text_fputs(line, stderr);
-        fputc('\n', stderr);
+    for (char *nl;; line = nl + 1) {
+        nl = strchr(line, '\n');
+        if (nl)
+            *nl = '\0';
+        size_t k = ofm_text_escape(out + len, sizeof out - len, line);
+        len += k < sizeof out - len ? k : strlen(out + len); /* cut */
+        if (!nl)
+            break;
+        if (len + 1 < sizeof out)
+            out[len++] = '\n';
     }
-    ofm_text_fputs(line, stderr);
+    fwrite(out, 1, len, stderr);
     return n;
 }
 

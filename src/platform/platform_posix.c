@@ -12,6 +12,8 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdint.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -515,12 +517,54 @@ int plat_isatty(FILE *f)
     return isatty(fileno(f));
 }
 
+#if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE)
+/* Back the heap from the next 2 MiB boundary on with transparent huge
+ * pages where the system allows them (madvise mode): one fault and one
+ * 2 MiB clear instead of 512 faults of 4 KiB, each of which costs about
+ * 1.5 us on a virtual machine (Default's pair: 1,037 faults -> about 80).
+ * A block that stays allocated and untouched (address space only) fills
+ * the heap up to the boundary, so the run's allocations start on it; one
+ * allocation of HEAP_THP_SPAN, freed at once, grows the heap past it.
+ * Pages never touched cost nothing; RSS counts the touched ones in 2 MiB
+ * steps. */
+#define HEAP_THP_PAGE ((uintptr_t)2 << 20)
+#define HEAP_THP_SPAN ((size_t)8 << 20)
+static void heap_thp(void)
+{
+    /* volatile: an allocation whose pointer is never used may be dropped
+     * by the compiler */
+    void *volatile here = malloc(64);
+    if (!here)
+        return;
+    uintptr_t after = (uintptr_t)here + 80; /* the next chunk's data */
+    uintptr_t start = (after + HEAP_THP_PAGE - 1) & ~(HEAP_THP_PAGE - 1);
+    if (start - after > 4096) {
+        void *volatile hold = malloc((size_t)(start - after) - 16);
+        (void)hold; /* kept for the whole run */
+    }
+    void *volatile grow = malloc(HEAP_THP_SPAN);
+    free(grow);
+    free(here);
+    uintptr_t top = (uintptr_t)sbrk(0);
+    if (top == (uintptr_t)-1)
+        return;
+    uintptr_t end = top & ~(HEAP_THP_PAGE - 1);
+    if (end > start)
+        madvise((void *)start, (size_t)(end - start), MADV_HUGEPAGE);
+}
+#endif
+
 int plat_heap_keep(void)
 {
 #if defined(__GLIBC__)
-    return mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 &&
-           mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1 &&
-           mallopt(M_TOP_PAD, 1 << 20) == 1;
+    int ok = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 &&
+             mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1 &&
+             mallopt(M_TOP_PAD, 1 << 20) == 1;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (ok)
+        heap_thp();
+#endif
+    return ok;
 #else
     return 0;
 #endif

@@ -99,7 +99,15 @@ static int digits_of(double a, int prec, uint64_t *digits, int *exp10)
 
 size_t ofm_fmt_g(char *buf, double v, int prec)
 {
-    if (prec < 1 || prec > 15 || !isfinite(v) || v == 0)
+    if (v == 0 && prec >= 1) { /* "%.*g" of a zero is "0" or "-0" */
+        size_t len = 0;
+        if (signbit(v))
+            buf[len++] = '-';
+        buf[len++] = '0';
+        buf[len] = '\0';
+        return len;
+    }
+    if (prec < 1 || prec > 15 || !isfinite(v))
         return fallback(buf, v, prec);
     double a = fabs(v);
     if (a < 1e-14 || a > 1e22)
@@ -110,10 +118,19 @@ size_t ofm_fmt_g(char *buf, double v, int prec)
         return fallback(buf, v, prec);
 
     /* the digits, two at a time from a table, in 32-bit arithmetic for
-     * the low nine (n < 10^15) */
-    char dig[16];
+     * the low nine (n < 10^15); dig[prec..] stay '0' so that the fixed
+     * 16-byte copies below read only set bytes */
+    char dig[32];
+    memset(dig, '0', sizeof dig);
     int i = prec;
-    uint32_t lo9 = (uint32_t)(n % 1000000000u), hi6 = (uint32_t)(n / 1000000000u);
+    uint32_t lo9, hi6;
+    if (prec <= 9) {
+        lo9 = (uint32_t)n;
+        hi6 = 0;
+    } else {
+        lo9 = (uint32_t)(n % 1000000000u);
+        hi6 = (uint32_t)(n / 1000000000u);
+    }
     for (int k = 0; i >= 2 && k < 4; k++) {
         const char *d2 = DIGITS2 + 2 * (lo9 % 100);
         lo9 /= 100;
@@ -135,42 +152,41 @@ size_t ofm_fmt_g(char *buf, double v, int prec)
     while (nd > 1 && dig[nd - 1] == '0')
         nd--;
 
-    size_t len = 0;
+    /* assembled in out with fixed-size copies (no per-character loop, no
+     * variable-length memcpy call), then OFM_FMT_G_SIZE bytes to buf: the
+     * longest result, "-d.dddddddddddddde-ddd", is 22 bytes */
+    char out[64];
+    char *q = out;
     if (v < 0)
-        buf[len++] = '-';
+        *q++ = '-';
+    size_t len;
     if (e < prec && e >= -4) { /* %f style */
         if (e < 0) {
-            buf[len++] = '0';
-            buf[len++] = '.';
-            for (int i = 0; i < -e - 1; i++)
-                buf[len++] = '0';
-            for (int i = 0; i < nd; i++)
-                buf[len++] = dig[i];
+            memcpy(q, "0.000000", 8); /* "0." and -e-1 zeros (at most 3) */
+            memcpy(q + 1 - e, dig, 16);
+            len = (size_t)(1 - e + nd);
         } else {
-            for (int i = 0; i <= e; i++)
-                buf[len++] = dig[i];
-            if (nd > e + 1) {
-                buf[len++] = '.';
-                for (int i = e + 1; i < nd; i++)
-                    buf[len++] = dig[i];
-            }
+            memcpy(q, dig, 16);      /* the integer digits (and more) */
+            q[e + 1] = '.';
+            memcpy(q + e + 2, dig + e + 1, 16);
+            len = nd > e + 1 ? (size_t)nd + 1 : (size_t)e + 1;
         }
     } else { /* %e style */
-        buf[len++] = dig[0];
-        if (nd > 1) {
-            buf[len++] = '.';
-            for (int i = 1; i < nd; i++)
-                buf[len++] = dig[i];
-        }
-        buf[len++] = 'e';
-        buf[len++] = e < 0 ? '-' : '+';
+        q[0] = dig[0];
+        q[1] = '.';
+        memcpy(q + 2, dig + 1, 16);
+        len = nd > 1 ? (size_t)nd + 1 : 1;
+        q[len++] = 'e';
+        q[len++] = e < 0 ? '-' : '+';
         int x = e < 0 ? -e : e;
         if (x >= 100)
-            buf[len++] = (char)('0' + x / 100);
-        buf[len++] = (char)('0' + x / 10 % 10);
-        buf[len++] = (char)('0' + x % 10);
+            q[len++] = (char)('0' + x / 100);
+        q[len++] = (char)('0' + x / 10 % 10);
+        q[len++] = (char)('0' + x % 10);
     }
-    buf[len] = '\0';
+    len += (size_t)(q - out);
+    out[len] = '\0';
+    memcpy(buf, out, OFM_FMT_G_SIZE);
     return len;
 }
 

@@ -4,6 +4,7 @@
 #include "platform/platform.h"
 
 #include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 
 int outfile_check_target(const char *path, ofm_error *err)
@@ -24,6 +25,7 @@ int outfile_check_target(const char *path, ofm_error *err)
 int outfile_open(outfile *o, const char *path, ofm_error *err)
 {
     o->f = NULL;
+    o->buf = NULL;
     o->path = path;
     o->tmp[0] = '\0';
     if (!path || !*path)
@@ -40,6 +42,14 @@ int outfile_open(outfile *o, const char *path, ofm_error *err)
         return ofm_error_set(err, OFM_EIO, "%s: cannot create a temporary file: %s", path,
                              strerror(e));
     }
+    /* 64 KiB writes instead of stdio's 4 KiB: a 450 KB CSV in 7 system
+     * calls, not 111. glibc ignores the size unless given the buffer; it
+     * is freed once the FILE is closed. Without memory: stdio's own. */
+    o->buf = malloc(OUTFILE_BUFSIZE);
+    if (o->buf && setvbuf(o->f, o->buf, _IOFBF, OUTFILE_BUFSIZE) != 0) {
+        free(o->buf);
+        o->buf = NULL;
+    }
     return OFM_OK;
 }
 
@@ -48,6 +58,8 @@ void outfile_abort(outfile *o)
     if (o->f)
         fclose(o->f);
     o->f = NULL;
+    free(o->buf); /* after the fclose that last used it */
+    o->buf = NULL;
     if (o->tmp[0])
         plat_temp_discard(o->tmp);
     o->tmp[0] = '\0';
@@ -64,6 +76,8 @@ int outfile_commit(outfile *o, ofm_error *err)
         if (!e)
             e = errno;
         o->f = NULL;
+        free(o->buf);
+        o->buf = NULL;
         if (bad) {
             outfile_abort(o);
             return ofm_error_set(err, OFM_EIO, "%s: write error: %s", o->path,

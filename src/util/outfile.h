@@ -15,8 +15,8 @@
  * folder, FIFO, device node or socket (or a symlink to one) is refused
  * with a message naming it, before writing and again before the rename.
  *
- * Owns: the FILE and the temporary name inside an outfile, released by
- * outfile_commit() or outfile_abort().
+ * Owns: the FILE, its buffer and the temporary name inside an outfile,
+ * released by outfile_commit() or outfile_abort().
  */
 #ifndef OFM_OUTFILE_H
 #define OFM_OUTFILE_H
@@ -25,8 +25,12 @@
 
 #include "ofm/error.h"
 
+#define OUTFILE_BUFSIZE ((size_t)1 << 16)
+
 typedef struct outfile {
     FILE *f;          /* the temporary file; NULL once closed */
+    char *buf;        /* f's stdio buffer (OUTFILE_BUFSIZE, owned; freed
+                       * by outfile_commit/outfile_abort after f closes) */
     char tmp[4200];   /* its name; "" when none */
     const char *path; /* the target (borrowed) */
 } outfile;

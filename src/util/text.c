@@ -75,12 +75,16 @@ int ofm_text_is_plain(const char *s)
 
 int ofm_text_fputs(const char *s, FILE *f)
 {
+    /* plain runs in one fwrite each: on an unbuffered stderr every fwrite
+     * is one write(2) */
     for (const unsigned char *p = (const unsigned char *)s; *p;) {
-        size_t n = plain_len(p);
-        if (n) {
-            if (fwrite(p, 1, n, f) != n)
+        size_t run = 0;
+        for (size_t n; p[run] && (n = plain_len(p + run)) != 0;)
+            run += n;
+        if (run) {
+            if (fwrite(p, 1, run, f) != run)
                 return EOF;
-            p += n;
+            p += run;
             continue;
         }
         char esc[4] = {'\\', 'x', hex[*p >> 4], hex[*p & 15]};
