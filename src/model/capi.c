@@ -1,6 +1,7 @@
 /* capi.c — pipeline helpers and flat accessors for bindings (capi.h). */
 #include "ofm/capi.h"
 
+#include "model/model_priv.h"
 #include "util/paths.h"
 
 #include <math.h>
@@ -18,20 +19,17 @@ int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
     ofm_settings_from_c3d(c, &s); /* an absent PROCESSING group is fine */
     if (over)
         ofm_settings_merge(&s, over);
-    ofm_trial *t = NULL;
-    int rc = ofm_trial_from_c3d(c, name, &t, err);
+    int rc = ofm_calibrate_c3d(c, name, &s, out, err); /* errors name the file */
     if (rc != OFM_OK)
         return rc;
-    rc = ofm_calibrate(t, &s, out, err);
-    ofm_trial_free(t);
     /* the subject values every walking trial will need: missing ones fail
      * here, naming the static trial, not later at each walking trial */
-    if (rc == OFM_OK && (rc = ofm_settings_check_subject(&(*out)->settings, err)) != 0) {
+    if ((rc = ofm_settings_check_subject(&(*out)->settings, err)) != 0) {
         ofm_calib_free(*out);
         *out = NULL;
+        if (name && err && err->code != OFM_OK)
+            ofm_error_prefix(err, "%s: ", name);
     }
-    if (rc != OFM_OK && name && err && err->code != OFM_OK)
-        ofm_error_prefix(err, "%s: ", name);
     return rc;
 }
 

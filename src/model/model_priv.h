@@ -16,6 +16,12 @@
  * from the version, per-side flags 0 when unset, angles 0 when unset. */
 void ofm_resolve_settings(ofm_settings *out, const ofm_settings *s);
 
+/* ofm_calibrate() on the static trial c, its markers read straight from
+ * the C3D's samples (through an ofm_trial only for GapFill). Errors name
+ * `name` (may be NULL), as ofm_run_static_c3d() reports them. */
+int ofm_calibrate_c3d(const ofm_c3d *c, const char *name, const ofm_settings *s,
+                      ofm_calib **out, ofm_error *err);
+
 /* CSV of ofm_outputs_write_csv() in parts: the header line, and the rows
  * of frames [i0, i0 + n) of o. 0, or -1 on a write error. */
 int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o);

@@ -169,24 +169,22 @@ static int calibrate_side(ofm_pts *p, ofm_segs *sg, int side,
     return ofm_calib_set_value(cal, name, cal->foot_length[side], err);
 }
 
-static int calibrate_v10(const ofm_trial *stat, const ofm_settings *s,
-                         ofm_calib *cal, ofm_error *err)
+/* The calibration from the static trial's markers p (the caller's; the
+ * virtual points made on the way are added to it). */
+static int calibrate_v10(ofm_pts *p, const ofm_settings *s, ofm_calib *cal,
+                         ofm_error *err)
 {
-    ofm_pts p;
     ofm_segs sg;
     int rc = OFM_OK, present = 0;
     char missing[2][512] = {"", ""};
-    ofm_pts_init(&p, stat->nframes);
-    ofm_segs_init(&sg, stat->nframes);
-    if ((rc = ofm_pts_load_trial(&p, stat, err)))
-        goto done;
+    ofm_segs_init(&sg, p->nframes);
     for (int side = 0; side < 2; side++) {
-        if (!ofm_side_has(&p, side, ofm_v10_static_markers, missing[side],
+        if (!ofm_side_has(p, side, ofm_v10_static_markers, missing[side],
                           sizeof missing[side]) ||
-            !ofm_side_seen(&p, side, ofm_v10_static_markers, missing[side],
+            !ofm_side_seen(p, side, ofm_v10_static_markers, missing[side],
                            sizeof missing[side]))
             continue; /* that side is not in this trial */
-        if ((rc = calibrate_side(&p, &sg, side, s, cal, err)))
+        if ((rc = calibrate_side(p, &sg, side, s, cal, err)))
             goto done;
         cal->side_present[side] = 1;
         present++;
@@ -211,21 +209,17 @@ static int calibrate_v10(const ofm_trial *stat, const ofm_settings *s,
             rc = ofm_calib_set_value(cal, name, v, err);
         }
 done:
-    ofm_pts_free(&p);
     ofm_segs_free(&sg);
     return rc;
 }
 
-int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
-                  ofm_calib **out, ofm_error *err)
+/* The calibration of the static trial stat, or (stat NULL) of the markers
+ * already loaded in pts. */
+static int calibrate(const ofm_trial *stat, ofm_pts *pts, const ofm_settings *s,
+                     ofm_calib **out, ofm_error *err)
 {
     ofm_settings rs;
-    if (!out)
-        return ofm_error_set(err, OFM_EUSAGE, "ofm_calibrate: no output");
-    *out = NULL;
-    if (!stat || stat->nframes == 0)
-        return ofm_error_set(err, OFM_EMODEL, "static trial has no frames");
-    if (s && s->gap_fill == 1) {
+    if (stat && s && s->gap_fill == 1) {
         /* GapFill (model/gapfill.h): calibrate on a filled copy; the
          * calibration keeps gap_fill = 1 for the walking trials */
         ofm_trial *filled =
@@ -250,11 +244,62 @@ int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
     cal->version = rs.version;
     cal->settings = rs;
     cal->side_present[0] = cal->side_present[1] = 0;
-    rc = calibrate_v10(stat, &rs, cal, err);
+    if (stat) {
+        ofm_pts p;
+        ofm_pts_init(&p, stat->nframes);
+        rc = ofm_pts_load_trial(&p, stat, err);
+        if (rc == OFM_OK)
+            rc = calibrate_v10(&p, &rs, cal, err);
+        ofm_pts_free(&p);
+    } else {
+        rc = calibrate_v10(pts, &rs, cal, err);
+    }
     if (rc) {
         ofm_calib_free(cal);
         return rc;
     }
     *out = cal;
     return OFM_OK;
+}
+
+int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
+                  ofm_calib **out, ofm_error *err)
+{
+    if (!out)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_calibrate: no output");
+    *out = NULL;
+    if (!stat || stat->nframes == 0)
+        return ofm_error_set(err, OFM_EMODEL, "static trial has no frames");
+    return calibrate(stat, NULL, s, out, err);
+}
+
+int ofm_calibrate_c3d(const ofm_c3d *c, const char *name, const ofm_settings *s,
+                      ofm_calib **out, ofm_error *err)
+{
+    if (!out)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_calibrate: no output");
+    *out = NULL;
+    int rc;
+    if (c && s && s->gap_fill == 1) { /* GapFill works on a trial */
+        ofm_trial *t = NULL;
+        if ((rc = ofm_trial_from_c3d(c, name, &t, err)) != OFM_OK)
+            return rc;
+        rc = ofm_calibrate(t, s, out, err);
+        ofm_trial_free(t);
+    } else {
+        /* the markers straight from the C3D's samples: the values
+         * ofm_trial_from_c3d gives, bit for bit, without the trial */
+        ofm_pts p;
+        ofm_pts_init(&p, c ? c->nframes : 0);
+        if ((rc = ofm_pts_load_c3d(&p, c, name, 0, err)) != OFM_OK)
+            return rc; /* names the file already */
+        if (p.nframes == 0)
+            rc = ofm_error_set(err, OFM_EMODEL, "static trial has no frames");
+        else
+            rc = calibrate(NULL, &p, s, out, err);
+        ofm_pts_free(&p);
+    }
+    if (rc != OFM_OK && name && err && err->code != OFM_OK)
+        ofm_error_prefix(err, "%s: ", name);
+    return rc;
 }
