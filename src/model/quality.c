@@ -23,6 +23,8 @@ static const char *const clusters[3][4] = {
 };
 static const int pairs[6][2] = {{0, 1}, {0, 2}, {0, 3},
                                 {1, 2}, {1, 3}, {2, 3}};
+/* the three pairs each marker is in (indices into pairs) */
+static const int pairs_of[4][3] = {{0, 1, 2}, {0, 3, 4}, {1, 3, 5}, {2, 4, 5}};
 
 static const char *kind_name(ofm_quality_kind k)
 {
@@ -383,9 +385,8 @@ int ofm_qpairs_finish(ofm_qpairs *qp, ofm_quality *q, ofm_error *err)
                 for (size_t i = 0; i < n && rc == OFM_OK; i++) {
                     int seen = 0, off = 0;
                     double least = INFINITY;
-                    for (int k = 0; k < 6; k++) {
-                        if (pairs[k][0] != m && pairs[k][1] != m)
-                            continue;
+                    for (int j = 0; j < 3; j++) {
+                        int k = pairs_of[m][j];
                         float d = qp->d[s][c][k][i];
                         if (isnan(d) || isnan(med[k]))
                             continue;

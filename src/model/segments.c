@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 
 /* (snprintf's "%c%s" and "%s" by hand: this runs for every look-up) */
@@ -40,10 +41,19 @@ void ofm_pts_free(ofm_pts *p)
     p->n = 0;
 }
 
+unsigned ofm_name_hash(const char *name)
+{
+    uint32_t h = 2166136261u;
+    for (const unsigned char *c = (const unsigned char *)name; *c; c++)
+        h = (h ^ *c) * 16777619u;
+    return (unsigned)h;
+}
+
 double *ofm_pts_get(const ofm_pts *p, const char *name)
 {
+    unsigned h = ofm_name_hash(name);
     for (size_t i = 0; i < p->n; i++)
-        if (p->name[i][0] == name[0] && strcmp(p->name[i], name) == 0)
+        if (p->hash[i] == h && strcmp(p->name[i], name) == 0)
             return p->xyz[i];
     return NULL;
 }
@@ -70,6 +80,7 @@ double *ofm_pts_slot(ofm_pts *p, const char *name, ofm_error *err)
         return NULL;
     }
     memcpy(p->name[p->n], name, strlen(name) + 1); /* length checked */
+    p->hash[p->n] = ofm_name_hash(name);
     p->xyz[p->n++] = x;
     return x;
 }
@@ -145,8 +156,9 @@ void ofm_segs_free(ofm_segs *s)
 
 geom_frame *ofm_segs_get(const ofm_segs *s, const char *name)
 {
+    unsigned h = ofm_name_hash(name);
     for (size_t i = 0; i < s->n; i++)
-        if (s->name[i][0] == name[0] && strcmp(s->name[i], name) == 0)
+        if (s->hash[i] == h && strcmp(s->name[i], name) == 0)
             return s->f[i];
     return NULL;
 }
@@ -175,6 +187,7 @@ geom_frame *ofm_segs_slot_side(ofm_segs *s, int side, const char *name,
         return NULL;
     }
     memcpy(s->name[s->n], buf, strlen(buf) + 1); /* length checked */
+    s->hash[s->n] = ofm_name_hash(buf);
     s->f[s->n++] = f;
     return f;
 }

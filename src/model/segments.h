@@ -35,6 +35,8 @@ typedef struct ofm_pts {
     size_t nframes;
     size_t n;
     char name[OFM_MAXPTS][OFM_NAMELEN];
+    unsigned hash[OFM_MAXPTS];     /* ofm_name_hash(name[i]): look-ups
+                                    * compare it before the name */
     double *xyz[OFM_MAXPTS];       /* nframes * 3 each, NaN = missing */
 } ofm_pts;
 
@@ -42,8 +44,14 @@ typedef struct ofm_segs {
     size_t nframes;
     size_t n;
     char name[OFM_MAXSEGS][OFM_NAMELEN];
+    unsigned hash[OFM_MAXSEGS];    /* ofm_name_hash(name[i]) */
     geom_frame *f[OFM_MAXSEGS];    /* nframes each */
 } ofm_segs;
+
+/* FNV-1a of a name: a look-up scans the 32-bit hashes and compares only
+ * the names whose hash matches (a walking trial looks up ~500 names in
+ * ~60 points each; names share their side letter and often more). */
+unsigned ofm_name_hash(const char *name);
 
 void ofm_pts_init(ofm_pts *p, size_t nframes);
 void ofm_pts_free(ofm_pts *p);
