@@ -10,6 +10,7 @@
  */
 #include "ofm/gait.h"
 #include "util/detmath.h"
+#include "util/select.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -182,12 +183,6 @@ static void relative_signal(const ofm_c3d *c, const pelvis *pv, long m,
     }
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* 5-95 % range of the valid values of s (0 when fewer than 10). */
 static double robust_range(const double *s, size_t n, double *tmp)
 {
@@ -197,8 +192,9 @@ static double robust_range(const double *s, size_t n, double *tmp)
             tmp[k++] = s[i];
     if (k < 10)
         return 0.0;
-    qsort(tmp, k, sizeof *tmp, cmp_double);
-    return tmp[(size_t)(0.95 * (double)(k - 1))] - tmp[(size_t)(0.05 * (double)(k - 1))];
+    double lo = ofm_select_kth_d(tmp, k, (size_t)(0.05 * (double)(k - 1)));
+    double hi = ofm_select_kth_d(tmp, k, (size_t)(0.95 * (double)(k - 1)));
+    return hi - lo;
 }
 
 /* Maxima of sign*s (sign +1: maxima, -1: minima): a sample above both
@@ -535,10 +531,13 @@ static int force_contacts(const ofm_c3d *c, const long heel[2], const long toe[2
         if (plate_fz(c, p, fz) || plate_corners(c, p, q))
             continue;
         /* baseline: the median of the quietest half (unloaded plate) */
+        size_t nv = 0;
         for (size_t i = 0; i < ns; i++)
-            tmp[i] = fabs(fz[i]);
-        qsort(tmp, ns, sizeof *tmp, cmp_double);
-        double base_abs = tmp[ns / 4];
+            if (!isnan(fz[i]))
+                tmp[nv++] = fabs(fz[i]);
+        if (nv == 0)
+            continue; /* no usable force sample */
+        double base_abs = ofm_select_kth_d(tmp, nv, nv / 4);
         double base = 0.0;
         size_t nb = 0;
         for (size_t i = 0; i < ns; i++)
@@ -632,8 +631,14 @@ static int push(candlist *l, cand c, ofm_error *err)
 
 static double median(double *v, size_t n)
 {
-    qsort(v, n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    double upper = ofm_select_kth_d(v, n, n / 2);
+    if (n % 2)
+        return upper;
+    double lower = v[0]; /* the largest of the n/2 smallest */
+    for (size_t i = 1; i < n / 2; i++)
+        if (v[i] > lower)
+            lower = v[i];
+    return 0.5 * (lower + upper);
 }
 
 static void note_add(ofm_detect_info *info, const char *fmt, const char *a,

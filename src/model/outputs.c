@@ -387,7 +387,13 @@ void ofm_outputs_samples(const ofm_outputs *o, size_t i0, size_t n, double mm,
     }
 }
 
-/* Every kind valid and no name twice. */
+static int cmp_name_ptr(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* Every kind valid and no name twice (names sorted: n log n, where
+ * comparing every pair was 11,000 strcmp calls a walking trial). */
 static int check_channels(const ofm_outputs *o, ofm_error *err)
 {
     for (size_t i = 0; i < o->nchannels; i++) {
@@ -395,12 +401,22 @@ static int check_channels(const ofm_outputs *o, ofm_error *err)
         if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_MARKER)
             return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
                                  ch->name, (int)ch->kind);
-        for (size_t j = 0; j < i; j++)
-            if (strcmp(o->channels[j].name, ch->name) == 0)
-                return ofm_error_set(err, OFM_EUSAGE,
-                                     "outputs: %s: duplicate name", ch->name);
     }
-    return OFM_OK;
+    if (o->nchannels < 2)
+        return OFM_OK;
+    const char **names = malloc(o->nchannels * sizeof *names);
+    if (!names)
+        return ofm_error_set(err, OFM_ENOMEM, "outputs: out of memory");
+    for (size_t i = 0; i < o->nchannels; i++)
+        names[i] = o->channels[i].name;
+    qsort(names, o->nchannels, sizeof *names, cmp_name_ptr);
+    int rc = OFM_OK;
+    for (size_t i = 1; i < o->nchannels && rc == OFM_OK; i++)
+        if (strcmp(names[i - 1], names[i]) == 0)
+            rc = ofm_error_set(err, OFM_EUSAGE, "outputs: %s: duplicate name",
+                               names[i]);
+    free(names);
+    return rc;
 }
 
 /* Append every channel the C3D lacks in one go (each append re-lays all

@@ -3,6 +3,7 @@
  * and how the model fills it (model/quality_priv.h).
  */
 #include "model/quality_priv.h"
+#include "util/select.h"
 
 #include "geom/geom.h"
 
@@ -305,50 +306,6 @@ void ofm_qpairs_add(ofm_qpairs *qp, const ofm_pts *p)
     qp->used += n;
 }
 
-/* The k-th smallest of v[0..m) (0-based), v reordered so that v[0..k)
- * holds the k smallest: Hoare's selection with a median-of-three pivot,
- * O(m) on average where sorting was O(m log m). The values are finite
- * distances (never -0), so equal values are equal bits and the result is
- * what a sort would put at v[k]. */
-static float select_kth(float *v, size_t m, size_t k)
-{
-    ptrdiff_t lo = 0, hi = (ptrdiff_t)m - 1, kk = (ptrdiff_t)k;
-    while (hi > lo) {
-        ptrdiff_t mid = lo + (hi - lo) / 2;
-        float t;
-#define QSWAP(a, b) (t = v[a], v[a] = v[b], v[b] = t)
-        if (v[mid] < v[lo])
-            QSWAP(mid, lo);
-        if (v[hi] < v[lo])
-            QSWAP(hi, lo);
-        if (v[hi] < v[mid])
-            QSWAP(hi, mid);
-        float pivot = v[mid];
-        ptrdiff_t i = lo, j = hi;
-        while (i <= j) {
-            while (v[i] < pivot)
-                i++;
-            while (v[j] > pivot)
-                j--;
-            if (i <= j) {
-                QSWAP(i, j);
-                i++;
-                j--;
-            }
-        }
-#undef QSWAP
-        /* v[lo..j] <= pivot <= v[i..hi], and v[j+1..i-1] == pivot */
-        if (kk <= j)
-            hi = j;
-        else if (kk >= i)
-            lo = i;
-        else
-            return v[kk];
-    }
-    return v[kk];
-}
-
-/* Median of the finite values of d[0..n) (NaN when none); tmp: n floats. */
 static double median(const float *d, size_t n, float *tmp)
 {
     size_t m = 0;
@@ -357,7 +314,7 @@ static double median(const float *d, size_t n, float *tmp)
             tmp[m++] = d[i];
     if (!m)
         return NAN;
-    float upper = select_kth(tmp, m, m / 2);
+    float upper = ofm_select_kth_f(tmp, m, m / 2); /* distances: never -0 */
     if (m % 2)
         return upper;
     float lower = tmp[0]; /* the largest of the m/2 smallest */

@@ -1,0 +1,45 @@
+/* select.c — Hoare's selection (see select.h), one body for float and
+ * double. */
+#include "util/select.h"
+
+#include <stddef.h>
+
+#define SELECT_KTH(NAME, T)                                                    \
+    T NAME(T *v, size_t n, size_t k)                                           \
+    {                                                                          \
+        ptrdiff_t lo = 0, hi = (ptrdiff_t)n - 1, kk = (ptrdiff_t)k;            \
+        T t;                                                                   \
+        while (hi > lo) {                                                      \
+            ptrdiff_t mid = lo + (hi - lo) / 2;                                \
+            if (v[mid] < v[lo])                                                \
+                t = v[mid], v[mid] = v[lo], v[lo] = t;                         \
+            if (v[hi] < v[lo])                                                 \
+                t = v[hi], v[hi] = v[lo], v[lo] = t;                           \
+            if (v[hi] < v[mid])                                                \
+                t = v[hi], v[hi] = v[mid], v[mid] = t;                         \
+            T pivot = v[mid];                                                  \
+            ptrdiff_t i = lo, j = hi;                                          \
+            while (i <= j) {                                                   \
+                while (v[i] < pivot)                                           \
+                    i++;                                                       \
+                while (v[j] > pivot)                                           \
+                    j--;                                                       \
+                if (i <= j) {                                                  \
+                    t = v[i], v[i] = v[j], v[j] = t;                           \
+                    i++;                                                       \
+                    j--;                                                       \
+                }                                                              \
+            }                                                                  \
+            /* v[lo..j] <= pivot <= v[i..hi], v[j+1..i-1] == pivot */          \
+            if (kk <= j)                                                       \
+                hi = j;                                                        \
+            else if (kk >= i)                                                  \
+                lo = i;                                                        \
+            else                                                               \
+                return v[kk];                                                  \
+        }                                                                      \
+        return v[kk];                                                          \
+    }
+
+SELECT_KTH(ofm_select_kth_f, float)
+SELECT_KTH(ofm_select_kth_d, double)

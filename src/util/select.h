@@ -1,0 +1,22 @@
+/*
+ * select.h — the k-th smallest of an array without sorting it (private to
+ * libofm).
+ *
+ * Owns nothing; works in place on the caller's array.
+ *
+ * Hoare's selection with a median-of-three pivot: O(n) on average where a
+ * sort is O(n log n), and the value a sort would put at v[k] (values that
+ * compare equal are interchangeable; -0 and +0 compare equal, so of the
+ * two either may come back). v is left reordered so that v[0..k) holds the
+ * k smallest. NaN must not be in v (callers filter it out).
+ */
+#ifndef OFM_UTIL_SELECT_H
+#define OFM_UTIL_SELECT_H
+
+#include <stddef.h>
+
+/* The k-th smallest (0-based, k < n) of v[0..n). */
+float ofm_select_kth_f(float *v, size_t n, size_t k);
+double ofm_select_kth_d(double *v, size_t n, size_t k);
+
+#endif
