@@ -1,0 +1,76 @@
+/*
+ * test_select.c — ofm_select_kth_f/_d give what a sort puts at position k,
+ * for every k, on random arrays, arrays with many equal values, sorted and
+ * reversed ones, and sizes 1 to 300; and leave the k smallest in v[0..k).
+ */
+#include "util/select.h"
+
+#include "testutil.h"
+
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+static uint64_t rng = 88172645463325252ull;
+static double next(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return (double)(rng >> 11) / 9007199254740992.0;
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void check_array(const double *src, size_t n, const char *what)
+{
+    double *sorted = malloc(n * sizeof *sorted), *v = malloc(n * sizeof *v);
+    float *vf = malloc(n * sizeof *vf);
+    memcpy(sorted, src, n * sizeof *sorted);
+    qsort(sorted, n, sizeof *sorted, cmp_d);
+    for (size_t k = 0; k < n; k++) {
+        memcpy(v, src, n * sizeof *v);
+        double got = ofm_select_kth_d(v, n, k);
+        CHECK_MSG(got == sorted[k], "%s n=%zu k=%zu: %g, sort %g", what, n, k, got, sorted[k]);
+        int low = 1;
+        for (size_t i = 0; i < k; i++)
+            low &= v[i] <= got;
+        for (size_t i = k; i < n; i++)
+            low &= v[i] >= got;
+        CHECK_MSG(low, "%s n=%zu k=%zu: not partitioned", what, n, k);
+        for (size_t i = 0; i < n; i++)
+            vf[i] = (float)src[i];
+        float gf = ofm_select_kth_f(vf, n, k);
+        CHECK_MSG(gf == (float)sorted[k], "%s float n=%zu k=%zu", what, n, k);
+    }
+    free(sorted);
+    free(v);
+    free(vf);
+}
+
+int main(void)
+{
+    double a[300];
+    for (size_t n = 1; n <= 300; n += n < 20 ? 1 : 37) {
+        for (size_t i = 0; i < n; i++)
+            a[i] = next() * 200 - 100;
+        check_array(a, n, "random");
+        for (size_t i = 0; i < n; i++)
+            a[i] = (double)(int)(next() * 3); /* many equal values */
+        check_array(a, n, "three values");
+        for (size_t i = 0; i < n; i++)
+            a[i] = (double)i;
+        check_array(a, n, "sorted");
+        for (size_t i = 0; i < n; i++)
+            a[i] = (double)(n - i);
+        check_array(a, n, "reversed");
+        for (size_t i = 0; i < n; i++)
+            a[i] = 7.5;
+        check_array(a, n, "all equal");
+    }
+    return test_finish();
+}
