@@ -9,6 +9,7 @@
 #include "c3d/c3d_priv.h"
 #include "c3d/c3d_file.h"
 #include "platform/platform.h"
+#include "util/fmt.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -167,6 +168,23 @@ static void *decode_param_data(rd *r, size_t off, int type, size_t count)
     return d;
 }
 
+/* a, b, c and d joined into out (size bytes, cut to fit): the name of a
+ * parameter for messages, built for every record without snprintf. */
+static void join3(char *out, size_t size, const char *a, const char *b,
+                  const char *c, const char *d)
+{
+    const char *part[4] = {a, b, c, d};
+    size_t len = 0;
+    for (int k = 0; k < 4; k++) {
+        size_t n = strlen(part[k]);
+        if (n > size - 1 - len)
+            n = size - 1 - len;
+        memcpy(out + len, part[k], n);
+        len += n;
+    }
+    out[len] = '\0';
+}
+
 /* Parse records from `start` to `end`. Returns 0, or an error code for
  * out-of-memory; a corrupt record stops the loop with a warning in *warn
  * (the caller decides whether what came before is enough). */
@@ -213,11 +231,13 @@ static int parse_params(rd *r, ofm_c3d *c, size_t start, size_t end,
             free(name);
             return ofm_error_set(r->err, OFM_ENOMEM, "%s: out of memory", r->name);
         }
-        if (gid > 0 && !g->name)
-            snprintf(what, sizeof what, "GROUP%d:%s", g->id, name);
-        else
-            snprintf(what, sizeof what, "%s%s%s", gid > 0 ? g->name : "", gid > 0 ? ":" : "",
-                     name);
+        if (gid > 0 && !g->name) {
+            char num[24];
+            ofm_fmt_long(num, (long)g->id);
+            join3(what, sizeof what, "GROUP", num, ":", name);
+        } else {
+            join3(what, sizeof what, gid > 0 ? g->name : "", gid > 0 ? ":" : "", name, "");
+        }
         for (char *q = what; *q; q++)   /* messages are one printable line */
             if ((unsigned char)*q < 0x20 || (unsigned char)*q >= 0x7f)
                 *q = '?';

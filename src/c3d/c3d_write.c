@@ -72,9 +72,16 @@ static void put_f32_at(uint8_t *p, float f)
 {
     uint32_t u;
     memcpy(&u, &f, sizeof u);
-    /* little-endian bytes built in a local array and copied at once: the
-     * compiler turns this into one 32-bit store on a little-endian CPU
-     * (four byte stores otherwise, the encoder's largest cost) */
+    /* little-endian host (the compiler folds the test): the bytes as they
+     * are, one 32-bit store; the shifts below were the encoder's largest
+     * cost when the compiler did not merge them */
+    const uint32_t probe = 1;
+    uint8_t first;
+    memcpy(&first, &probe, 1);
+    if (first == 1) {
+        memcpy(p, &u, sizeof u);
+        return;
+    }
     const uint8_t b[4] = {(uint8_t)u, (uint8_t)(u >> 8), (uint8_t)(u >> 16),
                           (uint8_t)(u >> 24)};
     memcpy(p, b, sizeof b);
