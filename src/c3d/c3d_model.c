@@ -158,6 +158,13 @@ static int name_eq(const char *a, const char *b)
     return *a == *b;
 }
 
+/* name_eq(a, b) where fb0 = ascii_upper(b[0]): most names of a group
+ * differ in their first letter, so this test decides without a call */
+static inline int name_eq_f(const char *a, const char *b, int fb0)
+{
+    return ascii_upper((unsigned char)a[0]) == fb0 && name_eq(a, b);
+}
+
 ofm_c3d_group *ofm_c3d_find_group(const ofm_c3d *c, const char *group)
 {
     if (!c || !group)
@@ -174,8 +181,9 @@ ofm_c3d_param *ofm_c3d_find_param(const ofm_c3d *c, const char *group,
     ofm_c3d_group *g = ofm_c3d_find_group(c, group);
     if (!g || !name)
         return NULL;
+    int f0 = ascii_upper((unsigned char)name[0]);
     for (size_t i = 0; i < g->nparams; i++)
-        if (name_eq(g->params[i].name, name))
+        if (name_eq_f(g->params[i].name, name, f0))
             return &g->params[i];
     return NULL;
 }
@@ -363,8 +371,9 @@ int ofm_c3d_set_param(ofm_c3d *c, const char *group, const char *name,
      * so what is set is what is read back */
     ofm_c3d_param *p = NULL;
     size_t kept = 0;
+    int f0 = ascii_upper((unsigned char)name[0]);
     for (size_t i = 0; i < g->nparams; i++) {
-        if (name_eq(g->params[i].name, name)) {
+        if (name_eq_f(g->params[i].name, name, f0)) {
             if (!p) {
                 p = &g->params[kept];
             } else {
