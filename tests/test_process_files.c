@@ -4,7 +4,11 @@
  * is byte for byte what the whole-trial calls give (ofm_process_dynamic +
  * ofm_outputs_to_c3d + ofm_calib_to_c3d + ofm_c3d_write_mem) and its CSV
  * what ofm_outputs_write_csv gives; the CSV alone works; errors name the
- * trial and leave no output behind.
+ * trial and leave no output behind, also when found only after the last
+ * block (a trial with no valid frame, written in several blocks: its
+ * quality comes late, ofm_c3d_write_with_late); that writer without extra
+ * channels writes what ofm_c3d_write gives with late()'s parameters set
+ * first.
  */
 #include "ofm/capi.h"
 #include "ofm/model.h"
@@ -165,6 +169,79 @@ static ofm_c3d *make_default(void)
     return p && ofm_c3d_read(p, &c, &err) == OFM_OK ? c : NULL;
 }
 
+/* Every marker of the walking trial missing: no output frame is valid.
+ * In several blocks that is known only after the last one, once the data
+ * section went to its temporary file: still an error naming the trial,
+ * and neither output nor a temporary file is left. */
+static void check_all_invalid(const char *what, ofm_c3d *(*make)(void),
+                              const ofm_calib *cal)
+{
+    ofm_error err;
+    char out_c3d[4200], out_csv[4200];
+    snprintf(out_c3d, sizeof out_c3d, "%s/pi_out.c3d", test_tmpdir());
+    snprintf(out_csv, sizeof out_csv, "%s/pi_out.csv", test_tmpdir());
+    const size_t blocks[] = {7, 0};
+    for (size_t k = 0; k < 2; k++) {
+        ofm_c3d *c = make();
+        for (size_t i = 0; c && i < c->nframes * c->npoints; i++) {
+            float *x = c->points + 4 * i;
+            x[0] = x[1] = x[2] = 0.0f;
+            x[3] = -1.0f;
+        }
+        int rc = ofm_process_c3d_files(c, what, cal, NULL, out_c3d, out_csv,
+                                       blocks[k], NULL, 0, &err);
+        CHECK_MSG(rc == OFM_EMODEL && strstr(err.msg, "no output frame is valid") &&
+                      strstr(err.msg, what),
+                  "%s all invalid, block %zu: rc %d '%s'", what, blocks[k], rc,
+                  err.msg);
+        CHECK(!exists(out_c3d) && !exists(out_csv));
+        CHECK(count_prefixed(test_tmpdir(), "pi_out.") == 0);
+        ofm_c3d_free(c);
+    }
+}
+
+static int late_set(void *ctx, ofm_c3d *c, ofm_error *err)
+{
+    (*(int *)ctx)++;
+    return ofm_c3d_set_float(c, "LATE", "VALUE", 42.5, err);
+}
+
+static int late_fail(void *ctx, ofm_c3d *c, ofm_error *err)
+{
+    (void)ctx;
+    (void)c;
+    return ofm_error_set(err, OFM_EMODEL, "late refuses");
+}
+
+/* ofm_c3d_write_with_late without extra channels: late() runs once and
+ * the file is ofm_c3d_write's with its parameter set first; a failing
+ * late() leaves nothing. */
+static void check_late_writer(void)
+{
+    ofm_error err;
+    char path[4200], ref[4200];
+    snprintf(path, sizeof path, "%s/pl_out.c3d", test_tmpdir());
+    snprintf(ref, sizeof ref, "%s/pl_ref.c3d", test_tmpdir());
+    ofm_c3d *c = make_synth();
+    int calls = 0;
+    CHECK(c && ofm_c3d_write_with_late(c, 0, NULL, NULL, 0, NULL, NULL, late_set, &calls,
+                                       path, &err) == OFM_OK);
+    CHECK(calls == 1);
+    ofm_c3d_free(c);
+    c = make_synth();
+    CHECK(c && ofm_c3d_set_float(c, "LATE", "VALUE", 42.5, &err) == OFM_OK);
+    CHECK(c && ofm_c3d_write(c, ref, &err) == OFM_OK);
+    CHECK_MSG(same_files(path, ref), "write_with_late: not ofm_c3d_write's bytes");
+    ofm_c3d_free(c);
+    plat_remove(path);
+    c = make_synth();
+    CHECK(c && ofm_c3d_write_with_late(c, 0, NULL, NULL, 0, NULL, NULL, late_fail, NULL,
+                                       path, &err) == OFM_EMODEL);
+    CHECK(!exists(path) && count_prefixed(test_tmpdir(), "pl_out.") == 0);
+    ofm_c3d_free(c);
+    plat_remove(ref);
+}
+
 int main(void)
 {
     ofm_error err;
@@ -179,6 +256,8 @@ int main(void)
         if (cal) {
             check_job("synthetic.c3d", make_synth, cal);
             check_model_error("synthetic.c3d", make_synth, cal);
+            check_all_invalid("synthetic.c3d", make_synth, cal);
+            check_late_writer();
         }
         ofm_calib_free(cal);
         cal = NULL;

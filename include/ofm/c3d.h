@@ -170,6 +170,28 @@ int ofm_c3d_write_with(const ofm_c3d *c, size_t nextra,
                        size_t block, ofm_c3d_fill_fn fill, void *ctx,
                        const char *path, ofm_error *err);
 
+/* Parameters known only once every frame has been computed (openofm's
+ * OFM_QUALITY group): called after the last fill(), before the header and
+ * parameter section are written. It may set, replace and remove parameters
+ * and add groups, never change the points, labels, frames or analog data.
+ * Returns 0, or non-zero with err set, which stops the write (no file is
+ * left). */
+typedef int (*ofm_c3d_late_fn)(void *ctx, ofm_c3d *c, ofm_error *err);
+
+/* ofm_c3d_write_with() whose parameter section also holds what late() sets
+ * once the data are known: the data section is written first to a second
+ * temporary file beside path (removed on return), then the header, the
+ * parameters and the data are written in that order, so the file is what
+ * ofm_c3d_write_with() writes when c already held late()'s parameters. The
+ * extra channels are still never held whole in memory; the disk holds the
+ * data section twice until the file is complete. late may be NULL. c is
+ * modified only by late(). */
+int ofm_c3d_write_with_late(ofm_c3d *c, size_t nextra,
+                            const char *const *labels, const char *const *descs,
+                            size_t block, ofm_c3d_fill_fn fill, void *ctx,
+                            ofm_c3d_late_fn late, void *late_ctx,
+                            const char *path, ofm_error *err);
+
 /* An empty file model with the given shape; groups POINT, ANALOG, TRIAL
  * made consistent on write. */
 ofm_c3d *ofm_c3d_new(size_t nframes, double point_rate, long first_frame);

@@ -14,6 +14,7 @@
  * block by block while they are written.
  */
 #include "c3d/c3d_priv.h"
+#include "platform/platform.h"
 #include "util/outfile.h"
 
 #include <errno.h>
@@ -943,30 +944,77 @@ static int stream_data(c3dout *o, const denc *e, size_t block, ofm_c3d_fill_fn f
 
 /* Write v's header and parameters, then the data section encoded by e
  * from c (and fill), to path through a temporary file. */
-static int write_file(const ofm_c3d *c, const ofm_c3d *v, const long *src, size_t nextra,
-                      size_t block, ofm_c3d_fill_fn fill, void *ctx, const char *path,
-                      ofm_error *err)
+/* The spilled data section (written and flushed) appended to o. */
+static int copy_spill(c3dout *o, c3dout *spill, ofm_error *err)
+{
+    errno = 0;
+    if (spill->eno || fflush(spill->of.f) != 0) {
+        int e = spill->eno ? spill->eno : errno ? errno : EIO;
+        return ofm_error_set(err, OFM_EIO, "%s: cannot write the data section: %s",
+                             o->of.path, strerror(e));
+    }
+    FILE *in = plat_fopen(spill->of.tmp, "rb");
+    if (!in)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot read back the data section: %s",
+                             o->of.path, strerror(errno));
+    uint8_t *buf = malloc(CHUNK_BYTES);
+    int rc = buf ? 0 : ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", o->of.path);
+    size_t n;
+    while (!rc && (n = fread(buf, 1, CHUNK_BYTES, in)) > 0)
+        if (out_write(o, buf, n) != 0)
+            break; /* out_close reports o->eno */
+    if (!rc && ferror(in))
+        rc = ofm_error_set(err, OFM_EIO, "%s: cannot read back the data section",
+                           o->of.path);
+    free(buf);
+    fclose(in);
+    return rc;
+}
+
+static int write_file(ofm_c3d *c, const ofm_c3d *v_in, const long *src, size_t nextra,
+                      size_t block, ofm_c3d_fill_fn fill, void *ctx, ofm_c3d_late_fn late,
+                      void *late_ctx, const char *path, ofm_error *err)
 {
     denc e;
     wbuf w = {0};
-    int rc = denc_init(&e, c, v->npoints, src, nextra, err);
-    if (!rc)
-        rc = build_head(v, &w, err);
+    ofm_c3d v = *v_in;
+    int rc = denc_init(&e, c, v.npoints, src, nextra, err);
+    if (!rc && !late)
+        rc = build_head(&v, &w, err);
     if (rc) {
         denc_free(&e);
         ofm_error_prefix(err, "%s: ", path);
         return rc;
     }
-    c3dout o;
+    c3dout o, spill;
     if ((rc = out_open(&o, path, err))) {
         denc_free(&e);
         free(w.b);
         return rc;
     }
     static const uint8_t zeros[512];
-    size_t tail = tail_bytes(w.len, e.data_bytes);
-    if (out_write(&o, w.b, w.len) == 0 && (rc = stream_data(&o, &e, block, fill, ctx, err)) == 0)
-        out_write(&o, zeros, tail);
+    if (late) {
+        /* the data section first, into a second temporary beside path;
+         * then the parameters late() sets, the header and parameter
+         * section, and the data copied after them */
+        if ((rc = out_open(&spill, path, err)) == 0) {
+            rc = stream_data(&spill, &e, block, fill, ctx, err);
+            if (!rc)
+                rc = late(late_ctx, c, err);
+            v.groups = c->groups; /* late() may have added a group */
+            v.ngroups = c->ngroups;
+            if (!rc && (rc = build_head(&v, &w, err)) != 0)
+                ofm_error_prefix(err, "%s: ", path);
+            if (!rc && out_write(&o, w.b, w.len) == 0 && (rc = copy_spill(&o, &spill, err)) == 0)
+                out_write(&o, zeros, tail_bytes(w.len, e.data_bytes));
+            outfile_abort(&spill.of);
+        }
+    } else {
+        size_t tail = tail_bytes(w.len, e.data_bytes);
+        if (out_write(&o, w.b, w.len) == 0 &&
+            (rc = stream_data(&o, &e, block, fill, ctx, err)) == 0)
+            out_write(&o, zeros, tail);
+    }
     free(w.b);
     denc_free(&e);
     return out_close(&o, rc, err);
@@ -983,7 +1031,8 @@ int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
         ofm_error_prefix(err, "%s: ", path);
         return rc;
     }
-    return write_file(c, c, NULL, 0, 0, NULL, NULL, path, err);
+    /* c is only read: no late() to change it */
+    return write_file((ofm_c3d *)c, c, NULL, 0, 0, NULL, NULL, NULL, NULL, path, err);
 }
 
 /* ---- extra channels ------------------------------------------------------------- */
@@ -1060,14 +1109,38 @@ static int match_labels(const ofm_c3d *c, size_t nextra, const char *const *labe
     return 0;
 }
 
+/* ofm_c3d_write() with late parameters and no extra channels. */
+static int write_late_only(ofm_c3d *c, ofm_c3d_late_fn late, void *late_ctx,
+                           const char *path, ofm_error *err)
+{
+    if (!c)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
+    int rc = check_model(c, c->npoints, err);
+    if (rc) {
+        ofm_error_prefix(err, "%s: ", path);
+        return rc;
+    }
+    return write_file(c, c, NULL, 0, 0, NULL, NULL, late, late_ctx, path, err);
+}
+
 int ofm_c3d_write_with(const ofm_c3d *c, size_t nextra, const char *const *labels,
                        const char *const *descs, size_t block, ofm_c3d_fill_fn fill,
                        void *ctx, const char *path, ofm_error *err)
 {
+    /* c is only read: no late() to change it */
+    return ofm_c3d_write_with_late((ofm_c3d *)c, nextra, labels, descs, block, fill, ctx,
+                                   NULL, NULL, path, err);
+}
+
+int ofm_c3d_write_with_late(ofm_c3d *c, size_t nextra, const char *const *labels,
+                            const char *const *descs, size_t block, ofm_c3d_fill_fn fill,
+                            void *ctx, ofm_c3d_late_fn late, void *late_ctx,
+                            const char *path, ofm_error *err)
+{
     if (!path)
         return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
     if (nextra == 0)
-        return ofm_c3d_write(c, path, err);
+        return late ? write_late_only(c, late, late_ctx, path, err) : ofm_c3d_write(c, path, err);
     if (!c)
         return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
     if (!labels || !fill)
@@ -1124,7 +1197,7 @@ int ofm_c3d_write_with(const ofm_c3d *c, size_t nextra, const char *const *label
         v.point_labels = lab;
         v.point_descs = dsc;
         v.points = NULL;   /* the samples come from c and fill */
-        rc = write_file(c, &v, src, nextra, block, fill, ctx, path, err);
+        rc = write_file(c, &v, src, nextra, block, fill, ctx, late, late_ctx, path, err);
     }
     free(src);
     free(dsc);

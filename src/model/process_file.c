@@ -7,11 +7,12 @@
  * served from the stream's current block, fetching the next block when it
  * runs out (the two block sizes need not agree), and the same frames go to
  * the CSV as they pass. The channel names must be known before the writer
- * starts, so the first block is processed first. So must the trial's data
- * quality (the OFM_QUALITY group, ofm/quality.h): a trial of one block has
- * it after that block; a longer one is run through the model once more
- * first, only to count (the one case that costs a second pass; the
- * counting stream is closed before the writing one opens).
+ * starts, so the first block is processed first. The trial's data
+ * quality (the OFM_QUALITY group, ofm/quality.h) is known after that block
+ * for a trial of one block; a longer one's after its last block, so its
+ * group is given its values once the data section is written
+ * (ofm_c3d_write_with_late: the data go to a second temporary file first),
+ * and the model runs over the trial once.
  */
 #include "ofm/model.h"
 
@@ -88,38 +89,6 @@ static int fill(void *ctx, size_t frame0, size_t n, float *samples,
     return serve(ctx, n, samples, err);
 }
 
-/* The whole trial's quality from a run of the model that only counts,
- * for a trial of several blocks (run before the writing stream opens, so
- * the two never hold their blocks at once). */
-static int count_quality(job *j, const ofm_c3d *c, const ofm_calib *cal,
-                         const ofm_settings *overrides, size_t block,
-                         ofm_error *err)
-{
-    ofm_stream *pre = NULL;
-    const ofm_outputs *o = NULL;
-    int rc = ofm_stream_open_c3d(c, j->source, cal, overrides, block, &pre,
-                                 err);
-    do
-        rc = rc ? rc : ofm_stream_next(pre, &o, err);
-    while (rc == OFM_OK && o);
-    j->quality = ofm_stream_take_quality(pre);
-    ofm_stream_close(pre);
-    if (rc == OFM_OK && !j->quality)
-        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    return name_source(j, rc, err);
-}
-
-/* The whole trial's quality before its outputs are written: counted
- * already (several blocks), or the stream's once its one block is given. */
-static int quality_first(job *j, ofm_error *err)
-{
-    if (!j->quality)
-        j->quality = ofm_stream_take_quality(j->st);
-    if (!j->quality)
-        return ofm_error_set(err, OFM_EUSAGE, "outputs: no data quality");
-    return OFM_OK;
-}
-
 /* A trial none of whose output frames is valid gives no output file. */
 static int check_valid(const job *j, const ofm_c3d *c, ofm_error *err)
 {
@@ -131,6 +100,28 @@ static int check_valid(const job *j, const ofm_c3d *c, ofm_error *err)
                              j->source ? j->source : "walking trial",
                              c->nframes);
     return OFM_OK;
+}
+
+/* ofm_c3d_late_fn: after the last block, the trial's quality into the
+ * OFM_QUALITY group (or no file, when no output frame is valid). */
+static int late_quality(void *ctx, ofm_c3d *c, ofm_error *err)
+{
+    job *j = ctx;
+    if (!j->quality)
+        j->quality = ofm_stream_take_quality(j->st);
+    if (!j->quality)
+        return ofm_error_set(err, OFM_EUSAGE, "outputs: no data quality");
+    int rc = check_valid(j, c, err);
+    return rc ? rc : ofm_quality_to_c3d(j->quality, c, err);
+}
+
+static char *copy_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
 }
 
 static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const char *out_c3d,
@@ -151,23 +142,41 @@ static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const char *out_c3d,
         j->quality = ofm_stream_take_quality(j->st);
         return check_valid(j, c, err);
     }
-    if ((rc = quality_first(j, err)) || (rc = check_valid(j, c, err)))
+    /* the whole trial's quality: a trial of one block has it now; a longer
+     * one after its last block, so its OFM_QUALITY group is set late, once
+     * the data section is written (ofm_c3d_write_with_late) */
+    if (!j->quality)
+        j->quality = ofm_stream_take_quality(j->st);
+    int late = j->quality == NULL;
+    if (!late && (rc = check_valid(j, c, err)))
         return rc;
-    const char **labels = malloc((o->nchannels ? o->nchannels : 1) *
-                                 sizeof *labels);
+    /* the labels outlive this block's outputs when the header is written
+     * late: copies then, else borrowed */
+    size_t nch = o->nchannels; /* o is gone once the next block is made */
+    char **labels = calloc(nch ? nch : 1, sizeof *labels);
     if (!labels)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    for (size_t i = 0; i < o->nchannels; i++)
-        labels[i] = o->channels[i].name;
+    for (size_t i = 0; i < nch && rc == OFM_OK; i++)
+        if (!(labels[i] = late ? copy_str(o->channels[i].name)
+                               : (char *)o->channels[i].name))
+            rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     /* like Vicon's files, the output carries the calibration it came from */
-    rc = ofm_outputs_declare_c3d(o, c, err);
     if (rc == OFM_OK)
-        rc = ofm_quality_to_c3d(j->quality, c, err);
+        rc = ofm_outputs_declare_c3d(o, c, err);
+    if (rc == OFM_OK) {
+        /* late: the group now, in its place, with its values at the end */
+        ofm_quality none;
+        memset(&none, 0, sizeof none);
+        rc = ofm_quality_to_c3d(late ? &none : j->quality, c, err);
+    }
     if (rc == OFM_OK)
         rc = ofm_calib_to_c3d(cal, c, err);
     if (rc == OFM_OK)
-        rc = ofm_c3d_write_with(c, o->nchannels, labels, NULL, block, fill, j,
-                                out_c3d, err);
+        rc = ofm_c3d_write_with_late(c, nch, (const char *const *)labels, NULL,
+                                     block, fill, j, late ? late_quality : NULL, j,
+                                     out_c3d, err);
+    for (size_t i = 0; late && i < nch; i++)
+        free(labels[i]);
     free(labels);
     return rc;
 }
@@ -203,8 +212,6 @@ int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
     memset(&j, 0, sizeof j);
     j.source = source;
     int rc = ofm_outputs_c3d_units(c, &j.mm, err);
-    if (rc == OFM_OK && out_c3d && c->nframes > (block ? block : 4096))
-        rc = count_quality(&j, c, cal, overrides, block, err);
     if (rc == OFM_OK)
         rc = ofm_stream_open_c3d(c, source, cal, overrides, block, &j.st, err);
     if (rc != OFM_OK)
