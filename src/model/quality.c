@@ -3,6 +3,7 @@
  * and how the model fills it (model/quality_priv.h).
  */
 #include "model/quality_priv.h"
+#include "util/select.h"
 
 #include "geom/geom.h"
 
@@ -23,6 +24,8 @@ static const char *const clusters[3][4] = {
 };
 static const int pairs[6][2] = {{0, 1}, {0, 2}, {0, 3},
                                 {1, 2}, {1, 3}, {2, 3}};
+/* the three pairs each marker is in (indices into pairs) */
+static const int pairs_of[4][3] = {{0, 1, 2}, {0, 3, 4}, {1, 3, 5}, {2, 4, 5}};
 
 static const char *kind_name(ofm_quality_kind k)
 {
@@ -303,50 +306,6 @@ void ofm_qpairs_add(ofm_qpairs *qp, const ofm_pts *p)
     qp->used += n;
 }
 
-/* The k-th smallest of v[0..m) (0-based), v reordered so that v[0..k)
- * holds the k smallest: Hoare's selection with a median-of-three pivot,
- * O(m) on average where sorting was O(m log m). The values are finite
- * distances (never -0), so equal values are equal bits and the result is
- * what a sort would put at v[k]. */
-static float select_kth(float *v, size_t m, size_t k)
-{
-    ptrdiff_t lo = 0, hi = (ptrdiff_t)m - 1, kk = (ptrdiff_t)k;
-    while (hi > lo) {
-        ptrdiff_t mid = lo + (hi - lo) / 2;
-        float t;
-#define QSWAP(a, b) (t = v[a], v[a] = v[b], v[b] = t)
-        if (v[mid] < v[lo])
-            QSWAP(mid, lo);
-        if (v[hi] < v[lo])
-            QSWAP(hi, lo);
-        if (v[hi] < v[mid])
-            QSWAP(hi, mid);
-        float pivot = v[mid];
-        ptrdiff_t i = lo, j = hi;
-        while (i <= j) {
-            while (v[i] < pivot)
-                i++;
-            while (v[j] > pivot)
-                j--;
-            if (i <= j) {
-                QSWAP(i, j);
-                i++;
-                j--;
-            }
-        }
-#undef QSWAP
-        /* v[lo..j] <= pivot <= v[i..hi], and v[j+1..i-1] == pivot */
-        if (kk <= j)
-            hi = j;
-        else if (kk >= i)
-            lo = i;
-        else
-            return v[kk];
-    }
-    return v[kk];
-}
-
-/* Median of the finite values of d[0..n) (NaN when none); tmp: n floats. */
 static double median(const float *d, size_t n, float *tmp)
 {
     size_t m = 0;
@@ -355,7 +314,7 @@ static double median(const float *d, size_t n, float *tmp)
             tmp[m++] = d[i];
     if (!m)
         return NAN;
-    float upper = select_kth(tmp, m, m / 2);
+    float upper = ofm_select_kth_f(tmp, m, m / 2); /* distances: never -0 */
     if (m % 2)
         return upper;
     float lower = tmp[0]; /* the largest of the m/2 smallest */
@@ -383,9 +342,8 @@ int ofm_qpairs_finish(ofm_qpairs *qp, ofm_quality *q, ofm_error *err)
                 for (size_t i = 0; i < n && rc == OFM_OK; i++) {
                     int seen = 0, off = 0;
                     double least = INFINITY;
-                    for (int k = 0; k < 6; k++) {
-                        if (pairs[k][0] != m && pairs[k][1] != m)
-                            continue;
+                    for (int j = 0; j < 3; j++) {
+                        int k = pairs_of[m][j];
                         float d = qp->d[s][c][k][i];
                         if (isnan(d) || isnan(med[k]))
                             continue;
