@@ -80,11 +80,24 @@ static void test_files(const char *root)
     plat_stat st;
     CHECK(plat_stat_path(dir, &st) == 0 && st.kind == PLAT_DIR);
     CHECK(plat_mkdir(dir) != 0 && errno == EEXIST);
+    CHECK(plat_mkdir_p(dir) == 0);                  /* already there */
+    /* doubled and trailing separators */
+    snprintf(tmp, sizeof tmp, "%s//two//levels/", root);
+    CHECK(plat_mkdir_p(tmp) == 0);
+    snprintf(tmp, sizeof tmp, "%s/two/levels", root);
+    CHECK(plat_stat_path(tmp, &st) == 0 && st.kind == PLAT_DIR);
+    CHECK(plat_path_is_sep('/') && !plat_path_is_sep('a'));
+    CHECK(plat_path_root("rel/x") == 0 && plat_path_root("/x") == 1);
 
     snprintf(target, sizeof target, "%s/out.csv", dir);
     CHECK(plat_stat_path(target, &st) == 0 && st.kind == PLAT_MISSING);
     write_text(target, "old");
     CHECK(plat_stat_path(target, &st) == 0 && st.kind == PLAT_REGULAR && st.size == 3);
+    /* a file in the way: not a folder */
+    snprintf(tmp, sizeof tmp, "%s/sub", target);
+    errno = 0;
+    CHECK(plat_mkdir_p(tmp) != 0 && (errno == ENOTDIR || errno == ENOENT));
+    CHECK(plat_mkdir_p(target) != 0 && errno == ENOTDIR);
 
     /* a temporary is exclusive, beside the target, with a fresh name */
     char tmp2[4400];

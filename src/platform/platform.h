@@ -5,7 +5,7 @@
  * file includes an OS header (unistd.h, sys/stat.h, dirent.h, pthread.h,
  * signal.h, windows.h ...). CMake compiles platform_posix.c or
  * platform_win.c for the target (the only place the OS is chosen), and
- * glob.c (portable ISO C) for both.
+ * glob.c and paths.c (portable ISO C) for both.
  *
  * Owns:
  *   - files by UTF-8 path (on Windows through the wide-character API):
@@ -75,8 +75,16 @@ int plat_rmdir(const char *path);
 /* Create one folder (errno EEXIST when something is there). */
 int plat_mkdir(const char *path);
 
-/* Create path and its missing parents; 0 when path is a folder after it. */
+/* Create path and its missing parents; 0 when path is a folder after it.
+ * One implementation (paths.c) on top of plat_mkdir and the two below. */
 int plat_mkdir_p(const char *path);
+
+/* 1 when c separates folder names in a path: '/', and on Windows '\\'. */
+int plat_path_is_sep(char c);
+
+/* Length of path's root, the part no folder is made for: "/" -> 1 on
+ * POSIX; "C:" 2, "C:\\" 3, "\\" 1 on Windows; 0 for a relative path. */
+size_t plat_path_root(const char *path);
 
 /* Create a new private folder named templ with its trailing "XXXXXX"
  * replaced by random characters (as mkdtemp). */

@@ -108,37 +108,14 @@ int plat_mkdir(const char *path)
     return mkdir(path, 0777);
 }
 
-int plat_mkdir_p(const char *path)
+int plat_path_is_sep(char c)
 {
-    size_t n = strlen(path);
-    char *buf = malloc(n + 1);
-    if (!buf) {
-        errno = ENOMEM;
-        return -1;
-    }
-    memcpy(buf, path, n + 1);
-    for (size_t i = 1; i <= n; i++) {
-        if (buf[i] != '/' && buf[i] != '\0')
-            continue;
-        char c = buf[i];
-        buf[i] = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-            int e = errno;
-            free(buf);
-            errno = e;
-            return -1;
-        }
-        buf[i] = c;
-    }
-    free(buf);
-    struct stat s;
-    if (stat(path, &s) != 0)
-        return -1;
-    if (!S_ISDIR(s.st_mode)) {
-        errno = ENOTDIR;
-        return -1;
-    }
-    return 0;
+    return c == '/';
+}
+
+size_t plat_path_root(const char *path)
+{
+    return path[0] == '/' ? 1 : 0;
 }
 
 int plat_mkdtemp(char *templ)

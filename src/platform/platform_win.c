@@ -222,46 +222,16 @@ int plat_mkdir(const char *path)
     return ok ? 0 : fail_win();
 }
 
-static int is_sep(char c)
+int plat_path_is_sep(char c)
 {
     return c == '/' || c == '\\';
 }
 
-int plat_mkdir_p(const char *path)
+size_t plat_path_root(const char *path)
 {
-    size_t n = strlen(path);
-    char *buf = malloc(n + 1);
-    if (!buf) {
-        errno = ENOMEM;
-        return -1;
-    }
-    memcpy(buf, path, n + 1);
-    for (size_t i = 1; i <= n; i++) {
-        if (!is_sep(buf[i]) && buf[i] != '\0')
-            continue;
-        if (i == 2 && buf[1] == ':') /* "C:" */
-            continue;
-        char c = buf[i];
-        buf[i] = '\0';
-        plat_stat st;
-        if (plat_stat_path(buf, &st) == 0 && st.kind == PLAT_MISSING &&
-            plat_mkdir(buf) != 0 && errno != EEXIST) {
-            int e = errno;
-            free(buf);
-            errno = e;
-            return -1;
-        }
-        buf[i] = c;
-    }
-    free(buf);
-    plat_stat st;
-    if (plat_stat_path(path, &st) != 0)
-        return -1;
-    if (st.kind != PLAT_DIR) {
-        errno = st.kind == PLAT_MISSING ? ENOENT : ENOTDIR;
-        return -1;
-    }
-    return 0;
+    if (path[0] && path[1] == ':')
+        return plat_path_is_sep(path[2]) ? 3 : 2;
+    return plat_path_is_sep(path[0]) ? 1 : 0;
 }
 
 static uint64_t random64(void)
@@ -354,7 +324,7 @@ plat_dir *plat_dir_open(const char *path)
         return NULL;
     }
     memcpy(pat, path, n);
-    if (n && !is_sep(path[n - 1]))
+    if (n && !plat_path_is_sep(path[n - 1]))
         pat[n++] = '/';
     pat[n++] = '*';
     pat[n] = '\0';
