@@ -16,7 +16,8 @@
  * Options, names case-insensitive, mirror ofm's flags; precedence as on the
  * command line: options > the Settings file > the C3D's PROCESSING group.
  *   'Model' '1.0'|'1.1'             --version
- *   'HindFootFlat' 'L'|'R'|'both'|'none', 'UseFloorFF' (same values)
+ *   'HindFootFlat' 'L'|'R'|'both'|'none' ('left', 'right'; any case),
+ *   'UseFloorFF' (same values)
  *   'MarkerDiameter' mm             --marker-diameter
  *   'Settings' file                 --settings (openOFM's settings.yml)
  *   'Set' 'NAME=VALUE' | {'NAME=VALUE', ...} | {'NAME', value; ...}   --set
@@ -165,26 +166,15 @@ static int eq_nocase(const char *a, const char *b)
     return *a == *b;
 }
 
-/* 'L'|'R'|'both'|'none' into lname/rname = 1/0 (--hindfoot-flat). */
-static int set_sides(ofm_settings *over, const char *option, const char *lname,
-                     const char *rname, const mxArray *value, ofm_error *err)
+/* 'L'|'R'|'both'|'none' (or 'left', 'right'; any case) into the pair's two
+ * sides, as --hindfoot-flat (ofm_settings_set_sides). */
+static int set_sides(ofm_settings *over, const char *option, const mxArray *value,
+                     ofm_error *err)
 {
     char v[16];
-    int l, r;
     if (!is_text(value) || value_text(value, v, sizeof v) != 0)
         return usage(err, "%s: give 'L', 'R', 'both' or 'none'", option);
-    if (eq_nocase(v, "L"))
-        l = 1, r = 0;
-    else if (eq_nocase(v, "R"))
-        l = 0, r = 1;
-    else if (eq_nocase(v, "both"))
-        l = 1, r = 1;
-    else if (eq_nocase(v, "none"))
-        l = 0, r = 0;
-    else
-        return usage(err, "%s: give 'L', 'R', 'both' or 'none'", option);
-    int rc = ofm_settings_set(over, lname, l ? "1" : "0", err);
-    return rc ? rc : ofm_settings_set(over, rname, r ? "1" : "0", err);
+    return ofm_settings_set_sides(over, option, v, option, err);
 }
 
 /* 'Set' value: 'NAME=VALUE', a cell of those, or an n x 2 cell {NAME, value}. */
@@ -266,9 +256,9 @@ static int apply_option(ofm_settings *over, const char *name, const mxArray *v,
                                 err);
     }
     if (eq_nocase(name, "HindFootFlat"))
-        return set_sides(over, "HindFootFlat", "LHindFootFlat", "RHindFootFlat", v, err);
+        return set_sides(over, "HindFootFlat", v, err);
     if (eq_nocase(name, "UseFloorFF"))
-        return set_sides(over, "UseFloorFF", "LUseFloorFF", "RUseFloorFF", v, err);
+        return set_sides(over, "UseFloorFF", v, err);
     if (eq_nocase(name, "MarkerDiameter")) {
         if (scalar_of(v, &x) != 0 || mxIsLogical(v) || !isfinite(x) || x <= 0)
             return usage(err, "%s: give a diameter in mm (a number > 0)", "MarkerDiameter");

@@ -216,6 +216,35 @@ static void test_set_and_merge(void)
     CHECK(ofm_settings_set(&r, "version", "1.2", &err) == OFM_EUSAGE);
     CHECK(ofm_settings_set(&r, "RUseFloorFF", "2", &err) == OFM_EUSAGE);
 
+    /* both sides at once: L/left, R/right, both, none, any case */
+    static const struct {
+        const char *v;
+        int l, r;
+    } sides[] = {{"L", 1, 0},   {"left", 1, 0},  {"LEFT", 1, 0}, {"r", 0, 1},
+                 {"Right", 0, 1}, {"both", 1, 1}, {"BOTH", 1, 1}, {"none", 0, 0}};
+    for (size_t i = 0; i < sizeof sides / sizeof sides[0]; i++) {
+        ofm_settings t;
+        ofm_settings_init(&t);
+        CHECK_MSG(ofm_settings_set_sides(&t, "HindFootFlat", sides[i].v, NULL, &err) == 0 &&
+                      t.hindfoot_flat[0] == sides[i].l && t.hindfoot_flat[1] == sides[i].r,
+                  "HindFootFlat %s", sides[i].v);
+        CHECK_MSG(ofm_settings_set_sides(&t, "UseFloorFF", sides[i].v, NULL, &err) == 0 &&
+                      t.use_floor_ff[0] == sides[i].l && t.use_floor_ff[1] == sides[i].r,
+                  "UseFloorFF %s", sides[i].v);
+    }
+    {
+        ofm_settings t;
+        ofm_settings_init(&t);
+        CHECK(ofm_settings_set_sides(&t, "HindFootFlat", "lft", "--hindfoot-flat", &err) ==
+                  OFM_EUSAGE &&
+              strcmp(err.msg, "--hindfoot-flat: 'lft' is not L, R, both or none") == 0);
+        CHECK(t.hindfoot_flat[0] == -1 && t.hindfoot_flat[1] == -1);  /* unchanged */
+        CHECK(ofm_settings_set_sides(&t, "UseFloorFF", "", NULL, &err) == OFM_EUSAGE &&
+              strstr(err.msg, "UseFloorFF: ''") != NULL);
+        CHECK(ofm_settings_set_sides(&t, "Nonsense", "L", NULL, &err) == OFM_EUSAGE &&
+              strstr(err.msg, "LNonsense") != NULL);
+    }
+
     /* every advertised name is accepted */
     size_t n = 0;
     for (const char *name; (name = ofm_settings_name(n)) != NULL; n++) {

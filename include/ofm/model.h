@@ -147,6 +147,15 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
  * true/false/yes/no/on/off/1/0; "" / "null" / "none" / "~" unset the field. */
 int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
                      ofm_error *err);
+/* Both sides of a two-sided flag: pair "HindFootFlat" sets LHindFootFlat
+ * and RHindFootFlat, "UseFloorFF" LUseFloorFF and RUseFloorFF, from value
+ * "L" or "left", "R" or "right", "both" or "none", any case (the command
+ * line's --hindfoot-flat and --use-floor-ff, the MEX's 'HindFootFlat' and
+ * 'UseFloorFF'). Anything else: OFM_EUSAGE "WHAT: 'VALUE' is not L, R, both
+ * or none" (what: the option as the caller spells it; NULL: pair), and s is
+ * unchanged. */
+int ofm_settings_set_sides(ofm_settings *s, const char *pair, const char *value,
+                           const char *what, ofm_error *err);
 /* Every name ofm_settings_set() accepts, i = 0, 1, ...; NULL past the end. */
 const char *ofm_settings_name(size_t i);
 /* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when

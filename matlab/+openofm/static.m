@@ -3,8 +3,8 @@ function cal = static(file, varargin)
 %   cal = openofm.static(file, Name, Value, ...) as `ofm static`. Options
 %   (names case-insensitive), highest precedence first:
 %     'Model'           '1.0' (default, Vicon's plug-in) or '1.1'
-%     'HindFootFlat'    'L', 'R', 'both' or 'none'
-%     'UseFloorFF'      'L', 'R', 'both' or 'none'
+%     'HindFootFlat'    'L', 'R', 'both' or 'none' ('left', 'right'; any case)
+%     'UseFloorFF'      the same values
 %     'MarkerDiameter'  mm
 %     'Set'             'NAME=VALUE', {'NAME=VALUE', ...} or {'NAME', value; ...}
 %                       with any PROCESSING name (docs/settings.md)

@@ -31,6 +31,18 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
   % --- static + dynamic, calibration as struct and as file
   cal = openofm.static(st);
   check(strcmp(cal.version, '1.0') && all(cal.side_present), 'static: v1.0, both feet');
+  % the side values as the CLI spells them: 'left'/'right' are 'L'/'R', any case
+  cal_l = openofm.static(st, 'HindFootFlat', 'left');
+  cal_L = openofm.static(st, 'HindFootFlat', 'L');
+  check(strcmp(cal_l.text, cal_L.text), "HindFootFlat 'left' == 'L'");
+  check(~strcmp(cal_l.text, cal.text), "HindFootFlat 'left' changes the calibration");
+  cal_right = openofm.static(st, 'UseFloorFF', 'RIGHT');
+  cal_r = openofm.static(st, 'UseFloorFF', 'r');
+  check(strcmp(cal_right.text, cal_r.text), "UseFloorFF 'RIGHT' == 'r'");
+  check(~strcmp(cal_r.text, cal.text), "UseFloorFF 'r' changes the calibration");
+  check(same(openofm.process(st, dy, 'HindFootFlat', 'Right', 'MarkerDiameter', 14, ...
+                             'NoReplace4', true, 'Set', {'RKneeWidth', 100}), outo), ...
+        "process: HindFootFlat 'Right' == 'R'");
   [outd, info] = openofm.dynamic(dy, cal);
   check(info.first_frame == 191 && info.rate == 100 && info.nframes == 205, 'dynamic info');
   check(same(outd, out10), 'dynamic(static()) == process');

@@ -50,28 +50,6 @@ void cli_settings_resolve(const cli_settings_state *st, ofm_settings *out)
     ofm_settings_merge(out, &st->flags);
 }
 
-/* L|R|both|none (any case; left/right too) into the two sides of a flag
- * pair. */
-static int set_sides(ofm_settings *s, const char *lname, const char *rname,
-                     const char *flag, const char *v, ofm_error *err)
-{
-    int l, r;
-    if (cli_eq_nocase(v, "L") || cli_eq_nocase(v, "left"))
-        l = 1, r = 0;
-    else if (cli_eq_nocase(v, "R") || cli_eq_nocase(v, "right"))
-        l = 0, r = 1;
-    else if (cli_eq_nocase(v, "both"))
-        l = 1, r = 1;
-    else if (cli_eq_nocase(v, "none"))
-        l = 0, r = 0;
-    else
-        return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not L, R, both or none",
-                             flag, v);
-    ofm_settings_set(s, lname, l ? "1" : "0", NULL);
-    ofm_settings_set(s, rname, r ? "1" : "0", NULL);
-    return OFM_OK;
-}
-
 int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
                         const char *name, const char *v, const char **file,
                         ofm_error *err)
@@ -134,9 +112,9 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
         return rc;
     }
     case S_HINDFOOT_FLAT:
-        return set_sides(over, "LHindFootFlat", "RHindFootFlat", name, v, err);
+        return ofm_settings_set_sides(over, "HindFootFlat", v, name, err);
     case S_USE_FLOOR_FF:
-        return set_sides(over, "LUseFloorFF", "RUseFloorFF", name, v, err);
+        return ofm_settings_set_sides(over, "UseFloorFF", v, name, err);
     case S_MARKER_DIAMETER: {
         char *end;
         double d = strtod(v, &end);

@@ -334,6 +334,32 @@ int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
     return set_entry(s, e, value, err);
 }
 
+int ofm_settings_set_sides(ofm_settings *s, const char *pair, const char *value,
+                           const char *what, ofm_error *err)
+{
+    static const struct {
+        const char *name, *alias;
+        int left, right;
+    } sides[] = {{"L", "left", 1, 0}, {"R", "right", 0, 1}, {"both", NULL, 1, 1},
+                 {"none", NULL, 0, 0}};
+    if (!pair || !value)
+        return ofm_error_set(err, OFM_EUSAGE, "setting name or value missing");
+    for (size_t i = 0; i < sizeof sides / sizeof sides[0]; i++) {
+        if (!eq_nocase(value, sides[i].name) &&
+            !(sides[i].alias && eq_nocase(value, sides[i].alias)))
+            continue;
+        char lname[64], rname[64];
+        snprintf(lname, sizeof lname, "L%s", pair);
+        snprintf(rname, sizeof rname, "R%s", pair);
+        if (!find_entry(lname) || !find_entry(rname))
+            return unknown(err, OFM_EUSAGE, "setting", lname);
+        int rc = ofm_settings_set(s, lname, sides[i].left ? "1" : "0", err);
+        return rc ? rc : ofm_settings_set(s, rname, sides[i].right ? "1" : "0", err);
+    }
+    return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not L, R, both or none",
+                         what ? what : pair, value);
+}
+
 /* ---- settings.yml ------------------------------------------------------- */
 
 typedef struct load_ctx {
