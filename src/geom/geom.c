@@ -104,9 +104,18 @@ int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
         geom_frame_nan(f);
         return -1;
     }
-    v3_unit(e1, a);
+    /* v3_unit(e1, a) and v3_unit(e2, t), their norms kept */
+    double n1 = v3_norm(a);
+    if (!(n1 > 0))
+        v3_nan(e1);
+    else
+        v3_scale(e1, a, 1.0 / n1);
     v3_cross(t, b, e1);
-    v3_unit(e2, t);
+    double n2 = v3_norm(t);
+    if (!(n2 > 0))
+        v3_nan(e2);
+    else
+        v3_scale(e2, t, 1.0 / n2);
     /* right-handed: third = first x second for a cyclic order, else
      * second x first */
     if (parity(idx) > 0)
@@ -117,7 +126,11 @@ int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
     v3_copy(f->ax[idx[0]], e1);
     v3_copy(f->ax[idx[1]], e2);
     v3_copy(f->ax[idx[2]], e3);
-    if (geom_frame_isnan(f)) {
+    /* both norms finite and positive: a and t were finite, so are the
+     * three axes, and only the origin can hold a NaN; otherwise the
+     * twelve numbers are looked at */
+    int axes_finite = n1 > 0 && n1 < INFINITY && n2 > 0 && n2 < INFINITY;
+    if (axes_finite ? v3_isnan(o) : geom_frame_isnan(f)) {
         geom_frame_nan(f);
         return -1;
     }
