@@ -10,10 +10,13 @@
  *
  * Builds a tree in a fresh temporary folder with copies of the shared
  * Default static.c3d / dynamic.c3d ($OFM_SHARED or ../shared of the source
- * tree), runs `ofm batch ROOT -q` once to warm the page cache and once
- * timed, checks that every output exists, and prints trials/s (wall clock
- * of the whole command, static calibrations included). Target: >= 500/s.
+ * tree), runs `ofm batch ROOT -q` twice, each time after sync(): with no
+ * outputs yet, then replacing them; checks that every output exists, and
+ * prints trials/s of each (wall clock of the whole command, static
+ * calibrations included) and the CPU time a trial. Target (issue 14):
+ * >= 1,500 trials/s at -j 2 on 10 sessions x 50 walks.
  */
+#define _DEFAULT_SOURCE 1 /* sync */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -170,11 +173,21 @@ int main(int argc, char **argv)
             return 1;
         }
     }
-    double cpu = 0.0;
-    int rc = run(ofm, root, jobs, &cpu); /* warm-up: page cache, outputs exist */
-    double t0 = now();
-    rc |= run(ofm, root, jobs, &cpu);
-    double el = now() - t0;
+    /* Two timed runs over the same tree, each after sync() (the files just
+     * written are on disk, so no write-back of earlier runs competes with
+     * the timed one): first with no outputs yet (a new session tree), then
+     * again, every output replacing the one of the first run. Replacing a
+     * file costs the file system more than creating one (ext4 writes the
+     * new file's data at the rename and frees the old one's blocks, with
+     * discard where mounted so), and that cost is the file system's. */
+    double cpu[2] = {0.0, 0.0}, el[2] = {0.0, 0.0};
+    int rc = 0;
+    for (int k = 0; k < 2; k++) {
+        sync();
+        double t0 = now();
+        rc |= run(ofm, root, jobs, &cpu[k]);
+        el[k] = now() - t0;
+    }
     long missing = 0;
     for (long t = 0; t < trials; t++) {
         struct stat st;
@@ -191,10 +204,14 @@ int main(int argc, char **argv)
             loadavg[0] = 0;
         fclose(la);
     }
-    printf("bench_batch: %ld trials in %ld sessions, %.3f s, %.0f trials/s "
-           "(target >= 500); CPU %.3f s = %.2f ms/trial; load average %.1f%s\n",
-           trials, sessions, el, (double)trials / el, cpu,
-           1000.0 * cpu / (double)trials, loadavg[0],
+    static const char *const what[2] = {"new outputs      ", "replacing outputs"};
+    for (int k = 0; k < 2; k++)
+        printf("bench_batch: %ld trials in %ld sessions, -j %s, %s: %.3f s, %.0f trials/s; "
+               "CPU %.3f s = %.2f ms/trial\n",
+               trials, sessions, jobs ? jobs : "(cores)", what[k], el[k],
+               (double)trials / el[k], cpu[k], 1000.0 * cpu[k] / (double)trials);
+    printf("bench_batch: target >= 1,500 trials/s at -j 2 (10 sessions x 50 walks); "
+           "load average %.1f%s\n", loadavg[0],
            rc || missing ? "  [ERRORS: outputs missing or batch failed]" : "");
     /* clean up the tree */
     char cmd[4200];

@@ -5,9 +5,11 @@
  * in the same run, so the process-creation floor of the machine is on the
  * same line.
  *
- *   bench_wholeprocess [OFM [N [VERSION]]]
+ *   bench_wholeprocess [OFM [N [VERSION]]] [-- OTHER ARGS...]
  * OFM defaults to ./ofm beside this program's build folder (build/ofm),
- * N = 50 runs of each command, VERSION = 1.0. Data: ../shared or
+ * N = 50 runs of each command, VERSION = 1.0. After "--", one more command
+ * (found on PATH; at most 14 arguments) is timed in the same rounds, e.g.
+ * openOFM's Python on the same pair, so both are measured side by side. Data: ../shared or
  * $OFM_SHARED. Each run is posix_spawn + wait4 (rusage of that child);
  * commands run in turn (a b c d a b c d ...) so a drift of the machine's
  * speed touches all of them alike. Prints median, min and max wall time
@@ -35,6 +37,7 @@ extern char **environ;
 
 typedef struct cmd {
     const char *name;
+    int search_path;     /* posix_spawnp: the "--" command */
     char *argv[16];
     double ms[MAXRUNS];
     double cpu[MAXRUNS]; /* user + system ms of the child */
@@ -63,7 +66,8 @@ static int run_once(cmd *c, int i)
     posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", 1 /* O_WRONLY */, 0);
     pid_t pid;
     double t0 = now_ms();
-    int rc = posix_spawn(&pid, c->argv[0], &fa, NULL, c->argv, environ);
+    int rc = c->search_path ? posix_spawnp(&pid, c->argv[0], &fa, NULL, c->argv, environ)
+                            : posix_spawn(&pid, c->argv[0], &fa, NULL, c->argv, environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) {
         fprintf(stderr, "bench_wholeprocess: cannot start %s\n", c->argv[0]);
@@ -114,6 +118,20 @@ static double median(const double *v, int n)
 
 int main(int argc, char **argv)
 {
+    /* the positional arguments, then an optional command after "--" */
+    int npos = argc, other = 0;
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], "--") == 0) {
+            npos = i;
+            other = i + 1;
+            break;
+        }
+    if (other && (other >= argc || argc - other > 15)) {
+        fprintf(stderr, "bench_wholeprocess: after --, a command with at most 14 "
+                        "arguments\n");
+        return 2;
+    }
+    argc = npos;
     const char *root = getenv("OFM_SHARED") ? getenv("OFM_SHARED") : "../shared";
     char ofm[4096], sp[4096], dp[4096], calib[64], out[64], csv[64];
     if (argc > 1)
@@ -149,28 +167,37 @@ int main(int argc, char **argv)
     snprintf(out, sizeof out, "/tmp/bench_wp_%ld.c3d", pid);
     snprintf(csv, sizeof csv, "/tmp/bench_wp_%ld.csv", pid);
 
-    static cmd c[4];
-    c[0] = (cmd){"/bin/true", {"/bin/true", NULL}, {0}, {0}, {0}};
-    c[1] = (cmd){"ofm process (C3D + CSV)",
+    static cmd c[5];
+    int nc = 4;
+    c[0] = (cmd){"/bin/true", 0, {"/bin/true", NULL}, {0}, {0}, {0}};
+    c[1] = (cmd){"ofm process (C3D + CSV)", 0,
                  {ofm, "process", "--static", sp, "--dynamic", dp, "-o", out,
                   "--csv", csv, "--version", (char *)ver, NULL}, {0}, {0}, {0}};
-    c[2] = (cmd){"ofm static", {ofm, "static", sp, "-o", calib, "--version",
+    c[2] = (cmd){"ofm static", 0, {ofm, "static", sp, "-o", calib, "--version",
                                 (char *)ver, NULL}, {0}, {0}, {0}};
-    c[3] = (cmd){"ofm dynamic --calib", {ofm, "dynamic", dp, "--calib", calib,
+    c[3] = (cmd){"ofm dynamic --calib", 0, {ofm, "dynamic", dp, "--calib", calib,
                                          "-o", out, NULL}, {0}, {0}, {0}};
+    static char other_name[64];
+    if (other) {
+        snprintf(other_name, sizeof other_name, "%.23s", argv[other]);
+        c[4] = (cmd){other_name, 1, {NULL}, {0}, {0}, {0}};
+        for (int i = other; argv[i] && i - other < 15; i++)
+            c[4].argv[i - other] = argv[i];
+        nc = 5;
+    }
     /* one unmeasured round: the calibration file exists, caches are warm */
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < nc; k++)
         if (run_once(&c[k], 0) != 0)
             return 1;
     for (int i = 0; i < n; i++)
-        for (int k = 0; k < 4; k++)
+        for (int k = 0; k < nc; k++)
             if (run_once(&c[k], i) != 0)
                 return 1;
     printf("whole processes, OFM v%s, Default pair, %d runs each, in turn:\n",
            ver, n);
     double floor_ms = median(c[0].ms, n);
     report(&c[0], n, -1);
-    for (int k = 1; k < 4; k++)
+    for (int k = 1; k < nc; k++)
         report(&c[k], n, floor_ms);
     double load[1] = {0};
     FILE *la = fopen("/proc/loadavg", "r");
