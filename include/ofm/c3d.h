@@ -113,7 +113,9 @@ static inline float *ofm_c3d_sample(const ofm_c3d *c, size_t f, size_t p)
  * invalid; this is the one rule for samples set through the API too. */
 static inline int ofm_c3d_sample_valid(const float *s)
 {
-    return s[3] >= 0.0f && isfinite(s[0]) && isfinite(s[1]) && isfinite(s[2]);
+    /* v - v is 0 for a finite v, NaN for an infinite or NaN one: the
+     * three coordinates finite in one test */
+    return s[3] >= 0.0f && (s[0] - s[0]) + (s[1] - s[1]) + (s[2] - s[2]) == 0.0f;
 }
 
 /* ---- reading, writing, lifetime ---------------------------------------- */

@@ -670,7 +670,8 @@ static inline int points_loop(const uint8_t *b, ofm_c3d *c, c3d_priv *pv, size_t
             }
             /* NaN/infinite coordinates (pyCGM2 writes gaps so, or a huge
              * POINT:SCALE overflows) make the sample invalid everywhere. */
-            if (res >= 0 && !(isfinite(x) && isfinite(y) && isfinite(z))) {
+            /* v - v is NaN unless v is finite: the three in one test */
+            if (res >= 0 && !((x - x) + (y - y) + (z - z) == 0.0f)) {
                 res = -1.0f;
                 word = -1.0f;   /* a rewrite stores it as invalid */
             }
