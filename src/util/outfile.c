@@ -76,14 +76,14 @@ int outfile_commit(outfile *o, ofm_error *err)
         if (!e)
             e = errno;
         o->f = NULL;
-        free(o->buf);
-        o->buf = NULL;
         if (bad) {
             outfile_abort(o);
             return ofm_error_set(err, OFM_EIO, "%s: write error: %s", o->path,
                                  strerror(e ? e : EIO));
         }
     }
+    free(o->buf); /* its FILE is closed, here or by the caller */
+    o->buf = NULL;
     /* again: something may have appeared at the target while we wrote */
     int rc = outfile_check_target(o->path, err);
     if (rc) {
