@@ -82,7 +82,7 @@ int outfile_commit(outfile *o, ofm_error *err)
                                  strerror(e ? e : EIO));
         }
     }
-    free(o->buf); /* f is closed, here or by the caller (fig_save) */
+    free(o->buf); /* its FILE is closed, here or by the caller */
     o->buf = NULL;
     /* again: something may have appeared at the target while we wrote */
     int rc = outfile_check_target(o->path, err);
