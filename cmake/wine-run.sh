@@ -15,4 +15,14 @@ if [ -z "${OFM_WINEPREFIX:-}" ]; then
 fi
 mkdir -p "$OFM_WINEPREFIX" || exit 127
 export WINEPREFIX="$OFM_WINEPREFIX" WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,mshtml="
+# Without address-space randomisation (setarch -R): now and then a start
+# failed before the program ran, with status 1 and, under WINEDEBUG=-all,
+# no message (5 times in about 10 passes of windows_check.sh's CLI tests;
+# once seen: "wine: failed to map the shared user data: c0000018"). Debian's
+# wine64 is linked at 0x7d000000 with no preloader; its heap starts a random
+# distance (up to 32 MB) after it, and Windows' shared user data must go at
+# 0x7ffe0000. -R fixes the layout. The program's own status is unchanged.
+if command -v setarch >/dev/null 2>&1 && setarch "$(uname -m)" -R true 2>/dev/null; then
+  exec setarch "$(uname -m)" -R "$WINE" "$@"
+fi
 exec "$WINE" "$@"
