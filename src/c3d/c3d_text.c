@@ -9,6 +9,7 @@
  * every pair. Memory: the column names only (freed before returning).
  */
 #include "c3d/c3d_priv.h"
+#include "util/fmt.h"
 #include "util/text.h"
 
 #include <stdio.h>
@@ -350,10 +351,17 @@ int ofm_c3d_write_csv(const ofm_c3d *c, FILE *f)
         fprintf(f, "%ld", c->first_frame + (long)fr);
         for (size_t p = 0; p < c->npoints; p++) {
             const float *s = ofm_c3d_sample(c, fr, p);
-            if (s[3] < 0)
+            if (!ofm_c3d_sample_valid(s)) {
                 fputs(",,,", f);
-            else
-                fprintf(f, ",%.9g,%.9g,%.9g", (double)s[0], (double)s[1], (double)s[2]);
+                continue;
+            }
+            char num[3 * (OFM_FMT_G_SIZE + 1) + 1];
+            size_t len = 0;
+            for (int k = 0; k < 3; k++) { /* what %.9g writes (util/fmt.h) */
+                num[len++] = ',';
+                len += ofm_fmt_g(num + len, (double)s[k], 9);
+            }
+            fwrite(num, 1, len, f);
         }
         fputc('\n', f);
     }

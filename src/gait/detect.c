@@ -47,7 +47,7 @@ static long find_marker(const ofm_c3d *c, const char *name)
         if (k != n)
             continue;
         for (size_t f = 0; f < c->nframes; f++)
-            if (ofm_c3d_sample(c, f, p)[3] >= 0.0f)
+            if (ofm_c3d_sample_valid(ofm_c3d_sample(c, f, p)))
                 return (long)p;
     }
     return -1;
@@ -82,7 +82,7 @@ static long find_next(const ofm_c3d *c, int side, const char *const *names, cons
 
 static int valid(const ofm_c3d *c, size_t f, long p)
 {
-    return p >= 0 && ofm_c3d_sample(c, f, (size_t)p)[3] >= 0.0f;
+    return p >= 0 && ofm_c3d_sample_valid(ofm_c3d_sample(c, f, (size_t)p));
 }
 
 /* Pelvis reference of frame f into v; 0 when none. */

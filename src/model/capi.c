@@ -146,9 +146,9 @@ void ofm_capi_c3d_points(const ofm_c3d *c, double *out)
         for (size_t p = 0; p < c->npoints; p++) {
             const float *s = ofm_c3d_sample(c, f, p);
             double *o = out + (f * c->npoints + p) * 3;
-            int ok = s[3] >= 0.0f;
+            int ok = ofm_c3d_sample_valid(s);
             for (int k = 0; k < 3; k++)
-                o[k] = ok && isfinite(s[k]) ? (double)s[k] : NAN;
+                o[k] = ok ? (double)s[k] : NAN;
         }
 }
 

@@ -98,9 +98,9 @@ double *ofm_c3d_channel(const ofm_c3d *c, const char *name, ofm_error *err)
     }
     for (size_t f = 0; f < n; f++) {
         const float *s = ofm_c3d_sample(c, f, (size_t)p);
-        int ok = s[3] >= 0.0f;
+        int ok = ofm_c3d_sample_valid(s);
         for (int k = 0; k < 3; k++)
-            v[f * 3 + k] = ok && isfinite(s[k]) ? (double)s[k] : NAN;
+            v[f * 3 + k] = ok ? (double)s[k] : NAN;
     }
     return v;
 }
