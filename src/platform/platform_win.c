@@ -222,46 +222,16 @@ int plat_mkdir(const char *path)
     return ok ? 0 : fail_win();
 }
 
-static int is_sep(char c)
+int plat_path_is_sep(char c)
 {
     return c == '/' || c == '\\';
 }
 
-int plat_mkdir_p(const char *path)
+size_t plat_path_root(const char *path)
 {
-    size_t n = strlen(path);
-    char *buf = malloc(n + 1);
-    if (!buf) {
-        errno = ENOMEM;
-        return -1;
-    }
-    memcpy(buf, path, n + 1);
-    for (size_t i = 1; i <= n; i++) {
-        if (!is_sep(buf[i]) && buf[i] != '\0')
-            continue;
-        if (i == 2 && buf[1] == ':') /* "C:" */
-            continue;
-        char c = buf[i];
-        buf[i] = '\0';
-        plat_stat st;
-        if (plat_stat_path(buf, &st) == 0 && st.kind == PLAT_MISSING &&
-            plat_mkdir(buf) != 0 && errno != EEXIST) {
-            int e = errno;
-            free(buf);
-            errno = e;
-            return -1;
-        }
-        buf[i] = c;
-    }
-    free(buf);
-    plat_stat st;
-    if (plat_stat_path(path, &st) != 0)
-        return -1;
-    if (st.kind != PLAT_DIR) {
-        errno = st.kind == PLAT_MISSING ? ENOENT : ENOTDIR;
-        return -1;
-    }
-    return 0;
+    if (path[0] && path[1] == ':')
+        return plat_path_is_sep(path[2]) ? 3 : 2;
+    return plat_path_is_sep(path[0]) ? 1 : 0;
 }
 
 static uint64_t random64(void)
@@ -354,7 +324,7 @@ plat_dir *plat_dir_open(const char *path)
         return NULL;
     }
     memcpy(pat, path, n);
-    if (n && !is_sep(path[n - 1]))
+    if (n && !plat_path_is_sep(path[n - 1]))
         pat[n++] = '/';
     pat[n++] = '*';
     pat[n] = '\0';
@@ -464,9 +434,13 @@ static BOOL WINAPI on_console(DWORD type)
         if (p)
             DeleteFileW(p);
     }
-    /* keep the lock: no rename may start now; the default handler ends
-     * the process (exit status STATUS_CONTROL_C_EXIT) */
-    return FALSE;
+    /* keep the lock: no rename may start now. End here with the status
+     * Windows' default handler gives (STATUS_CONTROL_C_EXIT), but without
+     * its ExitProcess: another thread may hold a stream's lock mid-write,
+     * and exit-time flushing would wait for it (and Wine's default handler
+     * exits with status 0, a success to the caller). */
+    TerminateProcess(GetCurrentProcess(), (UINT)STATUS_CONTROL_C_EXIT);
+    return TRUE;
 }
 
 int plat_signals_install(void)
@@ -488,8 +462,12 @@ FILE *plat_temp_create(const char *target, char *tmp, size_t tmpsize)
         wchar_t *w = widen(tmp);
         if (!w)
             return NULL;
-        /* CREATE_NEW: fails on any existing name, a symlink included */
-        HANDLE h = CreateFileW(w, GENERIC_WRITE, FILE_SHARE_READ, NULL, CREATE_NEW,
+        /* CREATE_NEW: fails on any existing name, a symlink included.
+         * FILE_SHARE_DELETE: the Ctrl-C handler (another thread) can
+         * delete it while this one still writes; without it DeleteFileW
+         * fails on the open file and an interrupted run leaves it behind */
+        HANDLE h = CreateFileW(w, GENERIC_WRITE, FILE_SHARE_READ | FILE_SHARE_DELETE, NULL,
+                               CREATE_NEW,
                                FILE_ATTRIBUTE_NORMAL | FILE_FLAG_OPEN_REPARSE_POINT, NULL);
         if (h == INVALID_HANDLE_VALUE) {
             DWORD e = GetLastError();
