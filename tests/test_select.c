@@ -1,7 +1,9 @@
 /*
  * test_select.c — ofm_select_kth_f/_d give what a sort puts at position k,
  * for every k, on random arrays, arrays with many equal values, sorted and
- * reversed ones, and sizes 1 to 300; and leave the k smallest in v[0..k).
+ * reversed ones, and sizes 1 to 300; and leave the k smallest in v[0..k);
+ * ofm_median_d/_f give the sorted array's middle value (or the mean of the
+ * two middle ones).
  */
 #include "util/select.h"
 
@@ -47,6 +49,22 @@ static void check_array(const double *src, size_t n, const char *what)
         float gf = ofm_select_kth_f(vf, n, k);
         CHECK_MSG(gf == (float)sorted[k], "%s float n=%zu k=%zu", what, n, k);
     }
+    memcpy(v, src, n * sizeof *v);
+    double med = n % 2 ? sorted[n / 2] : (sorted[n / 2 - 1] + sorted[n / 2]) / 2;
+    CHECK_MSG(ofm_median_d(v, n) == med, "%s n=%zu: median", what, n);
+    for (size_t i = 0; i < n; i++)
+        vf[i] = (float)src[i];
+    float *sf = malloc(n * sizeof *sf);
+    memcpy(sf, vf, n * sizeof *sf);
+    for (size_t i = 1; i < n; i++) /* insertion sort: the float reference */
+        for (size_t j = i; j > 0 && sf[j - 1] > sf[j]; j--) {
+            float t = sf[j];
+            sf[j] = sf[j - 1];
+            sf[j - 1] = t;
+        }
+    double medf = n % 2 ? sf[n / 2] : ((double)sf[n / 2 - 1] + sf[n / 2]) / 2;
+    CHECK_MSG(ofm_median_f(vf, n) == medf, "%s n=%zu: float median", what, n);
+    free(sf);
     free(sorted);
     free(v);
     free(vf);

@@ -1020,10 +1020,11 @@ static int write_file(ofm_c3d *c, const ofm_c3d *v_in, const long *src, size_t n
     return out_close(&o, rc, err);
 }
 
-int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
+/* c's own channels only, with late() (may be NULL) setting parameters
+ * once the data are written. */
+static int write_whole(ofm_c3d *c, ofm_c3d_late_fn late, void *late_ctx, const char *path,
+                       ofm_error *err)
 {
-    if (!path)
-        return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
     if (!c)
         return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
     int rc = check_model(c, c->npoints, err);
@@ -1031,8 +1032,15 @@ int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
         ofm_error_prefix(err, "%s: ", path);
         return rc;
     }
+    return write_file(c, c, NULL, 0, 0, NULL, NULL, late, late_ctx, path, err);
+}
+
+int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
+{
+    if (!path)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
     /* c is only read: no late() to change it */
-    return write_file((ofm_c3d *)c, c, NULL, 0, 0, NULL, NULL, NULL, NULL, path, err);
+    return write_whole((ofm_c3d *)c, NULL, NULL, path, err);
 }
 
 /* ---- extra channels ------------------------------------------------------------- */
@@ -1109,20 +1117,6 @@ static int match_labels(const ofm_c3d *c, size_t nextra, const char *const *labe
     return 0;
 }
 
-/* ofm_c3d_write() with late parameters and no extra channels. */
-static int write_late_only(ofm_c3d *c, ofm_c3d_late_fn late, void *late_ctx,
-                           const char *path, ofm_error *err)
-{
-    if (!c)
-        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
-    int rc = check_model(c, c->npoints, err);
-    if (rc) {
-        ofm_error_prefix(err, "%s: ", path);
-        return rc;
-    }
-    return write_file(c, c, NULL, 0, 0, NULL, NULL, late, late_ctx, path, err);
-}
-
 int ofm_c3d_write_with(const ofm_c3d *c, size_t nextra, const char *const *labels,
                        const char *const *descs, size_t block, ofm_c3d_fill_fn fill,
                        void *ctx, const char *path, ofm_error *err)
@@ -1140,7 +1134,7 @@ int ofm_c3d_write_with_late(ofm_c3d *c, size_t nextra, const char *const *labels
     if (!path)
         return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
     if (nextra == 0)
-        return late ? write_late_only(c, late, late_ctx, path, err) : ofm_c3d_write(c, path, err);
+        return write_whole(c, late, late_ctx, path, err);
     if (!c)
         return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
     if (!labels || !fill)

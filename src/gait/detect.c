@@ -629,18 +629,6 @@ static int push(candlist *l, cand c, ofm_error *err)
     return 0;
 }
 
-static double median(double *v, size_t n)
-{
-    double upper = ofm_select_kth_d(v, n, n / 2);
-    if (n % 2)
-        return upper;
-    double lower = v[0]; /* the largest of the n/2 smallest */
-    for (size_t i = 1; i < n / 2; i++)
-        if (v[i] > lower)
-            lower = v[i];
-    return 0.5 * (lower + upper);
-}
-
 static void note_add(ofm_detect_info *info, const char *fmt, const char *a,
                      const char *b)
 {
@@ -861,11 +849,11 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                 diff_k[f->kind][nk[f->kind]++] = dt;
         }
         for (int kind = 0; kind < 2; kind++) {
-            double all = nk[kind] ? median(diff_k[kind], nk[kind]) : 0.0;
+            double all = nk[kind] ? ofm_median_d(diff_k[kind], nk[kind]) : 0.0;
             info->offset[kind] = all;
             double per_side[2];
             for (int s = 0; s < 2; s++)
-                per_side[s] = nsk[s][kind] ? median(diff_sk[s][kind], nsk[s][kind]) : all;
+                per_side[s] = nsk[s][kind] ? ofm_median_d(diff_sk[s][kind], nsk[s][kind]) : all;
             for (size_t j = 0; j < kin.n; j++) {
                 cand *k = &kin.v[j];
                 if (k->kind != kind || k->matched)

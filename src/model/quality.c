@@ -312,16 +312,7 @@ static double median(const float *d, size_t n, float *tmp)
     for (size_t i = 0; i < n; i++)
         if (!isnan(d[i]))
             tmp[m++] = d[i];
-    if (!m)
-        return NAN;
-    float upper = ofm_select_kth_f(tmp, m, m / 2); /* distances: never -0 */
-    if (m % 2)
-        return upper;
-    float lower = tmp[0]; /* the largest of the m/2 smallest */
-    for (size_t i = 1; i < m / 2; i++)
-        if (tmp[i] > lower)
-            lower = tmp[i];
-    return ((double)lower + upper) / 2;
+    return m ? ofm_median_f(tmp, m) : NAN; /* distances: never -0 */
 }
 
 int ofm_qpairs_finish(ofm_qpairs *qp, ofm_quality *q, ofm_error *err)

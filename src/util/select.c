@@ -43,3 +43,21 @@
 
 SELECT_KTH(ofm_select_kth_f, float)
 SELECT_KTH(ofm_select_kth_d, double)
+
+/* after the selection v[0..n/2) holds the n/2 smallest: the lower middle
+ * value is the largest of them */
+#define MEDIAN(NAME, T, SELECT)                                                \
+    double NAME(T *v, size_t n)                                                \
+    {                                                                          \
+        T upper = SELECT(v, n, n / 2);                                         \
+        if (n % 2)                                                             \
+            return upper;                                                      \
+        T lower = v[0];                                                        \
+        for (size_t i = 1; i < n / 2; i++)                                     \
+            if (v[i] > lower)                                                  \
+                lower = v[i];                                                  \
+        return ((double)lower + upper) / 2;                                    \
+    }
+
+MEDIAN(ofm_median_f, float, ofm_select_kth_f)
+MEDIAN(ofm_median_d, double, ofm_select_kth_d)

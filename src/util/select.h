@@ -19,4 +19,9 @@
 float ofm_select_kth_f(float *v, size_t n, size_t k);
 double ofm_select_kth_d(double *v, size_t n, size_t k);
 
+/* The median of v[0..n) (n > 0; v reordered): the middle value, or the
+ * mean of the two middle ones, (a + b) / 2 in double. */
+double ofm_median_f(float *v, size_t n);
+double ofm_median_d(double *v, size_t n);
+
 #endif
