@@ -65,29 +65,24 @@ void ofm_replace4_averages(const ofm_r4_sums *s, double avg[4][3])
     }
 }
 
-/* Predictions pred[k] (nframes * 3) from the sub-frames sf[k] and the
- * averages, then the markers smoothed / filled from them. */
+/* The markers smoothed / filled from their predictions: sub-frame sf[k]
+ * with the average avg[k]. The sub-frames were all built from the original
+ * markers before, so a marker changed here changes no other's prediction. */
 static void blend(double *p[4], size_t nframes, const double avg[4][3],
-                  const geom_frame *sf, const unsigned char *ok, double *pred)
+                  const geom_frame *sf, const unsigned char *ok)
 {
     for (int k = 0; k < 4; k++) {
-        double *out = pred + (size_t)k * nframes * 3;
-        int have = !v3_isnan(avg[k]);
+        if (v3_isnan(avg[k]))
+            continue; /* no prediction: every marker kept (or its gap) */
         for (size_t i = 0; i < nframes; i++) {
             size_t j = (size_t)k * nframes + i;
-            if (have && ok[j])
-                geom_to_global(out + 3 * i, &sf[j], avg[k]);
-            else
-                v3_nan(out + 3 * i);
-        }
-    }
-    for (int k = 0; k < 4; k++) {
-        const double *pr = pred + (size_t)k * nframes * 3;
-        for (size_t i = 0; i < nframes; i++) {
-            double *x = p[k] + 3 * i;
-            const double *v = pr + 3 * i;
+            if (!ok[j])
+                continue;
+            double v[3];
+            geom_to_global(v, &sf[j], avg[k]);
             if (v3_isnan(v))
                 continue;             /* keep the marker (or its gap) */
+            double *x = p[k] + 3 * i;
             if (v3_isnan(x))
                 v3_copy(x, v);        /* fill the gap */
             else
@@ -103,12 +98,10 @@ static int replace4(double *p[4], size_t nframes, size_t navg,
                     const double avg[4][3], double local[4][3],
                     ofm_error *err)
 {
-    /* every prediction from the original markers: all four first */
-    double *pred = malloc(4 * nframes * 3 * sizeof *pred + 1);
+    /* every sub-frame from the original markers: all four first */
     geom_frame *sf = malloc(4 * nframes * sizeof *sf + 1);
     unsigned char *ok = malloc(4 * nframes + 1);
-    if (!pred || !sf || !ok) {
-        free(pred);
+    if (!sf || !ok) {
         free(sf);
         free(ok);
         return ofm_error_set(err, OFM_ENOMEM, "out of memory in REPLACE4");
@@ -129,8 +122,7 @@ static int replace4(double *p[4], size_t nframes, size_t navg,
                 v3_copy(local[k], own[k]);
         avg = (const double(*)[3])own;
     }
-    blend(p, nframes, avg, sf, ok, pred);
-    free(pred);
+    blend(p, nframes, avg, sf, ok);
     free(sf);
     free(ok);
     return OFM_OK;
