@@ -347,8 +347,8 @@ static void channel_sample(const ofm_channel *ch, size_t i, int sk,
         s[3] = 0.0f;
         return;
     }
-    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
-        return;
+    if (!((v[0] - v[0]) + (v[1] - v[1]) + (v[2] - v[2]) == 0.0))
+        return; /* v - v is NaN unless v is finite */
     for (int k = 0; k < 3; k++)
         s[k] = (float)(v[k] * scale);
     s[3] = 0.0f;

@@ -144,7 +144,8 @@ int ofm_quality_count_block(ofm_quality *q, const ofm_outputs *o,
         int any = 0;
         for (size_t ch = 0; ch < o->nchannels; ch++) {
             const double *x = o->channels[ch].xyz + 3 * i;
-            if (isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]))
+            /* v - v is 0 for a finite v, NaN otherwise: all three at once */
+            if ((x[0] - x[0]) + (x[1] - x[1]) + (x[2] - x[2]) == 0.0)
                 any = 1;
             else if (ofm_quality_mark(&q->entries[ch], o->first_frame + (long)i,
                                       err))
