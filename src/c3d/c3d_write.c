@@ -1005,12 +1005,15 @@ static int write_file(ofm_c3d *c, const ofm_c3d *v_in, const long *src, size_t n
             v.ngroups = c->ngroups;
             if (!rc && (rc = build_head(&v, &w, err)) != 0)
                 ofm_error_prefix(err, "%s: ", path);
+            if (!rc)
+                outfile_reserve(&o.of, w.len + e.data_bytes + tail_bytes(w.len, e.data_bytes));
             if (!rc && out_write(&o, w.b, w.len) == 0 && (rc = copy_spill(&o, &spill, err)) == 0)
                 out_write(&o, zeros, tail_bytes(w.len, e.data_bytes));
             outfile_abort(&spill.of);
         }
     } else {
         size_t tail = tail_bytes(w.len, e.data_bytes);
+        outfile_reserve(&o.of, w.len + e.data_bytes + tail);
         if (out_write(&o, w.b, w.len) == 0 &&
             (rc = stream_data(&o, &e, block, fill, ctx, err)) == 0)
             out_write(&o, zeros, tail);

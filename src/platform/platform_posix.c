@@ -15,6 +15,9 @@
 #include <stdint.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
+#if defined(__linux__)
+#include <sys/syscall.h> /* SYS_fallocate */
+#endif
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -294,6 +297,21 @@ FILE *plat_temp_create(const char *target, char *tmp, size_t tmpsize)
     }
     errno = EEXIST;
     return NULL;
+}
+
+int plat_file_reserve(FILE *f, unsigned long long bytes)
+{
+#if defined(__linux__) && defined(SYS_fallocate)
+    /* the system call, not posix_fallocate(), which glibc emulates by
+     * writing every block where the file system has no fallocate */
+    if (!f || bytes == 0 || bytes > (unsigned long long)INT64_MAX)
+        return -1;
+    return syscall(SYS_fallocate, fileno(f), 0, (off_t)0, (off_t)bytes) == 0 ? 0 : -1;
+#else
+    (void)f;
+    (void)bytes;
+    return -1;
+#endif
 }
 
 int plat_temp_commit(const char *tmp, const char *target)

@@ -518,6 +518,13 @@ static int move_replace(const char *from, const char *to, int unregister)
     return rc;
 }
 
+int plat_file_reserve(FILE *f, unsigned long long bytes)
+{
+    (void)f;
+    (void)bytes;
+    return -1; /* NTFS allocates as it writes; nothing to gain here */
+}
+
 int plat_temp_commit(const char *tmp, const char *target)
 {
     return move_replace(tmp, target, 1);

@@ -53,6 +53,12 @@ int outfile_open(outfile *o, const char *path, ofm_error *err)
     return OFM_OK;
 }
 
+void outfile_reserve(outfile *o, unsigned long long bytes)
+{
+    if (o->f)
+        (void)plat_file_reserve(o->f, bytes); /* an optimisation only */
+}
+
 void outfile_abort(outfile *o)
 {
     if (o->f)

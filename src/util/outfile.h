@@ -43,6 +43,10 @@ int outfile_open(outfile *o, const char *path, ofm_error *err);
  * there), else OFM_EUSAGE with a message naming it. */
 int outfile_check_target(const char *path, ofm_error *err);
 
+/* The file will hold exactly `bytes` bytes (before anything is written):
+ * lets the file system allocate them up front (plat_file_reserve). */
+void outfile_reserve(outfile *o, unsigned long long bytes);
+
 /* Close (unless the caller already closed o->f and set it NULL, e.g. after
  * another program wrote o->tmp) and rename into place. On any failure the
  * temporary file is removed and the target is untouched. */
