@@ -831,9 +831,11 @@ int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *e
     return 0;
 }
 
-/* Bytes of frames encoded per fwrite: large enough that stdio and the
- * kernel see big writes, small enough not to matter for memory. */
-#define CHUNK_BYTES ((size_t)1 << 20)
+/* Bytes of frames encoded per fwrite: the output's stdio buffer size
+ * (outfile.h), so each chunk is one write(2); a larger buffer is only more
+ * fresh memory to touch (1 MiB -> 64 KiB: ofm dynamic on Default about 5 %
+ * faster). */
+#define CHUNK_BYTES ((size_t)1 << 16)
 
 /* The output: the shared writer (util/outfile.h) plus the first write
  * error, so the message says why. */
