@@ -831,10 +831,9 @@ int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *e
     return 0;
 }
 
-/* Bytes of frames encoded per fwrite: the output's stdio buffer size
- * (outfile.h), so each chunk is one write(2); a larger buffer is only more
- * fresh memory to touch (1 MiB -> 64 KiB: ofm dynamic on Default about 5 %
- * faster). */
+/* Bytes of frames encoded per write (the output is unbuffered: one
+ * write(2) a chunk, no copy); a larger buffer is only more fresh memory to
+ * touch (1 MiB -> 64 KiB: ofm dynamic on Default about 5 % faster). */
 #define CHUNK_BYTES ((size_t)1 << 16)
 
 /* The output: the shared writer (util/outfile.h) plus the first write
@@ -847,7 +846,10 @@ typedef struct c3dout {
 static int out_open(c3dout *o, const char *path, ofm_error *err)
 {
     o->eno = 0;
-    return outfile_open(&o->of, path, err);
+    int rc = outfile_open(&o->of, path, err);
+    if (rc == OFM_OK)
+        outfile_unbuffered(&o->of); /* whole chunks are written */
+    return rc;
 }
 
 static int out_write(c3dout *o, const void *b, size_t n)

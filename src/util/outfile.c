@@ -53,6 +53,14 @@ int outfile_open(outfile *o, const char *path, ofm_error *err)
     return OFM_OK;
 }
 
+void outfile_unbuffered(outfile *o)
+{
+    if (o->f && setvbuf(o->f, NULL, _IONBF, 0) == 0) {
+        free(o->buf); /* no longer the FILE's */
+        o->buf = NULL;
+    }
+}
+
 void outfile_reserve(outfile *o, unsigned long long bytes)
 {
     if (o->f)

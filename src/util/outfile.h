@@ -43,6 +43,10 @@ int outfile_open(outfile *o, const char *path, ofm_error *err);
  * there), else OFM_EUSAGE with a message naming it. */
 int outfile_check_target(const char *path, ofm_error *err);
 
+/* For a writer that hands over whole chunks itself (before anything is
+ * written): no stdio buffer, so each fwrite is one write(2) and no copy. */
+void outfile_unbuffered(outfile *o);
+
 /* The file will hold exactly `bytes` bytes (before anything is written):
  * lets the file system allocate them up front (plat_file_reserve). */
 void outfile_reserve(outfile *o, unsigned long long bytes);
