@@ -831,9 +831,10 @@ int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *e
     return 0;
 }
 
-/* Bytes of frames encoded per fwrite: large enough that stdio and the
- * kernel see big writes, small enough not to matter for memory. */
-#define CHUNK_BYTES ((size_t)1 << 20)
+/* Bytes of frames encoded per write (the output is unbuffered: one
+ * write(2) a chunk, no copy); a larger buffer is only more fresh memory to
+ * touch (1 MiB -> 64 KiB: ofm dynamic on Default about 5 % faster). */
+#define CHUNK_BYTES ((size_t)1 << 16)
 
 /* The output: the shared writer (util/outfile.h) plus the first write
  * error, so the message says why. */
@@ -845,7 +846,10 @@ typedef struct c3dout {
 static int out_open(c3dout *o, const char *path, ofm_error *err)
 {
     o->eno = 0;
-    return outfile_open(&o->of, path, err);
+    int rc = outfile_open(&o->of, path, err);
+    if (rc == OFM_OK)
+        outfile_unbuffered(&o->of); /* whole chunks are written */
+    return rc;
 }
 
 static int out_write(c3dout *o, const void *b, size_t n)
@@ -1005,12 +1009,15 @@ static int write_file(ofm_c3d *c, const ofm_c3d *v_in, const long *src, size_t n
             v.ngroups = c->ngroups;
             if (!rc && (rc = build_head(&v, &w, err)) != 0)
                 ofm_error_prefix(err, "%s: ", path);
+            if (!rc)
+                outfile_reserve(&o.of, w.len + e.data_bytes + tail_bytes(w.len, e.data_bytes));
             if (!rc && out_write(&o, w.b, w.len) == 0 && (rc = copy_spill(&o, &spill, err)) == 0)
                 out_write(&o, zeros, tail_bytes(w.len, e.data_bytes));
             outfile_abort(&spill.of);
         }
     } else {
         size_t tail = tail_bytes(w.len, e.data_bytes);
+        outfile_reserve(&o.of, w.len + e.data_bytes + tail);
         if (out_write(&o, w.b, w.len) == 0 &&
             (rc = stream_data(&o, &e, block, fill, ctx, err)) == 0)
             out_write(&o, zeros, tail);
@@ -1020,10 +1027,11 @@ static int write_file(ofm_c3d *c, const ofm_c3d *v_in, const long *src, size_t n
     return out_close(&o, rc, err);
 }
 
-int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
+/* c's own channels only, with late() (may be NULL) setting parameters
+ * once the data are written. */
+static int write_whole(ofm_c3d *c, ofm_c3d_late_fn late, void *late_ctx, const char *path,
+                       ofm_error *err)
 {
-    if (!path)
-        return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
     if (!c)
         return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
     int rc = check_model(c, c->npoints, err);
@@ -1031,8 +1039,15 @@ int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
         ofm_error_prefix(err, "%s: ", path);
         return rc;
     }
+    return write_file(c, c, NULL, 0, 0, NULL, NULL, late, late_ctx, path, err);
+}
+
+int ofm_c3d_write(const ofm_c3d *c, const char *path, ofm_error *err)
+{
+    if (!path)
+        return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
     /* c is only read: no late() to change it */
-    return write_file((ofm_c3d *)c, c, NULL, 0, 0, NULL, NULL, NULL, NULL, path, err);
+    return write_whole((ofm_c3d *)c, NULL, NULL, path, err);
 }
 
 /* ---- extra channels ------------------------------------------------------------- */
@@ -1109,20 +1124,6 @@ static int match_labels(const ofm_c3d *c, size_t nextra, const char *const *labe
     return 0;
 }
 
-/* ofm_c3d_write() with late parameters and no extra channels. */
-static int write_late_only(ofm_c3d *c, ofm_c3d_late_fn late, void *late_ctx,
-                           const char *path, ofm_error *err)
-{
-    if (!c)
-        return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
-    int rc = check_model(c, c->npoints, err);
-    if (rc) {
-        ofm_error_prefix(err, "%s: ", path);
-        return rc;
-    }
-    return write_file(c, c, NULL, 0, 0, NULL, NULL, late, late_ctx, path, err);
-}
-
 int ofm_c3d_write_with(const ofm_c3d *c, size_t nextra, const char *const *labels,
                        const char *const *descs, size_t block, ofm_c3d_fill_fn fill,
                        void *ctx, const char *path, ofm_error *err)
@@ -1140,7 +1141,7 @@ int ofm_c3d_write_with_late(ofm_c3d *c, size_t nextra, const char *const *labels
     if (!path)
         return ofm_error_set(err, OFM_EUSAGE, "C3D write: no output path");
     if (nextra == 0)
-        return late ? write_late_only(c, late, late_ctx, path, err) : ofm_c3d_write(c, path, err);
+        return write_whole(c, late, late_ctx, path, err);
     if (!c)
         return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: no model", path);
     if (!labels || !fill)

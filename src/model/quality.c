@@ -144,7 +144,8 @@ int ofm_quality_count_block(ofm_quality *q, const ofm_outputs *o,
         int any = 0;
         for (size_t ch = 0; ch < o->nchannels; ch++) {
             const double *x = o->channels[ch].xyz + 3 * i;
-            if (isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]))
+            /* v - v is 0 for a finite v, NaN otherwise: all three at once */
+            if ((x[0] - x[0]) + (x[1] - x[1]) + (x[2] - x[2]) == 0.0)
                 any = 1;
             else if (ofm_quality_mark(&q->entries[ch], o->first_frame + (long)i,
                                       err))
@@ -312,16 +313,7 @@ static double median(const float *d, size_t n, float *tmp)
     for (size_t i = 0; i < n; i++)
         if (!isnan(d[i]))
             tmp[m++] = d[i];
-    if (!m)
-        return NAN;
-    float upper = ofm_select_kth_f(tmp, m, m / 2); /* distances: never -0 */
-    if (m % 2)
-        return upper;
-    float lower = tmp[0]; /* the largest of the m/2 smallest */
-    for (size_t i = 1; i < m / 2; i++)
-        if (tmp[i] > lower)
-            lower = tmp[i];
-    return ((double)lower + upper) / 2;
+    return m ? ofm_median_f(tmp, m) : NAN; /* distances: never -0 */
 }
 
 int ofm_qpairs_finish(ofm_qpairs *qp, ofm_quality *q, ofm_error *err)
