@@ -21,7 +21,8 @@ export WINEPREFIX="$OFM_WINEPREFIX" WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,msh
 # once seen: "wine: failed to map the shared user data: c0000018"). Debian's
 # wine64 is linked at 0x7d000000 with no preloader; its heap starts a random
 # distance (up to 32 MB) after it, and Windows' shared user data must go at
-# 0x7ffe0000. -R fixes the layout. The program's own status is unchanged.
+# 0x7ffe0000. -R fixes the layout: none in 9 passes since. The program's
+# own status is unchanged.
 if command -v setarch >/dev/null 2>&1 && setarch "$(uname -m)" -R true 2>/dev/null; then
   exec setarch "$(uname -m)" -R "$WINE" "$@"
 fi
