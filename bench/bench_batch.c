@@ -16,24 +16,11 @@
  * calibrations included) and the CPU time a trial. Target (issue 14):
  * >= 1,500 trials/s at -j 2 on 10 sessions x 50 walks.
  */
-#define _DEFAULT_SOURCE 1 /* sync */
-#include <errno.h>
+#include "bench_util.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/time.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
 
 static char *slurp(const char *path, size_t *len)
 {
@@ -62,39 +49,18 @@ static int spit(const char *path, const char *buf, size_t len)
     return (fclose(f) == 0 && w == len) ? 0 : -1;
 }
 
-/* User + system seconds of all waited-for children so far. */
-static double children_cpu(void)
-{
-    struct rusage ru;
-    if (getrusage(RUSAGE_CHILDREN, &ru) != 0)
-        return 0.0;
-    return (double)ru.ru_utime.tv_sec + (double)ru.ru_utime.tv_usec * 1e-6 +
-           (double)ru.ru_stime.tv_sec + (double)ru.ru_stime.tv_usec * 1e-6;
-}
-
-/* Runs `ofm batch ROOT -q [-j JOBS]`; *cpu = the child's user+system
- * seconds. */
+/* Runs `ofm batch ROOT -q [-j JOBS]`; *cpu = its user + system seconds.
+ * 0 when it exited 0. */
 static int run(const char *ofm, const char *root, const char *jobs,
                double *cpu)
 {
-    pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        if (!freopen("/dev/null", "w", stdout))
-            _exit(126);
-        if (jobs)
-            execl(ofm, "ofm", "batch", root, "-q", "-j", jobs, (char *)NULL);
-        else
-            execl(ofm, "ofm", "batch", root, "-q", (char *)NULL);
-        _exit(127);
-    }
-    int st = 0;
-    double before = children_cpu();
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
-        ;
-    *cpu = children_cpu() - before;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    char *argv[] = {(char *)ofm, "batch", (char *)root, "-q", "-j", (char *)jobs, NULL};
+    if (!jobs)
+        argv[4] = NULL;
+    plat_usage u = {0, 0, 0};
+    int rc = bench_run(argv, &u);
+    *cpu = u.cpu_s;
+    return rc;
 }
 
 /* $OFM_SHARED, else ../shared beside the source tree (found from __FILE__,
@@ -116,18 +82,16 @@ static const char *shared_dir(void)
 
 int main(int argc, char **argv)
 {
-    char ofm[4096];
+    char ofm[4400];
     if (argc > 1)
         snprintf(ofm, sizeof ofm, "%s", argv[1]);
     else if (getenv("OFM_CLI"))
         snprintf(ofm, sizeof ofm, "%s", getenv("OFM_CLI"));
     else {
-        snprintf(ofm, sizeof ofm, "%s", argv[0]);
-        char *slash = strrchr(ofm, '/');
-        if (slash)
-            snprintf(slash + 1, sizeof ofm - (size_t)(slash + 1 - ofm), "../ofm");
-        else
-            snprintf(ofm, sizeof ofm, "../ofm");
+        char dir[4000], up[4100]; /* ofm: up + "/ofm.exe" */
+        bench_self_dir(dir, sizeof dir, argv[0]);
+        snprintf(up, sizeof up, "%s/..", dir);
+        bench_exe_path(ofm, sizeof ofm, up, "ofm");
     }
     long trials = argc > 2 ? atol(argv[2]) : 1000;
     long sessions = argc > 3 ? atol(argv[3]) : 10;
@@ -136,12 +100,12 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_batch: bad TRIALS/SESSIONS\n");
         return 2;
     }
-    if (access(ofm, X_OK) != 0) {
+    if (!bench_is_file(ofm)) {
         fprintf(stderr, "bench_batch: %s is not executable (pass the ofm path)\n",
                 ofm);
         return 2;
     }
-    char path[4096];
+    char path[4400];
     size_t slen, dlen;
     snprintf(path, sizeof path, "%s/data/openofm/Default/static.c3d", shared_dir());
     char *stat_buf = slurp(path, &slen);
@@ -151,14 +115,12 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_batch: shared data not found (set OFM_SHARED)\n");
         return 77;
     }
-    char root[] = "/tmp/ofm-bench-batch-XXXXXX";
-    if (!mkdtemp(root)) {
-        perror("mkdtemp");
+    char root[4000];
+    if (bench_tmpdir(root, sizeof root, "batch") != 0)
         return 1;
-    }
     for (long s = 0; s < sessions; s++) {
         snprintf(path, sizeof path, "%s/subject%03ld", root, s);
-        mkdir(path, 0777);
+        plat_mkdir(path);
         snprintf(path, sizeof path, "%s/subject%03ld/static.c3d", root, s);
         if (spit(path, stat_buf, slen) != 0) {
             perror(path);
@@ -183,27 +145,21 @@ int main(int argc, char **argv)
     double cpu[2] = {0.0, 0.0}, el[2] = {0.0, 0.0};
     int rc = 0;
     for (int k = 0; k < 2; k++) {
-        sync();
-        double t0 = now();
+        plat_sync();
+        double t0 = plat_now();
         rc |= run(ofm, root, jobs, &cpu[k]);
-        el[k] = now() - t0;
+        el[k] = plat_now() - t0;
     }
     long missing = 0;
     for (long t = 0; t < trials; t++) {
-        struct stat st;
+        plat_stat st;
         snprintf(path, sizeof path, "%s/subject%03ld/walk%05ld.ofm.c3d", root,
                  t % sessions, t);
-        if (stat(path, &st) != 0 || st.st_size == 0)
+        if (plat_stat_path(path, &st) != 0 || st.kind != PLAT_REGULAR || st.size == 0)
             missing++;
     }
     /* the CPU time shows what the run costs when the machine is shared */
-    double loadavg[1] = {0};
-    FILE *la = fopen("/proc/loadavg", "r");
-    if (la) {
-        if (fscanf(la, "%lf", &loadavg[0]) != 1)
-            loadavg[0] = 0;
-        fclose(la);
-    }
+    double loadavg[1] = {bench_loadavg()};
     static const char *const what[2] = {"new outputs      ", "replacing outputs"};
     for (int k = 0; k < 2; k++)
         printf("bench_batch: %ld trials in %ld sessions, -j %s, %s: %.3f s, %.0f trials/s; "
@@ -213,11 +169,7 @@ int main(int argc, char **argv)
     printf("bench_batch: target >= 1,500 trials/s at -j 2 (10 sessions x 50 walks); "
            "load average %.1f%s\n", loadavg[0],
            rc || missing ? "  [ERRORS: outputs missing or batch failed]" : "");
-    /* clean up the tree */
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", root);
-    if (system(cmd) != 0)
-        fprintf(stderr, "bench_batch: could not remove %s\n", root);
+    bench_remove_tree(root); /* clean up the tree */
     free(stat_buf);
     free(dyn_buf);
     return rc || missing ? 1 : 0;

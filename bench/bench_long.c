@@ -6,30 +6,16 @@
  *
  *   bench_long [N ...]
  * Each size is run R times (7 up to 10,000 frames, 3 above) with
- * posix_spawn + wait4; prints the median wall time and the median CPU time
+ * plat_run_usage; prints the median wall time and the median CPU time
  * (user + system of that child) per frame in microseconds, and the median
  * peak RSS. Target: <= 5 us per frame at every size, memory no higher than
- * 86 MB at 100,000 frames. Needs ../shared (or $OFM_SHARED). POSIX only.
+ * 86 MB at 100,000 frames. Needs ../shared (or $OFM_SHARED).
  */
-#define _DEFAULT_SOURCE /* wait4 */
-#include <spawn.h>
+#include "bench_util.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/time.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
-
-extern char **environ;
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec / 1e9;
-}
 
 static int cmp(const void *a, const void *b)
 {
@@ -40,46 +26,29 @@ static int cmp(const void *a, const void *b)
 /* Run argv to completion: wall s, cpu s, peak KB; 0 when it exited 0. */
 static int run(char *const *argv, double *wall, double *cpu, double *kb)
 {
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", 1 /* O_WRONLY */, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", 1 /* O_WRONLY */, 0);
-    pid_t pid;
-    double t0 = now_s();
-    int rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0)
-        return -1;
-    int st;
-    struct rusage ru;
-    if (wait4(pid, &st, 0, &ru) != pid)
-        return -1;
-    *wall = now_s() - t0;
-    *cpu = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec / 1e6 + ru.ru_stime.tv_sec +
-           ru.ru_stime.tv_usec / 1e6;
-    *kb = (double)ru.ru_maxrss;
-    return WIFEXITED(st) && WEXITSTATUS(st) == 0 ? 0 : -1;
+    plat_usage u;
+    int rc = bench_run(argv, &u);
+    *wall = u.wall_s;
+    *cpu = u.cpu_s;
+    *kb = (double)u.peak_kb;
+    return rc;
 }
 
 int main(int argc, char **argv)
 {
     const char *root = getenv("OFM_SHARED") ? getenv("OFM_SHARED") : "../shared";
-    char dir[4096], ofm[4200], maker[4200], sp[4200];
-    snprintf(dir, sizeof dir, "%s", argv[0]);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *slash = '\0';
-    else
-        snprintf(dir, sizeof dir, ".");
-    snprintf(ofm, sizeof ofm, "%s/../ofm", dir);
-    snprintf(maker, sizeof maker, "%s/bench_memory", dir);
+    char dir[4096], up[4200], ofm[4300], maker[4300], sp[4200];
+    bench_self_dir(dir, sizeof dir, argv[0]);
+    snprintf(up, sizeof up, "%s/..", dir);
+    bench_exe_path(ofm, sizeof ofm, up, "ofm");
+    bench_exe_path(maker, sizeof maker, dir, "bench_memory");
     snprintf(sp, sizeof sp, "%s/data/openofm/Default/static.c3d", root);
-    if (access(sp, R_OK) != 0) {
+    if (!bench_is_file(sp)) {
         printf("bench_long: skipped, no %s (set OFM_SHARED or put the shared "
                "folder beside the checkout)\n", sp);
         return 0;
     }
-    if (access(ofm, X_OK) != 0 || access(maker, X_OK) != 0) {
+    if (!bench_is_file(ofm) || !bench_is_file(maker)) {
         fprintf(stderr, "bench_long: needs %s and %s\n", ofm, maker);
         return 2;
     }
@@ -90,11 +59,9 @@ int main(int argc, char **argv)
         for (int i = 1; i < argc && ns < 16; i++)
             sizes[ns++] = (size_t)strtoul(argv[i], NULL, 10);
     }
-    char tmpl[] = "/tmp/ofm-bench-long-XXXXXX";
-    if (!mkdtemp(tmpl)) {
-        perror("mkdtemp");
+    char tmpl[4096];
+    if (bench_tmpdir(tmpl, sizeof tmpl, "long") != 0)
         return 1;
-    }
     printf("ofm process, Default static + walking trial tiled to N frames, "
            "whole processes:\n");
     int rc = 0;
@@ -129,10 +96,10 @@ int main(int argc, char **argv)
                "us/frame, peak %.1f MB\n",
                sizes[i], wall[reps / 2], wall[reps / 2] / n * 1e6, wall[0] / n * 1e6,
                cpu[reps / 2] / n * 1e6, kb[reps / 2] / 1024.0);
-        unlink(in);
-        unlink(out);
+        plat_remove(in);
+        plat_remove(out);
     }
-    rmdir(tmpl);
+    bench_remove_tree(tmpl);
     printf("target: <= 5 us/frame at every size; <= 86 MB at 100,000 frames\n");
     return rc;
 }

@@ -13,12 +13,13 @@
  * The long trial is Default's walking trial (../shared or $OFM_SHARED)
  * tiled: copy k of the 205 frames is shifted by k times the distance the
  * pelvis travels in one copy, plus 0.1 mm * k sideways, so the subject
- * keeps walking. Each size runs in its own child process (fork) so one
+ * keeps walking. Each size runs in its own child process (this program
+ * again, with --stage, through the platform module) so one
  * peak does not hide another: the child writes the trial; a second child
  * reads it back, calibrates on Default's static trial and processes it in
  * blocks straight into the output file (ofm_process_c3d_files, what
- * `ofm process` runs), reporting its peak RSS (getrusage) with the
- * high-water mark after each stage (/proc/self/status VmHWM); a third runs
+ * `ofm process` runs), reporting its peak RSS with the high-water mark
+ * after each stage (plat_peak_rss_kb); a third runs
  * `ofm process` itself (the ofm next to build/bench) and reports that
  * process's peak, a fourth `ofm process --gap-fill` (which holds the whole
  * trial). Exit status 2 when any of them peaks over 200 MB on a trial of
@@ -27,16 +28,12 @@
 #include "ofm/c3d.h"
 #include "ofm/model.h"
 
+#include "bench_util.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/time.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
 
 static char shared[4096];
 
@@ -55,27 +52,18 @@ static int find_shared(void)
         snprintf(shared, sizeof shared, "%s", env);
     else
         snprintf(shared, sizeof shared, "%s/../shared", src && *src ? src : ".");
-    return access(default_path("dynamic.c3d"), R_OK) == 0 ? 0 : -1;
+    return bench_is_file(default_path("dynamic.c3d")) ? 0 : -1;
 }
 
+/* The high-water mark of this process so far (Linux: VmHWM). */
 static long hwm_kb(void)
 {
-    FILE *f = fopen("/proc/self/status", "r");
-    char line[256];
-    long kb = -1;
-    while (f && fgets(line, sizeof line, f))
-        if (strncmp(line, "VmHWM:", 6) == 0)
-            kb = strtol(line + 6, NULL, 10);
-    if (f)
-        fclose(f);
-    return kb;
+    return plat_peak_rss_kb();
 }
 
 static double now(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    return plat_now();
 }
 
 static char *dup_s(const char *s)
@@ -204,85 +192,44 @@ fail:
     return 1;
 }
 
-/* The command line itself: `ofm process` in a child of this child, so
- * RUSAGE_CHILDREN holds that one process's peak. */
-static char ofm_cli[4096];
+/* The command line itself: `ofm process` (plus extra), its own peak. */
+static char ofm_cli[4400];
 static int cli_run(const char *in, const char *out, const char *extra)
 {
-    double t0 = now();
-    pid_t pid = fork();
-    if (pid < 0)
-        return 1;
-    if (pid == 0) {
-        execl(ofm_cli, ofm_cli, "process", "--static",
-              default_path("static.c3d"), "--dynamic", in, "-o", out, extra,
-              (char *)NULL);
-        _exit(127);
-    }
-    int st = 0;
-    if (waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    char *argv[] = {ofm_cli, "process", "--static", (char *)default_path("static.c3d"),
+                    "--dynamic", (char *)in, "-o", (char *)out, (char *)extra, NULL};
+    char st[4200];
+    snprintf(st, sizeof st, "%s", argv[3]); /* default_path's buffer is reused */
+    argv[3] = st;
+    plat_usage u;
+    if (bench_run(argv, &u) != 0) {
         fprintf(stderr, "bench_memory: %s process failed\n", ofm_cli);
         return 1;
     }
-    struct rusage ru;
-    getrusage(RUSAGE_CHILDREN, &ru);
-    printf("  ofm process%s%s: peak RSS %.1f MB, %.2f s\n", extra ? " " : "",
-           extra ? extra : "", ru.ru_maxrss / 1024.0, now() - t0);
-    return ru.ru_maxrss > 200 * 1024 ? 2 : 0;
+    if (u.peak_kb > 0)
+        printf("  ofm process%s%s: peak RSS %.1f MB, %.2f s\n", extra ? " " : "",
+               extra ? extra : "", u.peak_kb / 1024.0, u.wall_s);
+    else
+        printf("  ofm process%s%s: peak RSS unknown, %.2f s\n", extra ? " " : "",
+               extra ? extra : "", u.wall_s);
+    return u.peak_kb > 200 * 1024 ? 2 : 0;
 }
 
-static int cli_pipeline(const char *in, const char *out)
+/* A stage in a child process of its own (this program again, with
+ * --stage), so one peak does not hide another; its exit status, and its
+ * peak RSS in KB. */
+static const char *self;
+static int in_child(const char *stage, const char *a, const char *b, long *maxrss_kb)
 {
-    return cli_run(in, out, NULL);
-}
-
-/* GapFill reads and fills the whole trial before the blocks. */
-static int cli_gapfill(const char *in, const char *out)
-{
-    return cli_run(in, out, "--gap-fill");
-}
-
-/* Run fn in a child; returns its exit status and the child's own peak RSS
- * in KB (getrusage in the child, sent back through a pipe: wait4() is not
- * POSIX). */
-static int in_child(int (*fn)(const char *, const char *), const char *a,
-                    const char *b, long *maxrss_kb)
-{
-    int fd[2];
+    char *argv[] = {(char *)self, "--stage", (char *)stage, (char *)a, (char *)(b ? b : "-"),
+                    NULL};
+    plat_usage u = {0, 0, 0};
+    int status = -1;
     fflush(stdout);
-    if (pipe(fd) != 0)
+    if (plat_run_usage(self, (const char *const *)argv, NULL, NULL, &status, &u) != 0)
         return -1;
-    pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        close(fd[0]);
-        int rc = fn(a, b);
-        struct rusage ru;
-        getrusage(RUSAGE_SELF, &ru);
-        long kb = ru.ru_maxrss;
-        if (write(fd[1], &kb, sizeof kb) != (ssize_t)sizeof kb)
-            rc = 1;
-        fflush(stdout);
-        _exit(rc);
-    }
-    close(fd[1]);
-    long kb = 0;
-    if (read(fd[0], &kb, sizeof kb) != (ssize_t)sizeof kb)
-        kb = -1;
-    close(fd[0]);
-    int st = 0;
-    if (waitpid(pid, &st, 0) < 0)
-        return -1;
-    *maxrss_kb = kb;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-
-static size_t make_n;
-static int make_child(const char *path, const char *unused)
-{
-    (void)unused;
-    return make_trial(make_n, path);
+    *maxrss_kb = u.peak_kb;
+    return status;
 }
 
 int main(int argc, char **argv)
@@ -290,6 +237,14 @@ int main(int argc, char **argv)
     if (find_shared() != 0) {
         fprintf(stderr, "bench_memory: needs ../shared (or $OFM_SHARED)\n");
         return 77;
+    }
+    if (argc == 5 && strcmp(argv[1], "--stage") == 0) { /* in_child() */
+        const char *stage = argv[2], *a = argv[3], *b = argv[4];
+        if (strcmp(stage, "make") == 0)
+            return make_trial((size_t)strtoul(b, NULL, 10), a);
+        if (strcmp(stage, "pipeline") == 0)
+            return pipeline(a, b);
+        return 2;
     }
     if ((argc == 4 || argc == 7) && strcmp(argv[1], "--make") == 0) {
         if (argc == 7) {
@@ -300,18 +255,13 @@ int main(int argc, char **argv)
         return make_trial((size_t)strtoul(argv[2], NULL, 10), argv[3]);
     }
     /* the ofm next to this program's folder (build/bench/.. = build) */
-    char self[4096];
-    ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (len > 0) {
-        self[len] = '\0';
-        char *slash = strrchr(self, '/');
-        if (slash) {
-            *slash = '\0';
-            snprintf(ofm_cli, sizeof ofm_cli, "%.4000s/../ofm", self);
-            if (access(ofm_cli, X_OK) != 0)
-                ofm_cli[0] = '\0';
-        }
-    }
+    self = argv[0];
+    char dir[4000], up[4100];
+    bench_self_dir(dir, sizeof dir, argv[0]);
+    snprintf(up, sizeof up, "%s/..", dir);
+    bench_exe_path(ofm_cli, sizeof ofm_cli, up, "ofm");
+    if (!bench_is_file(ofm_cli))
+        ofm_cli[0] = '\0';
     size_t sizes[16] = {10000, 50000, 100000};
     size_t nsizes = 3;
     if (argc > 1) {
@@ -319,32 +269,31 @@ int main(int argc, char **argv)
         for (int i = 1; i < argc && nsizes < 16; i++)
             sizes[nsizes++] = (size_t)strtoul(argv[i], NULL, 10);
     }
-    char dir[] = "/tmp/ofm-bench-memory-XXXXXX";
-    if (!mkdtemp(dir)) {
-        perror("mkdtemp");
+    char tmp[4000];
+    if (bench_tmpdir(tmp, sizeof tmp, "memory") != 0)
         return 1;
-    }
     double kb_per_frame[16];
     int rc = 0;
     for (size_t i = 0; i < nsizes && rc != 1; i++) {
-        char in[256], out[256];
-        snprintf(in, sizeof in, "%s/walk_%zu.c3d", dir, sizes[i]);
-        snprintf(out, sizeof out, "%s/walk_%zu_ofm.c3d", dir, sizes[i]);
+        char in[4100], out[4100], nbuf[32];
+        snprintf(in, sizeof in, "%s/walk_%zu.c3d", tmp, sizes[i]);
+        snprintf(out, sizeof out, "%s/walk_%zu_ofm.c3d", tmp, sizes[i]);
+        snprintf(nbuf, sizeof nbuf, "%zu", sizes[i]);
         long rss_make = 0, rss = 0;
-        make_n = sizes[i];
-        if (in_child(make_child, in, NULL, &rss_make) != 0) {
+        if (in_child("make", in, nbuf, &rss_make) != 0) {
             rc = 1;
             break;
         }
         printf("%zu frames:\n", sizes[i]);
-        if (in_child(pipeline, in, out, &rss) != 0) {
+        if (in_child("pipeline", in, out, &rss) != 0) {
             rc = 1;
             break;
         }
         long rss_cli = 0;
         int crc = 0;
-        if (ofm_cli[0] && ((crc = in_child(cli_pipeline, in, out, &rss_cli)) == 1 ||
-                           (crc = in_child(cli_gapfill, in, out, &rss_cli)) == 1)) {
+        (void)rss_cli;
+        if (ofm_cli[0] && ((crc = cli_run(in, out, NULL)) == 1 ||
+                           (crc = cli_run(in, out, "--gap-fill")) == 1)) {
             rc = 1;
             break;
         }
@@ -352,14 +301,17 @@ int main(int argc, char **argv)
             rc = 2;
         kb_per_frame[i] = (double)rss / (double)sizes[i];
         int over = sizes[i] <= 100000 && rss > 200 * 1024;
-        printf("  library: peak RSS %.1f MB (%.2f KB/frame)%s\n", rss / 1024.0,
-               kb_per_frame[i], over ? "  OVER 200 MB" : "");
+        if (rss > 0)
+            printf("  library: peak RSS %.1f MB (%.2f KB/frame)%s\n", rss / 1024.0,
+                   kb_per_frame[i], over ? "  OVER 200 MB" : "");
+        else /* the system did not say (Wine for an exited process) */
+            printf("  library: peak RSS unknown\n");
         if (over)
             rc = 2;
-        unlink(in);
-        unlink(out);
+        plat_remove(in);
+        plat_remove(out);
     }
-    rmdir(dir);
+    bench_remove_tree(tmp);
     if (nsizes >= 2 && rc == 0) {
         /* linear: the per-frame cost of the largest and smallest agree */
         printf("slope between %zu and %zu frames: %.2f KB/frame\n", sizes[0],

@@ -5,7 +5,8 @@
  *
  *   bench_process [static.c3d dynamic.c3d [N [out.c3d]]]
  * Defaults: ../shared/data/openofm/Default/{static,dynamic}.c3d, N = 50,
- * out = /tmp/bench_process_out.c3d. Target: median <= 5 ms.
+ * out = out.c3d in a fresh temporary folder (removed at the end). Target:
+ * median <= 5 ms.
  */
 #include "ofm/c3d.h"
 #include "ofm/model.h"
@@ -14,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "platform/platform.h"
+#include "bench_util.h"
 
 static double now_ms(void)
 {
@@ -81,7 +82,14 @@ int main(int argc, char **argv)
     snprintf(dp, sizeof dp, "%s/data/openofm/Default/dynamic.c3d", root);
     const char *s = argc > 2 ? argv[1] : sp, *d = argc > 2 ? argv[2] : dp;
     int n = argc > 3 ? atoi(argv[3]) : 50;
-    const char *out = argc > 4 ? argv[4] : "/tmp/bench_process_out.c3d";
+    char tmp[4000] = "", tmp_out[4100];
+    const char *out = argc > 4 ? argv[4] : NULL;
+    if (!out) {
+        if (bench_tmpdir(tmp, sizeof tmp, "process") != 0)
+            return 1;
+        snprintf(tmp_out, sizeof tmp_out, "%s/out.c3d", tmp);
+        out = tmp_out;
+    }
     if (n < 1)
         n = 1;
     double *t = malloc((size_t)n * sizeof *t);
@@ -122,5 +130,7 @@ int main(int argc, char **argv)
            "median %.3f ms, min %.3f, max %.3f over %d runs (target <= 5 ms)\n",
            t[n / 2], t[0], t[n - 1], n);
     free(t);
+    if (tmp[0])
+        bench_remove_tree(tmp);
     return 0;
 }

@@ -10,7 +10,9 @@
  * N = 50 runs of each command, VERSION = 1.0. After "--", one more command
  * (found on PATH; at most 14 arguments) is timed in the same rounds, e.g.
  * openOFM's Python on the same pair, so both are measured side by side. Data: ../shared or
- * $OFM_SHARED. Each run is posix_spawn + wait4 (rusage of that child);
+ * $OFM_SHARED. Each run is plat_run_usage (POSIX: posix_spawn + wait4;
+ * Windows: CreateProcess + GetProcessTimes; the floor is ofm --version
+ * there, no true.exe);
  * commands run in turn (a b c d a b c d ...) so a drift of the machine's
  * speed touches all of them alike. Prints median, min and max wall time
  * (ms), the median CPU time (user + system of the child, ms: less moved
@@ -18,38 +20,23 @@
  * resident memory (MiB) of each command, and the load average. The
  * commands' output (both streams) goes to /dev/null; a failing run is said.
  * Targets (v1.0 and v1.1): process <= 6 ms, static <= 4 ms,
- * dynamic --calib <= 3 ms (medians). POSIX only.
+ * dynamic --calib <= 3 ms (medians).
  */
-#define _DEFAULT_SOURCE /* wait4 */
-#include <spawn.h>
+#include "bench_util.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/time.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
-
-extern char **environ;
 
 #define MAXRUNS 1000
 
 typedef struct cmd {
     const char *name;
-    int search_path;     /* posix_spawnp: the "--" command */
     char *argv[16];
     double ms[MAXRUNS];
     double cpu[MAXRUNS]; /* user + system ms of the child */
     double mib[MAXRUNS];
 } cmd;
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
 
 static int cmp(const void *a, const void *b)
 {
@@ -57,33 +44,21 @@ static int cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* One run of c: wall ms and peak RSS; 0, or -1 when it failed. */
+/* One run of c: wall ms, CPU ms and peak RSS; 0, or -1 when it failed. */
 static int run_once(cmd *c, int i)
 {
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", 1 /* O_WRONLY */, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", 1 /* O_WRONLY */, 0);
-    pid_t pid;
-    double t0 = now_ms();
-    int rc = c->search_path ? posix_spawnp(&pid, c->argv[0], &fa, NULL, c->argv, environ)
-                            : posix_spawn(&pid, c->argv[0], &fa, NULL, c->argv, environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) {
+    plat_usage u;
+    int status = -1;
+    const char *nul = plat_null_device();
+    if (plat_run_usage(c->argv[0], (const char *const *)c->argv, nul, nul, &status, &u) != 0) {
         fprintf(stderr, "bench_wholeprocess: cannot start %s\n", c->argv[0]);
         return -1;
     }
-    int status;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) != pid)
-        return -1;
-    c->ms[i] = now_ms() - t0;
-    c->mib[i] = ru.ru_maxrss / 1024.0; /* kB on Linux */
-    c->cpu[i] = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
-                (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        fprintf(stderr, "bench_wholeprocess: %s exited with %d\n", c->name,
-                WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    c->ms[i] = u.wall_s * 1e3;
+    c->mib[i] = (double)u.peak_kb / 1024.0;
+    c->cpu[i] = u.cpu_s * 1e3;
+    if (status != 0) {
+        fprintf(stderr, "bench_wholeprocess: %s exited with %d\n", c->name, status);
         return -1;
     }
     return 0;
@@ -91,7 +66,7 @@ static int run_once(cmd *c, int i)
 
 static double median(const double *v, int n);
 
-static void report(cmd *c, int n, double floor_ms)
+static void report(cmd *c, int n, double floor_ms, const char *floor_name)
 {
     double cpu = median(c->cpu, n);
     qsort(c->ms, (size_t)n, sizeof c->ms[0], cmp);
@@ -100,7 +75,7 @@ static void report(cmd *c, int n, double floor_ms)
     printf("%-24s median %6.2f ms  min %6.2f  max %6.2f", c->name, med,
            c->ms[0], c->ms[n - 1]);
     if (floor_ms >= 0)
-        printf(" (+%.2f over /bin/true)", med - floor_ms);
+        printf(" (+%.2f over %s)", med - floor_ms, floor_name);
     printf("  cpu %5.2f ms  peak %.1f MiB\n", cpu, c->mib[n / 2]);
 }
 
@@ -133,7 +108,7 @@ int main(int argc, char **argv)
     }
     argc = npos;
     const char *root = getenv("OFM_SHARED") ? getenv("OFM_SHARED") : "../shared";
-    char ofm[4096], sp[4096], dp[4096], calib[64], out[64], csv[64];
+    char ofm[4096], sp[4096], dp[4096], tmp[4096], calib[4200], out[4200], csv[4200];
     if (argc > 1)
         snprintf(ofm, sizeof ofm, "%s", argv[1]);
     else {
@@ -153,35 +128,45 @@ int main(int argc, char **argv)
     }
     snprintf(sp, sizeof sp, "%s/data/openofm/Default/static.c3d", root);
     snprintf(dp, sizeof dp, "%s/data/openofm/Default/dynamic.c3d", root);
-    if (access(sp, R_OK) != 0 || access(dp, R_OK) != 0) {
+    if (!bench_is_file(sp) || !bench_is_file(dp)) {
         printf("bench_wholeprocess: skipped, no %s (set OFM_SHARED or put the "
                "shared folder beside the checkout)\n", sp);
         return 0;
     }
-    if (access(ofm, X_OK) != 0) {
+    if (!bench_is_file(ofm)) {
         fprintf(stderr, "bench_wholeprocess: no program %s (give its path)\n", ofm);
         return 2;
     }
-    long pid = (long)getpid();
-    snprintf(calib, sizeof calib, "/tmp/bench_wp_%ld.calib", pid);
-    snprintf(out, sizeof out, "/tmp/bench_wp_%ld.c3d", pid);
-    snprintf(csv, sizeof csv, "/tmp/bench_wp_%ld.csv", pid);
+    if (bench_tmpdir(tmp, sizeof tmp, "wp") != 0)
+        return 1;
+    snprintf(calib, sizeof calib, "%s/calib.txt", tmp);
+    snprintf(out, sizeof out, "%s/out.c3d", tmp);
+    snprintf(csv, sizeof csv, "%s/out.csv", tmp);
+    /* the floor: true(1) where there is one (Windows: ofm --version) */
+    static char floor_prog[4096], other_prog[4096];
+    int have_true = plat_find_program("true", floor_prog, sizeof floor_prog);
 
     static cmd c[5];
     int nc = 4;
-    c[0] = (cmd){"/bin/true", 0, {"/bin/true", NULL}, {0}, {0}, {0}};
-    c[1] = (cmd){"ofm process (C3D + CSV)", 0,
+    if (have_true)
+        c[0] = (cmd){"/bin/true", {floor_prog, NULL}, {0}, {0}, {0}};
+    else
+        c[0] = (cmd){"ofm --version", {ofm, "--version", NULL}, {0}, {0}, {0}};
+    c[1] = (cmd){"ofm process (C3D + CSV)",
                  {ofm, "process", "--static", sp, "--dynamic", dp, "-o", out,
                   "--csv", csv, "--version", (char *)ver, NULL}, {0}, {0}, {0}};
-    c[2] = (cmd){"ofm static", 0, {ofm, "static", sp, "-o", calib, "--version",
+    c[2] = (cmd){"ofm static", {ofm, "static", sp, "-o", calib, "--version",
                                 (char *)ver, NULL}, {0}, {0}, {0}};
-    c[3] = (cmd){"ofm dynamic --calib", 0, {ofm, "dynamic", dp, "--calib", calib,
+    c[3] = (cmd){"ofm dynamic --calib", {ofm, "dynamic", dp, "--calib", calib,
                                          "-o", out, NULL}, {0}, {0}, {0}};
     static char other_name[64];
     if (other) {
         snprintf(other_name, sizeof other_name, "%.23s", argv[other]);
-        c[4] = (cmd){other_name, 1, {NULL}, {0}, {0}, {0}};
-        for (int i = other; argv[i] && i - other < 15; i++)
+        if (!plat_find_program(argv[other], other_prog, sizeof other_prog))
+            snprintf(other_prog, sizeof other_prog, "%s", argv[other]); /* a path */
+        c[4] = (cmd){other_name, {NULL}, {0}, {0}, {0}};
+        c[4].argv[0] = other_prog;
+        for (int i = other + 1; argv[i] && i - other < 15; i++)
             c[4].argv[i - other] = argv[i];
         nc = 5;
     }
@@ -196,20 +181,11 @@ int main(int argc, char **argv)
     printf("whole processes, OFM v%s, Default pair, %d runs each, in turn:\n",
            ver, n);
     double floor_ms = median(c[0].ms, n);
-    report(&c[0], n, -1);
+    report(&c[0], n, -1, NULL);
     for (int k = 1; k < nc; k++)
-        report(&c[k], n, floor_ms);
-    double load[1] = {0};
-    FILE *la = fopen("/proc/loadavg", "r");
-    if (la) {
-        if (fscanf(la, "%lf", &load[0]) != 1)
-            load[0] = 0;
-        fclose(la);
-    }
+        report(&c[k], n, floor_ms, c[0].name);
     printf("targets (wall medians): process <= 6 ms, static <= 4 ms, dynamic "
-           "<= 3 ms; load average %.1f\n", load[0]);
-    remove(calib);
-    remove(out);
-    remove(csv);
+           "<= 3 ms; load average %.1f\n", bench_loadavg());
+    bench_remove_tree(tmp);
     return 0;
 }

@@ -2,7 +2,9 @@
 # tests/windows_check.sh — the Windows x86-64 path, cross-built with
 # MinGW-w64 and run under Wine (check.sh's "windows build and tests" stage):
 #   1. cross-build build-win/: ofm.dll + libofm.dll.a, libofm.a, ofm.exe,
-#      the benchmarks and the tests (cmake/mingw-w64.cmake);
+#      the benchmarks and the tests (cmake/mingw-w64.cmake); every
+#      benchmark is run briefly under Wine (it works; Wine's times are
+#      not Windows' times);
 #   2. every C test program (all of tests/test_*.c) under Wine (ctest:
 #      CMAKE_CROSSCOMPILING_EMULATOR);
 #   3. byte identity with the Linux build (build/ofm, made by check.sh
@@ -75,6 +77,36 @@ if [ "$nskip" -eq 0 ]; then
   echo "all $nwin C test programs passed under Wine ($(( $(date +%s) - t1 )) s)"
 else
   echo "$(( nwin - nskip )) of the $nwin C test programs passed under Wine, $nskip skipped ($(( $(date +%s) - t1 )) s)"
+fi
+
+echo "-- benchmarks under Wine (each runs briefly and exits 0; Wine's times are not Windows')"
+t1=$(date +%s)
+nbench=$(ls bench/bench_*.c | wc -l)
+nbwin=$(ls build-win/bench/bench_*.exe | wc -l)
+if [ "$nbwin" -ne "$nbench" ]; then
+  echo "windows stage: $nbwin of the $nbench benchmarks are built for Windows"; exit 1
+fi
+bshared=${OFM_SHARED:-$root/../shared}
+bench_smoke() { # name args...
+  local name=$1; shift
+  if OFM_SHARED=$bshared "$root/cmake/wine-run.sh" "$root/build-win/bench/$name.exe" "$@" \
+       > "$work/$name.log" 2>&1; then
+    echo "ran $name under Wine: $(tail -1 "$work/$name.log")"
+  else
+    echo "FAILED $name under Wine:"; tail -5 "$work/$name.log"; exit 1
+  fi
+}
+if [ -f "$bshared/data/openofm/Default/static.c3d" ]; then
+  bench_smoke bench_wholeprocess "$root/build-win/ofm.exe" 2
+  bench_smoke bench_process "$bshared/data/openofm/Default/static.c3d" \
+    "$bshared/data/openofm/Default/dynamic.c3d" 3
+  bench_smoke bench_c3d_read "$bshared/data/openofm/Default/dynamic.c3d" 3
+  bench_smoke bench_long 500
+  bench_smoke bench_memory 500
+  bench_smoke bench_batch "$root/build-win/ofm.exe" 10 2 2
+  echo "all $nbench benchmarks ran under Wine ($(( $(date +%s) - t1 )) s)"
+else
+  echo "benchmarks under Wine skipped: they need the shared data ($bshared; set OFM_SHARED)"
 fi
 
 echo "-- byte identity, Linux build/ofm vs Windows ofm.exe under Wine"

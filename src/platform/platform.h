@@ -181,6 +181,27 @@ int plat_run(const char *path, const char *const *argv, const char *out, int *st
 int plat_run_redirect(const char *path, const char *const *argv, const char *out,
                       const char *err, int *status);
 
+/* What a finished child used: wall-clock seconds from start to exit, CPU
+ * seconds (user + system), peak resident memory in KB (0 when unknown). */
+typedef struct plat_usage {
+    double wall_s, cpu_s;
+    long peak_kb;
+} plat_usage;
+
+/* plat_run_redirect, and what the child used in *use (the benchmarks'
+ * whole-process measurement: posix_spawn + wait4; Windows CreateProcess +
+ * GetProcessTimes + GetProcessMemoryInfo). out or err may be
+ * plat_null_device() to discard a stream. */
+int plat_run_usage(const char *path, const char *const *argv, const char *out,
+                   const char *err, int *status, plat_usage *use);
+
+/* The device that discards what is written to it ("/dev/null", "NUL"). */
+const char *plat_null_device(void);
+
+/* Ask the system to write every modified file to disk and wait (POSIX
+ * sync()); Windows: not done (no such call). */
+void plat_sync(void);
+
 /* ---- misc ----------------------------------------------------------------- */
 
 /* Seconds on a monotonic clock. */

@@ -9,6 +9,7 @@
 #include <limits.h>
 #include <pthread.h>
 #include <signal.h>
+#include <spawn.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,6 +27,8 @@
 #if defined(__GLIBC__)
 #include <malloc.h> /* mallopt */
 #endif
+
+extern char **environ; /* posix_spawn's environment: ours */
 
 #ifndef O_CLOEXEC
 #define O_CLOEXEC 0
@@ -525,6 +528,60 @@ int plat_run_redirect(const char *path, const char *const *argv, const char *out
     }
     *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     return 0;
+}
+
+int plat_run_usage(const char *path, const char *const *argv, const char *out,
+                   const char *err, int *status, plat_usage *use)
+{
+    posix_spawn_file_actions_t fa;
+    if (posix_spawn_file_actions_init(&fa) != 0)
+        return -1;
+    int ok = 1;
+    if (out)
+        ok &= posix_spawn_file_actions_addopen(&fa, 1, out, O_WRONLY | O_CREAT | O_TRUNC,
+                                               0666) == 0;
+    if (err && out && strcmp(err, out) == 0)
+        ok &= posix_spawn_file_actions_adddup2(&fa, 1, 2) == 0;
+    else if (err)
+        ok &= posix_spawn_file_actions_addopen(&fa, 2, err, O_WRONLY | O_CREAT | O_TRUNC,
+                                               0666) == 0;
+    pid_t pid = -1;
+    fflush(NULL);
+    double t0 = plat_now();
+    int rc = ok ? posix_spawn(&pid, path, &fa, NULL, (char *const *)argv, environ) : EINVAL;
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) {
+        errno = rc;
+        return -1;
+    }
+    int st = 0;
+    struct rusage ru;
+    while (wait4(pid, &st, 0, &ru) < 0) {
+        if (errno != EINTR)
+            return -1;
+    }
+    if (use) {
+        use->wall_s = plat_now() - t0;
+        use->cpu_s = (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                     (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+#if defined(__APPLE__)
+        use->peak_kb = (long)(ru.ru_maxrss / 1024); /* bytes there */
+#else
+        use->peak_kb = (long)ru.ru_maxrss;
+#endif
+    }
+    *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return 0;
+}
+
+const char *plat_null_device(void)
+{
+    return "/dev/null";
+}
+
+void plat_sync(void)
+{
+    sync();
 }
 
 /* ---- misc ----------------------------------------------------------------- */

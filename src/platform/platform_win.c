@@ -704,8 +704,10 @@ static HANDLE open_out(const char *path)
     return h;
 }
 
-int plat_run_redirect(const char *path, const char *const *argv, const char *out,
-                      const char *err, int *status)
+/* plat_run_redirect and plat_run_usage: the child's usage in *use when
+ * not NULL. */
+static int run_child(const char *path, const char *const *argv, const char *out,
+                     const char *err, int *status, plat_usage *use)
 {
     enum { CAP = 32767 };
     wchar_t *cmd = malloc(CAP * sizeof *cmd), *wpath = widen(path);
@@ -753,6 +755,7 @@ int plat_run_redirect(const char *path, const char *const *argv, const char *out
         si.hStdOutput = out ? fh : GetStdHandle(STD_OUTPUT_HANDLE);
         si.hStdError = err ? eh : GetStdHandle(STD_ERROR_HANDLE);
     }
+    double t0 = plat_now();
     BOOL ok = CreateProcessW(wpath, cmd, NULL, NULL, redirect, 0, NULL, NULL, &si, &pi);
     DWORD e = GetLastError();
     if (fh != INVALID_HANDLE_VALUE)
@@ -771,6 +774,23 @@ int plat_run_redirect(const char *path, const char *const *argv, const char *out
     int waited = WaitForSingleObject(pi.hProcess, INFINITE) == WAIT_OBJECT_0 &&
                  GetExitCodeProcess(pi.hProcess, &code);
     e = GetLastError();
+    if (waited && use) {
+        FILETIME c0, x0, k0, u0;
+        PROCESS_MEMORY_COUNTERS pmc;
+        use->wall_s = plat_now() - t0;
+        use->cpu_s = 0.0;
+        if (GetProcessTimes(pi.hProcess, &c0, &x0, &k0, &u0)) {
+            ULARGE_INTEGER k, u; /* 100 ns units */
+            k.LowPart = k0.dwLowDateTime;
+            k.HighPart = k0.dwHighDateTime;
+            u.LowPart = u0.dwLowDateTime;
+            u.HighPart = u0.dwHighDateTime;
+            use->cpu_s = (double)(k.QuadPart + u.QuadPart) * 1e-7;
+        }
+        use->peak_kb = GetProcessMemoryInfo(pi.hProcess, &pmc, sizeof pmc)
+                           ? (long)(pmc.PeakWorkingSetSize / 1024)
+                           : 0;
+    }
     CloseHandle(pi.hThread);
     CloseHandle(pi.hProcess);
     if (!waited) {
@@ -779,6 +799,28 @@ int plat_run_redirect(const char *path, const char *const *argv, const char *out
     }
     *status = code <= 255 ? (int)code : -1;
     return 0;
+}
+
+int plat_run_redirect(const char *path, const char *const *argv, const char *out,
+                      const char *err, int *status)
+{
+    return run_child(path, argv, out, err, status, NULL);
+}
+
+int plat_run_usage(const char *path, const char *const *argv, const char *out,
+                   const char *err, int *status, plat_usage *use)
+{
+    return run_child(path, argv, out, err, status, use);
+}
+
+const char *plat_null_device(void)
+{
+    return "NUL";
+}
+
+void plat_sync(void)
+{
+    /* Windows has no call that writes every modified file to disk */
 }
 
 /* ---- misc ----------------------------------------------------------------- */
