@@ -704,6 +704,19 @@ static HANDLE open_out(const char *path)
     return h;
 }
 
+/* The redirection handles (eh may be fh: shared) and the command line
+ * of run_child, given back. */
+static void release_child_args(HANDLE fh, HANDLE eh, int shared, wchar_t *cmd,
+                               wchar_t *wpath)
+{
+    if (fh != INVALID_HANDLE_VALUE)
+        CloseHandle(fh);
+    if (eh != INVALID_HANDLE_VALUE && !shared)
+        CloseHandle(eh);
+    free(cmd);
+    free(wpath);
+}
+
 /* plat_run_redirect and plat_run_usage: the child's usage in *use when
  * not NULL. */
 static int run_child(const char *path, const char *const *argv, const char *out,
@@ -735,12 +748,7 @@ static int run_child(const char *path, const char *const *argv, const char *out,
     HANDLE eh = err && !shared ? open_out(err) : shared ? fh : INVALID_HANDLE_VALUE;
     if ((out && fh == INVALID_HANDLE_VALUE) || (err && eh == INVALID_HANDLE_VALUE)) {
         int e = fail_win();
-        if (fh != INVALID_HANDLE_VALUE)
-            CloseHandle(fh);
-        if (eh != INVALID_HANDLE_VALUE && !shared)
-            CloseHandle(eh);
-        free(cmd);
-        free(wpath);
+        release_child_args(fh, eh, shared, cmd, wpath);
         return e;
     }
     fflush(NULL);
@@ -758,12 +766,7 @@ static int run_child(const char *path, const char *const *argv, const char *out,
     double t0 = plat_now();
     BOOL ok = CreateProcessW(wpath, cmd, NULL, NULL, redirect, 0, NULL, NULL, &si, &pi);
     DWORD e = GetLastError();
-    if (fh != INVALID_HANDLE_VALUE)
-        CloseHandle(fh);
-    if (eh != INVALID_HANDLE_VALUE && !shared)
-        CloseHandle(eh);
-    free(cmd);
-    free(wpath);
+    release_child_args(fh, eh, shared, cmd, wpath);
     if (!ok) {
         errno = map_error(e);
         return -1;
