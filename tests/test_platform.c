@@ -230,8 +230,18 @@ static void test_run_programs(void)
     o = test_read_file(out, NULL);
     CHECK(o && strcmp(o, "to stdout\n") == 0);
     free(o);
+    status = -1;   /* plat_run_usage: what the child used */
+    plat_usage u = {-1.0, -1.0, -1};
+    CHECK(plat_run_usage(self, argv, plat_null_device(), plat_null_device(), &status, &u) ==
+              0 &&
+          status == 3);
+    CHECK_MSG(u.wall_s > 0 && u.cpu_s >= 0 && u.peak_kb >= 0, "usage: wall %g cpu %g peak %ld",
+              u.wall_s, u.cpu_s, u.peak_kb);
     snprintf(want, sizeof want, "%s/no-such-program", test_tmpdir());
     CHECK(plat_run(want, argv, NULL, &status) == -1);
+    CHECK(plat_run_usage(want, argv, NULL, NULL, &status, &u) == -1);
+    snprintf(want, sizeof want, "%s/no/such/dir/out.txt", test_tmpdir());
+    CHECK(plat_run_redirect(self, argv, want, NULL, &status) == -1); /* output not made */
 }
 
 int main(int argc, char **argv)

@@ -450,86 +450,9 @@ int plat_run(const char *path, const char *const *argv, const char *out, int *st
     return plat_run_redirect(path, argv, out, NULL, status);
 }
 
-static int open_out(const char *path)
-{
-    return open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-}
-
-int plat_run_redirect(const char *path, const char *const *argv, const char *out,
-                      const char *err, int *status)
-{
-    int fd = -1, efd = -1;
-    if (out && (fd = open_out(out)) < 0)
-        return -1;
-    int shared = err && out && strcmp(err, out) == 0;
-    if (err && !shared && (efd = open_out(err)) < 0) {
-        int e = errno;
-        if (fd >= 0)
-            close(fd);
-        errno = e;
-        return -1;
-    }
-    if (shared)
-        efd = fd;
-    /* the child reports a failed exec's errno through a pipe closed by a
-     * successful exec, so "could not be started" is -1, not status 127 */
-    int pfd[2] = {-1, -1};
-    int e = 0;
-    if (pipe(pfd) != 0 || fcntl(pfd[0], F_SETFD, FD_CLOEXEC) != 0 ||
-        fcntl(pfd[1], F_SETFD, FD_CLOEXEC) != 0)
-        e = errno;
-    pid_t pid = -1;
-    if (!e) {
-        fflush(NULL);
-        pid = fork();
-        if (pid < 0)
-            e = errno;
-    }
-    if (pid == 0) {
-        int ce = 0;
-        if ((fd >= 0 && dup2(fd, 1) < 0) || (efd >= 0 && dup2(efd, 2) < 0))
-            ce = errno;
-        else {
-            execv(path, (char *const *)argv);
-            ce = errno;
-        }
-        ssize_t w = write(pfd[1], &ce, sizeof ce);
-        (void)w;
-        _exit(127);
-    }
-    if (fd >= 0)
-        close(fd);
-    if (efd >= 0 && !shared)
-        close(efd);
-    if (pfd[1] >= 0)
-        close(pfd[1]);
-    int ce = 0;
-    if (pid > 0) {
-        ssize_t r;
-        while ((r = read(pfd[0], &ce, sizeof ce)) < 0 && errno == EINTR)
-            ;
-        if (r != (ssize_t)sizeof ce)
-            ce = 0;
-    }
-    if (pfd[0] >= 0)
-        close(pfd[0]);
-    if (pid < 0) {
-        errno = e;
-        return -1;
-    }
-    int st = 0;
-    while (waitpid(pid, &st, 0) < 0) {
-        if (errno != EINTR)
-            return -1;
-    }
-    if (ce) {
-        errno = ce;
-        return -1;
-    }
-    *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return 0;
-}
-
+/* One way to start a child: posix_spawn, which reports a program that
+ * cannot be run (or an output that cannot be opened) as an error, so that
+ * is -1, never status 127. */
 int plat_run_usage(const char *path, const char *const *argv, const char *out,
                    const char *err, int *status, plat_usage *use)
 {
@@ -572,6 +495,12 @@ int plat_run_usage(const char *path, const char *const *argv, const char *out,
     }
     *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     return 0;
+}
+
+int plat_run_redirect(const char *path, const char *const *argv, const char *out,
+                      const char *err, int *status)
+{
+    return plat_run_usage(path, argv, out, err, status, NULL);
 }
 
 const char *plat_null_device(void)
@@ -627,7 +556,7 @@ int plat_isatty(FILE *f)
 /* Back the heap from the next 2 MiB boundary on with transparent huge
  * pages where the system allows them (madvise mode): one fault and one
  * 2 MiB clear instead of 512 faults of 4 KiB, each of which costs about
- * 1.5 us on a virtual machine (Default's pair: 1,037 faults -> about 80).
+ * 1.5 us on a virtual machine (Default's pair: 1,037 faults -> about 50).
  * A block that stays allocated and untouched (address space only) fills
  * the heap up to the boundary, so the run's allocations start on it; one
  * allocation of HEAP_THP_SPAN, freed at once, grows the heap past it.
