@@ -997,11 +997,13 @@ static int write_file(ofm_c3d *c, const ofm_c3d *v_in, const long *src, size_t n
         return rc;
     }
     static const uint8_t zeros[512];
+    int spilled = 0;
     if (late) {
         /* the data section first, into a second temporary beside path;
-         * then the parameters late() sets, the header and parameter
-         * section, and the data copied after them */
+         * then the parameters late() sets and the header and parameter
+         * section, which go before the data copied after them */
         if ((rc = out_open(&spill, path, err)) == 0) {
+            spilled = 1;
             rc = stream_data(&spill, &e, block, fill, ctx, err);
             if (!rc)
                 rc = late(late_ctx, c, err);
@@ -1009,19 +1011,18 @@ static int write_file(ofm_c3d *c, const ofm_c3d *v_in, const long *src, size_t n
             v.ngroups = c->ngroups;
             if (!rc && (rc = build_head(&v, &w, err)) != 0)
                 ofm_error_prefix(err, "%s: ", path);
-            if (!rc)
-                outfile_reserve(&o.of, w.len + e.data_bytes + tail_bytes(w.len, e.data_bytes));
-            if (!rc && out_write(&o, w.b, w.len) == 0 && (rc = copy_spill(&o, &spill, err)) == 0)
-                out_write(&o, zeros, tail_bytes(w.len, e.data_bytes));
-            outfile_abort(&spill.of);
         }
-    } else {
+    }
+    if (!rc) {
         size_t tail = tail_bytes(w.len, e.data_bytes);
         outfile_reserve(&o.of, w.len + e.data_bytes + tail);
         if (out_write(&o, w.b, w.len) == 0 &&
-            (rc = stream_data(&o, &e, block, fill, ctx, err)) == 0)
+            (rc = spilled ? copy_spill(&o, &spill, err)
+                          : stream_data(&o, &e, block, fill, ctx, err)) == 0)
             out_write(&o, zeros, tail);
     }
+    if (spilled)
+        outfile_abort(&spill.of);
     free(w.b);
     denc_free(&e);
     return out_close(&o, rc, err);
