@@ -44,18 +44,7 @@ static int add_events(ofm_c3d *c, ofm_error *err)
             n++;
         }
     }
-    int dims[2] = {2, (int)n};
-    /* replace the whole EVENT group the demo wrote */
-    static const char *const others[] = {"USED", "DESCRIPTIONS", "SUBJECTS",
-                                         "ICON_IDS", "GENERIC_FLAGS"};
-    for (size_t k = 0; k < sizeof others / sizeof others[0]; k++)
-        ofm_c3d_remove_param(c, "EVENT", others[k]);
-    if (ofm_c3d_set_strings(c, "EVENT", "CONTEXTS", n, ctx, err) ||
-        ofm_c3d_set_strings(c, "EVENT", "LABELS", n, lab, err) ||
-        ofm_c3d_set_param(c, "EVENT", "TIMES", "", OFM_C3D_FLOAT, 2, dims,
-                          times, err))
-        return -1;
-    return 0;
+    return test_set_events(c, n, ctx, lab, times, err);
 }
 
 /* The expected value: a straightforward resampling at pct % of the cycle

@@ -34,16 +34,7 @@ static int add_events(ofm_c3d *c, ofm_error *err)
         times[2 * n + 1] = (float)((f - 1) / 100.0);
         n++;
     }
-    int dims[2] = {2, (int)n};
-    /* replace the whole EVENT group the demo wrote */
-    static const char *const others[] = {"USED", "DESCRIPTIONS", "SUBJECTS",
-                                         "ICON_IDS", "GENERIC_FLAGS"};
-    for (size_t k = 0; k < sizeof others / sizeof others[0]; k++)
-        ofm_c3d_remove_param(c, "EVENT", others[k]);
-    if (ofm_c3d_set_strings(c, "EVENT", "CONTEXTS", n, ctx, err) ||
-        ofm_c3d_set_strings(c, "EVENT", "LABELS", n, lab, err) ||
-        ofm_c3d_set_param(c, "EVENT", "TIMES", "", OFM_C3D_FLOAT, 2, dims,
-                          times, err))
+    if (test_set_events(c, n, ctx, lab, times, err))
         return -1;
     const char *subj[1] = {"Synthetic Subject"};
     return ofm_c3d_set_strings(c, "SUBJECTS", "NAMES", 1, subj, err) ? -1 : 0;

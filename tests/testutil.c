@@ -1,6 +1,7 @@
 /* testutil.c — see testutil.h. */
 #include "testutil.h"
 
+#include "ofm/c3d.h"
 #include "platform/platform.h"
 
 #include <math.h>
@@ -164,4 +165,19 @@ int test_run_cli(const char *const *argv, const char *out, const char *err)
 {
     const char *cli = getenv("OFM_CLI");
     return cli && *cli ? test_run(cli, argv, out, err) : -1;
+}
+
+int test_set_events(ofm_c3d *c, size_t n, const char **ctx, const char **lab,
+                    const float *times, ofm_error *err)
+{
+    int dims[2] = {2, (int)n};
+    static const char *const others[] = {"USED", "DESCRIPTIONS", "SUBJECTS",
+                                         "ICON_IDS", "GENERIC_FLAGS"};
+    for (size_t k = 0; k < sizeof others / sizeof others[0]; k++)
+        ofm_c3d_remove_param(c, "EVENT", others[k]);
+    if (ofm_c3d_set_strings(c, "EVENT", "CONTEXTS", n, ctx, err) ||
+        ofm_c3d_set_strings(c, "EVENT", "LABELS", n, lab, err) ||
+        ofm_c3d_set_param(c, "EVENT", "TIMES", "", OFM_C3D_FLOAT, 2, dims, times, err))
+        return -1;
+    return 0;
 }

@@ -40,6 +40,13 @@ int test_write_file(const char *path, const void *data, size_t len);
 int test_copy_file(const char *from, const char *to);
 /* 1 when something exists at path. */
 int test_exists(const char *path);
+
+/* Replace c's whole EVENT group (as the demo writes it) by n events:
+ * contexts ("Left"/"Right"), labels ("Foot Strike"/"Foot Off") and times
+ * (2 * n floats: 0, seconds). 0, or -1 with err set. */
+struct ofm_c3d;
+int test_set_events(struct ofm_c3d *c, size_t n, const char **ctx, const char **lab,
+                    const float *times, ofm_error *err);
 /* Run the program at path with argv (argv[0] its name, NULL-terminated)
  * and wait, through the platform module (no shell, so the same on every
  * OS): standard output to the file out and standard error to the file err

@@ -77,6 +77,26 @@ static ofm_band_curve *band_add(ofm_band *b, int side, const char *channel,
     return c;
 }
 
+/* Room for twice *cap points in a curve being read (its counts too, when
+ * it has them); the arrays are kept as they were on failure. */
+static int curve_grow(ofm_band_curve *cur, size_t *cap, ofm_error *err)
+{
+    size_t nc = *cap * 2;
+    double *m = realloc(cur->mean, nc * sizeof *m);
+    if (m)
+        cur->mean = m;
+    double *s = realloc(cur->sd, nc * sizeof *s);
+    if (s)
+        cur->sd = s;
+    size_t *c = cur->n ? realloc(cur->n, nc * sizeof *c) : NULL;
+    if (c)
+        cur->n = c;
+    if (!m || !s || (cur->n && !c))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    *cap = nc;
+    return OFM_OK;
+}
+
 const ofm_band_curve *ofm_band_find(const ofm_band *b, int side,
                                     const char *channel, int comp)
 {
@@ -514,22 +534,8 @@ int ofm_band_parse_csv(const char *text, size_t len, const char *path,
                                BAND_MAX_POINTS);
             break;
         }
-        if (cur->npoints == cap) {
-            cap *= 2;
-            double *m = realloc(cur->mean, cap * sizeof *m);
-            if (m)
-                cur->mean = m;
-            double *s = realloc(cur->sd, cap * sizeof *s);
-            if (s)
-                cur->sd = s;
-            size_t *c = realloc(cur->n, cap * sizeof *c);
-            if (c)
-                cur->n = c;
-            if (!m || !s || !c) {
-                rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
-                break;
-            }
-        }
+        if (cur->npoints == cap && (rc = curve_grow(cur, &cap, err)) != OFM_OK)
+            break;
         cur->mean[cur->npoints] = mean;
         cur->sd[cur->npoints] = sd;
         cur->n[cur->npoints] = n;
@@ -745,19 +751,8 @@ int ofm_band_parse_gcd(const char *text, size_t len, const char *path,
                                BAND_MAX_POINTS, var);
             break;
         }
-        if (cur->npoints == cap) {
-            cap *= 2;
-            double *m = realloc(cur->mean, cap * sizeof *m);
-            if (m)
-                cur->mean = m;
-            double *s = realloc(cur->sd, cap * sizeof *s);
-            if (s)
-                cur->sd = s;
-            if (!m || !s) {
-                rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
-                break;
-            }
-        }
+        if (cur->npoints == cap && (rc = curve_grow(cur, &cap, err)) != OFM_OK)
+            break;
         cur->mean[cur->npoints] = v[0];
         cur->sd[cur->npoints] = nv > 1 ? v[1] : NAN;
         cur->npoints++;
