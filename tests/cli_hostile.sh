@@ -159,6 +159,8 @@ if [ -x "$maker" ]; then
     # Windows has no signals: there ^C typed on the console (script(1) gives
     # one; Wine's console makes it CTRL_C_EVENT) at the same moments, after
     # Wine's start-up; interrupted = STATUS_CONTROL_C_EXIT, whose low byte is 58
+    # (script runs the command with $SHELL: bash, which waits for the program
+    # on ^C and prints its status; dash, the default /bin/sh, dies at once)
     runs="INT:0.02 INT:0.1 INT:0.2 INT:0.4 TERM:0.05 TERM:0.3"
     if [ "${OFM_TARGET:-}" = windows ]; then
         echo "skipped on Windows: SIGINT/SIGTERM by kill (no signals there; Ctrl-C on the console at the same moments)"
@@ -173,7 +175,7 @@ if [ -x "$maker" ]; then
             rm -f cc.txt
             ( sleep "$(awk "BEGIN { print $delay + $startup / 1000 }")"; printf '\003'
               for i in $(seq 1 1000); do grep -q 'exit=' cc.txt 2>/dev/null && break; sleep 0.01; done
-            ) | timeout 60 script -qec "'$ofm' process --static static.c3d --dynamic long.c3d -o int_long.c3d >/dev/null 2>&1; echo exit=\$?" /dev/null > cc.txt
+            ) | SHELL=$BASH timeout 60 script -qec "'$ofm' process --static static.c3d --dynamic long.c3d -o int_long.c3d >/dev/null 2>&1; echo exit=\$?" /dev/null > cc.txt
             rc=$(tr -d '\r' < cc.txt | sed 's/\x1b\[[?0-9;]*[a-zA-Z]//g' | sed -n 's/.*exit=\([0-9]*\).*/\1/p')
             [ "$rc" = 58 ] && interrupted=$((interrupted + 1))
             rc=${rc:-none}

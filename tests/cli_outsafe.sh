@@ -155,7 +155,10 @@ if [ "${OFM_TARGET:-}" = windows ]; then
       ls "$T" | grep -q '^big\.csv\.tmp' && echo seen > "$T/seen"
       date +%s%N > "$T/t0"; printf '\003'
       for i in $(seq 1 1000); do grep -q 'exit=' "$T/cc.txt" 2>/dev/null && break; sleep 0.01; done
-    ) | timeout 60 script -qec "'$OFM' c3d export '$T/big.c3d' -o '$T/big.csv'; echo exit=\$?" /dev/null > "$T/cc.txt"
+    # script(1) runs the command with $SHELL (or /bin/sh): it must be bash,
+    # which waits for the program and prints its status; dash gets the same
+    # ^C (one process group) and ends at once, before the echo
+    ) | SHELL=$BASH timeout 60 script -qec "'$OFM' c3d export '$T/big.c3d' -o '$T/big.csv'; echo exit=\$?" /dev/null > "$T/cc.txt"
     ms=$(( ($(date +%s%N) - $(cat "$T/t0")) / 1000000 ))
     rc=$(tr -d '\r' < "$T/cc.txt" | sed 's/\x1b\[[?0-9;]*[a-zA-Z]//g' | sed -n 's/.*exit=\([0-9]*\).*/\1/p')
     check '[ -f "$T/seen" ]'
