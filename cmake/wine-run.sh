@@ -15,6 +15,14 @@ if [ -z "${OFM_WINEPREFIX:-}" ]; then
 fi
 mkdir -p "$OFM_WINEPREFIX" || exit 127
 export WINEPREFIX="$OFM_WINEPREFIX" WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,mshtml="
+# Wine turns Windows' UTF-16 file names into Unix ones with the Unix
+# locale's character set: without a UTF-8 locale (LANG unset, as on a bare
+# CI runner) a non-ASCII name cannot be made, unlike on Windows. Give Wine
+# one when the caller's is not UTF-8.
+case "${LC_ALL:-${LC_CTYPE:-${LANG:-}}}" in
+  *UTF-8* | *utf8* | *UTF8* | *utf-8*) ;;
+  *) export LC_ALL=C.UTF-8 ;;
+esac
 # Without address-space randomisation (setarch -R): now and then a start
 # failed before the program ran, with status 1 and, under WINEDEBUG=-all,
 # no message (5 times in about 10 passes of windows_check.sh's CLI tests;

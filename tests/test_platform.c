@@ -116,6 +116,15 @@ static void test_files(const char *root)
         CHECK(plat_temp_commit(tmp, target) == 0);
         CHECK(read_text(target, buf, sizeof buf) == 0 && strcmp(buf, "new") == 0);
         plat_temp_discard(tmp2);
+    } else { /* one of the two: closed and removed */
+        if (f) {
+            fclose(f);
+            plat_temp_discard(tmp);
+        }
+        if (g) {
+            fclose(g);
+            plat_temp_discard(tmp2);
+        }
     }
     CHECK(count_entries(dir, "out.csv.tmp-") == 0);
     CHECK(count_entries(dir, "out.csv") == 1);
@@ -125,13 +134,19 @@ static void test_files(const char *root)
     ofm_error err;
     ofm_error_clear(&err);
     CHECK(outfile_open(&o, dir, &err) == OFM_EUSAGE && strstr(err.msg, "folder"));
-    CHECK(outfile_open(&o, target, &err) == OFM_OK);
-    fputs("third", o.f);
-    outfile_abort(&o);
+    int opened = outfile_open(&o, target, &err) == OFM_OK;
+    CHECK(opened);
+    if (opened) { /* (a failed open leaves no stream to write to) */
+        fputs("third", o.f);
+        outfile_abort(&o);
+    }
     CHECK(read_text(target, buf, sizeof buf) == 0 && strcmp(buf, "new") == 0);
-    CHECK(outfile_open(&o, target, &err) == OFM_OK);
-    fputs("third", o.f);
-    CHECK(outfile_commit(&o, &err) == OFM_OK);
+    opened = outfile_open(&o, target, &err) == OFM_OK;
+    CHECK(opened);
+    if (opened) {
+        fputs("third", o.f);
+        CHECK(outfile_commit(&o, &err) == OFM_OK);
+    }
     CHECK(read_text(target, buf, sizeof buf) == 0 && strcmp(buf, "third") == 0);
     CHECK(count_entries(dir, "out.csv.tmp-") == 0);
 
