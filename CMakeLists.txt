@@ -17,6 +17,10 @@ add_compile_options(-Wall -Wextra -Werror)
 # No fused multiply-add contraction: the same double arithmetic on every
 # target (src/util/detmath.h), so Windows and Linux outputs are identical.
 add_compile_options(-ffp-contract=off)
+# sqrt() sets no errno: the square roots the model takes inline, with no
+# branch to the library for a negative argument (the value is the same
+# IEEE-754 sqrt either way; nothing here reads errno after sqrt).
+add_compile_options(-fno-math-errno)
 add_compile_definitions(_POSIX_C_SOURCE=200809L OFM_VERSION_STRING="${PROJECT_VERSION}")
 if(MINGW)
   # MinGW-w64's own C99 printf family (%zu, %lld, %g exactly as glibc

@@ -242,6 +242,43 @@ static void check_late_writer(void)
     plat_remove(ref);
 }
 
+/* ofm_run_static_c3d_consume gives the calibration ofm_run_static_c3d
+ * gives, byte for byte as written, and leaves c without its samples. */
+static void check_consume(const char *static_path, int gap_fill)
+{
+    ofm_error err;
+    ofm_error_clear(&err);
+    ofm_settings over;
+    ofm_settings_init(&over);
+    over.gap_fill = gap_fill;
+    ofm_c3d *c = NULL;
+    ofm_calib *a = NULL, *b = NULL;
+    CHECK(ofm_c3d_read(static_path, &c, &err) == OFM_OK);
+    if (!c)
+        return;
+    CHECK(ofm_run_static_c3d(c, static_path, &over, &a, &err) == OFM_OK);
+    CHECK(c->points != NULL); /* the const one leaves c as it was */
+    CHECK(ofm_run_static_c3d_consume(c, static_path, &over, &b, &err) == OFM_OK);
+    CHECK(c->points == NULL);
+    char pa[4200], pb[4200];
+    snprintf(pa, sizeof pa, "%s/consume_a.txt", test_tmpdir());
+    snprintf(pb, sizeof pb, "%s/consume_b.txt", test_tmpdir());
+    if (a && b) {
+        CHECK(ofm_calib_write(a, pa, &err) == OFM_OK);
+        CHECK(ofm_calib_write(b, pb, &err) == OFM_OK);
+        size_t na = 0, nb = 0;
+        char *x = test_read_file(pa, &na), *y = test_read_file(pb, &nb);
+        CHECK_MSG(x && y && na > 1000 && na == nb && memcmp(x, y, na) == 0,
+                  "consume (gap fill %d): a different calibration (%zu vs %zu bytes)",
+                  gap_fill, na, nb);
+        free(x);
+        free(y);
+    }
+    ofm_calib_free(a);
+    ofm_calib_free(b);
+    ofm_c3d_free(c);
+}
+
 int main(void)
 {
     ofm_error err;
@@ -263,6 +300,10 @@ int main(void)
         cal = NULL;
     }
     const char *st = test_shared_path("data/openofm/Default/static.c3d");
+    if (st) {
+        check_consume(st, 0);
+        check_consume(st, 1); /* GapFill: through a trial */
+    }
     if (st && ofm_run_static(st, NULL, &cal, &err) == OFM_OK) {
         check_job("dynamic.c3d", make_default, cal);
         ofm_calib_free(cal);

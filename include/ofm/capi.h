@@ -31,6 +31,12 @@ extern "C" {
 int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
                        const ofm_settings *over, ofm_calib **out,
                        ofm_error *err);
+/* The same for a caller that frees c next: c's point samples are freed
+ * (c->points set NULL) as soon as the markers are taken from them, which
+ * lowers the run's peak memory; c keeps its parameters and labels. */
+int ofm_run_static_c3d_consume(ofm_c3d *c, const char *name,
+                               const ofm_settings *over, ofm_calib **out,
+                               ofm_error *err);
 /* Read path and calibrate. */
 int ofm_run_static(const char *path, const ofm_settings *over,
                    ofm_calib **out, ofm_error *err);

@@ -71,12 +71,15 @@ static inline float c3d_word_from_residual(float res, float abs_scale)
         return -1.0f;
     if (res == 0)
         return 0.0f; /* what the rounding below gives, without a division */
-    double q = abs_scale > 0 ? floor((double)res / abs_scale + 0.5) : 0.0;
+    if (!(abs_scale > 0))
+        return 0.0f;
+    double q = (double)res / abs_scale + 0.5; /* >= 0.5, or inf/inf = NaN */
     if (!(q >= 0))
-        q = 0;
-    if (q > 255)
-        q = 255;
-    return (float)q;
+        return 0.0f;
+    if (q >= 256)
+        return 255.0f;
+    /* floor(q) for 0 <= q < 256 is its truncation: no libm call per sample */
+    return (float)(int)q;
 }
 
 /* Forget raw arrays whose shape no longer matches the model. */

@@ -297,12 +297,16 @@ static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
     return OFM_OK;
 }
 
-static int calibrate(cmd_kind k, const ofm_c3d *c, const char *path,
+/* consume: c is freed next, so its samples may go once the markers are
+ * out of them (ofm_run_static_c3d_consume: a smaller peak) */
+static int calibrate(cmd_kind k, ofm_c3d *c, int consume, const char *path,
                      const ofm_settings *over, ofm_calib **cal)
 {
     ofm_error err;
     ofm_error_clear(&err);
-    if (ofm_run_static_c3d(c, path, over, cal, &err) != OFM_OK)
+    int rc = consume ? ofm_run_static_c3d_consume(c, path, over, cal, &err)
+                     : ofm_run_static_c3d(c, path, over, cal, &err);
+    if (rc != OFM_OK)
         return fail(k, &err);
     if ((*cal)->warning[0])
         cli_eprintf("ofm %s: warning: %s: %s\n", CMD_NAME[k], path,
@@ -443,7 +447,8 @@ int cmd_static(int argc, char **argv)
     ofm_calib *cal = NULL;
     if ((rc = read_c3d(CMD_STATIC, a.input, &c)))
         return rc;
-    rc = calibrate(CMD_STATIC, c, a.input, &a.over, &cal);
+    /* the samples are written again only with --c3d */
+    rc = calibrate(CMD_STATIC, c, !a.c3d_out, a.input, &a.over, &cal);
     if (!rc)
         rc = write_calib(CMD_STATIC, cal, a.out, a.verbose);
     if (!rc && a.c3d_out)
@@ -493,7 +498,7 @@ int cmd_process(int argc, char **argv)
     ofm_calib *cal = NULL;
     if ((rc = read_c3d(CMD_PROCESS, a.static_path, &st)))
         return rc;
-    rc = calibrate(CMD_PROCESS, st, a.static_path, &a.over, &cal);
+    rc = calibrate(CMD_PROCESS, st, 1, a.static_path, &a.over, &cal);
     ofm_c3d_free(st);
     if (!rc && a.calib_out)
         rc = write_calib(CMD_PROCESS, cal, a.calib_out, a.verbose);

@@ -9,9 +9,9 @@
 
 /* ---- pipeline --------------------------------------------------------- */
 
-int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
-                       const ofm_settings *over, ofm_calib **out,
-                       ofm_error *err)
+/* ofm_run_static_c3d(); owned (c or NULL) loses its samples on the way. */
+static int run_static(const ofm_c3d *c, ofm_c3d *owned, const char *name,
+                      const ofm_settings *over, ofm_calib **out, ofm_error *err)
 {
     *out = NULL;
     ofm_settings s;
@@ -19,7 +19,9 @@ int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
     ofm_settings_from_c3d(c, &s); /* an absent PROCESSING group is fine */
     if (over)
         ofm_settings_merge(&s, over);
-    int rc = ofm_calibrate_c3d(c, name, &s, out, err); /* errors name the file */
+    /* errors name the file */
+    int rc = owned ? ofm_calibrate_c3d_consume(owned, name, &s, out, err)
+                   : ofm_calibrate_c3d(c, name, &s, out, err);
     if (rc != OFM_OK)
         return rc;
     /* the subject values every walking trial will need: missing ones fail
@@ -33,6 +35,20 @@ int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
     return rc;
 }
 
+int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
+                       const ofm_settings *over, ofm_calib **out,
+                       ofm_error *err)
+{
+    return run_static(c, NULL, name, over, out, err);
+}
+
+int ofm_run_static_c3d_consume(ofm_c3d *c, const char *name,
+                               const ofm_settings *over, ofm_calib **out,
+                               ofm_error *err)
+{
+    return run_static(c, c, name, over, out, err);
+}
+
 int ofm_run_static(const char *path, const ofm_settings *over,
                    ofm_calib **out, ofm_error *err)
 {
@@ -41,7 +57,7 @@ int ofm_run_static(const char *path, const ofm_settings *over,
     int rc = ofm_c3d_read(path, &c, err);
     if (rc != OFM_OK)
         return rc;
-    rc = ofm_run_static_c3d(c, path, over, out, err);
+    rc = ofm_run_static_c3d_consume(c, path, over, out, err);
     ofm_c3d_free(c);
     return rc;
 }

@@ -21,6 +21,13 @@ void ofm_resolve_settings(ofm_settings *out, const ofm_settings *s);
  * `name` (may be NULL), as ofm_run_static_c3d() reports them. */
 int ofm_calibrate_c3d(const ofm_c3d *c, const char *name, const ofm_settings *s,
                       ofm_calib **out, ofm_error *err);
+/* The same, and c's point samples (c->points) are freed, and set NULL,
+ * as soon as the markers are taken from them, so the calibration's own
+ * arrays reuse that memory (a smaller peak: Default's static trial fits one
+ * 2 MiB huge page instead of two). For a caller that frees c next: c keeps
+ * its parameters and labels, not its samples. */
+int ofm_calibrate_c3d_consume(ofm_c3d *c, const char *name, const ofm_settings *s,
+                              ofm_calib **out, ofm_error *err);
 
 /* CSV of ofm_outputs_write_csv() in parts: the header line, and the rows
  * of frames [i0, i0 + n) of o. 0, or -1 on a write error. */

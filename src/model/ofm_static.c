@@ -16,6 +16,7 @@
 #include "model/v11.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -273,8 +274,19 @@ int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
     return calibrate(stat, NULL, s, out, err);
 }
 
-int ofm_calibrate_c3d(const ofm_c3d *c, const char *name, const ofm_settings *s,
-                      ofm_calib **out, ofm_error *err)
+/* c's samples, no longer needed, given back when the caller owns c. */
+static void drop_samples(ofm_c3d *owned)
+{
+    if (owned) {
+        free(owned->points);
+        owned->points = NULL;
+    }
+}
+
+/* ofm_calibrate_c3d(), freeing owned's samples (owned is c or NULL) once
+ * the markers are out of them. */
+static int calibrate_c3d(const ofm_c3d *c, ofm_c3d *owned, const char *name,
+                         const ofm_settings *s, ofm_calib **out, ofm_error *err)
 {
     if (!out)
         return ofm_error_set(err, OFM_EUSAGE, "ofm_calibrate: no output");
@@ -284,6 +296,7 @@ int ofm_calibrate_c3d(const ofm_c3d *c, const char *name, const ofm_settings *s,
         ofm_trial *t = NULL;
         if ((rc = ofm_trial_from_c3d(c, name, &t, err)) != OFM_OK)
             return rc;
+        drop_samples(owned);
         rc = ofm_calibrate(t, s, out, err);
         ofm_trial_free(t);
     } else {
@@ -293,6 +306,7 @@ int ofm_calibrate_c3d(const ofm_c3d *c, const char *name, const ofm_settings *s,
         ofm_pts_init(&p, c ? c->nframes : 0);
         if ((rc = ofm_pts_load_c3d(&p, c, name, 0, err)) != OFM_OK)
             return rc; /* names the file already */
+        drop_samples(owned);
         if (p.nframes == 0)
             rc = ofm_error_set(err, OFM_EMODEL, "static trial has no frames");
         else
@@ -302,4 +316,16 @@ int ofm_calibrate_c3d(const ofm_c3d *c, const char *name, const ofm_settings *s,
     if (rc != OFM_OK && name && err && err->code != OFM_OK)
         ofm_error_prefix(err, "%s: ", name);
     return rc;
+}
+
+int ofm_calibrate_c3d(const ofm_c3d *c, const char *name, const ofm_settings *s,
+                      ofm_calib **out, ofm_error *err)
+{
+    return calibrate_c3d(c, NULL, name, s, out, err);
+}
+
+int ofm_calibrate_c3d_consume(ofm_c3d *c, const char *name, const ofm_settings *s,
+                              ofm_calib **out, ofm_error *err)
+{
+    return calibrate_c3d(c, c, name, s, out, err);
 }

@@ -18,6 +18,30 @@ static const char DIGITS2[201] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
+/* The nd decimal digits of n (exactly nd of them) at d[0..nd), two at a
+ * time from the table, right to left; 32-bit arithmetic below 2^32. */
+static void put_digits(char *d, uint64_t n, int nd)
+{
+    char *p = d + nd;
+    while (n > 0xffffffffu) {
+        p -= 2;
+        memcpy(p, DIGITS2 + 2 * (n % 100), 2);
+        n /= 100;
+    }
+    uint32_t m = (uint32_t)n;
+    while (m >= 100) {
+        p -= 2;
+        memcpy(p, DIGITS2 + 2 * (m % 100), 2);
+        m /= 100;
+    }
+    if (m >= 10) {
+        p -= 2;
+        memcpy(p, DIGITS2 + 2 * m, 2);
+    } else {
+        *--p = (char)('0' + m);
+    }
+}
+
 static size_t fallback(char *buf, double v, int prec)
 {
     int n = snprintf(buf, OFM_FMT_G_SIZE, "%.*g", prec, v);
@@ -117,77 +141,56 @@ size_t ofm_fmt_g(char *buf, double v, int prec)
     if (digits_of(a, prec, &n, &e) != 0)
         return fallback(buf, v, prec);
 
-    /* the digits, two at a time from a table, in 32-bit arithmetic for
-     * the low nine (n < 10^15); dig[prec..] stay '0' so that the fixed
-     * 16-byte copies below read only set bytes */
-    char dig[32];
-    memset(dig, '0', sizeof dig);
-    int i = prec;
-    uint32_t lo9, hi6;
-    if (prec <= 9) {
-        lo9 = (uint32_t)n;
-        hi6 = 0;
-    } else {
-        lo9 = (uint32_t)(n % 1000000000u);
-        hi6 = (uint32_t)(n / 1000000000u);
-    }
-    for (int k = 0; i >= 2 && k < 4; k++) {
-        const char *d2 = DIGITS2 + 2 * (lo9 % 100);
-        lo9 /= 100;
-        dig[--i] = d2[1];
-        dig[--i] = d2[0];
-    }
-    if (i > 0 && i >= prec - 8) { /* the ninth digit from the bottom */
-        dig[--i] = (char)('0' + lo9);
-    }
-    while (i >= 2) {
-        const char *d2 = DIGITS2 + 2 * (hi6 % 100);
-        hi6 /= 100;
-        dig[--i] = d2[1];
-        dig[--i] = d2[0];
-    }
-    if (i == 1)
-        dig[0] = (char)('0' + hi6);
-    int nd = prec; /* significant digits left after trailing zeros go */
-    while (nd > 1 && dig[nd - 1] == '0')
+    /* the trailing zeros go: n keeps nd significant digits, the first
+     * non-zero (digits_of gives 10^(prec-1) <= n < 10^prec) */
+    int nd = prec;
+    while (nd > 1 && n % 10 == 0) {
+        n /= 10;
         nd--;
-
-    /* assembled in out with fixed-size copies (no per-character loop, no
-     * variable-length memcpy call), then OFM_FMT_G_SIZE bytes to buf: the
-     * longest result, "-d.dddddddddddddde-ddd", is 22 bytes */
-    char out[64];
-    char *q = out;
+    }
+    /* written in place, left to right, with no stack copy read back as a
+     * wide word (a load that spans several earlier narrow stores stalls:
+     * that copy was a third of the time) */
+    char *q = buf;
     if (v < 0)
         *q++ = '-';
-    size_t len;
     if (e < prec && e >= -4) { /* %f style */
-        if (e < 0) {
-            memcpy(q, "0.000000", 8); /* "0." and -e-1 zeros (at most 3) */
-            memcpy(q + 1 - e, dig, 16);
-            len = (size_t)(1 - e + nd);
-        } else {
-            memcpy(q, dig, 16);      /* the integer digits (and more) */
+        if (e < 0) {           /* "0.", -e-1 zeros, the digits */
+            memcpy(q, "0.000", 5);
+            q += 1 - e;
+            put_digits(q, n, nd);
+            q += nd;
+        } else if (nd > e + 1) { /* e + 1 integer digits, '.', the rest */
+            put_digits(q + 1, n, nd);
+            for (int k = 0; k <= e; k++)
+                q[k] = q[k + 1];
             q[e + 1] = '.';
-            memcpy(q + e + 2, dig + e + 1, 16);
-            len = nd > e + 1 ? (size_t)nd + 1 : (size_t)e + 1;
+            q += nd + 1;
+        } else { /* an integer: the digits, then zeros */
+            put_digits(q, n, nd);
+            for (int k = nd; k <= e; k++)
+                q[k] = '0';
+            q += e + 1;
         }
-    } else { /* %e style */
-        q[0] = dig[0];
-        q[1] = '.';
-        memcpy(q + 2, dig + 1, 16);
-        len = nd > 1 ? (size_t)nd + 1 : 1;
-        q[len++] = 'e';
-        q[len++] = e < 0 ? '-' : '+';
+    } else { /* %e style: d[.ddd]e+XX */
+        if (nd > 1) {
+            put_digits(q + 1, n, nd);
+            q[0] = q[1];
+            q[1] = '.';
+            q += nd + 1;
+        } else {
+            *q++ = (char)('0' + n);
+        }
+        *q++ = 'e';
+        *q++ = e < 0 ? '-' : '+';
         int x = e < 0 ? -e : e;
         if (x >= 100)
-            q[len++] = (char)('0' + x / 100);
-        q[len++] = (char)('0' + x / 10 % 10);
-        q[len++] = (char)('0' + x % 10);
+            *q++ = (char)('0' + x / 100);
+        *q++ = (char)('0' + x / 10 % 10);
+        *q++ = (char)('0' + x % 10);
     }
-    len += (size_t)(q - out);
-    out[len] = '\0';
-    memcpy(buf, out, OFM_FMT_G_SIZE);
-    return len;
+    *q = '\0';
+    return (size_t)(q - buf);
 }
 
 size_t ofm_fmt_long(char *buf, long v)
