@@ -14,6 +14,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 static uint64_t state = 88172645463325252u;
 
@@ -119,9 +120,43 @@ static void special(void)
     CHECK(dm_mul_err_sign(1.0 / 3.0, 3.0, 1.0) < 0); /* 0x1.5555555555555p-2 * 3 < 1 */
 }
 
+/* dm_asin_n gives dm_asin's bits for every value, at every position of
+ * its lanes (n = 1..40, in place and not), for values over [-1, 1], near
+ * 1/2 and 1, tiny ones, and NaN, infinities and |x| > 1. */
+static void asin_batch(void)
+{
+    double x[40], y[40], z[40];
+    long bad = 0, n_cmp = 0;
+    for (int r = 0; r < 3000; r++) {
+        size_t n = 1 + (size_t)r % 40;
+        for (size_t i = 0; i < n; i++) {
+            switch ((r + (int)i) % 7) {
+            case 0: x[i] = uniform(-1, 1); break;
+            case 1: x[i] = 0.5 + uniform(-1e-15, 1e-15); break;
+            case 2: x[i] = (r & 1 ? -1 : 1) * (1 - uniform(0, 1e-12)); break;
+            case 3: x[i] = uniform(-1e-8, 1e-8); break;
+            case 4: x[i] = r % 3 == 0 ? NAN : r % 3 == 1 ? INFINITY : 1.0000000000000002; break;
+            case 5: x[i] = uniform(-0.5, 0.5); break;
+            default: x[i] = i % 2 ? -0.0 : 1.0; break;
+            }
+        }
+        dm_asin_n(y, x, n);
+        for (size_t i = 0; i < n; i++)
+            z[i] = x[i];
+        dm_asin_n(z, z, n); /* in place */
+        for (size_t i = 0; i < n; i++) {
+            double want = dm_asin(x[i]);
+            n_cmp++;
+            bad += memcmp(&want, &y[i], sizeof want) != 0 || memcmp(&want, &z[i], sizeof want) != 0;
+        }
+    }
+    CHECK_MSG(bad == 0, "dm_asin_n differs from dm_asin in %ld of %ld values", bad, n_cmp);
+}
+
 int main(void)
 {
     accuracy();
     special();
+    asin_batch();
     return test_finish();
 }

@@ -196,8 +196,43 @@ static void test_parsed_order(void)
     CHECK(zxy.idx[0] == 2 && zxy.idx[1] == 0 && zxy.idx[2] == 1);
 }
 
+/* geom_bb_angles_n gives geom_bb_angles' bits for every pair, with a
+ * fixed parent (step 0) or one per frame, over more frames than one chunk,
+ * NaN frames included. */
+static void test_angles_batch(void)
+{
+    enum { N = 150 };
+    static geom_frame p[N], c[N];
+    static double got[N][3], got0[N][3];
+    unsigned seed = 12345u;
+    for (int i = 0; i < N; i++) {
+        double v[4][3];
+        for (int k = 0; k < 4; k++)
+            for (int x = 0; x < 3; x++) {
+                seed = seed * 1103515245u + 12345u;
+                v[k][x] = (double)(seed >> 8) / 65536.0 - 128.0;
+            }
+        geom_frame_build(&p[i], v[0], v[1], v[2], "yzx");
+        geom_frame_build(&c[i], v[0], v[2], v[3], "zxy");
+        if (i % 37 == 5)
+            geom_frame_nan(&c[i]);
+    }
+    geom_bb_angles_n(got, p, 1, c, 1, N);
+    geom_bb_angles_n(got0, p, 0, c, 1, N);
+    int bad = 0;
+    for (int i = 0; i < N; i++) {
+        double want[3], want0[3];
+        geom_bb_angles(want, &p[i], &c[i]);
+        geom_bb_angles(want0, &p[0], &c[i]);
+        bad += memcmp(want, got[i], sizeof want) != 0 || memcmp(want0, got0[i], sizeof want0) != 0;
+    }
+    CHECK_MSG(bad == 0, "geom_bb_angles_n differs from geom_bb_angles in %d of %d frames", bad, N);
+    CHECK(isnan(got[5][0]) && !isnan(got[6][0]));
+}
+
 int main(void)
 {
+    test_angles_batch();
     test_frames();
     test_parsed_order();
     test_projections();

@@ -231,6 +231,42 @@ void geom_bb_angles(double out[3], const geom_frame *p, const geom_frame *c)
     cardan_idx(out, m, yxz);
 }
 
+void geom_bb_angles_n(double (*out)[3], const geom_frame *p, size_t ps,
+                      const geom_frame *c, size_t cs, size_t n)
+{
+    /* cardan_idx with (i, j, k) = yxz, whose parity is -1, over a chunk of
+     * frames: the five matrix entries it reads (each the dot product
+     * geom_relative gives), then every asin of the chunk at once */
+    enum { CH = 32 };
+    const double s = -1.0;
+    for (size_t i0 = 0; i0 < n; i0 += CH) {
+        size_t k = n - i0 < CH ? n - i0 : CH;
+        double sb[CH], m12[CH];
+        for (size_t f = 0; f < k; f++) {
+            const geom_frame *pf = &p[(i0 + f) * ps], *cf = &c[(i0 + f) * cs];
+            m12[f] = v3_dot(pf->ax[1], cf->ax[2]);
+            double b = s * m12[f];
+            if (b > 1)
+                b = 1;
+            if (b < -1)
+                b = -1;
+            sb[f] = b;
+        }
+        dm_asin_n(sb, sb, k);
+        for (size_t f = 0; f < k; f++) {
+            const geom_frame *pf = &p[(i0 + f) * ps], *cf = &c[(i0 + f) * cs];
+            double *o = out[i0 + f];
+            o[1] = sb[f] * GEOM_DEG;
+            o[0] = dm_atan2(-s * v3_dot(pf->ax[0], cf->ax[2]),
+                            v3_dot(pf->ax[2], cf->ax[2])) * GEOM_DEG;
+            o[2] = dm_atan2(-s * v3_dot(pf->ax[1], cf->ax[0]),
+                            v3_dot(pf->ax[1], cf->ax[1])) * GEOM_DEG;
+            if (isnan(m12[f]))
+                v3_nan(o);
+        }
+    }
+}
+
 void geom_grood_suntay(double out[3], const geom_frame *p,
                        const geom_frame *c, int fp, int rc)
 {

@@ -15,6 +15,7 @@
 #define OFM_GEOM_H
 
 #include <math.h>
+#include <stddef.h>
 
 typedef struct geom_frame {
     double o[3];
@@ -178,6 +179,11 @@ int geom_cardan(double out[3], const double m[3][3], const char *seq);
  * a = atan2(M02, M22), b = asin(-M12), c = atan2(M10, M11); matches
  * Vicon's outputs to 1e-5 degrees. */
 void geom_bb_angles(double out[3], const geom_frame *p, const geom_frame *c);
+/* geom_bb_angles of n frame pairs, p[i * ps] and c[i * cs] (a step of 0:
+ * the same frame for every i), into out[i]: the same bits as n calls,
+ * with the arcsines of several frames evaluated side by side. */
+void geom_bb_angles_n(double (*out)[3], const geom_frame *p, size_t ps,
+                      const geom_frame *c, size_t cs, size_t n);
 /* Grood-Suntay joint angles (deg) with flexion about the parent's axis
  * fp, rotation about the child's axis rc (0..2); the floating axis is
  * their cross product. out = {flexion, ab/adduction, rotation}. */

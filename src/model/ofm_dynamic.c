@@ -179,9 +179,14 @@ static int eval_angle(dyn_ctx *c, int side, const ofm_angledef *d,
     int left = side == OFM_LEFT && d->name[0] != '@';
     double torsion = (d->flags & OFM_ANG_TORSION) ? c->set.tibial_torsion[side]
                                                   : 0;
+    enum { CH = 64 }; /* frames decomposed together (ofm_v11_raw_angles_n) */
+    double chunk[CH][3];
     for (size_t i = 0; i < c->p.nframes; i++) {
-        double raw[3];
-        ofm_v11_raw_angles(raw, d, &pf[i * ps], &cf[i * cs]);
+        if (i % CH == 0) {
+            size_t n = c->p.nframes - i < CH ? c->p.nframes - i : CH;
+            ofm_v11_raw_angles_n(chunk, d, &pf[i * ps], ps, &cf[i * cs], cs, n);
+        }
+        double *raw = chunk[i % CH];
         if (v3_isnan(raw))
             continue;
         /* BodyBuilder keeps the angles continuous over the trial (prev

@@ -298,3 +298,14 @@ void ofm_v11_raw_angles(double out[3], const ofm_angledef *d,
             out[k] = dm_asin(dm_sin(out[k] * GEOM_RAD)) * GEOM_DEG;
 }
 
+void ofm_v11_raw_angles_n(double (*out)[3], const ofm_angledef *d,
+                          const geom_frame *p, size_t ps, const geom_frame *c,
+                          size_t cs, size_t n)
+{
+    if (!(d->flags & (OFM_ANG_ZYX | OFM_ANG_ZXY))) {
+        geom_bb_angles_n(out, p, ps, c, cs, n); /* = ofm_bb_angles */
+        return;
+    }
+    for (size_t i = 0; i < n; i++)
+        ofm_v11_raw_angles(out[i], d, &p[i * ps], &c[i * cs]);
+}

@@ -74,5 +74,11 @@ const char *ofm_v11_parent(const ofm_angledef *d, const ofm_settings *s);
  * v1.1 Cardan sequences per d->flags). */
 void ofm_v11_raw_angles(double out[3], const ofm_angledef *d,
                         const geom_frame *p, const geom_frame *c);
+/* The same for n frame pairs p[i * ps], c[i * cs] (a step of 0: one
+ * frame for all, the laboratory's) into out[i], bit for bit as n calls
+ * (BodyBuilder's angles through geom_bb_angles_n). */
+void ofm_v11_raw_angles_n(double (*out)[3], const ofm_angledef *d,
+                          const geom_frame *p, size_t ps, const geom_frame *c,
+                          size_t cs, size_t n);
 
 #endif

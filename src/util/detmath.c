@@ -222,49 +222,103 @@ double dm_atan2(double y, double x)
 /* asin(w) for 0 <= w <= 1/2: w + w z P(z), P the Taylor series of asin
  * (coefficients C(2n, n) / (4^n (2n + 1)), to z^26: the rest is below
  * 1e-17 w). */
+static const double ASIN_C[26] = {
+    0x1.5555555555555p-3, 0x1.3333333333333p-4, 0x1.6db6db6db6db7p-5,
+    0x1.f1c71c71c71c7p-6, 0x1.6e8ba2e8ba2e9p-6, 0x1.1c4ec4ec4ec4fp-6,
+    0x1.c99999999999ap-7, 0x1.7a87878787878p-7, 0x1.3fde50d79435ep-7,
+    0x1.12ef3cf3cf3cfp-7, 0x1.df3bd37a6f4dfp-8, 0x1.a6863d70a3d71p-8,
+    0x1.782dda12f684cp-8, 0x1.51ba308d3dcb1p-8, 0x1.31683bdef7bdfp-8,
+    0x1.15ee9d45d1746p-8, 0x1.fcaf8fb6db6dbp-9, 0x1.d3d2a8e0dd67dp-9,
+    0x1.b026f57b13b14p-9, 0x1.90cb77f60c7cep-9, 0x1.750de64d7d05fp-9,
+    0x1.5c5f56efaaaabp-9, 0x1.464c0950f7d47p-9, 0x1.3275586c5f2f0p-9,
+    0x1.208d3570ae5a6p-9, 0x1.1052bc5fa960ap-9};
+
 static double asin_series(double w)
 {
-    static const double C[26] = {
-        0x1.5555555555555p-3, 0x1.3333333333333p-4, 0x1.6db6db6db6db7p-5,
-        0x1.f1c71c71c71c7p-6, 0x1.6e8ba2e8ba2e9p-6, 0x1.1c4ec4ec4ec4fp-6,
-        0x1.c99999999999ap-7, 0x1.7a87878787878p-7, 0x1.3fde50d79435ep-7,
-        0x1.12ef3cf3cf3cfp-7, 0x1.df3bd37a6f4dfp-8, 0x1.a6863d70a3d71p-8,
-        0x1.782dda12f684cp-8, 0x1.51ba308d3dcb1p-8, 0x1.31683bdef7bdfp-8,
-        0x1.15ee9d45d1746p-8, 0x1.fcaf8fb6db6dbp-9, 0x1.d3d2a8e0dd67dp-9,
-        0x1.b026f57b13b14p-9, 0x1.90cb77f60c7cep-9, 0x1.750de64d7d05fp-9,
-        0x1.5c5f56efaaaabp-9, 0x1.464c0950f7d47p-9, 0x1.3275586c5f2f0p-9,
-        0x1.208d3570ae5a6p-9, 0x1.1052bc5fa960ap-9};
-    double z = w * w, p = C[25];
+    double z = w * w, p = ASIN_C[25];
     for (int i = 24; i >= 0; i--)
-        p = C[i] + z * p;
+        p = ASIN_C[i] + z * p;
     return w + w * z * p;
+}
+
+/* asin x in three steps, shared by dm_asin and dm_asin_n: asin_prep
+ * returns 1 with *y set when x needs no series (NaN, |x| > 1, tiny);
+ * else the series' argument *w (|x|, or sqrt((1 - |x|) / 2) with its
+ * rounding error *cw for |x| > 1/2: asin x = pi/2 - 2 asin(w)), and
+ * asin_finish makes asin x of the series' value. */
+static int asin_prep(double x, double *y, double *w, double *cw)
+{
+    *w = *cw = 0.0;
+    if (isnan(x)) {
+        *y = x + x;
+        return 1;
+    }
+    double ax = fabs(x);
+    if (ax > 1.0) {
+        *y = NAN;
+        return 1;
+    }
+    if (ax < 0x1p-27) {
+        *y = x;
+        return 1;
+    }
+    if (ax <= 0.5) {
+        *w = ax;
+        return 0;
+    }
+    /* w's rounding error corrected from the exact w^2 (1 - x is exact) */
+    double z = (1.0 - ax) * 0.5;
+    *w = sqrt(z);
+    if (*w > 0.0) {
+        double p, e;
+        two_prod(*w, *w, &p, &e);
+        *cw = ((z - p) - e) / (2.0 * *w);
+    }
+    return 0;
+}
+
+static double asin_finish(double x, double series, double cw)
+{
+    double r = series;
+    if (fabs(x) > 0.5)
+        r = PIO2_HI - (2.0 * (series + cw) - PIO2_LO);
+    return x < 0 ? -r : r;
 }
 
 double dm_asin(double x)
 {
-    if (isnan(x))
-        return x + x;
-    double ax = fabs(x), r;
-    if (ax > 1.0)
-        return NAN;
-    if (ax < 0x1p-27)
-        return x;
-    if (ax <= 0.5) {
-        r = asin_series(ax);
-    } else {
-        /* asin x = pi/2 - 2 asin(w), w = sqrt((1 - x) / 2) (1 - x exact);
-         * w's rounding error corrected from the exact w^2 */
-        double z = (1.0 - ax) * 0.5;
-        double w = sqrt(z), cw = 0.0;
-        if (w > 0.0) {
-            double p, e;
-            two_prod(w, w, &p, &e);
-            cw = ((z - p) - e) / (2.0 * w);
+    double y, w, cw;
+    if (asin_prep(x, &y, &w, &cw))
+        return y;
+    return asin_finish(x, asin_series(w), cw);
+}
+
+void dm_asin_n(double *y, const double *x, size_t n)
+{
+    enum { L = 8 };
+    for (size_t i0 = 0; i0 < n; i0 += L) {
+        size_t k = n - i0 < L ? n - i0 : L;
+        double w[L], cw[L], z[L], p[L];
+        int done[L];
+        for (size_t l = 0; l < L; l++) {
+            done[l] = l >= k || asin_prep(x[i0 + l], &y[i0 + l], &w[l], &cw[l]);
+            if (l >= k)
+                w[l] = cw[l] = 0.0;
         }
-        double a = asin_series(w) + cw;
-        r = PIO2_HI - (2.0 * a - PIO2_LO);
+        /* asin_series, the lanes side by side: the same operations in the
+         * same order for each, so the same bits, without waiting on one
+         * chain of 26 multiply-adds at a time */
+        for (size_t l = 0; l < L; l++) {
+            z[l] = w[l] * w[l];
+            p[l] = ASIN_C[25];
+        }
+        for (int c = 24; c >= 0; c--)
+            for (size_t l = 0; l < L; l++)
+                p[l] = ASIN_C[c] + z[l] * p[l];
+        for (size_t l = 0; l < k; l++)
+            if (!done[l])
+                y[i0 + l] = asin_finish(x[i0 + l], w[l] + w[l] * z[l] * p[l], cw[l]);
     }
-    return x < 0 ? -r : r;
 }
 
 double dm_log(double x)

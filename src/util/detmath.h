@@ -19,12 +19,17 @@
 #ifndef OFM_DETMATH_H
 #define OFM_DETMATH_H
 
+#include <stddef.h>
+
 double dm_sin(double x);
 double dm_cos(double x);
 /* sin and cos of x in one reduction. */
 void dm_sincos(double x, double *s, double *c);
 double dm_atan2(double y, double x);
 double dm_asin(double x);
+/* y[i] = dm_asin(x[i]), bit for bit, for n values (y and x may be the
+ * same array): the series of several values evaluated side by side. */
+void dm_asin_n(double *y, const double *x, size_t n);
 double dm_log(double x);
 /* sqrt(x^2 + y^2), scaled against overflow and underflow. */
 double dm_hypot(double x, double y);
