@@ -220,8 +220,10 @@ int plat_ncpu(void);
 int plat_isatty(FILE *f);
 
 /* Keep freed memory in the process for the next allocation instead of
- * giving it back to the system (glibc: blocks up to 32 MiB from the heap,
- * not mmap; no trimming below 64 MiB; the heap grown 1 MiB at a time). A
+ * giving it back to the system (glibc: every block from the heap, never
+ * mmap; no trimming below 512 MiB; the heap grown 1 MiB at a time; on
+ * Linux the heap advised for transparent huge pages over its first 256
+ * MiB, untouched until used: a 100,000-frame trial at 85 MB). A
  * run allocates and frees the same sizes phase after phase -- calibration,
  * then block after block of the walking trial -- and every page handed
  * back is a page fault when it is touched again (on Default's pair about

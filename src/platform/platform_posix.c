@@ -555,15 +555,19 @@ int plat_isatty(FILE *f)
 #if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE)
 /* Back the heap from the next 2 MiB boundary on with transparent huge
  * pages where the system allows them (madvise mode): one fault and one
- * 2 MiB clear instead of 512 faults of 4 KiB, each of which costs about
- * 1.5 us on a virtual machine (Default's pair: 1,037 faults -> about 50).
- * A block that stays allocated and untouched (address space only) fills
- * the heap up to the boundary, so the run's allocations start on it; one
- * allocation of HEAP_THP_SPAN, freed at once, grows the heap past it.
- * Pages never touched cost nothing; RSS counts the touched ones in 2 MiB
- * steps. */
+ * 2 MiB clear instead of 512 faults of 4 KiB, each of which costs 1.5 us
+ * on one virtual machine and 8-9 us on another (Default's pair: 1,037
+ * faults -> about 50). A block that stays allocated and untouched (address
+ * space only) fills the heap up to the boundary, so the run's allocations
+ * start on it; one allocation of HEAP_THP_SPAN, freed at once, grows the
+ * heap past it. The span covers the arrays of a 100,000-frame trial (an 8
+ * MiB one left a 10,000-frame trial 6,000 faults of 4 KiB beyond it: 11.7
+ * -> 6.4 us a frame with 256 MiB); plat_heap_keep() keeps every block in
+ * the heap (no mmap, no trim below 512 MiB), so all of it is advised.
+ * Pages never touched cost nothing but address space; RSS counts the
+ * touched ones in 2 MiB steps. */
 #define HEAP_THP_PAGE ((uintptr_t)2 << 20)
-#define HEAP_THP_SPAN ((size_t)8 << 20)
+#define HEAP_THP_SPAN ((size_t)256 << 20)
 static void heap_thp(void)
 {
     /* volatile: an allocation whose pointer is never used may be dropped
@@ -593,7 +597,8 @@ int plat_heap_keep(void)
 {
 #if defined(__GLIBC__)
     int ok = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 &&
-             mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1 &&
+             mallopt(M_MMAP_MAX, 0) == 1 &&
+             mallopt(M_TRIM_THRESHOLD, 512 << 20) == 1 &&
              mallopt(M_TOP_PAD, 1 << 20) == 1;
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     if (ok)
