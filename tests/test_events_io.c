@@ -36,8 +36,54 @@ static void check_sample09(void)
     ofm_c3d_free(c);
 }
 
+/* ofm_events_sort orders by time, then context, keeping the order of
+ * equal keys: the same order as a stable insertion sort, checked on lists
+ * of 0 to 600 events with many equal times (both sides, coarse times). */
+static void check_sort(void)
+{
+    unsigned seed = 7u;
+    int bad = 0;
+    for (size_t n = 0; n <= 600; n += n < 40 ? 1 : 47) {
+        ofm_events e;
+        ofm_events_init(&e);
+        ofm_error err;
+        ofm_error_clear(&err);
+        for (size_t i = 0; i < n; i++) {
+            ofm_event ev;
+            memset(&ev, 0, sizeof ev);
+            seed = seed * 1103515245u + 12345u;
+            ev.time = (double)((seed >> 16) % 50) * 0.01; /* many ties */
+            ev.context = (ofm_event_context)((seed >> 8) % 2);
+            ev.frame = (long)i;                           /* the input order */
+            CHECK(ofm_events_add(&e, &ev, &err) == 0);
+        }
+        ofm_event *ref = n ? malloc(n * sizeof *ref) : NULL;
+        if (n && !ref)
+            break;
+        if (n)
+            memcpy(ref, e.ev, n * sizeof *ref);
+        for (size_t i = 1; i < n; i++) { /* the reference: insertion sort */
+            ofm_event t = ref[i];
+            size_t j = i;
+            while (j > 0 && (t.time < ref[j - 1].time ||
+                             (t.time == ref[j - 1].time && t.context < ref[j - 1].context))) {
+                ref[j] = ref[j - 1];
+                j--;
+            }
+            ref[j] = t;
+        }
+        ofm_events_sort(&e);
+        for (size_t i = 0; i < n; i++)
+            bad += e.ev[i].frame != ref[i].frame;
+        free(ref);
+        ofm_events_free(&e);
+    }
+    CHECK_MSG(bad == 0, "ofm_events_sort: %d events out of a stable order", bad);
+}
+
 int main(void)
 {
+    check_sort();
     /* the convention of GAIT_NOTES section 1 */
     CHECK(ofm_event_frame(0.0, 100.0) == 1);
     CHECK(ofm_event_frame(3.05, 100.0) == 306);

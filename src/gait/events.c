@@ -116,9 +116,44 @@ static int before(const ofm_event *a, const ofm_event *b)
     return a->context < b->context;
 }
 
+/* Stable merge of the sorted runs a[0..na) and b[0..nb) into out. */
+static void merge(ofm_event *out, const ofm_event *a, size_t na,
+                  const ofm_event *b, size_t nb)
+{
+    size_t i = 0, j = 0, k = 0;
+    while (i < na && j < nb)
+        out[k++] = before(&b[j], &a[i]) ? b[j++] : a[i++];
+    while (i < na)
+        out[k++] = a[i++];
+    while (j < nb)
+        out[k++] = b[j++];
+}
+
 void ofm_events_sort(ofm_events *e)
 {
-    /* insertion sort: stable, lists are short */
+    /* stable; a merge sort (bottom-up, runs of 1, 2, 4 ...) for a long
+     * list: detection on a long trial gives hundreds of events, each of
+     * about 260 bytes, appended side by side, and an insertion sort moved
+     * them n^2 / 4 times (5 % of a 100,000-frame run) */
+    ofm_event *tmp = e->n > 16 ? malloc(e->n * sizeof *tmp) : NULL;
+    if (tmp) {
+        ofm_event *src = e->ev, *dst = tmp;
+        for (size_t w = 1; w < e->n; w *= 2) {
+            for (size_t lo = 0; lo < e->n; lo += 2 * w) {
+                size_t mid = lo + w < e->n ? lo + w : e->n;
+                size_t hi = lo + 2 * w < e->n ? lo + 2 * w : e->n;
+                merge(dst + lo, src + lo, mid - lo, src + mid, hi - mid);
+            }
+            ofm_event *t = src;
+            src = dst;
+            dst = t;
+        }
+        if (src != e->ev)
+            memcpy(e->ev, src, e->n * sizeof *tmp);
+        free(tmp);
+        return;
+    }
+    /* a short list (or no memory for the merge): insertion sort */
     for (size_t i = 1; i < e->n; i++) {
         ofm_event t = e->ev[i];
         size_t j = i;
