@@ -165,16 +165,18 @@ double ofm_pig_wand_rotation(const double jc[3], const double m[3],
         return 0;
     v3_sub(a, m, jc);
     v3_sub(b, w, m);
-    if (geom_frame_build(&t, jc, a, b, "zxy") != 0)
+    static const geom_order zxy = {{2, 0, 1}, 1};
+    if (geom_frame_build_ord(&t, jc, a, b, &zxy) != 0)
         return NAN;
     geom_to_local(l, &t, w);
     double wy = l[1], wz = l[2];
     double thi = dm_asin(offset / v3_dist(jc, m));
     double ps = psi * GEOM_RAD;
+    /* each sine and cosine once (the functions are pure: the same bits) */
+    double sps = dm_sin(ps), cps = dm_cos(ps), sth = dm_sin(thi), cth = dm_cos(thi);
     double qa = wy * wy;
-    double qb = 2 * dm_cos(ps) * dm_sin(ps) * dm_sin(thi) * wy * wz;
-    double qc = dm_sin(ps) * dm_sin(ps) *
-                (dm_sin(thi) * dm_sin(thi) * wz * wz - dm_cos(thi) * dm_cos(thi) * wy * wy);
+    double qb = 2 * cps * sps * sth * wy * wz;
+    double qc = sps * sps * (sth * sth * wz * wz - cth * cth * wy * wy);
     double disc = sqrt(qb * qb - 4 * qa * qc);
     double tp = dm_asin((-qb + disc) / (2 * qa)) * GEOM_DEG;
     double tm = dm_asin((-qb - disc) / (2 * qa)) * GEOM_DEG;
@@ -194,7 +196,8 @@ static void rotate_wand(double out[3], const double o[3], const double j[3],
         v3_sub(b, o, w);
     else
         v3_sub(b, w, o);
-    if (geom_frame_build(&f, o, a, b, "zxy") != 0) {
+    static const geom_order zxy = {{2, 0, 1}, 1};
+    if (geom_frame_build_ord(&f, o, a, b, &zxy) != 0) {
         v3_nan(out);
         return;
     }
