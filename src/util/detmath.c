@@ -164,7 +164,7 @@ static void two_prod(double a, double b, double *p, double *e)
  * Sterbenz), plus dx / (1 + x^2). */
 static double atan_le1(double x, double dx)
 {
-    int k = (int)floor(8.0 * x + 0.5);
+    int k = (int)(8.0 * x + 0.5); /* floor: 8x + 0.5 >= 0.5 here */
     double tail = dx / (1.0 + x * x);
     if (k == 0)
         return x + (atan_corr(x) + tail);
