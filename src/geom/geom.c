@@ -163,11 +163,11 @@ void geom_to_global(double out[3], const geom_frame *f, const double l[3])
     v3_copy(out, r);
 }
 
-void geom_rotate_vec(double out[3], const double v[3], const double u[3],
-                     double deg)
+/* geom_rotate_vec with c = cos, s = sin of the angle. */
+static void rotate_vec_cs(double out[3], const double v[3], const double u[3],
+                          double c, double s)
 {
     /* Rodrigues: v cos + (u x v) sin + u (u.v)(1 - cos) */
-    double c = dm_cos(deg * GEOM_RAD), s = dm_sin(deg * GEOM_RAD);
     double uxv[3], r[3];
     double k = v3_dot(u, v) * (1 - c);
     v3_cross(uxv, u, v);
@@ -176,13 +176,31 @@ void geom_rotate_vec(double out[3], const double v[3], const double u[3],
     v3_copy(out, r);
 }
 
-void geom_frame_rotate(geom_frame *f, int axis, double deg)
+void geom_rotate_vec(double out[3], const double v[3], const double u[3],
+                     double deg)
+{
+    rotate_vec_cs(out, v, u, dm_cos(deg * GEOM_RAD), dm_sin(deg * GEOM_RAD));
+}
+
+geom_turn geom_turn_of(double deg)
+{
+    geom_turn t = {dm_cos(deg * GEOM_RAD), dm_sin(deg * GEOM_RAD)};
+    return t;
+}
+
+void geom_frame_turn(geom_frame *f, int axis, const geom_turn *t)
 {
     double u[3];
     v3_copy(u, f->ax[axis]);
     for (int i = 0; i < 3; i++)
         if (i != axis)
-            geom_rotate_vec(f->ax[i], f->ax[i], u, deg);
+            rotate_vec_cs(f->ax[i], f->ax[i], u, t->c, t->s);
+}
+
+void geom_frame_rotate(geom_frame *f, int axis, double deg)
+{
+    geom_turn t = geom_turn_of(deg);
+    geom_frame_turn(f, axis, &t);
 }
 
 /* ---- angles ----------------------------------------------------------- */

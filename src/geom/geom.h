@@ -161,6 +161,13 @@ void geom_to_global(double out[3], const geom_frame *f, const double l[3]);
 /* ROT(Seg, axis i of Seg, deg): rotate the axes about the frame's own axis
  * (0 = x, 1 = y, 2 = z) by deg, right-hand rule; origin kept. */
 void geom_frame_rotate(geom_frame *f, int axis, double deg);
+/* The same with the angle's cosine and sine taken once (geom_turn_of)
+ * for a loop over frames: the same bits as geom_frame_rotate. */
+typedef struct geom_turn {
+    double c, s; /* cos and sin of the angle */
+} geom_turn;
+geom_turn geom_turn_of(double deg);
+void geom_frame_turn(geom_frame *f, int axis, const geom_turn *t);
 /* Rotate vector v about unit axis u by deg (right-hand rule). */
 void geom_rotate_vec(double out[3], const double v[3], const double u[3],
                      double deg);

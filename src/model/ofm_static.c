@@ -66,6 +66,8 @@ static int static_hfplantar(ofm_pts *p, int side, const ofm_settings *s,
     const double *mid = ofm_pts_side(p, side, "midCAL");
     const double *toe = ofm_pts_side(p, side, "TOE");
     double xray = s->xray_offset[side];
+    const geom_turn turn = geom_turn_of(xray); /* once, not per frame */
+    const geom_order zyx = geom_order_parse("zyx");
     for (size_t i = 0; i < p->nframes; i++) {
         double *h = hf + 3 * i;
         /* projection of P5M on the plane (HE0, PCA, midpoint STL/LCA) */
@@ -80,12 +82,12 @@ static int static_hfplantar(ofm_pts *p, int side, const ofm_settings *s,
             double a[3], b[3], l[3];
             v3_sub(a, h, he0 + 3 * i);
             v3_sub(b, toe + 3 * i, he0 + 3 * i);
-            if (geom_frame_build(&f, he0 + 3 * i, a, b, "zyx") != 0) {
+            if (geom_frame_build_ord(&f, he0 + 3 * i, a, b, &zyx) != 0) {
                 v3_nan(h);
                 continue;
             }
             geom_to_local(l, &f, h);
-            geom_frame_rotate(&f, 1, xray);
+            geom_frame_turn(&f, 1, &turn);
             geom_to_global(h, &f, l);
         }
     }

@@ -234,6 +234,9 @@ int ofm_pig_leg(ofm_pts *pts, ofm_segs *segs, int side,
     int right = side == OFM_RIGHT;
     double sgn = right ? 1 : -1;
     const geom_order zxy = geom_order_parse("zxy"), zyx = geom_order_parse("zyx");
+    /* the foot's static offsets: cosine and sine once, not per frame */
+    const geom_turn plantflex = geom_turn_of(-pp->static_plantflex[side]),
+                    rotoff = geom_turn_of(sgn * pp->static_rotoff[side]);
     for (size_t i = 0; i < pts->nframes; i++) {
         const double *H = hjc + 3 * i, *K = kne + 3 * i, *T = thi + 3 * i;
         const double *A = ank + 3 * i, *B = tibm + 3 * i;
@@ -268,8 +271,8 @@ int ofm_pig_leg(ofm_pts *pts, ofm_segs *segs, int side,
             v3_sub(a, AJ, toe + 3 * i);
             v3_sub(b, AJ, KJ);
             if (geom_frame_build_ord(f, AJ, a, b, &zyx) == 0) {
-                geom_frame_rotate(f, 1, -pp->static_plantflex[side]);
-                geom_frame_rotate(f, 0, sgn * pp->static_rotoff[side]);
+                geom_frame_turn(f, 1, &plantflex);
+                geom_frame_turn(f, 0, &rotoff);
             }
         }
     }
