@@ -140,7 +140,7 @@ done
 rm -f link.c3d hard.c3d refuse.stderr
 
 # 4. an interrupted run leaves nothing partial under the final name: a long
-#    trial (bench_memory --make, 50,000 frames: about 0.6 s here) interrupted
+#    trial (bench_memory --make, 50,000 frames: about 0.3 s here) interrupted
 #    at several moments. `ofm process` holds the signals while it processes
 #    and writes, so a run that gets one either ends by it before writing or
 #    writes the whole file and then ends by it
@@ -148,8 +148,10 @@ maker=${OFM_BUILD_DIR:-$src/build}/bench/bench_memory
 if [ -x "$maker" ]; then
     OFM_SHARED=$shared "$maker" --make 50000 long.c3d >/dev/null 2>&1 ||
         fail "bench_memory --make failed"
+    t_ref=$(date +%s%N)
     "$ofm" process --static static.c3d --dynamic long.c3d -o ref_long.c3d \
         >/dev/null 2>&1 || fail "the long trial does not process"
+    ref_ms=$(( ($(date +%s%N) - t_ref) / 1000000 ))
     ref_size=$(stat -c %s ref_long.c3d 2>/dev/null || echo 0)
     # a non-interactive shell starts background jobs with SIGINT ignored:
     # env --default-signal gives the program the default action back
@@ -161,12 +163,20 @@ if [ -x "$maker" ]; then
     # Wine's start-up; interrupted = STATUS_CONTROL_C_EXIT, whose low byte is 58
     # (script runs the command with $SHELL: bash, which waits for the program
     # on ^C and prints its status; dash, the default /bin/sh, dies at once)
-    runs="INT:0.02 INT:0.1 INT:0.2 INT:0.4 TERM:0.05 TERM:0.3"
+    # the moments are fractions of the reference run's own work (so a
+    # faster program or machine still gets its runs cut short): 3 %, 15 %,
+    # 30 %, 60 %, 8 %, 45 % of it (under Wine: after Wine's start-up)
+    startup=0
+    if [ "${OFM_TARGET:-}" = windows ]; then
+        t0=$(date +%s%N); "$ofm" --version >/dev/null; startup=$(( ($(date +%s%N) - t0) / 1000000 ))
+    fi
+    work_ms=$(( ref_ms - startup > 50 ? ref_ms - startup : 50 ))
+    at() { awk "BEGIN { printf \"%.3f\", $work_ms * $1 / 1000 }"; }
+    runs="INT:$(at 0.03) INT:$(at 0.15) INT:$(at 0.30) INT:$(at 0.60) TERM:$(at 0.08) TERM:$(at 0.45)"
     if [ "${OFM_TARGET:-}" = windows ]; then
         echo "skipped on Windows: SIGINT/SIGTERM by kill (no signals there; Ctrl-C on the console at the same moments)"
-        runs="C:0.02 C:0.1 C:0.2 C:0.4 C:0.05 C:0.3"
+        runs="C:$(at 0.03) C:$(at 0.15) C:$(at 0.30) C:$(at 0.60) C:$(at 0.08) C:$(at 0.45)"
         command -v script >/dev/null 2>&1 || { runs=""; echo "skipped: Ctrl-C on the console (needs script(1))"; }
-        t0=$(date +%s%N); "$ofm" --version >/dev/null; startup=$(( ($(date +%s%N) - t0) / 1000000 ))
     fi
     for run in $runs; do
         sig=${run%%:*} delay=${run#*:}
@@ -207,7 +217,7 @@ if [ -x "$maker" ]; then
     # the runs must really have been cut short, or this proves nothing
     checks=$((checks + 1))
     [ $interrupted -ge 3 ] || fail "only $interrupted of 6 runs were interrupted"
-    echo "interrupted $interrupted of 6 runs, nothing partial left"
+    echo "interrupted $interrupted of 6 runs (at $runs; the run's work took $work_ms ms), nothing partial left"
     rm -f long.c3d ref_long.c3d
 else
     echo "note: $maker not built (OFM_BENCH=OFF): interrupt test not run"
