@@ -229,6 +229,14 @@ int ofm_c3d_param_string(const ofm_c3d *c, const char *group,
 int ofm_c3d_set_param(ofm_c3d *c, const char *group, const char *name,
                       const char *desc, ofm_c3d_type type, int ndim,
                       const int *dims, const void *data, ofm_error *err);
+/* n float parameters of one element each (dimension [1], an empty
+ * description) in group: what n calls of ofm_c3d_set_param would leave,
+ * in the same order, with one pass over the group instead of n (a later
+ * name of the list that equals an earlier one, case aside, gives that
+ * one its value and spelling). On an error nothing is changed. */
+int ofm_c3d_set_float_list(ofm_c3d *c, const char *group, size_t n,
+                           const char *const *names, const float *values,
+                           ofm_error *err);
 
 /* Convenience setters. */
 int ofm_c3d_set_float(ofm_c3d *c, const char *group, const char *name,

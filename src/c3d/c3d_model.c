@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -169,8 +170,9 @@ ofm_c3d_group *ofm_c3d_find_group(const ofm_c3d *c, const char *group)
 {
     if (!c || !group)
         return NULL;
+    int f0 = ascii_upper((unsigned char)group[0]);
     for (size_t i = 0; i < c->ngroups; i++)
-        if (c->groups[i].name && name_eq(c->groups[i].name, group))
+        if (c->groups[i].name && name_eq_f(c->groups[i].name, group, f0))
             return &c->groups[i];
     return NULL;
 }
@@ -417,6 +419,154 @@ int ofm_c3d_set_param(ofm_c3d *c, const char *group, const char *name,
     p->count = count;
     p->data = copy;
     return OFM_OK;
+}
+
+/* Hash of a name with ASCII letters upper-cased (names compare so). */
+static uint32_t name_hash(const char *s)
+{
+    uint32_t h = 2166136261u;
+    for (; *s; s++)
+        h = (h ^ (uint32_t)ascii_upper((unsigned char)*s)) * 16777619u;
+    return h;
+}
+
+/* The list's entry of name: the first index i with names[i] equal to it
+ * (ASCII case folded), or -1; slot is an open-addressing table of cap
+ * (a power of two) list indexes, -1 for an empty slot. */
+static long list_find(const long *slot, size_t cap, const char *const *names,
+                      const char *name)
+{
+    for (size_t k = name_hash(name) & (cap - 1);; k = (k + 1) & (cap - 1)) {
+        if (slot[k] < 0)
+            return -1;
+        if (name_eq(names[slot[k]], name))
+            return slot[k];
+    }
+}
+
+/* Fill p (already freed or fresh) as ofm_c3d_set_param does for a float
+ * of dimension [1] with an empty description; nm, ds and data are owned
+ * by p from here. */
+static void float1_fill(ofm_c3d_param *p, char *nm, char *ds, float *data, int locked)
+{
+    memset(p, 0, sizeof *p);
+    p->name = nm;
+    p->desc = ds;
+    p->locked = locked;
+    p->type = OFM_C3D_FLOAT;
+    p->ndim = 1;
+    p->dims[0] = 1;
+    p->count = 1;
+    p->data = data;
+}
+
+int ofm_c3d_set_float_list(ofm_c3d *c, const char *group, size_t n,
+                           const char *const *names, const float *values,
+                           ofm_error *err)
+{
+    if (!c || !valid_name(group))
+        return ofm_error_set(err, OFM_EUSAGE, "C3D: invalid group or parameter name");
+    for (size_t i = 0; i < n; i++)
+        if (!valid_name(names[i]))
+            return ofm_error_set(err, OFM_EUSAGE, "C3D: invalid group or parameter name");
+    if (n == 0)
+        return OFM_OK;
+    size_t cap = 16;
+    while (cap < 2 * n)
+        cap *= 2;
+    long *slot = malloc(cap * sizeof *slot);
+    size_t *last = malloc(n * sizeof *last);   /* by first index: the last one */
+    unsigned char *placed = calloc(n, 1);
+    char **nm = calloc(n, sizeof *nm), **ds = calloc(n, sizeof *ds);
+    float **dt = calloc(n, sizeof *dt);
+    int rc = slot && last && placed && nm && ds && dt ? OFM_OK : OFM_ENOMEM;
+    size_t nnew = 0;
+    if (rc == OFM_OK) {
+        for (size_t k = 0; k < cap; k++)
+            slot[k] = -1;
+        for (size_t i = 0; i < n; i++) {
+            long j = list_find(slot, cap, names, names[i]);
+            if (j >= 0) {
+                last[j] = i;
+                continue;
+            }
+            size_t k = name_hash(names[i]) & (cap - 1);
+            while (slot[k] >= 0)
+                k = (k + 1) & (cap - 1);
+            slot[k] = (long)i;
+            last[i] = i;
+        }
+        /* every copy first, so that a failure changes nothing */
+        for (size_t i = 0; i < n && rc == OFM_OK; i++) {
+            if (list_find(slot, cap, names, names[i]) != (long)i)
+                continue; /* a later namesake: its values go to the first */
+            nm[i] = dupstr(names[last[i]]);
+            ds[i] = dupstr("");
+            dt[i] = malloc(sizeof(float));
+            if (!nm[i] || !ds[i] || !dt[i])
+                rc = OFM_ENOMEM;
+            else
+                *dt[i] = values[last[i]];
+            nnew++;
+        }
+    }
+    ofm_c3d_group *g = NULL;
+    if (rc == OFM_OK && !(g = ofm_c3d_find_group(c, group)) && !(g = add_group(c, group, err)))
+        rc = err ? err->code : OFM_ENOMEM;
+    if (rc == OFM_OK && nnew) { /* room for all of them at the end */
+        ofm_c3d_param *np = realloc(g->params, (g->nparams + nnew) * sizeof *np);
+        if (np)
+            g->params = np;
+        else
+            rc = OFM_ENOMEM;
+    }
+    if (rc == OFM_OK) {
+        /* the stored ones: the first of a listed name takes its values in
+         * its place, later namesakes go (as ofm_c3d_set_param does) */
+        size_t kept = 0;
+        for (size_t i = 0; i < g->nparams; i++) {
+            long j = list_find(slot, cap, names, g->params[i].name);
+            if (j >= 0 && placed[j]) {
+                free_param(&g->params[i]);
+                continue;
+            }
+            if (j >= 0) {
+                int locked = g->params[i].locked;
+                free_param(&g->params[i]);
+                float1_fill(&g->params[i], nm[j], ds[j], dt[j], locked);
+                nm[j] = ds[j] = NULL;
+                dt[j] = NULL;
+                placed[j] = 1;
+            }
+            if (kept != i)
+                g->params[kept] = g->params[i];
+            kept++;
+        }
+        g->nparams = kept;
+        /* the new ones at the end, in the order of the list */
+        for (size_t i = 0; i < n; i++) {
+            if (!nm[i] || placed[i])
+                continue;
+            float1_fill(&g->params[g->nparams++], nm[i], ds[i], dt[i], 0);
+            nm[i] = ds[i] = NULL;
+            dt[i] = NULL;
+        }
+    }
+    for (size_t i = 0; nm && ds && dt && i < n; i++) {
+        free(nm[i]);
+        free(ds[i]);
+        free(dt[i]);
+    }
+    free(slot);
+    free(last);
+    free(placed);
+    free(nm);
+    free(ds);
+    free(dt);
+    if (rc == OFM_ENOMEM && err && err->code == OFM_OK)
+        ofm_error_set(err, OFM_ENOMEM, "C3D: out of memory setting %zu parameters of '%s'", n,
+                      group);
+    return rc;
 }
 
 int ofm_c3d_set_float(ofm_c3d *c, const char *group, const char *name,

@@ -486,9 +486,14 @@ static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
         last_next = w->len + 2 + strlen(gname);
         if ((rc = emit_group(w, gid, gname, gdesc, glocked, 0, err)))
             break;
+        /* a group without generated parameters (PROCESSING, OFM_QUALITY
+         * ...) is written as stored: no look-up for each of its params */
+        int gen_here = same_name(gname, "POINT") || same_name(gname, "ANALOG");
+        for (size_t i = 0; i < g->n && !gen_here; i++)
+            gen_here = same_name(g->p[i].group, gname);
         for (size_t i = 0; grp && i < grp->nparams && !rc; i++) {
             const ofm_c3d_param *p = &grp->params[i];
-            const gparam *gp = gen_find(g, gname, p->name);
+            const gparam *gp = gen_here ? gen_find(g, gname, p->name) : NULL;
             if (gp) {
                 if (done[gp - g->p])
                     continue;      /* a duplicate of a generated name */
@@ -497,7 +502,7 @@ static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
                 rc = emit_generated(w, c, gp, gid, gname, err);
                 continue;
             }
-            if (generated_elsewhere(g, gname, p->name))
+            if (gen_here && generated_elsewhere(g, gname, p->name))
                 continue;          /* stale LABELS2.. / DESCRIPTIONS2.. */
             prec r = {p->name, p->desc ? p->desc : "", p->locked, p->type, p->ndim, p->dims,
                       p->count, p->data};

@@ -516,18 +516,55 @@ static const char *c3d_name(const char *name, char *buf, size_t size)
 }
 
 /* A one-element float array, the shape Vicon gives these parameters. */
-static int put_float(ofm_c3d *c, const char *name, double v, ofm_error *err)
+/* The PROCESSING parameters of a calibration, gathered for one
+ * ofm_c3d_set_float_list call (one pass over the group, not one a value). */
+typedef struct plist {
+    size_t n, cap;
+    char (*name)[128];
+    const char **names; /* name[i], once all are in */
+    float *value;
+    int oom, too_long;
+} plist;
+
+static void plist_add(plist *l, const char *name, double v)
 {
-    float f = (float)v;
-    int dims[1] = {1};
-    return ofm_c3d_set_param(c, "PROCESSING", name, "", OFM_C3D_FLOAT, 1, dims,
-                             &f, err);
+    if (l->oom)
+        return;
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 128;
+        char (*nn)[128] = realloc(l->name, cap * sizeof *nn);
+        if (nn)
+            l->name = nn;
+        float *nv = nn ? realloc(l->value, cap * sizeof *nv) : NULL;
+        if (nv)
+            l->value = nv;
+        if (!nn || !nv) {
+            l->oom = 1;
+            return;
+        }
+        l->cap = cap;
+    }
+    /* a name too long for C3D (over 127) stays too long: the list's
+     * check refuses it, as one ofm_c3d_set_param call did */
+    size_t len = strlen(name);
+    if (len >= sizeof l->name[l->n])
+        len = sizeof l->name[l->n] - 1, l->too_long = 1;
+    memcpy(l->name[l->n], name, len);
+    l->name[l->n][len] = '\0';
+    l->value[l->n++] = (float)v;
+}
+
+static void plist_free(plist *l)
+{
+    free(l->name);
+    free(l->names);
+    free(l->value);
 }
 
 int ofm_calib_to_c3d(const ofm_calib *cal, ofm_c3d *c, ofm_error *err)
 {
     char name[128], buf[64];
-    int rc;
+    plist l = {0};
     for (size_t i = 0;; i++) {
         const char *sn = ofm_settings_name(i);
         double v;
@@ -535,36 +572,46 @@ int ofm_calib_to_c3d(const ofm_calib *cal, ofm_c3d *c, ofm_error *err)
             break;
         if (strcmp(sn, "version") == 0 || ofm_settings_get(&cal->settings, sn, &v) != 0)
             continue; /* the calibration's own version is written below */
-        if ((rc = put_float(c, c3d_name(sn, buf, sizeof buf), v, err)) != 0)
-            return rc;
+        plist_add(&l, c3d_name(sn, buf, sizeof buf), v);
     }
-    if ((rc = put_float(c, "OFMVersion", cal->version == OFM_V1_1 ? 1.1 : 1.0, err)))
-        return rc;
+    plist_add(&l, "OFMVersion", cal->version == OFM_V1_1 ? 1.1 : 1.0);
     for (int s = 0; s < 2; s++) {
         if (isnan(cal->foot_length[s]))
             continue;
         snprintf(name, sizeof name, "%cFootLength", SIDES[s]);
-        if ((rc = put_float(c, name, cal->foot_length[s], err)) != 0)
-            return rc;
+        plist_add(&l, name, cal->foot_length[s]);
     }
     for (size_t i = 0; i < cal->nvalues; i++) {
-        if (strncmp(cal->values[i].name, "OFM", 3) == 0)
+        if (strncmp(cal->values[i].name, "OFM", 3) == 0) {
+            plist_free(&l);
             return ofm_error_set(err, OFM_EUSAGE, "calibration value %s: names "
                                  "starting with OFM are reserved in C3D files",
                                  cal->values[i].name);
-        if ((rc = put_float(c, cal->values[i].name, cal->values[i].value, err)) != 0)
-            return rc;
+        }
+        plist_add(&l, cal->values[i].name, cal->values[i].value);
     }
     for (size_t i = 0; i < cal->npoints; i++) {
         const ofm_local_point *p = &cal->points[i];
         for (int k = 0; k < 3; k++) {
             snprintf(name, sizeof name, "%%%c%s%c", SIDES[p->side ? 1 : 0], p->name,
                      "XYZ"[k]);
-            if ((rc = put_float(c, name, p->xyz[k], err)) != 0)
-                return rc;
+            plist_add(&l, name, p->xyz[k]);
         }
     }
-    return OFM_OK;
+    if (!l.oom && !(l.names = malloc((l.n ? l.n : 1) * sizeof *l.names)))
+        l.oom = 1;
+    int rc;
+    if (l.oom) {
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    } else if (l.too_long) {
+        rc = ofm_error_set(err, OFM_EUSAGE, "C3D: invalid group or parameter name");
+    } else {
+        for (size_t i = 0; i < l.n; i++)
+            l.names[i] = l.name[i];
+        rc = ofm_c3d_set_float_list(c, "PROCESSING", l.n, l.names, l.value, err);
+    }
+    plist_free(&l);
+    return rc;
 }
 
 /* Technical frame of each point Vicon's plug-in stores (MODEL_NOTES §4);
