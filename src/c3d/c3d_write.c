@@ -641,20 +641,27 @@ static void encode_frames(const denc *e, size_t f0, size_t f1, const float *extr
                           uint8_t *d)
 {
     const ofm_c3d *c = e->c;
-    size_t cnp = c->npoints;
+    /* e's fields in locals: the byte stores through d may alias anything,
+     * so the compiler would load each again for every sample */
+    const size_t cnp = c->npoints, np = e->np, nextra = e->nextra;
+    const long *src = e->src;
+    const float *points = c->points;
+    const c3d_priv *pv = e->pv && e->pv->point_word ? e->pv : NULL;
+    const float as = e->as;
     for (size_t f = f0; f < f1; f++) {
-        const float *row = cnp ? c->points + f * cnp * 4 : NULL;
-        const float *xrow = extra ? extra + (f - x0) * e->nextra * 4 : NULL;
-        for (size_t j = 0; j < e->np; j++, d += 16) {
-            long s = e->src ? e->src[j] : (long)j;
+        const float *row = cnp ? points + f * cnp * 4 : NULL;
+        const float *xrow = extra ? extra + (f - x0) * nextra * 4 : NULL;
+        for (size_t j = 0; j < np; j++, d += 16) {
+            long s = src ? src[j] : (long)j;
             const float *smp;
             float word;
             if (s >= 0) {
                 smp = row + (size_t)s * 4;
-                word = point_word(e->pv, f * cnp + (size_t)s, smp, e->as);
+                word = pv ? point_word(pv, f * cnp + (size_t)s, smp, as)
+                          : c3d_word_from_residual(smp[3], as);
             } else {
                 smp = xrow + (size_t)(-1 - s) * 4;
-                word = c3d_word_from_residual(smp[3], e->as);
+                word = c3d_word_from_residual(smp[3], as);
             }
             /* a NaN/inf sample from the API is stored as invalid, as read */
             int ok = ofm_c3d_sample_valid(smp);
