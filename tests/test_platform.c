@@ -259,6 +259,68 @@ static void test_run_programs(void)
     CHECK(plat_run_redirect(self, argv, want, NULL, &status) == -1); /* output not made */
 }
 
+/* With the reaper on, a commit over an existing file still replaces it at
+ * once (the new content is there when commit returns), from two threads
+ * at a time, past the reaper's queue of 64; a commit with no old file and
+ * one over a folder's name (refused by rename) behave as without it; stop
+ * waits and a second stop does nothing. Where there is no reaper (not
+ * Linux) start says 0 and the same holds. */
+typedef struct reap_job {
+    const char *dir;
+    int id, bad;
+} reap_job;
+
+static void reap_worker(void *arg)
+{
+    reap_job *j = arg;
+    char target[4300], tmp[4400], buf[64], want[64];
+    for (int k = 0; k < 80; k++) {
+        snprintf(target, sizeof target, "%s/out%d_%d.txt", j->dir, j->id, k % 5);
+        FILE *f = plat_temp_create(target, tmp, sizeof tmp);
+        if (!f) {
+            j->bad++;
+            continue;
+        }
+        snprintf(want, sizeof want, "run %d of %d", k, j->id);
+        fputs(want, f);
+        fclose(f);
+        if (plat_temp_commit(tmp, target) != 0 || read_text(target, buf, sizeof buf) != 0 ||
+            strcmp(buf, want) != 0)
+            j->bad++;
+    }
+}
+
+static void test_reaper(const char *root)
+{
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s/reaper", root);
+    CHECK(plat_mkdir_p(dir) == 0);
+    int on = plat_reaper_start();
+    CHECK(on == 0 || on == 1);
+    CHECK(plat_reaper_start() == on); /* started once */
+    reap_job a = {dir, 1, 0}, b = {dir, 2, 0};
+    plat_thread *t = NULL;
+    CHECK(plat_thread_start(&t, reap_worker, &a) == 0);
+    reap_worker(&b);
+    if (t)
+        plat_thread_join(t);
+    CHECK_MSG(a.bad == 0 && b.bad == 0, "reaper: %d and %d commits went wrong", a.bad, b.bad);
+    char folder[4300], tmp[4400];
+    snprintf(folder, sizeof folder, "%s/afolder", dir);
+    CHECK(plat_mkdir_p(folder) == 0);
+    FILE *f = plat_temp_create(folder, tmp, sizeof tmp);
+    CHECK(f != NULL);
+    if (f) {
+        fclose(f);
+        CHECK(plat_temp_commit(tmp, folder) != 0); /* a folder is not replaced */
+        plat_temp_discard(tmp);
+    }
+    plat_reaper_stop();
+    plat_reaper_stop();
+    CHECK(count_entries(dir, "out") == 10);
+    CHECK(count_entries(dir, "out1_0.txt.tmp-") == 0);
+}
+
 int main(int argc, char **argv)
 {
     if (argc == 2 && strcmp(argv[1], "--child-output") == 0) {
@@ -275,5 +337,6 @@ int main(int argc, char **argv)
     CHECK(plat_mkdir_p(root) == 0);
     test_files(root);
     test_threads();
+    test_reaper(root);
     return test_finish();
 }

@@ -901,7 +901,11 @@ int cmd_batch(int argc, char **argv)
                     s->cal->warning);
     }
     progress_init(&b.prog, stderr, todo, plat_isatty(stderr), b.quiet);
+    /* outputs that replace older ones: the old files are let go on a
+     * thread of their own (ext4 with discard waits at that moment) */
+    plat_reaper_start();
     run_phase(&b, 2);
+    plat_reaper_stop();
     progress_finish(&b.prog);
     plat_mutex_free(b.lock);
     double el = progress_now() - t0;

@@ -13,8 +13,10 @@
  *   - exclusive temporary files beside a target and their atomic replace;
  *   - the list of live temporary files and the handlers that remove them on
  *     SIGINT/SIGTERM/SIGHUP (Windows: Ctrl-C, Ctrl-Break, console close).
- *     This list is the only process-wide state here: a signal handler
- *     cannot be handed a context;
+ *     This list is process-wide state: a signal handler cannot be handed
+ *     a context. The other is the reaper (plat_reaper_start), which every
+ *     plat_temp_commit() of the process must see without a context passed
+ *     through the writers;
  *   - threads and mutexes;
  *   - glob matching (own matcher, identical on every OS);
  *   - finding and running a program and waiting for it;
@@ -117,6 +119,21 @@ FILE *plat_temp_create(const char *target, char *tmp, size_t tmpsize);
  * either the old target or the complete new one. On failure tmp is still
  * there and registered: discard it. */
 int plat_temp_commit(const char *tmp, const char *target);
+
+/* The reaper. On ext4 with the `discard` mount option the last reference
+ * to a replaced file frees its blocks and waits for the discard, and
+ * without help that reference is dropped inside plat_temp_commit's
+ * rename (measured: most of the time `ofm batch` workers spent asleep
+ * when every output replaced an older one). Between plat_reaper_start()
+ * and plat_reaper_stop(), plat_temp_commit() holds the old target open
+ * across the rename and hands it to one thread that closes it, so the
+ * committing thread goes on (a queue of 64; when full, it closes itself).
+ * Process-wide, like the temporary-file list: start it before the threads
+ * that commit exist and stop it after they are joined; stop waits for
+ * every close. Returns 1 when started; 0 where there is nothing to do
+ * (not Linux, Windows) or no thread, and commits are as before. */
+int plat_reaper_start(void);
+void plat_reaper_stop(void);
 
 /* Give the open, still empty file f its final size of `bytes` before it is
  * written, where the system can (Linux: fallocate(2)); 0 when done, -1 when

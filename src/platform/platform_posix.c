@@ -210,31 +210,39 @@ static uint64_t random64(void)
 
 #define NSLOTS 1024
 static _Atomic(char *) slots[NSLOTS];
+/* Threads add and remove under reg_lock, so that one never reads a name
+ * another is freeing (reg_remove compares the names); the signal handler
+ * takes no lock: it only takes pointers out (and never frees them). */
+static pthread_mutex_t reg_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static void reg_add(const char *name)
 {
     char *copy = strdup(name);
     if (!copy)
         return; /* not registered: only a signal would leave it behind */
-    for (size_t i = 0; i < NSLOTS; i++) {
+    pthread_mutex_lock(&reg_lock);
+    for (size_t i = 0; i < NSLOTS && copy; i++) {
         char *expect = NULL;
         if (atomic_compare_exchange_strong(&slots[i], &expect, copy))
-            return;
+            copy = NULL;
     }
-    free(copy);
+    pthread_mutex_unlock(&reg_lock);
+    free(copy); /* every slot taken */
 }
 
 static void reg_remove(const char *name)
 {
+    pthread_mutex_lock(&reg_lock);
     for (size_t i = 0; i < NSLOTS; i++) {
         char *p = atomic_load(&slots[i]);
         if (p && strcmp(p, name) == 0) {
             /* whoever takes the pointer owns it: the handler may have */
             char *mine = atomic_exchange(&slots[i], NULL);
             free(mine);
-            return;
+            break;
         }
     }
+    pthread_mutex_unlock(&reg_lock);
 }
 
 static void on_signal(int sig)
@@ -317,8 +325,107 @@ int plat_file_reserve(FILE *f, unsigned long long bytes)
 #endif
 }
 
+/* ---- the reaper: replaced files let go on a thread of its own ---------- */
+
+/* Process-wide, as the temporary-file list (platform.h says why): a
+ * queue of open files that plat_temp_commit() replaced, closed by one
+ * thread. On when started (before a batch's worker threads exist), off
+ * when stopped (after they are joined), so `on` changes only while no
+ * other thread commits; the queue itself is under the mutex. */
+#define REAPER_MAX 64
+static struct {
+    pthread_mutex_t m;
+    pthread_cond_t c;
+    int fds[REAPER_MAX];
+    size_t n;
+    int on, stop;
+    pthread_t t;
+} reaper = {.m = PTHREAD_MUTEX_INITIALIZER, .c = PTHREAD_COND_INITIALIZER};
+
+static void *reaper_main(void *unused)
+{
+    (void)unused;
+    pthread_mutex_lock(&reaper.m);
+    for (;;) {
+        while (reaper.n == 0 && !reaper.stop)
+            pthread_cond_wait(&reaper.c, &reaper.m);
+        if (reaper.n == 0)
+            break; /* stopped, and nothing left */
+        int fd = reaper.fds[--reaper.n];
+        pthread_mutex_unlock(&reaper.m);
+        close(fd); /* the last reference: the old file's blocks are freed here */
+        pthread_mutex_lock(&reaper.m);
+    }
+    pthread_mutex_unlock(&reaper.m);
+    return NULL;
+}
+
+int plat_reaper_start(void)
+{
+#if defined(__linux__)
+    if (reaper.on)
+        return 1;
+    /* the thread takes no signal: they go where they went before */
+    sigset_t all, saved;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, &saved);
+    reaper.stop = 0;
+    reaper.n = 0;
+    int ok = pthread_create(&reaper.t, NULL, reaper_main, NULL) == 0;
+    pthread_sigmask(SIG_SETMASK, &saved, NULL);
+    reaper.on = ok;
+    return ok;
+#else
+    return 0; /* the discard wait it avoids is ext4's */
+#endif
+}
+
+void plat_reaper_stop(void)
+{
+    if (!reaper.on)
+        return;
+    pthread_mutex_lock(&reaper.m);
+    reaper.stop = 1;
+    pthread_cond_signal(&reaper.c);
+    pthread_mutex_unlock(&reaper.m);
+    pthread_join(reaper.t, NULL);
+    reaper.on = 0;
+}
+
+/* The file at target, open (read-only, not followed, a regular file), for
+ * the reaper to close after the rename; -1 when there is none or no
+ * reaper. */
+static int reaper_hold(const char *target)
+{
+    if (!reaper.on)
+        return -1;
+    int fd = open(target, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_NOFOLLOW | O_CLOEXEC);
+    struct stat st;
+    if (fd >= 0 && (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))) {
+        close(fd);
+        fd = -1;
+    }
+    return fd;
+}
+
+static void reaper_give(int fd)
+{
+    if (fd < 0)
+        return;
+    pthread_mutex_lock(&reaper.m);
+    int queued = reaper.n < REAPER_MAX;
+    if (queued) {
+        reaper.fds[reaper.n++] = fd;
+        pthread_cond_signal(&reaper.c);
+    }
+    pthread_mutex_unlock(&reaper.m);
+    if (!queued)
+        close(fd); /* the queue is full: this thread waits, as without it */
+}
+
 int plat_temp_commit(const char *tmp, const char *target)
 {
+    int old = reaper_hold(target);
     sigset_t set, saved;
     sigemptyset(&set);
     sigaddset(&set, SIGINT);
@@ -330,6 +437,7 @@ int plat_temp_commit(const char *tmp, const char *target)
     if (rc == 0)
         reg_remove(tmp);
     pthread_sigmask(SIG_SETMASK, &saved, NULL);
+    reaper_give(old);
     errno = e;
     return rc;
 }

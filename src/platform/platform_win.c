@@ -401,6 +401,11 @@ static void lock_commit(int on)
         LeaveCriticalSection(&commit_lock);
 }
 
+/* Threads add and remove under reg_lock, so that one never reads a name
+ * another is freeing (reg_remove compares the names); the control handler
+ * takes no such lock: it only takes pointers out (and never frees them). */
+static SRWLOCK reg_lock = SRWLOCK_INIT;
+
 static void reg_add(const wchar_t *name)
 {
     size_t n = wcslen(name) + 1;
@@ -408,21 +413,25 @@ static void reg_add(const wchar_t *name)
     if (!copy)
         return;
     memcpy(copy, name, n * sizeof *copy);
-    for (size_t i = 0; i < NSLOTS; i++)
+    AcquireSRWLockExclusive(&reg_lock);
+    for (size_t i = 0; i < NSLOTS && copy; i++)
         if (InterlockedCompareExchangePointer((PVOID volatile *)&slots[i], copy, NULL) == NULL)
-            return;
-    free(copy);
+            copy = NULL;
+    ReleaseSRWLockExclusive(&reg_lock);
+    free(copy); /* every slot taken */
 }
 
 static void reg_remove(const wchar_t *name)
 {
+    AcquireSRWLockExclusive(&reg_lock);
     for (size_t i = 0; i < NSLOTS; i++) {
         wchar_t *p = slots[i];
         if (p && wcscmp(p, name) == 0) {
             free(InterlockedExchangePointer((PVOID volatile *)&slots[i], NULL));
-            return;
+            break;
         }
     }
+    ReleaseSRWLockExclusive(&reg_lock);
 }
 
 static BOOL WINAPI on_console(DWORD type)
@@ -528,6 +537,17 @@ int plat_file_reserve(FILE *f, unsigned long long bytes)
 int plat_temp_commit(const char *tmp, const char *target)
 {
     return move_replace(tmp, target, 1);
+}
+
+/* NTFS frees a replaced file's clusters without waiting for the device:
+ * no reaper here (platform.h). */
+int plat_reaper_start(void)
+{
+    return 0;
+}
+
+void plat_reaper_stop(void)
+{
 }
 
 void plat_temp_discard(const char *tmp)
