@@ -1,7 +1,8 @@
 #!/bin/bash
 # cli_errors.sh — errors at the right moment, with a reason (issue 13 item 4):
 # a static trial lacking a subject value fails at `ofm static` naming the
-# static file; a folder given as an input says "is a folder"; a failed write
+# static file; "-" as a model output is refused (it made a file named "-");
+# a folder given as an input says "is a folder"; a failed write
 # names errno's reason; a failed run leaves no folder it created; `ofm demo
 # a/b/c` creates the parents. Trials from `ofm demo`: no shared data needed.
 set -u
@@ -50,6 +51,17 @@ cmp -s md.calib good.calib && ok || bad "--marker-diameter 14 did not give the d
 mkdir -p tree/s && cp nomd.c3d tree/s/static.c3d && cp "$D" tree/s/walk.c3d
 run 1 "$OFM" batch -q tree
 has out "tree/s/static.c3d: MarkerDiameter is missing"
+
+# ---- "-" as an output of process / static / dynamic is refused -----------------
+# (it wrote a file named "-" in the current folder; c3d export and cycles
+# take "-" as standard output, these write files)
+run 2 "$OFM" process --static "$S" --dynamic "$D" -o -;          has err "output '-'"
+run 2 "$OFM" process --static "$S" --dynamic "$D" -o p.c3d --csv -; has err "output '-'"
+absent p.c3d "process --csv - wrote its C3D before refusing"
+run 2 "$OFM" static "$S" -o -;                                  has err "output '-'"
+run 2 "$OFM" static "$S" -o s.calib --c3d -;                    has err "output '-'"
+run 2 "$OFM" dynamic "$D" --calib good.calib -o -;              has err "output '-'"
+absent ./- "a file named '-' was written"
 
 # ---- a folder given as an input says so -----------------------------------------
 mkdir folder.c3d

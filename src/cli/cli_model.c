@@ -266,6 +266,14 @@ static int check_paths(cmd_kind k, const args *a)
     const char *ins[4 + CLI_MAX_INPUTS] = {a->input, a->static_path, a->dynamic_path,
                                            a->calib};
     const char *outs[4] = {a->out, a->c3d_out, a->csv, a->calib_out};
+    /* "-" is standard output for ofm c3d export and ofm cycles; these
+     * outputs are files (written to a temporary name and renamed), and a
+     * file named "-" in the current folder is not what anyone means */
+    for (size_t o = 0; o < 4; o++)
+        if (outs[o] && strcmp(outs[o], "-") == 0)
+            return cli_fail(CMD_NAME[k], OFM_EUSAGE,
+                            "output '-': these outputs are files, not standard output; "
+                            "name a file (ofm c3d export -o - prints a trial's markers)");
     for (size_t i = 0; i < a->ninputs; i++)
         ins[4 + i] = a->inputs[i];
     return cli_check_outputs(CMD_NAME[k], outs, 4, ins, 4 + a->ninputs);
