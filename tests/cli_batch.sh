@@ -1,11 +1,10 @@
 #!/bin/bash
 # cli_batch.sh — `ofm batch` over a small tree of sessions.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:-./build/ofm}
 SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
 DEF=$SHARED/data/openofm/Default
-fail=0
-check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 
 "$OFM" batch >/dev/null 2>&1; check '[ $? -eq 2 ]'

@@ -1,12 +1,11 @@
 #!/bin/bash
 # cli_c3d.sh — `ofm c3d info/export/copy` on a shared sample file.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:-./build/ofm}
 SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
 IN=$SHARED/data/openofm/Default/dynamic.c3d
 INT=$SHARED/data/c3d/c3d.org/sample_01/Eb015pi.c3d
-fail=0
-check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 
 # usage errors work without data
 "$OFM" c3d >/dev/null 2>&1; check '[ $? -eq 2 ]'

@@ -4,10 +4,9 @@
 # exit 0 and the right output, or be refused with one line naming the file;
 # nothing else is left behind. Needs no shared data.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:-./build/ofm}
 MAKE=${OFM_BUILD_DIR:-./build}/tests/test_c3d_limits
-fail=0
-check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 [ -x "$MAKE" ] || { echo "skipped: $MAKE not built"; exit 77; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 mkdir "$T/in" "$T/out"

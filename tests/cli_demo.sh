@@ -5,22 +5,12 @@
 # the recovered angles in the summary, reruns, usage errors, and compare on
 # the demo's outputs (text and JSON, identical files give 0).
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
 case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
 T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-demo.XXXXXX")
 trap 'rm -rf "$T"' EXIT
-checks=0 failed=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
-run() {
-    local want=$1; shift
-    "$@" >"$T/out" 2>"$T/err"
-    local rc=$?
-    if [ "$rc" -eq "$want" ]; then ok; else
-        bad "exit $rc, wanted $want: $*"; sed 's/^/  stderr: /' "$T/err" | head -5 >&2
-    fi
-}
-has() { if grep -qF -- "$2" "$1"; then ok; else bad "${3:-$1} lacks '$2'"; fi; }
+RUN_DIR=$T # run() leaves out and err there
 files="static.c3d dynamic.c3d imposed.csv dynamic-v1.1.c3d dynamic-v1.1.csv dynamic-v1.0.c3d dynamic-v1.0.csv cycles-v1.1.csv report-v1.1.html cycles-v1.0.csv report-v1.0.html"
 
 # the v1.1 recovery table: every number of the TIBA..HXFFA rows <= LIMIT

@@ -6,24 +6,12 @@
 # names errno's reason; a failed run leaves no folder it created; `ofm demo
 # a/b/c` creates the parents. Trials from `ofm demo`: no shared data needed.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
 case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
 T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-errors.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 cd "$T" || exit 1
-checks=0 failed=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
-run() {
-    local want=$1; shift
-    "$@" >out 2>err
-    local rc=$?
-    if [ "$rc" -eq "$want" ]; then ok; else
-        bad "exit $rc, wanted $want: $*"; sed 's/^/  stderr: /' err | head -5 >&2
-    fi
-}
-has() { if grep -qF -- "$2" "$1"; then ok; else bad "${3:-$1} lacks '$2'"; cat "$1" >&2; fi; }
-absent() { if [ -e "$1" ]; then bad "${2:-$1 exists}"; else ok; fi; }
 
 # ---- ofm demo a/b/c creates the parents ------------------------------------------
 run 0 "$OFM" demo a/b/c --model 1.0 --cycles 1

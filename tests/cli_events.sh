@@ -2,11 +2,10 @@
 # cli_events.sh — `ofm events`: keeping the lab's events, detecting with
 # --replace, Nexus's layout in the output, every other group kept, errors.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:-./build/ofm}
 case "$OFM" in /*) ;; *) OFM=$PWD/$OFM ;; esac
 SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
-fail=0
-check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 
 "$OFM" events >/dev/null 2>&1; check '[ $? -eq 2 ]'

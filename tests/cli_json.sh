@@ -4,15 +4,13 @@
 # quotes, backslashes and control characters (src/util/text.h,
 # ofm_json_string). Trials from `ofm demo`: no shared data needed.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
 case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
 PY=/usr/bin/python3
 T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-json.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 cd "$T" || exit 1
-checks=0 failed=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
 # parses FILE WANT: FILE is JSON and its text holds the string WANT (Python
 # literal, compared after decoding)
 parses() {

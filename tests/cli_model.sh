@@ -3,30 +3,18 @@
 # help texts, usage errors, refusing to overwrite inputs, and (with the
 # shared Default data) full runs.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
 case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
 SRC=${OFM_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
 SHARED=${OFM_SHARED:-$SRC/../shared}
 T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-model.XXXXXX")
 trap 'rm -rf "$T"' EXIT
-checks=0 failed=0
+RUN_DIR=$T # run() leaves out and err there
 
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
 
 # run WANT_RC cmd...: run, keep stdout/stderr in $T/out, $T/err
-run() {
-    local want=$1; shift
-    "$@" >"$T/out" 2>"$T/err"
-    local rc=$?
-    if [ "$rc" -eq "$want" ]; then ok; else
-        bad "exit $rc, wanted $want: $*"; sed 's/^/  stderr: /' "$T/err" | head -5 >&2
-    fi
-}
 # has FILE TEXT [why]: FILE contains the fixed string TEXT
-has() {
-    if grep -qF -- "$2" "$1"; then ok; else bad "${3:-$1} lacks '$2'"; fi
-}
 one_line() {
     if [ "$(wc -l <"$T/err")" -eq 1 ]; then ok; else bad "stderr is not one line:"; cat "$T/err" >&2; fi
 }

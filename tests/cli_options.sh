@@ -5,26 +5,14 @@
 # (program) vs --version 1.0|1.1 (model alias of --model), ofm help CMD.
 # Needs no shared data: the trials come from `ofm demo`.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
 case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
 T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-options.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 cd "$T" || exit 1
-checks=0 failed=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
-run() {
-    local want=$1; shift
-    "$@" >out 2>err
-    local rc=$?
-    if [ "$rc" -eq "$want" ]; then ok; else
-        bad "exit $rc, wanted $want: $*"; sed 's/^/  stderr: /' err | head -5 >&2
-    fi
-}
-has() { if grep -qF -- "$2" "$1"; then ok; else bad "${3:-$1} lacks '$2'"; fi; }
 same() { if cmp -s "$1" "$2"; then ok; else bad "${3:-$1 and $2 differ}"; fi; }
 differ() { if cmp -s "$1" "$2"; then bad "${3:-$1 and $2 are the same}"; else ok; fi; }
-absent() { if [ -e "$1" ]; then bad "${2:-$1 exists}"; else ok; fi; }
 
 ver=$("$OFM" --version)
 case $ver in "ofm "[0-9]*) ok ;; *) bad "ofm --version printed '$ver'" ;; esac

@@ -11,9 +11,8 @@
 # OFM_CLI is the program (a wrapper that runs ofm.exe under Wine works too
 # for the parts marked portable; the rest needs POSIX nodes).
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:-./build/ofm}
-fail=0
-check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 
 # A C3D made here (no shared data needed): NP points, NF frames.

@@ -1,12 +1,11 @@
 #!/bin/bash
 # cli_plot.sh — `ofm plot` on Vicon's processed Default trial.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:-./build/ofm}
 case "$OFM" in /*) ;; *) OFM=$PWD/$OFM ;; esac
 SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
 DEF=$SHARED/data/openofm/Default
-fail=0
-check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 
 "$OFM" plot >/dev/null 2>&1; check '[ $? -eq 2 ]'

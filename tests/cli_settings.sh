@@ -6,6 +6,7 @@
 # flags > settings files > subject file > C3D PROCESSING. Trials from
 # `ofm demo`; the real .mp of the shared c3d.org sample when present.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
 case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
 SRC=${OFM_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
@@ -13,18 +14,6 @@ SHARED=${OFM_SHARED:-$SRC/../shared}
 T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-settings.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 cd "$T" || exit 1
-checks=0 failed=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
-run() {
-    local want=$1; shift
-    "$@" >out 2>err
-    local rc=$?
-    if [ "$rc" -eq "$want" ]; then ok; else
-        bad "exit $rc, wanted $want: $*"; sed 's/^/  stderr: /' err | head -5 >&2
-    fi
-}
-has() { if grep -qF -- "$2" "$1"; then ok; else bad "${3:-$1} lacks '$2'"; cat "$1" >&2; fi; }
 hasnt() { if grep -qF -- "$2" "$1"; then bad "${3:-$1} has '$2'"; else ok; fi; }
 lines() { local n; n=$(grep -cF -- "$2" "$1"); [ "$n" -eq "$3" ] && ok || bad "$1: '$2' $n times, wanted $3"; }
 

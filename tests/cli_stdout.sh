@@ -4,6 +4,7 @@
 # Every command's --help, and the commands that print results: compare,
 # validate --json, batch, demo, c3d info / export -o -, plot's listing.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:?OFM_CLI must name the ofm program}
 case $OFM in /*) ;; *) OFM=$PWD/$OFM ;; esac
 SRC=${OFM_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
@@ -14,9 +15,6 @@ if [ ! -w /dev/full ]; then
 fi
 T=$(mktemp -d "${TMPDIR:-/tmp}/ofm-cli-stdout.XXXXXX")
 trap 'rm -rf "$T"' EXIT
-checks=0 failed=0
-ok() { checks=$((checks + 1)); }
-bad() { checks=$((checks + 1)); failed=$((failed + 1)); echo "FAIL: $*" >&2; }
 
 # full CMD...: exit 3 on /dev/full with the one-line reason; the same
 # command exits 0 to /dev/null (so 3 is the write error, not the command).

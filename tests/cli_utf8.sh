@@ -4,11 +4,10 @@
 # module (on Windows the wide-character API; run with OFM_CLI naming a
 # wrapper of ofm.exe under Wine, as tests/windows_check.sh does).
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:-./build/ofm}
 SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
 DEF=$SHARED/data/openofm/Default
-fail=0
-check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 export LC_ALL=C.UTF-8
 

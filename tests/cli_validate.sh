@@ -2,11 +2,10 @@
 # cli_validate.sh — `ofm validate` on a Data_Validate-style folder made of a
 # symlink to the shared Default subject.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/lib_cli.sh" # the shared checks (before any cd)
 OFM=${OFM_CLI:-./build/ofm}
 SHARED=${OFM_SHARED:-${OFM_SOURCE_DIR:-.}/../shared}
 DEF=$SHARED/data/openofm/Default
-fail=0
-check() { if ! eval "$1"; then echo "FAIL: $1"; fail=1; fi; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 
 # usage and i/o errors work without data
