@@ -618,17 +618,31 @@ static char *path_arg(const mxArray *a, const char *what, ofm_error *err)
     return p && p[0] ? p : NULL;
 }
 
+/* A command's start: err cleared, and a usage error (raised: it does not
+ * return) unless the call has the shape `ok` says. */
+static void begin(ofm_error *err, int ok, const char *usage_text)
+{
+    ofm_error_clear(err);
+    if (!ok) {
+        usage(err, "%s", usage_text);
+        throw_error(OFM_EUSAGE, err);
+    }
+}
+
+/* path_arg, raising its usage error. */
+static char *need_path(const mxArray *a, const char *what, ofm_error *err)
+{
+    char *p = path_arg(a, what, err);
+    if (!p)
+        throw_error(OFM_EUSAGE, err);
+    return p;
+}
+
 static void cmd_read_c3d(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
     ofm_error err;
-    ofm_error_clear(&err);
-    if (nrhs != 1 || nlhs > 1) {
-        usage(&err, "%s", "usage: c = openofm.read_c3d(file)");
-        throw_error(OFM_EUSAGE, &err);
-    }
-    char *path = path_arg(prhs[0], "read_c3d", &err);
-    if (!path)
-        throw_error(OFM_EUSAGE, &err);
+    begin(&err, nrhs == 1 && nlhs <= 1, "usage: c = openofm.read_c3d(file)");
+    char *path = need_path(prhs[0], "read_c3d", &err);
     ofm_c3d *c = NULL;
     int rc = ofm_c3d_read(path, &c, &err);
     if (rc)
@@ -642,14 +656,8 @@ static void cmd_read_c3d(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prh
 static void cmd_static(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
     ofm_error err;
-    ofm_error_clear(&err);
-    if (nrhs < 1 || nlhs > 1) {
-        usage(&err, "%s", "usage: cal = openofm.static(file, name, value, ...)");
-        throw_error(OFM_EUSAGE, &err);
-    }
-    char *path = path_arg(prhs[0], "static", &err);
-    if (!path)
-        throw_error(OFM_EUSAGE, &err);
+    begin(&err, nrhs >= 1 && nlhs <= 1, "usage: cal = openofm.static(file, name, value, ...)");
+    char *path = need_path(prhs[0], "static", &err);
     ofm_settings *over = NULL;
     int rc = settings_from(nrhs - 1, prhs + 1, &over, &err);
     if (rc)
@@ -670,13 +678,9 @@ static void cmd_dynamic(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs
                         int process)
 {
     ofm_error err;
-    ofm_error_clear(&err);
-    if (nrhs < 2 || nlhs > 2) {
-        usage(&err, "%s", process
-                  ? "usage: [out, info] = openofm.process(static_file, walk_file, name, value, ...)"
+    begin(&err, nrhs >= 2 && nlhs <= 2,
+          process ? "usage: [out, info] = openofm.process(static_file, walk_file, name, value, ...)"
                   : "usage: [out, info] = openofm.dynamic(walk_file, calib, name, value, ...)");
-        throw_error(OFM_EUSAGE, &err);
-    }
     char *walk = path_arg(prhs[process ? 1 : 0], process ? "process" : "dynamic", &err);
     char *stat = process ? path_arg(prhs[0], "process", &err) : NULL;
     if (!walk || (process && !stat))
@@ -784,14 +788,9 @@ static int events_options(int n, const mxArray *a[], ofm_detect_method *method,
 static void cmd_events(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
     ofm_error err;
-    ofm_error_clear(&err);
-    if (nrhs < 1 || nlhs > 2) {
-        usage(&err, "%s", "usage: [ev, info] = openofm.events(file, 'Method', m, 'Replace', tf)");
-        throw_error(OFM_EUSAGE, &err);
-    }
-    char *path = path_arg(prhs[0], "events", &err);
-    if (!path)
-        throw_error(OFM_EUSAGE, &err);
+    begin(&err, nrhs >= 1 && nlhs <= 2,
+          "usage: [ev, info] = openofm.events(file, 'Method', m, 'Replace', tf)");
+    char *path = need_path(prhs[0], "events", &err);
     ofm_detect_method method;
     int replace;
     int rc = events_options(nrhs - 1, prhs + 1, &method, &replace, &err);
@@ -983,12 +982,8 @@ static mxArray *cycles_struct(const ofm_cycles *s)
 static void cmd_cycles(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
     ofm_error err;
-    ofm_error_clear(&err);
     double points = OFM_CYCLE_POINTS;
-    if (nrhs < 1 || nlhs > 1) {
-        usage(&err, "%s", "usage: r = openofm.cycles(files, 'Points', n)");
-        throw_error(OFM_EUSAGE, &err);
-    }
+    begin(&err, nrhs >= 1 && nlhs <= 1, "usage: r = openofm.cycles(files, 'Points', n)");
     if ((nrhs - 1) % 2 != 0) {
         ofm_error_set(&err, OFM_EUSAGE, "options come in name/value pairs (%d arguments given)",
                       nrhs - 1);
