@@ -212,22 +212,36 @@ void geom_relative(double m[3][3], const geom_frame *p, const geom_frame *c)
             m[i][j] = v3_dot(p->ax[i], c->ax[j]);
 }
 
-/* geom_cardan with the sequence parsed. */
-static void cardan_idx(double out[3], const double m[3][3], const int idx[3])
+/* The middle angle's sine, s M[i][k] (s = parity(idx)), with rounding
+ * just outside [-1, 1] clamped so a valid frame never gives NaN. */
+static inline double cardan_sine(const double m[3][3], const int idx[3], double s)
 {
-    int i = idx[0], j = idx[1], k = idx[2];
-    double s = parity(idx);
-    double sb = s * m[i][k];
-    /* clamp rounding just outside [-1, 1] so a valid frame never gives NaN */
+    double sb = s * m[idx[0]][idx[2]];
     if (sb > 1)
         sb = 1;
     if (sb < -1)
         sb = -1;
-    out[1] = dm_asin(sb) * GEOM_DEG;
+    return sb;
+}
+
+/* The three angles from the arcsine of cardan_sine (b, radians) and the
+ * entries M[j][k], M[k][k], M[i][j], M[i][i]; NaN when M[i][k] is. */
+static inline void cardan_finish(double out[3], const double m[3][3], const int idx[3],
+                                 double s, double b)
+{
+    int i = idx[0], j = idx[1], k = idx[2];
+    out[1] = b * GEOM_DEG;
     out[0] = dm_atan2(-s * m[j][k], m[k][k]) * GEOM_DEG;
     out[2] = dm_atan2(-s * m[i][j], m[i][i]) * GEOM_DEG;
     if (isnan(m[i][k]))
         v3_nan(out);
+}
+
+/* geom_cardan with the sequence parsed. */
+static void cardan_idx(double out[3], const double m[3][3], const int idx[3])
+{
+    double s = parity(idx);
+    cardan_finish(out, m, idx, s, dm_asin(cardan_sine(m, idx, s)));
 }
 
 int geom_cardan(double out[3], const double m[3][3], const char *seq)
@@ -241,46 +255,44 @@ int geom_cardan(double out[3], const double m[3][3], const char *seq)
     return 0;
 }
 
+/* BodyBuilder's sequence */
+static const int YXZ[3] = {1, 0, 2};
+
 void geom_bb_angles(double out[3], const geom_frame *p, const geom_frame *c)
 {
-    static const int yxz[3] = {1, 0, 2};
     double m[3][3];
     geom_relative(m, p, c);
-    cardan_idx(out, m, yxz);
+    cardan_idx(out, m, YXZ);
 }
 
 void geom_bb_angles_n(double (*out)[3], const geom_frame *p, size_t ps,
                       const geom_frame *c, size_t cs, size_t n)
 {
-    /* cardan_idx with (i, j, k) = yxz, whose parity is -1, over a chunk of
-     * frames: the five matrix entries it reads (each the dot product
-     * geom_relative gives), then every asin of the chunk at once */
+    /* cardan_idx over a chunk of frames, every arcsine of the chunk at
+     * once; of geom_relative's matrix only the five entries the angles
+     * read are computed: M[i][k] first, for the sine, the rest after */
     enum { CH = 32 };
-    const double s = -1.0;
+    const int i = YXZ[0], j = YXZ[1], k = YXZ[2];
+    const double s = parity(YXZ);
     for (size_t i0 = 0; i0 < n; i0 += CH) {
-        size_t k = n - i0 < CH ? n - i0 : CH;
-        double sb[CH], m12[CH];
-        for (size_t f = 0; f < k; f++) {
+        size_t len = n - i0 < CH ? n - i0 : CH;
+        double mik[CH], b[CH];
+        for (size_t f = 0; f < len; f++) {
             const geom_frame *pf = &p[(i0 + f) * ps], *cf = &c[(i0 + f) * cs];
-            m12[f] = v3_dot(pf->ax[1], cf->ax[2]);
-            double b = s * m12[f];
-            if (b > 1)
-                b = 1;
-            if (b < -1)
-                b = -1;
-            sb[f] = b;
+            double m[3][3];
+            m[i][k] = mik[f] = v3_dot(pf->ax[i], cf->ax[k]);
+            b[f] = cardan_sine((const double(*)[3])m, YXZ, s);
         }
-        dm_asin_n(sb, sb, k);
-        for (size_t f = 0; f < k; f++) {
+        dm_asin_n(b, b, len);
+        for (size_t f = 0; f < len; f++) {
             const geom_frame *pf = &p[(i0 + f) * ps], *cf = &c[(i0 + f) * cs];
-            double *o = out[i0 + f];
-            o[1] = sb[f] * GEOM_DEG;
-            o[0] = dm_atan2(-s * v3_dot(pf->ax[0], cf->ax[2]),
-                            v3_dot(pf->ax[2], cf->ax[2])) * GEOM_DEG;
-            o[2] = dm_atan2(-s * v3_dot(pf->ax[1], cf->ax[0]),
-                            v3_dot(pf->ax[1], cf->ax[1])) * GEOM_DEG;
-            if (isnan(m12[f]))
-                v3_nan(o);
+            double m[3][3];
+            m[i][k] = mik[f];
+            m[j][k] = v3_dot(pf->ax[j], cf->ax[k]);
+            m[k][k] = v3_dot(pf->ax[k], cf->ax[k]);
+            m[i][j] = v3_dot(pf->ax[i], cf->ax[j]);
+            m[i][i] = v3_dot(pf->ax[i], cf->ax[i]);
+            cardan_finish(out[i0 + f], (const double(*)[3])m, YXZ, s, b[f]);
         }
     }
 }
