@@ -460,6 +460,8 @@ static void float1_fill(ofm_c3d_param *p, char *nm, char *ds, float *data, int l
     p->data = data;
 }
 
+#define NOT_FIRST SIZE_MAX
+
 int ofm_c3d_set_float_list(ofm_c3d *c, const char *group, size_t n,
                            const char *const *names, const float *values,
                            ofm_error *err)
@@ -475,7 +477,9 @@ int ofm_c3d_set_float_list(ofm_c3d *c, const char *group, size_t n,
     while (cap < 2 * n)
         cap *= 2;
     long *slot = malloc(cap * sizeof *slot);
-    size_t *last = malloc(n * sizeof *last);   /* by first index: the last one */
+    /* last[i]: for a name's first index, the index of its last
+     * occurrence; NOT_FIRST for a later namesake */
+    size_t *last = malloc(n * sizeof *last);
     unsigned char *placed = calloc(n, 1);
     char **nm = calloc(n, sizeof *nm), **ds = calloc(n, sizeof *ds);
     float **dt = calloc(n, sizeof *dt);
@@ -488,6 +492,7 @@ int ofm_c3d_set_float_list(ofm_c3d *c, const char *group, size_t n,
             long j = list_find(slot, cap, names, names[i]);
             if (j >= 0) {
                 last[j] = i;
+                last[i] = NOT_FIRST;
                 continue;
             }
             size_t k = name_hash(names[i]) & (cap - 1);
@@ -498,7 +503,7 @@ int ofm_c3d_set_float_list(ofm_c3d *c, const char *group, size_t n,
         }
         /* every copy first, so that a failure changes nothing */
         for (size_t i = 0; i < n && rc == OFM_OK; i++) {
-            if (list_find(slot, cap, names, names[i]) != (long)i)
+            if (last[i] == NOT_FIRST)
                 continue; /* a later namesake: its values go to the first */
             nm[i] = dupstr(names[last[i]]);
             ds[i] = dupstr("");

@@ -515,9 +515,9 @@ static const char *c3d_name(const char *name, char *buf, size_t size)
     return name;
 }
 
-/* A one-element float array, the shape Vicon gives these parameters. */
 /* The PROCESSING parameters of a calibration, gathered for one
- * ofm_c3d_set_float_list call (one pass over the group, not one a value). */
+ * ofm_c3d_set_float_list call (one pass over the group, not one a value);
+ * each a one-element float array, the shape Vicon gives them. */
 typedef struct plist {
     size_t n, cap;
     char (*name)[128];

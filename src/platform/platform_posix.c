@@ -704,8 +704,7 @@ static void heap_thp(void)
 int plat_heap_keep(void)
 {
 #if defined(__GLIBC__)
-    int ok = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 &&
-             mallopt(M_MMAP_MAX, 0) == 1 &&
+    int ok = mallopt(M_MMAP_MAX, 0) == 1 && /* no threshold then matters */
              mallopt(M_TRIM_THRESHOLD, 512 << 20) == 1 &&
              mallopt(M_TOP_PAD, 1 << 20) == 1;
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
