@@ -14,6 +14,23 @@ option(OFM_TESTS "Build the test suite" ON)
 option(OFM_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Werror)
+# Link-time optimisation of Release builds with GCC (also MinGW): the
+# model's small geometry and arithmetic functions inline across files (ofm
+# dynamic on a 10,000-frame walk: 3 % fewer instructions). The same double
+# operations in the same order, so the same bits. Fat objects: libofm.a also
+# links where the linker knows no LTO (mkoctfile, a user's own toolchain).
+option(OFM_LTO "Link-time optimisation in Release builds (GCC)" ON)
+if(OFM_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_C_COMPILER_ID STREQUAL "GNU"
+   AND NOT OFM_SANITIZE AND NOT OFM_FUZZ)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT OFM_IPO OUTPUT OFM_IPO_WHY LANGUAGES C)
+  if(OFM_IPO)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+    add_compile_options(-ffat-lto-objects)
+  else()
+    message(STATUS "no link-time optimisation: ${OFM_IPO_WHY}")
+  endif()
+endif()
 # No fused multiply-add contraction: the same double arithmetic on every
 # target (src/util/detmath.h), so Windows and Linux outputs are identical.
 add_compile_options(-ffp-contract=off)

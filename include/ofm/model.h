@@ -297,7 +297,8 @@ typedef struct ofm_stream ofm_stream;
 
 /* A stream over a trial of nframes frames (rate Hz, first_frame 1-based)
  * read through read(ctx, ...), which must stay usable until
- * ofm_stream_close(), as must cal. block: frames per block (0 = 4096).
+ * ofm_stream_close(), as must cal. block: frames per block (0: the whole
+ * trial when it has at most 4,096 frames, else 1,024).
  * Runs the first pass; errors are those ofm_process_dynamic() gives. */
 int ofm_stream_open(ofm_trial_read_fn read, void *ctx, size_t nframes,
                     double rate, long first_frame, const ofm_calib *cal,
@@ -356,7 +357,9 @@ void ofm_outputs_samples(const ofm_outputs *o, size_t i0, size_t n, double mm,
  * ofm_outputs_write_csv()), each through a temporary file, holding one
  * block of outputs at a time. Either output may be NULL. c's parameters
  * are updated as those calls would update them; its samples are not
- * touched. source names c in messages; block 0 = 4096 frames; warning
+ * touched. source names c in messages; block 0 as for ofm_stream_open();
+ * with more than one block, each is written by a second thread while the
+ * next is computed (the bytes are those of one thread); warning
  * (may be NULL) receives the stream's warning. out_c3d also gets the
  * trial's OFM_QUALITY group (ofm_quality_to_c3d); a trial none of whose
  * output frames is valid is an OFM_EMODEL error and writes nothing. */

@@ -892,8 +892,43 @@ static int out_close(c3dout *o, int rc, ofm_error *err)
     return outfile_commit(&o->of, err);
 }
 
+/* One block's frames encoded CHUNK_BYTES at a time and written to o. */
+typedef struct enc_job {
+    c3dout *o;
+    const denc *e;
+    size_t b0, n, chunk;   /* frames [b0, b0 + n), chunk frames per write */
+    const float *xs;       /* the block's extra channels (NULL: none) */
+    uint8_t *buf;          /* chunk * frame_bytes, this job's while it runs */
+    int failed;            /* a write failed: o->eno says why */
+} enc_job;
+
+static void encode_write(void *arg)
+{
+    enc_job *j = arg;
+    for (size_t f = j->b0; f < j->b0 + j->n && !j->failed; f += j->chunk) {
+        size_t m = j->b0 + j->n - f < j->chunk ? j->b0 + j->n - f : j->chunk;
+        encode_frames(j->e, f, f + m, j->xs, j->b0, j->buf);
+        j->failed = out_write(j->o, j->buf, m * j->e->frame_bytes) != 0;
+    }
+}
+
+/* The block being encoded and written beside the next one's fill: wait for
+ * it (nothing when none runs); -1 when its write failed. */
+static int enc_wait(plat_thread **t, const enc_job *j)
+{
+    if (*t) {
+        plat_thread_join(*t);
+        *t = NULL;
+    }
+    return j->failed ? -1 : 0;
+}
+
 /* The data section of e into o: blocks of `block` frames (each filled by
- * fill when there are extra channels), encoded CHUNK_BYTES at a time. */
+ * fill when there are extra channels), encoded CHUNK_BYTES at a time. With
+ * more than one block, block b is encoded and written by a second thread
+ * while fill computes block b + 1 (two buffers for the extra channels,
+ * taken in turn); the writes stay in frame order, as one thread makes
+ * them. Where no thread starts, the block is written here. */
 static int stream_data(c3dout *o, const denc *e, size_t block, ofm_c3d_fill_fn fill,
                        void *ctx, ofm_error *err)
 {
@@ -912,27 +947,33 @@ static int stream_data(c3dout *o, const denc *e, size_t block, ofm_c3d_fill_fn f
                       xcount > SIZE_MAX / sizeof(float)))
         return ofm_error_set(err, OFM_EUSAGE, "%s: C3D write: %zu frames x %zu extra channels "
                              "per block is too large", o->of.path, block, e->nextra);
+    int two = xcount && nf > block; /* fill and write side by side */
     size_t cbytes = chunk * e->frame_bytes;   /* <= max(CHUNK_BYTES, one frame) */
     uint8_t *buf = malloc(cbytes ? cbytes : 1);
-    float *xs = xcount ? malloc(xcount * sizeof(float)) : NULL;
-    if (!buf || (xcount && !xs)) {
+    float *xs[2] = {xcount ? malloc(xcount * sizeof(float)) : NULL,
+                    two ? malloc(xcount * sizeof(float)) : NULL};
+    if (!buf || (xcount && !xs[0]) || (two && !xs[1])) {
         free(buf);
-        free(xs);
+        free(xs[0]);
+        free(xs[1]);
         return ofm_error_set(err, OFM_ENOMEM, "%s: C3D write: out of memory for the data "
                              "section", o->of.path);
     }
-    int rc = 0;
-    for (size_t b0 = 0; b0 < nf && !rc; b0 += block) {
+    int rc = 0, cur = 0;
+    plat_thread *t = NULL;
+    enc_job job = {o, e, 0, 0, chunk, NULL, buf, 0};
+    for (size_t b0 = 0; b0 < nf && !rc && !job.failed; b0 += block) {
         size_t n = nf - b0 < block ? nf - b0 : block;
-        if (xs) {
+        float *x = xs[cur];
+        if (x) {
             size_t m = n * e->nextra;
             for (size_t i = 0; i < m; i++) {
-                xs[4 * i] = xs[4 * i + 1] = xs[4 * i + 2] = 0.0f;
-                xs[4 * i + 3] = -1.0f;
+                x[4 * i] = x[4 * i + 1] = x[4 * i + 2] = 0.0f;
+                x[4 * i + 3] = -1.0f;
             }
             ofm_error fe;
             ofm_error_clear(&fe);
-            int frc = fill(ctx, b0, n, xs, &fe);
+            int frc = fill(ctx, b0, n, x, &fe);
             if (frc) {
                 if (fe.code == OFM_OK || fe.msg[0] == '\0')
                     rc = ofm_error_set(err, fe.code ? fe.code : frc, "%s: C3D write: the "
@@ -943,17 +984,20 @@ static int stream_data(c3dout *o, const denc *e, size_t block, ofm_c3d_fill_fn f
                 break;
             }
         }
-        for (size_t f = b0; f < b0 + n; f += chunk) {
-            size_t m = b0 + n - f < chunk ? b0 + n - f : chunk;
-            encode_frames(e, f, f + m, xs, b0, buf);
-            if (out_write(o, buf, m * e->frame_bytes)) {
-                rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", o->of.path,
-                                   strerror(o->eno));
-                break;
-            }
-        }
+        if (enc_wait(&t, &job) != 0)
+            break;
+        job.b0 = b0;
+        job.n = n;
+        job.xs = x;
+        if (!two || plat_thread_start(&t, encode_write, &job) != 0)
+            encode_write(&job);
+        cur = two ? !cur : cur;
     }
-    free(xs);
+    if (enc_wait(&t, &job) != 0 && !rc)
+        rc = ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", o->of.path,
+                           strerror(o->eno));
+    free(xs[0]);
+    free(xs[1]);
     free(buf);
     return rc;
 }
