@@ -316,12 +316,80 @@ static double median(const float *d, size_t n, float *tmp)
     return m ? ofm_median_f(tmp, m) : NAN; /* distances: never -0 */
 }
 
+/* For each frame, bit k of seen[i]: pair k's distance and median exist;
+ * of off[i]: and the distance is more than bound from the median. */
+static void pair_flags(float *const d[6], const double med[6], double bound,
+                       size_t n, unsigned char *seen, unsigned char *off)
+{
+    memset(seen, 0, n);
+    memset(off, 0, n);
+    for (int k = 0; k < 6; k++) {
+        if (isnan(med[k]))
+            continue;
+        const float *v = d[k];
+        const double mk = med[k];
+        const unsigned char bit = (unsigned char)(1u << k);
+        for (size_t i = 0; i < n; i++) { /* a pair per pass: vectorised */
+            unsigned char sb = v[i] == v[i] ? bit : 0; /* not NaN */
+            seen[i] |= sb;
+            off[i] |= fabs(v[i] - mk) > bound ? sb : 0;
+        }
+    }
+}
+
+/* A marker is an outlier in a frame when at least two of its three pairs
+ * are seen and every pair seen is off; the entry's worst is the largest,
+ * over its frames, of the least departure of its pairs there. */
+static int mark_outliers(ofm_qpairs *qp, ofm_quality *q, int s, int c,
+                         const double med[6], const unsigned char *seen,
+                         const unsigned char *off, ofm_error *err)
+{
+    size_t n = qp->used;
+    for (int m = 0; m < 4; m++) {
+        unsigned pm = 0;
+        for (int j = 0; j < 3; j++)
+            pm |= 1u << pairs_of[m][j];
+        ofm_quality_entry *e = NULL;
+        for (size_t i = 0; i < n; i++) {
+            unsigned sm = seen[i] & pm;
+            if ((off[i] & pm) != sm || (sm & (sm - 1)) == 0)
+                continue; /* a pair seen but not off, or under two seen */
+            double least = INFINITY;
+            for (int j = 0; j < 3; j++) {
+                int k = pairs_of[m][j];
+                if (!(sm >> k & 1))
+                    continue;
+                double dep = fabs(qp->d[s][c][k][i] - med[k]);
+                if (dep < least)
+                    least = dep;
+            }
+            if (!e) {
+                char name[40];
+                snprintf(name, sizeof name, "%c%s", s ? 'R' : 'L',
+                         clusters[c][m]);
+                if (!(e = ofm_quality_entry_get(q, name, OFM_QUALITY_OUTLIER,
+                                                err)))
+                    return OFM_ENOMEM;
+            }
+            if (least > e->worst)
+                e->worst = least;
+            if (ofm_quality_mark(e, qp->first_frame + (long)i, err))
+                return OFM_ENOMEM;
+        }
+    }
+    return OFM_OK;
+}
+
 int ofm_qpairs_finish(ofm_qpairs *qp, ofm_quality *q, ofm_error *err)
 {
     size_t n = qp->used;
     float *tmp = malloc((n ? n : 1) * sizeof *tmp);
-    if (!tmp)
+    unsigned char *flags = malloc(2 * n + 1);
+    if (!tmp || !flags) {
+        free(tmp);
+        free(flags);
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    }
     int rc = OFM_OK;
     for (int s = 0; s < 2 && rc == OFM_OK; s++)
         for (int c = 0; c < 3 && rc == OFM_OK; c++) {
@@ -329,42 +397,11 @@ int ofm_qpairs_finish(ofm_qpairs *qp, ofm_quality *q, ofm_error *err)
             double bound = c == 0 ? q->outlier_tibia_mm : q->outlier_mm;
             for (int k = 0; k < 6; k++)
                 med[k] = median(qp->d[s][c][k], n, tmp);
-            for (int m = 0; m < 4 && rc == OFM_OK; m++) {
-                ofm_quality_entry *e = NULL;
-                for (size_t i = 0; i < n && rc == OFM_OK; i++) {
-                    int seen = 0, off = 0;
-                    double least = INFINITY;
-                    for (int j = 0; j < 3; j++) {
-                        int k = pairs_of[m][j];
-                        float d = qp->d[s][c][k][i];
-                        if (isnan(d) || isnan(med[k]))
-                            continue;
-                        double dep = fabs(d - med[k]);
-                        seen++;
-                        off += dep > bound;
-                        if (dep < least)
-                            least = dep;
-                    }
-                    if (seen < 2 || off < seen)
-                        continue;
-                    if (!e) {
-                        char name[40];
-                        snprintf(name, sizeof name, "%c%s", s ? 'R' : 'L',
-                                 clusters[c][m]);
-                        if (!(e = ofm_quality_entry_get(q, name,
-                                                        OFM_QUALITY_OUTLIER,
-                                                        err))) {
-                            rc = OFM_ENOMEM;
-                            break;
-                        }
-                    }
-                    if (least > e->worst)
-                        e->worst = least;
-                    rc = ofm_quality_mark(e, qp->first_frame + (long)i, err);
-                }
-            }
+            pair_flags(qp->d[s][c], med, bound, n, flags, flags + n);
+            rc = mark_outliers(qp, q, s, c, med, flags, flags + n, err);
         }
     free(tmp);
+    free(flags);
     return rc;
 }
 
