@@ -760,16 +760,20 @@ static int analog_setup(rd *r, ofm_c3d *c, analog_ctx *ax)
     ax->off = ax->fac + na;
     ax->mul = ax->fac + 2 * na;
     c3d_analog_factors(c, na, ax->fac, ax->off, &ax->gen);
-    for (size_t i = 0; i < na; i++)
-        ax->mul[i] = ax->fac[i] * ax->gen;
+    /* NaN where the writer cannot divide (0 or not finite): it then
+     * stores off, as analog_back gives */
+    for (size_t i = 0; i < na; i++) {
+        double m = ax->fac[i] * ax->gen;
+        ax->mul[i] = m != 0 && isfinite(m) ? m : NAN;
+    }
     return 0;
 }
 
 /* The float the writer stores for analog sample v of a channel without
- * raw values (c3d_write.c, encode_analog). */
+ * raw values (c3d_write.c, encode_analog); mul from analog_setup. */
 static inline float analog_back(double v, double mul, double off)
 {
-    return (float)(mul != 0 && isfinite(mul) ? v / mul + off : off);
+    return (float)(mul == mul ? v / mul + off : off);
 }
 
 /* First 16-bit sample k the writer could not reproduce: from now on keep
@@ -794,31 +798,33 @@ static inline int analog_loop(ofm_c3d *c, const analog_ctx *ax, const uint8_t *b
                               size_t f0, size_t nf, size_t frame_bytes, size_t point_bytes,
                               int proc, int isf)
 {
-    size_t na = c->nanalog, per = c->analog_per_frame;
+    /* everything in locals: the stores through a and the raw arrays may
+     * alias the context, so the compiler would load it again each sample */
+    const size_t na = c->nanalog, per = c->analog_per_frame;
     c3d_priv *pv = c->priv;
-    const double *fac = ax->fac, *off = ax->off;
-    double gen = ax->gen;
-    int uns = pv->analog_unsigned;
+    const double *fac = ax->fac, *off = ax->off, *mul = ax->mul;
+    const double gen = ax->gen;
+    const int uns = pv->analog_unsigned;
     size_t k = f0 * per * na;
     double *a = c->analog;
+    float *rawf = isf ? pv->analog_raw : NULL;
+    uint16_t *r16 = isf ? NULL : pv->analog_raw;
     for (size_t f = 0; f < nf; f++) {
         const uint8_t *o = b + f * frame_bytes + point_bytes;
         for (size_t s = 0; s < per; s++) {
             for (size_t i = 0; i < na; i++, k++) {
-                double raw;
                 if (isf) {
                     float x = f32_as(o, proc);
-                    ((float *)pv->analog_raw)[k] = x;
-                    raw = x;
+                    rawf[k] = x;
                     o += 4;
-                    a[k] = (raw - off[i]) * fac[i] * gen;
+                    a[k] = ((double)x - off[i]) * fac[i] * gen;
                 } else {
                     uint16_t u = (uint16_t)i16_as(o, proc);
-                    raw = uns ? (double)u : (double)(int16_t)u;
+                    double raw = uns ? (double)u : (double)(int16_t)u;
                     o += 2;
-                    a[k] = (raw - off[i]) * fac[i] * gen;
-                    uint16_t *r16 = pv->analog_raw;
-                    if (!r16 && analog_back(a[k], ax->mul[i], off[i]) != (float)raw &&
+                    double v = (raw - off[i]) * fac[i] * gen;
+                    a[k] = v;
+                    if (!r16 && analog_back(v, mul[i], off[i]) != (float)raw &&
                         !(r16 = start_raw16(c, pv, ax, k)))
                         return OFM_ENOMEM;
                     if (r16)

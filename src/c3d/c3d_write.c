@@ -541,7 +541,9 @@ typedef struct denc {
     float as;                /* |POINT:SCALE| */
     size_t na, per;          /* analog channels, samples per frame */
     const c3d_priv *ap;      /* raw analog values matching c's shape, or NULL */
-    double *fac, *off, gen;  /* analog factors; fac owns both arrays */
+    double *fac, *off, gen;  /* analog factors; fac owns the three arrays */
+    double *mul;             /* fac[i] * gen, or NaN where it is 0 or not
+                              * finite (the sample is then stored as off) */
     size_t frame_bytes;      /* bytes of one frame */
     size_t data_bytes;       /* bytes of all frames */
 } denc;
@@ -560,7 +562,7 @@ static float point_word(const c3d_priv *pv, size_t k, const float *s, float as)
 static void denc_free(denc *e)
 {
     free(e->fac);
-    e->fac = e->off = NULL;
+    e->fac = e->off = e->mul = NULL;
 }
 
 static int denc_init(denc *e, const ofm_c3d *c, size_t np, const long *src, size_t nextra,
@@ -590,11 +592,16 @@ static int denc_init(denc *e, const ofm_c3d *c, size_t np, const long *src, size
         e->ap = pv;
     e->gen = 1.0;
     if (e->na) {
-        e->fac = malloc(2 * e->na * sizeof(double));
+        e->fac = malloc(3 * e->na * sizeof(double));
         if (!e->fac)
             return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
         e->off = e->fac + e->na;
+        e->mul = e->off + e->na;
         c3d_analog_factors(c, e->na, e->fac, e->off, &e->gen);
+        for (size_t i = 0; i < e->na; i++) {
+            double m = e->fac[i] * e->gen;
+            e->mul[i] = m != 0 && isfinite(m) ? m : NAN;
+        }
     }
     return 0;
 }
@@ -603,32 +610,31 @@ static int denc_init(denc *e, const ofm_c3d *c, size_t np, const long *src, size
  * still gives the stored sample, else the sample unscaled. */
 static uint8_t *encode_analog(const denc *e, size_t f, uint8_t *d)
 {
-    const ofm_c3d *c = e->c;
+    /* e's fields in locals: the stores through d may alias anything */
+    const size_t na = e->na, per = e->per;
+    const double *fac = e->fac, *off = e->off, *mul = e->mul, gen = e->gen;
+    const double *v = e->c->analog + f * per * na;
     const c3d_priv *ap = e->ap;
-    size_t ka = f * e->per * e->na;
-    for (size_t j = 0; j < e->per; j++) {
-        for (size_t i = 0; i < e->na; i++, ka++, d += 4) {
-            double v = c->analog[ka];
+    const void *raws = ap ? ap->analog_raw : NULL;
+    const int rf = ap && ap->analog_raw_float, ru = ap && ap->analog_unsigned;
+    const size_t k0 = f * per * na;
+    for (size_t j = 0, ka = 0; j < per; j++) {
+        for (size_t i = 0; i < na; i++, ka++, d += 4) {
             float out;
             int have = 0;
-            if (ap) {
-                double raw;
-                if (ap->analog_raw_float)
-                    raw = ((const float *)ap->analog_raw)[ka];
-                else if (ap->analog_unsigned)
-                    raw = ((const uint16_t *)ap->analog_raw)[ka];
-                else
-                    raw = (int16_t)((const uint16_t *)ap->analog_raw)[ka];
-                double sv = (raw - e->off[i]) * e->fac[i] * e->gen;
-                if (memcmp(&sv, &v, sizeof v) == 0) {
+            if (raws) {
+                size_t k = k0 + ka;
+                double raw = rf   ? ((const float *)raws)[k]
+                             : ru ? ((const uint16_t *)raws)[k]
+                                  : (int16_t)((const uint16_t *)raws)[k];
+                double sv = (raw - off[i]) * fac[i] * gen;
+                if (memcmp(&sv, &v[ka], sizeof sv) == 0) {
                     out = (float)raw;
                     have = 1;
                 }
             }
-            if (!have) {
-                double m = e->fac[i] * e->gen;
-                out = (float)(m != 0 && isfinite(m) ? v / m + e->off[i] : e->off[i]);
-            }
+            if (!have) /* mul NaN: factor 0 or not finite */
+                out = (float)(mul[i] == mul[i] ? v[ka] / mul[i] + off[i] : off[i]);
             put_f32_at(d, out);
         }
     }
