@@ -223,6 +223,9 @@ int ofm_c3d_param_number(const ofm_c3d *c, const char *group,
  * of trailing blanks, copied into buf. Returns 0 on success, -1 if absent. */
 int ofm_c3d_param_string(const ofm_c3d *c, const char *group,
                          const char *name, size_t i, char *buf, size_t size);
+/* The same for a parameter already found (p may be NULL: -1). */
+int ofm_c3d_param_string_of(const ofm_c3d_param *p, size_t i, char *buf,
+                            size_t size);
 
 /* Create or replace a parameter (group created when absent). data holds
  * count = product(dims) elements of the type (host order). */

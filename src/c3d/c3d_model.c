@@ -214,7 +214,13 @@ int ofm_c3d_param_number(const ofm_c3d *c, const char *group,
 int ofm_c3d_param_string(const ofm_c3d *c, const char *group,
                          const char *name, size_t i, char *buf, size_t size)
 {
-    const ofm_c3d_param *p = ofm_c3d_find_param(c, group, name);
+    return ofm_c3d_param_string_of(ofm_c3d_find_param(c, group, name), i, buf,
+                                   size);
+}
+
+int ofm_c3d_param_string_of(const ofm_c3d_param *p, size_t i, char *buf,
+                            size_t size)
+{
     if (!p || p->type != OFM_C3D_CHAR || size == 0)
         return -1;
     size_t len = p->ndim == 0 ? p->count : (size_t)p->dims[0];

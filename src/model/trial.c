@@ -119,12 +119,27 @@ double ofm_units_mm(const char *u)
     return 0.0;
 }
 
-/* Labels that name a non-positional channel (angles, forces, ...) in a file
- * already processed by a model: they are not markers and not in mm. */
-static int listed_in(const ofm_c3d *c, const char *group_param,
-                     const char *label)
+/* The parameters that decide which labels are markers and what their
+ * names are, looked up once for all of a file's labels. */
+typedef struct label_rules {
+    /* POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS, REACTIONS (NULL when
+     * absent): labels of non-positional channels (angles, forces, ...) in
+     * a file already processed by a model: not markers, not in mm */
+    const ofm_c3d_param *lists[6];
+    const ofm_c3d_param *prefixes; /* SUBJECTS:LABEL_PREFIXES, or NULL */
+} label_rules;
+
+static void label_rules_of(const ofm_c3d *c, label_rules *r)
 {
-    const ofm_c3d_param *p = ofm_c3d_find_param(c, "POINT", group_param);
+    static const char *const lists[6] = {"ANGLES", "FORCES", "MOMENTS",
+                                         "POWERS", "SCALARS", "REACTIONS"};
+    for (size_t i = 0; i < 6; i++)
+        r->lists[i] = ofm_c3d_find_param(c, "POINT", lists[i]);
+    r->prefixes = ofm_c3d_find_param(c, "SUBJECTS", "LABEL_PREFIXES");
+}
+
+static int listed_in(const ofm_c3d_param *p, const char *label)
+{
     if (!p || p->type != OFM_C3D_CHAR || p->ndim < 1 || p->dims[0] <= 0)
         return 0;
     size_t w = (size_t)p->dims[0];
@@ -141,24 +156,21 @@ static int listed_in(const ofm_c3d *c, const char *group_param,
     return 0;
 }
 
-static int is_output_channel(const ofm_c3d *c, const char *label)
+static int is_output_channel(const label_rules *r, const char *label)
 {
-    static const char *const lists[] = {"ANGLES", "FORCES", "MOMENTS",
-                                        "POWERS", "SCALARS", "REACTIONS"};
-    for (size_t i = 0; i < sizeof lists / sizeof lists[0]; i++)
-        if (listed_in(c, lists[i], label))
+    for (size_t i = 0; i < 6; i++)
+        if (listed_in(r->lists[i], label))
             return 1;
     return 0;
 }
 
 /* The label without its subject prefix: a prefix from SUBJECTS:LABEL_PREFIXES
  * when one matches, else everything up to the last ':'. */
-static const char *strip_prefix(const ofm_c3d *c, const char *label)
+static const char *strip_prefix(const label_rules *r, const char *label)
 {
     char prefix[256];
     for (size_t i = 0;; i++) {
-        if (ofm_c3d_param_string(c, "SUBJECTS", "LABEL_PREFIXES", i, prefix,
-                                 sizeof prefix) != 0)
+        if (ofm_c3d_param_string_of(r->prefixes, i, prefix, sizeof prefix) != 0)
             break;
         size_t n = strlen(prefix);
         if (n > 0 && strncmp(label, prefix, n) == 0 && label[n])
@@ -197,12 +209,13 @@ static int c3d_scale(const ofm_c3d *c, const char *src, double *scale,
 
 /* Marker name of point p of c, or NULL when p is not a marker (no label,
  * or a model output channel). */
-static const char *marker_name(const ofm_c3d *c, size_t p)
+static const char *marker_name(const ofm_c3d *c, const label_rules *r,
+                               size_t p)
 {
     const char *label = c->point_labels[p];
-    if (!label || !*label || is_output_channel(c, label))
+    if (!label || !*label || is_output_channel(r, label))
         return NULL;
-    return strip_prefix(c, label);
+    return strip_prefix(r, label);
 }
 
 int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
@@ -226,8 +239,10 @@ int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
         ofm_trial_free(t);
         return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", src);
     }
+    label_rules rules;
+    label_rules_of(c, &rules);
     for (size_t p = 0; p < c->npoints; p++) {
-        const char *name = marker_name(c, p);
+        const char *name = marker_name(c, &rules, p);
         if (!name || ofm_trial_marker(t, name))
             continue; /* not a marker, or a duplicate label: the first wins */
         ofm_error e;
@@ -276,8 +291,10 @@ int ofm_pts_load_c3d(ofm_pts *p, const ofm_c3d *c, const char *source,
         free(to);
         return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", src);
     }
+    label_rules rules;
+    label_rules_of(c, &rules);
     for (size_t q = 0; q < c->npoints; q++) {
-        const char *name = marker_name(c, q);
+        const char *name = marker_name(c, &rules, q);
         if (!name || name[0] == '*' || strlen(name) >= OFM_NAMELEN ||
             ofm_pts_get(p, name))
             continue;
