@@ -6,7 +6,7 @@
  *
  *   bench_long [N ...]
  * Each size is run R times (7 up to 10,000 frames, 3 above) with
- * plat_run_usage; prints the median wall time and the median CPU time
+ * plat_run_usage, each writing a new output after sync(); prints the median wall time and the median CPU time
  * (user + system of that child) per frame in microseconds, and the median
  * peak RSS. Target: <= 5 us per frame at every size, memory no higher than
  * 86 MB at 100,000 frames. Needs ../shared (or $OFM_SHARED).
@@ -80,12 +80,20 @@ int main(int argc, char **argv)
         char *pr[] = {ofm, "process", "--static", sp, "--dynamic", in, "-o", out, NULL};
         int reps = sizes[i] <= 10000 ? 7 : 3;
         double wall[7], cpu[7], kb[7];
-        for (int r = 0; r < reps && rc == 0; r++)
+        for (int r = 0; r < reps && rc == 0; r++) {
+            /* each run writes a new output, after sync(), untimed: the
+             * trial just made is on disk and the last run's output is
+             * gone, neither written back nor discarded by the kernel
+             * while this run is timed (on a 2-core machine that took a
+             * core from some runs: 10,000 frames 5.3 or 7.4 us/frame) */
+            plat_remove(out);
+            plat_sync();
             if (run(pr, &wall[r], &cpu[r], &kb[r]) != 0) {
                 fprintf(stderr, "bench_long: ofm process failed on %zu frames\n",
                         sizes[i]);
                 rc = 1;
             }
+        }
         if (rc)
             break;
         qsort(wall, (size_t)reps, sizeof wall[0], cmp);

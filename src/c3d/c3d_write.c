@@ -1023,6 +1023,15 @@ static int copy_spill(c3dout *o, c3dout *spill, ofm_error *err)
     if (!in)
         return ofm_error_set(err, OFM_EIO, "%s: cannot read back the data section: %s",
                              o->of.path, strerror(errno));
+    /* by the kernel where it can (no copy through this process) */
+    errno = 0;
+    int k = o->eno ? 1 : plat_copy_rest(in, o->of.f);
+    if (k <= 0) {
+        if (k < 0)
+            o->eno = errno ? errno : EIO; /* out_close reports it */
+        fclose(in);
+        return 0;
+    }
     uint8_t *buf = malloc(CHUNK_BYTES);
     int rc = buf ? 0 : ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", o->of.path);
     size_t n;

@@ -85,7 +85,8 @@ static int parse_seq(const char *s, int idx[3])
 /* +1 when (i, j, k) is a cyclic permutation of (x, y, z). */
 static int parity(const int idx[3])
 {
-    return ((idx[1] - idx[0] + 3) % 3 == 1) ? 1 : -1;
+    int d = idx[1] - idx[0]; /* (d + 3) % 3 == 1, without the division */
+    return d == 1 || d == -2 ? 1 : -1;
 }
 
 geom_order geom_order_parse(const char *order)

@@ -144,6 +144,13 @@ void plat_reaper_stop(void);
  * 10 % faster. Windows: not done. */
 int plat_file_reserve(FILE *f, unsigned long long bytes);
 
+/* The rest of `from` (from its position to its end) appended to `to` by
+ * the kernel, with no copy through this process (Linux: copy_file_range;
+ * both streams flushed first, both positions end past the data). 0 when
+ * done; 1 when the system cannot (nothing was copied: the caller copies
+ * itself); -1 on an I/O error (errno says which). Windows: 1. */
+int plat_copy_rest(FILE *from, FILE *to);
+
 /* Remove the temporary file tmp and unregister it. */
 void plat_temp_discard(const char *tmp);
 

@@ -325,6 +325,44 @@ int plat_file_reserve(FILE *f, unsigned long long bytes)
 #endif
 }
 
+int plat_copy_rest(FILE *from, FILE *to)
+{
+#if defined(__linux__) && defined(SYS_copy_file_range)
+    if (!from || !to || fflush(to) != 0)
+        return -1;
+    int in = fileno(from), out = fileno(to);
+    /* the stream's own position, where its buffer left off */
+    off_t at = ftello(from);
+    if (at < 0 || lseek(in, at, SEEK_SET) != at)
+        return -1;
+    int copied = 0;
+    for (;;) {
+        long n = syscall(SYS_copy_file_range, in, (void *)0, out, (void *)0,
+                         (size_t)1 << 30, 0u);
+        if (n > 0) {
+            copied = 1;
+            continue;
+        }
+        if (n == 0)
+            break;
+        if (errno == EINTR)
+            continue;
+        /* not on this kernel or file system: the caller's loop, unless
+         * some data went already */
+        if (!copied && (errno == ENOSYS || errno == EXDEV || errno == EINVAL ||
+                        errno == EOPNOTSUPP || errno == EBADF))
+            return lseek(in, at, SEEK_SET) == at ? 1 : -1;
+        return -1;
+    }
+    /* the stream's position follows the descriptor's */
+    return fseeko(from, 0, SEEK_END) == 0 ? 0 : -1;
+#else
+    (void)from;
+    (void)to;
+    return 1;
+#endif
+}
+
 /* ---- the reaper: replaced files let go on a thread of its own ---------- */
 
 /* Process-wide, as the temporary-file list (platform.h says why): a

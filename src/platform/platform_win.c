@@ -534,6 +534,13 @@ int plat_file_reserve(FILE *f, unsigned long long bytes)
     return -1; /* NTFS allocates as it writes; nothing to gain here */
 }
 
+int plat_copy_rest(FILE *from, FILE *to)
+{
+    (void)from;
+    (void)to;
+    return 1; /* the caller's read/write loop */
+}
+
 int plat_temp_commit(const char *tmp, const char *target)
 {
     return move_replace(tmp, target, 1);
