@@ -321,6 +321,62 @@ static void test_reaper(const char *root)
     CHECK(count_entries(dir, "out1_0.txt.tmp-") == 0);
 }
 
+/* plat_copy_rest: the rest of a stream read partly (through its buffer)
+ * appended to a stream written partly, by the kernel or by the caller's
+ * loop when it cannot; the bytes must be the same either way. */
+static void test_copy_rest(const char *root)
+{
+    char a[4200], b[4200];
+    snprintf(a, sizeof a, "%s/copy_from.bin", root);
+    snprintf(b, sizeof b, "%s/copy_to.bin", root);
+    enum { N = 300000 };
+    unsigned char *data = malloc(N), *got = malloc(N + 16);
+    CHECK(data && got);
+    if (!data || !got) {
+        free(data);
+        free(got);
+        return;
+    }
+    for (size_t i = 0; i < N; i++)
+        data[i] = (unsigned char)(i * 131u + (i >> 9));
+    FILE *f = plat_fopen(a, "wb");
+    CHECK(f && fwrite(data, 1, N, f) == N);
+    if (f)
+        fclose(f);
+    FILE *in = plat_fopen(a, "rb"), *out = plat_fopen(b, "wb");
+    CHECK(in && out);
+    if (in && out) {
+        unsigned char head[1000];
+        CHECK(fread(head, 1, sizeof head, in) == sizeof head); /* buffered ahead */
+        CHECK(fwrite("HEAD", 1, 4, out) == 4);
+        int k = plat_copy_rest(in, out);
+        CHECK_MSG(k == 0 || k == 1, "plat_copy_rest: %d", k);
+        if (k == 1) { /* the caller's loop, as copy_spill has it */
+            size_t n;
+            while ((n = fread(got, 1, 65536, in)) > 0)
+                CHECK(fwrite(got, 1, n, out) == n);
+        }
+        CHECK(fgetc(in) == EOF); /* the stream is at the end either way */
+        CHECK(fwrite("TAIL", 1, 4, out) == 4);
+    }
+    if (in)
+        fclose(in);
+    if (out)
+        fclose(out);
+    f = plat_fopen(b, "rb");
+    size_t n = f ? fread(got, 1, N + 16, f) : 0;
+    if (f)
+        fclose(f);
+    size_t rest = N - 1000;
+    CHECK_MSG(n == rest + 8, "copied file has %zu bytes, not %zu", n, rest + 8);
+    CHECK(n == rest + 8 && memcmp(got, "HEAD", 4) == 0 &&
+          memcmp(got + 4, data + 1000, rest) == 0 && memcmp(got + 4 + rest, "TAIL", 4) == 0);
+    free(data);
+    free(got);
+    plat_remove(a);
+    plat_remove(b);
+}
+
 int main(int argc, char **argv)
 {
     if (argc == 2 && strcmp(argv[1], "--child-output") == 0) {
@@ -338,5 +394,6 @@ int main(int argc, char **argv)
     test_files(root);
     test_threads();
     test_reaper(root);
+    test_copy_rest(root);
     return test_finish();
 }
