@@ -968,7 +968,8 @@ static int stream_data(c3dout *o, const denc *e, size_t block, ofm_c3d_fill_fn f
     int rc = 0, cur = 0;
     plat_thread *t = NULL;
     enc_job job = {o, e, 0, 0, chunk, NULL, buf, 0};
-    for (size_t b0 = 0; b0 < nf && !rc && !job.failed; b0 += block) {
+    /* job's fields are read here only while no thread runs it */
+    for (size_t b0 = 0; b0 < nf && !rc; b0 += block) {
         size_t n = nf - b0 < block ? nf - b0 : block;
         float *x = xs[cur];
         if (x) {
@@ -995,8 +996,11 @@ static int stream_data(c3dout *o, const denc *e, size_t block, ofm_c3d_fill_fn f
         job.b0 = b0;
         job.n = n;
         job.xs = x;
-        if (!two || plat_thread_start(&t, encode_write, &job) != 0)
+        if (!two || plat_thread_start(&t, encode_write, &job) != 0) {
             encode_write(&job);
+            if (job.failed)
+                break;
+        }
         cur = two ? !cur : cur;
     }
     if (enc_wait(&t, &job) != 0 && !rc)
