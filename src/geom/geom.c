@@ -138,6 +138,61 @@ int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
     return 0;
 }
 
+void geom_frames_build_n(geom_frame *f, unsigned char *ok, const double *o,
+                         const double *a, const double *b, size_t n,
+                         const geom_order *ord)
+{
+    enum { CHUNK = 64 };
+    if (!ord->ok) {
+        for (size_t i = 0; i < n; i++) {
+            geom_frame_nan(&f[i]);
+            ok[i] = 0;
+        }
+        return;
+    }
+    const int *idx = ord->idx;
+    const int cyclic = parity(idx) > 0;
+    for (size_t i0 = 0; i0 < n; i0 += CHUNK) {
+        size_t m = n - i0 < CHUNK ? n - i0 : CHUNK;
+        double n1[CHUNK], n2[CHUNK], e1[CHUNK][3], t[CHUNK][3];
+        const double *aa = a + 3 * i0, *bb = b + 3 * i0, *oo = o + 3 * i0;
+        /* the steps of geom_frame_build_ord, each over the chunk */
+        for (size_t j = 0; j < m; j++)
+            n1[j] = v3_norm(aa + 3 * j);
+        for (size_t j = 0; j < m; j++) {
+            if (!(n1[j] > 0))
+                v3_nan(e1[j]);
+            else
+                v3_scale(e1[j], aa + 3 * j, 1.0 / n1[j]);
+            v3_cross(t[j], bb + 3 * j, e1[j]);
+        }
+        for (size_t j = 0; j < m; j++)
+            n2[j] = v3_norm(t[j]);
+        for (size_t j = 0; j < m; j++) {
+            geom_frame *g = &f[i0 + j];
+            double e2[3], e3[3];
+            if (!(n2[j] > 0))
+                v3_nan(e2);
+            else
+                v3_scale(e2, t[j], 1.0 / n2[j]);
+            if (cyclic)
+                v3_cross(e3, e1[j], e2);
+            else
+                v3_cross(e3, e2, e1[j]);
+            v3_copy(g->o, oo + 3 * j);
+            v3_copy(g->ax[idx[0]], e1[j]);
+            v3_copy(g->ax[idx[1]], e2);
+            v3_copy(g->ax[idx[2]], e3);
+            int axes_finite = n1[j] > 0 && n1[j] < INFINITY && n2[j] > 0 &&
+                              n2[j] < INFINITY;
+            int bad = axes_finite ? v3_isnan(oo + 3 * j) : geom_frame_isnan(g);
+            if (bad)
+                geom_frame_nan(g);
+            ok[i0 + j] = !bad;
+        }
+    }
+}
+
 int geom_frame_build(geom_frame *f, const double o[3], const double a[3],
                      const double b[3], const char *order)
 {

@@ -152,6 +152,13 @@ typedef struct geom_order {
 geom_order geom_order_parse(const char *order);
 int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
                          const double b[3], const geom_order *ord);
+/* n frames at once: f[i] = geom_frame_build_ord(o + 3i, a + 3i, b + 3i),
+ * ok[i] = 1 where it returns 0 (else f[i] is NaN). The same bits as n
+ * calls; the square roots and divisions of neighbouring frames are taken
+ * in one loop, so they overlap instead of waiting on each other. */
+void geom_frames_build_n(geom_frame *f, unsigned char *ok, const double *o,
+                         const double *a, const double *b, size_t n,
+                         const geom_order *ord);
 void geom_frame_nan(geom_frame *f);
 int geom_frame_isnan(const geom_frame *f);
 /* p / Seg: coordinates of lab point p in f. */

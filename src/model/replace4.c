@@ -8,17 +8,24 @@
 #include <math.h>
 #include <stdlib.h>
 
-/* Sub-frame predicting marker k in frame i. */
-static int subframe(geom_frame *f, double *const p[4], int k, size_t i)
+enum { R4_CHUNK = 64 };
+
+/* Sub-frames predicting marker k in frames [i0, i0 + m), m <= R4_CHUNK,
+ * into f and ok (1 where built): [p(k+2), p(k+1) - p(k+2), p(k+2) -
+ * p(k+3)], order xyz, built together (geom_frames_build_n). */
+static void subframes(geom_frame *f, unsigned char *ok, double *const p[4],
+                      int k, size_t i0, size_t m)
 {
-    const double *o = p[(k + 2) % 4] + 3 * i;
-    const double *l = p[(k + 1) % 4] + 3 * i;
-    const double *q = p[(k + 3) % 4] + 3 * i;
-    double a[3], b[3];
-    v3_sub(a, l, o);
-    v3_sub(b, o, q);
-    static const geom_order xyz = {{0, 1, 2}, 1}; /* "xyz", per frame */
-    return geom_frame_build_ord(f, o, a, b, &xyz);
+    const double *o = p[(k + 2) % 4] + 3 * i0;
+    const double *l = p[(k + 1) % 4] + 3 * i0;
+    const double *q = p[(k + 3) % 4] + 3 * i0;
+    double a[R4_CHUNK][3], b[R4_CHUNK][3];
+    for (size_t j = 0; j < m; j++) {
+        v3_sub(a[j], l + 3 * j, o + 3 * j);
+        v3_sub(b[j], o + 3 * j, q + 3 * j);
+    }
+    static const geom_order xyz = {{0, 1, 2}, 1};
+    geom_frames_build_n(f, ok, o, &a[0][0], &b[0][0], m, &xyz);
 }
 
 size_t ofm_replace4_navg(size_t nframes, int ends_trial, size_t trial_frames)
@@ -48,10 +55,14 @@ void ofm_replace4_accumulate(ofm_r4_sums *s, double *const p[4],
     if (navg > nframes)
         navg = nframes;
     for (int k = 0; k < 4; k++)
-        for (size_t i = 0; i < navg; i++) {
-            geom_frame f;
-            int ok = subframe(&f, p, k, i) == 0;
-            add_local(s->sum[k], &s->n[k], &f, ok, p[k] + 3 * i);
+        for (size_t i0 = 0; i0 < navg; i0 += R4_CHUNK) {
+            size_t m = navg - i0 < R4_CHUNK ? navg - i0 : R4_CHUNK;
+            geom_frame f[R4_CHUNK];
+            unsigned char ok[R4_CHUNK];
+            subframes(f, ok, p, k, i0, m);
+            for (size_t j = 0; j < m; j++) /* in frame order */
+                add_local(s->sum[k], &s->n[k], &f[j], ok[j],
+                          p[k] + 3 * (i0 + j));
         }
 }
 
@@ -107,8 +118,11 @@ static int replace4(double *p[4], size_t nframes, size_t navg,
         return ofm_error_set(err, OFM_ENOMEM, "out of memory in REPLACE4");
     }
     for (int k = 0; k < 4; k++)
-        for (size_t i = 0; i < nframes; i++)
-            ok[k * nframes + i] = subframe(&sf[k * nframes + i], p, k, i) == 0;
+        for (size_t i0 = 0; i0 < nframes; i0 += R4_CHUNK) {
+            size_t m = nframes - i0 < R4_CHUNK ? nframes - i0 : R4_CHUNK;
+            size_t at = (size_t)k * nframes + i0;
+            subframes(&sf[at], &ok[at], p, k, i0, m);
+        }
     double own[4][3];
     if (!avg) {
         ofm_r4_sums s = {{{0}}, {0}};
