@@ -153,10 +153,55 @@ static void asin_batch(void)
     CHECK_MSG(bad == 0, "dm_asin_n differs from dm_asin in %ld of %ld values", bad, n_cmp);
 }
 
+/* One of atan2's arguments: ordinary values of every size and sign, and
+ * the special ones (signed zeros, infinities, NaN, subnormals, huge). */
+static double atan_arg(int r, size_t i)
+{
+    switch ((r * 7 + (int)i * 3) % 11) {
+    case 0: return uniform(-2, 2);
+    case 1: return uniform(-1e6, 1e6);
+    case 2: return uniform(-1e-9, 1e-9);
+    case 3: return (r & 1) ? 0.0 : -0.0;
+    case 4: return (r & 2) ? INFINITY : -INFINITY;
+    case 5: return NAN;
+    case 6: return (i & 1 ? -1 : 1) * 4e-320; /* subnormal */
+    case 7: return (i & 1 ? -1 : 1) * 1.5e300;
+    case 8: return 1.0;
+    default: return uniform(-1, 1) * uniform(0, 1);
+    }
+}
+
+/* dm_atan2_n gives dm_atan2's bits for every pair, at every position of
+ * its lanes (n = 1..40), into a third array and in place (r = y). */
+static void atan2_batch(void)
+{
+    double y[40], x[40], r1[40], z[40];
+    long bad = 0, n_cmp = 0;
+    for (int r = 0; r < 6000; r++) {
+        size_t n = 1 + (size_t)r % 40;
+        for (size_t i = 0; i < n; i++) {
+            y[i] = atan_arg(r, i);
+            x[i] = atan_arg(r + 5, i + 1);
+        }
+        dm_atan2_n(r1, y, x, n);
+        for (size_t i = 0; i < n; i++)
+            z[i] = y[i];
+        dm_atan2_n(z, z, x, n); /* in place */
+        for (size_t i = 0; i < n; i++) {
+            double want = dm_atan2(y[i], x[i]);
+            n_cmp++;
+            bad += memcmp(&want, &r1[i], sizeof want) != 0 ||
+                   memcmp(&want, &z[i], sizeof want) != 0;
+        }
+    }
+    CHECK_MSG(bad == 0, "dm_atan2_n differs from dm_atan2 in %ld of %ld pairs", bad, n_cmp);
+}
+
 int main(void)
 {
     accuracy();
     special();
     asin_batch();
+    atan2_batch();
     return test_finish();
 }

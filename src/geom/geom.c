@@ -280,17 +280,36 @@ static inline double cardan_sine(const double m[3][3], const int idx[3], double 
     return sb;
 }
 
-/* The three angles from the arcsine of cardan_sine (b, radians) and the
- * entries M[j][k], M[k][k], M[i][j], M[i][i]; NaN when M[i][k] is. */
+/* The arguments of the first and third angles' arcus tangents, from the
+ * entries M[j][k], M[k][k], M[i][j], M[i][i]: yx = {y0, x0, y2, x2}. */
+static inline void cardan_atan_args(const double m[3][3], const int idx[3], double s,
+                                    double yx[4])
+{
+    int i = idx[0], j = idx[1], k = idx[2];
+    yx[0] = -s * m[j][k];
+    yx[1] = m[k][k];
+    yx[2] = -s * m[i][j];
+    yx[3] = m[i][i];
+}
+
+/* The three angles (degrees) from the arcsine of cardan_sine (b, radians)
+ * and the two arcus tangents (a0, a2); NaN when M[i][k] (mik) is. */
+static inline void cardan_angles(double out[3], double b, double a0, double a2, double mik)
+{
+    out[1] = b * GEOM_DEG;
+    out[0] = a0 * GEOM_DEG;
+    out[2] = a2 * GEOM_DEG;
+    if (isnan(mik))
+        v3_nan(out);
+}
+
 static inline void cardan_finish(double out[3], const double m[3][3], const int idx[3],
                                  double s, double b)
 {
-    int i = idx[0], j = idx[1], k = idx[2];
-    out[1] = b * GEOM_DEG;
-    out[0] = dm_atan2(-s * m[j][k], m[k][k]) * GEOM_DEG;
-    out[2] = dm_atan2(-s * m[i][j], m[i][i]) * GEOM_DEG;
-    if (isnan(m[i][k]))
-        v3_nan(out);
+    double yx[4];
+    cardan_atan_args(m, idx, s, yx);
+    cardan_angles(out, b, dm_atan2(yx[0], yx[1]), dm_atan2(yx[2], yx[3]),
+                  m[idx[0]][idx[2]]);
 }
 
 /* geom_cardan with the sequence parsed. */
@@ -332,7 +351,7 @@ void geom_bb_angles_n(double (*out)[3], const geom_frame *p, size_t ps,
     const double s = parity(YXZ);
     for (size_t i0 = 0; i0 < n; i0 += CH) {
         size_t len = n - i0 < CH ? n - i0 : CH;
-        double mik[CH], b[CH];
+        double mik[CH], b[CH], y0[CH], x0[CH], y2[CH], x2[CH];
         for (size_t f = 0; f < len; f++) {
             const geom_frame *pf = &p[(i0 + f) * ps], *cf = &c[(i0 + f) * cs];
             double m[3][3];
@@ -342,14 +361,23 @@ void geom_bb_angles_n(double (*out)[3], const geom_frame *p, size_t ps,
         dm_asin_n(b, b, len);
         for (size_t f = 0; f < len; f++) {
             const geom_frame *pf = &p[(i0 + f) * ps], *cf = &c[(i0 + f) * cs];
-            double m[3][3];
+            double m[3][3], yx[4];
             m[i][k] = mik[f];
             m[j][k] = v3_dot(pf->ax[j], cf->ax[k]);
             m[k][k] = v3_dot(pf->ax[k], cf->ax[k]);
             m[i][j] = v3_dot(pf->ax[i], cf->ax[j]);
             m[i][i] = v3_dot(pf->ax[i], cf->ax[i]);
-            cardan_finish(out[i0 + f], (const double(*)[3])m, YXZ, s, b[f]);
+            cardan_atan_args((const double(*)[3])m, YXZ, s, yx);
+            y0[f] = yx[0];
+            x0[f] = yx[1];
+            y2[f] = yx[2];
+            x2[f] = yx[3];
         }
+        /* every arcus tangent of the chunk at once, as the arcsines */
+        dm_atan2_n(y0, y0, x0, len);
+        dm_atan2_n(y2, y2, x2, len);
+        for (size_t f = 0; f < len; f++)
+            cardan_angles(out[i0 + f], b[f], y0[f], y2[f], mik[f]);
     }
 }
 

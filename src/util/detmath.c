@@ -219,6 +219,43 @@ double dm_atan2(double y, double x)
     return yneg ? -r : r;
 }
 
+void dm_atan2_n(double *r, const double *y, const double *x, size_t n)
+{
+    enum { L = 8 };
+    for (size_t i0 = 0; i0 < n; i0 += L) {
+        size_t k = n - i0 < L ? n - i0 : L;
+        double num[L], den[L], q[L], dq[L];
+        int main_path[L], sw[L], xneg[L], yneg[L];
+        /* dm_atan2's main path (both finite and non-zero) in steps, each
+         * over the lanes; the other values through dm_atan2 itself */
+        for (size_t l = 0; l < k; l++) {
+            double yy = y[i0 + l], xx = x[i0 + l];
+            main_path[l] = isfinite(yy) && isfinite(xx) && yy != 0.0 && xx != 0.0;
+            xneg[l] = signbit(xx) != 0;
+            yneg[l] = signbit(yy) != 0;
+            double ay = fabs(yy), ax = fabs(xx);
+            sw[l] = !(ay <= ax);
+            num[l] = sw[l] ? ax : ay;
+            den[l] = sw[l] ? ay : ax;
+            q[l] = main_path[l] ? num[l] / den[l] : 0.0;
+        }
+        for (size_t l = 0; l < k; l++)
+            dq[l] = main_path[l] ? div_tail(num[l], den[l], q[l]) : 0.0;
+        for (size_t l = 0; l < k; l++) {
+            size_t i = i0 + l;
+            if (!main_path[l]) {
+                r[i] = dm_atan2(y[i], x[i]);
+                continue;
+            }
+            double a = atan_le1(q[l], dq[l]);
+            if (sw[l])
+                a = PIO2_HI - (a - PIO2_LO);
+            double v = xneg[l] ? PI_HI - (a - PI_LO) : a;
+            r[i] = yneg[l] ? -v : v;
+        }
+    }
+}
+
 /* asin(w) for 0 <= w <= 1/2: w + w z P(z), P the Taylor series of asin
  * (coefficients C(2n, n) / (4^n (2n + 1)), to z^26: the rest is below
  * 1e-17 w). */

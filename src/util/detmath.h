@@ -26,6 +26,9 @@ double dm_cos(double x);
 /* sin and cos of x in one reduction. */
 void dm_sincos(double x, double *s, double *c);
 double dm_atan2(double y, double x);
+/* r[i] = dm_atan2(y[i], x[i]) for n values, the same bits; the divisions
+ * of neighbouring values overlap. r may be y or x. */
+void dm_atan2_n(double *r, const double *y, const double *x, size_t n);
 double dm_asin(double x);
 /* y[i] = dm_asin(x[i]), bit for bit, for n values (y and x may be the
  * same array): the series of several values evaluated side by side. */
