@@ -612,6 +612,8 @@ static uint8_t *encode_analog(const denc *e, size_t f, uint8_t *d)
 {
     /* e's fields in locals: the stores through d may alias anything */
     const size_t na = e->na, per = e->per;
+    if (na == 0 || per == 0)
+        return d; /* no analog data (c->analog may be NULL) */
     const double *fac = e->fac, *off = e->off, *mul = e->mul, gen = e->gen;
     const double *v = e->c->analog + f * per * na;
     const c3d_priv *ap = e->ap;
