@@ -96,30 +96,34 @@ geom_order geom_order_parse(const char *order)
     return r;
 }
 
-int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
-                         const double b[3], const geom_order *ord)
+/* geom_frame_build_ord in three steps, shared with geom_frames_build_n so
+ * that a chunk of frames takes each step in one loop. First: e1 =
+ * v3_unit(a) from its norm n1 (NaN when n1 is 0 or NaN), and t = b x e1,
+ * whose norm is the second step's. */
+static inline void frame_first_axis(double e1[3], double t[3], const double a[3],
+                                    const double b[3], double n1)
 {
-    const int *idx = ord->idx;
-    double e1[3], e2[3], e3[3], t[3];
-    if (!ord->ok) {
-        geom_frame_nan(f);
-        return -1;
-    }
-    /* v3_unit(e1, a) and v3_unit(e2, t), their norms kept */
-    double n1 = v3_norm(a);
     if (!(n1 > 0))
         v3_nan(e1);
     else
         v3_scale(e1, a, 1.0 / n1);
     v3_cross(t, b, e1);
-    double n2 = v3_norm(t);
+}
+
+/* Last: e2 = v3_unit(t) from its norm n2, e3, and f from the three axes
+ * in the order's places; 0, or -1 with f all NaN. */
+static inline int frame_finish(geom_frame *f, const double o[3], const double e1[3],
+                               const double t[3], double n1, double n2, const int idx[3],
+                               int cyclic)
+{
+    double e2[3], e3[3];
     if (!(n2 > 0))
         v3_nan(e2);
     else
         v3_scale(e2, t, 1.0 / n2);
     /* right-handed: third = first x second for a cyclic order, else
      * second x first */
-    if (parity(idx) > 0)
+    if (cyclic)
         v3_cross(e3, e1, e2);
     else
         v3_cross(e3, e2, e1);
@@ -138,6 +142,18 @@ int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
     return 0;
 }
 
+int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
+                         const double b[3], const geom_order *ord)
+{
+    if (!ord->ok) {
+        geom_frame_nan(f);
+        return -1;
+    }
+    double e1[3], t[3], n1 = v3_norm(a);
+    frame_first_axis(e1, t, a, b, n1);
+    return frame_finish(f, o, e1, t, n1, v3_norm(t), ord->idx, parity(ord->idx) > 0);
+}
+
 void geom_frames_build_n(geom_frame *f, unsigned char *ok, const double *o,
                          const double *a, const double *b, size_t n,
                          const geom_order *ord)
@@ -146,49 +162,28 @@ void geom_frames_build_n(geom_frame *f, unsigned char *ok, const double *o,
     if (!ord->ok) {
         for (size_t i = 0; i < n; i++) {
             geom_frame_nan(&f[i]);
-            ok[i] = 0;
+            if (ok)
+                ok[i] = 0;
         }
         return;
     }
-    const int *idx = ord->idx;
-    const int cyclic = parity(idx) > 0;
+    const int cyclic = parity(ord->idx) > 0;
     for (size_t i0 = 0; i0 < n; i0 += CHUNK) {
         size_t m = n - i0 < CHUNK ? n - i0 : CHUNK;
         double n1[CHUNK], n2[CHUNK], e1[CHUNK][3], t[CHUNK][3];
         const double *aa = a + 3 * i0, *bb = b + 3 * i0, *oo = o + 3 * i0;
-        /* the steps of geom_frame_build_ord, each over the chunk */
+        /* each step over the chunk */
         for (size_t j = 0; j < m; j++)
             n1[j] = v3_norm(aa + 3 * j);
-        for (size_t j = 0; j < m; j++) {
-            if (!(n1[j] > 0))
-                v3_nan(e1[j]);
-            else
-                v3_scale(e1[j], aa + 3 * j, 1.0 / n1[j]);
-            v3_cross(t[j], bb + 3 * j, e1[j]);
-        }
+        for (size_t j = 0; j < m; j++)
+            frame_first_axis(e1[j], t[j], aa + 3 * j, bb + 3 * j, n1[j]);
         for (size_t j = 0; j < m; j++)
             n2[j] = v3_norm(t[j]);
         for (size_t j = 0; j < m; j++) {
-            geom_frame *g = &f[i0 + j];
-            double e2[3], e3[3];
-            if (!(n2[j] > 0))
-                v3_nan(e2);
-            else
-                v3_scale(e2, t[j], 1.0 / n2[j]);
-            if (cyclic)
-                v3_cross(e3, e1[j], e2);
-            else
-                v3_cross(e3, e2, e1[j]);
-            v3_copy(g->o, oo + 3 * j);
-            v3_copy(g->ax[idx[0]], e1[j]);
-            v3_copy(g->ax[idx[1]], e2);
-            v3_copy(g->ax[idx[2]], e3);
-            int axes_finite = n1[j] > 0 && n1[j] < INFINITY && n2[j] > 0 &&
-                              n2[j] < INFINITY;
-            int bad = axes_finite ? v3_isnan(oo + 3 * j) : geom_frame_isnan(g);
-            if (bad)
-                geom_frame_nan(g);
-            ok[i0 + j] = !bad;
+            int rc = frame_finish(&f[i0 + j], oo + 3 * j, e1[j], t[j], n1[j], n2[j],
+                                  ord->idx, cyclic);
+            if (ok)
+                ok[i0 + j] = rc == 0;
         }
     }
 }

@@ -153,7 +153,7 @@ geom_order geom_order_parse(const char *order);
 int geom_frame_build_ord(geom_frame *f, const double o[3], const double a[3],
                          const double b[3], const geom_order *ord);
 /* n frames at once: f[i] = geom_frame_build_ord(o + 3i, a + 3i, b + 3i),
- * ok[i] = 1 where it returns 0 (else f[i] is NaN). The same bits as n
+ * ok[i] = 1 where it returns 0 (else f[i] is NaN; ok may be NULL). The same bits as n
  * calls; the square roots and divisions of neighbouring frames are taken
  * in one loop, so they overlap instead of waiting on each other. */
 void geom_frames_build_n(geom_frame *f, unsigned char *ok, const double *o,

@@ -228,13 +228,12 @@ int ofm_build_segments(const ofm_pts *p, ofm_segs *s, int side,
         for (size_t i0 = 0; i0 < s->nframes; i0 += CHUNK) {
             size_t m = s->nframes - i0 < CHUNK ? s->nframes - i0 : CHUNK;
             double a[CHUNK][3], b[CHUNK][3];
-            unsigned char ok[CHUNK];
             for (size_t j = 0, i = i0; j < m; j++, i++) {
                 v3_sub(a[j], l1 + 3 * i, l0 + 3 * i);
                 v3_sub(b[j], p1 + 3 * i, p0 + 3 * i);
             }
             /* a chunk at once: the same bits as one frame at a time */
-            geom_frames_build_n(&f[i0], ok, o + 3 * i0, &a[0][0], &b[0][0], m,
+            geom_frames_build_n(&f[i0], NULL, o + 3 * i0, &a[0][0], &b[0][0], m,
                                 &ord);
         }
     }
