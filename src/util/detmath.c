@@ -184,6 +184,17 @@ static double div_tail(double a, double b, double q)
     return ((a - p) - e) / b;
 }
 
+/* dm_atan2's main path (x, y finite and non-zero), last step: from a =
+ * atan(q), q = min(|x|, |y|) / max(|x|, |y|) (sw: |y| > |x|), the angle in
+ * its quadrant. Shared with dm_atan2_n. */
+static inline double atan2_quadrant(double a, int sw, int xneg, int yneg)
+{
+    if (sw)
+        a = PIO2_HI - (a - PIO2_LO);
+    double r = xneg ? PI_HI - (a - PI_LO) : a;
+    return yneg ? -r : r;
+}
+
 double dm_atan2(double y, double x)
 {
     if (isnan(x) || isnan(y))
@@ -207,16 +218,9 @@ double dm_atan2(double y, double x)
     if (isinf(y))
         return yneg ? -PIO2_HI : PIO2_HI;
     double ay = fabs(y), ax = fabs(x);
-    double a;
-    if (ay <= ax) {
-        double q = ay / ax;
-        a = atan_le1(q, div_tail(ay, ax, q));
-    } else {
-        double q = ax / ay;
-        a = PIO2_HI - (atan_le1(q, div_tail(ax, ay, q)) - PIO2_LO);
-    }
-    r = xneg ? PI_HI - (a - PI_LO) : a;
-    return yneg ? -r : r;
+    int sw = !(ay <= ax);
+    double num = sw ? ax : ay, den = sw ? ay : ax, q = num / den;
+    return atan2_quadrant(atan_le1(q, div_tail(num, den, q)), sw, xneg, yneg);
 }
 
 void dm_atan2_n(double *r, const double *y, const double *x, size_t n)
@@ -247,11 +251,7 @@ void dm_atan2_n(double *r, const double *y, const double *x, size_t n)
                 r[i] = dm_atan2(y[i], x[i]);
                 continue;
             }
-            double a = atan_le1(q[l], dq[l]);
-            if (sw[l])
-                a = PIO2_HI - (a - PIO2_LO);
-            double v = xneg[l] ? PI_HI - (a - PI_LO) : a;
-            r[i] = yneg[l] ? -v : v;
+            r[i] = atan2_quadrant(atan_le1(q[l], dq[l]), sw[l], xneg[l], yneg[l]);
         }
     }
 }
