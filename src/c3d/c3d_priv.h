@@ -93,6 +93,23 @@ void c3d_analog_factors(const ofm_c3d *c, size_t na, double *fac, double *off,
                         double *gen);
 int c3d_analog_is_unsigned(const ofm_c3d *c);
 
+/* What a channel's sample is divided by when written without its raw
+ * value: fac * gen, or NaN where that is 0 or not finite (the sample is
+ * then stored as off). */
+static inline double c3d_analog_divisor(double fac, double gen)
+{
+    double m = fac * gen;
+    return m != 0 && isfinite(m) ? m : NAN;
+}
+
+/* The float the writer stores for sample v of such a channel (mul from
+ * c3d_analog_divisor); the reader keeps a file's raw values only where
+ * this does not give them back. */
+static inline float c3d_analog_back(double v, double mul, double off)
+{
+    return (float)(mul == mul ? v / mul + off : off);
+}
+
 /* Size helpers: a*b with overflow check; returns 0 on overflow. */
 int c3d_mul(size_t a, size_t b, size_t *out);
 

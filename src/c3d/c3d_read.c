@@ -728,7 +728,7 @@ static int decode_points(rd *r, ofm_c3d *c, const uint8_t *b, size_t f0, size_t 
 }
 
 /* Analog scaling of one read: set up once, applied chunk by chunk. mul[i]
- * = fac[i] * gen, the factor the writer divides by. */
+ * = c3d_analog_divisor(fac[i], gen), what the writer divides by. */
 typedef struct analog_ctx {
     double *fac, *off, *mul, gen;
 } analog_ctx;
@@ -760,24 +760,13 @@ static int analog_setup(rd *r, ofm_c3d *c, analog_ctx *ax)
     ax->off = ax->fac + na;
     ax->mul = ax->fac + 2 * na;
     c3d_analog_factors(c, na, ax->fac, ax->off, &ax->gen);
-    /* NaN where the writer cannot divide (0 or not finite): it then
-     * stores off, as analog_back gives */
-    for (size_t i = 0; i < na; i++) {
-        double m = ax->fac[i] * ax->gen;
-        ax->mul[i] = m != 0 && isfinite(m) ? m : NAN;
-    }
+    for (size_t i = 0; i < na; i++)
+        ax->mul[i] = c3d_analog_divisor(ax->fac[i], ax->gen);
     return 0;
 }
 
-/* The float the writer stores for analog sample v of a channel without
- * raw values (c3d_write.c, encode_analog); mul from analog_setup. */
-static inline float analog_back(double v, double mul, double off)
-{
-    return (float)(mul == mul ? v / mul + off : off);
-}
-
 /* First 16-bit sample k the writer could not reproduce: from now on keep
- * raw values; the earlier ones are what analog_back gives. */
+ * raw values; the earlier ones are what c3d_analog_back gives. */
 static uint16_t *start_raw16(ofm_c3d *c, c3d_priv *pv, const analog_ctx *ax, size_t k)
 {
     size_t total = c->nframes * c->analog_per_frame * c->nanalog;   /* checked */
@@ -786,7 +775,7 @@ static uint16_t *start_raw16(ofm_c3d *c, c3d_priv *pv, const analog_ctx *ax, siz
         return NULL;
     for (size_t j = 0; j < k; j++) {
         size_t i = j % c->nanalog;
-        float back = analog_back(c->analog[j], ax->mul[i], ax->off[i]);
+        float back = c3d_analog_back(c->analog[j], ax->mul[i], ax->off[i]);
         raw[j] = pv->analog_unsigned ? (uint16_t)back : (uint16_t)(int16_t)back;
     }
     pv->analog_raw = raw;
@@ -824,7 +813,7 @@ static inline int analog_loop(ofm_c3d *c, const analog_ctx *ax, const uint8_t *b
                     o += 2;
                     double v = (raw - off[i]) * fac[i] * gen;
                     a[k] = v;
-                    if (!r16 && analog_back(v, mul[i], off[i]) != (float)raw &&
+                    if (!r16 && c3d_analog_back(v, mul[i], off[i]) != (float)raw &&
                         !(r16 = start_raw16(c, pv, ax, k)))
                         return OFM_ENOMEM;
                     if (r16)

@@ -542,8 +542,7 @@ typedef struct denc {
     size_t na, per;          /* analog channels, samples per frame */
     const c3d_priv *ap;      /* raw analog values matching c's shape, or NULL */
     double *fac, *off, gen;  /* analog factors; fac owns the three arrays */
-    double *mul;             /* fac[i] * gen, or NaN where it is 0 or not
-                              * finite (the sample is then stored as off) */
+    double *mul;             /* c3d_analog_divisor of each channel */
     size_t frame_bytes;      /* bytes of one frame */
     size_t data_bytes;       /* bytes of all frames */
 } denc;
@@ -598,10 +597,8 @@ static int denc_init(denc *e, const ofm_c3d *c, size_t np, const long *src, size
         e->off = e->fac + e->na;
         e->mul = e->off + e->na;
         c3d_analog_factors(c, e->na, e->fac, e->off, &e->gen);
-        for (size_t i = 0; i < e->na; i++) {
-            double m = e->fac[i] * e->gen;
-            e->mul[i] = m != 0 && isfinite(m) ? m : NAN;
-        }
+        for (size_t i = 0; i < e->na; i++)
+            e->mul[i] = c3d_analog_divisor(e->fac[i], e->gen);
     }
     return 0;
 }
@@ -635,8 +632,8 @@ static uint8_t *encode_analog(const denc *e, size_t f, uint8_t *d)
                     have = 1;
                 }
             }
-            if (!have) /* mul NaN: factor 0 or not finite */
-                out = (float)(mul[i] == mul[i] ? v[ka] / mul[i] + off[i] : off[i]);
+            if (!have)
+                out = c3d_analog_back(v[ka], mul[i], off[i]);
             put_f32_at(d, out);
         }
     }
