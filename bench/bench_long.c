@@ -8,8 +8,9 @@
  * Each size is run R times (7 up to 10,000 frames, 3 above) with
  * plat_run_usage, each run writing a new output after sync(); prints the
  * median wall time and the median CPU time (user + system of that child)
- * per frame in microseconds, and the median peak RSS. Target: <= 5 us per frame at every size, memory no higher than
- * 86 MB at 100,000 frames. Needs ../shared (or $OFM_SHARED).
+ * per frame in microseconds, and the median peak RSS. Target: <= 5 us per
+ * frame at every size, memory no higher than 86 MB at 100,000 frames.
+ * Needs ../shared (or $OFM_SHARED).
  */
 #include "bench_util.h"
 

@@ -146,7 +146,8 @@ int plat_file_reserve(FILE *f, unsigned long long bytes);
 
 /* The rest of `from` (from its position to its end) appended to `to` by
  * the kernel, with no copy through this process (Linux: copy_file_range;
- * both streams flushed first, both positions end past the data). 0 when
+ * `to` flushed first, `from` read from its stream position; both end past
+ * the data). 0 when
  * done; 1 when the system cannot (nothing was copied: the caller copies
  * itself); -1 on an I/O error (errno says which). Windows: 1. */
 int plat_copy_rest(FILE *from, FILE *to);
