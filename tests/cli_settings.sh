@@ -30,8 +30,10 @@ has mp.calib "settings.LKneeWidth = 97" "the subject file over PROCESSING"
 has mp.calib "settings.RKneeWidth = 101"
 has mp.calib "settings.RAsisTrocDist = 75" "Vicon's RAsisTrocanterDistance"
 has mp.calib "settings.MarkerDiameter = 14" "PROCESSING where the subject file is silent"
-# names the model does not use: one note, once
-has err "note: subj.mp: not used by the model: Bodymass, Offsets, Height"
+# names the model does not use: one note, once (Bodymass and Height are
+# Plug-in Gait's subject values now, so not in it)
+has err "note: subj.mp: not used by the model: Offsets"
+grep -q "Bodymass" err && bad "Bodymass noted as unused" || ok
 lines err "not used by the model" 1
 printf '$LKneeWidth = {1, 2}\n' >vec.mp
 run 4 "$OFM" static "$S" -o x --subject vec.mp;  has err "vec.mp:1: \$LKneeWidth is a vector"
@@ -50,7 +52,7 @@ if [ -f "$MP" ]; then
     has real.calib "settings.LLegLength = 1040"; has real.calib "settings.RKneeWidth = 101"
     has real.calib "settings.LAnkleWidth = 71"; has real.calib "settings.InterAsisDistance = 230"
     has real.calib "settings.LAsisTrocDist = 75"; has real.calib "settings.RTibialTorsion = -26"
-    has err "not used by the model: Bodymass, Height"
+    grep -q "not used by the model" err && bad "42798.mp: a value noted as unused" || ok
     # its RStaticPlantFlex (-3.75) cannot be radians, PROCESSING's unit: said once
     has err "RStaticPlantFlex = -3.75463 is more than 90 degrees as radians"
 else
@@ -61,7 +63,7 @@ fi
 printf 'subject_params:\n  Bodymass: 70\n  Height: 1800\n  LKneeWidth: 90\nprocessing:\n  LHindFootFlat: yes\n...\n# a comment after the end\n\n' >a.yml
 run 0 "$OFM" static "$S" -o a.calib --settings a.yml
 has a.calib "settings.LKneeWidth = 90"; has a.calib "settings.LHindFootFlat = 1"
-has err "note: a.yml: not used by the model: Bodymass, Height"
+grep -q "not used by the model" err && bad "a.yml: Bodymass, Height noted as unused" || ok
 printf 'processing:\n  LHindFootFlat: y\n' >y.yml
 run 4 "$OFM" static "$S" -o x --settings y.yml
 has err "y.yml:2: LHindFootFlat: 'y' is not"; has err "y and n are strings"

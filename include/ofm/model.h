@@ -54,6 +54,15 @@ int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
                               size_t frame0, size_t n, ofm_trial **out,
                               ofm_error *err);
 
+/* Where the markers names[0..n) are in c, as ofm_trial_from_c3d() names a
+ * file's markers (output channels skipped, subject prefix removed, the
+ * first of duplicate labels): idx[i] = the C3D point index, or -1 when c
+ * has no such marker; *mm = millimetres per POINT:UNITS unit (an unknown
+ * unit is an OFM_EFORMAT error naming source). */
+int ofm_c3d_marker_points(const ofm_c3d *c, const char *source,
+                          const char *const *names, size_t n, long *idx,
+                          double *mm, ofm_error *err);
+
 /* Millimetres per unit of a POINT:UNITS string ("mm", "cm", "m", blank =
  * mm; leading blanks ignored), or 0 for a unit we do not know. */
 double ofm_units_mm(const char *units);
@@ -106,6 +115,11 @@ typedef struct ofm_calib {
     size_t nvalues;
     ofm_calib_value *values;     /* malloc'd array, owned */
     char warning[512];           /* "" or one line: a foot was skipped, why */
+    /* Plug-in Gait's calibration (ofm/pig.h: ofm_pig_calib_put/get), by
+     * name, in its own units; written as `pig.NAME = value`. None (npig 0)
+     * when Plug-in Gait did not run. */
+    size_t npig;
+    ofm_calib_value *pig;        /* malloc'd array, owned */
 } ofm_calib;
 
 /* Add or replace a local point / value (the arrays grow). */
@@ -118,6 +132,10 @@ const ofm_local_point *ofm_calib_point(const ofm_calib *cal, int side,
                                        const char *name);
 /* Returns 0 and sets *out when present, -1 otherwise. */
 int ofm_calib_value_get(const ofm_calib *cal, const char *name, double *out);
+/* The same for Plug-in Gait's values (ofm_calib.pig). */
+int ofm_calib_set_pig(ofm_calib *cal, const char *name, double value,
+                      ofm_error *err);
+int ofm_calib_pig_get(const ofm_calib *cal, const char *name, double *out);
 ofm_calib *ofm_calib_new(void);
 
 int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
@@ -144,7 +162,9 @@ void ofm_calib_free(ofm_calib *cal);
 typedef enum {
     OFM_OUT_ANGLE = 1,       /* POINT:ANGLES, degrees */
     OFM_OUT_SCALAR = 2,      /* POINT:SCALARS, value in Z (X, Y 0), as Vicon */
-    OFM_OUT_MARKER = 3       /* POINT:MODELED_MARKERS, mm */
+    OFM_OUT_MARKER = 3,      /* POINT:MODELED_MARKERS, mm */
+    OFM_OUT_BONE = 4         /* a point in no type group, mm: Plug-in Gait's
+                                bones (PELO ...), as Vicon writes them */
 } ofm_output_kind;
 
 typedef struct ofm_channel {

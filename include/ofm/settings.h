@@ -25,6 +25,18 @@ enum { OFM_LEFT = 0, OFM_RIGHT = 1 };
 
 typedef enum { OFM_V1_0 = 10, OFM_V1_1 = 11 } ofm_version;
 
+/* Whether Plug-in Gait's lower body runs beside the OFM (setting "PiG",
+ * --pig): auto = when the trial has its markers and subject values, off =
+ * never (the OFM alone, as before PiG existed), on = always (missing
+ * markers or values are errors), only = PiG without the OFM. */
+typedef enum {
+    OFM_PIG_OFF = 0, OFM_PIG_ON = 1, OFM_PIG_ONLY = 2, OFM_PIG_AUTO = 3
+} ofm_pig_mode;
+/* "auto", "off", "on", "only" (any case; a boolean true/yes/1 is on,
+ * false/no/0 off) -> the mode, else -1. */
+int ofm_pig_mode_parse(const char *s);
+const char *ofm_pig_mode_name(int mode);
+
 /* ---- settings: subject values and options ------------------------------ */
 
 /* Every field may be unset: NaN for numbers, -1 for flags. Sources are merged
@@ -59,6 +71,23 @@ typedef struct ofm_settings {
      * a rigid fit of the cluster's shape to its >= 3 visible markers, see
      * src/model/gapfill.h and docs/robustness.md. */
     int gap_fill;
+    /* Plug-in Gait (src/pig/, docs/model-pig.md): values only it uses */
+    int pig_mode;                    /* PiG: ofm_pig_mode, -1 unset (auto) */
+    double pig_marker_diameter;      /* PiGMarkerDiameter, mm: PiG's own */
+    double ankle_abadd[2];           /* L/RAnkleAbAdd (angle, see below) */
+    double sole_delta[2];            /* L/RSoleDelta, mm (flat-foot static) */
+    int flat_foot[2];                /* L/RFlatFoot (static trial) */
+    double bodymass;                 /* Bodymass, kg (kinetics) */
+    double height;                   /* Height, mm */
+    /* The unit of each stored angle value (L/R ThighRotation,
+     * ShankRotation, TibialTorsion, StaticPlantFlex, StaticRotOff,
+     * AnkleAbAdd): a bit set = degrees, clear = radians. Vicon Nexus
+     * stores them in radians, Workstation and its .mp files in degrees;
+     * a settings file and the command line in the unit docs/settings.md
+     * gives. Set by every reader, carried by ofm_settings_merge; read the
+     * values in radians with ofm_settings_angle_rad(). The OFM itself
+     * reads the fields as before (rotations degrees, offsets radians). */
+    unsigned angle_deg;
 } ofm_settings;
 
 void ofm_settings_init(ofm_settings *s);                 /* all unset */
@@ -112,6 +141,22 @@ const char *ofm_settings_name(size_t i);
 /* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when
  * set, -1 when unset or the name is unknown. */
 int ofm_settings_get(const ofm_settings *s, const char *name, double *out);
+/* An angle value (by PROCESSING name, e.g. "LTibialTorsion") in radians,
+ * whatever unit it came in: 0 and *rad when set, -1 when unset or not such
+ * an angle. */
+int ofm_settings_angle_rad(const ofm_settings *s, const char *name, double *rad);
+/* 1 when that angle value is held in degrees, 0 radians, -1 not such an
+ * angle. */
+int ofm_settings_angle_in_degrees(const ofm_settings *s, const char *name);
+/* Say that the angle value `name` of s is in degrees (1) or radians (0),
+ * for a reader whose file has its own unit (.mp: degrees; .vsk: radians).
+ * -1 when name is not such an angle. */
+int ofm_settings_set_angle_unit(ofm_settings *s, const char *name, int degrees);
+/* 1 when c's stored angle parameters are in degrees (written by Vicon
+ * Workstation: MANUFACTURER:SOFTWARE says so, or a SEG group and no
+ * MANUFACTURER group), 0 for radians (Nexus and the rest). */
+int ofm_c3d_angles_in_degrees(const ofm_c3d *c);
+
 /* The known name closest to a misspelt one, or NULL. */
 const char *ofm_settings_suggest(const char *name);
 

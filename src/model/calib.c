@@ -59,6 +59,7 @@ void ofm_calib_free(ofm_calib *cal)
         return;
     free(cal->points);
     free(cal->values);
+    free(cal->pig);
     free(cal);
 }
 
@@ -96,26 +97,55 @@ int ofm_calib_set_point(ofm_calib *cal, int side, const char *name,
     return OFM_OK;
 }
 
-int ofm_calib_set_value(ofm_calib *cal, const char *name, double value,
-                        ofm_error *err)
+/* Add or replace a named value of a list (cal->values or cal->pig). */
+static int set_named(ofm_calib_value **list, size_t *n, const char *name,
+                     double value, ofm_error *err)
 {
-    if (!cal || !valid_name(name, sizeof cal->values[0].name))
+    if (!valid_name(name, sizeof (*list)[0].name))
         return ofm_error_set(err, OFM_EUSAGE, "calibration: bad value name '%s'",
                              name ? name : "");
-    for (size_t i = 0; i < cal->nvalues; i++)
-        if (eq_nocase(cal->values[i].name, name)) {
-            cal->values[i].value = value;
+    for (size_t i = 0; i < *n; i++)
+        if (eq_nocase((*list)[i].name, name)) {
+            (*list)[i].value = value;
             return OFM_OK;
         }
-    ofm_calib_value *nv = realloc(cal->values, (cal->nvalues + 1) * sizeof *nv);
+    ofm_calib_value *nv = realloc(*list, (*n + 1) * sizeof *nv);
     if (!nv)
         return ofm_error_set(err, OFM_ENOMEM, "calibration: out of memory");
-    cal->values = nv;
-    ofm_calib_value *v = &nv[cal->nvalues++];
+    *list = nv;
+    ofm_calib_value *v = &nv[(*n)++];
     memset(v, 0, sizeof *v);
     memcpy(v->name, name, strlen(name) + 1);
     v->value = value;
     return OFM_OK;
+}
+
+int ofm_calib_set_value(ofm_calib *cal, const char *name, double value,
+                        ofm_error *err)
+{
+    if (!cal)
+        return ofm_error_set(err, OFM_EUSAGE, "calibration: bad value name '%s'",
+                             name ? name : "");
+    return set_named(&cal->values, &cal->nvalues, name, value, err);
+}
+
+int ofm_calib_set_pig(ofm_calib *cal, const char *name, double value,
+                      ofm_error *err)
+{
+    if (!cal)
+        return ofm_error_set(err, OFM_EUSAGE, "calibration: bad value name '%s'",
+                             name ? name : "");
+    return set_named(&cal->pig, &cal->npig, name, value, err);
+}
+
+int ofm_calib_pig_get(const ofm_calib *cal, const char *name, double *out)
+{
+    for (size_t i = 0; cal && name && i < cal->npig; i++)
+        if (eq_nocase(cal->pig[i].name, name)) {
+            *out = cal->pig[i].value;
+            return 0;
+        }
+    return -1;
 }
 
 const ofm_local_point *ofm_calib_point(const ofm_calib *cal, int side,
@@ -220,6 +250,8 @@ int ofm_calib_format(const ofm_calib *cal, char **text, size_t *len, ofm_error *
     write_settings(&b, &cal->settings);
     for (size_t i = 0; i < cal->nvalues; i++)
         tb_printf(&b, "value.%s = %.17g\n", cal->values[i].name, cal->values[i].value);
+    for (size_t i = 0; i < cal->npig; i++)
+        tb_printf(&b, "pig.%s = %.17g\n", cal->pig[i].name, cal->pig[i].value);
     for (size_t i = 0; i < cal->npoints; i++) {
         const ofm_local_point *p = &cal->points[i];
         tb_printf(&b, "point %c %s %s = %.17g %.17g %.17g\n", SIDES[p->side ? 1 : 0],
@@ -368,6 +400,15 @@ static int read_line(ofm_calib *cal, char *key, char *value, ofm_error *err)
                                  "number of mm up to 10 m",
                                  key, value);
         int rc = ofm_calib_set_value(cal, key + 6, v[0], err);
+        if (rc && err)
+            err->code = OFM_EFORMAT;
+        return rc ? OFM_EFORMAT : OFM_OK;
+    }
+    if (strncmp(key, "pig.", 4) == 0) { /* Plug-in Gait's, ofm/pig.h */
+        if (parse_numbers(value, v, 1) != 0 || isinf(v[0]))
+            return ofm_error_set(err, OFM_EFORMAT, "%s: '%s' is not a number",
+                                 key, value);
+        int rc = ofm_calib_set_pig(cal, key + 4, v[0], err);
         if (rc && err)
             err->code = OFM_EFORMAT;
         return rc ? OFM_EFORMAT : OFM_OK;

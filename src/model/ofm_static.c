@@ -51,6 +51,16 @@ void ofm_resolve_settings(ofm_settings *out, const ofm_settings *s)
     }
     if (out->gap_fill < 0)
         out->gap_fill = 0;
+    /* Plug-in Gait's own values are not the OFM's: its calibration (and
+     * so its file and PROCESSING) does not carry them */
+    out->pig_mode = -1;
+    out->pig_marker_diameter = NAN;
+    out->bodymass = out->height = NAN;
+    for (int i = 0; i < 2; i++) {
+        out->ankle_abadd[i] = out->sole_delta[i] = NAN;
+        out->flat_foot[i] = -1;
+    }
+    out->angle_deg = 0;
 }
 
 /* HFplantar of one side in the static trial. */

@@ -51,7 +51,8 @@ double *ofm_outputs_add(ofm_outputs *o, const char *name, ofm_output_kind kind,
     if (!o || !valid_name(name))
         return ofm_error_set(err, OFM_EUSAGE, "outputs: bad channel name '%s'",
                              name ? name : ""), (double *)NULL;
-    if (kind != OFM_OUT_ANGLE && kind != OFM_OUT_SCALAR && kind != OFM_OUT_MARKER)
+    if (kind != OFM_OUT_ANGLE && kind != OFM_OUT_SCALAR && kind != OFM_OUT_MARKER &&
+        kind != OFM_OUT_BONE)
         return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d", name,
                              (int)kind), (double *)NULL;
     if (ofm_outputs_find(o, name))
@@ -218,6 +219,7 @@ static int read_list(const ofm_c3d *c, const char *name, strlist *l)
     return 0;
 }
 
+/* (OFM_OUT_BONE, 4, is in no list, as Vicon writes its bones) */
 static const char *const KIND_LIST[4] = {NULL, "ANGLES", "SCALARS", "MODELED_MARKERS"};
 static const char *const KIND_TYPE[4] = {NULL, "ANGLE", "SCALAR", "MODELED_MARKER"};
 static const char *const KIND_UNITS[4] = {NULL, "ANGLE_UNITS", "SCALAR_UNITS",
@@ -356,7 +358,7 @@ static void channel_sample(const ofm_channel *ch, size_t i, int sk,
 
 static double channel_scale(const ofm_channel *ch, double mm)
 {
-    return ch->kind == OFM_OUT_MARKER ? 1.0 / mm : 1.0;
+    return ch->kind == OFM_OUT_MARKER || ch->kind == OFM_OUT_BONE ? 1.0 / mm : 1.0;
 }
 
 static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *ch,
@@ -398,7 +400,7 @@ static int check_channels(const ofm_outputs *o, ofm_error *err)
 {
     for (size_t i = 0; i < o->nchannels; i++) {
         const ofm_channel *ch = &o->channels[i];
-        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_MARKER)
+        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_BONE)
             return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
                                  ch->name, (int)ch->kind);
     }
@@ -466,7 +468,7 @@ int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
         return ofm_error_set(err, OFM_EUSAGE, "outputs_to_c3d: nothing to store");
     if ((rc = check_channels(o, err)) || (rc = point_units(c, units, &mm, err)))
         return rc;
-    int used[4] = {0, 0, 0, 0};
+    int used[5] = {0, 0, 0, 0, 0};
     for (size_t i = 0; i < o->nchannels; i++)
         used[o->channels[i].kind] = 1;
     for (int k = 1; k <= 3; k++)

@@ -264,6 +264,31 @@ int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
     return OFM_OK;
 }
 
+int ofm_c3d_marker_points(const ofm_c3d *c, const char *source,
+                          const char *const *names, size_t n, long *idx,
+                          double *mm, ofm_error *err)
+{
+    const char *src = source ? source : "C3D";
+    for (size_t i = 0; i < n; i++)
+        idx[i] = -1;
+    if (!c)
+        return ofm_error_set(err, OFM_EUSAGE, "%s: no file", src);
+    int rc = c3d_scale(c, src, mm, err);
+    if (rc)
+        return rc;
+    label_rules rules;
+    label_rules_of(c, &rules);
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *name = marker_name(c, &rules, p);
+        if (!name)
+            continue;
+        for (size_t i = 0; i < n; i++)
+            if (idx[i] < 0 && strcmp(name, names[i]) == 0)
+                idx[i] = (long)p; /* the first of duplicates */
+    }
+    return OFM_OK;
+}
+
 /* ---- a C3D straight into the model's point arrays ------------------------ */
 
 int ofm_pts_load_c3d(ofm_pts *p, const ofm_c3d *c, const char *source,

@@ -18,7 +18,7 @@
 #include <errno.h>
 #include <string.h>
 
-typedef enum { K_NUM, K_FLAG, K_VERSION } kind;
+typedef enum { K_NUM, K_FLAG, K_VERSION, K_PIGMODE } kind;
 
 typedef struct entry {
     const char *name;   /* PROCESSING name, as Vicon spells it */
@@ -27,45 +27,62 @@ typedef struct entry {
     size_t off;         /* offset of the double / int in ofm_settings */
     int vicon;          /* 1 = read from C3D PROCESSING */
     int subject;        /* 1 = a subject value (subject_params:) */
+    /* an angle whose unit depends on the file it came from: 1 + its bit
+     * in ofm_settings.angle_deg (0: not such an angle); text_deg: its unit
+     * in a settings file and on the command line is degrees (else
+     * radians), docs/settings.md */
+    int ang, text_deg;
 } entry;
 
 #define NUM(f, i) (offsetof(ofm_settings, f) + (i) * sizeof(double))
 #define FLG(f, i) (offsetof(ofm_settings, f) + (i) * sizeof(int))
 
 static const entry table[] = {
-    {"MarkerDiameter", NULL, K_NUM, NUM(marker_diameter, 0), 1, 1},
-    {"InterAsisDistance", NULL, K_NUM, NUM(inter_asis_distance, 0), 1, 1},
-    {"LLegLength", NULL, K_NUM, NUM(leg_length, 0), 1, 1},
-    {"RLegLength", NULL, K_NUM, NUM(leg_length, 1), 1, 1},
-    {"LAsisTrocDist", "LAsisTrocanterDistance", K_NUM, NUM(asis_troch_distance, 0), 1, 1},
-    {"RAsisTrocDist", "RAsisTrocanterDistance", K_NUM, NUM(asis_troch_distance, 1), 1, 1},
-    {"LKneeWidth", NULL, K_NUM, NUM(knee_width, 0), 1, 1},
-    {"RKneeWidth", NULL, K_NUM, NUM(knee_width, 1), 1, 1},
-    {"LAnkleWidth", NULL, K_NUM, NUM(ankle_width, 0), 1, 1},
-    {"RAnkleWidth", NULL, K_NUM, NUM(ankle_width, 1), 1, 1},
-    {"LThighRotation", NULL, K_NUM, NUM(thigh_rotation, 0), 1, 1},
-    {"RThighRotation", NULL, K_NUM, NUM(thigh_rotation, 1), 1, 1},
-    {"LShankRotation", NULL, K_NUM, NUM(shank_rotation, 0), 1, 1},
-    {"RShankRotation", NULL, K_NUM, NUM(shank_rotation, 1), 1, 1},
-    {"LTibialTorsion", NULL, K_NUM, NUM(tibial_torsion, 0), 1, 1},
-    {"RTibialTorsion", NULL, K_NUM, NUM(tibial_torsion, 1), 1, 1},
-    {"LStaticPlantFlex", NULL, K_NUM, NUM(static_plantflex, 0), 1, 1},
-    {"RStaticPlantFlex", NULL, K_NUM, NUM(static_plantflex, 1), 1, 1},
-    {"LStaticRotOff", NULL, K_NUM, NUM(static_rotoff, 0), 1, 1},
-    {"RStaticRotOff", NULL, K_NUM, NUM(static_rotoff, 1), 1, 1},
-    {"LXRayOffset", NULL, K_NUM, NUM(xray_offset, 0), 1, 1},
-    {"RXRayOffset", NULL, K_NUM, NUM(xray_offset, 1), 1, 1},
-    {"LHindFootFlat", NULL, K_FLAG, FLG(hindfoot_flat, 0), 1, 0},
-    {"RHindFootFlat", NULL, K_FLAG, FLG(hindfoot_flat, 1), 1, 0},
-    {"LUseFloorFF", NULL, K_FLAG, FLG(use_floor_ff, 0), 1, 0},
-    {"RUseFloorFF", NULL, K_FLAG, FLG(use_floor_ff, 1), 1, 0},
-    {"TravelDirectionX", NULL, K_FLAG, FLG(travel_direction_x, 0), 1, 0},
-    {"version", NULL, K_VERSION, offsetof(ofm_settings, version), 0, 0},
-    {"Replace4", NULL, K_FLAG, FLG(replace4, 0), 0, 0},
-    {"SingleTibia", NULL, K_FLAG, FLG(single_tibia, 0), 0, 0},
-    {"NewHindFootFlat", NULL, K_FLAG, FLG(new_hindfoot_flat, 0), 0, 0},
-    {"NewHallux", NULL, K_FLAG, FLG(new_hallux, 0), 0, 0},
-    {"GapFill", NULL, K_FLAG, FLG(gap_fill, 0), 0, 0},
+    {"MarkerDiameter", NULL, K_NUM, NUM(marker_diameter, 0), 1, 1, 0, 0},
+    {"InterAsisDistance", NULL, K_NUM, NUM(inter_asis_distance, 0), 1, 1, 0, 0},
+    {"LLegLength", NULL, K_NUM, NUM(leg_length, 0), 1, 1, 0, 0},
+    {"RLegLength", NULL, K_NUM, NUM(leg_length, 1), 1, 1, 0, 0},
+    {"LAsisTrocDist", "LAsisTrocanterDistance", K_NUM, NUM(asis_troch_distance, 0), 1, 1, 0, 0},
+    {"RAsisTrocDist", "RAsisTrocanterDistance", K_NUM, NUM(asis_troch_distance, 1), 1, 1, 0, 0},
+    {"LKneeWidth", NULL, K_NUM, NUM(knee_width, 0), 1, 1, 0, 0},
+    {"RKneeWidth", NULL, K_NUM, NUM(knee_width, 1), 1, 1, 0, 0},
+    {"LAnkleWidth", NULL, K_NUM, NUM(ankle_width, 0), 1, 1, 0, 0},
+    {"RAnkleWidth", NULL, K_NUM, NUM(ankle_width, 1), 1, 1, 0, 0},
+    {"LThighRotation", NULL, K_NUM, NUM(thigh_rotation, 0), 1, 1, 1, 1},
+    {"RThighRotation", NULL, K_NUM, NUM(thigh_rotation, 1), 1, 1, 2, 1},
+    {"LShankRotation", NULL, K_NUM, NUM(shank_rotation, 0), 1, 1, 3, 1},
+    {"RShankRotation", NULL, K_NUM, NUM(shank_rotation, 1), 1, 1, 4, 1},
+    {"LTibialTorsion", NULL, K_NUM, NUM(tibial_torsion, 0), 1, 1, 5, 1},
+    {"RTibialTorsion", NULL, K_NUM, NUM(tibial_torsion, 1), 1, 1, 6, 1},
+    {"LStaticPlantFlex", NULL, K_NUM, NUM(static_plantflex, 0), 1, 1, 7, 0},
+    {"RStaticPlantFlex", NULL, K_NUM, NUM(static_plantflex, 1), 1, 1, 8, 0},
+    {"LStaticRotOff", NULL, K_NUM, NUM(static_rotoff, 0), 1, 1, 9, 0},
+    {"RStaticRotOff", NULL, K_NUM, NUM(static_rotoff, 1), 1, 1, 10, 0},
+    {"LXRayOffset", NULL, K_NUM, NUM(xray_offset, 0), 1, 1, 0, 0},
+    {"RXRayOffset", NULL, K_NUM, NUM(xray_offset, 1), 1, 1, 0, 0},
+    {"LHindFootFlat", NULL, K_FLAG, FLG(hindfoot_flat, 0), 1, 0, 0, 0},
+    {"RHindFootFlat", NULL, K_FLAG, FLG(hindfoot_flat, 1), 1, 0, 0, 0},
+    {"LUseFloorFF", NULL, K_FLAG, FLG(use_floor_ff, 0), 1, 0, 0, 0},
+    {"RUseFloorFF", NULL, K_FLAG, FLG(use_floor_ff, 1), 1, 0, 0, 0},
+    {"TravelDirectionX", NULL, K_FLAG, FLG(travel_direction_x, 0), 1, 0, 0, 0},
+    {"version", NULL, K_VERSION, offsetof(ofm_settings, version), 0, 0, 0, 0},
+    {"Replace4", NULL, K_FLAG, FLG(replace4, 0), 0, 0, 0, 0},
+    {"SingleTibia", NULL, K_FLAG, FLG(single_tibia, 0), 0, 0, 0, 0},
+    {"NewHindFootFlat", NULL, K_FLAG, FLG(new_hindfoot_flat, 0), 0, 0, 0, 0},
+    {"NewHallux", NULL, K_FLAG, FLG(new_hallux, 0), 0, 0, 0, 0},
+    {"GapFill", NULL, K_FLAG, FLG(gap_fill, 0), 0, 0, 0, 0},
+    /* Plug-in Gait's own (src/pig/, docs/model-pig.md); the OFM's
+     * calibration does not keep them (ofm_resolve_settings unsets them) */
+    {"PiG", NULL, K_PIGMODE, FLG(pig_mode, 0), 0, 0, 0, 0},
+    {"PiGMarkerDiameter", NULL, K_NUM, NUM(pig_marker_diameter, 0), 1, 1, 0, 0},
+    {"LAnkleAbAdd", NULL, K_NUM, NUM(ankle_abadd, 0), 1, 1, 11, 1},
+    {"RAnkleAbAdd", NULL, K_NUM, NUM(ankle_abadd, 1), 1, 1, 12, 1},
+    {"LSoleDelta", NULL, K_NUM, NUM(sole_delta, 0), 1, 1, 0, 0},
+    {"RSoleDelta", NULL, K_NUM, NUM(sole_delta, 1), 1, 1, 0, 0},
+    {"LFlatFoot", NULL, K_FLAG, FLG(flat_foot, 0), 1, 0, 0, 0},
+    {"RFlatFoot", NULL, K_FLAG, FLG(flat_foot, 1), 1, 0, 0, 0},
+    {"Bodymass", NULL, K_NUM, NUM(bodymass, 0), 1, 1, 0, 0},
+    {"Height", NULL, K_NUM, NUM(height, 0), 1, 1, 0, 0},
 };
 enum { NENTRIES = sizeof table / sizeof table[0] };
 
@@ -150,10 +167,11 @@ void ofm_settings_init(ofm_settings *s)
         const entry *e = &table[i];
         if (e->k == K_NUM)
             *num_of(s, e) = NAN;
-        else if (e->k == K_FLAG)
+        else if (e->k == K_FLAG || e->k == K_PIGMODE)
             *flag_of(s, e) = -1;
     }
     s->version = 0;
+    s->angle_deg = 0;
 }
 
 int ofm_settings_get(const ofm_settings *s, const char *name, double *out)
@@ -181,13 +199,73 @@ int ofm_settings_get(const ofm_settings *s, const char *name, double *out)
         else
             return -1;
         return 0;
+    case K_PIGMODE:
+        if (*flag_of(m, e) < 0)
+            return -1;
+        *out = *flag_of(m, e);
+        return 0;
     }
     return -1;
 }
 
+static void set_unit(ofm_settings *s, const entry *e, int deg)
+{
+    if (!e->ang)
+        return;
+    unsigned bit = 1u << (e->ang - 1);
+    if (deg)
+        s->angle_deg |= bit;
+    else
+        s->angle_deg &= ~bit;
+}
+
+int ofm_settings_angle_rad(const ofm_settings *s, const char *name, double *rad)
+{
+    const entry *e = name ? find_entry(name) : NULL;
+    if (!e || !e->ang || e->k != K_NUM)
+        return -1;
+    double v = *num_of((ofm_settings *)s, e); /* read only */
+    if (isnan(v))
+        return -1;
+    *rad = s->angle_deg & (1u << (e->ang - 1)) ? v * (3.14159265358979323846 / 180.0)
+                                                : v;
+    return 0;
+}
+
+int ofm_settings_angle_in_degrees(const ofm_settings *s, const char *name)
+{
+    const entry *e = name ? find_entry(name) : NULL;
+    if (!e || !e->ang)
+        return -1;
+    return (s->angle_deg & (1u << (e->ang - 1))) != 0;
+}
+
+int ofm_settings_set_angle_unit(ofm_settings *s, const char *name, int degrees)
+{
+    const entry *e = name ? find_entry(name) : NULL;
+    if (!e || !e->ang)
+        return -1;
+    set_unit(s, e, degrees);
+    return 0;
+}
+
+int ofm_c3d_angles_in_degrees(const ofm_c3d *c)
+{
+    char sw[256];
+    if (!c)
+        return 0;
+    if (ofm_c3d_param_string(c, "MANUFACTURER", "SOFTWARE", 0, sw, sizeof sw) == 0) {
+        for (char *p = sw; *p; p++)
+            *p = (char)tolower((unsigned char)*p);
+        return strstr(sw, "workstation") != NULL;
+    }
+    /* Workstation wrote a SEG group and no MANUFACTURER group */
+    return ofm_c3d_find_group(c, "SEG") && !ofm_c3d_find_group(c, "MANUFACTURER");
+}
+
 int ofm_settings_from_c3d(const ofm_c3d *c, ofm_settings *s)
 {
-    int found = 0;
+    int found = 0, deg = ofm_c3d_angles_in_degrees(c);
     for (size_t i = 0; i < NENTRIES; i++) {
         const entry *e = &table[i];
         double v;
@@ -199,10 +277,12 @@ int ofm_settings_from_c3d(const ofm_c3d *c, ofm_settings *s)
             continue;
         if (!isfinite(v))
             continue; /* a NaN in the file says nothing */
-        if (e->k == K_NUM)
+        if (e->k == K_NUM) {
             *num_of(s, e) = v;
-        else
+            set_unit(s, e, deg);
+        } else {
             *flag_of(s, e) = v != 0.0;
+        }
         found++;
     }
     return found;
@@ -214,9 +294,11 @@ void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src)
     for (size_t i = 0; i < NENTRIES; i++) {
         const entry *e = &table[i];
         if (e->k == K_NUM) {
-            if (!isnan(*num_of(from, e)))
+            if (!isnan(*num_of(from, e))) {
                 *num_of(dst, e) = *num_of(from, e);
-        } else if (e->k == K_FLAG) {
+                set_unit(dst, e, ofm_settings_angle_in_degrees(src, e->name) == 1);
+            }
+        } else if (e->k == K_FLAG || e->k == K_PIGMODE) {
             if (*flag_of(from, e) >= 0)
                 *flag_of(dst, e) = *flag_of(from, e);
         } else if (src->version != 0) {
@@ -259,6 +341,24 @@ static int parse_flag(const char *v, int *out)
     return -1;
 }
 
+static const char *const PIG_MODES[4] = {"off", "on", "only", "auto"};
+
+int ofm_pig_mode_parse(const char *v)
+{
+    int b;
+    for (int i = 0; v && i < 4; i++)
+        if (eq_nocase(v, PIG_MODES[i]))
+            return i;
+    if (v && parse_flag(v, &b) == 0)
+        return b ? OFM_PIG_ON : OFM_PIG_OFF;
+    return -1;
+}
+
+const char *ofm_pig_mode_name(int mode)
+{
+    return mode >= 0 && mode < 4 ? PIG_MODES[mode] : "auto";
+}
+
 static int parse_version(const char *v, ofm_version *out)
 {
     if (*v == 'v' || *v == 'V')
@@ -283,7 +383,7 @@ static int set_entry(ofm_settings *s, const entry *e, const char *value,
         /* "unset": the next source down the precedence chain decides */
         if (e->k == K_NUM)
             *num_of(s, e) = NAN;
-        else if (e->k == K_FLAG)
+        else if (e->k == K_FLAG || e->k == K_PIGMODE)
             *flag_of(s, e) = -1;
         else
             s->version = 0;
@@ -294,7 +394,16 @@ static int set_entry(ofm_settings *s, const entry *e, const char *value,
         if (parse_number(value, num_of(s, e)) != 0)
             return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not a number",
                                  e->name, value);
+        set_unit(s, e, e->text_deg);
         return OFM_OK;
+    case K_PIGMODE: {
+        int m = ofm_pig_mode_parse(value);
+        if (m < 0)
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "PiG: '%s' is not on, off, only or auto", value);
+        *flag_of(s, e) = m;
+        return OFM_OK;
+    }
     case K_FLAG:
         if (parse_flag(value, flag_of(s, e)) != 0)
             return ofm_error_set(err, OFM_EUSAGE,
@@ -372,7 +481,6 @@ typedef struct load_ctx {
 /* Names openOFM's settings files, and Vicon's subject values, carry that
  * the foot model does not use: accepted with a note, not rejected. */
 static const char *const NOT_USED[] = {
-    "Bodymass", "Height", "LSoleDelta", "RSoleDelta", "LAnkleAbAdd", "RAnkleAbAdd",
     "HeadOffset", "ShoulderOffset", "LShoulderOffset", "RShoulderOffset",
     "LElbowWidth", "RElbowWidth", "LWristWidth", "RWristWidth", "LHandThickness",
     "RHandThickness"};

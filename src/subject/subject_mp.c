@@ -163,6 +163,8 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
                 if (ofm_settings_set(&s, key, val, &e2) != 0)
                     return ofm_error_set(err, OFM_EFORMAT, "%s:%d: %s", name, line,
                                          e2.msg);
+                /* a subject file's angles are degrees (Workstation's unit) */
+                (void)ofm_settings_set_angle_unit(&s, key, 1);
             }
         }
         /* the rest of the line: blanks or a comment */

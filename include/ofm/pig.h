@@ -1,0 +1,167 @@
+/*
+ * pig.h — Vicon's Plug-in Gait lower body (src/pig/): subject values, the
+ * static calibration, and the pelvis, hip, knee, ankle and foot-progression
+ * angles and the segment "bones" of a static or walking trial, in Vicon's
+ * names, units and signs (docs/model-pig.md).
+ *
+ * A model of its own beside the Oxford Foot Model: it reads the trial's
+ * markers (ofm_trial, ofm/model.h) and its own values, and its outputs are
+ * an ofm_outputs of its own. The OFM keeps its own Plug-in-Gait-like joint
+ * centres (BodyBuilder's), which this does not change.
+ *
+ * Owns: the ofm_outputs and ofm_pig_stream it returns (freed by
+ * ofm_outputs_free / ofm_pig_stream_close); everything else is caller
+ * storage.
+ *
+ * Conventions: lengths in mm, stored angles (torsion, rotations, AnkleAbAdd,
+ * static offsets) in radians in every struct here; output angles in degrees.
+ * Side index 0 = left, 1 = right.
+ */
+#ifndef OFM_PIG_H
+#define OFM_PIG_H
+
+#include <stddef.h>
+
+#include "ofm/c3d.h"
+#include "ofm/error.h"
+#include "ofm/model.h"
+#include "ofm/settings.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Where Plug-in Gait's marker diameter came from (the first that holds):
+ * Vicon does not store the diameter its pipeline used, so it is a setting
+ * of its own, not the OFM's MarkerDiameter (docs/model-pig.md). */
+typedef enum {
+    OFM_PIG_MD_SETTING = 1,    /* PiGMarkerDiameter: --pig-marker-diameter,
+                                  --set, a settings or subject file */
+    OFM_PIG_MD_PROCESSING_PIG, /* PROCESSING:PiGMarkerDiameter (openofm's) */
+    OFM_PIG_MD_SEG,            /* SEG:MARKER_DIAMETER (Vicon Workstation) */
+    OFM_PIG_MD_PROCESSING,     /* PROCESSING:MarkerDiameter */
+    OFM_PIG_MD_DEFAULT         /* 14 mm, Plug-in Gait's default */
+} ofm_pig_md_from;
+
+/* One line naming a diameter source: "PROCESSING:MarkerDiameter". */
+const char *ofm_pig_md_from_name(int from);
+
+/* The subject values Plug-in Gait runs with, resolved. */
+typedef struct ofm_pig_values {
+    double marker_diameter;      /* mm */
+    int marker_diameter_from;    /* ofm_pig_md_from */
+    double inter_asis;           /* mm; 0 = from the static (mean LASI to
+                                    mean RASI) or the trial */
+    double leg_length[2];        /* mm */
+    double knee_width[2];        /* mm */
+    double ankle_width[2];       /* mm */
+    double asis_troc[2];         /* mm; 0 = 0.1288 LegLength - 48.56 */
+    double tibial_torsion[2];    /* rad */
+    double thigh_rotation[2];    /* rad */
+    double shank_rotation[2];    /* rad */
+    double ankle_abadd[2];       /* rad */
+    double static_plantflex[2];  /* rad */
+    double static_rotoff[2];     /* rad */
+    double sole_delta[2];        /* mm, flat-foot static only */
+    int flat_foot[2];            /* 0/1, static only */
+    double bodymass;             /* kg, NaN unset (kinetics only) */
+    double height;               /* mm, NaN unset */
+    /* which legs have values (LegLength, KneeWidth, AnkleWidth) */
+    int side_values[2];
+} ofm_pig_values;
+
+/* The values for trial c (may be NULL) with the caller's settings `over`
+ * (may be NULL: subject file < settings files < flags) over c's PROCESSING
+ * (in the unit c's software stores angles in: radians for Nexus, degrees
+ * for Workstation). The marker diameter: over's PiGMarkerDiameter, else
+ * c's PROCESSING:PiGMarkerDiameter, SEG:MARKER_DIAMETER,
+ * PROCESSING:MarkerDiameter, else 14 mm. A leg's values are required only
+ * for the legs `need` names (bit 0 left, bit 1 right); missing ones are an
+ * OFM_EMODEL error naming the value and where it was looked for (source:
+ * c's name). Absent angles and offsets are 0. */
+int ofm_pig_values_resolve(const ofm_c3d *c, const char *source,
+                           const ofm_settings *over, unsigned need,
+                           ofm_pig_values *v, ofm_error *err);
+
+/* Apply the set fields of over (may be NULL) to v: the command line's
+ * values over a calibration's. */
+void ofm_pig_values_override(ofm_pig_values *v, const ofm_settings *over);
+
+/* The legs a trial's marker labels allow: bit 0 left, bit 1 right (THI,
+ * KNE, TIB, ANK and TOE present), and *pelvis 1 when the pelvis markers
+ * are there (LASI, RASI and SACR or LPSI + RPSI). */
+unsigned ofm_pig_trial_legs(const ofm_trial *t, int *pelvis);
+
+/* ---- static calibration ---------------------------------------------- */
+
+typedef struct ofm_pig_calib {
+    ofm_pig_values v;            /* as used: inter_asis and asis_troc
+                                    filled in, the static offsets computed */
+    int inter_asis_derived;      /* 1: from the static trial's markers */
+    int asis_troc_derived[2];    /* 1: from the regression */
+    int side_present[2];         /* the static offsets of that foot were
+                                    computed (else left as given) */
+    size_t nframes;              /* static frames the offsets averaged */
+} ofm_pig_calib;
+
+/* Calibrate on a static trial: InterAsisDistance when 0, the
+ * AsisTrocanterDistance regression when 0, and per foot StaticPlantFlex
+ * and StaticRotOff as Vicon computes them (the mean over every valid frame
+ * of the corrected foot's angles in the uncorrected foot). OFM_EMODEL when
+ * the pelvis or both legs cannot be built in any frame. */
+int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
+                      ofm_pig_calib *out, ofm_error *err);
+
+/* Store cal in / read it from an OFM calibration's Plug-in Gait values
+ * (ofm_calib.pig, written as `pig.NAME = value`, docs/calibration-file.md).
+ * ofm_pig_calib_get returns 0, or -1 when cal holds none. */
+int ofm_pig_calib_put(const ofm_pig_calib *pc, ofm_calib *cal, ofm_error *err);
+int ofm_pig_calib_get(const ofm_calib *cal, ofm_pig_calib *pc);
+
+/* Write the values to c's PROCESSING group by Vicon's names (L/RStaticPlantFlex,
+ * InterAsisDistance, L/RAsisTrocanterDistance, ...; angles in the unit c's
+ * software uses), and PiGMarkerDiameter / PiGMarkerDiameterFrom, so that
+ * the file says which diameter PiG used and where it came from. */
+int ofm_pig_values_to_c3d(const ofm_pig_values *v, ofm_c3d *c, ofm_error *err);
+
+/* ---- outputs ----------------------------------------------------------- */
+
+/* The channels (docs/model-pig.md, docs/outputs.md), Vicon's names:
+ *   angles (deg): L/RPelvisAngles, L/RHipAngles, L/RKneeAngles,
+ *     L/RAnkleAngles, L/RFootProgressAngles, L/RAbsAnkleAngle (x only)
+ *   bones (mm, points in no type group, as Vicon writes them): PELO PELA
+ *     PELL PELP, and per side FEO FEA FEL FEP, TIO TIA TIL TIP, FOO FOA FOL
+ *     FOP, TOO TOA TOL TOP (LFEO = KJC, LFEP = HJC, LTIO = AJC ...).
+ * A channel is made when the trial has the markers it needs; its samples
+ * are invalid (NaN) exactly in the frames where one of them is missing. */
+
+/* Plug-in Gait on a whole walking trial (static offsets from v), or on a
+ * static trial (static_trial 1: the corrected foot from the heel, as
+ * Vicon's static pipeline). OFM_EMODEL when no output can be made. */
+int ofm_pig_process(const ofm_trial *t, const ofm_pig_values *v,
+                    int static_trial, ofm_outputs **out, ofm_error *err);
+
+/* The same in blocks (long trials): a first pass over the trial's pelvis
+ * markers (the progression frame, SACR), then each call gives frames
+ * [f0, f0 + n) (in order, any block sizes), bitwise what ofm_pig_process
+ * gives for those frames. c must outlive the stream; source names it. */
+typedef struct ofm_pig_stream ofm_pig_stream;
+int ofm_pig_stream_open_c3d(const ofm_c3d *c, const char *source,
+                            const ofm_pig_values *v, int static_trial,
+                            ofm_pig_stream **out, ofm_error *err);
+/* The outputs of frames [f0, f0 + n), owned by the stream and valid until
+ * the next call. */
+int ofm_pig_stream_block(ofm_pig_stream *s, size_t f0, size_t n,
+                         const ofm_outputs **block, ofm_error *err);
+/* "travel" or "facing" (Vicon's progression rule that decided the lab
+ * frame) and the lab x axis as a signed axis ("+X", "-Y"), or "" when none. */
+const char *ofm_pig_stream_progression(const ofm_pig_stream *s);
+void ofm_pig_stream_close(ofm_pig_stream *s);
+
+/* "PiG marker diameter 14 mm (default: ...)" for messages. */
+void ofm_pig_describe(const ofm_pig_values *v, char *buf, size_t size);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,472 @@
+/*
+ * pig_run.c — Plug-in Gait on a trial: the static calibration, the whole
+ * trial at once and the same in blocks (ofm/pig.h).
+ *
+ * A trial is read block by block from an ofm_trial or straight from a
+ * C3D's samples (only the 17 markers PiG reads). Whole-trial quantities
+ * are gathered first, in frame order, so that every block size gives the
+ * same bits: the progression frame and whether SACR is used (from the
+ * pelvis markers), the InterAsisDistance when it must be derived, and each
+ * foot's bone length.
+ */
+#include "pig/pig_priv.h"
+
+#include "util/detmath.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- where the markers come from ----------------------------------------- */
+
+typedef struct pig_src {
+    const ofm_trial *t;          /* a trial, or */
+    const ofm_c3d *c;            /* a C3D file's samples */
+    long idx[PIG_NMARKERS];      /* c's point of each marker, -1 absent */
+    double mm;                   /* mm per c's POINT:UNITS unit */
+    const double *tm[PIG_NMARKERS]; /* t's trajectories (NULL absent) */
+    size_t nframes;
+    double *buf[PIG_NMARKERS];   /* a block of c's samples, owned */
+    size_t cap;                  /* frames buf holds */
+} pig_src;
+
+static int src_trial(pig_src *s, const ofm_trial *t)
+{
+    memset(s, 0, sizeof *s);
+    s->t = t;
+    s->nframes = t->nframes;
+    for (int k = 0; k < PIG_NMARKERS; k++)
+        s->tm[k] = ofm_trial_marker(t, pig_marker_name(k));
+    return OFM_OK;
+}
+
+static int src_c3d(pig_src *s, const ofm_c3d *c, const char *source, ofm_error *err)
+{
+    const char *names[PIG_NMARKERS];
+    memset(s, 0, sizeof *s);
+    s->c = c;
+    s->nframes = c->nframes;
+    for (int k = 0; k < PIG_NMARKERS; k++)
+        names[k] = pig_marker_name(k);
+    return ofm_c3d_marker_points(c, source, names, PIG_NMARKERS, s->idx, &s->mm, err);
+}
+
+static void src_free(pig_src *s)
+{
+    for (int k = 0; k < PIG_NMARKERS; k++)
+        free(s->buf[k]);
+    memset(s->buf, 0, sizeof s->buf);
+    s->cap = 0;
+}
+
+static void src_present(const pig_src *s, int present[PIG_NMARKERS])
+{
+    for (int k = 0; k < PIG_NMARKERS; k++)
+        present[k] = s->t ? s->tm[k] != NULL : s->idx[k] >= 0;
+}
+
+/* Marker arrays of frames [f0, f0 + n): arr[k] + 3 i is frame f0 + i of
+ * marker k, or arr[k] NULL when absent. */
+static int src_block(pig_src *s, size_t f0, size_t n, const double *arr[PIG_NMARKERS],
+                     ofm_error *err)
+{
+    if (s->t) {
+        for (int k = 0; k < PIG_NMARKERS; k++)
+            arr[k] = s->tm[k] ? s->tm[k] + 3 * f0 : NULL;
+        return OFM_OK;
+    }
+    if (n > s->cap) {
+        for (int k = 0; k < PIG_NMARKERS; k++) {
+            free(s->buf[k]);
+            s->buf[k] = NULL;
+            if (s->idx[k] >= 0 && !(s->buf[k] = malloc(n * 3 * sizeof(double))))
+                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        }
+        s->cap = n;
+    }
+    const ofm_c3d *c = s->c;
+    for (int k = 0; k < PIG_NMARKERS; k++) {
+        arr[k] = s->idx[k] >= 0 ? s->buf[k] : NULL;
+        if (s->idx[k] < 0)
+            continue;
+        double *m = s->buf[k];
+        size_t p = (size_t)s->idx[k];
+        for (size_t i = 0; i < n; i++, m += 3) {
+            const float *q = ofm_c3d_sample(c, f0 + i, p);
+            if (!ofm_c3d_sample_valid(q)) {
+                m[0] = m[1] = m[2] = NAN;
+                continue;
+            }
+            m[0] = q[0] * s->mm;
+            m[1] = q[1] * s->mm;
+            m[2] = q[2] * s->mm;
+        }
+    }
+    return OFM_OK;
+}
+
+static void frame_in(const double *const arr[PIG_NMARKERS], size_t i, pig_frame_in *in)
+{
+    for (int k = 0; k < PIG_NMARKERS; k++)
+        in->m[k] = arr[k] ? arr[k] + 3 * i : NULL;
+}
+
+void pig_present_in_trial(const ofm_trial *t, int present[PIG_NMARKERS])
+{
+    for (int k = 0; k < PIG_NMARKERS; k++)
+        present[k] = ofm_trial_marker(t, pig_marker_name(k)) != NULL;
+}
+
+void pig_frame_in_trial(const ofm_trial *t, size_t i, pig_frame_in *in)
+{
+    for (int k = 0; k < PIG_NMARKERS; k++) {
+        const double *m = ofm_trial_marker(t, pig_marker_name(k));
+        in->m[k] = m ? m + 3 * i : NULL;
+    }
+}
+
+unsigned ofm_pig_trial_legs(const ofm_trial *t, int *pelvis)
+{
+    int present[PIG_NMARKERS];
+    pig_outset os;
+    pig_present_in_trial(t, present);
+    pig_outset_make(&os, present, 1, 0);
+    if (pelvis)
+        *pelvis = os.pelvis;
+    return (os.foot[0] ? 1u : 0u) | (os.foot[1] ? 2u : 0u);
+}
+
+/* ---- whole-trial quantities ---------------------------------------------- */
+
+enum { PASS_BLOCK = 1024 };
+
+typedef struct pig_whole {
+    pig_prog_acc prog;
+    double iad_sum;              /* sum of |LASI - RASI| */
+    size_t iad_n;
+    double lasi[3], rasi[3];     /* sums over frames with both (static IAD) */
+    double heel_toe[2];          /* sum of |HEE - TOE| per side */
+    size_t nheel_toe[2];
+} pig_whole;
+
+/* The first pass: the pelvis markers of every frame, in order. */
+static int first_pass(pig_src *s, pig_whole *w, ofm_error *err)
+{
+    memset(w, 0, sizeof *w);
+    pig_prog_init(&w->prog, s->nframes);
+    for (size_t f0 = 0; f0 < s->nframes; f0 += PASS_BLOCK) {
+        size_t n = s->nframes - f0 < PASS_BLOCK ? s->nframes - f0 : PASS_BLOCK;
+        const double *arr[PIG_NMARKERS];
+        int rc = src_block(s, f0, n, arr, err);
+        if (rc)
+            return rc;
+        for (size_t i = 0; i < n; i++) {
+            pig_frame_in in;
+            frame_in(arr, i, &in);
+            pig_prog_add(&w->prog, f0 + i, &in);
+            const double *la = in.m[PIG_LASI], *ra = in.m[PIG_RASI];
+            if (la && ra && !v3_isnan(la) && !v3_isnan(ra)) {
+                w->iad_sum += v3_dist(la, ra);
+                w->iad_n++;
+                v3_add(w->lasi, w->lasi, la);
+                v3_add(w->rasi, w->rasi, ra);
+            }
+            for (int sd = 0; sd < 2; sd++) {
+                const double *h = in.m[PIG_LEG(sd) + PIG_HEE], *t = in.m[PIG_LEG(sd) + PIG_TOE];
+                if (h && t && !v3_isnan(h) && !v3_isnan(t)) {
+                    w->heel_toe[sd] += v3_dist(h, t);
+                    w->nheel_toe[sd]++;
+                }
+            }
+        }
+    }
+    return OFM_OK;
+}
+
+/* InterAsisDistance as used: v's, else derived from the trial (a static:
+ * the distance of the mean LASI and the mean RASI, Vicon's; a walking
+ * trial: the mean of the frames' distances). 0 when it cannot be. */
+static double inter_asis(const ofm_pig_values *v, const pig_whole *w, int static_trial)
+{
+    if (v->inter_asis > 0)
+        return v->inter_asis;
+    if (!w->iad_n)
+        return 0;
+    if (static_trial) {
+        double a[3], b[3];
+        v3_scale(a, w->lasi, 1.0 / (double)w->iad_n);
+        v3_scale(b, w->rasi, 1.0 / (double)w->iad_n);
+        return v3_dist(a, b);
+    }
+    return w->iad_sum / (double)w->iad_n;
+}
+
+/* ---- the stream ------------------------------------------------------------ */
+
+struct ofm_pig_stream {
+    pig_src src;
+    double rate;
+    long first_frame;
+    int static_trial;
+    ofm_pig_values v;
+    pig_params pp;
+    pig_outset os;
+    geom_frame lab;
+    char prog[48];
+    pig_block blk;
+    size_t blkcap;               /* frames blk.f holds */
+    ofm_outputs *out;
+};
+
+void ofm_pig_stream_close(ofm_pig_stream *st)
+{
+    if (!st)
+        return;
+    src_free(&st->src);
+    pig_block_free(&st->blk);
+    ofm_outputs_free(st->out);
+    free(st);
+}
+
+/* The segments of frames [f0, f0 + n) into st->blk; arr receives the
+ * block's markers. */
+static int compute(ofm_pig_stream *st, size_t f0, size_t n,
+                   const double *arr[PIG_NMARKERS], ofm_error *err)
+{
+    int rc = src_block(&st->src, f0, n, arr, err);
+    if (rc)
+        return rc;
+    if (n > st->blkcap || !st->blk.f) {
+        pig_block_free(&st->blk);
+        st->blkcap = 0;
+        if (pig_block_init(&st->blk, n) != 0)
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        st->blkcap = n;
+    }
+    st->blk.n = n;
+    for (size_t i = 0; i < n; i++) {
+        pig_frame_in in;
+        frame_in(arr, i, &in);
+        pig_frame_compute(&st->pp, &in, st->static_trial, &st->blk.f[i]);
+    }
+    return OFM_OK;
+}
+
+/* The foot bone's length, constant over a trial as Vicon's: the mean
+ * |HEE - TOE| of the trial less the marker radius (NaN without a heel). */
+static void foot_lengths(pig_outset *os, const pig_whole *w, double radius)
+{
+    for (int s = 0; s < 2; s++)
+        os->foot_len[s] = w->nheel_toe[s]
+                              ? w->heel_toe[s] / (double)w->nheel_toe[s] - radius
+                              : NAN;
+}
+
+static int stream_open(pig_src *src, double rate, long first_frame,
+                       const ofm_pig_values *v, int static_trial,
+                       ofm_pig_stream **out, ofm_error *err)
+{
+    *out = NULL;
+    ofm_pig_stream *st = calloc(1, sizeof *st);
+    if (!st) {
+        src_free(src);
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    }
+    st->src = *src;
+    st->rate = rate;
+    st->first_frame = first_frame;
+    st->static_trial = static_trial;
+    st->v = *v;
+    pig_whole w;
+    int rc = first_pass(&st->src, &w, err);
+    if (rc) {
+        ofm_pig_stream_close(st);
+        return rc;
+    }
+    const char *how = NULL;
+    int have_lab = pig_progression(&w.prog, &st->lab, &how) == 0;
+    if (have_lab)
+        snprintf(st->prog, sizeof st->prog, "%s, lab x = %c%c", how,
+                 st->lab.ax[0][0] + st->lab.ax[0][1] > 0 ? '+' : '-',
+                 st->lab.ax[0][0] != 0 ? 'X' : 'Y');
+    int present[PIG_NMARKERS];
+    src_present(&st->src, present);
+    double iad = inter_asis(v, &w, static_trial);
+    pig_params_make(&st->pp, v, iad, pig_prog_use_sacr(&w.prog));
+    if (pig_outset_make(&st->os, present, have_lab, static_trial) != 0) {
+        ofm_pig_stream_close(st);
+        return ofm_error_set(err, OFM_EMODEL,
+                             "Plug-in Gait: the trial lacks the pelvis markers "
+                             "(LASI, RASI and SACR or LPSI and RPSI)");
+    }
+    if (!(iad > 0)) {
+        ofm_pig_stream_close(st);
+        return ofm_error_set(err, OFM_EMODEL,
+                             "Plug-in Gait: InterAsisDistance is 0 and LASI and "
+                             "RASI are never both visible to measure it");
+    }
+    /* a leg without its values gives no outputs */
+    for (int s = 0; s < 2; s++)
+        if (!v->side_values[s])
+            st->os.leg[s] = st->os.tibia[s] = st->os.foot[s] = 0;
+    foot_lengths(&st->os, &w, st->pp.radius);
+    *out = st;
+    return OFM_OK;
+}
+
+int ofm_pig_stream_open_c3d(const ofm_c3d *c, const char *source,
+                            const ofm_pig_values *v, int static_trial,
+                            ofm_pig_stream **out, ofm_error *err)
+{
+    pig_src src;
+    if (!out)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_stream_open_c3d: no output");
+    *out = NULL;
+    if (!c || !v)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_stream_open_c3d: no file");
+    int rc = src_c3d(&src, c, source, err);
+    if (rc)
+        return rc;
+    return stream_open(&src, c->point_rate, c->first_frame, v, static_trial, out, err);
+}
+
+int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
+                         const ofm_outputs **block, ofm_error *err)
+{
+    if (!block)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_stream_block: no output");
+    *block = NULL;
+    if (!st || f0 > st->src.nframes || n > st->src.nframes - f0)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "Plug-in Gait: frames %zu..%zu are not in the trial",
+                             f0, f0 + n);
+    const double *arr[PIG_NMARKERS];
+    int rc = compute(st, f0, n, arr, err);
+    if (rc)
+        return rc;
+    ofm_outputs_free(st->out);
+    st->out = ofm_outputs_new(n, st->rate, st->first_frame + (long)f0, OFM_V1_0);
+    if (!st->out)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    if ((rc = pig_outputs_declare(&st->os, st->out, err)))
+        return rc;
+    pig_outputs_fill(&st->os, &st->pp, &st->lab, &st->blk, st->out);
+    *block = st->out;
+    return OFM_OK;
+}
+
+const char *ofm_pig_stream_progression(const ofm_pig_stream *st)
+{
+    return st ? st->prog : "";
+}
+
+int ofm_pig_process(const ofm_trial *t, const ofm_pig_values *v, int static_trial,
+                    ofm_outputs **out, ofm_error *err)
+{
+    if (!out)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_process: no output");
+    *out = NULL;
+    if (!t || !v)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_process: no trial");
+    if (t->nframes == 0)
+        return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the trial has no frames");
+    pig_src src;
+    src_trial(&src, t);
+    ofm_pig_stream *st = NULL;
+    const ofm_outputs *o = NULL;
+    int rc = stream_open(&src, t->rate, t->first_frame, v, static_trial, &st, err);
+    if (rc == OFM_OK)
+        rc = ofm_pig_stream_block(st, 0, t->nframes, &o, err);
+    if (rc == OFM_OK) {
+        *out = st->out;
+        st->out = NULL;
+    }
+    ofm_pig_stream_close(st);
+    return rc;
+}
+
+/* ---- static calibration ---------------------------------------------------- */
+
+/* atan(y / x), by quadrant-safe steps. */
+static double atan_ratio(double y, double x)
+{
+    return x >= 0 ? dm_atan2(y, x) : dm_atan2(-y, -x);
+}
+
+int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
+                      ofm_pig_calib *out, ofm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (!stat || !v)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_calibrate: no trial");
+    if (stat->nframes == 0)
+        return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the static trial has no frames");
+    out->v = *v;
+    pig_src src;
+    src_trial(&src, stat);
+    pig_whole w;
+    int rc = first_pass(&src, &w, err);
+    if (rc)
+        return rc;
+    int present[PIG_NMARKERS];
+    pig_outset os;
+    src_present(&src, present);
+    if (pig_outset_make(&os, present, 1, 1) != 0)
+        return ofm_error_set(err, OFM_EMODEL,
+                             "Plug-in Gait: the static trial lacks the pelvis "
+                             "markers (LASI, RASI and SACR or LPSI and RPSI)");
+    double iad = inter_asis(v, &w, 1);
+    if (!(iad > 0))
+        return ofm_error_set(err, OFM_EMODEL,
+                             "Plug-in Gait: InterAsisDistance is 0 and LASI and "
+                             "RASI are never both visible in the static trial");
+    out->inter_asis_derived = !(v->inter_asis > 0);
+    out->v.inter_asis = iad;
+    for (int s = 0; s < 2; s++) {
+        out->asis_troc_derived[s] = v->asis_troc[s] == 0;
+        out->v.asis_troc[s] = pig_asis_troc(v, s);
+    }
+    pig_params pp;
+    pig_params_make(&pp, v, iad, pig_prog_use_sacr(&w.prog));
+    double alpha[2] = {0, 0}, beta[2] = {0, 0};
+    size_t cnt[2] = {0, 0};
+    const double *arr[PIG_NMARKERS];
+    src_block(&src, 0, stat->nframes, arr, err);
+    for (size_t i = 0; i < stat->nframes; i++) {
+        pig_frame_in in;
+        pig_frame_out f;
+        frame_in(arr, i, &in);
+        pig_frame_compute(&pp, &in, 1, &f);
+        for (int s = 0; s < 2; s++) {
+            if (!os.foot[s] || !v->side_values[s] || isnan(f.foot[s].ax[0][0]) ||
+                isnan(f.foot_unc[s].ax[0][0]))
+                continue;
+            /* the corrected foot's z in the uncorrected foot */
+            const double *zc = f.foot[s].ax[2];
+            double px = v3_dot(zc, f.foot_unc[s].ax[0]);
+            double py = v3_dot(zc, f.foot_unc[s].ax[1]);
+            double pz = v3_dot(zc, f.foot_unc[s].ax[2]);
+            alpha[s] += dm_atan2(py, sqrt(px * px + pz * pz));
+            beta[s] += atan_ratio(-px, pz);
+            cnt[s]++;
+        }
+    }
+    for (int s = 0; s < 2; s++) {
+        if (!cnt[s])
+            continue;
+        out->side_present[s] = 1;
+        out->v.static_plantflex[s] = beta[s] / (double)cnt[s];
+        double a = alpha[s] / (double)cnt[s];
+        out->v.static_rotoff[s] = s == 0 ? a : -a;
+        if (cnt[s] > out->nframes)
+            out->nframes = cnt[s];
+    }
+    if (!out->side_present[0] && !out->side_present[1])
+        return ofm_error_set(err, OFM_EMODEL,
+                             "Plug-in Gait: no frame of the static trial gives a "
+                             "foot (the pelvis, THI, KNE, TIB, ANK, HEE and TOE "
+                             "of one leg, and its LegLength, KneeWidth and "
+                             "AnkleWidth)");
+    return OFM_OK;
+}

@@ -1,0 +1,454 @@
+/*
+ * test_pig_vicon.c — Plug-in Gait's lower body against Vicon's own outputs
+ * (shared data): the Default subject's static and walking trials (14 mm
+ * markers, calibrated on static.c3d), and the Vicon-processed walks of
+ * ../shared/data/events/ that carry Plug-in Gait's outputs, each run from
+ * the values stored in the trial (as Nexus reprocesses a trial).
+ *
+ * Prints a table, one line per trial: the worst |error| of every angle
+ * component (deg), the worst joint-centre error (mm: HJC = Vicon's xFEP,
+ * KJC = xFEO, AJC = xTIO, and PELO), the worst error of the other bones
+ * (the foot's by its axes only, its origin rule being unknown), and the
+ * frames whose validity differs. Asserts each near the level reached, with
+ * the margin stated at the limits below. The other BTKData_PiG_* trials
+ * are printed, not asserted (docs/model-pig.md explains their floors).
+ */
+#include "testutil.h"
+
+#include "ofm/c3d.h"
+#include "ofm/model.h"
+#include "ofm/pig.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Limits, near what is reached (the worst over the 16 asserted trials,
+ * docs/model-pig.md) with the margin stated:
+ *   angles but AbsAnkleAngle: reached 2.0e-5 deg, limit 6e-5 (x3);
+ *   AbsAnkleAngle: reached 8.9e-5 deg (Vicon's own is noisier: 1e-5 deg
+ *     rms against every model variant tried), limit the target, 1e-4;
+ *   joint centres, other bones and the foot bones' points: reached
+ *     8.3e-4 mm, limit 1e-3 (x1.2); 3e-3 where Vicon's own bones disagree
+ *     by more than 1e-3 mm (gaitalytics_test_small: 2.6e-3; reached 2.7e-3);
+ *   foot bone axes: reached 4.0e-4 deg (float storage), limit 1e-3;
+ *   validity: exact; static offsets: reached 1.6e-9 rad, limit 1e-8. */
+#define LIM_ANGLE 6e-5
+#define LIM_ABSANKLE 1e-4
+#define LIM_JC 1e-3
+#define LIM_JC_VICON 3e-3
+#define LIM_AXIS 1e-3
+
+typedef struct result {
+    double angle;          /* worst angle error, deg */
+    char angle_ch[40];
+    double jc;             /* worst joint centre error, mm */
+    char jc_ch[40];
+    double bone;           /* worst other bone point, mm */
+    char bone_ch[40];
+    double axis;           /* worst foot/toe bone axis direction, deg */
+    double footpos;        /* worst foot/toe bone point, mm (not asserted) */
+    double abs_ankle;      /* worst AbsAnkleAngle error, deg */
+    double vicon_jc;       /* Vicon's own KJC disagreement: xFEO against
+                              xTIP + KneeWidth/5 along the tibia, mm */
+    size_t mismatch;       /* samples whose validity differs */
+    char mismatch_ch[40];
+    size_t channels, frames;
+} result;
+
+static long find_label1(const ofm_c3d *c, const char *name)
+{
+    size_t n = strlen(name);
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *l = c->point_labels[p];
+        size_t m = strlen(l);
+        if (m == n && strcmp(l, name) == 0)
+            return (long)p;
+        if (m > n && l[m - n - 1] == ':' && strcmp(l + m - n, name) == 0)
+            return (long)p;
+    }
+    return -1;
+}
+
+/* Vicon's channel of our name, with a subject prefix or (some Nexus 1.x
+ * files) a "V" after the name. */
+static long find_label(const ofm_c3d *c, const char *name)
+{
+    long p = find_label1(c, name);
+    char v[48];
+    snprintf(v, sizeof v, "%sV", name);
+    return p >= 0 ? p : find_label1(c, v);
+}
+
+/* Vicon's sample of channel p in frame f (C3D frame index), mm or deg;
+ * 0 when invalid. */
+static int ref_sample(const ofm_c3d *c, long p, long f, double mm, double out[3])
+{
+    if (p < 0 || f < 0 || (size_t)f >= c->nframes)
+        return 0;
+    const float *s = ofm_c3d_sample(c, (size_t)f, (size_t)p);
+    if (!ofm_c3d_sample_valid(s))
+        return 0;
+    for (int k = 0; k < 3; k++)
+        out[k] = s[k] * mm;
+    return 1;
+}
+
+static int is_jc(const char *name)
+{
+    size_t n = strlen(name);
+    return strcmp(name, "PELO") == 0 ||
+           (n == 4 && (strcmp(name + 1, "FEP") == 0 || strcmp(name + 1, "FEO") == 0 ||
+                       strcmp(name + 1, "TIO") == 0));
+}
+
+static int is_foot_bone(const char *name)
+{
+    return strlen(name) == 4 && (strncmp(name + 1, "FO", 2) == 0 ||
+                                 strncmp(name + 1, "TO", 2) == 0);
+}
+
+static double wrap180(double d)
+{
+    while (d > 180)
+        d -= 360;
+    while (d < -180)
+        d += 360;
+    return d;
+}
+
+/* The direction of bone point name (xFOA ...) minus its origin, ours and
+ * Vicon's, in frame i: the angle between them (deg), or -1. */
+static double axis_angle(const ofm_outputs *o, const ofm_c3d *ref, const char *name,
+                         size_t i, long f, double mm)
+{
+    char oname[8];
+    snprintf(oname, sizeof oname, "%.3sO", name);
+    const ofm_channel *a = ofm_outputs_find(o, name), *b = ofm_outputs_find(o, oname);
+    double ra[3], rb[3];
+    if (!a || !b || name[3] == 'O' || !ref_sample(ref, find_label(ref, name), f, mm, ra) ||
+        !ref_sample(ref, find_label(ref, oname), f, mm, rb))
+        return -1;
+    double u[3], v[3];
+    for (int k = 0; k < 3; k++) {
+        u[k] = a->xyz[3 * i + k] - b->xyz[3 * i + k];
+        v[k] = ra[k] - rb[k];
+    }
+    double cx = u[1] * v[2] - u[2] * v[1], cy = u[2] * v[0] - u[0] * v[2],
+           cz = u[0] * v[1] - u[1] * v[0];
+    double d = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    return atan2(sqrt(cx * cx + cy * cy + cz * cz), d) * 180 / 3.14159265358979323846;
+}
+
+/* Vicon's own joint centres against each other, frame by frame: PELO
+ * against the midpoint of LFEP and RFEP, and each xFEO (KJC) against the
+ * line of its tibia bone (xTIO -> xTIP, which points at the KJC): the
+ * worst distance, mm. */
+static double vicon_consistency(const ofm_c3d *ref, double mm)
+{
+    double worst = 0;
+    long pelo = find_label(ref, "PELO"), fep[2], feo[2], tio[2], tip[2];
+    static const char *const n[4] = {"FEP", "FEO", "TIO", "TIP"};
+    long *p[4] = {fep, feo, tio, tip};
+    for (int k = 0; k < 4; k++)
+        for (int s = 0; s < 2; s++) {
+            char name[8];
+            snprintf(name, sizeof name, "%c%s", s ? 'R' : 'L', n[k]);
+            p[k][s] = find_label(ref, name);
+        }
+    for (long f = 0; f < (long)ref->nframes; f++) {
+        double a[3], b[3], c[3], d[3];
+        if (ref_sample(ref, pelo, f, mm, a) && ref_sample(ref, fep[0], f, mm, b) &&
+            ref_sample(ref, fep[1], f, mm, c)) {
+            double e = 0;
+            for (int k = 0; k < 3; k++)
+                e += (a[k] - (b[k] + c[k]) / 2) * (a[k] - (b[k] + c[k]) / 2);
+            if (sqrt(e) > worst)
+                worst = sqrt(e);
+        }
+        for (int s = 0; s < 2; s++) {
+            if (!ref_sample(ref, feo[s], f, mm, a) || !ref_sample(ref, tio[s], f, mm, b) ||
+                !ref_sample(ref, tip[s], f, mm, c))
+                continue;
+            double u[3], w[3], len = 0, t = 0, e = 0;
+            for (int k = 0; k < 3; k++) {
+                u[k] = c[k] - b[k];
+                len += u[k] * u[k];
+            }
+            len = sqrt(len);
+            for (int k = 0; k < 3; k++) {
+                u[k] /= len;
+                w[k] = a[k] - b[k];
+                t += w[k] * u[k];
+            }
+            for (int k = 0; k < 3; k++) {
+                d[k] = w[k] - t * u[k];
+                e += d[k] * d[k];
+            }
+            if (sqrt(e) > worst)
+                worst = sqrt(e);
+        }
+    }
+    return worst;
+}
+
+static void compare(const ofm_outputs *o, const ofm_c3d *ref, result *r)
+{
+    memset(r, 0, sizeof *r);
+    double mm = 1;
+    char units[16] = "";
+    if (ofm_c3d_param_string(ref, "POINT", "UNITS", 0, units, sizeof units) == 0 &&
+        strncmp(units, "m", 2) == 0)
+        mm = 1000;
+    r->frames = o->nframes;
+    r->vicon_jc = vicon_consistency(ref, mm);
+    for (size_t c = 0; c < o->nchannels; c++) {
+        const ofm_channel *ch = &o->channels[c];
+        long p = find_label(ref, ch->name);
+        if (p < 0)
+            continue; /* Vicon did not write it */
+        r->channels++;
+        double scale = ch->kind == OFM_OUT_ANGLE ? 1 : mm;
+        for (size_t i = 0; i < o->nframes; i++) {
+            long f = o->first_frame + (long)i - ref->first_frame;
+            double v[3];
+            int rv = ref_sample(ref, p, f, scale, v);
+            const double *x = ch->xyz + 3 * i;
+            int ov = !isnan(x[0]) && !isnan(x[1]) && !isnan(x[2]);
+            if (rv != ov) {
+                if (!r->mismatch)
+                    snprintf(r->mismatch_ch, sizeof r->mismatch_ch, "%s@%ld", ch->name,
+                             o->first_frame + (long)i);
+                r->mismatch++;
+                continue;
+            }
+            if (!rv)
+                continue;
+            if (ch->kind == OFM_OUT_ANGLE) {
+                for (int k = 0; k < 3; k++) {
+                    double d = fabs(wrap180(x[k] - v[k]));
+                    if (strstr(ch->name, "AbsAnkle")) {
+                        if (d > r->abs_ankle)
+                            r->abs_ankle = d;
+                        continue;
+                    }
+                    if (d > r->angle) {
+                        r->angle = d;
+                        snprintf(r->angle_ch, sizeof r->angle_ch, "%s.%c", ch->name,
+                                 "xyz"[k]);
+                    }
+                }
+                continue;
+            }
+            double d = sqrt((x[0] - v[0]) * (x[0] - v[0]) + (x[1] - v[1]) * (x[1] - v[1]) +
+                            (x[2] - v[2]) * (x[2] - v[2]));
+            if (is_foot_bone(ch->name)) {
+                double a = axis_angle(o, ref, ch->name, i, f, mm);
+                if (a > r->axis)
+                    r->axis = a;
+                if (d > r->footpos)
+                    r->footpos = d;
+                continue;
+            }
+            double *w = is_jc(ch->name) ? &r->jc : &r->bone;
+            char *wn = is_jc(ch->name) ? r->jc_ch : r->bone_ch;
+            if (d > *w) {
+                *w = d;
+                snprintf(wn, 40, "%s", ch->name);
+            }
+        }
+    }
+}
+
+static void print_row(const char *name, const result *r)
+{
+    printf("%-34s %4zu %3zu  %9.2e %-22s %8.1e %9.2e %-5s %8.1e %9.2e %-5s %8.1e %8.1e "
+           "%5zu %s\n",
+           name, r->frames, r->channels, r->angle, r->angle_ch, r->abs_ankle, r->jc,
+           r->jc_ch, r->vicon_jc, r->bone, r->bone_ch, r->axis, r->footpos, r->mismatch,
+           r->mismatch_ch);
+}
+
+static ofm_c3d *load(const char *path)
+{
+    ofm_c3d *c = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (ofm_c3d_read(path, &c, &err) != 0) {
+        fprintf(stderr, "%s: %s\n", path, err.msg);
+        return NULL;
+    }
+    return c;
+}
+
+static ofm_trial *trial_of(const ofm_c3d *c, const char *name)
+{
+    ofm_trial *t = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (ofm_trial_from_c3d(c, name, &t, &err) != 0)
+        fprintf(stderr, "%s: %s\n", name, err.msg);
+    return t;
+}
+
+/* One trial run from its own stored values, compared with its own
+ * channels. Returns 0, or -1 when it could not be run. */
+static int run_stored(const char *path, const char *name, const char *diameter,
+                      result *r)
+{
+    ofm_c3d *c = load(path);
+    ofm_trial *t = c ? trial_of(c, name) : NULL;
+    ofm_pig_values v;
+    ofm_outputs *o = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    int rc = -1;
+    ofm_settings over;
+    ofm_settings_init(&over);
+    if (diameter)
+        ofm_settings_set(&over, "PiGMarkerDiameter", diameter, &err);
+    if (t && ofm_pig_values_resolve(c, name, &over, 3, &v, &err) == 0 &&
+        ofm_pig_process(t, &v, 0, &o, &err) == 0) {
+        compare(o, c, r);
+        rc = 0;
+    } else if (t) {
+        printf("%-34s cannot run: %s\n", name, err.msg);
+    }
+    ofm_outputs_free(o);
+    ofm_trial_free(t);
+    ofm_c3d_free(c);
+    return rc;
+}
+
+static void check_row(const char *name, const result *r)
+{
+    double lim = r->vicon_jc > 1e-3 ? LIM_JC_VICON : LIM_JC;
+    CHECK_MSG(r->channels == 48, "%s: %zu channels compared, not 48", name, r->channels);
+    CHECK_MSG(r->angle <= LIM_ANGLE, "%s: angle error %.3g deg (%s) > %.1g", name,
+              r->angle, r->angle_ch, LIM_ANGLE);
+    CHECK_MSG(r->abs_ankle <= LIM_ABSANKLE, "%s: AbsAnkleAngle error %.3g deg > %.1g", name,
+              r->abs_ankle, LIM_ABSANKLE);
+    CHECK_MSG(r->jc <= lim, "%s: joint centre error %.3g mm (%s) > %.1g", name, r->jc,
+              r->jc_ch, lim);
+    CHECK_MSG(r->bone <= lim, "%s: bone error %.3g mm (%s) > %.1g", name, r->bone,
+              r->bone_ch, lim);
+    CHECK_MSG(r->footpos <= lim, "%s: foot bone error %.3g mm > %.1g", name, r->footpos, lim);
+    CHECK_MSG(r->axis <= LIM_AXIS, "%s: foot bone axis error %.3g deg > %.1g", name, r->axis,
+              LIM_AXIS);
+    CHECK_MSG(r->mismatch == 0, "%s: %zu samples of other validity (%s)", name, r->mismatch,
+              r->mismatch_ch);
+}
+
+static void header(void)
+{
+    printf("%-34s %4s %3s  %9s %-22s %8s %9s %-5s %8s %9s %-5s %8s %8s %5s\n", "trial",
+           "fr", "ch", "angle deg", "(worst)", "AbsAnkle", "JC mm", "", "Vicon JC", "bone mm",
+           "", "foot deg", "foot mm", "valid");
+}
+
+int main(void)
+{
+    if (!test_shared_dir())
+        test_skip("shared data not found (../shared or $OFM_SHARED: the Default "
+                  "subject and the Vicon-processed walks of data/events/)");
+    ofm_error err;
+    ofm_error_clear(&err);
+    char path[4096];
+    header();
+
+    /* ---- Default: calibrated on static.c3d, 14 mm markers ---------------- */
+    ofm_c3d *st = load(test_shared_path("data/openofm/Default/static.c3d"));
+    ofm_c3d *stp = load(test_shared_path("data/openofm/Default/static_processed.c3d"));
+    ofm_c3d *dy = load(test_shared_path("data/openofm/Default/dynamic.c3d"));
+    ofm_c3d *dyp = load(test_shared_path("data/openofm/Default/dynamic_processed.c3d"));
+    CHECK(st && stp && dy && dyp);
+    if (st && stp && dy && dyp) {
+        ofm_settings over;
+        ofm_settings_init(&over);
+        ofm_settings_set(&over, "PiGMarkerDiameter", "14", &err);
+        ofm_trial *ts = trial_of(st, "static.c3d"), *td = trial_of(dy, "dynamic.c3d");
+        ofm_pig_values v;
+        ofm_pig_calib cal;
+        CHECK(ofm_pig_values_resolve(st, "static.c3d", &over, 3, &v, &err) == 0);
+        CHECK(v.marker_diameter == 14 && v.marker_diameter_from == OFM_PIG_MD_SETTING);
+        CHECK(ofm_pig_calibrate(ts, &v, &cal, &err) == 0);
+        /* the static offsets Vicon wrote into the processed files */
+        static const char *const off[4] = {"LStaticPlantFlex", "RStaticPlantFlex",
+                                           "LStaticRotOff", "RStaticRotOff"};
+        const double ours[4] = {cal.v.static_plantflex[0], cal.v.static_plantflex[1],
+                                cal.v.static_rotoff[0], cal.v.static_rotoff[1]};
+        double worst_off = 0;
+        for (int k = 0; k < 4; k++) {
+            double vv = NAN;
+            ofm_c3d_param_number(stp, "PROCESSING", off[k], 0, &vv);
+            double d = fabs(ours[k] - vv);
+            if (!(d <= worst_off))
+                worst_off = d;
+            printf("  %s: ours %.9f, Vicon %.9f (rad)\n", off[k], ours[k], vv);
+        }
+        printf("  static offsets: worst %.2e rad\n", worst_off);
+        CHECK_MSG(worst_off < 1e-8, "static offsets off by %.3g rad", worst_off);
+        ofm_outputs *os = NULL, *od = NULL;
+        result r;
+        CHECK(ofm_pig_process(ts, &cal.v, 1, &os, &err) == 0);
+        if (os) {
+            compare(os, stp, &r);
+            print_row("Default static (14 mm)", &r);
+            check_row("Default static", &r);
+        }
+        CHECK(ofm_pig_process(td, &cal.v, 0, &od, &err) == 0);
+        if (od) {
+            compare(od, dyp, &r);
+            print_row("Default dynamic (14 mm)", &r);
+            check_row("Default dynamic", &r);
+        }
+        ofm_outputs_free(os);
+        ofm_outputs_free(od);
+        ofm_trial_free(ts);
+        ofm_trial_free(td);
+    }
+    ofm_c3d_free(st);
+    ofm_c3d_free(stp);
+    ofm_c3d_free(dy);
+    ofm_c3d_free(dyp);
+
+    /* ---- the Vicon-processed walks, from their stored values ------------ */
+    static const char *const walks[] = {
+        "biomechZoo_HC002D06", "biomechZoo_HC030A05", "biomechZoo_HC031A06",
+        "biomechZoo_HC032A03", "biomechZoo_HC033A10", "biomechZoo_HC036A10",
+        "biomechZoo_HC038A11", "biomechZoo_HC039A17", "biomechZoo_HC040A14",
+        "biomechZoo_HC044A15", "biomechZoo_HC050A11", "biomechZoo_HC055A09",
+        "gaitalytics_test_small", "BTKData_FunctionalWalk"};
+    for (size_t i = 0; i < sizeof walks / sizeof walks[0]; i++) {
+        result r;
+        snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
+        snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", walks[i]);
+        if (run_stored(path, walks[i], NULL, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", walks[i]);
+            continue;
+        }
+        print_row(walks[i], &r);
+        check_row(walks[i], &r);
+    }
+
+    /* ---- the other Vicon PiG trials: printed, not asserted --------------- */
+    /* the FlatFoot trials were processed with 16 mm markers (Vicon's
+     * |KJC - KNE| - KneeWidth/2 = 8.000 mm), which no file records */
+    static const char *const others[] = {
+        "BTKData_PiG_Motion-FlatFoot-Full", "BTKData_PiG_Motion-FlatFoot-Hole",
+        "BTKData_PiG_Motion-FlatFoot-One", "BTKData_PiG_Motion3_FF"};
+    static const char *const others_md[] = {"16", "16", "16", NULL};
+    printf("not asserted (docs/model-pig.md, Precision floors):\n");
+    for (size_t i = 0; i < sizeof others / sizeof others[0]; i++) {
+        result r;
+        char label[64];
+        snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
+        snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", others[i]);
+        snprintf(label, sizeof label, "%s (%s mm)", others[i] + 8,
+                 others_md[i] ? others_md[i] : "14");
+        if (run_stored(path, others[i], others_md[i], &r) == 0)
+            print_row(label, &r);
+    }
+    return test_finish();
+}
