@@ -27,6 +27,7 @@
  */
 #include "ofm/c3d.h"
 #include "ofm/model.h"
+#include "ofm/process.h"
 
 #include "bench_util.h"
 

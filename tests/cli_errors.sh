@@ -17,7 +17,7 @@ cd "$T" || exit 1
 run 0 "$OFM" demo a/b/c --model 1.0 --cycles 1
 [ -s a/b/c/static.c3d ] && [ -s a/b/c/dynamic-v1.0.c3d ] && ok || bad "demo a/b/c"
 S=a/b/c/static.c3d D=a/b/c/dynamic.c3d
-run 0 "$OFM" static "$S" -o good.calib
+run 0 "$OFM" static "$S" -o good.calib --pig off
 
 # ---- a static trial lacking MarkerDiameter fails at ofm static ------------------
 # (the parameter's name changed in place: same length, so the file stays valid)
@@ -33,7 +33,9 @@ absent nomd.calib "a static lacking MarkerDiameter wrote a calibration"
 run 5 "$OFM" process --static nomd.c3d --dynamic "$D" -o nomd.c3d.out
 has err "nomd.c3d: MarkerDiameter is missing"
 # the value given on the command line completes it: the same calibration
-run 0 "$OFM" static nomd.c3d -o md.calib --marker-diameter 14
+# (the OFM's: Plug-in Gait's diameter rule tells the two files apart, one
+# has PROCESSING:MarkerDiameter, the other none, so it is left out)
+run 0 "$OFM" static nomd.c3d -o md.calib --marker-diameter 14 --pig off
 cmp -s md.calib good.calib && ok || bad "--marker-diameter 14 did not give the demo's calibration"
 # batch: the session fails at its static, naming it
 mkdir -p tree/s && cp nomd.c3d tree/s/static.c3d && cp "$D" tree/s/walk.c3d

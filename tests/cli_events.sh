@@ -61,15 +61,17 @@ D=$SHARED/data/openofm/Default
 check '[ $? -eq 0 ]'
 check 'grep -q "no events in the trial: detected" "$T/err"'
 check '[ $("$OFM" events "$T/p.c3d" 2>/dev/null | grep -c " file$") -ge 4 ]'
+# (stderr: nothing about events; Plug-in Gait's one line on its marker
+# diameter is all)
 "$OFM" process --static "$D/static.c3d" --dynamic "$D/dynamic.c3d" -o "$T/k.c3d" --events keep 2>"$T/err"
-check '[ $? -eq 0 ] && [ ! -s "$T/err" ]'
+check '[ $? -eq 0 ] && ! grep -v "Plug-in Gait: marker diameter" "$T/err"'
 check '"$OFM" c3d info "$T/k.c3d" | grep -q "trial events:   0"'
 "$OFM" process --static "$D/static.c3d" --dynamic "$T/p.c3d" -o "$T/n.c3d" --events none 2>/dev/null
 check '[ $? -eq 0 ]'
 check '"$OFM" c3d info "$T/n.c3d" | grep -q "trial events:   0"'
 # the events of a trial that has them are copied as they are
 "$OFM" process --static "$D/static.c3d" --dynamic "$T/p.c3d" -o "$T/c.c3d" 2>"$T/err"
-check '[ ! -s "$T/err" ]'
+check '! grep -v "Plug-in Gait: marker diameter" "$T/err"'
 check 'diff <("$OFM" events "$T/p.c3d" 2>/dev/null) <("$OFM" events "$T/c.c3d" 2>/dev/null)'
 "$OFM" process --static "$D/static.c3d" --dynamic "$D/dynamic.c3d" -o "$T/x.c3d" --events maybe 2>"$T/err"
 check '[ $? -eq 2 ] && grep -q "keep, detect or none" "$T/err" && [ ! -e "$T/x.c3d" ]'

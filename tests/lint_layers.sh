@@ -27,9 +27,9 @@ public_layer() {
         c3d) echo c3d ;;
         forceplate) echo forceplate ;;
         settings) echo subject ;;
-        model|quality|compare|synth|capi) echo model ;;
+        model|quality|compare|synth) echo model ;;
         pig|kinetics) echo pig ;;
-        process) echo process ;;
+        process|capi) echo process ;;
         gait|cycles|bands) echo gait ;;
         report) echo report ;;
         *) echo unknown ;;

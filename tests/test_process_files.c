@@ -12,6 +12,7 @@
  */
 #include "ofm/capi.h"
 #include "ofm/model.h"
+#include "ofm/process.h"
 #include "ofm/synth.h"
 #include "platform/platform.h"
 #include "testutil.h"
@@ -62,9 +63,11 @@ static int count_prefixed(const char *dir, const char *prefix)
     return n;
 }
 
-/* make() returns a fresh copy of the walking trial's C3D each call. */
-static void check_job(const char *what, ofm_c3d *(*make)(void),
-                      const ofm_calib *cal)
+/* make() returns a fresh copy of the walking trial's C3D each call. over:
+ * the settings (the PiG mode: off, the OFM alone; auto, with Plug-in Gait,
+ * whose channels and values then join the reference). */
+static void check_job_mode(const char *what, ofm_c3d *(*make)(void),
+                           const ofm_calib *cal, const ofm_settings *over)
 {
     ofm_error err;
     char ref_csv[4200], out_c3d[4200], out_csv[4200];
@@ -76,9 +79,13 @@ static void check_job(const char *what, ofm_c3d *(*make)(void),
     ofm_outputs *o = NULL;
     void *ref = NULL;
     size_t ref_len = 0;
-    CHECK(c && ofm_run_dynamic_c3d(c, what, cal, NULL, &o, &err) == OFM_OK);
+    ofm_process_info info;
+    CHECK(c && ofm_process_trial_c3d(c, what, cal, over, over, 0, &o, &info, &err) ==
+                   OFM_OK);
+    CHECK_MSG(info.pig == (over->pig_mode != OFM_PIG_OFF), "%s: PiG ran: %d", what, info.pig);
     CHECK(o && ofm_outputs_to_c3d(o, c, &err) == OFM_OK);
-    CHECK(o && ofm_calib_to_c3d(cal, c, &err) == OFM_OK);
+    CHECK(o && ofm_session_to_c3d(cal, info.pig ? &info.pig_values : NULL, c, &err) ==
+                   OFM_OK);
     CHECK(o && ofm_c3d_write_mem(c, &ref, &ref_len, &err) == OFM_OK);
     CHECK(o && ofm_outputs_write_csv(o, ref_csv, &err) == OFM_OK);
     size_t nframes = c ? c->nframes : 0;
@@ -90,7 +97,7 @@ static void check_job(const char *what, ofm_c3d *(*make)(void),
         char warning[512];
         plat_remove(out_c3d);
         plat_remove(out_csv);
-        int rc = ofm_process_c3d_files(c, what, cal, NULL, out_c3d, out_csv,
+        int rc = ofm_process_c3d_files(c, what, cal, over, out_c3d, out_csv,
                                        blocks[k], warning, sizeof warning,
                                        &err);
         CHECK_MSG(rc == OFM_OK, "%s block %zu: %s", what, blocks[k],
@@ -106,7 +113,7 @@ static void check_job(const char *what, ofm_c3d *(*make)(void),
     /* the CSV alone */
     c = make();
     plat_remove(out_csv);
-    CHECK(ofm_process_c3d_files(c, what, cal, NULL, NULL, out_csv, 5, NULL, 0,
+    CHECK(ofm_process_c3d_files(c, what, cal, over, NULL, out_csv, 5, NULL, 0,
                                 &err) == OFM_OK);
     CHECK(same_files(out_csv, ref_csv));
     ofm_c3d_free(c);
@@ -125,6 +132,16 @@ static void check_job(const char *what, ofm_c3d *(*make)(void),
     plat_remove(ref_csv);
     plat_remove(out_c3d);
     plat_remove(out_csv);
+}
+
+static void check_job(const char *what, ofm_c3d *(*make)(void), const ofm_calib *cal)
+{
+    ofm_settings over;
+    ofm_settings_init(&over);
+    over.pig_mode = OFM_PIG_OFF;
+    check_job_mode(what, make, cal, &over);
+    over.pig_mode = OFM_PIG_AUTO;
+    check_job_mode(what, make, cal, &over);
 }
 
 /* A model error names the trial and leaves neither output. */

@@ -12,6 +12,7 @@
  * (doubles, its own sort) and must stay well below the bound.
  */
 #include "ofm/model.h"
+#include "ofm/process.h"
 #include "ofm/quality.h"
 #include "ofm/synth.h"
 #include "robust_util.h"

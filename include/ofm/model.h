@@ -280,34 +280,9 @@ int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err);
 void ofm_outputs_samples(const ofm_outputs *o, size_t i0, size_t n, double mm,
                          float *samples);
 
-/* The whole walking-trial job in blocks (ofm_stream): process the trial of
- * C3D file c and write out_c3d (c with the OFM channels and the
- * calibration, byte for byte what ofm_outputs_to_c3d() +
- * ofm_calib_to_c3d() + ofm_c3d_write() give) and/or out_csv (as
- * ofm_outputs_write_csv()), each through a temporary file, holding one
- * block of outputs at a time. Either output may be NULL. c's parameters
- * are updated as those calls would update them; its samples are not
- * touched. source names c in messages; block 0 as for ofm_stream_open();
- * with more than one block, each is written by a second thread while the
- * next is computed (the bytes are those of one thread); warning
- * (may be NULL) receives the stream's warning. out_c3d also gets the
- * trial's OFM_QUALITY group (ofm_quality_to_c3d); a trial none of whose
- * output frames is valid is an OFM_EMODEL error and writes nothing. */
-int ofm_process_c3d_files(ofm_c3d *c, const char *source, const ofm_calib *cal,
-                          const ofm_settings *overrides, const char *out_c3d,
-                          const char *out_csv, size_t block, char *warning,
-                          size_t warning_size, ofm_error *err);
-
-/* The same, also giving the whole trial's data quality (ofm/quality.h)
- * in *quality (may be NULL; the caller frees it with ofm_quality_free(),
- * set also when processing failed once the model had run). A trial none of
- * whose output frames is valid is an OFM_EMODEL error and writes nothing.
- * out_c3d gets the quality as its OFM_QUALITY group. */
-int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
-                            const ofm_calib *cal, const ofm_settings *overrides,
-                            const char *out_c3d, const char *out_csv,
-                            size_t block, char *warning, size_t warning_size,
-                            ofm_quality **quality, ofm_error *err);
+/* The whole walking-trial job (the OFM and Plug-in Gait in one pass,
+ * written to C3D and CSV in blocks) is ofm/process.h's
+ * ofm_process_c3d_files(). */
 
 /* Wide CSV: frame, <name>_X, _Y, _Z ... ; empty cells for NaN. */
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,

@@ -92,6 +92,10 @@ void ofm_pig_values_override(ofm_pig_values *v, const ofm_settings *over);
  * are there (LASI, RASI and SACR or LPSI + RPSI). */
 unsigned ofm_pig_trial_legs(const ofm_trial *t, int *pelvis);
 
+/* The same from a C3D file's labels (as ofm_trial_from_c3d() names its
+ * markers); static_trial: a foot also needs HEE. */
+unsigned ofm_pig_c3d_legs(const ofm_c3d *c, int static_trial, int *pelvis);
+
 /* ---- static calibration ---------------------------------------------- */
 
 typedef struct ofm_pig_calib {
@@ -111,6 +115,12 @@ typedef struct ofm_pig_calib {
  * the pelvis or both legs cannot be built in any frame. */
 int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
                       ofm_pig_calib *out, ofm_error *err);
+
+/* The same on a static trial's C3D samples (only PiG's markers are read;
+ * source names c in messages). */
+int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
+                          const ofm_pig_values *v, ofm_pig_calib *out,
+                          ofm_error *err);
 
 /* Store cal in / read it from an OFM calibration's Plug-in Gait values
  * (ofm_calib.pig, written as `pig.NAME = value`, docs/calibration-file.md).

@@ -121,6 +121,27 @@ int ofm_settings_load_mp(const char *path, ofm_settings *s, char *note,
 int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
                           ofm_settings *s, char *note, size_t note_size,
                           ofm_error *err);
+/* Vicon's XML subject file (.vsk, Nexus; src/subject/subject_vsk.c): the
+ * <StaticParameter NAME="..." VALUE="..."/> elements, a Left / Right
+ * prefix read as L / R (LeftLegLength = LLegLength), angles in radians
+ * (Nexus'), a parameter without VALUE as 0 (not entered; 0 = derive for
+ * InterAsisDistance and AsisTrocanterDistance); PRIOR and EXPRESSION
+ * ignored. Names the model does not use are listed in note (as for .mp).
+ * A file without a <KinematicModel> element, a tag not closed or a value
+ * that is not a number is an OFM_EFORMAT error naming file:line; s is
+ * then unchanged. */
+int ofm_settings_load_vsk(const char *path, ofm_settings *s, char *note,
+                          size_t note_size, ofm_error *err);
+int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
+                           ofm_settings *s, char *note, size_t note_size,
+                           ofm_error *err);
+/* A subject file of either kind: .vsk when its first character is '<',
+ * else .mp (--subject FILE). */
+int ofm_settings_load_subject(const char *path, ofm_settings *s, char *note,
+                              size_t note_size, ofm_error *err);
+int ofm_settings_parse_subject(const char *text, size_t len, const char *name,
+                               ofm_settings *s, char *note, size_t note_size,
+                               ofm_error *err);
 /* Set one value by its PROCESSING name ("RHindFootFlat", "MarkerDiameter");
  * used for command-line overrides. Also "version" (1.0/1.1) and "Replace4",
  * "SingleTibia", "NewHindFootFlat", "NewHallux". Flags take

@@ -26,6 +26,7 @@
 #include "ofm/capi.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "ofm/process.h"
 #include "platform/platform.h"
 
 #include <ctype.h>

@@ -3,6 +3,7 @@
 #include "util/paths.h"
 
 #include "cli/cli.h"
+#include "ofm/process.h"
 #include "c3d/c3d_file.h"
 #include "platform/platform.h"
 
@@ -16,7 +17,8 @@
 enum {
     S_SETTINGS = CLI_SETTINGS_ID, S_MODEL, S_SET, S_HINDFOOT_FLAT, S_USE_FLOOR_FF,
     S_MARKER_DIAMETER, S_NO_REPLACE4, S_REPLACE4, S_SINGLE_TIBIA,
-    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL, S_SUBJECT
+    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL, S_SUBJECT, S_PIG,
+    S_PIG_MARKER_DIAMETER, S_PIG_FLAT_FOOT
 };
 
 const cli_opt cli_settings_opts[] = {
@@ -33,6 +35,9 @@ const cli_opt cli_settings_opts[] = {
     {"new-hindfoot-flat", 0, CLI_FLAG, S_NEW_HINDFOOT_FLAT},
     {"new-hallux", 0, CLI_FLAG, S_NEW_HALLUX},
     {"gap-fill", 0, CLI_FLAG, S_GAP_FILL},
+    {"pig", 0, CLI_VALUE, S_PIG},
+    {"pig-marker-diameter", 0, CLI_VALUE, S_PIG_MARKER_DIAMETER},
+    {"pig-flat-foot", 0, CLI_VALUE, S_PIG_FLAT_FOOT},
 };
 const size_t cli_settings_nopts = sizeof cli_settings_opts / sizeof cli_settings_opts[0];
 
@@ -86,7 +91,7 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
     }
     case S_SUBJECT: {
         char note[1024];
-        int rc = ofm_settings_load_mp(v, &st->subject, note, sizeof note, err);
+        int rc = ofm_settings_load_subject(v, &st->subject, note, sizeof note, err);
         if (rc)
             return rc;
         if (note[0]) /* once per file, not per trial */
@@ -115,14 +120,24 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
         return ofm_settings_set_sides(over, "HindFootFlat", v, name, err);
     case S_USE_FLOOR_FF:
         return ofm_settings_set_sides(over, "UseFloorFF", v, name, err);
-    case S_MARKER_DIAMETER: {
+    case S_MARKER_DIAMETER:
+    case S_PIG_MARKER_DIAMETER: {
         char *end;
         double d = strtod(v, &end);
-        if (end == v || *end || !(d > 0.0 && d < 1000.0))
+        if (end == v || *end || !(d > 0.0 && d < (id == S_PIG_MARKER_DIAMETER ? 100.0 : 1000.0)))
             return ofm_error_set(err, OFM_EUSAGE,
                                  "%s: '%s' is not a diameter in mm", name, v);
-        return ofm_settings_set(over, "MarkerDiameter", v, err);
+        return ofm_settings_set(over, id == S_PIG_MARKER_DIAMETER ? "PiGMarkerDiameter"
+                                                                : "MarkerDiameter",
+                                v, err);
     }
+    case S_PIG:
+        if (ofm_pig_mode_parse(v) < 0)
+            return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not on, off, only or auto",
+                                 name, v);
+        return ofm_settings_set(over, "PiG", v, err);
+    case S_PIG_FLAT_FOOT:
+        return ofm_settings_set_sides(over, "FlatFoot", v, name, err);
     }
     return ofm_error_set(err, OFM_EUSAGE, "%s: not a settings option", name);
 }
@@ -238,8 +253,8 @@ void cli_settings_usage(FILE *f)
           "the C3D's PROCESSING group; names and units: docs/settings.md):\n"
           "  --settings FILE           openOFM settings.yml (subject_params:,\n"
           "                            processing:); repeatable, a later file wins\n"
-          "  --subject FILE.mp         Vicon subject file ($Name = value), under\n"
-          "                            --settings files and flags\n"
+          "  --subject FILE            Vicon subject file: .mp ($Name = value) or\n"
+          "                            .vsk (Nexus), under --settings files and flags\n"
           "  --model 1.0|1.1           model version (default 1.0, Vicon's plug-in);\n"
           "                            --version 1.0|1.1 is an alias\n"
           "  --set NAME=VALUE          any subject value or option by its PROCESSING\n"
@@ -251,7 +266,16 @@ void cli_settings_usage(FILE *f)
           "  --single-tibia            v1.1 single tibia segment\n"
           "  --new-hindfoot-flat       v1.1 hindfoot-flat definition\n"
           "  --new-hallux              v1.1 hallux definition\n"
-          "  --gap-fill                fill missing cluster markers by a rigid fit\n",
+          "  --gap-fill                fill missing cluster markers by a rigid fit\n"
+          "Plug-in Gait (its lower body beside the OFM, docs/model-pig.md):\n"
+          "  --pig on|off|only|auto    run it too (on), not (off), alone (only), or\n"
+          "                            when the markers and values are there (auto,\n"
+          "                            the default)\n"
+          "  --pig-marker-diameter MM  PiGMarkerDiameter: the diameter PiG's pipeline\n"
+          "                            used (not the OFM's MarkerDiameter); default:\n"
+          "                            SEG:MARKER_DIAMETER, PROCESSING:MarkerDiameter,\n"
+          "                            else 14\n"
+          "  --pig-flat-foot L|R|both|none   L/RFlatFoot (static trial)\n",
           f);
 }
 
@@ -335,7 +359,7 @@ int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err)
         int rc = ofm_c3d_read(path, &c, err);
         if (rc)
             return rc;
-        rc = ofm_calib_from_c3d(c, path, out, err);
+        rc = ofm_session_calib_from_c3d(c, path, out, err);
         ofm_c3d_free(c);
         return rc;
     }

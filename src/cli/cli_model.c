@@ -8,6 +8,10 @@
  *            (+ CSV)
  *   process: both in one step
  *
+ * Plug-in Gait's lower body runs beside the OFM as --pig says (ofm/process.h:
+ * auto by default), its values in the same calibration and its channels in
+ * the same outputs.
+ *
  * Settings precedence: C3D PROCESSING of the static trial < --settings FILE
  * < flags (cli_common.h). Every output is refused when it is an input, and
  * is written through a temporary file renamed into place.
@@ -19,6 +23,8 @@
 #include "ofm/capi.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "ofm/pig.h"
+#include "ofm/process.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -48,7 +54,9 @@ static void usage_static(FILE *f)
           "\n"
           "Calibrate the Oxford Foot Model on a static (standing) trial: the\n"
           "virtual points fixed in the technical frames, the foot lengths and\n"
-          "the static offsets, written to CALIB (text, docs/calibration-file.md).\n"
+          "the static offsets, written to CALIB (text, docs/calibration-file.md);\n"
+          "and Plug-in Gait's lower body (--pig): its subject values and static\n"
+          "offsets, in the same file.\n"
           "\n"
           "options:\n"
           "  -o, --output CALIB  calibration file to write (required)\n"
@@ -67,17 +75,22 @@ static void usage_dynamic(FILE *f)
 {
     fputs("usage: ofm dynamic DYNAMIC.c3d --calib CALIB -o OUT.c3d [--csv OUT.csv]\n"
           "                   [settings options]\n"
+          "       ofm dynamic DYNAMIC.c3d --pig only -o OUT.c3d [--csv OUT.csv]\n"
           "\n"
           "Run the Oxford Foot Model on a walking trial with a calibration made by\n"
           "'ofm static'. OUT.c3d is DYNAMIC.c3d plus the model's angles, scalars\n"
           "and modeled markers as point channels, laid out as Vicon's plug-in\n"
           "writes them (POINT:ANGLES, SCALARS, MODELED_MARKERS), and the\n"
-          "calibration in its PROCESSING group.\n"
+          "calibration in its PROCESSING group; with Plug-in Gait (--pig, auto by\n"
+          "default) also its angles and bones (LHipAngles ..., PELO ...). --pig only\n"
+          "runs Plug-in Gait alone from the subject values and static offsets the\n"
+          "trial stores in PROCESSING, as Nexus reprocesses a trial: no calibration.\n"
           "\n"
           "options:\n"
           "  --calib CALIB       calibration: an 'ofm static' file, or a C3D holding\n"
           "                      one in PROCESSING (ofm static --c3d, or a static\n"
-          "                      trial processed by Vicon's OFM plug-in) (required)\n"
+          "                      trial processed by Vicon's OFM plug-in) (required\n"
+          "                      but with --pig only)\n"
           "  -o, --output OUT    C3D file to write (required)\n"
           "  --csv OUT.csv       also write every channel as CSV (frame, NAME_X,\n"
           "                      NAME_Y, NAME_Z ...; ArchHeightIndex, a scalar,\n"
@@ -241,8 +254,8 @@ static int parse(cmd_kind k, int argc, char **argv, args *a)
         missing = "the static trial STATIC.c3d";
     else if (k == CMD_DYNAMIC && !a->input)
         missing = "the walking trial DYNAMIC.c3d";
-    else if (k == CMD_DYNAMIC && !a->calib)
-        missing = "--calib CALIB";
+    else if (k == CMD_DYNAMIC && !a->calib && a->over.pig_mode != OFM_PIG_ONLY)
+        missing = "--calib CALIB (or --pig only)";
     else if (k == CMD_PROCESS && !a->static_path)
         missing = "--static STATIC.c3d";
     else if (k == CMD_PROCESS && !a->dynamic_path)
@@ -305,15 +318,23 @@ static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
     return OFM_OK;
 }
 
+/* What Plug-in Gait did, once: its marker diameter and where it came
+ * from (every output says it), or with -v why it did not run. */
+static void pig_note(cmd_kind k, const char *path, const ofm_process_info *info,
+                     int verbose)
+{
+    if (info->pig_note[0] && (info->pig || verbose))
+        cli_eprintf("ofm %s: %s: %s\n", CMD_NAME[k], path, info->pig_note);
+}
+
 /* consume: c is freed next, so its samples may go once the markers are
  * out of them (ofm_run_static_c3d_consume: a smaller peak) */
 static int calibrate(cmd_kind k, ofm_c3d *c, int consume, const char *path,
-                     const ofm_settings *over, ofm_calib **cal)
+                     const ofm_settings *over, ofm_process_info *info, ofm_calib **cal)
 {
     ofm_error err;
     ofm_error_clear(&err);
-    int rc = consume ? ofm_run_static_c3d_consume(c, path, over, cal, &err)
-                     : ofm_run_static_c3d(c, path, over, cal, &err);
+    int rc = ofm_calibrate_session_c3d(c, consume, path, over, cal, info, &err);
     if (rc != OFM_OK)
         return fail(k, &err);
     if ((*cal)->warning[0])
@@ -329,12 +350,15 @@ static int write_calib(cmd_kind k, const ofm_calib *cal, const char *path, int v
     int rc = ofm_calib_write(cal, path, &err);
     if (rc != OFM_OK)
         return fail(k, &err);
-    if (verbose)
-        cli_eprintf("ofm %s: wrote %s (v%s, %s%s%s, %zu points)\n", CMD_NAME[k],
+    if (verbose && (cal->side_present[0] || cal->side_present[1]))
+        cli_eprintf("ofm %s: wrote %s (v%s, %s%s%s, %zu points%s)\n", CMD_NAME[k],
                 path, cal->version == OFM_V1_1 ? "1.1" : "1.0",
                 cal->side_present[0] ? "left" : "",
                 cal->side_present[0] && cal->side_present[1] ? " and " : "",
-                cal->side_present[1] ? "right" : "", cal->npoints);
+                cal->side_present[1] ? "right" : "", cal->npoints,
+                cal->npig ? "; Plug-in Gait" : "");
+    else if (verbose)
+        cli_eprintf("ofm %s: wrote %s (Plug-in Gait only)\n", CMD_NAME[k], path);
     return OFM_OK;
 }
 
@@ -358,6 +382,8 @@ static int write_c3d(cmd_kind k, const ofm_c3d *c, const char *path, int verbose
 static int check_calib_options(cmd_kind k, const ofm_calib *cal,
                                const ofm_settings *over)
 {
+    if (!cal->side_present[0] && !cal->side_present[1])
+        return OFM_OK; /* a Plug-in Gait calibration: no OFM options */
     if (over->version && over->version != cal->version)
         return cli_fail(CMD_NAME[k], OFM_EUSAGE,
                         "--model %s differs from the calibration's %s; "
@@ -395,13 +421,17 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
         return fail(k, &err);
     }
     ofm_quality *q = NULL;
-    int rc = ofm_process_c3d_files_q(c, path, cal, &eff, a->out, a->csv, 0,
-                                     warning, sizeof warning, &q, &err);
+    ofm_process_info info;
+    int rc = ofm_process_c3d(c, path, cal, &eff, &a->over, a->out, a->csv, 0, &info,
+                             &q, &err);
+    snprintf(warning, sizeof warning, "%s", info.warning);
     if (warning[0])
         cli_eprintf("ofm %s: warning: %s: %s\n", CMD_NAME[k], path, warning);
     cli_quality_warnings(CMD_NAME[k], path, q,
-                         eff.replace4 >= 0 ? eff.replace4
-                                           : cal->version != OFM_V1_1);
+                         info.ofm && (eff.replace4 >= 0 ? eff.replace4
+                                                        : cal->version != OFM_V1_1));
+    if (rc == OFM_OK)
+        pig_note(k, path, &info, a->verbose);
     ofm_quality_free(q);
     if (rc != OFM_OK)
         return fail(k, &err);
@@ -427,14 +457,18 @@ static int static_c3d(ofm_c3d *c, const ofm_calib *cal, const args *a)
     ofm_error_clear(&err);
     ofm_settings eff;
     ofm_outputs *o = NULL;
+    ofm_process_info info;
     cli_dynamic_settings(c, cal, &a->over, &eff);
-    if (ofm_run_dynamic_c3d(c, a->input, cal, &eff, &o, &err) != OFM_OK) {
+    if (ofm_process_trial_c3d(c, a->input, cal, &eff, &a->over, 1, &o, &info, &err) !=
+        OFM_OK) {
         cli_eprintf("ofm static: warning: %s: no model outputs in the static "
                 "trial: %s\n", a->c3d_out, err.msg);
         o = NULL;
     }
+    ofm_pig_calib pc;
+    int have_pig = ofm_pig_calib_get(cal, &pc) == 0;
     if ((o && ofm_outputs_to_c3d(o, c, &err) != OFM_OK) ||
-        ofm_calib_to_c3d(cal, c, &err) != OFM_OK) {
+        ofm_session_to_c3d(cal, have_pig ? &pc.v : NULL, c, &err) != OFM_OK) {
         ofm_outputs_free(o);
         ofm_error_prefix(&err, "%s: ", a->c3d_out);
         return fail(CMD_STATIC, &err);
@@ -456,11 +490,14 @@ int cmd_static(int argc, char **argv)
     if ((rc = read_c3d(CMD_STATIC, a.input, &c)))
         return rc;
     /* the samples are written again only with --c3d */
-    rc = calibrate(CMD_STATIC, c, !a.c3d_out, a.input, &a.over, &cal);
+    ofm_process_info info;
+    rc = calibrate(CMD_STATIC, c, !a.c3d_out, a.input, &a.over, &info, &cal);
     if (!rc)
         rc = write_calib(CMD_STATIC, cal, a.out, a.verbose);
     if (!rc && a.c3d_out)
         rc = static_c3d(c, cal, &a);
+    if (!rc) /* once written: what Plug-in Gait's values rest on */
+        pig_note(CMD_STATIC, a.input, &info, a.verbose);
     ofm_calib_free(cal);
     ofm_c3d_free(c);
     return rc;
@@ -477,9 +514,9 @@ int cmd_dynamic(int argc, char **argv)
     ofm_error err;
     ofm_error_clear(&err);
     ofm_calib *cal = NULL;
-    if (cli_read_calib(a.calib, &cal, &err) != OFM_OK)
+    if (a.calib && cli_read_calib(a.calib, &cal, &err) != OFM_OK)
         return fail(CMD_DYNAMIC, &err);
-    if ((rc = check_calib_options(CMD_DYNAMIC, cal, &a.over))) {
+    if (cal && (rc = check_calib_options(CMD_DYNAMIC, cal, &a.over))) {
         ofm_calib_free(cal);
         return rc;
     }
@@ -506,7 +543,8 @@ int cmd_process(int argc, char **argv)
     ofm_calib *cal = NULL;
     if ((rc = read_c3d(CMD_PROCESS, a.static_path, &st)))
         return rc;
-    rc = calibrate(CMD_PROCESS, st, 1, a.static_path, &a.over, &cal);
+    ofm_process_info info; /* the walking trial's note says PiG's values */
+    rc = calibrate(CMD_PROCESS, st, 1, a.static_path, &a.over, &info, &cal);
     ofm_c3d_free(st);
     if (!rc && a.calib_out)
         rc = write_calib(CMD_PROCESS, cal, a.calib_out, a.verbose);

@@ -735,6 +735,21 @@ int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
         if (ofm_c3d_param_number(c, "PROCESSING", pn, 0, &v) == 0 && isfinite(v))
             ofm_settings_set(&cal->settings, OFM_SWITCHES[i], v != 0 ? "1" : "0", NULL);
     }
+    /* a subject value Plug-in Gait stored under the same Vicon name with
+     * another value (its own static offsets, ...): the OFM's own was kept
+     * as OFM<name> (ofm_session_to_c3d, ofm/process.h) */
+    for (size_t i = 0; g && i < g->nparams; i++) {
+        const ofm_c3d_param *p = &g->params[i];
+        char num[40];
+        ofm_settings probe;
+        if (!p->name || strncmp(p->name, "OFM", 3) != 0 || eq_nocase(p->name, "OFMVersion") ||
+            number_of(p, &v) != 0 || !isfinite(v))
+            continue;
+        snprintf(num, sizeof num, "%.17g", v);
+        ofm_settings_init(&probe);
+        if (ofm_settings_set(&probe, p->name + 3, num, NULL) == 0)
+            ofm_settings_set(&cal->settings, p->name + 3, num, NULL);
+    }
     for (int s = 0; s < 2; s++) {
         char pn[32];
         snprintf(pn, sizeof pn, "%cFootLength", SIDES[s]);
@@ -781,7 +796,13 @@ int ofm_calib_from_c3d(const ofm_c3d *c, const char *source, ofm_calib **out,
         }
         if (p->name[0] == '%' || strncmp(p->name, "OFM", 3) == 0)
             continue;
-        /* everything else Vicon stored (StaticPlantFlex, ...) is a value */
+        /* everything else Vicon stored (StaticPlantFlex, ...) is a value;
+         * the OFM's own where PiG's replaced it (OFM<name>, above) */
+        char own[80];
+        double ov;
+        snprintf(own, sizeof own, "OFM%s", p->name);
+        if (ofm_c3d_param_number(c, "PROCESSING", own, 0, &ov) == 0 && isfinite(ov))
+            v = ov;
         if (valid_name(p->name, sizeof cal->values[0].name) &&
             (rc = ofm_calib_set_value(cal, p->name, v, err)) != 0)
             ofm_error_prefix(err, "%s: ", src); /* rc kept: err may be NULL */

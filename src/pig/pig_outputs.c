@@ -61,7 +61,7 @@ static int has_bone(const pig_outset *os, int k, int s)
     case B_FE: return os->leg[s];
     case B_TI: return os->tibia[s];
     case B_FO:
-    case B_TO: return os->foot[s];
+    case B_TO: return os->foot[s] && !isnan(os->foot_len[s]); /* a heel gives it */
     }
     return 0;
 }

@@ -38,7 +38,8 @@ void pig_frame_in_trial(const ofm_trial *t, size_t i, pig_frame_in *in);
 typedef struct pig_outset {
     int pelvis, leg[2], tibia[2], foot[2], lab; /* what can be built */
     int static_trial;
-    double foot_len[2];   /* the foot bone's length (mm), per trial */
+    double foot_len[2];   /* the foot bone's length (mm), per trial; NaN:
+                             no heel marker, no foot and toe bones */
 } pig_outset;
 
 /* The output channels for a trial whose labels are `present`: 0, or -1

@@ -126,15 +126,32 @@ void pig_frame_in_trial(const ofm_trial *t, size_t i, pig_frame_in *in)
     }
 }
 
-unsigned ofm_pig_trial_legs(const ofm_trial *t, int *pelvis)
+static unsigned legs_of(const int present[PIG_NMARKERS], int static_trial, int *pelvis)
 {
-    int present[PIG_NMARKERS];
     pig_outset os;
-    pig_present_in_trial(t, present);
-    pig_outset_make(&os, present, 1, 0);
+    pig_outset_make(&os, present, 1, static_trial);
     if (pelvis)
         *pelvis = os.pelvis;
     return (os.foot[0] ? 1u : 0u) | (os.foot[1] ? 2u : 0u);
+}
+
+unsigned ofm_pig_trial_legs(const ofm_trial *t, int *pelvis)
+{
+    int present[PIG_NMARKERS];
+    pig_present_in_trial(t, present);
+    return legs_of(present, 0, pelvis);
+}
+
+unsigned ofm_pig_c3d_legs(const ofm_c3d *c, int static_trial, int *pelvis)
+{
+    pig_src s;
+    int present[PIG_NMARKERS];
+    if (pelvis)
+        *pelvis = 0;
+    if (!c || src_c3d(&s, c, NULL, NULL) != OFM_OK)
+        return 0;
+    src_present(&s, present);
+    return legs_of(present, static_trial, pelvis);
 }
 
 /* ---- whole-trial quantities ---------------------------------------------- */
@@ -394,24 +411,18 @@ static double atan_ratio(double y, double x)
     return x >= 0 ? dm_atan2(y, x) : dm_atan2(-y, -x);
 }
 
-int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
-                      ofm_pig_calib *out, ofm_error *err)
+static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
+                     ofm_error *err)
 {
-    memset(out, 0, sizeof *out);
-    if (!stat || !v)
-        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_calibrate: no trial");
-    if (stat->nframes == 0)
-        return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the static trial has no frames");
+    size_t nframes = src->nframes;
     out->v = *v;
-    pig_src src;
-    src_trial(&src, stat);
     pig_whole w;
-    int rc = first_pass(&src, &w, err);
+    int rc = first_pass(src, &w, err);
     if (rc)
         return rc;
     int present[PIG_NMARKERS];
     pig_outset os;
-    src_present(&src, present);
+    src_present(src, present);
     if (pig_outset_make(&os, present, 1, 1) != 0)
         return ofm_error_set(err, OFM_EMODEL,
                              "Plug-in Gait: the static trial lacks the pelvis "
@@ -431,9 +442,12 @@ int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
     pig_params_make(&pp, v, iad, pig_prog_use_sacr(&w.prog));
     double alpha[2] = {0, 0}, beta[2] = {0, 0};
     size_t cnt[2] = {0, 0};
-    const double *arr[PIG_NMARKERS];
-    src_block(&src, 0, stat->nframes, arr, err);
-    for (size_t i = 0; i < stat->nframes; i++) {
+    for (size_t f0 = 0; f0 < nframes; f0 += PASS_BLOCK) {
+        size_t n = nframes - f0 < PASS_BLOCK ? nframes - f0 : PASS_BLOCK;
+        const double *arr[PIG_NMARKERS];
+        if ((rc = src_block(src, f0, n, arr, err)))
+            return rc;
+        for (size_t i = 0; i < n; i++) {
         pig_frame_in in;
         pig_frame_out f;
         frame_in(arr, i, &in);
@@ -450,6 +464,7 @@ int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
             alpha[s] += dm_atan2(py, sqrt(px * px + pz * pz));
             beta[s] += atan_ratio(-px, pz);
             cnt[s]++;
+        }
         }
     }
     for (int s = 0; s < 2; s++) {
@@ -469,4 +484,34 @@ int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
                              "of one leg, and its LegLength, KneeWidth and "
                              "AnkleWidth)");
     return OFM_OK;
+}
+
+int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
+                      ofm_pig_calib *out, ofm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (!stat || !v)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_calibrate: no trial");
+    if (stat->nframes == 0)
+        return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the static trial has no frames");
+    pig_src src;
+    src_trial(&src, stat);
+    return calibrate(&src, v, out, err);
+}
+
+int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
+                          const ofm_pig_values *v, ofm_pig_calib *out,
+                          ofm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (!c || !v)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_calibrate: no trial");
+    if (c->nframes == 0)
+        return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the static trial has no frames");
+    pig_src src;
+    int rc = src_c3d(&src, c, source, err);
+    if (rc == OFM_OK)
+        rc = calibrate(&src, v, out, err);
+    src_free(&src);
+    return rc;
 }

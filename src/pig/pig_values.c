@@ -224,12 +224,11 @@ void ofm_pig_describe(const ofm_pig_values *v, char *buf, size_t size)
 {
     const char *hint = "";
     if (v->marker_diameter_from == OFM_PIG_MD_PROCESSING)
-        hint = "; Vicon does not store the diameter its Plug-in Gait used, and "
-               "PROCESSING:MarkerDiameter is often the OFM's: set "
-               "--pig-marker-diameter if PiG ran with another";
+        hint = " (often the OFM's; Vicon records no PiG diameter: "
+               "--pig-marker-diameter)";
     else if (v->marker_diameter_from == OFM_PIG_MD_DEFAULT)
-        hint = "; set --pig-marker-diameter if PiG ran with another";
-    snprintf(buf, size, "PiG marker diameter %g mm (%s%s)", v->marker_diameter,
+        hint = " (none in the file: --pig-marker-diameter)";
+    snprintf(buf, size, "marker diameter %g mm from %s%s", v->marker_diameter,
              ofm_pig_md_from_name(v->marker_diameter_from), hint);
 }
 

@@ -1,17 +1,21 @@
-/* capi.c — pipeline helpers and flat accessors for bindings (capi.h). */
+/* capi.c — pipeline helpers and flat accessors for bindings (capi.h).
+ * The pipeline runs the session's models (ofm/process.h): the OFM and, as
+ * the settings' PiG mode says, Plug-in Gait. */
 #include "ofm/capi.h"
+#include "ofm/process.h"
+#include "process/process_priv.h"
 
 #include "model/model_priv.h"
 #include "util/paths.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 /* ---- pipeline --------------------------------------------------------- */
 
-/* ofm_run_static_c3d(); owned (c or NULL) loses its samples on the way. */
-static int run_static(const ofm_c3d *c, ofm_c3d *owned, const char *name,
-                      const ofm_settings *over, ofm_calib **out, ofm_error *err)
+int process_ofm_static(const ofm_c3d *c, ofm_c3d *owned, const char *name,
+                       const ofm_settings *over, ofm_calib **out, ofm_error *err)
 {
     *out = NULL;
     ofm_settings s;
@@ -39,14 +43,15 @@ int ofm_run_static_c3d(const ofm_c3d *c, const char *name,
                        const ofm_settings *over, ofm_calib **out,
                        ofm_error *err)
 {
-    return run_static(c, NULL, name, over, out, err);
+    /* consume 0: c is only read */
+    return ofm_calibrate_session_c3d((ofm_c3d *)c, 0, name, over, out, NULL, err);
 }
 
 int ofm_run_static_c3d_consume(ofm_c3d *c, const char *name,
                                const ofm_settings *over, ofm_calib **out,
                                ofm_error *err)
 {
-    return run_static(c, c, name, over, out, err);
+    return ofm_calibrate_session_c3d(c, 1, name, over, out, NULL, err);
 }
 
 int ofm_run_static(const char *path, const ofm_settings *over,
@@ -65,6 +70,12 @@ int ofm_run_static(const char *path, const ofm_settings *over,
 int ofm_run_dynamic_c3d(const ofm_c3d *c, const char *name,
                         const ofm_calib *cal, const ofm_settings *over,
                         ofm_outputs **out, ofm_error *err)
+{
+    return ofm_process_trial_c3d(c, name, cal, over, over, 0, out, NULL, err);
+}
+
+int process_ofm_dynamic(const ofm_c3d *c, const char *name, const ofm_calib *cal,
+                        const ofm_settings *over, ofm_outputs **out, ofm_error *err)
 {
     *out = NULL;
     ofm_trial *t = NULL;
@@ -110,8 +121,10 @@ int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
     int rc = ofm_c3d_read(path, &c, err);
     if (rc != OFM_OK)
         return rc;
-    rc = ofm_process_c3d_files(c, path, cal, over, out_c3d, out_csv, 0,
-                               warning, warning_size, err);
+    ofm_process_info info;
+    rc = ofm_process_c3d(c, path, cal, over, over, out_c3d, out_csv, 0, &info, NULL, err);
+    if (warning && warning_size)
+        snprintf(warning, warning_size, "%s", info.warning);
     ofm_c3d_free(c);
     return rc;
 }

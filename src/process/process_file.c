@@ -1,0 +1,410 @@
+/*
+ * process_file.c — a walking trial's C3D in, the OFM's and Plug-in Gait's
+ * outputs out, one block of frames at a time (ofm_process_c3d,
+ * ofm/process.h).
+ *
+ * The C3D writer asks for the output channels' samples block by block
+ * (ofm_c3d_write_with) while it writes the data section; each request is
+ * served from the current block, fetching the next block when it runs out
+ * (the two block sizes need not agree), and the same frames go to the CSV
+ * as they pass. A block is the OFM stream's next block, and Plug-in Gait's
+ * stream gives the same frames (its whole-trial pass made at open); the
+ * two are served as one set of channels (a view: the channel table is the
+ * job's, the sample arrays the streams'), the OFM's first. Without PiG the
+ * OFM's block is served as it is, so the bytes are the OFM's alone. The
+ * channel names must be known before the writer starts, so the first block
+ * is processed first. The trial's data quality (the OFM_QUALITY group,
+ * ofm/quality.h) is known after that block for a trial of one block; a
+ * longer one's after its last block, so its group is given its values once
+ * the data section is written (ofm_c3d_write_with_late: the data go to a
+ * second temporary file first), and the models run over the trial once.
+ */
+#include "process/process_priv.h"
+
+#include "model/model_priv.h"
+#include "model/quality_priv.h"
+#include "util/outfile.h"
+#include "util/paths.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct job {
+    ofm_stream *st;           /* the OFM's, or NULL */
+    ofm_pig_stream *pig;      /* Plug-in Gait's, or NULL */
+    size_t nframes, block;    /* the trial's; PiG-only blocks */
+    size_t next;              /* frames fetched so far */
+    long first_frame;
+    const ofm_outputs *cur;   /* current block */
+    ofm_outputs view;         /* OFM + PiG channels of the block (table
+                                 owned, sample arrays the streams') */
+    size_t view_cap;
+    size_t used;              /* its frames already served */
+    double mm;                /* mm per POINT:UNITS unit */
+    outfile csv;
+    int have_csv;
+    const char *source;       /* the trial's name, for the model's errors */
+    ofm_quality *qview;       /* with PiG: every channel's, counted here */
+    ofm_quality *quality;     /* the whole trial's, owned */
+} job;
+
+/* The model's errors name the trial, as ofm_run_dynamic_c3d()'s do. */
+static int name_source(const job *j, int rc, ofm_error *err)
+{
+    if (rc && j->source && err && !strstr(err->msg, j->source))
+        ofm_error_prefix(err, "%s: ", j->source);
+    return rc;
+}
+
+/* The view of an OFM block (may be NULL) and a PiG block of the same
+ * frames. */
+static int make_view(job *j, const ofm_outputs *o, const ofm_outputs *p,
+                     ofm_error *err)
+{
+    size_t n = (o ? o->nchannels : 0) + p->nchannels;
+    if (n > j->view_cap) {
+        ofm_channel *ch = realloc(j->view.channels, n * sizeof *ch);
+        if (!ch)
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        j->view.channels = ch;
+        j->view_cap = n;
+    }
+    const ofm_outputs *f = o ? o : p;
+    j->view.nframes = f->nframes;
+    j->view.first_frame = f->first_frame;
+    j->view.rate = f->rate;
+    j->view.version = f->version;
+    j->view.nchannels = 0;
+    if (o) {
+        memcpy(j->view.channels, o->channels, o->nchannels * sizeof *o->channels);
+        j->view.nchannels = o->nchannels;
+    }
+    memcpy(j->view.channels + j->view.nchannels, p->channels,
+           p->nchannels * sizeof *p->channels);
+    j->view.nchannels += p->nchannels;
+    return ofm_quality_count_block(j->qview, &j->view, err);
+}
+
+/* The current block with frames left, fetching the next when needed. */
+static int current(job *j, ofm_error *err)
+{
+    while (!j->cur || j->used == j->cur->nframes) {
+        const ofm_outputs *o = NULL, *p = NULL;
+        size_t f0 = j->next, n;
+        int rc;
+        j->used = 0;
+        j->cur = NULL;
+        if (j->st) {
+            if ((rc = ofm_stream_next(j->st, &o, err)))
+                return name_source(j, rc, err);
+            if (!o)
+                return ofm_error_set(err, OFM_EUSAGE, "outputs: the trial ended early");
+            n = o->nframes;
+        } else {
+            if (j->next >= j->nframes)
+                return ofm_error_set(err, OFM_EUSAGE, "outputs: the trial ended early");
+            n = j->nframes - j->next < j->block ? j->nframes - j->next : j->block;
+        }
+        j->next = f0 + n;
+        if (!j->pig) {
+            j->cur = o;
+            continue;
+        }
+        if ((rc = ofm_pig_stream_block(j->pig, f0, n, &p, err)) ||
+            (rc = make_view(j, o, p, err)))
+            return name_source(j, rc, err);
+        j->cur = &j->view;
+    }
+    return OFM_OK;
+}
+
+/* The whole trial's quality into j->quality once its last block is made
+ * (else it stays NULL). With PiG: the channels counted over the view, then
+ * the OFM's marker entries (outliers, REPLACE4, GapFill). 0, or
+ * OFM_ENOMEM. */
+static int quality_done(job *j, ofm_error *err)
+{
+    if (j->quality || !j->pig) {
+        if (!j->quality)
+            j->quality = ofm_stream_take_quality(j->st);
+        return OFM_OK;
+    }
+    if (j->next < j->nframes)
+        return OFM_OK;
+    ofm_quality *oq = j->st ? ofm_stream_take_quality(j->st) : NULL;
+    if (j->st && !oq)
+        return OFM_OK;
+    if (process_quality_markers(j->qview, oq, err) != OFM_OK)
+        return OFM_ENOMEM;
+    j->quality = j->qview;
+    j->qview = NULL;
+    return OFM_OK;
+}
+
+/* Serve frames [f0, f0 + n) in order; samples may be NULL (CSV only). */
+static int serve(job *j, size_t n, float *samples, ofm_error *err)
+{
+    for (size_t done = 0; done < n;) {
+        int rc = current(j, err);
+        if (rc)
+            return rc;
+        size_t k = j->cur->nframes - j->used;
+        if (k > n - done)
+            k = n - done;
+        if (samples)
+            ofm_outputs_samples(j->cur, j->used, k, j->mm,
+                                samples + done * j->cur->nchannels * 4);
+        errno = 0;
+        if (j->have_csv &&
+            ofm_outputs_csv_rows(j->csv.f, j->cur, j->used, k) != 0)
+            return ofm_error_set(err, OFM_EIO, "%s: cannot write: %s",
+                                 j->csv.path, strerror(errno ? errno : EIO));
+        j->used += k;
+        done += k;
+    }
+    return OFM_OK;
+}
+
+static int fill(void *ctx, size_t frame0, size_t n, float *samples,
+                ofm_error *err)
+{
+    (void)frame0; /* the writer asks in order, as the stream gives */
+    return serve(ctx, n, samples, err);
+}
+
+/* A trial none of whose output frames is valid gives no output file. */
+static int check_valid(const job *j, const ofm_c3d *c, ofm_error *err)
+{
+    if (j->quality && j->quality->valid_frames == 0)
+        return ofm_error_set(err, OFM_EMODEL,
+                             "%s: no output frame is valid (every channel is "
+                             "invalid in all %zu frames): the markers the "
+                             "model needs are missing or unusable",
+                             j->source ? j->source : "walking trial",
+                             c->nframes);
+    return OFM_OK;
+}
+
+/* ofm_c3d_late_fn: after the last block, the trial's quality into the
+ * OFM_QUALITY group (or no file, when no output frame is valid). */
+static int late_quality(void *ctx, ofm_c3d *c, ofm_error *err)
+{
+    job *j = ctx;
+    int rc = quality_done(j, err);
+    if (rc)
+        return rc;
+    if (!j->quality)
+        return ofm_error_set(err, OFM_EUSAGE, "outputs: no data quality");
+    rc = check_valid(j, c, err);
+    return rc ? rc : ofm_quality_to_c3d(j->quality, c, err);
+}
+
+static char *copy_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
+}
+
+/* The calibration and Plug-in Gait's values into c's PROCESSING, as the
+ * output carries them. */
+static int put_processing(const job *j, ofm_c3d *c, const ofm_calib *cal,
+                          const ofm_pig_values *pv, ofm_error *err)
+{
+    if (!j->st && !j->pig)
+        return OFM_OK;
+    return ofm_session_to_c3d(j->st ? cal : NULL, j->pig ? pv : NULL, c, err);
+}
+
+static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const ofm_pig_values *pv,
+               const char *out_c3d, size_t block, ofm_error *err)
+{
+    int rc;
+    /* the first block gives the channel names and kinds */
+    if ((rc = current(j, err)))
+        return rc;
+    const ofm_outputs *o = j->cur;
+    errno = 0;
+    if (j->have_csv && ofm_outputs_csv_header(j->csv.f, o) != 0)
+        return ofm_error_set(err, OFM_EIO, "%s: cannot write: %s", j->csv.path,
+                             strerror(errno ? errno : EIO));
+    if (!out_c3d) {
+        if ((rc = serve(j, c->nframes, NULL, err)) || (rc = quality_done(j, err)))
+            return rc;
+        return check_valid(j, c, err);
+    }
+    /* the whole trial's quality: a trial of one block has it now; a longer
+     * one after its last block, so its OFM_QUALITY group is set late, once
+     * the data section is written (ofm_c3d_write_with_late) */
+    if ((rc = quality_done(j, err)))
+        return rc;
+    int late = j->quality == NULL;
+    if (!late && (rc = check_valid(j, c, err)))
+        return rc;
+    /* the labels outlive this block's outputs when the header is written
+     * late: copies then, else borrowed */
+    size_t nch = o->nchannels; /* o is gone once the next block is made */
+    char **labels = calloc(nch ? nch : 1, sizeof *labels);
+    if (!labels)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (size_t i = 0; i < nch && rc == OFM_OK; i++)
+        if (!(labels[i] = late ? copy_str(o->channels[i].name)
+                               : (char *)o->channels[i].name))
+            rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    /* like Vicon's files, the output carries the calibration it came from */
+    if (rc == OFM_OK)
+        rc = ofm_outputs_declare_c3d(o, c, err);
+    if (rc == OFM_OK) {
+        /* late: the group now, in its place, with its values at the end */
+        ofm_quality none;
+        memset(&none, 0, sizeof none);
+        rc = ofm_quality_to_c3d(late ? &none : j->quality, c, err);
+    }
+    if (rc == OFM_OK)
+        rc = put_processing(j, c, cal, pv, err);
+    if (rc == OFM_OK)
+        rc = ofm_c3d_write_with_late(c, nch, (const char *const *)labels, NULL,
+                                     block, fill, j, late ? late_quality : NULL, j,
+                                     out_c3d, err);
+    for (size_t i = 0; late && i < nch; i++)
+        free(labels[i]);
+    free(labels);
+    return rc;
+}
+
+/* Open the models' streams: the OFM's (as the mode and calibration allow)
+ * and Plug-in Gait's (as the plan says). */
+static int open_streams(job *j, ofm_c3d *c, const char *source, const ofm_calib *cal,
+                        const ofm_settings *over, const ofm_settings *pig_over,
+                        size_t block, ofm_pig_values *pv, ofm_process_info *info,
+                        ofm_error *err)
+{
+    int mode = process_pig_mode(pig_over ? pig_over : over), run = 0, rc;
+    ofm_settings mode_only;
+    const ofm_settings *vals = pig_over;
+    if (!vals) { /* only the mode: the caller merged the trial into over */
+        ofm_settings_init(&mode_only);
+        mode_only.pig_mode = mode;
+        vals = &mode_only;
+    }
+    if (mode != OFM_PIG_OFF &&
+        (rc = process_pig_plan(c, source, cal, vals, 0, &run, pv, info, err)))
+        return name_source(j, rc, err);
+    if (process_ofm_runs(mode, cal) || (!run && mode != OFM_PIG_ONLY)) {
+        if (!cal)
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "ofm_process_c3d: no calibration for the OFM");
+        if ((rc = ofm_stream_open_c3d(c, source, cal, over, block, &j->st, err)))
+            return name_source(j, rc, err);
+        if (info)
+            info->ofm = 1;
+    }
+    if (!run)
+        return OFM_OK;
+    if ((rc = ofm_pig_stream_open_c3d(c, source, pv, 0, &j->pig, err))) {
+        if (mode != OFM_PIG_AUTO || !j->st)
+            return name_source(j, rc, err);
+        if (info) /* auto: the OFM's outputs stand */
+            snprintf(info->pig_note, sizeof info->pig_note, "Plug-in Gait not run: %.560s",
+                     err->msg);
+        ofm_error_clear(err);
+        return OFM_OK;
+    }
+    if (!(j->qview = ofm_quality_new(c->nframes, c->first_frame)))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    if (info) {
+        info->pig = 1;
+        info->pig_values = *pv;
+        process_pig_note(info, pv, ofm_pig_stream_progression(j->pig));
+    }
+    return OFM_OK;
+}
+
+int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
+                    const ofm_settings *over, const ofm_settings *pig_over,
+                    const char *out_c3d, const char *out_csv, size_t block,
+                    ofm_process_info *info, ofm_quality **quality, ofm_error *err)
+{
+    if (quality)
+        *quality = NULL;
+    if (info)
+        memset(info, 0, sizeof *info);
+    if (!c)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "ofm_process_c3d_files: no trial or calibration");
+    if (!cal && process_pig_mode(pig_over ? pig_over : over) != OFM_PIG_ONLY)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "ofm_process_c3d_files: no trial or calibration");
+    /* the CSV written over the C3D would lose it (both would "succeed") */
+    if (out_c3d && out_csv && ofm_same_path(out_c3d, out_csv))
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "refusing to write %s twice: the C3D and CSV "
+                             "outputs are the same file", out_c3d);
+    job j;
+    ofm_pig_values pv;
+    memset(&j, 0, sizeof j);
+    j.source = source;
+    j.nframes = c->nframes;
+    j.first_frame = c->first_frame;
+    j.block = block ? block : c->nframes <= 4096 ? 4096 : 1024;
+    int rc = ofm_outputs_c3d_units(c, &j.mm, err);
+    if (rc == OFM_OK && c->nframes == 0)
+        rc = ofm_error_set(err, OFM_EMODEL, "walking trial has no frames");
+    if (rc == OFM_OK)
+        rc = open_streams(&j, c, source, cal, over, pig_over, block, &pv, info, err);
+    if (rc != OFM_OK) {
+        ofm_stream_close(j.st);
+        ofm_pig_stream_close(j.pig);
+        ofm_quality_free(j.qview);
+        return name_source(&j, rc, err);
+    }
+    if (out_csv && (rc = outfile_open(&j.csv, out_csv, err)) == OFM_OK)
+        j.have_csv = 1;
+    if (rc == OFM_OK)
+        rc = run(&j, c, cal, &pv, out_c3d, block, err);
+    if (info && j.st)
+        snprintf(info->warning, sizeof info->warning, "%s", ofm_stream_warning(j.st));
+    ofm_stream_close(j.st);
+    ofm_pig_stream_close(j.pig);
+    free(j.view.channels);
+    if (j.have_csv) {
+        if (rc == OFM_OK)
+            rc = outfile_commit(&j.csv, err);
+        else
+            outfile_abort(&j.csv);
+    }
+    ofm_quality_free(j.qview);
+    if (quality)
+        *quality = j.quality;
+    else
+        ofm_quality_free(j.quality);
+    return rc;
+}
+
+int ofm_process_c3d_files(ofm_c3d *c, const char *source, const ofm_calib *cal,
+                          const ofm_settings *overrides, const char *out_c3d,
+                          const char *out_csv, size_t block, char *warning,
+                          size_t warning_size, ofm_error *err)
+{
+    return ofm_process_c3d_files_q(c, source, cal, overrides, out_c3d, out_csv,
+                                   block, warning, warning_size, NULL, err);
+}
+
+int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
+                            const ofm_calib *cal, const ofm_settings *overrides,
+                            const char *out_c3d, const char *out_csv,
+                            size_t block, char *warning, size_t warning_size,
+                            ofm_quality **quality, ofm_error *err)
+{
+    ofm_process_info info;
+    if (warning && warning_size)
+        warning[0] = '\0';
+    int rc = ofm_process_c3d(c, source, cal, overrides, NULL, out_c3d, out_csv, block,
+                             &info, quality, err);
+    if (warning && warning_size)
+        snprintf(warning, warning_size, "%s", info.warning);
+    return rc;
+}
