@@ -284,7 +284,8 @@ void ofm_outputs_samples(const ofm_outputs *o, size_t i0, size_t n, double mm,
  * written to C3D and CSV in blocks) is ofm/process.h's
  * ofm_process_c3d_files(). */
 
-/* Wide CSV: frame, <name>_X, _Y, _Z ... ; empty cells for NaN. */
+/* Wide CSV: frame, <name>_X, _Y, _Z ... ; empty cells for NaN. Bones
+ * (OFM_OUT_BONE, Plug-in Gait's PELO ...) are in the C3D only. */
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
                           ofm_error *err);
 void ofm_outputs_free(ofm_outputs *o);

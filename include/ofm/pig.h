@@ -134,6 +134,14 @@ int ofm_pig_calib_get(const ofm_calib *cal, ofm_pig_calib *pc);
  * the file says which diameter PiG used and where it came from. */
 int ofm_pig_values_to_c3d(const ofm_pig_values *v, ofm_c3d *c, ofm_error *err);
 
+/* The float PROCESSING parameters ofm_pig_values_to_c3d() writes (at most
+ * OFM_PIG_NPROCESSING): their names (static storage) and values, angles in
+ * degrees when `degrees` (a Workstation file), else radians. Returns how
+ * many. */
+#define OFM_PIG_NPROCESSING 32
+size_t ofm_pig_processing(const ofm_pig_values *v, int degrees, const char **names,
+                          float *values);
+
 /* ---- outputs ----------------------------------------------------------- */
 
 /* The channels (docs/model-pig.md, docs/outputs.md), Vicon's names:

@@ -109,6 +109,8 @@ int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
     fputs("frame", f);
     for (size_t c = 0; c < o->nchannels; c++) {
         const char *n = o->channels[c].name;
+        if (o->channels[c].kind == OFM_OUT_BONE)
+            continue; /* the bones are the C3D's only */
         if (o->channels[c].kind == OFM_OUT_SCALAR) /* one value: one column */
             fprintf(f, ",%s", n);
         else
@@ -127,7 +129,10 @@ int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
     for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
         len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
         for (size_t c = 0; c < o->nchannels; c++)
-            for (int k = o->channels[c].kind == OFM_OUT_SCALAR ? 2 : 0; k < 3; k++) {
+            for (int k = o->channels[c].kind == OFM_OUT_SCALAR ? 2
+                         : o->channels[c].kind == OFM_OUT_BONE ? 3 /* the C3D's only */
+                                                               : 0;
+                 k < 3; k++) {
                 if (sizeof buf - len < OFM_FMT_G_SIZE + 2) {
                     fwrite(buf, 1, len, f);
                     len = 0;

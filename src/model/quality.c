@@ -92,12 +92,11 @@ const ofm_quality_entry *ofm_quality_find(const ofm_quality *q,
     return NULL;
 }
 
-ofm_quality_entry *ofm_quality_entry_get(ofm_quality *q, const char *name,
-                                         ofm_quality_kind kind, ofm_error *err)
+/* A new entry at the end (the caller knows there is none of that name). */
+static ofm_quality_entry *entry_append(ofm_quality *q, const char *name,
+                                       ofm_quality_kind kind, ofm_error *err)
 {
-    ofm_quality_entry *e = (ofm_quality_entry *)ofm_quality_find(q, name, kind);
-    if (e)
-        return e;
+    ofm_quality_entry *e;
     if (grow((void **)&q->entries, q->nentries, sizeof *q->entries)) {
         ofm_error_set(err, OFM_ENOMEM, "out of memory");
         return NULL;
@@ -107,6 +106,13 @@ ofm_quality_entry *ofm_quality_entry_get(ofm_quality *q, const char *name,
     snprintf(e->name, sizeof e->name, "%s", name);
     e->kind = kind;
     return e;
+}
+
+ofm_quality_entry *ofm_quality_entry_get(ofm_quality *q, const char *name,
+                                         ofm_quality_kind kind, ofm_error *err)
+{
+    ofm_quality_entry *e = (ofm_quality_entry *)ofm_quality_find(q, name, kind);
+    return e ? e : entry_append(q, name, kind, err);
 }
 
 int ofm_quality_mark(ofm_quality_entry *e, long frame, ofm_error *err)
@@ -134,8 +140,9 @@ int ofm_quality_count_block(ofm_quality *q, const ofm_outputs *o,
             if (q->nentries != ch)
                 return ofm_error_set(err, OFM_EUSAGE,
                                      "quality: blocks with other channels");
-            e = ofm_quality_entry_get(q, o->channels[ch].name,
-                                      OFM_QUALITY_INVALID, err);
+            /* entries 0 .. ch - 1 are the other channels, whose names
+             * differ from this one's: no search */
+            e = entry_append(q, o->channels[ch].name, OFM_QUALITY_INVALID, err);
             if (!e)
                 return OFM_ENOMEM;
         }

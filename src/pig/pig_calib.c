@@ -22,25 +22,27 @@ typedef struct field {
     const char *name;   /* without side for per-side fields */
     int sided;
     size_t off;         /* offset of the double (sided: of [0]) */
+    const char *full[2]; /* the PROCESSING names: left (or the one), right */
 } field;
 
-#define F(n, s, m) {n, s, offsetof(ofm_pig_values, m)}
+#define F(n, m) {n, 0, offsetof(ofm_pig_values, m), {n, NULL}}
+#define FS(n, m) {n, 1, offsetof(ofm_pig_values, m), {"L" n, "R" n}}
 static const field FIELDS[] = {
-    F("PiGMarkerDiameter", 0, marker_diameter),
-    F("InterAsisDistance", 0, inter_asis),
-    F("LegLength", 1, leg_length),
-    F("KneeWidth", 1, knee_width),
-    F("AnkleWidth", 1, ankle_width),
-    F("AsisTrocanterDistance", 1, asis_troc),
-    F("TibialTorsion", 1, tibial_torsion),
-    F("ThighRotation", 1, thigh_rotation),
-    F("ShankRotation", 1, shank_rotation),
-    F("AnkleAbAdd", 1, ankle_abadd),
-    F("StaticPlantFlex", 1, static_plantflex),
-    F("StaticRotOff", 1, static_rotoff),
-    F("SoleDelta", 1, sole_delta),
-    F("Bodymass", 0, bodymass),
-    F("Height", 0, height),
+    F("PiGMarkerDiameter", marker_diameter),
+    F("InterAsisDistance", inter_asis),
+    FS("LegLength", leg_length),
+    FS("KneeWidth", knee_width),
+    FS("AnkleWidth", ankle_width),
+    FS("AsisTrocanterDistance", asis_troc),
+    FS("TibialTorsion", tibial_torsion),
+    FS("ThighRotation", thigh_rotation),
+    FS("ShankRotation", shank_rotation),
+    FS("AnkleAbAdd", ankle_abadd),
+    FS("StaticPlantFlex", static_plantflex),
+    FS("StaticRotOff", static_rotoff),
+    FS("SoleDelta", sole_delta),
+    F("Bodymass", bodymass),
+    F("Height", height),
 };
 enum { NFIELDS = sizeof FIELDS / sizeof FIELDS[0] };
 
@@ -139,26 +141,29 @@ int ofm_pig_calib_get(const ofm_calib *cal, ofm_pig_calib *pc)
     return 0;
 }
 
-int ofm_pig_values_to_c3d(const ofm_pig_values *v, ofm_c3d *c, ofm_error *err)
+size_t ofm_pig_processing(const ofm_pig_values *v, int degrees, const char **names,
+                          float *values)
 {
-    static const int one[1] = {1};
-    char name[48];
-    int deg = ofm_c3d_angles_in_degrees(c), rc = OFM_OK;
-    for (size_t k = 0; k < NFIELDS && !rc; k++)
-        for (int s = 0; s < (FIELDS[k].sided ? 2 : 1) && !rc; s++) {
+    size_t n = 0;
+    for (size_t k = 0; k < NFIELDS; k++)
+        for (int s = 0; s < (FIELDS[k].sided ? 2 : 1); s++) {
             double x = *slot((ofm_pig_values *)v, &FIELDS[k], s); /* read only */
             if (isnan(x))
                 continue;
-            if (FIELDS[k].sided)
-                side_name(name, sizeof name, s, FIELDS[k].name);
-            else
-                snprintf(name, sizeof name, "%s", FIELDS[k].name);
-            if (is_angle(&FIELDS[k]) && deg)
+            if (is_angle(&FIELDS[k]) && degrees)
                 x *= 180.0 / 3.14159265358979323846;
-            float f = (float)x;
-            rc = ofm_c3d_set_param(c, "PROCESSING", name, NULL, OFM_C3D_FLOAT, 1, one, &f,
-                                   err);
+            names[n] = FIELDS[k].full[s];
+            values[n++] = (float)x;
         }
+    return n;
+}
+
+int ofm_pig_values_to_c3d(const ofm_pig_values *v, ofm_c3d *c, ofm_error *err)
+{
+    const char *names[OFM_PIG_NPROCESSING];
+    float values[OFM_PIG_NPROCESSING];
+    size_t n = ofm_pig_processing(v, ofm_c3d_angles_in_degrees(c), names, values);
+    int rc = ofm_c3d_set_float_list(c, "PROCESSING", n, names, values, err);
     const char *from = ofm_pig_md_from_name(v->marker_diameter_from);
     if (!rc)
         rc = ofm_c3d_set_strings(c, "PROCESSING", "PiGMarkerDiameterFrom", 1, &from, err);

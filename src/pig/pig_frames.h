@@ -87,20 +87,30 @@ typedef struct pig_frame_in {
     const double *m[PIG_NMARKERS];
 } pig_frame_in;
 
-/* The model on one frame. static_foot: the corrected foot from the heel
- * (the static trial's), else from the static offsets. */
+/* The model on one frame. static_foot: 1 the corrected foot from the heel
+ * (the static trial's), 0 from the static offsets; 2 as 1 for the static
+ * offsets alone (no femur frame). */
 void pig_frame_compute(const pig_params *pp, const pig_frame_in *in,
                        int static_foot, pig_frame_out *out);
 
-/* The frames of a block of n frames (each array n long; NULL before
- * pig_block_init). */
+/* The segments of a block of n frames, one array per segment and side
+ * (frame i of the block at index i; NULL before pig_block_init). This is
+ * what inverse dynamics reads: the segment frames and joint centres of
+ * every frame, and the progression frame of the trial. */
 typedef struct pig_block {
-    size_t n;
-    pig_frame_out *f;
+    size_t n;                    /* frames in the block */
+    size_t cap;                  /* frames the arrays hold */
+    geom_frame *pelvis;
+    geom_frame *femur[2], *tib_dist[2], *tib_prox[2], *foot_unc[2], *foot[2];
+    double *hjc[2], *kjc[2], *ajc[2]; /* n * 3 each */
 } pig_block;
 
-int pig_block_init(pig_block *b, size_t n);   /* 0, or -1 out of memory */
+/* Arrays for n frames (b zeroed first or from pig_block_free); 0, or -1
+ * out of memory (b then freed). */
+int pig_block_init(pig_block *b, size_t n);
 void pig_block_free(pig_block *b);
+/* Frame i of o into the block's arrays. */
+void pig_block_put(pig_block *b, size_t i, const pig_frame_out *o);
 
 /* R[i][j] = ax[j][i]: the rotation matrix whose columns are the axes. */
 void pig_frame_matrix(const geom_frame *f, double R[3][3]);

@@ -247,13 +247,15 @@ static void leg(const pig_params *pp, const pig_frame_in *in, int s,
     const double *kjc = o->kjc[s];
     if (v3_isnan(kjc))
         return;
-    v3_sub(d, hjc, kjc);
-    v3_unit(z, d);
-    v3_sub(d, kne, hjc);
-    leg_x(x, z, d, right);
-    if (v3_isnan(x) || v3_isnan(z))
-        return;
-    frame_xz(&o->femur[s], kjc, x, z);
+    if (static_foot != 2) { /* the static offsets need no femur */
+        v3_sub(d, hjc, kjc);
+        v3_unit(z, d);
+        v3_sub(d, kne, hjc);
+        leg_x(x, z, d, right);
+        if (v3_isnan(x) || v3_isnan(z))
+            return;
+        frame_xz(&o->femur[s], kjc, x, z);
+    }
     /* ankle joint centre and the two tibiae */
     if (!tib || !ank)
         return;
@@ -319,18 +321,57 @@ void pig_frame_compute(const pig_params *pp, const pig_frame_in *in,
 
 int pig_block_init(pig_block *b, size_t n)
 {
-    b->n = n;
-    b->f = malloc((n ? n : 1) * sizeof *b->f);
-    return b->f ? 0 : -1;
+    size_t m = n ? n : 1;
+    memset(b, 0, sizeof *b);
+    int ok = (b->pelvis = malloc(m * sizeof *b->pelvis)) != NULL;
+    for (int s = 0; s < 2 && ok; s++) {
+        geom_frame **fr[5] = {&b->femur[s], &b->tib_dist[s], &b->tib_prox[s],
+                              &b->foot_unc[s], &b->foot[s]};
+        double **pt[3] = {&b->hjc[s], &b->kjc[s], &b->ajc[s]};
+        for (int k = 0; k < 5 && ok; k++)
+            ok = (*fr[k] = malloc(m * sizeof **fr[k])) != NULL;
+        for (int k = 0; k < 3 && ok; k++)
+            ok = (*pt[k] = malloc(m * 3 * sizeof **pt[k])) != NULL;
+    }
+    if (!ok) {
+        pig_block_free(b);
+        return -1;
+    }
+    b->n = b->cap = n;
+    return 0;
 }
 
 void pig_block_free(pig_block *b)
 {
     if (!b)
         return;
-    free(b->f);
-    b->f = NULL;
-    b->n = 0;
+    free(b->pelvis);
+    for (int s = 0; s < 2; s++) {
+        free(b->femur[s]);
+        free(b->tib_dist[s]);
+        free(b->tib_prox[s]);
+        free(b->foot_unc[s]);
+        free(b->foot[s]);
+        free(b->hjc[s]);
+        free(b->kjc[s]);
+        free(b->ajc[s]);
+    }
+    memset(b, 0, sizeof *b);
+}
+
+void pig_block_put(pig_block *b, size_t i, const pig_frame_out *o)
+{
+    b->pelvis[i] = o->pelvis;
+    for (int s = 0; s < 2; s++) {
+        b->femur[s][i] = o->femur[s];
+        b->tib_dist[s][i] = o->tib_dist[s];
+        b->tib_prox[s][i] = o->tib_prox[s];
+        b->foot_unc[s][i] = o->foot_unc[s];
+        b->foot[s][i] = o->foot[s];
+        v3_copy(b->hjc[s] + 3 * i, o->hjc[s]);
+        v3_copy(b->kjc[s] + 3 * i, o->kjc[s]);
+        v3_copy(b->ajc[s] + 3 * i, o->ajc[s]);
+    }
 }
 
 void pig_frame_matrix(const geom_frame *f, double R[3][3])

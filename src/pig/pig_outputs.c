@@ -22,6 +22,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* The foot bone's origin from the AJC, in units of the foot length along
@@ -114,61 +115,93 @@ int pig_outputs_declare(const pig_outset *os, ofm_outputs *o, ofm_error *err)
     return OFM_OK;
 }
 
-static void set3(double *out, double x, double y, double z)
+/* Cardan YXZ (deg) of d[i] in p[i * ps] (ps 0: one frame for all), for
+ * the n frames of a block; NaN where either is invalid. With
+ * M = P^T D = Ry(a) Rx(b) Rz(c): a = atan2(M02, M22), b = atan2(-M12,
+ * sqrt(M02^2 + M22^2)) (= asin(-M12), cos b >= 0), c = atan2(M10, M11):
+ * every arcus tangent of a chunk at once (dm_atan2_n). */
+static void cardan_n(double (*abc)[3], const geom_frame *p, size_t ps,
+                     const geom_frame *d, size_t n)
 {
-    out[0] = x;
-    out[1] = y;
-    out[2] = z;
-}
-
-/* Cardan YXZ (deg) of d in p; NaN when either is invalid. */
-static void cardan(double abc[3], const geom_frame *p, const geom_frame *d)
-{
-    if (isnan(p->ax[0][0]) || isnan(d->ax[0][0])) {
-        v3_nan(abc);
-        return;
+    enum { CH = 64 };
+    for (size_t i0 = 0; i0 < n; i0 += CH) {
+        size_t len = n - i0 < CH ? n - i0 : CH;
+        double ya[CH], xa[CH], yb[CH], xb[CH], yc[CH], xc[CH];
+        for (size_t f = 0; f < len; f++) {
+            const geom_frame *P = &p[(i0 + f) * ps], *D = &d[i0 + f];
+            double m02 = v3_dot(P->ax[0], D->ax[2]), m22 = v3_dot(P->ax[2], D->ax[2]);
+            ya[f] = m02;
+            xa[f] = m22;
+            yb[f] = -v3_dot(P->ax[1], D->ax[2]);
+            xb[f] = sqrt(m02 * m02 + m22 * m22);
+            yc[f] = v3_dot(P->ax[1], D->ax[0]);
+            xc[f] = v3_dot(P->ax[1], D->ax[1]);
+        }
+        dm_atan2_n(ya, ya, xa, len);
+        dm_atan2_n(yb, yb, xb, len);
+        dm_atan2_n(yc, yc, xc, len);
+        for (size_t f = 0; f < len; f++) {
+            double *o = abc[i0 + f];
+            o[0] = ya[f] * GEOM_DEG;
+            o[1] = yb[f] * GEOM_DEG;
+            o[2] = yc[f] * GEOM_DEG;
+            if (isnan(o[0]) || isnan(o[1]) || isnan(o[2]))
+                v3_nan(o);
+        }
     }
-    geom_bb_angles(abc, p, d);
 }
 
-static void angle_of(double *out, int k, int s, const pig_frame_out *f,
-                     const geom_frame *lab)
+/* The sign table: out = (sx * a[ix] + ox, sy * a[iy], sz * a[iz]). */
+typedef struct sign {
+    int ix, iy, iz;
+    double sx, sy, sz, ox;
+} sign;
+
+static void apply(double *out, const double (*abc)[3], size_t n, const sign *g)
 {
-    double a[3];
-    int r = s == 1;
-    switch (k) {
-    case A_PELVIS:
-        cardan(a, lab, &f->pelvis);
-        set3(out, a[0], r ? -a[1] : a[1], r ? a[2] : -a[2]);
-        return;
-    case A_HIP:
-        cardan(a, &f->pelvis, &f->femur[s]);
-        set3(out, -a[0], r ? a[1] : -a[1], r ? a[2] : -a[2]);
-        return;
-    case A_KNEE:
-        cardan(a, &f->femur[s], &f->tib_prox[s]);
-        set3(out, a[0], r ? a[1] : -a[1], r ? a[2] : -a[2]);
-        return;
-    case A_ANKLE:
-        cardan(a, &f->tib_dist[s], &f->foot[s]);
-        set3(out, -a[0] - 90, r ? a[2] : -a[2], r ? a[1] : -a[1]);
-        return;
-    case A_PROGRESS:
-        cardan(a, lab, &f->foot[s]);
-        set3(out, a[0], r ? -a[2] : a[2], r ? a[1] : -a[1]);
-        return;
-    case A_ABSANKLE: {
-        const double *zt = f->tib_dist[s].ax[2], *zf = f->foot[s].ax[2];
+    for (size_t i = 0; i < n; i++, out += 3) {
+        out[0] = g->sx * abc[i][g->ix] + g->ox;
+        out[1] = g->sy * abc[i][g->iy];
+        out[2] = g->sz * abc[i][g->iz];
+    }
+}
+
+/* Vicon's signs, [angle][side] (docs/model-pig.md). */
+static const sign SIGNS[NANGLES][2] = {
+    /* PelvisAngles: L (a, b, -c), R (a, -b, c) */
+    {{0, 1, 2, 1, 1, -1, 0}, {0, 1, 2, 1, -1, 1, 0}},
+    /* HipAngles: L (-a, -b, -c), R (-a, b, c) */
+    {{0, 1, 2, -1, -1, -1, 0}, {0, 1, 2, -1, 1, 1, 0}},
+    /* KneeAngles: L (a, -b, -c), R (a, b, c) */
+    {{0, 1, 2, 1, -1, -1, 0}, {0, 1, 2, 1, 1, 1, 0}},
+    /* AnkleAngles: L (-a - 90, -c, -b), R (-a - 90, c, b) */
+    {{0, 2, 1, -1, -1, -1, -90}, {0, 2, 1, -1, 1, 1, -90}},
+    /* FootProgressAngles: L (a, c, -b), R (a, -c, b) */
+    {{0, 2, 1, 1, 1, -1, 0}, {0, 2, 1, 1, -1, 1, 0}},
+    {{0, 0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0}}, /* AbsAnkleAngle: below */
+};
+
+/* 90 - the angle (deg) between z_tib and -z_foot, frame by frame; y = z = 0
+ * (NaN where either segment is invalid). */
+static void abs_ankle(double *out, const geom_frame *tib, const geom_frame *foot,
+                      size_t n, double *y, double *x)
+{
+    for (size_t i = 0; i < n; i++) {
+        const double *zt = tib[i].ax[2], *zf = foot[i].ax[2];
         double c[3];
         v3_cross(c, zt, zf);
-        /* the angle between z_tib and -z_foot: atan2(|z_t x z_f|, -z_t.z_f) */
-        double ang = dm_atan2(v3_norm(c), -v3_dot(zt, zf)) * GEOM_DEG;
-        if (isnan(ang))
-            v3_nan(out);
-        else
-            set3(out, 90 - ang, 0, 0);
-        return;
+        y[i] = v3_norm(c);
+        x[i] = -v3_dot(zt, zf);
     }
+    dm_atan2_n(y, y, x, n);
+    for (size_t i = 0; i < n; i++, out += 3) {
+        double ang = y[i] * GEOM_DEG;
+        if (isnan(ang)) {
+            v3_nan(out);
+            continue;
+        }
+        out[0] = 90 - ang;
+        out[1] = out[2] = 0;
     }
 }
 
@@ -186,18 +219,82 @@ static void bone(double *out[4], size_t i, const double o[3], const geom_frame *
         v3_axpy(out[a + 1] + 3 * i, o, len, f->ax[a]);
 }
 
-void pig_outputs_fill(const pig_outset *os, const pig_params *pp,
-                      const geom_frame *lab, const pig_block *b, ofm_outputs *o)
+/* Frames [0, b->n) of one bone's four channels p. */
+static void bones_of(double *p[4], int k, int s, const pig_outset *os, const pig_params *pp,
+                     const pig_block *b)
 {
-    size_t ch = 0;
+    for (size_t i = 0; i < b->n; i++) {
+        double org[3], len;
+        switch (k) {
+        case B_PEL: {
+            const double *l = b->hjc[0] + 3 * i, *r = b->hjc[1] + 3 * i;
+            v3_mid(org, l, r);
+            bone(p, i, org, &b->pelvis[i], v3_dist(l, r));
+            break;
+        }
+        case B_FE:
+            bone(p, i, b->kjc[s] + 3 * i, &b->femur[s][i],
+                 v3_dist(b->hjc[s] + 3 * i, b->kjc[s] + 3 * i));
+            break;
+        case B_TI:
+            len = v3_dist(b->kjc[s] + 3 * i, b->ajc[s] + 3 * i) - pp->knee_width[s] / 5;
+            bone(p, i, b->ajc[s] + 3 * i, &b->tib_prox[s][i], len);
+            break;
+        case B_FO:
+        case B_TO: {
+            const geom_frame *ft = &b->foot[s][i];
+            const double *ajc = b->ajc[s] + 3 * i;
+            double L = os->foot_len[s];
+            double l[3] = {FOOT_OX * L, (s ? -FOOT_OY : FOOT_OY) * L, FOOT_OZ * L};
+            for (int a = 0; a < 3; a++)
+                org[a] = ajc[a] + l[0] * ft->ax[0][a] + l[1] * ft->ax[1][a] +
+                         l[2] * ft->ax[2][a];
+            if (k == B_TO) {
+                len = L / 3;
+                v3_axpy(org, org, -len, ft->ax[2]);
+            } else {
+                len = L;
+            }
+            bone(p, i, org, ft, len);
+            break;
+        }
+        }
+    }
+}
+
+int pig_outputs_fill(const pig_outset *os, const pig_params *pp, const geom_frame *lab,
+                     const pig_block *b, ofm_outputs *o, ofm_error *err)
+{
+    size_t n = b->n, ch = 0;
+    double (*abc)[3] = malloc((n ? n : 1) * sizeof *abc);
+    double *tmp = malloc((n ? n : 1) * 2 * sizeof *tmp);
+    if (!abc || !tmp) {
+        free(abc);
+        free(tmp);
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    }
+    int pelvis_done = 0;
     for (int k = 0; k < NANGLES; k++)
         for (int s = 0; s < 2; s++) {
             if (!has_angle(os, k, s))
                 continue;
             double *x = o->channels[ch++].xyz;
-            for (size_t i = 0; i < b->n; i++)
-                angle_of(x + 3 * i, k, s, &b->f[i], lab);
+            switch (k) {
+            case A_PELVIS: /* one rotation, both sides' signs */
+                if (!pelvis_done)
+                    cardan_n(abc, lab, 0, b->pelvis, n);
+                pelvis_done = 1;
+                break;
+            case A_HIP: cardan_n(abc, b->pelvis, 1, b->femur[s], n); break;
+            case A_KNEE: cardan_n(abc, b->femur[s], 1, b->tib_prox[s], n); break;
+            case A_ANKLE: cardan_n(abc, b->tib_dist[s], 1, b->foot[s], n); break;
+            case A_PROGRESS: cardan_n(abc, lab, 0, b->foot[s], n); break;
+            case A_ABSANKLE: abs_ankle(x, b->tib_dist[s], b->foot[s], n, tmp, tmp + n); continue;
+            }
+            apply(x, (const double (*)[3])abc, n, &SIGNS[k][s]);
         }
+    free(abc);
+    free(tmp);
     for (int k = 0; k < NBONES; k++)
         for (int s = 0; s < (k == B_PEL ? 1 : 2); s++) {
             if (!has_bone(os, k, s))
@@ -205,40 +302,7 @@ void pig_outputs_fill(const pig_outset *os, const pig_params *pp,
             double *p[4];
             for (int a = 0; a < 4; a++)
                 p[a] = o->channels[ch++].xyz;
-            for (size_t i = 0; i < b->n; i++) {
-                const pig_frame_out *f = &b->f[i];
-                double org[3], len;
-                switch (k) {
-                case B_PEL:
-                    v3_mid(org, f->hjc[0], f->hjc[1]);
-                    bone(p, i, org, &f->pelvis, v3_dist(f->hjc[0], f->hjc[1]));
-                    break;
-                case B_FE:
-                    bone(p, i, f->kjc[s], &f->femur[s], v3_dist(f->hjc[s], f->kjc[s]));
-                    break;
-                case B_TI:
-                    len = v3_dist(f->kjc[s], f->ajc[s]) - pp->knee_width[s] / 5;
-                    bone(p, i, f->ajc[s], &f->tib_prox[s], len);
-                    break;
-                case B_FO:
-                case B_TO: {
-                    const geom_frame *ft = &f->foot[s];
-                    double L = os->foot_len[s];
-                    double l[3] = {FOOT_OX * L, (s ? -FOOT_OY : FOOT_OY) * L,
-                                   FOOT_OZ * L};
-                    for (int a = 0; a < 3; a++)
-                        org[a] = f->ajc[s][a] + l[0] * ft->ax[0][a] +
-                                 l[1] * ft->ax[1][a] + l[2] * ft->ax[2][a];
-                    if (k == B_TO) {
-                        len = L / 3;
-                        v3_axpy(org, org, -len, ft->ax[2]);
-                    } else {
-                        len = L;
-                    }
-                    bone(p, i, org, ft, len);
-                    break;
-                }
-                }
-            }
+            bones_of(p, k, s, os, pp, b);
         }
+    return OFM_OK;
 }

@@ -29,7 +29,13 @@ typedef struct pig_src {
     size_t nframes;
     double *buf[PIG_NMARKERS];   /* a block of c's samples, owned */
     size_t cap;                  /* frames buf holds */
+    size_t f0, n;                /* the block buf holds, */
+    int loaded[PIG_NMARKERS];    /* and which markers of it are read */
 } pig_src;
+
+/* The markers the first pass reads: the pelvis, the heels and toes. */
+static const int PASS_MARKERS[] = {PIG_LASI, PIG_RASI, PIG_LPSI, PIG_RPSI, PIG_SACR,
+                                   PIG_LHEE, PIG_LTOE, PIG_RHEE, PIG_RTOE};
 
 static int src_trial(pig_src *s, const ofm_trial *t)
 {
@@ -67,9 +73,10 @@ static void src_present(const pig_src *s, int present[PIG_NMARKERS])
 }
 
 /* Marker arrays of frames [f0, f0 + n): arr[k] + 3 i is frame f0 + i of
- * marker k, or arr[k] NULL when absent. */
-static int src_block(pig_src *s, size_t f0, size_t n, const double *arr[PIG_NMARKERS],
-                     ofm_error *err)
+ * marker k, or arr[k] NULL when absent. which: the markers needed (NULL:
+ * all), read from a C3D only when not read for this block already. */
+static int src_block_of(pig_src *s, size_t f0, size_t n, const int *which,
+                        size_t nwhich, const double *arr[PIG_NMARKERS], ofm_error *err)
 {
     if (s->t) {
         for (int k = 0; k < PIG_NMARKERS; k++)
@@ -80,16 +87,25 @@ static int src_block(pig_src *s, size_t f0, size_t n, const double *arr[PIG_NMAR
         for (int k = 0; k < PIG_NMARKERS; k++) {
             free(s->buf[k]);
             s->buf[k] = NULL;
+            s->loaded[k] = 0;
             if (s->idx[k] >= 0 && !(s->buf[k] = malloc(n * 3 * sizeof(double))))
                 return ofm_error_set(err, OFM_ENOMEM, "out of memory");
         }
         s->cap = n;
     }
+    if (s->f0 != f0 || s->n != n) {
+        memset(s->loaded, 0, sizeof s->loaded);
+        s->f0 = f0;
+        s->n = n;
+    }
     const ofm_c3d *c = s->c;
-    for (int k = 0; k < PIG_NMARKERS; k++) {
+    for (int k = 0; k < PIG_NMARKERS; k++)
         arr[k] = s->idx[k] >= 0 ? s->buf[k] : NULL;
-        if (s->idx[k] < 0)
+    for (size_t w = 0; w < (which ? nwhich : PIG_NMARKERS); w++) {
+        int k = which ? which[w] : (int)w;
+        if (s->idx[k] < 0 || s->loaded[k])
             continue;
+        s->loaded[k] = 1;
         double *m = s->buf[k];
         size_t p = (size_t)s->idx[k];
         for (size_t i = 0; i < n; i++, m += 3) {
@@ -104,6 +120,12 @@ static int src_block(pig_src *s, size_t f0, size_t n, const double *arr[PIG_NMAR
         }
     }
     return OFM_OK;
+}
+
+static int src_block(pig_src *s, size_t f0, size_t n, const double *arr[PIG_NMARKERS],
+                     ofm_error *err)
+{
+    return src_block_of(s, f0, n, NULL, 0, arr, err);
 }
 
 static void frame_in(const double *const arr[PIG_NMARKERS], size_t i, pig_frame_in *in)
@@ -175,7 +197,8 @@ static int first_pass(pig_src *s, pig_whole *w, ofm_error *err)
     for (size_t f0 = 0; f0 < s->nframes; f0 += PASS_BLOCK) {
         size_t n = s->nframes - f0 < PASS_BLOCK ? s->nframes - f0 : PASS_BLOCK;
         const double *arr[PIG_NMARKERS];
-        int rc = src_block(s, f0, n, arr, err);
+        int rc = src_block_of(s, f0, n, PASS_MARKERS,
+                              sizeof PASS_MARKERS / sizeof PASS_MARKERS[0], arr, err);
         if (rc)
             return rc;
         for (size_t i = 0; i < n; i++) {
@@ -232,7 +255,6 @@ struct ofm_pig_stream {
     geom_frame lab;
     char prog[48];
     pig_block blk;
-    size_t blkcap;               /* frames blk.f holds */
     ofm_outputs *out;
 };
 
@@ -254,18 +276,18 @@ static int compute(ofm_pig_stream *st, size_t f0, size_t n,
     int rc = src_block(&st->src, f0, n, arr, err);
     if (rc)
         return rc;
-    if (n > st->blkcap || !st->blk.f) {
+    if (n > st->blk.cap || !st->blk.pelvis) {
         pig_block_free(&st->blk);
-        st->blkcap = 0;
         if (pig_block_init(&st->blk, n) != 0)
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-        st->blkcap = n;
     }
     st->blk.n = n;
     for (size_t i = 0; i < n; i++) {
         pig_frame_in in;
+        pig_frame_out f;
         frame_in(arr, i, &in);
-        pig_frame_compute(&st->pp, &in, st->static_trial, &st->blk.f[i]);
+        pig_frame_compute(&st->pp, &in, st->static_trial, &f);
+        pig_block_put(&st->blk, i, &f);
     }
     return OFM_OK;
 }
@@ -368,7 +390,8 @@ int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     if ((rc = pig_outputs_declare(&st->os, st->out, err)))
         return rc;
-    pig_outputs_fill(&st->os, &st->pp, &st->lab, &st->blk, st->out);
+    if ((rc = pig_outputs_fill(&st->os, &st->pp, &st->lab, &st->blk, st->out, err)))
+        return rc;
     *block = st->out;
     return OFM_OK;
 }
@@ -405,12 +428,6 @@ int ofm_pig_process(const ofm_trial *t, const ofm_pig_values *v, int static_tria
 
 /* ---- static calibration ---------------------------------------------------- */
 
-/* atan(y / x), by quadrant-safe steps. */
-static double atan_ratio(double y, double x)
-{
-    return x >= 0 ? dm_atan2(y, x) : dm_atan2(-y, -x);
-}
-
 static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
                      ofm_error *err)
 {
@@ -442,31 +459,53 @@ static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
     pig_params_make(&pp, v, iad, pig_prog_use_sacr(&w.prog));
     double alpha[2] = {0, 0}, beta[2] = {0, 0};
     size_t cnt[2] = {0, 0};
+    /* per side and frame of a block: the two arcus tangents' arguments
+     * (alpha: y, x; beta: y, x), taken a block at a time (dm_atan2_n) */
+    double *arg = malloc(8 * PASS_BLOCK * sizeof *arg);
+    if (!arg)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     for (size_t f0 = 0; f0 < nframes; f0 += PASS_BLOCK) {
-        size_t n = nframes - f0 < PASS_BLOCK ? nframes - f0 : PASS_BLOCK;
+        size_t n = nframes - f0 < PASS_BLOCK ? nframes - f0 : PASS_BLOCK, m[2] = {0, 0};
         const double *arr[PIG_NMARKERS];
-        if ((rc = src_block(src, f0, n, arr, err)))
+        if ((rc = src_block(src, f0, n, arr, err))) {
+            free(arg);
             return rc;
-        for (size_t i = 0; i < n; i++) {
-        pig_frame_in in;
-        pig_frame_out f;
-        frame_in(arr, i, &in);
-        pig_frame_compute(&pp, &in, 1, &f);
-        for (int s = 0; s < 2; s++) {
-            if (!os.foot[s] || !v->side_values[s] || isnan(f.foot[s].ax[0][0]) ||
-                isnan(f.foot_unc[s].ax[0][0]))
-                continue;
-            /* the corrected foot's z in the uncorrected foot */
-            const double *zc = f.foot[s].ax[2];
-            double px = v3_dot(zc, f.foot_unc[s].ax[0]);
-            double py = v3_dot(zc, f.foot_unc[s].ax[1]);
-            double pz = v3_dot(zc, f.foot_unc[s].ax[2]);
-            alpha[s] += dm_atan2(py, sqrt(px * px + pz * pz));
-            beta[s] += atan_ratio(-px, pz);
-            cnt[s]++;
         }
+        for (size_t i = 0; i < n; i++) {
+            pig_frame_in in;
+            pig_frame_out f;
+            frame_in(arr, i, &in);
+            pig_frame_compute(&pp, &in, 2, &f);
+            for (int s = 0; s < 2; s++) {
+                if (!os.foot[s] || !v->side_values[s] || isnan(f.foot[s].ax[0][0]) ||
+                    isnan(f.foot_unc[s].ax[0][0]))
+                    continue;
+                /* the corrected foot's z in the uncorrected foot:
+                 * alpha = atan(py / sqrt(px^2 + pz^2)), beta = atan(-px / pz) */
+                const double *zc = f.foot[s].ax[2];
+                double px = v3_dot(zc, f.foot_unc[s].ax[0]);
+                double py = v3_dot(zc, f.foot_unc[s].ax[1]);
+                double pz = v3_dot(zc, f.foot_unc[s].ax[2]);
+                double *a = arg + (s * 4) * PASS_BLOCK;
+                a[m[s]] = py;
+                a[PASS_BLOCK + m[s]] = sqrt(px * px + pz * pz);
+                a[2 * PASS_BLOCK + m[s]] = pz >= 0 ? -px : px;
+                a[3 * PASS_BLOCK + m[s]] = pz >= 0 ? pz : -pz;
+                m[s]++;
+            }
+        }
+        for (int s = 0; s < 2; s++) {
+            double *a = arg + (s * 4) * PASS_BLOCK;
+            dm_atan2_n(a, a, a + PASS_BLOCK, m[s]);
+            dm_atan2_n(a + 2 * PASS_BLOCK, a + 2 * PASS_BLOCK, a + 3 * PASS_BLOCK, m[s]);
+            for (size_t i = 0; i < m[s]; i++) { /* in frame order */
+                alpha[s] += a[i];
+                beta[s] += a[2 * PASS_BLOCK + i];
+            }
+            cnt[s] += m[s];
         }
     }
+    free(arg);
     for (int s = 0; s < 2; s++) {
         if (!cnt[s])
             continue;

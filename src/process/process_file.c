@@ -83,7 +83,7 @@ static int make_view(job *j, const ofm_outputs *o, const ofm_outputs *p,
     memcpy(j->view.channels + j->view.nchannels, p->channels,
            p->nchannels * sizeof *p->channels);
     j->view.nchannels += p->nchannels;
-    return ofm_quality_count_block(j->qview, &j->view, err);
+    return ofm_quality_count_block(j->qview, p, err); /* PiG's; the OFM's counts its own */
 }
 
 /* The current block with frames left, fetching the next when needed. */
@@ -120,8 +120,8 @@ static int current(job *j, ofm_error *err)
 }
 
 /* The whole trial's quality into j->quality once its last block is made
- * (else it stays NULL). With PiG: the channels counted over the view, then
- * the OFM's marker entries (outliers, REPLACE4, GapFill). 0, or
+ * (else it stays NULL). With PiG: the OFM stream's (its channels and
+ * markers) joined with PiG's channels counted block by block. 0, or
  * OFM_ENOMEM. */
 static int quality_done(job *j, ofm_error *err)
 {
@@ -135,11 +135,9 @@ static int quality_done(job *j, ofm_error *err)
     ofm_quality *oq = j->st ? ofm_stream_take_quality(j->st) : NULL;
     if (j->st && !oq)
         return OFM_OK;
-    if (process_quality_markers(j->qview, oq, err) != OFM_OK)
-        return OFM_ENOMEM;
-    j->quality = j->qview;
+    j->quality = process_quality_join(oq, j->qview, err);
     j->qview = NULL;
-    return OFM_OK;
+    return j->quality ? OFM_OK : OFM_ENOMEM;
 }
 
 /* Serve frames [f0, f0 + n) in order; samples may be NULL (CSV only). */

@@ -112,69 +112,92 @@ int process_merge_outputs(ofm_outputs *dst, ofm_outputs *src, ofm_error *err)
     return OFM_OK;
 }
 
-int process_quality_markers(ofm_quality *all, ofm_quality *q, ofm_error *err)
+/* Per frame of q, 1 where every channel entry (INVALID) of q is invalid:
+ * the entries' ranges summed in a difference array. nch: their number. */
+static void all_invalid(const ofm_quality *q, int *cnt, size_t n, long first)
 {
-    if (!q)
-        return OFM_OK;
-    all->outlier_mm = q->outlier_mm;
-    all->outlier_tibia_mm = q->outlier_tibia_mm;
-    /* the OFM's channel entries: all counted them again */
-    size_t k = 0;
-    for (size_t i = 0; i < q->nentries; i++)
-        if (q->entries[i].kind == OFM_QUALITY_INVALID)
-            free(q->entries[i].ranges);
-        else
-            q->entries[k++] = q->entries[i];
-    q->nentries = k;
-    return ofm_quality_append(all, q, err); /* frees q */
+    size_t nch = 0;
+    memset(cnt, 0, (n + 1) * sizeof *cnt);
+    for (size_t i = 0; i < q->nentries; i++) {
+        const ofm_quality_entry *e = &q->entries[i];
+        if (e->kind != OFM_QUALITY_INVALID)
+            continue;
+        nch++;
+        for (size_t r = 0; r < e->nranges; r++) {
+            long a = e->ranges[r].first - first, b = e->ranges[r].last - first + 1;
+            if (a < 0 || b > (long)n || a >= b)
+                continue;
+            cnt[a]++;
+            cnt[b]--;
+        }
+    }
+    int run = 0;
+    for (size_t f = 0; f < n; f++) {
+        run += cnt[f];
+        cnt[f] = (size_t)run == nch;
+    }
 }
 
-ofm_quality *process_quality_combine(const ofm_outputs *o, ofm_quality *q)
+ofm_quality *process_quality_join(ofm_quality *oq, ofm_quality *pq, ofm_error *err)
 {
-    ofm_error err;
-    ofm_quality *all = ofm_quality_new(o->nframes, o->first_frame);
-    if (!all || ofm_quality_count_block(all, o, &err) != OFM_OK) {
-        ofm_quality_free(all);
+    if (!oq)
+        return pq;
+    if (!pq)
+        return oq;
+    size_t n = oq->nframes;
+    int *a = malloc((n + 1) * sizeof *a), *b = malloc((n + 1) * sizeof *b);
+    ofm_quality_entry *e = malloc((oq->nentries + pq->nentries + 1) * sizeof *e);
+    if (!a || !b || !e) {
+        free(a);
+        free(b);
+        free(e);
+        ofm_quality_free(oq);
+        ofm_quality_free(pq);
+        ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        return NULL;
+    }
+    /* a frame is valid when a channel of either model is */
+    all_invalid(oq, a, n, oq->first_frame);
+    all_invalid(pq, b, n, oq->first_frame);
+    size_t valid = 0;
+    for (size_t f = 0; f < n; f++)
+        valid += !(a[f] && b[f]);
+    free(a);
+    free(b);
+    /* the OFM's channels, PiG's, then the OFM's markers */
+    size_t k = 0;
+    for (size_t i = 0; i < oq->nentries; i++)
+        if (oq->entries[i].kind == OFM_QUALITY_INVALID)
+            e[k++] = oq->entries[i];
+    for (size_t i = 0; i < pq->nentries; i++)
+        e[k++] = pq->entries[i];
+    for (size_t i = 0; i < oq->nentries; i++)
+        if (oq->entries[i].kind != OFM_QUALITY_INVALID)
+            e[k++] = oq->entries[i];
+    free(oq->entries);
+    oq->entries = e;
+    oq->nentries = k;
+    oq->valid_frames = valid;
+    pq->nentries = 0; /* its ranges are oq's now */
+    ofm_quality_free(pq);
+    return oq;
+}
+
+ofm_quality *process_quality_count(const ofm_outputs *o, ofm_error *err)
+{
+    ofm_quality *q = ofm_quality_new(o->nframes, o->first_frame);
+    if (!q) {
+        ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        return NULL;
+    }
+    if (ofm_quality_count_block(q, o, err) != OFM_OK) {
         ofm_quality_free(q);
         return NULL;
     }
-    if (process_quality_markers(all, q, &err) != OFM_OK) {
-        ofm_quality_free(all);
-        return NULL;
-    }
-    return all;
+    return q;
 }
 
 /* ---- PROCESSING ------------------------------------------------------------ */
-
-typedef struct pnum {
-    char name[64];
-    float v;
-} pnum;
-
-/* The one-float parameters of c's PROCESSING (*out malloc'd; 0 or -1). */
-static int processing_floats(const ofm_c3d *c, pnum **out, size_t *n)
-{
-    const ofm_c3d_group *g = ofm_c3d_find_group(c, "PROCESSING");
-    *out = NULL;
-    *n = 0;
-    if (!g || !g->nparams)
-        return 0;
-    pnum *a = malloc(g->nparams * sizeof *a);
-    if (!a)
-        return -1;
-    for (size_t i = 0; i < g->nparams; i++) {
-        const ofm_c3d_param *p = &g->params[i];
-        if (!p->name || p->type != OFM_C3D_FLOAT || p->count != 1 ||
-            strlen(p->name) + 4 > sizeof a->name)
-            continue;
-        snprintf(a[*n].name, sizeof a->name, "%s", p->name);
-        a[*n].v = ((const float *)p->data)[0];
-        (*n)++;
-    }
-    *out = a;
-    return 0;
-}
 
 int ofm_session_to_c3d(const ofm_calib *cal, const ofm_pig_values *pv, ofm_c3d *c,
                        ofm_error *err)
@@ -185,29 +208,33 @@ int ofm_session_to_c3d(const ofm_calib *cal, const ofm_pig_values *pv, ofm_c3d *
         return rc;
     if (!pv)
         return OFM_OK;
-    pnum *before = NULL;
-    size_t nb = 0;
-    if (ofm && processing_floats(c, &before, &nb) != 0)
-        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    rc = ofm_pig_values_to_c3d(pv, c, err);
-    /* a value of the OFM's that PiG's (same name) replaced: kept as
-     * OFM<name>, which ofm_calib_from_c3d() reads back */
-    for (size_t i = 0; rc == OFM_OK && i < nb; i++) {
-        const ofm_c3d_param *p = ofm_c3d_find_param(c, "PROCESSING", before[i].name);
-        float now;
-        if (!p || p->type != OFM_C3D_FLOAT || p->count != 1)
-            continue;
-        memcpy(&now, p->data, sizeof now);
-        if (memcmp(&now, &before[i].v, sizeof now) == 0)
-            continue;
-        char name[80];
-        static const int one[1] = {1};
-        snprintf(name, sizeof name, "OFM%s", before[i].name);
-        rc = ofm_c3d_set_param(c, "PROCESSING", name, NULL, OFM_C3D_FLOAT, 1, one,
-                               &before[i].v, err);
+    const char *names[OFM_PIG_NPROCESSING];
+    float values[OFM_PIG_NPROCESSING], before[OFM_PIG_NPROCESSING];
+    int had[OFM_PIG_NPROCESSING];
+    size_t n = ofm_pig_processing(pv, ofm_c3d_angles_in_degrees(c), names, values);
+    /* the OFM's values of the same names, before PiG's replace them */
+    for (size_t i = 0; i < n; i++) {
+        const ofm_c3d_param *p = ofm_c3d_find_param(c, "PROCESSING", names[i]);
+        had[i] = ofm && p && p->type == OFM_C3D_FLOAT && p->count == 1;
+        if (had[i])
+            memcpy(&before[i], p->data, sizeof before[i]);
     }
-    free(before);
-    return rc;
+    if ((rc = ofm_pig_values_to_c3d(pv, c, err)))
+        return rc;
+    /* a value of the OFM's that PiG's replaced: kept as OFM<name>, which
+     * ofm_calib_from_c3d() reads back */
+    char keep[OFM_PIG_NPROCESSING][48];
+    const char *kn[OFM_PIG_NPROCESSING];
+    float kv[OFM_PIG_NPROCESSING];
+    size_t nk = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!had[i] || memcmp(&before[i], &values[i], sizeof values[i]) == 0)
+            continue;
+        snprintf(keep[nk], sizeof keep[nk], "OFM%s", names[i]);
+        kn[nk] = keep[nk];
+        kv[nk++] = before[i];
+    }
+    return nk ? ofm_c3d_set_float_list(c, "PROCESSING", nk, kn, kv, err) : OFM_OK;
 }
 
 int ofm_session_calib_from_c3d(const ofm_c3d *c, const char *source,
@@ -353,13 +380,15 @@ int ofm_process_trial_c3d(const ofm_c3d *c, const char *name, const ofm_calib *c
             goto named;
         }
     }
-    if (run) { /* the quality of every channel */
-        ofm_quality *q = o->quality;
+    if (run) { /* the quality of every channel: the OFM's, then PiG's */
+        ofm_quality *q = o->quality, *pq = process_quality_count(p ? p : o, err);
         o->quality = NULL;
-        if ((rc = process_merge_outputs(o, p, err)) ||
-            !(o->quality = process_quality_combine(o, q))) {
+        if (!pq || (rc = process_merge_outputs(o, p, err)) ||
+            !(o->quality = process_quality_join(q, pq, err))) {
+            if (!pq)
+                ofm_quality_free(q);
             ofm_outputs_free(o);
-            return rc ? rc : ofm_error_set(err, OFM_ENOMEM, "out of memory");
+            return rc ? rc : OFM_ENOMEM;
         }
     }
     *out = o;

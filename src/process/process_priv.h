@@ -41,12 +41,14 @@ int process_ofm_static(const ofm_c3d *c, ofm_c3d *owned, const char *name,
 int process_ofm_dynamic(const ofm_c3d *c, const char *name, const ofm_calib *cal,
                         const ofm_settings *over, ofm_outputs **out, ofm_error *err);
 
-/* The data quality of the combined outputs o (every channel counted; q,
- * the OFM's quality or NULL, gives its marker entries and bounds and is
- * freed). NULL when out of memory. */
-ofm_quality *process_quality_combine(const ofm_outputs *o, ofm_quality *q);
-/* Move q's marker entries (and bounds) to all, after all's channels; q
- * (may be NULL) is freed. 0 or OFM_ENOMEM. */
-int process_quality_markers(ofm_quality *all, ofm_quality *q, ofm_error *err);
+/* The data quality of outputs o's channels (a new one; NULL with err set
+ * when out of memory). */
+ofm_quality *process_quality_count(const ofm_outputs *o, ofm_error *err);
+/* One quality of the OFM's (oq: its channels and markers) and PiG's (pq:
+ * its channels), both consumed: the OFM's channels, PiG's, the OFM's
+ * markers; a frame valid where a channel of either model is. Either may
+ * be NULL (the other is returned); NULL with err set when out of memory
+ * (both freed). */
+ofm_quality *process_quality_join(ofm_quality *oq, ofm_quality *pq, ofm_error *err);
 
 #endif
