@@ -116,6 +116,12 @@ typedef struct ofm_pig_calib {
 int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
                       ofm_pig_calib *out, ofm_error *err);
 
+/* A trial of c's Plug-in Gait markers only (LASI ... RTOE, as
+ * ofm_trial_from_c3d() reads them): *out is the caller's
+ * (ofm_trial_free). */
+int ofm_pig_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
+                           ofm_error *err);
+
 /* The same on a static trial's C3D samples (only PiG's markers are read;
  * source names c in messages). */
 int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,

@@ -51,12 +51,20 @@ typedef struct ofm_process_info {
                                  did not run (auto); "" when off */
 } ofm_process_info;
 
+/* Flags of the calls below. */
+enum {
+    OFM_SESSION_CONSUME = 1, /* c's samples may be freed once read (the
+                                caller frees c next: a smaller peak) */
+    OFM_SESSION_THREADS = 2  /* Plug-in Gait beside the OFM in a second
+                                thread (the same bytes; for a single job,
+                                not for a batch whose jobs fill the cores) */
+};
+
 /* Calibrate on the static trial c (already read): the OFM, as
  * ofm_run_static_c3d() does, unless PiG is "only", and Plug-in Gait as the
- * PiG mode of over says, its values in (*out)->pig. consume: c's samples
- * may be freed once read (the caller frees c next). info may be NULL.
- * Errors name the file (name). */
-int ofm_calibrate_session_c3d(ofm_c3d *c, int consume, const char *name,
+ * PiG mode of over says, its values in (*out)->pig. flags: OFM_SESSION_*.
+ * info may be NULL. Errors name the file (name). */
+int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
                               const ofm_settings *over, ofm_calib **out,
                               ofm_process_info *info, ofm_error *err);
 
@@ -101,12 +109,14 @@ int ofm_process_trial_c3d(const ofm_c3d *c, const char *name, const ofm_calib *c
  * every output channel); a trial none of whose output frames is valid is
  * an OFM_EMODEL error and writes nothing. *quality (may be NULL) receives
  * the whole trial's data quality (the caller frees it; set also when
- * processing failed once the models had run); info may be NULL. */
+ * processing failed once the models had run); info may be NULL. flags:
+ * OFM_SESSION_THREADS (each block's Plug-in Gait in a second thread while
+ * the OFM computes it). */
 int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
                     const ofm_settings *over, const ofm_settings *pig_over,
                     const char *out_c3d,
-                    const char *out_csv, size_t block, ofm_process_info *info,
-                    ofm_quality **quality, ofm_error *err);
+                    const char *out_csv, size_t block, unsigned flags,
+                    ofm_process_info *info, ofm_quality **quality, ofm_error *err);
 
 /* ofm_process_c3d() (pig_over NULL) with the OFM's warning line only
  * (warning may be NULL: warning_size bytes). */

@@ -334,7 +334,9 @@ static int calibrate(cmd_kind k, ofm_c3d *c, int consume, const char *path,
 {
     ofm_error err;
     ofm_error_clear(&err);
-    int rc = ofm_calibrate_session_c3d(c, consume, path, over, cal, info, &err);
+    int rc = ofm_calibrate_session_c3d(c, (consume ? OFM_SESSION_CONSUME : 0) |
+                                              OFM_SESSION_THREADS,
+                                       path, over, cal, info, &err);
     if (rc != OFM_OK)
         return fail(k, &err);
     if ((*cal)->warning[0])
@@ -422,8 +424,8 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     }
     ofm_quality *q = NULL;
     ofm_process_info info;
-    int rc = ofm_process_c3d(c, path, cal, &eff, &a->over, a->out, a->csv, 0, &info,
-                             &q, &err);
+    int rc = ofm_process_c3d(c, path, cal, &eff, &a->over, a->out, a->csv, 0,
+                             OFM_SESSION_THREADS, &info, &q, &err);
     snprintf(warning, sizeof warning, "%s", info.warning);
     if (warning[0])
         cli_eprintf("ofm %s: warning: %s: %s\n", CMD_NAME[k], path, warning);

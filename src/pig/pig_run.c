@@ -554,3 +554,36 @@ int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
     src_free(&src);
     return rc;
 }
+
+int ofm_pig_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,
+                           ofm_error *err)
+{
+    *out = NULL;
+    if (!c)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_trial_from_c3d: no file");
+    pig_src src;
+    const double *arr[PIG_NMARKERS];
+    int rc = src_c3d(&src, c, source, err);
+    if (rc == OFM_OK)
+        rc = src_block(&src, 0, c->nframes, arr, err);
+    ofm_trial *t = rc == OFM_OK ? ofm_trial_new(c->nframes, c->point_rate, c->first_frame)
+                                : NULL;
+    if (rc == OFM_OK && !t)
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (int k = 0; rc == OFM_OK && k < PIG_NMARKERS; k++) {
+        if (!arr[k])
+            continue;
+        double *m = ofm_trial_add_marker(t, pig_marker_name(k), err);
+        if (!m)
+            rc = err && err->code ? err->code : OFM_ENOMEM;
+        else
+            memcpy(m, arr[k], c->nframes * 3 * sizeof *m);
+    }
+    src_free(&src);
+    if (rc != OFM_OK) {
+        ofm_trial_free(t);
+        return rc;
+    }
+    *out = t;
+    return OFM_OK;
+}

@@ -51,7 +51,7 @@ int ofm_run_static_c3d_consume(ofm_c3d *c, const char *name,
                                const ofm_settings *over, ofm_calib **out,
                                ofm_error *err)
 {
-    return ofm_calibrate_session_c3d(c, 1, name, over, out, NULL, err);
+    return ofm_calibrate_session_c3d(c, OFM_SESSION_CONSUME, name, over, out, NULL, err);
 }
 
 int ofm_run_static(const char *path, const ofm_settings *over,
@@ -122,7 +122,8 @@ int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
     if (rc != OFM_OK)
         return rc;
     ofm_process_info info;
-    rc = ofm_process_c3d(c, path, cal, over, over, out_c3d, out_csv, 0, &info, NULL, err);
+    rc = ofm_process_c3d(c, path, cal, over, over, out_c3d, out_csv, 0, 0, &info, NULL,
+                         err);
     if (warning && warning_size)
         snprintf(warning, warning_size, "%s", info.warning);
     ofm_c3d_free(c);

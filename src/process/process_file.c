@@ -23,6 +23,7 @@
 
 #include "model/model_priv.h"
 #include "model/quality_priv.h"
+#include "platform/platform.h"
 #include "util/outfile.h"
 #include "util/paths.h"
 
@@ -47,7 +48,24 @@ typedef struct job {
     const char *source;       /* the trial's name, for the model's errors */
     ofm_quality *qview;       /* with PiG: every channel's, counted here */
     ofm_quality *quality;     /* the whole trial's, owned */
+    int threads;              /* PiG's blocks in a second thread */
 } job;
+
+/* A PiG block computed in a second thread while the OFM's is. */
+typedef struct pig_job {
+    ofm_pig_stream *pig;
+    size_t f0, n;
+    const ofm_outputs *out;
+    ofm_error err;
+    int rc;
+} pig_job;
+
+static void pig_block_run(void *arg)
+{
+    pig_job *p = arg;
+    ofm_error_clear(&p->err);
+    p->rc = ofm_pig_stream_block(p->pig, p->f0, p->n, &p->out, &p->err);
+}
 
 /* The model's errors name the trial, as ofm_run_dynamic_c3d()'s do. */
 static int name_source(const job *j, int rc, ofm_error *err)
@@ -95,6 +113,34 @@ static int current(job *j, ofm_error *err)
         int rc;
         j->used = 0;
         j->cur = NULL;
+        if (j->st && j->pig && j->threads && j->next < j->nframes) {
+            /* both models on the block, side by side */
+            pig_job pj;
+            plat_thread *t = NULL;
+            pj.pig = j->pig;
+            pj.f0 = f0;
+            pj.n = j->nframes - f0 < j->block ? j->nframes - f0 : j->block;
+            pj.out = NULL;
+            if (plat_thread_start(&t, pig_block_run, &pj) != 0)
+                pig_block_run(&pj);
+            rc = ofm_stream_next(j->st, &o, err);
+            if (t)
+                plat_thread_join(t);
+            if (rc)
+                return name_source(j, rc, err);
+            if (pj.rc) {
+                if (err)
+                    *err = pj.err;
+                return name_source(j, pj.rc, err);
+            }
+            if (!o || o->nframes != pj.n)
+                return ofm_error_set(err, OFM_EUSAGE, "outputs: the models' blocks differ");
+            j->next = f0 + pj.n;
+            if ((rc = make_view(j, o, pj.out, err)))
+                return name_source(j, rc, err);
+            j->cur = &j->view;
+            continue;
+        }
         if (j->st) {
             if ((rc = ofm_stream_next(j->st, &o, err)))
                 return name_source(j, rc, err);
@@ -324,7 +370,8 @@ static int open_streams(job *j, ofm_c3d *c, const char *source, const ofm_calib 
 int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
                     const ofm_settings *over, const ofm_settings *pig_over,
                     const char *out_c3d, const char *out_csv, size_t block,
-                    ofm_process_info *info, ofm_quality **quality, ofm_error *err)
+                    unsigned flags, ofm_process_info *info, ofm_quality **quality,
+                    ofm_error *err)
 {
     if (quality)
         *quality = NULL;
@@ -347,7 +394,9 @@ int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
     j.source = source;
     j.nframes = c->nframes;
     j.first_frame = c->first_frame;
+    /* the OFM stream's block rule (ofm_stream_open) */
     j.block = block ? block : c->nframes <= 4096 ? 4096 : 1024;
+    j.threads = (flags & OFM_SESSION_THREADS) != 0;
     int rc = ofm_outputs_c3d_units(c, &j.mm, err);
     if (rc == OFM_OK && c->nframes == 0)
         rc = ofm_error_set(err, OFM_EMODEL, "walking trial has no frames");
@@ -400,7 +449,7 @@ int ofm_process_c3d_files_q(ofm_c3d *c, const char *source,
     ofm_process_info info;
     if (warning && warning_size)
         warning[0] = '\0';
-    int rc = ofm_process_c3d(c, source, cal, overrides, NULL, out_c3d, out_csv, block,
+    int rc = ofm_process_c3d(c, source, cal, overrides, NULL, out_c3d, out_csv, block, 0,
                              &info, quality, err);
     if (warning && warning_size)
         snprintf(warning, warning_size, "%s", info.warning);

@@ -7,6 +7,7 @@
 
 #include "ofm/capi.h"
 #include "model/quality_priv.h"
+#include "platform/platform.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -263,7 +264,24 @@ int ofm_session_calib_from_c3d(const ofm_c3d *c, const char *source,
 
 /* ---- the static trial ------------------------------------------------------ */
 
-int ofm_calibrate_session_c3d(ofm_c3d *c, int consume, const char *name,
+/* Plug-in Gait's static calibration, run in a second thread beside the
+ * OFM's on a copy of its markers (the OFM may free c's samples). */
+typedef struct pig_cal_job {
+    ofm_trial *t;
+    const ofm_pig_values *v;
+    ofm_pig_calib *pc;
+    ofm_error err;
+    int rc;
+} pig_cal_job;
+
+static void pig_cal_run(void *arg)
+{
+    pig_cal_job *j = arg;
+    ofm_error_clear(&j->err);
+    j->rc = ofm_pig_calibrate(j->t, j->v, j->pc, &j->err);
+}
+
+int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
                               const ofm_settings *over, ofm_calib **out,
                               ofm_process_info *info, ofm_error *err)
 {
@@ -274,16 +292,23 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, int consume, const char *name,
     int mode = process_pig_mode(over), run = 0, rc;
     ofm_pig_values v;
     ofm_pig_calib pc;
+    pig_cal_job job;
+    plat_thread *th = NULL;
+    memset(&job, 0, sizeof job);
     /* Plug-in Gait first: the OFM may free the samples once read */
     if ((rc = pig_plan(c, name, NULL, over, mode, 1, &run, &v, info, err)))
         goto named;
-    if (run) {
-        ofm_error e;
-        ofm_error_clear(&e);
-        if (ofm_pig_calibrate_c3d(c, name, &v, &pc, &e) != OFM_OK) {
-            if ((rc = cannot(mode, info, &run, err, e.msg)))
-                goto named;
-        }
+    job.v = &v;
+    job.pc = &pc;
+    if (run && (flags & OFM_SESSION_THREADS) && mode != OFM_PIG_ONLY &&
+        ofm_pig_trial_from_c3d(c, name, &job.t, &job.err) == OFM_OK &&
+        plat_thread_start(&th, pig_cal_run, &job) != 0)
+        th = NULL; /* no thread: calibrated below, here */
+    if (run && !th) {
+        if (job.t)
+            pig_cal_run(&job);
+        else
+            job.rc = ofm_pig_calibrate_c3d(c, name, &v, &pc, &job.err);
     }
     if (mode == OFM_PIG_ONLY) {
         if (!(*out = ofm_calib_new()))
@@ -293,13 +318,22 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, int consume, const char *name,
             ofm_settings_merge(&(*out)->settings, over);
         (*out)->side_present[0] = (*out)->side_present[1] = 0;
     } else {
-        rc = process_ofm_static(c, consume ? c : NULL, name, over, out, err);
+        rc = process_ofm_static(c, (flags & OFM_SESSION_CONSUME) ? c : NULL, name, over,
+                                out, err);
+        if (th)
+            plat_thread_join(th);
+        ofm_trial_free(job.t);
         if (rc)
             return rc; /* named already */
         if (info) {
             info->ofm = 1;
             snprintf(info->warning, sizeof info->warning, "%s", (*out)->warning);
         }
+    }
+    if (run && job.rc != OFM_OK && (rc = cannot(mode, info, &run, err, job.err.msg))) {
+        ofm_calib_free(*out);
+        *out = NULL;
+        goto named;
     }
     if (run) {
         if ((rc = ofm_pig_calib_put(&pc, *out, err))) {
