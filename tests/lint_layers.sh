@@ -27,7 +27,7 @@ public_layer() {
         c3d) echo c3d ;;
         forceplate) echo forceplate ;;
         settings) echo subject ;;
-        model|quality|compare|synth) echo model ;;
+        model|quality|compare|synth|archive) echo model ;;
         pig|kinetics) echo pig ;;
         process|capi) echo process ;;
         gait|cycles|bands) echo gait ;;

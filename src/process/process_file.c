@@ -260,7 +260,10 @@ static int put_processing(const job *j, ofm_c3d *c, const ofm_calib *cal,
 {
     if (!j->st && !j->pig)
         return OFM_OK;
-    return ofm_session_to_c3d(j->st ? cal : NULL, j->pig ? pv : NULL, c, err);
+    int rc = ofm_session_to_c3d(j->st ? cal : NULL, j->pig ? pv : NULL, c, err);
+    if (rc == OFM_OK) /* which Vicon plug-in's rules (archive.h) */
+        rc = ofm_stream_rules_to_c3d(j->st, c, err);
+    return rc;
 }
 
 static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const ofm_pig_values *pv,
