@@ -316,6 +316,7 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
         ofm_settings_from_c3d(c, &(*out)->settings);
         if (over)
             ofm_settings_merge(&(*out)->settings, over);
+        (*out)->settings.pig_mode = -1; /* not fixed by the calibration */
         (*out)->side_present[0] = (*out)->side_present[1] = 0;
     } else {
         rc = process_ofm_static(c, (flags & OFM_SESSION_CONSUME) ? c : NULL, name, over,

@@ -366,6 +366,8 @@ int ofm_pig_mode_parse(const char *v)
             return i;
     if (v && parse_flag(v, &b) == 0)
         return b ? OFM_PIG_ON : OFM_PIG_OFF;
+    if (v && (strcmp(v, "2") == 0 || strcmp(v, "3") == 0)) /* ofm_settings_get's */
+        return v[0] - '0';
     return -1;
 }
 
