@@ -692,9 +692,15 @@ static void cmd_dynamic(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs
     ofm_calib *cal = NULL;
     rc = process ? ofm_run_static(stat, over, &cal, &err) : calib_from(prhs[1], &cal, &err);
     ofm_outputs *o = NULL;
+    /* process: the options shaped the calibration (as `ofm process`); the
+     * PiG mode holds for the walking trial too ('PiG', 'off': its own PiG
+     * values do not bring Plug-in Gait back) */
+    ofm_settings pig;
+    ofm_settings_init(&pig);
+    pig.pig_mode = over ? over->pig_mode : -1;
     if (!rc)
-        rc = ofm_run_dynamic(walk, cal, process ? NULL : over, &o, &err);
-    /* process: the options shaped the calibration (as `ofm process`) */
+        rc = ofm_run_dynamic(walk, cal, process ? (pig.pig_mode >= 0 ? &pig : NULL) : over,
+                             &o, &err);
     ofm_capi_settings_free(over);
     ofm_calib_free(cal);
     if (rc) {

@@ -334,11 +334,22 @@ int main(void)
     snprintf(path, sizeof path, "%s/bad.gcd", tmp);
     f = fopen(path, "w");
     if (f) {
-        fputs("!LeftAnkleAnglesX\n1 2\n3 4\n", f);
+        fputs("!LeftThoraxAnglesX\n1 2\n3 4\n", f);
         fclose(f);
     }
     CHECK(ofm_band_read(path, &band, &err) == OFM_EFORMAT);
-    CHECK(strstr(err.msg, "no OFM curves") != NULL);
+    CHECK(strstr(err.msg, "no OFM or Plug-in Gait curves") != NULL);
+    /* Plug-in Gait's angles are band curves too */
+    f = fopen(path, "w");
+    if (f) {
+        fputs("!LeftKneeAnglesX\n1 2\n3 4\n5 6\n", f);
+        fclose(f);
+    }
+    band = NULL;
+    CHECK(ofm_band_read(path, &band, &err) == OFM_OK);
+    CHECK(band && ofm_band_find(band, OFM_LEFT, "KneeAngles", 0) != NULL);
+    ofm_band_free(band);
+    band = NULL;
 
     /* -o - writes the same table to standard output */
     snprintf(path, sizeof path, "%s/stdout.csv", tmp);

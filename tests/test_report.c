@@ -16,6 +16,7 @@
 #include "platform/platform.h"
 #include "testutil.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -133,6 +134,62 @@ int main(void)
     CHECK(text && strstr(text, "class=\"warn\"") &&
           strstr(text, "is of model v1.0, the trials are v1.1"));
     free(text);
+
+    /* Plug-in Gait's rows above the foot's when the trial has PiG
+     * channels: the Default pair processed with --pig on (14 mm, as
+     * Vicon), its events detected from the markers */
+    if (test_shared_dir()) {
+        char st[1100], dy[1100], pig[1100], pigh[1100], pigc[1100];
+        snprintf(st, sizeof st, "%s", test_shared_path("data/openofm/Default/static.c3d"));
+        snprintf(dy, sizeof dy, "%s", test_shared_path("data/openofm/Default/dynamic.c3d"));
+        snprintf(pig, sizeof pig, "%s/pig.c3d", tmp);
+        snprintf(pigh, sizeof pigh, "%s/pig.html", tmp);
+        snprintf(pigc, sizeof pigc, "%s/pig_discrete.csv", tmp);
+        const char *p_argv[] = {"ofm", "process", "--static", st, "--dynamic", dy, "--pig",
+                                "on", "--pig-marker-diameter", "14", "-o", pig, NULL};
+        CHECK_MSG(test_run_cli(p_argv, sink, sink) == 0, "ofm process ... --pig on -o %s", pig);
+        const char *r_argv[] = {"ofm", "report", pig, "-o", pigh, NULL};
+        CHECK_MSG(test_run_cli(r_argv, sink, sink) == 0, "ofm report %s -o %s", pig, pigh);
+        text = test_read_file(pigh, NULL);
+        static const char *const rows[] = {"PelvisAngles", "HipAngles", "KneeAngles",
+                                           "AnkleAngles"};
+        static const char *const planes[] = {"sagittal", "coronal", "transverse"};
+        for (size_t r = 0; text && r < 4; r++)
+            for (size_t c = 0; c < 3; c++) {
+                char want[96];
+                snprintf(want, sizeof want, "id=\"panel-%s-%s\"", rows[r], planes[c]);
+                CHECK_MSG(strstr(text, want) != NULL, "no panel %s", want);
+            }
+        const char *pelvis = text ? strstr(text, "id=\"panel-PelvisAngles-sagittal\"") : NULL;
+        const char *foot = text ? strstr(text, "id=\"panel-TIBA-sagittal\"") : NULL;
+        CHECK_MSG(pelvis && foot && pelvis < foot, "the PiG rows are not above the foot's");
+        CHECK(text && strstr(text, "id=\"panel-FootProgressAngles-transverse\"") &&
+              strstr(text, "Plug-in Gait lower body") && strstr(text, "id=\"pig-discrete\"") &&
+              strstr(text, "Peak knee flexion in swing") &&
+              strstr(text, "Peak ankle dorsiflexion in stance") &&
+              strstr(text, "Flex(+)/Ext") && strstr(text, "Var(+)/Valg"));
+        /* peak knee flexion in swing of a walk: 40-75 degrees (clinical
+         * knowledge, not this program's output) */
+        const char *pk = text ? strstr(text, "Peak knee flexion in swing") : NULL;
+        const char *td = pk ? strstr(pk, "<td>") : NULL;
+        double knee = td ? strtod(td + 4, NULL) : NAN;
+        CHECK_MSG(knee > 40 && knee < 75, "peak knee flexion in swing %g", knee);
+        free(text);
+        /* cycles and norms take them too */
+        const char *c_argv[] = {"ofm", "cycles", pig, "--discrete", pigc, NULL};
+        CHECK_MSG(test_run_cli(c_argv, sink, sink) == 0, "ofm cycles %s --discrete %s", pig,
+                  pigc);
+        text = test_read_file(pigc, NULL);
+        CHECK(text && strstr(text, ",Left,1,KneeAngles,X,swing_max,") &&
+              strstr(text, ",Right,1,FootProgressAngles,Z,") &&
+              strstr(text, ",Left,1,HFTBA,X,"));
+        free(text);
+        /* the demo walk (no PiG): no PiG rows */
+        text = test_read_file(html, NULL);
+        CHECK(text && !strstr(text, "panel-KneeAngles") && !strstr(text, "pig-discrete") &&
+              !strstr(text, "Plug-in Gait lower body"));
+        free(text);
+    }
 
     /* ofm batch --report: one report.html per session beside its outputs */
     char lab[1024], from[1024], out[1024];

@@ -50,6 +50,29 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
   fid = fopen(f, 'w'); fwrite(fid, cal.text); fclose(fid);
   check(same(openofm.dynamic(dy, f), out10), 'dynamic with a calibration file == process');
 
+  % --- Plug-in Gait: 'PiG', 'on' (14 mm markers, as Vicon ran it) gives
+  % Vicon's own PiG angles (dynamic_processed.c3d) to 1e-4 deg, validity
+  % exact; 'PiG', 'off' none, for the walking trial too
+  pg = openofm.process(st, dy, 'PiG', 'on', 'PiGMarkerDiameter', 14);
+  vp = openofm.read_c3d(fullfile(default_dir, 'dynamic_processed.c3d'));
+  pworst = 0;
+  pig = {'PelvisAngles', 'HipAngles', 'KneeAngles', 'AnkleAngles', 'FootProgressAngles'};
+  for s = 'LR'
+    for a = 1:numel(pig)
+      n = [s pig{a}];
+      check(isfield(pg, n) && isfield(vp.markers, n), ['process PiG on: ' n]);
+      ref = vp.markers.(n);
+      ours = pg.(n);
+      check(isequal(isnan(ref), isnan(ours)), ['PiG validity as Vicon: ' n]);
+      ok = ~isnan(ref);
+      pworst = max(pworst, max(abs(ours(ok) - ref(ok))));
+    end
+  end
+  check(pworst < 1e-4, sprintf('PiG angles vs Vicon: %g deg', pworst));
+  po = openofm.process(st, dy, 'PiG', 'off');
+  check(~isfield(po, 'LKneeAngles') && isfield(po, 'LHFTBA'), 'process PiG off: no PiG channels');
+  printf('octave mex: Plug-in Gait angles vs Vicon max %g deg\n', pworst);
+
   bad = fullfile(tmp_dir, 'bad.c3d');
   fid = fopen(bad, 'w'); fwrite(fid, 'hello, not a C3D file'); fclose(fid);
 

@@ -386,9 +386,13 @@ def dynamic_to_files(path, calib, c3d=None, csv=None, **options):
 
 def process(static_path, dynamic_path, version="1.0", settings=None, with_info=False,
             **options):
-    """static() then dynamic() in one call (each may warn, see OFMWarning)."""
+    """static() then dynamic() in one call (each may warn, see OFMWarning).
+    PiG="on"|"off"|"only"|"auto" (docs/model-pig.md) holds for both, as
+    `ofm process --pig`: with "off" the walking trial's own PiG values do
+    not bring Plug-in Gait back."""
     cal = _static(static_path, version, settings, options, 2)
-    return _dynamic(dynamic_path, cal, with_info, {}, 2)
+    pig = {k: v for k, v in options.items() if k == "PiG"}
+    return _dynamic(dynamic_path, cal, with_info, pig, 2)
 
 
 def rmse(ours, ours_first, reference, ref_first):
@@ -510,7 +514,7 @@ def validate(directory, settings=None, **options):
     return report
 
 
-_NCH = 9          # OFM_CYCLE_NCHANNELS
+_NCH = 14         # OFM_CYCLE_NCHANNELS (9 OFM, then 5 Plug-in Gait)
 _NDISC = 8        # OFM_DISC_N
 _SIDES = ("Left", "Right")
 

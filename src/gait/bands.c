@@ -759,8 +759,9 @@ int ofm_band_parse_gcd(const char *text, size_t len, const char *path,
     }
     if (rc == OFM_OK && b->ncurves == 0)
         rc = ofm_error_set(err, OFM_EFORMAT,
-                           "%s: no OFM curves (variables such as "
-                           "!LeftHFTBAX or !RightFFHFAZ)", path);
+                           "%s: no OFM or Plug-in Gait curves (variables "
+                           "such as !LeftHFTBAX, !RightFFHFAZ or "
+                           "!LeftKneeAnglesX)", path);
     for (size_t i = 0; rc == OFM_OK && i < b->ncurves; i++)
         if (b->curves[i].npoints < 2)
             rc = ofm_error_set(err, OFM_EFORMAT,

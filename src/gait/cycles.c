@@ -13,7 +13,11 @@
 
 static const char *const channel_names[OFM_CYCLE_NCHANNELS] = {
     "TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA",
-    "FETBA", "HFTFL", "WFTBA", "ArchHeightIndex"};
+    "FETBA", "HFTFL", "WFTBA", "ArchHeightIndex",
+    /* Plug-in Gait's lower body (ofm/pig.h), after the OFM's so that a
+     * trial without them gives the files it gave before */
+    "PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles",
+    "FootProgressAngles"};
 
 static const char *const discrete_names[OFM_DISC_N] = {
     "at_foot_strike", "at_foot_off", "stance_min", "stance_max",
@@ -367,7 +371,8 @@ int ofm_cycles_add_c3d(ofm_cycles *s, const ofm_c3d *c, const char *name,
     memset(&ev, 0, sizeof ev);
     if (rc == OFM_OK && !any)
         rc = ofm_error_set(err, OFM_EMODEL,
-                           "%s: no OFM angle channels (LTIBA, RHFTBA, ...); "
+                           "%s: no OFM or Plug-in Gait angle channels (LTIBA, "
+                           "RHFTBA, LKneeAngles, ...); "
                            "is it a processed trial?", info.name);
     if (rc == OFM_OK)
         rc = gait_frames_read(c, &ev, err);

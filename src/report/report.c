@@ -29,6 +29,35 @@ static const char *const panel_ids[16] = {
     "panel-HXFFA-sagittal",  "panel-HXFFA-coronal",  "panel-HXFFA-transverse",
     "panel-ArchHeightIndex"};
 
+/* Plug-in Gait's rows, above the foot's when the trials carry them:
+ * channel, title and the anatomical labels of X, Y, Z (sagittal, coronal,
+ * transverse), positive first, by the sign table of docs/model-pig.md
+ * (Vicon's). Foot progression shows its transverse angle only (its x is
+ * the foot's pitch less 90 degrees, y its tilt; both are in the CSV). */
+enum { PIG_ROWS = 5 };
+static const struct {
+    const char *channel, *title, *label[3];
+} pig_rows[PIG_ROWS] = {
+    {"PelvisAngles", "Pelvis", {"Ant(+)/Post tilt", "Up(+)/Down obliquity",
+                                "Int(+)/Ext rotation"}},
+    {"HipAngles", "Hip", {"Flex(+)/Ext", "Add(+)/Abd", "Int(+)/Ext rotation"}},
+    {"KneeAngles", "Knee", {"Flex(+)/Ext", "Var(+)/Valg", "Int(+)/Ext rotation"}},
+    {"AnkleAngles", "Ankle", {"Dorsi(+)/Plantar", "Inv(+)/Eve",
+                              "Int(+)/Ext foot rotation"}},
+    {"FootProgressAngles", "Foot progression", {NULL, NULL, "Int(+)/Ext"}},
+};
+
+/* Whether any trial has a Plug-in Gait angle channel of a side. */
+static int have_pig(const ofm_cycles *s)
+{
+    for (int r = 0; r < PIG_ROWS; r++) {
+        long ch = ofm_cycle_channel_index(pig_rows[r].channel);
+        if (ch >= 0 && ofm_cycles_has_channel(s, (size_t)ch))
+            return 1;
+    }
+    return 0;
+}
+
 size_t ofm_report_panel_ids(const char **ids, size_t max)
 {
     size_t n = sizeof panel_ids / sizeof panel_ids[0];
@@ -281,8 +310,9 @@ static void section_header(FILE *f, const ofm_cycles *s,
         put_html(f, o->session);
         fputs("</dd>\n", f);
     }
-    fprintf(f, "<dt>Model</dt><dd>Oxford Foot Model v%s (openofm %s)</dd>\n",
-            version_text(s->version), OFM_VERSION_STRING);
+    fprintf(f, "<dt>Model</dt><dd>Oxford Foot Model v%s%s (openofm %s)</dd>\n",
+            version_text(s->version),
+            have_pig(s) ? " and Plug-in Gait lower body" : "", OFM_VERSION_STRING);
     size_t nc[2] = {0, 0};
     for (size_t i = 0; i < s->ncycles; i++)
         nc[s->cycles[i].side]++;
@@ -358,6 +388,24 @@ static void section_kinematics(FILE *f, const ofm_cycles *s,
         put_html(f, o->band_note);
         fputs("</p>\n", f);
     }
+    if (have_pig(s)) {
+        fputs("<h3>Plug-in Gait lower body</h3>\n<div class=\"grid\">\n", f);
+        for (int r = 0; r < PIG_ROWS; r++)
+            for (int col = 0; col < 3; col++) {
+                if (!pig_rows[r].label[col])
+                    continue;
+                char id[96], title[128];
+                snprintf(id, sizeof id, "panel-%s-%s", pig_rows[r].channel,
+                         fig_plane_names[col]);
+                snprintf(title, sizeof title, "%s %s", pig_rows[r].title,
+                         fig_plane_names[col]);
+                panel(f, s, o, id, pig_rows[r].channel, col, title,
+                      pig_rows[r].label[col]);
+            }
+        fputs("</div>\n<p class=\"small\">Plug-in Gait: X, Y, Z = sagittal, "
+              "coronal, transverse; foot progression: its transverse angle "
+              "(docs/model-pig.md).</p>\n<h3>Foot (Oxford Foot Model)</h3>\n", f);
+    }
     fputs("<div class=\"grid\">\n", f);
     size_t id = 0;
     for (int r = 0; r < 5; r++) {
@@ -381,6 +429,54 @@ static void section_kinematics(FILE *f, const ofm_cycles *s,
           "direction.</p>\n</section>\n", f);
 }
 
+/* The standard discrete values of a Plug-in Gait report (sagittal: X),
+ * each a cycle's discrete measure averaged over the cycles in the
+ * channel's mean. */
+static void pig_clinical(FILE *f, const ofm_cycles *s)
+{
+    static const struct {
+        const char *what, *channel;
+        int comp, disc;
+    } v[] = {
+        {"Pelvic tilt at foot strike", "PelvisAngles", 0, OFM_DISC_AT_STRIKE},
+        {"Hip flexion at foot strike", "HipAngles", 0, OFM_DISC_AT_STRIKE},
+        {"Peak hip extension in stance (min flexion)", "HipAngles", 0,
+         OFM_DISC_STANCE_MIN},
+        {"Peak hip flexion in swing", "HipAngles", 0, OFM_DISC_SWING_MAX},
+        {"Knee flexion at foot strike", "KneeAngles", 0, OFM_DISC_AT_STRIKE},
+        {"Minimum knee flexion in stance", "KneeAngles", 0, OFM_DISC_STANCE_MIN},
+        {"Peak knee flexion in swing", "KneeAngles", 0, OFM_DISC_SWING_MAX},
+        {"Knee flexion range in swing", "KneeAngles", 0, OFM_DISC_SWING_RANGE},
+        {"Peak ankle dorsiflexion in stance", "AnkleAngles", 0,
+         OFM_DISC_STANCE_MAX},
+        {"Ankle dorsiflexion at foot off", "AnkleAngles", 0,
+         OFM_DISC_AT_OFF},
+        {"Peak ankle dorsiflexion in swing", "AnkleAngles", 0,
+         OFM_DISC_SWING_MAX},
+    };
+    fputs("</table>\n<h2>Plug-in Gait discrete values (degrees; mean "
+          "&plusmn; SD over the cycles in each channel's mean)</h2>\n<table "
+          "id=\"pig-discrete\">\n<tr><th class=\"l\">Value</th><th class=\"l\">"
+          "Channel</th><th class=\"left\">Left</th><th class=\"right\">Right"
+          "</th></tr>\n", f);
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
+        long ch = ofm_cycle_channel_index(v[k].channel);
+        if (ch < 0 || !ofm_cycles_has_channel(s, (size_t)ch))
+            continue;
+        fprintf(f, "<tr><td class=\"l\">%s</td><td class=\"l\">%s %c</td>",
+                v[k].what, v[k].channel, 'X' + v[k].comp);
+        for (int side = 0; side < 2; side++) {
+            size_t j = ((size_t)ch * 3 + (size_t)v[k].comp) * OFM_DISC_N +
+                       (size_t)v[k].disc;
+            fputs("<td>", f);
+            put_mean_sd(f, s->disc_mean[side][j],
+                        s->nmean[side][ch] > 1 ? s->disc_sd[side][j] : NAN, 1);
+            fprintf(f, " (n=%zu)</td>", s->nmean[side][ch]);
+        }
+        fputs("</tr>\n", f);
+    }
+}
+
 static void section_discrete(FILE *f, const ofm_cycles *s)
 {
     fputs("<section id=\"discrete\">\n<h2>Spatio-temporal values</h2>\n"
@@ -402,6 +498,8 @@ static void section_discrete(FILE *f, const ofm_cycles *s)
         }
         fputs("</tr>\n", f);
     }
+    if (have_pig(s))
+        pig_clinical(f, s);
     fputs("</table>\n<h2>Discrete values (degrees; mean &plusmn; SD over the "
           "cycles in each channel's mean)</h2>\n<table>\n<tr><th class=\"l\">"
           "Channel</th><th class=\"l\">Plane</th><th class=\"l\">Side</th>"

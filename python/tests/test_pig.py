@@ -1,0 +1,92 @@
+"""Plug-in Gait through the Python package (run by ctest with OFM_LIBRARY).
+
+openofm.process() with PiG="on" returns Vicon's PiG channels beside the
+OFM's; on the Default pair (PiG's 14 mm markers, as Vicon ran it) they are
+Vicon's own (dynamic_processed.c3d, read by read_c3d) to 1e-4 deg and
+1e-3 mm, the targets of tests/test_pig_vicon.c; PiG="off" returns none
+and the OFM channels unchanged.
+Skipped without numpy, the shared library or the shared data.
+"""
+import os
+import unittest
+import warnings
+
+try:
+    import numpy as np
+except ImportError:  # pragma: no cover
+    np = None
+
+openofm = None
+_import_error = None
+if np is not None:
+    try:
+        import openofm
+    except Exception as e:  # library missing: skip, do not fail
+        _import_error = e
+
+
+def _default():
+    env = os.environ.get("OFM_SHARED")
+    src = os.environ.get("OFM_SOURCE_DIR",
+                         os.path.join(os.path.dirname(__file__), "..", ".."))
+    for d in ([env] if env else []) + [os.path.join(src, "..", "shared")]:
+        p = os.path.join(d, "data", "openofm", "Default")
+        if os.path.isdir(p):
+            return p
+    return None
+
+
+DEFAULT = _default()
+ANGLES = ["PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles", "FootProgressAngles"]
+
+
+@unittest.skipIf(np is None, "numpy not installed")
+@unittest.skipIf(openofm is None, "openofm not importable: %s" % _import_error)
+@unittest.skipIf(DEFAULT is None, "shared data not found (set OFM_SHARED)")
+class TestPig(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        st = os.path.join(DEFAULT, "static.c3d")
+        dy = os.path.join(DEFAULT, "dynamic.c3d")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            cls.on = openofm.process(st, dy, PiG="on", PiGMarkerDiameter=14)
+            cls.off = openofm.process(st, dy, PiG="off")
+        cls.vicon = openofm.read_c3d(os.path.join(DEFAULT, "dynamic_processed.c3d"))
+
+    def test_angles_are_vicons(self):
+        labels = self.vicon.labels
+        worst = 0.0
+        for side in "LR":
+            for a in ANGLES:
+                name = side + a
+                self.assertIn(name, self.on)
+                ref = self.vicon.points[:, labels.index(name), :]
+                ours = self.on[name]
+                self.assertEqual(ours.shape, ref.shape)
+                # validity exact, values to 1e-4 deg
+                np.testing.assert_array_equal(np.isnan(ours), np.isnan(ref))
+                ok = ~np.isnan(ref)
+                worst = max(worst, float(np.max(np.abs(ours[ok] - ref[ok]))))
+        self.assertLess(worst, 1e-4)
+
+    def test_joint_centres_are_vicons(self):
+        labels = self.vicon.labels
+        worst = 0.0
+        for side in "LR":
+            for bone in ("FEP", "FEO", "TIO"):  # HJC, KJC, AJC
+                name = side + bone
+                ref = self.vicon.points[:, labels.index(name), :]
+                ours = self.on[name]
+                ok = ~np.isnan(ref[:, 0])
+                worst = max(worst, float(np.max(np.abs(ours[ok] - ref[ok]))))
+        self.assertLess(worst, 1e-3)
+
+    def test_off_has_no_pig_and_same_ofm(self):
+        self.assertFalse(any(k.endswith("KneeAngles") for k in self.off))
+        for k, v in self.off.items():
+            np.testing.assert_array_equal(self.on[k], v, err_msg=k)
+
+
+if __name__ == "__main__":
+    unittest.main()
