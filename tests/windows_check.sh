@@ -104,6 +104,7 @@ if [ -f "$bshared/data/openofm/Default/static.c3d" ]; then
   bench_smoke bench_long 500
   bench_smoke bench_memory 500
   bench_smoke bench_batch "$root/build-win/ofm.exe" 10 2 2
+  bench_smoke bench_norms 4
   echo "all $nbench benchmarks ran under Wine ($(( $(date +%s) - t1 )) s)"
 else
   echo "benchmarks under Wine skipped: they need the shared data ($bshared; set OFM_SHARED)"

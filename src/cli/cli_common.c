@@ -383,5 +383,7 @@ int cli_trial_events(ofm_c3d *c, ofm_events_mode mode, char *msg, size_t msgsize
     else if (!kept && mode != OFM_EVENTS_NONE && mode != OFM_EVENTS_KEEP)
         snprintf(msg, msgsize, "no events in the trial and none detected%s%.400s%s",
                  info.note[0] ? " (" : "", info.note, info.note[0] ? ")" : "");
+    else if (kept && mode == OFM_EVENTS_DEFAULT && info.note[0])
+        snprintf(msg, msgsize, "kept the trial's %zu events; %.400s", kept, info.note);
     return 0;
 }

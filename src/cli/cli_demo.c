@@ -47,7 +47,7 @@ static void usage(FILE *f)
             "  --direction D   lab walking direction (default +X)\n"
             "  --noise MM      Gaussian marker noise, sigma in mm (default 0)\n"
             "  --seed N        noise seed (default 1)\n"
-            "  --cycles N      strides (default 3)\n"
+            "  --cycles N      strides, 1-63 (default 3)\n"
             "  --model V       1.0, 1.1 or both (default both); --version V is an alias\n"
             "  --force         write into a folder that holds other files (replacing\n"
             "                  its static.c3d, dynamic.c3d, ...); without it DIR must\n"
@@ -467,8 +467,10 @@ static int demo_option(void *ctx, int id, const char *name, const char *val)
         d->o.seed = (unsigned long long)v;
         break;
     case D_CYCLES:
-        if (parse_double(val, &v) || v < 1 || v > 100 || v != floor(v))
-            return cli_fail("demo", OFM_EUSAGE, "%s needs a whole number 1-100", name);
+        /* 4 events a stride: 63 fill the 255 of a C3D EVENT group */
+        if (parse_double(val, &v) || v < 1 || v > 63 || v != floor(v))
+            return cli_fail("demo", OFM_EUSAGE, "%s needs a whole number 1-63 (4 events a "
+                            "stride; a C3D EVENT group holds 255)", name);
         d->o.cycles = (int)v;
         break;
     case D_FORCE:

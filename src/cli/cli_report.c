@@ -73,6 +73,11 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
     } else {
         if (note[0])
             cli_eprintf("ofm %s: warning: %s\n", cmd, note);
+        else if (band && !band->version)
+            cli_eprintf("ofm %s: warning: %s records no model version: it may be of "
+                        "another one than the trials' v%s (v1.0 and v1.1 differ in TIBA, "
+                        "HXFFA and the hindfoot-flat case)\n", cmd, norms,
+                        s->version == OFM_V1_1 ? "1.1" : "1.0");
         char folder[1024], session[4096];
         folder_of(files[0], folder, sizeof folder);
         if (plat_realpath(folder, session, sizeof session) != 0)

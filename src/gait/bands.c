@@ -178,8 +178,11 @@ int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,
     size_t np = s->npoints;
     size_t used = 0;
     unsigned char *counted = calloc(s->ncycles, 1);
+    unsigned char *keep = malloc(s->ncycles);
     double *vals = malloc(s->ncycles * sizeof *vals);
-    if (!counted || !vals) {
+    if (!counted || !keep || !vals) {
+        free(counted);
+        free(keep);
         free(vals);
         ofm_band_free(b);
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
@@ -187,12 +190,19 @@ int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,
     for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++) {
         if (!ofm_cycles_has_channel(s, ch))
             continue;
+        /* which cycles count, once per channel (not per point: the
+         * build is linear in points x cycles) */
+        for (size_t i = 0; i < s->ncycles; i++) {
+            char why[96];
+            keep[i] = (unsigned char)gait_cycle_usable(s, i, ch, why, sizeof why);
+        }
         for (int comp = 0; comp < 3; comp++) {
             ofm_band_curve *c = band_add(b, OFM_BAND_BOTH,
                                          ofm_cycle_channel_name(ch), comp, np,
                                          1, err);
             if (!c) {
                 free(counted);
+                free(keep);
                 free(vals);
                 ofm_band_free(b);
                 return err ? err->code : OFM_ENOMEM;
@@ -200,14 +210,9 @@ int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,
             for (size_t p = 0; p < np; p++) {
                 size_t n = 0;
                 for (size_t i = 0; i < s->ncycles; i++) {
-                    const ofm_cycle *cy = &s->cycles[i];
-                    int bad = !s->trials[cy->trial].has_channel[cy->side][ch];
-                    for (size_t q = 0; q < np && !bad; q++)
-                        for (int k = 0; k < 3; k++)
-                            bad |= isnan(cy->curve[(ch * 3 + (size_t)k) * np + q]);
-                    if (bad)
+                    if (!keep[i])
                         continue;
-                    vals[n++] = cy->curve[(ch * 3 + (size_t)comp) * np + p];
+                    vals[n++] = s->cycles[i].curve[(ch * 3 + (size_t)comp) * np + p];
                     if (!counted[i]) {
                         counted[i] = 1;
                         used++;
@@ -219,6 +224,7 @@ int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,
         }
     }
     free(vals);
+    free(keep);
     free(counted);
     b->ncycles = used;
     *out = b;
@@ -504,6 +510,11 @@ int ofm_band_parse_csv(const char *text, size_t len, const char *path,
                                path, lineno);
             break;
         }
+        if (sd < 0) {
+            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%ld: SD %g is negative", path, lineno,
+                               sd);
+            break;
+        }
         int comp = fl[2][0] - 'X';
         if (!cur || cur->side != side || cur->comp != comp ||
             strcmp(cur->channel, fl[1]) != 0) {
@@ -704,7 +715,7 @@ int ofm_band_parse_gcd(const char *text, size_t len, const char *path,
         double v[2] = {NAN, NAN};
         int nv = 0;
         char *q = p;
-        while (*q && nv < 2) {
+        while (*q && nv < 3) {
             char *end;
             errno = 0;
             double x = strtod(q, &end);
@@ -714,10 +725,30 @@ int ofm_band_parse_gcd(const char *text, size_t len, const char *path,
                 nv = -1;
                 break;
             }
-            v[nv++] = x;
+            if (nv < 2)
+                v[nv] = x;
+            nv++;
             q = end;
             while (isspace((unsigned char)*q) || *q == ',')
                 q++;
+        }
+        /* a curve's line is "mean sd" (or "mean" alone, on every line of
+         * the curve) and nothing else: a third number, text after the
+         * numbers or a change of columns is another format, not something
+         * to skip */
+        if (nv > 0 && cur &&
+            (nv > 2 || *q || (cur->npoints > 0 && (nv == 2) != !isnan(cur->sd[0])))) {
+            rc = ofm_error_set(err, OFM_EFORMAT,
+                               "%s:%ld: expected 'mean sd' under !%s (%s)", path, lineno, var,
+                               *q ? "text after the numbers"
+                               : nv > 2 ? "more than two numbers"
+                                        : "not as many numbers as the curve's first line");
+            break;
+        }
+        if (nv == 2 && cur && v[1] < 0) {
+            rc = ofm_error_set(err, OFM_EFORMAT, "%s:%ld: SD %g under !%s is negative", path,
+                               lineno, v[1], var);
+            break;
         }
         if (nv <= 0) {
             if (nvars == 0)

@@ -410,6 +410,44 @@ static int add_exclusion(ofm_cycles *s, size_t cycle, size_t ch,
     return OFM_OK;
 }
 
+/* A stride time a person walks with (docs/gait.md): cadence 20 to 300
+ * steps/min. Outside it, two foot strikes in a row are not a gait cycle
+ * (an event set twice, a lost one) and the cycle would drag the means. */
+static const double STRIDE_MIN_S = 0.4, STRIDE_MAX_S = 6.0;
+
+int gait_stride_plausible(const ofm_cycle *cy)
+{
+    return cy->stride_time >= STRIDE_MIN_S && cy->stride_time <= STRIDE_MAX_S;
+}
+
+int gait_cycle_usable(const ofm_cycles *s, size_t i, size_t ch, char *why, size_t size)
+{
+    const ofm_cycle *cy = &s->cycles[i];
+    size_t np = s->npoints;
+    if (!gait_stride_plausible(cy)) {
+        snprintf(why, size, "stride %.3g s (cadence %.3g steps/min): outside %g-%g s, not "
+                 "a gait cycle", cy->stride_time, cy->cadence, STRIDE_MIN_S, STRIDE_MAX_S);
+        return 0;
+    }
+    if (!s->trials[cy->trial].has_channel[cy->side][ch]) {
+        snprintf(why, size, "channel absent from the trial");
+        return 0;
+    }
+    size_t bad = 0;
+    for (size_t p = 0; p < np; p++) {
+        int inv = 0;
+        /* != 0: isnan() is any nonzero (MinGW's gives -1) */
+        for (int comp = 0; comp < 3; comp++)
+            inv |= isnan(cy->curve[(ch * 3 + (size_t)comp) * np + p]) != 0;
+        bad += (size_t)inv;
+    }
+    if (bad) {
+        snprintf(why, size, "%zu of %zu points invalid", bad, np);
+        return 0;
+    }
+    return 1;
+}
+
 /* Mean and sample SD (n - 1; 0 for one value) of v[0..n), two passes
  * (the sum-of-squares shortcut loses the SD of nearly equal curves). */
 void gait_mean_sd(const double *v, size_t n, double *m, double *sd)
@@ -448,31 +486,14 @@ int ofm_cycles_compute_means(ofm_cycles *s, ofm_error *err)
     }
     /* which cycle counts in which channel */
     for (size_t i = 0; i < s->ncycles && rc == OFM_OK; i++) {
-        const ofm_cycle *cy = &s->cycles[i];
-        const ofm_cycle_trial *tr = &s->trials[cy->trial];
         for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS && rc == OFM_OK; ch++) {
             if (!ofm_cycles_has_channel(s, ch))
                 continue;
-            if (!tr->has_channel[cy->side][ch]) {
-                rc = add_exclusion(s, i, ch, "channel absent from the trial",
-                                   err);
-                continue;
-            }
-            size_t bad = 0;
-            for (size_t p = 0; p < np; p++) {
-                int inv = 0;
-                /* != 0: isnan() is any nonzero (MinGW's gives -1) */
-                for (int comp = 0; comp < 3; comp++)
-                    inv |= isnan(cy->curve[(ch * 3 + (size_t)comp) * np + p]) != 0;
-                bad += (size_t)inv;
-            }
-            if (bad) {
-                char why[96];
-                snprintf(why, sizeof why, "%zu of %zu points invalid", bad, np);
+            char why[96];
+            if (gait_cycle_usable(s, i, ch, why, sizeof why))
+                keep[i * OFM_CYCLE_NCHANNELS + ch] = 1;
+            else
                 rc = add_exclusion(s, i, ch, why, err);
-                continue;
-            }
-            keep[i * OFM_CYCLE_NCHANNELS + ch] = 1;
         }
     }
     double *vals = malloc((s->ncycles ? s->ncycles : 1) * sizeof *vals);
@@ -511,7 +532,7 @@ int ofm_cycles_compute_means(ofm_cycles *s, ofm_error *err)
                 const ofm_cycle *cy = &s->cycles[i];
                 double v = k == 0 ? cy->stride_time
                                   : k == 1 ? cy->cadence : cy->stance_pct;
-                if (cy->side == side && !isnan(v))
+                if (cy->side == side && !isnan(v) && gait_stride_plausible(cy))
                     vals[m++] = v;
             }
             s->st_n[side][k] = m;

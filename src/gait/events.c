@@ -300,8 +300,9 @@ static int read_group(const ofm_c3d *c, const char *name, ofm_events *out,
                                  name, i + 1, mins, secs);
         e.frame = ofm_event_frame(e.time, c->point_rate);
         e.source = OFM_SOURCE_FILE;
-        if (ofm_events_add(out, &e, err))
-            return -1;
+        int rc = ofm_events_add(out, &e, err);
+        if (rc)
+            return rc;
     }
     return 0;
 }
@@ -338,8 +339,9 @@ int ofm_events_read(const ofm_c3d *c, ofm_events *out, ofm_error *err)
 {
     ofm_events_init(out);
     const char *name = "C3D";
-    if (read_group(c, name, out, err))
-        return -1;
+    int rc = read_group(c, name, out, err);
+    if (rc)
+        return rc; /* OFM_EFORMAT (the group) or OFM_ENOMEM */
     if (out->n == 0)
         for (size_t i = 0; i < c->nevents; i++) {
             ofm_event e;
@@ -348,8 +350,8 @@ int ofm_events_read(const ofm_c3d *c, ofm_events *out, ofm_error *err)
             if (!isfinite(c->events[i].time) || fabs(c->events[i].time) > 1e7)
                 continue;
             header_event(&c->events[i], c->point_rate, &e);
-            if (ofm_events_add(out, &e, err))
-                return -1;
+            if ((rc = ofm_events_add(out, &e, err)) != 0)
+                return rc;
         }
     ofm_events_sort(out);
     return 0;
@@ -434,16 +436,17 @@ static int write_context_group(ofm_c3d *c, ofm_error *err)
 
 int ofm_events_write(ofm_c3d *c, const ofm_events *ev, ofm_error *err)
 {
+    /* a limit of the format (a dimension is one byte), not of the call */
     if (ev->n > OFM_EVENTS_MAX)
-        return ofm_error_set(err, OFM_EUSAGE,
-                             "%zu events: a C3D EVENT group holds at most %d", ev->n,
+        return ofm_error_set(err, OFM_EFORMAT,
+                             "%zu events: more than the %d a C3D EVENT group holds", ev->n,
                              OFM_EVENTS_MAX);
     size_t n = ev->n;
     size_t m = n ? n : 1;
     float *times = calloc(2 * m, sizeof *times);
     int16_t *icons = calloc(m, sizeof *icons);
     int8_t *flags = calloc(m, sizeof *flags);
-    int rc = -1;
+    int rc = OFM_ENOMEM;
     if (!times || !icons || !flags) {
         ofm_error_set(err, OFM_ENOMEM, "out of memory writing %zu events", n);
         goto done;
@@ -468,8 +471,10 @@ int ofm_events_write(ofm_c3d *c, const ofm_events *ev, ofm_error *err)
         ofm_c3d_set_param(c, "EVENT", "ICON_IDS", "", OFM_C3D_INT16, 1, dn, icons, err) ||
         ofm_c3d_set_param(c, "EVENT", "GENERIC_FLAGS", "", OFM_C3D_BYTE, 1, dn, flags, err) ||
         ofm_c3d_set_param(c, "EVENT", "TIMES", "", OFM_C3D_FLOAT, 2, dt, times, err) ||
-        write_context_group(c, err))
+        write_context_group(c, err)) {
+        rc = err && err->code ? err->code : OFM_ENOMEM;
         goto done;
+    }
     rc = 0;
 done:
     free(times);
@@ -486,8 +491,9 @@ int ofm_events_update(const ofm_c3d *c, ofm_detect_method method, int replace,
 {
     if (ndetected)
         *ndetected = 0;
-    if (ofm_events_read(c, out, err))
-        return -1;
+    int rc = ofm_events_read(c, out, err);
+    if (rc)
+        return rc;
     int need[3] = {0, 0, 0};
     for (int s = OFM_CONTEXT_LEFT; s <= OFM_CONTEXT_RIGHT; s++) {
         if (replace) {
@@ -509,13 +515,13 @@ int ofm_events_update(const ofm_c3d *c, ofm_detect_method method, int replace,
             return 0;
         if (err)
             *err = derr;
-        return -1;
+        return derr.code ? derr.code : OFM_EMODEL;
     }
     for (size_t i = 0; i < det.n; i++)
         if (need[det.ev[i].context]) {
-            if (ofm_events_add(out, &det.ev[i], err)) {
+            if ((rc = ofm_events_add(out, &det.ev[i], err)) != 0) {
                 ofm_events_free(&det);
-                return -1;
+                return rc;
             }
             if (ndetected)
                 (*ndetected)++;
@@ -571,8 +577,11 @@ int ofm_events_prepare(ofm_c3d *c, ofm_events_mode mode, size_t *nkept, size_t *
             if (err)
                 *err = e2;
         } else if (ev.n > OFM_EVENTS_MAX && mode == OFM_EVENTS_DEFAULT) {
-            snprintf(in->note, sizeof in->note, "%zu events: more than the %d a C3D EVENT "
-                     "group holds, none written", ev.n, OFM_EVENTS_MAX);
+            /* the trial keeps its own events: none detected is added */
+            snprintf(in->note, sizeof in->note, "%zu detected not added: with them the "
+                     "trial would have %zu events, more than the %d a C3D EVENT group "
+                     "holds", d, ev.n, OFM_EVENTS_MAX);
+            k = ev.n - d;
             d = 0;
         } else {
             k = ev.n - d;

@@ -136,30 +136,56 @@ static int arch_component(const ofm_cycles *s, size_t ch)
     return comp;
 }
 
+/* A curve of more points than DRAW_MAX is drawn through DRAW_MAX of them,
+ * evenly spaced, the first and the last kept: the plot is PAW (258) px
+ * wide, so more vertices add bytes, not detail, and the report's size does
+ * not grow with --points (the tables use every point). */
+enum { DRAW_MAX = 201 };
+
+static size_t draw_count(size_t np)
+{
+    return np < DRAW_MAX ? np : DRAW_MAX;
+}
+
+/* Index into np points of drawn point k of nd. */
+static size_t draw_index(size_t k, size_t np, size_t nd)
+{
+    return nd == np ? k : (k * (np - 1) + (nd - 1) / 2) / (nd - 1);
+}
+
+/* x (% of the cycle), a - b and a + b (b NULL: a itself in lo) at the nd
+ * drawn points of np. */
+static void draw_series(const double *a, const double *b, size_t np, double *x, double *lo,
+                        double *hi)
+{
+    size_t nd = draw_count(np);
+    for (size_t k = 0; k < nd; k++) {
+        size_t p = draw_index(k, np, nd);
+        x[k] = 100.0 * (double)p / (double)(np - 1);
+        lo[k] = b ? a[p] - b[p] : a[p];
+        if (hi)
+            hi[k] = b ? a[p] + b[p] : a[p];
+    }
+}
+
 static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
                   const char *id, const char *channel, int comp,
                   const char *title, const char *ylabel)
 {
     long ch = ofm_cycle_channel_index(channel);
     size_t np = s->npoints;
-    double *x = malloc(np * sizeof *x);
-    double *lo = malloc(np * sizeof *lo), *hi = malloc(np * sizeof *hi);
+    double x[DRAW_MAX], lo[DRAW_MAX], hi[DRAW_MAX], m[DRAW_MAX];
     const ofm_band_curve *bc[2] = {NULL, NULL};
-    double *bx = NULL, *blo = NULL, *bhi = NULL;
     svg_extent e;
     svg_extent_init(&e);
-    if (!x || !lo || !hi)
-        goto done;
-    for (size_t p = 0; p < np; p++)
-        x[p] = 100.0 * (double)p / (double)(np - 1);
     int have = ch >= 0 && ofm_cycles_has_channel(s, (size_t)ch);
     for (int side = 0; have && side < 2; side++) {
         if (!s->nmean[side][ch])
             continue;
-        const double *m = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
+        const double *mp = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
         const double *sd = s->sd[side] + ((size_t)ch * 3 + (size_t)comp) * np;
         for (size_t p = 0; p < np; p++) {
-            double a = m[p] - sd[p], b = m[p] + sd[p];
+            double a = mp[p] - sd[p], b = mp[p] + sd[p];
             svg_extent_add(&e, &a, 1, 1);
             svg_extent_add(&e, &b, 1, 1);
         }
@@ -192,42 +218,31 @@ static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
         const ofm_band_curve *c = bc[side];
         if (!c)
             continue;
-        free(bx);
-        free(blo);
-        free(bhi);
-        bx = malloc(c->npoints * sizeof *bx);
-        blo = malloc(c->npoints * sizeof *blo);
-        bhi = malloc(c->npoints * sizeof *bhi);
-        if (!bx || !blo || !bhi)
-            break;
-        for (size_t p = 0; p < c->npoints; p++) {
-            bx[p] = 100.0 * (double)p / (double)(c->npoints - 1);
-            blo[p] = c->mean[p] - c->sd[p];
-            bhi[p] = c->mean[p] + c->sd[p];
-        }
-        svg_band(f, &a, bx, blo, bhi, 1, c->npoints, "#9a9a9a", 0.45);
+        size_t nd = draw_count(c->npoints);
+        draw_series(c->mean, c->sd, c->npoints, x, lo, hi);
+        svg_band(f, &a, x, lo, hi, 1, nd, "#9a9a9a", 0.45);
         /* the band's mean, so a narrow band (few or alike controls) still
          * shows where normal lies */
-        svg_polyline(f, &a, bx, 1, c->mean, 1, c->npoints, "#808080", 1.0, 1);
+        draw_series(c->mean, NULL, c->npoints, x, m, NULL);
+        svg_polyline(f, &a, x, 1, m, 1, nd, "#808080", 1.0, 1);
     }
     svg_axes_draw(f, &a, 20.0, ystep, title, "% gait cycle", ylabel);
+    size_t nd = draw_count(np);
     for (int side = 0; have && side < 2; side++) {
         if (!s->nmean[side][ch])
             continue;
-        const double *m = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
+        const double *mp = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
         const double *sd = s->sd[side] + ((size_t)ch * 3 + (size_t)comp) * np;
-        for (size_t p = 0; p < np; p++) {
-            lo[p] = m[p] - sd[p];
-            hi[p] = m[p] + sd[p];
-        }
-        svg_band(f, &a, x, lo, hi, 1, np, side_color[side], 0.16);
+        draw_series(mp, sd, np, x, lo, hi);
+        svg_band(f, &a, x, lo, hi, 1, nd, side_color[side], 0.16);
     }
     for (int side = 0; have && side < 2; side++) {
         if (!s->nmean[side][ch])
             continue;
         svg_vline(f, &a, mean_foot_off(s, side), side_color[side], 1.2, 1);
-        const double *m = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
-        svg_polyline(f, &a, x, 1, m, 1, np, side_color[side], 2.0, 0);
+        const double *mp = s->mean[side] + ((size_t)ch * 3 + (size_t)comp) * np;
+        draw_series(mp, NULL, np, x, m, NULL);
+        svg_polyline(f, &a, x, 1, m, 1, nd, side_color[side], 2.0, 0);
     }
     /* the right curve hides the left one where they coincide: say so */
     if (have && s->nmean[0][ch] && s->nmean[1][ch]) {
@@ -245,13 +260,6 @@ static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
         svg_text(f, PL + PAW / 2.0, PT + PAH / 2.0, 12, "middle", 0, 0,
                  "#777777", have ? "no complete cycle" : "not in these trials");
     svg_end(f);
-done:
-    free(x);
-    free(lo);
-    free(hi);
-    free(bx);
-    free(blo);
-    free(bhi);
 }
 
 /* ---- sections ------------------------------------------------------------- */
