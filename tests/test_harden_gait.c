@@ -352,6 +352,174 @@ static void check_report_size(void)
     CHECK(ofm("cycles", walk, "-o", tpath("c.csv"), "--points", "1", NULL) == 2);
 }
 
+/* ---- 8. CSV cells a spreadsheet would run ------------------------------ */
+
+/* 1 when text holds line-start or ","-preceded cell exactly. */
+static int has_cell(const char *text, const char *cell)
+{
+    size_t n = strlen(cell);
+    for (const char *p = strstr(text, cell); p; p = strstr(p + 1, cell))
+        if ((p == text || p[-1] == ',' || p[-1] == '\n') &&
+            (p[n] == ',' || p[n] == '\n' || p[n] == '\0'))
+            return 1;
+    return 0;
+}
+
+static void check_csv_cells(void)
+{
+    /* trials named as formulas (names Windows allows too) */
+    static const char *const names[5] = {"=HYPERLINK(1).c3d", "+1.c3d", "-cmd.c3d",
+                                          "@SUM(1,2).c3d", "a,b.c3d"};
+    static const char *const want[5] = {"\"'=HYPERLINK(1).c3d\"", "\"'+1.c3d\"",
+                                        "\"'-cmd.c3d\"", "\"'@SUM(1,2).c3d\"",
+                                        "\"a,b.c3d\""};
+    char dir[1100];
+    snprintf(dir, sizeof dir, "%s", tpath("formulas"));
+    CHECK(plat_mkdir(dir) == 0);
+    char paths[5][1200];
+    for (int i = 0; i < 5; i++) {
+        snprintf(paths[i], sizeof paths[i], "%s/%s", dir, names[i]);
+        CHECK(test_copy_file(walk, paths[i]) == 0);
+    }
+    const char *csv = tpath("formulas.csv"), *disc = tpath("formulas_disc.csv");
+    CHECK(ofm("cycles", paths[0], paths[1], paths[2], paths[3], paths[4], "-o", csv,
+              "--discrete", disc, NULL) == 0);
+    char *t = test_read_file(csv, NULL), *d = test_read_file(disc, NULL);
+    for (int i = 0; i < 5; i++) {
+        CHECK_MSG(t && has_cell(t, want[i]), "cycles.csv: no cell %s", want[i]);
+        CHECK_MSG(d && has_cell(d, want[i]), "discrete.csv: no cell %s", want[i]);
+    }
+    /* numbers untouched: negative values stay plain numbers */
+    CHECK_MSG(t && strstr(t, ",-") && !strstr(t, "\"'-1") && !strstr(t, "\"'-0") &&
+                  !strstr(t, "\"'-2"),
+              "a negative value is written as a number");
+    free(t);
+    free(d);
+
+    /* ofm c3d export: point labels as formulas */
+    ofm_c3d *c = NULL;
+    ofm_error err;
+    if (ofm_c3d_read(dyn_c3d, &c, &err) != 0 || c->npoints < 7) {
+        CHECK_MSG(0, "%s", err.msg);
+        ofm_c3d_free(c);
+        return;
+    }
+    static const char *const labels[7] = {"=1+2", "@A", "-LASI", "\tT", "-12", "a,b", "=1+2"};
+    for (int i = 0; i < 7; i++) {
+        free(c->point_labels[i]);
+        c->point_labels[i] = malloc(strlen(labels[i]) + 1);
+        if (c->point_labels[i])
+            memcpy(c->point_labels[i], labels[i], strlen(labels[i]) + 1);
+    }
+    const char *lab = tpath("labels.c3d"), *exp = tpath("labels.csv");
+    CHECK(ofm_c3d_write(c, lab, &err) == 0);
+    ofm_c3d_free(c);
+    CHECK(ofm("c3d", "export", lab, "-o", exp, NULL) == 0);
+    t = test_read_file(exp, NULL);
+    char *nl = t ? strchr(t, '\n') : NULL;
+    if (nl)
+        nl[1] = '\0'; /* the header */
+    static const char *const cells[8] = {"\"'=1+2_X\"", "\"'@A_Y\"", "\"'-LASI_Z\"",
+                                         "\\x09T_X", "\"'-12_X\"", "\"a,b_X\"",
+                                         "\"'=1+2_2_X\"", "frame"};
+    for (int i = 0; i < 8; i++)
+        CHECK_MSG(t && has_cell(t, cells[i]), "c3d export header lacks %s: %.300s", cells[i],
+                  t ? t : "");
+    free(t);
+}
+
+/* ---- 4, 5. trials named relative to their session; one file once ------- */
+
+/* dst: the demo trial with its events and no SUBJECTS:NAMES (subjects are
+ * then told apart by folder). */
+static void write_anonymous(const char *dst)
+{
+    ofm_c3d *c = read_walk();
+    ofm_error err;
+    if (!c)
+        return;
+    ofm_c3d_remove_param(c, "SUBJECTS", "NAMES");
+    CHECK(ofm_c3d_write(c, dst, &err) == 0);
+    ofm_c3d_free(c);
+}
+
+static void check_trial_names(void)
+{
+    char s1[1100], s2[1100], a1[1200], b1[1200], a2[1200], odd[1300];
+    snprintf(s1, sizeof s1, "%s", tpath("S1"));
+    snprintf(s2, sizeof s2, "%s", tpath("S2"));
+    CHECK(plat_mkdir(s1) == 0 && plat_mkdir(s2) == 0);
+    snprintf(a1, sizeof a1, "%s/walk.c3d", s1);
+    snprintf(b1, sizeof b1, "%s/walk2.c3d", s1);
+    snprintf(a2, sizeof a2, "%s/walk.c3d", s2);
+    write_anonymous(a1);
+    write_anonymous(b1);
+    write_anonymous(a2);
+    /* S1/walk2.c3d spelled through S2/.. */
+    snprintf(odd, sizeof odd, "%s/../S1/walk2.c3d", s2);
+
+    /* one name from two folders: two trials, named from the session */
+    const char *csv = tpath("names.csv");
+    CHECK(ofm("cycles", a1, a2, "-o", csv, "--json", NULL) == 0);
+    char *t = test_read_file(csv, NULL), *j = test_read_file(out_txt, NULL);
+    CHECK_MSG(t && has_cell(t, "S1/walk.c3d") && has_cell(t, "S2/walk.c3d"),
+              "cycles.csv names S1/walk.c3d and S2/walk.c3d");
+    CHECK_MSG(t && !strstr(t, tmp) && !has_cell(t, "walk.c3d"),
+              "no absolute path, no ambiguous name in cycles.csv");
+    CHECK_MSG(j && strstr(j, "\"name\": \"S1/walk.c3d\"") && strstr(j, "\"name\": \"S2/walk.c3d\""),
+              "--json names the two trials apart");
+    free(t);
+    free(j);
+    /* one folder: base names, as before */
+    CHECK(ofm("cycles", a1, b1, "-o", csv, NULL) == 0);
+    t = test_read_file(csv, NULL);
+    CHECK(t && has_cell(t, "walk.c3d") && has_cell(t, "walk2.c3d"));
+    free(t);
+    /* the report: the tables name S1/..., S2/...; the session is the folder of both */
+    const char *html = tpath("names.html");
+    CHECK(ofm("report", a1, a2, "-o", html, NULL) == 0);
+    char real[4096], want[4200];
+    CHECK(plat_realpath(tmp, real, sizeof real) == 0);
+    snprintf(want, sizeof want, "<dt>Session</dt><dd>%s</dd>", real);
+    char *h = test_read_file(html, NULL);
+    CHECK_MSG(h && strstr(h, "S1/walk.c3d") && strstr(h, "S2/walk.c3d"),
+              "the report's tables name S1/walk.c3d and S2/walk.c3d");
+    CHECK_MSG(h && strstr(h, want), "the report's session is %s", real);
+    free(h);
+
+    /* the same file twice, or through "..": refused, counted never twice */
+    int rc = ofm("cycles", a1, a1, "-o", csv, NULL);
+    CHECK_MSG(rc == 2 && err_has("given twice"), "one file twice: exit %d", rc);
+    rc = ofm("norms", "build", b1, odd, "-o", tpath("twice.csv"), NULL);
+    CHECK_MSG(rc == 2 && err_has("given twice"), "one file through ..: exit %d", rc);
+    rc = ofm("report", a2, a2, "-o", tpath("twice.html"), NULL);
+    CHECK_MSG(rc == 2 && err_has("given twice"), "report of one file twice: exit %d", rc);
+
+    /* subjects by canonical folder: S1 (two spellings) and S2 */
+    char odd_a1[1300];
+    snprintf(odd_a1, sizeof odd_a1, "%s/../S1/walk.c3d", s2);
+    const char *band = tpath("subjects.csv");
+    CHECK(ofm("norms", "build", odd_a1, b1, a2, "-o", band, NULL) == 0);
+    char *b = test_read_file(band, NULL);
+    CHECK_MSG(b && strstr(b, "# subjects,2\n"), "2 subjects (S1 twice spelled, S2)");
+    free(b);
+
+    /* Windows: the same with its own separator */
+    if (plat_path_is_sep('\\')) {
+        char w1[1200], w2[1200];
+        snprintf(w1, sizeof w1, "%s\\walk.c3d", s1);
+        snprintf(w2, sizeof w2, "%s\\walk.c3d", s2);
+        CHECK(ofm("norms", "build", w1, w2, "-o", band, NULL) == 0);
+        b = test_read_file(band, NULL);
+        CHECK_MSG(b && strstr(b, "# subjects,2\n"), "2 subjects from C:\\...\\ paths");
+        free(b);
+        CHECK(ofm("cycles", w1, w2, "-o", csv, NULL) == 0);
+        t = test_read_file(csv, NULL);
+        CHECK(t && has_cell(t, "S1/walk.c3d") && has_cell(t, "S2/walk.c3d"));
+        free(t);
+    }
+}
+
 int main(void)
 {
     if (!getenv("OFM_CLI"))
@@ -382,5 +550,7 @@ int main(void)
     check_nonsense_cycles();
     check_band_readers();
     check_report_size();
+    check_csv_cells();
+    check_trial_names();
     return test_finish();
 }

@@ -175,6 +175,16 @@ ofm_version ofm_file_version(const ofm_c3d *c);
 
 /* Read a processed C3D file and add its cycles (name: its base name). */
 int ofm_capi_cycles_add_file(ofm_cycles *s, const char *path, ofm_error *err);
+/* Read the n processed C3D files of a session and add their cycles, each
+ * named relative to the deepest folder holding them all, '/' between
+ * folders on every platform ("walk01.c3d" when they share one folder;
+ * "S1/walk01.c3d", "S2/walk01.c3d" from two): never an absolute path, and
+ * two trials of one name from two folders get two names. The same file
+ * given twice (another spelling, "..", a link) is refused (OFM_EUSAGE).
+ * folder (may be NULL) receives that common folder, canonical. What `ofm
+ * cycles`, `norms build` and `report` do. */
+int ofm_cycles_add_files(ofm_cycles *s, const char *const *paths, size_t n, char *folder,
+                         size_t folder_size, ofm_error *err);
 size_t ofm_capi_cycles_ncycles(const ofm_cycles *s);
 size_t ofm_capi_cycles_ntrials(const ofm_cycles *s);
 size_t ofm_capi_cycles_npoints(const ofm_cycles *s);

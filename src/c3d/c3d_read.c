@@ -10,6 +10,7 @@
 #include "c3d/c3d_file.h"
 #include "platform/platform.h"
 #include "util/fmt.h"
+#include "util/paths.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -1204,8 +1205,7 @@ int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
     int rc = ofm_input_open(path, "C3D", &f, &flen, err);
     if (rc)
         return rc;
-    const char *slash = strrchr(path, '/');
-    const char *name = slash ? slash + 1 : path;
+    const char *name = ofm_path_base(path);
     /* Load the first 64 KB (header + usually all parameters); the rest on
      * demand, the data section chunk by chunk. */
     size_t first = flen < 65536 ? flen : 65536;

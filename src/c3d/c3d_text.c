@@ -9,6 +9,7 @@
  * every pair. Memory: the column names only (freed before returning).
  */
 #include "c3d/c3d_priv.h"
+#include "util/csv.h"
 #include "util/fmt.h"
 #include "util/text.h"
 
@@ -288,10 +289,17 @@ static int column_names(const ofm_c3d *c, name_set *t, const char **names)
             label = tmp;
         }
         size_t bl = ofm_text_escape(NULL, 0, label);
-        char *s = malloc(bl + 24);
+        char *s = malloc(bl + 25);
         if (!s)
             return OFM_ENOMEM;
         ofm_text_escape(s, bl + 1, label);
+        /* a label a spreadsheet would run ("=1+2", "@SUM(..)") gets its
+         * quote here, before the names are made unique (util/csv.h) */
+        if (ofm_csv_is_formula(s)) {
+            memmove(s + 1, s, bl + 1);
+            s[0] = '\'';
+            bl++;
+        }
         name_slot *base = set_find(t, s);
         if (!base->key) {
             names[p] = set_add(t, s)->key;
@@ -311,19 +319,20 @@ static int column_names(const ofm_c3d *c, name_set *t, const char **names)
     return OFM_OK;
 }
 
+/* Column name s + suffix as one CSV cell (util/csv.h). */
 static void csv_field(FILE *f, const char *s, const char *suffix)
 {
-    if (strpbrk(s, ",\"")) {
-        fputc('"', f);
-        for (const char *p = s; *p; p++) {
-            if (*p == '"')
-                fputc('"', f);
-            fputc(*p, f);
-        }
-        fprintf(f, "%s\"", suffix);
-    } else {
-        fprintf(f, "%s%s", s, suffix);
+    char buf[512];
+    size_t n = strlen(s);
+    char *cell = n + 8 <= sizeof buf ? buf : malloc(n + 8);
+    if (!cell) {
+        ofm_csv_cell(f, s); /* out of memory: the name without its axis */
+        return;
     }
+    snprintf(cell, n + 8, "%s%s", s, suffix);
+    ofm_csv_cell(f, cell);
+    if (cell != buf)
+        free(cell);
 }
 
 int ofm_c3d_write_csv(const ofm_c3d *c, FILE *f)

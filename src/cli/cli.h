@@ -36,12 +36,14 @@ int cli_eprintf(const char *fmt, ...) OFM_PRINTF_LIKE(1, 2);
 /* 1 when argv[i] is -h or --help. */
 int cli_is_help(const char *arg);
 
-/* The gait cycles (ofm/cycles.h) of processed trials, means computed;
- * NULL after printing "ofm <cmd>: ..." with *rc the exit status
- * (cli_cycles.c). */
+/* The gait cycles (ofm/cycles.h) of processed trials, means computed,
+ * named as ofm_cycles_add_files() names them; folder (may be NULL)
+ * receives the folder holding them all. NULL after printing "ofm <cmd>:
+ * ..." with *rc the exit status (cli_cycles.c). */
 struct ofm_cycles;
 struct ofm_cycles *cli_load_cycles(const char *cmd, char **files, int nfiles,
-                                   size_t npoints, int *rc);
+                                   size_t npoints, char *folder, size_t folder_size,
+                                   int *rc);
 /* The report of the given processed trials to out (cli_report.c); norms
  * may be NULL. Returns the exit status after printing any error. */
 int cli_write_report(const char *cmd, char **files, int nfiles,

@@ -27,6 +27,7 @@
 #include "ofm/error.h"
 #include "ofm/model.h"
 #include "platform/platform.h"
+#include "util/paths.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -509,14 +510,9 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
     int rc = ofm_c3d_read(t->path, &c, err);
     if (rc == OFM_OK && b->outdir) {
         char dir[4096];
-        snprintf(dir, sizeof dir, "%s", t->out);
-        char *slash = strrchr(dir, '/');
-        if (slash) {
-            *slash = '\0';
-            if (plat_mkdir_p(dir) != 0)
-                rc = ofm_error_set(err, OFM_EIO, "%s: %s", dir,
-                                   strerror(errno));
-        }
+        ofm_path_dir(t->out, dir, sizeof dir);
+        if (plat_mkdir_p(dir) != 0)
+            rc = ofm_error_set(err, OFM_EIO, "%s: %s", dir, strerror(errno));
     }
     if (rc == OFM_OK) {
         ofm_settings dyn; /* as `ofm dynamic`: trial < calibration < flags */
@@ -805,11 +801,9 @@ static size_t write_reports(const batch *b, FILE *out)
         }
         if (s->error || n == 0)
             continue;
-        char path[4200];
-        const char *slash = strrchr(files[0], '/');
-        int len = slash ? (int)(slash - files[0]) : 0;
-        snprintf(path, sizeof path, "%.*s%sreport.html", len, files[0],
-                 slash ? "/" : "");
+        char path[4200], dir[4096];
+        ofm_path_dir(files[0], dir, sizeof dir);
+        snprintf(path, sizeof path, "%s/report.html", dir);
         char title[600];
         snprintf(title, sizeof title, "Oxford Foot Model report: %s",
                  s->rel[0] ? s->rel : s->dir);

@@ -157,11 +157,11 @@ const char *cli_fmt_num(char *buf, double x, int decimals)
 static int parent_of(const char *path, char *out, size_t size)
 {
     size_t n = strlen(path);
-    while (n > 1 && path[n - 1] == '/')
+    while (n > 1 && plat_path_is_sep(path[n - 1]))
         n--;
-    while (n > 0 && path[n - 1] != '/')
+    while (n > 0 && !plat_path_is_sep(path[n - 1]))
         n--;
-    while (n > 1 && path[n - 1] == '/')
+    while (n > 1 && plat_path_is_sep(path[n - 1]))
         n--;
     if (n == 0 || n >= size)
         return 0;
@@ -265,13 +265,7 @@ int cli_same_file(const char *a, const char *b)
 /* 0 when the folder that will hold path exists and can take a new file. */
 static int folder_writable(const char *path, char *dir, size_t size)
 {
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, size, ".");
-    else if (slash == path)
-        snprintf(dir, size, "/");
-    else
-        snprintf(dir, size, "%.*s", (int)(slash - path), path);
+    ofm_path_dir(path, dir, size);
     errno = 0;
     if (plat_dir_writable(dir))
         return 0;

@@ -39,7 +39,7 @@ static void cycles_usage(FILE *f)
 }
 
 ofm_cycles *cli_load_cycles(const char *cmd, char **files, int nfiles,
-                            size_t npoints, int *rc)
+                            size_t npoints, char *folder, size_t folder_size, int *rc)
 {
     ofm_error err;
     ofm_error_clear(&err);
@@ -48,22 +48,12 @@ ofm_cycles *cli_load_cycles(const char *cmd, char **files, int nfiles,
         *rc = cli_fail(cmd, err.code, "%s", err.msg);
         return NULL;
     }
-    for (int i = 0; i < nfiles; i++) {
-        ofm_c3d *c = NULL;
-        if (ofm_c3d_read(files[i], &c, &err) != OFM_OK) {
-            *rc = cli_fail(cmd, err.code, "%s", err.msg);
-            ofm_cycles_free(s);
-            return NULL;
-        }
-        const char *base = strrchr(files[i], '/');
-        base = base ? base + 1 : files[i];
-        int r = ofm_cycles_add_c3d(s, c, base, &err);
-        ofm_c3d_free(c);
-        if (r != OFM_OK) {
-            *rc = cli_fail(cmd, r, "%s", err.msg);
-            ofm_cycles_free(s);
-            return NULL;
-        }
+    int r = ofm_cycles_add_files(s, (const char *const *)files, (size_t)nfiles, folder,
+                                 folder_size, &err);
+    if (r != OFM_OK) {
+        *rc = cli_fail(cmd, r, "%s", err.msg);
+        ofm_cycles_free(s);
+        return NULL;
     }
     if (ofm_cycles_compute_means(s, &err) != OFM_OK) {
         *rc = cli_fail(cmd, err.code, "%s", err.msg);
@@ -155,7 +145,7 @@ int cmd_cycles(int argc, char **argv)
                            (size_t)a.nfiles);
     ofm_cycles *s = rc ? NULL
                        : cli_load_cycles("cycles", a.files, a.nfiles,
-                                         a.npoints, &rc);
+                                         a.npoints, NULL, 0, &rc);
     if (!s) {
         free(a.files);
         return rc;

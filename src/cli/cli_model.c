@@ -19,6 +19,7 @@
 #include "ofm/capi.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "util/paths.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -293,8 +294,7 @@ static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
     if (ofm_c3d_read(path, c, &err) != OFM_OK) {
         /* the reader names the file; make sure the message does */
         if (!strstr(err.msg, path) && strncmp(err.msg, "C3D", 3) != 0) {
-            const char *base = strrchr(path, '/');
-            if (!strstr(err.msg, base ? base + 1 : path))
+            if (!strstr(err.msg, ofm_path_base(path)))
                 ofm_error_prefix(&err, "%s: ", path);
         }
         return fail(k, &err);

@@ -10,6 +10,7 @@
 #include "ofm/bands.h"
 #include "ofm/cycles.h"
 #include "ofm/error.h"
+#include "util/paths.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -117,30 +118,27 @@ static int norms_build(norms_args *a)
                                (size_t)nfiles);
     if (rc)
         return rc;
-    ofm_cycles *s = cli_load_cycles("norms", files, nfiles, npoints, &rc);
+    ofm_cycles *s = cli_load_cycles("norms", files, nfiles, npoints, NULL, 0, &rc);
     if (!s)
         return rc;
-    /* subjects without SUBJECTS:NAMES are told apart by folder */
-    char **dirs = calloc((size_t)nfiles, sizeof *dirs);
-    if (!dirs) {
-        ofm_cycles_free(s);
-        return cli_fail("norms", OFM_ENOMEM, "out of memory");
-    }
-    for (int i = 0; i < nfiles && !rc; i++) {
-        dirs[i] = strdup(files[i]);
-        if (!dirs[i]) {
-            rc = cli_fail("norms", OFM_ENOMEM, "out of memory");
-            break;
-        }
-        char *slash = strrchr(dirs[i], '/');
-        if (slash)
-            *slash = '\0';
-        else
-            dirs[i][0] = '\0';
-    }
-    ofm_band *b = NULL;
+    /* subjects without SUBJECTS:NAMES are told apart by their canonical
+     * folder (any spelling, any separator) */
     ofm_error err;
     ofm_error_clear(&err);
+    ofm_path_names pn;
+    char **dirs = calloc((size_t)nfiles, sizeof *dirs);
+    if (ofm_path_names_make((const char *const *)files, (size_t)nfiles, &pn, &err) != OFM_OK)
+        rc = cli_fail("norms", err.code, "%s", err.msg);
+    else if (!dirs)
+        rc = cli_fail("norms", OFM_ENOMEM, "out of memory");
+    for (int i = 0; i < nfiles && !rc; i++) {
+        char dir[4096];
+        ofm_path_dir(pn.canon[i], dir, sizeof dir);
+        if (!(dirs[i] = strdup(dir)))
+            rc = cli_fail("norms", OFM_ENOMEM, "out of memory");
+    }
+    ofm_path_names_free(&pn);
+    ofm_band *b = NULL;
     if (!rc && ofm_band_from_cycles(s, (const char *const *)dirs, &b, &err))
         rc = cli_fail("norms", err.code, "%s", err.msg);
     if (!rc) {
@@ -162,7 +160,7 @@ static int norms_build(norms_args *a)
                 cy->side == OFM_LEFT ? "Left" : "Right", cy->number,
                 ofm_cycle_channel_name(x->channel), x->reason);
     }
-    for (int i = 0; i < nfiles; i++)
+    for (int i = 0; dirs && i < nfiles; i++)
         free(dirs[i]);
     free(dirs);
     ofm_band_free(b);

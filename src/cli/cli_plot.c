@@ -15,6 +15,8 @@
 #include "ofm/compare.h"
 #include "ofm/cycles.h" /* ofm_file_version */
 #include "ofm/error.h"
+#include "platform/platform.h"
+#include "util/paths.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -60,13 +62,13 @@ static void distinct_names(const char *a, const char *b, const char **na,
     for (;;) {
         /* step both back to the start of their previous component */
         const char *qa = pa, *qb = pb;
-        if (qa > a && qa[-1] == '/')
+        if (qa > a && plat_path_is_sep(qa[-1]))
             qa--;
-        if (qb > b && qb[-1] == '/')
+        if (qb > b && plat_path_is_sep(qb[-1]))
             qb--;
-        while (qa > a && qa[-1] != '/')
+        while (qa > a && !plat_path_is_sep(qa[-1]))
             qa--;
-        while (qb > b && qb[-1] != '/')
+        while (qb > b && !plat_path_is_sep(qb[-1]))
             qb--;
         pa = qa;
         pb = qb;
@@ -75,9 +77,9 @@ static void distinct_names(const char *a, const char *b, const char **na,
         if (pa == a || pb == b) {
             /* one path is a suffix of the other: the longer shows one more */
             const char **q = pa == a ? &pb : &pa, *start = pa == a ? b : a;
-            if (*q > start && (*q)[-1] == '/')
+            if (*q > start && plat_path_is_sep((*q)[-1]))
                 --*q;
-            while (*q > start && (*q)[-1] != '/')
+            while (*q > start && !plat_path_is_sep((*q)[-1]))
                 --*q;
             break;
         }
@@ -88,8 +90,7 @@ static void distinct_names(const char *a, const char *b, const char **na,
 
 static const char *base_name(const char *p)
 {
-    const char *s = strrchr(p, '/');
-    return s ? s + 1 : p;
+    return ofm_path_base(p);
 }
 
 typedef struct plot_opts {

@@ -10,7 +10,6 @@
 #include "ofm/cycles.h"
 #include "ofm/error.h"
 #include "ofm/report.h"
-#include "platform/platform.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,17 +39,6 @@ static void report_usage(FILE *f)
           f);
 }
 
-/* The folder of path ("." when none), into buf. */
-static void folder_of(const char *path, char *buf, size_t size)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash) {
-        snprintf(buf, size, ".");
-        return;
-    }
-    snprintf(buf, size, "%.*s", (int)(slash - path), path);
-}
-
 int cli_write_report(const char *cmd, char **files, int nfiles,
                      const char *out, const char *norms, const char *title,
                      int allow_mismatch, size_t npoints)
@@ -61,7 +49,8 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
     ofm_error_clear(&err);
     if (norms && ofm_band_read(norms, &band, &err) != OFM_OK)
         return cli_fail(cmd, err.code, "%s", err.msg);
-    ofm_cycles *s = cli_load_cycles(cmd, files, nfiles, npoints, &rc);
+    char session[4096]; /* the trials' folder */
+    ofm_cycles *s = cli_load_cycles(cmd, files, nfiles, npoints, session, sizeof session, &rc);
     if (!s) {
         ofm_band_free(band);
         return rc;
@@ -78,10 +67,6 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
                         "another one than the trials' v%s (v1.0 and v1.1 differ in TIBA, "
                         "HXFFA and the hindfoot-flat case)\n", cmd, norms,
                         s->version == OFM_V1_1 ? "1.1" : "1.0");
-        char folder[1024], session[4096];
-        folder_of(files[0], folder, sizeof folder);
-        if (plat_realpath(folder, session, sizeof session) != 0)
-            snprintf(session, sizeof session, "%s", folder);
         ofm_report_opts o = {title, session, band, note};
         if (ofm_report_write(s, &o, out, &err) != OFM_OK)
             rc = cli_fail(cmd, err.code, "%s", err.msg);

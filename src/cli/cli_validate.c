@@ -160,12 +160,21 @@ static int cmp_subject(const void *a, const void *b)
 static const char *base_name(const char *p)
 {
     size_t n = strlen(p);
-    while (n > 1 && p[n - 1] == '/')
+    while (n > 1 && plat_path_is_sep(p[n - 1]))
         n--;
     const char *s = p + n;
-    while (s > p && s[-1] != '/')
+    while (s > p && !plat_path_is_sep(s[-1]))
         s--;
     return s;
+}
+
+/* Length of the folder name at p, up to a separator or the end. */
+static int name_len(const char *p)
+{
+    size_t n = 0;
+    while (p[n] && !plat_path_is_sep(p[n]))
+        n++;
+    return (int)n;
 }
 
 /* Subjects of root, sorted by name; *out malloc'd. root is one subject
@@ -191,8 +200,7 @@ static int find_subjects(const char *root, const char *plotdir, subject **out,
         subject *s = calloc(1, sizeof *s);
         if (!s)
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-        snprintf(s->name, sizeof s->name, "%.*s", (int)strcspn(base_name(root), "/"),
-                 base_name(root));
+        snprintf(s->name, sizeof s->name, "%.*s", name_len(base_name(root)), base_name(root));
         snprintf(s->dir, sizeof s->dir, "%s", root);
         check_subject(s);
         *out = s;

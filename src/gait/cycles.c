@@ -3,6 +3,7 @@
 
 #include "gait/gait_events.h"
 #include "gait/gait_stats.h"
+#include "util/csv.h"
 #include "util/outfile.h"
 #include "ofm/compare.h"
 #include "util/text.h"
@@ -551,20 +552,10 @@ static const char *side_name(int side)
     return side == OFM_LEFT ? "Left" : "Right";
 }
 
-/* A CSV field: quoted when it holds a comma, quote or newline. */
+/* A text cell (the trial's name): quoted and neutralised (util/csv.h). */
 static void put_field(FILE *f, const char *s)
 {
-    if (!strpbrk(s, ",\"\n\r")) {
-        fputs(s, f);
-        return;
-    }
-    fputc('"', f);
-    for (; *s; s++) {
-        if (*s == '"')
-            fputc('"', f);
-        fputc(*s, f);
-    }
-    fputc('"', f);
+    ofm_csv_cell(f, s);
 }
 
 static void put_value(FILE *f, double v)

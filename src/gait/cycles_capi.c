@@ -2,6 +2,10 @@
  * (declared at the end of ofm/cycles.h). */
 #include "ofm/cycles.h"
 
+#include "util/paths.h"
+
+#include <stdio.h>
+
 #include <string.h>
 
 int ofm_capi_cycles_add_file(ofm_cycles *s, const char *path, ofm_error *err)
@@ -12,10 +16,33 @@ int ofm_capi_cycles_add_file(ofm_cycles *s, const char *path, ofm_error *err)
     int rc = ofm_c3d_read(path, &c, err);
     if (rc != OFM_OK)
         return rc;
-    const char *base = strrchr(path, '/');
-    base = base ? base + 1 : path;
-    rc = ofm_cycles_add_c3d(s, c, base, err);
+    rc = ofm_cycles_add_c3d(s, c, ofm_path_base(path), err);
     ofm_c3d_free(c);
+    return rc;
+}
+
+int ofm_cycles_add_files(ofm_cycles *s, const char *const *paths, size_t n, char *folder,
+                         size_t folder_size, ofm_error *err)
+{
+    if (folder && folder_size)
+        folder[0] = '\0';
+    if (!s || (n && !paths))
+        return ofm_error_set(err, OFM_EUSAGE, "cycles: no set or no paths");
+    for (size_t i = 0; i < n; i++)
+        if (!paths[i])
+            return ofm_error_set(err, OFM_EUSAGE, "cycles: path %zu is NULL", i + 1);
+    ofm_path_names pn;
+    int rc = ofm_path_names_make(paths, n, &pn, err);
+    if (rc == OFM_OK && folder && folder_size)
+        snprintf(folder, folder_size, "%s", pn.folder);
+    for (size_t i = 0; i < n && rc == OFM_OK; i++) {
+        ofm_c3d *c = NULL;
+        rc = ofm_c3d_read(paths[i], &c, err);
+        if (rc == OFM_OK)
+            rc = ofm_cycles_add_c3d(s, c, pn.name[i], err);
+        ofm_c3d_free(c);
+    }
+    ofm_path_names_free(&pn);
     return rc;
 }
 

@@ -13,6 +13,7 @@
 #include "ofm/model.h"
 
 #include "model/model_priv.h"
+#include "util/csv.h"
 #include "util/fmt.h"
 #include "util/outfile.h"
 
@@ -108,10 +109,14 @@ int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
     fputs("frame", f);
     for (size_t c = 0; c < o->nchannels; c++) {
         const char *n = o->channels[c].name;
-        if (o->channels[c].kind == OFM_OUT_SCALAR) /* one value: one column */
-            fprintf(f, ",%s", n);
-        else
-            fprintf(f, ",%s_X,%s_Y,%s_Z", n, n, n);
+        int scalar = o->channels[c].kind == OFM_OUT_SCALAR; /* one value: one column */
+        static const char *const axis[3] = {"_X", "_Y", "_Z"};
+        for (int k = scalar ? 2 : 0; k < 3; k++) {
+            char cell[sizeof o->channels[c].name + 4];
+            snprintf(cell, sizeof cell, "%s%s", n, scalar ? "" : axis[k]);
+            fputc(',', f);
+            ofm_csv_cell(f, cell); /* a calibration's point names are the user's */
+        }
     }
     return fputc('\n', f) == EOF ? -1 : 0;
 }
