@@ -31,7 +31,8 @@
  * events: the trial's own events plus detected foot strikes and foot offs for
  * each side that has none ('Replace', true: all sides detected anew), as
  * `ofm events`; 'Method' 'auto' (force plates where one foot is on a plate,
- * markers elsewhere), 'kinematic' or 'force'. ev has column fields context,
+ * markers elsewhere), 'kinematic', 'force' or 'zeni' (Zeni et al. 2008 as
+ * published, for comparison). ev has column fields context,
  * label, description, time (s from the capture start), frame (the file's
  * numbering), icon_id, source ('file', 'kinematic', 'force'); info has
  * ndetected, nkinematic, nforce, nplates, note.
@@ -99,6 +100,9 @@ static const char *error_id(int code)
 static void throw_error(int code, const ofm_error *err)
 {
     static const char fallback[] = "openofm: unknown error";
+    if ((code < OFM_EUSAGE || code > OFM_ENOMEM) && err->code >= OFM_EUSAGE &&
+        err->code <= OFM_ENOMEM)
+        code = err->code; /* the documented code the message came with */
     char msg[sizeof err->msg];
     snprintf(msg, sizeof msg, "%s", err->msg[0] ? err->msg : fallback);
     mexErrMsgIdAndTxt(error_id(code), "%s", msg);
@@ -116,11 +120,24 @@ static int is_text(const mxArray *a)
     return a && mxIsChar(a) && mxGetM(a) <= 1;
 }
 
+/* 1 when the char row a holds a NUL character: as a C string it would end
+ * there ('walk.c3d' + char(0) + 'x' would open walk.c3d), so it is no
+ * text the library can take. */
+static int has_nul(const mxArray *a)
+{
+    const mxChar *c = mxGetChars(a);
+    size_t n = mxGetNumberOfElements(a);
+    for (size_t i = 0; c && i < n; i++)
+        if (c[i] == 0)
+            return 1;
+    return 0;
+}
+
 /* A char row as a C string (mxFree'd by MATLAB at the latest when the call
- * ends); NULL if a is not one. */
+ * ends); NULL if a is not one, or holds a NUL. */
 static char *text_of(const mxArray *a)
 {
-    return is_text(a) ? mxArrayToString(a) : NULL;
+    return is_text(a) && !has_nul(a) ? mxArrayToString(a) : NULL;
 }
 
 /* A real numeric or logical scalar. */
@@ -139,7 +156,7 @@ static int value_text(const mxArray *a, char *buf, size_t size)
 {
     double v;
     if (is_text(a)) {
-        char *s = mxArrayToString(a);
+        char *s = text_of(a);
         if (!s)
             return -1;
         snprintf(buf, size, "%s", s);
@@ -612,6 +629,10 @@ static int calib_from(const mxArray *a, ofm_calib **out, ofm_error *err)
 
 static char *path_arg(const mxArray *a, const char *what, ofm_error *err)
 {
+    if (is_text(a) && has_nul(a)) {
+        usage(err, "%s: the file name holds a NUL character", what);
+        return NULL;
+    }
     char *p = text_of(a);
     if (!p || !p[0])
         usage(err, "%s: give a file name (text)", what);
@@ -772,8 +793,10 @@ static int events_options(int n, const mxArray *a[], ofm_detect_method *method,
                 *method = OFM_DETECT_KINEMATIC;
             else if (eq_nocase(value, "force"))
                 *method = OFM_DETECT_FORCE;
+            else if (eq_nocase(value, "zeni"))
+                *method = OFM_DETECT_ZENI;
             else
-                return usage(err, "%s: give 'auto', 'kinematic' or 'force'", "Method");
+                return usage(err, "%s: give 'auto', 'kinematic', 'force' or 'zeni'", "Method");
         } else if (eq_nocase(name, "Replace")) {
             if (scalar_of(a[i + 1], &x) != 0 || (x != 0 && x != 1))
                 return usage(err, "%s: give true or false", "Replace");
@@ -1013,15 +1036,18 @@ static void cmd_cycles(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[
             usage(&err, "%s", "cycles: every cell must be a file name (text)");
             throw_error(OFM_EUSAGE, &err);
         }
+    char **paths = mxCalloc(nfiles, sizeof *paths);
+    for (size_t i = 0; i < nfiles; i++) {
+        paths[i] = path_arg(is_text(files) ? files : mxGetCell(files, (mwIndex)i), "cycles",
+                            &err);
+        if (!paths[i])
+            throw_error(OFM_EUSAGE, &err);
+    }
     ofm_cycles *s = ofm_cycles_new((size_t)points, &err);
     if (!s)
         throw_error(err.code ? err.code : OFM_ENOMEM, &err);
-    int rc = 0;
-    for (size_t i = 0; i < nfiles && !rc; i++) {
-        char *path = text_of(is_text(files) ? files : mxGetCell(files, (mwIndex)i));
-        rc = ofm_capi_cycles_add_file(s, path, &err);
-        mxFree(path);
-    }
+    /* named as `ofm cycles` names them; one file twice is refused */
+    int rc = ofm_cycles_add_files(s, (const char *const *)paths, nfiles, NULL, 0, &err);
     if (!rc)
         rc = ofm_cycles_compute_means(s, &err);
     if (rc) {

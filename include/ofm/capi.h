@@ -40,7 +40,17 @@ int ofm_run_static_c3d_consume(ofm_c3d *c, const char *name,
 /* Read path and calibrate. */
 int ofm_run_static(const char *path, const ofm_settings *over,
                    ofm_calib **out, ofm_error *err);
-/* Process a walking trial already read. */
+/* The options a calibration fixes (docs/settings.md), against the
+ * overrides a walking trial is to be processed with, as `ofm dynamic`
+ * checks them: a model version other than the calibration's is refused
+ * (OFM_EUSAGE: recalibrate with it); L/RHindFootFlat, L/RUseFloorFF and
+ * L/RXRayOffset other than the calibration's stay the calibration's, and
+ * warning (warning_size bytes, may be NULL) says so, one line ("" when
+ * none). over may be NULL. ofm_run_dynamic*() call it. */
+int ofm_calib_check_overrides(const ofm_calib *cal, const ofm_settings *over, char *warning,
+                              size_t warning_size, ofm_error *err);
+/* Process a walking trial already read. The overrides are checked first
+ * (ofm_calib_check_overrides; its warning leads the outputs' warning). */
 int ofm_run_dynamic_c3d(const ofm_c3d *c, const char *name,
                         const ofm_calib *cal, const ofm_settings *over,
                         ofm_outputs **out, ofm_error *err);

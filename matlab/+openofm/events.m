@@ -5,7 +5,8 @@ function [ev, info] = events(file, varargin)
 %   each side that has none. Options:
 %     'Method'   'auto' (default: force plates where a single foot is on a
 %                plate, markers elsewhere), 'kinematic' (heel and toe
-%                relative to the pelvis) or 'force' (plates only)
+%                relative to the pelvis), 'force' (plates only) or 'zeni'
+%                (Zeni et al. 2008 as published, for comparison)
 %     'Replace'  true: drop the trial's foot strikes and foot offs first
 %   ev has column fields context ('Left', 'Right', 'General'), label
 %   ('Foot Strike', 'Foot Off', ...), description, time (s from the capture

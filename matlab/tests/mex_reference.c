@@ -11,6 +11,10 @@
  *
  * It calls the library directly (ofm_run_static / ofm_run_dynamic), as the
  * ofm command does, with none of the MEX gateway's code.
+ *
+ *   mex_reference --nan-event IN OUT
+ *   OUT: the C3D IN with the time of its second EVENT made NaN (an
+ *   unusable EVENT group: the error tests of the gateway)
  */
 #include <math.h>
 #include <stdio.h>
@@ -18,10 +22,31 @@
 
 #include "ofm/capi.h"
 
+static int nan_event(const char *in, const char *out)
+{
+    ofm_error err;
+    ofm_c3d *c = NULL;
+    int rc = ofm_c3d_read(in, &c, &err);
+    ofm_c3d_param *t = rc ? NULL : ofm_c3d_find_param(c, "EVENT", "TIMES");
+    if (!rc && (!t || t->type != OFM_C3D_FLOAT || t->count < 4))
+        rc = ofm_error_set(&err, OFM_EFORMAT, "%s: no EVENT:TIMES of 2 events", in);
+    if (!rc) {
+        float nan = NAN;
+        memcpy((char *)t->data + 3 * sizeof nan, &nan, sizeof nan);
+        rc = ofm_c3d_write(c, out, &err);
+    }
+    if (rc)
+        fprintf(stderr, "mex_reference: %s\n", err.msg);
+    ofm_c3d_free(c);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     ofm_error err;
     ofm_error_clear(&err);
+    if (argc == 4 && strcmp(argv[1], "--nan-event") == 0)
+        return nan_event(argv[2], argv[3]);
     if (argc < 4) {
         fprintf(stderr, "usage: mex_reference STATIC DYNAMIC OUT [NAME=VALUE ...]\n");
         return 2;

@@ -35,6 +35,7 @@ if "$build/ofm" cycles --help >/dev/null 2>&1 && "$build/ofm" events --help >/de
     -o "$work/processed.c3d" >/dev/null
   "$build/ofm" events "$work/processed.c3d" -o "$work/with_events.c3d" >/dev/null
   "$build/ofm" cycles "$work/with_events.c3d" -o "$work/cycles.csv" --json >"$work/cycles.json"
+  "$ref" --nan-event "$work/with_events.c3d" "$work/nan_event.c3d"
 fi
 # addpath of matlab/ and build/matlab/ is all a user needs; run from elsewhere
 cd "$work"

@@ -110,7 +110,30 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
     check(worst <= 1e-8, sprintf('cycles: curves differ from ofm cycles by %g (relative)', worst));
     expect_error(@() openofm.cycles(cf, 'Points', 1), 'openofm:usage', 'Points');
     expect_error(@() openofm.cycles(bad), 'openofm:format', 'bad.c3d');
+    % an unusable EVENT group (a NaN time): the documented identifier
+    nf = fullfile(ref_dir, 'nan_event.c3d');
+    expect_error(@() openofm.cycles(nf), 'openofm:format', 'EVENT:TIMES');
+    expect_error(@() openofm.events(nf), 'openofm:format', 'EVENT:TIMES');
+    % one file twice: refused, as ofm cycles refuses it
+    expect_error(@() openofm.cycles({cf, cf}), 'openofm:usage', 'given twice');
   end
+  % the MEX takes every method ofm events takes
+  evz = openofm.events(dy, 'Method', 'zeni');
+  check(numel(evz.frame) > 0 && all(strcmp(evz.source, 'kinematic') | strcmp(evz.source, 'file')), ...
+        "events: 'Method', 'zeni'");
+  % what the calibration fixes, as ofm dynamic: another model refused,
+  % a fixed option warned about and kept
+  expect_error(@() openofm.dynamic(dy, cal, 'Model', '1.1'), 'openofm:usage', 'recalibrate');
+  lastwarn('');
+  [outf, infof] = openofm.dynamic(dy, cal, 'HindFootFlat', 'R');
+  check(~isempty(strfind(infof.warning, 'RHindFootFlat')) && ...
+        ~isempty(strfind(infof.warning, 'fixed by the calibration')) && ...
+        ~isempty(strfind(lastwarn(), 'RHindFootFlat')), ...
+        sprintf('dynamic: HindFootFlat R with a calibration without it warns (%s)', lastwarn()));
+  check(same(outf, out10), 'dynamic: the fixed option is kept as the calibration has it');
+  % a NUL in a file name is no file name
+  expect_error(@() openofm.read_c3d([dy char(0) 'x']), 'openofm:usage', 'NUL');
+  expect_error(@() openofm.events([dy char(0) 'x']), 'openofm:usage', 'NUL');
 
   % --- errors: identifiers, and the session goes on
   expect_error(@() openofm.read_c3d(fullfile(tmp_dir, 'no-such.c3d')), 'openofm:io', 'no-such.c3d');

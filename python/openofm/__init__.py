@@ -535,7 +535,7 @@ def events(path, detect=False, method="auto", replace=False):
     if method not in _EVENT_METHODS:
         raise ValueError("method must be auto, kinematic, force or zeni, not %r" % (method,))
     err = _lib.Error()
-    h = _lib.ofm_capi_events_file(os.fsencode(path), 1 if detect else 0,
+    h = _lib.ofm_capi_events_file(_path(path), 1 if detect else 0,
                                   _EVENT_METHODS[method], 1 if replace else 0,
                                   ctypes.byref(err))
     if not h:
@@ -586,8 +586,16 @@ def cycles(paths, points=101):
         raise OFMError(err.msg.decode("utf-8", "replace")
                        or "the loaded libofm has no gait cycles (rebuild it)", err.code or 3)
     try:
-        for p in paths:
-            _lib.check(_lib.ofm_capi_cycles_add_file(h, _path(p), ctypes.byref(err)), err)
+        # named as `ofm cycles` names them (relative to the folder holding
+        # them all); one file given twice is refused
+        enc = [_path(p) for p in paths]
+        arr = (ctypes.c_char_p * max(len(enc), 1))(*enc)
+        rc = _lib.ofm_cycles_add_files(h, arr, len(enc), None, 0, ctypes.byref(err))
+        if rc is None:  # an older libofm: one file at a time, base names
+            for p in enc:
+                _lib.check(_lib.ofm_capi_cycles_add_file(h, p, ctypes.byref(err)), err)
+        else:
+            _lib.check(rc, err)
         _lib.check(_lib.ofm_cycles_compute_means(h, ctypes.byref(err)), err)
         return _cycles_dict(h)
     finally:

@@ -174,9 +174,11 @@ _decl_optional("ofm_capi_outputs_warning", _C, _P)
 
 
 def check(rc, err):
-    """Raise OFMError with the library's message when rc != 0."""
+    """Raise OFMError with the library's message when rc != 0, its code one
+    of the documented 2..6 (the error record's when rc is not one)."""
     if rc != 0:
-        raise OFMError(err.msg.decode("utf-8", "replace"), rc)
+        code = rc if 2 <= rc <= 6 else (err.code if 2 <= err.code <= 6 else rc)
+        raise OFMError(err.msg.decode("utf-8", "replace"), code)
 
 
 class Diff(ctypes.Structure):
@@ -194,6 +196,7 @@ _decl_optional("ofm_cycle_channel_name", _C, _S)
 _decl_optional("ofm_cycles_has_channel", _I, _P, _S)
 _decl_optional("ofm_discrete_name", _C, _I)
 _decl_optional("ofm_capi_cycles_add_file", _I, _P, _C, _E)
+_decl_optional("ofm_cycles_add_files", _I, _P, ctypes.POINTER(_C), _S, ctypes.c_char_p, _S, _E)
 for _n, _r in [("ncycles", _S), ("ntrials", _S), ("npoints", _S), ("version", _I),
                ("nexcluded", _S)]:
     _decl_optional("ofm_capi_cycles_" + _n, _r, _P)

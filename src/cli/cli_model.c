@@ -358,24 +358,14 @@ static int write_c3d(cmd_kind k, const ofm_c3d *c, const char *path, int verbose
 static int check_calib_options(cmd_kind k, const ofm_calib *cal,
                                const ofm_settings *over)
 {
-    if (over->version && over->version != cal->version)
-        return cli_fail(CMD_NAME[k], OFM_EUSAGE,
-                        "--model %s differs from the calibration's %s; "
-                        "recalibrate with ofm static --model %s",
-                        over->version == OFM_V1_1 ? "1.1" : "1.0",
-                        cal->version == OFM_V1_1 ? "1.1" : "1.0",
-                        over->version == OFM_V1_1 ? "1.1" : "1.0");
-    static const char *const fixed[] = {"LHindFootFlat", "RHindFootFlat",
-                                        "LUseFloorFF", "RUseFloorFF",
-                                        "LXRayOffset", "RXRayOffset"};
-    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
-        double want, have;
-        if (ofm_settings_get(over, fixed[i], &want) != 0)
-            continue;
-        if (ofm_settings_get(&cal->settings, fixed[i], &have) != 0 || have != want)
-            cli_eprintf("ofm %s: warning: %s is fixed by the calibration; "
-                    "recalibrate to change it\n", CMD_NAME[k], fixed[i]);
-    }
+    /* the library's rule, the bindings' too (ofm_calib_check_overrides) */
+    ofm_error err;
+    char warning[512];
+    ofm_error_clear(&err);
+    if (ofm_calib_check_overrides(cal, over, warning, sizeof warning, &err) != OFM_OK)
+        return cli_fail(CMD_NAME[k], err.code, "--%s", err.msg); /* "--model 1.1 differs ..." */
+    if (warning[0])
+        cli_eprintf("ofm %s: warning: %s\n", CMD_NAME[k], warning);
     return OFM_OK;
 }
 

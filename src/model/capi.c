@@ -5,7 +5,9 @@
 #include "util/paths.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* ---- pipeline --------------------------------------------------------- */
 
@@ -62,19 +64,82 @@ int ofm_run_static(const char *path, const ofm_settings *over,
     return rc;
 }
 
+int ofm_calib_check_overrides(const ofm_calib *cal, const ofm_settings *over, char *warning,
+                              size_t warning_size, ofm_error *err)
+{
+    if (warning && warning_size)
+        warning[0] = '\0';
+    if (!cal)
+        return ofm_error_set(err, OFM_EUSAGE, "no calibration");
+    if (!over)
+        return OFM_OK;
+    const char *have_v = cal->version == OFM_V1_1 ? "1.1" : "1.0";
+    const char *want_v = over->version == OFM_V1_1 ? "1.1" : "1.0";
+    if (over->version && over->version != cal->version)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "model %s differs from the calibration's %s; recalibrate "
+                             "with model %s (ofm static --model %s)",
+                             want_v, have_v, want_v, want_v);
+    static const char *const fixed[] = {"LHindFootFlat", "RHindFootFlat", "LUseFloorFF",
+                                        "RUseFloorFF", "LXRayOffset", "RXRayOffset"};
+    size_t len = 0, nfixed = 0;
+    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+        double want, have;
+        if (ofm_settings_get(over, fixed[i], &want) != 0)
+            continue;
+        if (ofm_settings_get(&cal->settings, fixed[i], &have) == 0 && have == want)
+            continue;
+        nfixed++;
+        if (warning && len < warning_size) {
+            int w = snprintf(warning + len, warning_size - len, "%s%s", len ? ", " : "",
+                             fixed[i]);
+            len += w > 0 ? (size_t)w : 0;
+        }
+    }
+    if (nfixed && warning && len < warning_size)
+        snprintf(warning + len, warning_size - len,
+                 " %s fixed by the calibration (kept as it has %s); recalibrate to change %s",
+                 nfixed > 1 ? "are" : "is", nfixed > 1 ? "them" : "it",
+                 nfixed > 1 ? "them" : "it");
+    return OFM_OK;
+}
+
+/* "a; b" into w (size bytes) from the overrides' line a and w's own b. */
+static void lead_warning(char *w, size_t size, const char *a)
+{
+    size_t la = strlen(a), lw = strlen(w), sep = lw ? 2 : 0;
+    if (!la || !size)
+        return;
+    if (la + sep >= size) /* no room for the old text: a alone */
+        la = size - 1, sep = 0, lw = 0;
+    if (la + sep + lw >= size)
+        lw = size - 1 - la - sep;
+    memmove(w + la + sep, w, lw);
+    memcpy(w, a, la);
+    if (sep)
+        memcpy(w + la, "; ", 2);
+    w[la + sep + lw] = '\0';
+}
+
 int ofm_run_dynamic_c3d(const ofm_c3d *c, const char *name,
                         const ofm_calib *cal, const ofm_settings *over,
                         ofm_outputs **out, ofm_error *err)
 {
     *out = NULL;
+    char fixed[512];
+    int rc = ofm_calib_check_overrides(cal, over, fixed, sizeof fixed, err);
+    if (rc != OFM_OK)
+        return rc;
     ofm_trial *t = NULL;
-    int rc = ofm_trial_from_c3d(c, name, &t, err);
+    rc = ofm_trial_from_c3d(c, name, &t, err);
     if (rc != OFM_OK)
         return rc;
     rc = ofm_process_dynamic(t, cal, over, out, err);
     ofm_trial_free(t);
     if (rc != OFM_OK && name && err && err->code != OFM_OK)
         ofm_error_prefix(err, "%s: ", name);
+    if (rc == OFM_OK)
+        lead_warning((*out)->warning, sizeof (*out)->warning, fixed);
     return rc;
 }
 
@@ -106,13 +171,19 @@ int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
         return ofm_error_set(err, OFM_EUSAGE,
                              "%s: refusing to write over the input",
                              ofm_same_path(path, out_c3d) ? out_c3d : out_csv);
+    char fixed[512];
+    int rc = ofm_calib_check_overrides(cal, over, fixed, sizeof fixed, err);
+    if (rc != OFM_OK)
+        return rc;
     ofm_c3d *c = NULL;
-    int rc = ofm_c3d_read(path, &c, err);
+    rc = ofm_c3d_read(path, &c, err);
     if (rc != OFM_OK)
         return rc;
     rc = ofm_process_c3d_files(c, path, cal, over, out_c3d, out_csv, 0,
                                warning, warning_size, err);
     ofm_c3d_free(c);
+    if (rc == OFM_OK && warning)
+        lead_warning(warning, warning_size, fixed);
     return rc;
 }
 

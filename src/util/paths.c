@@ -105,7 +105,7 @@ int ofm_path_names_make(const char *const *paths, size_t n, ofm_path_names *out,
     for (size_t i = 0; i < n && rc == OFM_OK; i++) {
         if (plat_stat_path(paths[i], &id[i]) != 0 || id[i].kind == PLAT_MISSING ||
             plat_realpath(paths[i], real, sizeof real) != 0) {
-            rc = ofm_error_set(err, OFM_EIO, "%s: %s", paths[i],
+            rc = ofm_error_set(err, OFM_EIO, "%s: cannot open: %s", paths[i],
                                strerror(errno ? errno : ENOENT));
             break;
         }
