@@ -4,8 +4,10 @@
  * format.
  *
  * Any input must be refused with a message naming the source or accepted;
- * an accepted band must have curves of at least two points, and survive a
- * CSV write and read back with the same shape.
+ * an accepted band must have curves of at least two points and no negative
+ * SD, and survive a CSV write and read back with the same shape. Seeds: a
+ * band CSV, a .gcd, a .gcd with a negative SD, a third column, text after
+ * the numbers.
  */
 #include "ofm/bands.h"
 
@@ -32,10 +34,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     if (!b || b->ncurves == 0)
         abort();
-    for (size_t i = 0; i < b->ncurves; i++)
+    for (size_t i = 0; i < b->ncurves; i++) {
         if (b->curves[i].npoints < 2 || b->curves[i].comp < 0 ||
             b->curves[i].comp > 2)
             abort();
+        for (size_t p = 0; p < b->curves[i].npoints; p++)
+            if (b->curves[i].sd[p] < 0)
+                abort(); /* a negative SD is refused with its line */
+    }
     /* round trip through our CSV (a temporary file per process) */
     char path[64];
     snprintf(path, sizeof path, "/tmp/fuzz_bands_%ld.csv", (long)getpid());

@@ -28,8 +28,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (size > (1u << 20) || ofm_c3d_read_mem(data, size, "fuzz", &c, &err) != 0)
         return 0;
     ofm_events ev;
-    if (ofm_events_read(c, &ev, &err) != 0)
-        check(err.msg[0] != '\0');
+    int rc = ofm_events_read(c, &ev, &err);
+    if (rc != 0) /* a documented code, the one the message came with */
+        check(err.msg[0] != '\0' && (rc == OFM_EFORMAT || rc == OFM_ENOMEM) && rc == err.code);
     ofm_events_free(&ev);
     static const ofm_detect_method m[4] = {OFM_DETECT_AUTO, OFM_DETECT_KINEMATIC,
                                            OFM_DETECT_FORCE, OFM_DETECT_ZENI};

@@ -4,9 +4,12 @@
  * (ofm_calib_parse) and Vicon's subject file .mp (ofm_settings_parse_mp).
  * The first byte picks the format.
  *
- * Any input must be refused with a message or accepted; an accepted
- * calibration holds only finite points within 10 m and must survive the
- * C3D PROCESSING round trip.
+ * Any input must be refused with a message or accepted; accepted settings
+ * hold no value a subject cannot have (ofm_settings_impossible: a file's
+ * impossible value is refused naming its line); an accepted calibration
+ * holds only finite points within 10 m and must survive the C3D
+ * PROCESSING round trip. Seeds: YAML 1.1 forms (octal, hex, 1e1, tRuE, a
+ * null section), .mp files with a BOM, a value twice, hex, UTF-16.
  */
 #include "ofm/model.h"
 
@@ -29,6 +32,8 @@ static void settings_case(const char *text, size_t len)
     for (size_t i = 0; ofm_settings_name(i); i++)
         if (ofm_settings_get(&s, ofm_settings_name(i), &v) == 0 && v != v)
             abort(); /* a set value is never NaN */
+    if (ofm_settings_impossible(&s, NULL))
+        abort(); /* refused with its line instead */
 }
 
 static void mp_case(const char *text, size_t len)
@@ -48,6 +53,8 @@ static void mp_case(const char *text, size_t len)
     for (size_t i = 0; ofm_settings_name(i); i++)
         if (ofm_settings_get(&s, ofm_settings_name(i), &v) == 0 && v != v)
             abort();
+    if (ofm_settings_impossible(&s, NULL))
+        abort();
 }
 
 static void calib_case(const char *text, size_t len)

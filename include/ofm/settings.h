@@ -107,6 +107,16 @@ int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
  * unchanged. */
 int ofm_settings_set_sides(ofm_settings *s, const char *pair, const char *value,
                            const char *what, ofm_error *err);
+/* Index i of the name (case-insensitive; Vicon's aliases give their
+ * value's index) for ofm_settings_name(i), or -1 when it is none. */
+long ofm_settings_index(const char *name);
+/* The first value of s that no subject can have: a length (MarkerDiameter,
+ * InterAsisDistance, L/RLegLength, L/RKneeWidth, L/RAnkleWidth) not more
+ * than 0 or more than 5000 mm (a unit slip). Its name, with the value in
+ * *value (may be NULL); NULL when every set value is possible. The rule
+ * of the file readers (a .mp or settings.yml value names its line) and of
+ * the model (ofm_check_lengths). */
+const char *ofm_settings_impossible(const ofm_settings *s, double *value);
 /* Every name ofm_settings_set() accepts, i = 0, 1, ...; NULL past the end. */
 const char *ofm_settings_name(size_t i);
 /* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when

@@ -29,26 +29,15 @@ static int need(double v, const char *name, ofm_error *err)
 
 int ofm_check_lengths(const ofm_settings *s, ofm_error *err)
 {
-    const struct {
-        const char *name;
-        double v;
-    } l[] = {{"MarkerDiameter", s->marker_diameter},
-             {"InterAsisDistance", s->inter_asis_distance},
-             {"LLegLength", s->leg_length[0]}, {"RLegLength", s->leg_length[1]},
-             {"LKneeWidth", s->knee_width[0]}, {"RKneeWidth", s->knee_width[1]},
-             {"LAnkleWidth", s->ankle_width[0]}, {"RAnkleWidth", s->ankle_width[1]}};
-    for (size_t i = 0; i < sizeof l / sizeof l[0]; i++) {
-        if (isnan(l[i].v))
-            continue; /* unset: needed later, if at all */
-        /* 5 m bounds every body length in mm: a larger value is a unit slip */
-        if (!(l[i].v > 0) || !(l[i].v <= 5000))
-            return ofm_error_set(err, OFM_EMODEL,
-                                 "%s is %g, not a length in mm (0 to 5000): set "
-                                 "PROCESSING:%s in the C3D, subject_params.%s in "
-                                 "--settings, or --set %s=VALUE",
-                                 l[i].name, l[i].v, l[i].name, l[i].name,
-                                 l[i].name);
-    }
+    /* the rule is the settings readers' (ofm_settings_impossible) */
+    double v;
+    const char *name = ofm_settings_impossible(s, &v);
+    if (name)
+        return ofm_error_set(err, OFM_EMODEL,
+                             "%s is %g, not a length in mm (0 to 5000): set "
+                             "PROCESSING:%s in the C3D, subject_params.%s in "
+                             "--settings, or --set %s=VALUE",
+                             name, v, name, name, name);
     return OFM_OK;
 }
 

@@ -143,6 +143,32 @@ const char *ofm_settings_name(size_t i)
     return i < NENTRIES ? table[i].name : NULL;
 }
 
+long ofm_settings_index(const char *name)
+{
+    const entry *e = name ? find_entry(name) : NULL;
+    return e ? (long)(e - table) : -1;
+}
+
+/* The subject's lengths: 5 m bounds every body length in mm. */
+static const char *const LENGTHS[] = {"MarkerDiameter", "InterAsisDistance", "LLegLength",
+                                      "RLegLength",     "LKneeWidth",        "RKneeWidth",
+                                      "LAnkleWidth",    "RAnkleWidth"};
+
+const char *ofm_settings_impossible(const ofm_settings *s, double *value)
+{
+    for (size_t i = 0; i < sizeof LENGTHS / sizeof LENGTHS[0]; i++) {
+        double v;
+        if (ofm_settings_get(s, LENGTHS[i], &v) != 0)
+            continue; /* unset: needed later, if at all */
+        if (!(v > 0) || !(v <= 5000)) {
+            if (value)
+                *value = v;
+            return LENGTHS[i];
+        }
+    }
+    return NULL;
+}
+
 void ofm_settings_init(ofm_settings *s)
 {
     memset(s, 0, sizeof *s);
@@ -314,6 +340,134 @@ static int set_entry(ofm_settings *s, const entry *e, const char *value,
     return OFM_OK;
 }
 
+/* ---- YAML 1.1 scalars, as PyYAML (openOFM's reader) resolves them ------- */
+
+static int is_digits(const char *s, const char *set)
+{
+    if (!*s)
+        return 0;
+    for (; *s; s++)
+        if (!strchr(set, *s))
+            return 0;
+    return 1;
+}
+
+/* A plain scalar PyYAML reads as null: nothing, ~, null, Null, NULL. */
+static int yaml_null(const char *v)
+{
+    return !*v || !strcmp(v, "~") || !strcmp(v, "null") || !strcmp(v, "Null") ||
+           !strcmp(v, "NULL");
+}
+
+/* 1 when plain scalar v is a number PyYAML reads as the decimal strtod
+ * reads: an int [-+](0|[1-9][0-9]*) or a float [-+]D.[D][e(+|-)D] or
+ * .D[e(+|-)D] (D digits; no '_', no ':'). */
+static int yaml_decimal(const char *v)
+{
+    const char *p = v;
+    int sign = *p == '+' || *p == '-';
+    p += sign;
+    size_t int_digits = strspn(p, "0123456789");
+    const char *q = p + int_digits;
+    if (*q == '\0') /* an int: no leading zero (octal) */
+        return int_digits > 0 && !(int_digits > 1 && p[0] == '0');
+    if (*q != '.' || (int_digits == 0 && sign))
+        return 0; /* "-.5" is a string to PyYAML */
+    q++;
+    size_t frac = strspn(q, "0123456789");
+    if (int_digits == 0 && frac == 0)
+        return 0;
+    q += frac;
+    if (*q == 'e' || *q == 'E') {
+        if (q[1] != '+' && q[1] != '-')
+            return 0; /* YAML 1.1's exponent has its sign */
+        q += 2;
+        if (!is_digits(q, "0123456789"))
+            return 0;
+        return 1;
+    }
+    return *q == '\0';
+}
+
+/* Why plain scalar v is no decimal to PyYAML, into why. */
+static void yaml_why(const char *v, char *why, size_t size)
+{
+    const char *p = v + (*v == '+' || *v == '-');
+    if (strchr(v, '_'))
+        snprintf(why, size, "YAML 1.1 (PyYAML) drops the '_' of '%s'", v);
+    else if (p[0] == '0' && (p[1] == 'x' || p[1] == 'X') && p[2])
+        snprintf(why, size, "'%s' is hexadecimal in YAML 1.1 (as PyYAML reads it)", v);
+    else if (p[0] == '0' && p[1] == 'b' && p[2])
+        snprintf(why, size, "'%s' is binary in YAML 1.1 (as PyYAML reads it)", v);
+    else if (p[0] == '0' && is_digits(p + 1, "01234567"))
+        snprintf(why, size, "'%s' is octal in YAML 1.1 (PyYAML reads %ld)", v,
+                 (*v == '-' ? -1 : 1) * strtol(p, NULL, 8));
+    else if (strchr(v, ':') && (p[0] >= '0' && p[0] <= '9'))
+        snprintf(why, size, "'%s' is base 60 in YAML 1.1 (as PyYAML reads it)", v);
+    else if (v[strspn(v, "0123456789+-.eE")] == '\0')
+        snprintf(why, size, "'%s' is a string in YAML 1.1, as PyYAML reads it", v);
+    else
+        snprintf(why, size, "'%s' is not a number", v);
+}
+
+/* PyYAML's booleans: true/True/TRUE, yes, on and their opposites, in
+ * exactly these three spellings ("tRuE" is a string). */
+static int yaml_bool(const char *v, int *out)
+{
+    static const char *const yes[] = {"true", "True", "TRUE", "yes", "Yes", "YES",
+                                      "on", "On", "ON"};
+    static const char *const no[] = {"false", "False", "FALSE", "no", "No", "NO",
+                                     "off", "Off", "OFF"};
+    for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++) {
+        if (!strcmp(v, yes[i]))
+            return *out = 1, 1;
+        if (!strcmp(v, no[i]))
+            return *out = 0, 1;
+    }
+    return 0;
+}
+
+/* A settings.yml value of entry e, read as PyYAML reads it, into s; a
+ * plain scalar PyYAML would read as something else than the number or
+ * boolean it looks like is refused, saying what PyYAML makes of it. A
+ * quoted value is text (docs/settings.md): a decimal number or a boolean
+ * in any case. */
+static int set_entry_yaml(ofm_settings *s, const entry *e, const char *value, int quoted,
+                          ofm_error *err)
+{
+    char why[160];
+    if (!quoted && e->k != K_VERSION) {
+        int b;
+        if (yaml_null(value))
+            return set_entry(s, e, "", err);
+        if (e->k == K_FLAG && yaml_bool(value, &b))
+            return set_entry(s, e, b ? "1" : "0", err);
+        if (!yaml_decimal(value)) {
+            if (eq_nocase(value, "null") || eq_nocase(value, "none"))
+                snprintf(why, sizeof why, "'%s' is a string in YAML 1.1, not null (PyYAML's "
+                         "nulls: null, Null, NULL, ~ or nothing)", value);
+            else if (e->k == K_FLAG &&
+                     (eq_nocase(value, "true") || eq_nocase(value, "false") ||
+                      eq_nocase(value, "yes") || eq_nocase(value, "no") ||
+                      eq_nocase(value, "on") || eq_nocase(value, "off")))
+                snprintf(why, sizeof why, "'%s' is a string in YAML 1.1 (PyYAML's booleans "
+                         "are true, True, TRUE, ...)", value);
+            else if (e->k == K_FLAG && parse_flag(value, &b) != 0)
+                return set_entry(s, e, value, err); /* y, n, words: its own message */
+            else
+                yaml_why(value, why, sizeof why);
+            return ofm_error_set(err, OFM_EUSAGE, "%s: %s; write it as a decimal number%s",
+                                 e->name, why, e->k == K_FLAG ? " (0 or 1) or true/false" : "");
+        }
+    }
+    if (quoted && e->k == K_NUM && *value && strpbrk(value, "xXnN_:")) {
+        /* strtod would read 0x10 as 16, "nan" and "inf" as numbers */
+        return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not a decimal number", e->name,
+                             value);
+    }
+    return set_entry(s, e, value, err);
+}
+
 static int unknown(ofm_error *err, int code, const char *what, const char *name)
 {
     const char *hint = ofm_settings_suggest(name);
@@ -394,8 +548,13 @@ static void note_name(load_ctx *ctx, const char *name)
         snprintf(ctx->note + n, ctx->note_size - n, "%s%s", n ? ", " : "", name);
 }
 
+static int is_section(const char *name)
+{
+    return eq_nocase(name, "subject_params") || eq_nocase(name, "processing");
+}
+
 static int on_entry(void *vctx, const char *section, const char *key,
-                    const char *value, int line, ofm_error *err)
+                    const char *value, int quoted, int line, ofm_error *err)
 {
     load_ctx *ctx = vctx;
     const char *what = "key";
@@ -422,6 +581,13 @@ static int on_entry(void *vctx, const char *section, const char *key,
                                  "or processing)", section);
     } else if (eq_nocase(key, "nexus")) {
         return OFM_OK; /* openOFM's switch for running inside Nexus */
+    } else if (is_section(key)) {
+        /* `subject_params:` with no entries, or `subject_params: null`:
+         * an empty section (PyYAML: None), nothing set */
+        if (!quoted && yaml_null(value))
+            return OFM_OK;
+        return ofm_error_set(err, OFM_EFORMAT, "'%s' is a section: 'Name: value' lines "
+                             "indented under it, not '%s'", key, value);
     }
     const entry *e = find_entry(key);
     if (!e && not_used(key)) {
@@ -435,11 +601,20 @@ static int on_entry(void *vctx, const char *section, const char *key,
         return ofm_error_set(err, OFM_EFORMAT, "'%s' is set twice (first on "
                              "line %d)", key, ctx->seen[idx]);
     ctx->seen[idx] = line;
-    if (set_entry(ctx->s, e, value, err) != OFM_OK) {
+    if (set_entry_yaml(ctx->s, e, value, quoted, err) != OFM_OK) {
         if (err)
             err->code = OFM_EFORMAT; /* a bad value makes a bad file */
         return OFM_EFORMAT;
     }
+    /* an impossible value names this line, not the trial it would fail on */
+    ofm_settings one;
+    ofm_settings_init(&one);
+    set_entry(&one, e, value, NULL);
+    double v;
+    const char *bad = ofm_settings_impossible(&one, &v);
+    if (bad)
+        return ofm_error_set(err, OFM_EMODEL, "%s is %g, not a length in mm (0 to 5000)", bad,
+                             v);
     return OFM_OK;
 }
 

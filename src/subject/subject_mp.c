@@ -57,6 +57,20 @@ static void check_offsets(const ofm_settings *s, const char *name, char *note,
         }
 }
 
+/* 1 when v is a decimal number as Vicon writes them: sign, digits, a
+ * point, an exponent (strtod would also read 0x64 as 100, and inf, nan). */
+static int decimal(const char *v)
+{
+    size_t digits = 0;
+    for (const char *p = v; *p; p++) {
+        if (*p >= '0' && *p <= '9')
+            digits++;
+        else if (!strchr("+-.eE", *p))
+            return 0;
+    }
+    return digits > 0;
+}
+
 int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
                           ofm_settings *out, char *note, size_t note_size,
                           ofm_error *err)
@@ -66,6 +80,15 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
         note[0] = '\0';
     size_t i = 0;
     int line = 1;
+    if (len >= 2 && (((unsigned char)text[0] == 0xFF && (unsigned char)text[1] == 0xFE) ||
+                     ((unsigned char)text[0] == 0xFE && (unsigned char)text[1] == 0xFF) ||
+                     (text[0] != '\0' && text[1] == '\0') || (text[0] == '\0' && text[1])))
+        return ofm_error_set(err, OFM_EFORMAT, "%s: UTF-16 text; save the subject file as "
+                             "UTF-8 or ANSI (Notepad: Save as, Encoding)", name);
+    if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0)
+        i = 3; /* a UTF-8 byte order mark (Notepad writes one) */
+    /* the line each model value was set on, 0 = not yet */
+    int seen[128] = {0};
     while (i < len) {
         char c = text[i];
         if (c == '\n') {
@@ -151,18 +174,34 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
             if (memchr(val, '\0', v1 - v0))
                 return ofm_error_set(err, OFM_EFORMAT, "%s:%d: NUL byte: not a text "
                                      "file", name, line);
-            ofm_settings probe;
-            ofm_settings_init(&probe);
-            if (ofm_settings_set(&probe, key, "", NULL) != 0) {
+            long idx = ofm_settings_index(key);
+            if (idx < 0) {
                 note_add(note, note_size, key); /* not a model value */
             } else if (val[0] == '\0') {
                 return ofm_error_set(err, OFM_EFORMAT, "%s:%d: $%s has no value", name,
                                      line, key);
+            } else if (idx < (long)(sizeof seen / sizeof seen[0]) && seen[idx]) {
+                return ofm_error_set(err, OFM_EFORMAT, "%s:%d: $%s is set twice (first on "
+                                     "line %d)", name, line, key, seen[idx]);
+            } else if (!decimal(val)) {
+                return ofm_error_set(err, OFM_EFORMAT, "%s:%d: %s: '%s' is not a number "
+                                     "(decimal, as Vicon writes them)", name, line, key, val);
             } else {
                 ofm_error e2;
                 if (ofm_settings_set(&s, key, val, &e2) != 0)
                     return ofm_error_set(err, OFM_EFORMAT, "%s:%d: %s", name, line,
                                          e2.msg);
+                if (idx < (long)(sizeof seen / sizeof seen[0]))
+                    seen[idx] = line;
+                /* an impossible value names its line, not the trial it fails on */
+                ofm_settings one;
+                ofm_settings_init(&one);
+                ofm_settings_set(&one, key, val, NULL);
+                double v;
+                const char *bad = ofm_settings_impossible(&one, &v);
+                if (bad)
+                    return ofm_error_set(err, OFM_EMODEL, "%s:%d: %s is %g, not a length in "
+                                         "mm (0 to 5000)", name, line, bad, v);
             }
         }
         /* the rest of the line: blanks or a comment */

@@ -122,6 +122,7 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
         *colon = '\0';
         char *key = trim(s);
         char *value = trim(colon + 1);
+        int quoted = value[0] == '\'' || value[0] == '"';
         if (unquote(&key) != 0 || unquote(&value) != 0)
             return line_error(err, name, line, OFM_EFORMAT, "unbalanced quote");
         if (value[0] == '[' || value[0] == '{' || value[0] == '|' ||
@@ -132,7 +133,7 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
         if (indent == 0) {
             if (in_section && section_indent < 0) {
                 /* the previous `section:` had no entries: a null scalar */
-                int rc = fn(ctx, NULL, section, "", section_line, err);
+                int rc = fn(ctx, NULL, section, "", 0, section_line, err);
                 if (rc) {
                     ofm_error_prefix(err, "%s:%d: ", name, section_line);
                     return rc; /* also when err is NULL */
@@ -141,7 +142,7 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
             in_section = 0;
             if (!*value) {
                 memcpy(section, key, strlen(key) + 1);
-                int rc = fn(ctx, section, NULL, NULL, line, err);
+                int rc = fn(ctx, section, NULL, NULL, 0, line, err);
                 if (rc) {
                     ofm_error_prefix(err, "%s:%d: ", name, line);
                     return rc; /* also when err is NULL */
@@ -151,7 +152,7 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
                 section_line = line;
                 continue;
             }
-            int rc = fn(ctx, NULL, key, value, line, err);
+            int rc = fn(ctx, NULL, key, value, quoted, line, err);
             if (rc) {
                 ofm_error_prefix(err, "%s:%d: ", name, line);
                 return rc; /* also when err is NULL */
@@ -170,14 +171,14 @@ int yaml_lite_parse(const char *text, size_t len, const char *name,
                                   : "inconsistent indentation");
         /* an empty value is a null entry; a deeper line after it is
          * reported as nesting by the indentation check above */
-        int rc = fn(ctx, section, key, value, line, err);
+        int rc = fn(ctx, section, key, value, quoted, line, err);
         if (rc) {
             ofm_error_prefix(err, "%s:%d: ", name, line);
             return rc; /* also when err is NULL */
         }
     }
     if (in_section && section_indent < 0) {
-        int rc = fn(ctx, NULL, section, "", section_line, err);
+        int rc = fn(ctx, NULL, section, "", 0, section_line, err);
         if (rc) {
             ofm_error_prefix(err, "%s:%d: ", name, section_line);
             return rc; /* also when err is NULL */

@@ -21,12 +21,15 @@
 #include "ofm/error.h"
 
 /* Called once per leaf entry. section is NULL for a top-level scalar; value
- * is "" for an empty (null) value. A `section:` header line is announced
- * first with key and value NULL (it becomes a null top-level scalar instead
- * when no entries follow). Return 0 to go on or an OFM_E* code after
- * filling err (the message should not repeat name:line, the parser adds it). */
+ * is "" for an empty (null) value; quoted is 1 when the value was written
+ * in quotes (a string to YAML, whatever it looks like), 0 for a plain
+ * scalar (which YAML 1.1 resolves: 070 is octal, 1e1 a string ...). A
+ * `section:` header line is announced first with key and value NULL (it
+ * becomes a null top-level scalar instead when no entries follow). Return
+ * 0 to go on or an OFM_E* code after filling err (the message should not
+ * repeat name:line, the parser adds it). */
 typedef int (*yaml_lite_fn)(void *ctx, const char *section, const char *key,
-                            const char *value, int line, ofm_error *err);
+                            const char *value, int quoted, int line, ofm_error *err);
 
 /* Parse text[0..len) (need not be NUL-terminated); name is used in messages
  * as "name:line: ...". Returns 0 or the first error's code. */

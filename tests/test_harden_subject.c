@@ -1,0 +1,217 @@
+/*
+ * test_harden_subject.c — settings.yml read as PyYAML reads it (YAML 1.1,
+ * what openOFM uses) and Vicon's .mp subject files, on the forms a user
+ * or another tool writes that a decimal reading would get wrong.
+ *
+ * The YAML expectations were checked against PyYAML 6.0 (yaml.safe_load)
+ * by hand: 070 -> 56 (octal), 0x10 -> 16, 0b11 -> 3, 1:30 -> 90 (base 60),
+ * 1_000 -> 1000, 08 / 1e1 / 1.5e3 / -.5 / +.5 / tRuE / None / nUll ->
+ * strings; 1.5e+3 -> 1500.0, .5 -> 0.5, +5 -> 5, 1. -> 1.0; true, True,
+ * TRUE, on, No -> booleans; ~, null, Null, NULL, nothing -> None. A form
+ * PyYAML reads otherwise than a decimal (or as a string) must be refused
+ * naming the line; the others read as PyYAML reads them.
+ */
+#include "ofm/settings.h"
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* "subject_params:\n  RKneeWidth: <v>\n" read; 0 and *out, or the code. */
+static int yaml_value(const char *name, const char *v, double *out, ofm_error *err)
+{
+    char text[256];
+    snprintf(text, sizeof text, "# a subject\nsubject_params:\n  %s: %s\n", name, v);
+    ofm_settings s;
+    ofm_settings_init(&s);
+    ofm_error_clear(err);
+    int rc = ofm_settings_parse(text, strlen(text), "s.yml", &s, err);
+    *out = NAN;
+    if (rc == 0 && ofm_settings_get(&s, name, out) != 0)
+        *out = NAN; /* unset */
+    return rc;
+}
+
+static void check_yaml_numbers(void)
+{
+    static const struct {
+        const char *v;
+        double want; /* NaN: unset; refused when why != NULL */
+        const char *why;
+    } cases[] = {
+        {"070", 0, "octal"},          {"0x10", 0, "hexadecimal"}, {"-0x10", 0, "hexadecimal"},
+        {"0b11", 0, "binary"},        {"1:30", 0, "base 60"},     {"1_000", 0, "'_'"},
+        {"00", 0, "octal"},           {"08", 0, "string"},        {"1e1", 0, "string"},
+        {"1.5e3", 0, "string"},       {"-.5", 0, "string"},       {"+.5", 0, "string"},
+        {"None", 0, "not null"},      {"none", 0, "not null"},    {"nUll", 0, "not null"},
+        {"'0x10'", 0, "decimal"},     {"1.5e+3", 1500, NULL},     {".5", 0.5, NULL},
+        {"+5", 5, NULL},              {"1.", 1, NULL},            {"100", 100, NULL},
+        {"99.5", 99.5, NULL},         {"1.05E-2", 0.0105, NULL},  {"'70'", 70, NULL},
+        {"\"1e2\"", 100, NULL},       {"~", NAN, NULL},           {"null", NAN, NULL},
+        {"Null", NAN, NULL},          {"NULL", NAN, NULL},        {"", NAN, NULL},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ofm_error err;
+        double got;
+        int rc = yaml_value("RKneeWidth", cases[i].v, &got, &err);
+        if (cases[i].why) {
+            CHECK_MSG(rc == OFM_EFORMAT && strstr(err.msg, "s.yml:3:") &&
+                          strstr(err.msg, cases[i].why),
+                      "RKneeWidth: %s: rc %d '%s', want refused (line 3, '%s')", cases[i].v, rc,
+                      err.msg, cases[i].why);
+        } else if (isnan(cases[i].want)) {
+            CHECK_MSG(rc == 0 && isnan(got), "RKneeWidth: %s: rc %d %g, want unset (%s)",
+                      cases[i].v, rc, got, err.msg);
+        } else {
+            CHECK_MSG(rc == 0 && got == cases[i].want, "RKneeWidth: %s: rc %d %g, want %g (%s)",
+                      cases[i].v, rc, got, cases[i].want, err.msg);
+        }
+    }
+}
+
+static void check_yaml_booleans(void)
+{
+    static const struct {
+        const char *v;
+        int want; /* -1 refused */
+    } cases[] = {
+        {"true", 1},  {"True", 1},  {"TRUE", 1},  {"on", 1},    {"Yes", 1},  {"1", 1},
+        {"false", 0}, {"No", 0},    {"OFF", 0},   {"0", 0},     {"tRuE", -1}, {"yEs", -1},
+        {"oN", -1},   {"y", -1},    {"n", -1},    {"2", -1},    {"0x1", -1},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ofm_error err;
+        double got;
+        int rc = yaml_value("RHindFootFlat", cases[i].v, &got, &err);
+        if (cases[i].want < 0)
+            CHECK_MSG(rc == OFM_EFORMAT && strstr(err.msg, "s.yml:3:"),
+                      "RHindFootFlat: %s: rc %d, want refused at line 3 (%s)", cases[i].v, rc,
+                      err.msg);
+        else
+            CHECK_MSG(rc == 0 && got == cases[i].want, "RHindFootFlat: %s: rc %d %g, want %d",
+                      cases[i].v, rc, got, cases[i].want);
+    }
+}
+
+/* A section given as null (PyYAML: None) or left empty is an empty
+ * section, not an "unknown key"; an impossible value names its line. */
+static void check_yaml_sections(void)
+{
+    static const char *const empty[] = {"subject_params: null\n", "subject_params:\n",
+                                        "processing: ~\nsubject_params:\n  RKneeWidth: 90\n",
+                                        "subject_params: NULL\n# nothing else\n"};
+    for (size_t i = 0; i < sizeof empty / sizeof empty[0]; i++) {
+        ofm_settings s;
+        ofm_error err;
+        ofm_settings_init(&s);
+        int rc = ofm_settings_parse(empty[i], strlen(empty[i]), "s.yml", &s, &err);
+        CHECK_MSG(rc == 0, "'%s': rc %d: %s", empty[i], rc, err.msg);
+    }
+    ofm_settings s;
+    ofm_error err;
+    ofm_settings_init(&s);
+    const char *t = "subject_params: 12\n";
+    CHECK(ofm_settings_parse(t, strlen(t), "s.yml", &s, &err) == OFM_EFORMAT &&
+          strstr(err.msg, "s.yml:1:") && strstr(err.msg, "is a section"));
+    double v;
+    CHECK(yaml_value("RKneeWidth", "-5", &v, &err) == OFM_EMODEL &&
+          strstr(err.msg, "s.yml:3: RKneeWidth is -5, not a length"));
+    CHECK(yaml_value("MarkerDiameter", "0", &v, &err) == OFM_EMODEL &&
+          strstr(err.msg, "s.yml:3: MarkerDiameter is 0"));
+}
+
+static int mp(const char *text, size_t len, ofm_settings *s, ofm_error *err)
+{
+    char note[256];
+    ofm_settings_init(s);
+    ofm_error_clear(err);
+    return ofm_settings_parse_mp(text, len, "subject.mp", s, note, sizeof note, err);
+}
+
+static void check_mp(void)
+{
+    ofm_settings s;
+    ofm_error err;
+    double v = 0;
+    /* a value twice: both lines */
+    const char *twice = "$Bodymass = 70\n$RKneeWidth = 100\n{* c *}\n$RKneeWidth = 90\n";
+    CHECK_MSG(mp(twice, strlen(twice), &s, &err) == OFM_EFORMAT &&
+                  strstr(err.msg, "subject.mp:4:") && strstr(err.msg, "line 2"),
+              "twice: %s", err.msg);
+    /* the alias names the same value */
+    const char *alias = "$LAsisTrocDist = 75\n$LAsisTrocanterDistance = 76\n";
+    CHECK_MSG(mp(alias, strlen(alias), &s, &err) == OFM_EFORMAT &&
+                  strstr(err.msg, "subject.mp:2:") && strstr(err.msg, "line 1"),
+              "alias twice: %s", err.msg);
+    /* hex, inf, nan refused */
+    static const char *const bad[] = {"$RKneeWidth = 0x64\n", "$RKneeWidth = inf\n",
+                                      "$RKneeWidth = nan\n", "$RKneeWidth = 1e2x\n"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        CHECK_MSG(mp(bad[i], strlen(bad[i]), &s, &err) == OFM_EFORMAT &&
+                      strstr(err.msg, "subject.mp:1:"),
+                  "%s -> %s", bad[i], err.msg);
+    /* a UTF-8 byte order mark is accepted */
+    const char *bom = "\xEF\xBB\xBF$RKneeWidth = 101\n$LKneeWidth = 1.01e2\n";
+    CHECK_MSG(mp(bom, strlen(bom), &s, &err) == 0 && ofm_settings_get(&s, "RKneeWidth", &v) == 0 &&
+                  v == 101 && ofm_settings_get(&s, "LKneeWidth", &v) == 0 && v == 101,
+              "BOM: %s", err.msg);
+    /* UTF-16 (Notepad's "Unicode") is named */
+    const char u16le[] = "\xFF\xFE$\0R\0K\0n\0e\0e\0W\0i\0d\0t\0h\0 \0=\0 \0" "1\0\n\0";
+    const char u16be[] = "\xFE\xFF\0$\0R\0K";
+    const char u16nobom[] = "$\0R\0K\0";
+    CHECK(mp(u16le, sizeof u16le - 1, &s, &err) == OFM_EFORMAT && strstr(err.msg, "UTF-16"));
+    CHECK(mp(u16be, sizeof u16be - 1, &s, &err) == OFM_EFORMAT && strstr(err.msg, "UTF-16"));
+    CHECK(mp(u16nobom, sizeof u16nobom - 1, &s, &err) == OFM_EFORMAT &&
+          strstr(err.msg, "UTF-16"));
+    /* an impossible value names the file and its line */
+    const char *neg = "$Bodymass = 70\n$MarkerDiameter = -14\n";
+    CHECK_MSG(mp(neg, strlen(neg), &s, &err) == OFM_EMODEL &&
+                  strstr(err.msg, "subject.mp:2: MarkerDiameter is -14"),
+              "impossible: %s", err.msg);
+    const char *big = "$RLegLength = 880000\n";
+    CHECK_MSG(mp(big, strlen(big), &s, &err) == OFM_EMODEL &&
+                  strstr(err.msg, "subject.mp:1: RLegLength is 880000"),
+              "impossible: %s", err.msg);
+    /* a plain file still reads */
+    const char *ok = "$Bodymass = 66.2 \n$RKneeWidth = 101\n$LTibialTorsion = -19\n";
+    CHECK_MSG(mp(ok, strlen(ok), &s, &err) == 0 && ofm_settings_get(&s, "LTibialTorsion", &v) == 0 &&
+                  v == -19,
+              "plain: %s", err.msg);
+}
+
+/* The command line blames the subject file, not the static trial. */
+static void check_mp_blame(void)
+{
+    const char *tmp = test_tmpdir();
+    char demo[1024], mpf[1100], st[1100], out[1100], errf[1100];
+    snprintf(demo, sizeof demo, "%s/demo", tmp);
+    snprintf(mpf, sizeof mpf, "%s/subject.mp", tmp);
+    snprintf(st, sizeof st, "%s/static.c3d", demo);
+    snprintf(out, sizeof out, "%s/out.calib", tmp);
+    snprintf(errf, sizeof errf, "%s/err.txt", tmp);
+    const char *dv[] = {"ofm", "demo", demo, "--model", "1.0", "--cycles", "1", NULL};
+    CHECK(test_run_cli(dv, errf, errf) == 0);
+    const char *text = "$RKneeWidth = 100\n$LKneeWidth = 0\n";
+    CHECK(test_write_file(mpf, text, strlen(text)) == 0);
+    const char *sv[] = {"ofm", "static", st, "--subject", mpf, "-o", out, NULL};
+    int rc = test_run_cli(sv, NULL, errf);
+    char *e = test_read_file(errf, NULL);
+    char want[1200];
+    snprintf(want, sizeof want, "%s:2: LKneeWidth is 0", mpf);
+    CHECK_MSG(rc == 5 && e && strstr(e, want), "ofm static --subject: exit %d: %s", rc,
+              e ? e : "");
+    free(e);
+}
+
+int main(void)
+{
+    check_yaml_numbers();
+    check_yaml_booleans();
+    check_yaml_sections();
+    check_mp();
+    if (getenv("OFM_CLI"))
+        check_mp_blame();
+    return test_finish();
+}
