@@ -28,6 +28,7 @@
 #include "ofm/model.h"
 #include "platform/platform.h"
 #include "util/paths.h"
+#include "util/text.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -37,6 +38,20 @@
 #include <string.h>
 
 enum { MAX_DEPTH = 64 };
+
+/* A path, reason or warning as printed: through the one escaper (util/
+ * text.h), so an ESC or a newline in a file name neither drives the
+ * terminal nor splits a progress or summary line. */
+enum { SHOWN_MAX = 4 * 4096 + 1 };
+typedef struct shown {
+    char s[SHOWN_MAX];
+} shown;
+
+static const char *show(shown *b, const char *s)
+{
+    ofm_text_escape(b->s, sizeof b->s, s ? s : "");
+    return b->s;
+}
 
 typedef struct session {
     char *dir;               /* folder path as found under ROOT */
@@ -344,8 +359,11 @@ static int scan_dir(batch *b, const char *dir, const char *rel,
     for (size_t k = 0; k < seen->n; k++)
         if (seen->dev[k] == self.dev && seen->ino[k] == self.ino)
             return OFM_OK;
-    if (seen->depth >= MAX_DEPTH)
-        return OFM_OK;
+    if (seen->depth >= MAX_DEPTH) /* not searched, and said so */
+        return add_trial(b, dir, NULL, -1, T_FAIL,
+                         "not searched: deeper than 64 folders below the root") == OFM_OK
+                   ? OFM_OK
+                   : ofm_error_set(err, OFM_ENOMEM, "out of memory");
     if (seen->n == seen->cap) {
         size_t nc = seen->cap ? seen->cap * 2 : 64;
         uint64_t *d = realloc(seen->dev, nc * sizeof *d);
@@ -392,9 +410,25 @@ static int scan_entries(batch *b, const char *dir, const char *rel,
             continue;
         char path[4096];
         plat_stat st;
-        if (snprintf(path, sizeof path, "%s/%s", dir, e) >= (int)sizeof path ||
-            plat_stat_path(path, &st) != 0 || st.kind == PLAT_MISSING)
+        if (snprintf(path, sizeof path, "%s/%s", dir, e) >= (int)sizeof path) {
+            rc = add_trial(b, dir, NULL, -1, T_FAIL, "a name in it makes a path too long");
+            if (rc != OFM_OK)
+                break;
             continue;
+        }
+        /* an entry listed but not examined (a folder that can be read but
+         * not entered, a link to nothing) may be a trial or a session:
+         * a failure, never a silent skip */
+        int serr = plat_stat_path(path, &st) != 0 ? errno : 0;
+        if (serr || st.kind == PLAT_MISSING) {
+            char why[512];
+            snprintf(why, sizeof why, "cannot examine: %s",
+                     serr ? strerror(serr) : "a link to nothing (or gone)");
+            rc = add_trial(b, path, NULL, -1, T_FAIL, why);
+            if (rc != OFM_OK)
+                break;
+            continue;
+        }
         int isdir = st.kind == PLAT_DIR;
         char ***list = isdir ? &subs : &files;
         size_t *n = isdir ? &ns : &nf;
@@ -556,8 +590,10 @@ static void report_trial(progress *p, const trial *t)
         progress_step(p, t->path, ok, t->reason);
         return;
     }
+    shown sp, sw;
     if (p->tty) {
-        fprintf(p->out, "\r\033[Kwarning %s: %s\n", t->path, t->warning);
+        fprintf(p->out, "\r\033[Kwarning %s: %s\n", show(&sp, t->path),
+                show(&sw, t->warning));
         p->last_draw = 0.0; /* redraw the bar below it now */
         progress_step(p, t->path, 1, NULL);
         return;
@@ -566,7 +602,7 @@ static void report_trial(progress *p, const trial *t)
     progress_step(p, t->path, 1, NULL);
     p->quiet = 0;
     fprintf(p->out, "[%zu/%zu] %s: ok (warning: %s)\n", p->done, p->total,
-            t->path, t->warning);
+            show(&sp, t->path), show(&sw, t->warning));
 }
 
 static void worker(void *arg)
@@ -675,18 +711,19 @@ static void batch_usage(FILE *f)
 static void print_plan(const batch *b, FILE *f)
 {
     size_t todo = 0, bad = 0;
+    shown a, c;
     for (size_t k = 0; k < b->nsessions; k++) {
         const session *s = &b->sessions[k];
         if (s->error) {
-            fprintf(f, "session %s\n  FAILED  %s\n", s->dir, s->error);
+            fprintf(f, "session %s\n  FAILED  %s\n", show(&a, s->dir), show(&c, s->error));
             bad++;
             continue;
         }
-        fprintf(f, "session %s\n  static  %s\n", s->dir, s->static_path);
+        fprintf(f, "session %s\n  static  %s\n", show(&a, s->dir), show(&c, s->static_path));
         for (size_t i = 0; i < b->ntrials; i++) {
             const trial *t = &b->trials[i];
             if (t->session == (long)k && t->state == T_TODO) {
-                fprintf(f, "  walking %s -> %s\n", t->path, t->out);
+                fprintf(f, "  walking %s -> %s\n", show(&a, t->path), show(&c, t->out));
                 todo++;
             }
         }
@@ -699,7 +736,7 @@ static void print_plan(const batch *b, FILE *f)
         skipped++;
         if (!ends_with_nocase(t->path, ".ofm.c3d"))
             fprintf(f, "%s %s: %s\n", t->state == T_FAIL ? "fail   " : "skip   ",
-                    t->path, t->reason ? t->reason : "");
+                    show(&a, t->path), show(&c, t->reason));
     }
     fprintf(f, "ofm batch: dry run: %zu session(s)", b->nsessions);
     if (bad)
@@ -774,16 +811,47 @@ static int batch_operand(void *ctx, const char *arg)
     return 0;
 }
 
-/* --report: one report.html per session, beside its outputs, over the
- * session's processed trials (written now, or up to date). Returns how
- * many reports failed (each failure printed). */
-static size_t write_reports(const batch *b, FILE *out)
+/* What --report did: one line per report, for the summary. */
+typedef struct reports {
+    size_t n, failed;
+    char **line;             /* n lines, "  report  PATH (N trials)" */
+} reports;
+
+static void reports_add(reports *r, int ok, const char *path, int ntrials)
 {
-    size_t failed = 0;
+    shown sp;
+    char line[SHOWN_MAX + 64];
+    if (ok)
+        snprintf(line, sizeof line, "  report  %s (%d trial%s)", show(&sp, path), ntrials,
+                 ntrials == 1 ? "" : "s");
+    else
+        snprintf(line, sizeof line, "  failed  report %s (the reason above)", show(&sp, path));
+    r->failed += !ok;
+    char **l = realloc(r->line, (r->n + 1) * sizeof *l);
+    if (!l)
+        return; /* counted, not listed */
+    r->line = l;
+    if ((r->line[r->n] = strdup(line)) != NULL)
+        r->n++;
+}
+
+static void reports_free(reports *r)
+{
+    for (size_t i = 0; i < r->n; i++)
+        free(r->line[i]);
+    free(r->line);
+}
+
+/* --report: one report.html per session, beside its outputs, over the
+ * session's processed trials (written now, or up to date), into r (the
+ * failures are printed as they happen and counted). */
+static void write_reports(const batch *b, reports *r)
+{
     char **files = malloc((b->ntrials ? b->ntrials : 1) * sizeof *files);
     if (!files) {
         cli_fail("batch", OFM_ENOMEM, "report: out of memory");
-        return 1;
+        r->failed++;
+        return;
     }
     for (size_t k = 0; k < b->nsessions; k++) {
         const session *s = &b->sessions[k];
@@ -807,15 +875,10 @@ static size_t write_reports(const batch *b, FILE *out)
         char title[600];
         snprintf(title, sizeof title, "Oxford Foot Model report: %s",
                  s->rel[0] ? s->rel : s->dir);
-        if (cli_write_report("batch", files, n, path, NULL, title, 0,
-                             OFM_CYCLE_POINTS) != 0)
-            failed++;
-        else
-            fprintf(out, "  report  %s (%d trial%s)\n", path, n,
-                    n == 1 ? "" : "s");
+        int rc = cli_write_report("batch", files, n, path, NULL, title, 0, OFM_CYCLE_POINTS);
+        reports_add(r, rc == 0, path, n);
     }
     free(files);
-    return failed;
 }
 
 int cmd_batch(int argc, char **argv)
@@ -854,15 +917,23 @@ int cmd_batch(int argc, char **argv)
         return cli_fail("batch", rc, "%s", err.msg);
     }
     if (b.nsessions == 0) {
+        shown sr;
         if (b.nc3d)
             cli_fail("batch", 1,
                      "no session found under %s: no file matches "
                      "--static-pattern '%s' (%zu .c3d file(s) seen; *.ofm.c3d "
                      "and *_processed* files are never statics)",
-                     b.root, b.pattern, b.nc3d);
+                     show(&sr, b.root), b.pattern, b.nc3d);
         else
             cli_fail("batch", 1, "no session found under %s: no .c3d file",
-                     b.root);
+                     show(&sr, b.root));
+        /* what could not be searched may have held the sessions */
+        for (size_t i = 0; i < b.ntrials; i++)
+            if (b.trials[i].state == T_FAIL) {
+                shown sp, sw;
+                cli_fail("batch", 1, "%s: %s", show(&sp, b.trials[i].path),
+                         show(&sw, b.trials[i].reason));
+            }
         free_batch(&b);
         cli_unmake_dirs(b.outdir, made);
         return 1;
@@ -890,9 +961,11 @@ int cmd_batch(int argc, char **argv)
     run_phase(&b, 1);
     for (size_t k = 0; k < b.nsessions && !b.quiet; k++) {
         const session *s = &b.sessions[k];
-        if (s->cal && s->cal->warning[0]) /* once, not per trial */
-            cli_eprintf("ofm batch: warning: %s: %s\n", s->static_path,
-                    s->cal->warning);
+        if (s->cal && s->cal->warning[0]) { /* once, not per trial */
+            shown sp, sw;
+            cli_eprintf("ofm batch: warning: %s: %s\n", show(&sp, s->static_path),
+                        show(&sw, s->cal->warning));
+        }
     }
     progress_init(&b.prog, stderr, todo, plat_isatty(stderr), b.quiet);
     /* outputs that replace older ones: the old files are let go on a
@@ -917,7 +990,12 @@ int cmd_batch(int argc, char **argv)
     size_t failed_early = failed - b.prog.failed; /* before processing: not in the bar */
     for (size_t k = 0; k < b.nsessions; k++)
         bad_sessions += b.sessions[k].error != NULL;
+    /* the reports before the summary, so that it counts them */
+    reports rep = {0, 0, NULL};
+    if (b.report)
+        write_reports(&b, &rep);
     FILE *out = stdout;
+    shown sa, sb;
     fprintf(out, "ofm batch: %zu session(s)", b.nsessions);
     if (bad_sessions)
         fprintf(out, " (%zu failed)", bad_sessions);
@@ -930,39 +1008,45 @@ int cmd_batch(int argc, char **argv)
     fprintf(out, ", failed %zu", failed);
     if (failed_early)
         fprintf(out, " (%zu before processing)", failed_early);
+    if (b.report) {
+        fprintf(out, ", reports %zu", rep.n - rep.failed);
+        if (rep.failed)
+            fprintf(out, " (%zu failed)", rep.failed);
+    }
     /* the rate is the progress bar's: trials done (ok or failed) over the
      * time the bar ran; the total time includes the static calibrations */
     fprintf(out, " in %.2f s (%.0f trials/s)\n", el, progress_rate(&b.prog));
     for (size_t k = 0; k < b.nsessions; k++) {
         const session *s = &b.sessions[k];
         if (s->error)
-            fprintf(out, "  failed  session %s: %s\n", s->dir, s->error);
+            fprintf(out, "  failed  session %s: %s\n", show(&sa, s->dir), show(&sb, s->error));
     }
     for (size_t i = 0; i < b.ntrials; i++) {
         const trial *t = &b.trials[i];
         if (t->state == T_FAIL)
-            fprintf(out, "  failed  %s: %s\n", t->path, t->reason);
+            fprintf(out, "  failed  %s: %s\n", show(&sa, t->path), show(&sb, t->reason));
     }
     /* a static's warning once; its trials' warnings follow from it (only
      * one foot can be skipped, else the trial fails) */
     for (size_t k = 0; k < b.nsessions; k++) {
         const session *s = &b.sessions[k];
         if (s->cal && s->cal->warning[0])
-            fprintf(out, "  warning %s: %s\n", s->static_path, s->cal->warning);
+            fprintf(out, "  warning %s: %s\n", show(&sa, s->static_path),
+                    show(&sb, s->cal->warning));
     }
     for (size_t i = 0; i < b.ntrials; i++) {
         const trial *t = &b.trials[i];
         const session *s = t->session >= 0 ? &b.sessions[t->session] : NULL;
         if (t->state == T_OK && t->warning &&
             !(s && s->cal && s->cal->warning[0]))
-            fprintf(out, "  warning %s: %s\n", t->path, t->warning);
+            fprintf(out, "  warning %s: %s\n", show(&sa, t->path), show(&sb, t->warning));
     }
     for (size_t i = 0; i < b.ntrials; i++) {
         const trial *t = &b.trials[i];
         /* up-to-date trials are counted above, not listed; -q lists no skip */
         if (t->state == T_SKIP && !ends_with_nocase(t->path, ".ofm.c3d") && !b.quiet &&
             !(t->reason && strcmp(t->reason, UP_TO_DATE) == 0))
-            fprintf(out, "  skipped %s: %s\n", t->path, t->reason);
+            fprintf(out, "  skipped %s: %s\n", show(&sa, t->path), show(&sb, t->reason));
     }
     /* gait events: said once for the run (the detail: ofm events) */
     size_t ndet_trials = 0, ndet = 0;
@@ -974,7 +1058,10 @@ int cmd_batch(int argc, char **argv)
     if (ndet_trials && !b.quiet)
         cli_eprintf("ofm batch: gait events: %zu detected in %zu trial(s) without any "
                 "(--events keep to keep only the trials' own)\n", ndet, ndet_trials);
-    size_t bad_reports = b.report ? write_reports(&b, out) : 0;
+    for (size_t i = 0; i < rep.n; i++)
+        fprintf(out, "%s\n", rep.line[i]);
+    size_t bad_reports = rep.failed;
+    reports_free(&rep);
     free_batch(&b);
     /* a failed run leaves no folder it created: only the empty ones go
      * (rmdir), the outputs of the trials that worked stay */

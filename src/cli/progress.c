@@ -2,6 +2,17 @@
 #include "cli/progress.h"
 
 #include "platform/platform.h"
+#include "util/text.h"
+
+/* A name or reason as shown: the file system's bytes through the one
+ * escaper (an ESC or a newline in a file name must not drive the terminal
+ * or split the line). */
+enum { SHOWN_MAX = 4 * 4096 + 1 };
+static const char *shown(char *buf, const char *s)
+{
+    ofm_text_escape(buf, SHOWN_MAX, s);
+    return buf;
+}
 
 double progress_now(void)
 {
@@ -46,15 +57,16 @@ void progress_step(progress *p, const char *name, int ok, const char *reason)
         p->failed++;
     if (p->quiet)
         return;
+    char n[SHOWN_MAX], r[SHOWN_MAX];
+    shown(n, name ? name : "?");
+    shown(r, reason ? reason : "unknown error");
     if (!p->tty) {
-        fprintf(p->out, "[%zu/%zu] %s: %s%s\n", p->done, p->total,
-                name ? name : "?", ok ? "ok" : "FAILED: ",
-                ok ? "" : (reason ? reason : "unknown error"));
+        fprintf(p->out, "[%zu/%zu] %s: %s%s\n", p->done, p->total, n, ok ? "ok" : "FAILED: ",
+                ok ? "" : r);
         return;
     }
     if (!ok)
-        fprintf(p->out, "\r\033[KFAILED %s: %s\n", name ? name : "?",
-                reason ? reason : "unknown error");
+        fprintf(p->out, "\r\033[KFAILED %s: %s\n", n, r);
     if (!ok || p->done == p->total || progress_now() - p->last_draw > 0.1)
         draw_bar(p);
 }
