@@ -2,7 +2,8 @@
 # `mkoctfile --mex` into build/matlab/ofm_mex.mex whenever mkoctfile is found
 # (Debian: octave liboctave-dev). MATLAB users run matlab/build_mex.m instead.
 # Then `addpath matlab; addpath build/matlab` is all a session needs.
-find_program(OFM_MKOCTFILE mkoctfile)
+# on PATH only (not CMake's system folders): a PATH without Octave builds without it
+find_program(OFM_MKOCTFILE mkoctfile NO_CMAKE_SYSTEM_PATH)
 set(OFM_MEX_DIR ${CMAKE_BINARY_DIR}/matlab)
 
 if(NOT OFM_MKOCTFILE)

@@ -98,6 +98,8 @@ if [ "${OFM_TARGET:-}" = windows ]; then
 elif command -v rsvg-convert >/dev/null; then
   "$OFM" plot "$P" -o "$T/f.png"; check '[ $? -eq 0 ]'
   check '[ "$(head -c 8 "$T/f.png" | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]'
+else
+  echo "skipped: the PNG made by rsvg-convert (no rsvg-convert on PATH: Debian librsvg2-bin)"
 fi
 # PNG without rsvg-convert on PATH: clear usage error, no file (ofm.exe
 # under Wine sees the Windows PATH, not this one)

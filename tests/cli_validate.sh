@@ -137,6 +137,8 @@ check '[ $(grep -c "<polyline" "$T/fig/Default.svg") -ge 60 ]'
 check 'grep -q "HXFFA coronal  NRMSE R " "$T/fig/Default.svg"'
 if command -v rsvg-convert >/dev/null; then
   rsvg-convert "$T/fig/Default.svg" -o "$T/fig.png"; check '[ $? -eq 0 ] && [ -s "$T/fig.png" ]'
+else
+  echo "skipped: the figure rendered by rsvg-convert (no rsvg-convert on PATH: Debian librsvg2-bin)"
 fi
 
 # a figure never replaces a subject's trial (the SVG name links to it)

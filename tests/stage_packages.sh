@@ -14,12 +14,14 @@
 #            folder, WINEDEBUG=-all); its ofm-demo/ files must equal the
 #            Linux package's byte for byte. Skipped with a message without
 #            MinGW-w64, Wine or cmake/mingw-w64.cmake.
+# Under tests/check.sh the outcome goes to its summary ($OFM_CHECK_SUMMARY).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "packages: FAILED: $*"; exit 1; }
+note() { [ -z "${OFM_CHECK_SUMMARY:-}" ] || echo "$1|$2" >> "$OFM_CHECK_SUMMARY"; }
 
 # ---- Linux ------------------------------------------------------------------
 start=$(date +%s)
@@ -36,6 +38,9 @@ for f in bin/ofm lib/libofm.a lib/libofm.so include/ofm/model.h include/ofm/capi
 done
 if command -v file >/dev/null 2>&1; then
   file "$top/bin/ofm" | grep -q "statically linked" || fail "bin/ofm is not statically linked: $(file "$top/bin/ofm")"
+else
+  echo "packages: the static-link check by file(1) skipped (no file: Debian file)"
+  note skipped "packages: file(1) check (no file)"
 fi
 if ldd "$top/bin/ofm" >"$work/ldd.log" 2>&1; then
   cat "$work/ldd.log"; fail "bin/ofm has dynamic dependencies"
@@ -43,7 +48,10 @@ fi
 (cd "$work/linux-run" && "$top/bin/ofm" demo >"$work/demo.log" 2>&1) || { cat "$work/demo.log"; fail "ofm demo (Linux package)"; }
 [ -f "$work/linux-run/ofm-demo/dynamic-v1.0.c3d" ] || fail "ofm demo wrote no ofm-demo/dynamic-v1.0.c3d"
 echo "packages: $(basename "$tgz"): $(file -b "$top/bin/ofm" 2>/dev/null | cut -d, -f1-4); ldd: $(head -n 1 "$work/ldd.log" | tr -d '\t'); ofm demo ran in an empty folder"
-if command -v pkg-config >/dev/null 2>&1 && command -v cc >/dev/null 2>&1; then
+if ! command -v pkg-config >/dev/null 2>&1 || ! command -v cc >/dev/null 2>&1; then
+  echo "packages: the C program built against the package skipped (needs pkg-config and cc)"
+  note skipped "packages: pkg-config build (no pkg-config or cc)"
+else
   cat >"$work/use.c" <<'C'
 #include <stdio.h>
 #include "ofm/c3d.h"
@@ -70,15 +78,22 @@ C
   echo "packages: a C program built with \`pkg-config --cflags --libs openofm\` from the package reads the demo trial: $frames"
 fi
 echo "packages: Linux archive checked in $(( $(date +%s) - start )) s"
+note ran "packages: Linux .tar.gz"
 
 # ---- Windows (MinGW-w64 cross build, run under Wine) -------------------------
 start=$(date +%s)
+# Wine: wine64 on PATH, else Debian's ${OFM_WINE_DIR:-/usr/lib/wine}/wine64
 wine=""
-for w in wine64 /usr/lib/wine/wine64; do
+for w in wine64 "${OFM_WINE_DIR:-/usr/lib/wine}/wine64"; do
   if command -v "$w" >/dev/null 2>&1; then wine=$(command -v "$w"); break; fi
 done
-if [ ! -f cmake/mingw-w64.cmake ] || ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || [ -z "$wine" ]; then
-  echo "packages: Windows zip skipped (needs cmake/mingw-w64.cmake, gcc-mingw-w64-x86-64 and wine64)"
+why=""
+[ -f cmake/mingw-w64.cmake ] || why="no cmake/mingw-w64.cmake"
+command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || why="${why:+$why, }no x86_64-w64-mingw32-gcc"
+[ -n "$wine" ] || why="${why:+$why, }no wine64"
+if [ -n "$why" ]; then
+  echo "packages: Windows zip skipped ($why; Debian: gcc-mingw-w64-x86-64, wine64)"
+  note skipped "packages: Windows zip ($why)"
   exit 0
 fi
 # its own build folder with only what the zip holds (no tests, no benchmarks:
@@ -124,3 +139,4 @@ for f in "$work"/linux-run/ofm-demo/*; do
 done
 echo "packages: the $same files of ofm-demo/ are byte-identical from the Linux and the Windows package"
 echo "packages: Windows zip checked in $(( $(date +%s) - start )) s"
+note ran "packages: Windows .zip under Wine"

@@ -11,17 +11,34 @@
 #   3. `python3 -m build --wheel --no-isolation` makes a wheel holding the
 #      library and the licence.
 # Exits 0 with a "skipped" line when python3-venv / setuptools / wheel /
-# numpy are missing.
+# numpy are missing; the wheel step is skipped with a line without
+# python3-build. Each module is looked for from an empty folder: from the
+# repository root, the CMake build/ folder imports as a namespace package
+# named build, and `import build` would succeed without python3-build.
+# Under tests/check.sh the outcome goes to its summary ($OFM_CHECK_SUMMARY).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
 py=/usr/bin/python3
-if ! "$py" -c "import venv, ensurepip, setuptools, wheel, numpy" 2>/dev/null; then
-  echo "python install stage skipped: needs python3-venv python3-setuptools python3-wheel python3-numpy"
-  exit 0
-fi
+note() { [ -z "${OFM_CHECK_SUMMARY:-}" ] || echo "$1|$2" >> "$OFM_CHECK_SUMMARY"; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+# module M importable as a real module (not a folder of the current one)
+has_module() { (cd "$work" && "$py" -c "import $1" 2>/dev/null); }
+if [ ! -x "$py" ]; then
+  echo "python install stage skipped: no $py (Debian: python3)"
+  note skipped "python install stage (no $py)"
+  exit 0
+fi
+missing=""
+for m in venv ensurepip setuptools wheel numpy; do
+  has_module "$m" || missing="$missing $m"
+done
+if [ -n "$missing" ]; then
+  echo "python install stage skipped: no module${missing} (Debian: python3-venv python3-setuptools python3-wheel python3-numpy)"
+  note skipped "python install stage (no module${missing})"
+  exit 0
+fi
 start=$(date +%s)
 "$py" -m venv --system-site-packages "$work/venv"
 "$work/venv/bin/pip" install -q --no-index --no-build-isolation ./python
@@ -39,7 +56,7 @@ echo "python install: python/tests against the installed package, from $work/els
 (cd "$work/elsewhere" &&
   env -u PYTHONPATH -u OFM_LIBRARY "$work/venv/bin/python" -c \
     "import openofm, openofm._lib as l; print('python install: import openofm from', openofm.__file__, 'library', l.library_path)")
-if "$py" -c "import build" 2>/dev/null; then
+if has_module "build.__main__"; then
   (cd python && "$py" -m build --wheel --no-isolation --outdir "$work/dist" >"$work/build.log" 2>&1) ||
     { tail -n 20 "$work/build.log"; exit 1; }
   whl=$(ls "$work"/dist/openofm-*.whl)
@@ -53,7 +70,10 @@ meta = [n for n in names if n.endswith(".dist-info/METADATA")]
 assert meta and "License: MIT" in z.read(meta[0]).decode(), "wheel metadata lacks License: MIT"
 print("python install: wheel", sys.argv[1].rsplit("/", 1)[-1], "holds the library and the licence")
 PY
+  note ran "python install stage (venv, tests from outside, wheel)"
 else
-  echo "python install: wheel step skipped (needs python3-build)"
+  echo "python install: wheel step skipped (no module build: Debian python3-build)"
+  note ran "python install stage (venv, tests from outside)"
+  note skipped "python wheel (no module build: python3-build)"
 fi
 echo "python install stage passed in $(( $(date +%s) - start )) s"

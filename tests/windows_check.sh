@@ -20,21 +20,26 @@
 #      for Windows here; Wine starts the Linux one without a process handle).
 # Skipped, with a message, when x86_64-w64-mingw32-gcc or Wine is absent.
 # The Wine prefix is a temporary folder, removed at the end.
+# Wine: wine64 on PATH, else Debian's ${OFM_WINE_DIR:-/usr/lib/wine}/wine64.
+# Under tests/check.sh the outcome goes to its summary ($OFM_CHECK_SUMMARY).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 jobs=${OFM_JOBS:-$(nproc 2>/dev/null || echo 2)}
+note() { [ -z "${OFM_CHECK_SUMMARY:-}" ] || echo "$1|$2" >> "$OFM_CHECK_SUMMARY"; }
 
 if ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1; then
   echo "windows stage skipped: no x86_64-w64-mingw32-gcc (Debian: gcc-mingw-w64-x86-64)"
+  note skipped "windows stage (no x86_64-w64-mingw32-gcc)"
   exit 0
 fi
 wine=""
 if command -v wine64 >/dev/null 2>&1; then wine=$(command -v wine64)
-elif [ -x /usr/lib/wine/wine64 ]; then wine=/usr/lib/wine/wine64
+elif [ -x "${OFM_WINE_DIR:-/usr/lib/wine}/wine64" ]; then wine=${OFM_WINE_DIR:-/usr/lib/wine}/wine64
 fi
 if [ -z "$wine" ]; then
   echo "windows stage skipped: no wine64 (Debian: wine64)"
+  note skipped "windows stage (no wine64)"
   exit 0
 fi
 [ -x build/ofm ] || { echo "windows stage: build/ofm missing (run check.sh stage 1 first)"; exit 1; }
@@ -171,3 +176,4 @@ done
 echo "CLI tests under Wine: $(echo $all | wc -w) scripts, $(( $(date +%s) - t1 )) s"
 [ $fails -eq 0 ] || exit 1
 echo "windows stage passed in $(( $(date +%s) - t0 )) s"
+note ran "windows stage (MinGW-w64 build, C and CLI tests under Wine, byte identity)"
