@@ -74,9 +74,9 @@ for stage in $stages; do
     echo "== release build and tests"
     cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
     cmake --build build -j"$jobs"
-    ctest --test-dir build --output-on-failure -j"$jobs"
-    note ran "release build + ctest ($(ctest --test-dir build -N | sed -n 's/^Total Tests: //p') tests)"
+    ctest --test-dir build --output-on-failure -j"$jobs" | tee build/check-ctest.log
     ctest_skips build ctest
+    note ran "release build + ctest ($(sed -n 's/.* tests failed out of //p' build/check-ctest.log) tests)"
     ;;
   python)
     echo "== Python package: pip install into a fresh venv, tests from outside the checkout"
