@@ -57,10 +57,11 @@ ctest_skips() { # BUILD_DIR LABEL
   local log=$1/Testing/Temporary/LastTest.log
   [ -f "$log" ] || return 0
   awk -v label="$2" '
-    /^[0-9]+\/[0-9]+ Testing: / { name = $3; next }
-    /^<end of output>/ { name = ""; next }
-    name != "" && /(^|[^a-z])skipped[ :(]/ && !/\.\.\. skipped .OFM_EXPECT_INSTALLED/ {
-      line = $0; gsub(/\|/, "/", line); sub(/^[ \t]+/, "", line)
+    /^[0-9]+\/[0-9]+ Testing: / { name = $3; out = 0; next }
+    /^Output:/ { out = 1; next }
+    /^<end of output>/ { out = 0; next }
+    out && /(^|[^a-z])skipped[ :(]/ && !/\.\.\. skipped .OFM_EXPECT_INSTALLED/ {
+      line = $0; gsub(/\|/, "/", line); sub(/^[ \t]+/, "", line); sub(/^skipped:? */, "", line)
       if (!seen[name]++) printf "skipped|%s %s: %s\n", label, name, substr(line, 1, 160)
     }' "$log" >> "$OFM_CHECK_SUMMARY"
 }
