@@ -175,11 +175,11 @@ const char *cli_fmt_num(char *buf, double x, int decimals)
 static int parent_of(const char *path, char *out, size_t size)
 {
     size_t n = strlen(path);
-    while (n > 1 && path[n - 1] == '/')
+    while (n > 1 && plat_path_is_sep(path[n - 1]))
         n--;
-    while (n > 0 && path[n - 1] != '/')
+    while (n > 0 && !plat_path_is_sep(path[n - 1]))
         n--;
-    while (n > 1 && path[n - 1] == '/')
+    while (n > 1 && plat_path_is_sep(path[n - 1]))
         n--;
     if (n == 0 || n >= size)
         return 0;
@@ -294,13 +294,7 @@ int cli_same_file(const char *a, const char *b)
 /* 0 when the folder that will hold path exists and can take a new file. */
 static int folder_writable(const char *path, char *dir, size_t size)
 {
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, size, ".");
-    else if (slash == path)
-        snprintf(dir, size, "/");
-    else
-        snprintf(dir, size, "%.*s", (int)(slash - path), path);
+    ofm_path_dir(path, dir, size);
     errno = 0;
     if (plat_dir_writable(dir))
         return 0;
@@ -412,5 +406,7 @@ int cli_trial_events(ofm_c3d *c, ofm_events_mode mode, char *msg, size_t msgsize
     else if (!kept && mode != OFM_EVENTS_NONE && mode != OFM_EVENTS_KEEP)
         snprintf(msg, msgsize, "no events in the trial and none detected%s%.400s%s",
                  info.note[0] ? " (" : "", info.note, info.note[0] ? ")" : "");
+    else if (kept && mode == OFM_EVENTS_DEFAULT && info.note[0])
+        snprintf(msg, msgsize, "kept the trial's %zu events; %.400s", kept, info.note);
     return 0;
 }
