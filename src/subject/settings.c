@@ -504,6 +504,9 @@ static int set_entry_yaml(ofm_settings *s, const entry *e, const char *value, in
             return set_entry(s, e, "", err);
         if (e->k == K_FLAG && yaml_bool(value, &b))
             return set_entry(s, e, b ? "1" : "0", err);
+        if ((e->k == K_PLUGIN || e->k == K_RERUNS || e->k == K_GAPFILL) &&
+            isalpha((unsigned char)value[0]))
+            return set_entry(s, e, value, err); /* a word: legacy, auto, rigid ... */
         if (!yaml_decimal(value)) {
             if (eq_nocase(value, "null") || eq_nocase(value, "none"))
                 snprintf(why, sizeof why, "'%s' is a string in YAML 1.1, not null (PyYAML's "
