@@ -25,6 +25,18 @@ recovered_below() { # FILE LIMIT
         END { if (rows != 6) { print "rows: " rows; bad = 1 }; exit bad }' "$1"
 }
 
+# the Plug-in Gait table: pelvis within 1e-3 deg (float storage: 5.4e-5
+# reached), hip and knee within 0.1 deg (0.087 reached: the synthetic thigh
+# and shank markers are not placed exactly as PiG's chord expects)
+pig_below() { # FILE
+    awk '
+        /^Plug-in Gait: max/ { on = 1; next }
+        on && /^  PelvisAngles / { for (i = 2; i <= NF; i++) if ($i + 0 > 0.001) bad = 1; rows++ }
+        on && /^  (HipAngles|KneeAngles) / { for (i = 2; i <= NF; i++) if ($i + 0 > 0.1) bad = 1; rows++ }
+        on && /^$/ { on = 0 }
+        END { if (rows != 3) { print "PiG rows: " rows; bad = 1 }; exit bad }' "$1"
+}
+
 # ---- help and usage errors ---------------------------------------------------
 run 0 "$OFM" demo --help
 has "$T/out" "usage: ofm demo"
@@ -49,6 +61,7 @@ has "$T/out" "walking along +X"
 has "$T/cwd/ofm-demo/report-v1.1.html" "id=\"panel-HFTBA-sagittal\"" "the demo report"
 has "$T/cwd/ofm-demo/cycles-v1.1.csv" "trial,side,cycle,channel,component,percent,value" "the demo cycles"
 if recovered_below "$T/out" 0.001; then ok; else bad "v1.1 recovery above 1e-3 deg through C3D"; cat "$T/out" >&2; fi
+if pig_below "$T/out"; then ok; else bad "Plug-in Gait recovery"; cat "$T/out" >&2; fi
 # a rerun replaces the demo's files and keeps anything else
 echo keep >"$T/cwd/ofm-demo/notes.txt"
 (cd "$T/cwd" && "$OFM" demo --direction -Y >"$T/out" 2>"$T/err")

@@ -70,6 +70,11 @@ enum {
     OFM_SYNTH_NJOINTS
 };
 
+/* Plug-in Gait angles of the imposed motion (L/R<name> in outputs). */
+enum { OFM_SYNTH_PIG_PELVIS = 0, OFM_SYNTH_PIG_HIP, OFM_SYNTH_PIG_KNEE, OFM_SYNTH_NPIG };
+/* "PelvisAngles", "HipAngles", "KneeAngles" */
+const char *ofm_synth_pig_name(int j);
+
 typedef struct ofm_synth_opts {
     ofm_synth_direction direction;  /* default +X */
     double rate;                    /* Hz, default 100 */
@@ -100,6 +105,11 @@ typedef struct ofm_synth {
     /* the same with HindFootFlat (v1.1 definition); = truth when the
      * static hindfoot is level */
     double *truth_hff[2][OFM_SYNTH_NJOINTS];
+    /* Plug-in Gait's angles of the imposed motion, by its conventions
+     * (docs/model-pig.md): pig_truth[side][OFM_SYNTH_PIG_*], nframes * 3
+     * degrees. The pelvis only turns about the vertical (its tilt and
+     * obliquity are 0); the ankle is not imposed in PiG's terms. */
+    double *pig_truth[2][OFM_SYNTH_NPIG];
     double arch_height_index[2];    /* expected ArchHeightIndex (constant) */
     double foot_length[2];          /* static |HEE - TOE|, mm */
     double lever_min;               /* shortest marker-to-marker distance

@@ -20,6 +20,7 @@
 #include "ofm/error.h"
 #include "ofm/gait.h"
 #include "ofm/model.h"
+#include "ofm/pig.h"
 #include "ofm/report.h"
 #include "ofm/synth.h"
 #include "platform/platform.h"
@@ -349,6 +350,61 @@ static void print_recovery(const ofm_outputs *o, const ofm_synth *sy, const char
     }
 }
 
+/* Plug-in Gait on the synthetic pair (its markers and the subject's
+ * values from static.c3d's PROCESSING, the marker diameter too): *out is
+ * the caller's; a failure is said, not fatal (the OFM is the demo's
+ * subject). */
+static void run_pig(const char *dir, ofm_outputs **out, char *why, size_t size)
+{
+    char sp[4200], dp[4200];
+    join(sp, sizeof sp, dir, "static.c3d");
+    join(dp, sizeof dp, dir, "dynamic.c3d");
+    ofm_c3d *cs = NULL, *cd = NULL;
+    ofm_trial *ts = NULL, *td = NULL;
+    ofm_pig_values v;
+    ofm_pig_calib cal;
+    ofm_error err;
+    *out = NULL;
+    why[0] = '\0';
+    if (ofm_c3d_read(sp, &cs, &err) || ofm_c3d_read(dp, &cd, &err) ||
+        ofm_pig_trial_from_c3d(cs, sp, &ts, &err) || ofm_pig_trial_from_c3d(cd, dp, &td, &err) ||
+        ofm_pig_values_resolve(cs, sp, NULL, 3, &v, &err) ||
+        ofm_pig_calibrate(ts, &v, &cal, &err) || ofm_pig_process(td, &cal.v, 0, out, &err))
+        snprintf(why, size, "%.200s", err.msg);
+    ofm_trial_free(ts);
+    ofm_trial_free(td);
+    ofm_c3d_free(cs);
+    ofm_c3d_free(cd);
+}
+
+static void print_pig(const ofm_outputs *o, const ofm_synth *sy, const char *why)
+{
+    printf("\nPlug-in Gait: max |recovered - imposed| (deg; the pelvis only turns about "
+           "the vertical,\n  the ankle is not imposed in PiG's terms; docs/synthetic.md)\n");
+    if (!o) {
+        printf("  not run: %s\n", why);
+        return;
+    }
+    printf("  %-16s %9s %9s %9s   %9s %9s %9s\n", "", "left X", "Y", "Z", "right X", "Y", "Z");
+    for (int j = 0; j < OFM_SYNTH_NPIG; j++) {
+        const char *nm = ofm_synth_pig_name(j);
+        printf("  %-16s", nm);
+        for (int side = 0; side < 2; side++) {
+            const ofm_channel *c = chan(o, side, nm);
+            for (int k = 0; k < 3; k++) {
+                double m = c ? 0 : NAN;
+                for (size_t f = 0; c && f < o->nframes && f < sy->dyn->nframes; f++) {
+                    double d = fabs(c->xyz[3 * f + (size_t)k] -
+                                    sy->pig_truth[side][j][3 * f + (size_t)k]);
+                    m = isfinite(d) ? fmax(m, d) : INFINITY;
+                }
+                printf(" %9.2g", m);
+            }
+            printf(side ? "\n" : "  ");
+        }
+    }
+}
+
 static void print_v10_v11(const ofm_outputs *a, const ofm_outputs *b, double noise)
 {
     printf("\nv1.0 - v1.1: max |difference| (deg; same sign conventions, see "
@@ -556,6 +612,10 @@ int cmd_demo(int argc, char **argv)
         rc = run_version(work, OFM_V1_1, &o11, &err);
     if (!rc && run10)
         rc = run_version(work, OFM_V1_0, &o10, &err);
+    ofm_outputs *opig = NULL;
+    char pig_why[512] = "";
+    if (!rc)
+        run_pig(work, &opig, pig_why, sizeof pig_why);
     size_t ncyc10 = 0, ncyc11 = 0;
     if (!rc && run11)
         rc = demo_report(work, OFM_V1_1, &ncyc11, &err);
@@ -572,6 +632,7 @@ int cmd_demo(int argc, char **argv)
         }
         ofm_outputs_free(o10);
         ofm_outputs_free(o11);
+        ofm_outputs_free(opig);
         ofm_synth_free(sy);
         return cli_fail("demo", rc, "%s", err.msg);
     }
@@ -596,12 +657,14 @@ int cmd_demo(int argc, char **argv)
         print_recovery(o11, sy, "v1.1");
     if (o10 && !o11)
         print_recovery(o10, sy, "v1.0");
+    print_pig(opig, sy, pig_why);
     if (o10 && o11)
         print_v10_v11(o10, o11, o.noise_mm);
     printf("\nnext: ofm compare %s/dynamic-v1.1.c3d %s/dynamic-v1.0.c3d   "
            "(or ofm plot, docs/synthetic.md)\n",
            shown, shown);
     ofm_outputs_free(o10);
+    ofm_outputs_free(opig);
     ofm_outputs_free(o11);
     ofm_synth_free(sy);
     return 0;

@@ -101,6 +101,13 @@ static void cardan_zxy(double out[3], const m3 m)
     out[2] = dm_atan2(-m[2][0], m[2][2]) / DEG;
 }
 
+const char *ofm_synth_pig_name(int j)
+{
+    static const char *const names[OFM_SYNTH_NPIG] = {"PelvisAngles", "HipAngles",
+                                                      "KneeAngles"};
+    return j >= 0 && j < OFM_SYNTH_NPIG ? names[j] : "";
+}
+
 /* ---- private noise generator (splitmix64 + Box-Muller) ----------------- */
 
 typedef struct prng {
@@ -413,6 +420,9 @@ void ofm_synth_free(ofm_synth *s)
             free(s->truth[side][j]);
             free(s->truth_hff[side][j]);
         }
+    for (int side = 0; side < 2; side++)
+        for (int j = 0; j < OFM_SYNTH_NPIG; j++)
+            free(s->pig_truth[side][j]);
     free(s->events);
     free(s);
 }
@@ -489,6 +499,28 @@ static int fill_trial(ofm_trial *t, int still, const ofm_synth_opts *o,
                 double sl = side == OFM_RIGHT ? 1 : -1, a[3];
                 const pose *q = &p[side];
                 m3 m, hl;
+                /* Plug-in Gait (heading x forward, y up, z right; PiG's
+                 * Cardan YXZ is this zxy): pelvis in the lab, femur in
+                 * the pelvis, tibia in the femur, by PiG's sign table:
+                 * pelvis anterior tilt, up, internal rotation; hip and
+                 * knee flexion, adduction/varus, internal rotation */
+                double *pt = truth->pig_truth[side][OFM_SYNTH_PIG_PELVIS] + 3 * f;
+                cardan_zxy(a, q->r_pel);
+                pt[0] = -a[0];
+                pt[1] = -sl * a[1];
+                pt[2] = sl * a[2];
+                m3_tmul(m, q->r_pel, q->r_thigh);
+                cardan_zxy(a, m);
+                pt = truth->pig_truth[side][OFM_SYNTH_PIG_HIP] + 3 * f;
+                pt[0] = a[0];
+                pt[1] = sl * a[1];
+                pt[2] = sl * a[2];
+                m3_tmul(m, q->r_thigh, q->r_tib);
+                cardan_zxy(a, m);
+                pt = truth->pig_truth[side][OFM_SYNTH_PIG_KNEE] + 3 * f;
+                pt[0] = -a[0];
+                pt[1] = sl * a[1];
+                pt[2] = sl * a[2];
                 /* TIBA: zxy of lab-heading^T tibia; X = -first (forward
                  * inclination of the long axis positive) */
                 m3_identity(hl);
@@ -666,6 +698,12 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
         for (int j = 0; j < OFM_SYNTH_NJOINTS; j++)
             if (!(s->truth[side][j] = calloc(nf * 3, sizeof(double))) ||
                 !(s->truth_hff[side][j] = calloc(nf * 3, sizeof(double)))) {
+                rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+                goto fail;
+            }
+    for (int side = 0; side < 2; side++)
+        for (int j = 0; j < OFM_SYNTH_NPIG; j++)
+            if (!(s->pig_truth[side][j] = calloc(nf * 3, sizeof(double)))) {
                 rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
                 goto fail;
             }
