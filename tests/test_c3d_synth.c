@@ -910,9 +910,87 @@ static void test_corrupt(void)
     free(b);
 }
 
+/* The float 4th word is the 16-bit word it encodes (C3D spec: converted to
+ * a signed integer, high byte cameras, low byte residual): an integer value
+ * 32768..65535 is a negative word, so invalid (Vicon writes gaps as
+ * (0, 0, 0, 65535.0) in some files); a value beyond 16 bits (Biogesta's
+ * 1.7e38 on every valid sample) is no 16-bit word and stays valid, and so
+ * do non-integer values. Every processor; the words are written into the
+ * built file here, so the expected validity is the rule's, not the
+ * reader's output. A copy keeps each word (the file round trip). */
+static void test_float_words(void)
+{
+    static const struct { float word; int valid; } w[] = {
+        {0.0f, 1}, {1.0f, 1}, {513.0f, 1}, {32767.0f, 1}, {32768.0f, 0}, {40000.0f, 0},
+        {65280.0f, 0}, {65535.0f, 0}, {65536.0f, 1}, {1.7e38f, 1}, {0.83f, 1},
+        {32768.5f, 1}, {-1.0f, 0}, {-0.0f, 0}, {-65535.0f, 0}, {NAN, 0},
+    };
+    const int nw = (int)(sizeof w / sizeof w[0]);
+    const int procs[3] = {84, 85, 86};
+    for (int pi = 0; pi < 3; pi++) {
+        spec s = {procs[pi], 1, 2, nw, 1, 0, 0, 0.125f, 0, 0, 1};
+        size_t len;
+        uint8_t *b = build(&s, &len);
+        fb f = {b, len, len, procs[pi]};
+        int dstart = procs[pi] == 86 ? b[16] << 8 | b[17] : b[16] | b[17] << 8;
+        /* point 0 of frame k gets word k, coordinates (10, 20, 30); VAX
+         * floats have no NaN, -0 or 1.7e38: word 0 there instead */
+        int expect[64];
+        for (int k = 0; k < nw; k++) {
+            float word = w[k].word;
+            expect[k] = w[k].valid;
+            if (procs[pi] == 85 && (word != word || fabsf(word) > 1e38f || (signbit(word) && word == 0))) {
+                word = 0.0f;
+                expect[k] = 1;
+            }
+            size_t at = (size_t)(dstart - 1) * 512 + (size_t)k * 2 * 16;
+            fb_put_f32_at(&f, at, 10.0f);
+            fb_put_f32_at(&f, at + 4, 20.0f);
+            fb_put_f32_at(&f, at + 8, 30.0f);
+            fb_put_f32_at(&f, at + 12, word);
+        }
+        ofm_c3d *c = NULL;
+        ofm_error err;
+        char what[64];
+        snprintf(what, sizeof what, "float words, proc %d", procs[pi]);
+        int rc = ofm_c3d_read_mem(b, len, what, &c, &err);
+        CHECK_MSG(rc == 0, "%s: %s", what, rc ? err.msg : "");
+        if (!rc) {
+            for (int k = 0; k < nw; k++) {
+                const float *smp = ofm_c3d_sample(c, (size_t)k, 0);
+                int v = ofm_c3d_sample_valid(smp);
+                CHECK_MSG(v == expect[k], "%s: word %g read as %s", what, (double)w[k].word,
+                          v ? "valid" : "invalid");
+                if (v)
+                    CHECK_MSG(smp[0] == 10.0f && smp[2] == 30.0f, "%s: word %g coordinates",
+                              what, (double)w[k].word);
+                else
+                    CHECK_MSG(smp[0] == 0.0f && smp[3] < 0, "%s: word %g not a gap", what,
+                              (double)w[k].word);
+            }
+            /* a copy stores the same words, so reads the same validity */
+            void *out = NULL;
+            size_t olen = 0;
+            rc = ofm_c3d_write_mem(c, &out, &olen, &err);
+            CHECK_MSG(rc == 0, "%s: write: %s", what, rc ? err.msg : "");
+            ofm_c3d *d = NULL;
+            if (!rc && ofm_c3d_read_mem(out, olen, what, &d, &err) == 0) {
+                for (int k = 0; k < nw; k++)
+                    CHECK_MSG(ofm_c3d_sample_valid(ofm_c3d_sample(d, (size_t)k, 0)) == expect[k],
+                              "%s: word %g after a copy", what, (double)w[k].word);
+                ofm_c3d_free(d);
+            }
+            free(out);
+            ofm_c3d_free(c);
+        }
+        free(b);
+    }
+}
+
 int main(void)
 {
     test_formats();
+    test_float_words();
     test_unsigned_and_labels2();
     test_long_trial();
     test_dec_known_bits();

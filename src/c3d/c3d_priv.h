@@ -48,15 +48,22 @@ void c3d_warn(c3d_priv *pv, const char *fmt, ...) OFM_PRINTF_LIKE(2, 3);
 c3d_priv *c3d_priv_get(ofm_c3d *c);
 
 /* Decode the 4th point word (float form) to a residual; -1 when invalid.
- * The word's integer value holds camera bits (high byte) and the residual
- * in units of |POINT:SCALE| (low byte); a negative word (sign bit set, the
- * test ezc3d applies to the high 16 bits) marks an invalid sample. Inline:
- * the reader calls it once per sample. */
+ * The C3D format stores the integer 4th word as a float: converted back to
+ * a signed 16-bit integer, its high byte holds camera bits and its low byte
+ * the residual in units of |POINT:SCALE|, and a negative word marks an
+ * invalid sample. So a negative float (sign bit set, the test ezc3d
+ * applies to the high 16 bits) is invalid, and so is an integer value
+ * 32768..65535: the 16-bit pattern of a negative word written as unsigned
+ * (Vicon writes gaps as 65535.0 in some files). A value beyond 16 bits
+ * (Biogesta writes 1.7e38 for every valid sample) is no 16-bit word and
+ * stays valid, as before. Inline: the reader calls it once per sample. */
 static inline float c3d_residual_from_word(float word, float abs_scale)
 {
     uint32_t u;
     memcpy(&u, &word, sizeof u);
     if ((u >> 31) || word != word)
+        return -1.0f;
+    if (word >= 32768.0f && word <= 65535.0f && word == (float)(long)word)
         return -1.0f;
     long iv = word >= 2147483647.0f ? 0x7fffffffL : (long)word;
     return (float)(iv & 0xff) * abs_scale;
