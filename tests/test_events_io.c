@@ -147,6 +147,23 @@ int main(void)
               strcmp(ev.ev[2].label, "Marker") == 0 && fabs(ev.ev[2].time - 75.5) < 1e-4);
         ofm_events_free(&ev);
 
+        /* TIMES flat (6 values, not 2 x 3), as Nexus 1.4 and Workstation
+         * write it: the same three events, read as (minutes, seconds) */
+        {
+            float flat[6];
+            for (int i = 0; i < 6; i++) {
+                double x = 0;
+                ofm_c3d_param_number(r, "EVENT", "TIMES", (size_t)i, &x);
+                flat[i] = (float)x;
+            }
+            int d6[1] = {6};
+            CHECK(ofm_c3d_set_param(r, "EVENT", "TIMES", "", OFM_C3D_FLOAT, 1, d6, flat, &err) == 0);
+            CHECK(ofm_events_read(r, &ev, &err) == 0 && ev.n == 3);
+            CHECK(ev.n == 3 && ev.ev[1].frame == 322 && ev.ev[0].frame == 311 &&
+                  fabs(ev.ev[2].time - 75.5) < 1e-4);
+            ofm_events_free(&ev);
+        }
+
         /* writing zero events leaves a readable empty EVENT group */
         ofm_events_init(&ev);
         CHECK(ofm_events_write(r, &ev, &err) == 0);

@@ -256,8 +256,13 @@ static int read_group(const ofm_c3d *c, const char *name, ofm_events *out,
     int has_used = ofm_c3d_param_number(c, "EVENT", "USED", 0, &used_d) == 0;
     if (!times) /* no times, no events (a file cut short loses TIMES) */
         return 0;
-    if (times->type == OFM_C3D_CHAR || times->ndim < 1 || times->dims[0] != 2 ||
-        (times->ndim == 1 && times->count != 2))
+    /* 2 x N; or flat, 2N values as (minutes, seconds) pairs for N
+     * CONTEXTS and LABELS (Vicon Nexus 1.4 and Workstation write that) */
+    int flat = times->type != OFM_C3D_CHAR && times->ndim == 1 && times->count >= 2 &&
+               times->count % 2 == 0 && nstrings(c, "CONTEXTS") == times->count / 2 &&
+               nstrings(c, "LABELS") == times->count / 2;
+    if (!flat && (times->type == OFM_C3D_CHAR || times->ndim < 1 || times->dims[0] != 2 ||
+                  (times->ndim == 1 && times->count != 2)))
         return ofm_error_set(err, OFM_EFORMAT,
                              "%s: EVENT:TIMES is not 2 x N (minutes, seconds)", name);
     size_t n = times->count / 2;
