@@ -9,6 +9,7 @@
  * at (first_frame - 1 + i) / rate.
  */
 #include "ofm/gait.h"
+#include "ofm/forceplate.h"
 #include "util/detmath.h"
 #include "util/select.h"
 
@@ -354,249 +355,60 @@ static double refine_foot_strike(const ofm_c3d *c, const pelvis *pv, long heel,
 /* ---- force plates ------------------------------------------------------ */
 
 typedef struct contact {
-    double t_on, t_off;     /* seconds from the capture start; <0 = cut off */
-    int side;               /* SIDE_L / SIDE_R / -1 */
+    double t_on, t_off;     /* seconds from the capture start; <0 = none */
+    int side;               /* SIDE_L / SIDE_R */
 } contact;
 
-/* Plate p's vertical force at every analog sample into fz (count
- * nframes * analog_per_frame). 0, or -1 when its channels are unusable. */
-static int plate_fz(const ofm_c3d *c, size_t p, double *fz)
-{
-    double type = 0.0;
-    if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "TYPE", p, &type))
-        return -1;
-    const ofm_c3d_param *ch = ofm_c3d_find_param(c, "FORCE_PLATFORM", "CHANNEL");
-    if (!ch || ch->ndim < 1 || ch->dims[0] <= 0)
-        return -1;
-    size_t per = (size_t)ch->dims[0];
-    int t = (int)type;
-    size_t need = t == 3 ? 8 : 6;
-    if (per < need || (t < 1 || t > 4))
-        return -1;
-    long chan[8];
-    for (size_t k = 0; k < need; k++) {
-        double v;
-        if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "CHANNEL", p * per + k, &v) ||
-            !(v >= 1.0) || v > (double)c->nanalog)
-            return -1;
-        chan[k] = (long)v - 1;
-    }
-    double cal[6] = {0, 0, 0, 0, 0, 0};
-    if (t == 4) {
-        const ofm_c3d_param *m = ofm_c3d_find_param(c, "FORCE_PLATFORM", "CAL_MATRIX");
-        if (!m || m->count < 36 * (p + 1))
-            return -1;
-        for (size_t j = 0; j < 6; j++) /* row 3 (Fz): element (2, j) */
-            if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "CAL_MATRIX",
-                                     36 * p + 2 + 6 * j, &cal[j]))
-                return -1;
-    }
-    size_t ns = c->nframes * c->analog_per_frame;
-    for (size_t i = 0; i < ns; i++) {
-        const double *a = c->analog + i * c->nanalog;
-        double v;
-        if (t == 3)
-            v = a[chan[4]] + a[chan[5]] + a[chan[6]] + a[chan[7]];
-        else if (t == 4) {
-            v = 0.0;
-            for (size_t j = 0; j < 6; j++)
-                v += cal[j] * a[chan[j]];
-        } else
-            v = a[chan[2]];
-        fz[i] = isfinite(v) ? v : 0.0;
-    }
-    return 0;
-}
-
-/* Plate p's corners (4 x 3) into xy[4][2]; 0 or -1. */
-static int plate_corners(const ofm_c3d *c, size_t p, double xy[4][2])
-{
-    for (size_t k = 0; k < 4; k++)
-        for (size_t j = 0; j < 2; j++)
-            if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "CORNERS", 12 * p + 3 * k + j,
-                                     &xy[k][j]))
-                return -1;
-    return 0;
-}
-
-/* Inside the quadrilateral grown by margin (mm)? */
-static int in_plate(const double q[4][2], double x, double y, double margin)
-{
-    double cx = 0, cy = 0;
-    for (int k = 0; k < 4; k++) {
-        cx += q[k][0] / 4;
-        cy += q[k][1] / 4;
-    }
-    int pos = 0, neg = 0;
-    for (int k = 0; k < 4; k++) {
-        const double *a = q[k], *b = q[(k + 1) % 4];
-        double ex = b[0] - a[0], ey = b[1] - a[1], l = dm_hypot(ex, ey);
-        if (l < 1e-9)
-            return 0;
-        /* signed distance to the edge, inside positive for both orders */
-        double dc = (ex * (cy - a[1]) - ey * (cx - a[0])) / l;
-        double dp = (ex * (y - a[1]) - ey * (x - a[0])) / l;
-        if (dc < 0)
-            dp = -dp;
-        if (dp >= -margin)
-            pos++;
-        else
-            neg++;
-    }
-    return neg == 0 && pos == 4;
-}
-
-/* Horizontal speed (mm/s) of marker m at frame f, or INFINITY when a
- * neighbour is missing. */
-static double hspeed(const ofm_c3d *c, size_t f, long m)
-{
-    size_t a = f > 0 ? f - 1 : f, b = f + 1 < c->nframes ? f + 1 : f;
-    if (a == b || !valid(c, a, m) || !valid(c, b, m))
-        return INFINITY;
-    const float *x = ofm_c3d_sample(c, a, (size_t)m), *y = ofm_c3d_sample(c, b, (size_t)m);
-    return dm_hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
-}
-
-/* Which foot stands on plate q during frames [f0, f1]: SIDE_L, SIDE_R, or
- * -1 when none or both (not a clean single-foot contact). A foot stands
- * there in a frame when its heel or toe is over the plate, low (within
- * 40 mm of its lowest height in the trial) and nearly still (< 0.5 m/s):
- * a foot swinging low over the plate does not count. */
-static int plate_foot(const ofm_c3d *c, const double q[4][2], size_t f0, size_t f1,
-                      const long heel[2], const long toe[2], const double zlow[2][2])
-{
-    int on[2] = {0, 0};
-    for (int s = 0; s < 2; s++) {
-        long m[2] = {heel[s], toe[s]};
-        size_t nin = 0, nval = 0;
-        for (size_t f = f0; f <= f1 && f < c->nframes; f++)
-            for (int k = 0; k < 2; k++) {
-                if (!valid(c, f, m[k]))
-                    continue;
-                const float *x = ofm_c3d_sample(c, f, (size_t)m[k]);
-                nval++;
-                if (x[2] < zlow[s][k] + 40.0 && hspeed(c, f, m[k]) < 500.0 &&
-                    in_plate(q, x[0], x[1], 30.0))
-                    nin++;
-            }
-        if (nin > 0)
-            on[s] = 1;
-        if (nval == 0)
-            on[s] = -1;   /* unknown: cannot tell that foot is off the plate */
-    }
-    if (on[0] == 1 && on[1] == 0)
-        return SIDE_L;
-    if (on[1] == 1 && on[0] == 0)
-        return SIDE_R;
-    return -1;
-}
-
-/* Contacts on every plate into *out (malloc'd, caller frees); count in *n. */
+/* The clean stances of the plates (src/forceplate/: the foot alone and
+ * wholly on one plate or adjacent plates through the contact) into *out
+ * (malloc'd, caller frees); count in *n, plates in *nplates. Foot strike
+ * and foot off at point frames, as Nexus stores events: the first frame
+ * of the box-averaged load in contact and the first frame off. */
 static int force_contacts(const ofm_c3d *c, const long heel[2], const long toe[2],
-                          contact **out, size_t *n, size_t *nplates, ofm_error *err)
+                          const long other[2][4], contact **out, size_t *n, size_t *nplates,
+                          ofm_error *err)
 {
     *out = NULL;
     *n = 0;
     *nplates = 0;
-    double used = 0.0;
-    if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "USED", 0, &used) || !(used >= 1.0) ||
-        c->nanalog == 0 || c->analog_per_frame == 0 || !c->analog || c->point_rate <= 0.0)
-        return 0;
-    if (used > 64)
-        used = 64;
-    *nplates = (size_t)used;
-    double arate = c->point_rate * (double)c->analog_per_frame;
-    size_t ns = c->nframes * c->analog_per_frame;
-    double *fz = malloc((ns ? ns : 1) * sizeof *fz);
-    double *tmp = malloc((ns ? ns : 1) * sizeof *tmp);
-    size_t cap = 0;
-    int rc = 0;
-    if (!fz || !tmp) {
-        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory for the force plates");
+    ofm_plates ps;
+    ofm_fp_contact *ct = NULL;
+    ofm_fp_stance *st = NULL;
+    size_t nct = 0, nst = 0;
+    int rc = ofm_plates_read(c, &ps, err);
+    if (rc)
+        return rc;
+    *nplates = ps.n;
+    ofm_fp_foot feet[2];
+    for (int s = 0; s < 2; s++) {
+        memset(&feet[s], 0, sizeof feet[s]);
+        feet[s].heel = heel[s];
+        feet[s].toe = toe[s];
+        for (int k = 0; k < 4; k++)
+            if (other[s][k] >= 0)
+                feet[s].other[feet[s].nother++] = other[s][k];
+    }
+    if ((rc = ofm_fp_contacts(c, &ps, NULL, &ct, &nct, err)) ||
+        (rc = ofm_fp_stances(c, &ps, ct, nct, feet, &st, &nst, err)))
+        goto done;
+    *out = malloc((nst ? nst : 1) * sizeof **out);
+    if (!*out) {
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory for contacts");
         goto done;
     }
-    /* the lowest height of each foot marker over the trial (floor level) */
-    double zlow[2][2];
-    for (int s = 0; s < 2; s++) {
-        long m[2] = {heel[s], toe[s]};
-        for (int k = 0; k < 2; k++) {
-            zlow[s][k] = INFINITY;
-            for (size_t f = 0; f < c->nframes; f++)
-                if (valid(c, f, m[k]) && ofm_c3d_sample(c, f, (size_t)m[k])[2] < zlow[s][k])
-                    zlow[s][k] = ofm_c3d_sample(c, f, (size_t)m[k])[2];
-        }
-    }
-    for (size_t p = 0; p < *nplates; p++) {
-        double q[4][2];
-        if (plate_fz(c, p, fz) || plate_corners(c, p, q))
+    for (size_t i = 0; i < nst; i++) {
+        if (!st[i].clean)
             continue;
-        /* baseline: the median of the quietest half (unloaded plate) */
-        size_t nv = 0;
-        for (size_t i = 0; i < ns; i++)
-            if (!isnan(fz[i]))
-                tmp[nv++] = fabs(fz[i]);
-        if (nv == 0)
-            continue; /* no usable force sample */
-        double base_abs = ofm_select_kth_d(tmp, nv, nv / 4);
-        double base = 0.0;
-        size_t nb = 0;
-        for (size_t i = 0; i < ns; i++)
-            if (fabs(fz[i]) <= base_abs) {
-                base += fz[i];
-                nb++;
-            }
-        base = nb ? base / (double)nb : 0.0;
-        size_t i = 0;
-        while (i < ns) {
-            if (fabs(fz[i] - base) <= FORCE_THRESHOLD_N) {
-                i++;
-                continue;
-            }
-            size_t j = i, peak_i = i;
-            double peak = 0.0;
-            while (j < ns && fabs(fz[j] - base) > FORCE_THRESHOLD_N) {
-                if (fabs(fz[j] - base) > peak) {
-                    peak = fabs(fz[j] - base);
-                    peak_i = j;
-                }
-                j++;
-            }
-            (void)peak_i;
-            double dur = (double)(j - i) / arate;
-            if (dur >= MIN_CONTACT_S && peak >= MIN_PEAK_N) {
-                contact ct;
-                double t0 = (double)(c->first_frame - 1) / c->point_rate;
-                /* crossing to a fraction of a sample */
-                double a0 = i > 0 ? fabs(fz[i - 1] - base) : 0.0, a1 = fabs(fz[i] - base);
-                double on = (double)i - (a1 > a0 ? (a1 - FORCE_THRESHOLD_N) / (a1 - a0) : 0.0);
-                double b0 = fabs(fz[j - 1] - base), b1 = j < ns ? fabs(fz[j] - base) : 0.0;
-                double off = (double)(j - 1) + (b0 > b1 ? (b0 - FORCE_THRESHOLD_N) / (b0 - b1) : 0.0);
-                /* at a point frame, as Nexus stores events: the first
-                 * frame in contact, and the first frame off the plate */
-                ct.t_on = i > 0 ? t0 + ceil(on / (double)c->analog_per_frame - 1e-9) / c->point_rate : -1.0;
-                ct.t_off = j < ns ? t0 + ceil(off / (double)c->analog_per_frame - 1e-9) / c->point_rate : -1.0;
-                size_t f0 = i / c->analog_per_frame, f1 = (j - 1) / c->analog_per_frame;
-                ct.side = plate_foot(c, q, f0, f1, heel, toe, zlow);
-                if (ct.side >= 0) {
-                    if (*n == cap) {
-                        size_t nc = cap ? 2 * cap : 8;
-                        contact *g = realloc(*out, nc * sizeof *g);
-                        if (!g) {
-                            rc = ofm_error_set(err, OFM_ENOMEM, "out of memory for contacts");
-                            goto done;
-                        }
-                        *out = g;
-                        cap = nc;
-                    }
-                    (*out)[(*n)++] = ct;
-                }
-            }
-            i = j;
-        }
+        contact k;
+        k.side = st[i].side;
+        k.t_on = st[i].starts_loaded ? -1.0 : ps.t0 + (double)st[i].f_on / ps.point_rate;
+        k.t_off = st[i].ends_loaded ? -1.0 : ps.t0 + (double)st[i].f_off / ps.point_rate;
+        (*out)[(*n)++] = k;
     }
 done:
-    free(fz);
-    free(tmp);
+    free(ct);
+    free(st);
+    ofm_plates_free(&ps);
     return rc;
 }
 
@@ -797,7 +609,14 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     }
 
     if (method != OFM_DETECT_KINEMATIC) {
-        if (force_contacts(c, heel, toe, &ct, &nct, &info->nplates, err))
+        long other[2][4];
+        for (int s = 0; s < 2; s++) {
+            static const char *const ank[] = {"ANK", NULL};
+            const char *u;
+            other[s][0] = find_side(c, s, ank, &u);
+            other[s][1] = other[s][2] = other[s][3] = -1;
+        }
+        if (force_contacts(c, heel, toe, other, &ct, &nct, &info->nplates, err))
             goto done;
         if (info->nplates == 0 && method == OFM_DETECT_FORCE) {
             ofm_error_set(err, OFM_EMODEL, "no force plates (FORCE_PLATFORM:USED) for force events");

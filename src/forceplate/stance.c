@@ -1,0 +1,414 @@
+/*
+ * stance.c — which foot stands on which plates (ofm_fp_stances) and a
+ * user's plate assignment ("L=1,R=2+4"); include/ofm/forceplate.h.
+ *
+ * Owns: the working arrays of one ofm_fp_stances call (freed before it
+ * returns); the stance array it returns belongs to the caller.
+ */
+#include "ofm/forceplate.h"
+#include "util/detmath.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define STAND_MARGIN_MM 30.0   /* a marker standing over a plate */
+#define STAND_HEIGHT_MM 40.0   /* above the marker's lowest height */
+#define STAND_SPEED_MMS 500.0  /* horizontal speed of a standing marker */
+#define SOLE_TIP_MM 30.0       /* the sole beyond the toe marker */
+#define SOLE_TOL_MM 10.0       /* outline tolerance for the sole */
+#define COP_FOOT_MM 60.0       /* COP from the heel-tip line of the foot */
+#define JOIN_GAP_S 0.02        /* contacts of adjacent plates that touch */
+
+static int valid_at(const ofm_c3d *c, size_t f, long m)
+{
+    return m >= 0 && (size_t)m < c->npoints && f < c->nframes &&
+           ofm_c3d_sample_valid(ofm_c3d_sample(c, f, (size_t)m));
+}
+
+/* Signed distance (mm) of (x, y) inside plate pl's outline: > 0 inside,
+ * the distance to the nearest edge; < 0 outside. */
+static double inside_by(const ofm_plate *pl, double x, double y)
+{
+    const double(*q)[3] = pl->corners;
+    double cx = pl->centre[0], cy = pl->centre[1], d = INFINITY;
+    for (int k = 0; k < 4; k++) {
+        const double *a = q[k], *b = q[(k + 1) % 4];
+        double ex = b[0] - a[0], ey = b[1] - a[1], l = dm_hypot(ex, ey);
+        if (l < 1e-9)
+            return -INFINITY;
+        double dc = (ex * (cy - a[1]) - ey * (cx - a[0])) / l;
+        double dp = (ex * (y - a[1]) - ey * (x - a[0])) / l;
+        if (dc < 0)
+            dp = -dp;
+        if (dp < d)
+            d = dp;
+    }
+    return d;
+}
+
+/* Inside the union of the plates of mask, by at least -tol. */
+static int inside_plates(const ofm_plates *ps, unsigned mask, double x, double y, double tol)
+{
+    for (size_t p = 0; p < ps->n && p < 32; p++)
+        if ((mask >> p & 1u) && ps->plate[p].usable && inside_by(&ps->plate[p], x, y) >= -tol)
+            return 1;
+    return 0;
+}
+
+static double hspeed(const ofm_c3d *c, size_t f, long m)
+{
+    size_t a = f > 0 ? f - 1 : f, b = f + 1 < c->nframes ? f + 1 : f;
+    if (a == b || !valid_at(c, a, m) || !valid_at(c, b, m))
+        return INFINITY;
+    const float *x = ofm_c3d_sample(c, a, (size_t)m), *y = ofm_c3d_sample(c, b, (size_t)m);
+    return dm_hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
+}
+
+/* The foot's markers as one list. */
+static size_t foot_list(const ofm_fp_foot *ft, long *m)
+{
+    size_t n = 0;
+    if (ft->heel >= 0)
+        m[n++] = ft->heel;
+    if (ft->toe >= 0)
+        m[n++] = ft->toe;
+    for (size_t i = 0; i < ft->nother && i < OFM_FP_FOOT_MARKERS; i++)
+        if (ft->other[i] >= 0)
+            m[n++] = ft->other[i];
+    return n;
+}
+
+typedef struct footinfo {
+    long m[OFM_FP_FOOT_MARKERS + 2];
+    size_t n;
+    double zlow[OFM_FP_FOOT_MARKERS + 2];
+} footinfo;
+
+static void foot_prepare(const ofm_c3d *c, const ofm_fp_foot *ft, footinfo *fi)
+{
+    fi->n = foot_list(ft, fi->m);
+    for (size_t i = 0; i < fi->n; i++) {
+        fi->zlow[i] = INFINITY;
+        for (size_t f = 0; f < c->nframes; f++)
+            if (valid_at(c, f, fi->m[i])) {
+                double z = ofm_c3d_sample(c, f, (size_t)fi->m[i])[2];
+                if (z < fi->zlow[i])
+                    fi->zlow[i] = z;
+            }
+    }
+}
+
+/* Frames of [f0, f1) in which a marker of the foot stands over the plates
+ * of mask (low, nearly still, over the outline); *seen counts frames with
+ * any of the foot's markers. */
+static size_t frames_standing(const ofm_c3d *c, const ofm_plates *ps, unsigned mask,
+                              const footinfo *fi, size_t f0, size_t f1, size_t *seen)
+{
+    size_t nstand = 0;
+    *seen = 0;
+    for (size_t f = f0; f < f1 && f < c->nframes; f++) {
+        int any = 0, st = 0;
+        for (size_t i = 0; i < fi->n; i++) {
+            if (!valid_at(c, f, fi->m[i]))
+                continue;
+            any = 1;
+            const float *x = ofm_c3d_sample(c, f, (size_t)fi->m[i]);
+            if (x[2] < fi->zlow[i] + STAND_HEIGHT_MM && hspeed(c, f, fi->m[i]) < STAND_SPEED_MMS &&
+                inside_plates(ps, mask, x[0], x[1], STAND_MARGIN_MM))
+                st = 1;
+        }
+        *seen += any;
+        nstand += st;
+    }
+    return nstand;
+}
+
+/* The sole's points of frame f: heel, toe, a point SOLE_TIP_MM beyond the
+ * toe along heel -> toe, and the other markers; *n of them. */
+static size_t sole_points(const ofm_c3d *c, const ofm_fp_foot *ft, size_t f, double pts[][2])
+{
+    size_t n = 0;
+    int h = valid_at(c, f, ft->heel), t = valid_at(c, f, ft->toe);
+    const float *hp = h ? ofm_c3d_sample(c, f, (size_t)ft->heel) : NULL;
+    const float *tp = t ? ofm_c3d_sample(c, f, (size_t)ft->toe) : NULL;
+    if (hp) {
+        pts[n][0] = hp[0];
+        pts[n++][1] = hp[1];
+    }
+    if (tp) {
+        pts[n][0] = tp[0];
+        pts[n++][1] = tp[1];
+    }
+    if (hp && tp) {
+        double dx = tp[0] - hp[0], dy = tp[1] - hp[1], l = dm_hypot(dx, dy);
+        if (l > 1.0) {
+            pts[n][0] = tp[0] + SOLE_TIP_MM * dx / l;
+            pts[n++][1] = tp[1] + SOLE_TIP_MM * dy / l;
+        }
+    }
+    for (size_t i = 0; i < ft->nother && i < OFM_FP_FOOT_MARKERS; i++)
+        if (valid_at(c, f, ft->other[i])) {
+            const float *x = ofm_c3d_sample(c, f, (size_t)ft->other[i]);
+            pts[n][0] = x[0];
+            pts[n++][1] = x[1];
+        }
+    return n;
+}
+
+/* Distance (mm) of (x, y) from the foot's heel -> tip segment in frame f;
+ * INFINITY when the heel or the toe is missing. */
+static double cop_from_foot(const ofm_c3d *c, const ofm_fp_foot *ft, size_t f, double x, double y)
+{
+    if (!valid_at(c, f, ft->heel) || !valid_at(c, f, ft->toe))
+        return INFINITY;
+    const float *h = ofm_c3d_sample(c, f, (size_t)ft->heel), *t = ofm_c3d_sample(c, f, (size_t)ft->toe);
+    double dx = t[0] - h[0], dy = t[1] - h[1], l = dm_hypot(dx, dy);
+    if (l < 1.0)
+        return dm_hypot(x - h[0], y - h[1]);
+    double ux = dx / l, uy = dy / l, len = l + SOLE_TIP_MM;
+    double s = (x - h[0]) * ux + (y - h[1]) * uy;
+    if (s < 0)
+        s = 0;
+    if (s > len)
+        s = len;
+    return dm_hypot(x - (h[0] + s * ux), y - (h[1] + s * uy));
+}
+
+/* The side a contact belongs to: the foot standing over the plate with
+ * the COP under it; -1 when neither or both. */
+static int contact_side(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact *ct,
+                        const ofm_fp_foot feet[2], const footinfo fi[2], int *both)
+{
+    unsigned mask = 1u << ct->plate;
+    size_t f0 = ct->f_on, f1 = ct->f_off < ps->nframes ? ct->f_off : ps->nframes;
+    size_t stand[2], seen[2], under[2] = {0, 0}, ncop = 0;
+    for (int s = 0; s < 2; s++)
+        stand[s] = frames_standing(c, ps, mask, &fi[s], f0, f1, &seen[s]);
+    for (size_t f = f0; f < f1; f++) {
+        ofm_wrench w;
+        if (ofm_plate_wrench_frame(c, ps, &ps->plate[ct->plate], f, &w) || isnan(w.cop[0]) ||
+            w.load < 0.25 * ct->peak_n)
+            continue;
+        ncop++;
+        for (int s = 0; s < 2; s++)
+            under[s] += cop_from_foot(c, &feet[s], f, w.cop[0], w.cop[1]) < COP_FOOT_MM;
+    }
+    *both = stand[0] > 0 && stand[1] > 0;
+    for (int s = 0; s < 2; s++) {
+        int o = 1 - s;
+        /* the foot stands there, the other does not (or is not seen, but
+         * then the COP must be under this foot all the time) */
+        if (stand[s] == 0 || stand[o] > 0)
+            continue;
+        if (ncop && under[s] * 2 < ncop)
+            continue;
+        if (seen[o] == 0 && (ncop == 0 || under[s] < ncop))
+            continue;
+        return s;
+    }
+    return -1;
+}
+
+static int push_stance(ofm_fp_stance **v, size_t *n, size_t *cap, const ofm_fp_stance *st,
+                       ofm_error *err)
+{
+    if (*n == *cap) {
+        size_t nc = *cap ? 2 * *cap : 8;
+        ofm_fp_stance *g = realloc(*v, nc * sizeof *g);
+        if (!g)
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory for plate stances");
+        *v = g;
+        *cap = nc;
+    }
+    (*v)[(*n)++] = *st;
+    return 0;
+}
+
+static int by_time(const void *a, const void *b)
+{
+    const ofm_fp_stance *x = a, *y = b;
+    return x->s_on < y->s_on ? -1 : x->s_on > y->s_on ? 1 : x->side - y->side;
+}
+
+int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact *ct,
+                   size_t nct, const ofm_fp_foot feet[2], ofm_fp_stance **out, size_t *n,
+                   ofm_error *err)
+{
+    *out = NULL;
+    *n = 0;
+    if (nct == 0)
+        return 0;
+    footinfo fi[2];
+    for (int s = 0; s < 2; s++)
+        foot_prepare(c, &feet[s], &fi[s]);
+    int *side = malloc(nct * sizeof *side), *done = calloc(nct, sizeof *done);
+    size_t cap = 0;
+    int rc = 0;
+    if (!side || !done) {
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory for plate stances");
+        goto end;
+    }
+    for (size_t i = 0; i < nct; i++) {
+        int both = 0;
+        side[i] = ct[i].plate < 32 ? contact_side(c, ps, &ct[i], feet, fi, &both) : -1;
+    }
+    size_t join = (size_t)lround(JOIN_GAP_S * ps->analog_rate);
+    for (size_t i = 0; i < nct; i++) {
+        if (done[i] || side[i] < 0)
+            continue;
+        /* this contact and those of the same foot on other plates that
+         * overlap it in time (transitively): one stance */
+        ofm_fp_stance st;
+        memset(&st, 0, sizeof st);
+        st.side = side[i];
+        st.plates = 1u << ct[i].plate;
+        st.s_on = ct[i].s_on;
+        st.s_off = ct[i].s_off;
+        done[i] = 1;
+        size_t first = i, last = i;
+        for (int grew = 1; grew;) {
+            grew = 0;
+            for (size_t j = 0; j < nct; j++) {
+                if (done[j] || side[j] != st.side || (st.plates >> ct[j].plate & 1u))
+                    continue;
+                if (ct[j].s_on <= st.s_off + join && ct[j].s_off + join >= st.s_on) {
+                    st.plates |= 1u << ct[j].plate;
+                    if (ct[j].s_on < st.s_on) {
+                        st.s_on = ct[j].s_on;
+                        first = j;
+                    }
+                    if (ct[j].s_off > st.s_off) {
+                        st.s_off = ct[j].s_off;
+                        last = j;
+                    }
+                    done[j] = 1;
+                    grew = 1;
+                }
+            }
+        }
+        st.t_on = ct[first].t_on;
+        st.f_on = ct[first].f_on;
+        st.starts_loaded = ct[first].starts_loaded;
+        st.t_off = ct[last].t_off;
+        st.f_off = ct[last].f_off;
+        st.ends_loaded = ct[last].ends_loaded;
+        /* clean: the other foot never stands on these plates, and the
+         * sole lies inside their outlines through the stance */
+        size_t f0 = st.f_on, f1 = st.f_off < ps->nframes ? st.f_off : ps->nframes, seen;
+        st.clean = 1;
+        if (frames_standing(c, ps, st.plates, &fi[1 - st.side], f0, f1, &seen) > 0) {
+            st.clean = 0;
+            snprintf(st.why, sizeof st.why, "the other foot is on the plate");
+        }
+        for (size_t f = f0; f < f1 && st.clean; f++) {
+            double pts[OFM_FP_FOOT_MARKERS + 3][2];
+            size_t np = sole_points(c, &feet[st.side], f, pts);
+            for (size_t k = 0; k < np && st.clean; k++)
+                if (!inside_plates(ps, st.plates, pts[k][0], pts[k][1], SOLE_TOL_MM)) {
+                    st.clean = 0;
+                    snprintf(st.why, sizeof st.why, "the foot is not wholly on the plate");
+                }
+        }
+        if (push_stance(out, n, &cap, &st, err)) {
+            rc = -1;
+            goto end;
+        }
+    }
+    if (*n > 1)
+        qsort(*out, *n, sizeof **out, by_time);
+end:
+    free(side);
+    free(done);
+    if (rc) {
+        free(*out);
+        *out = NULL;
+        *n = 0;
+    }
+    return rc;
+}
+
+/* ---- "L=1,R=2+4" ------------------------------------------------------------------ */
+
+int ofm_fp_assignment_parse(const char *text, size_t nplates, unsigned mask[2], ofm_error *err)
+{
+    mask[0] = mask[1] = 0;
+    size_t lim = nplates ? nplates : OFM_FP_MAX_PLATES;
+    if (lim > OFM_FP_MAX_PLATES)
+        lim = OFM_FP_MAX_PLATES;
+    const char *p = text ? text : "";
+    int seen[2] = {0, 0};
+    for (;;) {
+        while (isspace((unsigned char)*p))
+            p++;
+        if (!*p)
+            break;
+        char sd = (char)toupper((unsigned char)*p);
+        int s = sd == 'L' ? 0 : sd == 'R' ? 1 : -1;
+        if (s < 0 || seen[s])
+            goto bad;
+        seen[s] = 1;
+        p++;
+        while (isspace((unsigned char)*p))
+            p++;
+        if (*p != '=')
+            goto bad;
+        p++;
+        while (isspace((unsigned char)*p))
+            p++;
+        if (*p == '-') {
+            p++;
+        } else if (isdigit((unsigned char)*p)) {
+            for (;;) {
+                unsigned long v = 0;
+                if (!isdigit((unsigned char)*p))
+                    goto bad;
+                while (isdigit((unsigned char)*p)) {
+                    v = v * 10 + (unsigned long)(*p - '0');
+                    if (v > 1000)
+                        goto bad;
+                    p++;
+                }
+                if (v < 1 || v > lim) {
+                    mask[0] = mask[1] = 0;
+                    return ofm_error_set(err, OFM_EUSAGE,
+                                         "force plate assignment \"%s\": plate %lu is not one of "
+                                         "1..%zu", text, v, lim);
+                }
+                unsigned bit = 1u << (v - 1);
+                if ((mask[0] | mask[1]) & bit) {
+                    mask[0] = mask[1] = 0;
+                    return ofm_error_set(err, OFM_EUSAGE,
+                                         "force plate assignment \"%s\": plate %lu is given twice",
+                                         text, v);
+                }
+                mask[s] |= bit;
+                while (isspace((unsigned char)*p))
+                    p++;
+                if (*p != '+')
+                    break;
+                p++;
+                while (isspace((unsigned char)*p))
+                    p++;
+            }
+        }
+        while (isspace((unsigned char)*p))
+            p++;
+        if (*p == ',' || *p == ';') {
+            p++;
+            continue;
+        }
+        if (*p)
+            goto bad;
+    }
+    if (!seen[0] && !seen[1])
+        goto bad;
+    return 0;
+bad:
+    mask[0] = mask[1] = 0;
+    return ofm_error_set(err, OFM_EUSAGE,
+                         "force plate assignment \"%s\": expected e.g. L=1,R=2+4 (plates "
+                         "1-based, '+' between plates, '-' for none)", text ? text : "");
+}
