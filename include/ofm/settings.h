@@ -27,6 +27,15 @@ typedef enum { OFM_V1_0 = 10, OFM_V1_1 = 11 } ofm_version;
 
 /* ---- settings: subject values and options ------------------------------ */
 
+/* A lab's name for a marker: the trial's label `label` is read as the
+ * marker `name` the models and the event detector know (settings.yml
+ * `markers:` section, docs/settings.md). */
+#define OFM_MARKER_MAP_MAX 32
+typedef struct ofm_marker_alias {
+    char name[32];           /* as openofm names it: "LTOE" */
+    char label[64];          /* as the trial labels it: "L.TO" */
+} ofm_marker_alias;
+
 /* Every field may be unset: NaN for numbers, -1 for flags. Sources are merged
  * with ofm_settings_merge() in the order C3D PROCESSING < settings file <
  * command line. */
@@ -59,6 +68,10 @@ typedef struct ofm_settings {
      * a rigid fit of the cluster's shape to its >= 3 visible markers, see
      * src/model/gapfill.h and docs/robustness.md. */
     int gap_fill;
+    /* markers: the trial's labels renamed when a trial is read
+     * (ofm_markers_apply); nmarkers entries of markers[] in use */
+    size_t nmarkers;
+    ofm_marker_alias markers[OFM_MARKER_MAP_MAX];
 } ofm_settings;
 
 void ofm_settings_init(ofm_settings *s);                 /* all unset */
@@ -114,6 +127,25 @@ const char *ofm_settings_name(size_t i);
 int ofm_settings_get(const ofm_settings *s, const char *name, double *out);
 /* The known name closest to a misspelt one, or NULL. */
 const char *ofm_settings_suggest(const char *name);
+
+/* ---- markers: a lab's marker names -------------------------------------- */
+
+/* Read the trial's marker `label` as `name` (replacing an earlier entry for
+ * name). OFM_EUSAGE for an empty or too long name or label, a label given
+ * to a second name, or more than OFM_MARKER_MAP_MAX entries; s unchanged. */
+int ofm_settings_map_marker(ofm_settings *s, const char *name, const char *label,
+                            ofm_error *err);
+/* Rename c's markers as s->markers says: the point labelled `label` (a
+ * subject prefix "Matt:" and case aside) gets the label `name` (the prefix
+ * kept); a point that already had that name becomes "<name>_orig". Labels
+ * the trial does not have are listed in note (note_size bytes; "" when
+ * none; note may be NULL): not an error, one settings file serves many
+ * trials. Returns the number of markers renamed, or -OFM_ENOMEM. */
+int ofm_markers_apply(const ofm_settings *s, ofm_c3d *c, char *note, size_t note_size);
+/* ofm_c3d_read() of a trial, then ofm_markers_apply() with s (may be NULL);
+ * the unknown labels are appended to note as for ofm_markers_apply. */
+int ofm_trial_c3d_read(const char *path, const ofm_settings *s, ofm_c3d **out, char *note,
+                       size_t note_size, ofm_error *err);
 
 #ifdef __cplusplus
 }

@@ -506,7 +506,7 @@ static int process_trial(const batch *b, trial *t, ofm_error *err)
         return ofm_error_set(err, OFM_EMODEL, "static %s failed: %s",
                              s->static_path, s->error ? s->error : "?");
     ofm_c3d *c = NULL;
-    int rc = ofm_c3d_read(t->path, &c, err);
+    int rc = ofm_trial_c3d_read(t->path, &b->over, &c, NULL, 0, err);
     if (rc == OFM_OK && b->outdir) {
         char dir[4096];
         snprintf(dir, sizeof dir, "%s", t->out);

@@ -10,6 +10,7 @@
 #include "cli/cli_opt.h"
 #include "ofm/c3d.h"
 #include "ofm/gait.h"
+#include "ofm/settings.h"
 #include "util/text.h"
 
 #include <math.h>
@@ -18,7 +19,7 @@
 
 static const char usage_text[] =
     "usage: ofm events TRIAL.c3d [-o OUT.c3d] [--method auto|kinematic|force|zeni]\n"
-    "                  [--replace] [--json]\n\n"
+    "                  [--replace] [--json] [--settings FILE]\n\n"
     "Foot strike and foot off per side. The trial's own events are kept; a side\n"
     "without any gets detected ones (all sides with --replace). OUT.c3d is the\n"
     "trial with the events in Nexus's EVENT layout, everything else unchanged.\n\n"
@@ -28,7 +29,9 @@ static const char usage_text[] =
     "                        and toe relative to the pelvis; force: plates only;\n"
     "                        zeni: plain Zeni 2008 (no refinement), to compare\n"
     "  --replace             drop the trial's foot strikes and foot offs first\n"
-    "  --json                print the events as JSON (else a table)\n";
+    "  --json                print the events as JSON (else a table)\n"
+    "  --settings FILE       settings.yml whose markers: section names the lab's\n"
+    "                        markers (L.TO as LTOE ...; docs/settings.md)\n";
 
 static const char *source_name(ofm_event_source s)
 {
@@ -118,8 +121,10 @@ int cmd_events(int argc, char **argv)
     events_opts o;
     memset(&o, 0, sizeof o);
     o.method = OFM_DETECT_AUTO;
-    cli_cmd cmd = {"events", events_table, sizeof events_table / sizeof events_table[0], NULL,
-                   events_usage, events_option, events_operand, &o, {0}, 0};
+    ofm_settings settings;
+    ofm_settings_init(&settings);
+    cli_cmd cmd = {"events", events_table, sizeof events_table / sizeof events_table[0],
+                   &settings, events_usage, events_option, events_operand, &o, {0}, 0};
     int prc = cli_parse(&cmd, argc, argv);
     if (prc >= 0)
         return prc;
@@ -132,16 +137,21 @@ int cmd_events(int argc, char **argv)
     int replace = o.replace, json = o.json;
     const char *in = o.in;
     if (out) {
-        const char *outs[] = {out}, *ins[] = {in};
-        int bad = cli_check_outputs("events", outs, 1, ins, 1);
+        const char *ins[CLI_MAX_INPUTS + 1] = {in}, *outs[] = {out};
+        for (size_t i = 0; i < cmd.ninputs; i++)
+            ins[i + 1] = cmd.inputs[i];
+        int bad = cli_check_outputs("events", outs, 1, ins, 1 + cmd.ninputs);
         if (bad)
             return bad;
     }
     ofm_error err;
     ofm_error_clear(&err);
     ofm_c3d *c = NULL;
-    if (ofm_c3d_read(in, &c, &err))
+    char note[512];
+    if (ofm_trial_c3d_read(in, &settings, &c, note, sizeof note, &err))
         return cli_fail("events", err.code, "%s", err.msg);
+    if (note[0])
+        cli_eprintf("ofm events: note: %s: markers: not in the trial: %s\n", in, note);
     ofm_events ev;
     ofm_detect_info info;
     size_t ndet = 0;

@@ -286,11 +286,12 @@ static int fail(cmd_kind k, const ofm_error *err)
     return cli_fail(CMD_NAME[k], err->code ? err->code : OFM_EIO, "%s", err->msg);
 }
 
-static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
+static int read_c3d(cmd_kind k, const char *path, const ofm_settings *s, ofm_c3d **c)
 {
     ofm_error err;
     ofm_error_clear(&err);
-    if (ofm_c3d_read(path, c, &err) != OFM_OK) {
+    char note[512];
+    if (ofm_trial_c3d_read(path, s, c, note, sizeof note, &err) != OFM_OK) {
         /* the reader names the file; make sure the message does */
         if (!strstr(err.msg, path) && strncmp(err.msg, "C3D", 3) != 0) {
             const char *base = strrchr(path, '/');
@@ -302,6 +303,8 @@ static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
     const char *w = ofm_c3d_warning(*c);
     if (w && *w)
         cli_eprintf("ofm %s: warning: %s\n", CMD_NAME[k], w); /* w names the file */
+    if (note[0])
+        cli_eprintf("ofm %s: note: %s: markers: not in the trial: %s\n", CMD_NAME[k], path, note);
     return OFM_OK;
 }
 
@@ -453,7 +456,7 @@ int cmd_static(int argc, char **argv)
         return rc;
     ofm_c3d *c = NULL;
     ofm_calib *cal = NULL;
-    if ((rc = read_c3d(CMD_STATIC, a.input, &c)))
+    if ((rc = read_c3d(CMD_STATIC, a.input, &a.over, &c)))
         return rc;
     /* the samples are written again only with --c3d */
     rc = calibrate(CMD_STATIC, c, !a.c3d_out, a.input, &a.over, &cal);
@@ -484,7 +487,7 @@ int cmd_dynamic(int argc, char **argv)
         return rc;
     }
     ofm_c3d *c = NULL;
-    rc = read_c3d(CMD_DYNAMIC, a.input, &c);
+    rc = read_c3d(CMD_DYNAMIC, a.input, &a.over, &c);
     if (!rc)
         rc = run_dynamic(CMD_DYNAMIC, c, a.input, cal, &a);
     ofm_c3d_free(c);
@@ -504,14 +507,14 @@ int cmd_process(int argc, char **argv)
         a.over.version = OFM_V1_0; /* the documented default */
     ofm_c3d *st = NULL, *dyn = NULL;
     ofm_calib *cal = NULL;
-    if ((rc = read_c3d(CMD_PROCESS, a.static_path, &st)))
+    if ((rc = read_c3d(CMD_PROCESS, a.static_path, &a.over, &st)))
         return rc;
     rc = calibrate(CMD_PROCESS, st, 1, a.static_path, &a.over, &cal);
     ofm_c3d_free(st);
     if (!rc && a.calib_out)
         rc = write_calib(CMD_PROCESS, cal, a.calib_out, a.verbose);
     if (!rc)
-        rc = read_c3d(CMD_PROCESS, a.dynamic_path, &dyn);
+        rc = read_c3d(CMD_PROCESS, a.dynamic_path, &a.over, &dyn);
     if (!rc)
         rc = run_dynamic(CMD_PROCESS, dyn, a.dynamic_path, cal, &a);
     ofm_c3d_free(dyn);

@@ -54,7 +54,7 @@ int ofm_run_static(const char *path, const ofm_settings *over,
 {
     ofm_c3d *c = NULL;
     *out = NULL;
-    int rc = ofm_c3d_read(path, &c, err);
+    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
     if (rc != OFM_OK)
         return rc;
     rc = ofm_run_static_c3d_consume(c, path, over, out, err);
@@ -84,7 +84,7 @@ int ofm_run_dynamic(const char *path, const ofm_calib *cal,
 {
     ofm_c3d *c = NULL;
     *out = NULL;
-    int rc = ofm_c3d_read(path, &c, err);
+    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
     if (rc != OFM_OK)
         return rc;
     rc = ofm_run_dynamic_c3d(c, path, cal, over, out, err);
@@ -107,7 +107,7 @@ int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
                              "%s: refusing to write over the input",
                              ofm_same_path(path, out_c3d) ? out_c3d : out_csv);
     ofm_c3d *c = NULL;
-    int rc = ofm_c3d_read(path, &c, err);
+    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
     if (rc != OFM_OK)
         return rc;
     rc = ofm_process_c3d_files(c, path, cal, over, out_c3d, out_csv, 0,

@@ -223,6 +223,8 @@ void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src)
             dst->version = src->version;
         }
     }
+    for (size_t i = 0; i < src->nmarkers; i++)
+        ofm_settings_map_marker(dst, src->markers[i].name, src->markers[i].label, NULL);
 }
 
 /* ---- parsing values ----------------------------------------------------- */
@@ -399,6 +401,18 @@ static int on_entry(void *vctx, const char *section, const char *key,
 {
     load_ctx *ctx = vctx;
     const char *what = "key";
+    /* markers: NAME: LABEL (the trial's LABEL read as NAME) */
+    if (section && eq_nocase(section, "markers")) {
+        (void)line;
+        if (!key)
+            return OFM_OK;
+        if (ofm_settings_map_marker(ctx->s, key, value, err) != OFM_OK) {
+            if (err)
+                err->code = OFM_EFORMAT;
+            return OFM_EFORMAT;
+        }
+        return OFM_OK;
+    }
     if (section && !key) {
         if (eq_nocase(section, "nexus") || eq_nocase(section, "subject_params") ||
             eq_nocase(section, "processing"))
@@ -406,8 +420,8 @@ static int on_entry(void *vctx, const char *section, const char *key,
         if (find_entry(section))
             return OFM_OK; /* `Name:` with a null value, reported later */
         return ofm_error_set(err, OFM_EFORMAT,
-                             "unknown section '%s' (expected subject_params "
-                             "or processing)", section);
+                             "unknown section '%s' (expected subject_params, "
+                             "processing or markers)", section);
     }
     if (section) {
         if (eq_nocase(section, "nexus"))
@@ -418,10 +432,12 @@ static int on_entry(void *vctx, const char *section, const char *key,
             what = "processing option";
         else
             return ofm_error_set(err, OFM_EFORMAT,
-                                 "unknown section '%s' (expected subject_params "
-                                 "or processing)", section);
+                                 "unknown section '%s' (expected subject_params, "
+                                 "processing or markers)", section);
     } else if (eq_nocase(key, "nexus")) {
         return OFM_OK; /* openOFM's switch for running inside Nexus */
+    } else if (eq_nocase(key, "markers") && !*value) {
+        return OFM_OK; /* an empty markers: section */
     }
     const entry *e = find_entry(key);
     if (!e && not_used(key)) {
