@@ -90,7 +90,7 @@ run 0 "$OFM" events "$D/dynamic-v1.1.c3d" --json
 if [ -x /usr/bin/python3 ]; then
   cp "$T/out" "$T/imposed.json"
   /usr/bin/python3 -c 'import json,sys; e=json.load(open(sys.argv[1])); assert len(e)>=8 and {x["label"] for x in e}=={"Foot Strike","Foot Off"}' "$T/imposed.json" && ok || bad "demo events missing"
-  run 0 "$OFM" events "$D/dynamic.c3d" --replace --json
+  run 0 "$OFM" events "$D/dynamic.c3d" --replace --json --method zeni
   /usr/bin/python3 - "$T/imposed.json" "$T/out" <<'PY' && ok || bad "detected demo events not within 1 frame of the imposed ones"
 import json, sys
 imp = json.load(open(sys.argv[1])); det = json.load(open(sys.argv[2]))

@@ -296,11 +296,17 @@ int main(void)
     }
     const stats *a = &total[0], *k = &total[1], *f = &total[2], *z = &total[3];
 #define MEAN_MS(st, w) ((st)->n_##w ? (st)->sum_##w / (double)(st)->n_##w * 1000.0 : 1e9)
-    /* limits: measured + about 3 ms (measured: auto FS 9.9 FO 9.9, kinematic
-     * FS 9.4 FO 20.4, plain Zeni FS 30.0 FO 20.4 ms over the 10 trials) */
-    CHECK_MSG(MEAN_MS(a, fs) <= 13.0 && MEAN_MS(a, fo) <= 13.0, "auto: FS %.1f FO %.1f ms",
+    /* limits: measured + about 3 ms (measured: auto FS 7.2 FO 15.0, kinematic
+     * FS 13.9 FO 22.5, plain Zeni FS 30.3 FO 19.2 ms over the 10 trials).
+     * The method is set on the 33 trials of four sources of
+     * test_events_labs, not on this one: here the lab's foot offs on the
+     * plates lie 13 and 22 ms after the plates' 20 N crossing, which auto
+     * reports (the old frame rule gave 9.9 / 9.9 ms here and was worse on
+     * those trials), and its heel lands at 60 Hz a frame after the
+     * others' (kinematic FS 9.4 ms before). */
+    CHECK_MSG(MEAN_MS(a, fs) <= 10.0 && MEAN_MS(a, fo) <= 18.0, "auto: FS %.1f FO %.1f ms",
               MEAN_MS(a, fs), MEAN_MS(a, fo));
-    CHECK_MSG(MEAN_MS(k, fs) <= 13.0 && MEAN_MS(k, fo) <= 24.0, "kinematic: FS %.1f FO %.1f ms",
+    CHECK_MSG(MEAN_MS(k, fs) <= 17.0 && MEAN_MS(k, fo) <= 24.0, "kinematic: FS %.1f FO %.1f ms",
               MEAN_MS(k, fs), MEAN_MS(k, fo));
     /* the refinement is worth its keep: at least 15 ms better than Zeni */
     CHECK_MSG(MEAN_MS(k, fs) + 15.0 <= MEAN_MS(z, fs), "kinematic FS %.1f vs Zeni %.1f ms",

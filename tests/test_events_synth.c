@@ -1,11 +1,15 @@
 /* test_events_synth.c — detection on synthetic walking trials whose events
  * are known (ofm/synth.h: foot strikes at the maxima of the heel's forward
  * position relative to the pelvis, foot offs at the toe's minima, from the
- * generator's own poses): every imposed event at least 0.15 s from the
- * trial's ends is found within one frame, and no event is found that was
- * not imposed. Over rates 50/100/120 Hz, the four walking directions, a
- * first frame of 306, subject-prefixed labels, 0.3 mm marker noise, and
- * through a written C3D file (Nexus's layout read back). */
+ * generator's own poses: Zeni's definition). The zeni method must find
+ * every imposed event at least 0.15 s from the trial's ends within one
+ * frame, and no event that was not imposed. auto (the default) places each
+ * event where the foot lands or the toe leaves the ground (docs/gait.md),
+ * which a synthetic foot that glides does not define exactly: it must give
+ * one event per imposed one, of its side and kind, within 0.15 s (one to
+ * one), and nothing else. Over rates 50/60/100/120 Hz, the four walking
+ * directions, a first frame of 306 or 191, subject-prefixed labels, 0.3 mm
+ * marker noise, and through a written C3D file (Nexus's layout read back). */
 #include "ofm/gait.h"
 #include "ofm/synth.h"
 #include "testutil.h"
@@ -53,8 +57,54 @@ static void run(double rate, ofm_synth_direction dir, long first, int prefix, do
     c->first_frame = first;
     if (prefix)
         prefix_labels(c);
+    /* auto: one event per imposed one within 0.15 s, nothing else */
+    {
+        ofm_events av;
+        CHECK_MSG(ofm_events_detect(c, OFM_DETECT_AUTO, &av, NULL, &err) == 0, "%s", err.msg);
+        double total = (double)(c->nframes - 1) / rate;
+        int *used = calloc(av.n + 1, sizeof *used);
+        size_t nimp = 0, paired = 0;
+        for (size_t i = 0; used && i < sy->nevents; i++) {
+            const ofm_synth_event *t = &sy->events[i];
+            if (t->time < 0.15 || t->time > total - 0.15)
+                continue;
+            nimp++;
+            ofm_event_context ctx = t->side == OFM_RIGHT ? OFM_CONTEXT_RIGHT : OFM_CONTEXT_LEFT;
+            ofm_event_kind kind = t->foot_off ? OFM_EVENT_FOOT_OFF : OFM_EVENT_FOOT_STRIKE;
+            long best = -1;
+            for (size_t j = 0; j < av.n; j++)
+                if (!used[j] && av.ev[j].context == ctx && ofm_event_kind_of(&av.ev[j]) == kind &&
+                    fabs(av.ev[j].time - shift - t->time) <= 0.15 &&
+                    (best < 0 || fabs(av.ev[j].time - t->time) < fabs(av.ev[best].time - t->time)))
+                    best = (long)j;
+            if (best >= 0) {
+                used[best] = 1;
+                paired++;
+            }
+        }
+        /* others: no imposed event of that side and kind (those near the
+         * ends included) within 0.15 s */
+        size_t unpaired = 0;
+        for (size_t j = 0; used && j < av.n; j++) {
+            if (used[j])
+                continue;
+            int near = 0;
+            for (size_t i = 0; i < sy->nevents && !near; i++) {
+                const ofm_synth_event *t = &sy->events[i];
+                near = (av.ev[j].context == OFM_CONTEXT_RIGHT) == (t->side == OFM_RIGHT) &&
+                       (ofm_event_kind_of(&av.ev[j]) == OFM_EVENT_FOOT_OFF) ==
+                           (t->foot_off != 0) &&
+                       fabs(av.ev[j].time - shift - t->time) <= 0.15;
+            }
+            unpaired += !near;
+        }
+        CHECK_MSG(paired == nimp && unpaired == 0, "auto: %zu of %zu imposed events paired "
+                  "within 0.15 s, %zu others", paired, nimp, unpaired);
+        free(used);
+        ofm_events_free(&av);
+    }
     ofm_events ev;
-    CHECK_MSG(ofm_events_detect(c, OFM_DETECT_AUTO, &ev, NULL, &err) == 0, "%s", err.msg);
+    CHECK_MSG(ofm_events_detect(c, OFM_DETECT_ZENI, &ev, NULL, &err) == 0, "%s", err.msg);
     double total = (double)(c->nframes - 1) / rate;
     size_t nimposed = 0, nfound = 0;
     double worst = 0.0;

@@ -79,7 +79,8 @@ class EventsTest(unittest.TestCase):
             dyn = os.path.join(d, "dynamic.c3d")
             imposed = openofm.events(dyn)
             self.assertGreaterEqual(len(imposed), 8)
-            det = openofm.events(dyn, detect=True, replace=True, method="kinematic")
+            # the imposed events are Zeni's extrema (synth.h): zeni finds them
+            det = openofm.events(dyn, detect=True, replace=True, method="zeni")
             self.assertGreaterEqual(len(det), len(imposed) - 2)
             for e in det:
                 best = min(abs(i["time"] - e["time"]) for i in imposed

@@ -1,0 +1,90 @@
+/*
+ * detect_priv.h — the parts of gait event detection (private to libofm):
+ * which markers a trial's feet and pelvis have (detect_markers.c), and the
+ * kinematic detector (detect_kin.c); detect.c puts them together with the
+ * force plates (include/ofm/forceplate.h) as ofm_events_detect().
+ *
+ * Owns: nothing beyond the caller's structs; the candidate list of
+ * det_kinematic() is malloc'd and freed by the caller (det_cands_free).
+ *
+ * Times are seconds from the capture start: sample index i of the trial
+ * is at (first_frame - 1 + i) / rate.
+ */
+#ifndef OFM_DETECT_PRIV_H
+#define OFM_DETECT_PRIV_H
+
+#include <stddef.h>
+
+#include "ofm/c3d.h"
+#include "ofm/error.h"
+
+enum { DET_LEFT = 0, DET_RIGHT = 1 };
+
+#define DET_MAX_ALT 6
+
+/* One foot's markers (point indices, -1 for none), each list in the order
+ * of preference of its role (docs/gait.md lists the names): the heel (HEE,
+ * heel, CAL, FCC ... then the ankle), the toe (TOE, TO, MT2 ... HLX), the
+ * ankle (ANK, LM ...), and others of the foot (MT5 ...) for the plates. */
+typedef struct det_foot {
+    long heel[DET_MAX_ALT], toe[DET_MAX_ALT];
+    size_t nheel, ntoe;
+    long ankle;
+    long other[DET_MAX_ALT];
+    size_t nother;
+} det_foot;
+
+/* The pelvis reference: one marker (b < 0) or the midpoint of two. */
+typedef struct det_pelvis {
+    long a, b;
+    const char *what;        /* "sacrum", "PSIS", "ASIS" */
+} det_pelvis;
+
+typedef struct det_markers {
+    det_foot foot[2];
+    det_pelvis pelvis;       /* the first of refs */
+    det_pelvis refs[3];      /* sacrum, PSIS, ASIS: those the trial has */
+    size_t nrefs;
+    int have_pelvis;
+    int up, up_sign;         /* the vertical: axis 0..2 and its sign */
+    int h0, h1;              /* the two horizontal axes */
+} det_markers;
+
+/* The markers of c by name: the subject prefix ("Matt:") and case aside,
+ * '.', '_', '-' and spaces ignored, the side as a prefix (L, R, Left,
+ * Right) or a suffix after a separator ("Heel_L"). A marker counts only
+ * when it has a valid sample. The vertical is +Z unless the pelvis stands
+ * above the feet along another axis (a Y-up lab). */
+void det_find_markers(const ofm_c3d *c, det_markers *m);
+
+/* 1 when point p of c is valid in frame f (p < 0: no). */
+int det_valid(const ofm_c3d *c, size_t f, long p);
+
+/* A detected event. */
+typedef struct det_cand {
+    double t;                /* s from the capture start */
+    int side, kind;          /* kind: 0 foot strike, 1 foot off */
+    int force;               /* from a force plate */
+    int matched;             /* auto: replaced by a plate event */
+    long marker;             /* kinematic: the marker it came from */
+    double heading;          /* kinematic: walking direction there (rad, lab) */
+    double speed;            /* kinematic: walking speed there (mm/s); NAN unknown */
+} det_cand;
+
+typedef struct det_cands {
+    size_t n, cap;
+    det_cand *v;
+} det_cands;
+
+int det_cands_push(det_cands *l, det_cand c, ofm_error *err);
+void det_cands_free(det_cands *l);
+
+/* Kinematic events of c into *out (appended): refine = 0 gives plain Zeni
+ * 2008 (the extrema only). *sides gets bit s for every side that gave
+ * events or could (its markers swing); note (note_size) says what was
+ * used. 0, or an error (OFM_EMODEL: no pelvis, no walking direction, no
+ * foot marker that moves; OFM_ENOMEM). */
+int det_kinematic(const ofm_c3d *c, const det_markers *m, int refine, det_cands *out,
+                  int *sides, char *note, size_t note_size, ofm_error *err);
+
+#endif
