@@ -1,0 +1,586 @@
+/* test_events_labs.c — detected events against the events set in the lab
+ * on the real walking trials of ../shared/data/events/ (33 trials from 4
+ * sources: Vicon Nexus 1.4 to 2.14 and Workstation; children, cerebral
+ * palsy, cavus feet, toe walkers, a treadmill), listed with their lab
+ * events in events-lab.json (per trial: rate, first, last, events [{side,
+ * label, time}], lab, source, group).
+ *
+ * For every trial and method (auto, kinematic, zeni) the trial's own
+ * events are removed, events are detected, and each lab event is paired
+ * one to one with a detected event of its side and kind within 50 ms (the
+ * closest pairs first). Printed per trial, per group (the json's "group")
+ * and pooled: foot strike (FS) and foot off (FO) mean |error| and mean
+ * signed error (bias), the share of lab events found (all, and those lying
+ * at least 0.1 s inside the trial), and extra events: detected events
+ * paired with no lab event that lie within 0.2 s of the span of the lab's
+ * events of their side and kind (labs mark only the strides they use, the
+ * Geneva trials only the steps on plates), as a share of the detected
+ * events there. The limits at the end (LEVELS) sit a stated margin from
+ * what was measured (docs/gait.md has the table): FS/FO +1 ms pooled, +2
+ * ms per group; found and extra one event's share per group, 0.5 % pooled.
+ *
+ * Run: build/tests/test_events_labs [name-substring] (OFM_SHARED or
+ * ../shared beside the checkout); OFM_EVENTS_VERBOSE=1 prints every event.
+ * Skipped (exit 77) without the shared data.
+ */
+#include "ofm/gait.h"
+#include "testutil.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- a tiny reader for events-lab.json ---------------------------------- */
+
+typedef struct lab_event {
+    int side;          /* OFM_CONTEXT_LEFT / RIGHT */
+    int kind;          /* OFM_EVENT_FOOT_STRIKE / FOOT_OFF */
+    double time;
+} lab_event;
+
+typedef struct trial {
+    char name[128], group[64], lab[128];
+    double rate, first, last;
+    lab_event ev[64];
+    size_t nev;
+} trial;
+
+typedef struct jp {
+    const char *s;
+} jp;
+
+static void ws(jp *p)
+{
+    while (*p->s && isspace((unsigned char)*p->s))
+        p->s++;
+}
+
+static int eat(jp *p, char ch)
+{
+    ws(p);
+    if (*p->s != ch)
+        return 0;
+    p->s++;
+    return 1;
+}
+
+/* A string (escapes other than \" and \\ are not in the file) into buf. */
+static int jstring(jp *p, char *buf, size_t size)
+{
+    if (!eat(p, '"'))
+        return 0;
+    size_t k = 0;
+    while (*p->s && *p->s != '"') {
+        char ch = *p->s++;
+        if (ch == '\\' && *p->s)
+            ch = *p->s++;
+        if (k + 1 < size)
+            buf[k++] = ch;
+    }
+    buf[k] = '\0';
+    return eat(p, '"');
+}
+
+static int jnumber(jp *p, double *v)
+{
+    ws(p);
+    char *end;
+    *v = strtod(p->s, &end);
+    if (end == p->s)
+        return 0;
+    p->s = end;
+    return 1;
+}
+
+/* Skip any value (the "source" string, unknown keys). */
+static int jskip(jp *p)
+{
+    ws(p);
+    char tmp[512];
+    if (*p->s == '"')
+        return jstring(p, tmp, sizeof tmp);
+    if (*p->s == '{' || *p->s == '[') {
+        char close = *p->s == '{' ? '}' : ']';
+        p->s++;
+        if (eat(p, close))
+            return 1;
+        do {
+            if (close == '}' && (!jstring(p, tmp, sizeof tmp) || !eat(p, ':')))
+                return 0;
+            if (!jskip(p))
+                return 0;
+        } while (eat(p, ','));
+        return eat(p, close);
+    }
+    double v;
+    if (jnumber(p, &v))
+        return 1;
+    for (const char *w = "true\0false\0null\0"; *w; w += strlen(w) + 1)
+        if (strncmp(p->s, w, strlen(w)) == 0) {
+            p->s += strlen(w);
+            return 1;
+        }
+    return 0;
+}
+
+static int jevent(jp *p, lab_event *e)
+{
+    char key[32], val[64];
+    e->side = e->kind = 0;
+    e->time = NAN;
+    if (!eat(p, '{'))
+        return 0;
+    do {
+        if (!jstring(p, key, sizeof key) || !eat(p, ':'))
+            return 0;
+        if (strcmp(key, "time") == 0) {
+            if (!jnumber(p, &e->time))
+                return 0;
+        } else if (strcmp(key, "side") == 0 || strcmp(key, "label") == 0) {
+            if (!jstring(p, val, sizeof val))
+                return 0;
+            if (key[0] == 's')
+                e->side = strcmp(val, "Left") == 0 ? OFM_CONTEXT_LEFT
+                          : strcmp(val, "Right") == 0 ? OFM_CONTEXT_RIGHT : 0;
+            else
+                e->kind = strcmp(val, "Foot Strike") == 0 ? OFM_EVENT_FOOT_STRIKE
+                          : strcmp(val, "Foot Off") == 0 ? OFM_EVENT_FOOT_OFF : 0;
+        } else if (!jskip(p))
+            return 0;
+    } while (eat(p, ','));
+    return eat(p, '}');
+}
+
+static int jtrial(jp *p, trial *t)
+{
+    char key[32];
+    if (!eat(p, '{'))
+        return 0;
+    do {
+        if (!jstring(p, key, sizeof key) || !eat(p, ':'))
+            return 0;
+        int ok = 1;
+        if (strcmp(key, "rate") == 0)
+            ok = jnumber(p, &t->rate);
+        else if (strcmp(key, "first") == 0)
+            ok = jnumber(p, &t->first);
+        else if (strcmp(key, "last") == 0)
+            ok = jnumber(p, &t->last);
+        else if (strcmp(key, "group") == 0)
+            ok = jstring(p, t->group, sizeof t->group);
+        else if (strcmp(key, "lab") == 0)
+            ok = jstring(p, t->lab, sizeof t->lab);
+        else if (strcmp(key, "events") == 0) {
+            ok = eat(p, '[');
+            if (ok && !eat(p, ']')) {
+                do {
+                    lab_event e;
+                    ok = jevent(p, &e);
+                    if (ok && e.side && e.kind && isfinite(e.time) &&
+                        t->nev < sizeof t->ev / sizeof t->ev[0])
+                        t->ev[t->nev++] = e;
+                } while (ok && eat(p, ','));
+                ok = ok && eat(p, ']');
+            }
+        } else
+            ok = jskip(p);
+        if (!ok)
+            return 0;
+    } while (eat(p, ','));
+    return eat(p, '}');
+}
+
+/* All trials of the file; count in *n (caller frees), NULL on a syntax
+ * error. */
+static trial *read_trials(const char *text, size_t *n)
+{
+    jp p = {text};
+    size_t cap = 64;
+    trial *t = calloc(cap, sizeof *t);
+    *n = 0;
+    if (!t || !eat(&p, '{'))
+        goto bad;
+    do {
+        if (*n == cap)
+            goto bad;
+        trial *x = &t[*n];
+        memset(x, 0, sizeof *x);
+        if (!jstring(&p, x->name, sizeof x->name) || !eat(&p, ':') || !jtrial(&p, x))
+            goto bad;
+        (*n)++;
+    } while (eat(&p, ','));
+    if (!eat(&p, '}'))
+        goto bad;
+    return t;
+bad:
+    free(t);
+    return NULL;
+}
+
+/* ---- scoring -------------------------------------------------------------- */
+
+#define MATCH_S 0.050
+#define EXTRA_MARGIN_S 0.2
+#define INSIDE_S 0.1
+
+typedef struct stats {
+    double abs[2], sgn[2];   /* [0] FS, [1] FO: sums over pairs (s) */
+    size_t n[2];             /* pairs */
+    size_t nlab, nlab_in;    /* lab events; those >= 0.1 s inside */
+    size_t found, found_in;  /* paired */
+    size_t ndet, extra;      /* detected inside the lab's spans; unpaired */
+    size_t runs, failed;
+} stats;
+
+static void add(stats *a, const stats *b)
+{
+    for (int k = 0; k < 2; k++) {
+        a->abs[k] += b->abs[k];
+        a->sgn[k] += b->sgn[k];
+        a->n[k] += b->n[k];
+    }
+    a->nlab += b->nlab;
+    a->nlab_in += b->nlab_in;
+    a->found += b->found;
+    a->found_in += b->found_in;
+    a->ndet += b->ndet;
+    a->extra += b->extra;
+    a->runs += b->runs;
+    a->failed += b->failed;
+}
+
+static double mean_ms(const stats *s, int k)
+{
+    return s->n[k] ? 1000.0 * s->abs[k] / (double)s->n[k] : 0.0;
+}
+
+static double bias_ms(const stats *s, int k)
+{
+    return s->n[k] ? 1000.0 * s->sgn[k] / (double)s->n[k] : 0.0;
+}
+
+static double pct(size_t a, size_t b)
+{
+    return b ? 100.0 * (double)a / (double)b : 100.0;
+}
+
+static void print_row(const char *name, const stats *s)
+{
+    printf("  %-44s FS %5.1f (%+5.1f) ms  FO %5.1f (%+5.1f) ms  found %5.1f %% (inside %5.1f %%)"
+           "  extra %4.1f %%  n %zu%s\n",
+           name, mean_ms(s, 0), bias_ms(s, 0), mean_ms(s, 1), bias_ms(s, 1),
+           pct(s->found, s->nlab), pct(s->found_in, s->nlab_in), pct(s->extra, s->ndet),
+           s->nlab, s->failed ? "  FAILED RUN" : "");
+}
+
+static int kind_index(int kind)
+{
+    return kind == OFM_EVENT_FOOT_STRIKE ? 0 : 1;
+}
+
+/* Pair the lab's events with the detected ones, one to one within 50 ms,
+ * the closest pairs first. */
+static stats score(const trial *t, const ofm_events *det, int verbose)
+{
+    stats s;
+    memset(&s, 0, sizeof s);
+    s.runs = 1;
+    size_t nd = det->n;
+    long *lab_of = malloc((nd ? nd : 1) * sizeof *lab_of);
+    long det_of[64];
+    if (!lab_of)
+        return s;
+    for (size_t j = 0; j < nd; j++)
+        lab_of[j] = -1;
+    for (size_t i = 0; i < t->nev; i++)
+        det_of[i] = -1;
+    for (;;) {
+        double best = INFINITY;
+        long bi = -1, bj = -1;
+        for (size_t i = 0; i < t->nev; i++) {
+            if (det_of[i] >= 0)
+                continue;
+            for (size_t j = 0; j < nd; j++) {
+                const ofm_event *d = &det->ev[j];
+                if (lab_of[j] >= 0 || (int)d->context != t->ev[i].side ||
+                    (int)ofm_event_kind_of(d) != t->ev[i].kind)
+                    continue;
+                double e = fabs(d->time - t->ev[i].time);
+                if (e <= MATCH_S + 1e-9 && e < best) {
+                    best = e;
+                    bi = (long)i;
+                    bj = (long)j;
+                }
+            }
+        }
+        if (bi < 0)
+            break;
+        det_of[bi] = bj;
+        lab_of[bj] = bi;
+    }
+    double t_first = (t->first - 1.0) / t->rate, t_last = (t->last - 1.0) / t->rate;
+    for (size_t i = 0; i < t->nev; i++) {
+        const lab_event *l = &t->ev[i];
+        int inside = l->time - t_first >= INSIDE_S - 1e-9 && t_last - l->time >= INSIDE_S - 1e-9;
+        s.nlab++;
+        s.nlab_in += inside;
+        double e = NAN;
+        if (det_of[i] >= 0) {
+            e = det->ev[det_of[i]].time - l->time;
+            int k = kind_index(l->kind);
+            s.abs[k] += fabs(e);
+            s.sgn[k] += e;
+            s.n[k]++;
+            s.found++;
+            s.found_in += inside;
+        }
+        if (verbose) {
+            /* the nearest detected event of its side and kind, paired or not */
+            double near = NAN;
+            for (size_t j = 0; j < nd; j++) {
+                const ofm_event *d = &det->ev[j];
+                if ((int)d->context == l->side && (int)ofm_event_kind_of(d) == l->kind &&
+                    (isnan(near) || fabs(d->time - l->time) < fabs(near)))
+                    near = d->time - l->time;
+            }
+            printf("      %-5s %-2s lab %7.3f s  %s%+7.1f ms%s\n",
+                   l->side == OFM_CONTEXT_LEFT ? "Left" : "Right",
+                   l->kind == OFM_EVENT_FOOT_STRIKE ? "FS" : "FO", l->time,
+                   isnan(e) ? "missed, nearest " : "", 1000.0 * (isnan(e) ? near : e),
+                   inside ? "" : "  (near an end)");
+        }
+    }
+    for (size_t j = 0; j < nd; j++) {
+        const ofm_event *d = &det->ev[j];
+        int kind = (int)ofm_event_kind_of(d);
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < t->nev; i++)
+            if (t->ev[i].side == (int)d->context && t->ev[i].kind == kind) {
+                lo = fmin(lo, t->ev[i].time);
+                hi = fmax(hi, t->ev[i].time);
+            }
+        if (!(d->time >= lo - EXTRA_MARGIN_S && d->time <= hi + EXTRA_MARGIN_S))
+            continue;
+        s.ndet++;
+        if (lab_of[j] < 0) {
+            s.extra++;
+            if (verbose)
+                printf("      %-5s %-2s detected %7.3f s  extra\n",
+                       ofm_event_context_name(d->context), kind == OFM_EVENT_FOOT_STRIKE ? "FS" : "FO",
+                       d->time);
+        }
+    }
+    free(lab_of);
+    return s;
+}
+
+/* ---- the run ---------------------------------------------------------------- */
+
+#define NMETHODS 3
+static const char *const mnames[NMETHODS] = {"auto", "kinematic", "zeni"};
+static const ofm_detect_method methods[NMETHODS] = {OFM_DETECT_AUTO, OFM_DETECT_KINEMATIC,
+                                                   OFM_DETECT_ZENI};
+
+#define MAXGROUPS 16
+
+typedef struct table {
+    char name[MAXGROUPS][64];
+    stats st[MAXGROUPS];
+    size_t n;
+} table;
+
+static stats *row_of(table *tb, const char *name)
+{
+    for (size_t i = 0; i < tb->n; i++)
+        if (strcmp(tb->name[i], name) == 0)
+            return &tb->st[i];
+    if (tb->n == MAXGROUPS)
+        return NULL;
+    snprintf(tb->name[tb->n], sizeof tb->name[0], "%s", name);
+    memset(&tb->st[tb->n], 0, sizeof tb->st[0]);
+    return &tb->st[tb->n++];
+}
+
+/* The source of a group: "SofameHack-CP" -> "SofameHack". */
+static void source_of(const char *group, char *buf, size_t size)
+{
+    snprintf(buf, size, "%s", group);
+    char *dash = strchr(buf, '-');
+    if (dash)
+        *dash = '\0';
+}
+
+/* ---- the level reached ------------------------------------------------------ */
+
+/* Measured (docs/gait.md's table; this program prints it): FS and FO mean
+ * |error| (ms), lab events >= 0.1 s inside the trial found (%), extra (%),
+ * for a method over a group ("" pooled). The guard: errors may grow by
+ * MARGIN_MS pooled and MARGIN_GROUP_MS per group, found may fall and extra
+ * rise by one event's share of the group (pooled: MARGIN_PCT). */
+typedef struct level {
+    int method;
+    const char *group;
+    double fs, fo, found_in, extra;
+} level;
+
+#define MARGIN_MS 1.0
+#define MARGIN_GROUP_MS 2.0
+#define MARGIN_PCT 0.5
+
+static const level LEVELS[] = {
+    {0, "", 9.9, 7.9, 98.4, 0.8},
+    {0, "BTKData", 14.2, 9.9, 100.0, 0.0},
+    {0, "gaitalytics", 4.2, 4.9, 100.0, 0.0},
+    {0, "biomechZoo", 9.9, 7.9, 96.5, 1.7},
+    {0, "SofameHack-CP", 13.1, 11.8, 100.0, 0.0},
+    {0, "SofameHack-FD", 8.1, 12.5, 100.0, 0.0},
+    {0, "SofameHack-ITW", 13.2, 4.9, 100.0, 0.0},
+    {1, "", 10.8, 9.1, 98.4, 0.8},
+    {1, "BTKData", 15.6, 11.2, 100.0, 0.0},
+    {1, "gaitalytics", 5.5, 6.4, 100.0, 0.0},
+    {1, "biomechZoo", 10.9, 9.4, 96.5, 1.7},
+    {1, "SofameHack-CP", 13.1, 11.8, 100.0, 0.0},
+    {1, "SofameHack-FD", 8.1, 12.5, 100.0, 0.0},
+    {1, "SofameHack-ITW", 13.2, 4.9, 100.0, 0.0},
+};
+
+static void guard(const level *lv, const char *mname, const stats *s)
+{
+    const char *g = *lv->group ? lv->group : "pooled";
+    double ms = *lv->group ? MARGIN_GROUP_MS : MARGIN_MS;
+    double one_in = *lv->group ? pct(1, s->nlab_in) : MARGIN_PCT;
+    double one_det = *lv->group ? pct(1, s->ndet) : MARGIN_PCT;
+    CHECK_MSG(s->runs > 0 && s->failed == 0, "%s %s: %zu runs, %zu failed", mname, g, s->runs,
+              s->failed);
+    CHECK_MSG(mean_ms(s, 0) <= lv->fs + ms, "%s %s: FS %.1f ms (reached %.1f + %.1f)", mname, g,
+              mean_ms(s, 0), lv->fs, ms);
+    CHECK_MSG(mean_ms(s, 1) <= lv->fo + ms, "%s %s: FO %.1f ms (reached %.1f + %.1f)", mname, g,
+              mean_ms(s, 1), lv->fo, ms);
+    CHECK_MSG(pct(s->found_in, s->nlab_in) >= lv->found_in - one_in - 1e-9,
+              "%s %s: found %.1f %% (reached %.1f - %.1f)", mname, g,
+              pct(s->found_in, s->nlab_in), lv->found_in, one_in);
+    CHECK_MSG(pct(s->extra, s->ndet) <= lv->extra + one_det + 1e-9,
+              "%s %s: extra %.1f %% (reached %.1f + %.1f)", mname, g, pct(s->extra, s->ndet),
+              lv->extra, one_det);
+}
+
+int main(int argc, char **argv)
+{
+    if (!test_shared_dir())
+        test_skip("the lab-event trials (data/events/ of the shared data) are not here: set "
+                  "OFM_SHARED or put the shared folder beside the checkout");
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", test_shared_path("data/events"));
+    char jpath[4200];
+    snprintf(jpath, sizeof jpath, "%s/events-lab.json", dir);
+    char *text = test_read_file(jpath, NULL);
+    if (!text)
+        test_skip("data/events/events-lab.json not found in the shared data");
+    size_t nt = 0;
+    trial *tr = read_trials(text, &nt);
+    free(text);
+    CHECK_MSG(tr != NULL && nt >= 30, "events-lab.json: %zu trials read", nt);
+    if (!tr)
+        return test_finish();
+    const char *only = argc > 1 ? argv[1] : NULL;
+    const char *venv = getenv("OFM_EVENTS_VERBOSE");
+    int verbose = venv && *venv && strcmp(venv, "0") != 0;
+    const char *nenv = getenv("OFM_EVENTS_NOHEEL");
+    int noheel = nenv && *nenv && strcmp(nenv, "0") != 0;
+
+    stats pooled[NMETHODS];
+    table groups[NMETHODS], sources[NMETHODS];
+    memset(pooled, 0, sizeof pooled);
+    memset(groups, 0, sizeof groups);
+    memset(sources, 0, sizeof sources);
+    for (int m = 0; m < NMETHODS; m++) {
+        printf("== method %s\n", mnames[m]);
+        for (size_t i = 0; i < nt; i++) {
+            const trial *t = &tr[i];
+            if (only && !strstr(t->name, only))
+                continue;
+            char path[4400];
+            snprintf(path, sizeof path, "%s/%s", dir, t->name);
+            ofm_c3d *c = NULL;
+            ofm_error err;
+            stats s;
+            memset(&s, 0, sizeof s);
+            int rc = ofm_c3d_read(path, &c, &err);
+            CHECK_MSG(rc == 0, "%s: %s", t->name, rc ? err.msg : "");
+            ofm_events det;
+            ofm_events_init(&det);
+            if (!rc) {
+                if (noheel) /* no heel marker: the ankle stands in */
+                    for (size_t q = 0; q < c->npoints; q++) {
+                        char *l = c->point_labels[q];
+                        size_t n = strlen(l);
+                        if (n >= 3 && strcmp(l + n - 3, "HEE") == 0)
+                            l[n - 1] = 'X';
+                    }
+                /* the lab's events removed: detection starts from none */
+                ofm_events none;
+                ofm_events_init(&none);
+                CHECK(ofm_events_write(c, &none, &err) == 0);
+                ofm_detect_info info;
+                rc = ofm_events_detect(c, methods[m], &det, &info, &err);
+                CHECK_MSG(rc == 0, "%s %s: %s", mnames[m], t->name, rc ? err.msg : "");
+                if (verbose)
+                    printf("    %s: %s\n", t->name, rc ? err.msg : info.note);
+                /* every event inside the trial's frames */
+                for (size_t j = 0; j < det.n; j++)
+                    CHECK_MSG(det.ev[j].frame >= c->first_frame &&
+                                  det.ev[j].frame < c->first_frame + (long)c->nframes,
+                              "%s: event at frame %ld outside %ld..%ld", t->name, det.ev[j].frame,
+                              c->first_frame, c->first_frame + (long)c->nframes - 1);
+            }
+            s = score(t, &det, verbose);
+            if (rc) {
+                s.failed = 1;
+            }
+            print_row(t->name, &s);
+            add(&pooled[m], &s);
+            stats *g = row_of(&groups[m], t->group);
+            char src[64];
+            source_of(t->group, src, sizeof src);
+            stats *so = row_of(&sources[m], src);
+            if (g)
+                add(g, &s);
+            if (so)
+                add(so, &s);
+            ofm_events_free(&det);
+            ofm_c3d_free(c);
+        }
+    }
+    for (int m = 0; m < NMETHODS; m++) {
+        printf("== %s per group\n", mnames[m]);
+        for (size_t g = 0; g < groups[m].n; g++)
+            print_row(groups[m].name[g], &groups[m].st[g]);
+        printf("== %s per source\n", mnames[m]);
+        for (size_t g = 0; g < sources[m].n; g++)
+            print_row(sources[m].name[g], &sources[m].st[g]);
+        print_row("pooled", &pooled[m]);
+    }
+    free(tr);
+    if (only) /* a subset: the levels are the whole set's */
+        return test_finish();
+    for (size_t i = 0; i < sizeof LEVELS / sizeof LEVELS[0]; i++) {
+        const level *lv = &LEVELS[i];
+        const stats *s = NULL;
+        if (!*lv->group)
+            s = &pooled[lv->method];
+        else
+            for (size_t g = 0; g < groups[lv->method].n; g++)
+                if (strcmp(groups[lv->method].name[g], lv->group) == 0)
+                    s = &groups[lv->method].st[g];
+        CHECK_MSG(s != NULL, "group %s scored", lv->group);
+        if (s)
+            guard(lv, mnames[lv->method], s);
+    }
+    /* the refinement is worth its keep: markers alone beat plain Zeni */
+    CHECK_MSG(mean_ms(&pooled[1], 0) + 15.0 <= mean_ms(&pooled[2], 0),
+              "kinematic FS %.1f ms against Zeni's %.1f", mean_ms(&pooled[1], 0),
+              mean_ms(&pooled[2], 0));
+    return test_finish();
+}
