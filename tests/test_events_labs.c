@@ -430,10 +430,10 @@ typedef struct level {
 #define MARGIN_PCT 0.5
 
 static const level LEVELS[] = {
-    {0, "", 9.9, 7.9, 98.4, 0.8},
-    {0, "BTKData", 14.2, 9.9, 100.0, 0.0},
-    {0, "gaitalytics", 4.2, 4.9, 100.0, 0.0},
-    {0, "biomechZoo", 9.9, 7.9, 96.5, 1.7},
+    {0, "", 9.9, 7.2, 98.4, 0.8},
+    {0, "BTKData", 14.3, 9.5, 100.0, 0.0},
+    {0, "gaitalytics", 4.2, 3.6, 100.0, 0.0},
+    {0, "biomechZoo", 9.9, 7.0, 96.5, 1.7},
     {0, "SofameHack-CP", 13.1, 11.8, 100.0, 0.0},
     {0, "SofameHack-FD", 8.1, 12.5, 100.0, 0.0},
     {0, "SofameHack-ITW", 13.2, 4.9, 100.0, 0.0},

@@ -132,14 +132,21 @@ static int pelvis_valid(const ofm_c3d *c, const det_markers *m, long f)
 /* auto: pair plate and kinematic events of one contact; the plate event
  * replaces the kinematic one. What the pairs teach (the plate minus the
  * markers' time, a subject's or lab's bias) moves the other kinematic
- * events of that side and kind, but only where it is likely to hold: the
- * median of the pairs of that side and kind walked in the same way
- * (heading within TEACH_HEADING, walking speed within TEACH_SPEED of the
- * event's: a turn or a change of pace is not the straight walk over the
- * plates), when there are at least TEACH_MIN of them, they agree (within
- * TEACH_SPREAD of their median) and their median is a bias, not another
- * event (at most TEACH_MAX). Otherwise the event stays where the markers
- * put it. */
+ * events of that kind, but only where it is likely to hold: the median
+ * of the pairs of that kind (foot off: of both feet, the toe marker's lead
+ * over the load's end is the marker's and the shoe's, and one plate per
+ * foot is common; foot strike: of that foot only, as a foot lands onto a
+ * plate otherwise than beside it and one side otherwise than the other:
+ * on sample_09 the two plate strikes taught both feet a 25 ms shift the
+ * other strikes did not have) walked in the
+ * same way (heading within TEACH_HEADING, walking speed within TEACH_SPEED
+ * of the event's: a turn or a change of pace is not the straight walk over
+ * the plates), when there are at least TEACH_MIN of them, they agree
+ * (within TEACH_SPREAD of their median), their median is a bias, not
+ * another event (at most TEACH_MAX), and it is larger than the pairs'
+ * own spread (max - min: a smaller shift is not shown by them; labs'
+ * conventions differ by that much). Otherwise the event stays where the
+ * markers put it. */
 #define TEACH_HEADING 0.5     /* rad (29 deg) */
 #define TEACH_SPEED 0.25      /* relative */
 #define TEACH_SPREAD 0.02     /* s */
@@ -165,15 +172,21 @@ static double taught(const pair *pr, size_t np, const det_cand *k)
     double v[64];
     size_t n = 0;
     for (size_t i = 0; i < np && n < 64; i++)
-        if (pr[i].side == k->side && pr[i].kind == k->kind && walked_alike(&pr[i], k))
+        if (pr[i].kind == k->kind && (k->kind == 1 || pr[i].side == k->side) &&
+            walked_alike(&pr[i], k))
             v[n++] = pr[i].dt;
     if (n < (size_t)TEACH_MIN)
         return 0.0;
+    double lo = v[0], hi = v[0];
+    for (size_t i = 1; i < n; i++) {
+        lo = v[i] < lo ? v[i] : lo;
+        hi = v[i] > hi ? v[i] : hi;
+    }
     double med = ofm_median_d(v, n);
     for (size_t i = 0; i < n; i++)
         if (fabs(v[i] - med) > TEACH_SPREAD)
             return 0.0;
-    return fabs(med) <= TEACH_MAX ? med : 0.0;
+    return fabs(med) <= TEACH_MAX && fabs(med) >= hi - lo ? med : 0.0;
 }
 
 static void auto_merge(const ofm_c3d *c, const det_markers *m, det_cands *frc, det_cands *kin,
