@@ -200,7 +200,7 @@ typedef struct ofm_fp_stance {
  * one foot on adjacent plates at the same time are judged together (their
  * summed load); the stance is clean when no marker of the other foot
  * stands on those plates during it and the foot's sole (heel marker, toe
- * marker and a point 40 mm beyond the toe along the foot) lies inside the
+ * marker and a point 30 mm beyond the toe along the foot) lies inside the
  * plates' outlines (10 mm tolerance) through it. Contacts no foot can be
  * given (no foot's markers over the plate, or the centre of pressure under
  * neither foot) are left out. Stances in time order
