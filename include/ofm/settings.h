@@ -25,6 +25,14 @@ enum { OFM_LEFT = 0, OFM_RIGHT = 1 };
 
 typedef enum { OFM_V1_0 = 10, OFM_V1_1 = 11 } ofm_version;
 
+/* The Vicon OFM plug-in whose rules v1.0 follows (docs/model-v1.0.md,
+ * "Vicon's plug-in versions"): auto = from the files' parameters. */
+typedef enum {
+    OFM_PLUGIN_AUTO = 0,
+    OFM_PLUGIN_LEGACY = 1,   /* the older one (Nexus 2.2.3's archives) */
+    OFM_PLUGIN_2020 = 2020   /* 2footandlegs_Mar20 */
+} ofm_plugin;
+
 /* ---- settings: subject values and options ------------------------------ */
 
 /* A lab's name for a marker: the trial's label `label` is read as the
@@ -35,6 +43,12 @@ typedef struct ofm_marker_alias {
     char name[32];           /* as openofm names it: "LTOE" */
     char label[64];          /* as the trial labels it: "L.TO" */
 } ofm_marker_alias;
+
+enum {
+    OFM_GAP_FILL_NONE = 0,
+    OFM_GAP_FILL_AUTO = 1,   /* "auto", true, 1 */
+    OFM_GAP_FILL_RIGID = 2   /* "rigid", 2 */
+};
 
 /* Every field may be unset: NaN for numbers, -1 for flags. Sources are merged
  * with ofm_settings_merge() in the order C3D PROCESSING < settings file <
@@ -63,16 +77,27 @@ typedef struct ofm_settings {
     int single_tibia;                /* 1 = v1.1 single tibia segment */
     int new_hindfoot_flat;           /* 1 = v1.1 HFPlantar definition */
     int new_hallux;                  /* 1 = v1.1 hallux definition */
-    /* GapFill (not a Vicon option; -1/0 = BodyBuilder behaviour): 1 = fill
-     * a missing tibia/hindfoot/forefoot cluster marker before the model by
-     * a rigid fit of the cluster's shape to its >= 3 visible markers, see
-     * src/model/gapfill.h and docs/robustness.md. */
+    /* GapFill (not a Vicon option): how marker gaps are filled before the
+     * model (src/model/gapfill.h, docs/robustness.md). OFM_GAP_FILL_NONE:
+     * not at all (BodyBuilder behaviour: REPLACE4 in v1.0, NaN in v1.1);
+     * AUTO: the trial filler, from the rest of the trial, gaps it cannot
+     * fill well left missing; RIGID: the older rigid fit of the cluster's
+     * shape to its >= 3 visible markers. -1 unset: v1.0 NONE, v1.1 AUTO. */
     int gap_fill;
     /* markers: the trial's labels renamed when a trial is read
      * (ofm_markers_apply); nmarkers entries of markers[] in use */
     size_t nmarkers;
     ofm_marker_alias markers[OFM_MARKER_MAP_MAX];
+    /* Plugin (-1 unset = auto, or an ofm_plugin) and ViconReruns (-1
+     * unset = 1, 0 = auto: the count found in the trial's HE1, or K =
+     * 1..OFM_VICON_RERUNS_MAX): how many times the older plug-in's pipeline
+     * ran on the trial, each run smoothing the heel once more (a Vicon
+     * defect reproduced only to match an archive; docs/model-v1.0.md). */
+    int plugin;
+    int vicon_reruns;
 } ofm_settings;
+
+#define OFM_VICON_RERUNS_MAX 8
 
 void ofm_settings_init(ofm_settings *s);                 /* all unset */
 /* Sets the fields found in PROCESSING (case-insensitive names; Vicon's
@@ -107,7 +132,8 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
                           ofm_error *err);
 /* Set one value by its PROCESSING name ("RHindFootFlat", "MarkerDiameter");
  * used for command-line overrides. Also "version" (1.0/1.1) and "Replace4",
- * "SingleTibia", "NewHindFootFlat", "NewHallux". Flags take
+ * "SingleTibia", "NewHindFootFlat", "NewHallux", "Plugin" (2020, legacy or
+ * 1, auto or 0), "ViconReruns" (1..8, auto or 0). Flags take
  * true/false/yes/no/on/off/1/0; "" / "null" / "none" / "~" unset the field. */
 int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
                      ofm_error *err);
@@ -120,6 +146,16 @@ int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
  * unchanged. */
 int ofm_settings_set_sides(ofm_settings *s, const char *pair, const char *value,
                            const char *what, ofm_error *err);
+/* Index i of the name (case-insensitive; Vicon's aliases give their
+ * value's index) for ofm_settings_name(i), or -1 when it is none. */
+long ofm_settings_index(const char *name);
+/* The first value of s that no subject can have: a length (MarkerDiameter,
+ * InterAsisDistance, L/RLegLength, L/RKneeWidth, L/RAnkleWidth) not more
+ * than 0 or more than 5000 mm (a unit slip). Its name, with the value in
+ * *value (may be NULL); NULL when every set value is possible. The rule
+ * of the file readers (a .mp or settings.yml value names its line) and of
+ * the model (ofm_check_lengths). */
+const char *ofm_settings_impossible(const ofm_settings *s, double *value);
 /* Every name ofm_settings_set() accepts, i = 0, 1, ...; NULL past the end. */
 const char *ofm_settings_name(size_t i);
 /* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when

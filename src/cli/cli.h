@@ -9,6 +9,7 @@
 #define OFM_CLI_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "ofm/error.h" /* OFM_PRINTF_LIKE */
 
@@ -36,12 +37,14 @@ int cli_eprintf(const char *fmt, ...) OFM_PRINTF_LIKE(1, 2);
 /* 1 when argv[i] is -h or --help. */
 int cli_is_help(const char *arg);
 
-/* The gait cycles (ofm/cycles.h) of processed trials, means computed;
- * NULL after printing "ofm <cmd>: ..." with *rc the exit status
- * (cli_cycles.c). */
+/* The gait cycles (ofm/cycles.h) of processed trials, means computed,
+ * named as ofm_cycles_add_files() names them; folder (may be NULL)
+ * receives the folder holding them all. NULL after printing "ofm <cmd>:
+ * ..." with *rc the exit status (cli_cycles.c). */
 struct ofm_cycles;
 struct ofm_cycles *cli_load_cycles(const char *cmd, char **files, int nfiles,
-                                   size_t npoints, int *rc);
+                                   size_t npoints, char *folder, size_t folder_size,
+                                   int *rc);
 /* The report of the given processed trials to out (cli_report.c); norms
  * may be NULL. Returns the exit status after printing any error. */
 int cli_write_report(const char *cmd, char **files, int nfiles,
@@ -49,5 +52,21 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
                      int allow_mismatch, size_t npoints);
 /* --points N: 0, or prints the error and returns OFM_EUSAGE. */
 int cli_parse_points(const char *cmd, const char *arg, size_t *out);
+
+/* ofm validate on processed walking trials without static trials
+ * (cli_validate_archive.c): 1 when path is a C3D file, or a folder of C3D
+ * files with no subject folder (static.c3d, dynamic.c3d,
+ * dynamic_processed.c3d) in it; the check itself, printing the report and
+ * returning the exit status. */
+struct ofm_settings;
+int cli_validate_is_archive(const char *path);
+int cli_validate_archive(const char *path, const struct ofm_settings *over,
+                         int json, double max_nrmse, double max_diff);
+/* "note: LABEL: ..." on f when processed trial c (path names it) holds a
+ * heel of 2 or more runs of Vicon's older pipeline, or of no run count
+ * (its HE1 against its HEE: ofm_reruns_of_c3d); nothing otherwise. */
+struct ofm_c3d;
+void cli_reruns_note(FILE *f, const char *label, const struct ofm_c3d *c,
+                     const char *path);
 
 #endif

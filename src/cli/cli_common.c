@@ -16,7 +16,8 @@
 enum {
     S_SETTINGS = CLI_SETTINGS_ID, S_MODEL, S_SET, S_HINDFOOT_FLAT, S_USE_FLOOR_FF,
     S_MARKER_DIAMETER, S_NO_REPLACE4, S_REPLACE4, S_SINGLE_TIBIA,
-    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL, S_SUBJECT
+    S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL, S_SUBJECT, S_PLUGIN,
+    S_VICON_RERUNS, S_NO_GAP_FILL
 };
 
 const cli_opt cli_settings_opts[] = {
@@ -32,7 +33,10 @@ const cli_opt cli_settings_opts[] = {
     {"single-tibia", 0, CLI_FLAG, S_SINGLE_TIBIA},
     {"new-hindfoot-flat", 0, CLI_FLAG, S_NEW_HINDFOOT_FLAT},
     {"new-hallux", 0, CLI_FLAG, S_NEW_HALLUX},
-    {"gap-fill", 0, CLI_FLAG, S_GAP_FILL},
+    {"gap-fill", 0, CLI_OPTIONAL, S_GAP_FILL},
+    {"no-gap-fill", 0, CLI_FLAG, S_NO_GAP_FILL},
+    {"plugin", 0, CLI_VALUE, S_PLUGIN},
+    {"vicon-reruns", 0, CLI_VALUE, S_VICON_RERUNS},
 };
 const size_t cli_settings_nopts = sizeof cli_settings_opts / sizeof cli_settings_opts[0];
 
@@ -63,7 +67,7 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
         {S_SINGLE_TIBIA, "SingleTibia", "1"},
         {S_NEW_HINDFOOT_FLAT, "NewHindFootFlat", "1"},
         {S_NEW_HALLUX, "NewHallux", "1"},
-        {S_GAP_FILL, "GapFill", "1"},
+        {S_NO_GAP_FILL, "GapFill", "none"},
     };
     ofm_settings *over = &st->flags;
     *file = NULL;
@@ -71,6 +75,12 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
         if (id == switches[k].id)
             return ofm_settings_set(over, switches[k].name, switches[k].value, err);
     switch (id) {
+    case S_GAP_FILL: /* --gap-fill = auto; --gap-fill=auto|rigid|none */
+        if (v && !cli_eq_nocase(v, "auto") && !cli_eq_nocase(v, "rigid") &&
+            !cli_eq_nocase(v, "none"))
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "%s: '%s' is not auto, rigid or none", name, v);
+        return ofm_settings_set(over, "GapFill", v ? v : "auto", err);
     case S_SETTINGS: {
         ofm_settings f;
         char note[512];
@@ -115,6 +125,14 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
         return ofm_settings_set_sides(over, "HindFootFlat", v, name, err);
     case S_USE_FLOOR_FF:
         return ofm_settings_set_sides(over, "UseFloorFF", v, name, err);
+    case S_PLUGIN:
+    case S_VICON_RERUNS: {
+        int rc = ofm_settings_set(over, id == S_PLUGIN ? "Plugin" : "ViconReruns",
+                                  v, err);
+        if (rc)
+            ofm_error_prefix(err, "%s: ", name);
+        return rc;
+    }
     case S_MARKER_DIAMETER: {
         char *end;
         double d = strtod(v, &end);
@@ -157,11 +175,11 @@ const char *cli_fmt_num(char *buf, double x, int decimals)
 static int parent_of(const char *path, char *out, size_t size)
 {
     size_t n = strlen(path);
-    while (n > 1 && path[n - 1] == '/')
+    while (n > 1 && plat_path_is_sep(path[n - 1]))
         n--;
-    while (n > 0 && path[n - 1] != '/')
+    while (n > 0 && !plat_path_is_sep(path[n - 1]))
         n--;
-    while (n > 1 && path[n - 1] == '/')
+    while (n > 1 && plat_path_is_sep(path[n - 1]))
         n--;
     if (n == 0 || n >= size)
         return 0;
@@ -251,7 +269,18 @@ void cli_settings_usage(FILE *f)
           "  --single-tibia            v1.1 single tibia segment\n"
           "  --new-hindfoot-flat       v1.1 hindfoot-flat definition\n"
           "  --new-hallux              v1.1 hallux definition\n"
-          "  --gap-fill                fill missing cluster markers by a rigid fit\n",
+          "  --gap-fill[=auto|rigid|none]  fill marker gaps before the model:\n"
+          "                            auto (--gap-fill alone) learns from the rest\n"
+          "                            of the trial and leaves a gap it cannot fill\n"
+          "                            well missing; rigid: the cluster's rigid fit;\n"
+          "                            default none (v1.0: REPLACE4 as Vicon; v1.1:\n"
+          "                            missing outputs); --no-gap-fill = none\n"
+          "  --plugin 2020|legacy|auto Vicon OFM plug-in whose rules v1.0 follows:\n"
+          "                            legacy = the older one (Nexus 2.2.3 archives);\n"
+          "                            auto (default): from the files' parameters\n"
+          "  --vicon-reruns K|auto     legacy: rebuild the heel of K runs of Vicon's\n"
+          "                            pipeline (auto: the count the trial's HE1\n"
+          "                            shows); default 1, the model as it should be\n",
           f);
 }
 
@@ -265,13 +294,7 @@ int cli_same_file(const char *a, const char *b)
 /* 0 when the folder that will hold path exists and can take a new file. */
 static int folder_writable(const char *path, char *dir, size_t size)
 {
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, size, ".");
-    else if (slash == path)
-        snprintf(dir, size, "/");
-    else
-        snprintf(dir, size, "%.*s", (int)(slash - path), path);
+    ofm_path_dir(path, dir, size);
     errno = 0;
     if (plat_dir_writable(dir))
         return 0;
@@ -383,5 +406,7 @@ int cli_trial_events(ofm_c3d *c, ofm_events_mode mode, char *msg, size_t msgsize
     else if (!kept && mode != OFM_EVENTS_NONE && mode != OFM_EVENTS_KEEP)
         snprintf(msg, msgsize, "no events in the trial and none detected%s%.400s%s",
                  info.note[0] ? " (" : "", info.note, info.note[0] ? ")" : "");
+    else if (kept && mode == OFM_EVENTS_DEFAULT && info.note[0])
+        snprintf(msg, msgsize, "kept the trial's %zu events; %.400s", kept, info.note);
     return 0;
 }

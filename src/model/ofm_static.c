@@ -49,8 +49,8 @@ void ofm_resolve_settings(ofm_settings *out, const ofm_settings *s)
             if (isnan(*deg[k]))
                 *deg[k] = 0;
     }
-    if (out->gap_fill < 0)
-        out->gap_fill = 0;
+    if (out->gap_fill < 0) /* docs/robustness.md: measured, then chosen */
+        out->gap_fill = OFM_GAP_FILL_NONE;
 }
 
 /* HFplantar of one side in the static trial. */
@@ -118,12 +118,33 @@ static int static_forefoot(ofm_pts *p, int side, const ofm_settings *s,
     return OFM_OK;
 }
 
+/* Vicon's older plug-in's REPLACE4 (Plugin legacy): the averages over
+ * every frame, the heel from the raw HEE, smoothed once (one run). */
+static int legacy_averages(ofm_pts *p, int side, ofm_r4_side *r4,
+                           ofm_error *err)
+{
+    ofm_r4_sums sums[3];
+    memset(sums, 0, sizeof sums);
+    memset(r4, 0, sizeof *r4);
+    int rc = ofm_v10_replace4_sums(p, side, sums, p->nframes, 1, err);
+    for (int c = 0; rc == OFM_OK && c < 3; c++)
+        ofm_replace4_averages(&sums[c], r4->avg[c]);
+    memcpy(r4->heel[0], r4->avg[1], sizeof r4->heel[0]);
+    r4->heel_passes = 1;
+    return rc;
+}
+
 static int calibrate_side(ofm_pts *p, ofm_segs *sg, int side,
                           const ofm_settings *s, ofm_calib *cal,
                           ofm_error *err)
 {
     int rc;
-    if ((rc = ofm_v10_prepare(p, sg, side, s->replace4, NULL, err)) ||
+    ofm_r4_side r4;
+    int legacy = s->plugin == OFM_PLUGIN_LEGACY && s->replace4;
+    if (legacy && (rc = legacy_averages(p, side, &r4, err)))
+        return rc;
+    if ((rc = ofm_v10_prepare(p, sg, side, s->replace4, legacy ? &r4 : NULL,
+                              err)) ||
         (rc = static_hfplantar(p, side, s, err)) ||
         (rc = static_forefoot(p, side, s, err)))
         return rc;
@@ -222,9 +243,11 @@ static int calibrate(const ofm_trial *stat, ofm_pts *pts, const ofm_settings *s,
                      ofm_calib **out, ofm_error *err)
 {
     ofm_settings rs;
-    if (stat && s && s->gap_fill == 1) {
-        /* GapFill (model/gapfill.h): calibrate on a filled copy; the
-         * calibration keeps gap_fill = 1 for the walking trials */
+    if (stat && s && s->gap_fill == OFM_GAP_FILL_RIGID) {
+        /* GapFill = rigid (model/gapfill.h): calibrate on a filled copy;
+         * the calibration keeps it for the walking trials. (GapFill = auto
+         * leaves the static alone: its averages use the frames where their
+         * inputs exist.) */
         ofm_trial *filled =
             ofm_gapfill_copy(stat, NULL, OFM_GAPFILL_DEFAULT, err);
         if (!filled)
@@ -234,7 +257,7 @@ static int calibrate(const ofm_trial *stat, ofm_pts *pts, const ofm_settings *s,
         int rc = ofm_calibrate(filled, &t, out, err);
         ofm_trial_free(filled);
         if (rc == OFM_OK)
-            (*out)->settings.gap_fill = 1;
+            (*out)->settings.gap_fill = OFM_GAP_FILL_RIGID;
         return rc;
     }
     ofm_resolve_settings(&rs, s);
@@ -294,7 +317,7 @@ static int calibrate_c3d(const ofm_c3d *c, ofm_c3d *owned, const char *name,
         return ofm_error_set(err, OFM_EUSAGE, "ofm_calibrate: no output");
     *out = NULL;
     int rc;
-    if (c && s && s->gap_fill == 1) { /* GapFill works on a trial */
+    if (c && s && s->gap_fill == OFM_GAP_FILL_RIGID) { /* on a trial */
         ofm_trial *t = NULL;
         if ((rc = ofm_trial_from_c3d(c, name, &t, err)) != OFM_OK)
             return rc;

@@ -18,7 +18,9 @@
 #include <errno.h>
 #include <string.h>
 
-typedef enum { K_NUM, K_FLAG, K_VERSION } kind;
+/* K_PLUGIN and K_RERUNS are ints like flags (-1 unset), with their own
+ * values (settings.h); K_GAPFILL too (a method, settings.h) */
+typedef enum { K_NUM, K_FLAG, K_VERSION, K_PLUGIN, K_RERUNS, K_GAPFILL } kind;
 
 typedef struct entry {
     const char *name;   /* PROCESSING name, as Vicon spells it */
@@ -65,7 +67,9 @@ static const entry table[] = {
     {"SingleTibia", NULL, K_FLAG, FLG(single_tibia, 0), 0, 0},
     {"NewHindFootFlat", NULL, K_FLAG, FLG(new_hindfoot_flat, 0), 0, 0},
     {"NewHallux", NULL, K_FLAG, FLG(new_hallux, 0), 0, 0},
-    {"GapFill", NULL, K_FLAG, FLG(gap_fill, 0), 0, 0},
+    {"GapFill", NULL, K_GAPFILL, FLG(gap_fill, 0), 0, 0},
+    {"Plugin", NULL, K_PLUGIN, FLG(plugin, 0), 0, 0},
+    {"ViconReruns", NULL, K_RERUNS, FLG(vicon_reruns, 0), 0, 0},
 };
 enum { NENTRIES = sizeof table / sizeof table[0] };
 
@@ -77,6 +81,13 @@ static double *num_of(ofm_settings *s, const entry *e)
 static int *flag_of(ofm_settings *s, const entry *e)
 {
     return (int *)((char *)s + e->off);
+}
+
+/* An int field, -1 when unset: a flag, the plug-in, the re-runs. */
+static int is_int(const entry *e)
+{
+    return e->k == K_FLAG || e->k == K_PLUGIN || e->k == K_RERUNS ||
+           e->k == K_GAPFILL;
 }
 
 static int eq_nocase(const char *a, const char *b)
@@ -143,6 +154,32 @@ const char *ofm_settings_name(size_t i)
     return i < NENTRIES ? table[i].name : NULL;
 }
 
+long ofm_settings_index(const char *name)
+{
+    const entry *e = name ? find_entry(name) : NULL;
+    return e ? (long)(e - table) : -1;
+}
+
+/* The subject's lengths: 5 m bounds every body length in mm. */
+static const char *const LENGTHS[] = {"MarkerDiameter", "InterAsisDistance", "LLegLength",
+                                      "RLegLength",     "LKneeWidth",        "RKneeWidth",
+                                      "LAnkleWidth",    "RAnkleWidth"};
+
+const char *ofm_settings_impossible(const ofm_settings *s, double *value)
+{
+    for (size_t i = 0; i < sizeof LENGTHS / sizeof LENGTHS[0]; i++) {
+        double v;
+        if (ofm_settings_get(s, LENGTHS[i], &v) != 0)
+            continue; /* unset: needed later, if at all */
+        if (!(v > 0) || !(v <= 5000)) {
+            if (value)
+                *value = v;
+            return LENGTHS[i];
+        }
+    }
+    return NULL;
+}
+
 void ofm_settings_init(ofm_settings *s)
 {
     memset(s, 0, sizeof *s);
@@ -150,7 +187,7 @@ void ofm_settings_init(ofm_settings *s)
         const entry *e = &table[i];
         if (e->k == K_NUM)
             *num_of(s, e) = NAN;
-        else if (e->k == K_FLAG)
+        else if (is_int(e))
             *flag_of(s, e) = -1;
     }
     s->version = 0;
@@ -169,6 +206,9 @@ int ofm_settings_get(const ofm_settings *s, const char *name, double *out)
         *out = *num_of(m, e);
         return 0;
     case K_FLAG:
+    case K_PLUGIN:
+    case K_RERUNS:
+    case K_GAPFILL:
         if (*flag_of(m, e) < 0)
             return -1;
         *out = *flag_of(m, e);
@@ -216,7 +256,7 @@ void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src)
         if (e->k == K_NUM) {
             if (!isnan(*num_of(from, e)))
                 *num_of(dst, e) = *num_of(from, e);
-        } else if (e->k == K_FLAG) {
+        } else if (is_int(e)) {
             if (*flag_of(from, e) >= 0)
                 *flag_of(dst, e) = *flag_of(from, e);
         } else if (src->version != 0) {
@@ -272,6 +312,37 @@ static int parse_version(const char *v, ofm_version *out)
     return -1;
 }
 
+/* Plugin: 2020, legacy (1) or auto (0); ViconReruns: auto (0) or 1..8
+ * (the numbers are how ofm_settings_get gives them back). */
+static int parse_choice(kind k, const char *v, int *out)
+{
+    double d;
+    if (eq_nocase(v, "auto"))
+        return *out = 0, 0;
+    if (k == K_PLUGIN && eq_nocase(v, "legacy"))
+        return *out = OFM_PLUGIN_LEGACY, 0;
+    if (parse_number(v, &d) != 0 || d != (int)d)
+        return -1;
+    if (k == K_PLUGIN && (d == 0 || d == OFM_PLUGIN_LEGACY || d == OFM_PLUGIN_2020))
+        return *out = (int)d, 0;
+    if (k == K_RERUNS && d >= 0 && d <= OFM_VICON_RERUNS_MAX)
+        return *out = (int)d, 0;
+    return -1;
+}
+
+/* GapFill: auto (also true/yes/on/1), rigid (2), none (also
+ * false/no/off/0), include/ofm/settings.h. */
+static int parse_gap_fill(const char *v, int *out)
+{
+    if (eq_nocase(v, "auto"))
+        return *out = OFM_GAP_FILL_AUTO, 0;
+    if (eq_nocase(v, "rigid") || strcmp(v, "2") == 0)
+        return *out = OFM_GAP_FILL_RIGID, 0;
+    if (eq_nocase(v, "none"))
+        return *out = OFM_GAP_FILL_NONE, 0;
+    return parse_flag(v, out);
+}
+
 static int is_null(const char *v)
 {
     return !*v || strcmp(v, "~") == 0 || eq_nocase(v, "null") ||
@@ -281,11 +352,13 @@ static int is_null(const char *v)
 static int set_entry(ofm_settings *s, const entry *e, const char *value,
                      ofm_error *err)
 {
+    if (e->k == K_GAPFILL && eq_nocase(value, "none"))
+        return *flag_of(s, e) = OFM_GAP_FILL_NONE, OFM_OK; /* a method */
     if (is_null(value)) {
         /* "unset": the next source down the precedence chain decides */
         if (e->k == K_NUM)
             *num_of(s, e) = NAN;
-        else if (e->k == K_FLAG)
+        else if (is_int(e))
             *flag_of(s, e) = -1;
         else
             s->version = 0;
@@ -307,13 +380,159 @@ static int set_entry(ofm_settings *s, const entry *e, const char *value,
                                        "PyYAML reads them)"
                                      : "");
         return OFM_OK;
+    case K_GAPFILL:
+        if (parse_gap_fill(value, flag_of(s, e)) != 0)
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "%s: '%s' is not auto, rigid or none (or "
+                                 "true/false)",
+                                 e->name, value);
+        return OFM_OK;
     case K_VERSION:
         if (parse_version(value, &s->version) != 0)
             return ofm_error_set(err, OFM_EUSAGE,
                                  "version: '%s' is not 1.0 or 1.1", value);
         return OFM_OK;
+    case K_PLUGIN:
+    case K_RERUNS:
+        if (parse_choice(e->k, value, flag_of(s, e)) != 0)
+            return ofm_error_set(err, OFM_EUSAGE, e->k == K_PLUGIN
+                                     ? "%s: '%s' is not 2020, legacy or auto"
+                                     : "%s: '%s' is not auto or a count 1..8",
+                                 e->name, value);
+        return OFM_OK;
     }
     return OFM_OK;
+}
+
+/* ---- YAML 1.1 scalars, as PyYAML (openOFM's reader) resolves them ------- */
+
+static int is_digits(const char *s, const char *set)
+{
+    if (!*s)
+        return 0;
+    for (; *s; s++)
+        if (!strchr(set, *s))
+            return 0;
+    return 1;
+}
+
+/* A plain scalar PyYAML reads as null: nothing, ~, null, Null, NULL. */
+static int yaml_null(const char *v)
+{
+    return !*v || !strcmp(v, "~") || !strcmp(v, "null") || !strcmp(v, "Null") ||
+           !strcmp(v, "NULL");
+}
+
+/* 1 when plain scalar v is a number PyYAML reads as the decimal strtod
+ * reads: an int [-+](0|[1-9][0-9]*) or a float [-+]D.[D][e(+|-)D] or
+ * .D[e(+|-)D] (D digits; no '_', no ':'). */
+static int yaml_decimal(const char *v)
+{
+    const char *p = v;
+    int sign = *p == '+' || *p == '-';
+    p += sign;
+    size_t int_digits = strspn(p, "0123456789");
+    const char *q = p + int_digits;
+    if (*q == '\0') /* an int: no leading zero (octal) */
+        return int_digits > 0 && !(int_digits > 1 && p[0] == '0');
+    if (*q != '.' || (int_digits == 0 && sign))
+        return 0; /* "-.5" is a string to PyYAML */
+    q++;
+    size_t frac = strspn(q, "0123456789");
+    if (int_digits == 0 && frac == 0)
+        return 0;
+    q += frac;
+    if (*q == 'e' || *q == 'E') {
+        if (q[1] != '+' && q[1] != '-')
+            return 0; /* YAML 1.1's exponent has its sign */
+        q += 2;
+        if (!is_digits(q, "0123456789"))
+            return 0;
+        return 1;
+    }
+    return *q == '\0';
+}
+
+/* Why plain scalar v is no decimal to PyYAML, into why. */
+static void yaml_why(const char *v, char *why, size_t size)
+{
+    const char *p = v + (*v == '+' || *v == '-');
+    if (strchr(v, '_'))
+        snprintf(why, size, "YAML 1.1 (PyYAML) drops the '_' of '%s'", v);
+    else if (p[0] == '0' && (p[1] == 'x' || p[1] == 'X') && p[2])
+        snprintf(why, size, "'%s' is hexadecimal in YAML 1.1 (as PyYAML reads it)", v);
+    else if (p[0] == '0' && p[1] == 'b' && p[2])
+        snprintf(why, size, "'%s' is binary in YAML 1.1 (as PyYAML reads it)", v);
+    else if (p[0] == '0' && is_digits(p + 1, "01234567"))
+        snprintf(why, size, "'%s' is octal in YAML 1.1 (PyYAML reads %ld)", v,
+                 (*v == '-' ? -1 : 1) * strtol(p, NULL, 8));
+    else if (strchr(v, ':') && (p[0] >= '0' && p[0] <= '9'))
+        snprintf(why, size, "'%s' is base 60 in YAML 1.1 (as PyYAML reads it)", v);
+    else if (v[strspn(v, "0123456789+-.eE")] == '\0')
+        snprintf(why, size, "'%s' is a string in YAML 1.1, as PyYAML reads it", v);
+    else
+        snprintf(why, size, "'%s' is not a number", v);
+}
+
+/* PyYAML's booleans: true/True/TRUE, yes, on and their opposites, in
+ * exactly these three spellings ("tRuE" is a string). */
+static int yaml_bool(const char *v, int *out)
+{
+    static const char *const yes[] = {"true", "True", "TRUE", "yes", "Yes", "YES",
+                                      "on", "On", "ON"};
+    static const char *const no[] = {"false", "False", "FALSE", "no", "No", "NO",
+                                     "off", "Off", "OFF"};
+    for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++) {
+        if (!strcmp(v, yes[i]))
+            return *out = 1, 1;
+        if (!strcmp(v, no[i]))
+            return *out = 0, 1;
+    }
+    return 0;
+}
+
+/* A settings.yml value of entry e, read as PyYAML reads it, into s; a
+ * plain scalar PyYAML would read as something else than the number or
+ * boolean it looks like is refused, saying what PyYAML makes of it. A
+ * quoted value is text (docs/settings.md): a decimal number or a boolean
+ * in any case. */
+static int set_entry_yaml(ofm_settings *s, const entry *e, const char *value, int quoted,
+                          ofm_error *err)
+{
+    char why[160];
+    if (!quoted && e->k != K_VERSION) {
+        int b;
+        if (yaml_null(value))
+            return set_entry(s, e, "", err);
+        if (e->k == K_FLAG && yaml_bool(value, &b))
+            return set_entry(s, e, b ? "1" : "0", err);
+        if ((e->k == K_PLUGIN || e->k == K_RERUNS || e->k == K_GAPFILL) &&
+            isalpha((unsigned char)value[0]))
+            return set_entry(s, e, value, err); /* a word: legacy, auto, rigid ... */
+        if (!yaml_decimal(value)) {
+            if (eq_nocase(value, "null") || eq_nocase(value, "none"))
+                snprintf(why, sizeof why, "'%s' is a string in YAML 1.1, not null (PyYAML's "
+                         "nulls: null, Null, NULL, ~ or nothing)", value);
+            else if (e->k == K_FLAG &&
+                     (eq_nocase(value, "true") || eq_nocase(value, "false") ||
+                      eq_nocase(value, "yes") || eq_nocase(value, "no") ||
+                      eq_nocase(value, "on") || eq_nocase(value, "off")))
+                snprintf(why, sizeof why, "'%s' is a string in YAML 1.1 (PyYAML's booleans "
+                         "are true, True, TRUE, ...)", value);
+            else if (e->k == K_FLAG && parse_flag(value, &b) != 0)
+                return set_entry(s, e, value, err); /* y, n, words: its own message */
+            else
+                yaml_why(value, why, sizeof why);
+            return ofm_error_set(err, OFM_EUSAGE, "%s: %s; write it as a decimal number%s",
+                                 e->name, why, e->k == K_FLAG ? " (0 or 1) or true/false" : "");
+        }
+    }
+    if (quoted && e->k == K_NUM && *value && strpbrk(value, "xXnN_:")) {
+        /* strtod would read 0x10 as 16, "nan" and "inf" as numbers */
+        return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not a decimal number", e->name,
+                             value);
+    }
+    return set_entry(s, e, value, err);
 }
 
 static int unknown(ofm_error *err, int code, const char *what, const char *name)
@@ -396,8 +615,14 @@ static void note_name(load_ctx *ctx, const char *name)
         snprintf(ctx->note + n, ctx->note_size - n, "%s%s", n ? ", " : "", name);
 }
 
+static int is_section(const char *name)
+{
+    return eq_nocase(name, "subject_params") || eq_nocase(name, "processing") ||
+           eq_nocase(name, "markers");
+}
+
 static int on_entry(void *vctx, const char *section, const char *key,
-                    const char *value, int line, ofm_error *err)
+                    const char *value, int quoted, int line, ofm_error *err)
 {
     load_ctx *ctx = vctx;
     const char *what = "key";
@@ -436,8 +661,13 @@ static int on_entry(void *vctx, const char *section, const char *key,
                                  "processing or markers)", section);
     } else if (eq_nocase(key, "nexus")) {
         return OFM_OK; /* openOFM's switch for running inside Nexus */
-    } else if (eq_nocase(key, "markers") && !*value) {
-        return OFM_OK; /* an empty markers: section */
+    } else if (is_section(key)) {
+        /* `subject_params:` with no entries, or `subject_params: null`:
+         * an empty section (PyYAML: None), nothing set */
+        if (!quoted && yaml_null(value))
+            return OFM_OK;
+        return ofm_error_set(err, OFM_EFORMAT, "'%s' is a section: 'Name: value' lines "
+                             "indented under it, not '%s'", key, value);
     }
     const entry *e = find_entry(key);
     if (!e && not_used(key)) {
@@ -451,11 +681,20 @@ static int on_entry(void *vctx, const char *section, const char *key,
         return ofm_error_set(err, OFM_EFORMAT, "'%s' is set twice (first on "
                              "line %d)", key, ctx->seen[idx]);
     ctx->seen[idx] = line;
-    if (set_entry(ctx->s, e, value, err) != OFM_OK) {
+    if (set_entry_yaml(ctx->s, e, value, quoted, err) != OFM_OK) {
         if (err)
             err->code = OFM_EFORMAT; /* a bad value makes a bad file */
         return OFM_EFORMAT;
     }
+    /* an impossible value names this line, not the trial it would fail on */
+    ofm_settings one;
+    ofm_settings_init(&one);
+    set_entry(&one, e, value, NULL);
+    double v;
+    const char *bad = ofm_settings_impossible(&one, &v);
+    if (bad)
+        return ofm_error_set(err, OFM_EMODEL, "%s is %g, not a length in mm (0 to 5000)", bad,
+                             v);
     return OFM_OK;
 }
 
