@@ -4,7 +4,8 @@
  * and OFM (LHEE, LTOE, LANK, SACR, LPSI, LASI), Helen Hayes / Motion
  * Analysis (L.Heel, L.Toe, L.TO, L.Ankle, V.Sacral, L.ASIS), Qualisys and
  * Visual3D-style sets (L_HEEL, L_CAL, L_FCC, L_MT2, L_FM2, L_MT5, LLM,
- * L_IAS, L_IPS, LPSIS), the side as a prefix or a suffix.
+ * L_IAS, L_IPS, LPSIS), metatarsal heads as MTH1/MET2..., the side as a
+ * prefix or a suffix.
  *
  * Owns nothing.
  */
@@ -17,12 +18,13 @@
 /* Names of each role, in order of preference (separators removed, upper
  * case, side taken off). */
 static const char *const HEEL[] = {"HEE", "HEEL", "CAL", "CALC", "FCC", "PCA", NULL};
-static const char *const TOE[] = {"TOE", "TO", "TOES", "MT2", "FM2", "MH2", "MT1", "FM1",
-                                  "D1M", "MH1", "HLX", "HAL", "MT5", "FM5", "D5M", "MH5",
-                                  "P1M", NULL};
+static const char *const TOE[] = {"TOE", "TO", "TOES", "MT2", "FM2", "MH2", "MTH2", "MET2",
+                                  "MT1", "FM1", "MTH1", "MET1", "D1M", "MH1", "HLX", "HAL",
+                                  "MT5", "FM5", "MTH5", "MET5", "D5M", "MH5", "P1M", NULL};
 static const char *const ANKLE[] = {"ANK", "ANKLE", "LM", "LMAL", "FAL", "LAT", "LMA", NULL};
-static const char *const OTHER[] = {"MT5", "FM5", "D5M", "MH5", "MT1", "FM1", "D1M", "HLX",
-                                    "MM", "MMAL", "TAM", "MED", NULL};
+static const char *const OTHER[] = {"MT5", "FM5", "MTH5", "MET5", "D5M", "MH5", "MT1", "FM1",
+                                    "MTH1", "MET1", "D1M", "HLX", "MM", "MMAL", "TAM", "MED",
+                                    NULL};
 static const char *const SACRUM[] = {"SACR", "SACRUM", "VSAC", "VSACRAL", "SACRAL", "SAC",
                                      "MPSI", "MPSIS", NULL};
 static const char *const PSIS[] = {"PSI", "PSIS", "IPS", NULL};
