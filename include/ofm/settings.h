@@ -46,6 +46,15 @@ typedef enum {
 
 /* ---- settings: subject values and options ------------------------------ */
 
+/* A lab's name for a marker: the trial's label `label` is read as the
+ * marker `name` the models and the event detector know (settings.yml
+ * `markers:` section, docs/settings.md). */
+#define OFM_MARKER_MAP_MAX 32
+typedef struct ofm_marker_alias {
+    char name[32];           /* as openofm names it: "LTOE" */
+    char label[64];          /* as the trial labels it: "L.TO" */
+} ofm_marker_alias;
+
 enum {
     OFM_GAP_FILL_NONE = 0,
     OFM_GAP_FILL_AUTO = 1,   /* "auto", true, 1 */
@@ -103,6 +112,10 @@ typedef struct ofm_settings {
      * values in radians with ofm_settings_angle_rad(). The OFM itself
      * reads the fields as before (rotations degrees, offsets radians). */
     unsigned angle_deg;
+    /* markers: the trial's labels renamed when a trial is read
+     * (ofm_markers_apply); nmarkers entries of markers[] in use */
+    size_t nmarkers;
+    ofm_marker_alias markers[OFM_MARKER_MAP_MAX];
     /* Plugin (-1 unset = auto, or an ofm_plugin) and ViconReruns (-1
      * unset = 1, 0 = auto: the count found in the trial's HE1, or K =
      * 1..OFM_VICON_RERUNS_MAX): how many times the older plug-in's pipeline
@@ -215,6 +228,25 @@ int ofm_c3d_angles_in_degrees(const ofm_c3d *c);
 
 /* The known name closest to a misspelt one, or NULL. */
 const char *ofm_settings_suggest(const char *name);
+
+/* ---- markers: a lab's marker names -------------------------------------- */
+
+/* Read the trial's marker `label` as `name` (replacing an earlier entry for
+ * name). OFM_EUSAGE for an empty or too long name or label, a label given
+ * to a second name, or more than OFM_MARKER_MAP_MAX entries; s unchanged. */
+int ofm_settings_map_marker(ofm_settings *s, const char *name, const char *label,
+                            ofm_error *err);
+/* Rename c's markers as s->markers says: the point labelled `label` (a
+ * subject prefix "Matt:" and case aside) gets the label `name` (the prefix
+ * kept); a point that already had that name becomes "<name>_orig". Labels
+ * the trial does not have are listed in note (note_size bytes; "" when
+ * none; note may be NULL): not an error, one settings file serves many
+ * trials. Returns the number of markers renamed, or -OFM_ENOMEM. */
+int ofm_markers_apply(const ofm_settings *s, ofm_c3d *c, char *note, size_t note_size);
+/* ofm_c3d_read() of a trial, then ofm_markers_apply() with s (may be NULL);
+ * the unknown labels are appended to note as for ofm_markers_apply. */
+int ofm_trial_c3d_read(const char *path, const ofm_settings *s, ofm_c3d **out, char *note,
+                       size_t note_size, ofm_error *err);
 
 #ifdef __cplusplus
 }
