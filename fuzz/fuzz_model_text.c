@@ -1,8 +1,9 @@
 /*
  * fuzz_model_text.c — libFuzzer target for the text formats the model
  * reads: settings.yml (ofm_settings_parse), the calibration file
- * (ofm_calib_parse) and Vicon's subject file .mp (ofm_settings_parse_mp).
- * The first byte picks the format.
+ * (ofm_calib_parse), Vicon's subject file .mp (ofm_settings_parse_mp) and
+ * Nexus's .vsk (ofm_settings_parse_vsk). The first byte picks the format
+ * (0xFF: .vsk; else its value modulo 3, as before the .vsk reader).
  *
  * Any input must be refused with a message or accepted; accepted settings
  * hold no value a subject cannot have (ofm_settings_impossible: a file's
@@ -57,6 +58,25 @@ static void mp_case(const char *text, size_t len)
         abort();
 }
 
+static void vsk_case(const char *text, size_t len)
+{
+    ofm_settings s;
+    ofm_error err;
+    char note[256];
+    ofm_settings_init(&s);
+    if (ofm_settings_parse_vsk(text, len, "fuzz.vsk", &s, note, sizeof note, &err) != 0) {
+        if (err.msg[0] == '\0' || strncmp(err.msg, "fuzz.vsk", 8) != 0)
+            abort(); /* refused naming the file */
+        return;
+    }
+    if (memchr(note, '\0', sizeof note) == NULL)
+        abort();
+    double v;
+    for (size_t i = 0; ofm_settings_name(i); i++)
+        if (ofm_settings_get(&s, ofm_settings_name(i), &v) == 0 && v != v)
+            abort(); /* a set value is never NaN */
+}
+
 static void calib_case(const char *text, size_t len)
 {
     ofm_calib *cal = NULL;
@@ -88,7 +108,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size == 0)
         return 0;
-    if (data[0] % 3 == 1)
+    if (data[0] == 0xFF)
+        vsk_case((const char *)data + 1, size - 1);
+    else if (data[0] % 3 == 1)
         calib_case((const char *)data + 1, size - 1);
     else if (data[0] % 3 == 2)
         mp_case((const char *)data + 1, size - 1);
