@@ -12,20 +12,29 @@
  *    (1e-4 mm; 3e-3 mm inconsistencies in Nexus 2.10) is amplified by the
  *    second derivatives to 1e-3 N/kg, 3 N.mm/kg: with OFM_KIN_BONES=1 the
  *    test feeds the bones directly and prints that table without asserting;
- *  - ground wrench: L/RGroundReactionForce and L/RGroundReactionMoment
- *    (per kg; the moment is about the surface centre of the plate the foot
- *    is on, lab axes) times Bodymass;
+ *  - ground wrench: by default from our force plates (src/pig/grf.h: the
+ *    automatic assignment, Vicon's per-frame rule with the test's own AJC),
+ *    so that the whole chain from the markers and the analog channels is
+ *    checked; with OFM_KIN_GRF=vicon, Vicon's L/RGroundReactionForce and
+ *    L/RGroundReactionMoment (per kg; the moment is about the surface
+ *    centre of the plate the foot is on, lab axes) times Bodymass;
  *  - stance frames from the trial's events (ofm_kin_stance_frames).
  * Every output channel is compared frame by frame (worst max and RMS over
  * x, y, z; a frame valid on one side only is a mismatch), and
- * L/RNormalisedGRF from Vicon's GRF. Prints the per-channel table quoted in
- * docs/kinetics.md (OFM_KIN_VERBOSE=1 or 2: more detail).
+ * L/RNormalisedGRF (its x axis by grf.h's version rule), and with our plates
+ * L/RGroundReactionForce and L/RGroundReactionMoment. The issue's targets
+ * are forces 1e-5 N/kg, moments 5e-3 N.mm/kg, powers 1e-5 W/kg, validity
+ * exact; the test asserts tighter bounds near the achieved (below). Prints
+ * the per-channel table quoted in docs/kinetics.md (OFM_KIN_VERBOSE=1 or 2:
+ * more detail).
  */
 #include "testutil.h"
 
 #include "geom/geom.h"
 #include "ofm/c3d.h"
 #include "ofm/gait.h"
+#include "ofm/forceplate.h"
+#include "pig/grf.h"
 #include "pig/kinetics.h"
 
 #include <math.h>
@@ -40,15 +49,14 @@ static const double tol_max[3] = {3e-6, 2e-3, 4e-6};
 /* The hips of trial.noisy_hips: about 2x the achieved. */
 static const double tol_noisy[3] = {2.5e-4, 6e-2, 1.2e-4};
 #define TOL_NGRF 2.5e-5 /* % body weight */
+#define TOL_GRF 2e-6    /* N/kg: our plates' GRF (test_grf_vicon) */
+#define TOL_GRM 1.5e-3  /* N.mm/kg: our plates' GRM */
 #define TOL_JC 3e-3     /* mm: our joint centres vs Vicon's bones */
 #define TOL_AXIS 2e-5   /* rad: our segment axes vs the bones' */
 
 typedef struct trial {
     const char *rel;
     double radius;  /* PiG marker radius, mm (PIG_NOTES 8.2, 9.1) */
-    /* NormalisedGRF's x axis: +1 the progression axis (PIG_NOTES 9.7),
-     * -1 its opposite (Nexus 2.2.3, all 12 biomechZoo trials) */
-    int ngrf_dir;
     /* validity mismatches expected (see docs/kinetics.md): -1 = none */
     long known_mis_frame[2];
     /* hips whose Vicon values carry float32-level noise we do not have
@@ -57,28 +65,29 @@ typedef struct trial {
 } trial;
 
 static const trial trials[] = {
-    {"data/events/gaitalytics_test_small.c3d", 7.0, +1, {266, -1}, 0},
-    {"data/events/biomechZoo_HC002D06.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC030A05.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC031A06.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC032A03.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC033A10.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC036A10.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC038A11.c3d", 5.0, -1, {-1, -1}, 3},
-    {"data/events/biomechZoo_HC039A17.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC040A14.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC044A15.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC050A11.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC055A09.c3d", 5.0, -1, {-1, -1}, 0},
-    {"data/openofm/Default/dynamic_processed.c3d", 7.0, +1, {-1, -1}, 1},
+    {"data/events/gaitalytics_test_small.c3d", 7.0, {266, -1}, 0},
+    {"data/events/biomechZoo_HC002D06.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC030A05.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC031A06.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC032A03.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC033A10.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC036A10.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC038A11.c3d", 5.0, {-1, -1}, 3},
+    {"data/events/biomechZoo_HC039A17.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC040A14.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC044A15.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC050A11.c3d", 5.0, {-1, -1}, 0},
+    {"data/events/biomechZoo_HC055A09.c3d", 5.0, {-1, -1}, 0},
+    {"data/openofm/Default/dynamic_processed.c3d", 7.0, {-1, -1}, 1},
 };
 #define NTRIALS (sizeof trials / sizeof trials[0])
 
-static int verbose, use_bones;
+static int verbose, use_bones, vicon_grf;
 
 /* worst over the trials, per channel */
 static double worst_max[OFM_KIN_NCHANNELS], worst_rms[OFM_KIN_NCHANNELS];
 static long total_mis[OFM_KIN_NCHANNELS];
+static double worst_ngrf[2], worst_grf[2][2];
 
 /* ---- reading the file ---------------------------------------------------- */
 
@@ -541,28 +550,60 @@ static void progression(const ofm_c3d *c, const geom_frame *pelvis, double x[3])
     free(lasi);
 }
 
-static void check_normalised_grf(const trial *t, const ofm_c3d *c, const geom_frame *pelvis)
+/* L/RNormalisedGRF from our GRF (g) or Vicon's (g NULL), the x axis by
+ * grf.h's rule on the file's software version. */
+static void check_normalised_grf(const trial *t, const ofm_c3d *c, const geom_frame *pelvis,
+                                 const ofm_grf *g, double bm)
 {
     const char *base = strrchr(t->rel, '/') + 1;
-    double px[3];
+    double px[3], x[3];
     progression(c, pelvis, px);
-    for (int a = 0; a < 3; a++)
-        px[a] *= t->ngrf_dir;
+    ofm_grf_ngrf_axis(px, ofm_grf_ngrf_legacy(c, NULL, 0), x);
     for (int side = 0; side < 2; side++) {
         double *vic = side_traj(c, side, "NormalisedGRF");
-        double *g = side_traj(c, side, "GroundReactionForce");
-        if (vic && g) {
-            ofm_kin_normalised_grf(c->nframes, g, px, side, g);
+        double *f = side_traj(c, side, "GroundReactionForce");
+        if (g && f)
+            ofm_grf_channels(g, side, bm, f, NULL);
+        if (vic && f) {
+            ofm_kin_normalised_grf(c->nframes, f, x, side, f);
             double mx, rms;
-            long mis = compare(g, vic, c->nframes, -1, &mx, &rms, "NormalisedGRF");
+            long mis = compare(f, vic, c->nframes, -1, &mx, &rms, "NormalisedGRF");
             printf("  %cNormalisedGRF max %.2e rms %.2e mismatches %ld (x = lab %+g %+g)\n",
-                   "LR"[side], mx, rms, mis, px[0], px[1]);
+                   "LR"[side], mx, rms, mis, x[0], x[1]);
             CHECK_MSG(mis == 0 && mx <= TOL_NGRF, "%s %cNormalisedGRF: max %.3g, %ld mismatches",
                       base, "LR"[side], mx, mis);
+            if (mx > worst_ngrf[side])
+                worst_ngrf[side] = mx;
         }
         free(vic);
-        free(g);
+        free(f);
     }
+}
+
+/* Our L/RGroundReactionForce and L/RGroundReactionMoment against Vicon's. */
+static void check_ground(const trial *t, const ofm_c3d *c, const ofm_grf *g, double bm)
+{
+    const char *base = strrchr(t->rel, '/') + 1;
+    size_t n = c->nframes;
+    double *ours[2] = {malloc(n * 3 * sizeof(double)), malloc(n * 3 * sizeof(double))};
+    for (int side = 0; side < 2 && ours[0] && ours[1]; side++) {
+        ofm_grf_channels(g, side, bm, ours[0], ours[1]);
+        for (int q = 0; q < 2; q++) {
+            double *vic = side_traj(c, side, q ? "GroundReactionMoment" : "GroundReactionForce");
+            double mx, rms;
+            long mis = compare(ours[q], vic, n, -1, &mx, &rms, "GroundReaction");
+            printf("  %cGroundReaction%s max %.2e rms %.2e mismatches %ld\n", "LR"[side],
+                   q ? "Moment" : "Force ", mx, rms, mis);
+            CHECK_MSG(vic && mis == 0 && mx <= (q ? TOL_GRM : TOL_GRF),
+                      "%s %cGroundReaction%s: max %.3g, %ld mismatches", base, "LR"[side],
+                      q ? "Moment" : "Force", mx, mis);
+            if (mx > worst_grf[side][q])
+                worst_grf[side][q] = mx;
+            free(vic);
+        }
+    }
+    free(ours[0]);
+    free(ours[1]);
 }
 
 /* ---- one trial ---------------------------------------------------------------- */
@@ -610,6 +651,23 @@ static void run_trial(const trial *t)
     in.pelvis = k.pelvis;
     double *grf[2] = {0}, *grm[2] = {0}, *at[2] = {0};
     unsigned char *stance[2] = {0};
+    /* our ground reaction: the plates, the automatic assignment, our AJC */
+    ofm_grf ground;
+    memset(&ground, 0, sizeof ground);
+    int have_grf = 0;
+    if (!vicon_grf && nplates > 0 && kin_complete(&k)) {
+        ofm_plates ps;
+        ofm_grf_report rep;
+        const double *ajc[2] = {k.jc[0][AJC], k.jc[1][AJC]};
+        CHECK(ofm_plates_read(c, &ps, &err) == 0);
+        have_grf = ofm_grf_compute(c, &ps, ajc, NULL, &ground, &rep, &err) == 0;
+        CHECK_MSG(have_grf, "%s: %s", base, err.msg);
+        if (have_grf)
+            printf("  %s\n", rep.summary);
+        CHECK_MSG(have_grf && rep.nundecided == 0, "%s: the automatic assignment left %zu "
+                  "contacts undecided", base, rep.nundecided);
+        ofm_plates_free(&ps);
+    }
     for (int s = 0; s < 2 && kin_complete(&k); s++) {
         ofm_kin_leg *lg = &in.leg[s];
         lg->femur = k.seg[s][FEMUR];
@@ -619,17 +677,23 @@ static void run_trial(const trial *t)
         lg->kjc = k.jc[s][KJC];
         lg->ajc = k.jc[s][AJC];
         lg->foot_length = k.foot_length[s];
-        char name[40];
-        snprintf(name, sizeof name, "%cGroundReactionForce", "LR"[s]);
-        grf[s] = trajectory(c, name, bm);
-        snprintf(name, sizeof name, "%cGroundReactionMoment", "LR"[s]);
-        grm[s] = trajectory(c, name, bm);
-        if (grf[s] && grm[s] && nplates > 0) {
-            at[s] = malloc(n * 3 * sizeof **at);
-            moment_points(n, grf[s], &k, s, (const double(*)[3])centre, nplates, at[s]);
-            lg->grf = grf[s];
-            lg->grm = grm[s];
-            lg->grm_at = at[s];
+        if (vicon_grf) {
+            char name[40];
+            snprintf(name, sizeof name, "%cGroundReactionForce", "LR"[s]);
+            grf[s] = trajectory(c, name, bm);
+            snprintf(name, sizeof name, "%cGroundReactionMoment", "LR"[s]);
+            grm[s] = trajectory(c, name, bm);
+            if (grf[s] && grm[s] && nplates > 0) {
+                at[s] = malloc(n * 3 * sizeof **at);
+                moment_points(n, grf[s], &k, s, (const double(*)[3])centre, nplates, at[s]);
+                lg->grf = grf[s];
+                lg->grm = grm[s];
+                lg->grm_at = at[s];
+            }
+        } else if (have_grf) {
+            lg->grf = ground.force[s];
+            lg->grm = ground.moment[s];
+            lg->grm_at = ground.at[s];
         }
         double st[64][2];
         size_t ns = stances(&ev, s == 0 ? OFM_CONTEXT_LEFT : OFM_CONTEXT_RIGHT, c, st, 64);
@@ -671,7 +735,10 @@ static void run_trial(const trial *t)
         free(vic);
     }
     if (nplates > 0)
-        check_normalised_grf(t, c, k.pelvis);
+        check_normalised_grf(t, c, k.pelvis, have_grf ? &ground : NULL, bm);
+    if (have_grf)
+        check_ground(t, c, &ground, bm);
+    ofm_grf_free(&ground);
 
     for (size_t ch = 0; ch < OFM_KIN_NCHANNELS; ch++)
         free(out[ch]);
@@ -695,13 +762,21 @@ int main(void)
     const char *v = getenv("OFM_KIN_VERBOSE");
     verbose = v ? atoi(v) : 0;
     use_bones = getenv("OFM_KIN_BONES") != NULL;
+    const char *gs = getenv("OFM_KIN_GRF");
+    vicon_grf = gs && strcmp(gs, "vicon") == 0;
     for (size_t k = 0; k < NTRIALS; k++)
         run_trial(&trials[k]);
     printf("\nworst over %zu trials (max / RMS over x, y, z; N/kg, N.mm/kg, W/kg; without the "
-           "noisy hips), kinematics from %s:\n",
-           NTRIALS, use_bones ? "Vicon's bones (not asserted)" : "the markers");
+           "noisy hips), kinematics from %s, ground reaction from %s:\n",
+           NTRIALS, use_bones ? "Vicon's bones (not asserted)" : "the markers",
+           vicon_grf ? "Vicon's GRF/GRM" : "our force plates");
     for (size_t ch = 0; ch < OFM_KIN_NCHANNELS; ch++)
         printf("  %-13s %.2e / %.2e  mismatches %ld\n", ofm_kin_channel_name(ch), worst_max[ch],
                worst_rms[ch], total_mis[ch]);
+    for (int side = 0; side < 2; side++)
+        printf("  %cNormalisedGRF %.2e\n", "LR"[side], worst_ngrf[side]);
+    for (int side = 0; side < 2 && !vicon_grf; side++)
+        printf("  %cGroundReactionForce %.2e  %cGroundReactionMoment %.2e\n", "LR"[side],
+               worst_grf[side][0], "LR"[side], worst_grf[side][1]);
     return test_finish();
 }
