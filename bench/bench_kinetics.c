@@ -5,13 +5,20 @@
  * and Vicon's ground reaction, i.e. exactly the work kinetics adds to
  * `ofm process` once frames and wrenches exist. Prints the median (and
  * min/max) of N runs in ms, and the same for the trial repeated to 100x its
- * length (scaling).
+ * length (scaling). Then the force-plate part on the same trial: reading
+ * the plates (ofm_plates_read) and the ground reaction per foot
+ * (ofm_grf_compute: box averages, contacts, stances, the automatic
+ * assignment, the per-frame wrench; the AJC from the trial's xTIO bone),
+ * and the two together with the core fed by our ground reaction: what
+ * `--kinetics` adds to `ofm process` once the PiG kinematics exist.
  *
  *   bench_kinetics [trial.c3d [N]]
  * Defaults: ../shared/data/events/biomechZoo_HC002D06.c3d (2 plates, 255
  * frames at 100 Hz), N = 200. Target: median <= 1 ms.
  */
 #include "ofm/c3d.h"
+#include "ofm/forceplate.h"
+#include "pig/grf.h"
 #include "pig/kinetics.h"
 
 #include <math.h>
@@ -74,8 +81,11 @@ static geom_frame *bone(const ofm_c3d *c, const char *prefix, size_t rep)
 }
 
 /* Median time (ms) of nrun runs on the trial repeated rep times; -1 on
- * failure. */
-static double measure(const ofm_c3d *c, size_t rep, int nrun, double *lo, double *hi)
+ * failure. plates: 0 the core alone on Vicon's GRF; 1 the plates and the
+ * ground reaction alone (rep must be 1); 2 plates, ground reaction and
+ * the core on it. */
+static double measure(const ofm_c3d *c, size_t rep, int nrun, int plates, double *lo,
+                      double *hi)
 {
     size_t n = rep * c->nframes;
     double bm = 0, used = 0, corner = 0, centre[3] = {0, 0, 0};
@@ -130,14 +140,42 @@ static double measure(const ofm_c3d *c, size_t rep, int nrun, double *lo, double
     for (size_t k = 0; k < nown; k++)
         ok = ok && own[k] != NULL;
     ofm_error err;
+    const double *ajc[2] = {in.leg[0].ajc, in.leg[1].ajc};
     for (int r = 0; ok && r < nrun; r++) {
         double t0 = plat_now();
-        if (ofm_kinetics_run(&in, out, &err) != 0) {
+        ofm_plates ps;
+        ofm_grf g;
+        memset(&g, 0, sizeof g);
+        if (plates) {
+            if (ofm_plates_read(c, &ps, &err) != 0) {
+                fprintf(stderr, "bench_kinetics: %s\n", err.msg);
+                ok = 0;
+                break;
+            }
+            if (ofm_grf_compute(c, &ps, ajc, NULL, &g, NULL, &err) != 0) {
+                fprintf(stderr, "bench_kinetics: %s\n", err.msg);
+                ofm_plates_free(&ps);
+                ok = 0;
+                break;
+            }
+        }
+        if (plates == 2)
+            for (int s = 0; s < 2; s++) {
+                in.leg[s].grf = g.force[s];
+                in.leg[s].grm = g.moment[s];
+                in.leg[s].grm_at = g.at[s];
+            }
+        if (plates != 1 && ofm_kinetics_run(&in, out, &err) != 0) {
             fprintf(stderr, "bench_kinetics: %s\n", err.msg);
             ok = 0;
         }
+        if (plates) {
+            ofm_grf_free(&g);
+            ofm_plates_free(&ps);
+        }
         t[r] = (plat_now() - t0) * 1e3;
     }
+
     if (ok) {
         qsort(t, (size_t)nrun, sizeof *t, cmp);
         med = t[nrun / 2];
@@ -167,7 +205,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_kinetics: %s\n", err.msg);
         return 3;
     }
-    double lo, hi, med = measure(c, 1, nrun, &lo, &hi);
+    double lo, hi, med = measure(c, 1, nrun, 0, &lo, &hi);
     if (med < 0) {
         ofm_c3d_free(c);
         return 5;
@@ -176,9 +214,17 @@ int main(int argc, char **argv)
            "(target <= 1 ms)\n",
            path, c->nframes, med, lo, hi, nrun);
     int nlong = nrun / 20 < 3 ? 3 : nrun / 20;
-    med = measure(c, 100, nlong, &lo, &hi);
+    med = measure(c, 100, nlong, 0, &lo, &hi);
     printf("the same repeated 100x: %zu frames, median %.2f ms (min %.2f, max %.2f) over %d runs\n",
            100 * c->nframes, med, lo, hi, nlong);
+    double mp = measure(c, 1, nrun, 1, &lo, &hi);
+    printf("force plates + ground reaction per foot: median %.3f ms (min %.3f, max %.3f)\n", mp,
+           lo, hi);
+    double mall = measure(c, 1, nrun, 2, &lo, &hi);
+    printf("plates + ground reaction + kinetics core: median %.3f ms (min %.3f, max %.3f) "
+           "(target <= 1 ms)\n", mall, lo, hi);
+    if (mp < 0 || mall < 0)
+        med = -1;
     ofm_c3d_free(c);
     return med < 0 ? 5 : 0;
 }
