@@ -112,8 +112,16 @@ static int inside_plate(const ofm_plate *pl, const double q[3])
 typedef struct window {
     size_t lo, hi;          /* frames [lo, hi) */
     int side;               /* -1 nobody */
-    size_t stance;          /* index into the stances (SIZE_MAX none) */
 } window;
+
+/* The plates one foot stands on together: a clean stance (automatic), or
+ * the foot's contacts that overlap in time (manual). */
+typedef struct group {
+    int side;
+    unsigned plates;
+    size_t f_on, f_off;     /* frames [f_on, f_off) */
+    size_t primary;         /* the plate struck first */
+} group;
 
 typedef struct work {
     size_t n, np;
@@ -125,6 +133,8 @@ typedef struct work {
     size_t nct;
     ofm_fp_stance *st;
     size_t nst;
+    group *grp;
+    size_t ngrp;
 } work;
 
 static void work_free(work *k)
@@ -136,6 +146,7 @@ static void work_free(work *k)
     free(k->nwin);
     free(k->ct);
     free(k->st);
+    free(k->grp);
     memset(k, 0, sizeof *k);
 }
 
@@ -183,8 +194,14 @@ static int make_windows(const ofm_plates *ps, const unsigned *mask, work *k,
         if (mask) {
             int side = (mask[0] >> p & 1u) ? 0 : (mask[1] >> p & 1u) ? 1 : -1;
             if (side >= 0)
-                k->win[nw++] = (window){0, n, side, SIZE_MAX};
+                k->win[nw++] = (window){0, n, side};
             k->nwin[p] = nw - k->win0[p];
+            for (size_t i = 0; i < k->nct; i++)
+                if (k->ct[i].plate == p) {
+                    if (rep)
+                        rep->ncontacts++;
+                    note_add(rep, ps, &k->ct[i], side, 0, side < 0 ? "not in the assignment" : "");
+                }
             continue;
         }
         size_t prev_off = 0, first = nw;
@@ -205,7 +222,7 @@ static int make_windows(const ofm_plates *ps, const unsigned *mask, work *k,
                 lo = (prev_off + ct->f_on) / 2;
                 k->win[nw - 1].hi = lo;
             }
-            k->win[nw++] = (window){lo, n, side, side >= 0 ? si : SIZE_MAX};
+            k->win[nw++] = (window){lo, n, side};
             prev_off = ct->f_off;
             if (rep) {
                 rep->ncontacts++;
@@ -235,50 +252,94 @@ static const window *window_at(const work *k, size_t p, size_t f)
     return NULL;
 }
 
-/* The plates of window w's stance with their first-struck plate (the one
- * whose contact starts first) in *primary. Manual: the foot's plates whose
- * contacts overlap the contact of plate q at frame f. */
-static unsigned group_of(const work *k, const unsigned *mask, const window *w, size_t q,
-                         size_t f, size_t *primary)
+/* The earliest contact on a plate of `plates` overlapping samples
+ * [s_on, s_off): its plate (the one struck first), or SIZE_MAX. */
+static size_t first_struck(const work *k, unsigned plates, size_t s_on, size_t s_off)
 {
-    *primary = q;
-    if (!mask) {
-        if (w->stance == SIZE_MAX)
-            return 1u << q;
-        const ofm_fp_stance *s = &k->st[w->stance];
-        size_t best = SIZE_MAX;
-        for (size_t i = 0; i < k->nct; i++) {
-            const ofm_fp_contact *ct = &k->ct[i];
-            if ((s->plates >> ct->plate & 1u) && ct->s_on < s->s_off && s->s_on < ct->s_off &&
-                ct->s_on < best) {
-                best = ct->s_on;
-                *primary = ct->plate;
-            }
-        }
-        return s->plates;
-    }
-    /* manual: the contact of q covering f, and those of the foot's other
-     * plates overlapping it */
-    const ofm_fp_contact *cq = NULL;
-    for (size_t i = 0; i < k->nct && !cq; i++)
-        if (k->ct[i].plate == q && f >= k->ct[i].f_on && f < k->ct[i].f_off)
-            cq = &k->ct[i];
-    if (!cq)
-        return 1u << q;
-    unsigned g = 1u << q, foot = mask[w->side];
-    size_t best = cq->s_on;
+    size_t best = SIZE_MAX, plate = SIZE_MAX;
     for (size_t i = 0; i < k->nct; i++) {
         const ofm_fp_contact *ct = &k->ct[i];
-        if (ct->plate == q || !(foot >> ct->plate & 1u) || ct->s_on >= cq->s_off ||
-            cq->s_on >= ct->s_off)
-            continue;
-        g |= 1u << ct->plate;
-        if (ct->s_on < best) {
+        if ((plates >> ct->plate & 1u) && ct->s_on < s_off && s_on < ct->s_off &&
+            ct->s_on < best) {
             best = ct->s_on;
-            *primary = ct->plate;
+            plate = ct->plate;
         }
     }
-    return g;
+    return plate;
+}
+
+/* The groups of plates a foot stands on together: the clean stances
+ * (automatic); the foot's contacts joined while they overlap (manual). */
+static int make_groups(const unsigned *mask, work *k, ofm_error *err)
+{
+    size_t cap = (mask ? k->nct : k->nst) + 1;
+    k->grp = malloc(cap * sizeof *k->grp);
+    if (!k->grp)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory for the plate assignment");
+    k->ngrp = 0;
+    if (!mask) {
+        for (size_t i = 0; i < k->nst; i++) {
+            const ofm_fp_stance *st = &k->st[i];
+            if (!st->clean)
+                continue;
+            group g = {st->side, st->plates, st->f_on, st->f_off,
+                       first_struck(k, st->plates, st->s_on, st->s_off)};
+            if (g.primary != SIZE_MAX)
+                k->grp[k->ngrp++] = g;
+        }
+        return 0;
+    }
+    unsigned char *done = calloc(k->nct ? k->nct : 1, 1);
+    if (!done)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory for the plate assignment");
+    for (size_t i = 0; i < k->nct; i++) {
+        const ofm_fp_contact *ci = &k->ct[i];
+        int side = (mask[0] >> ci->plate & 1u) ? 0 : (mask[1] >> ci->plate & 1u) ? 1 : -1;
+        if (done[i] || side < 0)
+            continue;
+        done[i] = 1;
+        size_t s_on = ci->s_on, s_off = ci->s_off;
+        group g = {side, 1u << ci->plate, ci->f_on, ci->f_off, ci->plate};
+        for (int grew = 1; grew;) {
+            grew = 0;
+            for (size_t j = 0; j < k->nct; j++) {
+                const ofm_fp_contact *cj = &k->ct[j];
+                if (done[j] || !(mask[side] >> cj->plate & 1u) || cj->s_on >= s_off ||
+                    s_on >= cj->s_off)
+                    continue;
+                done[j] = 1;
+                grew = 1;
+                g.plates |= 1u << cj->plate;
+                if (cj->s_on < s_on) {
+                    s_on = cj->s_on;
+                    g.f_on = cj->f_on;
+                }
+                if (cj->s_off > s_off) {
+                    s_off = cj->s_off;
+                    g.f_off = cj->f_off;
+                }
+            }
+        }
+        g.primary = first_struck(k, g.plates, s_on, s_off);
+        k->grp[k->ngrp++] = g;
+    }
+    free(done);
+    return 0;
+}
+
+/* The plates foot s stands on together with plate q at frame f, and the
+ * one struck first in *primary; q alone outside its groups. */
+static unsigned group_at(const work *k, int s, size_t q, size_t f, size_t *primary)
+{
+    for (size_t i = 0; i < k->ngrp; i++) {
+        const group *g = &k->grp[i];
+        if (g->side == s && (g->plates >> q & 1u) && f >= g->f_on && f < g->f_off) {
+            *primary = g->primary;
+            return g->plates;
+        }
+    }
+    *primary = q;
+    return 1u << q;
 }
 
 /* ---- per frame -------------------------------------------------------- */
@@ -309,44 +370,39 @@ static int ankle_at(const ofm_c3d *c, const double *ajc, long ank, size_t f, dou
 }
 
 /* Foot s at frame f into g; returns the plates summed (0: none). */
-static unsigned foot_frame(const ofm_c3d *c, const ofm_plates *ps, const work *k,
-                           const unsigned *mask, int s, const double *ajc, long ank, size_t f,
-                           ofm_grf *g)
+static unsigned foot_frame(const ofm_c3d *c, const ofm_plates *ps, const work *k, int s,
+                           const double *ajc, long ank, size_t f, ofm_grf *g)
 {
     size_t n = k->n;
     double q[3];
     g->plate[s][f] = -1;
     if (!ankle_at(c, ajc, ank, f, q))
         return 0;
-    /* the plate under the ankle that this foot owns and that carries load */
+    /* the plate under the ankle that this foot owns (the most loaded if
+     * outlines overlap), and the plates it stands on together with it */
     size_t best = SIZE_MAX;
-    const window *bw = NULL;
     for (size_t p = 0; p < k->np; p++) {
-        if (!ps->plate[p].usable || k->mag[p * n + f] <= OFM_GRF_MIN_N)
+        if (!ps->plate[p].usable)
             continue;
         const window *w = window_at(k, p, f);
         if (!w || w->side != s || !inside_plate(&ps->plate[p], q))
             continue;
-        if (best == SIZE_MAX || k->mag[p * n + f] > k->mag[best * n + f]) {
+        if (best == SIZE_MAX || k->mag[p * n + f] > k->mag[best * n + f])
             best = p;
-            bw = w;
-        }
     }
     if (best == SIZE_MAX)
         return 0;
     size_t primary;
-    unsigned grp = group_of(k, mask, bw, best, f, &primary);
+    unsigned grp = group_at(k, s, best, f, &primary);
     const double *cen = ps->plate[primary].centre;
     double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
     unsigned used = 0;
     for (size_t p = 0; p < k->np && p < 32; p++) {
         if (!(grp >> p & 1u) || !ps->plate[p].usable || k->mag[p * n + f] <= OFM_GRF_MIN_N)
             continue;
-        if (p != best) {
-            const window *w = window_at(k, p, f);
-            if (!w || w->side != s)
-                continue;
-        }
+        const window *ow = window_at(k, p, f);
+        if (!ow || ow->side != s)
+            continue;
         const ofm_wrench *w = &k->w[p * n + f];
         double r[3], t[3];
         for (int a = 0; a < 3; a++)
@@ -358,6 +414,8 @@ static unsigned foot_frame(const ofm_c3d *c, const ofm_plates *ps, const work *k
             M[a] += w->moment[a] + t[a];
         }
     }
+    if (!used)
+        return 0;
     for (int a = 0; a < 3; a++) {
         g->force[s][3 * f + (size_t)a] = F[a];
         g->moment[s][3 * f + (size_t)a] = M[a];
@@ -403,10 +461,17 @@ static void summarise(ofm_grf_report *rep)
         const ofm_grf_note *nt = &rep->note[i];
         if (nt->side >= 0)
             continue;
-        snprintf(rep->summary + len, len < sizeof rep->summary ? sizeof rep->summary - len : 0,
-                 "; plate %zu undecided at frames %zu-%zu: %s (%zu undecided contact%s)",
-                 nt->plate + 1, nt->f_on, nt->f_off, nt->why, rep->nundecided,
-                 rep->nundecided == 1 ? "" : "s");
+        if (rep->manual)
+            snprintf(rep->summary + len,
+                     len < sizeof rep->summary ? sizeof rep->summary - len : 0,
+                     "; plate %zu, loaded at frames %zu-%zu, is in no foot's list", nt->plate + 1,
+                     nt->f_on, nt->f_off);
+        else
+            snprintf(rep->summary + len,
+                     len < sizeof rep->summary ? sizeof rep->summary - len : 0,
+                     "; plate %zu undecided at frames %zu-%zu: %s (%zu undecided contact%s)",
+                     nt->plate + 1, nt->f_on, nt->f_off, nt->why, rep->nundecided,
+                     rep->nundecided == 1 ? "" : "s");
         break;
     }
 }
@@ -504,11 +569,12 @@ int ofm_grf_compute(const ofm_c3d *c, const ofm_plates *ps, const double *const 
         goto done;
     if (!mask && (rc = ofm_fp_stances(c, ps, k.ct, k.nct, feet, &k.st, &k.nst, err)) != 0)
         goto done;
-    if ((rc = make_windows(ps, mask, &k, rep, err)) != 0)
+    if ((rc = make_windows(ps, mask, &k, rep, err)) != 0 ||
+        (rc = make_groups(mask, &k, err)) != 0)
         goto done;
     for (int s = 0; s < 2; s++)
         for (size_t f = 0; f < n; f++) {
-            unsigned used = foot_frame(c, ps, &k, mask, s, ajc ? ajc[s] : NULL, ank[s], f, out);
+            unsigned used = foot_frame(c, ps, &k, s, ajc ? ajc[s] : NULL, ank[s], f, out);
             if (rep && used) {
                 rep->frames[s]++;
                 rep->mask[s] |= used;
