@@ -3,6 +3,7 @@
 #include "util/paths.h"
 
 #include "cli/cli.h"
+#include "ofm/process.h"
 #include "c3d/c3d_file.h"
 #include "platform/platform.h"
 
@@ -17,7 +18,7 @@ enum {
     S_SETTINGS = CLI_SETTINGS_ID, S_MODEL, S_SET, S_HINDFOOT_FLAT, S_USE_FLOOR_FF,
     S_MARKER_DIAMETER, S_NO_REPLACE4, S_REPLACE4, S_SINGLE_TIBIA,
     S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL, S_SUBJECT, S_PLUGIN,
-    S_VICON_RERUNS
+    S_VICON_RERUNS, S_PIG, S_PIG_MARKER_DIAMETER, S_PIG_FLAT_FOOT
 };
 
 const cli_opt cli_settings_opts[] = {
@@ -36,6 +37,9 @@ const cli_opt cli_settings_opts[] = {
     {"gap-fill", 0, CLI_FLAG, S_GAP_FILL},
     {"plugin", 0, CLI_VALUE, S_PLUGIN},
     {"vicon-reruns", 0, CLI_VALUE, S_VICON_RERUNS},
+    {"pig", 0, CLI_VALUE, S_PIG},
+    {"pig-marker-diameter", 0, CLI_VALUE, S_PIG_MARKER_DIAMETER},
+    {"pig-flat-foot", 0, CLI_VALUE, S_PIG_FLAT_FOOT},
 };
 const size_t cli_settings_nopts = sizeof cli_settings_opts / sizeof cli_settings_opts[0];
 
@@ -89,7 +93,7 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
     }
     case S_SUBJECT: {
         char note[1024];
-        int rc = ofm_settings_load_mp(v, &st->subject, note, sizeof note, err);
+        int rc = ofm_settings_load_subject(v, &st->subject, note, sizeof note, err);
         if (rc)
             return rc;
         if (note[0]) /* once per file, not per trial */
@@ -126,14 +130,24 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
             ofm_error_prefix(err, "%s: ", name);
         return rc;
     }
-    case S_MARKER_DIAMETER: {
+    case S_MARKER_DIAMETER:
+    case S_PIG_MARKER_DIAMETER: {
         char *end;
         double d = strtod(v, &end);
-        if (end == v || *end || !(d > 0.0 && d < 1000.0))
+        if (end == v || *end || !(d > 0.0 && d < (id == S_PIG_MARKER_DIAMETER ? 100.0 : 1000.0)))
             return ofm_error_set(err, OFM_EUSAGE,
                                  "%s: '%s' is not a diameter in mm", name, v);
-        return ofm_settings_set(over, "MarkerDiameter", v, err);
+        return ofm_settings_set(over, id == S_PIG_MARKER_DIAMETER ? "PiGMarkerDiameter"
+                                                                : "MarkerDiameter",
+                                v, err);
     }
+    case S_PIG:
+        if (ofm_pig_mode_parse(v) < 0)
+            return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not on, off, only or auto",
+                                 name, v);
+        return ofm_settings_set(over, "PiG", v, err);
+    case S_PIG_FLAT_FOOT:
+        return ofm_settings_set_sides(over, "FlatFoot", v, name, err);
     }
     return ofm_error_set(err, OFM_EUSAGE, "%s: not a settings option", name);
 }
@@ -249,8 +263,8 @@ void cli_settings_usage(FILE *f)
           "the C3D's PROCESSING group; names and units: docs/settings.md):\n"
           "  --settings FILE           openOFM settings.yml (subject_params:,\n"
           "                            processing:); repeatable, a later file wins\n"
-          "  --subject FILE.mp         Vicon subject file ($Name = value), under\n"
-          "                            --settings files and flags\n"
+          "  --subject FILE            Vicon subject file: .mp ($Name = value) or\n"
+          "                            .vsk (Nexus), under --settings files and flags\n"
           "  --model 1.0|1.1           model version (default 1.0, Vicon's plug-in);\n"
           "                            --version 1.0|1.1 is an alias\n"
           "  --set NAME=VALUE          any subject value or option by its PROCESSING\n"
@@ -268,7 +282,16 @@ void cli_settings_usage(FILE *f)
           "                            auto (default): from the files' parameters\n"
           "  --vicon-reruns K|auto     legacy: rebuild the heel of K runs of Vicon's\n"
           "                            pipeline (auto: the count the trial's HE1\n"
-          "                            shows); default 1, the model as it should be\n",
+          "                            shows); default 1, the model as it should be\n"
+          "Plug-in Gait (its lower body beside the OFM, docs/model-pig.md):\n"
+          "  --pig on|off|only|auto    run it too (on), not (off), alone (only), or\n"
+          "                            when the markers and values are there (auto,\n"
+          "                            the default)\n"
+          "  --pig-marker-diameter MM  PiGMarkerDiameter: the diameter PiG's pipeline\n"
+          "                            used (not the OFM's MarkerDiameter); default:\n"
+          "                            SEG:MARKER_DIAMETER, PROCESSING:MarkerDiameter,\n"
+          "                            else 14\n"
+          "  --pig-flat-foot L|R|both|none   L/RFlatFoot (static trial)\n",
           f);
 }
 
@@ -352,7 +375,7 @@ int cli_read_calib(const char *path, ofm_calib **out, ofm_error *err)
         int rc = ofm_c3d_read(path, &c, err);
         if (rc)
             return rc;
-        rc = ofm_calib_from_c3d(c, path, out, err);
+        rc = ofm_session_calib_from_c3d(c, path, out, err);
         ofm_c3d_free(c);
         return rc;
     }

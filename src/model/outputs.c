@@ -51,7 +51,8 @@ double *ofm_outputs_add(ofm_outputs *o, const char *name, ofm_output_kind kind,
     if (!o || !valid_name(name))
         return ofm_error_set(err, OFM_EUSAGE, "outputs: bad channel name '%s'",
                              name ? name : ""), (double *)NULL;
-    if (kind != OFM_OUT_ANGLE && kind != OFM_OUT_SCALAR && kind != OFM_OUT_MARKER)
+    if (kind != OFM_OUT_ANGLE && kind != OFM_OUT_SCALAR && kind != OFM_OUT_MARKER &&
+        kind != OFM_OUT_BONE)
         return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d", name,
                              (int)kind), (double *)NULL;
     if (ofm_outputs_find(o, name))
@@ -108,6 +109,8 @@ int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
     fputs("frame", f);
     for (size_t c = 0; c < o->nchannels; c++) {
         const char *n = o->channels[c].name;
+        if (o->channels[c].kind == OFM_OUT_BONE)
+            continue; /* the bones are the C3D's only */
         if (o->channels[c].kind == OFM_OUT_SCALAR) /* one value: one column */
             fprintf(f, ",%s", n);
         else
@@ -126,7 +129,10 @@ int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
     for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
         len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
         for (size_t c = 0; c < o->nchannels; c++)
-            for (int k = o->channels[c].kind == OFM_OUT_SCALAR ? 2 : 0; k < 3; k++) {
+            for (int k = o->channels[c].kind == OFM_OUT_SCALAR ? 2
+                         : o->channels[c].kind == OFM_OUT_BONE ? 3 /* the C3D's only */
+                                                               : 0;
+                 k < 3; k++) {
                 if (sizeof buf - len < OFM_FMT_G_SIZE + 2) {
                     fwrite(buf, 1, len, f);
                     len = 0;
@@ -218,6 +224,7 @@ static int read_list(const ofm_c3d *c, const char *name, strlist *l)
     return 0;
 }
 
+/* (OFM_OUT_BONE, 4, is in no list, as Vicon writes its bones) */
 static const char *const KIND_LIST[4] = {NULL, "ANGLES", "SCALARS", "MODELED_MARKERS"};
 static const char *const KIND_TYPE[4] = {NULL, "ANGLE", "SCALAR", "MODELED_MARKER"};
 static const char *const KIND_UNITS[4] = {NULL, "ANGLE_UNITS", "SCALAR_UNITS",
@@ -356,7 +363,7 @@ static void channel_sample(const ofm_channel *ch, size_t i, int sk,
 
 static double channel_scale(const ofm_channel *ch, double mm)
 {
-    return ch->kind == OFM_OUT_MARKER ? 1.0 / mm : 1.0;
+    return ch->kind == OFM_OUT_MARKER || ch->kind == OFM_OUT_BONE ? 1.0 / mm : 1.0;
 }
 
 static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *ch,
@@ -398,7 +405,7 @@ static int check_channels(const ofm_outputs *o, ofm_error *err)
 {
     for (size_t i = 0; i < o->nchannels; i++) {
         const ofm_channel *ch = &o->channels[i];
-        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_MARKER)
+        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_BONE)
             return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
                                  ch->name, (int)ch->kind);
     }
@@ -466,7 +473,7 @@ int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
         return ofm_error_set(err, OFM_EUSAGE, "outputs_to_c3d: nothing to store");
     if ((rc = check_channels(o, err)) || (rc = point_units(c, units, &mm, err)))
         return rc;
-    int used[4] = {0, 0, 0, 0};
+    int used[5] = {0, 0, 0, 0, 0};
     for (size_t i = 0; i < o->nchannels; i++)
         used[o->channels[i].kind] = 1;
     for (int k = 1; k <= 3; k++)
