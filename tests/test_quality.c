@@ -201,7 +201,7 @@ static void check_c3d_round_trip(const ofm_quality *q, const ofm_trial *t,
 static void check_long_ranges(void)
 {
     ofm_error err;
-    ofm_quality q = {1000, 1, 25, 50, 1000, 0, NULL};
+    ofm_quality q = {1000, 1, 25, 50, 1000, 0, NULL, ""};
     ofm_quality_entry e;
     memset(&e, 0, sizeof e);
     snprintf(e.name, sizeof e.name, "RHEE");

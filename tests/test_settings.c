@@ -250,6 +250,21 @@ static void test_set_and_merge(void)
     for (const char *name; (name = ofm_settings_name(n)) != NULL; n++) {
         ofm_settings t;
         ofm_settings_init(&t);
+        if (strcmp(name, "ForcePlates") == 0) { /* text: the plates per foot */
+            CHECK(ofm_settings_set(&t, name, "l = 1, R=2+4", &err) == 0 &&
+                  strcmp(t.force_plates, "l = 1, R=2+4") == 0 &&
+                  ofm_settings_get(&t, name, &v) != 0);
+            CHECK(ofm_settings_set(&t, name, "1", &err) == OFM_EUSAGE &&
+                  strstr(err.msg, "ForcePlates") && strcmp(t.force_plates, "l = 1, R=2+4") == 0);
+            ofm_settings u;
+            ofm_settings_init(&u);
+            ofm_settings_merge(&u, &t);
+            CHECK(strcmp(u.force_plates, t.force_plates) == 0);
+            CHECK(ofm_settings_set(&u, name, "none", &err) == 0 && u.force_plates[0] == 0);
+            ofm_settings_merge(&t, &u); /* unset: t keeps its own */
+            CHECK(strcmp(t.force_plates, "l = 1, R=2+4") == 0);
+            continue;
+        }
         int ok = ofm_settings_set(&t, name, "1", &err) == 0;
         CHECK_MSG(ok, "%s: %s", name, err.msg);
         CHECK_MSG(ofm_settings_get(&t, name, &v) == 0 && v == 1.0, "%s", name);

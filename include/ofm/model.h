@@ -163,8 +163,11 @@ typedef enum {
     OFM_OUT_ANGLE = 1,       /* POINT:ANGLES, degrees */
     OFM_OUT_SCALAR = 2,      /* POINT:SCALARS, value in Z (X, Y 0), as Vicon */
     OFM_OUT_MARKER = 3,      /* POINT:MODELED_MARKERS, mm */
-    OFM_OUT_BONE = 4         /* a point in no type group, mm: Plug-in Gait's
+    OFM_OUT_BONE = 4,        /* a point in no type group, mm: Plug-in Gait's
                                 bones (PELO ...), as Vicon writes them */
+    OFM_OUT_FORCE = 5,       /* POINT:FORCES, N/kg (FORCE_UNITS "N", as Vicon) */
+    OFM_OUT_MOMENT = 6,      /* POINT:MOMENTS, N.mm/kg (MOMENT_UNITS "Nmm") */
+    OFM_OUT_POWER = 7        /* POINT:POWERS, W/kg, value in Z (POWER_UNITS "W") */
 } ofm_output_kind;
 
 typedef struct ofm_channel {

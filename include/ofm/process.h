@@ -49,6 +49,10 @@ typedef struct ofm_process_info {
     char pig_note[640];       /* PiG's marker diameter and where it came
                                  from, the progression rule; or why PiG
                                  did not run (auto); "" when off */
+    int kinetics;             /* 1 when PiG's kinetics ran (ofm/kinetics.h) */
+    char kinetics_note[256];  /* the force plates of each foot and how they
+                                 were decided; or why kinetics did not run
+                                 (auto); "" when off */
 } ofm_process_info;
 
 /* Flags of the calls below. */

@@ -80,6 +80,10 @@ typedef struct ofm_quality {
     ofm_quality_entry *entries; /* every output channel (INVALID, in
                                    output order), then the markers with
                                    something to report; malloc'd, owned */
+    char force_plates[256];   /* Plug-in Gait kinetics: which plates reached
+                                 each foot, how decided, the first contact
+                                 given to no foot and why (ofm/kinetics.h);
+                                 "" when kinetics did not run */
 } ofm_quality;
 
 /* The quality of a whole-trial or streamed run: ofm_outputs.quality or

@@ -45,6 +45,17 @@ typedef enum {
 int ofm_pig_mode_parse(const char *s);
 const char *ofm_pig_mode_name(int mode);
 
+/* Whether Plug-in Gait's kinetics run (setting "Kinetics", --kinetics):
+ * auto (unset) = when Plug-in Gait runs, the trial has force plates and
+ * Bodymass is known; on = always (what is missing is an error); off =
+ * never. */
+typedef enum {
+    OFM_KINETICS_OFF = 0, OFM_KINETICS_ON = 1, OFM_KINETICS_AUTO = 2
+} ofm_kinetics_mode;
+/* "auto", "off", "on" (any case; true/yes/1 on, false/no/0 off) -> the
+ * mode, else -1. */
+int ofm_kinetics_mode_parse(const char *s);
+const char *ofm_kinetics_mode_name(int mode);
 
 /* ---- settings: subject values and options ------------------------------ */
 
@@ -104,6 +115,13 @@ typedef struct ofm_settings {
      * values in radians with ofm_settings_angle_rad(). The OFM itself
      * reads the fields as before (rotations degrees, offsets radians). */
     unsigned angle_deg;
+    /* Plug-in Gait kinetics (docs/kinetics.md): Kinetics, --kinetics
+     * (ofm_kinetics_mode, -1 unset = auto) and ForcePlates, --plates: the
+     * plates of each foot as "L=1,R=2+4" ("" unset = the automatic
+     * assignment); checked against the trial's plates when it runs. Not
+     * kept by a calibration. */
+    int kinetics_mode;
+    char force_plates[64];
 } ofm_settings;
 
 #define OFM_VICON_RERUNS_MAX 8

@@ -3,6 +3,7 @@
 #include "util/paths.h"
 
 #include "cli/cli.h"
+#include "ofm/forceplate.h"
 #include "ofm/process.h"
 #include "c3d/c3d_file.h"
 #include "platform/platform.h"
@@ -18,7 +19,7 @@ enum {
     S_SETTINGS = CLI_SETTINGS_ID, S_MODEL, S_SET, S_HINDFOOT_FLAT, S_USE_FLOOR_FF,
     S_MARKER_DIAMETER, S_NO_REPLACE4, S_REPLACE4, S_SINGLE_TIBIA,
     S_NEW_HINDFOOT_FLAT, S_NEW_HALLUX, S_GAP_FILL, S_SUBJECT, S_PLUGIN,
-    S_VICON_RERUNS, S_PIG, S_PIG_MARKER_DIAMETER, S_PIG_FLAT_FOOT
+    S_VICON_RERUNS, S_PIG, S_PIG_MARKER_DIAMETER, S_PIG_FLAT_FOOT, S_KINETICS, S_PLATES
 };
 
 const cli_opt cli_settings_opts[] = {
@@ -40,6 +41,8 @@ const cli_opt cli_settings_opts[] = {
     {"pig", 0, CLI_VALUE, S_PIG},
     {"pig-marker-diameter", 0, CLI_VALUE, S_PIG_MARKER_DIAMETER},
     {"pig-flat-foot", 0, CLI_VALUE, S_PIG_FLAT_FOOT},
+    {"kinetics", 0, CLI_VALUE, S_KINETICS},
+    {"plates", 0, CLI_VALUE, S_PLATES},
 };
 const size_t cli_settings_nopts = sizeof cli_settings_opts / sizeof cli_settings_opts[0];
 
@@ -148,6 +151,18 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
         return ofm_settings_set(over, "PiG", v, err);
     case S_PIG_FLAT_FOOT:
         return ofm_settings_set_sides(over, "FlatFoot", v, name, err);
+    case S_KINETICS:
+        if (ofm_kinetics_mode_parse(v) < 0)
+            return ofm_error_set(err, OFM_EUSAGE, "%s: '%s' is not on, off or auto", name, v);
+        return ofm_settings_set(over, "Kinetics", v, err);
+    case S_PLATES: {
+        unsigned mask[2]; /* the syntax here, the plates once the trial is read */
+        if (ofm_fp_assignment_parse(v, 0, mask, err) != OFM_OK) {
+            ofm_error_prefix(err, "%s: ", name);
+            return OFM_EUSAGE;
+        }
+        return ofm_settings_set(over, "ForcePlates", v, err);
+    }
     }
     return ofm_error_set(err, OFM_EUSAGE, "%s: not a settings option", name);
 }
@@ -291,7 +306,12 @@ void cli_settings_usage(FILE *f)
           "                            used (not the OFM's MarkerDiameter); default:\n"
           "                            SEG:MARKER_DIAMETER, PROCESSING:MarkerDiameter,\n"
           "                            else 14\n"
-          "  --pig-flat-foot L|R|both|none   L/RFlatFoot (static trial)\n",
+          "  --pig-flat-foot L|R|both|none   L/RFlatFoot (static trial)\n"
+          "  --kinetics on|off|auto    Plug-in Gait kinetics (docs/kinetics.md): auto\n"
+          "                            (default) when PiG runs, the trial has force\n"
+          "                            plates and Bodymass is known\n"
+          "  --plates L=1,R=2+4        the force plates of each foot (1-based, '-'\n"
+          "                            none) instead of the automatic assignment\n",
           f);
 }
 

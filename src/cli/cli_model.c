@@ -325,6 +325,10 @@ static void pig_note(cmd_kind k, const char *path, const ofm_process_info *info,
 {
     if (info->pig_note[0] && (info->pig || verbose))
         cli_eprintf("ofm %s: %s: %s\n", CMD_NAME[k], path, info->pig_note);
+    /* kinetics: the plates of each foot (--plates where undecided) */
+    if (info->kinetics_note[0] && (info->kinetics || verbose))
+        cli_eprintf("ofm %s: %s: %s%s\n", CMD_NAME[k], path,
+                    info->kinetics ? "Plug-in Gait kinetics: " : "", info->kinetics_note);
 }
 
 /* consume: c is freed next, so its samples may go once the markers are

@@ -54,6 +54,8 @@ void ofm_resolve_settings(ofm_settings *out, const ofm_settings *s)
     /* Plug-in Gait's own values are not the OFM's: its calibration (and
      * so its file and PROCESSING) does not carry them */
     out->pig_mode = -1;
+    out->kinetics_mode = -1;
+    out->force_plates[0] = '\0';
     out->pig_marker_diameter = NAN;
     out->bodymass = out->height = NAN;
     for (int i = 0; i < 2; i++) {

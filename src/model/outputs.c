@@ -51,8 +51,7 @@ double *ofm_outputs_add(ofm_outputs *o, const char *name, ofm_output_kind kind,
     if (!o || !valid_name(name))
         return ofm_error_set(err, OFM_EUSAGE, "outputs: bad channel name '%s'",
                              name ? name : ""), (double *)NULL;
-    if (kind != OFM_OUT_ANGLE && kind != OFM_OUT_SCALAR && kind != OFM_OUT_MARKER &&
-        kind != OFM_OUT_BONE)
+    if (kind < OFM_OUT_ANGLE || kind > OFM_OUT_POWER)
         return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d", name,
                              (int)kind), (double *)NULL;
     if (ofm_outputs_find(o, name))
@@ -225,10 +224,18 @@ static int read_list(const ofm_c3d *c, const char *name, strlist *l)
 }
 
 /* (OFM_OUT_BONE, 4, is in no list, as Vicon writes its bones) */
-static const char *const KIND_LIST[4] = {NULL, "ANGLES", "SCALARS", "MODELED_MARKERS"};
-static const char *const KIND_TYPE[4] = {NULL, "ANGLE", "SCALAR", "MODELED_MARKER"};
-static const char *const KIND_UNITS[4] = {NULL, "ANGLE_UNITS", "SCALAR_UNITS",
-                                          "MODELED_MARKER_UNITS"};
+enum { NKINDS = OFM_OUT_POWER + 1 };
+static const char *const KIND_LIST[NKINDS] = {NULL, "ANGLES", "SCALARS", "MODELED_MARKERS",
+                                              NULL, "FORCES", "MOMENTS", "POWERS"};
+static const char *const KIND_TYPE[NKINDS] = {NULL, "ANGLE", "SCALAR", "MODELED_MARKER",
+                                              NULL, "FORCE", "MOMENT", "POWER"};
+/* the kinetic kinds' units are Vicon's labels (its values are per kg) */
+static const char *const KIND_UNIT_VALUE[NKINDS] = {NULL, "deg", NULL, NULL,
+                                                    NULL, "N", "Nmm", "W"};
+static const char *const KIND_UNITS[NKINDS] = {NULL, "ANGLE_UNITS", "SCALAR_UNITS",
+                                               "MODELED_MARKER_UNITS", NULL,
+                                               "FORCE_UNITS", "MOMENT_UNITS",
+                                               "POWER_UNITS"};
 
 /* Update POINT:<list> for one kind: add our channels of that kind, drop our
  * channels of another kind (a label belongs to one list). */
@@ -266,7 +273,7 @@ oom:
 }
 
 /* POINT:TYPE_GROUPS: pairs (list name, type name); ours added when absent. */
-static int update_type_groups(ofm_c3d *c, const int used[4], ofm_error *err)
+static int update_type_groups(ofm_c3d *c, const int used[NKINDS], ofm_error *err)
 {
     strlist l = {NULL, 0};
     if (read_list(c, "TYPE_GROUPS", &l) != 0)
@@ -274,8 +281,8 @@ static int update_type_groups(ofm_c3d *c, const int used[4], ofm_error *err)
     if (l.n % 2)
         strlist_free(&l); /* not pairs: rebuild it */
     int changed = 0;
-    for (int k = 1; k <= 3; k++) {
-        if (!used[k])
+    for (int k = 1; k < NKINDS; k++) {
+        if (!used[k] || !KIND_LIST[k])
             continue;
         int found = 0;
         for (size_t i = 0; i + 1 < l.n; i += 2)
@@ -405,7 +412,7 @@ static int check_channels(const ofm_outputs *o, ofm_error *err)
 {
     for (size_t i = 0; i < o->nchannels; i++) {
         const ofm_channel *ch = &o->channels[i];
-        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_BONE)
+        if (ch->kind < OFM_OUT_ANGLE || ch->kind > OFM_OUT_POWER)
             return ofm_error_set(err, OFM_EUSAGE, "outputs: %s: bad kind %d",
                                  ch->name, (int)ch->kind);
     }
@@ -473,16 +480,20 @@ int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
         return ofm_error_set(err, OFM_EUSAGE, "outputs_to_c3d: nothing to store");
     if ((rc = check_channels(o, err)) || (rc = point_units(c, units, &mm, err)))
         return rc;
-    int used[5] = {0, 0, 0, 0, 0};
+    int used[NKINDS] = {0};
     for (size_t i = 0; i < o->nchannels; i++)
         used[o->channels[i].kind] = 1;
-    for (int k = 1; k <= 3; k++)
-        if ((rc = update_list(c, o, k, err)) != 0)
+    /* the kinetic lists only when the outputs hold such channels: an
+     * output without them keeps its bytes */
+    for (int k = 1; k < NKINDS; k++)
+        if (KIND_LIST[k] && (k <= OFM_OUT_MARKER || used[k]) &&
+            (rc = update_list(c, o, k, err)) != 0)
             return rc;
     const char *pu = units[0] ? units : "mm";
-    for (int k = 1; k <= 3; k++)
-        if (used[k] &&
-            (rc = set_units_if_absent(c, KIND_UNITS[k], k == OFM_OUT_ANGLE ? "deg" : pu,
+    for (int k = 1; k < NKINDS; k++)
+        if (used[k] && KIND_UNITS[k] &&
+            (rc = set_units_if_absent(c, KIND_UNITS[k],
+                                      KIND_UNIT_VALUE[k] ? KIND_UNIT_VALUE[k] : pu,
                                       err)) != 0)
             return rc;
     if (!units[0] && (rc = set_units_if_absent(c, "UNITS", "mm", err)) != 0)

@@ -555,6 +555,10 @@ int ofm_quality_to_c3d(const ofm_quality *q, ofm_c3d *c, ofm_error *err)
     if (rc == OFM_OK)
         rc = ofm_c3d_set_strings(c, GROUP, "RANGES", n,
                                  (const char *const *)ranges, err);
+    if (rc == OFM_OK && q->force_plates[0]) { /* kinetics ran */
+        const char *fp = q->force_plates;
+        rc = ofm_c3d_set_strings(c, GROUP, "FORCE_PLATES", 1, &fp, err);
+    }
     for (size_t i = 0; ranges && i < n; i++)
         free(ranges[i]);
     free(names);
@@ -648,6 +652,9 @@ int ofm_quality_from_c3d(const ofm_c3d *c, const char *source,
         ofm_quality_free(q);
         return rc;
     }
+    if (ofm_c3d_param_string(c, GROUP, "FORCE_PLATES", 0, q->force_plates,
+                             sizeof q->force_plates) != 0)
+        q->force_plates[0] = '\0';
     *out = q;
     return OFM_OK;
 }

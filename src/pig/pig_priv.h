@@ -56,4 +56,14 @@ int pig_outputs_fill(const pig_outset *os, const pig_params *pp,
                      const geom_frame *lab, const pig_block *b, ofm_outputs *o,
                      ofm_error *err);
 
+/* ---- what inverse dynamics reads (pig_kinetics.c) --------------------- */
+
+/* The whole trial's segments and joint centres into *blk (the stream's
+ * block: valid until its next call), with its progression frame (*lab,
+ * all NaN when the trial gives none) and, per side, the foot bone's length
+ * (mm, NaN without a heel) and whether the leg is modelled (legs[s]: its
+ * values and markers are there). 0, or an OFM_E* code. */
+int pig_stream_whole(ofm_pig_stream *st, const pig_block **blk, geom_frame *lab,
+                     double foot_len[2], int legs[2], ofm_error *err);
+
 #endif

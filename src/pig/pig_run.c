@@ -396,6 +396,24 @@ int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
     return OFM_OK;
 }
 
+int pig_stream_whole(ofm_pig_stream *st, const pig_block **blk, geom_frame *lab,
+                     double foot_len[2], int legs[2], ofm_error *err)
+{
+    const double *arr[PIG_NMARKERS];
+    if (!st || st->static_trial)
+        return ofm_error_set(err, OFM_EUSAGE, "Plug-in Gait: no walking trial");
+    int rc = compute(st, 0, st->src.nframes, arr, err);
+    if (rc)
+        return rc;
+    *blk = &st->blk;
+    *lab = st->lab;
+    for (int s = 0; s < 2; s++) {
+        foot_len[s] = st->os.foot_len[s];
+        legs[s] = st->os.leg[s] && st->os.tibia[s] && st->os.foot[s];
+    }
+    return OFM_OK;
+}
+
 const char *ofm_pig_stream_progression(const ofm_pig_stream *st)
 {
     return st ? st->prog : "";

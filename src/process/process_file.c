@@ -49,6 +49,8 @@ typedef struct job {
     ofm_quality *qview;       /* with PiG: every channel's, counted here */
     ofm_quality *quality;     /* the whole trial's, owned */
     int threads;              /* PiG's blocks in a second thread */
+    ofm_outputs *kin;         /* PiG kinetics, the whole trial (or NULL) */
+    ofm_kinetics_info kin_info;
 } job;
 
 /* A PiG block computed in a second thread while the OFM's is. */
@@ -80,7 +82,8 @@ static int name_source(const job *j, int rc, ofm_error *err)
 static int make_view(job *j, const ofm_outputs *o, const ofm_outputs *p,
                      ofm_error *err)
 {
-    size_t n = (o ? o->nchannels : 0) + p->nchannels;
+    size_t nk = j->kin ? j->kin->nchannels : 0;
+    size_t n = (o ? o->nchannels : 0) + p->nchannels + nk;
     if (n > j->view_cap) {
         ofm_channel *ch = realloc(j->view.channels, n * sizeof *ch);
         if (!ch)
@@ -100,8 +103,15 @@ static int make_view(job *j, const ofm_outputs *o, const ofm_outputs *p,
     }
     memcpy(j->view.channels + j->view.nchannels, p->channels,
            p->nchannels * sizeof *p->channels);
+    size_t off = j->view.nchannels;
     j->view.nchannels += p->nchannels;
-    return ofm_quality_count_block(j->qview, p, err); /* PiG's; the OFM's counts its own */
+    /* PiG's kinetics after its kinematics: the block's frames of the trial's */
+    process_kinetics_block(j->kin, j->next - f->nframes, j->view.channels + j->view.nchannels);
+    j->view.nchannels += nk;
+    ofm_outputs pk = *p; /* PiG's and its kinetics'; the OFM's counts its own */
+    pk.channels = j->view.channels + off;
+    pk.nchannels = j->view.nchannels - off;
+    return ofm_quality_count_block(j->qview, &pk, err);
 }
 
 /* The current block with frames left, fetching the next when needed. */
@@ -183,6 +193,7 @@ static int quality_done(job *j, ofm_error *err)
         return OFM_OK;
     j->quality = process_quality_join(oq, j->qview, err);
     j->qview = NULL;
+    process_kinetics_quality(j->quality, &j->kin_info);
     return j->quality ? OFM_OK : OFM_ENOMEM;
 }
 
@@ -369,6 +380,22 @@ static int open_streams(job *j, ofm_c3d *c, const char *source, const ofm_calib 
     return OFM_OK;
 }
 
+/* PiG's kinetics once its stream is open (or not: on is then an error). */
+static int open_kinetics(job *j, const ofm_c3d *c, const char *source,
+                         const ofm_settings *over, const ofm_settings *pig_over,
+                         const ofm_pig_values *pv, ofm_process_info *info, ofm_error *err)
+{
+    int rc = process_kinetics_open(c, source, pig_over ? pig_over : over, j->pig, pv, &j->kin,
+                                   &j->kin_info, err);
+    if (rc)
+        return name_source(j, rc, err);
+    if (info) {
+        info->kinetics = j->kin != NULL;
+        snprintf(info->kinetics_note, sizeof info->kinetics_note, "%s", j->kin_info.note);
+    }
+    return OFM_OK;
+}
+
 int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
                     const ofm_settings *over, const ofm_settings *pig_over,
                     const char *out_c3d, const char *out_csv, size_t block,
@@ -404,10 +431,13 @@ int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
         rc = ofm_error_set(err, OFM_EMODEL, "walking trial has no frames");
     if (rc == OFM_OK)
         rc = open_streams(&j, c, source, cal, over, pig_over, block, &pv, info, err);
+    if (rc == OFM_OK)
+        rc = open_kinetics(&j, c, source, over, pig_over, &pv, info, err);
     if (rc != OFM_OK) {
         ofm_stream_close(j.st);
         ofm_pig_stream_close(j.pig);
         ofm_quality_free(j.qview);
+        ofm_outputs_free(j.kin);
         return name_source(&j, rc, err);
     }
     if (out_csv && (rc = outfile_open(&j.csv, out_csv, err)) == OFM_OK)
@@ -418,6 +448,7 @@ int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
         snprintf(info->warning, sizeof info->warning, "%s", ofm_stream_warning(j.st));
     ofm_stream_close(j.st);
     ofm_pig_stream_close(j.pig);
+    ofm_outputs_free(j.kin);
     free(j.view.channels);
     if (j.have_csv) {
         if (rc == OFM_OK)

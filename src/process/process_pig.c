@@ -406,6 +406,18 @@ int ofm_process_trial_c3d(const ofm_c3d *c, const char *name, const ofm_calib *c
             process_pig_note(info, &v, NULL);
         }
     }
+    ofm_kinetics_info ki; /* PiG's kinetics after its kinematics */
+    memset(&ki, 0, sizeof ki);
+    if (run && !static_trial && p &&
+        (rc = process_kinetics_trial(c, name, pig_over ? pig_over : over, &v, p, &ki, err))) {
+        ofm_outputs_free(o);
+        ofm_outputs_free(p);
+        goto named;
+    }
+    if (info) {
+        info->kinetics = ki.ran;
+        snprintf(info->kinetics_note, sizeof info->kinetics_note, "%s", ki.note);
+    }
     if (!o) {
         o = p;
         p = NULL;
@@ -424,6 +436,7 @@ int ofm_process_trial_c3d(const ofm_c3d *c, const char *name, const ofm_calib *c
             ofm_outputs_free(o);
             return rc ? rc : OFM_ENOMEM;
         }
+        process_kinetics_quality(o->quality, &ki);
     }
     *out = o;
     return OFM_OK;

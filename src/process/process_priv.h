@@ -7,6 +7,7 @@
 #ifndef OFM_PROCESS_PRIV_H
 #define OFM_PROCESS_PRIV_H
 
+#include "ofm/kinetics.h"
 #include "ofm/process.h"
 
 /* The PiG mode of over (unset: auto). */
@@ -50,5 +51,34 @@ ofm_quality *process_quality_count(const ofm_outputs *o, ofm_error *err);
  * be NULL (the other is returned); NULL with err set when out of memory
  * (both freed). */
 ofm_quality *process_quality_join(ofm_quality *oq, ofm_quality *pq, ofm_error *err);
+
+/* ---- kinetics (process_kinetics.c) ------------------------------------- */
+
+/* The Kinetics mode of over (unset: auto). */
+int process_kinetics_mode(const ofm_settings *over);
+
+/* Kinetics of trial c as over's Kinetics and ForcePlates say, once PiG's
+ * stream pig (NULL: PiG does not run) is open with values pv: *kin the
+ * whole trial's channels (NULL when they do not run: ki->note says why;
+ * the caller frees it), ki what was done. 0, or an error (on: what is
+ * missing; a bad ForcePlates, OFM_EUSAGE). */
+int process_kinetics_open(const ofm_c3d *c, const char *source, const ofm_settings *over,
+                          ofm_pig_stream *pig, const ofm_pig_values *pv, ofm_outputs **kin,
+                          ofm_kinetics_info *ki, ofm_error *err);
+
+/* kin's channels (kin may be NULL: none) from frame f0 on into dst
+ * (kin->nchannels entries: the sample arrays kin's). */
+void process_kinetics_block(const ofm_outputs *kin, size_t f0, ofm_channel *dst);
+
+/* The whole-trial pass (ofm_process_trial_c3d): kinetics of trial c as
+ * over says, from a PiG stream of its own with values pv, appended to
+ * PiG's outputs p; ki what was done. 0, or an error as
+ * process_kinetics_open's. */
+int process_kinetics_trial(const ofm_c3d *c, const char *source, const ofm_settings *over,
+                           const ofm_pig_values *pv, ofm_outputs *p, ofm_kinetics_info *ki,
+                           ofm_error *err);
+
+/* The plate assignment into the data quality (when kinetics ran). */
+void process_kinetics_quality(ofm_quality *q, const ofm_kinetics_info *ki);
 
 #endif

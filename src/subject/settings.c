@@ -8,6 +8,7 @@
 #include "ofm/settings.h"
 
 #include "c3d/c3d_file.h"
+#include "ofm/forceplate.h"
 #include "subject/yaml_lite.h"
 
 #include <ctype.h>
@@ -19,8 +20,9 @@
 #include <string.h>
 
 /* K_PLUGIN and K_RERUNS are ints like flags (-1 unset), with their own
- * values (settings.h); K_PIGMODE too (ofm_pig_mode) */
-typedef enum { K_NUM, K_FLAG, K_VERSION, K_PLUGIN, K_RERUNS, K_PIGMODE } kind;
+ * values (settings.h); K_PIGMODE and K_KINMODE too (ofm_pig_mode,
+ * ofm_kinetics_mode); K_PLATES is the text of ForcePlates */
+typedef enum { K_NUM, K_FLAG, K_VERSION, K_PLUGIN, K_RERUNS, K_PIGMODE, K_KINMODE, K_PLATES } kind;
 
 typedef struct entry {
     const char *name;   /* PROCESSING name, as Vicon spells it */
@@ -87,6 +89,9 @@ static const entry table[] = {
     {"RFlatFoot", NULL, K_FLAG, FLG(flat_foot, 1), 1, 0, 0, 0},
     {"Bodymass", NULL, K_NUM, NUM(bodymass, 0), 1, 1, 0, 0},
     {"Height", NULL, K_NUM, NUM(height, 0), 1, 1, 0, 0},
+    /* kinetics (docs/kinetics.md); per trial, not kept by a calibration */
+    {"Kinetics", NULL, K_KINMODE, FLG(kinetics_mode, 0), 0, 0, 0, 0},
+    {"ForcePlates", NULL, K_PLATES, offsetof(ofm_settings, force_plates), 0, 0, 0, 0},
 };
 enum { NENTRIES = sizeof table / sizeof table[0] };
 
@@ -103,7 +108,8 @@ static int *flag_of(ofm_settings *s, const entry *e)
 /* An int field, -1 when unset: a flag, the plug-in, the re-runs. */
 static int is_int(const entry *e)
 {
-    return e->k == K_FLAG || e->k == K_PLUGIN || e->k == K_RERUNS || e->k == K_PIGMODE;
+    return e->k == K_FLAG || e->k == K_PLUGIN || e->k == K_RERUNS || e->k == K_PIGMODE ||
+           e->k == K_KINMODE;
 }
 
 static int eq_nocase(const char *a, const char *b)
@@ -212,10 +218,13 @@ int ofm_settings_get(const ofm_settings *s, const char *name, double *out)
             return -1;
         return 0;
     case K_PIGMODE:
+    case K_KINMODE:
         if (*flag_of(m, e) < 0)
             return -1;
         *out = *flag_of(m, e);
         return 0;
+    case K_PLATES: /* text: not a number */
+        return -1;
     }
     return -1;
 }
@@ -313,6 +322,9 @@ void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src)
         } else if (is_int(e)) {
             if (*flag_of(from, e) >= 0)
                 *flag_of(dst, e) = *flag_of(from, e);
+        } else if (e->k == K_PLATES) {
+            if (src->force_plates[0])
+                memcpy(dst->force_plates, src->force_plates, sizeof dst->force_plates);
         } else if (src->version != 0) {
             dst->version = src->version;
         }
@@ -371,6 +383,24 @@ const char *ofm_pig_mode_name(int mode)
     return mode >= 0 && mode < 4 ? PIG_MODES[mode] : "auto";
 }
 
+static const char *const KIN_MODES[3] = {"off", "on", "auto"};
+
+int ofm_kinetics_mode_parse(const char *v)
+{
+    int b;
+    for (int i = 0; v && i < 3; i++)
+        if (eq_nocase(v, KIN_MODES[i]))
+            return i;
+    if (v && parse_flag(v, &b) == 0)
+        return b ? OFM_KINETICS_ON : OFM_KINETICS_OFF;
+    return -1;
+}
+
+const char *ofm_kinetics_mode_name(int mode)
+{
+    return mode >= 0 && mode < 3 ? KIN_MODES[mode] : "auto";
+}
+
 static int parse_version(const char *v, ofm_version *out)
 {
     if (*v == 'v' || *v == 'V')
@@ -415,6 +445,8 @@ static int set_entry(ofm_settings *s, const entry *e, const char *value,
             *num_of(s, e) = NAN;
         else if (is_int(e))
             *flag_of(s, e) = -1;
+        else if (e->k == K_PLATES)
+            s->force_plates[0] = '\0';
         else
             s->version = 0;
         return OFM_OK;
@@ -426,6 +458,28 @@ static int set_entry(ofm_settings *s, const entry *e, const char *value,
                                  e->name, value);
         set_unit(s, e, e->text_deg);
         return OFM_OK;
+    case K_KINMODE: {
+        int m = ofm_kinetics_mode_parse(value);
+        if (m < 0)
+            return ofm_error_set(err, OFM_EUSAGE,
+                                 "Kinetics: '%s' is not on, off or auto", value);
+        *flag_of(s, e) = m;
+        return OFM_OK;
+    }
+    case K_PLATES: {
+        /* the syntax now; the plate numbers against the trial's plates
+         * when kinetics run on it */
+        unsigned mask[2];
+        if (strlen(value) >= sizeof s->force_plates)
+            return ofm_error_set(err, OFM_EUSAGE, "ForcePlates: '%.40s...' is too long",
+                                 value);
+        if (ofm_fp_assignment_parse(value, 0, mask, err) != OFM_OK) {
+            ofm_error_prefix(err, "ForcePlates: ");
+            return OFM_EUSAGE;
+        }
+        memcpy(s->force_plates, value, strlen(value) + 1);
+        return OFM_OK;
+    }
     case K_PIGMODE: {
         int m = ofm_pig_mode_parse(value);
         if (m < 0)
