@@ -11,6 +11,10 @@
  * assignment, the per-frame wrench; the AJC from the trial's xTIO bone),
  * and the two together with the core fed by our ground reaction: what
  * `--kinetics` adds to `ofm process` once the PiG kinematics exist.
+ * Last, the whole combined pass in process (ofm_process_c3d: the OFM from
+ * the trial's own calibration, Plug-in Gait, C3D and CSV written to a
+ * temporary folder) with Kinetics off and on, in turn: the difference of
+ * the medians is what kinetics add to `ofm process`, writing included.
  *
  *   bench_kinetics [trial.c3d [N]]
  * Defaults: ../shared/data/events/biomechZoo_HC002D06.c3d (2 plates, 255
@@ -18,6 +22,7 @@
  */
 #include "ofm/c3d.h"
 #include "ofm/forceplate.h"
+#include "ofm/process.h"
 #include "pig/grf.h"
 #include "pig/kinetics.h"
 
@@ -192,6 +197,51 @@ static double measure(const ofm_c3d *c, size_t rep, int nrun, int plates, double
     return med;
 }
 
+/* ofm_process_c3d on c with Kinetics off and on, nrun each in turn:
+ * medians into med[2] (ms); 0, or -1. */
+static int measure_pass(ofm_c3d *c, const char *path, int nrun, double med[2])
+{
+    ofm_error err;
+    ofm_calib *cal = NULL;
+    char dir[512], oc3d[600], ocsv[600];
+    if (ofm_session_calib_from_c3d(c, path, &cal, &err) != 0) {
+        fprintf(stderr, "bench_kinetics: %s\n", err.msg);
+        return -1;
+    }
+    if (bench_tmpdir(dir, sizeof dir, "kinetics") != 0) {
+        ofm_calib_free(cal);
+        return -1;
+    }
+    snprintf(oc3d, sizeof oc3d, "%s/out.c3d", dir);
+    snprintf(ocsv, sizeof ocsv, "%s/out.csv", dir);
+    double *t = malloc(2 * (size_t)nrun * sizeof *t);
+    int rc = t ? 0 : -1;
+    for (int i = 0; rc == 0 && i < 2 * nrun; i++) {
+        int on = i % 2;
+        ofm_settings over;
+        ofm_settings_init(&over);
+        ofm_settings_set(&over, "PiG", "on", &err);
+        ofm_settings_set(&over, "Kinetics", on ? "on" : "off", &err);
+        ofm_process_info info;
+        double t0 = plat_now();
+        if (ofm_process_c3d(c, path, cal, &over, &over, oc3d, ocsv, 0, 0, &info, NULL, &err) !=
+                0 ||
+            info.kinetics != on) {
+            fprintf(stderr, "bench_kinetics: %s\n", err.msg);
+            rc = -1;
+        }
+        t[(size_t)on * (size_t)nrun + (size_t)(i / 2)] = (plat_now() - t0) * 1e3;
+    }
+    for (int k = 0; rc == 0 && k < 2; k++) {
+        qsort(t + (size_t)k * (size_t)nrun, (size_t)nrun, sizeof *t, cmp);
+        med[k] = t[(size_t)k * (size_t)nrun + (size_t)nrun / 2];
+    }
+    free(t);
+    bench_remove_tree(dir);
+    ofm_calib_free(cal);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     const char *path =
@@ -223,6 +273,14 @@ int main(int argc, char **argv)
     double mall = measure(c, 1, nrun, 2, &lo, &hi);
     printf("plates + ground reaction + kinetics core: median %.3f ms (min %.3f, max %.3f) "
            "(target <= 1 ms)\n", mall, lo, hi);
+    double pass[2];
+    int np = nrun / 4 < 20 ? 20 : nrun / 4;
+    if (measure_pass(c, path, np, pass) == 0)
+        printf("ofm_process_c3d (OFM + PiG, C3D + CSV): kinetics off median %.3f ms, on %.3f "
+               "ms: kinetics add %.3f ms (target <= 1 ms), %d runs each\n",
+               pass[0], pass[1], pass[1] - pass[0], np);
+    else
+        med = -1;
     if (mp < 0 || mall < 0)
         med = -1;
     ofm_c3d_free(c);
