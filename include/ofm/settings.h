@@ -59,6 +59,12 @@ const char *ofm_kinetics_mode_name(int mode);
 
 /* ---- settings: subject values and options ------------------------------ */
 
+enum {
+    OFM_GAP_FILL_NONE = 0,
+    OFM_GAP_FILL_AUTO = 1,   /* "auto", true, 1 */
+    OFM_GAP_FILL_RIGID = 2   /* "rigid", 2 */
+};
+
 /* Every field may be unset: NaN for numbers, -1 for flags. Sources are merged
  * with ofm_settings_merge() in the order C3D PROCESSING < settings file <
  * command line. */
@@ -86,10 +92,12 @@ typedef struct ofm_settings {
     int single_tibia;                /* 1 = v1.1 single tibia segment */
     int new_hindfoot_flat;           /* 1 = v1.1 HFPlantar definition */
     int new_hallux;                  /* 1 = v1.1 hallux definition */
-    /* GapFill (not a Vicon option; -1/0 = BodyBuilder behaviour): 1 = fill
-     * a missing tibia/hindfoot/forefoot cluster marker before the model by
-     * a rigid fit of the cluster's shape to its >= 3 visible markers, see
-     * src/model/gapfill.h and docs/robustness.md. */
+    /* GapFill (not a Vicon option): how marker gaps are filled before the
+     * model (src/model/gapfill.h, docs/robustness.md). OFM_GAP_FILL_NONE:
+     * not at all (BodyBuilder behaviour: REPLACE4 in v1.0, NaN in v1.1);
+     * AUTO: the trial filler, from the rest of the trial, gaps it cannot
+     * fill well left missing; RIGID: the older rigid fit of the cluster's
+     * shape to its >= 3 visible markers. -1 unset: v1.0 NONE, v1.1 AUTO. */
     int gap_fill;
     /* Plugin (-1 unset = auto, or an ofm_plugin) and ViconReruns (-1
      * unset = 1, 0 = auto: the count found in the trial's HE1, or K =
@@ -194,6 +202,16 @@ int ofm_settings_set(ofm_settings *s, const char *name, const char *value,
  * unchanged. */
 int ofm_settings_set_sides(ofm_settings *s, const char *pair, const char *value,
                            const char *what, ofm_error *err);
+/* Index i of the name (case-insensitive; Vicon's aliases give their
+ * value's index) for ofm_settings_name(i), or -1 when it is none. */
+long ofm_settings_index(const char *name);
+/* The first value of s that no subject can have: a length (MarkerDiameter,
+ * InterAsisDistance, L/RLegLength, L/RKneeWidth, L/RAnkleWidth) not more
+ * than 0 or more than 5000 mm (a unit slip). Its name, with the value in
+ * *value (may be NULL); NULL when every set value is possible. The rule
+ * of the file readers (a .mp or settings.yml value names its line) and of
+ * the model (ofm_check_lengths). */
+const char *ofm_settings_impossible(const ofm_settings *s, double *value);
 /* Every name ofm_settings_set() accepts, i = 0, 1, ...; NULL past the end. */
 const char *ofm_settings_name(size_t i);
 /* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when

@@ -25,6 +25,7 @@
 #include "ofm/model.h"
 #include "ofm/pig.h"
 #include "ofm/process.h"
+#include "util/paths.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -40,6 +41,7 @@ typedef struct args {
     const char *calib;        /* dynamic --calib */
     const char *calib_out;    /* process --calib-out */
     int verbose;
+    int json;                 /* --json: the data quality on stdout */
     ofm_events_mode events;   /* --events (dynamic, process) */
     ofm_settings over;        /* --settings file < flags */
     const char *inputs[CLI_MAX_INPUTS]; /* files the settings flags read */
@@ -100,6 +102,8 @@ static void usage_dynamic(FILE *f)
           "                      foot off from force plates and markers, replacing\n"
           "                      the trial's), none; default: keep, and detect when\n"
           "                      the trial has none (said on stderr)\n"
+          "  --json              print the trial's data quality (invalid frames,\n"
+          "                      filled and unfilled gaps, outliers) as JSON\n"
           "  -v, --verbose       say what was written\n"
           "  -h, --help          this help\n"
           "\n"
@@ -133,6 +137,8 @@ static void usage_process(FILE *f)
           "                      foot off from force plates and markers, replacing\n"
           "                      the trial's), none; default: keep, and detect when\n"
           "                      the trial has none (said on stderr)\n"
+          "  --json              print the trial's data quality (invalid frames,\n"
+          "                      filled and unfilled gaps, outliers) as JSON\n"
           "  -v, --verbose       say what was written\n"
           "  -h, --help          this help\n"
           "\n", f);
@@ -158,7 +164,7 @@ static void print_usage(cmd_kind k, FILE *f)
 }
 
 enum { O_OUTPUT = 1, O_CSV, O_C3D, O_CALIB, O_CALIB_OUT, O_STATIC, O_DYNAMIC,
-       O_VERBOSE, O_EVENTS };
+       O_VERBOSE, O_EVENTS, O_JSON };
 
 /* Each command's options (the settings flags are added by cli_parse). */
 static const cli_opt static_opts[] = {
@@ -168,13 +174,13 @@ static const cli_opt static_opts[] = {
 static const cli_opt dynamic_opts[] = {
     {"output", 'o', CLI_VALUE, O_OUTPUT}, {"csv", 0, CLI_VALUE, O_CSV},
     {"calib", 0, CLI_VALUE, O_CALIB}, {"verbose", 'v', CLI_FLAG, O_VERBOSE},
-    {"events", 0, CLI_VALUE, O_EVENTS},
+    {"events", 0, CLI_VALUE, O_EVENTS}, {"json", 0, CLI_FLAG, O_JSON},
 };
 static const cli_opt process_opts[] = {
     {"output", 'o', CLI_VALUE, O_OUTPUT}, {"csv", 0, CLI_VALUE, O_CSV},
     {"calib-out", 0, CLI_VALUE, O_CALIB_OUT}, {"static", 0, CLI_VALUE, O_STATIC},
     {"dynamic", 0, CLI_VALUE, O_DYNAMIC}, {"verbose", 'v', CLI_FLAG, O_VERBOSE},
-    {"events", 0, CLI_VALUE, O_EVENTS},
+    {"events", 0, CLI_VALUE, O_EVENTS}, {"json", 0, CLI_FLAG, O_JSON},
 };
 
 typedef struct parse_ctx {
@@ -196,6 +202,7 @@ static int on_option(void *ctx, int id, const char *name, const char *value)
     case O_STATIC: slot = &a->static_path; break;
     case O_DYNAMIC: slot = &a->dynamic_path; break;
     case O_VERBOSE: a->verbose = 1; return 0;
+    case O_JSON: a->json = 1; return 0;
     case O_EVENTS: return cli_events_option(CMD_NAME[p->k], name, value, &a->events);
     }
     if (!slot)
@@ -306,8 +313,7 @@ static int read_c3d(cmd_kind k, const char *path, ofm_c3d **c)
     if (ofm_c3d_read(path, c, &err) != OFM_OK) {
         /* the reader names the file; make sure the message does */
         if (!strstr(err.msg, path) && strncmp(err.msg, "C3D", 3) != 0) {
-            const char *base = strrchr(path, '/');
-            if (!strstr(err.msg, base ? base + 1 : path))
+            if (!strstr(err.msg, ofm_path_base(path)))
                 ofm_error_prefix(&err, "%s: ", path);
         }
         return fail(k, &err);
@@ -390,24 +396,14 @@ static int check_calib_options(cmd_kind k, const ofm_calib *cal,
 {
     if (!cal->side_present[0] && !cal->side_present[1])
         return OFM_OK; /* a Plug-in Gait calibration: no OFM options */
-    if (over->version && over->version != cal->version)
-        return cli_fail(CMD_NAME[k], OFM_EUSAGE,
-                        "--model %s differs from the calibration's %s; "
-                        "recalibrate with ofm static --model %s",
-                        over->version == OFM_V1_1 ? "1.1" : "1.0",
-                        cal->version == OFM_V1_1 ? "1.1" : "1.0",
-                        over->version == OFM_V1_1 ? "1.1" : "1.0");
-    static const char *const fixed[] = {"LHindFootFlat", "RHindFootFlat",
-                                        "LUseFloorFF", "RUseFloorFF",
-                                        "LXRayOffset", "RXRayOffset"};
-    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
-        double want, have;
-        if (ofm_settings_get(over, fixed[i], &want) != 0)
-            continue;
-        if (ofm_settings_get(&cal->settings, fixed[i], &have) != 0 || have != want)
-            cli_eprintf("ofm %s: warning: %s is fixed by the calibration; "
-                    "recalibrate to change it\n", CMD_NAME[k], fixed[i]);
-    }
+    /* the library's rule, the bindings' too (ofm_calib_check_overrides) */
+    ofm_error err;
+    char warning[512];
+    ofm_error_clear(&err);
+    if (ofm_calib_check_overrides(cal, over, warning, sizeof warning, &err) != OFM_OK)
+        return cli_fail(CMD_NAME[k], err.code, "--%s", err.msg); /* "--model 1.1 differs ..." */
+    if (warning[0])
+        cli_eprintf("ofm %s: warning: %s\n", CMD_NAME[k], warning);
     return OFM_OK;
 }
 
@@ -436,6 +432,8 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     cli_quality_warnings(CMD_NAME[k], path, q,
                          info.ofm && (eff.replace4 >= 0 ? eff.replace4
                                                         : cal->version != OFM_V1_1));
+    if (a->json && q && rc == OFM_OK)
+        ofm_quality_write_json(q, stdout);
     if (rc == OFM_OK)
         pig_note(k, path, &info, a->verbose);
     ofm_quality_free(q);

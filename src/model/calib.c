@@ -539,7 +539,8 @@ int ofm_calib_read(const char *path, ofm_calib **out, ofm_error *err)
 static const char *const OFM_SWITCHES[] = {"Replace4", "SingleTibia",
                                            "NewHindFootFlat", "NewHallux",
                                            "GapFill", "Plugin", "ViconReruns"};
-enum { NFLAGS = 5 }; /* the first five are flags, the rest numbers */
+enum { NFLAGS = 4 }; /* the first four are flags, the rest numbers
+                       * (GapFill 0/1/2: none, auto, rigid) */
 enum { NSWITCHES = sizeof OFM_SWITCHES / sizeof OFM_SWITCHES[0] };
 
 /* The PROCESSING spelling Vicon uses for a settings name. */
