@@ -70,7 +70,7 @@ int ofm_run_static(const char *path, const ofm_settings *over,
 {
     ofm_c3d *c = NULL;
     *out = NULL;
-    int rc = ofm_c3d_read(path, &c, err);
+    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
     if (rc != OFM_OK)
         return rc;
     rc = ofm_run_static_c3d_consume(c, path, over, out, err);
@@ -169,7 +169,7 @@ int ofm_run_dynamic(const char *path, const ofm_calib *cal,
 {
     ofm_c3d *c = NULL;
     *out = NULL;
-    int rc = ofm_c3d_read(path, &c, err);
+    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
     if (rc != OFM_OK)
         return rc;
     rc = ofm_run_dynamic_c3d(c, path, cal, over, out, err);
@@ -196,7 +196,7 @@ int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
     if (rc != OFM_OK)
         return rc;
     ofm_c3d *c = NULL;
-    rc = ofm_c3d_read(path, &c, err);
+    rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
     if (rc != OFM_OK)
         return rc;
     ofm_process_info info;

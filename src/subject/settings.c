@@ -359,6 +359,8 @@ void ofm_settings_merge(ofm_settings *dst, const ofm_settings *src)
             dst->version = src->version;
         }
     }
+    for (size_t i = 0; i < src->nmarkers; i++)
+        ofm_settings_map_marker(dst, src->markers[i].name, src->markers[i].label, NULL);
 }
 
 /* ---- parsing values ----------------------------------------------------- */
@@ -780,7 +782,8 @@ static void note_name(load_ctx *ctx, const char *name)
 
 static int is_section(const char *name)
 {
-    return eq_nocase(name, "subject_params") || eq_nocase(name, "processing");
+    return eq_nocase(name, "subject_params") || eq_nocase(name, "processing") ||
+           eq_nocase(name, "markers");
 }
 
 static int on_entry(void *vctx, const char *section, const char *key,
@@ -788,6 +791,18 @@ static int on_entry(void *vctx, const char *section, const char *key,
 {
     load_ctx *ctx = vctx;
     const char *what = "key";
+    /* markers: NAME: LABEL (the trial's LABEL read as NAME) */
+    if (section && eq_nocase(section, "markers")) {
+        (void)line;
+        if (!key)
+            return OFM_OK;
+        if (ofm_settings_map_marker(ctx->s, key, value, err) != OFM_OK) {
+            if (err)
+                err->code = OFM_EFORMAT;
+            return OFM_EFORMAT;
+        }
+        return OFM_OK;
+    }
     if (section && !key) {
         if (eq_nocase(section, "nexus") || eq_nocase(section, "subject_params") ||
             eq_nocase(section, "processing"))
@@ -795,8 +810,8 @@ static int on_entry(void *vctx, const char *section, const char *key,
         if (find_entry(section))
             return OFM_OK; /* `Name:` with a null value, reported later */
         return ofm_error_set(err, OFM_EFORMAT,
-                             "unknown section '%s' (expected subject_params "
-                             "or processing)", section);
+                             "unknown section '%s' (expected subject_params, "
+                             "processing or markers)", section);
     }
     if (section) {
         if (eq_nocase(section, "nexus"))
@@ -807,8 +822,8 @@ static int on_entry(void *vctx, const char *section, const char *key,
             what = "processing option";
         else
             return ofm_error_set(err, OFM_EFORMAT,
-                                 "unknown section '%s' (expected subject_params "
-                                 "or processing)", section);
+                                 "unknown section '%s' (expected subject_params, "
+                                 "processing or markers)", section);
     } else if (eq_nocase(key, "nexus")) {
         return OFM_OK; /* openOFM's switch for running inside Nexus */
     } else if (is_section(key)) {
