@@ -26,6 +26,7 @@
 #include "platform/platform.h"
 #include "util/outfile.h"
 #include "util/paths.h"
+#include "util/text.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -255,15 +256,6 @@ static int late_quality(void *ctx, ofm_c3d *c, ofm_error *err)
     return rc ? rc : ofm_quality_to_c3d(j->quality, c, err);
 }
 
-static char *copy_str(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 /* The calibration and Plug-in Gait's values into c's PROCESSING, as the
  * output carries them. */
 static int put_processing(const job *j, ofm_c3d *c, const ofm_calib *cal,
@@ -309,7 +301,7 @@ static int run(job *j, ofm_c3d *c, const ofm_calib *cal, const ofm_pig_values *p
     if (!labels)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     for (size_t i = 0; i < nch && rc == OFM_OK; i++)
-        if (!(labels[i] = late ? copy_str(o->channels[i].name)
+        if (!(labels[i] = late ? ofm_text_dup(o->channels[i].name)
                                : (char *)o->channels[i].name))
             rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     /* like Vicon's files, the output carries the calibration it came from */

@@ -13,6 +13,7 @@
 #include "ofm/settings.h"
 
 #include "c3d/c3d_file.h"
+#include "subject/subject_priv.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -225,17 +226,24 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
     return OFM_OK;
 }
 
-int ofm_settings_load_mp(const char *path, ofm_settings *s, char *note,
-                         size_t note_size, ofm_error *err)
+int ofm_subject_load(const char *path, size_t max_bytes, ofm_subject_parser parse,
+                     ofm_settings *s, char *note, size_t note_size, ofm_error *err)
 {
     char *buf;
     size_t n;
     if (note && note_size)
         note[0] = '\0';
-    int rc = ofm_input_read(path, MP_MAX_BYTES, "subject", &buf, &n, err);
+    int rc = ofm_input_read(path, max_bytes, "subject", &buf, &n, err);
     if (rc)
         return rc;
-    rc = ofm_settings_parse_mp(buf, n, path, s, note, note_size, err);
+    rc = parse(buf, n, path, s, note, note_size, err);
     free(buf);
     return rc;
+}
+
+int ofm_settings_load_mp(const char *path, ofm_settings *s, char *note,
+                         size_t note_size, ofm_error *err)
+{
+    return ofm_subject_load(path, MP_MAX_BYTES, ofm_settings_parse_mp, s, note, note_size,
+                            err);
 }

@@ -18,6 +18,7 @@
 #include "ofm/settings.h"
 
 #include "c3d/c3d_file.h"
+#include "subject/subject_priv.h"
 
 #include <ctype.h>
 #include <stdio.h>
@@ -282,16 +283,8 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
 int ofm_settings_load_vsk(const char *path, ofm_settings *s, char *note,
                           size_t note_size, ofm_error *err)
 {
-    char *buf;
-    size_t n;
-    if (note && note_size)
-        note[0] = '\0';
-    int rc = ofm_input_read(path, VSK_MAX_BYTES, "subject", &buf, &n, err);
-    if (rc)
-        return rc;
-    rc = ofm_settings_parse_vsk(buf, n, path, s, note, note_size, err);
-    free(buf);
-    return rc;
+    return ofm_subject_load(path, VSK_MAX_BYTES, ofm_settings_parse_vsk, s, note, note_size,
+                            err);
 }
 
 /* The first character that is not a blank or a UTF-8 byte-order mark. */
@@ -318,14 +311,6 @@ int ofm_settings_parse_subject(const char *text, size_t len, const char *name,
 int ofm_settings_load_subject(const char *path, ofm_settings *s, char *note,
                               size_t note_size, ofm_error *err)
 {
-    char *buf;
-    size_t n;
-    if (note && note_size)
-        note[0] = '\0';
-    int rc = ofm_input_read(path, VSK_MAX_BYTES, "subject", &buf, &n, err);
-    if (rc)
-        return rc;
-    rc = ofm_settings_parse_subject(buf, n, path, s, note, note_size, err);
-    free(buf);
-    return rc;
+    return ofm_subject_load(path, VSK_MAX_BYTES, ofm_settings_parse_subject, s, note, note_size,
+                            err);
 }

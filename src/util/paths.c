@@ -1,5 +1,6 @@
 /* paths.c — see paths.h. */
 #include "util/paths.h"
+#include "util/text.h"
 
 #include "platform/platform.h"
 
@@ -67,15 +68,6 @@ int ofm_same_path(const char *a, const char *b)
 
 /* ---- the names of a set of trials ------------------------------------------ */
 
-static char *dup(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 void ofm_path_names_free(ofm_path_names *p)
 {
     for (size_t i = 0; p->canon && i < p->n; i++)
@@ -109,7 +101,7 @@ int ofm_path_names_make(const char *const *paths, size_t n, ofm_path_names *out,
                                strerror(errno ? errno : ENOENT));
             break;
         }
-        if (!(out->canon[i] = dup(real)))
+        if (!(out->canon[i] = ofm_text_dup(real)))
             rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
         /* one file twice would count its cycles twice */
         for (size_t j = 0; j < i && rc == OFM_OK; j++)
@@ -142,7 +134,7 @@ int ofm_path_names_make(const char *const *paths, size_t n, ofm_path_names *out,
     memcpy(out->folder, n ? out->canon[0] : "", flen);
     out->folder[flen] = '\0';
     for (size_t i = 0; i < n; i++) {
-        if (!(out->name[i] = dup(out->canon[i] + len)))
+        if (!(out->name[i] = ofm_text_dup(out->canon[i] + len)))
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
         for (char *q = out->name[i]; *q; q++)
             if (plat_path_is_sep(*q))

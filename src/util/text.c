@@ -1,6 +1,7 @@
 /* text.c — escaping labels for text output (see src/util/text.h). */
 #include "util/text.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 /* Length of the character at p that may be written as is (1..4), or 0 when
@@ -144,4 +145,13 @@ int ofm_json_string(FILE *f, const char *s)
         p += n;
     }
     return fputc('"', f) == EOF ? EOF : 0;
+}
+
+char *ofm_text_dup(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
 }

@@ -19,6 +19,10 @@
 #include <stddef.h>
 #include <stdio.h>
 
+/* A copy of s in a new allocation, which the caller frees; NULL when out
+ * of memory. */
+char *ofm_text_dup(const char *s);
+
 /* Write s escaped to f. Returns 0, or EOF on a write error. */
 int ofm_text_fputs(const char *s, FILE *f);
 

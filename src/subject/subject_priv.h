@@ -1,0 +1,26 @@
+/*
+ * subject_priv.h — what the readers of Vicon's subject files (.mp in
+ * subject_mp.c, .vsk in subject_vsk.c) share: reading one from a path.
+ *
+ * Owns nothing: the file is read whole into a buffer freed before the
+ * loader returns; values go into the caller's ofm_settings.
+ */
+#ifndef OFM_SUBJECT_PRIV_H
+#define OFM_SUBJECT_PRIV_H
+
+#include "ofm/settings.h"
+
+#include <stddef.h>
+
+/* A subject file's parser: text of len bytes from the file called name. */
+typedef int (*ofm_subject_parser)(const char *text, size_t len, const char *name,
+                                  ofm_settings *s, char *note, size_t note_size,
+                                  ofm_error *err);
+
+/* Read path (at most max_bytes; larger is a format error naming it) and
+ * parse it with parse; note (may be NULL) is emptied first. Returns 0 or
+ * the error's code. */
+int ofm_subject_load(const char *path, size_t max_bytes, ofm_subject_parser parse,
+                     ofm_settings *s, char *note, size_t note_size, ofm_error *err);
+
+#endif
