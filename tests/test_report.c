@@ -188,6 +188,7 @@ int main(void)
         text = test_read_file(html, NULL);
         CHECK(text && !strstr(text, "panel-KneeAngles") && !strstr(text, "pig-discrete") &&
               !strstr(text, "Plug-in Gait lower body"));
+        CHECK(text && !strstr(text, "panel-KneeMoment") && !strstr(text, "kinetic-discrete"));
         free(text);
     }
 

@@ -20,7 +20,9 @@
  *  - Channels are the OFM angle and scalar outputs, named without the side
  *    prefix (TIBA, HFTBA, ..., ArchHeightIndex), then Plug-in Gait's angles
  *    (PelvisAngles, HipAngles, KneeAngles, AnkleAngles, FootProgressAngles:
- *    ours or Vicon's, as the file has them), components X, Y, Z as in
+ *    ours or Vicon's, as the file has them), then Plug-in Gait's kinetics
+ *    (HipMoment, KneeMoment, AnkleMoment in N.mm/kg; HipPower, KneePower,
+ *    AnklePower in W/kg, the power in Z), components X, Y, Z as in
  *    the file. A cycle with any invalid point in a channel is left out of
  *    that channel's mean and listed in `excluded` with the reason.
  */
@@ -42,7 +44,7 @@ extern "C" {
 enum { OFM_CYCLE_POINTS = 101, OFM_CYCLE_MAX_POINTS = 10001 };
 
 /* The channels cycles are cut from, in this order. */
-enum { OFM_CYCLE_NCHANNELS = 14 }; /* 9 OFM, then 5 Plug-in Gait */
+enum { OFM_CYCLE_NCHANNELS = 20 }; /* 9 OFM, 5 Plug-in Gait angles, 6 kinetics */
 const char *ofm_cycle_channel_name(size_t ch);   /* "TIBA", ... */
 /* Index of a channel name (without side prefix), or -1. */
 long ofm_cycle_channel_index(const char *name);

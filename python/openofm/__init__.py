@@ -514,7 +514,7 @@ def validate(directory, settings=None, **options):
     return report
 
 
-_NCH = 14         # OFM_CYCLE_NCHANNELS (9 OFM, then 5 Plug-in Gait)
+_NCH = 20         # OFM_CYCLE_NCHANNELS (9 OFM, 5 Plug-in Gait angles, 6 kinetics)
 _NDISC = 8        # OFM_DISC_N
 _SIDES = ("Left", "Right")
 

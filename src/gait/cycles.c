@@ -18,7 +18,11 @@ static const char *const channel_names[OFM_CYCLE_NCHANNELS] = {
     /* Plug-in Gait's lower body (ofm/pig.h), after the OFM's so that a
      * trial without them gives the files it gave before */
     "PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles",
-    "FootProgressAngles"};
+    "FootProgressAngles",
+    /* Plug-in Gait's kinetics (docs/kinetics.md), after the angles for the
+     * same reason: per kg, N.mm/kg and W/kg as the file stores them */
+    "HipMoment", "KneeMoment", "AnkleMoment", "HipPower", "KneePower",
+    "AnklePower"};
 
 static const char *const discrete_names[OFM_DISC_N] = {
     "at_foot_strike", "at_foot_off", "stance_min", "stance_max",

@@ -47,6 +47,36 @@ static const struct {
     {"FootProgressAngles", "Foot progression", {NULL, NULL, "Int(+)/Ext"}},
 };
 
+/* Plug-in Gait's kinetic rows, under its angles when the trials carry
+ * them: moments (N.mm/kg as Vicon's files store them; X sagittal, Y
+ * coronal, Z transverse; a positive X is an internal extensor moment at the
+ * hip and knee and a plantarflexor one at the ankle, docs/kinetics.md) of
+ * the hip, knee and ankle, then their powers (W/kg, in Z; positive =
+ * generation). */
+enum { KIN_ROWS = 3 };
+static const struct {
+    const char *moment, *power, *title;
+} kin_rows[KIN_ROWS] = {
+    {"HipMoment", "HipPower", "Hip"},
+    {"KneeMoment", "KneePower", "Knee"},
+    {"AnkleMoment", "AnklePower", "Ankle"},
+};
+static const char *const kin_moment_label[3] = {
+    "N.mm/kg", "N.mm/kg (Y)", "N.mm/kg (Z)"};
+
+/* Whether any trial has a Plug-in Gait kinetic channel. */
+static int have_kin(const ofm_cycles *s)
+{
+    for (int r = 0; r < KIN_ROWS; r++) {
+        long m = ofm_cycle_channel_index(kin_rows[r].moment);
+        long p = ofm_cycle_channel_index(kin_rows[r].power);
+        if ((m >= 0 && ofm_cycles_has_channel(s, (size_t)m)) ||
+            (p >= 0 && ofm_cycles_has_channel(s, (size_t)p)))
+            return 1;
+    }
+    return 0;
+}
+
 /* Whether any trial has a Plug-in Gait angle channel of a side. */
 static int have_pig(const ofm_cycles *s)
 {
@@ -232,7 +262,10 @@ static void panel(FILE *f, const ofm_cycles *s, const ofm_report_opts *o,
     }
     /* a flat curve is drawn flat: at least min_span of y (10 degrees, 4 %
      * for the arch index), so noise in the last digits is not blown up */
-    double min_span = strcmp(channel, "ArchHeightIndex") == 0 ? 4.0 : 10.0;
+    double min_span = strcmp(channel, "ArchHeightIndex") == 0 ? 4.0
+                      : strstr(channel, "Moment")                ? 100.0
+                      : strstr(channel, "Power")                 ? 0.5
+                                                                 : 10.0;
     if (e.lo <= e.hi && e.hi - e.lo < min_span) {
         double mid = 0.5 * (e.lo + e.hi);
         e.lo = mid - 0.5 * min_span;
@@ -412,8 +445,40 @@ static void section_kinematics(FILE *f, const ofm_cycles *s,
             }
         fputs("</div>\n<p class=\"small\">Plug-in Gait: X, Y, Z = sagittal, "
               "coronal, transverse; foot progression: its transverse angle "
-              "(docs/model-pig.md).</p>\n<h3>Foot (Oxford Foot Model)</h3>\n", f);
+              "(docs/model-pig.md).</p>\n", f);
     }
+    if (have_kin(s)) {
+        fputs("<h3>Plug-in Gait kinetics</h3>\n<div class=\"grid\">\n", f);
+        for (int r = 0; r < KIN_ROWS; r++)
+            for (int col = 0; col < 3; col++) {
+                char id[96], title[128];
+                snprintf(id, sizeof id, "panel-%s-%s", kin_rows[r].moment,
+                         fig_plane_names[col]);
+                snprintf(title, sizeof title, "%s moment %s", kin_rows[r].title,
+                         fig_plane_names[col]);
+                panel(f, s, o, id, kin_rows[r].moment, col, title,
+                      col == 0 ? (r == 2 ? "Plantar(+)/Dorsi N.mm/kg"
+                                         : "Ext(+)/Flex N.mm/kg")
+                               : kin_moment_label[col]);
+            }
+        for (int r = 0; r < KIN_ROWS; r++) {
+            char id[96], title[128];
+            snprintf(id, sizeof id, "panel-%s", kin_rows[r].power);
+            snprintf(title, sizeof title, "%s power", kin_rows[r].title);
+            panel(f, s, o, id, kin_rows[r].power, 2, title,
+                  "Gen(+)/Abs W/kg");
+        }
+        fputs("</div>\n<p class=\"small\">Plug-in Gait kinetics: internal "
+              "joint moments per kg of body mass in the distal segment's "
+              "axes, X = sagittal (positive: hip and knee extensor, ankle "
+              "plantarflexor), Y, Z as Vicon's files; power = moment &middot; "
+              "joint angular velocity, positive when generated "
+              "(docs/kinetics.md). Kinetics are invalid in a stance without a "
+              "force plate: such cycles are left out of these means.</p>\n",
+              f);
+    }
+    if (have_pig(s) || have_kin(s))
+        fputs("<h3>Foot (Oxford Foot Model)</h3>\n", f);
     fputs("<div class=\"grid\">\n", f);
     size_t id = 0;
     for (int r = 0; r < 5; r++) {
@@ -437,15 +502,45 @@ static void section_kinematics(FILE *f, const ofm_cycles *s,
           "direction.</p>\n</section>\n", f);
 }
 
-/* The standard discrete values of a Plug-in Gait report (sagittal: X),
- * each a cycle's discrete measure averaged over the cycles in the
- * channel's mean. */
+/* A standard discrete value of a Plug-in Gait report: a cycle's discrete
+ * measure of one component of a channel. */
+typedef struct {
+    const char *what, *channel;
+    int comp, disc;
+} clinical_value;
+
+/* A table of standard discrete values, each averaged over the cycles in
+ * the channel's mean; rows whose channel no trial has are left out. Closes
+ * the table before it and leaves its own open. */
+static void clinical_table(FILE *f, const ofm_cycles *s, const char *heading,
+                           const char *id, const clinical_value *v, size_t n)
+{
+    fprintf(f, "</table>\n<h2>%s</h2>\n<table id=\"%s\">\n<tr><th "
+               "class=\"l\">Value</th><th class=\"l\">Channel</th><th "
+               "class=\"left\">Left</th><th class=\"right\">Right</th></tr>\n",
+            heading, id);
+    for (size_t k = 0; k < n; k++) {
+        long ch = ofm_cycle_channel_index(v[k].channel);
+        if (ch < 0 || !ofm_cycles_has_channel(s, (size_t)ch))
+            continue;
+        fprintf(f, "<tr><td class=\"l\">%s</td><td class=\"l\">%s %c</td>",
+                v[k].what, v[k].channel, 'X' + v[k].comp);
+        for (int side = 0; side < 2; side++) {
+            size_t j = ((size_t)ch * 3 + (size_t)v[k].comp) * OFM_DISC_N +
+                       (size_t)v[k].disc;
+            fputs("<td>", f);
+            put_mean_sd(f, s->disc_mean[side][j],
+                        s->nmean[side][ch] > 1 ? s->disc_sd[side][j] : NAN, 1);
+            fprintf(f, " (n=%zu)</td>", s->nmean[side][ch]);
+        }
+        fputs("</tr>\n", f);
+    }
+}
+
+/* The standard discrete values of a Plug-in Gait report (sagittal: X). */
 static void pig_clinical(FILE *f, const ofm_cycles *s)
 {
-    static const struct {
-        const char *what, *channel;
-        int comp, disc;
-    } v[] = {
+    static const clinical_value v[] = {
         {"Pelvic tilt at foot strike", "PelvisAngles", 0, OFM_DISC_AT_STRIKE},
         {"Hip flexion at foot strike", "HipAngles", 0, OFM_DISC_AT_STRIKE},
         {"Peak hip extension in stance (min flexion)", "HipAngles", 0,
@@ -462,27 +557,38 @@ static void pig_clinical(FILE *f, const ofm_cycles *s)
         {"Peak ankle dorsiflexion in swing", "AnkleAngles", 0,
          OFM_DISC_SWING_MAX},
     };
-    fputs("</table>\n<h2>Plug-in Gait discrete values (degrees; mean "
-          "&plusmn; SD over the cycles in each channel's mean)</h2>\n<table "
-          "id=\"pig-discrete\">\n<tr><th class=\"l\">Value</th><th class=\"l\">"
-          "Channel</th><th class=\"left\">Left</th><th class=\"right\">Right"
-          "</th></tr>\n", f);
-    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
-        long ch = ofm_cycle_channel_index(v[k].channel);
-        if (ch < 0 || !ofm_cycles_has_channel(s, (size_t)ch))
-            continue;
-        fprintf(f, "<tr><td class=\"l\">%s</td><td class=\"l\">%s %c</td>",
-                v[k].what, v[k].channel, 'X' + v[k].comp);
-        for (int side = 0; side < 2; side++) {
-            size_t j = ((size_t)ch * 3 + (size_t)v[k].comp) * OFM_DISC_N +
-                       (size_t)v[k].disc;
-            fputs("<td>", f);
-            put_mean_sd(f, s->disc_mean[side][j],
-                        s->nmean[side][ch] > 1 ? s->disc_sd[side][j] : NAN, 1);
-            fprintf(f, " (n=%zu)</td>", s->nmean[side][ch]);
-        }
-        fputs("</tr>\n", f);
-    }
+    clinical_table(f, s, "Plug-in Gait discrete values (degrees; mean "
+                         "&plusmn; SD over the cycles in each channel's mean)",
+                   "pig-discrete", v, sizeof v / sizeof v[0]);
+}
+
+/* The stance-phase kinetic values of a Plug-in Gait report: the peaks of
+ * the sagittal moments (X) and of the powers (Z) between foot strike and
+ * foot off. The ankle's power peak is its push-off in terminal stance. */
+static void kin_clinical(FILE *f, const ofm_cycles *s)
+{
+    static const clinical_value v[] = {
+        {"Peak hip extensor moment in stance", "HipMoment", 0,
+         OFM_DISC_STANCE_MAX},
+        {"Peak hip flexor moment in stance", "HipMoment", 0,
+         OFM_DISC_STANCE_MIN},
+        {"Peak knee extensor moment in stance", "KneeMoment", 0,
+         OFM_DISC_STANCE_MAX},
+        {"Peak ankle plantarflexor moment in stance", "AnkleMoment", 0,
+         OFM_DISC_STANCE_MAX},
+        {"Peak hip power generation in stance", "HipPower", 2,
+         OFM_DISC_STANCE_MAX},
+        {"Peak knee power absorption in stance", "KneePower", 2,
+         OFM_DISC_STANCE_MIN},
+        {"Peak ankle power absorption in stance", "AnklePower", 2,
+         OFM_DISC_STANCE_MIN},
+        {"Peak ankle power generation in stance (terminal stance push-off)",
+         "AnklePower", 2, OFM_DISC_STANCE_MAX},
+    };
+    clinical_table(f, s, "Plug-in Gait kinetic discrete values (moments "
+                         "N.mm/kg, powers W/kg; mean &plusmn; SD over the "
+                         "cycles in each channel's mean)",
+                   "kinetic-discrete", v, sizeof v / sizeof v[0]);
 }
 
 static void section_discrete(FILE *f, const ofm_cycles *s)
@@ -508,6 +614,8 @@ static void section_discrete(FILE *f, const ofm_cycles *s)
     }
     if (have_pig(s))
         pig_clinical(f, s);
+    if (have_kin(s))
+        kin_clinical(f, s);
     fputs("</table>\n<h2>Discrete values (degrees; mean &plusmn; SD over the "
           "cycles in each channel's mean)</h2>\n<table>\n<tr><th class=\"l\">"
           "Channel</th><th class=\"l\">Plane</th><th class=\"l\">Side</th>"
