@@ -14,6 +14,8 @@ T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 "$OFM" validate --help | grep -q -- '--max-nrmse'; check '[ $? -eq 0 ]'
 "$OFM" validate "$T" --bogus 2>/dev/null; check '[ $? -eq 2 ]'
 "$OFM" validate "$T" --max-nrmse abc 2>/dev/null; check '[ $? -eq 2 ]'
+"$OFM" validate "$T" --pig only 2>"$T/err"; check '[ $? -eq 2 ]'
+check 'grep -q -- "--pig only: validate compares the OFM" "$T/err"'
 "$OFM" validate /nonexistent/dir 2>/dev/null; check '[ $? -eq 3 ]'
 mkdir "$T/empty"
 "$OFM" validate "$T/empty" 2>"$T/err"; check '[ $? -eq 3 ]'
@@ -84,13 +86,71 @@ mkdir "$T/data"
 ln -s "$DEF" "$T/data/Default"
 "$OFM" validate "$T/data" > "$T/out.txt"; check '[ $? -eq 0 ]'
 check 'grep -q "^subject Default (205 frames)$" "$T/out.txt"'
-for ch in RTIBA LTIBA RHFTBA LHFTBA RFFTBA LFFTBA RFFHFA LFFHFA RHXFFA LHXFFA RArchHeightIndex LArchHeightIndex; do
+for ch in RTIBA LTIBA RHFTBA LHFTBA RFFTBA LFFTBA RFFHFA LFFHFA RHXFFA LHXFFA RArchHeightIndex LArchHeightIndex \
+          RPelvisAngles LPelvisAngles RHipAngles LHipAngles RKneeAngles LKneeAngles RAnkleAngles LAnkleAngles \
+          RFootProgressAngles LFootProgressAngles RAbsAnkleAngle LAbsAnkleAngle; do
   check "grep -q '^  $ch ' \"\$T/out.txt\""
 done
 check 'grep -q "mean NRMSE" "$T/out.txt"'
-# counts: 16 channels (8 per side) over the 205 frames of the trial
-check 'grep -q "^  compared 16 channel(s) over 205 frame(s)$" "$T/out.txt"'
-check 'grep -q "^1 subject(s): compared 16 channel(s) over 205 frame(s)" "$T/out.txt"'
+# counts: 16 OFM channels (8 per side) and Plug-in Gait's 12 (6 per side)
+# over the 205 frames of the trial
+check 'grep -q "^  compared 28 channel(s) over 205 frame(s), 12 of them Plug-in Gait.s$" "$T/out.txt"'
+check 'grep -q "^1 subject(s): compared 28 channel(s) over 205 frame(s)" "$T/out.txt"'
+# the marker-diameter trap: Default stores 8 mm (the OFM's), its PiG ran
+# with 14. The rule's 8 is used and said; the reference's bones show 14, so
+# the knee/hip/ankle rows (degrees off) are shown but not judged, the
+# pelvis (no diameter in it: float level) is judged
+check 'grep -q "marker diameter 8 mm from PROCESSING:MarkerDiameter" "$T/out.txt"'
+check 'grep -q "bones (KJC, AJC from KNE, ANK) imply 14.0 mm" "$T/out.txt"'
+check 'grep -q "rerun with --pig-marker-diameter 14$" "$T/out.txt"'
+check 'grep -q "^  RHipAngles .*(not judged)$" "$T/out.txt"'
+check 'grep -q "^  LKneeAngles .*(not judged)$" "$T/out.txt"'
+check '! grep -q "^  RPelvisAngles .*(not judged)" "$T/out.txt"'
+check '! grep -q "^  RTIBA .*(not judged)" "$T/out.txt"'
+check 'grep -q "Plug-in Gait rows of 1 subject(s) not judged" "$T/out.txt"'
+# --pig off: the OFM's 16 alone, as before Plug-in Gait
+"$OFM" validate "$T/data" --pig off > "$T/outoff.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "^  compared 16 channel(s) over 205 frame(s)$" "$T/outoff.txt"'
+check '! grep -q "HipAngles" "$T/outoff.txt"'
+# with the diameter Vicon's PiG used, every PiG row matches Vicon at float
+# level (achieved: angles 8.2e-6 deg, AbsAnkleAngle 4.7e-5; asserted 3e-5
+# and 1e-4, test_pig_vicon's levels) and is judged
+"$OFM" validate "$T/data" --pig-marker-diameter 14 --max-nrmse 1e-5 > "$T/out14.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "marker diameter 14 mm from PiGMarkerDiameter setting; it matches the reference" "$T/out14.txt"'
+check '! grep -q "not judged" "$T/out14.txt"'
+"$OFM" validate "$T/data" --pig-marker-diameter 14 --json > "$T/v14.json"; check '[ $? -eq 0 ]'
+check "/usr/bin/python3 - \"\$T/v14.json\" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))['subjects'][0]
+assert s['pig_channels'] == 12 and s['pig_check'] == 'agrees', s
+assert s['pig_marker_diameter'] == 14 and s['pig_marker_diameter_from'] == 'PiGMarkerDiameter setting'
+pig = [c for c in s['channels'] if c['model'] == 'PiG']
+assert len(pig) == 12 and all(c['computed'] and c['judged'] for c in pig)
+ang = max(k['max_abs'] for c in pig if 'AbsAnkle' not in c['name'] for k in c['components'])
+absa = max(k['max_abs'] for c in pig if 'AbsAnkle' in c['name'] for k in c['components'])
+assert all(k['frames'] == 205 for c in pig for k in c['components'])
+assert ang < 3e-5 and absa < 1e-4, (ang, absa)
+PY"
+# a diameter the user gives is judged even when the bones disagree
+"$OFM" validate "$T/data" --pig-marker-diameter 8 --max-nrmse 0.01 > "$T/out8.txt"; check '[ $? -eq 1 ]'
+check 'grep -q "marker diameter 8 mm from PiGMarkerDiameter setting, but the reference.s own bones" "$T/out8.txt"'
+check '! grep -q "(not judged)" "$T/out8.txt"'
+check 'grep -q "threshold 0.01 EXCEEDED" "$T/out8.txt"'
+# ofm compare's default list holds PiG's angles too
+"$OFM" process --static "$DEF/static.c3d" --dynamic "$DEF/dynamic.c3d" --pig on \
+  --pig-marker-diameter 14 -o "$T/p14.c3d" 2>/dev/null; check '[ $? -eq 0 ]'
+"$OFM" compare "$T/p14.c3d" "$DEF/dynamic_processed.c3d" --json > "$T/c14.json"; check '[ $? -eq 0 ]'
+check "/usr/bin/python3 - \"\$T/c14.json\" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+rows = d['channels']
+names = {r['name'] for r in rows}
+for b in ['PelvisAngles', 'HipAngles', 'KneeAngles', 'AnkleAngles', 'FootProgressAngles', 'AbsAnkleAngle']:
+    for side in 'LR':
+        assert side + b in names, (side + b, sorted(names))
+pig = [r for r in rows if 'Angle' in r['name']]
+assert max(r['max_abs'] for r in pig) < 1e-4, pig
+PY"
 # small RMSEs in scientific notation, never 0.0000 (Default: all < 1e-3 deg)
 check '! grep -q " 0\.0000 " "$T/out.txt"'
 check 'grep -q "^  RTIBA  *[0-9]\.[0-9]*e-0[5-9] " "$T/out.txt"'
@@ -121,11 +181,16 @@ for base in ["TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA"]:
 for c in s["channels"]:
     assert c["computed"], c
     comps = c["components"]
-    assert len(comps) == (1 if c["name"].endswith("ArchHeightIndex") else 3), c
+    scalar = c["name"].endswith("ArchHeightIndex") or c["name"].endswith("AbsAnkleAngle")
+    assert len(comps) == (1 if scalar else 3), c
+    assert c["judged"] == (c["model"] == "OFM" or "Pelvis" in c["name"]), c
     for k in comps:
-        assert k["frames"] == 205 and k["nrmse"] is not None and k["nrmse"] < 0.01, (c["name"], k)
+        assert k["frames"] == 205 and k["nrmse"] is not None, (c["name"], k)
         assert k["rmse"] <= k["max_abs"] + 1e-12
-means = [k["nrmse"] for c in s["channels"] for k in c["components"]]
+        if c["judged"]:
+            assert k["nrmse"] < 0.01, (c["name"], k)
+assert s["pig_check"] == "marker diameter" and s["pig_marker_diameter"] == 8, s
+means = [k["nrmse"] for c in s["channels"] if c["judged"] for k in c["components"]]
 assert abs(sum(means) / len(means) - s["mean_nrmse"]) < 1e-6 * max(1, s["mean_nrmse"]) + 1e-9
 PY
 fi

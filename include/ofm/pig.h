@@ -182,6 +182,36 @@ int ofm_pig_stream_block(ofm_pig_stream *s, size_t f0, size_t n,
 const char *ofm_pig_stream_progression(const ofm_pig_stream *s);
 void ofm_pig_stream_close(ofm_pig_stream *s);
 
+/* ---- against a Vicon-processed reference (ofm validate, ofm compare) -- */
+
+/* The angle channels a reference is compared on, without the side letter:
+ * j = 0 .. OFM_PIG_NANGLES - 1 (PelvisAngles ... FootProgressAngles, then
+ * AbsAnkleAngle, a scalar in x); "" outside. */
+#define OFM_PIG_NANGLES 6
+const char *ofm_pig_angle_name(int j);
+
+/* The marker diameter the reference's own bones imply (mm): the mean over
+ * both sides and every valid frame of 2|xFEO - xKNE| - KneeWidth and
+ * 2|xTIO - xANK| - AnkleWidth (the chord function's joint centre
+ * distance), widths from v. Returns the number of samples; 0 (and NaN)
+ * when ref has no bones. */
+size_t ofm_pig_reference_diameter(const ofm_c3d *ref, const ofm_pig_values *v,
+                                  double *diameter);
+
+/* What a comparison's largest |difference| over PiG's angles (worst_deg)
+ * says about the marker diameter v used, in one line into note (say which
+ * diameter and where from; suggest --pig-marker-diameter):
+ *   OFM_PIG_REF_AGREES    within OFM_PIG_FLOAT_LEVEL_DEG;
+ *   OFM_PIG_REF_DIAMETER  more, and the reference's bones imply a diameter
+ *                         more than OFM_PIG_DIAMETER_TOL_MM from v's: the
+ *                         difference is the diameter's, not the model's;
+ *   OFM_PIG_REF_DIFFERS   more, and the bones agree or are absent. */
+#define OFM_PIG_FLOAT_LEVEL_DEG 1e-3
+#define OFM_PIG_DIAMETER_TOL_MM 0.05
+enum { OFM_PIG_REF_AGREES = 0, OFM_PIG_REF_DIAMETER, OFM_PIG_REF_DIFFERS };
+int ofm_pig_reference_check(const ofm_c3d *ref, const ofm_pig_values *v,
+                            double worst_deg, char *note, size_t size);
+
 /* "PiG marker diameter 14 mm (default: ...)" for messages. */
 void ofm_pig_describe(const ofm_pig_values *v, char *buf, size_t size);
 

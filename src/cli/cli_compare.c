@@ -12,6 +12,7 @@
 #include "ofm/c3d.h"
 #include "ofm/compare.h"
 #include "ofm/error.h"
+#include "ofm/pig.h"
 #include "util/text.h"
 
 #include <math.h>
@@ -19,7 +20,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* OFM channels compared by default (with L and R prefixes). */
+/* OFM channels compared by default (with L and R prefixes), then Plug-in
+ * Gait's angles (ofm_pig_angle_name). */
 static const char *const DEFAULT_CHANNELS[] = {
     "TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA", "WFTBA", "HFTFL", "FETBA",
     "ArchHeightIndex"};
@@ -44,7 +46,10 @@ static void usage(FILE *f)
             "  --channels LIST  comma-separated channels, with or without the side\n"
             "                   letter (HFTBA = LHFTBA and RHFTBA); default: TIBA,\n"
             "                   HFTBA, FFTBA, FFHFA, HXFFA, WFTBA, HFTFL, FETBA,\n"
-            "                   ArchHeightIndex, those present in both files\n"
+            "                   ArchHeightIndex, then Plug-in Gait's PelvisAngles,\n"
+            "                   HipAngles, KneeAngles, AnkleAngles,\n"
+            "                   FootProgressAngles, AbsAnkleAngle: those present\n"
+            "                   in both files\n"
             "  --json           machine-readable output\n"
             "  -h, --help       this help\n\n"
             "exit status: 0 ok, 2 usage, 3 i/o, 4 bad file, 5 no channel in common\n");
@@ -76,7 +81,8 @@ static int compare_channel(const ofm_c3d *a, const ofm_c3d *b, const char *name,
         cli_fail("compare", err.code ? err.code : OFM_ENOMEM, "%s: %s", name, err.msg);
         return -1;
     }
-    int scalar = strstr(name, "ArchHeightIndex") != NULL;
+    int scalar = strstr(name, "ArchHeightIndex") != NULL ||
+                 strstr(name, "AbsAnkleAngle") != NULL;
     int ka = scalar ? scalar_comp(xa, a->nframes) : 0;
     int kb = scalar ? scalar_comp(xb, b->nframes) : 0;
     for (int k = 0; k < (scalar ? 1 : 3) && *nrows < MAXROWS; k++) {
@@ -197,6 +203,8 @@ int cmd_compare(int argc, char **argv)
     } else {
         for (size_t k = 0; k < NDEFAULT; k++)
             snprintf(names[nnames++], sizeof names[0], "%s", DEFAULT_CHANNELS[k]);
+        for (int j = 0; j < OFM_PIG_NANGLES; j++)
+            snprintf(names[nnames++], sizeof names[0], "%s", ofm_pig_angle_name(j));
     }
     for (size_t k = 0; !rc && k < nnames; k++) {
         const char *n = names[k];
@@ -222,7 +230,7 @@ int cmd_compare(int argc, char **argv)
                           pb);
     }
     if (!rc && nrows == 0)
-        rc = cli_fail("compare", OFM_EMODEL, "%s and %s have no OFM channel in common", pa, pb);
+        rc = cli_fail("compare", OFM_EMODEL, "%s and %s have no OFM channel in common (nor a Plug-in Gait angle)", pa, pb);
     /* channels in common but no frame where both are valid: nothing was
      * compared, which must not read as a match */
     size_t ncompared = 0, frames = 0, nchannels = 0;

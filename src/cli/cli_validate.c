@@ -15,6 +15,8 @@
 #include "ofm/compare.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
+#include "ofm/pig.h"
+#include "ofm/process.h"
 #include "platform/platform.h"
 #include "util/text.h"
 
@@ -35,12 +37,16 @@ static const char *const channels[] = {"TIBA", "HFTBA", "FFTBA", "FFHFA",
 #define CONSTANT_REF_RMSE 1e-3
 
 enum { NCHANNELS = sizeof channels / sizeof channels[0], NCORE = 5,
-       MAX_ROWS = NCHANNELS * 2 };
+       MAX_ROWS = (NCHANNELS + OFM_PIG_NANGLES) * 2 };
 
 typedef struct row {
     char name[40];          /* "RHFTBA" */
     int scalar;             /* one component */
     int ours_missing;       /* Vicon has it, we did not compute it */
+    int pig;                /* a Plug-in Gait channel */
+    int unjudged;           /* PiG's, its difference the marker diameter's
+                               (ofm_pig_reference_check): shown, not held
+                               to --max-nrmse / --max-diff */
     ofm_diff d[3];
 } row;
 
@@ -54,7 +60,13 @@ typedef struct subject {
     size_t frames_compared; /* most frames any component was compared over */
     size_t nrows;
     row rows[MAX_ROWS];
-    double mean_nrmse;      /* over all finite component NRMSEs */
+    double mean_nrmse;      /* over all finite judged component NRMSEs */
+    int pig;                /* Plug-in Gait ran */
+    ofm_pig_values pig_values; /* the values it ran with */
+    size_t npig;            /* PiG rows (channels the reference has) */
+    int pig_check;          /* OFM_PIG_REF_*, when npig */
+    double pig_worst;       /* largest |difference| over PiG's angles */
+    char pig_note[700];
     const row *worst;
     int worst_comp;
 } subject;
@@ -72,7 +84,16 @@ static void validate_usage(FILE *f)
           "and HFTFL, FETBA, ArchHeightIndex when present; both sides) is\n"
           "compared: RMSE in degrees (index units for ArchHeightIndex) and\n"
           "NRMSE = RMSE / range of Vicon's channel, over the frames where both\n"
-          "are valid. Other files in DIR and in the subject folders are not\n"
+          "are valid. When the reference carries Plug-in Gait's outputs\n"
+          "(L/R PelvisAngles, HipAngles, KneeAngles, AnkleAngles,\n"
+          "FootProgressAngles, AbsAnkleAngle), PiG runs in the same pass\n"
+          "(--pig auto; --pig off leaves it out) and its rows follow the OFM's.\n"
+          "PiG's marker diameter follows its rule (docs/model-pig.md); the report\n"
+          "says which it used and, when the reference differs by more than float\n"
+          "level, suggests --pig-marker-diameter; where the reference's own bones\n"
+          "show another diameter, the PiG rows are shown but not judged by\n"
+          "--max-nrmse/--max-diff (judged whenever --pig-marker-diameter is given).\n"
+          "Other files in DIR and in the subject folders are not\n"
           "read, and a folder holding none of the three trials is skipped with\n"
           "a note. Nothing passes vacuously: a subject folder lacking a trial, a\n"
           "dangling link or an unreadable folder fails (exit 3), and so does a\n"
@@ -321,8 +342,18 @@ static int run_subject(subject *s, const ofm_settings *over, loaded *L)
     L->ours = NULL;
     L->vicon = NULL;
 
+    /* the combined pass, as ofm process runs it: the OFM's outputs are
+     * those of ofm_run_static() + ofm_run_dynamic_c3d(), PiG's beside them
+     * with the command line's PiG settings over the calibration's */
+    ofm_process_info info;
+    memset(&info, 0, sizeof info);
     snprintf(path, sizeof path, "%s/static.c3d", s->dir);
-    int rc = ofm_run_static(path, over, &cal, &err);
+    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, &err);
+    if (rc == OFM_OK)
+        rc = ofm_calibrate_session_c3d(c, OFM_SESSION_CONSUME, path, over, &cal, NULL,
+                                       &err);
+    ofm_c3d_free(c);
+    c = NULL;
     if (rc == OFM_OK) {
         snprintf(path, sizeof path, "%s/dynamic.c3d", s->dir);
         rc = ofm_c3d_read(path, &c, &err);
@@ -330,7 +361,9 @@ static int run_subject(subject *s, const ofm_settings *over, loaded *L)
     if (rc == OFM_OK) {
         ofm_settings dyn;
         cli_dynamic_settings(c, cal, over, &dyn);
-        rc = ofm_run_dynamic_c3d(c, path, cal, &dyn, &L->ours, &err);
+        rc = ofm_process_trial_c3d(c, path, cal, &dyn, over, 0, &L->ours, &info, &err);
+        s->pig = info.pig;
+        s->pig_values = info.pig_values;
     }
     ofm_c3d_free(c);
     ofm_calib_free(cal);
@@ -349,7 +382,90 @@ static int run_subject(subject *s, const ofm_settings *over, loaded *L)
     return OFM_OK;
 }
 
-static void compare_subject(subject *s, const loaded *L)
+/* One channel of ours against Vicon's: a row when Vicon has it. */
+static void compare_row(subject *s, const loaded *L, const char *name, int scalar,
+                        int pig)
+{
+    double *v = ofm_c3d_channel(L->vicon, name, NULL);
+    if (!v)
+        return; /* Vicon did not compute it: nothing to compare */
+    row *r = &s->rows[s->nrows++];
+    memset(r, 0, sizeof *r);
+    snprintf(r->name, sizeof r->name, "%s", name);
+    r->scalar = scalar;
+    r->pig = pig;
+    for (int k = 0; k < 3; k++)
+        ofm_diff_series(NULL, 0, 0, NULL, 0, 0, k, &r->d[k]);
+    const ofm_channel *o = ofm_outputs_find(L->ours, name);
+    if (!o || !o->xyz) {
+        r->ours_missing = 1;
+        free(v);
+        return;
+    }
+    if (r->scalar) {
+        double *a = scalar_copy(o->xyz, L->ours->nframes);
+        double *b = scalar_copy(v, L->vicon->nframes);
+        if (a && b)
+            ofm_diff_series(a, L->ours->first_frame, L->ours->nframes,
+                            b, L->vicon->first_frame,
+                            L->vicon->nframes, 0, &r->d[0]);
+        free(a);
+        free(b);
+    } else {
+        for (int k = 0; k < 3; k++)
+            ofm_diff_series(o->xyz, L->ours->first_frame,
+                            L->ours->nframes, v, L->vicon->first_frame,
+                            L->vicon->nframes, k, &r->d[k]);
+    }
+    free(v);
+    int compared = 0;
+    for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
+        if (r->d[k].n > 0 && isfinite(r->d[k].rmse)) {
+            compared = 1;
+            if (r->d[k].n > s->frames_compared)
+                s->frames_compared = r->d[k].n;
+        }
+    }
+    s->ncompared += (size_t)compared;
+}
+
+/* PiG's rows: the largest |difference| and what it says about the marker
+ * diameter (ofm_pig_reference_check); rows whose difference is the
+ * diameter's are marked unjudged. */
+static void check_pig(subject *s, const loaded *L)
+{
+    s->pig_worst = 0;
+    for (size_t i = 0; i < s->nrows; i++) {
+        const row *r = &s->rows[i];
+        for (int k = 0; r->pig && !r->ours_missing && k < (r->scalar ? 1 : 3); k++)
+            if (r->d[k].n > 0 && r->d[k].max_abs > s->pig_worst)
+                s->pig_worst = r->d[k].max_abs;
+    }
+    if (!s->pig) {
+        snprintf(s->pig_note, sizeof s->pig_note, "Plug-in Gait did not run (its "
+                 "markers or subject values are missing: --pig on says which), but "
+                 "the reference has %zu PiG channel(s)", s->npig);
+        s->pig_check = OFM_PIG_REF_DIFFERS;
+        return;
+    }
+    s->pig_check = ofm_pig_reference_check(L->vicon, &s->pig_values, s->pig_worst,
+                                           s->pig_note, sizeof s->pig_note);
+    if (s->pig_check == OFM_PIG_REF_DIAMETER &&
+        s->pig_values.marker_diameter_from == OFM_PIG_MD_SETTING)
+        s->pig_check = OFM_PIG_REF_DIFFERS; /* the user's own diameter: judged */
+    /* a row at float level (the pelvis: no diameter in it) stays judged */
+    for (size_t i = 0; i < s->nrows; i++) {
+        row *r = &s->rows[i];
+        double m = 0;
+        for (int k = 0; k < (r->scalar ? 1 : 3); k++)
+            if (r->d[k].n > 0 && r->d[k].max_abs > m)
+                m = r->d[k].max_abs;
+        r->unjudged = r->pig && s->pig_check == OFM_PIG_REF_DIAMETER &&
+                      m > OFM_PIG_FLOAT_LEVEL_DEG;
+    }
+}
+
+static void compare_subject(subject *s, const loaded *L, int with_pig)
 {
     double sum = 0.0;
     size_t count = 0;
@@ -358,58 +474,33 @@ static void compare_subject(subject *s, const loaded *L)
         for (int side = 1; side >= 0; side--) {
             char name[40];
             snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', channels[ch]);
-            double *v = ofm_c3d_channel(L->vicon, name, NULL);
-            if (!v)
-                continue; /* Vicon did not compute it: nothing to compare */
-            row *r = &s->rows[s->nrows++];
-            memset(r, 0, sizeof *r);
-            snprintf(r->name, sizeof r->name, "%s", name);
-            r->scalar = strcmp(channels[ch], "ArchHeightIndex") == 0;
-            for (int k = 0; k < 3; k++)
-                ofm_diff_series(NULL, 0, 0, NULL, 0, 0, k, &r->d[k]);
-            const ofm_channel *o = ofm_outputs_find(L->ours, name);
-            if (!o || !o->xyz) {
-                r->ours_missing = 1;
-                free(v);
+            compare_row(s, L, name, strcmp(channels[ch], "ArchHeightIndex") == 0, 0);
+        }
+    size_t nofm = s->nrows;
+    for (int j = 0; with_pig && j < OFM_PIG_NANGLES; j++)
+        for (int side = 1; side >= 0; side--) {
+            char name[40];
+            const char *base = ofm_pig_angle_name(j);
+            snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', base);
+            compare_row(s, L, name, strcmp(base, "AbsAnkleAngle") == 0, 1);
+        }
+    s->npig = s->nrows - nofm;
+    if (s->npig)
+        check_pig(s, L);
+    for (size_t i = 0; i < s->nrows; i++) {
+        const row *r = &s->rows[i];
+        for (int k = 0; !r->unjudged && k < (r->scalar ? 1 : 3); k++) {
+            double x = r->d[k].nrmse;
+            if (!isfinite(x))
                 continue;
-            }
-            if (r->scalar) {
-                double *a = scalar_copy(o->xyz, L->ours->nframes);
-                double *b = scalar_copy(v, L->vicon->nframes);
-                if (a && b)
-                    ofm_diff_series(a, L->ours->first_frame, L->ours->nframes,
-                                    b, L->vicon->first_frame,
-                                    L->vicon->nframes, 0, &r->d[0]);
-                free(a);
-                free(b);
-            } else {
-                for (int k = 0; k < 3; k++)
-                    ofm_diff_series(o->xyz, L->ours->first_frame,
-                                    L->ours->nframes, v, L->vicon->first_frame,
-                                    L->vicon->nframes, k, &r->d[k]);
-            }
-            free(v);
-            int compared = 0;
-            for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
-                if (r->d[k].n > 0 && isfinite(r->d[k].rmse)) {
-                    compared = 1;
-                    if (r->d[k].n > s->frames_compared)
-                        s->frames_compared = r->d[k].n;
-                }
-            }
-            s->ncompared += (size_t)compared;
-            for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
-                double x = r->d[k].nrmse;
-                if (!isfinite(x))
-                    continue;
-                sum += x;
-                count++;
-                if (!s->worst || x > s->worst->d[s->worst_comp].nrmse) {
-                    s->worst = r;
-                    s->worst_comp = k;
-                }
+            sum += x;
+            count++;
+            if (!s->worst || x > s->worst->d[s->worst_comp].nrmse) {
+                s->worst = r;
+                s->worst_comp = k;
             }
         }
+    }
     s->mean_nrmse = count ? sum / (double)count : NAN;
     if (s->ncompared == 0) {
         /* nothing compared cannot be a pass */
@@ -417,7 +508,8 @@ static void compare_subject(subject *s, const loaded *L)
         if (s->nrows == 0)
             snprintf(s->error, sizeof s->error, "%.4000s/dynamic_processed.c3d: no OFM "
                      "channel in common (it has none of L/R TIBA, HFTBA, FFTBA, FFHFA, "
-                     "HXFFA, HFTFL, FETBA, ArchHeightIndex)", s->dir);
+                     "HXFFA, HFTFL, FETBA, ArchHeightIndex%s)", s->dir,
+                     with_pig ? ", nor Plug-in Gait's PelvisAngles ... AbsAnkleAngle" : "");
         else
             snprintf(s->error, sizeof s->error, "%.4000s/dynamic_processed.c3d: no "
                      "frame where both openofm's and Vicon's channels are valid "
@@ -533,11 +625,15 @@ static void print_table(FILE *f, const subject *s)
 {
     int any_scalar = 0;
     fprintf(f, "subject %s (%zu frames)\n", s->name, s->nframes);
-    fprintf(f, "  %-18s %9s %9s %9s   %9s %9s %9s\n", "channel", "RMSE x",
+    fprintf(f, "  %-20s %9s %9s %9s   %9s %9s %9s\n", "channel", "RMSE x",
             "RMSE y", "RMSE z", "NRMSE x", "NRMSE y", "NRMSE z");
     for (size_t i = 0; i < s->nrows; i++) {
         const row *r = &s->rows[i];
-        fprintf(f, "  %-18s", r->name);
+        fprintf(f, "  %-20s", r->name);
+        if (r->ours_missing && r->pig) {
+            fprintf(f, " not computed by openofm (Plug-in Gait did not run)\n");
+            continue;
+        }
         if (r->ours_missing) {
             fprintf(f, " not computed by openofm\n");
             continue;
@@ -557,11 +653,13 @@ static void print_table(FILE *f, const subject *s)
                     fprintf(f, " %9s", cli_fmt_num(num, x, 4));
             }
         }
+        if (r->unjudged)
+            fputs("  (not judged)", f);
         fputc('\n', f);
     }
     if (any_scalar)
-        fputs("  (ArchHeightIndex is a scalar: its one value is in the first "
-              "column)\n", f);
+        fputs("  (ArchHeightIndex and AbsAnkleAngle are scalars: the one value is "
+              "in the first column)\n", f);
     int constant = 0;
     for (size_t i = 0; i < s->nrows; i++)
         for (int k = 0; k < (s->rows[i].scalar ? 1 : 3); k++)
@@ -571,8 +669,13 @@ static void print_table(FILE *f, const subject *s)
         fprintf(f, "  (NRMSE -: the reference does not vary, so there is no range to "
                 "normalise by;\n   such a component counts as exceeding --max-nrmse when "
                 "its RMSE is above %g)\n", CONSTANT_REF_RMSE);
-    fprintf(f, "  compared %zu channel(s) over %zu frame(s)\n", s->ncompared,
+    if (s->npig)
+        fprintf(f, "  %s\n", s->pig_note);
+    fprintf(f, "  compared %zu channel(s) over %zu frame(s)", s->ncompared,
             s->frames_compared);
+    if (s->npig)
+        fprintf(f, ", %zu of them Plug-in Gait's", s->npig);
+    fputc('\n', f);
     if (s->worst) {
         char num[CLI_NUM_SIZE];
         fprintf(f, "  mean NRMSE %.2e, worst %s%s%s NRMSE %.2e (RMSE %s)\n",
@@ -612,14 +715,31 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
                 "\"frames_compared\": %zu, \"mean_nrmse\": ", s->nframes, s->ncompared,
                 s->frames_compared);
         json_num(f, s->mean_nrmse);
+        fprintf(f, ", \"pig_channels\": %zu", s->npig);
+        if (s->pig) {
+            fputs(", \"pig_marker_diameter\": ", f);
+            json_num(f, s->pig_values.marker_diameter);
+            fputs(", \"pig_marker_diameter_from\": ", f);
+            ofm_json_string(f, ofm_pig_md_from_name(s->pig_values.marker_diameter_from));
+        }
+        if (s->npig) {
+            static const char *const verdict[] = {"agrees", "marker diameter", "differs"};
+            fputs(", \"pig_check\": ", f);
+            ofm_json_string(f, verdict[s->pig_check]);
+            fputs(", \"pig_max_abs\": ", f);
+            json_num(f, s->pig_worst);
+            fputs(", \"pig_note\": ", f);
+            ofm_json_string(f, s->pig_note);
+        }
         fputs(", \"channels\": [", f);
         for (size_t j = 0; j < s->nrows; j++) {
             const row *r = &s->rows[j];
             fputs(j ? ",\n      {" : "\n      {", f);
             fputs("\"name\": ", f);
             ofm_json_string(f, r->name);
-            fprintf(f, ", \"computed\": %s, \"components\": [",
-                    r->ours_missing ? "false" : "true");
+            fprintf(f, ", \"model\": \"%s\", \"computed\": %s, \"judged\": %s, "
+                    "\"components\": [", r->pig ? "PiG" : "OFM",
+                    r->ours_missing ? "false" : "true", r->unjudged ? "false" : "true");
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
                 char axis[8];
                 if (r->scalar)
@@ -742,6 +862,9 @@ int cmd_validate(int argc, char **argv)
                         "Vicon's plug-in is v1.0: --model 1.1 cannot be "
                         "validated against it");
     over.version = OFM_V1_0;
+    if (over.pig_mode == OFM_PIG_ONLY)
+        return cli_fail("validate", OFM_EUSAGE, "--pig only: validate compares the "
+                        "OFM (and Plug-in Gait beside it: --pig on|off|auto)");
     /* processed trials without static trials: cli_validate_archive.c */
     if (cli_validate_is_archive(dir)) {
         if (plotdir)
@@ -771,13 +894,14 @@ int cmd_validate(int argc, char **argv)
     double sum = 0.0;
     size_t count = 0, nfailed = 0, channels_compared = 0, frames_compared = 0;
     size_t nconstant = 0; /* components with no NRMSE and RMSE above the limit */
+    size_t nunjudged = 0; /* subjects whose PiG rows are the diameter's */
     char *plotted = calloc(n, 1); /* which subjects have an SVG written */
     const subject *worst_s = NULL;
     for (size_t i = 0; i < n; i++) {
         subject *s = &subs[i];
         loaded L = {NULL, NULL};
         if (s->rc == OFM_OK && run_subject(s, &over, &L) == OFM_OK) {
-            compare_subject(s, &L);
+            compare_subject(s, &L, over.pig_mode != OFM_PIG_OFF);
             if (s->rc != OFM_OK) {
                 ofm_outputs_free(L.ours);
                 ofm_c3d_free(L.vicon);
@@ -793,9 +917,12 @@ int cmd_validate(int argc, char **argv)
             continue;
         }
         channels_compared += s->ncompared;
+        nunjudged += s->npig && s->pig_check == OFM_PIG_REF_DIAMETER;
         frames_compared += s->frames_compared;
         for (size_t j = 0; j < s->nrows; j++) {
             const row *r = &s->rows[j];
+            if (r->unjudged)
+                continue; /* the marker diameter's difference: s->pig_note */
             if (r->ours_missing && isfinite(max_nrmse))
                 exceeded = 1;
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
@@ -861,6 +988,9 @@ int cmd_validate(int argc, char **argv)
         if (nconstant)
             printf("; %zu component(s) with a constant reference (no NRMSE) differ by "
                    "RMSE > %g", nconstant, CONSTANT_REF_RMSE);
+        if (nunjudged)
+            printf("; Plug-in Gait rows of %zu subject(s) not judged: another marker "
+                   "diameter (see above: --pig-marker-diameter)", nunjudged);
         if (isfinite(max_nrmse)) {
             if (exceeded)
                 printf("; threshold %.4g EXCEEDED", max_nrmse);
