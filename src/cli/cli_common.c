@@ -413,6 +413,8 @@ void cli_quality_warnings(const char *cmd, const char *path,
                           const ofm_quality *q, int replace4)
 {
     char line[1024];
+    if (q && q->nframes && q->valid_frames == 0)
+        return; /* no frame valid: the trial's one error says it, not each output */
     for (size_t i = 0; q && i < q->nentries; i++)
         if (ofm_quality_warning(q, i, replace4 != 0, line, sizeof line))
             cli_eprintf("ofm %s: warning: %s: %s\n", cmd, path, line);
