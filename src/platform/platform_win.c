@@ -96,8 +96,29 @@ FILE *plat_fopen(const char *path, const char *mode)
 {
     wchar_t *wp = widen(path), *wm = widen(mode);
     FILE *f = NULL;
-    if (wp && wm)
+    if (wp && wm && strcmp(mode, "rb") == 0) {
+        /* read with every sharing flag: FILE_SHARE_DELETE lets the Ctrl-C
+         * handler delete a temporary file this process reads back (the C3D
+         * writer's spilled data section); _wfopen denies deleting it */
+        HANDLE h = CreateFileW(wp, GENERIC_READ,
+                               FILE_SHARE_READ | FILE_SHARE_WRITE | FILE_SHARE_DELETE, NULL,
+                               OPEN_EXISTING, FILE_ATTRIBUTE_NORMAL, NULL);
+        if (h == INVALID_HANDLE_VALUE) {
+            errno = map_error(GetLastError());
+        } else {
+            int fd = _open_osfhandle((intptr_t)h, _O_RDONLY | _O_BINARY);
+            f = fd >= 0 ? _fdopen(fd, "rb") : NULL;
+            if (!f) {
+                if (fd >= 0)
+                    _close(fd);
+                else
+                    CloseHandle(h);
+                errno = EMFILE;
+            }
+        }
+    } else if (wp && wm) {
         f = _wfopen(wp, wm);
+    }
     int e = errno;
     free(wp);
     free(wm);
