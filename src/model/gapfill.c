@@ -180,17 +180,16 @@ int ofm_gapfill_fit(const double *s, const double *x, const int *use,
     return 0;
 }
 
-static void apply(const double R[9], const double tr[3], const double p[3],
-                  double out[3])
+void ofm_gapfill_apply(const double R[9], const double tr[3], const double p[3],
+                       double out[3])
 {
     for (int r = 0; r < 3; r++)
         out[r] = R[3 * r] * p[0] + R[3 * r + 1] * p[1] + R[3 * r + 2] * p[2] +
                  tr[r];
 }
 
-/* out = R^T (p - tr): lab point into shape coordinates */
-static void apply_inverse(const double R[9], const double tr[3],
-                          const double p[3], double out[3])
+void ofm_gapfill_apply_inverse(const double R[9], const double tr[3], const double p[3],
+                               double out[3])
 {
     double d[3] = {p[0] - tr[0], p[1] - tr[1], p[2] - tr[2]};
     for (int c = 0; c < 3; c++)
@@ -265,7 +264,7 @@ long ofm_gapfill_shape(const ofm_trial *t, const char *const *names,
                 continue;
             for (size_t i = 0; i < n; i++) {
                 double p[3];
-                apply_inverse(R, tr, x + 3 * i, p);
+                ofm_gapfill_apply_inverse(R, tr, x + 3 * i, p);
                 for (int c = 0; c < 3; c++)
                     acc[3 * i + c] += p[c];
             }
@@ -325,7 +324,7 @@ static int edge_offset(const cluster *k, size_t i, size_t e, size_t g,
     double R[9], tr[3], p[3];
     if (fit_frame(k, e, i, g, R, tr) != 0)
         return -1;
-    apply_inverse(R, tr, k->m[i] + 3 * e, p);
+    ofm_gapfill_apply_inverse(R, tr, k->m[i] + 3 * e, p);
     for (int c = 0; c < 3; c++)
         d[c] = p[c] - k->shape[3 * i + c];
     return isfinite(d[0]) && isfinite(d[1]) && isfinite(d[2]) ? 0 : -1;
@@ -353,7 +352,7 @@ static long fill_gap(const cluster *k, size_t i, size_t g0, size_t g1,
         double w = (double)(f - g0 + 1) / (double)(g1 - g0 + 2);
         for (int c = 0; c < 3; c++)
             p[c] = k->shape[3 * i + c] + (1.0 - w) * db[c] + w * da[c];
-        apply(R, tr, p, out);
+        ofm_gapfill_apply(R, tr, p, out);
         if (!isfinite(out[0]) || !isfinite(out[1]) || !isfinite(out[2]))
             continue;
         memcpy(k->m[i] + 3 * f, out, sizeof out);

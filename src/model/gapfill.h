@@ -68,6 +68,13 @@ long ofm_gapfill_shape(const ofm_trial *t, const char *const *names,
 int ofm_gapfill_fit(const double *s, const double *x, const int *use,
                     size_t k, double R[9], double tr[3]);
 
+/* out = R*p + tr (a fit's shape point into the lab), and its inverse
+ * out = R^T (p - tr) (a lab point into shape coordinates). */
+void ofm_gapfill_apply(const double R[9], const double tr[3], const double p[3],
+                       double out[3]);
+void ofm_gapfill_apply_inverse(const double R[9], const double tr[3], const double p[3],
+                               double out[3]);
+
 /* Fill the gaps of one cluster of t in place. shape: n*3 reference
  * coordinates in any frame, or NULL for the trial's own mean shape. flags:
  * OFM_GAPFILL_RIGID [| OFM_GAPFILL_EDGES]. Returns the number of marker

@@ -175,23 +175,6 @@ static int chol_solve3(double *A, double *b, size_t n)
     return 0;
 }
 
-static void rot_apply(const double R[9], const double tr[3], const double p[3],
-                      double out[3])
-{
-    for (int r = 0; r < 3; r++)
-        out[r] = R[3 * r] * p[0] + R[3 * r + 1] * p[1] + R[3 * r + 2] * p[2] +
-                 tr[r];
-}
-
-/* out = R^T (p - tr) */
-static void rot_inverse(const double R[9], const double tr[3],
-                        const double p[3], double out[3])
-{
-    double d[3] = {p[0] - tr[0], p[1] - tr[1], p[2] - tr[2]};
-    for (int c = 0; c < 3; c++)
-        out[c] = R[c] * d[0] + R[3 + c] * d[1] + R[6 + c] * d[2];
-}
-
 static double dist3(const double *a, const double *b)
 {
     double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
@@ -513,7 +496,7 @@ static int ref_shape(gap_work *w)
             if (ofm_gapfill_fit(ref, x, use, n, R, tr) != 0)
                 continue;
             for (size_t i = 0; i < n; i++) {
-                rot_inverse(R, tr, x + 3 * i, p);
+                ofm_gapfill_apply_inverse(R, tr, x + 3 * i, p);
                 for (int c = 0; c < 3; c++)
                     acc[3 * i + c] += p[c];
             }
@@ -563,7 +546,7 @@ static void build_paths(gap_work *w)
         if (!w->frame_ok[f])
             continue;
         if (vis_at(ft, w->m, f)) {
-            rot_inverse(R, T, ft->x[w->m] + 3 * f, w->L + 3 * f);
+            ofm_gapfill_apply_inverse(R, T, ft->x[w->m] + 3 * f, w->L + 3 * f);
             w->L_ok[f] = 1;
         }
         double *F = w->F + w->p * f;
@@ -575,7 +558,7 @@ static void build_paths(gap_work *w)
                 ok = 0;
                 break;
             }
-            rot_inverse(R, T, ft->x[k] + 3 * f, F + j);
+            ofm_gapfill_apply_inverse(R, T, ft->x[k] + 3 * f, F + j);
         }
         if (!ok)
             continue;
@@ -869,7 +852,7 @@ static int predict_lab_cubic(gap_work *w, size_t a, size_t b, int variant)
     for (size_t f = a; f <= b; f++) {
         if (!w->frame_ok[f])
             return -1;
-        rot_inverse(w->R + 9 * f, w->T + 3 * f, x + 3 * f, w->pred + 3 * f);
+        ofm_gapfill_apply_inverse(w->R + 9 * f, w->T + 3 * f, x + 3 * f, w->pred + 3 * f);
     }
     return 0;
 }
@@ -1238,7 +1221,7 @@ static void fill_one(gap_work *w, const ofm_gapfill_opts *o,
                      "no reference frame in frame %zu", f);
             return;
         }
-        rot_apply(w->R + 9 * f, w->T + 3 * f, w->pred + 3 * f, out + 3 * f);
+        ofm_gapfill_apply(w->R + 9 * f, w->T + 3 * f, w->pred + 3 * f, out + 3 * f);
         if (!isfinite(out[3 * f]) || !isfinite(out[3 * f + 1]) ||
             !isfinite(out[3 * f + 2])) {
             snprintf(rec->reason, sizeof rec->reason, "not finite");
