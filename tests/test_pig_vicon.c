@@ -39,6 +39,14 @@
 #define LIM_JC 1e-3
 #define LIM_JC_VICON 3e-3
 #define LIM_AXIS 1e-3
+/* The FlatFoot trials, whose stored markers are one float32 rounding away
+ * from what Plug-in Gait read (main(), docs/model-pig.md): angles reached
+ * 1.41e-4 deg (that rounding alone moves them by up to 1.7e-4), limit
+ * 2e-4 (x1.4); joint centres and bones reached 1.42e-3 mm (the rounding:
+ * 1.43e-3), limit 2e-3 (x1.4); AbsAnkleAngle, foot axes and validity as
+ * above. */
+#define LIM_ANGLE_F32 2e-4
+#define LIM_JC_F32 2e-3
 
 typedef struct result {
     double angle;          /* worst angle error, deg */
@@ -293,8 +301,9 @@ static ofm_trial *trial_of(const ofm_c3d *c, const char *name)
 }
 
 /* One trial run from its own stored values, compared with its own
- * channels. Returns 0, or -1 when it could not be run. */
-static int run_stored(const char *path, const char *name, const char *diameter,
+ * channels; set (NULL or NULL-terminated "Name=value" strings) overrides
+ * stored values. Returns 0, or -1 when it could not be run. */
+static int run_stored(const char *path, const char *name, const char *const *set,
                       result *r)
 {
     ofm_c3d *c = load(path);
@@ -306,8 +315,13 @@ static int run_stored(const char *path, const char *name, const char *diameter,
     int rc = -1;
     ofm_settings over;
     ofm_settings_init(&over);
-    if (diameter)
-        ofm_settings_set(&over, "PiGMarkerDiameter", diameter, &err);
+    for (size_t k = 0; set && set[k]; k++) {
+        char key[64];
+        const char *eq = strchr(set[k], '=');
+        snprintf(key, sizeof key, "%.*s", (int)(eq - set[k]), set[k]);
+        CHECK_MSG(ofm_settings_set(&over, key, eq + 1, &err) == 0, "%s: %s", set[k],
+                  err.msg);
+    }
     if (t && ofm_pig_values_resolve(c, name, &over, 3, &v, &err) == 0 &&
         ofm_pig_process(t, &v, 0, &o, &err) == 0) {
         compare(o, c, r);
@@ -321,12 +335,12 @@ static int run_stored(const char *path, const char *name, const char *diameter,
     return rc;
 }
 
-static void check_row(const char *name, const result *r)
+static void check_limits(const char *name, const result *r, double lim_angle,
+                         double lim)
 {
-    double lim = r->vicon_jc > 1e-3 ? LIM_JC_VICON : LIM_JC;
     CHECK_MSG(r->channels == 48, "%s: %zu channels compared, not 48", name, r->channels);
-    CHECK_MSG(r->angle <= LIM_ANGLE, "%s: angle error %.3g deg (%s) > %.1g", name,
-              r->angle, r->angle_ch, LIM_ANGLE);
+    CHECK_MSG(r->angle <= lim_angle, "%s: angle error %.3g deg (%s) > %.1g", name,
+              r->angle, r->angle_ch, lim_angle);
     CHECK_MSG(r->abs_ankle <= LIM_ABSANKLE, "%s: AbsAnkleAngle error %.3g deg > %.1g", name,
               r->abs_ankle, LIM_ABSANKLE);
     CHECK_MSG(r->jc <= lim, "%s: joint centre error %.3g mm (%s) > %.1g", name, r->jc,
@@ -338,6 +352,17 @@ static void check_row(const char *name, const result *r)
               LIM_AXIS);
     CHECK_MSG(r->mismatch == 0, "%s: %zu samples of other validity (%s)", name, r->mismatch,
               r->mismatch_ch);
+}
+
+static void check_row(const char *name, const result *r)
+{
+    check_limits(name, r, LIM_ANGLE, r->vicon_jc > 1e-3 ? LIM_JC_VICON : LIM_JC);
+}
+
+/* A trial whose stored markers are one float32 rounding from PiG's input. */
+static void check_floor(const char *name, const result *r)
+{
+    check_limits(name, r, LIM_ANGLE_F32, LIM_JC_F32);
 }
 
 static void header(void)
@@ -432,23 +457,69 @@ int main(void)
         check_row(walks[i], &r);
     }
 
-    /* ---- the other Vicon PiG trials: printed, not asserted --------------- */
-    /* the FlatFoot trials were processed with 16 mm markers (Vicon's
-     * |KJC - KNE| - KneeWidth/2 = 8.000 mm), which no file records */
-    static const char *const others[] = {
-        "BTKData_PiG_Motion-FlatFoot-Full", "BTKData_PiG_Motion-FlatFoot-Hole",
-        "BTKData_PiG_Motion-FlatFoot-One", "BTKData_PiG_Motion3_FF"};
-    static const char *const others_md[] = {"16", "16", "16", NULL};
-    printf("not asserted (docs/model-pig.md, Precision floors):\n");
-    for (size_t i = 0; i < sizeof others / sizeof others[0]; i++) {
+    /* ---- Nexus 1.4 trials whose files are not quite what PiG processed -- */
+    /* The FlatFoot trials were processed with 16 mm markers (Vicon's
+     * |KJC - KNE| - KneeWidth/2 = 8.0000 mm), which no file records. Their
+     * stored markers are one float32 rounding away from what PiG read:
+     * rounding every marker coordinate of a trial once more moves our
+     * angles by the same rms as their distance from Vicon's (ratio 1.00 /
+     * 1.03 / 1.10, mean over the 30 components but AbsAnkleAngle; 0.10 to
+     * 0.23 on the 14 walks above, whose stored markers are PiG's input),
+     * up to 1.7e-4 deg and 1.4e-3 mm. No computation on the stored markers gets under that floor, so
+     * the 1e-4 deg target is out of reach there; asserted at the floor. */
+    static const char *const flat[] = {"BTKData_PiG_Motion-FlatFoot-Full",
+                                       "BTKData_PiG_Motion-FlatFoot-Hole",
+                                       "BTKData_PiG_Motion-FlatFoot-One"};
+    static const char *const md16[] = {"PiGMarkerDiameter=16", NULL};
+    printf("at the float32 floor of their stored markers (16 mm markers):\n");
+    for (size_t i = 0; i < sizeof flat / sizeof flat[0]; i++) {
         result r;
-        char label[64];
         snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
-        snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", others[i]);
-        snprintf(label, sizeof label, "%s (%s mm)", others[i] + 8,
-                 others_md[i] ? others_md[i] : "14");
-        if (run_stored(path, others[i], others_md[i], &r) == 0)
-            print_row(label, &r);
+        snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", flat[i]);
+        if (run_stored(path, flat[i], md16, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", flat[i]);
+            continue;
+        }
+        print_row(flat[i] + 8, &r);
+        check_floor(flat[i], &r);
+    }
+
+    /* PiG_Motion3_FF: its PROCESSING holds another calibration than the
+     * one its outputs were made with (the subject was calibrated again
+     * after the trial was processed, it seems): Vicon's own bones give
+     * the static offsets (FOO..FOP against the uncorrected foot of TIO,
+     * TIL and TOE: constant to 3e-7 rad over the 293 frames) and
+     * InterAsisDistance (xFEP in pelvis coordinates: 79.233994 mm to
+     * each side, sd 3e-5) below, every measured value (LegLength, the
+     * widths, AsisTrocanterDistance, 14 mm markers: |KJC - KNE| -
+     * KneeWidth/2 = 7.0000 mm) as stored. From the stored values the
+     * foot is 3.15 deg off and the hips 4.2e-3 mm: printed; with the
+     * values Vicon used, asserted as the trials above. */
+    static const char *const m3[] = {"BTKData_PiG_Motion3_FF", NULL};
+    static const char *const m3_used[] = {
+        "InterAsisDistance=245.24404",    /* stored 245.236 */
+        "LStaticPlantFlex=0.157189766",   /* stored 0.16236728 */
+        "LStaticRotOff=-0.088888528",     /* stored -0.10667417 */
+        "RStaticPlantFlex=0.186005029",   /* stored 0.13533755 */
+        "RStaticRotOff=-0.016643697",     /* stored -0.03294291 */
+        NULL};
+    snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
+    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", m3[0]);
+    {
+        result r;
+        if (run_stored(path, m3[0], NULL, &r) == 0) {
+            print_row("PiG_Motion3_FF, stored values", &r);
+            /* the stored offsets do not give Vicon's foot; the rest is
+             * Vicon's to the stored InterAsisDistance's 4e-3 mm */
+            CHECK_MSG(r.angle > 1, "Motion3_FF: the stored values now give Vicon's foot "
+                                   "(%.3g deg): update docs/model-pig.md", r.angle);
+        }
+        if (run_stored(path, m3[0], m3_used, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", m3[0]);
+        } else {
+            print_row("PiG_Motion3_FF, values Vicon used", &r);
+            check_row("BTKData_PiG_Motion3_FF", &r);
+        }
     }
     return test_finish();
 }
