@@ -465,8 +465,9 @@ int main(void)
      * angles by the same rms as their distance from Vicon's (ratio 1.00 /
      * 1.03 / 1.10, mean over the 30 components but AbsAnkleAngle; 0.10 to
      * 0.23 on the 14 walks above, whose stored markers are PiG's input),
-     * up to 1.7e-4 deg and 1.4e-3 mm. No computation on the stored markers gets under that floor, so
-     * the 1e-4 deg target is out of reach there; asserted at the floor. */
+     * up to 1.7e-4 deg and 1.4e-3 mm. No computation on the stored
+     * markers gets under that floor, so the 1e-4 deg target is out of
+     * reach there; asserted at the floor. */
     static const char *const flat[] = {"BTKData_PiG_Motion-FlatFoot-Full",
                                        "BTKData_PiG_Motion-FlatFoot-Hole",
                                        "BTKData_PiG_Motion-FlatFoot-One"};
@@ -495,7 +496,7 @@ int main(void)
      * KneeWidth/2 = 7.0000 mm) as stored. From the stored values the
      * foot is 3.15 deg off and the hips 4.2e-3 mm: printed; with the
      * values Vicon used, asserted as the trials above. */
-    static const char *const m3[] = {"BTKData_PiG_Motion3_FF", NULL};
+    static const char *const m3 = "BTKData_PiG_Motion3_FF";
     static const char *const m3_used[] = {
         "InterAsisDistance=245.24404",    /* stored 245.236 */
         "LStaticPlantFlex=0.157189766",   /* stored 0.16236728 */
@@ -504,18 +505,23 @@ int main(void)
         "RStaticRotOff=-0.016643697",     /* stored -0.03294291 */
         NULL};
     snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
-    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", m3[0]);
+    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", m3);
     {
         result r;
-        if (run_stored(path, m3[0], NULL, &r) == 0) {
+        if (run_stored(path, m3, NULL, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", m3);
+        } else {
             print_row("PiG_Motion3_FF, stored values", &r);
-            /* the stored offsets do not give Vicon's foot; the rest is
-             * Vicon's to the stored InterAsisDistance's 4e-3 mm */
-            CHECK_MSG(r.angle > 1, "Motion3_FF: the stored values now give Vicon's foot "
-                                   "(%.3g deg): update docs/model-pig.md", r.angle);
+            /* the stored offsets do not give Vicon's foot (the worst is a
+             * foot angle); the rest is Vicon's to the stored
+             * InterAsisDistance's 4e-3 mm */
+            CHECK_MSG(r.angle > 1 && (strstr(r.angle_ch, "Ankle") ||
+                                      strstr(r.angle_ch, "FootProgress")),
+                      "Motion3_FF: the stored values give %.3g deg (%s), not the foot "
+                      "3.15 deg off: update docs/model-pig.md", r.angle, r.angle_ch);
         }
-        if (run_stored(path, m3[0], m3_used, &r) != 0) {
-            CHECK_MSG(0, "%s could not be run", m3[0]);
+        if (run_stored(path, m3, m3_used, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", m3);
         } else {
             print_row("PiG_Motion3_FF, values Vicon used", &r);
             check_row("BTKData_PiG_Motion3_FF", &r);
