@@ -20,7 +20,9 @@
  * ms per group; found and extra one event's share per group, 0.5 % pooled.
  *
  * Run: build/tests/test_events_labs [name-substring] (OFM_SHARED or
- * ../shared beside the checkout); OFM_EVENTS_VERBOSE=1 prints every event.
+ * ../shared beside the checkout); OFM_EVENTS_VERBOSE=1 prints every event
+ * (with what decided it: a plate or the markers). For auto, the errors are
+ * also split by what decided the detected event.
  * Skipped (exit 77) without the shared data.
  */
 #include "ofm/gait.h"
@@ -232,6 +234,8 @@ typedef struct stats {
     size_t found, found_in;  /* paired */
     size_t ndet, extra;      /* detected inside the lab's spans; unpaired */
     size_t runs, failed;
+    double pabs[2], psgn[2]; /* of the pairs whose event came from a plate */
+    size_t pn[2];
 } stats;
 
 static void add(stats *a, const stats *b)
@@ -240,6 +244,9 @@ static void add(stats *a, const stats *b)
         a->abs[k] += b->abs[k];
         a->sgn[k] += b->sgn[k];
         a->n[k] += b->n[k];
+        a->pabs[k] += b->pabs[k];
+        a->psgn[k] += b->psgn[k];
+        a->pn[k] += b->pn[k];
     }
     a->nlab += b->nlab;
     a->nlab_in += b->nlab_in;
@@ -273,6 +280,30 @@ static void print_row(const char *name, const stats *s)
            name, mean_ms(s, 0), bias_ms(s, 0), mean_ms(s, 1), bias_ms(s, 1),
            pct(s->found, s->nlab), pct(s->found_in, s->nlab_in), pct(s->extra, s->ndet),
            s->nlab, s->failed ? "  FAILED RUN" : "");
+}
+
+/* The pairs split by what decided the detected event: plates, markers. */
+static void print_split(const char *name, const stats *s)
+{
+    double v[2][2][2];
+    size_t n[2][2];
+    for (int k = 0; k < 2; k++) {
+        n[0][k] = s->pn[k];
+        n[1][k] = s->n[k] - s->pn[k];
+        v[0][k][0] = s->pabs[k];
+        v[0][k][1] = s->psgn[k];
+        v[1][k][0] = s->abs[k] - s->pabs[k];
+        v[1][k][1] = s->sgn[k] - s->psgn[k];
+    }
+    for (int d = 0; d < 2; d++) {
+        printf("  %-44s", d == 0 ? name : "");
+        printf(" %-7s", d == 0 ? "plates" : "markers");
+        for (int k = 0; k < 2; k++)
+            printf("  %s %5.1f (%+5.1f) ms n %3zu", k == 0 ? "FS" : "FO",
+                   n[d][k] ? 1000.0 * v[d][k][0] / (double)n[d][k] : 0.0,
+                   n[d][k] ? 1000.0 * v[d][k][1] / (double)n[d][k] : 0.0, n[d][k]);
+        printf("\n");
+    }
 }
 
 static int kind_index(int kind)
@@ -333,6 +364,11 @@ static stats score(const trial *t, const ofm_events *det, int verbose)
             s.abs[k] += fabs(e);
             s.sgn[k] += e;
             s.n[k]++;
+            if (det->ev[det_of[i]].source == OFM_SOURCE_FORCE) {
+                s.pabs[k] += fabs(e);
+                s.psgn[k] += e;
+                s.pn[k]++;
+            }
             s.found++;
             s.found_in += inside;
         }
@@ -345,11 +381,14 @@ static stats score(const trial *t, const ofm_events *det, int verbose)
                     (isnan(near) || fabs(d->time - l->time) < fabs(near)))
                     near = d->time - l->time;
             }
-            printf("      %-5s %-2s lab %7.3f s  %s%+7.1f ms%s\n",
+            const char *src = det_of[i] < 0 ? ""
+                              : det->ev[det_of[i]].source == OFM_SOURCE_FORCE ? " plate"
+                                                                              : " markers";
+            printf("      %-5s %-2s lab %7.3f s  %s%+7.1f ms%s%s\n",
                    l->side == OFM_CONTEXT_LEFT ? "Left" : "Right",
                    l->kind == OFM_EVENT_FOOT_STRIKE ? "FS" : "FO", l->time,
                    isnan(e) ? "missed, nearest " : "", 1000.0 * (isnan(e) ? near : e),
-                   inside ? "" : "  (near an end)");
+                   inside ? "" : "  (near an end)", src);
         }
     }
     for (size_t j = 0; j < nd; j++) {
@@ -430,8 +469,8 @@ typedef struct level {
 #define MARGIN_PCT 0.5
 
 static const level LEVELS[] = {
-    {0, "", 9.9, 7.2, 98.4, 0.8},
-    {0, "BTKData", 14.3, 9.5, 100.0, 0.0},
+    {0, "", 9.8, 7.2, 98.4, 0.8},
+    {0, "BTKData", 14.0, 9.5, 100.0, 0.0},
     {0, "gaitalytics", 4.2, 3.6, 100.0, 0.0},
     {0, "biomechZoo", 9.9, 7.0, 96.5, 1.7},
     {0, "SofameHack-CP", 13.1, 11.8, 100.0, 0.0},
@@ -561,6 +600,13 @@ int main(int argc, char **argv)
         for (size_t g = 0; g < sources[m].n; g++)
             print_row(sources[m].name[g], &sources[m].st[g]);
         print_row("pooled", &pooled[m]);
+        if (m == 0) {
+            printf("== %s per group, by what decided the event (mean |error| (bias))\n",
+                   mnames[m]);
+            for (size_t g = 0; g < groups[m].n; g++)
+                print_split(groups[m].name[g], &groups[m].st[g]);
+            print_split("pooled", &pooled[m]);
+        }
     }
     free(tr);
     if (only) /* a subset: the levels are the whole set's */

@@ -14,7 +14,8 @@
  *    touch is dropped, a contact running to the trial's end has no end;
  *  - feet on plates: markers standing on a plate give a clean stance of
  *    that side; a foot half over the edge, or the other foot on the same
- *    plate, give an unclean one; one foot across two adjacent plates gives
+ *    plate, give an unclean one (its foot strike still the plate's when the
+ *    sole was inside as it landed); one foot across two adjacent plates gives
  *    one stance of both;
  *  - the "L=1,R=2+4" assignment parser and its refusals.
  */
@@ -427,7 +428,9 @@ static double load2(int plate, size_t s)
 
 /* Right foot heel/toe standing (z 30 mm) at x h..h+200 along +X over
  * frames 45..115, y 200; swinging high elsewhere. The left foot far away,
- * or (scenario 2) standing on plate 1 too. */
+ * or (scenario 2) standing on plate 1 too. Scenario 4: the right foot
+ * lands wholly on plate 1 and stands 300 mm further from frame 90 on, its
+ * toe beyond the plate's edge. */
 static void put_feet(ofm_c3d *c, double heel_x, long m[4])
 {
     ofm_error err;
@@ -440,6 +443,8 @@ static void put_feet(ofm_c3d *c, double heel_x, long m[4])
             int right = i < 2, toe = i & 1;
             int stand = f >= 45 && f <= 115;
             double base = right ? heel_x : (scenario == 2 ? 300.0 : -2000.0);
+            if (scenario == 4 && right && f >= 90) /* slides off the edge later */
+                base += 300.0;
             x[0] = (float)(base + (toe ? 200.0 : 0.0) + (stand ? 0.0 : 1000.0 + 10.0 * (double)f));
             x[1] = (float)(right ? 200.0 : (scenario == 2 ? 100.0 : 200.0));
             x[2] = (float)(stand ? 30.0 : 150.0);
@@ -452,14 +457,15 @@ static void test_stances(void)
     struct {
         int scen;
         double heel_x;
-        int nstance, side, clean;
+        int nstance, side, clean, strike;
         unsigned plates;
         const char *why;
     } cases[] = {
-        {0, 150.0, 1, 1, 1, 1u, ""},
-        {1, 450.0, 1, 1, 0, 1u, "not wholly"},       /* toe beyond plate 1's edge */
-        {2, 150.0, 0, -1, 0, 0u, ""},                /* both feet: the COP decides none */
-        {3, 450.0, 1, 1, 1, 3u, ""},                 /* across both plates */
+        {0, 150.0, 1, 1, 1, 1, 1u, ""},
+        {1, 450.0, 1, 1, 0, 0, 1u, "not wholly"},    /* toe beyond plate 1's edge */
+        {2, 150.0, 0, -1, 0, 0, 0u, ""},             /* both feet: the COP decides none */
+        {3, 450.0, 1, 1, 1, 1, 3u, ""},              /* across both plates */
+        {4, 150.0, 1, 1, 0, 1, 1u, "not wholly"},    /* lands inside, leaves the edge */
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         scenario = cases[k].scen;
@@ -501,9 +507,10 @@ static void test_stances(void)
         CHECK_MSG(ns == (size_t)cases[k].nstance, "case %zu: %zu stances", k, ns);
         if (ns == 1 && cases[k].nstance == 1) {
             CHECK_MSG(st[0].side == cases[k].side && st[0].clean == cases[k].clean &&
+                          st[0].strike_clean == cases[k].strike &&
                           st[0].plates == cases[k].plates && strstr(st[0].why, cases[k].why),
-                      "case %zu: side %d clean %d plates %x why '%s'", k, st[0].side,
-                      st[0].clean, st[0].plates, st[0].why);
+                      "case %zu: side %d clean %d strike %d plates %x why '%s'", k, st[0].side,
+                      st[0].clean, st[0].strike_clean, st[0].plates, st[0].why);
             /* the load spans samples 500..1099: frame 50's box (495..505)
              * is loaded, 49's not; 110's (1095..1105) is, 111's not */
             CHECK_MSG(st[0].f_on == 50 && st[0].f_off == 111, "case %zu: frames %zu..%zu", k,

@@ -192,6 +192,11 @@ typedef struct ofm_fp_stance {
                                 through the contact: its events are the
                                 plates'; 0: see why */
     char why[96];            /* "" when clean, else the reason */
+    int strike_clean;        /* 1: the load's start is the foot's strike:
+                                clean, or the sole wholly on these plates
+                                as it lands, the other foot off them then
+                                (the foot leaves the outline later: its
+                                foot off is not the plates') */
 } ofm_fp_stance;
 
 /* Which foot stands on the plates in each contact (docs/gait.md): the foot

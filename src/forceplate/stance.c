@@ -21,6 +21,9 @@
 #define SOLE_TOL_MM 10.0       /* outline tolerance for the sole */
 #define COP_FOOT_MM 60.0       /* COP from the heel-tip line of the foot */
 #define JOIN_GAP_S 0.02        /* contacts of adjacent plates that touch */
+#define END_S 0.1              /* a stance's start: the other foot off the
+                                  plates this long after it */
+#define END_FRAMES 2           /* the sole inside over this many frames there */
 
 static int valid_at(const ofm_c3d *c, size_t f, long m)
 {
@@ -156,6 +159,25 @@ static size_t sole_points(const ofm_c3d *c, const ofm_fp_foot *ft, size_t f, dou
             pts[n++][1] = x[1];
         }
     return n;
+}
+
+/* The sole of ft inside the plates of mask in every frame of [a, b), with
+ * its heel and toe seen. */
+static int sole_inside(const ofm_c3d *c, const ofm_plates *ps, unsigned mask,
+                       const ofm_fp_foot *ft, size_t a, size_t b)
+{
+    if (a >= b)
+        return 0;
+    for (size_t f = a; f < b; f++) {
+        double pts[OFM_FP_FOOT_MARKERS + 3][2];
+        if (!valid_at(c, f, ft->heel) || !valid_at(c, f, ft->toe))
+            return 0;
+        size_t np = sole_points(c, ft, f, pts);
+        for (size_t k = 0; k < np; k++)
+            if (!inside_plates(ps, mask, pts[k][0], pts[k][1], SOLE_TOL_MM))
+                return 0;
+    }
+    return 1;
 }
 
 /* Distance (mm) of (x, y) from the foot's heel -> tip segment in frame f;
@@ -311,6 +333,15 @@ int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact 
                     st.clean = 0;
                     snprintf(st.why, sizeof st.why, "the foot is not wholly on the plate");
                 }
+        }
+        st.strike_clean = st.clean && !st.starts_loaded;
+        if (!st.clean) {
+            size_t w = (size_t)lround(END_S * c->point_rate);
+            size_t b = f0 + END_FRAMES < f1 ? f0 + END_FRAMES : f1;
+            st.strike_clean = !st.starts_loaded &&
+                              sole_inside(c, ps, st.plates, &feet[st.side], f0, b) &&
+                              frames_standing(c, ps, st.plates, &fi[1 - st.side], f0,
+                                              f0 + w < f1 ? f0 + w : f1, &seen) == 0;
         }
         if (push_stance(out, n, &cap, &st, err)) {
             rc = -1;

@@ -24,11 +24,13 @@
 
 /* ---- force plates ------------------------------------------------------ */
 
-/* The clean stances of the plates (the foot alone and wholly on one plate
- * or adjacent plates through the contact) as events into out; *nplates
- * gets the plates of FORCE_PLATFORM. Foot strike and foot off at point
- * frames, as Nexus stores events: the first frame of the box-averaged load
- * in contact and the first frame off. */
+/* The stances of the plates as events into out: a foot strike where the
+ * foot lands alone and wholly on the plates (ofm_fp_stance.strike_clean),
+ * a foot off where it stood so through the contact (clean); *nplates gets
+ * the plates of FORCE_PLATFORM. At the load's threshold crossings,
+ * interpolated between analog samples (labs store events at point frames,
+ * some at the frame the crossing falls in, others at the next: the
+ * crossing lies between them). */
 static int force_events(const ofm_c3d *c, const det_markers *m, det_cands *out,
                         size_t *nplates, ofm_error *err)
 {
@@ -57,13 +59,11 @@ static int force_events(const ofm_c3d *c, const det_markers *m, det_cands *out,
         (rc = ofm_fp_stances(c, &ps, ct, nct, feet, &st, &nst, err)))
         goto done;
     for (size_t i = 0; i < nst && rc == 0; i++) {
-        if (!st[i].clean)
-            continue;
-        if (!st[i].starts_loaded) {
+        if (st[i].strike_clean) {
             det_cand cd = {st[i].t_on, st[i].side, 0, 1, 0, -1, NAN, NAN};
             rc = det_cands_push(out, cd, err);
         }
-        if (rc == 0 && !st[i].ends_loaded) {
+        if (rc == 0 && st[i].clean && !st[i].ends_loaded) {
             det_cand cd = {st[i].t_off, st[i].side, 1, 1, 0, -1, NAN, NAN};
             rc = det_cands_push(out, cd, err);
         }
