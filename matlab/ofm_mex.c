@@ -715,12 +715,22 @@ static void cmd_dynamic(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs
     ofm_outputs *o = NULL;
     /* process: the options shaped the calibration (as `ofm process`); the
      * PiG mode holds for the walking trial too ('PiG', 'off': its own PiG
-     * values do not bring Plug-in Gait back) */
+     * values do not bring Plug-in Gait back), and so do 'Kinetics' and
+     * 'ForcePlates', which only a walking trial uses */
     ofm_settings pig;
     ofm_settings_init(&pig);
     pig.pig_mode = over ? over->pig_mode : -1;
+    if (over) {
+        pig.kinetics_mode = over->kinetics_mode;
+        memcpy(pig.force_plates, over->force_plates, sizeof pig.force_plates);
+    }
     if (!rc)
-        rc = ofm_run_dynamic(walk, cal, process ? (pig.pig_mode >= 0 ? &pig : NULL) : over,
+        rc = ofm_run_dynamic(walk, cal,
+                             process ? (pig.pig_mode >= 0 || pig.kinetics_mode >= 0 ||
+                                                pig.force_plates[0]
+                                            ? &pig
+                                            : NULL)
+                                     : over,
                              &o, &err);
     ofm_capi_settings_free(over);
     ofm_calib_free(cal);

@@ -37,6 +37,16 @@ if "$build/ofm" cycles --help >/dev/null 2>&1 && "$build/ofm" events --help >/de
   "$build/ofm" cycles "$work/with_events.c3d" -o "$work/cycles.csv" --json >"$work/cycles.json"
   "$ref" --nan-event "$work/with_events.c3d" "$work/nan_event.c3d"
 fi
+# Plug-in Gait kinetics as `ofm static` + `ofm dynamic --kinetics on` give
+# them (CSV, 9 digits) on a Vicon walk with two force plates, its own
+# first frames as the static (when the build has the command and the data)
+kin=$shared/data/events/biomechZoo_HC002D06.c3d
+if [ -f "$kin" ] && "$build/ofm" dynamic --help 2>/dev/null | grep -q -- --kinetics; then
+  "$build/ofm" static "$kin" --pig only -o "$work/kin.calib" >/dev/null
+  "$build/ofm" dynamic "$kin" --calib "$work/kin.calib" --pig only --kinetics on \
+    -o "$work/kin.c3d" --csv "$work/kin.csv" >/dev/null 2>&1
+  cp "$kin" "$work/kin_trial.c3d"
+fi
 # addpath of matlab/ and build/matlab/ is all a user needs; run from elsewhere
 cd "$work"
 octave-cli --no-gui --norc --quiet --eval "

@@ -73,6 +73,52 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
   check(~isfield(po, 'LKneeAngles') && isfield(po, 'LHFTBA'), 'process PiG off: no PiG channels');
   printf('octave mex: Plug-in Gait angles vs Vicon max %g deg\n', pworst);
 
+  % --- Plug-in Gait kinetics on a walk with two force plates, against
+  % `ofm static` + `ofm dynamic --kinetics on` (its CSV: 9 significant
+  % digits), validity exact; 'Kinetics', 'off' gives none
+  kcsv = fullfile(ref_dir, 'kin.csv');
+  nkin = 0; kworst = 0;
+  if exist(kcsv, 'file')
+    kt = fullfile(ref_dir, 'kin_trial.c3d');
+    kcal = openofm.static(kt, 'PiG', 'only');
+    kout = openofm.dynamic(kt, kcal, 'PiG', 'only', 'Kinetics', 'on');
+    [hdr, cols] = read_csv(kcsv);
+    kin = {'GroundReactionForce', 'NormalisedGRF', 'AnkleForce', 'KneeForce', 'HipForce', ...
+           'GroundReactionMoment', 'AnkleMoment', 'KneeMoment', 'HipMoment', ...
+           'AnklePower', 'KneePower', 'HipPower'};
+    for s = 'LR'
+      for q = 1:numel(kin)
+        n = [s kin{q}];
+        check(isfield(kout, n), ['dynamic Kinetics on: ' n]);
+        want = zeros(size(cols, 1), 3);
+        for a = 1:3
+          k = find(strcmp(hdr, sprintf('%s_%c', n, 'XYZ'(a))));
+          check(numel(k) == 1, ['the CLI CSV has ' n]);
+          want(:, a) = cols(:, k);
+        end
+        got = kout.(n);
+        check(isequal(size(got), size(want)), ['kinetics: size of ' n]);
+        check(isequal(isnan(got), isnan(want)), ['kinetics: validity as the CLI: ' n]);
+        v = ~isnan(want);
+        check(any(v(:)), ['kinetics: ' n ' has valid frames']);
+        err = abs(got(v) - want(v)) ./ max(abs(want(v)), 1e-30);
+        kworst = max(kworst, max(err));
+        nkin = nkin + 1;
+      end
+    end
+    check(kworst <= 1e-8, sprintf('kinetics: max relative |MEX - CLI| = %g', kworst));
+    koff = openofm.dynamic(kt, kcal, 'PiG', 'only', 'Kinetics', 'off');
+    check(~isfield(koff, 'LAnkleMoment') && isfield(koff, 'LKneeAngles'), ...
+          'dynamic Kinetics off: no kinetic channels');
+    kp = openofm.process(kt, kt, 'PiG', 'only', 'Kinetics', 'on');
+    check(same(kp, kout), 'process(static, walk) with kinetics == static + dynamic');
+    kpo = openofm.process(kt, kt, 'PiG', 'only', 'Kinetics', 'off');
+    check(~isfield(kpo, 'LAnkleMoment') && isfield(kpo, 'LKneeAngles'), ...
+          'process Kinetics off: no kinetic channels');
+    expect_error(@() openofm.dynamic(kt, kcal, 'PiG', 'only', 'ForcePlates', 'L=9'), ...
+                 'openofm:usage', 'L=9');
+  end
+
   bad = fullfile(tmp_dir, 'bad.c3d');
   fid = fopen(bad, 'w'); fwrite(fid, 'hello, not a C3D file'); fclose(fid);
 
@@ -179,7 +225,20 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
          d10, d11, dop, tol);
   printf('octave mex: events: %d, frames equal to ofm events --json\n', nev);
   printf('octave mex: cycles: %d, events and curves equal to ofm cycles (CSV, 9 digits)\n', ncy);
+  printf('octave mex: kinetics: %d channels equal to ofm dynamic --kinetics on (CSV, max relative %g)\n', ...
+         nkin, kworst);
   printf('octave mex: all checks passed\n');
+end
+
+function [hdr, cols] = read_csv(f)
+  % a numeric CSV with a header line; empty cells are NaN
+  fid = fopen(f, 'r');
+  check(fid >= 0, ['cannot read ' f]);
+  hdr = strsplit(fgetl(fid), ',');
+  fmt = repmat('%f', 1, numel(hdr));
+  t = textscan(fid, fmt, 'Delimiter', ',', 'EmptyValue', NaN, 'CollectOutput', true);
+  fclose(fid);
+  cols = t{1};
 end
 
 function check(ok, what)

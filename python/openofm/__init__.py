@@ -389,9 +389,11 @@ def process(static_path, dynamic_path, version="1.0", settings=None, with_info=F
     """static() then dynamic() in one call (each may warn, see OFMWarning).
     PiG="on"|"off"|"only"|"auto" (docs/model-pig.md) holds for both, as
     `ofm process --pig`: with "off" the walking trial's own PiG values do
-    not bring Plug-in Gait back."""
+    not bring Plug-in Gait back. Kinetics= and ForcePlates=
+    (docs/kinetics.md) are the walking trial's, as `ofm process
+    --kinetics`, `--plates`."""
     cal = _static(static_path, version, settings, options, 2)
-    pig = {k: v for k, v in options.items() if k == "PiG"}
+    pig = {k: v for k, v in options.items() if k in ("PiG", "Kinetics", "ForcePlates")}
     return _dynamic(dynamic_path, cal, with_info, pig, 2)
 
 

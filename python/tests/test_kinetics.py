@@ -82,6 +82,19 @@ class TestKinetics(unittest.TestCase):
             self.assertNotIn(name, out)
         self.assertIn("LHipAngles", out)
 
+    def test_process_passes_kinetics(self):
+        # process(): Kinetics and ForcePlates reach the walking trial, as
+        # `ofm process --kinetics`, `--plates` (the static is the same walk)
+        on = openofm.process(TRIAL, TRIAL, PiG="only")
+        self.assertIn("LAnkleMoment", on)
+        off = openofm.process(TRIAL, TRIAL, PiG="only", Kinetics="off")
+        for name in KINETIC + GROUND:
+            self.assertNotIn(name, off)
+        self.assertIn("LHipAngles", off)
+        with self.assertRaises(openofm.OFMError) as cm:
+            openofm.process(TRIAL, TRIAL, PiG="only", ForcePlates="L=3")
+        self.assertEqual(cm.exception.code, 2)
+
     def test_bad_plates(self):
         with self.assertRaises(openofm.OFMError) as cm:
             openofm.dynamic(TRIAL, self.cal, PiG="on", ForcePlates="L=3")
