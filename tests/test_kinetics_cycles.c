@@ -93,6 +93,32 @@ static double stance_peak(const ofm_c3d *c, const char *name, int comp, int max,
     return v;
 }
 
+/* The peak vertical ground reaction (NormalisedGRF Z, % body weight) of a
+ * side over the stance frames a..off of c, by the rule of ofm/cycles.h:
+ * a frame without a value counts as no load (0) at the foot strike and
+ * from the foot off on; inside the stance it makes the peak NAN. */
+static double ground_peak(const ofm_c3d *c, const char *name, long a, long off)
+{
+    ofm_error err;
+    double *x = ofm_c3d_channel_index(c, name) >= 0 ? ofm_c3d_channel(c, name, &err) : NULL;
+    if (!x)
+        return NAN;
+    double v = -INFINITY;
+    for (long f = a; f <= off; f++) {
+        long i = f - c->first_frame;
+        double y = i >= 0 && (size_t)i < c->nframes ? x[(size_t)i * 3 + 2] : NAN;
+        if (isnan(y) && (f == a || f == off))
+            y = 0.0;
+        if (isnan(y)) {
+            v = NAN;
+            break;
+        }
+        v = fmax(v, y);
+    }
+    free(x);
+    return v;
+}
+
 /* The value of a row "trial,side,cycle,channel,comp,measure," of the
  * discrete CSV: 1 and *v when present (NAN when empty), 0 when no row. */
 static int csv_value(const char *csv, const char *side, int cycle, const char *channel,
@@ -144,7 +170,7 @@ int main(void)
         free(csv);
         return test_finish();
     }
-    size_t present = 0, absent = 0;
+    size_t present = 0, absent = 0, grf_present = 0, grf_only = 0;
     double worst[NPEAKS] = {0};
     long last = ours->first_frame + (long)ours->nframes - 1;
     for (int s = 0; s < 2; s++) {
@@ -163,6 +189,25 @@ int main(void)
                     off = fo[j];
             if (off < 0)
                 continue;
+            /* the ground reaction: present where the stance is on the
+             * plates, the strike frame without load included */
+            char gname[64];
+            snprintf(gname, sizeof gname, "%cNormalisedGRF", side[0]);
+            double gwant = ground_peak(ours, gname, a, off), ggot = NAN, amom = NAN;
+            CHECK_MSG(csv_value(csv, side, number, "NormalisedGRF", 2, "stance_max", &ggot),
+                      "%s cycle %d: no NormalisedGRF row", side, number);
+            csv_value(csv, side, number, "AnkleMoment", 0, "stance_max", &amom);
+            CHECK_MSG(isnan(gwant) ? isnan(ggot)
+                                   : fabs(ggot - gwant) <= 1e-8 * fmax(1.0, fabs(gwant)),
+                      "%s cycle %d NormalisedGRF Z stance_max: CSV %.9g, frames %.9g", side,
+                      number, ggot, gwant);
+            if (!isnan(gwant)) {
+                grf_present++;
+                grf_only += isnan(amom);
+                /* a walk's vertical peak: 100-150 % of body weight */
+                CHECK_MSG(gwant > 100 && gwant < 150, "%s cycle %d peak vertical GRF %g %%",
+                          side, number, gwant);
+            }
             for (size_t p = 0; p < NPEAKS; p++) {
                 char name[64];
                 snprintf(name, sizeof name, "%c%s", side[0], peaks[p].channel);
@@ -205,6 +250,12 @@ int main(void)
     printf("stance peaks: %zu present, %zu absent\n", present, absent);
     CHECK_MSG(present >= NPEAKS, "only %zu stance peaks with kinetics", present);
     CHECK(absent > 0);
+    /* and the ground reaction keeps the stance whose strike frame precedes
+     * the plate's load (Left cycle 2), which the joint kinetics lose */
+    printf("ground reaction: %zu stances on the plates, %zu without joint kinetics\n",
+           grf_present, grf_only);
+    CHECK_MSG(grf_present >= 2 && grf_only >= 1, "ground reaction stances: %zu, %zu",
+              grf_present, grf_only);
     ofm_c3d_free(ours);
     ofm_c3d_free(vicon);
     free(csv);
@@ -214,7 +265,7 @@ int main(void)
     CHECK_MSG(test_run_cli(n_argv, sink, sink) == 0, "ofm norms build %s -o %s", k, band);
     char *text = test_read_file(band, NULL);
     CHECK(text && strstr(text, "AnklePower") && strstr(text, "KneeMoment") &&
-          strstr(text, "HipMoment"));
+          strstr(text, "HipMoment") && strstr(text, "NormalisedGRF"));
     free(text);
     const char *r_argv[] = {"ofm", "report", k, "--norms", band, "-o", html, NULL};
     CHECK_MSG(test_run_cli(r_argv, sink, sink) == 0, "ofm report %s -o %s", k, html);
@@ -244,6 +295,19 @@ int main(void)
         const char *grey = at ? strstr(at, "fill=\"#9a9a9a\"") : NULL;
         CHECK_MSG(grey && end && grey < end, "no band in %s", want);
     }
+    /* the ground reaction row after the powers, with its band */
+    static const char *const grf_panels[] = {"X", "Y", "Z"};
+    for (size_t r = 0; text && r < 3; r++) {
+        char want[96];
+        snprintf(want, sizeof want, "id=\"panel-NormalisedGRF-%s\"", grf_panels[r]);
+        const char *at = strstr(text, want);
+        CHECK_MSG(at && prev && at > prev, "panel %s absent or out of order", want);
+        prev = at;
+        const char *end = at ? strstr(at, "</svg>") : NULL;
+        const char *grey = at ? strstr(at, "fill=\"#9a9a9a\"") : NULL;
+        CHECK_MSG(grey && end && grey < end, "no band in %s", want);
+    }
+    CHECK(text && strstr(text, "Up(+) %BW") && strstr(text, "Ground reaction vertical"));
     CHECK(text && strstr(text, "id=\"kinetic-discrete\"") &&
           strstr(text, "Peak knee extensor moment in stance") &&
           strstr(text, "Peak hip extensor moment in stance") &&

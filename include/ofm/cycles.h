@@ -22,8 +22,11 @@
  *    (PelvisAngles, HipAngles, KneeAngles, AnkleAngles, FootProgressAngles:
  *    ours or Vicon's, as the file has them), then Plug-in Gait's kinetics
  *    (HipMoment, KneeMoment, AnkleMoment in N.mm/kg; HipPower, KneePower,
- *    AnklePower in W/kg, the power in Z), components X, Y, Z as in
- *    the file. A cycle with any invalid point in a channel is left out of
+ *    AnklePower in W/kg, the power in Z), then the ground reaction
+ *    (NormalisedGRF, % body weight in Vicon's progression frame),
+ *    components X, Y, Z as in the file. The ground reaction counts as 0
+ *    where the file has none at a foot strike's frame and from foot off to
+ *    the next strike (no plate carries a foot in swing). A cycle with any invalid point in a channel is left out of
  *    that channel's mean and listed in `excluded` with the reason.
  */
 #ifndef OFM_CYCLES_H
@@ -44,7 +47,8 @@ extern "C" {
 enum { OFM_CYCLE_POINTS = 101, OFM_CYCLE_MAX_POINTS = 10001 };
 
 /* The channels cycles are cut from, in this order. */
-enum { OFM_CYCLE_NCHANNELS = 20 }; /* 9 OFM, 5 Plug-in Gait angles, 6 kinetics */
+enum { OFM_CYCLE_NCHANNELS = 21 }; /* 9 OFM, 5 Plug-in Gait angles, 6 kinetics,
+                                      NormalisedGRF */
 const char *ofm_cycle_channel_name(size_t ch);   /* "TIBA", ... */
 /* Index of a channel name (without side prefix), or -1. */
 long ofm_cycle_channel_index(const char *name);

@@ -516,7 +516,7 @@ def validate(directory, settings=None, **options):
     return report
 
 
-_NCH = 20         # OFM_CYCLE_NCHANNELS (9 OFM, 5 Plug-in Gait angles, 6 kinetics)
+_NCH = 21         # OFM_CYCLE_NCHANNELS (9 OFM, 5 PiG angles, 6 kinetics, NormalisedGRF)
 _NDISC = 8        # OFM_DISC_N
 _SIDES = ("Left", "Right")
 

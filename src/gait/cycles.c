@@ -22,7 +22,11 @@ static const char *const channel_names[OFM_CYCLE_NCHANNELS] = {
     /* Plug-in Gait's kinetics (docs/kinetics.md), after the angles for the
      * same reason: per kg, N.mm/kg and W/kg as the file stores them */
     "HipMoment", "KneeMoment", "AnkleMoment", "HipPower", "KneePower",
-    "AnklePower"};
+    "AnklePower",
+    /* the ground reaction in % body weight, Vicon's progression frame */
+    "NormalisedGRF"};
+
+enum { CH_GROUND = OFM_CYCLE_NCHANNELS - 1 }; /* NormalisedGRF */
 
 static const char *const discrete_names[OFM_DISC_N] = {
     "at_foot_strike", "at_foot_off", "stance_min", "stance_max",
@@ -197,6 +201,26 @@ static void cycle_values(ofm_cycle *cy, size_t npoints, const double *xyz,
 
 /* ---- adding trials ------------------------------------------------------ */
 
+/* The ground reaction of one cycle, frames i0 (strike) to i1 (next strike),
+ * io the foot off (-1: none), into buf (nframes * 3, a copy of xyz): Vicon
+ * leaves it invalid wherever no plate carries the foot, which in swing and
+ * at the strike frame (the plate's load starts a frame after the event) is
+ * no load: 0 there. An invalid frame strictly inside the stance stays
+ * invalid (the foot was off the plates): the cycle leaves the mean. */
+static const double *ground_cycle(const double *xyz, size_t nframes, long i0,
+                                  long i1, long io, double *buf)
+{
+    memcpy(buf, xyz, nframes * 3 * sizeof *buf);
+    for (long i = i0; i <= i1; i++) {
+        double *v = buf + (size_t)i * 3;
+        if (!(isnan(v[0]) || isnan(v[1]) || isnan(v[2])))
+            continue;
+        if (i == i0 || i == i1 || (io >= 0 && i >= io))
+            v[0] = v[1] = v[2] = 0.0;
+    }
+    return buf;
+}
+
 int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
                          const double *const channels[2][OFM_CYCLE_NCHANNELS],
                          const long *const strikes[2], const size_t nstrikes[2],
@@ -236,6 +260,13 @@ int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
     s->version = v;
     s->ntrials++;
 
+    /* the ground reaction channel, filled per cycle (ground_cycle) */
+    double *ground = NULL;
+    if (channels[0][CH_GROUND] || channels[1][CH_GROUND]) {
+        ground = malloc(info->nframes * 3 * sizeof *ground);
+        if (!ground)
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    }
     long last = info->first_frame + (long)info->nframes - 1;
     size_t per = OFM_CYCLE_NCHANNELS * 3;
     for (int side = 0; side < 2; side++) {
@@ -246,16 +277,18 @@ int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
                 continue;
             /* bounded memory: the curves of all cycles within 1 GiB */
             if ((double)(s->ncycles + 1) * (double)(per * s->npoints) * 8.0 >
-                (double)(1u << 30))
-                return ofm_error_set(err, OFM_EUSAGE,
-                                     "%s: more than 1 GiB of cycle curves "
-                                     "(%zu cycles of %zu points); give fewer "
-                                     "trials or --points", info->name,
-                                     s->ncycles + 1, s->npoints);
+                (double)(1u << 30)) {
+                rc = ofm_error_set(err, OFM_EUSAGE,
+                                   "%s: more than 1 GiB of cycle curves "
+                                   "(%zu cycles of %zu points); give fewer "
+                                   "trials or --points", info->name,
+                                   s->ncycles + 1, s->npoints);
+                goto done;
+            }
             rc = grow((void **)&s->cycles, &s->cap_cycles, s->ncycles,
                       sizeof *s->cycles, err);
             if (rc)
-                return rc;
+                goto done;
             ofm_cycle *cy = &s->cycles[s->ncycles];
             memset(cy, 0, sizeof *cy);
             cy->curve = malloc(per * s->npoints * sizeof *cy->curve);
@@ -263,7 +296,8 @@ int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
             if (!cy->curve || !cy->discrete) {
                 free(cy->curve);
                 free(cy->discrete);
-                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+                rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+                goto done;
             }
             cy->trial = t;
             cy->side = side;
@@ -283,13 +317,23 @@ int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
                                          (double)(b - a)
                                    : NAN;
             cy->stance_pct = cy->foot_off_pct;
-            for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++)
-                cycle_values(cy, s->npoints, channels[side][ch], ch,
-                             info->first_frame, info->nframes);
+            for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++) {
+                const double *x = channels[side][ch];
+                if (x && ch == CH_GROUND) {
+                    long f0 = info->first_frame;
+                    x = ground_cycle(x, info->nframes, a - f0, b - f0,
+                                     cy->foot_off >= 0 ? cy->foot_off - f0 : -1,
+                                     ground);
+                }
+                cycle_values(cy, s->npoints, x, ch, info->first_frame,
+                             info->nframes);
+            }
             s->ncycles++;
         }
     }
-    return OFM_OK;
+done:
+    free(ground);
+    return rc;
 }
 
 ofm_version ofm_file_version(const ofm_c3d *c)

@@ -64,9 +64,19 @@ static const struct {
 static const char *const kin_moment_label[3] = {
     "N.mm/kg", "N.mm/kg (Y)", "N.mm/kg (Z)"};
 
+/* The ground reaction row after the powers: L/RNormalisedGRF (% body
+ * weight in Vicon's progression frame: X forward, Y medial, Z up as Nexus
+ * 2.3 and later write it; older Plug-in Gait mirrors X and Y on a walk
+ * along lab Y, docs/kinetics.md section 1), 0 in swing (ofm/cycles.h). */
+static const char *const grf_label[3] = {
+    "Ant(+)/Post %BW", "Med(+)/Lat %BW", "Up(+) %BW"};
+
 /* Whether any trial has a Plug-in Gait kinetic channel. */
 static int have_kin(const ofm_cycles *s)
 {
+    long g = ofm_cycle_channel_index("NormalisedGRF");
+    if (g >= 0 && ofm_cycles_has_channel(s, (size_t)g))
+        return 1;
     for (int r = 0; r < KIN_ROWS; r++) {
         long m = ofm_cycle_channel_index(kin_rows[r].moment);
         long p = ofm_cycle_channel_index(kin_rows[r].power);
@@ -468,12 +478,26 @@ static void section_kinematics(FILE *f, const ofm_cycles *s,
             panel(f, s, o, id, kin_rows[r].power, 2, title,
                   "Gen(+)/Abs W/kg");
         }
+        long g = ofm_cycle_channel_index("NormalisedGRF");
+        if (g >= 0 && ofm_cycles_has_channel(s, (size_t)g))
+            for (int col = 0; col < 3; col++) {
+                static const char *const comp[3] = {
+                    "anterior-posterior", "medial-lateral", "vertical"};
+                char id[96], title[128];
+                snprintf(id, sizeof id, "panel-NormalisedGRF-%c", 'X' + col);
+                snprintf(title, sizeof title, "Ground reaction %s", comp[col]);
+                panel(f, s, o, id, "NormalisedGRF", col, title, grf_label[col]);
+            }
         fputs("</div>\n<p class=\"small\">Plug-in Gait kinetics: internal "
               "joint moments per kg of body mass in the distal segment's "
               "axes, X = sagittal (positive: hip and knee extensor, ankle "
               "plantarflexor), Y, Z as Vicon's files; power = moment &middot; "
               "joint angular velocity, positive when generated "
-              "(docs/kinetics.md). Kinetics are invalid in a stance without a "
+              "(docs/kinetics.md). Ground reaction: Vicon's NormalisedGRF, "
+              "% body weight in the progression frame, 0 in swing (files of "
+              "Nexus 2.2 and older mirror X and Y on a walk along lab Y). "
+              "Kinetics "
+              "are invalid in a stance without a "
               "force plate: such cycles are left out of these means.</p>\n",
               f);
     }
