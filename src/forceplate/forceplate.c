@@ -320,17 +320,44 @@ void ofm_fp_contact_defaults(ofm_fp_contact_opts *o)
 
 #define UNLOADED_BAND_N 10.0
 
+/* Plate channel k of the analog sample a, as ofm_plate_channels gives it. */
+static double channel_at(const double *a, const ofm_plate *pl, size_t k)
+{
+    return k < pl->nchan && isfinite(a[pl->chan[k]]) ? a[pl->chan[k]] : 0.0;
+}
+
+/* The wrench's load (-F_z in plate axes, ofm_wrench.load) of analog
+ * sample s alone: the normal force of ofm_plate_wrench_of by the same
+ * operations in the same order (the same bits), from the channels it
+ * needs, without the moments, the lab axes and the centre of pressure,
+ * which finding contacts does not use (the whole wrench per sample made
+ * ofm_fp_contacts 2.4 times as long). */
+static double sample_load(const ofm_c3d *c, const ofm_plate *pl, size_t s)
+{
+    if (!pl->usable || s >= c->nframes * c->analog_per_frame || !c->analog)
+        return 0.0; /* as wrench_none */
+    const double *a = c->analog + s * c->nanalog;
+    if (pl->type == 3)
+        return -(channel_at(a, pl, 4) + channel_at(a, pl, 5) + channel_at(a, pl, 6) +
+                 channel_at(a, pl, 7));
+    if (pl->type == 4) {
+        double u = 0.0;
+        for (size_t j = 0; j < 6; j++)
+            u += pl->cal[2 + 6 * j] * channel_at(a, pl, j);
+        return -u;
+    }
+    return -channel_at(a, pl, 2); /* types 1 and 2: Fz is the third channel */
+}
+
 /* The plate's load less its unloaded level at every sample into x (count
  * ps->nsamples), oriented so that loading is positive. */
 static void plate_load(const ofm_c3d *c, const ofm_plates *ps, const ofm_plate *pl, double *x,
                        double *tmp)
 {
     size_t ns = ps->nsamples;
-    ofm_wrench w;
     double hi = -INFINITY, lo = INFINITY;
     for (size_t s = 0; s < ns; s++) {
-        ofm_plate_wrench_sample(c, pl, s, &w);
-        x[s] = w.load;
+        x[s] = sample_load(c, pl, s);
         hi = fmax(hi, x[s]);
         lo = fmin(lo, x[s]);
     }

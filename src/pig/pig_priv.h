@@ -59,7 +59,8 @@ int pig_outputs_fill(const pig_outset *os, const pig_params *pp,
 /* ---- what inverse dynamics reads (pig_kinetics.c) --------------------- */
 
 /* The whole trial's segments and joint centres into *blk (the stream's
- * block: valid until its next call), with its progression frame (*lab,
+ * block, which then serves ofm_pig_stream_block's frames without computing
+ * them again: valid until the stream closes), with its progression frame (*lab,
  * all NaN when the trial gives none) and, per side, the foot bone's length
  * (mm, NaN without a heel) and whether the leg is modelled (legs[s]: its
  * values and markers are there). 0, or an OFM_E* code. */

@@ -255,6 +255,11 @@ struct ofm_pig_stream {
     geom_frame lab;
     char prog[48];
     pig_block blk;
+    /* 1 while blk holds every frame of the trial (pig_stream_whole, for
+     * the kinetics): the blocks are then served from it, not computed a
+     * second time (each frame is computed from its own markers alone, so
+     * the values are the same) */
+    int whole;
     ofm_outputs *out;
 };
 
@@ -273,6 +278,7 @@ void ofm_pig_stream_close(ofm_pig_stream *st)
 static int compute(ofm_pig_stream *st, size_t f0, size_t n,
                    const double *arr[PIG_NMARKERS], ofm_error *err)
 {
+    st->whole = 0;
     int rc = src_block(&st->src, f0, n, arr, err);
     if (rc)
         return rc;
@@ -290,6 +296,26 @@ static int compute(ofm_pig_stream *st, size_t f0, size_t n,
         pig_block_put(&st->blk, i, &f);
     }
     return OFM_OK;
+}
+
+/* Frames [f0, f0 + n) of the whole trial's block w as a block of their
+ * own (pointers into w, nothing copied): *v. */
+static const pig_block *block_view(const pig_block *w, size_t f0, size_t n, pig_block *v)
+{
+    *v = *w;
+    v->n = v->cap = n;
+    v->pelvis = w->pelvis + f0;
+    for (int s = 0; s < 2; s++) {
+        v->femur[s] = w->femur[s] + f0;
+        v->tib_dist[s] = w->tib_dist[s] + f0;
+        v->tib_prox[s] = w->tib_prox[s] + f0;
+        v->foot_unc[s] = w->foot_unc[s] + f0;
+        v->foot[s] = w->foot[s] + f0;
+        v->hjc[s] = w->hjc[s] + 3 * f0;
+        v->kjc[s] = w->kjc[s] + 3 * f0;
+        v->ajc[s] = w->ajc[s] + 3 * f0;
+    }
+    return v;
 }
 
 /* The foot bone's length, constant over a trial as Vicon's: the mean
@@ -381,8 +407,12 @@ int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
                              "Plug-in Gait: frames %zu..%zu are not in the trial",
                              f0, f0 + n);
     const double *arr[PIG_NMARKERS];
-    int rc = compute(st, f0, n, arr, err);
-    if (rc)
+    pig_block view;
+    const pig_block *b = &st->blk;
+    int rc = OFM_OK;
+    if (st->whole)
+        b = block_view(&st->blk, f0, n, &view);
+    else if ((rc = compute(st, f0, n, arr, err)))
         return rc;
     ofm_outputs_free(st->out);
     st->out = ofm_outputs_new(n, st->rate, st->first_frame + (long)f0, OFM_V1_0);
@@ -390,7 +420,7 @@ int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     if ((rc = pig_outputs_declare(&st->os, st->out, err)))
         return rc;
-    if ((rc = pig_outputs_fill(&st->os, &st->pp, &st->lab, &st->blk, st->out, err)))
+    if ((rc = pig_outputs_fill(&st->os, &st->pp, &st->lab, b, st->out, err)))
         return rc;
     *block = st->out;
     return OFM_OK;
@@ -405,6 +435,7 @@ int pig_stream_whole(ofm_pig_stream *st, const pig_block **blk, geom_frame *lab,
     int rc = compute(st, 0, st->src.nframes, arr, err);
     if (rc)
         return rc;
+    st->whole = 1;
     *blk = &st->blk;
     *lab = st->lab;
     for (int s = 0; s < 2; s++) {
