@@ -265,9 +265,11 @@ int ofm_session_calib_from_c3d(const ofm_c3d *c, const char *source,
 /* ---- the static trial ------------------------------------------------------ */
 
 /* Plug-in Gait's static calibration, run in a second thread beside the
- * OFM's on a copy of its markers (the OFM may free c's samples). */
+ * OFM's, straight from c's samples (only read, by both: the OFM frees
+ * them, when it may, only once this thread is joined). */
 typedef struct pig_cal_job {
-    ofm_trial *t;
+    const ofm_c3d *c;
+    const char *name;
     const ofm_pig_values *v;
     ofm_pig_calib *pc;
     ofm_error err;
@@ -278,7 +280,7 @@ static void pig_cal_run(void *arg)
 {
     pig_cal_job *j = arg;
     ofm_error_clear(&j->err);
-    j->rc = ofm_pig_calibrate(j->t, j->v, j->pc, &j->err);
+    j->rc = ofm_pig_calibrate_c3d(j->c, j->name, j->v, j->pc, &j->err);
 }
 
 int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
@@ -298,18 +300,15 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
     /* Plug-in Gait first: the OFM may free the samples once read */
     if ((rc = pig_plan(c, name, NULL, over, mode, 1, &run, &v, info, err)))
         goto named;
+    job.c = c;
+    job.name = name;
     job.v = &v;
     job.pc = &pc;
     if (run && (flags & OFM_SESSION_THREADS) && mode != OFM_PIG_ONLY &&
-        ofm_pig_trial_from_c3d(c, name, &job.t, &job.err) == OFM_OK &&
         plat_thread_start(&th, pig_cal_run, &job) != 0)
-        th = NULL; /* no thread: calibrated below, here */
-    if (run && !th) {
-        if (job.t)
-            pig_cal_run(&job);
-        else
-            job.rc = ofm_pig_calibrate_c3d(c, name, &v, &pc, &job.err);
-    }
+        th = NULL; /* no thread: calibrated here, before the OFM */
+    if (run && !th)
+        pig_cal_run(&job);
     if (mode == OFM_PIG_ONLY) {
         if (!(*out = ofm_calib_new()))
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
@@ -319,11 +318,17 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
         (*out)->settings.pig_mode = -1; /* not fixed by the calibration */
         (*out)->side_present[0] = (*out)->side_present[1] = 0;
     } else {
-        rc = process_ofm_static(c, (flags & OFM_SESSION_CONSUME) ? c : NULL, name, over,
-                                out, err);
-        if (th)
+        /* the samples are freed by the OFM once read, unless PiG's thread
+         * still reads them: then here, after it */
+        ofm_c3d *owned = (flags & OFM_SESSION_CONSUME) ? c : NULL;
+        rc = process_ofm_static(c, th ? NULL : owned, name, over, out, err);
+        if (th) {
             plat_thread_join(th);
-        ofm_trial_free(job.t);
+            if (owned) {
+                free(owned->points);
+                owned->points = NULL;
+            }
+        }
         if (rc)
             return rc; /* named already */
         if (info) {
