@@ -162,8 +162,17 @@ size_t ofm_fmt_g(char *buf, double v, int prec)
             q += nd;
         } else if (nd > e + 1) { /* e + 1 integer digits, '.', the rest */
             put_digits(q + 1, n, nd);
-            for (int k = 0; k <= e; k++)
-                q[k] = q[k + 1];
+            /* the integer digits one to the left; the usual one to three
+             * by hand (a loop from 0 is a memmove call a number) */
+            q[0] = q[1];
+            if (e >= 1) {
+                q[1] = q[2];
+                if (e >= 2) {
+                    q[2] = q[3];
+                    for (int k = 3; k <= e; k++)
+                        q[k] = q[k + 1];
+                }
+            }
             q[e + 1] = '.';
             q += nd + 1;
         } else { /* an integer: the digits, then zeros */
