@@ -67,13 +67,18 @@ if grep -q "note: A:" "$T/out"; then bad "compare: a note on our own output"; el
 mkdir "$T/archive"
 ln -s "$ONE" "$T/archive/one.c3d"
 ln -s "$THREE" "$T/archive/three.c3d"
-ln -s "$EV/BTKData_FunctionalWalk.c3d" "$T/archive/btk.c3d" # no OFM outputs
-run 0 "$OFM" validate "$T/archive" --vicon-reruns auto --max-diff 1e-3
+ln -s "$EV/BTKData_FunctionalWalk.c3d" "$T/archive/btk.c3d" # PiG's outputs only
+# --pig off: the OFM's channels alone, the PiG-only walk ignored
+run 0 "$OFM" validate "$T/archive" --vicon-reruns auto --max-diff 1e-3 --pig off
 has "$T/out" "trial three.c3d (192 frames): Vicon plug-in legacy"
 has "$T/out" "runs of Vicon's pipeline its HE1 shows: left 3, right 3; rebuilt: left 3, right 3"
 has "$T/out" "kL   kR"
-has "$T/out" "2 trial(s) checked, 1 file(s) ignored (no OFM outputs); threshold met"
-has "$T/err" "btk.c3d: no OFM output channel, not a processed walking trial: ignored"
+has "$T/out" "2 trial(s) checked, 1 file(s) ignored (no OFM or PiG outputs); threshold met"
+has "$T/err" "btk.c3d: no OFM or Plug-in Gait output channel, not a processed walking trial: ignored"
+# with Plug-in Gait (auto): its angles too, from the trials' stored values
+run 0 "$OFM" validate "$T/archive" --vicon-reruns auto --max-diff 1e-3
+has "$T/out" "trial btk.c3d (438 frames): Plug-in Gait's outputs only"
+has "$T/out" "3 trial(s) checked; threshold met"
 # one run, the model as it should be: Vicon's hindfoot is off, and said why
 run 1 "$OFM" validate "$T/archive" --max-diff 1e-3
 has "$T/out" "the differences in HFTFL, HFTBA, FFHFA it causes are Vicon's"
@@ -81,10 +86,10 @@ has "$T/out" "threshold EXCEEDED"
 # JSON: the run counts per foot
 run 0 "$OFM" validate "$T/archive/three.c3d" --vicon-reruns auto --json
 check "/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); t=d[\"trials\"][0]; assert d[\"mode\"] == \"archive\" and d[\"pass\"] and t[\"plugin\"] == \"legacy\" and t[\"vicon_runs\"][\"left\"][\"k\"] == 3 and t[\"vicon_runs\"][\"right\"][\"rebuilt\"] == 3' \"\$T/out\""
-# a folder of C3D files none of which is a processed trial
+# a folder of C3D files none of which is a processed trial (for the OFM)
 mkdir "$T/none"
 ln -s "$EV/BTKData_FunctionalWalk.c3d" "$T/none/btk.c3d"
-run 5 "$OFM" validate "$T/none"
+run 5 "$OFM" validate "$T/none" --pig off
 has "$T/err" "no processed walking trial"
 run 2 "$OFM" validate "$T/archive" --plot "$T/plots"
 absent "$T/plots"

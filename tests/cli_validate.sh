@@ -200,6 +200,37 @@ fi
 check '[ -s "$T/fig/Default.svg" ]'
 check '[ $(grep -c "<polyline" "$T/fig/Default.svg") -ge 60 ]'
 check 'grep -q "HXFFA coronal  NRMSE R " "$T/fig/Default.svg"'
+# Plug-in Gait's rows above the foot's: 5 rows x 3 planes, each panel with
+# its four curves (ours and Vicon's, both sides) over the 205 frames, the
+# rows the marker diameter moves marked not judged (*), the pelvis judged
+cat > "$T/svg.py" <<'PY'
+import re, sys
+svg = open(sys.argv[1]).read()
+titles = [(m.start(), m.group(1)) for m in re.finditer(r'font-weight="bold">([^<]*)</text>', svg)]
+names = ["Pelvis", "Hip", "Knee", "Ankle", "Foot prog."]
+planes = ["sagittal", "coronal", "transverse"]
+found = {}
+for i, (pos, t) in enumerate(titles):
+    end = titles[i + 1][0] if i + 1 < len(titles) else len(svg)
+    seg = svg[pos:end]
+    for n in names:
+        for p in planes:
+            if t.startswith(n + " " + p + "  NRMSE R "):
+                lines = re.findall(r'<polyline[^>]*points="([^"]*)"', seg)
+                pts = [len(l.split()) for l in lines]
+                found[(n, p)] = (t, pts)
+assert len(found) == 15, sorted(found)
+for (n, p), (t, pts) in found.items():
+    assert len(pts) == 4 and min(pts) == 205, (n, p, pts)
+    assert ("*" in t) == (n != "Pelvis"), t
+assert svg.index("Pelvis sagittal") < svg.index("TIBA sagittal")
+assert "not judged: another PiG marker diameter" in svg
+PY
+check '/usr/bin/python3 "$T/svg.py" "$T/fig/Default.svg"'
+# --pig off: the OFM's figure alone, as before
+"$OFM" validate "$T/data" --pig off --plot "$T/figoff" >/dev/null; check '[ $? -eq 0 ]'
+check '[ $(grep -c "<polyline" "$T/figoff/Default.svg") -eq 60 ]'
+check '! grep -q "Pelvis sagittal" "$T/figoff/Default.svg"'
 if command -v rsvg-convert >/dev/null; then
   rsvg-convert "$T/fig/Default.svg" -o "$T/fig.png"; check '[ $? -eq 0 ] && [ -s "$T/fig.png" ]'
 else

@@ -29,7 +29,7 @@ public_layer() {
         settings) echo subject ;;
         model|quality|compare|synth|archive) echo model ;;
         pig|kinetics) echo pig ;;
-        process|capi) echo process ;;
+        process|capi|validate) echo process ;;
         gait|cycles|bands) echo gait ;;
         report) echo report ;;
         *) echo unknown ;;

@@ -54,12 +54,9 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
 int cli_parse_points(const char *cmd, const char *arg, size_t *out);
 
 /* ofm validate on processed walking trials without static trials
- * (cli_validate_archive.c): 1 when path is a C3D file, or a folder of C3D
- * files with no subject folder (static.c3d, dynamic.c3d,
- * dynamic_processed.c3d) in it; the check itself, printing the report and
- * returning the exit status. */
+ * (cli_validate_archive.c; ofm_validate_is_archive says which mode): the
+ * check itself, printing the report and returning the exit status. */
 struct ofm_settings;
-int cli_validate_is_archive(const char *path);
 int cli_validate_archive(const char *path, const struct ofm_settings *over,
                          int json, double max_nrmse, double max_diff);
 /* "note: LABEL: ..." on f when processed trial c (path names it) holds a

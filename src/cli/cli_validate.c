@@ -17,6 +17,7 @@
 #include "ofm/model.h"
 #include "ofm/pig.h"
 #include "ofm/process.h"
+#include "ofm/validate.h"
 #include "platform/platform.h"
 #include "util/text.h"
 
@@ -39,16 +40,10 @@ static const char *const channels[] = {"TIBA", "HFTBA", "FFTBA", "FFHFA",
 enum { NCHANNELS = sizeof channels / sizeof channels[0], NCORE = 5,
        MAX_ROWS = (NCHANNELS + OFM_PIG_NANGLES) * 2 };
 
-typedef struct row {
-    char name[40];          /* "RHFTBA" */
-    int scalar;             /* one component */
-    int ours_missing;       /* Vicon has it, we did not compute it */
-    int pig;                /* a Plug-in Gait channel */
-    int unjudged;           /* PiG's, its difference the marker diameter's
-                               (ofm_pig_reference_check): shown, not held
-                               to --max-nrmse / --max-diff */
-    ofm_diff d[3];
-} row;
+/* A row: an OFM or PiG channel (ofm/validate.h); judged 0 for PiG's
+ * rows whose difference is the marker diameter's (shown, not held to
+ * --max-nrmse / --max-diff). */
+typedef ofm_validate_row row;
 
 typedef struct subject {
     char name[256];
@@ -64,9 +59,7 @@ typedef struct subject {
     int pig;                /* Plug-in Gait ran */
     ofm_pig_values pig_values; /* the values it ran with */
     size_t npig;            /* PiG rows (channels the reference has) */
-    int pig_check;          /* OFM_PIG_REF_*, when npig */
-    double pig_worst;       /* largest |difference| over PiG's angles */
-    char pig_note[700];
+    ofm_validate_pig pv;    /* their comparison: check, worst, note */
     const row *worst;
     int worst_comp;
 } subject;
@@ -128,203 +121,37 @@ static void validate_usage(FILE *f)
           f);
 }
 
-/* The three trials of a subject folder (openOFM's Data_Validate layout;
- * its other files, static_processed.c3d, parameters.txt, ..., are not
- * read). */
-static const char *const TRIALS[3] = {"static.c3d", "dynamic.c3d",
-                                      "dynamic_processed.c3d"};
-static const char *const TRIAL_WHAT[3] = {
-    "the static trial", "the walking trial",
-    "Vicon's processed walking trial, the reference"};
-
-/* How many of the three trial names dir holds (as anything). */
-static int trial_names_in(const char *dir)
-{
-    int k = 0;
-    for (int i = 0; i < 3; i++) {
-        char p[4400];
-        plat_stat st;
-        snprintf(p, sizeof p, "%s/%s", dir, TRIALS[i]);
-        if (plat_stat_path(p, &st) != 0 || st.kind != PLAT_MISSING)
-            k++;
-    }
-    return k;
-}
-
-/* s->rc and s->error when the folder cannot be a subject: unreadable, or
- * one of the three trials missing, dangling or not a file. */
-static void check_subject(subject *s)
-{
-    plat_dir *d = plat_dir_open(s->dir);
-    if (!d) {
-        s->rc = OFM_EIO;
-        snprintf(s->error, sizeof s->error, "%s: cannot read the folder: %s", s->dir,
-                 strerror(errno));
-        return;
-    }
-    plat_dir_close(d);
-    for (int i = 0; i < 3; i++) {
-        char p[4400];
-        plat_stat st;
-        snprintf(p, sizeof p, "%s/%s", s->dir, TRIALS[i]);
-        const char *why = NULL;
-        if (plat_stat_path(p, &st) != 0)
-            why = strerror(errno);
-        else if (st.kind == PLAT_MISSING)
-            why = "missing (or a dangling link)";
-        else if (st.kind == PLAT_DIR)
-            why = "is a folder";
-        else if (st.kind != PLAT_REGULAR)
-            why = "not a regular file";
-        if (why) {
-            s->rc = OFM_EIO;
-            snprintf(s->error, sizeof s->error, "%.4000s: %s; it is %s", p, why, TRIAL_WHAT[i]);
-            return;
-        }
-    }
-}
-
-static int cmp_subject(const void *a, const void *b)
-{
-    return strcmp(((const subject *)a)->name, ((const subject *)b)->name);
-}
-
-static const char *base_name(const char *p)
-{
-    size_t n = strlen(p);
-    while (n > 1 && plat_path_is_sep(p[n - 1]))
-        n--;
-    const char *s = p + n;
-    while (s > p && !plat_path_is_sep(s[-1]))
-        s--;
-    return s;
-}
-
-/* Length of the folder name at p, up to a separator or the end. */
-static int name_len(const char *p)
-{
-    size_t n = 0;
-    while (p[n] && !plat_path_is_sep(p[n]))
-        n++;
-    return (int)n;
-}
-
-/* Subjects of root, sorted by name; *out malloc'd. root is one subject
- * when it holds any of the three trial names, else each folder in it is
- * one (hidden entries, files and plotdir skipped; a folder holding none of
- * the three names is skipped with a note). Entries that cannot be examined
- * and dangling links are subjects that fail, as are folders lacking a
- * trial: nothing is skipped silently. */
+/* The subjects of root (ofm_validate_list), sorted; *out malloc'd. A
+ * folder that is not a subject is left out with a note. */
 static int find_subjects(const char *root, const char *plotdir, subject **out,
                          size_t *n, ofm_error *err)
 {
+    ofm_validate_entry *e = NULL;
+    size_t ne = 0;
     *out = NULL;
     *n = 0;
-    plat_stat rs;
-    if (plat_stat_path(root, &rs) != 0)
-        return ofm_error_set(err, OFM_EIO, "%s: %s", root, strerror(errno));
-    if (rs.kind == PLAT_MISSING)
-        return ofm_error_set(err, OFM_EIO, "%s: no such folder", root);
-    if (rs.kind != PLAT_DIR)
-        return ofm_error_set(err, OFM_EUSAGE, "%s: not a folder (give the folder of "
-                             "subjects, or one subject's folder)", root);
-    if (trial_names_in(root) > 0) {
-        subject *s = calloc(1, sizeof *s);
-        if (!s)
-            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-        snprintf(s->name, sizeof s->name, "%.*s", name_len(base_name(root)), base_name(root));
-        snprintf(s->dir, sizeof s->dir, "%s", root);
-        check_subject(s);
-        *out = s;
-        *n = 1;
-        return OFM_OK;
+    int rc = ofm_validate_list(root, 0, plotdir, &e, &ne, err);
+    if (rc)
+        return rc;
+    subject *list = calloc(ne ? ne : 1, sizeof *list);
+    if (!list) {
+        free(e);
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     }
-    plat_dir *d = plat_dir_open(root);
-    if (!d)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot read the folder: %s", root,
-                             strerror(errno));
-    size_t cap = 0;
-    subject *list = NULL;
-    const char *e;
-    while ((e = plat_dir_next(d)) != NULL) {
-        if (e[0] == '.')
+    for (size_t i = 0; i < ne; i++) {
+        if (e[i].ignored) {
+            cli_eprintf("ofm validate: note: %s\n", e[i].error);
             continue;
-        char dir[4096];
-        if (snprintf(dir, sizeof dir, "%s/%s", root, e) >= (int)sizeof dir)
-            continue;
-        plat_stat st;
-        int bad = plat_stat_path(dir, &st) != 0;
-        int dangling = !bad && st.kind == PLAT_MISSING;
-        if (!bad && !dangling && st.kind != PLAT_DIR)
-            continue; /* a file beside the subjects */
-        if (!bad && !dangling && plotdir && plat_same_file(dir, plotdir) == 1)
-            continue;
-        if (!bad && !dangling && trial_names_in(dir) == 0) {
-            cli_eprintf("ofm validate: note: %s: not a subject folder (no "
-                    "static.c3d, dynamic.c3d or dynamic_processed.c3d), ignored\n", dir);
-            continue;
-        }
-        if (*n == cap) {
-            size_t nc = cap ? cap * 2 : 8;
-            subject *nl = realloc(list, nc * sizeof *nl);
-            if (!nl) {
-                free(list);
-                plat_dir_close(d);
-                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-            }
-            list = nl;
-            cap = nc;
         }
         subject *s = &list[(*n)++];
-        memset(s, 0, sizeof *s);
-        snprintf(s->name, sizeof s->name, "%s", e);
-        snprintf(s->dir, sizeof s->dir, "%s", dir);
-        if (bad) {
-            s->rc = OFM_EIO;
-            snprintf(s->error, sizeof s->error, "%s: cannot examine: %s", dir,
-                     strerror(errno));
-        } else if (dangling) {
-            s->rc = OFM_EIO;
-            snprintf(s->error, sizeof s->error, "%s: dangling link (its target does "
-                     "not exist)", dir);
-        } else {
-            check_subject(s);
-        }
+        snprintf(s->name, sizeof s->name, "%s", e[i].name);
+        snprintf(s->dir, sizeof s->dir, "%s", e[i].path);
+        s->rc = e[i].rc;
+        snprintf(s->error, sizeof s->error, "%s", e[i].error);
     }
-    plat_dir_close(d);
-    if (*n == 0) {
-        free(list);
-        return ofm_error_set(err, OFM_EIO,
-                             "%s: no subject folder with static.c3d, "
-                             "dynamic.c3d and dynamic_processed.c3d",
-                             root);
-    }
-    qsort(list, *n, sizeof *list, cmp_subject);
+    free(e);
     *out = list;
     return OFM_OK;
-}
-
-/* Component holding a scalar: Vicon stores it in Z, others may use X. */
-static int scalar_component(const double *xyz, size_t n)
-{
-    for (size_t f = 0; f < n; f++)
-        if (isfinite(xyz[f * 3 + 2]) && xyz[f * 3 + 2] != 0.0)
-            return 2;
-    return 0;
-}
-
-/* Scalar series moved to component 0 of a fresh nframes*3 array. */
-static double *scalar_copy(const double *xyz, size_t n)
-{
-    int k = scalar_component(xyz, n);
-    double *v = malloc((n ? n : 1) * 3 * sizeof *v);
-    if (!v)
-        return NULL;
-    for (size_t f = 0; f < n; f++) {
-        v[f * 3] = xyz[f * 3 + k];
-        v[f * 3 + 1] = v[f * 3 + 2] = NAN;
-    }
-    return v;
 }
 
 typedef struct loaded {
@@ -383,86 +210,12 @@ static int run_subject(subject *s, const ofm_settings *over, loaded *L)
 }
 
 /* One channel of ours against Vicon's: a row when Vicon has it. */
-static void compare_row(subject *s, const loaded *L, const char *name, int scalar,
-                        int pig)
+static void compare_row(subject *s, const loaded *L, const char *name, int scalar)
 {
-    double *v = ofm_c3d_channel(L->vicon, name, NULL);
-    if (!v)
+    row *r = &s->rows[s->nrows];
+    if (!ofm_validate_compare_channel(L->ours, L->vicon, name, scalar, r))
         return; /* Vicon did not compute it: nothing to compare */
-    row *r = &s->rows[s->nrows++];
-    memset(r, 0, sizeof *r);
-    snprintf(r->name, sizeof r->name, "%s", name);
-    r->scalar = scalar;
-    r->pig = pig;
-    for (int k = 0; k < 3; k++)
-        ofm_diff_series(NULL, 0, 0, NULL, 0, 0, k, &r->d[k]);
-    const ofm_channel *o = ofm_outputs_find(L->ours, name);
-    if (!o || !o->xyz) {
-        r->ours_missing = 1;
-        free(v);
-        return;
-    }
-    if (r->scalar) {
-        double *a = scalar_copy(o->xyz, L->ours->nframes);
-        double *b = scalar_copy(v, L->vicon->nframes);
-        if (a && b)
-            ofm_diff_series(a, L->ours->first_frame, L->ours->nframes,
-                            b, L->vicon->first_frame,
-                            L->vicon->nframes, 0, &r->d[0]);
-        free(a);
-        free(b);
-    } else {
-        for (int k = 0; k < 3; k++)
-            ofm_diff_series(o->xyz, L->ours->first_frame,
-                            L->ours->nframes, v, L->vicon->first_frame,
-                            L->vicon->nframes, k, &r->d[k]);
-    }
-    free(v);
-    int compared = 0;
-    for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
-        if (r->d[k].n > 0 && isfinite(r->d[k].rmse)) {
-            compared = 1;
-            if (r->d[k].n > s->frames_compared)
-                s->frames_compared = r->d[k].n;
-        }
-    }
-    s->ncompared += (size_t)compared;
-}
-
-/* PiG's rows: the largest |difference| and what it says about the marker
- * diameter (ofm_pig_reference_check); rows whose difference is the
- * diameter's are marked unjudged. */
-static void check_pig(subject *s, const loaded *L)
-{
-    s->pig_worst = 0;
-    for (size_t i = 0; i < s->nrows; i++) {
-        const row *r = &s->rows[i];
-        for (int k = 0; r->pig && !r->ours_missing && k < (r->scalar ? 1 : 3); k++)
-            if (r->d[k].n > 0 && r->d[k].max_abs > s->pig_worst)
-                s->pig_worst = r->d[k].max_abs;
-    }
-    if (!s->pig) {
-        snprintf(s->pig_note, sizeof s->pig_note, "Plug-in Gait did not run (its "
-                 "markers or subject values are missing: --pig on says which), but "
-                 "the reference has %zu PiG channel(s)", s->npig);
-        s->pig_check = OFM_PIG_REF_DIFFERS;
-        return;
-    }
-    s->pig_check = ofm_pig_reference_check(L->vicon, &s->pig_values, s->pig_worst,
-                                           s->pig_note, sizeof s->pig_note);
-    if (s->pig_check == OFM_PIG_REF_DIAMETER &&
-        s->pig_values.marker_diameter_from == OFM_PIG_MD_SETTING)
-        s->pig_check = OFM_PIG_REF_DIFFERS; /* the user's own diameter: judged */
-    /* a row at float level (the pelvis: no diameter in it) stays judged */
-    for (size_t i = 0; i < s->nrows; i++) {
-        row *r = &s->rows[i];
-        double m = 0;
-        for (int k = 0; k < (r->scalar ? 1 : 3); k++)
-            if (r->d[k].n > 0 && r->d[k].max_abs > m)
-                m = r->d[k].max_abs;
-        r->unjudged = r->pig && s->pig_check == OFM_PIG_REF_DIAMETER &&
-                      m > OFM_PIG_FLOAT_LEVEL_DEG;
-    }
+    s->nrows++;
 }
 
 static void compare_subject(subject *s, const loaded *L, int with_pig)
@@ -474,22 +227,30 @@ static void compare_subject(subject *s, const loaded *L, int with_pig)
         for (int side = 1; side >= 0; side--) {
             char name[40];
             snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', channels[ch]);
-            compare_row(s, L, name, strcmp(channels[ch], "ArchHeightIndex") == 0, 0);
+            compare_row(s, L, name, strcmp(channels[ch], "ArchHeightIndex") == 0);
         }
-    size_t nofm = s->nrows;
-    for (int j = 0; with_pig && j < OFM_PIG_NANGLES; j++)
-        for (int side = 1; side >= 0; side--) {
-            char name[40];
-            const char *base = ofm_pig_angle_name(j);
-            snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', base);
-            compare_row(s, L, name, strcmp(base, "AbsAnkleAngle") == 0, 1);
-        }
-    s->npig = s->nrows - nofm;
-    if (s->npig)
-        check_pig(s, L);
+    if (with_pig) {
+        /* PiG's rows, judged by the marker-diameter rule */
+        ofm_validate_pig_compare(L->ours, s->pig, &s->pig_values, L->vicon, &s->pv);
+        s->npig = s->pv.nrows;
+        for (size_t i = 0; i < s->pv.nrows; i++)
+            s->rows[s->nrows++] = s->pv.rows[i];
+    }
     for (size_t i = 0; i < s->nrows; i++) {
         const row *r = &s->rows[i];
-        for (int k = 0; !r->unjudged && k < (r->scalar ? 1 : 3); k++) {
+        int compared = 0;
+        for (int k = 0; r->computed && k < (r->scalar ? 1 : 3); k++) {
+            if (r->d[k].n > 0 && isfinite(r->d[k].rmse)) {
+                compared = 1;
+                if (r->d[k].n > s->frames_compared)
+                    s->frames_compared = r->d[k].n;
+            }
+        }
+        s->ncompared += (size_t)compared;
+    }
+    for (size_t i = 0; i < s->nrows; i++) {
+        const row *r = &s->rows[i];
+        for (int k = 0; r->judged && k < (r->scalar ? 1 : 3); k++) {
             double x = r->d[k].nrmse;
             if (!isfinite(x))
                 continue;
@@ -525,17 +286,21 @@ static int plot_subject(const subject *s, const loaded *L, const char *outdir,
     static const char *const ours_color[2] = {"#d62728", "#2ca02c"};
     static const char *const vicon_color[2] = {"#000000", "#000000"};
     fig_spec *spec = calloc(1, sizeof *spec);
-    double *owned[FIG_ROWS * 2];
+    double *owned[FIG_ALL_ROWS * 2];
     size_t nowned = 0;
     if (!spec) {
         snprintf(msg, msgsize, "out of memory");
         return OFM_ENOMEM;
     }
     char title[400];
-    snprintf(title, sizeof title, "%s: openofm v1.0 vs Vicon OFM", s->name);
+    snprintf(title, sizeof title, "%s: openofm v1.0%s vs Vicon%s", s->name,
+             s->npig ? " and Plug-in Gait" : "",
+             s->npig && s->pv.check == OFM_PIG_REF_DIAMETER
+                 ? " (* not judged: another PiG marker diameter)" : "");
     spec->title = title;
     spec->version = OFM_V1_0;
-    for (int r = 0; r < FIG_ROWS; r++) {
+    spec->pig = s->npig > 0; /* PiG's rows above the foot's */
+    for (int r = 0; r < (spec->pig ? FIG_ALL_ROWS : FIG_ROWS); r++) {
         for (int side = 1; side >= 0; side--) {
             char name[40];
             snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L',
@@ -580,7 +345,8 @@ static int plot_subject(const subject *s, const loaded *L, const char *outdir,
                     else
                         snprintf(part, sizeof part, "%s%c -",
                                  len ? ", " : "NRMSE ", side ? 'R' : 'L');
-                    len += (size_t)snprintf(note + len, 64 - len, "%s", part);
+                    len += (size_t)snprintf(note + len, 64 - len, "%s%s", part,
+                                            rw->judged ? "" : "*");
                     if (len >= 63)
                         len = 63;
                 }
@@ -597,8 +363,7 @@ static int plot_subject(const subject *s, const loaded *L, const char *outdir,
     }
     char path[4400], in[3][4200];
     snprintf(path, sizeof path, "%s/%s.svg", outdir, s->name);
-    static const char *const trials[3] = {"static.c3d", "dynamic.c3d",
-                                          "dynamic_processed.c3d"};
+    const char *const *trials = ofm_validate_trial_names;
     const char *ins[3], *outs[1] = {path};
     for (int k = 0; k < 3; k++) {
         snprintf(in[k], sizeof in[k], "%s/%s", s->dir, trials[k]);
@@ -630,11 +395,11 @@ static void print_table(FILE *f, const subject *s)
     for (size_t i = 0; i < s->nrows; i++) {
         const row *r = &s->rows[i];
         fprintf(f, "  %-20s", r->name);
-        if (r->ours_missing && r->pig) {
+        if (!r->computed && r->pig) {
             fprintf(f, " not computed by openofm (Plug-in Gait did not run)\n");
             continue;
         }
-        if (r->ours_missing) {
+        if (!r->computed) {
             fprintf(f, " not computed by openofm\n");
             continue;
         }
@@ -653,7 +418,7 @@ static void print_table(FILE *f, const subject *s)
                     fprintf(f, " %9s", cli_fmt_num(num, x, 4));
             }
         }
-        if (r->unjudged)
+        if (!r->judged)
             fputs("  (not judged)", f);
         fputc('\n', f);
     }
@@ -663,14 +428,14 @@ static void print_table(FILE *f, const subject *s)
     int constant = 0;
     for (size_t i = 0; i < s->nrows; i++)
         for (int k = 0; k < (s->rows[i].scalar ? 1 : 3); k++)
-            constant |= !s->rows[i].ours_missing && s->rows[i].d[k].n > 0 &&
+            constant |= !!s->rows[i].computed && s->rows[i].d[k].n > 0 &&
                         !isfinite(s->rows[i].d[k].nrmse);
     if (constant)
         fprintf(f, "  (NRMSE -: the reference does not vary, so there is no range to "
                 "normalise by;\n   such a component counts as exceeding --max-nrmse when "
                 "its RMSE is above %g)\n", CONSTANT_REF_RMSE);
     if (s->npig)
-        fprintf(f, "  %s\n", s->pig_note);
+        fprintf(f, "  %s\n", s->pv.note);
     fprintf(f, "  compared %zu channel(s) over %zu frame(s)", s->ncompared,
             s->frames_compared);
     if (s->npig)
@@ -725,11 +490,11 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
         if (s->npig) {
             static const char *const verdict[] = {"agrees", "marker diameter", "differs"};
             fputs(", \"pig_check\": ", f);
-            ofm_json_string(f, verdict[s->pig_check]);
+            ofm_json_string(f, verdict[s->pv.check]);
             fputs(", \"pig_max_abs\": ", f);
-            json_num(f, s->pig_worst);
+            json_num(f, s->pv.worst);
             fputs(", \"pig_note\": ", f);
-            ofm_json_string(f, s->pig_note);
+            ofm_json_string(f, s->pv.note);
         }
         fputs(", \"channels\": [", f);
         for (size_t j = 0; j < s->nrows; j++) {
@@ -739,7 +504,7 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
             ofm_json_string(f, r->name);
             fprintf(f, ", \"model\": \"%s\", \"computed\": %s, \"judged\": %s, "
                     "\"components\": [", r->pig ? "PiG" : "OFM",
-                    r->ours_missing ? "false" : "true", r->unjudged ? "false" : "true");
+                    !r->computed ? "false" : "true", !r->judged ? "false" : "true");
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
                 char axis[8];
                 if (r->scalar)
@@ -866,7 +631,7 @@ int cmd_validate(int argc, char **argv)
         return cli_fail("validate", OFM_EUSAGE, "--pig only: validate compares the "
                         "OFM (and Plug-in Gait beside it: --pig on|off|auto)");
     /* processed trials without static trials: cli_validate_archive.c */
-    if (cli_validate_is_archive(dir)) {
+    if (ofm_validate_is_archive(dir)) {
         if (plotdir)
             return cli_fail("validate", OFM_EUSAGE, "--plot is for subject folders, "
                             "not processed trials");
@@ -917,13 +682,13 @@ int cmd_validate(int argc, char **argv)
             continue;
         }
         channels_compared += s->ncompared;
-        nunjudged += s->npig && s->pig_check == OFM_PIG_REF_DIAMETER;
+        nunjudged += s->npig && s->pv.check == OFM_PIG_REF_DIAMETER;
         frames_compared += s->frames_compared;
         for (size_t j = 0; j < s->nrows; j++) {
             const row *r = &s->rows[j];
-            if (r->unjudged)
-                continue; /* the marker diameter's difference: s->pig_note */
-            if (r->ours_missing && isfinite(max_nrmse))
+            if (!r->judged)
+                continue; /* the marker diameter's difference: s->pv.note */
+            if (!r->computed && isfinite(max_nrmse))
                 exceeded = 1;
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
                 double x = r->d[k].nrmse;

@@ -4,7 +4,9 @@
  * with the calibration its own PROCESSING holds and compared with the OFM
  * channels it stores (ofm_archive_check, ofm/archive.h), with the Vicon
  * plug-in whose rules applied and the runs of Vicon's pipeline its HE1
- * shows. The subject-folder mode is cli_validate.c's.
+ * shows; Plug-in Gait's angles, where the trial has them, from the values
+ * its PROCESSING stores (ofm_validate_pig_stored, ofm/validate.h). The
+ * subject-folder mode is cli_validate.c's.
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
@@ -12,10 +14,10 @@
 #include "ofm/archive.h"
 #include "ofm/c3d.h"
 #include "ofm/error.h"
+#include "ofm/validate.h"
 #include "platform/platform.h"
 #include "util/text.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -30,121 +32,42 @@ typedef struct trial {
     char path[4400];
     int rc;                  /* OFM_OK, or the failure's code */
     char error[2048];
-    ofm_archive_trial t;
+    int ignored;             /* neither the OFM's nor PiG's outputs */
+    ofm_archive_trial t;     /* the OFM's (nchannels 0: none in the file) */
+    ofm_validate_pig pig;    /* PiG's (nrows 0: none, or --pig off) */
 } trial;
 
-static int ends_c3d(const char *name)
-{
-    size_t n = strlen(name);
-    return n > 4 && name[n - 4] == '.' && tolower((unsigned char)name[n - 3]) == 'c' &&
-           name[n - 2] == '3' && tolower((unsigned char)name[n - 1]) == 'd';
-}
-
-/* 1 when dir holds one of the subject-folder trial names (itself or in a
- * folder of it): then it is the subject-folder mode. */
-static int has_subject_names(const char *dir, int depth)
-{
-    static const char *const names[] = {"static.c3d", "dynamic.c3d",
-                                        "dynamic_processed.c3d"};
-    for (int i = 0; i < 3; i++) {
-        char p[4400];
-        plat_stat st;
-        snprintf(p, sizeof p, "%s/%s", dir, names[i]);
-        if (plat_stat_path(p, &st) == 0 && st.kind != PLAT_MISSING)
-            return 1;
-    }
-    if (depth == 0)
-        return 0;
-    plat_dir *d = plat_dir_open(dir);
-    const char *e;
-    int found = 0;
-    while (d && !found && (e = plat_dir_next(d)) != NULL) {
-        char p[4400];
-        plat_stat st;
-        if (e[0] == '.' || snprintf(p, sizeof p, "%s/%s", dir, e) >= (int)sizeof p)
-            continue;
-        if (plat_stat_path(p, &st) == 0 && st.kind == PLAT_DIR)
-            found = has_subject_names(p, depth - 1);
-    }
-    if (d)
-        plat_dir_close(d);
-    return found;
-}
-
-int cli_validate_is_archive(const char *path)
-{
-    plat_stat st;
-    if (plat_stat_path(path, &st) != 0 || st.kind == PLAT_MISSING)
-        return 0; /* the subject mode reports it */
-    if (st.kind == PLAT_REGULAR)
-        return 1;
-    if (st.kind != PLAT_DIR || has_subject_names(path, 1))
-        return 0;
-    plat_dir *d = plat_dir_open(path);
-    const char *e;
-    int any = 0;
-    while (d && !any && (e = plat_dir_next(d)) != NULL)
-        any = e[0] != '.' && ends_c3d(e);
-    if (d)
-        plat_dir_close(d);
-    return any;
-}
-
-static int cmp_trial(const void *a, const void *b)
-{
-    return strcmp(((const trial *)a)->name, ((const trial *)b)->name);
-}
-
-/* The .c3d files of path (or path itself), sorted; *out malloc'd. */
+/* The trials of path (ofm_validate_list), sorted; *out malloc'd. */
 static int list_trials(const char *path, trial **out, size_t *n, ofm_error *err)
 {
-    plat_stat st;
+    ofm_validate_entry *e = NULL;
     *out = NULL;
-    *n = 0;
-    if (plat_stat_path(path, &st) != 0)
-        return ofm_error_set(err, OFM_EIO, "%s: %s", path, strerror(errno));
-    if (st.kind == PLAT_REGULAR) {
-        trial *t = calloc(1, sizeof *t);
-        if (!t)
-            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-        const char *base = strrchr(path, '/');
-        snprintf(t->name, sizeof t->name, "%s", base ? base + 1 : path);
-        snprintf(t->path, sizeof t->path, "%s", path);
-        *out = t;
-        *n = 1;
-        return OFM_OK;
+    int rc = ofm_validate_list(path, 1, NULL, &e, n, err);
+    if (rc)
+        return rc;
+    trial *list = calloc(*n ? *n : 1, sizeof *list);
+    if (!list) {
+        free(e);
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     }
-    plat_dir *d = plat_dir_open(path);
-    if (!d)
-        return ofm_error_set(err, OFM_EIO, "%s: cannot read the folder: %s", path,
-                             strerror(errno));
-    size_t cap = 0;
-    trial *list = NULL;
-    const char *e;
-    while ((e = plat_dir_next(d)) != NULL) {
-        if (e[0] == '.' || !ends_c3d(e))
-            continue;
-        if (*n == cap) {
-            size_t nc = cap ? 2 * cap : 16;
-            trial *nl = realloc(list, nc * sizeof *nl);
-            if (!nl) {
-                free(list);
-                plat_dir_close(d);
-                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-            }
-            list = nl;
-            cap = nc;
-        }
-        trial *t = &list[(*n)++];
-        memset(t, 0, sizeof *t);
-        snprintf(t->name, sizeof t->name, "%s", e);
-        snprintf(t->path, sizeof t->path, "%s/%s", path, e);
+    for (size_t i = 0; i < *n; i++) {
+        snprintf(list[i].name, sizeof list[i].name, "%s", e[i].name);
+        snprintf(list[i].path, sizeof list[i].path, "%s", e[i].path);
     }
-    plat_dir_close(d);
-    if (*n)
-        qsort(list, *n, sizeof *list, cmp_trial);
+    free(e);
     *out = list;
     return OFM_OK;
+}
+
+/* Frames compared in PiG's rows (the most of any component). */
+static size_t pig_frames(const ofm_validate_pig *p)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < p->nrows; i++)
+        for (int k = 0; p->rows[i].computed && k < 3; k++)
+            if (p->rows[i].d[k].n > m)
+                m = p->rows[i].d[k].n;
+    return m;
 }
 
 /* Check one file; 0 checked, 1 not a processed walking trial (ignored),
@@ -155,12 +78,28 @@ static int check_trial(trial *t, const ofm_settings *over)
     ofm_error err;
     ofm_error_clear(&err);
     int rc = ofm_c3d_read(t->path, &c, &err);
-    if (rc == OFM_OK && !ofm_archive_is_trial(c)) {
+    int ofm = rc == OFM_OK && ofm_archive_is_trial(c);
+    int pig = rc == OFM_OK && over->pig_mode != OFM_PIG_OFF && ofm_validate_has_pig(c);
+    if (rc == OFM_OK && !ofm && !pig) {
         ofm_c3d_free(c);
+        t->ignored = 1;
         return 1;
     }
-    if (rc == OFM_OK)
+    if (rc == OFM_OK && ofm)
         rc = ofm_archive_check(c, t->path, over, &t->t, &err);
+    if (rc == OFM_OK && pig)
+        rc = ofm_validate_pig_stored(c, t->path, over, &t->pig, &err);
+    if (rc == OFM_OK && !ofm) {
+        t->t.nframes = c->nframes;
+        t->t.first_frame = c->first_frame;
+        /* PiG's rows alone: nothing compared cannot be a pass */
+        if (!t->pig.ran)
+            rc = ofm_error_set(&err, OFM_EMODEL, "%s: %s", t->path, t->pig.note);
+        else if (pig_frames(&t->pig) == 0)
+            rc = ofm_error_set(&err, OFM_EMODEL, "%s: no frame where both openofm's "
+                               "and the file's Plug-in Gait channels are valid",
+                               t->path);
+    }
     ofm_c3d_free(c);
     if (rc != OFM_OK) {
         t->rc = rc;
@@ -191,10 +130,53 @@ static double worst_of(const ofm_archive_channel *ch)
     return w;
 }
 
+static void print_header(FILE *f)
+{
+    fprintf(f, "  %-18s %9s %9s %9s   %9s %9s %9s  %9s\n", "channel", "max x", "max y",
+            "max z", "RMSE x", "RMSE y", "RMSE z", "frame 0");
+}
+
+/* Largest |difference| then RMSE per component. */
+static void print_numbers(FILE *f, const ofm_diff *d, int scalar)
+{
+    for (int pass = 0; pass < 2; pass++) {
+        fputs(pass ? "  " : "", f);
+        for (int k = 0; k < 3; k++) {
+            char r[CLI_NUM_SIZE];
+            double x = pass ? d[k].rmse : d[k].max_abs;
+            fprintf(f, " %9s", scalar && k > 0 ? "" : cli_fmt_num(r, x, 6));
+        }
+    }
+}
+
+/* PiG's rows under the OFM's, then the marker-diameter verdict. */
+static void print_pig(FILE *f, const ofm_validate_pig *p)
+{
+    for (size_t i = 0; i < p->nrows; i++) {
+        const ofm_validate_row *r = &p->rows[i];
+        fprintf(f, "  %-18s", r->name);
+        if (!r->computed) {
+            fputs(" not computed by openofm (Plug-in Gait did not run)\n", f);
+            continue;
+        }
+        print_numbers(f, r->d, r->scalar);
+        fputs(r->judged ? "\n" : "             (not judged)\n", f);
+    }
+    if (p->nrows)
+        fprintf(f, "  %s\n", p->note);
+}
+
 static void print_trial(FILE *f, const trial *tr)
 {
     const ofm_archive_trial *t = &tr->t;
     char a[16], b[16], note[1024];
+    if (!t->nchannels) {
+        fprintf(f, "trial %s (%zu frames): Plug-in Gait's outputs only\n", tr->name,
+                t->nframes);
+        print_header(f);
+        print_pig(f, &tr->pig);
+        return;
+    }
     fprintf(f, "trial %s (%zu frames): Vicon plug-in %s%s%s%s\n", tr->name, t->nframes,
             ofm_plugin_name(t->plugin), t->plugin_why[0] ? " (" : "", t->plugin_why,
             t->plugin_why[0] ? ")" : "");
@@ -204,8 +186,7 @@ static void print_trial(FILE *f, const trial *tr)
     ofm_archive_hindfoot_note(t, note, sizeof note);
     if (note[0])
         fprintf(f, "  note: %s\n", note);
-    fprintf(f, "  %-18s %9s %9s %9s   %9s %9s %9s  %9s\n", "channel", "max x", "max y",
-            "max z", "RMSE x", "RMSE y", "RMSE z", "frame 0");
+    print_header(f);
     for (size_t i = 0; i < t->nchannels; i++) {
         const ofm_archive_channel *ch = &t->channels[i];
         if (!ch->computed) {
@@ -213,14 +194,7 @@ static void print_trial(FILE *f, const trial *tr)
             continue;
         }
         fprintf(f, "  %-18s", ch->name);
-        for (int pass = 0; pass < 2; pass++) {
-            fputs(pass ? "  " : "", f);
-            for (int k = 0; k < 3; k++) {
-                char r[CLI_NUM_SIZE];
-                double x = pass ? ch->d[k].rmse : ch->d[k].max_abs;
-                fprintf(f, " %9s", ch->scalar && k > 0 ? "" : cli_fmt_num(r, x, 6));
-            }
-        }
+        print_numbers(f, ch->d, ch->scalar);
         char z[CLI_NUM_SIZE];
         fprintf(f, "  %9s", isnan(ch->frame0_max) ? "" : cli_fmt_num(z, ch->frame0_max, 4));
         if (ch->only_file || ch->only_ours)
@@ -230,6 +204,7 @@ static void print_trial(FILE *f, const trial *tr)
     }
     if (t->warning[0])
         fprintf(f, "  model: %s\n", t->warning);
+    print_pig(f, &tr->pig);
 }
 
 /* One row per trial: the plug-in, the runs per foot, the worst
@@ -238,11 +213,12 @@ static void print_summary(FILE *f, const trial *trs, size_t n)
 {
     fprintf(f, "per trial: Vicon plug-in, runs of Vicon's pipeline in HE1 (left, "
             "right), largest |openofm - file| per channel over both feet (deg; "
-            "ArchHeightIndex: %% of foot length)\n");
+            "ArchHeightIndex: %% of foot length), then over Plug-in Gait's angles "
+            "(* another marker diameter: not judged)\n");
     fprintf(f, "%-28s %-7s %4s %4s", "trial", "plug-in", "kL", "kR");
     for (int c = 0; c < NCH; c++)
         fprintf(f, " %9.9s", ofm_archive_channels[c]);
-    fputc('\n', f);
+    fprintf(f, " %9s\n", "PiG");
     for (size_t i = 0; i < n; i++) {
         const trial *tr = &trs[i];
         char a[16], b[16];
@@ -250,11 +226,14 @@ static void print_summary(FILE *f, const trial *trs, size_t n)
             fprintf(f, "%-28.28s FAILED: %s\n", tr->name, tr->error);
             continue;
         }
-        if (!tr->t.nchannels)
-            continue; /* ignored */
-        fprintf(f, "%-28.28s %-7s %4s %4s", tr->name, ofm_plugin_name(tr->t.plugin),
-                run_text(a, sizeof a, &tr->t.found, 0),
-                run_text(b, sizeof b, &tr->t.found, 1));
+        if (tr->ignored)
+            continue;
+        if (tr->t.nchannels)
+            fprintf(f, "%-28.28s %-7s %4s %4s", tr->name, ofm_plugin_name(tr->t.plugin),
+                    run_text(a, sizeof a, &tr->t.found, 0),
+                    run_text(b, sizeof b, &tr->t.found, 1));
+        else
+            fprintf(f, "%-28.28s %-7s %4s %4s", tr->name, "-", "-", "-");
         for (int c = 0; c < NCH; c++) {
             double w = NAN;
             for (size_t j = 0; j < tr->t.nchannels; j++) {
@@ -269,6 +248,12 @@ static void print_summary(FILE *f, const trial *trs, size_t n)
             else
                 fprintf(f, " %9.2e", w);
         }
+        /* PiG's largest |difference|, '*' when its rows are not judged */
+        if (tr->pig.nrows && tr->pig.ran)
+            fprintf(f, " %9.2e%s", tr->pig.worst,
+                    tr->pig.check == OFM_PIG_REF_DIAMETER ? "*" : "");
+        else
+            fprintf(f, " %9s", "-");
         fputc('\n', f);
     }
 }
@@ -281,15 +266,53 @@ static void json_num(FILE *f, double x)
         fputs("null", f);
 }
 
-static void print_json(FILE *f, const trial *trs, size_t n, int pass)
+static void json_components(FILE *f, const ofm_diff *d, int scalar)
 {
     static const char axis[3] = {'x', 'y', 'z'};
+    for (int k = 0; k < (scalar ? 1 : 3); k++) {
+        if (scalar)
+            fputs("{\"axis\": null", f);
+        else
+            fprintf(f, "%s{\"axis\": \"%c\"", k ? ", " : "", axis[k]);
+        fprintf(f, ", \"frames\": %zu, \"max_abs\": ", d[k].n);
+        json_num(f, d[k].max_abs);
+        fputs(", \"rmse\": ", f);
+        json_num(f, d[k].rmse);
+        fputs(", \"nrmse\": ", f);
+        json_num(f, d[k].nrmse);
+        fputc('}', f);
+    }
+}
+
+/* Plug-in Gait's verdict, when the file has its channels. */
+static void json_pig(FILE *f, const ofm_validate_pig *p)
+{
+    static const char *const verdict[] = {"agrees", "marker diameter", "differs"};
+    fprintf(f, ", \"pig_channels\": %zu", p->nrows);
+    if (!p->nrows)
+        return;
+    if (p->ran) {
+        fputs(", \"pig_marker_diameter\": ", f);
+        json_num(f, p->values.marker_diameter);
+        fputs(", \"pig_marker_diameter_from\": ", f);
+        ofm_json_string(f, ofm_pig_md_from_name(p->values.marker_diameter_from));
+    }
+    fputs(", \"pig_check\": ", f);
+    ofm_json_string(f, verdict[p->check]);
+    fputs(", \"pig_max_abs\": ", f);
+    json_num(f, p->worst);
+    fputs(", \"pig_note\": ", f);
+    ofm_json_string(f, p->note);
+}
+
+static void print_json(FILE *f, const trial *trs, size_t n, int pass)
+{
     fputs("{\n  \"version\": \"1.0\",\n  \"mode\": \"archive\",\n  \"trials\": [", f);
     int first = 1;
     for (size_t i = 0; i < n; i++) {
         const trial *tr = &trs[i];
         const ofm_archive_trial *t = &tr->t;
-        if (tr->rc == OFM_OK && !t->nchannels)
+        if (tr->rc == OFM_OK && tr->ignored)
             continue;
         fputs(first ? "\n    {\"name\": " : ",\n    {\"name\": ", f);
         first = 0;
@@ -302,9 +325,14 @@ static void print_json(FILE *f, const trial *trs, size_t n, int pass)
         }
         char note[1024];
         ofm_archive_hindfoot_note(t, note, sizeof note);
-        fprintf(f, ", \"frames\": %zu, \"plugin\": \"%s\", \"plugin_why\": ", t->nframes,
-                ofm_plugin_name(t->plugin));
+        fprintf(f, ", \"frames\": %zu, \"plugin\": ", t->nframes);
+        if (t->nchannels)
+            fprintf(f, "\"%s\"", ofm_plugin_name(t->plugin));
+        else
+            fputs("null", f);
+        fputs(", \"plugin_why\": ", f);
         ofm_json_string(f, t->plugin_why);
+        json_pig(f, &tr->pig);
         fputs(", \"vicon_runs\": {", f);
         for (int s = 0; s < 2; s++) {
             fprintf(f, "%s\"%s\": {\"compared\": %s, \"k\": ", s ? ", " : "",
@@ -324,24 +352,22 @@ static void print_json(FILE *f, const trial *trs, size_t n, int pass)
             const ofm_archive_channel *ch = &t->channels[j];
             fputs(j ? ",\n      {\"name\": " : "\n      {\"name\": ", f);
             ofm_json_string(f, ch->name);
-            fprintf(f, ", \"computed\": %s, \"frames_file_only\": %zu, "
+            fprintf(f, ", \"model\": \"OFM\", \"computed\": %s, \"frames_file_only\": %zu, "
                     "\"frames_ours_only\": %zu, \"frame0_max_abs\": ",
                     ch->computed ? "true" : "false", ch->only_file, ch->only_ours);
             json_num(f, ch->frame0_max);
             fputs(", \"components\": [", f);
-            for (int k = 0; k < (ch->scalar ? 1 : 3); k++) {
-                if (ch->scalar)
-                    fputs("{\"axis\": null", f);
-                else
-                    fprintf(f, "%s{\"axis\": \"%c\"", k ? ", " : "", axis[k]);
-                fprintf(f, ", \"frames\": %zu, \"max_abs\": ", ch->d[k].n);
-                json_num(f, ch->d[k].max_abs);
-                fputs(", \"rmse\": ", f);
-                json_num(f, ch->d[k].rmse);
-                fputs(", \"nrmse\": ", f);
-                json_num(f, ch->d[k].nrmse);
-                fputc('}', f);
-            }
+            json_components(f, ch->d, ch->scalar);
+            fputs("]}", f);
+        }
+        for (size_t j = 0; j < tr->pig.nrows; j++) {
+            const ofm_validate_row *r = &tr->pig.rows[j];
+            fputs(j || t->nchannels ? ",\n      {\"name\": " : "\n      {\"name\": ", f);
+            ofm_json_string(f, r->name);
+            fprintf(f, ", \"model\": \"PiG\", \"computed\": %s, \"judged\": %s, "
+                    "\"components\": [", r->computed ? "true" : "false",
+                    r->judged ? "true" : "false");
+            json_components(f, r->d, r->scalar);
             fputs("]}", f);
         }
         fputs("]}", f);
@@ -369,6 +395,27 @@ static int exceeds(const ofm_archive_trial *t, double max_nrmse, double max_diff
     return 0;
 }
 
+/* The same for PiG's rows (those judged). */
+static int pig_exceeds(const ofm_validate_pig *p, double max_nrmse, double max_diff)
+{
+    int limits = isfinite(max_nrmse) || isfinite(max_diff);
+    for (size_t i = 0; i < p->nrows; i++) {
+        const ofm_validate_row *r = &p->rows[i];
+        if (!r->judged)
+            continue; /* the marker diameter's difference: the note */
+        if (!r->computed && limits)
+            return 1;
+        for (int k = 0; r->computed && k < (r->scalar ? 1 : 3); k++) {
+            if (isfinite(max_nrmse) && isfinite(r->d[k].nrmse) &&
+                r->d[k].nrmse > max_nrmse)
+                return 1;
+            if (isfinite(max_diff) && r->d[k].n && r->d[k].max_abs > max_diff)
+                return 1;
+        }
+    }
+    return 0;
+}
+
 int cli_validate_archive(const char *path, const ofm_settings *over, int json,
                          double max_nrmse, double max_diff)
 {
@@ -382,8 +429,8 @@ int cli_validate_archive(const char *path, const ofm_settings *over, int json,
         trial *tr = &trs[i];
         int r = check_trial(tr, over);
         if (r == 1) {
-            cli_eprintf("ofm validate: note: %s: no OFM output channel, not a "
-                        "processed walking trial: ignored\n", tr->path);
+            cli_eprintf("ofm validate: note: %s: no OFM or Plug-in Gait output "
+                        "channel, not a processed walking trial: ignored\n", tr->path);
             ignored++;
             continue;
         }
@@ -398,6 +445,7 @@ int cli_validate_archive(const char *path, const ofm_settings *over, int json,
         }
         checked++;
         exceeded |= exceeds(&tr->t, max_nrmse, max_diff);
+        exceeded |= pig_exceeds(&tr->pig, max_nrmse, max_diff);
         if (!json) {
             print_trial(stdout, tr);
             putchar('\n');
@@ -408,7 +456,8 @@ int cli_validate_archive(const char *path, const ofm_settings *over, int json,
             ofm_archive_trial_free(&trs[i].t);
         free(trs);
         return cli_fail("validate", OFM_EMODEL, "%s: no processed walking trial (a C3D "
-                        "with OFM output channels and its calibration in PROCESSING)%s",
+                        "with OFM or Plug-in Gait output channels and the values they "
+                        "ran with in PROCESSING)%s",
                         path, ignored ? "; every C3D there was ignored" : "");
     }
     int pass = status == OFM_OK && !exceeded;
@@ -420,7 +469,7 @@ int cli_validate_archive(const char *path, const ofm_settings *over, int json,
         if (failed)
             printf(", %zu FAILED", failed);
         if (ignored)
-            printf(", %zu file(s) ignored (no OFM outputs)", ignored);
+            printf(", %zu file(s) ignored (no OFM or PiG outputs)", ignored);
         if (isfinite(max_nrmse) || isfinite(max_diff))
             printf("; threshold%s %s", isfinite(max_nrmse) && isfinite(max_diff) ? "s" : "",
                    exceeded ? "EXCEEDED" : status != OFM_OK ? "not met (failures)" : "met");

@@ -17,6 +17,7 @@ const char *const fig_plane_names[3] = {"sagittal", "coronal", "transverse"};
 typedef struct row_info {
     const char *channel;
     const char *title;
+    const char *panel;           /* panel titles' name (NULL: the channel) */
     int comp[3];                 /* Vicon component per plane */
     const char *label10[3];      /* v1.0 */
     const char *label11[3];      /* v1.1 (NULL = as v1.0) */
@@ -25,22 +26,36 @@ typedef struct row_info {
 /* Terms: the paper's Table 7 (Figure 4 caption for tibia/lab); the sign of
  * each (+) was derived from the BodyBuilder angle definitions and per-side
  * sign flips, see docs/outputs.md. */
-static const row_info rows[FIG_ROWS] = {
-    {"TIBA", "Tibia/Lab (TIBA)", {0, 1, 2},
+static const row_info rows[FIG_ALL_ROWS] = {
+    {"TIBA", "Tibia/Lab (TIBA)", NULL, {0, 1, 2},
      {"Fwd tilt(+)/Back", "Lat tilt(+)/Med", "Int(+)/Ext rot"},
      {NULL, NULL, NULL}},
-    {"FFTBA", "Forefoot/Tibia (FFTBA)", {0, 2, 1},
+    {"FFTBA", "Forefoot/Tibia (FFTBA)", NULL, {0, 2, 1},
      {"Dorsi(+)/Plantar", "Sup(+)/Pro", "Add(+)/Abd"},
      {NULL, NULL, NULL}},
-    {"HFTBA", "Hindfoot/Tibia (HFTBA)", {0, 2, 1},
+    {"HFTBA", "Hindfoot/Tibia (HFTBA)", NULL, {0, 2, 1},
      {"Dorsi(+)/Plantar", "Inv(+)/Eve", "Int(+)/Ext rot"},
      {NULL, NULL, NULL}},
-    {"FFHFA", "Forefoot/Hindfoot (FFHFA)", {0, 2, 1},
+    {"FFHFA", "Forefoot/Hindfoot (FFHFA)", NULL, {0, 2, 1},
      {"Dorsi(+)/Plantar", "Sup(+)/Pro", "Add(+)/Abd"},
      {NULL, NULL, NULL}},
-    {"HXFFA", "Hallux/Forefoot (HXFFA)", {0, 2, 1},
+    {"HXFFA", "Hallux/Forefoot (HXFFA)", NULL, {0, 2, 1},
      {"Dorsi(+)/Plantar", "Int(+)/Ext rot", "Add(+)/Abd"},
      {NULL, "N/A (always 0 in v1.1)", NULL}},
+    /* Plug-in Gait's (labels as the report's rows; the foot progression's
+     * x is the foot's pitch less 90 degrees, y its tilt) */
+    {"PelvisAngles", "Pelvis (PelvisAngles)", "Pelvis", {0, 1, 2},
+     {"Ant(+)/Post tilt", "Up(+)/Down obliquity", "Int(+)/Ext rotation"},
+     {NULL, NULL, NULL}},
+    {"HipAngles", "Hip (HipAngles)", "Hip", {0, 1, 2},
+     {"Flex(+)/Ext", "Add(+)/Abd", "Int(+)/Ext rotation"}, {NULL, NULL, NULL}},
+    {"KneeAngles", "Knee (KneeAngles)", "Knee", {0, 1, 2},
+     {"Flex(+)/Ext", "Var(+)/Valg", "Int(+)/Ext rotation"}, {NULL, NULL, NULL}},
+    {"AnkleAngles", "Ankle (AnkleAngles)", "Ankle", {0, 1, 2},
+     {"Dorsi(+)/Plantar", "Inv(+)/Eve", "Int(+)/Ext foot rotation"},
+     {NULL, NULL, NULL}},
+    {"FootProgressAngles", "Foot progression", "Foot prog.", {0, 1, 2},
+     {"Foot pitch - 90", "Foot tilt", "Int(+)/Ext"}, {NULL, NULL, NULL}},
 };
 
 const char *fig_row_channel(int r) { return rows[r].channel; }
@@ -129,10 +144,25 @@ static void draw_curve(FILE *f, const svg_axes *a, const fig_spec *s,
     }
 }
 
+/* The rows drawn, top to bottom, into order; returns how many: the OFM's,
+ * and with s->pig Plug-in Gait's that have curves above them. */
+static int drawn_rows(const fig_spec *s, int order[FIG_ALL_ROWS])
+{
+    int n = 0;
+    for (int r = FIG_PIG_ROW0; s->pig && r < FIG_ALL_ROWS; r++)
+        if (s->ncurves[r])
+            order[n++] = r;
+    for (int r = 0; r < FIG_ROWS; r++)
+        order[n++] = r;
+    return n;
+}
+
 void fig_write(FILE *f, const fig_spec *s)
 {
+    int order[FIG_ALL_ROWS];
+    int nrows = drawn_rows(s, order);
     int width = LEFT + 3 * PANEL_W + 2 * GAP_X + 30;
-    int height = TOP + FIG_ROWS * PANEL_H + (FIG_ROWS - 1) * GAP_Y + 60;
+    int height = TOP + nrows * PANEL_H + (nrows - 1) * GAP_Y + 60;
     svg_begin(f, width, height);
     svg_text(f, width / 2.0, 26, 16, "middle", 0, 1, NULL,
              s->title ? s->title : "OFM angles");
@@ -147,8 +177,8 @@ void fig_write(FILE *f, const fig_spec *s)
     if (!s->use_cycles) {
         svg_extent ex;
         svg_extent_init(&ex);
-        for (int r = 0; r < FIG_ROWS; r++)
-            for (size_t k = 0; k < s->ncurves[r]; k++) {
+        for (int i = 0; i < nrows; i++)
+            for (size_t k = 0, r = (size_t)order[i]; k < s->ncurves[r]; k++) {
                 const fig_curve *cv = &s->curves[r][k];
                 if (!cv->xyz || !cv->nframes)
                     continue;
@@ -166,8 +196,9 @@ void fig_write(FILE *f, const fig_spec *s)
             xs1 = ex.hi;
         }
     }
-    for (int r = 0; r < FIG_ROWS; r++) {
-        double py = TOP + r * (PANEL_H + GAP_Y);
+    for (int i = 0; i < nrows; i++) {
+        int r = order[i];
+        double py = TOP + i * (PANEL_H + GAP_Y);
         svg_text(f, 22, py + PANEL_H / 2.0, 13, "middle", -90, 1, NULL,
                  rows[r].title);
         for (int col = 0; col < 3; col++) {
@@ -178,10 +209,11 @@ void fig_write(FILE *f, const fig_spec *s)
             svg_axes a = {LEFT + col * (PANEL_W + GAP_X), py, PANEL_W,
                           PANEL_H, xs0, xs1, e.lo, e.hi};
             char title[160];
-            snprintf(title, sizeof title, "%s %s%s%s", rows[r].channel,
+            snprintf(title, sizeof title, "%s %s%s%s",
+                     rows[r].panel ? rows[r].panel : rows[r].channel,
                      fig_plane_names[col], s->panel_note[r][col][0] ? "  " : "",
                      s->panel_note[r][col]);
-            int last = r == FIG_ROWS - 1;
+            int last = i == nrows - 1;
             svg_axes_draw(f, &a, xstep, ystep, title,
                           last ? (s->use_cycles ? "% gait cycle" : "frame")
                                : NULL,

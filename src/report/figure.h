@@ -2,7 +2,10 @@
  * figure.h — the OFM angle figure shared by `ofm plot`, `ofm validate` and the report:
  * rows TIBA, FFTBA, HFTBA, FFHFA, HXFFA (as the paper's Figure 4), columns
  * sagittal, coronal, transverse, with the anatomical axis labels of the
- * paper's Table 7 and the sign conventions of docs/outputs.md.
+ * paper's Table 7 and the sign conventions of docs/outputs.md; optionally
+ * Plug-in Gait's rows above them (PelvisAngles, HipAngles, KneeAngles,
+ * AnkleAngles, FootProgressAngles: X, Y, Z = sagittal, coronal,
+ * transverse, Vicon's signs as docs/model-pig.md tabulates them).
  *
  * Owns nothing: curves point at caller-owned nframes*3 arrays.
  *
@@ -22,9 +25,11 @@
 #include "ofm/c3d.h"
 #include "ofm/model.h"
 
-enum { FIG_ROWS = 5, FIG_MAX_CYCLES = 32 };
+/* Rows 0 .. FIG_ROWS - 1 are the OFM's, FIG_PIG_ROW0 .. FIG_ALL_ROWS - 1
+ * Plug-in Gait's (drawn only with fig_spec.pig). */
+enum { FIG_ROWS = 5, FIG_PIG_ROW0 = 5, FIG_ALL_ROWS = 10, FIG_MAX_CYCLES = 32 };
 
-/* Row r (0..4): channel base name, e.g. "HFTBA". */
+/* Row r (0 .. FIG_ALL_ROWS - 1): channel base name, e.g. "HFTBA". */
 const char *fig_row_channel(int r);
 /* Row title, e.g. "Hindfoot/Tibia (HFTBA)". */
 const char *fig_row_title(int r);
@@ -64,9 +69,11 @@ typedef struct fig_spec {
     int use_cycles;                 /* x = % gait cycle */
     fig_cycles cycles[2];           /* per side (first source's frames) */
     long cycle_first_frame;         /* first_frame the strikes refer to */
-    size_t ncurves[FIG_ROWS];
-    fig_curve curves[FIG_ROWS][8];
-    char panel_note[FIG_ROWS][3][64]; /* appended to panel titles */
+    int pig;                        /* Plug-in Gait's rows too, above the
+                                       OFM's (those with curves) */
+    size_t ncurves[FIG_ALL_ROWS];
+    fig_curve curves[FIG_ALL_ROWS][8];
+    char panel_note[FIG_ALL_ROWS][3][64]; /* appended to panel titles */
     size_t nlegend;
     const char *legend_label[8];
     const char *legend_color[8];
