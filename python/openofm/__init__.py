@@ -416,6 +416,11 @@ def rmse(ours, ours_first, reference, ref_first):
 
 _VALIDATE_CHANNELS = ["TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA", "HFTFL", "FETBA",
                       "ArchHeightIndex"]
+# Plug-in Gait's angles, compared when the reference holds them (as `ofm
+# validate`); AbsAnkleAngle is a scalar
+_VALIDATE_PIG_CHANNELS = ["PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles",
+                          "FootProgressAngles", "AbsAnkleAngle"]
+_SCALARS = ("ArchHeightIndex", "AbsAnkleAngle")
 
 
 def _scalar(a):
@@ -430,9 +435,16 @@ def validate(directory, settings=None, **options):
     """Compare v1.0 with Vicon over a Data_Validate-style folder (one folder
     per subject with static.c3d, dynamic.c3d, dynamic_processed.c3d; or the
     folder itself). Returns {subject: {channel: [3 x {"rmse", "nrmse",
-    "range", "n", "max_abs"}]}} (one entry for ArchHeightIndex; None for a
-    channel Vicon has that openofm did not compute); a subject that fails
-    maps to {"error": message}. version="1.1" raises OFMError (code 2):
+    "range", "n", "max_abs"}]}} (one entry for the scalars ArchHeightIndex
+    and AbsAnkleAngle; None for a channel Vicon has that openofm did not
+    compute); a subject that fails maps to {"error": message}. When the
+    reference carries Plug-in Gait's angles (L/R PelvisAngles, HipAngles,
+    KneeAngles, AnkleAngles, FootProgressAngles, AbsAnkleAngle) they follow
+    the OFM's, in the same shape; PiG runs as process() runs it (PiG="auto";
+    PiG="off" leaves them out; PiGMarkerDiameter=14 gives Vicon's usual
+    diameter where the file records another, docs/model-pig.md). Which PiG
+    rows a marker-diameter mismatch leaves unjudged is `ofm validate
+    --json`'s "judged". version="1.1" raises OFMError (code 2):
     Vicon's plug-in is v1.0, as `ofm validate` refuses --version 1.1; a
     missing or unreadable directory raises OFMError (code 3). As `ofm
     validate`, nothing passes vacuously: a folder holding some of the three
@@ -490,7 +502,8 @@ def validate(directory, settings=None, **options):
             continue
         labels = [l.split(":")[-1] for l in vicon.labels]
         chans = {}
-        for base in _VALIDATE_CHANNELS:
+        pig = [] if str(options.get("PiG", "auto")).lower() == "off" else _VALIDATE_PIG_CHANNELS
+        for base in _VALIDATE_CHANNELS + pig:
             for side in "RL":
                 ch = side + base
                 if ch not in labels:
@@ -500,14 +513,14 @@ def validate(directory, settings=None, **options):
                     chans[ch] = None
                     continue
                 a = ours[ch]
-                if base == "ArchHeightIndex":
+                if base in _SCALARS:
                     chans[ch] = rmse(_scalar(a), info["first_frame"], _scalar(ref),
                                      vicon.first_frame)[:1]
                 else:
                     chans[ch] = rmse(a, info["first_frame"], ref, vicon.first_frame)
         if not any(c and any(k["n"] > 0 for k in c) for c in chans.values()):
             # nothing compared is never a result
-            report[name] = {"error": "%s: no OFM channel or frame in common"
+            report[name] = {"error": "%s: no OFM or PiG channel or frame in common"
                                      % os.fsdecode(os.path.join(d, names[2]))}
             continue
         report[name] = chans
