@@ -12,20 +12,8 @@ import shutil
 import tempfile
 import unittest
 
-try:
-    import numpy as np
-except ImportError:  # pragma: no cover
-    np = None
-
-openofm = None
-_import_error = None
-if np is not None:
-    try:
-        import openofm
-    except Exception as e:  # library missing: skip, do not fail
-        _import_error = e
-
-from .test_pig import DEFAULT  # the shared Default subject, or None
+# numpy, the package and the shared Default subject, or None (the skips)
+from .test_pig import DEFAULT, np, openofm, _import_error
 
 PIG = ["PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles", "FootProgressAngles",
        "AbsAnkleAngle"]

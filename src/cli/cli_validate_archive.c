@@ -375,43 +375,34 @@ static void print_json(FILE *f, const trial *trs, size_t n, int pass)
     fprintf(f, "\n  ],\n  \"pass\": %s\n}\n", pass ? "true" : "false");
 }
 
-/* The thresholds: 1 when a compared component exceeds one (or a channel
- * the file has was not computed, with a threshold given). */
-static int exceeds(const ofm_archive_trial *t, double max_nrmse, double max_diff)
+/* 1 when a compared component of d exceeds a threshold. */
+static int diff_exceeds(const ofm_diff *d, int scalar, double max_nrmse, double max_diff)
 {
-    int limits = isfinite(max_nrmse) || isfinite(max_diff);
-    for (size_t i = 0; i < t->nchannels; i++) {
-        const ofm_archive_channel *ch = &t->channels[i];
-        if (!ch->computed && limits)
+    for (int k = 0; k < (scalar ? 1 : 3); k++) {
+        if (isfinite(max_nrmse) && isfinite(d[k].nrmse) && d[k].nrmse > max_nrmse)
             return 1;
-        for (int k = 0; ch->computed && k < (ch->scalar ? 1 : 3); k++) {
-            if (isfinite(max_nrmse) && isfinite(ch->d[k].nrmse) &&
-                ch->d[k].nrmse > max_nrmse)
-                return 1;
-            if (isfinite(max_diff) && ch->d[k].n && ch->d[k].max_abs > max_diff)
-                return 1;
-        }
+        if (isfinite(max_diff) && d[k].n && d[k].max_abs > max_diff)
+            return 1;
     }
     return 0;
 }
 
-/* The same for PiG's rows (those judged). */
-static int pig_exceeds(const ofm_validate_pig *p, double max_nrmse, double max_diff)
+/* The thresholds: 1 when a compared component exceeds one (or a channel
+ * the file has was not computed, with a threshold given); PiG's rows the
+ * marker diameter moves are not judged (their note says so). */
+static int exceeds(const trial *tr, double max_nrmse, double max_diff)
 {
     int limits = isfinite(max_nrmse) || isfinite(max_diff);
-    for (size_t i = 0; i < p->nrows; i++) {
-        const ofm_validate_row *r = &p->rows[i];
-        if (!r->judged)
-            continue; /* the marker diameter's difference: the note */
-        if (!r->computed && limits)
+    for (size_t i = 0; i < tr->t.nchannels; i++) {
+        const ofm_archive_channel *ch = &tr->t.channels[i];
+        if (ch->computed ? diff_exceeds(ch->d, ch->scalar, max_nrmse, max_diff) : limits)
             return 1;
-        for (int k = 0; r->computed && k < (r->scalar ? 1 : 3); k++) {
-            if (isfinite(max_nrmse) && isfinite(r->d[k].nrmse) &&
-                r->d[k].nrmse > max_nrmse)
-                return 1;
-            if (isfinite(max_diff) && r->d[k].n && r->d[k].max_abs > max_diff)
-                return 1;
-        }
+    }
+    for (size_t i = 0; i < tr->pig.nrows; i++) {
+        const ofm_validate_row *r = &tr->pig.rows[i];
+        if (r->judged &&
+            (r->computed ? diff_exceeds(r->d, r->scalar, max_nrmse, max_diff) : limits))
+            return 1;
     }
     return 0;
 }
@@ -444,8 +435,7 @@ int cli_validate_archive(const char *path, const ofm_settings *over, int json,
             continue;
         }
         checked++;
-        exceeded |= exceeds(&tr->t, max_nrmse, max_diff);
-        exceeded |= pig_exceeds(&tr->pig, max_nrmse, max_diff);
+        exceeded |= exceeds(tr, max_nrmse, max_diff);
         if (!json) {
             print_trial(stdout, tr);
             putchar('\n');
