@@ -13,7 +13,7 @@
  *                    carrying its outputs and the values it ran with in
  *                    PROCESSING (no static trial), or one such file.
  *
- * Owns: the arrays ofm_validate_list() returns (the caller free()s them);
+ * Owns: the arrays ofm_validate_list() returns (ofm_validate_list_free);
  * everything else is plain values in the caller's structs.
  */
 #ifndef OFM_VALIDATE_H
@@ -57,7 +57,7 @@ typedef struct ofm_validate_entry {
  * exist: ofm_validate_list() reports it). */
 int ofm_validate_is_archive(const char *path);
 
-/* The entries of root, sorted by name; *out malloc'd (free()), *n of them.
+/* The entries of root, sorted by name; *out malloc'd, *n of them.
  * archive 0: root is one subject when it holds any of the three trial
  * names, else each folder in it is one (hidden entries, files and the
  * folder skip, may be NULL, left out; a folder holding none of the names
@@ -69,6 +69,9 @@ int ofm_validate_is_archive(const char *path);
  * ones left out); an empty list is OFM_OK (the caller says no trial). */
 int ofm_validate_list(const char *root, int archive, const char *skip,
                       ofm_validate_entry **out, size_t *n, ofm_error *err);
+/* Release a list ofm_validate_list() made (NULL is fine): free(), for a
+ * binding that cannot call the C library's free. */
+void ofm_validate_list_free(ofm_validate_entry *list);
 
 /* ---- Plug-in Gait against the reference --------------------------------- */
 

@@ -459,39 +459,29 @@ def validate(directory, settings=None, **options):
         why = "not a folder" if os.path.exists(directory) else "No such file or directory"
         raise OFMError("%s: %s" % (os.fsdecode(directory), why), 3)
 
-    def has_any(d):
-        return any(os.path.lexists(os.path.join(d, n)) for n in names)
-
-    # as `ofm validate`: a folder holding any of the three trials is a
-    # subject and must hold all three; a dangling link fails; nothing is
-    # skipped silently (a folder with none of them is not a subject)
-    if has_any(directory):
-        subjects = [(os.path.basename(os.path.normpath(directory)), directory)]
-    else:
-        try:
-            entries = sorted(os.listdir(directory))
-        except OSError as e:
-            raise OFMError("%s: %s" % (os.fsdecode(directory), e.strerror), 3) from None
-        subjects = []
-        for n in entries:
-            d = os.path.join(directory, n)
-            if n.startswith(".") or not (os.path.isdir(d) or os.path.islink(d)):
-                continue
-            if os.path.islink(d) and not os.path.exists(d):
-                subjects.append((n, d))      # dangling: fails below
-            elif os.path.isdir(d) and has_any(d):
-                subjects.append((n, d))
-    if not subjects:
-        raise OFMError("%s: no subject folder with %s" % (directory, ", ".join(names)), 3)
+    # the subjects as `ofm validate` finds them (ofm_validate_list): a
+    # folder holding any of the three trials is a subject and must hold all
+    # three; a dangling link fails; nothing is skipped silently (a folder
+    # with none of them is not a subject)
+    err = _lib.Error()
+    lst = ctypes.POINTER(_lib.ValidateEntry)()
+    n = ctypes.c_size_t()
+    rc = _lib.ofm_validate_list(_path(directory), 0, None, ctypes.byref(lst),
+                                ctypes.byref(n), ctypes.byref(err))
+    if rc is None:
+        raise OFMError("the loaded libofm is too old for validate (rebuild it)", 2)
+    _lib.check(rc, err)
+    try:
+        entries = [(os.fsdecode(lst[i].name), os.fsdecode(lst[i].path), lst[i].rc,
+                    _s(lst[i].error), lst[i].ignored) for i in range(n.value)]
+    finally:
+        _lib.ofm_validate_list_free(lst)
     report = {}
-    for name, d in subjects:
-        if not os.path.exists(d):
-            report[name] = {"error": "%s: dangling link (its target does not exist)"
-                                     % os.fsdecode(d)}
+    for name, d, erc, error, ignored in entries:
+        if ignored:
             continue
-        lacking = [n for n in names if not os.path.isfile(os.path.join(d, n))]
-        if lacking:
-            report[name] = {"error": "%s: missing" % os.fsdecode(os.path.join(d, lacking[0]))}
+        if erc:
+            report[name] = {"error": error}
             continue
         try:
             ours, info = process(os.path.join(d, names[0]), os.path.join(d, names[1]),
@@ -520,8 +510,8 @@ def validate(directory, settings=None, **options):
                     chans[ch] = rmse(a, info["first_frame"], ref, vicon.first_frame)
         if not any(c and any(k["n"] > 0 for k in c) for c in chans.values()):
             # nothing compared is never a result
-            report[name] = {"error": "%s: no OFM or PiG channel or frame in common"
-                                     % os.fsdecode(os.path.join(d, names[2]))}
+            report[name] = {"error": "%s: no OFM channel (nor Plug-in Gait angle) or frame "
+                                     "in common" % os.fsdecode(os.path.join(d, names[2]))}
             continue
         report[name] = chans
     return report

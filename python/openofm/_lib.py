@@ -163,6 +163,16 @@ def _decl_optional(name, restype, *argtypes):
         globals()[name] = lambda *args: None
 
 
+class ValidateEntry(ctypes.Structure):
+    """ofm_validate_entry (include/ofm/validate.h)."""
+    _fields_ = [("name", ctypes.c_char * 256), ("path", ctypes.c_char * 4096),
+                ("rc", ctypes.c_int), ("error", ctypes.c_char * 4400),
+                ("ignored", ctypes.c_int)]
+
+
+_decl_optional("ofm_validate_list", _I, _C, _I, _C,
+               ctypes.POINTER(ctypes.POINTER(ValidateEntry)), ctypes.POINTER(_S), _E)
+_decl_optional("ofm_validate_list_free", None, ctypes.POINTER(ValidateEntry))
 _decl_optional("ofm_run_dynamic_files", _I, _C, _P, _P, _C, _C, ctypes.c_char_p, _S, _E)
 _decl_optional("ofm_capi_calib_warning", _C, _P)
 _decl_optional("ofm_capi_events_file", _P, _C, _I, _I, _I, _E)

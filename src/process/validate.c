@@ -252,6 +252,11 @@ notdir:
                          "subjects, or one subject's folder)", root);
 }
 
+void ofm_validate_list_free(ofm_validate_entry *list)
+{
+    free(list);
+}
+
 /* ---- Plug-in Gait against the reference --------------------------------- */
 
 /* Component holding a scalar: Vicon stores it in Z, others may use X. */
