@@ -25,16 +25,28 @@ recovered_below() { # FILE LIMIT
         END { if (rows != 6) { print "rows: " rows; bad = 1 }; exit bad }' "$1"
 }
 
-# the Plug-in Gait table: pelvis within 1e-3 deg (float storage: 5.4e-5
-# reached), hip and knee within 0.1 deg (0.087 reached: the synthetic thigh
-# and shank markers are not placed exactly as PiG's chord expects)
+# the Plug-in Gait table: every row (pelvis, hip, knee, ankle, foot
+# progression) within 5e-4 deg (float storage: 2.8e-4 reached; 0.087 deg
+# before PiG's Davis constants placed the synthetic hips)
 pig_below() { # FILE
     awk '
         /^Plug-in Gait: max/ { on = 1; next }
-        on && /^  PelvisAngles / { for (i = 2; i <= NF; i++) if ($i + 0 > 0.001) bad = 1; rows++ }
-        on && /^  (HipAngles|KneeAngles) / { for (i = 2; i <= NF; i++) if ($i + 0 > 0.1) bad = 1; rows++ }
+        on && /^  (PelvisAngles|HipAngles|KneeAngles|AnkleAngles|FootProgressAngles) / {
+            for (i = 2; i <= NF; i++) if ($i + 0 > 0.0005 || $i == "nan" || $i == "inf") bad = 1; rows++ }
         on && /^$/ { on = 0 }
-        END { if (rows != 3) { print "PiG rows: " rows; bad = 1 }; exit bad }' "$1"
+        END { if (rows != 5) { print "PiG rows: " rows; bad = 1 }; exit bad }' "$1"
+}
+
+# the kinetics table (the walk's two force plates): moments within 5 N mm/kg
+# (2.6 reached, of up to 1870), powers within 0.06 W/kg (0.03 reached, of
+# up to 2.4); what is left is PiG's differentiation (docs/synthetic.md)
+kin_below() { # FILE
+    awk '
+        /^Plug-in Gait kinetics: max/ { on = 1; next }
+        on && /^  (Ankle|Knee|Hip)Moment / { for (i = 2; i <= 7; i++) if ($i + 0 > 5 || $i == "nan" || $i == "inf") bad = 1; rows++ }
+        on && /^  (Ankle|Knee|Hip)Power / { for (i = 2; i <= 3; i++) if ($i + 0 > 0.06 || $i == "nan" || $i == "inf") bad = 1; rows++ }
+        on && /^$/ { on = 0 }
+        END { if (rows != 6) { print "kinetics rows: " rows; bad = 1 }; exit bad }' "$1"
 }
 
 # ---- help and usage errors ---------------------------------------------------
@@ -62,6 +74,7 @@ has "$T/cwd/ofm-demo/report-v1.1.html" "id=\"panel-HFTBA-sagittal\"" "the demo r
 has "$T/cwd/ofm-demo/cycles-v1.1.csv" "trial,side,cycle,channel,component,percent,value" "the demo cycles"
 if recovered_below "$T/out" 0.001; then ok; else bad "v1.1 recovery above 1e-3 deg through C3D"; cat "$T/out" >&2; fi
 if pig_below "$T/out"; then ok; else bad "Plug-in Gait recovery"; cat "$T/out" >&2; fi
+if kin_below "$T/out"; then ok; else bad "Plug-in Gait kinetics recovery"; cat "$T/out" >&2; fi
 # a rerun replaces the demo's files and keeps anything else
 echo keep >"$T/cwd/ofm-demo/notes.txt"
 (cd "$T/cwd" && "$OFM" demo --direction -Y >"$T/out" 2>"$T/err")

@@ -8,8 +8,10 @@
  *  - new hindfoot flat: on a level static foot it is the same HFplantar as
  *    Vicon's HindFootFlat and as no flattening at all (and UseFloorFF
  *    changes nothing either: tests/test_synth_flat.c tilts the hindfoot);
- *  - single tibia: the synthetic Plug-in Gait knee and ankle centres lie on
- *    the midMAL-PROT line, so the tibia frame and the angles do not change;
+ *  - single tibia: with the thighs starting at the v1.0 BodyBuilder model's
+ *    hip centre (opts.bodybuilder_hip; by default they start at Plug-in
+ *    Gait's, 0.39 mm away) v1.0's knee and ankle centres lie on the
+ *    midMAL-PROT line, so the tibia frame and the angles do not change;
  *  - relabelled axes (Table 6/7): v1.0 with all four switches gives the
  *    same numbers as v1.1 on TIBA, HFTBA, FFTBA, FFHFA, HXFFA (the axis
  *    relabelling and the Cardan sequences cancel exactly;
@@ -115,6 +117,7 @@ static void direction(ofm_synth_direction d)
     double w[2][NCH][3];
     ofm_synth_opts_init(&o);
     o.direction = d;
+    o.bodybuilder_hip = 1; /* v1.0's knee and ankle centres exact */
     CHECK(ofm_synth_make(&o, &sy, &err) == 0);
     if (!sy)
         return;

@@ -35,8 +35,8 @@
  *  - Optional Gaussian noise (sigma mm) from a private generator seeded by
  *    opts->seed: no global state, the same seed gives the same trials.
  * Subject values (MarkerDiameter, InterAsisDistance, leg lengths, knee and
- * ankle widths chosen so that Plug-in Gait's chord joint centres fall on
- * the synthetic joint centres, ...) are in `settings` and are written to
+ * ankle widths chosen so that Plug-in Gait's Davis hip and chord joint
+ * centres fall on the synthetic joint centres, ...) are in `settings` and are written to
  * the C3D PROCESSING group by ofm_synth_write().
  */
 #ifndef OFM_SYNTH_H
@@ -71,8 +71,26 @@ enum {
 };
 
 /* Plug-in Gait angles of the imposed motion (L/R<name> in outputs). */
-enum { OFM_SYNTH_PIG_PELVIS = 0, OFM_SYNTH_PIG_HIP, OFM_SYNTH_PIG_KNEE, OFM_SYNTH_NPIG };
-/* "PelvisAngles", "HipAngles", "KneeAngles" */
+enum {
+    OFM_SYNTH_PIG_PELVIS = 0,
+    OFM_SYNTH_PIG_HIP,
+    OFM_SYNTH_PIG_KNEE,
+    OFM_SYNTH_PIG_ANKLE,
+    OFM_SYNTH_PIG_FOOTPROG,
+    OFM_SYNTH_NPIG
+};
+/* "PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles",
+ * "FootProgressAngles" */
+
+/* Imposed kinetic channels (L/R<name>). */
+enum {
+    OFM_SYNTH_KIN_ANKLE_F = 0, OFM_SYNTH_KIN_KNEE_F, OFM_SYNTH_KIN_HIP_F,
+    OFM_SYNTH_KIN_ANKLE_M, OFM_SYNTH_KIN_KNEE_M, OFM_SYNTH_KIN_HIP_M,
+    OFM_SYNTH_KIN_ANKLE_P, OFM_SYNTH_KIN_KNEE_P, OFM_SYNTH_KIN_HIP_P,
+    OFM_SYNTH_NKIN
+};
+/* "AnkleForce", ..., "HipPower" */
+const char *ofm_synth_kin_name(int j);
 const char *ofm_synth_pig_name(int j);
 
 typedef struct ofm_synth_opts {
@@ -87,6 +105,22 @@ typedef struct ofm_synth_opts {
     double marker_diameter;         /* mm, default 14 */
     double amplitude;               /* scale of the joint motions, 1 */
     double static_hindfoot[3];      /* HFTBA of the static pose, deg (0) */
+    /* where the thighs start: 0 (default) Plug-in Gait's hip joint centre
+     * (Davis regression with theta 0.5 rad, beta 0.314 rad, as Vicon's
+     * PiG); 1 the OFM v1.0 BodyBuilder model's (28.4 and 18 deg, 0.39 mm
+     * away), on which v1.0's Plug-in Gait tibia is exact */
+    int bodybuilder_hip;
+    /* 1: the walking trial gains two force plates (type 2, 1000 Hz analog;
+     * plate 1 under one left stance, plate 2 under one right stance) with
+     * a known ground reaction, and kin_truth the joint kinetics it implies
+     * (default 0) */
+    int force_plates;
+    /* 1: the pelvis also tilts (8 +- 2 deg) and rolls (+-3 deg) and the
+     * knee has varus (1 +- 2 deg), so that every Plug-in Gait angle
+     * component moves; the legs' motion in the lab stays that of 0 but
+     * for the varus (default 0; on in ofm demo) */
+    int pig_motion;
+    double bodymass;                /* kg, default 70 (PROCESSING:Bodymass) */
 } ofm_synth_opts;
 
 /* One imposed gait event. */
@@ -107,8 +141,8 @@ typedef struct ofm_synth {
     double *truth_hff[2][OFM_SYNTH_NJOINTS];
     /* Plug-in Gait's angles of the imposed motion, by its conventions
      * (docs/model-pig.md): pig_truth[side][OFM_SYNTH_PIG_*], nframes * 3
-     * degrees. The pelvis only turns about the vertical (its tilt and
-     * obliquity are 0); the ankle is not imposed in PiG's terms. */
+     * degrees: the generator's own PiG frames (the foot with the static
+     * offsets its static pose implies), Cardan YXZ, Vicon's sign table. */
     double *pig_truth[2][OFM_SYNTH_NPIG];
     double arch_height_index[2];    /* expected ArchHeightIndex (constant) */
     double foot_length[2];          /* static |HEE - TOE|, mm */
@@ -116,6 +150,26 @@ typedef struct ofm_synth {
                                        defining an axis, mm (docs) */
     size_t nevents;                 /* imposed gait events, by time */
     ofm_synth_event *events;
+    /* force plates (opts.force_plates): FORCE_PLATFORM values as written
+     * (lab mm), the analog samples (nframes * plate_spf rows of 12: Fx Fy
+     * Fz Mx My Mz of plate 1, then plate 2; N and N mm, the reaction on
+     * the subject in plate axes about the sensor origin) */
+    int nplates;                    /* 0 or 2 (0 also when the walk has
+                                       no whole stance of each foot, e.g.
+                                       one stride; kin_* are then NULL) */
+    double plate_corners[2][4][3];
+    double plate_origin[3];         /* surface centre -> sensor, plate axes */
+    size_t plate_spf;               /* analog samples per frame */
+    double *plate_analog;
+    /* the imposed Plug-in Gait kinetics (Vicon's names, frames, signs and
+     * units: N/kg, N mm/kg, W/kg; docs/synthetic.md), from the generator's
+     * own Newton-Euler on its exact segment kinematics and the plates'
+     * per-frame load: kin_truth[side][OFM_SYNTH_KIN_*], nframes * 3 */
+    double *kin_truth[2][9];
+    /* |ground reaction| of each foot's plate per frame, N (0 off it):
+     * where it is below the plates' contact threshold PiG gives the foot
+     * no load, so compare only frames with 0 or >= 50 N */
+    double *kin_load[2];
 } ofm_synth;
 
 void ofm_synth_opts_init(ofm_synth_opts *o);
@@ -138,7 +192,14 @@ const char *ofm_synth_direction_name(ofm_synth_direction d);
 int ofm_synth_trial_to_c3d(const ofm_trial *t, const ofm_settings *s,
                            ofm_c3d **out, ofm_error *err);
 
-/* Write the static and the walking trial (temporary file + rename). */
+/* Add the walking trial's force plates (s->nplates; nothing when 0) to c,
+ * the C3D model of s->dyn: 12 analog channels (Fx1..Mz2, N and N mm, at
+ * plate_spf samples a frame) and FORCE_PLATFORM (type 2, CORNERS, ORIGIN,
+ * CHANNEL) as Vicon writes them. */
+int ofm_synth_plates_to_c3d(const ofm_synth *s, ofm_c3d *c, ofm_error *err);
+
+/* Write the static and the walking trial (temporary file + rename; the
+ * walking trial with its force plates). */
 int ofm_synth_write(const ofm_synth *s, const char *static_path,
                     const char *dynamic_path, ofm_error *err);
 

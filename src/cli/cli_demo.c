@@ -19,6 +19,7 @@
 #include "ofm/cycles.h"
 #include "ofm/error.h"
 #include "ofm/gait.h"
+#include "ofm/kinetics.h"
 #include "ofm/model.h"
 #include "ofm/pig.h"
 #include "ofm/report.h"
@@ -41,7 +42,9 @@ static void usage(FILE *f)
             "                [--cycles N] [--model 1.0|1.1|both]\n\n"
             "Build a synthetic subject whose joint angles are known (docs/synthetic.md),\n"
             "write static.c3d and dynamic.c3d, process them with OFM v1.1 and v1.0 and\n"
-            "print max |recovered - imposed| per joint and the v1.0 - v1.1 differences.\n"
+            "print max |recovered - imposed| per joint and the v1.0 - v1.1 differences,\n"
+            "and Plug-in Gait's angles and kinetics (the walk has two force plates)\n"
+            "against the imposed ones.\n"
             "Outputs: static.c3d, dynamic.c3d, imposed.csv, dynamic-v1.1.c3d/.csv,\n"
             "dynamic-v1.0.c3d/.csv in DIR (default ./" DEFAULT_DIR ").\n\n"
             "options:\n"
@@ -354,7 +357,30 @@ static void print_recovery(const ofm_outputs *o, const ofm_synth *sy, const char
  * values from static.c3d's PROCESSING, the marker diameter too): *out is
  * the caller's; a failure is said, not fatal (the OFM is the demo's
  * subject). */
-static void run_pig(const char *dir, ofm_outputs **out, char *why, size_t size)
+/* Plug-in Gait's kinetics of dynamic.c3d in dir (its force plates, plate 1
+ * given to the left foot and 2 to the right, as the synthetic walk puts
+ * them), with the static offsets of cal; *out NULL and why set on failure
+ * (said, not fatal). */
+static void run_kinetics(const char *dir, const ofm_pig_values *v, ofm_outputs **out,
+                         char *why, size_t size)
+{
+    char dp[4200];
+    join(dp, sizeof dp, dir, "dynamic.c3d");
+    ofm_c3d *cd = NULL;
+    ofm_pig_stream *st = NULL;
+    ofm_error err;
+    ofm_kinetics_info info;
+    *out = NULL;
+    why[0] = '\0';
+    if (ofm_c3d_read(dp, &cd, &err) || ofm_pig_stream_open_c3d(cd, dp, v, 0, &st, &err) ||
+        ofm_pig_kinetics_c3d(cd, dp, st, v->bodymass, "L=1,R=2", 1, out, &info, &err))
+        snprintf(why, size, "%.200s", err.msg);
+    ofm_pig_stream_close(st);
+    ofm_c3d_free(cd);
+}
+
+static void run_pig(const char *dir, ofm_outputs **out, ofm_pig_values *used, char *why,
+                    size_t size)
 {
     char sp[4200], dp[4200];
     join(sp, sizeof sp, dir, "static.c3d");
@@ -371,6 +397,8 @@ static void run_pig(const char *dir, ofm_outputs **out, char *why, size_t size)
         ofm_pig_values_resolve(cs, sp, NULL, 3, &v, &err) ||
         ofm_pig_calibrate(ts, &v, &cal, &err) || ofm_pig_process(td, &cal.v, 0, out, &err))
         snprintf(why, size, "%.200s", err.msg);
+    else
+        *used = cal.v;
     ofm_trial_free(ts);
     ofm_trial_free(td);
     ofm_c3d_free(cs);
@@ -379,8 +407,8 @@ static void run_pig(const char *dir, ofm_outputs **out, char *why, size_t size)
 
 static void print_pig(const ofm_outputs *o, const ofm_synth *sy, const char *why)
 {
-    printf("\nPlug-in Gait: max |recovered - imposed| (deg; the pelvis only turns about "
-           "the vertical,\n  the ankle is not imposed in PiG's terms; docs/synthetic.md)\n");
+    printf("\nPlug-in Gait: max |recovered - imposed| (deg; PiG's conventions, its joint "
+           "centres\n  and static foot offsets; docs/synthetic.md)\n");
     if (!o) {
         printf("  not run: %s\n", why);
         return;
@@ -402,6 +430,54 @@ static void print_pig(const ofm_outputs *o, const ofm_synth *sy, const char *why
             }
             printf(side ? "\n" : "  ");
         }
+    }
+}
+
+/* Recovered against imposed kinetics, over the frames PiG gives (the
+ * plates' stances and swing; not the first and last 4 frames, not the
+ * stances off the plates) but those within 0.05 s of the ends and those
+ * with a plate load below 50 N (the contact threshold decides there; as
+ * tests/test_synth_kinetics.c): max |difference|, the largest imposed
+ * value and the frames compared. */
+static void print_kinetics(const ofm_outputs *o, const ofm_synth *sy, const char *why)
+{
+    printf("\nPlug-in Gait kinetics: max |recovered - imposed| (per kg: moments N mm/kg, "
+           "powers W/kg;\n  imposed: the plates' known load through an independent "
+           "Newton-Euler; what is left is\n  PiG's differentiation at 100 Hz; "
+           "docs/synthetic.md)\n");
+    if (!o) {
+        printf("  not run: %s\n", why);
+        return;
+    }
+    printf("  %-12s %9s %9s %9s   %9s %9s %9s   %s\n", "", "left X", "Y", "Z", "right X", "Y",
+           "Z", "(largest imposed, frames)");
+    for (int j = OFM_SYNTH_KIN_ANKLE_M; j < OFM_SYNTH_NKIN; j++) {
+        const char *nm = ofm_synth_kin_name(j);
+        printf("  %-12s", nm);
+        double big = 0;
+        size_t nv = 0;
+        for (int side = 0; side < 2; side++) {
+            const ofm_channel *c = chan(o, side, nm);
+            for (int k = 0; k < 3; k++) {
+                double m = c ? 0 : NAN;
+                for (size_t f = 0; c && f < o->nframes && f < sy->dyn->nframes; f++) {
+                    double r = c->xyz[3 * f + (size_t)k], ld = sy->kin_load[side][f];
+                    double tf = (double)f / o->rate, end = (double)(o->nframes - 1) / o->rate;
+                    if (!isfinite(r) || (ld > 0 && ld < 50) || tf < 0.05 || tf > end - 0.05)
+                        continue;
+                    double t = sy->kin_truth[side][j][3 * f + (size_t)k];
+                    m = fmax(m, fabs(r - t));
+                    big = fmax(big, fabs(t));
+                    nv += k == 0;
+                }
+                if (j >= OFM_SYNTH_KIN_ANKLE_P && k < 2)
+                    printf(" %9s", "");
+                else
+                    printf(" %9.2g", m);
+            }
+            printf("  ");
+        }
+        printf(" (%.3g, %zu)\n", big, nv);
     }
 }
 
@@ -430,8 +506,9 @@ static void print_v10_v11(const ofm_outputs *a, const ofm_outputs *b, double noi
         printf("with marker noise the rest is mostly REPLACE4, which v1.0\n"
                "   applies to the clusters and v1.1 does not)\n");
     else
-        printf("the other joints agree because the synthetic Plug-in Gait\n"
-               "   joint centres lie on the OFM tibia axis and the clusters are rigid)\n");
+        printf("HFTBA and FFTBA differ by up to 0.05 deg because v1.0's\n"
+               "   tibia starts from the OFM BodyBuilder model's hip centre (Davis with 28.4\n"
+               "   and 18 deg), 0.39 mm from Plug-in Gait's, where the synthetic hips are)\n");
 }
 
 /* Move the finished files of tmp into dir (created when absent). */
@@ -562,6 +639,8 @@ int cmd_demo(int argc, char **argv)
     d.run10 = d.run11 = 1;
     d.force = 0;
     ofm_synth_opts_init(&d.o);
+    d.o.force_plates = 1; /* the walk gains two force plates and a known load */
+    d.o.pig_motion = 1;   /* every Plug-in Gait angle component moves */
     cli_cmd c = {"demo", demo_opts, sizeof demo_opts / sizeof demo_opts[0], NULL, usage,
                  demo_option, demo_operand, &d, {0}, 0};
     int prc = cli_parse(&c, argc, argv);
@@ -612,10 +691,18 @@ int cmd_demo(int argc, char **argv)
         rc = run_version(work, OFM_V1_1, &o11, &err);
     if (!rc && run10)
         rc = run_version(work, OFM_V1_0, &o10, &err);
-    ofm_outputs *opig = NULL;
-    char pig_why[512] = "";
+    ofm_outputs *opig = NULL, *okin = NULL;
+    char pig_why[512] = "", kin_why[512] = "";
+    ofm_pig_values pig_used;
     if (!rc)
-        run_pig(work, &opig, pig_why, sizeof pig_why);
+        run_pig(work, &opig, &pig_used, pig_why, sizeof pig_why);
+    if (!rc && opig && sy->nplates)
+        run_kinetics(work, &pig_used, &okin, kin_why, sizeof kin_why);
+    else if (!rc && opig)
+        snprintf(kin_why, sizeof kin_why, "no force plates (the walk has no whole stance of "
+                 "each foot: more --cycles)");
+    else if (!rc)
+        snprintf(kin_why, sizeof kin_why, "no Plug-in Gait kinematics");
     size_t ncyc10 = 0, ncyc11 = 0;
     if (!rc && run11)
         rc = demo_report(work, OFM_V1_1, &ncyc11, &err);
@@ -633,6 +720,7 @@ int cmd_demo(int argc, char **argv)
         ofm_outputs_free(o10);
         ofm_outputs_free(o11);
         ofm_outputs_free(opig);
+        ofm_outputs_free(okin);
         ofm_synth_free(sy);
         return cli_fail("demo", rc, "%s", err.msg);
     }
@@ -658,6 +746,7 @@ int cmd_demo(int argc, char **argv)
     if (o10 && !o11)
         print_recovery(o10, sy, "v1.0");
     print_pig(opig, sy, pig_why);
+    print_kinetics(okin, sy, kin_why);
     if (o10 && o11)
         print_v10_v11(o10, o11, o.noise_mm);
     printf("\nnext: ofm compare %s/dynamic-v1.1.c3d %s/dynamic-v1.0.c3d   "
@@ -665,6 +754,7 @@ int cmd_demo(int argc, char **argv)
            shown, shown);
     ofm_outputs_free(o10);
     ofm_outputs_free(opig);
+    ofm_outputs_free(okin);
     ofm_outputs_free(o11);
     ofm_synth_free(sy);
     return 0;

@@ -33,6 +33,11 @@ static void m3_identity(m3 r)
             r[i][j] = i == j;
 }
 
+static void m3_copy(m3 out, const m3 a)
+{
+    memcpy(out, a, sizeof(m3));
+}
+
 static void m3_mul(m3 out, const m3 a, const m3 b)
 {
     m3 t;
@@ -103,8 +108,8 @@ static void cardan_zxy(double out[3], const m3 m)
 
 const char *ofm_synth_pig_name(int j)
 {
-    static const char *const names[OFM_SYNTH_NPIG] = {"PelvisAngles", "HipAngles",
-                                                      "KneeAngles"};
+    static const char *const names[OFM_SYNTH_NPIG] = {
+        "PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles", "FootProgressAngles"};
     return j >= 0 && j < OFM_SYNTH_NPIG ? names[j] : "";
 }
 
@@ -160,15 +165,25 @@ typedef struct subject {
     double md;             /* marker diameter */
     double r;              /* marker radius */
     double flat[2];        /* HindFootFlat turn of the hindfoot about its z */
+    double pig_plantflex[2]; /* PiG's StaticPlantFlex of the static pose, rad */
+    double pig_rotoff[2];  /* the turn about the foot x it implies, rad (=
+                              LStaticRotOff, = -RStaticRotOff) */
 } subject;
 
-/* Plug-in Gait's Davis hip centre in the pelvis frame (x forward, y up,
- * z right here), so that PiG finds the hip where the thigh starts. */
-static void davis_hip(double out[3], double md, int s)
+/* Davis' hip centre in the pelvis frame (x forward, y up, z right here):
+ * by default with Plug-in Gait's constants theta = 0.5 rad, beta = 0.314
+ * rad as Vicon stores them (float32 values) and marker radius md / 2
+ * (docs/model-pig.md), so that PiG finds the hip where the thigh starts;
+ * with bb the OFM v1.0 BodyBuilder model's 28.4 and 18 deg (0.39 mm away
+ * with these subject values). */
+#define PIG_THETA_RAD 0.500000178813934
+#define PIG_BETA_RAD 0.314000427722931
+static void davis_hip(double out[3], double md, int s, int bb)
 {
     double C = LEG_LENGTH * 0.115 - 15.3;
     double atd = 0.1288 * LEG_LENGTH - 48.56;
-    double beta = 18.0 * DEG, theta = 28.4 * DEG, mm = md / 2;
+    double beta = bb ? 18.0 * DEG : PIG_BETA_RAD, theta = bb ? 28.4 * DEG : PIG_THETA_RAD;
+    double mm = md / 2;
     double fwd = C * dm_cos(theta) * dm_sin(beta) - (atd + mm) * dm_cos(beta);
     double lat = C * dm_sin(theta) - IAD / 2; /* negative: towards the midline */
     double up = -C * dm_cos(theta) * dm_cos(beta) - (atd + mm) * dm_sin(beta);
@@ -208,6 +223,7 @@ static double wave_at(const wave *w, double ph, double amp)
 static const wave W_HIP[3] = {{10, 24, 0.3, 3, 0.5}, {1, 4, -0.6, 0, 0}, {-2, 6, 1.0, 0, 0}};
 static const wave W_KNEE = {30, 27, -1.0, 4, 0.2};
 static const wave W_SHANK_ROT = {0, 4, 0.4, 0, 0};
+static const wave W_KNEE_ADD = {1, 2, 0.7, 0, 0}; /* varus (distal end medial) */
 /* HFTBA, FFHFA, HXFFA in the output convention (X, Y, Z) */
 static const wave W_HFTB[3] = {{2, 11, 0.5, 4, 0.1}, {3, 4, -0.8, 0, 0}, {-2, 5, 1.4, 0, 0}};
 static const wave W_FFHF[3] = {{-4, 7, 2.0, 0, 0}, {5, 4, 0.2, 0, 0}, {0, 3, -0.4, 0, 0}};
@@ -221,13 +237,29 @@ static void build_pose(pose *p, int side, double t, double ph, int still,
     int s = side == OFM_RIGHT ? 1 : -1;
     double sl = s, amp = still ? 0 : o->amplitude;
     m3 r;
-    /* pelvis: level, moving forward with a small bob and sway */
+    /* pelvis origin (mid-ASIS): moving forward with a small bob and sway */
     p->o_pel[0] = still ? 0 : o->speed * t;
     p->o_pel[1] = PELVIS_HEIGHT + (still ? 0 : 12 * dm_sin(2 * ph));
     p->o_pel[2] = still ? 0 : 15 * dm_sin(ph);
-    m3_rot(p->r_pel, 1, still ? 0 : 3 * dm_sin(ph));
-    double h[3];
-    davis_hip(h, sj->md, s);
+    /* pelvis: yaw about the vertical, then anterior tilt (front down:
+     * about -z) about the hip centres' midpoint, so that the hips stay
+     * where the yawing pelvis puts them, and a little obliquity (about x:
+     * the right side down for a positive angle); the thighs follow the yaw
+     * only, so the legs move in the lab as without tilt and obliquity */
+    m3 r_yaw;
+    m3_rot(r_yaw, 1, still ? 0 : 3 * dm_sin(ph));
+    if (still || !o->pig_motion)
+        m3_copy(p->r_pel, r_yaw);
+    else
+        m3_seq(p->r_pel, 1, 3 * dm_sin(ph), 2, -(8 + 2 * dm_sin(2 * ph + 0.4)), 0,
+               3 * dm_sin(ph + 0.3));
+    double h[3], hm[3], a[3], b[3];
+    davis_hip(h, sj->md, s, o->bodybuilder_hip);
+    hm[0] = h[0], hm[1] = h[1], hm[2] = 0;
+    m3_apply(a, r_yaw, hm);
+    m3_apply(b, p->r_pel, hm);
+    for (int i = 0; i < 3; i++)
+        p->o_pel[i] += a[i] - b[i];
     m3_apply(h, p->r_pel, h);
     for (int i = 0; i < 3; i++)
         p->hjc[i] = p->o_pel[i] + h[i];
@@ -235,15 +267,17 @@ static void build_pose(pose *p, int side, double t, double ph, int still,
     double phs = side == OFM_RIGHT ? ph : ph + PI;
     m3_seq(r, 2, wave_at(&W_HIP[0], phs, amp), 0, -sl * wave_at(&W_HIP[1], phs, amp),
            1, sl * wave_at(&W_HIP[2], phs, amp));
-    m3_mul(p->r_thigh, p->r_pel, r);
+    m3_mul(p->r_thigh, r_yaw, r);
     double v[3] = {0, -THIGH, 0};
     m3_apply(v, p->r_thigh, v);
     for (int i = 0; i < 3; i++)
         p->kjc[i] = p->hjc[i] + v[i];
-    /* shank: knee flexion (distal end backwards) and a little rotation */
+    /* shank: knee flexion (distal end backwards), a little rotation and
+     * varus */
     double knee = still ? 0 : o->amplitude * (W_KNEE.mean + W_KNEE.a1 * dm_sin(phs + W_KNEE.p1) +
                                               W_KNEE.a2 * dm_sin(2 * phs + W_KNEE.p2));
-    m3_seq(r, 2, -knee, 1, sl * wave_at(&W_SHANK_ROT, phs, amp), 0, 0);
+    m3_seq(r, 2, -knee, 1, sl * wave_at(&W_SHANK_ROT, phs, amp), 0,
+           o->pig_motion ? -sl * wave_at(&W_KNEE_ADD, phs, amp) : 0);
     m3_mul(p->r_tib, p->r_thigh, r);
     double w[3] = {0, -TIBIA, 0};
     m3_apply(w, p->r_tib, w);
@@ -341,6 +375,154 @@ static void marker_pos(double out[3], const mdef *d, const pose *p, int s,
         out[i] += o[i];
 }
 
+static const mdef *find_mdef(const char *name)
+{
+    for (size_t m = 0; m < NMARKERS; m++)
+        if (strcmp(MARKERS[m].name, name) == 0)
+            return &MARKERS[m];
+    return NULL;
+}
+
+/* ---- Plug-in Gait's frames and angles of a pose ------------------------
+ * Written from PiG's published definitions (docs/model-pig.md), sharing no
+ * code with src/pig. PiG's segment axes are x forward, y to the subject's
+ * left, z up (the foot: z backwards); here they are columns of a matrix in
+ * heading coordinates, where the synthetic segments have x forward, y up,
+ * z right: PiG (x, y, z) = synthetic (x, -z, y). */
+
+static void pig_axes(m3 out, const m3 r)
+{
+    for (int i = 0; i < 3; i++) {
+        out[i][0] = r[i][0];
+        out[i][1] = -r[i][2];
+        out[i][2] = r[i][1];
+    }
+}
+
+static void v_cross(double o[3], const double a[3], const double b[3])
+{
+    double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                   a[0] * b[1] - a[1] * b[0]};
+    memcpy(o, t, sizeof t);
+}
+
+static void v_unit(double v[3])
+{
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int i = 0; i < 3; i++)
+        v[i] /= n;
+}
+
+static double v_dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* PiG's uncorrected foot (origin TOE): z = unit(AJC - TOE), x = unit(y_tib
+ * x z), y = z x x; or, with heel set, z = unit(HEE - TOE) (the static
+ * calibration's heel-to-toe foot). Columns x, y, z of out. */
+static void pig_foot_raw(m3 out, const double ajc_or_hee[3], const double toe[3],
+                         const m3 tib)
+{
+    double z[3], x[3], y[3], ty[3] = {tib[0][1], tib[1][1], tib[2][1]};
+    for (int i = 0; i < 3; i++)
+        z[i] = ajc_or_hee[i] - toe[i];
+    v_unit(z);
+    v_cross(x, ty, z);
+    v_unit(x);
+    v_cross(y, z, x);
+    for (int i = 0; i < 3; i++) {
+        out[i][0] = x[i];
+        out[i][1] = y[i];
+        out[i][2] = z[i];
+    }
+}
+
+/* Cardan YXZ of d in p: M = p^T d = Ry(a) Rx(b) Rz(c), degrees. */
+static void pig_yxz(double out[3], const m3 p, const m3 d)
+{
+    m3 m;
+    m3_tmul(m, p, d);
+    double s = -m[1][2];
+    out[0] = dm_atan2(m[0][2], m[2][2]) / DEG;
+    out[1] = dm_asin(s > 1 ? 1 : s < -1 ? -1 : s) / DEG;
+    out[2] = dm_atan2(m[1][0], m[1][1]) / DEG;
+}
+
+
+/* PiG's StaticPlantFlex and the foot's turn about its x from the static
+ * pose (every static frame is that pose: the mean is the value). */
+static void pig_static_offsets(const pose *p, int side, subject *sj)
+{
+    int s = side == OFM_RIGHT ? 1 : -1;
+    double toe[3], hee[3];
+    marker_pos(toe, find_mdef("TOE"), p, s, sj);
+    marker_pos(hee, find_mdef("HEE"), p, s, sj);
+    m3 tib, raw, cor;
+    pig_axes(tib, p->r_tib);
+    pig_foot_raw(raw, p->ajc, toe, tib);
+    pig_foot_raw(cor, hee, toe, tib);
+    double zc[3] = {cor[0][2], cor[1][2], cor[2][2]}, q[3];
+    for (int k = 0; k < 3; k++) {
+        double ax[3] = {raw[0][k], raw[1][k], raw[2][k]};
+        q[k] = v_dot(zc, ax);
+    }
+    sj->pig_rotoff[side] = dm_atan2(q[1], sqrt(q[0] * q[0] + q[2] * q[2]));
+    /* atan(-px / pz): pz > 0 (both z point backwards) */
+    sj->pig_plantflex[side] = dm_atan2(-q[0], q[2]);
+}
+
+/* PiG's dynamic foot: the uncorrected foot turned about its y by
+ * StaticPlantFlex, then about the new x by the rotation offset. */
+static void pig_foot(m3 out, const pose *p, int side, const subject *sj, const m3 tib)
+{
+    int s = side == OFM_RIGHT ? 1 : -1;
+    double toe[3];
+    marker_pos(toe, find_mdef("TOE"), p, s, sj);
+    m3 raw;
+    pig_foot_raw(raw, p->ajc, toe, tib);
+    double cb = dm_cos(sj->pig_plantflex[side]), sb = dm_sin(sj->pig_plantflex[side]);
+    double ca = dm_cos(sj->pig_rotoff[side]), sa = dm_sin(sj->pig_rotoff[side]);
+    for (int i = 0; i < 3; i++) {
+        double x = raw[i][0], y = raw[i][1], z = raw[i][2];
+        double x1 = cb * x + sb * z, z1 = -sb * x + cb * z;
+        out[i][0] = x1;
+        out[i][1] = ca * y - sa * z1;
+        out[i][2] = sa * y + ca * z1;
+    }
+}
+
+/* PiG's angles of one side's pose into truth->pig_truth (frame f), with
+ * its sign table (docs/model-pig.md); sl = +1 right, -1 left. */
+static void pig_angles(ofm_synth *truth, int side, size_t f, const pose *q,
+                       const subject *sj)
+{
+    double sl = side == OFM_RIGHT ? 1 : -1, a[3];
+    m3 lab, pel, fem, tib, foot, id;
+    m3_identity(id);
+    pig_axes(lab, id); /* progression frame: the walking direction, up */
+    pig_axes(pel, q->r_pel);
+    pig_axes(fem, q->r_thigh);
+    pig_axes(tib, q->r_tib);
+    pig_foot(foot, q, side, sj, tib);
+    double *o = truth->pig_truth[side][OFM_SYNTH_PIG_PELVIS] + 3 * f;
+    pig_yxz(a, lab, pel);
+    o[0] = a[0], o[1] = sl * -a[1], o[2] = sl * a[2];
+    o = truth->pig_truth[side][OFM_SYNTH_PIG_HIP] + 3 * f;
+    pig_yxz(a, pel, fem);
+    o[0] = -a[0], o[1] = sl * a[1], o[2] = sl * a[2];
+    o = truth->pig_truth[side][OFM_SYNTH_PIG_KNEE] + 3 * f;
+    pig_yxz(a, fem, tib);
+    o[0] = a[0], o[1] = sl * a[1], o[2] = sl * a[2];
+    o = truth->pig_truth[side][OFM_SYNTH_PIG_ANKLE] + 3 * f;
+    pig_yxz(a, tib, foot);
+    o[0] = -a[0] - 90, o[1] = sl * a[2], o[2] = sl * a[1];
+    o = truth->pig_truth[side][OFM_SYNTH_PIG_FOOTPROG] + 3 * f;
+    pig_yxz(a, lab, foot);
+    o[0] = a[0], o[1] = -sl * a[2], o[2] = sl * a[1];
+}
+
+
 /* Heading -> lab: columns forward, up, right; plus an offset so that the
  * coordinates are of the size real labs have (about 1-2 m). */
 static void heading_matrix(m3 h, ofm_synth_direction d)
@@ -378,6 +560,8 @@ void ofm_synth_opts_init(ofm_synth_opts *o)
     o->seed = 1;
     o->marker_diameter = MD_DEFAULT;
     o->amplitude = 1;
+    o->force_plates = 0;
+    o->bodymass = 70;
 }
 
 const char *ofm_synth_joint_name(int joint)
@@ -424,7 +608,25 @@ void ofm_synth_free(ofm_synth *s)
         for (int j = 0; j < OFM_SYNTH_NPIG; j++)
             free(s->pig_truth[side][j]);
     free(s->events);
+    free(s->plate_analog);
+    for (int side = 0; side < 2; side++)
+        for (int j = 0; j < OFM_SYNTH_NKIN; j++)
+            free(s->kin_truth[side][j]);
+    for (int side = 0; side < 2; side++)
+        free(s->kin_load[side]);
     free(s);
+}
+
+/* Heading -> lab of a trial: lab = h v + off. */
+static void trial_lab(m3 h, double off[3], int still, const ofm_synth_opts *o)
+{
+    heading_matrix(h, o->direction);
+    double total = still ? 0 : o->cycles * o->stride_time;
+    double start = -0.5 * o->speed * total; /* walk centred on the lab */
+    double lab_off[3] = {start, 0, 0};
+    m3_apply(off, h, lab_off);
+    off[0] += 150; /* not centred exactly on an axis */
+    off[1] += -80;
 }
 
 /* Fill one trial: every frame's poses, all markers, optional noise. */
@@ -433,14 +635,8 @@ static int fill_trial(ofm_trial *t, int still, const ofm_synth_opts *o,
                       ofm_error *err)
 {
     m3 h;
-    heading_matrix(h, o->direction);
-    double total = still ? 0 : o->cycles * o->stride_time;
-    double off[3] = {0, 0, 0};
-    double start = -0.5 * o->speed * total; /* walk centred on the lab */
-    double lab_off[3] = {start, 0, 0};
-    m3_apply(off, h, lab_off);
-    off[0] += 150; /* not centred exactly on an axis */
-    off[1] += -80;
+    double off[3];
+    trial_lab(h, off, still, o);
     /* marker arrays: names in a fixed order */
     size_t nm = 4 + 2 * NMARKERS;
     double *xyz[4 + 2 * NMARKERS];
@@ -499,28 +695,7 @@ static int fill_trial(ofm_trial *t, int still, const ofm_synth_opts *o,
                 double sl = side == OFM_RIGHT ? 1 : -1, a[3];
                 const pose *q = &p[side];
                 m3 m, hl;
-                /* Plug-in Gait (heading x forward, y up, z right; PiG's
-                 * Cardan YXZ is this zxy): pelvis in the lab, femur in
-                 * the pelvis, tibia in the femur, by PiG's sign table:
-                 * pelvis anterior tilt, up, internal rotation; hip and
-                 * knee flexion, adduction/varus, internal rotation */
-                double *pt = truth->pig_truth[side][OFM_SYNTH_PIG_PELVIS] + 3 * f;
-                cardan_zxy(a, q->r_pel);
-                pt[0] = -a[0];
-                pt[1] = -sl * a[1];
-                pt[2] = sl * a[2];
-                m3_tmul(m, q->r_pel, q->r_thigh);
-                cardan_zxy(a, m);
-                pt = truth->pig_truth[side][OFM_SYNTH_PIG_HIP] + 3 * f;
-                pt[0] = a[0];
-                pt[1] = sl * a[1];
-                pt[2] = sl * a[2];
-                m3_tmul(m, q->r_thigh, q->r_tib);
-                cardan_zxy(a, m);
-                pt = truth->pig_truth[side][OFM_SYNTH_PIG_KNEE] + 3 * f;
-                pt[0] = -a[0];
-                pt[1] = sl * a[1];
-                pt[2] = sl * a[2];
+                pig_angles(truth, side, f, q, sj);
                 /* TIBA: zxy of lab-heading^T tibia; X = -first (forward
                  * inclination of the long axis positive) */
                 m3_identity(hl);
@@ -641,6 +816,378 @@ static int find_events(ofm_synth *s, const ofm_synth_opts *o, const subject *sj,
     return OFM_OK;
 }
 
+/* ---- force plates and the joint kinetics they imply --------------------
+ * Two type-2 plates, each under one stance of one foot, carry a ground
+ * reaction chosen here (a double-humped vertical force, braking then
+ * propulsion, a medial force, a free moment; the centre of pressure moving
+ * from the heel to the toe along the foot's floor projection). The imposed
+ * kinetics are the Newton-Euler of Plug-in Gait's segment model
+ * (docs/kinetics.md: masses, centres of mass, radii of gyration, distal
+ * to proximal, expressed in the distal segment with Vicon's sign table) on
+ * the generator's exact segment kinematics (derivatives of its poses by
+ * central differences over 0.1 ms) and the plates' per-frame load (the
+ * centred mean of each frame's analog samples, as Vicon defines it). */
+
+#define G_MS2 9.81
+#define KIN_DT 1e-4
+#define PLATE_SPF 10
+
+const char *ofm_synth_kin_name(int j)
+{
+    static const char *const n[OFM_SYNTH_NKIN] = {
+        "AnkleForce", "KneeForce", "HipForce", "AnkleMoment", "KneeMoment",
+        "HipMoment", "AnklePower", "KneePower", "HipPower"};
+    return j >= 0 && j < OFM_SYNTH_NKIN ? n[j] : "";
+}
+
+/* One side's PiG segments at time t (heading coordinates, metres). */
+typedef struct kseg {
+    m3 r[4];           /* pelvis, femur, tibia, foot (PiG axes) */
+    double com[3][3];  /* femur, tibia, foot (m) */
+    double hjc[3], kjc[3], ajc[3];
+} kseg;
+
+static void kin_state(kseg *k, int side, double t, const ofm_synth_opts *o,
+                      const subject *sj, double foot_len)
+{
+    pose p;
+    build_pose(&p, side, t, 2 * PI * t / o->stride_time, 0, o, sj);
+    pig_axes(k->r[0], p.r_pel);
+    pig_axes(k->r[1], p.r_thigh);
+    pig_axes(k->r[2], p.r_tib);
+    pig_foot(k->r[3], &p, side, sj, k->r[2]);
+    for (int i = 0; i < 3; i++) {
+        k->hjc[i] = p.hjc[i] / 1000;
+        k->kjc[i] = p.kjc[i] / 1000;
+        k->ajc[i] = p.ajc[i] / 1000;
+        k->com[0][i] = k->kjc[i] + 0.567 * (k->hjc[i] - k->kjc[i]);
+        k->com[1][i] = k->ajc[i] + 0.567 * (k->kjc[i] - k->ajc[i]);
+        k->com[2][i] = k->ajc[i] - 0.5 * foot_len / 1000 * k->r[3][i][2];
+    }
+}
+
+/* omega of a rotation from its neighbours at -d and +d (lab = heading). */
+static void kin_omega(double w[3], const m3 a, const m3 r, const m3 b, double d)
+{
+    m3 dr, om;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            dr[i][j] = (b[i][j] - a[i][j]) / (2 * d);
+    /* Omega = dR R^T */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            om[i][j] = dr[i][0] * r[j][0] + dr[i][1] * r[j][1] + dr[i][2] * r[j][2];
+    w[0] = 0.5 * (om[2][1] - om[1][2]);
+    w[1] = 0.5 * (om[0][2] - om[2][0]);
+    w[2] = 0.5 * (om[1][0] - om[0][1]);
+}
+
+/* The heading-frame wrench of a plate's per-frame load about point q (m):
+ * force f (N), moment m (N m). */
+typedef struct kwrench {
+    double f[3], m_s[3], s[3]; /* force, moment about the sensor, sensor (m) */
+} kwrench;
+
+static void kin_about(double m[3], const kwrench *w, const double q[3])
+{
+    double d[3] = {w->s[0] - q[0], w->s[1] - q[1], w->s[2] - q[2]}, c[3];
+    v_cross(c, d, w->f);
+    for (int i = 0; i < 3; i++)
+        m[i] = w->m_s[i] + c[i];
+}
+
+/* The plate's axes in the lab (columns x, y, z) from its corners. */
+static void plate_axes(m3 r, const double c[4][3])
+{
+    double x[3], y[3], z[3];
+    for (int i = 0; i < 3; i++) {
+        x[i] = c[0][i] - c[1][i];
+        y[i] = c[0][i] - c[3][i];
+    }
+    v_unit(x);
+    v_unit(y);
+    v_cross(z, x, y);
+    for (int i = 0; i < 3; i++) {
+        r[i][0] = x[i];
+        r[i][1] = y[i];
+        r[i][2] = z[i];
+    }
+}
+
+/* The imposed load of one side at time t in its stance [t0, t1]: force
+ * (N), centre of pressure (mm) and free moment about the vertical (N m),
+ * heading coordinates. 0 outside the stance. */
+static int kin_load(double f[3], double cop[3], double *tz, int side, double t,
+                    double t0, double t1, const ofm_synth_opts *o, const subject *sj)
+{
+    if (!(t > t0 && t < t1))
+        return 0;
+    double u = (t - t0) / (t1 - t0), w = o->bodymass * G_MS2;
+    double sgn = side == OFM_RIGHT ? 1 : -1;
+    f[0] = -0.2 * w * dm_sin(2 * PI * u);
+    f[1] = w * (1.05 * dm_sin(PI * u) + 0.25 * dm_sin(3 * PI * u));
+    f[2] = -sgn * 0.05 * w * dm_sin(PI * u);
+    *tz = 3.0 * dm_sin(2 * PI * u);
+    pose p;
+    build_pose(&p, side, t, 2 * PI * t / o->stride_time, 0, o, sj);
+    double hee[3], toe[3];
+    marker_pos(hee, find_mdef("HEE"), &p, side == OFM_RIGHT ? 1 : -1, sj);
+    marker_pos(toe, find_mdef("TOE"), &p, side == OFM_RIGHT ? 1 : -1, sj);
+    for (int i = 0; i < 3; i++)
+        cop[i] = hee[i] + u * (toe[i] - hee[i]);
+    cop[1] = 0; /* the floor: lab Z = 0 */
+    return 1;
+}
+
+static int make_plates(ofm_synth *s, const ofm_synth_opts *o, const subject *sj,
+                       ofm_error *err)
+{
+    size_t nf = s->dyn->nframes, spf = PLATE_SPF, ns = nf * spf;
+    double rate = o->rate, total = (double)(nf - 1) / rate;
+    double st[2][2] = {{-1, -1}, {-1, -1}};
+    /* per side the first stance (foot strike to foot off) inside the trial,
+     * clear of the first and last 6 frames */
+    for (size_t i = 0; i < s->nevents; i++) {
+        const ofm_synth_event *e = &s->events[i];
+        if (e->foot_off || st[e->side][0] >= 0 || e->time < 6 / rate)
+            continue;
+        for (size_t j = i + 1; j < s->nevents; j++)
+            if (s->events[j].side == e->side && s->events[j].foot_off) {
+                if (s->events[j].time < total - 6 / rate) {
+                    st[e->side][0] = e->time;
+                    st[e->side][1] = s->events[j].time;
+                }
+                break;
+            }
+    }
+    if (st[0][0] < 0 || st[1][0] < 0)
+        return OFM_OK; /* no whole stance of each foot: no plates */
+    m3 h;
+    double off[3];
+    trial_lab(h, off, 0, o);
+    s->nplates = 2;
+    s->plate_spf = spf;
+    s->plate_origin[0] = 0, s->plate_origin[1] = 0, s->plate_origin[2] = 41;
+    int along_x = o->direction == OFM_SYNTH_POS_X || o->direction == OFM_SYNTH_NEG_X;
+    double ha = along_x ? 300 : 200, hb = along_x ? 200 : 300; /* half X, half Y */
+    for (int pl = 0; pl < 2; pl++) {
+        /* centre: the mean centre of pressure of the stance, to the mm */
+        double c[3] = {0, 0, 0}, f[3], cop[3], tz, lab[3];
+        int n = 0;
+        for (int k = 1; k < 100; k++) {
+            double t = st[pl][0] + (st[pl][1] - st[pl][0]) * k / 100.0;
+            if (kin_load(f, cop, &tz, pl, t, st[pl][0], st[pl][1], o, sj)) {
+                to_lab(lab, h, off, cop);
+                for (int i = 0; i < 3; i++)
+                    c[i] += lab[i];
+                n++;
+            }
+        }
+        for (int i = 0; i < 2; i++)
+            c[i] = floor(c[i] / n + 0.5);
+        static const double sx[4] = {1, -1, -1, 1}, sy[4] = {-1, -1, 1, 1};
+        for (int k = 0; k < 4; k++) {
+            s->plate_corners[pl][k][0] = c[0] + sx[k] * ha;
+            s->plate_corners[pl][k][1] = c[1] + sy[k] * hb;
+            s->plate_corners[pl][k][2] = 0;
+        }
+    }
+    if (!(s->plate_analog = calloc(ns * 12, sizeof(double))))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    m3 rp[2];
+    double sen[2][3];
+    for (int pl = 0; pl < 2; pl++) {
+        plate_axes(rp[pl], (const double(*)[3])s->plate_corners[pl]);
+        double cen[3] = {0, 0, 0}, o2[3];
+        for (int k = 0; k < 4; k++)
+            for (int i = 0; i < 3; i++)
+                cen[i] += s->plate_corners[pl][k][i] / 4;
+        m3_apply(o2, rp[pl], s->plate_origin);
+        for (int i = 0; i < 3; i++)
+            sen[pl][i] = cen[i] + o2[i];
+    }
+    for (size_t j = 0; j < ns; j++) {
+        double t = (double)j / (rate * (double)spf);
+        for (int pl = 0; pl < 2; pl++) {
+            double f[3], cop[3], tz, fl[3], cl[3], m[3], d[3], x[3];
+            if (!kin_load(f, cop, &tz, pl, t, st[pl][0], st[pl][1], o, sj))
+                continue;
+            m3_apply(fl, h, f);
+            to_lab(cl, h, off, cop);
+            for (int i = 0; i < 3; i++)
+                d[i] = cl[i] - sen[pl][i];
+            v_cross(m, d, fl);
+            m[2] += tz * 1000; /* N mm */
+            double *a = s->plate_analog + j * 12 + (size_t)pl * 6;
+            for (int i = 0; i < 3; i++) {
+                x[i] = rp[pl][0][i] * fl[0] + rp[pl][1][i] * fl[1] + rp[pl][2][i] * fl[2];
+                a[3 + i] = rp[pl][0][i] * m[0] + rp[pl][1][i] * m[1] + rp[pl][2][i] * m[2];
+            }
+            memcpy(a, x, sizeof x);
+        }
+    }
+    /* PiG's foot length: the mean |HEE - TOE| over the walk minus r */
+    double flen = 0;
+    for (size_t fr = 0; fr < nf; fr++) {
+        pose p;
+        double t = (double)fr / rate, a[3], b[3];
+        build_pose(&p, OFM_LEFT, t, 2 * PI * t / o->stride_time, 0, o, sj);
+        marker_pos(a, find_mdef("HEE"), &p, -1, sj);
+        marker_pos(b, find_mdef("TOE"), &p, -1, sj);
+        flen += sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                     (a[2] - b[2]) * (a[2] - b[2]));
+    }
+    flen = flen / (double)nf - sj->r;
+    for (int side = 0; side < 2; side++)
+        for (int j = 0; j < OFM_SYNTH_NKIN; j++)
+            if (!(s->kin_truth[side][j] = calloc(nf * 3, sizeof(double))))
+                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (int side = 0; side < 2; side++)
+        if (!(s->kin_load[side] = calloc(nf, sizeof(double))))
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    static const double mass[3] = {0.100, 0.0465, 0.0145}, kg[3] = {0.540, 0.528, 0.690};
+    double M = o->bodymass, g[3] = {0, -G_MS2, 0};
+    for (size_t fr = 0; fr < nf; fr++) {
+        double t = (double)fr / rate;
+        for (int side = 0; side < 2; side++) {
+            kseg k[5];
+            for (int q = 0; q < 5; q++)
+                kin_state(&k[q], side, t + (q - 2) * KIN_DT, o, sj, flen);
+            /* plate load of this frame: centred mean of the samples */
+            kwrench gw;
+            memset(&gw, 0, sizeof gw);
+            long c0 = (long)(fr * spf) - (long)spf / 2, c1 = (long)(fr * spf) + (long)spf / 2;
+            if (c0 < 0)
+                c0 = 0;
+            if (c1 > (long)ns - 1)
+                c1 = (long)ns - 1;
+            double av[6] = {0, 0, 0, 0, 0, 0};
+            for (long j = c0; j <= c1; j++)
+                for (int i = 0; i < 6; i++)
+                    av[i] += s->plate_analog[(size_t)j * 12 + (size_t)side * 6 + (size_t)i];
+            for (int i = 0; i < 6; i++)
+                av[i] /= (double)(c1 - c0 + 1);
+            double fl[3], ml[3], sl3[3];
+            s->kin_load[side][fr] = sqrt(av[0] * av[0] + av[1] * av[1] + av[2] * av[2]);
+            m3_apply(fl, rp[side], av);
+            m3_apply(ml, rp[side], av + 3);
+            for (int i = 0; i < 3; i++)
+                sl3[i] = sen[side][i] - off[i];
+            /* lab -> heading: h^T */
+            for (int i = 0; i < 3; i++) {
+                gw.f[i] = h[0][i] * fl[0] + h[1][i] * fl[1] + h[2][i] * fl[2];
+                gw.m_s[i] = (h[0][i] * ml[0] + h[1][i] * ml[1] + h[2][i] * ml[2]) / 1000;
+                gw.s[i] = (h[0][i] * sl3[0] + h[1][i] * sl3[1] + h[2][i] * sl3[2]) / 1000;
+            }
+            /* segment accelerations and rates: femur 1, tibia 2, foot 3 */
+            double w[4][3], al[4][3], acc[3][3];
+            for (int sg = 0; sg < 4; sg++) {
+                double wa[3], wb[3];
+                kin_omega(w[sg], (const double(*)[3])k[1].r[sg], (const double(*)[3])k[2].r[sg],
+                          (const double(*)[3])k[3].r[sg], KIN_DT);
+                kin_omega(wa, (const double(*)[3])k[0].r[sg], (const double(*)[3])k[1].r[sg],
+                          (const double(*)[3])k[2].r[sg], KIN_DT);
+                kin_omega(wb, (const double(*)[3])k[2].r[sg], (const double(*)[3])k[3].r[sg],
+                          (const double(*)[3])k[4].r[sg], KIN_DT);
+                for (int i = 0; i < 3; i++)
+                    al[sg][i] = (wb[i] - wa[i]) / (2 * KIN_DT);
+            }
+            for (int sg = 0; sg < 3; sg++)
+                for (int i = 0; i < 3; i++)
+                    acc[sg][i] = (k[3].com[sg][i] - 2 * k[2].com[sg][i] + k[1].com[sg][i]) /
+                                 (KIN_DT * KIN_DT);
+            const kseg *c = &k[2];
+            double len[3] = {0, 0, 0};
+            for (int i = 0; i < 3; i++) {
+                len[0] += (c->hjc[i] - c->kjc[i]) * (c->hjc[i] - c->kjc[i]);
+                len[1] += (c->kjc[i] - c->ajc[i]) * (c->kjc[i] - c->ajc[i]);
+            }
+            len[0] = sqrt(len[0]);
+            len[1] = sqrt(len[1]);
+            len[2] = flen / 1000;
+            /* distal to proximal: foot (2), tibia (1), femur (0) */
+            const double *jp[3] = {c->hjc, c->kjc, c->ajc};
+            double Fd[3] = {0, 0, 0}, Md[3] = {0, 0, 0}, Fp[3][3], Mp[3][3];
+            for (int sg = 2; sg >= 0; sg--) {
+                double m = mass[sg] * M, I = m * (kg[sg] * len[sg]) * (kg[sg] * len[sg]);
+                const double(*R)[3] = (const double(*)[3])c->r[sg + 1];
+                /* I omega and I alpha: R diag(I, I, 0) R^T v */
+                double lw[3], la[3], iw[3], ia[3], wxiw[3], ma[3], rc[3], t1[3];
+                for (int i = 0; i < 3; i++) {
+                    lw[i] = R[0][i] * w[sg + 1][0] + R[1][i] * w[sg + 1][1] + R[2][i] * w[sg + 1][2];
+                    la[i] = R[0][i] * al[sg + 1][0] + R[1][i] * al[sg + 1][1] + R[2][i] * al[sg + 1][2];
+                }
+                lw[0] *= I, lw[1] *= I, lw[2] = 0;
+                la[0] *= I, la[1] *= I, la[2] = 0;
+                m3_apply(iw, R, lw);
+                m3_apply(ia, R, la);
+                v_cross(wxiw, w[sg + 1], iw);
+                for (int i = 0; i < 3; i++) {
+                    ma[i] = m * (acc[sg][i] - g[i]);
+                    rc[i] = c->com[sg][i] - jp[sg][i];
+                }
+                v_cross(t1, rc, ma);
+                if (sg == 2) {
+                    double mg[3];
+                    kin_about(mg, &gw, jp[2]);
+                    for (int i = 0; i < 3; i++) {
+                        Fp[sg][i] = ma[i] - gw.f[i];
+                        Mp[sg][i] = ia[i] + wxiw[i] + t1[i] - mg[i];
+                    }
+                } else {
+                    double dd[3], t2[3];
+                    for (int i = 0; i < 3; i++)
+                        dd[i] = jp[sg + 1][i] - jp[sg][i];
+                    v_cross(t2, dd, Fd);
+                    for (int i = 0; i < 3; i++) {
+                        Fp[sg][i] = ma[i] + Fd[i];
+                        Mp[sg][i] = ia[i] + wxiw[i] + t1[i] + Md[i] + t2[i];
+                    }
+                }
+                memcpy(Fd, Fp[sg], sizeof Fd);
+                memcpy(Md, Mp[sg], sizeof Md);
+            }
+            /* Vicon's tables: s = +1 left, -1 right; joint 0 ankle, 1 knee,
+             * 2 hip; distal segment foot, tibia, femur */
+            double sgn = side == OFM_LEFT ? 1 : -1;
+            for (int jn = 0; jn < 3; jn++) {
+                int sg = 2 - jn; /* ankle -> foot (2) ... hip -> femur (0) */
+                const double(*R)[3] = (const double(*)[3])c->r[sg + 1];
+                double fx = 0, fy = 0, fz = 0, mx = 0, my = 0, mz = 0, pw = 0;
+                for (int i = 0; i < 3; i++) {
+                    fx += Fp[sg][i] * R[i][0];
+                    fy += Fp[sg][i] * R[i][1];
+                    fz += Fp[sg][i] * R[i][2];
+                    mx += Mp[sg][i] * R[i][0] * 1000;
+                    my += Mp[sg][i] * R[i][1] * 1000;
+                    mz += Mp[sg][i] * R[i][2] * 1000;
+                    pw += Mp[sg][i] * (w[sg + 1][i] - w[sg][i]);
+                }
+                double *F = s->kin_truth[side][OFM_SYNTH_KIN_ANKLE_F + jn] + 3 * fr;
+                double *Mo = s->kin_truth[side][OFM_SYNTH_KIN_ANKLE_M + jn] + 3 * fr;
+                double *P = s->kin_truth[side][OFM_SYNTH_KIN_ANKLE_P + jn] + 3 * fr;
+                if (jn == 0) {
+                    F[0] = -fx, F[1] = fy, F[2] = -fz;
+                    Mo[0] = my, Mo[1] = -sgn * mz, Mo[2] = sgn * mx;
+                } else {
+                    F[0] = fx, F[1] = fy, F[2] = fz;
+                    if (jn == 1)
+                        Mo[0] = -my, Mo[1] = sgn * mx, Mo[2] = sgn * mz;
+                    else
+                        Mo[0] = my, Mo[1] = sgn * mx, Mo[2] = sgn * mz;
+                }
+                for (int i = 0; i < 3; i++) {
+                    F[i] /= M;
+                    Mo[i] /= M;
+                }
+                P[0] = P[1] = 0;
+                P[2] = pw / M;
+            }
+        }
+    }
+    return OFM_OK;
+}
+
 int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
 {
     ofm_synth_opts o;
@@ -657,13 +1204,13 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
         !(o.stride_time >= 0.2 && o.stride_time <= 10) || !(o.speed >= 0 && o.speed <= 10000) ||
         o.static_frames < 1 || o.static_frames > 1000000 || !(o.noise_mm >= 0 && o.noise_mm <= 100) ||
         !(o.marker_diameter > 0 && o.marker_diameter <= 40) ||
-        !(o.amplitude >= 0 && o.amplitude <= 2) || !(fabs(o.static_hindfoot[0]) <= 30) ||
+        !(o.amplitude >= 0 && o.amplitude <= 2) || !(o.bodymass >= 10 && o.bodymass <= 500) || !(fabs(o.static_hindfoot[0]) <= 30) ||
         !(fabs(o.static_hindfoot[1]) <= 30) || !(fabs(o.static_hindfoot[2]) <= 30))
         return ofm_error_set(err, OFM_EUSAGE,
                              "synthetic trial: option out of range (rate 10-10000 Hz, "
                              "cycles 1-1000, stride 0.2-10 s, speed 0-10000 mm/s, noise "
                              "0-100 mm, marker diameter 0-40 mm, amplitude 0-2, static hindfoot "
-                             "angles within 30 deg)");
+                             "angles within 30 deg, body mass 10-500 kg)");
     double nd = floor(o.cycles * o.stride_time * o.rate + 0.5);
     if (nd < 2 || nd > 10000000)
         return ofm_error_set(err, OFM_EUSAGE, "synthetic trial: %.0f frames", nd);
@@ -686,6 +1233,7 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
         double cx = (xf[0] * p.r_hf[0][0] + xf[2] * p.r_hf[2][0]) / n;
         double cy = (xf[0] * p.r_hf[0][1] + xf[2] * p.r_hf[2][1]) / n;
         sj.flat[side] = dm_atan2(cy, cx) / DEG;
+        pig_static_offsets(&p, side, &sj);
     }
     s->stat = ofm_trial_new(o.static_frames, o.rate, 1);
     s->dyn = ofm_trial_new(nf, o.rate, 1);
@@ -710,7 +1258,8 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
     prng g = {o.seed ^ 0x5DEECE66DULL, 0, 0};
     if ((rc = fill_trial(s->stat, 1, &o, &sj, &g, NULL, err)) ||
         (rc = fill_trial(s->dyn, 0, &o, &sj, &g, s, err)) ||
-        (rc = find_events(s, &o, &sj, err)))
+        (rc = find_events(s, &o, &sj, err)) ||
+        (o.force_plates && (rc = make_plates(s, &o, &sj, err))))
         goto fail;
     /* subject values: Plug-in Gait's chord centres fall on the synthetic
      * knee and ankle centres with these widths */
@@ -736,6 +1285,8 @@ int ofm_synth_make(const ofm_synth_opts *opts, ofm_synth **out, ofm_error *err)
         s->foot_length[side] = sqrt(195.0 * 195.0 + 14.0 * 14.0);
         s->arch_height_index[side] = 24.0 / s->foot_length[side] * 100.0;
     }
+    if (o.force_plates)
+        st->bodymass = o.bodymass;
     st->travel_direction_x = o.direction == OFM_SYNTH_POS_X || o.direction == OFM_SYNTH_NEG_X;
     /* shortest lever defining an axis: HEE->HFPlantar 125 mm is long; the
      * short ones are the hallux (D1M->HLX 32 mm) and malleoli (72 mm) */
@@ -756,7 +1307,7 @@ static const char *const PROC_NAMES[] = {
     "LShankRotation", "RShankRotation", "LTibialTorsion", "RTibialTorsion",
     "LStaticPlantFlex", "RStaticPlantFlex", "LStaticRotOff", "RStaticRotOff",
     "LXRayOffset", "RXRayOffset", "LHindFootFlat", "RHindFootFlat",
-    "LUseFloorFF", "RUseFloorFF", "TravelDirectionX"};
+    "LUseFloorFF", "RUseFloorFF", "TravelDirectionX", "Bodymass"};
 
 int ofm_synth_trial_to_c3d(const ofm_trial *t, const ofm_settings *s,
                            ofm_c3d **out, ofm_error *err)
@@ -804,13 +1355,70 @@ fail:
     return rc ? rc : OFM_EFORMAT;
 }
 
+int ofm_synth_plates_to_c3d(const ofm_synth *s, ofm_c3d *c, ofm_error *err)
+{
+    if (!s || !c || !s->nplates)
+        return OFM_OK;
+    if (c->nframes != s->dyn->nframes || c->nanalog)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_synth_plates_to_c3d: not the walking trial");
+    size_t na = 12, ns = c->nframes * s->plate_spf;
+    c->analog = calloc(ns * na, sizeof *c->analog);
+    c->analog_labels = calloc(na, sizeof *c->analog_labels);
+    if (!c->analog || !c->analog_labels)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    c->nanalog = na;
+    c->analog_per_frame = s->plate_spf;
+    c->analog_rate = c->point_rate * (double)s->plate_spf;
+    static const char *const lab[6] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
+    for (size_t i = 0; i < na; i++) {
+        char b[16];
+        snprintf(b, sizeof b, "%s%u", lab[i % 6], (unsigned)(i / 6 + 1));
+        if (!(c->analog_labels[i] = malloc(strlen(b) + 1)))
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        strcpy(c->analog_labels[i], b);
+    }
+    memcpy(c->analog, s->plate_analog, ns * na * sizeof *c->analog);
+    const char *units[12];
+    for (size_t i = 0; i < na; i++)
+        units[i] = i % 6 < 3 ? "N" : "Nmm";
+    int16_t used = 2, ty[2] = {2, 2}, ch[12];
+    for (int i = 0; i < 12; i++)
+        ch[i] = (int16_t)(i + 1);
+    float corners[24], origin[6];
+    for (int pl = 0; pl < 2; pl++)
+        for (int k = 0; k < 4; k++)
+            for (int i = 0; i < 3; i++)
+                corners[pl * 12 + k * 3 + i] = (float)s->plate_corners[pl][k][i];
+    for (int pl = 0; pl < 2; pl++)
+        for (int i = 0; i < 3; i++)
+            origin[pl * 3 + i] = (float)s->plate_origin[i];
+    int d1[1] = {2}, d2[2] = {6, 2}, d3[3] = {3, 4, 2}, d4[2] = {3, 2};
+    int rc;
+    if ((rc = ofm_c3d_set_strings(c, "ANALOG", "UNITS", na, units, err)) ||
+        (rc = ofm_c3d_set_param(c, "FORCE_PLATFORM", "USED", "", OFM_C3D_INT16, 0, NULL, &used,
+                                err)) ||
+        (rc = ofm_c3d_set_param(c, "FORCE_PLATFORM", "TYPE", "", OFM_C3D_INT16, 1, d1, ty, err)) ||
+        (rc = ofm_c3d_set_param(c, "FORCE_PLATFORM", "CHANNEL", "", OFM_C3D_INT16, 2, d2, ch,
+                                err)) ||
+        (rc = ofm_c3d_set_param(c, "FORCE_PLATFORM", "CORNERS", "", OFM_C3D_FLOAT, 3, d3, corners,
+                                err)) ||
+        (rc = ofm_c3d_set_param(c, "FORCE_PLATFORM", "ORIGIN", "", OFM_C3D_FLOAT, 2, d4, origin,
+                                err)))
+        return rc;
+    return OFM_OK;
+}
+
 static int write_one(const ofm_trial *t, const ofm_settings *s,
-                     const char *path, ofm_error *err)
+                     const char *path, const ofm_synth *plates, ofm_error *err)
 {
     ofm_c3d *c = NULL;
     int rc = ofm_synth_trial_to_c3d(t, s, &c, err);
-    if (rc)
+    if (!rc && plates)
+        rc = ofm_synth_plates_to_c3d(plates, c, err);
+    if (rc) {
+        ofm_c3d_free(c);
         return rc;
+    }
     rc = ofm_c3d_write(c, path, err);
     ofm_c3d_free(c);
     return rc;
@@ -822,9 +1430,9 @@ int ofm_synth_write(const ofm_synth *s, const char *static_path,
     int rc;
     if (!s)
         return ofm_error_set(err, OFM_EUSAGE, "ofm_synth_write: no trials");
-    if (static_path && (rc = write_one(s->stat, &s->settings, static_path, err)))
+    if (static_path && (rc = write_one(s->stat, &s->settings, static_path, NULL, err)))
         return rc;
-    if (dynamic_path && (rc = write_one(s->dyn, &s->settings, dynamic_path, err)))
+    if (dynamic_path && (rc = write_one(s->dyn, &s->settings, dynamic_path, s, err)))
         return rc;
     return OFM_OK;
 }
