@@ -92,19 +92,9 @@ static long total_mis[2][3];
 
 /* ---- file helpers --------------------------------------------------------- */
 
-static long point_of(const ofm_c3d *c, const char *name)
-{
-    for (size_t p = 0; p < c->npoints; p++) {
-        const char *l = c->point_labels[p], *colon = strrchr(l, ':');
-        if (strcmp(l, name) == 0 || (colon && strcmp(colon + 1, name) == 0))
-            return (long)p;
-    }
-    return -1;
-}
-
 static double *trajectory(const ofm_c3d *c, const char *name)
 {
-    long p = point_of(c, name);
+    long p = test_point_of(c, name);
     if (p < 0)
         return NULL;
     double *x = malloc(c->nframes * 3 * sizeof *x);

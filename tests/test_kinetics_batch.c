@@ -18,24 +18,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const CHANNELS[24] = {
-    "LGroundReactionForce", "RGroundReactionForce", "LNormalisedGRF", "RNormalisedGRF",
-    "LAnkleForce", "RAnkleForce", "LKneeForce", "RKneeForce", "LHipForce", "RHipForce",
-    "LGroundReactionMoment", "RGroundReactionMoment", "LAnkleMoment", "RAnkleMoment",
-    "LKneeMoment", "RKneeMoment", "LHipMoment", "RHipMoment",
-    "LAnklePower", "RAnklePower", "LKneePower", "RKneePower", "LHipPower", "RHipPower"};
+#define CHANNELS test_kinetic_channels
 
 #define STATIC_FRAMES 20
-
-static long point_of(const ofm_c3d *c, const char *name)
-{
-    for (size_t p = 0; p < c->npoints; p++) {
-        const char *l = c->point_labels[p], *colon = strrchr(l, ':');
-        if (strcmp(l, name) == 0 || (colon && strcmp(colon + 1, name) == 0))
-            return (long)p;
-    }
-    return -1;
-}
 
 static char *tmp_path(const char *name)
 {
@@ -49,7 +34,7 @@ static char *tmp_path(const char *name)
 /* Frames of point `name` valid in c (-1: no such point). */
 static long valid_frames(const ofm_c3d *c, const char *name)
 {
-    long p = point_of(c, name), nv = 0;
+    long p = test_point_of(c, name), nv = 0;
     if (p < 0)
         return -1;
     for (size_t f = 0; f < c->nframes; f++)
@@ -67,7 +52,7 @@ static int make_session(const char *dir)
     char path[600];
     int rc = ofm_c3d_read(test_shared_path("data/events/biomechZoo_HC002D06.c3d"), &c, &err);
     for (size_t ch = 0; rc == 0 && ch < 24; ch++) {
-        long p = point_of(c, CHANNELS[ch]);
+        long p = test_point_of(c, CHANNELS[ch]);
         CHECK_MSG(p >= 0, "the trial lacks Vicon's %s", CHANNELS[ch]);
         for (size_t f = 0; p >= 0 && f < c->nframes; f++) {
             float *s = ofm_c3d_sample(c, f, (size_t)p);
@@ -133,7 +118,7 @@ int main(void)
     CHECK(b->nframes == d->nframes && b->nframes > STATIC_FRAMES);
     size_t same = 0;
     for (size_t ch = 0; ch < 24; ch++) {
-        long pb = point_of(b, CHANNELS[ch]), pd = point_of(d, CHANNELS[ch]);
+        long pb = test_point_of(b, CHANNELS[ch]), pd = test_point_of(d, CHANNELS[ch]);
         long nv = valid_frames(b, CHANNELS[ch]);
         /* written, and ours: the input's were blanked */
         CHECK_MSG(pb >= 0 && nv > 40, "batch output: %s with %ld valid frames", CHANNELS[ch],

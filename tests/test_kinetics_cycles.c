@@ -134,6 +134,18 @@ static int csv_value(const char *csv, const char *side, int cycle, const char *c
     return 1;
 }
 
+/* The report's panel want, after prev, with a normative band drawn in it
+ * (a grey polygon before the panel's </svg>); returns where it starts. */
+static const char *panel_with_band(const char *text, const char *want, const char *prev)
+{
+    const char *at = strstr(text, want);
+    CHECK_MSG(at && prev && at > prev, "panel %s absent or out of order", want);
+    const char *end = at ? strstr(at, "</svg>") : NULL;
+    const char *grey = at ? strstr(at, "fill=\"#9a9a9a\"") : NULL;
+    CHECK_MSG(grey && end && grey < end, "no band in %s", want);
+    return at;
+}
+
 int main(void)
 {
     if (!test_shared_dir())
@@ -287,25 +299,14 @@ int main(void)
     for (size_t r = 0; text && r < 3; r++) {
         char want[96];
         snprintf(want, sizeof want, "id=\"panel-%s\"", powers[r]);
-        const char *at = strstr(text, want);
-        CHECK_MSG(at && prev && at > prev, "panel %s absent or out of order", want);
-        prev = at;
-        /* the band is drawn in it: a grey polygon before the panel ends */
-        const char *end = at ? strstr(at, "</svg>") : NULL;
-        const char *grey = at ? strstr(at, "fill=\"#9a9a9a\"") : NULL;
-        CHECK_MSG(grey && end && grey < end, "no band in %s", want);
+        prev = panel_with_band(text, want, prev);
     }
     /* the ground reaction row after the powers, with its band */
     static const char *const grf_panels[] = {"X", "Y", "Z"};
     for (size_t r = 0; text && r < 3; r++) {
         char want[96];
         snprintf(want, sizeof want, "id=\"panel-NormalisedGRF-%s\"", grf_panels[r]);
-        const char *at = strstr(text, want);
-        CHECK_MSG(at && prev && at > prev, "panel %s absent or out of order", want);
-        prev = at;
-        const char *end = at ? strstr(at, "</svg>") : NULL;
-        const char *grey = at ? strstr(at, "fill=\"#9a9a9a\"") : NULL;
-        CHECK_MSG(grey && end && grey < end, "no band in %s", want);
+        prev = panel_with_band(text, want, prev);
     }
     CHECK(text && strstr(text, "Up(+) %BW") && strstr(text, "Ground reaction vertical"));
     CHECK(text && strstr(text, "id=\"kinetic-discrete\"") &&

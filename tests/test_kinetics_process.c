@@ -57,25 +57,10 @@ static const trial trials[] = {
 };
 #define NTRIALS (sizeof trials / sizeof trials[0])
 
-static const char *const CHANNELS[24] = {
-    "LGroundReactionForce", "RGroundReactionForce", "LNormalisedGRF", "RNormalisedGRF",
-    "LAnkleForce", "RAnkleForce", "LKneeForce", "RKneeForce", "LHipForce", "RHipForce",
-    "LGroundReactionMoment", "RGroundReactionMoment", "LAnkleMoment", "RAnkleMoment",
-    "LKneeMoment", "RKneeMoment", "LHipMoment", "RHipMoment",
-    "LAnklePower", "RAnklePower", "LKneePower", "RKneePower", "LHipPower", "RHipPower"};
+#define CHANNELS test_kinetic_channels
 
 static double worst[24];
 static long worst_mis[24];
-
-static long point_of(const ofm_c3d *c, const char *name)
-{
-    for (size_t p = 0; p < c->npoints; p++) {
-        const char *l = c->point_labels[p], *colon = strrchr(l, ':');
-        if (strcmp(l, name) == 0 || (colon && strcmp(colon + 1, name) == 0))
-            return (long)p;
-    }
-    return -1;
-}
 
 /* Is name among the strings of group:param? */
 static int in_list(const ofm_c3d *c, const char *group, const char *param, const char *name)
@@ -110,7 +95,7 @@ static void tolerance(const trial *t, size_t ch, double *tol, long *known)
 /* Compare our channel (out) with Vicon's (in). */
 static void compare(const trial *t, const ofm_c3d *in, const ofm_c3d *out, size_t ch)
 {
-    long pi = point_of(in, CHANNELS[ch]), po = point_of(out, CHANNELS[ch]);
+    long pi = test_point_of(in, CHANNELS[ch]), po = test_point_of(out, CHANNELS[ch]);
     CHECK_MSG(pi >= 0 && po >= 0, "%s: %s missing (input %ld, output %ld)", t->name,
               CHANNELS[ch], pi, po);
     if (pi < 0 || po < 0 || in->nframes != out->nframes)
@@ -172,7 +157,7 @@ static void run_trial(const trial *t)
      * the output holds there is ours */
     int rc = ofm_c3d_read(input, &in, &err);
     for (size_t ch = 0; rc == 0 && ch < 24; ch++) {
-        long p = point_of(in, CHANNELS[ch]);
+        long p = test_point_of(in, CHANNELS[ch]);
         for (size_t f = 0; p >= 0 && f < in->nframes; f++) {
             float *sm = ofm_c3d_sample(in, f, (size_t)p);
             sm[0] = sm[1] = sm[2] = 0.0f;
@@ -231,7 +216,7 @@ static void run_trial(const trial *t)
 /* The same samples of point name in a and b (bitwise). */
 static int same_point(const ofm_c3d *a, const ofm_c3d *b, const char *name)
 {
-    long pa = point_of(a, name), pb = point_of(b, name);
+    long pa = test_point_of(a, name), pb = test_point_of(b, name);
     if (pa < 0 || pb < 0 || a->nframes != b->nframes)
         return 0;
     for (size_t f = 0; f < a->nframes; f++)
@@ -303,7 +288,7 @@ static void options(void)
         CHECK(o->quality && strstr(o->quality->force_plates, "L=1,R=2 (automatic)"));
         for (size_t ch = 0; ch < 24; ch++) {
             const ofm_channel *k = ofm_outputs_find(o, CHANNELS[ch]);
-            long p = point_of(out, CHANNELS[ch]);
+            long p = test_point_of(out, CHANNELS[ch]);
             long diff = k && p >= 0 ? 0 : -1;
             for (size_t f = 0; k && p >= 0 && f < out->nframes; f++) {
                 const float *sm = ofm_c3d_sample(out, f, (size_t)p);
@@ -330,7 +315,7 @@ static void options(void)
     CHECK(test_run_cli(left, NULL, oerr) == 0);
     if (ofm_c3d_read(oc3d2, &g, &err) == 0) {
         CHECK(same_point(in, g, "LAnkleMoment") == 0); /* ours, not the input's */
-        long p = point_of(g, "RGroundReactionForce");
+        long p = test_point_of(g, "RGroundReactionForce");
         size_t valid = 0;
         for (size_t f = 0; p >= 0 && f < g->nframes; f++)
             valid += ofm_c3d_sample_valid(ofm_c3d_sample(g, f, (size_t)p)) != 0;

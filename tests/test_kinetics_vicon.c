@@ -91,21 +91,11 @@ static double worst_ngrf[2], worst_grf[2][2];
 
 /* ---- reading the file ---------------------------------------------------- */
 
-static long point_of(const ofm_c3d *c, const char *name)
-{
-    for (size_t p = 0; p < c->npoints; p++) {
-        const char *l = c->point_labels[p], *colon = strrchr(l, ':');
-        if (strcmp(l, name) == 0 || (colon && strcmp(colon + 1, name) == 0))
-            return (long)p;
-    }
-    return -1;
-}
-
 /* n * 3 doubles of a point times scale, NaN where invalid; NULL when the
  * file lacks it or memory is short. */
 static double *trajectory(const ofm_c3d *c, const char *name, double scale)
 {
-    long p = point_of(c, name);
+    long p = test_point_of(c, name);
     if (p < 0)
         return NULL;
     double *x = malloc(c->nframes * 3 * sizeof *x);

@@ -167,6 +167,23 @@ int test_run_cli(const char *const *argv, const char *out, const char *err)
     return cli && *cli ? test_run(cli, argv, out, err) : -1;
 }
 
+const char *const test_kinetic_channels[24] = {
+    "LGroundReactionForce", "RGroundReactionForce", "LNormalisedGRF", "RNormalisedGRF",
+    "LAnkleForce", "RAnkleForce", "LKneeForce", "RKneeForce", "LHipForce", "RHipForce",
+    "LGroundReactionMoment", "RGroundReactionMoment", "LAnkleMoment", "RAnkleMoment",
+    "LKneeMoment", "RKneeMoment", "LHipMoment", "RHipMoment",
+    "LAnklePower", "RAnklePower", "LKneePower", "RKneePower", "LHipPower", "RHipPower"};
+
+long test_point_of(const ofm_c3d *c, const char *name)
+{
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *l = c->point_labels[p], *colon = strrchr(l, ':');
+        if (strcmp(l, name) == 0 || (colon && strcmp(colon + 1, name) == 0))
+            return (long)p;
+    }
+    return -1;
+}
+
 int test_set_events(ofm_c3d *c, size_t n, const char **ctx, const char **lab,
                     const float *times, ofm_error *err)
 {

@@ -47,6 +47,13 @@ int test_exists(const char *path);
 struct ofm_c3d;
 int test_set_events(struct ofm_c3d *c, size_t n, const char **ctx, const char **lab,
                     const float *times, ofm_error *err);
+/* Index of the point labelled name in c, with or without a subject prefix
+ * ("Sub:LHipMoment"), or -1. */
+long test_point_of(const struct ofm_c3d *c, const char *name);
+/* The names of Vicon's 24 Plug-in Gait kinetic outputs, L and R: ground
+ * reaction force and moment, NormalisedGRF, and ankle, knee, hip force,
+ * moment and power (../shared/docs/PIG_KINETICS_NOTES.md). */
+extern const char *const test_kinetic_channels[24];
 /* Run the program at path with argv (argv[0] its name, NULL-terminated)
  * and wait, through the platform module (no shell, so the same on every
  * OS): standard output to the file out and standard error to the file err
