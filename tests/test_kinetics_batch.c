@@ -92,20 +92,22 @@ int main(void)
     snprintf(walk, sizeof walk, "%s/walk.c3d", sdir);
     snprintf(stat, sizeof stat, "%s/static.c3d", sdir);
     snprintf(out_batch, sizeof out_batch, "%s/walk.ofm.c3d", sdir);
-    const char *oerr = tmp_path("k.err"), *cal = tmp_path("session.calib"),
-               *out_dyn = tmp_path("dynamic.c3d");
+    /* the commands' stdout to a file: batch's summary line ("skipped 0")
+     * would read as a skip in the check's summary */
+    const char *oout = tmp_path("k.out"), *oerr = tmp_path("k.err"),
+               *cal = tmp_path("session.calib"), *out_dyn = tmp_path("dynamic.c3d");
 
     /* the batch, kinetics automatic (the trial has plates and Bodymass) */
     const char *batch[] = {"ofm", "batch", root, "--pig", "only", "--kinetics", "auto",
                            "-j", "1", "-q", NULL};
-    int rc = test_run_cli(batch, NULL, oerr);
+    int rc = test_run_cli(batch, oout, oerr);
     CHECK_MSG(rc == 0, "ofm batch --kinetics auto: exit %d", rc);
     /* the same trial by hand: its static, then the walk with that calibration */
     const char *st[] = {"ofm", "static", stat, "--pig", "only", "-o", cal, NULL};
-    CHECK(test_run_cli(st, NULL, oerr) == 0);
+    CHECK(test_run_cli(st, oout, oerr) == 0);
     const char *dy[] = {"ofm", "dynamic", walk, "--calib", cal, "--pig", "only",
                         "--kinetics", "auto", "-o", out_dyn, NULL};
-    CHECK(test_run_cli(dy, NULL, oerr) == 0);
+    CHECK(test_run_cli(dy, oout, oerr) == 0);
 
     ofm_c3d *b = NULL, *d = NULL;
     ofm_error err;
@@ -142,7 +144,7 @@ int main(void)
     /* --kinetics off: the blanked channels stay blank, no assignment */
     const char *off[] = {"ofm", "batch", root, "--pig", "only", "--kinetics", "off",
                          "-j", "1", "-q", NULL};
-    CHECK(test_run_cli(off, NULL, oerr) == 0);
+    CHECK(test_run_cli(off, oout, oerr) == 0);
     if (ofm_c3d_read(out_batch, &b, &err) == 0) {
         long nv = 0;
         for (size_t ch = 0; ch < 24; ch++)

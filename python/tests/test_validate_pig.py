@@ -12,8 +12,13 @@ import shutil
 import tempfile
 import unittest
 
-# numpy, the package and the shared Default subject, or None (the skips)
-from .test_pig import DEFAULT, np, openofm, _import_error
+# numpy, the package and the shared Default subject, or None (the skips);
+# a package's module under ctest, a top-level one under the install stage's
+# "unittest discover -t python/tests"
+try:
+    from .test_pig import DEFAULT, np, openofm, _import_error
+except ImportError:
+    from test_pig import DEFAULT, np, openofm, _import_error
 
 PIG = ["PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles", "FootProgressAngles",
        "AbsAnkleAngle"]
