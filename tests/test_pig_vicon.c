@@ -527,5 +527,65 @@ int main(void)
             check_row("BTKData_PiG_Motion3_FF", &r);
         }
     }
+
+    /* gaitalytics_treadmill_events (Nexus 2.14, a treadmill walk): its
+     * PROCESSING holds the eight measured values only (Bodymass, Height,
+     * leg lengths, knee and ankle widths), none of the values a static
+     * derives. Vicon's bones give them: xFEP in the frame of the pelvis
+     * (from the ASIS midpoint) is constant to 5e-5 mm, 64.28651 mm to
+     * each side, i.e. InterAsisDistance 213.32905 with the stored leg
+     * lengths (C 88.3932, the AsisTrocanterDistance regression and 14 mm
+     * markers solve x and z to 1e-4 mm), below the ASIS distance of
+     * every frame (214.71 to 219.76, mean 216.73, which we derive when
+     * it is absent: the hips 1.70 mm off); the foot bones against the
+     * uncorrected foot of Vicon's TIO, TIL and TOE give static offsets
+     * constant to 3.7e-7 rad (absent, so 0). From the stored values the
+     * ankle is 16 deg off (printed); with the five values Vicon used,
+     * asserted as the trials above. */
+    static const char *const tm = "gaitalytics_treadmill_events";
+    static const char *const tm_used[] = {
+        "InterAsisDistance=213.32905",   /* absent: the trial's 216.73 */
+        "LStaticPlantFlex=0.222292495",  /* absent: 0 */
+        "LStaticRotOff=0.019806208",
+        "RStaticPlantFlex=0.225135852",
+        "RStaticRotOff=-0.050487535",
+        NULL};
+    snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
+    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", tm);
+    {
+        result r;
+        if (run_stored(path, tm, NULL, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", tm);
+        } else {
+            print_row("treadmill, stored values", &r);
+            CHECK_MSG(r.angle > 1 && (strstr(r.angle_ch, "Ankle") ||
+                                      strstr(r.angle_ch, "FootProgress")) &&
+                          r.jc > 1,
+                      "treadmill: the stored values give %.3g deg (%s), joint centres "
+                      "%.3g mm, not the foot 16 deg and the hips 1.7 mm off: update "
+                      "docs/model-pig.md", r.angle, r.angle_ch, r.jc);
+        }
+        if (run_stored(path, tm, tm_used, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", tm);
+        } else {
+            print_row("treadmill, values Vicon used", &r);
+            /* Angles, AbsAnkleAngle, joint centres, foot axes and validity
+             * at the standard limits (reached 4.7e-5 deg, 5.7e-5 deg,
+             * 7.2e-4 mm, 1.5e-4 deg, 0). The foot and toe bone points are
+             * not asserted: their length is the foot length, and Vicon's
+             * (|FOA - FOO|: 198.5748 L, 198.5733 R, constant to 4e-5)
+             * is not the trial's mean |HEE - TOE| less the radius
+             * (198.6663, 198.6295) nor that of any one window of frames
+             * for both feet, so another trial's (0.04-0.07 mm at the
+             * origin). The other bones reach 1.18e-3 mm (RTIL; the cause
+             * not established): held at 2e-3 (x1.7). */
+            result q = r;
+            q.footpos = 0;
+            q.bone = q.bone <= LIM_JC_F32 ? 0 : q.bone;
+            CHECK_MSG(r.bone <= LIM_JC_F32, "treadmill: bone error %.3g mm (%s) > %.1g",
+                      r.bone, r.bone_ch, LIM_JC_F32);
+            check_row(tm, &q);
+        }
+    }
     return test_finish();
 }
