@@ -18,6 +18,7 @@
 #include "ofm/c3d.h"
 #include "ofm/model.h"
 #include "ofm/pig.h"
+#include "ofm/validate.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -372,6 +373,55 @@ static void header(void)
            "", "foot deg", "foot mm", "valid");
 }
 
+/* ofm validate's archive mode on trial path (PiG from its stored values)
+ * must say its foot's rows are the static offsets' (check
+ * OFM_PIG_REF_OFFSETS, those rows not judged, the others judged) and name
+ * the implied values: want[] = {LStaticPlantFlex, LStaticRotOff,
+ * RStaticPlantFlex, RStaticRotOff}, Vicon's (rad). verdict 0: the
+ * implied values only (Motion3_FF's angle channels carry a "V" suffix
+ * that validate does not compare). */
+static void check_offsets_verdict(const char *path, const char *name, const double want[4],
+                                  int verdict)
+{
+    ofm_c3d *c = load(path);
+    if (!c) {
+        CHECK_MSG(0, "%s could not be read", name);
+        return;
+    }
+    double pf[2], ro[2];
+    size_t n[2];
+    ofm_pig_reference_offsets(c, pf, ro, n);
+    const double got[4] = {pf[0], ro[0], pf[1], ro[1]};
+    for (int k = 0; k < 4; k++)
+        CHECK_MSG(n[k / 2] == c->nframes && fabs(got[k] - want[k]) < 1e-8,
+                  "%s: implied offset %d %.9f over %zu frames, want %.9f", name, k, got[k],
+                  n[k / 2], want[k]);
+    if (!verdict) {
+        ofm_c3d_free(c);
+        return;
+    }
+    ofm_validate_pig pv;
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK(ofm_validate_pig_stored(c, name, NULL, &pv, &err) == 0);
+    CHECK_MSG(pv.ran && pv.nrows == 12 && pv.check == OFM_PIG_REF_OFFSETS,
+              "%s: ran %d, %zu rows, check %d (want %d): %s", name, pv.ran, pv.nrows,
+              pv.check, OFM_PIG_REF_OFFSETS, pv.note);
+    char want_s[64];
+    snprintf(want_s, sizeof want_s, "LStaticPlantFlex %.9g", pf[0]);
+    CHECK_MSG(strstr(pv.note, want_s) && strstr(pv.note, "RStaticRotOff"),
+              "%s: the note does not name the implied offsets: %s", name, pv.note);
+    for (size_t i = 0; i < pv.nrows; i++) {
+        const char *r = pv.rows[i].name + 1;
+        int foot = strcmp(r, "AnkleAngles") == 0 || strcmp(r, "FootProgressAngles") == 0 ||
+                   strcmp(r, "AbsAnkleAngle") == 0;
+        CHECK_MSG(pv.rows[i].judged == !foot, "%s: %s judged %d", name, pv.rows[i].name,
+                  pv.rows[i].judged);
+    }
+    printf("  %s: %s\n", name, pv.note);
+    ofm_c3d_free(c);
+}
+
 int main(void)
 {
     if (!test_shared_dir())
@@ -587,5 +637,14 @@ int main(void)
             check_row(tm, &q);
         }
     }
+
+    /* ofm validate's archive mode names the offsets Vicon's bones imply
+     * and leaves the foot's rows unjudged on both trials */
+    static const double tm_off[4] = {0.222292495, 0.019806208, 0.225135852, -0.050487535};
+    static const double m3_off[4] = {0.157189766, -0.088888528, 0.186005029, -0.016643697};
+    check_offsets_verdict(path, tm, tm_off, 1);
+    snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
+    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", m3);
+    check_offsets_verdict(path, m3, m3_off, 0);
     return test_finish();
 }

@@ -198,6 +198,15 @@ const char *ofm_pig_angle_name(int j);
 size_t ofm_pig_reference_diameter(const ofm_c3d *ref, const ofm_pig_values *v,
                                   double *diameter);
 
+/* The static offsets the reference's own foot bones imply (rad, [0] left,
+ * [1] right): the corrected foot (xFOO -> xFOA, xFOL, xFOP) in the frame
+ * of the uncorrected foot built from the reference's own AJC (xTIO),
+ * proximal tibia y (xTIO -> xTIL) and TOE marker, averaged over the valid
+ * frames: StaticPlantFlex about its y, then StaticRotOff about the new x
+ * (- on the right), as PiG applies them. n[side] = frames used (0: NaN). */
+void ofm_pig_reference_offsets(const ofm_c3d *ref, double plantflex[2],
+                               double rotoff[2], size_t n[2]);
+
 /* What a comparison's largest |difference| over PiG's angles (worst_deg)
  * says about the marker diameter v used, in one line into note (say which
  * diameter and where from; suggest --pig-marker-diameter):
@@ -208,7 +217,18 @@ size_t ofm_pig_reference_diameter(const ofm_c3d *ref, const ofm_pig_values *v,
  *   OFM_PIG_REF_DIFFERS   more, and the bones agree or are absent. */
 #define OFM_PIG_FLOAT_LEVEL_DEG 1e-3
 #define OFM_PIG_DIAMETER_TOL_MM 0.05
-enum { OFM_PIG_REF_AGREES = 0, OFM_PIG_REF_DIAMETER, OFM_PIG_REF_DIFFERS };
+/*   OFM_PIG_REF_OFFSETS   more, the diameter agrees (or no bones give it),
+ *                         and the reference's foot bones imply static
+ *                         offsets more than OFM_PIG_OFFSET_TOL_RAD from v's
+ *                         (ofm_pig_reference_offsets): the foot's rows
+ *                         (AnkleAngles, FootProgressAngles, AbsAnkleAngle;
+ *                         ofm_pig_angle_uses_foot) differ by the offsets;
+ *                         the note names the values used and implied. */
+#define OFM_PIG_OFFSET_TOL_RAD 1e-4
+enum { OFM_PIG_REF_AGREES = 0, OFM_PIG_REF_DIAMETER, OFM_PIG_REF_DIFFERS,
+       OFM_PIG_REF_OFFSETS };
+/* 1 when angle channel j (ofm_pig_angle_name) depends on the foot. */
+int ofm_pig_angle_uses_foot(int j);
 int ofm_pig_reference_check(const ofm_c3d *ref, const ofm_pig_values *v,
                             double worst_deg, char *note, size_t size);
 

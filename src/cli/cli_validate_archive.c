@@ -214,7 +214,7 @@ static void print_summary(FILE *f, const trial *trs, size_t n)
     fprintf(f, "per trial: Vicon plug-in, runs of Vicon's pipeline in HE1 (left, "
             "right), largest |openofm - file| per channel over both feet (deg; "
             "ArchHeightIndex: %% of foot length), then over Plug-in Gait's angles "
-            "(* another marker diameter: not judged)\n");
+            "(* another marker diameter or static offsets: rows not judged)\n");
     fprintf(f, "%-28s %-7s %4s %4s", "trial", "plug-in", "kL", "kR");
     for (int c = 0; c < NCH; c++)
         fprintf(f, " %9.9s", ofm_archive_channels[c]);
@@ -251,7 +251,10 @@ static void print_summary(FILE *f, const trial *trs, size_t n)
         /* PiG's largest |difference|, '*' when its rows are not judged */
         if (tr->pig.nrows && tr->pig.ran)
             fprintf(f, " %9.2e%s", tr->pig.worst,
-                    tr->pig.check == OFM_PIG_REF_DIAMETER ? "*" : "");
+                    tr->pig.check == OFM_PIG_REF_DIAMETER ||
+                            tr->pig.check == OFM_PIG_REF_OFFSETS
+                        ? "*"
+                        : "");
         else
             fprintf(f, " %9s", "-");
         fputc('\n', f);

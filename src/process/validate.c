@@ -363,9 +363,15 @@ void ofm_validate_pig_compare(const ofm_outputs *ours, int ran,
         v->marker_diameter_from == OFM_PIG_MD_SETTING)
         out->check = OFM_PIG_REF_DIFFERS; /* the user's own diameter: judged */
     /* a row at float level (the pelvis: no diameter in it) stays judged */
-    for (size_t i = 0; i < out->nrows; i++)
-        out->rows[i].judged = !(out->check == OFM_PIG_REF_DIAMETER &&
-                                row_worst(&out->rows[i]) > OFM_PIG_FLOAT_LEVEL_DEG);
+    for (size_t i = 0; i < out->nrows; i++) {
+        const ofm_validate_row *r = &out->rows[i];
+        int moved = out->check == OFM_PIG_REF_DIAMETER;
+        if (out->check == OFM_PIG_REF_OFFSETS)
+            for (int j = 0; j < OFM_PIG_NANGLES; j++)
+                moved |= ofm_pig_angle_uses_foot(j) &&
+                         strcmp(r->name + 1, ofm_pig_angle_name(j)) == 0;
+        out->rows[i].judged = !(moved && row_worst(r) > OFM_PIG_FLOAT_LEVEL_DEG);
+    }
 }
 
 int ofm_validate_has_pig(const ofm_c3d *c)
