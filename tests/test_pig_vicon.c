@@ -18,6 +18,7 @@
 #include "ofm/c3d.h"
 #include "ofm/model.h"
 #include "ofm/pig.h"
+#include "ofm/validate.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -372,6 +373,55 @@ static void header(void)
            "", "foot deg", "foot mm", "valid");
 }
 
+/* ofm validate's archive mode on trial path (PiG from its stored values)
+ * must say its foot's rows are the static offsets' (check
+ * OFM_PIG_REF_OFFSETS, those rows not judged, the others judged) and name
+ * the implied values: want[] = {LStaticPlantFlex, LStaticRotOff,
+ * RStaticPlantFlex, RStaticRotOff}, Vicon's (rad). verdict 0: the
+ * implied values only (Motion3_FF's angle channels carry a "V" suffix
+ * that validate does not compare). */
+static void check_offsets_verdict(const char *path, const char *name, const double want[4],
+                                  int verdict)
+{
+    ofm_c3d *c = load(path);
+    if (!c) {
+        CHECK_MSG(0, "%s could not be read", name);
+        return;
+    }
+    double pf[2], ro[2];
+    size_t n[2];
+    ofm_pig_reference_offsets(c, pf, ro, n);
+    const double got[4] = {pf[0], ro[0], pf[1], ro[1]};
+    for (int k = 0; k < 4; k++)
+        CHECK_MSG(n[k / 2] == c->nframes && fabs(got[k] - want[k]) < 1e-8,
+                  "%s: implied offset %d %.9f over %zu frames, want %.9f", name, k, got[k],
+                  n[k / 2], want[k]);
+    if (!verdict) {
+        ofm_c3d_free(c);
+        return;
+    }
+    ofm_validate_pig pv;
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK(ofm_validate_pig_stored(c, name, NULL, &pv, &err) == 0);
+    CHECK_MSG(pv.ran && pv.nrows == 12 && pv.check == OFM_PIG_REF_OFFSETS,
+              "%s: ran %d, %zu rows, check %d (want %d): %s", name, pv.ran, pv.nrows,
+              pv.check, OFM_PIG_REF_OFFSETS, pv.note);
+    char want_s[64];
+    snprintf(want_s, sizeof want_s, "LStaticPlantFlex %.9g", pf[0]);
+    CHECK_MSG(strstr(pv.note, want_s) && strstr(pv.note, "RStaticRotOff"),
+              "%s: the note does not name the implied offsets: %s", name, pv.note);
+    for (size_t i = 0; i < pv.nrows; i++) {
+        const char *r = pv.rows[i].name + 1;
+        int foot = strcmp(r, "AnkleAngles") == 0 || strcmp(r, "FootProgressAngles") == 0 ||
+                   strcmp(r, "AbsAnkleAngle") == 0;
+        CHECK_MSG(pv.rows[i].judged == !foot, "%s: %s judged %d", name, pv.rows[i].name,
+                  pv.rows[i].judged);
+    }
+    printf("  %s: %s\n", name, pv.note);
+    ofm_c3d_free(c);
+}
+
 int main(void)
 {
     if (!test_shared_dir())
@@ -527,5 +577,74 @@ int main(void)
             check_row("BTKData_PiG_Motion3_FF", &r);
         }
     }
+
+    /* gaitalytics_treadmill_events (Nexus 2.14, a treadmill walk): its
+     * PROCESSING holds the eight measured values only (Bodymass, Height,
+     * leg lengths, knee and ankle widths), none of the values a static
+     * derives. Vicon's bones give them: xFEP in the frame of the pelvis
+     * (from the ASIS midpoint) is constant to 5e-5 mm, 64.28651 mm to
+     * each side, i.e. InterAsisDistance 213.32905 with the stored leg
+     * lengths (C 88.3932, the AsisTrocanterDistance regression and 14 mm
+     * markers solve x and z to 1e-4 mm), below the ASIS distance of
+     * every frame (214.71 to 219.76, mean 216.73, which we derive when
+     * it is absent: the hips 1.70 mm off); the foot bones against the
+     * uncorrected foot of Vicon's TIO, TIL and TOE give static offsets
+     * constant to 3.7e-7 rad (absent, so 0). From the stored values the
+     * ankle is 16 deg off (printed); with the five values Vicon used,
+     * asserted as the trials above. */
+    static const char *const tm = "gaitalytics_treadmill_events";
+    static const char *const tm_used[] = {
+        "InterAsisDistance=213.32905",   /* absent: the trial's 216.73 */
+        "LStaticPlantFlex=0.222292495",  /* absent: 0 */
+        "LStaticRotOff=0.019806208",
+        "RStaticPlantFlex=0.225135852",
+        "RStaticRotOff=-0.050487535",
+        NULL};
+    snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
+    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", tm);
+    {
+        result r;
+        if (run_stored(path, tm, NULL, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", tm);
+        } else {
+            print_row("treadmill, stored values", &r);
+            CHECK_MSG(r.angle > 1 && (strstr(r.angle_ch, "Ankle") ||
+                                      strstr(r.angle_ch, "FootProgress")) &&
+                          r.jc > 1,
+                      "treadmill: the stored values give %.3g deg (%s), joint centres "
+                      "%.3g mm, not the foot 16 deg and the hips 1.7 mm off: update "
+                      "docs/model-pig.md", r.angle, r.angle_ch, r.jc);
+        }
+        if (run_stored(path, tm, tm_used, &r) != 0) {
+            CHECK_MSG(0, "%s could not be run", tm);
+        } else {
+            print_row("treadmill, values Vicon used", &r);
+            /* Angles, AbsAnkleAngle, joint centres, foot axes and validity
+             * at the standard limits (reached 4.7e-5 deg, 5.7e-5 deg,
+             * 7.2e-4 mm, 1.5e-4 deg, 0). The foot and toe bone points are
+             * not asserted: their length is the foot length, and Vicon's
+             * (|FOA - FOO|: 198.5748 L, 198.5733 R, constant to 4e-5)
+             * is not the trial's mean |HEE - TOE| less the radius
+             * (198.6663, 198.6295) nor that of any one window of frames
+             * for both feet, so another trial's (0.04-0.07 mm at the
+             * origin). The other bones reach 1.18e-3 mm (RTIL; the cause
+             * not established): held at 2e-3 (x1.7). */
+            result q = r;
+            q.footpos = 0;
+            q.bone = q.bone <= LIM_JC_F32 ? 0 : q.bone;
+            CHECK_MSG(r.bone <= LIM_JC_F32, "treadmill: bone error %.3g mm (%s) > %.1g",
+                      r.bone, r.bone_ch, LIM_JC_F32);
+            check_row(tm, &q);
+        }
+    }
+
+    /* ofm validate's archive mode names the offsets Vicon's bones imply
+     * and leaves the foot's rows unjudged on both trials */
+    static const double tm_off[4] = {0.222292495, 0.019806208, 0.225135852, -0.050487535};
+    static const double m3_off[4] = {0.157189766, -0.088888528, 0.186005029, -0.016643697};
+    check_offsets_verdict(path, tm, tm_off, 1);
+    snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
+    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", m3);
+    check_offsets_verdict(path, m3, m3_off, 0);
     return test_finish();
 }
