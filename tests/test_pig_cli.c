@@ -132,6 +132,8 @@ int main(void)
         CHECK_MSG(test_run_cli(argv, NULL, err) == 0, "dynamic --pig only");
         CHECK_MSG(has(err, "marker diameter 10 mm from PROCESSING:MarkerDiameter"),
                   "stderr does not say the diameter and its source");
+        CHECK_MSG(!has(err, "given nowhere"),
+                  "a walk with its static offsets in PROCESSING warned of none");
         ofm_c3d *a = load(out), *b = load(walk);
         double ang, mm;
         size_t n;
@@ -282,5 +284,29 @@ int main(void)
         CHECK_MSG(has(err, "lacks the pelvis markers (LASI, RASI"), "names the markers");
         CHECK(!test_exists(out));
     }
+    /* ---- a walk whose PROCESSING holds no static offsets ----------------- */
+    {
+        /* gaitalytics' treadmill walk stores the measured values only: the
+         * foot runs uncalibrated (0 offsets), which the note must say, leg
+         * by leg; values given with --set are not named */
+        char tm[4096];
+        snprintf(tm, sizeof tm, "%s",
+                 test_shared_path("data/events/gaitalytics_treadmill_events.c3d"));
+        const char *out = tpath("treadmill.c3d");
+        const char *argv[] = {"ofm", "dynamic", tm, "-o", out, "--pig", "only",
+                              "--kinetics", "off", NULL};
+        CHECK_MSG(test_run_cli(argv, NULL, err) == 0, "dynamic --pig only (treadmill)");
+        CHECK_MSG(has(err, "LStaticPlantFlex, LStaticRotOff, RStaticPlantFlex, "
+                           "RStaticRotOff given nowhere"),
+                  "absent static offsets not named on stderr");
+        const char *set[] = {"ofm", "dynamic", tm, "-o", out, "--pig", "only",
+                             "--kinetics", "off", "--set", "LStaticPlantFlex=0.22",
+                             "--set", "LStaticRotOff=0.02", NULL};
+        CHECK_MSG(test_run_cli(set, NULL, err) == 0, "dynamic --pig only --set (treadmill)");
+        CHECK_MSG(has(err, "warning: RStaticPlantFlex, RStaticRotOff given nowhere") &&
+                      !has(err, "LStaticPlantFlex,") && !has(err, "LStaticRotOff,"),
+                  "offsets given with --set still named, or the right leg's not");
+    }
+
     return test_finish();
 }

@@ -68,6 +68,10 @@ typedef struct ofm_pig_values {
     double height;               /* mm, NaN unset */
     /* which legs have values (LegLength, KneeWidth, AnkleWidth) */
     int side_values[2];
+    /* a trial's own values (ofm_pig_values_resolve): per leg, bit 0
+     * StaticPlantFlex, bit 1 StaticRotOff given nowhere (0 used: the foot
+     * uncalibrated); always 0 in a calibration's values */
+    unsigned offsets_absent[2];
 } ofm_pig_values;
 
 /* The values for trial c (may be NULL) with the caller's settings `over`

@@ -74,6 +74,22 @@ static double angle(const ofm_settings *s, const char *side, const char *name)
     return ofm_settings_angle_rad(s, full, &r) == 0 && isfinite(r) ? r : 0.0;
 }
 
+/* Bits of the static offsets (bit 0 StaticPlantFlex, bit 1 StaticRotOff)
+ * of one leg that s does not give. */
+static unsigned offsets_absent(const ofm_settings *s, const char *side)
+{
+    static const char *const NAME[2] = {"StaticPlantFlex", "StaticRotOff"};
+    unsigned bits = 0;
+    for (int k = 0; k < 2; k++) {
+        char full[64];
+        double r;
+        snprintf(full, sizeof full, "%s%s", side, NAME[k]);
+        if (ofm_settings_angle_rad(s, full, &r) != 0 || !isfinite(r))
+            bits |= 1u << k;
+    }
+    return bits;
+}
+
 /* Every subject value but the diameter from s (the merged settings). */
 static void values_of(const ofm_settings *s, ofm_pig_values *v)
 {
@@ -90,6 +106,7 @@ static void values_of(const ofm_settings *s, ofm_pig_values *v)
         v->ankle_abadd[i] = angle(s, SIDE[i], "AnkleAbAdd");
         v->static_plantflex[i] = angle(s, SIDE[i], "StaticPlantFlex");
         v->static_rotoff[i] = angle(s, SIDE[i], "StaticRotOff");
+        v->offsets_absent[i] = offsets_absent(s, SIDE[i]);
         v->sole_delta[i] = or0(s->sole_delta[i]);
         v->flat_foot[i] = s->flat_foot[i] > 0;
         v->side_values[i] = v->leg_length[i] > 0 && v->knee_width[i] > 0 &&
@@ -207,6 +224,7 @@ void ofm_pig_values_override(ofm_pig_values *v, const ofm_settings *over)
             if (ofm_settings_angle_rad(over, name, &r) == 0 && isfinite(r))
                 *a[k].to = r;
         }
+        v->offsets_absent[i] &= o.offsets_absent[i]; /* given now */
         if (!isnan(over->sole_delta[i]))
             v->sole_delta[i] = o.sole_delta[i];
         if (over->flat_foot[i] >= 0)
@@ -228,8 +246,24 @@ void ofm_pig_describe(const ofm_pig_values *v, char *buf, size_t size)
                "--pig-marker-diameter)";
     else if (v->marker_diameter_from == OFM_PIG_MD_DEFAULT)
         hint = " (none in the file: --pig-marker-diameter)";
-    snprintf(buf, size, "marker diameter %g mm from %s%s", v->marker_diameter,
-             ofm_pig_md_from_name(v->marker_diameter_from), hint);
+    int n = snprintf(buf, size, "marker diameter %g mm from %s%s", v->marker_diameter,
+                     ofm_pig_md_from_name(v->marker_diameter_from), hint);
+    /* a trial run from its own values without a static's offsets: its
+     * ankle and foot angles are an uncalibrated foot's */
+    static const char *const NAME[2][2] = {{"LStaticPlantFlex", "LStaticRotOff"},
+                                           {"RStaticPlantFlex", "RStaticRotOff"}};
+    char names[80] = "";
+    size_t m = 0;
+    for (int s = 0; s < 2; s++)
+        for (int k = 0; k < 2; k++)
+            if (v->side_values[s] && (v->offsets_absent[s] >> k & 1u) && m < sizeof names)
+                m += (size_t)snprintf(names + m, sizeof names - m, "%s%s", m ? ", " : "",
+                                      NAME[s][k]);
+    if (m && n >= 0 && (size_t)n < size)
+        snprintf(buf + n, size - (size_t)n,
+                 "; warning: %s given nowhere (PROCESSING, subject, settings, --set): 0 "
+                 "used, the ankle and foot angles an uncalibrated foot's",
+                 names);
 }
 
 double pig_asis_troc(const ofm_pig_values *v, int side)
