@@ -248,8 +248,7 @@ int plat_isatty(FILE *f);
  * giving it back to the system (glibc: every block from the heap, never
  * mmap; no trimming below 512 MiB; the heap grown 1 MiB at a time; on
  * Linux the heap advised for transparent huge pages over its first 256
- * MiB, untouched until used: a 100,000-frame trial at 85 MB; one heap
- * for every thread, so that a second thread's blocks are these too). A
+ * MiB, untouched until used: a 100,000-frame trial at 85 MB). A
  * run allocates and frees the same sizes phase after phase -- calibration,
  * then block after block of the walking trial -- and every page handed
  * back is a page fault when it is touched again (on Default's pair about

@@ -745,14 +745,6 @@ int plat_heap_keep(void)
     int ok = mallopt(M_MMAP_MAX, 0) == 1 && /* no threshold then matters */
              mallopt(M_TRIM_THRESHOLD, 512 << 20) == 1 &&
              mallopt(M_TOP_PAD, 1 << 20) == 1;
-#if defined(M_ARENA_MAX)
-    /* every thread allocates from this one heap: a short-lived thread
-     * (Plug-in Gait beside the OFM) otherwise gets an arena of its own,
-     * whose pages are neither advised nor reused by the main thread's
-     * next phase (Default's pair with Plug-in Gait: 219 -> 86 faults) */
-    if (ok)
-        ok = mallopt(M_ARENA_MAX, 1) == 1;
-#endif
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     if (ok)
         heap_thp();
