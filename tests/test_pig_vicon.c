@@ -270,6 +270,14 @@ static void compare(const ofm_outputs *o, const ofm_c3d *ref, result *r)
     }
 }
 
+/* Is r's worst angle a foot angle more than 1 deg off (a trial run from
+ * stored values that are not those Vicon used)? */
+static int foot_off(const result *r)
+{
+    return r->angle > 1 &&
+           (strstr(r->angle_ch, "Ankle") || strstr(r->angle_ch, "FootProgress"));
+}
+
 static void print_row(const char *name, const result *r)
 {
     printf("%-34s %4zu %3zu  %9.2e %-22s %8.1e %9.2e %-5s %8.1e %9.2e %-5s %8.1e %8.1e "
@@ -565,8 +573,7 @@ int main(void)
             /* the stored offsets do not give Vicon's foot (the worst is a
              * foot angle); the rest is Vicon's to the stored
              * InterAsisDistance's 4e-3 mm */
-            CHECK_MSG(r.angle > 1 && (strstr(r.angle_ch, "Ankle") ||
-                                      strstr(r.angle_ch, "FootProgress")),
+            CHECK_MSG(foot_off(&r),
                       "Motion3_FF: the stored values give %.3g deg (%s), not the foot "
                       "3.15 deg off: update docs/model-pig.md", r.angle, r.angle_ch);
         }
@@ -608,9 +615,7 @@ int main(void)
             CHECK_MSG(0, "%s could not be run", tm);
         } else {
             print_row("treadmill, stored values", &r);
-            CHECK_MSG(r.angle > 1 && (strstr(r.angle_ch, "Ankle") ||
-                                      strstr(r.angle_ch, "FootProgress")) &&
-                          r.jc > 1,
+            CHECK_MSG(foot_off(&r) && r.jc > 1,
                       "treadmill: the stored values give %.3g deg (%s), joint centres "
                       "%.3g mm, not the foot 16 deg and the hips 1.7 mm off: update "
                       "docs/model-pig.md", r.angle, r.angle_ch, r.jc);
