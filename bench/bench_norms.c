@@ -9,7 +9,9 @@
  * 100 frames, every OFM channel a known curve (cycle k: sin + k), is cut at
  * 1,001 and at 10,001 points per cycle; the band is built at each and its
  * mean checked against the mean of the curves (known: sin + (CYCLES-1)/2).
- * Prints the CPU seconds of each build and their ratio. The build must be
+ * Each build is repeated for 0.2 s of CPU (a Windows process clock ticks in
+ * 15.6 ms steps, so one build can read 0 s and the ratio be meaningless).
+ * Prints the CPU seconds a build and their ratio. The build must be
  * linear in points x cycles: 10 times the points may cost at most 30 times
  * the time (a build that scans every point of every cycle at each point,
  * as before issue 19, costs 100 times: 26 s at 16 cycles and 10,001
@@ -63,12 +65,22 @@ static double build_once(size_t ncycles, size_t npoints, int *bad)
         fprintf(stderr, "bench_norms: %s\n", err.msg);
         *bad = 1;
     } else {
-        double t0 = plat_cpu_seconds();
-        if (ofm_band_from_cycles(s, NULL, &b, &err) != 0) {
-            fprintf(stderr, "bench_norms: %s\n", err.msg);
-            *bad = 1;
-        }
-        t = plat_cpu_seconds() - t0;
+        /* Repeat the build until 0.2 s of CPU have passed: a process clock
+         * ticks in 15.6 ms steps on Windows, so one fast build reads 0. */
+        double t0 = plat_cpu_seconds(), spent = 0;
+        long reps = 0;
+        do {
+            ofm_band_free(b);
+            b = NULL;
+            if (ofm_band_from_cycles(s, NULL, &b, &err) != 0) {
+                fprintf(stderr, "bench_norms: %s\n", err.msg);
+                *bad = 1;
+                break;
+            }
+            reps++;
+            spent = plat_cpu_seconds() - t0;
+        } while (spent < 0.2 && reps < 100000);
+        t = reps > 0 ? spent / (double)reps : 0;
     }
     /* the mean at each point: sin + (ncycles - 1) / 2 + component */
     const ofm_band_curve *c = b ? ofm_band_find(b, OFM_BAND_BOTH, "HFTBA", 1) : NULL;
@@ -100,12 +112,12 @@ int main(int argc, char **argv)
     int bad = 0;
     double t1 = build_once((size_t)n, 1001, &bad);
     double t10 = build_once((size_t)n, 10001, &bad);
-    double ratio = t10 / (t1 > 1e-4 ? t1 : 1e-4);
-    printf("bench_norms: %ld cycles: band at 1,001 points %.3f s, at 10,001 points %.3f s "
-           "CPU (x%.1f for x10 points; linear: at most x30)\n", n, t1, t10, ratio);
+    double ratio = t10 / (t1 > 1e-7 ? t1 : 1e-7);
+    printf("bench_norms: %ld cycles: band at 1,001 points %.5f s, at 10,001 points %.5f s "
+           "CPU a build (x%.1f for x10 points; linear: at most x30)\n", n, t1, t10, ratio);
     if (bad)
         printf("bench_norms: FAILED: a band value is wrong\n");
-    if (t10 > 0.05 && ratio > 30)
+    if (ratio > 30)
         printf("bench_norms: FAILED: the build is not linear in the points\n");
-    return bad || (t10 > 0.05 && ratio > 30) ? 1 : 0;
+    return bad || ratio > 30 ? 1 : 0;
 }
