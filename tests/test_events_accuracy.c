@@ -296,15 +296,19 @@ int main(void)
     }
     const stats *a = &total[0], *k = &total[1], *f = &total[2], *z = &total[3];
 #define MEAN_MS(st, w) ((st)->n_##w ? (st)->sum_##w / (double)(st)->n_##w * 1000.0 : 1e9)
-    /* limits: measured + about 3 ms (measured: auto FS 7.2 FO 15.0, kinematic
-     * FS 13.9 FO 22.5, plain Zeni FS 30.3 FO 19.2 ms over the 10 trials).
+    /* limits: measured + about 3 ms (measured: auto FS 5.7 FO 15.0, kinematic
+     * FS 14.6 FO 22.5, plain Zeni FS 30.3 FO 19.2 ms over the 10 trials;
+     * the markers' foot strikes sit at frames, which costs in the 30 Hz
+     * variant, whose lab events lie on the 60 Hz frames: auto 7.7 -> 12.7,
+     * kinematic 17.2 -> 29.2 ms there, sample_09 itself 6.7 -> 4.4 and
+     * 13.1 -> 12.5 ms).
      * The method is set on the 33 trials of four sources of
      * test_events_labs, not on this one: here the lab's foot offs on the
      * plates lie 13 and 22 ms after the plates' 20 N crossing, which auto
      * reports (the old frame rule gave 9.9 / 9.9 ms here and was worse on
      * those trials), and its heel lands at 60 Hz a frame after the
      * others' (kinematic FS 9.4 ms before). */
-    CHECK_MSG(MEAN_MS(a, fs) <= 10.0 && MEAN_MS(a, fo) <= 18.0, "auto: FS %.1f FO %.1f ms",
+    CHECK_MSG(MEAN_MS(a, fs) <= 8.7 && MEAN_MS(a, fo) <= 18.0, "auto: FS %.1f FO %.1f ms",
               MEAN_MS(a, fs), MEAN_MS(a, fo));
     CHECK_MSG(MEAN_MS(k, fs) <= 17.0 && MEAN_MS(k, fo) <= 24.0, "kinematic: FS %.1f FO %.1f ms",
               MEAN_MS(k, fs), MEAN_MS(k, fo));

@@ -469,20 +469,20 @@ typedef struct level {
 #define MARGIN_PCT 0.5
 
 static const level LEVELS[] = {
-    {0, "", 9.8, 7.2, 98.4, 0.8},
-    {0, "BTKData", 14.0, 9.5, 100.0, 0.0},
-    {0, "gaitalytics", 4.2, 3.6, 100.0, 0.0},
-    {0, "biomechZoo", 9.9, 7.0, 96.5, 1.7},
-    {0, "SofameHack-CP", 13.1, 11.8, 100.0, 0.0},
-    {0, "SofameHack-FD", 8.1, 12.5, 100.0, 0.0},
-    {0, "SofameHack-ITW", 13.2, 4.9, 100.0, 0.0},
-    {1, "", 10.8, 9.1, 98.4, 0.8},
-    {1, "BTKData", 15.6, 11.2, 100.0, 0.0},
-    {1, "gaitalytics", 5.5, 6.4, 100.0, 0.0},
-    {1, "biomechZoo", 10.9, 9.4, 96.5, 1.7},
-    {1, "SofameHack-CP", 13.1, 11.8, 100.0, 0.0},
-    {1, "SofameHack-FD", 8.1, 12.5, 100.0, 0.0},
-    {1, "SofameHack-ITW", 13.2, 4.9, 100.0, 0.0},
+    {0, "", 9.2, 7.2, 98.4, 0.8},
+    {0, "BTKData", 12.3, 9.5, 100.0, 0.0},
+    {0, "gaitalytics", 2.8, 3.6, 100.0, 0.0},
+    {0, "biomechZoo", 10.1, 7.0, 96.5, 1.7},
+    {0, "SofameHack-CP", 12.2, 11.8, 100.0, 0.0},
+    {0, "SofameHack-FD", 12.0, 12.5, 100.0, 0.0},
+    {0, "SofameHack-ITW", 10.0, 4.9, 100.0, 0.0},
+    {1, "", 9.7, 9.1, 98.4, 0.8},
+    {1, "BTKData", 13.2, 11.2, 100.0, 0.0},
+    {1, "gaitalytics", 3.9, 6.4, 100.0, 0.0},
+    {1, "biomechZoo", 10.4, 9.4, 96.5, 1.7},
+    {1, "SofameHack-CP", 12.2, 11.8, 100.0, 0.0},
+    {1, "SofameHack-FD", 12.0, 12.5, 100.0, 0.0},
+    {1, "SofameHack-ITW", 10.0, 4.9, 100.0, 0.0},
 };
 
 static void guard(const level *lv, const char *mname, const stats *s)

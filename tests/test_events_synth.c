@@ -100,6 +100,19 @@ static void run(double rate, ofm_synth_direction dir, long first, int prefix, do
         }
         CHECK_MSG(paired == nimp && unpaired == 0, "auto: %zu of %zu imposed events paired "
                   "within 0.15 s, %zu others", paired, nimp, unpaired);
+        /* a foot strike from the markers sits at a frame (the first one at
+         * which the foot is down), in the file's frame numbers */
+        size_t nfs = 0, on_frame = 0;
+        for (size_t j = 0; j < av.n; j++) {
+            if (av.ev[j].source != OFM_SOURCE_KINEMATIC ||
+                ofm_event_kind_of(&av.ev[j]) != OFM_EVENT_FOOT_STRIKE)
+                continue;
+            double x = av.ev[j].time * rate;
+            nfs++;
+            on_frame += fabs(x - floor(x + 0.5)) < 1e-6 && av.ev[j].frame == lround(x) + 1;
+        }
+        CHECK_MSG(nfs > 0 && on_frame == nfs, "auto: %zu of %zu marker foot strikes at a frame",
+                  on_frame, nfs);
         free(used);
         ofm_events_free(&av);
     }

@@ -231,6 +231,19 @@ static void auto_merge(const ofm_c3d *c, const det_markers *m, det_cands *frc, d
     }
 }
 
+/* A foot strike the markers place between frames (sample position fi)
+ * is put at the first frame at which the foot is down: labs mark events
+ * at frames, a contact at the frame where it is first seen. (Plate events
+ * keep their crossing between samples: labs differ there, some marking
+ * the frame the crossing falls in, others the next.) A position within
+ * FRAME_EPS of a frame is that frame. */
+#define FRAME_EPS 1e-6
+
+static double first_frame_down(double fi)
+{
+    return ceil(fi - FRAME_EPS);
+}
+
 int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                       ofm_events *out, ofm_detect_info *info_out, ofm_error *err)
 {
@@ -315,9 +328,12 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                 fi = 0.0;
             if (fi > (double)c->nframes - 1)
                 continue;
+            double t = cd->t;
+            if (pass == 1 && refine && cd->kind == 0)
+                t = t0 + first_frame_down(fi) / rate;
             ofm_event e = ofm_event_make(cd->side == DET_LEFT ? OFM_CONTEXT_LEFT : OFM_CONTEXT_RIGHT,
                                          cd->kind == 0 ? OFM_EVENT_FOOT_STRIKE : OFM_EVENT_FOOT_OFF,
-                                         cd->t, rate,
+                                         t, rate,
                                          cd->force ? OFM_SOURCE_FORCE : OFM_SOURCE_KINEMATIC);
             if (e.frame < c->first_frame)
                 e.frame = c->first_frame;
