@@ -3,7 +3,9 @@
  * byte for byte: random values over the whole double range, values close
  * to a rounding boundary (a decimal with prec + 1 digits ending in 5, and
  * its neighbours one ulp away), exact ties, powers of ten and their
- * neighbours, and the special values.
+ * neighbours, every "%.9g" layout (1-9 significant digits at decimal
+ * exponents -6..12), float32 samples, the edges of the "%.9g" fast path's
+ * range, and the special values.
  */
 #include "util/fmt.h"
 
@@ -95,6 +97,37 @@ int main(void)
             same_g(v * 9.9999999949999, precs[k]);
             same_g(v * 9.999999995, precs[k]);
         }
+    }
+    /* "%.9g" has a path of its own (digit pairs by multiplication, the
+     * point placed first, trailing zeros taken back): every layout --
+     * 1 to 9 significant digits at every decimal exponent from -6 to 12,
+     * so each number of trailing zeros in each of the %f and %e forms --
+     * and every nine-digit mantissa's digit pairs through C3D samples
+     * (float32 values widened and scaled as the readers do) */
+    for (int i = 0; i < 200000; i++) {
+        int nd = 1 + (int)(next() % 9), e = (int)(next() % 19) - 6;
+        uint64_t m = next() % 900000000ull + 100000000ull;
+        for (int k = nd; k < 9; k++)
+            m /= 10; /* nd significant digits */
+        double v = (double)m * pow(10.0, e - nd + 1);
+        same_g(i & 1 ? -v : v, 9);
+        same_g(nextafter(v, 0), 9);
+        float f = (float)((double)(int64_t)(next() % 4000000ull) / 1000.0 - 2000.0);
+        same_g((double)f, 9);
+        same_g((double)f * 1000.0, 9);
+        same_g((double)f * 0.001, 9);
+    }
+    /* the edges of that path's range (2^-46 .. 2^73) and one ulp outside */
+    for (int b = -48; b <= 76; b++) {
+        double v = ldexp(1.0, b);
+        for (int k = 0; k < 200; k++) {
+            double w = v * (1.0 + (double)(next() >> 11) / 9007199254740992.0);
+            same_g(w, 9);
+            same_g(-w, 9);
+        }
+        same_g(v, 9);
+        same_g(nextafter(v, 0), 9);
+        same_g(nextafter(v, INFINITY), 9);
     }
     const double special[] = {0.0, -0.0, INFINITY, -INFINITY, NAN, DBL_MIN,
                               DBL_MAX, DBL_TRUE_MIN, 1e-5, 1e-4, 0.0001,

@@ -42,6 +42,29 @@ static void put_digits(char *d, uint64_t n, int nd)
     }
 }
 
+/* The nine digits of n (10^8 <= n < 10^9): the first at *d0, the other
+ * eight at d2[0..8), two at a time. n * ceil(2^57 / 10^8) is n / 10^8 in
+ * fixed point with 57 fraction bits; the first digit is its integer part
+ * and each further pair the integer part of the fraction times 100. The
+ * constant's excess (0.24 / 2^57 per unit of n) stays below the margin of
+ * every digit: 10^8 of 100^4 after the last pair is 0.17 of a unit (checked
+ * for all 9 x 10^8 such n). Four multiplications instead of eight
+ * divisions. */
+static inline void put_digits9(char *d0, char *d2, uint32_t n)
+{
+    const uint64_t frac = ((uint64_t)1 << 57) - 1;
+    uint64_t t = (uint64_t)n * 1441151881u;
+    *d0 = (char)('0' + (t >> 57));
+    t = (t & frac) * 100; /* unrolled: a loop here cost a third more */
+    memcpy(d2, DIGITS2 + 2 * (t >> 57), 2);
+    t = (t & frac) * 100;
+    memcpy(d2 + 2, DIGITS2 + 2 * (t >> 57), 2);
+    t = (t & frac) * 100;
+    memcpy(d2 + 4, DIGITS2 + 2 * (t >> 57), 2);
+    t = (t & frac) * 100;
+    memcpy(d2 + 6, DIGITS2 + 2 * (t >> 57), 2);
+}
+
 static size_t fallback(char *buf, double v, int prec)
 {
     int n = snprintf(buf, OFM_FMT_G_SIZE, "%.*g", prec, v);
@@ -121,8 +144,118 @@ static int digits_of(double a, int prec, uint64_t *digits, int *exp10)
     return 0;
 }
 
+/* "%.9g" of v when 2^-46 <= |v| < 2^73 (inside digits_of's exact range,
+ * 1e-14 .. 1e22), the CSV's and the text export's every number: the same
+ * steps as digits_of and the layout below with the precision a constant,
+ * all nine digits written where they go and then the trailing zeros of a
+ * fraction and a bare '.' taken back, as %g drops them. Returns the length,
+ * or 0 when v is not in that range (the caller then takes the general
+ * path; a number is never written as nothing). */
+static size_t fmt_g9(char *buf, double v)
+{
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    int be = (int)((bits >> 52) & 0x7ff) - 1022;
+    if (be < -45 || be > 73) /* zeros, subnormals, inf, NaN too */
+        return 0;
+    double a = fabs(v);
+    int t = (be - 1) * 1233;
+    int e = t >= 0 ? t / 4096 : -((-t + 4095) / 4096);
+    int dir = 0;
+    double hi = 0;
+    /* as digits_of with prec 9: |8 - e| <= 22 for every e here */
+    for (int tries = 0;; tries++) {
+        if (tries > 3)
+            return 0;
+        int k = 8 - e;
+        hi = k >= 0 ? a * POW10[k] : a / POW10[-k];
+        if (hi < 1e8 && dir >= 0 && tries < 3) {
+            e--;
+            dir = 1;
+        } else if (hi > 1e9 && dir <= 0 && tries < 3) {
+            e++;
+            dir = -1;
+        } else {
+            break;
+        }
+    }
+    if (hi < 1e8 || hi > 1e9)
+        return 0;
+    uint64_t n = (uint64_t)hi;
+    double frac = hi - (double)n;
+    if (frac > 0.5)
+        n++;
+    else if (!(frac < 0.5)) {
+        int s = error_sign(a, 8 - e, hi);
+        n += s != 0 ? s > 0 : (int)(n & 1);
+    }
+    if (n >= 1000000000u) {
+        n /= 10;
+        e++;
+    }
+    char *q = buf;
+    if (v < 0)
+        *q++ = '-';
+    if (e < 9 && e >= -4) { /* %f style */
+        if (e == 8) {       /* nine integer digits, no point */
+            put_digits9(q, q + 1, (uint32_t)n);
+            q[9] = '\0';
+            return (size_t)(q + 9 - buf);
+        }
+        if (e < 0) { /* "0.", -e-1 zeros, the digits */
+            memcpy(q, "0.000", 5);
+            q += 1 - e;
+            put_digits9(q, q + 1, (uint32_t)n);
+            q += 9;
+        } else { /* e + 1 integer digits, '.', the rest */
+            put_digits9(q + (e > 0), q + 2, (uint32_t)n);
+            /* the integer digits one to the left; the usual one to three
+             * by hand (a loop from 0 is a memmove call a number) */
+            if (e >= 1) {
+                q[0] = q[1];
+                q[1] = q[2];
+                if (e >= 2) {
+                    q[2] = q[3];
+                    for (int k = 3; k <= e; k++)
+                        q[k] = q[k + 1];
+                }
+            }
+            q[e + 1] = '.';
+            q += 10;
+        }
+        while (q[-1] == '0')
+            q--;
+        if (q[-1] == '.')
+            q--;
+        *q = '\0';
+        return (size_t)(q - buf);
+    }
+    /* %e style: d[.dddddddd]e+XX */
+    put_digits9(q, q + 2, (uint32_t)n);
+    q[1] = '.';
+    q += 10;
+    while (q[-1] == '0')
+        q--;
+    if (q[-1] == '.')
+        q--;
+    *q++ = 'e';
+    *q++ = e < 0 ? '-' : '+';
+    int x = e < 0 ? -e : e;
+    if (x >= 100)
+        *q++ = (char)('0' + x / 100);
+    *q++ = (char)('0' + x / 10 % 10);
+    *q++ = (char)('0' + x % 10);
+    *q = '\0';
+    return (size_t)(q - buf);
+}
+
 size_t ofm_fmt_g(char *buf, double v, int prec)
 {
+    if (prec == 9) {
+        size_t len = fmt_g9(buf, v);
+        if (len)
+            return len;
+    }
     if (v == 0 && prec >= 1) { /* "%.*g" of a zero is "0" or "-0" */
         size_t len = 0;
         if (signbit(v))
@@ -140,7 +273,6 @@ size_t ofm_fmt_g(char *buf, double v, int prec)
     int e;
     if (digits_of(a, prec, &n, &e) != 0)
         return fallback(buf, v, prec);
-
     /* the trailing zeros go: n keeps nd significant digits, the first
      * non-zero (digits_of gives 10^(prec-1) <= n < 10^prec) */
     int nd = prec;
