@@ -132,20 +132,23 @@ int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
     size_t len = 0;
     for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
         len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
-        for (size_t c = 0; c < o->nchannels; c++)
-            for (int k = o->channels[c].kind == OFM_OUT_SCALAR ? 2
-                         : o->channels[c].kind == OFM_OUT_BONE ? 3 /* the C3D's only */
-                                                               : 0;
-                 k < 3; k++) {
-                if (sizeof buf - len < OFM_FMT_G_SIZE + 2) {
-                    fwrite(buf, 1, len, f);
-                    len = 0;
-                }
-                double v = o->channels[c].xyz[i * 3 + k];
-                buf[len++] = ','; /* empty cell = no value */
-                if (isfinite(v))
-                    len += ofm_fmt_g(buf + len, v, 9);
+        for (size_t c = 0; c < o->nchannels; c++) {
+            const ofm_channel *ch = &o->channels[c];
+            int k = ch->kind == OFM_OUT_SCALAR ? 2 : ch->kind == OFM_OUT_BONE ? 3 : 0;
+            if (k == 3)
+                continue; /* the C3D's only */
+            /* room for the channel's three cells, checked once */
+            if (sizeof buf - len < 3 * (OFM_FMT_G_SIZE + 1) + 2) {
+                fwrite(buf, 1, len, f);
+                len = 0;
             }
+            const double *x = ch->xyz + i * 3;
+            for (; k < 3; k++) {
+                buf[len++] = ','; /* empty cell = no value */
+                if (isfinite(x[k]))
+                    len += ofm_fmt_g(buf + len, x[k], 9);
+            }
+        }
         buf[len++] = '\n';
         if (sizeof buf - len < OFM_FMT_G_SIZE + 26) {
             fwrite(buf, 1, len, f);
