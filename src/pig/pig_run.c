@@ -189,8 +189,11 @@ typedef struct pig_whole {
     size_t nheel_toe[2];
 } pig_whole;
 
-/* The first pass: the pelvis markers of every frame, in order. */
-static int first_pass(pig_src *s, pig_whole *w, ofm_error *err)
+/* The first pass: the pelvis markers of every frame, in order. A static
+ * calibration (calib) needs only whether SACR is seen and the sums of LASI
+ * and RASI: the progression frame, the frames' ASIS distances and the
+ * heel-toe lengths (a walking trial's) are left at 0 there. */
+static int first_pass(pig_src *s, pig_whole *w, int calib, ofm_error *err)
 {
     memset(w, 0, sizeof *w);
     pig_prog_init(&w->prog, s->nframes);
@@ -204,15 +207,22 @@ static int first_pass(pig_src *s, pig_whole *w, ofm_error *err)
         for (size_t i = 0; i < n; i++) {
             pig_frame_in in;
             frame_in(arr, i, &in);
-            pig_prog_add(&w->prog, f0 + i, &in);
             const double *la = in.m[PIG_LASI], *ra = in.m[PIG_RASI];
+            if (calib) {
+                const double *sa = in.m[PIG_SACR];
+                if (sa && !v3_isnan(sa))
+                    w->prog.any_sacr = 1; /* as pig_prog_add notes it */
+            } else {
+                pig_prog_add(&w->prog, f0 + i, &in);
+            }
             if (la && ra && !v3_isnan(la) && !v3_isnan(ra)) {
-                w->iad_sum += v3_dist(la, ra);
+                if (!calib)
+                    w->iad_sum += v3_dist(la, ra);
                 w->iad_n++;
                 v3_add(w->lasi, w->lasi, la);
                 v3_add(w->rasi, w->rasi, ra);
             }
-            for (int sd = 0; sd < 2; sd++) {
+            for (int sd = 0; sd < 2 && !calib; sd++) {
                 const double *h = in.m[PIG_LEG(sd) + PIG_HEE], *t = in.m[PIG_LEG(sd) + PIG_TOE];
                 if (h && t && !v3_isnan(h) && !v3_isnan(t)) {
                     w->heel_toe[sd] += v3_dist(h, t);
@@ -344,7 +354,7 @@ static int stream_open(pig_src *src, double rate, long first_frame,
     st->static_trial = static_trial;
     st->v = *v;
     pig_whole w;
-    int rc = first_pass(&st->src, &w, err);
+    int rc = first_pass(&st->src, &w, 0, err);
     if (rc) {
         ofm_pig_stream_close(st);
         return rc;
@@ -483,7 +493,7 @@ static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
     size_t nframes = src->nframes;
     out->v = *v;
     pig_whole w;
-    int rc = first_pass(src, &w, err);
+    int rc = first_pass(src, &w, 1, err);
     if (rc)
         return rc;
     int present[PIG_NMARKERS];
