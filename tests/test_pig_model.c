@@ -14,7 +14,9 @@
  *  - the flat-foot static: a raised heel with LFlatFoot gives the offsets
  *    of the same static with the heel at the toe's height;
  *  - the session calibration and walking-trial job give the same bytes
- *    with Plug-in Gait in a second thread as without.
+ *    with Plug-in Gait in a second thread as without, and the two-step
+ *    calibration / the stream with its blocks' memory reserved ahead (what
+ *    that thread runs) the same bits as the one-step calls.
  * Uses the Default subject (../shared); the analytic checks run without.
  */
 #include "testutil.h"
@@ -552,6 +554,69 @@ static void check_threads(void)
     }
 }
 
+/* The two-step calibration (buffers made first, in this thread) and a
+ * stream whose blocks' memory is reserved ahead give bit for bit what the
+ * one-step calls give, also when a reservation names other frames than the
+ * block asked for; and they refuse what those refuse. */
+static void check_reserve(const ofm_c3d *st, const ofm_c3d *dy, const ofm_pig_values *v)
+{
+    ofm_error err;
+    ofm_pig_calib one, two;
+    ofm_pig_cal_work *w = NULL;
+    CHECK(ofm_pig_calibrate_c3d(st, "static.c3d", v, &one, &err) == OFM_OK);
+    CHECK(ofm_pig_cal_prepare(st, "static.c3d", &w, &err) == OFM_OK && w);
+    CHECK(w && ofm_pig_cal_run(w, v, &two, &err) == OFM_OK);
+    CHECK_MSG(w &&
+                  memcmp(one.v.static_plantflex, two.v.static_plantflex,
+                         sizeof one.v.static_plantflex) == 0 &&
+                  memcmp(one.v.static_rotoff, two.v.static_rotoff, sizeof one.v.static_rotoff) == 0 &&
+                  memcmp(&one.v.inter_asis, &two.v.inter_asis, sizeof one.v.inter_asis) == 0 &&
+                  memcmp(one.v.asis_troc, two.v.asis_troc, sizeof one.v.asis_troc) == 0 &&
+                  one.nframes == two.nframes &&
+                  one.side_present[0] == two.side_present[0] &&
+                  one.side_present[1] == two.side_present[1] && one.nframes > 0,
+              "the two-step calibration differs: plantflex %.17g / %.17g",
+              one.v.static_plantflex[0], two.v.static_plantflex[0]);
+    ofm_pig_cal_free(w);
+    w = (ofm_pig_cal_work *)1;
+    CHECK(ofm_pig_cal_prepare(NULL, "x", &w, &err) == OFM_EUSAGE && w == NULL);
+    CHECK(ofm_pig_cal_run(NULL, v, &two, &err) == OFM_EUSAGE);
+
+    ofm_pig_stream *s[2] = {NULL, NULL};
+    for (int k = 0; k < 2; k++)
+        CHECK(ofm_pig_stream_open_c3d(dy, "dynamic.c3d", &one.v, 0, &s[k], &err) == OFM_OK);
+    if (!s[0] || !s[1]) {
+        ofm_pig_stream_close(s[0]);
+        ofm_pig_stream_close(s[1]);
+        return;
+    }
+    size_t n = dy->nframes, cut[4] = {0, n / 2, n / 2 + 7, n};
+    int differ = 0;
+    CHECK(ofm_pig_stream_reserve(s[1], 0, n + 1, &err) == OFM_EUSAGE);
+    CHECK(ofm_pig_stream_reserve(s[1], n + 1, 0, &err) == OFM_EUSAGE);
+    for (int b = 0; b < 3; b++) {
+        size_t f0 = cut[b], m = cut[b + 1] - cut[b];
+        /* block 1 is reserved for other frames (its own made by the call) */
+        CHECK(ofm_pig_stream_reserve(s[1], b == 1 ? f0 + 1 : f0, b == 1 ? m - 1 : m,
+                                     &err) == OFM_OK);
+        const ofm_outputs *o[2] = {NULL, NULL};
+        for (int k = 0; k < 2; k++)
+            CHECK(ofm_pig_stream_block(s[k], f0, m, &o[k], &err) == OFM_OK);
+        if (!o[0] || !o[1] || o[0]->nchannels != o[1]->nchannels || o[0]->nframes != m ||
+            o[1]->nframes != m || o[0]->first_frame != o[1]->first_frame) {
+            differ++;
+            continue;
+        }
+        for (size_t c = 0; c < o[0]->nchannels; c++)
+            if (strcmp(o[0]->channels[c].name, o[1]->channels[c].name) != 0 ||
+                !same_bits(o[0]->channels[c].xyz, o[1]->channels[c].xyz, 3 * m))
+                differ++;
+    }
+    CHECK_MSG(differ == 0, "%d channel blocks differ with memory reserved ahead", differ);
+    ofm_pig_stream_close(s[0]);
+    ofm_pig_stream_close(s[1]);
+}
+
 int main(void)
 {
     check_rotations();
@@ -586,6 +651,7 @@ int main(void)
         }
         ofm_outputs_free(full);
         ofm_trial_free(ts);
+        check_reserve(st, dy, &v);
         check_threads();
     }
     ofm_c3d_free(st);

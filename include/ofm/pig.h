@@ -132,6 +132,20 @@ int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
                           const ofm_pig_values *v, ofm_pig_calib *out,
                           ofm_error *err);
 
+/* ofm_pig_calibrate_c3d in two steps, for a second thread that should not
+ * allocate (a thread's first malloc gets a heap arena of its own, each of
+ * whose fresh pages is a page fault): ofm_pig_cal_prepare makes, in the
+ * calling thread, every buffer the calibration uses (*out is the
+ * caller's: ofm_pig_cal_free); ofm_pig_cal_run then calibrates with them,
+ * allocating nothing, with ofm_pig_calibrate_c3d's results and errors. c
+ * must outlive *out and is only read. */
+typedef struct ofm_pig_cal_work ofm_pig_cal_work;
+int ofm_pig_cal_prepare(const ofm_c3d *c, const char *source, ofm_pig_cal_work **out,
+                        ofm_error *err);
+int ofm_pig_cal_run(ofm_pig_cal_work *w, const ofm_pig_values *v, ofm_pig_calib *out,
+                    ofm_error *err);
+void ofm_pig_cal_free(ofm_pig_cal_work *w);
+
 /* Store cal in / read it from an OFM calibration's Plug-in Gait values
  * (ofm_calib.pig, written as `pig.NAME = value`, docs/calibration-file.md).
  * ofm_pig_calib_get returns 0, or -1 when cal holds none. */
@@ -181,6 +195,11 @@ int ofm_pig_stream_open_c3d(const ofm_c3d *c, const char *source,
  * the next call. */
 int ofm_pig_stream_block(ofm_pig_stream *s, size_t f0, size_t n,
                          const ofm_outputs **block, ofm_error *err);
+/* Makes, in the calling thread, the memory that the next
+ * ofm_pig_stream_block(s, f0, n) uses (its markers, segments and declared
+ * outputs), so that a second thread running that call allocates nothing.
+ * Optional: the call makes what was not reserved; same outputs either way. */
+int ofm_pig_stream_reserve(ofm_pig_stream *s, size_t f0, size_t n, ofm_error *err);
 /* "travel" or "facing" (Vicon's progression rule that decided the lab
  * frame) and the lab x axis as a signed axis ("+X", "-Y"), or "" when none. */
 const char *ofm_pig_stream_progression(const ofm_pig_stream *s);

@@ -72,6 +72,23 @@ static void src_present(const pig_src *s, int present[PIG_NMARKERS])
         present[k] = s->t ? s->tm[k] != NULL : s->idx[k] >= 0;
 }
 
+/* Room for blocks of n frames of a C3D's markers (nothing for a trial's,
+ * read in place). */
+static int src_reserve(pig_src *s, size_t n, ofm_error *err)
+{
+    if (s->t || n <= s->cap)
+        return OFM_OK;
+    for (int k = 0; k < PIG_NMARKERS; k++) {
+        free(s->buf[k]);
+        s->buf[k] = NULL;
+        s->loaded[k] = 0;
+        if (s->idx[k] >= 0 && !(s->buf[k] = malloc(n * 3 * sizeof(double))))
+            return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    }
+    s->cap = n;
+    return OFM_OK;
+}
+
 /* Marker arrays of frames [f0, f0 + n): arr[k] + 3 i is frame f0 + i of
  * marker k, or arr[k] NULL when absent. which: the markers needed (NULL:
  * all), read from a C3D only when not read for this block already. */
@@ -83,16 +100,9 @@ static int src_block_of(pig_src *s, size_t f0, size_t n, const int *which,
             arr[k] = s->tm[k] ? s->tm[k] + 3 * f0 : NULL;
         return OFM_OK;
     }
-    if (n > s->cap) {
-        for (int k = 0; k < PIG_NMARKERS; k++) {
-            free(s->buf[k]);
-            s->buf[k] = NULL;
-            s->loaded[k] = 0;
-            if (s->idx[k] >= 0 && !(s->buf[k] = malloc(n * 3 * sizeof(double))))
-                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-        }
-        s->cap = n;
-    }
+    int rc = src_reserve(s, n, err);
+    if (rc)
+        return rc;
     if (s->f0 != f0 || s->n != n) {
         memset(s->loaded, 0, sizeof s->loaded);
         s->f0 = f0;
@@ -271,6 +281,10 @@ struct ofm_pig_stream {
      * the values are the same) */
     int whole;
     ofm_outputs *out;
+    /* the outputs of block [next_f0, next_f0 + next->nframes), declared
+     * ahead by ofm_pig_stream_reserve, or NULL */
+    ofm_outputs *next;
+    size_t next_f0;
 };
 
 void ofm_pig_stream_close(ofm_pig_stream *st)
@@ -280,6 +294,7 @@ void ofm_pig_stream_close(ofm_pig_stream *st)
     src_free(&st->src);
     pig_block_free(&st->blk);
     ofm_outputs_free(st->out);
+    ofm_outputs_free(st->next);
     free(st);
 }
 
@@ -406,6 +421,45 @@ int ofm_pig_stream_open_c3d(const ofm_c3d *c, const char *source,
     return stream_open(&src, c->point_rate, c->first_frame, v, static_trial, out, err);
 }
 
+/* Block [f0, f0 + n)'s outputs with PiG's channels declared (all NaN)
+ * into *out (NULL on an error). */
+static int new_outputs(ofm_pig_stream *st, size_t f0, size_t n, ofm_outputs **out,
+                       ofm_error *err)
+{
+    ofm_outputs *o = ofm_outputs_new(n, st->rate, st->first_frame + (long)f0, OFM_V1_0);
+    *out = NULL;
+    if (!o)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    int rc = pig_outputs_declare(&st->os, o, err);
+    if (rc) {
+        ofm_outputs_free(o);
+        return rc;
+    }
+    *out = o;
+    return OFM_OK;
+}
+
+int ofm_pig_stream_reserve(ofm_pig_stream *st, size_t f0, size_t n, ofm_error *err)
+{
+    if (!st || f0 > st->src.nframes || n > st->src.nframes - f0)
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "Plug-in Gait: frames %zu..%zu are not in the trial",
+                             f0, f0 + n);
+    int rc;
+    if (!st->whole) { /* compute()'s markers and segments */
+        if ((rc = src_reserve(&st->src, n, err)))
+            return rc;
+        if (n > st->blk.cap || !st->blk.pelvis) {
+            pig_block_free(&st->blk);
+            if (pig_block_init(&st->blk, n) != 0)
+                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+        }
+    }
+    ofm_outputs_free(st->next);
+    st->next_f0 = f0;
+    return new_outputs(st, f0, n, &st->next, err);
+}
+
 int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
                          const ofm_outputs **block, ofm_error *err)
 {
@@ -425,11 +479,12 @@ int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
     else if ((rc = compute(st, f0, n, arr, err)))
         return rc;
     ofm_outputs_free(st->out);
-    st->out = ofm_outputs_new(n, st->rate, st->first_frame + (long)f0, OFM_V1_0);
-    if (!st->out)
-        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    if ((rc = pig_outputs_declare(&st->os, st->out, err)))
+    if (st->next && st->next_f0 == f0 && st->next->nframes == n) {
+        st->out = st->next; /* declared by ofm_pig_stream_reserve */
+        st->next = NULL;
+    } else if ((rc = new_outputs(st, f0, n, &st->out, err))) {
         return rc;
+    }
     if ((rc = pig_outputs_fill(&st->os, &st->pp, &st->lab, b, st->out, err)))
         return rc;
     *block = st->out;
@@ -487,8 +542,9 @@ int ofm_pig_process(const ofm_trial *t, const ofm_pig_values *v, int static_tria
 
 /* ---- static calibration ---------------------------------------------------- */
 
+/* arg: room for 8 x PASS_BLOCK doubles, or NULL (allocated here). */
 static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
-                     ofm_error *err)
+                     double *arg, ofm_error *err)
 {
     size_t nframes = src->nframes;
     out->v = *v;
@@ -520,14 +576,14 @@ static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
     size_t cnt[2] = {0, 0};
     /* per side and frame of a block: the two arcus tangents' arguments
      * (alpha: y, x; beta: y, x), taken a block at a time (dm_atan2_n) */
-    double *arg = malloc(8 * PASS_BLOCK * sizeof *arg);
-    if (!arg)
+    double *own = NULL;
+    if (!arg && !(arg = own = malloc(8 * PASS_BLOCK * sizeof *arg)))
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     for (size_t f0 = 0; f0 < nframes; f0 += PASS_BLOCK) {
         size_t n = nframes - f0 < PASS_BLOCK ? nframes - f0 : PASS_BLOCK, m[2] = {0, 0};
         const double *arr[PIG_NMARKERS];
         if ((rc = src_block(src, f0, n, arr, err))) {
-            free(arg);
+            free(own);
             return rc;
         }
         for (size_t i = 0; i < n; i++) {
@@ -564,7 +620,7 @@ static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
             cnt[s] += m[s];
         }
     }
-    free(arg);
+    free(own);
     for (int s = 0; s < 2; s++) {
         if (!cnt[s])
             continue;
@@ -594,7 +650,7 @@ int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
         return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the static trial has no frames");
     pig_src src;
     src_trial(&src, stat);
-    return calibrate(&src, v, out, err);
+    return calibrate(&src, v, out, NULL, err);
 }
 
 int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
@@ -609,9 +665,56 @@ int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
     pig_src src;
     int rc = src_c3d(&src, c, source, err);
     if (rc == OFM_OK)
-        rc = calibrate(&src, v, out, err);
+        rc = calibrate(&src, v, out, NULL, err);
     src_free(&src);
     return rc;
+}
+
+struct ofm_pig_cal_work {
+    pig_src src;
+    double *arg; /* calibrate()'s arcus tangent arguments */
+};
+
+int ofm_pig_cal_prepare(const ofm_c3d *c, const char *source, ofm_pig_cal_work **out,
+                        ofm_error *err)
+{
+    *out = NULL;
+    if (!c)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_calibrate: no trial");
+    if (c->nframes == 0)
+        return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the static trial has no frames");
+    ofm_pig_cal_work *w = calloc(1, sizeof *w);
+    if (!w)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    int rc = src_c3d(&w->src, c, source, err);
+    if (rc == OFM_OK)
+        rc = src_reserve(&w->src, c->nframes < PASS_BLOCK ? c->nframes : PASS_BLOCK, err);
+    if (rc == OFM_OK && !(w->arg = malloc(8 * PASS_BLOCK * sizeof *w->arg)))
+        rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    if (rc != OFM_OK) {
+        ofm_pig_cal_free(w);
+        return rc;
+    }
+    *out = w;
+    return OFM_OK;
+}
+
+int ofm_pig_cal_run(ofm_pig_cal_work *w, const ofm_pig_values *v, ofm_pig_calib *out,
+                    ofm_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (!w || !v)
+        return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_calibrate: no trial");
+    return calibrate(&w->src, v, out, w->arg, err);
+}
+
+void ofm_pig_cal_free(ofm_pig_cal_work *w)
+{
+    if (!w)
+        return;
+    src_free(&w->src);
+    free(w->arg);
+    free(w);
 }
 
 int ofm_pig_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out,

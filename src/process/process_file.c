@@ -132,6 +132,12 @@ static int current(job *j, ofm_error *err)
             pj.f0 = f0;
             pj.n = j->nframes - f0 < j->block ? j->nframes - f0 : j->block;
             pj.out = NULL;
+            /* the block's memory made here, from this thread's heap: a
+             * second thread's first malloc takes a fresh arena, every page
+             * of it a page fault (about 140 on Default's pair, at several
+             * us each). A failure is the block's own to report. */
+            ofm_error ignored;
+            ofm_pig_stream_reserve(j->pig, f0, pj.n, &ignored);
             if (plat_thread_start(&t, pig_block_run, &pj) != 0)
                 pig_block_run(&pj);
             rc = ofm_stream_next(j->st, &o, err);

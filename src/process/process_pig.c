@@ -268,6 +268,7 @@ int ofm_session_calib_from_c3d(const ofm_c3d *c, const char *source,
  * OFM's, straight from c's samples (only read, by both: the OFM frees
  * them, when it may, only once this thread is joined). */
 typedef struct pig_cal_job {
+    ofm_pig_cal_work *work; /* made on the calling thread, or NULL */
     const ofm_c3d *c;
     const char *name;
     const ofm_pig_values *v;
@@ -280,7 +281,8 @@ static void pig_cal_run(void *arg)
 {
     pig_cal_job *j = arg;
     ofm_error_clear(&j->err);
-    j->rc = ofm_pig_calibrate_c3d(j->c, j->name, j->v, j->pc, &j->err);
+    j->rc = j->work ? ofm_pig_cal_run(j->work, j->v, j->pc, &j->err)
+                    : ofm_pig_calibrate_c3d(j->c, j->name, j->v, j->pc, &j->err);
 }
 
 int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
@@ -304,9 +306,16 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
     job.name = name;
     job.v = &v;
     job.pc = &pc;
-    if (run && (flags & OFM_SESSION_THREADS) && mode != OFM_PIG_ONLY &&
-        plat_thread_start(&th, pig_cal_run, &job) != 0)
-        th = NULL; /* no thread: calibrated here, before the OFM */
+    if (run && (flags & OFM_SESSION_THREADS) && mode != OFM_PIG_ONLY) {
+        /* its buffers from this thread's heap (a second thread's first
+         * malloc takes a fresh arena, every page a fault); a failure here
+         * leaves ofm_pig_calibrate_c3d to make and report its own */
+        ofm_error ignored;
+        if (ofm_pig_cal_prepare(c, name, &job.work, &ignored) != OFM_OK)
+            job.work = NULL;
+        if (plat_thread_start(&th, pig_cal_run, &job) != 0)
+            th = NULL; /* no thread: calibrated here, before the OFM */
+    }
     if (run && !th)
         pig_cal_run(&job);
     if (mode == OFM_PIG_ONLY) {
@@ -329,6 +338,8 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
                 owned->points = NULL;
             }
         }
+        ofm_pig_cal_free(job.work); /* done with, thread or not */
+        job.work = NULL;
         if (rc)
             return rc; /* named already */
         if (info) {
