@@ -10,7 +10,8 @@
  * 60 frames at the trial's start, end or inside it, and compares, inside
  * the gap, every angle channel of both sides with the complete trial's:
  * REPLACE4 (v1.0, no fill), the rigid fill (GapFill = rigid, v1.0), the
- * new filler in v1.0 and v1.1; outside the gap the same for the new fill
+ * new filler in v1.0 (as `--gap-fill=auto` runs it: REPLACE4 rebuilds no
+ * gap the filler refused) and v1.1; outside the gap the same for the new fill
  * (v1.1: must be bit-identical). Frames an output has in the complete run
  * and not in the gapped one are counted as unfilled.
  *
@@ -120,6 +121,16 @@ static void run_case(const trialset *ts, const char *const *names, size_t f0,
     cr->rigid.mm = rg ? marker_error(ts->dy, rg, names, f0, f1) : NAN;
     ofm_outputs_free(o);
     ofm_trial_free(rg);
+    /* v1.0 as `--gap-fill=auto` runs it: the filler, then REPLACE4 on what
+     * it fills, never on a gap it left missing */
+    ofm_settings autofill;
+    ofm_settings_init(&autofill);
+    autofill.gap_fill = OFM_GAP_FILL_AUTO;
+    o = NULL;
+    if (ofm_process_dynamic(g, ts->cal10, &autofill, &o, &err) != OFM_OK)
+        o = NULL;
+    compare(ts->full10, o, f0, f1, &cr->a10);
+    ofm_outputs_free(o);
     ofm_gap_report rep;
     ofm_gapfill_opts go;
     ofm_gapfill_opts_init(&go);
@@ -144,9 +155,6 @@ static void run_case(const trialset *ts, const char *const *names, size_t f0,
                    e->last, e->reason);
     }
     ofm_gap_report_free(&rep);
-    o = ru_process(g, ts->cal10, &err);
-    compare(ts->full10, o, f0, f1, &cr->a10);
-    ofm_outputs_free(o);
     o = ru_process(g, ts->cal11, &err);
     compare(ts->full11, o, f0, f1, &cr->a11);
     ofm_outputs_free(o);
@@ -359,13 +367,27 @@ static void default_trial(int table)
                       "(reached 0.99, bound 1.25)", m10);
             CHECK_MSG(m30 <= 2.1, "one marker, 30 frames: median %.3f deg "
                       "(reached 1.72, bound 2.1)", m30);
-            CHECK_MSG(m60 <= 2.5, "one marker, 60 frames: median %.3f deg "
-                      "(reached 2.03, bound 2.5)", m60);
+            CHECK_MSG(m60 <= 1.75, "one marker, 60 frames: median %.3f deg "
+                      "(reached 1.38, bound 1.75)", m60);
+            /* the worst cases: before v1.0 left a refused gap to REPLACE4
+             * (60 frames: 27.8 deg one marker, 28.6 a pair) */
+            CHECK_MSG(one.in_max[0] <= 8.5 && one.in_max[1] <= 13.0 &&
+                          one.in_max[2] <= 18.5,
+                      "one marker: in-gap max %.2f / %.2f / %.2f deg (reached "
+                      "7.03 / 10.70 / 15.46, bounds 8.5 / 13 / 18.5)",
+                      one.in_max[0], one.in_max[1], one.in_max[2]);
+            CHECK_MSG(two.in_max[0] <= 9.0 && two.in_max[1] <= 17.0 &&
+                          two.in_max[2] <= 17.0,
+                      "two markers: in-gap max %.2f / %.2f / %.2f deg (reached "
+                      "7.43 / 14.25 / 14.09, bounds 9 / 17 / 17)",
+                      two.in_max[0], two.in_max[1], two.in_max[2]);
             double p30 = median_of(&two, 1);
             CHECK_MSG(p30 <= 5.5, "two markers, 30 frames: median %.3f deg "
                       "(reached 4.57, bound 5.5)", p30);
-            CHECK_MSG(one.unfilled + two.unfilled <= 6800,
-                      "%zu output samples unfilled (reached 5430, bound 6800)",
+            /* a gap the filler refuses stays invalid in v1.0 too (REPLACE4
+             * no longer rebuilds it): 5,430 -> 6,990 samples */
+            CHECK_MSG(one.unfilled + two.unfilled <= 8700,
+                      "%zu output samples unfilled (reached 6990, bound 8700)",
                       one.unfilled + two.unfilled);
             CHECK_MSG(one.better_r4 * 10 >= one.both_r4 * 9,
                       "as good as REPLACE4 in only %zu of %zu cases (reached "
@@ -437,6 +459,36 @@ static void record_checks(void)
     CHECK_MSG(ff && nan_in == 0, "RFFTBA invalid in %zu filled frames", nan_in);
     CHECK_MSG(hf && nan_lca == 180, "RHFTBA valid in %zu unfilled frames",
               180 - nan_lca);
+    /* v1.0: REPLACE4 would rebuild RLCA from its three cluster mates and
+     * their whole-trial averages (it does without GapFill); with GapFill =
+     * auto a gap the filler refused stays missing there too */
+    ofm_calib *c10 = ru_calibrate(st, &s, OFM_V1_0, &err);
+    CHECK(c10 != NULL);
+    ofm_outputs *r4o = NULL, *auto10 = NULL;
+    CHECK(c10 && ofm_process_dynamic(g, c10, NULL, &r4o, &err) == 0);
+    CHECK(c10 && ofm_process_dynamic(g, c10, &over, &auto10, &err) == 0);
+    const ofm_channel *hr4 = r4o ? ofm_outputs_find(r4o, "RHFTBA") : NULL;
+    const ofm_channel *h10 = auto10 ? ofm_outputs_find(auto10, "RHFTBA") : NULL;
+    const ofm_channel *f10 = auto10 ? ofm_outputs_find(auto10, "RFFTBA") : NULL;
+    size_t valid_r4 = 0, valid_auto = 0, valid_ff = 0;
+    for (size_t i = 25; hr4 && h10 && i < 205; i++) {
+        valid_r4 += ru_frame_valid(hr4, i);
+        valid_auto += ru_frame_valid(h10, i);
+    }
+    for (size_t i = 100; f10 && i < 130; i++)
+        valid_ff += ru_frame_valid(f10, i);
+    CHECK_MSG(hr4 && valid_r4 == 180, "v1.0 without GapFill: REPLACE4 rebuilt "
+              "RLCA in %zu of 180 frames", valid_r4);
+    CHECK_MSG(h10 && valid_auto == 0, "v1.0 GapFill auto: RHFTBA valid in %zu "
+              "frames of RLCA's refused gap (REPLACE4 rebuilt it)", valid_auto);
+    CHECK_MSG(f10 && valid_ff == 30, "v1.0 GapFill auto: RFFTBA valid in %zu "
+              "of RP1M's 30 filled frames", valid_ff);
+    CHECK_MSG(auto10 && !ofm_quality_find(auto10->quality, "RLCA",
+                                          OFM_QUALITY_REPLACE4),
+              "v1.0 GapFill auto: a REPLACE4 entry for the refused RLCA");
+    ofm_outputs_free(r4o);
+    ofm_outputs_free(auto10);
+    ofm_calib_free(c10);
     /* the record in a C3D and back */
     ofm_quality *back = NULL;
     if (q && ofm_quality_to_c3d(q, dc, &err) == 0 &&

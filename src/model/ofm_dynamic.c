@@ -322,6 +322,11 @@ struct ofm_stream {
     dyn_ctx c;                   /* the block being processed */
     stream_src src;
     ofm_trial *filled;           /* GapFill's copy of the whole trial, owned */
+    ofm_r4_keep *keep;           /* GapFill = auto's refused gaps (C3D frames
+                                    in f0/f1, marker names owned by keep_names):
+                                    REPLACE4 leaves them missing; owned */
+    char (*keep_names)[32];
+    size_t nkeep;
     size_t nframes, block, next;
     double rate;
     long first_frame;
@@ -415,12 +420,14 @@ static int pelvis(dyn_ctx *c, ofm_pig_params *pp, ofm_error *err)
 /* REPLACE4 and the technical frames, noting in q the marker samples
  * REPLACE4 rebuilt (frame0: the block's first C3D frame). */
 static int prepare_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
+                        const ofm_r4_keep *keep, size_t nkeep,
                         ofm_quality *q, long frame0, ofm_error *err)
 {
     unsigned char *mask = NULL;
     if (c->set.replace4 && !(mask = ofm_qmask_replace4(&c->p, side)))
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    int rc = ofm_v10_prepare(&c->p, &c->s, side, c->set.replace4, r4, err);
+    int rc = ofm_v10_prepare_keep(&c->p, &c->s, side, c->set.replace4, r4, keep,
+                                  nkeep, err);
     if (rc == OFM_OK && mask)
         rc = ofm_qmask_replace4_done(q, mask, &c->p, side, frame0, err);
     free(mask);
@@ -428,10 +435,11 @@ static int prepare_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
 }
 
 static int foot_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
+                     const ofm_r4_keep *keep, size_t nkeep,
                      ofm_quality *q, long frame0, ofm_error *err)
 {
     int rc;
-    if ((rc = prepare_side(c, side, r4, q, frame0, err)) ||
+    if ((rc = prepare_side(c, side, r4, keep, nkeep, q, frame0, err)) ||
         (rc = carry_locals(c, side, err)) ||
         (rc = tibia_points(c, side, err)) ||
         (rc = ofm_v11_tibia_points(&c->p, side, &c->set, err)) ||
@@ -548,11 +556,30 @@ static int run_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
     for (int side = 0; c->set.version != OFM_V1_1 && side < 2; side++)
         if ((rc = ofm_pig_leg(&c->p, &c->s, side, &pp, err)))
             return rc;
+    /* the refused gaps in this block's frames (trial indices to the
+     * block's) */
+    ofm_r4_keep *keep = NULL;
+    size_t nkeep = 0, b0 = f0, b1 = f0 + c->p.nframes - 1;
+    if (st->nkeep && c->p.nframes &&
+        !(keep = malloc(st->nkeep * sizeof *keep)))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (size_t i = 0; keep && i < st->nkeep; i++) {
+        const ofm_r4_keep *k = &st->keep[i];
+        if (k->f1 < b0 || k->f0 > b1)
+            continue;
+        keep[nkeep].marker = k->marker;
+        keep[nkeep].f0 = (k->f0 > b0 ? k->f0 : b0) - b0;
+        keep[nkeep].f1 = (k->f1 < b1 ? k->f1 : b1) - b0;
+        nkeep++;
+    }
     for (int side = 0; side < 2; side++)
         if (c->side_ok[side] &&
-            (rc = foot_side(c, side, st->have_pass ? &st->r4[side] : NULL,
-                            st->qm, c->out->first_frame, err)))
+            (rc = foot_side(c, side, st->have_pass ? &st->r4[side] : NULL, keep,
+                            nkeep, st->qm, c->out->first_frame, err))) {
+            free(keep);
             return rc;
+        }
+    free(keep);
     return eval_outputs(st, err);
 }
 
@@ -669,6 +696,8 @@ void ofm_stream_close(ofm_stream *st)
     ofm_segs_free(&st->c.s);
     ofm_outputs_free(st->c.out);
     ofm_trial_free(st->filled);
+    free(st->keep);
+    free(st->keep_names);
     ofm_quality_free(st->qc);
     ofm_quality_free(st->qm);
     ofm_quality_free(st->quality);
@@ -676,6 +705,34 @@ void ofm_stream_close(ofm_stream *st)
     ofm_heel_hist_free(&st->heel[1]);
     free(st->prev);
     free(st);
+}
+
+/* The gaps GapFill = auto left missing, for REPLACE4 to leave missing too
+ * (a gap it cannot fill well stays invalid: never a guess). Frames are
+ * the trial's indices here; each block takes its own (run_block). */
+static int keep_refused(ofm_stream *st, const ofm_gap_report *rep, long first_frame,
+                        ofm_error *err)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < rep->ngaps; i++)
+        n += !rep->gaps[i].filled && rep->gaps[i].first >= first_frame &&
+             rep->gaps[i].last >= rep->gaps[i].first;
+    if (!n)
+        return OFM_OK;
+    if (!(st->keep = malloc(n * sizeof *st->keep)) ||
+        !(st->keep_names = malloc(n * sizeof *st->keep_names)))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    for (size_t i = 0; i < rep->ngaps; i++) {
+        const ofm_gap_record *g = &rep->gaps[i];
+        if (g->filled || g->first < first_frame || g->last < g->first)
+            continue;
+        snprintf(st->keep_names[st->nkeep], sizeof st->keep_names[0], "%s", g->marker);
+        st->keep[st->nkeep].marker = st->keep_names[st->nkeep];
+        st->keep[st->nkeep].f0 = (size_t)(g->first - first_frame);
+        st->keep[st->nkeep].f1 = (size_t)(g->last - first_frame);
+        st->nkeep++;
+    }
+    return OFM_OK;
 }
 
 /* GapFill = auto (model/gapfill.h) on the whole trial: a filled copy of
@@ -700,6 +757,8 @@ static int gap_fill_auto(ofm_stream *st, const stream_src *src,
         rc = err && err->code ? err->code : OFM_ENOMEM;
     else
         rc = ofm_quality_add_gaps(st->qm, &rep, err);
+    if (rc == OFM_OK)
+        rc = keep_refused(st, &rep, t->first_frame, err);
     ofm_gap_report_free(&rep);
     st->filled = t;
     return rc;

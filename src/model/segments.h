@@ -195,6 +195,22 @@ typedef struct ofm_r4_side {
 int ofm_v10_prepare(ofm_pts *p, ofm_segs *s, int side, int replace4,
                     const ofm_r4_side *avg, ofm_error *err);
 
+/* Samples REPLACE4 must leave missing: marker (its label in p) over p's
+ * frames f0..f1 (inclusive). GapFill = auto leaves a gap it cannot fill
+ * well missing (gapfill.h: never a guess); REPLACE4 then must not rebuild
+ * it from whole-trial averages either. A heel gap also keeps HE0, the
+ * heel's working copy, missing. */
+typedef struct ofm_r4_keep {
+    const char *marker;
+    size_t f0, f1;
+} ofm_r4_keep;
+
+/* ofm_v10_prepare, with the nkeep samples of keep (may be NULL) put back
+ * to missing after REPLACE4 and before the technical frames. */
+int ofm_v10_prepare_keep(ofm_pts *p, ofm_segs *s, int side, int replace4,
+                         const ofm_r4_side *avg, const ofm_r4_keep *keep,
+                         size_t nkeep, ofm_error *err);
+
 /* First pass of a trial in blocks: HE0 as ofm_v10_prepare makes it (the
  * raw heel HEE ? HE1 when raw_heel, else HE1 ? HEE), then frames [0, navg)
  * of p added to the sums of the three clusters. */
