@@ -29,7 +29,6 @@
 
 /* force N/kg, moment N.mm/kg, power W/kg (test_kinetics_vicon's) */
 static const double tol_joint[3] = {3e-6, 2e-3, 4e-6};
-static const double tol_noisy[3] = {2.5e-4, 6e-2, 1.2e-4}; /* docs/kinetics.md */
 #define TOL_GRF 2e-6
 #define TOL_GRM 1.5e-3
 #define TOL_NGRF 2.5e-5
@@ -37,23 +36,22 @@ static const double tol_noisy[3] = {2.5e-4, 6e-2, 1.2e-4}; /* docs/kinetics.md *
 typedef struct trial {
     const char *name;
     long known_mis_left; /* a joint-channel frame Vicon's validity differs */
-    int noisy_hips;      /* bit 0 left, bit 1 right */
 } trial;
 
 static const trial trials[] = {
-    {"gaitalytics_test_small", 266, 0},
-    {"biomechZoo_HC002D06", -1, 0},
-    {"biomechZoo_HC030A05", -1, 0},
-    {"biomechZoo_HC031A06", -1, 0},
-    {"biomechZoo_HC032A03", -1, 0},
-    {"biomechZoo_HC033A10", -1, 0},
-    {"biomechZoo_HC036A10", -1, 0},
-    {"biomechZoo_HC038A11", -1, 3},
-    {"biomechZoo_HC039A17", -1, 0},
-    {"biomechZoo_HC040A14", -1, 0},
-    {"biomechZoo_HC044A15", -1, 0},
-    {"biomechZoo_HC050A11", -1, 0},
-    {"biomechZoo_HC055A09", -1, 0},
+    {"gaitalytics_test_small", 266},
+    {"biomechZoo_HC002D06", -1},
+    {"biomechZoo_HC030A05", -1},
+    {"biomechZoo_HC031A06", -1},
+    {"biomechZoo_HC032A03", -1},
+    {"biomechZoo_HC033A10", -1},
+    {"biomechZoo_HC036A10", -1},
+    {"biomechZoo_HC038A11", -1},
+    {"biomechZoo_HC039A17", -1},
+    {"biomechZoo_HC040A14", -1},
+    {"biomechZoo_HC044A15", -1},
+    {"biomechZoo_HC050A11", -1},
+    {"biomechZoo_HC055A09", -1},
 };
 #define NTRIALS (sizeof trials / sizeof trials[0])
 
@@ -85,8 +83,7 @@ static void tolerance(const trial *t, size_t ch, double *tol, long *known)
         *tol = TOL_NGRF;
     else {
         int q = strstr(n, "Force") ? 0 : strstr(n, "Moment") ? 1 : 2;
-        int hip = strstr(n, "Hip") != NULL;
-        *tol = hip && (t->noisy_hips >> side & 1) ? tol_noisy[q] : tol_joint[q];
+        *tol = tol_joint[q];
         if (side == 0)
             *known = t->known_mis_left;
     }
@@ -127,8 +124,7 @@ static void compare(const trial *t, const ofm_c3d *in, const ofm_c3d *out, size_
     CHECK_MSG(mis == 0, "%s %s: %ld frames valid on one side only", t->name, CHANNELS[ch], mis);
     CHECK_MSG(mx <= tol, "%s %s: max |error| %.3g > %.3g", t->name, CHANNELS[ch], mx, tol);
     printf("  %-22s max %.2e  mismatches %ld\n", CHANNELS[ch], mx, mis);
-    int noisy = strstr(CHANNELS[ch], "Hip") && (t->noisy_hips >> (CHANNELS[ch][0] == 'R') & 1);
-    if (!noisy && mx > worst[ch])
+    if (mx > worst[ch])
         worst[ch] = mx;
     worst_mis[ch] += mis;
 }
@@ -376,7 +372,7 @@ int main(void)
     for (size_t i = 0; i < NTRIALS; i++)
         run_trial(&trials[i]);
     options();
-    printf("\nworst over the %zu trials (HC038A11's hips apart), |error| and validity "
+    printf("\nworst over the %zu trials, |error| and validity "
            "mismatches:\n", NTRIALS);
     for (size_t ch = 0; ch < 24; ch++)
         printf("  %-22s %.2e  %ld\n", CHANNELS[ch], worst[ch], worst_mis[ch]);

@@ -5,6 +5,10 @@
  *    the natural spline through its knots is itself) gives its exact second
  *    derivative; parabolas are reproduced; 1-3 knots; a sampled sine in the
  *    interior;
+ *  - the GCV smoothing spline: the smoothing parameter and knot values of
+ *    a jittered 3-D path against a dense solution of the same minimisation
+ *    (the penalty matrix by quadrature of the tested interpolating spline);
+ *    a sampled sine and a parabola stay interpolated, bit for bit;
  *  - a hanging leg at rest (statics: each joint carries the weight below it
  *    and the moment of that weight; no power);
  *  - a rigid straight leg swinging about the hip at a constant rate
@@ -127,6 +131,191 @@ static void test_spline(void)
     free(yr);
     free(dr);
     free(wr);
+}
+
+/* ---- the GCV smoothing spline ------------------------------------------- */
+
+/* Solve the dense n x n system a x = b (a, b overwritten; partial pivoting). */
+static void dense_solve(size_t n, double *a, double *b, size_t nrhs)
+{
+    for (size_t k = 0; k < n; k++) {
+        size_t p = k;
+        for (size_t r = k + 1; r < n; r++)
+            if (fabs(a[r * n + k]) > fabs(a[p * n + k]))
+                p = r;
+        for (size_t c = 0; c < n; c++) {
+            double t = a[k * n + c];
+            a[k * n + c] = a[p * n + c];
+            a[p * n + c] = t;
+        }
+        for (size_t j = 0; j < nrhs; j++) {
+            double t = b[k * nrhs + j];
+            b[k * nrhs + j] = b[p * nrhs + j];
+            b[p * nrhs + j] = t;
+        }
+        for (size_t r = k + 1; r < n; r++) {
+            double l = a[r * n + k] / a[k * n + k];
+            for (size_t c = k; c < n; c++)
+                a[r * n + c] -= l * a[k * n + c];
+            for (size_t j = 0; j < nrhs; j++)
+                b[r * nrhs + j] -= l * b[k * nrhs + j];
+        }
+    }
+    for (size_t k = n; k-- > 0;)
+        for (size_t j = 0; j < nrhs; j++) {
+            double s = b[k * nrhs + j];
+            for (size_t c = k + 1; c < n; c++)
+                s -= a[k * n + c] * b[c * nrhs + j];
+            b[k * nrhs + j] = s / a[k * n + k];
+        }
+}
+
+#define GN 30
+
+/* The penalty matrix: integral (s''')^2 = y^T om y for the natural quintic
+ * spline through y, by 3-point Gauss quadrature (exact: s''' is quadratic
+ * on each interval) of s''' from the knot values M = s'' (the interpolating
+ * spline, tested above) and Q = s'''' (Delta^2 M = (Q[i-1] + 4 Q[i] +
+ * Q[i+1]) / 6, Q = 0 at the ends): independent of the band algebra of
+ * ofm_spline5_gcv. */
+static void penalty_matrix(double *om)
+{
+    static double m[GN * GN], a[GN * GN], q[GN * GN];
+    double *work = malloc(ofm_spline5_work_size(GN, GN) * sizeof *work), eye[GN * GN];
+    for (size_t i = 0; i < GN * GN; i++)
+        eye[i] = i / GN == i % GN;
+    CHECK(work && ofm_spline5_d2(GN, GN, eye, m, work) == 0);
+    memset(a, 0, sizeof a);
+    memset(q, 0, sizeof q);
+    a[0] = a[GN * GN - 1] = 1;
+    for (size_t i = 1; i + 1 < GN; i++) {
+        a[i * GN + i - 1] = a[i * GN + i + 1] = 1.0 / 6;
+        a[i * GN + i] = 4.0 / 6;
+        for (size_t j = 0; j < GN; j++)
+            q[i * GN + j] = m[(i - 1) * GN + j] - 2 * m[i * GN + j] + m[(i + 1) * GN + j];
+    }
+    dense_solve(GN, a, q, GN);
+    const double t[3] = {0.5 - 0.5 * sqrt(0.6), 0.5, 0.5 + 0.5 * sqrt(0.6)};
+    const double w[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+    memset(om, 0, GN * GN * sizeof *om);
+    for (size_t i = 0; i + 1 < GN; i++)
+        for (int g = 0; g < 3; g++) {
+            double b[GN];
+            for (size_t j = 0; j < GN; j++)
+                b[j] = m[(i + 1) * GN + j] - m[i * GN + j] +
+                       ((1 - 3 * (1 - t[g]) * (1 - t[g])) * q[i * GN + j] +
+                        (3 * t[g] * t[g] - 1) * q[(i + 1) * GN + j]) / 6;
+            for (size_t j = 0; j < GN; j++)
+                for (size_t k = 0; k < GN; k++)
+                    om[j * GN + k] += w[g] * b[j] * b[k];
+        }
+    free(work);
+}
+
+/* Dense smoothing of y (GN x 3) with lambda: s, and the GCV value
+ * GN |y - s|^2 / (GN - tr A)^2. */
+static double dense_gcv(const double *om, const double *y, double lambda, double *s)
+{
+    static double a[GN * GN], inv[GN * GN];
+    for (size_t i = 0; i < GN * GN; i++) {
+        a[i] = (i / GN == i % GN) + lambda * om[i];
+        inv[i] = i / GN == i % GN;
+    }
+    dense_solve(GN, a, inv, GN);
+    /* y - s = lambda om s and GN - tr A = lambda tr(om A), without the
+     * cancellation of y - s */
+    double tr = 0, rss = 0;
+    for (size_t i = 0; i < GN; i++)
+        for (int j = 0; j < 3; j++) {
+            double v = 0;
+            for (size_t k = 0; k < GN; k++)
+                v += inv[i * GN + k] * y[k * 3 + j];
+            s[i * 3 + j] = v;
+        }
+    for (size_t i = 0; i < GN; i++) {
+        for (size_t k = 0; k < GN; k++)
+            tr += lambda * om[i * GN + k] * inv[k * GN + i];
+        for (int j = 0; j < 3; j++) {
+            double v = 0;
+            for (size_t k = 0; k < GN; k++)
+                v += lambda * om[i * GN + k] * s[k * 3 + j];
+            rss += v * v;
+        }
+    }
+    return GN * rss / (tr * tr);
+}
+
+static void test_gcv(void)
+{
+    static double om[GN * GN];
+    penalty_matrix(om);
+    /* a smooth 3-D path plus a deterministic pseudo-random jitter: GCV has
+     * an interior minimum; the reference minimises the dense GCV function
+     * by a fine scan of log lambda and golden section */
+    double y[GN * 3], ys[GN * 4], s[GN * 3];
+    unsigned long r = 12345;
+    for (size_t i = 0; i < GN; i++)
+        for (int j = 0; j < 3; j++) {
+            r = (r * 1103515245ul + 12345ul) & 0x7ffffffful;
+            double x = (double)i / GN;
+            y[i * 3 + j] = 100 * x * x * x + 20 * (j + 1) * x - 5 * j * x * x * x * x +
+                           0.1 * ((double)r / 2147483648.0 - 0.5);
+        }
+    double best = INFINITY, lb = 0;
+    for (int k = -160; k <= 40; k++) {
+        double l = pow(10.0, k / 20.0), v = dense_gcv(om, y, l, s);
+        if (v < best) {
+            best = v;
+            lb = l;
+        }
+    }
+    double a = log(lb) - 0.12, b = log(lb) + 0.12;
+    for (int it = 0; it < 80; it++) {
+        double x1 = a + 0.382 * (b - a), x2 = a + 0.618 * (b - a);
+        if (dense_gcv(om, y, exp(x1), s) < dense_gcv(om, y, exp(x2), s))
+            b = x2;
+        else
+            a = x1;
+    }
+    double lref = exp(0.5 * (a + b));
+    dense_gcv(om, y, lref, s);
+    double *work = malloc(ofm_spline5_gcv_work_size(GN, 3) * sizeof *work);
+    double yy[GN * 4];
+    for (size_t i = 0; i < GN; i++)
+        for (int j = 0; j < 4; j++)
+            yy[i * 4 + j] = j < 3 ? y[i * 3 + j] : 777.0; /* stride 4: column 3 unused */
+    double lam = ofm_spline5_gcv(GN, 3, 4, yy, ys, work);
+    double es = 0;
+    for (size_t i = 0; i < GN; i++)
+        for (int j = 0; j < 3; j++)
+            es = fmax(es, fabs(ys[i * 4 + j] - s[i * 3 + j]));
+    printf("  GCV smoothing: lambda %.6e (dense reference %.6e), knot values within %.1e\n",
+           lam, lref, es);
+    CHECK_MSG(lref > 1e-6 && lref < 10, "the reference minimum %g is not interior", lref);
+    /* achieved 1.4e-5 and 1.7e-7 (the GCV minimum is flat: both minimisers
+     * locate it to about 1e-5); bounds about 7x and 10x that */
+    CHECK_MSG(fabs(lam / lref - 1) < 1e-4, "lambda %.9g, reference %.9g", lam, lref);
+    CHECK_MSG(es < 2e-6, "smoothed knot values off the dense solution by %g", es);
+    double vref = dense_gcv(om, y, lref, s), vlam = dense_gcv(om, y, lam, s);
+    CHECK_MSG(vlam <= vref * (1 + 1e-9), "GCV at our lambda %.12g above the reference's %.12g",
+              vlam, vref);
+    /* noise-free smooth data: interpolation, the same bits */
+    for (size_t i = 0; i < GN; i++)
+        for (int j = 0; j < 4; j++)
+            yy[i * 4 + j] = 300 * sin(0.1 * (double)i + j) + 10 * (double)i;
+    lam = ofm_spline5_gcv(GN, 3, 4, yy, ys, work);
+    int same = 1;
+    for (size_t i = 0; i < GN; i++)
+        for (int j = 0; j < 3; j++)
+            same = same && ys[i * 4 + j] == yy[i * 4 + j];
+    CHECK_MSG(lam == 0 && same, "a sampled sine smoothed (lambda %g)", lam);
+    /* a parabola: nothing to smooth (D y = 0); too few knots: none */
+    for (size_t i = 0; i < GN; i++)
+        for (int j = 0; j < 4; j++)
+            yy[i * 4 + j] = 3.0 * (double)(i * i) - 2.0 * (double)i + j;
+    CHECK(ofm_spline5_gcv(GN, 3, 4, yy, ys, work) == 0 && ys[17 * 4 + 2] == yy[17 * 4 + 2]);
+    CHECK(ofm_spline5_gcv(7, 3, 4, y, ys, work) == 0 && ys[5 * 4 + 1] == y[5 * 4 + 1]);
+    free(work);
 }
 
 /* ---- a leg -------------------------------------------------------------- */
@@ -558,6 +747,7 @@ static void test_normalised_grf(void)
 int main(void)
 {
     test_spline();
+    test_gcv();
     test_static(0);
     test_static(1);
     test_swing();

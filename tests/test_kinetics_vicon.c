@@ -46,8 +46,6 @@
  * about 3x the worst achieved over the trials (table in docs/kinetics.md);
  * the issue's targets are 1e-5, 5e-3, 1e-5. */
 static const double tol_max[3] = {3e-6, 2e-3, 4e-6};
-/* The hips of trial.noisy_hips: about 2x the achieved. */
-static const double tol_noisy[3] = {2.5e-4, 6e-2, 1.2e-4};
 #define TOL_NGRF 2.5e-5 /* % body weight */
 #define TOL_GRF 2e-6    /* N/kg: our plates' GRF (test_grf_vicon) */
 #define TOL_GRM 1.5e-3  /* N.mm/kg: our plates' GRM */
@@ -59,26 +57,23 @@ typedef struct trial {
     double radius;  /* PiG marker radius, mm (PIG_NOTES 8.2, 9.1) */
     /* validity mismatches expected (see docs/kinetics.md): -1 = none */
     long known_mis_frame[2];
-    /* hips whose Vicon values carry float32-level noise we do not have
-     * (docs/kinetics.md): bit 0 left, bit 1 right */
-    int noisy_hips;
 } trial;
 
 static const trial trials[] = {
-    {"data/events/gaitalytics_test_small.c3d", 7.0, {266, -1}, 0},
-    {"data/events/biomechZoo_HC002D06.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC030A05.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC031A06.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC032A03.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC033A10.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC036A10.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC038A11.c3d", 5.0, {-1, -1}, 3},
-    {"data/events/biomechZoo_HC039A17.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC040A14.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC044A15.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC050A11.c3d", 5.0, {-1, -1}, 0},
-    {"data/events/biomechZoo_HC055A09.c3d", 5.0, {-1, -1}, 0},
-    {"data/openofm/Default/dynamic_processed.c3d", 7.0, {-1, -1}, 1},
+    {"data/events/gaitalytics_test_small.c3d", 7.0, {266, -1}},
+    {"data/events/biomechZoo_HC002D06.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC030A05.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC031A06.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC032A03.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC033A10.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC036A10.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC038A11.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC039A17.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC040A14.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC044A15.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC050A11.c3d", 5.0, {-1, -1}},
+    {"data/events/biomechZoo_HC055A09.c3d", 5.0, {-1, -1}},
+    {"data/openofm/Default/dynamic_processed.c3d", 7.0, {-1, -1}},
 };
 #define NTRIALS (sizeof trials / sizeof trials[0])
 
@@ -704,10 +699,9 @@ static void run_trial(const trial *t)
         double *vic = trajectory(c, name, 1.0), mx, rms;
         long known = t->known_mis_frame[ch / 9];
         long mis = compare(out[ch], vic, n, known, &mx, &rms, name);
-        int noisy = ch % 9 / 3 == OFM_KIN_HIP && (t->noisy_hips >> (ch / 9) & 1);
-        double tol = noisy ? tol_noisy[ch % 3] : tol_max[ch % 3];
-        printf("  %-13s max %.2e rms %.2e mismatches %ld%s%s\n", name, mx, rms, mis,
-               known >= 0 ? " (+1 known)" : "", noisy ? "  [known hip noise: docs/kinetics.md]" : "");
+        double tol = tol_max[ch % 3];
+        printf("  %-13s max %.2e rms %.2e mismatches %ld%s\n", name, mx, rms, mis,
+               known >= 0 ? " (+1 known)" : "");
         CHECK_MSG(vic != NULL, "%s lacks %s", base, name);
         if (!use_bones) {
             CHECK_MSG(mis == 0, "%s %s: %ld frames valid on one side only", base, name, mis);
@@ -717,9 +711,9 @@ static void run_trial(const trial *t)
                           "%s %s: the known mismatch at frame %ld is gone: update the test and "
                           "docs/kinetics.md", base, name, known);
         }
-        if (!noisy && mx > worst_max[ch])
+        if (mx > worst_max[ch])
             worst_max[ch] = mx;
-        if (!noisy && rms > worst_rms[ch])
+        if (rms > worst_rms[ch])
             worst_rms[ch] = rms;
         total_mis[ch] += mis;
         free(vic);
@@ -756,8 +750,8 @@ int main(void)
     vicon_grf = gs && strcmp(gs, "vicon") == 0;
     for (size_t k = 0; k < NTRIALS; k++)
         run_trial(&trials[k]);
-    printf("\nworst over %zu trials (max / RMS over x, y, z; N/kg, N.mm/kg, W/kg; without the "
-           "noisy hips), kinematics from %s, ground reaction from %s:\n",
+    printf("\nworst over %zu trials (max / RMS over x, y, z; N/kg, N.mm/kg, W/kg), "
+           "kinematics from %s, ground reaction from %s:\n",
            NTRIALS, use_bones ? "Vicon's bones (not asserted)" : "the markers",
            vicon_grf ? "Vicon's GRF/GRM" : "our force plates");
     for (size_t ch = 0; ch < OFM_KIN_NCHANNELS; ch++)

@@ -82,9 +82,11 @@ enum { W_PELVIS = 0, W_FEMUR, W_TIBIA, W_TIBIA_PROX, W_FOOT, NW };
 typedef struct leg_scratch {
     unsigned char *ok; /* n: every input of the leg finite */
     double *com;       /* n * 9: foot, tibia, femur centres of mass (m) */
+    double *smooth;    /* n * 9: the centres of mass smoothed by GCV (m) */
     double *acc;       /* n * 9: their accelerations (m/s^2) */
     double *w;         /* NW * n * 3: angular velocities (rad/s, lab) */
     double *work;      /* spline scratch for the longest run */
+    double *gcv_work;  /* GCV smoothing scratch for the longest run */
 } leg_scratch;
 
 /* The load (force F, moment M about P) the proximal neighbour exerts on a
@@ -269,7 +271,12 @@ static void leg_run(const ofm_kin_input *in, int side, size_t a, size_t b,
         return;
     for (size_t i = a; i <= b; i++)
         leg_com(lg, i, s->com + 9 * i);
-    ofm_spline5_d2(len, 9, s->com + 9 * a, s->acc + 9 * a, s->work);
+    /* each segment's centre of mass smoothed by GCV (x, y, z together),
+     * then the interpolating spline's second derivative */
+    for (int g = 0; g < NSEG; g++)
+        ofm_spline5_gcv(len, 3, 9, s->com + 9 * a + 3 * g, s->smooth + 9 * a + 3 * g,
+                        s->gcv_work);
+    ofm_spline5_d2(len, 9, s->smooth + 9 * a, s->acc + 9 * a, s->work);
     double r2 = in->rate * in->rate;
     for (size_t k = 9 * a; k < 9 * (b + 1); k++)
         s->acc[k] *= r2;
@@ -323,9 +330,10 @@ int ofm_kinetics_run(const ofm_kin_input *in, double *const out[OFM_KIN_NCHANNEL
     s.ok = malloc(n);
     s.com = malloc(n * 9 * sizeof *s.com);
     s.acc = malloc(n * 9 * sizeof *s.acc);
+    s.smooth = malloc(n * 9 * sizeof *s.smooth);
     s.w = malloc((size_t)NW * n * 3 * sizeof *s.w);
     int rc = 0;
-    if (!s.ok || !s.com || !s.acc || !s.w) {
+    if (!s.ok || !s.com || !s.acc || !s.smooth || !s.w) {
         rc = ofm_error_set(err, OFM_ENOMEM, "kinetics: out of memory (%zu frames)", n);
         goto done;
     }
@@ -344,9 +352,13 @@ int ofm_kinetics_run(const ofm_kin_input *in, double *const out[OFM_KIN_NCHANNEL
             i = j + 1;
         }
         free(s.work);
+        free(s.gcv_work);
         s.work = longest >= 9 ? malloc(ofm_spline5_work_size(longest, 9) * sizeof *s.work)
                               : NULL;
-        if (longest >= 9 && !s.work) {
+        s.gcv_work = longest >= 9
+                         ? malloc(ofm_spline5_gcv_work_size(longest, 3) * sizeof *s.gcv_work)
+                         : NULL;
+        if (longest >= 9 && (!s.work || !s.gcv_work)) {
             rc = ofm_error_set(err, OFM_ENOMEM, "kinetics: out of memory (%zu frames)", n);
             break;
         }
@@ -363,8 +375,10 @@ done:
     free(s.ok);
     free(s.com);
     free(s.acc);
+    free(s.smooth);
     free(s.w);
     free(s.work);
+    free(s.gcv_work);
     return rc;
 }
 

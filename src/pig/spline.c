@@ -7,6 +7,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "util/detmath.h"
+
 /* The band: KL sub-diagonals, KU super-diagonals; elimination with row
  * exchanges widens the upper part by KL, so a row stores the columns
  * r - KL .. r + KU + KL. */
@@ -125,4 +127,193 @@ singular:
     for (size_t k = 0; k < n * m; k++)
         d2[k] = NAN;
     return -1;
+}
+
+/* ---- the smoothing spline chosen by generalised cross-validation -------- */
+
+/*
+ * With knot values s, the natural quintic spline through them has
+ * integral (s''')^2 = s^T D^T G^-1 D s, D the (n-3) x n third differences
+ * (rows -1, 3, -3, 1) and G the Gram matrix of the quadratic B-splines on
+ * unit knots (1, 26, 66, 26, 1) / 120. The smoothing spline minimises
+ * |y - s|^2 + lambda s^T D^T G^-1 D s, so s = y - lambda D^T u with
+ *     (G + lambda D D^T) u = D y,
+ * a symmetric band system (half-bandwidth 3) factored as L diag(d) L^T.
+ * The influence matrix A (s = A y) has tr(I - A) = lambda tr(M^-1 D D^T),
+ * M = G + lambda D D^T, which needs only the band of M^-1 (Hutchinson and
+ * de Hoog's recursion on the factors). Generalised cross-validation
+ * minimises n |y - s|^2 / tr(I - A)^2, the sum over the m series; lambda
+ * cancels from it: V = n |D^T u|^2 / tr(M^-1 D D^T)^2, exact at lambda = 0
+ * too (the limit).
+ */
+
+enum { HB = 3 }; /* half-bandwidth of M; also the padding rows below */
+
+static const double dd_band[HB + 1] = {20.0, -15.0, 6.0, -1.0}; /* D D^T */
+static const double gram_band[HB + 1] = {66.0 / 120.0, 26.0 / 120.0, 1.0 / 120.0, 0.0};
+
+size_t ofm_spline5_gcv_work_size(size_t n, size_t m)
+{
+    size_t rows = (n > 3 ? n - 3 : 1) + 2 * HB;
+    /* l (rows * HB), d (rows), sigma (rows * (HB + 1)), u (rows * m), r (n * m) */
+    return rows * (HB + 1 + HB + 1 + m) + n * m;
+}
+
+/* The arrays carry HB padding rows before and after the p = n - 3 rows of
+ * M (row r of an array = row r - HB of M) with L = 0, d = 1, u = 0 and
+ * M^-1 = 0 there, so that the band loops need no tests at the edges. */
+typedef struct gcv_ws {
+    size_t n, m, stride, p;
+    const double *y;
+    double *l, *d, *sig, *u, *r;
+} gcv_ws;
+
+/* Factor M(lambda), solve for u, form r = D^T u; returns V (or NaN when
+ * the factorisation breaks down). */
+static double gcv_eval(gcv_ws *w, double lambda)
+{
+    size_t p = w->p, m = w->m, st = w->stride;
+    double *l = w->l, *d = w->d, *u = w->u, *sg = w->sig;
+    double mb[HB + 1];
+    for (int k = 0; k <= HB; k++)
+        mb[k] = gram_band[k] + lambda * dd_band[k];
+    /* L diag(d) L^T = M: l[r * HB + k - 1] = L(r, r - k) */
+    for (size_t r = HB; r < p + HB; r++) {
+        size_t i = r - HB;
+        double c1 = i >= 1 ? mb[1] : 0.0, c2 = i >= 2 ? mb[2] : 0.0, c3 = i >= 3 ? mb[3] : 0.0;
+        double l3 = c3 / d[r - 3];
+        double l2 = (c2 - l3 * l[(r - 2) * HB] * d[r - 3]) / d[r - 2];
+        double l1 = (c1 - l3 * l[(r - 1) * HB + 1] * d[r - 3] - l2 * l[(r - 1) * HB] * d[r - 2]) /
+                    d[r - 1];
+        double dr = mb[0] - l1 * l1 * d[r - 1] - l2 * l2 * d[r - 2] - l3 * l3 * d[r - 3];
+        if (!(dr > 0.0))
+            return NAN;
+        l[r * HB] = l1;
+        l[r * HB + 1] = l2;
+        l[r * HB + 2] = l3;
+        d[r] = dr;
+    }
+    /* u = M^-1 D y: forward with L, then diag(d), backward with L^T */
+    for (size_t r = HB; r < p + HB; r++) {
+        const double *y = w->y + (r - HB) * st, *lr = l + r * HB;
+        for (size_t j = 0; j < m; j++) {
+            double s = -y[j] + 3.0 * y[st + j] - 3.0 * y[2 * st + j] + y[3 * st + j];
+            u[r * m + j] = s - lr[0] * u[(r - 1) * m + j] - lr[1] * u[(r - 2) * m + j] -
+                           lr[2] * u[(r - 3) * m + j];
+        }
+    }
+    for (size_t r = p + HB; r-- > HB;) {
+        double a1 = l[(r + 1) * HB], a2 = l[(r + 2) * HB + 1], a3 = l[(r + 3) * HB + 2];
+        for (size_t j = 0; j < m; j++)
+            u[r * m + j] = u[r * m + j] / d[r] - a1 * u[(r + 1) * m + j] -
+                           a2 * u[(r + 2) * m + j] - a3 * u[(r + 3) * m + j];
+    }
+    /* the band of M^-1 (sg[r * (HB + 1) + e] = (M^-1)(r, r + e)) and
+     * tr(M^-1 D D^T) */
+    double tr = 0.0;
+    for (size_t r = p + HB; r-- > HB;) {
+        double a1 = l[(r + 1) * HB], a2 = l[(r + 2) * HB + 1], a3 = l[(r + 3) * HB + 2];
+        const double *s1 = sg + (r + 1) * (HB + 1), *s2 = sg + (r + 2) * (HB + 1),
+                     *s3 = sg + (r + 3) * (HB + 1);
+        double *s0 = sg + r * (HB + 1);
+        s0[3] = -(a1 * s1[2] + a2 * s2[1] + a3 * s3[0]);
+        s0[2] = -(a1 * s1[1] + a2 * s2[0] + a3 * s2[1]);
+        s0[1] = -(a1 * s1[0] + a2 * s1[1] + a3 * s1[2]);
+        s0[0] = 1.0 / d[r] - (a1 * s0[1] + a2 * s0[2] + a3 * s0[3]);
+        tr += dd_band[0] * s0[0] +
+              2.0 * (dd_band[1] * s0[1] + dd_band[2] * s0[2] + dd_band[3] * s0[3]);
+    }
+    /* r = D^T u and |r|^2 (knot k: rows k .. k + 3 of the padded u) */
+    double rss = 0.0;
+    for (size_t k = 0; k < w->n; k++)
+        for (size_t j = 0; j < m; j++) {
+            double s = -u[(k + 3) * m + j] + 3.0 * u[(k + 2) * m + j] - 3.0 * u[(k + 1) * m + j] +
+                       u[k * m + j];
+            w->r[k * m + j] = s;
+            rss += s * s;
+        }
+    if (!(tr > 0.0) || !isfinite(rss))
+        return NAN;
+    return rss / (tr * tr);
+}
+
+/* The grid of lambda scanned for the minimum (knots at unit spacing):
+ * 10^k for k = GCV_LOG_MIN, GCV_LOG_MIN + GCV_LOG_STEP, .. GCV_LOG_MAX. */
+#define GCV_LOG_MIN (-6)
+#define GCV_LOG_MAX 0
+#define GCV_LOG_STEP 2
+
+double ofm_spline5_gcv(size_t n, size_t m, size_t stride, const double *y, double *ys,
+                       double *work)
+{
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < m; j++)
+            ys[i * stride + j] = y[i * stride + j];
+    if (n < 8)
+        return 0.0;
+    gcv_ws w;
+    w.n = n;
+    w.m = m;
+    w.stride = stride;
+    w.p = n - 3;
+    w.y = y;
+    size_t rows = w.p + 2 * HB;
+    w.l = work;
+    w.d = w.l + rows * HB;
+    w.sig = w.d + rows;
+    w.u = w.sig + rows * (HB + 1);
+    w.r = w.u + rows * m;
+    for (size_t r = 0; r < rows; r++)
+        if (r < HB || r >= w.p + HB) {
+            for (int k = 0; k < HB; k++)
+                w.l[r * HB + k] = 0.0;
+            w.d[r] = 1.0;
+            for (int k = 0; k <= HB; k++)
+                w.sig[r * (HB + 1) + k] = 0.0;
+            for (size_t j = 0; j < m; j++)
+                w.u[r * m + j] = 0.0;
+        }
+    /* V at lambda = 0 and on the grid; interpolation unless a grid point
+     * is below lambda = 0 */
+    double v0 = gcv_eval(&w, 0.0), best = v0;
+    int kbest = GCV_LOG_MIN - GCV_LOG_STEP;
+    for (int k = GCV_LOG_MIN; k <= GCV_LOG_MAX; k += GCV_LOG_STEP) {
+        double v = gcv_eval(&w, dm_pow10(k));
+        if (v < best) {
+            best = v;
+            kbest = k;
+        }
+    }
+    if (!(v0 == v0) || kbest < GCV_LOG_MIN)
+        return 0.0;
+    /* golden section between the neighbouring grid points (V is unimodal
+     * there in every trial seen) */
+    const double g = 0.6180339887498949;
+    double a = kbest == GCV_LOG_MIN ? 0.0 : dm_pow10(kbest - GCV_LOG_STEP);
+    double b = dm_pow10(kbest + GCV_LOG_STEP);
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double f1 = gcv_eval(&w, x1), f2 = gcv_eval(&w, x2);
+    for (int it = 0; it < 64; it++) {
+        if (f1 < f2) {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = gcv_eval(&w, x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = gcv_eval(&w, x2);
+        }
+    }
+    double lambda = 0.5 * (a + b);
+    double v = gcv_eval(&w, lambda);
+    if (!(v == v))
+        return 0.0;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < m; j++)
+            ys[i * stride + j] = y[i * stride + j] - lambda * w.r[i * m + j];
+    return lambda;
 }

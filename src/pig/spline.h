@@ -45,4 +45,25 @@ size_t ofm_spline5_work_size(size_t n, size_t m);
  * an arithmetic surprise) with d2 set to NaN. */
 int ofm_spline5_d2(size_t n, size_t m, const double *y, double *d2, double *work);
 
+/*
+ * The smoothing spline chosen by generalised cross-validation: Woltring's
+ * GCVSPL quintic in its GCV mode, which is what Vicon's centre-of-mass
+ * accelerations are (docs/kinetics.md section 4). For m series of n knots
+ * (y[i * stride + j], knot i, series j < m <= stride) with one common
+ * smoothing parameter lambda, the smoothed knot values
+ *     s = argmin |y - s|^2 + lambda * integral (s''')^2
+ * (s''' of the natural quintic spline through s, unit knot spacing) with
+ * lambda minimising the GCV function n |y - s|^2 / tr(I - A)^2 (A the
+ * influence matrix, s = A y). Writes s into ys (same layout; may not alias
+ * y) and returns lambda. lambda = 0 and ys = y bit for bit (interpolation)
+ * when none of lambda = 1e-6, 1e-4, 1e-2, 1 has a GCV value below
+ * the limit at lambda -> 0, which is the case for almost every trajectory
+ * (docs/kinetics.md). Fewer than 8 knots: no smoothing. work: at least
+ * ofm_spline5_gcv_work_size(n, m) doubles. The second derivatives then
+ * come from ofm_spline5_d2() on ys.
+ */
+size_t ofm_spline5_gcv_work_size(size_t n, size_t m);
+double ofm_spline5_gcv(size_t n, size_t m, size_t stride, const double *y, double *ys,
+                       double *work);
+
 #endif
