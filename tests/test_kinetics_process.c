@@ -39,7 +39,7 @@ typedef struct trial {
 } trial;
 
 static const trial trials[] = {
-    {"gaitalytics_test_small", 266},
+    {"gaitalytics_test_small", -1},
     {"biomechZoo_HC002D06", -1},
     {"biomechZoo_HC030A05", -1},
     {"biomechZoo_HC031A06", -1},

@@ -724,6 +724,13 @@ static void test_validity(void)
     CHECK(ofm_kin_event_position(1.35f, 100, 124) > 12.0);
     CHECK(ofm_kin_event_position(2.27f, 100, 124) < 104.0);
     CHECK(ofm_kin_event_position(2.0, 100, 79) == 122.0);
+    /* Nexus 2.3 and later: the product in single precision (gaitalytics'
+     * Foot Off, stored as 5.1399999 s, on frame 266 from frame 0) */
+    CHECK(ofm_kin_event_position(5.14f, 100, 249) < 266.0);
+    CHECK(ofm_kin_event_position_single(5.14f, 100, 249) == 266.0);
+    CHECK(ofm_kin_event_position_rule(0, 5.14f, 100, 249) == 266.0);
+    CHECK(ofm_kin_event_position_rule(1, 5.14f, 100, 249) < 266.0);
+    CHECK(ofm_kin_event_position_single(5.145f, 100, 249) > 266.0); /* sub-frame kept */
     leg_free(&l);
 }
 

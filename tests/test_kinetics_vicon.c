@@ -60,7 +60,7 @@ typedef struct trial {
 } trial;
 
 static const trial trials[] = {
-    {"data/events/gaitalytics_test_small.c3d", 7.0, {266, -1}},
+    {"data/events/gaitalytics_test_small.c3d", 7.0, {-1, -1}},
     {"data/events/biomechZoo_HC002D06.c3d", 5.0, {-1, -1}},
     {"data/events/biomechZoo_HC030A05.c3d", 5.0, {-1, -1}},
     {"data/events/biomechZoo_HC031A06.c3d", 5.0, {-1, -1}},
@@ -449,7 +449,8 @@ static size_t stances(const ofm_events *ev, ofm_event_context side, const ofm_c3
         const ofm_event *e = &ev->ev[k];
         if (e->context != side)
             continue;
-        double x = ofm_kin_event_position(e->time, c->point_rate, c->first_frame);
+        double x = ofm_kin_event_position_rule(ofm_grf_ngrf_legacy(c, NULL, 0), e->time,
+                                               c->point_rate, c->first_frame);
         ofm_event_kind kind = ofm_event_kind_of(e);
         if (kind == OFM_EVENT_FOOT_STRIKE) {
             open = x;

@@ -403,6 +403,19 @@ double ofm_kin_event_position(double time, double rate, long first_frame)
     return time * rate + (double)(1 - first_frame);
 }
 
+double ofm_kin_event_position_single(double time, double rate, long first_frame)
+{
+    volatile float t = (float)time, r = (float)rate;
+    volatile float x = t * r; /* volatile: rounded to float, never kept wider */
+    return (double)x + (double)(1 - first_frame);
+}
+
+double ofm_kin_event_position_rule(int legacy, double time, double rate, long first_frame)
+{
+    return legacy ? ofm_kin_event_position(time, rate, first_frame)
+                  : ofm_kin_event_position_single(time, rate, first_frame);
+}
+
 void ofm_kin_normalised_grf(size_t nframes, const double *grf, const double prog_x[3],
                             int side, double *out)
 {

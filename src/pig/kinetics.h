@@ -111,6 +111,19 @@ void ofm_kin_stance_frames(size_t nframes, const double (*stance)[2], size_t nst
  * docs/kinetics.md. */
 double ofm_kin_event_position(double time, double rate, long first_frame);
 
+/* The same with time * rate in single precision, as Nexus 2.3 and later
+ * place an event (Nexus 2.10 left gaitalytics_test_small's Foot Off stored
+ * as 5.1399999 s at 100 Hz on frame 514.0, where the double product is
+ * 513.99999; Nexus 2.2.3 follows the double one: docs/kinetics.md). An
+ * event within float32 rounding of a frame lies on it. The frame offset
+ * is added in double. */
+double ofm_kin_event_position_single(double time, double rate, long first_frame);
+
+/* The position rule of the file's software: ofm_kin_event_position for
+ * Vicon's older Plug-in Gait (ofm_grf_ngrf_legacy: Nexus before 2.3,
+ * Workstation), else ofm_kin_event_position_single. */
+double ofm_kin_event_position_rule(int legacy, double time, double rate, long first_frame);
+
 /* L/RNormalisedGRF: the ground reaction (N/kg, lab) in the progression
  * frame (x = the unit progression axis prog_x, horizontal; z = lab up;
  * y = z x x), y negated on the left (side 0), / 9.81 * 100 (% body

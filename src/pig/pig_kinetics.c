@@ -55,6 +55,7 @@ static int stance_flags(const ofm_c3d *c, unsigned char *flags[2], ofm_error *er
     if (!times || !ctx || !lab || times->type == OFM_C3D_CHAR || times->count < 2)
         return OFM_OK; /* no events: no stance frames */
     size_t n = times->count / 2;
+    int legacy = ofm_grf_ngrf_legacy(c, NULL, 0); /* the position rule */
     side_event *ev = malloc(n * sizeof *ev);
     double (*st)[2] = malloc((n + 1) * sizeof *st);
     if (!ev || !st) {
@@ -86,7 +87,8 @@ static int stance_flags(const ofm_c3d *c, unsigned char *flags[2], ofm_error *er
         size_t ns = 0;
         double open = NAN;
         for (size_t i = 0; i < m; i++) {
-            double x = ofm_kin_event_position(ev[i].t, c->point_rate, c->first_frame);
+            double x = ofm_kin_event_position_rule(legacy, ev[i].t, c->point_rate,
+                                                   c->first_frame);
             if (ev[i].strike) {
                 open = x;
             } else {
