@@ -154,8 +154,40 @@ static void test_default_static(void)
     ofm_c3d_free(c);
 }
 
+/* A label is an output channel (not a marker) only when it is an entry of
+ * POINT:ANGLES ... padded with blanks or NULs: not a prefix of one, not
+ * one with more after it, not one with a trailing blank. */
+static void test_output_lists(void)
+{
+    ofm_c3d *c = ofm_c3d_new(2, 100.0, 1);
+    ofm_error err;
+    const char *labels[] = {"LHipAngles", "LKneeAngles", "LHip", "LHipAngle",
+                            "LKneeAnglesX", "LHipAngles ", "RHEE"};
+    const int marker[] = {0, 0, 1, 1, 1, 1, 1};
+    enum { NL = sizeof labels / sizeof labels[0] };
+    for (size_t i = 0; i < NL; i++)
+        CHECK(ofm_c3d_add_point(c, labels[i], "", &err) == (long)i);
+    for (size_t f = 0; f < 2; f++)
+        for (size_t p = 0; p < NL; p++) {
+            float *x = ofm_c3d_sample(c, f, p);
+            x[0] = x[1] = x[2] = 1.0f;
+            x[3] = 0.0f;
+        }
+    /* entries 11 wide: "LHipAngles" padded with one blank */
+    const char *angles[] = {"LHipAngles", "LKneeAngles"};
+    CHECK(ofm_c3d_set_strings(c, "POINT", "ANGLES", 2, angles, &err) == 0);
+    ofm_trial *t = NULL;
+    CHECK(ofm_trial_from_c3d(c, "lists.c3d", &t, &err) == 0);
+    for (size_t i = 0; t && i < NL; i++)
+        CHECK_MSG((ofm_trial_marker(t, labels[i]) != NULL) == marker[i],
+                  "'%s' %s", labels[i], marker[i] ? "is a marker" : "is an angle");
+    ofm_trial_free(t);
+    ofm_c3d_free(c);
+}
+
 int main(void)
 {
+    test_output_lists();
     test_units(NULL, 1.0);
     test_units("mm", 1.0);
     test_units("m", 1000.0);

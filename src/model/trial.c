@@ -145,12 +145,18 @@ static int listed_in(const ofm_c3d_param *p, const char *label)
     size_t w = (size_t)p->dims[0];
     size_t n = p->count / w;
     size_t len = strlen(label);
+    /* an entry is the label padded with blanks or NULs; a label longer
+     * than the entries or ending in a blank is none of them */
+    if (len > w || (len > 0 && label[len - 1] == ' '))
+        return 0;
     for (size_t i = 0; i < n; i++) {
         const char *s = (const char *)p->data + i * w;
-        size_t k = w;
-        while (k > 0 && (s[k - 1] == ' ' || s[k - 1] == '\0'))
-            k--;
-        if (k == len && memcmp(s, label, len) == 0)
+        if (memcmp(s, label, len) != 0)
+            continue;
+        size_t k = len;
+        while (k < w && (s[k] == ' ' || s[k] == '\0'))
+            k++;
+        if (k == w)
             return 1;
     }
     return 0;
