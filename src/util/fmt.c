@@ -42,6 +42,22 @@ static void put_digits(char *d, uint64_t n, int nd)
     }
 }
 
+/* The e + 1 integer digits one to the left: q[k] = q[k + 1] for k = 0 ..
+ * e; the usual one to three by hand (a loop from 0 is a memmove call a
+ * number). */
+static inline void shift_int_digits(char *q, int e)
+{
+    q[0] = q[1];
+    if (e >= 1) {
+        q[1] = q[2];
+        if (e >= 2) {
+            q[2] = q[3];
+            for (int k = 3; k <= e; k++)
+                q[k] = q[k + 1];
+        }
+    }
+}
+
 /* The nine digits of n (10^8 <= n < 10^9): the first at *d0, the other
  * eight at d2[0..8), two at a time. n * ceil(2^57 / 10^8) is n / 10^8 in
  * fixed point with 57 fraction bits; the first digit is its integer part
@@ -209,17 +225,8 @@ static size_t fmt_g9(char *buf, double v)
             q += 9;
         } else { /* e + 1 integer digits, '.', the rest */
             put_digits9(q + (e > 0), q + 2, (uint32_t)n);
-            /* the integer digits one to the left; the usual one to three
-             * by hand (a loop from 0 is a memmove call a number) */
-            if (e >= 1) {
-                q[0] = q[1];
-                q[1] = q[2];
-                if (e >= 2) {
-                    q[2] = q[3];
-                    for (int k = 3; k <= e; k++)
-                        q[k] = q[k + 1];
-                }
-            }
+            if (e >= 1)
+                shift_int_digits(q, e);
             q[e + 1] = '.';
             q += 10;
         }
@@ -294,17 +301,7 @@ size_t ofm_fmt_g(char *buf, double v, int prec)
             q += nd;
         } else if (nd > e + 1) { /* e + 1 integer digits, '.', the rest */
             put_digits(q + 1, n, nd);
-            /* the integer digits one to the left; the usual one to three
-             * by hand (a loop from 0 is a memmove call a number) */
-            q[0] = q[1];
-            if (e >= 1) {
-                q[1] = q[2];
-                if (e >= 2) {
-                    q[2] = q[3];
-                    for (int k = 3; k <= e; k++)
-                        q[k] = q[k + 1];
-                }
-            }
+            shift_int_digits(q, e);
             q[e + 1] = '.';
             q += nd + 1;
         } else { /* an integer: the digits, then zeros */
