@@ -344,6 +344,27 @@ static int run_stored(const char *path, const char *name, const char *const *set
     return rc;
 }
 
+/* The path of ../shared data/events/NAME.c3d into path. */
+static void events_path(char *path, size_t size, const char *name)
+{
+    snprintf(path, size, "%s%s.c3d", test_shared_path("data/events/"), name);
+}
+
+/* run_stored() on the events trial name, its row printed as label; a
+ * trial that cannot run fails the test. 0 when r is filled. */
+static int run_shown(const char *name, const char *const *set, const char *label,
+                     result *r)
+{
+    char path[4096];
+    events_path(path, sizeof path, name);
+    if (run_stored(path, name, set, r) != 0) {
+        CHECK_MSG(0, "%s could not be run", name);
+        return -1;
+    }
+    print_row(label, r);
+    return 0;
+}
+
 static void check_limits(const char *name, const result *r, double lim_angle,
                          double lim)
 {
@@ -505,14 +526,8 @@ int main(void)
         "gaitalytics_test_small", "BTKData_FunctionalWalk"};
     for (size_t i = 0; i < sizeof walks / sizeof walks[0]; i++) {
         result r;
-        snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
-        snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", walks[i]);
-        if (run_stored(path, walks[i], NULL, &r) != 0) {
-            CHECK_MSG(0, "%s could not be run", walks[i]);
-            continue;
-        }
-        print_row(walks[i], &r);
-        check_row(walks[i], &r);
+        if (run_shown(walks[i], NULL, walks[i], &r) == 0)
+            check_row(walks[i], &r);
     }
 
     /* ---- Nexus 1.4 trials whose files are not quite what PiG processed -- */
@@ -533,14 +548,8 @@ int main(void)
     printf("at the float32 floor of their stored markers (16 mm markers):\n");
     for (size_t i = 0; i < sizeof flat / sizeof flat[0]; i++) {
         result r;
-        snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
-        snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", flat[i]);
-        if (run_stored(path, flat[i], md16, &r) != 0) {
-            CHECK_MSG(0, "%s could not be run", flat[i]);
-            continue;
-        }
-        print_row(flat[i] + 8, &r);
-        check_floor(flat[i], &r);
+        if (run_shown(flat[i], md16, flat[i] + 8, &r) == 0)
+            check_floor(flat[i], &r);
     }
 
     /* PiG_Motion3_FF: its PROCESSING holds another calibration than the
@@ -562,14 +571,9 @@ int main(void)
         "RStaticPlantFlex=0.186005029",   /* stored 0.13533755 */
         "RStaticRotOff=-0.016643697",     /* stored -0.03294291 */
         NULL};
-    snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
-    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", m3);
     {
         result r;
-        if (run_stored(path, m3, NULL, &r) != 0) {
-            CHECK_MSG(0, "%s could not be run", m3);
-        } else {
-            print_row("PiG_Motion3_FF, stored values", &r);
+        if (run_shown(m3, NULL, "PiG_Motion3_FF, stored values", &r) == 0) {
             /* the stored offsets do not give Vicon's foot (the worst is a
              * foot angle); the rest is Vicon's to the stored
              * InterAsisDistance's 4e-3 mm */
@@ -577,12 +581,8 @@ int main(void)
                       "Motion3_FF: the stored values give %.3g deg (%s), not the foot "
                       "3.15 deg off: update docs/model-pig.md", r.angle, r.angle_ch);
         }
-        if (run_stored(path, m3, m3_used, &r) != 0) {
-            CHECK_MSG(0, "%s could not be run", m3);
-        } else {
-            print_row("PiG_Motion3_FF, values Vicon used", &r);
+        if (run_shown(m3, m3_used, "PiG_Motion3_FF, values Vicon used", &r) == 0)
             check_row("BTKData_PiG_Motion3_FF", &r);
-        }
     }
 
     /* gaitalytics_treadmill_events (Nexus 2.14, a treadmill walk): its
@@ -607,23 +607,15 @@ int main(void)
         "RStaticPlantFlex=0.225135852",
         "RStaticRotOff=-0.050487535",
         NULL};
-    snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
-    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", tm);
     {
         result r;
-        if (run_stored(path, tm, NULL, &r) != 0) {
-            CHECK_MSG(0, "%s could not be run", tm);
-        } else {
-            print_row("treadmill, stored values", &r);
+        if (run_shown(tm, NULL, "treadmill, stored values", &r) == 0) {
             CHECK_MSG(foot_off(&r) && r.jc > 1,
                       "treadmill: the stored values give %.3g deg (%s), joint centres "
                       "%.3g mm, not the foot 16 deg and the hips 1.7 mm off: update "
                       "docs/model-pig.md", r.angle, r.angle_ch, r.jc);
         }
-        if (run_stored(path, tm, tm_used, &r) != 0) {
-            CHECK_MSG(0, "%s could not be run", tm);
-        } else {
-            print_row("treadmill, values Vicon used", &r);
+        if (run_shown(tm, tm_used, "treadmill, values Vicon used", &r) == 0) {
             /* Angles, AbsAnkleAngle, joint centres, foot axes and validity
              * at the standard limits (reached 4.7e-5 deg, 5.7e-5 deg,
              * 7.2e-4 mm, 1.5e-4 deg, 0). The foot and toe bone points are
@@ -647,9 +639,9 @@ int main(void)
      * and leaves the foot's rows unjudged on both trials */
     static const double tm_off[4] = {0.222292495, 0.019806208, 0.225135852, -0.050487535};
     static const double m3_off[4] = {0.157189766, -0.088888528, 0.186005029, -0.016643697};
+    events_path(path, sizeof path, tm);
     check_offsets_verdict(path, tm, tm_off, 1);
-    snprintf(path, sizeof path, "%s", test_shared_path("data/events/"));
-    snprintf(path + strlen(path), sizeof path - strlen(path), "%s.c3d", m3);
+    events_path(path, sizeof path, m3);
     check_offsets_verdict(path, m3, m3_off, 0);
     return test_finish();
 }
