@@ -322,10 +322,9 @@ struct ofm_stream {
     dyn_ctx c;                   /* the block being processed */
     stream_src src;
     ofm_trial *filled;           /* GapFill's copy of the whole trial, owned */
-    ofm_r4_keep *keep;           /* GapFill = auto's refused gaps (C3D frames
-                                    in f0/f1, marker names owned by keep_names):
-                                    REPLACE4 leaves them missing; owned */
-    char (*keep_names)[32];
+    ofm_r4_keep *keep;           /* GapFill = auto's refused gaps (trial
+                                    indices): REPLACE4 leaves them missing;
+                                    owned */
     size_t nkeep;
     size_t nframes, block, next;
     double rate;
@@ -420,14 +419,14 @@ static int pelvis(dyn_ctx *c, ofm_pig_params *pp, ofm_error *err)
 /* REPLACE4 and the technical frames, noting in q the marker samples
  * REPLACE4 rebuilt (frame0: the block's first C3D frame). */
 static int prepare_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
-                        const ofm_r4_keep *keep, size_t nkeep,
+                        const ofm_r4_keep *keep, size_t nkeep, size_t from,
                         ofm_quality *q, long frame0, ofm_error *err)
 {
     unsigned char *mask = NULL;
     if (c->set.replace4 && !(mask = ofm_qmask_replace4(&c->p, side)))
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     int rc = ofm_v10_prepare_keep(&c->p, &c->s, side, c->set.replace4, r4, keep,
-                                  nkeep, err);
+                                  nkeep, from, err);
     if (rc == OFM_OK && mask)
         rc = ofm_qmask_replace4_done(q, mask, &c->p, side, frame0, err);
     free(mask);
@@ -435,11 +434,11 @@ static int prepare_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
 }
 
 static int foot_side(dyn_ctx *c, int side, const ofm_r4_side *r4,
-                     const ofm_r4_keep *keep, size_t nkeep,
+                     const ofm_r4_keep *keep, size_t nkeep, size_t from,
                      ofm_quality *q, long frame0, ofm_error *err)
 {
     int rc;
-    if ((rc = prepare_side(c, side, r4, keep, nkeep, q, frame0, err)) ||
+    if ((rc = prepare_side(c, side, r4, keep, nkeep, from, q, frame0, err)) ||
         (rc = carry_locals(c, side, err)) ||
         (rc = tibia_points(c, side, err)) ||
         (rc = ofm_v11_tibia_points(&c->p, side, &c->set, err)) ||
@@ -556,30 +555,11 @@ static int run_block(ofm_stream *st, size_t f0, size_t n, ofm_error *err)
     for (int side = 0; c->set.version != OFM_V1_1 && side < 2; side++)
         if ((rc = ofm_pig_leg(&c->p, &c->s, side, &pp, err)))
             return rc;
-    /* the refused gaps in this block's frames (trial indices to the
-     * block's) */
-    ofm_r4_keep *keep = NULL;
-    size_t nkeep = 0, b0 = f0, b1 = f0 + c->p.nframes - 1;
-    if (st->nkeep && c->p.nframes &&
-        !(keep = malloc(st->nkeep * sizeof *keep)))
-        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    for (size_t i = 0; keep && i < st->nkeep; i++) {
-        const ofm_r4_keep *k = &st->keep[i];
-        if (k->f1 < b0 || k->f0 > b1)
-            continue;
-        keep[nkeep].marker = k->marker;
-        keep[nkeep].f0 = (k->f0 > b0 ? k->f0 : b0) - b0;
-        keep[nkeep].f1 = (k->f1 < b1 ? k->f1 : b1) - b0;
-        nkeep++;
-    }
     for (int side = 0; side < 2; side++)
         if (c->side_ok[side] &&
-            (rc = foot_side(c, side, st->have_pass ? &st->r4[side] : NULL, keep,
-                            nkeep, st->qm, c->out->first_frame, err))) {
-            free(keep);
+            (rc = foot_side(c, side, st->have_pass ? &st->r4[side] : NULL, st->keep,
+                            st->nkeep, f0, st->qm, c->out->first_frame, err)))
             return rc;
-        }
-    free(keep);
     return eval_outputs(st, err);
 }
 
@@ -697,7 +677,6 @@ void ofm_stream_close(ofm_stream *st)
     ofm_outputs_free(st->c.out);
     ofm_trial_free(st->filled);
     free(st->keep);
-    free(st->keep_names);
     ofm_quality_free(st->qc);
     ofm_quality_free(st->qm);
     ofm_quality_free(st->quality);
@@ -713,21 +692,15 @@ void ofm_stream_close(ofm_stream *st)
 static int keep_refused(ofm_stream *st, const ofm_gap_report *rep, long first_frame,
                         ofm_error *err)
 {
-    size_t n = 0;
-    for (size_t i = 0; i < rep->ngaps; i++)
-        n += !rep->gaps[i].filled && rep->gaps[i].first >= first_frame &&
-             rep->gaps[i].last >= rep->gaps[i].first;
-    if (!n)
+    if (!rep->ngaps)
         return OFM_OK;
-    if (!(st->keep = malloc(n * sizeof *st->keep)) ||
-        !(st->keep_names = malloc(n * sizeof *st->keep_names)))
+    if (!(st->keep = malloc(rep->ngaps * sizeof *st->keep)))
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     for (size_t i = 0; i < rep->ngaps; i++) {
         const ofm_gap_record *g = &rep->gaps[i];
         if (g->filled || g->first < first_frame || g->last < g->first)
             continue;
-        snprintf(st->keep_names[st->nkeep], sizeof st->keep_names[0], "%s", g->marker);
-        st->keep[st->nkeep].marker = st->keep_names[st->nkeep];
+        snprintf(st->keep[st->nkeep].marker, sizeof st->keep[0].marker, "%s", g->marker);
         st->keep[st->nkeep].f0 = (size_t)(g->first - first_frame);
         st->keep[st->nkeep].f1 = (size_t)(g->last - first_frame);
         st->nkeep++;

@@ -476,22 +476,25 @@ static int heel_runs(ofm_pts *p, double *q[4], const ofm_r4_side *avg,
     return rc;
 }
 
-/* The keep samples back to missing (ofm_r4_keep). */
-static void keep_missing(ofm_pts *p, const ofm_r4_keep *keep, size_t nkeep)
+/* The keep samples in p's frames (the trial's from `from` on) back to
+ * missing (ofm_r4_keep). */
+static void keep_missing(ofm_pts *p, const ofm_r4_keep *keep, size_t nkeep, size_t from)
 {
     for (size_t i = 0; i < nkeep; i++) {
         const ofm_r4_keep *k = &keep[i];
         const char *m = k->marker;
-        if (!m || k->f0 > k->f1 || k->f0 >= p->nframes)
+        size_t last = from + p->nframes - 1; /* p's last frame in the trial */
+        if (p->nframes == 0 || k->f0 > k->f1 || k->f1 < from || k->f0 > last)
             continue;
-        size_t f1 = k->f1 < p->nframes ? k->f1 : p->nframes - 1;
+        size_t f0 = (k->f0 > from ? k->f0 : from) - from;
+        size_t f1 = (k->f1 < last ? k->f1 : last) - from;
         double *x[2] = {ofm_pts_get(p, m), NULL};
         size_t len = strlen(m);
         if (len >= 4 && strcmp(m + len - 3, "HEE") == 0 &&
             (m[len - 4] == 'L' || m[len - 4] == 'R'))
             x[1] = ofm_pts_side(p, m[len - 4] == 'R' ? OFM_RIGHT : OFM_LEFT, "HE0");
         for (int j = 0; j < 2; j++)
-            for (size_t f = k->f0; x[j] && f <= f1; f++)
+            for (size_t f = f0; x[j] && f <= f1; f++)
                 x[j][3 * f] = x[j][3 * f + 1] = x[j][3 * f + 2] = NAN;
     }
 }
@@ -499,12 +502,12 @@ static void keep_missing(ofm_pts *p, const ofm_r4_keep *keep, size_t nkeep)
 int ofm_v10_prepare(ofm_pts *p, ofm_segs *s, int side, int replace4,
                     const ofm_r4_side *avg, ofm_error *err)
 {
-    return ofm_v10_prepare_keep(p, s, side, replace4, avg, NULL, 0, err);
+    return ofm_v10_prepare_keep(p, s, side, replace4, avg, NULL, 0, 0, err);
 }
 
 int ofm_v10_prepare_keep(ofm_pts *p, ofm_segs *s, int side, int replace4,
                          const ofm_r4_side *avg, const ofm_r4_keep *keep,
-                         size_t nkeep, ofm_error *err)
+                         size_t nkeep, size_t from, ofm_error *err)
 {
     int rc;
     double *q[4];
@@ -523,7 +526,7 @@ int ofm_v10_prepare_keep(ofm_pts *p, ofm_segs *s, int side, int replace4,
             return rc;
     }
     if (replace4 && keep)
-        keep_missing(p, keep, nkeep);
+        keep_missing(p, keep, nkeep, from);
     if ((rc = add_mid(p, side, "TibMid", "ANK", "HFB", err)) ||
         (rc = add_mid(p, side, "midCAL", "STL", "LCA", err)))
         return rc;

@@ -195,21 +195,23 @@ typedef struct ofm_r4_side {
 int ofm_v10_prepare(ofm_pts *p, ofm_segs *s, int side, int replace4,
                     const ofm_r4_side *avg, ofm_error *err);
 
-/* Samples REPLACE4 must leave missing: marker (its label in p) over p's
- * frames f0..f1 (inclusive). GapFill = auto leaves a gap it cannot fill
- * well missing (gapfill.h: never a guess); REPLACE4 then must not rebuild
- * it from whole-trial averages either. A heel gap also keeps HE0, the
- * heel's working copy, missing. */
+/* Samples REPLACE4 must leave missing: marker (its label in p) over the
+ * trial's frames f0..f1 (indices from the trial's first frame, inclusive).
+ * GapFill = auto leaves a gap it cannot fill well missing (gapfill.h:
+ * never a guess); REPLACE4 then must not rebuild it from whole-trial
+ * averages either. A heel gap also keeps HE0, the heel's working copy,
+ * missing. */
 typedef struct ofm_r4_keep {
-    const char *marker;
+    char marker[32];
     size_t f0, f1;
 } ofm_r4_keep;
 
-/* ofm_v10_prepare, with the nkeep samples of keep (may be NULL) put back
- * to missing after REPLACE4 and before the technical frames. */
+/* ofm_v10_prepare, with the samples of the nkeep gaps of keep (may be
+ * NULL) that fall in p put back to missing after REPLACE4 and before the
+ * technical frames; p holds the trial's frames from index `from`. */
 int ofm_v10_prepare_keep(ofm_pts *p, ofm_segs *s, int side, int replace4,
                          const ofm_r4_side *avg, const ofm_r4_keep *keep,
-                         size_t nkeep, ofm_error *err);
+                         size_t nkeep, size_t from, ofm_error *err);
 
 /* First pass of a trial in blocks: HE0 as ofm_v10_prepare makes it (the
  * raw heel HEE ? HE1 when raw_heel, else HE1 ? HEE), then frames [0, navg)
