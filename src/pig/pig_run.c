@@ -658,15 +658,13 @@ int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
                           ofm_error *err)
 {
     memset(out, 0, sizeof *out);
-    if (!c || !v)
+    if (!v)
         return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_calibrate: no trial");
-    if (c->nframes == 0)
-        return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the static trial has no frames");
-    pig_src src;
-    int rc = src_c3d(&src, c, source, err);
+    ofm_pig_cal_work *w = NULL;
+    int rc = ofm_pig_cal_prepare(c, source, &w, err);
     if (rc == OFM_OK)
-        rc = calibrate(&src, v, out, NULL, err);
-    src_free(&src);
+        rc = ofm_pig_cal_run(w, v, out, err);
+    ofm_pig_cal_free(w);
     return rc;
 }
 
