@@ -66,28 +66,22 @@ static void diameter(const ofm_c3d *c, const ofm_settings *over, ofm_pig_values 
     }
 }
 
-static double angle(const ofm_settings *s, const char *side, const char *name)
+/* Angle side+name of s (radians) into *r, 0 when s does not give it. */
+static int angle_given(const ofm_settings *s, const char *side, const char *name, double *r)
 {
     char full[64];
-    double r;
     snprintf(full, sizeof full, "%s%s", side, name);
-    return ofm_settings_angle_rad(s, full, &r) == 0 && isfinite(r) ? r : 0.0;
+    int given = ofm_settings_angle_rad(s, full, r) == 0 && isfinite(*r);
+    if (!given)
+        *r = 0.0;
+    return given;
 }
 
-/* Bits of the static offsets (bit 0 StaticPlantFlex, bit 1 StaticRotOff)
- * of one leg that s does not give. */
-static unsigned offsets_absent(const ofm_settings *s, const char *side)
+static double angle(const ofm_settings *s, const char *side, const char *name)
 {
-    static const char *const NAME[2] = {"StaticPlantFlex", "StaticRotOff"};
-    unsigned bits = 0;
-    for (int k = 0; k < 2; k++) {
-        char full[64];
-        double r;
-        snprintf(full, sizeof full, "%s%s", side, NAME[k]);
-        if (ofm_settings_angle_rad(s, full, &r) != 0 || !isfinite(r))
-            bits |= 1u << k;
-    }
-    return bits;
+    double r;
+    angle_given(s, side, name, &r);
+    return r;
 }
 
 /* Every subject value but the diameter from s (the merged settings). */
@@ -104,9 +98,10 @@ static void values_of(const ofm_settings *s, ofm_pig_values *v)
         v->thigh_rotation[i] = angle(s, SIDE[i], "ThighRotation");
         v->shank_rotation[i] = angle(s, SIDE[i], "ShankRotation");
         v->ankle_abadd[i] = angle(s, SIDE[i], "AnkleAbAdd");
-        v->static_plantflex[i] = angle(s, SIDE[i], "StaticPlantFlex");
-        v->static_rotoff[i] = angle(s, SIDE[i], "StaticRotOff");
-        v->offsets_absent[i] = offsets_absent(s, SIDE[i]);
+        /* bit 0 StaticPlantFlex, bit 1 StaticRotOff: not given */
+        v->offsets_absent[i] =
+            (angle_given(s, SIDE[i], "StaticPlantFlex", &v->static_plantflex[i]) ? 0u : 1u) |
+            (angle_given(s, SIDE[i], "StaticRotOff", &v->static_rotoff[i]) ? 0u : 2u);
         v->sole_delta[i] = or0(s->sole_delta[i]);
         v->flat_foot[i] = s->flat_foot[i] > 0;
         v->side_values[i] = v->leg_length[i] > 0 && v->knee_width[i] > 0 &&
