@@ -38,8 +38,9 @@ static void one(const char *path, const char *name)
             CHECK_MSG(rc == 0, "%s: rewritten file unreadable: %s", name, rc ? err.msg : "");
             if (d) {
                 CHECK_MSG(d->npoints == c->npoints && d->nframes == c->nframes &&
-                              d->nanalog == c->nanalog,
-                          "%s: shape changed on rewrite", name);
+                              d->nanalog == c->nanalog && d->first_frame == c->first_frame,
+                          "%s: shape or first frame changed on rewrite (first %ld -> %ld)",
+                          name, c->first_frame, d->first_frame);
                 ofm_c3d_free(d);
             }
             free(out);

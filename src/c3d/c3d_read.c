@@ -539,6 +539,8 @@ static void claimed_frames(const ofm_c3d *c, size_t hfirst, size_t hlast, size_t
         if (te >= ts && ts > 0 && n > nframes && n <= fits) {
             first = ts;
             nframes = n;
+        } else if (ts > 0 && te + 1 == ts && nframes == 0) {
+            first = ts; /* an empty trial's first frame (as written for one) */
         }
     }
     const char *longer[2] = {"LONG_FRAMES", "FRAMES"};

@@ -771,8 +771,11 @@ static int build_head(const ofm_c3d *v, wbuf *w, ofm_error *err)
     unsigned long last = first + v->nframes - 1;   /* first - 1 when empty */
     put_u16_at(h + 2, (unsigned)v->npoints);
     put_u16_at(h + 4, (unsigned)(v->nanalog * v->analog_per_frame));
-    put_u16_at(h + 6, (unsigned)(first > 65535 ? 65535 : first));
-    put_u16_at(h + 8, (unsigned)(last > 65535 ? 65535 : last));
+    unsigned hfirst = (unsigned)(first > 65535 ? 65535 : first);
+    put_u16_at(h + 6, hfirst);
+    /* an empty trial's last frame is the one before its first, also when
+     * the first is cut to 16 bits (TRIAL:ACTUAL_START_FIELD holds it) */
+    put_u16_at(h + 8, v->nframes == 0 ? hfirst - 1 : (unsigned)(last > 65535 ? 65535 : last));
     const c3d_priv *pv = v->priv;
     put_u16_at(h + 10, (unsigned)(pv ? pv->max_gap : 0) & 0xffff);
     float scale = v->point_scale == 0.0f || !isfinite(v->point_scale) ? -1.0f
