@@ -62,6 +62,7 @@ file(GLOB_RECURSE OFM_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/c3d/*.c ${CMAKE_SOURCE_DIR}/src/geom/*.c
   ${CMAKE_SOURCE_DIR}/src/model/*.c ${CMAKE_SOURCE_DIR}/src/util/*.c
   ${CMAKE_SOURCE_DIR}/src/subject/*.c ${CMAKE_SOURCE_DIR}/src/forceplate/*.c
+  ${CMAKE_SOURCE_DIR}/src/synth/*.c
   ${CMAKE_SOURCE_DIR}/src/pig/*.c ${CMAKE_SOURCE_DIR}/src/process/*.c
   ${CMAKE_SOURCE_DIR}/src/gait/*.c ${CMAKE_SOURCE_DIR}/src/report/*.c)
 # The platform module: the one place the operating system is chosen.

@@ -39,6 +39,6 @@ add_test(NAME lint_portable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint_portab
 set_tests_properties(lint_portable PROPERTIES ENVIRONMENT "OFM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
 # One direction of dependency between the library's folders (lowest first:
-# platform util geom c3d forceplate subject model pig process gait report cli).
+# platform util geom c3d forceplate subject model synth pig process gait report cli).
 add_test(NAME lint_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint_layers.sh)
 set_tests_properties(lint_layers PROPERTIES ENVIRONMENT "OFM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

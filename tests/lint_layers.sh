@@ -2,7 +2,7 @@
 # lint_layers.sh — one direction of dependency between the library's
 # folders, checked from the #include lines. The layers, lowest first:
 #
-#   platform  util  geom  c3d  forceplate  subject  model  pig  process
+#   platform  util  geom  c3d  forceplate  subject  model  synth  pig  process
 #   gait  report  cli
 #
 # A file may include headers of its own folder and of folders below it,
@@ -11,7 +11,7 @@
 # them. matlab/, python/, tests/, fuzz/ and bench/ stand above everything.
 set -u
 cd "${OFM_SOURCE_DIR:-$(dirname "$0")/..}" || exit 1
-layers="platform util geom c3d forceplate subject model pig process gait report cli"
+layers="platform util geom c3d forceplate subject model synth pig process gait report cli"
 rank() {
     local i=0 l
     for l in $layers; do
@@ -27,7 +27,8 @@ public_layer() {
         c3d) echo c3d ;;
         forceplate) echo forceplate ;;
         settings) echo subject ;;
-        model|quality|compare|synth|archive) echo model ;;
+        model|quality|compare|archive) echo model ;;
+        synth) echo synth ;;
         pig|kinetics) echo pig ;;
         process|capi|validate) echo process ;;
         gait|cycles|bands) echo gait ;;
