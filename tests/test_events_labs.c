@@ -22,7 +22,10 @@
  * Run: build/tests/test_events_labs [name-substring] (OFM_SHARED or
  * ../shared beside the checkout); OFM_EVENTS_VERBOSE=1 prints every event
  * (with what decided it: a plate or the markers). For auto, the errors are
- * also split by what decided the detected event.
+ * also split by what decided the detected event; for kinematic, by the
+ * lab event's step (on a plate: the trial's plates give an event of its
+ * side and kind within 50 ms), and the markers' foot strike on the plate
+ * steps is guarded (KIN_PLATE_STEPS_FS_MS).
  * Skipped (exit 77) without the shared data.
  */
 #include "ofm/gait.h"
@@ -236,6 +239,8 @@ typedef struct stats {
     size_t runs, failed;
     double pabs[2], psgn[2]; /* of the pairs whose event came from a plate */
     size_t pn[2];
+    double sabs[2], ssgn[2]; /* of the pairs whose lab event is a plate step */
+    size_t sn[2];
 } stats;
 
 static void add(stats *a, const stats *b)
@@ -247,6 +252,9 @@ static void add(stats *a, const stats *b)
         a->pabs[k] += b->pabs[k];
         a->psgn[k] += b->psgn[k];
         a->pn[k] += b->pn[k];
+        a->sabs[k] += b->sabs[k];
+        a->ssgn[k] += b->ssgn[k];
+        a->sn[k] += b->sn[k];
     }
     a->nlab += b->nlab;
     a->nlab_in += b->nlab_in;
@@ -306,14 +314,50 @@ static void print_split(const char *name, const stats *s)
     }
 }
 
+/* The pairs split by the lab event's step: on a plate (the plates give an
+ * event of its side and kind within 50 ms) or not. */
+static void print_steps(const char *name, const stats *s)
+{
+    for (int d = 0; d < 2; d++) {
+        printf("  %-44s %-11s", d == 0 ? name : "", d == 0 ? "plate steps" : "other steps");
+        for (int k = 0; k < 2; k++) {
+            size_t n = d == 0 ? s->sn[k] : s->n[k] - s->sn[k];
+            double a = d == 0 ? s->sabs[k] : s->abs[k] - s->sabs[k];
+            double g = d == 0 ? s->ssgn[k] : s->sgn[k] - s->ssgn[k];
+            printf("  %s %5.1f (%+5.1f) ms n %3zu", k == 0 ? "FS" : "FO",
+                   n ? 1000.0 * a / (double)n : 0.0, n ? 1000.0 * g / (double)n : 0.0, n);
+        }
+        printf("\n");
+    }
+}
+
+/* Mean |error| (ms) of kind k over the pairs on plate steps. */
+static double step_ms(const stats *s, int k)
+{
+    return s->sn[k] ? 1000.0 * s->sabs[k] / (double)s->sn[k] : 0.0;
+}
+
 static int kind_index(int kind)
 {
     return kind == OFM_EVENT_FOOT_STRIKE ? 0 : 1;
 }
 
+/* Whether the plates' events (plate) hold one of lab event l's side and
+ * kind within 50 ms: the lab's event of a step on a plate. */
+static int on_plate(const ofm_events *plate, const lab_event *l)
+{
+    for (size_t j = 0; j < plate->n; j++)
+        if ((int)plate->ev[j].context == l->side &&
+            (int)ofm_event_kind_of(&plate->ev[j]) == l->kind &&
+            fabs(plate->ev[j].time - l->time) <= MATCH_S + 1e-9)
+            return 1;
+    return 0;
+}
+
 /* Pair the lab's events with the detected ones, one to one within 50 ms,
- * the closest pairs first. */
-static stats score(const trial *t, const ofm_events *det, int verbose)
+ * the closest pairs first; plate: the trial's plate events (force method),
+ * to tell the steps on plates. */
+static stats score(const trial *t, const ofm_events *det, const ofm_events *plate, int verbose)
 {
     stats s;
     memset(&s, 0, sizeof s);
@@ -368,6 +412,11 @@ static stats score(const trial *t, const ofm_events *det, int verbose)
                 s.pabs[k] += fabs(e);
                 s.psgn[k] += e;
                 s.pn[k]++;
+            }
+            if (on_plate(plate, l)) {
+                s.sabs[k] += fabs(e);
+                s.ssgn[k] += e;
+                s.sn[k]++;
             }
             s.found++;
             s.found_in += inside;
@@ -485,6 +534,10 @@ static const level LEVELS[] = {
     {1, "SofameHack-ITW", 10.0, 4.9, 100.0, 0.0},
 };
 
+/* Measured: kinematic FS mean |error| over the lab events of steps on
+ * plates (pooled). */
+#define KIN_PLATE_STEPS_FS_MS 7.1
+
 static void guard(const level *lv, const char *mname, const stats *s)
 {
     const char *g = *lv->group ? lv->group : "pooled";
@@ -548,8 +601,9 @@ int main(int argc, char **argv)
             memset(&s, 0, sizeof s);
             int rc = ofm_c3d_read(path, &c, &err);
             CHECK_MSG(rc == 0, "%s: %s", t->name, rc ? err.msg : "");
-            ofm_events det;
+            ofm_events det, plate;
             ofm_events_init(&det);
+            ofm_events_init(&plate);
             if (!rc) {
                 if (noheel) /* no heel marker: the ankle stands in */
                     for (size_t q = 0; q < c->npoints; q++) {
@@ -563,6 +617,10 @@ int main(int argc, char **argv)
                 ofm_events_init(&none);
                 CHECK(ofm_events_write(c, &none, &err) == 0);
                 ofm_detect_info info;
+                ofm_error perr;
+                /* a trial without plates has no plate steps */
+                if (ofm_events_detect(c, OFM_DETECT_FORCE, &plate, NULL, &perr))
+                    ofm_events_free(&plate);
                 rc = ofm_events_detect(c, methods[m], &det, &info, &err);
                 CHECK_MSG(rc == 0, "%s %s: %s", mnames[m], t->name, rc ? err.msg : "");
                 if (verbose)
@@ -574,7 +632,7 @@ int main(int argc, char **argv)
                               "%s: event at frame %ld outside %ld..%ld", t->name, det.ev[j].frame,
                               c->first_frame, c->first_frame + (long)c->nframes - 1);
             }
-            s = score(t, &det, verbose);
+            s = score(t, &det, &plate, verbose);
             if (rc) {
                 s.failed = 1;
             }
@@ -589,6 +647,7 @@ int main(int argc, char **argv)
             if (so)
                 add(so, &s);
             ofm_events_free(&det);
+            ofm_events_free(&plate);
             ofm_c3d_free(c);
         }
     }
@@ -607,6 +666,14 @@ int main(int argc, char **argv)
                 print_split(groups[m].name[g], &groups[m].st[g]);
             print_split("pooled", &pooled[m]);
         }
+        if (m == 1) {
+            printf("== %s per source, by the lab event's step (mean |error| (bias))\n",
+                   mnames[m]);
+            for (size_t g = 0; g < sources[m].n; g++)
+                if (sources[m].st[g].sn[0] + sources[m].st[g].sn[1])
+                    print_steps(sources[m].name[g], &sources[m].st[g]);
+            print_steps("pooled", &pooled[m]);
+        }
     }
     free(tr);
     if (only) /* a subset: the levels are the whole set's */
@@ -624,6 +691,12 @@ int main(int argc, char **argv)
         if (s)
             guard(lv, mnames[lv->method], s);
     }
+    /* the markers against the plates: the kinematic foot strike of the
+     * steps on plates, whose lab events the force sets (the other steps'
+     * events are the labs' own placing: docs/gait.md) */
+    CHECK_MSG(step_ms(&pooled[1], 0) <= KIN_PLATE_STEPS_FS_MS + MARGIN_MS,
+              "kinematic FS on plate steps %.1f ms (reached %.1f + %.1f)",
+              step_ms(&pooled[1], 0), KIN_PLATE_STEPS_FS_MS, MARGIN_MS);
     /* the refinement is worth its keep: markers alone beat plain Zeni */
     CHECK_MSG(mean_ms(&pooled[1], 0) + 15.0 <= mean_ms(&pooled[2], 0),
               "kinematic FS %.1f ms against Zeni's %.1f", mean_ms(&pooled[1], 0),
