@@ -30,7 +30,7 @@ public_layer() {
         model|quality|compare|archive) echo model ;;
         synth) echo synth ;;
         pig|kinetics) echo pig ;;
-        process|capi|validate) echo process ;;
+        process|capi|validate|sessions) echo process ;;
         gait|cycles|bands) echo gait ;;
         report) echo report ;;
         *) echo unknown ;;
