@@ -104,6 +104,25 @@ int ofm_sessions_fail_session(ofm_sessions *s, size_t k, const char *error);
  * case-insensitive): never an input, not listed as a skip. */
 int ofm_sessions_is_output(const char *name);
 
+/* ---- flat accessors for language bindings (Python ctypes) -------------- */
+
+/* ofm_sessions_scan() into a new plan (free it with
+ * ofm_capi_sessions_free()); static_pattern and outdir may be NULL. NULL
+ * with err set when the scan fails. */
+ofm_sessions *ofm_capi_sessions_scan(const char *root, const char *static_pattern,
+                                     const char *outdir, int update, ofm_error *err);
+size_t ofm_capi_sessions_count(const ofm_sessions *s);
+size_t ofm_capi_sessions_trial_count(const ofm_sessions *s);
+/* Session k's fields (pointing into s; static_path "" and error non-NULL
+ * for a failed session); 0, or -1 when k is out of range. */
+int ofm_capi_sessions_get(const ofm_sessions *s, size_t k, const char **dir, const char **rel,
+                          const char **static_path, const char **error);
+/* Trial i's fields (pointing into s; out and reason may be NULL; session
+ * -1 for none; state an ofm_trial_state); 0, or -1 when i is out of range. */
+int ofm_capi_sessions_trial(const ofm_sessions *s, size_t i, const char **path,
+                            const char **out, long *session, int *state, const char **reason);
+void ofm_capi_sessions_free(ofm_sessions *s);
+
 #ifdef __cplusplus
 }
 #endif

@@ -28,7 +28,7 @@ from . import _lib
 from ._lib import OFMError
 
 __all__ = ["OFMError", "OFMWarning", "C3D", "Calibration", "read_c3d", "static", "dynamic",
-           "process", "dynamic_to_files", "validate", "rmse", "cycles", "events"]
+           "process", "dynamic_to_files", "validate", "rmse", "cycles", "events", "sessions"]
 
 _TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
 
@@ -565,6 +565,61 @@ def events(path, detect=False, method="auto", replace=False):
         return out
     finally:
         _lib.ofm_capi_events_free(h)
+
+
+_TRIAL_STATES = {0: "todo", 1: "ok", 2: "skip", 3: "fail"}
+
+
+def sessions(root, static_pattern="*static*", out=None, update=False):
+    """The sessions and walking trials under the folder root, as `ofm batch
+    -n` finds them (include/ofm/sessions.h; nothing is read or written): a
+    folder holding one static trial (the one .c3d matching static_pattern,
+    case-insensitive) is a session, its other .c3d files its walking
+    trials; *.ofm.c3d and *_processed* files are never inputs; a folder with
+    several statics is a failed session. Returns {"sessions": [...],
+    "other": [...]}: each session a dict folder, relative, static (None
+    when it failed), error (None or why), trials (dicts path, output,
+    state "todo"/"skip"/"fail", reason); "other" the files and folders in
+    no session (skipped or failed, each with its reason). out: the outputs
+    under that folder mirroring the tree (as --out); update=True: trials
+    whose output is newer than the trial and its static are "skip" (as -u).
+    A root that cannot be searched raises OFMError (code 3)."""
+    err = _lib.Error()
+    h = _lib.ofm_capi_sessions_scan(_path(root), _path(static_pattern) if static_pattern else None,
+                                    _path(out) if out else None, 1 if update else 0,
+                                    ctypes.byref(err))
+    if not h:
+        raise OFMError(err.msg.decode("utf-8", "replace")
+                       or "the loaded libofm has no session discovery (rebuild it)",
+                       err.code or 3)
+    try:
+        found = []
+        d, rel, st, e = ctypes.c_char_p(), ctypes.c_char_p(), ctypes.c_char_p(), ctypes.c_char_p()
+        for k in range(_lib.ofm_capi_sessions_count(h)):
+            if _lib.ofm_capi_sessions_get(h, k, ctypes.byref(d), ctypes.byref(rel),
+                                          ctypes.byref(st), ctypes.byref(e)) != 0:
+                break
+            found.append({"folder": os.fsdecode(d.value), "relative": os.fsdecode(rel.value),
+                          "static": os.fsdecode(st.value) if st.value else None,
+                          "error": _s(e.value) if e.value else None, "trials": []})
+        other = []
+        p, o, why = ctypes.c_char_p(), ctypes.c_char_p(), ctypes.c_char_p()
+        sess, state = ctypes.c_long(), ctypes.c_int()
+        for i in range(_lib.ofm_capi_sessions_trial_count(h)):
+            if _lib.ofm_capi_sessions_trial(h, i, ctypes.byref(p), ctypes.byref(o),
+                                            ctypes.byref(sess), ctypes.byref(state),
+                                            ctypes.byref(why)) != 0:
+                break
+            t = {"path": os.fsdecode(p.value), "output": os.fsdecode(o.value) if o.value else None,
+                 "state": _TRIAL_STATES.get(state.value, "fail"),
+                 "reason": _s(why.value) if why.value else None}
+            if 0 <= sess.value < len(found):
+                found[sess.value]["trials"].append(t)
+            else:
+                other.append(t)
+        return {"sessions": found, "other": other}
+    finally:
+        _lib.ofm_capi_sessions_free(h)
 
 
 def cycles(paths, points=101):

@@ -181,6 +181,14 @@ _decl_optional("ofm_capi_events_get", _I, _P, _S, ctypes.POINTER(_I), ctypes.POI
                _DP, ctypes.POINTER(_L), ctypes.POINTER(_I), ctypes.POINTER(_I))
 _decl_optional("ofm_capi_events_free", None, _P)
 _decl_optional("ofm_capi_outputs_warning", _C, _P)
+_decl_optional("ofm_capi_sessions_scan", _P, _C, _C, _C, _I, _E)
+_decl_optional("ofm_capi_sessions_count", _S, _P)
+_decl_optional("ofm_capi_sessions_trial_count", _S, _P)
+_decl_optional("ofm_capi_sessions_get", _I, _P, _S, ctypes.POINTER(_C), ctypes.POINTER(_C),
+               ctypes.POINTER(_C), ctypes.POINTER(_C))
+_decl_optional("ofm_capi_sessions_trial", _I, _P, _S, ctypes.POINTER(_C), ctypes.POINTER(_C),
+               ctypes.POINTER(_L), ctypes.POINTER(_I), ctypes.POINTER(_C))
+_decl_optional("ofm_capi_sessions_free", None, _P)
 
 
 def check(rc, err):

@@ -512,3 +512,72 @@ int ofm_sessions_scan(const char *root, const ofm_sessions_options *opt,
         rc = ofm_error_set(err, OFM_ENOMEM, "out of memory");
     return rc;
 }
+
+/* ---- flat accessors ----------------------------------------------------- */
+
+ofm_sessions *ofm_capi_sessions_scan(const char *root, const char *static_pattern,
+                                     const char *outdir, int update, ofm_error *err)
+{
+    ofm_sessions *s = malloc(sizeof *s);
+    if (!s)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory"), NULL;
+    ofm_sessions_options o = {static_pattern, outdir, update != 0};
+    if (ofm_sessions_scan(root, &o, s, err) != OFM_OK) {
+        ofm_sessions_free(s);
+        free(s);
+        return NULL;
+    }
+    return s;
+}
+
+size_t ofm_capi_sessions_count(const ofm_sessions *s)
+{
+    return s ? s->nsessions : 0;
+}
+
+size_t ofm_capi_sessions_trial_count(const ofm_sessions *s)
+{
+    return s ? s->ntrials : 0;
+}
+
+int ofm_capi_sessions_get(const ofm_sessions *s, size_t k, const char **dir, const char **rel,
+                          const char **static_path, const char **error)
+{
+    if (!s || k >= s->nsessions)
+        return -1;
+    const ofm_session *se = &s->session[k];
+    if (dir)
+        *dir = se->dir;
+    if (rel)
+        *rel = se->rel;
+    if (static_path)
+        *static_path = se->static_path;
+    if (error)
+        *error = se->error;
+    return 0;
+}
+
+int ofm_capi_sessions_trial(const ofm_sessions *s, size_t i, const char **path,
+                            const char **out, long *session, int *state, const char **reason)
+{
+    if (!s || i >= s->ntrials)
+        return -1;
+    const ofm_session_trial *t = &s->trial[i];
+    if (path)
+        *path = t->path;
+    if (out)
+        *out = t->out;
+    if (session)
+        *session = t->session;
+    if (state)
+        *state = (int)t->state;
+    if (reason)
+        *reason = t->reason;
+    return 0;
+}
+
+void ofm_capi_sessions_free(ofm_sessions *s)
+{
+    ofm_sessions_free(s);
+    free(s);
+}
