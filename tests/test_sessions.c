@@ -64,12 +64,25 @@ int main(void)
     touch("d/Trial.c3d");
     touch("d/trial.c3d");
 
+    /* a file system that folds case (Windows, and Wine on Linux) made
+     * trial.c3d the same file as Trial.c3d */
+    char d[4200];
+    snprintf(d, sizeof d, "%s/d", root);
+    size_t nd = 0;
+    plat_dir *dir = plat_dir_open(d);
+    CHECK(dir != NULL);
+    for (const char *e; dir && (e = plat_dir_next(dir)) != NULL;)
+        nd += e[0] != '.';
+    if (dir)
+        plat_dir_close(dir);
+    int folds = nd == 2;
+
     ofm_sessions s;
     ofm_error err;
     ofm_error_clear(&err);
     CHECK(ofm_sessions_scan(root, NULL, &s, &err) == OFM_OK);
     CHECK_MSG(s.nsessions == 4, "%zu sessions", s.nsessions);
-    CHECK(s.nc3d == 14);
+    CHECK(s.nc3d == (folds ? 13u : 14u));
     /* folders in name order, a folder before its subfolders */
     const char *rels[4] = {"a", "a/sub", "b", "d"};
     for (size_t k = 0; k < s.nsessions && k < 4; k++)
@@ -98,8 +111,9 @@ int main(void)
           strstr(t->reason, "no static trial"));
     /* Trial.c3d < trial.c3d in path order: the first keeps the output */
     CHECK((t = find(&s, "d/Trial.c3d")) && t->state == OFM_TRIAL_TODO);
-    CHECK((t = find(&s, "d/trial.c3d")) && t->state == OFM_TRIAL_FAIL &&
-          strstr(t->reason, "differ only in case") && strstr(t->reason, "Trial.c3d"));
+    if (!folds)
+        CHECK((t = find(&s, "d/trial.c3d")) && t->state == OFM_TRIAL_FAIL &&
+              strstr(t->reason, "differ only in case") && strstr(t->reason, "Trial.c3d"));
 
     /* the caller's run changes states and reasons through the plan */
     CHECK(ofm_sessions_set_trial(&s, 0, OFM_TRIAL_FAIL, "x") == OFM_OK &&
