@@ -3,32 +3,24 @@ same as `ofm batch -n` lists them (both are the library's
 ofm_sessions_scan), on a tree of empty files built here (discovery reads no
 trial).
 
-Skipped without numpy or the shared library; the comparison with the
-command also needs it (OFM_CLI, set by ctest)."""
+Skipped without the package (numpy, the shared library); the comparison
+with the command also needs the command (OFM_CLI, set by ctest)."""
 import os
 import subprocess
 import tempfile
 import unittest
 
 try:
-    import numpy as np
-except ImportError:  # pragma: no cover
-    np = None
-
-openofm = None
-if np is not None:
-    try:
-        import openofm
-    except Exception:  # library missing: skip
-        openofm = None
+    import openofm
+except Exception:  # numpy or the library missing: skip
+    openofm = None
 
 FILES = ["a/Static01.c3d", "a/walk1.c3d", "a/walk2.C3D", "a/walk1.ofm.c3d",
          "a/walk1_processed.c3d", "a/sub/static.c3d", "a/sub/w.c3d",
          "b/static_1.c3d", "b/static_2.c3d", "b/walk.c3d", "c/walk.c3d"]
 
 
-@unittest.skipIf(openofm is None or not hasattr(openofm, "sessions"),
-                 "openofm (numpy + libofm) not available")
+@unittest.skipIf(openofm is None, "openofm (numpy + libofm) not available")
 class SessionsTest(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
