@@ -532,22 +532,55 @@ static void check_threads(void)
     }
     CHECK_MSG(text[0] && text[1] && strcmp(text[0], text[1]) == 0,
               "the calibration differs with the second thread");
-    char out[2][4200];
-    for (int k = 0; k < 2 && cal[0]; k++) {
-        snprintf(out[k], sizeof out[k], "%s/pm_%d.c3d", test_tmpdir(), k);
-        ofm_c3d *dy = load("data/openofm/Default/dynamic.c3d");
-        CHECK(dy && ofm_process_c3d(dy, "dynamic.c3d", cal[0], &over, &over, out[k], NULL, 0,
-                                    k ? OFM_SESSION_THREADS : 0, NULL, NULL, &err) == OFM_OK);
-        ofm_c3d_free(dy);
+    /* the walking trial in one block and in blocks of 64 and 70 frames
+     * (205 frames: a short last block), C3D and CSV: with the second
+     * thread, PiG's CSV cells are made there and spliced into the rows */
+    static const size_t blocks[3] = {0, 64, 70};
+    char *csv0 = NULL;
+    size_t lcsv0 = 0;
+    for (int bi = 0; bi < 3 && cal[0]; bi++) {
+        char out[2][4200], csv[2][4200];
+        for (int k = 0; k < 2; k++) {
+            snprintf(out[k], sizeof out[k], "%s/pm_%d.c3d", test_tmpdir(), k);
+            snprintf(csv[k], sizeof csv[k], "%s/pm_%d.csv", test_tmpdir(), k);
+            ofm_c3d *dy = load("data/openofm/Default/dynamic.c3d");
+            CHECK(dy && ofm_process_c3d(dy, "dynamic.c3d", cal[0], &over, &over, out[k],
+                                        csv[k], blocks[bi], k ? OFM_SESSION_THREADS : 0,
+                                        NULL, NULL, &err) == OFM_OK);
+            ofm_c3d_free(dy);
+        }
+        size_t la = 0, lb = 0, lc = 0, ld = 0;
+        char *a = test_read_file(out[0], &la), *b = test_read_file(out[1], &lb);
+        char *c = test_read_file(csv[0], &lc), *d = test_read_file(csv[1], &ld);
+        CHECK_MSG(a && b && la == lb && memcmp(a, b, la) == 0,
+                  "the walking trial's C3D differs with the second thread (block %zu)",
+                  blocks[bi]);
+        CHECK_MSG(c && d && lc == ld && memcmp(c, d, lc) == 0,
+                  "the walking trial's CSV differs with the second thread (block %zu)",
+                  blocks[bi]);
+        /* the rows carry PiG's columns (206 lines: the header and 205 frames) */
+        size_t lines = 0;
+        for (size_t i = 0; c && i < lc; i++)
+            lines += c[i] == '\n';
+        CHECK_MSG(c && lines == 206 && strstr(c, "LKneeAngles_X"), "CSV: %zu lines", lines);
+        if (bi == 0) {
+            csv0 = c;
+            lcsv0 = lc;
+            c = NULL;
+        } else {
+            CHECK_MSG(csv0 && d && ld == lcsv0 && memcmp(csv0, d, ld) == 0,
+                      "the CSV in blocks of %zu differs from the one block's", blocks[bi]);
+        }
+        free(a);
+        free(b);
+        free(c);
+        free(d);
+        for (int k = 0; k < 2; k++) {
+            plat_remove(out[k]);
+            plat_remove(csv[k]);
+        }
     }
-    size_t la = 0, lb = 0;
-    char *a = test_read_file(out[0], &la), *b = test_read_file(out[1], &lb);
-    CHECK_MSG(a && b && la == lb && memcmp(a, b, la) == 0,
-              "the walking trial's C3D differs with the second thread");
-    free(a);
-    free(b);
-    plat_remove(out[0]);
-    plat_remove(out[1]);
+    free(csv0);
     for (int k = 0; k < 2; k++) {
         ofm_calib_free(cal[k]);
         free(text[k]);

@@ -200,6 +200,10 @@ int ofm_pig_stream_block(ofm_pig_stream *s, size_t f0, size_t n,
  * outputs), so that a second thread running that call allocates nothing.
  * Optional: the call makes what was not reserved; same outputs either way. */
 int ofm_pig_stream_reserve(ofm_pig_stream *s, size_t f0, size_t n, ofm_error *err);
+/* The outputs a reserved block is given in (its channels declared, the
+ * samples NaN until ofm_pig_stream_block fills them: that call then
+ * returns this very pointer), or NULL when no block is reserved. */
+const ofm_outputs *ofm_pig_stream_reserved(const ofm_pig_stream *s);
 /* "travel" or "facing" (Vicon's progression rule that decided the lab
  * frame) and the lab x axis as a signed axis ("+X", "-Y"), or "" when none. */
 const char *ofm_pig_stream_progression(const ofm_pig_stream *s);

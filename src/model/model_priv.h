@@ -34,6 +34,18 @@ int ofm_calibrate_c3d_consume(ofm_c3d *c, const char *name, const ofm_settings *
  * of frames [i0, i0 + n) of o. 0, or -1 on a write error. */
 int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o);
 int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n);
+/* A row's cells made elsewhere (another thread): the cells of frames
+ * [0, n) of o (",v" each, as a row has them; no frame column, no newline)
+ * into buf, at most ofm_outputs_csv_cells_size(o, n) bytes (SIZE_MAX when
+ * too large); end[i] is where frame i's cells end (they start at
+ * end[i - 1], frame 0's at 0). Returns the bytes written. And the rows of
+ * frames [i0, i0 + n) of o with o's channels [0, nown) formatted and frame
+ * i's cells of tail after them: the bytes ofm_outputs_csv_rows writes when
+ * tail holds the cells of o's other channels. */
+size_t ofm_outputs_csv_cells_size(const ofm_outputs *o, size_t n);
+size_t ofm_outputs_csv_cells(const ofm_outputs *o, size_t n, char *buf, size_t *end);
+int ofm_outputs_csv_rows_tail(FILE *f, const ofm_outputs *o, size_t nown, size_t i0,
+                              size_t n, const char *tail, const size_t *tail_end);
 
 /* Millimetres per unit of c's POINT:UNITS; OFM_EFORMAT when unknown. */
 int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err);

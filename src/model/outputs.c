@@ -123,31 +123,58 @@ int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
     return fputc('\n', f) == EOF ? -1 : 0;
 }
 
+/* The cells of frame i of channels [0, nch) of o (",v" each, an empty
+ * cell for no value) at buf + len; returns the new length. The caller has
+ * made room for every cell (ofm_outputs_csv_cells_size's bound), or room
+ * is checked once a channel when f is given (the buffer flushed to f). */
+static size_t frame_cells(FILE *f, char *buf, size_t size, size_t len,
+                          const ofm_outputs *o, size_t nch, size_t i)
+{
+    for (size_t c = 0; c < nch; c++) {
+        const ofm_channel *ch = &o->channels[c];
+        int k = ch->kind == OFM_OUT_SCALAR ? 2 : ch->kind == OFM_OUT_BONE ? 3 : 0;
+        if (k == 3)
+            continue; /* the C3D's only */
+        /* room for the channel's three cells, checked once */
+        if (f && size - len < 3 * (OFM_FMT_G_SIZE + 1) + 2) {
+            fwrite(buf, 1, len, f);
+            len = 0;
+        }
+        const double *x = ch->xyz + i * 3;
+        for (; k < 3; k++) {
+            buf[len++] = ','; /* empty cell = no value */
+            if (isfinite(x[k]))
+                len += ofm_fmt_g(buf + len, x[k], 9);
+        }
+    }
+    return len;
+}
+
 /* Rows are built in a buffer on the stack (flushed whenever fewer than a
  * cell's worth of bytes are left) with ofm_fmt_g, which writes what
- * fprintf's "%.9g" writes, several times faster. */
-int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
+ * fprintf's "%.9g" writes, several times faster. Channels [0, nown) are
+ * formatted here; then frame i's cells of tail, when given. */
+static int csv_rows(FILE *f, const ofm_outputs *o, size_t nown, size_t i0, size_t n,
+                    const char *tail, const size_t *tail_end)
 {
     char buf[8192];
     size_t len = 0;
     for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
         len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
-        for (size_t c = 0; c < o->nchannels; c++) {
-            const ofm_channel *ch = &o->channels[c];
-            int k = ch->kind == OFM_OUT_SCALAR ? 2 : ch->kind == OFM_OUT_BONE ? 3 : 0;
-            if (k == 3)
-                continue; /* the C3D's only */
-            /* room for the channel's three cells, checked once */
-            if (sizeof buf - len < 3 * (OFM_FMT_G_SIZE + 1) + 2) {
+        len = frame_cells(f, buf, sizeof buf, len, o, nown, i);
+        if (tail) {
+            size_t t0 = i ? tail_end[i - 1] : 0, tn = tail_end[i] - t0;
+            if (sizeof buf - len < tn + 1) {
                 fwrite(buf, 1, len, f);
                 len = 0;
             }
-            const double *x = ch->xyz + i * 3;
-            for (; k < 3; k++) {
-                buf[len++] = ','; /* empty cell = no value */
-                if (isfinite(x[k]))
-                    len += ofm_fmt_g(buf + len, x[k], 9);
+            if (tn + 1 > sizeof buf) {
+                fwrite(tail + t0, 1, tn, f);
+                tn = 0;
+            } else {
+                memcpy(buf + len, tail + t0, tn);
             }
+            len += tn;
         }
         buf[len++] = '\n';
         if (sizeof buf - len < OFM_FMT_G_SIZE + 26) {
@@ -158,6 +185,37 @@ int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
     if (len)
         fwrite(buf, 1, len, f);
     return ferror(f) ? -1 : 0;
+}
+
+int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
+{
+    return csv_rows(f, o, o->nchannels, i0, n, NULL, NULL);
+}
+
+int ofm_outputs_csv_rows_tail(FILE *f, const ofm_outputs *o, size_t nown, size_t i0,
+                              size_t n, const char *tail, const size_t *tail_end)
+{
+    return csv_rows(f, o, nown < o->nchannels ? nown : o->nchannels, i0, n, tail, tail_end);
+}
+
+size_t ofm_outputs_csv_cells_size(const ofm_outputs *o, size_t n)
+{
+    size_t cells = 0;
+    for (size_t c = 0; c < o->nchannels; c++) {
+        ofm_output_kind k = o->channels[c].kind;
+        cells += k == OFM_OUT_BONE ? 0 : k == OFM_OUT_SCALAR ? 1 : 3;
+    }
+    if (cells && n > (size_t)-1 / cells / (OFM_FMT_G_SIZE + 1))
+        return (size_t)-1;
+    return n * cells * (OFM_FMT_G_SIZE + 1);
+}
+
+size_t ofm_outputs_csv_cells(const ofm_outputs *o, size_t n, char *buf, size_t *end)
+{
+    size_t len = 0;
+    for (size_t i = 0; i < n && i < o->nframes; i++)
+        end[i] = len = frame_cells(NULL, buf, 0, len, o, o->nchannels, i);
+    return len;
 }
 
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,

@@ -460,6 +460,11 @@ int ofm_pig_stream_reserve(ofm_pig_stream *st, size_t f0, size_t n, ofm_error *e
     return new_outputs(st, f0, n, &st->next, err);
 }
 
+const ofm_outputs *ofm_pig_stream_reserved(const ofm_pig_stream *st)
+{
+    return st ? st->next : NULL;
+}
+
 int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
                          const ofm_outputs **block, ofm_error *err)
 {

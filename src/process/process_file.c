@@ -52,13 +52,30 @@ typedef struct job {
     int threads;              /* PiG's blocks in a second thread */
     ofm_outputs *kin;         /* PiG kinetics, the whole trial (or NULL) */
     ofm_kinetics_info kin_info;
+    /* threads: PiG's (and its kinetics') CSV cells of the current block,
+     * made in PiG's thread (tail_ok: the current block's), its table */
+    char *tail;
+    size_t *tail_end, tail_cap, tail_frames, tail_nch;
+    int tail_ok;
+    ofm_channel *ptab;
+    size_t ptab_cap;
 } job;
 
-/* A PiG block computed in a second thread while the OFM's is. */
+/* A PiG block computed in a second thread while the OFM's is; with
+ * extra, its channels and its kinetics' (the table made by the calling
+ * thread over the reserved outputs) are counted into q and their CSV cells
+ * made there too (tail: room for them; NULL without a CSV), so the calling
+ * thread only splices them into its rows. */
 typedef struct pig_job {
     ofm_pig_stream *pig;
     size_t f0, n;
     const ofm_outputs *out;
+    const ofm_outputs *reserved; /* what out must be for extra's table */
+    ofm_outputs extra;           /* PiG's and its kinetics' channels */
+    ofm_quality *q;
+    char *tail;
+    size_t *tail_end;
+    int extra_done;              /* q counted and tail made */
     ofm_error err;
     int rc;
 } pig_job;
@@ -68,6 +85,65 @@ static void pig_block_run(void *arg)
     pig_job *p = arg;
     ofm_error_clear(&p->err);
     p->rc = ofm_pig_stream_block(p->pig, p->f0, p->n, &p->out, &p->err);
+    if (p->rc || !p->q || !p->reserved || p->out != p->reserved)
+        return; /* the calling thread counts and formats, as without */
+    if ((p->rc = ofm_quality_count_block(p->q, &p->extra, &p->err)))
+        return;
+    if (p->tail)
+        ofm_outputs_csv_cells(&p->extra, p->n, p->tail, p->tail_end);
+    p->extra_done = 1;
+}
+
+/* pj's table of PiG's reserved channels and its kinetics' (frames f0 on),
+ * the quality's entries for them and room for their CSV cells, made on
+ * this thread (so that PiG's thread allocates nothing). 0, or -1 when
+ * anything is missing: PiG's thread then leaves them to this one. */
+static int pig_extra(job *j, pig_job *pj)
+{
+    const ofm_outputs *r = ofm_pig_stream_reserved(j->pig);
+    size_t nk = j->kin ? j->kin->nchannels : 0;
+    if (!r || r->nframes != pj->n || !j->qview)
+        return -1;
+    size_t n = r->nchannels + nk;
+    if (n > j->ptab_cap) {
+        ofm_channel *t = realloc(j->ptab, n * sizeof *t);
+        if (!t)
+            return -1;
+        j->ptab = t;
+        j->ptab_cap = n;
+    }
+    memcpy(j->ptab, r->channels, r->nchannels * sizeof *r->channels);
+    process_kinetics_block(j->kin, pj->f0, j->ptab + r->nchannels);
+    pj->extra = *r;
+    pj->extra.channels = j->ptab;
+    pj->extra.nchannels = n;
+    pj->extra.quality = NULL;
+    /* the entries now (none of the frames): only ranges are added there */
+    ofm_outputs none = pj->extra;
+    none.nframes = 0;
+    ofm_error ignored;
+    if (ofm_quality_count_block(j->qview, &none, &ignored) != OFM_OK)
+        return -1;
+    if (j->have_csv) {
+        size_t size = ofm_outputs_csv_cells_size(&pj->extra, pj->n);
+        if (size == (size_t)-1)
+            return -1;
+        if (size > j->tail_cap || pj->n > j->tail_frames) {
+            free(j->tail);
+            free(j->tail_end);
+            j->tail = malloc(size ? size : 1);
+            j->tail_end = malloc((pj->n ? pj->n : 1) * sizeof *j->tail_end);
+            j->tail_cap = j->tail && j->tail_end ? size : 0;
+            j->tail_frames = j->tail_cap ? pj->n : 0;
+            if (!j->tail_cap)
+                return -1;
+        }
+        pj->tail = j->tail;
+        pj->tail_end = j->tail_end;
+    }
+    pj->reserved = r;
+    pj->q = j->qview;
+    return 0;
 }
 
 /* The model's errors name the trial, as ofm_run_dynamic_c3d()'s do. */
@@ -81,7 +157,7 @@ static int name_source(const job *j, int rc, ofm_error *err)
 /* The view of an OFM block (may be NULL) and a PiG block of the same
  * frames. */
 static int make_view(job *j, const ofm_outputs *o, const ofm_outputs *p,
-                     ofm_error *err)
+                     int counted, ofm_error *err)
 {
     size_t nk = j->kin ? j->kin->nchannels : 0;
     size_t n = (o ? o->nchannels : 0) + p->nchannels + nk;
@@ -109,6 +185,8 @@ static int make_view(job *j, const ofm_outputs *o, const ofm_outputs *p,
     /* PiG's kinetics after its kinematics: the block's frames of the trial's */
     process_kinetics_block(j->kin, j->next - f->nframes, j->view.channels + j->view.nchannels);
     j->view.nchannels += nk;
+    if (counted)
+        return OFM_OK; /* by PiG's thread */
     ofm_outputs pk = *p; /* PiG's and its kinetics'; the OFM's counts its own */
     pk.channels = j->view.channels + off;
     pk.nchannels = j->view.nchannels - off;
@@ -124,10 +202,12 @@ static int current(job *j, ofm_error *err)
         int rc;
         j->used = 0;
         j->cur = NULL;
+        j->tail_ok = 0;
         if (j->st && j->pig && j->threads && j->next < j->nframes) {
             /* both models on the block, side by side */
             pig_job pj;
             plat_thread *t = NULL;
+            memset(&pj, 0, sizeof pj);
             pj.pig = j->pig;
             pj.f0 = f0;
             pj.n = j->nframes - f0 < j->block ? j->nframes - f0 : j->block;
@@ -137,7 +217,11 @@ static int current(job *j, ofm_error *err)
              * of it a page fault (about 140 on Default's pair, at several
              * us each). A failure is the block's own to report. */
             ofm_error ignored;
-            ofm_pig_stream_reserve(j->pig, f0, pj.n, &ignored);
+            if (ofm_pig_stream_reserve(j->pig, f0, pj.n, &ignored) == OFM_OK &&
+                pig_extra(j, &pj) != 0) {
+                pj.q = NULL; /* counted and formatted here */
+                pj.tail = NULL;
+            }
             if (plat_thread_start(&t, pig_block_run, &pj) != 0)
                 pig_block_run(&pj);
             rc = ofm_stream_next(j->st, &o, err);
@@ -153,8 +237,11 @@ static int current(job *j, ofm_error *err)
             if (!o || o->nframes != pj.n)
                 return ofm_error_set(err, OFM_EUSAGE, "outputs: the models' blocks differ");
             j->next = f0 + pj.n;
-            if ((rc = make_view(j, o, pj.out, err)))
+            if ((rc = make_view(j, o, pj.out, pj.extra_done, err)))
                 return name_source(j, rc, err);
+            j->tail_nch = pj.extra.nchannels;
+            j->tail_ok = pj.extra_done && pj.tail &&
+                         o->nchannels + j->tail_nch == j->view.nchannels;
             j->cur = &j->view;
             continue;
         }
@@ -175,7 +262,7 @@ static int current(job *j, ofm_error *err)
             continue;
         }
         if ((rc = ofm_pig_stream_block(j->pig, f0, n, &p, err)) ||
-            (rc = make_view(j, o, p, err)))
+            (rc = make_view(j, o, p, 0, err)))
             return name_source(j, rc, err);
         j->cur = &j->view;
     }
@@ -219,7 +306,10 @@ static int serve(job *j, size_t n, float *samples, ofm_error *err)
                                 samples + done * j->cur->nchannels * 4);
         errno = 0;
         if (j->have_csv &&
-            ofm_outputs_csv_rows(j->csv.f, j->cur, j->used, k) != 0)
+            (j->tail_ok ? ofm_outputs_csv_rows_tail(j->csv.f, j->cur,
+                                                    j->cur->nchannels - j->tail_nch,
+                                                    j->used, k, j->tail, j->tail_end)
+                        : ofm_outputs_csv_rows(j->csv.f, j->cur, j->used, k)) != 0)
             return ofm_error_set(err, OFM_EIO, "%s: cannot write: %s",
                                  j->csv.path, strerror(errno ? errno : EIO));
         j->used += k;
@@ -451,6 +541,9 @@ int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
     ofm_pig_stream_close(j.pig);
     ofm_outputs_free(j.kin);
     free(j.view.channels);
+    free(j.ptab);
+    free(j.tail);
+    free(j.tail_end);
     if (j.have_csv) {
         if (rc == OFM_OK)
             rc = outfile_commit(&j.csv, err);
