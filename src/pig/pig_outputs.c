@@ -87,6 +87,21 @@ int pig_outset_make(pig_outset *os, const int present[PIG_NMARKERS],
     return any ? 0 : -1;
 }
 
+/* name = side letter (s < 0: none), base, axis letter (0: none); base is
+ * one of this file's names, so it fits. */
+static const char *channel_name(char name[32], int s, const char *base, char axis)
+{
+    size_t n = 0, len = strlen(base);
+    if (s >= 0)
+        name[n++] = s ? 'R' : 'L';
+    memcpy(name + n, base, len);
+    n += len;
+    if (axis)
+        name[n++] = axis;
+    name[n] = '\0';
+    return name;
+}
+
 int pig_outputs_declare(const pig_outset *os, ofm_outputs *o, ofm_error *err)
 {
     char name[32];
@@ -94,23 +109,19 @@ int pig_outputs_declare(const pig_outset *os, ofm_outputs *o, ofm_error *err)
         for (int s = 0; s < 2; s++) {
             if (!has_angle(os, k, s))
                 continue;
-            snprintf(name, sizeof name, "%c%s", s ? 'R' : 'L', ANGLE_NAME[k]);
-            if (!ofm_outputs_add(o, name, OFM_OUT_ANGLE, err))
+            if (!ofm_outputs_add(o, channel_name(name, s, ANGLE_NAME[k], 0), OFM_OUT_ANGLE,
+                                 err))
                 return err ? err->code : OFM_ENOMEM;
         }
     for (int k = 0; k < NBONES; k++)
         for (int s = 0; s < (k == B_PEL ? 1 : 2); s++) {
             if (!has_bone(os, k, s))
                 continue;
-            for (int a = 0; a < 4; a++) {
-                if (k == B_PEL)
-                    snprintf(name, sizeof name, "%s%c", BONE_NAME[k], BONE_AXIS[a]);
-                else
-                    snprintf(name, sizeof name, "%c%s%c", s ? 'R' : 'L',
-                             BONE_NAME[k], BONE_AXIS[a]);
-                if (!ofm_outputs_add(o, name, OFM_OUT_BONE, err))
+            for (int a = 0; a < 4; a++)
+                if (!ofm_outputs_add(o, channel_name(name, k == B_PEL ? -1 : s, BONE_NAME[k],
+                                                     BONE_AXIS[a]),
+                                     OFM_OUT_BONE, err))
                     return err ? err->code : OFM_ENOMEM;
-            }
         }
     return OFM_OK;
 }
