@@ -127,7 +127,7 @@ int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
  * cell for no value) at buf + len; returns the new length. The caller has
  * made room for every cell (ofm_outputs_csv_cells_size's bound), or room
  * is checked once a channel when f is given (the buffer flushed to f). */
-static size_t frame_cells(FILE *f, char *buf, size_t size, size_t len,
+static inline size_t frame_cells(FILE *f, char *buf, size_t size, size_t len,
                           const ofm_outputs *o, size_t nch, size_t i)
 {
     for (size_t c = 0; c < nch; c++) {
@@ -153,22 +153,32 @@ static size_t frame_cells(FILE *f, char *buf, size_t size, size_t len,
 /* Rows are built in a buffer on the stack (flushed whenever fewer than a
  * cell's worth of bytes are left) with ofm_fmt_g, which writes what
  * fprintf's "%.9g" writes, several times faster. Channels [0, nown) are
- * formatted here; then frame i's cells of tail, when given. */
-static int csv_rows(FILE *f, const ofm_outputs *o, size_t nown, size_t i0, size_t n,
-                    const char *tail, const size_t *tail_end)
+ * formatted here; then frame i's cells of tail, when given. With cells:
+ * only the cells of frames [i0, i0 + n), into cells (cells_end[i - i0]
+ * where frame i's end; room made by the caller), and their length is
+ * returned; else 0, or 1 on a write error. One function for both, so that
+ * the formatting is inlined at one place. */
+static size_t csv_rows(FILE *f, char *cells, size_t *cells_end, const ofm_outputs *o,
+                       size_t nown, size_t i0, size_t n, const char *tail,
+                       const size_t *tail_end)
 {
-    char buf[8192];
+    char stack[8192];
+    char *buf = cells ? cells : stack;
     size_t len = 0;
     for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
+        if (cells) {
+            cells_end[i - i0] = len = frame_cells(NULL, buf, 0, len, o, nown, i);
+            continue;
+        }
         len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
-        len = frame_cells(f, buf, sizeof buf, len, o, nown, i);
+        len = frame_cells(f, buf, sizeof stack, len, o, nown, i);
         if (tail) {
             size_t t0 = i ? tail_end[i - 1] : 0, tn = tail_end[i] - t0;
-            if (sizeof buf - len < tn + 1) {
+            if (sizeof stack - len < tn + 1) {
                 fwrite(buf, 1, len, f);
                 len = 0;
             }
-            if (tn + 1 > sizeof buf) {
+            if (tn + 1 > sizeof stack) {
                 fwrite(tail + t0, 1, tn, f);
                 tn = 0;
             } else {
@@ -177,25 +187,28 @@ static int csv_rows(FILE *f, const ofm_outputs *o, size_t nown, size_t i0, size_
             len += tn;
         }
         buf[len++] = '\n';
-        if (sizeof buf - len < OFM_FMT_G_SIZE + 26) {
+        if (sizeof stack - len < OFM_FMT_G_SIZE + 26) {
             fwrite(buf, 1, len, f);
             len = 0;
         }
     }
+    if (cells)
+        return len;
     if (len)
         fwrite(buf, 1, len, f);
-    return ferror(f) ? -1 : 0;
+    return ferror(f) ? 1 : 0;
 }
 
 int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
 {
-    return csv_rows(f, o, o->nchannels, i0, n, NULL, NULL);
+    return csv_rows(f, NULL, NULL, o, o->nchannels, i0, n, NULL, NULL) ? -1 : 0;
 }
 
 int ofm_outputs_csv_rows_tail(FILE *f, const ofm_outputs *o, size_t nown, size_t i0,
                               size_t n, const char *tail, const size_t *tail_end)
 {
-    return csv_rows(f, o, nown < o->nchannels ? nown : o->nchannels, i0, n, tail, tail_end);
+    return csv_rows(f, NULL, NULL, o, nown < o->nchannels ? nown : o->nchannels, i0, n,
+                    tail, tail_end) ? -1 : 0;
 }
 
 size_t ofm_outputs_csv_cells_size(const ofm_outputs *o, size_t n)
@@ -212,10 +225,7 @@ size_t ofm_outputs_csv_cells_size(const ofm_outputs *o, size_t n)
 
 size_t ofm_outputs_csv_cells(const ofm_outputs *o, size_t n, char *buf, size_t *end)
 {
-    size_t len = 0;
-    for (size_t i = 0; i < n && i < o->nframes; i++)
-        end[i] = len = frame_cells(NULL, buf, 0, len, o, o->nchannels, i);
-    return len;
+    return csv_rows(NULL, buf, end, o, o->nchannels, 0, n, NULL, NULL);
 }
 
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
