@@ -149,18 +149,26 @@ int ofm_quality_count_block(ofm_quality *q, const ofm_outputs *o,
                 return OFM_ENOMEM;
         }
     }
-    for (size_t i = 0; i < o->nframes; i++) {
-        int any = 0;
+    /* a channel at a time over a chunk of frames (each channel's samples
+     * in order), the frames with any valid channel noted on the way */
+    enum { CHUNK = 256 };
+    unsigned char any[CHUNK];
+    for (size_t i0 = 0; i0 < o->nframes; i0 += CHUNK) {
+        size_t m = o->nframes - i0 < CHUNK ? o->nframes - i0 : CHUNK;
+        memset(any, 0, m);
         for (size_t ch = 0; ch < o->nchannels; ch++) {
-            const double *x = o->channels[ch].xyz + 3 * i;
-            /* v - v is 0 for a finite v, NaN otherwise: all three at once */
-            if ((x[0] - x[0]) + (x[1] - x[1]) + (x[2] - x[2]) == 0.0)
-                any = 1;
-            else if (ofm_quality_mark(&q->entries[ch], o->first_frame + (long)i,
-                                      err))
-                return OFM_ENOMEM;
+            const double *x = o->channels[ch].xyz + 3 * i0;
+            for (size_t i = 0; i < m; i++, x += 3) {
+                /* v - v is 0 for a finite v, NaN otherwise: all three at once */
+                if ((x[0] - x[0]) + (x[1] - x[1]) + (x[2] - x[2]) == 0.0)
+                    any[i] = 1;
+                else if (ofm_quality_mark(&q->entries[ch],
+                                          o->first_frame + (long)(i0 + i), err))
+                    return OFM_ENOMEM;
+            }
         }
-        q->valid_frames += any;
+        for (size_t i = 0; i < m; i++)
+            q->valid_frames += any[i];
     }
     return OFM_OK;
 }
