@@ -123,41 +123,109 @@ int ofm_outputs_csv_header(FILE *f, const ofm_outputs *o)
     return fputc('\n', f) == EOF ? -1 : 0;
 }
 
+/* The cells of frame i of channels [0, nch) of o (",v" each, an empty
+ * cell for no value) at buf + len; returns the new length. The caller has
+ * made room for every cell (ofm_outputs_csv_cells_size's bound), or room
+ * is checked once a channel when f is given (the buffer flushed to f). */
+static inline size_t frame_cells(FILE *f, char *buf, size_t size, size_t len,
+                          const ofm_outputs *o, size_t nch, size_t i)
+{
+    for (size_t c = 0; c < nch; c++) {
+        const ofm_channel *ch = &o->channels[c];
+        int k = ch->kind == OFM_OUT_SCALAR ? 2 : ch->kind == OFM_OUT_BONE ? 3 : 0;
+        if (k == 3)
+            continue; /* the C3D's only */
+        /* room for the channel's three cells, checked once */
+        if (f && size - len < 3 * (OFM_FMT_G_SIZE + 1) + 2) {
+            fwrite(buf, 1, len, f);
+            len = 0;
+        }
+        const double *x = ch->xyz + i * 3;
+        for (; k < 3; k++) {
+            buf[len++] = ','; /* empty cell = no value */
+            if (isfinite(x[k]))
+                len += ofm_fmt_g(buf + len, x[k], 9);
+        }
+    }
+    return len;
+}
+
 /* Rows are built in a buffer on the stack (flushed whenever fewer than a
  * cell's worth of bytes are left) with ofm_fmt_g, which writes what
- * fprintf's "%.9g" writes, several times faster. */
-int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
+ * fprintf's "%.9g" writes, several times faster. Channels [0, nown) are
+ * formatted here; then frame i's cells of tail, when given. With cells:
+ * only the cells of frames [i0, i0 + n), into cells (cells_end[i - i0]
+ * where frame i's end; room made by the caller), and their length is
+ * returned; else 0, or 1 on a write error. One function for both, so that
+ * the formatting is inlined at one place. */
+static size_t csv_rows(FILE *f, char *cells, size_t *cells_end, const ofm_outputs *o,
+                       size_t nown, size_t i0, size_t n, const char *tail,
+                       const size_t *tail_end)
 {
-    char buf[8192];
+    char stack[8192];
+    char *buf = cells ? cells : stack;
     size_t len = 0;
     for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
+        if (cells) {
+            cells_end[i - i0] = len = frame_cells(NULL, buf, 0, len, o, nown, i);
+            continue;
+        }
         len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
-        for (size_t c = 0; c < o->nchannels; c++) {
-            const ofm_channel *ch = &o->channels[c];
-            int k = ch->kind == OFM_OUT_SCALAR ? 2 : ch->kind == OFM_OUT_BONE ? 3 : 0;
-            if (k == 3)
-                continue; /* the C3D's only */
-            /* room for the channel's three cells, checked once */
-            if (sizeof buf - len < 3 * (OFM_FMT_G_SIZE + 1) + 2) {
+        len = frame_cells(f, buf, sizeof stack, len, o, nown, i);
+        if (tail) {
+            size_t t0 = i ? tail_end[i - 1] : 0, tn = tail_end[i] - t0;
+            if (sizeof stack - len < tn + 1) {
                 fwrite(buf, 1, len, f);
                 len = 0;
             }
-            const double *x = ch->xyz + i * 3;
-            for (; k < 3; k++) {
-                buf[len++] = ','; /* empty cell = no value */
-                if (isfinite(x[k]))
-                    len += ofm_fmt_g(buf + len, x[k], 9);
+            if (tn + 1 > sizeof stack) {
+                fwrite(tail + t0, 1, tn, f);
+                tn = 0;
+            } else {
+                memcpy(buf + len, tail + t0, tn);
             }
+            len += tn;
         }
         buf[len++] = '\n';
-        if (sizeof buf - len < OFM_FMT_G_SIZE + 26) {
+        if (sizeof stack - len < OFM_FMT_G_SIZE + 26) {
             fwrite(buf, 1, len, f);
             len = 0;
         }
     }
+    if (cells)
+        return len;
     if (len)
         fwrite(buf, 1, len, f);
-    return ferror(f) ? -1 : 0;
+    return ferror(f) ? 1 : 0;
+}
+
+int ofm_outputs_csv_rows(FILE *f, const ofm_outputs *o, size_t i0, size_t n)
+{
+    return csv_rows(f, NULL, NULL, o, o->nchannels, i0, n, NULL, NULL) ? -1 : 0;
+}
+
+int ofm_outputs_csv_rows_tail(FILE *f, const ofm_outputs *o, size_t nown, size_t i0,
+                              size_t n, const char *tail, const size_t *tail_end)
+{
+    return csv_rows(f, NULL, NULL, o, nown < o->nchannels ? nown : o->nchannels, i0, n,
+                    tail, tail_end) ? -1 : 0;
+}
+
+size_t ofm_outputs_csv_cells_size(const ofm_outputs *o, size_t n)
+{
+    size_t cells = 0;
+    for (size_t c = 0; c < o->nchannels; c++) {
+        ofm_output_kind k = o->channels[c].kind;
+        cells += k == OFM_OUT_BONE ? 0 : k == OFM_OUT_SCALAR ? 1 : 3;
+    }
+    if (cells && n > (size_t)-1 / cells / (OFM_FMT_G_SIZE + 1))
+        return (size_t)-1;
+    return n * cells * (OFM_FMT_G_SIZE + 1);
+}
+
+size_t ofm_outputs_csv_cells(const ofm_outputs *o, size_t n, char *buf, size_t *end)
+{
+    return csv_rows(NULL, buf, end, o, o->nchannels, 0, n, NULL, NULL);
 }
 
 int ofm_outputs_write_csv(const ofm_outputs *o, const char *path,
