@@ -315,6 +315,27 @@ static void test_gcv(void)
             yy[i * 4 + j] = 3.0 * (double)(i * i) - 2.0 * (double)i + j;
     CHECK(ofm_spline5_gcv(GN, 3, 4, yy, ys, work) == 0 && ys[17 * 4 + 2] == yy[17 * 4 + 2]);
     CHECK(ofm_spline5_gcv(7, 3, 4, y, ys, work) == 0 && ys[5 * 4 + 1] == y[5 * 4 + 1]);
+    /* three groups at once (stride 9: the noisy series, whose minimum is
+     * interior, a sine, a parabola), bit for bit three single calls */
+    static double y9[GN * 9], g9[GN * 9], one9[GN * 9];
+    for (size_t i = 0; i < GN; i++)
+        for (int j = 0; j < 3; j++) {
+            y9[i * 9 + j] = y[i * 3 + j];
+            y9[i * 9 + 3 + j] = 300 * sin(0.1 * (double)i + j) + 10 * (double)i;
+            y9[i * 9 + 6 + j] = 3.0 * (double)(i * i) - 2.0 * (double)i + j;
+        }
+    double lam3[3];
+    ofm_spline5_gcv_groups(GN, 3, 3, 9, y9, g9, lam3, work);
+    int bits = 1;
+    for (int g = 0; g < 3; g++) {
+        double l1 = ofm_spline5_gcv(GN, 3, 9, y9 + 3 * g, one9 + 3 * g, work);
+        bits = bits && memcmp(&l1, &lam3[g], sizeof l1) == 0;
+        for (size_t i = 0; i < GN; i++)
+            bits = bits && memcmp(one9 + i * 9 + 3 * g, g9 + i * 9 + 3 * g, 3 * sizeof *g9) == 0;
+    }
+    CHECK_MSG(bits && lam3[0] > 0 && lam3[1] == 0 && lam3[2] == 0,
+              "three groups at once differ from three calls (lambda %g %g %g)", lam3[0],
+              lam3[1], lam3[2]);
     free(work);
 }
 

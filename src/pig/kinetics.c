@@ -273,9 +273,8 @@ static void leg_run(const ofm_kin_input *in, int side, size_t a, size_t b,
         leg_com(lg, i, s->com + 9 * i);
     /* each segment's centre of mass smoothed by GCV (x, y, z together),
      * then the interpolating spline's second derivative */
-    for (int g = 0; g < NSEG; g++)
-        ofm_spline5_gcv(len, 3, 9, s->com + 9 * a + 3 * g, s->smooth + 9 * a + 3 * g,
-                        s->gcv_work);
+    ofm_spline5_gcv_groups(len, NSEG, 3, 9, s->com + 9 * a, s->smooth + 9 * a, NULL,
+                           s->gcv_work);
     ofm_spline5_d2(len, 9, s->smooth + 9 * a, s->acc + 9 * a, s->work);
     double r2 = in->rate * in->rate;
     for (size_t k = 9 * a; k < 9 * (b + 1); k++)

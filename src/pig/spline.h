@@ -66,4 +66,12 @@ size_t ofm_spline5_gcv_work_size(size_t n, size_t m);
 double ofm_spline5_gcv(size_t n, size_t m, size_t stride, const double *y, double *ys,
                        double *work);
 
+/* ng such smoothings at once, group k's m series at y + k * m (ng * m <=
+ * stride), into ys + k * m, each with its own lambda (into lambda[k],
+ * unless lambda is NULL): bit for bit ng calls of ofm_spline5_gcv, the
+ * factorisations of the scan (which do not depend on the data) made once
+ * for all of them. The same work size as ofm_spline5_gcv's. */
+void ofm_spline5_gcv_groups(size_t n, size_t ng, size_t m, size_t stride, const double *y,
+                            double *ys, double *lambda, double *work);
+
 #endif
