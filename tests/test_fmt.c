@@ -129,6 +129,29 @@ int main(void)
         same_g(nextafter(v, 0), 9);
         same_g(nextafter(v, INFINITY), 9);
     }
+    /* "%.9g" below that range, 2^-63 .. 2^-46, has an integer path of its
+     * own (fmt_g9_tiny): every binade from 2^-66 (outside it) to 2^-44,
+     * values at every nine-digit rounding boundary there (d.dddddddd5 x
+     * 10^e for e = -20 .. -13) and one ulp either side */
+    for (int b = -66; b <= -44; b++) {
+        double v = ldexp(1.0, b);
+        for (int k = 0; k < 2000; k++) {
+            double w = v * (1.0 + (double)(next() >> 11) / 9007199254740992.0);
+            same_g(w, 9);
+            same_g(-w, 9);
+        }
+        same_g(v, 9);
+        same_g(nextafter(v, 0), 9);
+        same_g(nextafter(v, INFINITY), 9);
+    }
+    for (int i = 0; i < 100000; i++) {
+        uint64_t m = next() % 9000000000ull + 1000000000ull; /* ten digits */
+        double w = ((double)(m / 10 * 10) + 5.0) * pow(10.0, (double)(i % 8) - 29);
+        same_g(w, 9);
+        same_g(nextafter(w, 0), 9);
+        same_g(nextafter(w, INFINITY), 9);
+        same_g(-w, 9);
+    }
     const double special[] = {0.0, -0.0, INFINITY, -INFINITY, NAN, DBL_MIN,
                               DBL_MAX, DBL_TRUE_MIN, 1e-5, 1e-4, 0.0001,
                               0.00009999999995, 123456789, 1234567890,

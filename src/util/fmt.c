@@ -256,6 +256,87 @@ static size_t fmt_g9(char *buf, double v)
     return (size_t)(q - buf);
 }
 
+/* 5^22 .. 5^27: what 10^k needs beyond a power of two, exact in 64 bits. */
+static const uint64_t POW5_22[6] = {2384185791015625ull,    11920928955078125ull,
+                                    59604644775390625ull,   298023223876953125ull,
+                                    1490116119384765625ull, 7450580596923828125ull};
+
+/* The 128-bit product a * b as hi:lo, from 32-bit halves. */
+static void mul_64x64(uint64_t a, uint64_t b, uint64_t *hi, uint64_t *lo)
+{
+    uint64_t a0 = a & 0xffffffffu, a1 = a >> 32, b0 = b & 0xffffffffu, b1 = b >> 32;
+    uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+    *lo = (mid << 32) | (p00 & 0xffffffffu);
+    *hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+}
+
+/* "%.9g" of v when 2^-63 <= |v| < 2^-46, below fmt_g9's range (rounding
+ * noise in an output that is zero in theory, such as a moment about the
+ * axis a joint cannot load, which printf's exact conversion takes
+ * thousands of instructions for): in integers, exactly. |v| = M 2^E (M the
+ * 53-bit significand), so |v| 10^k = M 5^k 2^(E + k), with 5^k in 64 bits
+ * for k <= 27 (decimal exponents down to -19); its integer part and
+ * whether the rest is above, at or below one half come from the 128-bit
+ * product M 5^k, rounded half to even as printf rounds. Always the %e
+ * layout (the exponent is below -4). Returns the length, or 0 outside
+ * that range (the caller then takes the general path). */
+static size_t fmt_g9_tiny(char *buf, double v)
+{
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    int ex = (int)((bits >> 52) & 0x7ff), be = ex - 1022;
+    if (be < -62 || be > -46)
+        return 0;
+    uint64_t sig = (bits & (((uint64_t)1 << 52) - 1)) | ((uint64_t)1 << 52);
+    int t = (be - 1) * 1233;
+    int e = -((-t + 4095) / 4096); /* t < 0 here: floor(t / 4096) */
+    uint64_t n = 0, hi = 0, lo = 0;
+    int sh = 0;
+    for (int tries = 0;; tries++) {
+        int k = 8 - e;
+        if (tries > 2 || k < 22 || k > 27)
+            return 0;
+        mul_64x64(sig, POW5_22[k - 22], &hi, &lo);
+        sh = 1075 - ex - k; /* |v| 10^k = (hi:lo) / 2^sh */
+        if (sh < 65 || sh > 127)
+            return 0;
+        n = hi >> (sh - 64);
+        if (n >= 1000000000u)
+            e++;
+        else if (n < 100000000u)
+            e--;
+        else
+            break;
+    }
+    /* the rest against one half (2^(sh - 1): hi bit sh - 65, lo 0) */
+    uint64_t rest = hi & ((((uint64_t)1) << (sh - 64)) - 1), half = (uint64_t)1 << (sh - 65);
+    if (rest > half || (rest == half && lo != 0))
+        n++;
+    else if (rest == half && lo == 0)
+        n += n & 1; /* an exact tie: to even */
+    if (n >= 1000000000u) {
+        n /= 10;
+        e++;
+    }
+    char *q = buf;
+    if (v < 0)
+        *q++ = '-';
+    put_digits9(q, q + 2, (uint32_t)n);
+    q[1] = '.';
+    q += 10;
+    while (q[-1] == '0')
+        q--;
+    if (q[-1] == '.')
+        q--;
+    *q++ = 'e';
+    *q++ = '-';
+    *q++ = (char)('0' + -e / 10);
+    *q++ = (char)('0' + -e % 10);
+    *q = '\0';
+    return (size_t)(q - buf);
+}
+
 size_t ofm_fmt_g(char *buf, double v, int prec)
 {
     if (prec == 9) {
@@ -274,8 +355,10 @@ size_t ofm_fmt_g(char *buf, double v, int prec)
     if (prec < 1 || prec > 15 || !isfinite(v))
         return fallback(buf, v, prec);
     double a = fabs(v);
-    if (a < 1e-14 || a > 1e22)
-        return fallback(buf, v, prec);
+    if (a < 1e-14 || a > 1e22) {
+        size_t len = prec == 9 ? fmt_g9_tiny(buf, v) : 0;
+        return len ? len : fallback(buf, v, prec);
+    }
     uint64_t n;
     int e;
     if (digits_of(a, prec, &n, &e) != 0)
