@@ -13,7 +13,7 @@
  * `--kinetics` adds to `ofm process` once the PiG kinematics exist.
  * Last, the whole combined pass in process (ofm_process_c3d: the OFM from
  * the trial's own calibration, Plug-in Gait, C3D and CSV written to a
- * temporary folder) with Kinetics off and on, in turn: the difference of
+ * temporary folder; then the C3D alone) with Kinetics off and on, in turn: the difference of
  * the medians is what kinetics add to `ofm process`, writing included.
  *
  *   bench_kinetics [trial.c3d [N]]
@@ -197,9 +197,10 @@ static double measure(const ofm_c3d *c, size_t rep, int nrun, int plates, double
     return med;
 }
 
-/* ofm_process_c3d on c with Kinetics off and on, nrun each in turn:
- * medians into med[2] (ms); 0, or -1. */
-static int measure_pass(ofm_c3d *c, const char *path, int nrun, double med[2])
+/* ofm_process_c3d on c with Kinetics off and on, nrun each in turn, the
+ * C3D written and the CSV too when csv: medians into med[2] (ms); 0, or
+ * -1. */
+static int measure_pass(ofm_c3d *c, const char *path, int nrun, int csv, double med[2])
 {
     ofm_error err;
     ofm_calib *cal = NULL;
@@ -224,7 +225,8 @@ static int measure_pass(ofm_c3d *c, const char *path, int nrun, double med[2])
         ofm_settings_set(&over, "Kinetics", on ? "on" : "off", &err);
         ofm_process_info info;
         double t0 = plat_now();
-        if (ofm_process_c3d(c, path, cal, &over, &over, oc3d, ocsv, 0, 0, &info, NULL, &err) !=
+        if (ofm_process_c3d(c, path, cal, &over, &over, oc3d, csv ? ocsv : NULL, 0, 0, &info,
+                            NULL, &err) !=
                 0 ||
             info.kinetics != on) {
             fprintf(stderr, "bench_kinetics: %s\n", err.msg);
@@ -275,12 +277,14 @@ int main(int argc, char **argv)
            "(target <= 1 ms)\n", mall, lo, hi);
     double pass[2];
     int np = nrun / 4 < 20 ? 20 : nrun / 4;
-    if (measure_pass(c, path, np, pass) == 0)
-        printf("ofm_process_c3d (OFM + PiG, C3D + CSV): kinetics off median %.3f ms, on %.3f "
-               "ms: kinetics add %.3f ms (target <= 1 ms), %d runs each\n",
-               pass[0], pass[1], pass[1] - pass[0], np);
-    else
-        med = -1;
+    for (int csv = 0; csv < 2; csv++) {
+        if (measure_pass(c, path, np, csv, pass) == 0)
+            printf("ofm_process_c3d (OFM + PiG, %s): kinetics off median %.3f ms, on %.3f "
+                   "ms: kinetics add %.3f ms (target <= 1 ms), %d runs each\n",
+                   csv ? "C3D + CSV" : "C3D", pass[0], pass[1], pass[1] - pass[0], np);
+        else
+            med = -1;
+    }
     if (mp < 0 || mall < 0)
         med = -1;
     ofm_c3d_free(c);
