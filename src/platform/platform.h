@@ -232,6 +232,10 @@ void plat_sync(void);
 /* Seconds on a monotonic clock. */
 double plat_now(void);
 
+/* Sleep (not busy) for about ms milliseconds (the system's timer decides
+ * how long exactly). */
+void plat_sleep_ms(unsigned ms);
+
 /* CPU seconds (user + system) this process used so far. */
 double plat_cpu_seconds(void);
 

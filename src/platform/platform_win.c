@@ -884,6 +884,11 @@ double plat_now(void)
     return (double)t.QuadPart / (double)f.QuadPart;
 }
 
+void plat_sleep_ms(unsigned ms)
+{
+    Sleep(ms);
+}
+
 double plat_cpu_seconds(void)
 {
     FILETIME c, e, k, u;
