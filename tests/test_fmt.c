@@ -42,6 +42,23 @@ static uint64_t next(void)
     return rng;
 }
 
+/* "%.9g" against printf over the binades 2^lo .. 2^hi: per random values in
+ * each (both signs), its power of two and one ulp either side. */
+static void binades(int lo, int hi, int per)
+{
+    for (int b = lo; b <= hi; b++) {
+        double v = ldexp(1.0, b);
+        for (int k = 0; k < per; k++) {
+            double w = v * (1.0 + (double)(next() >> 11) / 9007199254740992.0);
+            same_g(w, 9);
+            same_g(-w, 9);
+        }
+        same_g(v, 9);
+        same_g(nextafter(v, 0), 9);
+        same_g(nextafter(v, INFINITY), 9);
+    }
+}
+
 static double from_bits(uint64_t b)
 {
     double d;
@@ -118,32 +135,12 @@ int main(void)
         same_g((double)f * 0.001, 9);
     }
     /* the edges of that path's range (2^-46 .. 2^73) and one ulp outside */
-    for (int b = -48; b <= 76; b++) {
-        double v = ldexp(1.0, b);
-        for (int k = 0; k < 200; k++) {
-            double w = v * (1.0 + (double)(next() >> 11) / 9007199254740992.0);
-            same_g(w, 9);
-            same_g(-w, 9);
-        }
-        same_g(v, 9);
-        same_g(nextafter(v, 0), 9);
-        same_g(nextafter(v, INFINITY), 9);
-    }
+    binades(-48, 76, 200);
     /* "%.9g" below that range, 2^-63 .. 2^-46, has an integer path of its
      * own (fmt_g9_tiny): every binade from 2^-66 (outside it) to 2^-44,
      * values at every nine-digit rounding boundary there (d.dddddddd5 x
      * 10^e for e = -20 .. -13) and one ulp either side */
-    for (int b = -66; b <= -44; b++) {
-        double v = ldexp(1.0, b);
-        for (int k = 0; k < 2000; k++) {
-            double w = v * (1.0 + (double)(next() >> 11) / 9007199254740992.0);
-            same_g(w, 9);
-            same_g(-w, 9);
-        }
-        same_g(v, 9);
-        same_g(nextafter(v, 0), 9);
-        same_g(nextafter(v, INFINITY), 9);
-    }
+    binades(-66, -44, 2000);
     for (int i = 0; i < 100000; i++) {
         uint64_t m = next() % 9000000000ull + 1000000000ull; /* ten digits */
         double w = ((double)(m / 10 * 10) + 5.0) * pow(10.0, (double)(i % 8) - 29);

@@ -81,6 +81,15 @@ static inline void put_digits9(char *d0, char *d2, uint32_t n)
     memcpy(d2 + 6, DIGITS2 + 2 * (t >> 57), 2);
 }
 
+/* The end of a "%g" mantissa without its trailing zeros, nor its '.' when
+ * no digit follows it: q is one past its last digit (a '.' precedes it). */
+static inline char *trim_zeros(char *q)
+{
+    while (q[-1] == '0')
+        q--;
+    return q[-1] == '.' ? q - 1 : q;
+}
+
 static size_t fallback(char *buf, double v, int prec)
 {
     int n = snprintf(buf, OFM_FMT_G_SIZE, "%.*g", prec, v);
@@ -230,10 +239,7 @@ static size_t fmt_g9(char *buf, double v)
             q[e + 1] = '.';
             q += 10;
         }
-        while (q[-1] == '0')
-            q--;
-        if (q[-1] == '.')
-            q--;
+        q = trim_zeros(q);
         *q = '\0';
         return (size_t)(q - buf);
     }
@@ -241,10 +247,7 @@ static size_t fmt_g9(char *buf, double v)
     put_digits9(q, q + 2, (uint32_t)n);
     q[1] = '.';
     q += 10;
-    while (q[-1] == '0')
-        q--;
-    if (q[-1] == '.')
-        q--;
+    q = trim_zeros(q);
     *q++ = 'e';
     *q++ = e < 0 ? '-' : '+';
     int x = e < 0 ? -e : e;
@@ -325,10 +328,7 @@ static size_t fmt_g9_tiny(char *buf, double v)
     put_digits9(q, q + 2, (uint32_t)n);
     q[1] = '.';
     q += 10;
-    while (q[-1] == '0')
-        q--;
-    if (q[-1] == '.')
-        q--;
+    q = trim_zeros(q);
     *q++ = 'e';
     *q++ = '-';
     *q++ = (char)('0' + -e / 10);
