@@ -480,11 +480,13 @@ static int heel_runs(ofm_pts *p, double *q[4], const ofm_r4_side *avg,
  * missing (ofm_r4_keep). */
 static void keep_missing(ofm_pts *p, const ofm_r4_keep *keep, size_t nkeep, size_t from)
 {
+    if (p->nframes == 0)
+        return;
+    size_t last = from + p->nframes - 1; /* p's last frame in the trial */
     for (size_t i = 0; i < nkeep; i++) {
         const ofm_r4_keep *k = &keep[i];
         const char *m = k->marker;
-        size_t last = from + p->nframes - 1; /* p's last frame in the trial */
-        if (p->nframes == 0 || k->f0 > k->f1 || k->f1 < from || k->f0 > last)
+        if (k->f0 > k->f1 || k->f1 < from || k->f0 > last)
             continue;
         size_t f0 = (k->f0 > from ? k->f0 : from) - from;
         size_t f1 = (k->f1 < last ? k->f1 : last) - from;
