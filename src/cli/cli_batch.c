@@ -30,9 +30,7 @@
 #include "util/paths.h"
 #include "util/text.h"
 
-#include <ctype.h>
 #include <errno.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

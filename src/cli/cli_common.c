@@ -7,6 +7,7 @@
 #include "ofm/process.h"
 #include "c3d/c3d_file.h"
 #include "platform/platform.h"
+#include "util/text.h"
 
 #include <errno.h>
 #include <math.h>
@@ -84,8 +85,8 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
             return ofm_settings_set(over, switches[k].name, switches[k].value, err);
     switch (id) {
     case S_GAP_FILL: /* --gap-fill = auto; --gap-fill=auto|rigid|none */
-        if (v && !cli_eq_nocase(v, "auto") && !cli_eq_nocase(v, "rigid") &&
-            !cli_eq_nocase(v, "none"))
+        if (v && !ofm_text_eq_nocase(v, "auto") && !ofm_text_eq_nocase(v, "rigid") &&
+            !ofm_text_eq_nocase(v, "none"))
             return ofm_error_set(err, OFM_EUSAGE,
                                  "%s: '%s' is not auto, rigid or none", name, v);
         return ofm_settings_set(over, "GapFill", v ? v : "auto", err);

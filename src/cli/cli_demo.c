@@ -26,6 +26,7 @@
 #include "ofm/synth.h"
 #include "platform/platform.h"
 #include "util/outfile.h"
+#include "util/text.h"
 
 #include <errno.h>
 #include <math.h>
@@ -614,7 +615,7 @@ static int demo_option(void *ctx, int id, const char *name, const char *val)
             d->run10 = 1, d->run11 = 0;
         else if (strcmp(val, "1.1") == 0)
             d->run10 = 0, d->run11 = 1;
-        else if (cli_eq_nocase(val, "both"))
+        else if (ofm_text_eq_nocase(val, "both"))
             d->run10 = 1, d->run11 = 1;
         else
             return cli_fail("demo", OFM_EUSAGE, "%s needs 1.0, 1.1 or both", name);

@@ -91,13 +91,13 @@ static int events_option(void *ctx, int id, const char *name, const char *v)
     case E_REPLACE: o->replace = 1; break;
     case E_JSON: o->json = 1; break;
     case E_METHOD:
-        if (cli_eq_nocase(v, "auto"))
+        if (ofm_text_eq_nocase(v, "auto"))
             o->method = OFM_DETECT_AUTO;
-        else if (cli_eq_nocase(v, "kinematic"))
+        else if (ofm_text_eq_nocase(v, "kinematic"))
             o->method = OFM_DETECT_KINEMATIC;
-        else if (cli_eq_nocase(v, "force"))
+        else if (ofm_text_eq_nocase(v, "force"))
             o->method = OFM_DETECT_FORCE;
-        else if (cli_eq_nocase(v, "zeni"))
+        else if (ofm_text_eq_nocase(v, "zeni"))
             o->method = OFM_DETECT_ZENI;
         else
             return cli_fail("events", OFM_EUSAGE, "%s is auto, kinematic, force or zeni, not '%s'",

@@ -5,6 +5,7 @@
 #include "cli/cli_common.h"
 
 #include "ofm/error.h"
+#include "util/text.h"
 
 /* getopt_long: glibc declares it in <getopt.h> whatever the feature macros;
  * MinGW-w64 has the same header. */
@@ -28,28 +29,13 @@ void cli_print_version(void)
     printf("ofm %s\n", OFM_VERSION_STRING);
 }
 
-int cli_eq_nocase(const char *a, const char *b)
-{
-    for (;; a++, b++) {
-        int x = (unsigned char)*a, y = (unsigned char)*b;
-        if (x >= 'A' && x <= 'Z')
-            x += 'a' - 'A';
-        if (y >= 'A' && y <= 'Z')
-            y += 'a' - 'A';
-        if (x != y)
-            return 0;
-        if (!x)
-            return 1;
-    }
-}
-
 /* A value that reads as a model version (1.0, 1.1, 2.0, both): after
  * --version it is the model's, not a request for the program's version. */
 static int looks_like_model(const char *s)
 {
     if (!s)
         return 0;
-    if (cli_eq_nocase(s, "both"))
+    if (ofm_text_eq_nocase(s, "both"))
         return 1;
     if (!(*s >= '0' && *s <= '9'))
         return 0;

@@ -68,7 +68,5 @@ int cli_parse(cli_cmd *c, int argc, char **argv);
 /* Print "ofm VERSION" on stdout. */
 void cli_print_version(void);
 
-/* ASCII case-insensitive equality, for enumerated values (--side Left). */
-int cli_eq_nocase(const char *a, const char *b);
 
 #endif

@@ -17,6 +17,7 @@
 #include "ofm/error.h"
 #include "platform/platform.h"
 #include "util/paths.h"
+#include "util/text.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -117,9 +118,9 @@ static int plot_option(void *ctx, int id, const char *name, const char *v)
     case P_TITLE: o->title = v; break;
     case P_FRAMES: o->frames = 1; break;
     case P_SIDE: {
-        int both = cli_eq_nocase(v, "both");
-        o->sides[0] = both || cli_eq_nocase(v, "L") || cli_eq_nocase(v, "left");
-        o->sides[1] = both || cli_eq_nocase(v, "R") || cli_eq_nocase(v, "right");
+        int both = ofm_text_eq_nocase(v, "both");
+        o->sides[0] = both || ofm_text_eq_nocase(v, "L") || ofm_text_eq_nocase(v, "left");
+        o->sides[1] = both || ofm_text_eq_nocase(v, "R") || ofm_text_eq_nocase(v, "right");
         if (!o->sides[0] && !o->sides[1])
             return cli_fail("plot", OFM_EUSAGE, "%s must be L, R or both, not '%s'",
                             name, v);

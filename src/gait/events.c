@@ -3,6 +3,7 @@
  * events). Conventions in include/ofm/gait.h.
  */
 #include "ofm/gait.h"
+#include "util/text.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -23,19 +24,11 @@ double ofm_event_time(long frame, double rate)
     return rate > 0.0 ? (double)(frame - 1) / rate : 0.0;
 }
 
-static int ieq(const char *a, const char *b)
-{
-    for (; *a && *b; a++, b++)
-        if (tolower((unsigned char)*a) != tolower((unsigned char)*b))
-            return 0;
-    return *a == *b;
-}
-
 ofm_event_kind ofm_event_kind_of(const ofm_event *e)
 {
-    if (ieq(e->label, "Foot Strike"))
+    if (ofm_text_eq_nocase(e->label, "Foot Strike"))
         return OFM_EVENT_FOOT_STRIKE;
-    if (ieq(e->label, "Foot Off"))
+    if (ofm_text_eq_nocase(e->label, "Foot Off"))
         return OFM_EVENT_FOOT_OFF;
     if (e->context != OFM_CONTEXT_GENERAL && e->label[0] == '\0') {
         if (e->icon_id == 1)
@@ -212,9 +205,9 @@ size_t ofm_events_frames(const ofm_events *e, ofm_event_context ctx,
 
 static ofm_event_context parse_context(const char *s)
 {
-    if (ieq(s, "Left"))
+    if (ofm_text_eq_nocase(s, "Left"))
         return OFM_CONTEXT_LEFT;
-    if (ieq(s, "Right"))
+    if (ofm_text_eq_nocase(s, "Right"))
         return OFM_CONTEXT_RIGHT;
     return OFM_CONTEXT_GENERAL;
 }
@@ -538,11 +531,11 @@ int ofm_events_update(const ofm_c3d *c, ofm_detect_method method, int replace,
 
 int ofm_events_mode_parse(const char *s, ofm_events_mode *out)
 {
-    if (ieq(s, "keep"))
+    if (ofm_text_eq_nocase(s, "keep"))
         *out = OFM_EVENTS_KEEP;
-    else if (ieq(s, "detect"))
+    else if (ofm_text_eq_nocase(s, "detect"))
         *out = OFM_EVENTS_DETECT;
-    else if (ieq(s, "none"))
+    else if (ofm_text_eq_nocase(s, "none"))
         *out = OFM_EVENTS_NONE;
     else
         return -1;

@@ -16,8 +16,8 @@
 #include "pig/grf.h"
 #include "pig/kinetics.h"
 #include "pig/pig_priv.h"
+#include "util/text.h"
 
-#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,14 +29,6 @@ typedef struct side_event {
     double t;   /* s */
     int strike; /* 1 Foot Strike, 0 Foot Off */
 } side_event;
-
-static int ieq(const char *a, const char *b)
-{
-    for (; *a && *b; a++, b++)
-        if (tolower((unsigned char)*a) != tolower((unsigned char)*b))
-            return 0;
-    return *a == *b;
-}
 
 static int cmp_event(const void *a, const void *b)
 {
@@ -73,9 +65,9 @@ static int stance_flags(const ofm_c3d *c, unsigned char *flags[2], ofm_error *er
                 ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i, &mins) != 0 ||
                 ofm_c3d_param_number(c, "EVENT", "TIMES", 2 * i + 1, &secs) != 0)
                 continue;
-            if (!ieq(cx, s ? "Right" : "Left"))
+            if (!ofm_text_eq_nocase(cx, s ? "Right" : "Left"))
                 continue;
-            int strike = ieq(lb, "Foot Strike") ? 1 : ieq(lb, "Foot Off") ? 0 : -1;
+            int strike = ofm_text_eq_nocase(lb, "Foot Strike") ? 1 : ofm_text_eq_nocase(lb, "Foot Off") ? 0 : -1;
             double t = mins * 60.0 + secs;
             if (strike < 0 || !isfinite(t))
                 continue;

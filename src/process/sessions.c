@@ -7,6 +7,7 @@
 
 #include "platform/platform.h"
 #include "util/paths.h"
+#include "util/text.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -23,23 +24,6 @@ typedef struct scan {
     const char *outdir, *pattern;
     int update;
 } scan;
-
-static int ends_with_nocase(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), m = strlen(suffix);
-    if (n < m)
-        return 0;
-    for (size_t i = 0; i < m; i++) {
-        char a = s[n - m + i], b = suffix[i];
-        if (a >= 'A' && a <= 'Z')
-            a = (char)(a + 32);
-        if (b >= 'A' && b <= 'Z')
-            b = (char)(b + 32);
-        if (a != b)
-            return 0;
-    }
-    return 1;
-}
 
 static void lower(char *d, const char *s, size_t size)
 {
@@ -228,7 +212,7 @@ static int output_path(const scan *b, const char *dir, const char *rel,
  * outputs or a Vicon-processed file. */
 static int is_static(const scan *b, const char *name)
 {
-    return !ends_with_nocase(name, ".ofm.c3d") &&
+    return !ofm_text_ends_nocase(name, ".ofm.c3d") &&
            !matches_nocase("*_processed*", name) &&
            matches_nocase(b->pattern, name);
 }
@@ -361,7 +345,7 @@ static int scan_entries(scan *b, const char *dir, const char *rel,
         char ***list = isdir ? &subs : &files;
         size_t *n = isdir ? &ns : &nf;
         size_t *cap = isdir ? &caps : &capf;
-        if (!isdir && (st.kind != PLAT_REGULAR || !ends_with_nocase(e, ".c3d")))
+        if (!isdir && (st.kind != PLAT_REGULAR || !ofm_text_ends_nocase(e, ".c3d")))
             continue;
         if (*n == *cap) {
             size_t nc = *cap ? *cap * 2 : 16;
@@ -406,7 +390,7 @@ static int scan_entries(scan *b, const char *dir, const char *rel,
             snprintf(path, sizeof path, "%s/%s", dir, f);
             if (f == stat_name || (ncand > 1 && is_static(b, f)))
                 continue;
-            if (ends_with_nocase(f, ".ofm.c3d"))
+            if (ofm_text_ends_nocase(f, ".ofm.c3d"))
                 rc = add_trial(b->s, path, NULL, -1, OFM_TRIAL_SKIP, "openofm output");
             else if (matches_nocase("*_processed*", f))
                 rc = add_trial(b->s, path, NULL, -1, OFM_TRIAL_SKIP,
@@ -454,7 +438,7 @@ static int scan_entries(scan *b, const char *dir, const char *rel,
 
 int ofm_sessions_is_output(const char *name)
 {
-    return name && ends_with_nocase(name, ".ofm.c3d");
+    return name && ofm_text_ends_nocase(name, ".ofm.c3d");
 }
 
 int ofm_sessions_set_trial(ofm_sessions *s, size_t i, ofm_trial_state state,

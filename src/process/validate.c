@@ -6,8 +6,8 @@
 
 #include "ofm/validate.h"
 #include "platform/platform.h"
+#include "util/text.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -24,9 +24,7 @@ static const char *const TRIAL_WHAT[3] = {
 
 static int ends_c3d(const char *name)
 {
-    size_t n = strlen(name);
-    return n > 4 && name[n - 4] == '.' && tolower((unsigned char)name[n - 3]) == 'c' &&
-           name[n - 2] == '3' && tolower((unsigned char)name[n - 1]) == 'd';
+    return strlen(name) > 4 && ofm_text_ends_nocase(name, ".c3d");
 }
 
 /* How many of the three trial names dir holds (as anything). */

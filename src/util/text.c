@@ -155,3 +155,25 @@ char *ofm_text_dup(const char *s)
         memcpy(d, s, n);
     return d;
 }
+
+static int ascii_lower(int c)
+{
+    return c >= 'A' && c <= 'Z' ? c + ('a' - 'A') : c;
+}
+
+int ofm_text_eq_nocase(const char *a, const char *b)
+{
+    for (;; a++, b++) {
+        int x = ascii_lower((unsigned char)*a), y = ascii_lower((unsigned char)*b);
+        if (x != y)
+            return 0;
+        if (!x)
+            return 1;
+    }
+}
+
+int ofm_text_ends_nocase(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && ofm_text_eq_nocase(s + n - m, suffix);
+}

@@ -34,6 +34,13 @@ size_t ofm_text_escape(char *buf, size_t size, const char *s);
 /* 1 when s would be written unchanged. */
 int ofm_text_is_plain(const char *s);
 
+/* 1 when a and b are equal but for the case of ASCII letters (labels,
+ * contexts, enumerated option values, file suffixes: no locale). */
+int ofm_text_eq_nocase(const char *a, const char *b);
+
+/* 1 when s ends with suffix, the case of ASCII letters aside. */
+int ofm_text_ends_nocase(const char *s, const char *suffix);
+
 /* s as a JSON string, quotes included: the one JSON string writer of every
  * --json output. Valid UTF-8 is kept; '"' and '\\' are escaped; control
  * characters (C0, DEL, C1) become \u00XX; a byte that is not part of valid
