@@ -3,12 +3,16 @@
  * for every k, on random arrays, arrays with many equal values, sorted and
  * reversed ones, and sizes 1 to 300; and leave the k smallest in v[0..k);
  * ofm_median_d/_f give the sorted array's middle value (or the mean of the
- * two middle ones).
+ * two middle ones); the sorted sliding window (ofm_sorted_insert/_remove/
+ * _median) gives ofm_median_d's value at every position of a window
+ * sliding over random data with gaps (NaN, skipped), ties and signed
+ * zeros, and stays sorted.
  */
 #include "util/select.h"
 
 #include "testutil.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -70,6 +74,39 @@ static void check_array(const double *src, size_t n, const char *what)
     free(vf);
 }
 
+/* A window of half-width w sliding over a[0..n) (NaN: not in it), as
+ * ground_speed slides it: its median against ofm_median_d of the window's
+ * values each time, and sorted. */
+static void check_window(const double *a, size_t n, long w, const char *what)
+{
+    double *win = malloc((size_t)(2 * w + 1) * sizeof *win), *tmp = malloc(n * sizeof *tmp);
+    size_t ns = 0;
+    for (long f = 0; f < (long)n; f++) {
+        long lo = f - w, hi = f + w;
+        if (lo > 0 && a[lo - 1] == a[lo - 1])
+            ofm_sorted_remove(win, &ns, a[lo - 1]);
+        for (long q = f ? hi : 0; q <= hi && q < (long)n; q++)
+            if (a[q] == a[q])
+                ofm_sorted_insert(win, &ns, a[q]);
+        size_t m = 0;
+        for (long q = lo < 0 ? 0 : lo; q <= hi && q < (long)n; q++)
+            if (a[q] == a[q])
+                tmp[m++] = a[q];
+        CHECK_MSG(ns == m, "%s w=%ld f=%ld: %zu values, window %zu", what, w, f, ns, m);
+        int sorted = 1;
+        for (size_t i = 1; i < ns; i++)
+            sorted &= win[i - 1] <= win[i];
+        CHECK_MSG(sorted, "%s w=%ld f=%ld: not sorted", what, w, f);
+        if (m && ns == m) {
+            double want = ofm_median_d(tmp, m), got = ofm_sorted_median(win, ns);
+            CHECK_MSG(got == want, "%s w=%ld f=%ld: median %.17g, selection %.17g", what, w,
+                      f, got, want);
+        }
+    }
+    free(win);
+    free(tmp);
+}
+
 int main(void)
 {
     double a[300];
@@ -90,5 +127,17 @@ int main(void)
             a[i] = 7.5;
         check_array(a, n, "all equal");
     }
+    double b[400];
+    for (size_t i = 0; i < 400; i++) {
+        double u = next();
+        b[i] = u < 0.1 ? NAN : u < 0.2 ? 0.0 : u < 0.3 ? -0.0 : u < 0.5 ? (double)(int)(u * 20)
+                                                                        : next() * 50 - 25;
+    }
+    for (long w = 0; w <= 60; w += w < 4 ? 1 : 14)
+        check_window(b, 400, w, "gaps, ties, zeros");
+    for (size_t i = 0; i < 400; i++)
+        b[i] = i % 7 == 3 ? NAN : (double)i;
+    check_window(b, 400, 50, "rising");
+    check_window(b, 20, 50, "window over the whole");
     return test_finish();
 }

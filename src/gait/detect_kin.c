@@ -293,21 +293,32 @@ static void ground_speed(kin *k)
         }
     }
     double *buf = malloc((size_t)(2 * k->win + 1) * sizeof *buf);
+    size_t ns = 0; /* both feet: the window's values, sorted as it slides */
     for (size_t f = 0; f < n; f++) {
         k->g[f] = NAN;
         if (!buf)
             continue;
         long lo = (long)f - k->win, hi = (long)f + k->win;
+        if (sides == 2) {
+            if (lo > 0 && !isnan(raw[lo - 1])) /* frame lo - 1 leaves */
+                ofm_sorted_remove(buf, &ns, raw[lo - 1]);
+            for (long q = f ? hi : 0; q <= hi && q < (long)n; q++)
+                if (!isnan(raw[q])) /* frame hi enters (at f = 0, 0..hi) */
+                    ofm_sorted_insert(buf, &ns, raw[q]);
+            if (ns * 4 >= (size_t)k->win) /* an eighth of the window or more */
+                k->g[f] = ofm_sorted_median(buf, ns);
+            continue;
+        }
         size_t m = 0;
         double sum = 0.0;
         for (long q = lo < 0 ? 0 : lo; q <= hi && q < (long)n; q++)
             if (!isnan(raw[q])) {
-                buf[m++] = raw[q];
+                m++;
                 sum += raw[q];
             }
         if (m * 4 < (size_t)k->win) /* fewer than an eighth of the window */
             continue;
-        k->g[f] = sides == 2 ? ofm_median_d(buf, m) : sum / (double)m;
+        k->g[f] = sum / (double)m;
     }
     free(buf);
 }

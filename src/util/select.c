@@ -3,6 +3,7 @@
 #include "util/select.h"
 
 #include <stddef.h>
+#include <string.h>
 
 #define SELECT_KTH(NAME, T)                                                    \
     T NAME(T *v, size_t n, size_t k)                                           \
@@ -61,3 +62,43 @@ SELECT_KTH(ofm_select_kth_d, double)
 
 MEDIAN(ofm_median_f, float, ofm_select_kth_f)
 MEDIAN(ofm_median_d, double, ofm_select_kth_d)
+
+/* first index whose value is not below x (le = 0) or is above x (le = 1) */
+static size_t bound(const double *v, size_t n, double x, int le)
+{
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (le ? v[mid] <= x : v[mid] < x)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+void ofm_sorted_insert(double *v, size_t *n, double x)
+{
+    size_t i = bound(v, *n, x, 1);
+    memmove(v + i + 1, v + i, (*n - i) * sizeof *v);
+    v[i] = x;
+    (*n)++;
+}
+
+void ofm_sorted_remove(double *v, size_t *n, double x)
+{
+    size_t i = bound(v, *n, x, 0), j = i;
+    while (j < *n && v[j] == x && memcmp(&v[j], &x, sizeof x) != 0)
+        j++; /* the equal value with x's bits, when there is one */
+    if (j < *n && v[j] == x)
+        i = j;
+    if (i >= *n)
+        return;
+    memmove(v + i, v + i + 1, (*n - i - 1) * sizeof *v);
+    (*n)--;
+}
+
+double ofm_sorted_median(const double *v, size_t n)
+{
+    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}

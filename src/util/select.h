@@ -24,4 +24,14 @@ double ofm_select_kth_d(double *v, size_t n, size_t k);
 double ofm_median_f(float *v, size_t n);
 double ofm_median_d(double *v, size_t n);
 
+/* A sliding window's values kept sorted, for a median per position in
+ * O(window) instead of a selection over the window each time: v[0..*n)
+ * ascending (NaN must not be added). insert adds x after the values equal
+ * to it; remove takes out one value with x's bits (-0 and +0 told apart),
+ * or, when none has them, one that compares equal (x must be there).
+ * ofm_sorted_median gives ofm_median_d's value of v[0..n) (n > 0). */
+void ofm_sorted_insert(double *v, size_t *n, double x);
+void ofm_sorted_remove(double *v, size_t *n, double x);
+double ofm_sorted_median(const double *v, size_t n);
+
 #endif
