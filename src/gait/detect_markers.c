@@ -7,12 +7,13 @@
  * L_IAS, L_IPS, LPSIS), metatarsal heads as MTH1/MET2..., the side as a
  * prefix or a suffix.
  *
- * Owns nothing.
+ * Owns nothing (a table of the labels while det_find_markers runs).
  */
 #include "gait/detect_priv.h"
 
 #include <ctype.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Names of each role, in order of preference (separators removed, upper
@@ -95,11 +96,32 @@ static int rank_of(const char *const *names, const char *name)
     return -1;
 }
 
+/* A point label as the roles see it: its side and role name
+ * (parse_label), and the whole name for the unsided roles (side letters
+ * included). Made once per label for all the roles. */
+typedef struct role_label {
+    int side;
+    char name[64], whole[64];
+} role_label;
+
+static void role_label_make(const char *label, role_label *r)
+{
+    r->side = parse_label(label, r->name, sizeof r->name);
+    const char *l = strrchr(label, ':');
+    l = l ? l + 1 : label;
+    size_t k = 0;
+    for (; *l && k + 1 < sizeof r->whole; l++)
+        if (!strchr("._- ", *l))
+            r->whole[k++] = (char)toupper((unsigned char)*l);
+    r->whole[k] = '\0';
+}
+
 /* The markers of a role and side (side -1: unsided, matched on the whole
  * name), best first, at most max; a role name seen twice (two subject
- * prefixes) keeps the one with more valid samples. */
-static size_t find_role(const ofm_c3d *c, const char *const *names, int side, long *out,
-                        size_t max)
+ * prefixes) keeps the one with more valid samples. labels: every point's,
+ * or NULL (each made here). */
+static size_t find_role(const ofm_c3d *c, const role_label *labels, const char *const *names,
+                        int side, long *out, size_t max)
 {
     long best[32];
     size_t cnt[32];
@@ -111,21 +133,12 @@ static size_t find_role(const ofm_c3d *c, const char *const *names, int side, lo
         cnt[i] = 0;
     }
     for (size_t p = 0; p < c->npoints; p++) {
-        char name[64], whole[64];
-        int s = parse_label(c->point_labels[p], name, sizeof name);
-        int r;
-        if (side < 0) {
-            /* unsided names: the whole label, side letters included */
-            const char *l = strrchr(c->point_labels[p], ':');
-            l = l ? l + 1 : c->point_labels[p];
-            size_t k = 0;
-            for (; *l && k + 1 < sizeof whole; l++)
-                if (!strchr("._- ", *l))
-                    whole[k++] = (char)toupper((unsigned char)*l);
-            whole[k] = '\0';
-            r = rank_of(names, whole);
-        } else
-            r = s == side ? rank_of(names, name) : -1;
+        role_label own;
+        const role_label *l = labels ? &labels[p] : &own;
+        if (!labels)
+            role_label_make(c->point_labels[p], &own);
+        int r = side < 0 ? rank_of(names, l->whole)
+                         : l->side == side ? rank_of(names, l->name) : -1;
         if (r < 0)
             continue;
         size_t v = nvalid(c, p);
@@ -202,24 +215,30 @@ static void find_up(const ofm_c3d *c, det_markers *m)
 void det_find_markers(const ofm_c3d *c, det_markers *m)
 {
     memset(m, 0, sizeof *m);
+    /* every label parsed once for the 13 searches (without the memory:
+     * by each search) */
+    role_label *lb = c->npoints ? malloc(c->npoints * sizeof *lb) : NULL;
+    for (size_t p = 0; lb && p < c->npoints; p++)
+        role_label_make(c->point_labels[p], &lb[p]);
     for (int s = 0; s < 2; s++) {
         det_foot *f = &m->foot[s];
         long ank[2];
-        f->ankle = find_role(c, ANKLE, s, ank, 1) ? ank[0] : -1;
-        f->nheel = find_role(c, HEEL, s, f->heel, DET_MAX_ALT - 1);
+        f->ankle = find_role(c, lb, ANKLE, s, ank, 1) ? ank[0] : -1;
+        f->nheel = find_role(c, lb, HEEL, s, f->heel, DET_MAX_ALT - 1);
         /* the ankle stands in for a missing heel */
         if (f->ankle >= 0)
             f->heel[f->nheel++] = f->ankle;
-        f->ntoe = find_role(c, TOE, s, f->toe, DET_MAX_ALT);
-        f->nother = find_role(c, OTHER, s, f->other, DET_MAX_ALT);
+        f->ntoe = find_role(c, lb, TOE, s, f->toe, DET_MAX_ALT);
+        f->nother = find_role(c, lb, OTHER, s, f->other, DET_MAX_ALT);
     }
     long a[2], b[2];
-    if (find_role(c, SACRUM, -1, a, 1))
+    if (find_role(c, lb, SACRUM, -1, a, 1))
         m->refs[m->nrefs++] = (det_pelvis){a[0], -1, "sacrum"};
-    if (find_role(c, PSIS, DET_LEFT, a, 1) && find_role(c, PSIS, DET_RIGHT, b, 1))
+    if (find_role(c, lb, PSIS, DET_LEFT, a, 1) && find_role(c, lb, PSIS, DET_RIGHT, b, 1))
         m->refs[m->nrefs++] = (det_pelvis){a[0], b[0], "PSIS"};
-    if (find_role(c, ASIS, DET_LEFT, a, 1) && find_role(c, ASIS, DET_RIGHT, b, 1))
+    if (find_role(c, lb, ASIS, DET_LEFT, a, 1) && find_role(c, lb, ASIS, DET_RIGHT, b, 1))
         m->refs[m->nrefs++] = (det_pelvis){a[0], b[0], "ASIS"};
+    free(lb);
     m->have_pelvis = m->nrefs > 0;
     if (m->have_pelvis)
         m->pelvis = m->refs[0];
