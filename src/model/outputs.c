@@ -464,17 +464,47 @@ static void store_channel(ofm_c3d *c, const ofm_outputs *o, const ofm_channel *c
     }
 }
 
+/* channel_sample over frames [i0, i0 + n) of a channel, one kind per
+ * loop (the kind and scale tested once, not per sample), into s with
+ * `stride` floats between frames */
+static void channel_samples(const ofm_channel *ch, size_t nframes, size_t i0, size_t n,
+                            double mm, float *s, size_t stride)
+{
+    if (ch->kind == OFM_OUT_SCALAR) {
+        const double *v = ch->xyz + i0 * 3 + scalar_component(ch, nframes);
+        for (size_t i = 0; i < n; i++, v += 3, s += stride) {
+            int ok = isfinite(*v);
+            s[0] = s[1] = 0.0f;
+            s[2] = ok ? (float)*v : 0.0f; /* Vicon: (0, 0, value) */
+            s[3] = ok ? 0.0f : -1.0f;
+        }
+        return;
+    }
+    const double scale = channel_scale(ch, mm);
+    const double *v = ch->xyz + i0 * 3;
+    for (size_t i = 0; i < n; i++, v += 3, s += stride) {
+        if ((v[0] - v[0]) + (v[1] - v[1]) + (v[2] - v[2]) == 0.0) { /* finite */
+            s[0] = (float)(v[0] * scale);
+            s[1] = (float)(v[1] * scale);
+            s[2] = (float)(v[2] * scale);
+            s[3] = 0.0f;
+        } else {
+            s[0] = s[1] = s[2] = 0.0f;
+            s[3] = -1.0f;
+        }
+    }
+}
+
 void ofm_outputs_samples(const ofm_outputs *o, size_t i0, size_t n, double mm,
                          float *samples)
 {
-    for (size_t c = 0; c < o->nchannels; c++) {
-        const ofm_channel *ch = &o->channels[c];
-        int sk = ch->kind == OFM_OUT_SCALAR ? scalar_component(ch, o->nframes)
-                                            : 0;
-        for (size_t i = 0; i < n && i0 + i < o->nframes; i++)
-            channel_sample(ch, i0 + i, sk, channel_scale(ch, mm),
-                           samples + (i * o->nchannels + c) * 4);
-    }
+    if (i0 >= o->nframes)
+        return;
+    if (n > o->nframes - i0)
+        n = o->nframes - i0;
+    for (size_t c = 0; c < o->nchannels; c++)
+        channel_samples(&o->channels[c], o->nframes, i0, n, mm, samples + c * 4,
+                        o->nchannels * 4);
 }
 
 static int cmp_name_ptr(const void *a, const void *b)
