@@ -25,7 +25,8 @@
  * data but whose landing or take-off it shows is found from the crossing
  * itself.
  *
- * Owns: its working arrays (freed before det_kinematic returns).
+ * Owns: its working arrays and the markers' speed tables (freed before
+ * det_kinematic returns).
  */
 #include "gait/detect_priv.h"
 #include "util/detmath.h"
@@ -81,6 +82,8 @@ typedef struct kin {
     double *g;               /* ground speed under the pelvis, mm/s (NAN: unknown) */
     double *tmp;
     double *floor;           /* per point: its floor height (NAN: not yet) */
+    double **vrel;           /* per point: vrel_at of every frame, made at its
+                                first use (NULL: not yet); NULL: none kept */
 } kin;
 
 static void hpos(const kin *k, size_t f, long p, double *x, double *y)
@@ -244,7 +247,7 @@ static double rel_at(const kin *k, long m, long f)
 }
 
 /* d/dt of (marker - pelvis) along frame f's direction, over +-half. */
-static double vrel_at(const kin *k, long m, long f)
+static double vrel_calc(const kin *k, long m, long f)
 {
     long a = f - k->half, b = f + k->half;
     if (a < 0 || b >= (long)k->n || isnan(k->dx[f]) || !det_valid(k->c, (size_t)a, m) ||
@@ -255,6 +258,24 @@ static double vrel_at(const kin *k, long m, long f)
     hpos(k, (size_t)b, m, &xb, &yb);
     double ex = (xb - k->px[b]) - (xa - k->px[a]), ey = (yb - k->py[b]) - (ya - k->py[a]);
     return (ex * k->dx[f] + ey * k->dy[f]) * k->rate / (double)(b - a);
+}
+
+/* vrel_calc from marker m's table of every frame, made at the marker's
+ * first use (the ground speed and the refinements ask for the same
+ * frames many times); computed each time without the memory. */
+static double vrel_at(const kin *k, long m, long f)
+{
+    if (!k->vrel || m < 0 || (size_t)m >= k->c->npoints || f < 0 || f >= (long)k->n)
+        return vrel_calc(k, m, f);
+    if (!k->vrel[m]) {
+        double *t = malloc(k->n * sizeof *t);
+        if (!t)
+            return vrel_calc(k, m, f);
+        for (size_t q = 0; q < k->n; q++)
+            t[q] = vrel_calc(k, m, (long)q);
+        k->vrel[m] = t;
+    }
+    return k->vrel[m][f];
 }
 
 /* Ground speed under the pelvis: with both feet seen, minus the slowest
@@ -792,6 +813,8 @@ int det_kinematic(const ofm_c3d *c, const det_markers *m, int refine, det_cands 
     k.floor = mem + 10 * n;
     for (size_t p = 0; p < c->npoints; p++)
         k.floor[p] = NAN;
+    /* after the pelvis and the directions are known (vrel_at's tables) */
+    double **vrel = c->npoints ? calloc(c->npoints, sizeof *vrel) : NULL;
     int rc = 0;
     pelvis_track(&k);
     int dr = directions(&k, err);
@@ -801,6 +824,7 @@ int det_kinematic(const ofm_c3d *c, const det_markers *m, int refine, det_cands 
                                                      "progress and no foot has heel and toe");
         goto done;
     }
+    k.vrel = vrel;
     ground_speed(&k);
     snprintf(note, note_size, "pelvis %s", c->point_labels[m->pelvis.a]);
     if (m->pelvis.b >= 0)
@@ -829,6 +853,9 @@ int det_kinematic(const ofm_c3d *c, const det_markers *m, int refine, det_cands 
         note_cat(note, note_size, "/%s%s", ft->ntoe ? c->point_labels[ft->toe[0]] : "-", "");
     }
 done:
+    for (size_t p = 0; vrel && p < c->npoints; p++)
+        free(vrel[p]);
+    free(vrel);
     free(mem);
     return rc;
 }
