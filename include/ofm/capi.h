@@ -57,6 +57,13 @@ int ofm_run_dynamic_c3d(const ofm_c3d *c, const char *name,
 int ofm_run_dynamic(const char *path, const ofm_calib *cal,
                     const ofm_settings *over, ofm_outputs **out,
                     ofm_error *err);
+/* The settings a walking trial c is processed with after calibration
+ * cal, as `ofm process` and `ofm dynamic` take them: c's PROCESSING only
+ * fills values the calibration lacks (a subject value missing from the
+ * static trial), then over (settings file < options; may be NULL) wins.
+ * c and cal may be NULL. */
+void ofm_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
+                          const ofm_settings *over, ofm_settings *out);
 /* Read a walking trial and write its outputs to out_c3d and/or out_csv in
  * blocks (ofm_process_c3d_files: memory does not grow with the outputs).
  * An output that is the input file itself is refused (OFM_EUSAGE).

@@ -14,7 +14,9 @@
  *                    PROCESSING (no static trial), or one such file.
  *
  * Owns: the arrays ofm_validate_list() returns (ofm_validate_list_free);
- * everything else is plain values in the caller's structs.
+ * everything else is plain values in the caller's structs (one subject's
+ * outputs and reference only when ofm_validate_subject() is asked for
+ * them: the caller frees them).
  */
 #ifndef OFM_VALIDATE_H
 #define OFM_VALIDATE_H
@@ -131,6 +133,94 @@ int ofm_validate_has_pig(const ofm_c3d *c);
 int ofm_validate_pig_stored(const ofm_c3d *c, const char *source,
                             const ofm_settings *over, ofm_validate_pig *out,
                             ofm_error *err);
+
+/* "agrees", "marker diameter", "differs", "static offsets": the
+ * verdict OFM_PIG_REF_* check names in reports ("" when out of range). */
+const char *ofm_validate_pig_check_name(int check);
+
+/* ---- one subject folder --------------------------------------------------- */
+
+/* The OFM channels compared, in report order, each right then left; the
+ * last three only when the reference has them. ArchHeightIndex is a
+ * scalar (one component). */
+#define OFM_VALIDATE_NCHANNELS 8
+extern const char *const ofm_validate_channels[OFM_VALIDATE_NCHANNELS];
+#define OFM_VALIDATE_MAX_ROWS ((OFM_VALIDATE_NCHANNELS + OFM_PIG_NANGLES) * 2)
+
+/* A component whose reference does not vary has no NRMSE (range 0); it
+ * is judged by its RMSE instead: above this (deg, or index points) it
+ * counts as exceeding a NRMSE threshold. */
+#define OFM_VALIDATE_CONSTANT_REF_RMSE 1e-3
+
+/* One subject compared with Vicon: plain values, nothing to free. */
+typedef struct ofm_validate_result {
+    size_t nframes;          /* frames of openofm's outputs */
+    size_t nrows;            /* the OFM's rows, then PiG's (npig) */
+    ofm_validate_row rows[OFM_VALIDATE_MAX_ROWS];
+    size_t ncompared;        /* rows with >= 1 component compared */
+    size_t frames_compared;  /* most frames any component was compared over */
+    double mean_nrmse;       /* over the finite NRMSEs of judged rows; NaN:
+                                none */
+    int worst;               /* row of the largest judged NRMSE, -1: none */
+    int worst_comp;          /* its component */
+    int pig;                 /* Plug-in Gait ran (pig_values: its values) */
+    ofm_pig_values pig_values;
+    size_t npig;             /* PiG rows (the channels the reference has) */
+    ofm_validate_pig pv;     /* their comparison: check, worst, note (its
+                                rows are rows[nrows - npig ...]) */
+    char warning[512];       /* "" or openofm's line: a foot was skipped */
+} ofm_validate_result;
+
+/* What validating refuses: a model version other than 1.0 (Vicon's
+ * plug-in is v1.0) and PiG mode only (the OFM is what is validated):
+ * OFM_EUSAGE. over may be NULL (OFM_OK). */
+int ofm_validate_check_settings(const ofm_settings *over, ofm_error *err);
+
+/* One subject folder dir (static.c3d, dynamic.c3d, dynamic_processed.c3d):
+ * the static trial calibrated and the walking trial processed as `ofm
+ * process` runs them with over (the settings file < the command line's
+ * options; may be NULL; the version is always 1.0), then every OFM
+ * channel the reference holds compared (ofm_validate_compare_channel) and,
+ * unless over's PiG mode is off, PiG's (ofm_validate_pig_compare: the
+ * marker-diameter rule decides which rows are judged). Returns OFM_OK with
+ * out filled, or an error with err naming the file: the settings refused
+ * (ofm_validate_check_settings), a trial unreadable or failing, and
+ * OFM_EMODEL when nothing was compared (no OFM channel in common, or no
+ * frame where both are valid: out is filled then too). ours and reference
+ * (each may be NULL) receive openofm's outputs and the reference read
+ * when the result is OFM_OK (the caller frees them: ofm_outputs_free,
+ * ofm_c3d_free), NULL otherwise. */
+int ofm_validate_subject(const char *dir, const ofm_settings *over,
+                         ofm_validate_result *out, ofm_outputs **ours,
+                         ofm_c3d **reference, ofm_error *err);
+
+/* ---- flat accessors for language bindings (Python ctypes) -------------- */
+
+/* ofm_validate_subject(dir, over) into a new result (free it with
+ * ofm_capi_validate_free()); NULL with err set when it fails. */
+ofm_validate_result *ofm_capi_validate_subject(const char *dir, const ofm_settings *over,
+                                               ofm_error *err);
+size_t ofm_capi_validate_nrows(const ofm_validate_result *v);
+/* Row i's fields (name pointing into v; d its three components, d[0]
+ * alone for a scalar); each pointer may be NULL; 0, or -1 when i is out
+ * of range. */
+int ofm_capi_validate_row(const ofm_validate_result *v, size_t i, const char **name,
+                          int *scalar, int *pig, int *computed, int *judged,
+                          const ofm_diff **d);
+/* The counts, the mean NRMSE and the worst row (-1: none) and component. */
+int ofm_capi_validate_summary(const ofm_validate_result *v, size_t *nframes,
+                              size_t *ncompared, size_t *frames_compared,
+                              double *mean_nrmse, long *worst_row, int *worst_comp);
+/* Plug-in Gait: ran, the marker diameter it ran with and where from
+ * (ofm_pig_md_from_name), the PiG rows, their verdict
+ * (ofm_validate_pig_check_name), largest |difference| and note (strings
+ * pointing into v or static). */
+int ofm_capi_validate_pig(const ofm_validate_result *v, int *ran, double *marker_diameter,
+                          const char **diameter_from, size_t *npig, const char **check,
+                          double *worst, const char **note);
+/* openofm's warning: "" or one line (a foot skipped, why). */
+const char *ofm_capi_validate_warning(const ofm_validate_result *v);
+void ofm_capi_validate_free(ofm_validate_result *v);
 
 #ifdef __cplusplus
 }

@@ -28,7 +28,7 @@ from . import _lib
 from ._lib import OFMError
 
 __all__ = ["OFMError", "OFMWarning", "C3D", "Calibration", "read_c3d", "static", "dynamic",
-           "process", "dynamic_to_files", "validate", "rmse", "cycles", "events", "sessions"]
+           "process", "dynamic_to_files", "validate", "ValidateSubject", "rmse", "cycles", "events", "sessions"]
 
 _TYPES = {-1: "char", 1: "byte", 2: "int16", 4: "float"}
 
@@ -416,47 +416,138 @@ def rmse(ours, ours_first, reference, ref_first):
     return res
 
 
-_VALIDATE_CHANNELS = ["TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA", "HFTFL", "FETBA",
-                      "ArchHeightIndex"]
-# Plug-in Gait's angles, compared when the reference holds them (as `ofm
-# validate`); AbsAnkleAngle is a scalar
-_VALIDATE_PIG_CHANNELS = ["PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles",
-                          "FootProgressAngles", "AbsAnkleAngle"]
-_SCALARS = ("ArchHeightIndex", "AbsAnkleAngle")
+class ValidateSubject(dict):
+    """One subject's comparison in openofm.validate(): {channel: [component
+    dicts n, rmse, range, nrmse, max_abs] or None}, with the library's
+    verdicts beside the channels as attributes:
+
+    judged      {channel: bool}: False for a Plug-in Gait row whose
+                difference is the marker diameter's (or the static
+                offsets'), shown but not held to thresholds;
+    not_judged  {channel: reason} for those rows (the verdict's line);
+    model       {channel: "OFM" or "PiG"};
+    summary     the subject's entry of `ofm validate --json`: name,
+                frames, channels_compared, frames_compared, mean_nrmse,
+                pig_channels (pig_marker_diameter, pig_marker_diameter_from
+                when PiG ran; pig_check, pig_max_abs, pig_note when the
+                reference has PiG's channels), channels (name, model,
+                computed, judged, components with axis, frames, rmse,
+                nrmse, range, max_abs; None for NaN), worst (channel, axis,
+                nrmse, rmse, or None);
+    warning     "" or openofm's line (a foot skipped)."""
+
+    judged = {}
+    not_judged = {}
+    model = {}
+    summary = {}
+    warning = ""
 
 
-def _scalar(a):
-    """A scalar channel as a frames x 3 array with the value in column 0."""
-    col = 2 if np.any(np.isfinite(a[:, 2]) & (a[:, 2] != 0)) else 0
-    out = np.full_like(a, np.nan)
-    out[:, 0] = a[:, col]
-    return out
+def _num(x):
+    return x if math.isfinite(x) else None
+
+
+def _validate_subject(d, name, s):
+    """ofm_validate_subject() on folder d into a ValidateSubject."""
+    err = _lib.Error()
+    h = _lib.ofm_capi_validate_subject(_path(d), s.h, ctypes.byref(err))
+    if not h:
+        return {"error": err.msg.decode("utf-8", "replace")}
+    try:
+        out = ValidateSubject()
+        out.judged, out.not_judged, out.model = {}, {}, {}
+        ran, md, md_from = ctypes.c_int(), ctypes.c_double(), ctypes.c_char_p()
+        npig, check, worst, note = ctypes.c_size_t(), ctypes.c_char_p(), ctypes.c_double(), \
+            ctypes.c_char_p()
+        _lib.ofm_capi_validate_pig(h, ctypes.byref(ran), ctypes.byref(md), ctypes.byref(md_from),
+                                   ctypes.byref(npig), ctypes.byref(check), ctypes.byref(worst),
+                                   ctypes.byref(note))
+        nf, nc, fc = ctypes.c_size_t(), ctypes.c_size_t(), ctypes.c_size_t()
+        mean, wrow, wcomp = ctypes.c_double(), ctypes.c_long(), ctypes.c_int()
+        _lib.ofm_capi_validate_summary(h, ctypes.byref(nf), ctypes.byref(nc), ctypes.byref(fc),
+                                       ctypes.byref(mean), ctypes.byref(wrow),
+                                       ctypes.byref(wcomp))
+        summary = {"name": name, "frames": nf.value, "channels_compared": nc.value,
+                   "frames_compared": fc.value, "mean_nrmse": _num(mean.value),
+                   "pig_channels": npig.value}
+        if ran.value:
+            summary["pig_marker_diameter"] = _num(md.value)
+            summary["pig_marker_diameter_from"] = _s(md_from.value)
+        if npig.value:
+            summary["pig_check"] = _s(check.value)
+            summary["pig_max_abs"] = _num(worst.value)
+            summary["pig_note"] = _s(note.value)
+        rows = []
+        cname, scalar, pig = ctypes.c_char_p(), ctypes.c_int(), ctypes.c_int()
+        computed, judged = ctypes.c_int(), ctypes.c_int()
+        diff = ctypes.POINTER(_lib.Diff)()
+        for i in range(_lib.ofm_capi_validate_nrows(h)):
+            if _lib.ofm_capi_validate_row(h, i, ctypes.byref(cname), ctypes.byref(scalar),
+                                          ctypes.byref(pig), ctypes.byref(computed),
+                                          ctypes.byref(judged), ctypes.byref(diff)) != 0:
+                break
+            ch = _s(cname.value)
+            comps = [diff[k] for k in range(1 if scalar.value else 3)]
+            out[ch] = ([{"n": c.n, "rmse": c.rmse, "range": c.range, "nrmse": c.nrmse,
+                         "max_abs": c.max_abs} for c in comps] if computed.value else None)
+            out.model[ch] = "PiG" if pig.value else "OFM"
+            out.judged[ch] = bool(judged.value)
+            if not judged.value:
+                out.not_judged[ch] = summary.get("pig_note", "")
+            rows.append({"name": ch, "model": out.model[ch], "computed": bool(computed.value),
+                         "judged": bool(judged.value),
+                         "components": [{"axis": None if scalar.value else "xyz"[k],
+                                         "frames": c.n, "rmse": _num(c.rmse),
+                                         "nrmse": _num(c.nrmse), "range": _num(c.range),
+                                         "max_abs": _num(c.max_abs)}
+                                        for k, c in enumerate(comps)]})
+        summary["channels"] = rows
+        w = rows[wrow.value] if 0 <= wrow.value < len(rows) else None
+        summary["worst"] = None if w is None else {
+            "channel": w["name"], "axis": w["components"][wcomp.value]["axis"],
+            "nrmse": w["components"][wcomp.value]["nrmse"],
+            "rmse": w["components"][wcomp.value]["rmse"]}
+        out.summary = summary
+        out.warning = _s(_lib.ofm_capi_validate_warning(h)) or ""
+        return out
+    finally:
+        _lib.ofm_capi_validate_free(h)
 
 
 def validate(directory, settings=None, **options):
     """Compare v1.0 with Vicon over a Data_Validate-style folder (one folder
     per subject with static.c3d, dynamic.c3d, dynamic_processed.c3d; or the
-    folder itself). Returns {subject: {channel: [3 x {"rmse", "nrmse",
-    "range", "n", "max_abs"}]}} (one entry for the scalars ArchHeightIndex
-    and AbsAnkleAngle; None for a channel Vicon has that openofm did not
-    compute); a subject that fails maps to {"error": message}. When the
-    reference carries Plug-in Gait's angles (L/R PelvisAngles, HipAngles,
-    KneeAngles, AnkleAngles, FootProgressAngles, AbsAnkleAngle) they follow
-    the OFM's, in the same shape; PiG runs as process() runs it (PiG="auto";
-    PiG="off" leaves them out; PiGMarkerDiameter=14 gives Vicon's usual
-    diameter where the file records another, docs/model-pig.md). Which PiG
-    rows a marker-diameter mismatch leaves unjudged is `ofm validate
-    --json`'s "judged". version="1.1" raises OFMError (code 2):
-    Vicon's plug-in is v1.0, as `ofm validate` refuses --version 1.1; a
-    missing or unreadable directory raises OFMError (code 3). As `ofm
-    validate`, nothing passes vacuously: a folder holding some of the three
-    trials but not all, a dangling link, and a reference with no OFM channel
-    or frame in common map to {"error": message}."""
-    names = ("static.c3d", "dynamic.c3d", "dynamic_processed.c3d")
+    folder itself), as `ofm validate` does (the library's
+    ofm_validate_subject: the same numbers as its --json). Returns
+    {subject: {channel: [3 x {"rmse", "nrmse", "range", "n", "max_abs"}]}}
+    (one entry for the scalars ArchHeightIndex and AbsAnkleAngle; None for
+    a channel Vicon has that openofm did not compute); a subject that fails
+    maps to {"error": message}. Each subject's dict is a ValidateSubject:
+    its attributes judged, not_judged (the reason), model, summary (the
+    subject's `ofm validate --json` entry) and warning carry the library's
+    verdicts. When the reference carries Plug-in Gait's angles (L/R
+    PelvisAngles, HipAngles, KneeAngles, AnkleAngles, FootProgressAngles,
+    AbsAnkleAngle) they follow the OFM's, in the same shape; PiG runs as
+    process() runs it (PiG="auto"; PiG="off" leaves them out;
+    PiGMarkerDiameter=14 gives Vicon's usual diameter where the file
+    records another, docs/model-pig.md); where the reference's bones show
+    another diameter, those rows are not judged. version="1.1" and
+    PiG="only" raise OFMError (code 2): Vicon's plug-in is v1.0 and the OFM
+    is what is validated, as `ofm validate` refuses them; so do unknown
+    options and an unreadable settings file; a missing or unreadable
+    directory raises OFMError (code 3). As `ofm validate`, nothing passes
+    vacuously: a folder holding some of the three trials but not all, a
+    dangling link, and a reference with no OFM channel or frame in common
+    map to {"error": message}. A foot openofm skips is an OFMWarning."""
     version = options.pop("version", "1.0")
     if str(version) != "1.0":
         raise OFMError("Vicon's plug-in is v1.0: version=%r cannot be validated against it"
                        % (version,), 2)
+    if _lib.ofm_validate_check_settings(None, None) is None:
+        raise OFMError("the loaded libofm is too old for validate (rebuild it)", 2)
+    s = _Settings(None, settings, options)
+    err = _lib.Error()
+    _lib.check(_lib.ofm_validate_check_settings(s.h, ctypes.byref(err)), err)
     if not os.path.isdir(directory):
         why = "not a folder" if os.path.exists(directory) else "No such file or directory"
         raise OFMError("%s: %s" % (os.fsdecode(directory), why), 3)
@@ -465,14 +556,10 @@ def validate(directory, settings=None, **options):
     # folder holding any of the three trials is a subject and must hold all
     # three; a dangling link fails; nothing is skipped silently (a folder
     # with none of them is not a subject)
-    err = _lib.Error()
     lst = ctypes.POINTER(_lib.ValidateEntry)()
     n = ctypes.c_size_t()
-    rc = _lib.ofm_validate_list(_path(directory), 0, None, ctypes.byref(lst),
-                                ctypes.byref(n), ctypes.byref(err))
-    if rc is None:
-        raise OFMError("the loaded libofm is too old for validate (rebuild it)", 2)
-    _lib.check(rc, err)
+    _lib.check(_lib.ofm_validate_list(_path(directory), 0, None, ctypes.byref(lst),
+                                      ctypes.byref(n), ctypes.byref(err)), err)
     try:
         entries = [(os.fsdecode(lst[i].name), os.fsdecode(lst[i].path), lst[i].rc,
                     _s(lst[i].error), lst[i].ignored) for i in range(n.value)]
@@ -485,37 +572,9 @@ def validate(directory, settings=None, **options):
         if erc:
             report[name] = {"error": error}
             continue
-        try:
-            ours, info = process(os.path.join(d, names[0]), os.path.join(d, names[1]),
-                                 version="1.0", settings=settings, with_info=True, **options)
-            vicon = read_c3d(os.path.join(d, names[2]))
-        except OFMError as e:
-            report[name] = {"error": str(e)}
-            continue
-        labels = [l.split(":")[-1] for l in vicon.labels]
-        chans = {}
-        pig = [] if str(options.get("PiG", "auto")).lower() == "off" else _VALIDATE_PIG_CHANNELS
-        for base in _VALIDATE_CHANNELS + pig:
-            for side in "RL":
-                ch = side + base
-                if ch not in labels:
-                    continue
-                ref = vicon.points[:, labels.index(ch), :]
-                if ch not in ours:
-                    chans[ch] = None
-                    continue
-                a = ours[ch]
-                if base in _SCALARS:
-                    chans[ch] = rmse(_scalar(a), info["first_frame"], _scalar(ref),
-                                     vicon.first_frame)[:1]
-                else:
-                    chans[ch] = rmse(a, info["first_frame"], ref, vicon.first_frame)
-        if not any(c and any(k["n"] > 0 for k in c) for c in chans.values()):
-            # nothing compared is never a result
-            report[name] = {"error": "%s: no OFM channel (nor Plug-in Gait angle) or frame "
-                                     "in common" % os.fsdecode(os.path.join(d, names[2]))}
-            continue
-        report[name] = chans
+        report[name] = _validate_subject(d, name, s)
+        if isinstance(report[name], ValidateSubject):
+            _warn(os.path.join(d, "dynamic.c3d"), report[name].warning, 2)
     return report
 
 

@@ -206,6 +206,21 @@ class Diff(ctypes.Structure):
                 ("max_abs", ctypes.c_double)]
 
 
+# one subject validated (include/ofm/validate.h, flat accessors)
+_decl_optional("ofm_capi_validate_subject", _P, _C, _P, _E)
+_decl_optional("ofm_capi_validate_nrows", _S, _P)
+_decl_optional("ofm_capi_validate_row", _I, _P, _S, ctypes.POINTER(_C), ctypes.POINTER(_I),
+               ctypes.POINTER(_I), ctypes.POINTER(_I), ctypes.POINTER(_I),
+               ctypes.POINTER(ctypes.POINTER(Diff)))
+_decl_optional("ofm_capi_validate_summary", _I, _P, ctypes.POINTER(_S), ctypes.POINTER(_S),
+               ctypes.POINTER(_S), _DP, ctypes.POINTER(_L), ctypes.POINTER(_I))
+_decl_optional("ofm_capi_validate_pig", _I, _P, ctypes.POINTER(_I), _DP, ctypes.POINTER(_C),
+               ctypes.POINTER(_S), ctypes.POINTER(_C), _DP, ctypes.POINTER(_C))
+_decl_optional("ofm_capi_validate_warning", _C, _P)
+_decl_optional("ofm_capi_validate_free", None, _P)
+_decl_optional("ofm_validate_check_settings", _I, _P, _E)
+
+
 # gait cycles (include/ofm/cycles.h)
 _decl_optional("ofm_cycles_new", _P, _S, _E)
 _decl_optional("ofm_cycles_free", None, _P)

@@ -3,6 +3,7 @@
 #include "util/paths.h"
 
 #include "cli/cli.h"
+#include "ofm/capi.h"
 #include "ofm/forceplate.h"
 #include "ofm/process.h"
 #include "c3d/c3d_file.h"
@@ -179,13 +180,7 @@ int cli_settings_option(cli_settings_state *st, const char *cmd, int id,
 void cli_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
                           const ofm_settings *over, ofm_settings *out)
 {
-    ofm_settings_init(out);
-    if (c)
-        ofm_settings_from_c3d(c, out);
-    if (cal)
-        ofm_settings_merge(out, &cal->settings);
-    if (over)
-        ofm_settings_merge(out, over);
+    ofm_dynamic_settings(c, cal, over, out);
 }
 
 const char *cli_fmt_num(char *buf, double x, int decimals)

@@ -27,19 +27,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Channels compared, in report order; the last three only when Vicon has
- * them. ArchHeightIndex is a scalar (one component). */
-static const char *const channels[] = {"TIBA", "HFTBA", "FFTBA", "FFHFA",
-                                       "HXFFA", "HFTFL", "FETBA",
-                                       "ArchHeightIndex"};
-/* A component whose reference does not vary has no NRMSE (range 0); it is
- * judged by its RMSE instead: above this (deg, or index points) it counts
- * as exceeding --max-nrmse. */
-#define CONSTANT_REF_RMSE 1e-3
-
-enum { NCHANNELS = sizeof channels / sizeof channels[0], NCORE = 5,
-       MAX_ROWS = (NCHANNELS + OFM_PIG_NANGLES) * 2 };
-
 /* A row: an OFM or PiG channel (ofm/validate.h); judged 0 for PiG's
  * rows whose difference is the marker diameter's (shown, not held to
  * --max-nrmse / --max-diff). */
@@ -50,19 +37,14 @@ typedef struct subject {
     char dir[4096];
     int rc;                 /* OFM_OK or the failure's code */
     char error[4700];
-    size_t nframes;
-    size_t ncompared;       /* channels with >= 1 component compared */
-    size_t frames_compared; /* most frames any component was compared over */
-    size_t nrows;
-    row rows[MAX_ROWS];
-    double mean_nrmse;      /* over all finite judged component NRMSEs */
-    int pig;                /* Plug-in Gait ran */
-    ofm_pig_values pig_values; /* the values it ran with */
-    size_t npig;            /* PiG rows (channels the reference has) */
-    ofm_validate_pig pv;    /* their comparison: check, worst, note */
-    const row *worst;
-    int worst_comp;
+    ofm_validate_result v;  /* the comparison (ofm_validate_subject) */
 } subject;
+
+/* The row of the subject's largest judged NRMSE; NULL: none. */
+static const row *worst_row(const subject *s)
+{
+    return s->v.worst >= 0 ? &s->v.rows[s->v.worst] : NULL;
+}
 
 static void validate_usage(FILE *f)
 {
@@ -163,123 +145,18 @@ typedef struct loaded {
     ofm_c3d *vicon;
 } loaded;
 
-/* Calibrate + process one subject; on failure s->rc and s->error. */
+/* Compare one subject (ofm_validate_subject), keeping openofm's outputs
+ * and Vicon's for the report and the figure; on failure s->rc and
+ * s->error. */
 static int run_subject(subject *s, const ofm_settings *over, loaded *L)
 {
-    char path[4400];
     ofm_error err;
-    ofm_calib *cal = NULL;
-    ofm_c3d *c = NULL;
-    L->ours = NULL;
-    L->vicon = NULL;
-
-    /* the combined pass, as ofm process runs it: the OFM's outputs are
-     * those of ofm_run_static() + ofm_run_dynamic_c3d(), PiG's beside them
-     * with the command line's PiG settings over the calibration's */
-    ofm_process_info info;
-    memset(&info, 0, sizeof info);
-    snprintf(path, sizeof path, "%s/static.c3d", s->dir);
-    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, &err);
-    if (rc == OFM_OK)
-        rc = ofm_calibrate_session_c3d(c, OFM_SESSION_CONSUME, path, over, &cal, NULL,
-                                       &err);
-    ofm_c3d_free(c);
-    c = NULL;
-    if (rc == OFM_OK) {
-        snprintf(path, sizeof path, "%s/dynamic.c3d", s->dir);
-        rc = ofm_c3d_read(path, &c, &err);
-    }
-    if (rc == OFM_OK) {
-        ofm_settings dyn;
-        cli_dynamic_settings(c, cal, over, &dyn);
-        rc = ofm_process_trial_c3d(c, path, cal, &dyn, over, 0, &L->ours, &info, &err);
-        s->pig = info.pig;
-        s->pig_values = info.pig_values;
-    }
-    ofm_c3d_free(c);
-    ofm_calib_free(cal);
-    if (rc == OFM_OK) {
-        snprintf(path, sizeof path, "%s/dynamic_processed.c3d", s->dir);
-        rc = ofm_c3d_read(path, &L->vicon, &err);
-    }
+    int rc = ofm_validate_subject(s->dir, over, &s->v, &L->ours, &L->vicon, &err);
     if (rc != OFM_OK) {
         s->rc = rc;
         snprintf(s->error, sizeof s->error, "%s", err.msg);
-        ofm_outputs_free(L->ours);
-        L->ours = NULL;
-        return rc;
     }
-    s->nframes = L->ours->nframes;
-    return OFM_OK;
-}
-
-/* One channel of ours against Vicon's: a row when Vicon has it. */
-static void compare_row(subject *s, const loaded *L, const char *name, int scalar)
-{
-    row *r = &s->rows[s->nrows];
-    if (!ofm_validate_compare_channel(L->ours, L->vicon, name, scalar, r))
-        return; /* Vicon did not compute it: nothing to compare */
-    s->nrows++;
-}
-
-static void compare_subject(subject *s, const loaded *L, int with_pig)
-{
-    double sum = 0.0;
-    size_t count = 0;
-    s->worst = NULL;
-    for (size_t ch = 0; ch < NCHANNELS; ch++)
-        for (int side = 1; side >= 0; side--) {
-            char name[40];
-            snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L', channels[ch]);
-            compare_row(s, L, name, strcmp(channels[ch], "ArchHeightIndex") == 0);
-        }
-    if (with_pig) {
-        /* PiG's rows, judged by the marker-diameter rule */
-        ofm_validate_pig_compare(L->ours, s->pig, &s->pig_values, L->vicon, &s->pv);
-        s->npig = s->pv.nrows;
-        for (size_t i = 0; i < s->pv.nrows; i++)
-            s->rows[s->nrows++] = s->pv.rows[i];
-    }
-    for (size_t i = 0; i < s->nrows; i++) {
-        const row *r = &s->rows[i];
-        int compared = 0;
-        for (int k = 0; r->computed && k < (r->scalar ? 1 : 3); k++) {
-            if (r->d[k].n > 0 && isfinite(r->d[k].rmse)) {
-                compared = 1;
-                if (r->d[k].n > s->frames_compared)
-                    s->frames_compared = r->d[k].n;
-            }
-        }
-        s->ncompared += (size_t)compared;
-    }
-    for (size_t i = 0; i < s->nrows; i++) {
-        const row *r = &s->rows[i];
-        for (int k = 0; r->judged && k < (r->scalar ? 1 : 3); k++) {
-            double x = r->d[k].nrmse;
-            if (!isfinite(x))
-                continue;
-            sum += x;
-            count++;
-            if (!s->worst || x > s->worst->d[s->worst_comp].nrmse) {
-                s->worst = r;
-                s->worst_comp = k;
-            }
-        }
-    }
-    s->mean_nrmse = count ? sum / (double)count : NAN;
-    if (s->ncompared == 0) {
-        /* nothing compared cannot be a pass */
-        s->rc = OFM_EMODEL;
-        if (s->nrows == 0)
-            snprintf(s->error, sizeof s->error, "%.4000s/dynamic_processed.c3d: no OFM "
-                     "channel in common (it has none of L/R TIBA, HFTBA, FFTBA, FFHFA, "
-                     "HXFFA, HFTFL, FETBA, ArchHeightIndex%s)", s->dir,
-                     with_pig ? ", nor Plug-in Gait's PelvisAngles ... AbsAnkleAngle" : "");
-        else
-            snprintf(s->error, sizeof s->error, "%.4000s/dynamic_processed.c3d: no "
-                     "frame where both openofm's and Vicon's channels are valid "
-                     "(%zu channel(s) in common)", s->dir, s->nrows);
-    }
+    return rc;
 }
 
 /* ---- figure ----------------------------------------------------------- */
@@ -298,12 +175,12 @@ static int plot_subject(const subject *s, const loaded *L, const char *outdir,
     }
     char title[400];
     snprintf(title, sizeof title, "%s: openofm v1.0%s vs Vicon%s", s->name,
-             s->npig ? " and Plug-in Gait" : "",
-             s->npig && s->pv.check == OFM_PIG_REF_DIAMETER
+             s->v.npig ? " and Plug-in Gait" : "",
+             s->v.npig && s->v.pv.check == OFM_PIG_REF_DIAMETER
                  ? " (* not judged: another PiG marker diameter)" : "");
     spec->title = title;
     spec->version = OFM_V1_0;
-    spec->pig = s->npig > 0; /* PiG's rows above the foot's */
+    spec->pig = s->v.npig > 0; /* PiG's rows above the foot's */
     for (int r = 0; r < (spec->pig ? FIG_ALL_ROWS : FIG_ROWS); r++) {
         for (int side = 1; side >= 0; side--) {
             char name[40];
@@ -336,8 +213,8 @@ static int plot_subject(const subject *s, const loaded *L, const char *outdir,
             char *note = spec->panel_note[r][col];
             size_t len = 0;
             for (int side = 1; side >= 0; side--)
-                for (size_t i = 0; i < s->nrows; i++) {
-                    const row *rw = &s->rows[i];
+                for (size_t i = 0; i < s->v.nrows; i++) {
+                    const row *rw = &s->v.rows[i];
                     if (rw->name[0] != (side ? 'R' : 'L') ||
                         strcmp(rw->name + 1, fig_row_channel(r)) != 0)
                         continue;
@@ -393,11 +270,11 @@ static const char *const axis_str[3] = {"x", "y", "z"};
 static void print_table(FILE *f, const subject *s)
 {
     int any_scalar = 0;
-    fprintf(f, "subject %s (%zu frames)\n", s->name, s->nframes);
+    fprintf(f, "subject %s (%zu frames)\n", s->name, s->v.nframes);
     fprintf(f, "  %-20s %9s %9s %9s   %9s %9s %9s\n", "channel", "RMSE x",
             "RMSE y", "RMSE z", "NRMSE x", "NRMSE y", "NRMSE z");
-    for (size_t i = 0; i < s->nrows; i++) {
-        const row *r = &s->rows[i];
+    for (size_t i = 0; i < s->v.nrows; i++) {
+        const row *r = &s->v.rows[i];
         fprintf(f, "  %-20s", r->name);
         if (!r->computed && r->pig) {
             fprintf(f, " not computed by openofm (Plug-in Gait did not run)\n");
@@ -430,28 +307,28 @@ static void print_table(FILE *f, const subject *s)
         fputs("  (ArchHeightIndex and AbsAnkleAngle are scalars: the one value is "
               "in the first column)\n", f);
     int constant = 0;
-    for (size_t i = 0; i < s->nrows; i++)
-        for (int k = 0; k < (s->rows[i].scalar ? 1 : 3); k++)
-            constant |= !!s->rows[i].computed && s->rows[i].d[k].n > 0 &&
-                        !isfinite(s->rows[i].d[k].nrmse);
+    for (size_t i = 0; i < s->v.nrows; i++)
+        for (int k = 0; k < (s->v.rows[i].scalar ? 1 : 3); k++)
+            constant |= !!s->v.rows[i].computed && s->v.rows[i].d[k].n > 0 &&
+                        !isfinite(s->v.rows[i].d[k].nrmse);
     if (constant)
         fprintf(f, "  (NRMSE -: the reference does not vary, so there is no range to "
                 "normalise by;\n   such a component counts as exceeding --max-nrmse when "
-                "its RMSE is above %g)\n", CONSTANT_REF_RMSE);
-    if (s->npig)
-        fprintf(f, "  %s\n", s->pv.note);
-    fprintf(f, "  compared %zu channel(s) over %zu frame(s)", s->ncompared,
-            s->frames_compared);
-    if (s->npig)
-        fprintf(f, ", %zu of them Plug-in Gait's", s->npig);
+                "its RMSE is above %g)\n", OFM_VALIDATE_CONSTANT_REF_RMSE);
+    if (s->v.npig)
+        fprintf(f, "  %s\n", s->v.pv.note);
+    fprintf(f, "  compared %zu channel(s) over %zu frame(s)", s->v.ncompared,
+            s->v.frames_compared);
+    if (s->v.npig)
+        fprintf(f, ", %zu of them Plug-in Gait's", s->v.npig);
     fputc('\n', f);
-    if (s->worst) {
+    const row *w = worst_row(s);
+    if (w) {
         char num[CLI_NUM_SIZE];
         fprintf(f, "  mean NRMSE %.2e, worst %s%s%s NRMSE %.2e (RMSE %s)\n",
-                s->mean_nrmse, s->worst->name, s->worst->scalar ? "" : " ",
-                s->worst->scalar ? "" : axis_str[s->worst_comp],
-                s->worst->d[s->worst_comp].nrmse,
-                cli_fmt_num(num, s->worst->d[s->worst_comp].rmse, 4));
+                s->v.mean_nrmse, w->name, w->scalar ? "" : " ",
+                w->scalar ? "" : axis_str[s->v.worst_comp], w->d[s->v.worst_comp].nrmse,
+                cli_fmt_num(num, w->d[s->v.worst_comp].rmse, 4));
     }
 }
 
@@ -481,28 +358,27 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
             continue;
         }
         fprintf(f, ", \"frames\": %zu, \"channels_compared\": %zu, "
-                "\"frames_compared\": %zu, \"mean_nrmse\": ", s->nframes, s->ncompared,
-                s->frames_compared);
-        json_num(f, s->mean_nrmse);
-        fprintf(f, ", \"pig_channels\": %zu", s->npig);
-        if (s->pig) {
+                "\"frames_compared\": %zu, \"mean_nrmse\": ", s->v.nframes, s->v.ncompared,
+                s->v.frames_compared);
+        json_num(f, s->v.mean_nrmse);
+        fprintf(f, ", \"pig_channels\": %zu", s->v.npig);
+        if (s->v.pig) {
             fputs(", \"pig_marker_diameter\": ", f);
-            json_num(f, s->pig_values.marker_diameter);
+            json_num(f, s->v.pig_values.marker_diameter);
             fputs(", \"pig_marker_diameter_from\": ", f);
-            ofm_json_string(f, ofm_pig_md_from_name(s->pig_values.marker_diameter_from));
+            ofm_json_string(f, ofm_pig_md_from_name(s->v.pig_values.marker_diameter_from));
         }
-        if (s->npig) {
-            static const char *const verdict[] = {"agrees", "marker diameter", "differs"};
+        if (s->v.npig) {
             fputs(", \"pig_check\": ", f);
-            ofm_json_string(f, verdict[s->pv.check]);
+            ofm_json_string(f, ofm_validate_pig_check_name(s->v.pv.check));
             fputs(", \"pig_max_abs\": ", f);
-            json_num(f, s->pv.worst);
+            json_num(f, s->v.pv.worst);
             fputs(", \"pig_note\": ", f);
-            ofm_json_string(f, s->pv.note);
+            ofm_json_string(f, s->v.pv.note);
         }
         fputs(", \"channels\": [", f);
-        for (size_t j = 0; j < s->nrows; j++) {
-            const row *r = &s->rows[j];
+        for (size_t j = 0; j < s->v.nrows; j++) {
+            const row *r = &s->v.rows[j];
             fputs(j ? ",\n      {" : "\n      {", f);
             fputs("\"name\": ", f);
             ofm_json_string(f, r->name);
@@ -534,8 +410,8 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
             "\n  \"mean_nrmse\": ", channels, frames);
     json_num(f, mean);
     fputs(",\n  \"worst\": ", f);
-    if (worst_s && worst_s->worst) {
-        const row *r = worst_s->worst;
+    if (worst_s && worst_row(worst_s)) {
+        const row *r = worst_row(worst_s);
         fputs("{\"subject\": ", f);
         ofm_json_string(f, worst_s->name);
         fputs(", \"channel\": ", f);
@@ -543,10 +419,10 @@ static void print_json(FILE *f, const subject *subs, size_t n, double mean,
         if (r->scalar)
             fputs(", \"axis\": null, \"nrmse\": ", f);
         else
-            fprintf(f, ", \"axis\": \"%c\", \"nrmse\": ", axis_name[worst_s->worst_comp]);
-        json_num(f, r->d[worst_s->worst_comp].nrmse);
+            fprintf(f, ", \"axis\": \"%c\", \"nrmse\": ", axis_name[worst_s->v.worst_comp]);
+        json_num(f, r->d[worst_s->v.worst_comp].nrmse);
         fputs(", \"rmse\": ", f);
-        json_num(f, r->d[worst_s->worst_comp].rmse);
+        json_num(f, r->d[worst_s->v.worst_comp].rmse);
         fputs("}", f);
     } else {
         fputs("null", f);
@@ -669,13 +545,8 @@ int cmd_validate(int argc, char **argv)
     for (size_t i = 0; i < n; i++) {
         subject *s = &subs[i];
         loaded L = {NULL, NULL};
-        if (s->rc == OFM_OK && run_subject(s, &over, &L) == OFM_OK) {
-            compare_subject(s, &L, over.pig_mode != OFM_PIG_OFF);
-            if (s->rc != OFM_OK) {
-                ofm_outputs_free(L.ours);
-                ofm_c3d_free(L.vicon);
-            }
-        }
+        if (s->rc == OFM_OK)
+            run_subject(s, &over, &L);
         if (s->rc != OFM_OK) {
             cli_eprintf("ofm validate: %s: %s\n", s->name, s->error);
             if (status == OFM_OK)
@@ -685,13 +556,13 @@ int cmd_validate(int argc, char **argv)
                 printf("subject %s: FAILED: %s\n\n", s->name, s->error);
             continue;
         }
-        channels_compared += s->ncompared;
-        nunjudged += s->npig && s->pv.check == OFM_PIG_REF_DIAMETER;
-        frames_compared += s->frames_compared;
-        for (size_t j = 0; j < s->nrows; j++) {
-            const row *r = &s->rows[j];
+        channels_compared += s->v.ncompared;
+        nunjudged += s->v.npig && s->v.pv.check == OFM_PIG_REF_DIAMETER;
+        frames_compared += s->v.frames_compared;
+        for (size_t j = 0; j < s->v.nrows; j++) {
+            const row *r = &s->v.rows[j];
             if (!r->judged)
-                continue; /* the marker diameter's difference: s->pv.note */
+                continue; /* the marker diameter's difference: s->v.pv.note */
             if (!r->computed && isfinite(max_nrmse))
                 exceeded = 1;
             for (int k = 0; k < (r->scalar ? 1 : 3); k++) {
@@ -704,7 +575,7 @@ int cmd_validate(int argc, char **argv)
                     count++;
                     if (isfinite(max_nrmse) && x > max_nrmse)
                         exceeded = 1;
-                } else if (r->d[k].n > 0 && r->d[k].rmse > CONSTANT_REF_RMSE) {
+                } else if (r->d[k].n > 0 && r->d[k].rmse > OFM_VALIDATE_CONSTANT_REF_RMSE) {
                     /* a reference that does not vary has no NRMSE; a
                      * difference from it must not pass unseen */
                     nconstant++;
@@ -713,8 +584,8 @@ int cmd_validate(int argc, char **argv)
                 }
             }
         }
-        if (s->worst && (!worst_s || s->worst->d[s->worst_comp].nrmse >
-                                         worst_s->worst->d[worst_s->worst_comp].nrmse))
+        if (worst_row(s) && (!worst_s || worst_row(s)->d[s->v.worst_comp].nrmse >
+                                             worst_row(worst_s)->d[worst_s->v.worst_comp].nrmse))
             worst_s = s;
         if (!json) {
             print_table(stdout, s);
@@ -749,14 +620,15 @@ int cmd_validate(int argc, char **argv)
             printf("%.2e", mean);
         else
             printf("-");
-        if (worst_s)
-            printf(", worst %s %s%s%s NRMSE %.2e", worst_s->name,
-                   worst_s->worst->name, worst_s->worst->scalar ? "" : " ",
-                   worst_s->worst->scalar ? "" : axis_str[worst_s->worst_comp],
-                   worst_s->worst->d[worst_s->worst_comp].nrmse);
+        if (worst_s) {
+            const row *w = worst_row(worst_s);
+            printf(", worst %s %s%s%s NRMSE %.2e", worst_s->name, w->name,
+                   w->scalar ? "" : " ", w->scalar ? "" : axis_str[worst_s->v.worst_comp],
+                   w->d[worst_s->v.worst_comp].nrmse);
+        }
         if (nconstant)
             printf("; %zu component(s) with a constant reference (no NRMSE) differ by "
-                   "RMSE > %g", nconstant, CONSTANT_REF_RMSE);
+                   "RMSE > %g", nconstant, OFM_VALIDATE_CONSTANT_REF_RMSE);
         if (nunjudged)
             printf("; Plug-in Gait rows of %zu subject(s) not judged: another marker "
                    "diameter (see above: --pig-marker-diameter)", nunjudged);

@@ -290,7 +290,6 @@ static void json_components(FILE *f, const ofm_diff *d, int scalar)
 /* Plug-in Gait's verdict, when the file has its channels. */
 static void json_pig(FILE *f, const ofm_validate_pig *p)
 {
-    static const char *const verdict[] = {"agrees", "marker diameter", "differs"};
     fprintf(f, ", \"pig_channels\": %zu", p->nrows);
     if (!p->nrows)
         return;
@@ -301,7 +300,7 @@ static void json_pig(FILE *f, const ofm_validate_pig *p)
         ofm_json_string(f, ofm_pig_md_from_name(p->values.marker_diameter_from));
     }
     fputs(", \"pig_check\": ", f);
-    ofm_json_string(f, verdict[p->check]);
+    ofm_json_string(f, ofm_validate_pig_check_name(p->check));
     fputs(", \"pig_max_abs\": ", f);
     json_num(f, p->worst);
     fputs(", \"pig_note\": ", f);

@@ -177,6 +177,18 @@ int ofm_run_dynamic(const char *path, const ofm_calib *cal,
     return rc;
 }
 
+void ofm_dynamic_settings(const ofm_c3d *c, const ofm_calib *cal,
+                          const ofm_settings *over, ofm_settings *out)
+{
+    ofm_settings_init(out);
+    if (c)
+        ofm_settings_from_c3d(c, out);
+    if (cal)
+        ofm_settings_merge(out, &cal->settings);
+    if (over)
+        ofm_settings_merge(out, over);
+}
+
 /* 1 when out names the same file as in (a link or another spelling). */
 int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
                           const ofm_settings *over, const char *out_c3d,

@@ -1,9 +1,12 @@
 /*
- * validate.c — the folders and files of a validation tree, and Plug-in
- * Gait's angles against a Vicon-processed reference (ofm/validate.h).
+ * validate.c — the folders and files of a validation tree, Plug-in
+ * Gait's angles against a Vicon-processed reference, and one subject
+ * folder validated whole (ofm/validate.h), with flat accessors for the
+ * bindings.
  */
 #include "process/process_priv.h"
 
+#include "ofm/capi.h"
 #include "ofm/validate.h"
 #include "platform/platform.h"
 #include "util/text.h"
@@ -423,4 +426,282 @@ int ofm_validate_pig_stored(const ofm_c3d *c, const char *source,
         snprintf(out->note, sizeof out->note, "%.500s; the file has %zu PiG channel(s)",
                  info.pig_note, out->nrows);
     return OFM_OK;
+}
+
+const char *ofm_validate_pig_check_name(int check)
+{
+    static const char *const names[] = {"agrees", "marker diameter", "differs",
+                                        "static offsets"};
+    return check >= 0 && check < (int)(sizeof names / sizeof names[0]) ? names[check]
+                                                                         : "";
+}
+
+/* ---- one subject folder --------------------------------------------------- */
+
+const char *const ofm_validate_channels[OFM_VALIDATE_NCHANNELS] = {
+    "TIBA", "HFTBA", "FFTBA", "FFHFA", "HXFFA", "HFTFL", "FETBA", "ArchHeightIndex"};
+
+int ofm_validate_check_settings(const ofm_settings *over, ofm_error *err)
+{
+    if (over && over->version == OFM_V1_1)
+        return ofm_error_set(err, OFM_EUSAGE, "Vicon's plug-in is v1.0: model 1.1 "
+                             "cannot be validated against it");
+    if (over && over->pig_mode == OFM_PIG_ONLY)
+        return ofm_error_set(err, OFM_EUSAGE, "PiG mode only: validate compares the "
+                             "OFM (and Plug-in Gait beside it: PiG on, off or auto)");
+    return OFM_OK;
+}
+
+/* Calibrate on dir's static trial and process its walking trial as `ofm
+ * process` does, v1.0; then read the reference. *ours and *ref set on
+ * OFM_OK only. */
+static int run_subject(const char *dir, const ofm_settings *over,
+                       ofm_validate_result *out, ofm_outputs **ours, ofm_c3d **ref,
+                       ofm_error *err)
+{
+    char path[4400];
+    ofm_calib *cal = NULL;
+    ofm_c3d *c = NULL;
+    ofm_outputs *o = NULL;
+    /* the combined pass, as ofm process runs it: the OFM's outputs are
+     * those of ofm_run_static() + ofm_run_dynamic_c3d(), PiG's beside them
+     * with over's PiG settings over the calibration's */
+    ofm_process_info info;
+    memset(&info, 0, sizeof info);
+    snprintf(path, sizeof path, "%s/%s", dir, ofm_validate_trial_names[0]);
+    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
+    if (rc == OFM_OK)
+        rc = ofm_calibrate_session_c3d(c, OFM_SESSION_CONSUME, path, over, &cal, NULL,
+                                       err);
+    ofm_c3d_free(c);
+    c = NULL;
+    if (rc == OFM_OK) {
+        snprintf(path, sizeof path, "%s/%s", dir, ofm_validate_trial_names[1]);
+        rc = ofm_c3d_read(path, &c, err);
+    }
+    if (rc == OFM_OK) {
+        ofm_settings dyn;
+        ofm_dynamic_settings(c, cal, over, &dyn);
+        rc = ofm_process_trial_c3d(c, path, cal, &dyn, over, 0, &o, &info, err);
+        out->pig = info.pig;
+        out->pig_values = info.pig_values;
+    }
+    ofm_c3d_free(c);
+    ofm_calib_free(cal);
+    if (rc == OFM_OK) {
+        snprintf(path, sizeof path, "%s/%s", dir, ofm_validate_trial_names[2]);
+        rc = ofm_c3d_read(path, ref, err);
+    }
+    if (rc != OFM_OK) {
+        ofm_outputs_free(o);
+        return rc;
+    }
+    out->nframes = o->nframes;
+    snprintf(out->warning, sizeof out->warning, "%s", o->warning);
+    *ours = o;
+    return OFM_OK;
+}
+
+/* The counts, the worst judged component and the mean NRMSE of out's rows. */
+static void summarise(ofm_validate_result *out)
+{
+    double sum = 0.0;
+    size_t count = 0;
+    out->worst = -1;
+    for (size_t i = 0; i < out->nrows; i++) {
+        const ofm_validate_row *r = &out->rows[i];
+        int compared = 0;
+        for (int k = 0; r->computed && k < (r->scalar ? 1 : 3); k++) {
+            if (r->d[k].n > 0 && isfinite(r->d[k].rmse)) {
+                compared = 1;
+                if (r->d[k].n > out->frames_compared)
+                    out->frames_compared = r->d[k].n;
+            }
+        }
+        out->ncompared += (size_t)compared;
+    }
+    for (size_t i = 0; i < out->nrows; i++) {
+        const ofm_validate_row *r = &out->rows[i];
+        for (int k = 0; r->judged && k < (r->scalar ? 1 : 3); k++) {
+            double x = r->d[k].nrmse;
+            if (!isfinite(x))
+                continue;
+            sum += x;
+            count++;
+            if (out->worst < 0 || x > out->rows[out->worst].d[out->worst_comp].nrmse) {
+                out->worst = (int)i;
+                out->worst_comp = k;
+            }
+        }
+    }
+    out->mean_nrmse = count ? sum / (double)count : NAN;
+}
+
+int ofm_validate_subject(const char *dir, const ofm_settings *over,
+                         ofm_validate_result *out, ofm_outputs **ours,
+                         ofm_c3d **reference, ofm_error *err)
+{
+    ofm_outputs *o = NULL;
+    ofm_c3d *ref = NULL;
+    memset(out, 0, sizeof *out);
+    out->worst = -1;
+    out->mean_nrmse = NAN;
+    if (ours)
+        *ours = NULL;
+    if (reference)
+        *reference = NULL;
+    if (!dir)
+        return ofm_error_set(err, OFM_EUSAGE, "no subject folder");
+    int rc = ofm_validate_check_settings(over, err);
+    if (rc != OFM_OK)
+        return rc;
+    ofm_settings v;
+    ofm_settings_init(&v);
+    if (over)
+        v = *over;
+    v.version = OFM_V1_0; /* Vicon's plug-in is v1.0 */
+    if ((rc = run_subject(dir, &v, out, &o, &ref, err)) != OFM_OK)
+        return rc;
+    int with_pig = v.pig_mode != OFM_PIG_OFF;
+    for (size_t ch = 0; ch < OFM_VALIDATE_NCHANNELS; ch++)
+        for (int side = 1; side >= 0; side--) {
+            char name[40];
+            snprintf(name, sizeof name, "%c%s", side ? 'R' : 'L',
+                     ofm_validate_channels[ch]);
+            /* a row when the reference computed it */
+            out->nrows += (size_t)ofm_validate_compare_channel(
+                o, ref, name, strcmp(ofm_validate_channels[ch], "ArchHeightIndex") == 0,
+                &out->rows[out->nrows]);
+        }
+    if (with_pig) {
+        /* PiG's rows, judged by the marker-diameter rule */
+        ofm_validate_pig_compare(o, out->pig, &out->pig_values, ref, &out->pv);
+        out->npig = out->pv.nrows;
+        for (size_t i = 0; i < out->pv.nrows; i++)
+            out->rows[out->nrows++] = out->pv.rows[i];
+    }
+    summarise(out);
+    if (out->ncompared == 0) {
+        /* nothing compared cannot be a pass */
+        if (out->nrows == 0)
+            rc = ofm_error_set(err, OFM_EMODEL, "%.4000s/%s: no OFM channel in common "
+                               "(it has none of L/R TIBA, HFTBA, FFTBA, FFHFA, HXFFA, "
+                               "HFTFL, FETBA, ArchHeightIndex%s)", dir,
+                               ofm_validate_trial_names[2],
+                               with_pig ? ", nor Plug-in Gait's PelvisAngles ... "
+                                          "AbsAnkleAngle" : "");
+        else
+            rc = ofm_error_set(err, OFM_EMODEL, "%.4000s/%s: no frame where both "
+                               "openofm's and Vicon's channels are valid (%zu "
+                               "channel(s) in common)", dir, ofm_validate_trial_names[2],
+                               out->nrows);
+        ofm_outputs_free(o);
+        ofm_c3d_free(ref);
+        return rc;
+    }
+    if (ours)
+        *ours = o;
+    else
+        ofm_outputs_free(o);
+    if (reference)
+        *reference = ref;
+    else
+        ofm_c3d_free(ref);
+    return OFM_OK;
+}
+
+/* ---- flat accessors ----------------------------------------------------- */
+
+ofm_validate_result *ofm_capi_validate_subject(const char *dir, const ofm_settings *over,
+                                               ofm_error *err)
+{
+    ofm_validate_result *v = malloc(sizeof *v);
+    if (!v)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory"), NULL;
+    if (ofm_validate_subject(dir, over, v, NULL, NULL, err) != OFM_OK) {
+        free(v);
+        return NULL;
+    }
+    return v;
+}
+
+size_t ofm_capi_validate_nrows(const ofm_validate_result *v)
+{
+    return v ? v->nrows : 0;
+}
+
+int ofm_capi_validate_row(const ofm_validate_result *v, size_t i, const char **name,
+                          int *scalar, int *pig, int *computed, int *judged,
+                          const ofm_diff **d)
+{
+    if (!v || i >= v->nrows)
+        return -1;
+    const ofm_validate_row *r = &v->rows[i];
+    if (name)
+        *name = r->name;
+    if (scalar)
+        *scalar = r->scalar;
+    if (pig)
+        *pig = r->pig;
+    if (computed)
+        *computed = r->computed;
+    if (judged)
+        *judged = r->judged;
+    if (d)
+        *d = r->d;
+    return 0;
+}
+
+int ofm_capi_validate_summary(const ofm_validate_result *v, size_t *nframes,
+                              size_t *ncompared, size_t *frames_compared,
+                              double *mean_nrmse, long *worst_row, int *worst_comp)
+{
+    if (!v)
+        return -1;
+    if (nframes)
+        *nframes = v->nframes;
+    if (ncompared)
+        *ncompared = v->ncompared;
+    if (frames_compared)
+        *frames_compared = v->frames_compared;
+    if (mean_nrmse)
+        *mean_nrmse = v->mean_nrmse;
+    if (worst_row)
+        *worst_row = v->worst;
+    if (worst_comp)
+        *worst_comp = v->worst_comp;
+    return 0;
+}
+
+int ofm_capi_validate_pig(const ofm_validate_result *v, int *ran, double *marker_diameter,
+                          const char **diameter_from, size_t *npig, const char **check,
+                          double *worst, const char **note)
+{
+    if (!v)
+        return -1;
+    if (ran)
+        *ran = v->pig;
+    if (marker_diameter)
+        *marker_diameter = v->pig_values.marker_diameter;
+    if (diameter_from)
+        *diameter_from = ofm_pig_md_from_name(v->pig_values.marker_diameter_from);
+    if (npig)
+        *npig = v->npig;
+    if (check)
+        *check = ofm_validate_pig_check_name(v->pv.check);
+    if (worst)
+        *worst = v->pv.worst;
+    if (note)
+        *note = v->pv.note;
+    return 0;
+}
+
+const char *ofm_capi_validate_warning(const ofm_validate_result *v)
+{
+    return v ? v->warning : NULL;
+}
+
+void ofm_capi_validate_free(ofm_validate_result *v)
+{
+    free(v);
 }
