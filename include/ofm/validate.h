@@ -23,6 +23,7 @@
 
 #include <stddef.h>
 
+#include "ofm/archive.h"
 #include "ofm/c3d.h"
 #include "ofm/compare.h"
 #include "ofm/error.h"
@@ -193,6 +194,29 @@ int ofm_validate_check_settings(const ofm_settings *over, ofm_error *err);
 int ofm_validate_subject(const char *dir, const ofm_settings *over,
                          ofm_validate_result *out, ofm_outputs **ours,
                          ofm_c3d **reference, ofm_error *err);
+
+/* ---- one processed trial of an archive ------------------------------------ */
+
+/* One Vicon-processed walking trial checked without its static trial. */
+typedef struct ofm_validate_trial {
+    int ignored;             /* neither the OFM's nor PiG's outputs (or only
+                                PiG's with its mode off): not a processed
+                                walking trial, nothing compared */
+    ofm_archive_trial t;     /* the OFM's (nchannels 0: none in the file);
+                                its array freed by ofm_validate_trial_free */
+    ofm_validate_pig pig;    /* PiG's (nrows 0: none, or PiG off) */
+} ofm_validate_trial;
+
+/* The trial C3D file path read and checked: the OFM's outputs as its own
+ * PROCESSING calibrates them (ofm_archive_check), PiG's from the values it
+ * stores (ofm_validate_pig_stored) unless over's PiG mode is off; over
+ * may be NULL. Returns OFM_OK with out filled (ignored 1 when the file has
+ * no output to compare), or an error naming the file (unreadable, the OFM
+ * failing, PiG's rows alone with PiG not run or no frame in common:
+ * OFM_EMODEL); out is to be freed (ofm_validate_trial_free) either way. */
+int ofm_validate_trial_check(const char *path, const ofm_settings *over,
+                             ofm_validate_trial *out, ofm_error *err);
+void ofm_validate_trial_free(ofm_validate_trial *t);
 
 /* ---- flat accessors for language bindings (Python ctypes) -------------- */
 

@@ -1,8 +1,9 @@
 /*
  * cli_validate_archive.c — `ofm validate` on processed walking trials
- * without their static trials (a lab's archive): each trial is processed
- * with the calibration its own PROCESSING holds and compared with the OFM
- * channels it stores (ofm_archive_check, ofm/archive.h), with the Vicon
+ * without their static trials (a lab's archive): each trial checked by
+ * ofm_validate_trial_check (ofm/validate.h), processed with the
+ * calibration its own PROCESSING holds and compared with the OFM channels
+ * it stores (ofm_archive_check, ofm/archive.h), with the Vicon
  * plug-in whose rules applied and the runs of Vicon's pipeline its HE1
  * shows; Plug-in Gait's angles, where the trial has them, from the values
  * its PROCESSING stores (ofm_validate_pig_stored, ofm/validate.h). The
@@ -32,9 +33,7 @@ typedef struct trial {
     char path[4400];
     int rc;                  /* OFM_OK, or the failure's code */
     char error[2048];
-    int ignored;             /* neither the OFM's nor PiG's outputs */
-    ofm_archive_trial t;     /* the OFM's (nchannels 0: none in the file) */
-    ofm_validate_pig pig;    /* PiG's (nrows 0: none, or --pig off) */
+    ofm_validate_trial v;    /* the comparison (ofm_validate_trial_check) */
 } trial;
 
 /* The trials of path (ofm_validate_list), sorted; *out malloc'd. */
@@ -59,54 +58,19 @@ static int list_trials(const char *path, trial **out, size_t *n, ofm_error *err)
     return OFM_OK;
 }
 
-/* Frames compared in PiG's rows (the most of any component). */
-static size_t pig_frames(const ofm_validate_pig *p)
-{
-    size_t m = 0;
-    for (size_t i = 0; i < p->nrows; i++)
-        for (int k = 0; p->rows[i].computed && k < 3; k++)
-            if (p->rows[i].d[k].n > m)
-                m = p->rows[i].d[k].n;
-    return m;
-}
-
-/* Check one file; 0 checked, 1 not a processed walking trial (ignored),
- * -1 failed (t->rc, t->error). */
+/* Check one file (ofm_validate_trial_check); 0 checked, 1 not a processed
+ * walking trial (ignored), -1 failed (t->rc, t->error). */
 static int check_trial(trial *t, const ofm_settings *over)
 {
-    ofm_c3d *c = NULL;
     ofm_error err;
     ofm_error_clear(&err);
-    int rc = ofm_c3d_read(t->path, &c, &err);
-    int ofm = rc == OFM_OK && ofm_archive_is_trial(c);
-    int pig = rc == OFM_OK && over->pig_mode != OFM_PIG_OFF && ofm_validate_has_pig(c);
-    if (rc == OFM_OK && !ofm && !pig) {
-        ofm_c3d_free(c);
-        t->ignored = 1;
-        return 1;
-    }
-    if (rc == OFM_OK && ofm)
-        rc = ofm_archive_check(c, t->path, over, &t->t, &err);
-    if (rc == OFM_OK && pig)
-        rc = ofm_validate_pig_stored(c, t->path, over, &t->pig, &err);
-    if (rc == OFM_OK && !ofm) {
-        t->t.nframes = c->nframes;
-        t->t.first_frame = c->first_frame;
-        /* PiG's rows alone: nothing compared cannot be a pass */
-        if (!t->pig.ran)
-            rc = ofm_error_set(&err, OFM_EMODEL, "%s: %s", t->path, t->pig.note);
-        else if (pig_frames(&t->pig) == 0)
-            rc = ofm_error_set(&err, OFM_EMODEL, "%s: no frame where both openofm's "
-                               "and the file's Plug-in Gait channels are valid",
-                               t->path);
-    }
-    ofm_c3d_free(c);
+    int rc = ofm_validate_trial_check(t->path, over, &t->v, &err);
     if (rc != OFM_OK) {
         t->rc = rc;
         snprintf(t->error, sizeof t->error, "%s", err.msg);
         return -1;
     }
-    return 0;
+    return t->v.ignored ? 1 : 0;
 }
 
 static const char *run_text(char *buf, size_t size, const ofm_reruns *f, int side)
@@ -168,13 +132,13 @@ static void print_pig(FILE *f, const ofm_validate_pig *p)
 
 static void print_trial(FILE *f, const trial *tr)
 {
-    const ofm_archive_trial *t = &tr->t;
+    const ofm_archive_trial *t = &tr->v.t;
     char a[16], b[16], note[1024];
     if (!t->nchannels) {
         fprintf(f, "trial %s (%zu frames): Plug-in Gait's outputs only\n", tr->name,
                 t->nframes);
         print_header(f);
-        print_pig(f, &tr->pig);
+        print_pig(f, &tr->v.pig);
         return;
     }
     fprintf(f, "trial %s (%zu frames): Vicon plug-in %s%s%s%s\n", tr->name, t->nframes,
@@ -204,7 +168,7 @@ static void print_trial(FILE *f, const trial *tr)
     }
     if (t->warning[0])
         fprintf(f, "  model: %s\n", t->warning);
-    print_pig(f, &tr->pig);
+    print_pig(f, &tr->v.pig);
 }
 
 /* One row per trial: the plug-in, the runs per foot, the worst
@@ -226,18 +190,18 @@ static void print_summary(FILE *f, const trial *trs, size_t n)
             fprintf(f, "%-28.28s FAILED: %s\n", tr->name, tr->error);
             continue;
         }
-        if (tr->ignored)
+        if (tr->v.ignored)
             continue;
-        if (tr->t.nchannels)
-            fprintf(f, "%-28.28s %-7s %4s %4s", tr->name, ofm_plugin_name(tr->t.plugin),
-                    run_text(a, sizeof a, &tr->t.found, 0),
-                    run_text(b, sizeof b, &tr->t.found, 1));
+        if (tr->v.t.nchannels)
+            fprintf(f, "%-28.28s %-7s %4s %4s", tr->name, ofm_plugin_name(tr->v.t.plugin),
+                    run_text(a, sizeof a, &tr->v.t.found, 0),
+                    run_text(b, sizeof b, &tr->v.t.found, 1));
         else
             fprintf(f, "%-28.28s %-7s %4s %4s", tr->name, "-", "-", "-");
         for (int c = 0; c < NCH; c++) {
             double w = NAN;
-            for (size_t j = 0; j < tr->t.nchannels; j++) {
-                const ofm_archive_channel *ch = &tr->t.channels[j];
+            for (size_t j = 0; j < tr->v.t.nchannels; j++) {
+                const ofm_archive_channel *ch = &tr->v.t.channels[j];
                 double x = worst_of(ch);
                 if (ch->computed && strcmp(ch->name + 1, ofm_archive_channels[c]) == 0 &&
                     !(x <= w))
@@ -249,10 +213,10 @@ static void print_summary(FILE *f, const trial *trs, size_t n)
                 fprintf(f, " %9.2e", w);
         }
         /* PiG's largest |difference|, '*' when its rows are not judged */
-        if (tr->pig.nrows && tr->pig.ran)
-            fprintf(f, " %9.2e%s", tr->pig.worst,
-                    tr->pig.check == OFM_PIG_REF_DIAMETER ||
-                            tr->pig.check == OFM_PIG_REF_OFFSETS
+        if (tr->v.pig.nrows && tr->v.pig.ran)
+            fprintf(f, " %9.2e%s", tr->v.pig.worst,
+                    tr->v.pig.check == OFM_PIG_REF_DIAMETER ||
+                            tr->v.pig.check == OFM_PIG_REF_OFFSETS
                         ? "*"
                         : "");
         else
@@ -313,8 +277,8 @@ static void print_json(FILE *f, const trial *trs, size_t n, int pass)
     int first = 1;
     for (size_t i = 0; i < n; i++) {
         const trial *tr = &trs[i];
-        const ofm_archive_trial *t = &tr->t;
-        if (tr->rc == OFM_OK && tr->ignored)
+        const ofm_archive_trial *t = &tr->v.t;
+        if (tr->rc == OFM_OK && tr->v.ignored)
             continue;
         fputs(first ? "\n    {\"name\": " : ",\n    {\"name\": ", f);
         first = 0;
@@ -334,7 +298,7 @@ static void print_json(FILE *f, const trial *trs, size_t n, int pass)
             fputs("null", f);
         fputs(", \"plugin_why\": ", f);
         ofm_json_string(f, t->plugin_why);
-        json_pig(f, &tr->pig);
+        json_pig(f, &tr->v.pig);
         fputs(", \"vicon_runs\": {", f);
         for (int s = 0; s < 2; s++) {
             fprintf(f, "%s\"%s\": {\"compared\": %s, \"k\": ", s ? ", " : "",
@@ -362,8 +326,8 @@ static void print_json(FILE *f, const trial *trs, size_t n, int pass)
             json_components(f, ch->d, ch->scalar);
             fputs("]}", f);
         }
-        for (size_t j = 0; j < tr->pig.nrows; j++) {
-            const ofm_validate_row *r = &tr->pig.rows[j];
+        for (size_t j = 0; j < tr->v.pig.nrows; j++) {
+            const ofm_validate_row *r = &tr->v.pig.rows[j];
             fputs(j || t->nchannels ? ",\n      {\"name\": " : "\n      {\"name\": ", f);
             ofm_json_string(f, r->name);
             fprintf(f, ", \"model\": \"PiG\", \"computed\": %s, \"judged\": %s, "
@@ -395,13 +359,13 @@ static int diff_exceeds(const ofm_diff *d, int scalar, double max_nrmse, double 
 static int exceeds(const trial *tr, double max_nrmse, double max_diff)
 {
     int limits = isfinite(max_nrmse) || isfinite(max_diff);
-    for (size_t i = 0; i < tr->t.nchannels; i++) {
-        const ofm_archive_channel *ch = &tr->t.channels[i];
+    for (size_t i = 0; i < tr->v.t.nchannels; i++) {
+        const ofm_archive_channel *ch = &tr->v.t.channels[i];
         if (ch->computed ? diff_exceeds(ch->d, ch->scalar, max_nrmse, max_diff) : limits)
             return 1;
     }
-    for (size_t i = 0; i < tr->pig.nrows; i++) {
-        const ofm_validate_row *r = &tr->pig.rows[i];
+    for (size_t i = 0; i < tr->v.pig.nrows; i++) {
+        const ofm_validate_row *r = &tr->v.pig.rows[i];
         if (r->judged &&
             (r->computed ? diff_exceeds(r->d, r->scalar, max_nrmse, max_diff) : limits))
             return 1;
@@ -445,7 +409,7 @@ int cli_validate_archive(const char *path, const ofm_settings *over, int json,
     }
     if (checked + failed == 0) {
         for (size_t i = 0; i < n; i++)
-            ofm_archive_trial_free(&trs[i].t);
+            ofm_validate_trial_free(&trs[i].v);
         free(trs);
         return cli_fail("validate", OFM_EMODEL, "%s: no processed walking trial (a C3D "
                         "with OFM or Plug-in Gait output channels and the values they "
@@ -468,7 +432,7 @@ int cli_validate_archive(const char *path, const ofm_settings *over, int json,
         putchar('\n');
     }
     for (size_t i = 0; i < n; i++)
-        ofm_archive_trial_free(&trs[i].t);
+        ofm_validate_trial_free(&trs[i].v);
     free(trs);
     if (status != OFM_OK)
         return status;

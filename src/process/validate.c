@@ -610,6 +610,59 @@ int ofm_validate_subject(const char *dir, const ofm_settings *over,
     return OFM_OK;
 }
 
+/* ---- one processed trial of an archive ------------------------------------ */
+
+/* Frames compared in PiG's rows (the most of any component). */
+static size_t pig_frames(const ofm_validate_pig *p)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < p->nrows; i++)
+        for (int k = 0; p->rows[i].computed && k < 3; k++)
+            if (p->rows[i].d[k].n > m)
+                m = p->rows[i].d[k].n;
+    return m;
+}
+
+int ofm_validate_trial_check(const char *path, const ofm_settings *over,
+                             ofm_validate_trial *out, ofm_error *err)
+{
+    ofm_c3d *c = NULL;
+    memset(out, 0, sizeof *out);
+    if (!path)
+        return ofm_error_set(err, OFM_EUSAGE, "no trial");
+    int rc = ofm_c3d_read(path, &c, err);
+    int ofm = rc == OFM_OK && ofm_archive_is_trial(c);
+    int pig = rc == OFM_OK && !(over && over->pig_mode == OFM_PIG_OFF) &&
+              ofm_validate_has_pig(c);
+    if (rc == OFM_OK && !ofm && !pig) {
+        ofm_c3d_free(c);
+        out->ignored = 1;
+        return OFM_OK;
+    }
+    if (rc == OFM_OK && ofm)
+        rc = ofm_archive_check(c, path, over, &out->t, err);
+    if (rc == OFM_OK && pig)
+        rc = ofm_validate_pig_stored(c, path, over, &out->pig, err);
+    if (rc == OFM_OK && !ofm) {
+        out->t.nframes = c->nframes;
+        out->t.first_frame = c->first_frame;
+        /* PiG's rows alone: nothing compared cannot be a pass */
+        if (!out->pig.ran)
+            rc = ofm_error_set(err, OFM_EMODEL, "%s: %s", path, out->pig.note);
+        else if (pig_frames(&out->pig) == 0)
+            rc = ofm_error_set(err, OFM_EMODEL, "%s: no frame where both openofm's "
+                               "and the file's Plug-in Gait channels are valid", path);
+    }
+    ofm_c3d_free(c);
+    return rc;
+}
+
+void ofm_validate_trial_free(ofm_validate_trial *t)
+{
+    if (t)
+        ofm_archive_trial_free(&t->t);
+}
+
 /* ---- flat accessors ----------------------------------------------------- */
 
 ofm_validate_result *ofm_capi_validate_subject(const char *dir, const ofm_settings *over,
