@@ -76,4 +76,14 @@ check "/usr/bin/python3 -c 'import json,sys; t=json.load(open(sys.argv[1]))[\"tr
 "$OFM" validate "$DEF/dynamic_processed.c3d" --pig-marker-diameter 8 --max-diff 1e-3 > "$T/d8.txt" 2>/dev/null
 check '[ $? -eq 1 ]'
 check 'grep -q "threshold EXCEEDED" "$T/d8.txt"'
+
+# a trial whose foot bones imply other static offsets than PiG ran with
+# (gaitalytics' treadmill walk: none in its PROCESSING): --json names that
+# verdict "static offsets" (it read past a table of three before) and the
+# foot's rows (ankle, foot progression, AbsAnkleAngle) are not judged
+if [ -f "$EV/gaitalytics_treadmill_events.c3d" ]; then
+    "$OFM" validate "$EV/gaitalytics_treadmill_events.c3d" --json > "$T/o.json" 2>/dev/null
+    check '[ $? -eq 0 ]'
+    check "/usr/bin/python3 -c 'import json,sys; t=json.load(open(sys.argv[1]))[\"trials\"][0]; u=sorted(c[\"name\"] for c in t[\"channels\"] if c[\"model\"] == \"PiG\" and not c[\"judged\"]); assert t[\"pig_check\"] == \"static offsets\" and u == sorted(s + n for s in \"LR\" for n in (\"AnkleAngles\", \"FootProgressAngles\", \"AbsAnkleAngle\")), (t[\"pig_check\"], u)' \"\$T/o.json\""
+fi
 exit $fail
