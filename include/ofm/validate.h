@@ -180,7 +180,7 @@ int ofm_validate_check_settings(const ofm_settings *over, ofm_error *err);
 /* One subject folder dir (static.c3d, dynamic.c3d, dynamic_processed.c3d):
  * the static trial calibrated and the walking trial processed as `ofm
  * process` runs them with over (the settings file < the command line's
- * options; may be NULL; the version is always 1.0), then every OFM
+ * options; may be NULL; run as v1.0, Vicon's), then every OFM
  * channel the reference holds compared (ofm_validate_compare_channel) and,
  * unless over's PiG mode is off, PiG's (ofm_validate_pig_compare: the
  * marker-diameter rule decides which rows are judged). Returns OFM_OK with

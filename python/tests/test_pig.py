@@ -37,6 +37,17 @@ def _default():
 
 
 DEFAULT = _default()
+
+
+def link_subject(folder, name="Default", reference="dynamic_processed.c3d"):
+    """folder/name made a subject folder of links to the shared Default's
+    static.c3d, dynamic.c3d and, as dynamic_processed.c3d, its file
+    reference."""
+    d = os.path.join(folder, name)
+    os.mkdir(d)
+    for n, src in (("static.c3d", "static.c3d"), ("dynamic.c3d", "dynamic.c3d"),
+                   ("dynamic_processed.c3d", reference)):
+        os.symlink(os.path.abspath(os.path.join(DEFAULT, src)), os.path.join(d, n))
 ANGLES = ["PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles", "FootProgressAngles"]
 
 

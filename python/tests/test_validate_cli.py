@@ -15,9 +15,9 @@ import tempfile
 import unittest
 
 try:
-    from .test_pig import DEFAULT, np, openofm, _import_error
+    from .test_pig import DEFAULT, link_subject, np, openofm, _import_error
 except ImportError:
-    from test_pig import DEFAULT, np, openofm, _import_error
+    from test_pig import DEFAULT, link_subject, np, openofm, _import_error
 
 CLI = os.environ.get("OFM_CLI")
 
@@ -47,16 +47,9 @@ class ValidateAgreesWithCli(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp()
-        d = os.path.join(cls.tmp, "Default")
-        os.mkdir(d)
-        for n in ("static.c3d", "dynamic.c3d", "dynamic_processed.c3d"):
-            os.symlink(os.path.abspath(os.path.join(DEFAULT, n)), os.path.join(d, n))
+        link_subject(cls.tmp)
         # a subject whose reference has no OFM channel: the same error
-        os.mkdir(os.path.join(cls.tmp, "NoChan"))
-        for n, src in (("static.c3d", "static.c3d"), ("dynamic.c3d", "dynamic.c3d"),
-                       ("dynamic_processed.c3d", "dynamic.c3d")):
-            os.symlink(os.path.abspath(os.path.join(DEFAULT, src)),
-                       os.path.join(cls.tmp, "NoChan", n))
+        link_subject(cls.tmp, "NoChan", reference="dynamic.c3d")
 
     @classmethod
     def tearDownClass(cls):

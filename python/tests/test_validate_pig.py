@@ -7,7 +7,6 @@ same levels: 3e-5 deg on the angles, 1e-4 on AbsAnkleAngle); the stored
 8 mm leaves the knee degrees off; PiG="off" returns the OFM's alone.
 Skipped without numpy, the shared library or the shared data.
 """
-import os
 import shutil
 import tempfile
 import unittest
@@ -16,9 +15,9 @@ import unittest
 # a package's module under ctest, a top-level one under the install stage's
 # "unittest discover -t python/tests"
 try:
-    from .test_pig import DEFAULT, np, openofm, _import_error
+    from .test_pig import DEFAULT, link_subject, np, openofm, _import_error
 except ImportError:
-    from test_pig import DEFAULT, np, openofm, _import_error
+    from test_pig import DEFAULT, link_subject, np, openofm, _import_error
 
 PIG = ["PelvisAngles", "HipAngles", "KneeAngles", "AnkleAngles", "FootProgressAngles",
        "AbsAnkleAngle"]
@@ -31,10 +30,7 @@ class ValidatePiG(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp()
-        d = os.path.join(cls.tmp, "Default")
-        os.mkdir(d)
-        for n in ("static.c3d", "dynamic.c3d", "dynamic_processed.c3d"):
-            os.symlink(os.path.abspath(os.path.join(DEFAULT, n)), os.path.join(d, n))
+        link_subject(cls.tmp)
 
     @classmethod
     def tearDownClass(cls):

@@ -4,19 +4,19 @@
  *
  * DIR holds one folder per subject with static.c3d, dynamic.c3d and
  * dynamic_processed.c3d (or DIR itself is such a folder). For each subject
- * we calibrate on static.c3d, process dynamic.c3d and compare every OFM
- * channel Vicon's dynamic_processed.c3d holds: RMSE (degrees) and NRMSE
- * (RMSE / range of Vicon's channel), see ofm/compare.h.
+ * the library (ofm_validate_subject, ofm/validate.h) calibrates on
+ * static.c3d, processes dynamic.c3d and compares every OFM and PiG channel
+ * Vicon's dynamic_processed.c3d holds: RMSE (degrees) and NRMSE (RMSE /
+ * range of Vicon's channel), see ofm/compare.h; this file applies the
+ * thresholds over the subjects, prints the report and draws the figures.
  */
 #include "cli/cli.h"
 #include "cli/cli_common.h"
 #include "report/figure.h"
-#include "ofm/capi.h"
 #include "ofm/compare.h"
 #include "ofm/error.h"
 #include "ofm/model.h"
 #include "ofm/pig.h"
-#include "ofm/process.h"
 #include "ofm/validate.h"
 #include "platform/platform.h"
 #include "util/text.h"
