@@ -235,16 +235,37 @@ int ofm_capi_validate_row(const ofm_validate_result *v, size_t i, const char **n
 int ofm_capi_validate_summary(const ofm_validate_result *v, size_t *nframes,
                               size_t *ncompared, size_t *frames_compared,
                               double *mean_nrmse, long *worst_row, int *worst_comp);
-/* Plug-in Gait: ran, the marker diameter it ran with and where from
- * (ofm_pig_md_from_name), the PiG rows, their verdict
- * (ofm_validate_pig_check_name), largest |difference| and note (strings
- * pointing into v or static). */
-int ofm_capi_validate_pig(const ofm_validate_result *v, int *ran, double *marker_diameter,
-                          const char **diameter_from, size_t *npig, const char **check,
+/* The subject's Plug-in Gait comparison (ran 0 and no rows: PiG off). */
+const ofm_validate_pig *ofm_capi_validate_subject_pig(const ofm_validate_result *v);
+/* A PiG comparison's (a subject's or a trial's): ran, the marker diameter
+ * it ran with and where from (ofm_pig_md_from_name), the rows, their
+ * verdict (ofm_validate_pig_check_name), largest |difference| and note
+ * (strings pointing into p or static); 0, or -1 for NULL. */
+int ofm_capi_validate_pig(const ofm_validate_pig *p, int *ran, double *marker_diameter,
+                          const char **diameter_from, size_t *nrows, const char **check,
                           double *worst, const char **note);
+/* Its row i, as ofm_capi_validate_row(). */
+int ofm_capi_validate_pig_row(const ofm_validate_pig *p, size_t i, const char **name,
+                              int *scalar, int *computed, int *judged, const ofm_diff **d);
 /* openofm's warning: "" or one line (a foot skipped, why). */
 const char *ofm_capi_validate_warning(const ofm_validate_result *v);
 void ofm_capi_validate_free(ofm_validate_result *v);
+
+/* ofm_validate_trial_check(path, over) into a new result (free it with
+ * ofm_capi_validate_trial_free()); NULL with err set when it fails. */
+ofm_validate_trial *ofm_capi_validate_trial(const char *path, const ofm_settings *over,
+                                            ofm_error *err);
+/* ignored, frames, the Vicon plug-in whose rules applied (NULL when the
+ * file has no OFM output) and why, the OFM channels; 0, or -1 for NULL. */
+int ofm_capi_validate_trial_info(const ofm_validate_trial *t, int *ignored, size_t *nframes,
+                                 const char **plugin, const char **plugin_why,
+                                 size_t *nchannels);
+/* OFM channel i (name pointing into t; d its components); 0 or -1. */
+int ofm_capi_validate_trial_channel(const ofm_validate_trial *t, size_t i, const char **name,
+                                    int *scalar, int *computed, const ofm_diff **d);
+/* The trial's PiG comparison (ofm_capi_validate_pig, _pig_row). */
+const ofm_validate_pig *ofm_capi_validate_trial_pig(const ofm_validate_trial *t);
+void ofm_capi_validate_trial_free(ofm_validate_trial *t);
 
 #ifdef __cplusplus
 }

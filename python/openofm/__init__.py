@@ -447,6 +447,113 @@ def _num(x):
     return x if math.isfinite(x) else None
 
 
+def _pig_summary(p):
+    """A PiG comparison's fields (ofm_capi_validate_pig) by --json's names."""
+    ran, md, md_from = ctypes.c_int(), ctypes.c_double(), ctypes.c_char_p()
+    nrows, check, worst, note = ctypes.c_size_t(), ctypes.c_char_p(), ctypes.c_double(), \
+        ctypes.c_char_p()
+    _lib.ofm_capi_validate_pig(p, ctypes.byref(ran), ctypes.byref(md), ctypes.byref(md_from),
+                               ctypes.byref(nrows), ctypes.byref(check), ctypes.byref(worst),
+                               ctypes.byref(note))
+    out = {"pig_channels": nrows.value}
+    if ran.value:
+        out["pig_marker_diameter"] = _num(md.value)
+        out["pig_marker_diameter_from"] = _s(md_from.value)
+    if nrows.value:
+        out["pig_check"] = _s(check.value)
+        out["pig_max_abs"] = _num(worst.value)
+        out["pig_note"] = _s(note.value)
+    return out
+
+
+def _row(out, ch, model, scalar, computed, judged, diff, reason):
+    """One compared channel into out (its components, or None when openofm
+    did not compute it; its verdicts); returns its --json row."""
+    comps = [diff[k] for k in range(1 if scalar else 3)]
+    out[ch] = ([{"n": c.n, "rmse": c.rmse, "range": c.range, "nrmse": c.nrmse,
+                 "max_abs": c.max_abs} for c in comps] if computed else None)
+    out.model[ch] = model
+    out.judged[ch] = bool(judged)
+    if not judged:
+        out.not_judged[ch] = reason
+    return {"name": ch, "model": model, "computed": bool(computed), "judged": bool(judged),
+            "components": [{"axis": None if scalar else "xyz"[k], "frames": c.n,
+                            "rmse": _num(c.rmse), "nrmse": _num(c.nrmse),
+                            "range": _num(c.range), "max_abs": _num(c.max_abs)}
+                           for k, c in enumerate(comps)]}
+
+
+def _validate_trial(path, name, s):
+    """ofm_validate_trial_check() on one archive trial: a ValidateSubject,
+    {"error": message}, or None when the file is not a processed trial."""
+    err = _lib.Error()
+    h = _lib.ofm_capi_validate_trial(_path(path), s.h, ctypes.byref(err))
+    if not h:
+        return {"error": err.msg.decode("utf-8", "replace")}
+    try:
+        ignored, nf, nch = ctypes.c_int(), ctypes.c_size_t(), ctypes.c_size_t()
+        plugin, why = ctypes.c_char_p(), ctypes.c_char_p()
+        _lib.ofm_capi_validate_trial_info(h, ctypes.byref(ignored), ctypes.byref(nf),
+                                          ctypes.byref(plugin), ctypes.byref(why),
+                                          ctypes.byref(nch))
+        if ignored.value:
+            return None
+        out = ValidateSubject()
+        out.judged, out.not_judged, out.model = {}, {}, {}
+        p = _lib.ofm_capi_validate_trial_pig(h)
+        summary = {"name": name, "frames": nf.value, "plugin": _s(plugin.value),
+                   "plugin_why": _s(why.value)}
+        summary.update(_pig_summary(p))
+        rows = []
+        cname, scalar, computed, judged = ctypes.c_char_p(), ctypes.c_int(), ctypes.c_int(), \
+            ctypes.c_int()
+        diff = ctypes.POINTER(_lib.Diff)()
+        for i in range(nch.value):
+            if _lib.ofm_capi_validate_trial_channel(h, i, ctypes.byref(cname),
+                                                    ctypes.byref(scalar),
+                                                    ctypes.byref(computed),
+                                                    ctypes.byref(diff)) != 0:
+                break
+            rows.append(_row(out, _s(cname.value), "OFM", scalar.value, computed.value, 1,
+                             diff, ""))
+        for i in range(summary["pig_channels"]):
+            if _lib.ofm_capi_validate_pig_row(p, i, ctypes.byref(cname), ctypes.byref(scalar),
+                                              ctypes.byref(computed), ctypes.byref(judged),
+                                              ctypes.byref(diff)) != 0:
+                break
+            rows.append(_row(out, _s(cname.value), "PiG", scalar.value, computed.value,
+                             judged.value, diff, summary.get("pig_note", "")))
+        summary["channels"] = rows
+        out.summary = summary
+        return out
+    finally:
+        _lib.ofm_capi_validate_trial_free(h)
+
+
+def _validate_archive(path, s):
+    """Each processed trial of an archive (a C3D file, or a folder of them),
+    as `ofm validate` checks them."""
+    err = _lib.Error()
+    lst = ctypes.POINTER(_lib.ValidateEntry)()
+    n = ctypes.c_size_t()
+    _lib.check(_lib.ofm_validate_list(_path(path), 1, None, ctypes.byref(lst),
+                                      ctypes.byref(n), ctypes.byref(err)), err)
+    try:
+        entries = [(os.fsdecode(lst[i].name), os.fsdecode(lst[i].path)) for i in range(n.value)]
+    finally:
+        _lib.ofm_validate_list_free(lst)
+    report = {}
+    for name, p in entries:
+        r = _validate_trial(p, name, s)
+        if r is not None:
+            report[name] = r
+    if not report:
+        raise OFMError("%s: no processed walking trial (a C3D with OFM or Plug-in Gait output "
+                       "channels and the values they ran with in PROCESSING)"
+                       % os.fsdecode(path), 5)
+    return report
+
+
 def _validate_subject(d, name, s):
     """ofm_validate_subject() on folder d into a ValidateSubject."""
     err = _lib.Error()
@@ -456,12 +563,7 @@ def _validate_subject(d, name, s):
     try:
         out = ValidateSubject()
         out.judged, out.not_judged, out.model = {}, {}, {}
-        ran, md, md_from = ctypes.c_int(), ctypes.c_double(), ctypes.c_char_p()
-        npig, check, worst, note = ctypes.c_size_t(), ctypes.c_char_p(), ctypes.c_double(), \
-            ctypes.c_char_p()
-        _lib.ofm_capi_validate_pig(h, ctypes.byref(ran), ctypes.byref(md), ctypes.byref(md_from),
-                                   ctypes.byref(npig), ctypes.byref(check), ctypes.byref(worst),
-                                   ctypes.byref(note))
+        pig = _pig_summary(_lib.ofm_capi_validate_subject_pig(h))
         nf, nc, fc = ctypes.c_size_t(), ctypes.c_size_t(), ctypes.c_size_t()
         mean, wrow, wcomp = ctypes.c_double(), ctypes.c_long(), ctypes.c_int()
         _lib.ofm_capi_validate_summary(h, ctypes.byref(nf), ctypes.byref(nc), ctypes.byref(fc),
@@ -469,38 +571,20 @@ def _validate_subject(d, name, s):
                                        ctypes.byref(wcomp))
         summary = {"name": name, "frames": nf.value, "channels_compared": nc.value,
                    "frames_compared": fc.value, "mean_nrmse": _num(mean.value),
-                   "pig_channels": npig.value}
-        if ran.value:
-            summary["pig_marker_diameter"] = _num(md.value)
-            summary["pig_marker_diameter_from"] = _s(md_from.value)
-        if npig.value:
-            summary["pig_check"] = _s(check.value)
-            summary["pig_max_abs"] = _num(worst.value)
-            summary["pig_note"] = _s(note.value)
+                   "pig_channels": pig.pop("pig_channels")}
+        summary.update(pig)
         rows = []
-        cname, scalar, pig = ctypes.c_char_p(), ctypes.c_int(), ctypes.c_int()
+        cname, scalar, ispig = ctypes.c_char_p(), ctypes.c_int(), ctypes.c_int()
         computed, judged = ctypes.c_int(), ctypes.c_int()
         diff = ctypes.POINTER(_lib.Diff)()
         for i in range(_lib.ofm_capi_validate_nrows(h)):
             if _lib.ofm_capi_validate_row(h, i, ctypes.byref(cname), ctypes.byref(scalar),
-                                          ctypes.byref(pig), ctypes.byref(computed),
+                                          ctypes.byref(ispig), ctypes.byref(computed),
                                           ctypes.byref(judged), ctypes.byref(diff)) != 0:
                 break
-            ch = _s(cname.value)
-            comps = [diff[k] for k in range(1 if scalar.value else 3)]
-            out[ch] = ([{"n": c.n, "rmse": c.rmse, "range": c.range, "nrmse": c.nrmse,
-                         "max_abs": c.max_abs} for c in comps] if computed.value else None)
-            out.model[ch] = "PiG" if pig.value else "OFM"
-            out.judged[ch] = bool(judged.value)
-            if not judged.value:
-                out.not_judged[ch] = summary.get("pig_note", "")
-            rows.append({"name": ch, "model": out.model[ch], "computed": bool(computed.value),
-                         "judged": bool(judged.value),
-                         "components": [{"axis": None if scalar.value else "xyz"[k],
-                                         "frames": c.n, "rmse": _num(c.rmse),
-                                         "nrmse": _num(c.nrmse), "range": _num(c.range),
-                                         "max_abs": _num(c.max_abs)}
-                                        for k, c in enumerate(comps)]})
+            rows.append(_row(out, _s(cname.value), "PiG" if ispig.value else "OFM",
+                             scalar.value, computed.value, judged.value, diff,
+                             summary.get("pig_note", "")))
         summary["channels"] = rows
         w = rows[wrow.value] if 0 <= wrow.value < len(rows) else None
         summary["worst"] = None if w is None else {
@@ -538,7 +622,15 @@ def validate(directory, settings=None, **options):
     directory raises OFMError (code 3). As `ofm validate`, nothing passes
     vacuously: a folder holding some of the three trials but not all, a
     dangling link, and a reference with no OFM channel or frame in common
-    map to {"error": message}. A foot openofm skips is an OFMWarning."""
+    map to {"error": message}. A foot openofm skips is an OFMWarning.
+
+    An archive (a C3D file Vicon processed, or a folder of them, without
+    static trials) is checked trial by trial as `ofm validate` does
+    (ofm_validate_trial_check: the OFM's outputs from the calibration each
+    trial's PROCESSING holds, PiG's from its stored values): {trial:
+    ValidateSubject} in the same shape, summary holding the trial's
+    frames, plugin, plugin_why, pig_* and channels; files with no output
+    channel are left out, and none left raises OFMError (code 5)."""
     version = options.pop("version", "1.0")
     if str(version) != "1.0":
         raise OFMError("Vicon's plug-in is v1.0: version=%r cannot be validated against it"
@@ -548,6 +640,12 @@ def validate(directory, settings=None, **options):
     s = _Settings(None, settings, options)
     err = _lib.Error()
     _lib.check(_lib.ofm_validate_check_settings(s.h, ctypes.byref(err)), err)
+    # an archive: a folder of C3D files without subjects, or one C3D file
+    # (another file is refused below, as before, where the CLI fails
+    # reading it)
+    if _lib.ofm_validate_is_archive(_path(directory)) == 1 and (
+            os.path.isdir(directory) or os.fsdecode(directory).lower().endswith(".c3d")):
+        return _validate_archive(directory, s)
     if not os.path.isdir(directory):
         why = "not a folder" if os.path.exists(directory) else "No such file or directory"
         raise OFMError("%s: %s" % (os.fsdecode(directory), why), 3)

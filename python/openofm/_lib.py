@@ -214,8 +214,19 @@ _decl_optional("ofm_capi_validate_row", _I, _P, _S, ctypes.POINTER(_C), ctypes.P
                ctypes.POINTER(ctypes.POINTER(Diff)))
 _decl_optional("ofm_capi_validate_summary", _I, _P, ctypes.POINTER(_S), ctypes.POINTER(_S),
                ctypes.POINTER(_S), _DP, ctypes.POINTER(_L), ctypes.POINTER(_I))
+_decl_optional("ofm_capi_validate_subject_pig", _P, _P)
 _decl_optional("ofm_capi_validate_pig", _I, _P, ctypes.POINTER(_I), _DP, ctypes.POINTER(_C),
                ctypes.POINTER(_S), ctypes.POINTER(_C), _DP, ctypes.POINTER(_C))
+_decl_optional("ofm_capi_validate_pig_row", _I, _P, _S, ctypes.POINTER(_C), ctypes.POINTER(_I),
+               ctypes.POINTER(_I), ctypes.POINTER(_I), ctypes.POINTER(ctypes.POINTER(Diff)))
+_decl_optional("ofm_validate_is_archive", _I, _C)
+_decl_optional("ofm_capi_validate_trial", _P, _C, _P, _E)
+_decl_optional("ofm_capi_validate_trial_info", _I, _P, ctypes.POINTER(_I), ctypes.POINTER(_S),
+               ctypes.POINTER(_C), ctypes.POINTER(_C), ctypes.POINTER(_S))
+_decl_optional("ofm_capi_validate_trial_channel", _I, _P, _S, ctypes.POINTER(_C),
+               ctypes.POINTER(_I), ctypes.POINTER(_I), ctypes.POINTER(ctypes.POINTER(Diff)))
+_decl_optional("ofm_capi_validate_trial_pig", _P, _P)
+_decl_optional("ofm_capi_validate_trial_free", None, _P)
 _decl_optional("ofm_capi_validate_warning", _C, _P)
 _decl_optional("ofm_capi_validate_free", None, _P)
 _decl_optional("ofm_validate_check_settings", _I, _P, _E)

@@ -5,7 +5,9 @@ dynamic_processed.c3d), with the stored 8 mm PiG markers, with 14 mm and
 with PiG off, every number Python returns is the one the CLI prints (%.6g
 of the same double), and so are the counts, the judged flags, the PiG
 verdict and note, the worst component; a subject that fails gives the same
-message. Skipped without numpy, the shared library, OFM_CLI or the data.
+message; and so on an archive of processed trials (../shared/data/events,
+Default's processed trial alone). Skipped without numpy, the shared
+library, OFM_CLI or the data.
 """
 import json
 import os
@@ -115,6 +117,52 @@ class ValidateAgreesWithCli(unittest.TestCase):
         sub = self.agree(["--pig", "off"], PiG="off")
         self.assertEqual(sub.summary["pig_channels"], 0)
         self.assertEqual(len(sub), 16)
+
+    def test_archive(self):
+        # an archive (processed trials, no static): two of biomechZoo's (the
+        # OFM's and PiG's outputs), BTK's (PiG's only) and gaitalytics'
+        # treadmill walk (other static offsets: the foot's rows not
+        # judged), then Default's processed trial alone (another marker
+        # diameter): the same numbers and verdicts as the CLI's --json
+        ev = os.path.normpath(os.path.join(DEFAULT, "..", "..", "events"))
+        names = ["biomechZoo_HC002D06.c3d", "biomechZoo_HC030A05.c3d",
+                 "BTKData_FunctionalWalk.c3d", "gaitalytics_treadmill_events.c3d"]
+        if not all(os.path.isfile(os.path.join(ev, n)) for n in names):
+            self.skipTest("../shared/data/events not found")
+        arch = os.path.join(self.tmp, "arch")
+        os.mkdir(arch)
+        for n in names:
+            os.symlink(os.path.join(ev, n), os.path.join(arch, n))
+        unjudged = 0
+        for path in (arch, os.path.join(DEFAULT, "dynamic_processed.c3d")):
+            p = subprocess.run([CLI, "validate", path, "--json"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            cli = {t["name"]: t for t in json.loads(p.stdout.decode("utf-8"))["trials"]}
+            py = openofm.validate(path)
+            self.assertEqual(sorted(py), sorted(cli))
+            for name, sub in py.items():
+                want = cli[name]
+                summary = dict(sub.summary)
+                rows = summary.pop("channels")
+                _same(self, summary, {k: want[k] for k in summary}, name)
+                self.assertEqual([r["name"] for r in rows],
+                                 [c["name"] for c in want["channels"]], name)
+                for r, c in zip(rows, want["channels"]):
+                    where = name + ":" + r["name"]
+                    for k in ("model", "computed"):
+                        self.assertEqual(r[k], c[k], where)
+                    # the CLI names judged for PiG's rows (the OFM's all are)
+                    self.assertEqual(r["judged"], c.get("judged", True), where)
+                    self.assertEqual(sub.judged[r["name"]], r["judged"], where)
+                    for a, b in zip(r["components"], c["components"]):
+                        _same(self, {k: a[k] for k in ("axis", "frames", "rmse", "nrmse",
+                                                       "max_abs")},
+                              {k: b[k] for k in ("axis", "frames", "rmse", "nrmse",
+                                                 "max_abs")}, where)
+                    self.assertEqual(len(r["components"]), len(c["components"]), where)
+                unjudged += len(sub.not_judged)
+        self.assertGreater(unjudged, 0)   # the diameter's and the offsets' rows
 
     def test_refuses_as_the_cli(self):
         # PiG only (`ofm validate --pig only`: exit 2), before any subject

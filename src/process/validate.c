@@ -683,13 +683,10 @@ size_t ofm_capi_validate_nrows(const ofm_validate_result *v)
     return v ? v->nrows : 0;
 }
 
-int ofm_capi_validate_row(const ofm_validate_result *v, size_t i, const char **name,
-                          int *scalar, int *pig, int *computed, int *judged,
-                          const ofm_diff **d)
+/* Row r's fields into the caller's pointers (each may be NULL). */
+static void row_fields(const ofm_validate_row *r, const char **name, int *scalar,
+                       int *pig, int *computed, int *judged, const ofm_diff **d)
 {
-    if (!v || i >= v->nrows)
-        return -1;
-    const ofm_validate_row *r = &v->rows[i];
     if (name)
         *name = r->name;
     if (scalar)
@@ -702,6 +699,15 @@ int ofm_capi_validate_row(const ofm_validate_result *v, size_t i, const char **n
         *judged = r->judged;
     if (d)
         *d = r->d;
+}
+
+int ofm_capi_validate_row(const ofm_validate_result *v, size_t i, const char **name,
+                          int *scalar, int *pig, int *computed, int *judged,
+                          const ofm_diff **d)
+{
+    if (!v || i >= v->nrows)
+        return -1;
+    row_fields(&v->rows[i], name, scalar, pig, computed, judged, d);
     return 0;
 }
 
@@ -726,26 +732,40 @@ int ofm_capi_validate_summary(const ofm_validate_result *v, size_t *nframes,
     return 0;
 }
 
-int ofm_capi_validate_pig(const ofm_validate_result *v, int *ran, double *marker_diameter,
-                          const char **diameter_from, size_t *npig, const char **check,
+const ofm_validate_pig *ofm_capi_validate_subject_pig(const ofm_validate_result *v)
+{
+    return v ? &v->pv : NULL;
+}
+
+int ofm_capi_validate_pig(const ofm_validate_pig *p, int *ran, double *marker_diameter,
+                          const char **diameter_from, size_t *nrows, const char **check,
                           double *worst, const char **note)
 {
-    if (!v)
+    if (!p)
         return -1;
     if (ran)
-        *ran = v->pig;
+        *ran = p->ran;
     if (marker_diameter)
-        *marker_diameter = v->pig_values.marker_diameter;
+        *marker_diameter = p->values.marker_diameter;
     if (diameter_from)
-        *diameter_from = ofm_pig_md_from_name(v->pig_values.marker_diameter_from);
-    if (npig)
-        *npig = v->npig;
+        *diameter_from = ofm_pig_md_from_name(p->values.marker_diameter_from);
+    if (nrows)
+        *nrows = p->nrows;
     if (check)
-        *check = ofm_validate_pig_check_name(v->pv.check);
+        *check = ofm_validate_pig_check_name(p->check);
     if (worst)
-        *worst = v->pv.worst;
+        *worst = p->worst;
     if (note)
-        *note = v->pv.note;
+        *note = p->note;
+    return 0;
+}
+
+int ofm_capi_validate_pig_row(const ofm_validate_pig *p, size_t i, const char **name,
+                              int *scalar, int *computed, int *judged, const ofm_diff **d)
+{
+    if (!p || i >= p->nrows)
+        return -1;
+    row_fields(&p->rows[i], name, scalar, NULL, computed, judged, d);
     return 0;
 }
 
@@ -757,4 +777,64 @@ const char *ofm_capi_validate_warning(const ofm_validate_result *v)
 void ofm_capi_validate_free(ofm_validate_result *v)
 {
     free(v);
+}
+
+ofm_validate_trial *ofm_capi_validate_trial(const char *path, const ofm_settings *over,
+                                            ofm_error *err)
+{
+    ofm_validate_trial *t = malloc(sizeof *t);
+    if (!t)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory"), NULL;
+    if (ofm_validate_trial_check(path, over, t, err) != OFM_OK) {
+        ofm_capi_validate_trial_free(t);
+        return NULL;
+    }
+    return t;
+}
+
+int ofm_capi_validate_trial_info(const ofm_validate_trial *t, int *ignored, size_t *nframes,
+                                 const char **plugin, const char **plugin_why,
+                                 size_t *nchannels)
+{
+    if (!t)
+        return -1;
+    if (ignored)
+        *ignored = t->ignored;
+    if (nframes)
+        *nframes = t->t.nframes;
+    if (plugin)
+        *plugin = t->t.nchannels ? ofm_plugin_name(t->t.plugin) : NULL;
+    if (plugin_why)
+        *plugin_why = t->t.plugin_why;
+    if (nchannels)
+        *nchannels = t->t.nchannels;
+    return 0;
+}
+
+int ofm_capi_validate_trial_channel(const ofm_validate_trial *t, size_t i, const char **name,
+                                    int *scalar, int *computed, const ofm_diff **d)
+{
+    if (!t || i >= t->t.nchannels)
+        return -1;
+    const ofm_archive_channel *ch = &t->t.channels[i];
+    if (name)
+        *name = ch->name;
+    if (scalar)
+        *scalar = ch->scalar;
+    if (computed)
+        *computed = ch->computed;
+    if (d)
+        *d = ch->d;
+    return 0;
+}
+
+const ofm_validate_pig *ofm_capi_validate_trial_pig(const ofm_validate_trial *t)
+{
+    return t ? &t->pig : NULL;
+}
+
+void ofm_capi_validate_trial_free(ofm_validate_trial *t)
+{
+    ofm_validate_trial_free(t);
+    free(t);
 }
