@@ -686,6 +686,72 @@ static void probe(const char *marker, size_t len, size_t f0)
     ofm_c3d_free(dc);
 }
 
+/* Several gaps of one marker (the filler builds a marker's moving frame,
+ * paths and regression sums once and uses them for each of its gaps with
+ * the same references): RP1M missing three times, LTHI twice, all filled,
+ * each within its bound of the complete trial's marker. */
+static void several_gaps(void)
+{
+    ofm_c3d *dc;
+    ofm_trial *dy;
+    ru_load("dynamic.c3d", &dc, &dy, NULL);
+    static const struct {
+        const char *m;
+        size_t f0, f1;
+        double mm; /* bound on the in-gap marker error: achieved 0.79,
+                      2.97, 0.10, 3.85, 6.26 mm, + about 25 % */
+    } gaps[] = {{"RP1M", 20, 35, 1.0},  {"RP1M", 90, 120, 3.7},
+                {"RP1M", 160, 170, 0.2}, {"LTHI", 30, 50, 4.8},
+                {"LTHI", 120, 145, 7.8}};
+    enum { NG = sizeof gaps / sizeof gaps[0] };
+    ofm_trial *g = ru_copy(dy, NULL, NULL);
+    for (size_t i = 0; g && i < NG; i++)
+        CHECK(ru_gap(g, gaps[i].m, gaps[i].f0, gaps[i].f1) == 0);
+    ofm_gap_report rep = {0, NULL};
+    ofm_error err;
+    long n = g ? ofm_gapfill_auto(g, NULL, &rep, &err) : -1;
+    CHECK_MSG(n == 100 && rep.ngaps == NG, "several gaps: %ld samples filled "
+              "in %zu gaps", n, rep.ngaps);
+    for (size_t i = 0; n >= 0 && i < NG; i++) {
+        const ofm_gap_record *r = NULL; /* records: in marker order */
+        for (size_t j = 0; j < rep.ngaps && !r; j++)
+            if (strcmp(rep.gaps[j].marker, gaps[i].m) == 0 &&
+                rep.gaps[j].first == dy->first_frame + (long)gaps[i].f0)
+                r = &rep.gaps[j];
+        CHECK_MSG(r != NULL, "several gaps: no record of %s %zu", gaps[i].m,
+                  gaps[i].f0);
+        if (!r)
+            continue;
+        size_t k = 0;
+        while (k < dy->nmarkers && strcmp(dy->names[k], gaps[i].m) != 0)
+            k++;
+        double e = 0.0;
+        for (size_t f = gaps[i].f0; k < dy->nmarkers && f < gaps[i].f1; f++) {
+            const double *a = dy->xyz + (k * dy->nframes + f) * 3;
+            const double *b = g->xyz + (k * g->nframes + f) * 3;
+            double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) +
+                            (a[1] - b[1]) * (a[1] - b[1]) +
+                            (a[2] - b[2]) * (a[2] - b[2]));
+            e = d > e || isnan(d) ? d : e;
+        }
+        if (getenv("OFM_GAPS_VERBOSE"))
+            printf("several gaps: %s %zu-%zu %s est %.2f mm, error %.2f mm\n",
+                   gaps[i].m, gaps[i].f0, gaps[i].f1 - 1, r->method,
+                   r->est_mm, e);
+        CHECK_MSG(r->filled && strcmp(r->marker, gaps[i].m) == 0 &&
+                      r->nframes == gaps[i].f1 - gaps[i].f0 &&
+                      r->est_mm > 0.0 &&
+                      r->ntests >= 2 && e <= gaps[i].mm,
+                  "several gaps: %s %zu-%zu filled %d, error %.2f mm (bound "
+                  "%.1f)", gaps[i].m, gaps[i].f0, gaps[i].f1 - 1, r->filled,
+                  e, gaps[i].mm);
+    }
+    ofm_gap_report_free(&rep);
+    ofm_trial_free(g);
+    ofm_trial_free(dy);
+    ofm_c3d_free(dc);
+}
+
 int main(int argc, char **argv)
 {
     if (argc == 5 && strcmp(argv[1], "--probe") == 0) {
@@ -693,8 +759,10 @@ int main(int argc, char **argv)
         return 0;
     }
     int table = argc > 1 && strcmp(argv[1], "--table") == 0;
-    if (!table)
+    if (!table) {
         record_checks();
+        several_gaps();
+    }
     synthetic_trial(table);
     if (table)
         events_trials();

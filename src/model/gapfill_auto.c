@@ -36,7 +36,11 @@
  *     existed (docs/robustness.md 1.5: the acceptance rule).
  *
  * Everything reads only the samples visible on entry; the fills are
- * written when every gap has been computed. +, -, *, /, sqrt only: the
+ * written when every gap has been computed. So what depends on the
+ * visible samples alone is computed once: the distance statistics of a
+ * marker pair, and a marker's moving frame, paths and regression sums,
+ * which its next gap uses when it has the same references and inputs.
+ * Each rewrite for speed keeps every sum in its order: the same bits. +, -, *, /, sqrt only: the
  * same bits on every platform.
  */
 #include "model/gapfill.h"
@@ -139,38 +143,76 @@ int ofm_gapfill_needed(const ofm_trial *t)
 /* ---- small linear algebra ------------------------------------------------ */
 
 /* Solve A x = b for a symmetric positive definite n x n A (row-major,
- * destroyed) by Cholesky, for 3 right-hand sides b (n x 3, replaced by x).
- * Returns -1 when A is not positive definite. */
-static int chol_solve3(double *A, double *b, size_t n)
+ * only its lower triangle read; destroyed) by Cholesky, for 3 right-hand
+ * sides b (n x 3, replaced by x). Returns -1 when A is not positive
+ * definite.
+ *
+ * The factor is computed right-looking, two columns at a time (columns j
+ * and j+1, then their outer products taken out of the trailing rows),
+ * which subtracts the products from each element in the same order, k =
+ * 0, 1, ..., as the inner-product form does: the same bits, but the
+ * updates of a row are independent of one another and run as vectors.
+ * The substitutions keep their order too (forward: k = 0 .. i-1;
+ * backward: k = i+1 .. n-1), the three right-hand sides side by side. */
+static int chol_solve3(double *restrict A, double *restrict b, size_t n)
 {
-    for (size_t j = 0; j < n; j++) {
+    double c1[GF_P + 1], c2[GF_P + 1]; /* columns j, j+1 of the factor */
+    for (size_t j = 0; j < n; j += 2) {
         double d = A[j * n + j];
-        for (size_t k = 0; k < j; k++)
-            d -= A[j * n + k] * A[j * n + k];
         if (!(d > 0.0))
             return -1;
         d = sqrt(d);
         A[j * n + j] = d;
         for (size_t i = j + 1; i < n; i++) {
-            double s = A[i * n + j];
-            for (size_t k = 0; k < j; k++)
-                s -= A[i * n + k] * A[j * n + k];
-            A[i * n + j] = s / d;
+            A[i * n + j] /= d;
+            c1[i] = A[i * n + j];
+        }
+        if (j + 1 == n)
+            break;
+        /* column j+1: column j's terms out, then its own factor */
+        size_t k = j + 1;
+        for (size_t i = k; i < n; i++)
+            A[i * n + k] -= c1[i] * c1[k];
+        d = A[k * n + k];
+        if (!(d > 0.0))
+            return -1;
+        d = sqrt(d);
+        A[k * n + k] = d;
+        for (size_t i = k + 1; i < n; i++) {
+            A[i * n + k] /= d;
+            c2[i] = A[i * n + k];
+        }
+        /* the trailing rows: column j's terms, then column j+1's */
+        for (size_t i = k + 1; i < n; i++) {
+            double l1 = c1[i], l2 = c2[i], *Ai = A + i * n;
+            for (size_t l = k + 1; l <= i; l++)
+                Ai[l] = (Ai[l] - l1 * c1[l]) - l2 * c2[l];
         }
     }
-    for (int c = 0; c < 3; c++) {
-        for (size_t i = 0; i < n; i++) { /* L y = b */
-            double s = b[3 * i + c];
-            for (size_t k = 0; k < i; k++)
-                s -= A[i * n + k] * b[3 * k + c];
-            b[3 * i + c] = s / A[i * n + i];
+    for (size_t i = 0; i < n; i++) { /* L y = b */
+        double s0 = b[3 * i], s1 = b[3 * i + 1], s2 = b[3 * i + 2];
+        const double *Ai = A + i * n;
+        for (size_t k = 0; k < i; k++) {
+            s0 -= Ai[k] * b[3 * k];
+            s1 -= Ai[k] * b[3 * k + 1];
+            s2 -= Ai[k] * b[3 * k + 2];
         }
-        for (size_t i = n; i-- > 0;) { /* L^T x = y */
-            double s = b[3 * i + c];
-            for (size_t k = i + 1; k < n; k++)
-                s -= A[k * n + i] * b[3 * k + c];
-            b[3 * i + c] = s / A[i * n + i];
+        b[3 * i] = s0 / Ai[i];
+        b[3 * i + 1] = s1 / Ai[i];
+        b[3 * i + 2] = s2 / Ai[i];
+    }
+    for (size_t i = n; i-- > 0;) { /* L^T x = y */
+        double s0 = b[3 * i], s1 = b[3 * i + 1], s2 = b[3 * i + 2];
+        for (size_t k = i + 1; k < n; k++) {
+            double a = A[k * n + i];
+            s0 -= a * b[3 * k];
+            s1 -= a * b[3 * k + 1];
+            s2 -= a * b[3 * k + 2];
         }
+        double dii = A[i * n + i];
+        b[3 * i] = s0 / dii;
+        b[3 * i + 1] = s1 / dii;
+        b[3 * i + 2] = s2 / dii;
     }
     return 0;
 }
@@ -324,9 +366,23 @@ typedef struct gap_work {
     double *L;                 /* nf * 3: m in the moving frame */
     unsigned char *L_ok;       /* nf: m visible and frame ok */
     double *F;                 /* nf * p: inputs */
+    double *Z;                 /* nf * (p+1): standardised (base_stats) */
     unsigned char *F_ok;       /* nf */
     unsigned char *avail;      /* nf: L usable for learning (L_ok, not
                                   inside the gap being tested) */
+    size_t *rows;              /* nf scratch: frames for gram_rows() */
+    double *ctx;               /* 2 nf + 1 scratch: predict_stride() */
+    /* pair_stats() of marker pairs a, b (both orders: the same bits),
+     * computed when first asked for: nk * nk, pn[] (size_t)-1 until then */
+    size_t nk;
+    double *pmean, *psd;
+    size_t *pn;
+    /* the markers the moving frame, paths and base statistics in the
+     * buffers were built for (paths_ok): a marker's next gap with the same
+     * references and inputs uses them as they are */
+    int paths_ok;
+    size_t paths_m, paths_nref, paths_nfeat;
+    size_t paths_ref[GF_MAXREF], paths_feat[GF_NFEAT];
     double *pred;              /* nf * 6 scratch */
     double *A, *b;             /* p^2, p*3 scratch */
     /* learn_stats(): valid while stats_ok > 0 (-1: cannot) */
@@ -420,8 +476,16 @@ static int choose_markers(gap_work *w)
     for (size_t k = 0; k < ft->nk; k++) {
         if (k == w->m || !visible_over(ft, k, lo, hi))
             continue;
-        size_t n;
-        pair_stats(ft, w->m, k, &mean[k], &sd[k], &n);
+        size_t n, ab = w->m * w->nk + k, ba = k * w->nk + w->m;
+        if (w->pn[ab] == (size_t)-1) {
+            pair_stats(ft, w->m, k, &w->pmean[ab], &w->psd[ab], &w->pn[ab]);
+            w->pmean[ba] = w->pmean[ab];
+            w->psd[ba] = w->psd[ab];
+            w->pn[ba] = w->pn[ab];
+        }
+        mean[k] = w->pmean[ab];
+        sd[k] = w->psd[ab];
+        n = w->pn[ab];
         if (n < need || !isfinite(sd[k]))
             continue;
         /* cluster mates first, then the steadiest distance */
@@ -581,31 +645,71 @@ static int predict_rigid(gap_work *w, size_t a, size_t b, int variant)
     return 0;
 }
 
-/* The standardised inputs of frame f with a leading 1 (the intercept). */
-static void inputs_z(const gap_work *w, size_t f, double *z)
+/* The standardised inputs of every frame with inputs, each with a leading
+ * 1 (the intercept), into w->Z (p + 1 a frame), once the gap's means and
+ * spreads are known. */
+static void inputs_z(gap_work *w)
 {
-    const double *F = w->F + w->p * f;
-    z[0] = 1.0;
-    for (size_t j = 0; j < w->p; j++)
-        z[j + 1] = (F[j] - w->mu[j]) * w->isd[j];
+    size_t p = w->p;
+    for (size_t f = 0; f < w->nf; f++) {
+        if (!w->F_ok[f])
+            continue;
+        const double *F = w->F + p * f;
+        double *z = w->Z + (p + 1) * f;
+        z[0] = 1.0;
+        for (size_t j = 0; j < p; j++)
+            z[j + 1] = (F[j] - w->mu[j]) * w->isd[j];
+    }
 }
 
-/* Add (sign +1) or take out (-1) frame f's terms of the normal equations
- * (lower triangle of the Gram matrix of z, and z * L). */
-static void gram_row(const gap_work *w, size_t f, double sign, double *A,
-                     double *B)
+/* Add (sign +1) or take out (-1) the terms of frames fr[0..n-1], in that
+ * order, to the normal equations (lower triangle of the Gram matrix of z,
+ * and z * L). Frames are taken GF_BLOCK at a time, each element receiving
+ * their terms one after the other as it would frame by frame: the same
+ * sums, with an eighth of the loads and stores. (A zero z[i] adds zeros:
+ * the sums start at +0 and a sum of finite values never becomes -0, so
+ * adding them changes no bit.) */
+enum { GF_BLOCK = 8 };
+
+static void gram_rows(const gap_work *w, const size_t *fr, size_t n,
+                      double sign, double *restrict A, double *restrict B)
 {
     size_t q = w->p + 1;
-    double z[GF_P + 1];
-    inputs_z(w, f, z);
-    for (size_t i = 0; i < q; i++) {
-        if (z[i] == 0.0)
-            continue;
-        double zi = sign * z[i];
-        for (size_t j = 0; j <= i; j++)
-            A[i * q + j] += zi * z[j];
-        for (int c = 0; c < 3; c++)
-            B[3 * i + c] += zi * w->L[3 * f + c];
+    for (size_t r = 0; r < n; r += GF_BLOCK) {
+        size_t nb = n - r < GF_BLOCK ? n - r : GF_BLOCK;
+        const double *Lf[GF_BLOCK], *z[GF_BLOCK];
+        for (size_t u = 0; u < nb; u++) {
+            z[u] = w->Z + q * fr[r + u];
+            Lf[u] = w->L + 3 * fr[r + u];
+        }
+        for (size_t i = 0; i < q; i++) {
+            double *Ai = A + i * q, *Bi = B + 3 * i;
+            if (nb == GF_BLOCK) {
+                double zu[GF_BLOCK];
+                for (size_t u = 0; u < GF_BLOCK; u++)
+                    zu[u] = sign * z[u][i];
+                for (size_t j = 0; j <= i; j++) {
+                    double v = Ai[j];
+                    for (size_t u = 0; u < GF_BLOCK; u++)
+                        v += zu[u] * z[u][j];
+                    Ai[j] = v;
+                }
+                for (int c = 0; c < 3; c++) {
+                    double v = Bi[c];
+                    for (size_t u = 0; u < GF_BLOCK; u++)
+                        v += zu[u] * Lf[u][c];
+                    Bi[c] = v;
+                }
+            } else {
+                for (size_t u = 0; u < nb; u++) {
+                    double zi = sign * z[u][i];
+                    for (size_t j = 0; j <= i; j++)
+                        Ai[j] += zi * z[u][j];
+                    for (int c = 0; c < 3; c++)
+                        Bi[c] += zi * Lf[u][c];
+                }
+            }
+        }
     }
 }
 
@@ -654,14 +758,27 @@ static int base_stats(gap_work *w)
     }
     lsd = sqrt(lsd / (3.0 * (double)n));
     w->ilsd = lsd > 1e-9 ? 1.0 / lsd : 0.0;
+    inputs_z(w);
     memset(w->Gb, 0, q * q * sizeof *w->Gb);
     memset(w->Bb, 0, q * 3 * sizeof *w->Bb);
+    size_t nr = 0;
     for (size_t f = 0; f < nf; f++)
         if (w->L_ok[f] && w->F_ok[f])
-            gram_row(w, f, 1.0, w->Gb, w->Bb);
+            w->rows[nr++] = f;
+    gram_rows(w, w->rows, nr, 1.0, w->Gb, w->Bb);
     w->nbase = n;
     w->base_ok = 1;
     return 0;
+}
+
+/* The lower triangle of the q x q src into dst (all the normal equations
+ * and chol_solve3() use). */
+static void copy_lower(double *restrict dst, const double *restrict src,
+                       size_t q)
+{
+    for (size_t i = 0; i < q; i++)
+        for (size_t j = 0; j <= i; j++)
+            dst[i * q + j] = src[i * q + j];
 }
 
 /* The normal equations of the frames w->avail marks (the gap's base less
@@ -674,13 +791,14 @@ static int learn_stats(gap_work *w)
     if (base_stats(w) != 0)
         return -1;
     size_t q = w->p + 1, n = w->nbase;
-    memcpy(w->G0, w->Gb, q * q * sizeof *w->G0);
+    copy_lower(w->G0, w->Gb, q);
     memcpy(w->B0, w->Bb, q * 3 * sizeof *w->B0);
+    size_t nr = 0;
     for (size_t f = 0; f < w->nf; f++)
-        if (w->L_ok[f] && w->F_ok[f] && !w->avail[f]) {
-            gram_row(w, f, -1.0, w->G0, w->B0);
-            n--;
-        }
+        if (w->L_ok[f] && w->F_ok[f] && !w->avail[f])
+            w->rows[nr++] = f;
+    gram_rows(w, w->rows, nr, -1.0, w->G0, w->B0);
+    n -= nr;
     w->nlearn = n;
     if (n < 2 * w->p / 3 + 10)
         return -1;
@@ -707,22 +825,17 @@ static int predict_regression(gap_work *w, size_t a, size_t b, int variant)
     if (learn_stats(w) != 0)
         return -1;
     double *A = w->A, *B = w->b;
-    memcpy(A, w->G0, q * q * sizeof *A);
+    copy_lower(A, w->G0, q);
     memcpy(B, w->B0, q * 3 * sizeof *B);
     double lam = ridge_lambda[variant] * (double)w->nlearn;
-    for (size_t i = 0; i < q; i++) {
-        for (size_t j = 0; j < i; j++)
-            A[j * q + i] = A[i * q + j];
-        if (i > 0)
-            A[i * q + i] += lam;
-    }
+    for (size_t i = 1; i < q; i++) /* chol_solve3 reads the lower half */
+        A[i * q + i] += lam;
     if (chol_solve3(A, B, q) != 0)
         return -1;
     for (size_t f = a; f <= b; f++) {
         if (!w->F_ok[f])
             return -1;
-        double z[GF_P + 1];
-        inputs_z(w, f, z);
+        const double *z = w->Z + q * f;
         double *o = w->pred + 3 * f;
         o[0] = o[1] = o[2] = 0.0;
         for (size_t j = 0; j < q; j++)
@@ -732,9 +845,120 @@ static int predict_regression(gap_work *w, size_t a, size_t b, int variant)
     return 0;
 }
 
+/* The context frames of the gap [a, b]: a-1, b+1, a-2, b+2, ... (up to
+ * GF_CONTEXT each side) that are in the trial and avail, in that order,
+ * into cf[] (2 GF_CONTEXT at most); their count. */
+static size_t stride_frames(const gap_work *w, size_t a, size_t b, long *cf)
+{
+    long nf = (long)w->nf;
+    size_t n = 0;
+    for (long k = 1; k <= GF_CONTEXT; k++) {
+        long e[2] = {(long)a - k, (long)b + k};
+        for (int i = 0; i < 2; i++)
+            if (e[i] >= 0 && e[i] < nf && w->avail[e[i]])
+                cf[n++] = e[i];
+    }
+    return n;
+}
+
+/* The path around the gap matched with its shift by s: the mean
+ * standardised square distance over the context frames cf[0..n-1] whose
+ * shifted frame is avail too (0: none). */
+static double stride_context(const gap_work *w, const long *cf, size_t n,
+                             long s, double wl)
+{
+    long nf = (long)w->nf;
+    double cc = 0.0;
+    size_t ncc = 0;
+    for (size_t i = 0; i < n; i++) {
+        long f = cf[i], g = f + s;
+        if (g < 0 || g >= nf || !w->avail[g])
+            continue;
+        for (int c = 0; c < 3; c++) {
+            double d = w->L[3 * f + c] - w->L[3 * g + c];
+            cc += d * d;
+        }
+        ncc++;
+    }
+    return ncc ? cc * wl / (double)(3 * ncc) : 0.0;
+}
+
+/* The best shift so far: its cost and shift (best = INFINITY: none). A
+ * shift beats it with a smaller cost, or an equal one at a smaller
+ * shift; a partial sum that cannot (the sum only grows) stops. */
+typedef struct stride_best {
+    double cost;
+    long shift;
+} stride_best;
+
+static int stride_lost(double cost, long s, const stride_best *bs)
+{
+    return cost > bs->cost || (cost == bs->cost && s > bs->shift);
+}
+
+/* Cost the n (<= GF_LANES) shifts s[] (ascending) together: each one's
+ * context cost ctx[s] plus the inputs' standardised square distances over
+ * the gap [a, b], summed frame by frame in the same order as alone, and
+ * bs updated in the order of s[]. Several shifts side by side keep
+ * several independent sums going (a sum's additions wait on one another);
+ * a shift drops out when it cannot be used there or has lost to bs as it
+ * was when the group started. */
+enum { GF_LANES = 4 };
+
+static void stride_costs(const gap_work *w, size_t a, size_t b,
+                         const long *s, size_t n, const double *ctx,
+                         const double *wi, stride_best *bs)
+{
+    size_t p = w->p;
+    double cost[GF_LANES];
+    int live[GF_LANES];
+    size_t nlive = 0;
+    for (size_t l = 0; l < GF_LANES; l++) {
+        live[l] = l < n && !stride_lost(ctx[s[l]], s[l], bs);
+        cost[l] = l < n ? ctx[s[l]] : 0.0;
+        nlive += (size_t)live[l];
+    }
+    for (size_t f = a; f <= b && nlive > 0; f++) {
+        const double *x = w->F + p * f, *y[GF_LANES];
+        for (size_t l = 0; l < GF_LANES; l++) {
+            y[l] = x; /* a lane out of the race sums zeros */
+            if (!live[l])
+                continue;
+            size_t g = (size_t)((long)f + s[l]);
+            if (stride_lost(cost[l], s[l], bs) || !w->avail[g] ||
+                !w->F_ok[g] || !w->F_ok[f]) {
+                live[l] = 0;
+                nlive--;
+                continue;
+            }
+            y[l] = w->F + p * g;
+        }
+        if (nlive == 0)
+            break;
+        double c0 = cost[0], c1 = cost[1], c2 = cost[2], c3 = cost[3];
+        for (size_t j = 0; j < p; j++) {
+            double d0 = x[j] - y[0][j], d1 = x[j] - y[1][j];
+            double d2 = x[j] - y[2][j], d3 = x[j] - y[3][j];
+            c0 += d0 * d0 * wi[j];
+            c1 += d1 * d1 * wi[j];
+            c2 += d2 * d2 * wi[j];
+            c3 += d3 * d3 * wi[j];
+        }
+        cost[0] = c0, cost[1] = c1, cost[2] = c2, cost[3] = c3;
+    }
+    for (size_t l = 0; l < n; l++)
+        if (live[l] && (cost[l] < bs->cost ||
+                        (cost[l] == bs->cost && s[l] < bs->shift))) {
+            bs->cost = cost[l];
+            bs->shift = s[l];
+        }
+}
+
 /* The same phase of another stride: the shift s whose inputs over the gap
- * and whose path around it match best (standardised distances; a shift's
- * sum stops as soon as it passes the best so far). */
+ * and whose path around it match best (standardised distances; the
+ * smallest such shift when several tie). The shift whose context matches
+ * best is costed first, so that the others' sums can stop as soon as they
+ * pass it: the same shift as costing every one in full. */
 static int predict_stride(gap_work *w, size_t a, size_t b, int variant)
 {
     (void)variant;
@@ -746,51 +970,42 @@ static int predict_stride(gap_work *w, size_t a, size_t b, int variant)
         for (size_t j = 0; j < p; j++)
             wi[j] = w->isd[j] * w->isd[j] / (double)(G * p);
         double wl = w->ilsd * w->ilsd;
-        double best = INFINITY;
+        double best = INFINITY, *ctx = w->ctx + nf; /* ctx[s], |s| <= nf */
         /* a stride lasts more than 0.6 s: shorter shifts are not one */
         long minshift = (long)G + 1, stride_min = (long)(0.6 * w->ft->rate);
-        long bests = 0;
+        long bests = 0, lo = -(long)a, hi = (long)nf - 1 - (long)b;
         if (stride_min > minshift)
             minshift = stride_min;
         w->stride_ok = -1;
-        for (long s = -(long)nf; s <= (long)nf; s++) {
-            if ((s < 0 ? -s : s) < minshift || (long)a + s < 0 ||
-                (long)b + s >= (long)nf)
+        long first = 0, cf[2 * GF_CONTEXT];
+        size_t ncf = stride_frames(w, a, b, cf);
+        int any = 0;
+        for (long s = lo; s <= hi; s++) {
+            if ((s < 0 ? -s : s) < minshift)
                 continue;
-            /* the path around the gap first (cheap), then the inputs */
-            double cc = 0.0;
-            size_t ncc = 0;
-            for (long k = 1; k <= GF_CONTEXT; k++) {
-                long e[2] = {(long)a - k, (long)b + k};
-                for (int i = 0; i < 2; i++) {
-                    long f = e[i], g = e[i] + s;
-                    if (f < 0 || g < 0 || f >= (long)nf || g >= (long)nf ||
-                        !w->avail[f] || !w->avail[g])
-                        continue;
-                    for (int c = 0; c < 3; c++) {
-                        double d = w->L[3 * f + c] - w->L[3 * g + c];
-                        cc += d * d;
-                    }
-                    ncc++;
-                }
-            }
-            double cost = ncc ? cc * wl / (double)(3 * ncc) : 0.0;
-            int ok = 1;
-            for (size_t f = a; f <= b && ok && cost < best; f++) {
-                size_t g = (size_t)((long)f + s);
-                if (!w->avail[g] || !w->F_ok[g] || !w->F_ok[f]) {
-                    ok = 0;
-                    break;
-                }
-                const double *x = w->F + p * f, *y = w->F + p * g;
-                for (size_t j = 0; j < p; j++)
-                    cost += (x[j] - y[j]) * (x[j] - y[j]) * wi[j];
-            }
-            if (ok && cost < best) {
-                best = cost;
-                bests = s;
+            ctx[s] = stride_context(w, cf, ncf, s, wl);
+            if (!any || ctx[s] < ctx[first])
+                first = s;
+            any = 1;
+        }
+        stride_best bs = {best, bests};
+        long group[GF_LANES] = {first};
+        if (any)
+            stride_costs(w, a, b, group, 1, ctx, wi, &bs);
+        size_t ng = 0;
+        for (long s = lo; any && s <= hi; s++) {
+            if ((s < 0 ? -s : s) < minshift || s == first)
+                continue;
+            group[ng++] = s;
+            if (ng == GF_LANES) {
+                stride_costs(w, a, b, group, ng, ctx, wi, &bs);
+                ng = 0;
             }
         }
+        if (ng > 0)
+            stride_costs(w, a, b, group, ng, ctx, wi, &bs);
+        best = bs.cost;
+        bests = bs.shift;
         if (isfinite(best)) {
             w->stride_ok = 1;
             w->stride_shift = bests;
@@ -944,14 +1159,22 @@ static size_t test_starts(const gap_work *w, size_t G, int before, int after,
     return n;
 }
 
-static int work_alloc(gap_work *w, size_t nf)
+static int work_alloc(gap_work *w, size_t nf, size_t nk)
 {
-    size_t n = nf ? nf : 1;
+    size_t n = nf ? nf : 1, nk2 = nk ? nk * nk : 1;
     w->nf = nf;
+    w->nk = nk;
+    w->pmean = malloc(nk2 * sizeof *w->pmean);
+    w->psd = malloc(nk2 * sizeof *w->psd);
+    w->pn = malloc(nk2 * sizeof *w->pn);
+    if (w->pn)
+        for (size_t i = 0; i < nk2; i++)
+            w->pn[i] = (size_t)-1;
     w->R = malloc(n * 9 * sizeof(double));
     w->T = malloc(n * 3 * sizeof(double));
     w->L = malloc(n * 3 * sizeof(double));
     w->F = malloc(n * GF_P * sizeof(double));
+    w->Z = malloc(n * (GF_P + 1) * sizeof(double));
     w->pred = malloc(n * 6 * sizeof(double));
     w->A = malloc((GF_P + 1) * (GF_P + 1) * sizeof(double));
     w->G0 = malloc((GF_P + 1) * (GF_P + 1) * sizeof(double));
@@ -963,9 +1186,12 @@ static int work_alloc(gap_work *w, size_t nf)
     w->L_ok = malloc(n);
     w->F_ok = malloc(n);
     w->avail = malloc(n);
-    return w->R && w->T && w->L && w->F && w->pred && w->A && w->b &&
-                   w->G0 && w->B0 && w->Gb && w->Bb &&
-                   w->frame_ok && w->L_ok && w->F_ok && w->avail
+    w->rows = malloc(n * sizeof *w->rows);
+    w->ctx = malloc((2 * n + 1) * sizeof *w->ctx);
+    return w->R && w->T && w->L && w->F && w->Z && w->pred && w->A && w->b &&
+                   w->G0 && w->B0 && w->Gb && w->Bb && w->frame_ok &&
+                   w->L_ok && w->F_ok && w->avail && w->rows && w->ctx &&
+                   w->pmean && w->psd && w->pn
                ? 0
                : -1;
 }
@@ -976,6 +1202,7 @@ static void work_free(gap_work *w)
     free(w->T);
     free(w->L);
     free(w->F);
+    free(w->Z);
     free(w->pred);
     free(w->A);
     free(w->b);
@@ -987,6 +1214,11 @@ static void work_free(gap_work *w)
     free(w->L_ok);
     free(w->F_ok);
     free(w->avail);
+    free(w->rows);
+    free(w->ctx);
+    free(w->pmean);
+    free(w->psd);
+    free(w->pn);
 }
 
 /* A method's mean test-gap error, the preferred one's discounted. */
@@ -1038,6 +1270,33 @@ static int predict_final(gap_work *w, int k, const double *wt, int before,
     return wsum > 0.0 ? 0 : -1;
 }
 
+/* 1 when the buffers hold the paths of w's marker, references and inputs
+ * (built for an earlier gap of the marker: they depend on the samples
+ * visible on entry only, not on the gap). */
+static int same_paths(const gap_work *w)
+{
+    if (!w->paths_ok || w->paths_m != w->m || w->paths_nref != w->nref ||
+        w->paths_nfeat != w->nfeat)
+        return 0;
+    for (size_t i = 0; i < w->nref; i++)
+        if (w->paths_ref[i] != w->ref[i])
+            return 0;
+    for (size_t i = 0; i < w->nfeat; i++)
+        if (w->paths_feat[i] != w->feat[i])
+            return 0;
+    return 1;
+}
+
+static void keep_paths(gap_work *w)
+{
+    w->paths_ok = 1;
+    w->paths_m = w->m;
+    w->paths_nref = w->nref;
+    w->paths_nfeat = w->nfeat;
+    memcpy(w->paths_ref, w->ref, sizeof w->ref);
+    memcpy(w->paths_feat, w->feat, sizeof w->feat);
+}
+
 /* Fill one gap: the record, and the filled samples into out (nf * 3, only
  * the gap's frames written) when rec->filled. */
 static void fill_one(gap_work *w, const ofm_gapfill_opts *o,
@@ -1065,13 +1324,22 @@ static void fill_one(gap_work *w, const ofm_gapfill_opts *o,
                  seen, need);
         return;
     }
-    if (choose_markers(w) != 0 || ref_shape(w) != 0 || !shape_spans(w)) {
+    if (choose_markers(w) != 0) {
         snprintf(rec->reason, sizeof rec->reason,
                  "fewer than 3 markers visible nearby");
         return;
     }
-    build_paths(w);
-    w->base_ok = 0;
+    if (!same_paths(w)) {
+        w->paths_ok = 0;
+        if (ref_shape(w) != 0 || !shape_spans(w)) {
+            snprintf(rec->reason, sizeof rec->reason,
+                     "fewer than 3 markers visible nearby");
+            return;
+        }
+        build_paths(w);
+        w->base_ok = 0;
+        keep_paths(w);
+    }
     if ((before && !w->L_ok[w->g0 - 1]) || (after && !w->L_ok[w->g1 + 1])) {
         snprintf(rec->reason, sizeof rec->reason,
                  "no reference frame at the gap's edge");
@@ -1292,7 +1560,7 @@ long ofm_gapfill_auto(ofm_trial *t, const ofm_gapfill_opts *opts,
     ofm_gap_report own = {0, NULL};
     ofm_gap_report *r = rep ? rep : &own;
     long filled = -1;
-    if (!ft.vis || !out || !put || work_alloc(&w, ft.nf) != 0) {
+    if (!ft.vis || !out || !put || work_alloc(&w, ft.nf, ft.nk) != 0) {
         ofm_error_set(err, OFM_ENOMEM, "gap fill: out of memory");
         goto done;
     }
