@@ -85,9 +85,18 @@ const ofm_channel *ofm_outputs_find(const ofm_outputs *o, const char *name)
 {
     if (!o || !name)
         return NULL;
-    for (size_t i = 0; i < o->nchannels; i++)
-        if (strcmp(o->channels[i].name, name) == 0)
+    /* the first two characters before strcmp: they differ for most pairs
+     * (side, segment), and ofm_outputs_add() searches every channel so far
+     * (about 3,300 comparisons a trial); name[1] is read only when name[0]
+     * is not the terminator */
+    const char c0 = name[0], c1 = c0 ? name[1] : '\0';
+    for (size_t i = 0; i < o->nchannels; i++) {
+        const char *s = o->channels[i].name;
+        if (s[0] != c0 || (c0 && s[1] != c1))
+            continue;
+        if (strcmp(s, name) == 0)
             return &o->channels[i];
+    }
     return NULL;
 }
 
