@@ -637,9 +637,18 @@ int ofm_calib_to_c3d(const ofm_calib *cal, ofm_c3d *c, ofm_error *err)
     }
     for (size_t i = 0; i < cal->npoints; i++) {
         const ofm_local_point *p = &cal->points[i];
+        /* "%" side name axis, built by hand: a snprintf each was a fifth of
+         * this function (the name has at most 31 characters: it fits) */
+        const char *z = memchr(p->name, '\0', sizeof p->name);
+        size_t len = z ? (size_t)(z - p->name) : sizeof p->name;
+        if (len > sizeof name - 4)
+            len = sizeof name - 4;
+        name[0] = '%';
+        name[1] = SIDES[p->side ? 1 : 0];
+        memcpy(name + 2, p->name, len);
+        name[len + 3] = '\0';
         for (int k = 0; k < 3; k++) {
-            snprintf(name, sizeof name, "%%%c%s%c", SIDES[p->side ? 1 : 0], p->name,
-                     "XYZ"[k]);
+            name[len + 2] = "XYZ"[k];
             plist_add(&l, name, p->xyz[k]);
         }
     }

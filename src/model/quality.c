@@ -105,7 +105,12 @@ static ofm_quality_entry *entry_append(ofm_quality *q, const char *name,
     }
     e = &q->entries[q->nentries++];
     memset(e, 0, sizeof *e);
-    snprintf(e->name, sizeof e->name, "%s", name);
+    /* what snprintf("%s") stores (cut to fit), without its cost: about a
+     * hundred entries a trial */
+    size_t len = strlen(name);
+    if (len >= sizeof e->name)
+        len = sizeof e->name - 1;
+    memcpy(e->name, name, len);
     e->kind = kind;
     return e;
 }
