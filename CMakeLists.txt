@@ -75,7 +75,8 @@ else()
   set(OFM_PLATFORM_LIBS Threads::Threads)
 endif()
 list(APPEND OFM_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/platform/glob.c
-  ${CMAKE_SOURCE_DIR}/src/platform/paths.c ${OFM_PLATFORM_SOURCE})
+  ${CMAKE_SOURCE_DIR}/src/platform/paths.c ${CMAKE_SOURCE_DIR}/src/platform/worker.c
+  ${OFM_PLATFORM_SOURCE})
 
 add_library(ofm_objects OBJECT ${OFM_CORE_SOURCES})
 target_include_directories(ofm_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)

@@ -510,8 +510,9 @@ static void check_variants(const ofm_pig_values *v, const ofm_outputs *full)
     ofm_c3d_free(c);
 }
 
-/* The session and the job with and without the second thread: the same
- * calibration text and the same files. */
+/* The session and the job with and without the second thread (one the
+ * call starts, or one helper kept for the whole session, as `ofm process`
+ * does): the same calibration text and the same files. */
 static void check_threads(void)
 {
     ofm_error err;
@@ -519,19 +520,23 @@ static void check_threads(void)
     ofm_settings_init(&over);
     ofm_settings_set(&over, "PiG", "on", &err);
     ofm_settings_set(&over, "PiGMarkerDiameter", "14", &err);
-    ofm_calib *cal[2] = {NULL, NULL};
-    char *text[2] = {NULL, NULL};
-    for (int k = 0; k < 2; k++) {
+    ofm_calib *cal[3] = {NULL, NULL, NULL};
+    char *text[3] = {NULL, NULL, NULL};
+    ofm_worker *w = ofm_worker_start();
+    CHECK(w != NULL);
+    for (int k = 0; k < 3; k++) {
         ofm_c3d *st = load("data/openofm/Default/static.c3d");
-        CHECK(st && ofm_calibrate_session_c3d(st, OFM_SESSION_CONSUME |
-                                                      (k ? OFM_SESSION_THREADS : 0),
-                                              "static.c3d", &over, &cal[k], NULL,
-                                              &err) == OFM_OK);
+        ofm_session_opts o = {OFM_SESSION_CONSUME | (k ? OFM_SESSION_THREADS : 0),
+                              k == 2 ? w : NULL};
+        CHECK(st && ofm_calibrate_session_c3d_opts(st, &o, "static.c3d", &over, &cal[k],
+                                                   NULL, &err) == OFM_OK);
         CHECK(cal[k] && cal[k]->npig > 0 && ofm_calib_format(cal[k], &text[k], NULL, &err) == 0);
         ofm_c3d_free(st);
     }
-    CHECK_MSG(text[0] && text[1] && strcmp(text[0], text[1]) == 0,
-              "the calibration differs with the second thread");
+    for (int k = 1; k < 3; k++)
+        CHECK_MSG(text[0] && text[k] && strcmp(text[0], text[k]) == 0,
+                  "the calibration differs with the second thread (%s)",
+                  k == 2 ? "the session's helper" : "the call's");
     /* the walking trial in one block and in blocks of 64 and 70 frames
      * (205 frames: a short last block), C3D and CSV: with the second
      * thread, PiG's CSV cells are made there and spliced into the rows */
@@ -539,25 +544,35 @@ static void check_threads(void)
     char *csv0 = NULL;
     size_t lcsv0 = 0;
     for (int bi = 0; bi < 3 && cal[0]; bi++) {
-        char out[2][4200], csv[2][4200];
-        for (int k = 0; k < 2; k++) {
+        char out[3][4200], csv[3][4200];
+        for (int k = 0; k < 3; k++) {
             snprintf(out[k], sizeof out[k], "%s/pm_%d.c3d", test_tmpdir(), k);
             snprintf(csv[k], sizeof csv[k], "%s/pm_%d.csv", test_tmpdir(), k);
             ofm_c3d *dy = load("data/openofm/Default/dynamic.c3d");
-            CHECK(dy && ofm_process_c3d(dy, "dynamic.c3d", cal[0], &over, &over, out[k],
-                                        csv[k], blocks[bi], k ? OFM_SESSION_THREADS : 0,
-                                        NULL, NULL, &err) == OFM_OK);
+            ofm_session_opts o = {k ? OFM_SESSION_THREADS : 0, k == 2 ? w : NULL};
+            CHECK(dy && ofm_process_c3d_opts(dy, "dynamic.c3d", cal[0], &over, &over, out[k],
+                                             csv[k], blocks[bi], &o, NULL, NULL,
+                                             &err) == OFM_OK);
             ofm_c3d_free(dy);
         }
-        size_t la = 0, lb = 0, lc = 0, ld = 0;
+        size_t la = 0, lb = 0, lc = 0, ld = 0, le = 0, lf = 0;
         char *a = test_read_file(out[0], &la), *b = test_read_file(out[1], &lb);
         char *c = test_read_file(csv[0], &lc), *d = test_read_file(csv[1], &ld);
+        char *e = test_read_file(out[2], &le), *f = test_read_file(csv[2], &lf);
         CHECK_MSG(a && b && la == lb && memcmp(a, b, la) == 0,
                   "the walking trial's C3D differs with the second thread (block %zu)",
                   blocks[bi]);
         CHECK_MSG(c && d && lc == ld && memcmp(c, d, lc) == 0,
                   "the walking trial's CSV differs with the second thread (block %zu)",
                   blocks[bi]);
+        CHECK_MSG(a && e && la == le && memcmp(a, e, la) == 0,
+                  "the walking trial's C3D differs with the session's helper (block %zu)",
+                  blocks[bi]);
+        CHECK_MSG(c && f && lc == lf && memcmp(c, f, lc) == 0,
+                  "the walking trial's CSV differs with the session's helper (block %zu)",
+                  blocks[bi]);
+        free(e);
+        free(f);
         /* the rows carry PiG's columns (206 lines: the header and 205 frames) */
         size_t lines = 0;
         for (size_t i = 0; c && i < lc; i++)
@@ -575,16 +590,17 @@ static void check_threads(void)
         free(b);
         free(c);
         free(d);
-        for (int k = 0; k < 2; k++) {
+        for (int k = 0; k < 3; k++) {
             plat_remove(out[k]);
             plat_remove(csv[k]);
         }
     }
     free(csv0);
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < 3; k++) {
         ofm_calib_free(cal[k]);
         free(text[k]);
     }
+    ofm_worker_stop(w);
 }
 
 /* The two-step calibration (buffers made first, in this thread) and a

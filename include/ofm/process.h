@@ -64,6 +64,27 @@ enum {
                                 not for a batch whose jobs fill the cores) */
 };
 
+/* A helper thread for the Plug-in Gait jobs of one caller thread
+ * (OFM_SESSION_THREADS): start it first, before the trials are read, so
+ * that its start-up (a millisecond or more on a small virtual machine) is
+ * hidden behind the reading; it stays awake a few milliseconds between
+ * jobs, then sleeps (never a busy processor for long). A job it has not
+ * taken when the caller needs the result is run by the caller: the bytes
+ * are the same whoever runs it. For one job (`ofm process`), not for a
+ * batch whose jobs already fill the cores. NULL when no thread could be
+ * started: the calls below then run everything on the caller's thread. */
+typedef struct ofm_worker ofm_worker;
+ofm_worker *ofm_worker_start(void);
+void ofm_worker_stop(ofm_worker *w); /* NULL does nothing */
+
+/* How the calls below run. */
+typedef struct ofm_session_opts {
+    unsigned flags;     /* OFM_SESSION_* */
+    ofm_worker *worker; /* with OFM_SESSION_THREADS: PiG's jobs go to it
+                           (one caller thread only); NULL: the call starts
+                           a helper of its own for its jobs */
+} ofm_session_opts;
+
 /* Calibrate on the static trial c (already read): the OFM, as
  * ofm_run_static_c3d() does, unless PiG is "only", and Plug-in Gait as the
  * PiG mode of over says, its values in (*out)->pig. flags: OFM_SESSION_*.
@@ -71,6 +92,11 @@ enum {
 int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
                               const ofm_settings *over, ofm_calib **out,
                               ofm_process_info *info, ofm_error *err);
+/* The same with opts (NULL: no flags, no worker) for flags. */
+int ofm_calibrate_session_c3d_opts(ofm_c3d *c, const ofm_session_opts *opts,
+                                   const char *name, const ofm_settings *over,
+                                   ofm_calib **out, ofm_process_info *info,
+                                   ofm_error *err);
 
 /* The session's values into c's PROCESSING group, as the outputs carry
  * them: the OFM's calibration (ofm_calib_to_c3d, when cal holds one), then
@@ -121,6 +147,12 @@ int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
                     const char *out_c3d,
                     const char *out_csv, size_t block, unsigned flags,
                     ofm_process_info *info, ofm_quality **quality, ofm_error *err);
+/* The same with opts (NULL: no flags, no worker) for flags. */
+int ofm_process_c3d_opts(ofm_c3d *c, const char *source, const ofm_calib *cal,
+                         const ofm_settings *over, const ofm_settings *pig_over,
+                         const char *out_c3d, const char *out_csv, size_t block,
+                         const ofm_session_opts *opts, ofm_process_info *info,
+                         ofm_quality **quality, ofm_error *err);
 
 /* ofm_process_c3d() (pig_over NULL) with the OFM's warning line only
  * (warning may be NULL: warning_size bytes). */

@@ -343,13 +343,13 @@ static void pig_note(cmd_kind k, const char *path, const ofm_process_info *info,
 /* consume: c is freed next, so its samples may go once the markers are
  * out of them (ofm_run_static_c3d_consume: a smaller peak) */
 static int calibrate(cmd_kind k, ofm_c3d *c, int consume, const char *path,
-                     const ofm_settings *over, ofm_process_info *info, ofm_calib **cal)
+                     const ofm_settings *over, ofm_worker *w, ofm_process_info *info,
+                     ofm_calib **cal)
 {
     ofm_error err;
     ofm_error_clear(&err);
-    int rc = ofm_calibrate_session_c3d(c, (consume ? OFM_SESSION_CONSUME : 0) |
-                                              OFM_SESSION_THREADS,
-                                       path, over, cal, info, &err);
+    ofm_session_opts o = {(consume ? OFM_SESSION_CONSUME : 0) | OFM_SESSION_THREADS, w};
+    int rc = ofm_calibrate_session_c3d_opts(c, &o, path, over, cal, info, &err);
     if (rc != OFM_OK)
         return fail(k, &err);
     if ((*cal)->warning[0])
@@ -413,7 +413,7 @@ static int check_calib_options(cmd_kind k, const ofm_calib *cal,
 /* Process the walking trial c (already read) and write -o / --csv, one
  * block of frames at a time (memory does not grow with the outputs). */
 static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib *cal,
-                       const args *a)
+                       const args *a, ofm_worker *w)
 {
     ofm_error err;
     ofm_error_clear(&err);
@@ -427,8 +427,9 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
     }
     ofm_quality *q = NULL;
     ofm_process_info info;
-    int rc = ofm_process_c3d(c, path, cal, &eff, &a->over, a->out, a->csv, 0,
-                             OFM_SESSION_THREADS, &info, &q, &err);
+    ofm_session_opts o = {OFM_SESSION_THREADS, w};
+    int rc = ofm_process_c3d_opts(c, path, cal, &eff, &a->over, a->out, a->csv, 0, &o,
+                                  &info, &q, &err);
     snprintf(warning, sizeof warning, "%s", info.warning);
     if (warning[0])
         cli_eprintf("ofm %s: warning: %s: %s\n", CMD_NAME[k], path, warning);
@@ -453,6 +454,15 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
 }
 
 /* ---- commands ------------------------------------------------------------- */
+
+/* The helper thread for Plug-in Gait's jobs beside the OFM, started before
+ * the trials are read (its start-up then costs nothing); none when PiG is
+ * off or alone, as nothing would run beside it (NULL: no thread either). */
+static ofm_worker *early_worker(const args *a)
+{
+    int m = a->over.pig_mode;
+    return m == OFM_PIG_OFF || m == OFM_PIG_ONLY ? NULL : ofm_worker_start();
+}
 
 /* static --c3d: the static trial with its calibration in PROCESSING and, as
  * in Vicon's processed static files, the model's outputs over the standing
@@ -494,11 +504,15 @@ int cmd_static(int argc, char **argv)
         return rc;
     ofm_c3d *c = NULL;
     ofm_calib *cal = NULL;
-    if ((rc = read_c3d(CMD_STATIC, a.input, &a.over, &c)))
+    ofm_worker *w = early_worker(&a);
+    if ((rc = read_c3d(CMD_STATIC, a.input, &a.over, &c))) {
+        ofm_worker_stop(w);
         return rc;
+    }
     /* the samples are written again only with --c3d */
     ofm_process_info info;
-    rc = calibrate(CMD_STATIC, c, !a.c3d_out, a.input, &a.over, &info, &cal);
+    rc = calibrate(CMD_STATIC, c, !a.c3d_out, a.input, &a.over, w, &info, &cal);
+    ofm_worker_stop(w);
     if (!rc)
         rc = write_calib(CMD_STATIC, cal, a.out, a.verbose);
     if (!rc && a.c3d_out)
@@ -528,9 +542,11 @@ int cmd_dynamic(int argc, char **argv)
         return rc;
     }
     ofm_c3d *c = NULL;
+    ofm_worker *w = early_worker(&a);
     rc = read_c3d(CMD_DYNAMIC, a.input, &a.over, &c);
     if (!rc)
-        rc = run_dynamic(CMD_DYNAMIC, c, a.input, cal, &a);
+        rc = run_dynamic(CMD_DYNAMIC, c, a.input, cal, &a, w);
+    ofm_worker_stop(w);
     ofm_c3d_free(c);
     ofm_calib_free(cal);
     return rc;
@@ -548,17 +564,22 @@ int cmd_process(int argc, char **argv)
         a.over.version = OFM_V1_0; /* the documented default */
     ofm_c3d *st = NULL, *dyn = NULL;
     ofm_calib *cal = NULL;
-    if ((rc = read_c3d(CMD_PROCESS, a.static_path, &a.over, &st)))
+    /* one helper for the whole job: PiG's calibration, then its blocks */
+    ofm_worker *w = early_worker(&a);
+    if ((rc = read_c3d(CMD_PROCESS, a.static_path, &a.over, &st))) {
+        ofm_worker_stop(w);
         return rc;
+    }
     ofm_process_info info; /* the walking trial's note says PiG's values */
-    rc = calibrate(CMD_PROCESS, st, 1, a.static_path, &a.over, &info, &cal);
+    rc = calibrate(CMD_PROCESS, st, 1, a.static_path, &a.over, w, &info, &cal);
     ofm_c3d_free(st);
     if (!rc && a.calib_out)
         rc = write_calib(CMD_PROCESS, cal, a.calib_out, a.verbose);
     if (!rc)
         rc = read_c3d(CMD_PROCESS, a.dynamic_path, &a.over, &dyn);
     if (!rc)
-        rc = run_dynamic(CMD_PROCESS, dyn, a.dynamic_path, cal, &a);
+        rc = run_dynamic(CMD_PROCESS, dyn, a.dynamic_path, cal, &a, w);
+    ofm_worker_stop(w);
     ofm_c3d_free(dyn);
     ofm_calib_free(cal);
     return rc;

@@ -181,6 +181,25 @@ void plat_mutex_lock(plat_mutex *m);
 void plat_mutex_unlock(plat_mutex *m);
 void plat_mutex_free(plat_mutex *m);
 
+/* A condition variable (malloc'd; NULL when out of memory), released by
+ * plat_cond_free. plat_cond_wait releases m (held by the caller), sleeps
+ * until signalled (or spuriously: wait in a loop on the condition) and
+ * holds m again when it returns. */
+typedef struct plat_cond plat_cond;
+plat_cond *plat_cond_new(void);
+void plat_cond_wait(plat_cond *c, plat_mutex *m);
+void plat_cond_signal(plat_cond *c);
+void plat_cond_free(plat_cond *c);
+
+/* A hint to the processor inside a spin-wait loop (x86 PAUSE, Arm YIELD;
+ * nothing elsewhere): the loop then takes less of the core's power and of
+ * its other hardware thread. Never sleeps. */
+void plat_cpu_relax(void);
+
+/* Give the processor to another ready thread, if any (sched_yield,
+ * SwitchToThread); returns at once otherwise. */
+void plat_thread_yield(void);
+
 /* ---- glob ----------------------------------------------------------------- */
 
 /* 1 when name matches pattern: '*' any run, '?' one character, "[abc]",

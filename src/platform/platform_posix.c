@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <pthread.h>
+#include <sched.h> /* sched_yield */
 #include <signal.h>
 #include <spawn.h>
 #include <stdatomic.h>
@@ -564,6 +565,60 @@ void plat_mutex_free(plat_mutex *m)
         pthread_mutex_destroy(&m->m);
         free(m);
     }
+}
+
+struct plat_cond {
+    pthread_cond_t c;
+};
+
+plat_cond *plat_cond_new(void)
+{
+    plat_cond *c = malloc(sizeof *c);
+    if (c && pthread_cond_init(&c->c, NULL) != 0) {
+        free(c);
+        return NULL;
+    }
+    return c;
+}
+
+void plat_cond_wait(plat_cond *c, plat_mutex *m)
+{
+    pthread_cond_wait(&c->c, &m->m);
+}
+
+void plat_cond_signal(plat_cond *c)
+{
+    pthread_cond_signal(&c->c);
+}
+
+void plat_cond_free(plat_cond *c)
+{
+    if (c) {
+        pthread_cond_destroy(&c->c);
+        free(c);
+    }
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h> /* _mm_pause */
+void plat_cpu_relax(void)
+{
+    _mm_pause();
+}
+#elif defined(__aarch64__) || defined(__arm__)
+void plat_cpu_relax(void)
+{
+    __asm__ __volatile__("yield" ::: "memory");
+}
+#else
+void plat_cpu_relax(void)
+{
+}
+#endif
+
+void plat_thread_yield(void)
+{
+    sched_yield();
 }
 
 /* ---- programs ------------------------------------------------------------- */

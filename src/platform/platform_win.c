@@ -666,6 +666,43 @@ void plat_mutex_free(plat_mutex *m)
     }
 }
 
+struct plat_cond {
+    CONDITION_VARIABLE cv;
+};
+
+plat_cond *plat_cond_new(void)
+{
+    plat_cond *c = malloc(sizeof *c);
+    if (c)
+        InitializeConditionVariable(&c->cv);
+    return c;
+}
+
+void plat_cond_wait(plat_cond *c, plat_mutex *m)
+{
+    SleepConditionVariableCS(&c->cv, &m->cs, INFINITE);
+}
+
+void plat_cond_signal(plat_cond *c)
+{
+    WakeConditionVariable(&c->cv);
+}
+
+void plat_cond_free(plat_cond *c)
+{
+    free(c); /* a CONDITION_VARIABLE needs no deletion */
+}
+
+void plat_cpu_relax(void)
+{
+    YieldProcessor();
+}
+
+void plat_thread_yield(void)
+{
+    SwitchToThread();
+}
+
 /* ---- programs ------------------------------------------------------------- */
 
 static int is_file(const char *p)

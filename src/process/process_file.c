@@ -24,6 +24,7 @@
 #include "model/model_priv.h"
 #include "model/quality_priv.h"
 #include "platform/platform.h"
+#include "platform/worker.h"
 #include "util/outfile.h"
 #include "util/paths.h"
 #include "util/text.h"
@@ -49,7 +50,7 @@ typedef struct job {
     const char *source;       /* the trial's name, for the model's errors */
     ofm_quality *qview;       /* with PiG: every channel's, counted here */
     ofm_quality *quality;     /* the whole trial's, owned */
-    int threads;              /* PiG's blocks in a second thread */
+    plat_worker *worker;      /* runs PiG's blocks (or NULL: here) */
     ofm_outputs *kin;         /* PiG kinetics, the whole trial (or NULL) */
     ofm_kinetics_info kin_info;
     /* threads: PiG's (and its kinetics') CSV cells of the current block,
@@ -203,10 +204,9 @@ static int current(job *j, ofm_error *err)
         j->used = 0;
         j->cur = NULL;
         j->tail_ok = 0;
-        if (j->st && j->pig && j->threads && j->next < j->nframes) {
+        if (j->st && j->pig && j->worker && j->next < j->nframes) {
             /* both models on the block, side by side */
             pig_job pj;
-            plat_thread *t = NULL;
             memset(&pj, 0, sizeof pj);
             pj.pig = j->pig;
             pj.f0 = f0;
@@ -222,11 +222,14 @@ static int current(job *j, ofm_error *err)
                 pj.q = NULL; /* counted and formatted here */
                 pj.tail = NULL;
             }
-            if (plat_thread_start(&t, pig_block_run, &pj) != 0)
+            int posted = plat_worker_submit(j->worker, pig_block_run, &pj) == 0;
+            if (!posted)
                 pig_block_run(&pj);
             rc = ofm_stream_next(j->st, &o, err);
-            if (t)
-                plat_thread_join(t);
+            if (posted)
+                plat_worker_wait(j->worker); /* or run here if not taken */
+            if (f0 + pj.n >= j->nframes)
+                plat_worker_rest(j->worker); /* the last block: no more jobs */
             if (rc)
                 return name_source(j, rc, err);
             if (pj.rc) {
@@ -493,6 +496,17 @@ int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
                     unsigned flags, ofm_process_info *info, ofm_quality **quality,
                     ofm_error *err)
 {
+    ofm_session_opts o = {flags, NULL};
+    return ofm_process_c3d_opts(c, source, cal, over, pig_over, out_c3d, out_csv, block,
+                                &o, info, quality, err);
+}
+
+int ofm_process_c3d_opts(ofm_c3d *c, const char *source, const ofm_calib *cal,
+                         const ofm_settings *over, const ofm_settings *pig_over,
+                         const char *out_c3d, const char *out_csv, size_t block,
+                         const ofm_session_opts *opts, ofm_process_info *info,
+                         ofm_quality **quality, ofm_error *err)
+{
     if (quality)
         *quality = NULL;
     if (info)
@@ -516,7 +530,6 @@ int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
     j.first_frame = c->first_frame;
     /* the OFM stream's block rule (ofm_stream_open) */
     j.block = block ? block : c->nframes <= 4096 ? 4096 : 1024;
-    j.threads = (flags & OFM_SESSION_THREADS) != 0;
     int rc = ofm_outputs_c3d_units(c, &j.mm, err);
     if (rc == OFM_OK && c->nframes == 0)
         rc = ofm_error_set(err, OFM_EMODEL, "walking trial has no frames");
@@ -533,8 +546,12 @@ int ofm_process_c3d(ofm_c3d *c, const char *source, const ofm_calib *cal,
     }
     if (out_csv && (rc = outfile_open(&j.csv, out_csv, err)) == OFM_OK)
         j.have_csv = 1;
+    /* both models: PiG's blocks beside the OFM's (OFM_SESSION_THREADS) */
+    plat_worker *own = NULL;
+    j.worker = process_worker(opts, j.st && j.pig, &own);
     if (rc == OFM_OK)
         rc = run(&j, c, cal, &pv, out_c3d, block, err);
+    plat_worker_stop(own);
     if (info && j.st)
         snprintf(info->warning, sizeof info->warning, "%s", ofm_stream_warning(j.st));
     ofm_stream_close(j.st);

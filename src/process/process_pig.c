@@ -8,6 +8,7 @@
 #include "ofm/capi.h"
 #include "model/quality_priv.h"
 #include "platform/platform.h"
+#include "platform/worker.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -262,6 +263,36 @@ int ofm_session_calib_from_c3d(const ofm_c3d *c, const char *source,
     return rc;
 }
 
+/* ---- the helper thread ----------------------------------------------------- */
+
+ofm_worker *ofm_worker_start(void)
+{
+    ofm_worker *w = malloc(sizeof *w);
+    if (w && !(w->w = plat_worker_start(PROCESS_WORKER_SPIN_S))) {
+        free(w);
+        w = NULL;
+    }
+    return w;
+}
+
+void ofm_worker_stop(ofm_worker *w)
+{
+    if (w) {
+        plat_worker_stop(w->w);
+        free(w);
+    }
+}
+
+plat_worker *process_worker(const ofm_session_opts *opts, int want, plat_worker **own)
+{
+    *own = NULL;
+    if (!want || !opts || !(opts->flags & OFM_SESSION_THREADS))
+        return NULL;
+    if (opts->worker)
+        return opts->worker->w;
+    return *own = plat_worker_start(PROCESS_WORKER_SPIN_S);
+}
+
 /* ---- the static trial ------------------------------------------------------ */
 
 /* Plug-in Gait's static calibration, run in a second thread beside the
@@ -289,15 +320,25 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
                               const ofm_settings *over, ofm_calib **out,
                               ofm_process_info *info, ofm_error *err)
 {
+    ofm_session_opts o = {flags, NULL};
+    return ofm_calibrate_session_c3d_opts(c, &o, name, over, out, info, err);
+}
+
+int ofm_calibrate_session_c3d_opts(ofm_c3d *c, const ofm_session_opts *opts,
+                                   const char *name, const ofm_settings *over,
+                                   ofm_calib **out, ofm_process_info *info,
+                                   ofm_error *err)
+{
     *out = NULL;
     info_init(info);
     if (!c)
         return ofm_error_set(err, OFM_EUSAGE, "no static trial");
-    int mode = process_pig_mode(over), run = 0, rc;
+    unsigned flags = opts ? opts->flags : 0;
+    int mode = process_pig_mode(over), run = 0, rc, posted = 0;
     ofm_pig_values v;
     ofm_pig_calib pc;
     pig_cal_job job;
-    plat_thread *th = NULL;
+    plat_worker *wk = NULL, *own = NULL;
     memset(&job, 0, sizeof job);
     /* Plug-in Gait first: the OFM may free the samples once read */
     if ((rc = pig_plan(c, name, NULL, over, mode, 1, &run, &v, info, err)))
@@ -306,18 +347,17 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
     job.name = name;
     job.v = &v;
     job.pc = &pc;
-    if (run && (flags & OFM_SESSION_THREADS) && mode != OFM_PIG_ONLY) {
+    if (run && mode != OFM_PIG_ONLY && (wk = process_worker(opts, 1, &own))) {
         /* its buffers from this thread's heap (a second thread's first
          * malloc takes a fresh arena, every page a fault); a failure here
          * leaves ofm_pig_calibrate_c3d to make and report its own */
         ofm_error ignored;
         if (ofm_pig_cal_prepare(c, name, &job.work, &ignored) != OFM_OK)
             job.work = NULL;
-        if (plat_thread_start(&th, pig_cal_run, &job) != 0)
-            th = NULL; /* no thread: calibrated here, before the OFM */
+        posted = plat_worker_submit(wk, pig_cal_run, &job) == 0;
     }
-    if (run && !th)
-        pig_cal_run(&job);
+    if (run && !posted)
+        pig_cal_run(&job); /* here, before the OFM */
     if (mode == OFM_PIG_ONLY) {
         if (!(*out = ofm_calib_new()))
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
@@ -330,9 +370,9 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
         /* the samples are freed by the OFM once read, unless PiG's thread
          * still reads them: then here, after it */
         ofm_c3d *owned = (flags & OFM_SESSION_CONSUME) ? c : NULL;
-        rc = process_ofm_static(c, th ? NULL : owned, name, over, out, err);
-        if (th) {
-            plat_thread_join(th);
+        rc = process_ofm_static(c, posted ? NULL : owned, name, over, out, err);
+        if (posted) {
+            plat_worker_wait(wk); /* run here if the helper has not taken it */
             if (owned) {
                 free(owned->points);
                 owned->points = NULL;
@@ -340,6 +380,8 @@ int ofm_calibrate_session_c3d(ofm_c3d *c, unsigned flags, const char *name,
         }
         ofm_pig_cal_free(job.work); /* done with, thread or not */
         job.work = NULL;
+        plat_worker_stop(own);
+        own = NULL;
         if (rc)
             return rc; /* named already */
         if (info) {

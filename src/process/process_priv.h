@@ -10,6 +10,24 @@
 #include "ofm/kinetics.h"
 #include "ofm/process.h"
 
+struct plat_worker;
+
+/* ofm_worker (ofm/process.h): the platform's helper thread (worker.h). */
+struct ofm_worker {
+    struct plat_worker *w;
+};
+
+/* How long a session's helper spins between jobs before it sleeps: about
+ * the time from PiG's static calibration to the walking trial's first
+ * block in `ofm process` (the OFM's calibration, the trial read). */
+#define PROCESS_WORKER_SPIN_S 0.004
+
+/* The helper thread that runs opts' jobs: opts' worker, or (with
+ * OFM_SESSION_THREADS and want) one started for this call (*own, stopped
+ * by the caller with plat_worker_stop); NULL: run on this thread. */
+struct plat_worker *process_worker(const ofm_session_opts *opts, int want,
+                                   struct plat_worker **own);
+
 /* The PiG mode of over (unset: auto). */
 int process_pig_mode(const ofm_settings *over);
 
