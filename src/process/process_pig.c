@@ -358,6 +358,8 @@ int ofm_calibrate_session_c3d_opts(ofm_c3d *c, const ofm_session_opts *opts,
     }
     if (run && !posted)
         pig_cal_run(&job); /* here, before the OFM */
+    if (!posted && opts && opts->worker)
+        plat_worker_rest(opts->worker->w); /* no job of PiG's here */
     if (mode == OFM_PIG_ONLY) {
         if (!(*out = ofm_calib_new()))
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
