@@ -1,6 +1,9 @@
 /* platform_posix.c — platform.h on POSIX (Linux, macOS, BSD). */
 #define _XOPEN_SOURCE 700
 #define _DEFAULT_SOURCE 1 /* O_NOFOLLOW, O_CLOEXEC in older glibc */
+#if defined(__linux__)
+#define _GNU_SOURCE 1 /* sched_getcpu, CPU_SET, pthread_attr_setaffinity_np */
+#endif
 #include "platform/platform.h"
 
 #include <dirent.h>
@@ -498,6 +501,10 @@ struct plat_thread {
     pthread_t t;
     void (*fn)(void *);
     void *arg;
+#if defined(__linux__) && defined(CPU_SETSIZE)
+    int placed;       /* started on `away`: widen to `allowed` first */
+    cpu_set_t allowed; /* the processors the process may use */
+#endif
 };
 
 struct plat_mutex {
@@ -507,8 +514,44 @@ struct plat_mutex {
 static void *thread_main(void *p)
 {
     plat_thread *t = p;
+#if defined(__linux__) && defined(CPU_SETSIZE)
+    if (t->placed) /* running now: free to go anywhere the process may */
+        pthread_setaffinity_np(pthread_self(), sizeof t->allowed, &t->allowed);
+#endif
     t->fn(t->arg);
     return NULL;
+}
+
+/* A new thread is queued on its creator's processor (Linux wakes it
+ * there), where it waits until the creator is preempted, even with
+ * another processor idle: on a 2-processor virtual machine 0.7-3 ms
+ * (perf sched timehist), longer than the jobs handed to it. So it is
+ * started on the processors other than the creator's, when the process
+ * may use another, and widened back to all of them once it runs. 0 when
+ * *a says where; -1 to start it with no placement. */
+static int place_away(plat_thread *t, pthread_attr_t *a)
+{
+#if defined(__linux__) && defined(CPU_SETSIZE)
+    t->placed = 0;
+    int here = sched_getcpu();
+    if (here < 0 || here >= CPU_SETSIZE ||
+        sched_getaffinity(0, sizeof t->allowed, &t->allowed) != 0)
+        return -1;
+    cpu_set_t away = t->allowed;
+    CPU_CLR(here, &away);
+    if (CPU_COUNT(&away) == 0 || pthread_attr_init(a) != 0)
+        return -1;
+    if (pthread_attr_setaffinity_np(a, sizeof away, &away) != 0) {
+        pthread_attr_destroy(a);
+        return -1;
+    }
+    t->placed = 1;
+    return 0;
+#else
+    (void)t;
+    (void)a;
+    return -1;
+#endif
 }
 
 int plat_thread_start(plat_thread **out, void (*fn)(void *), void *arg)
@@ -521,7 +564,17 @@ int plat_thread_start(plat_thread **out, void (*fn)(void *), void *arg)
     }
     t->fn = fn;
     t->arg = arg;
-    int e = pthread_create(&t->t, NULL, thread_main, t);
+    pthread_attr_t a;
+    int placed = place_away(t, &a) == 0;
+    int e = pthread_create(&t->t, placed ? &a : NULL, thread_main, t);
+    if (placed)
+        pthread_attr_destroy(&a);
+    if (e != 0 && placed) { /* not allowed there after all: anywhere */
+#if defined(__linux__) && defined(CPU_SETSIZE)
+        t->placed = 0;
+#endif
+        e = pthread_create(&t->t, NULL, thread_main, t);
+    }
     if (e != 0) {
         free(t);
         errno = e;
