@@ -549,8 +549,6 @@ int ofm_process_c3d_opts(ofm_c3d *c, const char *source, const ofm_calib *cal,
     /* both models: PiG's blocks beside the OFM's (OFM_SESSION_THREADS) */
     plat_worker *own = NULL;
     j.worker = process_worker(opts, j.st && j.pig, &own);
-    if (!j.worker && opts && opts->worker)
-        plat_worker_rest(opts->worker->w); /* no job of PiG's here */
     if (rc == OFM_OK)
         rc = run(&j, c, cal, &pv, out_c3d, block, err);
     plat_worker_stop(own);

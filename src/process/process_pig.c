@@ -286,8 +286,11 @@ void ofm_worker_stop(ofm_worker *w)
 plat_worker *process_worker(const ofm_session_opts *opts, int want, plat_worker **own)
 {
     *own = NULL;
-    if (!want || !opts || !(opts->flags & OFM_SESSION_THREADS))
+    if (!want || !opts || !(opts->flags & OFM_SESSION_THREADS)) {
+        if (opts && opts->worker)
+            plat_worker_rest(opts->worker->w); /* no job of PiG's here */
         return NULL;
+    }
     if (opts->worker)
         return opts->worker->w;
     return *own = plat_worker_start(PROCESS_WORKER_SPIN_S);
@@ -347,7 +350,7 @@ int ofm_calibrate_session_c3d_opts(ofm_c3d *c, const ofm_session_opts *opts,
     job.name = name;
     job.v = &v;
     job.pc = &pc;
-    if (run && mode != OFM_PIG_ONLY && (wk = process_worker(opts, 1, &own))) {
+    if ((wk = process_worker(opts, run && mode != OFM_PIG_ONLY, &own))) {
         /* its buffers from this thread's heap (a second thread's first
          * malloc takes a fresh arena, every page a fault); a failure here
          * leaves ofm_pig_calibrate_c3d to make and report its own */
@@ -358,8 +361,6 @@ int ofm_calibrate_session_c3d_opts(ofm_c3d *c, const ofm_session_opts *opts,
     }
     if (run && !posted)
         pig_cal_run(&job); /* here, before the OFM */
-    if (!posted && opts && opts->worker)
-        plat_worker_rest(opts->worker->w); /* no job of PiG's here */
     if (mode == OFM_PIG_ONLY) {
         if (!(*out = ofm_calib_new()))
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");

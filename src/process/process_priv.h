@@ -24,7 +24,8 @@ struct ofm_worker {
 
 /* The helper thread that runs opts' jobs: opts' worker, or (with
  * OFM_SESSION_THREADS and want) one started for this call (*own, stopped
- * by the caller with plat_worker_stop); NULL: run on this thread. */
+ * by the caller with plat_worker_stop); NULL: run on this thread, and
+ * opts' worker, if any, is told to rest (no job of PiG's comes here). */
 struct plat_worker *process_worker(const ofm_session_opts *opts, int want,
                                    struct plat_worker **own);
 
