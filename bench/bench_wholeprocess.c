@@ -9,12 +9,17 @@
  * OFM defaults to ./ofm beside this program's build folder (build/ofm),
  * N = 50 runs of each command, VERSION = 1.0. After "--", one more command
  * (found on PATH; at most 14 arguments) is timed in the same rounds, e.g.
- * openOFM's Python on the same pair, so both are measured side by side. Data: ../shared or
+ * openOFM's Python on the same pair, so both are measured side by side; up
+ * to three, each after its own "--" (named A:, B:, C:). To compare two
+ * builds or two options, give both as such commands, writing into one
+ * folder: this program's own `ofm process` has other arguments and a
+ * folder of its own. Data: ../shared or
  * $OFM_SHARED. Each run is plat_run_usage (POSIX: posix_spawn + wait4;
  * Windows: CreateProcess + GetProcessTimes; the floor is ofm --version
  * there, no true.exe);
- * commands run in turn (a b c d a b c d ...) so a drift of the machine's
- * speed touches all of them alike. Prints median, min and max wall time
+ * every command runs once a round, each round in a shuffled order (a
+ * fixed seed), so a drift of the machine's speed, and what a command leaves
+ * behind for the next, touch all of them alike. Prints median, min and max wall time
  * (ms), the median CPU time (user + system of the child, ms: less moved
  * by other work on a busy machine than the wall time) and the median peak
  * resident memory (MiB) of each command, and the load average. The
@@ -29,6 +34,7 @@
 #include <string.h>
 
 #define MAXRUNS 1000
+#define MAXOTHER 3
 
 typedef struct cmd {
     const char *name;
@@ -93,19 +99,29 @@ static double median(const double *v, int n)
 
 int main(int argc, char **argv)
 {
-    /* the positional arguments, then an optional command after "--" */
-    int npos = argc, other = 0;
-    for (int i = 1; i < argc; i++)
-        if (strcmp(argv[i], "--") == 0) {
+    /* the positional arguments, then up to MAXOTHER commands, each after
+     * a "--" (its arguments end at the next "--") */
+    int npos = argc, nother = 0, other[MAXOTHER], other_end[MAXOTHER];
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--") != 0)
+            continue;
+        if (nother == 0)
             npos = i;
-            other = i + 1;
-            break;
+        else
+            other_end[nother - 1] = i;
+        if (nother == MAXOTHER) {
+            fprintf(stderr, "bench_wholeprocess: at most %d commands after --\n", MAXOTHER);
+            return 2;
         }
-    if (other && (other >= argc || argc - other > 15)) {
-        fprintf(stderr, "bench_wholeprocess: after --, a command with at most 14 "
-                        "arguments\n");
-        return 2;
+        other[nother] = i + 1;
+        other_end[nother++] = argc;
     }
+    for (int k = 0; k < nother; k++)
+        if (other[k] >= other_end[k] || other_end[k] - other[k] > 15) {
+            fprintf(stderr, "bench_wholeprocess: after --, a command with at most 14 "
+                            "arguments\n");
+            return 2;
+        }
     argc = npos;
     const char *root = getenv("OFM_SHARED") ? getenv("OFM_SHARED") : "../shared";
     char ofm[4096], sp[4096], dp[4096], tmp[4096], calib[4200], out[4200], csv[4200];
@@ -143,10 +159,10 @@ int main(int argc, char **argv)
     snprintf(out, sizeof out, "%s/out.c3d", tmp);
     snprintf(csv, sizeof csv, "%s/out.csv", tmp);
     /* the floor: true(1) where there is one (Windows: ofm --version) */
-    static char floor_prog[4096], other_prog[4096];
+    static char floor_prog[4096], other_prog[MAXOTHER][4096];
     int have_true = plat_find_program("true", floor_prog, sizeof floor_prog);
 
-    static cmd c[5];
+    static cmd c[4 + MAXOTHER];
     int nc = 4;
     if (have_true)
         c[0] = (cmd){"/bin/true", {floor_prog, NULL}, {0}, {0}, {0}};
@@ -159,25 +175,47 @@ int main(int argc, char **argv)
                                 (char *)ver, NULL}, {0}, {0}, {0}};
     c[3] = (cmd){"ofm dynamic --calib", {ofm, "dynamic", dp, "--calib", calib,
                                          "-o", out, NULL}, {0}, {0}, {0}};
-    static char other_name[64];
-    if (other) {
-        snprintf(other_name, sizeof other_name, "%.23s", argv[other]);
-        if (!plat_find_program(argv[other], other_prog, sizeof other_prog))
-            snprintf(other_prog, sizeof other_prog, "%s", argv[other]); /* a path */
-        c[4] = (cmd){other_name, {NULL}, {0}, {0}, {0}};
-        c[4].argv[0] = other_prog;
-        for (int i = other + 1; argv[i] && i - other < 15; i++)
-            c[4].argv[i - other] = argv[i];
-        nc = 5;
+    static char other_name[MAXOTHER][64];
+    for (int k = 0; k < nother; k++) {
+        /* the name: the program and, for a second one, its letter */
+        if (nother > 1)
+            snprintf(other_name[k], sizeof other_name[k], "%c: %.20s", 'A' + k, argv[other[k]]);
+        else
+            snprintf(other_name[k], sizeof other_name[k], "%.23s", argv[other[k]]);
+        if (!plat_find_program(argv[other[k]], other_prog[k], sizeof other_prog[k]))
+            snprintf(other_prog[k], sizeof other_prog[k], "%s", argv[other[k]]); /* a path */
+        cmd *o = &c[4 + k];
+        *o = (cmd){other_name[k], {NULL}, {0}, {0}, {0}};
+        o->argv[0] = other_prog[k];
+        for (int i = other[k] + 1; i < other_end[k]; i++)
+            o->argv[i - other[k]] = argv[i];
+        nc++;
     }
     /* one unmeasured round: the calibration file exists, caches are warm */
     for (int k = 0; k < nc; k++)
         if (run_once(&c[k], 0) != 0)
             return 1;
-    for (int i = 0; i < n; i++)
+    /* each round in an order of its own (a shuffle from a fixed seed), so
+     * that no command always follows the same one: what the command before
+     * leaves (its output in the page cache, the file system's queue) moved
+     * a median by up to 0.5 ms when the order was fixed -- the same
+     * program in three places measured 5.73, 5.96 and 6.26 ms */
+    unsigned long long seed = 88172645463325252ull;
+    for (int i = 0; i < n; i++) {
+        int order[4 + MAXOTHER];
         for (int k = 0; k < nc; k++)
-            if (run_once(&c[k], i) != 0)
+            order[k] = k;
+        for (int k = nc - 1; k > 0; k--) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            int r = (int)((seed >> 33) % (unsigned long long)(k + 1));
+            int t = order[k];
+            order[k] = order[r];
+            order[r] = t;
+        }
+        for (int r = 0; r < nc; r++)
+            if (run_once(&c[order[r]], i) != 0)
                 return 1;
+    }
     printf("whole processes, OFM v%s, Default pair, %d runs each, in turn:\n",
            ver, n);
     double floor_ms = median(c[0].ms, n);
