@@ -138,7 +138,8 @@ int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
  * calling thread, every buffer the calibration uses (*out is the
  * caller's: ofm_pig_cal_free); ofm_pig_cal_run then calibrates with them,
  * allocating nothing, with ofm_pig_calibrate_c3d's results and errors. c
- * must outlive *out and is only read. */
+ * is only read, and only by ofm_pig_cal_prepare (its samples of PiG's
+ * markers are copied, 12 bytes a sample): c may be freed once it returns. */
 typedef struct ofm_pig_cal_work ofm_pig_cal_work;
 int ofm_pig_cal_prepare(const ofm_c3d *c, const char *source, ofm_pig_cal_work **out,
                         ofm_error *err);

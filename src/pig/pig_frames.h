@@ -93,6 +93,12 @@ typedef struct pig_frame_in {
 void pig_frame_compute(const pig_params *pp, const pig_frame_in *in,
                        int static_foot, pig_frame_out *out);
 
+/* The same on n frames (in[i] -> out[i]), bit for bit; faster, as the
+ * frames' steps overlap (at most PIG_FRAMES_AT_ONCE at a time). */
+#define PIG_FRAMES_AT_ONCE 16
+void pig_frames_compute(const pig_params *pp, const pig_frame_in *in, size_t n,
+                        int static_foot, pig_frame_out *out);
+
 /* The segments of a block of n frames, one array per segment and side
  * (frame i of the block at index i; NULL before pig_block_init). This is
  * what inverse dynamics reads: the segment frames and joint centres of

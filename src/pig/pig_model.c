@@ -229,40 +229,53 @@ static void foot_offsets(geom_frame *f, const geom_frame *u, const pig_params *p
     }
 }
 
-static void leg(const pig_params *pp, const pig_frame_in *in, int s,
-                int static_foot, pig_frame_out *o)
+/* A leg in four steps, each of which needs the one before: 0 when the
+ * next step can follow, -1 when the leg stops there (what is left stays
+ * NaN, as leg_nan set it). The knee joint centre: */
+static int leg_knee(const pig_params *pp, const pig_frame_in *in, int s, pig_frame_out *o)
 {
-    int b = PIG_LEG(s), right = s == 1;
+    int b = PIG_LEG(s);
     const double *thi = valid(in, b + PIG_THI), *kne = valid(in, b + PIG_KNE);
-    const double *tib = valid(in, b + PIG_TIB), *ank = valid(in, b + PIG_ANK);
-    const double *hee = valid(in, b + PIG_HEE), *toe = valid(in, b + PIG_TOE);
     const double *hjc = o->hjc[s];
-    double z[3], x[3], d[3];
     leg_nan(o, s);
-    /* knee joint centre and femur */
     if (v3_isnan(hjc) || !thi || !kne)
-        return;
+        return -1;
     chord(o->kjc[s], kne, hjc, thi, pp->knee_offset[s], pp->thigh_c[s],
           pp->thigh_s[s]);
+    return v3_isnan(o->kjc[s]) ? -1 : 0;
+}
+
+/* The femur (the static offsets need none: static_foot 2). */
+static int leg_femur(const pig_frame_in *in, int s, int static_foot, pig_frame_out *o)
+{
+    if (static_foot == 2)
+        return 0;
+    const double *kne = in->m[PIG_LEG(s) + PIG_KNE]; /* valid: leg_knee */
+    const double *hjc = o->hjc[s], *kjc = o->kjc[s];
+    double z[3], x[3], d[3];
+    v3_sub(d, hjc, kjc);
+    v3_unit(z, d);
+    v3_sub(d, kne, hjc);
+    leg_x(x, z, d, s == 1);
+    if (v3_isnan(x) || v3_isnan(z))
+        return -1;
+    frame_xz(&o->femur[s], kjc, x, z);
+    return 0;
+}
+
+/* The ankle joint centre and the two tibiae. */
+static int leg_tibia(const pig_params *pp, const pig_frame_in *in, int s, pig_frame_out *o)
+{
+    int b = PIG_LEG(s);
+    const double *tib = valid(in, b + PIG_TIB), *ank = valid(in, b + PIG_ANK);
     const double *kjc = o->kjc[s];
-    if (v3_isnan(kjc))
-        return;
-    if (static_foot != 2) { /* the static offsets need no femur */
-        v3_sub(d, hjc, kjc);
-        v3_unit(z, d);
-        v3_sub(d, kne, hjc);
-        leg_x(x, z, d, right);
-        if (v3_isnan(x) || v3_isnan(z))
-            return;
-        frame_xz(&o->femur[s], kjc, x, z);
-    }
-    /* ankle joint centre and the two tibiae */
+    double z[3], x[3], d[3];
     if (!tib || !ank)
-        return;
+        return -1;
     double *ajc = o->ajc[s];
     chord(ajc, ank, kjc, tib, pp->ankle_offset[s], pp->shank_c[s], pp->shank_s[s]);
     if (v3_isnan(ajc))
-        return;
+        return -1;
     if (pp->abadd_s[s] != 0) {
         /* AnkleAbAdd: the AJC turned about the line through ANK normal
          * to the plane (KJC, AJC, ANK), right-handed about
@@ -277,15 +290,15 @@ static void leg(const pig_params *pp, const pig_frame_in *in, int s,
         for (int k = 0; k < 3; k++)
             ajc[k] = ank[k] + pp->abadd_c[s] * v[k] + pp->abadd_s[s] * nv[k];
         if (v3_isnan(ajc))
-            return;
+            return -1;
     }
     v3_sub(d, kjc, ajc);
     v3_unit(z, d);
     v3_sub(d, ank, ajc);
-    leg_x(x, z, d, right);
+    leg_x(x, z, d, s == 1);
     if (v3_isnan(x) || v3_isnan(z)) {
         v3_nan(ajc);
-        return;
+        return -1;
     }
     geom_frame *td = &o->tib_dist[s], *tp = &o->tib_prox[s];
     frame_xz(td, ajc, x, z);
@@ -297,14 +310,22 @@ static void leg(const pig_params *pp, const pig_frame_in *in, int s,
         tp->ax[0][k] = ct * td->ax[0][k] + st * td->ax[1][k];
         tp->ax[1][k] = -st * td->ax[0][k] + ct * td->ax[1][k];
     }
-    /* the feet */
+    return 0;
+}
+
+/* The feet. */
+static void leg_foot(const pig_params *pp, const pig_frame_in *in, int s,
+                     int static_foot, pig_frame_out *o)
+{
+    int b = PIG_LEG(s);
+    const double *hee = valid(in, b + PIG_HEE), *toe = valid(in, b + PIG_TOE);
     if (!toe)
         return;
-    if (foot_uncorrected(&o->foot_unc[s], ajc, toe, tp->ax[1]) != 0)
+    if (foot_uncorrected(&o->foot_unc[s], o->ajc[s], toe, o->tib_prox[s].ax[1]) != 0)
         return;
     if (static_foot) {
         if (hee)
-            foot_static(&o->foot[s], hee, toe, tp->ax[1], pp->flat_foot[s],
+            foot_static(&o->foot[s], hee, toe, o->tib_prox[s].ax[1], pp->flat_foot[s],
                         pp->sole_delta[s]);
     } else {
         foot_offsets(&o->foot[s], &o->foot_unc[s], pp, s);
@@ -314,9 +335,37 @@ static void leg(const pig_params *pp, const pig_frame_in *in, int s,
 void pig_frame_compute(const pig_params *pp, const pig_frame_in *in,
                        int static_foot, pig_frame_out *out)
 {
-    pelvis(pp, in, out);
-    for (int s = 0; s < 2; s++)
-        leg(pp, in, s, static_foot, out);
+    pig_frames_compute(pp, in, 1, static_foot, out);
+}
+
+/* Each step over up to PIG_FRAMES_AT_ONCE frames before the next: the
+ * frames' steps are independent, so the processor overlaps their chains of
+ * square roots and divisions; every frame's operations are the same, in
+ * the same order, as one frame at a time. */
+void pig_frames_compute(const pig_params *pp, const pig_frame_in *in, size_t n,
+                        int static_foot, pig_frame_out *out)
+{
+    for (size_t i0 = 0; i0 < n; i0 += PIG_FRAMES_AT_ONCE) {
+        size_t m = n - i0 < PIG_FRAMES_AT_ONCE ? n - i0 : PIG_FRAMES_AT_ONCE;
+        const pig_frame_in *fi = in + i0;
+        pig_frame_out *fo = out + i0;
+        unsigned char go[PIG_FRAMES_AT_ONCE];
+        for (size_t i = 0; i < m; i++)
+            pelvis(pp, &fi[i], &fo[i]);
+        for (int s = 0; s < 2; s++) {
+            for (size_t i = 0; i < m; i++)
+                go[i] = leg_knee(pp, &fi[i], s, &fo[i]) == 0;
+            for (size_t i = 0; i < m; i++)
+                if (go[i])
+                    go[i] = leg_femur(&fi[i], s, static_foot, &fo[i]) == 0;
+            for (size_t i = 0; i < m; i++)
+                if (go[i])
+                    go[i] = leg_tibia(pp, &fi[i], s, &fo[i]) == 0;
+            for (size_t i = 0; i < m; i++)
+                if (go[i])
+                    leg_foot(pp, &fi[i], s, static_foot, &fo[i]);
+        }
+    }
 }
 
 int pig_block_init(pig_block *b, size_t n)

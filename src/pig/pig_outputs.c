@@ -273,17 +273,12 @@ static void bones_of(double *p[4], int k, int s, const pig_outset *os, const pig
     }
 }
 
-int pig_outputs_fill(const pig_outset *os, const pig_params *pp, const geom_frame *lab,
-                     const pig_block *b, ofm_outputs *o, ofm_error *err)
+void pig_outputs_fill(const pig_outset *os, const pig_params *pp, const geom_frame *lab,
+                      const pig_block *b, ofm_outputs *o, double *scratch)
 {
     size_t n = b->n, ch = 0;
-    double (*abc)[3] = malloc((n ? n : 1) * sizeof *abc);
-    double *tmp = malloc((n ? n : 1) * 2 * sizeof *tmp);
-    if (!abc || !tmp) {
-        free(abc);
-        free(tmp);
-        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    }
+    double (*abc)[3] = (double (*)[3])scratch;
+    double *tmp = scratch + 3 * (n ? n : 1);
     int pelvis_done = 0;
     for (int k = 0; k < NANGLES; k++)
         for (int s = 0; s < 2; s++) {
@@ -304,8 +299,6 @@ int pig_outputs_fill(const pig_outset *os, const pig_params *pp, const geom_fram
             }
             apply(x, (const double (*)[3])abc, n, &SIGNS[k][s]);
         }
-    free(abc);
-    free(tmp);
     for (int k = 0; k < NBONES; k++)
         for (int s = 0; s < (k == B_PEL ? 1 : 2); s++) {
             if (!has_bone(os, k, s))
@@ -315,5 +308,4 @@ int pig_outputs_fill(const pig_outset *os, const pig_params *pp, const geom_fram
                 p[a] = o->channels[ch++].xyz;
             bones_of(p, k, s, os, pp, b);
         }
-    return OFM_OK;
 }

@@ -51,10 +51,13 @@ int pig_outset_make(pig_outset *os, const int present[PIG_NMARKERS],
 int pig_outputs_declare(const pig_outset *os, ofm_outputs *o, ofm_error *err);
 
 /* Fill frames [0, b->n) of o (declared by pig_outputs_declare, the same
- * frames) from the block's segments. 0, or OFM_ENOMEM. */
-int pig_outputs_fill(const pig_outset *os, const pig_params *pp,
-                     const geom_frame *lab, const pig_block *b, ofm_outputs *o,
-                     ofm_error *err);
+ * frames) from the block's segments; scratch: room for
+ * PIG_OUTPUTS_SCRATCH(b->n) doubles (the caller's, so that a second thread
+ * filling them allocates nothing). */
+#define PIG_OUTPUTS_SCRATCH(n) (5 * ((n) ? (n) : 1))
+void pig_outputs_fill(const pig_outset *os, const pig_params *pp,
+                      const geom_frame *lab, const pig_block *b, ofm_outputs *o,
+                      double *scratch);
 
 /* ---- what inverse dynamics reads (pig_kinetics.c) --------------------- */
 

@@ -22,7 +22,9 @@
 
 typedef struct pig_src {
     const ofm_trial *t;          /* a trial, or */
-    const ofm_c3d *c;            /* a C3D file's samples */
+    const ofm_c3d *c;            /* a C3D file's samples (NULL once copied) */
+    float *copy;                 /* or src_copy's copy of them, owned: per */
+    const float *cm[PIG_NMARKERS]; /* marker x, y, z a frame, NaN invalid */
     long idx[PIG_NMARKERS];      /* c's point of each marker, -1 absent */
     double mm;                   /* mm per c's POINT:UNITS unit */
     const double *tm[PIG_NMARKERS]; /* t's trajectories (NULL absent) */
@@ -58,8 +60,43 @@ static int src_c3d(pig_src *s, const ofm_c3d *c, const char *source, ofm_error *
     return ofm_c3d_marker_points(c, source, names, PIG_NMARKERS, s->idx, &s->mm, err);
 }
 
+/* Copy c's samples of PiG's markers (x, y, z, NaN where invalid: a valid
+ * sample's coordinates are finite), so that c's own samples may be freed
+ * before the blocks are read; the values read are the same. */
+static int src_copy(pig_src *s, ofm_error *err)
+{
+    size_t npresent = 0, nf = s->nframes;
+    for (int k = 0; k < PIG_NMARKERS; k++)
+        npresent += s->idx[k] >= 0;
+    if (!npresent)
+        return OFM_OK;
+    if (nf > ((size_t)-1 / sizeof(float)) / 3 / npresent ||
+        !(s->copy = malloc(npresent * nf * 3 * sizeof(float))))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    float *m = s->copy;
+    for (int k = 0; k < PIG_NMARKERS; k++) {
+        if (s->idx[k] < 0)
+            continue;
+        s->cm[k] = m;
+        for (size_t f = 0; f < nf; f++, m += 3) {
+            const float *q = ofm_c3d_sample(s->c, f, (size_t)s->idx[k]);
+            if (ofm_c3d_sample_valid(q)) {
+                m[0] = q[0];
+                m[1] = q[1];
+                m[2] = q[2];
+            } else {
+                m[0] = m[1] = m[2] = NAN;
+            }
+        }
+    }
+    s->c = NULL;
+    return OFM_OK;
+}
+
 static void src_free(pig_src *s)
 {
+    free(s->copy);
+    s->copy = NULL;
     for (int k = 0; k < PIG_NMARKERS; k++)
         free(s->buf[k]);
     memset(s->buf, 0, sizeof s->buf);
@@ -118,6 +155,19 @@ static int src_block_of(pig_src *s, size_t f0, size_t n, const int *which,
         s->loaded[k] = 1;
         double *m = s->buf[k];
         size_t p = (size_t)s->idx[k];
+        if (s->cm[k]) { /* src_copy's */
+            const float *q = s->cm[k] + 3 * f0;
+            for (size_t i = 0; i < n; i++, m += 3, q += 3) {
+                if (isnan(q[0])) {
+                    m[0] = m[1] = m[2] = NAN;
+                    continue;
+                }
+                m[0] = q[0] * s->mm;
+                m[1] = q[1] * s->mm;
+                m[2] = q[2] * s->mm;
+            }
+            continue;
+        }
         for (size_t i = 0; i < n; i++, m += 3) {
             const float *q = ofm_c3d_sample(c, f0 + i, p);
             if (!ofm_c3d_sample_valid(q)) {
@@ -188,7 +238,10 @@ unsigned ofm_pig_c3d_legs(const ofm_c3d *c, int static_trial, int *pelvis)
 
 /* ---- whole-trial quantities ---------------------------------------------- */
 
-enum { PASS_BLOCK = 1024 };
+/* Frames a pass over a trial reads at a time: its marker buffers (17 x 24
+ * bytes a frame) and the static calibration's arguments stay small, so a
+ * short command's heap stays within fewer pages. */
+enum { PASS_BLOCK = 256 };
 
 typedef struct pig_whole {
     pig_prog_acc prog;
@@ -275,6 +328,8 @@ struct ofm_pig_stream {
     geom_frame lab;
     char prog[48];
     pig_block blk;
+    double *scratch;     /* pig_outputs_fill's, for scratch_cap frames */
+    size_t scratch_cap;
     /* 1 while blk holds every frame of the trial (pig_stream_whole, for
      * the kinetics): the blocks are then served from it, not computed a
      * second time (each frame is computed from its own markers alone, so
@@ -293,6 +348,7 @@ void ofm_pig_stream_close(ofm_pig_stream *st)
         return;
     src_free(&st->src);
     pig_block_free(&st->blk);
+    free(st->scratch);
     ofm_outputs_free(st->out);
     ofm_outputs_free(st->next);
     free(st);
@@ -313,12 +369,15 @@ static int compute(ofm_pig_stream *st, size_t f0, size_t n,
             return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     }
     st->blk.n = n;
-    for (size_t i = 0; i < n; i++) {
-        pig_frame_in in;
-        pig_frame_out f;
-        frame_in(arr, i, &in);
-        pig_frame_compute(&st->pp, &in, st->static_trial, &f);
-        pig_block_put(&st->blk, i, &f);
+    for (size_t i0 = 0; i0 < n; i0 += PIG_FRAMES_AT_ONCE) {
+        size_t m = n - i0 < PIG_FRAMES_AT_ONCE ? n - i0 : PIG_FRAMES_AT_ONCE;
+        pig_frame_in in[PIG_FRAMES_AT_ONCE];
+        pig_frame_out f[PIG_FRAMES_AT_ONCE];
+        for (size_t i = 0; i < m; i++)
+            frame_in(arr, i0 + i, &in[i]);
+        pig_frames_compute(&st->pp, in, m, st->static_trial, f);
+        for (size_t i = 0; i < m; i++)
+            pig_block_put(&st->blk, i0 + i, &f[i]);
     }
     return OFM_OK;
 }
@@ -423,6 +482,19 @@ int ofm_pig_stream_open_c3d(const ofm_c3d *c, const char *source,
 
 /* Block [f0, f0 + n)'s outputs with PiG's channels declared (all NaN)
  * into *out (NULL on an error). */
+/* Room in st->scratch for a block of n frames. */
+static int scratch_reserve(ofm_pig_stream *st, size_t n, ofm_error *err)
+{
+    if (st->scratch && n <= st->scratch_cap)
+        return OFM_OK;
+    free(st->scratch);
+    st->scratch_cap = 0;
+    if (!(st->scratch = malloc(PIG_OUTPUTS_SCRATCH(n) * sizeof *st->scratch)))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    st->scratch_cap = n;
+    return OFM_OK;
+}
+
 static int new_outputs(ofm_pig_stream *st, size_t f0, size_t n, ofm_outputs **out,
                        ofm_error *err)
 {
@@ -455,6 +527,8 @@ int ofm_pig_stream_reserve(ofm_pig_stream *st, size_t f0, size_t n, ofm_error *e
                 return ofm_error_set(err, OFM_ENOMEM, "out of memory");
         }
     }
+    if ((rc = scratch_reserve(st, n, err)))
+        return rc;
     ofm_outputs_free(st->next);
     st->next_f0 = f0;
     return new_outputs(st, f0, n, &st->next, err);
@@ -490,8 +564,9 @@ int ofm_pig_stream_block(ofm_pig_stream *st, size_t f0, size_t n,
     } else if ((rc = new_outputs(st, f0, n, &st->out, err))) {
         return rc;
     }
-    if ((rc = pig_outputs_fill(&st->os, &st->pp, &st->lab, b, st->out, err)))
+    if ((rc = scratch_reserve(st, n, err)))
         return rc;
+    pig_outputs_fill(&st->os, &st->pp, &st->lab, b, st->out, st->scratch);
     *block = st->out;
     return OFM_OK;
 }
@@ -591,21 +666,27 @@ static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
             free(own);
             return rc;
         }
+        pig_frame_in in[PIG_FRAMES_AT_ONCE];
+        pig_frame_out fs[PIG_FRAMES_AT_ONCE];
         for (size_t i = 0; i < n; i++) {
-            pig_frame_in in;
-            pig_frame_out f;
-            frame_in(arr, i, &in);
-            pig_frame_compute(&pp, &in, 2, &f);
+            size_t j = i % PIG_FRAMES_AT_ONCE;
+            if (j == 0) { /* the next frames' segments, together */
+                size_t g = n - i < PIG_FRAMES_AT_ONCE ? n - i : PIG_FRAMES_AT_ONCE;
+                for (size_t k = 0; k < g; k++)
+                    frame_in(arr, i + k, &in[k]);
+                pig_frames_compute(&pp, in, g, 2, fs);
+            }
+            const pig_frame_out *fp = &fs[j];
             for (int s = 0; s < 2; s++) {
-                if (!os.foot[s] || !v->side_values[s] || isnan(f.foot[s].ax[0][0]) ||
-                    isnan(f.foot_unc[s].ax[0][0]))
+                if (!os.foot[s] || !v->side_values[s] || isnan(fp->foot[s].ax[0][0]) ||
+                    isnan(fp->foot_unc[s].ax[0][0]))
                     continue;
                 /* the corrected foot's z in the uncorrected foot:
                  * alpha = atan(py / sqrt(px^2 + pz^2)), beta = atan(-px / pz) */
-                const double *zc = f.foot[s].ax[2];
-                double px = v3_dot(zc, f.foot_unc[s].ax[0]);
-                double py = v3_dot(zc, f.foot_unc[s].ax[1]);
-                double pz = v3_dot(zc, f.foot_unc[s].ax[2]);
+                const double *zc = fp->foot[s].ax[2];
+                double px = v3_dot(zc, fp->foot_unc[s].ax[0]);
+                double py = v3_dot(zc, fp->foot_unc[s].ax[1]);
+                double pz = v3_dot(zc, fp->foot_unc[s].ax[2]);
                 double *a = arg + (s * 4) * PASS_BLOCK;
                 a[m[s]] = py;
                 a[PASS_BLOCK + m[s]] = sqrt(px * px + pz * pz);
@@ -690,6 +771,8 @@ int ofm_pig_cal_prepare(const ofm_c3d *c, const char *source, ofm_pig_cal_work *
     if (!w)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     int rc = src_c3d(&w->src, c, source, err);
+    if (rc == OFM_OK)
+        rc = src_copy(&w->src, err);
     if (rc == OFM_OK)
         rc = src_reserve(&w->src, c->nframes < PASS_BLOCK ? c->nframes : PASS_BLOCK, err);
     if (rc == OFM_OK && !(w->arg = malloc(8 * PASS_BLOCK * sizeof *w->arg)))
