@@ -25,6 +25,7 @@
 #include "ofm/model.h"
 #include "ofm/pig.h"
 #include "ofm/process.h"
+#include "model/model_priv.h"
 #include "platform/platform.h"
 
 #include <math.h>
@@ -582,6 +583,22 @@ static void check_threads(void)
             csv0 = c;
             lcsv0 = lc;
             c = NULL;
+            /* more runs with the session's helper: whether this thread
+             * formats some of the rows while the helper writes the others
+             * depends on timing; the bytes do not */
+            for (int r = 0; r < 8 && csv0; r++) {
+                ofm_c3d *dy = load("data/openofm/Default/dynamic.c3d");
+                ofm_session_opts o = {OFM_SESSION_THREADS, w};
+                CHECK(dy && ofm_process_c3d_opts(dy, "dynamic.c3d", cal[0], &over, &over,
+                                                 out[2], csv[2], 0, &o, NULL, NULL,
+                                                 &err) == OFM_OK);
+                ofm_c3d_free(dy);
+                size_t lr = 0;
+                char *rr = test_read_file(csv[2], &lr);
+                CHECK_MSG(rr && lr == lcsv0 && memcmp(rr, csv0, lr) == 0,
+                          "the CSV differs with the session's helper (run %d)", r);
+                free(rr);
+            }
         } else {
             CHECK_MSG(csv0 && d && ld == lcsv0 && memcmp(csv0, d, ld) == 0,
                       "the CSV in blocks of %zu differs from the one block's", blocks[bi]);
@@ -666,6 +683,46 @@ static void check_reserve(const ofm_c3d *st, const ofm_c3d *dy, const ofm_pig_va
     ofm_pig_stream_close(s[1]);
 }
 
+/* The CSV rows made in memory (the calling thread's share of a block's
+ * rows while the helper writes the rest: process_file.c) are the bytes the
+ * file rows are, for a range of frames, with all channels formatted and
+ * with the last ones' cells made beforehand (the helper's tail). */
+static void check_csv_rows_mem(const ofm_outputs *o)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/rows_mem.csv", test_tmpdir());
+    size_t i0 = 3, n = 40, k = o->nchannels / 2, lf = 0;
+    FILE *f = fopen(path, "wb");
+    CHECK(f && ofm_outputs_csv_rows(f, o, i0, n) == 0);
+    if (f)
+        fclose(f);
+    char *file = test_read_file(path, &lf);
+    plat_remove(path);
+    size_t cap = ofm_outputs_csv_cells_size(o, n) + 26 * n;
+    char *a = malloc(cap), *b = malloc(cap);
+    ofm_outputs tail = *o;
+    tail.channels = o->channels + k;
+    tail.nchannels = o->nchannels - k;
+    char *tc = malloc(ofm_outputs_csv_cells_size(&tail, o->nframes) + 1);
+    size_t *te = malloc(o->nframes * sizeof *te);
+    CHECK(file && a && b && tc && te && lf > 0);
+    if (file && a && b && tc && te) {
+        size_t la = ofm_outputs_csv_rows_mem(a, o, o->nchannels, i0, n, NULL, NULL);
+        ofm_outputs_csv_cells(&tail, o->nframes, tc, te);
+        size_t lb = ofm_outputs_csv_rows_mem(b, o, k, i0, n, tc, te);
+        CHECK_MSG(la == lf && memcmp(a, file, lf) == 0, "CSV rows in memory: %zu bytes, "
+                  "the file's %zu, %s", la, lf, la == lf ? "other bytes" : "");
+        CHECK_MSG(lb == lf && memcmp(b, file, lf) == 0, "CSV rows in memory with a tail of "
+                  "%zu channels: %zu bytes, the file's %zu", o->nchannels - k, lb, lf);
+        CHECK(la <= cap && lb <= cap);
+    }
+    free(file);
+    free(a);
+    free(b);
+    free(tc);
+    free(te);
+}
+
 int main(void)
 {
     check_rotations();
@@ -694,6 +751,7 @@ int main(void)
         ofm_outputs *full = run_c3d(dy, &cal.v);
         CHECK(full && full->nchannels == 48);
         if (full) {
+            check_csv_rows_mem(full);
             check_gaps(dy, &cal.v, full);
             check_directions(&cal.v, full);
             check_variants(&cal.v, full);

@@ -3,8 +3,10 @@
  * runs exactly once whoever claims it, its results are seen by the owner
  * after plat_worker_wait(), both claim paths happen (the helper's and the
  * owner's), stop with no job, with a job not waited for and right after
- * start, a NULL worker, a second submit refused, and the spin bounded (a
- * helper left without jobs uses no processor after its spin time).
+ * start, a NULL worker, a second submit refused, the spin bounded (a
+ * helper left without jobs uses no processor after its spin time), the
+ * first() hook before any job, plat_worker_taken, and release (the thread
+ * ends and frees itself, nobody waiting).
  */
 #include "platform/platform.h"
 #include "platform/worker.h"
@@ -185,6 +187,90 @@ static void test_stop(void)
     CHECK(atomic_load(&wk.runs) == 0);
 }
 
+/* The first() hook: it runs once, on the helper, before the helper takes
+ * its first job (a job posted meanwhile waits for it or is the owner's);
+ * plat_worker_taken says when the helper has the job. Release: the thread
+ * ends on its own and frees the worker (ASan's leak check and TSan run
+ * this), a job posted and not waited for runs once before release
+ * returns, right after start too. */
+typedef struct first_arg {
+    atomic_int runs;
+    atomic_int done;
+} first_arg;
+
+static void first_fn(void *p)
+{
+    first_arg *f = p;
+    atomic_fetch_add(&f->runs, 1);
+    plat_sleep_ms(2); /* long enough for the owner's submit to come first */
+    atomic_store(&f->done, 1);
+}
+
+typedef struct order_job {
+    first_arg *f;
+    atomic_int first_done_at_start;
+    work w;
+} order_job;
+
+static void order_run(void *p)
+{
+    order_job *o = p;
+    atomic_store(&o->first_done_at_start, atomic_load(&o->f->done));
+    job(&o->w);
+}
+
+static void test_first_release(void)
+{
+    for (int i = 0; i < 6; i++) {
+        first_arg f;
+        atomic_init(&f.runs, 0);
+        atomic_init(&f.done, 0);
+        plat_worker *w = plat_worker_start_first(i % 2 ? 0.004 : 0.0, first_fn, &f);
+        CHECK(w != NULL);
+        order_job o;
+        o.f = &f;
+        atomic_init(&o.first_done_at_start, 0);
+        work_init(&o.w, 700u + (unsigned)i);
+        CHECK(plat_worker_taken(w) == 0); /* nothing posted */
+        CHECK(plat_worker_submit(w, order_run, &o) == 0);
+        if (i < 3) { /* the helper's path: wait until it has the job */
+            double t0 = plat_now();
+            while (!atomic_load(&o.w.started) && plat_now() - t0 < 10.0)
+                plat_sleep_ms(1);
+            CHECK_MSG(atomic_load(&o.w.started) && plat_worker_taken(w) == 1,
+                      "the helper did not take the job in 10 s");
+            CHECK(atomic_load(&o.first_done_at_start) == 1);
+        }
+        int ran_here = plat_worker_wait(w);
+        CHECK(ran_here >= 0 && atomic_load(&o.w.runs) == 1 && vals_ok(&o.w));
+        CHECK(plat_worker_taken(w) == 0); /* waited for: the slot is free */
+        if (ran_here == 0)
+            CHECK(atomic_load(&o.first_done_at_start) == 1);
+        plat_worker_stop(w);
+        CHECK(atomic_load(&f.runs) == 1);
+    }
+    for (int i = 0; i < 40; i++) {
+        work wk;
+        work_init(&wk, 900u + (unsigned)i);
+        plat_worker *w = plat_worker_start(i % 2 ? 0.004 : 0.0);
+        CHECK(w != NULL);
+        if (i % 4 != 0)
+            CHECK(plat_worker_submit(w, job, &wk) == 0);
+        if (i % 4 == 2) {
+            CHECK(plat_worker_wait(w) >= 0);
+            CHECK(plat_worker_submit(w, job, &wk) == 0); /* a second, not waited for */
+        }
+        if (i % 5 == 0)
+            plat_sleep_ms(1); /* the helper spinning or blocked when released */
+        plat_worker_release(w);
+        int want = i % 4 == 0 ? 0 : i % 4 == 2 ? 2 : 1;
+        CHECK_MSG(atomic_load(&wk.runs) == want && (!want || vals_ok(&wk)),
+                  "release: a job ran %d times, not %d", atomic_load(&wk.runs), want);
+    }
+    plat_worker_release(NULL);
+    plat_sleep_ms(20); /* the released threads end (and free) before exit */
+}
+
 /* The spin is bounded: a helper without jobs spins spin_s, then blocks,
  * so over 200 ms of the owner's sleep it uses about spin_s of processor
  * (asserted: under a quarter of the 200 ms; an unbounded spin uses all). */
@@ -221,6 +307,7 @@ int main(void)
     CHECK_MSG(o1 + o2 > 0, "the owner never ran a job the helper had not taken");
     test_helper_path();
     test_stop();
+    test_first_release();
     test_bounded_spin();
     return test_finish();
 }

@@ -76,6 +76,9 @@ enum {
 typedef struct ofm_worker ofm_worker;
 ofm_worker *ofm_worker_start(void);
 void ofm_worker_stop(ofm_worker *w); /* NULL does nothing */
+/* As ofm_worker_stop, without waiting for the thread to end (it frees
+ * itself as it does): for a program about to exit, 0.1-0.2 ms sooner. */
+void ofm_worker_release(ofm_worker *w);
 
 /* How the calls below run. */
 typedef struct ofm_session_opts {

@@ -457,7 +457,9 @@ static int run_dynamic(cmd_kind k, ofm_c3d *c, const char *path, const ofm_calib
 
 /* The helper thread for Plug-in Gait's jobs beside the OFM, started before
  * the trials are read (its start-up then costs nothing); none when PiG is
- * off or alone, as nothing would run beside it (NULL: no thread either). */
+ * off or alone, as nothing would run beside it (NULL: no thread either).
+ * Each command lets it go with ofm_worker_release once its last job is
+ * done: the thread ends on its own while the command finishes. */
 static ofm_worker *early_worker(const args *a)
 {
     int m = a->over.pig_mode;
@@ -506,13 +508,13 @@ int cmd_static(int argc, char **argv)
     ofm_calib *cal = NULL;
     ofm_worker *w = early_worker(&a);
     if ((rc = read_c3d(CMD_STATIC, a.input, &a.over, &c))) {
-        ofm_worker_stop(w);
+        ofm_worker_release(w);
         return rc;
     }
     /* the samples are written again only with --c3d */
     ofm_process_info info;
     rc = calibrate(CMD_STATIC, c, !a.c3d_out, a.input, &a.over, w, &info, &cal);
-    ofm_worker_stop(w);
+    ofm_worker_release(w);
     if (!rc)
         rc = write_calib(CMD_STATIC, cal, a.out, a.verbose);
     if (!rc && a.c3d_out)
@@ -546,7 +548,7 @@ int cmd_dynamic(int argc, char **argv)
     rc = read_c3d(CMD_DYNAMIC, a.input, &a.over, &c);
     if (!rc)
         rc = run_dynamic(CMD_DYNAMIC, c, a.input, cal, &a, w);
-    ofm_worker_stop(w);
+    ofm_worker_release(w);
     ofm_c3d_free(c);
     ofm_calib_free(cal);
     return rc;
@@ -567,7 +569,7 @@ int cmd_process(int argc, char **argv)
     /* one helper for the whole job: PiG's calibration, then its blocks */
     ofm_worker *w = early_worker(&a);
     if ((rc = read_c3d(CMD_PROCESS, a.static_path, &a.over, &st))) {
-        ofm_worker_stop(w);
+        ofm_worker_release(w);
         return rc;
     }
     ofm_process_info info; /* the walking trial's note says PiG's values */
@@ -579,7 +581,7 @@ int cmd_process(int argc, char **argv)
         rc = read_c3d(CMD_PROCESS, a.dynamic_path, &a.over, &dyn);
     if (!rc)
         rc = run_dynamic(CMD_PROCESS, dyn, a.dynamic_path, cal, &a, w);
-    ofm_worker_stop(w);
+    ofm_worker_release(w);
     ofm_c3d_free(dyn);
     ofm_calib_free(cal);
     return rc;

@@ -46,6 +46,12 @@ size_t ofm_outputs_csv_cells_size(const ofm_outputs *o, size_t n);
 size_t ofm_outputs_csv_cells(const ofm_outputs *o, size_t n, char *buf, size_t *end);
 int ofm_outputs_csv_rows_tail(FILE *f, const ofm_outputs *o, size_t nown, size_t i0,
                               size_t n, const char *tail, const size_t *tail_end);
+/* The same rows (tail NULL: all of o's channels formatted, nown ignored
+ * above o's count) into buf instead of a file, byte for byte; buf holds at
+ * least ofm_outputs_csv_cells_size(o, n) + 26 n bytes (tail's cells are
+ * o's channels' cells). Returns the bytes written. */
+size_t ofm_outputs_csv_rows_mem(char *buf, const ofm_outputs *o, size_t nown, size_t i0,
+                                size_t n, const char *tail, const size_t *tail_end);
 
 /* Millimetres per unit of c's POINT:UNITS; OFM_EFORMAT when unknown. */
 int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err);

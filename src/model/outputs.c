@@ -220,6 +220,25 @@ int ofm_outputs_csv_rows_tail(FILE *f, const ofm_outputs *o, size_t nown, size_t
                     tail, tail_end) ? -1 : 0;
 }
 
+size_t ofm_outputs_csv_rows_mem(char *buf, const ofm_outputs *o, size_t nown, size_t i0,
+                                size_t n, const char *tail, const size_t *tail_end)
+{
+    size_t len = 0;
+    if (nown > o->nchannels)
+        nown = o->nchannels;
+    for (size_t i = i0; i < i0 + n && i < o->nframes; i++) {
+        len += ofm_fmt_long(buf + len, o->first_frame + (long)i);
+        len = frame_cells(NULL, buf, 0, len, o, nown, i);
+        if (tail) {
+            size_t t0 = i ? tail_end[i - 1] : 0, tn = tail_end[i] - t0;
+            memcpy(buf + len, tail + t0, tn);
+            len += tn;
+        }
+        buf[len++] = '\n';
+    }
+    return len;
+}
+
 size_t ofm_outputs_csv_cells_size(const ofm_outputs *o, size_t n)
 {
     size_t cells = 0;

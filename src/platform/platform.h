@@ -171,9 +171,13 @@ int plat_signals_install(void);
 typedef struct plat_thread plat_thread;
 typedef struct plat_mutex plat_mutex;
 
-/* Start fn(arg) in a new thread; *t is released by plat_thread_join(). */
+/* Start fn(arg) in a new thread; *t is released by plat_thread_join(),
+ * or by plat_thread_detach(). */
 int plat_thread_start(plat_thread **t, void (*fn)(void *), void *arg);
 void plat_thread_join(plat_thread *t);
+/* Let the thread run to its end unjoined: what t holds is released when
+ * fn returns (now, when it has). t must not be used after. */
+void plat_thread_detach(plat_thread *t);
 
 /* A mutex (malloc'd; NULL when out of memory), released by plat_mutex_free. */
 plat_mutex *plat_mutex_new(void);
@@ -279,6 +283,16 @@ int plat_isatty(FILE *f);
  * command line calls it first; a library user may. 1 when applied, 0 where
  * the C library has no such knobs (Windows, musl ...). */
 int plat_heap_keep(void);
+
+/* Fault in the first `bytes` of the heap span plat_heap_keep() advised
+ * for huge pages (its memory unchanged: pages not yet touched are zero
+ * either way), so that a thread with nothing else to do yet takes the
+ * page faults -- one 2 MiB clear each, 50-200 us on the machines measured
+ * -- instead of the thread that will allocate there. The span is the one
+ * piece of process-wide state here: set once by plat_heap_keep(), read
+ * only afterwards. 0 when done, -1 where there is no such span or the
+ * system cannot (no huge pages advised, a kernel before 5.14, Windows). */
+int plat_heap_prefault(size_t bytes);
 
 /* Standard output and error write bytes as given (Windows: binary mode,
  * no "\n" -> "\r\n"), so a CSV on stdout is the same file as with -o. */

@@ -501,6 +501,9 @@ struct plat_thread {
     pthread_t t;
     void (*fn)(void *);
     void *arg;
+    /* 0 running, 1 fn returned, 2 detached: of thread_main's end and
+     * plat_thread_detach, the later one frees the struct */
+    atomic_int fin;
 #if defined(__linux__) && defined(CPU_SETSIZE)
     int placed;       /* started on `away`: widen to `allowed` first */
     cpu_set_t allowed; /* the processors the process may use */
@@ -519,6 +522,8 @@ static void *thread_main(void *p)
         pthread_setaffinity_np(pthread_self(), sizeof t->allowed, &t->allowed);
 #endif
     t->fn(t->arg);
+    if (atomic_exchange(&t->fin, 1) == 2)
+        free(t); /* detached: nobody joins */
     return NULL;
 }
 
@@ -564,6 +569,7 @@ int plat_thread_start(plat_thread **out, void (*fn)(void *), void *arg)
     }
     t->fn = fn;
     t->arg = arg;
+    atomic_init(&t->fin, 0);
     pthread_attr_t a;
     int placed = place_away(t, &a) == 0;
     int e = pthread_create(&t->t, placed ? &a : NULL, thread_main, t);
@@ -590,6 +596,15 @@ void plat_thread_join(plat_thread *t)
         pthread_join(t->t, NULL);
         free(t);
     }
+}
+
+void plat_thread_detach(plat_thread *t)
+{
+    if (!t)
+        return;
+    pthread_detach(t->t);
+    if (atomic_exchange(&t->fin, 2) == 1)
+        free(t); /* fn has returned already */
 }
 
 plat_mutex *plat_mutex_new(void)
@@ -829,6 +844,13 @@ int plat_isatty(FILE *f)
  * touched ones in 2 MiB steps. */
 #define HEAP_THP_PAGE ((uintptr_t)2 << 20)
 #define HEAP_THP_SPAN ((size_t)256 << 20)
+/* The advised span [start, end), for plat_heap_prefault: written once by
+ * heap_thp() (the command line's first call, before any thread starts),
+ * only read after. */
+static struct {
+    uintptr_t start, end;
+} heap_span;
+
 static void heap_thp(void)
 {
     /* volatile: an allocation whose pointer is never used may be dropped
@@ -849,10 +871,28 @@ static void heap_thp(void)
     if (top == (uintptr_t)-1)
         return;
     uintptr_t end = top & ~(HEAP_THP_PAGE - 1);
-    if (end > start)
-        madvise((void *)start, (size_t)(end - start), MADV_HUGEPAGE);
+    if (end > start && madvise((void *)start, (size_t)(end - start), MADV_HUGEPAGE) == 0) {
+        heap_span.start = start;
+        heap_span.end = end;
+    }
 }
 #endif
+
+int plat_heap_prefault(size_t bytes)
+{
+#if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE) && \
+    defined(MADV_POPULATE_WRITE)
+    uintptr_t start = heap_span.start, end = heap_span.end;
+    if (start == 0 || end <= start)
+        return -1;
+    size_t n = bytes < (size_t)(end - start) ? bytes : (size_t)(end - start);
+    n &= ~(size_t)(HEAP_THP_PAGE - 1);
+    return n && madvise((void *)start, n, MADV_POPULATE_WRITE) == 0 ? 0 : -1;
+#else
+    (void)bytes;
+    return -1;
+#endif
+}
 
 int plat_heap_keep(void)
 {

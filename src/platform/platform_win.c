@@ -11,6 +11,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <io.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <wchar.h>
@@ -599,6 +600,7 @@ struct plat_thread {
     HANDLE h;
     void (*fn)(void *);
     void *arg;
+    atomic_int fin; /* as on POSIX: 1 fn returned, 2 detached */
 };
 
 struct plat_mutex {
@@ -609,6 +611,8 @@ static DWORD WINAPI thread_main(LPVOID p)
 {
     plat_thread *t = p;
     t->fn(t->arg);
+    if (atomic_exchange(&t->fin, 1) == 2)
+        free(t); /* detached: nobody joins */
     return 0;
 }
 
@@ -622,6 +626,7 @@ int plat_thread_start(plat_thread **out, void (*fn)(void *), void *arg)
     }
     t->fn = fn;
     t->arg = arg;
+    atomic_init(&t->fin, 0);
     t->h = CreateThread(NULL, 0, thread_main, t, 0, NULL);
     if (!t->h) {
         free(t);
@@ -638,6 +643,15 @@ void plat_thread_join(plat_thread *t)
         CloseHandle(t->h);
         free(t);
     }
+}
+
+void plat_thread_detach(plat_thread *t)
+{
+    if (!t)
+        return;
+    CloseHandle(t->h); /* the thread runs on */
+    if (atomic_exchange(&t->fin, 2) == 1)
+        free(t);
 }
 
 plat_mutex *plat_mutex_new(void)
@@ -959,6 +973,12 @@ int plat_isatty(FILE *f)
 int plat_heap_keep(void)
 {
     return 0; /* the CRT heap has no such knobs */
+}
+
+int plat_heap_prefault(size_t bytes)
+{
+    (void)bytes;
+    return -1; /* no advised span (plat_heap_keep) */
 }
 
 void plat_stdio_binary(void)

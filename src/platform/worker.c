@@ -23,9 +23,12 @@ struct plat_worker {
     atomic_int state;
     atomic_int stop;  /* the owner asks the thread to end */
     atomic_int rest;  /* the owner says no job comes soon: block */
+    atomic_int detached; /* with stop: the thread frees w as it ends */
     atomic_ulong ran; /* jobs the helper ran */
     void (*fn)(void *);
     void *arg;
+    void (*first)(void *); /* run by the thread before its first job */
+    void *first_arg;
     double spin_s;
     plat_mutex *m;
     plat_cond *job_cv;  /* POSTED or stop, for the helper */
@@ -58,9 +61,19 @@ static int spin_for(plat_worker *w, int want, int helper)
     }
 }
 
+static void worker_free(plat_worker *w)
+{
+    plat_cond_free(w->done_cv);
+    plat_cond_free(w->job_cv);
+    plat_mutex_free(w->m);
+    free(w);
+}
+
 static void worker_main(void *p)
 {
     plat_worker *w = p;
+    if (w->first)
+        w->first(w->first_arg);
     for (;;) {
         if (!spin_for(w, POSTED, 1)) {
             plat_mutex_lock(w->m);
@@ -77,7 +90,14 @@ static void worker_main(void *p)
             plat_cond_signal(w->done_cv);
             plat_mutex_unlock(w->m);
         } else if (atomic_load(&w->stop)) {
-            return; /* stop never comes with a job posted (see stop) */
+            /* stop never comes with a job posted (see stop) */
+            if (atomic_load(&w->detached)) {
+                /* the owner's last touch of w is its unlock in release */
+                plat_mutex_lock(w->m);
+                plat_mutex_unlock(w->m);
+                worker_free(w);
+            }
+            return;
         }
         /* else the owner took it: wait for the next */
     }
@@ -85,12 +105,20 @@ static void worker_main(void *p)
 
 plat_worker *plat_worker_start(double spin_s)
 {
+    return plat_worker_start_first(spin_s, NULL, NULL);
+}
+
+plat_worker *plat_worker_start_first(double spin_s, void (*first)(void *), void *arg)
+{
     plat_worker *w = calloc(1, sizeof *w);
     if (!w)
         return NULL;
+    w->first = first;
+    w->first_arg = arg;
     atomic_init(&w->state, IDLE);
     atomic_init(&w->stop, 0);
     atomic_init(&w->rest, 0);
+    atomic_init(&w->detached, 0);
     atomic_init(&w->ran, 0);
     w->spin_s = spin_s > 1.0 ? 1.0 : spin_s > 0.0 ? spin_s : 0.0;
     w->m = plat_mutex_new();
@@ -142,6 +170,14 @@ int plat_worker_wait(plat_worker *w)
     return 0;
 }
 
+int plat_worker_taken(const plat_worker *w)
+{
+    if (!w)
+        return 0;
+    int st = atomic_load_explicit(&((plat_worker *)w)->state, memory_order_acquire);
+    return st == RUNNING || st == DONE;
+}
+
 void plat_worker_rest(plat_worker *w)
 {
     if (w)
@@ -163,8 +199,19 @@ void plat_worker_stop(plat_worker *w)
     plat_cond_signal(w->job_cv);
     plat_mutex_unlock(w->m);
     plat_thread_join(w->t);
-    plat_cond_free(w->done_cv);
-    plat_cond_free(w->job_cv);
-    plat_mutex_free(w->m);
-    free(w);
+    worker_free(w);
+}
+
+void plat_worker_release(plat_worker *w)
+{
+    if (!w)
+        return;
+    plat_worker_wait(w); /* a job still posted: run (or waited for) now */
+    plat_thread *t = w->t; /* w may be gone once the thread sees stop */
+    plat_mutex_lock(w->m);
+    atomic_store(&w->detached, 1);
+    atomic_store(&w->stop, 1);
+    plat_cond_signal(w->job_cv);
+    plat_mutex_unlock(w->m);
+    plat_thread_detach(t);
 }

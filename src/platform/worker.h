@@ -42,6 +42,12 @@ typedef struct plat_worker plat_worker;
  * refuses, and the owner runs its jobs itself). */
 plat_worker *plat_worker_start(double spin_s);
 
+/* The same, the thread first running first(arg) (may be NULL): work of
+ * its own before any job, such as faulting in memory the owner will use
+ * (plat_heap_prefault). A job posted meanwhile waits for it or is run by
+ * the owner (plat_worker_wait), as ever. */
+plat_worker *plat_worker_start_first(double spin_s, void (*first)(void *), void *arg);
+
 /* Post fn(arg) for the helper. 0: posted (plat_worker_wait() must follow
  * before arg's results are read, before another submit and before stop);
  * -1: not posted (w NULL, or a job already posted and not waited for):
@@ -54,6 +60,11 @@ int plat_worker_submit(plat_worker *w, void (*fn)(void *), void *arg);
  * ran it, -1 when nothing was posted. */
 int plat_worker_wait(plat_worker *w);
 
+/* 1 when the helper has taken the posted job (it runs, or has run, it
+ * to its end: the owner may then wait on work the job does for it), 0 when
+ * it has not yet (or nothing is posted). Only the owner calls it. */
+int plat_worker_taken(const plat_worker *w);
+
 /* Tell the helper that no job comes soon: it stops spinning and blocks
  * until the next submit (or stop), so it costs no processor time while
  * the owner does a long stretch of work of its own. */
@@ -65,5 +76,11 @@ unsigned long plat_worker_jobs_run(const plat_worker *w);
 /* End the helper (a job posted and not waited for is waited for first),
  * join its thread and free w. NULL does nothing. */
 void plat_worker_stop(plat_worker *w);
+
+/* The same without waiting for the thread to end (0.1-0.2 ms on the
+ * machines measured: its wake-up and exit on another processor): it frees
+ * w itself as it ends. For an owner about to exit; w must not be used
+ * after. NULL does nothing. */
+void plat_worker_release(plat_worker *w);
 
 #endif

@@ -36,6 +36,7 @@
 #include "util/text.h"
 
 #include <errno.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -73,6 +74,16 @@ typedef struct job {
      * csv_covered: the current block's rows are posted; csv_committing:
      * the CSV's commit is) */
     int csv_async, csv_ready, csv_covered, csv_committing;
+    /* the posted rows in chunks of CSV_CHUNK frames, claimed in order from
+     * `claim`: the worker writes the ones it claims straight to the file;
+     * this thread, when it would otherwise wait for them (csv_help),
+     * formats the ones it claims into slot[k % 2] (slot_ready: chunk + 1
+     * there, 0 when free), and the worker writes those in their turn */
+    atomic_size_t claim;
+    size_t nchunks;
+    char *slot[2];
+    size_t slot_cap, slot_len[2];
+    atomic_size_t slot_ready[2];
     struct csv_job {
         struct job *j;
         int rc, err_no;   /* csv_write's, and errno after it */
@@ -237,15 +248,113 @@ static int csv_flush(job *j)
     return fflush(j->csv.f) != 0 || ferror(j->csv.f) ? -1 : 0;
 }
 
-/* The worker's job: every CSV row of the current block, flushed after the
- * trial's last. */
+enum { CSV_CHUNK = 16 };
+
+/* Wait, spinning, until *a holds want (the other thread is running the
+ * work that stores it). */
+static void spin_until(atomic_size_t *a, size_t want)
+{
+    for (unsigned i = 1; atomic_load_explicit(a, memory_order_acquire) != want; i++) {
+        plat_cpu_relax();
+        if ((i & 1023) == 0)
+            plat_thread_yield();
+    }
+}
+
+/* The worker's turn for the chunks [k0, k1) this thread formatted: each
+ * written (unless a write failed before) and its slot freed. 0, or -1
+ * with errno set. */
+static int csv_owner_chunks(job *j, size_t k0, size_t k1, int failed)
+{
+    for (size_t k = k0; k < k1; k++) {
+        int s = (int)(k & 1);
+        spin_until(&j->slot_ready[s], k + 1);
+        if (!failed) {
+            errno = 0;
+            failed = fwrite(j->slot[s], 1, j->slot_len[s], j->csv.f) != j->slot_len[s];
+        }
+        atomic_store_explicit(&j->slot_ready[s], 0, memory_order_release);
+    }
+    return failed ? -1 : 0;
+}
+
+/* The worker's job: every CSV row of the current block, chunk by chunk in
+ * order (those this thread claimed from its slots), flushed after the
+ * trial's last. The same bytes as the rows written in one call. */
 static void csv_run(void *arg)
 {
     struct csv_job *c = arg;
-    c->rc = csv_write(c->j, 0, c->j->cur->nframes);
-    if (c->rc == 0 && c->j->next >= c->j->nframes)
-        c->rc = csv_flush(c->j);
-    c->err_no = errno;
+    job *j = c->j;
+    size_t n = j->cur->nframes, done = 0; /* chunks [0, done) written */
+    int failed = 0, err_no = 0;
+    for (;;) {
+        size_t k = atomic_fetch_add_explicit(&j->claim, 1, memory_order_acq_rel);
+        if (k >= j->nchunks)
+            break;
+        if (csv_owner_chunks(j, done, k, failed) != 0 && !failed) {
+            failed = 1;
+            err_no = errno;
+        }
+        size_t i0 = k * CSV_CHUNK;
+        if (!failed && csv_write(j, i0, n - i0 < CSV_CHUNK ? n - i0 : CSV_CHUNK) != 0) {
+            failed = 1;
+            err_no = errno;
+        }
+        done = k + 1;
+    }
+    if (csv_owner_chunks(j, done, j->nchunks, failed) != 0 && !failed) {
+        failed = 1;
+        err_no = errno;
+    }
+    c->rc = failed ? -1 : 0;
+    if (c->rc == 0 && j->next >= j->nframes) {
+        c->rc = csv_flush(j);
+        err_no = errno;
+    }
+    c->err_no = err_no;
+}
+
+/* While the worker writes the posted rows: claim chunks of them and format
+ * them here, for the worker to write (only once it has taken the job, so
+ * that it is there to empty the slots). */
+static void csv_help(job *j)
+{
+    if (!j->slot[0] || !plat_worker_taken(j->worker))
+        return;
+    const ofm_outputs *o = j->cur;
+    size_t n = o->nframes, nown = j->tail_ok ? o->nchannels - j->tail_nch : o->nchannels;
+    for (;;) {
+        size_t k = atomic_fetch_add_explicit(&j->claim, 1, memory_order_acq_rel);
+        if (k >= j->nchunks)
+            return;
+        int s = (int)(k & 1);
+        spin_until(&j->slot_ready[s], 0);
+        size_t i0 = k * CSV_CHUNK;
+        j->slot_len[s] = ofm_outputs_csv_rows_mem(j->slot[s], o, nown, i0,
+                                                  n - i0 < CSV_CHUNK ? n - i0 : CSV_CHUNK,
+                                                  j->tail_ok ? j->tail : NULL, j->tail_end);
+        atomic_store_explicit(&j->slot_ready[s], k + 1, memory_order_release);
+    }
+}
+
+/* Room in the two slots for CSV_CHUNK rows of the current block; without
+ * it (too large, out of memory) this thread does not help. */
+static void csv_slots(job *j)
+{
+    size_t cells = ofm_outputs_csv_cells_size(j->cur, CSV_CHUNK);
+    size_t need = cells == (size_t)-1 || cells > (size_t)-1 / 2 ? 0 : cells + 26 * CSV_CHUNK;
+    if (j->slot[0] && need <= j->slot_cap)
+        return;
+    free(j->slot[0]);
+    free(j->slot[1]);
+    j->slot[0] = j->slot[1] = NULL;
+    j->slot_cap = 0;
+    if (!need || !(j->slot[0] = malloc(need)) || !(j->slot[1] = malloc(need))) {
+        free(j->slot[0]);
+        j->slot[0] = NULL;
+        return;
+    }
+    j->slot_cap = need;
 }
 
 /* Hand the current block's CSV rows to the worker (when the plan says so
@@ -260,6 +369,11 @@ static void csv_post(job *j)
     j->cj.j = j;
     j->cj.rc = 0;
     j->cj.err_no = 0;
+    csv_slots(j);
+    j->nchunks = (j->cur->nframes + CSV_CHUNK - 1) / CSV_CHUNK;
+    atomic_store(&j->claim, 0);
+    atomic_store(&j->slot_ready[0], 0);
+    atomic_store(&j->slot_ready[1], 0);
     j->csv_covered = plat_worker_submit(j->worker, csv_run, &j->cj) == 0;
     if (j->next >= j->nframes)
         plat_worker_rest(j->worker); /* its last job: no more to spin for */
@@ -273,6 +387,7 @@ static int csv_wait(job *j, ofm_error *err)
     if (!j->csv_covered)
         return OFM_OK;
     j->csv_covered = 0;
+    csv_help(j);
     plat_worker_wait(j->worker);
     return j->cj.rc ? csv_fail(j, j->cj.err_no, err) : OFM_OK;
 }
@@ -698,6 +813,8 @@ int ofm_process_c3d_opts(ofm_c3d *c, const char *source, const ofm_calib *cal,
     free(j.ptab);
     free(j.tail);
     free(j.tail_end);
+    free(j.slot[0]);
+    free(j.slot[1]);
     if (j.have_csv) {
         if (rc == OFM_OK)
             rc = outfile_commit(&j.csv, err);

@@ -265,10 +265,27 @@ int ofm_session_calib_from_c3d(const ofm_c3d *c, const char *source,
 
 /* ---- the helper thread ----------------------------------------------------- */
 
+/* The helper's first work, while the calling thread reads the trials:
+ * the heap's first huge pages faulted in, where the calling thread would
+ * otherwise clear each when it first allocates there (a Default pair with
+ * PiG uses 2.7 MiB of heap: the second page's clear was 0.09-0.26 ms of
+ * ofm process's wall time; docs/performance.md). Nothing where the heap
+ * has no advised span. */
+#define PROCESS_PREFAULT_BYTES ((size_t)4 << 20)
+static void prefault(void *arg)
+{
+    (void)arg;
+    plat_heap_prefault(PROCESS_PREFAULT_BYTES);
+    /* and the C library's allocator state of this thread made now: glibc
+     * makes a thread's heap arena at its first malloc or free (the CSV's
+     * fclose on this thread), 0.2-0.3 ms of system calls and faults then */
+    free(malloc(1));
+}
+
 ofm_worker *ofm_worker_start(void)
 {
     ofm_worker *w = malloc(sizeof *w);
-    if (w && !(w->w = plat_worker_start(PROCESS_WORKER_SPIN_S))) {
+    if (w && !(w->w = plat_worker_start_first(PROCESS_WORKER_SPIN_S, prefault, NULL))) {
         free(w);
         w = NULL;
     }
@@ -279,6 +296,14 @@ void ofm_worker_stop(ofm_worker *w)
 {
     if (w) {
         plat_worker_stop(w->w);
+        free(w);
+    }
+}
+
+void ofm_worker_release(ofm_worker *w)
+{
+    if (w) {
+        plat_worker_release(w->w);
         free(w);
     }
 }
@@ -299,8 +324,11 @@ plat_worker *process_worker(const ofm_session_opts *opts, int want, plat_worker 
 /* ---- the static trial ------------------------------------------------------ */
 
 /* Plug-in Gait's static calibration, run in a second thread beside the
- * OFM's, straight from c's samples (only read, by both: the OFM frees
- * them, when it may, only once this thread is joined). */
+ * OFM's: from its own copy of c's samples (work, made on the calling
+ * thread, so that the OFM may free c's as soon as it has read them: the
+ * static file's samples are the largest block of a short command's heap),
+ * or, when that copy could not be made, straight from c's (only read, by
+ * both: the OFM then frees them only once this thread is joined). */
 typedef struct pig_cal_job {
     ofm_pig_cal_work *work; /* made on the calling thread, or NULL */
     const ofm_c3d *c;
@@ -371,12 +399,13 @@ int ofm_calibrate_session_c3d_opts(ofm_c3d *c, const ofm_session_opts *opts,
         (*out)->side_present[0] = (*out)->side_present[1] = 0;
     } else {
         /* the samples are freed by the OFM once read, unless PiG's thread
-         * still reads them: then here, after it */
+         * still reads them (it has no copy of its own): then here, after it */
         ofm_c3d *owned = (flags & OFM_SESSION_CONSUME) ? c : NULL;
-        rc = process_ofm_static(c, posted ? NULL : owned, name, over, out, err);
+        int shared = posted && !job.work;
+        rc = process_ofm_static(c, shared ? NULL : owned, name, over, out, err);
         if (posted) {
             plat_worker_wait(wk); /* run here if the helper has not taken it */
-            if (owned) {
+            if (owned && shared) {
                 free(owned->points);
                 owned->points = NULL;
             }
