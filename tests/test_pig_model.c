@@ -524,7 +524,9 @@ static void check_threads(void)
     ofm_calib *cal[3] = {NULL, NULL, NULL};
     char *text[3] = {NULL, NULL, NULL};
     ofm_worker *w = ofm_worker_start();
-    CHECK(w != NULL);
+    /* no helper where the process may use one processor only */
+    CHECK_MSG(plat_ncpu() < 2 ? w == NULL : w != NULL,
+              "ofm_worker_start on %d processor(s): %s", plat_ncpu(), w ? "a helper" : "none");
     for (int k = 0; k < 3; k++) {
         ofm_c3d *st = load("data/openofm/Default/static.c3d");
         ofm_session_opts o = {OFM_SESSION_CONSUME | (k ? OFM_SESSION_THREADS : 0),

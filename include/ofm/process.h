@@ -72,7 +72,9 @@ enum {
  * taken when the caller needs the result is run by the caller: the bytes
  * are the same whoever runs it. For one job (`ofm process`), not for a
  * batch whose jobs already fill the cores. NULL when no thread could be
- * started: the calls below then run everything on the caller's thread. */
+ * started, or the process may run on one processor only (a helper would
+ * only take turns with the caller): the calls below then run everything
+ * on the caller's thread. */
 typedef struct ofm_worker ofm_worker;
 ofm_worker *ofm_worker_start(void);
 void ofm_worker_stop(ofm_worker *w); /* NULL does nothing */

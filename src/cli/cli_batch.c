@@ -216,7 +216,7 @@ static void batch_usage(FILE *f)
           "the static with a narrower pattern); the others go on.\n"
           "\n"
           "options:\n"
-          "  -j, --jobs N           worker threads (default: number of cores)\n"
+          "  -j, --jobs N           worker threads (default: the processors it may use)\n"
           "  --static-pattern GLOB  static trial name, case-insensitive\n"
           "                         (default *static*)\n"
           "  --out DIR              write outputs under DIR instead\n"

@@ -265,7 +265,9 @@ double plat_cpu_seconds(void);
 /* Peak resident memory of this process so far, KB (0 when unknown). */
 long plat_peak_rss_kb(void);
 
-/* Processors online (at least 1). */
+/* Processors this process may run on (at least 1): its affinity mask
+ * where the system has one (Linux sched_getaffinity, Windows the process
+ * affinity mask; `taskset -c 0` gives 1), else the processors online. */
 int plat_ncpu(void);
 
 /* 1 when f is a terminal. */

@@ -819,6 +819,11 @@ long plat_peak_rss_kb(void)
 
 int plat_ncpu(void)
 {
+#if defined(__linux__) && defined(CPU_SETSIZE)
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0)
+        return CPU_COUNT(&set);
+#endif
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n < 1 ? 1 : n > 4096 ? 4096 : (int)n;
 }

@@ -960,6 +960,13 @@ long plat_peak_rss_kb(void)
 
 int plat_ncpu(void)
 {
+    DWORD_PTR mine = 0, sys = 0;
+    if (GetProcessAffinityMask(GetCurrentProcess(), &mine, &sys) && mine) {
+        int n = 0;
+        for (; mine; mine &= mine - 1)
+            n++;
+        return n;
+    }
     SYSTEM_INFO si;
     GetSystemInfo(&si);
     return si.dwNumberOfProcessors < 1 ? 1 : (int)si.dwNumberOfProcessors;

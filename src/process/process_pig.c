@@ -284,6 +284,8 @@ static void prefault(void *arg)
 
 ofm_worker *ofm_worker_start(void)
 {
+    if (plat_ncpu() < 2)
+        return NULL; /* one processor: a helper only takes turns with the caller */
     ofm_worker *w = malloc(sizeof *w);
     if (w && !(w->w = plat_worker_start_first(PROCESS_WORKER_SPIN_S, prefault, NULL))) {
         free(w);
@@ -318,6 +320,8 @@ plat_worker *process_worker(const ofm_session_opts *opts, int want, plat_worker 
     }
     if (opts->worker)
         return opts->worker->w;
+    if (plat_ncpu() < 2)
+        return NULL; /* as ofm_worker_start */
     return *own = plat_worker_start(PROCESS_WORKER_SPIN_S);
 }
 
