@@ -87,14 +87,11 @@ typedef struct pig_frame_in {
     const double *m[PIG_NMARKERS];
 } pig_frame_in;
 
-/* The model on one frame. static_foot: 1 the corrected foot from the heel
- * (the static trial's), 0 from the static offsets; 2 as 1 for the static
- * offsets alone (no femur frame). */
-void pig_frame_compute(const pig_params *pp, const pig_frame_in *in,
-                       int static_foot, pig_frame_out *out);
-
-/* The same on n frames (in[i] -> out[i]), bit for bit; faster, as the
- * frames' steps overlap (at most PIG_FRAMES_AT_ONCE at a time). */
+/* The model on n frames, in[i] -> out[i], each frame from its own markers
+ * alone: a step at a time over up to PIG_FRAMES_AT_ONCE frames, so their
+ * steps overlap (the bits are those of one frame at a time). static_foot:
+ * 1 the corrected foot from the heel (the static trial's), 0 from the
+ * static offsets; 2 as 1 for the static offsets alone (no femur frame). */
 #define PIG_FRAMES_AT_ONCE 16
 void pig_frames_compute(const pig_params *pp, const pig_frame_in *in, size_t n,
                         int static_foot, pig_frame_out *out);

@@ -332,12 +332,6 @@ static void leg_foot(const pig_params *pp, const pig_frame_in *in, int s,
     }
 }
 
-void pig_frame_compute(const pig_params *pp, const pig_frame_in *in,
-                       int static_foot, pig_frame_out *out)
-{
-    pig_frames_compute(pp, in, 1, static_foot, out);
-}
-
 /* Each step over up to PIG_FRAMES_AT_ONCE frames before the next: the
  * frames' steps are independent, so the processor overlaps their chains of
  * square roots and divisions; every frame's operations are the same, in

@@ -194,6 +194,17 @@ static void frame_in(const double *const arr[PIG_NMARKERS], size_t i, pig_frame_
         in->m[k] = arr[k] ? arr[k] + 3 * i : NULL;
 }
 
+/* The segments of frames [i0, i0 + m) of a block's markers arr (m at most
+ * PIG_FRAMES_AT_ONCE) into out[0 .. m), computed together. */
+static void frames_of(const pig_params *pp, const double *const arr[PIG_NMARKERS], size_t i0,
+                      size_t m, int static_foot, pig_frame_out *out)
+{
+    pig_frame_in in[PIG_FRAMES_AT_ONCE];
+    for (size_t i = 0; i < m; i++)
+        frame_in(arr, i0 + i, &in[i]);
+    pig_frames_compute(pp, in, m, static_foot, out);
+}
+
 void pig_present_in_trial(const ofm_trial *t, int present[PIG_NMARKERS])
 {
     for (int k = 0; k < PIG_NMARKERS; k++)
@@ -371,11 +382,8 @@ static int compute(ofm_pig_stream *st, size_t f0, size_t n,
     st->blk.n = n;
     for (size_t i0 = 0; i0 < n; i0 += PIG_FRAMES_AT_ONCE) {
         size_t m = n - i0 < PIG_FRAMES_AT_ONCE ? n - i0 : PIG_FRAMES_AT_ONCE;
-        pig_frame_in in[PIG_FRAMES_AT_ONCE];
         pig_frame_out f[PIG_FRAMES_AT_ONCE];
-        for (size_t i = 0; i < m; i++)
-            frame_in(arr, i0 + i, &in[i]);
-        pig_frames_compute(&st->pp, in, m, st->static_trial, f);
+        frames_of(&st->pp, arr, i0, m, st->static_trial, f);
         for (size_t i = 0; i < m; i++)
             pig_block_put(&st->blk, i0 + i, &f[i]);
     }
@@ -480,8 +488,6 @@ int ofm_pig_stream_open_c3d(const ofm_c3d *c, const char *source,
     return stream_open(&src, c->point_rate, c->first_frame, v, static_trial, out, err);
 }
 
-/* Block [f0, f0 + n)'s outputs with PiG's channels declared (all NaN)
- * into *out (NULL on an error). */
 /* Room in st->scratch for a block of n frames. */
 static int scratch_reserve(ofm_pig_stream *st, size_t n, ofm_error *err)
 {
@@ -495,6 +501,8 @@ static int scratch_reserve(ofm_pig_stream *st, size_t n, ofm_error *err)
     return OFM_OK;
 }
 
+/* Block [f0, f0 + n)'s outputs with PiG's channels declared (all NaN)
+ * into *out (NULL on an error). */
 static int new_outputs(ofm_pig_stream *st, size_t f0, size_t n, ofm_outputs **out,
                        ofm_error *err)
 {
@@ -622,6 +630,30 @@ int ofm_pig_process(const ofm_trial *t, const ofm_pig_values *v, int static_tria
 
 /* ---- static calibration ---------------------------------------------------- */
 
+/* The static offsets' arcus tangent arguments from frame f's feet, each
+ * side's appended to its rows of arg (calibrate's layout; m[s] so far):
+ * the corrected foot's z in the uncorrected foot, alpha = atan(py /
+ * sqrt(px^2 + pz^2)), beta = atan(-px / pz). */
+static void offset_args(const pig_frame_out *f, const pig_outset *os, const ofm_pig_values *v,
+                        double *arg, size_t m[2])
+{
+    for (int s = 0; s < 2; s++) {
+        if (!os->foot[s] || !v->side_values[s] || isnan(f->foot[s].ax[0][0]) ||
+            isnan(f->foot_unc[s].ax[0][0]))
+            continue;
+        const double *zc = f->foot[s].ax[2];
+        double px = v3_dot(zc, f->foot_unc[s].ax[0]);
+        double py = v3_dot(zc, f->foot_unc[s].ax[1]);
+        double pz = v3_dot(zc, f->foot_unc[s].ax[2]);
+        double *a = arg + (s * 4) * PASS_BLOCK;
+        a[m[s]] = py;
+        a[PASS_BLOCK + m[s]] = sqrt(px * px + pz * pz);
+        a[2 * PASS_BLOCK + m[s]] = pz >= 0 ? -px : px;
+        a[3 * PASS_BLOCK + m[s]] = pz >= 0 ? pz : -pz;
+        m[s]++;
+    }
+}
+
 /* arg: room for 8 x PASS_BLOCK doubles, or NULL (allocated here). */
 static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
                      double *arg, ofm_error *err)
@@ -666,34 +698,12 @@ static int calibrate(pig_src *src, const ofm_pig_values *v, ofm_pig_calib *out,
             free(own);
             return rc;
         }
-        pig_frame_in in[PIG_FRAMES_AT_ONCE];
         pig_frame_out fs[PIG_FRAMES_AT_ONCE];
-        for (size_t i = 0; i < n; i++) {
-            size_t j = i % PIG_FRAMES_AT_ONCE;
-            if (j == 0) { /* the next frames' segments, together */
-                size_t g = n - i < PIG_FRAMES_AT_ONCE ? n - i : PIG_FRAMES_AT_ONCE;
-                for (size_t k = 0; k < g; k++)
-                    frame_in(arr, i + k, &in[k]);
-                pig_frames_compute(&pp, in, g, 2, fs);
-            }
-            const pig_frame_out *fp = &fs[j];
-            for (int s = 0; s < 2; s++) {
-                if (!os.foot[s] || !v->side_values[s] || isnan(fp->foot[s].ax[0][0]) ||
-                    isnan(fp->foot_unc[s].ax[0][0]))
-                    continue;
-                /* the corrected foot's z in the uncorrected foot:
-                 * alpha = atan(py / sqrt(px^2 + pz^2)), beta = atan(-px / pz) */
-                const double *zc = fp->foot[s].ax[2];
-                double px = v3_dot(zc, fp->foot_unc[s].ax[0]);
-                double py = v3_dot(zc, fp->foot_unc[s].ax[1]);
-                double pz = v3_dot(zc, fp->foot_unc[s].ax[2]);
-                double *a = arg + (s * 4) * PASS_BLOCK;
-                a[m[s]] = py;
-                a[PASS_BLOCK + m[s]] = sqrt(px * px + pz * pz);
-                a[2 * PASS_BLOCK + m[s]] = pz >= 0 ? -px : px;
-                a[3 * PASS_BLOCK + m[s]] = pz >= 0 ? pz : -pz;
-                m[s]++;
-            }
+        for (size_t i0 = 0; i0 < n; i0 += PIG_FRAMES_AT_ONCE) {
+            size_t g = n - i0 < PIG_FRAMES_AT_ONCE ? n - i0 : PIG_FRAMES_AT_ONCE;
+            frames_of(&pp, arr, i0, g, 2, fs);
+            for (size_t k = 0; k < g; k++) /* in frame order */
+                offset_args(&fs[k], &os, v, arg, m);
         }
         for (int s = 0; s < 2; s++) {
             double *a = arg + (s * 4) * PASS_BLOCK;

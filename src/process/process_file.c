@@ -250,6 +250,13 @@ static int csv_flush(job *j)
 
 enum { CSV_CHUNK = 16 };
 
+/* Frames of chunk k of a block of n frames. */
+static size_t chunk_frames(size_t n, size_t k)
+{
+    size_t i0 = k * CSV_CHUNK;
+    return n - i0 < CSV_CHUNK ? n - i0 : CSV_CHUNK;
+}
+
 /* Wait, spinning, until *a holds want (the other thread is running the
  * work that stores it). */
 static void spin_until(atomic_size_t *a, size_t want)
@@ -295,8 +302,7 @@ static void csv_run(void *arg)
             failed = 1;
             err_no = errno;
         }
-        size_t i0 = k * CSV_CHUNK;
-        if (!failed && csv_write(j, i0, n - i0 < CSV_CHUNK ? n - i0 : CSV_CHUNK) != 0) {
+        if (!failed && csv_write(j, k * CSV_CHUNK, chunk_frames(n, k)) != 0) {
             failed = 1;
             err_no = errno;
         }
@@ -329,9 +335,8 @@ static void csv_help(job *j)
             return;
         int s = (int)(k & 1);
         spin_until(&j->slot_ready[s], 0);
-        size_t i0 = k * CSV_CHUNK;
-        j->slot_len[s] = ofm_outputs_csv_rows_mem(j->slot[s], o, nown, i0,
-                                                  n - i0 < CSV_CHUNK ? n - i0 : CSV_CHUNK,
+        j->slot_len[s] = ofm_outputs_csv_rows_mem(j->slot[s], o, nown, k * CSV_CHUNK,
+                                                  chunk_frames(n, k),
                                                   j->tail_ok ? j->tail : NULL, j->tail_end);
         atomic_store_explicit(&j->slot_ready[s], k + 1, memory_order_release);
     }

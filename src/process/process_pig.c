@@ -282,12 +282,18 @@ static void prefault(void *arg)
     free(malloc(1));
 }
 
+/* A helper thread (first: its work before any job, or NULL), or NULL
+ * where the process may use one processor only: a helper would only take
+ * turns with the caller. */
+static plat_worker *helper_start(void (*first)(void *))
+{
+    return plat_ncpu() < 2 ? NULL : plat_worker_start_first(PROCESS_WORKER_SPIN_S, first, NULL);
+}
+
 ofm_worker *ofm_worker_start(void)
 {
-    if (plat_ncpu() < 2)
-        return NULL; /* one processor: a helper only takes turns with the caller */
     ofm_worker *w = malloc(sizeof *w);
-    if (w && !(w->w = plat_worker_start_first(PROCESS_WORKER_SPIN_S, prefault, NULL))) {
+    if (w && !(w->w = helper_start(prefault))) {
         free(w);
         w = NULL;
     }
@@ -320,9 +326,7 @@ plat_worker *process_worker(const ofm_session_opts *opts, int want, plat_worker 
     }
     if (opts->worker)
         return opts->worker->w;
-    if (plat_ncpu() < 2)
-        return NULL; /* as ofm_worker_start */
-    return *own = plat_worker_start(PROCESS_WORKER_SPIN_S);
+    return *own = helper_start(NULL);
 }
 
 /* ---- the static trial ------------------------------------------------------ */
