@@ -263,8 +263,11 @@ static void test_run_programs(void)
  * once (the new content is there when commit returns), from two threads
  * at a time, past the reaper's queue of 64; a commit with no old file and
  * one over a folder's name (refused by rename) behave as without it; stop
- * waits and a second stop does nothing. Where there is no reaper (not
- * Linux) start says 0 and the same holds. */
+ * waits, having closed every file it held (the threads are woken only
+ * every 16 files: the 160 commits here leave some queued until the stop;
+ * counted in /proc/self/fd where there is one), and a second stop does
+ * nothing. Where there is no reaper (not Linux) start says 0 and the same
+ * holds. */
 typedef struct reap_job {
     const char *dir;
     int id, bad;
@@ -295,6 +298,7 @@ static void test_reaper(const char *root)
     char dir[4200];
     snprintf(dir, sizeof dir, "%s/reaper", root);
     CHECK(plat_mkdir_p(dir) == 0);
+    int fds0 = count_entries("/proc/self/fd", ""); /* -1: no such folder */
     int on = plat_reaper_start();
     CHECK(on == 0 || on == 1);
     CHECK(plat_reaper_start() == on); /* started once */
@@ -317,6 +321,9 @@ static void test_reaper(const char *root)
     }
     plat_reaper_stop();
     plat_reaper_stop();
+    int fds1 = count_entries("/proc/self/fd", "");
+    CHECK_MSG(fds0 < 0 || fds1 == fds0, "reaper: %d files open before, %d after its stop",
+              fds0, fds1);
     CHECK(count_entries(dir, "out") == 10);
     CHECK(count_entries(dir, "out1_0.txt.tmp-") == 0);
 }

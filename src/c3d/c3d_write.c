@@ -852,9 +852,14 @@ int ofm_c3d_write_mem(const ofm_c3d *c, void **out, size_t *outlen, ofm_error *e
 }
 
 /* Bytes of frames encoded per write (the output is unbuffered: one
- * write(2) a chunk, no copy); a larger buffer is only more fresh memory to
- * touch (1 MiB -> 64 KiB: ofm dynamic on Default about 5 % faster). */
-#define CHUNK_BYTES ((size_t)1 << 16)
+ * write(2) a chunk, no copy). A large write lets the kernel keep the file
+ * in large folios (Linux 6.x ext4): 64 KiB -> 1 MiB (Default's whole data
+ * section in one write) cut write(2)'s share of `ofm batch` from 15 % to
+ * 6 % of its time, +3.7 % trials/s, and `ofm dynamic --calib` 4.25-4.29
+ * -> 3.99 ms (docs/performance.md, "Large writes"). On the kernel of an
+ * earlier measurement the smaller buffer had been 5 % faster (less fresh
+ * memory to touch). */
+#define CHUNK_BYTES ((size_t)1 << 20)
 
 /* The output: the shared writer (util/outfile.h) plus the first write
  * error, so the message says why. */

@@ -370,18 +370,35 @@ int plat_copy_rest(FILE *from, FILE *to)
 /* ---- the reaper: replaced files let go on a thread of its own ---------- */
 
 /* Process-wide, as the temporary-file list (platform.h says why): a
- * queue of open files that plat_temp_commit() replaced, closed by one
- * thread. On when started (before a batch's worker threads exist), off
- * when stopped (after they are joined), so `on` changes only while no
- * other thread commits; the queue itself is under the mutex. */
+ * queue of open files that plat_temp_commit() replaced, closed by
+ * REAPERS threads. On when started (before a batch's worker threads
+ * exist), off when stopped (after they are joined), so `on` changes only
+ * while no other thread commits; the queue itself is under the mutex.
+ *
+ * The last close of a replaced file frees its blocks, and on ext4
+ * mounted with `discard` it waits there for the device's discard, one
+ * old file after another: that wait is what the threads take off the
+ * committing thread. They are woken when REAPER_WAKE files are queued,
+ * or when the queued files hold REAPER_WAKE_BYTES (their disk space comes
+ * back only when they are closed), and then close all there are; two of
+ * them overlap their discards: `ofm batch` replacing 500 outputs, paired
+ * runs, one thread 1,500 trials/s, two 1,522; two woken for every file
+ * 1,480, at 16 files 1,512. A reaper at a lower priority (nice 10:
+ * 1,402 against 1,500) or SCHED_BATCH (1,292) falls behind, and the
+ * committing threads wait (docs/performance.md, "Replacing outputs").
+ * Whatever is queued is closed at plat_reaper_stop(). */
 #define REAPER_MAX 64
+#define REAPERS 2
+#define REAPER_WAKE 16
+#define REAPER_WAKE_BYTES ((long long)64 << 20)
 static struct {
     pthread_mutex_t m;
     pthread_cond_t c;
     int fds[REAPER_MAX];
+    long long bytes[REAPER_MAX], held; /* each file's size, their sum */
     size_t n;
-    int on, stop;
-    pthread_t t;
+    int on, stop, nt;
+    pthread_t t[REAPERS];
 } reaper = {.m = PTHREAD_MUTEX_INITIALIZER, .c = PTHREAD_COND_INITIALIZER};
 
 static void *reaper_main(void *unused)
@@ -394,6 +411,7 @@ static void *reaper_main(void *unused)
         if (reaper.n == 0)
             break; /* stopped, and nothing left */
         int fd = reaper.fds[--reaper.n];
+        reaper.held -= reaper.bytes[reaper.n];
         pthread_mutex_unlock(&reaper.m);
         close(fd); /* the last reference: the old file's blocks are freed here */
         pthread_mutex_lock(&reaper.m);
@@ -413,10 +431,14 @@ int plat_reaper_start(void)
     pthread_sigmask(SIG_BLOCK, &all, &saved);
     reaper.stop = 0;
     reaper.n = 0;
-    int ok = pthread_create(&reaper.t, NULL, reaper_main, NULL) == 0;
+    reaper.held = 0;
+    reaper.nt = 0;
+    while (reaper.nt < REAPERS &&
+           pthread_create(&reaper.t[reaper.nt], NULL, reaper_main, NULL) == 0)
+        reaper.nt++;
     pthread_sigmask(SIG_SETMASK, &saved, NULL);
-    reaper.on = ok;
-    return ok;
+    reaper.on = reaper.nt > 0;
+    return reaper.on;
 #else
     return 0; /* the discard wait it avoids is ext4's */
 #endif
@@ -428,17 +450,19 @@ void plat_reaper_stop(void)
         return;
     pthread_mutex_lock(&reaper.m);
     reaper.stop = 1;
-    pthread_cond_signal(&reaper.c);
+    pthread_cond_broadcast(&reaper.c);
     pthread_mutex_unlock(&reaper.m);
-    pthread_join(reaper.t, NULL);
+    for (int i = 0; i < reaper.nt; i++)
+        pthread_join(reaper.t[i], NULL);
     reaper.on = 0;
 }
 
 /* The file at target, open (read-only, not followed, a regular file), for
- * the reaper to close after the rename; -1 when there is none or no
- * reaper. */
-static int reaper_hold(const char *target)
+ * the reaper to close after the rename, and its size; -1 when there is
+ * none or no reaper. */
+static int reaper_hold(const char *target, long long *size)
 {
+    *size = 0;
     if (!reaper.on)
         return -1;
     int fd = open(target, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_NOFOLLOW | O_CLOEXEC);
@@ -447,18 +471,23 @@ static int reaper_hold(const char *target)
         close(fd);
         fd = -1;
     }
+    if (fd >= 0)
+        *size = (long long)st.st_size;
     return fd;
 }
 
-static void reaper_give(int fd)
+static void reaper_give(int fd, long long size)
 {
     if (fd < 0)
         return;
     pthread_mutex_lock(&reaper.m);
     int queued = reaper.n < REAPER_MAX;
     if (queued) {
+        reaper.bytes[reaper.n] = size;
         reaper.fds[reaper.n++] = fd;
-        pthread_cond_signal(&reaper.c);
+        reaper.held += size;
+        if (reaper.n >= REAPER_WAKE || reaper.held >= REAPER_WAKE_BYTES)
+            pthread_cond_broadcast(&reaper.c);
     }
     pthread_mutex_unlock(&reaper.m);
     if (!queued)
@@ -467,7 +496,8 @@ static void reaper_give(int fd)
 
 int plat_temp_commit(const char *tmp, const char *target)
 {
-    int old = reaper_hold(target);
+    long long old_size;
+    int old = reaper_hold(target, &old_size);
     sigset_t set, saved;
     sigemptyset(&set);
     sigaddset(&set, SIGINT);
@@ -479,7 +509,7 @@ int plat_temp_commit(const char *tmp, const char *target)
     if (rc == 0)
         reg_remove(tmp);
     pthread_sigmask(SIG_SETMASK, &saved, NULL);
-    reaper_give(old);
+    reaper_give(old, old_size);
     errno = e;
     return rc;
 }
