@@ -265,7 +265,7 @@ static void test_run_programs(void)
  * one over a folder's name (refused by rename) behave as without it; stop
  * waits, having closed every file it held (the threads are woken only
  * every 16 files: the 160 commits here leave some queued until the stop;
- * counted in /proc/self/fd where there is one), and a second stop does
+ * counted in /proc/self/fd where there is a reaper), and a second stop does
  * nothing. Where there is no reaper (not Linux) start says 0 and the same
  * holds. */
 typedef struct reap_job {
@@ -322,8 +322,10 @@ static void test_reaper(const char *root)
     plat_reaper_stop();
     plat_reaper_stop();
     int fds1 = count_entries("/proc/self/fd", "");
-    CHECK_MSG(fds0 < 0 || fds1 == fds0, "reaper: %d files open before, %d after its stop",
-              fds0, fds1);
+    /* only with a reaper: Windows has none, and under Wine /proc/self/fd is
+     * Wine's own, which opens files as it likes */
+    CHECK_MSG(!on || fds0 < 0 || fds1 == fds0,
+              "reaper: %d files open before, %d after its stop", fds0, fds1);
     CHECK(count_entries(dir, "out") == 10);
     CHECK(count_entries(dir, "out1_0.txt.tmp-") == 0);
 }
