@@ -385,7 +385,8 @@ int plat_copy_rest(FILE *from, FILE *to)
  * runs, one thread 1,500 trials/s, two 1,522; two woken for every file
  * 1,480, at 16 files 1,512. A reaper at a lower priority (nice 10:
  * 1,402 against 1,500) or SCHED_BATCH (1,292) falls behind, and the
- * committing threads wait (docs/performance.md, "Replacing outputs").
+ * committing threads wait (docs/performance.md, "Large writes, and
+ * replacing outputs").
  * Whatever is queued is closed at plat_reaper_stop(). */
 #define REAPER_MAX 64
 #define REAPERS 2
