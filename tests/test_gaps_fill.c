@@ -3,6 +3,10 @@
  * whose true positions are known (no shared data needed).
  *
  *  - Horn fit recovers a known rotation and translation, never a reflection.
+ *  - Horn's rotation (ofm_gapfill_horn) over 20,000 random point sets, from
+ *    well spread to nearly collinear (both ways the solver takes): exact
+ *    data give the rotation back, noisy data a rotation that no small turn
+ *    improves (the least-squares optimum).
  *  - A rigid cluster moving along a known path: a 20-frame gap is filled
  *    back to the true positions (to rounding), visible samples unchanged.
  *  - A cluster whose missing marker drifts linearly in cluster coordinates:
@@ -78,6 +82,129 @@ static void test_fit(void)
     memcpy(bad, s, sizeof bad);
     bad[4] = INFINITY;
     CHECK(ofm_gapfill_fit(bad, x, use, 4, Rf, tf) != 0);
+}
+
+/* A deterministic uniform number in [-1, 1). */
+static double lcg(unsigned long long *st)
+{
+    *st = *st * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*st >> 11) / 4503599627370496.0 - 1.0;
+}
+
+/* sum (R s'_i . x'_i): what Horn's rotation maximises. */
+static double horn_objective(const double R[9], const double S[3][3])
+{
+    double o = 0.0; /* trace(R^T S^T)... as sum R_ba S_ab */
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++)
+            o += R[3 * b + a] * S[a][b];
+    return o;
+}
+
+static void test_horn(void)
+{
+    unsigned long long st = 12345;
+    double worst_exact = 0.0, worst_gain = 0.0, worst_orth = 0.0;
+    double worst_mm = 0.0;
+    for (int t = 0; t < 20000; t++) {
+        int n = 3 + (t & 1);
+        /* flatness: from well spread (1) to nearly collinear (1e-3) */
+        double flat = pow(10.0, -3.0 * (double)(t % 10) / 9.0);
+        double s[12], x[12], q[4], R[9];
+        for (int i = 0; i < n; i++) {
+            s[3 * i] = 60.0 * lcg(&st);
+            s[3 * i + 1] = 60.0 * flat * lcg(&st);
+            s[3 * i + 2] = 30.0 * flat * lcg(&st);
+        }
+        double qn = 0.0;
+        for (int i = 0; i < 4; i++) {
+            q[i] = lcg(&st);
+            qn += q[i] * q[i];
+        }
+        qn = sqrt(qn);
+        for (int i = 0; i < 4; i++)
+            q[i] /= qn;
+        double a = q[0], b = q[1], c = q[2], d = q[3];
+        double Rt[9] = {a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c),
+                        2 * (c * b + a * d), a * a - b * b + c * c - d * d, 2 * (c * d - a * b),
+                        2 * (d * b - a * c), 2 * (d * c + a * b), a * a - b * b - c * c + d * d};
+        double noise = t % 3 == 0 ? 0.0 : t % 3 == 1 ? 0.05 : 2.0;
+        for (int i = 0; i < n; i++)
+            for (int r = 0; r < 3; r++)
+                x[3 * i + r] = Rt[3 * r] * s[3 * i] + Rt[3 * r + 1] * s[3 * i + 1] +
+                               Rt[3 * r + 2] * s[3 * i + 2] + noise * lcg(&st);
+        double cs[3] = {0, 0, 0}, cx[3] = {0, 0, 0}, S[3][3] = {{0}}, g = 0.0;
+        for (int i = 0; i < n; i++)
+            for (int k = 0; k < 3; k++) {
+                cs[k] += s[3 * i + k] / n;
+                cx[k] += x[3 * i + k] / n;
+            }
+        for (int i = 0; i < n; i++)
+            for (int k = 0; k < 3; k++) {
+                double sk = s[3 * i + k] - cs[k], xk = x[3 * i + k] - cx[k];
+                g += sk * sk + xk * xk;
+                for (int l = 0; l < 3; l++)
+                    S[k][l] += sk * (x[3 * i + l] - cx[l]);
+            }
+        CHECK(ofm_gapfill_horn(S, 0.5 * g, R) == 0);
+        for (int i = 0; i < 3; i++) /* R R^T = I */
+            for (int j = 0; j < 3; j++) {
+                double e = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] +
+                           R[3 * i + 2] * R[3 * j + 2] - (i == j);
+                worst_orth = fmax(worst_orth, fabs(e));
+            }
+        if (noise == 0.0) {
+            /* how far from collinear: twice the largest triangle's area
+             * over the longest distance squared */
+            double dmax = 0.0, amax = 0.0;
+            for (int i = 0; i < n; i++)
+                for (int j = i + 1; j < n; j++) {
+                    double e[3] = {s[3 * j] - s[3 * i], s[3 * j + 1] - s[3 * i + 1],
+                                   s[3 * j + 2] - s[3 * i + 2]};
+                    dmax = fmax(dmax, e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+                    for (int k = j + 1; k < n; k++) {
+                        double f[3] = {s[3 * k] - s[3 * i], s[3 * k + 1] - s[3 * i + 1],
+                                       s[3 * k + 2] - s[3 * i + 2]};
+                        double cr[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2],
+                                        e[0] * f[1] - e[1] * f[0]};
+                        amax = fmax(amax, sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]));
+                    }
+                }
+            double spread = amax / dmax, eR = 0.0;
+            for (int i = 0; i < 9; i++)
+                eR = fmax(eR, fabs(R[i] - Rt[i]));
+            /* the turn about the long axis rests on the short extent */
+            worst_exact = fmax(worst_exact, eR * spread * spread);
+            for (int i = 0; i < n; i++) /* the points themselves, in mm */
+                for (int r = 0; r < 3; r++) {
+                    double p = cx[r] + R[3 * r] * (s[3 * i] - cs[0]) +
+                               R[3 * r + 1] * (s[3 * i + 1] - cs[1]) +
+                               R[3 * r + 2] * (s[3 * i + 2] - cs[2]);
+                    worst_mm = fmax(worst_mm, fabs(p - x[3 * i + r]));
+                }
+            continue;
+        }
+        /* no turn of 1e-4 rad about any axis does better */
+        double best = horn_objective(R, S);
+        for (int ax = 0; ax < 3; ax++)
+            for (int sg = -1; sg <= 1; sg += 2) {
+                double axis[3] = {ax == 0, ax == 1, ax == 2}, D[9], RD[9];
+                rot_from_axis_angle(axis, 1e-4 * sg, D);
+                for (int i = 0; i < 3; i++)
+                    for (int j = 0; j < 3; j++)
+                        RD[3 * i + j] = D[3 * i] * R[j] + D[3 * i + 1] * R[3 + j] +
+                                        D[3 * i + 2] * R[6 + j];
+                double gain = (horn_objective(RD, S) - best) / (0.5 * g);
+                worst_gain = fmax(worst_gain, gain);
+            }
+    }
+    printf("horn: exact data: worst |R - truth| x spread^2 %.2g, points off by %.2g mm; "
+           "|R R^T - I| %.2g; best relative gain of a 1e-4 rad turn %.2g\n",
+           worst_exact, worst_mm, worst_orth, worst_gain);
+    CHECK(worst_exact < 1e-13); /* 3.4e-14 reached (Jacobi alone: 2.6e-15) */
+    CHECK(worst_mm < 1e-9);      /* 3.5e-10 mm reached, as Jacobi */
+    CHECK(worst_orth < 1e-13);
+    CHECK(worst_gain <= 1e-15);
 }
 
 /* A 4-marker cluster moving on a smooth path over n frames; marker 0's
@@ -229,6 +356,7 @@ static void test_settings_name(void)
 int main(void)
 {
     test_fit();
+    test_horn();
     test_rigid_gap();
     test_drift_gap();
     test_settings_name();

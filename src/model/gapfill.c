@@ -3,9 +3,14 @@
  *
  * The fit is Horn's closed form (J. Opt. Soc. Am. A 4, 1987): the rotation
  * is the unit quaternion maximising sum (R s_i . x_i), the eigenvector of
- * the largest eigenvalue of a symmetric 4x4 matrix built from the cross
- * covariance of the centred point sets. A cyclic Jacobi sweep finds it; a
- * unit quaternion is always a proper rotation.
+ * the largest eigenvalue of a symmetric 4x4 matrix N built from the cross
+ * covariance of the centred point sets; a unit quaternion is always a
+ * proper rotation. That eigenvalue is the largest root of N's
+ * characteristic polynomial, found by Newton's method from above (as in
+ * Theobald's QCP, Acta Cryst. A 61, 2005), and the eigenvector is a column
+ * of the adjugate of N - lambda I. Where the largest eigenvalue is too
+ * close to the next for that to be accurate (points nearly collinear),
+ * cyclic Jacobi rotations find it instead.
  */
 #include "model/gapfill.h"
 
@@ -106,6 +111,119 @@ static int spans_plane(const double *s, const int *use, size_t k)
     return dmax > 0.0 && amax > 1e-3 * dmax * dmax;
 }
 
+static double det3(const double a[4][4], const int r[3], const int c[3])
+{
+    return a[r[0]][c[0]] * (a[r[1]][c[1]] * a[r[2]][c[2]] - a[r[1]][c[2]] * a[r[2]][c[1]]) -
+           a[r[0]][c[1]] * (a[r[1]][c[0]] * a[r[2]][c[2]] - a[r[1]][c[2]] * a[r[2]][c[0]]) +
+           a[r[0]][c[2]] * (a[r[1]][c[0]] * a[r[2]][c[1]] - a[r[1]][c[1]] * a[r[2]][c[0]]);
+}
+
+/* The three indices of 0..3 other than i. */
+static const int OTHER[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+
+/* The eigenvector q (not normalised) of the largest eigenvalue of Horn's
+ * N (symmetric, trace 0), g >= that eigenvalue. N's characteristic
+ * polynomial is l^4 + c2 l^2 + c1 l + c0 (c2 = -tr(N^2) / 2, c1 =
+ * -tr(N^3) / 3, c0 = det N); Newton's method from g, above the largest
+ * root and to the right of every root of the polynomial's second
+ * derivative, descends to it monotonically. The eigenvector is then the
+ * adjugate's column of its largest diagonal entry. Returns 0, or -1 when
+ * the eigenvalue is not well separated from the next: the polynomial's
+ * slope there (the product of the eigenvalue's distances to the other
+ * three) under 1e-2 g^3 (the vector's error would exceed about 1e-11). */
+static int horn_newton(const double N[4][4], double g, double q[4])
+{
+    if (!(g > 0.0) || !isfinite(g))
+        return -1;
+    double N2[4][4];
+    for (int i = 0; i < 4; i++)
+        for (int j = i; j < 4; j++)
+            N2[i][j] = N2[j][i] =
+                N[i][0] * N[0][j] + N[i][1] * N[1][j] + N[i][2] * N[2][j] + N[i][3] * N[3][j];
+    double t2 = N2[0][0] + N2[1][1] + N2[2][2] + N2[3][3], t3 = 0.0;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            t3 += N2[i][j] * N[i][j];
+    /* det N from the 2x2 minors of rows 0, 1 and of rows 2, 3 */
+    double u01 = N[0][0] * N[1][1] - N[0][1] * N[1][0], u02 = N[0][0] * N[1][2] - N[0][2] * N[1][0];
+    double u03 = N[0][0] * N[1][3] - N[0][3] * N[1][0], u12 = N[0][1] * N[1][2] - N[0][2] * N[1][1];
+    double u13 = N[0][1] * N[1][3] - N[0][3] * N[1][1], u23 = N[0][2] * N[1][3] - N[0][3] * N[1][2];
+    double w01 = N[2][0] * N[3][1] - N[2][1] * N[3][0], w02 = N[2][0] * N[3][2] - N[2][2] * N[3][0];
+    double w03 = N[2][0] * N[3][3] - N[2][3] * N[3][0], w12 = N[2][1] * N[3][2] - N[2][2] * N[3][1];
+    double w13 = N[2][1] * N[3][3] - N[2][3] * N[3][1], w23 = N[2][2] * N[3][3] - N[2][3] * N[3][2];
+    double c2 = -0.5 * t2, c1 = -t3 / 3.0;
+    double c0 = u01 * w23 - u02 * w13 + u03 * w12 + u12 * w03 - u13 * w02 + u23 * w01;
+    double l = g, slope = 0.0;
+    for (int it = 0; it < 100; it++) {
+        double l2 = l * l;
+        double p = (l2 + c2) * l2 + c1 * l + c0;
+        slope = (4.0 * l2 + 2.0 * c2) * l + c1;
+        if (!(slope > 0.0))
+            return -1;
+        double next = l - p / slope;
+        if (!(next < l))
+            break; /* no lower: at the root to rounding */
+        l = next;
+    }
+    if (!(slope >= 1e-2 * g * g * g))
+        return -1;
+    double a[4][4];
+    memcpy(a, N, sizeof a);
+    for (int i = 0; i < 4; i++)
+        a[i][i] -= l;
+    double m[4];
+    int j = 0;
+    for (int i = 0; i < 4; i++) {
+        m[i] = det3(a, OTHER[i], OTHER[i]);
+        if (fabs(m[i]) > fabs(m[j]))
+            j = i;
+    }
+    /* column j of adj(a): (-1)^(i+j) times the minor of row j, column i */
+    for (int i = 0; i < 4; i++) {
+        double d = i == j ? m[j] : det3(a, OTHER[j], OTHER[i]);
+        q[i] = (i + j) & 1 ? -d : d;
+    }
+    return 0;
+}
+
+int ofm_gapfill_horn(const double S[3][3], double g, double R[9])
+{
+    double N[4][4] = {
+        {S[0][0] + S[1][1] + S[2][2], S[1][2] - S[2][1], S[2][0] - S[0][2],
+         S[0][1] - S[1][0]},
+        {S[1][2] - S[2][1], S[0][0] - S[1][1] - S[2][2], S[0][1] + S[1][0],
+         S[2][0] + S[0][2]},
+        {S[2][0] - S[0][2], S[0][1] + S[1][0], -S[0][0] + S[1][1] - S[2][2],
+         S[1][2] + S[2][1]},
+        {S[0][1] - S[1][0], S[2][0] + S[0][2], S[1][2] + S[2][1],
+         -S[0][0] - S[1][1] + S[2][2]}};
+    double q[4];
+    if (horn_newton(N, g, q) != 0) {
+        double V[4][4], d[4];
+        jacobi4(N, V, d);
+        int best = 0;
+        for (int i = 1; i < 4; i++)
+            if (d[i] > d[best])
+                best = i;
+        for (int i = 0; i < 4; i++)
+            q[i] = V[i][best];
+    }
+    double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (!(qn > 0.0) || !isfinite(qn))
+        return -1;
+    double q0 = q[0] / qn, qx = q[1] / qn, qy = q[2] / qn, qz = q[3] / qn;
+    R[0] = q0 * q0 + qx * qx - qy * qy - qz * qz;
+    R[1] = 2.0 * (qx * qy - q0 * qz);
+    R[2] = 2.0 * (qx * qz + q0 * qy);
+    R[3] = 2.0 * (qy * qx + q0 * qz);
+    R[4] = q0 * q0 - qx * qx + qy * qy - qz * qz;
+    R[5] = 2.0 * (qy * qz - q0 * qx);
+    R[6] = 2.0 * (qz * qx - q0 * qy);
+    R[7] = 2.0 * (qz * qy + q0 * qx);
+    R[8] = q0 * q0 - qx * qx - qy * qy + qz * qz;
+    return 0;
+}
+
 int ofm_gapfill_fit(const double *s, const double *x, const int *use,
                     size_t k, double R[9], double tr[3])
 {
@@ -128,8 +246,8 @@ int ofm_gapfill_fit(const double *s, const double *x, const int *use,
         cs[c] /= (double)m;
         cx[c] /= (double)m;
     }
-    /* S[a][b] = sum s'_a x'_b */
-    double S[3][3] = {{0}};
+    /* S[a][b] = sum s'_a x'_b; G = (sum |s'|^2 + sum |x'|^2) / 2 */
+    double S[3][3] = {{0}}, G = 0.0;
     for (size_t i = 0; i < k; i++) {
         if (!use[i])
             continue;
@@ -137,40 +255,14 @@ int ofm_gapfill_fit(const double *s, const double *x, const int *use,
         for (int c = 0; c < 3; c++) {
             sp[c] = s[3 * i + c] - cs[c];
             xp[c] = x[3 * i + c] - cx[c];
+            G += sp[c] * sp[c] + xp[c] * xp[c];
         }
         for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++)
                 S[a][b] += sp[a] * xp[b];
     }
-    double N[4][4] = {
-        {S[0][0] + S[1][1] + S[2][2], S[1][2] - S[2][1], S[2][0] - S[0][2],
-         S[0][1] - S[1][0]},
-        {S[1][2] - S[2][1], S[0][0] - S[1][1] - S[2][2], S[0][1] + S[1][0],
-         S[2][0] + S[0][2]},
-        {S[2][0] - S[0][2], S[0][1] + S[1][0], -S[0][0] + S[1][1] - S[2][2],
-         S[1][2] + S[2][1]},
-        {S[0][1] - S[1][0], S[2][0] + S[0][2], S[1][2] + S[2][1],
-         -S[0][0] - S[1][1] + S[2][2]}};
-    double V[4][4], d[4];
-    jacobi4(N, V, d);
-    int best = 0;
-    for (int i = 1; i < 4; i++)
-        if (d[i] > d[best])
-            best = i;
-    double q0 = V[0][best], qx = V[1][best], qy = V[2][best], qz = V[3][best];
-    double qn = sqrt(q0 * q0 + qx * qx + qy * qy + qz * qz);
-    if (!(qn > 0.0) || !isfinite(qn))
+    if (ofm_gapfill_horn(S, 0.5 * G, R) != 0)
         return -1;
-    q0 /= qn, qx /= qn, qy /= qn, qz /= qn;
-    R[0] = q0 * q0 + qx * qx - qy * qy - qz * qz;
-    R[1] = 2.0 * (qx * qy - q0 * qz);
-    R[2] = 2.0 * (qx * qz + q0 * qy);
-    R[3] = 2.0 * (qy * qx + q0 * qz);
-    R[4] = q0 * q0 - qx * qx + qy * qy - qz * qz;
-    R[5] = 2.0 * (qy * qz - q0 * qx);
-    R[6] = 2.0 * (qz * qx - q0 * qy);
-    R[7] = 2.0 * (qz * qy + q0 * qx);
-    R[8] = q0 * q0 - qx * qx - qy * qy + qz * qz;
     for (int r = 0; r < 3; r++)
         tr[r] = cx[r] - (R[3 * r] * cs[0] + R[3 * r + 1] * cs[1] +
                          R[3 * r + 2] * cs[2]);

@@ -61,6 +61,12 @@ enum { OFM_GAPFILL_MAX_CLUSTER = 8 };
 long ofm_gapfill_shape(const ofm_trial *t, const char *const *names,
                        size_t n, double *shape);
 
+/* The rotation R (row-major 3x3, proper) of Horn's least-squares fit from
+ * the cross covariance S[a][b] = sum s'_a x'_b of two centred point sets
+ * and g = (sum |s'|^2 + sum |x'|^2) / 2. Returns 0, or -1 when a value is
+ * not finite. */
+int ofm_gapfill_horn(const double S[3][3], double g, double R[9]);
+
 /* Least-squares rigid fit: R (row-major 3x3, proper rotation) and tr such
  * that x[i] ~= R*s[i] + tr over the k points with use[i] != 0. Returns 0, or
  * -1 when fewer than 3 points are used, they are collinear in s, or a value

@@ -232,68 +232,13 @@ static double dist3(const double *a, const double *b)
     return sqrt(d0 * d0 + d1 * d1 + d2 * d2);
 }
 
-/* ---- the moving frame: Horn's fit, warm-started --------------------------
- *
- * The same least-squares rotation as ofm_gapfill_fit() (the unit
- * quaternion of the largest eigenvalue of Horn's 4x4 matrix N), found by
- * Jacobi rotations on N turned into the previous frame's eigenvectors:
- * from one frame to the next they hardly change, so one or two sweeps
- * finish it instead of five or six. */
-
-typedef struct warm {
-    double V[4][4];            /* eigenvectors (columns) of the last fit */
-} warm;
-
-static void warm_reset(warm *h)
-{
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++)
-            h->V[i][j] = i == j ? 1.0 : 0.0;
-}
-
-/* Cyclic Jacobi on the symmetric a (destroyed), accumulating into v. */
-static void jacobi4_from(double a[4][4], double v[4][4])
-{
-    for (int sweep = 0; sweep < 50; sweep++) {
-        double off = 0.0, diag = 0.0;
-        for (int p = 0; p < 4; p++) {
-            diag += a[p][p] * a[p][p];
-            for (int q = p + 1; q < 4; q++)
-                off += a[p][q] * a[p][q];
-        }
-        if (off <= 1e-30 * diag || off == 0.0)
-            break;
-        for (int p = 0; p < 3; p++)
-            for (int q = p + 1; q < 4; q++) {
-                if (a[p][q] == 0.0)
-                    continue;
-                double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-                double t = (theta >= 0 ? 1.0 : -1.0) /
-                           (fabs(theta) + sqrt(theta * theta + 1.0));
-                double c = 1.0 / sqrt(t * t + 1.0), sn = t * c;
-                for (int k = 0; k < 4; k++) {
-                    double akp = a[k][p], akq = a[k][q];
-                    a[k][p] = c * akp - sn * akq;
-                    a[k][q] = sn * akp + c * akq;
-                }
-                for (int k = 0; k < 4; k++) {
-                    double apk = a[p][k], aqk = a[q][k];
-                    a[p][k] = c * apk - sn * aqk;
-                    a[q][k] = sn * apk + c * aqk;
-                }
-                for (int k = 0; k < 4; k++) {
-                    double vkp = v[k][p], vkq = v[k][q];
-                    v[k][p] = c * vkp - sn * vkq;
-                    v[k][q] = sn * vkp + c * vkq;
-                }
-            }
-    }
-}
+/* ---- the moving frame: Horn's fit ------------------------------------- */
 
 /* x[i] ~= R s[i] + tr over all n points (n >= 3; the shape's points are
- * known not to be collinear). Returns -1 for a value not finite. */
-static int fit_warm(const double *s, const double *x, size_t n, warm *h,
-                    double R[9], double tr[3])
+ * known not to be collinear): the same least-squares rotation as
+ * ofm_gapfill_fit() (ofm_gapfill_horn). Returns -1 for a value not
+ * finite. */
+static int fit_frame(const double *s, const double *x, size_t n, double R[9], double tr[3])
 {
     double cs[3] = {0, 0, 0}, cx[3] = {0, 0, 0};
     for (size_t i = 0; i < n; i++)
@@ -307,52 +252,16 @@ static int fit_warm(const double *s, const double *x, size_t n, warm *h,
         cs[c] /= (double)n;
         cx[c] /= (double)n;
     }
-    double S[3][3] = {{0}};
+    double S[3][3] = {{0}}, g = 0.0;
     for (size_t i = 0; i < n; i++)
-        for (int a = 0; a < 3; a++)
+        for (int a = 0; a < 3; a++) {
+            double sa = s[3 * i + a] - cs[a], xa = x[3 * i + a] - cx[a];
+            g += sa * sa + xa * xa;
             for (int b = 0; b < 3; b++)
-                S[a][b] += (s[3 * i + a] - cs[a]) * (x[3 * i + b] - cx[b]);
-    double N[4][4] = {
-        {S[0][0] + S[1][1] + S[2][2], S[1][2] - S[2][1], S[2][0] - S[0][2],
-         S[0][1] - S[1][0]},
-        {S[1][2] - S[2][1], S[0][0] - S[1][1] - S[2][2], S[0][1] + S[1][0],
-         S[2][0] + S[0][2]},
-        {S[2][0] - S[0][2], S[0][1] + S[1][0], -S[0][0] + S[1][1] - S[2][2],
-         S[1][2] + S[2][1]},
-        {S[0][1] - S[1][0], S[2][0] + S[0][2], S[1][2] + S[2][1],
-         -S[0][0] - S[1][1] + S[2][2]}};
-    /* M = V^T N V in the last fit's eigenvectors */
-    double NV[4][4], M[4][4];
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++)
-            NV[i][j] = N[i][0] * h->V[0][j] + N[i][1] * h->V[1][j] +
-                       N[i][2] * h->V[2][j] + N[i][3] * h->V[3][j];
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++)
-            M[i][j] = h->V[0][i] * NV[0][j] + h->V[1][i] * NV[1][j] +
-                      h->V[2][i] * NV[2][j] + h->V[3][i] * NV[3][j];
-    jacobi4_from(M, h->V);
-    int best = 0;
-    for (int i = 1; i < 4; i++)
-        if (M[i][i] > M[best][best])
-            best = i;
-    double q0 = h->V[0][best], qx = h->V[1][best], qy = h->V[2][best],
-           qz = h->V[3][best];
-    double qn = sqrt(q0 * q0 + qx * qx + qy * qy + qz * qz);
-    if (!(qn > 0.0) || !isfinite(qn)) {
-        warm_reset(h);
+                S[a][b] += sa * (x[3 * i + b] - cx[b]);
+        }
+    if (ofm_gapfill_horn(S, 0.5 * g, R) != 0)
         return -1;
-    }
-    q0 /= qn, qx /= qn, qy /= qn, qz /= qn;
-    R[0] = q0 * q0 + qx * qx - qy * qy - qz * qz;
-    R[1] = 2.0 * (qx * qy - q0 * qz);
-    R[2] = 2.0 * (qx * qz + q0 * qy);
-    R[3] = 2.0 * (qy * qx + q0 * qz);
-    R[4] = q0 * q0 - qx * qx + qy * qy - qz * qz;
-    R[5] = 2.0 * (qy * qz - q0 * qx);
-    R[6] = 2.0 * (qz * qx - q0 * qy);
-    R[7] = 2.0 * (qz * qy + q0 * qx);
-    R[8] = q0 * q0 - qx * qx - qy * qy + qz * qz;
     for (int r = 0; r < 3; r++)
         tr[r] = cx[r] - (R[3 * r] * cs[0] + R[3 * r + 1] * cs[1] +
                          R[3 * r + 2] * cs[2]);
@@ -603,8 +512,6 @@ static int shape_spans(const gap_work *w)
 static void build_paths(gap_work *w)
 {
     const fill_trial *ft = w->ft;
-    warm h;
-    warm_reset(&h);
     static const double up[3] = {0.0, 0.0, 1.0};
     for (size_t f = 0; f < w->nf; f++) {
         double x[3 * GF_MAXREF];
@@ -614,7 +521,7 @@ static void build_paths(gap_work *w)
             memcpy(x + 3 * i, ft->x[w->ref[i]] + 3 * f, 3 * sizeof(double));
         }
         double *R = w->R + 9 * f, *T = w->T + 3 * f;
-        w->frame_ok[f] = all && fit_warm(w->shape, x, w->nref, &h, R, T) == 0;
+        w->frame_ok[f] = all && fit_frame(w->shape, x, w->nref, R, T) == 0;
         w->L_ok[f] = w->F_ok[f] = 0;
         if (!w->frame_ok[f])
             continue;
