@@ -24,7 +24,8 @@
  *         of the trial whose neighbouring markers and edge path match best;
  *       - "cubic", "lab cubic": Hermite cubics of L, or of the lab path,
  *         across a two-sided gap;
- *       - "average"    all of them weighted by 1 / (test error)^2.
+ *       - "average"    all of them weighted by 1 / (test error)^2 (those
+ *                      that ran on every test gap; two at least).
  *  3. Validation. Each predictor fills gaps of the same length placed
  *     where m is visible (up to GF_TESTS, spread evenly; one-sided like the
  *     real gap when it touches a trial end), trained without them; its
@@ -40,7 +41,9 @@
  * visible samples alone is computed once: the distance statistics of a
  * marker pair, and a marker's moving frame, paths and regression sums,
  * which its next gap uses when it has the same references and inputs.
- * Each rewrite for speed keeps every sum in its order: the same bits.
+ * Each rewrite for speed keeps every sum in its order: the same bits
+ * (but for Horn's rotation, whose solver changed them in 2026-12,
+ * docs/robustness.md).
  * Since nothing a gap computes is read by another marker's gaps, the
  * markers with gaps are filled a whole marker at a time by the calling
  * thread and, when two or more have gaps, a second thread (each taking the
@@ -1315,11 +1318,16 @@ static void fill_one(gap_work *w, const ofm_gapfill_opts *o,
     /* model averaging: the methods that ran on every test, weighted by
      * 1 / (mean test error)^2 */
     double wt[GF_NMETHODS], wsum = 0.0;
+    int naveraged = 0;
     for (int k = 0; k < GF_NMETHODS; k++) {
         wt[k] = okm[k] && cnt[k] == nt ? 1.0 / (sum[k] * sum[k] + 1e-6) : 0.0;
         wsum += wt[k];
+        naveraged += wt[k] > 0.0;
     }
-    okm[GF_NMETHODS] = wsum > 0.0;
+    /* the average of one method is that method: not a method of its own
+     * (its score would differ from that method's only by rounding, and
+     * rounding would choose between them) */
+    okm[GF_NMETHODS] = naveraged >= 2;
     for (size_t i = 0; okm[GF_NMETHODS] && i < nt; i++) {
         size_t a = starts[i];
         double e = 0.0;
