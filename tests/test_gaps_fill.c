@@ -3,7 +3,7 @@
  * whose true positions are known (no shared data needed).
  *
  *  - Horn fit recovers a known rotation and translation, never a reflection.
- *  - Horn's rotation (ofm_gapfill_horn) over 20,000 random point sets, from
+ *  - Horn's fit (ofm_gapfill_fit_points) over 20,000 random point sets, from
  *    well spread to nearly collinear (both ways the solver takes): exact
  *    data give the rotation back, noisy data a rotation that no small turn
  *    improves (the least-squares optimum).
@@ -146,7 +146,8 @@ static void test_horn(void)
                 for (int l = 0; l < 3; l++)
                     S[k][l] += sk * (x[3 * i + l] - cx[l]);
             }
-        CHECK(ofm_gapfill_horn(S, 0.5 * g, R) == 0);
+        double tr[3];
+        CHECK(ofm_gapfill_fit_points(s, x, NULL, (size_t)n, R, tr) == 0);
         for (int i = 0; i < 3; i++) /* R R^T = I */
             for (int j = 0; j < 3; j++) {
                 double e = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] +
@@ -177,9 +178,8 @@ static void test_horn(void)
             worst_exact = fmax(worst_exact, eR * spread * spread);
             for (int i = 0; i < n; i++) /* the points themselves, in mm */
                 for (int r = 0; r < 3; r++) {
-                    double p = cx[r] + R[3 * r] * (s[3 * i] - cs[0]) +
-                               R[3 * r + 1] * (s[3 * i + 1] - cs[1]) +
-                               R[3 * r + 2] * (s[3 * i + 2] - cs[2]);
+                    double p = R[3 * r] * s[3 * i] + R[3 * r + 1] * s[3 * i + 1] +
+                               R[3 * r + 2] * s[3 * i + 2] + tr[r];
                     worst_mm = fmax(worst_mm, fabs(p - x[3 * i + r]));
                 }
             continue;

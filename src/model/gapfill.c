@@ -186,7 +186,11 @@ static int horn_newton(const double N[4][4], double g, double q[4])
     return 0;
 }
 
-int ofm_gapfill_horn(const double S[3][3], double g, double R[9])
+/* The rotation R (row-major 3x3, proper) of Horn's least-squares fit from
+ * the cross covariance S[a][b] = sum s'_a x'_b of two centred point sets
+ * and g = (sum |s'|^2 + sum |x'|^2) / 2. Returns 0, or -1 when a value is
+ * not finite. */
+static int horn_rotation(const double S[3][3], double g, double R[9])
 {
     double N[4][4] = {
         {S[0][0] + S[1][1] + S[2][2], S[1][2] - S[2][1], S[2][0] - S[0][2],
@@ -224,13 +228,13 @@ int ofm_gapfill_horn(const double S[3][3], double g, double R[9])
     return 0;
 }
 
-int ofm_gapfill_fit(const double *s, const double *x, const int *use,
-                    size_t k, double R[9], double tr[3])
+int ofm_gapfill_fit_points(const double *s, const double *x, const int *use, size_t k,
+                           double R[9], double tr[3])
 {
     size_t m = 0;
     double cs[3] = {0, 0, 0}, cx[3] = {0, 0, 0};
     for (size_t i = 0; i < k; i++) {
-        if (!use[i])
+        if (use && !use[i])
             continue;
         for (int c = 0; c < 3; c++) {
             if (!isfinite(s[3 * i + c]) || !isfinite(x[3 * i + c]))
@@ -240,7 +244,7 @@ int ofm_gapfill_fit(const double *s, const double *x, const int *use,
         }
         m++;
     }
-    if (m < 3 || !spans_plane(s, use, k))
+    if (m == 0)
         return -1;
     for (int c = 0; c < 3; c++) {
         cs[c] /= (double)m;
@@ -249,7 +253,7 @@ int ofm_gapfill_fit(const double *s, const double *x, const int *use,
     /* S[a][b] = sum s'_a x'_b; G = (sum |s'|^2 + sum |x'|^2) / 2 */
     double S[3][3] = {{0}}, G = 0.0;
     for (size_t i = 0; i < k; i++) {
-        if (!use[i])
+        if (use && !use[i])
             continue;
         double sp[3], xp[3];
         for (int c = 0; c < 3; c++) {
@@ -261,7 +265,7 @@ int ofm_gapfill_fit(const double *s, const double *x, const int *use,
             for (int b = 0; b < 3; b++)
                 S[a][b] += sp[a] * xp[b];
     }
-    if (ofm_gapfill_horn(S, 0.5 * G, R) != 0)
+    if (horn_rotation(S, 0.5 * G, R) != 0)
         return -1;
     for (int r = 0; r < 3; r++)
         tr[r] = cx[r] - (R[3 * r] * cs[0] + R[3 * r + 1] * cs[1] +
@@ -270,6 +274,17 @@ int ofm_gapfill_fit(const double *s, const double *x, const int *use,
         if (!isfinite(tr[i]))
             return -1;
     return 0;
+}
+
+int ofm_gapfill_fit(const double *s, const double *x, const int *use,
+                    size_t k, double R[9], double tr[3])
+{
+    size_t m = 0;
+    for (size_t i = 0; i < k; i++)
+        m += use[i] != 0;
+    if (m < 3 || !spans_plane(s, use, k))
+        return -1;
+    return ofm_gapfill_fit_points(s, x, use, k, R, tr);
 }
 
 void ofm_gapfill_apply(const double R[9], const double tr[3], const double p[3],

@@ -61,18 +61,18 @@ enum { OFM_GAPFILL_MAX_CLUSTER = 8 };
 long ofm_gapfill_shape(const ofm_trial *t, const char *const *names,
                        size_t n, double *shape);
 
-/* The rotation R (row-major 3x3, proper) of Horn's least-squares fit from
- * the cross covariance S[a][b] = sum s'_a x'_b of two centred point sets
- * and g = (sum |s'|^2 + sum |x'|^2) / 2. Returns 0, or -1 when a value is
- * not finite. */
-int ofm_gapfill_horn(const double S[3][3], double g, double R[9]);
-
 /* Least-squares rigid fit: R (row-major 3x3, proper rotation) and tr such
  * that x[i] ~= R*s[i] + tr over the k points with use[i] != 0. Returns 0, or
  * -1 when fewer than 3 points are used, they are collinear in s, or a value
  * is not finite. */
 int ofm_gapfill_fit(const double *s, const double *x, const int *use,
                     size_t k, double R[9], double tr[3]);
+
+/* ofm_gapfill_fit() without its checks of the shape, for a caller that
+ * knows the used points of s (use NULL: all k) are 3 or more and span a
+ * plane: 0, or -1 when a value is not finite. */
+int ofm_gapfill_fit_points(const double *s, const double *x, const int *use, size_t k,
+                           double R[9], double tr[3]);
 
 /* out = R*p + tr (a fit's shape point into the lab), and its inverse
  * out = R^T (p - tr) (a lab point into shape coordinates). */

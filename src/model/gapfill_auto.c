@@ -235,42 +235,6 @@ static double dist3(const double *a, const double *b)
     return sqrt(d0 * d0 + d1 * d1 + d2 * d2);
 }
 
-/* ---- the moving frame: Horn's fit ------------------------------------- */
-
-/* x[i] ~= R s[i] + tr over all n points (n >= 3; the shape's points are
- * known not to be collinear): the same least-squares rotation as
- * ofm_gapfill_fit() (ofm_gapfill_horn). Returns -1 for a value not
- * finite. */
-static int fit_frame(const double *s, const double *x, size_t n, double R[9], double tr[3])
-{
-    double cs[3] = {0, 0, 0}, cx[3] = {0, 0, 0};
-    for (size_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++) {
-            if (!isfinite(x[3 * i + c]))
-                return -1;
-            cs[c] += s[3 * i + c];
-            cx[c] += x[3 * i + c];
-        }
-    for (int c = 0; c < 3; c++) {
-        cs[c] /= (double)n;
-        cx[c] /= (double)n;
-    }
-    double S[3][3] = {{0}}, g = 0.0;
-    for (size_t i = 0; i < n; i++)
-        for (int a = 0; a < 3; a++) {
-            double sa = s[3 * i + a] - cs[a], xa = x[3 * i + a] - cx[a];
-            g += sa * sa + xa * xa;
-            for (int b = 0; b < 3; b++)
-                S[a][b] += sa * (x[3 * i + b] - cx[b]);
-        }
-    if (ofm_gapfill_horn(S, 0.5 * g, R) != 0)
-        return -1;
-    for (int r = 0; r < 3; r++)
-        tr[r] = cx[r] - (R[3 * r] * cs[0] + R[3 * r + 1] * cs[1] +
-                         R[3 * r + 2] * cs[2]);
-    return isfinite(tr[0]) && isfinite(tr[1]) && isfinite(tr[2]) ? 0 : -1;
-}
-
 /* ---- one gap ------------------------------------------------------------ */
 
 /* The work of one gap: the moving frame, m's path and the inputs in it. */
@@ -524,7 +488,7 @@ static void build_paths(gap_work *w)
             memcpy(x + 3 * i, ft->x[w->ref[i]] + 3 * f, 3 * sizeof(double));
         }
         double *R = w->R + 9 * f, *T = w->T + 3 * f;
-        w->frame_ok[f] = all && fit_frame(w->shape, x, w->nref, R, T) == 0;
+        w->frame_ok[f] = all && ofm_gapfill_fit_points(w->shape, x, NULL, w->nref, R, T) == 0;
         w->L_ok[f] = w->F_ok[f] = 0;
         if (!w->frame_ok[f])
             continue;
