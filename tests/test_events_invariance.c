@@ -13,7 +13,10 @@
  *    doubled so the plates keep theirs), for trials of 100 Hz or more;
  *  - twice and three times the rate (frames interpolated linearly between
  *    the recorded ones, the analog samples per frame divided), for trials
- *    whose analog samples per frame divide.
+ *    whose analog samples per frame divide;
+ *  - a gap of 0.1 s in every marker, at a place drawn from the marker's
+ *    index (the detector bridges gaps up to 0.1 s: none of the lab's
+ *    events may be lost for it).
  * The first seven must give the untransformed events exactly (the same
  * frames, sides, kinds and sources; frames +1000 for the moved first
  * frame), for auto and kinematic. The other rates give other frames: their
@@ -27,6 +30,7 @@
  * OFM_EVENTS_VARIANTS=1 it also prints every variant's pooled score and
  * the trials whose events changed (2: each trial's score at the three
  * rates, 3: and every lab event's error; docs/gait.md has the numbers).
+ * The gaps variant is scored and guarded as the rates are.
  * Skipped (exit 77) without the shared data.
  */
 #include "ofm/gait.h"
@@ -39,12 +43,16 @@
 #include <string.h>
 
 enum { V_PLAIN, V_ROT90, V_ROT180, V_ROT270, V_ROT37, V_MOVED, V_PREFIX, V_FIRST1000, V_HALF,
-       V_DOUBLE, V_TRIPLE, NV };
+       V_DOUBLE, V_TRIPLE, V_GAPS, NV };
 static const char *const vnames[NV] = {"as recorded", "turned 90 deg",  "turned 180 deg",
                                        "turned 270 deg", "turned 37 deg",
                                        "origin moved 4 m", "prefix Subj:",
                                        "first frame +1000", "half rate",
-                                       "double rate", "triple rate"};
+                                       "double rate", "triple rate", "0.1 s gaps"};
+
+/* The gaps variant's gaps: as long as the detector bridges (DET_BRIDGE_S
+ * of src/gait/detect.c). */
+#define GAP_S 0.1
 
 #define NMETHODS 2
 static const char *const mnames[NMETHODS] = {"auto", "kinematic"};
@@ -179,6 +187,27 @@ static int times_k(ofm_c3d *c, size_t k)
     return 0;
 }
 
+/* A gap in every point: len frames invalid at a place drawn from the
+ * point's index and the trial's length (the same every run). */
+static void gaps(ofm_c3d *c, size_t len)
+{
+    size_t n = c->nframes;
+    if (n <= len)
+        return;
+    for (size_t p = 0; p < c->npoints; p++) {
+        unsigned long h = 2654435761UL * (unsigned long)(p + 1) + 40503UL * (unsigned long)n;
+        h ^= h >> 13;
+        h *= 0x5bd1e995UL;
+        h ^= h >> 15;
+        size_t g0 = (size_t)(h % (unsigned long)(n - len));
+        for (size_t f = g0; f < g0 + len; f++) {
+            float *o = c->points + (f * c->npoints + p) * 4;
+            o[0] = o[1] = o[2] = 0.0f;
+            o[3] = -1.0f;
+        }
+    }
+}
+
 /* Trial path as variant v, its events removed; NULL when it cannot be read
  * (or v is half rate and the trial is below 100 Hz). */
 static ofm_c3d *variant(const char *path, int v)
@@ -229,6 +258,9 @@ static ofm_c3d *variant(const char *path, int v)
         rc = times_k(c, k);
         break;
     }
+    case V_GAPS:
+        gaps(c, (size_t)(GAP_S * c->point_rate + 0.5));
+        break;
     default:
         break;
     }
@@ -293,7 +325,8 @@ static void print_pooled(const char *name, const stats *s, size_t changed, size_
  * score of the half-rate variant (all 33 trials are 100 Hz or more: 50
  * and 60 Hz), the double-rate one (the 32 trials without analog data or
  * with an even number of analog samples per frame: 200 Hz) and the
- * triple-rate one (15 trials: 300 and 360 Hz), auto and kinematic. Guard: FS/FO
+ * triple-rate one (15 trials: 300 and 360 Hz), and the 0.1 s gaps one (33
+ * trials), auto and kinematic. Guard: FS/FO
  * mean |error| may grow by RATE_MARGIN_MS, found (inside) fall and extra
  * rise by one event's share. */
 typedef struct rate_level {
@@ -310,6 +343,8 @@ static const rate_level RATE_LEVELS[] = {
     {1, V_DOUBLE, 9.9, 9.2, 98.3, 0.8},
     {0, V_TRIPLE, 11.9, 8.7, 100.0, 0.0},
     {1, V_TRIPLE, 12.1, 9.2, 100.0, 0.0},
+    {0, V_GAPS, 9.2, 7.2, 98.4, 0.8},
+    {1, V_GAPS, 9.7, 9.1, 98.4, 0.8},
 };
 
 int main(int argc, char **argv)
@@ -365,7 +400,7 @@ int main(int argc, char **argv)
                           rc ? err.msg : "");
                 if (ofm_events_detect(c, OFM_DETECT_FORCE, &plate, NULL, &err))
                     ofm_events_free(&plate);
-                int rated = v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE;
+                int rated = v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE || v == V_GAPS;
                 stats s = score(&lab, &det, &plate, report > 2 && rated);
                 s.failed = rc != 0;
                 if (report > 1 && rated)
@@ -377,16 +412,17 @@ int main(int argc, char **argv)
                 if (v == V_PLAIN)
                     plain[m] = s;
                 add(&base_of[m][v], &plain[m]); /* the same trials as recorded */
-                /* a finer camera loses none of the lab's events the trial
-                 * as recorded finds (inside the trial) */
-                if (v == V_DOUBLE || v == V_TRIPLE)
+                /* a finer camera, or gaps the detector bridges, lose none
+                 * of the lab's events the trial as recorded finds (inside
+                 * the trial) */
+                if (v == V_DOUBLE || v == V_TRIPLE || v == V_GAPS)
                     CHECK_MSG(s.found_in >= plain[m].found_in,
                               "%s %s %s: %zu of the lab's events found, %zu as recorded",
                               t->name, vnames[v], mnames[m], s.found_in, plain[m].found_in);
                 if (v == V_PLAIN) {
                     base[m] = det;
                     ofm_events_init(&det);
-                } else if (v != V_HALF && v != V_DOUBLE && v != V_TRIPLE) {
+                } else if (v != V_HALF && v != V_DOUBLE && v != V_TRIPLE && v != V_GAPS) {
                     long d = frames_apart(&base[m], &det, shift,
                                           (double)shift / c->point_rate, &tdiff[m][v]);
                     changed[m][v] += d > 0;
@@ -411,9 +447,9 @@ int main(int argc, char **argv)
         printf("== %s, pooled over the trials\n", mnames[m]);
         for (int v = 0; v < NV; v++) {
             print_pooled(vnames[v], &pooled[m][v], changed[m][v], over1[m][v], ntr[v]);
-            if (v != V_PLAIN && v != V_HALF && v != V_DOUBLE && v != V_TRIPLE)
+            if (v != V_PLAIN && v != V_HALF && v != V_DOUBLE && v != V_TRIPLE && v != V_GAPS)
                 printf("  %-20s largest time difference %.3g ms\n", "", 1000.0 * tdiff[m][v]);
-            if (v == V_HALF || v == V_DOUBLE || v == V_TRIPLE)
+            if (v == V_HALF || v == V_DOUBLE || v == V_TRIPLE || v == V_GAPS)
                 print_pooled("  (as recorded)", &base_of[m][v], 0, 0, ntr[v]);
         }
     }

@@ -21,6 +21,11 @@
 #include <string.h>
 
 #define MATCH_S 0.15          /* plate and kinematic events of one contact */
+/* The longest marker gap bridged for detection (det_bridge_gaps): a
+ * contact's landing takes about 0.1 s; across longer gaps the curve
+ * would guess it (measured, docs/gait.md: bridging 0.2-0.3 s gaps finds
+ * more events but places them worse and adds extra ones). */
+#define DET_BRIDGE_S 0.1
 
 /* ---- force plates ------------------------------------------------------ */
 
@@ -261,6 +266,17 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     double t0 = (double)(c->first_frame - 1) / rate;
     det_markers mk;
     det_find_markers(c, &mk);
+    /* the markers' short gaps bridged: a foot strike a few frames of a
+     * hidden heel would hide is still seen */
+    float *bridged = NULL;
+    ofm_c3d bc;
+    if (det_bridge_gaps(c, &mk, DET_BRIDGE_S, &bridged, err))
+        return OFM_ENOMEM;
+    if (bridged) {
+        bc = *c;
+        bc.points = bridged;
+        c = &bc;
+    }
 
     det_cands kin = {0, 0, NULL}, frc = {0, 0, NULL};
     int rc = -1, sides = 0;
@@ -349,5 +365,6 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
 done:
     det_cands_free(&kin);
     det_cands_free(&frc);
+    free(bridged);
     return rc;
 }

@@ -246,3 +246,110 @@ void det_find_markers(const ofm_c3d *c, det_markers *m)
         m->pelvis = (det_pelvis){-1, -1, ""};
     find_up(c, m);
 }
+
+/* ---- short gaps bridged -------------------------------------------------- */
+
+/* The next gap of point p at or after frame *f that can be bridged: frames
+ * [*g0, *g1) invalid, at most maxgap of them, valid samples at *g0 - 1 and
+ * *g1. 1 when there is one (*f then past it), else 0. */
+static int next_gap(const ofm_c3d *c, const float *pts, size_t p, size_t maxgap, size_t *f,
+                    size_t *g0, size_t *g1)
+{
+    size_t n = c->nframes, np = c->npoints;
+    for (; *f + 1 < n; (*f)++) {
+        if (*f == 0 || ofm_c3d_sample_valid(pts + (*f * np + p) * 4) ||
+            !ofm_c3d_sample_valid(pts + ((*f - 1) * np + p) * 4))
+            continue;
+        size_t e = *f;
+        while (e < n && !ofm_c3d_sample_valid(pts + (e * np + p) * 4))
+            e++;
+        size_t start = *f;
+        *f = e;
+        if (e < n && e - start <= maxgap) {
+            *g0 = start;
+            *g1 = e;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Frames [g0, g1) of point p in pts filled by the cubic Hermite curve from
+ * the sample at g0 - 1 to the one at g1, its end slopes the one-frame
+ * differences beyond them (the chord's where the frame beyond is not
+ * valid); the residuals 0. */
+static void bridge_gap(const ofm_c3d *c, float *pts, size_t p, size_t g0, size_t g1)
+{
+    size_t n = c->nframes, np = c->npoints;
+    const float *a = pts + ((g0 - 1) * np + p) * 4, *b = pts + (g1 * np + p) * 4;
+    const float *a0 = g0 >= 2 ? pts + ((g0 - 2) * np + p) * 4 : NULL;
+    const float *b1 = g1 + 1 < n ? pts + ((g1 + 1) * np + p) * 4 : NULL;
+    int slope0 = a0 && ofm_c3d_sample_valid(a0), slope1 = b1 && ofm_c3d_sample_valid(b1);
+    double len = (double)(g1 - g0 + 1); /* frames from a to b */
+    for (int k = 0; k < 3; k++) {
+        double chord = ((double)b[k] - (double)a[k]) / len;
+        double m0 = slope0 ? (double)a[k] - (double)a0[k] : chord;
+        double m1 = slope1 ? (double)b1[k] - (double)b[k] : chord;
+        for (size_t g = g0; g < g1; g++) {
+            double s = (double)(g - g0 + 1) / len, s2 = s * s, s3 = s2 * s;
+            double v = (2 * s3 - 3 * s2 + 1) * a[k] + (s3 - 2 * s2 + s) * len * m0 +
+                       (-2 * s3 + 3 * s2) * b[k] + (s3 - s2) * len * m1;
+            pts[(g * np + p) * 4 + (size_t)k] = (float)v;
+        }
+    }
+    for (size_t g = g0; g < g1; g++)
+        pts[(g * np + p) * 4 + 3] = 0.0f;
+}
+
+static void add_point(long *list, size_t *n, long p)
+{
+    if (p < 0)
+        return;
+    for (size_t i = 0; i < *n; i++)
+        if (list[i] == p)
+            return;
+    list[(*n)++] = p;
+}
+
+int det_bridge_gaps(const ofm_c3d *c, const det_markers *m, double max_s, float **out,
+                    ofm_error *err)
+{
+    *out = NULL;
+    size_t maxgap = (size_t)(max_s * c->point_rate + 0.5);
+    if (maxgap == 0 || c->nframes < 3 || !c->points)
+        return OFM_OK;
+    /* the markers detection uses: each foot's roles, the pelvis refs */
+    long used[2 * (3 * DET_MAX_ALT + 1) + 6];
+    size_t nu = 0;
+    for (int s = 0; s < 2; s++) {
+        const det_foot *f = &m->foot[s];
+        for (size_t i = 0; i < f->nheel; i++)
+            add_point(used, &nu, f->heel[i]);
+        for (size_t i = 0; i < f->ntoe; i++)
+            add_point(used, &nu, f->toe[i]);
+        add_point(used, &nu, f->ankle);
+        for (size_t i = 0; i < f->nother; i++)
+            add_point(used, &nu, f->other[i]);
+    }
+    for (size_t r = 0; r < m->nrefs; r++) {
+        add_point(used, &nu, m->refs[r].a);
+        add_point(used, &nu, m->refs[r].b);
+    }
+    float *pts = NULL; /* c's samples, copied at the first gap bridged */
+    for (size_t i = 0; i < nu; i++) {
+        size_t p = (size_t)used[i], f = 1, g0, g1;
+        if (p >= c->npoints)
+            continue;
+        while (next_gap(c, pts ? pts : c->points, p, maxgap, &f, &g0, &g1)) {
+            if (!pts) {
+                size_t cnt = c->nframes * c->npoints * 4;
+                if (!(pts = malloc(cnt * sizeof *pts)))
+                    return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+                memcpy(pts, c->points, cnt * sizeof *pts);
+            }
+            bridge_gap(c, pts, p, g0, g1);
+        }
+    }
+    *out = pts;
+    return OFM_OK;
+}

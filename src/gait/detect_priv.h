@@ -57,6 +57,15 @@ typedef struct det_markers {
  * above the feet along another axis (a Y-up lab). */
 void det_find_markers(const ofm_c3d *c, det_markers *m);
 
+/* c's samples with the short gaps of m's markers bridged: every interior
+ * gap of at most max_s seconds of a marker m names, filled by a cubic
+ * curve between the valid samples on either side (detection only: the
+ * trial itself is not changed). *out = a copy of c->points (malloc'd, the
+ * caller frees it) or NULL when there is nothing to bridge. 0, or
+ * OFM_ENOMEM. */
+int det_bridge_gaps(const ofm_c3d *c, const det_markers *m, double max_s, float **out,
+                    ofm_error *err);
+
 /* 1 when point p of c is valid in frame f (p < 0: no). */
 int det_valid(const ofm_c3d *c, size_t f, long p);
 
