@@ -27,6 +27,15 @@
  * more events but places them worse and adds extra ones). */
 #define DET_BRIDGE_S 0.1
 
+/* Marker noise (SD, mm, det_noise_mm) above which the markers are smoothed
+ * for detection, and the low-pass's cut-off. The 33 shared trials have
+ * 0.005-0.06 mm (filtered or clean data); white noise of 1 mm added to
+ * them gave 1.9 % extra events and lost 0.8 % of the lab's, which a
+ * 15 Hz zero-phase low-pass takes back (docs/gait.md); at 0.5 mm the
+ * filter's own smearing of the landing costs more than the noise. */
+#define DET_NOISE_MM 0.6
+#define DET_SMOOTH_HZ 15.0
+
 /* ---- force plates ------------------------------------------------------ */
 
 /* The stances of the plates as events into out: a foot strike where the
@@ -266,16 +275,22 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     double t0 = (double)(c->first_frame - 1) / rate;
     det_markers mk;
     det_find_markers(c, &mk);
-    /* the markers' short gaps bridged: a foot strike a few frames of a
-     * hidden heel would hide is still seen */
-    float *bridged = NULL;
-    ofm_c3d bc;
-    if (det_bridge_gaps(c, &mk, DET_BRIDGE_S, &bridged, err))
+    /* the markers as detection reads them: short gaps bridged (a foot
+     * strike a few frames of a hidden heel would hide is still seen), and
+     * smoothed where they are far noisier than a lab's */
+    float *prep = NULL;
+    ofm_c3d pc;
+    double noise = 0.0;
+    if (det_bridge_gaps(c, &mk, DET_BRIDGE_S, &prep, err) ||
+        det_noise_mm(c, prep ? prep : c->points, &mk, &noise, err) ||
+        (noise > DET_NOISE_MM && det_smooth(c, &mk, DET_SMOOTH_HZ, &prep, err))) {
+        free(prep);
         return OFM_ENOMEM;
-    if (bridged) {
-        bc = *c;
-        bc.points = bridged;
-        c = &bc;
+    }
+    if (prep) {
+        pc = *c;
+        pc.points = prep;
+        c = &pc;
     }
 
     det_cands kin = {0, 0, NULL}, frc = {0, 0, NULL};
@@ -294,6 +309,11 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
             rc = krc;
             goto done;
         }
+        size_t len = strlen(info->note);
+        if (noise > DET_NOISE_MM && len + 1 < sizeof info->note)
+            snprintf(info->note + len, sizeof info->note - len,
+                     "%smarkers smoothed at %g Hz (noise %.1f mm)", len ? "; " : "",
+                     DET_SMOOTH_HZ, noise);
         if (!krc && !sides && method == OFM_DETECT_KINEMATIC) {
             ofm_error_set(err, OFM_EMODEL, "no heel (HEE/CAL/ANK...) or toe (TOE/MT2/HLX...) "
                                            "marker moves relative to the pelvis: no steps to "
@@ -365,6 +385,6 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
 done:
     det_cands_free(&kin);
     det_cands_free(&frc);
-    free(bridged);
+    free(prep);
     return rc;
 }

@@ -57,14 +57,25 @@ typedef struct det_markers {
  * above the feet along another axis (a Y-up lab). */
 void det_find_markers(const ofm_c3d *c, det_markers *m);
 
-/* c's samples with the short gaps of m's markers bridged: every interior
- * gap of at most max_s seconds of a marker m names, filled by a cubic
- * curve between the valid samples on either side (detection only: the
- * trial itself is not changed). *out = a copy of c->points (malloc'd, the
- * caller frees it) or NULL when there is nothing to bridge. 0, or
- * OFM_ENOMEM. */
-int det_bridge_gaps(const ofm_c3d *c, const det_markers *m, double max_s, float **out,
+/* The markers as detection reads them (detect_prep.c). Each works on
+ * *pts, a copy of c->points that the first change makes (malloc'd, the
+ * caller frees it; NULL while nothing changed), and returns 0 or
+ * OFM_ENOMEM.
+ *  - det_bridge_gaps: every interior gap of at most max_s seconds of a
+ *    marker of m, filled by the cubic Hermite curve between the valid
+ *    samples on either side (their one-frame differences as slopes);
+ *  - det_noise_mm: *noise = the SD of the white noise on m's pelvis
+ *    markers, in mm, from the median |third difference| of pts (c's
+ *    layout; 0 without pelvis markers);
+ *  - det_smooth: m's markers through a zero-phase 2nd-order Butterworth
+ *    low-pass at fc Hz (at most a quarter of the rate), each run of at
+ *    least DET_SMOOTH_MIN_RUN valid samples on its own. */
+#define DET_SMOOTH_MIN_RUN 12
+int det_bridge_gaps(const ofm_c3d *c, const det_markers *m, double max_s, float **pts,
                     ofm_error *err);
+int det_noise_mm(const ofm_c3d *c, const float *pts, const det_markers *m, double *noise,
+                 ofm_error *err);
+int det_smooth(const ofm_c3d *c, const det_markers *m, double fc, float **pts, ofm_error *err);
 
 /* 1 when point p of c is valid in frame f (p < 0: no). */
 int det_valid(const ofm_c3d *c, size_t f, long p);

@@ -1,0 +1,255 @@
+/*
+ * detect_prep.c — the markers as the detection reads them (detect_priv.h):
+ * short gaps bridged, and noisy trajectories smoothed. The trial itself is
+ * never changed: the work is done on a copy of its samples.
+ *
+ * Owns: the copy it returns (the caller frees it), and scratch arrays
+ * freed before each function returns.
+ */
+#include "gait/detect_priv.h"
+#include "util/detmath.h"
+#include "util/select.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- the markers detection uses ------------------------------------------ */
+
+static void add_point(long *list, size_t *n, long p)
+{
+    if (p < 0)
+        return;
+    for (size_t i = 0; i < *n; i++)
+        if (list[i] == p)
+            return;
+    list[(*n)++] = p;
+}
+
+enum { MAX_USED = 2 * (3 * DET_MAX_ALT + 1) + 6 };
+
+/* m's markers (each foot's roles, the pelvis refs) into used; their count. */
+static size_t used_points(const det_markers *m, long used[MAX_USED])
+{
+    size_t nu = 0;
+    for (int s = 0; s < 2; s++) {
+        const det_foot *f = &m->foot[s];
+        for (size_t i = 0; i < f->nheel; i++)
+            add_point(used, &nu, f->heel[i]);
+        for (size_t i = 0; i < f->ntoe; i++)
+            add_point(used, &nu, f->toe[i]);
+        add_point(used, &nu, f->ankle);
+        for (size_t i = 0; i < f->nother; i++)
+            add_point(used, &nu, f->other[i]);
+    }
+    for (size_t r = 0; r < m->nrefs; r++) {
+        add_point(used, &nu, m->refs[r].a);
+        add_point(used, &nu, m->refs[r].b);
+    }
+    return nu;
+}
+
+/* *pts, or a fresh copy of c's samples there when it is NULL: 0, or
+ * OFM_ENOMEM. */
+static int own_copy(const ofm_c3d *c, float **pts, ofm_error *err)
+{
+    if (*pts)
+        return OFM_OK;
+    size_t cnt = c->nframes * c->npoints * 4;
+    if (!(*pts = malloc(cnt * sizeof **pts)))
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    memcpy(*pts, c->points, cnt * sizeof **pts);
+    return OFM_OK;
+}
+
+static int valid_at(const ofm_c3d *c, const float *pts, size_t f, size_t p)
+{
+    return ofm_c3d_sample_valid(pts + (f * c->npoints + p) * 4);
+}
+
+/* ---- short gaps bridged -------------------------------------------------- */
+
+/* The next gap of point p at or after frame *f that can be bridged: frames
+ * [*g0, *g1) invalid, at most maxgap of them, valid samples at *g0 - 1 and
+ * *g1. 1 when there is one (*f then past it), else 0. */
+static int next_gap(const ofm_c3d *c, const float *pts, size_t p, size_t maxgap, size_t *f,
+                    size_t *g0, size_t *g1)
+{
+    size_t n = c->nframes;
+    for (; *f + 1 < n; (*f)++) {
+        if (*f == 0 || valid_at(c, pts, *f, p) || !valid_at(c, pts, *f - 1, p))
+            continue;
+        size_t e = *f;
+        while (e < n && !valid_at(c, pts, e, p))
+            e++;
+        size_t start = *f;
+        *f = e;
+        if (e < n && e - start <= maxgap) {
+            *g0 = start;
+            *g1 = e;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Frames [g0, g1) of point p in pts filled by the cubic Hermite curve from
+ * the sample at g0 - 1 to the one at g1, its end slopes the one-frame
+ * differences beyond them (the chord's where the frame beyond is not
+ * valid); the residuals 0. */
+static void bridge_gap(const ofm_c3d *c, float *pts, size_t p, size_t g0, size_t g1)
+{
+    size_t n = c->nframes, np = c->npoints;
+    const float *a = pts + ((g0 - 1) * np + p) * 4, *b = pts + (g1 * np + p) * 4;
+    const float *a0 = g0 >= 2 ? pts + ((g0 - 2) * np + p) * 4 : NULL;
+    const float *b1 = g1 + 1 < n ? pts + ((g1 + 1) * np + p) * 4 : NULL;
+    int slope0 = a0 && ofm_c3d_sample_valid(a0), slope1 = b1 && ofm_c3d_sample_valid(b1);
+    double len = (double)(g1 - g0 + 1); /* frames from a to b */
+    for (int k = 0; k < 3; k++) {
+        double chord = ((double)b[k] - (double)a[k]) / len;
+        double m0 = slope0 ? (double)a[k] - (double)a0[k] : chord;
+        double m1 = slope1 ? (double)b1[k] - (double)b[k] : chord;
+        for (size_t g = g0; g < g1; g++) {
+            double s = (double)(g - g0 + 1) / len, s2 = s * s, s3 = s2 * s;
+            double v = (2 * s3 - 3 * s2 + 1) * a[k] + (s3 - 2 * s2 + s) * len * m0 +
+                       (-2 * s3 + 3 * s2) * b[k] + (s3 - s2) * len * m1;
+            pts[(g * np + p) * 4 + (size_t)k] = (float)v;
+        }
+    }
+    for (size_t g = g0; g < g1; g++)
+        pts[(g * np + p) * 4 + 3] = 0.0f;
+}
+
+int det_bridge_gaps(const ofm_c3d *c, const det_markers *m, double max_s, float **pts,
+                    ofm_error *err)
+{
+    size_t maxgap = (size_t)(max_s * c->point_rate + 0.5);
+    if (maxgap == 0 || c->nframes < 3 || !c->points)
+        return OFM_OK;
+    long used[MAX_USED];
+    size_t nu = used_points(m, used);
+    for (size_t i = 0; i < nu; i++) {
+        size_t p = (size_t)used[i], f = 1, g0, g1;
+        if (p >= c->npoints)
+            continue;
+        /* c's samples are copied at the first gap bridged */
+        while (next_gap(c, *pts ? *pts : c->points, p, maxgap, &f, &g0, &g1)) {
+            if (own_copy(c, pts, err))
+                return OFM_ENOMEM;
+            bridge_gap(c, *pts, p, g0, g1);
+        }
+    }
+    return OFM_OK;
+}
+
+/* ---- noise --------------------------------------------------------------- */
+
+int det_noise_mm(const ofm_c3d *c, const float *pts, const det_markers *m, double *noise,
+                 ofm_error *err)
+{
+    *noise = 0.0;
+    size_t n = c->nframes, np = c->npoints;
+    if (n < 4 || !pts || m->nrefs == 0)
+        return OFM_OK;
+    long refs[6];
+    size_t nr = 0;
+    for (size_t r = 0; r < m->nrefs; r++) {
+        add_point(refs, &nr, m->refs[r].a);
+        add_point(refs, &nr, m->refs[r].b);
+    }
+    double *v = malloc(nr * 3 * n * sizeof *v);
+    if (!v)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    size_t cnt = 0;
+    for (size_t r = 0; r < nr; r++) {
+        size_t p = (size_t)refs[r];
+        if (p >= np)
+            continue;
+        for (size_t f = 3; f < n; f++) {
+            if (!valid_at(c, pts, f - 3, p) || !valid_at(c, pts, f - 2, p) ||
+                !valid_at(c, pts, f - 1, p) || !valid_at(c, pts, f, p))
+                continue;
+            const float *s0 = pts + ((f - 3) * np + p) * 4, *s1 = s0 + np * 4,
+                        *s2 = s1 + np * 4, *s3 = s2 + np * 4;
+            for (int k = 0; k < 3; k++)
+                v[cnt++] = fabs(((double)s3[k] - (double)s0[k]) -
+                                3.0 * ((double)s2[k] - (double)s1[k]));
+        }
+    }
+    /* white noise of SD s: the third difference has SD sqrt(20) s, whose
+     * median |value| is 0.6745 sqrt(20) s = 3.016 s */
+    if (cnt)
+        *noise = ofm_median_d(v, cnt) / 3.016;
+    free(v);
+    return OFM_OK;
+}
+
+/* ---- smoothing ------------------------------------------------------------ */
+
+/* x[0..len) through a 2nd-order Butterworth low-pass (coefficients b, a),
+ * forward then backward (zero phase), each pass started at rest on its
+ * first value; y scratch of len. */
+static void filtfilt(double *x, double *y, size_t len, const double b[3], const double a[3])
+{
+    for (int pass = 0; pass < 2; pass++) {
+        double x1 = x[0], x2 = x[0], y1 = x[0], y2 = x[0];
+        for (size_t i = 0; i < len; i++) {
+            double yy = b[0] * x[i] + b[1] * x1 + b[2] * x2 - a[1] * y1 - a[2] * y2;
+            x2 = x1;
+            x1 = x[i];
+            y2 = y1;
+            y1 = yy;
+            y[i] = yy;
+        }
+        for (size_t i = 0; i < len; i++)
+            x[i] = y[len - 1 - i];
+    }
+}
+
+int det_smooth(const ofm_c3d *c, const det_markers *m, double fc, float **pts, ofm_error *err)
+{
+    size_t n = c->nframes, np = c->npoints;
+    if (n < DET_SMOOTH_MIN_RUN || !c->points)
+        return OFM_OK;
+    if (fc > c->point_rate / 4.0)
+        fc = c->point_rate / 4.0;
+    /* bilinear transform of the analogue Butterworth, prewarped */
+    double sn, cs;
+    dm_sincos(3.14159265358979323846 * fc / c->point_rate, &sn, &cs);
+    double w = sn / cs, r2 = sqrt(2.0) * w, d = 1.0 + r2 + w * w;
+    const double b[3] = {w * w / d, 2.0 * w * w / d, w * w / d};
+    const double a[3] = {1.0, 2.0 * (w * w - 1.0) / d, (1.0 - r2 + w * w) / d};
+    if (own_copy(c, pts, err))
+        return OFM_ENOMEM;
+    double *x = malloc(2 * n * sizeof *x);
+    if (!x)
+        return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+    long used[MAX_USED];
+    size_t nu = used_points(m, used);
+    for (size_t i = 0; i < nu; i++) {
+        size_t p = (size_t)used[i];
+        if (p >= np)
+            continue;
+        for (size_t f = 0; f < n;) {
+            if (!valid_at(c, *pts, f, p)) {
+                f++;
+                continue;
+            }
+            size_t e = f;
+            while (e < n && valid_at(c, *pts, e, p))
+                e++;
+            /* each run of valid samples on its own; too short ones stay */
+            if (e - f >= DET_SMOOTH_MIN_RUN)
+                for (int k = 0; k < 3; k++) {
+                    for (size_t q = f; q < e; q++)
+                        x[q - f] = (*pts)[(q * np + p) * 4 + (size_t)k];
+                    filtfilt(x, x + n, e - f, b, a);
+                    for (size_t q = f; q < e; q++)
+                        (*pts)[(q * np + p) * 4 + (size_t)k] = (float)x[q - f];
+                }
+            f = e;
+        }
+    }
+    free(x);
+    return OFM_OK;
+}
