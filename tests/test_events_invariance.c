@@ -18,7 +18,9 @@
  *    index (the detector bridges gaps up to 0.1 s: none of the lab's
  *    events may be lost for it);
  *  - white noise of 1 mm SD on every coordinate (the detector smooths
- *    markers that noisy).
+ *    markers that noisy);
+ *  - one sample in a hundred moved 100 mm (the detector drops such
+ *    spikes).
  * The first seven must give the untransformed events exactly (the same
  * frames, sides, kinds and sources; frames +1000 for the moved first
  * frame), for auto and kinematic. The other rates give other frames: their
@@ -32,7 +34,8 @@
  * OFM_EVENTS_VARIANTS=1 it also prints every variant's pooled score and
  * the trials whose events changed (2: each trial's score at the three
  * rates, 3: and every lab event's error; docs/gait.md has the numbers).
- * The gaps and noise variants are scored and guarded as the rates are.
+ * The gaps, noise and spikes variants are scored and guarded as the
+ * rates are.
  * Skipped (exit 77) without the shared data.
  */
 #include "ofm/gait.h"
@@ -45,13 +48,13 @@
 #include <string.h>
 
 enum { V_PLAIN, V_ROT90, V_ROT180, V_ROT270, V_ROT37, V_MOVED, V_PREFIX, V_FIRST1000, V_HALF,
-       V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, NV };
+       V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, NV };
 static const char *const vnames[NV] = {"as recorded", "turned 90 deg",  "turned 180 deg",
                                        "turned 270 deg", "turned 37 deg",
                                        "origin moved 4 m", "prefix Subj:",
                                        "first frame +1000", "half rate",
                                        "double rate", "triple rate", "0.1 s gaps",
-                                       "1 mm noise"};
+                                       "1 mm noise", "100 mm spikes"};
 
 /* The gaps variant's gaps: as long as the detector bridges (DET_BRIDGE_S
  * of src/gait/detect.c). */
@@ -233,6 +236,22 @@ static void noise(ofm_c3d *c, double sd)
     }
 }
 
+/* One valid sample in a hundred moved 100 mm along one axis (a ghost or a
+ * swapped marker for a frame), drawn as noise() draws. */
+static void spikes(ofm_c3d *c)
+{
+    unsigned long long h = 99u;
+    size_t cnt = c->nframes * c->npoints;
+    for (size_t i = 0; i < cnt; i++) {
+        h = h * 6364136223846793005ull + 1442695040888963407ull;
+        float *o = c->points + i * 4;
+        if ((double)(h >> 11) / 9007199254740992.0 >= 0.01 || !ofm_c3d_sample_valid(o))
+            continue;
+        h = h * 6364136223846793005ull + 1442695040888963407ull;
+        o[(h >> 20) % 3] += ((h >> 40) & 1) ? 100.0f : -100.0f;
+    }
+}
+
 /* Trial path as variant v, its events removed; NULL when it cannot be read
  * (or v is half rate and the trial is below 100 Hz). */
 static ofm_c3d *variant(const char *path, int v)
@@ -288,6 +307,9 @@ static ofm_c3d *variant(const char *path, int v)
         break;
     case V_NOISE:
         noise(c, 1.0);
+        break;
+    case V_SPIKES:
+        spikes(c);
         break;
     default:
         break;
@@ -353,8 +375,8 @@ static void print_pooled(const char *name, const stats *s, size_t changed, size_
  * score of the half-rate variant (all 33 trials are 100 Hz or more: 50
  * and 60 Hz), the double-rate one (the 32 trials without analog data or
  * with an even number of analog samples per frame: 200 Hz) and the
- * triple-rate one (15 trials: 300 and 360 Hz), and the 0.1 s gaps and
- * 1 mm noise ones (33 trials), auto and kinematic. Guard: FS/FO
+ * triple-rate one (15 trials: 300 and 360 Hz), and the 0.1 s gaps, 1 mm
+ * noise and 100 mm spikes ones (33 trials), auto and kinematic. Guard: FS/FO
  * mean |error| may grow by RATE_MARGIN_MS, found (inside) fall and extra
  * rise by one event's share. */
 typedef struct rate_level {
@@ -373,8 +395,10 @@ static const rate_level RATE_LEVELS[] = {
     {1, V_TRIPLE, 12.1, 9.2, 100.0, 0.0},
     {0, V_GAPS, 9.2, 7.2, 98.4, 0.8},
     {1, V_GAPS, 9.7, 9.1, 98.4, 0.8},
-    {0, V_NOISE, 10.5, 6.9, 98.4, 0.8},
+    {0, V_NOISE, 10.5, 6.8, 98.4, 0.8},
     {1, V_NOISE, 10.8, 9.0, 98.4, 0.8},
+    {0, V_SPIKES, 9.2, 7.1, 98.4, 0.8},
+    {1, V_SPIKES, 9.7, 9.1, 98.4, 0.8},
 };
 
 int main(int argc, char **argv)
@@ -431,7 +455,7 @@ int main(int argc, char **argv)
                 if (ofm_events_detect(c, OFM_DETECT_FORCE, &plate, NULL, &err))
                     ofm_events_free(&plate);
                 int rated = v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE || v == V_GAPS ||
-                            v == V_NOISE;
+                            v == V_NOISE || v == V_SPIKES;
                 stats s = score(&lab, &det, &plate, report > 2 && rated);
                 s.failed = rc != 0;
                 if (report > 1 && rated)
@@ -479,7 +503,7 @@ int main(int argc, char **argv)
         for (int v = 0; v < NV; v++) {
             print_pooled(vnames[v], &pooled[m][v], changed[m][v], over1[m][v], ntr[v]);
             int rated = v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE ||
-                        v == V_GAPS || v == V_NOISE;
+                        v == V_GAPS || v == V_NOISE || v == V_SPIKES;
             if (!rated)
                 printf("  %-20s largest time difference %.3g ms\n", "", 1000.0 * tdiff[m][v]);
             if (v == V_HALF || v == V_DOUBLE || v == V_TRIPLE) /* a subset's own */

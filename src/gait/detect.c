@@ -34,6 +34,13 @@
  * 15 Hz zero-phase low-pass takes back (docs/gait.md); at 0.5 mm the
  * filter's own smearing of the landing costs more than the noise. */
 #define DET_NOISE_MM 0.6
+
+/* A marker sample whose distance from its neighbours' mean would need an
+ * acceleration above this (mm/s^2: 50 g; 25 mm at 100 Hz) is a ghost or
+ * a swap, dropped (and bridged) for detection. The feet and pelvis of the
+ * 33 shared trials reach 5 mm at 100 Hz (100 m/s^2) but for three
+ * artefacts, of 17, 19 and 221 mm (docs/gait.md). */
+#define DET_SPIKE_ACC 500000.0
 #define DET_SMOOTH_HZ 15.0
 
 /* ---- force plates ------------------------------------------------------ */
@@ -275,13 +282,15 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     double t0 = (double)(c->first_frame - 1) / rate;
     det_markers mk;
     det_find_markers(c, &mk);
-    /* the markers as detection reads them: short gaps bridged (a foot
-     * strike a few frames of a hidden heel would hide is still seen), and
-     * smoothed where they are far noisier than a lab's */
+    /* the markers as detection reads them: one-frame spikes dropped,
+     * short gaps bridged (a foot strike a few frames of a hidden heel
+     * would hide is still seen), and smoothed where they are far noisier
+     * than a lab's */
     float *prep = NULL;
     ofm_c3d pc;
     double noise = 0.0;
-    if (det_bridge_gaps(c, &mk, DET_BRIDGE_S, &prep, err) ||
+    if (det_drop_spikes(c, &mk, DET_SPIKE_ACC, &prep, err) ||
+        det_bridge_gaps(c, &mk, DET_BRIDGE_S, &prep, err) ||
         det_noise_mm(c, prep ? prep : c->points, &mk, &noise, err) ||
         (noise > DET_NOISE_MM && det_smooth(c, &mk, DET_SMOOTH_HZ, &prep, err))) {
         free(prep);

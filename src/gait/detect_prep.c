@@ -67,6 +67,61 @@ static int valid_at(const ofm_c3d *c, const float *pts, size_t f, size_t p)
     return ofm_c3d_sample_valid(pts + (f * c->npoints + p) * 4);
 }
 
+/* ---- spikes ---------------------------------------------------------------- */
+
+int det_drop_spikes(const ofm_c3d *c, const det_markers *m, double max_acc, float **pts,
+                    ofm_error *err)
+{
+    size_t n = c->nframes, np = c->npoints;
+    if (n < 3 || !c->points)
+        return OFM_OK;
+    /* a sample that far from its neighbours' mean needs an acceleration
+     * above max_acc (mm/s^2): (x[f-1] - 2 x[f] + x[f+1]) rate^2 */
+    double dt = 1.0 / c->point_rate, lim = 0.5 * max_acc * dt * dt;
+    unsigned char *spike = NULL;
+    long used[MAX_USED];
+    size_t nu = used_points(m, used);
+    for (size_t i = 0; i < nu; i++) {
+        size_t p = (size_t)used[i], nsp = 0;
+        if (p >= np)
+            continue;
+        const float *src = *pts ? *pts : c->points;
+        for (size_t f = 1; f + 1 < n; f++) {
+            const float *a = src + ((f - 1) * np + p) * 4, *x = a + np * 4, *b = x + np * 4;
+            if (!ofm_c3d_sample_valid(a) || !ofm_c3d_sample_valid(x) ||
+                !ofm_c3d_sample_valid(b))
+                continue;
+            double d2 = 0.0;
+            for (int k = 0; k < 3; k++) {
+                double d = (double)x[k] - 0.5 * ((double)a[k] + (double)b[k]);
+                d2 += d * d;
+            }
+            int is = d2 > lim * lim;
+            if (is && !spike && !(spike = calloc(n, 1)))
+                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+            if (spike)
+                spike[f] = (unsigned char)is;
+            nsp += (size_t)is;
+        }
+        if (!nsp)
+            continue;
+        /* every spike judged against the samples as they were; then out */
+        if (own_copy(c, pts, err)) {
+            free(spike);
+            return OFM_ENOMEM;
+        }
+        for (size_t f = 1; f + 1 < n; f++)
+            if (spike[f]) {
+                float *o = *pts + (f * np + p) * 4;
+                o[0] = o[1] = o[2] = 0.0f;
+                o[3] = -1.0f;
+                spike[f] = 0;
+            }
+    }
+    free(spike);
+    return OFM_OK;
+}
+
 /* ---- short gaps bridged -------------------------------------------------- */
 
 /* The next gap of point p at or after frame *f that can be bridged: frames

@@ -61,6 +61,9 @@ void det_find_markers(const ofm_c3d *c, det_markers *m);
  * *pts, a copy of c->points that the first change makes (malloc'd, the
  * caller frees it; NULL while nothing changed), and returns 0 or
  * OFM_ENOMEM.
+ *  - det_drop_spikes: a sample of a marker of m whose distance from the
+ *    mean of its two neighbours would need an acceleration above max_acc
+ *    (mm/s^2) is made invalid (a ghost or a swapped marker for a frame);
  *  - det_bridge_gaps: every interior gap of at most max_s seconds of a
  *    marker of m, filled by the cubic Hermite curve between the valid
  *    samples on either side (their one-frame differences as slopes);
@@ -71,6 +74,8 @@ void det_find_markers(const ofm_c3d *c, det_markers *m);
  *    low-pass at fc Hz (at most a quarter of the rate), each run of at
  *    least DET_SMOOTH_MIN_RUN valid samples on its own. */
 #define DET_SMOOTH_MIN_RUN 12
+int det_drop_spikes(const ofm_c3d *c, const det_markers *m, double max_acc, float **pts,
+                    ofm_error *err);
 int det_bridge_gaps(const ofm_c3d *c, const det_markers *m, double max_s, float **pts,
                     ofm_error *err);
 int det_noise_mm(const ofm_c3d *c, const float *pts, const det_markers *m, double *noise,
