@@ -21,13 +21,13 @@
 #include <string.h>
 
 #define MATCH_S 0.15          /* plate and kinematic events of one contact */
-/* The longest marker gap bridged for detection (det_bridge_gaps): a
+/* The longest marker gap bridged for detection (det_prepare_markers): a
  * contact's landing takes about 0.1 s; across longer gaps the curve
  * would guess it (measured, docs/gait.md: bridging 0.2-0.3 s gaps finds
  * more events but places them worse and adds extra ones). */
 #define DET_BRIDGE_S 0.1
 
-/* Marker noise (SD, mm, det_noise_mm) above which the markers are smoothed
+/* Marker noise (SD, mm, det_prepare_markers) above which the markers are smoothed
  * for detection, and the low-pass's cut-off. The 33 shared trials have
  * 0.005-0.06 mm (filtered or clean data); white noise of 1 mm added to
  * them gave 1.9 % extra events and lost 0.8 % of the lab's, which a
@@ -289,9 +289,8 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     float *prep = NULL;
     ofm_c3d pc;
     double noise = 0.0;
-    if (det_drop_spikes(c, &mk, DET_SPIKE_ACC, &prep, err) ||
-        det_bridge_gaps(c, &mk, DET_BRIDGE_S, &prep, err) ||
-        det_noise_mm(c, prep ? prep : c->points, &mk, &noise, err) ||
+    if (det_prepare_markers(c, &mk, DET_SPIKE_ACC, DET_BRIDGE_S, DET_NOISE_MM, &prep, &noise,
+                            err) ||
         (noise > DET_NOISE_MM && det_smooth(c, &mk, DET_SMOOTH_HZ, &prep, err))) {
         free(prep);
         return OFM_ENOMEM;

@@ -67,98 +67,20 @@ static int valid_at(const ofm_c3d *c, const float *pts, size_t f, size_t p)
     return ofm_c3d_sample_valid(pts + (f * c->npoints + p) * 4);
 }
 
-/* ---- spikes ---------------------------------------------------------------- */
-
-int det_drop_spikes(const ofm_c3d *c, const det_markers *m, double max_acc, float **pts,
-                    ofm_error *err)
-{
-    size_t n = c->nframes, np = c->npoints;
-    if (n < 3 || !c->points)
-        return OFM_OK;
-    /* a sample that far from its neighbours' mean needs an acceleration
-     * above max_acc (mm/s^2): (x[f-1] - 2 x[f] + x[f+1]) rate^2 */
-    double dt = 1.0 / c->point_rate, lim = 0.5 * max_acc * dt * dt;
-    unsigned char *spike = NULL;
-    long used[MAX_USED];
-    size_t nu = used_points(m, used);
-    for (size_t i = 0; i < nu; i++) {
-        size_t p = (size_t)used[i], nsp = 0;
-        if (p >= np)
-            continue;
-        const float *src = *pts ? *pts : c->points;
-        for (size_t f = 1; f + 1 < n; f++) {
-            const float *a = src + ((f - 1) * np + p) * 4, *x = a + np * 4, *b = x + np * 4;
-            if (!ofm_c3d_sample_valid(a) || !ofm_c3d_sample_valid(x) ||
-                !ofm_c3d_sample_valid(b))
-                continue;
-            double d2 = 0.0;
-            for (int k = 0; k < 3; k++) {
-                double d = (double)x[k] - 0.5 * ((double)a[k] + (double)b[k]);
-                d2 += d * d;
-            }
-            int is = d2 > lim * lim;
-            if (is && !spike && !(spike = calloc(n, 1)))
-                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-            if (spike)
-                spike[f] = (unsigned char)is;
-            nsp += (size_t)is;
-        }
-        if (!nsp)
-            continue;
-        /* every spike judged against the samples as they were; then out */
-        if (own_copy(c, pts, err)) {
-            free(spike);
-            return OFM_ENOMEM;
-        }
-        for (size_t f = 1; f + 1 < n; f++)
-            if (spike[f]) {
-                float *o = *pts + (f * np + p) * 4;
-                o[0] = o[1] = o[2] = 0.0f;
-                o[3] = -1.0f;
-                spike[f] = 0;
-            }
-    }
-    free(spike);
-    return OFM_OK;
-}
-
-/* ---- short gaps bridged -------------------------------------------------- */
-
-/* The next gap of point p at or after frame *f that can be bridged: frames
- * [*g0, *g1) invalid, at most maxgap of them, valid samples at *g0 - 1 and
- * *g1. 1 when there is one (*f then past it), else 0. */
-static int next_gap(const ofm_c3d *c, const float *pts, size_t p, size_t maxgap, size_t *f,
-                    size_t *g0, size_t *g1)
-{
-    size_t n = c->nframes;
-    for (; *f + 1 < n; (*f)++) {
-        if (*f == 0 || valid_at(c, pts, *f, p) || !valid_at(c, pts, *f - 1, p))
-            continue;
-        size_t e = *f;
-        while (e < n && !valid_at(c, pts, e, p))
-            e++;
-        size_t start = *f;
-        *f = e;
-        if (e < n && e - start <= maxgap) {
-            *g0 = start;
-            *g1 = e;
-            return 1;
-        }
-    }
-    return 0;
-}
+/* ---- one marker: spikes out, short gaps bridged ---------------------------- */
 
 /* Frames [g0, g1) of point p in pts filled by the cubic Hermite curve from
  * the sample at g0 - 1 to the one at g1, its end slopes the one-frame
  * differences beyond them (the chord's where the frame beyond is not
- * valid); the residuals 0. */
-static void bridge_gap(const ofm_c3d *c, float *pts, size_t p, size_t g0, size_t g1)
+ * valid: ok); the residuals 0. */
+static void bridge_gap(const ofm_c3d *c, float *pts, const unsigned char *ok, size_t p,
+                       size_t g0, size_t g1)
 {
     size_t n = c->nframes, np = c->npoints;
     const float *a = pts + ((g0 - 1) * np + p) * 4, *b = pts + (g1 * np + p) * 4;
     const float *a0 = g0 >= 2 ? pts + ((g0 - 2) * np + p) * 4 : NULL;
     const float *b1 = g1 + 1 < n ? pts + ((g1 + 1) * np + p) * 4 : NULL;
-    int slope0 = a0 && ofm_c3d_sample_valid(a0), slope1 = b1 && ofm_c3d_sample_valid(b1);
+    int slope0 = a0 && ok[g0 - 2], slope1 = b1 && ok[g1 + 1];
     double len = (double)(g1 - g0 + 1); /* frames from a to b */
     for (int k = 0; k < 3; k++) {
         double chord = ((double)b[k] - (double)a[k]) / len;
@@ -175,68 +97,111 @@ static void bridge_gap(const ofm_c3d *c, float *pts, size_t p, size_t g0, size_t
         pts[(g * np + p) * 4 + 3] = 0.0f;
 }
 
-int det_bridge_gaps(const ofm_c3d *c, const det_markers *m, double max_s, float **pts,
-                    ofm_error *err)
+/* Point p: its spikes dropped (a sample farther than lim mm from its two
+ * valid neighbours' mean, judged on the samples as they were), then its
+ * interior gaps of at most maxgap frames bridged; ok (nframes) holds its
+ * validity, kept up to date. 0, or OFM_ENOMEM. */
+static int prepare_point(const ofm_c3d *c, size_t p, double lim, size_t maxgap,
+                         unsigned char *ok, unsigned char *spike, float **pts, ofm_error *err)
 {
-    size_t maxgap = (size_t)(max_s * c->point_rate + 0.5);
-    if (maxgap == 0 || c->nframes < 3 || !c->points)
-        return OFM_OK;
-    long used[MAX_USED];
-    size_t nu = used_points(m, used);
-    for (size_t i = 0; i < nu; i++) {
-        size_t p = (size_t)used[i], f = 1, g0, g1;
-        if (p >= c->npoints)
+    size_t n = c->nframes, np = c->npoints, nsp = 0;
+    const float *src = *pts ? *pts : c->points;
+    for (size_t f = 0; f < n; f++)
+        ok[f] = (unsigned char)ofm_c3d_sample_valid(src + (f * np + p) * 4);
+    for (size_t f = 1; f + 1 < n; f++) {
+        spike[f] = 0;
+        if (!ok[f - 1] || !ok[f] || !ok[f + 1])
             continue;
-        /* c's samples are copied at the first gap bridged */
-        while (next_gap(c, *pts ? *pts : c->points, p, maxgap, &f, &g0, &g1)) {
+        const float *x = src + (f * np + p) * 4, *a = x - np * 4, *b = x + np * 4;
+        double d2 = 0.0;
+        for (int k = 0; k < 3; k++) {
+            double d = (double)x[k] - 0.5 * ((double)a[k] + (double)b[k]);
+            d2 += d * d;
+        }
+        spike[f] = d2 > lim * lim;
+        nsp += spike[f];
+    }
+    if (nsp) {
+        if (own_copy(c, pts, err))
+            return OFM_ENOMEM;
+        for (size_t f = 1; f + 1 < n; f++)
+            if (spike[f]) {
+                float *o = *pts + (f * np + p) * 4;
+                o[0] = o[1] = o[2] = 0.0f;
+                o[3] = -1.0f;
+                ok[f] = 0;
+            }
+    }
+    for (size_t f = 1; f + 1 < n; f++) {
+        if (ok[f] || !ok[f - 1])
+            continue;
+        size_t e = f; /* [f, e) invalid */
+        while (e < n && !ok[e])
+            e++;
+        if (e < n && e - f <= maxgap) {
             if (own_copy(c, pts, err))
                 return OFM_ENOMEM;
-            bridge_gap(c, *pts, p, g0, g1);
+            bridge_gap(c, *pts, ok, p, f, e);
+            memset(ok + f, 1, e - f);
         }
+        f = e;
     }
     return OFM_OK;
 }
 
-/* ---- noise --------------------------------------------------------------- */
-
-int det_noise_mm(const ofm_c3d *c, const float *pts, const det_markers *m, double *noise,
-                 ofm_error *err)
+int det_prepare_markers(const ofm_c3d *c, const det_markers *m, double max_acc, double max_s,
+                        double noise_limit, float **pts, double *noise, ofm_error *err)
 {
     *noise = 0.0;
     size_t n = c->nframes, np = c->npoints;
-    if (n < 4 || !pts || m->nrefs == 0)
+    if (n < 3 || !c->points)
         return OFM_OK;
-    long refs[6];
-    size_t nr = 0;
-    for (size_t r = 0; r < m->nrefs; r++) {
-        add_point(refs, &nr, m->refs[r].a);
-        add_point(refs, &nr, m->refs[r].b);
-    }
-    double *v = malloc(nr * 3 * n * sizeof *v);
-    if (!v)
+    /* a sample that far from its neighbours' mean needs an acceleration
+     * above max_acc (mm/s^2): (x[f-1] - 2 x[f] + x[f+1]) rate^2 */
+    double dt = 1.0 / c->point_rate, lim = 0.5 * max_acc * dt * dt;
+    size_t maxgap = (size_t)(max_s * c->point_rate + 0.5);
+    long used[MAX_USED];
+    size_t nu = used_points(m, used);
+    /* the noise from the first pelvis reference's markers (both, or one) */
+    long ref[2] = {m->nrefs ? m->refs[0].a : -1, m->nrefs ? m->refs[0].b : -1};
+    unsigned char *ok = malloc(2 * n);
+    double *d3 = malloc(2 * 3 * n * sizeof *d3);
+    if (!ok || !d3) {
+        free(ok);
+        free(d3);
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
-    size_t cnt = 0;
-    for (size_t r = 0; r < nr; r++) {
-        size_t p = (size_t)refs[r];
+    }
+    size_t nd = 0;
+    int rc = OFM_OK;
+    for (size_t i = 0; i < nu && rc == OFM_OK; i++) {
+        size_t p = (size_t)used[i];
         if (p >= np)
             continue;
+        rc = prepare_point(c, p, lim, maxgap, ok, ok + n, pts, err);
+        if (rc || ((long)p != ref[0] && (long)p != ref[1]))
+            continue;
+        /* white noise of SD s: the third difference has SD sqrt(20) s */
+        const float *src = *pts ? *pts : c->points;
         for (size_t f = 3; f < n; f++) {
-            if (!valid_at(c, pts, f - 3, p) || !valid_at(c, pts, f - 2, p) ||
-                !valid_at(c, pts, f - 1, p) || !valid_at(c, pts, f, p))
+            if (!ok[f - 3] || !ok[f - 2] || !ok[f - 1] || !ok[f])
                 continue;
-            const float *s0 = pts + ((f - 3) * np + p) * 4, *s1 = s0 + np * 4,
-                        *s2 = s1 + np * 4, *s3 = s2 + np * 4;
+            const float *s3 = src + (f * np + p) * 4, *s2 = s3 - np * 4, *s1 = s2 - np * 4,
+                        *s0 = s1 - np * 4;
             for (int k = 0; k < 3; k++)
-                v[cnt++] = fabs(((double)s3[k] - (double)s0[k]) -
+                d3[nd++] = fabs(((double)s3[k] - (double)s0[k]) -
                                 3.0 * ((double)s2[k] - (double)s1[k]));
         }
     }
-    /* white noise of SD s: the third difference has SD sqrt(20) s, whose
-     * median |value| is 0.6745 sqrt(20) s = 3.016 s */
-    if (cnt)
-        *noise = ofm_median_d(v, cnt) / 3.016;
-    free(v);
-    return OFM_OK;
+    /* whose median |value| is 0.6745 sqrt(20) s = 3.016 s; the median is
+     * taken only when more than half the values say noise_limit is passed */
+    size_t above = 0;
+    for (size_t i = 0; i < nd; i++)
+        above += d3[i] > 3.016 * noise_limit;
+    if (rc == OFM_OK && nd && 2 * above > nd)
+        *noise = ofm_median_d(d3, nd) / 3.016;
+    free(ok);
+    free(d3);
+    return rc;
 }
 
 /* ---- smoothing ------------------------------------------------------------ */

@@ -61,25 +61,21 @@ void det_find_markers(const ofm_c3d *c, det_markers *m);
  * *pts, a copy of c->points that the first change makes (malloc'd, the
  * caller frees it; NULL while nothing changed), and returns 0 or
  * OFM_ENOMEM.
- *  - det_drop_spikes: a sample of a marker of m whose distance from the
- *    mean of its two neighbours would need an acceleration above max_acc
- *    (mm/s^2) is made invalid (a ghost or a swapped marker for a frame);
- *  - det_bridge_gaps: every interior gap of at most max_s seconds of a
- *    marker of m, filled by the cubic Hermite curve between the valid
+ *  - det_prepare_markers: each marker of m, in one pass: a sample whose
+ *    distance from the mean of its two neighbours would need an
+ *    acceleration above max_acc (mm/s^2) made invalid (a ghost or a
+ *    swapped marker for a frame), then every interior gap of at most
+ *    max_s seconds filled by the cubic Hermite curve between the valid
  *    samples on either side (their one-frame differences as slopes);
- *  - det_noise_mm: *noise = the SD of the white noise on m's pelvis
- *    markers, in mm, from the median |third difference| of pts (c's
- *    layout; 0 without pelvis markers);
+ *    *noise = the SD (mm) of the white noise on m's first pelvis
+ *    reference, from the median |third difference|, where it is above
+ *    noise_limit (else, or without a pelvis reference, 0);
  *  - det_smooth: m's markers through a zero-phase 2nd-order Butterworth
  *    low-pass at fc Hz (at most a quarter of the rate), each run of at
  *    least DET_SMOOTH_MIN_RUN valid samples on its own. */
 #define DET_SMOOTH_MIN_RUN 12
-int det_drop_spikes(const ofm_c3d *c, const det_markers *m, double max_acc, float **pts,
-                    ofm_error *err);
-int det_bridge_gaps(const ofm_c3d *c, const det_markers *m, double max_s, float **pts,
-                    ofm_error *err);
-int det_noise_mm(const ofm_c3d *c, const float *pts, const det_markers *m, double *noise,
-                 ofm_error *err);
+int det_prepare_markers(const ofm_c3d *c, const det_markers *m, double max_acc, double max_s,
+                        double noise_limit, float **pts, double *noise, ofm_error *err);
 int det_smooth(const ofm_c3d *c, const det_markers *m, double fc, float **pts, ofm_error *err);
 
 /* 1 when point p of c is valid in frame f (p < 0: no). */
