@@ -21,19 +21,21 @@
 #include <string.h>
 
 #define MATCH_S 0.15          /* plate and kinematic events of one contact */
+
 /* The longest marker gap bridged for detection (det_prepare_markers): a
  * contact's landing takes about 0.1 s; across longer gaps the curve
  * would guess it (measured, docs/gait.md: bridging 0.2-0.3 s gaps finds
  * more events but places them worse and adds extra ones). */
 #define DET_BRIDGE_S 0.1
 
-/* Marker noise (SD, mm, det_prepare_markers) above which the markers are smoothed
- * for detection, and the low-pass's cut-off. The 33 shared trials have
- * 0.005-0.06 mm (filtered or clean data); white noise of 1 mm added to
- * them gave 1.9 % extra events and lost 0.8 % of the lab's, which a
- * 15 Hz zero-phase low-pass takes back (docs/gait.md); at 0.5 mm the
- * filter's own smearing of the landing costs more than the noise. */
+/* Marker noise (SD, mm, det_prepare_markers) above which the markers are
+ * smoothed for detection, and the low-pass's cut-off. The 33 shared
+ * trials measure 0.003-0.047 mm (filtered or clean data); white noise of
+ * 1 mm added to them gave 1.9 % extra events and lost 0.8 % of the lab's,
+ * which a 15 Hz zero-phase low-pass takes back (docs/gait.md); at 0.5 mm
+ * the filter's own smearing of the landing costs more than the noise. */
 #define DET_NOISE_MM 0.6
+#define DET_SMOOTH_HZ 15.0
 
 /* A marker sample whose distance from its neighbours' mean would need an
  * acceleration above this (mm/s^2: 50 g; 25 mm at 100 Hz) is a ghost or
@@ -41,7 +43,6 @@
  * 33 shared trials reach 5 mm at 100 Hz (100 m/s^2) but for three
  * artefacts, of 17, 19 and 221 mm (docs/gait.md). */
 #define DET_SPIKE_ACC 500000.0
-#define DET_SMOOTH_HZ 15.0
 
 /* ---- force plates ------------------------------------------------------ */
 

@@ -246,4 +246,3 @@ void det_find_markers(const ofm_c3d *c, det_markers *m)
         m->pelvis = (det_pelvis){-1, -1, ""};
     find_up(c, m);
 }
-

@@ -1,7 +1,8 @@
 /*
  * detect_prep.c — the markers as the detection reads them (detect_priv.h):
- * short gaps bridged, and noisy trajectories smoothed. The trial itself is
- * never changed: the work is done on a copy of its samples.
+ * one-frame spikes dropped, short gaps bridged, noisy trajectories smoothed.
+ * The trial itself is never changed: the work is done on a copy of its
+ * samples.
  *
  * Owns: the copy it returns (the caller frees it), and scratch arrays
  * freed before each function returns.

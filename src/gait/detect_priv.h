@@ -1,11 +1,13 @@
 /*
  * detect_priv.h — the parts of gait event detection (private to libofm):
- * which markers a trial's feet and pelvis have (detect_markers.c), and the
- * kinematic detector (detect_kin.c); detect.c puts them together with the
- * force plates (include/ofm/forceplate.h) as ofm_events_detect().
+ * which markers a trial's feet and pelvis have (detect_markers.c), the
+ * markers as detection reads them (detect_prep.c), and the kinematic
+ * detector (detect_kin.c); detect.c puts them together with the force
+ * plates (include/ofm/forceplate.h) as ofm_events_detect().
  *
  * Owns: nothing beyond the caller's structs; the candidate list of
- * det_kinematic() is malloc'd and freed by the caller (det_cands_free).
+ * det_kinematic() is malloc'd and freed by the caller (det_cands_free),
+ * and so is the samples' copy of det_prepare_markers() / det_smooth().
  *
  * Times are seconds from the capture start: sample index i of the trial
  * is at (first_frame - 1 + i) / rate.
