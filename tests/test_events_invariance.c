@@ -20,7 +20,10 @@
  *  - white noise of 1 mm SD on every coordinate (the detector smooths
  *    markers that noisy);
  *  - one sample in a hundred moved 100 mm (the detector drops such
- *    spikes).
+ *    spikes);
+ *  - every left marker swapped with its right one for 0.05 s every 0.6 s
+ *    (the detector drops a short run between two spikes that departs from
+ *    the curve bridging it).
  * The first seven must give the untransformed events exactly (the same
  * frames, sides, kinds and sources; frames +1000 for the moved first
  * frame), for auto and kinematic. The other rates give other frames: their
@@ -34,8 +37,8 @@
  * OFM_EVENTS_VARIANTS=1 it also prints every variant's pooled score and
  * the trials whose events changed (2: each trial's score at the three
  * rates, 3: and every lab event's error; docs/gait.md has the numbers).
- * The gaps, noise and spikes variants are scored and guarded as the
- * rates are.
+ * The gaps, noise, spikes and swaps variants are scored and guarded as
+ * the rates are.
  * Skipped (exit 77) without the shared data.
  */
 #include "ofm/gait.h"
@@ -48,13 +51,14 @@
 #include <string.h>
 
 enum { V_PLAIN, V_ROT90, V_ROT180, V_ROT270, V_ROT37, V_MOVED, V_PREFIX, V_FIRST1000, V_HALF,
-       V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, NV };
+       V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, NV };
 static const char *const vnames[NV] = {"as recorded", "turned 90 deg",  "turned 180 deg",
                                        "turned 270 deg", "turned 37 deg",
                                        "origin moved 4 m", "prefix Subj:",
                                        "first frame +1000", "half rate",
                                        "double rate", "triple rate", "0.1 s gaps",
-                                       "1 mm noise", "100 mm spikes"};
+                                       "1 mm noise", "100 mm spikes",
+                                       "L/R swaps"};
 
 /* The gaps variant's gaps: as long as the detector bridges (DET_BRIDGE_S
  * of src/gait/detect.c). */
@@ -252,6 +256,36 @@ static void spikes(ofm_c3d *c)
     }
 }
 
+/* Every left point swapped with the right one of its name (subject prefix
+ * aside: "LHEE" and "RHEE") for 0.05 s every 0.6 s, as a labelling error
+ * swaps them; the places drawn from the point's index. */
+static void swaps(ofm_c3d *c)
+{
+    size_t len = (size_t)lround(0.05 * c->point_rate), every = (size_t)lround(0.6 * c->point_rate);
+    if (len < 1)
+        len = 1;
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *a = strrchr(c->point_labels[p], ':');
+        a = a ? a + 1 : c->point_labels[p];
+        if (a[0] != 'L')
+            continue;
+        for (size_t q = 0; q < c->npoints; q++) {
+            const char *b = strrchr(c->point_labels[q], ':');
+            b = b ? b + 1 : c->point_labels[q];
+            if (b[0] != 'R' || strcmp(a + 1, b + 1) != 0)
+                continue;
+            for (size_t f0 = every / 2 + p % 23; f0 + len < c->nframes; f0 += every)
+                for (size_t f = f0; f < f0 + len; f++) {
+                    float t[4], *x = c->points + (f * c->npoints + p) * 4,
+                                *y = c->points + (f * c->npoints + q) * 4;
+                    memcpy(t, x, sizeof t);
+                    memcpy(x, y, sizeof t);
+                    memcpy(y, t, sizeof t);
+                }
+        }
+    }
+}
+
 /* Trial path as variant v, its events removed; NULL when it cannot be read
  * (or v is half rate and the trial is below 100 Hz). */
 static ofm_c3d *variant(const char *path, int v)
@@ -310,6 +344,9 @@ static ofm_c3d *variant(const char *path, int v)
         break;
     case V_SPIKES:
         spikes(c);
+        break;
+    case V_SWAPS:
+        swaps(c);
         break;
     default:
         break;
@@ -376,7 +413,8 @@ static void print_pooled(const char *name, const stats *s, size_t changed, size_
  * and 60 Hz), the double-rate one (the 32 trials without analog data or
  * with an even number of analog samples per frame: 200 Hz) and the
  * triple-rate one (15 trials: 300 and 360 Hz), and the 0.1 s gaps, 1 mm
- * noise and 100 mm spikes ones (33 trials), auto and kinematic. Guard: FS/FO
+ * noise, 100 mm spikes and L/R swaps ones (33 trials), auto and kinematic.
+ * Guard: FS/FO
  * mean |error| may grow by RATE_MARGIN_MS, found (inside) fall and extra
  * rise by one event's share. */
 typedef struct rate_level {
@@ -399,6 +437,8 @@ static const rate_level RATE_LEVELS[] = {
     {1, V_NOISE, 10.8, 9.0, 98.4, 0.8},
     {0, V_SPIKES, 9.2, 7.1, 98.4, 0.8},
     {1, V_SPIKES, 9.7, 9.1, 98.4, 0.8},
+    {0, V_SWAPS, 9.7, 7.5, 98.4, 0.8},
+    {1, V_SWAPS, 10.5, 9.0, 98.4, 0.8},
 };
 
 int main(int argc, char **argv)
@@ -455,7 +495,7 @@ int main(int argc, char **argv)
                 if (ofm_events_detect(c, OFM_DETECT_FORCE, &plate, NULL, &err))
                     ofm_events_free(&plate);
                 int rated = v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE || v == V_GAPS ||
-                            v == V_NOISE || v == V_SPIKES;
+                            v == V_NOISE || v == V_SPIKES || v == V_SWAPS;
                 stats s = score(&lab, &det, &plate, report > 2 && rated);
                 s.failed = rc != 0;
                 if (report > 1 && rated)
@@ -503,7 +543,7 @@ int main(int argc, char **argv)
         for (int v = 0; v < NV; v++) {
             print_pooled(vnames[v], &pooled[m][v], changed[m][v], over1[m][v], ntr[v]);
             int rated = v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE ||
-                        v == V_GAPS || v == V_NOISE || v == V_SPIKES;
+                        v == V_GAPS || v == V_NOISE || v == V_SPIKES || v == V_SWAPS;
             if (!rated)
                 printf("  %-20s largest time difference %.3g ms\n", "", 1000.0 * tdiff[m][v]);
             if (v == V_HALF || v == V_DOUBLE || v == V_TRIPLE) /* a subset's own */

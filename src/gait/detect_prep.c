@@ -70,32 +70,83 @@ static int valid_at(const ofm_c3d *c, const float *pts, size_t f, size_t p)
 
 /* ---- one marker: spikes out, short gaps bridged ---------------------------- */
 
-/* Frames [g0, g1) of point p in pts filled by the cubic Hermite curve from
- * the sample at g0 - 1 to the one at g1, its end slopes the one-frame
- * differences beyond them (the chord's where the frame beyond is not
- * valid: ok); the residuals 0. */
-static void bridge_gap(const ofm_c3d *c, float *pts, const unsigned char *ok, size_t p,
-                       size_t g0, size_t g1)
+/* The cubic Hermite curve from sample a (frame g0 - 1) to sample b (frame
+ * g1) of point p, at frame g (g0 <= g < g1), coordinate k: its end slopes
+ * the one-frame differences beyond a and b (the chord's where the frame
+ * beyond is not valid: ok). */
+static double hermite_at(const ofm_c3d *c, const float *pts, const unsigned char *ok, size_t p,
+                         size_t g0, size_t g1, size_t g, int k)
 {
     size_t n = c->nframes, np = c->npoints;
     const float *a = pts + ((g0 - 1) * np + p) * 4, *b = pts + (g1 * np + p) * 4;
-    const float *a0 = g0 >= 2 ? pts + ((g0 - 2) * np + p) * 4 : NULL;
-    const float *b1 = g1 + 1 < n ? pts + ((g1 + 1) * np + p) * 4 : NULL;
-    int slope0 = a0 && ok[g0 - 2], slope1 = b1 && ok[g1 + 1];
     double len = (double)(g1 - g0 + 1); /* frames from a to b */
-    for (int k = 0; k < 3; k++) {
-        double chord = ((double)b[k] - (double)a[k]) / len;
-        double m0 = slope0 ? (double)a[k] - (double)a0[k] : chord;
-        double m1 = slope1 ? (double)b1[k] - (double)b[k] : chord;
-        for (size_t g = g0; g < g1; g++) {
-            double s = (double)(g - g0 + 1) / len, s2 = s * s, s3 = s2 * s;
-            double v = (2 * s3 - 3 * s2 + 1) * a[k] + (s3 - 2 * s2 + s) * len * m0 +
-                       (-2 * s3 + 3 * s2) * b[k] + (s3 - s2) * len * m1;
-            pts[(g * np + p) * 4 + (size_t)k] = (float)v;
-        }
+    double chord = ((double)b[k] - (double)a[k]) / len;
+    double m0 = g0 >= 2 && ok[g0 - 2] ? (double)a[k] - (double)a[(long)k - (long)np * 4] : chord;
+    double m1 = g1 + 1 < n && ok[g1 + 1] ? (double)b[(size_t)k + np * 4] - (double)b[k] : chord;
+    double s = (double)(g - g0 + 1) / len, s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * a[k] + (s3 - 2 * s2 + s) * len * m0 +
+           (-2 * s3 + 3 * s2) * b[k] + (s3 - s2) * len * m1;
+}
+
+/* Frames [g0, g1) of point p in pts filled by hermite_at; the residuals 0. */
+static void bridge_gap(const ofm_c3d *c, float *pts, const unsigned char *ok, size_t p,
+                       size_t g0, size_t g1)
+{
+    size_t np = c->npoints;
+    for (size_t g = g0; g < g1; g++) {
+        float v[3];
+        for (int k = 0; k < 3; k++)
+            v[k] = (float)hermite_at(c, pts, ok, p, g0, g1, g, k);
+        float *o = pts + (g * np + p) * 4;
+        o[0] = v[0];
+        o[1] = v[1];
+        o[2] = v[2];
+        o[3] = 0.0f;
     }
-    for (size_t g = g0; g < g1; g++)
-        pts[(g * np + p) * 4 + 3] = 0.0f;
+}
+
+/* Spikes at both ends of a short run of samples that are not (spike[],
+ * ok[]): the run is a marker swapped or mislabelled for a few frames when
+ * it departs more than DET_ISLAND_MM from the curve bridging it from the
+ * good samples beyond the spikes; then it is marked a spike too. Returns
+ * the samples so marked. */
+#define DET_ISLAND_MM 30.0
+static size_t spike_islands(const ofm_c3d *c, const float *src, const unsigned char *ok,
+                            unsigned char *spike, size_t p, size_t maxgap)
+{
+    size_t n = c->nframes, np = c->npoints, marked = 0;
+    for (size_t f = 1; f + 1 < n; f++) {
+        if (!spike[f - 1] || spike[f] || !ok[f])
+            continue;
+        size_t e = f; /* [f, e): the run */
+        while (e + 1 < n && ok[e] && !spike[e])
+            e++;
+        size_t a = f - 1, b = e; /* the good samples beyond the spikes */
+        while (a > 0 && spike[a])
+            a--;
+        while (b + 1 < n && spike[b])
+            b++;
+        if (!spike[e] || e - f > maxgap || spike[a] || !ok[a] || spike[b] || !ok[b]) {
+            f = e;
+            continue;
+        }
+        double worst = 0.0;
+        for (size_t g = f; g < e; g++) {
+            const float *x = src + (g * np + p) * 4;
+            double d2 = 0.0;
+            for (int k = 0; k < 3; k++) {
+                double d = (double)x[k] - hermite_at(c, src, ok, p, a + 1, b, g, k);
+                d2 += d * d;
+            }
+            worst = d2 > worst ? d2 : worst;
+        }
+        if (worst > DET_ISLAND_MM * DET_ISLAND_MM) {
+            memset(spike + f, 1, e - f);
+            marked += e - f;
+        }
+        f = e;
+    }
+    return marked;
 }
 
 /* Point p: its spikes dropped (a sample farther than lim mm from its two
@@ -122,6 +173,9 @@ static int prepare_point(const ofm_c3d *c, size_t p, double lim, size_t maxgap,
         spike[f] = d2 > lim * lim;
         nsp += spike[f];
     }
+    spike[0] = spike[n - 1] = 0;
+    if (nsp >= 2)
+        nsp += spike_islands(c, src, ok, spike, p, maxgap);
     if (nsp) {
         if (own_copy(c, pts, err))
             return OFM_ENOMEM;
