@@ -30,7 +30,7 @@
 
 /* Marker noise (SD, mm, det_prepare_markers) above which the markers are
  * smoothed for detection, and the low-pass's cut-off. The 33 shared
- * trials measure 0.003-0.047 mm (filtered or clean data); white noise of
+ * trials measure 0.003-0.055 mm (filtered or clean data); white noise of
  * 1 mm added to them gave 1.9 % extra events and lost 0.8 % of the lab's,
  * which a 15 Hz zero-phase low-pass takes back (docs/gait.md); at 0.5 mm
  * the filter's own smearing of the landing costs more than the noise. */
