@@ -9,6 +9,8 @@
  *  - the lab's origin moved (3 m, -2.5 m: markers and corners);
  *  - every point label prefixed "Subj:" (a subject prefix);
  *  - the first frame moved by +1000;
+ *  - the lengths in metres (POINT:UNITS "m": samples, plate CORNERS and
+ *    ORIGIN divided by 1000);
  *  - half the point rate (every other frame, the analog samples per frame
  *    doubled so the plates keep theirs), for trials of 100 Hz or more;
  *  - twice and three times the rate (frames interpolated linearly between
@@ -24,7 +26,7 @@
  *  - every left marker swapped with its right one for 0.05 s every 0.6 s
  *    (the detector drops a short run between two spikes that departs from
  *    the curve bridging it).
- * The first seven must give the untransformed events exactly (the same
+ * The first eight must give the untransformed events exactly (the same
  * frames, sides, kinds and sources; frames +1000 for the moved first
  * frame), for auto and kinematic. The other rates give other frames: their
  * pooled scores (scored as test_events_labs scores, against the lab's
@@ -50,12 +52,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { V_PLAIN, V_ROT90, V_ROT180, V_ROT270, V_ROT37, V_MOVED, V_PREFIX, V_FIRST1000, V_HALF,
-       V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, NV };
+enum { V_PLAIN, V_ROT90, V_ROT180, V_ROT270, V_ROT37, V_MOVED, V_PREFIX, V_FIRST1000, V_METRES,
+       V_HALF, V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, NV };
 static const char *const vnames[NV] = {"as recorded", "turned 90 deg",  "turned 180 deg",
                                        "turned 270 deg", "turned 37 deg",
                                        "origin moved 4 m", "prefix Subj:",
-                                       "first frame +1000", "half rate",
+                                       "first frame +1000", "in metres", "half rate",
                                        "double rate", "triple rate", "0.1 s gaps",
                                        "1 mm noise", "100 mm spikes",
                                        "L/R swaps"};
@@ -136,6 +138,29 @@ static int prefix(ofm_c3d *c, const char *pre)
         c->point_labels[p] = s;
     }
     return 0;
+}
+
+/* The lab's lengths in metres (POINT:UNITS "m"): every valid sample and
+ * the plates' CORNERS and ORIGIN (in the points' unit, as the C3D format
+ * has them) divided by 1000; the moment channels keep their own units. */
+static int metres(ofm_c3d *c, ofm_error *err)
+{
+    for (size_t i = 0; i < c->nframes * c->npoints; i++) {
+        float *s = c->points + 4 * i;
+        if (ofm_c3d_sample_valid(s))
+            for (int k = 0; k < 3; k++)
+                s[k] = (float)(s[k] / 1000.0);
+    }
+    static const char *const geom[2] = {"CORNERS", "ORIGIN"};
+    for (int g = 0; g < 2; g++) {
+        ofm_c3d_param *p = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
+        CHECK_MSG(!p || p->type == OFM_C3D_FLOAT, "FORCE_PLATFORM:%s not float", geom[g]);
+        if (p && p->type == OFM_C3D_FLOAT)
+            for (size_t i = 0; i < p->count; i++)
+                ((float *)p->data)[i] = (float)(((float *)p->data)[i] / 1000.0);
+    }
+    const char *m = "m";
+    return ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &m, err);
 }
 
 /* Every other frame, at half the rate, the analog samples kept (twice as
@@ -318,6 +343,9 @@ static ofm_c3d *variant(const char *path, int v)
         break;
     case V_FIRST1000:
         c->first_frame += 1000;
+        break;
+    case V_METRES:
+        rc = metres(c, &err);
         break;
     case V_HALF:
         if (c->point_rate < 100.0) {

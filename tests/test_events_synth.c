@@ -9,7 +9,9 @@
  * one event per imposed one, of its side and kind, within 0.15 s (one to
  * one), and nothing else. Over rates 50/60/100/120 Hz, the four walking
  * directions, a first frame of 306 or 191, subject-prefixed labels, 0.3 mm
- * marker noise, and through a written C3D file (Nexus's layout read back). */
+ * marker noise, and through a written C3D file (Nexus's layout read back).
+ * In m and cm (POINT:UNITS) the events are those of mm. */
+#include "ofm/forceplate.h"
 #include "ofm/gait.h"
 #include "ofm/synth.h"
 #include "testutil.h"
@@ -211,9 +213,89 @@ static void bad_rates(void)
     ofm_synth_free(sy);
 }
 
+/* The lengths in m or cm (POINT:UNITS; the plates' CORNERS and ORIGIN in
+ * that unit too) give the events of mm, frame for frame, and the plates
+ * read in mm where the generator put them; a unit that is not m, cm or mm is refused, naming it. */
+static void units(void)
+{
+    ofm_synth_opts o;
+    ofm_synth_opts_init(&o);
+    o.static_frames = 10;
+    o.force_plates = 1;
+    ofm_synth *sy = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK(ofm_synth_make(&o, &sy, &err) == 0);
+    if (!sy)
+        return;
+    static const char *const names[] = {"m", "cm", "in"};
+    static const double per_mm[] = {1e-3, 0.1, 1.0};
+    ofm_events base;
+    ofm_events_init(&base);
+    for (int u = -1; u < 3; u++) {
+        ofm_c3d *c = NULL;
+        CHECK(ofm_synth_trial_to_c3d(sy->dyn, &sy->settings, &c, &err) == 0);
+        if (!c)
+            break;
+        CHECK(ofm_synth_plates_to_c3d(sy, c, &err) == 0);
+        if (u >= 0) {
+            for (size_t i = 0; i < c->nframes * c->npoints; i++) {
+                float *x = c->points + 4 * i;
+                if (ofm_c3d_sample_valid(x))
+                    for (int k = 0; k < 3; k++)
+                        x[k] = (float)(x[k] * per_mm[u]);
+            }
+            static const char *const geom[2] = {"CORNERS", "ORIGIN"};
+            for (int g = 0; g < 2; g++) {
+                ofm_c3d_param *p = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
+                CHECK(p && p->type == OFM_C3D_FLOAT);
+                for (size_t i = 0; p && p->type == OFM_C3D_FLOAT && i < p->count; i++)
+                    ((float *)p->data)[i] = (float)(((float *)p->data)[i] * per_mm[u]);
+            }
+            CHECK(ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &names[u], &err) == 0);
+        }
+        ofm_events ev;
+        ofm_detect_info info;
+        int rc = ofm_events_detect(c, OFM_DETECT_AUTO, &ev, &info, &err);
+        if (u < 0) {
+            CHECK_MSG(rc == 0 && ev.n > 0 && info.nplates == 2, "mm: %s", rc ? err.msg : "");
+            base = ev;
+        } else if (u == 2) {
+            CHECK(rc != 0 && strstr(err.msg, "POINT:UNITS 'in'") != NULL);
+        } else {
+            CHECK_MSG(rc == 0 && ev.n == base.n, "%s: %zu events, %zu in mm", names[u],
+                      rc ? 0 : ev.n, base.n);
+            for (size_t i = 0; rc == 0 && i < ev.n && i < base.n; i++)
+                CHECK_MSG(ev.ev[i].frame == base.ev[i].frame &&
+                              ev.ev[i].context == base.ev[i].context &&
+                              ev.ev[i].source == base.ev[i].source,
+                          "%s: event %zu differs", names[u], i);
+            ofm_events_free(&ev);
+            /* the plates in mm: their corners and sensor origin as the
+             * generator placed them (to float rounding) */
+            ofm_plates ps;
+            CHECK(ofm_plates_read(c, &ps, &err) == 0 && ps.nusable == 2 &&
+                  ps.point_mm == 1.0 / per_mm[u]);
+            for (size_t p = 0; p < ps.n && p < 2; p++)
+                for (int k = 0; k < 4; k++)
+                    for (int j = 0; j < 3; j++) {
+                        CHECK(fabs(ps.plate[p].corners[k][j] - sy->plate_corners[p][k][j]) <
+                              1e-3);
+                        if (k == 0) /* the generator's z is > 0, as Vicon's */
+                            CHECK(fabs(ps.plate[p].origin[j] - sy->plate_origin[j]) < 1e-3);
+                    }
+            ofm_plates_free(&ps);
+        }
+        ofm_c3d_free(c);
+    }
+    ofm_events_free(&base);
+    ofm_synth_free(sy);
+}
+
 int main(void)
 {
     bad_rates();
+    units();
     run(100, OFM_SYNTH_POS_X, 1, 0, 0.0, 4);
     run(50, OFM_SYNTH_NEG_X, 1, 0, 0.0, 4);
     run(120, OFM_SYNTH_POS_Y, 306, 1, 0.0, 4);

@@ -8,7 +8,10 @@
  *   - with every label prefixed "Subj:" and the first frame + 1000,
  * and with a gap of 10 frames in the middle of one PiG marker at a time;
  * the kinetics of the walks with force plates with the whole C3D turned
- * (markers and FORCE_PLATFORM:CORNERS) or prefixed and moved.
+ * (markers and FORCE_PLATFORM:CORNERS), prefixed and moved, or in metres
+ * (POINT:UNITS "m": the markers, CORNERS and ORIGIN divided by 1000), the
+ * last two, rounded to float, within what one float step of noise on
+ * every marker gives.
  *
  * Turned by a multiple of 90 deg every angle is the same to rounding: the
  * progression frame (Vicon's rule, pig_progression: the signed lab X or Y
@@ -71,6 +74,7 @@ typedef struct variant {
     int prefix;      /* labels "Subj:NAME", first frame + 1000 */
     int noise;       /* kinetics: one float step on every coordinate */
     const char *name;
+    int metres;      /* kinetics: the lengths in m (POINT:UNITS "m") */
 } variant;
 
 typedef struct diff {
@@ -446,8 +450,8 @@ static void compare(const ofm_outputs *a, const ofm_outputs *b, double deg, int 
 }
 
 static const variant VARIANTS[] = {
-    {90, 0, 0, "turned 90"},   {180, 0, 0, "turned 180"},  {270, 0, 0, "turned 270"},
-    {37, 0, 0, "turned 37"},   {0, 1, 0, "Subj: +1000"},   {37, 1, 0, "37, Subj: +1000"},
+    {90, 0, 0, "turned 90", 0},   {180, 0, 0, "turned 180", 0},  {270, 0, 0, "turned 270", 0},
+    {37, 0, 0, "turned 37", 0},   {0, 1, 0, "Subj: +1000", 0},   {37, 1, 0, "37, Subj: +1000", 0},
 };
 #define NVARIANTS (sizeof VARIANTS / sizeof VARIANTS[0])
 
@@ -466,7 +470,7 @@ static void summarise(size_t k, const diff *d)
 
 static void invariance(const subject *s)
 {
-    static const variant plain = {0, 0, 0, "as is"};
+    static const variant plain = {0, 0, 0, "as is", 0};
     ofm_outputs *a = NULL;
     double x0[3];
     int have_x0 = 0;
@@ -529,7 +533,7 @@ static int foot_bone_of(const char *ch, const char *m)
 
 static void gaps(const subject *s, const char *const *markers)
 {
-    static const variant plain = {0, 0, 0, "as is"};
+    static const variant plain = {0, 0, 0, "as is", 0};
     ofm_outputs *a = NULL;
     if (run(s, &plain, NULL, NULL, NULL, NULL, NULL, NULL, &a) != 0)
         return;
@@ -657,6 +661,34 @@ static int turn_c3d(ofm_c3d *c, double deg, int noise)
     return 0;
 }
 
+/* The C3D's lengths in metres: the markers and FORCE_PLATFORM:CORNERS and
+ * ORIGIN (in the points' unit) divided by 1000, POINT:UNITS "m"; the
+ * moment channels keep their own ANALOG:UNITS. 0, or -1. */
+static int metres_c3d(ofm_c3d *c)
+{
+    for (size_t f = 0; f < c->nframes; f++)
+        for (size_t p = 0; p < c->npoints; p++) {
+            float *s = ofm_c3d_sample(c, f, p);
+            if (ofm_c3d_sample_valid(s))
+                for (int j = 0; j < 3; j++)
+                    s[j] = (float)(s[j] / 1000.0);
+        }
+    static const char *const geom[2] = {"CORNERS", "ORIGIN"};
+    for (int g = 0; g < 2; g++) {
+        ofm_c3d_param *pc = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
+        if (!pc)
+            continue;
+        if (pc->type != OFM_C3D_FLOAT)
+            return -1;
+        float *v = pc->data;
+        for (size_t k = 0; k < pc->count; k++)
+            v[k] = (float)(v[k] / 1000.0);
+    }
+    const char *m = "m";
+    ofm_error err;
+    return ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &m, &err) ? -1 : 0;
+}
+
 /* Kinetics of walk s under va; *out the caller's (NULL: no plates). */
 static int run_kinetics(const subject *s, const variant *va, ofm_outputs **out,
                         ofm_kinetics_info *info, int *legacy)
@@ -669,7 +701,7 @@ static int run_kinetics(const subject *s, const variant *va, ofm_outputs **out,
     ofm_pig_stream *st = NULL;
     ofm_pig_values v;
     int rc = -1;
-    if (!c || turn_c3d(c, va->deg, va->noise) != 0)
+    if (!c || turn_c3d(c, va->deg, va->noise) != 0 || (va->metres && metres_c3d(c) != 0))
         goto done;
     *legacy = ofm_grf_ngrf_legacy(c, NULL, 0);
     if (ofm_pig_values_resolve(c, s->name, NULL, 3, &v, &err) != 0 ||
@@ -740,7 +772,7 @@ static void kin_compare(const ofm_outputs *a, const ofm_outputs *b, double deg, 
     }
 }
 
-static double g_kin_ratio; /* worst 37 deg / one-float-step, over the walks */
+static double g_kin_ratio; /* worst (37 deg, metres) / one-float-step, over the walks */
 static char g_kin_ratio_at[40];
 
 /* The ground reaction (lab) is compared turned back, the joint loads
@@ -749,10 +781,11 @@ static char g_kin_ratio_at[40];
 static void kinetics(const subject *s)
 {
     static const variant kv[] = {
-        {90, 0, 0, "turned 90"},  {180, 0, 0, "turned 180"}, {270, 0, 0, "turned 270"},
-        {0, 1, 0, "Subj: +1000"}, {0, 0, 1, "1 float step"}, {37, 0, 0, "turned 37 (float)"},
+        {90, 0, 0, "turned 90", 0},  {180, 0, 0, "turned 180", 0}, {270, 0, 0, "turned 270", 0},
+        {0, 1, 0, "Subj: +1000", 0}, {0, 0, 1, "1 float step", 0}, {37, 0, 0, "turned 37 (float)", 0},
+        {0, 0, 0, "in metres (float)", 1},
     };
-    static const variant plain = {0, 0, 0, "as is"};
+    static const variant plain = {0, 0, 0, "as is", 0};
     ofm_outputs *a = NULL;
     ofm_kinetics_info ia;
     int legacy = 0;
@@ -781,7 +814,7 @@ static void kinetics(const subject *s)
                    ib.assignment, legacy ? "  (older Plug-in Gait)" : "");
         CHECK_MSG(strcmp(ia.assignment, ib.assignment) == 0, "%s %s: plates %s, not %s",
                   s->name, va->name, ib.assignment, ia.assignment);
-        int exact = fmod(va->deg, 90) == 0 && !va->noise;
+        int exact = fmod(va->deg, 90) == 0 && !va->noise && !va->metres;
         if (exact) {
             /* NormalisedGRF: lab-bound in the older Plug-in Gait, which
              * mirrors a walk along Y */
@@ -873,7 +906,8 @@ int main(void)
                g_worst[k].missing);
     printf("  as is, progression against the bones %.2e (%s)\n", g_worst[NVARIANTS].prog,
            g_worst[NVARIANTS].prog_ch);
-    printf("  kinetics turned 37: at most %.2f times what one float step of noise gives (%s)\n",
+    printf("  kinetics turned 37 or in metres: at most %.2f times what one float step of noise "
+           "gives (%s)\n",
            g_kin_ratio, g_kin_ratio_at);
     return test_finish();
 }

@@ -17,6 +17,10 @@
  *    sample s of a trial whose first frame is F lies at
  *    (F - 1) / POINT:RATE + s / ANALOG:RATE, and point frame k (0-based
  *    index into the trial's frames) at (F - 1 + k) / POINT:RATE.
+ *  - CORNERS and ORIGIN are in POINT:UNITS, as the markers are: a file in
+ *    m or cm has them scaled to mm when read, and the markers the stance
+ *    code reads too (point_mm). A type 1 plate's COP channels in m or cm
+ *    (their ANALOG:UNITS) are scaled to mm.
  *  - analog values are the reader's: (raw - OFFSET) * SCALE * GEN_SCALE.
  *    spf = ANALOG:RATE / POINT:RATE samples per point frame; samples of
  *    frame k are k * spf .. k * spf + spf - 1.
@@ -72,6 +76,8 @@ typedef struct ofm_plate {
     size_t chan[8];          /* 0-based ANALOG channel of each plate channel */
     double cal[36];          /* type 4: CAL_MATRIX of this plate, column-major */
     double moment_scale;     /* 1, or 1000 when the moment channels are N m */
+    double cop_scale;        /* type 1: 1, or mm per unit when the COP
+                                channels' ANALOG:UNITS are m or cm */
     double corners[4][3];    /* lab, mm, in FORCE_PLATFORM:CORNERS order */
     double centre[3];        /* surface centre C, lab, mm */
     double axis[3][3];       /* axis[i]: plate axis i (x, y, z) in the lab */
@@ -91,6 +97,10 @@ typedef struct ofm_plates {
     size_t nframes;          /* point frames */
     size_t nsamples;         /* analog samples: nframes * spf */
     double t0;               /* time of frame 0 / sample 0: (first - 1) / rate */
+    double point_mm;         /* mm per unit of the markers ofm_fp_stances()
+                                reads: POINT:UNITS's (m 1000, cm 10, mm 1;
+                                0 unknown: no plate usable). A caller that
+                                gives it samples already in mm sets 1. */
 } ofm_plates;
 
 /* Read the plates of c. A trial without FORCE_PLATFORM, without analog

@@ -63,10 +63,6 @@ int ofm_c3d_marker_points(const ofm_c3d *c, const char *source,
                           const char *const *names, size_t n, long *idx,
                           double *mm, ofm_error *err);
 
-/* Millimetres per unit of a POINT:UNITS string ("mm", "cm", "m", blank =
- * mm; leading blanks ignored), or 0 for a unit we do not know. */
-double ofm_units_mm(const char *units);
-
 /* An empty trial; add markers with ofm_trial_add_marker(). */
 ofm_trial *ofm_trial_new(size_t nframes, double rate, long first_frame);
 

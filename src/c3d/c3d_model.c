@@ -1,5 +1,6 @@
 /*
- * c3d_model.c — lifetime, parameter look-up and editing of an ofm_c3d.
+ * c3d_model.c — lifetime, parameter look-up and editing of an ofm_c3d, and
+ * the unit of its points (POINT:UNITS).
  * Reading is in c3d_read.c, writing in c3d_write.c.
  */
 #include "c3d/c3d_priv.h"
@@ -712,4 +713,27 @@ int ofm_c3d_remove_point(ofm_c3d *c, size_t p)
     c->npoints = np;
     c3d_priv_drop_point_words(c);
     return 0;
+}
+
+/* ---- units -------------------------------------------------------------- */
+
+double ofm_units_mm(const char *u)
+{
+    while (*u == ' ')
+        u++;
+    if (!*u || strcmp(u, "mm") == 0 || strcmp(u, "MM") == 0)
+        return 1.0;
+    if (strcmp(u, "m") == 0 || strcmp(u, "M") == 0)
+        return 1000.0;
+    if (strcmp(u, "cm") == 0 || strcmp(u, "CM") == 0)
+        return 10.0;
+    return 0.0;
+}
+
+double ofm_c3d_point_mm(const ofm_c3d *c)
+{
+    char units[64];
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
+    return ofm_units_mm(units);
 }

@@ -47,10 +47,17 @@ static void plate_skip(ofm_plate *pl, const char *why)
     snprintf(pl->why, sizeof pl->why, "%s", why);
 }
 
-static void read_plate(const ofm_c3d *c, size_t p, ofm_plate *pl)
+/* Plate p of c; mm: millimetres per POINT:UNITS unit, the unit of CORNERS
+ * and ORIGIN (0: a unit we do not know). */
+static void read_plate(const ofm_c3d *c, size_t p, double mm, ofm_plate *pl)
 {
     memset(pl, 0, sizeof *pl);
     pl->moment_scale = 1.0;
+    pl->cop_scale = 1.0;
+    if (mm == 0.0) {
+        plate_skip(pl, "POINT:UNITS, the unit of FORCE_PLATFORM:CORNERS, is not m, cm or mm");
+        return;
+    }
     double type = 0.0;
     if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "TYPE", p, &type) || !(type >= 1.0) ||
         type > 4.0 || type != (double)(int)type) {
@@ -93,6 +100,13 @@ static void read_plate(const ofm_c3d *c, size_t p, ofm_plate *pl)
         if (ofm_c3d_param_string(c, "ANALOG", "UNITS", mc, u, sizeof u) == 0 && is_newton_metre(u))
             pl->moment_scale = 1000.0;
     }
+    if (pl->type == 1) { /* the centre of pressure channels in m or cm */
+        char u[32];
+        double s;
+        if (ofm_c3d_param_string(c, "ANALOG", "UNITS", pl->chan[3], u, sizeof u) == 0 &&
+            (s = ofm_units_mm(u)) > 1.0)
+            pl->cop_scale = s;
+    }
     for (size_t k = 0; k < 4; k++)
         for (size_t j = 0; j < 3; j++)
             if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "CORNERS", 12 * p + 3 * k + j,
@@ -100,7 +114,8 @@ static void read_plate(const ofm_c3d *c, size_t p, ofm_plate *pl)
                 !isfinite(pl->corners[k][j])) {
                 plate_skip(pl, "FORCE_PLATFORM:CORNERS is missing or not numeric");
                 return;
-            }
+            } else
+                pl->corners[k][j] *= mm;
     double x[3], y[3], z[3];
     for (int j = 0; j < 3; j++) {
         x[j] = pl->corners[0][j] - pl->corners[1][j];
@@ -127,6 +142,8 @@ static void read_plate(const ofm_c3d *c, size_t p, ofm_plate *pl)
         if (ofm_c3d_param_number(c, "FORCE_PLATFORM", "ORIGIN", 3 * p + j, &o[j]) ||
             !isfinite(o[j]))
             o[j] = 0.0;
+        else
+            o[j] *= mm;
     if (pl->type == 3) {
         pl->kistler_a = fabs(o[0]);
         pl->kistler_b = fabs(o[1]);
@@ -157,8 +174,9 @@ int ofm_plates_read(const ofm_c3d *c, ofm_plates *out, ofm_error *err)
     out->nframes = c->nframes;
     out->nsamples = c->nframes * c->analog_per_frame;
     out->t0 = (double)(c->first_frame - 1) / c->point_rate;
+    out->point_mm = ofm_c3d_point_mm(c);
     for (size_t p = 0; p < n; p++) {
-        read_plate(c, p, &out->plate[p]);
+        read_plate(c, p, out->point_mm, &out->plate[p]);
         out->nusable += out->plate[p].usable;
     }
     return 0;
@@ -229,7 +247,7 @@ void ofm_plate_wrench_of(const ofm_plate *pl, const double v[8], ofm_wrench *w)
         f[0] = v[0];
         f[1] = v[1];
         f[2] = v[2];
-        double p[3] = {v[3], v[4], 0.0};
+        double p[3] = {v[3] * pl->cop_scale, v[4] * pl->cop_scale, 0.0};
         cross(p, f, mc);
         mc[2] += v[5] * pl->moment_scale;
     } else {

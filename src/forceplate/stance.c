@@ -32,6 +32,15 @@ static int valid_at(const ofm_c3d *c, size_t f, long m)
            ofm_c3d_sample_valid(ofm_c3d_sample(c, f, (size_t)m));
 }
 
+/* Marker m of frame f in mm (the file's unit times ps->point_mm) into x;
+ * the marker must be valid there. */
+static void at_mm(const ofm_c3d *c, const ofm_plates *ps, size_t f, long m, double x[3])
+{
+    const float *s = ofm_c3d_sample(c, f, (size_t)m);
+    for (int k = 0; k < 3; k++)
+        x[k] = s[k] * ps->point_mm;
+}
+
 /* Signed distance (mm) of (x, y) inside plate pl's outline: > 0 inside,
  * the distance to the nearest edge; < 0 outside. */
 static double inside_by(const ofm_plate *pl, double x, double y)
@@ -62,12 +71,14 @@ static int inside_plates(const ofm_plates *ps, unsigned mask, double x, double y
     return 0;
 }
 
-static double hspeed(const ofm_c3d *c, size_t f, long m)
+static double hspeed(const ofm_c3d *c, const ofm_plates *ps, size_t f, long m)
 {
     size_t a = f > 0 ? f - 1 : f, b = f + 1 < c->nframes ? f + 1 : f;
     if (a == b || !valid_at(c, a, m) || !valid_at(c, b, m))
         return INFINITY;
-    const float *x = ofm_c3d_sample(c, a, (size_t)m), *y = ofm_c3d_sample(c, b, (size_t)m);
+    double x[3], y[3];
+    at_mm(c, ps, a, m, x);
+    at_mm(c, ps, b, m, y);
     return dm_hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
 }
 
@@ -91,16 +102,18 @@ typedef struct footinfo {
     double zlow[OFM_FP_FOOT_MARKERS + 2];
 } footinfo;
 
-static void foot_prepare(const ofm_c3d *c, const ofm_fp_foot *ft, footinfo *fi)
+static void foot_prepare(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_foot *ft,
+                         footinfo *fi)
 {
     fi->n = foot_list(ft, fi->m);
     for (size_t i = 0; i < fi->n; i++) {
         fi->zlow[i] = INFINITY;
         for (size_t f = 0; f < c->nframes; f++)
             if (valid_at(c, f, fi->m[i])) {
-                double z = ofm_c3d_sample(c, f, (size_t)fi->m[i])[2];
-                if (z < fi->zlow[i])
-                    fi->zlow[i] = z;
+                double x[3];
+                at_mm(c, ps, f, fi->m[i], x);
+                if (x[2] < fi->zlow[i])
+                    fi->zlow[i] = x[2];
             }
     }
 }
@@ -119,8 +132,10 @@ static size_t frames_standing(const ofm_c3d *c, const ofm_plates *ps, unsigned m
             if (!valid_at(c, f, fi->m[i]))
                 continue;
             any = 1;
-            const float *x = ofm_c3d_sample(c, f, (size_t)fi->m[i]);
-            if (x[2] < fi->zlow[i] + STAND_HEIGHT_MM && hspeed(c, f, fi->m[i]) < STAND_SPEED_MMS &&
+            double x[3];
+            at_mm(c, ps, f, fi->m[i], x);
+            if (x[2] < fi->zlow[i] + STAND_HEIGHT_MM &&
+                hspeed(c, ps, f, fi->m[i]) < STAND_SPEED_MMS &&
                 inside_plates(ps, mask, x[0], x[1], STAND_MARGIN_MM))
                 st = 1;
         }
@@ -132,12 +147,20 @@ static size_t frames_standing(const ofm_c3d *c, const ofm_plates *ps, unsigned m
 
 /* The sole's points of frame f: heel, toe, a point SOLE_TIP_MM beyond the
  * toe along heel -> toe, and the other markers; *n of them. */
-static size_t sole_points(const ofm_c3d *c, const ofm_fp_foot *ft, size_t f, double pts[][2])
+static size_t sole_points(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_foot *ft,
+                          size_t f, double pts[][2])
 {
     size_t n = 0;
-    int h = valid_at(c, f, ft->heel), t = valid_at(c, f, ft->toe);
-    const float *hp = h ? ofm_c3d_sample(c, f, (size_t)ft->heel) : NULL;
-    const float *tp = t ? ofm_c3d_sample(c, f, (size_t)ft->toe) : NULL;
+    double hx[3], tx[3];
+    const double *hp = NULL, *tp = NULL;
+    if (valid_at(c, f, ft->heel)) {
+        at_mm(c, ps, f, ft->heel, hx);
+        hp = hx;
+    }
+    if (valid_at(c, f, ft->toe)) {
+        at_mm(c, ps, f, ft->toe, tx);
+        tp = tx;
+    }
     if (hp) {
         pts[n][0] = hp[0];
         pts[n++][1] = hp[1];
@@ -155,7 +178,8 @@ static size_t sole_points(const ofm_c3d *c, const ofm_fp_foot *ft, size_t f, dou
     }
     for (size_t i = 0; i < ft->nother && i < OFM_FP_FOOT_MARKERS; i++)
         if (valid_at(c, f, ft->other[i])) {
-            const float *x = ofm_c3d_sample(c, f, (size_t)ft->other[i]);
+            double x[3];
+            at_mm(c, ps, f, ft->other[i], x);
             pts[n][0] = x[0];
             pts[n++][1] = x[1];
         }
@@ -173,7 +197,7 @@ static int sole_inside(const ofm_c3d *c, const ofm_plates *ps, unsigned mask,
         double pts[OFM_FP_FOOT_MARKERS + 3][2];
         if (!valid_at(c, f, ft->heel) || !valid_at(c, f, ft->toe))
             return 0;
-        size_t np = sole_points(c, ft, f, pts);
+        size_t np = sole_points(c, ps, ft, f, pts);
         for (size_t k = 0; k < np; k++)
             if (!inside_plates(ps, mask, pts[k][0], pts[k][1], SOLE_TOL_MM))
                 return 0;
@@ -183,11 +207,14 @@ static int sole_inside(const ofm_c3d *c, const ofm_plates *ps, unsigned mask,
 
 /* Distance (mm) of (x, y) from the foot's heel -> tip segment in frame f;
  * INFINITY when the heel or the toe is missing. */
-static double cop_from_foot(const ofm_c3d *c, const ofm_fp_foot *ft, size_t f, double x, double y)
+static double cop_from_foot(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_foot *ft,
+                            size_t f, double x, double y)
 {
     if (!valid_at(c, f, ft->heel) || !valid_at(c, f, ft->toe))
         return INFINITY;
-    const float *h = ofm_c3d_sample(c, f, (size_t)ft->heel), *t = ofm_c3d_sample(c, f, (size_t)ft->toe);
+    double h[3], t[3];
+    at_mm(c, ps, f, ft->heel, h);
+    at_mm(c, ps, f, ft->toe, t);
     double dx = t[0] - h[0], dy = t[1] - h[1], l = dm_hypot(dx, dy);
     if (l < 1.0)
         return dm_hypot(x - h[0], y - h[1]);
@@ -217,7 +244,7 @@ static int contact_side(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_con
             continue;
         ncop++;
         for (int s = 0; s < 2; s++)
-            under[s] += cop_from_foot(c, &feet[s], f, w.cop[0], w.cop[1]) < COP_FOOT_MM;
+            under[s] += cop_from_foot(c, ps, &feet[s], f, w.cop[0], w.cop[1]) < COP_FOOT_MM;
     }
     *both = stand[0] > 0 && stand[1] > 0;
     for (int s = 0; s < 2; s++) {
@@ -266,7 +293,7 @@ int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact 
         return 0;
     footinfo fi[2];
     for (int s = 0; s < 2; s++)
-        foot_prepare(c, &feet[s], &fi[s]);
+        foot_prepare(c, ps, &feet[s], &fi[s]);
     int *side = malloc(nct * sizeof *side), *done = calloc(nct, sizeof *done);
     size_t cap = 0;
     int rc = 0;
@@ -328,7 +355,7 @@ int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact 
         }
         for (size_t f = f0; f < f1 && st.clean; f++) {
             double pts[OFM_FP_FOOT_MARKERS + 3][2];
-            size_t np = sole_points(c, &feet[st.side], f, pts);
+            size_t np = sole_points(c, ps, &feet[st.side], f, pts);
             for (size_t k = 0; k < np && st.clean; k++)
                 if (!inside_plates(ps, st.plates, pts[k][0], pts[k][1], SOLE_TOL_MM)) {
                     st.clean = 0;

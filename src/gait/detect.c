@@ -64,6 +64,7 @@ static int force_events(const ofm_c3d *c, const det_markers *m, det_cands *out,
     int rc = ofm_plates_read(c, &ps, err);
     if (rc)
         return rc;
+    ps.point_mm = 1.0; /* the samples detection reads are in mm (det_to_mm) */
     *nplates = ps.n;
     ofm_fp_foot feet[2];
     for (int s = 0; s < 2; s++) {
@@ -281,14 +282,29 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                              c->point_rate);
     double rate = c->point_rate;
     double t0 = (double)(c->first_frame - 1) / rate;
+    /* detection's lengths are mm: a trial in m or cm is read from a copy
+     * scaled to mm */
+    double mm = ofm_c3d_point_mm(c);
+    if (mm == 0.0) {
+        char u[64] = "";
+        ofm_c3d_param_string(c, "POINT", "UNITS", 0, u, sizeof u);
+        return ofm_error_set(err, OFM_EFORMAT, "POINT:UNITS '%s' is not m, cm or mm", u);
+    }
+    float *prep = NULL;
+    ofm_c3d pc;
+    if (det_to_mm(c, mm, &prep, err))
+        return OFM_ENOMEM;
+    if (prep) {
+        pc = *c;
+        pc.points = prep;
+        c = &pc;
+    }
     det_markers mk;
     det_find_markers(c, &mk);
     /* the markers as detection reads them: one-frame spikes dropped,
      * short gaps bridged (a foot strike a few frames of a hidden heel
      * would hide is still seen), and smoothed where they are far noisier
      * than a lab's */
-    float *prep = NULL;
-    ofm_c3d pc;
     double noise = 0.0;
     if (det_prepare_markers(c, &mk, DET_SPIKE_ACC, DET_BRIDGE_S, DET_NOISE_MM, &prep, &noise,
                             err) ||
@@ -296,7 +312,7 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
         free(prep);
         return OFM_ENOMEM;
     }
-    if (prep) {
+    if (prep && c != &pc) {
         pc = *c;
         pc.points = prep;
         c = &pc;

@@ -63,6 +63,21 @@ static int own_copy(const ofm_c3d *c, float **pts, ofm_error *err)
     return OFM_OK;
 }
 
+int det_to_mm(const ofm_c3d *c, double mm, float **pts, ofm_error *err)
+{
+    if (mm == 1.0 || !c->points)
+        return OFM_OK;
+    int rc = own_copy(c, pts, err);
+    size_t cnt = c->nframes * c->npoints;
+    for (size_t i = 0; i < cnt && rc == OFM_OK; i++) {
+        float *s = *pts + 4 * i;
+        if (ofm_c3d_sample_valid(s))
+            for (int k = 0; k < 3; k++)
+                s[k] = (float)(s[k] * mm);
+    }
+    return rc;
+}
+
 static int valid_at(const ofm_c3d *c, const float *pts, size_t f, size_t p)
 {
     return ofm_c3d_sample_valid(pts + (f * c->npoints + p) * 4);

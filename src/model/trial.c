@@ -106,19 +106,6 @@ void ofm_trial_free(ofm_trial *t)
 
 /* ---- reading a C3D ------------------------------------------------------ */
 
-double ofm_units_mm(const char *u)
-{
-    while (*u == ' ')
-        u++;
-    if (!*u || strcmp(u, "mm") == 0 || strcmp(u, "MM") == 0)
-        return 1.0;
-    if (strcmp(u, "m") == 0 || strcmp(u, "M") == 0)
-        return 1000.0;
-    if (strcmp(u, "cm") == 0 || strcmp(u, "CM") == 0)
-        return 10.0;
-    return 0.0;
-}
-
 /* The parameters that decide which labels are markers and what their
  * names are, looked up once for all of a file's labels. */
 typedef struct label_rules {

@@ -352,7 +352,8 @@ static void cross3(double out[3], const double a[3], const double b[3])
 }
 
 /* The ankle point of side s at frame f into q; 0 when missing. */
-static int ankle_at(const ofm_c3d *c, const double *ajc, long ank, size_t f, double q[3])
+static int ankle_at(const ofm_c3d *c, const ofm_plates *ps, const double *ajc, long ank, size_t f,
+                    double q[3])
 {
     if (ajc) {
         for (int a = 0; a < 3; a++)
@@ -365,7 +366,7 @@ static int ankle_at(const ofm_c3d *c, const double *ajc, long ank, size_t f, dou
     if (!ofm_c3d_sample_valid(x))
         return 0;
     for (int a = 0; a < 3; a++)
-        q[a] = x[a];
+        q[a] = x[a] * ps->point_mm;
     return 1;
 }
 
@@ -376,7 +377,7 @@ static unsigned foot_frame(const ofm_c3d *c, const ofm_plates *ps, const work *k
     size_t n = k->n;
     double q[3];
     g->plate[s][f] = -1;
-    if (!ankle_at(c, ajc, ank, f, q))
+    if (!ankle_at(c, ps, ajc, ank, f, q))
         return 0;
     /* the plate under the ankle that this foot owns (the most loaded if
      * outlines overlap), and the plates it stands on together with it */
