@@ -25,7 +25,11 @@
  *    spikes);
  *  - every left marker swapped with its right one for 0.05 s every 0.6 s
  *    (the detector drops a short run between two spikes that departs from
- *    the curve bridging it).
+ *    the curve bridging it);
+ *  - a gap of 0.2 s in every marker (longer than the detector bridges),
+ *    and the same gaps stored as (0, 0, 0) with a residual of 0, as some
+ *    writers store a gap: those must give the events of the gaps stored
+ *    as invalid, exactly.
  * The first eight must give the untransformed events exactly (the same
  * frames, sides, kinds and sources; frames +1000 for the moved first
  * frame), for auto and kinematic. The other rates give other frames: their
@@ -39,7 +43,7 @@
  * OFM_EVENTS_VARIANTS=1 it also prints every variant's pooled score and
  * the trials whose events changed (2: each trial's score at the three
  * rates, 3: and every lab event's error; docs/gait.md has the numbers).
- * The gaps, noise, spikes and swaps variants are scored and guarded as
+ * The gaps (0.1 and 0.2 s), noise, spikes and swaps variants are scored and guarded as
  * the rates are.
  * Skipped (exit 77) without the shared data.
  */
@@ -53,14 +57,14 @@
 #include <string.h>
 
 enum { V_PLAIN, V_ROT90, V_ROT180, V_ROT270, V_ROT37, V_MOVED, V_PREFIX, V_FIRST1000, V_METRES,
-       V_HALF, V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, NV };
+       V_HALF, V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, V_GAPS2, V_ZEROS, NV };
 static const char *const vnames[NV] = {"as recorded", "turned 90 deg",  "turned 180 deg",
                                        "turned 270 deg", "turned 37 deg",
                                        "origin moved 4 m", "prefix Subj:",
                                        "first frame +1000", "in metres", "half rate",
                                        "double rate", "triple rate", "0.1 s gaps",
                                        "1 mm noise", "100 mm spikes",
-                                       "L/R swaps"};
+                                       "L/R swaps", "0.2 s gaps", "0.2 s gaps as 0"};
 
 /* The gaps variant's gaps: as long as the detector bridges (DET_BRIDGE_S
  * of src/gait/detect.c). */
@@ -223,8 +227,9 @@ static int times_k(ofm_c3d *c, size_t k)
 }
 
 /* A gap in every point: len frames invalid at a place drawn from the
- * point's index and the trial's length (the same every run). */
-static void gaps(ofm_c3d *c, size_t len)
+ * point's index and the trial's length (the same every run); zeros: the
+ * gap stored as (0, 0, 0) with a residual of 0, as some writers do. */
+static void gaps(ofm_c3d *c, size_t len, int zeros)
 {
     size_t n = c->nframes;
     if (n <= len)
@@ -238,7 +243,7 @@ static void gaps(ofm_c3d *c, size_t len)
         for (size_t f = g0; f < g0 + len; f++) {
             float *o = c->points + (f * c->npoints + p) * 4;
             o[0] = o[1] = o[2] = 0.0f;
-            o[3] = -1.0f;
+            o[3] = zeros ? 0.0f : -1.0f;
         }
     }
 }
@@ -365,7 +370,11 @@ static ofm_c3d *variant(const char *path, int v)
         break;
     }
     case V_GAPS:
-        gaps(c, (size_t)(GAP_S * c->point_rate + 0.5));
+        gaps(c, (size_t)(GAP_S * c->point_rate + 0.5), 0);
+        break;
+    case V_GAPS2:
+    case V_ZEROS:
+        gaps(c, (size_t)(2 * GAP_S * c->point_rate + 0.5), v == V_ZEROS);
         break;
     case V_NOISE:
         noise(c, 1.0);
@@ -387,6 +396,14 @@ static ofm_c3d *variant(const char *path, int v)
 }
 
 /* ---- comparing ------------------------------------------------------------------ */
+
+/* Scored against the lab's events (else compared with the trial's events
+ * as recorded, or for V_ZEROS with V_GAPS2's). */
+static int is_rated(int v)
+{
+    return v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE || v == V_GAPS ||
+           v == V_NOISE || v == V_SPIKES || v == V_SWAPS || v == V_GAPS2;
+}
 
 /* How far b (of a variant whose frames are moved by shift) is from a's
  * events: the largest frame difference of events paired in order, 1e9 when
@@ -441,7 +458,8 @@ static void print_pooled(const char *name, const stats *s, size_t changed, size_
  * and 60 Hz), the double-rate one (the 32 trials without analog data or
  * with an even number of analog samples per frame: 200 Hz) and the
  * triple-rate one (15 trials: 300 and 360 Hz), and the 0.1 s gaps, 1 mm
- * noise, 100 mm spikes and L/R swaps ones (33 trials), auto and kinematic.
+ * noise, 100 mm spikes, L/R swaps and 0.2 s gaps ones (33 trials), auto
+ * and kinematic.
  * Guard: FS/FO
  * mean |error| may grow by RATE_MARGIN_MS, found (inside) fall and extra
  * rise by one event's share. */
@@ -467,6 +485,8 @@ static const rate_level RATE_LEVELS[] = {
     {1, V_SPIKES, 9.7, 9.1, 98.4, 0.8},
     {0, V_SWAPS, 9.7, 7.5, 98.4, 0.8},
     {1, V_SWAPS, 10.5, 9.0, 98.4, 0.8},
+    {0, V_GAPS2, 9.6, 7.1, 94.4, 1.2},
+    {1, V_GAPS2, 10.1, 9.4, 93.3, 1.2},
 };
 
 int main(int argc, char **argv)
@@ -495,11 +515,13 @@ int main(int argc, char **argv)
             continue;
         char path[4400];
         snprintf(path, sizeof path, "%s/%s", dir, t->name);
-        ofm_events base[NMETHODS];
+        ofm_events base[NMETHODS], gapped[NMETHODS];
         stats plain[NMETHODS];
         memset(plain, 0, sizeof plain);
-        for (int m = 0; m < NMETHODS; m++)
+        for (int m = 0; m < NMETHODS; m++) {
             ofm_events_init(&base[m]);
+            ofm_events_init(&gapped[m]);
+        }
         for (int v = 0; v < NV; v++) {
             ofm_c3d *c = variant(path, v);
             if (!c)
@@ -522,8 +544,7 @@ int main(int argc, char **argv)
                           rc ? err.msg : "");
                 if (ofm_events_detect(c, OFM_DETECT_FORCE, &plate, NULL, &err))
                     ofm_events_free(&plate);
-                int rated = v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE || v == V_GAPS ||
-                            v == V_NOISE || v == V_SPIKES || v == V_SWAPS;
+                int rated = is_rated(v);
                 stats s = score(&lab, &det, &plate, report > 2 && rated);
                 s.failed = rc != 0;
                 if (report > 1 && rated)
@@ -542,11 +563,13 @@ int main(int argc, char **argv)
                     CHECK_MSG(s.found_in >= plain[m].found_in,
                               "%s %s %s: %zu of the lab's events found, %zu as recorded",
                               t->name, vnames[v], mnames[m], s.found_in, plain[m].found_in);
-                if (v == V_PLAIN) {
-                    base[m] = det;
+                if (v == V_PLAIN || v == V_GAPS2) {
+                    *(v == V_PLAIN ? &base[m] : &gapped[m]) = det;
                     ofm_events_init(&det);
                 } else if (!rated) {
-                    long d = frames_apart(&base[m], &det, shift,
+                    /* the gaps as zeros: the events of the same gaps
+                     * stored as invalid */
+                    long d = frames_apart(v == V_ZEROS ? &gapped[m] : &base[m], &det, shift,
                                           (double)shift / c->point_rate, &tdiff[m][v]);
                     changed[m][v] += d > 0;
                     over1[m][v] += d > 1;
@@ -555,23 +578,25 @@ int main(int argc, char **argv)
                                mnames[m], d >= 1000000000L ? "not the same events"
                                                            : "frames");
                     /* the lab's axes, names and numbering change nothing */
-                    CHECK_MSG(d == 0, "%s %s %s: events differ from the trial's as recorded "
-                              "(%ld frames)", t->name, vnames[v], mnames[m], d);
+                    CHECK_MSG(d == 0, "%s %s %s: events differ from the trial's %s "
+                              "(%ld frames)", t->name, vnames[v], mnames[m],
+                              v == V_ZEROS ? "with the gaps invalid" : "as recorded", d);
                 }
                 ofm_events_free(&det);
                 ofm_events_free(&plate);
             }
             ofm_c3d_free(c);
         }
-        for (int m = 0; m < NMETHODS; m++)
+        for (int m = 0; m < NMETHODS; m++) {
             ofm_events_free(&base[m]);
+            ofm_events_free(&gapped[m]);
+        }
     }
     for (int m = 0; m < NMETHODS; m++) {
         printf("== %s, pooled over the trials\n", mnames[m]);
         for (int v = 0; v < NV; v++) {
             print_pooled(vnames[v], &pooled[m][v], changed[m][v], over1[m][v], ntr[v]);
-            int rated = v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE ||
-                        v == V_GAPS || v == V_NOISE || v == V_SPIKES || v == V_SWAPS;
+            int rated = is_rated(v);
             if (!rated)
                 printf("  %-20s largest time difference %.3g ms\n", "", 1000.0 * tdiff[m][v]);
             if (v == V_HALF || v == V_DOUBLE || v == V_TRIPLE) /* a subset's own */

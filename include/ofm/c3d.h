@@ -118,6 +118,17 @@ static inline int ofm_c3d_sample_valid(const float *s)
     return s[3] >= 0.0f && (s[0] - s[0]) + (s[1] - s[1]) + (s[2] - s[2]) == 0.0f;
 }
 
+/* 1 when s is a valid sample of a marker: valid, and not exactly at the
+ * lab's origin. Some writers store a gap as (0, 0, 0) with a residual of
+ * 0 (D-Flow, C3D written from NaN by some toolkits; OpenSim's C3D reader
+ * takes such samples as missing); a measured marker is never at the
+ * origin to the last bit of all three coordinates. Model outputs (angles,
+ * powers) may well be 0: they are read with ofm_c3d_sample_valid(). */
+static inline int ofm_c3d_marker_valid(const float *s)
+{
+    return ofm_c3d_sample_valid(s) && (s[0] != 0.0f || s[1] != 0.0f || s[2] != 0.0f);
+}
+
 /* ---- reading, writing, lifetime ---------------------------------------- */
 
 /* Read a whole file. On failure returns non-zero, *out is NULL, err says what

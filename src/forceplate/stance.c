@@ -29,7 +29,7 @@
 static int valid_at(const ofm_c3d *c, size_t f, long m)
 {
     return m >= 0 && (size_t)m < c->npoints && f < c->nframes &&
-           ofm_c3d_sample_valid(ofm_c3d_sample(c, f, (size_t)m));
+           ofm_c3d_marker_valid(ofm_c3d_sample(c, f, (size_t)m));
 }
 
 /* Marker m of frame f in mm (the file's unit times ps->point_mm) into x;

@@ -63,19 +63,31 @@ static int own_copy(const ofm_c3d *c, float **pts, ofm_error *err)
     return OFM_OK;
 }
 
-int det_to_mm(const ofm_c3d *c, double mm, float **pts, ofm_error *err)
+int det_points_mm(const ofm_c3d *c, double mm, float **pts, ofm_error *err)
 {
-    if (mm == 1.0 || !c->points)
+    if (!c->points)
         return OFM_OK;
-    int rc = own_copy(c, pts, err);
     size_t cnt = c->nframes * c->npoints;
-    for (size_t i = 0; i < cnt && rc == OFM_OK; i++) {
+    if (mm == 1.0) { /* a copy only when a sample sits at the origin */
+        size_t i = 0;
+        while (i < cnt && !(ofm_c3d_sample_valid(c->points + 4 * i) &&
+                            !ofm_c3d_marker_valid(c->points + 4 * i)))
+            i++;
+        if (i == cnt)
+            return OFM_OK;
+    }
+    if (own_copy(c, pts, err))
+        return OFM_ENOMEM;
+    for (size_t i = 0; i < cnt; i++) {
         float *s = *pts + 4 * i;
-        if (ofm_c3d_sample_valid(s))
+        if (!ofm_c3d_marker_valid(s)) {
+            s[0] = s[1] = s[2] = 0.0f;
+            s[3] = -1.0f;
+        } else if (mm != 1.0)
             for (int k = 0; k < 3; k++)
                 s[k] = (float)(s[k] * mm);
     }
-    return rc;
+    return OFM_OK;
 }
 
 static int valid_at(const ofm_c3d *c, const float *pts, size_t f, size_t p)

@@ -246,7 +246,7 @@ int ofm_trial_from_c3d_frames(const ofm_c3d *c, const char *source,
         }
         for (size_t f = 0; f < n; f++) {
             const float *s = ofm_c3d_sample(c, frame0 + f, p);
-            if (!ofm_c3d_sample_valid(s))
+            if (!ofm_c3d_marker_valid(s))
                 continue; /* stays NaN */
             m[f * 3 + 0] = s[0] * scale;
             m[f * 3 + 1] = s[1] * scale;
@@ -331,7 +331,7 @@ int ofm_pts_load_c3d(ofm_pts *p, const ofm_c3d *c, const char *source,
         for (size_t j = 0; j < k; j++) {
             const float *s = row + from[j] * 4;
             double *m = to[j] + f * 3;
-            if (!ofm_c3d_sample_valid(s)) {
+            if (!ofm_c3d_marker_valid(s)) {
                 m[0] = m[1] = m[2] = NAN;
                 continue;
             }

@@ -34,7 +34,7 @@ static long find_marker(const ofm_c3d *c, const char *name)
         if (k != n)
             continue;
         for (size_t f = 0; f < c->nframes; f++)
-            if (ofm_c3d_sample_valid(ofm_c3d_sample(c, f, p)))
+            if (ofm_c3d_marker_valid(ofm_c3d_sample(c, f, p)))
                 return (long)p;
     }
     return -1;
@@ -363,7 +363,7 @@ static int ankle_at(const ofm_c3d *c, const ofm_plates *ps, const double *ajc, l
     if (ank < 0)
         return 0;
     const float *x = ofm_c3d_sample(c, f, (size_t)ank);
-    if (!ofm_c3d_sample_valid(x))
+    if (!ofm_c3d_marker_valid(x))
         return 0;
     for (int a = 0; a < 3; a++)
         q[a] = x[a] * ps->point_mm;

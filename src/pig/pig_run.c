@@ -80,7 +80,7 @@ static int src_copy(pig_src *s, ofm_error *err)
         s->cm[k] = m;
         for (size_t f = 0; f < nf; f++, m += 3) {
             const float *q = ofm_c3d_sample(s->c, f, (size_t)s->idx[k]);
-            if (ofm_c3d_sample_valid(q)) {
+            if (ofm_c3d_marker_valid(q)) {
                 m[0] = q[0];
                 m[1] = q[1];
                 m[2] = q[2];
@@ -170,7 +170,7 @@ static int src_block_of(pig_src *s, size_t f0, size_t n, const int *which,
         }
         for (size_t i = 0; i < n; i++, m += 3) {
             const float *q = ofm_c3d_sample(c, f0 + i, p);
-            if (!ofm_c3d_sample_valid(q)) {
+            if (!ofm_c3d_marker_valid(q)) {
                 m[0] = m[1] = m[2] = NAN;
                 continue;
             }
