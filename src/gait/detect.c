@@ -64,7 +64,7 @@ static int force_events(const ofm_c3d *c, const det_markers *m, det_cands *out,
     int rc = ofm_plates_read(c, &ps, err);
     if (rc)
         return rc;
-    ps.point_mm = 1.0; /* the samples detection reads are in mm (det_points_mm) */
+    ps.point_mm = 1.0; /* the samples detection reads are in mm (det_to_mm) */
     *nplates = ps.n;
     ofm_fp_foot feet[2];
     for (int s = 0; s < 2; s++) {
@@ -283,7 +283,8 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     double rate = c->point_rate;
     double t0 = (double)(c->first_frame - 1) / rate;
     /* detection's lengths are mm: a trial in m or cm is read from a copy
-     * scaled to mm; a marker exactly at the origin is a gap */
+     * scaled to mm (and a marker exactly at the origin is a gap:
+     * det_find_markers, det_prepare_markers) */
     double mm = ofm_c3d_point_mm(c);
     if (mm == 0.0) {
         char u[64] = "";
@@ -292,7 +293,7 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     }
     float *prep = NULL;
     ofm_c3d pc;
-    if (det_points_mm(c, mm, &prep, err))
+    if (det_to_mm(c, mm, &prep, err))
         return OFM_ENOMEM;
     if (prep) {
         pc = *c;

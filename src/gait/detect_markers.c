@@ -41,7 +41,7 @@ static size_t nvalid(const ofm_c3d *c, size_t p)
 {
     size_t k = 0;
     for (size_t f = 0; f < c->nframes; f++)
-        k += ofm_c3d_sample_valid(ofm_c3d_sample(c, f, p));
+        k += ofm_c3d_marker_valid(ofm_c3d_sample(c, f, p));
     return k;
 }
 
@@ -163,8 +163,8 @@ static double axis_mean(const ofm_c3d *c, long p, int axis, size_t *n)
 {
     double s = 0.0;
     *n = 0;
-    for (size_t f = 0; f < c->nframes; f++)
-        if (det_valid(c, f, p)) {
+    for (size_t f = 0; p >= 0 && (size_t)p < c->npoints && f < c->nframes; f++)
+        if (ofm_c3d_marker_valid(ofm_c3d_sample(c, f, (size_t)p))) {
             s += ofm_c3d_sample(c, f, (size_t)p)[axis];
             (*n)++;
         }

@@ -63,27 +63,16 @@ static int own_copy(const ofm_c3d *c, float **pts, ofm_error *err)
     return OFM_OK;
 }
 
-int det_points_mm(const ofm_c3d *c, double mm, float **pts, ofm_error *err)
+int det_to_mm(const ofm_c3d *c, double mm, float **pts, ofm_error *err)
 {
-    if (!c->points)
+    if (mm == 1.0 || !c->points)
         return OFM_OK;
-    size_t cnt = c->nframes * c->npoints;
-    if (mm == 1.0) { /* a copy only when a sample sits at the origin */
-        size_t i = 0;
-        while (i < cnt && !(ofm_c3d_sample_valid(c->points + 4 * i) &&
-                            !ofm_c3d_marker_valid(c->points + 4 * i)))
-            i++;
-        if (i == cnt)
-            return OFM_OK;
-    }
     if (own_copy(c, pts, err))
         return OFM_ENOMEM;
+    size_t cnt = c->nframes * c->npoints;
     for (size_t i = 0; i < cnt; i++) {
         float *s = *pts + 4 * i;
-        if (!ofm_c3d_marker_valid(s)) {
-            s[0] = s[1] = s[2] = 0.0f;
-            s[3] = -1.0f;
-        } else if (mm != 1.0)
+        if (ofm_c3d_sample_valid(s))
             for (int k = 0; k < 3; k++)
                 s[k] = (float)(s[k] * mm);
     }
@@ -176,17 +165,32 @@ static size_t spike_islands(const ofm_c3d *c, const float *src, const unsigned c
     return marked;
 }
 
-/* Point p: its spikes dropped (a sample farther than lim mm from its two
- * valid neighbours' mean, judged on the samples as they were), then its
- * interior gaps of at most maxgap frames bridged; ok (nframes) holds its
- * validity, kept up to date. 0, or OFM_ENOMEM. */
+/* Point p: its samples at the origin made invalid (a gap as some writers
+ * store it: ofm_c3d_marker_valid), its spikes dropped (a sample farther
+ * than lim mm from its two valid neighbours' mean, judged on the samples
+ * as they were), then its interior gaps of at most maxgap frames bridged;
+ * ok (nframes) holds its validity, kept up to date. 0, or OFM_ENOMEM. */
 static int prepare_point(const ofm_c3d *c, size_t p, double lim, size_t maxgap,
                          unsigned char *ok, unsigned char *spike, float **pts, ofm_error *err)
 {
-    size_t n = c->nframes, np = c->npoints, nsp = 0;
+    size_t n = c->nframes, np = c->npoints, nsp = 0, nzero = 0;
     const float *src = *pts ? *pts : c->points;
-    for (size_t f = 0; f < n; f++)
-        ok[f] = (unsigned char)ofm_c3d_sample_valid(src + (f * np + p) * 4);
+    for (size_t f = 0; f < n; f++) {
+        const float *s = src + (f * np + p) * 4;
+        ok[f] = (unsigned char)ofm_c3d_marker_valid(s);
+        nzero += !ok[f] && ofm_c3d_sample_valid(s);
+    }
+    if (nzero) {
+        if (own_copy(c, pts, err))
+            return OFM_ENOMEM;
+        src = *pts;
+        for (size_t f = 0; f < n; f++)
+            if (!ok[f]) {
+                float *o = *pts + (f * np + p) * 4;
+                o[0] = o[1] = o[2] = 0.0f;
+                o[3] = -1.0f;
+            }
+    }
     for (size_t f = 1; f + 1 < n; f++) {
         spike[f] = 0;
         if (!ok[f - 1] || !ok[f] || !ok[f + 1])

@@ -63,7 +63,8 @@ void det_find_markers(const ofm_c3d *c, det_markers *m);
  * *pts, a copy of c->points that the first change makes (malloc'd, the
  * caller frees it; NULL while nothing changed), and returns 0 or
  * OFM_ENOMEM.
- *  - det_prepare_markers: each marker of m, in one pass: a sample whose
+ *  - det_prepare_markers: each marker of m, in one pass: a sample exactly
+ *    at the origin made invalid (ofm_c3d_marker_valid), a sample whose
  *    distance from the mean of its two neighbours would need an
  *    acceleration above max_acc (mm/s^2) made invalid (a ghost or a
  *    swapped marker for a frame), then every interior gap of at most
@@ -75,16 +76,13 @@ void det_find_markers(const ofm_c3d *c, det_markers *m);
  *  - det_smooth: m's markers through a zero-phase 2nd-order Butterworth
  *    low-pass at fc Hz (at most a quarter of the rate), each run of at
  *    least DET_SMOOTH_MIN_RUN valid samples on its own;
- *  - det_points_mm: every sample of c times mm (mm per POINT:UNITS unit),
- *    so that detection's lengths are in mm, and a sample exactly at the
- *    origin made invalid (a gap as some writers store it:
- *    ofm_c3d_marker_valid); no copy when mm is 1 and no sample is at the
- *    origin. */
+ *  - det_to_mm: every sample of c times mm (mm per POINT:UNITS unit), so
+ *    that detection's lengths are in mm; nothing when mm is 1. */
 #define DET_SMOOTH_MIN_RUN 12
 int det_prepare_markers(const ofm_c3d *c, const det_markers *m, double max_acc, double max_s,
                         double noise_limit, float **pts, double *noise, ofm_error *err);
 int det_smooth(const ofm_c3d *c, const det_markers *m, double fc, float **pts, ofm_error *err);
-int det_points_mm(const ofm_c3d *c, double mm, float **pts, ofm_error *err);
+int det_to_mm(const ofm_c3d *c, double mm, float **pts, ofm_error *err);
 
 /* 1 when point p of c is valid in frame f (p < 0: no). */
 int det_valid(const ofm_c3d *c, size_t f, long p);
