@@ -2,7 +2,8 @@
  * makes the new ones invalid, and a written file reads back the same;
  * ofm_c3d_set_float_list leaves what one ofm_c3d_set_param call a name
  * leaves (a locked parameter, case, namesakes stored and listed, new
- * ones), refuses a bad name changing nothing, and makes no empty group. */
+ * ones), refuses a bad name changing nothing, and makes no empty group;
+ * POINT:UNITS as writers spell them (ofm_units_mm, ofm_c3d_point_mm). */
 #include "ofm/c3d.h"
 #include "testutil.h"
 
@@ -99,8 +100,30 @@ static void check_float_list(void)
     ofm_c3d_free(b);
 }
 
+/* POINT:UNITS as writers spell them. */
+static void check_units(void)
+{
+    static const struct {
+        const char *u;
+        double mm;
+    } t[] = {{"mm", 1}, {"MM", 1}, {"", 1}, {"  mm", 1}, {"Millimeters", 1}, {"millimetre", 1},
+             {"m", 1000}, {"M", 1000}, {"meters", 1000}, {"Metre", 1000}, {"cm", 10},
+             {"Centimeters", 10}, {"in", 0}, {"mmm", 0}, {"meter s", 0}, {"mm.", 0}, {"km", 0}};
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
+        CHECK_MSG(ofm_units_mm(t[i].u) == t[i].mm, "'%s': %g mm, not %g", t[i].u,
+                  ofm_units_mm(t[i].u), t[i].mm);
+    ofm_c3d *c = ofm_c3d_new(1, 100.0, 1);
+    ofm_error err;
+    const char *cm = "cm";
+    CHECK(c && ofm_c3d_point_mm(c) == 1.0); /* no POINT:UNITS: mm */
+    CHECK(c && ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &cm, &err) == 0 &&
+          ofm_c3d_point_mm(c) == 10.0);
+    ofm_c3d_free(c);
+}
+
 int main(void)
 {
+    check_units();
     check_float_list();
     ofm_error err;
     ofm_error_clear(&err);

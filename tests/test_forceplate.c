@@ -118,7 +118,7 @@ static double dist3(const double a[3], const double b[3])
 }
 
 /* Check the module's wrench of every sample against the truth. */
-static void check_wrench(const ofm_c3d *c, const char *what, double tol_mm)
+static void check_wrench(const ofm_c3d *c, const char *what, double tol_mm, double tol_nmm)
 {
     ofm_plates ps;
     ofm_error err;
@@ -152,8 +152,8 @@ static void check_wrench(const ofm_c3d *c, const char *what, double tol_mm)
     /* the channels are exact doubles: only rounding remains */
     CHECK_MSG(worst_f < 1e-9, "%s: force off by %g N", what, worst_f);
     CHECK_MSG(worst_cop < tol_mm, "%s: COP off by %g mm", what, worst_cop);
-    CHECK_MSG(worst_t < 1e-6, "%s: free moment off by %g N mm", what, worst_t);
-    CHECK_MSG(worst_m < 1e-6, "%s: moment about the centre off by %g N mm", what, worst_m);
+    CHECK_MSG(worst_t < tol_nmm, "%s: free moment off by %g N mm", what, worst_t);
+    CHECK_MSG(worst_m < tol_nmm, "%s: moment about the centre off by %g N mm", what, worst_m);
     ofm_plates_free(&ps);
 }
 
@@ -278,7 +278,33 @@ static void test_types(void)
         snprintf(what, sizeof what, "type %d%s", type, variant == 2 ? " (ORIGIN z < 0)" : "");
         /* ORIGIN is stored as float: the module's origin differs from og by
          * float rounding (< 4e-6 mm): COP within 1e-4 mm */
-        check_wrench(c, what, type == 3 ? 1e-6 : 1e-4);
+        check_wrench(c, what, type == 3 ? 1e-6 : 1e-4, 1e-6);
+        /* the same plate in a trial in metres: CORNERS and ORIGIN in the
+         * points' unit; a type 1 plate's COP channels in m too (their
+         * ANALOG:UNITS say so), the moments still N mm: the same wrench,
+         * in mm */
+        static const char *const geom[2] = {"CORNERS", "ORIGIN"};
+        for (int g = 0; g < 2; g++) {
+            ofm_c3d_param *pp = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
+            for (size_t i = 0; pp && i < pp->count; i++)
+                ((float *)pp->data)[i] = (float)(((float *)pp->data)[i] / 1000.0);
+        }
+        ofm_error err;
+        const char *m = "m";
+        CHECK(ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &m, &err) == 0);
+        if (type == 1) {
+            static const char *const au[6] = {"N", "N", "N", "m", "m", "Nmm"};
+            CHECK(ofm_c3d_set_strings(c, "ANALOG", "UNITS", 6, au, &err) == 0);
+            for (size_t s = 0; s < ns; s++)
+                for (int k = 3; k < 5; k++)
+                    c->analog[s * nch + (size_t)k] /= 1000.0;
+        }
+        snprintf(what, sizeof what, "type %d%s, in metres", type,
+                 variant == 2 ? " (ORIGIN z < 0)" : "");
+        /* the geometry rounded to float in metres (about 1e-5 mm on a
+         * sensor 200 mm away) times 600 N: measured 9.5e-4 N mm (type 3),
+         * 6.3e-5 (types 2, 4) */
+        check_wrench(c, what, 1e-4, 2e-3);
         ofm_c3d_free(c);
     }
 }

@@ -238,8 +238,9 @@ int ofm_c3d_param_string(const ofm_c3d *c, const char *group,
 int ofm_c3d_param_string_of(const ofm_c3d_param *p, size_t i, char *buf,
                             size_t size);
 
-/* Millimetres per unit of a POINT:UNITS string ("mm", "cm", "m", blank =
- * mm; leading blanks ignored), or 0 for a unit we do not know. */
+/* Millimetres per unit of a POINT:UNITS string ("mm", "cm", "m", or the
+ * words: "millimeters", "Metre" ...; case aside; blank = mm; leading
+ * blanks ignored), or 0 for a unit we do not know. */
 double ofm_units_mm(const char *units);
 /* The same for c's POINT:UNITS (absent: mm, 1). */
 double ofm_c3d_point_mm(const ofm_c3d *c);

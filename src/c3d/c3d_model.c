@@ -717,15 +717,33 @@ int ofm_c3d_remove_point(ofm_c3d *c, size_t p)
 
 /* ---- units -------------------------------------------------------------- */
 
+/* u equals one of the names (NULL-ended), case aside. */
+static int unit_is(const char *u, const char *const *names)
+{
+    for (; *names; names++) {
+        const char *a = u, *b = *names;
+        while (*a && tolower((unsigned char)*a) == *b)
+            a++, b++;
+        if (!*a && !*b)
+            return 1;
+    }
+    return 0;
+}
+
 double ofm_units_mm(const char *u)
 {
+    static const char *const mm[] = {"mm", "millimeter", "millimeters", "millimetre",
+                                     "millimetres", NULL};
+    static const char *const cm[] = {"cm", "centimeter", "centimeters", "centimetre",
+                                     "centimetres", NULL};
+    static const char *const m[] = {"m", "meter", "meters", "metre", "metres", NULL};
     while (*u == ' ')
         u++;
-    if (!*u || strcmp(u, "mm") == 0 || strcmp(u, "MM") == 0)
+    if (!*u || unit_is(u, mm))
         return 1.0;
-    if (strcmp(u, "m") == 0 || strcmp(u, "M") == 0)
+    if (unit_is(u, m))
         return 1000.0;
-    if (strcmp(u, "cm") == 0 || strcmp(u, "CM") == 0)
+    if (unit_is(u, cm))
         return 10.0;
     return 0.0;
 }
