@@ -144,29 +144,6 @@ static int prefix(ofm_c3d *c, const char *pre)
     return 0;
 }
 
-/* The lab's lengths in metres (POINT:UNITS "m"): every valid sample and
- * the plates' CORNERS and ORIGIN (in the points' unit, as the C3D format
- * has them) divided by 1000; the moment channels keep their own units. */
-static int metres(ofm_c3d *c, ofm_error *err)
-{
-    for (size_t i = 0; i < c->nframes * c->npoints; i++) {
-        float *s = c->points + 4 * i;
-        if (ofm_c3d_sample_valid(s))
-            for (int k = 0; k < 3; k++)
-                s[k] = (float)(s[k] / 1000.0);
-    }
-    static const char *const geom[2] = {"CORNERS", "ORIGIN"};
-    for (int g = 0; g < 2; g++) {
-        ofm_c3d_param *p = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
-        CHECK_MSG(!p || p->type == OFM_C3D_FLOAT, "FORCE_PLATFORM:%s not float", geom[g]);
-        if (p && p->type == OFM_C3D_FLOAT)
-            for (size_t i = 0; i < p->count; i++)
-                ((float *)p->data)[i] = (float)(((float *)p->data)[i] / 1000.0);
-    }
-    const char *m = "m";
-    return ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &m, err);
-}
-
 /* Every other frame, at half the rate, the analog samples kept (twice as
  * many per frame). The kept frames keep their times: when first_frame - 1
  * is odd the first frame is dropped so that (first - 1) / rate stays a
@@ -350,7 +327,7 @@ static ofm_c3d *variant(const char *path, int v)
         c->first_frame += 1000;
         break;
     case V_METRES:
-        rc = metres(c, &err);
+        rc = test_c3d_rescale(c, 0.001, "m", &err);
         break;
     case V_HALF:
         if (c->point_rate < 100.0) {

@@ -238,22 +238,9 @@ static void units(void)
         if (!c)
             break;
         CHECK(ofm_synth_plates_to_c3d(sy, c, &err) == 0);
-        if (u >= 0) {
-            for (size_t i = 0; i < c->nframes * c->npoints; i++) {
-                float *x = c->points + 4 * i;
-                if (ofm_c3d_sample_valid(x))
-                    for (int k = 0; k < 3; k++)
-                        x[k] = (float)(x[k] * per_mm[u]);
-            }
-            static const char *const geom[2] = {"CORNERS", "ORIGIN"};
-            for (int g = 0; g < 2; g++) {
-                ofm_c3d_param *p = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
-                CHECK(p && p->type == OFM_C3D_FLOAT);
-                for (size_t i = 0; p && p->type == OFM_C3D_FLOAT && i < p->count; i++)
-                    ((float *)p->data)[i] = (float)(((float *)p->data)[i] * per_mm[u]);
-            }
-            CHECK(ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &names[u], &err) == 0);
-        }
+        CHECK(ofm_c3d_find_param(c, "FORCE_PLATFORM", "CORNERS") != NULL);
+        if (u >= 0)
+            CHECK(test_c3d_rescale(c, per_mm[u], names[u], &err) == 0);
         ofm_events ev;
         ofm_detect_info info;
         int rc = ofm_events_detect(c, OFM_DETECT_AUTO, &ev, &info, &err);

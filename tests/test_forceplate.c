@@ -283,15 +283,8 @@ static void test_types(void)
          * points' unit; a type 1 plate's COP channels in m too (their
          * ANALOG:UNITS say so), the moments still N mm: the same wrench,
          * in mm */
-        static const char *const geom[2] = {"CORNERS", "ORIGIN"};
-        for (int g = 0; g < 2; g++) {
-            ofm_c3d_param *pp = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
-            for (size_t i = 0; pp && i < pp->count; i++)
-                ((float *)pp->data)[i] = (float)(((float *)pp->data)[i] / 1000.0);
-        }
         ofm_error err;
-        const char *m = "m";
-        CHECK(ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &m, &err) == 0);
+        CHECK(test_c3d_rescale(c, 0.001, "m", &err) == 0);
         if (type == 1) {
             static const char *const au[6] = {"N", "N", "N", "m", "m", "Nmm"};
             CHECK(ofm_c3d_set_strings(c, "ANALOG", "UNITS", 6, au, &err) == 0);

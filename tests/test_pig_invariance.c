@@ -661,34 +661,6 @@ static int turn_c3d(ofm_c3d *c, double deg, int noise)
     return 0;
 }
 
-/* The C3D's lengths in metres: the markers and FORCE_PLATFORM:CORNERS and
- * ORIGIN (in the points' unit) divided by 1000, POINT:UNITS "m"; the
- * moment channels keep their own ANALOG:UNITS. 0, or -1. */
-static int metres_c3d(ofm_c3d *c)
-{
-    for (size_t f = 0; f < c->nframes; f++)
-        for (size_t p = 0; p < c->npoints; p++) {
-            float *s = ofm_c3d_sample(c, f, p);
-            if (ofm_c3d_sample_valid(s))
-                for (int j = 0; j < 3; j++)
-                    s[j] = (float)(s[j] / 1000.0);
-        }
-    static const char *const geom[2] = {"CORNERS", "ORIGIN"};
-    for (int g = 0; g < 2; g++) {
-        ofm_c3d_param *pc = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
-        if (!pc)
-            continue;
-        if (pc->type != OFM_C3D_FLOAT)
-            return -1;
-        float *v = pc->data;
-        for (size_t k = 0; k < pc->count; k++)
-            v[k] = (float)(v[k] / 1000.0);
-    }
-    const char *m = "m";
-    ofm_error err;
-    return ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &m, &err) ? -1 : 0;
-}
-
 /* Kinetics of walk s under va; *out the caller's (NULL: no plates). */
 static int run_kinetics(const subject *s, const variant *va, ofm_outputs **out,
                         ofm_kinetics_info *info, int *legacy)
@@ -701,7 +673,8 @@ static int run_kinetics(const subject *s, const variant *va, ofm_outputs **out,
     ofm_pig_stream *st = NULL;
     ofm_pig_values v;
     int rc = -1;
-    if (!c || turn_c3d(c, va->deg, va->noise) != 0 || (va->metres && metres_c3d(c) != 0))
+    if (!c || turn_c3d(c, va->deg, va->noise) != 0 ||
+        (va->metres && test_c3d_rescale(c, 0.001, "m", &err) != 0))
         goto done;
     *legacy = ofm_grf_ngrf_legacy(c, NULL, 0);
     if (ofm_pig_values_resolve(c, s->name, NULL, 3, &v, &err) != 0 ||

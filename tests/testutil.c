@@ -174,6 +174,27 @@ const char *const test_kinetic_channels[24] = {
     "LKneeMoment", "RKneeMoment", "LHipMoment", "RHipMoment",
     "LAnklePower", "RAnklePower", "LKneePower", "RKneePower", "LHipPower", "RHipPower"};
 
+int test_c3d_rescale(ofm_c3d *c, double k, const char *units, ofm_error *err)
+{
+    for (size_t i = 0; i < c->nframes * c->npoints; i++) {
+        float *s = c->points + 4 * i;
+        if (ofm_c3d_sample_valid(s))
+            for (int j = 0; j < 3; j++)
+                s[j] = (float)(s[j] * k);
+    }
+    static const char *const geom[2] = {"CORNERS", "ORIGIN"};
+    for (int g = 0; g < 2; g++) {
+        ofm_c3d_param *p = ofm_c3d_find_param(c, "FORCE_PLATFORM", geom[g]);
+        if (!p)
+            continue;
+        if (p->type != OFM_C3D_FLOAT)
+            return ofm_error_set(err, OFM_EFORMAT, "FORCE_PLATFORM:%s is not float", geom[g]);
+        for (size_t i = 0; i < p->count; i++)
+            ((float *)p->data)[i] = (float)(((float *)p->data)[i] * k);
+    }
+    return ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &units, err) ? -1 : 0;
+}
+
 long test_point_of(const ofm_c3d *c, const char *name)
 {
     for (size_t p = 0; p < c->npoints; p++) {

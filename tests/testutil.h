@@ -47,6 +47,12 @@ int test_exists(const char *path);
 struct ofm_c3d;
 int test_set_events(struct ofm_c3d *c, size_t n, const char **ctx, const char **lab,
                     const float *times, ofm_error *err);
+/* c's lengths in another unit: every valid sample and the plates'
+ * FORCE_PLATFORM:CORNERS and ORIGIN (in the points' unit, as the C3D format
+ * has them) times k, rounded to float, and POINT:UNITS set to units ("m"
+ * with k = 0.001). The analog channels keep theirs. 0, or -1 (a plate
+ * parameter not float, or out of memory) with err set. */
+int test_c3d_rescale(struct ofm_c3d *c, double k, const char *units, ofm_error *err);
 /* Index of the point labelled name in c, with or without a subject prefix
  * ("Sub:LHipMoment"), or -1. */
 long test_point_of(const struct ofm_c3d *c, const char *name);
