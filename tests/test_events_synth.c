@@ -33,6 +33,18 @@ static void prefix_labels(ofm_c3d *c)
     }
 }
 
+/* The generator's trials for o (static trials of 10 frames); NULL, the
+ * check failed, when it fails. */
+static ofm_synth *make(ofm_synth_opts *o)
+{
+    o->static_frames = 10;
+    ofm_synth *sy = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    CHECK_MSG(ofm_synth_make(o, &sy, &err) == 0, "%s", err.msg);
+    return sy;
+}
+
 static void run(double rate, ofm_synth_direction dir, long first, int prefix, double noise,
                 int cycles)
 {
@@ -42,11 +54,9 @@ static void run(double rate, ofm_synth_direction dir, long first, int prefix, do
     o.direction = dir;
     o.noise_mm = noise;
     o.cycles = cycles;
-    o.static_frames = 10;
-    ofm_synth *sy = NULL;
+    ofm_synth *sy = make(&o);
     ofm_error err;
     ofm_error_clear(&err);
-    CHECK(ofm_synth_make(&o, &sy, &err) == 0);
     if (!sy)
         return;
     ofm_c3d *c = NULL;
@@ -190,11 +200,9 @@ static void bad_rates(void)
 {
     ofm_synth_opts o;
     ofm_synth_opts_init(&o);
-    o.static_frames = 10;
-    ofm_synth *sy = NULL;
+    ofm_synth *sy = make(&o);
     ofm_error err;
     ofm_error_clear(&err);
-    CHECK(ofm_synth_make(&o, &sy, &err) == 0);
     if (!sy)
         return;
     ofm_c3d *c = NULL;
@@ -215,17 +223,16 @@ static void bad_rates(void)
 
 /* The lengths in m or cm (POINT:UNITS; the plates' CORNERS and ORIGIN in
  * that unit too) give the events of mm, frame for frame, and the plates
- * read in mm where the generator put them; a unit that is not m, cm or mm is refused, naming it. */
+ * read in mm where the generator put them; a unit that is not m, cm or mm
+ * is refused, naming it. */
 static void units(void)
 {
     ofm_synth_opts o;
     ofm_synth_opts_init(&o);
-    o.static_frames = 10;
     o.force_plates = 1;
-    ofm_synth *sy = NULL;
+    ofm_synth *sy = make(&o);
     ofm_error err;
     ofm_error_clear(&err);
-    CHECK(ofm_synth_make(&o, &sy, &err) == 0);
     if (!sy)
         return;
     static const char *const names[] = {"m", "cm", "in"};
