@@ -115,9 +115,14 @@ static void check_units(void)
     ofm_c3d *c = ofm_c3d_new(1, 100.0, 1);
     ofm_error err;
     const char *cm = "cm";
-    CHECK(c && ofm_c3d_point_mm(c) == 1.0); /* no POINT:UNITS: mm */
+    double mm = 0.0;
+    CHECK(c && ofm_c3d_point_mm(c, &mm, &err) == 0 && mm == 1.0); /* no POINT:UNITS: mm */
     CHECK(c && ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &cm, &err) == 0 &&
-          ofm_c3d_point_mm(c) == 10.0);
+          ofm_c3d_point_mm(c, &mm, &err) == 0 && mm == 10.0);
+    const char *in = "in";
+    CHECK(c && ofm_c3d_set_strings(c, "POINT", "UNITS", 1, &in, &err) == 0 &&
+          ofm_c3d_point_mm(c, &mm, &err) == OFM_EFORMAT && mm == 0.0 &&
+          strcmp(err.msg, "POINT:UNITS 'in' is not m, cm or mm") == 0);
     ofm_c3d_free(c);
 }
 

@@ -242,8 +242,10 @@ int ofm_c3d_param_string_of(const ofm_c3d_param *p, size_t i, char *buf,
  * words: "millimeters", "Metre" ...; case aside; blank = mm; leading
  * blanks ignored), or 0 for a unit we do not know. */
 double ofm_units_mm(const char *units);
-/* The same for c's POINT:UNITS (absent: mm, 1). */
-double ofm_c3d_point_mm(const ofm_c3d *c);
+/* The same for c's POINT:UNITS (absent: mm, 1) into *mm: 0, or
+ * OFM_EFORMAT naming the unit ("POINT:UNITS 'in' is not m, cm or mm";
+ * *mm is then 0; err may be NULL). */
+int ofm_c3d_point_mm(const ofm_c3d *c, double *mm, ofm_error *err);
 
 /* Create or replace a parameter (group created when absent). data holds
  * count = product(dims) elements of the type (host order). */

@@ -748,10 +748,12 @@ double ofm_units_mm(const char *u)
     return 0.0;
 }
 
-double ofm_c3d_point_mm(const ofm_c3d *c)
+int ofm_c3d_point_mm(const ofm_c3d *c, double *mm, ofm_error *err)
 {
     char units[64];
     if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
         units[0] = '\0';
-    return ofm_units_mm(units);
+    if ((*mm = ofm_units_mm(units)) == 0.0)
+        return ofm_error_set(err, OFM_EFORMAT, "POINT:UNITS '%s' is not m, cm or mm", units);
+    return OFM_OK;
 }

@@ -174,7 +174,7 @@ int ofm_plates_read(const ofm_c3d *c, ofm_plates *out, ofm_error *err)
     out->nframes = c->nframes;
     out->nsamples = c->nframes * c->analog_per_frame;
     out->t0 = (double)(c->first_frame - 1) / c->point_rate;
-    out->point_mm = ofm_c3d_point_mm(c);
+    (void)ofm_c3d_point_mm(c, &out->point_mm, NULL); /* 0 unknown: read_plate says so */
     for (size_t p = 0; p < n; p++) {
         read_plate(c, p, out->point_mm, &out->plate[p]);
         out->nusable += out->plate[p].usable;

@@ -285,21 +285,19 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     /* detection's lengths are mm: a trial in m or cm is read from a copy
      * scaled to mm (and a marker exactly at the origin is a gap:
      * det_find_markers, det_prepare_markers) */
-    double mm = ofm_c3d_point_mm(c);
-    if (mm == 0.0) {
-        char u[64] = "";
-        ofm_c3d_param_string(c, "POINT", "UNITS", 0, u, sizeof u);
-        return ofm_error_set(err, OFM_EFORMAT, "POINT:UNITS '%s' is not m, cm or mm", u);
-    }
+    double mm;
+    int urc = ofm_c3d_point_mm(c, &mm, err);
+    if (urc)
+        return urc;
+    /* the trial as detection reads it: c's samples, or once a working copy
+     * is made (prep), the copy's */
     float *prep = NULL;
-    ofm_c3d pc;
+    ofm_c3d pc = *c;
+    c = &pc;
     if (det_to_mm(c, mm, &prep, err))
         return OFM_ENOMEM;
-    if (prep) {
-        pc = *c;
+    if (prep)
         pc.points = prep;
-        c = &pc;
-    }
     det_markers mk;
     det_find_markers(c, &mk);
     /* the markers as detection reads them: one-frame spikes dropped,
@@ -313,11 +311,8 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
         free(prep);
         return OFM_ENOMEM;
     }
-    if (prep && c != &pc) {
-        pc = *c;
+    if (prep)
         pc.points = prep;
-        c = &pc;
-    }
 
     det_cands kin = {0, 0, NULL}, frc = {0, 0, NULL};
     int rc = -1, sides = 0;

@@ -79,6 +79,13 @@ int det_to_mm(const ofm_c3d *c, double mm, float **pts, ofm_error *err)
     return OFM_OK;
 }
 
+/* Sample o of the working copy made invalid, as the reader stores one. */
+static void drop_sample(float *o)
+{
+    o[0] = o[1] = o[2] = 0.0f;
+    o[3] = -1.0f;
+}
+
 static int valid_at(const ofm_c3d *c, const float *pts, size_t f, size_t p)
 {
     return ofm_c3d_sample_valid(pts + (f * c->npoints + p) * 4);
@@ -185,11 +192,8 @@ static int prepare_point(const ofm_c3d *c, size_t p, double lim, size_t maxgap,
             return OFM_ENOMEM;
         src = *pts;
         for (size_t f = 0; f < n; f++)
-            if (!ok[f]) {
-                float *o = *pts + (f * np + p) * 4;
-                o[0] = o[1] = o[2] = 0.0f;
-                o[3] = -1.0f;
-            }
+            if (!ok[f])
+                drop_sample(*pts + (f * np + p) * 4);
     }
     for (size_t f = 1; f + 1 < n; f++) {
         spike[f] = 0;
@@ -212,9 +216,7 @@ static int prepare_point(const ofm_c3d *c, size_t p, double lim, size_t maxgap,
             return OFM_ENOMEM;
         for (size_t f = 1; f + 1 < n; f++)
             if (spike[f]) {
-                float *o = *pts + (f * np + p) * 4;
-                o[0] = o[1] = o[2] = 0.0f;
-                o[3] = -1.0f;
+                drop_sample(*pts + (f * np + p) * 4);
                 ok[f] = 0;
             }
     }

@@ -53,9 +53,6 @@ int ofm_outputs_csv_rows_tail(FILE *f, const ofm_outputs *o, size_t nown, size_t
 size_t ofm_outputs_csv_rows_mem(char *buf, const ofm_outputs *o, size_t nown, size_t i0,
                                 size_t n, const char *tail, const size_t *tail_end);
 
-/* Millimetres per unit of c's POINT:UNITS; OFM_EFORMAT when unknown. */
-int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err);
-
 /* The stream's whole-trial quality, now the caller's (NULL before the
  * last block or when taken already). */
 ofm_quality *ofm_stream_take_quality(ofm_stream *s);

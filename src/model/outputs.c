@@ -586,25 +586,6 @@ static int add_missing_channels(ofm_c3d *c, const ofm_outputs *o,
     return rc;
 }
 
-/* POINT:UNITS (units[64], "" when absent) and millimetres per unit. */
-static int point_units(const ofm_c3d *c, char units[64], double *mm,
-                       ofm_error *err)
-{
-    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, 64) != 0)
-        units[0] = '\0';
-    *mm = ofm_units_mm(units);
-    if (*mm == 0.0)
-        return ofm_error_set(err, OFM_EFORMAT,
-                             "POINT:UNITS '%s' is not m, cm or mm", units);
-    return OFM_OK;
-}
-
-int ofm_outputs_c3d_units(const ofm_c3d *c, double *mm, ofm_error *err)
-{
-    char units[64];
-    return point_units(c, units, mm, err);
-}
-
 int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
 {
     int rc;
@@ -612,8 +593,10 @@ int ofm_outputs_declare_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
     char units[64];
     if (!o || !c)
         return ofm_error_set(err, OFM_EUSAGE, "outputs_to_c3d: nothing to store");
-    if ((rc = check_channels(o, err)) || (rc = point_units(c, units, &mm, err)))
+    if ((rc = check_channels(o, err)) || (rc = ofm_c3d_point_mm(c, &mm, err)))
         return rc;
+    if (ofm_c3d_param_string(c, "POINT", "UNITS", 0, units, sizeof units) != 0)
+        units[0] = '\0';
     int used[NKINDS] = {0};
     for (size_t i = 0; i < o->nchannels; i++)
         used[o->channels[i].kind] = 1;
@@ -652,7 +635,7 @@ int ofm_outputs_to_c3d(const ofm_outputs *o, ofm_c3d *c, ofm_error *err)
                              "C3D at %g Hz", o->rate, c->point_rate);
     int rc;
     double mm;
-    if ((rc = ofm_outputs_c3d_units(c, &mm, err)) ||
+    if ((rc = ofm_c3d_point_mm(c, &mm, err)) ||
         (rc = check_channels(o, err)) || (rc = add_missing_channels(c, o, err)))
         return rc;
     for (size_t i = 0; i < o->nchannels; i++) {

@@ -778,7 +778,7 @@ int ofm_process_c3d_opts(ofm_c3d *c, const char *source, const ofm_calib *cal,
     j.first_frame = c->first_frame;
     /* the OFM stream's block rule (ofm_stream_open) */
     j.block = block ? block : c->nframes <= 4096 ? 4096 : 1024;
-    int rc = ofm_outputs_c3d_units(c, &j.mm, err);
+    int rc = ofm_c3d_point_mm(c, &j.mm, err);
     if (rc == OFM_OK && c->nframes == 0)
         rc = ofm_error_set(err, OFM_EMODEL, "walking trial has no frames");
     if (rc == OFM_OK)
