@@ -11,6 +11,8 @@
  *  - the first frame moved by +1000;
  *  - the lengths in metres (POINT:UNITS "m": samples, plate CORNERS and
  *    ORIGIN divided by 1000);
+ *  - the lab's vertical along +Y, as some labs set theirs up (markers and
+ *    corners turned about X: y = z, z = -y);
  *  - half the point rate (every other frame, the analog samples per frame
  *    doubled so the plates keep theirs), for trials of 100 Hz or more;
  *  - twice and three times the rate (frames interpolated linearly between
@@ -30,7 +32,7 @@
  *    and the same gaps stored as (0, 0, 0) with a residual of 0, as some
  *    writers store a gap: those must give the events of the gaps stored
  *    as invalid, exactly.
- * The first eight must give the untransformed events exactly (the same
+ * The first nine must give the untransformed events exactly (the same
  * frames, sides, kinds and sources; frames +1000 for the moved first
  * frame), for auto and kinematic. The other rates give other frames: their
  * pooled scores (scored as test_events_labs scores, against the lab's
@@ -57,11 +59,11 @@
 #include <string.h>
 
 enum { V_PLAIN, V_ROT90, V_ROT180, V_ROT270, V_ROT37, V_MOVED, V_PREFIX, V_FIRST1000, V_METRES,
-       V_HALF, V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, V_GAPS2, V_ZEROS, NV };
+       V_YUP, V_HALF, V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, V_GAPS2, V_ZEROS, NV };
 static const char *const vnames[NV] = {"as recorded", "turned 90 deg",  "turned 180 deg",
                                        "turned 270 deg", "turned 37 deg",
                                        "origin moved 4 m", "prefix Subj:",
-                                       "first frame +1000", "in metres", "half rate",
+                                       "first frame +1000", "in metres", "Y up", "half rate",
                                        "double rate", "triple rate", "0.1 s gaps",
                                        "1 mm noise", "100 mm spikes",
                                        "L/R swaps", "0.2 s gaps", "0.2 s gaps as 0"};
@@ -110,6 +112,28 @@ static void rotate(ofm_c3d *c, int deg)
     if (p && p->type == OFM_C3D_FLOAT)
         for (size_t i = 0; i + 2 < p->count; i += 3)
             turn_xy(deg, cs, sn, (float *)p->data + i);
+}
+
+/* The lab turned a quarter about X, so that its vertical is +Y: (x, y, z)
+ * -> (x, z, -y), markers and plate corners (exact in float). */
+static void y_up(ofm_c3d *c)
+{
+    for (size_t i = 0; i < c->nframes * c->npoints; i++) {
+        float *s = c->points + 4 * i;
+        if (ofm_c3d_sample_valid(s)) {
+            float y = s[1];
+            s[1] = s[2];
+            s[2] = -y;
+        }
+    }
+    ofm_c3d_param *p = ofm_c3d_find_param(c, "FORCE_PLATFORM", "CORNERS");
+    CHECK_MSG(!p || p->type == OFM_C3D_FLOAT, "FORCE_PLATFORM:CORNERS not float: not turned");
+    if (p && p->type == OFM_C3D_FLOAT)
+        for (size_t i = 0; i + 2 < p->count; i += 3) {
+            float *q = (float *)p->data + i, y = q[1];
+            q[1] = q[2];
+            q[2] = -y;
+        }
 }
 
 static void move(ofm_c3d *c, float dx, float dy)
@@ -328,6 +352,9 @@ static ofm_c3d *variant(const char *path, int v)
         break;
     case V_METRES:
         rc = test_c3d_rescale(c, 0.001, "m", &err);
+        break;
+    case V_YUP:
+        y_up(c);
         break;
     case V_HALF:
         if (c->point_rate < 100.0) {

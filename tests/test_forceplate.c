@@ -471,6 +471,32 @@ static void put_feet(ofm_c3d *c, double heel_x, long m[4])
         }
 }
 
+/* The lab turned so that its vertical is +Z (turn 0, as built), +Y (1:
+ * (x, y, z) -> (x, z, -y)), +X (2: -> (z, x, y)) or -Z (3: -> (x, -y, -z)):
+ * a sample or corner v in place. Exact in float. */
+static void turn_lab(int turn, float *v)
+{
+    float x = v[0], y = v[1], z = v[2];
+    if (turn == 1)
+        v[1] = z, v[2] = -y;
+    else if (turn == 2)
+        v[0] = z, v[1] = x, v[2] = y;
+    else if (turn == 3)
+        v[1] = -y, v[2] = -z;
+}
+
+static void turn_trial(ofm_c3d *c, int turn)
+{
+    for (size_t i = 0; i < c->nframes * c->npoints; i++)
+        turn_lab(turn, c->points + 4 * i);
+    ofm_c3d_param *p = ofm_c3d_find_param(c, "FORCE_PLATFORM", "CORNERS");
+    CHECK(p && p->type == OFM_C3D_FLOAT);
+    for (size_t i = 0; p && p->type == OFM_C3D_FLOAT && i + 2 < p->count; i += 3)
+        turn_lab(turn, (float *)p->data + i);
+}
+
+/* Which foot stands on which plates, in a lab with Z up and (the same
+ * trial turned) with Y, X or -Z up: the floor is the plates' plane. */
 static void test_stances(void)
 {
     struct {
@@ -486,7 +512,9 @@ static void test_stances(void)
         {3, 450.0, 1, 1, 1, 1, 3u, ""},              /* across both plates */
         {4, 150.0, 1, 1, 0, 1, 1u, "not wholly"},    /* lands inside, leaves the edge */
     };
-    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    for (size_t kt = 0; kt < 4 * (sizeof cases / sizeof cases[0]); kt++) {
+        size_t k = kt / 4;
+        int turn = (int)(kt % 4);
         scenario = cases[k].scen;
         ofm_c3d *c = load_trial(160, 2, corners2, load2);
         if (!c) {
@@ -509,6 +537,7 @@ static void test_stances(void)
                 v[3] = py * v[2];
                 v[4] = -px * v[2];
             }
+        turn_trial(c, turn);
         ofm_plates ps;
         ofm_error err;
         ofm_fp_contact *ct = NULL;
@@ -523,17 +552,18 @@ static void test_stances(void)
         feet[0].heel = m[2];
         feet[0].toe = m[3];
         CHECK(ofm_fp_stances(c, &ps, ct, n, feet, &st, &ns, &err) == 0);
-        CHECK_MSG(ns == (size_t)cases[k].nstance, "case %zu: %zu stances", k, ns);
+        CHECK_MSG(ns == (size_t)cases[k].nstance, "case %zu turn %d: %zu stances", k, turn, ns);
         if (ns == 1 && cases[k].nstance == 1) {
             CHECK_MSG(st[0].side == cases[k].side && st[0].clean == cases[k].clean &&
                           st[0].strike_clean == cases[k].strike &&
                           st[0].plates == cases[k].plates && strstr(st[0].why, cases[k].why),
-                      "case %zu: side %d clean %d strike %d plates %x why '%s'", k, st[0].side,
+                      "case %zu turn %d: side %d clean %d strike %d plates %x why '%s'", k, turn,
+                      st[0].side,
                       st[0].clean, st[0].strike_clean, st[0].plates, st[0].why);
             /* the load spans samples 500..1099: frame 50's box (495..505)
              * is loaded, 49's not; 110's (1095..1105) is, 111's not */
-            CHECK_MSG(st[0].f_on == 50 && st[0].f_off == 111, "case %zu: frames %zu..%zu", k,
-                      st[0].f_on, st[0].f_off);
+            CHECK_MSG(st[0].f_on == 50 && st[0].f_off == 111, "case %zu turn %d: frames "
+                      "%zu..%zu", k, turn, st[0].f_on, st[0].f_off);
         }
         free(ct);
         free(st);

@@ -218,7 +218,10 @@ typedef struct ofm_fp_stance {
  * marker and a point 30 mm beyond the toe along the foot) lies inside the
  * plates' outlines (10 mm tolerance) through it. Contacts no foot can be
  * given (no foot's markers over the plate, or the centre of pressure under
- * neither foot) are left out. Stances in time order
+ * neither foot) are left out. Heights and outlines are the floor's: up is
+ * the lab axis nearest to the plates' normals, towards the side of the
+ * plates the feet's markers are on, so a lab with Y up is judged as one
+ * with Z up. Stances in time order
  * into *out (malloc'd, caller frees); count in *n. 0, or -1 when out of
  * memory. */
 int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact *ct,

@@ -32,21 +32,100 @@ static int valid_at(const ofm_c3d *c, size_t f, long m)
            ofm_c3d_marker_valid(ofm_c3d_sample(c, f, (size_t)m));
 }
 
-/* Marker m of frame f in mm (the file's unit times ps->point_mm) into x;
- * the marker must be valid there. */
-static void at_mm(const ofm_c3d *c, const ofm_plates *ps, size_t f, long m, double x[3])
+/* The floor as the stance code reads it: x, y along the floor, z up.
+ * The plates lie on the floor, so up is the lab axis nearest to their
+ * normals; its sign is where the feet's markers are, above the plates'
+ * surface (the winding of CORNERS, which sets the sign of a plate's z
+ * axis, is not trusted for it). Floor coordinate i is sgn[i] times lab
+ * coordinate ax[i]: a rotation that only permutes and negates axes, so a
+ * lab with Z up (every Vicon lab) reads its samples unchanged and a lab
+ * with Y or X up reads them exactly turned. The plates' outlines and
+ * centres in these coordinates. */
+typedef struct floor_view {
+    const ofm_plates *ps;
+    int ax[3];
+    double sgn[3];
+    double q[OFM_FP_MAX_PLATES][4][2]; /* corners (x, y), mm */
+    double cen[OFM_FP_MAX_PLATES][2];  /* surface centre (x, y), mm */
+} floor_view;
+
+/* Lab point l (mm) in floor coordinates. */
+static void to_floor(const floor_view *v, const double l[3], double x[3])
 {
-    const float *s = ofm_c3d_sample(c, f, (size_t)m);
     for (int k = 0; k < 3; k++)
-        x[k] = s[k] * ps->point_mm;
+        x[k] = v->sgn[k] * l[v->ax[k]];
 }
 
-/* Signed distance (mm) of (x, y) inside plate pl's outline: > 0 inside,
- * the distance to the nearest edge; < 0 outside. */
-static double inside_by(const ofm_plate *pl, double x, double y)
+/* +1 when the feet's markers (heel and toe of each foot, their valid
+ * samples) lie on average above the usable plates' surface along lab axis
+ * u, -1 below, 0 when there are none. */
+static int feet_side(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_foot feet[2], int u)
 {
-    const double(*q)[3] = pl->corners;
-    double cx = pl->centre[0], cy = pl->centre[1], d = INFINITY;
+    double h = 0.0, m = 0.0;
+    size_t nh = 0, nm = 0;
+    for (size_t p = 0; p < ps->n && p < OFM_FP_MAX_PLATES; p++)
+        if (ps->plate[p].usable) {
+            h += ps->plate[p].centre[u];
+            nh++;
+        }
+    for (int s = 0; s < 2; s++) {
+        long mk[2] = {feet[s].heel, feet[s].toe};
+        for (int i = 0; i < 2; i++)
+            for (size_t f = 0; f < c->nframes; f++)
+                if (valid_at(c, f, mk[i])) {
+                    m += ofm_c3d_sample(c, f, (size_t)mk[i])[u] * ps->point_mm;
+                    nm++;
+                }
+    }
+    if (!nh || !nm || m / (double)nm == h / (double)nh)
+        return 0;
+    return m / (double)nm > h / (double)nh ? 1 : -1;
+}
+
+static void floor_make(floor_view *v, const ofm_c3d *c, const ofm_plates *ps,
+                       const ofm_fp_foot feet[2])
+{
+    double w[3] = {0, 0, 0};
+    for (size_t p = 0; p < ps->n && p < OFM_FP_MAX_PLATES; p++)
+        if (ps->plate[p].usable)
+            for (int k = 0; k < 3; k++)
+                w[k] += fabs(ps->plate[p].axis[2][k]);
+    int u = 2; /* no usable plate: Z up */
+    for (int k = 0; k < 2; k++)
+        if (w[k] > w[u])
+            u = k;
+    double s = feet_side(c, ps, feet, u) < 0 ? -1.0 : 1.0;
+    v->ps = ps;
+    v->ax[0] = (u + 1) % 3, v->ax[1] = (u + 2) % 3, v->ax[2] = u;
+    v->sgn[0] = 1.0, v->sgn[1] = s, v->sgn[2] = s; /* a proper rotation */
+    for (size_t p = 0; p < ps->n && p < OFM_FP_MAX_PLATES; p++) {
+        double x[3];
+        for (int k = 0; k < 4; k++) {
+            to_floor(v, ps->plate[p].corners[k], x);
+            v->q[p][k][0] = x[0], v->q[p][k][1] = x[1];
+        }
+        to_floor(v, ps->plate[p].centre, x);
+        v->cen[p][0] = x[0], v->cen[p][1] = x[1];
+    }
+}
+
+/* Marker m of frame f in mm (the file's unit times ps->point_mm), floor
+ * coordinates, into x; the marker must be valid there. */
+static void at_mm(const ofm_c3d *c, const floor_view *v, size_t f, long m, double x[3])
+{
+    const float *s = ofm_c3d_sample(c, f, (size_t)m);
+    double l[3];
+    for (int k = 0; k < 3; k++)
+        l[k] = s[k] * v->ps->point_mm;
+    to_floor(v, l, x);
+}
+
+/* Signed distance (mm) of floor point (x, y) inside plate p's outline:
+ * > 0 inside, the distance to the nearest edge; < 0 outside. */
+static double inside_by(const floor_view *v, size_t p, double x, double y)
+{
+    const double(*q)[2] = v->q[p];
+    double cx = v->cen[p][0], cy = v->cen[p][1], d = INFINITY;
     for (int k = 0; k < 4; k++) {
         const double *a = q[k], *b = q[(k + 1) % 4];
         double ex = b[0] - a[0], ey = b[1] - a[1], l = dm_hypot(ex, ey);
@@ -63,22 +142,23 @@ static double inside_by(const ofm_plate *pl, double x, double y)
 }
 
 /* Inside the union of the plates of mask, by at least -tol. */
-static int inside_plates(const ofm_plates *ps, unsigned mask, double x, double y, double tol)
+static int inside_plates(const floor_view *v, unsigned mask, double x, double y, double tol)
 {
+    const ofm_plates *ps = v->ps;
     for (size_t p = 0; p < ps->n && p < 32; p++)
-        if ((mask >> p & 1u) && ps->plate[p].usable && inside_by(&ps->plate[p], x, y) >= -tol)
+        if ((mask >> p & 1u) && ps->plate[p].usable && inside_by(v, p, x, y) >= -tol)
             return 1;
     return 0;
 }
 
-static double hspeed(const ofm_c3d *c, const ofm_plates *ps, size_t f, long m)
+static double hspeed(const ofm_c3d *c, const floor_view *v, size_t f, long m)
 {
     size_t a = f > 0 ? f - 1 : f, b = f + 1 < c->nframes ? f + 1 : f;
     if (a == b || !valid_at(c, a, m) || !valid_at(c, b, m))
         return INFINITY;
     double x[3], y[3];
-    at_mm(c, ps, a, m, x);
-    at_mm(c, ps, b, m, y);
+    at_mm(c, v, a, m, x);
+    at_mm(c, v, b, m, y);
     return dm_hypot(y[0] - x[0], y[1] - x[1]) * c->point_rate / (double)(b - a);
 }
 
@@ -102,7 +182,7 @@ typedef struct footinfo {
     double zlow[OFM_FP_FOOT_MARKERS + 2];
 } footinfo;
 
-static void foot_prepare(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_foot *ft,
+static void foot_prepare(const ofm_c3d *c, const floor_view *v, const ofm_fp_foot *ft,
                          footinfo *fi)
 {
     fi->n = foot_list(ft, fi->m);
@@ -111,7 +191,7 @@ static void foot_prepare(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_fo
         for (size_t f = 0; f < c->nframes; f++)
             if (valid_at(c, f, fi->m[i])) {
                 double x[3];
-                at_mm(c, ps, f, fi->m[i], x);
+                at_mm(c, v, f, fi->m[i], x);
                 if (x[2] < fi->zlow[i])
                     fi->zlow[i] = x[2];
             }
@@ -121,7 +201,7 @@ static void foot_prepare(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_fo
 /* Frames of [f0, f1) in which a marker of the foot stands over the plates
  * of mask (low, nearly still, over the outline); *seen counts frames with
  * any of the foot's markers. */
-static size_t frames_standing(const ofm_c3d *c, const ofm_plates *ps, unsigned mask,
+static size_t frames_standing(const ofm_c3d *c, const floor_view *v, unsigned mask,
                               const footinfo *fi, size_t f0, size_t f1, size_t *seen)
 {
     size_t nstand = 0;
@@ -133,10 +213,10 @@ static size_t frames_standing(const ofm_c3d *c, const ofm_plates *ps, unsigned m
                 continue;
             any = 1;
             double x[3];
-            at_mm(c, ps, f, fi->m[i], x);
+            at_mm(c, v, f, fi->m[i], x);
             if (x[2] < fi->zlow[i] + STAND_HEIGHT_MM &&
-                hspeed(c, ps, f, fi->m[i]) < STAND_SPEED_MMS &&
-                inside_plates(ps, mask, x[0], x[1], STAND_MARGIN_MM))
+                hspeed(c, v, f, fi->m[i]) < STAND_SPEED_MMS &&
+                inside_plates(v, mask, x[0], x[1], STAND_MARGIN_MM))
                 st = 1;
         }
         *seen += any;
@@ -147,18 +227,18 @@ static size_t frames_standing(const ofm_c3d *c, const ofm_plates *ps, unsigned m
 
 /* The sole's points of frame f: heel, toe, a point SOLE_TIP_MM beyond the
  * toe along heel -> toe, and the other markers; *n of them. */
-static size_t sole_points(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_foot *ft,
+static size_t sole_points(const ofm_c3d *c, const floor_view *v, const ofm_fp_foot *ft,
                           size_t f, double pts[][2])
 {
     size_t n = 0;
     double hx[3], tx[3];
     const double *hp = NULL, *tp = NULL;
     if (valid_at(c, f, ft->heel)) {
-        at_mm(c, ps, f, ft->heel, hx);
+        at_mm(c, v, f, ft->heel, hx);
         hp = hx;
     }
     if (valid_at(c, f, ft->toe)) {
-        at_mm(c, ps, f, ft->toe, tx);
+        at_mm(c, v, f, ft->toe, tx);
         tp = tx;
     }
     if (hp) {
@@ -179,7 +259,7 @@ static size_t sole_points(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_f
     for (size_t i = 0; i < ft->nother && i < OFM_FP_FOOT_MARKERS; i++)
         if (valid_at(c, f, ft->other[i])) {
             double x[3];
-            at_mm(c, ps, f, ft->other[i], x);
+            at_mm(c, v, f, ft->other[i], x);
             pts[n][0] = x[0];
             pts[n++][1] = x[1];
         }
@@ -188,7 +268,7 @@ static size_t sole_points(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_f
 
 /* The sole of ft inside the plates of mask in every frame of [a, b), with
  * its heel and toe seen. */
-static int sole_inside(const ofm_c3d *c, const ofm_plates *ps, unsigned mask,
+static int sole_inside(const ofm_c3d *c, const floor_view *v, unsigned mask,
                        const ofm_fp_foot *ft, size_t a, size_t b)
 {
     if (a >= b)
@@ -197,9 +277,9 @@ static int sole_inside(const ofm_c3d *c, const ofm_plates *ps, unsigned mask,
         double pts[OFM_FP_FOOT_MARKERS + 3][2];
         if (!valid_at(c, f, ft->heel) || !valid_at(c, f, ft->toe))
             return 0;
-        size_t np = sole_points(c, ps, ft, f, pts);
+        size_t np = sole_points(c, v, ft, f, pts);
         for (size_t k = 0; k < np; k++)
-            if (!inside_plates(ps, mask, pts[k][0], pts[k][1], SOLE_TOL_MM))
+            if (!inside_plates(v, mask, pts[k][0], pts[k][1], SOLE_TOL_MM))
                 return 0;
     }
     return 1;
@@ -207,14 +287,14 @@ static int sole_inside(const ofm_c3d *c, const ofm_plates *ps, unsigned mask,
 
 /* Distance (mm) of (x, y) from the foot's heel -> tip segment in frame f;
  * INFINITY when the heel or the toe is missing. */
-static double cop_from_foot(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_foot *ft,
+static double cop_from_foot(const ofm_c3d *c, const floor_view *v, const ofm_fp_foot *ft,
                             size_t f, double x, double y)
 {
     if (!valid_at(c, f, ft->heel) || !valid_at(c, f, ft->toe))
         return INFINITY;
     double h[3], t[3];
-    at_mm(c, ps, f, ft->heel, h);
-    at_mm(c, ps, f, ft->toe, t);
+    at_mm(c, v, f, ft->heel, h);
+    at_mm(c, v, f, ft->toe, t);
     double dx = t[0] - h[0], dy = t[1] - h[1], l = dm_hypot(dx, dy);
     if (l < 1.0)
         return dm_hypot(x - h[0], y - h[1]);
@@ -229,22 +309,25 @@ static double cop_from_foot(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp
 
 /* The side a contact belongs to: the foot standing over the plate with
  * the COP under it; -1 when neither or both. */
-static int contact_side(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact *ct,
+static int contact_side(const ofm_c3d *c, const floor_view *v, const ofm_fp_contact *ct,
                         const ofm_fp_foot feet[2], const footinfo fi[2], int *both)
 {
+    const ofm_plates *ps = v->ps;
     unsigned mask = 1u << ct->plate;
     size_t f0 = ct->f_on, f1 = ct->f_off < ps->nframes ? ct->f_off : ps->nframes;
     size_t stand[2], seen[2], under[2] = {0, 0}, ncop = 0;
     for (int s = 0; s < 2; s++)
-        stand[s] = frames_standing(c, ps, mask, &fi[s], f0, f1, &seen[s]);
+        stand[s] = frames_standing(c, v, mask, &fi[s], f0, f1, &seen[s]);
     for (size_t f = f0; f < f1; f++) {
         ofm_wrench w;
+        double cop[3];
         if (ofm_plate_wrench_frame(c, ps, &ps->plate[ct->plate], f, &w) || isnan(w.cop[0]) ||
             w.load < 0.25 * ct->peak_n)
             continue;
         ncop++;
+        to_floor(v, w.cop, cop);
         for (int s = 0; s < 2; s++)
-            under[s] += cop_from_foot(c, ps, &feet[s], f, w.cop[0], w.cop[1]) < COP_FOOT_MM;
+            under[s] += cop_from_foot(c, v, &feet[s], f, cop[0], cop[1]) < COP_FOOT_MM;
     }
     *both = stand[0] > 0 && stand[1] > 0;
     for (int s = 0; s < 2; s++) {
@@ -291,9 +374,12 @@ int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact 
     *n = 0;
     if (nct == 0)
         return 0;
+    floor_view fv;
+    floor_make(&fv, c, ps, feet);
+    const floor_view *v = &fv;
     footinfo fi[2];
     for (int s = 0; s < 2; s++)
-        foot_prepare(c, ps, &feet[s], &fi[s]);
+        foot_prepare(c, v, &feet[s], &fi[s]);
     int *side = malloc(nct * sizeof *side), *done = calloc(nct, sizeof *done);
     size_t cap = 0;
     int rc = 0;
@@ -303,7 +389,7 @@ int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact 
     }
     for (size_t i = 0; i < nct; i++) {
         int both = 0;
-        side[i] = ct[i].plate < 32 ? contact_side(c, ps, &ct[i], feet, fi, &both) : -1;
+        side[i] = ct[i].plate < 32 ? contact_side(c, v, &ct[i], feet, fi, &both) : -1;
     }
     size_t join = (size_t)lround(JOIN_GAP_S * ps->analog_rate);
     for (size_t i = 0; i < nct; i++) {
@@ -349,15 +435,15 @@ int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact 
          * sole lies inside their outlines through the stance */
         size_t f0 = st.f_on, f1 = st.f_off < ps->nframes ? st.f_off : ps->nframes, seen;
         st.clean = 1;
-        if (frames_standing(c, ps, st.plates, &fi[1 - st.side], f0, f1, &seen) > 0) {
+        if (frames_standing(c, v, st.plates, &fi[1 - st.side], f0, f1, &seen) > 0) {
             st.clean = 0;
             snprintf(st.why, sizeof st.why, "the other foot is on the plate");
         }
         for (size_t f = f0; f < f1 && st.clean; f++) {
             double pts[OFM_FP_FOOT_MARKERS + 3][2];
-            size_t np = sole_points(c, ps, &feet[st.side], f, pts);
+            size_t np = sole_points(c, v, &feet[st.side], f, pts);
             for (size_t k = 0; k < np && st.clean; k++)
-                if (!inside_plates(ps, st.plates, pts[k][0], pts[k][1], SOLE_TOL_MM)) {
+                if (!inside_plates(v, st.plates, pts[k][0], pts[k][1], SOLE_TOL_MM)) {
                     st.clean = 0;
                     snprintf(st.why, sizeof st.why, "the foot is not wholly on the plate");
                 }
@@ -369,8 +455,8 @@ int ofm_fp_stances(const ofm_c3d *c, const ofm_plates *ps, const ofm_fp_contact 
             ws = ws < 1 ? 1 : ws;
             size_t b = f0 + ws < f1 ? f0 + ws : f1;
             st.strike_clean = !st.starts_loaded &&
-                              sole_inside(c, ps, st.plates, &feet[st.side], f0, b) &&
-                              frames_standing(c, ps, st.plates, &fi[1 - st.side], f0,
+                              sole_inside(c, v, st.plates, &feet[st.side], f0, b) &&
+                              frames_standing(c, v, st.plates, &fi[1 - st.side], f0,
                                               f0 + w < f1 ? f0 + w : f1, &seen) == 0;
         }
         if (push_stance(out, n, &cap, &st, err)) {
