@@ -63,6 +63,23 @@ int ofm_c3d_marker_points(const ofm_c3d *c, const char *source,
                           const char *const *names, size_t n, long *idx,
                           double *mm, ofm_error *err);
 
+/* The lab's vertical as the markers show it: the mean, over the frames
+ * with both (at most 64, evenly spread over the trial), of the pelvis (mean of LASI, RASI, LPSI, RPSI, SACR as
+ * present) minus the feet (LHEE, RHEE, LTOE, RTOE, LANK, RANK), named as
+ * ofm_c3d_marker_points() names them, into d (mm). 0, or -1 when no frame
+ * has both (d NaN); an unknown POINT:UNITS is an OFM_EFORMAT error. */
+int ofm_c3d_pelvis_over_feet(const ofm_c3d *c, const char *source, double d[3],
+                             ofm_error *err);
+
+/* The models' frames (the lab frame, Plug-in Gait's progression frame,
+ * gravity, the floor) take the lab's Z as up, as Nexus sets a lab up.
+ * OFM_OK when it is, or when the markers do not say; an OFM_EMODEL error
+ * naming source and the lab's vertical when the pelvis stands more than
+ * 300 mm above the feet along another axis (or below them along Z) and
+ * not along +Z: a lab with Y up, say, whose lab-referred angles (TIBA,
+ * pelvis, foot progression) and kinetics would be wrong. */
+int ofm_c3d_check_z_up(const ofm_c3d *c, const char *source, ofm_error *err);
+
 /* An empty trial; add markers with ofm_trial_add_marker(). */
 ofm_trial *ofm_trial_new(size_t nframes, double rate, long first_frame);
 

@@ -907,7 +907,7 @@ int ofm_stream_open_c3d(const ofm_c3d *c, const char *source,
     ofm_trial *t = NULL;
     int rc = ofm_trial_from_c3d_frames(c, source, 0, 0, &t, err);
     ofm_trial_free(t);
-    if (rc)
+    if (rc || (rc = ofm_c3d_check_z_up(c, source, err)) != OFM_OK)
         return rc;
     stream_src src = {NULL, c, source, NULL, NULL};
     return stream_open(&src, c->nframes, c->point_rate, c->first_frame, cal,

@@ -329,6 +329,8 @@ static int calibrate_c3d(const ofm_c3d *c, ofm_c3d *owned, const char *name,
         return ofm_error_set(err, OFM_EUSAGE, "ofm_calibrate: no output");
     *out = NULL;
     int rc;
+    if (c && (rc = ofm_c3d_check_z_up(c, name, err)) != OFM_OK)
+        return rc;
     if (c && s && s->gap_fill == OFM_GAP_FILL_RIGID) { /* on a trial */
         ofm_trial *t = NULL;
         if ((rc = ofm_trial_from_c3d(c, name, &t, err)) != OFM_OK)

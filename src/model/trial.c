@@ -282,6 +282,73 @@ int ofm_c3d_marker_points(const ofm_c3d *c, const char *source,
     return OFM_OK;
 }
 
+/* ---- the lab's vertical ----------------------------------------------------- */
+
+#define Z_UP_MIN_MM 300.0 /* the pelvis above the feet, at the least */
+#define Z_UP_FRAMES 64     /* frames read, evenly spread over the trial */
+
+int ofm_c3d_pelvis_over_feet(const ofm_c3d *c, const char *source, double d[3],
+                             ofm_error *err)
+{
+    static const char *const names[] = {"LASI", "RASI", "LPSI", "RPSI", "SACR",
+                                        "LHEE", "RHEE", "LTOE", "RTOE", "LANK", "RANK"};
+    enum { NPEL = 5, NM = sizeof names / sizeof names[0] };
+    long idx[NM];
+    double mm = 1.0, sum[3] = {0, 0, 0};
+    d[0] = d[1] = d[2] = NAN;
+    int rc = ofm_c3d_marker_points(c, source, names, NM, idx, &mm, err);
+    if (rc)
+        return rc;
+    size_t nf = 0, step = (c->nframes + Z_UP_FRAMES - 1) / Z_UP_FRAMES;
+    for (size_t f = 0; f < c->nframes; f += step) {
+        double a[2][3] = {{0, 0, 0}, {0, 0, 0}};
+        size_t k[2] = {0, 0};
+        for (size_t i = 0; i < NM; i++) {
+            if (idx[i] < 0)
+                continue;
+            const float *s = ofm_c3d_sample(c, f, (size_t)idx[i]);
+            if (!ofm_c3d_marker_valid(s))
+                continue;
+            int g = i >= NPEL;
+            for (int j = 0; j < 3; j++)
+                a[g][j] += s[j];
+            k[g]++;
+        }
+        if (!k[0] || !k[1])
+            continue;
+        for (int j = 0; j < 3; j++)
+            sum[j] += a[0][j] / (double)k[0] - a[1][j] / (double)k[1];
+        nf++;
+    }
+    if (!nf)
+        return -1;
+    for (int j = 0; j < 3; j++)
+        d[j] = sum[j] / (double)nf * mm;
+    return 0;
+}
+
+int ofm_c3d_check_z_up(const ofm_c3d *c, const char *source, ofm_error *err)
+{
+    double d[3];
+    int rc = ofm_c3d_pelvis_over_feet(c, source, d, err);
+    if (rc > 0)
+        return rc;
+    if (rc < 0 || d[2] > Z_UP_MIN_MM)
+        return OFM_OK;
+    int up = 2;
+    for (int j = 0; j < 2; j++)
+        if (fabs(d[j]) > fabs(d[up]))
+            up = j;
+    if (!(fabs(d[up]) > Z_UP_MIN_MM))
+        return OFM_OK; /* the markers do not say */
+    return ofm_error_set(err, OFM_EMODEL,
+                         "%s: the lab's vertical is %c%c, not +Z: the pelvis stands %.0f mm "
+                         "above the feet along %c%c (%.0f mm along +Z). The models take Z as "
+                         "up, as Nexus sets a lab up: turn the trial so that Z is up",
+                         source ? source : "C3D", d[up] > 0 ? '+' : '-', "XYZ"[up],
+                         fabs(d[up]), d[up] > 0 ? '+' : '-', "XYZ"[up], d[2]);
+}
+
 /* ---- a C3D straight into the model's point arrays ------------------------ */
 
 int ofm_pts_load_c3d(ofm_pts *p, const ofm_c3d *c, const char *source,

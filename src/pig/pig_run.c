@@ -483,6 +483,8 @@ int ofm_pig_stream_open_c3d(const ofm_c3d *c, const char *source,
     if (!c || !v)
         return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_stream_open_c3d: no file");
     int rc = src_c3d(&src, c, source, err);
+    if (rc == OFM_OK)
+        rc = ofm_c3d_check_z_up(c, source, err); /* the lab's Z up */
     if (rc)
         return rc;
     return stream_open(&src, c->point_rate, c->first_frame, v, static_trial, out, err);
@@ -782,6 +784,8 @@ int ofm_pig_cal_prepare(const ofm_c3d *c, const char *source, ofm_pig_cal_work *
         return ofm_error_set(err, OFM_ENOMEM, "out of memory");
     int rc = src_c3d(&w->src, c, source, err);
     if (rc == OFM_OK)
+        rc = ofm_c3d_check_z_up(c, source, err); /* the lab's Z up */
+    if (rc == OFM_OK)
         rc = src_copy(&w->src, err);
     if (rc == OFM_OK)
         rc = src_reserve(&w->src, c->nframes < PASS_BLOCK ? c->nframes : PASS_BLOCK, err);
@@ -822,6 +826,8 @@ int ofm_pig_trial_from_c3d(const ofm_c3d *c, const char *source, ofm_trial **out
     pig_src src;
     const double *arr[PIG_NMARKERS];
     int rc = src_c3d(&src, c, source, err);
+    if (rc == OFM_OK)
+        rc = ofm_c3d_check_z_up(c, source, err); /* the lab's Z up */
     if (rc == OFM_OK)
         rc = src_block(&src, 0, c->nframes, arr, err);
     ofm_trial *t = rc == OFM_OK ? ofm_trial_new(c->nframes, c->point_rate, c->first_frame)
