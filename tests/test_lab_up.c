@@ -9,6 +9,13 @@
  * that +Y, +X or -Z is up they are refused by the OFM's calibration and
  * stream and by Plug-in Gait's calibration and stream; a turned trial
  * without the pelvis markers is not refused (its markers do not say).
+ * ofm_c3d_turn_z_up (`ofm c3d copy --z-up`) finds each turn's vertical and
+ * turns it back to +Z (at most a quarter turn about Z from the trial as
+ * made): the OFM's angles of the walk are then those of the walk as made,
+ * bit for bit, and a trial that does not show its vertical is refused.
+ * The command line ($OFM_CLI, when set): `ofm process` on the pair with Y
+ * up exits 5 naming the file and +Y; `ofm c3d copy --z-up` of both and
+ * `ofm process` on the copies exit 0 with the angles of the pair as made.
  */
 #include "testutil.h"
 
@@ -20,6 +27,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 enum { T_Z, T_Y, T_X, T_ZDOWN, NT };
@@ -55,6 +63,38 @@ static ofm_c3d *trial_c3d(const ofm_synth *sy, const ofm_trial *t, int turn)
     return c;
 }
 
+/* The OFM's outputs of walk c with calibration cal (NULL: the check
+ * failed). */
+static ofm_outputs *ofm_of(const ofm_c3d *c, const ofm_calib *cal)
+{
+    ofm_outputs *o = NULL;
+    ofm_error err;
+    CHECK_MSG(ofm_run_dynamic_c3d(c, "walk.c3d", cal, NULL, &o, &err) == OFM_OK, "%s", err.msg);
+    return o;
+}
+
+/* Every angle channel of a and b the same bits (NaN where the other is). */
+static void same_angles(const ofm_outputs *a, const ofm_outputs *b, const char *what)
+{
+    size_t nang = 0, ndiff = 0;
+    for (size_t i = 0; a && b && i < a->nchannels; i++) {
+        const ofm_channel *x = &a->channels[i];
+        const ofm_channel *y = ofm_outputs_find(b, x->name);
+        if (x->kind != OFM_OUT_ANGLE)
+            continue;
+        nang++;
+        if (!y || b->nframes != a->nframes) {
+            ndiff++;
+            continue;
+        }
+        for (size_t k = 0; k < 3 * a->nframes; k++)
+            if (!(x->xyz[k] == y->xyz[k] || (isnan(x->xyz[k]) && isnan(y->xyz[k]))))
+                ndiff++;
+    }
+    CHECK_MSG(a && b && nang >= 10 && ndiff == 0, "%s: %zu angle channels, %zu samples differ",
+              what, nang, ndiff);
+}
+
 /* rc is OFM_EMODEL and err names the file and the vertical, or (turn Z)
  * rc is OFM_OK. */
 static void expect(int rc, const ofm_error *err, int turn, const char *what, const char *file)
@@ -67,6 +107,84 @@ static void expect(int rc, const ofm_error *err, int turn, const char *what, con
     snprintf(want, sizeof want, "the lab's vertical is %s, not +Z", UP[turn]);
     CHECK_MSG(rc == OFM_EMODEL && strstr(err->msg, want) && strstr(err->msg, file),
               "%s with %s up: rc %d, '%s'", what, UP[turn], rc, err->msg);
+}
+
+/* The command line on the pair with Y up (files in the test's folder). */
+static void check_cli(const ofm_synth *sy)
+{
+    if (!getenv("OFM_CLI")) {
+        printf("the command line: not checked (OFM_CLI not set)\n");
+        return;
+    }
+    const char *tmp = test_tmpdir();
+    char st[1024], dy[1024], stz[1024], dyz[1024], o0[1024], oy[1024], oz[1024], log[1024];
+    char c0[1024], cz[1024], s0[1024];
+    snprintf(st, sizeof st, "%s/static-yup.c3d", tmp);
+    snprintf(dy, sizeof dy, "%s/walk-yup.c3d", tmp);
+    snprintf(stz, sizeof stz, "%s/static-z.c3d", tmp);
+    snprintf(dyz, sizeof dyz, "%s/walk-z.c3d", tmp);
+    snprintf(s0, sizeof s0, "%s/static.c3d", tmp);
+    snprintf(o0, sizeof o0, "%s/walk.c3d", tmp);
+    snprintf(oy, sizeof oy, "%s/out-yup.c3d", tmp);
+    snprintf(oz, sizeof oz, "%s/out-z.c3d", tmp);
+    snprintf(c0, sizeof c0, "%s/out0.csv", tmp);
+    snprintf(cz, sizeof cz, "%s/outz.csv", tmp);
+    snprintf(log, sizeof log, "%s/log.txt", tmp);
+    ofm_error err;
+    const char *paths[4] = {s0, o0, st, dy};
+    for (int k = 0; k < 4; k++) {
+        ofm_c3d *c = trial_c3d(sy, k % 2 ? sy->dyn : sy->stat, k < 2 ? T_Z : T_Y);
+        CHECK_MSG(c && ofm_c3d_write(c, paths[k], &err) == OFM_OK, "%s", paths[k]);
+        ofm_c3d_free(c);
+    }
+    const char *p_y[] = {"ofm", "process", "--static", st, "--dynamic", dy, "-o", oy, NULL};
+    int rc = test_run_cli(p_y, log, log);
+    char *text = test_read_file(log, NULL);
+    CHECK_MSG(rc == OFM_EMODEL && text && strstr(text, "static-yup.c3d: the lab's vertical is "
+                                                       "+Y, not +Z") && !test_exists(oy),
+              "ofm process with Y up: exit %d, '%s'", rc, text ? text : "");
+    free(text);
+    const char *t1[] = {"ofm", "c3d", "copy", st, stz, "--z-up", NULL};
+    const char *t2[] = {"ofm", "c3d", "copy", dy, dyz, "--z-up", NULL};
+    CHECK(test_run_cli(t1, log, log) == 0);
+    text = test_read_file(log, NULL);
+    CHECK_MSG(text && strstr(text, "its vertical +Y is +Z now"), "'%s'", text ? text : "");
+    free(text);
+    CHECK(test_run_cli(t2, log, log) == 0);
+    const char *p0[] = {"ofm", "process", "--static", s0, "--dynamic", o0, "-o", oz,
+                        "--csv", c0, "--pig", "off", NULL};
+    const char *pz[] = {"ofm", "process", "--static", stz, "--dynamic", dyz, "-o", oy,
+                        "--csv", cz, "--pig", "off", NULL};
+    CHECK(test_run_cli(p0, log, log) == 0);
+    CHECK(test_run_cli(pz, log, log) == 0);
+    /* the CSVs: the same angle columns (the positions are turned) */
+    size_t la = 0, lb = 0;
+    char *a = test_read_file(c0, &la), *b = test_read_file(cz, &lb);
+    CHECK(a && b);
+    if (a && b) {
+        ofm_c3d *ca = NULL, *cb = NULL;
+        CHECK(ofm_c3d_read(oz, &ca, &err) == OFM_OK && ofm_c3d_read(oy, &cb, &err) == OFM_OK);
+        size_t nang = 0, ndiff = 0;
+        static const char *const ang[] = {"LTIBA", "RTIBA", "LHFTBA", "RHFTBA", "LFFTBA",
+                                          "RFFTBA", "LFFHFA", "RFFHFA", "LHXFFA", "RHXFFA"};
+        for (size_t k = 0; ca && cb && k < sizeof ang / sizeof ang[0]; k++) {
+            long i = ofm_c3d_point_index(ca, ang[k]), j = ofm_c3d_point_index(cb, ang[k]);
+            if (i < 0 || j < 0 || ca->nframes != cb->nframes) {
+                ndiff++;
+                continue;
+            }
+            nang++;
+            for (size_t f = 0; f < ca->nframes; f++)
+                ndiff += memcmp(ofm_c3d_sample(ca, f, (size_t)i), ofm_c3d_sample(cb, f, (size_t)j),
+                                4 * sizeof(float)) != 0;
+        }
+        CHECK_MSG(nang == 10 && ndiff == 0, "the turned pair's angles: %zu channels, %zu "
+                  "samples differ", nang, ndiff);
+        ofm_c3d_free(ca);
+        ofm_c3d_free(cb);
+    }
+    free(a);
+    free(b);
 }
 
 int main(void)
@@ -82,13 +200,13 @@ int main(void)
         return test_finish();
     }
     /* the calibration the walks are processed with: of the static as made */
-    ofm_c3d *st0 = trial_c3d(sy, sy->stat, T_Z);
+    ofm_c3d *st0 = trial_c3d(sy, sy->stat, T_Z), *dy0 = trial_c3d(sy, sy->dyn, T_Z);
     ofm_calib *cal = NULL;
     ofm_pig_values pv;
     CHECK(st0 && ofm_run_static_c3d(st0, "static.c3d", &sy->settings, &cal, &err) == OFM_OK);
     CHECK_MSG(st0 && ofm_pig_values_resolve(st0, "static.c3d", NULL, 3, &pv, &err) == OFM_OK,
               "%s", err.msg);
-    for (int turn = 0; turn < NT && st0 && cal; turn++) {
+    for (int turn = 0; turn < NT && st0 && dy0 && cal; turn++) {
         ofm_c3d *st = trial_c3d(sy, sy->stat, turn), *dy = trial_c3d(sy, sy->dyn, turn);
         if (!st || !dy) {
             ofm_c3d_free(st);
@@ -120,6 +238,23 @@ int main(void)
         expect(ofm_pig_stream_open_c3d(dy, "walk.c3d", &pv, 0, &ps, &err), &err, turn,
                "Plug-in Gait's stream", "walk.c3d");
         ofm_pig_stream_close(ps);
+        /* turned back: the vertical found, then the walk as made */
+        ofm_c3d *back = trial_c3d(sy, sy->dyn, turn);
+        int axis = -1, sgn = 0;
+        CHECK_MSG(back && ofm_c3d_turn_z_up(back, "walk.c3d", &axis, &sgn, &err) == OFM_OK,
+                  "%s up: %s", UP[turn], err.msg);
+        CHECK_MSG(axis == up && sgn == (int)sign, "%s up: turned from axis %d sign %d", UP[turn],
+                  axis, sgn);
+        if (back) {
+            CHECK(ofm_c3d_check_z_up(back, "walk.c3d", &err) == OFM_OK);
+            ofm_outputs *a = ofm_of(dy0, cal), *b = ofm_of(back, cal);
+            char what[64];
+            snprintf(what, sizeof what, "%s up, turned back", UP[turn]);
+            same_angles(a, b, what);
+            ofm_outputs_free(a);
+            ofm_outputs_free(b);
+        }
+        ofm_c3d_free(back);
         /* without the pelvis markers nothing says where up is: not refused */
         static const char *const pelvis[] = {"LASI", "RASI", "LPSI", "RPSI", "SACR"};
         for (size_t p = 0; p < dy->npoints; p++)
@@ -130,11 +265,16 @@ int main(void)
                   "%s up without the pelvis: %.0f %.0f %.0f", UP[turn], d[0], d[1], d[2]);
         CHECK_MSG(ofm_c3d_check_z_up(dy, "walk.c3d", &err) == OFM_OK, "%s up without the "
                   "pelvis: %s", UP[turn], err.msg);
+        CHECK_MSG(ofm_c3d_turn_z_up(dy, "walk.c3d", &axis, &sgn, &err) == OFM_EMODEL &&
+                      strstr(err.msg, "do not show the lab's vertical"),
+                  "%s up without the pelvis, turned: '%s'", UP[turn], err.msg);
         ofm_c3d_free(st);
         ofm_c3d_free(dy);
     }
+    check_cli(sy);
     ofm_calib_free(cal);
     ofm_c3d_free(st0);
+    ofm_c3d_free(dy0);
     ofm_synth_free(sy);
     return test_finish();
 }

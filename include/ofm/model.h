@@ -80,6 +80,17 @@ int ofm_c3d_pelvis_over_feet(const ofm_c3d *c, const char *source, double d[3],
  * pelvis, foot progression) and kinetics would be wrong. */
 int ofm_c3d_check_z_up(const ofm_c3d *c, const char *source, ofm_error *err);
 
+/* Turn c in place so that the lab's vertical the markers show (as
+ * ofm_c3d_check_z_up finds it) is +Z: the rotation that makes it Z and
+ * only permutes and negates axes (exact in float), applied to every point
+ * but the channels POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS and
+ * REACTIONS list, and to FORCE_PLATFORM:CORNERS (ORIGIN and the plates'
+ * channels are in the plate's own axes). *axis (0..2) and *sign: the
+ * vertical found (2, +1: nothing turned). An OFM_EMODEL error when the
+ * markers do not show it; OFM_EFORMAT when CORNERS is not float. */
+int ofm_c3d_turn_z_up(ofm_c3d *c, const char *source, int *axis, int *sign,
+                      ofm_error *err);
+
 /* An empty trial; add markers with ofm_trial_add_marker(). */
 ofm_trial *ofm_trial_new(size_t nframes, double rate, long first_frame);
 

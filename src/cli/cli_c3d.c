@@ -22,13 +22,16 @@
 static const char *const usage_text =
     "usage: ofm c3d info FILE [--json]\n"
     "       ofm c3d export FILE -o OUT.csv\n"
-    "       ofm c3d copy IN OUT\n"
+    "       ofm c3d copy IN OUT [--z-up]\n"
     "\n"
     "info    points, frames, rates, analog channels, processor, data format,\n"
     "        labels, events and parameter groups; --json for a JSON object\n"
     "export  wide CSV: frame, then <label>_X,<label>_Y,<label>_Z per point in\n"
     "        file order; invalid samples are empty cells (-o - = stdout)\n"
-    "copy    read IN and write it back as an Intel float C3D file OUT\n";
+    "copy    read IN and write it back as an Intel float C3D file OUT; --z-up\n"
+    "        first turns a lab whose vertical is not +Z (the pelvis markers\n"
+    "        above the feet along Y, say) so that it is, as the models need\n"
+    "        (markers and FORCE_PLATFORM:CORNERS, exactly: axes permuted)\n";
 
 static int usage_err(const char *fmt, const char *arg)
 {
@@ -55,7 +58,7 @@ static int load(const char *path, ofm_c3d **c, int warn)
 }
 
 /* info, export and copy share one option table and one parse. */
-enum { X_JSON = 1, X_OUTPUT };
+enum { X_JSON = 1, X_OUTPUT, X_ZUP };
 
 typedef struct sub_args {
     const char *name;         /* "info", "export", "copy" */
@@ -63,6 +66,7 @@ typedef struct sub_args {
     size_t noperands, max_operands;
     const char *out;          /* export -o */
     int json;                 /* info --json */
+    int z_up;                 /* copy --z-up */
 } sub_args;
 
 static void sub_usage(FILE *f)
@@ -78,6 +82,8 @@ static int sub_option(void *ctx, int id, const char *name, const char *v)
         a->json = 1;
     else if (id == X_OUTPUT)
         a->out = v;
+    else if (id == X_ZUP)
+        a->z_up = 1;
     return 0;
 }
 
@@ -96,6 +102,7 @@ static int sub_parse(sub_args *a, const char *name, size_t max_operands, int arg
 {
     static const cli_opt info_opts[] = {{"json", 0, CLI_FLAG, X_JSON}};
     static const cli_opt export_opts[] = {{"output", 'o', CLI_VALUE, X_OUTPUT}};
+    static const cli_opt copy_opts[] = {{"z-up", 0, CLI_FLAG, X_ZUP}};
     memset(a, 0, sizeof *a);
     a->name = name;
     a->max_operands = max_operands;
@@ -104,6 +111,8 @@ static int sub_parse(sub_args *a, const char *name, size_t max_operands, int arg
         c.opts = info_opts, c.nopts = 1;
     else if (strcmp(name, "export") == 0)
         c.opts = export_opts, c.nopts = 1;
+    else if (strcmp(name, "copy") == 0)
+        c.opts = copy_opts, c.nopts = 1;
     return cli_parse(&c, argc, argv);
 }
 
@@ -199,6 +208,15 @@ static int cmd_copy(int argc, char **argv)
     if (rc)
         return rc;
     ofm_error err;
+    int axis = 2, sign = 1;
+    if (sa.z_up && (rc = ofm_c3d_turn_z_up(c, in, &axis, &sign, &err)) != 0) {
+        ofm_c3d_free(c);
+        return cli_fail("c3d", rc, "%s", err.msg);
+    }
+    if (sa.z_up)
+        cli_eprintf(axis == 2 && sign > 0 ? "ofm c3d: %s: the lab's Z is up already\n"
+                                          : "ofm c3d: %s: turned: its vertical %c%c is +Z now\n",
+                    in, sign > 0 ? '+' : '-', "XYZ"[axis]);
     rc = ofm_c3d_write(c, out, &err);
     ofm_c3d_free(c);
     if (rc)

@@ -327,26 +327,83 @@ int ofm_c3d_pelvis_over_feet(const ofm_c3d *c, const char *source, double d[3],
     return 0;
 }
 
+/* The lab's vertical of the markers' mean pelvis-over-feet d: *axis 0..2
+ * and *sign; 0, or -1 when they do not say (no axis over Z_UP_MIN_MM). */
+static int vertical_of(const double d[3], int *axis, int *sign)
+{
+    int up = 2;
+    for (int j = 0; j < 2; j++)
+        if (fabs(d[j]) > fabs(d[up]))
+            up = j;
+    if (!(fabs(d[up]) > Z_UP_MIN_MM))
+        return -1;
+    *axis = up;
+    *sign = d[up] > 0 ? 1 : -1;
+    return 0;
+}
+
 int ofm_c3d_check_z_up(const ofm_c3d *c, const char *source, ofm_error *err)
 {
     double d[3];
     int rc = ofm_c3d_pelvis_over_feet(c, source, d, err);
     if (rc > 0)
         return rc;
-    if (rc < 0 || d[2] > Z_UP_MIN_MM)
-        return OFM_OK;
-    int up = 2;
-    for (int j = 0; j < 2; j++)
-        if (fabs(d[j]) > fabs(d[up]))
-            up = j;
-    if (!(fabs(d[up]) > Z_UP_MIN_MM))
-        return OFM_OK; /* the markers do not say */
+    int up, sign;
+    if (rc < 0 || d[2] > Z_UP_MIN_MM || vertical_of(d, &up, &sign) != 0)
+        return OFM_OK; /* Z up, or the markers do not say */
     return ofm_error_set(err, OFM_EMODEL,
                          "%s: the lab's vertical is %c%c, not +Z: the pelvis stands %.0f mm "
                          "above the feet along %c%c (%.0f mm along +Z). The models take Z as "
-                         "up, as Nexus sets a lab up: turn the trial so that Z is up",
-                         source ? source : "C3D", d[up] > 0 ? '+' : '-', "XYZ"[up],
-                         fabs(d[up]), d[up] > 0 ? '+' : '-', "XYZ"[up], d[2]);
+                         "up, as Nexus sets a lab up: turn the trial so that Z is up (ofm c3d "
+                         "copy IN OUT --z-up)",
+                         source ? source : "C3D", sign > 0 ? '+' : '-', "XYZ"[up],
+                         fabs(d[up]), sign > 0 ? '+' : '-', "XYZ"[up], d[2]);
+}
+
+int ofm_c3d_turn_z_up(ofm_c3d *c, const char *source, int *axis, int *sign, ofm_error *err)
+{
+    const char *src = source ? source : "C3D";
+    double d[3];
+    int rc = ofm_c3d_pelvis_over_feet(c, source, d, err);
+    if (rc > 0)
+        return rc;
+    if (rc == 0 && d[2] > Z_UP_MIN_MM) { /* as ofm_c3d_check_z_up: Z is up */
+        *axis = 2;
+        *sign = 1;
+        return OFM_OK;
+    }
+    if (rc < 0 || vertical_of(d, axis, sign) != 0)
+        return ofm_error_set(err, OFM_EMODEL,
+                             "%s: the markers do not show the lab's vertical (the pelvis LASI, "
+                             "RASI, LPSI, RPSI or SACR at least %.0f mm above the feet LHEE, "
+                             "RHEE, LTOE, RTOE, LANK or RANK along an axis)",
+                             src, Z_UP_MIN_MM);
+    ofm_c3d_param *corners = ofm_c3d_find_param(c, "FORCE_PLATFORM", "CORNERS");
+    if (corners && corners->count && corners->type != OFM_C3D_FLOAT)
+        return ofm_error_set(err, OFM_EFORMAT, "%s: FORCE_PLATFORM:CORNERS is not float: "
+                             "not turned", src);
+    /* new z = old up; (x, y) the other two in cyclic order, the second
+     * negated with z when up was negative: a proper rotation */
+    int u = *axis, a0 = (u + 1) % 3, a1 = (u + 2) % 3;
+    float s = *sign > 0 ? 1.0f : -1.0f;
+    label_rules rules;
+    label_rules_of(c, &rules);
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *label = c->point_labels[p];
+        if (label && is_output_channel(&rules, label))
+            continue; /* angles, moments ...: not positions in the lab */
+        for (size_t f = 0; f < c->nframes; f++) {
+            float *v = ofm_c3d_sample(c, f, p);
+            float x = v[a0], y = v[a1], z = v[u];
+            v[0] = x, v[1] = s * y, v[2] = s * z;
+        }
+    }
+    for (size_t i = 0; corners && i + 2 < corners->count; i += 3) {
+        float *v = (float *)corners->data + i;
+        float x = v[a0], y = v[a1], z = v[u];
+        v[0] = x, v[1] = s * y, v[2] = s * z;
+    }
+    return OFM_OK;
 }
 
 /* ---- a C3D straight into the model's point arrays ------------------------ */
