@@ -31,7 +31,10 @@
  *  - a gap of 0.2 s in every marker (longer than the detector bridges),
  *    and the same gaps stored as (0, 0, 0) with a residual of 0, as some
  *    writers store a gap: those must give the events of the gaps stored
- *    as invalid, exactly.
+ *    as invalid, exactly;
+ *  - a cluster-based marker set's names (Pelvis1.., LFoot1..: no heel,
+ *    toe or pelvis names; the Kuopio gait dataset's convention), which the
+ *    detector places by where the markers sit.
  * The first nine must give the untransformed events exactly (the same
  * frames, sides, kinds and sources; frames +1000 for the moved first
  * frame), for auto and kinematic. The other rates give other frames: their
@@ -45,28 +48,31 @@
  * OFM_EVENTS_VARIANTS=1 it also prints every variant's pooled score and
  * the trials whose events changed (2: each trial's score at the three
  * rates, 3: and every lab event's error; docs/gait.md has the numbers).
- * The gaps (0.1 and 0.2 s), noise, spikes and swaps variants are scored and guarded as
- * the rates are.
+ * The gaps (0.1 and 0.2 s), noise, spikes, swaps and cluster names
+ * variants are scored and guarded as the rates are.
  * Skipped (exit 77) without the shared data.
  */
 #include "ofm/gait.h"
 #include "testutil.h"
 #include "events_lab.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 enum { V_PLAIN, V_ROT90, V_ROT180, V_ROT270, V_ROT37, V_MOVED, V_PREFIX, V_FIRST1000, V_METRES,
-       V_YUP, V_HALF, V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, V_GAPS2, V_ZEROS, NV };
+       V_YUP, V_HALF, V_DOUBLE, V_TRIPLE, V_GAPS, V_NOISE, V_SPIKES, V_SWAPS, V_GAPS2, V_ZEROS,
+       V_CLUSTERS, NV };
 static const char *const vnames[NV] = {"as recorded", "turned 90 deg",  "turned 180 deg",
                                        "turned 270 deg", "turned 37 deg",
                                        "origin moved 4 m", "prefix Subj:",
                                        "first frame +1000", "in metres", "Y up", "half rate",
                                        "double rate", "triple rate", "0.1 s gaps",
                                        "1 mm noise", "100 mm spikes",
-                                       "L/R swaps", "0.2 s gaps", "0.2 s gaps as 0"};
+                                       "L/R swaps", "0.2 s gaps", "0.2 s gaps as 0",
+                                       "cluster names"};
 
 /* The gaps variant's gaps: as long as the detector bridges (DET_BRIDGE_S
  * of src/gait/detect.c). */
@@ -134,6 +140,62 @@ static void y_up(ofm_c3d *c)
             q[1] = q[2];
             q[2] = -y;
         }
+}
+
+static int str_in(const char *s, const char *const *list)
+{
+    for (size_t i = 0; list[i]; i++)
+        if (strcmp(s, list[i]) == 0)
+            return 1;
+    return 0;
+}
+
+/* A cluster-based marker set's names, as labs without anatomical foot and
+ * pelvis names have them (the Kuopio gait dataset: Pelvis1..4, LFoot1..5):
+ * LASI, RASI, LPSI, RPSI -> Pelvis1.. (the sacrum's name dropped), each
+ * foot's heel, toe and other foot markers -> LFoot1.. / RFoot1.. (heel
+ * first, toe second), the ankle -> LTibia1. 0, or -1 out of memory. */
+static int cluster_names(ofm_c3d *c)
+{
+    static const char *const pelvis[] = {"LASI", "RASI", "LPSI", "RPSI", NULL};
+    static const char *const sacrum[] = {"SACR", "VSAC", "SACRUM", NULL};
+    static const char *const heel[] = {"HEE", "HEEL", "CAL", NULL}, *const toe[] = {"TOE", "TO", NULL};
+    static const char *const foot[] = {"MT5", "P5M", "D5M", "P1M", "D1M", "HLX", "CPG", "ST",
+                                       "PCA", "LCA", "STL", "MT1", "MT2", "MTH5", NULL};
+    int npel = 0, nfoot[2] = {3, 3};
+    for (size_t p = 0; p < c->npoints; p++) {
+        const char *l = strrchr(c->point_labels[p], ':');
+        l = l ? l + 1 : c->point_labels[p];
+        char b[64], nw[32] = "";
+        size_t k = 0;
+        for (; *l && k + 1 < sizeof b; l++)
+            if (!strchr("._- ", *l))
+                b[k++] = (char)toupper((unsigned char)*l);
+        b[k] = '\0';
+        const char *r = b + 1;
+        int side = b[0] == 'R';
+        if (str_in(b, pelvis))
+            snprintf(nw, sizeof nw, "Pelvis%d", ++npel);
+        else if (str_in(b, sacrum))
+            snprintf(nw, sizeof nw, "Unnamed%zu", p);
+        else if ((b[0] == 'L' || b[0] == 'R') && b[1] && str_in(r, heel))
+            snprintf(nw, sizeof nw, "%cFoot1", b[0]);
+        else if ((b[0] == 'L' || b[0] == 'R') && b[1] && str_in(r, toe))
+            snprintf(nw, sizeof nw, "%cFoot2", b[0]);
+        else if ((b[0] == 'L' || b[0] == 'R') && b[1] && strcmp(r, "ANK") == 0)
+            snprintf(nw, sizeof nw, "%cTibia1", b[0]);
+        else if ((b[0] == 'L' || b[0] == 'R') && b[1] && str_in(r, foot))
+            snprintf(nw, sizeof nw, "%cFoot%d", b[0], nfoot[side]++);
+        if (!nw[0])
+            continue;
+        char *d = malloc(strlen(nw) + 1);
+        if (!d)
+            return -1;
+        memcpy(d, nw, strlen(nw) + 1);
+        free(c->point_labels[p]);
+        c->point_labels[p] = d;
+    }
+    return 0;
 }
 
 static void move(ofm_c3d *c, float dx, float dy)
@@ -356,6 +418,9 @@ static ofm_c3d *variant(const char *path, int v)
     case V_YUP:
         y_up(c);
         break;
+    case V_CLUSTERS:
+        rc = cluster_names(c);
+        break;
     case V_HALF:
         if (c->point_rate < 100.0) {
             ofm_c3d_free(c);
@@ -406,7 +471,7 @@ static ofm_c3d *variant(const char *path, int v)
 static int is_rated(int v)
 {
     return v == V_PLAIN || v == V_HALF || v == V_DOUBLE || v == V_TRIPLE || v == V_GAPS ||
-           v == V_NOISE || v == V_SPIKES || v == V_SWAPS || v == V_GAPS2;
+           v == V_NOISE || v == V_SPIKES || v == V_SWAPS || v == V_GAPS2 || v == V_CLUSTERS;
 }
 
 /* How far b (of a variant whose frames are moved by shift) is from a's
@@ -462,7 +527,8 @@ static void print_pooled(const char *name, const stats *s, size_t changed, size_
  * and 60 Hz), the double-rate one (the 32 trials without analog data or
  * with an even number of analog samples per frame: 200 Hz) and the
  * triple-rate one (15 trials: 300 and 360 Hz), and the 0.1 s gaps, 1 mm
- * noise, 100 mm spikes, L/R swaps and 0.2 s gaps ones (33 trials), auto
+ * noise, 100 mm spikes, L/R swaps, 0.2 s gaps and cluster names ones
+ * (33 trials), auto
  * and kinematic.
  * Guard: FS/FO
  * mean |error| may grow by RATE_MARGIN_MS, found (inside) fall and extra
@@ -491,6 +557,8 @@ static const rate_level RATE_LEVELS[] = {
     {1, V_SWAPS, 10.5, 9.0, 98.4, 0.8},
     {0, V_GAPS2, 9.6, 7.1, 94.4, 1.2},
     {1, V_GAPS2, 10.1, 9.4, 93.3, 1.2},
+    {0, V_CLUSTERS, 9.2, 9.4, 97.2, 0.4},
+    {1, V_CLUSTERS, 9.4, 8.7, 97.2, 0.4},
 };
 
 int main(int argc, char **argv)

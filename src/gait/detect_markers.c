@@ -5,13 +5,16 @@
  * Analysis (L.Heel, L.Toe, L.TO, L.Ankle, V.Sacral, L.ASIS), Qualisys and
  * Visual3D-style sets (L_HEEL, L_CAL, L_FCC, L_MT2, L_FM2, L_MT5, LLM,
  * L_IAS, L_IPS, LPSIS), metatarsal heads as MTH1/MET2..., the side as a
- * prefix or a suffix.
+ * prefix or a suffix; and sets of clusters without such names (Pelvis1..,
+ * LFoot1..: the Kuopio gait dataset), placed by where their markers sit.
  *
  * Owns nothing (a table of the labels while det_find_markers runs).
  */
 #include "gait/detect_priv.h"
+#include "util/detmath.h"
 
 #include <ctype.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -212,6 +215,134 @@ static void find_up(const ofm_c3d *c, det_markers *m)
     m->h1 = m->up == 2 ? 1 : 2;
 }
 
+/* ---- marker clusters without anatomical names ------------------------------------ */
+
+/* name is stem followed by one or more digits only ("FOOT1", "PELVIS03"). */
+static int stem_digits(const char *name, const char *stem)
+{
+    size_t n = strlen(stem);
+    if (strncmp(name, stem, n) != 0 || !name[n])
+        return 0;
+    for (const char *q = name + n; *q; q++)
+        if (!isdigit((unsigned char)*q))
+            return 0;
+    return 1;
+}
+
+/* A pelvis cluster's markers (PELVIS1.., PELV1.., PEL1..; the whole name,
+ * side letters included, so LPELVIS1 is not one) as the pelvis: the two
+ * with the most valid samples, their midpoint. 0 when there are none. */
+static int cluster_pelvis(const ofm_c3d *c, const role_label *lb, det_pelvis *out)
+{
+    long best[2] = {-1, -1};
+    size_t cnt[2] = {0, 0};
+    for (size_t p = 0; lb && p < c->npoints; p++) {
+        const char *w = lb[p].whole;
+        if (!stem_digits(w, "PELVIS") && !stem_digits(w, "PELV") && !stem_digits(w, "PEL"))
+            continue;
+        size_t v = nvalid(c, p);
+        if (v > cnt[0]) {
+            best[1] = best[0], cnt[1] = cnt[0];
+            best[0] = (long)p, cnt[0] = v;
+        } else if (v > cnt[1]) {
+            best[1] = (long)p, cnt[1] = v;
+        }
+    }
+    if (best[0] < 0)
+        return 0;
+    *out = (det_pelvis){best[0], best[1], "pelvis cluster"};
+    return 1;
+}
+
+enum { CLUSTER_MAX = DET_MAX_ALT + 2 };
+
+/* A side's foot cluster markers (FOOT1.., after the side), at most
+ * CLUSTER_MAX with a valid sample, into out; their number. */
+static size_t cluster_foot(const ofm_c3d *c, const role_label *lb, int side, long *out)
+{
+    size_t k = 0;
+    for (size_t p = 0; lb && p < c->npoints && k < CLUSTER_MAX; p++)
+        if (lb[p].side == side && stem_digits(lb[p].name, "FOOT") && nvalid(c, p) > 0)
+            out[k++] = (long)p;
+    return k;
+}
+
+/* The heel and toe of a foot cluster: its markers' mean offsets from
+ * their centroid along the foot's long axis in the horizontal plane (the
+ * principal axis of the offsets), forward where the cluster moves fastest
+ * (the swing). The heel is the lowest of those within 30 mm of the
+ * rearmost, the toe the lowest of those within 30 mm of the foremost
+ * (the sole's markers: a landing and a take-off are the floor's); the
+ * rest are others. Nothing when they lie within 60 mm of each other
+ * along it. */
+static void cluster_heel_toe(const ofm_c3d *c, const det_markers *m, det_foot *f,
+                             const long *cl, size_t n)
+{
+    double off[CLUSTER_MAX][3] = {{0}}, sxx = 0, sxy = 0, syy = 0;
+    size_t cnt[CLUSTER_MAX] = {0};
+    for (size_t fr = 0; fr < c->nframes; fr++) {
+        double cx = 0, cy = 0;
+        size_t k = 0;
+        for (size_t i = 0; i < n; i++)
+            if (ofm_c3d_marker_valid(ofm_c3d_sample(c, fr, (size_t)cl[i]))) {
+                const float *s = ofm_c3d_sample(c, fr, (size_t)cl[i]);
+                cx += s[m->h0], cy += s[m->h1], k++;
+            }
+        if (k < n)
+            continue; /* the offsets of whole frames only */
+        cx /= (double)k, cy /= (double)k;
+        for (size_t i = 0; i < n; i++) {
+            const float *s = ofm_c3d_sample(c, fr, (size_t)cl[i]);
+            double dx = s[m->h0] - cx, dy = s[m->h1] - cy;
+            off[i][0] += dx, off[i][1] += dy, cnt[i]++;
+            off[i][2] += m->up_sign * s[m->up];
+            sxx += dx * dx, sxy += dx * dy, syy += dy * dy;
+        }
+    }
+    if (!cnt[0])
+        return;
+    /* the principal axis of [sxx sxy; sxy syy] */
+    double ang = 0.5 * dm_atan2(2.0 * sxy, sxx - syy), ax, ay;
+    dm_sincos(ang, &ay, &ax);
+    /* forward: the sign of the fastest motion of the first marker along it */
+    double vmax = 0.0;
+    for (size_t fr = 1; fr + 1 < c->nframes; fr++) {
+        const float *a = ofm_c3d_sample(c, fr - 1, (size_t)cl[0]);
+        const float *b = ofm_c3d_sample(c, fr + 1, (size_t)cl[0]);
+        if (!ofm_c3d_marker_valid(a) || !ofm_c3d_marker_valid(b))
+            continue;
+        double v = (b[m->h0] - a[m->h0]) * ax + (b[m->h1] - a[m->h1]) * ay;
+        if (fabs(v) > fabs(vmax))
+            vmax = v;
+    }
+    if (vmax < 0)
+        ax = -ax, ay = -ay;
+    size_t lo = 0, hi = 0;
+    double along[CLUSTER_MAX];
+    for (size_t i = 0; i < n; i++) {
+        along[i] = (off[i][0] * ax + off[i][1] * ay) / (double)cnt[i];
+        if (along[i] < along[lo])
+            lo = i;
+        if (along[i] > along[hi])
+            hi = i;
+    }
+    if (!(along[hi] - along[lo] >= 60.0))
+        return;
+    double rear = along[lo], front = along[hi];
+    for (size_t i = 0; i < n; i++) {
+        if (along[i] <= rear + 30.0 && off[i][2] < off[lo][2])
+            lo = i;
+        if (along[i] >= front - 30.0 && off[i][2] < off[hi][2])
+            hi = i;
+    }
+    f->heel[0] = cl[lo], f->nheel = 1;
+    f->toe[0] = cl[hi], f->ntoe = 1;
+    f->nother = 0;
+    for (size_t i = 0; i < n && f->nother < DET_MAX_ALT; i++)
+        if (i != lo && i != hi)
+            f->other[f->nother++] = cl[i];
+}
+
 void det_find_markers(const ofm_c3d *c, det_markers *m)
 {
     memset(m, 0, sizeof *m);
@@ -220,16 +351,25 @@ void det_find_markers(const ofm_c3d *c, det_markers *m)
     role_label *lb = c->npoints ? malloc(c->npoints * sizeof *lb) : NULL;
     for (size_t p = 0; lb && p < c->npoints; p++)
         role_label_make(c->point_labels[p], &lb[p]);
+    long cl[2][CLUSTER_MAX];
+    size_t ncl[2] = {0, 0};
     for (int s = 0; s < 2; s++) {
         det_foot *f = &m->foot[s];
         long ank[2];
         f->ankle = find_role(c, lb, ANKLE, s, ank, 1) ? ank[0] : -1;
         f->nheel = find_role(c, lb, HEEL, s, f->heel, DET_MAX_ALT - 1);
+        f->ntoe = find_role(c, lb, TOE, s, f->toe, DET_MAX_ALT);
+        f->nother = find_role(c, lb, OTHER, s, f->other, DET_MAX_ALT);
+        /* no heel or toe by name: a foot cluster's markers, placed below
+         * once the vertical is known (the first one meanwhile) */
+        if (!f->nheel && !f->ntoe && (ncl[s] = cluster_foot(c, lb, s, cl[s])) >= 2) {
+            f->heel[f->nheel++] = cl[s][0];
+            continue;
+        }
+        ncl[s] = 0;
         /* the ankle stands in for a missing heel */
         if (f->ankle >= 0)
             f->heel[f->nheel++] = f->ankle;
-        f->ntoe = find_role(c, lb, TOE, s, f->toe, DET_MAX_ALT);
-        f->nother = find_role(c, lb, OTHER, s, f->other, DET_MAX_ALT);
     }
     long a[2], b[2];
     if (find_role(c, lb, SACRUM, -1, a, 1))
@@ -238,6 +378,8 @@ void det_find_markers(const ofm_c3d *c, det_markers *m)
         m->refs[m->nrefs++] = (det_pelvis){a[0], b[0], "PSIS"};
     if (find_role(c, lb, ASIS, DET_LEFT, a, 1) && find_role(c, lb, ASIS, DET_RIGHT, b, 1))
         m->refs[m->nrefs++] = (det_pelvis){a[0], b[0], "ASIS"};
+    if (!m->nrefs && cluster_pelvis(c, lb, &m->refs[0]))
+        m->nrefs = 1;
     free(lb);
     m->have_pelvis = m->nrefs > 0;
     if (m->have_pelvis)
@@ -245,4 +387,15 @@ void det_find_markers(const ofm_c3d *c, det_markers *m)
     else
         m->pelvis = (det_pelvis){-1, -1, ""};
     find_up(c, m);
+    for (int s = 0; s < 2; s++) {
+        det_foot *f = &m->foot[s];
+        if (!ncl[s])
+            continue;
+        f->nheel = 0;
+        cluster_heel_toe(c, m, f, cl[s], ncl[s]);
+        if (f->ankle >= 0)
+            f->heel[f->nheel++] = f->ankle;
+    }
+    if (ncl[0] || ncl[1])
+        find_up(c, m); /* with the heels and toes placed */
 }
