@@ -116,20 +116,17 @@ static void check_cli(const ofm_synth *sy)
         printf("the command line: not checked (OFM_CLI not set)\n");
         return;
     }
-    const char *tmp = test_tmpdir();
     char st[1024], dy[1024], stz[1024], dyz[1024], o0[1024], oy[1024], oz[1024], log[1024];
     char c0[1024], cz[1024], s0[1024];
-    snprintf(st, sizeof st, "%s/static-yup.c3d", tmp);
-    snprintf(dy, sizeof dy, "%s/walk-yup.c3d", tmp);
-    snprintf(stz, sizeof stz, "%s/static-z.c3d", tmp);
-    snprintf(dyz, sizeof dyz, "%s/walk-z.c3d", tmp);
-    snprintf(s0, sizeof s0, "%s/static.c3d", tmp);
-    snprintf(o0, sizeof o0, "%s/walk.c3d", tmp);
-    snprintf(oy, sizeof oy, "%s/out-yup.c3d", tmp);
-    snprintf(oz, sizeof oz, "%s/out-z.c3d", tmp);
-    snprintf(c0, sizeof c0, "%s/out0.csv", tmp);
-    snprintf(cz, sizeof cz, "%s/outz.csv", tmp);
-    snprintf(log, sizeof log, "%s/log.txt", tmp);
+    struct {
+        char *buf;
+        const char *name;
+    } files[] = {{st, "static-yup.c3d"}, {dy, "walk-yup.c3d"}, {stz, "static-z.c3d"},
+                 {dyz, "walk-z.c3d"},    {s0, "static.c3d"},   {o0, "walk.c3d"},
+                 {oy, "out-yup.c3d"},    {oz, "out-z.c3d"},    {c0, "out0.csv"},
+                 {cz, "outz.csv"},       {log, "log.txt"}};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++)
+        snprintf(files[i].buf, 1024, "%s/%s", test_tmpdir(), files[i].name);
     ofm_error err;
     const char *paths[4] = {s0, o0, st, dy};
     for (int k = 0; k < 4; k++) {
