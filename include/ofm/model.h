@@ -63,10 +63,12 @@ int ofm_c3d_marker_points(const ofm_c3d *c, const char *source,
                           const char *const *names, size_t n, long *idx,
                           double *mm, ofm_error *err);
 
-/* The lab's vertical as the markers show it: the mean, over the frames
- * with both (at most 64, evenly spread over the trial), of the pelvis (mean of LASI, RASI, LPSI, RPSI, SACR as
- * present) minus the feet (LHEE, RHEE, LTOE, RTOE, LANK, RANK), named as
- * ofm_c3d_marker_points() names them, into d (mm). 0, or -1 when no frame
+/* The lab's vertical as the markers show it: per axis the median, over
+ * the frames with both (at most 64, evenly spread over the trial), of the
+ * pelvis (mean of LASI, RASI, LPSI, RPSI, SACR as present) minus the feet
+ * (mean of LHEE, RHEE, LTOE, RTOE, LANK, RANK), named as
+ * ofm_c3d_marker_points() names them, into d (mm); a median, so that a
+ * few wild frames do not decide. 0, or -1 when no frame
  * has both (d NaN); an unknown POINT:UNITS is an OFM_EFORMAT error. */
 int ofm_c3d_pelvis_over_feet(const ofm_c3d *c, const char *source, double d[3],
                              ofm_error *err);
@@ -74,11 +76,18 @@ int ofm_c3d_pelvis_over_feet(const ofm_c3d *c, const char *source, double d[3],
 /* The models' frames (the lab frame, Plug-in Gait's progression frame,
  * gravity, the floor) take the lab's Z as up, as Nexus sets a lab up.
  * OFM_OK when it is, or when the markers do not say; an OFM_EMODEL error
- * naming source and the lab's vertical when the pelvis stands more than
- * 300 mm above the feet along another axis (or below them along Z) and
- * not along +Z: a lab with Y up, say, whose lab-referred angles (TIBA,
+ * naming source and the lab's vertical when the pelvis stands 300 to
+ * 3,000 mm above the feet along another axis (or below them along Z) and
+ * not over 300 mm along +Z (beyond 3,000 mm the values are no person's and
+ * the markers do not say): a lab with Y up, say, whose lab-referred angles (TIBA,
  * pelvis, foot progression) and kinetics would be wrong. */
 int ofm_c3d_check_z_up(const ofm_c3d *c, const char *source, ofm_error *err);
+
+/* The same for a trial's trajectories (its source names it in the
+ * message): a trial read from a C3D gives the C3D's answer, bit for bit.
+ * ofm_calibrate and ofm_process_dynamic call it. */
+int ofm_trial_pelvis_over_feet(const ofm_trial *t, double d[3]);
+int ofm_trial_check_z_up(const ofm_trial *t, ofm_error *err);
 
 /* Turn c in place so that the lab's vertical the markers show (as
  * ofm_c3d_check_z_up finds it) is +Z: the rotation that makes it Z and

@@ -1002,8 +1002,10 @@ int ofm_process_dynamic_ex(const ofm_trial *dyn, const ofm_calib *cal,
     ofm_stream *st = NULL;
     const ofm_outputs *o = NULL;
     stream_src src = {dyn, NULL, NULL, NULL, NULL};
-    int rc = stream_open(&src, dyn->nframes, dyn->rate, dyn->first_frame, cal,
-                         overrides, opts, dyn->nframes, &st, err);
+    int rc = ofm_trial_check_z_up(dyn, err);
+    if (rc == OFM_OK)
+        rc = stream_open(&src, dyn->nframes, dyn->rate, dyn->first_frame, cal, overrides, opts,
+                         dyn->nframes, &st, err);
     if (rc == OFM_OK)
         rc = ofm_stream_next(st, &o, err);
     if (rc == OFM_OK) {

@@ -308,7 +308,8 @@ int ofm_calibrate(const ofm_trial *stat, const ofm_settings *s,
     *out = NULL;
     if (!stat || stat->nframes == 0)
         return ofm_error_set(err, OFM_EMODEL, "static trial has no frames");
-    return calibrate(stat, NULL, s, out, err);
+    int rc = ofm_trial_check_z_up(stat, err);
+    return rc ? rc : calibrate(stat, NULL, s, out, err);
 }
 
 /* c's samples, no longer needed, given back when the caller owns c. */

@@ -284,70 +284,131 @@ int ofm_c3d_marker_points(const ofm_c3d *c, const char *source,
 
 /* ---- the lab's vertical ----------------------------------------------------- */
 
-#define Z_UP_MIN_MM 300.0 /* the pelvis above the feet, at the least */
+#define Z_UP_MIN_MM 300.0  /* the pelvis above the feet, at the least */
+#define Z_UP_MAX_MM 3000.0 /* and at the most: beyond, no person's markers */
 #define Z_UP_FRAMES 64     /* frames read, evenly spread over the trial */
 
-int ofm_c3d_pelvis_over_feet(const ofm_c3d *c, const char *source, double d[3],
-                             ofm_error *err)
+/* The markers ofm_c3d_pelvis_over_feet reads: the pelvis's first. */
+static const char *const POF_NAMES[] = {"LASI", "RASI", "LPSI", "RPSI", "SACR", "LHEE",
+                                        "RHEE", "LTOE", "RTOE", "LANK", "RANK"};
+enum { POF_NPEL = 5, POF_N = sizeof POF_NAMES / sizeof POF_NAMES[0] };
+
+/* Where those markers' samples are: a C3D's points (idx, mm) or a trial's
+ * trajectories (tm), which hold what ofm_trial_from_c3d reads from the
+ * same file, so that both give the same bits. */
+typedef struct pof_src {
+    const ofm_c3d *c;
+    long idx[POF_N];
+    double mm;
+    const double *tm[POF_N];
+    size_t nframes;
+} pof_src;
+
+/* Marker i's sample of frame f in mm into x; 0 where it has none. */
+static int pof_sample(const pof_src *s, size_t i, size_t f, double x[3])
 {
-    static const char *const names[] = {"LASI", "RASI", "LPSI", "RPSI", "SACR",
-                                        "LHEE", "RHEE", "LTOE", "RTOE", "LANK", "RANK"};
-    enum { NPEL = 5, NM = sizeof names / sizeof names[0] };
-    long idx[NM];
-    double mm = 1.0, sum[3] = {0, 0, 0};
+    if (s->c) {
+        if (s->idx[i] < 0)
+            return 0;
+        const float *v = ofm_c3d_sample(s->c, f, (size_t)s->idx[i]);
+        if (!ofm_c3d_marker_valid(v))
+            return 0;
+        for (int j = 0; j < 3; j++)
+            x[j] = v[j] * s->mm;
+        return 1;
+    }
+    const double *v = s->tm[i] ? s->tm[i] + 3 * f : NULL;
+    if (!v || isnan(v[0]) || isnan(v[1]) || isnan(v[2]))
+        return 0;
+    for (int j = 0; j < 3; j++)
+        x[j] = v[j];
+    return 1;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median over the sampled frames of each axis of the pelvis's mean
+ * minus the feet's mean: a median, so that a few frames of swapped labels
+ * or wild values do not decide the lab's vertical. */
+static int pof_median(const pof_src *s, double d[3])
+{
+    double col[3][Z_UP_FRAMES];
     d[0] = d[1] = d[2] = NAN;
-    int rc = ofm_c3d_marker_points(c, source, names, NM, idx, &mm, err);
-    if (rc)
-        return rc;
-    size_t nf = 0, step = (c->nframes + Z_UP_FRAMES - 1) / Z_UP_FRAMES;
-    for (size_t f = 0; f < c->nframes; f += step) {
-        double a[2][3] = {{0, 0, 0}, {0, 0, 0}};
+    size_t nf = 0, step = (s->nframes + Z_UP_FRAMES - 1) / Z_UP_FRAMES;
+    for (size_t f = 0; f < s->nframes && nf < Z_UP_FRAMES; f += step) {
+        double a[2][3] = {{0, 0, 0}, {0, 0, 0}}, x[3];
         size_t k[2] = {0, 0};
-        for (size_t i = 0; i < NM; i++) {
-            if (idx[i] < 0)
+        for (size_t i = 0; i < POF_N; i++) {
+            if (!pof_sample(s, i, f, x))
                 continue;
-            const float *s = ofm_c3d_sample(c, f, (size_t)idx[i]);
-            if (!ofm_c3d_marker_valid(s))
-                continue;
-            int g = i >= NPEL;
+            int g = i >= POF_NPEL;
             for (int j = 0; j < 3; j++)
-                a[g][j] += s[j];
+                a[g][j] += x[j];
             k[g]++;
         }
         if (!k[0] || !k[1])
             continue;
         for (int j = 0; j < 3; j++)
-            sum[j] += a[0][j] / (double)k[0] - a[1][j] / (double)k[1];
+            col[j][nf] = a[0][j] / (double)k[0] - a[1][j] / (double)k[1];
         nf++;
     }
     if (!nf)
         return -1;
-    for (int j = 0; j < 3; j++)
-        d[j] = sum[j] / (double)nf * mm;
+    for (int j = 0; j < 3; j++) {
+        qsort(col[j], nf, sizeof col[j][0], cmp_double);
+        d[j] = nf % 2 ? col[j][nf / 2] : 0.5 * (col[j][nf / 2 - 1] + col[j][nf / 2]);
+    }
     return 0;
 }
 
-/* The lab's vertical of the markers' mean pelvis-over-feet d: *axis 0..2
- * and *sign; 0, or -1 when they do not say (no axis over Z_UP_MIN_MM). */
+int ofm_c3d_pelvis_over_feet(const ofm_c3d *c, const char *source, double d[3],
+                             ofm_error *err)
+{
+    pof_src s;
+    memset(&s, 0, sizeof s);
+    d[0] = d[1] = d[2] = NAN;
+    s.mm = 1.0;
+    int rc = ofm_c3d_marker_points(c, source, POF_NAMES, POF_N, s.idx, &s.mm, err);
+    if (rc)
+        return rc;
+    s.c = c;
+    s.nframes = c->nframes;
+    return pof_median(&s, d);
+}
+
+int ofm_trial_pelvis_over_feet(const ofm_trial *t, double d[3])
+{
+    pof_src s;
+    memset(&s, 0, sizeof s);
+    for (size_t i = 0; t && i < POF_N; i++)
+        s.tm[i] = ofm_trial_marker(t, POF_NAMES[i]);
+    s.nframes = t ? t->nframes : 0;
+    return pof_median(&s, d);
+}
+
+/* The lab's vertical of the markers' pelvis-over-feet d: *axis 0..2
+ * and *sign; 0, or -1 when they do not say (the largest axis not between
+ * Z_UP_MIN_MM and Z_UP_MAX_MM: wild values are no lab's vertical). */
 static int vertical_of(const double d[3], int *axis, int *sign)
 {
     int up = 2;
     for (int j = 0; j < 2; j++)
         if (fabs(d[j]) > fabs(d[up]))
             up = j;
-    if (!(fabs(d[up]) > Z_UP_MIN_MM))
+    if (!(fabs(d[up]) > Z_UP_MIN_MM && fabs(d[up]) < Z_UP_MAX_MM))
         return -1;
     *axis = up;
     *sign = d[up] > 0 ? 1 : -1;
     return 0;
 }
 
-int ofm_c3d_check_z_up(const ofm_c3d *c, const char *source, ofm_error *err)
+/* The refusal of d (rc < 0: the markers do not say) for source. */
+static int z_up_verdict(int rc, const double d[3], const char *source, ofm_error *err)
 {
-    double d[3];
-    int rc = ofm_c3d_pelvis_over_feet(c, source, d, err);
-    if (rc > 0)
-        return rc;
     int up, sign;
     if (rc < 0 || d[2] > Z_UP_MIN_MM || vertical_of(d, &up, &sign) != 0)
         return OFM_OK; /* Z up, or the markers do not say */
@@ -358,6 +419,22 @@ int ofm_c3d_check_z_up(const ofm_c3d *c, const char *source, ofm_error *err)
                          "copy IN OUT --z-up)",
                          source ? source : "C3D", sign > 0 ? '+' : '-', "XYZ"[up],
                          fabs(d[up]), sign > 0 ? '+' : '-', "XYZ"[up], d[2]);
+}
+
+int ofm_c3d_check_z_up(const ofm_c3d *c, const char *source, ofm_error *err)
+{
+    double d[3];
+    int rc = ofm_c3d_pelvis_over_feet(c, source, d, err);
+    if (rc > 0)
+        return rc;
+    return z_up_verdict(rc, d, source, err);
+}
+
+int ofm_trial_check_z_up(const ofm_trial *t, ofm_error *err)
+{
+    double d[3];
+    int rc = ofm_trial_pelvis_over_feet(t, d);
+    return z_up_verdict(rc, d, t && t->source ? t->source : "trial", err);
 }
 
 int ofm_c3d_turn_z_up(ofm_c3d *c, const char *source, int *axis, int *sign, ofm_error *err)

@@ -619,7 +619,9 @@ int ofm_pig_process(const ofm_trial *t, const ofm_pig_values *v, int static_tria
     src_trial(&src, t);
     ofm_pig_stream *st = NULL;
     const ofm_outputs *o = NULL;
-    int rc = stream_open(&src, t->rate, t->first_frame, v, static_trial, &st, err);
+    int rc = ofm_trial_check_z_up(t, err); /* the lab's Z up */
+    if (rc == OFM_OK)
+        rc = stream_open(&src, t->rate, t->first_frame, v, static_trial, &st, err);
     if (rc == OFM_OK)
         rc = ofm_pig_stream_block(st, 0, t->nframes, &o, err);
     if (rc == OFM_OK) {
@@ -748,7 +750,8 @@ int ofm_pig_calibrate(const ofm_trial *stat, const ofm_pig_values *v,
         return ofm_error_set(err, OFM_EMODEL, "Plug-in Gait: the static trial has no frames");
     pig_src src;
     src_trial(&src, stat);
-    return calibrate(&src, v, out, NULL, err);
+    int rc = ofm_trial_check_z_up(stat, err); /* the lab's Z up */
+    return rc ? rc : calibrate(&src, v, out, NULL, err);
 }
 
 int ofm_pig_calibrate_c3d(const ofm_c3d *c, const char *source,
