@@ -286,8 +286,37 @@ static void units(void)
     ofm_synth_free(sy);
 }
 
+/* A standing trial (the generator's static) has the markers and no
+ * steps: every method that reads markers says so, naming why (the feet do
+ * not move relative to the pelvis), not that the markers are missing. */
+static void standing(void)
+{
+    ofm_synth_opts o;
+    ofm_synth_opts_init(&o);
+    ofm_synth *sy = make(&o);
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (!sy)
+        return;
+    ofm_c3d *c = NULL;
+    CHECK(ofm_synth_trial_to_c3d(sy->stat, &sy->settings, &c, &err) == 0);
+    static const ofm_detect_method ms[] = {OFM_DETECT_AUTO, OFM_DETECT_KINEMATIC};
+    for (size_t i = 0; c && i < 2; i++) {
+        ofm_events ev;
+        ofm_error_clear(&err);
+        CHECK(ofm_events_detect(c, ms[i], &ev, NULL, &err) == OFM_EMODEL);
+        CHECK_MSG(strstr(err.msg, "moves relative to the pelvis") != NULL, "method %d: '%s'",
+                  (int)ms[i], err.msg);
+        CHECK(ms[i] != OFM_DETECT_AUTO || strstr(err.msg, "no force plates") != NULL);
+        ofm_events_free(&ev);
+    }
+    ofm_c3d_free(c);
+    ofm_synth_free(sy);
+}
+
 int main(void)
 {
+    standing();
     bad_rates();
     units();
     run(100, OFM_SYNTH_POS_X, 1, 0, 0.0, 4);

@@ -319,9 +319,9 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
     int refine = method != OFM_DETECT_ZENI;
     if (method == OFM_DETECT_ZENI)
         method = OFM_DETECT_KINEMATIC;
+    ofm_error kerr; /* why the markers gave no steps, for auto's message */
+    ofm_error_clear(&kerr);
     if (method != OFM_DETECT_FORCE) {
-        ofm_error kerr;
-        ofm_error_clear(&kerr);
         int krc = det_kinematic(c, &mk, refine, &kin, &sides, info->note, sizeof info->note,
                                 &kerr);
         if (krc && (method == OFM_DETECT_KINEMATIC || krc == OFM_ENOMEM)) {
@@ -335,27 +335,34 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
             snprintf(info->note + len, sizeof info->note - len,
                      "%smarkers smoothed at %g Hz (noise %.1f mm)", len ? "; " : "",
                      DET_SMOOTH_HZ, noise);
+        if (!krc && !sides)
+            ofm_error_set(&kerr, OFM_EMODEL, "no heel (HEE/CAL/ANK...) or toe (TOE/MT2/HLX...) "
+                                             "marker moves relative to the pelvis: no steps to "
+                                             "detect");
         if (!krc && !sides && method == OFM_DETECT_KINEMATIC) {
-            ofm_error_set(err, OFM_EMODEL, "no heel (HEE/CAL/ANK...) or toe (TOE/MT2/HLX...) "
-                                           "marker moves relative to the pelvis: no steps to "
-                                           "detect");
+            if (err)
+                *err = kerr;
+            rc = OFM_EMODEL;
             goto done;
         }
     }
 
     if (method != OFM_DETECT_KINEMATIC) {
-        if (force_events(c, &mk, &frc, &info->nplates, err))
+        rc = force_events(c, &mk, &frc, &info->nplates, err);
+        if (rc)
             goto done;
         if (info->nplates == 0 && method == OFM_DETECT_FORCE) {
-            ofm_error_set(err, OFM_EMODEL, "no force plates (FORCE_PLATFORM:USED) for force events");
+            rc = ofm_error_set(err, OFM_EMODEL,
+                               "no force plates (FORCE_PLATFORM:USED) for force events");
             goto done;
         }
     }
 
     if (method == OFM_DETECT_AUTO && !sides && info->nplates == 0) {
-        ofm_error_set(err, OFM_EMODEL, "nothing to detect events from: no pelvis (sacrum, "
-                                       "PSIs or ASIs) with heel or toe markers, and no force "
-                                       "plates");
+        /* the markers' own reason (none found, or none moves), and no plates */
+        rc = ofm_error_set(err, OFM_EMODEL, "nothing to detect events from: %s; and no force plates",
+                           kerr.msg[0] ? kerr.msg
+                                       : "no pelvis (sacrum, PSIs or ASIs) with heel or toe markers");
         goto done;
     }
 
@@ -396,7 +403,8 @@ int ofm_events_detect(const ofm_c3d *c, ofm_detect_method method,
                 e.frame = c->first_frame;
             if (e.frame > c->first_frame + (long)c->nframes - 1)
                 e.frame = c->first_frame + (long)c->nframes - 1;
-            if (ofm_events_add(out, &e, err))
+            rc = ofm_events_add(out, &e, err);
+            if (rc)
                 goto done;
         }
     }
