@@ -9,8 +9,10 @@
  * the sagittal moments and of the powers between foot strike and foot off)
  * are recomputed here straight from the frames of the processed C3D and
  * the trial's EVENT group (frame = round(time * rate) + 1), without the
- * cycle library: present exactly when every stance frame is valid, and then
- * equal to the CSV's 9 digits; and they are compared with the same peaks of
+ * cycle library: present exactly when every stance frame is valid but the
+ * first ones within 5 % of the cycle (floor(0.05 x its frames): Vicon's
+ * kinetics start where the plate's load starts, a frame or two after the
+ * strike event; ofm/cycles.h), and then equal to the CSV's 9 digits; and they are compared with the same peaks of
  * Vicon's own channels in the input file (Vicon's Plug-in Gait), within
  * the per-frame agreement docs/kinetics.md reports for this trial. The
  * report must draw the moment and power rows under the Plug-in Gait angle
@@ -69,9 +71,10 @@ static size_t side_events(const ofm_c3d *c, const char *side, const char *label,
 }
 
 /* The peak of comp of a side's channel over frames a..b of c (file
- * frames), NAN when a frame is invalid or the channel absent. */
+ * frames), NAN when a frame is invalid or the channel absent; the first
+ * `lead` frames may lack a value (skipped). */
 static double stance_peak(const ofm_c3d *c, const char *name, int comp, int max,
-                          long a, long b)
+                          long a, long b, long lead)
 {
     ofm_error err;
     if (ofm_c3d_channel_index(c, name) < 0)
@@ -80,9 +83,13 @@ static double stance_peak(const ofm_c3d *c, const char *name, int comp, int max,
     if (!x)
         return NAN;
     double v = max ? -INFINITY : INFINITY;
+    int started = 0;
     for (long f = a; f <= b; f++) {
         long i = f - c->first_frame;
         double y = i >= 0 && (size_t)i < c->nframes ? x[(size_t)i * 3 + (size_t)comp] : NAN;
+        if (isnan(y) && !started && f - a < lead)
+            continue;
+        started = 1;
         if (isnan(y)) {
             v = NAN;
             break;
@@ -182,7 +189,7 @@ int main(void)
         free(csv);
         return test_finish();
     }
-    size_t present = 0, absent = 0, grf_present = 0, grf_only = 0;
+    size_t present = 0, absent = 0, grf_present = 0, grf_only = 0, edged = 0;
     double worst[NPEAKS] = {0};
     long last = ours->first_frame + (long)ours->nframes - 1;
     for (int s = 0; s < 2; s++) {
@@ -223,7 +230,11 @@ int main(void)
             for (size_t p = 0; p < NPEAKS; p++) {
                 char name[64];
                 snprintf(name, sizeof name, "%c%s", side[0], peaks[p].channel);
-                double want = stance_peak(ours, name, peaks[p].comp, peaks[p].max, a, off);
+                long lead = (long)floor(0.05 * (double)(b - a));
+                double want = stance_peak(ours, name, peaks[p].comp, peaks[p].max, a, off, lead);
+                /* a stance whose strike frame has no value yet: the edge rule's */
+                edged += !isnan(want) &&
+                         isnan(stance_peak(ours, name, peaks[p].comp, peaks[p].max, a, off, 0));
                 double got = NAN;
                 int row = csv_value(csv, side, number, peaks[p].channel, peaks[p].comp,
                                     peaks[p].max ? "stance_max" : "stance_min", &got);
@@ -238,7 +249,7 @@ int main(void)
                 CHECK_MSG(fabs(got - want) <= 1e-8 * fmax(1.0, fabs(want)),
                           "%s cycle %d %s %s: CSV %.9g, frames %.9g", side, number, name,
                           peaks[p].max ? "stance_max" : "stance_min", got, want);
-                double v = stance_peak(vicon, name, peaks[p].comp, peaks[p].max, a, off);
+                double v = stance_peak(vicon, name, peaks[p].comp, peaks[p].max, a, off, lead);
                 CHECK_MSG(isfinite(v), "%s cycle %d: Vicon's %s invalid in stance", side,
                           number, name);
                 if (isfinite(v))
@@ -257,16 +268,18 @@ int main(void)
         CHECK_MSG(worst[p] <= peaks[p].tol, "%s: %g from Vicon's stance peak",
                   peaks[p].channel, worst[p]);
     }
-    /* this trial: Right cycle 1 stands on a plate in full; the others
-     * miss a plate or start a frame before the plate's load */
-    printf("stance peaks: %zu present, %zu absent\n", present, absent);
-    CHECK_MSG(present >= NPEAKS, "only %zu stance peaks with kinetics", present);
+    /* this trial: Right cycle 1 stands on a plate in full, Left cycle 2
+     * too but for its strike frame, before the plate's load (the edge
+     * rule keeps it); the others miss a plate */
+    printf("stance peaks: %zu present (%zu by the edge rule), %zu absent\n", present, edged,
+           absent);
+    CHECK_MSG(present >= 2 * NPEAKS, "only %zu stance peaks with kinetics", present);
+    CHECK_MSG(edged >= NPEAKS, "%zu stance peaks by the edge rule", edged);
     CHECK(absent > 0);
-    /* and the ground reaction keeps the stance whose strike frame precedes
-     * the plate's load (Left cycle 2), which the joint kinetics lose */
+    /* the ground reaction and the joint kinetics keep the same stances */
     printf("ground reaction: %zu stances on the plates, %zu without joint kinetics\n",
            grf_present, grf_only);
-    CHECK_MSG(grf_present >= 2 && grf_only >= 1, "ground reaction stances: %zu, %zu",
+    CHECK_MSG(grf_present >= 2 && grf_only == 0, "ground reaction stances: %zu, %zu",
               grf_present, grf_only);
     ofm_c3d_free(ours);
     ofm_c3d_free(vicon);

@@ -48,7 +48,8 @@ void ofm_band_free(ofm_band *b);
 
 /* Pool the cycles of both sides of a control set into a band: per
  * channel, component and point the mean and SD over the cycles kept in
- * that channel (ofm_cycles_compute_means' rule: no invalid point). Needs
+ * that channel (ofm_cycles_compute_means' rule: no invalid point but a
+ * kinetic channel's edge points; a point over the cycles that have it). Needs
  * at least one cycle. Subjects are counted by SUBJECTS:NAMES, else by the
  * trial's folder (dirs[t], may be NULL = each trial its own). */
 int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,

@@ -26,7 +26,13 @@
  *    (NormalisedGRF, % body weight in Vicon's progression frame),
  *    components X, Y, Z as in the file. The ground reaction counts as 0
  *    where the file has none at a foot strike's frame and from foot off to
- *    the next strike (no plate carries a foot in swing). A cycle with any invalid point in a channel is left out of
+ *    the next strike (no plate carries a foot in swing). The moments and
+ *    powers may lack points at the cycle's two ends only (Vicon's start
+ *    where the plate's load starts and end at the next contact off the
+ *    plates): up to floor(5 % of the cycle) at either end they stay NaN,
+ *    the cycle counts (a point's mean over the cycles that have it) and
+ *    its stance and swing values skip those frames. A cycle with any other
+ *    invalid point in a channel is left out of
  *    that channel's mean and listed in `excluded` with the reason.
  */
 #ifndef OFM_CYCLES_H

@@ -210,9 +210,10 @@ int ofm_band_from_cycles(const ofm_cycles *s, const char *const *dirs,
             for (size_t p = 0; p < np; p++) {
                 size_t n = 0;
                 for (size_t i = 0; i < s->ncycles; i++) {
-                    if (!keep[i])
+                    double v = s->cycles[i].curve[(ch * 3 + (size_t)comp) * np + p];
+                    if (!keep[i] || isnan(v)) /* NaN: a kinetic edge point */
                         continue;
-                    vals[n++] = s->cycles[i].curve[(ch * 3 + (size_t)comp) * np + p];
+                    vals[n++] = v;
                     if (!counted[i]) {
                         counted[i] = 1;
                         used++;

@@ -28,6 +28,26 @@ static const char *const channel_names[OFM_CYCLE_NCHANNELS] = {
 
 enum { CH_GROUND = OFM_CYCLE_NCHANNELS - 1 }; /* NormalisedGRF */
 
+/* Plug-in Gait's moments and powers (HipMoment ... AnklePower). Vicon's
+ * kinetics begin a frame or two after a plate's foot strike (where the
+ * plate's load starts) and end where the next contact lands off the
+ * plates, so a cycle cut from a strike on a plate lacks values at its two
+ * ends only. Those edge frames, within KIN_EDGE of the cycle from either
+ * end, stay without a value, and the cycle still counts (ofm/cycles.h). */
+#define KIN_EDGE 0.05
+
+static int kin_channel(size_t ch)
+{
+    return ch < OFM_CYCLE_NCHANNELS &&
+           (strstr(channel_names[ch], "Moment") || strstr(channel_names[ch], "Power"));
+}
+
+/* The edge frames or points a cycle of n intervals may lack at either end. */
+static long kin_edge(long n)
+{
+    return (long)floor(KIN_EDGE * (double)n);
+}
+
 static const char *const discrete_names[OFM_DISC_N] = {
     "at_foot_strike", "at_foot_off", "stance_min", "stance_max",
     "stance_range", "swing_min", "swing_max", "swing_range"};
@@ -148,11 +168,20 @@ static double sample_at(const double *xyz, size_t nframes, double t, int comp)
 }
 
 /* min, max, range of component comp over frame indices [i0, i1]; NaN when
- * any of them is invalid. */
-static void span_stats(const double *xyz, long i0, long i1, int comp,
-                       double out[3])
+ * any of them is invalid but the first `lead` or last `trail` (edge frames
+ * without a value, skipped). */
+static void span_stats(const double *xyz, long i0, long i1, int comp, long lead,
+                       long trail, double out[3])
 {
     double lo = INFINITY, hi = -INFINITY;
+    while (lead > 0 && i0 < i1 && isnan(xyz[(size_t)i0 * 3 + comp])) {
+        i0++;
+        lead--;
+    }
+    while (trail > 0 && i1 > i0 && isnan(xyz[(size_t)i1 * 3 + comp])) {
+        i1--;
+        trail--;
+    }
     for (long i = i0; i <= i1; i++) {
         double v = xyz[(size_t)i * 3 + comp];
         if (isnan(v)) {
@@ -172,6 +201,7 @@ static void cycle_values(ofm_cycle *cy, size_t npoints, const double *xyz,
 {
     long i0 = cy->strike - first_frame, i1 = cy->next_strike - first_frame;
     long io = cy->foot_off >= 0 ? cy->foot_off - first_frame : -1;
+    long edge = kin_channel(ch) ? kin_edge(i1 - i0) : 0;
     for (int comp = 0; comp < 3; comp++) {
         double *curve = cy->curve + (ch * 3 + (size_t)comp) * npoints;
         double *d = cy->discrete + (ch * 3 + (size_t)comp) * OFM_DISC_N;
@@ -193,8 +223,8 @@ static void cycle_values(ofm_cycle *cy, size_t npoints, const double *xyz,
         d[OFM_DISC_AT_STRIKE] = xyz[(size_t)i0 * 3 + comp];
         if (io >= 0) {
             d[OFM_DISC_AT_OFF] = xyz[(size_t)io * 3 + comp];
-            span_stats(xyz, i0, io, comp, d + OFM_DISC_STANCE_MIN);
-            span_stats(xyz, io, i1, comp, d + OFM_DISC_SWING_MIN);
+            span_stats(xyz, i0, io, comp, edge, 0, d + OFM_DISC_STANCE_MIN);
+            span_stats(xyz, io, i1, comp, 0, edge, d + OFM_DISC_SWING_MIN);
         }
     }
 }
@@ -487,14 +517,21 @@ int gait_cycle_usable(const ofm_cycles *s, size_t i, size_t ch, char *why, size_
         snprintf(why, size, "channel absent from the trial");
         return 0;
     }
-    size_t bad = 0;
+    size_t bad = 0, lead = 0, trail = 0;
     for (size_t p = 0; p < np; p++) {
         int inv = 0;
         /* != 0: isnan() is any nonzero (MinGW's gives -1) */
         for (int comp = 0; comp < 3; comp++)
             inv |= isnan(cy->curve[(ch * 3 + (size_t)comp) * np + p]) != 0;
         bad += (size_t)inv;
+        lead += (size_t)inv && lead == p;      /* the run from the first point */
+        trail = inv ? trail + 1 : 0;           /* the run to the last point */
     }
+    /* kinetics: points missing only at the cycle's edges still count */
+    size_t edge = (size_t)kin_edge((long)np - 1);
+    if (bad && bad < np && kin_channel(ch) && lead + trail == bad && lead <= edge &&
+        trail <= edge)
+        return 1;
     if (bad) {
         snprintf(why, size, "%zu of %zu points invalid", bad, np);
         return 0;
@@ -564,7 +601,8 @@ int ofm_cycles_compute_means(ofm_cycles *s, ofm_error *err)
                 size_t m = 0;
                 for (size_t i = 0; i < s->ncycles; i++)
                     if (s->cycles[i].side == side &&
-                        keep[i * OFM_CYCLE_NCHANNELS + ch])
+                        keep[i * OFM_CYCLE_NCHANNELS + ch] &&
+                        !isnan(s->cycles[i].curve[j])) /* a kinetic edge point */
                         vals[m++] = s->cycles[i].curve[j];
                 gait_mean_sd(vals, m, &s->mean[side][j], &s->sd[side][j]);
             }

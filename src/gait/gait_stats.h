@@ -19,7 +19,8 @@ int gait_stride_plausible(const ofm_cycle *cy);
 
 /* 1 when cycle i counts in channel ch's means (the cycle means, the
  * normative band): a plausible stride, the channel present in its trial
- * and every point valid. Else 0 and why (one line) into why[size]. The
+ * and every point valid, but for a kinetic channel's edge points (ofm/cycles.h).
+ * Else 0 and why (one line) into why[size]. The
  * one rule of ofm_cycles_compute_means() and ofm_band_from_cycles(). */
 int gait_cycle_usable(const ofm_cycles *s, size_t i, size_t ch, char *why, size_t size);
 

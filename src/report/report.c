@@ -498,7 +498,10 @@ static void section_kinematics(FILE *f, const ofm_cycles *s,
               "Nexus 2.2 and older mirror X and Y on a walk along lab Y). "
               "Kinetics "
               "are invalid in a stance without a "
-              "force plate: such cycles are left out of these means.</p>\n",
+              "force plate: such cycles are left out of these means; a "
+              "cycle from a strike on a plate counts without its first and "
+              "last frames (before the plate's load, the next contact off "
+              "the plates).</p>\n",
               f);
     }
     if (have_pig(s) || have_kin(s))
