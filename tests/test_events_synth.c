@@ -45,6 +45,24 @@ static ofm_synth *make(ofm_synth_opts *o)
     return sy;
 }
 
+/* The generator's walk (stat 0) or static (1) with its default options as
+ * a C3D (NULL, the check failed, when it fails); *sy receives the trials,
+ * the caller frees both (ofm_c3d_free, ofm_synth_free accept NULL). */
+static ofm_c3d *default_trial(ofm_synth **sy, int stat)
+{
+    ofm_synth_opts o;
+    ofm_synth_opts_init(&o);
+    *sy = make(&o);
+    ofm_c3d *c = NULL;
+    ofm_error err;
+    ofm_error_clear(&err);
+    if (*sy)
+        CHECK_MSG(ofm_synth_trial_to_c3d(stat ? (*sy)->stat : (*sy)->dyn, &(*sy)->settings, &c,
+                                         &err) == 0,
+                  "%s", err.msg);
+    return c;
+}
+
 static void run(double rate, ofm_synth_direction dir, long first, int prefix, double noise,
                 int cycles)
 {
@@ -198,15 +216,10 @@ static void run(double rate, ofm_synth_direction dir, long first, int prefix, do
  * EVENT:TIMES (the fuzzer found a 6.6e-39 Hz trial). */
 static void bad_rates(void)
 {
-    ofm_synth_opts o;
-    ofm_synth_opts_init(&o);
-    ofm_synth *sy = make(&o);
+    ofm_synth *sy = NULL;
+    ofm_c3d *c = default_trial(&sy, 0);
     ofm_error err;
     ofm_error_clear(&err);
-    if (!sy)
-        return;
-    ofm_c3d *c = NULL;
-    CHECK(ofm_synth_trial_to_c3d(sy->dyn, &sy->settings, &c, &err) == 0);
     static const double rates[] = {0.0, 6.6e-39, 0.5, 1e9, NAN, -100.0};
     for (size_t i = 0; c && i < sizeof rates / sizeof rates[0]; i++) {
         c->point_rate = rates[i];
@@ -291,15 +304,9 @@ static void units(void)
  * not move relative to the pelvis), not that the markers are missing. */
 static void standing(void)
 {
-    ofm_synth_opts o;
-    ofm_synth_opts_init(&o);
-    ofm_synth *sy = make(&o);
+    ofm_synth *sy = NULL;
+    ofm_c3d *c = default_trial(&sy, 1);
     ofm_error err;
-    ofm_error_clear(&err);
-    if (!sy)
-        return;
-    ofm_c3d *c = NULL;
-    CHECK(ofm_synth_trial_to_c3d(sy->stat, &sy->settings, &c, &err) == 0);
     static const ofm_detect_method ms[] = {OFM_DETECT_AUTO, OFM_DETECT_KINEMATIC};
     for (size_t i = 0; c && i < 2; i++) {
         ofm_events ev;
