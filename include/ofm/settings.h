@@ -224,6 +224,11 @@ long ofm_settings_index(const char *name);
  * of the file readers (a .mp or settings.yml value names its line) and of
  * the model (ofm_check_lengths). */
 const char *ofm_settings_impossible(const ofm_settings *s, double *value);
+/* The same for the angles (L/RTibialTorsion, ThighRotation, ShankRotation,
+ * StaticPlantFlex, StaticRotOff, AnkleAbAdd ...): a value beyond +-360 in
+ * the unit it was given in, degrees or radians, is no subject's (a
+ * damaged or mistyped value would move an output angle by that much). */
+const char *ofm_settings_impossible_angle(const ofm_settings *s, double *value);
 /* Every name ofm_settings_set() accepts, i = 0, 1, ...; NULL past the end. */
 const char *ofm_settings_name(size_t i);
 /* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when

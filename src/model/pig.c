@@ -27,17 +27,26 @@ static int need(double v, const char *name, ofm_error *err)
     return OFM_OK;
 }
 
+/* The refusal of value v of name, which is not `what`. */
+static int impossible(ofm_error *err, const char *name, double v, const char *what)
+{
+    return ofm_error_set(err, OFM_EMODEL,
+                         "%s is %g, not %s: set PROCESSING:%s in the C3D, subject_params.%s "
+                         "in --settings, or --set %s=VALUE",
+                         name, v, what, name, name, name);
+}
+
 int ofm_check_lengths(const ofm_settings *s, ofm_error *err)
 {
-    /* the rule is the settings readers' (ofm_settings_impossible) */
+    /* the rule is the settings readers' (ofm_settings_impossible), and
+     * the angles' (ofm_settings_impossible_angle) */
     double v;
     const char *name = ofm_settings_impossible(s, &v);
     if (name)
-        return ofm_error_set(err, OFM_EMODEL,
-                             "%s is %g, not a length in mm (0 to 5000): set "
-                             "PROCESSING:%s in the C3D, subject_params.%s in "
-                             "--settings, or --set %s=VALUE",
-                             name, v, name, name, name);
+        return impossible(err, name, v, "a length in mm (0 to 5000)");
+    name = ofm_settings_impossible_angle(s, &v);
+    if (name)
+        return impossible(err, name, v, "an angle (-360 to 360, in degrees or radians as given)");
     return OFM_OK;
 }
 

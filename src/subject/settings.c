@@ -205,6 +205,22 @@ const char *ofm_settings_impossible(const ofm_settings *s, double *value)
     return NULL;
 }
 
+const char *ofm_settings_impossible_angle(const ofm_settings *s, double *value)
+{
+    for (size_t i = 0; i < NENTRIES; i++) {
+        const entry *e = &table[i];
+        if (!e->ang || e->k != K_NUM)
+            continue;
+        double v = *num_of((ofm_settings *)s, e); /* read only */
+        if (!isnan(v) && !(fabs(v) <= 360.0)) {
+            if (value)
+                *value = v;
+            return e->name;
+        }
+    }
+    return NULL;
+}
+
 void ofm_settings_init(ofm_settings *s)
 {
     memset(s, 0, sizeof *s);
