@@ -9,6 +9,7 @@
 #include "ofm/model.h"
 
 #include "model/segments.h"
+#include "util/select.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -325,12 +326,6 @@ static int pof_sample(const pof_src *s, size_t i, size_t f, double x[3])
     return 1;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* The median over the sampled frames of each axis of the pelvis's mean
  * minus the feet's mean: a median, so that a few frames of swapped labels
  * or wild values do not decide the lab's vertical. */
@@ -358,10 +353,8 @@ static int pof_median(const pof_src *s, double d[3])
     }
     if (!nf)
         return -1;
-    for (int j = 0; j < 3; j++) {
-        qsort(col[j], nf, sizeof col[j][0], cmp_double);
-        d[j] = nf % 2 ? col[j][nf / 2] : 0.5 * (col[j][nf / 2 - 1] + col[j][nf / 2]);
-    }
+    for (int j = 0; j < 3; j++)
+        d[j] = ofm_median_d(col[j], nf);
     return 0;
 }
 
