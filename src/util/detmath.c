@@ -223,35 +223,75 @@ double dm_atan2(double y, double x)
     return atan2_quadrant(atan_le1(q, div_tail(num, den, q)), sw, xneg, yneg);
 }
 
+/* The lanes of dm_atan2_n and dm_asin_n: each kernel below does, lane by
+ * lane, the same operations in the same order as its scalar function, with
+ * no branch, so that the compiler may run several lanes in one vector
+ * instruction (same IEEE operations, so the same bits). */
+enum { DM_LANES = 8 };
+
+/* dq[l] = div_tail(num[l], den[l], q[l]), the test a select. */
+static void div_tail_lanes(double *restrict dq, const double *restrict num,
+                           const double *restrict den, const double *restrict q)
+{
+    for (size_t l = 0; l < DM_LANES; l++) {
+        double p, e;
+        two_prod(q[l], den[l], &p, &e);
+        double d = ((num[l] - p) - e) / den[l];
+        int none = (den[l] > 0x1p990) | (q[l] < 0x1p-900);
+        dq[l] = none ? 0.0 : d;
+    }
+}
+
+/* a[l] = atan_le1(q[l], dq[l]) for 0 <= q[l] <= 1. atan_le1's k = 0 branch
+ * is the general sum here with c = 0 and the table's zeros: t = (q - 0) /
+ * (1 + q 0) = q exactly, and 0 + (0 + s) = s for s > 0 (and for s = +0). */
+static void atan_le1_lanes(double *restrict a, const double *restrict q,
+                           const double *restrict dq)
+{
+    double c[DM_LANES], hi[DM_LANES], lo[DM_LANES];
+    for (size_t l = 0; l < DM_LANES; l++) {
+        int k = (int)(8.0 * q[l] + 0.5);
+        c[l] = 0.125 * (double)k;
+        hi[l] = ATAN_HI[k];
+        lo[l] = ATAN_LO[k];
+    }
+    for (size_t l = 0; l < DM_LANES; l++) {
+        double x = q[l];
+        double tail = dq[l] / (1.0 + x * x);
+        double t = (x - c[l]) / (1.0 + x * c[l]);
+        double z = t * t;
+        double p = -I3 + z * (I5 + z * (-I7 + z * (I9 + z * (-I11 + z * (I13 - z * I15)))));
+        a[l] = hi[l] + (lo[l] + (t + (t * z * p + tail)));
+    }
+}
+
 void dm_atan2_n(double *r, const double *y, const double *x, size_t n)
 {
-    enum { L = 8 };
-    for (size_t i0 = 0; i0 < n; i0 += L) {
-        size_t k = n - i0 < L ? n - i0 : L;
-        double num[L], den[L], q[L], dq[L];
-        int main_path[L], sw[L], xneg[L], yneg[L];
-        /* dm_atan2's main path (both finite and non-zero) in steps, each
-         * over the lanes; the other values through dm_atan2 itself */
-        for (size_t l = 0; l < k; l++) {
-            double yy = y[i0 + l], xx = x[i0 + l];
+    for (size_t i0 = 0; i0 < n; i0 += DM_LANES) {
+        size_t k = n - i0 < DM_LANES ? n - i0 : DM_LANES;
+        double num[DM_LANES], den[DM_LANES], q[DM_LANES], dq[DM_LANES], a[DM_LANES];
+        int main_path[DM_LANES], sw[DM_LANES], xneg[DM_LANES], yneg[DM_LANES];
+        /* dm_atan2's main path (both finite and non-zero) lane by lane;
+         * the other values, and the lanes past n (num 0, den 1: q = 0),
+         * through dm_atan2 itself or not at all */
+        for (size_t l = 0; l < DM_LANES; l++) {
+            double yy = l < k ? y[i0 + l] : 0.0, xx = l < k ? x[i0 + l] : 0.0;
             main_path[l] = isfinite(yy) && isfinite(xx) && yy != 0.0 && xx != 0.0;
             xneg[l] = signbit(xx) != 0;
             yneg[l] = signbit(yy) != 0;
             double ay = fabs(yy), ax = fabs(xx);
             sw[l] = !(ay <= ax);
-            num[l] = sw[l] ? ax : ay;
-            den[l] = sw[l] ? ay : ax;
-            q[l] = main_path[l] ? num[l] / den[l] : 0.0;
+            num[l] = main_path[l] ? (sw[l] ? ax : ay) : 0.0;
+            den[l] = main_path[l] ? (sw[l] ? ay : ax) : 1.0;
         }
-        for (size_t l = 0; l < k; l++)
-            dq[l] = main_path[l] ? div_tail(num[l], den[l], q[l]) : 0.0;
+        for (size_t l = 0; l < DM_LANES; l++)
+            q[l] = num[l] / den[l];
+        div_tail_lanes(dq, num, den, q);
+        atan_le1_lanes(a, q, dq);
         for (size_t l = 0; l < k; l++) {
             size_t i = i0 + l;
-            if (!main_path[l]) {
-                r[i] = dm_atan2(y[i], x[i]);
-                continue;
-            }
-            r[i] = atan2_quadrant(atan_le1(q[l], dq[l]), sw[l], xneg[l], yneg[l]);
+            r[i] = main_path[l] ? atan2_quadrant(a[l], sw[l], xneg[l], yneg[l])
+                                : dm_atan2(y[i], x[i]);
         }
     }
 }
@@ -330,31 +370,37 @@ double dm_asin(double x)
     return asin_finish(x, asin_series(w), cw);
 }
 
+/* p[l] = the series' sum for z[l] = w[l]^2: asin_series's steps. */
+static void asin_series_lanes(double *restrict s, const double *restrict w)
+{
+    double z[DM_LANES], p[DM_LANES];
+    for (size_t l = 0; l < DM_LANES; l++) {
+        z[l] = w[l] * w[l];
+        p[l] = ASIN_C[25];
+    }
+    for (int c = 24; c >= 0; c--) {
+        double cc = ASIN_C[c];
+        for (size_t l = 0; l < DM_LANES; l++)
+            p[l] = cc + z[l] * p[l];
+    }
+    for (size_t l = 0; l < DM_LANES; l++)
+        s[l] = w[l] + w[l] * z[l] * p[l];
+}
+
 void dm_asin_n(double *y, const double *x, size_t n)
 {
-    enum { L = 8 };
-    for (size_t i0 = 0; i0 < n; i0 += L) {
-        size_t k = n - i0 < L ? n - i0 : L;
-        double w[L], cw[L], z[L], p[L];
-        int done[L];
-        for (size_t l = 0; l < L; l++) {
+    for (size_t i0 = 0; i0 < n; i0 += DM_LANES) {
+        size_t k = n - i0 < DM_LANES ? n - i0 : DM_LANES;
+        double w[DM_LANES], cw[DM_LANES], s[DM_LANES];
+        int done[DM_LANES];
+        for (size_t l = 0; l < DM_LANES; l++) {
+            w[l] = cw[l] = 0.0;
             done[l] = l >= k || asin_prep(x[i0 + l], &y[i0 + l], &w[l], &cw[l]);
-            if (l >= k)
-                w[l] = cw[l] = 0.0;
         }
-        /* asin_series, the lanes side by side: the same operations in the
-         * same order for each, so the same bits, without waiting on one
-         * chain of 26 multiply-adds at a time */
-        for (size_t l = 0; l < L; l++) {
-            z[l] = w[l] * w[l];
-            p[l] = ASIN_C[25];
-        }
-        for (int c = 24; c >= 0; c--)
-            for (size_t l = 0; l < L; l++)
-                p[l] = ASIN_C[c] + z[l] * p[l];
+        asin_series_lanes(s, w);
         for (size_t l = 0; l < k; l++)
             if (!done[l])
-                y[i0 + l] = asin_finish(x[i0 + l], w[l] + w[l] * z[l] * p[l], cw[l]);
+                y[i0 + l] = asin_finish(x[i0 + l], s[l], cw[l]);
     }
 }
 
