@@ -111,6 +111,8 @@ typedef struct gen {
     gparam *p;
     size_t n, cap;
     int oom;
+    size_t data_start_at; /* write_params: where POINT:DATA_START's value went (0: not written) */
+    ofm_c3d_type data_start_type;
 } gen;
 
 static gparam *gen_add(gen *g, const char *group, const char *name,
@@ -434,7 +436,8 @@ static int emit_group(wbuf *w, int gid, const char *name, const char *desc,
  * "next" offset; the last one is patched to 0 at the end. */
 static const char *const needed_groups[] = {"POINT", "ANALOG", "TRIAL"};
 
-static int emit_generated(wbuf *w, const ofm_c3d *c, const gparam *p, int gid,
+/* One generated parameter; POINT:DATA_START's value offset into g. */
+static int emit_generated(wbuf *w, const ofm_c3d *c, gen *g, const gparam *p, int gid,
                           const char *gname, ofm_error *err)
 {
     const ofm_c3d_param *old = ofm_c3d_find_param(c, gname, p->name);
@@ -443,10 +446,15 @@ static int emit_generated(wbuf *w, const ofm_c3d *c, const gparam *p, int gid,
         count *= (size_t)p->dims[k];
     prec r = {p->name, old && old->desc ? old->desc : "", old ? old->locked : 0,
               p->type, p->ndim, p->dims, count, p->data};
+    if (same_name(p->group, "POINT") && same_name(p->name, "DATA_START"))
+    {
+        g->data_start_at = w->len + 2 + strlen(p->name) + 2 + 2 + (size_t)p->ndim;
+        g->data_start_type = p->type;
+    }
     return emit_param(w, gid, &r, 0, err, gname);
 }
 
-static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
+static int write_params(wbuf *w, const ofm_c3d *c, gen *g, ofm_error *err)
 {
     int need[3] = {0, 0, 0};
     size_t extra_groups = 0;
@@ -499,7 +507,7 @@ static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
                     continue;      /* a duplicate of a generated name */
                 done[gp - g->p] = 1;
                 last_next = w->len + 2 + strlen(gp->name);
-                rc = emit_generated(w, c, gp, gid, gname, err);
+                rc = emit_generated(w, c, g, gp, gid, gname, err);
                 continue;
             }
             if (gen_here && generated_elsewhere(g, gname, p->name))
@@ -514,7 +522,7 @@ static int write_params(wbuf *w, const ofm_c3d *c, const gen *g, ofm_error *err)
                 continue;
             done[i] = 1;
             last_next = w->len + 2 + strlen(g->p[i].name);
-            rc = emit_generated(w, c, &g->p[i], gid, gname, err);
+            rc = emit_generated(w, c, g, &g->p[i], gid, gname, err);
         }
     }
     free(done);
@@ -713,55 +721,56 @@ static int check_model(const ofm_c3d *c, size_t npoints, ofm_error *err)
  * samples. On failure w is empty. */
 static int build_head(const ofm_c3d *v, wbuf *w, ofm_error *err)
 {
-    /* Pass 1 sizes the parameter section (DATA_START's value does not change
-     * its size); pass 2 writes it. */
-    size_t data_start = 0;
+    /* The parameter section is written with DATA_START = 3, then that one
+     * value is set once the section's size is known (its own size does not
+     * depend on it: gen_count stores a value <= 65535 as the same type). */
+    size_t data_start = 3;
     int rc;
     memset(w, 0, sizeof *w);
-    for (int pass = 0; pass < 2; pass++) {
-        gen g = {0};
-        build_generated(&g, v, data_start ? data_start : 3);
-        if (g.oom) {
-            gen_free(&g);
-            free(w->b);
-            memset(w, 0, sizeof *w);
-            return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
-        }
-        free(w->b);
-        memset(w, 0, sizeof *w);
-        uint8_t *h = wb_grow(w, 512 + 4);
-        if (!h) {
-            gen_free(&g);
-            return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
-        }
-        memset(h, 0, 516);
-        rc = write_params(w, v, &g, err);
+    gen g = {0};
+    build_generated(&g, v, data_start);
+    if (g.oom) {
         gen_free(&g);
-        if (rc)
-            goto fail;
-        size_t pbytes = w->len - 512;
-        size_t blocks = (pbytes + 511) / 512;
-        if (blocks == 0)
-            blocks = 1;
-        data_start = 2 + blocks;
-        if (data_start > 65535) {
-            rc = ofm_error_set(err, OFM_EUSAGE, "C3D write: parameter section too large");
-            goto fail;
-        }
-        uint8_t *pad = wb_grow(w, blocks * 512 - pbytes);
-        if (!pad && blocks * 512 > pbytes) {
-            rc = ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
-            goto fail;
-        }
-        if (pad)
-            memset(pad, 0, blocks * 512 - pbytes);
-        /* Parameter section header: key 0x50, block count, Intel. */
-        uint8_t *ph = w->b + 512;
-        ph[0] = 1;
-        ph[1] = 0x50;
-        ph[2] = (uint8_t)(blocks > 255 ? 255 : blocks);
-        ph[3] = OFM_C3D_INTEL;
+        return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
     }
+    uint8_t *h0 = wb_grow(w, 512 + 4);
+    if (!h0) {
+        gen_free(&g);
+        return ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
+    }
+    memset(h0, 0, 516);
+    rc = write_params(w, v, &g, err);
+    gen_free(&g);
+    if (rc)
+        goto fail;
+    size_t pbytes = w->len - 512;
+    size_t blocks = (pbytes + 511) / 512;
+    if (blocks == 0)
+        blocks = 1;
+    data_start = 2 + blocks;
+    if (data_start > 65535) {
+        rc = ofm_error_set(err, OFM_EUSAGE, "C3D write: parameter section too large");
+        goto fail;
+    }
+    if (g.data_start_at) {
+        if (g.data_start_type == OFM_C3D_FLOAT)
+            put_f32_at(w->b + g.data_start_at, (float)data_start);
+        else
+            put_u16_at(w->b + g.data_start_at, (unsigned)data_start);
+    }
+    uint8_t *pad = wb_grow(w, blocks * 512 - pbytes);
+    if (!pad && blocks * 512 > pbytes) {
+        rc = ofm_error_set(err, OFM_ENOMEM, "C3D write: out of memory");
+        goto fail;
+    }
+    if (pad)
+        memset(pad, 0, blocks * 512 - pbytes);
+    /* Parameter section header: key 0x50, block count, Intel. */
+    uint8_t *ph = w->b + 512;
+    ph[0] = 1;
+    ph[1] = 0x50;
+    ph[2] = (uint8_t)(blocks > 255 ? 255 : blocks);
+    ph[3] = OFM_C3D_INTEL;
 
     /* Header block. */
     uint8_t *h = w->b;
