@@ -688,13 +688,20 @@ static int orphans(const kin *k, int side, int kind, size_t from, det_cands *out
     size_t nl = kind == 0 ? ft->nheel : ft->ntoe;
     for (size_t li = 0; li < nl; li++) {
     long m = list[li];
+    /* the speed at frame f, kept for the next frame's f - 1 */
+    long have = -1;
+    double last = NAN;
     for (long f = 1; f < (long)k->n; f++) {
         double w = walk_at(k, f);
         if (!(w >= MIN_WALK_MMS))
             continue;
         double x = NAN;
+        double a = have == f - 1 ? last : kind == 0 ? ground_sp(k, m, f - 1) : ground_u(k, m, f - 1);
+        double b = kind == 0 ? ground_sp(k, m, f) : ground_u(k, m, f);
+        have = f;
+        last = b;
         if (kind == 0) {
-            double a = ground_sp(k, m, f - 1), b = ground_sp(k, m, f), thr = fs_share(k, m) * w;
+            double thr = fs_share(k, m) * w;
             if (isnan(a) || isnan(b) || !(a > thr && b <= thr))
                 continue;
             if (!swung_before(k, m, f - 1, span) ||
@@ -709,7 +716,7 @@ static int orphans(const kin *k, int side, int kind, size_t from, det_cands *out
                 break;
             }
         } else {
-            double a = ground_u(k, m, f - 1), b = ground_u(k, m, f), thr = FO_SHARE * w;
+            double thr = FO_SHARE * w;
             if (isnan(a) || isnan(b) || !(a < thr && b >= thr))
                 continue;
             if (!rests(k, m, f - span, f - 1, STAND_SHARE, need_run(k)) ||
