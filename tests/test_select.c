@@ -68,6 +68,11 @@ static void check_array(const double *src, size_t n, const char *what)
         }
     double medf = n % 2 ? sf[n / 2] : ((double)sf[n / 2 - 1] + sf[n / 2]) / 2;
     CHECK_MSG(ofm_median_f(vf, n) == medf, "%s n=%zu: float median", what, n);
+    for (size_t i = 0; i < n; i++)
+        vf[i] = (float)src[i];
+    double medn = ofm_median_nonneg_f(vf, n); /* negative values: the fallback */
+    CHECK_MSG(memcmp(&medn, &medf, sizeof medn) == 0, "%s n=%zu: radix median %.9g, sort %.9g",
+              what, n, medn, medf);
     free(sf);
     free(sorted);
     free(v);
@@ -107,8 +112,50 @@ static void check_window(const double *a, size_t n, long w, const char *what)
     free(tmp);
 }
 
+/* ofm_median_nonneg_f against the sorted middle, bit for bit, on
+ * distance-like data: values close together (one binade, a few ulps
+ * apart), ties, +0, subnormals, values from 1e-30 to 1e30, infinity; n
+ * from 1 to 3000. */
+static void check_nonneg(void)
+{
+    enum { N = 3000 };
+    float *v = malloc(N * sizeof *v), *s = malloc(N * sizeof *s);
+    long bad = 0, runs = 0;
+    for (int r = 0; r < 700; r++) {
+        size_t n = r < 400 ? 1 + (size_t)r : 1 + (size_t)(next() * N) % N;
+        int kind = r % 7;
+        for (size_t i = 0; i < n; i++) {
+            double u = next();
+            switch (kind) {
+            case 0: v[i] = (float)(50.0 + 0.5 * (u - 0.5)); break;      /* a pair's distance */
+            case 1: v[i] = nextafterf(32.0f, 64.0f) + (float)(int)(u * 4) * 1e-5f; break;
+            case 2: v[i] = (float)(int)(u * 5); break;                  /* ties and +0 */
+            case 3: v[i] = (float)pow(10.0, 60.0 * u - 30.0); break;    /* every size */
+            case 4: v[i] = u < 0.3 ? 0x1p-140f * (float)(1 + (int)(u * 40)) : (float)u; break;
+            case 5: v[i] = u < 0.05 ? INFINITY : (float)(u * 1e6); break;
+            default: v[i] = (float)(i % 3 == 0 ? 7.25 : 7.25 + u); break;
+            }
+        }
+        memcpy(s, v, n * sizeof *s);
+        for (size_t i = 1; i < n; i++) /* insertion sort */
+            for (size_t j = i; j > 0 && s[j - 1] > s[j]; j--) {
+                float t = s[j];
+                s[j] = s[j - 1];
+                s[j - 1] = t;
+            }
+        double want = n % 2 ? s[n / 2] : ((double)s[n / 2 - 1] + s[n / 2]) / 2;
+        double got = ofm_median_nonneg_f(v, n);
+        runs++;
+        bad += memcmp(&got, &want, sizeof got) != 0;
+    }
+    CHECK_MSG(bad == 0, "ofm_median_nonneg_f: %ld of %ld arrays differ from the sort", bad, runs);
+    free(v);
+    free(s);
+}
+
 int main(void)
 {
+    check_nonneg();
     double a[300];
     for (size_t n = 1; n <= 300; n += n < 20 ? 1 : 37) {
         for (size_t i = 0; i < n; i++)

@@ -340,7 +340,7 @@ static double median(const float *d, size_t n, float *tmp)
     for (size_t i = 0; i < n; i++)
         if (!isnan(d[i]))
             tmp[m++] = d[i];
-    return m ? ofm_median_f(tmp, m) : NAN; /* distances: never -0 */
+    return m ? ofm_median_nonneg_f(tmp, m) : NAN; /* distances: never -0 */
 }
 
 /* For each frame, bit k of seen[i]: pair k's distance and median exist;

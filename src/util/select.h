@@ -24,6 +24,15 @@ double ofm_select_kth_d(double *v, size_t n, size_t k);
 double ofm_median_f(float *v, size_t n);
 double ofm_median_d(double *v, size_t n);
 
+/* ofm_median_f's value for values that are all +0 or more (distances),
+ * found from the values' bits (for such floats their order as unsigned
+ * integers), eight bits at a time from the highest bit in which they
+ * differ: no comparison whose branch the processor must guess, where the
+ * selection above mispredicts about one in two. v's contents are
+ * overwritten (not a permutation of them). When a value has its sign bit
+ * set (negative, -0), ofm_median_f itself. NaN must not be in v. */
+double ofm_median_nonneg_f(float *v, size_t n);
+
 /* A sliding window's values kept sorted, for a median per position in
  * O(window) instead of a selection over the window each time: v[0..*n)
  * ascending (NaN must not be added). insert adds x after the values equal
