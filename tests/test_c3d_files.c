@@ -492,6 +492,49 @@ static void truncation_sweep(const char *rel)
     free(b);
 }
 
+/* A file over 1 MiB is read in file mode (header and parameters loaded,
+ * the data section a chunk at a time; smaller ones are read whole): whole
+ * and cut above 1 MiB, the same model, warnings and errors as from memory. */
+static void file_mode_sweep(const char *rel)
+{
+    size_t len;
+    uint8_t *b = slurp(rel, &len);
+    CHECK(b != NULL);
+    if (!b)
+        return;
+    CHECK_MSG(len > 1024 * 1024 + 4096, "%s: %zu bytes, not over 1 MiB", rel, len);
+    char path[4200];
+    snprintf(path, sizeof path, "%s/cut-large.c3d", test_tmpdir());
+    size_t same = 0, tried = 0, ok = 0;
+    for (size_t l = 1024 * 1024 + 1; l <= len; l = l + 4999 < len || l == len ? l + 4999 : len) {
+        FILE *f = fopen(path, "wb");
+        CHECK(f && fwrite(b, 1, l, f) == l);
+        if (f)
+            fclose(f);
+        ofm_c3d *m = NULL, *d = NULL;
+        ofm_error e1, e2;
+        int r1 = ofm_c3d_read_mem(b, l, "cut-large.c3d", &m, &e1);
+        int r2 = ofm_c3d_read(path, &d, &e2);
+        tried++;
+        if (r1 == r2 && r1 != 0 && strcmp(e1.msg, e2.msg) == 0)
+            same++;
+        if (r1 == 0 && r2 == 0 && m->nframes == d->nframes && m->npoints == d->npoints &&
+            m->nanalog == d->nanalog &&
+            !memcmp(m->points, d->points, m->nframes * m->npoints * 16) &&
+            (!m->nanalog || !memcmp(m->analog, d->analog, m->nframes * m->analog_per_frame *
+                                                              m->nanalog * sizeof(double))) &&
+            !strcmp(ofm_c3d_warning(m), ofm_c3d_warning(d))) {
+            same++;
+            ok++;
+        }
+        ofm_c3d_free(m);
+        ofm_c3d_free(d);
+    }
+    CHECK_MSG(same == tried && ok > 1, "%s: file and memory reads differ for %zu of %zu "
+              "prefixes over 1 MiB (%zu read)", rel, tried - same, tried, ok);
+    free(b);
+}
+
 int main(void)
 {
     if (!test_shared_dir())
@@ -503,5 +546,6 @@ int main(void)
     test_roundtrips();
     truncation_sweep("data/c3d/c3d.org/sample_01/Eb015vr.c3d");
     truncation_sweep("data/openofm/Default/dynamic.c3d");
+    file_mode_sweep("data/events/biomechZoo_HC002D06.c3d");
     return test_finish();
 }

@@ -135,8 +135,9 @@ static inline int ofm_c3d_marker_valid(const float *s)
  * is wrong and at which byte offset. Intel, DEC and MIPS files, integer or
  * float data. A corrupt parameter record or a data section cut short is
  * survived: what came before is kept and ofm_c3d_warning() says what was
- * lost. Only the header and parameter sections are held in memory while
- * the data section is decoded. Only regular files are read: a pipe, device
+ * lost. A file of up to 1 MiB is read in one go; of a larger one only the
+ * header and parameter sections are held in memory while the data section
+ * is decoded, a chunk at a time. Only regular files are read: a pipe, device
  * or directory is refused (OFM_EIO) before a byte is read.
  *
  * Limits, so that work and memory stay proportional to the file: at most

@@ -23,7 +23,8 @@
 /* The input: bytes [0, len) are in memory at b; the file is flen bytes.
  * From memory len == flen. From a file (f != NULL) only the header and
  * parameter sections are loaded (ensure()); the data section is decoded
- * in chunks straight into the model, so the file is never held whole. */
+ * in chunks straight into the model, so a file over C3D_READ_WHOLE is never
+ * held whole. */
 typedef struct rd {
     const uint8_t *b;
     size_t len;
@@ -35,6 +36,10 @@ typedef struct rd {
     uint8_t *own;         /* file mode: the loaded prefix (b = own + base) */
     size_t base;          /* leading bytes skipped before the header */
 } rd;
+
+/* Files up to this size are read whole, in one read(2); larger ones in
+ * file mode, their data section a chunk at a time. */
+#define C3D_READ_WHOLE (1024 * 1024)
 
 /* File mode: make bytes [0, n) available (n <= flen). */
 static int ensure(rd *r, size_t n)
@@ -1208,6 +1213,26 @@ int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
     if (rc)
         return rc;
     const char *name = ofm_path_base(path);
+    if (flen <= C3D_READ_WHOLE) {
+        /* a small file in one read(2): no stdio buffer (nor the fstat it
+         * asks the size of), then parsed as ofm_c3d_read_mem parses */
+        setvbuf(f, NULL, _IONBF, 0);
+        uint8_t *all = malloc(flen + 1);
+        if (!all) {
+            fclose(f);
+            return ofm_error_set(err, OFM_ENOMEM, "%s: out of memory", path);
+        }
+        size_t got = fread(all, 1, flen, f);
+        fclose(f);
+        if (got != flen) {
+            free(all);
+            return ofm_error_set(err, OFM_EIO, "%s: read error", path);
+        }
+        rd rm = {all, flen, name, OFM_C3D_INTEL, err, flen, NULL, NULL, 0};
+        rc = read_with(&rm, out);
+        free(all);
+        return rc;
+    }
     /* Load the first 64 KB (header + usually all parameters); the rest on
      * demand, the data section chunk by chunk. */
     size_t first = flen < 65536 ? flen : 65536;

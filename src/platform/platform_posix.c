@@ -187,27 +187,44 @@ void plat_dir_close(plat_dir *p)
 
 /* ---- randomness for temporary names ---------------------------------------- */
 
+/* splitmix64's finaliser: a bijection that spreads every input bit */
+static uint64_t mix64(uint64_t v)
+{
+    v ^= v >> 30;
+    v *= 0xbf58476d1ce4e5b9u;
+    v ^= v >> 27;
+    v *= 0x94d049bb133111ebu;
+    return v ^ (v >> 31);
+}
+
+/* A name part for a temporary file: a key read from /dev/urandom once per
+ * process (where there is none, a chroot: clock and pid), mixed with the
+ * pid and a counter, so that each name costs no system call. The name is
+ * created exclusively (O_EXCL, O_NOFOLLOW), so a guessed or repeated one
+ * only costs another try. */
 static uint64_t random64(void)
 {
-    uint64_t v = 0;
-    int fd = open("/dev/urandom", O_RDONLY | O_CLOEXEC);
-    if (fd >= 0) {
-        ssize_t n = read(fd, &v, sizeof v);
-        close(fd);
-        if (n == (ssize_t)sizeof v)
-            return v;
-    }
-    /* no /dev/urandom (a chroot): mix clock, pid and a counter; the name
-     * is still created exclusively, only less unpredictable */
+    static atomic_uint_fast64_t key;
+    static atomic_int keyed;
     static atomic_uint_fast64_t counter;
-    struct timespec ts;
-    clock_gettime(CLOCK_REALTIME, &ts);
-    v = (uint64_t)ts.tv_nsec ^ ((uint64_t)ts.tv_sec << 30) ^ ((uint64_t)getpid() << 16) ^
-        (uint64_t)atomic_fetch_add(&counter, 1) * 0x9E3779B97F4A7C15u;
-    v ^= v >> 33;
-    v *= 0xff51afd7ed558ccdu;
-    v ^= v >> 33;
-    return v;
+    if (!atomic_load(&keyed)) {
+        uint64_t v = 0;
+        int fd = open("/dev/urandom", O_RDONLY | O_CLOEXEC);
+        ssize_t n = -1;
+        if (fd >= 0) {
+            n = read(fd, &v, sizeof v);
+            close(fd);
+        }
+        if (n != (ssize_t)sizeof v) {
+            struct timespec ts;
+            clock_gettime(CLOCK_REALTIME, &ts);
+            v = (uint64_t)ts.tv_nsec ^ ((uint64_t)ts.tv_sec << 30);
+        }
+        atomic_store(&key, v); /* two threads at once: either key will do */
+        atomic_store(&keyed, 1);
+    }
+    uint64_t c = (uint64_t)atomic_fetch_add(&counter, 1);
+    return mix64(atomic_load(&key) ^ ((uint64_t)getpid() << 40) ^ mix64(c + 0x9E3779B97F4A7C15u));
 }
 
 /* ---- registry of live temporary files (removed on a signal) -------------- */
