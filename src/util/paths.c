@@ -52,12 +52,17 @@ int ofm_same_path(const char *a, const char *b)
 {
     if (!a || !b)
         return 0;
-    int same = plat_same_file(a, b);
-    if (same >= 0)
-        return same;
+    /* which exist first: plat_same_file (which looks at both again) only
+     * when both do, so a trial whose output is not written yet costs two
+     * look-ups, not four */
     plat_stat sa, sb;
     int ea = plat_stat_path(a, &sa) == 0 && sa.kind != PLAT_MISSING;
     int eb = plat_stat_path(b, &sb) == 0 && sb.kind != PLAT_MISSING;
+    if (ea && eb) {
+        int same = plat_same_file(a, b);
+        if (same >= 0)
+            return same;
+    }
     if (ea != eb)
         return 0; /* one exists, the other does not */
     char ca[PATHS_MAX + 256], cb[PATHS_MAX + 256];
