@@ -149,6 +149,7 @@ static void check_nonneg(void)
         bad += memcmp(&got, &want, sizeof got) != 0;
     }
     CHECK_MSG(bad == 0, "ofm_median_nonneg_f: %ld of %ld arrays differ from the sort", bad, runs);
+    CHECK(isnan(ofm_median_nonneg_f(v, 0))); /* nothing: no middle, and no endless loop */
     free(v);
     free(s);
 }

@@ -2,6 +2,7 @@
  * double. */
 #include "util/select.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
@@ -85,6 +86,8 @@ static float float_of(uint32_t k)
  * largest value of its digit and k2 the smallest of its own. */
 double ofm_median_nonneg_f(float *v, size_t n)
 {
+    if (n == 0)
+        return NAN; /* no middle (ofm_median_f requires n > 0) */
     uint32_t any = 0;
     for (size_t i = 0; i < n; i++)
         any |= key_of(v, i);

@@ -30,7 +30,8 @@ double ofm_median_d(double *v, size_t n);
  * differ: no comparison whose branch the processor must guess, where the
  * selection above mispredicts about one in two. v's contents are
  * overwritten (not a permutation of them). When a value has its sign bit
- * set (negative, -0), ofm_median_f itself. NaN must not be in v. */
+ * set (negative, -0), ofm_median_f itself. NaN must not be in v; n = 0
+ * gives NaN. */
 double ofm_median_nonneg_f(float *v, size_t n);
 
 /* A sliding window's values kept sorted, for a median per position in
