@@ -299,6 +299,36 @@ static void check_band_readers(void)
     int row = line_of(csv, "Both,TIBA,X,");
     int var = line_of(gcd, "!LeftTIBAX");
     CHECK(row > 0 && var > 0);
+    /* the demo's kinetics end where the next contact lands off the plates,
+     * so a point of some kinetic curve has no cycle: the .csv band keeps
+     * such a curve with the point empty, the .gcd (which cannot say so)
+     * leaves it out and names it on stderr; the angles are in both */
+    char name[64] = "", comp = 0;
+    {
+        char *t = test_read_file(csv, NULL);
+        for (char *a = t; a && *a && !name[0];) {
+            char nm[64], c;
+            int pt, used = 0;
+            if (sscanf(a, "Both,%63[A-Za-z],%c,%d,%n", nm, &c, &pt, &used) == 3 && used &&
+                a[used] == ',') { /* an empty mean */
+                snprintf(name, sizeof name, "%s", nm);
+                comp = c;
+            }
+            a = strchr(a, '\n');
+            a = a ? a + 1 : NULL;
+        }
+        free(t);
+    }
+    CHECK_MSG(name[0], "the demo's band has no curve with an empty point");
+    if (name[0]) {
+        char head[96], said[96];
+        snprintf(head, sizeof head, "!Left%s%c\n", name, comp);
+        snprintf(said, sizeof said, "%s %c", name, comp);
+        CHECK_MSG(line_of(gcd, head) == 0, "%s is in the .gcd", head);
+        CHECK_MSG(err_has("warning") && err_has("left out") && err_has(said),
+                  "the .gcd's left-out %s is not named on stderr", said);
+    }
+    CHECK(line_of(gcd, "!LeftKneeAnglesX") > 0);
     struct {
         const char *name, *src, *line, *want;
         int edit, at; /* the line edited, the line the error names */

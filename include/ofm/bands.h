@@ -70,8 +70,16 @@ int ofm_band_parse_gcd(const char *text, size_t len, const char *name,
 int ofm_band_write_csv(const ofm_band *b, const char *path, ofm_error *err);
 /* .gcd: "!OFMVersion", "!Subjects", "!Cycles" scalars, then per curve
  * "!<Left|Right><channel><X|Y|Z>" and npoints lines "mean sd". A pooled
- * curve is written once per side (Polygon draws a band per side). */
+ * curve is written once per side (Polygon draws a band per side). .gcd
+ * has no way to say "no value", so a curve with a point that no cycle has
+ * (kinetics at a cycle's edge: Plug-in Gait's moments and powers end where
+ * the next contact lands off the plates) is left out; ofm_band_gcd_left_out
+ * names those. A band all of whose curves are so is an OFM_EUSAGE error. */
 int ofm_band_write_gcd(const ofm_band *b, const char *path, ofm_error *err);
+/* The curves ofm_band_write_gcd leaves out: their number, and in list
+ * (size bytes, may be NULL) their names ("Both HipMoment X, ..."), cut
+ * with "..." when they do not fit. */
+size_t ofm_band_gcd_left_out(const ofm_band *b, char *list, size_t size);
 
 /* The curve for side, channel, component: the side's own when the band
  * has one, else the pooled one; NULL when absent. */

@@ -144,6 +144,12 @@ static int norms_build(norms_args *a)
     if (!rc) {
         int w = ends_gcd(out) ? ofm_band_write_gcd(b, out, &err)
                               : ofm_band_write_csv(b, out, &err);
+        char gaps[512];
+        size_t ngaps = ends_gcd(out) ? ofm_band_gcd_left_out(b, gaps, sizeof gaps) : 0;
+        if (!w && ngaps)
+            cli_eprintf("ofm norms: warning: %s: %zu curve(s) left out, a point of each "
+                        "without a value (no cycle has it), which .gcd cannot say (the "
+                        ".csv band keeps them): %s\n", out, ngaps, gaps);
         if (w)
             rc = cli_fail("norms", err.code, "%s", err.msg);
         else

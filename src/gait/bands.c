@@ -808,6 +808,41 @@ int ofm_band_parse_gcd(const char *text, size_t len, const char *path,
     return OFM_OK;
 }
 
+/* 1 when curve c has a point without a value (none of the cycles has
+ * it: kinetics at a cycle's edge, docs/gait.md). */
+static int curve_has_gap(const ofm_band_curve *c)
+{
+    for (size_t p = 0; p < c->npoints; p++)
+        if (!isfinite(c->mean[p]) || !isfinite(c->sd[p]))
+            return 1;
+    return 0;
+}
+
+size_t ofm_band_gcd_left_out(const ofm_band *b, char *list, size_t size)
+{
+    size_t n = 0, len = 0;
+    if (list && size)
+        list[0] = '\0';
+    for (size_t i = 0; i < b->ncurves; i++) {
+        const ofm_band_curve *c = &b->curves[i];
+        if (!curve_has_gap(c))
+            continue;
+        n++;
+        if (list && size && len + 1 < size) {
+            int w = snprintf(list + len, size - len, "%s%s %s %c", len ? ", " : "",
+                             side_text(c->side), c->channel, 'X' + c->comp);
+            if (w < 0 || (size_t)w >= size - len) { /* cut: end it with "..." */
+                if (size >= 4)
+                    memcpy(list + size - 4, "...", 4);
+                len = size;
+            } else {
+                len += (size_t)w;
+            }
+        }
+    }
+    return n;
+}
+
 int ofm_band_write_gcd(const ofm_band *b, const char *path, ofm_error *err)
 {
     outfile o;
@@ -819,6 +854,7 @@ int ofm_band_write_gcd(const ofm_band *b, const char *path, ofm_error *err)
         fprintf(f, "!OFMVersion\n%s\n", version_text(b->version));
     fprintf(f, "!Subjects\n%zu\n!Trials\n%zu\n!Cycles\n%zu\n", b->nsubjects,
             b->ntrials, b->ncycles);
+    size_t written = 0;
     for (int side = 0; side < 2; side++)
         for (size_t i = 0; i < b->ncurves; i++) {
             const ofm_band_curve *c = &b->curves[i];
@@ -827,20 +863,20 @@ int ofm_band_write_gcd(const ofm_band *b, const char *path, ofm_error *err)
             if (c->side == OFM_BAND_BOTH && ofm_band_find(b, side, c->channel,
                                                           c->comp) != c)
                 continue;      /* the side has its own curve */
+            /* a missing value cannot be written in .gcd (0 0 would lie):
+             * such a curve is left out (ofm_band_gcd_left_out names it) */
+            if (curve_has_gap(c))
+                continue;
             fprintf(f, "!%s%s%c\n", side_text(side), c->channel, 'X' + c->comp);
-            for (size_t p = 0; p < c->npoints; p++) {
-                /* a missing value cannot be written in .gcd: 0 0 would lie,
-                 * so the whole band refuses */
-                if (!isfinite(c->mean[p]) || !isfinite(c->sd[p])) {
-                    outfile_abort(&o);
-                    return ofm_error_set(err, OFM_EUSAGE,
-                                         "%s: %s %s %c has no value at "
-                                         "point %zu; .gcd cannot say so",
-                                         path, side_text(c->side), c->channel,
-                                         'X' + c->comp, p);
-                }
+            for (size_t p = 0; p < c->npoints; p++)
                 fprintf(f, "%.9g %.9g\n", c->mean[p], c->sd[p]);
-            }
+            written++;
         }
+    if (written == 0 && b->ncurves > 0) {
+        outfile_abort(&o);
+        return ofm_error_set(err, OFM_EUSAGE,
+                             "%s: every curve of the band has a point without a value; "
+                             ".gcd cannot say so (write a .csv band)", path);
+    }
     return outfile_commit(&o, err);
 }
