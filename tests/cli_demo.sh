@@ -72,6 +72,14 @@ if [ -z "$(ls -A "$T/cwd" | grep -v '^ofm-demo$')" ]; then ok; else bad "left be
 has "$T/out" "walking along +X"
 has "$T/cwd/ofm-demo/report-v1.1.html" "id=\"panel-HFTBA-sagittal\"" "the demo report"
 has "$T/cwd/ofm-demo/cycles-v1.1.csv" "trial,side,cycle,channel,component,percent,value" "the demo cycles"
+# as ofm process writes them: Plug-in Gait's angles and kinetics beside the
+# foot, and the report's rows above it (its kinetics from whole cycles)
+for p in panel-PelvisAngles-sagittal panel-KneeAngles-sagittal panel-FootProgressAngles-transverse panel-HipMoment-sagittal panel-AnklePower panel-NormalisedGRF-Z pig-discrete kinetic-discrete; do
+    has "$T/cwd/ofm-demo/report-v1.1.html" "id=\"$p\"" "the demo report's Plug-in Gait rows"
+done
+if grep -q "no complete cycle" "$T/cwd/ofm-demo/report-v1.1.html"; then bad "a demo report panel has no complete cycle"; else ok; fi
+has "$T/cwd/ofm-demo/dynamic-v1.1.csv" "LKneeAngles_X" "the demo CSV's PiG angles"
+has "$T/cwd/ofm-demo/dynamic-v1.1.csv" "RAnkleMoment_X" "the demo CSV's kinetics"
 if recovered_below "$T/out" 0.001; then ok; else bad "v1.1 recovery above 1e-3 deg through C3D"; cat "$T/out" >&2; fi
 if pig_below "$T/out"; then ok; else bad "Plug-in Gait recovery"; cat "$T/out" >&2; fi
 if kin_below "$T/out"; then ok; else bad "Plug-in Gait kinetics recovery"; cat "$T/out" >&2; fi
@@ -89,6 +97,13 @@ for d in +X -X +Y -Y; do
     if recovered_below "$T/out" 0.001; then ok; else bad "direction $d recovery"; cat "$T/out" >&2; fi
     if [ -e "$T/d$d/dynamic-v1.0.c3d" ]; then bad "--version 1.1 wrote v1.0"; else ok; fi
 done
+# --pig off: the OFM alone in the outputs and the report (the tables still print)
+run 0 "$OFM" demo "$T/nopig" --pig off --version 1.1
+if grep -q "LKneeAngles" "$T/nopig/dynamic-v1.1.csv" || grep -q "panel-KneeAngles" "$T/nopig/report-v1.1.html"; then
+    bad "--pig off wrote Plug-in Gait"; else ok; fi
+has "$T/nopig/report-v1.1.html" "id=\"panel-HFTBA-sagittal\"" "the OFM-only demo report"
+if pig_below "$T/out"; then ok; else bad "--pig off: Plug-in Gait table"; fi
+run 2 "$OFM" demo "$T/x" --pig only
 # noise: errors of a few degrees, not 0 and not absurd
 run 0 "$OFM" demo "$T/noisy" --noise 0.5 --seed 3
 if recovered_below "$T/out" 0.001 >/dev/null; then bad "noise had no effect"; else ok; fi

@@ -82,7 +82,8 @@ int main(void)
     char path[1024], walk[1024], csv[1024], disc[1024], demo[1024], sink[1024];
     snprintf(demo, sizeof demo, "%s/demo", tmp);
     snprintf(sink, sizeof sink, "%s/sink.txt", tmp); /* output not looked at */
-    const char *demo_argv[] = {"ofm", "demo", demo, "--version", "1.0", NULL};
+    /* the OFM alone: the counts below are the OFM's channels */
+    const char *demo_argv[] = {"ofm", "demo", demo, "--version", "1.0", "--pig", "off", NULL};
     CHECK_MSG(test_run_cli(demo_argv, sink, NULL) == 0, "ofm demo %s", demo);
 
     ofm_error err;

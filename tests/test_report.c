@@ -58,7 +58,9 @@ int main(void)
     char demo[1024], r11[1024];
     snprintf(sink, sizeof sink, "%s/sink.txt", tmp); /* output not looked at */
     snprintf(demo, sizeof demo, "%s/demo", tmp);
-    const char *demo_argv[] = {"ofm", "demo", demo, NULL};
+    /* the OFM alone (the demo's default also has Plug-in Gait's rows:
+     * tests/cli_demo.sh), so that its report is the OFM's five sections */
+    const char *demo_argv[] = {"ofm", "demo", demo, "--pig", "off", NULL};
     CHECK_MSG(test_run_cli(demo_argv, sink, NULL) == 0, "ofm demo %s", demo);
 
     ofm_error err;

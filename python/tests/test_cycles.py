@@ -97,7 +97,7 @@ class CyclesTest(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory()
         d = cls.tmp.name
         subprocess.run([os.environ["OFM_CLI"], "demo", os.path.join(d, "demo"), "--version",
-                        "1.0"], check=True, stdout=subprocess.DEVNULL)
+                        "1.0", "--pig", "off"], check=True, stdout=subprocess.DEVNULL)
         cls.walk = os.path.join(d, "walk.c3d")
         _write_with_events(os.path.join(d, "demo", "dynamic-v1.0.c3d"), cls.walk)
 

@@ -22,6 +22,7 @@
 #include "ofm/kinetics.h"
 #include "ofm/model.h"
 #include "ofm/pig.h"
+#include "ofm/process.h"
 #include "ofm/report.h"
 #include "ofm/synth.h"
 #include "platform/platform.h"
@@ -36,24 +37,32 @@
 
 #define DEFAULT_DIR "ofm-demo"
 
+/* The synthetic walk's plates: plate 1 under the left foot's first whole
+ * stance, plate 2 under the right's (docs/synthetic.md). */
+#define DEMO_PLATES "L=1,R=2"
+
 static void usage(FILE *f)
 {
     fprintf(f,
             "usage: ofm demo [DIR] [--direction +X|-X|+Y|-Y] [--noise MM] [--seed N]\n"
-            "                [--cycles N] [--model 1.0|1.1|both]\n\n"
+            "                [--cycles N] [--model 1.0|1.1|both] [--pig on|off]\n\n"
             "Build a synthetic subject whose joint angles are known (docs/synthetic.md),\n"
             "write static.c3d and dynamic.c3d, process them with OFM v1.1 and v1.0 and\n"
             "print max |recovered - imposed| per joint and the v1.0 - v1.1 differences,\n"
             "and Plug-in Gait's angles and kinetics (the walk has two force plates)\n"
             "against the imposed ones.\n"
             "Outputs: static.c3d, dynamic.c3d, imposed.csv, dynamic-v1.1.c3d/.csv,\n"
-            "dynamic-v1.0.c3d/.csv in DIR (default ./" DEFAULT_DIR ").\n\n"
+            "dynamic-v1.0.c3d/.csv (the OFM, Plug-in Gait's angles, bones and kinetics,\n"
+            "as ofm process writes them), cycles and the clinical report of each\n"
+            "version in DIR (default ./" DEFAULT_DIR ").\n\n"
             "options:\n"
             "  --direction D   lab walking direction (default +X)\n"
             "  --noise MM      Gaussian marker noise, sigma in mm (default 0)\n"
             "  --seed N        noise seed (default 1)\n"
             "  --cycles N      strides, 1-63 (default 3)\n"
             "  --model V       1.0, 1.1 or both (default both); --version V is an alias\n"
+            "  --pig on|off    Plug-in Gait in the outputs and reports (default on; off:\n"
+            "                  the OFM alone, as ofm process --pig off)\n"
             "  --force         write into a folder that holds other files (replacing\n"
             "                  its static.c3d, dynamic.c3d, ...); without it DIR must\n"
             "                  be new, empty or an earlier demo's\n"
@@ -268,7 +277,13 @@ static int demo_report(const char *dir, ofm_version v, size_t *ncycles, ofm_erro
     return rc;
 }
 
-static int run_version(const char *dir, ofm_version v, ofm_outputs **out, ofm_error *err)
+/* One model version: the session calibrated on static.c3d (the OFM and,
+ * with pig OFM_PIG_AUTO, Plug-in Gait, as `ofm process` does), the walk
+ * written to dynamic-VER.c3d/.csv by the combined pass (the OFM's channels,
+ * PiG's angles, bones and kinetics, the data quality), and the OFM's
+ * outputs in memory (*out) for the recovery table (bitwise the file's). */
+static int run_version(const char *dir, ofm_version v, int pig, ofm_outputs **out,
+                       ofm_error *err)
 {
     char sp[4200], dp[4200], oc[4200], ov[4200];
     const char *tag = v == OFM_V1_1 ? "v1.1" : "v1.0";
@@ -277,22 +292,22 @@ static int run_version(const char *dir, ofm_version v, ofm_outputs **out, ofm_er
     snprintf(oc, sizeof oc, "%s/dynamic-%s.c3d", dir, tag);
     snprintf(ov, sizeof ov, "%s/dynamic-%s.csv", dir, tag);
     ofm_c3d *cs = NULL, *cd = NULL;
-    ofm_trial *ts = NULL, *td = NULL;
+    ofm_trial *td = NULL;
     ofm_calib *cal = NULL;
     ofm_settings set;
     int rc;
     *out = NULL;
-    if ((rc = ofm_c3d_read(sp, &cs, err)) || (rc = ofm_c3d_read(dp, &cd, err)) ||
-        (rc = ofm_trial_from_c3d(cs, sp, &ts, err)) ||
-        (rc = ofm_trial_from_c3d(cd, dp, &td, err)))
-        goto done;
     ofm_settings_init(&set);
-    ofm_settings_from_c3d(cs, &set);
     set.version = v;
-    if ((rc = ofm_calibrate(ts, &set, &cal, err)) ||
+    set.pig_mode = pig;
+    /* the synthetic stance feet slide under the hip (docs/synthetic.md), so
+     * the plates are given, as the recovery table below takes them */
+    snprintf(set.force_plates, sizeof set.force_plates, "%s", DEMO_PLATES);
+    if ((rc = ofm_c3d_read(sp, &cs, err)) || (rc = ofm_c3d_read(dp, &cd, err)) ||
+        (rc = ofm_trial_from_c3d(cd, dp, &td, err)) ||
+        (rc = ofm_calibrate_session_c3d(cs, 0, sp, &set, &cal, NULL, err)) ||
         (rc = ofm_process_dynamic(td, cal, NULL, out, err)) ||
-        (rc = ofm_outputs_to_c3d(*out, cd, err)) || (rc = ofm_calib_to_c3d(cal, cd, err)) ||
-        (rc = ofm_c3d_write(cd, oc, err)) || (rc = ofm_outputs_write_csv(*out, ov, err)))
+        (rc = ofm_process_c3d(cd, dp, cal, &set, NULL, oc, ov, 0, 0, NULL, NULL, err)))
         goto done;
 done:
     if (rc) {
@@ -301,7 +316,6 @@ done:
         ofm_error_prefix(err, "%s: ", tag);
     }
     ofm_calib_free(cal);
-    ofm_trial_free(ts);
     ofm_trial_free(td);
     ofm_c3d_free(cs);
     ofm_c3d_free(cd);
@@ -374,7 +388,7 @@ static void run_kinetics(const char *dir, const ofm_pig_values *v, ofm_outputs *
     *out = NULL;
     why[0] = '\0';
     if (ofm_c3d_read(dp, &cd, &err) || ofm_pig_stream_open_c3d(cd, dp, v, 0, &st, &err) ||
-        ofm_pig_kinetics_c3d(cd, dp, st, v->bodymass, "L=1,R=2", 1, out, &info, &err))
+        ofm_pig_kinetics_c3d(cd, dp, st, v->bodymass, DEMO_PLATES, 1, out, &info, &err))
         snprintf(why, size, "%.200s", err.msg);
     ofm_pig_stream_close(st);
     ofm_c3d_free(cd);
@@ -559,17 +573,19 @@ static int write_stamp(const char *dir, ofm_error *err)
     return outfile_commit(&o, err);
 }
 
-enum { D_DIRECTION = 1, D_NOISE, D_SEED, D_CYCLES, D_MODEL, D_FORCE };
+enum { D_DIRECTION = 1, D_NOISE, D_SEED, D_CYCLES, D_MODEL, D_FORCE, D_PIG };
 
 static const cli_opt demo_opts[] = {
     {"direction", 0, CLI_VALUE, D_DIRECTION}, {"noise", 0, CLI_VALUE, D_NOISE},
     {"seed", 0, CLI_VALUE, D_SEED},           {"cycles", 0, CLI_VALUE, D_CYCLES},
     {"model", 0, CLI_VALUE, D_MODEL},         {"force", 0, CLI_FLAG, D_FORCE},
+    {"pig", 0, CLI_VALUE, D_PIG},
 };
 
 typedef struct demo_args {
     const char *dir;
     int run10, run11, force;
+    int pig; /* ofm_pig_mode of the outputs: OFM_PIG_AUTO (on) or OFM_PIG_OFF */
     ofm_synth_opts o;
 } demo_args;
 
@@ -610,6 +626,13 @@ static int demo_option(void *ctx, int id, const char *name, const char *val)
     case D_FORCE:
         d->force = 1;
         break;
+    case D_PIG: {
+        int m = ofm_pig_mode_parse(val);
+        if (m != OFM_PIG_ON && m != OFM_PIG_OFF)
+            return cli_fail("demo", OFM_EUSAGE, "%s needs on or off", name);
+        d->pig = m == OFM_PIG_ON ? OFM_PIG_AUTO : OFM_PIG_OFF;
+        break;
+    }
     case D_MODEL:
         if (strcmp(val, "1.0") == 0)
             d->run10 = 1, d->run11 = 0;
@@ -639,6 +662,7 @@ int cmd_demo(int argc, char **argv)
     d.dir = NULL;
     d.run10 = d.run11 = 1;
     d.force = 0;
+    d.pig = OFM_PIG_AUTO;
     ofm_synth_opts_init(&d.o);
     d.o.force_plates = 1; /* the walk gains two force plates and a known load */
     d.o.pig_motion = 1;   /* every Plug-in Gait angle component moves */
@@ -689,9 +713,9 @@ int cmd_demo(int argc, char **argv)
     if (!rc)
         rc = write_stamp(work, &err);
     if (!rc && run11)
-        rc = run_version(work, OFM_V1_1, &o11, &err);
+        rc = run_version(work, OFM_V1_1, d.pig, &o11, &err);
     if (!rc && run10)
-        rc = run_version(work, OFM_V1_0, &o10, &err);
+        rc = run_version(work, OFM_V1_0, d.pig, &o10, &err);
     ofm_outputs *opig = NULL, *okin = NULL;
     char pig_why[512] = "", kin_why[512] = "";
     ofm_pig_values pig_used;
