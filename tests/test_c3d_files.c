@@ -439,6 +439,36 @@ static void test_roundtrips(void)
         roundtrip(files[i]);
 }
 
+/* The first l bytes of b written to path (whose file name is name) and read
+ * from there and from memory: 1 when both fail with the same message, or
+ * both read the same model (points, analog samples, warnings); *read set
+ * when both read. */
+static int same_from_file(const uint8_t *b, size_t l, const char *path, const char *name,
+                          int *read)
+{
+    FILE *f = fopen(path, "wb");
+    CHECK(f && fwrite(b, 1, l, f) == l);
+    if (f)
+        fclose(f);
+    ofm_c3d *m = NULL, *d = NULL;
+    ofm_error e1, e2;
+    int r1 = ofm_c3d_read_mem(b, l, name, &m, &e1);
+    int r2 = ofm_c3d_read(path, &d, &e2);
+    int same = r1 == r2 && r1 != 0 && strcmp(e1.msg, e2.msg) == 0;
+    *read = r1 == 0 && r2 == 0;
+    if (*read && m->nframes == d->nframes && m->npoints == d->npoints &&
+        m->nanalog == d->nanalog && m->analog_per_frame == d->analog_per_frame &&
+        !memcmp(m->points, d->points, m->nframes * m->npoints * 16) &&
+        (!m->nanalog ||
+         !memcmp(m->analog, d->analog, m->nframes * m->analog_per_frame * m->nanalog *
+                                           sizeof(double))) &&
+        !strcmp(ofm_c3d_warning(m), ofm_c3d_warning(d)))
+        same = 1;
+    ofm_c3d_free(m);
+    ofm_c3d_free(d);
+    return same;
+}
+
 static void truncation_sweep(const char *rel)
 {
     size_t len;
@@ -469,23 +499,9 @@ static void truncation_sweep(const char *rel)
     snprintf(path, sizeof path, "%s/cut.c3d", test_tmpdir());
     size_t same = 0, tried = 0;
     for (size_t l = 0; l <= len; l += (l < 2048 ? 101 : 4999)) {
-        FILE *f = fopen(path, "wb");
-        CHECK(f && fwrite(b, 1, l, f) == l);
-        if (f)
-            fclose(f);
-        ofm_c3d *m = NULL, *d = NULL;
-        ofm_error e1, e2;
-        int r1 = ofm_c3d_read_mem(b, l, "cut.c3d", &m, &e1);
-        int r2 = ofm_c3d_read(path, &d, &e2);
+        int read;
+        same += (size_t)same_from_file(b, l, path, "cut.c3d", &read);
         tried++;
-        if (r1 == r2 && r1 != 0 && strcmp(e1.msg, e2.msg) == 0)
-            same++;
-        if (r1 == 0 && r2 == 0 && m->nframes == d->nframes && m->npoints == d->npoints &&
-            !memcmp(m->points, d->points, m->nframes * m->npoints * 16) &&
-            !strcmp(ofm_c3d_warning(m), ofm_c3d_warning(d)))
-            same++;
-        ofm_c3d_free(m);
-        ofm_c3d_free(d);
     }
     CHECK_MSG(same == tried, "%s: file and memory reads differ for %zu of %zu prefixes", rel,
               tried - same, tried);
@@ -507,28 +523,10 @@ static void file_mode_sweep(const char *rel)
     snprintf(path, sizeof path, "%s/cut-large.c3d", test_tmpdir());
     size_t same = 0, tried = 0, ok = 0;
     for (size_t l = 1024 * 1024 + 1; l <= len; l = l + 4999 < len || l == len ? l + 4999 : len) {
-        FILE *f = fopen(path, "wb");
-        CHECK(f && fwrite(b, 1, l, f) == l);
-        if (f)
-            fclose(f);
-        ofm_c3d *m = NULL, *d = NULL;
-        ofm_error e1, e2;
-        int r1 = ofm_c3d_read_mem(b, l, "cut-large.c3d", &m, &e1);
-        int r2 = ofm_c3d_read(path, &d, &e2);
+        int read, sm = same_from_file(b, l, path, "cut-large.c3d", &read);
+        same += (size_t)sm;
+        ok += (size_t)(sm && read);
         tried++;
-        if (r1 == r2 && r1 != 0 && strcmp(e1.msg, e2.msg) == 0)
-            same++;
-        if (r1 == 0 && r2 == 0 && m->nframes == d->nframes && m->npoints == d->npoints &&
-            m->nanalog == d->nanalog &&
-            !memcmp(m->points, d->points, m->nframes * m->npoints * 16) &&
-            (!m->nanalog || !memcmp(m->analog, d->analog, m->nframes * m->analog_per_frame *
-                                                              m->nanalog * sizeof(double))) &&
-            !strcmp(ofm_c3d_warning(m), ofm_c3d_warning(d))) {
-            same++;
-            ok++;
-        }
-        ofm_c3d_free(m);
-        ofm_c3d_free(d);
     }
     CHECK_MSG(same == tried && ok > 1, "%s: file and memory reads differ for %zu of %zu "
               "prefixes over 1 MiB (%zu read)", rel, tried - same, tried, ok);
