@@ -940,7 +940,9 @@ static mxArray *cycles_struct(const ofm_cycles *s)
     for (size_t i = 0; i < np; i++)
         mxGetPr(pct)[i] = np > 1 ? 100.0 * (double)i / (double)(np - 1) : 0;
     mxSetField(r, 0, "percent", pct);
-    mxSetField(r, 0, "version", mxCreateString(version_text(ofm_capi_cycles_version(s))));
+    /* '' for trials of Plug-in Gait alone (no OFM version) */
+    int cv = ofm_capi_cycles_version(s);
+    mxSetField(r, 0, "version", mxCreateString(cv ? version_text(cv) : ""));
     mxSetField(r, 0, "trials", cellstr_row(nt, trial_name, s));
     size_t nch = 0;
     for (size_t ch = 0; ch < OFM_CYCLE_NCHANNELS; ch++)

@@ -104,6 +104,23 @@ if grep -q "LKneeAngles" "$T/nopig/dynamic-v1.1.csv" || grep -q "panel-KneeAngle
 has "$T/nopig/report-v1.1.html" "id=\"panel-HFTBA-sagittal\"" "the OFM-only demo report"
 if pig_below "$T/out"; then ok; else bad "--pig off: Plug-in Gait table"; fi
 run 2 "$OFM" demo "$T/x" --pig only
+# a session of Plug-in Gait alone (--pig only): its report names no OFM
+# version and has no foot rows; its band records no OFM version and goes
+# with OFM v1.1 trials without a warning; one report takes both
+P=$T/pigonly
+mkdir "$P"
+run 0 "$OFM" process --static "$T/cwd/ofm-demo/static.c3d" --dynamic "$T/cwd/ofm-demo/dynamic.c3d" --pig only --plates L=1,R=2 -o "$P/walk.c3d"
+run 0 "$OFM" report "$P/walk.c3d" -o "$P/report.html"
+has "$P/report.html" "<dt>Model</dt><dd>Plug-in Gait lower body" "the Plug-in Gait report's model"
+has "$P/report.html" 'id="panel-KneeAngles-sagittal"' "the Plug-in Gait report"
+if grep -q 'panel-TIBA\|Oxford Foot Model v\|not in these trials' "$P/report.html"; then bad "the Plug-in Gait report has OFM rows or version"; else ok; fi
+run 0 "$OFM" norms build "$P/walk.c3d" -o "$P/band.csv"
+if grep -qx "# model_version," "$P/band.csv"; then ok; else bad "the Plug-in Gait band records an OFM version: $(grep model_version "$P/band.csv")"; fi
+has "$T/err" "Plug-in Gait alone (no OFM version)"
+run 0 "$OFM" report "$T/cwd/ofm-demo/dynamic-v1.1.c3d" --norms "$P/band.csv" -o "$P/v11.html"
+if grep -q "warning" "$T/err"; then bad "a Plug-in Gait band under v1.1 trials warned: $(cat "$T/err")"; else ok; fi
+run 0 "$OFM" report "$T/cwd/ofm-demo/dynamic-v1.1.c3d" "$P/walk.c3d" -o "$P/both.html"
+has "$P/both.html" "Oxford Foot Model v1.1 and Plug-in Gait lower body" "a v1.1 and a Plug-in Gait trial in one report"
 # noise: errors of a few degrees, not 0 and not absurd
 run 0 "$OFM" demo "$T/noisy" --noise 0.5 --seed 3
 if recovered_below "$T/out" 0.001 >/dev/null; then bad "noise had no effect"; else ok; fi

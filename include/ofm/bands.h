@@ -76,6 +76,11 @@ int ofm_band_write_csv(const ofm_band *b, const char *path, ofm_error *err);
  * the next contact lands off the plates) is left out; ofm_band_gcd_left_out
  * names those. A band all of whose curves are so is an OFM_EUSAGE error. */
 int ofm_band_write_gcd(const ofm_band *b, const char *path, ofm_error *err);
+/* 1 when the band has a curve of an OFM channel (TIBA ... ArchHeightIndex):
+ * only then does its model version matter (a band of Plug-in Gait alone
+ * goes with trials of either OFM version). */
+int ofm_band_has_ofm(const ofm_band *b);
+
 /* The curves ofm_band_write_gcd leaves out: their number, and in list
  * (size bytes, may be NULL) their names ("Both HipMoment X, ..."), cut
  * with "..." when they do not fit. */

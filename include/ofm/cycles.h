@@ -53,6 +53,8 @@ extern "C" {
 enum { OFM_CYCLE_POINTS = 101, OFM_CYCLE_MAX_POINTS = 10001 };
 
 /* The channels cycles are cut from, in this order. */
+/* The OFM's channels come first: indexes 0 .. OFM_CYCLE_OFM_CHANNELS - 1. */
+enum { OFM_CYCLE_OFM_CHANNELS = 9 };
 enum { OFM_CYCLE_NCHANNELS = 21 }; /* 9 OFM, 5 Plug-in Gait angles, 6 kinetics,
                                       NormalisedGRF */
 const char *ofm_cycle_channel_name(size_t ch);   /* "TIBA", ... */
@@ -78,7 +80,9 @@ const char *ofm_discrete_name(int d);
 typedef struct ofm_cycle_trial {
     char name[256];          /* as given (usually the file name) */
     char subject[64];        /* SUBJECTS:NAMES, "" when absent */
-    ofm_version version;     /* PROCESSING:OFMVersion; v1.0 when absent */
+    ofm_version version;     /* PROCESSING:OFMVersion; when absent v1.0
+                                (Vicon's plug-in) for a trial with an OFM
+                                channel, 0 for Plug-in Gait alone */
     char options[256];       /* model options from PROCESSING, one line */
     long first_frame;
     size_t nframes;
@@ -116,7 +120,8 @@ typedef struct ofm_cycle_exclusion {
 
 typedef struct ofm_cycles {
     size_t npoints;
-    ofm_version version;     /* of the trials (all the same) */
+    ofm_version version;     /* of the trials with one (all the same); 0
+                                when every trial is Plug-in Gait alone */
     size_t ntrials, cap_trials;
     ofm_cycle_trial *trials;
     size_t ncycles, cap_cycles;
@@ -144,8 +149,9 @@ void ofm_cycles_free(ofm_cycles *s);
 
 /* Add the cycles of one processed trial (its OFM channels and its EVENT
  * group's foot strikes and foot offs). name labels it in tables. A trial
- * of another model version than the ones before is an error, as is a
- * trial without any OFM channel. A trial without two foot strikes of a
+ * of another OFM version than the ones before is an error (a trial of
+ * Plug-in Gait alone has none and goes with either), as is a trial
+ * without any OFM or Plug-in Gait channel. A trial without two foot strikes of a
  * side simply gives no cycle of that side. */
 int ofm_cycles_add_c3d(ofm_cycles *s, const ofm_c3d *c, const char *name,
                        ofm_error *err);

@@ -786,7 +786,8 @@ def cycles(paths, points=101):
     interpolation in time; a point next to an invalid frame is NaN (nothing
     is interpolated across a gap). Returns a dict (docs/python.md):
 
-      points, percent (array), version ("1.0"/"1.1"), trials (names),
+      points, percent (array), version ("1.0"/"1.1"; None when every trial
+      is Plug-in Gait alone), trials (names),
       channels (names without side prefix, e.g. "HFTBA"),
       cycles: list of dicts trial, side ("Left"/"Right"), cycle (1, 2, ...),
         foot_strike, next_foot_strike, foot_off (file frame numbers; None),
@@ -869,6 +870,6 @@ def _cycles_dict(h):
                          "reason": _s(why.value)})
     ver = _lib.ofm_capi_cycles_version(h)
     return {"points": np_, "percent": np.linspace(0.0, 100.0, np_),
-            "version": "1.1" if ver == 11 else "1.0", "trials": trials,
+            "version": "1.1" if ver == 11 else "1.0" if ver == 10 else None, "trials": trials,
             "channels": [name for _, name in chans], "cycles": out_cycles,
             "mean": mean, "sd": sd, "n": n, "excluded": excluded}

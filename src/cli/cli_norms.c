@@ -153,10 +153,12 @@ static int norms_build(norms_args *a)
         if (w)
             rc = cli_fail("norms", err.code, "%s", err.msg);
         else
-            cli_eprintf("ofm norms: %s: model v%s, %zu subjects, %zu "
+            cli_eprintf("ofm norms: %s: %s, %zu subjects, %zu "
                             "trials, %zu cycles\n", out,
-                    b->version == OFM_V1_1 ? "1.1" : "1.0", b->nsubjects,
-                    b->ntrials, b->ncycles);
+                    b->version == OFM_V1_1   ? "model v1.1"
+                    : b->version == OFM_V1_0 ? "model v1.0"
+                                             : "Plug-in Gait alone (no OFM version)",
+                    b->nsubjects, b->ntrials, b->ncycles);
     }
     for (size_t i = 0; !rc && i < s->nexcluded; i++) {
         const ofm_cycle_exclusion *x = &s->excluded[i];

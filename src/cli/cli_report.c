@@ -62,7 +62,7 @@ int cli_write_report(const char *cmd, char **files, int nfiles,
     } else {
         if (note[0])
             cli_eprintf("ofm %s: warning: %s\n", cmd, note);
-        else if (band && !band->version)
+        else if (band && !band->version && s->version && ofm_band_has_ofm(band))
             cli_eprintf("ofm %s: warning: %s records no model version: it may be of "
                         "another one than the trials' v%s (v1.0 and v1.1 differ in TIBA, "
                         "HXFFA and the hindfoot-flat case)\n", cmd, norms,

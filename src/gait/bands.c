@@ -818,6 +818,16 @@ static int curve_has_gap(const ofm_band_curve *c)
     return 0;
 }
 
+int ofm_band_has_ofm(const ofm_band *b)
+{
+    for (size_t i = 0; i < b->ncurves; i++) {
+        long ch = ofm_cycle_channel_index(b->curves[i].channel);
+        if (ch >= 0 && ch < OFM_CYCLE_OFM_CHANNELS)
+            return 1;
+    }
+    return 0;
+}
+
 size_t ofm_band_gcd_left_out(const ofm_band *b, char *list, size_t size)
 {
     size_t n = 0, len = 0;

@@ -260,8 +260,15 @@ int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
     if (!(info->rate > 0.0) || !isfinite(info->rate))
         return ofm_error_set(err, OFM_EFORMAT, "%s: frame rate %g is not "
                              "positive", info->name, info->rate);
-    ofm_version v = info->version ? info->version : OFM_V1_0;
-    if (s->ntrials > 0 && v != s->version)
+    /* the OFM's version: the recorded one; without a record v1.0 (Vicon's
+     * plug-in) when the trial has an OFM channel; none (0) for a trial of
+     * Plug-in Gait alone, which then mixes with trials of either version */
+    int has_ofm = 0;
+    for (int side = 0; side < 2; side++)
+        for (size_t ch = 0; ch < OFM_CYCLE_OFM_CHANNELS; ch++)
+            has_ofm |= channels[side][ch] != NULL;
+    ofm_version v = info->version ? info->version : has_ofm ? OFM_V1_0 : (ofm_version)0;
+    if (v && s->version && v != s->version)
         return ofm_error_set(err, OFM_EUSAGE,
                              "%s: model v%s, but the trials before it are "
                              "v%s; give trials of one version",
@@ -287,7 +294,8 @@ int ofm_cycles_add_trial(ofm_cycles *s, const ofm_cycle_trial *info,
                 tr->invalid[side][ch] += isnan(x[f * 3]) || isnan(x[f * 3 + 1]) ||
                                          isnan(x[f * 3 + 2]);
         }
-    s->version = v;
+    if (v)
+        s->version = v;
     s->ntrials++;
 
     /* the ground reaction channel, filled per cycle (ground_cycle) */
@@ -770,8 +778,8 @@ static void json_number(FILE *f, double v)
 
 int ofm_cycles_write_json(const ofm_cycles *s, FILE *f)
 {
-    fprintf(f, "{\"points\": %zu, \"version\": \"%s\", \"trials\": [",
-            s->npoints, s->version == OFM_V1_1 ? "1.1" : "1.0");
+    fprintf(f, "{\"points\": %zu, \"version\": %s, \"trials\": [", s->npoints,
+            s->version == OFM_V1_1 ? "\"1.1\"" : s->version == OFM_V1_0 ? "\"1.0\"" : "null");
     for (size_t t = 0; t < s->ntrials; t++) {
         fputs(t ? ", " : "", f);
         fputs("{\"name\": ", f);

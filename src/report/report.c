@@ -87,6 +87,16 @@ static int have_kin(const ofm_cycles *s)
     return 0;
 }
 
+/* Whether any trial has an OFM channel (a report of Plug-in Gait alone
+ * has no foot rows, no OFM discrete values and names no OFM version). */
+static int have_ofm(const ofm_cycles *s)
+{
+    for (size_t ch = 0; ch < OFM_CYCLE_OFM_CHANNELS; ch++)
+        if (ofm_cycles_has_channel(s, ch))
+            return 1;
+    return 0;
+}
+
 /* Whether any trial has a Plug-in Gait angle channel of a side. */
 static int have_pig(const ofm_cycles *s)
 {
@@ -361,9 +371,13 @@ static void section_header(FILE *f, const ofm_cycles *s,
         put_html(f, o->session);
         fputs("</dd>\n", f);
     }
-    fprintf(f, "<dt>Model</dt><dd>Oxford Foot Model v%s%s (openofm %s)</dd>\n",
-            version_text(s->version),
-            have_pig(s) ? " and Plug-in Gait lower body" : "", OFM_VERSION_STRING);
+    if (have_ofm(s))
+        fprintf(f, "<dt>Model</dt><dd>Oxford Foot Model v%s%s (openofm %s)</dd>\n",
+                version_text(s->version),
+                have_pig(s) ? " and Plug-in Gait lower body" : "", OFM_VERSION_STRING);
+    else
+        fprintf(f, "<dt>Model</dt><dd>Plug-in Gait lower body (openofm %s)</dd>\n",
+                OFM_VERSION_STRING);
     size_t nc[2] = {0, 0};
     for (size_t i = 0; i < s->ncycles; i++)
         nc[s->cycles[i].side]++;
@@ -504,6 +518,10 @@ static void section_kinematics(FILE *f, const ofm_cycles *s,
               "the plates).</p>\n",
               f);
     }
+    if (!have_ofm(s) && (have_pig(s) || have_kin(s))) {
+        fputs("</section>\n", f); /* Plug-in Gait alone: no foot rows */
+        return;
+    }
     if (have_pig(s) || have_kin(s))
         fputs("<h3>Foot (Oxford Foot Model)</h3>\n", f);
     fputs("<div class=\"grid\">\n", f);
@@ -643,6 +661,10 @@ static void section_discrete(FILE *f, const ofm_cycles *s)
         pig_clinical(f, s);
     if (have_kin(s))
         kin_clinical(f, s);
+    if (!have_ofm(s) && (have_pig(s) || have_kin(s))) {
+        fputs("</table>\n</section>\n", f); /* no OFM discrete values */
+        return;
+    }
     fputs("</table>\n<h2>Discrete values (degrees; mean &plusmn; SD over the "
           "cycles in each channel's mean)</h2>\n<table>\n<tr><th class=\"l\">"
           "Channel</th><th class=\"l\">Plane</th><th class=\"l\">Side</th>"
@@ -820,16 +842,21 @@ static void section_quality(FILE *f, const ofm_cycles *s)
 static void section_model(FILE *f, const ofm_cycles *s,
                           const ofm_report_opts *o)
 {
-    fprintf(f, "<section id=\"model\">\n<h2>Model and options</h2>\n<dl "
-               "class=\"meta\">\n<dt>Model</dt><dd>Oxford Foot Model v%s%s"
-               "</dd>\n<dt>Software</dt><dd>openofm %s</dd>\n"
+    fputs("<section id=\"model\">\n<h2>Model and options</h2>\n<dl "
+          "class=\"meta\">\n<dt>Model</dt><dd>", f);
+    if (have_ofm(s))
+        fprintf(f, "Oxford Foot Model v%s%s%s", version_text(s->version),
+                s->version == OFM_V1_1
+                    ? " (as published: no REPLACE4, single tibia, new hindfoot "
+                      "flat, new hallux)"
+                    : " (Vicon plug-in)",
+                have_pig(s) ? "; Plug-in Gait lower body" : "");
+    else
+        fputs("Plug-in Gait lower body (no Oxford Foot Model output in these "
+              "trials)", f);
+    fprintf(f, "</dd>\n<dt>Software</dt><dd>openofm %s</dd>\n"
                "<dt>Points per cycle</dt><dd>%zu (linear interpolation in "
                "time; never across a gap)</dd>\n",
-            version_text(s->version),
-            s->version == OFM_V1_1
-                ? " (as published: no REPLACE4, single tibia, new hindfoot "
-                  "flat, new hallux)"
-                : " (Vicon plug-in)",
             OFM_VERSION_STRING, s->npoints);
     fputs("</dl>\n<table>\n<tr><th class=\"l\">Trial</th><th class=\"l\">"
           "Options recorded in PROCESSING</th></tr>\n", f);
