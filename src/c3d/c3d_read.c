@@ -1215,7 +1215,7 @@ int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
     const char *name = ofm_path_base(path);
     if (flen <= C3D_READ_WHOLE) {
         /* a small file in one read(2): no stdio buffer (nor the fstat it
-         * asks the size of), then parsed as ofm_c3d_read_mem parses */
+         * asks the size of), then parsed from memory */
         setvbuf(f, NULL, _IONBF, 0);
         uint8_t *all = malloc(flen + 1);
         if (!all) {
@@ -1228,8 +1228,7 @@ int ofm_c3d_read(const char *path, ofm_c3d **out, ofm_error *err)
             free(all);
             return ofm_error_set(err, OFM_EIO, "%s: read error", path);
         }
-        rd rm = {all, flen, name, OFM_C3D_INTEL, err, flen, NULL, NULL, 0};
-        rc = read_with(&rm, out);
+        rc = ofm_c3d_read_mem(all, flen, name, out, err);
         free(all);
         return rc;
     }

@@ -446,8 +446,7 @@ static int emit_generated(wbuf *w, const ofm_c3d *c, gen *g, const gparam *p, in
         count *= (size_t)p->dims[k];
     prec r = {p->name, old && old->desc ? old->desc : "", old ? old->locked : 0,
               p->type, p->ndim, p->dims, count, p->data};
-    if (same_name(p->group, "POINT") && same_name(p->name, "DATA_START"))
-    {
+    if (same_name(p->group, "POINT") && same_name(p->name, "DATA_START")) {
         g->data_start_at = w->len + 2 + strlen(p->name) + 2 + 2 + (size_t)p->ndim;
         g->data_start_type = p->type;
     }

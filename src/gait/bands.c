@@ -818,6 +818,16 @@ static int curve_has_gap(const ofm_band_curve *c)
     return 0;
 }
 
+/* 1 when the .gcd's curve of side (Left or Right) is c: c's own side, or
+ * a pooled curve where the side has none of its own (Polygon draws a band
+ * per side). */
+static int gcd_side_curve(const ofm_band *b, const ofm_band_curve *c, int side)
+{
+    if (c->side == side)
+        return 1;
+    return c->side == OFM_BAND_BOTH && ofm_band_find(b, side, c->channel, c->comp) == c;
+}
+
 int ofm_band_has_ofm(const ofm_band *b)
 {
     for (size_t i = 0; i < b->ncurves; i++) {
@@ -835,7 +845,7 @@ size_t ofm_band_gcd_left_out(const ofm_band *b, char *list, size_t size)
         list[0] = '\0';
     for (size_t i = 0; i < b->ncurves; i++) {
         const ofm_band_curve *c = &b->curves[i];
-        if (!curve_has_gap(c))
+        if (!curve_has_gap(c) || (!gcd_side_curve(b, c, 0) && !gcd_side_curve(b, c, 1)))
             continue;
         n++;
         if (list && size && len + 1 < size) {
@@ -868,11 +878,8 @@ int ofm_band_write_gcd(const ofm_band *b, const char *path, ofm_error *err)
     for (int side = 0; side < 2; side++)
         for (size_t i = 0; i < b->ncurves; i++) {
             const ofm_band_curve *c = &b->curves[i];
-            if (c->side != side && c->side != OFM_BAND_BOTH)
+            if (!gcd_side_curve(b, c, side))
                 continue;
-            if (c->side == OFM_BAND_BOTH && ofm_band_find(b, side, c->channel,
-                                                          c->comp) != c)
-                continue;      /* the side has its own curve */
             /* a missing value cannot be written in .gcd (0 0 would lie):
              * such a curve is left out (ofm_band_gcd_left_out names it) */
             if (curve_has_gap(c))

@@ -675,6 +675,14 @@ static int near_event(const det_cands *out, size_t from, int side, int kind, dou
     return 0;
 }
 
+/* The speed orphans() watches cross its threshold: over the ground
+ * (walking direction and vertical) for a landing, in the walking direction
+ * for a take-off. */
+static double orphan_speed(const kin *k, long m, long f, int kind)
+{
+    return kind == 0 ? ground_sp(k, m, f) : ground_u(k, m, f);
+}
+
 /* Landings and take-offs no Zeni extremum gave (its extremum lies outside
  * the data, at the trial's ends or a gap) but the data shows: a crossing
  * with the swing before it and the rest after it (foot strike), or the
@@ -696,8 +704,8 @@ static int orphans(const kin *k, int side, int kind, size_t from, det_cands *out
         if (!(w >= MIN_WALK_MMS))
             continue;
         double x = NAN;
-        double a = have == f - 1 ? last : kind == 0 ? ground_sp(k, m, f - 1) : ground_u(k, m, f - 1);
-        double b = kind == 0 ? ground_sp(k, m, f) : ground_u(k, m, f);
+        double a = have == f - 1 ? last : orphan_speed(k, m, f - 1, kind);
+        double b = orphan_speed(k, m, f, kind);
         have = f;
         last = b;
         if (kind == 0) {

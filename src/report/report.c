@@ -87,8 +87,7 @@ static int have_kin(const ofm_cycles *s)
     return 0;
 }
 
-/* Whether any trial has an OFM channel (a report of Plug-in Gait alone
- * has no foot rows, no OFM discrete values and names no OFM version). */
+/* Whether any trial has an OFM channel. */
 static int have_ofm(const ofm_cycles *s)
 {
     for (size_t ch = 0; ch < OFM_CYCLE_OFM_CHANNELS; ch++)
@@ -106,6 +105,14 @@ static int have_pig(const ofm_cycles *s)
             return 1;
     }
     return 0;
+}
+
+/* A report of Plug-in Gait alone: no trial has an OFM channel, some have
+ * PiG's. It names no OFM version and has no foot rows or OFM discrete
+ * values. */
+static int pig_alone(const ofm_cycles *s)
+{
+    return !have_ofm(s) && (have_pig(s) || have_kin(s));
 }
 
 size_t ofm_report_panel_ids(const char **ids, size_t max)
@@ -371,7 +378,7 @@ static void section_header(FILE *f, const ofm_cycles *s,
         put_html(f, o->session);
         fputs("</dd>\n", f);
     }
-    if (have_ofm(s))
+    if (!pig_alone(s))
         fprintf(f, "<dt>Model</dt><dd>Oxford Foot Model v%s%s (openofm %s)</dd>\n",
                 version_text(s->version),
                 have_pig(s) ? " and Plug-in Gait lower body" : "", OFM_VERSION_STRING);
@@ -518,8 +525,8 @@ static void section_kinematics(FILE *f, const ofm_cycles *s,
               "the plates).</p>\n",
               f);
     }
-    if (!have_ofm(s) && (have_pig(s) || have_kin(s))) {
-        fputs("</section>\n", f); /* Plug-in Gait alone: no foot rows */
+    if (pig_alone(s)) {
+        fputs("</section>\n", f); /* no foot rows */
         return;
     }
     if (have_pig(s) || have_kin(s))
@@ -661,7 +668,7 @@ static void section_discrete(FILE *f, const ofm_cycles *s)
         pig_clinical(f, s);
     if (have_kin(s))
         kin_clinical(f, s);
-    if (!have_ofm(s) && (have_pig(s) || have_kin(s))) {
+    if (pig_alone(s)) {
         fputs("</table>\n</section>\n", f); /* no OFM discrete values */
         return;
     }
@@ -844,7 +851,7 @@ static void section_model(FILE *f, const ofm_cycles *s,
 {
     fputs("<section id=\"model\">\n<h2>Model and options</h2>\n<dl "
           "class=\"meta\">\n<dt>Model</dt><dd>", f);
-    if (have_ofm(s))
+    if (!pig_alone(s))
         fprintf(f, "Oxford Foot Model v%s%s%s", version_text(s->version),
                 s->version == OFM_V1_1
                     ? " (as published: no REPLACE4, single tibia, new hindfoot "
