@@ -133,8 +133,10 @@ has "$T/out" "mean RMSE 0   mean NRMSE 0"   # identical files: exactly zero
 run 0 "$OFM" compare "$T/cwd/ofm-demo/dynamic-v1.1.c3d" "$T/cwd/ofm-demo/dynamic-v1.0.c3d" --channels HXFFA --json
 has "$T/out" '"name": "RHXFFA", "component": "Z"'
 has "$T/out" '"worst_rmse": {"name":'
-if command -v python3 >/dev/null && /usr/bin/python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$T/out" 2>/dev/null; then ok
-elif [ -x /usr/bin/python3 ]; then bad "compare --json is not valid JSON"; cat "$T/out" >&2; fi
+if [ -x /usr/bin/python3 ]; then # the JSON check needs Debian's python3, on PATH or not
+    if /usr/bin/python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$T/out" 2>/dev/null; then ok
+    else bad "compare --json is not valid JSON"; cat "$T/out" >&2; fi
+fi
 run 5 "$OFM" compare "$D/dynamic-v1.1.c3d" "$D/dynamic-v1.1.c3d" --channels NOPE
 run 5 "$OFM" compare "$D/static.c3d" "$D/dynamic.c3d"
 run 2 "$OFM" compare "$D/dynamic-v1.1.c3d"
