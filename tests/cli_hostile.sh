@@ -294,7 +294,9 @@ for value in MarkerDiameter LLegLength RKneeWidth; do
 done
 
 # impossible values on the command line are refused the same way
-for kv in MarkerDiameter=0 MarkerDiameter=-8 RLegLength=0; do
+# (Plug-in Gait's and the kinetics' values too: they ran with exit 0)
+for kv in MarkerDiameter=0 MarkerDiameter=-8 RLegLength=0 Bodymass=-70 Bodymass=1e-300 \
+          LSoleDelta=1e9 PiGMarkerDiameter=-14 RAsisTrocanterDistance=1e9 LAnkleAbAdd=400; do
     "$ofm" process --static static.c3d --dynamic dynamic.c3d -o out_sv.c3d \
         --set "$kv" >/dev/null 2>sv.stderr
     rc=$?

@@ -122,6 +122,75 @@ static void check_yaml_sections(void)
           strstr(err.msg, "s.yml:3: MarkerDiameter is 0"));
 }
 
+/* Plug-in Gait's and the kinetics' values outside any subject's range are
+ * refused where they are read, naming the line, in settings.yml, .mp and
+ * .vsk alike (they reached the model unchecked: a LAsisTrocanterDistance of
+ * 1e9 gave hip angles of a hip 1e8 mm away, a Bodymass of 1e-300 moments of
+ * 1e304, both with exit 0); possible ones, negative where Vicon's are
+ * (its regression gives a negative AsisTrocanterDistance for a short leg),
+ * are read. */
+static void check_subject_ranges(void)
+{
+    static const struct {
+        const char *name, *value;
+        int ok;
+    } cases[] = {
+        {"Bodymass", "-70", 0},          {"Bodymass", "0.00001", 0},
+        {"Bodymass", "2000", 0},         {"Bodymass", "0", 1},
+        {"Bodymass", "70.5", 1},         {"Height", "-5", 0},
+        {"Height", "1750", 1},           {"LSoleDelta", "1000000000", 0},
+        {"RSoleDelta", "-4.5", 1},       {"PiGMarkerDiameter", "-14", 0},
+        {"PiGMarkerDiameter", "0", 1},   {"PiGMarkerDiameter", "14", 1},
+        {"LAsisTrocanterDistance", "1000000000", 0},
+        {"RAsisTrocanterDistance", "-35.68", 1},
+        {"LAnkleAbAdd", "400", 0},       {"RAnkleAbAdd", "0.1", 1},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const char *n = cases[i].name, *v = cases[i].value;
+        ofm_settings s;
+        ofm_error err;
+        double got;
+        char text[512], note[256], line[64];
+        int rc = yaml_value(n, v, &got, &err);
+        if (cases[i].ok)
+            CHECK_MSG(rc == 0, "s.yml %s: %s refused: %s", n, v, err.msg);
+        else
+            CHECK_MSG(rc == OFM_EMODEL && strstr(err.msg, "s.yml:3:") && strstr(err.msg, " not "),
+                      "s.yml %s: %s: rc %d: %s", n, v, rc, err.msg);
+        snprintf(text, sizeof text, "{* subject *}\n$%s = %s\n", n, v);
+        ofm_settings_init(&s);
+        ofm_error_clear(&err);
+        rc = ofm_settings_parse_mp(text, strlen(text), "subject.mp", &s, note, sizeof note, &err);
+        snprintf(line, sizeof line, "subject.mp:2: %s is", n);
+        if (cases[i].ok)
+            CHECK_MSG(rc == 0, "subject.mp %s: %s refused: %s", n, v, err.msg);
+        else
+            CHECK_MSG(rc == OFM_EMODEL && strstr(err.msg, "subject.mp:2:"),
+                      "subject.mp %s: %s: rc %d: %s", n, v, rc, err.msg);
+        snprintf(text, sizeof text,
+                 "<KinematicModel>\n<Parameters>\n"
+                 "<StaticParameter NAME=\"%s\" VALUE=\"%s\"/>\n</Parameters>\n"
+                 "</KinematicModel>\n", n, v);
+        ofm_settings_init(&s);
+        ofm_error_clear(&err);
+        rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note, sizeof note,
+                                    &err);
+        if (cases[i].ok)
+            CHECK_MSG(rc == 0, "subject.vsk %s: %s refused: %s", n, v, err.msg);
+        else
+            CHECK_MSG(rc == OFM_EMODEL && strstr(err.msg, "subject.vsk:3:"),
+                      "subject.vsk %s: %s: rc %d: %s", n, v, rc, err.msg);
+        /* the rule itself */
+        ofm_settings_init(&s);
+        CHECK(ofm_settings_set(&s, n, v, NULL) == 0);
+        double bad;
+        const char *what = NULL;
+        const char *name = ofm_settings_impossible_value(&s, &bad, &what);
+        CHECK_MSG(cases[i].ok ? name == NULL : (name && what && bad == atof(v)),
+                  "%s = %s: rule says %s", n, v, name ? name : "possible");
+    }
+}
+
 static int mp(const char *text, size_t len, ofm_settings *s, ofm_error *err)
 {
     char note[256];
@@ -211,6 +280,7 @@ int main(void)
     check_yaml_booleans();
     check_yaml_sections();
     check_mp();
+    check_subject_ranges();
     if (getenv("OFM_CLI"))
         check_mp_blame();
     return test_finish();

@@ -725,8 +725,15 @@ static void test_validity(void)
     CHECK(isnan(l.out[0][3 * 13]));
     CHECK(!isnan(l.out[0][3 * 14]));
     /* errors */
-    in.bodymass = 0;
-    CHECK(ofm_kinetics_run(&in, l.out, &err) == OFM_EUSAGE && strstr(err.msg, "Bodymass"));
+    /* no mass, and masses no subject has (moments per kg of 1e-300 kg
+     * were 1e304 N.mm/kg with exit 0) */
+    static const double bad_mass[] = {0, -70, 1e-300, 0.05, 1001, 1e308};
+    for (size_t b = 0; b < sizeof bad_mass / sizeof bad_mass[0]; b++) {
+        in.bodymass = bad_mass[b];
+        CHECK_MSG(ofm_kinetics_run(&in, l.out, &err) == OFM_EUSAGE &&
+                      strstr(err.msg, "Bodymass"),
+                  "Bodymass %g not refused", bad_mass[b]);
+    }
     in.bodymass = 70;
     in.rate = NAN;
     CHECK(ofm_kinetics_run(&in, l.out, &err) == OFM_EUSAGE);

@@ -44,8 +44,9 @@ typedef struct ofm_kinetics_info {
  * PLATFORM and EVENT groups) from Plug-in Gait's stream st on it (opened
  * with ofm_pig_stream_open_c3d, not a static trial; st is used for the
  * whole trial's segments, then serves its blocks as before). bodymass in
- * kg (> 0). plates: NULL or "" for the automatic assignment, else "L=1,
- * R=2+4" (checked against the trial's plates: OFM_EUSAGE naming it).
+ * kg (OFM_BODYMASS_MIN_KG to _MAX_KG, ofm/settings.h). plates: NULL or
+ * "" for the automatic assignment, else "L=1, R=2+4" (checked against
+ * the trial's plates: OFM_EUSAGE naming it).
  * required: 0 = a trial without usable force plates gives *out NULL and
  * info->ran 0 with the reason (auto); 1 = that is an OFM_EMODEL error.
  * *out: the whole trial's channels (c's frames, rate and first frame), in

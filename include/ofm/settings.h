@@ -229,6 +229,25 @@ const char *ofm_settings_impossible(const ofm_settings *s, double *value);
  * the unit it was given in, degrees or radians, is no subject's (a
  * damaged or mistyped value would move an output angle by that much). */
 const char *ofm_settings_impossible_angle(const ofm_settings *s, double *value);
+/* Every rule at once: the lengths, the angles, and Plug-in Gait's and the
+ * kinetics' own values (L/RAsisTrocanterDistance -5000 to 5000 mm,
+ * L/RSoleDelta -500 to 500 mm, PiGMarkerDiameter 0 to 100 mm, Bodymass 0.1
+ * to 1000 kg, Height 0 to 3000 mm; 0 where it means none or the default
+ * rule). The first impossible set value's name, *value (may be NULL) and
+ * *what it must be (may be NULL: "a body mass in kg (...)"); NULL when all
+ * are possible. The rule of the subject-file readers (settings.yml, .mp,
+ * .vsk: an impossible value names its line) and of the values a caller
+ * gives Plug-in Gait (refused whatever --pig says). */
+const char *ofm_settings_impossible_value(const ofm_settings *s, double *value,
+                                          const char **what);
+/* The same for what Plug-in Gait's geometry uses beyond the lengths it
+ * checks itself: the angles, L/RAsisTrocanterDistance, L/RSoleDelta and
+ * PiGMarkerDiameter (not Bodymass or Height). */
+const char *ofm_settings_impossible_pig(const ofm_settings *s, double *value,
+                                        const char **what);
+/* The body masses kinetics take (kg): Bodymass outside is no subject's. */
+#define OFM_BODYMASS_MIN_KG 0.1
+#define OFM_BODYMASS_MAX_KG 1000.0
 /* Every name ofm_settings_set() accepts, i = 0, 1, ...; NULL past the end. */
 const char *ofm_settings_name(size_t i);
 /* A set field as a number (flags 0/1, version 1.0/1.1): 0 and *out when

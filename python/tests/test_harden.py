@@ -137,6 +137,20 @@ class HardenTest(unittest.TestCase):
             openofm.dynamic(self.dynamic, cal, RHindFootFlat=False)
         self.assertFalse([x for x in w if "fixed by the calibration" in str(x.message)])
 
+    # ---- 3. subject values no subject has: code 5, as `ofm process --set`
+    def test_impossible_pig_and_kinetics_values(self):
+        for kv in ({"Bodymass": -70}, {"Bodymass": 1e-300}, {"LSoleDelta": 1e9},
+                   {"PiGMarkerDiameter": -14}, {"RAsisTrocanterDistance": 1e9}):
+            with self.assertRaises(openofm.OFMError, msg=str(kv)) as cm:
+                openofm.process(self.static, self.dynamic, **kv)
+            self.assertEqual(cm.exception.code, 5, str(kv))
+            self.assertIn(next(iter(kv)), str(cm.exception))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            out = openofm.process(self.static, self.dynamic, Bodymass=70,
+                                  RAsisTrocanterDistance=-35.68)
+        self.assertIn("LKneeAngles", out)
+
     def test_nul_in_a_path(self):
         with self.assertRaises(ValueError):
             openofm.events(self.walk + "\0x")

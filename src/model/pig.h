@@ -28,13 +28,14 @@ typedef struct ofm_pig_params {
     double static_rotoff[2];     /* deg (PROCESSING holds radians) */
 } ofm_pig_params;
 
-/* Fill p from resolved settings; OFM_EMODEL naming the first missing
- * value. */
 /* Every subject length that is set (MarkerDiameter, InterAsisDistance,
  * leg lengths, knee and ankle widths) lies in (0, 5000] mm, and every
  * subject angle within +-360 in its unit (ofm_settings_impossible_angle);
  * else an OFM_EMODEL error naming it and how to set it. Unset values pass. */
 int ofm_check_lengths(const ofm_settings *s, ofm_error *err);
+
+/* Fill p from resolved settings; OFM_EMODEL naming the first missing
+ * value. */
 
 int ofm_pig_params_from_settings(ofm_pig_params *p, const ofm_settings *s,
                                  ofm_error *err);

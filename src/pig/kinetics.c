@@ -3,6 +3,8 @@
  */
 #include "pig/kinetics.h"
 
+#include "ofm/settings.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -304,10 +306,10 @@ int ofm_kinetics_run(const ofm_kin_input *in, double *const out[OFM_KIN_NCHANNEL
     if (!(in->rate > 0.0) || !isfinite(in->rate))
         return ofm_error_set(err, OFM_EUSAGE, "kinetics: the point rate (%g Hz) is not positive",
                              in->rate);
-    if (!(in->bodymass > 0.0) || !isfinite(in->bodymass))
+    if (!(in->bodymass >= OFM_BODYMASS_MIN_KG && in->bodymass <= OFM_BODYMASS_MAX_KG))
         return ofm_error_set(err, OFM_EUSAGE,
-                             "kinetics: Bodymass (%g kg) is not positive: set PROCESSING:Bodymass",
-                             in->bodymass);
+                             "kinetics: Bodymass (%g kg) is not a body mass in kg (0.1 to "
+                             "1000): set PROCESSING:Bodymass", in->bodymass);
     for (size_t c = 0; c < OFM_KIN_NCHANNELS; c++)
         if (out[c])
             for (size_t k = 0; k < 3 * n; k++)

@@ -153,9 +153,9 @@ int ofm_pig_kinetics_c3d(const ofm_c3d *c, const char *source, ofm_pig_stream *s
     if (!c || !st)
         return ofm_error_set(err, OFM_EUSAGE, "ofm_pig_kinetics_c3d: no trial");
     const char *name = source ? source : "walking trial";
-    if (!(bodymass > 0.0 && isfinite(bodymass)))
-        return ofm_error_set(err, OFM_EUSAGE, "%s: kinetics need Bodymass (%g kg)", name,
-                             bodymass);
+    if (!(bodymass >= OFM_BODYMASS_MIN_KG && bodymass <= OFM_BODYMASS_MAX_KG))
+        return ofm_error_set(err, OFM_EUSAGE, "%s: kinetics need Bodymass, a body mass in "
+                             "kg (0.1 to 1000), not %g", name, bodymass);
     size_t n = c->nframes;
     ofm_plates ps;
     memset(&ps, 0, sizeof ps);

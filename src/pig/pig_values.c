@@ -173,6 +173,14 @@ int ofm_pig_values_resolve(const ofm_c3d *c, const char *source,
     if (over)
         ofm_settings_merge(&s, over);
     memset(v, 0, sizeof *v);
+    double x;
+    const char *what = NULL;
+    const char *bad = ofm_settings_impossible_pig(&s, &x, &what);
+    if (bad)
+        return ofm_error_set(err, OFM_EMODEL,
+                             "Plug-in Gait: %s is %g, not %s (PROCESSING of %s, the --subject "
+                             "and --settings files and the command line): set it with --set "
+                             "%s=VALUE", bad, x, what, source ? source : "the trial", bad);
     diameter(c, over, v);
     values_of(&s, v);
     return check_values(v, need, source, err);

@@ -35,12 +35,23 @@ int process_kinetics_open(const ofm_c3d *c, const char *source, const ofm_settin
         snprintf(ki->note, sizeof ki->note, "kinetics not run: Plug-in Gait did not run");
         return OFM_OK;
     }
-    if (!(pv->bodymass > 0.0 && isfinite(pv->bodymass))) {
+    double bm = pv->bodymass;
+    if (isnan(bm) || bm == 0.0) {
         if (mode == OFM_KINETICS_ON)
             return ofm_error_set(err, OFM_EMODEL,
                                  "%s: --kinetics on needs Bodymass (kg): give it in the "
                                  "subject's values or --set Bodymass=KG", name);
         snprintf(ki->note, sizeof ki->note, "kinetics not run: no Bodymass");
+        return OFM_OK;
+    }
+    if (!(bm >= OFM_BODYMASS_MIN_KG && bm <= OFM_BODYMASS_MAX_KG)) {
+        if (mode == OFM_KINETICS_ON)
+            return ofm_error_set(err, OFM_EMODEL,
+                                 "%s: Bodymass is %g, not a body mass in kg (0.1 to 1000): "
+                                 "set PROCESSING:Bodymass, the subject's values or --set "
+                                 "Bodymass=KG", name, bm);
+        snprintf(ki->note, sizeof ki->note,
+                 "kinetics not run: Bodymass is %g, not a body mass in kg (0.1 to 1000)", bm);
         return OFM_OK;
     }
     int rc = ofm_pig_kinetics_c3d(c, source, pig, pv->bodymass,

@@ -64,6 +64,15 @@ static int pig_plan(const ofm_c3d *c, const char *source, const ofm_calib *cal,
     *run = 0;
     if (mode == OFM_PIG_OFF)
         return OFM_OK;
+    /* a value the caller gave that no subject has is refused in every
+     * mode (the trial's own values decide below whether auto runs) */
+    double x;
+    const char *what = NULL;
+    const char *bad = vals ? ofm_settings_impossible_value(vals, &x, &what) : NULL;
+    if (bad)
+        return ofm_error_set(err, OFM_EMODEL, "%s: %s is %g, not %s: set it with --set "
+                             "%s=VALUE, or in the --settings or --subject file",
+                             source ? source : "trial", bad, x, what, bad);
     int pelvis = 0;
     unsigned legs = ofm_pig_c3d_legs(c, static_trial, &pelvis);
     if (!pelvis)

@@ -221,6 +221,80 @@ const char *ofm_settings_impossible_angle(const ofm_settings *s, double *value)
     return NULL;
 }
 
+/* Plug-in Gait's and the kinetics' values beside the lengths and angles:
+ * the range no subject's leaves (lo..hi; a value v with 0 < |v| < tiny is
+ * none either, where 0 means "none" or "the rule's"); pig: Plug-in Gait's
+ * geometry uses it (else only the kinetics, or nothing: Height). */
+static const struct {
+    const char *name;
+    double lo, hi, tiny;
+    int pig;
+    const char *what;
+} RANGES[] = {
+    {"LAsisTrocanterDistance", -5000, 5000, 0, 1,
+     "a distance in mm (-5000 to 5000; 0: the regression)"},
+    {"RAsisTrocanterDistance", -5000, 5000, 0, 1,
+     "a distance in mm (-5000 to 5000; 0: the regression)"},
+    {"LSoleDelta", -500, 500, 0, 1, "a sole thickness difference in mm (-500 to 500)"},
+    {"RSoleDelta", -500, 500, 0, 1, "a sole thickness difference in mm (-500 to 500)"},
+    {"PiGMarkerDiameter", 0, 100, 0, 1, "a marker diameter in mm (0 to 100; 0: the file's or 14)"},
+    {"Bodymass", 0, OFM_BODYMASS_MAX_KG, OFM_BODYMASS_MIN_KG, 0,
+     "a body mass in kg (0.1 to 1000; 0: none)"},
+    {"Height", 0, 3000, 0, 0, "a height in mm (0 to 3000; 0: none)"},
+};
+
+/* The first of RANGES (only those Plug-in Gait's geometry uses when
+ * pig_only) that s sets to an impossible value. */
+static const char *impossible_range(const ofm_settings *s, int pig_only, double *value,
+                                    const char **what)
+{
+    for (size_t i = 0; i < sizeof RANGES / sizeof RANGES[0]; i++) {
+        double v;
+        if ((pig_only && !RANGES[i].pig) || ofm_settings_get(s, RANGES[i].name, &v) != 0)
+            continue; /* not asked, or unset */
+        if (!(v >= RANGES[i].lo) || !(v <= RANGES[i].hi) ||
+            (v != 0 && fabs(v) < RANGES[i].tiny)) {
+            if (value)
+                *value = v;
+            if (what)
+                *what = RANGES[i].what;
+            return RANGES[i].name;
+        }
+    }
+    return NULL;
+}
+
+static const char ANGLE_WHAT[] = "an angle (-360 to 360, in degrees or radians as given)";
+
+const char *ofm_settings_impossible_value(const ofm_settings *s, double *value,
+                                          const char **what)
+{
+    const char *bad = ofm_settings_impossible(s, value);
+    if (bad) {
+        if (what)
+            *what = "a length in mm (0 to 5000)";
+        return bad;
+    }
+    if ((bad = ofm_settings_impossible_angle(s, value))) {
+        if (what)
+            *what = ANGLE_WHAT;
+        return bad;
+    }
+    return impossible_range(s, 0, value, what);
+}
+
+const char *ofm_settings_impossible_pig(const ofm_settings *s, double *value,
+                                        const char **what)
+{
+    const char *bad = ofm_settings_impossible_angle(s, value);
+    if (bad) {
+        if (what)
+            *what = ANGLE_WHAT;
+        return bad;
+    }
+    return impossible_range(s, 1, value, what);
+}
+
 void ofm_settings_init(ofm_settings *s)
 {
     memset(s, 0, sizeof *s);
@@ -874,10 +948,10 @@ static int on_entry(void *vctx, const char *section, const char *key,
     ofm_settings_init(&one);
     set_entry(&one, e, value, NULL);
     double v;
-    const char *bad = ofm_settings_impossible(&one, &v);
+    const char *must = NULL;
+    const char *bad = ofm_settings_impossible_value(&one, &v, &must);
     if (bad)
-        return ofm_error_set(err, OFM_EMODEL, "%s is %g, not a length in mm (0 to 5000)", bad,
-                             v);
+        return ofm_error_set(err, OFM_EMODEL, "%s is %g, not %s", bad, v, must);
     return OFM_OK;
 }
 

@@ -201,10 +201,11 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
                 ofm_settings_init(&one);
                 ofm_settings_set(&one, key, val, NULL);
                 double v;
-                const char *bad = ofm_settings_impossible(&one, &v);
+                const char *what = NULL;
+                const char *bad = ofm_settings_impossible_value(&one, &v, &what);
                 if (bad)
-                    return ofm_error_set(err, OFM_EMODEL, "%s:%d: %s is %g, not a length in "
-                                         "mm (0 to 5000)", name, line, bad, v);
+                    return ofm_error_set(err, OFM_EMODEL, "%s:%d: %s is %g, not %s", name,
+                                         line, bad, v, what);
             }
         }
         /* the rest of the line: blanks or a comment */

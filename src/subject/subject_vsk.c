@@ -265,6 +265,17 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
             return ofm_error_set(err, OFM_EFORMAT, "%s:%d: %s (NAME=\"%s\")", name,
                                  tg.line, e2.msg, tg.pname);
         (void)ofm_settings_set_angle_unit(&s, pn, 0); /* Nexus: radians */
+        /* an impossible value names its line, not the trial it fails on */
+        ofm_settings one;
+        ofm_settings_init(&one);
+        ofm_settings_set(&one, pn, val, NULL);
+        (void)ofm_settings_set_angle_unit(&one, pn, 0);
+        double v;
+        const char *what = NULL;
+        const char *bad = ofm_settings_impossible_value(&one, &v, &what);
+        if (bad)
+            return ofm_error_set(err, OFM_EMODEL, "%s:%d: %s is %g, not %s (NAME=\"%s\")",
+                                 name, tg.line, bad, v, what, tg.pname);
         nvalues++;
     }
     if (!any_model)
