@@ -191,6 +191,43 @@ static void check_subject_ranges(void)
     }
 }
 
+/* A .vsk value given twice (by one name, or by Vicon's and ours) with two
+ * values is refused naming both lines (it was read, the last one winning);
+ * the same value twice is one value. */
+static void check_vsk_twice(void)
+{
+    static const struct {
+        const char *a, *b;
+        int ok;
+    } cases[] = {
+        {"NAME=\"LeftLegLength\" VALUE=\"880\"", "NAME=\"LeftLegLength\" VALUE=\"900\"", 0},
+        {"NAME=\"LeftLegLength\" VALUE=\"880\"", "NAME=\"LLegLength\" VALUE=\"900\"", 0},
+        {"NAME=\"LeftLegLength\" VALUE=\"880\"", "NAME=\"LeftLegLength\" VALUE=\"880.0\"", 1},
+        {"NAME=\"LeftLegLength\" VALUE=\"880\"", "NAME=\"RightLegLength\" VALUE=\"900\"", 1},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[512], note[256];
+        snprintf(text, sizeof text,
+                 "<KinematicModel>\n<Parameters>\n<StaticParameter %s/>\n"
+                 "<StaticParameter %s/>\n</Parameters>\n</KinematicModel>\n",
+                 cases[i].a, cases[i].b);
+        ofm_settings s;
+        ofm_error err;
+        ofm_settings_init(&s);
+        ofm_error_clear(&err);
+        int rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note,
+                                        sizeof note, &err);
+        double v = 0;
+        if (cases[i].ok)
+            CHECK_MSG(rc == 0 && ofm_settings_get(&s, "LLegLength", &v) == 0 && v == 880,
+                      "case %zu: rc %d (%s), LLegLength %g", i, rc, err.msg, v);
+        else
+            CHECK_MSG(rc == OFM_EFORMAT && strstr(err.msg, "subject.vsk:4:") &&
+                          strstr(err.msg, "line 3") && strstr(err.msg, "LLegLength"),
+                      "case %zu: rc %d: %s", i, rc, err.msg);
+    }
+}
+
 static int mp(const char *text, size_t len, ofm_settings *s, ofm_error *err)
 {
     char note[256];
@@ -281,6 +318,7 @@ int main(void)
     check_yaml_sections();
     check_mp();
     check_subject_ranges();
+    check_vsk_twice();
     if (getenv("OFM_CLI"))
         check_mp_blame();
     return test_finish();

@@ -210,6 +210,8 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
     ofm_settings s = *out; /* unchanged on error */
     scan sc = {text, len, 0, 1, name};
     int any_model = 0, nvalues = 0;
+    int seen[128] = {0};     /* per settings index: the line that gave it */
+    double seen_v[128];      /* and its value */
     if (note && note_size)
         note[0] = '\0';
     if (memchr(text, '\0', len))
@@ -276,6 +278,18 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
         if (bad)
             return ofm_error_set(err, OFM_EMODEL, "%s:%d: %s is %g, not %s (NAME=\"%s\")",
                                  name, tg.line, bad, v, what, tg.pname);
+        /* one value twice (LeftLegLength, or LLegLength beside it): the
+         * same value is one value, another is a file that disagrees */
+        long idx = ofm_settings_index(pn);
+        if (idx >= 0 && idx < (long)(sizeof seen / sizeof seen[0]) &&
+            ofm_settings_get(&one, pn, &v) == 0) {
+            if (seen[idx] && seen_v[idx] != v)
+                return ofm_error_set(err, OFM_EFORMAT, "%s:%d: %s is given twice with "
+                                     "different values (NAME=\"%s\"; first on line %d)",
+                                     name, tg.line, pn, tg.pname, seen[idx]);
+            seen[idx] = tg.line;
+            seen_v[idx] = v;
+        }
         nvalues++;
     }
     if (!any_model)
