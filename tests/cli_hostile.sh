@@ -307,6 +307,15 @@ for kv in MarkerDiameter=0 MarkerDiameter=-8 RLegLength=0 Bodymass=-70 Bodymass=
     rm -f out_sv.c3d sv.stderr
 done
 
+# an InterAsisDistance of 0 is "measured", as docs/settings.md says (it was
+# refused as not a length)
+"$ofm" process --static static.c3d --dynamic dynamic.c3d -o out_sv.c3d \
+    --set InterAsisDistance=0 >/dev/null 2>sv.stderr
+rc=$?
+checks=$((checks + 1))
+[ $rc -eq 0 ] && [ -s out_sv.c3d ] || fail "--set InterAsisDistance=0: exit $rc: $(cat sv.stderr)"
+rm -f out_sv.c3d sv.stderr
+
 # 6. the inputs are as they were
 sums_after=$(sha256sum static.c3d dynamic.c3d)
 checks=$((checks + 1))

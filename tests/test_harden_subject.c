@@ -128,7 +128,7 @@ static void check_yaml_sections(void)
  * 1e9 gave hip angles of a hip 1e8 mm away, a Bodymass of 1e-300 moments of
  * 1e304, both with exit 0); possible ones, negative where Vicon's are
  * (its regression gives a negative AsisTrocanterDistance for a short leg),
- * are read. */
+ * and 0 where it means "measured" or "none", are read. */
 static void check_subject_ranges(void)
 {
     static const struct {
@@ -144,6 +144,9 @@ static void check_subject_ranges(void)
         {"LAsisTrocanterDistance", "1000000000", 0},
         {"RAsisTrocanterDistance", "-35.68", 1},
         {"LAnkleAbAdd", "400", 0},       {"RAnkleAbAdd", "0.1", 1},
+        /* 0: measured from the static, as unset (it was refused as "not a
+         * length", against docs/settings.md) */
+        {"InterAsisDistance", "0", 1},   {"InterAsisDistance", "-1", 0},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         const char *n = cases[i].name, *v = cases[i].value;

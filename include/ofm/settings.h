@@ -219,7 +219,8 @@ int ofm_settings_set_sides(ofm_settings *s, const char *pair, const char *value,
 long ofm_settings_index(const char *name);
 /* The first value of s that no subject can have: a length (MarkerDiameter,
  * InterAsisDistance, L/RLegLength, L/RKneeWidth, L/RAnkleWidth) not more
- * than 0 or more than 5000 mm (a unit slip). Its name, with the value in
+ * than 0 or more than 5000 mm (a unit slip; InterAsisDistance may be 0,
+ * which means measured, as unset). Its name, with the value in
  * *value (may be NULL); NULL when every set value is possible. The rule
  * of the file readers (a .mp or settings.yml value names its line) and of
  * the model (ofm_check_lengths). */

@@ -185,7 +185,10 @@ long ofm_settings_index(const char *name)
     return e ? (long)(e - table) : -1;
 }
 
-/* The subject's lengths: 5 m bounds every body length in mm. */
+/* The subject's lengths: 5 m bounds every body length in mm. The
+ * InterAsisDistance (LENGTHS[INTER_ASIS]) may be 0: measured from the
+ * static, as when unset. */
+enum { INTER_ASIS = 1 };
 static const char *const LENGTHS[] = {"MarkerDiameter", "InterAsisDistance", "LLegLength",
                                       "RLegLength",     "LKneeWidth",        "RKneeWidth",
                                       "LAnkleWidth",    "RAnkleWidth"};
@@ -196,6 +199,8 @@ const char *ofm_settings_impossible(const ofm_settings *s, double *value)
         double v;
         if (ofm_settings_get(s, LENGTHS[i], &v) != 0)
             continue; /* unset: needed later, if at all */
+        if (v == 0 && i == INTER_ASIS)
+            continue; /* 0: measured, as unset (Vicon writes 0 so) */
         if (!(v > 0) || !(v <= 5000)) {
             if (value)
                 *value = v;
