@@ -269,35 +269,33 @@ static const char *impossible_range(const ofm_settings *s, int pig_only, double 
     return NULL;
 }
 
-static const char ANGLE_WHAT[] = "an angle (-360 to 360, in degrees or radians as given)";
+/* The lengths (when asked), the angles, then RANGES (only Plug-in Gait's
+ * geometry's when pig_only): the first impossible value. */
+static const char *impossible_any(const ofm_settings *s, int lengths, int pig_only,
+                                  double *value, const char **what)
+{
+    const char *bad = lengths ? ofm_settings_impossible(s, value) : NULL, *must = NULL;
+    if (bad)
+        must = "a length in mm (0 to 5000)";
+    else if ((bad = ofm_settings_impossible_angle(s, value)))
+        must = "an angle (-360 to 360, in degrees or radians as given)";
+    else
+        return impossible_range(s, pig_only, value, what);
+    if (what)
+        *what = must;
+    return bad;
+}
 
 const char *ofm_settings_impossible_value(const ofm_settings *s, double *value,
                                           const char **what)
 {
-    const char *bad = ofm_settings_impossible(s, value);
-    if (bad) {
-        if (what)
-            *what = "a length in mm (0 to 5000)";
-        return bad;
-    }
-    if ((bad = ofm_settings_impossible_angle(s, value))) {
-        if (what)
-            *what = ANGLE_WHAT;
-        return bad;
-    }
-    return impossible_range(s, 0, value, what);
+    return impossible_any(s, 1, 0, value, what);
 }
 
 const char *ofm_settings_impossible_pig(const ofm_settings *s, double *value,
                                         const char **what)
 {
-    const char *bad = ofm_settings_impossible_angle(s, value);
-    if (bad) {
-        if (what)
-            *what = ANGLE_WHAT;
-        return bad;
-    }
-    return impossible_range(s, 1, value, what);
+    return impossible_any(s, 0, 1, value, what);
 }
 
 void ofm_settings_init(ofm_settings *s)
