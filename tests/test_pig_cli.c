@@ -232,6 +232,7 @@ int main(void)
             "    <StaticParameter NAME=\"LeftAsisTrocanterDistance\" PRIOR=\"0\"\n"
             "       EXPRESSION=\"( 0.1288 * LeftLegLength ) - 48.56\"/>\n"
             "    <StaticParameter NAME=\"RightAsisTrocanterDistance\" PRIOR=\"0\"/>\n"
+            "    <StaticParameter NAME=\"InterAsisDistance\" PRIOR=\"200\"/>\n"
             "    <StaticParameter NAME=\"LeftTibialTorsion\" VALUE=\"-0.25\"/>\n"
             "    <StaticParameter NAME=\"HeadOffset\" VALUE=\"0.2\"/>\n"
             "    <Parameter NAME=\"LASI_x\" VALUE=\"12\" PRIOR=\"0\" SD=\"5\"/>\n"
@@ -248,6 +249,10 @@ int main(void)
         CHECK(has(cal, "pig.LAsisTrocanterDistance = 64.78") &&
               has(cal, "pig.RAsisTrocanterDistance = 66.07") &&
               has(cal, "pig.LAsisTrocanterDistanceDerived = 1"));
+        /* an InterAsisDistance not measured (no VALUE: 0) is measured on the
+         * static, as Nexus does (the OFM refused it as "not a length",
+         * exit 5, so no Nexus subject file without one could be used) */
+        CHECK(has(cal, "pig.InterAsisDistanceDerived = 1\n"));
         /* radians, as Nexus stores them */
         CHECK(has(cal, "pig.LTibialTorsion = -0.25\n"));
         CHECK(has(cal, "pig.Bodymass = 75\n"));
