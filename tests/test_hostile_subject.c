@@ -8,7 +8,7 @@
  * that names the value and how to supply it (the C3D PROCESSING group, the
  * settings file or --set); the command line adds the file name, which
  * tests/cli_hostile.sh checks. Never garbage numbers from an impossible
- * value.
+ * value. An InterAsisDistance of 0 (measured, as unset) is possible.
  */
 #include "robust_util.h"
 
@@ -123,6 +123,35 @@ int main(void)
                 check_message(&err, set_bad[i].name, what);
             ofm_calib_free(cal);
         }
+    /* an InterAsisDistance of 0 is "measured", as unset: what Nexus writes
+     * for a subject whose distance was not entered (it was refused as not
+     * a length, so such a static could not be calibrated); the outputs of
+     * 0 and of unset are the same, in both versions */
+    for (int k = 0; k < 2; k++) {
+        ofm_version v = k ? OFM_V1_1 : OFM_V1_0;
+        ofm_settings t0 = s, tn = s;
+        t0.inter_asis_distance = 0.0;
+        tn.inter_asis_distance = NAN;
+        ofm_calib *c0 = ru_calibrate(st, &t0, v, &err);
+        CHECK_MSG(c0 != NULL, "v1.%d InterAsisDistance 0: %s", k, err.msg);
+        ofm_calib *cn = ru_calibrate(st, &tn, v, &err);
+        CHECK_MSG(cn != NULL, "v1.%d InterAsisDistance unset: %s", k, err.msg);
+        ofm_outputs *o0 = c0 ? ru_process(dy, c0, &err) : NULL;
+        ofm_outputs *on = cn ? ru_process(dy, cn, &err) : NULL;
+        CHECK(o0 && on && o0->nchannels == on->nchannels && o0->nframes == on->nframes);
+        size_t same = 0, all = 0;
+        for (size_t i = 0; o0 && on && i < o0->nchannels && i < on->nchannels; i++)
+            for (size_t j = 0; j < 3 * o0->nframes; j++, all++) {
+                double a = o0->channels[i].xyz[j], b = on->channels[i].xyz[j];
+                same += (a == b) || (isnan(a) && isnan(b));
+            }
+        CHECK_MSG(all > 0 && same == all, "v1.%d: InterAsisDistance 0 and unset differ in %zu "
+                  "of %zu values", k, all - same, all);
+        ofm_outputs_free(o0);
+        ofm_outputs_free(on);
+        ofm_calib_free(c0);
+        ofm_calib_free(cn);
+    }
     ofm_trial_free(st);
     ofm_trial_free(dy);
     ofm_c3d_free(sc);
