@@ -121,6 +121,9 @@ fi
 # --update skips trials whose output is newer than the trial and its static
 "$OFM" batch "$R" -u -q > "$T/out5.txt"; check '[ $? -eq 0 ]'
 check 'grep -q "processed 0, skipped 10 (4 up to date), failed 0" "$T/out5.txt"'
+# with nothing processed the summary gives no rate (trials failing at once
+# with their static made it tens of thousands a second)
+check '! grep -q "trials/s" "$T/out5.txt"'
 # -u -q counts the up-to-date trials, it does not list them (nor, quiet, any skip)
 check '! grep -q "^  skipped" "$T/out5.txt"'
 "$OFM" batch "$R" -u > "$T/out5v.txt" 2>/dev/null; check '[ $? -eq 0 ]'

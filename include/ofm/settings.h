@@ -238,7 +238,7 @@ const char *ofm_settings_impossible_angle(const ofm_settings *s, double *value);
  * *what it must be (may be NULL: "a body mass in kg (...)"); NULL when all
  * are possible. The rule of the subject-file readers (settings.yml, .mp,
  * .vsk: an impossible value names its line) and of the values a caller
- * gives Plug-in Gait (refused whatever --pig says). */
+ * gives Plug-in Gait (refused whenever it may run: --pig on, only, auto). */
 const char *ofm_settings_impossible_value(const ofm_settings *s, double *value,
                                           const char **what);
 /* The same for what Plug-in Gait's geometry uses beyond the lengths it

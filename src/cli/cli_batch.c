@@ -557,8 +557,13 @@ int cmd_batch(int argc, char **argv)
             fprintf(out, " (%zu failed)", rep.failed);
     }
     /* the rate is the progress bar's: trials done (ok or failed) over the
-     * time the bar ran; the total time includes the static calibrations */
-    fprintf(out, " in %.2f s (%.0f trials/s)\n", el, progress_rate(&b.prog));
+     * time the bar ran; the total time includes the static calibrations.
+     * With none processed it says nothing (trials that fail at once, with
+     * their static, made it tens of thousands a second) */
+    fprintf(out, " in %.2f s", el);
+    if (ok)
+        fprintf(out, " (%.0f trials/s)", progress_rate(&b.prog));
+    fputc('\n', out);
     for (size_t k = 0; k < p->nsessions; k++) {
         const ofm_session *s = &p->session[k];
         if (s->error)
