@@ -36,7 +36,6 @@ int ofm_check_lengths(const ofm_settings *s, ofm_error *err);
 
 /* Fill p from resolved settings; OFM_EMODEL naming the first missing
  * value. */
-
 int ofm_pig_params_from_settings(ofm_pig_params *p, const ofm_settings *s,
                                  ofm_error *err);
 

@@ -9,6 +9,7 @@
 
 #include "c3d/c3d_file.h"
 #include "ofm/forceplate.h"
+#include "subject/subject_priv.h"
 #include "subject/yaml_lite.h"
 
 #include <ctype.h>
@@ -296,6 +297,16 @@ const char *ofm_settings_impossible_pig(const ofm_settings *s, double *value,
                                         const char **what)
 {
     return impossible_any(s, 0, 1, value, what);
+}
+
+const char *ofm_subject_impossible(const char *name, const char *value, double *v,
+                                   const char **what)
+{
+    ofm_settings one;
+    ofm_settings_init(&one);
+    if (ofm_settings_set(&one, name, value, NULL) != 0)
+        return NULL;
+    return ofm_settings_impossible_value(&one, v, what);
 }
 
 void ofm_settings_init(ofm_settings *s)
@@ -947,12 +958,9 @@ static int on_entry(void *vctx, const char *section, const char *key,
         return OFM_EFORMAT;
     }
     /* an impossible value names this line, not the trial it would fail on */
-    ofm_settings one;
-    ofm_settings_init(&one);
-    set_entry(&one, e, value, NULL);
     double v;
     const char *must = NULL;
-    const char *bad = ofm_settings_impossible_value(&one, &v, &must);
+    const char *bad = ofm_subject_impossible(e->name, value, &v, &must);
     if (bad)
         return ofm_error_set(err, OFM_EMODEL, "%s is %g, not %s", bad, v, must);
     return OFM_OK;

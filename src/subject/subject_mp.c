@@ -197,12 +197,9 @@ int ofm_settings_parse_mp(const char *text, size_t len, const char *name,
                 if (idx < (long)(sizeof seen / sizeof seen[0]))
                     seen[idx] = line;
                 /* an impossible value names its line, not the trial it fails on */
-                ofm_settings one;
-                ofm_settings_init(&one);
-                ofm_settings_set(&one, key, val, NULL);
                 double v;
                 const char *what = NULL;
-                const char *bad = ofm_settings_impossible_value(&one, &v, &what);
+                const char *bad = ofm_subject_impossible(key, val, &v, &what);
                 if (bad)
                     return ofm_error_set(err, OFM_EMODEL, "%s:%d: %s is %g, not %s", name,
                                          line, bad, v, what);

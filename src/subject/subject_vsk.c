@@ -268,13 +268,9 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
                                  tg.line, e2.msg, tg.pname);
         (void)ofm_settings_set_angle_unit(&s, pn, 0); /* Nexus: radians */
         /* an impossible value names its line, not the trial it fails on */
-        ofm_settings one;
-        ofm_settings_init(&one);
-        ofm_settings_set(&one, pn, val, NULL);
-        (void)ofm_settings_set_angle_unit(&one, pn, 0);
         double v;
         const char *what = NULL;
-        const char *bad = ofm_settings_impossible_value(&one, &v, &what);
+        const char *bad = ofm_subject_impossible(pn, val, &v, &what);
         if (bad)
             return ofm_error_set(err, OFM_EMODEL, "%s:%d: %s is %g, not %s (NAME=\"%s\")",
                                  name, tg.line, bad, v, what, tg.pname);
@@ -282,7 +278,7 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
          * same value is one value, another is a file that disagrees */
         long idx = ofm_settings_index(pn);
         if (idx >= 0 && idx < (long)(sizeof seen / sizeof seen[0]) &&
-            ofm_settings_get(&one, pn, &v) == 0) {
+            ofm_settings_get(&s, pn, &v) == 0) {
             if (seen[idx] && seen_v[idx] != v)
                 return ofm_error_set(err, OFM_EFORMAT, "%s:%d: %s is given twice with "
                                      "different values (NAME=\"%s\"; first on line %d)",
