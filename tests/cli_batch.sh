@@ -250,4 +250,40 @@ check '[ -s "$C/s/Trial.ofm.c3d" ] && [ -s "$C/s/walk.ofm.c3d" ] && [ ! -e "$C/s
 "$OFM" batch "$C" --out "$T/cmirror" -q > "$T/cout2.txt" 2>&1; check '[ $? -eq 1 ]'
 check 'grep -q "processed 2, skipped 2, failed 2 " "$T/cout2.txt"'   # the first run's outputs skipped
 
+# ---- --pig only: folders without a static -----------------------------------
+# a folder of walking trials alone is a session: each trial runs Plug-in
+# Gait from the values stored in it, byte for byte what `ofm dynamic TRIAL
+# --pig only` writes; a folder with a static still uses it; a trial without
+# the values fails naming the one missing (before, every such folder was
+# "no static trial in this folder" and the run "no session found")
+P=$T/pigonly
+mkdir -p "$P/nost" "$P/withst" "$P/novalues"
+cp "$DEF/dynamic.c3d" "$P/nost/w1.c3d"
+cp "$DEF/dynamic_processed.c3d" "$P/nost/w2_processed.c3d"   # still never an input
+cp "$DEF/static.c3d" "$P/withst/static.c3d"
+cp "$DEF/dynamic.c3d" "$P/withst/w.c3d"
+SOF=$SHARED/data/events/SofameHack-CP_CP_GMFCS1_01916_20130128_18.c3d  # no PiG values
+if [ -f "$SOF" ]; then cp "$SOF" "$P/novalues/t.c3d"; else cp "$DEF/static.c3d" "$P/novalues/static.c3d"; fi
+"$OFM" batch "$P" --pig only -n > "$T/pplan.txt"; check '[ $? -eq 0 ]'
+check 'grep -q "^  static  none (--pig only: each trial.s own stored values)$" "$T/pplan.txt"'
+check 'grep -q "^  walking .*nost/w1.c3d -> .*nost/w1.ofm.c3d$" "$T/pplan.txt"'
+check 'grep -q "^  static  .*withst/static.c3d$" "$T/pplan.txt"'
+"$OFM" batch "$P" -n > "$T/pplan0.txt"   # without --pig only: no session there
+check '! grep -q "static  none" "$T/pplan0.txt" && grep -q "^skip .*nost/w1.c3d: no static trial" "$T/pplan0.txt"'
+"$OFM" batch "$P" --pig only -j 2 > "$T/pout.txt" 2>&1; prc=$?
+if [ -f "$SOF" ]; then
+  check '[ $prc -eq 1 ]'
+  check 'grep -q "3 session(s), processed 2, skipped 1, failed 1" "$T/pout.txt"'
+  check 'grep -q "failed  .*novalues/t.c3d: .*LLegLength is missing" "$T/pout.txt"'
+  check '[ ! -e "$P/novalues/t.ofm.c3d" ]'
+else
+  check '[ $prc -eq 0 ]'
+fi
+"$OFM" dynamic "$P/nost/w1.c3d" --pig only -o "$T/pig_ref.c3d" 2>/dev/null; check '[ $? -eq 0 ]'
+check 'cmp -s "$P/nost/w1.ofm.c3d" "$T/pig_ref.c3d"'
+check '[ ! -e "$P/nost/w2_processed.ofm.c3d" ]'
+# -u: an output newer than its trial is up to date where there is no static
+"$OFM" batch "$P" --pig only -u > "$T/pout2.txt" 2>&1
+check 'grep -q "(2 up to date)" "$T/pout2.txt"'
+
 exit $fail

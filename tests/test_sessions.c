@@ -126,7 +126,7 @@ int main(void)
     /* another pattern, an output folder, and update */
     char out[4200];
     snprintf(out, sizeof out, "%s/out", root);
-    ofm_sessions_options o = {"*01*", out, 1};
+    ofm_sessions_options o = {"*01*", out, 1, 0};
     CHECK(ofm_sessions_scan(root, &o, &s, &err) == OFM_OK);
     CHECK_MSG(s.nsessions == 1, "%zu sessions with *01*", s.nsessions);
     CHECK((t = find(&s, "a/walk1.c3d")) && t->state == OFM_TRIAL_TODO &&
@@ -152,6 +152,48 @@ int main(void)
           strcmp(t->reason, OFM_SESSIONS_UP_TO_DATE) == 0);
     /* the --out folder inside the root holds outputs, not sessions */
     CHECK(!find(&s, "out/a/walk1.ofm.c3d"));
+    ofm_sessions_free(&s);
+
+    /* static_optional (ofm batch --pig only): the folder without a static
+     * is a session of its trials alone (static_path "", no error); the
+     * others are as before, and a folder of outputs and processed files
+     * alone is none */
+    touch("e/walk.ofm.c3d");
+    touch("e/walk_processed.c3d");
+    ofm_sessions_options po = {NULL, NULL, 0, 1};
+    CHECK(ofm_sessions_scan(root, &po, &s, &err) == OFM_OK);
+    CHECK_MSG(s.nsessions == 5, "%zu sessions with static_optional", s.nsessions);
+    const char *prels[5] = {"a", "a/sub", "b", "c", "d"};
+    for (size_t k = 0; k < s.nsessions && k < 5; k++)
+        CHECK_MSG(strcmp(s.session[k].rel, prels[k]) == 0, "session %zu is %s", k,
+                  s.session[k].rel);
+    if (s.nsessions == 5) {
+        CHECK(s.session[3].static_path[0] == '\0' && !s.session[3].error);
+        CHECK(ends(s.session[0].static_path, "a/Static01.c3d"));
+        CHECK(s.session[2].error != NULL);
+    }
+    CHECK((t = find(&s, "c/walk.c3d")) && t->state == OFM_TRIAL_TODO && t->session == 3 &&
+          ends(t->out, "c/walk.ofm.c3d"));
+    CHECK((t = find(&s, "a/walk1.c3d")) && t->state == OFM_TRIAL_TODO && t->session == 0);
+    CHECK((t = find(&s, "b/walk.c3d")) && t->state == OFM_TRIAL_FAIL);
+    CHECK((t = find(&s, "e/walk_processed.c3d")) && t->state == OFM_TRIAL_SKIP &&
+          t->session == -1);
+    ofm_sessions_free(&s);
+    /* with update, a trial of such a session is up to date when its
+     * output is newer than the trial alone */
+    char in2[4200], o2[4200];
+    snprintf(in2, sizeof in2, "%s/c/walk.c3d", root);
+    snprintf(o2, sizeof o2, "%s/c/walk.ofm.c3d", root);
+    CHECK(plat_stat_path(in2, &si) == 0);
+    t0 = plat_now();
+    do {
+        touch("c/walk.ofm.c3d");
+        CHECK(plat_stat_path(o2, &so) == 0);
+    } while (so.mtime_ns <= si.mtime_ns && plat_now() - t0 < 5.0);
+    po.update = 1;
+    CHECK(ofm_sessions_scan(root, &po, &s, &err) == OFM_OK);
+    CHECK((t = find(&s, "c/walk.c3d")) && t->state == OFM_TRIAL_SKIP &&
+          strcmp(t->reason, OFM_SESSIONS_UP_TO_DATE) == 0);
     ofm_sessions_free(&s);
 
     /* a root that is not a folder: an error naming it, an empty plan */

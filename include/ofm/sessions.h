@@ -28,6 +28,10 @@
  *    input: the later trial in path order fails, naming the other.
  *  - With update, a trial whose output is newer than the trial and its
  *    static is skipped (reason OFM_SESSIONS_UP_TO_DATE).
+ *  - With static_optional (`ofm batch --pig only`: Plug-in Gait from each
+ *    trial's own stored values, as `ofm dynamic --pig only`), a folder
+ *    holding walking trials but no static is a session too, with
+ *    static_path "" and no error; a folder with one static still uses it.
  */
 #ifndef OFM_SESSIONS_H
 #define OFM_SESSIONS_H
@@ -54,7 +58,8 @@ typedef enum {
 typedef struct ofm_session {
     char *dir;          /* the folder's path as found under the root */
     char *rel;          /* the folder relative to the root ("" for the root) */
-    char *static_path;  /* its static trial; "" when the session failed at discovery */
+    char *static_path;  /* its static trial; "" when the session failed at
+                         * discovery (error set) or has none (static_optional) */
     char *error;        /* NULL, or why the session failed */
 } ofm_session;
 
@@ -79,6 +84,7 @@ typedef struct ofm_sessions_options {
     const char *static_pattern;  /* NULL: "*static*" */
     const char *outdir;          /* NULL: each output beside its trial */
     int update;                  /* skip the trials that are up to date */
+    int static_optional;         /* a folder without a static is a session */
 } ofm_sessions_options;
 
 /* Discover the sessions and trials under root (a folder) into *out, which

@@ -74,7 +74,7 @@ static void run_session(batch *b, size_t k)
     const ofm_session *s = &b->plan.session[k];
     ofm_error err;
     ofm_error_clear(&err);
-    if (s->error) /* failed at discovery */
+    if (s->error || !s->static_path[0]) /* failed at discovery; no static */
         return;
     if (ofm_run_static(s->static_path, &b->over, &b->cal[k], &err) != OFM_OK)
         ofm_sessions_fail_session(&b->plan, k, err.msg[0] ? err.msg : "calibration failed");
@@ -85,7 +85,9 @@ static int process_trial(batch *b, size_t i, ofm_error *err)
     const ofm_session_trial *t = &b->plan.trial[i];
     const ofm_session *s = &b->plan.session[t->session];
     const ofm_calib *cal = b->cal[t->session];
-    if (!cal)
+    /* a session without a static (--pig only) runs each trial from the
+     * values stored in it, as `ofm dynamic --pig only` does */
+    if (!cal && s->static_path[0])
         return ofm_error_set(err, OFM_EMODEL, "static %s failed: %s",
                              s->static_path, s->error ? s->error : "?");
     ofm_c3d *c = NULL;
@@ -114,9 +116,9 @@ static int process_trial(batch *b, size_t i, ofm_error *err)
                 break;
             if (n)
                 memcpy(warning + n, "; ", 3), n += 2;
-            if (!ofm_quality_warning(q, e, dyn.replace4 >= 0
-                                               ? dyn.replace4
-                                               : cal->version != OFM_V1_1,
+            if (!ofm_quality_warning(q, e, dyn.replace4 >= 0 ? dyn.replace4
+                                           : cal ? cal->version != OFM_V1_1
+                                                 : 0,
                                      warning + n, sizeof warning - n))
                 warning[n ? n - 2 : 0] = '\0';
         }
@@ -213,7 +215,10 @@ static void batch_usage(FILE *f)
           "mirroring the tree). Files ending in .ofm.c3d and *_processed*\n"
           "files are skipped; inputs are never modified. A folder where\n"
           "several files match --static-pattern is a failed session (name\n"
-          "the static with a narrower pattern); the others go on.\n"
+          "the static with a narrower pattern); the others go on. With\n"
+          "--pig only a folder without a static is a session too: each of its\n"
+          "trials runs Plug-in Gait from the values stored in it, as ofm\n"
+          "dynamic TRIAL --pig only does (a folder with a static uses it).\n"
           "\n"
           "options:\n"
           "  -j, --jobs N           worker threads (default: the processors it may use)\n"
@@ -266,7 +271,12 @@ static void print_plan(const batch *b, FILE *f)
             bad++;
             continue;
         }
-        fprintf(f, "session %s\n  static  %s\n", show(&a, s->dir), show(&c, s->static_path));
+        if (s->static_path[0])
+            fprintf(f, "session %s\n  static  %s\n", show(&a, s->dir),
+                    show(&c, s->static_path));
+        else
+            fprintf(f, "session %s\n  static  none (--pig only: each trial's own stored "
+                    "values)\n", show(&a, s->dir));
         for (size_t i = 0; i < p->ntrials; i++) {
             const ofm_session_trial *t = &p->trial[i];
             if (t->session == (long)k && t->state == OFM_TRIAL_TODO) {
@@ -445,7 +455,8 @@ int cmd_batch(int argc, char **argv)
                         strerror(e));
     }
 
-    ofm_sessions_options so = {b.pattern, b.outdir, b.update};
+    ofm_sessions_options so = {b.pattern, b.outdir, b.update,
+                               b.over.pig_mode == OFM_PIG_ONLY};
     int rc = ofm_sessions_scan(b.root, &so, &b.plan, &err);
     const ofm_sessions *p = &b.plan;
     if (rc == OFM_OK && (!(b.cal = calloc(p->nsessions + 1, sizeof *b.cal)) ||

@@ -22,7 +22,7 @@ enum { MAX_DEPTH = 64 };
 typedef struct scan {
     ofm_sessions *s;
     const char *outdir, *pattern;
-    int update;
+    int update, static_optional;
 } scan;
 
 static void lower(char *d, const char *s, size_t size)
@@ -183,15 +183,26 @@ static long add_session(ofm_sessions *b, const char *dir, const char *rel,
     return (long)b->nsessions++;
 }
 
-/* --update: out exists and is newer than both inputs. */
+/* --update: out exists and is newer than both inputs (than the trial
+ * alone in a session without a static: stat_path ""). */
 static int up_to_date(const char *out, const char *in, const char *stat_path)
 {
     plat_stat so, si, ss;
     if (plat_stat_path(out, &so) != 0 || plat_stat_path(in, &si) != 0 ||
-        plat_stat_path(stat_path, &ss) != 0 || so.kind != PLAT_REGULAR ||
-        si.kind == PLAT_MISSING || ss.kind == PLAT_MISSING)
+        so.kind != PLAT_REGULAR || si.kind == PLAT_MISSING)
+        return 0;
+    if (!stat_path[0])
+        return so.mtime_ns > si.mtime_ns;
+    if (plat_stat_path(stat_path, &ss) != 0 || ss.kind == PLAT_MISSING)
         return 0;
     return so.mtime_ns > si.mtime_ns && so.mtime_ns > ss.mtime_ns;
+}
+
+/* A file of a folder that is a walking trial when the folder is a session:
+ * neither one of our outputs nor a Vicon-processed file. */
+static int is_input(const char *name)
+{
+    return !ofm_text_ends_nocase(name, ".ofm.c3d") && !matches_nocase("*_processed*", name);
 }
 
 /* Output path for trial `name` (ends in .c3d) of folder rel. */
@@ -212,9 +223,7 @@ static int output_path(const scan *b, const char *dir, const char *rel,
  * outputs or a Vicon-processed file. */
 static int is_static(const scan *b, const char *name)
 {
-    return !ofm_text_ends_nocase(name, ".ofm.c3d") &&
-           !matches_nocase("*_processed*", name) &&
-           matches_nocase(b->pattern, name);
+    return is_input(name) && matches_nocase(b->pattern, name);
 }
 
 /* Why a folder with ncand > 1 static candidates fails: the candidates (the
@@ -382,7 +391,14 @@ static int scan_entries(scan *b, const char *dir, const char *rel,
             ambiguous_static(b, files, nf, ncand, why, sizeof why);
             sess = add_session(b->s, dir, rel, "", why);
         }
-        if (ncand && sess < 0)
+        /* no static: a session of its trials alone when that is asked for
+         * and the folder holds one (outputs alone make no session) */
+        int alone = 0;
+        for (size_t i = 0; !ncand && b->static_optional && i < nf && !alone; i++)
+            alone = is_input(files[i]);
+        if (alone)
+            sess = add_session(b->s, dir, rel, "", NULL);
+        if ((ncand || alone) && sess < 0)
             rc = OFM_ENOMEM;
         for (size_t i = 0; i < nf && rc == OFM_OK; i++) {
             const char *f = files[i];
@@ -487,7 +503,7 @@ int ofm_sessions_scan(const char *root, const ofm_sessions_options *opt,
         return ofm_error_set(err, OFM_EUSAGE, "no folder to search");
     scan b = {out, opt ? opt->outdir : NULL,
               opt && opt->static_pattern ? opt->static_pattern : "*static*",
-              opt ? opt->update : 0};
+              opt ? opt->update : 0, opt ? opt->static_optional : 0};
     visited seen = {0, 0, 0, NULL, NULL};
     int rc = scan_dir(&b, root, "", &seen, err);
     free(seen.dev);
@@ -505,7 +521,7 @@ ofm_sessions *ofm_capi_sessions_scan(const char *root, const char *static_patter
     ofm_sessions *s = malloc(sizeof *s);
     if (!s)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory"), NULL;
-    ofm_sessions_options o = {static_pattern, outdir, update != 0};
+    ofm_sessions_options o = {static_pattern, outdir, update != 0, 0};
     if (ofm_sessions_scan(root, &o, s, err) != OFM_OK) {
         ofm_sessions_free(s);
         free(s);
