@@ -231,6 +231,97 @@ static void check_vsk_twice(void)
     }
 }
 
+/* A .vsk StaticParameter without VALUE (not entered): a length, width or
+ * marker diameter is left unset, so the trial's PROCESSING or the missing
+ * value's own error decides (before: "LLegLength is 0, not a length",
+ * the whole subject file refused); where 0 is a value it stays 0 (the
+ * distances: derive; the angles). And a Plug-in Gait template's
+ * MarkerDiameter is Plug-in Gait's too, another model's is not. */
+static void check_vsk_unentered(void)
+{
+    static const struct {
+        const char *model, *param, *name; /* name: what the parameter sets */
+        int set;                          /* 1: set to 0, 0: left unset */
+    } cases[] = {
+        {"PlugInGait", "LeftLegLength", "LLegLength", 0},
+        {"PlugInGait", "RightKneeWidth", "RKneeWidth", 0},
+        {"PlugInGait", "LeftAnkleWidth", "LAnkleWidth", 0},
+        {"PlugInGait", "MarkerDiameter", "MarkerDiameter", 0},
+        {"PlugInGait", "MarkerDiameter", "PiGMarkerDiameter", 0},
+        {"PlugInGait", "InterAsisDistance", "InterAsisDistance", 1},
+        {"PlugInGait", "LeftAsisTrocanterDistance", "LAsisTrocanterDistance", 1},
+        {"PlugInGait", "RightTibialTorsion", "RTibialTorsion", 1},
+        {"PlugInGait", "LeftSoleDelta", "LSoleDelta", 1},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[512], note[256];
+        snprintf(text, sizeof text,
+                 "<KinematicModel MODEL=\"%s\">\n<Parameters>\n"
+                 "<StaticParameter NAME=\"%s\" PRIOR=\"100\"/>\n"
+                 "<StaticParameter NAME=\"RightLegLength\" VALUE=\"880\"/>\n"
+                 "</Parameters>\n</KinematicModel>\n", cases[i].model, cases[i].param);
+        ofm_settings s;
+        ofm_error err;
+        ofm_settings_init(&s);
+        ofm_error_clear(&err);
+        int rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note,
+                                        sizeof note, &err);
+        double v = -1, r = 0;
+        int got = ofm_settings_get(&s, cases[i].name, &v) == 0;
+        CHECK_MSG(rc == 0 && ofm_settings_get(&s, "RLegLength", &r) == 0 && r == 880,
+                  "%s: rc %d (%s)", cases[i].param, rc, err.msg);
+        if (cases[i].set)
+            CHECK_MSG(got && v == 0, "%s without VALUE: %s %s %g", cases[i].param,
+                      cases[i].name, got ? "is" : "unset", v);
+        else
+            CHECK_MSG(!got && strstr(note, "not entered") && strstr(note, cases[i].param),
+                      "%s without VALUE: %s %s %g; note '%s'", cases[i].param, cases[i].name,
+                      got ? "is" : "unset", v, note);
+    }
+    /* a given MarkerDiameter: Plug-in Gait's too in a Plug-in Gait template
+     * (Nexus 1.x wrote it to PROCESSING, where Plug-in Gait read it), not in
+     * another model's; the OFM's MarkerDiameter either way */
+    static const struct {
+        const char *model;
+        int pig;
+    } models[] = {{"PlugInGait", 1}, {"PlugInGait FullBody Ai", 1},
+                  {"Plug-in Gait Lower Body", 1}, {"OxfordFootModel", 0}, {"", 0}};
+    for (size_t i = 0; i < sizeof models / sizeof models[0]; i++) {
+        char text[512], note[256];
+        snprintf(text, sizeof text,
+                 "<KinematicModel MODEL=\"%s\">\n<Parameters>\n"
+                 "<StaticParameter NAME=\"MarkerDiameter\" VALUE=\"10\"/>\n"
+                 "</Parameters>\n</KinematicModel>\n", models[i].model);
+        ofm_settings s;
+        ofm_error err;
+        ofm_settings_init(&s);
+        ofm_error_clear(&err);
+        int rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note,
+                                        sizeof note, &err);
+        double md = 0, pmd = 0;
+        int has_pig = ofm_settings_get(&s, "PiGMarkerDiameter", &pmd) == 0;
+        CHECK_MSG(rc == 0 && ofm_settings_get(&s, "MarkerDiameter", &md) == 0 && md == 10 &&
+                      has_pig == models[i].pig && (!has_pig || pmd == 10),
+                  "MODEL \"%s\": rc %d, PiGMarkerDiameter %s %g", models[i].model, rc,
+                  has_pig ? "set" : "unset", pmd);
+        /* 200 mm: a length for the OFM's rule, no Plug-in Gait diameter */
+        snprintf(text, sizeof text,
+                 "<KinematicModel MODEL=\"%s\">\n<Parameters>\n"
+                 "<StaticParameter NAME=\"MarkerDiameter\" VALUE=\"200\"/>\n"
+                 "</Parameters>\n</KinematicModel>\n", models[i].model);
+        ofm_settings_init(&s);
+        rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note, sizeof note,
+                                    &err);
+        if (models[i].pig)
+            CHECK_MSG(rc == OFM_EMODEL && strstr(err.msg, "subject.vsk:3: PiGMarkerDiameter "
+                                                          "is 200"),
+                      "MODEL \"%s\", 200 mm: rc %d: %s", models[i].model, rc, err.msg);
+        else
+            CHECK_MSG(rc == 0, "MODEL \"%s\", 200 mm: rc %d: %s", models[i].model, rc,
+                      err.msg);
+    }
+}
+
 static int mp(const char *text, size_t len, ofm_settings *s, ofm_error *err)
 {
     char note[256];
@@ -322,6 +413,7 @@ int main(void)
     check_mp();
     check_subject_ranges();
     check_vsk_twice();
+    check_vsk_unentered();
     if (getenv("OFM_CLI"))
         check_mp_blame();
     return test_finish();

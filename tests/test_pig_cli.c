@@ -257,6 +257,26 @@ int main(void)
         CHECK(has(cal, "pig.LTibialTorsion = -0.25\n"));
         CHECK(has(cal, "pig.Bodymass = 75\n"));
         CHECK_MSG(has(err, "vsk: not used by the model: HeadOffset"), "the note");
+        /* a Plug-in Gait template's MarkerDiameter is Plug-in Gait's too
+         * (no --pig-marker-diameter here: before, the rule went on to the
+         * trial's PROCESSING or 14 mm), and a width without VALUE (not
+         * entered) is left to the trial instead of refusing the file
+         * ("LAnkleWidth is 0, not a length", exit 5) */
+        const char *vsk2 = tpath("subject2.vsk"), *cal2 = tpath("vsk2.calib");
+        char text2[4096];
+        snprintf(text2, sizeof text2, "%.*s    <StaticParameter NAME=\"MarkerDiameter\" "
+                 "VALUE=\"11\" PRIOR=\"14\"/>\n    <StaticParameter "
+                 "NAME=\"LeftAnkleWidth\" PRIOR=\"100\"/>\n%s",
+                 (int)(strstr(text, "  </Parameters>") - text), text,
+                 strstr(text, "  </Parameters>"));
+        CHECK(test_write_file(vsk2, text2, strlen(text2)) == 0);
+        const char *a3[] = {"ofm", "static", st, "-o", cal2, "--subject", vsk2, NULL};
+        CHECK_MSG(test_run_cli(a3, NULL, err) == 0, "static --subject FILE.vsk (diameter)");
+        CHECK(has(cal2, "pig.PiGMarkerDiameter = 11\n") &&
+              has(cal2, "pig.PiGMarkerDiameterFrom = 1\n"));
+        CHECK_MSG(has(err, "not entered (no VALUE), left to the trial: LeftAnkleWidth"),
+                  "the note on the width not entered");
+        CHECK(has(cal2, "pig.LAnkleWidth = "));
         const char *bad = tpath("bad.vsk");
         const char *btext = "<KinematicModel>\n  <StaticParameter NAME=\"LeftKneeWidth\" "
                             "VALUE=\"wide\"/>\n</KinematicModel>\n";

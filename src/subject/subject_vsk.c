@@ -8,7 +8,10 @@
  *
  * Units: Nexus stores angles (torsion, rotations, AnkleAbAdd, the static
  * offsets) in radians; a StaticParameter with no VALUE was not entered and
- * reads as 0 (AsisTrocanterDistance and InterAsisDistance 0 = derive).
+ * reads as 0 where 0 is a value (AsisTrocanterDistance and InterAsisDistance
+ * 0 = derive; the angles, SoleDelta), and as not given where no subject has
+ * 0 (the lengths, widths and MarkerDiameter). In a Plug-in Gait template
+ * (MODEL="PlugInGait ...") MarkerDiameter is Plug-in Gait's diameter too.
  *
  * Owns nothing: values are set in the caller's ofm_settings; the file is
  * read whole into a buffer freed before returning. A tiny XML scanner:
@@ -106,6 +109,7 @@ typedef struct tag {
     char name[64];
     char pname[96];   /* NAME="..." */
     char value[128];  /* VALUE="..." */
+    char model[96];   /* MODEL="..." (of <KinematicModel>) */
     int has_name, has_value;
     int line;
 } tag;
@@ -173,6 +177,10 @@ static int read_tag(scan *s, tag *tg, ofm_error *err)
             if (rc)
                 return rc;
             tg->has_name = 1;
+        } else if (alen == 5 && memcmp(an, "MODEL", 5) == 0) {
+            int rc = decode(s, s->t + v0, vlen, tg->model, sizeof tg->model, vline, err);
+            if (rc)
+                return rc;
         } else if (alen == 5 && memcmp(an, "VALUE", 5) == 0) {
             int rc = decode(s, s->t + v0, vlen, tg->value, sizeof tg->value, vline, err);
             if (rc)
@@ -192,6 +200,20 @@ static void note_add(char *note, size_t size, const char *word)
     snprintf(note + n, size - n, "%s%s", n ? ", " : "", word);
 }
 
+/* A Plug-in Gait template ("PlugInGait", "PlugInGait FullBody Ai",
+ * "Plug-in Gait ..."): the letters of "plugingait" in a row, case and
+ * blanks and hyphens aside. */
+static int is_pig_model(const char *model)
+{
+    char k[96];
+    size_t n = 0;
+    for (const char *c = model; *c && n + 1 < sizeof k; c++)
+        if (isalnum((unsigned char)*c))
+            k[n++] = (char)tolower((unsigned char)*c);
+    k[n] = '\0';
+    return strstr(k, "plugingait") != NULL;
+}
+
 /* Vicon's vsk name as a PROCESSING name: Left/Right -> L/R. */
 static void processing_name(const char *vsk, char *out, size_t size)
 {
@@ -209,7 +231,8 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
 {
     ofm_settings s = *out; /* unchanged on error */
     scan sc = {text, len, 0, 1, name};
-    int any_model = 0, nvalues = 0;
+    int any_model = 0, nvalues = 0, pig_model = 0;
+    char unentered[512] = ""; /* the values without VALUE left unset */
     int seen[128] = {0};     /* per settings index: the line that gave it */
     double seen_v[128];      /* and its value */
     if (note && note_size)
@@ -245,8 +268,10 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
         int rc = read_tag(&sc, &tg, err);
         if (rc)
             return rc;
-        if (strcmp(tg.name, "KinematicModel") == 0)
+        if (strcmp(tg.name, "KinematicModel") == 0) {
             any_model = 1;
+            pig_model = is_pig_model(tg.model);
+        }
         if (strcmp(tg.name, "StaticParameter") != 0)
             continue;
         if (!tg.has_name || !tg.pname[0])
@@ -260,17 +285,35 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
             note_add(note, note_size, tg.pname); /* not a value we use */
             continue;
         }
-        /* no VALUE: not entered, 0 (0 = derive for the distances) */
+        /* no VALUE: not entered. As Nexus' PROCESSING then holds, 0 where
+         * 0 is a value (the distances: derive; the angles and SoleDelta:
+         * none); where no subject has 0 (a length, a width, the marker
+         * diameter) the value is not given, so that the trial's PROCESSING
+         * or the rule's default gives it, or its absence is the error
+         * ("LLegLength is missing"), not "0, not a length" */
         const char *val = tg.has_value && tg.value[0] ? tg.value : "0";
+        double v;
+        const char *what = NULL;
+        if (val[0] == '0' && !val[1] && ofm_subject_impossible(pn, val, &v, &what)) {
+            note_add(unentered, sizeof unentered, tg.pname);
+            continue;
+        }
         ofm_error e2;
         if (ofm_settings_set(&s, pn, val, &e2) != 0)
             return ofm_error_set(err, OFM_EFORMAT, "%s:%d: %s (NAME=\"%s\")", name,
                                  tg.line, e2.msg, tg.pname);
         (void)ofm_settings_set_angle_unit(&s, pn, 0); /* Nexus: radians */
+        /* a Plug-in Gait subject's MarkerDiameter is Plug-in Gait's too
+         * (Nexus 1.x kept it there and wrote it to PROCESSING, where PiG's
+         * rule reads it): a raw static has no PROCESSING to give it */
+        if (pig_model && strcmp(pn, "MarkerDiameter") == 0 &&
+            ofm_settings_set(&s, "PiGMarkerDiameter", val, &e2) != 0)
+            return ofm_error_set(err, OFM_EFORMAT, "%s:%d: %s (NAME=\"%s\")", name,
+                                 tg.line, e2.msg, tg.pname);
         /* an impossible value names its line, not the trial it fails on */
-        double v;
-        const char *what = NULL;
         const char *bad = ofm_subject_impossible(pn, val, &v, &what);
+        if (!bad && pig_model && strcmp(pn, "MarkerDiameter") == 0)
+            bad = ofm_subject_impossible("PiGMarkerDiameter", val, &v, &what);
         if (bad)
             return ofm_error_set(err, OFM_EMODEL, "%s:%d: %s is %g, not %s (NAME=\"%s\")",
                                  name, tg.line, bad, v, what, tg.pname);
@@ -291,9 +334,12 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
     if (!any_model)
         return ofm_error_set(err, OFM_EFORMAT, "%s: not a Vicon subject file (no "
                              "<KinematicModel> element)", name);
-    if (note && note_size && note[0]) {
+    if (note && note_size && (note[0] || unentered[0])) {
         char tmp[1024];
-        snprintf(tmp, sizeof tmp, "not used by the model: %s", note);
+        snprintf(tmp, sizeof tmp, "%s%.500s%s%s%.400s", note[0] ? "not used by the model: " : "",
+                 note, note[0] && unentered[0] ? "; " : "",
+                 unentered[0] ? "not entered (no VALUE), left to the trial: " : "",
+                 unentered);
         snprintf(note, note_size, "%s", tmp);
     }
     (void)nvalues;
