@@ -711,7 +711,12 @@ static void cmd_dynamic(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs
     if (rc)
         throw_error(rc, &err);
     ofm_calib *cal = NULL;
-    rc = process ? ofm_run_static(stat, over, &cal, &err) : calib_from(prhs[1], &cal, &err);
+    /* dynamic with calib [] and 'PiG', 'only': Plug-in Gait alone from the
+     * trial's own values, as `ofm dynamic TRIAL --pig only` (no calibration) */
+    int alone = !process && mxIsEmpty(prhs[1]) && over && over->pig_mode == OFM_PIG_ONLY;
+    rc = process ? ofm_run_static(stat, over, &cal, &err)
+         : alone ? OFM_OK
+                 : calib_from(prhs[1], &cal, &err);
     ofm_outputs *o = NULL;
     /* process: the options shaped the calibration (as `ofm process`); the
      * PiG mode holds for the walking trial too ('PiG', 'off': its own PiG

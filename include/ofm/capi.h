@@ -50,7 +50,10 @@ int ofm_run_static(const char *path, const ofm_settings *over,
 int ofm_calib_check_overrides(const ofm_calib *cal, const ofm_settings *over, char *warning,
                               size_t warning_size, ofm_error *err);
 /* Process a walking trial already read. The overrides are checked first
- * (ofm_calib_check_overrides; its warning leads the outputs' warning). */
+ * (ofm_calib_check_overrides; its warning leads the outputs' warning).
+ * cal may be NULL only with over's pig_mode OFM_PIG_ONLY: Plug-in Gait
+ * alone from the trial's own values, as `ofm dynamic TRIAL --pig only`
+ * (ofm_run_dynamic and ofm_run_dynamic_files alike). */
 int ofm_run_dynamic_c3d(const ofm_c3d *c, const char *name,
                         const ofm_calib *cal, const ofm_settings *over,
                         ofm_outputs **out, ofm_error *err);

@@ -72,6 +72,23 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
   po = openofm.process(st, dy, 'PiG', 'off');
   check(~isfield(po, 'LKneeAngles') && isfield(po, 'LHFTBA'), 'process PiG off: no PiG channels');
   printf('octave mex: Plug-in Gait angles vs Vicon max %g deg\n', pworst);
+  % calib [] with 'PiG', 'only': Plug-in Gait from the trial's own values
+  % (as `ofm dynamic TRIAL --pig only`; a calibration was required before),
+  % Vicon's angles again; [] without it is refused
+  pa = openofm.dynamic(dy, [], 'PiG', 'only', 'PiGMarkerDiameter', 14);
+  aworst = 0;
+  for s = 'LR'
+    for a = 1:numel(pig)
+      n = [s pig{a}];
+      ref = vp.markers.(n);
+      check(isfield(pa, n) && isequal(isnan(ref), isnan(pa.(n))), ['PiG alone: ' n]);
+      ok = ~isnan(ref);
+      aworst = max(aworst, max(abs(pa.(n)(ok) - ref(ok))));
+    end
+  end
+  check(aworst < 1e-4 && ~isfield(pa, 'LHFTBA'), sprintf('PiG alone vs Vicon: %g deg', aworst));
+  expect_error(@() openofm.dynamic(dy, []), 'openofm:usage', 'calib');
+  printf('octave mex: Plug-in Gait alone (calib [], PiG only) vs Vicon max %g deg\n', aworst);
 
   % --- Plug-in Gait kinetics on a walk with two force plates, against
   % `ofm static` + `ofm dynamic --kinetics on` (its CSV: 9 significant

@@ -333,17 +333,35 @@ def dynamic(path, calib, with_info=False, **options):
     markers ...), NaN where invalid. with_info=True returns (dict, info)
     with info = {"first_frame", "rate", "version", "warning"}. A foot that
     cannot be processed (a marker missing, or not in the calibration) is
-    skipped with an OFMWarning; its channels stay NaN."""
+    skipped with an OFMWarning; its channels stay NaN. calib=None with
+    PiG="only" runs Plug-in Gait alone from the subject values and static
+    offsets the trial's PROCESSING holds, as `ofm dynamic TRIAL --pig
+    only`."""
     return _dynamic(path, calib, with_info, options, 2)
 
 
-def _dynamic(path, calib, with_info, options, stacklevel):
+def _pig_alone(options):
+    """PiG="only": Plug-in Gait from the trial's own values, no calibration."""
+    v = options.get("PiG")
+    return isinstance(v, str) and v.strip().lower() == "only"
+
+
+def _calib_handle(calib, options):
+    """calib's handle; None (no calibration) only with PiG="only", as `ofm
+    dynamic TRIAL --pig only` runs from the values the trial stores."""
+    if calib is None and _pig_alone(options):
+        return None
     if not isinstance(calib, Calibration):
-        raise TypeError("calib must be an openofm.Calibration")
+        raise TypeError("calib must be an openofm.Calibration (or None with PiG=\"only\")")
+    return calib._h
+
+
+def _dynamic(path, calib, with_info, options, stacklevel):
+    ch = _calib_handle(calib, options)
     s = _Settings(None, None, options)
     err = _lib.Error()
     h = ctypes.c_void_p()
-    _lib.check(_lib.ofm_run_dynamic(_path(path), calib._h, s.h, ctypes.byref(h),
+    _lib.check(_lib.ofm_run_dynamic(_path(path), ch, s.h, ctypes.byref(h),
                                     ctypes.byref(err)), err)
     try:
         out = _outputs_dict(h)
@@ -363,8 +381,7 @@ def dynamic_to_files(path, calib, c3d=None, csv=None, **options):
     dynamic -o`) and/or csv (as `--csv`), block by block: memory does not
     grow with the outputs, for trials too long to hold them. Returns the
     warning ("" or the skipped-foot line, also issued as an OFMWarning)."""
-    if not isinstance(calib, Calibration):
-        raise TypeError("calib must be an openofm.Calibration")
+    ch = _calib_handle(calib, options)
     if c3d is None and csv is None:
         raise ValueError("dynamic_to_files: give c3d, csv or both")
     s = _Settings(None, None, options)
@@ -374,7 +391,7 @@ def dynamic_to_files(path, calib, c3d=None, csv=None, **options):
     if c3d is not None and csv is not None and _same_target(c3d, csv):
         raise ValueError("dynamic_to_files: c3d and csv are the same file (%r): the CSV "
                          "would replace the C3D" % (os.fsdecode(c3d),))
-    rc = _lib.ofm_run_dynamic_files(_path(path), calib._h, s.h, enc(c3d), enc(csv),
+    rc = _lib.ofm_run_dynamic_files(_path(path), ch, s.h, enc(c3d), enc(csv),
                                     buf, len(buf), ctypes.byref(err))
     if rc is None:
         raise OFMError("the loaded libofm is too old for dynamic_to_files", 2)

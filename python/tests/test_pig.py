@@ -8,6 +8,7 @@ and the OFM channels unchanged.
 Skipped without numpy, the shared library or the shared data.
 """
 import os
+import tempfile
 import unittest
 import warnings
 
@@ -92,6 +93,34 @@ class TestPig(unittest.TestCase):
                 ok = ~np.isnan(ref[:, 0])
                 worst = max(worst, float(np.max(np.abs(ours[ok] - ref[ok]))))
         self.assertLess(worst, 1e-3)
+
+    def test_trial_alone_is_vicons(self):
+        # calib=None with PiG="only": Plug-in Gait from the values the trial
+        # stores (before, a Calibration was required: no binding could do
+        # what `ofm dynamic TRIAL --pig only` does); Vicon's angles to 1e-4
+        dy = os.path.join(DEFAULT, "dynamic.c3d")
+        alone = openofm.dynamic(dy, None, PiG="only", PiGMarkerDiameter=14)
+        self.assertFalse(any(k.endswith("HFTBA") for k in alone))  # no OFM
+        labels = self.vicon.labels
+        worst = 0.0
+        for side in "LR":
+            for a in ANGLES:
+                ref = self.vicon.points[:, labels.index(side + a), :]
+                ours = alone[side + a]
+                np.testing.assert_array_equal(np.isnan(ours), np.isnan(ref))
+                ok = ~np.isnan(ref)
+                worst = max(worst, float(np.max(np.abs(ours[ok] - ref[ok]))))
+        self.assertLess(worst, 1e-4)
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "alone.c3d")
+            self.assertEqual(openofm.dynamic_to_files(dy, None, c3d=out, PiG="only"), "")
+            self.assertIn("LKneeAngles", openofm.read_c3d(out).labels)
+        # no calibration is refused for anything else, as the CLI's
+        # `ofm dynamic` without --calib is
+        with self.assertRaises(TypeError):
+            openofm.dynamic(dy, None)
+        with self.assertRaises(TypeError):
+            openofm.dynamic(dy, None, PiG="on")
 
     def test_off_has_no_pig_and_same_ofm(self):
         self.assertFalse(any(k.endswith("KneeAngles") for k in self.off))

@@ -203,8 +203,12 @@ int ofm_run_dynamic_files(const char *path, const ofm_calib *cal,
         return ofm_error_set(err, OFM_EUSAGE,
                              "%s: refusing to write over the input",
                              ofm_same_path(path, out_c3d) ? out_c3d : out_csv);
-    char fixed[512];
-    int rc = ofm_calib_check_overrides(cal, over, fixed, sizeof fixed, err);
+    char fixed[512] = "";
+    /* without a calibration only Plug-in Gait alone (from the trial's own
+     * values, as `ofm dynamic TRIAL --pig only`) */
+    int rc = cal || !over || over->pig_mode != OFM_PIG_ONLY
+                 ? ofm_calib_check_overrides(cal, over, fixed, sizeof fixed, err)
+                 : OFM_OK;
     if (rc != OFM_OK)
         return rc;
     ofm_c3d *c = NULL;

@@ -471,9 +471,10 @@ int ofm_process_trial_c3d(const ofm_c3d *c, const char *name, const ofm_calib *c
 {
     *out = NULL;
     info_init(info);
-    if (!c || !cal)
-        return ofm_error_set(err, OFM_EUSAGE, "no trial or calibration");
     int mode = process_pig_mode(pig_over ? pig_over : over), run = 0, rc;
+    /* Plug-in Gait alone runs from the trial's own values: no calibration */
+    if (!c || (!cal && mode != OFM_PIG_ONLY))
+        return ofm_error_set(err, OFM_EUSAGE, "no trial or calibration");
     ofm_pig_values v;
     ofm_outputs *o = NULL, *p = NULL;
     if ((rc = pig_plan(c, name, cal, pig_over, mode, static_trial, &run, &v, info, err)))
