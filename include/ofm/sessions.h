@@ -117,6 +117,11 @@ int ofm_sessions_is_output(const char *name);
  * with err set when the scan fails. */
 ofm_sessions *ofm_capi_sessions_scan(const char *root, const char *static_pattern,
                                      const char *outdir, int update, ofm_error *err);
+/* The same with static_optional (ofm_sessions_options): a folder without a
+ * static is a session too, as `ofm batch --pig only -n` lists it. */
+ofm_sessions *ofm_capi_sessions_scan_opts(const char *root, const char *static_pattern,
+                                          const char *outdir, int update,
+                                          int static_optional, ofm_error *err);
 size_t ofm_capi_sessions_count(const ofm_sessions *s);
 size_t ofm_capi_sessions_trial_count(const ofm_sessions *s);
 /* Session k's fields (pointing into s; static_path "" and error non-NULL

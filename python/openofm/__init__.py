@@ -744,7 +744,7 @@ def events(path, detect=False, method="auto", replace=False):
 _TRIAL_STATES = {0: "todo", 1: "ok", 2: "skip", 3: "fail"}
 
 
-def sessions(root, static_pattern="*static*", out=None, update=False):
+def sessions(root, static_pattern="*static*", out=None, update=False, static_optional=False):
     """The sessions and walking trials under the folder root, as `ofm batch
     -n` finds them (include/ofm/sessions.h; nothing is read or written): a
     folder holding one static trial (the one .c3d matching static_pattern,
@@ -756,12 +756,18 @@ def sessions(root, static_pattern="*static*", out=None, update=False):
     state "todo"/"skip"/"fail", reason); "other" the files and folders in
     no session (skipped or failed, each with its reason). out: the outputs
     under that folder mirroring the tree (as --out); update=True: trials
-    whose output is newer than the trial and its static are "skip" (as -u).
-    A root that cannot be searched raises OFMError (code 3)."""
+    whose output is newer than the trial and its static are "skip" (as -u);
+    static_optional=True: a folder of walking trials without a static is a
+    session too, its static "" (as `ofm batch --pig only -n`: Plug-in Gait
+    from each trial's own values). A root that cannot be searched raises
+    OFMError (code 3)."""
     err = _lib.Error()
-    h = _lib.ofm_capi_sessions_scan(_path(root), _path(static_pattern) if static_pattern else None,
-                                    _path(out) if out else None, 1 if update else 0,
-                                    ctypes.byref(err))
+    args = (_path(root), _path(static_pattern) if static_pattern else None,
+            _path(out) if out else None, 1 if update else 0)
+    if static_optional:
+        h = _lib.ofm_capi_sessions_scan_opts(*args, 1, ctypes.byref(err))
+    else:
+        h = _lib.ofm_capi_sessions_scan(*args, ctypes.byref(err))
     if not h:
         raise OFMError(err.msg.decode("utf-8", "replace")
                        or "the loaded libofm has no session discovery (rebuild it)",
@@ -773,8 +779,11 @@ def sessions(root, static_pattern="*static*", out=None, update=False):
             if _lib.ofm_capi_sessions_get(h, k, ctypes.byref(d), ctypes.byref(rel),
                                           ctypes.byref(st), ctypes.byref(e)) != 0:
                 break
+            # a failed session's static is None; a session without one
+            # (static_optional) has "" and no error
             found.append({"folder": os.fsdecode(d.value), "relative": os.fsdecode(rel.value),
-                          "static": os.fsdecode(st.value) if st.value else None,
+                          "static": (os.fsdecode(st.value) if st.value
+                                     else ("" if not e.value else None)),
                           "error": _s(e.value) if e.value else None, "trials": []})
         other = []
         p, o, why = ctypes.c_char_p(), ctypes.c_char_p(), ctypes.c_char_p()

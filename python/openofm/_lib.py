@@ -182,6 +182,7 @@ _decl_optional("ofm_capi_events_get", _I, _P, _S, ctypes.POINTER(_I), ctypes.POI
 _decl_optional("ofm_capi_events_free", None, _P)
 _decl_optional("ofm_capi_outputs_warning", _C, _P)
 _decl_optional("ofm_capi_sessions_scan", _P, _C, _C, _C, _I, _E)
+_decl_optional("ofm_capi_sessions_scan_opts", _P, _C, _C, _C, _I, _I, _E)
 _decl_optional("ofm_capi_sessions_count", _S, _P)
 _decl_optional("ofm_capi_sessions_trial_count", _S, _P)
 _decl_optional("ofm_capi_sessions_get", _I, _P, _S, ctypes.POINTER(_C), ctypes.POINTER(_C),

@@ -61,6 +61,31 @@ class SessionsTest(unittest.TestCase):
         self.assertEqual(os.path.normpath(t["output"]),
                          os.path.normpath(os.path.join(out, "a", "walk1.ofm.c3d")))
 
+    def test_static_optional(self):
+        # as `ofm batch --pig only -n`: the folder without a static (c) is a
+        # session of its trial, its static "" and no error
+        r = openofm.sessions(self.root, static_optional=True)
+        self.assertEqual([s["relative"] for s in r["sessions"]], ["a", "a/sub", "b", "c"])
+        c = r["sessions"][3]
+        self.assertEqual(c["static"], "")
+        self.assertIsNone(c["error"])
+        self.assertEqual([(os.path.basename(t["path"]), t["state"]) for t in c["trials"]],
+                         [("walk.c3d", "todo")])
+        self.assertIsNone(r["sessions"][2]["static"])  # the failed one stays failed
+
+    @unittest.skipIf(not os.environ.get("OFM_CLI"), "OFM_CLI (the ofm command) not set")
+    def test_static_optional_as_pig_only_dry_run(self):
+        run = subprocess.run([os.environ["OFM_CLI"], "batch", self.root, "-n", "--pig", "only"],
+                             capture_output=True, text=True)
+        r = openofm.sessions(self.root, static_optional=True)
+        c = r["sessions"][3]
+        want = ["session " + c["folder"],
+                "  static  none (--pig only: each trial's own stored values)",
+                "  walking %s -> %s" % (c["trials"][0]["path"], c["trials"][0]["output"])]
+        lines = run.stdout.splitlines()
+        at = lines.index(want[0])
+        self.assertEqual(lines[at:at + 3], want)
+
     def test_missing_root(self):
         with self.assertRaises(openofm.OFMError) as cm:
             openofm.sessions(os.path.join(self.tmp.name, "none"))

@@ -518,10 +518,17 @@ int ofm_sessions_scan(const char *root, const ofm_sessions_options *opt,
 ofm_sessions *ofm_capi_sessions_scan(const char *root, const char *static_pattern,
                                      const char *outdir, int update, ofm_error *err)
 {
+    return ofm_capi_sessions_scan_opts(root, static_pattern, outdir, update, 0, err);
+}
+
+ofm_sessions *ofm_capi_sessions_scan_opts(const char *root, const char *static_pattern,
+                                          const char *outdir, int update,
+                                          int static_optional, ofm_error *err)
+{
     ofm_sessions *s = malloc(sizeof *s);
     if (!s)
         return ofm_error_set(err, OFM_ENOMEM, "out of memory"), NULL;
-    ofm_sessions_options o = {static_pattern, outdir, update != 0, 0};
+    ofm_sessions_options o = {static_pattern, outdir, update != 0, static_optional != 0};
     if (ofm_sessions_scan(root, &o, s, err) != OFM_OK) {
         ofm_sessions_free(s);
         free(s);
