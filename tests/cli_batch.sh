@@ -282,6 +282,11 @@ fi
 "$OFM" dynamic "$P/nost/w1.c3d" --pig only -o "$T/pig_ref.c3d" 2>/dev/null; check '[ $? -eq 0 ]'
 check 'cmp -s "$P/nost/w1.ofm.c3d" "$T/pig_ref.c3d"'
 check '[ ! -e "$P/nost/w2_processed.ofm.c3d" ]'
+# no session because no walking trial (outputs only): said so, not "no static"
+mkdir -p "$T/onlyout"
+cp "$P/nost/w1.ofm.c3d" "$T/onlyout/x.ofm.c3d"
+"$OFM" batch "$T/onlyout" --pig only > /dev/null 2> "$T/pnone.txt"; check '[ $? -eq 1 ]'
+check 'grep -q "no session found under .*: no walking trial (1 .c3d file(s) seen" "$T/pnone.txt"'
 # -u: an output newer than its trial is up to date where there is no static
 "$OFM" batch "$P" --pig only -u > "$T/pout2.txt" 2>&1
 check 'grep -q "(2 up to date)" "$T/pout2.txt"'

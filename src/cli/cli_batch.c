@@ -471,7 +471,12 @@ int cmd_batch(int argc, char **argv)
     }
     if (p->nsessions == 0) {
         shown sr;
-        if (p->nc3d)
+        if (p->nc3d && so.static_optional) /* no static needed: no trial */
+            cli_fail("batch", 1,
+                     "no session found under %s: no walking trial (%zu .c3d file(s) "
+                     "seen; *.ofm.c3d and *_processed* files are never inputs)",
+                     show(&sr, b.root), p->nc3d);
+        else if (p->nc3d)
             cli_fail("batch", 1,
                      "no session found under %s: no file matches "
                      "--static-pattern '%s' (%zu .c3d file(s) seen; *.ofm.c3d "
