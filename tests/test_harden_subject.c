@@ -194,6 +194,15 @@ static void check_subject_ranges(void)
     }
 }
 
+/* text parsed as a .vsk named subject.vsk into a fresh s. */
+static int vsk(const char *text, ofm_settings *s, char *note, size_t note_size,
+               ofm_error *err)
+{
+    ofm_settings_init(s);
+    ofm_error_clear(err);
+    return ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", s, note, note_size, err);
+}
+
 /* A .vsk value given twice (by one name, or by Vicon's and ours) with two
  * values is refused naming both lines (it was read, the last one winning);
  * the same value twice is one value. */
@@ -216,10 +225,7 @@ static void check_vsk_twice(void)
                  cases[i].a, cases[i].b);
         ofm_settings s;
         ofm_error err;
-        ofm_settings_init(&s);
-        ofm_error_clear(&err);
-        int rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note,
-                                        sizeof note, &err);
+        int rc = vsk(text, &s, note, sizeof note, &err);
         double v = 0;
         if (cases[i].ok)
             CHECK_MSG(rc == 0 && ofm_settings_get(&s, "LLegLength", &v) == 0 && v == 880,
@@ -262,10 +268,7 @@ static void check_vsk_unentered(void)
                  "</Parameters>\n</KinematicModel>\n", cases[i].model, cases[i].param);
         ofm_settings s;
         ofm_error err;
-        ofm_settings_init(&s);
-        ofm_error_clear(&err);
-        int rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note,
-                                        sizeof note, &err);
+        int rc = vsk(text, &s, note, sizeof note, &err);
         double v = -1, r = 0;
         int got = ofm_settings_get(&s, cases[i].name, &v) == 0;
         CHECK_MSG(rc == 0 && ofm_settings_get(&s, "RLegLength", &r) == 0 && r == 880,
@@ -294,10 +297,7 @@ static void check_vsk_unentered(void)
                  "</Parameters>\n</KinematicModel>\n", models[i].model);
         ofm_settings s;
         ofm_error err;
-        ofm_settings_init(&s);
-        ofm_error_clear(&err);
-        int rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note,
-                                        sizeof note, &err);
+        int rc = vsk(text, &s, note, sizeof note, &err);
         double md = 0, pmd = 0;
         int has_pig = ofm_settings_get(&s, "PiGMarkerDiameter", &pmd) == 0;
         CHECK_MSG(rc == 0 && ofm_settings_get(&s, "MarkerDiameter", &md) == 0 && md == 10 &&
@@ -309,9 +309,7 @@ static void check_vsk_unentered(void)
                  "<KinematicModel MODEL=\"%s\">\n<Parameters>\n"
                  "<StaticParameter NAME=\"MarkerDiameter\" VALUE=\"200\"/>\n"
                  "</Parameters>\n</KinematicModel>\n", models[i].model);
-        ofm_settings_init(&s);
-        rc = ofm_settings_parse_vsk(text, strlen(text), "subject.vsk", &s, note, sizeof note,
-                                    &err);
+        rc = vsk(text, &s, note, sizeof note, &err);
         if (models[i].pig)
             CHECK_MSG(rc == OFM_EMODEL && strstr(err.msg, "subject.vsk:3: PiGMarkerDiameter "
                                                           "is 200"),
