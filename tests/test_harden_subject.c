@@ -281,6 +281,18 @@ static void check_vsk_unentered(void)
                       "%s without VALUE: %s %s %g; note '%s'", cases[i].param, cases[i].name,
                       got ? "is" : "unset", v, note);
     }
+    /* a VALUE of 0 is given, not "not entered": refused with its line */
+    {
+        const char *text = "<KinematicModel MODEL=\"PlugInGait\">\n<Parameters>\n"
+                           "<StaticParameter NAME=\"LeftLegLength\" VALUE=\"0\"/>\n"
+                           "</Parameters>\n</KinematicModel>\n";
+        char note[256];
+        ofm_settings s;
+        ofm_error err;
+        int rc = vsk(text, &s, note, sizeof note, &err);
+        CHECK_MSG(rc == OFM_EMODEL && strstr(err.msg, "subject.vsk:3: LLegLength is 0"),
+                  "VALUE=\"0\": rc %d: %s", rc, err.msg);
+    }
     /* a given MarkerDiameter: Plug-in Gait's too in a Plug-in Gait template
      * (Nexus 1.x wrote it to PROCESSING, where Plug-in Gait read it), not in
      * another model's; the OFM's MarkerDiameter either way */

@@ -294,7 +294,7 @@ int ofm_settings_parse_vsk(const char *text, size_t len, const char *name,
         const char *val = tg.has_value && tg.value[0] ? tg.value : "0";
         double v;
         const char *what = NULL;
-        if (val[0] == '0' && !val[1] && ofm_subject_impossible(pn, val, &v, &what)) {
+        if (!(tg.has_value && tg.value[0]) && ofm_subject_impossible(pn, val, &v, &what)) {
             note_add(unentered, sizeof unentered, tg.pname);
             continue;
         }
