@@ -191,6 +191,13 @@ int ofm_events_prepare(ofm_c3d *c, ofm_events_mode mode, size_t *nkept, size_t *
  * ofm_capi_events_free()), or NULL with err set. */
 ofm_events *ofm_capi_events_file(const char *path, int detect, int method, int replace,
                                  ofm_error *err);
+/* The same with the trial read as every command reads it with settings s
+ * (its `markers:` map, ofm_trial_c3d_read; s may be NULL), as `ofm events
+ * --settings FILE`. */
+struct ofm_settings;
+ofm_events *ofm_capi_events_file_settings(const char *path, const struct ofm_settings *s,
+                                          int detect, int method, int replace,
+                                          ofm_error *err);
 size_t ofm_capi_events_count(const ofm_events *e);
 /* Event i: context (0 General, 1 Left, 2 Right), label (points into e),
  * time (s from the capture start), frame, icon id and source

@@ -703,7 +703,7 @@ _EVENT_SOURCES = {0: "file", 1: "kinematic", 2: "force"}
 _EVENT_METHODS = {"auto": 0, "kinematic": 1, "force": 2, "zeni": 3}
 
 
-def events(path, detect=False, method="auto", replace=False):
+def events(path, detect=False, method="auto", replace=False, settings=None):
     """Gait events of a C3D file (docs/gait.md), sorted by time: a list of
     dicts context ("Left"/"Right"/"General"), label ("Foot Strike",
     "Foot Off" or the file's own), time (s from the capture start), frame
@@ -713,14 +713,19 @@ def events(path, detect=False, method="auto", replace=False):
     detect=False: the events the file has (EVENT group, else header events).
     detect=True: those, plus detected foot strikes and foot offs for each
     side that has none (all sides with replace=True), as `ofm events`;
-    method "auto", "kinematic", "force" or "zeni".
+    method "auto", "kinematic", "force" or "zeni". settings: a settings.yml
+    whose `markers:` map renames the trial's labels first, as `ofm events
+    --settings FILE` (a lab's own marker names).
     """
     if method not in _EVENT_METHODS:
         raise ValueError("method must be auto, kinematic, force or zeni, not %r" % (method,))
     err = _lib.Error()
-    h = _lib.ofm_capi_events_file(_path(path), 1 if detect else 0,
-                                  _EVENT_METHODS[method], 1 if replace else 0,
-                                  ctypes.byref(err))
+    args = (1 if detect else 0, _EVENT_METHODS[method], 1 if replace else 0, ctypes.byref(err))
+    if settings is not None:
+        s = _Settings(None, settings, None)
+        h = _lib.ofm_capi_events_file_settings(_path(path), s.h, *args)
+    else:
+        h = _lib.ofm_capi_events_file(_path(path), *args)
     if not h:
         raise OFMError(err.msg.decode("utf-8", "replace")
                        or "the loaded libofm has no gait events (rebuild it)", err.code or 3)

@@ -176,6 +176,7 @@ _decl_optional("ofm_validate_list_free", None, ctypes.POINTER(ValidateEntry))
 _decl_optional("ofm_run_dynamic_files", _I, _C, _P, _P, _C, _C, ctypes.c_char_p, _S, _E)
 _decl_optional("ofm_capi_calib_warning", _C, _P)
 _decl_optional("ofm_capi_events_file", _P, _C, _I, _I, _I, _E)
+_decl_optional("ofm_capi_events_file_settings", _P, _C, _P, _I, _I, _I, _E)
 _decl_optional("ofm_capi_events_count", _S, _P)
 _decl_optional("ofm_capi_events_get", _I, _P, _S, ctypes.POINTER(_I), ctypes.POINTER(_C),
                _DP, ctypes.POINTER(_L), ctypes.POINTER(_I), ctypes.POINTER(_I))

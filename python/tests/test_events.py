@@ -87,6 +87,32 @@ class EventsTest(unittest.TestCase):
                            if i["context"] == e["context"] and i["label"] == e["label"])
                 self.assertLessEqual(best, 0.0101)   # one frame at 100 Hz
 
+    def test_settings_markers_map(self):
+        # settings= applies the file's markers: map as `ofm events --settings`
+        # does (before, the binding read the labels as they are): here the
+        # left heel and toe are read as other names, so the left foot falls
+        # back to LANK/LHLX, as the command's events and note say
+        cli = os.environ.get("OFM_CLI")
+        if not cli:
+            self.skipTest("OFM_CLI not set")
+        import json
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run([cli, "demo", d], check=True, stdout=subprocess.DEVNULL)
+            dyn = os.path.join(d, "dynamic.c3d")
+            yml = os.path.join(d, "map.yml")
+            with open(yml, "w") as f:
+                f.write("markers:\n  XHEE: LHEE\n  XTOE: LTOE\n")
+            plain = openofm.events(dyn, detect=True, replace=True)
+            mapped = openofm.events(dyn, detect=True, replace=True, settings=yml)
+            run = subprocess.run([cli, "events", dyn, "--replace", "--json", "--settings", yml],
+                                 capture_output=True, text=True, check=True)
+            self.assertIn("left LANK/LHLX", run.stderr)
+            key = lambda ev: [(e["context"], e["label"], e["frame"], e["source"]) for e in ev]
+            self.assertEqual(key(mapped), key(json.loads(run.stdout)))
+            self.assertNotEqual([e["time"] for e in mapped], [e["time"] for e in plain])
+            with self.assertRaises(openofm.OFMError):
+                openofm.events(dyn, settings=os.path.join(d, "none.yml"))
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -6,11 +6,19 @@
  * ofm_capi_events_free().
  */
 #include "ofm/gait.h"
+#include "ofm/settings.h"
 
 #include <stdlib.h>
 
 ofm_events *ofm_capi_events_file(const char *path, int detect, int method, int replace,
                                  ofm_error *err)
+{
+    return ofm_capi_events_file_settings(path, NULL, detect, method, replace, err);
+}
+
+ofm_events *ofm_capi_events_file_settings(const char *path, const ofm_settings *s,
+                                          int detect, int method, int replace,
+                                          ofm_error *err)
 {
     if (!path)
         return ofm_error_set(err, OFM_EUSAGE, "events: no path"), NULL;
@@ -18,7 +26,7 @@ ofm_events *ofm_capi_events_file(const char *path, int detect, int method, int r
         return ofm_error_set(err, OFM_EUSAGE, "events: method %d is not one of 0-3", method),
                NULL;
     ofm_c3d *c = NULL;
-    if (ofm_c3d_read(path, &c, err))
+    if (ofm_trial_c3d_read(path, s, &c, NULL, 0, err))
         return NULL;
     ofm_events *e = malloc(sizeof *e);
     int rc;
