@@ -793,12 +793,13 @@ static mxArray *events_struct(const ofm_events *ev)
 }
 
 static int events_options(int n, const mxArray *a[], ofm_detect_method *method,
-                          int *replace, ofm_error *err)
+                          int *replace, ofm_settings **set, ofm_error *err)
 {
     char name[64], value[64];
     double x;
     *method = OFM_DETECT_AUTO;
     *replace = 0;
+    *set = NULL;
     if (n % 2 != 0)
         return ofm_error_set(err, OFM_EUSAGE, "options come in name/value pairs "
                                               "(%d arguments given)", n);
@@ -822,8 +823,22 @@ static int events_options(int n, const mxArray *a[], ofm_detect_method *method,
             if (scalar_of(a[i + 1], &x) != 0 || (x != 0 && x != 1))
                 return usage(err, "%s: give true or false", "Replace");
             *replace = x != 0;
+        } else if (eq_nocase(name, "Settings")) {
+            /* its markers: map renames the trial's labels, as `ofm events
+             * --settings FILE` */
+            char *path = text_of(a[i + 1]);
+            if (!path)
+                return usage(err, "%s: give a file name", "Settings");
+            if (!*set && !(*set = ofm_capi_settings_new())) {
+                mxFree(path);
+                return ofm_error_set(err, OFM_ENOMEM, "out of memory");
+            }
+            int rc = ofm_settings_load(path, *set, err);
+            mxFree(path);
+            if (rc)
+                return rc;
         } else {
-            return usage(err, "events: unknown option '%s' (Method, Replace)", name);
+            return usage(err, "events: unknown option '%s' (Method, Replace, Settings)", name);
         }
     }
     return 0;
@@ -837,11 +852,16 @@ static void cmd_events(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[
     char *path = need_path(prhs[0], "events", &err);
     ofm_detect_method method;
     int replace;
-    int rc = events_options(nrhs - 1, prhs + 1, &method, &replace, &err);
-    if (rc)
+    ofm_settings *set = NULL;
+    /* *set (the 'Settings' file) is the caller's to free, also on failure */
+    int rc = events_options(nrhs - 1, prhs + 1, &method, &replace, &set, &err);
+    if (rc) {
+        ofm_capi_settings_free(set);
         throw_error(rc, &err);
+    }
     ofm_c3d *c = NULL;
-    rc = ofm_c3d_read(path, &c, &err);
+    rc = ofm_trial_c3d_read(path, set, &c, NULL, 0, &err);
+    ofm_capi_settings_free(set);
     if (rc)
         throw_error(rc, &err);
     ofm_events ev;

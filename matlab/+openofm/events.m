@@ -8,6 +8,8 @@ function [ev, info] = events(file, varargin)
 %                relative to the pelvis), 'force' (plates only) or 'zeni'
 %                (Zeni et al. 2008 as published, for comparison)
 %     'Replace'  true: drop the trial's foot strikes and foot offs first
+%     'Settings' a settings.yml whose markers: map renames the trial's
+%                labels first, as `ofm events --settings FILE`
 %   ev has column fields context ('Left', 'Right', 'General'), label
 %   ('Foot Strike', 'Foot Off', ...), description, time (s from the capture
 %   start), frame (the file's frame numbers), icon_id, source ('file',

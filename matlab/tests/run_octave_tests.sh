@@ -27,6 +27,10 @@ ref="$build/matlab/mex_reference"
 # events as `ofm events --json` gives them (when the build has the command)
 if "$build/ofm" events --help >/dev/null 2>&1; then
   "$build/ofm" events "$default/dynamic.c3d" --json >"$work/events.json"
+  # and with a settings file whose markers: map hides the left heel and toe
+  printf 'markers:\n  XHEE: LHEE\n  XTOE: LTOE\n' >"$work/map.yml"
+  "$build/ofm" events "$default/dynamic.c3d" --json --settings "$work/map.yml" \
+    >"$work/events_map.json" 2>/dev/null
 fi
 # gait cycles as `ofm cycles` gives them (CSV %.9g, JSON), on the processed
 # trial with its events (when the build has the commands)

@@ -154,6 +154,20 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
     check(einfo.ndetected == nev, 'events: info.ndetected');
     expect_error(@() openofm.events(dy, 'Method', 'bogus'), 'openofm:usage', 'Method');
     expect_error(@() openofm.events(bad), 'openofm:format', 'bad.c3d');
+    % 'Settings': its markers: map as `ofm events --settings` (the left heel
+    % and toe read as other names: the left foot falls back to others)
+    mf = fullfile(ref_dir, 'events_map.json');
+    if exist(mf, 'file')
+      wm = jsondecode(fileread(mf));
+      evm = openofm.events(dy, 'Settings', fullfile(ref_dir, 'map.yml'));
+      check(isequal(evm.frame(:), [wm.frame]') && ...
+            max(abs(evm.time(:) - [wm.time]')) <= 0.5e-6, 'events Settings: as ofm events');
+      check(~isequal(evm.time(:), ev.time(:)), 'events Settings: the map changed nothing');
+      expect_error(@() openofm.events(dy, 'Settings', fullfile(ref_dir, 'none.yml')), ...
+                   'openofm:io', 'none.yml');
+      printf('octave mex: events with Settings (markers: map): %d, equal to ofm events --settings\n', ...
+             numel(evm.frame));
+    end
   end
 
   % --- cycles, against `ofm cycles` (its CSV prints 9 significant digits:
