@@ -327,7 +327,7 @@ def _outputs_dict(h):
     return out
 
 
-def dynamic(path, calib, with_info=False, **options):
+def dynamic(path, calib, with_info=False, settings=None, **options):
     """Process a walking trial with a Calibration. Returns {channel: frames x
     3 array} keyed by Vicon's names ("RHFTBA", "LArchHeightIndex", modeled
     markers ...), NaN where invalid. with_info=True returns (dict, info)
@@ -336,8 +336,9 @@ def dynamic(path, calib, with_info=False, **options):
     skipped with an OFMWarning; its channels stay NaN. calib=None with
     PiG="only" runs Plug-in Gait alone from the subject values and static
     offsets the trial's PROCESSING holds, as `ofm dynamic TRIAL --pig
-    only`."""
-    return _dynamic(path, calib, with_info, options, 2)
+    only`. settings: a settings.yml under the options, as `ofm dynamic
+    --settings` (its markers: map renames the trial's labels first)."""
+    return _dynamic(path, calib, with_info, options, 2, settings)
 
 
 def _pig_alone(options):
@@ -356,9 +357,9 @@ def _calib_handle(calib, options):
     return calib._h
 
 
-def _dynamic(path, calib, with_info, options, stacklevel):
+def _dynamic(path, calib, with_info, options, stacklevel, settings=None, version=None):
     ch = _calib_handle(calib, options)
-    s = _Settings(None, None, options)
+    s = _Settings(version, settings, options)
     err = _lib.Error()
     h = ctypes.c_void_p()
     _lib.check(_lib.ofm_run_dynamic(_path(path), ch, s.h, ctypes.byref(h),
@@ -375,16 +376,17 @@ def _dynamic(path, calib, with_info, options, stacklevel):
     return (out, info) if with_info else out
 
 
-def dynamic_to_files(path, calib, c3d=None, csv=None, **options):
+def dynamic_to_files(path, calib, c3d=None, csv=None, settings=None, **options):
     """Process a walking trial with a Calibration and write the outputs to
     c3d (the trial with the OFM channels and the calibration, as `ofm
     dynamic -o`) and/or csv (as `--csv`), block by block: memory does not
     grow with the outputs, for trials too long to hold them. Returns the
-    warning ("" or the skipped-foot line, also issued as an OFMWarning)."""
+    warning ("" or the skipped-foot line, also issued as an OFMWarning).
+    settings: a settings.yml under the options, as for dynamic()."""
     ch = _calib_handle(calib, options)
     if c3d is None and csv is None:
         raise ValueError("dynamic_to_files: give c3d, csv or both")
-    s = _Settings(None, None, options)
+    s = _Settings(None, settings, options)
     err = _lib.Error()
     buf = ctypes.create_string_buffer(512)
     enc = lambda p: None if p is None else _path(p)
@@ -408,10 +410,13 @@ def process(static_path, dynamic_path, version="1.0", settings=None, with_info=F
     `ofm process --pig`: with "off" the walking trial's own PiG values do
     not bring Plug-in Gait back. Kinetics= and ForcePlates=
     (docs/kinetics.md) are the walking trial's, as `ofm process
-    --kinetics`, `--plates`."""
+    --kinetics`, `--plates`. settings reads both trials, as `ofm process
+    --settings` (its markers: map renames the walking trial's labels too;
+    before, only the static's)."""
     cal = _static(static_path, version, settings, options, 2)
     pig = {k: v for k, v in options.items() if k in ("PiG", "Kinetics", "ForcePlates")}
-    return _dynamic(dynamic_path, cal, with_info, pig, 2)
+    return _dynamic(dynamic_path, cal, with_info, pig, 2, settings,
+                    cal.version if settings is not None else None)
 
 
 def rmse(ours, ours_first, reference, ref_first):

@@ -8,6 +8,7 @@ and the OFM channels unchanged.
 Skipped without numpy, the shared library or the shared data.
 """
 import os
+import subprocess
 import tempfile
 import unittest
 import warnings
@@ -121,6 +122,34 @@ class TestPig(unittest.TestCase):
             openofm.dynamic(dy, None)
         with self.assertRaises(TypeError):
             openofm.dynamic(dy, None, PiG="on")
+
+    @unittest.skipIf(not os.environ.get("OFM_CLI"), "OFM_CLI (the ofm command) not set")
+    def test_settings_reach_the_walking_trial(self):
+        # process(settings=) reads the walking trial with the settings too,
+        # as `ofm process --settings` does: its markers: map gives the walk
+        # (relabelled here by `ofm events -o --settings`) its LASI and RTHI
+        # back. Before, only the static was read with it: "the trial lacks
+        # the pelvis markers"
+        with tempfile.TemporaryDirectory() as d:
+            rev, fwd = os.path.join(d, "rev.yml"), os.path.join(d, "map.yml")
+            with open(rev, "w") as f:
+                f.write("markers:\n  Hueft_L: LASI\n  Oberschenkel_R: RTHI\n")
+            with open(fwd, "w") as f:
+                f.write("markers:\n  LASI: Hueft_L\n  RTHI: Oberschenkel_R\n")
+            walk = os.path.join(d, "walk.c3d")
+            subprocess.run([os.environ["OFM_CLI"], "events", os.path.join(DEFAULT, "dynamic.c3d"),
+                            "-o", walk, "--settings", rev], check=True,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            self.assertNotIn("LASI", openofm.read_c3d(walk).labels)
+            st = os.path.join(DEFAULT, "static.c3d")
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                mapped = openofm.process(st, walk, settings=fwd, PiG="on", PiGMarkerDiameter=14)
+                cal = openofm.static(st, settings=fwd, PiG="on", PiGMarkerDiameter=14)
+                alone = openofm.dynamic(walk, cal, settings=fwd, PiG="on")
+            for k, v in self.on.items():
+                np.testing.assert_array_equal(mapped[k], v, err_msg=k)
+                np.testing.assert_array_equal(alone[k], v, err_msg=k)
 
     def test_off_has_no_pig_and_same_ofm(self):
         self.assertFalse(any(k.endswith("KneeAngles") for k in self.off))
