@@ -728,11 +728,15 @@ static void cmd_dynamic(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs
     if (over) {
         pig.kinetics_mode = over->kinetics_mode;
         memcpy(pig.force_plates, over->force_plates, sizeof pig.force_plates);
+        /* the Settings file's markers: map reads the walking trial too, as
+         * `ofm process --settings` (it renamed the static's labels only) */
+        pig.nmarkers = over->nmarkers;
+        memcpy(pig.markers, over->markers, sizeof pig.markers);
     }
     if (!rc)
         rc = ofm_run_dynamic(walk, cal,
                              process ? (pig.pig_mode >= 0 || pig.kinetics_mode >= 0 ||
-                                                pig.force_plates[0]
+                                                pig.force_plates[0] || pig.nmarkers
                                             ? &pig
                                             : NULL)
                                      : over,

@@ -29,6 +29,11 @@ if "$build/ofm" events --help >/dev/null 2>&1; then
   "$build/ofm" events "$default/dynamic.c3d" --json >"$work/events.json"
   # and with a settings file whose markers: map hides the left heel and toe
   printf 'markers:\n  XHEE: LHEE\n  XTOE: LTOE\n' >"$work/map.yml"
+  # a walk whose LASI and RTHI carry other names, and the map back
+  printf 'markers:\n  Hueft_L: LASI\n  Oberschenkel_R: RTHI\n' >"$work/rev.yml"
+  printf 'markers:\n  LASI: Hueft_L\n  RTHI: Oberschenkel_R\n' >"$work/fwd.yml"
+  "$build/ofm" events "$default/dynamic.c3d" -o "$work/walk_renamed.c3d" \
+    --settings "$work/rev.yml" >/dev/null 2>&1
   "$build/ofm" events "$default/dynamic.c3d" --json --settings "$work/map.yml" \
     >"$work/events_map.json" 2>/dev/null
 fi

@@ -89,6 +89,20 @@ function test_openofm_mex(default_dir, ref_dir, tmp_dir)
   check(aworst < 1e-4 && ~isfield(pa, 'LHFTBA'), sprintf('PiG alone vs Vicon: %g deg', aworst));
   expect_error(@() openofm.dynamic(dy, []), 'openofm:usage', 'calib');
   printf('octave mex: Plug-in Gait alone (calib [], PiG only) vs Vicon max %g deg\n', aworst);
+  % process with 'Settings': its markers: map reads the walking trial too
+  % (a walk renamed by `ofm events -o --settings`): the plain walk's channels
+  wr = fullfile(ref_dir, 'walk_renamed.c3d');
+  if exist(wr, 'file')
+    pr = openofm.process(st, wr, 'Settings', fullfile(ref_dir, 'fwd.yml'), 'PiG', 'on', ...
+                         'PiGMarkerDiameter', 14);
+    fn = fieldnames(pg);
+    allsame = numel(fn) == numel(fieldnames(pr));
+    for i = 1:numel(fn)
+      allsame = allsame && isfield(pr, fn{i}) && isequaln(pr.(fn{i}), pg.(fn{i}));
+    end
+    check(allsame, 'process Settings: the renamed walk gives the plain walk''s channels');
+    printf('octave mex: process with Settings (markers: map) on a renamed walk: %d channels as the plain walk\n', numel(fn));
+  end
 
   % --- Plug-in Gait kinetics on a walk with two force plates, against
   % `ofm static` + `ofm dynamic --kinetics on` (its CSV: 9 significant
