@@ -252,4 +252,20 @@ cp "$DEF/dynamic.c3d" "$DEF/dynamic_processed.c3d" "$T/data/Broken/"
 check 'grep -q "Broken" "$T/err4"'
 check 'grep -q "^subject Default (205 frames)$" "$T/out4.txt"'
 
+# the settings' markers: map reads the walking trial too, as the static (a
+# walk whose LASI and RTHI carry other names: before, only the static was
+# read with it and the walk lacked its pelvis markers): the plain subject's
+# numbers, line for line
+mkdir -p "$T/named/Default"
+printf 'markers:\n  Hueft_L: LASI\n  Oberschenkel_R: RTHI\n' > "$T/rev.yml"
+printf 'markers:\n  LASI: Hueft_L\n  RTHI: Oberschenkel_R\n' > "$T/fwd.yml"
+ln -s "$DEF/static.c3d" "$T/named/Default/static.c3d"
+ln -s "$DEF/dynamic_processed.c3d" "$T/named/Default/dynamic_processed.c3d"
+"$OFM" events "$DEF/dynamic.c3d" -o "$T/named/Default/dynamic.c3d" --settings "$T/rev.yml" \
+  >/dev/null 2>&1; check '[ $? -eq 0 ]'
+check '! "$OFM" c3d info "$T/named/Default/dynamic.c3d" | grep -qw LASI'
+"$OFM" validate "$T/named" --settings "$T/fwd.yml" > "$T/outn.txt" 2>/dev/null; check '[ $? -eq 0 ]'
+"$OFM" validate "$T/data" --settings "$T/fwd.yml" > "$T/outp.txt" 2>/dev/null
+check 'grep "^  [LR]" "$T/outn.txt" > "$T/n.rows" && grep "^  [LR]" "$T/outp.txt" | grep -v Broken > "$T/p.rows" && [ -s "$T/n.rows" ] && cmp -s "$T/n.rows" "$T/p.rows"'
+
 exit $fail

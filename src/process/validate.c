@@ -475,9 +475,9 @@ static int run_subject(const char *dir, const ofm_settings *over,
                                        err);
     ofm_c3d_free(c);
     c = NULL;
-    if (rc == OFM_OK) {
+    if (rc == OFM_OK) { /* read as the static: over's markers: map too */
         snprintf(path, sizeof path, "%s/%s", dir, ofm_validate_trial_names[1]);
-        rc = ofm_c3d_read(path, &c, err);
+        rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
     }
     if (rc == OFM_OK) {
         ofm_settings dyn;
@@ -630,7 +630,9 @@ int ofm_validate_trial_check(const char *path, const ofm_settings *over,
     memset(out, 0, sizeof *out);
     if (!path)
         return ofm_error_set(err, OFM_EUSAGE, "no trial");
-    int rc = ofm_c3d_read(path, &c, err);
+    /* the model's input: read with over's markers: map, as every command
+     * reads a trial (the outputs it is compared with keep their names) */
+    int rc = ofm_trial_c3d_read(path, over, &c, NULL, 0, err);
     int ofm = rc == OFM_OK && ofm_archive_is_trial(c);
     int pig = rc == OFM_OK && !(over && over->pig_mode == OFM_PIG_OFF) &&
               ofm_validate_has_pig(c);
